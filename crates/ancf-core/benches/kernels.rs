@@ -1,0 +1,71 @@
+//! `cargo bench -p ancf-core --bench kernels`
+//!
+//! Internal forces and tangent stiffness of brick meshes with 8, 64 and 512 elements at a deformed
+//! state, on 1 and 2 threads (criterion reports time per call; throughput is in elements, so
+//! "elem/s" inverts to microseconds per element), and one static cantilever solve end to end.
+
+use ancf_core::loads::{nodes_on_plane, traction_forces};
+use ancf_core::{ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::sync::Arc;
+
+fn deformed(m: &Model) -> Vec<f64> {
+    // A smooth bending-plus-stretch field, so every element is strained.
+    let mut e = m.mesh().reference_state().to_vec();
+    for (i, v) in e.iter_mut().enumerate() {
+        *v += 1e-3 * ((i as f64) * 0.37).sin();
+    }
+    e
+}
+
+fn model(cells: usize) -> Model {
+    let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap();
+    Model::new(Arc::new(mesh), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap()
+}
+
+fn bench_kernels(c: &mut Criterion) {
+    for threads in [1usize, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        for cells in [2usize, 4, 8] {
+            let m = model(cells);
+            let e = deformed(&m);
+            let n_el = m.mesh().n_elements() as u64;
+            let mut g = c.benchmark_group(format!("brick_forces_{threads}t"));
+            g.throughput(Throughput::Elements(n_el));
+            g.bench_with_input(BenchmarkId::from_parameter(n_el), &e, |b, e| {
+                b.iter(|| pool.install(|| m.internal_forces(e).unwrap()))
+            });
+            g.finish();
+            let mut g = c.benchmark_group(format!("brick_tangent_{threads}t"));
+            g.throughput(Throughput::Elements(n_el));
+            if cells == 8 {
+                g.sample_size(10);
+            }
+            let mut k = m.pattern();
+            g.bench_with_input(BenchmarkId::from_parameter(n_el), &e, |b, e| {
+                b.iter(|| {
+                    pool.install(|| {
+                        k.values.fill(0.0);
+                        m.add_tangent(e, None, 1.0, &mut k).unwrap()
+                    })
+                })
+            });
+            g.finish();
+        }
+    }
+}
+
+fn bench_static(c: &mut Criterion) {
+    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.1, 0.1], [16, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.0e7, 0.3, 1000.0).unwrap())).unwrap();
+    let fixed = m.node_dofs(&nodes_on_plane(&mesh, 0, 0.0).unwrap()).unwrap();
+    let forces = traction_forces(&mesh, 0, 1.0, &|_| [0.0, 0.0, -100.0]).unwrap();
+    let p = StaticProblem { fixed_dofs: fixed, forces: Some(forces), ..Default::default() };
+    let mut g = c.benchmark_group("static_cantilever_16x1x1");
+    g.sample_size(20);
+    g.bench_function("solve", |b| b.iter(|| m.solve_static(&p, &StaticOptions::default()).unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, bench_kernels, bench_static);
+criterion_main!(benches);

@@ -1,0 +1,39 @@
+//! Errors a user can cause. Every message names the offending item (element, node, field,
+//! constraint) so it can be fixed without reading the code.
+
+use thiserror::Error;
+
+/// Result alias used throughout the crate.
+pub type Result<T> = std::result::Result<T, AncfError>;
+
+/// Everything that can go wrong because of input or numerics.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum AncfError {
+    /// An argument has the wrong size or an invalid value.
+    #[error("invalid input: {0}")]
+    Input(String),
+    /// A mesh is malformed (bad index, degenerate or inverted element, ...).
+    #[error("invalid mesh: {0}")]
+    Mesh(String),
+    /// Material constants out of their admissible range.
+    #[error("invalid material: {0}")]
+    Material(String),
+    /// A scene file could not be read or names a wrong field.
+    #[error("scene: {0}")]
+    Scene(String),
+    /// Newton (or another iteration) did not converge.
+    #[error("no convergence: {0}")]
+    Convergence(String),
+    /// A linear system was singular or produced non-finite values.
+    #[error("linear solver: {0}")]
+    Linear(String),
+}
+
+impl AncfError {
+    pub(crate) fn input(msg: impl Into<String>) -> Self {
+        AncfError::Input(msg.into())
+    }
+    pub(crate) fn mesh(msg: impl Into<String>) -> Self {
+        AncfError::Mesh(msg.into())
+    }
+}

@@ -1,0 +1,308 @@
+//! Element integrals (internal force, structured tangent, strain energy) with caller-owned
+//! workspaces: no allocation inside the kernels.
+//!
+//! With the nodal vectors `x[i][a]` of an element and the precomputed `g_a` at point q:
+//! - `F = sum_a x_a (x) g_a`, computed for 8 points at once (vectorized over points);
+//! - internal force `f_a = sum_q w_q det J_o P_q g_a` with `P = F S` (vectorized over a);
+//! - tangent, 3x3 block (a, b), see [`crate::material`]:
+//!   `K_ab = c1 u_a u_b^T + c2 u_b u_a^T + (g_a.A g_b) B + (g_a.Sg g_b) I`, `u = L g`.
+//!
+//! ## Where the time goes (96-DOF brick, 4x4x4 points)
+//! Forces, per point: F 9 x 32 multiply-adds (vectorized over 8 points), the material law
+//! (scalar, ~100 flops for SVK), P g_a 9 x 32 multiply-adds (vectorized over a).
+//! Tangent: the 9 planes `K_ik[a][b]` (i, k spatial) are accumulated for a block of 8 b's at a
+//! time with the sum over the quadrature points innermost, so the 9 x 8 accumulators stay in
+//! registers and each (a, b-block, q) costs 6 multiply-adds for the two quadratic forms and 3 per
+//! plane (36, fused): about 80 (a, b-block) pairs x 64 points x 36 = 184k vector FMAs per element
+//! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
+//! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
+//!
+//! Every sum runs in a fixed order, so results are bitwise reproducible whatever the thread count.
+
+use crate::geometry::ElementGeometry;
+use crate::material::Material;
+use multiversion::multiversion;
+use nalgebra::Matrix3;
+
+/// Scratch buffers of the kernels, sized for one element geometry (reused across elements).
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    f: Vec<f64>,
+    fd: Vec<f64>,
+    p: Vec<f64>,
+    u: Vec<f64>,
+    sc: Vec<f64>,
+    bm: Vec<f64>,
+}
+
+impl Workspace {
+    fn fit(&mut self, nf: usize, nq: usize, nq_pad: usize) {
+        let grow = |v: &mut Vec<f64>, n: usize| {
+            if v.len() < n {
+                v.resize(n, 0.0);
+            }
+        };
+        grow(&mut self.f, 9 * nq_pad);
+        grow(&mut self.fd, 9 * nq_pad);
+        grow(&mut self.p, 9 * nq);
+        grow(&mut self.u, 3 * nq * nf);
+        grow(&mut self.sc, 12 * nq * nf);
+        grow(&mut self.bm, 6 * nq);
+    }
+}
+
+/// `F` at every point, `out[(3 i + j) * nq_pad + q]`, vectorized over blocks of 8 points.
+#[inline(always)]
+fn all_gradients<const NF: usize>(geo: &ElementGeometry, x: &[[f64; NF]; 3], out: &mut [f64]) {
+    let nqp = geo.nq_pad;
+    for qc in (0..nqp).step_by(8) {
+        let mut acc = [[0.0f64; 8]; 9];
+        for a in 0..NF {
+            let g0: &[f64; 8] = geo.gt[a * nqp + qc..][..8].try_into().unwrap();
+            let g1: &[f64; 8] = geo.gt[(NF + a) * nqp + qc..][..8].try_into().unwrap();
+            let g2: &[f64; 8] = geo.gt[(2 * NF + a) * nqp + qc..][..8].try_into().unwrap();
+            for i in 0..3 {
+                let xa = x[i][a];
+                for l in 0..8 {
+                    acc[3 * i][l] = xa.mul_add(g0[l], acc[3 * i][l]);
+                    acc[3 * i + 1][l] = xa.mul_add(g1[l], acc[3 * i + 1][l]);
+                    acc[3 * i + 2][l] = xa.mul_add(g2[l], acc[3 * i + 2][l]);
+                }
+            }
+        }
+        for m in 0..9 {
+            out[m * nqp + qc..][..8].copy_from_slice(&acc[m]);
+        }
+    }
+}
+
+#[inline(always)]
+fn point_matrix(buf: &[f64], nqp: usize, q: usize) -> Matrix3<f64> {
+    Matrix3::new(
+        buf[q],
+        buf[nqp + q],
+        buf[2 * nqp + q],
+        buf[3 * nqp + q],
+        buf[4 * nqp + q],
+        buf[5 * nqp + q],
+        buf[6 * nqp + q],
+        buf[7 * nqp + q],
+        buf[8 * nqp + q],
+    )
+}
+
+/// `F` at point q (for callers outside the vectorized kernels).
+pub fn deformation_gradient<const NF: usize>(geo: &ElementGeometry, q: usize, x: &[[f64; NF]; 3]) -> Matrix3<f64> {
+    let (g0, g1, g2) = geo.g_rows(q);
+    let mut f = Matrix3::zeros();
+    for i in 0..3 {
+        for a in 0..NF {
+            f[(i, 0)] += x[i][a] * g0[a];
+            f[(i, 1)] += x[i][a] * g1[a];
+            f[(i, 2)] += x[i][a] * g2[a];
+        }
+    }
+    f
+}
+
+#[inline(always)]
+fn forces_body<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &dyn Material,
+    ws: &mut Workspace,
+    out: &mut [[f64; NF]; 3],
+) {
+    let (nq, nqp) = (geo.nq, geo.nq_pad);
+    ws.fit(NF, nq, nqp);
+    all_gradients(geo, x, &mut ws.f);
+    if let Some(v) = v {
+        all_gradients(geo, v, &mut ws.fd);
+    }
+    for q in 0..nq {
+        let f = point_matrix(&ws.f, nqp, q);
+        let fd = if v.is_some() { point_matrix(&ws.fd, nqp, q) } else { Matrix3::zeros() };
+        let p = (f * mat.second_pk(&f, &fd)) * geo.wdet[q];
+        ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
+    }
+    *out = [[0.0; NF]; 3];
+    for q in 0..nq {
+        let p = &ws.p[9 * q..9 * q + 9]; // column-major: p[3 j + i] = P_ij
+        for j in 0..3 {
+            let g: &[f64; NF] = geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap();
+            for i in 0..3 {
+                let pij = p[3 * j + i];
+                let o = &mut out[i];
+                for a in 0..NF {
+                    o[a] = pij.mul_add(g[a], o[a]);
+                }
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn tangent_body<const NF: usize, const W: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &dyn Material,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    let (nq, nqp) = (geo.nq, geo.nq_pad);
+    ws.fit(NF, nq, nqp);
+    all_gradients(geo, x, &mut ws.f);
+    if let Some(v) = v {
+        all_gradients(geo, v, &mut ws.fd);
+    }
+    let mut has_b = false;
+    for q in 0..nq {
+        let f = point_matrix(&ws.f, nqp, q);
+        let fd = if v.is_some() { point_matrix(&ws.fd, nqp, q) } else { Matrix3::zeros() };
+        let t = mat.tangent_terms(&f, &fd).scaled(geo.wdet[q]);
+        let (am, bmat) = match t.ab {
+            Some((a, b)) => {
+                has_b = true;
+                (a, b)
+            }
+            None => (Matrix3::zeros(), Matrix3::zeros()),
+        };
+        let bm = &mut ws.bm[6 * q..6 * q + 6];
+        bm.copy_from_slice(&[bmat[(0, 0)], bmat[(0, 1)], bmat[(0, 2)], bmat[(1, 1)], bmat[(1, 2)], bmat[(2, 2)]]);
+        let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        for i in 0..3 {
+            let (l0, l1, l2) = (t.l[(i, 0)], t.l[(i, 1)], t.l[(i, 2)]);
+            // A^T g and Sg^T g, so that g_a . A g_b = (A^T g_a) . g_b
+            let (a0, a1, a2) = (am[(0, i)], am[(1, i)], am[(2, i)]);
+            let (s0, s1, s2) = (t.sg[(0, i)], t.sg[(1, i)], t.sg[(2, i)]);
+            let urow = &mut ws.u[(i * nq + q) * NF..][..NF];
+            for a in 0..NF {
+                let ua = l0 * g[0][a] + l1 * g[1][a] + l2 * g[2][a];
+                urow[a] = ua;
+                // per (a, q) the 12 scalars are contiguous: one cache line and a half per use
+                let sc = &mut ws.sc[(a * nq + q) * 12..][..12];
+                sc[i] = t.c1 * ua;
+                sc[3 + i] = t.c2 * ua;
+                sc[6 + i] = a0 * g[0][a] + a1 * g[1][a] + a2 * g[2][a];
+                sc[9 + i] = s0 * g[0][a] + s1 * g[1][a] + s2 * g[2][a];
+            }
+        }
+    }
+    if has_b {
+        planes_loop::<NF, W, true>(geo, ws, planes);
+    } else {
+        planes_loop::<NF, W, false>(geo, ws, planes);
+    }
+}
+
+#[inline(always)]
+fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(geo: &ElementGeometry, ws: &Workspace, planes: &mut [f64]) {
+    let nq = geo.nq;
+    let nblocks = NF / W;
+    for a in 0..NF {
+        for bc in a / W..nblocks {
+            let b0 = bc * W;
+            let mut acc = [[0.0f64; W]; 9];
+            for q in 0..nq {
+                let s: &[f64; 12] = ws.sc[(a * nq + q) * 12..][..12].try_into().unwrap();
+                let bm = &ws.bm[6 * q..6 * q + 6];
+                let g0: &[f64; W] = geo.g[(q * 3) * NF + b0..][..W].try_into().unwrap();
+                let g1: &[f64; W] = geo.g[(q * 3 + 1) * NF + b0..][..W].try_into().unwrap();
+                let g2: &[f64; W] = geo.g[(q * 3 + 2) * NF + b0..][..W].try_into().unwrap();
+                let u0: &[f64; W] = ws.u[q * NF + b0..][..W].try_into().unwrap();
+                let u1: &[f64; W] = ws.u[(nq + q) * NF + b0..][..W].try_into().unwrap();
+                let u2: &[f64; W] = ws.u[(2 * nq + q) * NF + b0..][..W].try_into().unwrap();
+                let ub = [u0, u1, u2];
+                for l in 0..W {
+                    let gs = s[9].mul_add(g0[l], s[10].mul_add(g1[l], s[11] * g2[l]));
+                    let ga = if HAS_B { s[6].mul_add(g0[l], s[7].mul_add(g1[l], s[8] * g2[l])) } else { 0.0 };
+                    for i in 0..3 {
+                        for k in 0..3 {
+                            let m = 3 * i + k;
+                            let mut val = s[i].mul_add(ub[k][l], acc[m][l]);
+                            val = s[3 + k].mul_add(ub[i][l], val);
+                            if HAS_B {
+                                let bik = bm[match (i.min(k), i.max(k)) {
+                                    (0, 0) => 0,
+                                    (0, 1) => 1,
+                                    (0, 2) => 2,
+                                    (1, 1) => 3,
+                                    (1, 2) => 4,
+                                    _ => 5,
+                                }];
+                                val = bik.mul_add(ga, val);
+                            }
+                            if i == k {
+                                val += gs;
+                            }
+                            acc[m][l] = val;
+                        }
+                    }
+                }
+            }
+            for m in 0..9 {
+                planes[(m * NF + a) * NF + b0..][..W].copy_from_slice(&acc[m]);
+            }
+        }
+    }
+}
+
+/// Internal force of one element (`out[i][a]`), the gradient of its strain energy.
+/// `v` are the nodal velocities, for rate-dependent materials (`F_dot`); `None` means zero.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_forces<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &dyn Material,
+    ws: &mut Workspace,
+    out: &mut [[f64; NF]; 3],
+) {
+    forces_body(geo, x, v, mat, ws, out)
+}
+
+/// Tangent stiffness of one element in plane layout: `planes[((3 i + k) * NF + a) * NF + b]` for
+/// `a <= b` (entries with b < a in the same block of 8 are filled too but not used).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_tangent<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &dyn Material,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    if NF % 8 == 0 {
+        tangent_body::<NF, 8>(geo, x, v, mat, ws, planes)
+    } else {
+        tangent_body::<NF, 4>(geo, x, v, mat, ws, planes)
+    }
+}
+
+/// Strain energy of one element.
+pub fn element_energy<const NF: usize>(geo: &ElementGeometry, x: &[[f64; NF]; 3], mat: &dyn Material) -> f64 {
+    let mut w = 0.0;
+    for q in 0..geo.nq {
+        let f = deformation_gradient(geo, q, x);
+        w += geo.wdet[q] * mat.energy_density(&f);
+    }
+    w
+}
+
+/// Consistent mass matrix of one element (scalar, `M_ab I_3`), full `nf x nf` row-major.
+pub fn element_mass(geo: &ElementGeometry, rho: f64, out: &mut [f64]) {
+    let nf = geo.nf;
+    out[..nf * nf].fill(0.0);
+    for q in 0..geo.nq {
+        let n = &geo.n[q * nf..(q + 1) * nf];
+        let w = rho * geo.wdet[q];
+        for a in 0..nf {
+            let wa = w * n[a];
+            for b in 0..nf {
+                out[a * nf + b] += wa * n[b];
+            }
+        }
+    }
+}

@@ -1,0 +1,109 @@
+//! Materials: stress only (DESIGN §3).
+//!
+//! A material maps the deformation gradient `F` (and its rate `F_dot`, for rate-dependent models
+//! such as the Newtonian fluid to come) to the second Piola-Kirchhoff stress `S`, the strain
+//! energy density `W(F)`, and a *structured* consistent tangent.
+//!
+//! ## Structured tangent
+//! With `F = sum_a e_a (x) g_a` (`g_a` the X-gradient of shape function a), the 3x3 block of the
+//! element tangent coupling functions a and b is, for the isotropic models here,
+//! ```text
+//! K_ab = c1 (L g_a)(L g_b)^T + c2 (L g_b)(L g_a)^T + (g_a . A g_b) B + (g_a . Sg g_b) I
+//! ```
+//! - St. Venant-Kirchhoff: `L = F`, `c1 = lambda`, `c2 = mu`, `A = mu I`, `B = F F^T`, `Sg = S`;
+//! - compressible Neo-Hookean: `L = F^-T`, `c1 = lambda`, `c2 = mu - lambda ln J`, `A = 0`,
+//!   `Sg = S + c2 C^-1`.
+//!
+//! (Derivation: `dE = sym(F^T dF)`, `dF = de_a (x) g_a`; contract `dS/dE` with the two variations
+//! and add the geometric term `g_a . S g_b`.) This is the "stress contraction" of fenris in a form
+//! that lets the element kernel work on 32-long arrays with no 4th-order tensor and no 6x6 matrix.
+//! Every material's tangent is checked against finite differences of its forces in the tests.
+
+mod neo_hookean;
+mod svk;
+
+pub use neo_hookean::NeoHookean;
+pub use svk::SaintVenantKirchhoff;
+
+use crate::error::{AncfError, Result};
+use nalgebra::Matrix3;
+
+/// Terms of the structured tangent (see the module docs), already multiplied by the quadrature
+/// weight by the kernel.
+#[derive(Debug, Clone, Copy)]
+pub struct TangentTerms {
+    pub c1: f64,
+    pub c2: f64,
+    pub l: Matrix3<f64>,
+    /// `A` and `B`; `None` when the term is absent (saves the work).
+    pub ab: Option<(Matrix3<f64>, Matrix3<f64>)>,
+    pub sg: Matrix3<f64>,
+}
+
+impl TangentTerms {
+    /// Multiply every term by `s` (quadrature weight, `c_K` of an iteration matrix).
+    pub fn scaled(mut self, s: f64) -> Self {
+        self.c1 *= s;
+        self.c2 *= s;
+        if let Some((a, _)) = self.ab.as_mut() {
+            *a *= s;
+        }
+        self.sg *= s;
+        self
+    }
+}
+
+/// Which constitutive law (for scenes, bindings and error messages).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MaterialKind {
+    SaintVenantKirchhoff,
+    NeoHookean,
+}
+
+/// A constitutive law: stress only.
+pub trait Material: Send + Sync + std::fmt::Debug {
+    /// Which law this is.
+    fn kind(&self) -> MaterialKind;
+    /// Mass density in the reference configuration.
+    fn density(&self) -> f64;
+    /// Strain energy density `W(F)` per unit reference volume.
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64;
+    /// Second Piola-Kirchhoff stress `S(F, F_dot)`.
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64>;
+    /// The structured stiffness tangent `dS/dE` plus the geometric term at `F`.
+    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms;
+    /// Whether the stress depends on `F_dot` (then the damping matrix is built).
+    fn is_rate_dependent(&self) -> bool {
+        false
+    }
+    /// Young's modulus and Poisson's ratio, when the law is parameterized by them.
+    fn elastic_constants(&self) -> (f64, f64);
+}
+
+/// Lame constants from (E, nu), checking the admissible range.
+pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64, f64)> {
+    if !young_modulus.is_finite() || young_modulus <= 0.0 {
+        return Err(AncfError::Material(format!(
+            "young_modulus must be positive and finite, got {young_modulus}"
+        )));
+    }
+    if !poisson_ratio.is_finite() || poisson_ratio <= -1.0 || poisson_ratio >= 0.5 {
+        return Err(AncfError::Material(format!(
+            "poisson_ratio must lie in (-1, 0.5), got {poisson_ratio} (0.5 is incompressible: use a value below it)"
+        )));
+    }
+    if !density.is_finite() || density <= 0.0 {
+        return Err(AncfError::Material(format!(
+            "density must be positive and finite, got {density}"
+        )));
+    }
+    let mu = young_modulus / (2.0 * (1.0 + poisson_ratio));
+    let lambda = young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
+    Ok((lambda, mu))
+}
+
+/// First Piola-Kirchhoff stress `P = F S`.
+pub fn first_pk(m: &dyn Material, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+    f * m.second_pk(f, f_dot)
+}

@@ -1,0 +1,72 @@
+//! Compressible Neo-Hookean: `W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2`,
+//! `S = mu (I - C^-1) + lambda ln J C^-1` (Bonet and Wood). Reduces to linear elasticity with
+//! the same (E, nu) for small strain; robust at large strain. Requires `J = det F > 0`:
+//! at `J <= 0` the energy is infinite and the stress is reported as NaN, which the solvers catch.
+
+use super::{lame, Material, MaterialKind, TangentTerms};
+use crate::error::Result;
+use nalgebra::Matrix3;
+
+/// Compressible Neo-Hookean solid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NeoHookean {
+    pub young_modulus: f64,
+    pub poisson_ratio: f64,
+    pub density: f64,
+    lambda: f64,
+    mu: f64,
+}
+
+impl NeoHookean {
+    /// Checks E > 0, -1 < nu < 0.5, rho > 0.
+    pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
+        let (lambda, mu) = lame(young_modulus, poisson_ratio, density)?;
+        Ok(Self { young_modulus, poisson_ratio, density, lambda, mu })
+    }
+}
+
+impl Material for NeoHookean {
+    fn kind(&self) -> MaterialKind {
+        MaterialKind::NeoHookean
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        let j = f.determinant();
+        if j <= 0.0 {
+            return f64::INFINITY;
+        }
+        let i1 = f.component_mul(f).sum();
+        let lj = j.ln();
+        0.5 * self.mu * (i1 - 3.0) - self.mu * lj + 0.5 * self.lambda * lj * lj
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        let c = f.transpose() * f;
+        let j = f.determinant();
+        match c.try_inverse() {
+            Some(ci) if j > 0.0 => {
+                Matrix3::identity() * self.mu + ci * (self.lambda * j.ln() - self.mu)
+            }
+            _ => Matrix3::repeat(f64::NAN),
+        }
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
+        let j = f.determinant();
+        let (finv_t, ci) = match f.try_inverse() {
+            Some(fi) if j > 0.0 => (fi.transpose(), fi * fi.transpose()),
+            _ => (Matrix3::repeat(f64::NAN), Matrix3::repeat(f64::NAN)),
+        };
+        let c2 = self.mu - self.lambda * j.ln();
+        TangentTerms {
+            c1: self.lambda,
+            c2,
+            l: finv_t,
+            ab: None,
+            sg: self.second_pk(f, f_dot) + ci * c2,
+        }
+    }
+    fn elastic_constants(&self) -> (f64, f64) {
+        (self.young_modulus, self.poisson_ratio)
+    }
+}

@@ -1,0 +1,59 @@
+//! St. Venant-Kirchhoff: `W = lambda/2 (tr E)^2 + mu E:E`, `S = lambda tr(E) I + 2 mu E`,
+//! `E = (F^T F - I) / 2`. The law Chrono's `ChElementHexaANCF_3843` uses; not stable in strong
+//! compression (use [`super::NeoHookean`] there).
+
+use super::{lame, Material, MaterialKind, TangentTerms};
+use crate::error::Result;
+use nalgebra::Matrix3;
+
+/// St. Venant-Kirchhoff solid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SaintVenantKirchhoff {
+    pub young_modulus: f64,
+    pub poisson_ratio: f64,
+    pub density: f64,
+    lambda: f64,
+    mu: f64,
+}
+
+impl SaintVenantKirchhoff {
+    /// Checks E > 0, -1 < nu < 0.5, rho > 0.
+    pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
+        let (lambda, mu) = lame(young_modulus, poisson_ratio, density)?;
+        Ok(Self { young_modulus, poisson_ratio, density, lambda, mu })
+    }
+}
+
+fn green(f: &Matrix3<f64>) -> Matrix3<f64> {
+    0.5 * (f.transpose() * f - Matrix3::identity())
+}
+
+impl Material for SaintVenantKirchhoff {
+    fn kind(&self) -> MaterialKind {
+        MaterialKind::SaintVenantKirchhoff
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        let e = green(f);
+        let tr = e.trace();
+        0.5 * self.lambda * tr * tr + self.mu * e.component_mul(&e).sum()
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        let e = green(f);
+        Matrix3::identity() * (self.lambda * e.trace()) + e * (2.0 * self.mu)
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
+        TangentTerms {
+            c1: self.lambda,
+            c2: self.mu,
+            l: *f,
+            ab: Some((Matrix3::identity() * self.mu, f * f.transpose())),
+            sg: self.second_pk(f, f_dot),
+        }
+    }
+    fn elastic_constants(&self) -> (f64, f64) {
+        (self.young_modulus, self.poisson_ratio)
+    }
+}

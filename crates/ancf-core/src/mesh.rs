@@ -1,0 +1,483 @@
+//! Meshes: nodes (structure coordinates X), connectivity, the reference state `e_o` and the
+//! per-node maps `T_k = dX/dxi` from global Cartesian gradients to element parameter gradients.
+//!
+//! The reference state defaults to `[X_k, I, I, I]` per node (straight geometry: position equals
+//! structure coordinates, gradients are the identity). A curved stress-free reference is a state
+//! `e_o` with other positions and gradients; `F = J_e J_o^-1` with `J_o` interpolated from `e_o`
+//! (Eq. 3), so `e = e_o` is stress-free whatever its shape.
+//!
+//! Bricks must be parallelepipeds in structure coordinates (`X_k = X_0 + T xi_k` at all eight
+//! nodes); their map is `T = [X_1 - X_0, X_3 - X_0, X_4 - X_0]`.
+
+use crate::element::{Element, ElementKind, MAX_FUNCS};
+use crate::error::{AncfError, Result};
+use nalgebra::{Matrix3, Vector3};
+
+/// A mesh of one element kind.
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    kind: ElementKind,
+    nodes: Vec<[f64; 3]>,
+    elements: Vec<usize>,
+    node_maps: Vec<Matrix3<f64>>,
+    reference: Vec<f64>,
+}
+
+/// Effective shape functions of one element at one point: values and parameter derivatives of the
+/// functions multiplying the *global* nodal vectors (see [`crate::element`]).
+#[derive(Debug, Clone, Copy)]
+pub struct EffectiveShape {
+    pub nf: usize,
+    pub n: [f64; MAX_FUNCS],
+    pub d1: [[f64; 3]; MAX_FUNCS],
+    pub d2: [[f64; 6]; MAX_FUNCS],
+}
+
+impl Mesh {
+    /// A mesh from nodes (structure coordinates) and flat or nested connectivity.
+    /// `reference` is the stress-free state `e_o` (`n_dofs`); `None` gives the straight one.
+    pub fn new(
+        kind: ElementKind,
+        nodes: Vec<[f64; 3]>,
+        elements: Vec<Vec<usize>>,
+        reference: Option<Vec<f64>>,
+    ) -> Result<Self> {
+        let el = kind.element();
+        let npe = el.n_nodes();
+        if nodes.is_empty() {
+            return Err(AncfError::mesh("the mesh has no nodes"));
+        }
+        if elements.is_empty() {
+            return Err(AncfError::mesh("the mesh has no elements"));
+        }
+        for (i, x) in nodes.iter().enumerate() {
+            if x.iter().any(|v| !v.is_finite()) {
+                return Err(AncfError::mesh(format!("node {i} has a non-finite coordinate {x:?}")));
+            }
+        }
+        let mut flat = Vec::with_capacity(elements.len() * npe);
+        let mut used = vec![false; nodes.len()];
+        for (e, conn) in elements.iter().enumerate() {
+            if conn.len() != npe {
+                return Err(AncfError::mesh(format!(
+                    "element {e} has {} nodes, a {} needs {npe}",
+                    conn.len(),
+                    kind.name()
+                )));
+            }
+            for (a, &n) in conn.iter().enumerate() {
+                if n >= nodes.len() {
+                    return Err(AncfError::mesh(format!(
+                        "element {e} refers to node {n} (local {a}), but the mesh has {} nodes",
+                        nodes.len()
+                    )));
+                }
+                if conn[..a].contains(&n) {
+                    return Err(AncfError::mesh(format!("element {e} lists node {n} twice")));
+                }
+                used[n] = true;
+            }
+            flat.extend_from_slice(conn);
+        }
+        if let Some(n) = used.iter().position(|u| !u) {
+            return Err(AncfError::mesh(format!("node {n} is not used by any element")));
+        }
+        check_duplicate_nodes(&nodes)?;
+        let mut node_maps = Vec::with_capacity(flat.len());
+        for (e, conn) in flat.chunks(npe).enumerate() {
+            let t = straight_map(kind, e, conn, &nodes)?;
+            node_maps.extend(std::iter::repeat_n(t, npe));
+        }
+        let dpn = kind.dofs_per_node();
+        let reference = match reference {
+            Some(r) => {
+                if r.len() != nodes.len() * dpn {
+                    return Err(AncfError::input(format!(
+                        "reference_state has {} entries, the mesh has {} DOF",
+                        r.len(),
+                        nodes.len() * dpn
+                    )));
+                }
+                if let Some(i) = r.iter().position(|v| !v.is_finite()) {
+                    return Err(AncfError::input(format!("reference_state[{i}] is not finite")));
+                }
+                r
+            }
+            None => straight_reference(kind, &nodes),
+        };
+        Ok(Self { kind, nodes, elements: flat, node_maps, reference })
+    }
+
+    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks).
+    /// Node `(i, j, k)` of the grid has index `i + (nx + 1) (j + (ny + 1) k)`; cells are numbered
+    /// the same way with i fastest.
+    pub fn box_mesh(size: [f64; 3], cells: [usize; 3], kind: ElementKind, origin: [f64; 3]) -> Result<Self> {
+        for d in 0..3 {
+            if !(size[d].is_finite() && size[d] > 0.0) {
+                return Err(AncfError::input(format!("size[{d}] must be positive, got {}", size[d])));
+            }
+            if cells[d] == 0 {
+                return Err(AncfError::input(format!("cells[{d}] must be at least 1")));
+            }
+            if !origin[d].is_finite() {
+                return Err(AncfError::input(format!("origin[{d}] is not finite")));
+            }
+        }
+        let [nx, ny, nz] = cells;
+        let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
+        for k in 0..=nz {
+            for j in 0..=ny {
+                for i in 0..=nx {
+                    nodes.push([
+                        origin[0] + size[0] * i as f64 / nx as f64,
+                        origin[1] + size[1] * j as f64 / ny as f64,
+                        origin[2] + size[2] * k as f64 / nz as f64,
+                    ]);
+                }
+            }
+        }
+        let id = |i: usize, j: usize, k: usize| i + (nx + 1) * (j + (ny + 1) * k);
+        let mut elements = Vec::with_capacity(nx * ny * nz);
+        match kind {
+            ElementKind::Brick3843 => {
+                for k in 0..nz {
+                    for j in 0..ny {
+                        for i in 0..nx {
+                            elements.push(vec![
+                                id(i, j, k),
+                                id(i + 1, j, k),
+                                id(i + 1, j + 1, k),
+                                id(i, j + 1, k),
+                                id(i, j, k + 1),
+                                id(i + 1, j, k + 1),
+                                id(i + 1, j + 1, k + 1),
+                                id(i, j + 1, k + 1),
+                            ]);
+                        }
+                    }
+                }
+            }
+        }
+        Self::new(kind, nodes, elements, None)
+    }
+
+    /// The same mesh with another stress-free reference state.
+    pub fn with_reference(mut self, reference: Vec<f64>) -> Result<Self> {
+        if reference.len() != self.n_dofs() {
+            return Err(AncfError::input(format!(
+                "reference_state has {} entries, the mesh has {} DOF",
+                reference.len(),
+                self.n_dofs()
+            )));
+        }
+        self.reference = reference;
+        Ok(self)
+    }
+
+    pub fn kind(&self) -> ElementKind {
+        self.kind
+    }
+    pub fn element(&self) -> &'static dyn Element {
+        self.kind.element()
+    }
+    pub fn n_nodes(&self) -> usize {
+        self.nodes.len()
+    }
+    pub fn n_elements(&self) -> usize {
+        self.elements.len() / self.element().n_nodes()
+    }
+    pub fn dofs_per_node(&self) -> usize {
+        self.kind.dofs_per_node()
+    }
+    pub fn n_dofs(&self) -> usize {
+        self.nodes.len() * self.dofs_per_node()
+    }
+    /// Structure coordinates of the nodes.
+    pub fn nodes(&self) -> &[[f64; 3]] {
+        &self.nodes
+    }
+    /// Flat connectivity, `n_elements * nodes_per_element`.
+    pub fn connectivity(&self) -> &[usize] {
+        &self.elements
+    }
+    /// Node indices of element `e`.
+    pub fn element_nodes(&self, e: usize) -> &[usize] {
+        let npe = self.element().n_nodes();
+        &self.elements[e * npe..(e + 1) * npe]
+    }
+    /// The stress-free reference state `e_o`.
+    pub fn reference_state(&self) -> &[f64] {
+        &self.reference
+    }
+    /// Map `T = dX/dxi` of local node `k` of element `e`.
+    pub fn node_map(&self, e: usize, k: usize) -> &Matrix3<f64> {
+        &self.node_maps[e * self.element().n_nodes() + k]
+    }
+    /// Global DOF of component `i` of effective function `a` of element `e`.
+    #[inline]
+    pub fn dof(&self, e: usize, a: usize, i: usize) -> usize {
+        let el = self.element();
+        let s = el.slots();
+        self.element_nodes(e)[a / s] * self.dofs_per_node() + 3 * (a % s) + i
+    }
+
+    /// Check an element index, naming it in the error.
+    pub fn check_element(&self, e: usize) -> Result<()> {
+        if e >= self.n_elements() {
+            return Err(AncfError::input(format!(
+                "element {e} does not exist (the mesh has {} elements)",
+                self.n_elements()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Check a state vector's length and values.
+    pub fn check_state(&self, name: &str, e: &[f64]) -> Result<()> {
+        if e.len() != self.n_dofs() {
+            return Err(AncfError::input(format!(
+                "{name} has {} entries, the mesh has {} DOF",
+                e.len(),
+                self.n_dofs()
+            )));
+        }
+        if let Some(i) = e.iter().position(|v| !v.is_finite()) {
+            return Err(AncfError::input(format!("{name}[{i}] is not finite ({})", e[i])));
+        }
+        Ok(())
+    }
+
+    /// Effective shape functions of element `e` at parameters `xi` (second derivatives if asked).
+    pub fn effective_shape(&self, e: usize, xi: [f64; 3], second: bool) -> EffectiveShape {
+        let el = self.element();
+        let nf = el.n_funcs();
+        let s = el.slots();
+        let mut n = [0.0; MAX_FUNCS];
+        let mut d1 = [[0.0; 3]; MAX_FUNCS];
+        let mut d2 = [[0.0; 6]; MAX_FUNCS];
+        el.eval(xi, &mut n[..nf], &mut d1[..nf], if second { Some(&mut d2[..nf]) } else { None });
+        let mut out = EffectiveShape { nf, n, d1, d2 };
+        if s > 1 {
+            for k in 0..el.n_nodes() {
+                let t = self.node_map(e, k);
+                let base = s * k;
+                for m in 0..3 {
+                    let a = base + 1 + m;
+                    let mut nv = 0.0;
+                    let mut g1 = [0.0; 3];
+                    let mut g2 = [0.0; 6];
+                    for j in 0..3 {
+                        let c = t[(m, j)];
+                        if c == 0.0 {
+                            continue;
+                        }
+                        let src = base + 1 + j;
+                        nv += c * n[src];
+                        for p in 0..3 {
+                            g1[p] += c * d1[src][p];
+                        }
+                        for p in 0..6 {
+                            g2[p] += c * d2[src][p];
+                        }
+                    }
+                    out.n[a] = nv;
+                    out.d1[a] = g1;
+                    out.d2[a] = g2;
+                }
+            }
+        }
+        out
+    }
+
+    /// Gather the nodal vectors of element `e` from a global state: `x[i][a]`.
+    #[inline]
+    pub fn gather<const NF: usize>(&self, e: usize, state: &[f64]) -> [[f64; NF]; 3] {
+        let el = self.element();
+        let s = el.slots();
+        let dpn = self.dofs_per_node();
+        let mut x = [[0.0; NF]; 3];
+        for (k, &node) in self.element_nodes(e).iter().enumerate() {
+            for slot in 0..s {
+                let a = s * k + slot;
+                let base = node * dpn + 3 * slot;
+                for i in 0..3 {
+                    x[i][a] = state[base + i];
+                }
+            }
+        }
+        x
+    }
+
+    /// `sum_a state_a (x) dN_a/dxi`: the parameter gradient matrix of a state at a point.
+    pub fn parameter_gradient(&self, e: usize, sh: &EffectiveShape, state: &[f64]) -> Matrix3<f64> {
+        let mut j = Matrix3::zeros();
+        for a in 0..sh.nf {
+            let dof = self.dof(e, a, 0);
+            let v = Vector3::new(state[dof], state[dof + 1], state[dof + 2]);
+            j += v * Vector3::from(sh.d1[a]).transpose();
+        }
+        j
+    }
+
+    /// `sum_a state_a N_a`: the interpolated position.
+    pub fn interpolate(&self, e: usize, sh: &EffectiveShape, state: &[f64]) -> Vector3<f64> {
+        let mut r = Vector3::zeros();
+        for a in 0..sh.nf {
+            let dof = self.dof(e, a, 0);
+            r += Vector3::new(state[dof], state[dof + 1], state[dof + 2]) * sh.n[a];
+        }
+        r
+    }
+
+    /// Position `r` and gradient matrix `F = J_e J_o^-1` (columns `r_X1, r_X2, r_X3`) of state
+    /// `state` at parameters `xi` of element `e`.
+    pub fn evaluate(&self, e: usize, xi: [f64; 3], state: &[f64]) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+        self.check_element(e)?;
+        self.check_state("e", state)?;
+        if xi.iter().any(|v| !v.is_finite()) {
+            return Err(AncfError::input(format!("xi {xi:?} is not finite")));
+        }
+        let sh = self.effective_shape(e, xi, false);
+        let jo = self.parameter_gradient(e, &sh, &self.reference);
+        let je = self.parameter_gradient(e, &sh, state);
+        let joi = jo.try_inverse().ok_or_else(|| {
+            AncfError::mesh(format!("element {e}: reference Jacobian J_o is singular at xi = {xi:?}"))
+        })?;
+        Ok((self.interpolate(e, &sh, state), je * joi))
+    }
+
+    /// Find the element and parameters of the reference point `x` (reference configuration).
+    /// Returns the first element (lowest index) containing it.
+    pub fn locate(&self, x: [f64; 3]) -> Result<(usize, [f64; 3])> {
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(AncfError::input(format!("point {x:?} is not finite")));
+        }
+        let el = self.element();
+        let target = Vector3::from(x);
+        for e in 0..self.n_elements() {
+            // Bounding box of the nodes' reference positions, enlarged by 25% (curved elements).
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for &n in self.element_nodes(e) {
+                let p = &self.reference[n * self.dofs_per_node()..];
+                for d in 0..3 {
+                    lo[d] = lo[d].min(p[d]);
+                    hi[d] = hi[d].max(p[d]);
+                }
+            }
+            let diag = (0..3).map(|d| (hi[d] - lo[d]).powi(2)).sum::<f64>().sqrt();
+            if (0..3).any(|d| x[d] < lo[d] - 0.25 * diag || x[d] > hi[d] + 0.25 * diag) {
+                continue;
+            }
+            let mut xi = [0.5, 0.5, 0.5];
+            if el.n_nodes() == 4 {
+                xi = [0.25; 3];
+            }
+            let mut ok = false;
+            for _ in 0..50 {
+                let sh = self.effective_shape(e, xi, false);
+                let r = self.interpolate(e, &sh, &self.reference);
+                let jo = self.parameter_gradient(e, &sh, &self.reference);
+                let Some(joi) = jo.try_inverse() else { break };
+                let d = joi * (target - r);
+                for k in 0..3 {
+                    xi[k] += d[k];
+                }
+                if d.norm() < 1e-13 {
+                    ok = true;
+                    break;
+                }
+            }
+            if ok && el.contains(xi, 1e-9) {
+                for v in xi.iter_mut() {
+                    if v.abs() < 1e-14 {
+                        *v = 0.0;
+                    }
+                }
+                return Ok((e, xi));
+            }
+        }
+        Err(AncfError::input(format!("point {x:?} lies in no element of the mesh")))
+    }
+}
+
+/// The straight reference state `[X_k, I, I, I]` (or `[X_k]` for position-only kinds).
+fn straight_reference(kind: ElementKind, nodes: &[[f64; 3]]) -> Vec<f64> {
+    let dpn = kind.dofs_per_node();
+    let mut e = vec![0.0; nodes.len() * dpn];
+    for (k, x) in nodes.iter().enumerate() {
+        e[k * dpn..k * dpn + 3].copy_from_slice(x);
+        if dpn == 12 {
+            e[k * dpn + 3] = 1.0;
+            e[k * dpn + 7] = 1.0;
+            e[k * dpn + 11] = 1.0;
+        }
+    }
+    e
+}
+
+/// `T = dX/dxi` for an element of a straight mesh, with the shape check.
+fn straight_map(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]) -> Result<Matrix3<f64>> {
+    let x = |k: usize| Vector3::from(nodes[conn[k]]);
+    match kind {
+        ElementKind::Brick3843 => {
+            let x0 = x(0);
+            let t = Matrix3::from_columns(&[x(1) - x0, x(3) - x0, x(4) - x0]);
+            let scale = (t.column(0).norm() + t.column(1).norm() + t.column(2).norm()) / 3.0;
+            let det = t.determinant();
+            if !(det > 1e-12 * scale.powi(3)) {
+                return Err(AncfError::mesh(format!(
+                    "element {e} is inverted or degenerate (det dX/dxi = {det:.3e}); \
+                     brick nodes must follow the documented order with a right-handed frame"
+                )));
+            }
+            let el = kind.element();
+            for k in 0..8 {
+                let p = x0 + t * Vector3::from(el.node_param(k));
+                let off = (p - x(k)).norm();
+                if off > 1e-9 * scale {
+                    return Err(AncfError::mesh(format!(
+                        "element {e} is not a parallelepiped: node {} (local {k}) is {off:.3e} away \
+                         from the position its edges imply; give a curved reference_state instead",
+                        conn[k]
+                    )));
+                }
+            }
+            Ok(t)
+        }
+    }
+}
+
+/// Two nodes at the same structure coordinates are almost always a meshing error (an unmerged
+/// seam): reject them by name.
+fn check_duplicate_nodes(nodes: &[[f64; 3]]) -> Result<()> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for x in nodes {
+        for d in 0..3 {
+            lo[d] = lo[d].min(x[d]);
+            hi[d] = hi[d].max(x[d]);
+        }
+    }
+    let diag = (0..3).map(|d| (hi[d] - lo[d]).powi(2)).sum::<f64>().sqrt().max(1e-300);
+    let tol = 1e-10 * diag;
+    let mut order: Vec<usize> = (0..nodes.len()).collect();
+    order.sort_by(|&a, &b| nodes[a][0].total_cmp(&nodes[b][0]));
+    for (i, &a) in order.iter().enumerate() {
+        for &b in &order[i + 1..] {
+            if nodes[b][0] - nodes[a][0] > tol {
+                break;
+            }
+            let d2: f64 = (0..3).map(|d| (nodes[a][d] - nodes[b][d]).powi(2)).sum();
+            if d2.sqrt() <= tol {
+                return Err(AncfError::mesh(format!(
+                    "nodes {} and {} are duplicates (same position {:?})",
+                    a.min(b),
+                    a.max(b),
+                    nodes[a]
+                )));
+            }
+        }
+    }
+    Ok(())
+}

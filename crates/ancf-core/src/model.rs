@@ -1,0 +1,348 @@
+//! A mesh with a material: the element loop over the constant geometry into global vectors and
+//! the sparse node-block pattern (DESIGN §5-6).
+//!
+//! Parallel and deterministic: elements are evaluated in parallel (rayon) into per-element
+//! buffers kept in element order, then scattered sequentially, so every global entry is summed in
+//! the same order whatever the thread count (bitwise identical results with 1 or N threads).
+
+use crate::error::{AncfError, Result};
+use crate::geometry::GeometryCache;
+use crate::kernel::{element_energy, element_forces, element_mass, element_tangent, Workspace};
+use crate::material::Material;
+use crate::mesh::Mesh;
+use crate::quadrature::QuadratureRule;
+use crate::sparse::{BlockPattern, CscMatrix};
+use rayon::prelude::*;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Elements evaluated per parallel batch of the tangent (bounds the buffer memory).
+const TANGENT_BATCH: usize = 64;
+
+/// Run `$body` with the const `$nf` bound to the element's function count.
+macro_rules! with_nf {
+    ($n:expr, $nf:ident => $body:expr) => {
+        match $n {
+            32 => {
+                const $nf: usize = 32;
+                $body
+            }
+            16 => {
+                const $nf: usize = 16;
+                $body
+            }
+            4 => {
+                const $nf: usize = 4;
+                $body
+            }
+            n => unreachable!("no element has {n} shape functions"),
+        }
+    };
+}
+
+/// A mesh and a material, with everything constant precomputed.
+#[derive(Debug)]
+pub struct Model {
+    mesh: Arc<Mesh>,
+    material: Arc<dyn Material>,
+    rule: QuadratureRule,
+    geometry: GeometryCache,
+    pattern: BlockPattern,
+    mass: OnceLock<CscMatrix>,
+    /// Per-element tangent buffers of one batch, kept between calls (no page faults per call).
+    tangent_buffers: Mutex<Vec<f64>>,
+}
+
+impl Model {
+    /// A model with the element's default quadrature rule.
+    pub fn new(mesh: Arc<Mesh>, material: Arc<dyn Material>) -> Result<Self> {
+        let rule = mesh.element().default_rule();
+        Self::with_rule(mesh, material, rule)
+    }
+
+    /// A model with a given quadrature rule.
+    pub fn with_rule(mesh: Arc<Mesh>, material: Arc<dyn Material>, rule: QuadratureRule) -> Result<Self> {
+        if rule.is_empty() {
+            return Err(AncfError::input("the quadrature rule has no points"));
+        }
+        let geometry = GeometryCache::build(&mesh, &rule)?;
+        let el = mesh.element();
+        let pattern = BlockPattern::new(mesh.n_nodes(), mesh.dofs_per_node(), el.n_nodes(), mesh.connectivity());
+        Ok(Self { mesh, material, rule, geometry, pattern, mass: OnceLock::new(), tangent_buffers: Mutex::new(Vec::new()) })
+    }
+
+    pub fn mesh(&self) -> &Arc<Mesh> {
+        &self.mesh
+    }
+    pub fn material(&self) -> &Arc<dyn Material> {
+        &self.material
+    }
+    pub fn rule(&self) -> &QuadratureRule {
+        &self.rule
+    }
+    pub fn geometry(&self) -> &GeometryCache {
+        &self.geometry
+    }
+    pub fn n_dofs(&self) -> usize {
+        self.mesh.n_dofs()
+    }
+    /// Reference volume of the mesh.
+    pub fn volume(&self) -> f64 {
+        (0..self.mesh.n_elements()).map(|e| self.geometry.of(e).volume).sum()
+    }
+
+    /// An all-zero matrix with the model's sparsity pattern.
+    pub fn pattern(&self) -> CscMatrix {
+        self.pattern.matrix.clone()
+    }
+
+    /// The constant consistent mass matrix (assembled on first use).
+    pub fn mass_matrix(&self) -> &CscMatrix {
+        self.mass.get_or_init(|| {
+            let mesh = &self.mesh;
+            let el = mesh.element();
+            let (nf, s, npe) = (el.n_funcs(), el.slots(), el.n_nodes());
+            let rho = self.material.density();
+            let per_geom: Vec<Vec<f64>> = self
+                .geometry
+                .geoms
+                .iter()
+                .map(|g| {
+                    let mut m = vec![0.0; nf * nf];
+                    element_mass(g, rho, &mut m);
+                    m
+                })
+                .collect();
+            let mut out = self.pattern.matrix.clone();
+            for e in 0..mesh.n_elements() {
+                let me = &per_geom[self.geometry.of_element[e] as usize];
+                let ranks = &self.pattern.ranks[e * npe * npe..(e + 1) * npe * npe];
+                for a in 0..nf {
+                    for b in 0..nf {
+                        let rank = ranks[(a / s) * npe + b / s];
+                        for i in 0..3 {
+                            let col = mesh.dof(e, b, i);
+                            out.values[self.pattern.pos(col, rank, 3 * (a % s) + i)] += me[a * nf + b];
+                        }
+                    }
+                }
+            }
+            out
+        })
+    }
+
+    /// Generalized gravity forces `Q_g = int rho S^T g dV` (`n_dofs`).
+    pub fn gravity_forces(&self, g: [f64; 3]) -> Vec<f64> {
+        let mesh = &self.mesh;
+        let nf = mesh.element().n_funcs();
+        let rho = self.material.density();
+        let mut out = vec![0.0; mesh.n_dofs()];
+        for e in 0..mesh.n_elements() {
+            let geo = self.geometry.of(e);
+            for a in 0..nf {
+                let mut s = 0.0;
+                for q in 0..geo.nq {
+                    s += geo.wdet[q] * geo.n[q * nf + a];
+                }
+                for i in 0..3 {
+                    out[mesh.dof(e, a, i)] += rho * s * g[i];
+                }
+            }
+        }
+        out
+    }
+
+    /// Internal (elastic) forces `dU/de` (`n_dofs`); `velocity` feeds rate-dependent materials.
+    pub fn internal_forces(&self, e: &[f64]) -> Result<Vec<f64>> {
+        self.internal_forces_with_velocity(e, None)
+    }
+
+    /// Internal forces with nodal velocities (for materials that depend on `F_dot`).
+    pub fn internal_forces_with_velocity(&self, e: &[f64], velocity: Option<&[f64]>) -> Result<Vec<f64>> {
+        self.mesh.check_state("e", e)?;
+        if let Some(v) = velocity {
+            self.mesh.check_state("velocity", v)?;
+        }
+        let mesh = &self.mesh;
+        let nf = mesh.element().n_funcs();
+        let v = if self.material.is_rate_dependent() { velocity } else { None };
+        let mut out = vec![0.0; mesh.n_dofs()];
+        with_nf!(nf, NF => {
+            let per: Vec<[[f64; NF]; 3]> = (0..mesh.n_elements())
+                .into_par_iter()
+                .map_init(Workspace::default, |ws, el| {
+                    let x = mesh.gather::<NF>(el, e);
+                    let vx = v.map(|v| mesh.gather::<NF>(el, v));
+                    let mut f = [[0.0; NF]; 3];
+                    element_forces::<NF>(self.geometry.of(el), &x, vx.as_ref(), self.material.as_ref(), ws, &mut f);
+                    f
+                })
+                .collect();
+            for (el, f) in per.iter().enumerate() {
+                if f.iter().flatten().any(|v| !v.is_finite()) {
+                    return Err(non_finite(el));
+                }
+                for a in 0..NF {
+                    let d = mesh.dof(el, a, 0);
+                    for i in 0..3 {
+                        out[d + i] += f[i][a];
+                    }
+                }
+            }
+        });
+        Ok(out)
+    }
+
+    /// Tangent stiffness `dQ_int/de` in the model's pattern.
+    pub fn tangent_stiffness(&self, e: &[f64]) -> Result<CscMatrix> {
+        let mut k = self.pattern();
+        self.add_tangent(e, None, 1.0, &mut k)?;
+        Ok(k)
+    }
+
+    /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
+    pub fn add_tangent(&self, e: &[f64], velocity: Option<&[f64]>, scale: f64, out: &mut CscMatrix) -> Result<()> {
+        self.mesh.check_state("e", e)?;
+        if out.values.len() != self.pattern.matrix.values.len() {
+            return Err(AncfError::input("the output matrix does not have the model's pattern"));
+        }
+        let mesh = &self.mesh;
+        let el = mesh.element();
+        let (nf, s, npe, dpn) = (el.n_funcs(), el.slots(), el.n_nodes(), mesh.dofs_per_node());
+        let v = if self.material.is_rate_dependent() { velocity } else { None };
+        with_nf!(nf, NF => {
+            let n_el = mesh.n_elements();
+            let batch = TANGENT_BATCH.min(n_el);
+            let plane_len = 9 * NF * NF;
+            let mut guard = self.tangent_buffers.lock().unwrap_or_else(|p| p.into_inner());
+            let bufs: &mut Vec<f64> = &mut guard;
+            if bufs.len() < batch * plane_len {
+                bufs.resize(batch * plane_len, 0.0);
+            }
+            for start in (0..n_el).step_by(batch) {
+                let end = (start + batch).min(n_el);
+                bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each_init(
+                    Workspace::default,
+                    |ws, (j, p)| {
+                        let e_idx = start + j;
+                        let x = mesh.gather::<NF>(e_idx, e);
+                        let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
+                        element_tangent::<NF>(self.geometry.of(e_idx), &x, vx.as_ref(), self.material.as_ref(), ws, p);
+                    },
+                );
+                // Non-finite check first (names the element), then a parallel scatter in which
+                // each task owns a range of columns: every entry still receives its
+                // contributions in element order, so the sum does not depend on the partition.
+                for (j, p) in bufs[..(end - start) * plane_len].chunks(plane_len).enumerate() {
+                    if p.iter().any(|v| !v.is_finite()) {
+                        return Err(non_finite(start + j));
+                    }
+                }
+                let parts = split_by_nodes(&mut out.values, &self.pattern.matrix.col_ptr, mesh.n_nodes(), dpn, SCATTER_PARTS);
+                let bufs_ref: &[f64] = &bufs[..(end - start) * plane_len];
+                parts.into_par_iter().for_each(|(n0, n1, vals, offset)| {
+                    for (j, p) in bufs_ref.chunks(plane_len).enumerate() {
+                        let e_idx = start + j;
+                        let nodes = mesh.element_nodes(e_idx);
+                        if !nodes.iter().any(|&n| n >= n0 && n < n1) {
+                            continue;
+                        }
+                        let ranks = &self.pattern.ranks[e_idx * npe * npe..(e_idx + 1) * npe * npe];
+                        for b in 0..NF {
+                            let nb = nodes[b / s];
+                            if nb < n0 || nb >= n1 {
+                                continue;
+                            }
+                            let col0 = nb * dpn + 3 * (b % s);
+                            for a in 0..NF {
+                                let rank = ranks[(a / s) * npe + b / s];
+                                let r0 = 3 * (a % s);
+                                for k in 0..3 {
+                                    let base = self.pattern.pos(col0 + k, rank, r0) - offset;
+                                    let dst = &mut vals[base..base + 3];
+                                    for i in 0..3 {
+                                        let val = if a <= b {
+                                            p[((3 * i + k) * NF + a) * NF + b]
+                                        } else {
+                                            p[((3 * k + i) * NF + b) * NF + a]
+                                        };
+                                        dst[i] += scale * val;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                });
+            }
+        });
+        Ok(())
+    }
+
+    /// Strain energy `U(e)`.
+    pub fn strain_energy(&self, e: &[f64]) -> Result<f64> {
+        self.mesh.check_state("e", e)?;
+        let mesh = &self.mesh;
+        let nf = mesh.element().n_funcs();
+        let per: Vec<f64> = with_nf!(nf, NF => {
+            (0..mesh.n_elements())
+                .into_par_iter()
+                .map(|el| element_energy::<NF>(self.geometry.of(el), &mesh.gather::<NF>(el, e), self.material.as_ref()))
+                .collect()
+        });
+        if let Some(el) = per.iter().position(|w| !w.is_finite()) {
+            return Err(non_finite(el));
+        }
+        Ok(per.iter().sum())
+    }
+
+    /// The global DOF of the given nodes (all coordinates of each), sorted.
+    pub fn node_dofs(&self, nodes: &[usize]) -> Result<Vec<usize>> {
+        let dpn = self.mesh.dofs_per_node();
+        let mut out = Vec::with_capacity(nodes.len() * dpn);
+        for &n in nodes {
+            if n >= self.mesh.n_nodes() {
+                return Err(AncfError::input(format!(
+                    "node {n} does not exist (the mesh has {} nodes)",
+                    self.mesh.n_nodes()
+                )));
+            }
+            out.extend(n * dpn..(n + 1) * dpn);
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
+    }
+}
+
+/// Column ranges of the parallel scatter (fixed: the result does not depend on it anyway).
+const SCATTER_PARTS: usize = 8;
+
+/// Split `values` into disjoint slices, each holding the columns of a contiguous node range:
+/// `(first node, end node, slice, offset of the slice in values)`.
+fn split_by_nodes<'a>(
+    values: &'a mut [f64],
+    col_ptr: &[usize],
+    n_nodes: usize,
+    dpn: usize,
+    parts: usize,
+) -> Vec<(usize, usize, &'a mut [f64], usize)> {
+    let parts = parts.min(n_nodes).max(1);
+    let mut out = Vec::with_capacity(parts);
+    let mut rest = values;
+    let mut offset = 0;
+    for p in 0..parts {
+        let n0 = p * n_nodes / parts;
+        let n1 = (p + 1) * n_nodes / parts;
+        let end = col_ptr[n1 * dpn];
+        let (head, tail) = rest.split_at_mut(end - offset);
+        out.push((n0, n1, head, offset));
+        rest = tail;
+        offset = end;
+    }
+    out
+}
+
+fn non_finite(el: usize) -> AncfError {
+    AncfError::Convergence(format!(
+        "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
+    ))
+}

@@ -1,0 +1,219 @@
+//! Compressed sparse column matrices, the node-block pattern of a mesh, and a sparse LU whose
+//! symbolic analysis is done once per pattern (faer).
+//!
+//! Pattern: node J's `dpn` columns all hold the rows of every node sharing an element with J
+//! (including J), `dpn` consecutive rows per neighbour, neighbours in increasing order. So an
+//! entry's position is `col_ptr[col] + dpn * rank(node_row in nbrs(node_col)) + local_row`, and
+//! the assembly only needs the rank per element node pair (64 numbers for a brick).
+
+use crate::error::{AncfError, Result};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{MatMut, Par};
+
+/// A square or rectangular CSC matrix with sorted row indices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CscMatrix {
+    pub nrows: usize,
+    pub ncols: usize,
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+    pub values: Vec<f64>,
+}
+
+impl CscMatrix {
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = vec![0.0; self.nrows];
+        for c in 0..self.ncols {
+            let xc = x[c];
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                y[self.row_idx[p]] += self.values[p] * xc;
+            }
+        }
+        y
+    }
+
+    /// Dense copy (tests, small problems).
+    pub fn to_dense(&self) -> Vec<Vec<f64>> {
+        let mut d = vec![vec![0.0; self.ncols]; self.nrows];
+        for c in 0..self.ncols {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                d[self.row_idx[p]][c] += self.values[p];
+            }
+        }
+        d
+    }
+
+    /// Position of entry (r, c) in `values`, if stored.
+    pub fn position(&self, r: usize, c: usize) -> Option<usize> {
+        let rows = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
+        rows.binary_search(&r).ok().map(|p| p + self.col_ptr[c])
+    }
+
+    /// faer view.
+    pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
+        let sym = SymbolicSparseColMatRef::new_checked(self.nrows, self.ncols, &self.col_ptr, None, &self.row_idx);
+        SparseColMatRef::new(sym, &self.values)
+    }
+
+    /// The submatrix of the rows and columns in `keep` (sorted), with a map from its values to
+    /// this matrix's, so later values can be gathered without searching.
+    pub fn principal_submatrix(&self, keep: &[usize]) -> (CscMatrix, Vec<usize>) {
+        let mut new_index = vec![usize::MAX; self.nrows];
+        for (i, &k) in keep.iter().enumerate() {
+            new_index[k] = i;
+        }
+        let mut col_ptr = Vec::with_capacity(keep.len() + 1);
+        let mut row_idx = Vec::new();
+        let mut src = Vec::new();
+        col_ptr.push(0);
+        for &c in keep {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = new_index[self.row_idx[p]];
+                if r != usize::MAX {
+                    row_idx.push(r);
+                    src.push(p);
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let values = src.iter().map(|&p| self.values[p]).collect();
+        (CscMatrix { nrows: keep.len(), ncols: keep.len(), col_ptr, row_idx, values }, src)
+    }
+}
+
+/// The node-block sparsity pattern of a mesh and the per-element neighbour ranks.
+#[derive(Debug, Clone)]
+pub struct BlockPattern {
+    pub dpn: usize,
+    pub matrix: CscMatrix,
+    /// `ranks[e * npe * npe + A * npe + B]`: rank of node(A) in the neighbour list of node(B).
+    pub ranks: Vec<u32>,
+    pub npe: usize,
+}
+
+impl BlockPattern {
+    /// Pattern of a mesh with `n_nodes` nodes, `dpn` DOF per node and flat connectivity `conn`.
+    pub fn new(n_nodes: usize, dpn: usize, npe: usize, conn: &[usize]) -> Self {
+        let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); n_nodes];
+        for el in conn.chunks(npe) {
+            for &b in el {
+                nbrs[b].extend_from_slice(el);
+            }
+        }
+        for l in nbrs.iter_mut() {
+            l.sort_unstable();
+            l.dedup();
+        }
+        let n = n_nodes * dpn;
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0usize);
+        let mut row_idx = Vec::new();
+        for l in &nbrs {
+            for _ in 0..dpn {
+                for &i in l {
+                    row_idx.extend(i * dpn..(i + 1) * dpn);
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        let mut ranks = Vec::with_capacity(conn.len() * npe);
+        for el in conn.chunks(npe) {
+            for &a in el {
+                for &b in el {
+                    let r = nbrs[b].binary_search(&a).expect("neighbour present");
+                    ranks.push(r as u32);
+                }
+            }
+        }
+        let values = vec![0.0; row_idx.len()];
+        let matrix = CscMatrix { nrows: n, ncols: n, col_ptr, row_idx, values };
+        // ranks were pushed as [A][B] with A outer: rank of A in nbrs(B).
+        Self { dpn, matrix, ranks, npe }
+    }
+
+    /// Position in `values` of (global row of node `na` local row `r`, global column `col`) given
+    /// the rank of `na` in the neighbours of the column's node.
+    #[inline]
+    pub fn pos(&self, col: usize, rank: u32, r: usize) -> usize {
+        self.matrix.col_ptr[col] + self.dpn * rank as usize + r
+    }
+}
+
+/// Sparse LU with the symbolic analysis computed once and the numeric factorization redone per
+/// matrix with the same pattern. Sequential faer (it is called outside rayon element loops, but
+/// sequential LU also keeps results independent of the thread count).
+pub struct SparseLu {
+    symbolic: SymbolicLu<usize>,
+    numeric: NumericLu<usize, f64>,
+    n: usize,
+    factored: bool,
+}
+
+impl std::fmt::Debug for SparseLu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "SparseLu(n = {})", self.n)
+    }
+}
+
+impl SparseLu {
+    /// Symbolic analysis of `pattern` (values ignored).
+    pub fn new(pattern: &CscMatrix) -> Result<Self> {
+        if pattern.nrows != pattern.ncols {
+            return Err(AncfError::Linear("LU needs a square matrix".into()));
+        }
+        let sym = SymbolicSparseColMatRef::new_checked(
+            pattern.nrows,
+            pattern.ncols,
+            &pattern.col_ptr,
+            None,
+            &pattern.row_idx,
+        );
+        let symbolic = factorize_symbolic_lu(sym, Default::default())
+            .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
+        Ok(Self { symbolic, numeric: NumericLu::new(), n: pattern.nrows, factored: false })
+    }
+
+    /// Numeric factorization of `a` (same pattern as at construction).
+    pub fn factorize(&mut self, a: &CscMatrix) -> Result<()> {
+        debug_assert_eq!(a.nrows, self.n);
+        self.factored = false;
+        if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
+            return Err(AncfError::Linear(format!(
+                "the matrix has a non-finite entry (value {i} = {})",
+                a.values[i]
+            )));
+        }
+        let mut mem = MemBuffer::new(self.symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
+        self.symbolic
+            .factorize_numeric_lu(&mut self.numeric, a.as_faer(), Par::Seq, MemStack::new(&mut mem), Default::default())
+            .map_err(|e| AncfError::Linear(format!("the matrix is singular ({e:?}); is the problem under-constrained?")))?;
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solve `A x = b` in place; fails if the solution is not finite (singular matrix).
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+        if !self.factored {
+            return Err(AncfError::Linear("solve before a successful factorization".into()));
+        }
+        let lu = faer::sparse::linalg::lu::LuRef::new_unchecked(&self.symbolic, &self.numeric);
+        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let n = b.len();
+        let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
+        lu.solve_in_place_with_conj(faer::Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+        if let Some(i) = b.iter().position(|v| !v.is_finite()) {
+            return Err(AncfError::Linear(format!(
+                "the solution has a non-finite entry at {i}: the matrix is singular or ill-conditioned"
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,193 @@
+//! Static equilibrium `Q_int(e) = lambda Q_ext` by Newton's method with load stepping.
+//!
+//! Fixed coordinates hold the values of the initial state (the reference state unless given);
+//! the remaining ones are solved for. The reduced tangent keeps its pattern, so the symbolic LU
+//! is computed once and only the numeric factorization is redone per iteration.
+//! Convergence: `|R| <= rtol * max(|lambda Q_ext|, |Q_int|)` (Q_int over all DOF, so reactions set
+//! the scale when there is no applied load), or a last correction below 1e-13 |e| (the residual
+//! of a stiff model stalls at round-off, ~eps x stress x area, before a relative test is met). Failure to converge is an error naming the load
+//! step, the iteration count and the last residual.
+
+use crate::error::{AncfError, Result};
+use crate::model::Model;
+use crate::sparse::SparseLu;
+use std::time::Instant;
+
+/// Loads and supports of a static problem.
+#[derive(Debug, Clone, Default)]
+pub struct StaticProblem {
+    /// Coordinates held at their initial values.
+    pub fixed_dofs: Vec<usize>,
+    /// Forces on nodal positions, `(node, [fx, fy, fz])`.
+    pub nodal_forces: Vec<(usize, [f64; 3])>,
+    /// Any further generalized force vector (`n_dofs`), e.g. consistent tractions.
+    pub forces: Option<Vec<f64>>,
+    /// Gravitational acceleration.
+    pub gravity: Option<[f64; 3]>,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone)]
+pub struct StaticOptions {
+    pub load_steps: usize,
+    pub max_iterations: usize,
+    pub rtol: f64,
+    /// Initial state (default: the reference state). Fixed coordinates keep these values.
+    pub initial: Option<Vec<f64>>,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        Self { load_steps: 1, max_iterations: 25, rtol: 1e-10, initial: None }
+    }
+}
+
+/// The equilibrium state and how it was reached.
+#[derive(Debug, Clone)]
+pub struct StaticSolution {
+    pub e: Vec<f64>,
+    /// Newton iterations summed over the load steps.
+    pub iterations: usize,
+    /// Newton iterations per load step.
+    pub iterations_per_step: Vec<usize>,
+    /// Final residual norm and the scale it was compared with.
+    pub residual: f64,
+    pub residual_scale: f64,
+    pub wall_time: f64,
+    pub n_free: usize,
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl Model {
+    /// The total external force vector of a problem.
+    pub fn external_forces(&self, p: &StaticProblem) -> Result<Vec<f64>> {
+        let n = self.n_dofs();
+        let mesh = self.mesh();
+        let dpn = mesh.dofs_per_node();
+        let mut f = vec![0.0; n];
+        for &(node, v) in &p.nodal_forces {
+            if node >= mesh.n_nodes() {
+                return Err(AncfError::input(format!(
+                    "nodal force on node {node}, but the mesh has {} nodes",
+                    mesh.n_nodes()
+                )));
+            }
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(AncfError::input(format!("nodal force on node {node} is not finite")));
+            }
+            for i in 0..3 {
+                f[node * dpn + i] += v[i];
+            }
+        }
+        if let Some(q) = &p.forces {
+            mesh.check_state("forces", q)?;
+            for (a, b) in f.iter_mut().zip(q) {
+                *a += b;
+            }
+        }
+        if let Some(g) = p.gravity {
+            if g.iter().any(|x| !x.is_finite()) {
+                return Err(AncfError::input("gravity is not finite"));
+            }
+            for (a, b) in f.iter_mut().zip(self.gravity_forces(g)) {
+                *a += b;
+            }
+        }
+        Ok(f)
+    }
+
+    /// Solve the static problem.
+    pub fn solve_static(&self, p: &StaticProblem, o: &StaticOptions) -> Result<StaticSolution> {
+        let t0 = Instant::now();
+        let n = self.n_dofs();
+        if o.load_steps == 0 {
+            return Err(AncfError::input("load_steps must be at least 1"));
+        }
+        let mut fixed = vec![false; n];
+        for &d in &p.fixed_dofs {
+            if d >= n {
+                return Err(AncfError::input(format!("fixed DOF {d} does not exist (the model has {n} DOF)")));
+            }
+            fixed[d] = true;
+        }
+        let free: Vec<usize> = (0..n).filter(|&d| !fixed[d]).collect();
+        if free.is_empty() {
+            return Err(AncfError::input("every coordinate is fixed: nothing to solve"));
+        }
+        let f_ext = self.external_forces(p)?;
+        let mut e = match &o.initial {
+            Some(e0) => {
+                self.mesh().check_state("initial", e0)?;
+                e0.clone()
+            }
+            None => self.mesh().reference_state().to_vec(),
+        };
+        let mut k = self.pattern();
+        let (mut kf, src) = k.principal_submatrix(&free);
+        let mut lu = SparseLu::new(&kf)?;
+        let mut total = 0;
+        let mut per_step = Vec::with_capacity(o.load_steps);
+        let mut last = (0.0, 0.0);
+        let mut r = vec![0.0; free.len()];
+        for step in 1..=o.load_steps {
+            let lam = step as f64 / o.load_steps as f64;
+            let fe_norm = lam * norm(&free.iter().map(|&d| f_ext[d]).collect::<Vec<_>>());
+            let mut it = 0;
+            let mut du_norm = f64::INFINITY;
+            loop {
+                let fint = self.internal_forces(&e)?;
+                for (ri, &d) in r.iter_mut().zip(&free) {
+                    *ri = fint[d] - lam * f_ext[d];
+                }
+                let rn = norm(&r);
+                let scale = fe_norm.max(norm(&fint)).max(f64::MIN_POSITIVE);
+                last = (rn, scale);
+                if !rn.is_finite() {
+                    return Err(AncfError::Convergence(format!(
+                        "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
+                        o.load_steps
+                    )));
+                }
+                // Residual small, or the last correction was at the round-off level of the state
+                // (the residual of a stiff model cannot fall below ~eps x stress x area).
+                if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(&e) {
+                    break;
+                }
+                if it >= o.max_iterations {
+                    return Err(AncfError::Convergence(format!(
+                        "Newton did not converge at load step {step}/{} after {it} iterations: \
+                         residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
+                        o.load_steps, o.rtol
+                    )));
+                }
+                k.values.fill(0.0);
+                self.add_tangent(&e, None, 1.0, &mut k)?;
+                for (v, &s) in kf.values.iter_mut().zip(&src) {
+                    *v = k.values[s];
+                }
+                lu.factorize(&kf)?;
+                let mut du: Vec<f64> = r.iter().map(|x| -x).collect();
+                lu.solve_in_place(&mut du)?;
+                du_norm = norm(&du);
+                for (&d, dv) in free.iter().zip(&du) {
+                    e[d] += dv;
+                }
+                it += 1;
+                total += 1;
+            }
+            per_step.push(it);
+        }
+        Ok(StaticSolution {
+            e,
+            iterations: total,
+            iterations_per_step: per_step,
+            residual: last.0,
+            residual_scale: last.1,
+            wall_time: t0.elapsed().as_secs_f64(),
+            n_free: free.len(),
+        })
+    }
+}

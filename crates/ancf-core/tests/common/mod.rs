@@ -1,0 +1,81 @@
+//! Shared helpers for the integration tests.
+#![allow(dead_code)]
+
+use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
+use nalgebra::{Matrix3, Unit, Vector3};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use std::sync::Arc;
+
+/// Every element kind: a new kind joins the battery by being listed here.
+pub const ALL_KINDS: &[ElementKind] = &[ElementKind::Brick3843];
+
+pub fn rng(seed: u64) -> StdRng {
+    StdRng::seed_from_u64(seed)
+}
+
+pub fn materials() -> Vec<(&'static str, Arc<dyn Material>)> {
+    vec![
+        ("svk", Arc::new(SaintVenantKirchhoff::new(1.0e6, 0.3, 1000.0).unwrap())),
+        ("neo_hookean", Arc::new(NeoHookean::new(1.0e6, 0.3, 1000.0).unwrap())),
+    ]
+}
+
+pub fn model(mesh: Mesh, mat: Arc<dyn Material>) -> Model {
+    Model::new(Arc::new(mesh), mat).unwrap()
+}
+
+/// Rotation by `angle` about `axis`.
+pub fn rotation(axis: [f64; 3], angle: f64) -> Matrix3<f64> {
+    *nalgebra::Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::from(axis)), angle).matrix()
+}
+
+/// Apply `r -> A r + c` to a state (positions and gradients of every node).
+pub fn affine_state(mesh: &Mesh, base: &[f64], a: &Matrix3<f64>, c: [f64; 3]) -> Vec<f64> {
+    let dpn = mesh.dofs_per_node();
+    let mut e = base.to_vec();
+    for n in 0..mesh.n_nodes() {
+        for slot in 0..dpn / 3 {
+            let o = n * dpn + 3 * slot;
+            let v = a * Vector3::new(base[o], base[o + 1], base[o + 2]);
+            for i in 0..3 {
+                e[o + i] = v[i] + if slot == 0 { c[i] } else { 0.0 };
+            }
+        }
+    }
+    e
+}
+
+/// The reference state plus a random perturbation of relative size `amp`.
+pub fn random_state(mesh: &Mesh, amp: f64, seed: u64) -> Vec<f64> {
+    let mut r = rng(seed);
+    let scale = mesh
+        .nodes()
+        .iter()
+        .flat_map(|x| x.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(1e-3);
+    let dpn = mesh.dofs_per_node();
+    mesh.reference_state()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let s = if i % dpn < 3 { scale } else { 1.0 };
+            v + amp * s * (r.random::<f64>() * 2.0 - 1.0)
+        })
+        .collect()
+}
+
+pub fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Dense symmetric eigenvalues (ascending) of a CSC matrix.
+pub fn eigenvalues(k: &ancf_core::CscMatrix) -> Vec<f64> {
+    let d = k.to_dense();
+    let n = d.len();
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| 0.5 * (d[i][j] + d[j][i]));
+    let mut ev: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+    ev.sort_by(f64::total_cmp);
+    ev
+}
