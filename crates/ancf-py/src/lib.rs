@@ -1,1 +1,366 @@
+//! Python bindings of `ancf-core`, compiled as the private module `ancf._ancf`.
+//!
+//! Thin by design: every method converts its arguments (shape checks naming the argument),
+//! calls the core, and converts back. The public surface is `python/ancf/__init__.py`.
 
+mod convert;
+mod error;
+
+use ancf_core::loads::{nodes_on_plane, traction_forces};
+use ancf_core::quadrature::gauss_cube;
+use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use convert::*;
+use error::{input_error, IntoPy};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+
+fn kind_from(py: Python<'_>, name: &str) -> PyResult<ElementKind> {
+    ElementKind::from_name(name).ok_or_else(|| {
+        input_error(py, format!("unknown element kind {name:?}; known: {}", ElementKind::known_names()))
+    })
+}
+
+/// A mesh of ANCF (or conventional) elements. See `ancf.Mesh`.
+#[pyclass(name = "Mesh", module = "ancf._ancf", frozen)]
+pub struct PyMesh {
+    pub inner: Arc<Mesh>,
+}
+
+#[pymethods]
+impl PyMesh {
+    #[staticmethod]
+    #[pyo3(signature = (size, cells, element = "brick", origin = None))]
+    fn r#box(
+        py: Python<'_>,
+        size: &Bound<'_, PyAny>,
+        cells: (i64, i64, i64),
+        element: &str,
+        origin: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let size = vec3(py, size, "size")?;
+        let origin = match origin {
+            Some(o) => vec3(py, o, "origin")?,
+            None => [0.0; 3],
+        };
+        let mut c = [0usize; 3];
+        for (d, v) in [cells.0, cells.1, cells.2].into_iter().enumerate() {
+            if v < 1 {
+                return Err(input_error(py, format!("cells[{d}] must be at least 1, got {v}")));
+            }
+            c[d] = v as usize;
+        }
+        let kind = kind_from(py, element)?;
+        Ok(Self { inner: Arc::new(Mesh::box_mesh(size, c, kind, origin).py(py)?) })
+    }
+
+    #[staticmethod]
+    #[pyo3(signature = (kind, nodes, elements, reference_state = None))]
+    fn from_arrays(
+        py: Python<'_>,
+        kind: &str,
+        nodes: &Bound<'_, PyAny>,
+        elements: &Bound<'_, PyAny>,
+        reference_state: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let kind = kind_from(py, kind)?;
+        let nodes = points(py, nodes, "nodes")?;
+        let elements = index_rows(py, elements, "elements")?;
+        let reference = match reference_state {
+            Some(r) => Some(f64_array(py, r, "reference_state")?.0),
+            None => None,
+        };
+        Ok(Self { inner: Arc::new(Mesh::new(kind, nodes, elements, reference).py(py)?) })
+    }
+
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind().name()
+    }
+    #[getter]
+    fn n_nodes(&self) -> usize {
+        self.inner.n_nodes()
+    }
+    #[getter]
+    fn n_dofs(&self) -> usize {
+        self.inner.n_dofs()
+    }
+    #[getter]
+    fn n_elements(&self) -> usize {
+        self.inner.n_elements()
+    }
+    #[getter]
+    fn dofs_per_node(&self) -> usize {
+        self.inner.dofs_per_node()
+    }
+    #[getter]
+    fn nodes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let v: Vec<f64> = self.inner.nodes().iter().flatten().copied().collect();
+        to_array2(py, v, self.inner.n_nodes(), 3)
+    }
+    #[getter]
+    fn elements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let npe = self.inner.element().n_nodes();
+        let v = self.inner.connectivity().iter().map(|&i| i as i64).collect();
+        to_index_array2(py, v, self.inner.n_elements(), npe)
+    }
+    fn reference_state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        to_array1(py, self.inner.reference_state().to_vec())
+    }
+    fn with_reference_state(&self, py: Python<'_>, reference_state: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let r = vector(py, reference_state, "reference_state", self.inner.n_dofs())?;
+        let m = (*self.inner).clone().with_reference(r).py(py)?;
+        Ok(Self { inner: Arc::new(m) })
+    }
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        element: i64,
+        xi: &Bound<'py, PyAny>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+        let el = element_index(py, element, self.inner.n_elements())?;
+        let xi = vec3(py, xi, "xi")?;
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let (r, f) = self.inner.evaluate(el, xi, &e).py(py)?;
+        let fv: Vec<f64> = (0..3).flat_map(|i| (0..3).map(move |j| f[(i, j)])).collect();
+        Ok((to_array1(py, r.as_slice().to_vec()), to_array2(py, fv, 3, 3)))
+    }
+    fn locate<'py>(&self, py: Python<'py>, point: &Bound<'py, PyAny>) -> PyResult<(usize, Bound<'py, PyArray1<f64>>)> {
+        let x = vec3(py, point, "point")?;
+        let (e, xi) = self.inner.locate(x).py(py)?;
+        Ok((e, to_array1(py, xi.to_vec())))
+    }
+    fn nodes_on_plane<'py>(&self, py: Python<'py>, axis: usize, value: f64) -> PyResult<Vec<usize>> {
+        nodes_on_plane(&self.inner, axis, value).py(py)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Mesh(kind={:?}, n_nodes={}, n_elements={}, n_dofs={})",
+            self.inner.kind().name(),
+            self.inner.n_nodes(),
+            self.inner.n_elements(),
+            self.inner.n_dofs()
+        )
+    }
+}
+
+fn element_index(py: Python<'_>, element: i64, n: usize) -> PyResult<usize> {
+    if element < 0 || element as usize >= n {
+        return Err(input_error(py, format!("element {element} does not exist (the mesh has {n} elements)")));
+    }
+    Ok(element as usize)
+}
+
+macro_rules! material_class {
+    ($py:ident, $name:literal, $core:ty) => {
+        #[doc = concat!("`ancf.", $name, "(young_modulus, poisson_ratio, density)`")]
+        #[pyclass(name = $name, module = "ancf._ancf", frozen)]
+        pub struct $py {
+            pub inner: Arc<$core>,
+        }
+        #[pymethods]
+        impl $py {
+            #[new]
+            fn new(py: Python<'_>, young_modulus: f64, poisson_ratio: f64, density: f64) -> PyResult<Self> {
+                Ok(Self { inner: Arc::new(<$core>::new(young_modulus, poisson_ratio, density).py(py)?) })
+            }
+            #[getter]
+            fn young_modulus(&self) -> f64 {
+                self.inner.young_modulus
+            }
+            #[getter]
+            fn poisson_ratio(&self) -> f64 {
+                self.inner.poisson_ratio
+            }
+            #[getter]
+            fn density(&self) -> f64 {
+                self.inner.density
+            }
+            /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3).
+            fn second_pk<'py>(&self, py: Python<'py>, f: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                let (v, shape) = f64_array(py, f, "F")?;
+                if shape != [3, 3] {
+                    return Err(input_error(py, format!("F must have shape (3, 3), got {shape:?}")));
+                }
+                let fm = nalgebra::Matrix3::from_row_slice(&v);
+                let s = self.inner.second_pk(&fm, &nalgebra::Matrix3::zeros());
+                let sv: Vec<f64> = (0..3).flat_map(|i| (0..3).map(move |j| s[(i, j)])).collect();
+                Ok(to_array2(py, sv, 3, 3))
+            }
+            /// Strain energy density W(F).
+            fn energy_density(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
+                let (v, shape) = f64_array(py, f, "F")?;
+                if shape != [3, 3] {
+                    return Err(input_error(py, format!("F must have shape (3, 3), got {shape:?}")));
+                }
+                Ok(self.inner.energy_density(&nalgebra::Matrix3::from_row_slice(&v)))
+            }
+            fn __repr__(&self) -> String {
+                format!(
+                    "{}(young_modulus={}, poisson_ratio={}, density={})",
+                    $name, self.inner.young_modulus, self.inner.poisson_ratio, self.inner.density
+                )
+            }
+        }
+    };
+}
+
+material_class!(PySvk, "SaintVenantKirchhoff", SaintVenantKirchhoff);
+material_class!(PyNeoHookean, "NeoHookean", NeoHookean);
+
+fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn Material>> {
+    if let Ok(m) = obj.cast::<PySvk>() {
+        return Ok(m.get().inner.clone());
+    }
+    if let Ok(m) = obj.cast::<PyNeoHookean>() {
+        return Ok(m.get().inner.clone());
+    }
+    Err(input_error(py, "material must be ancf.SaintVenantKirchhoff or ancf.NeoHookean".into()))
+}
+
+/// A mesh with a material (`ancf.Model` wraps it and returns scipy matrices).
+#[pyclass(name = "Model", module = "ancf._ancf", frozen)]
+pub struct PyModel {
+    inner: Arc<Model>,
+}
+
+type Csc<'py> = (Bound<'py, PyArray1<f64>>, Vec<usize>, Vec<usize>, (usize, usize));
+
+fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
+    (to_array1(py, m.values.clone()), m.row_idx.clone(), m.col_ptr.clone(), (m.nrows, m.ncols))
+}
+
+#[pymethods]
+impl PyModel {
+    #[new]
+    #[pyo3(signature = (mesh, material, quadrature = None))]
+    fn new(py: Python<'_>, mesh: &Bound<'_, PyMesh>, material: &Bound<'_, PyAny>, quadrature: Option<usize>) -> PyResult<Self> {
+        let mesh = mesh.get().inner.clone();
+        let mat = material_from(py, material)?;
+        let model = match quadrature {
+            None => Model::new(mesh, mat),
+            Some(n) => gauss_cube([n; 3]).and_then(|rule| Model::with_rule(mesh, mat, rule)),
+        }
+        .py(py)?;
+        Ok(Self { inner: Arc::new(model) })
+    }
+    #[getter]
+    fn n_dofs(&self) -> usize {
+        self.inner.n_dofs()
+    }
+    #[getter]
+    fn volume(&self) -> f64 {
+        self.inner.volume()
+    }
+    #[getter]
+    fn n_quadrature_points(&self) -> usize {
+        self.inner.rule().len()
+    }
+    fn mass_matrix_csc<'py>(&self, py: Python<'py>) -> Csc<'py> {
+        let m = py.detach(|| self.inner.mass_matrix().clone());
+        csc(py, &m)
+    }
+    fn tangent_stiffness_csc<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Csc<'py>> {
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let k = py.detach(|| self.inner.tangent_stiffness(&e)).py(py)?;
+        Ok(csc(py, &k))
+    }
+    fn gravity_forces<'py>(&self, py: Python<'py>, g: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let g = vec3(py, g, "g")?;
+        Ok(to_array1(py, self.inner.gravity_forces(g)))
+    }
+    fn internal_forces<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let f = py.detach(|| self.inner.internal_forces(&e)).py(py)?;
+        Ok(to_array1(py, f))
+    }
+    fn strain_energy(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        py.detach(|| self.inner.strain_energy(&e)).py(py)
+    }
+    fn traction_forces<'py>(
+        &self,
+        py: Python<'py>,
+        axis: usize,
+        value: f64,
+        traction: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let t = vec3(py, traction, "traction")?;
+        let f = traction_forces(self.inner.mesh(), axis, value, &|_| t).py(py)?;
+        Ok(to_array1(py, f))
+    }
+    #[pyo3(signature = (clamped_nodes, nodal_forces = None, gravity = None, load_steps = 1, forces = None, fixed_dofs = None, max_iterations = 25, tol = 1e-10))]
+    #[allow(clippy::too_many_arguments)]
+    fn solve_static<'py>(
+        &self,
+        py: Python<'py>,
+        clamped_nodes: Vec<i64>,
+        nodal_forces: Option<&Bound<'py, PyDict>>,
+        gravity: Option<&Bound<'py, PyAny>>,
+        load_steps: i64,
+        forces: Option<&Bound<'py, PyAny>>,
+        fixed_dofs: Option<Vec<i64>>,
+        max_iterations: usize,
+        tol: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
+        let n_nodes = self.inner.mesh().n_nodes();
+        let n = self.inner.n_dofs();
+        let mut clamp = Vec::with_capacity(clamped_nodes.len());
+        for c in clamped_nodes {
+            if c < 0 || c as usize >= n_nodes {
+                return Err(input_error(py, format!("clamped node {c} does not exist (the mesh has {n_nodes} nodes)")));
+            }
+            clamp.push(c as usize);
+        }
+        let mut fixed = self.inner.node_dofs(&clamp).py(py)?;
+        for d in fixed_dofs.unwrap_or_default() {
+            if d < 0 || d as usize >= n {
+                return Err(input_error(py, format!("fixed DOF {d} does not exist (the model has {n} DOF)")));
+            }
+            fixed.push(d as usize);
+        }
+        fixed.sort_unstable();
+        fixed.dedup();
+        let mut nf = Vec::new();
+        if let Some(d) = nodal_forces {
+            for (k, v) in d.iter() {
+                let node: i64 = k.extract().map_err(|_| input_error(py, format!("nodal_forces key {k} is not a node index")))?;
+                if node < 0 || node as usize >= n_nodes {
+                    return Err(input_error(py, format!("nodal force on node {node}, but the mesh has {n_nodes} nodes")));
+                }
+                nf.push((node as usize, vec3(py, &v, &format!("nodal_forces[{node}]"))?));
+            }
+        }
+        if load_steps < 1 {
+            return Err(input_error(py, format!("load_steps must be at least 1, got {load_steps}")));
+        }
+        let problem = StaticProblem {
+            fixed_dofs: fixed,
+            nodal_forces: nf,
+            forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
+            gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
+        };
+        let opts = StaticOptions { load_steps: load_steps as usize, max_iterations, rtol: tol, initial: None };
+        let sol = py.detach(|| self.inner.solve_static(&problem, &opts)).py(py)?;
+        let info = PyDict::new(py);
+        info.set_item("iterations", sol.iterations)?;
+        info.set_item("iterations_per_step", sol.iterations_per_step.clone())?;
+        info.set_item("residual", sol.residual)?;
+        info.set_item("residual_scale", sol.residual_scale)?;
+        info.set_item("wall_time", sol.wall_time)?;
+        info.set_item("n_free", sol.n_free)?;
+        Ok((to_array1(py, sol.e), info))
+    }
+}
+
+#[pymodule]
+fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyMesh>()?;
+    m.add_class::<PySvk>()?;
+    m.add_class::<PyNeoHookean>()?;
+    m.add_class::<PyModel>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

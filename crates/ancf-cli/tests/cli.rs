@@ -1,0 +1,79 @@
+//! The CLI end to end: the embedded default scene, scene errors naming the field, and a failing
+//! run that still writes its summary.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ancf"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ancf-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene_text() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml")).unwrap()
+}
+
+/// The default job: tip deflection of the 16-brick cantilever against Timoshenko,
+/// P L^3/(3EI) + P L/(kappa G A) = 4.03e-2 m. The full clamp stiffens the root element and the
+/// 4% deflection adds geometric stiffening: within 5%.
+#[test]
+fn default_scene_runs_and_matches_beam_theory() {
+    let out = tmp("default");
+    let st = bin().args(["run", "--out"]).arg(&out).status().unwrap();
+    assert!(st.success());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "ok");
+    assert_eq!(s["n_dofs"], 816);
+    let (e, nu, l, b, h, p) = (1.0e7, 0.3, 1.0, 0.1, 0.1, 10.0);
+    let i = b * h * h * h / 12.0;
+    let g = e / (2.0 * (1.0 + nu));
+    let kappa = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+    let exact = p * l * l * l / (3.0 * e * i) + p * l / (kappa * g * b * h);
+    let w = -s["tip_displacement"][2].as_f64().unwrap();
+    assert!((w - exact).abs() < 0.05 * exact, "tip {w} vs {exact}");
+    let csv = std::fs::read_to_string(out.join("state.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 68);
+    assert!(s["newton_iterations"].as_u64().unwrap() >= 4);
+}
+
+#[test]
+fn misspelled_field_is_named() {
+    let dir = tmp("bad");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, scene_text().replace("young_modulus", "youngs_modulus")).unwrap();
+    let o = bin().arg("run").arg(&path).arg("--out").arg(dir.join("out")).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("youngs_modulus") && err.contains("line"), "{err}");
+}
+
+#[test]
+fn bad_value_is_named() {
+    let dir = tmp("badvalue");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]")).unwrap();
+    let o = bin().arg("check").arg(&path).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mesh") && err.contains("cells[1]"), "{err}");
+}
+
+#[test]
+fn failed_run_writes_its_summary() {
+    let dir = tmp("fail");
+    let path = dir.join("fail.toml");
+    let text = scene_text().replace("load_steps = 4", "load_steps = 1\nmax_iterations = 1");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = bin().arg("run").arg(&path).arg("--out").arg(&out).output().unwrap();
+    assert!(!o.status.success());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "failed");
+    assert!(s["error"].as_str().unwrap().contains("Newton did not converge"), "{s}");
+}

@@ -1,0 +1,166 @@
+"""ancf: ANCF finite elements for soft and fluid bodies.
+
+Global coordinates: node ``k`` owns ``e[12k:12k+12] = [r, r_X1, r_X2, r_X3]`` (position and its
+gradients with respect to the structure coordinates X) for ANCF elements.
+
+Quick start::
+
+    import ancf
+    mesh = ancf.Mesh.box((1.0, 0.1, 0.1), (8, 1, 1))
+    model = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1e7, 0.3, 1000.0))
+    root = mesh.nodes_on_plane(0, 0.0)
+    tip = model.traction_forces(0, 1.0, (0.0, 0.0, -100.0))
+    e = model.solve_static(root, forces=tip)
+    r, F = mesh.evaluate(7, (1.0, 0.5, 0.5), e)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from . import _ancf
+from .errors import (
+    AncfError,
+    ConvergenceError,
+    InputError,
+    LinearSolverError,
+    MaterialError,
+    MeshError,
+    SceneError,
+)
+
+__all__ = [
+    "Mesh",
+    "Model",
+    "SaintVenantKirchhoff",
+    "NeoHookean",
+    "AncfError",
+    "InputError",
+    "MeshError",
+    "MaterialError",
+    "SceneError",
+    "ConvergenceError",
+    "LinearSolverError",
+    "__version__",
+]
+
+__version__ = _ancf.__version__
+
+#: A mesh of one element kind; build it with ``Mesh.box`` or ``Mesh.from_arrays``.
+Mesh = _ancf.Mesh
+#: St. Venant-Kirchhoff solid ``(young_modulus, poisson_ratio, density)``.
+SaintVenantKirchhoff = _ancf.SaintVenantKirchhoff
+#: Compressible Neo-Hookean solid ``(young_modulus, poisson_ratio, density)``.
+NeoHookean = _ancf.NeoHookean
+
+
+def _csc(parts) -> sp.csc_matrix:
+    data, indices, indptr, shape = parts
+    return sp.csc_matrix((data, np.asarray(indices, dtype=np.int64), np.asarray(indptr, dtype=np.int64)), shape=shape)
+
+
+class Model:
+    """A mesh with a material: mass matrix, forces, tangent and static solutions.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    material : SaintVenantKirchhoff | NeoHookean
+    quadrature : int, optional
+        Gauss points per direction (default: the element's rule, 4 x 4 x 4 for the brick).
+    """
+
+    def __init__(self, mesh, material, quadrature: int | None = None):
+        self.mesh = mesh
+        self.material = material
+        self._inner = _ancf.Model(mesh, material, quadrature)
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of nodal coordinates."""
+        return self._inner.n_dofs
+
+    @property
+    def volume(self) -> float:
+        """Reference volume."""
+        return self._inner.volume
+
+    def mass_matrix(self) -> sp.csc_matrix:
+        """Constant consistent mass matrix, scipy.sparse (n_dofs, n_dofs)."""
+        return _csc(self._inner.mass_matrix_csc())
+
+    def tangent_stiffness(self, e) -> sp.csc_matrix:
+        """Tangent stiffness dQ_int/de at state e (n_dofs,), scipy.sparse (n_dofs, n_dofs)."""
+        return _csc(self._inner.tangent_stiffness_csc(e))
+
+    def gravity_forces(self, g) -> np.ndarray:
+        """Generalized gravity forces (n_dofs,) for the acceleration g (3,)."""
+        return self._inner.gravity_forces(g)
+
+    def internal_forces(self, e) -> np.ndarray:
+        """Internal elastic forces (n_dofs,): the gradient of the strain energy at e (n_dofs,)."""
+        return self._inner.internal_forces(e)
+
+    def strain_energy(self, e) -> float:
+        """Strain energy at state e (n_dofs,)."""
+        return self._inner.strain_energy(e)
+
+    def traction_forces(self, axis: int, value: float, traction) -> np.ndarray:
+        """Consistent generalized forces (n_dofs,) of a uniform traction (3,) (force per reference
+        area) on every element face lying on the plane X[axis] = value."""
+        return self._inner.traction_forces(axis, value, traction)
+
+    def solve_static(
+        self,
+        clamped_nodes,
+        nodal_forces=None,
+        gravity=None,
+        load_steps: int = 1,
+        *,
+        forces=None,
+        fixed_dofs=None,
+        max_iterations: int = 25,
+        tol: float = 1e-10,
+        return_info: bool = False,
+    ):
+        """Static equilibrium by Newton with load stepping.
+
+        Parameters
+        ----------
+        clamped_nodes : sequence of int
+            Nodes whose 12 coordinates are held at their reference values.
+        nodal_forces : dict {node: (fx, fy, fz)}, optional
+            Forces on nodal positions.
+        gravity : (3,), optional
+        load_steps : int
+        forces : (n_dofs,), optional
+            Any further generalized force vector (e.g. from ``traction_forces``).
+        fixed_dofs : sequence of int, optional
+            Further single coordinates held at their reference values.
+        return_info : bool
+            Also return a dict (iterations, residual, wall_time, ...).
+
+        Returns
+        -------
+        e : (n_dofs,) ndarray, or (e, info) with ``return_info=True``.
+
+        Raises
+        ------
+        ConvergenceError
+            Newton did not converge (the message gives the step, iterations and residual).
+        """
+        e, info = self._inner.solve_static(
+            [int(n) for n in clamped_nodes],
+            nodal_forces,
+            gravity,
+            int(load_steps),
+            forces,
+            None if fixed_dofs is None else [int(d) for d in fixed_dofs],
+            int(max_iterations),
+            float(tol),
+        )
+        return (e, info) if return_info else e
+
+    def __repr__(self) -> str:
+        return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"
