@@ -7,7 +7,6 @@
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
-use crate::quadrature::gauss_square;
 use nalgebra::Vector3;
 
 /// Generalized forces of a traction field `t(X)` (force per reference area) on all element
@@ -24,7 +23,6 @@ pub fn traction_forces(
     let el = mesh.element();
     let dpn = mesh.dofs_per_node();
     let e_o = mesh.reference_state();
-    let (pts, wts) = gauss_square(5)?;
     let mut out = vec![0.0; mesh.n_dofs()];
     let mut scale: f64 = 0.0;
     for x in mesh.nodes() {
@@ -40,12 +38,11 @@ pub fn traction_forces(
                 continue;
             }
             found += 1;
-            let [u, v] = face.free_axes();
-            for (uv, w) in pts.iter().zip(&wts) {
-                let xi = face.param(*uv);
-                let sh = mesh.effective_shape(e, xi, false);
+            for fp in face.points(5) {
+                let sh = mesh.effective_shape(e, fp.xi, false);
                 let jo = mesh.parameter_gradient(e, &sh, e_o);
-                let da = Vector3::from(jo.column(u)).cross(&Vector3::from(jo.column(v))).norm();
+                let da = (jo * Vector3::from(fp.t1)).cross(&(jo * Vector3::from(fp.t2))).norm();
+                let w = &fp.w;
                 let xp = mesh.interpolate(e, &sh, e_o);
                 let t = traction([xp[0], xp[1], xp[2]]);
                 for a in 0..sh.nf {

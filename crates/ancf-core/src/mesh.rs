@@ -85,8 +85,7 @@ impl Mesh {
         check_duplicate_nodes(&nodes)?;
         let mut node_maps = Vec::with_capacity(flat.len());
         for (e, conn) in flat.chunks(npe).enumerate() {
-            let t = straight_map(kind, e, conn, &nodes)?;
-            node_maps.extend(std::iter::repeat_n(t, npe));
+            node_maps.extend(straight_maps(kind, e, conn, &nodes)?);
         }
         let dpn = kind.dofs_per_node();
         let reference = match reference {
@@ -108,10 +107,27 @@ impl Mesh {
         Ok(Self { kind, nodes, elements: flat, node_maps, reference })
     }
 
-    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks).
+    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks), or
+    /// into 5 tetrahedra per cell for the tetrahedral kinds (see [`Mesh::box_mesh_tets`]).
     /// Node `(i, j, k)` of the grid has index `i + (nx + 1) (j + (ny + 1) k)`; cells are numbered
     /// the same way with i fastest.
     pub fn box_mesh(size: [f64; 3], cells: [usize; 3], kind: ElementKind, origin: [f64; 3]) -> Result<Self> {
+        Self::box_mesh_tets(size, cells, kind, origin, 5)
+    }
+
+    /// A box mesh; tetrahedral kinds split each cell into `tets_per_cell` = 5 or 6 tetrahedra
+    /// with conforming faces. The 5-split has a central tetrahedron on the four corners of even
+    /// global parity `(i + j + k) % 2 == 0` and four corner tetrahedra, so neighbouring cells
+    /// alternate and every face is cut along the diagonal joining its even corners (the paper's
+    /// five-tetrahedron block is one such cell). The 6-split cuts every cell along its diagonal
+    /// from the lowest to the highest corner. Tetrahedra of cell c are numbered consecutively.
+    pub fn box_mesh_tets(
+        size: [f64; 3],
+        cells: [usize; 3],
+        kind: ElementKind,
+        origin: [f64; 3],
+        tets_per_cell: usize,
+    ) -> Result<Self> {
         for d in 0..3 {
             if !(size[d].is_finite() && size[d] > 0.0) {
                 return Err(AncfError::input(format!("size[{d}] must be positive, got {}", size[d])));
@@ -122,6 +138,9 @@ impl Mesh {
             if !origin[d].is_finite() {
                 return Err(AncfError::input(format!("origin[{d}] is not finite")));
             }
+        }
+        if kind.is_tet() && tets_per_cell != 5 && tets_per_cell != 6 {
+            return Err(AncfError::input(format!("tets_per_cell must be 5 or 6, got {tets_per_cell}")));
         }
         let [nx, ny, nz] = cells;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
@@ -138,22 +157,53 @@ impl Mesh {
         }
         let id = |i: usize, j: usize, k: usize| i + (nx + 1) * (j + (ny + 1) * k);
         let mut elements = Vec::with_capacity(nx * ny * nz);
-        match kind {
-            ElementKind::Brick3843 => {
-                for k in 0..nz {
-                    for j in 0..ny {
-                        for i in 0..nx {
-                            elements.push(vec![
-                                id(i, j, k),
-                                id(i + 1, j, k),
-                                id(i + 1, j + 1, k),
-                                id(i, j + 1, k),
-                                id(i, j, k + 1),
-                                id(i + 1, j, k + 1),
-                                id(i + 1, j + 1, k + 1),
-                                id(i, j + 1, k + 1),
-                            ]);
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let c = |d: [usize; 3]| id(i + d[0], j + d[1], k + d[2]);
+                    if !kind.is_tet() {
+                        elements.push(
+                            [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+                                .iter()
+                                .map(|&d| c(d))
+                                .collect(),
+                        );
+                        continue;
+                    }
+                    let mut tets: Vec<[[usize; 3]; 4]> = Vec::new();
+                    if tets_per_cell == 5 {
+                        let corners: Vec<[usize; 3]> =
+                            (0..8).map(|b| [b & 1, (b >> 1) & 1, (b >> 2) & 1]).collect();
+                        let even = |d: &[usize; 3]| (i + j + k + d[0] + d[1] + d[2]) % 2 == 0;
+                        let ev: Vec<[usize; 3]> = corners.iter().copied().filter(even).collect();
+                        tets.push([ev[0], ev[1], ev[2], ev[3]]);
+                        for o in corners.iter().filter(|d| !even(d)) {
+                            let nb: Vec<[usize; 3]> = (0..3)
+                                .map(|a| {
+                                    let mut n = *o;
+                                    n[a] = 1 - n[a];
+                                    n
+                                })
+                                .collect();
+                            tets.push([*o, nb[0], nb[1], nb[2]]);
                         }
+                    } else {
+                        for (a, b) in [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)] {
+                            let mut p1 = [0, 0, 0];
+                            p1[a] = 1;
+                            let mut p2 = p1;
+                            p2[b] = 1;
+                            tets.push([[0, 0, 0], p1, p2, [1, 1, 1]]);
+                        }
+                    }
+                    for t in tets {
+                        let mut conn: Vec<usize> = t.iter().map(|&d| c(d)).collect();
+                        let x = |n: usize| Vector3::from(nodes[conn[n]]);
+                        let det = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)]).determinant();
+                        if det < 0.0 {
+                            conn.swap(2, 3);
+                        }
+                        elements.push(conn);
                     }
                 }
             }
@@ -416,21 +466,26 @@ fn straight_reference(kind: ElementKind, nodes: &[[f64; 3]]) -> Vec<f64> {
     e
 }
 
-/// `T = dX/dxi` for an element of a straight mesh, with the shape check.
-fn straight_map(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]) -> Result<Matrix3<f64>> {
+/// The per-node maps `T_k` of an element of a straight mesh, with the shape checks.
+fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]) -> Result<Vec<Matrix3<f64>>> {
     let x = |k: usize| Vector3::from(nodes[conn[k]]);
+    let check = |t: &Matrix3<f64>| -> Result<()> {
+        let scale = (t.column(0).norm() + t.column(1).norm() + t.column(2).norm()) / 3.0;
+        let det = t.determinant();
+        if !(det > 1e-12 * scale.powi(3)) {
+            return Err(AncfError::mesh(format!(
+                "element {e} is inverted or degenerate (det dX/dxi = {det:.3e}); \
+                 nodes must follow the documented order with a right-handed frame"
+            )));
+        }
+        Ok(())
+    };
     match kind {
         ElementKind::Brick3843 => {
             let x0 = x(0);
             let t = Matrix3::from_columns(&[x(1) - x0, x(3) - x0, x(4) - x0]);
+            check(&t)?;
             let scale = (t.column(0).norm() + t.column(1).norm() + t.column(2).norm()) / 3.0;
-            let det = t.determinant();
-            if !(det > 1e-12 * scale.powi(3)) {
-                return Err(AncfError::mesh(format!(
-                    "element {e} is inverted or degenerate (det dX/dxi = {det:.3e}); \
-                     brick nodes must follow the documented order with a right-handed frame"
-                )));
-            }
             let el = kind.element();
             for k in 0..8 {
                 let p = x0 + t * Vector3::from(el.node_param(k));
@@ -443,7 +498,18 @@ fn straight_map(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]])
                     )));
                 }
             }
-            Ok(t)
+            Ok(vec![t; 8])
+        }
+        ElementKind::TetAncf | ElementKind::TetAncfQp | ElementKind::Tet4 => {
+            let t0 = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)]);
+            check(&t0)?;
+            if kind == ElementKind::Tet4 {
+                return Ok(vec![Matrix3::identity(); 4]);
+            }
+            // slot j of node k: the edge k -> (k + j) mod 4 (see element::tet_ancf)
+            Ok((0..4)
+                .map(|k| Matrix3::from_columns(&[x((k + 1) % 4) - x(k), x((k + 2) % 4) - x(k), x((k + 3) % 4) - x(k)]))
+                .collect())
         }
     }
 }

@@ -92,9 +92,105 @@ pub fn gauss_square(n: usize) -> Result<(Vec<[f64; 2]>, Vec<f64>)> {
     Ok((p, ww))
 }
 
+/// Expand symmetric orbits of barycentric points into a rule on the parameter tetrahedron
+/// `(L2, L3, L4)`; `weights` are fractions of the volume (the rule's weights sum to 1/6).
+fn tet_rule(orbits: &[(f64, [f64; 4])]) -> QuadratureRule {
+    let mut points: Vec<[f64; 3]> = Vec::new();
+    let mut weights = Vec::new();
+    for &(w, b) in orbits {
+        // all distinct permutations of b
+        let mut perms: Vec<[f64; 4]> = Vec::new();
+        let idx = [0usize, 1, 2, 3];
+        for a in idx {
+            for c in idx {
+                for d in idx {
+                    for e in idx {
+                        let set = [a, c, d, e];
+                        let mut seen = [false; 4];
+                        let ok = set.iter().all(|&i| !std::mem::replace(&mut seen[i], true));
+                        if !ok {
+                            continue;
+                        }
+                        let p = [b[a], b[c], b[d], b[e]];
+                        if !perms.iter().any(|q| q == &p) {
+                            perms.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        for p in perms {
+            points.push([p[1], p[2], p[3]]);
+            weights.push(w / 6.0);
+        }
+    }
+    QuadratureRule { points, weights }
+}
+
+/// Keast's 24-point symmetric rule of degree 6 (P. Keast, "Moderate degree tetrahedral
+/// quadrature formulas", CMAME 55 (1986), rule 7), all weights positive. Degree 6 is what the
+/// ANCF tetrahedron's mass integrand (cubic x cubic) needs.
+pub fn keast_degree6() -> QuadratureRule {
+    let s31 = |w: f64, a: f64| (w, [a, a, a, 1.0 - 3.0 * a]);
+    let (a, b) = (0.063_661_001_875_017_5, 0.269_672_331_458_315_9);
+    tet_rule(&[
+        s31(0.039_922_750_258_167_9, 0.214_602_871_259_151_7),
+        s31(0.010_077_211_055_320_7, 0.040_673_958_534_611_3),
+        s31(0.055_357_181_543_654_4, 0.322_337_890_142_275_7),
+        (27.0 / 560.0, [a, a, b, 1.0 - 2.0 * a - b]),
+    ])
+}
+
+/// The 4-point symmetric rule of degree 2 (exact for the linear tetrahedron's mass).
+pub fn keast_degree2() -> QuadratureRule {
+    let a = (5.0 - 5.0f64.sqrt()) / 20.0;
+    tet_rule(&[(0.25, [a, a, a, 1.0 - 3.0 * a])])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn factorial(n: u32) -> f64 {
+        (1..=n).map(|k| k as f64).product()
+    }
+
+    /// int over the unit tetrahedron of L1^a L2^b L3^c L4^d = a! b! c! d! 3! / (a+b+c+d+3)! / 6.
+    fn check_tet_rule(rule: &QuadratureRule, degree: u32, tol: f64) {
+        for a in 0..=degree {
+            for b in 0..=degree - a {
+                for c in 0..=degree - a - b {
+                    for d in 0..=degree - a - b - c {
+                        let q: f64 = rule
+                            .points
+                            .iter()
+                            .zip(&rule.weights)
+                            .map(|(p, w)| {
+                                let l1 = 1.0 - p[0] - p[1] - p[2];
+                                w * l1.powi(a as i32) * p[0].powi(b as i32) * p[1].powi(c as i32) * p[2].powi(d as i32)
+                            })
+                            .sum();
+                        let exact = factorial(a) * factorial(b) * factorial(c) * factorial(d) * 6.0
+                            / factorial(a + b + c + d + 3)
+                            / 6.0;
+                        assert!((q - exact).abs() < tol * exact, "L^({a},{b},{c},{d}): {q} vs {exact}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn keast_rules_are_exact_to_their_degree() {
+        let r6 = keast_degree6();
+        assert_eq!(r6.len(), 24);
+        assert!(r6.weights.iter().all(|&w| w > 0.0));
+        // the tabulated constants carry 16 digits
+        check_tet_rule(&r6, 6, 1e-13);
+        let r2 = keast_degree2();
+        assert_eq!(r2.len(), 4);
+        check_tet_rule(&r2, 2, 1e-14);
+    }
 
     #[test]
     fn gauss_integrates_degree_2n_minus_1() {

@@ -25,8 +25,8 @@ fn eval(kind: ElementKind, xi: [f64; 3]) -> (Vec<f64>, Vec<[f64; 3]>, Vec<[f64; 
 /// vanish at nodes except the position functions', whose derivatives vanish too (the nodal
 /// gradients are exactly the gradient coordinates).
 #[test]
-fn nodal_interpolation_kronecker() {
-    for &kind in ALL_KINDS {
+fn brick_nodal_interpolation_kronecker_raw() {
+    for kind in [ElementKind::Brick3843] {
         let el = kind.element();
         let s = el.slots();
         for node in 0..el.n_nodes() {
@@ -69,6 +69,123 @@ fn one_element(kind: ElementKind) -> Mesh {
     Mesh::box_mesh([0.7, 0.3, 0.45], [1, 1, 1], kind, [0.2, -0.1, 0.3]).unwrap()
 }
 
+/// A single element of irregular shape (a skewed tetrahedron, or a sheared parallelepiped brick),
+/// so the per-node maps are not trivial.
+fn skewed_element(kind: ElementKind) -> Mesh {
+    if kind.is_tet() {
+        let nodes = vec![[0.1, 0.0, 0.2], [1.2, 0.1, 0.0], [0.3, 0.9, 0.1], [0.2, 0.3, 1.1]];
+        Mesh::new(kind, nodes, vec![vec![0, 1, 2, 3]], None).unwrap()
+    } else {
+        let (o, a, b, c) = ([0.1, 0.0, 0.2], [0.8, 0.1, 0.0], [0.2, 0.5, 0.1], [0.1, 0.1, 0.4]);
+        let nodes: Vec<[f64; 3]> = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+            .iter()
+            .map(|d| std::array::from_fn(|i| o[i] + d[0] as f64 * a[i] + d[1] as f64 * b[i] + d[2] as f64 * c[i]))
+            .collect();
+        Mesh::new(kind, nodes, vec![(0..8).collect()], None).unwrap()
+    }
+}
+
+/// Nodal interpolation in global coordinates, every kind: for a state with a single unit
+/// coordinate, the position at node k equals node k's position coordinates and (ANCF kinds) the
+/// gradient matrix F at node k equals node k's gradient coordinates [r_X1 r_X2 r_X3]. For the
+/// tetrahedron this proves the nodal gradient order derived from Eq. A.13 and the edge-vector
+/// conversion from volume to Cartesian gradients.
+#[test]
+fn nodal_interpolation_all_kinds() {
+    for &kind in ALL_KINDS {
+        let mesh = skewed_element(kind);
+        let el = kind.element();
+        let dpn = mesh.dofs_per_node();
+        for d in 0..mesh.n_dofs() {
+            let mut e = vec![0.0; mesh.n_dofs()];
+            e[d] = 1.0;
+            for k in 0..el.n_nodes() {
+                let node = mesh.element_nodes(0)[k];
+                let (r, f) = mesh.evaluate(0, el.node_param(k), &e).unwrap();
+                for i in 0..3 {
+                    assert!((r[i] - e[node * dpn + i]).abs() < 1e-13, "{kind:?}: r at node {k}, dof {d}");
+                    if dpn == 12 {
+                        for m in 0..3 {
+                            let expect = e[node * dpn + 3 + 3 * m + i];
+                            assert!((f[(i, m)] - expect).abs() < 1e-12, "{kind:?}: F[{i}][{m}] at node {k}, dof {d}: {}", f[(i, m)]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Nodal data of a field p(X): positions and (ANCF kinds) gradients at the nodes.
+fn nodal_state(mesh: &Mesh, field: &dyn Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64>)) -> Vec<f64> {
+    let dpn = mesh.dofs_per_node();
+    let mut e = mesh.reference_state().to_vec();
+    for (n, x) in mesh.nodes().iter().enumerate() {
+        let (p, g) = field(*x);
+        for i in 0..3 {
+            e[dpn * n + i] = p[i];
+            if dpn == 12 {
+                for d in 0..3 {
+                    e[dpn * n + 3 + 3 * d + i] = g[(i, d)];
+                }
+            }
+        }
+    }
+    e
+}
+
+/// A random quadratic field and its gradient.
+fn quadratic_field(seed: u64) -> impl Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64>) {
+    let mut r = rng(seed);
+    let c0 = Vector3::new(r.random(), r.random(), r.random());
+    let c1 = Matrix3::from_fn(|_, _| r.random::<f64>());
+    let c2: Vec<Matrix3<f64>> = (0..3).map(|_| Matrix3::from_fn(|_, _| r.random::<f64>() - 0.5)).collect();
+    move |x: [f64; 3]| {
+        let xv = Vector3::from(x);
+        let mut p = c0 + c1 * xv;
+        let mut g = c1;
+        for i in 0..3 {
+            let q = 0.5 * (c2[i] + c2[i].transpose());
+            p[i] += xv.dot(&(q * xv));
+            let gi = 2.0 * q * xv;
+            for d in 0..3 {
+                g[(i, d)] += gi[d];
+            }
+        }
+        (p, g)
+    }
+}
+
+/// The tetrahedra's promised precision: the quadratic-precision variant reproduces every
+/// quadratic field; the paper's element (A.13) does not (it reproduces exactly the affine ones,
+/// checked in `affine_reproduction`); its quadratic error is O(1), not round-off.
+#[test]
+fn tetrahedra_quadratic_precision() {
+    let field = quadratic_field(7);
+    let mut r = rng(8);
+    for (kind, exact) in [(ElementKind::TetAncfQp, true), (ElementKind::TetAncf, false)] {
+        let mesh = skewed_element(kind);
+        let e = nodal_state(&mesh, &field);
+        let mut worst: f64 = 0.0;
+        for _ in 0..20 {
+            let mut xi = [r.random::<f64>(), r.random::<f64>(), r.random::<f64>()];
+            let s: f64 = xi.iter().sum();
+            if s > 1.0 {
+                xi = xi.map(|v| v / (s + 0.1));
+            }
+            let (x, _) = mesh.evaluate(0, xi, mesh.reference_state()).unwrap();
+            let (rp, f) = mesh.evaluate(0, xi, &e).unwrap();
+            let (p, g) = field([x[0], x[1], x[2]]);
+            worst = worst.max((rp - p).norm()).max((f - g).norm());
+        }
+        if exact {
+            assert!(worst < 1e-12, "{kind:?} should reproduce quadratics: error {worst:.3e}");
+        } else {
+            assert!(worst > 1e-4, "{kind:?} unexpectedly reproduces a quadratic (error {worst:.3e})");
+        }
+    }
+}
+
 /// Affine fields `r = A X + c` are reproduced exactly (position and F = A) at random points.
 #[test]
 fn affine_reproduction() {
@@ -78,10 +195,11 @@ fn affine_reproduction() {
         let a = Matrix3::from_fn(|_, _| r.random::<f64>() - 0.5) + Matrix3::identity();
         let c = [0.3, -0.2, 0.9];
         let e = affine_state(&mesh, mesh.reference_state(), &a, c);
-        for _ in 0..10 {
-            let xi = [r.random(), r.random(), r.random()];
-            let (rp, f) = mesh.evaluate(0, xi, &e).unwrap();
-            let (x0, _) = mesh.evaluate(0, xi, mesh.reference_state()).unwrap();
+        for t in 0..10 * mesh.n_elements() {
+            let el = t % mesh.n_elements();
+            let xi = [0.3 * r.random::<f64>(), 0.3 * r.random::<f64>(), 0.3 * r.random::<f64>()];
+            let (rp, f) = mesh.evaluate(el, xi, &e).unwrap();
+            let (x0, _) = mesh.evaluate(el, xi, mesh.reference_state()).unwrap();
             let expect = a * x0 + Vector3::from(c);
             assert!((rp - expect).norm() < 1e-13, "{kind:?}: r {rp} vs {expect}");
             assert!((f - a).norm() < 1e-12, "{kind:?}: F {f} vs {a}");

@@ -213,7 +213,9 @@ fn patch_test_distorted_mesh() {
             let fixed: Vec<usize> = (0..mesh.n_dofs()).filter(|d| !interior.contains(d)).collect();
             let mut start = e.clone();
             start[centre * dpn] += 0.05;
-            start[centre * dpn + 5] -= 0.03;
+            if dpn == 12 {
+                start[centre * dpn + 5] -= 0.03;
+            }
             let sol = m
                 .solve_static(
                     &StaticProblem { fixed_dofs: fixed, ..Default::default() },

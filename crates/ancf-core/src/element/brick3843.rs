@@ -26,7 +26,7 @@
 //! (see [`crate::element`]). The 32 functions span the monomials of Eq. A.6 (a complete cubic plus
 //! 12 higher terms), so any cubic field is reproduced exactly.
 
-use super::{Element, ElementKind, Face};
+use super::{Element, ElementKind, Face, FaceShape};
 use crate::quadrature::{gauss_cube, QuadratureRule};
 
 /// The 96-DOF ANCF solid element.
@@ -45,12 +45,12 @@ const NODES: [[f64; 3]; 8] = [
 ];
 
 static FACES: [Face; 6] = [
-    Face { nodes: &[0, 3, 7, 4], axis: 0, value: 0.0 },
-    Face { nodes: &[1, 2, 6, 5], axis: 0, value: 1.0 },
-    Face { nodes: &[0, 1, 5, 4], axis: 1, value: 0.0 },
-    Face { nodes: &[3, 2, 6, 7], axis: 1, value: 1.0 },
-    Face { nodes: &[0, 1, 2, 3], axis: 2, value: 0.0 },
-    Face { nodes: &[4, 5, 6, 7], axis: 2, value: 1.0 },
+    Face { nodes: &[0, 3, 7, 4], shape: FaceShape::Quad { axis: 0, value: 0.0 } },
+    Face { nodes: &[1, 2, 6, 5], shape: FaceShape::Quad { axis: 0, value: 1.0 } },
+    Face { nodes: &[0, 1, 5, 4], shape: FaceShape::Quad { axis: 1, value: 0.0 } },
+    Face { nodes: &[3, 2, 6, 7], shape: FaceShape::Quad { axis: 1, value: 1.0 } },
+    Face { nodes: &[0, 1, 2, 3], shape: FaceShape::Quad { axis: 2, value: 0.0 } },
+    Face { nodes: &[4, 5, 6, 7], shape: FaceShape::Quad { axis: 2, value: 1.0 } },
 ];
 
 /// (value, first, second derivative) of the linear factor.

@@ -11,8 +11,12 @@
 //! Second derivatives are stored in Voigt order [`D2_PAIRS`].
 
 mod brick3843;
+mod tet4;
+mod tet_ancf;
 
 pub use brick3843::Brick3843;
+pub use tet4::Tet4;
+pub use tet_ancf::{TetAncf, TetVariant};
 
 use crate::quadrature::QuadratureRule;
 
@@ -40,6 +44,12 @@ pub fn d2_index(i: usize, j: usize) -> usize {
 pub enum ElementKind {
     /// Fully parameterized 8-node ANCF solid, 96 DOF (Eq. A.8).
     Brick3843,
+    /// Four-node ANCF tetrahedron, 48 DOF, the paper's Eq. A.13 (linear precision).
+    TetAncf,
+    /// Four-node ANCF tetrahedron with quadratic-precision face points, 48 DOF.
+    TetAncfQp,
+    /// Conventional linear tetrahedron, 12 DOF (Eqs. A.1-A.4).
+    Tet4,
 }
 
 impl ElementKind {
@@ -47,12 +57,18 @@ impl ElementKind {
     pub fn element(self) -> &'static dyn Element {
         match self {
             ElementKind::Brick3843 => &Brick3843,
+            ElementKind::TetAncf => &TetAncf { variant: TetVariant::Paper },
+            ElementKind::TetAncfQp => &TetAncf { variant: TetVariant::QuadraticPrecision },
+            ElementKind::Tet4 => &Tet4,
         }
     }
     /// Parse the user-facing name (`"brick"`).
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "brick" | "brick3843" | "Brick3843" => Some(ElementKind::Brick3843),
+            "ancf_tet" | "TetAncf" => Some(ElementKind::TetAncf),
+            "ancf_tet_qp" | "TetAncfQp" => Some(ElementKind::TetAncfQp),
+            "tet4" | "Tet4" => Some(ElementKind::Tet4),
             _ => None,
         }
     }
@@ -60,45 +76,90 @@ impl ElementKind {
     pub fn name(self) -> &'static str {
         match self {
             ElementKind::Brick3843 => "brick",
+            ElementKind::TetAncf => "ancf_tet",
+            ElementKind::TetAncfQp => "ancf_tet_qp",
+            ElementKind::Tet4 => "tet4",
         }
     }
     /// Names accepted by [`ElementKind::from_name`], for error messages.
     pub fn known_names() -> &'static str {
-        "\"brick\""
+        "\"brick\", \"ancf_tet\", \"ancf_tet_qp\", \"tet4\""
     }
     /// Scalar coordinates per node: 12 for ANCF kinds, 3 for position-only kinds.
     pub fn dofs_per_node(self) -> usize {
         3 * self.element().slots()
     }
+    /// Whether the kind is a tetrahedron.
+    pub fn is_tet(self) -> bool {
+        !matches!(self, ElementKind::Brick3843)
+    }
+    /// Every kind (the test battery loops over these).
+    pub const ALL: [ElementKind; 4] = [ElementKind::Brick3843, ElementKind::TetAncf, ElementKind::TetAncfQp, ElementKind::Tet4];
 }
 
-/// A face of the reference element: its local nodes and a map from face parameters (u, v) in the
-/// unit square to element parameters.
+/// Shape of a reference face.
+#[derive(Debug, Clone, Copy)]
+pub enum FaceShape {
+    /// The face `xi[axis] = value` of the unit cube.
+    Quad { axis: usize, value: f64 },
+    /// A triangle with these three corners in parameter space.
+    Triangle([[f64; 3]; 3]),
+}
+
+/// A face of the reference element: its local nodes and shape.
 #[derive(Debug, Clone, Copy)]
 pub struct Face {
     pub nodes: &'static [usize],
-    /// Parameter axis held fixed and its value (brick faces).
-    pub axis: usize,
-    pub value: f64,
+    pub shape: FaceShape,
+}
+
+/// A face quadrature point: parameters, the two parameter-space tangents and the weight
+/// (`dA = |J_o t1 x J_o t2| w`).
+#[derive(Debug, Clone, Copy)]
+pub struct FacePoint {
+    pub xi: [f64; 3],
+    pub t1: [f64; 3],
+    pub t2: [f64; 3],
+    pub w: f64,
 }
 
 impl Face {
-    /// Element parameters of the face point (u, v); the two free axes in increasing order.
-    pub fn param(&self, uv: [f64; 2]) -> [f64; 3] {
-        let mut xi = [0.0; 3];
-        let free: Vec<usize> = (0..3).filter(|&d| d != self.axis).collect();
-        xi[self.axis] = self.value;
-        xi[free[0]] = uv[0];
-        xi[free[1]] = uv[1];
-        xi
-    }
-    /// The two free parameter axes.
-    pub fn free_axes(&self) -> [usize; 2] {
-        match self.axis {
-            0 => [1, 2],
-            1 => [0, 2],
-            _ => [0, 1],
+    /// Quadrature points on the face: `n x n` Gauss (quads) or collapsed Gauss (triangles),
+    /// exact for polynomials of degree `2n - 2` on the face or more.
+    pub fn points(&self, n: usize) -> Vec<FacePoint> {
+        let (x, w) = crate::quadrature::gauss_legendre_01(n).expect("valid order");
+        let mut out = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for i in 0..n {
+                match self.shape {
+                    FaceShape::Quad { axis, value } => {
+                        let free: [usize; 2] = match axis {
+                            0 => [1, 2],
+                            1 => [0, 2],
+                            _ => [0, 1],
+                        };
+                        let mut xi = [0.0; 3];
+                        xi[axis] = value;
+                        xi[free[0]] = x[i];
+                        xi[free[1]] = x[j];
+                        let mut t1 = [0.0; 3];
+                        let mut t2 = [0.0; 3];
+                        t1[free[0]] = 1.0;
+                        t2[free[1]] = 1.0;
+                        out.push(FacePoint { xi, t1, t2, w: w[i] * w[j] });
+                    }
+                    FaceShape::Triangle(c) => {
+                        // Duffy: (s, t) in the unit square -> u = s, v = t (1 - s), Jacobian 1 - s.
+                        let (u, v) = (x[i], x[j] * (1.0 - x[i]));
+                        let t1: [f64; 3] = std::array::from_fn(|d| c[1][d] - c[0][d]);
+                        let t2: [f64; 3] = std::array::from_fn(|d| c[2][d] - c[0][d]);
+                        let xi = std::array::from_fn(|d| c[0][d] + u * t1[d] + v * t2[d]);
+                        out.push(FacePoint { xi, t1, t2, w: w[i] * w[j] * (1.0 - x[i]) });
+                    }
+                }
+            }
         }
+        out
     }
 }
 

@@ -8,7 +8,7 @@ use rand::{Rng, SeedableRng};
 use std::sync::Arc;
 
 /// Every element kind: a new kind joins the battery by being listed here.
-pub const ALL_KINDS: &[ElementKind] = &[ElementKind::Brick3843];
+pub const ALL_KINDS: &[ElementKind] = &ElementKind::ALL;
 
 pub fn rng(seed: u64) -> StdRng {
     StdRng::seed_from_u64(seed)
@@ -49,12 +49,16 @@ pub fn affine_state(mesh: &Mesh, base: &[f64], a: &Matrix3<f64>, c: [f64; 3]) ->
 /// The reference state plus a random perturbation of relative size `amp`.
 pub fn random_state(mesh: &Mesh, amp: f64, seed: u64) -> Vec<f64> {
     let mut r = rng(seed);
-    let scale = mesh
-        .nodes()
-        .iter()
-        .flat_map(|x| x.iter())
-        .fold(0.0f64, |m, v| m.max(v.abs()))
-        .max(1e-3);
+    // positions perturbed relative to the smallest extent of the mesh (keeps elements uninverted)
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for x in mesh.nodes() {
+        for d in 0..3 {
+            lo[d] = lo[d].min(x[d]);
+            hi[d] = hi[d].max(x[d]);
+        }
+    }
+    let scale = (0..3).map(|d| hi[d] - lo[d]).fold(f64::INFINITY, f64::min);
     let dpn = mesh.dofs_per_node();
     mesh.reference_state()
         .iter()

@@ -1,0 +1,45 @@
+//! `Tet4`: the conventional linear tetrahedron (12 DOF, positions only), Eqs. A.1-A.4.
+//! Shape functions are the volume coordinates `N_k = L_k` (Eq. A.3 in closed form); same reference
+//! domain and node order as [`super::TetAncf`]. F is constant in each element.
+
+use super::tet_ancf::{to_params, volume_coords, TET_FACES};
+use super::{Element, ElementKind, Face};
+use crate::quadrature::{keast_degree2, QuadratureRule};
+
+/// The linear tetrahedron.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Tet4;
+
+impl Element for Tet4 {
+    fn kind(&self) -> ElementKind {
+        ElementKind::Tet4
+    }
+    fn n_nodes(&self) -> usize {
+        4
+    }
+    fn slots(&self) -> usize {
+        1
+    }
+    fn node_param(&self, k: usize) -> [f64; 3] {
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]][k]
+    }
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], mut d2: Option<&mut [[f64; 6]]>) {
+        let l = volume_coords(xi);
+        for k in 0..4 {
+            n[k] = l[k];
+            let mut g = [0.0; 4];
+            g[k] = 1.0;
+            to_params(&g, &[[0.0; 4]; 4], &mut d1[k], d2.as_deref_mut().map(|d| &mut d[k]));
+        }
+    }
+    /// Degree 2: exact for the mass matrix; F is constant so forces are exact with any rule.
+    fn default_rule(&self) -> QuadratureRule {
+        keast_degree2()
+    }
+    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
+        xi.iter().all(|&t| t >= -tol) && xi.iter().sum::<f64>() <= 1.0 + tol
+    }
+    fn faces(&self) -> &'static [Face] {
+        &TET_FACES
+    }
+}
