@@ -6,8 +6,9 @@
 //! `e_o` with other positions and gradients; `F = J_e J_o^-1` with `J_o` interpolated from `e_o`
 //! (Eq. 3), so `e = e_o` is stress-free whatever its shape.
 //!
-//! Bricks must be parallelepipeds in structure coordinates (`X_k = X_0 + T xi_k` at all eight
-//! nodes); their map is `T = [X_1 - X_0, X_3 - X_0, X_4 - X_0]`.
+//! Bricks may be any hexahedron with positive Jacobian: the map at node k is the Jacobian of the
+//! trilinear map through the eight nodes there (the three edges leaving the node), which the
+//! brick interpolates exactly; tetrahedra use their edge vectors (see [`crate::element`]).
 
 use crate::element::{Element, ElementKind, MAX_FUNCS};
 use crate::error::{AncfError, Result};
@@ -209,6 +210,30 @@ impl Mesh {
             }
         }
         Self::new(kind, nodes, elements, None)
+    }
+
+    /// The same mesh with a curved stress-free reference from a map of the structure coordinates:
+    /// `map(k, X_k) = (x(X_k), dx/dX(X_k))`, the mapped position and its Jacobian at node k.
+    /// E.g. a straight bar in X bent into an arc: `e = e_o` is then stress-free, and the
+    /// gradients of `e_o` are the map's Jacobian.
+    pub fn with_mapped_reference(self, map: &dyn Fn(usize, [f64; 3]) -> ([f64; 3], Matrix3<f64>)) -> Result<Self> {
+        let dpn = self.dofs_per_node();
+        let mut r = vec![0.0; self.n_dofs()];
+        for (n, x) in self.nodes.iter().enumerate() {
+            let (p, j) = map(n, *x);
+            r[n * dpn..n * dpn + 3].copy_from_slice(&p);
+            if dpn == 12 {
+                for m in 0..3 {
+                    for i in 0..3 {
+                        r[n * dpn + 3 + 3 * m + i] = j[(i, m)];
+                    }
+                }
+            }
+        }
+        if let Some(i) = r.iter().position(|v| !v.is_finite()) {
+            return Err(AncfError::input(format!("the reference map gives a non-finite value at node {}", i / dpn)));
+        }
+        self.with_reference(r)
     }
 
     /// The same mesh with another stress-free reference state.
@@ -482,23 +507,33 @@ fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]
     };
     match kind {
         ElementKind::Brick3843 => {
-            let x0 = x(0);
-            let t = Matrix3::from_columns(&[x(1) - x0, x(3) - x0, x(4) - x0]);
-            check(&t)?;
-            let scale = (t.column(0).norm() + t.column(1).norm() + t.column(2).norm()) / 3.0;
+            // Trilinear map X(xi) through the eight nodes; at corner k its Jacobian has the three
+            // edges leaving k (oriented along +xi_j). The brick's span contains every trilinear
+            // field, so any hexahedron with positive Jacobian is represented exactly; for a
+            // parallelepiped all eight maps coincide.
             let el = kind.element();
+            let corner = |p: [f64; 3]| -> usize {
+                (0..8).find(|&k| el.node_param(k) == p).expect("corner exists")
+            };
+            let mut maps = Vec::with_capacity(8);
             for k in 0..8 {
-                let p = x0 + t * Vector3::from(el.node_param(k));
-                let off = (p - x(k)).norm();
-                if off > 1e-9 * scale {
-                    return Err(AncfError::mesh(format!(
-                        "element {e} is not a parallelepiped: node {} (local {k}) is {off:.3e} away \
-                         from the position its edges imply; give a curved reference_state instead",
-                        conn[k]
-                    )));
+                let p = el.node_param(k);
+                let mut cols = [Vector3::zeros(); 3];
+                for (j, col) in cols.iter_mut().enumerate() {
+                    let mut lo = p;
+                    let mut hi = p;
+                    lo[j] = 0.0;
+                    hi[j] = 1.0;
+                    *col = x(corner(hi)) - x(corner(lo));
                 }
+                let t = Matrix3::from_columns(&cols);
+                check(&t).map_err(|err| match err {
+                    AncfError::Mesh(m) => AncfError::Mesh(format!("{m} (at local node {k}, node {})", conn[k])),
+                    other => other,
+                })?;
+                maps.push(t);
             }
-            Ok(vec![t; 8])
+            Ok(maps)
         }
         ElementKind::TetAncf | ElementKind::TetAncfQp | ElementKind::Tet4 => {
             let t0 = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)]);

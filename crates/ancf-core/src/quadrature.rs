@@ -141,6 +141,22 @@ pub fn keast_degree6() -> QuadratureRule {
     ])
 }
 
+/// A rule selected by a number: Gauss points per direction for the brick (`n x n x n`), the
+/// polynomial degree for tetrahedra (2 or 6, Keast's symmetric rules).
+pub fn rule_for(kind: crate::ElementKind, n: usize) -> Result<QuadratureRule> {
+    if kind.is_tet() {
+        match n {
+            2 => Ok(keast_degree2()),
+            6 => Ok(keast_degree6()),
+            _ => Err(AncfError::input(format!(
+                "tetrahedral quadrature is selected by degree: 2 or 6, got {n}"
+            ))),
+        }
+    } else {
+        gauss_cube([n; 3])
+    }
+}
+
 /// The 4-point symmetric rule of degree 2 (exact for the linear tetrahedron's mass).
 pub fn keast_degree2() -> QuadratureRule {
     let a = (5.0 - 5.0f64.sqrt()) / 20.0;

@@ -44,7 +44,7 @@ use crate::loads::{nodes_on_plane, traction_forces};
 use crate::material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 use crate::mesh::Mesh;
 use crate::model::Model;
-use crate::quadrature::gauss_cube;
+use crate::quadrature::rule_for;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
 use crate::ElementKind;
 use serde::{Deserialize, Serialize};
@@ -225,7 +225,7 @@ impl Scene {
         };
         let mesh = Arc::new(mesh);
         let model = match self.mesh.quadrature {
-            Some(n) => gauss_cube([n; 3]).and_then(|r| Model::with_rule(mesh.clone(), material, r)),
+            Some(n) => rule_for(kind, n).and_then(|r| Model::with_rule(mesh.clone(), material, r)),
             None => Model::new(mesh.clone(), material),
         }
         .map_err(|e| field("mesh.quadrature", e))?;

@@ -7,7 +7,7 @@ mod convert;
 mod error;
 
 use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::quadrature::gauss_cube;
+use ancf_core::quadrature::rule_for;
 use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions, StaticProblem};
 use convert::*;
 use error::{input_error, IntoPy};
@@ -31,13 +31,14 @@ pub struct PyMesh {
 #[pymethods]
 impl PyMesh {
     #[staticmethod]
-    #[pyo3(signature = (size, cells, element = "brick", origin = None))]
+    #[pyo3(signature = (size, cells, element = "brick", origin = None, tets_per_cell = 5))]
     fn r#box(
         py: Python<'_>,
         size: &Bound<'_, PyAny>,
         cells: (i64, i64, i64),
         element: &str,
         origin: Option<&Bound<'_, PyAny>>,
+        tets_per_cell: usize,
     ) -> PyResult<Self> {
         let size = vec3(py, size, "size")?;
         let origin = match origin {
@@ -52,7 +53,97 @@ impl PyMesh {
             c[d] = v as usize;
         }
         let kind = kind_from(py, element)?;
-        Ok(Self { inner: Arc::new(Mesh::box_mesh(size, c, kind, origin).py(py)?) })
+        Ok(Self { inner: Arc::new(Mesh::box_mesh_tets(size, c, kind, origin, tets_per_cell).py(py)?) })
+    }
+
+    /// Read a gmsh `.msh` (or any format meshio reads): hexahedra become bricks, tetrahedra
+    /// `tet_element` ("ancf_tet", "ancf_tet_qp" or "tet4"). A file with both is an error, as
+    /// are lower-dimensional cells only (surface meshes).
+    #[staticmethod]
+    #[pyo3(signature = (path, tet_element = "ancf_tet"))]
+    fn from_file(py: Python<'_>, path: &Bound<'_, PyAny>, tet_element: &str) -> PyResult<Self> {
+        let tet_kind = kind_from(py, tet_element)?;
+        if !tet_kind.is_tet() {
+            return Err(input_error(py, format!("tet_element must be a tetrahedral kind, got {tet_element:?}")));
+        }
+        let meshio = py
+            .import("meshio")
+            .map_err(|_| input_error(py, "Mesh.from_file needs the meshio package (pip install meshio)".into()))?;
+        let m = meshio
+            .call_method1("read", (path,))
+            .map_err(|e| error::to_py(py, ancf_core::AncfError::Input(format!("cannot read mesh file {path}: {e}"))))?;
+        let nodes = points(py, &m.getattr("points")?, "points")?;
+        let mut hex: Vec<Vec<usize>> = Vec::new();
+        let mut tet: Vec<Vec<usize>> = Vec::new();
+        for block in m.getattr("cells")?.try_iter()? {
+            let block = block?;
+            let ty: String = block.getattr("type")?.extract()?;
+            let data = index_rows(py, &block.getattr("data")?, "cells")?;
+            match ty.as_str() {
+                "hexahedron" => hex.extend(data),
+                "tetra" => tet.extend(data),
+                _ => {}
+            }
+        }
+        let (kind, elements) = match (hex.is_empty(), tet.is_empty()) {
+            (false, true) => (ElementKind::Brick3843, hex),
+            (true, false) => (tet_kind, tet),
+            (false, false) => {
+                return Err(error::to_py(py, ancf_core::AncfError::Mesh(format!(
+                    "{path} mixes {} hexahedra and {} tetrahedra; a mesh holds one element kind",
+                    hex.len(),
+                    tet.len()
+                ))))
+            }
+            (true, true) => {
+                return Err(error::to_py(py, ancf_core::AncfError::Mesh(format!(
+                    "{path} has no hexahedra or 4-node tetrahedra"
+                ))))
+            }
+        };
+        // Points not used by any volume cell (geometry vertices, surface-only nodes) are dropped.
+        let mut map = vec![usize::MAX; nodes.len()];
+        let mut kept = Vec::new();
+        let elements: Vec<Vec<usize>> = elements
+            .into_iter()
+            .map(|c| {
+                c.into_iter()
+                    .map(|n| {
+                        if n < map.len() && map[n] == usize::MAX {
+                            map[n] = kept.len();
+                            kept.push(nodes[n]);
+                        }
+                        map.get(n).copied().unwrap_or(usize::MAX)
+                    })
+                    .collect()
+            })
+            .collect();
+        Ok(Self { inner: Arc::new(Mesh::new(kind, kept, elements, None).py(py)?) })
+    }
+
+    /// The same mesh with a curved stress-free reference from a map of the structure
+    /// coordinates: `func(nodes)` with nodes (n_nodes, 3) returns `(x, J)`, the mapped positions
+    /// (n_nodes, 3) and Jacobians dx/dX (n_nodes, 3, 3).
+    fn with_mapped_reference(&self, py: Python<'_>, func: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let n = self.inner.n_nodes();
+        let v: Vec<f64> = self.inner.nodes().iter().flatten().copied().collect();
+        let out = func.call1((to_array2(py, v, n, 3),))?;
+        let (x, j): (Bound<'_, PyAny>, Bound<'_, PyAny>) = out
+            .extract()
+            .map_err(|_| input_error(py, "the reference map must return a pair (x, J)".into()))?;
+        let (xv, xs) = f64_array(py, &x, "x")?;
+        let (jv, js) = f64_array(py, &j, "J")?;
+        if xs != [n, 3] {
+            return Err(input_error(py, format!("the mapped positions must have shape ({n}, 3), got {xs:?}")));
+        }
+        if js != [n, 3, 3] {
+            return Err(input_error(py, format!("the mapped Jacobians must have shape ({n}, 3, 3), got {js:?}")));
+        }
+        let lookup = |k: usize, _: [f64; 3]| {
+            ([xv[3 * k], xv[3 * k + 1], xv[3 * k + 2]], nalgebra::Matrix3::from_row_slice(&jv[9 * k..9 * k + 9]))
+        };
+        let m = (*self.inner).clone().with_mapped_reference(&lookup).py(py)?;
+        Ok(Self { inner: Arc::new(m) })
     }
 
     #[staticmethod]
@@ -239,9 +330,10 @@ impl PyModel {
     fn new(py: Python<'_>, mesh: &Bound<'_, PyMesh>, material: &Bound<'_, PyAny>, quadrature: Option<usize>) -> PyResult<Self> {
         let mesh = mesh.get().inner.clone();
         let mat = material_from(py, material)?;
+        let kind = mesh.kind();
         let model = match quadrature {
             None => Model::new(mesh, mat),
-            Some(n) => gauss_cube([n; 3]).and_then(|rule| Model::with_rule(mesh, mat, rule)),
+            Some(n) => rule_for(kind, n).and_then(|rule| Model::with_rule(mesh, mat, rule)),
         }
         .py(py)?;
         Ok(Self { inner: Arc::new(model) })
