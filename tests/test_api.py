@@ -179,10 +179,10 @@ def test_from_arrays_validation():
         ancf.Mesh.from_arrays("brick", nodes, elements[:, [4, 5, 6, 7, 0, 1, 2, 3]])
     with pytest.raises(ancf.MeshError, match="element 0 lists node"):
         ancf.Mesh.from_arrays("brick", nodes, np.array([[0, 0, 2, 3, 4, 5, 6, 7]]))
-    bent = nodes.copy()
-    bent[6] += (0.2, 0.0, 0.0)
-    with pytest.raises(ancf.MeshError, match="not a parallelepiped"):
-        ancf.Mesh.from_arrays("brick", bent, elements)
+    pushed = nodes.copy()
+    pushed[6] = (0.8, 0.2, 0.2)  # node 6 = corner (0,1,1), local 7, pushed through the cell
+    with pytest.raises(ancf.MeshError, match=r"inverted or degenerate .* \(at local node 7, node 6\)"):
+        ancf.Mesh.from_arrays("brick", pushed, elements)
     with pytest.raises(ancf.InputError, match="integers"):
         ancf.Mesh.from_arrays("brick", nodes, elements.astype(float))
 

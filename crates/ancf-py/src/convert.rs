@@ -46,7 +46,9 @@ pub fn points(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Ve
 /// An (n, k) array of non-negative integers.
 pub fn index_rows(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vec<usize>>> {
     let np = py.import("numpy")?;
-    let arr = np.call_method1("asarray", (obj,))?;
+    let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
+        input_error(py, format!("{name} must be a 2D integer array (rows of equal length): {e}"))
+    })?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     if shape.len() != 2 {
         return Err(input_error(py, format!("{name} must be a 2D integer array, got shape {shape:?}")));
