@@ -55,6 +55,33 @@ fn bench_kernels(c: &mut Criterion) {
     }
 }
 
+/// One element's kernels alone (no assembly): the per-element cost comparable to Chrono's
+/// element-level numbers.
+fn bench_element(c: &mut Criterion) {
+    use ancf_core::kernel::{element_forces, element_tangent, Workspace};
+    fn one<const NF: usize>(c: &mut Criterion, kind: ElementKind, name: &str) {
+        let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [1, 1, 1], kind, [0.0; 3]).unwrap();
+        let m = Model::new(Arc::new(mesh), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+        let e = deformed(&m);
+        let geo = m.geometry().of(0);
+        let x = m.mesh().gather::<NF>(0, &e);
+        let mut ws = Workspace::default();
+        let mut f = [[0.0; NF]; 3];
+        let mut planes = vec![0.0; 9 * NF * NF];
+        let mut g = c.benchmark_group(format!("element_{name}"));
+        g.bench_function("forces", |b| {
+            b.iter(|| element_forces::<NF>(geo, &x, None, m.material().as_ref(), &mut ws, &mut f))
+        });
+        g.bench_function("tangent", |b| {
+            b.iter(|| element_tangent::<NF>(geo, &x, None, m.material().as_ref(), &mut ws, &mut planes))
+        });
+        g.finish();
+    }
+    one::<32>(c, ElementKind::Brick3843, "brick3843");
+    one::<16>(c, ElementKind::TetAncf, "tet_ancf");
+    one::<4>(c, ElementKind::Tet4, "tet4");
+}
+
 fn bench_static(c: &mut Criterion) {
     let mesh = Arc::new(Mesh::box_mesh([1.0, 0.1, 0.1], [16, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
     let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.0e7, 0.3, 1000.0).unwrap())).unwrap();
@@ -67,5 +94,5 @@ fn bench_static(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_kernels, bench_static);
+criterion_group!(benches, bench_element, bench_kernels, bench_static);
 criterion_main!(benches);

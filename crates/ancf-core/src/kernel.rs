@@ -126,20 +126,20 @@ fn forces_body<const NF: usize>(
         let p = (f * mat.second_pk(&f, &fd)) * geo.wdet[q];
         ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
     }
-    *out = [[0.0; NF]; 3];
+    // A local accumulator (3 x NF values) stays in registers across the point loop.
+    let mut acc = [[0.0f64; NF]; 3];
     for q in 0..nq {
-        let p = &ws.p[9 * q..9 * q + 9]; // column-major: p[3 j + i] = P_ij
-        for j in 0..3 {
-            let g: &[f64; NF] = geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap();
-            for i in 0..3 {
-                let pij = p[3 * j + i];
-                let o = &mut out[i];
-                for a in 0..NF {
-                    o[a] = pij.mul_add(g[a], o[a]);
-                }
+        let p: &[f64; 9] = ws.p[9 * q..9 * q + 9].try_into().unwrap(); // column-major: p[3 j + i] = P_ij
+        let gq: &[f64] = &geo.g[q * 3 * NF..(q + 1) * 3 * NF];
+        let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| gq[j * NF..(j + 1) * NF].try_into().unwrap());
+        for i in 0..3 {
+            let (p0, p1, p2) = (p[i], p[3 + i], p[6 + i]);
+            for a in 0..NF {
+                acc[i][a] = p0.mul_add(g[0][a], p1.mul_add(g[1][a], p2.mul_add(g[2][a], acc[i][a])));
             }
         }
     }
+    *out = acc;
 }
 
 #[inline(always)]
@@ -172,21 +172,27 @@ fn tangent_body<const NF: usize, const W: usize>(
         let bm = &mut ws.bm[6 * q..6 * q + 6];
         bm.copy_from_slice(&[bmat[(0, 0)], bmat[(0, 1)], bmat[(0, 2)], bmat[(1, 1)], bmat[(1, 2)], bmat[(2, 2)]]);
         let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        // Rows over a (vectorized): u_i = L g, and the 12 per-(q, a) scalars of the main loop,
+        // sc[q][m][a]: c1 u (m = 0..3), c2 u (3..6), A^T g (6..9), Sg^T g (9..12).
+        let sc: &mut [f64] = &mut ws.sc[q * 12 * NF..(q + 1) * 12 * NF];
         for i in 0..3 {
             let (l0, l1, l2) = (t.l[(i, 0)], t.l[(i, 1)], t.l[(i, 2)]);
-            // A^T g and Sg^T g, so that g_a . A g_b = (A^T g_a) . g_b
             let (a0, a1, a2) = (am[(0, i)], am[(1, i)], am[(2, i)]);
             let (s0, s1, s2) = (t.sg[(0, i)], t.sg[(1, i)], t.sg[(2, i)]);
-            let urow = &mut ws.u[(i * nq + q) * NF..][..NF];
+            let urow: &mut [f64; NF] = (&mut ws.u[(i * nq + q) * NF..][..NF]).try_into().unwrap();
             for a in 0..NF {
-                let ua = l0 * g[0][a] + l1 * g[1][a] + l2 * g[2][a];
-                urow[a] = ua;
-                // per (a, q) the 12 scalars are contiguous: one cache line and a half per use
-                let sc = &mut ws.sc[(a * nq + q) * 12..][..12];
-                sc[i] = t.c1 * ua;
-                sc[3 + i] = t.c2 * ua;
-                sc[6 + i] = a0 * g[0][a] + a1 * g[1][a] + a2 * g[2][a];
-                sc[9 + i] = s0 * g[0][a] + s1 * g[1][a] + s2 * g[2][a];
+                urow[a] = l0 * g[0][a] + l1 * g[1][a] + l2 * g[2][a];
+            }
+            let (c1, c2) = (t.c1, t.c2);
+            let (r0, rest) = sc.split_at_mut(3 * NF);
+            let (r3, rest) = rest.split_at_mut(3 * NF);
+            let (r6, r9) = rest.split_at_mut(3 * NF);
+            let (r0, r3, r6, r9) = (&mut r0[i * NF..][..NF], &mut r3[i * NF..][..NF], &mut r6[i * NF..][..NF], &mut r9[i * NF..][..NF]);
+            for a in 0..NF {
+                r0[a] = c1 * urow[a];
+                r3[a] = c2 * urow[a];
+                r6[a] = a0 * g[0][a] + a1 * g[1][a] + a2 * g[2][a];
+                r9[a] = s0 * g[0][a] + s1 * g[1][a] + s2 * g[2][a];
             }
         }
     }
@@ -201,19 +207,32 @@ fn tangent_body<const NF: usize, const W: usize>(
 fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(geo: &ElementGeometry, ws: &Workspace, planes: &mut [f64]) {
     let nq = geo.nq;
     let nblocks = NF / W;
+    debug_assert!(ws.sc.len() >= 12 * nq * NF && ws.u.len() >= 3 * nq * NF && ws.bm.len() >= 6 * nq);
+    debug_assert!(geo.g.len() >= 3 * nq * NF && NF % W == 0);
     for a in 0..NF {
         for bc in a / W..nblocks {
             let b0 = bc * W;
             let mut acc = [[0.0f64; W]; 9];
             for q in 0..nq {
-                let s: &[f64; 12] = ws.sc[(a * nq + q) * 12..][..12].try_into().unwrap();
-                let bm = &ws.bm[6 * q..6 * q + 6];
-                let g0: &[f64; W] = geo.g[(q * 3) * NF + b0..][..W].try_into().unwrap();
-                let g1: &[f64; W] = geo.g[(q * 3 + 1) * NF + b0..][..W].try_into().unwrap();
-                let g2: &[f64; W] = geo.g[(q * 3 + 2) * NF + b0..][..W].try_into().unwrap();
-                let u0: &[f64; W] = ws.u[q * NF + b0..][..W].try_into().unwrap();
-                let u1: &[f64; W] = ws.u[(nq + q) * NF + b0..][..W].try_into().unwrap();
-                let u2: &[f64; W] = ws.u[(2 * nq + q) * NF + b0..][..W].try_into().unwrap();
+                // SAFETY: q < nq, m < 12, a < NF and b0 + W <= NF, so every index below is
+                // inside the buffers sized by `Workspace::fit` and the geometry (3 nq NF).
+                let (s, bm, g0, g1, g2, u0, u1, u2) = unsafe {
+                    let sc = ws.sc.as_ptr().add(q * 12 * NF + a);
+                    let s: [f64; 12] = std::array::from_fn(|m| *sc.add(m * NF));
+                    let bm: [f64; 6] = std::array::from_fn(|m| *ws.bm.get_unchecked(6 * q + m));
+                    let gp = geo.g.as_ptr().add(q * 3 * NF + b0);
+                    let up = ws.u.as_ptr().add(q * NF + b0);
+                    (
+                        s,
+                        bm,
+                        &*(gp as *const [f64; W]),
+                        &*(gp.add(NF) as *const [f64; W]),
+                        &*(gp.add(2 * NF) as *const [f64; W]),
+                        &*(up as *const [f64; W]),
+                        &*(up.add(nq * NF) as *const [f64; W]),
+                        &*(up.add(2 * nq * NF) as *const [f64; W]),
+                    )
+                };
                 let ub = [u0, u1, u2];
                 for l in 0..W {
                     let gs = s[9].mul_add(g0[l], s[10].mul_add(g1[l], s[11] * g2[l]));

@@ -40,9 +40,18 @@ impl Material for SaintVenantKirchhoff {
         let tr = e.trace();
         0.5 * self.lambda * tr * tr + self.mu * e.component_mul(&e).sum()
     }
+    #[inline]
     fn second_pk(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Matrix3<f64> {
-        let e = green(f);
-        Matrix3::identity() * (self.lambda * e.trace()) + e * (2.0 * self.mu)
+        // S = lambda tr(E) I + 2 mu E with E = (C - I)/2, written out on the 6 independent
+        // entries of C (this runs at every quadrature point).
+        let c = f.tr_mul(f);
+        let tr = 0.5 * (c[(0, 0)] + c[(1, 1)] + c[(2, 2)] - 3.0);
+        let (l, m) = (self.lambda * tr, self.mu);
+        let s00 = l + m * (c[(0, 0)] - 1.0);
+        let s11 = l + m * (c[(1, 1)] - 1.0);
+        let s22 = l + m * (c[(2, 2)] - 1.0);
+        let (s01, s02, s12) = (m * c[(0, 1)], m * c[(0, 2)], m * c[(1, 2)]);
+        Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22)
     }
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
         TangentTerms {
