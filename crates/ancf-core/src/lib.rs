@@ -21,15 +21,19 @@
 //! the position and its three gradients with respect to the structure coordinates X.
 //! Position-only kinds (the linear tetrahedron) own `[3k, 3k + 3)`.
 
+pub mod constraint;
+pub mod curvature;
 pub mod element;
 pub mod error;
 pub mod geometry;
+pub mod interface;
 pub mod kernel;
 pub mod loads;
 pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod quadrature;
+pub mod reduce;
 pub mod scene;
 pub mod sparse;
 pub mod statics;
@@ -37,7 +41,9 @@ pub mod statics;
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
 pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
+pub use constraint::{At, Constraints, Quantity, TimeFunction};
 pub use mesh::Mesh;
+pub use reduce::Reduction;
 pub use model::Model;
 pub use sparse::CscMatrix;
 pub use statics::{StaticOptions, StaticProblem, StaticSolution};

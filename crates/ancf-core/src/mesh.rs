@@ -421,14 +421,48 @@ impl Mesh {
         Ok((self.interpolate(e, &sh, state), je * joi))
     }
 
+    /// Parameters of the reference point `x` in element `e` (Newton on the reference map); an
+    /// error if the point is not inside that element.
+    pub fn locate_in(&self, e: usize, x: [f64; 3]) -> Result<[f64; 3]> {
+        self.check_element(e)?;
+        let el = self.element();
+        let target = Vector3::from(x);
+        let mut xi = if el.n_nodes() == 4 { [0.25; 3] } else { [0.5; 3] };
+        let mut ok = false;
+        for _ in 0..50 {
+            let sh = self.effective_shape(e, xi, false);
+            let r = self.interpolate(e, &sh, &self.reference);
+            let jo = self.parameter_gradient(e, &sh, &self.reference);
+            let Some(joi) = jo.try_inverse() else { break };
+            let d = joi * (target - r);
+            for k in 0..3 {
+                xi[k] += d[k];
+            }
+            if d.norm() < 1e-13 {
+                ok = true;
+                break;
+            }
+        }
+        if ok && el.contains(xi, 1e-9) {
+            for v in xi.iter_mut() {
+                if v.abs() < 1e-14 {
+                    *v = 0.0;
+                }
+                if (*v - 1.0).abs() < 1e-14 {
+                    *v = 1.0;
+                }
+            }
+            return Ok(xi);
+        }
+        Err(AncfError::input(format!("point {x:?} is not inside element {e}")))
+    }
+
     /// Find the element and parameters of the reference point `x` (reference configuration).
     /// Returns the first element (lowest index) containing it.
     pub fn locate(&self, x: [f64; 3]) -> Result<(usize, [f64; 3])> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(AncfError::input(format!("point {x:?} is not finite")));
         }
-        let el = self.element();
-        let target = Vector3::from(x);
         for e in 0..self.n_elements() {
             // Bounding box of the nodes' reference positions, enlarged by 25% (curved elements).
             let mut lo = [f64::INFINITY; 3];
@@ -444,31 +478,7 @@ impl Mesh {
             if (0..3).any(|d| x[d] < lo[d] - 0.25 * diag || x[d] > hi[d] + 0.25 * diag) {
                 continue;
             }
-            let mut xi = [0.5, 0.5, 0.5];
-            if el.n_nodes() == 4 {
-                xi = [0.25; 3];
-            }
-            let mut ok = false;
-            for _ in 0..50 {
-                let sh = self.effective_shape(e, xi, false);
-                let r = self.interpolate(e, &sh, &self.reference);
-                let jo = self.parameter_gradient(e, &sh, &self.reference);
-                let Some(joi) = jo.try_inverse() else { break };
-                let d = joi * (target - r);
-                for k in 0..3 {
-                    xi[k] += d[k];
-                }
-                if d.norm() < 1e-13 {
-                    ok = true;
-                    break;
-                }
-            }
-            if ok && el.contains(xi, 1e-9) {
-                for v in xi.iter_mut() {
-                    if v.abs() < 1e-14 {
-                        *v = 0.0;
-                    }
-                }
+            if let Ok(xi) = self.locate_in(e, x) {
                 return Ok((e, xi));
             }
         }

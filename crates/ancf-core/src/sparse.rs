@@ -57,6 +57,65 @@ impl CscMatrix {
         rows.binary_search(&r).ok().map(|p| p + self.col_ptr[c])
     }
 
+    /// Transpose.
+    pub fn transpose(&self) -> CscMatrix {
+        let mut count = vec![0usize; self.nrows + 1];
+        for &r in &self.row_idx {
+            count[r + 1] += 1;
+        }
+        for i in 0..self.nrows {
+            count[i + 1] += count[i];
+        }
+        let mut next = count.clone();
+        let mut row_idx = vec![0; self.nnz()];
+        let mut values = vec![0.0; self.nnz()];
+        for c in 0..self.ncols {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[p];
+                let q = next[r];
+                next[r] += 1;
+                row_idx[q] = c;
+                values[q] = self.values[p];
+            }
+        }
+        CscMatrix { nrows: self.ncols, ncols: self.nrows, col_ptr: count, row_idx, values }
+    }
+
+    /// `self * other` (Gustavson, sorted rows; structural zeros kept so the pattern depends only
+    /// on the operands' patterns).
+    pub fn matmul(&self, other: &CscMatrix) -> CscMatrix {
+        assert_eq!(self.ncols, other.nrows, "matmul: inner dimensions differ");
+        let mut col_ptr = Vec::with_capacity(other.ncols + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::new();
+        let mut values = Vec::new();
+        let mut acc = vec![0.0; self.nrows];
+        let mut mark = vec![usize::MAX; self.nrows];
+        let mut rows: Vec<usize> = Vec::new();
+        for j in 0..other.ncols {
+            rows.clear();
+            for p in other.col_ptr[j]..other.col_ptr[j + 1] {
+                let (k, bv) = (other.row_idx[p], other.values[p]);
+                for q in self.col_ptr[k]..self.col_ptr[k + 1] {
+                    let i = self.row_idx[q];
+                    if mark[i] != j {
+                        mark[i] = j;
+                        acc[i] = 0.0;
+                        rows.push(i);
+                    }
+                    acc[i] += self.values[q] * bv;
+                }
+            }
+            rows.sort_unstable();
+            for &i in &rows {
+                row_idx.push(i);
+                values.push(acc[i]);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        CscMatrix { nrows: self.nrows, ncols: other.ncols, col_ptr, row_idx, values }
+    }
+
     /// faer view.
     pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
         let sym = SymbolicSparseColMatRef::new_checked(self.nrows, self.ncols, &self.col_ptr, None, &self.row_idx);

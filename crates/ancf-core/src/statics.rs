@@ -10,6 +10,7 @@
 
 use crate::error::{AncfError, Result};
 use crate::model::Model;
+use crate::reduce::Reduction;
 use crate::sparse::SparseLu;
 use std::time::Instant;
 
@@ -188,6 +189,103 @@ impl Model {
             residual_scale: last.1,
             wall_time: t0.elapsed().as_secs_f64(),
             n_free: free.len(),
+        })
+    }
+
+    /// Solve a static problem in the reduced coordinates of linear constraints:
+    /// `B^T (Q_int(B q + e_p) - lambda Q_ext) = 0`, with the tangent `B^T K B` (pattern fixed, so
+    /// the symbolic LU is done once). Supports are expressed as constraints (the problem's
+    /// `fixed_dofs` must be empty).
+    pub fn solve_static_reduced(&self, p: &StaticProblem, red: &Reduction, o: &StaticOptions) -> Result<StaticSolution> {
+        let t0 = Instant::now();
+        if !p.fixed_dofs.is_empty() {
+            return Err(AncfError::input("solve_static_reduced: give supports as constraints, not fixed_dofs"));
+        }
+        if red.n_full != self.n_dofs() {
+            return Err(AncfError::input(format!(
+                "the reduction is for {} coordinates, the model has {}",
+                red.n_full,
+                self.n_dofs()
+            )));
+        }
+        if o.load_steps == 0 {
+            return Err(AncfError::input("load_steps must be at least 1"));
+        }
+        if red.n_reduced == 0 {
+            return Err(AncfError::input("the constraints leave no free coordinate"));
+        }
+        let f_ext = self.external_forces(p)?;
+        let fq_ext = red.reduce_vector(&f_ext);
+        let e0 = match &o.initial {
+            Some(e0) => {
+                self.mesh().check_state("initial", e0)?;
+                e0.clone()
+            }
+            None => self.mesh().reference_state().to_vec(),
+        };
+        let mut q = red.project(&e0);
+        let mut e = red.expand(&q, 0.0)?;
+        let mut k = self.pattern();
+        let mut lu: Option<SparseLu> = None;
+        let mut total = 0;
+        let mut per_step = Vec::with_capacity(o.load_steps);
+        let mut last = (0.0, 0.0);
+        for step in 1..=o.load_steps {
+            let lam = step as f64 / o.load_steps as f64;
+            let fe_norm = lam * norm(&fq_ext);
+            let mut it = 0;
+            let mut du_norm = f64::INFINITY;
+            loop {
+                let fint = self.internal_forces(&e)?;
+                let fq = red.reduce_vector(&fint);
+                let r: Vec<f64> = fq.iter().zip(&fq_ext).map(|(a, b)| a - lam * b).collect();
+                let rn = norm(&r);
+                let scale = fe_norm.max(norm(&fint)).max(f64::MIN_POSITIVE);
+                last = (rn, scale);
+                if !rn.is_finite() {
+                    return Err(AncfError::Convergence(format!(
+                        "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
+                        o.load_steps
+                    )));
+                }
+                if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(&e) {
+                    break;
+                }
+                if it >= o.max_iterations {
+                    return Err(AncfError::Convergence(format!(
+                        "Newton did not converge at load step {step}/{} after {it} iterations: \
+                         residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
+                        o.load_steps, o.rtol
+                    )));
+                }
+                k.values.fill(0.0);
+                self.add_tangent(&e, None, 1.0, &mut k)?;
+                let kq = red.reduce_matrix(&k);
+                if lu.is_none() {
+                    lu = Some(SparseLu::new(&kq)?);
+                }
+                let solver = lu.as_mut().expect("set above");
+                solver.factorize(&kq)?;
+                let mut dq: Vec<f64> = r.iter().map(|x| -x).collect();
+                solver.solve_in_place(&mut dq)?;
+                du_norm = norm(&dq);
+                for (a, b) in q.iter_mut().zip(&dq) {
+                    *a += b;
+                }
+                e = red.expand(&q, 0.0)?;
+                it += 1;
+                total += 1;
+            }
+            per_step.push(it);
+        }
+        Ok(StaticSolution {
+            e,
+            iterations: total,
+            iterations_per_step: per_step,
+            residual: last.0,
+            residual_scale: last.1,
+            wall_time: t0.elapsed().as_secs_f64(),
+            n_free: red.n_reduced,
         })
     }
 }

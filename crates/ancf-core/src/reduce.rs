@@ -1,0 +1,235 @@
+//! Elimination of linear constraints in preprocessing: `e = B q + e_p(t)` (DESIGN §4).
+//!
+//! A sparse reduced-row-echelon elimination of `C`, row by row in the given order, with threshold
+//! pivoting (|pivot| >= 0.5 of the row's largest entry) and, among the admissible columns, the one
+//! that occurs in the fewest pivot rows so far (Markowitz-like): that choice keeps the pivot rows,
+//! and so B, sparse when the constraints are local. The rank is revealed row by row: a row that
+//! eliminates to below `tol` times its original norm is dependent; it is *redundant* (reported and
+//! dropped) if its right-hand side eliminates to zero too, and *inconsistent* (an error naming it
+//! and the rows it depends on) otherwise. (faer has no rank-revealing sparse factorization;
+//! the tests check the rank against a dense SVD.)
+//!
+//! Each pivot row reads `e_p + sum_free c_k e_k = d_p(t)`, with `d_p` a combination of the
+//! original right-hand sides, so `e_p = d_p(t) - sum c_k q_k`: B has the identity on independent
+//! coordinates and `-c` on dependent ones, `e_p(t)` has `d_p(t)` on dependent coordinates.
+
+use crate::constraint::ConstraintRow;
+use crate::error::{AncfError, Result};
+use crate::sparse::CscMatrix;
+use std::collections::{BTreeMap, HashMap};
+
+/// A pivot row: coefficient 1 at `col`, free entries elsewhere, rhs as a combination of rows.
+#[derive(Debug, Clone)]
+struct Pivot {
+    col: usize,
+    free: BTreeMap<usize, f64>,
+    rhs: BTreeMap<usize, f64>,
+}
+
+/// The reduced coordinates of a constrained model.
+#[derive(Debug, Clone)]
+pub struct Reduction {
+    pub n_full: usize,
+    pub n_reduced: usize,
+    pub rank: usize,
+    /// `n_full x n_reduced`
+    pub b: CscMatrix,
+    /// Full index of each reduced coordinate.
+    pub independent: Vec<usize>,
+    /// Names of the dropped (redundant) rows.
+    pub redundant: Vec<String>,
+    /// Indices of the dropped rows.
+    pub redundant_rows: Vec<usize>,
+    dependent: Vec<(usize, BTreeMap<usize, f64>)>,
+    rows: Vec<ConstraintRow>,
+}
+
+fn rhs_at(rows: &[ConstraintRow], comb: &BTreeMap<usize, f64>, t: f64, k: usize) -> f64 {
+    comb.iter().map(|(&r, &c)| c * rows[r].d(t)[k]).sum()
+}
+
+impl Reduction {
+    /// Eliminate `rows` on `n_full` coordinates; `tol` is the relative rank tolerance.
+    pub fn new(n_full: usize, rows: &[ConstraintRow], tol: f64) -> Result<Self> {
+        let mut pivots: Vec<Pivot> = Vec::new();
+        let mut pivot_of: HashMap<usize, usize> = HashMap::new();
+        let mut occurs: HashMap<usize, Vec<usize>> = HashMap::new(); // free col -> pivot rows
+        let mut redundant = Vec::new();
+        let mut redundant_rows = Vec::new();
+        for (ri, row) in rows.iter().enumerate() {
+            for &(c, v) in &row.entries {
+                if c >= n_full || !v.is_finite() {
+                    return Err(AncfError::input(format!("constraint '{}' has a bad entry ({c}, {v})", row.name)));
+                }
+            }
+            let mut r: BTreeMap<usize, f64> = BTreeMap::new();
+            for &(c, v) in &row.entries {
+                *r.entry(c).or_default() += v;
+            }
+            let norm0 = r.values().map(|v| v * v).sum::<f64>().sqrt();
+            let mut rhs: BTreeMap<usize, f64> = BTreeMap::from([(ri, 1.0)]);
+            // eliminate existing pivot columns (pivot rows hold no other pivot column)
+            let hits: Vec<(usize, f64)> = r.iter().filter_map(|(&c, &v)| pivot_of.get(&c).map(|&p| (p, v))).collect();
+            for (p, v) in hits {
+                let pv = &pivots[p];
+                r.remove(&pv.col);
+                for (&c, &w) in &pv.free {
+                    *r.entry(c).or_default() -= v * w;
+                }
+                for (&k, &w) in &pv.rhs {
+                    *rhs.entry(k).or_default() -= v * w;
+                }
+            }
+            let max = r.values().fold(0.0f64, |m, v| m.max(v.abs()));
+            r.retain(|_, v| v.abs() > 1e-14 * max.max(norm0));
+            if norm0 == 0.0 || max <= tol * norm0 {
+                // dependent: redundant if the rhs also vanishes (checked at several times)
+                let scale = rhs.iter().map(|(&k, &c)| c.abs() * rows[k].d(0.0)[0].abs().max(1.0)).sum::<f64>();
+                let consistent = [0.0, 0.37, 1.3, 2.9].iter().all(|&t| rhs_at(rows, &rhs, t, 0).abs() <= 1e3 * tol * scale);
+                if consistent {
+                    redundant.push(row.name.clone());
+                    redundant_rows.push(ri);
+                    continue;
+                }
+                let others: Vec<String> = rhs
+                    .iter()
+                    .filter(|(&k, c)| k != ri && c.abs() > tol)
+                    .map(|(&k, _)| format!("'{}'", rows[k].name))
+                    .collect();
+                return Err(AncfError::input(format!(
+                    "inconsistent constraints: '{}' contradicts {} (no state satisfies them all)",
+                    row.name,
+                    if others.is_empty() { "itself".to_string() } else { others.join(", ") }
+                )));
+            }
+            // threshold + fewest-occurrence pivot choice (ties: lowest column)
+            let (&col, &pv) = r
+                .iter()
+                .filter(|(_, v)| v.abs() >= 0.5 * max)
+                .min_by_key(|(c, _)| (occurs.get(c).map_or(0, |l| l.len()), **c))
+                .expect("non-empty row");
+            r.remove(&col);
+            for v in r.values_mut() {
+                *v /= pv;
+            }
+            for v in rhs.values_mut() {
+                *v /= pv;
+            }
+            let new_id = pivots.len();
+            // eliminate the new pivot column from the pivot rows that hold it
+            if let Some(list) = occurs.remove(&col) {
+                for p in list {
+                    let Some(w) = pivots[p].free.remove(&col) else { continue };
+                    for (&c, &v) in &r {
+                        let e = pivots[p].free.entry(c).or_default();
+                        *e -= w * v;
+                        occurs.entry(c).or_default().push(p);
+                    }
+                    for (&k, &v) in &rhs {
+                        *pivots[p].rhs.entry(k).or_default() -= w * v;
+                    }
+                    pivots[p].free.retain(|_, v| *v != 0.0);
+                }
+            }
+            for &c in r.keys() {
+                occurs.entry(c).or_default().push(new_id);
+            }
+            pivot_of.insert(col, new_id);
+            pivots.push(Pivot { col, free: r, rhs });
+        }
+        for l in occurs.values_mut() {
+            l.sort_unstable();
+            l.dedup();
+        }
+        let rank = pivots.len();
+        let mut is_dep = vec![false; n_full];
+        for p in &pivots {
+            is_dep[p.col] = true;
+        }
+        let independent: Vec<usize> = (0..n_full).filter(|&c| !is_dep[c]).collect();
+        let mut qi = vec![usize::MAX; n_full];
+        for (k, &c) in independent.iter().enumerate() {
+            qi[c] = k;
+        }
+        // B column by column: independent coordinate k -> 1 at its row, -c at dependent rows.
+        let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); independent.len()];
+        for (k, &c) in independent.iter().enumerate() {
+            cols[k].push((c, 1.0));
+        }
+        for p in &pivots {
+            for (&c, &v) in &p.free {
+                cols[qi[c]].push((p.col, -v));
+            }
+        }
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        let mut values = Vec::new();
+        for mut col in cols {
+            col.sort_by_key(|&(r, _)| r);
+            for (r, v) in col {
+                row_idx.push(r);
+                values.push(v);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let b = CscMatrix { nrows: n_full, ncols: independent.len(), col_ptr, row_idx, values };
+        Ok(Self {
+            n_full,
+            n_reduced: independent.len(),
+            rank,
+            b,
+            independent,
+            redundant,
+            redundant_rows,
+            dependent: pivots.into_iter().map(|p| (p.col, p.rhs)).collect(),
+            rows: rows.to_vec(),
+        })
+    }
+
+    /// The rheonomic part `e_p(t)` (k = 0), its velocity (1) or acceleration (2).
+    pub fn e_p(&self, t: f64, k: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.n_full];
+        for (col, comb) in &self.dependent {
+            out[*col] = rhs_at(&self.rows, comb, t, k);
+        }
+        out
+    }
+
+    /// `e = B q + e_p(t)`.
+    pub fn expand(&self, q: &[f64], t: f64) -> Result<Vec<f64>> {
+        if q.len() != self.n_reduced {
+            return Err(AncfError::input(format!("q has {} entries, the reduced model has {}", q.len(), self.n_reduced)));
+        }
+        let mut e = self.b.mul_vec(q);
+        for (a, b) in e.iter_mut().zip(self.e_p(t, 0)) {
+            *a += b;
+        }
+        Ok(e)
+    }
+
+    /// The reduced coordinates of a full state (its independent coordinates).
+    pub fn project(&self, e: &[f64]) -> Vec<f64> {
+        self.independent.iter().map(|&c| e[c]).collect()
+    }
+
+    /// `B^T f`.
+    pub fn reduce_vector(&self, f: &[f64]) -> Vec<f64> {
+        (0..self.n_reduced)
+            .map(|k| (self.b.col_ptr[k]..self.b.col_ptr[k + 1]).map(|p| self.b.values[p] * f[self.b.row_idx[p]]).sum())
+            .collect()
+    }
+
+    /// `B^T K B` (pattern and values; the pattern depends only on those of K and B).
+    pub fn reduce_matrix(&self, k: &CscMatrix) -> CscMatrix {
+        let kb = k.matmul(&self.b);
+        self.b.transpose().matmul(&kb)
+    }
+
+    /// Largest constraint violation `|C e - d(t)|` over the kept rows.
+    pub fn violation(&self, e: &[f64], t: f64) -> f64 {
+        self.rows
+            .iter()
+            .map(|r| (r.entries.iter().map(|&(c, v)| v * e[c]).sum::<f64>() - r.d(t)[0]).abs())
+            .fold(0.0, f64::max)
+    }
+}
