@@ -33,6 +33,9 @@ from .errors import (
 __all__ = [
     "Mesh",
     "Model",
+    "Constraints",
+    "Reduction",
+    "TimeFunction",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "AncfError",
@@ -53,6 +56,15 @@ Mesh = _ancf.Mesh
 SaintVenantKirchhoff = _ancf.SaintVenantKirchhoff
 #: Compressible Neo-Hookean solid ``(young_modulus, poisson_ratio, density)``.
 NeoHookean = _ancf.NeoHookean
+#: Builder of linear constraints ``C e = d(t)`` on a mesh: position, gradient and curvature
+#: continuity (per scalar component, at nodes or any reference points), fixed coordinates,
+#: slip planes, raw rows; ``reduce()`` eliminates them: ``e = B q + e_p(t)``.
+Constraints = _ancf.Constraints
+#: Result of ``Constraints.reduce()``: ``n_full``, ``n_reduced``, ``rank``, ``B`` (scipy.sparse),
+#: ``redundant`` (names of dropped rows), ``expand(q, t=0.0)``, ``project(e)``, ``e_p(t)``.
+Reduction = _ancf.Reduction
+#: Scalar function of time (constant, harmonic, polynomial, table) for constraint offsets.
+TimeFunction = _ancf.TimeFunction
 
 
 def _csc(parts) -> sp.csc_matrix:
@@ -122,6 +134,7 @@ class Model:
         fixed_dofs=None,
         max_iterations: int = 25,
         tol: float = 1e-10,
+        constraints=None,
         return_info: bool = False,
     ):
         """Static equilibrium by Newton with load stepping.
@@ -138,6 +151,9 @@ class Model:
             Any further generalized force vector (e.g. from ``traction_forces``).
         fixed_dofs : sequence of int, optional
             Further single coordinates held at their reference values.
+        constraints : Constraints, optional
+            Linear constraints; the supports join them in one elimination and Newton runs in the
+            reduced coordinates q (info then holds n_reduced, rank, redundant).
         return_info : bool
             Also return a dict (iterations, residual, wall_time, ...).
 
@@ -159,6 +175,7 @@ class Model:
             None if fixed_dofs is None else [int(d) for d in fixed_dofs],
             int(max_iterations),
             float(tol),
+            constraints,
         )
         return (e, info) if return_info else e
 

@@ -11,9 +11,14 @@ __version__: str
 class Mesh:
     @staticmethod
     def box(
-        size: ArrayLike, cells: tuple[int, int, int], element: str = "brick", origin: ArrayLike | None = None
+        size: ArrayLike,
+        cells: tuple[int, int, int],
+        element: str = "brick",
+        origin: ArrayLike | None = None,
+        tets_per_cell: int = 5,
     ) -> Mesh:
-        """Box [origin, origin + size] split into cells (nx, ny, nz). element: "brick"."""
+        """Box [origin, origin + size] split into cells (nx, ny, nz).
+        element: "brick", "ancf_tet", "ancf_tet_qp" or "tet4" (5 or 6 tetrahedra per cell)."""
     @staticmethod
     def from_arrays(kind: str, nodes: ArrayLike, elements: ArrayLike, reference_state: ArrayLike | None = None) -> Mesh:
         """nodes (n_nodes, 3), elements (n_elements, nodes_per_element), reference_state (n_dofs,)."""
@@ -44,6 +49,17 @@ class Mesh:
         coordinates xi (3,) in [0, 1]^3 of state e (n_dofs,)."""
     def locate(self, point: ArrayLike) -> tuple[int, npt.NDArray[np.float64]]:
         """Element and local coordinates xi (3,) of a reference point (3,)."""
+    def curvature(self, element: int, xi: ArrayLike, e: ArrayLike) -> npt.NDArray[np.float64]:
+        """(3, 3, 3) with [i, j, :] = r_XiXj at xi of element, state e (n_dofs,)."""
+    def interface_jump(self, element_a: int, element_b: int, point: ArrayLike, e: ArrayLike) -> npt.NDArray[np.float64]:
+        """F_a - F_b (3, 3) at the reference point (3,)."""
+    def max_interface_jump(self, element_a: int, element_b: int, e: ArrayLike, n: int = 20) -> npt.NDArray[np.float64]:
+        """Entrywise max |F_a - F_b| (3, 3) over a grid of the common face."""
+    def with_mapped_reference(self, func: Any) -> Mesh:
+        """func(nodes (n, 3)) -> (x (n, 3), J (n, 3, 3)): a curved stress-free reference."""
+    @staticmethod
+    def from_file(path: Any, tet_element: str = "ancf_tet") -> Mesh:
+        """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element."""
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 
@@ -85,4 +101,75 @@ class Model:
         fixed_dofs: Sequence[int] | None = None,
         max_iterations: int = 25,
         tol: float = 1e-10,
+        constraints: Constraints | None = None,
     ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]: ...
+
+class TimeFunction:
+    @staticmethod
+    def constant(value: float) -> TimeFunction: ...
+    @staticmethod
+    def harmonic(amplitude: float, omega: float, phase: float = 0.0, offset: float = 0.0) -> TimeFunction: ...
+    @staticmethod
+    def polynomial(coefficients: Sequence[float]) -> TimeFunction: ...
+    @staticmethod
+    def table(t: Sequence[float], v: Sequence[float]) -> TimeFunction: ...
+    def __call__(self, t: float) -> tuple[float, float, float]: ...
+
+class Reduction:
+    n_full: int
+    n_reduced: int
+    rank: int
+    redundant: list[str]
+    redundant_rows: list[int]
+    independent: list[int]
+    B: Any
+    """scipy.sparse (n_full, n_reduced)"""
+    def expand(self, q: ArrayLike, t: float = 0.0) -> npt.NDArray[np.float64]:
+        """e = B q + e_p(t), (n_full,)."""
+    def project(self, e: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def e_p(self, t: float = 0.0, derivative: int = 0) -> npt.NDArray[np.float64]: ...
+    def violation(self, e: ArrayLike, t: float = 0.0) -> float: ...
+
+class Constraints:
+    def __init__(self, mesh: Mesh) -> None: ...
+    n_rows: int
+    names: list[str]
+    def curvature_continuity(
+        self,
+        element_a: int,
+        element_b: int,
+        node: int | None = None,
+        point: ArrayLike | None = None,
+        components: Sequence[tuple[int, int]] = ((1, 2), (1, 3)),
+        axes: Sequence[int] | None = None,
+        point_b: ArrayLike | None = None,
+    ) -> int:
+        """r_XiXj (pairs 1-based) of element_a equal to element_b's at a node or reference point;
+        axes selects spatial components (default all three); point_b another point (same element allowed)."""
+    def gradient_continuity(
+        self,
+        element_a: int,
+        element_b: int,
+        node: int | None = None,
+        point: ArrayLike | None = None,
+        gradients: Sequence[int] | None = None,
+        direction: ArrayLike | None = None,
+        axes: Sequence[int] | None = None,
+        point_b: ArrayLike | None = None,
+    ) -> int: ...
+    def position_continuity(
+        self,
+        element_a: int,
+        element_b: int,
+        node: int | None = None,
+        point: ArrayLike | None = None,
+        axes: Sequence[int] | None = None,
+        point_b: ArrayLike | None = None,
+    ) -> int: ...
+    def fix_node(self, node: int, position: bool = True, gradients: bool = True) -> None: ...
+    def fix_dofs(self, dofs: Sequence[int], values: Sequence[float] | None = None) -> None: ...
+    def slip_plane(self, nodes: Sequence[int], normal: ArrayLike, offset: float | TimeFunction | None = None) -> None: ...
+    def linear(self, C: Any, d: ArrayLike) -> None:
+        """Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,)."""
+    def curvature_continuity_on_interfaces(self) -> int: ...
+    def reduce(self) -> Reduction: ...

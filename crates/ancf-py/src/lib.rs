@@ -8,7 +8,13 @@ mod error;
 
 use ancf_core::loads::{nodes_on_plane, traction_forces};
 use ancf_core::quadrature::rule_for;
-use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use ancf_core::curvature::curvature;
+use ancf_core::interface::{interface_jump, max_interface_jump};
+use ancf_core::{
+    At, Constraints, ElementKind, Material, Mesh, Model, NeoHookean, Quantity, Reduction, SaintVenantKirchhoff,
+    StaticOptions, StaticProblem, TimeFunction,
+};
+use std::sync::Mutex;
 use convert::*;
 use error::{input_error, IntoPy};
 use numpy::{PyArray1, PyArray2};
@@ -223,6 +229,52 @@ impl PyMesh {
         let (e, xi) = self.inner.locate(x).py(py)?;
         Ok((e, to_array1(py, xi.to_vec())))
     }
+    /// Curvature vectors (3, 3, 3): `[i, j, :] = r_XiXj` at xi of element.
+    fn curvature<'py>(
+        &self,
+        py: Python<'py>,
+        element: i64,
+        xi: &Bound<'py, PyAny>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<f64>>> {
+        let el = element_index(py, element, self.inner.n_elements())?;
+        let xi = vec3(py, xi, "xi")?;
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let c = curvature(&self.inner, el, xi, &e).py(py)?;
+        let v: Vec<f64> = (0..3).flat_map(|i| (0..3).flat_map(move |j| (0..3).map(move |k| c[i][j][k]))).collect();
+        Ok(numpy::IntoPyArray::into_pyarray(numpy::ndarray::Array3::from_shape_vec((3, 3, 3), v).expect("27"), py))
+    }
+    /// `F_a - F_b` (3, 3) at the reference point X on the common face of two elements.
+    fn interface_jump<'py>(
+        &self,
+        py: Python<'py>,
+        element_a: i64,
+        element_b: i64,
+        point: &Bound<'py, PyAny>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (a, b) = (element_index(py, element_a, self.inner.n_elements())?, element_index(py, element_b, self.inner.n_elements())?);
+        let x = vec3(py, point, "point")?;
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let d = interface_jump(&self.inner, a, b, x, &e).py(py)?;
+        Ok(to_array2(py, (0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])).collect(), 3, 3))
+    }
+    /// Entrywise max of |F_a - F_b| (3, 3) over an n x n grid (triangles: n per edge) of the
+    /// common face; column j is the jump of r_Xj.
+    #[pyo3(signature = (element_a, element_b, e, n = 20))]
+    fn max_interface_jump<'py>(
+        &self,
+        py: Python<'py>,
+        element_a: i64,
+        element_b: i64,
+        e: &Bound<'py, PyAny>,
+        n: usize,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (a, b) = (element_index(py, element_a, self.inner.n_elements())?, element_index(py, element_b, self.inner.n_elements())?);
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        let d = max_interface_jump(&self.inner, a, b, &e, n).py(py)?;
+        Ok(to_array2(py, (0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])).collect(), 3, 3))
+    }
     fn nodes_on_plane<'py>(&self, py: Python<'py>, axis: usize, value: f64) -> PyResult<Vec<usize>> {
         nodes_on_plane(&self.inner, axis, value).py(py)
     }
@@ -383,7 +435,7 @@ impl PyModel {
         let f = traction_forces(self.inner.mesh(), axis, value, &|_| t).py(py)?;
         Ok(to_array1(py, f))
     }
-    #[pyo3(signature = (clamped_nodes, nodal_forces = None, gravity = None, load_steps = 1, forces = None, fixed_dofs = None, max_iterations = 25, tol = 1e-10))]
+    #[pyo3(signature = (clamped_nodes, nodal_forces = None, gravity = None, load_steps = 1, forces = None, fixed_dofs = None, max_iterations = 25, tol = 1e-10, constraints = None))]
     #[allow(clippy::too_many_arguments)]
     fn solve_static<'py>(
         &self,
@@ -396,6 +448,7 @@ impl PyModel {
         fixed_dofs: Option<Vec<i64>>,
         max_iterations: usize,
         tol: f64,
+        constraints: Option<&Bound<'py, PyConstraints>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let n_nodes = self.inner.mesh().n_nodes();
         let n = self.inner.n_dofs();
@@ -435,8 +488,27 @@ impl PyModel {
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
         let opts = StaticOptions { load_steps: load_steps as usize, max_iterations, rtol: tol, initial: None };
-        let sol = py.detach(|| self.inner.solve_static(&problem, &opts)).py(py)?;
         let info = PyDict::new(py);
+        let sol = match constraints {
+            None => py.detach(|| self.inner.solve_static(&problem, &opts)).py(py)?,
+            Some(c) => {
+                let c = c.get();
+                if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && c.mesh.n_dofs() != n {
+                    return Err(input_error(py, "the constraints belong to another mesh".into()));
+                }
+                // supports become rows of the same elimination
+                let mut all = c.inner.lock().unwrap_or_else(|p| p.into_inner()).clone();
+                let eo = self.inner.mesh().reference_state().to_vec();
+                let vals: Vec<f64> = problem.fixed_dofs.iter().map(|&d| eo[d]).collect();
+                all.fix_dofs(&problem.fixed_dofs, &vals).py(py)?;
+                let red = all.reduce().py(py)?;
+                info.set_item("n_reduced", red.n_reduced)?;
+                info.set_item("rank", red.rank)?;
+                info.set_item("redundant", red.redundant.len())?;
+                let p2 = StaticProblem { fixed_dofs: Vec::new(), ..problem };
+                py.detach(|| self.inner.solve_static_reduced(&p2, &red, &opts)).py(py)?
+            }
+        };
         info.set_item("iterations", sol.iterations)?;
         info.set_item("iterations_per_step", sol.iterations_per_step.clone())?;
         info.set_item("residual", sol.residual)?;
@@ -447,12 +519,364 @@ impl PyModel {
     }
 }
 
+/// A scalar function of time for constraint right-hand sides.
+#[pyclass(name = "TimeFunction", module = "ancf._ancf", frozen)]
+pub struct PyTimeFunction {
+    inner: TimeFunction,
+}
+
+#[pymethods]
+impl PyTimeFunction {
+    #[staticmethod]
+    fn constant(value: f64) -> Self {
+        Self { inner: TimeFunction::Constant(value) }
+    }
+    /// `offset + amplitude sin(omega t + phase)`
+    #[staticmethod]
+    #[pyo3(signature = (amplitude, omega, phase = 0.0, offset = 0.0))]
+    fn harmonic(amplitude: f64, omega: f64, phase: f64, offset: f64) -> Self {
+        Self { inner: TimeFunction::Harmonic { offset, amplitude, omega, phase } }
+    }
+    /// `sum_k c[k] t^k`
+    #[staticmethod]
+    fn polynomial(coefficients: Vec<f64>) -> Self {
+        Self { inner: TimeFunction::Polynomial(coefficients) }
+    }
+    /// Piecewise linear through (t, v).
+    #[staticmethod]
+    fn table(py: Python<'_>, t: Vec<f64>, v: Vec<f64>) -> PyResult<Self> {
+        let f = TimeFunction::Table { t, v };
+        f.validate().py(py)?;
+        Ok(Self { inner: f })
+    }
+    /// (value, first derivative, second derivative) at t.
+    fn __call__(&self, t: f64) -> (f64, f64, f64) {
+        let v = self.inner.eval(t);
+        (v[0], v[1], v[2])
+    }
+}
+
+fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) -> PyResult<At> {
+    match (node, point) {
+        (Some(n), None) => {
+            if n < 0 {
+                return Err(input_error(py, format!("node {n} does not exist")));
+            }
+            Ok(At::Node(n as usize))
+        }
+        (None, Some(p)) => Ok(At::Point(vec3(py, p, "point")?)),
+        _ => Err(input_error(py, "give exactly one of node= or point=".into())),
+    }
+}
+
+fn axes_from(py: Python<'_>, axes: Option<Vec<i64>>) -> PyResult<Vec<usize>> {
+    match axes {
+        None => Ok(vec![0, 1, 2]),
+        Some(a) => a
+            .into_iter()
+            .map(|v| {
+                if (0..3).contains(&v) {
+                    Ok(v as usize)
+                } else {
+                    Err(input_error(py, format!("axes must be 0, 1 or 2, got {v}")))
+                }
+            })
+            .collect(),
+    }
+}
+
+/// A builder of linear constraints `C e = d(t)` on a mesh. See `ancf.Constraints`.
+#[pyclass(name = "Constraints", module = "ancf._ancf", frozen)]
+pub struct PyConstraints {
+    inner: Mutex<Constraints>,
+    mesh: Arc<Mesh>,
+}
+
+impl PyConstraints {
+    fn with<T>(&self, py: Python<'_>, f: impl FnOnce(&mut Constraints) -> ancf_core::Result<T>) -> PyResult<T> {
+        let mut g = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        f(&mut g).py(py)
+    }
+    fn elements(&self, py: Python<'_>, a: i64, b: i64) -> PyResult<(usize, usize)> {
+        let n = self.mesh.n_elements();
+        Ok((element_index(py, a, n)?, element_index(py, b, n)?))
+    }
+}
+
+#[pymethods]
+impl PyConstraints {
+    #[new]
+    fn new(mesh: &Bound<'_, PyMesh>) -> Self {
+        let m = mesh.get().inner.clone();
+        Self { inner: Mutex::new(Constraints::new(m.clone())), mesh: m }
+    }
+    #[getter]
+    fn n_rows(&self) -> usize {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).len()
+    }
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).rows().iter().map(|r| r.name.clone()).collect()
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn curvature_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        components: Vec<(usize, usize)>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, b) = self.elements(py, element_a, element_b)?;
+        let at = at_from(py, node, point)?;
+        let at_b = match point_b {
+            Some(p) => At::Point(vec3(py, p, "point_b")?),
+            None => at,
+        };
+        let axes = axes_from(py, axes)?;
+        for &(i, j) in &components {
+            if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
+                return Err(input_error(py, format!("curvature component ({i}, {j}) must use indices 1..3")));
+            }
+        }
+        self.with(py, |c| {
+            let mut n = 0;
+            for &(i, j) in &components {
+                let q = Quantity::Curvature(nalgebra::Vector3::ith(i - 1, 1.0), nalgebra::Vector3::ith(j - 1, 1.0));
+                n += c.equate(q, a, at, b, at_b, &axes)?;
+            }
+            Ok(n)
+        })
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, gradients = None, direction = None, axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn gradient_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        gradients: Option<Vec<usize>>,
+        direction: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, b) = self.elements(py, element_a, element_b)?;
+        let at = at_from(py, node, point)?;
+        let at_b = match point_b {
+            Some(p) => At::Point(vec3(py, p, "point_b")?),
+            None => at,
+        };
+        let axes = axes_from(py, axes)?;
+        let dirs: Vec<nalgebra::Vector3<f64>> = match (gradients, direction) {
+            (Some(g), None) => g
+                .into_iter()
+                .map(|j| {
+                    if (1..=3).contains(&j) {
+                        Ok(nalgebra::Vector3::ith(j - 1, 1.0))
+                    } else {
+                        Err(input_error(py, format!("gradient index {j} must be 1, 2 or 3")))
+                    }
+                })
+                .collect::<PyResult<_>>()?,
+            (None, Some(d)) => vec![nalgebra::Vector3::from(vec3(py, d, "direction")?)],
+            (None, None) => (0..3).map(|j| nalgebra::Vector3::ith(j, 1.0)).collect(),
+            _ => return Err(input_error(py, "give gradients= or direction=, not both".into())),
+        };
+        self.with(py, |c| {
+            let mut n = 0;
+            for d in dirs {
+                n += c.equate(Quantity::Gradient(d), a, at, b, at_b, &axes)?;
+            }
+            Ok(n)
+        })
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn position_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, b) = self.elements(py, element_a, element_b)?;
+        let at = at_from(py, node, point)?;
+        let at_b = match point_b {
+            Some(p) => At::Point(vec3(py, p, "point_b")?),
+            None => at,
+        };
+        let axes = axes_from(py, axes)?;
+        self.with(py, |c| c.equate(Quantity::Position, a, at, b, at_b, &axes))
+    }
+    /// Hold node coordinates at their reference values: position and/or gradients.
+    #[pyo3(signature = (node, position = true, gradients = true))]
+    fn fix_node(&self, py: Python<'_>, node: i64, position: bool, gradients: bool) -> PyResult<()> {
+        if node < 0 {
+            return Err(input_error(py, format!("node {node} does not exist")));
+        }
+        let mut slots = Vec::new();
+        if position {
+            slots.push(0);
+        }
+        if gradients && self.mesh.dofs_per_node() == 12 {
+            slots.extend([1, 2, 3]);
+        }
+        self.with(py, |c| c.fix_node(node as usize, &slots))
+    }
+    /// Hold single coordinates at given values (default: their reference values).
+    #[pyo3(signature = (dofs, values = None))]
+    fn fix_dofs(&self, py: Python<'_>, dofs: Vec<usize>, values: Option<Vec<f64>>) -> PyResult<()> {
+        let n = self.mesh.n_dofs();
+        if let Some(&d) = dofs.iter().find(|&&d| d >= n) {
+            return Err(input_error(py, format!("DOF {d} does not exist (the mesh has {n} DOF)")));
+        }
+        let v = values.unwrap_or_else(|| dofs.iter().map(|&d| self.mesh.reference_state()[d]).collect());
+        self.with(py, |c| c.fix_dofs(&dofs, &v))
+    }
+    /// Nodes slide on the plane n . r = offset(t) (offset a number or an ancf.TimeFunction).
+    #[pyo3(signature = (nodes, normal, offset = None))]
+    fn slip_plane(&self, py: Python<'_>, nodes: Vec<usize>, normal: &Bound<'_, PyAny>, offset: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let n = vec3(py, normal, "normal")?;
+        let f = match offset {
+            None => TimeFunction::Constant(0.0),
+            Some(o) => {
+                if let Ok(tf) = o.cast::<PyTimeFunction>() {
+                    tf.get().inner.clone()
+                } else {
+                    TimeFunction::Constant(o.extract::<f64>().map_err(|_| input_error(py, "offset must be a number or an ancf.TimeFunction".into()))?)
+                }
+            }
+        };
+        self.with(py, |c| c.slip_plane(&nodes, n, f))
+    }
+    /// Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,).
+    fn linear(&self, py: Python<'_>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.mesh.n_dofs();
+        let coo = py.import("scipy.sparse")?.call_method1("coo_matrix", (c,))?;
+        let shape: (usize, usize) = coo.getattr("shape")?.extract()?;
+        if shape.1 != n {
+            return Err(input_error(py, format!("C must have {n} columns (the mesh's DOF), got shape {shape:?}")));
+        }
+        let rows: Vec<i64> = coo.getattr("row")?.call_method0("tolist")?.extract()?;
+        let cols: Vec<i64> = coo.getattr("col")?.call_method0("tolist")?.extract()?;
+        let vals: Vec<f64> = coo.getattr("data")?.call_method0("tolist")?.extract()?;
+        let d = vector(py, d, "d", shape.0)?;
+        let mut out: Vec<(Vec<(usize, f64)>, f64)> = d.iter().map(|&v| (Vec::new(), v)).collect();
+        for ((r, c), v) in rows.into_iter().zip(cols).zip(vals) {
+            out[r as usize].0.push((c as usize, v));
+        }
+        self.with(py, |cs| cs.linear(out))
+    }
+    /// Curvature continuity on every shared face (see the docs); returns the rows added.
+    fn curvature_continuity_on_interfaces(&self, py: Python<'_>) -> PyResult<usize> {
+        self.with(py, |c| c.curvature_continuity_on_interfaces())
+    }
+    /// Eliminate: e = B q + e_p(t).
+    fn reduce(&self, py: Python<'_>) -> PyResult<PyReduction> {
+        let red = self.with(py, |c| c.reduce())?;
+        Ok(PyReduction { inner: Arc::new(red) })
+    }
+}
+
+/// `e = B q + e_p(t)`: the result of `Constraints.reduce()`.
+#[pyclass(name = "Reduction", module = "ancf._ancf", frozen)]
+pub struct PyReduction {
+    inner: Arc<Reduction>,
+}
+
+#[pymethods]
+impl PyReduction {
+    #[getter]
+    fn n_full(&self) -> usize {
+        self.inner.n_full
+    }
+    #[getter]
+    fn n_reduced(&self) -> usize {
+        self.inner.n_reduced
+    }
+    #[getter]
+    fn rank(&self) -> usize {
+        self.inner.rank
+    }
+    /// The dropped (redundant) constraints, by name.
+    #[getter]
+    fn redundant(&self) -> Vec<String> {
+        self.inner.redundant.clone()
+    }
+    #[getter]
+    fn redundant_rows(&self) -> Vec<usize> {
+        self.inner.redundant_rows.clone()
+    }
+    /// Full index of each reduced coordinate (n_reduced,).
+    #[getter]
+    fn independent(&self) -> Vec<usize> {
+        self.inner.independent.clone()
+    }
+    /// B, scipy.sparse (n_full, n_reduced).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn B<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let b = &self.inner.b;
+        let sp = py.import("scipy.sparse")?;
+        sp.call_method1(
+            "csc_matrix",
+            ((to_array1(py, b.values.clone()), b.row_idx.clone(), b.col_ptr.clone()), (b.nrows, b.ncols)),
+        )
+    }
+    /// e = B q + e_p(t), (n_full,).
+    #[pyo3(signature = (q, t = 0.0))]
+    fn expand<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = vector(py, q, "q", self.inner.n_reduced)?;
+        Ok(to_array1(py, self.inner.expand(&q, t).py(py)?))
+    }
+    /// The reduced coordinates (n_reduced,) of a full state.
+    fn project<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let e = vector(py, e, "e", self.inner.n_full)?;
+        Ok(to_array1(py, self.inner.project(&e)))
+    }
+    /// e_p(t) (derivative = 0), its velocity (1) or acceleration (2), (n_full,).
+    #[pyo3(signature = (t = 0.0, derivative = 0))]
+    fn e_p<'py>(&self, py: Python<'py>, t: f64, derivative: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if derivative > 2 {
+            return Err(input_error(py, "derivative must be 0, 1 or 2".into()));
+        }
+        Ok(to_array1(py, self.inner.e_p(t, derivative)))
+    }
+    /// max |C e - d(t)|.
+    #[pyo3(signature = (e, t = 0.0))]
+    fn violation(&self, py: Python<'_>, e: &Bound<'_, PyAny>, t: f64) -> PyResult<f64> {
+        let e = vector(py, e, "e", self.inner.n_full)?;
+        Ok(self.inner.violation(&e, t))
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Reduction(n_full={}, n_reduced={}, rank={}, redundant={})",
+            self.inner.n_full,
+            self.inner.n_reduced,
+            self.inner.rank,
+            self.inner.redundant.len()
+        )
+    }
+}
+
 #[pymodule]
 fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMesh>()?;
     m.add_class::<PySvk>()?;
     m.add_class::<PyNeoHookean>()?;
     m.add_class::<PyModel>()?;
+    m.add_class::<PyConstraints>()?;
+    m.add_class::<PyReduction>()?;
+    m.add_class::<PyTimeFunction>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
