@@ -61,7 +61,8 @@ fn bench_element(c: &mut Criterion) {
     use ancf_core::kernel::{element_forces, element_tangent, Workspace};
     fn one<const NF: usize>(c: &mut Criterion, kind: ElementKind, name: &str) {
         let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [1, 1, 1], kind, [0.0; 3]).unwrap();
-        let m = Model::new(Arc::new(mesh), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+        let svk = Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap());
+        let m = Model::new(Arc::new(mesh), svk.clone()).unwrap();
         let e = deformed(&m);
         let geo = m.geometry().of(0);
         let x = m.mesh().gather::<NF>(0, &e);
@@ -70,10 +71,10 @@ fn bench_element(c: &mut Criterion) {
         let mut planes = vec![0.0; 9 * NF * NF];
         let mut g = c.benchmark_group(format!("element_{name}"));
         g.bench_function("forces", |b| {
-            b.iter(|| element_forces::<NF>(geo, &x, None, m.material().as_ref(), &mut ws, &mut f))
+            b.iter(|| element_forces::<NF, _>(geo, &x, None, svk.as_ref(), &mut ws, &mut f))
         });
         g.bench_function("tangent", |b| {
-            b.iter(|| element_tangent::<NF>(geo, &x, None, m.material().as_ref(), &mut ws, &mut planes))
+            b.iter(|| element_tangent::<NF, _>(geo, &x, None, svk.as_ref(), &mut ws, &mut planes))
         });
         g.finish();
     }

@@ -17,6 +17,10 @@
 //! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
 //! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
 //!
+//! The kernels are generic over the material type: the model calls them with the concrete law
+//! (SVK, Neo-Hookean) so the stress evaluation is inlined into the vectorized function, and with
+//! `dyn Material` for any other law.
+//!
 //! Every sum runs in a fixed order, so results are bitwise reproducible whatever the thread count.
 
 use crate::geometry::ElementGeometry;
@@ -106,11 +110,11 @@ pub fn deformation_gradient<const NF: usize>(geo: &ElementGeometry, q: usize, x:
 }
 
 #[inline(always)]
-fn forces_body<const NF: usize>(
+fn forces_body<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &dyn Material,
+    mat: &M,
     ws: &mut Workspace,
     out: &mut [[f64; NF]; 3],
 ) {
@@ -143,11 +147,11 @@ fn forces_body<const NF: usize>(
 }
 
 #[inline(always)]
-fn tangent_body<const NF: usize, const W: usize>(
+fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &dyn Material,
+    mat: &M,
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
@@ -271,11 +275,11 @@ fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(geo: &Element
 /// Internal force of one element (`out[i][a]`), the gradient of its strain energy.
 /// `v` are the nodal velocities, for rate-dependent materials (`F_dot`); `None` means zero.
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
-pub fn element_forces<const NF: usize>(
+pub fn element_forces<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &dyn Material,
+    mat: &M,
     ws: &mut Workspace,
     out: &mut [[f64; NF]; 3],
 ) {
@@ -285,18 +289,18 @@ pub fn element_forces<const NF: usize>(
 /// Tangent stiffness of one element in plane layout: `planes[((3 i + k) * NF + a) * NF + b]` for
 /// `a <= b` (entries with b < a in the same block of 8 are filled too but not used).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
-pub fn element_tangent<const NF: usize>(
+pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &dyn Material,
+    mat: &M,
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
     if NF % 8 == 0 {
-        tangent_body::<NF, 8>(geo, x, v, mat, ws, planes)
+        tangent_body::<NF, 8, M>(geo, x, v, mat, ws, planes)
     } else {
-        tangent_body::<NF, 4>(geo, x, v, mat, ws, planes)
+        tangent_body::<NF, 4, M>(geo, x, v, mat, ws, planes)
     }
 }
 

@@ -39,6 +39,22 @@ macro_rules! with_nf {
     };
 }
 
+/// Run `$body` with `$m` bound to the concrete material (static dispatch of the kernels) when it
+/// is one of the built-in laws, else to the trait object.
+macro_rules! with_material {
+    ($mat:expr, $m:ident => $body:expr) => {{
+        let any = $mat.as_any();
+        if let Some($m) = any.downcast_ref::<crate::material::SaintVenantKirchhoff>() {
+            $body
+        } else if let Some($m) = any.downcast_ref::<crate::material::NeoHookean>() {
+            $body
+        } else {
+            let $m: &dyn Material = $mat;
+            $body
+        }
+    }};
+}
+
 /// A mesh and a material, with everything constant precomputed.
 #[derive(Debug)]
 pub struct Model {
@@ -167,16 +183,18 @@ impl Model {
         let v = if self.material.is_rate_dependent() { velocity } else { None };
         let mut out = vec![0.0; mesh.n_dofs()];
         with_nf!(nf, NF => {
-            let per: Vec<[[f64; NF]; 3]> = (0..mesh.n_elements())
-                .into_par_iter()
-                .map_init(Workspace::default, |ws, el| {
-                    let x = mesh.gather::<NF>(el, e);
-                    let vx = v.map(|v| mesh.gather::<NF>(el, v));
-                    let mut f = [[0.0; NF]; 3];
-                    element_forces::<NF>(self.geometry.of(el), &x, vx.as_ref(), self.material.as_ref(), ws, &mut f);
-                    f
-                })
-                .collect();
+            let per: Vec<[[f64; NF]; 3]> = with_material!(self.material.as_ref(), mat => {
+                (0..mesh.n_elements())
+                    .into_par_iter()
+                    .map_init(Workspace::default, |ws, el| {
+                        let x = mesh.gather::<NF>(el, e);
+                        let vx = v.map(|v| mesh.gather::<NF>(el, v));
+                        let mut f = [[0.0; NF]; 3];
+                        element_forces::<NF, _>(self.geometry.of(el), &x, vx.as_ref(), mat, ws, &mut f);
+                        f
+                    })
+                    .collect()
+            });
             for (el, f) in per.iter().enumerate() {
                 if f.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(non_finite(el));
@@ -220,15 +238,17 @@ impl Model {
             }
             for start in (0..n_el).step_by(batch) {
                 let end = (start + batch).min(n_el);
-                bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each_init(
-                    Workspace::default,
-                    |ws, (j, p)| {
-                        let e_idx = start + j;
-                        let x = mesh.gather::<NF>(e_idx, e);
-                        let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
-                        element_tangent::<NF>(self.geometry.of(e_idx), &x, vx.as_ref(), self.material.as_ref(), ws, p);
-                    },
-                );
+                with_material!(self.material.as_ref(), mat => {
+                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each_init(
+                        Workspace::default,
+                        |ws, (j, p)| {
+                            let e_idx = start + j;
+                            let x = mesh.gather::<NF>(e_idx, e);
+                            let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
+                            element_tangent::<NF, _>(self.geometry.of(e_idx), &x, vx.as_ref(), mat, ws, p);
+                        },
+                    )
+                });
                 // Non-finite check first (names the element), then a parallel scatter in which
                 // each task owns a range of columns: every entry still receives its
                 // contributions in element order, so the sum does not depend on the partition.

@@ -62,7 +62,9 @@ pub enum MaterialKind {
 }
 
 /// A constitutive law: stress only.
-pub trait Material: Send + Sync + std::fmt::Debug {
+pub trait Material: Send + Sync + std::fmt::Debug + 'static {
+    /// For static dispatch of the element kernels on the concrete law.
+    fn as_any(&self) -> &dyn std::any::Any;
     /// Which law this is.
     fn kind(&self) -> MaterialKind;
     /// Mass density in the reference configuration.

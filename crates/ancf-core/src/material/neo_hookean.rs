@@ -26,6 +26,9 @@ impl NeoHookean {
 }
 
 impl Material for NeoHookean {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
     fn kind(&self) -> MaterialKind {
         MaterialKind::NeoHookean
     }

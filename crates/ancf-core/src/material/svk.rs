@@ -29,6 +29,9 @@ fn green(f: &Matrix3<f64>) -> Matrix3<f64> {
 }
 
 impl Material for SaintVenantKirchhoff {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
     fn kind(&self) -> MaterialKind {
         MaterialKind::SaintVenantKirchhoff
     }
