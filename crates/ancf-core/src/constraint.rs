@@ -333,6 +333,31 @@ impl Constraints {
         Ok(())
     }
 
+    /// Prescribe a position component of a material point: `r_axis(element, at) = f(t)`
+    /// (a prescribed linear motion; a spherical joint to a body whose motion is prescribed).
+    pub fn prescribe_position(&mut self, e: usize, at: At, axis: usize, f: TimeFunction) -> Result<()> {
+        f.validate()?;
+        if axis > 2 {
+            return Err(AncfError::input(format!("axis {axis} is not 0, 1 or 2")));
+        }
+        let xi = self.locate(e, at)?;
+        let row = position_row(&self.mesh, e, xi)?;
+        let entries: Vec<(usize, f64)> = row
+            .coef
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.abs() > 1e-15)
+            .map(|(a, &c)| (self.mesh.dof(e, a, axis), c))
+            .collect();
+        self.rows.push(ConstraintRow {
+            name: format!("prescribed r[{}] of element {e} at {at:?}", axis + 1),
+            entries,
+            rhs: 0.0,
+            rhs_fn: Some(f),
+        });
+        Ok(())
+    }
+
     /// Raw rows `C e = d`.
     pub fn linear(&mut self, rows: Vec<(Vec<(usize, f64)>, f64)>) -> Result<()> {
         let base = self.rows.len();

@@ -23,6 +23,7 @@
 
 pub mod constraint;
 pub mod curvature;
+pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod geometry;

@@ -34,6 +34,7 @@ pub struct Reduction {
     pub rank: usize,
     /// `n_full x n_reduced`
     pub b: CscMatrix,
+    bt: CscMatrix,
     /// Full index of each reduced coordinate.
     pub independent: Vec<usize>,
     /// Names of the dropped (redundant) rows.
@@ -173,11 +174,13 @@ impl Reduction {
             col_ptr.push(row_idx.len());
         }
         let b = CscMatrix { nrows: n_full, ncols: independent.len(), col_ptr, row_idx, values };
+        let bt = b.transpose();
         Ok(Self {
             n_full,
             n_reduced: independent.len(),
             rank,
             b,
+            bt,
             independent,
             redundant,
             redundant_rows,
@@ -222,7 +225,7 @@ impl Reduction {
     /// `B^T K B` (pattern and values; the pattern depends only on those of K and B).
     pub fn reduce_matrix(&self, k: &CscMatrix) -> CscMatrix {
         let kb = k.matmul(&self.b);
-        self.b.transpose().matmul(&kb)
+        self.bt.matmul(&kb)
     }
 
     /// Largest constraint violation `|C e - d(t)|` over the kept rows.

@@ -206,38 +206,51 @@ impl BlockPattern {
     }
 }
 
-/// Sparse LU with the symbolic analysis computed once and the numeric factorization redone per
-/// matrix with the same pattern. Sequential faer (it is called outside rayon element loops, but
-/// sequential LU also keeps results independent of the thread count).
+/// LU with the symbolic analysis computed once per pattern and the numeric factorization redone
+/// per matrix. Sparse (faer's supernodal/simplicial LU) for large sparse matrices; a dense
+/// partial-pivoting LU (faer) for small or dense ones, e.g. reduced systems whose null-space basis
+/// couples everything, where the sparse machinery only costs. faer runs sequentially here: it is
+/// called outside the rayon element loops, and sequential factorizations keep results
+/// independent of the thread count.
 pub struct SparseLu {
-    symbolic: SymbolicLu<usize>,
-    numeric: NumericLu<usize, f64>,
+    kind: LuKind,
     n: usize,
     factored: bool,
 }
 
+enum LuKind {
+    Sparse { symbolic: SymbolicLu<usize>, numeric: NumericLu<usize, f64> },
+    Dense { lu: Option<faer::linalg::solvers::PartialPivLu<f64>> },
+}
+
 impl std::fmt::Debug for SparseLu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "SparseLu(n = {})", self.n)
+        let k = match self.kind {
+            LuKind::Sparse { .. } => "sparse",
+            LuKind::Dense { .. } => "dense",
+        };
+        write!(f, "SparseLu(n = {}, {k})", self.n)
     }
 }
 
 impl SparseLu {
-    /// Symbolic analysis of `pattern` (values ignored).
+    /// Analysis of `pattern` (values ignored): dense when n <= 300 or more than 20% is stored.
     pub fn new(pattern: &CscMatrix) -> Result<Self> {
         if pattern.nrows != pattern.ncols {
             return Err(AncfError::Linear("LU needs a square matrix".into()));
         }
-        let sym = SymbolicSparseColMatRef::new_checked(
-            pattern.nrows,
-            pattern.ncols,
-            &pattern.col_ptr,
-            None,
-            &pattern.row_idx,
-        );
-        let symbolic = factorize_symbolic_lu(sym, Default::default())
-            .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
-        Ok(Self { symbolic, numeric: NumericLu::new(), n: pattern.nrows, factored: false })
+        faer::set_global_parallelism(Par::Seq);
+        let n = pattern.nrows;
+        let dense = n <= 300 || (pattern.nnz() as f64) > 0.2 * (n as f64) * (n as f64);
+        let kind = if dense {
+            LuKind::Dense { lu: None }
+        } else {
+            let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+            let symbolic = factorize_symbolic_lu(sym, Default::default())
+                .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
+            LuKind::Sparse { symbolic, numeric: NumericLu::new() }
+        };
+        Ok(Self { kind, n, factored: false })
     }
 
     /// Numeric factorization of `a` (same pattern as at construction).
@@ -250,10 +263,23 @@ impl SparseLu {
                 a.values[i]
             )));
         }
-        let mut mem = MemBuffer::new(self.symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
-        self.symbolic
-            .factorize_numeric_lu(&mut self.numeric, a.as_faer(), Par::Seq, MemStack::new(&mut mem), Default::default())
-            .map_err(|e| AncfError::Linear(format!("the matrix is singular ({e:?}); is the problem under-constrained?")))?;
+        match &mut self.kind {
+            LuKind::Sparse { symbolic, numeric } => {
+                let mut mem = MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
+                symbolic
+                    .factorize_numeric_lu(numeric, a.as_faer(), Par::Seq, MemStack::new(&mut mem), Default::default())
+                    .map_err(|e| AncfError::Linear(format!("the matrix is singular ({e:?}); is the problem under-constrained?")))?;
+            }
+            LuKind::Dense { lu } => {
+                let mut m = faer::Mat::<f64>::zeros(self.n, self.n);
+                for c in 0..a.ncols {
+                    for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+                        m[(a.row_idx[p], c)] += a.values[p];
+                    }
+                }
+                *lu = Some(m.partial_piv_lu());
+            }
+        }
         self.factored = true;
         Ok(())
     }
@@ -263,11 +289,21 @@ impl SparseLu {
         if !self.factored {
             return Err(AncfError::Linear("solve before a successful factorization".into()));
         }
-        let lu = faer::sparse::linalg::lu::LuRef::new_unchecked(&self.symbolic, &self.numeric);
-        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let n = b.len();
-        let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
-        lu.solve_in_place_with_conj(faer::Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+        match &self.kind {
+            LuKind::Sparse { symbolic, numeric } => {
+                let lu = faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric);
+                let mut mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+                let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
+                lu.solve_in_place_with_conj(faer::Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+            }
+            LuKind::Dense { lu } => {
+                use faer::linalg::solvers::Solve;
+                let lu = lu.as_ref().expect("factored");
+                let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
+                lu.solve_in_place(rhs);
+            }
+        }
         if let Some(i) = b.iter().position(|v| !v.is_finite()) {
             return Err(AncfError::Linear(format!(
                 "the solution has a non-finite entry at {i}: the matrix is singular or ill-conditioned"

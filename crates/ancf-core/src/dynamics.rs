@@ -1,0 +1,327 @@
+//! Implicit time integration of the (reduced) equations of motion by the generalized-alpha
+//! method (Chung & Hulbert 1993, in the Arnold & Bruels form), Newton on the sparse system.
+//!
+//! Linear constraints are eliminated: `e = B q + e_p(t)`, so with the constant mass matrix M
+//! ```text
+//! M_q q'' + B^T ( Q_int(e, e') + M e_p''(t) - Q_ext ) = 0,    M_q = B^T M B
+//! ```
+//! The scheme, with the acceleration-like variable a and the spectral radius at infinity rho:
+//! `alpha_m = (2 rho - 1)/(rho + 1)`, `alpha_f = rho/(rho + 1)`, `gamma = 1/2 + alpha_f - alpha_m`,
+//! `beta = (gamma + 1/2)^2 / 4`;
+//! `(1 - alpha_m) a1 + alpha_m a0 = (1 - alpha_f) q''1 + alpha_f q''0`,
+//! `q1 = q0 + h v0 + h^2 (1/2 - beta) a0 + h^2 beta a1`, `v1 = v0 + h (1 - gamma) a0 + h gamma a1`,
+//! and equilibrium at t1. Newton on q''1 has the iteration matrix `H = c_M M + c_C C + c_K K`
+//! (reduced), `c_M = 1`, `c_K = h^2 beta (1 - alpha_f)/(1 - alpha_m)`,
+//! `c_C = h gamma (1 - alpha_f)/(1 - alpha_m)`; its pattern is fixed, so the symbolic LU is done
+//! once. Second order for any rho in [0, 1]; rho = 1 is the trapezoidal rule (no numerical
+//! damping), smaller rho damps the high frequencies.
+//!
+//! The run starts from consistent accelerations (the equations solved at t = 0): starting from
+//! zero accelerations leaves a first-order error no later step removes. A step whose Newton
+//! fails is rejected and retried with half the step (down to `min_dt`), then the step grows back.
+
+use crate::error::{AncfError, Result};
+use crate::model::Model;
+use crate::reduce::Reduction;
+use crate::sparse::{CscMatrix, SparseLu};
+use std::time::Instant;
+
+/// Settings of a dynamic run.
+#[derive(Debug, Clone)]
+pub struct DynamicOptions {
+    pub dt: f64,
+    pub t_end: f64,
+    /// Spectral radius at infinite frequency, in [0, 1].
+    pub rho_inf: f64,
+    pub max_iterations: usize,
+    /// Newton converges when the correction of q is below `tol * (1 + max|q|)`.
+    pub tol: f64,
+    /// Smallest step the rejection may reach.
+    pub min_dt: f64,
+    pub gravity: Option<[f64; 3]>,
+    /// Generalized external forces (n_full), multiplied by `force_scale(t)` if given.
+    pub forces: Option<Vec<f64>>,
+    pub force_scale: Option<crate::constraint::TimeFunction>,
+}
+
+impl Default for DynamicOptions {
+    fn default() -> Self {
+        Self { dt: 1e-3, t_end: 1.0, rho_inf: 0.8, max_iterations: 12, tol: 1e-10, min_dt: 1e-9, gravity: None, forces: None, force_scale: None }
+    }
+}
+
+/// What a step hands to the observer.
+#[derive(Debug, Clone)]
+pub struct StepInfo {
+    pub t: f64,
+    pub kinetic: f64,
+    pub strain: f64,
+    /// Work of the external forces since t = 0 (trapezoidal in time).
+    pub external_work: f64,
+    pub newton_iterations: usize,
+    pub constraint_violation: f64,
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone)]
+pub struct DynamicSummary {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    pub wall_time: f64,
+    pub t_final: f64,
+    pub n_reduced: usize,
+}
+
+struct Coeffs {
+    am: f64,
+    af: f64,
+    gamma: f64,
+    beta: f64,
+}
+
+impl Coeffs {
+    fn new(rho: f64) -> Self {
+        let am = (2.0 * rho - 1.0) / (rho + 1.0);
+        let af = rho / (rho + 1.0);
+        let gamma = 0.5 + af - am;
+        Self { am, af, gamma, beta: 0.25 * (gamma + 0.5) * (gamma + 0.5) }
+    }
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The state of the reduced system.
+#[derive(Debug, Clone)]
+pub struct DynamicState {
+    pub t: f64,
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    /// true accelerations q''
+    pub acc: Vec<f64>,
+    /// the scheme's acceleration-like variable
+    pub a: Vec<f64>,
+}
+
+impl Model {
+    /// Integrate from the full state `e0` with full velocity `v0` (both must satisfy the
+    /// constraints at t = 0; their independent coordinates are taken), calling `observe` after the
+    /// initial state and after every accepted step with the full position and velocity.
+    pub fn simulate(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<DynamicSummary> {
+        let wall = Instant::now();
+        let n = self.n_dofs();
+        if red.n_full != n {
+            return Err(AncfError::input(format!("the reduction is for {} coordinates, the model has {n}", red.n_full)));
+        }
+        self.mesh().check_state("initial state", e0)?;
+        self.mesh().check_state("initial velocity", v0)?;
+        if !(o.dt > 0.0 && o.dt.is_finite()) || !(o.t_end >= 0.0 && o.t_end.is_finite()) {
+            return Err(AncfError::input(format!("dt must be positive and t_end non-negative, got dt = {}, t_end = {}", o.dt, o.t_end)));
+        }
+        if !(0.0..=1.0).contains(&o.rho_inf) {
+            return Err(AncfError::input(format!("rho_inf must lie in [0, 1], got {}", o.rho_inf)));
+        }
+        let c = Coeffs::new(o.rho_inf);
+        let f_grav = match o.gravity {
+            Some(g) => self.gravity_forces(g),
+            None => vec![0.0; n],
+        };
+        let f_load = match &o.forces {
+            Some(f) => {
+                self.mesh().check_state("forces", f)?;
+                f.clone()
+            }
+            None => vec![0.0; n],
+        };
+        if let Some(f) = &o.force_scale {
+            f.validate()?;
+        }
+        let f_ext_at = |t: f64| -> Vec<f64> {
+            let s = o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
+            f_grav.iter().zip(&f_load).map(|(g, l)| g + s * l).collect()
+        };
+        let m_full = self.mass_matrix().clone();
+        let mq = red.reduce_matrix(&m_full);
+        // rheonomic force -M e_p''(t) and the reduced residual
+        let residual = |e: &[f64], acc: &[f64], t: f64| -> Result<Vec<f64>> {
+            let f_ext = f_ext_at(t);
+            let fint = self.internal_forces(e)?;
+            let app = red.e_p(t, 2);
+            let mapp = m_full.mul_vec(&app);
+            let full: Vec<f64> = fint.iter().zip(&mapp).zip(&f_ext).map(|((a, b), c)| a + b - c).collect();
+            let mut r = red.reduce_vector(&full);
+            let ma = mq.mul_vec(acc);
+            for (x, y) in r.iter_mut().zip(ma) {
+                *x += y;
+            }
+            Ok(r)
+        };
+        let expand_v = |v: &[f64], t: f64| -> Vec<f64> {
+            let mut ev = red.b.mul_vec(v);
+            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
+                *x += y;
+            }
+            ev
+        };
+        // consistent initial accelerations: M_q q''0 = -B^T(...)(e0)
+        let mut st = DynamicState {
+            t: 0.0,
+            q: red.project(e0),
+            v: red.project(v0),
+            acc: vec![0.0; red.n_reduced],
+            a: vec![0.0; red.n_reduced],
+        };
+        let mut lu_m = SparseLu::new(&mq)?;
+        lu_m.factorize(&mq)?;
+        let e = red.expand(&st.q, 0.0)?;
+        let mut r0 = residual(&e, &st.acc, 0.0)?;
+        for x in r0.iter_mut() {
+            *x = -*x;
+        }
+        lu_m.solve_in_place(&mut r0)?;
+        st.acc = r0.clone();
+        st.a = r0;
+        let mut k_full = self.pattern();
+        let mut lu: Option<SparseLu> = None;
+        let mut h = o.dt;
+        let mut steps = 0;
+        let mut rejected = 0;
+        let mut total_it = 0;
+        let mut work = 0.0;
+        let ev0 = expand_v(&st.v, 0.0);
+        let info0 = StepInfo {
+            t: 0.0,
+            kinetic: 0.5 * dot(&ev0, &m_full.mul_vec(&ev0)),
+            strain: self.strain_energy(&e)?,
+            external_work: 0.0,
+            newton_iterations: 0,
+            constraint_violation: red.violation(&e, 0.0),
+        };
+        observe(&info0, &e, &ev0)?;
+        let mut prev_power = dot(&f_ext_at(0.0), &ev0);
+        while st.t < o.t_end * (1.0 - 1e-12) {
+            let hstep = h.min(o.t_end - st.t);
+            match self.try_step(red, &c, &st, hstep, o, &mq, &residual, &mut k_full, &mut lu) {
+                Ok((next, its)) => {
+                    total_it += its;
+                    steps += 1;
+                    st = next;
+                    let e = red.expand(&st.q, st.t)?;
+                    let ev = expand_v(&st.v, st.t);
+                    let power = dot(&f_ext_at(st.t), &ev);
+                    work += 0.5 * hstep * (power + prev_power);
+                    prev_power = power;
+                    let info = StepInfo {
+                        t: st.t,
+                        kinetic: 0.5 * dot(&ev, &m_full.mul_vec(&ev)),
+                        strain: self.strain_energy(&e)?,
+                        external_work: work,
+                        newton_iterations: its,
+                        constraint_violation: red.violation(&e, st.t),
+                    };
+                    if !(info.kinetic.is_finite() && info.strain.is_finite()) {
+                        return Err(AncfError::Convergence(format!("non-finite energy at t = {}", st.t)));
+                    }
+                    observe(&info, &e, &ev)?;
+                    h = (2.0 * h).min(o.dt);
+                }
+                Err(err) => {
+                    rejected += 1;
+                    h *= 0.5;
+                    if h < o.min_dt {
+                        return Err(AncfError::Convergence(format!(
+                            "time step rejected down to {h:.3e} < min_dt {:.1e} at t = {:.6}: {err}",
+                            o.min_dt, st.t
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(DynamicSummary {
+            steps,
+            rejected_steps: rejected,
+            newton_iterations: total_it,
+            wall_time: wall.elapsed().as_secs_f64(),
+            t_final: st.t,
+            n_reduced: red.n_reduced,
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn try_step(
+        &self,
+        red: &Reduction,
+        c: &Coeffs,
+        st: &DynamicState,
+        h: f64,
+        o: &DynamicOptions,
+        mq: &CscMatrix,
+        residual: &dyn Fn(&[f64], &[f64], f64) -> Result<Vec<f64>>,
+        k_full: &mut CscMatrix,
+        lu: &mut Option<SparseLu>,
+    ) -> Result<(DynamicState, usize)> {
+        let t1 = st.t + h;
+        let ratio = (1.0 - c.af) / (1.0 - c.am);
+        let ck = h * h * c.beta * ratio;
+        let nq = st.q.len();
+        // predictor: q''1 = q''0
+        let mut acc = st.acc.clone();
+        let state_of = |acc: &[f64]| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+            let mut a1 = vec![0.0; nq];
+            let mut q1 = vec![0.0; nq];
+            let mut v1 = vec![0.0; nq];
+            for i in 0..nq {
+                a1[i] = ((1.0 - c.af) * acc[i] + c.af * st.acc[i] - c.am * st.a[i]) / (1.0 - c.am);
+                q1[i] = st.q[i] + h * st.v[i] + h * h * ((0.5 - c.beta) * st.a[i] + c.beta * a1[i]);
+                v1[i] = st.v[i] + h * ((1.0 - c.gamma) * st.a[i] + c.gamma * a1[i]);
+            }
+            (a1, q1, v1)
+        };
+        for it in 1..=o.max_iterations {
+            let (_, q1, _) = state_of(&acc);
+            let e = red.expand(&q1, t1)?;
+            let r = residual(&e, &acc, t1)?;
+            if r.iter().any(|v| !v.is_finite()) {
+                return Err(AncfError::Convergence(format!("non-finite residual at t = {t1}")));
+            }
+            k_full.values.fill(0.0);
+            self.add_tangent(&e, None, 1.0, k_full)?;
+            let mut hq = red.reduce_matrix(k_full);
+            for (x, m) in hq.values.iter_mut().zip(&mq.values) {
+                *x = m + ck * *x;
+            }
+            if lu.is_none() {
+                *lu = Some(SparseLu::new(&hq)?);
+            }
+            let solver = lu.as_mut().expect("set above");
+            solver.factorize(&hq)?;
+            let mut d: Vec<f64> = r.iter().map(|x| -x).collect();
+            solver.solve_in_place(&mut d)?;
+            for (a, b) in acc.iter_mut().zip(&d) {
+                *a += b;
+            }
+            let dq = ck * norm_inf(&d);
+            if dq <= o.tol * (1.0 + norm_inf(&q1)) {
+                let (a1, q1, v1) = state_of(&acc);
+                return Ok((DynamicState { t: t1, q: q1, v: v1, acc, a: a1 }, it));
+            }
+        }
+        Err(AncfError::Convergence(format!(
+            "Newton did not converge in {} iterations at t = {t1:.6} (step {h:.3e})",
+            o.max_iterations
+        )))
+    }
+}

@@ -1,0 +1,225 @@
+//! Generalized-alpha dynamics on the reduced system (issue 5, first part): free vibration against
+//! Euler-Bernoulli, energy conservation at rho_inf = 1, the time-convergence order, a free fall
+//! (the gradient coordinates must not be touched by nodal loads), and the soft pendulum driven
+//! through prescribed joint points.
+
+mod common;
+
+use ancf_core::dynamics::DynamicOptions;
+use ancf_core::interface::max_interface_jump;
+use ancf_core::loads::{nodes_on_plane, traction_forces};
+use ancf_core::{At, Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions, StaticProblem, TimeFunction};
+use std::sync::Arc;
+
+const L: f64 = 1.0;
+const H: f64 = 0.02;
+const E: f64 = 1.0e7;
+const RHO: f64 = 1000.0;
+
+/// A slender cantilever (L/h = 50, nu = 0) clamped with positions, r_X2, r_X3 fixed; released
+/// from the static deflection of a small tip load. Returns (model, reduction, e0).
+fn released_cantilever(n: usize) -> (Arc<Mesh>, Model, ancf_core::Reduction, Vec<f64>) {
+    let mesh = Arc::new(Mesh::box_mesh([L, H, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap())).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
+        c.fix_node(nd, &[0, 2, 3]).unwrap();
+    }
+    let red = c.reduce().unwrap();
+    let tip = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, -1e-3 / (H * H)]).unwrap();
+    let st = m.solve_static_reduced(&StaticProblem { forces: Some(tip), ..Default::default() }, &red, &StaticOptions::default()).unwrap();
+    (mesh, m, red, st.e)
+}
+
+fn tip_z(mesh: &Mesh, e: &[f64]) -> f64 {
+    let (el, xi) = mesh.locate([L, H / 2.0, H / 2.0]).unwrap();
+    mesh.evaluate(el, xi, e).unwrap().0[2] - H / 2.0
+}
+
+/// First bending frequency f1 = 1.8751^2 / (2 pi) sqrt(EI / (rho A L^4)) within 1% (8 bricks;
+/// shear and rotary inertia shift it by ~(h/L)^2), measured from the upward zero crossings of the
+/// tip over three periods; the total energy (kinetic + strain) at rho_inf = 1 stays within 1e-3
+/// of its initial value (no external work: the supports are fixed).
+#[test]
+fn free_vibration_frequency_and_energy() {
+    let (mesh, m, red, e0) = released_cantilever(8);
+    let i = H.powi(4) / 12.0;
+    let f1 = 1.875104f64.powi(2) / (2.0 * std::f64::consts::PI) * (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let period = 1.0 / f1;
+    let opts = DynamicOptions { dt: period / 200.0, t_end: 3.2 * period, rho_inf: 1.0, ..Default::default() };
+    let mut samples = Vec::new();
+    let mut energy = Vec::new();
+    let v0 = vec![0.0; m.n_dofs()];
+    let sum = m
+        .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+            samples.push((info.t, tip_z(&mesh, e)));
+            energy.push(info.kinetic + info.strain);
+            Ok(())
+        })
+        .unwrap();
+    let mut crossings = Vec::new();
+    for w in samples.windows(2) {
+        if w[0].1 < 0.0 && w[1].1 >= 0.0 {
+            let t = w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1);
+            crossings.push(t);
+        }
+    }
+    assert!(crossings.len() >= 3, "crossings {crossings:?}");
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (measured - period).abs() / period;
+    let drift = energy.iter().map(|w| (w - energy[0]).abs()).fold(0.0, f64::max) / energy[0];
+    eprintln!(
+        "free vibration: period {measured:.5} s vs Euler-Bernoulli {period:.5} s (rel. {err:.2e}); energy drift {drift:.2e}; {} steps, {} Newton iterations",
+        sum.steps, sum.newton_iterations
+    );
+    assert!(err < 0.01, "period error {err}");
+    assert!(drift < 1e-3, "energy drift {drift}");
+}
+
+/// Observed order of accuracy on a smooth problem: the cantilever from rest under a tip load
+/// ramped as (1 - cos(w t))/2 (zero initial rate, so no mode is kicked), tip displacement at
+/// t = T1/2 with rho_inf = 0.8, steps T1/32, /64, /128 against T1/1024: close to 2.
+#[test]
+fn time_convergence_order() {
+    let mesh = Arc::new(Mesh::box_mesh([L, H, H], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap())).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
+        c.fix_node(nd, &[0, 2, 3]).unwrap();
+    }
+    let red = c.reduce().unwrap();
+    let i = H.powi(4) / 12.0;
+    let period = 2.0 * std::f64::consts::PI / 1.875104f64.powi(2) / (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let w = 2.0 * std::f64::consts::PI / period;
+    let tip = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, -1e-3 / (H * H)]).unwrap();
+    let e0 = mesh.reference_state().to_vec();
+    let v0 = vec![0.0; m.n_dofs()];
+    let run = |dt: f64| {
+        let mut last = 0.0;
+        let opts = DynamicOptions {
+            dt,
+            t_end: 0.5 * period,
+            rho_inf: 0.8,
+            tol: 1e-13,
+            forces: Some(tip.clone()),
+            // (1 - cos(w t)) / 2 = 1/2 - 1/2 sin(w t + pi/2)
+            force_scale: Some(TimeFunction::Harmonic { offset: 0.5, amplitude: -0.5, omega: w, phase: std::f64::consts::FRAC_PI_2 }),
+            ..Default::default()
+        };
+        m.simulate(&red, &e0, &v0, &opts, &mut |_, e, _| {
+            last = tip_z(&mesh, e);
+            Ok(())
+        })
+        .unwrap();
+        last
+    };
+    let reference = run(period / 1024.0);
+    let errs: Vec<f64> = [32.0, 64.0, 128.0].iter().map(|&k| (run(period / k) - reference).abs()).collect();
+    let p1 = (errs[0] / errs[1]).log2();
+    let p2 = (errs[1] / errs[2]).log2();
+    eprintln!("time convergence: errors {errs:?} (tip ~{reference:.3e}), observed orders {p1:.2}, {p2:.2}");
+    assert!(p1 > 1.7 && p1 < 2.4 && p2 > 1.7 && p2 < 2.4, "orders {p1}, {p2}");
+}
+
+/// A free bar falling under gravity from rest: every material point accelerates at exactly g
+/// from the first step on (the position of the tip after each step is -g t^2 / 2), and the bar
+/// stays undeformed (strain energy at round-off). Chrono 10's HHT gave -40 m/s^2 at the tip of
+/// exactly this case (nodal gradients zeroed when loading nodal forces).
+#[test]
+fn free_fall_is_exact() {
+    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let red = Constraints::new(mesh.clone()).reduce().unwrap();
+    let g = 9.81;
+    let opts = DynamicOptions { dt: 1e-2, t_end: 0.1, rho_inf: 0.5, gravity: Some([0.0, 0.0, -g]), ..Default::default() };
+    let e0 = mesh.reference_state().to_vec();
+    let v0 = vec![0.0; m.n_dofs()];
+    m.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+        let z = tip_z_of(&mesh, e);
+        let exact = -0.5 * g * info.t * info.t;
+        assert!((z - exact).abs() < 1e-10, "t = {}: tip z {z} vs {exact}", info.t);
+        assert!(info.strain.abs() < 1e-12, "strain energy {}", info.strain);
+        Ok(())
+    })
+    .unwrap();
+}
+
+fn tip_z_of(mesh: &Mesh, e: &[f64]) -> f64 {
+    let (el, xi) = mesh.locate([1.0, 0.1, 0.2]).unwrap();
+    mesh.evaluate(el, xi, e).unwrap().0[2] - 0.2
+}
+
+/// The soft pendulum (paper Sections 2.1 and 5.2): a rigid body driven about X2 at
+/// phi(t) = 2 omega t, omega = 1 rad/s, holds the bar (two bricks 1 x 0.2 x 0.2 m, rho = 1500,
+/// E = 1.2 MPa, nu = 0.3 (our choice; the paper gives none), Neo-Hookean, no gravity) through four
+/// spherical joints at the corners of its end face. With the driven revolute joint the body's
+/// motion is prescribed, so each joint is a prescribed motion of a material point, linear in e:
+/// r(O_i, t) = c + R(phi(t)) (O_i - c), eliminated with the other linear constraints. Runs to
+/// t = 2 s with and without the curvature conditions; with them the r_X1 jump at the interface
+/// centre B stays at round-off; the joints hold to round-off.
+#[test]
+fn soft_pendulum_two_bricks() {
+    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let omega = 1.0;
+    let rate = 2.0 * omega;
+    let cz = 0.1; // the revolute axis passes through the end-face centre line (X1 = 0, X3 = 0.1)
+    for with_curvature in [false, true] {
+        let mut c = Constraints::new(mesh.clone());
+        for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
+            let x = mesh.nodes()[nd];
+            let dz = x[2] - cz;
+            // rotation about +X2 by phi: x' = dz sin(phi), z' = cz + dz cos(phi)
+            c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: rate, phase: 0.0 }).unwrap();
+            c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
+            c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: rate, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+        }
+        if with_curvature {
+            c.curvature_continuity_on_interfaces().unwrap();
+        }
+        let red = c.reduce().unwrap();
+        // initial velocity: rigid rotation at rate about the axis (consistent with every constraint)
+        let e0 = mesh.reference_state().to_vec();
+        let mut v0 = vec![0.0; m.n_dofs()];
+        for nd in 0..mesh.n_nodes() {
+            let b = 12 * nd;
+            // w = (0, rate, 0); v = w x (r - c) for positions, w x r_X for gradients
+            let w = nalgebra::Vector3::new(0.0, rate, 0.0);
+            let r = nalgebra::Vector3::new(e0[b], e0[b + 1], e0[b + 2] - cz);
+            let vr = w.cross(&r);
+            v0[b..b + 3].copy_from_slice(vr.as_slice());
+            for s in 1..4 {
+                let g = nalgebra::Vector3::from_column_slice(&e0[b + 3 * s..b + 3 * s + 3]);
+                v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
+            }
+        }
+        let opts = DynamicOptions { dt: 2e-3, t_end: 2.0, rho_inf: 0.8, ..Default::default() };
+        let mut worst_jump: f64 = 0.0;
+        let mut worst_violation: f64 = 0.0;
+        let mut tip = [0.0; 3];
+        let sum = m
+            .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+                worst_violation = worst_violation.max(info.constraint_violation);
+                let b = ancf_core::interface::interface_jump(&mesh, 0, 1, [1.0, 0.1, 0.1], e)?;
+                worst_jump = worst_jump.max(b.column(0).amax());
+                let (el, xi) = mesh.locate([2.0, 0.1, 0.1])?;
+                let r = mesh.evaluate(el, xi, e)?.0;
+                tip = [r[0], r[1], r[2]];
+                Ok(())
+            })
+            .unwrap();
+        eprintln!(
+            "soft pendulum (two bricks, curvature {with_curvature}): n_reduced {}, {} steps ({} rejected), {} Newton iterations, {:.2} s wall; max r_X1 jump at B {worst_jump:.3e}, max joint violation {worst_violation:.1e}, tip A at t = 2 s {tip:?}",
+            red.n_reduced, sum.steps, sum.rejected_steps, sum.newton_iterations, sum.wall_time
+        );
+        assert!((sum.t_final - 2.0).abs() < 1e-12);
+        assert!(worst_violation < 1e-10);
+        if with_curvature {
+            assert!(worst_jump < 1e-10, "r_X1 jump with curvature conditions {worst_jump}");
+            let full = max_interface_jump(&mesh, 0, 1, &e0, 5).unwrap();
+            assert!(full.amax() < 1e-12);
+        } else {
+            assert!(worst_jump > 1e-4, "the free bar should show a jump: {worst_jump}");
+        }
+    }
+}
