@@ -56,7 +56,8 @@ pub struct StepInfo {
     pub t: f64,
     pub kinetic: f64,
     pub strain: f64,
-    /// Work of the external forces since t = 0 (trapezoidal in time).
+    /// Work of the external forces since t = 0: exact for gravity (`Q_g . (e - e_0)`),
+    /// trapezoidal in time for the scaled loads.
     pub external_work: f64,
     pub newton_iterations: usize,
     pub constraint_violation: f64,
@@ -211,7 +212,11 @@ impl Model {
             constraint_violation: red.violation(&e, 0.0),
         };
         observe(&info0, &e, &ev0)?;
-        let mut prev_power = dot(&f_ext_at(0.0), &ev0);
+        let load_power = |t: f64, v: &[f64]| -> f64 {
+            let s = o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
+            s * dot(&f_load, v)
+        };
+        let mut prev_power = load_power(0.0, &ev0);
         while st.t < o.t_end * (1.0 - 1e-12) {
             let hstep = h.min(o.t_end - st.t);
             match self.try_step(red, &c, &st, hstep, o, &mq, &residual, &mut k_full, &mut lu) {
@@ -221,14 +226,15 @@ impl Model {
                     st = next;
                     let e = red.expand(&st.q, st.t)?;
                     let ev = expand_v(&st.v, st.t);
-                    let power = dot(&f_ext_at(st.t), &ev);
+                    let power = load_power(st.t, &ev);
                     work += 0.5 * hstep * (power + prev_power);
                     prev_power = power;
+                    let grav_work: f64 = f_grav.iter().zip(&e).zip(e0).map(|((g, a), b)| g * (a - b)).sum();
                     let info = StepInfo {
                         t: st.t,
                         kinetic: 0.5 * dot(&ev, &m_full.mul_vec(&ev)),
                         strain: self.strain_energy(&e)?,
-                        external_work: work,
+                        external_work: work + grav_work,
                         newton_iterations: its,
                         constraint_violation: red.violation(&e, st.t),
                     };

@@ -1,0 +1,119 @@
+//! `cargo bench -p ancf-core --bench dynamics [-- cases...]`
+//!
+//! The Chrono comparison: a soft cantilever 1 x 0.2 x 0.2 m (rho 1500, E 1.2e6, nu 0.3, SVK,
+//! root nodes clamped) falling under gravity from rest, dt = 1e-3, 0.5 s, generalized-alpha
+//! rho_inf = 0.8; meshes 32x1x1, 128x1x1, 6x6x6 (cases "32", "128", "6x6x6"). Then the two-brick
+//! soft pendulum over 2 s with and without curvature conditions ("pendulum"). Prints wall time,
+//! ms/step, Newton iterations/step and the tip history.
+
+use ancf_core::dynamics::DynamicOptions;
+use ancf_core::loads::nodes_on_plane;
+use ancf_core::{At, Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, TimeFunction};
+use std::sync::Arc;
+
+fn falling(cells: [usize; 3]) {
+    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
+        c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
+    }
+    let red = c.reduce().unwrap();
+    let opts = DynamicOptions { dt: 1e-3, t_end: 0.5, rho_inf: 0.8, gravity: Some([0.0, 0.0, -9.81]), ..Default::default() };
+    let e0 = mesh.reference_state().to_vec();
+    let v0 = vec![0.0; m.n_dofs()];
+    let (el, xi) = mesh.locate([1.0, 0.1, 0.1]).unwrap();
+    let mut hist = Vec::new();
+    let sum = m
+        .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+            let k = (info.t * 1000.0).round() as usize;
+            if k % 50 == 0 {
+                hist.push((info.t, mesh.evaluate(el, xi, e)?.0[2] - 0.1));
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "falling cantilever {:?}: {} DOF ({} free), {} steps ({} rejected), wall {:.2} s, {:.2} ms/step, {:.2} Newton/step",
+        cells,
+        m.n_dofs(),
+        red.n_reduced,
+        sum.steps,
+        sum.rejected_steps,
+        sum.wall_time,
+        1e3 * sum.wall_time / sum.steps as f64,
+        sum.newton_iterations as f64 / sum.steps as f64
+    );
+    println!("  tip z (centre of the free end): {}", hist.iter().map(|(t, z)| format!("t={t:.2}: {z:.5}")).collect::<Vec<_>>().join(", "));
+}
+
+fn pendulum() {
+    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    for with_curvature in [false, true] {
+        let mut c = Constraints::new(mesh.clone());
+        let cz = 0.1;
+        for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
+            let x = mesh.nodes()[nd];
+            let dz = x[2] - cz;
+            c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: 2.0, phase: 0.0 }).unwrap();
+            c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
+            c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: 2.0, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+        }
+        if with_curvature {
+            c.curvature_continuity_on_interfaces().unwrap();
+        }
+        let red = c.reduce().unwrap();
+        let e0 = mesh.reference_state().to_vec();
+        let mut v0 = vec![0.0; m.n_dofs()];
+        let w = nalgebra::Vector3::new(0.0, 2.0, 0.0);
+        for nd in 0..mesh.n_nodes() {
+            let b = 12 * nd;
+            let r = nalgebra::Vector3::new(e0[b], e0[b + 1], e0[b + 2] - cz);
+            v0[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
+            for s in 1..4 {
+                let g = nalgebra::Vector3::from_column_slice(&e0[b + 3 * s..b + 3 * s + 3]);
+                v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
+            }
+        }
+        for dt in [4e-3, 2e-3, 1e-3] {
+            let opts = DynamicOptions { dt, t_end: 2.0, rho_inf: 0.8, ..Default::default() };
+            let mut tip = [0.0; 3];
+            let (el, xi) = mesh.locate([2.0, 0.1, 0.1]).unwrap();
+            let sum = m
+                .simulate(&red, &e0, &v0, &opts, &mut |_, e, _| {
+                    let r = mesh.evaluate(el, xi, e)?.0;
+                    tip = [r[0], r[1], r[2]];
+                    Ok(())
+                })
+                .unwrap();
+            println!(
+                "pendulum 2 bricks, curvature {with_curvature}, dt {dt:.0e}: n_reduced {}, {:.0} steps/s, {:.2} Newton/step, wall {:.2} s, tip A(2 s) = ({:.6}, {:.6})",
+                red.n_reduced,
+                sum.steps as f64 / sum.wall_time,
+                sum.newton_iterations as f64 / sum.steps as f64,
+                sum.wall_time,
+                tip[0],
+                tip[2]
+            );
+        }
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    let all = args.is_empty();
+    let want = |k: &str| all || args.iter().any(|a| a == k);
+    if want("pendulum") {
+        pendulum();
+    }
+    if want("32") {
+        falling([32, 1, 1]);
+    }
+    if want("128") {
+        falling([128, 1, 1]);
+    }
+    if want("6x6x6") {
+        falling([6, 6, 6]);
+    }
+}
