@@ -179,5 +179,46 @@ class Model:
         )
         return (e, info) if return_info else e
 
+    def simulate(
+        self,
+        t_end: float,
+        dt: float,
+        *,
+        clamped_nodes=(),
+        constraints=None,
+        initial_state=None,
+        initial_velocity=None,
+        gravity=None,
+        rho_inf: float = 0.8,
+        probes=None,
+        forces=None,
+        max_iterations: int = 12,
+        tol: float = 1e-10,
+    ) -> dict:
+        """Implicit generalized-alpha dynamics (second order; rho_inf = 1 conserves energy,
+        smaller values damp high frequencies) in the reduced coordinates of the constraints.
+
+        Returns a dict of arrays over the output times: ``t`` (n,), ``kinetic``, ``strain``,
+        ``external_work``, ``violation`` (max |C e - d(t)|), ``newton`` (iterations per step),
+        ``probes`` (n, n_probes, 3) positions of the reference points ``probes`` (n_probes, 3),
+        plus ``steps``, ``rejected_steps``, ``newton_iterations``, ``factorizations``,
+        ``wall_time``, ``n_reduced``. On failure the raised ``ancf.ConvergenceError`` carries the
+        series computed so far as ``err.partial``.
+        """
+        return self._inner.simulate(
+            float(t_end),
+            float(dt),
+            [int(n) for n in clamped_nodes],
+            constraints,
+            initial_state,
+            initial_velocity,
+            gravity,
+            float(rho_inf),
+            probes,
+            forces,
+            int(max_iterations),
+            float(tol),
+        )
+
     def __repr__(self) -> str:
         return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"

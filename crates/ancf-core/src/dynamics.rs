@@ -42,11 +42,14 @@ pub struct DynamicOptions {
     /// Generalized external forces (n_full), multiplied by `force_scale(t)` if given.
     pub forces: Option<Vec<f64>>,
     pub force_scale: Option<crate::constraint::TimeFunction>,
+    /// Keep the factorized iteration matrix across iterations and steps (modified Newton) while
+    /// the corrections shrink fast enough; refactorize when they do not, or the step changes.
+    pub reuse_jacobian: bool,
 }
 
 impl Default for DynamicOptions {
     fn default() -> Self {
-        Self { dt: 1e-3, t_end: 1.0, rho_inf: 0.8, max_iterations: 12, tol: 1e-10, min_dt: 1e-9, gravity: None, forces: None, force_scale: None }
+        Self { dt: 1e-3, t_end: 1.0, rho_inf: 0.8, max_iterations: 12, tol: 1e-10, min_dt: 1e-9, gravity: None, forces: None, force_scale: None, reuse_jacobian: true }
     }
 }
 
@@ -72,6 +75,8 @@ pub struct DynamicSummary {
     pub wall_time: f64,
     pub t_final: f64,
     pub n_reduced: usize,
+    /// Numeric factorizations of the iteration matrix.
+    pub factorizations: usize,
 }
 
 struct Coeffs {
@@ -108,6 +113,14 @@ pub struct DynamicState {
     pub acc: Vec<f64>,
     /// the scheme's acceleration-like variable
     pub a: Vec<f64>,
+}
+
+/// The factorized iteration matrix and the step it was built for.
+struct Jacobian {
+    lu: Option<SparseLu>,
+    /// `c_K` it was assembled with (None: stale).
+    ck: Option<f64>,
+    factorizations: usize,
 }
 
 impl Model {
@@ -196,7 +209,7 @@ impl Model {
         st.acc = r0.clone();
         st.a = r0;
         let mut k_full = self.pattern();
-        let mut lu: Option<SparseLu> = None;
+        let mut jac = Jacobian { lu: None, ck: None, factorizations: 0 };
         let mut h = o.dt;
         let mut steps = 0;
         let mut rejected = 0;
@@ -219,7 +232,7 @@ impl Model {
         let mut prev_power = load_power(0.0, &ev0);
         while st.t < o.t_end * (1.0 - 1e-12) {
             let hstep = h.min(o.t_end - st.t);
-            match self.try_step(red, &c, &st, hstep, o, &mq, &residual, &mut k_full, &mut lu) {
+            match self.try_step(red, &c, &st, hstep, o, &mq, &residual, &mut k_full, &mut jac) {
                 Ok((next, its)) => {
                     total_it += its;
                     steps += 1;
@@ -246,6 +259,7 @@ impl Model {
                 }
                 Err(err) => {
                     rejected += 1;
+                    jac.ck = None;
                     h *= 0.5;
                     if h < o.min_dt {
                         return Err(AncfError::Convergence(format!(
@@ -263,6 +277,7 @@ impl Model {
             wall_time: wall.elapsed().as_secs_f64(),
             t_final: st.t,
             n_reduced: red.n_reduced,
+            factorizations: jac.factorizations,
         })
     }
 
@@ -277,7 +292,7 @@ impl Model {
         mq: &CscMatrix,
         residual: &dyn Fn(&[f64], &[f64], f64) -> Result<Vec<f64>>,
         k_full: &mut CscMatrix,
-        lu: &mut Option<SparseLu>,
+        jac: &mut Jacobian,
     ) -> Result<(DynamicState, usize)> {
         let t1 = st.t + h;
         let ratio = (1.0 - c.af) / (1.0 - c.am);
@@ -296,28 +311,43 @@ impl Model {
             }
             (a1, q1, v1)
         };
-        for it in 1..=o.max_iterations {
+        let mut last_d = f64::INFINITY;
+        let mut prev_d = f64::INFINITY;
+        let max_it = if o.reuse_jacobian { 3 * o.max_iterations } else { o.max_iterations };
+        for it in 1..=max_it {
             let (_, q1, _) = state_of(&acc);
             let e = red.expand(&q1, t1)?;
             let r = residual(&e, &acc, t1)?;
             if r.iter().any(|v| !v.is_finite()) {
                 return Err(AncfError::Convergence(format!("non-finite residual at t = {t1}")));
             }
-            k_full.values.fill(0.0);
-            self.add_tangent(&e, None, 1.0, k_full)?;
-            let mut hq = red.reduce_matrix(k_full);
-            for (x, m) in hq.values.iter_mut().zip(&mq.values) {
-                *x = m + ck * *x;
+            // (Re)build the iteration matrix when there is none for this step size, when reuse is
+            // off, or when the last correction did not shrink by half (slow modified Newton).
+            let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
+            if stale {
+                k_full.values.fill(0.0);
+                self.add_tangent(&e, None, 1.0, k_full)?;
+                let mut hq = red.reduce_matrix(k_full);
+                for (x, m) in hq.values.iter_mut().zip(&mq.values) {
+                    *x = m + ck * *x;
+                }
+                if jac.lu.is_none() {
+                    jac.lu = Some(SparseLu::new(&hq)?);
+                }
+                jac.lu.as_mut().expect("set above").factorize(&hq)?;
+                jac.ck = Some(ck);
+                jac.factorizations += 1;
             }
-            if lu.is_none() {
-                *lu = Some(SparseLu::new(&hq)?);
-            }
-            let solver = lu.as_mut().expect("set above");
-            solver.factorize(&hq)?;
+            let solver = jac.lu.as_ref().expect("factorized above");
             let mut d: Vec<f64> = r.iter().map(|x| -x).collect();
             solver.solve_in_place(&mut d)?;
             for (a, b) in acc.iter_mut().zip(&d) {
                 *a += b;
+            }
+            prev_d = last_d;
+            last_d = norm_inf(&d);
+            if stale {
+                prev_d = f64::INFINITY;
             }
             let dq = ck * norm_inf(&d);
             if dq <= o.tol * (1.0 + norm_inf(&q1)) {
@@ -325,9 +355,7 @@ impl Model {
                 return Ok((DynamicState { t: t1, q: q1, v: v1, acc, a: a1 }, it));
             }
         }
-        Err(AncfError::Convergence(format!(
-            "Newton did not converge in {} iterations at t = {t1:.6} (step {h:.3e})",
-            o.max_iterations
-        )))
+        jac.ck = None;
+        Err(AncfError::Convergence(format!("Newton did not converge in {max_it} iterations at t = {t1:.6} (step {h:.3e})")))
     }
 }

@@ -377,6 +377,107 @@ fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
 
 #[pymethods]
 impl PyModel {
+    /// Generalized-alpha dynamics in the reduced coordinates of `constraints` (plus clamps).
+    /// Returns a dict of numpy arrays: t (n,), kinetic, strain, external_work, violation,
+    /// newton (n,), probes (n, n_probes, 3) positions of the probe points, and the run summary.
+    #[pyo3(signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = 0.8, probes = None, forces = None, max_iterations = 12, tol = 1e-10))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        t_end: f64,
+        dt: f64,
+        clamped_nodes: Vec<usize>,
+        constraints: Option<&Bound<'py, PyConstraints>>,
+        initial_state: Option<&Bound<'py, PyAny>>,
+        initial_velocity: Option<&Bound<'py, PyAny>>,
+        gravity: Option<&Bound<'py, PyAny>>,
+        rho_inf: f64,
+        probes: Option<&Bound<'py, PyAny>>,
+        forces: Option<&Bound<'py, PyAny>>,
+        max_iterations: usize,
+        tol: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let mesh = self.inner.mesh().clone();
+        let n = mesh.n_dofs();
+        let mut all = match constraints {
+            Some(c) => c.get().inner.lock().unwrap_or_else(|p| p.into_inner()).clone(),
+            None => Constraints::new(mesh.clone()),
+        };
+        let slots: Vec<usize> = (0..mesh.dofs_per_node() / 3).collect();
+        for nd in clamped_nodes {
+            all.fix_node(nd, &slots).py(py)?;
+        }
+        let red = all.reduce().py(py)?;
+        let e0 = match initial_state {
+            Some(e) => vector(py, e, "initial_state", n)?,
+            None => mesh.reference_state().to_vec(),
+        };
+        let v0 = match initial_velocity {
+            Some(v) => vector(py, v, "initial_velocity", n)?,
+            None => vec![0.0; n],
+        };
+        let pts = match probes {
+            Some(p) => points(py, p, "probes")?,
+            None => Vec::new(),
+        };
+        let located: Vec<(usize, [f64; 3])> = pts.iter().map(|p| mesh.locate(*p)).collect::<ancf_core::Result<_>>().py(py)?;
+        let opts = ancf_core::dynamics::DynamicOptions {
+            dt,
+            t_end,
+            rho_inf,
+            max_iterations,
+            tol,
+            gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
+            forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
+            ..Default::default()
+        };
+        let mut rec: Vec<[f64; 6]> = Vec::new();
+        let mut probe_pos: Vec<f64> = Vec::new();
+        let result = py.detach(|| {
+            self.inner.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+                rec.push([info.t, info.kinetic, info.strain, info.external_work, info.constraint_violation, info.newton_iterations as f64]);
+                for (el, xi) in &located {
+                    let r = mesh.evaluate(*el, *xi, e)?.0;
+                    probe_pos.extend_from_slice(r.as_slice());
+                }
+                Ok(())
+            })
+        });
+        let out = PyDict::new(py);
+        let col = |k: usize| rec.iter().map(|r| r[k]).collect::<Vec<f64>>();
+        out.set_item("t", to_array1(py, col(0)))?;
+        out.set_item("kinetic", to_array1(py, col(1)))?;
+        out.set_item("strain", to_array1(py, col(2)))?;
+        out.set_item("external_work", to_array1(py, col(3)))?;
+        out.set_item("violation", to_array1(py, col(4)))?;
+        out.set_item("newton", to_array1(py, col(5)))?;
+        let np = pts.len();
+        let steps = rec.len();
+        let probes_arr = numpy::IntoPyArray::into_pyarray(
+            numpy::ndarray::Array3::from_shape_vec((steps, np, 3), probe_pos).expect("probe layout"),
+            py,
+        );
+        out.set_item("probes", probes_arr)?;
+        out.set_item("n_reduced", red.n_reduced)?;
+        match result {
+            Ok(sum) => {
+                out.set_item("steps", sum.steps)?;
+                out.set_item("rejected_steps", sum.rejected_steps)?;
+                out.set_item("newton_iterations", sum.newton_iterations)?;
+                out.set_item("factorizations", sum.factorizations)?;
+                out.set_item("wall_time", sum.wall_time)?;
+                Ok(out)
+            }
+            // keep what was computed: the error carries the partial series
+            Err(e) => {
+                let err = error::to_py(py, e);
+                err.value(py).setattr("partial", out)?;
+                Err(err)
+            }
+        }
+    }
+
     #[new]
     #[pyo3(signature = (mesh, material, quadrature = None))]
     fn new(py: Python<'_>, mesh: &Bound<'_, PyMesh>, material: &Bound<'_, PyAny>, quadrature: Option<usize>) -> PyResult<Self> {
@@ -757,6 +858,28 @@ impl PyConstraints {
             }
         };
         self.with(py, |c| c.slip_plane(&nodes, n, f))
+    }
+    /// Prescribe a position component (axis 0-2) of a material point of an element:
+    /// r_axis = value(t), value a number or an ancf.TimeFunction (a spherical joint to a body
+    /// whose motion is prescribed).
+    #[pyo3(signature = (element, axis, value, node = None, point = None))]
+    fn prescribe_position(
+        &self,
+        py: Python<'_>,
+        element: i64,
+        axis: usize,
+        value: &Bound<'_, PyAny>,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let e = element_index(py, element, self.mesh.n_elements())?;
+        let at = at_from(py, node, point)?;
+        let f = if let Ok(tf) = value.cast::<PyTimeFunction>() {
+            tf.get().inner.clone()
+        } else {
+            TimeFunction::Constant(value.extract::<f64>().map_err(|_| input_error(py, "value must be a number or an ancf.TimeFunction".into()))?)
+        };
+        self.with(py, |c| c.prescribe_position(e, at, axis, f))
     }
     /// Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,).
     fn linear(&self, py: Python<'_>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {

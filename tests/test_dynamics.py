@@ -1,0 +1,66 @@
+"""Dynamics from Python: free fall, the soft pendulum with prescribed joint points."""
+
+import numpy as np
+import pytest
+
+import ancf
+
+
+def test_free_fall_is_exact():
+    mesh = ancf.Mesh.box((1.0, 0.2, 0.2), (2, 1, 1))
+    model = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1.2e6, 0.3, 1500.0))
+    out = model.simulate(0.05, 1e-2, gravity=(0, 0, -9.81), probes=[(1.0, 0.1, 0.1)])
+    t = out["t"]
+    assert out["steps"] == 5 and t.shape == (6,)
+    np.testing.assert_allclose(out["probes"][:, 0, 2], 0.1 - 0.5 * 9.81 * t**2, atol=1e-10)
+    np.testing.assert_allclose(out["strain"], 0.0, atol=1e-12)
+
+
+def pendulum_constraints(mesh, with_curvature):
+    c = ancf.Constraints(mesh)
+    cz = 0.1
+    for n in mesh.nodes_on_plane(0, 0.0):
+        x = mesh.nodes[n]
+        dz = x[2] - cz
+        c.prescribe_position(0, 0, ancf.TimeFunction.harmonic(dz, 2.0), node=n)
+        c.prescribe_position(0, 1, float(x[1]), node=n)
+        c.prescribe_position(0, 2, ancf.TimeFunction.harmonic(dz, 2.0, phase=np.pi / 2, offset=cz), node=n)
+    if with_curvature:
+        c.curvature_continuity_on_interfaces()
+    return c
+
+
+def rigid_velocity(mesh, rate, cz):
+    e0 = mesh.reference_state().reshape(-1, 4, 3).copy()
+    w = np.array([0.0, rate, 0.0])
+    v = np.zeros_like(e0)
+    v[:, 0] = np.cross(w, e0[:, 0] - (0.0, 0.0, cz))
+    v[:, 1:] = np.cross(w, e0[:, 1:])
+    return v.ravel()
+
+
+@pytest.mark.parametrize("with_curvature", [False, True])
+def test_soft_pendulum_short_run(with_curvature):
+    mesh = ancf.Mesh.box((2.0, 0.2, 0.2), (2, 1, 1))
+    model = ancf.Model(mesh, ancf.NeoHookean(1.2e6, 0.3, 1500.0))
+    c = pendulum_constraints(mesh, with_curvature)
+    out = model.simulate(
+        0.3, 2e-3, constraints=c, initial_velocity=rigid_velocity(mesh, 2.0, 0.1), probes=[(1.0, 0.1, 0.1), (2.0, 0.1, 0.1)]
+    )
+    assert out["violation"].max() < 1e-10
+    assert out["n_reduced"] == (108 if with_curvature else 132)
+    # the bar swings: the tip A has rotated about X2 by roughly phi = 2 t (lagging, it is soft)
+    a = out["probes"][-1, 1]
+    angle = np.arctan2(-(a[2] - 0.1), a[0])
+    assert 0.2 < angle < 0.7
+    assert np.isfinite(out["kinetic"]).all() and out["rejected_steps"] == 0
+
+
+def test_failure_keeps_partial_series():
+    mesh = ancf.Mesh.box((1.0, 0.2, 0.2), (2, 1, 1))
+    model = ancf.Model(mesh, ancf.NeoHookean(1.2e3, 0.3, 1500.0))
+    root = mesh.nodes_on_plane(0, 0.0)
+    with pytest.raises(ancf.ConvergenceError, match="time step rejected") as info:
+        model.simulate(1.0, 1e-2, clamped_nodes=root, gravity=(0, 0, -9.81e6))
+    partial = info.value.partial
+    assert partial["t"][0] == 0.0 and np.isfinite(partial["kinetic"]).all()
