@@ -51,11 +51,68 @@ fn write_json(path: &Path, value: &serde_json::Value) -> Result<(), String> {
     std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
+/// A dynamic scene: probes.csv written row by row (flushed, so a failed run keeps its rows),
+/// summary.json at the end (also on failure), a progress bar on a terminal.
+fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
+    let summary_path = out.join("summary.json");
+    let csv_path = out.join("probes.csv");
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(|e| format!("cannot write probes.csv: {e}"))?);
+    let cols = scene.probe_columns();
+    writeln!(csv, "t{}{}", if cols.is_empty() { "" } else { "," }, cols.join(",")).map_err(|e| e.to_string())?;
+    let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] t = {msg} s")
+            .map_err(|e| e.to_string())?
+            .progress_chars("=> "),
+    );
+    let mut rows = 0usize;
+    let res = scene.run_dynamic(&mut |t, v| {
+        let line: Vec<String> = std::iter::once(format!("{t:.9e}")).chain(v.iter().map(|x| format!("{x:.12e}"))).collect();
+        writeln!(csv, "{}", line.join(",")).and_then(|_| csv.flush()).map_err(|e| ancf_core::AncfError::Input(format!("cannot write probes.csv: {e}")))?;
+        rows += 1;
+        bar.set_position((1000.0 * t / t_end) as u64);
+        bar.set_message(format!("{t:.4}"));
+        Ok(())
+    });
+    bar.finish_and_clear();
+    match res {
+        Ok(report) => {
+            let mut v = serde_json::to_value(&report).map_err(|e| e.to_string())?;
+            v["status"] = "ok".into();
+            v["scene"] = name.into();
+            v["probe_rows"] = rows.into();
+            write_json(&summary_path, &v)?;
+            println!(
+                "{} DOF ({} reduced), {} steps ({} rejected), {} Newton iterations, {} factorizations, {:.2} s; max constraint violation {:.1e}",
+                report.n_dofs,
+                report.n_reduced,
+                report.steps,
+                report.rejected_steps,
+                report.newton_iterations,
+                report.factorizations,
+                report.wall_time_s,
+                report.max_constraint_violation
+            );
+            println!("wrote {} ({rows} rows) and {}", csv_path.display(), summary_path.display());
+            Ok(())
+        }
+        Err(e) => {
+            let v = serde_json::json!({ "status": "failed", "scene": name, "error": e.to_string(), "probe_rows": rows });
+            write_json(&summary_path, &v)?;
+            Err(e.to_string())
+        }
+    }
+}
+
 fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), String> {
     let (scene, name) = load(scene.as_deref())?;
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let summary_path = out.join("summary.json");
     eprintln!("ancf: running {name}");
+    if scene.dynamics.is_some() {
+        return run_dynamic(&scene, &name, &out);
+    }
     match scene.run_static() {
         Ok((report, sol, model)) => {
             let mut v = serde_json::to_value(&report).map_err(|e| e.to_string())?;

@@ -77,3 +77,67 @@ fn failed_run_writes_its_summary() {
     assert_eq!(s["status"], "failed");
     assert!(s["error"].as_str().unwrap().contains("Newton did not converge"), "{s}");
 }
+
+fn pendulum_text() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/pendulum_bricks_curvature.toml")).unwrap()
+}
+
+/// The pendulum scene (shortened to 0.2 s): probes.csv with the documented columns, the r_X1 jump
+/// at B at round-off with the curvature conditions, the joints held.
+#[test]
+fn dynamic_pendulum_scene_writes_probes() {
+    let dir = tmp("pendulum");
+    let path = dir.join("p.toml");
+    std::fs::write(&path, pendulum_text().replace("t_end = 2.0", "t_end = 0.2")).unwrap();
+    let out = dir.join("out");
+    let st = bin().arg("run").arg(&path).arg("--out").arg(&out).status().unwrap();
+    assert!(st.success());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "ok");
+    assert_eq!(s["n_reduced"], 108);
+    assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "t");
+    assert!(header.contains(&"B_dF11") && header.contains(&"A_z") && header.contains(&"B_strain_E11"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 21); // t = 0 and every 5th of 100 steps
+    for r in &rows {
+        assert!(r[1].abs() < 1e-10, "jump of r_X1 at B: {}", r[1]);
+    }
+}
+
+#[test]
+fn dynamic_scene_errors_name_the_field() {
+    let dir = tmp("dynbad");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, pendulum_text().replace("kind = \"position\"", "kind = \"velocity\"")).unwrap();
+    let o = bin().arg("run").arg(&path).arg("--out").arg(dir.join("out")).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("probe[1] (A).kind") && err.contains("velocity"), "{err}");
+}
+
+/// A dynamic run that fails keeps the probe rows written so far and says so in summary.json.
+#[test]
+fn failed_dynamic_run_keeps_its_rows() {
+    let dir = tmp("dynfail");
+    let path = dir.join("fail.toml");
+    let text = pendulum_text()
+        .replace("young_modulus = 1.2e6", "young_modulus = 1.2e2")
+        .replace("rate = 2.0", "rate = 400.0")
+        .replace("t_end = 2.0", "t_end = 1.0")
+        .replace("output_every = 5", "output_every = 1");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = bin().arg("run").arg(&path).arg("--out").arg(&out).output().unwrap();
+    assert!(!o.status.success());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "failed");
+    let rows = s["probe_rows"].as_u64().unwrap();
+    assert!(rows >= 1);
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    assert_eq!(csv.lines().count() as u64, rows + 1);
+    assert!(csv.lines().skip(1).all(|l| l.split(',').all(|x| x.parse::<f64>().map(|v| v.is_finite()).unwrap_or(false))));
+}

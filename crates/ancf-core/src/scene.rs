@@ -64,6 +64,93 @@ pub struct Scene {
     pub statics: StaticSpec,
     #[serde(default)]
     pub output: OutputSpec,
+    /// A dynamic run instead of a static one.
+    #[serde(default)]
+    pub dynamics: Option<DynamicSpec>,
+    /// A rigid body on a revolute joint driven at phi(t) = rate t, holding the mesh through
+    /// spherical joints at material points (its motion is prescribed, so the joints are
+    /// prescribed motions of those points, eliminated as linear rheonomic constraints).
+    #[serde(default)]
+    pub driver: Option<DriverSpec>,
+    #[serde(default)]
+    pub constraints: ConstraintSpec,
+    #[serde(default)]
+    pub probe: Vec<ProbeSpec>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicSpec {
+    pub t_end: f64,
+    pub dt: f64,
+    #[serde(default = "rho_default")]
+    pub rho_inf: f64,
+    /// Write the probes every this many steps (default 1).
+    #[serde(default = "one")]
+    pub output_every: usize,
+}
+
+fn rho_default() -> f64 {
+    0.8
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriverSpec {
+    /// Revolute axis direction and a point on it.
+    pub axis: [f64; 3],
+    pub point: [f64; 3],
+    /// phi(t) = rate t (rad/s).
+    pub rate: f64,
+    /// Reference points of the spherical joints (material points of the mesh).
+    pub joints: Vec<[f64; 3]>,
+    /// Start the mesh with the body's rigid rotation (default true): consistent initial velocity.
+    #[serde(default = "yes")]
+    pub initial_rotation: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintSpec {
+    /// Curvature continuity on every shared face.
+    #[serde(default)]
+    pub curvature_on_interfaces: bool,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    pub name: String,
+    /// "position" (3 columns), "gradient_jump" (9 columns: F_a - F_b, row-major),
+    /// "strain" (Green-Lagrange normal strain E_11, E_22, E_33).
+    pub kind: String,
+    pub point: [f64; 3],
+    /// The two elements of a gradient jump.
+    #[serde(default)]
+    pub elements: Option<[usize; 2]>,
+}
+
+/// What a dynamic run reports.
+#[derive(Debug, Clone, Serialize)]
+pub struct DynamicReport {
+    pub element: String,
+    pub n_dofs: usize,
+    pub n_reduced: usize,
+    pub constraint_rows: usize,
+    pub redundant_constraints: usize,
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    pub factorizations: usize,
+    pub wall_time_s: f64,
+    pub t_final: f64,
+    pub max_constraint_violation: f64,
+    pub final_kinetic: f64,
+    pub final_strain: f64,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -76,6 +163,13 @@ pub struct MeshSpec {
     pub origin: [f64; 3],
     #[serde(default)]
     pub quadrature: Option<usize>,
+    /// Tetrahedra per cell for tetrahedral kinds (5 or 6).
+    #[serde(default = "five")]
+    pub tets_per_cell: usize,
+}
+
+fn five() -> usize {
+    5
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -213,7 +307,8 @@ impl Scene {
                 ElementKind::known_names()
             ))
         })?;
-        let mesh = Mesh::box_mesh(self.mesh.size, self.mesh.cells, kind, self.mesh.origin).map_err(|e| field("mesh", e))?;
+        let mesh = Mesh::box_mesh_tets(self.mesh.size, self.mesh.cells, kind, self.mesh.origin, self.mesh.tets_per_cell)
+            .map_err(|e| field("mesh", e))?;
         let m = &self.material;
         let material: Arc<dyn Material> = match m.model {
             MaterialKind::SaintVenantKirchhoff => Arc::new(
@@ -309,5 +404,158 @@ impl Scene {
             probes,
         };
         Ok((report, sol, model))
+    }
+
+    /// Names of the probe columns, in output order.
+    pub fn probe_columns(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for p in &self.probe {
+            let comps: Vec<String> = match p.kind.as_str() {
+                "position" => ["x", "y", "z"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
+                "gradient_jump" => (1..=3).flat_map(|i| (1..=3).map(move |j| (i, j))).map(|(i, j)| format!("{}_dF{i}{j}", p.name)).collect(),
+                _ => ["E11", "E22", "E33"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
+            };
+            out.extend(comps);
+        }
+        out
+    }
+
+    /// Build and run the dynamic problem. `observe(t, values)` receives the probe values every
+    /// `output_every` steps (and at t = 0); an error in the run is returned after the values
+    /// computed so far were handed out.
+    pub fn run_dynamic(&self, observe: &mut dyn FnMut(f64, &[f64]) -> Result<()>) -> Result<DynamicReport> {
+        use crate::constraint::{At, TimeFunction};
+        use crate::dynamics::DynamicOptions;
+        use nalgebra::Vector3;
+        let dy = self.dynamics.as_ref().ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
+        if !(dy.dt > 0.0) || !(dy.t_end > 0.0) {
+            return Err(AncfError::Scene("dynamics.dt and dynamics.t_end must be positive".into()));
+        }
+        if !(0.0..=1.0).contains(&dy.rho_inf) {
+            return Err(AncfError::Scene(format!("dynamics.rho_inf must lie in [0, 1], got {}", dy.rho_inf)));
+        }
+        if dy.output_every == 0 {
+            return Err(AncfError::Scene("dynamics.output_every must be at least 1".into()));
+        }
+        let (model, problem, _) = self.build()?;
+        let mesh = model.mesh().clone();
+        let dpn = mesh.dofs_per_node();
+        let mut c = crate::constraint::Constraints::new(mesh.clone());
+        let eo = mesh.reference_state().to_vec();
+        c.fix_dofs(&problem.fixed_dofs, &problem.fixed_dofs.iter().map(|&d| eo[d]).collect::<Vec<_>>())?;
+        let mut v0 = vec![0.0; mesh.n_dofs()];
+        if let Some(d) = &self.driver {
+            let a = Vector3::from(d.axis);
+            if !(a.norm() > 0.0) {
+                return Err(AncfError::Scene("driver.axis must be a non-zero vector".into()));
+            }
+            let a = a.normalize();
+            let cpt = Vector3::from(d.point);
+            for (k, j) in d.joints.iter().enumerate() {
+                let (el, _) = mesh.locate(*j).map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
+                let r = Vector3::from(*j) - cpt;
+                let along = a * a.dot(&r);
+                let perp = r - along;
+                let side = a.cross(&r);
+                for i in 0..3 {
+                    // x_i(t) = c_i + along_i + perp_i cos(phi) + side_i sin(phi)
+                    //        = offset + amp sin(phi + phase)
+                    let amp = (perp[i] * perp[i] + side[i] * side[i]).sqrt();
+                    let phase = perp[i].atan2(side[i]);
+                    let f = TimeFunction::Harmonic { offset: cpt[i] + along[i], amplitude: amp, omega: d.rate, phase };
+                    c.prescribe_position(el, At::Point(*j), i, f)
+                        .map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
+                }
+            }
+            if d.initial_rotation {
+                let w = a * d.rate;
+                for n in 0..mesh.n_nodes() {
+                    let b = n * dpn;
+                    let r = Vector3::new(eo[b], eo[b + 1], eo[b + 2]) - cpt;
+                    v0[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
+                    for s in 1..dpn / 3 {
+                        let g = Vector3::new(eo[b + 3 * s], eo[b + 3 * s + 1], eo[b + 3 * s + 2]);
+                        v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
+                    }
+                }
+            }
+        }
+        if self.constraints.curvature_on_interfaces {
+            c.curvature_continuity_on_interfaces().map_err(|e| field("constraints.curvature_on_interfaces", e))?;
+        }
+        let red = c.reduce()?;
+        // probes: located once
+        let mut probes = Vec::new();
+        for (k, p) in self.probe.iter().enumerate() {
+            let name = format!("probe[{k}] ({})", p.name);
+            match p.kind.as_str() {
+                "position" | "strain" => probes.push((p.kind.clone(), mesh.locate(p.point).map_err(|e| field(&name, e))?, None)),
+                "gradient_jump" => {
+                    let [ea, eb] = p.elements.ok_or_else(|| AncfError::Scene(format!("{name}: a gradient_jump needs elements = [a, b]")))?;
+                    let xa = mesh.locate_in(ea, p.point).map_err(|e| field(&name, e))?;
+                    let xb = mesh.locate_in(eb, p.point).map_err(|e| field(&name, e))?;
+                    probes.push((p.kind.clone(), (ea, xa), Some((eb, xb))));
+                }
+                other => {
+                    return Err(AncfError::Scene(format!(
+                        "{name}.kind: unknown probe kind {other:?}; known: \"position\", \"gradient_jump\", \"strain\""
+                    )))
+                }
+            }
+        }
+        let opts = DynamicOptions {
+            dt: dy.dt,
+            t_end: dy.t_end,
+            rho_inf: dy.rho_inf,
+            gravity: problem.gravity,
+            forces: problem.forces.clone(),
+            ..Default::default()
+        };
+        let mut step = 0usize;
+        let mut max_violation: f64 = 0.0;
+        let mut last = (0.0, 0.0);
+        let mut values = Vec::new();
+        let sum = model.simulate(&red, &eo, &v0, &opts, &mut |info, e, _| {
+            max_violation = max_violation.max(info.constraint_violation);
+            last = (info.kinetic, info.strain);
+            if step % dy.output_every == 0 || info.t >= dy.t_end * (1.0 - 1e-12) {
+                values.clear();
+                for (kind, (ea, xa), b) in &probes {
+                    let (r, f) = mesh.evaluate(*ea, *xa, e)?;
+                    match kind.as_str() {
+                        "position" => values.extend_from_slice(r.as_slice()),
+                        "strain" => {
+                            let c = f.transpose() * f;
+                            values.extend((0..3).map(|i| 0.5 * (c[(i, i)] - 1.0)));
+                        }
+                        _ => {
+                            let (eb, xb) = b.expect("jump has two elements");
+                            let (_, fb) = mesh.evaluate(eb, xb, e)?;
+                            let d = f - fb;
+                            values.extend((0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])));
+                        }
+                    }
+                }
+                observe(info.t, &values)?;
+            }
+            step += 1;
+            Ok(())
+        })?;
+        Ok(DynamicReport {
+            element: mesh.kind().name().to_string(),
+            n_dofs: mesh.n_dofs(),
+            n_reduced: red.n_reduced,
+            constraint_rows: c.len(),
+            redundant_constraints: red.redundant.len(),
+            steps: sum.steps,
+            rejected_steps: sum.rejected_steps,
+            newton_iterations: sum.newton_iterations,
+            factorizations: sum.factorizations,
+            wall_time_s: sum.wall_time,
+            t_final: sum.t_final,
+            max_constraint_violation: max_violation,
+            final_kinetic: last.0,
+            final_strain: last.1,
+        })
     }
 }
