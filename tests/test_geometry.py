@@ -166,3 +166,29 @@ def test_mixed_kinds_in_one_mesh_are_rejected():
     nodes = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     with pytest.raises(ancf.InputError, match="2D integer array"):
         ancf.Mesh.from_arrays("tet4", nodes, [[0, 1, 2, 3], [0, 1, 2]])
+
+
+@pytest.mark.parametrize("kind", ["brick", "ancf_tet", "tet4"])
+def test_vtu_output_reads_back(tmp_path, kind):
+    """ParaView output, read back with meshio (an independent reader): point and cell counts, the
+    displacement field, the deformed positions."""
+    meshio = pytest.importorskip("meshio")
+    mesh = ancf.Mesh.box((1.0, 0.2, 0.2), (2, 1, 1), element=kind)
+    e = mesh.reference_state().copy()
+    dpn = mesh.dofs_per_node
+    e[2::dpn] += 0.1 * mesh.nodes[:, 0] ** 2  # nodal positions lifted by 0.1 X1^2 (gradients kept)
+    path = tmp_path / "state.vtu"
+    mesh.write_vtu(path, e, subdivisions=3)
+    m = meshio.read(path)
+    if kind == "brick":
+        assert m.cells[0].type == "hexahedron" and len(m.cells[0].data) == 2 * 27
+        assert len(m.points) == 2 * 64
+    elif kind == "ancf_tet":
+        assert m.cells[0].type == "tetra10" and len(m.cells[0].data) == 10
+    else:
+        assert m.cells[0].type == "tetra" and len(m.cells[0].data) == 10
+    d = m.point_data["displacement"]
+    ref = m.points - d  # the reference positions fill the box
+    assert ref.min(axis=0) == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+    assert ref.max(axis=0) == pytest.approx([1.0, 0.2, 0.2], abs=1e-12)
+    assert abs(d[:, 2]).max() == pytest.approx(0.1, rel=1e-9)  # at the tip nodes X1 = 1

@@ -60,6 +60,8 @@ class Mesh:
     @staticmethod
     def from_file(path: Any, tet_element: str = "ancf_tet") -> Mesh:
         """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element."""
+    def write_vtu(self, path: Any, e: ArrayLike, subdivisions: int = 4) -> None:
+        """ParaView .vtu of state e (n_dofs,); bricks subdivided, ANCF tets as quadratic tets."""
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 

@@ -4,9 +4,12 @@
 //! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (scenes/cantilever.toml)
 //! ancf check SCENE.toml               # parse and build only, report the sizes
 //! ```
-//! A run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and probe
-//! displacements) and `DIR/state.csv` (one row per node: its coordinates). A failed run still
-//! writes `summary.json` with `"status": "failed"` and the error, and exits non-zero.
+//! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
+//! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
+//! `DIR/deformed.vtu` (ParaView). A dynamic scene (with `[dynamics]`) writes `DIR/probes.csv`
+//! row by row, VTU frames with `DIR/series.pvd` when `output.vtu_every > 0`, and `summary.json`.
+//! A failed run still writes `summary.json` with `"status": "failed"` and the error (and keeps
+//! the rows and frames written so far), and exits non-zero.
 
 use ancf_core::scene::Scene;
 use clap::{Parser, Subcommand};
@@ -67,7 +70,19 @@ fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
             .progress_chars("=> "),
     );
     let mut rows = 0usize;
-    let res = scene.run_dynamic(&mut |t, v| {
+    let vtu_every = scene.output.vtu_every;
+    let subdiv = scene.output.vtu_subdivisions;
+    let mesh = scene.build().map_err(|e| e.to_string())?.0.mesh().clone();
+    let mut pvd = ancf_core::vtk::PvdSeries::new(&out.join("series.pvd"));
+    if vtu_every > 0 {
+        std::fs::create_dir_all(out.join("vtu")).map_err(|e| format!("cannot create vtu/: {e}"))?;
+    }
+    let res = scene.run_dynamic(&mut |step, t, v, e| {
+        if vtu_every > 0 && step % vtu_every == 0 {
+            let name = format!("vtu/frame_{step:06}.vtu");
+            ancf_core::vtk::write_vtu(&out.join(&name), &mesh, e, subdiv)?;
+            pvd.push(t, &name)?;
+        }
         let line: Vec<String> = std::iter::once(format!("{t:.9e}")).chain(v.iter().map(|x| format!("{x:.12e}"))).collect();
         writeln!(csv, "{}", line.join(",")).and_then(|_| csv.flush()).map_err(|e| ancf_core::AncfError::Input(format!("cannot write probes.csv: {e}")))?;
         rows += 1;
@@ -119,6 +134,8 @@ fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), String> {
             v["status"] = "ok".into();
             v["scene"] = name.clone().into();
             write_json(&summary_path, &v)?;
+            ancf_core::vtk::write_vtu(&out.join("deformed.vtu"), model.mesh(), &sol.e, scene.output.vtu_subdivisions)
+                .map_err(|e| e.to_string())?;
             let dpn = model.mesh().dofs_per_node();
             let mut f = std::io::BufWriter::new(
                 std::fs::File::create(out.join("state.csv")).map_err(|e| format!("cannot write state.csv: {e}"))?,
@@ -141,7 +158,12 @@ fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), String> {
                 report.tip_displacement[1],
                 report.tip_displacement[2]
             );
-            println!("wrote {} and {}", summary_path.display(), out.join("state.csv").display());
+            println!(
+                "wrote {}, {} and {}",
+                summary_path.display(),
+                out.join("state.csv").display(),
+                out.join("deformed.vtu").display()
+            );
             Ok(())
         }
         Err(e) => {

@@ -38,6 +38,7 @@ pub mod reduce;
 pub mod scene;
 pub mod sparse;
 pub mod statics;
+pub mod vtk;
 
 pub use element::ElementKind;
 pub use error::{AncfError, Result};

@@ -246,6 +246,17 @@ impl Default for StaticSpec {
 pub struct OutputSpec {
     #[serde(default)]
     pub probes: Vec<[f64; 3]>,
+    /// Write a VTU frame every this many steps (dynamic runs; 0 = never). Static runs always
+    /// write the deformed state.
+    #[serde(default)]
+    pub vtu_every: usize,
+    /// Subdivisions per direction of each brick in the VTU output.
+    #[serde(default = "four")]
+    pub vtu_subdivisions: usize,
+}
+
+fn four() -> usize {
+    4
 }
 
 /// Displacement of a probe point.
@@ -420,10 +431,11 @@ impl Scene {
         out
     }
 
-    /// Build and run the dynamic problem. `observe(t, values)` receives the probe values every
+    /// Build and run the dynamic problem. `observe(step, t, values, e)` receives the probe values
+    /// and the full state every
     /// `output_every` steps (and at t = 0); an error in the run is returned after the values
     /// computed so far were handed out.
-    pub fn run_dynamic(&self, observe: &mut dyn FnMut(f64, &[f64]) -> Result<()>) -> Result<DynamicReport> {
+    pub fn run_dynamic(&self, observe: &mut dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()>) -> Result<DynamicReport> {
         use crate::constraint::{At, TimeFunction};
         use crate::dynamics::DynamicOptions;
         use nalgebra::Vector3;
@@ -536,7 +548,7 @@ impl Scene {
                         }
                     }
                 }
-                observe(info.t, &values)?;
+                observe(step, info.t, &values, e)?;
             }
             step += 1;
             Ok(())

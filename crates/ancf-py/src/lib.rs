@@ -275,6 +275,12 @@ impl PyMesh {
         let d = max_interface_jump(&self.inner, a, b, &e, n).py(py)?;
         Ok(to_array2(py, (0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])).collect(), 3, 3))
     }
+    /// Write state e (n_dofs,) to a ParaView .vtu file, bricks subdivided n per direction.
+    #[pyo3(signature = (path, e, subdivisions = 4))]
+    fn write_vtu(&self, py: Python<'_>, path: std::path::PathBuf, e: &Bound<'_, PyAny>, subdivisions: usize) -> PyResult<()> {
+        let e = vector(py, e, "e", self.inner.n_dofs())?;
+        ancf_core::vtk::write_vtu(&path, &self.inner, &e, subdivisions).py(py)
+    }
     fn nodes_on_plane<'py>(&self, py: Python<'py>, axis: usize, value: f64) -> PyResult<Vec<usize>> {
         nodes_on_plane(&self.inner, axis, value).py(py)
     }
