@@ -84,7 +84,7 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
         }
     }
     let mut s = String::new();
-    let fmt3 = |v: &[[f64; 3]]| v.iter().map(|p| format!("{:.9e} {:.9e} {:.9e}", p[0], p[1], p[2])).collect::<Vec<_>>().join("\n");
+    let fmt3 = |v: &[[f64; 3]]| v.iter().map(|p| format!("{:e} {:e} {:e}", p[0], p[1], p[2])).collect::<Vec<_>>().join("\n");
     let join = |v: &mut dyn Iterator<Item = String>| v.collect::<Vec<_>>().join(" ");
     let _ = write!(
         s,
