@@ -64,3 +64,21 @@ def test_failure_keeps_partial_series():
         model.simulate(1.0, 1e-2, clamped_nodes=root, gravity=(0, 0, -9.81e6))
     partial = info.value.partial
     assert partial["t"][0] == 0.0 and np.isfinite(partial["kinetic"]).all()
+
+
+def test_scene_from_file_runs_the_pendulum(tmp_path):
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "scenes" / "pendulum_bricks_curvature.toml").read_text()
+    scene = ancf.Scene.from_toml(text.replace("t_end = 2.0", "t_end = 0.1"))
+    assert scene.is_dynamic
+    out = scene.run()
+    assert out["t"][0] == 0.0 and out["t"][-1] == pytest.approx(0.1)
+    assert np.abs(out["B_dF11"]).max() < 1e-10
+    assert out["summary"]["n_reduced"] == 108
+    p = tmp_path / "s.toml"
+    p.write_text(text.replace("rate = 2.0", "rate = 2.0\nspeed = 1"))
+    with pytest.raises(ancf.SceneError, match="unknown field `speed`"):
+        ancf.Scene.from_file(p)
+    static = ancf.Scene.from_file(Path(__file__).parents[1] / "scenes" / "cantilever.toml").run()
+    assert static["summary"]["tip_displacement"][2] < 0

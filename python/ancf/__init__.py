@@ -36,6 +36,7 @@ __all__ = [
     "Constraints",
     "Reduction",
     "TimeFunction",
+    "Scene",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "AncfError",
@@ -65,6 +66,8 @@ Constraints = _ancf.Constraints
 Reduction = _ancf.Reduction
 #: Scalar function of time (constant, harmonic, polynomial, table) for constraint offsets.
 TimeFunction = _ancf.TimeFunction
+#: A scene file: ``Scene.from_file(path)``, ``scene.run()`` -> probe series as numpy arrays.
+Scene = _ancf.Scene
 
 
 def _csc(parts) -> sp.csc_matrix:

@@ -3,6 +3,7 @@
 //! ```text
 //! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (scenes/cantilever.toml)
 //! ancf check SCENE.toml               # parse and build only, report the sizes
+//! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
 //! ```
 //! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
 //! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
@@ -40,6 +41,106 @@ enum Command {
     Check {
         scene: PathBuf,
     },
+    /// Error against run time: run a dynamic scene over a ladder of step sizes (and spectral
+    /// radii) against a reference run with a much smaller step; writes work_precision.csv and
+    /// work_precision.svg (log-log error vs wall time per setting).
+    Sweep {
+        scene: PathBuf,
+        /// Step sizes, comma separated.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![4e-3, 2e-3, 1e-3])]
+        dt: Vec<f64>,
+        /// Step of the reference run.
+        #[arg(long, default_value_t = 1.25e-4)]
+        reference_dt: f64,
+        /// Spectral radii, comma separated (one curve each).
+        #[arg(long, value_delimiter = ',', default_values_t = vec![0.8])]
+        rho_inf: Vec<f64>,
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+}
+
+/// Final probe values and (wall time, steps, Newton iterations) of a scene run with (dt, rho).
+fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usize, usize), String> {
+    let mut sc = scene.clone();
+    let d = sc.dynamics.as_mut().ok_or("the scene has no [dynamics] section")?;
+    d.dt = dt;
+    d.rho_inf = rho;
+    d.output_every = usize::MAX;
+    sc.output.vtu_every = 0;
+    let mut last = Vec::new();
+    let rep = sc
+        .run_dynamic(&mut |_, _, v, _| {
+            last = v.to_vec();
+            Ok(())
+        })
+        .map_err(|e| e.to_string())?;
+    Ok((last, rep.wall_time_s, rep.steps, rep.newton_iterations))
+}
+
+/// A log-log plot of (x, y) series as SVG.
+fn loglog_svg(series: &[(String, Vec<(f64, f64)>)], xlabel: &str, ylabel: &str) -> String {
+    let pts: Vec<(f64, f64)> = series.iter().flat_map(|s| s.1.iter().copied()).filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (x, y) in &pts {
+        x0 = x0.min(x.log10());
+        x1 = x1.max(x.log10());
+        y0 = y0.min(y.log10());
+        y1 = y1.max(y.log10());
+    }
+    let (x0, x1, y0, y1) = (x0.floor(), x1.ceil().max(x0.floor() + 1.0), y0.floor(), y1.ceil().max(y0.floor() + 1.0));
+    let (w, h, m) = (640.0, 440.0, 70.0);
+    let px = |x: f64| m + (x.log10() - x0) / (x1 - x0) * (w - 2.0 * m);
+    let py = |y: f64| h - m - (y.log10() - y0) / (y1 - y0) * (h - 2.0 * m);
+    let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+    s += &format!("<rect x=\"{m}\" y=\"{m}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n", w - 2.0 * m, h - 2.0 * m);
+    for k in (x0 as i32)..=(x1 as i32) {
+        let x = px(10f64.powi(k));
+        s += &format!("<line x1=\"{x}\" y1=\"{}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ccc\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{k}</text>\n", m, h - m, h - m + 18.0);
+    }
+    for k in (y0 as i32)..=(y1 as i32) {
+        let y = py(10f64.powi(k));
+        s += &format!("<line x1=\"{m}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ccc\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{k}</text>\n", w - m, m - 6.0, y + 4.0);
+    }
+    s += &format!("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{xlabel}</text>\n", w / 2.0, h - 20.0);
+    s += &format!("<text x=\"18\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {})\">{ylabel}</text>\n", h / 2.0, h / 2.0);
+    let colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"];
+    for (i, (name, pts)) in series.iter().enumerate() {
+        let c = colors[i % colors.len()];
+        let path: Vec<String> = pts.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y))).collect();
+        s += &format!("<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n", path.join(" "));
+        for p in &path {
+            let (a, b) = p.split_once(',').unwrap_or(("0", "0"));
+            s += &format!("<circle cx=\"{a}\" cy=\"{b}\" r=\"4\" fill=\"{c}\"/>\n");
+        }
+        s += &format!("<text x=\"{}\" y=\"{}\" fill=\"{c}\">{name}</text>\n", w - m - 110.0, m + 18.0 + 16.0 * i as f64);
+    }
+    s + "</svg>\n"
+}
+
+fn sweep(scene: PathBuf, dts: Vec<f64>, reference_dt: f64, rhos: Vec<f64>, out: PathBuf) -> Result<(), String> {
+    let (sc, name) = load(Some(&scene))?;
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    eprintln!("ancf: sweep of {name}: reference dt {reference_dt:e}");
+    let (reference, ref_wall, _, _) = final_values(&sc, reference_dt, rhos[0])?;
+    let mut csv = String::from("rho_inf,dt,steps,newton_iterations,wall_time_s,error\n");
+    let mut series = Vec::new();
+    for &rho in &rhos {
+        let mut pts = Vec::new();
+        for &dt in &dts {
+            let (v, wall, steps, newton) = final_values(&sc, dt, rho)?;
+            let err = v.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            csv += &format!("{rho},{dt:e},{steps},{newton},{wall:.6},{err:e}\n");
+            println!("rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}");
+            pts.push((wall, err));
+        }
+        series.push((format!("rho_inf = {rho}"), pts));
+    }
+    std::fs::write(out.join("work_precision.csv"), csv).map_err(|e| e.to_string())?;
+    let svg = loglog_svg(&series, "wall time [s]", "max probe error at t_end");
+    std::fs::write(out.join("work_precision.svg"), svg).map_err(|e| e.to_string())?;
+    println!("reference run {ref_wall:.2} s; wrote {0}/work_precision.csv and {0}/work_precision.svg", out.display());
+    Ok(())
 }
 
 fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
@@ -178,6 +279,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let res = match cli.command {
         Command::Run { scene, out } => run(scene, out),
+        Command::Sweep { scene, dt, reference_dt, rho_inf, out } => sweep(scene, dt, reference_dt, rho_inf, out),
         Command::Check { scene } => load(Some(&scene)).and_then(|(s, name)| {
             let (model, problem, _) = s.build().map_err(|e| e.to_string())?;
             println!(

@@ -141,3 +141,31 @@ fn failed_dynamic_run_keeps_its_rows() {
     assert_eq!(csv.lines().count() as u64, rows + 1);
     assert!(csv.lines().skip(1).all(|l| l.split(',').all(|x| x.parse::<f64>().map(|v| v.is_finite()).unwrap_or(false))));
 }
+
+/// Error against run time on the (shortened) pendulum: the table has a row per (rho_inf, dt),
+/// the errors are positive and fall with the step, and the plot is written.
+#[test]
+fn sweep_writes_work_precision() {
+    let dir = tmp("sweep");
+    let path = dir.join("p.toml");
+    std::fs::write(&path, pendulum_text().replace("t_end = 2.0", "t_end = 0.1")).unwrap();
+    let out = dir.join("out");
+    let st = bin()
+        .args(["sweep"])
+        .arg(&path)
+        .args(["--dt", "4e-3,2e-3", "--reference-dt", "2.5e-4", "--rho-inf", "0.8,1.0", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
+    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(|l| l.split(',').map(String::from).collect()).collect();
+    assert_eq!(rows.len(), 4);
+    for pair in rows.chunks(2) {
+        let e0: f64 = pair[0][5].parse().unwrap();
+        let e1: f64 = pair[1][5].parse().unwrap();
+        assert!(e0 > 0.0 && e1 > 0.0 && e1 < e0, "errors {e0} -> {e1}");
+    }
+    let svg = std::fs::read_to_string(out.join("work_precision.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<polyline").count() == 2);
+}

@@ -997,6 +997,72 @@ impl PyReduction {
     }
 }
 
+/// A scene file (TOML): `Scene.from_file(path)`, `Scene.from_toml(text)`, `scene.run()`.
+#[pyclass(name = "Scene", module = "ancf._ancf", frozen)]
+pub struct PyScene {
+    inner: ancf_core::scene::Scene,
+}
+
+#[pymethods]
+impl PyScene {
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        Ok(Self { inner: ancf_core::scene::Scene::from_file(&path).py(py)? })
+    }
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
+        Ok(Self { inner: ancf_core::scene::Scene::from_toml(text).py(py)? })
+    }
+    #[getter]
+    fn is_dynamic(&self) -> bool {
+        self.inner.dynamics.is_some()
+    }
+    /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as in
+    /// probes.csv, e.g. `A_x`, `B_dF11`) and `summary`. Static: `e` (n_dofs,) and `summary`.
+    fn run<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        if self.inner.dynamics.is_some() {
+            let cols = self.inner.probe_columns();
+            let mut t: Vec<f64> = Vec::new();
+            let mut data: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
+            let rep = py
+                .detach(|| {
+                    self.inner.run_dynamic(&mut |_, ti, v, _| {
+                        t.push(ti);
+                        for (d, x) in data.iter_mut().zip(v) {
+                            d.push(*x);
+                        }
+                        Ok(())
+                    })
+                })
+                .py(py)?;
+            out.set_item("t", to_array1(py, t))?;
+            for (c, d) in cols.into_iter().zip(data) {
+                out.set_item(c, to_array1(py, d))?;
+            }
+            let summary = PyDict::new(py);
+            summary.set_item("n_dofs", rep.n_dofs)?;
+            summary.set_item("n_reduced", rep.n_reduced)?;
+            summary.set_item("steps", rep.steps)?;
+            summary.set_item("rejected_steps", rep.rejected_steps)?;
+            summary.set_item("newton_iterations", rep.newton_iterations)?;
+            summary.set_item("wall_time", rep.wall_time_s)?;
+            summary.set_item("max_constraint_violation", rep.max_constraint_violation)?;
+            out.set_item("summary", summary)?;
+        } else {
+            let (rep, sol, _) = py.detach(|| self.inner.run_static()).py(py)?;
+            out.set_item("e", to_array1(py, sol.e))?;
+            let summary = PyDict::new(py);
+            summary.set_item("n_dofs", rep.n_dofs)?;
+            summary.set_item("newton_iterations", rep.newton_iterations)?;
+            summary.set_item("tip_displacement", rep.tip_displacement.to_vec())?;
+            summary.set_item("wall_time", rep.wall_time_s)?;
+            out.set_item("summary", summary)?;
+        }
+        Ok(out)
+    }
+}
+
 #[pymodule]
 fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyMesh>()?;
@@ -1006,6 +1072,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyConstraints>()?;
     m.add_class::<PyReduction>()?;
     m.add_class::<PyTimeFunction>()?;
+    m.add_class::<PyScene>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
