@@ -33,6 +33,7 @@ pub mod loads;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod multibody;
 pub mod quadrature;
 pub mod reduce;
 pub mod scene;

@@ -1,0 +1,549 @@
+//! Rigid bodies and nonlinear joints in the augmented equations of motion (Eq. 17).
+//!
+//! ## Rigid bodies in natural coordinates
+//! A rigid body is stored like an ANCF node: 12 coordinates `[r0, u1, u2, u3]`, the position of
+//! its local origin and the three columns of its rotation matrix A, so a body point is
+//! `r = r0 + A s = r0 + s_k u_k`. Why: the kinetic energy is then quadratic with a **constant**
+//! mass matrix (`M = [[m, m c^T], [m c, S]] (x) I3`, c the centre of mass, `S = int rho s s^T dV =
+//! tr(J)/2 I - J` with J the inertia tensor about the local origin), there is no quadratic
+//! velocity vector and no rotation parameter singularity, and a body shares the ANCF code path
+//! (constant M, linear joints). The price: six rigidity constraints `u_i . u_j = delta_ij`,
+//! which stay in the augmented system with Lagrange multipliers.
+//!
+//! ## Joints
+//! In these coordinates the usual joints are **linear** and go to the preprocessing elimination:
+//! a spherical joint between a body point s and an ANCF material point X is
+//! `r0 + A s - S(X) e = 0`; a revolute joint to ground fixes a body point and keeps the body axis
+//! `A a_b` along the ground axis (its two normal components zero; the third follows from
+//! rigidity). Only the rigidity constraints are nonlinear.
+//!
+//! ## Augmented Newton (index 3, generalized-alpha)
+//! Unknowns q'' and lambda; residuals `M_q q'' + B^T (Q_int + M e_p'' - Q_ext + Phi_e^T lambda)`
+//! and `Phi(q) / c_K` (scaled by the step's c_K for conditioning); iteration matrix
+//! `[[M_q + c_K (K_q + B^T H_lambda B), G^T], [G, 0]]`, `G = Phi_e B`, `H_lambda` the Hessian of
+//! `lambda . Phi`. The run starts from consistent accelerations and multipliers (the system
+//! solved at t = 0 with `G q'' = -gamma`, the velocity terms of Phi''). After each step the
+//! velocities are projected on the constraint manifold in the mass metric (index 3 alone leaves
+//! them off it by O(h), which shows as an energy error of the rigid modes).
+
+use crate::constraint::ConstraintRow;
+use crate::dynamics::{DynamicOptions, DynamicSummary, StepInfo};
+use crate::error::{AncfError, Result};
+use crate::model::Model;
+use crate::reduce::Reduction;
+use crate::sparse::{CscMatrix, SparseLu};
+use nalgebra::{Matrix3, Vector3};
+use std::time::Instant;
+
+/// A rigid body: mass, centre of mass and inertia tensor about its local origin (local frame),
+/// and its initial pose.
+#[derive(Debug, Clone)]
+pub struct RigidBody {
+    pub mass: f64,
+    pub com: [f64; 3],
+    /// Inertia tensor about the local origin, in the local frame.
+    pub inertia: Matrix3<f64>,
+    pub position: [f64; 3],
+    pub orientation: Matrix3<f64>,
+}
+
+impl RigidBody {
+    /// The 4x4 scalar mass block `[[m, m c^T], [m c, S]]`.
+    pub fn mass_block(&self) -> Result<[[f64; 4]; 4]> {
+        if !(self.mass > 0.0) {
+            return Err(AncfError::input(format!("rigid body mass must be positive, got {}", self.mass)));
+        }
+        let s = Matrix3::identity() * (0.5 * self.inertia.trace()) - self.inertia;
+        let mut b = [[0.0; 4]; 4];
+        b[0][0] = self.mass;
+        for k in 0..3 {
+            b[0][k + 1] = self.mass * self.com[k];
+            b[k + 1][0] = self.mass * self.com[k];
+            for l in 0..3 {
+                b[k + 1][l + 1] = s[(k, l)];
+            }
+        }
+        // positive definite <=> a physical body (checked through Cholesky)
+        let m = nalgebra::Matrix4::from_fn(|i, j| b[i][j]);
+        if m.cholesky().is_none() {
+            return Err(AncfError::input("rigid body mass properties are not physical (mass matrix not positive definite)"));
+        }
+        Ok(b)
+    }
+    /// Initial natural coordinates `[r0, u1, u2, u3]`.
+    pub fn coordinates(&self) -> [f64; 12] {
+        let mut c = [0.0; 12];
+        c[..3].copy_from_slice(&self.position);
+        for k in 0..3 {
+            for i in 0..3 {
+                c[3 + 3 * k + i] = self.orientation[(i, k)];
+            }
+        }
+        c
+    }
+}
+
+/// A flexible model plus rigid bodies. Full coordinates: the mesh's, then 12 per body.
+#[derive(Debug)]
+pub struct MultibodySystem<'a> {
+    pub model: &'a Model,
+    pub bodies: Vec<RigidBody>,
+}
+
+impl<'a> MultibodySystem<'a> {
+    pub fn new(model: &'a Model, bodies: Vec<RigidBody>) -> Result<Self> {
+        for (b, body) in bodies.iter().enumerate() {
+            body.mass_block().map_err(|e| AncfError::input(format!("body {b}: {e}")))?;
+            let a = body.orientation;
+            if (a.transpose() * a - Matrix3::identity()).norm() > 1e-10 || a.determinant() <= 0.0 {
+                return Err(AncfError::input(format!("body {b}: the orientation is not a rotation matrix")));
+            }
+        }
+        Ok(Self { model, bodies })
+    }
+    pub fn n_mesh(&self) -> usize {
+        self.model.n_dofs()
+    }
+    pub fn n_full(&self) -> usize {
+        self.n_mesh() + 12 * self.bodies.len()
+    }
+    /// First full coordinate of body b.
+    pub fn body_offset(&self, b: usize) -> usize {
+        self.n_mesh() + 12 * b
+    }
+    /// Initial full state: the mesh's reference state and the bodies' poses.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let mut e = self.model.mesh().reference_state().to_vec();
+        for b in &self.bodies {
+            e.extend_from_slice(&b.coordinates());
+        }
+        e
+    }
+
+    fn check_body(&self, b: usize) -> Result<()> {
+        if b >= self.bodies.len() {
+            return Err(AncfError::input(format!("body {b} does not exist ({} bodies)", self.bodies.len())));
+        }
+        Ok(())
+    }
+
+    /// Spherical joint between the body point `s` (local) and the material point X of `element`:
+    /// three linear rows.
+    pub fn spherical(&self, b: usize, s: [f64; 3], element: usize, x: [f64; 3]) -> Result<Vec<ConstraintRow>> {
+        self.check_body(b)?;
+        let mesh = self.model.mesh();
+        let xi = mesh.locate_in(element, x)?;
+        let sh = mesh.effective_shape(element, xi, false);
+        let o = self.body_offset(b);
+        Ok((0..3)
+            .map(|i| {
+                let mut entries = vec![(o + i, 1.0)];
+                for k in 0..3 {
+                    if s[k] != 0.0 {
+                        entries.push((o + 3 + 3 * k + i, s[k]));
+                    }
+                }
+                for a in 0..sh.nf {
+                    if sh.n[a].abs() > 1e-15 {
+                        entries.push((mesh.dof(element, a, i), -sh.n[a]));
+                    }
+                }
+                ConstraintRow { name: format!("spherical joint body {b} / element {element} at X = {x:?}, component {}", i + 1), entries, rhs: 0.0, rhs_fn: None }
+            })
+            .collect())
+    }
+
+    /// Revolute joint to ground: the body point `s` stays at `c`, the body axis `axis_b` (local)
+    /// stays along the ground axis `axis` (5 linear rows).
+    pub fn revolute_ground(&self, b: usize, s: [f64; 3], axis_b: [f64; 3], c: [f64; 3], axis: [f64; 3]) -> Result<Vec<ConstraintRow>> {
+        self.check_body(b)?;
+        let o = self.body_offset(b);
+        let a = Vector3::from(axis);
+        let ab = Vector3::from(axis_b);
+        if !(a.norm() > 0.0 && ab.norm() > 0.0) {
+            return Err(AncfError::input("revolute joint axes must be non-zero"));
+        }
+        let a = a.normalize();
+        let ab = ab.normalize();
+        let helper = if a[0].abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let w1 = a.cross(&helper).normalize();
+        let w2 = a.cross(&w1);
+        let mut rows = Vec::new();
+        for i in 0..3 {
+            let mut entries = vec![(o + i, 1.0)];
+            for k in 0..3 {
+                if s[k] != 0.0 {
+                    entries.push((o + 3 + 3 * k + i, s[k]));
+                }
+            }
+            rows.push(ConstraintRow { name: format!("revolute joint body {b}: point, component {}", i + 1), entries, rhs: c[i], rhs_fn: None });
+        }
+        for (n, w) in [w1, w2].iter().enumerate() {
+            // (A ab) . w = sum_k ab_k (u_k . w) = 0
+            let mut entries = Vec::new();
+            for k in 0..3 {
+                for i in 0..3 {
+                    let v = ab[k] * w[i];
+                    if v.abs() > 1e-15 {
+                        entries.push((o + 3 + 3 * k + i, v));
+                    }
+                }
+            }
+            rows.push(ConstraintRow { name: format!("revolute joint body {b}: axis, normal component {}", n + 1), entries, rhs: 0.0, rhs_fn: None });
+        }
+        Ok(rows)
+    }
+
+    /// Values of the rigidity constraints `u_i . u_j - delta_ij` (6 per body).
+    fn rigidity(&self, e: &[f64]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(6 * self.bodies.len());
+        for b in 0..self.bodies.len() {
+            let u = |k: usize| Vector3::from_column_slice(&e[self.body_offset(b) + 3 + 3 * k..][..3]);
+            for (i, j) in PAIRS {
+                out.push(u(i).dot(&u(j)) - if i == j { 1.0 } else { 0.0 });
+            }
+        }
+        out
+    }
+
+    /// Mass matrix on the full coordinates: the model's (its pattern) followed by body blocks.
+    fn mass(&self) -> Result<CscMatrix> {
+        let mut blocks = Vec::new();
+        for b in &self.bodies {
+            let m = b.mass_block()?;
+            let mut full = [[0.0; 12]; 12];
+            for k in 0..4 {
+                for l in 0..4 {
+                    for i in 0..3 {
+                        full[3 * k + i][3 * l + i] = m[k][l];
+                    }
+                }
+            }
+            blocks.push(full);
+        }
+        Ok(append_blocks(self.model.mass_matrix(), &blocks))
+    }
+}
+
+const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+/// `[[a, 0], [0, blockdiag(blocks)]]` as CSC (dense 12x12 blocks).
+fn append_blocks(a: &CscMatrix, blocks: &[[[f64; 12]; 12]]) -> CscMatrix {
+    let n = a.nrows + 12 * blocks.len();
+    let mut out = CscMatrix { nrows: n, ncols: n, col_ptr: a.col_ptr.clone(), row_idx: a.row_idx.clone(), values: a.values.clone() };
+    for (b, blk) in blocks.iter().enumerate() {
+        let o = a.nrows + 12 * b;
+        for c in 0..12 {
+            for r in 0..12 {
+                out.row_idx.push(o + r);
+                out.values.push(blk[r][c]);
+            }
+            out.col_ptr.push(out.row_idx.len());
+        }
+    }
+    out
+}
+
+/// CSC from (row, col, value) triplets, duplicates summed.
+fn from_triplets(n: usize, t: &mut [(usize, usize, f64)]) -> CscMatrix {
+    t.sort_unstable_by_key(|&(r, c, _)| (c, r));
+    let mut col_ptr = vec![0usize; n + 1];
+    let mut row_idx: Vec<usize> = Vec::with_capacity(t.len());
+    let mut values: Vec<f64> = Vec::with_capacity(t.len());
+    let mut last: Option<(usize, usize)> = None;
+    for &(r, c, v) in t.iter() {
+        if last == Some((r, c)) {
+            *values.last_mut().expect("entry") += v;
+            continue;
+        }
+        row_idx.push(r);
+        values.push(v);
+        col_ptr[c + 1] += 1;
+        last = Some((r, c));
+    }
+    for c in 0..n {
+        col_ptr[c + 1] += col_ptr[c];
+    }
+    CscMatrix { nrows: n, ncols: n, col_ptr, row_idx, values }
+}
+
+impl MultibodySystem<'_> {
+    /// Integrate the augmented system (generalized-alpha, index 3). `red` eliminates the linear
+    /// constraints on the full coordinates (`n_full`); `e0`, `v0` full state and velocity.
+    pub fn simulate(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<DynamicSummary> {
+        let wall = Instant::now();
+        let n = self.n_full();
+        let nm = self.n_mesh();
+        let nb = self.bodies.len();
+        let nc = 6 * nb;
+        if red.n_full != n || e0.len() != n || v0.len() != n {
+            return Err(AncfError::input(format!("the reduction and the states must have the system's {n} coordinates")));
+        }
+        let (am, af) = ((2.0 * o.rho_inf - 1.0) / (o.rho_inf + 1.0), o.rho_inf / (o.rho_inf + 1.0));
+        let gamma = 0.5 + af - am;
+        let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+        let m_full = self.mass()?;
+        let mq = red.reduce_matrix(&m_full);
+        let mut f_ext = vec![0.0; n];
+        if let Some(g) = o.gravity {
+            f_ext[..nm].copy_from_slice(&self.model.gravity_forces(g));
+            for (b, body) in self.bodies.iter().enumerate() {
+                let off = self.body_offset(b);
+                for i in 0..3 {
+                    f_ext[off + i] = body.mass * g[i];
+                    for k in 0..3 {
+                        f_ext[off + 3 + 3 * k + i] = body.mass * body.com[k] * g[i];
+                    }
+                }
+            }
+        }
+        // rigidity Jacobian rows on the full coordinates: d(u_i.u_j)/du_i = u_j, /du_j = u_i
+        let jac_rows = |e: &[f64]| -> Vec<Vec<(usize, f64)>> {
+            let mut rows = Vec::with_capacity(nc);
+            for b in 0..nb {
+                let off = self.body_offset(b) + 3;
+                for (i, j) in PAIRS {
+                    let mut r = Vec::new();
+                    for c in 0..3 {
+                        r.push((off + 3 * i + c, e[off + 3 * j + c]));
+                        r.push((off + 3 * j + c, e[off + 3 * i + c]));
+                    }
+                    rows.push(r);
+                }
+            }
+            rows
+        };
+        // G = Phi_e B as dense rows over the reduced coordinates
+        let g_of = |rows: &[Vec<(usize, f64)>]| -> Vec<Vec<(usize, f64)>> {
+            let mut col_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+            for k in 0..red.n_reduced {
+                for p in red.b.col_ptr[k]..red.b.col_ptr[k + 1] {
+                    col_of[red.b.row_idx[p]].push((k, red.b.values[p]));
+                }
+            }
+            rows.iter()
+                .map(|r| {
+                    let mut acc = std::collections::BTreeMap::new();
+                    for &(c, v) in r {
+                        for &(k, bv) in &col_of[c] {
+                            *acc.entry(k).or_insert(0.0) += v * bv;
+                        }
+                    }
+                    acc.into_iter().collect()
+                })
+                .collect()
+        };
+        let forces = |e: &[f64], t: f64| -> Result<Vec<f64>> {
+            let mut f = vec![0.0; n];
+            f[..nm].copy_from_slice(&self.model.internal_forces(&e[..nm])?);
+            let mapp = m_full.mul_vec(&red.e_p(t, 2));
+            for i in 0..n {
+                f[i] += mapp[i] - f_ext[i];
+            }
+            Ok(f)
+        };
+        let expand_v = |v: &[f64], t: f64| -> Vec<f64> {
+            let mut ev = red.b.mul_vec(v);
+            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
+                *x += y;
+            }
+            ev
+        };
+        let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
+            let mv = m_full.mul_vec(ev);
+            Ok((0.5 * ev.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>(), self.model.strain_energy(&e[..nm])?))
+        };
+        let nq = red.n_reduced;
+        // augmented matrix [[S, G^T], [G, 0]] from S (reduced CSC) and G rows
+        let augmented = |s: &CscMatrix, g: &[Vec<(usize, f64)>]| -> CscMatrix {
+            let mut t = Vec::with_capacity(s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc);
+            for c in 0..s.ncols {
+                for p in s.col_ptr[c]..s.col_ptr[c + 1] {
+                    t.push((s.row_idx[p], c, s.values[p]));
+                }
+            }
+            for (i, r) in g.iter().enumerate() {
+                for &(k, v) in r {
+                    t.push((nq + i, k, v));
+                    t.push((k, nq + i, v));
+                }
+                t.push((nq + i, nq + i, 0.0)); // keep the diagonal in the pattern
+            }
+            from_triplets(nq + nc, &mut t)
+        };
+        // consistent start: [[M_q, G^T], [G, 0]] [acc; lambda] = [-B^T f; -gamma]
+        let mut q = red.project(e0);
+        let mut v = red.project(v0);
+        let e = red.expand(&q, 0.0)?;
+        let ev = expand_v(&v, 0.0);
+        let jr = jac_rows(&e);
+        let g = g_of(&jr);
+        let a0 = augmented(&mq, &g);
+        let mut lu0 = SparseLu::new(&a0)?;
+        lu0.factorize(&a0)?;
+        let mut rhs: Vec<f64> = red.reduce_vector(&forces(&e, 0.0)?).iter().map(|x| -x).collect();
+        let app = red.e_p(0.0, 2);
+        for b in 0..nb {
+            let off = self.body_offset(b) + 3;
+            for (i, j) in PAIRS {
+                let ui = &ev[off + 3 * i..][..3];
+                let uj = &ev[off + 3 * j..][..3];
+                let mut gmm = 2.0 * (0..3).map(|c| ui[c] * uj[c]).sum::<f64>();
+                gmm += (0..3).map(|c| e[off + 3 * i + c] * app[off + 3 * j + c] + app[off + 3 * i + c] * e[off + 3 * j + c]).sum::<f64>();
+                rhs.push(-gmm);
+            }
+        }
+        lu0.solve_in_place(&mut rhs)?;
+        let mut acc: Vec<f64> = rhs[..nq].to_vec();
+        let mut lam: Vec<f64> = rhs[nq..].to_vec();
+        let mut a = acc.clone();
+        let (k0, u0) = energy(&e, &ev)?;
+        let viol0 = self.rigidity(&e).iter().fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
+        observe(&StepInfo { t: 0.0, kinetic: k0, strain: u0, external_work: 0.0, newton_iterations: 0, constraint_violation: viol0 }, &e, &ev)?;
+        let mut k_full = self.model.pattern();
+        let mut lu: Option<SparseLu> = None;
+        let (mut t, mut steps, mut total_it) = (0.0, 0usize, 0usize);
+        let h = o.dt;
+        while t < o.t_end * (1.0 - 1e-12) {
+            let h = h.min(o.t_end - t);
+            let t1 = t + h;
+            let ratio = (1.0 - af) / (1.0 - am);
+            let ck = h * h * beta * ratio;
+            let mut acc1 = acc.clone();
+            let mut lam1 = lam.clone();
+            let state = |acc1: &[f64]| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+                let mut a1 = vec![0.0; nq];
+                let mut q1 = vec![0.0; nq];
+                let mut v1 = vec![0.0; nq];
+                for i in 0..nq {
+                    a1[i] = ((1.0 - af) * acc1[i] + af * acc[i] - am * a[i]) / (1.0 - am);
+                    q1[i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a1[i]);
+                    v1[i] = v[i] + h * ((1.0 - gamma) * a[i] + gamma * a1[i]);
+                }
+                (a1, q1, v1)
+            };
+            let mut converged = false;
+            let mut its = 0;
+            for it in 1..=o.max_iterations {
+                its = it;
+                let (_, q1, _) = state(&acc1);
+                let e = red.expand(&q1, t1)?;
+                let jr = jac_rows(&e);
+                let g = g_of(&jr);
+                // residuals
+                let mut f = forces(&e, t1)?;
+                for (row, l) in jr.iter().zip(&lam1) {
+                    for &(c, v) in row {
+                        f[c] += v * l;
+                    }
+                }
+                let mut r = red.reduce_vector(&f);
+                for (x, y) in r.iter_mut().zip(mq.mul_vec(&acc1)) {
+                    *x += y;
+                }
+                let phi = self.rigidity(&e);
+                // iteration matrix: M_q + c_K (K_q + B^T H B)
+                k_full.values.fill(0.0);
+                self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
+                let mut blocks = vec![[[0.0; 12]; 12]; nb];
+                for (b, blk) in blocks.iter_mut().enumerate() {
+                    for (p, &(i, j)) in PAIRS.iter().enumerate() {
+                        let l = lam1[6 * b + p];
+                        for c in 0..3 {
+                            blk[3 + 3 * i + c][3 + 3 * j + c] += l;
+                            blk[3 + 3 * j + c][3 + 3 * i + c] += l;
+                        }
+                    }
+                }
+                let k_sys = append_blocks(&k_full, &blocks);
+                let mut s = red.reduce_matrix(&k_sys);
+                for (x, m) in s.values.iter_mut().zip(&mq.values) {
+                    *x = m + ck * *x;
+                }
+                let aug = augmented(&s, &g);
+                if lu.is_none() {
+                    lu = Some(SparseLu::new(&aug)?);
+                }
+                let solver = lu.as_mut().expect("set");
+                solver.factorize(&aug)?;
+                let mut d: Vec<f64> = r.iter().map(|x| -x).chain(phi.iter().map(|p| -p / ck)).collect();
+                solver.solve_in_place(&mut d)?;
+                for i in 0..nq {
+                    acc1[i] += d[i];
+                }
+                for i in 0..nc {
+                    lam1[i] += d[nq + i];
+                }
+                let dq = ck * d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                if dq <= o.tol * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tol * scale) {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                return Err(AncfError::Convergence(format!(
+                    "Newton did not converge in {} iterations at t = {t1:.6} (step {h:.3e})",
+                    o.max_iterations
+                )));
+            }
+            total_it += its;
+            steps += 1;
+            let (a1, q1, mut v1) = state(&acc1);
+            // Index 3 leaves the velocities off the constraint manifold by O(h): project them
+            // (mass metric): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -G v].
+            {
+                let e1 = red.expand(&q1, t1)?;
+                let g1 = g_of(&jac_rows(&e1));
+                let p = augmented(&mq, &g1);
+                let mut plu = SparseLu::new(&p)?;
+                plu.factorize(&p)?;
+                let mut rhs = vec![0.0; nq + nc];
+                let evp = red.e_p(t1, 1);
+                for (i, row) in g1.iter().enumerate() {
+                    rhs[nq + i] = -row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
+                }
+                // the rheonomic velocity part of the body vectors enters G e' too
+                let jr1 = jac_rows(&e1);
+                for (i, row) in jr1.iter().enumerate() {
+                    rhs[nq + i] -= row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>();
+                }
+                plu.solve_in_place(&mut rhs)?;
+                for k in 0..nq {
+                    v1[k] += rhs[k];
+                }
+            }
+            a = a1;
+            q = q1;
+            v = v1;
+            acc = acc1;
+            lam = lam1;
+            t = t1;
+            let e = red.expand(&q, t)?;
+            let ev = expand_v(&v, t);
+            let (kin, strain) = energy(&e, &ev)?;
+            let work: f64 = f_ext.iter().zip(&e).zip(e0).map(|((f, x), x0)| f * (x - x0)).sum();
+            let viol = self.rigidity(&e).iter().fold(red.violation(&e, t), |m, x| m.max(x.abs()));
+            if !(kin.is_finite() && strain.is_finite()) {
+                return Err(AncfError::Convergence(format!("non-finite energy at t = {t}")));
+            }
+            observe(&StepInfo { t, kinetic: kin, strain, external_work: work, newton_iterations: its, constraint_violation: viol }, &e, &ev)?;
+        }
+        Ok(DynamicSummary {
+            steps,
+            rejected_steps: 0,
+            newton_iterations: total_it,
+            wall_time: wall.elapsed().as_secs_f64(),
+            t_final: t,
+            n_reduced: nq,
+            factorizations: total_it,
+        })
+    }
+}

@@ -1,0 +1,111 @@
+//! Rigid bodies in natural coordinates and joints (issue 5): the rigid pendulum against
+//! 2 pi sqrt(I / (m g l)), energy conservation at large amplitude, rigidity at tolerance, and a
+//! soft bar hanging from a rigid body through spherical joints.
+
+use ancf_core::constraint::ConstraintRow;
+use ancf_core::dynamics::DynamicOptions;
+use ancf_core::multibody::{MultibodySystem, RigidBody};
+use ancf_core::reduce::Reduction;
+use ancf_core::{ElementKind, Mesh, Model, NeoHookean};
+use nalgebra::Matrix3;
+use std::sync::Arc;
+
+const G: f64 = 9.81;
+
+/// A thin rod (length 1, mass 2, radius 0.01) pivoted at its end (the local origin), released
+/// at angle theta0 from the downward vertical; returns (period estimate, max |K - W| / max W,
+/// max rigidity/joint violation).
+fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64, f64) {
+    // the flexible part: one brick, held fixed (the system needs a model; it takes no part)
+    let mesh = Arc::new(Mesh::box_mesh([0.1, 0.1, 0.1], [1, 1, 1], ElementKind::Brick3843, [5.0, 5.0, 5.0]).unwrap());
+    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap())).unwrap();
+    let (m, l, r) = (2.0, 1.0, 0.01);
+    let i_end = m * l * l / 3.0 + m * r * r / 4.0;
+    let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(m * r * r / 2.0, i_end, i_end));
+    let alpha = std::f64::consts::FRAC_PI_2 - theta0;
+    let orientation = Matrix3::new(alpha.cos(), 0.0, alpha.sin(), 0.0, 1.0, 0.0, -alpha.sin(), 0.0, alpha.cos());
+    let body = RigidBody { mass: m, com: [0.5 * l, 0.0, 0.0], inertia, position: [0.0; 3], orientation };
+    let sys = MultibodySystem::new(&model, vec![body]).unwrap();
+    let mut rows: Vec<ConstraintRow> = (0..mesh.n_dofs())
+        .map(|d| ConstraintRow { name: format!("fixed {d}"), entries: vec![(d, 1.0)], rhs: mesh.reference_state()[d], rhs_fn: None })
+        .collect();
+    rows.extend(sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0]).unwrap());
+    let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let period_theory = 2.0 * std::f64::consts::PI * (i_end / (m * G * 0.5 * l)).sqrt();
+    let opts = DynamicOptions { dt, t_end: periods * period_theory, rho_inf: rho, gravity: Some([0.0, 0.0, -G]), tol: 1e-12, ..Default::default() };
+    let e0 = sys.initial_state();
+    let v0 = vec![0.0; sys.n_full()];
+    let o = sys.body_offset(0);
+    let mut xs = Vec::new();
+    let (mut wmax, mut dev, mut viol): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    sys.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+        xs.push((info.t, e[o] + 0.5 * l * e[o + 3]));
+        wmax = wmax.max(info.external_work.abs());
+        dev = dev.max((info.kinetic - info.external_work).abs());
+        viol = viol.max(info.constraint_violation);
+        Ok(())
+    })
+    .unwrap();
+    let mut crossings = Vec::new();
+    for w in xs.windows(2) {
+        if w[0].1 > 0.0 && w[1].1 <= 0.0 {
+            crossings.push(w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1));
+        }
+    }
+    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    (period, period_theory, dev / wmax.max(1e-300), viol)
+}
+
+/// Small amplitude (0.05 rad): the period of a physical pendulum, 2 pi sqrt(I / (m g l_c)),
+/// within 5e-4 (the amplitude correction theta0^2/16 = 1.6e-4, time discretization at T/400).
+#[test]
+fn rigid_pendulum_small_amplitude_period() {
+    let (period, theory, _, viol) = rod_pendulum(0.05, 2.0 * std::f64::consts::PI * (1.0f64 / 3.0 / (0.5 * G)).sqrt() / 400.0, 4.2, 0.9);
+    let err = (period - theory).abs() / theory;
+    eprintln!("rigid pendulum: period {period:.6} s vs {theory:.6} s (rel. {err:.2e}), max violation {viol:.1e}");
+    assert!(err < 5e-4, "period error {err}");
+    assert!(viol < 1e-9, "rigidity/joint violation {viol}");
+}
+
+/// Large amplitude (2 rad, near the horizontal) with rho_inf = 1 (no numerical damping): kinetic
+/// energy equals the work of gravity to 1e-3 of the largest work over three periods, and the
+/// rigidity and joint constraints hold at the Newton tolerance.
+#[test]
+fn rigid_pendulum_large_amplitude_conserves_energy() {
+    let (_, _, dev, viol) = rod_pendulum(2.0, 2e-3, 3.0, 1.0);
+    eprintln!("rigid pendulum, 2 rad: energy deviation {dev:.2e} of the work, max violation {viol:.1e}");
+    assert!(dev < 1e-3, "energy deviation {dev}");
+    assert!(viol < 1e-9, "violation {viol}");
+}
+
+/// A soft bar hanging from a free-swinging rigid body (revolute to ground about X2) through four
+/// spherical joints at the corners of its end face, under gravity: runs, the joints and rigidity
+/// hold, energy is bounded by the work of gravity (numerical damping rho_inf = 0.8).
+#[test]
+fn soft_bar_on_a_swinging_body() {
+    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.1, -0.1, -0.1]).unwrap());
+    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 0.01));
+    let body = RigidBody { mass: 1.0, com: [0.05, 0.0, 0.0], inertia, position: [0.0; 3], orientation: Matrix3::identity() };
+    let sys = MultibodySystem::new(&model, vec![body]).unwrap();
+    let mut rows = sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0]).unwrap();
+    for corner in [[0.1, -0.1, -0.1], [0.1, 0.1, -0.1], [0.1, -0.1, 0.1], [0.1, 0.1, 0.1]] {
+        rows.extend(sys.spherical(0, corner, 0, corner).unwrap());
+    }
+    let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let opts = DynamicOptions { dt: 2e-3, t_end: 0.5, rho_inf: 0.8, gravity: Some([0.0, 0.0, -G]), ..Default::default() };
+    let e0 = sys.initial_state();
+    let v0 = vec![0.0; sys.n_full()];
+    let (mut viol, mut excess, mut wmax): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let sum = sys
+        .simulate(&red, &e0, &v0, &opts, &mut |info, _, _| {
+            viol = viol.max(info.constraint_violation);
+            excess = excess.max(info.kinetic + info.strain - info.external_work);
+            wmax = wmax.max(info.external_work);
+            Ok(())
+        })
+        .unwrap();
+    eprintln!("soft bar on a swinging body: {} steps, {} Newton, max violation {viol:.1e}, energy excess {:.1e} of work {wmax:.3e}", sum.steps, sum.newton_iterations, excess / wmax);
+    assert!(viol < 1e-9);
+    assert!(wmax > 0.0 && excess < 1e-2 * wmax);
+}
