@@ -83,11 +83,25 @@ impl RigidBody {
     }
 }
 
+/// A driving constraint prescribing the rotation angle phi(t) of a body about a ground axis
+/// (with a revolute joint about that axis): the body vector `vector` (local, normal to the
+/// joint's body axis) stays at angle phi(t) from its initial direction w1 in the plane normal to
+/// `axis`: `(A v) . (-sin(phi) w1 + cos(phi) w2) = 0`, `w2 = axis x w1`. Linear in the
+/// coordinates with time-dependent coefficients, so it stays in the augmented system.
+#[derive(Debug, Clone)]
+pub struct Driver {
+    pub body: usize,
+    pub vector: [f64; 3],
+    pub axis: [f64; 3],
+    pub phi: crate::constraint::TimeFunction,
+}
+
 /// A flexible model plus rigid bodies. Full coordinates: the mesh's, then 12 per body.
 #[derive(Debug)]
 pub struct MultibodySystem<'a> {
     pub model: &'a Model,
     pub bodies: Vec<RigidBody>,
+    pub drivers: Vec<Driver>,
 }
 
 impl<'a> MultibodySystem<'a> {
@@ -99,7 +113,76 @@ impl<'a> MultibodySystem<'a> {
                 return Err(AncfError::input(format!("body {b}: the orientation is not a rotation matrix")));
             }
         }
-        Ok(Self { model, bodies })
+        Ok(Self { model, bodies, drivers: Vec::new() })
+    }
+
+    /// Add a driving constraint (see [`Driver`]).
+    pub fn add_driver(&mut self, d: Driver) -> Result<()> {
+        self.check_body(d.body)?;
+        d.phi.validate()?;
+        if d.phi.eval(0.0)[0].abs() > 1e-12 {
+            return Err(AncfError::input("driver: phi(0) must be 0 (angles are measured from the initial pose)"));
+        }
+        self.drivers.push(d);
+        Ok(())
+    }
+
+    /// Unit vectors (w1, w2) of a driver's plane and the body vector.
+    fn driver_frame(&self, d: &Driver) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let a = Vector3::from(d.axis).normalize();
+        let v = Vector3::from(d.vector);
+        let w1 = (self.bodies[d.body].orientation * v).normalize();
+        (w1, a.cross(&w1), v)
+    }
+
+    /// Nonlinear constraints at (e, t): values, Jacobian rows on the full coordinates, and the
+    /// time derivatives of the values and of the rows (for consistent starts and projection):
+    /// returns (phi, rows, phi_t (partial in t), rows_t . e' terms are formed by the caller).
+    fn nonlinear(&self, e: &[f64], t: f64) -> (Vec<f64>, Vec<Vec<(usize, f64)>>, Vec<f64>, Vec<Vec<(usize, f64)>>, Vec<f64>) {
+        let mut phi = self.rigidity(e);
+        let mut rows = Vec::with_capacity(phi.len() + self.drivers.len());
+        let mut phi_t = vec![0.0; phi.len()];
+        let mut rows_t = vec![Vec::new(); phi.len()];
+        let mut phi_tt = vec![0.0; phi.len()];
+        for b in 0..self.bodies.len() {
+            let off = self.body_offset(b) + 3;
+            for (i, j) in PAIRS {
+                let mut r = Vec::new();
+                for c in 0..3 {
+                    r.push((off + 3 * i + c, e[off + 3 * j + c]));
+                    r.push((off + 3 * j + c, e[off + 3 * i + c]));
+                }
+                rows.push(r);
+            }
+        }
+        for d in &self.drivers {
+            let (w1, w2, v) = self.driver_frame(d);
+            let [ph, dph, ddph] = d.phi.eval(t);
+            let n = -ph.sin() * w1 + ph.cos() * w2;
+            let m = ph.cos() * w1 + ph.sin() * w2;
+            let nt = -dph * m;
+            let ntt = -ddph * m - dph * dph * n;
+            let off = self.body_offset(d.body) + 3;
+            let mut r = Vec::new();
+            let mut rt = Vec::new();
+            let (mut val, mut val_t, mut val_tt) = (0.0, 0.0, 0.0);
+            for k in 0..3 {
+                for i in 0..3 {
+                    let uki = e[off + 3 * k + i];
+                    r.push((off + 3 * k + i, v[k] * n[i]));
+                    rt.push((off + 3 * k + i, v[k] * nt[i]));
+                    val += v[k] * n[i] * uki;
+                    val_t += v[k] * nt[i] * uki;
+                    val_tt += v[k] * ntt[i] * uki;
+                }
+            }
+            phi.push(val);
+            rows.push(r);
+            phi_t.push(val_t);
+            rows_t.push(rt);
+            phi_tt.push(val_tt);
+        }
+        (phi, rows, phi_t, rows_t, phi_tt)
     }
     pub fn n_mesh(&self) -> usize {
         self.model.n_dofs()
@@ -282,7 +365,7 @@ impl MultibodySystem<'_> {
         let n = self.n_full();
         let nm = self.n_mesh();
         let nb = self.bodies.len();
-        let nc = 6 * nb;
+        let nc = 6 * nb + self.drivers.len();
         if red.n_full != n || e0.len() != n || v0.len() != n {
             return Err(AncfError::input(format!("the reduction and the states must have the system's {n} coordinates")));
         }
@@ -304,22 +387,6 @@ impl MultibodySystem<'_> {
                 }
             }
         }
-        // rigidity Jacobian rows on the full coordinates: d(u_i.u_j)/du_i = u_j, /du_j = u_i
-        let jac_rows = |e: &[f64]| -> Vec<Vec<(usize, f64)>> {
-            let mut rows = Vec::with_capacity(nc);
-            for b in 0..nb {
-                let off = self.body_offset(b) + 3;
-                for (i, j) in PAIRS {
-                    let mut r = Vec::new();
-                    for c in 0..3 {
-                        r.push((off + 3 * i + c, e[off + 3 * j + c]));
-                        r.push((off + 3 * j + c, e[off + 3 * i + c]));
-                    }
-                    rows.push(r);
-                }
-            }
-            rows
-        };
         // G = Phi_e B as dense rows over the reduced coordinates
         let g_of = |rows: &[Vec<(usize, f64)>]| -> Vec<Vec<(usize, f64)>> {
             let mut col_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
@@ -383,29 +450,34 @@ impl MultibodySystem<'_> {
         let mut v = red.project(v0);
         let e = red.expand(&q, 0.0)?;
         let ev = expand_v(&v, 0.0);
-        let jr = jac_rows(&e);
+        let (_, jr, phi_t0, rows_t0, phi_tt0) = self.nonlinear(&e, 0.0);
         let g = g_of(&jr);
         let a0 = augmented(&mq, &g);
         let mut lu0 = SparseLu::new(&a0)?;
         lu0.factorize(&a0)?;
         let mut rhs: Vec<f64> = red.reduce_vector(&forces(&e, 0.0)?).iter().map(|x| -x).collect();
+        // G q'' = -(Phi_e e_p'' + (Phi_e)' e' + (Phi_e)_t e' + Phi_tt), the velocity terms of Phi''
         let app = red.e_p(0.0, 2);
-        for b in 0..nb {
-            let off = self.body_offset(b) + 3;
-            for (i, j) in PAIRS {
-                let ui = &ev[off + 3 * i..][..3];
-                let uj = &ev[off + 3 * j..][..3];
-                let mut gmm = 2.0 * (0..3).map(|c| ui[c] * uj[c]).sum::<f64>();
-                gmm += (0..3).map(|c| e[off + 3 * i + c] * app[off + 3 * j + c] + app[off + 3 * i + c] * e[off + 3 * j + c]).sum::<f64>();
-                rhs.push(-gmm);
+        for (k, row) in jr.iter().enumerate() {
+            let mut gmm: f64 = row.iter().map(|&(c, gv)| gv * app[c]).sum();
+            if k < 6 * nb {
+                // rigidity: 2 u_i' . u_j'
+                let (b, p) = (k / 6, k % 6);
+                let (i, j) = PAIRS[p];
+                let off = self.body_offset(b) + 3;
+                gmm += 2.0 * (0..3).map(|c| ev[off + 3 * i + c] * ev[off + 3 * j + c]).sum::<f64>();
+            } else {
+                gmm += 2.0 * rows_t0[k].iter().map(|&(c, gv)| gv * ev[c]).sum::<f64>() + phi_tt0[k];
             }
+            rhs.push(-gmm);
         }
+        let _ = &phi_t0;
         lu0.solve_in_place(&mut rhs)?;
         let mut acc: Vec<f64> = rhs[..nq].to_vec();
         let mut lam: Vec<f64> = rhs[nq..].to_vec();
         let mut a = acc.clone();
         let (k0, u0) = energy(&e, &ev)?;
-        let viol0 = self.rigidity(&e).iter().fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
+        let viol0 = self.nonlinear(&e, 0.0).0.iter().fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
         observe(&StepInfo { t: 0.0, kinetic: k0, strain: u0, external_work: 0.0, newton_iterations: 0, constraint_violation: viol0 }, &e, &ev)?;
         let mut k_full = self.model.pattern();
         let mut lu: Option<SparseLu> = None;
@@ -435,7 +507,7 @@ impl MultibodySystem<'_> {
                 its = it;
                 let (_, q1, _) = state(&acc1);
                 let e = red.expand(&q1, t1)?;
-                let jr = jac_rows(&e);
+                let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
                 let g = g_of(&jr);
                 // residuals
                 let mut f = forces(&e, t1)?;
@@ -448,7 +520,6 @@ impl MultibodySystem<'_> {
                 for (x, y) in r.iter_mut().zip(mq.mul_vec(&acc1)) {
                     *x += y;
                 }
-                let phi = self.rigidity(&e);
                 // iteration matrix: M_q + c_K (K_q + B^T H B)
                 k_full.values.fill(0.0);
                 self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
@@ -501,19 +572,19 @@ impl MultibodySystem<'_> {
             // (mass metric): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -G v].
             {
                 let e1 = red.expand(&q1, t1)?;
-                let g1 = g_of(&jac_rows(&e1));
+                let (_, jr1, phi_t1, _, _) = self.nonlinear(&e1, t1);
+                let g1 = g_of(&jr1);
                 let p = augmented(&mq, &g1);
                 let mut plu = SparseLu::new(&p)?;
                 plu.factorize(&p)?;
                 let mut rhs = vec![0.0; nq + nc];
                 let evp = red.e_p(t1, 1);
-                for (i, row) in g1.iter().enumerate() {
-                    rhs[nq + i] = -row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
-                }
-                // the rheonomic velocity part of the body vectors enters G e' too
-                let jr1 = jac_rows(&e1);
+                // Phi' = Phi_e (B v + e_p') + Phi_t = 0
                 for (i, row) in jr1.iter().enumerate() {
-                    rhs[nq + i] -= row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>();
+                    rhs[nq + i] = -row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>() - phi_t1[i];
+                }
+                for (i, row) in g1.iter().enumerate() {
+                    rhs[nq + i] -= row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
                 }
                 plu.solve_in_place(&mut rhs)?;
                 for k in 0..nq {
@@ -530,7 +601,7 @@ impl MultibodySystem<'_> {
             let ev = expand_v(&v, t);
             let (kin, strain) = energy(&e, &ev)?;
             let work: f64 = f_ext.iter().zip(&e).zip(e0).map(|((f, x), x0)| f * (x - x0)).sum();
-            let viol = self.rigidity(&e).iter().fold(red.violation(&e, t), |m, x| m.max(x.abs()));
+            let viol = self.nonlinear(&e, t).0.iter().fold(red.violation(&e, t), |m, x| m.max(x.abs()));
             if !(kin.is_finite() && strain.is_finite()) {
                 return Err(AncfError::Convergence(format!("non-finite energy at t = {t}")));
             }

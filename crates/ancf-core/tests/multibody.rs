@@ -109,3 +109,86 @@ fn soft_bar_on_a_swinging_body() {
     assert!(viol < 1e-9);
     assert!(wmax > 0.0 && excess < 1e-2 * wmax);
 }
+
+/// The paper's soft pendulum as a multibody system (Eq. 17): a rigid body on a revolute joint
+/// about X2 with a driving constraint phi(t) = 2 omega t, holding the two-brick bar through four
+/// spherical joints. The same motion as the prescribed-joint-point formulation (the body's motion
+/// is fully determined by the joint and the driver), so the two tip histories must agree to the
+/// Newton tolerance: an independent check of both the augmented system and the elimination.
+#[test]
+fn driven_body_pendulum_matches_prescribed_points() {
+    use ancf_core::multibody::Driver;
+    use ancf_core::{At, Constraints, TimeFunction};
+    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let (rate, cz) = (2.0, 0.1);
+    let corners: Vec<usize> = (0..mesh.n_nodes()).filter(|&n| mesh.nodes()[n][0] == 0.0).collect();
+    // initial velocity of the bar: rigid rotation about the axis
+    let w = nalgebra::Vector3::new(0.0, rate, 0.0);
+    let eo = mesh.reference_state().to_vec();
+    let mut v_bar = vec![0.0; mesh.n_dofs()];
+    for nd in 0..mesh.n_nodes() {
+        let b = 12 * nd;
+        let r = nalgebra::Vector3::new(eo[b], eo[b + 1], eo[b + 2] - cz);
+        v_bar[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
+        for s in 1..4 {
+            let g = nalgebra::Vector3::from_column_slice(&eo[b + 3 * s..b + 3 * s + 3]);
+            v_bar[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
+        }
+    }
+    let opts = DynamicOptions { dt: 2e-3, t_end: 0.6, rho_inf: 0.8, tol: 1e-12, ..Default::default() };
+    let (el, xi) = mesh.locate([2.0, 0.1, 0.1]).unwrap();
+    // (a) prescribed joint points, eliminated
+    let mut c = Constraints::new(mesh.clone());
+    for &nd in &corners {
+        let x = mesh.nodes()[nd];
+        let dz = x[2] - cz;
+        c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: rate, phase: 0.0 }).unwrap();
+        c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
+        c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: rate, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+    }
+    let red = c.reduce().unwrap();
+    let mut tip_a = Vec::new();
+    model.simulate(&red, &eo, &v_bar, &opts, &mut |_, e, _| {
+        tip_a.push(mesh.evaluate(el, xi, e)?.0);
+        Ok(())
+    })
+    .unwrap();
+    // (b) rigid body + revolute + driver + spherical joints, augmented
+    let body = RigidBody {
+        mass: 1.0,
+        com: [0.0; 3],
+        inertia: Matrix3::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 0.01)),
+        position: [0.0, 0.1, cz],
+        orientation: Matrix3::identity(),
+    };
+    let mut sys = MultibodySystem::new(&model, vec![body]).unwrap();
+    sys.add_driver(Driver { body: 0, vector: [0.0, 0.0, 1.0], axis: [0.0, 1.0, 0.0], phi: TimeFunction::Polynomial(vec![0.0, rate]) }).unwrap();
+    let mut rows = sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0, 0.1, cz], [0.0, 1.0, 0.0]).unwrap();
+    for &nd in &corners {
+        let x = mesh.nodes()[nd];
+        rows.extend(sys.spherical(0, [x[0], x[1] - 0.1, x[2] - cz], 0, x).unwrap());
+    }
+    let red2 = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let e0 = sys.initial_state();
+    let mut v0 = v_bar.clone();
+    let o = sys.body_offset(0);
+    v0.extend(std::iter::repeat_n(0.0, 12));
+    for k in 0..3 {
+        let u = nalgebra::Vector3::from_column_slice(&e0[o + 3 + 3 * k..o + 6 + 3 * k]);
+        v0[o + 3 + 3 * k..o + 6 + 3 * k].copy_from_slice(w.cross(&u).as_slice());
+    }
+    let mut tip_b = Vec::new();
+    let mut viol: f64 = 0.0;
+    sys.simulate(&red2, &e0, &v0, &opts, &mut |info, e, _| {
+        viol = viol.max(info.constraint_violation);
+        tip_b.push(mesh.evaluate(el, xi, &e[..mesh.n_dofs()])?.0);
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(tip_a.len(), tip_b.len());
+    let diff = tip_a.iter().zip(&tip_b).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    eprintln!("driven body vs prescribed points: max tip difference {diff:.2e} over {} steps; max violation {viol:.1e}", tip_a.len() - 1);
+    assert!(viol < 1e-9);
+    assert!(diff < 1e-7, "tip histories differ by {diff}");
+}
