@@ -359,3 +359,113 @@ impl Model {
         Err(AncfError::Convergence(format!("Newton did not converge in {max_it} iterations at t = {t1:.6} (step {h:.3e})")))
     }
 }
+
+impl Model {
+    /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,
+    /// from a power iteration on `M_q^-1 K_q` (30 iterations: an estimate, a little optimistic).
+    pub fn critical_step(&self, red: &Reduction, e: &[f64]) -> Result<f64> {
+        let mq = red.reduce_matrix(self.mass_matrix());
+        let mut lu = SparseLu::new(&mq)?;
+        lu.factorize(&mq)?;
+        let k = red.reduce_matrix(&self.tangent_stiffness(e)?);
+        let n = red.n_reduced;
+        let mut x: Vec<f64> = (0..n).map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0).collect();
+        let mut lam = 0.0;
+        for _ in 0..30 {
+            let mut y = k.mul_vec(&x);
+            lu.solve_in_place(&mut y)?;
+            let ny = norm_inf(&y);
+            if !(ny > 0.0) {
+                break;
+            }
+            lam = ny / norm_inf(&x).max(f64::MIN_POSITIVE);
+            x = y.iter().map(|v| v / ny).collect();
+        }
+        Ok(if lam > 0.0 { 2.0 / lam.sqrt() } else { f64::INFINITY })
+    }
+
+    /// Explicit central differences (velocity Verlet) on the reduced system, for comparison with
+    /// the implicit scheme: `M_q q'' = -B^T (Q_int + M e_p'' - Q_ext)`, one factorization of the
+    /// constant `M_q`, no Newton. Conditionally stable: the step must stay below
+    /// `critical_step`; a step above it, or energy growing without bound, stops the run with an
+    /// error that names the critical step.
+    pub fn simulate_explicit(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<DynamicSummary> {
+        let wall = Instant::now();
+        let n = self.n_dofs();
+        if red.n_full != n {
+            return Err(AncfError::input(format!("the reduction is for {} coordinates, the model has {n}", red.n_full)));
+        }
+        let h_crit = self.critical_step(red, e0)?;
+        if o.dt > h_crit {
+            return Err(AncfError::input(format!(
+                "explicit step {:.3e} exceeds the critical step {h_crit:.3e} (2 / omega_max): use the implicit integrator or a smaller dt",
+                o.dt
+            )));
+        }
+        let m_full = self.mass_matrix().clone();
+        let mq = red.reduce_matrix(&m_full);
+        let mut lu = SparseLu::new(&mq)?;
+        lu.factorize(&mq)?;
+        let f_ext = match o.gravity {
+            Some(g) => self.gravity_forces(g),
+            None => vec![0.0; n],
+        };
+        let accel = |q: &[f64], t: f64| -> Result<Vec<f64>> {
+            let e = red.expand(q, t)?;
+            let fint = self.internal_forces(&e)?;
+            let mapp = m_full.mul_vec(&red.e_p(t, 2));
+            let full: Vec<f64> = (0..n).map(|i| f_ext[i] - fint[i] - mapp[i]).collect();
+            let mut a = red.reduce_vector(&full);
+            lu.solve_in_place(&mut a)?;
+            Ok(a)
+        };
+        let mut q = red.project(e0);
+        let mut v = red.project(v0);
+        let mut a = accel(&q, 0.0)?;
+        let mut t = 0.0;
+        let mut steps = 0;
+        let info = |q: &[f64], v: &[f64], t: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
+            let e = red.expand(q, t)?;
+            let mut ev = red.b.mul_vec(v);
+            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
+                *x += y;
+            }
+            let kin = 0.5 * dot(&ev, &m_full.mul_vec(&ev));
+            let work: f64 = f_ext.iter().zip(&e).zip(e0).map(|((f, x), x0)| f * (x - x0)).sum();
+            let s = StepInfo { t, kinetic: kin, strain: self.strain_energy(&e)?, external_work: work, newton_iterations: 0, constraint_violation: red.violation(&e, t) };
+            Ok((s, e, ev))
+        };
+        let (i0, e, ev) = info(&q, &v, 0.0)?;
+        let scale = (i0.kinetic + i0.strain).abs().max(1e-12);
+        observe(&i0, &e, &ev)?;
+        while t < o.t_end * (1.0 - 1e-12) {
+            let h = o.dt.min(o.t_end - t);
+            for i in 0..q.len() {
+                v[i] += 0.5 * h * a[i];
+                q[i] += h * v[i];
+            }
+            t += h;
+            a = accel(&q, t)?;
+            for i in 0..q.len() {
+                v[i] += 0.5 * h * a[i];
+            }
+            steps += 1;
+            let (s, e, ev) = info(&q, &v, t)?;
+            let energy = s.kinetic + s.strain;
+            if !energy.is_finite() || energy > 1e6 * (scale + s.external_work.abs()) {
+                return Err(AncfError::Convergence(format!(
+                    "explicit integration unstable at t = {t:.6} (energy {energy:.3e}); the critical step was estimated at {h_crit:.3e}"
+                )));
+            }
+            observe(&s, &e, &ev)?;
+        }
+        Ok(DynamicSummary { steps, rejected_steps: 0, newton_iterations: 0, wall_time: wall.elapsed().as_secs_f64(), t_final: t, n_reduced: red.n_reduced, factorizations: 1 })
+    }
+}

@@ -223,3 +223,39 @@ fn soft_pendulum_two_bricks() {
         }
     }
 }
+
+/// The explicit central-difference scheme for comparison: below its critical step it gives the
+/// same first period as Euler-Bernoulli (and as the implicit run); above it the run is refused
+/// with a message naming the critical step.
+#[test]
+fn explicit_central_differences() {
+    let (mesh, m, red, e0) = released_cantilever(4);
+    let h_crit = m.critical_step(&red, &e0).unwrap();
+    let i = H.powi(4) / 12.0;
+    let period = 2.0 * std::f64::consts::PI / 1.875104f64.powi(2) / (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    eprintln!("explicit: critical step {h_crit:.3e} s for a first period of {period:.3} s");
+    let v0 = vec![0.0; m.n_dofs()];
+    let mut samples = Vec::new();
+    let opts = DynamicOptions { dt: 0.9 * h_crit, t_end: 0.27 * period, ..Default::default() };
+    let sum = m
+        .simulate_explicit(&red, &e0, &v0, &opts, &mut |info, e, _| {
+            samples.push((info.t, tip_z(&mesh, e)));
+            Ok(())
+        })
+        .unwrap();
+    let mut crossings = Vec::new();
+    for w in samples.windows(2) {
+        if w[0].1 < 0.0 && w[1].1 >= 0.0 {
+            crossings.push(w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1));
+        }
+    }
+    // the release starts at the lowest point: the first upward crossing is at T/4
+    let quarter = crossings[0];
+    let err = (4.0 * quarter - period).abs() / period;
+    eprintln!("explicit: {} steps, quarter period {quarter:.4} s -> period error {err:.2e}", sum.steps);
+    // the first crossing of a release from the static shape carries the higher modes: 3%
+    assert!(err < 0.03, "period error {err}");
+    let too_big = DynamicOptions { dt: 2.0 * h_crit, t_end: 0.1, ..Default::default() };
+    let msg = m.simulate_explicit(&red, &e0, &v0, &too_big, &mut |_, _, _| Ok(())).unwrap_err().to_string();
+    assert!(msg.contains("critical step"), "{msg}");
+}
