@@ -1,7 +1,8 @@
 //! `ancf`: batch runs of scene files.
 //!
 //! ```text
-//! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (scenes/cantilever.toml)
+//! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (the soft pendulum,
+//!                                     # scenes/pendulum_bricks_curvature.toml)
 //! ancf check SCENE.toml               # parse and build only, report the sizes
 //! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
 //! ```
@@ -18,7 +19,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const DEFAULT_SCENE: &str = include_str!("../../../scenes/cantilever.toml");
+/// The embedded default main job: the paper's soft pendulum (two bricks, curvature conditions).
+const DEFAULT_SCENE: &str = include_str!("../../../scenes/pendulum_bricks_curvature.toml");
 
 #[derive(Parser)]
 #[command(name = "ancf", version, about = "ANCF soft-body simulator: batch runs of scene files")]
@@ -29,7 +31,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scene (default: the embedded cantilever) and write its outputs.
+    /// Run a scene (default: the embedded soft pendulum) and write its outputs.
     Run {
         /// Scene file (TOML); omitted: the embedded default scene.
         scene: Option<PathBuf>,
@@ -146,7 +148,9 @@ fn sweep(scene: PathBuf, dts: Vec<f64>, reference_dt: f64, rhos: Vec<f64>, out: 
 fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
     match scene {
         Some(p) => Scene::from_file(p).map(|s| (s, p.display().to_string())).map_err(|e| e.to_string()),
-        None => Scene::from_toml(DEFAULT_SCENE).map(|s| (s, "<embedded scenes/cantilever.toml>".into())).map_err(|e| e.to_string()),
+        None => Scene::from_toml(DEFAULT_SCENE)
+            .map(|s| (s, "<embedded scenes/pendulum_bricks_curvature.toml>".into()))
+            .map_err(|e| e.to_string()),
     }
 }
 

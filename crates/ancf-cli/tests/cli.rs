@@ -19,13 +19,14 @@ fn scene_text() -> String {
     std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml")).unwrap()
 }
 
-/// The default job: tip deflection of the 16-brick cantilever against Timoshenko,
+/// The cantilever job: tip deflection of the 16-brick cantilever against Timoshenko,
 /// P L^3/(3EI) + P L/(kappa G A) = 4.03e-2 m. The full clamp stiffens the root element and the
 /// 4% deflection adds geometric stiffening: within 5%.
 #[test]
-fn default_scene_runs_and_matches_beam_theory() {
-    let out = tmp("default");
-    let st = bin().args(["run", "--out"]).arg(&out).status().unwrap();
+fn cantilever_scene_runs_and_matches_beam_theory() {
+    let out = tmp("cantilever");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml");
+    let st = bin().args(["run", scene, "--out"]).arg(&out).status().unwrap();
     assert!(st.success());
     let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "ok");
@@ -168,4 +169,21 @@ fn sweep_writes_work_precision() {
     }
     let svg = std::fs::read_to_string(out.join("work_precision.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.matches("<polyline").count() == 2);
+}
+
+/// The embedded default main job is the soft pendulum: it runs to t = 2 s, the joints hold and
+/// the r_X1 jump at B stays at round-off.
+#[test]
+fn default_main_job_is_the_soft_pendulum() {
+    let out = tmp("default");
+    let st = bin().args(["run", "--out"]).arg(&out).status().unwrap();
+    assert!(st.success());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "ok");
+    assert!((s["t_final"].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let max_jump = csv.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap().abs()).fold(0.0, f64::max);
+    assert!(max_jump < 1e-10, "r_X1 jump at B {max_jump}");
+    assert!(out.join("series.pvd").exists());
 }
