@@ -82,3 +82,17 @@ def test_scene_from_file_runs_the_pendulum(tmp_path):
         ancf.Scene.from_file(p)
     static = ancf.Scene.from_file(Path(__file__).parents[1] / "scenes" / "cantilever.toml").run()
     assert static["summary"]["tip_displacement"][2] < 0
+
+
+def test_work_precision_and_figure_script():
+    from pathlib import Path
+
+    from ancf.figures import pendulum
+
+    text = (Path(__file__).parents[1] / "scenes" / "pendulum_bricks_curvature.toml").read_text()
+    scene = ancf.Scene.from_toml(text.replace("t_end = 2.0", "t_end = 0.1"))
+    rows = ancf.work_precision(scene, [4e-3, 2e-3], 5e-4)
+    assert [r["dt"] for r in rows] == [4e-3, 2e-3]
+    assert rows[1]["error"] < rows[0]["error"] and rows[1]["steps"] == 50
+    r = pendulum.run(t_end=0.1)
+    assert r["max_jump_curvature"] < 1e-10 < r["max_jump_plain"]

@@ -37,6 +37,7 @@ __all__ = [
     "Reduction",
     "TimeFunction",
     "Scene",
+    "work_precision",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "AncfError",
@@ -225,3 +226,35 @@ class Model:
 
     def __repr__(self) -> str:
         return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"
+
+
+def work_precision(scene, dts, reference_dt, rho_inf=(0.8,)):
+    """Error against run time of a dynamic scene (the Python twin of ``ancf sweep``).
+
+    Runs ``scene`` (an ``ancf.Scene``) with every step in ``dts`` and every spectral radius in
+    ``rho_inf``, and a reference run with ``reference_dt``; the error is the largest difference of
+    the probe values at ``t_end``. Returns a list of dicts (rho_inf, dt, steps, newton_iterations,
+    wall_time, error).
+    """
+
+    def final(dt, rho):
+        out = scene.with_dynamics(dt=dt, rho_inf=rho).run()
+        cols = [k for k in out if k not in ("t", "summary")]
+        return np.array([out[k][-1] for k in cols]), out["summary"]
+
+    ref, _ = final(reference_dt, rho_inf[0])
+    rows = []
+    for rho in rho_inf:
+        for dt in dts:
+            v, s = final(dt, rho)
+            rows.append(
+                dict(
+                    rho_inf=rho,
+                    dt=dt,
+                    steps=s["steps"],
+                    newton_iterations=s["newton_iterations"],
+                    wall_time=s["wall_time"],
+                    error=float(np.abs(v - ref).max()),
+                )
+            )
+    return rows

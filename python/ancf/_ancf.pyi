@@ -186,5 +186,8 @@ class Scene:
     @staticmethod
     def from_toml(text: str) -> Scene: ...
     is_dynamic: bool
+    def with_dynamics(
+        self, dt: float | None = None, rho_inf: float | None = None, t_end: float | None = None, output_every: int | None = None
+    ) -> Scene: ...
     def run(self) -> dict[str, Any]:
         """Dynamic: t (n,) and one (n,) array per probe column plus summary; static: e and summary."""

@@ -1017,6 +1017,26 @@ impl PyScene {
     fn is_dynamic(&self) -> bool {
         self.inner.dynamics.is_some()
     }
+    /// A copy with other dynamic settings (any left None keep their value).
+    #[pyo3(signature = (dt = None, rho_inf = None, t_end = None, output_every = None))]
+    fn with_dynamics(&self, py: Python<'_>, dt: Option<f64>, rho_inf: Option<f64>, t_end: Option<f64>, output_every: Option<usize>) -> PyResult<Self> {
+        let mut s = self.inner.clone();
+        let d = s.dynamics.as_mut().ok_or_else(|| error::to_py(py, ancf_core::AncfError::Scene("the scene has no [dynamics] section".into())))?;
+        if let Some(v) = dt {
+            d.dt = v;
+        }
+        if let Some(v) = rho_inf {
+            d.rho_inf = v;
+        }
+        if let Some(v) = t_end {
+            d.t_end = v;
+        }
+        if let Some(v) = output_every {
+            d.output_every = v;
+        }
+        s.output.vtu_every = 0;
+        Ok(Self { inner: s })
+    }
     /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as in
     /// probes.csv, e.g. `A_x`, `B_dF11`) and `summary`. Static: `e` (n_dofs,) and `summary`.
     fn run<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -1,0 +1,1 @@
+"""Figure scripts: no physics here, each returns its headline numbers so tests can smoke-run it."""
