@@ -23,7 +23,11 @@ use std::process::ExitCode;
 const DEFAULT_SCENE: &str = include_str!("../../../scenes/pendulum_bricks_curvature.toml");
 
 #[derive(Parser)]
-#[command(name = "ancf", version, about = "ANCF soft-body simulator: batch runs of scene files")]
+#[command(
+    name = "ancf",
+    version,
+    about = "ANCF soft-body simulator: batch runs of scene files"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -40,9 +44,7 @@ enum Command {
         out: PathBuf,
     },
     /// Parse and build a scene without solving it.
-    Check {
-        scene: PathBuf,
-    },
+    Check { scene: PathBuf },
     /// Error against run time: run a dynamic scene over a ladder of step sizes (and spectral
     /// radii) against a reference run with a much smaller step; writes work_precision.csv and
     /// work_precision.svg (log-log error vs wall time per setting).
@@ -65,7 +67,10 @@ enum Command {
 /// Final probe values and (wall time, steps, Newton iterations) of a scene run with (dt, rho).
 fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usize, usize), String> {
     let mut sc = scene.clone();
-    let d = sc.dynamics.as_mut().ok_or("the scene has no [dynamics] section")?;
+    let d = sc
+        .dynamics
+        .as_mut()
+        .ok_or("the scene has no [dynamics] section")?;
     d.dt = dt;
     d.rho_inf = rho;
     d.output_every = usize::MAX;
@@ -82,20 +87,38 @@ fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usiz
 
 /// A log-log plot of (x, y) series as SVG.
 fn loglog_svg(series: &[(String, Vec<(f64, f64)>)], xlabel: &str, ylabel: &str) -> String {
-    let pts: Vec<(f64, f64)> = series.iter().flat_map(|s| s.1.iter().copied()).filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let pts: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.1.iter().copied())
+        .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for (x, y) in &pts {
         x0 = x0.min(x.log10());
         x1 = x1.max(x.log10());
         y0 = y0.min(y.log10());
         y1 = y1.max(y.log10());
     }
-    let (x0, x1, y0, y1) = (x0.floor(), x1.ceil().max(x0.floor() + 1.0), y0.floor(), y1.ceil().max(y0.floor() + 1.0));
+    let (x0, x1, y0, y1) = (
+        x0.floor(),
+        x1.ceil().max(x0.floor() + 1.0),
+        y0.floor(),
+        y1.ceil().max(y0.floor() + 1.0),
+    );
     let (w, h, m) = (640.0, 440.0, 70.0);
     let px = |x: f64| m + (x.log10() - x0) / (x1 - x0) * (w - 2.0 * m);
     let py = |y: f64| h - m - (y.log10() - y0) / (y1 - y0) * (h - 2.0 * m);
     let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-    s += &format!("<rect x=\"{m}\" y=\"{m}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n", w - 2.0 * m, h - 2.0 * m);
+    s += &format!(
+        "<rect x=\"{m}\" y=\"{m}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n",
+        w - 2.0 * m,
+        h - 2.0 * m
+    );
     for k in (x0 as i32)..=(x1 as i32) {
         let x = px(10f64.powi(k));
         s += &format!("<line x1=\"{x}\" y1=\"{}\" x2=\"{x}\" y2=\"{}\" stroke=\"#ccc\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">1e{k}</text>\n", m, h - m, h - m + 18.0);
@@ -104,23 +127,44 @@ fn loglog_svg(series: &[(String, Vec<(f64, f64)>)], xlabel: &str, ylabel: &str) 
         let y = py(10f64.powi(k));
         s += &format!("<line x1=\"{m}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#ccc\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">1e{k}</text>\n", w - m, m - 6.0, y + 4.0);
     }
-    s += &format!("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{xlabel}</text>\n", w / 2.0, h - 20.0);
+    s += &format!(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{xlabel}</text>\n",
+        w / 2.0,
+        h - 20.0
+    );
     s += &format!("<text x=\"18\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 18 {})\">{ylabel}</text>\n", h / 2.0, h / 2.0);
     let colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"];
     for (i, (name, pts)) in series.iter().enumerate() {
         let c = colors[i % colors.len()];
-        let path: Vec<String> = pts.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y))).collect();
-        s += &format!("<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n", path.join(" "));
+        let path: Vec<String> = pts
+            .iter()
+            .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+            .map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y)))
+            .collect();
+        s += &format!(
+            "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"2\" points=\"{}\"/>\n",
+            path.join(" ")
+        );
         for p in &path {
             let (a, b) = p.split_once(',').unwrap_or(("0", "0"));
             s += &format!("<circle cx=\"{a}\" cy=\"{b}\" r=\"4\" fill=\"{c}\"/>\n");
         }
-        s += &format!("<text x=\"{}\" y=\"{}\" fill=\"{c}\">{name}</text>\n", w - m - 110.0, m + 18.0 + 16.0 * i as f64);
+        s += &format!(
+            "<text x=\"{}\" y=\"{}\" fill=\"{c}\">{name}</text>\n",
+            w - m - 110.0,
+            m + 18.0 + 16.0 * i as f64
+        );
     }
     s + "</svg>\n"
 }
 
-fn sweep(scene: PathBuf, dts: Vec<f64>, reference_dt: f64, rhos: Vec<f64>, out: PathBuf) -> Result<(), String> {
+fn sweep(
+    scene: PathBuf,
+    dts: Vec<f64>,
+    reference_dt: f64,
+    rhos: Vec<f64>,
+    out: PathBuf,
+) -> Result<(), String> {
     let (sc, name) = load(Some(&scene))?;
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     eprintln!("ancf: sweep of {name}: reference dt {reference_dt:e}");
@@ -131,7 +175,11 @@ fn sweep(scene: PathBuf, dts: Vec<f64>, reference_dt: f64, rhos: Vec<f64>, out: 
         let mut pts = Vec::new();
         for &dt in &dts {
             let (v, wall, steps, newton) = final_values(&sc, dt, rho)?;
-            let err = v.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let err = v
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             csv += &format!("{rho},{dt:e},{steps},{newton},{wall:.6},{err:e}\n");
             println!("rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}");
             pts.push((wall, err));
@@ -141,13 +189,18 @@ fn sweep(scene: PathBuf, dts: Vec<f64>, reference_dt: f64, rhos: Vec<f64>, out: 
     std::fs::write(out.join("work_precision.csv"), csv).map_err(|e| e.to_string())?;
     let svg = loglog_svg(&series, "wall time [s]", "max probe error at t_end");
     std::fs::write(out.join("work_precision.svg"), svg).map_err(|e| e.to_string())?;
-    println!("reference run {ref_wall:.2} s; wrote {0}/work_precision.csv and {0}/work_precision.svg", out.display());
+    println!(
+        "reference run {ref_wall:.2} s; wrote {0}/work_precision.csv and {0}/work_precision.svg",
+        out.display()
+    );
     Ok(())
 }
 
 fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
     match scene {
-        Some(p) => Scene::from_file(p).map(|s| (s, p.display().to_string())).map_err(|e| e.to_string()),
+        Some(p) => Scene::from_file(p)
+            .map(|s| (s, p.display().to_string()))
+            .map_err(|e| e.to_string()),
         None => Scene::from_toml(DEFAULT_SCENE)
             .map(|s| (s, "<embedded scenes/pendulum_bricks_curvature.toml>".into()))
             .map_err(|e| e.to_string()),
@@ -164,9 +217,17 @@ fn write_json(path: &Path, value: &serde_json::Value) -> Result<(), String> {
 fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
     let summary_path = out.join("summary.json");
     let csv_path = out.join("probes.csv");
-    let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(|e| format!("cannot write probes.csv: {e}"))?);
+    let mut csv = std::io::BufWriter::new(
+        std::fs::File::create(&csv_path).map_err(|e| format!("cannot write probes.csv: {e}"))?,
+    );
     let cols = scene.probe_columns();
-    writeln!(csv, "t{}{}", if cols.is_empty() { "" } else { "," }, cols.join(",")).map_err(|e| e.to_string())?;
+    writeln!(
+        csv,
+        "t{}{}",
+        if cols.is_empty() { "" } else { "," },
+        cols.join(",")
+    )
+    .map_err(|e| e.to_string())?;
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
@@ -188,8 +249,12 @@ fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
             ancf_core::vtk::write_vtu(&out.join(&name), &mesh, e, subdiv)?;
             pvd.push(t, &name)?;
         }
-        let line: Vec<String> = std::iter::once(format!("{t:.9e}")).chain(v.iter().map(|x| format!("{x:.12e}"))).collect();
-        writeln!(csv, "{}", line.join(",")).and_then(|_| csv.flush()).map_err(|e| ancf_core::AncfError::Input(format!("cannot write probes.csv: {e}")))?;
+        let line: Vec<String> = std::iter::once(format!("{t:.9e}"))
+            .chain(v.iter().map(|x| format!("{x:.12e}")))
+            .collect();
+        writeln!(csv, "{}", line.join(","))
+            .and_then(|_| csv.flush())
+            .map_err(|e| ancf_core::AncfError::Input(format!("cannot write probes.csv: {e}")))?;
         rows += 1;
         bar.set_position((1000.0 * t / t_end) as u64);
         bar.set_message(format!("{t:.4}"));
@@ -214,7 +279,11 @@ fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
                 report.wall_time_s,
                 report.max_constraint_violation
             );
-            println!("wrote {} ({rows} rows) and {}", csv_path.display(), summary_path.display());
+            println!(
+                "wrote {} ({rows} rows) and {}",
+                csv_path.display(),
+                summary_path.display()
+            );
             Ok(())
         }
         Err(e) => {
@@ -239,16 +308,28 @@ fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), String> {
             v["status"] = "ok".into();
             v["scene"] = name.clone().into();
             write_json(&summary_path, &v)?;
-            ancf_core::vtk::write_vtu(&out.join("deformed.vtu"), model.mesh(), &sol.e, scene.output.vtu_subdivisions)
-                .map_err(|e| e.to_string())?;
+            ancf_core::vtk::write_vtu(
+                &out.join("deformed.vtu"),
+                model.mesh(),
+                &sol.e,
+                scene.output.vtu_subdivisions,
+            )
+            .map_err(|e| e.to_string())?;
             let dpn = model.mesh().dofs_per_node();
             let mut f = std::io::BufWriter::new(
-                std::fs::File::create(out.join("state.csv")).map_err(|e| format!("cannot write state.csv: {e}"))?,
+                std::fs::File::create(out.join("state.csv"))
+                    .map_err(|e| format!("cannot write state.csv: {e}"))?,
             );
-            let names = ["x", "y", "z", "x_X1", "y_X1", "z_X1", "x_X2", "y_X2", "z_X2", "x_X3", "y_X3", "z_X3"];
+            let names = [
+                "x", "y", "z", "x_X1", "y_X1", "z_X1", "x_X2", "y_X2", "z_X2", "x_X3", "y_X3",
+                "z_X3",
+            ];
             writeln!(f, "node,{}", names[..dpn].join(",")).map_err(|e| e.to_string())?;
             for n in 0..model.mesh().n_nodes() {
-                let row: Vec<String> = sol.e[n * dpn..(n + 1) * dpn].iter().map(|x| format!("{x:.17e}")).collect();
+                let row: Vec<String> = sol.e[n * dpn..(n + 1) * dpn]
+                    .iter()
+                    .map(|x| format!("{x:.17e}"))
+                    .collect();
                 writeln!(f, "{n},{}", row.join(",")).map_err(|e| e.to_string())?;
             }
             f.flush().map_err(|e| e.to_string())?;
@@ -272,7 +353,8 @@ fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), String> {
             Ok(())
         }
         Err(e) => {
-            let v = serde_json::json!({ "status": "failed", "scene": name, "error": e.to_string() });
+            let v =
+                serde_json::json!({ "status": "failed", "scene": name, "error": e.to_string() });
             write_json(&summary_path, &v)?;
             Err(e.to_string())
         }
@@ -283,7 +365,13 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let res = match cli.command {
         Command::Run { scene, out } => run(scene, out),
-        Command::Sweep { scene, dt, reference_dt, rho_inf, out } => sweep(scene, dt, reference_dt, rho_inf, out),
+        Command::Sweep {
+            scene,
+            dt,
+            reference_dt,
+            rho_inf,
+            out,
+        } => sweep(scene, dt, reference_dt, rho_inf, out),
         Command::Check { scene } => load(Some(&scene)).and_then(|(s, name)| {
             let (model, problem, _) = s.build().map_err(|e| e.to_string())?;
             println!(

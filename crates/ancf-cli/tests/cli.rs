@@ -16,7 +16,11 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 fn scene_text() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml")).unwrap()
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/cantilever.toml"
+    ))
+    .unwrap()
 }
 
 /// The cantilever job: tip deflection of the 16-brick cantilever against Timoshenko,
@@ -26,9 +30,14 @@ fn scene_text() -> String {
 fn cantilever_scene_runs_and_matches_beam_theory() {
     let out = tmp("cantilever");
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml");
-    let st = bin().args(["run", scene, "--out"]).arg(&out).status().unwrap();
+    let st = bin()
+        .args(["run", scene, "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
     assert!(st.success());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "ok");
     assert_eq!(s["n_dofs"], 816);
     let (e, nu, l, b, h, p) = (1.0e7, 0.3, 1.0, 0.1, 0.1, 10.0);
@@ -47,18 +56,35 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
 fn misspelled_field_is_named() {
     let dir = tmp("bad");
     let path = dir.join("bad.toml");
-    std::fs::write(&path, scene_text().replace("young_modulus", "youngs_modulus")).unwrap();
-    let o = bin().arg("run").arg(&path).arg("--out").arg(dir.join("out")).output().unwrap();
+    std::fs::write(
+        &path,
+        scene_text().replace("young_modulus", "youngs_modulus"),
+    )
+    .unwrap();
+    let o = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("youngs_modulus") && err.contains("line"), "{err}");
+    assert!(
+        err.contains("youngs_modulus") && err.contains("line"),
+        "{err}"
+    );
 }
 
 #[test]
 fn bad_value_is_named() {
     let dir = tmp("badvalue");
     let path = dir.join("bad.toml");
-    std::fs::write(&path, scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]")).unwrap();
+    std::fs::write(
+        &path,
+        scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]"),
+    )
+    .unwrap();
     let o = bin().arg("check").arg(&path).output().unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
@@ -72,15 +98,32 @@ fn failed_run_writes_its_summary() {
     let text = scene_text().replace("load_steps = 4", "load_steps = 1\nmax_iterations = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let o = bin().arg("run").arg(&path).arg("--out").arg(&out).output().unwrap();
+    let o = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(!o.status.success());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "failed");
-    assert!(s["error"].as_str().unwrap().contains("Newton did not converge"), "{s}");
+    assert!(
+        s["error"]
+            .as_str()
+            .unwrap()
+            .contains("Newton did not converge"),
+        "{s}"
+    );
 }
 
 fn pendulum_text() -> String {
-    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/pendulum_bricks_curvature.toml")).unwrap()
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/pendulum_bricks_curvature.toml"
+    ))
+    .unwrap()
 }
 
 /// The pendulum scene (shortened to 0.2 s): probes.csv with the documented columns, the r_X1 jump
@@ -91,9 +134,16 @@ fn dynamic_pendulum_scene_writes_probes() {
     let path = dir.join("p.toml");
     std::fs::write(&path, pendulum_text().replace("t_end = 2.0", "t_end = 0.2")).unwrap();
     let out = dir.join("out");
-    let st = bin().arg("run").arg(&path).arg("--out").arg(&out).status().unwrap();
+    let st = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
     assert!(st.success());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "ok");
     assert_eq!(s["n_reduced"], 108);
     assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
@@ -101,8 +151,12 @@ fn dynamic_pendulum_scene_writes_probes() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "t");
-    assert!(header.contains(&"B_dF11") && header.contains(&"A_z") && header.contains(&"B_strain_E11"));
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert!(
+        header.contains(&"B_dF11") && header.contains(&"A_z") && header.contains(&"B_strain_E11")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 21); // t = 0 and every 5th of 100 steps
     for r in &rows {
         assert!(r[1].abs() < 1e-10, "jump of r_X1 at B: {}", r[1]);
@@ -113,11 +167,24 @@ fn dynamic_pendulum_scene_writes_probes() {
 fn dynamic_scene_errors_name_the_field() {
     let dir = tmp("dynbad");
     let path = dir.join("bad.toml");
-    std::fs::write(&path, pendulum_text().replace("kind = \"position\"", "kind = \"velocity\"")).unwrap();
-    let o = bin().arg("run").arg(&path).arg("--out").arg(dir.join("out")).output().unwrap();
+    std::fs::write(
+        &path,
+        pendulum_text().replace("kind = \"position\"", "kind = \"velocity\""),
+    )
+    .unwrap();
+    let o = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("probe[1] (A).kind") && err.contains("velocity"), "{err}");
+    assert!(
+        err.contains("probe[1] (A).kind") && err.contains("velocity"),
+        "{err}"
+    );
 }
 
 /// A dynamic run that fails keeps the probe rows written so far and says so in summary.json.
@@ -132,15 +199,24 @@ fn failed_dynamic_run_keeps_its_rows() {
         .replace("output_every = 5", "output_every = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let o = bin().arg("run").arg(&path).arg("--out").arg(&out).output().unwrap();
+    let o = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(!o.status.success());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "failed");
     let rows = s["probe_rows"].as_u64().unwrap();
     assert!(rows >= 1);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
     assert_eq!(csv.lines().count() as u64, rows + 1);
-    assert!(csv.lines().skip(1).all(|l| l.split(',').all(|x| x.parse::<f64>().map(|v| v.is_finite()).unwrap_or(false))));
+    assert!(csv.lines().skip(1).all(|l| l
+        .split(',')
+        .all(|x| x.parse::<f64>().map(|v| v.is_finite()).unwrap_or(false))));
 }
 
 /// Error against run time on the (shortened) pendulum: the table has a row per (rho_inf, dt),
@@ -154,13 +230,25 @@ fn sweep_writes_work_precision() {
     let st = bin()
         .args(["sweep"])
         .arg(&path)
-        .args(["--dt", "4e-3,2e-3", "--reference-dt", "2.5e-4", "--rho-inf", "0.8,1.0", "--out"])
+        .args([
+            "--dt",
+            "4e-3,2e-3",
+            "--reference-dt",
+            "2.5e-4",
+            "--rho-inf",
+            "0.8,1.0",
+            "--out",
+        ])
         .arg(&out)
         .status()
         .unwrap();
     assert!(st.success());
     let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows: Vec<Vec<String>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
     assert_eq!(rows.len(), 4);
     for pair in rows.chunks(2) {
         let e0: f64 = pair[0][5].parse().unwrap();
@@ -178,12 +266,17 @@ fn default_main_job_is_the_soft_pendulum() {
     let out = tmp("default");
     let st = bin().args(["run", "--out"]).arg(&out).status().unwrap();
     assert!(st.success());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "ok");
     assert!((s["t_final"].as_f64().unwrap() - 2.0).abs() < 1e-12);
     assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
-    let max_jump = csv.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap().abs()).fold(0.0, f64::max);
+    let max_jump = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse::<f64>().unwrap().abs())
+        .fold(0.0, f64::max);
     assert!(max_jump < 1e-10, "r_X1 jump at B {max_jump}");
     assert!(out.join("series.pvd").exists());
 }

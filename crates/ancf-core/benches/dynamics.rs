@@ -7,20 +7,32 @@
 //! implicit step on n^3 brick blocks with 1 and 2 threads ("scaling2" ... "scaling12"; 12 only on
 //! request). Prints wall time, ms/step, Newton iterations/step and the tip history.
 
+use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::DynamicOptions;
 use ancf_core::loads::nodes_on_plane;
-use ancf_core::{At, Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, TimeFunction};
+use ancf_core::{Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
 use std::sync::Arc;
 
 fn falling(cells: [usize; 3]) {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh =
+        Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
         c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
     }
     let red = c.reduce().unwrap();
-    let opts = DynamicOptions { dt: 1e-3, t_end: 0.5, rho_inf: 0.8, gravity: Some([0.0, 0.0, -9.81]), ..Default::default() };
+    let opts = DynamicOptions {
+        dt: 1e-3,
+        t_end: 0.5,
+        rho_inf: 0.8,
+        gravity: Some([0.0, 0.0, -9.81]),
+        ..Default::default()
+    };
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
     let (el, xi) = mesh.locate([1.0, 0.1, 0.1]).unwrap();
@@ -45,40 +57,47 @@ fn falling(cells: [usize; 3]) {
         1e3 * sum.wall_time / sum.steps as f64,
         sum.newton_iterations as f64 / sum.steps as f64
     );
-    println!("  tip z (centre of the free end): {}", hist.iter().map(|(t, z)| format!("t={t:.2}: {z:.5}")).collect::<Vec<_>>().join(", "));
+    println!(
+        "  tip z (centre of the free end): {}",
+        hist.iter()
+            .map(|(t, z)| format!("t={t:.2}: {z:.5}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
 }
 
 fn pendulum() {
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     for with_curvature in [false, true] {
+        let rot = Rotation {
+            axis: [0.0, 1.0, 0.0],
+            point: [0.0, 0.0, 0.1],
+            rate: 2.0,
+        };
         let mut c = Constraints::new(mesh.clone());
-        let cz = 0.1;
         for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-            let x = mesh.nodes()[nd];
-            let dz = x[2] - cz;
-            c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: 2.0, phase: 0.0 }).unwrap();
-            c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
-            c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: 2.0, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+            c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
         }
         if with_curvature {
             c.curvature_continuity_on_interfaces().unwrap();
         }
         let red = c.reduce().unwrap();
         let e0 = mesh.reference_state().to_vec();
-        let mut v0 = vec![0.0; m.n_dofs()];
-        let w = nalgebra::Vector3::new(0.0, 2.0, 0.0);
-        for nd in 0..mesh.n_nodes() {
-            let b = 12 * nd;
-            let r = nalgebra::Vector3::new(e0[b], e0[b + 1], e0[b + 2] - cz);
-            v0[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
-            for s in 1..4 {
-                let g = nalgebra::Vector3::from_column_slice(&e0[b + 3 * s..b + 3 * s + 3]);
-                v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
-            }
-        }
+        let v0 = rot.rigid_velocity(&mesh).unwrap();
         for dt in [4e-3, 2e-3, 1e-3] {
-            let opts = DynamicOptions { dt, t_end: 2.0, rho_inf: 0.8, ..Default::default() };
+            let opts = DynamicOptions {
+                dt,
+                t_end: 2.0,
+                rho_inf: 0.8,
+                ..Default::default()
+            };
             let mut tip = [0.0; 3];
             let (el, xi) = mesh.locate([2.0, 0.1, 0.1]).unwrap();
             let sum = m
@@ -104,8 +123,14 @@ fn pendulum() {
 /// Wall time of one implicit step (full Newton, refactorizing every iteration) of a clamped
 /// 1 x 1 x 1 block of n^3 bricks falling under gravity, with 1 and 2 threads.
 fn scaling(n: usize) {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
         c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
@@ -114,9 +139,22 @@ fn scaling(n: usize) {
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
     for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        let opts = DynamicOptions { dt: 1e-3, t_end: 2e-3, rho_inf: 0.8, gravity: Some([0.0, 0.0, -9.81]), reuse_jacobian: false, ..Default::default() };
-        let sum = pool.install(|| m.simulate(&red, &e0, &v0, &opts, &mut |_, _, _| Ok(())).unwrap());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let opts = DynamicOptions {
+            dt: 1e-3,
+            t_end: 2e-3,
+            rho_inf: 0.8,
+            gravity: Some([0.0, 0.0, -9.81]),
+            reuse_jacobian: false,
+            ..Default::default()
+        };
+        let sum = pool.install(|| {
+            m.simulate(&red, &e0, &v0, &opts, &mut |_, _, _| Ok(()))
+                .unwrap()
+        });
         println!(
             "step scaling {n:2}^3 bricks, {:6} DOF, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step)",
             red.n_reduced,
@@ -128,7 +166,10 @@ fn scaling(n: usize) {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with('-')).collect();
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
     let all = args.is_empty();
     let want = |k: &str| all || args.iter().any(|a| a == k);
     if want("pendulum") {

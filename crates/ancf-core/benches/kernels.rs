@@ -19,13 +19,26 @@ fn deformed(m: &Model) -> Vec<f64> {
 }
 
 fn model(cells: usize) -> Model {
-    let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap();
-    Model::new(Arc::new(mesh), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap()
+    let mesh = Mesh::box_mesh(
+        [1.0, 1.0, 1.0],
+        [cells; 3],
+        ElementKind::Brick3843,
+        [0.0; 3],
+    )
+    .unwrap();
+    Model::new(
+        Arc::new(mesh),
+        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap()
 }
 
 fn bench_kernels(c: &mut Criterion) {
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         for cells in [2usize, 4, 8] {
             let m = model(cells);
             let e = deformed(&m);
@@ -84,14 +97,34 @@ fn bench_element(c: &mut Criterion) {
 }
 
 fn bench_static(c: &mut Criterion) {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.1, 0.1], [16, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.0e7, 0.3, 1000.0).unwrap())).unwrap();
-    let fixed = m.node_dofs(&nodes_on_plane(&mesh, 0, 0.0).unwrap()).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [1.0, 0.1, 0.1],
+            [16, 1, 1],
+            ElementKind::Brick3843,
+            [0.0; 3],
+        )
+        .unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(1.0e7, 0.3, 1000.0).unwrap()),
+    )
+    .unwrap();
+    let fixed = m
+        .node_dofs(&nodes_on_plane(&mesh, 0, 0.0).unwrap())
+        .unwrap();
     let forces = traction_forces(&mesh, 0, 1.0, &|_| [0.0, 0.0, -100.0]).unwrap();
-    let p = StaticProblem { fixed_dofs: fixed, forces: Some(forces), ..Default::default() };
+    let p = StaticProblem {
+        fixed_dofs: fixed,
+        forces: Some(forces),
+        ..Default::default()
+    };
     let mut g = c.benchmark_group("static_cantilever_16x1x1");
     g.sample_size(20);
-    g.bench_function("solve", |b| b.iter(|| m.solve_static(&p, &StaticOptions::default()).unwrap()));
+    g.bench_function("solve", |b| {
+        b.iter(|| m.solve_static(&p, &StaticOptions::default()).unwrap())
+    });
     g.finish();
 }
 

@@ -17,11 +17,19 @@ use std::sync::Arc;
 pub enum TimeFunction {
     Constant(f64),
     /// `offset + amplitude sin(omega t + phase)`
-    Harmonic { offset: f64, amplitude: f64, omega: f64, phase: f64 },
+    Harmonic {
+        offset: f64,
+        amplitude: f64,
+        omega: f64,
+        phase: f64,
+    },
     /// `sum_k c_k t^k`
     Polynomial(Vec<f64>),
     /// Piecewise linear through (t_k, v_k), constant outside.
-    Table { t: Vec<f64>, v: Vec<f64> },
+    Table {
+        t: Vec<f64>,
+        v: Vec<f64>,
+    },
 }
 
 impl TimeFunction {
@@ -29,9 +37,18 @@ impl TimeFunction {
     pub fn eval(&self, t: f64) -> [f64; 3] {
         match self {
             TimeFunction::Constant(c) => [*c, 0.0, 0.0],
-            TimeFunction::Harmonic { offset, amplitude, omega, phase } => {
+            TimeFunction::Harmonic {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => {
                 let a = omega * t + phase;
-                [offset + amplitude * a.sin(), amplitude * omega * a.cos(), -amplitude * omega * omega * a.sin()]
+                [
+                    offset + amplitude * a.sin(),
+                    amplitude * omega * a.cos(),
+                    -amplitude * omega * omega * a.sin(),
+                ]
             }
             TimeFunction::Polynomial(c) => {
                 let mut out = [0.0; 3];
@@ -67,16 +84,27 @@ impl TimeFunction {
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         let ok = match self {
             TimeFunction::Constant(c) => c.is_finite(),
-            TimeFunction::Harmonic { offset, amplitude, omega, phase } => finite(&[*offset, *amplitude, *omega, *phase]),
+            TimeFunction::Harmonic {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            } => finite(&[*offset, *amplitude, *omega, *phase]),
             TimeFunction::Polynomial(c) => finite(c),
             TimeFunction::Table { t, v } => {
-                !t.is_empty() && t.len() == v.len() && finite(t) && finite(v) && t.windows(2).all(|w| w[1] > w[0])
+                !t.is_empty()
+                    && t.len() == v.len()
+                    && finite(t)
+                    && finite(v)
+                    && t.windows(2).all(|w| w[1] > w[0])
             }
         };
         if ok {
             Ok(())
         } else {
-            Err(AncfError::input(format!("invalid time function {self:?} (tables need increasing times and equal lengths)")))
+            Err(AncfError::input(format!(
+                "invalid time function {self:?} (tables need increasing times and equal lengths)"
+            )))
         }
     }
 }
@@ -141,6 +169,48 @@ impl Quantity {
     }
 }
 
+/// A rotation about the axis through `point` along `axis` at the constant `rate` (rad/s),
+/// starting from the reference configuration at t = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation {
+    pub axis: [f64; 3],
+    pub point: [f64; 3],
+    pub rate: f64,
+}
+
+impl Rotation {
+    fn unit_axis(&self) -> Result<Vector3<f64>> {
+        let a = Vector3::from(self.axis);
+        if !(a.norm() > 0.0) || !self.rate.is_finite() {
+            return Err(AncfError::input(format!(
+                "rotation axis {:?} must be non-zero and the rate finite",
+                self.axis
+            )));
+        }
+        Ok(a.normalize())
+    }
+
+    /// The velocity of the rigid rotation of the mesh's reference state: `w x (r - c)` for the
+    /// positions, `w x r_X` for the gradients (a consistent initial velocity for bodies driven by
+    /// it).
+    pub fn rigid_velocity(&self, mesh: &Mesh) -> Result<Vec<f64>> {
+        let w = self.unit_axis()? * self.rate;
+        let c = Vector3::from(self.point);
+        let eo = mesh.reference_state();
+        let dpn = mesh.dofs_per_node();
+        let mut v = vec![0.0; mesh.n_dofs()];
+        for n in 0..mesh.n_nodes() {
+            let b = n * dpn;
+            for s in 0..dpn / 3 {
+                let x = Vector3::new(eo[b + 3 * s], eo[b + 3 * s + 1], eo[b + 3 * s + 2]);
+                let r = if s == 0 { x - c } else { x };
+                v[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&r).as_slice());
+            }
+        }
+        Ok(v)
+    }
+}
+
 /// A builder of linear constraints on one mesh.
 #[derive(Debug, Clone)]
 pub struct Constraints {
@@ -150,7 +220,10 @@ pub struct Constraints {
 
 impl Constraints {
     pub fn new(mesh: Arc<Mesh>) -> Self {
-        Self { mesh, rows: Vec::new() }
+        Self {
+            mesh,
+            rows: Vec::new(),
+        }
     }
     pub fn mesh(&self) -> &Arc<Mesh> {
         &self.mesh
@@ -170,9 +243,14 @@ impl Constraints {
         self.mesh.check_element(e)?;
         match at {
             At::Node(n) => {
-                let k = self.mesh.element_nodes(e).iter().position(|&m| m == n).ok_or_else(|| {
-                    AncfError::input(format!("node {n} is not a node of element {e}"))
-                })?;
+                let k = self
+                    .mesh
+                    .element_nodes(e)
+                    .iter()
+                    .position(|&m| m == n)
+                    .ok_or_else(|| {
+                        AncfError::input(format!("node {n} is not a node of element {e}"))
+                    })?;
                 Ok(self.mesh.element().node_param(k))
             }
             At::Point(x) => self.mesh.locate_in(e, x),
@@ -189,7 +267,15 @@ impl Constraints {
 
     /// `q(element a at at_a) - q(element b at at_b) = 0` for the spatial components `axes`
     /// (0, 1, 2). Returns the number of rows added.
-    pub fn equate(&mut self, q: Quantity, ea: usize, at_a: At, eb: usize, at_b: At, axes: &[usize]) -> Result<usize> {
+    pub fn equate(
+        &mut self,
+        q: Quantity,
+        ea: usize,
+        at_a: At,
+        eb: usize,
+        at_b: At,
+        axes: &[usize],
+    ) -> Result<usize> {
         if q != Quantity::Position && self.mesh.dofs_per_node() != 12 {
             return Err(AncfError::input(format!(
                 "{} continuity needs nodal gradients; a {} mesh has positions only",
@@ -218,30 +304,65 @@ impl Constraints {
                 *acc.entry(self.mesh.dof(eb, a, i)).or_default() -= c;
             }
             let scale = acc.values().fold(0.0f64, |m, v| m.max(v.abs()));
-            let entries: Vec<(usize, f64)> = acc.into_iter().filter(|(_, v)| v.abs() > 1e-14 * scale).collect();
+            let entries: Vec<(usize, f64)> = acc
+                .into_iter()
+                .filter(|(_, v)| v.abs() > 1e-14 * scale)
+                .collect();
             let name = if at_a == at_b && ea != eb {
-                format!("{}[{}] continuity, elements {ea}/{eb} at {}", q.label(), i + 1, place(at_a))
+                format!(
+                    "{}[{}] continuity, elements {ea}/{eb} at {}",
+                    q.label(),
+                    i + 1,
+                    place(at_a)
+                )
             } else {
-                format!("{}[{}] equal, element {ea} at {} / element {eb} at {}", q.label(), i + 1, place(at_a), place(at_b))
+                format!(
+                    "{}[{}] equal, element {ea} at {} / element {eb} at {}",
+                    q.label(),
+                    i + 1,
+                    place(at_a),
+                    place(at_b)
+                )
             };
             if entries.is_empty() {
                 // identically satisfied (e.g. a gradient tangent to a shared brick face): no row
                 continue;
             }
-            self.rows.push(ConstraintRow { name, entries, rhs: 0.0, rhs_fn: None });
+            self.rows.push(ConstraintRow {
+                name,
+                entries,
+                rhs: 0.0,
+                rhs_fn: None,
+            });
             added += 1;
         }
         Ok(added)
     }
 
     /// Curvature continuity `r_XiXj` (pairs 1-based as in the paper) at a node or point.
-    pub fn curvature_continuity(&mut self, ea: usize, eb: usize, at: At, pairs: &[(usize, usize)], axes: &[usize]) -> Result<usize> {
+    pub fn curvature_continuity(
+        &mut self,
+        ea: usize,
+        eb: usize,
+        at: At,
+        pairs: &[(usize, usize)],
+        axes: &[usize],
+    ) -> Result<usize> {
         let mut n = 0;
         for &(i, j) in pairs {
             if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
-                return Err(AncfError::input(format!("curvature component ({i}, {j}) must use indices 1..=3")));
+                return Err(AncfError::input(format!(
+                    "curvature component ({i}, {j}) must use indices 1..=3"
+                )));
             }
-            n += self.equate(Quantity::Curvature(Vector3::ith(i - 1, 1.0), Vector3::ith(j - 1, 1.0)), ea, at, eb, at, axes)?;
+            n += self.equate(
+                Quantity::Curvature(Vector3::ith(i - 1, 1.0), Vector3::ith(j - 1, 1.0)),
+                ea,
+                at,
+                eb,
+                at,
+                axes,
+            )?;
         }
         Ok(n)
     }
@@ -249,13 +370,23 @@ impl Constraints {
     /// Fix single coordinates at given values.
     pub fn fix_dofs(&mut self, dofs: &[usize], values: &[f64]) -> Result<()> {
         if dofs.len() != values.len() {
-            return Err(AncfError::input("fix_dofs: dofs and values differ in length"));
+            return Err(AncfError::input(
+                "fix_dofs: dofs and values differ in length",
+            ));
         }
         for (&d, &v) in dofs.iter().zip(values) {
             if d >= self.mesh.n_dofs() {
-                return Err(AncfError::input(format!("DOF {d} does not exist (the mesh has {} DOF)", self.mesh.n_dofs())));
+                return Err(AncfError::input(format!(
+                    "DOF {d} does not exist (the mesh has {} DOF)",
+                    self.mesh.n_dofs()
+                )));
             }
-            self.rows.push(ConstraintRow { name: format!("fixed DOF {d}"), entries: vec![(d, 1.0)], rhs: v, rhs_fn: None });
+            self.rows.push(ConstraintRow {
+                name: format!("fixed DOF {d}"),
+                entries: vec![(d, 1.0)],
+                rhs: v,
+                rhs_fn: None,
+            });
         }
         Ok(())
     }
@@ -264,15 +395,25 @@ impl Constraints {
     pub fn fix_node(&mut self, node: usize, slots: &[usize]) -> Result<()> {
         let dpn = self.mesh.dofs_per_node();
         if node >= self.mesh.n_nodes() {
-            return Err(AncfError::input(format!("node {node} does not exist (the mesh has {} nodes)", self.mesh.n_nodes())));
+            return Err(AncfError::input(format!(
+                "node {node} does not exist (the mesh has {} nodes)",
+                self.mesh.n_nodes()
+            )));
         }
         for &s in slots {
             if 3 * s >= dpn {
-                return Err(AncfError::input(format!("node slot {s} does not exist for a {} mesh", self.mesh.kind().name())));
+                return Err(AncfError::input(format!(
+                    "node slot {s} does not exist for a {} mesh",
+                    self.mesh.kind().name()
+                )));
             }
             for i in 0..3 {
                 let d = node * dpn + 3 * s + i;
-                let what = if s == 0 { format!("r[{}]", i + 1) } else { format!("r_X{}[{}]", s, i + 1) };
+                let what = if s == 0 {
+                    format!("r[{}]", i + 1)
+                } else {
+                    format!("r_X{}[{}]", s, i + 1)
+                };
                 self.rows.push(ConstraintRow {
                     name: format!("fixed {what} of node {node}"),
                     entries: vec![(d, 1.0)],
@@ -287,25 +428,41 @@ impl Constraints {
     /// A slip plane for nodes: `n . r = offset(t)` and `n . (r_X t_k) = 0` for two tangents of the
     /// plane (the normal components of the in-plane gradients), so the nodes slide on the plane
     /// and the body's surface stays tangent to it.
-    pub fn slip_plane(&mut self, nodes: &[usize], normal: [f64; 3], offset: TimeFunction) -> Result<()> {
+    pub fn slip_plane(
+        &mut self,
+        nodes: &[usize],
+        normal: [f64; 3],
+        offset: TimeFunction,
+    ) -> Result<()> {
         offset.validate()?;
         let n = Vector3::from(normal);
         if !(n.norm() > 0.0) || !n.iter().all(|v| v.is_finite()) {
-            return Err(AncfError::input(format!("slip plane normal {normal:?} must be a non-zero finite vector")));
+            return Err(AncfError::input(format!(
+                "slip plane normal {normal:?} must be a non-zero finite vector"
+            )));
         }
         let n = n.normalize();
-        let helper = if n[0].abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let helper = if n[0].abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let t1 = n.cross(&helper).normalize();
         let t2 = n.cross(&t1);
         let dpn = self.mesh.dofs_per_node();
         for &node in nodes {
             if node >= self.mesh.n_nodes() {
-                return Err(AncfError::input(format!("slip plane: node {node} does not exist")));
+                return Err(AncfError::input(format!(
+                    "slip plane: node {node} does not exist"
+                )));
             }
             let b = node * dpn;
             self.rows.push(ConstraintRow {
                 name: format!("slip plane: normal position of node {node}"),
-                entries: (0..3).map(|i| (b + i, n[i])).filter(|(_, v)| *v != 0.0).collect(),
+                entries: (0..3)
+                    .map(|i| (b + i, n[i]))
+                    .filter(|(_, v)| *v != 0.0)
+                    .collect(),
                 rhs: 0.0,
                 rhs_fn: Some(offset.clone()),
             });
@@ -322,7 +479,10 @@ impl Constraints {
                         }
                     }
                     self.rows.push(ConstraintRow {
-                        name: format!("slip plane: normal part of in-plane gradient {} of node {node}", k + 1),
+                        name: format!(
+                            "slip plane: normal part of in-plane gradient {} of node {node}",
+                            k + 1
+                        ),
                         entries,
                         rhs: 0.0,
                         rhs_fn: None,
@@ -335,7 +495,13 @@ impl Constraints {
 
     /// Prescribe a position component of a material point: `r_axis(element, at) = f(t)`
     /// (a prescribed linear motion; a spherical joint to a body whose motion is prescribed).
-    pub fn prescribe_position(&mut self, e: usize, at: At, axis: usize, f: TimeFunction) -> Result<()> {
+    pub fn prescribe_position(
+        &mut self,
+        e: usize,
+        at: At,
+        axis: usize,
+        f: TimeFunction,
+    ) -> Result<()> {
         f.validate()?;
         if axis > 2 {
             return Err(AncfError::input(format!("axis {axis} is not 0, 1 or 2")));
@@ -358,19 +524,52 @@ impl Constraints {
         Ok(())
     }
 
+    /// The material point at reference position `x` follows a rotation: `r(x, t) = c +
+    /// R(rate t) (x - c)`, three rows with harmonic right-hand sides (a spherical joint to a
+    /// body driven about a fixed axis). Returns the element the point was located in.
+    pub fn rotate_point(&mut self, x: [f64; 3], rot: &Rotation) -> Result<usize> {
+        let a = rot.unit_axis()?;
+        let (el, _) = self.mesh.locate(x)?;
+        let c = Vector3::from(rot.point);
+        let r = Vector3::from(x) - c;
+        let along = a * a.dot(&r);
+        let perp = r - along;
+        let side = a.cross(&r);
+        for i in 0..3 {
+            // x_i(t) = c_i + along_i + perp_i cos(phi) + side_i sin(phi) = offset + amp sin(phi + phase)
+            let f = TimeFunction::Harmonic {
+                offset: c[i] + along[i],
+                amplitude: (perp[i] * perp[i] + side[i] * side[i]).sqrt(),
+                omega: rot.rate,
+                phase: perp[i].atan2(side[i]),
+            };
+            self.prescribe_position(el, At::Point(x), i, f)?;
+        }
+        Ok(el)
+    }
+
     /// Raw rows `C e = d`.
     pub fn linear(&mut self, rows: Vec<(Vec<(usize, f64)>, f64)>) -> Result<()> {
         let base = self.rows.len();
         for (k, (entries, d)) in rows.into_iter().enumerate() {
             for &(c, v) in &entries {
                 if c >= self.mesh.n_dofs() || !v.is_finite() {
-                    return Err(AncfError::input(format!("linear row {k}: bad entry ({c}, {v})")));
+                    return Err(AncfError::input(format!(
+                        "linear row {k}: bad entry ({c}, {v})"
+                    )));
                 }
             }
             if !d.is_finite() {
-                return Err(AncfError::input(format!("linear row {k}: right-hand side is not finite")));
+                return Err(AncfError::input(format!(
+                    "linear row {k}: right-hand side is not finite"
+                )));
             }
-            self.rows.push(ConstraintRow { name: format!("linear row {k} (#{})", base + k), entries, rhs: d, rhs_fn: None });
+            self.rows.push(ConstraintRow {
+                name: format!("linear row {k} (#{})", base + k),
+                entries,
+                rhs: d,
+                rhs_fn: None,
+            });
         }
         Ok(())
     }
@@ -393,7 +592,9 @@ impl Constraints {
     pub fn curvature_continuity_on_interfaces(&mut self) -> Result<usize> {
         let mesh = self.mesh.clone();
         if mesh.dofs_per_node() != 12 {
-            return Err(AncfError::input("curvature continuity needs an ANCF mesh (nodal gradients)"));
+            return Err(AncfError::input(
+                "curvature continuity needs an ANCF mesh (nodal gradients)",
+            ));
         }
         let el = mesh.element();
         // faces keyed by their sorted node list
@@ -428,7 +629,14 @@ impl Constraints {
             let t2 = nrm.cross(&t1);
             for &node in &key {
                 for t in [t1, t2] {
-                    added += self.equate(Quantity::Curvature(nrm, t), ea, At::Node(node), eb, At::Node(node), &[0, 1, 2])?;
+                    added += self.equate(
+                        Quantity::Curvature(nrm, t),
+                        ea,
+                        At::Node(node),
+                        eb,
+                        At::Node(node),
+                        &[0, 1, 2],
+                    )?;
                 }
             }
         }

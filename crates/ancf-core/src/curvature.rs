@@ -26,7 +26,11 @@ pub struct QuantityRow {
 }
 
 /// X-gradients and X-Hessians of all effective shape functions of element `e` at `xi`.
-pub fn shape_derivatives_x(mesh: &Mesh, e: usize, xi: [f64; 3]) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<Matrix3<f64>>)> {
+pub fn shape_derivatives_x(
+    mesh: &Mesh,
+    e: usize,
+    xi: [f64; 3],
+) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<Matrix3<f64>>)> {
     let sh = mesh.effective_shape(e, xi, true);
     let eo = mesh.reference_state();
     let jo = mesh.parameter_gradient(e, &sh, eo);
@@ -65,24 +69,49 @@ fn voigt(v: &[f64; 6]) -> Matrix3<f64> {
 /// The row of the position `r` at `xi`.
 pub fn position_row(mesh: &Mesh, e: usize, xi: [f64; 3]) -> Result<QuantityRow> {
     let (n, _, _) = shape_derivatives_x(mesh, e, xi)?;
-    Ok(QuantityRow { element: e, coef: n })
+    Ok(QuantityRow {
+        element: e,
+        coef: n,
+    })
 }
 
 /// The row of the directional gradient `r_X beta` at `xi` (beta = unit vector j for r_Xj).
-pub fn gradient_row(mesh: &Mesh, e: usize, xi: [f64; 3], beta: Vector3<f64>) -> Result<QuantityRow> {
+pub fn gradient_row(
+    mesh: &Mesh,
+    e: usize,
+    xi: [f64; 3],
+    beta: Vector3<f64>,
+) -> Result<QuantityRow> {
     let (_, g, _) = shape_derivatives_x(mesh, e, xi)?;
-    Ok(QuantityRow { element: e, coef: g.iter().map(|ga| ga.dot(&beta)).collect() })
+    Ok(QuantityRow {
+        element: e,
+        coef: g.iter().map(|ga| ga.dot(&beta)).collect(),
+    })
 }
 
 /// The row of the directional curvature `u^T (d2r/dX2) v` at `xi` (u, v = unit vectors i, j for
 /// r_XiXj).
-pub fn curvature_row(mesh: &Mesh, e: usize, xi: [f64; 3], u: Vector3<f64>, v: Vector3<f64>) -> Result<QuantityRow> {
+pub fn curvature_row(
+    mesh: &Mesh,
+    e: usize,
+    xi: [f64; 3],
+    u: Vector3<f64>,
+    v: Vector3<f64>,
+) -> Result<QuantityRow> {
     let (_, _, h) = shape_derivatives_x(mesh, e, xi)?;
-    Ok(QuantityRow { element: e, coef: h.iter().map(|ha| u.dot(&(ha * v))).collect() })
+    Ok(QuantityRow {
+        element: e,
+        coef: h.iter().map(|ha| u.dot(&(ha * v))).collect(),
+    })
 }
 
 /// All nine curvature vectors `r_XiXj` of a state at `xi`: `out[i][j]` (a 3-vector).
-pub fn curvature(mesh: &Mesh, e: usize, xi: [f64; 3], state: &[f64]) -> Result<[[Vector3<f64>; 3]; 3]> {
+pub fn curvature(
+    mesh: &Mesh,
+    e: usize,
+    xi: [f64; 3],
+    state: &[f64],
+) -> Result<[[Vector3<f64>; 3]; 3]> {
     mesh.check_element(e)?;
     mesh.check_state("e", state)?;
     let (_, _, h) = shape_derivatives_x(mesh, e, xi)?;

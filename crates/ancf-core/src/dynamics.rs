@@ -49,7 +49,18 @@ pub struct DynamicOptions {
 
 impl Default for DynamicOptions {
     fn default() -> Self {
-        Self { dt: 1e-3, t_end: 1.0, rho_inf: 0.8, max_iterations: 12, tol: 1e-10, min_dt: 1e-9, gravity: None, forces: None, force_scale: None, reuse_jacobian: true }
+        Self {
+            dt: 1e-3,
+            t_end: 1.0,
+            rho_inf: 0.8,
+            max_iterations: 12,
+            tol: 1e-10,
+            min_dt: 1e-9,
+            gravity: None,
+            forces: None,
+            force_scale: None,
+            reuse_jacobian: true,
+        }
     }
 }
 
@@ -91,7 +102,12 @@ impl Coeffs {
         let am = (2.0 * rho - 1.0) / (rho + 1.0);
         let af = rho / (rho + 1.0);
         let gamma = 0.5 + af - am;
-        Self { am, af, gamma, beta: 0.25 * (gamma + 0.5) * (gamma + 0.5) }
+        Self {
+            am,
+            af,
+            gamma,
+            beta: 0.25 * (gamma + 0.5) * (gamma + 0.5),
+        }
     }
 }
 
@@ -138,15 +154,24 @@ impl Model {
         let wall = Instant::now();
         let n = self.n_dofs();
         if red.n_full != n {
-            return Err(AncfError::input(format!("the reduction is for {} coordinates, the model has {n}", red.n_full)));
+            return Err(AncfError::input(format!(
+                "the reduction is for {} coordinates, the model has {n}",
+                red.n_full
+            )));
         }
         self.mesh().check_state("initial state", e0)?;
         self.mesh().check_state("initial velocity", v0)?;
         if !(o.dt > 0.0 && o.dt.is_finite()) || !(o.t_end >= 0.0 && o.t_end.is_finite()) {
-            return Err(AncfError::input(format!("dt must be positive and t_end non-negative, got dt = {}, t_end = {}", o.dt, o.t_end)));
+            return Err(AncfError::input(format!(
+                "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
+                o.dt, o.t_end
+            )));
         }
         if !(0.0..=1.0).contains(&o.rho_inf) {
-            return Err(AncfError::input(format!("rho_inf must lie in [0, 1], got {}", o.rho_inf)));
+            return Err(AncfError::input(format!(
+                "rho_inf must lie in [0, 1], got {}",
+                o.rho_inf
+            )));
         }
         let c = Coeffs::new(o.rho_inf);
         let f_grav = match o.gravity {
@@ -175,7 +200,12 @@ impl Model {
             let fint = self.internal_forces(e)?;
             let app = red.e_p(t, 2);
             let mapp = m_full.mul_vec(&app);
-            let full: Vec<f64> = fint.iter().zip(&mapp).zip(&f_ext).map(|((a, b), c)| a + b - c).collect();
+            let full: Vec<f64> = fint
+                .iter()
+                .zip(&mapp)
+                .zip(&f_ext)
+                .map(|((a, b), c)| a + b - c)
+                .collect();
             let mut r = red.reduce_vector(&full);
             let ma = mq.mul_vec(acc);
             for (x, y) in r.iter_mut().zip(ma) {
@@ -209,7 +239,11 @@ impl Model {
         st.acc = r0.clone();
         st.a = r0;
         let mut k_full = self.pattern();
-        let mut jac = Jacobian { lu: None, ck: None, factorizations: 0 };
+        let mut jac = Jacobian {
+            lu: None,
+            ck: None,
+            factorizations: 0,
+        };
         let mut h = o.dt;
         let mut steps = 0;
         let mut rejected = 0;
@@ -232,7 +266,17 @@ impl Model {
         let mut prev_power = load_power(0.0, &ev0);
         while st.t < o.t_end * (1.0 - 1e-12) {
             let hstep = h.min(o.t_end - st.t);
-            match self.try_step(red, &c, &st, hstep, o, &mq, &residual, &mut k_full, &mut jac) {
+            match self.try_step(
+                red,
+                &c,
+                &st,
+                hstep,
+                o,
+                &mq,
+                &residual,
+                &mut k_full,
+                &mut jac,
+            ) {
                 Ok((next, its)) => {
                     total_it += its;
                     steps += 1;
@@ -242,7 +286,12 @@ impl Model {
                     let power = load_power(st.t, &ev);
                     work += 0.5 * hstep * (power + prev_power);
                     prev_power = power;
-                    let grav_work: f64 = f_grav.iter().zip(&e).zip(e0).map(|((g, a), b)| g * (a - b)).sum();
+                    let grav_work: f64 = f_grav
+                        .iter()
+                        .zip(&e)
+                        .zip(e0)
+                        .map(|((g, a), b)| g * (a - b))
+                        .sum();
                     let info = StepInfo {
                         t: st.t,
                         kinetic: 0.5 * dot(&ev, &m_full.mul_vec(&ev)),
@@ -252,7 +301,10 @@ impl Model {
                         constraint_violation: red.violation(&e, st.t),
                     };
                     if !(info.kinetic.is_finite() && info.strain.is_finite()) {
-                        return Err(AncfError::Convergence(format!("non-finite energy at t = {}", st.t)));
+                        return Err(AncfError::Convergence(format!(
+                            "non-finite energy at t = {}",
+                            st.t
+                        )));
                     }
                     observe(&info, &e, &ev)?;
                     h = (2.0 * h).min(o.dt);
@@ -313,17 +365,24 @@ impl Model {
         };
         let mut last_d = f64::INFINITY;
         let mut prev_d = f64::INFINITY;
-        let max_it = if o.reuse_jacobian { 3 * o.max_iterations } else { o.max_iterations };
+        let max_it = if o.reuse_jacobian {
+            3 * o.max_iterations
+        } else {
+            o.max_iterations
+        };
         for it in 1..=max_it {
             let (_, q1, _) = state_of(&acc);
             let e = red.expand(&q1, t1)?;
             let r = residual(&e, &acc, t1)?;
             if r.iter().any(|v| !v.is_finite()) {
-                return Err(AncfError::Convergence(format!("non-finite residual at t = {t1}")));
+                return Err(AncfError::Convergence(format!(
+                    "non-finite residual at t = {t1}"
+                )));
             }
             // (Re)build the iteration matrix when there is none for this step size, when reuse is
             // off, or when the last correction did not shrink by half (slow modified Newton).
-            let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
+            let stale =
+                jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
             if stale {
                 k_full.values.fill(0.0);
                 self.add_tangent(&e, None, 1.0, k_full)?;
@@ -352,11 +411,22 @@ impl Model {
             let dq = ck * norm_inf(&d);
             if dq <= o.tol * (1.0 + norm_inf(&q1)) {
                 let (a1, q1, v1) = state_of(&acc);
-                return Ok((DynamicState { t: t1, q: q1, v: v1, acc, a: a1 }, it));
+                return Ok((
+                    DynamicState {
+                        t: t1,
+                        q: q1,
+                        v: v1,
+                        acc,
+                        a: a1,
+                    },
+                    it,
+                ));
             }
         }
         jac.ck = None;
-        Err(AncfError::Convergence(format!("Newton did not converge in {max_it} iterations at t = {t1:.6} (step {h:.3e})")))
+        Err(AncfError::Convergence(format!(
+            "Newton did not converge in {max_it} iterations at t = {t1:.6} (step {h:.3e})"
+        )))
     }
 }
 
@@ -369,7 +439,9 @@ impl Model {
         lu.factorize(&mq)?;
         let k = red.reduce_matrix(&self.tangent_stiffness(e)?);
         let n = red.n_reduced;
-        let mut x: Vec<f64> = (0..n).map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0).collect();
+        let mut x: Vec<f64> = (0..n)
+            .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
+            .collect();
         let mut lam = 0.0;
         for _ in 0..30 {
             let mut y = k.mul_vec(&x);
@@ -381,7 +453,11 @@ impl Model {
             lam = ny / norm_inf(&x).max(f64::MIN_POSITIVE);
             x = y.iter().map(|v| v / ny).collect();
         }
-        Ok(if lam > 0.0 { 2.0 / lam.sqrt() } else { f64::INFINITY })
+        Ok(if lam > 0.0 {
+            2.0 / lam.sqrt()
+        } else {
+            f64::INFINITY
+        })
     }
 
     /// Explicit central differences (velocity Verlet) on the reduced system, for comparison with
@@ -400,7 +476,10 @@ impl Model {
         let wall = Instant::now();
         let n = self.n_dofs();
         if red.n_full != n {
-            return Err(AncfError::input(format!("the reduction is for {} coordinates, the model has {n}", red.n_full)));
+            return Err(AncfError::input(format!(
+                "the reduction is for {} coordinates, the model has {n}",
+                red.n_full
+            )));
         }
         let h_crit = self.critical_step(red, e0)?;
         if o.dt > h_crit {
@@ -438,8 +517,20 @@ impl Model {
                 *x += y;
             }
             let kin = 0.5 * dot(&ev, &m_full.mul_vec(&ev));
-            let work: f64 = f_ext.iter().zip(&e).zip(e0).map(|((f, x), x0)| f * (x - x0)).sum();
-            let s = StepInfo { t, kinetic: kin, strain: self.strain_energy(&e)?, external_work: work, newton_iterations: 0, constraint_violation: red.violation(&e, t) };
+            let work: f64 = f_ext
+                .iter()
+                .zip(&e)
+                .zip(e0)
+                .map(|((f, x), x0)| f * (x - x0))
+                .sum();
+            let s = StepInfo {
+                t,
+                kinetic: kin,
+                strain: self.strain_energy(&e)?,
+                external_work: work,
+                newton_iterations: 0,
+                constraint_violation: red.violation(&e, t),
+            };
             Ok((s, e, ev))
         };
         let (i0, e, ev) = info(&q, &v, 0.0)?;
@@ -466,6 +557,14 @@ impl Model {
             }
             observe(&s, &e, &ev)?;
         }
-        Ok(DynamicSummary { steps, rejected_steps: 0, newton_iterations: 0, wall_time: wall.elapsed().as_secs_f64(), t_final: t, n_reduced: red.n_reduced, factorizations: 1 })
+        Ok(DynamicSummary {
+            steps,
+            rejected_steps: 0,
+            newton_iterations: 0,
+            wall_time: wall.elapsed().as_secs_f64(),
+            t_final: t,
+            n_reduced: red.n_reduced,
+            factorizations: 1,
+        })
     }
 }

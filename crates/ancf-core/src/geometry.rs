@@ -37,7 +37,11 @@ impl ElementGeometry {
     pub fn g_rows(&self, q: usize) -> (&[f64], &[f64], &[f64]) {
         let nf = self.nf;
         let b = q * 3 * nf;
-        (&self.g[b..b + nf], &self.g[b + nf..b + 2 * nf], &self.g[b + 2 * nf..b + 3 * nf])
+        (
+            &self.g[b..b + nf],
+            &self.g[b + nf..b + 2 * nf],
+            &self.g[b + 2 * nf..b + 3 * nf],
+        )
     }
 }
 
@@ -101,7 +105,16 @@ impl GeometryCache {
                 }
             }
             let id = geoms.len() as u32;
-            geoms.push(ElementGeometry { nq, nf, g, gt, nq_pad, n, wdet, volume });
+            geoms.push(ElementGeometry {
+                nq,
+                nf,
+                g,
+                gt,
+                nq_pad,
+                n,
+                wdet,
+                volume,
+            });
             index.insert(key, id);
             of_element.push(id);
         }

@@ -6,7 +6,13 @@ use crate::mesh::Mesh;
 use nalgebra::Matrix3;
 
 /// `F_a(X) - F_b(X)` at the reference point X (located in each element).
-pub fn interface_jump(mesh: &Mesh, ea: usize, eb: usize, x: [f64; 3], state: &[f64]) -> Result<Matrix3<f64>> {
+pub fn interface_jump(
+    mesh: &Mesh,
+    ea: usize,
+    eb: usize,
+    x: [f64; 3],
+    state: &[f64],
+) -> Result<Matrix3<f64>> {
     let xa = mesh.locate_in(ea, x)?;
     let xb = mesh.locate_in(eb, x)?;
     let (_, fa) = mesh.evaluate(ea, xa, state)?;
@@ -20,7 +26,9 @@ pub fn common_face_points(mesh: &Mesh, ea: usize, eb: usize, n: usize) -> Result
     mesh.check_element(ea)?;
     mesh.check_element(eb)?;
     if n < 2 {
-        return Err(AncfError::input("the face grid needs n >= 2 points per direction"));
+        return Err(AncfError::input(
+            "the face grid needs n >= 2 points per direction",
+        ));
     }
     let na = mesh.element_nodes(ea);
     let nb = mesh.element_nodes(eb);
@@ -49,7 +57,9 @@ pub fn common_face_points(mesh: &Mesh, ea: usize, eb: usize, n: usize) -> Result
             for j in 0..n {
                 for i in 0..n - j {
                     let (u, v) = (s(i), s(j));
-                    params.push(std::array::from_fn(|d| c[0][d] + u * (c[1][d] - c[0][d]) + v * (c[2][d] - c[0][d])));
+                    params.push(std::array::from_fn(|d| {
+                        c[0][d] + u * (c[1][d] - c[0][d]) + v * (c[2][d] - c[0][d])
+                    }));
                 }
             }
         }
@@ -67,7 +77,13 @@ pub fn common_face_points(mesh: &Mesh, ea: usize, eb: usize, n: usize) -> Result
 
 /// Entrywise maximum of `|F_a - F_b|` over a grid of the common face: column j is the jump of
 /// `r_Xj`.
-pub fn max_interface_jump(mesh: &Mesh, ea: usize, eb: usize, state: &[f64], n: usize) -> Result<Matrix3<f64>> {
+pub fn max_interface_jump(
+    mesh: &Mesh,
+    ea: usize,
+    eb: usize,
+    state: &[f64],
+    n: usize,
+) -> Result<Matrix3<f64>> {
     let mut out: Matrix3<f64> = Matrix3::zeros();
     for x in common_face_points(mesh, ea, eb, n)? {
         let d = interface_jump(mesh, ea, eb, x, state)?;

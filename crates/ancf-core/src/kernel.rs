@@ -96,7 +96,11 @@ fn point_matrix(buf: &[f64], nqp: usize, q: usize) -> Matrix3<f64> {
 }
 
 /// `F` at point q (for callers outside the vectorized kernels).
-pub fn deformation_gradient<const NF: usize>(geo: &ElementGeometry, q: usize, x: &[[f64; NF]; 3]) -> Matrix3<f64> {
+pub fn deformation_gradient<const NF: usize>(
+    geo: &ElementGeometry,
+    q: usize,
+    x: &[[f64; NF]; 3],
+) -> Matrix3<f64> {
     let (g0, g1, g2) = geo.g_rows(q);
     let mut f = Matrix3::zeros();
     for i in 0..3 {
@@ -126,7 +130,11 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
     }
     for q in 0..nq {
         let f = point_matrix(&ws.f, nqp, q);
-        let fd = if v.is_some() { point_matrix(&ws.fd, nqp, q) } else { Matrix3::zeros() };
+        let fd = if v.is_some() {
+            point_matrix(&ws.fd, nqp, q)
+        } else {
+            Matrix3::zeros()
+        };
         let p = (f * mat.second_pk(&f, &fd)) * geo.wdet[q];
         ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
     }
@@ -139,7 +147,8 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
         for i in 0..3 {
             let (p0, p1, p2) = (p[i], p[3 + i], p[6 + i]);
             for a in 0..NF {
-                acc[i][a] = p0.mul_add(g[0][a], p1.mul_add(g[1][a], p2.mul_add(g[2][a], acc[i][a])));
+                acc[i][a] =
+                    p0.mul_add(g[0][a], p1.mul_add(g[1][a], p2.mul_add(g[2][a], acc[i][a])));
             }
         }
     }
@@ -164,7 +173,11 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
     let mut has_b = false;
     for q in 0..nq {
         let f = point_matrix(&ws.f, nqp, q);
-        let fd = if v.is_some() { point_matrix(&ws.fd, nqp, q) } else { Matrix3::zeros() };
+        let fd = if v.is_some() {
+            point_matrix(&ws.fd, nqp, q)
+        } else {
+            Matrix3::zeros()
+        };
         let t = mat.tangent_terms(&f, &fd).scaled(geo.wdet[q]);
         let (am, bmat) = match t.ab {
             Some((a, b)) => {
@@ -174,8 +187,16 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
             None => (Matrix3::zeros(), Matrix3::zeros()),
         };
         let bm = &mut ws.bm[6 * q..6 * q + 6];
-        bm.copy_from_slice(&[bmat[(0, 0)], bmat[(0, 1)], bmat[(0, 2)], bmat[(1, 1)], bmat[(1, 2)], bmat[(2, 2)]]);
-        let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        bm.copy_from_slice(&[
+            bmat[(0, 0)],
+            bmat[(0, 1)],
+            bmat[(0, 2)],
+            bmat[(1, 1)],
+            bmat[(1, 2)],
+            bmat[(2, 2)],
+        ]);
+        let g: [&[f64; NF]; 3] =
+            [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
         // Rows over a (vectorized): u_i = L g, and the 12 per-(q, a) scalars of the main loop,
         // sc[q][m][a]: c1 u (m = 0..3), c2 u (3..6), A^T g (6..9), Sg^T g (9..12).
         let sc: &mut [f64] = &mut ws.sc[q * 12 * NF..(q + 1) * 12 * NF];
@@ -191,7 +212,12 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
             let (r0, rest) = sc.split_at_mut(3 * NF);
             let (r3, rest) = rest.split_at_mut(3 * NF);
             let (r6, r9) = rest.split_at_mut(3 * NF);
-            let (r0, r3, r6, r9) = (&mut r0[i * NF..][..NF], &mut r3[i * NF..][..NF], &mut r6[i * NF..][..NF], &mut r9[i * NF..][..NF]);
+            let (r0, r3, r6, r9) = (
+                &mut r0[i * NF..][..NF],
+                &mut r3[i * NF..][..NF],
+                &mut r6[i * NF..][..NF],
+                &mut r9[i * NF..][..NF],
+            );
             for a in 0..NF {
                 r0[a] = c1 * urow[a];
                 r3[a] = c2 * urow[a];
@@ -208,10 +234,16 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
 }
 
 #[inline(always)]
-fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(geo: &ElementGeometry, ws: &Workspace, planes: &mut [f64]) {
+fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(
+    geo: &ElementGeometry,
+    ws: &Workspace,
+    planes: &mut [f64],
+) {
     let nq = geo.nq;
     let nblocks = NF / W;
-    debug_assert!(ws.sc.len() >= 12 * nq * NF && ws.u.len() >= 3 * nq * NF && ws.bm.len() >= 6 * nq);
+    debug_assert!(
+        ws.sc.len() >= 12 * nq * NF && ws.u.len() >= 3 * nq * NF && ws.bm.len() >= 6 * nq
+    );
     debug_assert!(geo.g.len() >= 3 * nq * NF && NF % W == 0);
     for a in 0..NF {
         for bc in a / W..nblocks {
@@ -240,7 +272,11 @@ fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(geo: &Element
                 let ub = [u0, u1, u2];
                 for l in 0..W {
                     let gs = s[9].mul_add(g0[l], s[10].mul_add(g1[l], s[11] * g2[l]));
-                    let ga = if HAS_B { s[6].mul_add(g0[l], s[7].mul_add(g1[l], s[8] * g2[l])) } else { 0.0 };
+                    let ga = if HAS_B {
+                        s[6].mul_add(g0[l], s[7].mul_add(g1[l], s[8] * g2[l]))
+                    } else {
+                        0.0
+                    };
                     for i in 0..3 {
                         for k in 0..3 {
                             let m = 3 * i + k;
@@ -305,7 +341,11 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
 }
 
 /// Strain energy of one element.
-pub fn element_energy<const NF: usize>(geo: &ElementGeometry, x: &[[f64; NF]; 3], mat: &dyn Material) -> f64 {
+pub fn element_energy<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    mat: &dyn Material,
+) -> f64 {
     let mut w = 0.0;
     for q in 0..geo.nq {
         let f = deformation_gradient(geo, q, x);

@@ -41,12 +41,12 @@ pub mod sparse;
 pub mod statics;
 pub mod vtk;
 
+pub use constraint::{At, Constraints, Quantity, TimeFunction};
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
 pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
-pub use constraint::{At, Constraints, Quantity, TimeFunction};
 pub use mesh::Mesh;
-pub use reduce::Reduction;
 pub use model::Model;
+pub use reduce::Reduction;
 pub use sparse::CscMatrix;
 pub use statics::{StaticOptions, StaticProblem, StaticSolution};

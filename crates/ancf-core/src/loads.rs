@@ -18,7 +18,9 @@ pub fn traction_forces(
     traction: &dyn Fn([f64; 3]) -> [f64; 3],
 ) -> Result<Vec<f64>> {
     if axis > 2 {
-        return Err(AncfError::input(format!("plane axis must be 0, 1 or 2, got {axis}")));
+        return Err(AncfError::input(format!(
+            "plane axis must be 0, 1 or 2, got {axis}"
+        )));
     }
     let el = mesh.element();
     let dpn = mesh.dofs_per_node();
@@ -33,7 +35,10 @@ pub fn traction_forces(
     for e in 0..mesh.n_elements() {
         let nodes = mesh.element_nodes(e);
         for face in el.faces() {
-            let on = face.nodes.iter().all(|&k| (e_o[nodes[k] * dpn + axis] - value).abs() <= tol);
+            let on = face
+                .nodes
+                .iter()
+                .all(|&k| (e_o[nodes[k] * dpn + axis] - value).abs() <= tol);
             if !on {
                 continue;
             }
@@ -41,7 +46,9 @@ pub fn traction_forces(
             for fp in face.points(5) {
                 let sh = mesh.effective_shape(e, fp.xi, false);
                 let jo = mesh.parameter_gradient(e, &sh, e_o);
-                let da = (jo * Vector3::from(fp.t1)).cross(&(jo * Vector3::from(fp.t2))).norm();
+                let da = (jo * Vector3::from(fp.t1))
+                    .cross(&(jo * Vector3::from(fp.t2)))
+                    .norm();
                 let w = &fp.w;
                 let xp = mesh.interpolate(e, &sh, e_o);
                 let t = traction([xp[0], xp[1], xp[2]]);
@@ -55,7 +62,10 @@ pub fn traction_forces(
         }
     }
     if found == 0 {
-        return Err(AncfError::input(format!("no element face lies on the plane X{} = {value}", axis + 1)));
+        return Err(AncfError::input(format!(
+            "no element face lies on the plane X{} = {value}",
+            axis + 1
+        )));
     }
     Ok(out)
 }
@@ -63,16 +73,25 @@ pub fn traction_forces(
 /// Nodes whose reference position lies on the plane `X_axis = value`.
 pub fn nodes_on_plane(mesh: &Mesh, axis: usize, value: f64) -> Result<Vec<usize>> {
     if axis > 2 {
-        return Err(AncfError::input(format!("plane axis must be 0, 1 or 2, got {axis}")));
+        return Err(AncfError::input(format!(
+            "plane axis must be 0, 1 or 2, got {axis}"
+        )));
     }
     let dpn = mesh.dofs_per_node();
     let e_o = mesh.reference_state();
-    let scale = mesh.nodes().iter().map(|x| x[axis].abs()).fold(1.0, f64::max);
+    let scale = mesh
+        .nodes()
+        .iter()
+        .map(|x| x[axis].abs())
+        .fold(1.0, f64::max);
     let out: Vec<usize> = (0..mesh.n_nodes())
         .filter(|&n| (e_o[n * dpn + axis] - value).abs() <= 1e-9 * scale)
         .collect();
     if out.is_empty() {
-        return Err(AncfError::input(format!("no node lies on the plane X{} = {value}", axis + 1)));
+        return Err(AncfError::input(format!(
+            "no node lies on the plane X{} = {value}",
+            axis + 1
+        )));
     }
     Ok(out)
 }

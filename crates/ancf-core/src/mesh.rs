@@ -53,7 +53,9 @@ impl Mesh {
         }
         for (i, x) in nodes.iter().enumerate() {
             if x.iter().any(|v| !v.is_finite()) {
-                return Err(AncfError::mesh(format!("node {i} has a non-finite coordinate {x:?}")));
+                return Err(AncfError::mesh(format!(
+                    "node {i} has a non-finite coordinate {x:?}"
+                )));
             }
         }
         let mut flat = Vec::with_capacity(elements.len() * npe);
@@ -81,7 +83,9 @@ impl Mesh {
             flat.extend_from_slice(conn);
         }
         if let Some(n) = used.iter().position(|u| !u) {
-            return Err(AncfError::mesh(format!("node {n} is not used by any element")));
+            return Err(AncfError::mesh(format!(
+                "node {n} is not used by any element"
+            )));
         }
         check_duplicate_nodes(&nodes)?;
         let mut node_maps = Vec::with_capacity(flat.len());
@@ -99,20 +103,33 @@ impl Mesh {
                     )));
                 }
                 if let Some(i) = r.iter().position(|v| !v.is_finite()) {
-                    return Err(AncfError::input(format!("reference_state[{i}] is not finite")));
+                    return Err(AncfError::input(format!(
+                        "reference_state[{i}] is not finite"
+                    )));
                 }
                 r
             }
             None => straight_reference(kind, &nodes),
         };
-        Ok(Self { kind, nodes, elements: flat, node_maps, reference })
+        Ok(Self {
+            kind,
+            nodes,
+            elements: flat,
+            node_maps,
+            reference,
+        })
     }
 
     /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks), or
     /// into 5 tetrahedra per cell for the tetrahedral kinds (see [`Mesh::box_mesh_tets`]).
     /// Node `(i, j, k)` of the grid has index `i + (nx + 1) (j + (ny + 1) k)`; cells are numbered
     /// the same way with i fastest.
-    pub fn box_mesh(size: [f64; 3], cells: [usize; 3], kind: ElementKind, origin: [f64; 3]) -> Result<Self> {
+    pub fn box_mesh(
+        size: [f64; 3],
+        cells: [usize; 3],
+        kind: ElementKind,
+        origin: [f64; 3],
+    ) -> Result<Self> {
         Self::box_mesh_tets(size, cells, kind, origin, 5)
     }
 
@@ -131,7 +148,10 @@ impl Mesh {
     ) -> Result<Self> {
         for d in 0..3 {
             if !(size[d].is_finite() && size[d] > 0.0) {
-                return Err(AncfError::input(format!("size[{d}] must be positive, got {}", size[d])));
+                return Err(AncfError::input(format!(
+                    "size[{d}] must be positive, got {}",
+                    size[d]
+                )));
             }
             if cells[d] == 0 {
                 return Err(AncfError::input(format!("cells[{d}] must be at least 1")));
@@ -141,7 +161,9 @@ impl Mesh {
             }
         }
         if kind.is_tet() && tets_per_cell != 5 && tets_per_cell != 6 {
-            return Err(AncfError::input(format!("tets_per_cell must be 5 or 6, got {tets_per_cell}")));
+            return Err(AncfError::input(format!(
+                "tets_per_cell must be 5 or 6, got {tets_per_cell}"
+            )));
         }
         let [nx, ny, nz] = cells;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
@@ -164,17 +186,27 @@ impl Mesh {
                     let c = |d: [usize; 3]| id(i + d[0], j + d[1], k + d[2]);
                     if !kind.is_tet() {
                         elements.push(
-                            [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
-                                .iter()
-                                .map(|&d| c(d))
-                                .collect(),
+                            [
+                                [0, 0, 0],
+                                [1, 0, 0],
+                                [1, 1, 0],
+                                [0, 1, 0],
+                                [0, 0, 1],
+                                [1, 0, 1],
+                                [1, 1, 1],
+                                [0, 1, 1],
+                            ]
+                            .iter()
+                            .map(|&d| c(d))
+                            .collect(),
                         );
                         continue;
                     }
                     let mut tets: Vec<[[usize; 3]; 4]> = Vec::new();
                     if tets_per_cell == 5 {
-                        let corners: Vec<[usize; 3]> =
-                            (0..8).map(|b| [b & 1, (b >> 1) & 1, (b >> 2) & 1]).collect();
+                        let corners: Vec<[usize; 3]> = (0..8)
+                            .map(|b| [b & 1, (b >> 1) & 1, (b >> 2) & 1])
+                            .collect();
                         let even = |d: &[usize; 3]| (i + j + k + d[0] + d[1] + d[2]) % 2 == 0;
                         let ev: Vec<[usize; 3]> = corners.iter().copied().filter(even).collect();
                         tets.push([ev[0], ev[1], ev[2], ev[3]]);
@@ -200,7 +232,8 @@ impl Mesh {
                     for t in tets {
                         let mut conn: Vec<usize> = t.iter().map(|&d| c(d)).collect();
                         let x = |n: usize| Vector3::from(nodes[conn[n]]);
-                        let det = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)]).determinant();
+                        let det = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)])
+                            .determinant();
                         if det < 0.0 {
                             conn.swap(2, 3);
                         }
@@ -216,7 +249,10 @@ impl Mesh {
     /// `map(k, X_k) = (x(X_k), dx/dX(X_k))`, the mapped position and its Jacobian at node k.
     /// E.g. a straight bar in X bent into an arc: `e = e_o` is then stress-free, and the
     /// gradients of `e_o` are the map's Jacobian.
-    pub fn with_mapped_reference(self, map: &dyn Fn(usize, [f64; 3]) -> ([f64; 3], Matrix3<f64>)) -> Result<Self> {
+    pub fn with_mapped_reference(
+        self,
+        map: &dyn Fn(usize, [f64; 3]) -> ([f64; 3], Matrix3<f64>),
+    ) -> Result<Self> {
         let dpn = self.dofs_per_node();
         let mut r = vec![0.0; self.n_dofs()];
         for (n, x) in self.nodes.iter().enumerate() {
@@ -231,7 +267,10 @@ impl Mesh {
             }
         }
         if let Some(i) = r.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::input(format!("the reference map gives a non-finite value at node {}", i / dpn)));
+            return Err(AncfError::input(format!(
+                "the reference map gives a non-finite value at node {}",
+                i / dpn
+            )));
         }
         self.with_reference(r)
     }
@@ -317,7 +356,10 @@ impl Mesh {
             )));
         }
         if let Some(i) = e.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::input(format!("{name}[{i}] is not finite ({})", e[i])));
+            return Err(AncfError::input(format!(
+                "{name}[{i}] is not finite ({})",
+                e[i]
+            )));
         }
         Ok(())
     }
@@ -330,7 +372,12 @@ impl Mesh {
         let mut n = [0.0; MAX_FUNCS];
         let mut d1 = [[0.0; 3]; MAX_FUNCS];
         let mut d2 = [[0.0; 6]; MAX_FUNCS];
-        el.eval(xi, &mut n[..nf], &mut d1[..nf], if second { Some(&mut d2[..nf]) } else { None });
+        el.eval(
+            xi,
+            &mut n[..nf],
+            &mut d1[..nf],
+            if second { Some(&mut d2[..nf]) } else { None },
+        );
         let mut out = EffectiveShape { nf, n, d1, d2 };
         if s > 1 {
             for k in 0..el.n_nodes() {
@@ -406,7 +453,12 @@ impl Mesh {
 
     /// Position `r` and gradient matrix `F = J_e J_o^-1` (columns `r_X1, r_X2, r_X3`) of state
     /// `state` at parameters `xi` of element `e`.
-    pub fn evaluate(&self, e: usize, xi: [f64; 3], state: &[f64]) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+    pub fn evaluate(
+        &self,
+        e: usize,
+        xi: [f64; 3],
+        state: &[f64],
+    ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
         self.check_element(e)?;
         self.check_state("e", state)?;
         if xi.iter().any(|v| !v.is_finite()) {
@@ -416,7 +468,9 @@ impl Mesh {
         let jo = self.parameter_gradient(e, &sh, &self.reference);
         let je = self.parameter_gradient(e, &sh, state);
         let joi = jo.try_inverse().ok_or_else(|| {
-            AncfError::mesh(format!("element {e}: reference Jacobian J_o is singular at xi = {xi:?}"))
+            AncfError::mesh(format!(
+                "element {e}: reference Jacobian J_o is singular at xi = {xi:?}"
+            ))
         })?;
         Ok((self.interpolate(e, &sh, state), je * joi))
     }
@@ -427,7 +481,11 @@ impl Mesh {
         self.check_element(e)?;
         let el = self.element();
         let target = Vector3::from(x);
-        let mut xi = if el.n_nodes() == 4 { [0.25; 3] } else { [0.5; 3] };
+        let mut xi = if el.n_nodes() == 4 {
+            [0.25; 3]
+        } else {
+            [0.5; 3]
+        };
         let mut ok = false;
         for _ in 0..50 {
             let sh = self.effective_shape(e, xi, false);
@@ -454,7 +512,9 @@ impl Mesh {
             }
             return Ok(xi);
         }
-        Err(AncfError::input(format!("point {x:?} is not inside element {e}")))
+        Err(AncfError::input(format!(
+            "point {x:?} is not inside element {e}"
+        )))
     }
 
     /// Find the element and parameters of the reference point `x` (reference configuration).
@@ -482,7 +542,9 @@ impl Mesh {
                 return Ok((e, xi));
             }
         }
-        Err(AncfError::input(format!("point {x:?} lies in no element of the mesh")))
+        Err(AncfError::input(format!(
+            "point {x:?} lies in no element of the mesh"
+        )))
     }
 }
 
@@ -502,7 +564,12 @@ fn straight_reference(kind: ElementKind, nodes: &[[f64; 3]]) -> Vec<f64> {
 }
 
 /// The per-node maps `T_k` of an element of a straight mesh, with the shape checks.
-fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]) -> Result<Vec<Matrix3<f64>>> {
+fn straight_maps(
+    kind: ElementKind,
+    e: usize,
+    conn: &[usize],
+    nodes: &[[f64; 3]],
+) -> Result<Vec<Matrix3<f64>>> {
     let x = |k: usize| Vector3::from(nodes[conn[k]]);
     let check = |t: &Matrix3<f64>| -> Result<()> {
         let scale = (t.column(0).norm() + t.column(1).norm() + t.column(2).norm()) / 3.0;
@@ -523,7 +590,9 @@ fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]
             // parallelepiped all eight maps coincide.
             let el = kind.element();
             let corner = |p: [f64; 3]| -> usize {
-                (0..8).find(|&k| el.node_param(k) == p).expect("corner exists")
+                (0..8)
+                    .find(|&k| el.node_param(k) == p)
+                    .expect("corner exists")
             };
             let mut maps = Vec::with_capacity(8);
             for k in 0..8 {
@@ -538,7 +607,9 @@ fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]
                 }
                 let t = Matrix3::from_columns(&cols);
                 check(&t).map_err(|err| match err {
-                    AncfError::Mesh(m) => AncfError::Mesh(format!("{m} (at local node {k}, node {})", conn[k])),
+                    AncfError::Mesh(m) => {
+                        AncfError::Mesh(format!("{m} (at local node {k}, node {})", conn[k]))
+                    }
                     other => other,
                 })?;
                 maps.push(t);
@@ -553,7 +624,13 @@ fn straight_maps(kind: ElementKind, e: usize, conn: &[usize], nodes: &[[f64; 3]]
             }
             // slot j of node k: the edge k -> (k + j) mod 4 (see element::tet_ancf)
             Ok((0..4)
-                .map(|k| Matrix3::from_columns(&[x((k + 1) % 4) - x(k), x((k + 2) % 4) - x(k), x((k + 3) % 4) - x(k)]))
+                .map(|k| {
+                    Matrix3::from_columns(&[
+                        x((k + 1) % 4) - x(k),
+                        x((k + 2) % 4) - x(k),
+                        x((k + 3) % 4) - x(k),
+                    ])
+                })
                 .collect())
         }
     }
@@ -570,7 +647,11 @@ fn check_duplicate_nodes(nodes: &[[f64; 3]]) -> Result<()> {
             hi[d] = hi[d].max(x[d]);
         }
     }
-    let diag = (0..3).map(|d| (hi[d] - lo[d]).powi(2)).sum::<f64>().sqrt().max(1e-300);
+    let diag = (0..3)
+        .map(|d| (hi[d] - lo[d]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        .max(1e-300);
     let tol = 1e-10 * diag;
     let mut order: Vec<usize> = (0..nodes.len()).collect();
     order.sort_by(|&a, &b| nodes[a][0].total_cmp(&nodes[b][0]));

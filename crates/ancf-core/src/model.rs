@@ -76,14 +76,31 @@ impl Model {
     }
 
     /// A model with a given quadrature rule.
-    pub fn with_rule(mesh: Arc<Mesh>, material: Arc<dyn Material>, rule: QuadratureRule) -> Result<Self> {
+    pub fn with_rule(
+        mesh: Arc<Mesh>,
+        material: Arc<dyn Material>,
+        rule: QuadratureRule,
+    ) -> Result<Self> {
         if rule.is_empty() {
             return Err(AncfError::input("the quadrature rule has no points"));
         }
         let geometry = GeometryCache::build(&mesh, &rule)?;
         let el = mesh.element();
-        let pattern = BlockPattern::new(mesh.n_nodes(), mesh.dofs_per_node(), el.n_nodes(), mesh.connectivity());
-        Ok(Self { mesh, material, rule, geometry, pattern, mass: OnceLock::new(), tangent_buffers: Mutex::new(Vec::new()) })
+        let pattern = BlockPattern::new(
+            mesh.n_nodes(),
+            mesh.dofs_per_node(),
+            el.n_nodes(),
+            mesh.connectivity(),
+        );
+        Ok(Self {
+            mesh,
+            material,
+            rule,
+            geometry,
+            pattern,
+            mass: OnceLock::new(),
+            tangent_buffers: Mutex::new(Vec::new()),
+        })
     }
 
     pub fn mesh(&self) -> &Arc<Mesh> {
@@ -103,7 +120,9 @@ impl Model {
     }
     /// Reference volume of the mesh.
     pub fn volume(&self) -> f64 {
-        (0..self.mesh.n_elements()).map(|e| self.geometry.of(e).volume).sum()
+        (0..self.mesh.n_elements())
+            .map(|e| self.geometry.of(e).volume)
+            .sum()
     }
 
     /// An all-zero matrix with the model's sparsity pattern.
@@ -137,7 +156,8 @@ impl Model {
                         let rank = ranks[(a / s) * npe + b / s];
                         for i in 0..3 {
                             let col = mesh.dof(e, b, i);
-                            out.values[self.pattern.pos(col, rank, 3 * (a % s) + i)] += me[a * nf + b];
+                            out.values[self.pattern.pos(col, rank, 3 * (a % s) + i)] +=
+                                me[a * nf + b];
                         }
                     }
                 }
@@ -173,14 +193,22 @@ impl Model {
     }
 
     /// Internal forces with nodal velocities (for materials that depend on `F_dot`).
-    pub fn internal_forces_with_velocity(&self, e: &[f64], velocity: Option<&[f64]>) -> Result<Vec<f64>> {
+    pub fn internal_forces_with_velocity(
+        &self,
+        e: &[f64],
+        velocity: Option<&[f64]>,
+    ) -> Result<Vec<f64>> {
         self.mesh.check_state("e", e)?;
         if let Some(v) = velocity {
             self.mesh.check_state("velocity", v)?;
         }
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
-        let v = if self.material.is_rate_dependent() { velocity } else { None };
+        let v = if self.material.is_rate_dependent() {
+            velocity
+        } else {
+            None
+        };
         let mut out = vec![0.0; mesh.n_dofs()];
         with_nf!(nf, NF => {
             let per: Vec<[[f64; NF]; 3]> = with_material!(self.material.as_ref(), mat => {
@@ -218,15 +246,27 @@ impl Model {
     }
 
     /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
-    pub fn add_tangent(&self, e: &[f64], velocity: Option<&[f64]>, scale: f64, out: &mut CscMatrix) -> Result<()> {
+    pub fn add_tangent(
+        &self,
+        e: &[f64],
+        velocity: Option<&[f64]>,
+        scale: f64,
+        out: &mut CscMatrix,
+    ) -> Result<()> {
         self.mesh.check_state("e", e)?;
         if out.values.len() != self.pattern.matrix.values.len() {
-            return Err(AncfError::input("the output matrix does not have the model's pattern"));
+            return Err(AncfError::input(
+                "the output matrix does not have the model's pattern",
+            ));
         }
         let mesh = &self.mesh;
         let el = mesh.element();
         let (nf, s, npe, dpn) = (el.n_funcs(), el.slots(), el.n_nodes(), mesh.dofs_per_node());
-        let v = if self.material.is_rate_dependent() { velocity } else { None };
+        let v = if self.material.is_rate_dependent() {
+            velocity
+        } else {
+            None
+        };
         with_nf!(nf, NF => {
             let n_el = mesh.n_elements();
             let batch = TANGENT_BATCH.min(n_el);

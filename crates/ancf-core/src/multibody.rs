@@ -51,7 +51,10 @@ impl RigidBody {
     /// The 4x4 scalar mass block `[[m, m c^T], [m c, S]]`.
     pub fn mass_block(&self) -> Result<[[f64; 4]; 4]> {
         if !(self.mass > 0.0) {
-            return Err(AncfError::input(format!("rigid body mass must be positive, got {}", self.mass)));
+            return Err(AncfError::input(format!(
+                "rigid body mass must be positive, got {}",
+                self.mass
+            )));
         }
         let s = Matrix3::identity() * (0.5 * self.inertia.trace()) - self.inertia;
         let mut b = [[0.0; 4]; 4];
@@ -66,7 +69,9 @@ impl RigidBody {
         // positive definite <=> a physical body (checked through Cholesky)
         let m = nalgebra::Matrix4::from_fn(|i, j| b[i][j]);
         if m.cholesky().is_none() {
-            return Err(AncfError::input("rigid body mass properties are not physical (mass matrix not positive definite)"));
+            return Err(AncfError::input(
+                "rigid body mass properties are not physical (mass matrix not positive definite)",
+            ));
         }
         Ok(b)
     }
@@ -107,13 +112,20 @@ pub struct MultibodySystem<'a> {
 impl<'a> MultibodySystem<'a> {
     pub fn new(model: &'a Model, bodies: Vec<RigidBody>) -> Result<Self> {
         for (b, body) in bodies.iter().enumerate() {
-            body.mass_block().map_err(|e| AncfError::input(format!("body {b}: {e}")))?;
+            body.mass_block()
+                .map_err(|e| AncfError::input(format!("body {b}: {e}")))?;
             let a = body.orientation;
             if (a.transpose() * a - Matrix3::identity()).norm() > 1e-10 || a.determinant() <= 0.0 {
-                return Err(AncfError::input(format!("body {b}: the orientation is not a rotation matrix")));
+                return Err(AncfError::input(format!(
+                    "body {b}: the orientation is not a rotation matrix"
+                )));
             }
         }
-        Ok(Self { model, bodies, drivers: Vec::new() })
+        Ok(Self {
+            model,
+            bodies,
+            drivers: Vec::new(),
+        })
     }
 
     /// Add a driving constraint (see [`Driver`]).
@@ -121,7 +133,9 @@ impl<'a> MultibodySystem<'a> {
         self.check_body(d.body)?;
         d.phi.validate()?;
         if d.phi.eval(0.0)[0].abs() > 1e-12 {
-            return Err(AncfError::input("driver: phi(0) must be 0 (angles are measured from the initial pose)"));
+            return Err(AncfError::input(
+                "driver: phi(0) must be 0 (angles are measured from the initial pose)",
+            ));
         }
         self.drivers.push(d);
         Ok(())
@@ -138,7 +152,17 @@ impl<'a> MultibodySystem<'a> {
     /// Nonlinear constraints at (e, t): values, Jacobian rows on the full coordinates, and the
     /// time derivatives of the values and of the rows (for consistent starts and projection):
     /// returns (phi, rows, phi_t (partial in t), rows_t . e' terms are formed by the caller).
-    fn nonlinear(&self, e: &[f64], t: f64) -> (Vec<f64>, Vec<Vec<(usize, f64)>>, Vec<f64>, Vec<Vec<(usize, f64)>>, Vec<f64>) {
+    fn nonlinear(
+        &self,
+        e: &[f64],
+        t: f64,
+    ) -> (
+        Vec<f64>,
+        Vec<Vec<(usize, f64)>>,
+        Vec<f64>,
+        Vec<Vec<(usize, f64)>>,
+        Vec<f64>,
+    ) {
         let mut phi = self.rigidity(e);
         let mut rows = Vec::with_capacity(phi.len() + self.drivers.len());
         let mut phi_t = vec![0.0; phi.len()];
@@ -205,14 +229,23 @@ impl<'a> MultibodySystem<'a> {
 
     fn check_body(&self, b: usize) -> Result<()> {
         if b >= self.bodies.len() {
-            return Err(AncfError::input(format!("body {b} does not exist ({} bodies)", self.bodies.len())));
+            return Err(AncfError::input(format!(
+                "body {b} does not exist ({} bodies)",
+                self.bodies.len()
+            )));
         }
         Ok(())
     }
 
     /// Spherical joint between the body point `s` (local) and the material point X of `element`:
     /// three linear rows.
-    pub fn spherical(&self, b: usize, s: [f64; 3], element: usize, x: [f64; 3]) -> Result<Vec<ConstraintRow>> {
+    pub fn spherical(
+        &self,
+        b: usize,
+        s: [f64; 3],
+        element: usize,
+        x: [f64; 3],
+    ) -> Result<Vec<ConstraintRow>> {
         self.check_body(b)?;
         let mesh = self.model.mesh();
         let xi = mesh.locate_in(element, x)?;
@@ -231,14 +264,29 @@ impl<'a> MultibodySystem<'a> {
                         entries.push((mesh.dof(element, a, i), -sh.n[a]));
                     }
                 }
-                ConstraintRow { name: format!("spherical joint body {b} / element {element} at X = {x:?}, component {}", i + 1), entries, rhs: 0.0, rhs_fn: None }
+                ConstraintRow {
+                    name: format!(
+                        "spherical joint body {b} / element {element} at X = {x:?}, component {}",
+                        i + 1
+                    ),
+                    entries,
+                    rhs: 0.0,
+                    rhs_fn: None,
+                }
             })
             .collect())
     }
 
     /// Revolute joint to ground: the body point `s` stays at `c`, the body axis `axis_b` (local)
     /// stays along the ground axis `axis` (5 linear rows).
-    pub fn revolute_ground(&self, b: usize, s: [f64; 3], axis_b: [f64; 3], c: [f64; 3], axis: [f64; 3]) -> Result<Vec<ConstraintRow>> {
+    pub fn revolute_ground(
+        &self,
+        b: usize,
+        s: [f64; 3],
+        axis_b: [f64; 3],
+        c: [f64; 3],
+        axis: [f64; 3],
+    ) -> Result<Vec<ConstraintRow>> {
         self.check_body(b)?;
         let o = self.body_offset(b);
         let a = Vector3::from(axis);
@@ -248,7 +296,11 @@ impl<'a> MultibodySystem<'a> {
         }
         let a = a.normalize();
         let ab = ab.normalize();
-        let helper = if a[0].abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let helper = if a[0].abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
         let w1 = a.cross(&helper).normalize();
         let w2 = a.cross(&w1);
         let mut rows = Vec::new();
@@ -259,7 +311,12 @@ impl<'a> MultibodySystem<'a> {
                     entries.push((o + 3 + 3 * k + i, s[k]));
                 }
             }
-            rows.push(ConstraintRow { name: format!("revolute joint body {b}: point, component {}", i + 1), entries, rhs: c[i], rhs_fn: None });
+            rows.push(ConstraintRow {
+                name: format!("revolute joint body {b}: point, component {}", i + 1),
+                entries,
+                rhs: c[i],
+                rhs_fn: None,
+            });
         }
         for (n, w) in [w1, w2].iter().enumerate() {
             // (A ab) . w = sum_k ab_k (u_k . w) = 0
@@ -272,7 +329,12 @@ impl<'a> MultibodySystem<'a> {
                     }
                 }
             }
-            rows.push(ConstraintRow { name: format!("revolute joint body {b}: axis, normal component {}", n + 1), entries, rhs: 0.0, rhs_fn: None });
+            rows.push(ConstraintRow {
+                name: format!("revolute joint body {b}: axis, normal component {}", n + 1),
+                entries,
+                rhs: 0.0,
+                rhs_fn: None,
+            });
         }
         Ok(rows)
     }
@@ -281,7 +343,8 @@ impl<'a> MultibodySystem<'a> {
     fn rigidity(&self, e: &[f64]) -> Vec<f64> {
         let mut out = Vec::with_capacity(6 * self.bodies.len());
         for b in 0..self.bodies.len() {
-            let u = |k: usize| Vector3::from_column_slice(&e[self.body_offset(b) + 3 + 3 * k..][..3]);
+            let u =
+                |k: usize| Vector3::from_column_slice(&e[self.body_offset(b) + 3 + 3 * k..][..3]);
             for (i, j) in PAIRS {
                 out.push(u(i).dot(&u(j)) - if i == j { 1.0 } else { 0.0 });
             }
@@ -313,7 +376,13 @@ const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 
 /// `[[a, 0], [0, blockdiag(blocks)]]` as CSC (dense 12x12 blocks).
 fn append_blocks(a: &CscMatrix, blocks: &[[[f64; 12]; 12]]) -> CscMatrix {
     let n = a.nrows + 12 * blocks.len();
-    let mut out = CscMatrix { nrows: n, ncols: n, col_ptr: a.col_ptr.clone(), row_idx: a.row_idx.clone(), values: a.values.clone() };
+    let mut out = CscMatrix {
+        nrows: n,
+        ncols: n,
+        col_ptr: a.col_ptr.clone(),
+        row_idx: a.row_idx.clone(),
+        values: a.values.clone(),
+    };
     for (b, blk) in blocks.iter().enumerate() {
         let o = a.nrows + 12 * b;
         for c in 0..12 {
@@ -347,7 +416,13 @@ fn from_triplets(n: usize, t: &mut [(usize, usize, f64)]) -> CscMatrix {
     for c in 0..n {
         col_ptr[c + 1] += col_ptr[c];
     }
-    CscMatrix { nrows: n, ncols: n, col_ptr, row_idx, values }
+    CscMatrix {
+        nrows: n,
+        ncols: n,
+        col_ptr,
+        row_idx,
+        values,
+    }
 }
 
 impl MultibodySystem<'_> {
@@ -367,9 +442,14 @@ impl MultibodySystem<'_> {
         let nb = self.bodies.len();
         let nc = 6 * nb + self.drivers.len();
         if red.n_full != n || e0.len() != n || v0.len() != n {
-            return Err(AncfError::input(format!("the reduction and the states must have the system's {n} coordinates")));
+            return Err(AncfError::input(format!(
+                "the reduction and the states must have the system's {n} coordinates"
+            )));
         }
-        let (am, af) = ((2.0 * o.rho_inf - 1.0) / (o.rho_inf + 1.0), o.rho_inf / (o.rho_inf + 1.0));
+        let (am, af) = (
+            (2.0 * o.rho_inf - 1.0) / (o.rho_inf + 1.0),
+            o.rho_inf / (o.rho_inf + 1.0),
+        );
         let gamma = 0.5 + af - am;
         let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
         let m_full = self.mass()?;
@@ -425,12 +505,16 @@ impl MultibodySystem<'_> {
         };
         let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
             let mv = m_full.mul_vec(ev);
-            Ok((0.5 * ev.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>(), self.model.strain_energy(&e[..nm])?))
+            Ok((
+                0.5 * ev.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>(),
+                self.model.strain_energy(&e[..nm])?,
+            ))
         };
         let nq = red.n_reduced;
         // augmented matrix [[S, G^T], [G, 0]] from S (reduced CSC) and G rows
         let augmented = |s: &CscMatrix, g: &[Vec<(usize, f64)>]| -> CscMatrix {
-            let mut t = Vec::with_capacity(s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc);
+            let mut t =
+                Vec::with_capacity(s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc);
             for c in 0..s.ncols {
                 for p in s.col_ptr[c]..s.col_ptr[c + 1] {
                     t.push((s.row_idx[p], c, s.values[p]));
@@ -455,7 +539,11 @@ impl MultibodySystem<'_> {
         let a0 = augmented(&mq, &g);
         let mut lu0 = SparseLu::new(&a0)?;
         lu0.factorize(&a0)?;
-        let mut rhs: Vec<f64> = red.reduce_vector(&forces(&e, 0.0)?).iter().map(|x| -x).collect();
+        let mut rhs: Vec<f64> = red
+            .reduce_vector(&forces(&e, 0.0)?)
+            .iter()
+            .map(|x| -x)
+            .collect();
         // G q'' = -(Phi_e e_p'' + (Phi_e)' e' + (Phi_e)_t e' + Phi_tt), the velocity terms of Phi''
         let app = red.e_p(0.0, 2);
         for (k, row) in jr.iter().enumerate() {
@@ -465,7 +553,10 @@ impl MultibodySystem<'_> {
                 let (b, p) = (k / 6, k % 6);
                 let (i, j) = PAIRS[p];
                 let off = self.body_offset(b) + 3;
-                gmm += 2.0 * (0..3).map(|c| ev[off + 3 * i + c] * ev[off + 3 * j + c]).sum::<f64>();
+                gmm += 2.0
+                    * (0..3)
+                        .map(|c| ev[off + 3 * i + c] * ev[off + 3 * j + c])
+                        .sum::<f64>();
             } else {
                 gmm += 2.0 * rows_t0[k].iter().map(|&(c, gv)| gv * ev[c]).sum::<f64>() + phi_tt0[k];
             }
@@ -477,8 +568,23 @@ impl MultibodySystem<'_> {
         let mut lam: Vec<f64> = rhs[nq..].to_vec();
         let mut a = acc.clone();
         let (k0, u0) = energy(&e, &ev)?;
-        let viol0 = self.nonlinear(&e, 0.0).0.iter().fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
-        observe(&StepInfo { t: 0.0, kinetic: k0, strain: u0, external_work: 0.0, newton_iterations: 0, constraint_violation: viol0 }, &e, &ev)?;
+        let viol0 = self
+            .nonlinear(&e, 0.0)
+            .0
+            .iter()
+            .fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
+        observe(
+            &StepInfo {
+                t: 0.0,
+                kinetic: k0,
+                strain: u0,
+                external_work: 0.0,
+                newton_iterations: 0,
+                constraint_violation: viol0,
+            },
+            &e,
+            &ev,
+        )?;
         let mut k_full = self.model.pattern();
         let mut lu: Option<SparseLu> = None;
         let (mut t, mut steps, mut total_it) = (0.0, 0usize, 0usize);
@@ -544,7 +650,11 @@ impl MultibodySystem<'_> {
                 }
                 let solver = lu.as_mut().expect("set");
                 solver.factorize(&aug)?;
-                let mut d: Vec<f64> = r.iter().map(|x| -x).chain(phi.iter().map(|p| -p / ck)).collect();
+                let mut d: Vec<f64> = r
+                    .iter()
+                    .map(|x| -x)
+                    .chain(phi.iter().map(|p| -p / ck))
+                    .collect();
                 solver.solve_in_place(&mut d)?;
                 for i in 0..nq {
                     acc1[i] += d[i];
@@ -600,12 +710,34 @@ impl MultibodySystem<'_> {
             let e = red.expand(&q, t)?;
             let ev = expand_v(&v, t);
             let (kin, strain) = energy(&e, &ev)?;
-            let work: f64 = f_ext.iter().zip(&e).zip(e0).map(|((f, x), x0)| f * (x - x0)).sum();
-            let viol = self.nonlinear(&e, t).0.iter().fold(red.violation(&e, t), |m, x| m.max(x.abs()));
+            let work: f64 = f_ext
+                .iter()
+                .zip(&e)
+                .zip(e0)
+                .map(|((f, x), x0)| f * (x - x0))
+                .sum();
+            let viol = self
+                .nonlinear(&e, t)
+                .0
+                .iter()
+                .fold(red.violation(&e, t), |m, x| m.max(x.abs()));
             if !(kin.is_finite() && strain.is_finite()) {
-                return Err(AncfError::Convergence(format!("non-finite energy at t = {t}")));
+                return Err(AncfError::Convergence(format!(
+                    "non-finite energy at t = {t}"
+                )));
             }
-            observe(&StepInfo { t, kinetic: kin, strain, external_work: work, newton_iterations: its, constraint_violation: viol }, &e, &ev)?;
+            observe(
+                &StepInfo {
+                    t,
+                    kinetic: kin,
+                    strain,
+                    external_work: work,
+                    newton_iterations: its,
+                    constraint_violation: viol,
+                },
+                &e,
+                &ev,
+            )?;
         }
         Ok(DynamicSummary {
             steps,

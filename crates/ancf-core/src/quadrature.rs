@@ -183,13 +183,19 @@ mod tests {
                             .zip(&rule.weights)
                             .map(|(p, w)| {
                                 let l1 = 1.0 - p[0] - p[1] - p[2];
-                                w * l1.powi(a as i32) * p[0].powi(b as i32) * p[1].powi(c as i32) * p[2].powi(d as i32)
+                                w * l1.powi(a as i32)
+                                    * p[0].powi(b as i32)
+                                    * p[1].powi(c as i32)
+                                    * p[2].powi(d as i32)
                             })
                             .sum();
                         let exact = factorial(a) * factorial(b) * factorial(c) * factorial(d) * 6.0
                             / factorial(a + b + c + d + 3)
                             / 6.0;
-                        assert!((q - exact).abs() < tol * exact, "L^({a},{b},{c},{d}): {q} vs {exact}");
+                        assert!(
+                            (q - exact).abs() < tol * exact,
+                            "L^({a},{b},{c},{d}): {q} vs {exact}"
+                        );
                     }
                 }
             }

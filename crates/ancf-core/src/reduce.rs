@@ -60,7 +60,10 @@ impl Reduction {
         for (ri, row) in rows.iter().enumerate() {
             for &(c, v) in &row.entries {
                 if c >= n_full || !v.is_finite() {
-                    return Err(AncfError::input(format!("constraint '{}' has a bad entry ({c}, {v})", row.name)));
+                    return Err(AncfError::input(format!(
+                        "constraint '{}' has a bad entry ({c}, {v})",
+                        row.name
+                    )));
                 }
             }
             let mut r: BTreeMap<usize, f64> = BTreeMap::new();
@@ -70,7 +73,10 @@ impl Reduction {
             let norm0 = r.values().map(|v| v * v).sum::<f64>().sqrt();
             let mut rhs: BTreeMap<usize, f64> = BTreeMap::from([(ri, 1.0)]);
             // eliminate existing pivot columns (pivot rows hold no other pivot column)
-            let hits: Vec<(usize, f64)> = r.iter().filter_map(|(&c, &v)| pivot_of.get(&c).map(|&p| (p, v))).collect();
+            let hits: Vec<(usize, f64)> = r
+                .iter()
+                .filter_map(|(&c, &v)| pivot_of.get(&c).map(|&p| (p, v)))
+                .collect();
             for (p, v) in hits {
                 let pv = &pivots[p];
                 r.remove(&pv.col);
@@ -85,8 +91,13 @@ impl Reduction {
             r.retain(|_, v| v.abs() > 1e-14 * max.max(norm0));
             if norm0 == 0.0 || max <= tol * norm0 {
                 // dependent: redundant if the rhs also vanishes (checked at several times)
-                let scale = rhs.iter().map(|(&k, &c)| c.abs() * rows[k].d(0.0)[0].abs().max(1.0)).sum::<f64>();
-                let consistent = [0.0, 0.37, 1.3, 2.9].iter().all(|&t| rhs_at(rows, &rhs, t, 0).abs() <= 1e3 * tol * scale);
+                let scale = rhs
+                    .iter()
+                    .map(|(&k, &c)| c.abs() * rows[k].d(0.0)[0].abs().max(1.0))
+                    .sum::<f64>();
+                let consistent = [0.0, 0.37, 1.3, 2.9]
+                    .iter()
+                    .all(|&t| rhs_at(rows, &rhs, t, 0).abs() <= 1e3 * tol * scale);
                 if consistent {
                     redundant.push(row.name.clone());
                     redundant_rows.push(ri);
@@ -100,7 +111,11 @@ impl Reduction {
                 return Err(AncfError::input(format!(
                     "inconsistent constraints: '{}' contradicts {} (no state satisfies them all)",
                     row.name,
-                    if others.is_empty() { "itself".to_string() } else { others.join(", ") }
+                    if others.is_empty() {
+                        "itself".to_string()
+                    } else {
+                        others.join(", ")
+                    }
                 )));
             }
             // threshold + fewest-occurrence pivot choice (ties: lowest column)
@@ -120,7 +135,9 @@ impl Reduction {
             // eliminate the new pivot column from the pivot rows that hold it
             if let Some(list) = occurs.remove(&col) {
                 for p in list {
-                    let Some(w) = pivots[p].free.remove(&col) else { continue };
+                    let Some(w) = pivots[p].free.remove(&col) else {
+                        continue;
+                    };
                     for (&c, &v) in &r {
                         let e = pivots[p].free.entry(c).or_default();
                         *e -= w * v;
@@ -173,7 +190,13 @@ impl Reduction {
             }
             col_ptr.push(row_idx.len());
         }
-        let b = CscMatrix { nrows: n_full, ncols: independent.len(), col_ptr, row_idx, values };
+        let b = CscMatrix {
+            nrows: n_full,
+            ncols: independent.len(),
+            col_ptr,
+            row_idx,
+            values,
+        };
         let bt = b.transpose();
         Ok(Self {
             n_full,
@@ -201,7 +224,11 @@ impl Reduction {
     /// `e = B q + e_p(t)`.
     pub fn expand(&self, q: &[f64], t: f64) -> Result<Vec<f64>> {
         if q.len() != self.n_reduced {
-            return Err(AncfError::input(format!("q has {} entries, the reduced model has {}", q.len(), self.n_reduced)));
+            return Err(AncfError::input(format!(
+                "q has {} entries, the reduced model has {}",
+                q.len(),
+                self.n_reduced
+            )));
         }
         let mut e = self.b.mul_vec(q);
         for (a, b) in e.iter_mut().zip(self.e_p(t, 0)) {
@@ -218,7 +245,11 @@ impl Reduction {
     /// `B^T f`.
     pub fn reduce_vector(&self, f: &[f64]) -> Vec<f64> {
         (0..self.n_reduced)
-            .map(|k| (self.b.col_ptr[k]..self.b.col_ptr[k + 1]).map(|p| self.b.values[p] * f[self.b.row_idx[p]]).sum())
+            .map(|k| {
+                (self.b.col_ptr[k]..self.b.col_ptr[k + 1])
+                    .map(|p| self.b.values[p] * f[self.b.row_idx[p]])
+                    .sum()
+            })
             .collect()
     }
 

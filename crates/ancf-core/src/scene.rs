@@ -237,7 +237,11 @@ fn tol() -> f64 {
 
 impl Default for StaticSpec {
     fn default() -> Self {
-        Self { load_steps: 1, max_iterations: 25, tolerance: 1e-10 }
+        Self {
+            load_steps: 1,
+            max_iterations: 25,
+            tolerance: 1e-10,
+        }
     }
 }
 
@@ -287,7 +291,9 @@ pub struct StaticReport {
 
 fn field(name: &str, e: AncfError) -> AncfError {
     let msg = match e {
-        AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => m,
+        AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => {
+            m
+        }
         other => return other,
     };
     AncfError::Scene(format!("{name}: {msg}"))
@@ -318,16 +324,24 @@ impl Scene {
                 ElementKind::known_names()
             ))
         })?;
-        let mesh = Mesh::box_mesh_tets(self.mesh.size, self.mesh.cells, kind, self.mesh.origin, self.mesh.tets_per_cell)
-            .map_err(|e| field("mesh", e))?;
+        let mesh = Mesh::box_mesh_tets(
+            self.mesh.size,
+            self.mesh.cells,
+            kind,
+            self.mesh.origin,
+            self.mesh.tets_per_cell,
+        )
+        .map_err(|e| field("mesh", e))?;
         let m = &self.material;
         let material: Arc<dyn Material> = match m.model {
             MaterialKind::SaintVenantKirchhoff => Arc::new(
-                SaintVenantKirchhoff::new(m.young_modulus, m.poisson_ratio, m.density).map_err(|e| field("material", e))?,
+                SaintVenantKirchhoff::new(m.young_modulus, m.poisson_ratio, m.density)
+                    .map_err(|e| field("material", e))?,
             ),
-            MaterialKind::NeoHookean => {
-                Arc::new(NeoHookean::new(m.young_modulus, m.poisson_ratio, m.density).map_err(|e| field("material", e))?)
-            }
+            MaterialKind::NeoHookean => Arc::new(
+                NeoHookean::new(m.young_modulus, m.poisson_ratio, m.density)
+                    .map_err(|e| field("material", e))?,
+            ),
         };
         let mesh = Arc::new(mesh);
         let model = match self.mesh.quadrature {
@@ -337,7 +351,8 @@ impl Scene {
         .map_err(|e| field("mesh.quadrature", e))?;
         let mut fixed = Vec::new();
         for (i, c) in self.clamp.iter().enumerate() {
-            let nodes = nodes_on_plane(&mesh, c.axis, c.value).map_err(|e| field(&format!("clamp[{i}]"), e))?;
+            let nodes = nodes_on_plane(&mesh, c.axis, c.value)
+                .map_err(|e| field(&format!("clamp[{i}]"), e))?;
             fixed.extend(model.node_dofs(&nodes)?);
         }
         fixed.sort_unstable();
@@ -345,7 +360,8 @@ impl Scene {
         let mut forces = vec![0.0; mesh.n_dofs()];
         for (i, t) in self.loads.traction.iter().enumerate() {
             let tr = t.traction;
-            let f = traction_forces(&mesh, t.axis, t.value, &|_| tr).map_err(|e| field(&format!("loads.traction[{i}]"), e))?;
+            let f = traction_forces(&mesh, t.axis, t.value, &|_| tr)
+                .map_err(|e| field(&format!("loads.traction[{i}]"), e))?;
             for (a, b) in forces.iter_mut().zip(f) {
                 *a += b;
             }
@@ -360,10 +376,13 @@ impl Scene {
             }
         }
         for (i, p) in self.output.probes.iter().enumerate() {
-            mesh.locate(*p).map_err(|e| field(&format!("output.probes[{i}]"), e))?;
+            mesh.locate(*p)
+                .map_err(|e| field(&format!("output.probes[{i}]"), e))?;
         }
         if self.statics.load_steps == 0 {
-            return Err(AncfError::Scene("static.load_steps: must be at least 1".into()));
+            return Err(AncfError::Scene(
+                "static.load_steps: must be at least 1".into(),
+            ));
         }
         let problem = StaticProblem {
             fixed_dofs: fixed,
@@ -399,7 +418,12 @@ impl Scene {
         let o = self.mesh.origin;
         let s = self.mesh.size;
         let tip = probe([o[0] + s[0], o[1] + 0.5 * s[1], o[2] + 0.5 * s[2]])?;
-        let probes = self.output.probes.iter().map(|p| probe(*p)).collect::<Result<Vec<_>>>()?;
+        let probes = self
+            .output
+            .probes
+            .iter()
+            .map(|p| probe(*p))
+            .collect::<Result<Vec<_>>>()?;
         let report = StaticReport {
             element: mesh.kind().name().to_string(),
             n_nodes: mesh.n_nodes(),
@@ -422,9 +446,18 @@ impl Scene {
         let mut out = Vec::new();
         for p in &self.probe {
             let comps: Vec<String> = match p.kind.as_str() {
-                "position" => ["x", "y", "z"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
-                "gradient_jump" => (1..=3).flat_map(|i| (1..=3).map(move |j| (i, j))).map(|(i, j)| format!("{}_dF{i}{j}", p.name)).collect(),
-                _ => ["E11", "E22", "E33"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
+                "position" => ["x", "y", "z"]
+                    .iter()
+                    .map(|c| format!("{}_{c}", p.name))
+                    .collect(),
+                "gradient_jump" => (1..=3)
+                    .flat_map(|i| (1..=3).map(move |j| (i, j)))
+                    .map(|(i, j)| format!("{}_dF{i}{j}", p.name))
+                    .collect(),
+                _ => ["E11", "E22", "E33"]
+                    .iter()
+                    .map(|c| format!("{}_{c}", p.name))
+                    .collect(),
             };
             out.extend(comps);
         }
@@ -435,65 +468,61 @@ impl Scene {
     /// and the full state every
     /// `output_every` steps (and at t = 0); an error in the run is returned after the values
     /// computed so far were handed out.
-    pub fn run_dynamic(&self, observe: &mut dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()>) -> Result<DynamicReport> {
-        use crate::constraint::{At, TimeFunction};
+    pub fn run_dynamic(
+        &self,
+        observe: &mut dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()>,
+    ) -> Result<DynamicReport> {
         use crate::dynamics::DynamicOptions;
-        use nalgebra::Vector3;
-        let dy = self.dynamics.as_ref().ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
+        let dy = self
+            .dynamics
+            .as_ref()
+            .ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
         if !(dy.dt > 0.0) || !(dy.t_end > 0.0) {
-            return Err(AncfError::Scene("dynamics.dt and dynamics.t_end must be positive".into()));
+            return Err(AncfError::Scene(
+                "dynamics.dt and dynamics.t_end must be positive".into(),
+            ));
         }
         if !(0.0..=1.0).contains(&dy.rho_inf) {
-            return Err(AncfError::Scene(format!("dynamics.rho_inf must lie in [0, 1], got {}", dy.rho_inf)));
+            return Err(AncfError::Scene(format!(
+                "dynamics.rho_inf must lie in [0, 1], got {}",
+                dy.rho_inf
+            )));
         }
         if dy.output_every == 0 {
-            return Err(AncfError::Scene("dynamics.output_every must be at least 1".into()));
+            return Err(AncfError::Scene(
+                "dynamics.output_every must be at least 1".into(),
+            ));
         }
         let (model, problem, _) = self.build()?;
         let mesh = model.mesh().clone();
-        let dpn = mesh.dofs_per_node();
         let mut c = crate::constraint::Constraints::new(mesh.clone());
         let eo = mesh.reference_state().to_vec();
-        c.fix_dofs(&problem.fixed_dofs, &problem.fixed_dofs.iter().map(|&d| eo[d]).collect::<Vec<_>>())?;
+        c.fix_dofs(
+            &problem.fixed_dofs,
+            &problem
+                .fixed_dofs
+                .iter()
+                .map(|&d| eo[d])
+                .collect::<Vec<_>>(),
+        )?;
         let mut v0 = vec![0.0; mesh.n_dofs()];
         if let Some(d) = &self.driver {
-            let a = Vector3::from(d.axis);
-            if !(a.norm() > 0.0) {
-                return Err(AncfError::Scene("driver.axis must be a non-zero vector".into()));
-            }
-            let a = a.normalize();
-            let cpt = Vector3::from(d.point);
+            let rot = crate::constraint::Rotation {
+                axis: d.axis,
+                point: d.point,
+                rate: d.rate,
+            };
             for (k, j) in d.joints.iter().enumerate() {
-                let (el, _) = mesh.locate(*j).map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
-                let r = Vector3::from(*j) - cpt;
-                let along = a * a.dot(&r);
-                let perp = r - along;
-                let side = a.cross(&r);
-                for i in 0..3 {
-                    // x_i(t) = c_i + along_i + perp_i cos(phi) + side_i sin(phi)
-                    //        = offset + amp sin(phi + phase)
-                    let amp = (perp[i] * perp[i] + side[i] * side[i]).sqrt();
-                    let phase = perp[i].atan2(side[i]);
-                    let f = TimeFunction::Harmonic { offset: cpt[i] + along[i], amplitude: amp, omega: d.rate, phase };
-                    c.prescribe_position(el, At::Point(*j), i, f)
-                        .map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
-                }
+                c.rotate_point(*j, &rot)
+                    .map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
             }
             if d.initial_rotation {
-                let w = a * d.rate;
-                for n in 0..mesh.n_nodes() {
-                    let b = n * dpn;
-                    let r = Vector3::new(eo[b], eo[b + 1], eo[b + 2]) - cpt;
-                    v0[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
-                    for s in 1..dpn / 3 {
-                        let g = Vector3::new(eo[b + 3 * s], eo[b + 3 * s + 1], eo[b + 3 * s + 2]);
-                        v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
-                    }
-                }
+                v0 = rot.rigid_velocity(&mesh).map_err(|e| field("driver", e))?;
             }
         }
         if self.constraints.curvature_on_interfaces {
-            c.curvature_continuity_on_interfaces().map_err(|e| field("constraints.curvature_on_interfaces", e))?;
+            c.curvature_continuity_on_interfaces()
+                .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
         }
         let red = c.reduce()?;
         // probes: located once

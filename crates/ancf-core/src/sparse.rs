@@ -78,7 +78,13 @@ impl CscMatrix {
                 values[q] = self.values[p];
             }
         }
-        CscMatrix { nrows: self.ncols, ncols: self.nrows, col_ptr: count, row_idx, values }
+        CscMatrix {
+            nrows: self.ncols,
+            ncols: self.nrows,
+            col_ptr: count,
+            row_idx,
+            values,
+        }
     }
 
     /// `self * other` (Gustavson, sorted rows; structural zeros kept so the pattern depends only
@@ -113,12 +119,24 @@ impl CscMatrix {
             }
             col_ptr.push(row_idx.len());
         }
-        CscMatrix { nrows: self.nrows, ncols: other.ncols, col_ptr, row_idx, values }
+        CscMatrix {
+            nrows: self.nrows,
+            ncols: other.ncols,
+            col_ptr,
+            row_idx,
+            values,
+        }
     }
 
     /// faer view.
     pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
-        let sym = SymbolicSparseColMatRef::new_checked(self.nrows, self.ncols, &self.col_ptr, None, &self.row_idx);
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.nrows,
+            self.ncols,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
         SparseColMatRef::new(sym, &self.values)
     }
 
@@ -144,7 +162,16 @@ impl CscMatrix {
             col_ptr.push(row_idx.len());
         }
         let values = src.iter().map(|&p| self.values[p]).collect();
-        (CscMatrix { nrows: keep.len(), ncols: keep.len(), col_ptr, row_idx, values }, src)
+        (
+            CscMatrix {
+                nrows: keep.len(),
+                ncols: keep.len(),
+                col_ptr,
+                row_idx,
+                values,
+            },
+            src,
+        )
     }
 }
 
@@ -193,9 +220,20 @@ impl BlockPattern {
             }
         }
         let values = vec![0.0; row_idx.len()];
-        let matrix = CscMatrix { nrows: n, ncols: n, col_ptr, row_idx, values };
+        let matrix = CscMatrix {
+            nrows: n,
+            ncols: n,
+            col_ptr,
+            row_idx,
+            values,
+        };
         // ranks were pushed as [A][B] with A outer: rank of A in nbrs(B).
-        Self { dpn, matrix, ranks, npe }
+        Self {
+            dpn,
+            matrix,
+            ranks,
+            npe,
+        }
     }
 
     /// Position in `values` of (global row of node `na` local row `r`, global column `col`) given
@@ -219,8 +257,13 @@ pub struct SparseLu {
 }
 
 enum LuKind {
-    Sparse { symbolic: SymbolicLu<usize>, numeric: NumericLu<usize, f64> },
-    Dense { lu: Option<faer::linalg::solvers::PartialPivLu<f64>> },
+    Sparse {
+        symbolic: SymbolicLu<usize>,
+        numeric: NumericLu<usize, f64>,
+    },
+    Dense {
+        lu: Option<faer::linalg::solvers::PartialPivLu<f64>>,
+    },
 }
 
 impl std::fmt::Debug for SparseLu {
@@ -245,12 +288,25 @@ impl SparseLu {
         let kind = if dense {
             LuKind::Dense { lu: None }
         } else {
-            let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+            let sym = SymbolicSparseColMatRef::new_checked(
+                n,
+                n,
+                &pattern.col_ptr,
+                None,
+                &pattern.row_idx,
+            );
             let symbolic = factorize_symbolic_lu(sym, Default::default())
                 .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
-            LuKind::Sparse { symbolic, numeric: NumericLu::new() }
+            LuKind::Sparse {
+                symbolic,
+                numeric: NumericLu::new(),
+            }
         };
-        Ok(Self { kind, n, factored: false })
+        Ok(Self {
+            kind,
+            n,
+            factored: false,
+        })
     }
 
     /// Numeric factorization of `a` (same pattern as at construction).
@@ -265,10 +321,22 @@ impl SparseLu {
         }
         match &mut self.kind {
             LuKind::Sparse { symbolic, numeric } => {
-                let mut mem = MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
+                let mut mem = MemBuffer::new(
+                    symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+                );
                 symbolic
-                    .factorize_numeric_lu(numeric, a.as_faer(), Par::Seq, MemStack::new(&mut mem), Default::default())
-                    .map_err(|e| AncfError::Linear(format!("the matrix is singular ({e:?}); is the problem under-constrained?")))?;
+                    .factorize_numeric_lu(
+                        numeric,
+                        a.as_faer(),
+                        Par::Seq,
+                        MemStack::new(&mut mem),
+                        Default::default(),
+                    )
+                    .map_err(|e| {
+                        AncfError::Linear(format!(
+                            "the matrix is singular ({e:?}); is the problem under-constrained?"
+                        ))
+                    })?;
             }
             LuKind::Dense { lu } => {
                 let mut m = faer::Mat::<f64>::zeros(self.n, self.n);
@@ -287,7 +355,9 @@ impl SparseLu {
     /// Solve `A x = b` in place; fails if the solution is not finite (singular matrix).
     pub fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
         if !self.factored {
-            return Err(AncfError::Linear("solve before a successful factorization".into()));
+            return Err(AncfError::Linear(
+                "solve before a successful factorization".into(),
+            ));
         }
         let n = b.len();
         match &self.kind {

@@ -39,7 +39,12 @@ pub struct StaticOptions {
 
 impl Default for StaticOptions {
     fn default() -> Self {
-        Self { load_steps: 1, max_iterations: 25, rtol: 1e-10, initial: None }
+        Self {
+            load_steps: 1,
+            max_iterations: 25,
+            rtol: 1e-10,
+            initial: None,
+        }
     }
 }
 
@@ -77,7 +82,9 @@ impl Model {
                 )));
             }
             if v.iter().any(|x| !x.is_finite()) {
-                return Err(AncfError::input(format!("nodal force on node {node} is not finite")));
+                return Err(AncfError::input(format!(
+                    "nodal force on node {node} is not finite"
+                )));
             }
             for i in 0..3 {
                 f[node * dpn + i] += v[i];
@@ -110,13 +117,17 @@ impl Model {
         let mut fixed = vec![false; n];
         for &d in &p.fixed_dofs {
             if d >= n {
-                return Err(AncfError::input(format!("fixed DOF {d} does not exist (the model has {n} DOF)")));
+                return Err(AncfError::input(format!(
+                    "fixed DOF {d} does not exist (the model has {n} DOF)"
+                )));
             }
             fixed[d] = true;
         }
         let free: Vec<usize> = (0..n).filter(|&d| !fixed[d]).collect();
         if free.is_empty() {
-            return Err(AncfError::input("every coordinate is fixed: nothing to solve"));
+            return Err(AncfError::input(
+                "every coordinate is fixed: nothing to solve",
+            ));
         }
         let f_ext = self.external_forces(p)?;
         let mut e = match &o.initial {
@@ -196,10 +207,17 @@ impl Model {
     /// `B^T (Q_int(B q + e_p) - lambda Q_ext) = 0`, with the tangent `B^T K B` (pattern fixed, so
     /// the symbolic LU is done once). Supports are expressed as constraints (the problem's
     /// `fixed_dofs` must be empty).
-    pub fn solve_static_reduced(&self, p: &StaticProblem, red: &Reduction, o: &StaticOptions) -> Result<StaticSolution> {
+    pub fn solve_static_reduced(
+        &self,
+        p: &StaticProblem,
+        red: &Reduction,
+        o: &StaticOptions,
+    ) -> Result<StaticSolution> {
         let t0 = Instant::now();
         if !p.fixed_dofs.is_empty() {
-            return Err(AncfError::input("solve_static_reduced: give supports as constraints, not fixed_dofs"));
+            return Err(AncfError::input(
+                "solve_static_reduced: give supports as constraints, not fixed_dofs",
+            ));
         }
         if red.n_full != self.n_dofs() {
             return Err(AncfError::input(format!(

@@ -27,18 +27,27 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
     let mut offsets: Vec<usize> = Vec::new();
     let mut types: Vec<u8> = Vec::new();
     let mut cell_elem: Vec<usize> = Vec::new();
-    let push_point = |e_idx: usize, xi: [f64; 3], pts: &mut Vec<[f64; 3]>, disp: &mut Vec<[f64; 3]>| -> usize {
-        let sh = mesh.effective_shape(e_idx, xi, false);
-        let r = mesh.interpolate(e_idx, &sh, e);
-        let r0 = mesh.interpolate(e_idx, &sh, eo);
-        pts.push([r[0], r[1], r[2]]);
-        disp.push([r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]]);
-        pts.len() - 1
-    };
+    let push_point =
+        |e_idx: usize, xi: [f64; 3], pts: &mut Vec<[f64; 3]>, disp: &mut Vec<[f64; 3]>| -> usize {
+            let sh = mesh.effective_shape(e_idx, xi, false);
+            let r = mesh.interpolate(e_idx, &sh, e);
+            let r0 = mesh.interpolate(e_idx, &sh, eo);
+            pts.push([r[0], r[1], r[2]]);
+            disp.push([r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]]);
+            pts.len() - 1
+        };
     for el in 0..mesh.n_elements() {
         if mesh.kind().is_tet() {
-            let corners = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-            let ids: Vec<usize> = corners.iter().map(|c| push_point(el, *c, &mut pts, &mut disp)).collect();
+            let corners = [
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0],
+            ];
+            let ids: Vec<usize> = corners
+                .iter()
+                .map(|c| push_point(el, *c, &mut pts, &mut disp))
+                .collect();
             conn.extend(&ids);
             if mesh.dofs_per_node() == 12 {
                 for (a, b) in [(0, 1), (1, 2), (0, 2), (0, 3), (1, 3), (2, 3)] {
@@ -84,7 +93,12 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
         }
     }
     let mut s = String::new();
-    let fmt3 = |v: &[[f64; 3]]| v.iter().map(|p| format!("{:e} {:e} {:e}", p[0], p[1], p[2])).collect::<Vec<_>>().join("\n");
+    let fmt3 = |v: &[[f64; 3]]| {
+        v.iter()
+            .map(|p| format!("{:e} {:e} {:e}", p[0], p[1], p[2]))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     let join = |v: &mut dyn Iterator<Item = String>| v.collect::<Vec<_>>().join(" ");
     let _ = write!(
         s,
@@ -103,7 +117,8 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
         join(&mut types.iter().map(|v| v.to_string()))
     );
     s.push_str("</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-    std::fs::write(path, s).map_err(|err| AncfError::Input(format!("cannot write {}: {err}", path.display())))
+    std::fs::write(path, s)
+        .map_err(|err| AncfError::Input(format!("cannot write {}: {err}", path.display())))
 }
 
 /// A ParaView collection (`.pvd`) of `(time, file name)` frames, rewritten as frames are added so
@@ -116,19 +131,27 @@ pub struct PvdSeries {
 
 impl PvdSeries {
     pub fn new(path: &Path) -> Self {
-        Self { path: path.to_path_buf(), frames: Vec::new() }
+        Self {
+            path: path.to_path_buf(),
+            frames: Vec::new(),
+        }
     }
 
     /// Add a frame (its file already written) and rewrite the collection.
     pub fn push(&mut self, t: f64, file: &str) -> Result<()> {
         self.frames.push((t, file.to_string()));
-        let mut f = std::fs::File::create(&self.path)
-            .map_err(|err| AncfError::Input(format!("cannot write {}: {err}", self.path.display())))?;
+        let mut f = std::fs::File::create(&self.path).map_err(|err| {
+            AncfError::Input(format!("cannot write {}: {err}", self.path.display()))
+        })?;
         let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
         for (t, name) in &self.frames {
-            let _ = writeln!(s, "<DataSet timestep=\"{t:.9e}\" part=\"0\" file=\"{name}\"/>");
+            let _ = writeln!(
+                s,
+                "<DataSet timestep=\"{t:.9e}\" part=\"0\" file=\"{name}\"/>"
+            );
         }
         s.push_str("</Collection>\n</VTKFile>\n");
-        f.write_all(s.as_bytes()).map_err(|err| AncfError::Input(format!("cannot write {}: {err}", self.path.display())))
+        f.write_all(s.as_bytes())
+            .map_err(|err| AncfError::Input(format!("cannot write {}: {err}", self.path.display())))
     }
 }

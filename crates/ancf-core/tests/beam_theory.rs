@@ -24,8 +24,13 @@ struct Run {
 }
 
 fn cantilever(n: usize, nu: f64, clamp_rx1: bool, load: [f64; 3]) -> (Model, Vec<f64>, Run) {
-    let mesh = Arc::new(Mesh::box_mesh([L, B, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap())).unwrap();
+    let mesh =
+        Arc::new(Mesh::box_mesh([L, B, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap()),
+    )
+    .unwrap();
     let root = nodes_on_plane(&mesh, 0, 0.0).unwrap();
     let mut fixed = Vec::new();
     for &r in &root {
@@ -40,15 +45,30 @@ fn cantilever(n: usize, nu: f64, clamp_rx1: bool, load: [f64; 3]) -> (Model, Vec
     let forces = traction_forces(&mesh, 0, L, &|_| t).unwrap();
     let sol = m
         .solve_static(
-            &StaticProblem { fixed_dofs: fixed, forces: Some(forces), ..Default::default() },
+            &StaticProblem {
+                fixed_dofs: fixed,
+                forces: Some(forces),
+                ..Default::default()
+            },
             &StaticOptions::default(),
         )
         .unwrap();
     let (el, xi) = mesh.locate([L, B / 2.0, H / 2.0]).unwrap();
     let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();
-    let d = if load[2] != 0.0 { r[2] - H / 2.0 } else { r[0] - L };
+    let d = if load[2] != 0.0 {
+        r[2] - H / 2.0
+    } else {
+        r[0] - L
+    };
     let dofs = m.n_dofs();
-    (m, sol.e, Run { deflection: d, dofs })
+    (
+        m,
+        sol.e,
+        Run {
+            deflection: d,
+            dofs,
+        },
+    )
 }
 
 /// Timoshenko tip deflection: P L^3 / (3 E I) + P L / (kappa G A), kappa = 5/6 for a rectangle
@@ -73,7 +93,10 @@ fn cantilever_tip_load_against_timoshenko() {
     for n in [2, 4, 8, 16] {
         let (_, _, run) = cantilever(n, 0.0, true, [0.0, 0.0, p]);
         let err = ((run.deflection - exact) / exact).abs();
-        eprintln!("full clamp n={n:2} dofs={:5} deflection={:.6e} exact={exact:.6e} rel.err={err:.3e}", run.dofs, run.deflection);
+        eprintln!(
+            "full clamp n={n:2} dofs={:5} deflection={:.6e} exact={exact:.6e} rel.err={err:.3e}",
+            run.dofs, run.deflection
+        );
         errs.push(err);
         dofs.push(run.dofs);
     }
@@ -87,10 +110,17 @@ fn cantilever_tip_load_against_timoshenko() {
     for n in [2, 4, 8, 16] {
         let (_, _, run) = cantilever(n, 0.0, false, [0.0, 0.0, p]);
         let err = ((run.deflection - exact) / exact).abs();
-        eprintln!("r_X1 free n={n:2} deflection={:.6e} rel.err={err:.3e}", run.deflection);
+        eprintln!(
+            "r_X1 free n={n:2} deflection={:.6e} rel.err={err:.3e}",
+            run.deflection
+        );
         free.push(err);
     }
-    assert!(free[3] < 0.01, "r_X1-free clamp, finest error {:.3e}", free[3]);
+    assert!(
+        free[3] < 0.01,
+        "r_X1-free clamp, finest error {:.3e}",
+        free[3]
+    );
 }
 
 /// Axial pull: u = P L / (E A). With nu = 0 the stress is uniaxial and uniform, which the element
@@ -103,7 +133,10 @@ fn axial_pull_against_pl_over_ea() {
     for n in [1, 3] {
         let (_, _, run) = cantilever(n, 0.0, false, [p, 0.0, 0.0]);
         let err = ((run.deflection - exact) / exact).abs();
-        eprintln!("axial n={n} u={:.6e} exact={exact:.6e} rel.err={err:.3e}", run.deflection);
+        eprintln!(
+            "axial n={n} u={:.6e} exact={exact:.6e} rel.err={err:.3e}",
+            run.deflection
+        );
         assert!(err < 2e-5, "axial error {err:.3e}");
     }
 }
@@ -123,14 +156,33 @@ fn twist_of_a_square_bar() {
     let j = 0.140577 * a.powi(4);
     let torque = 1.0;
     let ip = a.powi(4) / 6.0;
-    let mesh = Arc::new(Mesh::box_mesh([L, a, a], [10, 3, 3], ElementKind::Brick3843, [0.0, -a / 2.0, -a / 2.0]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [L, a, a],
+            [10, 3, 3],
+            ElementKind::Brick3843,
+            [0.0, -a / 2.0, -a / 2.0],
+        )
+        .unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap()),
+    )
+    .unwrap();
     let root = nodes_on_plane(&mesh, 0, 0.0).unwrap();
     let fixed = m.node_dofs(&root).unwrap();
     let k = torque / ip;
     let forces = traction_forces(&mesh, 0, L, &|x| [0.0, -k * x[2], k * x[1]]).unwrap();
     let sol = m
-        .solve_static(&StaticProblem { fixed_dofs: fixed, forces: Some(forces), ..Default::default() }, &StaticOptions::default())
+        .solve_static(
+            &StaticProblem {
+                fixed_dofs: fixed,
+                forces: Some(forces),
+                ..Default::default()
+            },
+            &StaticOptions::default(),
+        )
         .unwrap();
     let theta = |x1: f64| {
         let (el, xi) = mesh.locate([x1, a / 2.0, 0.0]).unwrap();

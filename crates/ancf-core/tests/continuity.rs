@@ -5,7 +5,9 @@ mod common;
 use ancf_core::curvature::{curvature, curvature_row};
 use ancf_core::interface::{common_face_points, interface_jump, max_interface_jump};
 use ancf_core::loads::traction_forces;
-use ancf_core::{At, Constraints, ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use ancf_core::{
+    At, Constraints, ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem,
+};
 use common::*;
 use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
@@ -30,19 +32,30 @@ fn arc_map(r0: f64) -> impl Fn(usize, [f64; 3]) -> ([f64; 3], Matrix3<f64>) {
 /// Step 1e-5 of a 0.5 m element: truncation ~1e-10; tolerance 1e-6 of the curvature scale.
 #[test]
 fn curvature_vectors_against_finite_differences() {
-    let straight = Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap();
-    let curved = Mesh::box_mesh([1.2, 0.1, 0.1], [3, 1, 1], ElementKind::Brick3843, [0.0, -0.05, -0.05])
-        .unwrap()
-        .with_mapped_reference(&arc_map(1.0))
-        .unwrap();
+    let straight =
+        Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap();
+    let curved = Mesh::box_mesh(
+        [1.2, 0.1, 0.1],
+        [3, 1, 1],
+        ElementKind::Brick3843,
+        [0.0, -0.05, -0.05],
+    )
+    .unwrap()
+    .with_mapped_reference(&arc_map(1.0))
+    .unwrap();
     for kind in [ElementKind::TetAncf, ElementKind::TetAncfQp] {
         let _ = kind;
     }
-    let tets = Mesh::box_mesh([1.0, 0.5, 0.4], [1, 1, 1], ElementKind::TetAncfQp, [0.0; 3]).unwrap();
+    let tets =
+        Mesh::box_mesh([1.0, 0.5, 0.4], [1, 1, 1], ElementKind::TetAncfQp, [0.0; 3]).unwrap();
     for (name, mesh) in [("straight", straight), ("curved", curved), ("tet", tets)] {
         let e = random_state(&mesh, 0.05, 21);
         let el = 1.min(mesh.n_elements() - 1);
-        let xi = if mesh.kind().is_tet() { [0.2, 0.3, 0.25] } else { [0.4, 0.3, 0.6] };
+        let xi = if mesh.kind().is_tet() {
+            [0.2, 0.3, 0.25]
+        } else {
+            [0.4, 0.3, 0.6]
+        };
         let eo = mesh.reference_state().to_vec();
         let x0 = mesh.interpolate(el, &mesh.effective_shape(el, xi, false), &eo);
         let c = curvature(&mesh, el, xi, &e).unwrap();
@@ -53,22 +66,39 @@ fn curvature_vectors_against_finite_differences() {
             let mut xm = xp;
             xp[i] += h;
             xm[i] -= h;
-            let (_, fp) = mesh.evaluate(el, mesh.locate_in(el, xp).unwrap(), &e).unwrap();
-            let (_, fm) = mesh.evaluate(el, mesh.locate_in(el, xm).unwrap(), &e).unwrap();
+            let (_, fp) = mesh
+                .evaluate(el, mesh.locate_in(el, xp).unwrap(), &e)
+                .unwrap();
+            let (_, fm) = mesh
+                .evaluate(el, mesh.locate_in(el, xm).unwrap(), &e)
+                .unwrap();
             for j in 0..3 {
                 let fd = (fp.column(j) - fm.column(j)) / (2.0 * h);
-                assert!((fd - c[i][j]).norm() < 1e-6 * scale, "{name}: r_X{}X{}: {} vs FD {}", i + 1, j + 1, c[i][j], fd);
+                assert!(
+                    (fd - c[i][j]).norm() < 1e-6 * scale,
+                    "{name}: r_X{}X{}: {} vs FD {}",
+                    i + 1,
+                    j + 1,
+                    c[i][j],
+                    fd
+                );
             }
         }
         for i in 0..3 {
             for j in 0..3 {
-                let row = curvature_row(&mesh, el, xi, Vector3::ith(i, 1.0), Vector3::ith(j, 1.0)).unwrap();
+                let row = curvature_row(&mesh, el, xi, Vector3::ith(i, 1.0), Vector3::ith(j, 1.0))
+                    .unwrap();
                 let mut v = Vector3::zeros();
                 for (a, ca) in row.coef.iter().enumerate() {
                     let d = mesh.dof(el, a, 0);
                     v += Vector3::new(e[d], e[d + 1], e[d + 2]) * *ca;
                 }
-                assert!((v - c[i][j]).norm() < 1e-12 * scale, "{name}: row of r_X{}X{}", i + 1, j + 1);
+                assert!(
+                    (v - c[i][j]).norm() < 1e-12 * scale,
+                    "{name}: row of r_X{}X{}",
+                    i + 1,
+                    j + 1
+                );
             }
         }
     }
@@ -76,7 +106,10 @@ fn curvature_vectors_against_finite_differences() {
 
 fn random_q(red: &ancf_core::Reduction, mesh: &Mesh, amp: f64, seed: u64) -> Vec<f64> {
     let mut r = rng(seed);
-    red.project(mesh.reference_state()).iter().map(|v| v + amp * (2.0 * r.random::<f64>() - 1.0)).collect()
+    red.project(mesh.reference_state())
+        .iter()
+        .map(|v| v + amp * (2.0 * r.random::<f64>() - 1.0))
+        .collect()
 }
 
 /// The paper's two-brick mesh: r, r_X2, r_X3 are continuous on the interface X1 = 1 for any
@@ -84,24 +117,35 @@ fn random_q(red: &ancf_core::Reduction, mesh: &Mesh, amp: f64, seed: u64) -> Vec
 /// n_reduced = 120 and the r_X1 jump is at round-off (< 1e-10 of the state scale) for random q.
 #[test]
 fn two_bricks_interface_continuity() {
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
     assert_eq!((mesh.n_nodes(), mesh.n_dofs()), (12, 144));
     let e = random_state(&mesh, 0.1, 31);
     let jump = max_interface_jump(&mesh, 0, 1, &e, 20).unwrap();
     for i in 0..3 {
-        assert!(jump[(i, 1)] < 1e-13 && jump[(i, 2)] < 1e-13, "r_X2/r_X3 jump {jump}");
+        assert!(
+            jump[(i, 1)] < 1e-13 && jump[(i, 2)] < 1e-13,
+            "r_X2/r_X3 jump {jump}"
+        );
     }
-    assert!(jump.column(0).amax() > 1e-3, "r_X1 should jump for a random state: {jump}");
+    assert!(
+        jump.column(0).amax() > 1e-3,
+        "r_X1 should jump for a random state: {jump}"
+    );
     for x in common_face_points(&mesh, 0, 1, 20).unwrap() {
         let (ra, _) = mesh.evaluate(0, mesh.locate_in(0, x).unwrap(), &e).unwrap();
         let (rb, _) = mesh.evaluate(1, mesh.locate_in(1, x).unwrap(), &e).unwrap();
         assert!((ra - rb).norm() < 1e-14);
     }
     let mut c = Constraints::new(mesh.clone());
-    let interface: Vec<usize> = (0..mesh.n_nodes()).filter(|&n| mesh.nodes()[n][0] == 1.0).collect();
+    let interface: Vec<usize> = (0..mesh.n_nodes())
+        .filter(|&n| mesh.nodes()[n][0] == 1.0)
+        .collect();
     assert_eq!(interface.len(), 4);
     for &n in &interface {
-        c.curvature_continuity(0, 1, At::Node(n), &[(1, 2), (1, 3)], &[0, 1, 2]).unwrap();
+        c.curvature_continuity(0, 1, At::Node(n), &[(1, 2), (1, 3)], &[0, 1, 2])
+            .unwrap();
     }
     assert_eq!(c.len(), 24);
     let red = c.reduce().unwrap();
@@ -123,7 +167,12 @@ fn two_bricks_interface_continuity() {
 /// Rank of the all-interface conditions against a dense SVD of C.
 fn dense_rank(mesh: &Mesh, c: &Constraints) -> usize {
     let m: nalgebra::DMatrix<f64> = nalgebra::DMatrix::from_fn(c.len(), mesh.n_dofs(), |i, j| {
-        c.rows()[i].entries.iter().filter(|(k, _)| *k == j).map(|(_, v)| *v).sum::<f64>()
+        c.rows()[i]
+            .entries
+            .iter()
+            .filter(|(k, _)| *k == j)
+            .map(|(_, v)| *v)
+            .sum::<f64>()
     });
     let sv = m.singular_values();
     let max = sv.max();
@@ -137,7 +186,10 @@ fn dense_rank(mesh: &Mesh, c: &Constraints) -> usize {
 fn five_tet_block_jumps() {
     for kind in [ElementKind::TetAncf, ElementKind::TetAncfQp] {
         let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [1, 1, 1], kind, [0.0; 3]).unwrap());
-        assert_eq!((mesh.n_nodes(), mesh.n_elements(), mesh.n_dofs()), (8, 5, 96));
+        assert_eq!(
+            (mesh.n_nodes(), mesh.n_elements(), mesh.n_dofs()),
+            (8, 5, 96)
+        );
         // element 0 is the central tetrahedron; it shares a face with each corner tetrahedron
         let mut c = Constraints::new(mesh.clone());
         let rows = c.curvature_continuity_on_interfaces().unwrap();
@@ -171,7 +223,10 @@ fn five_tet_block_jumps() {
         assert_eq!(rows, 4 * 18);
         // the faces match (both variants' face control points use face data only)
         assert!(pos_before < 1e-13);
-        assert!(after < 0.5 * before, "the conditions should shrink the jumps: {before} -> {after}");
+        assert!(
+            after < 0.5 * before,
+            "the conditions should shrink the jumps: {before} -> {after}"
+        );
     }
 }
 
@@ -179,15 +234,30 @@ fn five_tet_block_jumps() {
 /// converge; the constrained solution has a continuous r_X1 at the interface.
 #[test]
 fn static_solve_with_and_without_curvature_constraints() {
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let tip = traction_forces(&mesh, 0, 2.0, &|_| [0.0, 0.0, -500.0]).unwrap();
-    let root: Vec<usize> = (0..mesh.n_nodes()).filter(|&n| mesh.nodes()[n][0] == 0.0).collect();
+    let root: Vec<usize> = (0..mesh.n_nodes())
+        .filter(|&n| mesh.nodes()[n][0] == 0.0)
+        .collect();
     // without: clamp by fixed DOF
     let free = m
         .solve_static(
-            &StaticProblem { fixed_dofs: m.node_dofs(&root).unwrap(), forces: Some(tip.clone()), ..Default::default() },
-            &StaticOptions { load_steps: 2, ..Default::default() },
+            &StaticProblem {
+                fixed_dofs: m.node_dofs(&root).unwrap(),
+                forces: Some(tip.clone()),
+                ..Default::default()
+            },
+            &StaticOptions {
+                load_steps: 2,
+                ..Default::default()
+            },
         )
         .unwrap();
     let j_free = max_interface_jump(&mesh, 0, 1, &free.e, 20).unwrap();
@@ -201,9 +271,15 @@ fn static_solve_with_and_without_curvature_constraints() {
     assert_eq!(red.n_reduced, 144 - 48 - 24);
     let con = m
         .solve_static_reduced(
-            &StaticProblem { forces: Some(tip), ..Default::default() },
+            &StaticProblem {
+                forces: Some(tip),
+                ..Default::default()
+            },
             &red,
-            &StaticOptions { load_steps: 2, ..Default::default() },
+            &StaticOptions {
+                load_steps: 2,
+                ..Default::default()
+            },
         )
         .unwrap();
     let j_con = max_interface_jump(&mesh, 0, 1, &con.e, 20).unwrap();
@@ -217,23 +293,44 @@ fn static_solve_with_and_without_curvature_constraints() {
 
 #[test]
 fn redundant_and_inconsistent_constraints() {
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
     let mut c = Constraints::new(mesh.clone());
-    c.curvature_continuity(0, 1, At::Node(1), &[(1, 2)], &[2]).unwrap();
-    c.curvature_continuity(0, 1, At::Node(1), &[(1, 2)], &[2]).unwrap();
+    c.curvature_continuity(0, 1, At::Node(1), &[(1, 2)], &[2])
+        .unwrap();
+    c.curvature_continuity(0, 1, At::Node(1), &[(1, 2)], &[2])
+        .unwrap();
     let red = c.reduce().unwrap();
     assert_eq!(red.rank, 1);
     assert_eq!(red.redundant.len(), 1);
-    assert!(red.redundant[0].contains("r_X1X2[3] continuity, elements 0/1 at node 1"), "{:?}", red.redundant);
+    assert!(
+        red.redundant[0].contains("r_X1X2[3] continuity, elements 0/1 at node 1"),
+        "{:?}",
+        red.redundant
+    );
     let mut bad = Constraints::new(mesh.clone());
-    bad.linear(vec![(vec![(0, 1.0)], 0.0), (vec![(0, 1.0)], 1.0)]).unwrap();
+    bad.linear(vec![(vec![(0, 1.0)], 0.0), (vec![(0, 1.0)], 1.0)])
+        .unwrap();
     let err = bad.reduce().unwrap_err().to_string();
-    assert!(err.contains("linear row 1") && err.contains("linear row 0"), "{err}");
+    assert!(
+        err.contains("linear row 1") && err.contains("linear row 0"),
+        "{err}"
+    );
     // a time-dependent offset that is not always equal is inconsistent too
     let mut moving = Constraints::new(mesh.clone());
     moving.fix_dofs(&[2], &[0.0]).unwrap();
     moving
-        .slip_plane(&[0], [0.0, 0.0, 1.0], ancf_core::TimeFunction::Harmonic { offset: 0.0, amplitude: 0.1, omega: 2.0, phase: 0.0 })
+        .slip_plane(
+            &[0],
+            [0.0, 0.0, 1.0],
+            ancf_core::TimeFunction::Harmonic {
+                offset: 0.0,
+                amplitude: 0.1,
+                omega: 2.0,
+                phase: 0.0,
+            },
+        )
         .unwrap();
     assert!(moving.reduce().is_err());
 }
@@ -255,15 +352,27 @@ fn all_interface_continuity_scaling() {
         ("block", [2, 2, 2]),
         ("block", [3, 3, 3]),
     ] {
-        let mesh = Arc::new(Mesh::box_mesh([1.0, 1.0, 1.0], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
+        let mesh = Arc::new(
+            Mesh::box_mesh([1.0, 1.0, 1.0], cells, ElementKind::Brick3843, [0.0; 3]).unwrap(),
+        );
         let mut c = Constraints::new(mesh.clone());
         let rows = c.curvature_continuity_on_interfaces().unwrap();
         let red = c.reduce().unwrap();
-        eprintln!("{name:6} {cells:?} {:8} {rows:6} {:6} {:9} {:9}", red.n_full, red.rank, red.n_reduced, red.redundant.len());
+        eprintln!(
+            "{name:6} {cells:?} {:8} {rows:6} {:6} {:9} {:9}",
+            red.n_full,
+            red.rank,
+            red.n_reduced,
+            red.redundant.len()
+        );
         assert_eq!(red.rank + red.redundant.len(), rows);
         assert_eq!(red.n_reduced + red.rank, red.n_full);
         if red.n_full <= 700 {
-            assert_eq!(red.rank, dense_rank(&mesh, &c), "{name} {cells:?}: elimination rank vs SVD");
+            assert_eq!(
+                red.rank,
+                dense_rank(&mesh, &c),
+                "{name} {cells:?}: elimination rank vs SVD"
+            );
         }
         // chains: 24 independent rows per interface
         if name == "chain" {
@@ -279,12 +388,27 @@ fn constrained_plate_refinement() {
     eprintln!("plate n   free tip w      constrained tip w   n_reduced");
     let mut ratios = Vec::new();
     for n in [2, 4, 6] {
-        let mesh = Arc::new(Mesh::box_mesh([1.0, 1.0, 0.1], [n, n, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-        let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1e7, 0.0, 1000.0).unwrap())).unwrap();
+        let mesh = Arc::new(
+            Mesh::box_mesh([1.0, 1.0, 0.1], [n, n, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+        );
+        let m = Model::new(
+            mesh.clone(),
+            Arc::new(SaintVenantKirchhoff::new(1e7, 0.0, 1000.0).unwrap()),
+        )
+        .unwrap();
         let tip = traction_forces(&mesh, 0, 1.0, &|_| [0.0, 0.0, -10.0]).unwrap();
-        let root: Vec<usize> = (0..mesh.n_nodes()).filter(|&k| mesh.nodes()[k][0] == 0.0).collect();
+        let root: Vec<usize> = (0..mesh.n_nodes())
+            .filter(|&k| mesh.nodes()[k][0] == 0.0)
+            .collect();
         let free = m
-            .solve_static(&StaticProblem { fixed_dofs: m.node_dofs(&root).unwrap(), forces: Some(tip.clone()), ..Default::default() }, &StaticOptions::default())
+            .solve_static(
+                &StaticProblem {
+                    fixed_dofs: m.node_dofs(&root).unwrap(),
+                    forces: Some(tip.clone()),
+                    ..Default::default()
+                },
+                &StaticOptions::default(),
+            )
             .unwrap();
         let mut c = Constraints::new(mesh.clone());
         for &k in &root {
@@ -292,7 +416,16 @@ fn constrained_plate_refinement() {
         }
         c.curvature_continuity_on_interfaces().unwrap();
         let red = c.reduce().unwrap();
-        let con = m.solve_static_reduced(&StaticProblem { forces: Some(tip), ..Default::default() }, &red, &StaticOptions::default()).unwrap();
+        let con = m
+            .solve_static_reduced(
+                &StaticProblem {
+                    forces: Some(tip),
+                    ..Default::default()
+                },
+                &red,
+                &StaticOptions::default(),
+            )
+            .unwrap();
         let probe = |e: &[f64]| {
             let (el, xi) = mesh.locate([1.0, 0.5, 0.05]).unwrap();
             mesh.evaluate(el, xi, e).unwrap().0[2] - 0.05
@@ -303,6 +436,9 @@ fn constrained_plate_refinement() {
         let _ = interface_jump;
     }
     // Both refine toward the same answer: the ratio constrained/free approaches 1.
-    assert!((ratios[2] - 1.0).abs() < (ratios[0] - 1.0).abs() + 1e-3, "ratios {ratios:?}");
+    assert!(
+        (ratios[2] - 1.0).abs() < (ratios[0] - 1.0).abs() + 1e-3,
+        "ratios {ratios:?}"
+    );
     assert!((ratios[2] - 1.0).abs() < 0.05, "ratios {ratios:?}");
 }

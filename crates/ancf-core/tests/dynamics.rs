@@ -5,10 +5,14 @@
 
 mod common;
 
+use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::DynamicOptions;
 use ancf_core::interface::max_interface_jump;
 use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::{At, Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions, StaticProblem, TimeFunction};
+use ancf_core::{
+    Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions,
+    StaticProblem, TimeFunction,
+};
 use std::sync::Arc;
 
 const L: f64 = 1.0;
@@ -19,15 +23,29 @@ const RHO: f64 = 1000.0;
 /// A slender cantilever (L/h = 50, nu = 0) clamped with positions, r_X2, r_X3 fixed; released
 /// from the static deflection of a small tip load. Returns (model, reduction, e0).
 fn released_cantilever(n: usize) -> (Arc<Mesh>, Model, ancf_core::Reduction, Vec<f64>) {
-    let mesh = Arc::new(Mesh::box_mesh([L, H, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap())).unwrap();
+    let mesh =
+        Arc::new(Mesh::box_mesh([L, H, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap()),
+    )
+    .unwrap();
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
         c.fix_node(nd, &[0, 2, 3]).unwrap();
     }
     let red = c.reduce().unwrap();
     let tip = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, -1e-3 / (H * H)]).unwrap();
-    let st = m.solve_static_reduced(&StaticProblem { forces: Some(tip), ..Default::default() }, &red, &StaticOptions::default()).unwrap();
+    let st = m
+        .solve_static_reduced(
+            &StaticProblem {
+                forces: Some(tip),
+                ..Default::default()
+            },
+            &red,
+            &StaticOptions::default(),
+        )
+        .unwrap();
     (mesh, m, red, st.e)
 }
 
@@ -44,9 +62,15 @@ fn tip_z(mesh: &Mesh, e: &[f64]) -> f64 {
 fn free_vibration_frequency_and_energy() {
     let (mesh, m, red, e0) = released_cantilever(8);
     let i = H.powi(4) / 12.0;
-    let f1 = 1.875104f64.powi(2) / (2.0 * std::f64::consts::PI) * (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let f1 = 1.875104f64.powi(2) / (2.0 * std::f64::consts::PI)
+        * (E * i / (RHO * H * H * L.powi(4))).sqrt();
     let period = 1.0 / f1;
-    let opts = DynamicOptions { dt: period / 200.0, t_end: 3.2 * period, rho_inf: 1.0, ..Default::default() };
+    let opts = DynamicOptions {
+        dt: period / 200.0,
+        t_end: 3.2 * period,
+        rho_inf: 1.0,
+        ..Default::default()
+    };
     let mut samples = Vec::new();
     let mut energy = Vec::new();
     let v0 = vec![0.0; m.n_dofs()];
@@ -67,7 +91,11 @@ fn free_vibration_frequency_and_energy() {
     assert!(crossings.len() >= 3, "crossings {crossings:?}");
     let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
     let err = (measured - period).abs() / period;
-    let drift = energy.iter().map(|w| (w - energy[0]).abs()).fold(0.0, f64::max) / energy[0];
+    let drift = energy
+        .iter()
+        .map(|w| (w - energy[0]).abs())
+        .fold(0.0, f64::max)
+        / energy[0];
     eprintln!(
         "free vibration: period {measured:.5} s vs Euler-Bernoulli {period:.5} s (rel. {err:.2e}); energy drift {drift:.2e}; {} steps, {} Newton iterations",
         sum.steps, sum.newton_iterations
@@ -81,15 +109,22 @@ fn free_vibration_frequency_and_energy() {
 /// t = T1/2 with rho_inf = 0.8, steps T1/32, /64, /128 against T1/1024: close to 2.
 #[test]
 fn time_convergence_order() {
-    let mesh = Arc::new(Mesh::box_mesh([L, H, H], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap())).unwrap();
+    let mesh =
+        Arc::new(Mesh::box_mesh([L, H, H], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap()),
+    )
+    .unwrap();
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
         c.fix_node(nd, &[0, 2, 3]).unwrap();
     }
     let red = c.reduce().unwrap();
     let i = H.powi(4) / 12.0;
-    let period = 2.0 * std::f64::consts::PI / 1.875104f64.powi(2) / (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let period = 2.0 * std::f64::consts::PI
+        / 1.875104f64.powi(2)
+        / (E * i / (RHO * H * H * L.powi(4))).sqrt();
     let w = 2.0 * std::f64::consts::PI / period;
     let tip = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, -1e-3 / (H * H)]).unwrap();
     let e0 = mesh.reference_state().to_vec();
@@ -103,7 +138,12 @@ fn time_convergence_order() {
             tol: 1e-13,
             forces: Some(tip.clone()),
             // (1 - cos(w t)) / 2 = 1/2 - 1/2 sin(w t + pi/2)
-            force_scale: Some(TimeFunction::Harmonic { offset: 0.5, amplitude: -0.5, omega: w, phase: std::f64::consts::FRAC_PI_2 }),
+            force_scale: Some(TimeFunction::Harmonic {
+                offset: 0.5,
+                amplitude: -0.5,
+                omega: w,
+                phase: std::f64::consts::FRAC_PI_2,
+            }),
             ..Default::default()
         };
         m.simulate(&red, &e0, &v0, &opts, &mut |_, e, _| {
@@ -114,11 +154,17 @@ fn time_convergence_order() {
         last
     };
     let reference = run(period / 1024.0);
-    let errs: Vec<f64> = [32.0, 64.0, 128.0].iter().map(|&k| (run(period / k) - reference).abs()).collect();
+    let errs: Vec<f64> = [32.0, 64.0, 128.0]
+        .iter()
+        .map(|&k| (run(period / k) - reference).abs())
+        .collect();
     let p1 = (errs[0] / errs[1]).log2();
     let p2 = (errs[1] / errs[2]).log2();
     eprintln!("time convergence: errors {errs:?} (tip ~{reference:.3e}), observed orders {p1:.2}, {p2:.2}");
-    assert!(p1 > 1.7 && p1 < 2.4 && p2 > 1.7 && p2 < 2.4, "orders {p1}, {p2}");
+    assert!(
+        p1 > 1.7 && p1 < 2.4 && p2 > 1.7 && p2 < 2.4,
+        "orders {p1}, {p2}"
+    );
 }
 
 /// A free bar falling under gravity from rest: every material point accelerates at exactly g
@@ -127,17 +173,33 @@ fn time_convergence_order() {
 /// exactly this case (nodal gradients zeroed when loading nodal forces).
 #[test]
 fn free_fall_is_exact() {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh([1.0, 0.2, 0.2], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let red = Constraints::new(mesh.clone()).reduce().unwrap();
     let g = 9.81;
-    let opts = DynamicOptions { dt: 1e-2, t_end: 0.1, rho_inf: 0.5, gravity: Some([0.0, 0.0, -g]), ..Default::default() };
+    let opts = DynamicOptions {
+        dt: 1e-2,
+        t_end: 0.1,
+        rho_inf: 0.5,
+        gravity: Some([0.0, 0.0, -g]),
+        ..Default::default()
+    };
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
     m.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
         let z = tip_z_of(&mesh, e);
         let exact = -0.5 * g * info.t * info.t;
-        assert!((z - exact).abs() < 1e-10, "t = {}: tip z {z} vs {exact}", info.t);
+        assert!(
+            (z - exact).abs() < 1e-10,
+            "t = {}: tip z {z} vs {exact}",
+            info.t
+        );
         assert!(info.strain.abs() < 1e-12, "strain energy {}", info.strain);
         Ok(())
     })
@@ -159,20 +221,26 @@ fn tip_z_of(mesh: &Mesh, e: &[f64]) -> f64 {
 /// centre B stays at round-off; the joints hold to round-off.
 #[test]
 fn soft_pendulum_two_bricks() {
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let omega = 1.0;
     let rate = 2.0 * omega;
     let cz = 0.1; // the revolute axis passes through the end-face centre line (X1 = 0, X3 = 0.1)
     for with_curvature in [false, true] {
+        let rot = Rotation {
+            axis: [0.0, 1.0, 0.0],
+            point: [0.0, 0.0, cz],
+            rate,
+        };
         let mut c = Constraints::new(mesh.clone());
         for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-            let x = mesh.nodes()[nd];
-            let dz = x[2] - cz;
-            // rotation about +X2 by phi: x' = dz sin(phi), z' = cz + dz cos(phi)
-            c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: rate, phase: 0.0 }).unwrap();
-            c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
-            c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: rate, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+            c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
         }
         if with_curvature {
             c.curvature_continuity_on_interfaces().unwrap();
@@ -180,20 +248,13 @@ fn soft_pendulum_two_bricks() {
         let red = c.reduce().unwrap();
         // initial velocity: rigid rotation at rate about the axis (consistent with every constraint)
         let e0 = mesh.reference_state().to_vec();
-        let mut v0 = vec![0.0; m.n_dofs()];
-        for nd in 0..mesh.n_nodes() {
-            let b = 12 * nd;
-            // w = (0, rate, 0); v = w x (r - c) for positions, w x r_X for gradients
-            let w = nalgebra::Vector3::new(0.0, rate, 0.0);
-            let r = nalgebra::Vector3::new(e0[b], e0[b + 1], e0[b + 2] - cz);
-            let vr = w.cross(&r);
-            v0[b..b + 3].copy_from_slice(vr.as_slice());
-            for s in 1..4 {
-                let g = nalgebra::Vector3::from_column_slice(&e0[b + 3 * s..b + 3 * s + 3]);
-                v0[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
-            }
-        }
-        let opts = DynamicOptions { dt: 2e-3, t_end: 2.0, rho_inf: 0.8, ..Default::default() };
+        let v0 = rot.rigid_velocity(&mesh).unwrap();
+        let opts = DynamicOptions {
+            dt: 2e-3,
+            t_end: 2.0,
+            rho_inf: 0.8,
+            ..Default::default()
+        };
         let mut worst_jump: f64 = 0.0;
         let mut worst_violation: f64 = 0.0;
         let mut tip = [0.0; 3];
@@ -215,11 +276,17 @@ fn soft_pendulum_two_bricks() {
         assert!((sum.t_final - 2.0).abs() < 1e-12);
         assert!(worst_violation < 1e-10);
         if with_curvature {
-            assert!(worst_jump < 1e-10, "r_X1 jump with curvature conditions {worst_jump}");
+            assert!(
+                worst_jump < 1e-10,
+                "r_X1 jump with curvature conditions {worst_jump}"
+            );
             let full = max_interface_jump(&mesh, 0, 1, &e0, 5).unwrap();
             assert!(full.amax() < 1e-12);
         } else {
-            assert!(worst_jump > 1e-4, "the free bar should show a jump: {worst_jump}");
+            assert!(
+                worst_jump > 1e-4,
+                "the free bar should show a jump: {worst_jump}"
+            );
         }
     }
 }
@@ -232,11 +299,17 @@ fn explicit_central_differences() {
     let (mesh, m, red, e0) = released_cantilever(4);
     let h_crit = m.critical_step(&red, &e0).unwrap();
     let i = H.powi(4) / 12.0;
-    let period = 2.0 * std::f64::consts::PI / 1.875104f64.powi(2) / (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let period = 2.0 * std::f64::consts::PI
+        / 1.875104f64.powi(2)
+        / (E * i / (RHO * H * H * L.powi(4))).sqrt();
     eprintln!("explicit: critical step {h_crit:.3e} s for a first period of {period:.3} s");
     let v0 = vec![0.0; m.n_dofs()];
     let mut samples = Vec::new();
-    let opts = DynamicOptions { dt: 0.9 * h_crit, t_end: 0.27 * period, ..Default::default() };
+    let opts = DynamicOptions {
+        dt: 0.9 * h_crit,
+        t_end: 0.27 * period,
+        ..Default::default()
+    };
     let sum = m
         .simulate_explicit(&red, &e0, &v0, &opts, &mut |info, e, _| {
             samples.push((info.t, tip_z(&mesh, e)));
@@ -252,10 +325,20 @@ fn explicit_central_differences() {
     // the release starts at the lowest point: the first upward crossing is at T/4
     let quarter = crossings[0];
     let err = (4.0 * quarter - period).abs() / period;
-    eprintln!("explicit: {} steps, quarter period {quarter:.4} s -> period error {err:.2e}", sum.steps);
+    eprintln!(
+        "explicit: {} steps, quarter period {quarter:.4} s -> period error {err:.2e}",
+        sum.steps
+    );
     // the first crossing of a release from the static shape carries the higher modes: 3%
     assert!(err < 0.03, "period error {err}");
-    let too_big = DynamicOptions { dt: 2.0 * h_crit, t_end: 0.1, ..Default::default() };
-    let msg = m.simulate_explicit(&red, &e0, &v0, &too_big, &mut |_, _, _| Ok(())).unwrap_err().to_string();
+    let too_big = DynamicOptions {
+        dt: 2.0 * h_crit,
+        t_end: 0.1,
+        ..Default::default()
+    };
+    let msg = m
+        .simulate_explicit(&red, &e0, &v0, &too_big, &mut |_, _, _| Ok(()))
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("critical step"), "{msg}");
 }

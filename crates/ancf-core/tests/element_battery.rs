@@ -34,7 +34,11 @@ fn brick_nodal_interpolation_kronecker_raw() {
             for a in 0..el.n_funcs() {
                 let (k, slot) = (a / s, a % s);
                 let expect_n = if slot == 0 && k == node { 1.0 } else { 0.0 };
-                assert!((n[a] - expect_n).abs() < 1e-14, "{kind:?} N_{a} at node {node}: {}", n[a]);
+                assert!(
+                    (n[a] - expect_n).abs() < 1e-14,
+                    "{kind:?} N_{a} at node {node}: {}",
+                    n[a]
+                );
                 if s > 1 {
                     for j in 0..3 {
                         let expect = if k == node && slot == j + 1 { 1.0 } else { 0.0 };
@@ -73,14 +77,37 @@ fn one_element(kind: ElementKind) -> Mesh {
 /// so the per-node maps are not trivial.
 fn skewed_element(kind: ElementKind) -> Mesh {
     if kind.is_tet() {
-        let nodes = vec![[0.1, 0.0, 0.2], [1.2, 0.1, 0.0], [0.3, 0.9, 0.1], [0.2, 0.3, 1.1]];
+        let nodes = vec![
+            [0.1, 0.0, 0.2],
+            [1.2, 0.1, 0.0],
+            [0.3, 0.9, 0.1],
+            [0.2, 0.3, 1.1],
+        ];
         Mesh::new(kind, nodes, vec![vec![0, 1, 2, 3]], None).unwrap()
     } else {
-        let (o, a, b, c) = ([0.1, 0.0, 0.2], [0.8, 0.1, 0.0], [0.2, 0.5, 0.1], [0.1, 0.1, 0.4]);
-        let nodes: Vec<[f64; 3]> = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
-            .iter()
-            .map(|d| std::array::from_fn(|i| o[i] + d[0] as f64 * a[i] + d[1] as f64 * b[i] + d[2] as f64 * c[i]))
-            .collect();
+        let (o, a, b, c) = (
+            [0.1, 0.0, 0.2],
+            [0.8, 0.1, 0.0],
+            [0.2, 0.5, 0.1],
+            [0.1, 0.1, 0.4],
+        );
+        let nodes: Vec<[f64; 3]> = [
+            [0, 0, 0],
+            [1, 0, 0],
+            [1, 1, 0],
+            [0, 1, 0],
+            [0, 0, 1],
+            [1, 0, 1],
+            [1, 1, 1],
+            [0, 1, 1],
+        ]
+        .iter()
+        .map(|d| {
+            std::array::from_fn(|i| {
+                o[i] + d[0] as f64 * a[i] + d[1] as f64 * b[i] + d[2] as f64 * c[i]
+            })
+        })
+        .collect();
         Mesh::new(kind, nodes, vec![(0..8).collect()], None).unwrap()
     }
 }
@@ -103,11 +130,18 @@ fn nodal_interpolation_all_kinds() {
                 let node = mesh.element_nodes(0)[k];
                 let (r, f) = mesh.evaluate(0, el.node_param(k), &e).unwrap();
                 for i in 0..3 {
-                    assert!((r[i] - e[node * dpn + i]).abs() < 1e-13, "{kind:?}: r at node {k}, dof {d}");
+                    assert!(
+                        (r[i] - e[node * dpn + i]).abs() < 1e-13,
+                        "{kind:?}: r at node {k}, dof {d}"
+                    );
                     if dpn == 12 {
                         for m in 0..3 {
                             let expect = e[node * dpn + 3 + 3 * m + i];
-                            assert!((f[(i, m)] - expect).abs() < 1e-12, "{kind:?}: F[{i}][{m}] at node {k}, dof {d}: {}", f[(i, m)]);
+                            assert!(
+                                (f[(i, m)] - expect).abs() < 1e-12,
+                                "{kind:?}: F[{i}][{m}] at node {k}, dof {d}: {}",
+                                f[(i, m)]
+                            );
                         }
                     }
                 }
@@ -139,7 +173,9 @@ fn quadratic_field(seed: u64) -> impl Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64
     let mut r = rng(seed);
     let c0 = Vector3::new(r.random(), r.random(), r.random());
     let c1 = Matrix3::from_fn(|_, _| r.random::<f64>());
-    let c2: Vec<Matrix3<f64>> = (0..3).map(|_| Matrix3::from_fn(|_, _| r.random::<f64>() - 0.5)).collect();
+    let c2: Vec<Matrix3<f64>> = (0..3)
+        .map(|_| Matrix3::from_fn(|_, _| r.random::<f64>() - 0.5))
+        .collect();
     move |x: [f64; 3]| {
         let xv = Vector3::from(x);
         let mut p = c0 + c1 * xv;
@@ -163,7 +199,10 @@ fn quadratic_field(seed: u64) -> impl Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64
 fn tetrahedra_quadratic_precision() {
     let field = quadratic_field(7);
     let mut r = rng(8);
-    for (kind, exact) in [(ElementKind::TetAncfQp, true), (ElementKind::TetAncf, false)] {
+    for (kind, exact) in [
+        (ElementKind::TetAncfQp, true),
+        (ElementKind::TetAncf, false),
+    ] {
         let mesh = skewed_element(kind);
         let e = nodal_state(&mesh, &field);
         let mut worst: f64 = 0.0;
@@ -179,9 +218,15 @@ fn tetrahedra_quadratic_precision() {
             worst = worst.max((rp - p).norm()).max((f - g).norm());
         }
         if exact {
-            assert!(worst < 1e-12, "{kind:?} should reproduce quadratics: error {worst:.3e}");
+            assert!(
+                worst < 1e-12,
+                "{kind:?} should reproduce quadratics: error {worst:.3e}"
+            );
         } else {
-            assert!(worst > 1e-4, "{kind:?} unexpectedly reproduces a quadratic (error {worst:.3e})");
+            assert!(
+                worst > 1e-4,
+                "{kind:?} unexpectedly reproduces a quadratic (error {worst:.3e})"
+            );
         }
     }
 }
@@ -197,7 +242,11 @@ fn affine_reproduction() {
         let e = affine_state(&mesh, mesh.reference_state(), &a, c);
         for t in 0..10 * mesh.n_elements() {
             let el = t % mesh.n_elements();
-            let xi = [0.3 * r.random::<f64>(), 0.3 * r.random::<f64>(), 0.3 * r.random::<f64>()];
+            let xi = [
+                0.3 * r.random::<f64>(),
+                0.3 * r.random::<f64>(),
+                0.3 * r.random::<f64>(),
+            ];
             let (rp, f) = mesh.evaluate(el, xi, &e).unwrap();
             let (x0, _) = mesh.evaluate(el, xi, mesh.reference_state()).unwrap();
             let expect = a * x0 + Vector3::from(c);
@@ -222,7 +271,10 @@ fn brick_reproduces_complete_cubic() {
         }
     }
     assert_eq!(monos.len(), 20);
-    let coef: Vec<[f64; 3]> = monos.iter().map(|_| [r.random(), r.random(), r.random()]).collect();
+    let coef: Vec<[f64; 3]> = monos
+        .iter()
+        .map(|_| [r.random(), r.random(), r.random()])
+        .collect();
     let field = |x: [f64; 3]| -> (Vector3<f64>, Matrix3<f64>) {
         let mut p = Vector3::zeros();
         let mut g = Matrix3::zeros();
@@ -275,7 +327,11 @@ fn derivatives_match_finite_differences() {
     for &kind in ALL_KINDS {
         let el = kind.element();
         for _ in 0..10 {
-            let xi = [0.1 + 0.8 * r.random::<f64>(), 0.1 + 0.8 * r.random::<f64>(), 0.1 + 0.8 * r.random::<f64>()];
+            let xi = [
+                0.1 + 0.8 * r.random::<f64>(),
+                0.1 + 0.8 * r.random::<f64>(),
+                0.1 + 0.8 * r.random::<f64>(),
+            ];
             let (_, d1, d2) = eval(kind, xi);
             for j in 0..3 {
                 let mut p = xi;
@@ -286,11 +342,18 @@ fn derivatives_match_finite_differences() {
                 let (nm, d1m, _) = eval(kind, m);
                 for a in 0..el.n_funcs() {
                     let fd = (np[a] - nm[a]) / (2.0 * h);
-                    assert!((fd - d1[a][j]).abs() < 1e-7, "{kind:?} dN_{a}/dxi_{j}: {fd} vs {}", d1[a][j]);
+                    assert!(
+                        (fd - d1[a][j]).abs() < 1e-7,
+                        "{kind:?} dN_{a}/dxi_{j}: {fd} vs {}",
+                        d1[a][j]
+                    );
                     for l in 0..3 {
                         let fd2 = (d1p[a][l] - d1m[a][l]) / (2.0 * h);
                         let v = d2[a][d2_index(j, l)];
-                        assert!((fd2 - v).abs() < 1e-7, "{kind:?} d2N_{a}/dxi_{j}dxi_{l}: {fd2} vs {v}");
+                        assert!(
+                            (fd2 - v).abs() < 1e-7,
+                            "{kind:?} d2N_{a}/dxi_{j}dxi_{l}: {fd2} vs {v}"
+                        );
                     }
                 }
             }

@@ -28,11 +28,17 @@ fn mass_matrix_spd_and_rigid_kinetic_energy() {
             let n = d.len();
             for i in 0..n {
                 for j in 0..n {
-                    assert!((d[i][j] - d[j][i]).abs() <= 1e-14 * d[i][i].abs().max(1.0), "M not symmetric at ({i},{j})");
+                    assert!(
+                        (d[i][j] - d[j][i]).abs() <= 1e-14 * d[i][i].abs().max(1.0),
+                        "M not symmetric at ({i},{j})"
+                    );
                 }
             }
             let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
-            assert!(dm.cholesky().is_some(), "{kind:?}: M is not positive definite");
+            assert!(
+                dm.cholesky().is_some(),
+                "{kind:?}: M is not positive definite"
+            );
             let v = [0.3, -1.2, 0.7];
             let dpn = m.mesh().dofs_per_node();
             let mut vel = vec![0.0; n];
@@ -43,8 +49,13 @@ fn mass_matrix_spd_and_rigid_kinetic_energy() {
             let ke: f64 = 0.5 * vel.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>();
             let rho = m.material().density();
             let expect = 0.5 * rho * m.volume() * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            assert!((ke - expect).abs() < 1e-12 * expect, "{kind:?}: KE {ke} vs {expect}");
-            let size = m.mesh().nodes().iter().fold([0.0f64; 3], |acc, x| [acc[0].max(x[0]), acc[1].max(x[1]), acc[2].max(x[2])]);
+            assert!(
+                (ke - expect).abs() < 1e-12 * expect,
+                "{kind:?}: KE {ke} vs {expect}"
+            );
+            let size = m.mesh().nodes().iter().fold([0.0f64; 3], |acc, x| {
+                [acc[0].max(x[0]), acc[1].max(x[1]), acc[2].max(x[2])]
+            });
             let _ = size;
         }
     }
@@ -62,12 +73,20 @@ fn zero_force_under_rigid_motion() {
                 let scale = 1.0e6 * m.volume();
                 let e0 = m.mesh().reference_state().to_vec();
                 let f0 = m.internal_forces(&e0).unwrap();
-                assert!(norm(&f0) < 1e-10 * scale, "{kind:?}/{name}: reference force {}", norm(&f0));
+                assert!(
+                    norm(&f0) < 1e-10 * scale,
+                    "{kind:?}/{name}: reference force {}",
+                    norm(&f0)
+                );
                 assert!(m.strain_energy(&e0).unwrap().abs() < 1e-12 * scale);
                 let r = rotation([1.0, 2.0, 3.0], std::f64::consts::FRAC_PI_2);
                 let e = affine_state(m.mesh(), &e0, &r, [1.5, -0.3, 2.0]);
                 let f = m.internal_forces(&e).unwrap();
-                assert!(norm(&f) < 1e-9 * scale, "{kind:?}/{name}: rotated force {}", norm(&f));
+                assert!(
+                    norm(&f) < 1e-9 * scale,
+                    "{kind:?}/{name}: rotated force {}",
+                    norm(&f)
+                );
                 assert!(m.strain_energy(&e).unwrap().abs() < 1e-10 * scale);
             }
         }
@@ -86,9 +105,16 @@ fn six_rigid_modes_of_the_tangent() {
                 let ev = eigenvalues(&k);
                 let max = ev.last().unwrap().abs();
                 for (i, v) in ev.iter().take(6).enumerate() {
-                    assert!(v.abs() < 1e-10 * max, "{kind:?}/{name}: eigenvalue {i} = {v} (max {max})");
+                    assert!(
+                        v.abs() < 1e-10 * max,
+                        "{kind:?}/{name}: eigenvalue {i} = {v} (max {max})"
+                    );
                 }
-                assert!(ev[6] > 1e-6 * max, "{kind:?}/{name}: seventh eigenvalue {} too small", ev[6]);
+                assert!(
+                    ev[6] > 1e-6 * max,
+                    "{kind:?}/{name}: seventh eigenvalue {} too small",
+                    ev[6]
+                );
             }
         }
     }
@@ -143,8 +169,13 @@ fn forces_are_the_energy_gradient() {
                 let mut em = e.clone();
                 ep[j] += h;
                 em[j] -= h;
-                let fd = (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h);
-                assert!((fd - f[j]).abs() < 1e-6 * fmax, "{kind:?}/{name}: f[{j}] = {} vs dU/de {fd}", f[j]);
+                let fd =
+                    (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h);
+                assert!(
+                    (fd - f[j]).abs() < 1e-6 * fmax,
+                    "{kind:?}/{name}: f[{j}] = {} vs dU/de {fd}",
+                    f[j]
+                );
             }
         }
     }
@@ -153,11 +184,15 @@ fn forces_are_the_energy_gradient() {
 /// Bitwise identical forces, tangent and energy with 1 and 2 threads.
 #[test]
 fn deterministic_across_thread_counts() {
-    let mesh = Mesh::box_mesh([1.0, 0.4, 0.3], [4, 2, 2], ElementKind::Brick3843, [0.0; 3]).unwrap();
+    let mesh =
+        Mesh::box_mesh([1.0, 0.4, 0.3], [4, 2, 2], ElementKind::Brick3843, [0.0; 3]).unwrap();
     let m = model(mesh, materials()[1].1.clone());
     let e = random_state(m.mesh(), 0.02, 13);
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             (
                 m.internal_forces(&e).unwrap(),
@@ -168,8 +203,14 @@ fn deterministic_across_thread_counts() {
     };
     let (f1, k1, w1) = run(1);
     let (f2, k2, w2) = run(2);
-    assert!(f1.iter().zip(&f2).all(|(a, b)| a.to_bits() == b.to_bits()), "forces differ between 1 and 2 threads");
-    assert!(k1.iter().zip(&k2).all(|(a, b)| a.to_bits() == b.to_bits()), "tangent differs between 1 and 2 threads");
+    assert!(
+        f1.iter().zip(&f2).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "forces differ between 1 and 2 threads"
+    );
+    assert!(
+        k1.iter().zip(&k2).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "tangent differs between 1 and 2 threads"
+    );
     assert_eq!(w1.to_bits(), w2.to_bits());
 }
 
@@ -185,7 +226,9 @@ fn patch_test_distorted_mesh() {
         for (name, mat) in materials() {
             let mesh = Mesh::box_mesh([2.0, 2.0, 2.0], [2, 2, 2], kind, [0.0; 3]).unwrap();
             let dpn = mesh.dofs_per_node();
-            let centre = (0..mesh.n_nodes()).find(|&n| mesh.nodes()[n] == [1.0, 1.0, 1.0]).unwrap();
+            let centre = (0..mesh.n_nodes())
+                .find(|&n| mesh.nodes()[n] == [1.0, 1.0, 1.0])
+                .unwrap();
             let mut eo = mesh.reference_state().to_vec();
             let shift = [0.12, -0.08, 0.1];
             for i in 0..3 {
@@ -203,14 +246,19 @@ fn patch_test_distorted_mesh() {
             for el in 0..mesh.n_elements() {
                 for xi in [[0.1, 0.2, 0.3], [0.5, 0.5, 0.5], [0.9, 0.7, 0.2]] {
                     let (_, f) = mesh.evaluate(el, xi, &e).unwrap();
-                    assert!((f - a).norm() < 1e-12, "{kind:?}: F = {f} vs A at element {el}");
+                    assert!(
+                        (f - a).norm() < 1e-12,
+                        "{kind:?}: F = {f} vs A at element {el}"
+                    );
                     let s = mat.second_pk(&f, &Matrix3::zeros());
                     assert!((s - s_law).norm() < 1e-9 * s_law.norm());
                 }
             }
             // Boundary prescribed, interior free and perturbed.
             let interior: Vec<usize> = (centre * dpn..(centre + 1) * dpn).collect();
-            let fixed: Vec<usize> = (0..mesh.n_dofs()).filter(|d| !interior.contains(d)).collect();
+            let fixed: Vec<usize> = (0..mesh.n_dofs())
+                .filter(|d| !interior.contains(d))
+                .collect();
             let mut start = e.clone();
             start[centre * dpn] += 0.05;
             if dpn == 12 {
@@ -218,12 +266,24 @@ fn patch_test_distorted_mesh() {
             }
             let sol = m
                 .solve_static(
-                    &StaticProblem { fixed_dofs: fixed, ..Default::default() },
-                    &StaticOptions { initial: Some(start), ..Default::default() },
+                    &StaticProblem {
+                        fixed_dofs: fixed,
+                        ..Default::default()
+                    },
+                    &StaticOptions {
+                        initial: Some(start),
+                        ..Default::default()
+                    },
                 )
                 .unwrap();
-            let err = interior.iter().map(|&d| (sol.e[d] - e[d]).abs()).fold(0.0, f64::max);
-            assert!(err < 1e-6, "{kind:?}/{name}: patch test interior error {err:.3e}");
+            let err = interior
+                .iter()
+                .map(|&d| (sol.e[d] - e[d]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                err < 1e-6,
+                "{kind:?}/{name}: patch test interior error {err:.3e}"
+            );
             let (_, f) = mesh.evaluate(0, [0.4, 0.6, 0.5], &sol.e).unwrap();
             assert!((f - a).norm() < 1e-5, "{kind:?}/{name}: solved F {f}");
             let _ = Vector3::<f64>::zeros();

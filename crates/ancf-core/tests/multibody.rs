@@ -17,22 +17,65 @@ const G: f64 = 9.81;
 /// max rigidity/joint violation).
 fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64, f64) {
     // the flexible part: one brick, held fixed (the system needs a model; it takes no part)
-    let mesh = Arc::new(Mesh::box_mesh([0.1, 0.1, 0.1], [1, 1, 1], ElementKind::Brick3843, [5.0, 5.0, 5.0]).unwrap());
-    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [0.1, 0.1, 0.1],
+            [1, 1, 1],
+            ElementKind::Brick3843,
+            [5.0, 5.0, 5.0],
+        )
+        .unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
+    )
+    .unwrap();
     let (m, l, r) = (2.0, 1.0, 0.01);
     let i_end = m * l * l / 3.0 + m * r * r / 4.0;
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(m * r * r / 2.0, i_end, i_end));
     let alpha = std::f64::consts::FRAC_PI_2 - theta0;
-    let orientation = Matrix3::new(alpha.cos(), 0.0, alpha.sin(), 0.0, 1.0, 0.0, -alpha.sin(), 0.0, alpha.cos());
-    let body = RigidBody { mass: m, com: [0.5 * l, 0.0, 0.0], inertia, position: [0.0; 3], orientation };
+    let orientation = Matrix3::new(
+        alpha.cos(),
+        0.0,
+        alpha.sin(),
+        0.0,
+        1.0,
+        0.0,
+        -alpha.sin(),
+        0.0,
+        alpha.cos(),
+    );
+    let body = RigidBody {
+        mass: m,
+        com: [0.5 * l, 0.0, 0.0],
+        inertia,
+        position: [0.0; 3],
+        orientation,
+    };
     let sys = MultibodySystem::new(&model, vec![body]).unwrap();
     let mut rows: Vec<ConstraintRow> = (0..mesh.n_dofs())
-        .map(|d| ConstraintRow { name: format!("fixed {d}"), entries: vec![(d, 1.0)], rhs: mesh.reference_state()[d], rhs_fn: None })
+        .map(|d| ConstraintRow {
+            name: format!("fixed {d}"),
+            entries: vec![(d, 1.0)],
+            rhs: mesh.reference_state()[d],
+            rhs_fn: None,
+        })
         .collect();
-    rows.extend(sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0]).unwrap());
+    rows.extend(
+        sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
+            .unwrap(),
+    );
     let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
     let period_theory = 2.0 * std::f64::consts::PI * (i_end / (m * G * 0.5 * l)).sqrt();
-    let opts = DynamicOptions { dt, t_end: periods * period_theory, rho_inf: rho, gravity: Some([0.0, 0.0, -G]), tol: 1e-12, ..Default::default() };
+    let opts = DynamicOptions {
+        dt,
+        t_end: periods * period_theory,
+        rho_inf: rho,
+        gravity: Some([0.0, 0.0, -G]),
+        tol: 1e-12,
+        ..Default::default()
+    };
     let e0 = sys.initial_state();
     let v0 = vec![0.0; sys.n_full()];
     let o = sys.body_offset(0);
@@ -60,7 +103,12 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
 /// within 5e-4 (the amplitude correction theta0^2/16 = 1.6e-4, time discretization at T/400).
 #[test]
 fn rigid_pendulum_small_amplitude_period() {
-    let (period, theory, _, viol) = rod_pendulum(0.05, 2.0 * std::f64::consts::PI * (1.0f64 / 3.0 / (0.5 * G)).sqrt() / 400.0, 4.2, 0.9);
+    let (period, theory, _, viol) = rod_pendulum(
+        0.05,
+        2.0 * std::f64::consts::PI * (1.0f64 / 3.0 / (0.5 * G)).sqrt() / 400.0,
+        4.2,
+        0.9,
+    );
     let err = (period - theory).abs() / theory;
     eprintln!("rigid pendulum: period {period:.6} s vs {theory:.6} s (rel. {err:.2e}), max violation {viol:.1e}");
     assert!(err < 5e-4, "period error {err}");
@@ -73,7 +121,9 @@ fn rigid_pendulum_small_amplitude_period() {
 #[test]
 fn rigid_pendulum_large_amplitude_conserves_energy() {
     let (_, _, dev, viol) = rod_pendulum(2.0, 2e-3, 3.0, 1.0);
-    eprintln!("rigid pendulum, 2 rad: energy deviation {dev:.2e} of the work, max violation {viol:.1e}");
+    eprintln!(
+        "rigid pendulum, 2 rad: energy deviation {dev:.2e} of the work, max violation {viol:.1e}"
+    );
     assert!(dev < 1e-3, "energy deviation {dev}");
     assert!(viol < 1e-9, "violation {viol}");
 }
@@ -83,17 +133,48 @@ fn rigid_pendulum_large_amplitude_conserves_energy() {
 /// hold, energy is bounded by the work of gravity (numerical damping rho_inf = 0.8).
 #[test]
 fn soft_bar_on_a_swinging_body() {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.1, -0.1, -0.1]).unwrap());
-    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [1.0, 0.2, 0.2],
+            [2, 1, 1],
+            ElementKind::Brick3843,
+            [0.1, -0.1, -0.1],
+        )
+        .unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 0.01));
-    let body = RigidBody { mass: 1.0, com: [0.05, 0.0, 0.0], inertia, position: [0.0; 3], orientation: Matrix3::identity() };
+    let body = RigidBody {
+        mass: 1.0,
+        com: [0.05, 0.0, 0.0],
+        inertia,
+        position: [0.0; 3],
+        orientation: Matrix3::identity(),
+    };
     let sys = MultibodySystem::new(&model, vec![body]).unwrap();
-    let mut rows = sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0]).unwrap();
-    for corner in [[0.1, -0.1, -0.1], [0.1, 0.1, -0.1], [0.1, -0.1, 0.1], [0.1, 0.1, 0.1]] {
+    let mut rows = sys
+        .revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
+        .unwrap();
+    for corner in [
+        [0.1, -0.1, -0.1],
+        [0.1, 0.1, -0.1],
+        [0.1, -0.1, 0.1],
+        [0.1, 0.1, 0.1],
+    ] {
         rows.extend(sys.spherical(0, corner, 0, corner).unwrap());
     }
     let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
-    let opts = DynamicOptions { dt: 2e-3, t_end: 0.5, rho_inf: 0.8, gravity: Some([0.0, 0.0, -G]), ..Default::default() };
+    let opts = DynamicOptions {
+        dt: 2e-3,
+        t_end: 0.5,
+        rho_inf: 0.8,
+        gravity: Some([0.0, 0.0, -G]),
+        ..Default::default()
+    };
     let e0 = sys.initial_state();
     let v0 = vec![0.0; sys.n_full()];
     let (mut viol, mut excess, mut wmax): (f64, f64, f64) = (0.0, 0.0, 0.0);
@@ -117,43 +198,49 @@ fn soft_bar_on_a_swinging_body() {
 /// Newton tolerance: an independent check of both the augmented system and the elimination.
 #[test]
 fn driven_body_pendulum_matches_prescribed_points() {
+    use ancf_core::constraint::Rotation;
     use ancf_core::multibody::Driver;
-    use ancf_core::{At, Constraints, TimeFunction};
-    let mesh = Arc::new(Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let model = Model::new(mesh.clone(), Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())).unwrap();
+    use ancf_core::{Constraints, TimeFunction};
+    let mesh = Arc::new(
+        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
     let (rate, cz) = (2.0, 0.1);
-    let corners: Vec<usize> = (0..mesh.n_nodes()).filter(|&n| mesh.nodes()[n][0] == 0.0).collect();
-    // initial velocity of the bar: rigid rotation about the axis
+    let rot = Rotation {
+        axis: [0.0, 1.0, 0.0],
+        point: [0.0, 0.0, cz],
+        rate,
+    };
+    let corners = ancf_core::loads::nodes_on_plane(&mesh, 0, 0.0).unwrap();
     let w = nalgebra::Vector3::new(0.0, rate, 0.0);
     let eo = mesh.reference_state().to_vec();
-    let mut v_bar = vec![0.0; mesh.n_dofs()];
-    for nd in 0..mesh.n_nodes() {
-        let b = 12 * nd;
-        let r = nalgebra::Vector3::new(eo[b], eo[b + 1], eo[b + 2] - cz);
-        v_bar[b..b + 3].copy_from_slice(w.cross(&r).as_slice());
-        for s in 1..4 {
-            let g = nalgebra::Vector3::from_column_slice(&eo[b + 3 * s..b + 3 * s + 3]);
-            v_bar[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&g).as_slice());
-        }
-    }
-    let opts = DynamicOptions { dt: 2e-3, t_end: 0.6, rho_inf: 0.8, tol: 1e-12, ..Default::default() };
+    // initial velocity of the bar: rigid rotation about the axis
+    let v_bar = rot.rigid_velocity(&mesh).unwrap();
+    let opts = DynamicOptions {
+        dt: 2e-3,
+        t_end: 0.6,
+        rho_inf: 0.8,
+        tol: 1e-12,
+        ..Default::default()
+    };
     let (el, xi) = mesh.locate([2.0, 0.1, 0.1]).unwrap();
     // (a) prescribed joint points, eliminated
     let mut c = Constraints::new(mesh.clone());
     for &nd in &corners {
-        let x = mesh.nodes()[nd];
-        let dz = x[2] - cz;
-        c.prescribe_position(0, At::Node(nd), 0, TimeFunction::Harmonic { offset: 0.0, amplitude: dz, omega: rate, phase: 0.0 }).unwrap();
-        c.prescribe_position(0, At::Node(nd), 1, TimeFunction::Constant(x[1])).unwrap();
-        c.prescribe_position(0, At::Node(nd), 2, TimeFunction::Harmonic { offset: cz, amplitude: dz, omega: rate, phase: std::f64::consts::FRAC_PI_2 }).unwrap();
+        c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
     }
     let red = c.reduce().unwrap();
     let mut tip_a = Vec::new();
-    model.simulate(&red, &eo, &v_bar, &opts, &mut |_, e, _| {
-        tip_a.push(mesh.evaluate(el, xi, e)?.0);
-        Ok(())
-    })
-    .unwrap();
+    model
+        .simulate(&red, &eo, &v_bar, &opts, &mut |_, e, _| {
+            tip_a.push(mesh.evaluate(el, xi, e)?.0);
+            Ok(())
+        })
+        .unwrap();
     // (b) rigid body + revolute + driver + spherical joints, augmented
     let body = RigidBody {
         mass: 1.0,
@@ -163,11 +250,28 @@ fn driven_body_pendulum_matches_prescribed_points() {
         orientation: Matrix3::identity(),
     };
     let mut sys = MultibodySystem::new(&model, vec![body]).unwrap();
-    sys.add_driver(Driver { body: 0, vector: [0.0, 0.0, 1.0], axis: [0.0, 1.0, 0.0], phi: TimeFunction::Polynomial(vec![0.0, rate]) }).unwrap();
-    let mut rows = sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0, 0.1, cz], [0.0, 1.0, 0.0]).unwrap();
+    sys.add_driver(Driver {
+        body: 0,
+        vector: [0.0, 0.0, 1.0],
+        axis: [0.0, 1.0, 0.0],
+        phi: TimeFunction::Polynomial(vec![0.0, rate]),
+    })
+    .unwrap();
+    let mut rows = sys
+        .revolute_ground(
+            0,
+            [0.0; 3],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.1, cz],
+            [0.0, 1.0, 0.0],
+        )
+        .unwrap();
     for &nd in &corners {
         let x = mesh.nodes()[nd];
-        rows.extend(sys.spherical(0, [x[0], x[1] - 0.1, x[2] - cz], 0, x).unwrap());
+        rows.extend(
+            sys.spherical(0, [x[0], x[1] - 0.1, x[2] - cz], 0, x)
+                .unwrap(),
+        );
     }
     let red2 = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
     let e0 = sys.initial_state();
@@ -187,7 +291,11 @@ fn driven_body_pendulum_matches_prescribed_points() {
     })
     .unwrap();
     assert_eq!(tip_a.len(), tip_b.len());
-    let diff = tip_a.iter().zip(&tip_b).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let diff = tip_a
+        .iter()
+        .zip(&tip_b)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
     eprintln!("driven body vs prescribed points: max tip difference {diff:.2e} over {} steps; max violation {viol:.1e}", tip_a.len() - 1);
     assert!(viol < 1e-9);
     assert!(diff < 1e-7, "tip histories differ by {diff}");

@@ -31,9 +31,17 @@ fn support(mesh: &Mesh, axis: usize, value: f64) -> Vec<usize> {
 fn cantilever(kind: ElementKind, cells: [usize; 3]) -> (f64, usize) {
     let (l, b, h) = (1.0, 0.1, 0.1);
     let mesh = Arc::new(Mesh::box_mesh([l, b, h], cells, kind, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, 1000.0).unwrap())).unwrap();
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(SaintVenantKirchhoff::new(E, 0.0, 1000.0).unwrap()),
+    )
+    .unwrap();
     let forces = traction_forces(&mesh, 0, l, &|_| [0.0, 0.0, -1.0 / (b * h)]).unwrap();
-    let p = StaticProblem { fixed_dofs: support(&mesh, 0, 0.0), forces: Some(forces), ..Default::default() };
+    let p = StaticProblem {
+        fixed_dofs: support(&mesh, 0, 0.0),
+        forces: Some(forces),
+        ..Default::default()
+    };
     let sol = m.solve_static(&p, &StaticOptions::default()).unwrap();
     let (el, xi) = mesh.locate([l, b / 2.0, h / 2.0]).unwrap();
     let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();
@@ -50,10 +58,22 @@ fn cantilever_ladders_all_kinds() {
     let i = b * h.powi(3) / 12.0;
     let exact = -(l.powi(3) / (3.0 * E * i) + l / ((5.0 / 6.0) * (E / 2.0) * b * h));
     let ladders: Vec<(ElementKind, Vec<[usize; 3]>)> = vec![
-        (ElementKind::Brick3843, vec![[1, 1, 1], [2, 1, 1], [4, 1, 1], [8, 1, 1]]),
-        (ElementKind::TetAncf, vec![[2, 1, 1], [4, 1, 1], [8, 2, 2], [16, 2, 2]]),
-        (ElementKind::TetAncfQp, vec![[2, 1, 1], [4, 1, 1], [8, 2, 2], [16, 2, 2]]),
-        (ElementKind::Tet4, vec![[4, 1, 1], [8, 2, 2], [16, 4, 4], [32, 8, 8]]),
+        (
+            ElementKind::Brick3843,
+            vec![[1, 1, 1], [2, 1, 1], [4, 1, 1], [8, 1, 1]],
+        ),
+        (
+            ElementKind::TetAncf,
+            vec![[2, 1, 1], [4, 1, 1], [8, 2, 2], [16, 2, 2]],
+        ),
+        (
+            ElementKind::TetAncfQp,
+            vec![[2, 1, 1], [4, 1, 1], [8, 2, 2], [16, 2, 2]],
+        ),
+        (
+            ElementKind::Tet4,
+            vec![[4, 1, 1], [8, 2, 2], [16, 4, 4], [32, 8, 8]],
+        ),
     ];
     let mut results = Vec::new();
     eprintln!("kind          cells        DOF    tip deflection   rel. error");
@@ -66,7 +86,10 @@ fn cantilever_ladders_all_kinds() {
             errs.push((dofs, err));
         }
         for w in errs.windows(2) {
-            assert!(w[1].1 < w[0].1, "{kind:?}: error must fall under refinement: {errs:?}");
+            assert!(
+                w[1].1 < w[0].1,
+                "{kind:?}: error must fall under refinement: {errs:?}"
+            );
         }
         results.push((*kind, errs));
     }
@@ -74,22 +97,32 @@ fn cantilever_ladders_all_kinds() {
     let tet4 = results[3].1.clone();
     let tet4_at = |dofs: usize| -> Option<f64> {
         let w = tet4.windows(2).find(|w| w[0].0 <= dofs && dofs <= w[1].0)?;
-        let t = ((dofs as f64).ln() - (w[0].0 as f64).ln()) / ((w[1].0 as f64).ln() - (w[0].0 as f64).ln());
+        let t = ((dofs as f64).ln() - (w[0].0 as f64).ln())
+            / ((w[1].0 as f64).ln() - (w[0].0 as f64).ln());
         Some((w[0].1.ln() + t * (w[1].1.ln() - w[0].1.ln())).exp())
     };
     for (kind, errs) in &results[..3] {
         for &(dofs, err) in errs {
             let Some(e4) = tet4_at(dofs) else { continue };
-            eprintln!("{:12} {dofs:6} DOF: error {err:.3e}, Tet4 at equal DOF {e4:.3e}", kind.name());
+            eprintln!(
+                "{:12} {dofs:6} DOF: error {err:.3e}, Tet4 at equal DOF {e4:.3e}",
+                kind.name()
+            );
             match kind {
                 // The paper's tetrahedron reproduces only affine fields (element_battery), so it
                 // locks in bending like Tet4: it loses at coarse meshes and wins only once fine.
                 ElementKind::TetAncf => {
                     if dofs > 1500 {
-                        assert!(err < e4, "TetAncf at {dofs} DOF ({err:.3e}) should beat Tet4 ({e4:.3e})");
+                        assert!(
+                            err < e4,
+                            "TetAncf at {dofs} DOF ({err:.3e}) should beat Tet4 ({e4:.3e})"
+                        );
                     }
                 }
-                _ => assert!(err < 0.2 * e4, "{kind:?} at {dofs} DOF ({err:.3e}) should beat Tet4 ({e4:.3e}) fivefold"),
+                _ => assert!(
+                    err < 0.2 * e4,
+                    "{kind:?} at {dofs} DOF ({err:.3e}) should beat Tet4 ({e4:.3e}) fivefold"
+                ),
             }
         }
     }
@@ -126,21 +159,38 @@ fn curved_cantilever_against_castigliano() {
     };
     let mut errs = Vec::new();
     for n in [4, 8, 16] {
-        let mesh = Mesh::box_mesh([len, h, h], [n, 1, 1], ElementKind::Brick3843, [0.0, -h / 2.0, -h / 2.0])
-            .unwrap()
-            .with_mapped_reference(&map)
-            .unwrap();
+        let mesh = Mesh::box_mesh(
+            [len, h, h],
+            [n, 1, 1],
+            ElementKind::Brick3843,
+            [0.0, -h / 2.0, -h / 2.0],
+        )
+        .unwrap()
+        .with_mapped_reference(&map)
+        .unwrap();
         let mesh = Arc::new(mesh);
-        let m = Model::new(mesh.clone(), Arc::new(SaintVenantKirchhoff::new(E, 0.0, 1000.0).unwrap())).unwrap();
+        let m = Model::new(
+            mesh.clone(),
+            Arc::new(SaintVenantKirchhoff::new(E, 0.0, 1000.0).unwrap()),
+        )
+        .unwrap();
         let eo = mesh.reference_state().to_vec();
         let f0 = m.internal_forces(&eo).unwrap();
-        assert!(common::norm(&f0) < 1e-9 * E * h * h, "curved reference force {}", common::norm(&f0));
+        assert!(
+            common::norm(&f0) < 1e-9 * E * h * h,
+            "curved reference force {}",
+            common::norm(&f0)
+        );
         assert!(m.strain_energy(&eo).unwrap().abs() < 1e-12 * E * h * h * len);
         // root: X2 = 0 (theta = 0); tip: X1 = 0 (theta = pi/2), where the radial direction is +X2
         let forces = traction_forces(&mesh, 0, 0.0, &|_| [0.0, p / a, 0.0]).unwrap();
         let total: f64 = forces.iter().skip(1).step_by(12).sum();
         assert!((total - p).abs() < 1e-12, "tip load resultant {total}");
-        let prob = StaticProblem { fixed_dofs: support(&mesh, 1, 0.0), forces: Some(forces), ..Default::default() };
+        let prob = StaticProblem {
+            fixed_dofs: support(&mesh, 1, 0.0),
+            forces: Some(forces),
+            ..Default::default()
+        };
         let sol = m.solve_static(&prob, &StaticOptions::default()).unwrap();
         let (el, xi) = mesh.locate([0.0, r0, 0.0]).unwrap();
         let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();

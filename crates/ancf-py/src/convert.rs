@@ -7,15 +7,24 @@ use pyo3::prelude::*;
 use crate::error::input_error;
 
 /// Any array-like as a contiguous f64 array: (values, shape).
-pub fn f64_array(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<f64>, Vec<usize>)> {
+pub fn f64_array(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<(Vec<f64>, Vec<usize>)> {
     let np = py.import("numpy")?;
     let arr = np
         .call_method1("ascontiguousarray", (obj, "float64"))
         .map_err(|e| input_error(py, format!("{name} must be an array of numbers ({e})")))?;
-    let arr = arr.cast_into::<PyArrayDyn<f64>>().map_err(|_| input_error(py, format!("{name} must be a float array")))?;
+    let arr = arr
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| input_error(py, format!("{name} must be a float array")))?;
     let ro = arr.readonly();
     let shape = ro.shape().to_vec();
-    let v = ro.as_slice().map_err(|e| input_error(py, format!("{name}: {e}")))?.to_vec();
+    let v = ro
+        .as_slice()
+        .map_err(|e| input_error(py, format!("{name}: {e}")))?
+        .to_vec();
     Ok((v, shape))
 }
 
@@ -23,7 +32,10 @@ pub fn f64_array(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult
 pub fn vector(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<f64>> {
     let (v, shape) = f64_array(py, obj, name)?;
     if shape.len() != 1 || shape[0] != n {
-        return Err(input_error(py, format!("{name} must have shape ({n},), got {shape:?}")));
+        return Err(input_error(
+            py,
+            format!("{name} must have shape ({n},), got {shape:?}"),
+        ));
     }
     Ok(v)
 }
@@ -38,7 +50,10 @@ pub fn vec3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64
 pub fn points(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f64; 3]>> {
     let (v, shape) = f64_array(py, obj, name)?;
     if shape.len() != 2 || shape[1] != 3 {
-        return Err(input_error(py, format!("{name} must have shape (n, 3), got {shape:?}")));
+        return Err(input_error(
+            py,
+            format!("{name} must have shape (n, 3), got {shape:?}"),
+        ));
     }
     Ok(v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
 }
@@ -47,15 +62,24 @@ pub fn points(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Ve
 pub fn index_rows(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vec<usize>>> {
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
-        input_error(py, format!("{name} must be a 2D integer array (rows of equal length): {e}"))
+        input_error(
+            py,
+            format!("{name} must be a 2D integer array (rows of equal length): {e}"),
+        )
     })?;
     let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     if shape.len() != 2 {
-        return Err(input_error(py, format!("{name} must be a 2D integer array, got shape {shape:?}")));
+        return Err(input_error(
+            py,
+            format!("{name} must be a 2D integer array, got shape {shape:?}"),
+        ));
     }
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     if kind != "i" && kind != "u" {
-        return Err(input_error(py, format!("{name} must hold integers, got dtype kind '{kind}'")));
+        return Err(input_error(
+            py,
+            format!("{name} must hold integers, got dtype kind '{kind}'"),
+        ));
     }
     let rows: Vec<Vec<i64>> = arr.call_method0("tolist")?.extract()?;
     rows.into_iter()
@@ -63,7 +87,9 @@ pub fn index_rows(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResul
         .map(|(e, r)| {
             r.into_iter()
                 .map(|v| {
-                    usize::try_from(v).map_err(|_| input_error(py, format!("{name}: row {e} has a negative index {v}")))
+                    usize::try_from(v).map_err(|_| {
+                        input_error(py, format!("{name}: row {e} has a negative index {v}"))
+                    })
                 })
                 .collect()
         })
@@ -74,10 +100,24 @@ pub fn to_array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>>
     PyArray1::from_vec(py, v)
 }
 
-pub fn to_array2<'py>(py: Python<'py>, v: Vec<f64>, rows: usize, cols: usize) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_vec((rows, cols), v).expect("shape matches").into_pyarray(py)
+pub fn to_array2<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> Bound<'py, PyArray2<f64>> {
+    Array2::from_shape_vec((rows, cols), v)
+        .expect("shape matches")
+        .into_pyarray(py)
 }
 
-pub fn to_index_array2<'py>(py: Python<'py>, v: Vec<i64>, rows: usize, cols: usize) -> Bound<'py, PyArray2<i64>> {
-    Array2::from_shape_vec((rows, cols), v).expect("shape matches").into_pyarray(py)
+pub fn to_index_array2<'py>(
+    py: Python<'py>,
+    v: Vec<i64>,
+    rows: usize,
+    cols: usize,
+) -> Bound<'py, PyArray2<i64>> {
+    Array2::from_shape_vec((rows, cols), v)
+        .expect("shape matches")
+        .into_pyarray(py)
 }

@@ -6,25 +6,31 @@
 mod convert;
 mod error;
 
-use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::quadrature::rule_for;
 use ancf_core::curvature::curvature;
 use ancf_core::interface::{interface_jump, max_interface_jump};
+use ancf_core::loads::{nodes_on_plane, traction_forces};
+use ancf_core::quadrature::rule_for;
 use ancf_core::{
-    At, Constraints, ElementKind, Material, Mesh, Model, NeoHookean, Quantity, Reduction, SaintVenantKirchhoff,
-    StaticOptions, StaticProblem, TimeFunction,
+    At, Constraints, ElementKind, Material, Mesh, Model, NeoHookean, Quantity, Reduction,
+    SaintVenantKirchhoff, StaticOptions, StaticProblem, TimeFunction,
 };
-use std::sync::Mutex;
 use convert::*;
 use error::{input_error, IntoPy};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
+use std::sync::Mutex;
 
 fn kind_from(py: Python<'_>, name: &str) -> PyResult<ElementKind> {
     ElementKind::from_name(name).ok_or_else(|| {
-        input_error(py, format!("unknown element kind {name:?}; known: {}", ElementKind::known_names()))
+        input_error(
+            py,
+            format!(
+                "unknown element kind {name:?}; known: {}",
+                ElementKind::known_names()
+            ),
+        )
     })
 }
 
@@ -54,12 +60,17 @@ impl PyMesh {
         let mut c = [0usize; 3];
         for (d, v) in [cells.0, cells.1, cells.2].into_iter().enumerate() {
             if v < 1 {
-                return Err(input_error(py, format!("cells[{d}] must be at least 1, got {v}")));
+                return Err(input_error(
+                    py,
+                    format!("cells[{d}] must be at least 1, got {v}"),
+                ));
             }
             c[d] = v as usize;
         }
         let kind = kind_from(py, element)?;
-        Ok(Self { inner: Arc::new(Mesh::box_mesh_tets(size, c, kind, origin, tets_per_cell).py(py)?) })
+        Ok(Self {
+            inner: Arc::new(Mesh::box_mesh_tets(size, c, kind, origin, tets_per_cell).py(py)?),
+        })
     }
 
     /// Read a gmsh `.msh` (or any format meshio reads): hexahedra become bricks, tetrahedra
@@ -70,14 +81,23 @@ impl PyMesh {
     fn from_file(py: Python<'_>, path: &Bound<'_, PyAny>, tet_element: &str) -> PyResult<Self> {
         let tet_kind = kind_from(py, tet_element)?;
         if !tet_kind.is_tet() {
-            return Err(input_error(py, format!("tet_element must be a tetrahedral kind, got {tet_element:?}")));
+            return Err(input_error(
+                py,
+                format!("tet_element must be a tetrahedral kind, got {tet_element:?}"),
+            ));
         }
-        let meshio = py
-            .import("meshio")
-            .map_err(|_| input_error(py, "Mesh.from_file needs the meshio package (pip install meshio)".into()))?;
-        let m = meshio
-            .call_method1("read", (path,))
-            .map_err(|e| error::to_py(py, ancf_core::AncfError::Input(format!("cannot read mesh file {path}: {e}"))))?;
+        let meshio = py.import("meshio").map_err(|_| {
+            input_error(
+                py,
+                "Mesh.from_file needs the meshio package (pip install meshio)".into(),
+            )
+        })?;
+        let m = meshio.call_method1("read", (path,)).map_err(|e| {
+            error::to_py(
+                py,
+                ancf_core::AncfError::Input(format!("cannot read mesh file {path}: {e}")),
+            )
+        })?;
         let nodes = points(py, &m.getattr("points")?, "points")?;
         let mut hex: Vec<Vec<usize>> = Vec::new();
         let mut tet: Vec<Vec<usize>> = Vec::new();
@@ -95,16 +115,22 @@ impl PyMesh {
             (false, true) => (ElementKind::Brick3843, hex),
             (true, false) => (tet_kind, tet),
             (false, false) => {
-                return Err(error::to_py(py, ancf_core::AncfError::Mesh(format!(
+                return Err(error::to_py(
+                    py,
+                    ancf_core::AncfError::Mesh(format!(
                     "{path} mixes {} hexahedra and {} tetrahedra; a mesh holds one element kind",
                     hex.len(),
                     tet.len()
-                ))))
+                )),
+                ))
             }
             (true, true) => {
-                return Err(error::to_py(py, ancf_core::AncfError::Mesh(format!(
-                    "{path} has no hexahedra or 4-node tetrahedra"
-                ))))
+                return Err(error::to_py(
+                    py,
+                    ancf_core::AncfError::Mesh(format!(
+                        "{path} has no hexahedra or 4-node tetrahedra"
+                    )),
+                ))
             }
         };
         // Points not used by any volume cell (geometry vertices, surface-only nodes) are dropped.
@@ -124,7 +150,9 @@ impl PyMesh {
                     .collect()
             })
             .collect();
-        Ok(Self { inner: Arc::new(Mesh::new(kind, kept, elements, None).py(py)?) })
+        Ok(Self {
+            inner: Arc::new(Mesh::new(kind, kept, elements, None).py(py)?),
+        })
     }
 
     /// The same mesh with a curved stress-free reference from a map of the structure
@@ -140,15 +168,27 @@ impl PyMesh {
         let (xv, xs) = f64_array(py, &x, "x")?;
         let (jv, js) = f64_array(py, &j, "J")?;
         if xs != [n, 3] {
-            return Err(input_error(py, format!("the mapped positions must have shape ({n}, 3), got {xs:?}")));
+            return Err(input_error(
+                py,
+                format!("the mapped positions must have shape ({n}, 3), got {xs:?}"),
+            ));
         }
         if js != [n, 3, 3] {
-            return Err(input_error(py, format!("the mapped Jacobians must have shape ({n}, 3, 3), got {js:?}")));
+            return Err(input_error(
+                py,
+                format!("the mapped Jacobians must have shape ({n}, 3, 3), got {js:?}"),
+            ));
         }
         let lookup = |k: usize, _: [f64; 3]| {
-            ([xv[3 * k], xv[3 * k + 1], xv[3 * k + 2]], nalgebra::Matrix3::from_row_slice(&jv[9 * k..9 * k + 9]))
+            (
+                [xv[3 * k], xv[3 * k + 1], xv[3 * k + 2]],
+                nalgebra::Matrix3::from_row_slice(&jv[9 * k..9 * k + 9]),
+            )
         };
-        let m = (*self.inner).clone().with_mapped_reference(&lookup).py(py)?;
+        let m = (*self.inner)
+            .clone()
+            .with_mapped_reference(&lookup)
+            .py(py)?;
         Ok(Self { inner: Arc::new(m) })
     }
 
@@ -168,7 +208,9 @@ impl PyMesh {
             Some(r) => Some(f64_array(py, r, "reference_state")?.0),
             None => None,
         };
-        Ok(Self { inner: Arc::new(Mesh::new(kind, nodes, elements, reference).py(py)?) })
+        Ok(Self {
+            inner: Arc::new(Mesh::new(kind, nodes, elements, reference).py(py)?),
+        })
     }
 
     #[getter]
@@ -199,13 +241,22 @@ impl PyMesh {
     #[getter]
     fn elements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
         let npe = self.inner.element().n_nodes();
-        let v = self.inner.connectivity().iter().map(|&i| i as i64).collect();
+        let v = self
+            .inner
+            .connectivity()
+            .iter()
+            .map(|&i| i as i64)
+            .collect();
         to_index_array2(py, v, self.inner.n_elements(), npe)
     }
     fn reference_state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_array1(py, self.inner.reference_state().to_vec())
     }
-    fn with_reference_state(&self, py: Python<'_>, reference_state: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn with_reference_state(
+        &self,
+        py: Python<'_>,
+        reference_state: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let r = vector(py, reference_state, "reference_state", self.inner.n_dofs())?;
         let m = (*self.inner).clone().with_reference(r).py(py)?;
         Ok(Self { inner: Arc::new(m) })
@@ -221,10 +272,19 @@ impl PyMesh {
         let xi = vec3(py, xi, "xi")?;
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let (r, f) = self.inner.evaluate(el, xi, &e).py(py)?;
-        let fv: Vec<f64> = (0..3).flat_map(|i| (0..3).map(move |j| f[(i, j)])).collect();
-        Ok((to_array1(py, r.as_slice().to_vec()), to_array2(py, fv, 3, 3)))
+        let fv: Vec<f64> = (0..3)
+            .flat_map(|i| (0..3).map(move |j| f[(i, j)]))
+            .collect();
+        Ok((
+            to_array1(py, r.as_slice().to_vec()),
+            to_array2(py, fv, 3, 3),
+        ))
     }
-    fn locate<'py>(&self, py: Python<'py>, point: &Bound<'py, PyAny>) -> PyResult<(usize, Bound<'py, PyArray1<f64>>)> {
+    fn locate<'py>(
+        &self,
+        py: Python<'py>,
+        point: &Bound<'py, PyAny>,
+    ) -> PyResult<(usize, Bound<'py, PyArray1<f64>>)> {
         let x = vec3(py, point, "point")?;
         let (e, xi) = self.inner.locate(x).py(py)?;
         Ok((e, to_array1(py, xi.to_vec())))
@@ -241,8 +301,13 @@ impl PyMesh {
         let xi = vec3(py, xi, "xi")?;
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let c = curvature(&self.inner, el, xi, &e).py(py)?;
-        let v: Vec<f64> = (0..3).flat_map(|i| (0..3).flat_map(move |j| (0..3).map(move |k| c[i][j][k]))).collect();
-        Ok(numpy::IntoPyArray::into_pyarray(numpy::ndarray::Array3::from_shape_vec((3, 3, 3), v).expect("27"), py))
+        let v: Vec<f64> = (0..3)
+            .flat_map(|i| (0..3).flat_map(move |j| (0..3).map(move |k| c[i][j][k])))
+            .collect();
+        Ok(numpy::IntoPyArray::into_pyarray(
+            numpy::ndarray::Array3::from_shape_vec((3, 3, 3), v).expect("27"),
+            py,
+        ))
     }
     /// `F_a - F_b` (3, 3) at the reference point X on the common face of two elements.
     fn interface_jump<'py>(
@@ -253,11 +318,21 @@ impl PyMesh {
         point: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (a, b) = (element_index(py, element_a, self.inner.n_elements())?, element_index(py, element_b, self.inner.n_elements())?);
+        let (a, b) = (
+            element_index(py, element_a, self.inner.n_elements())?,
+            element_index(py, element_b, self.inner.n_elements())?,
+        );
         let x = vec3(py, point, "point")?;
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let d = interface_jump(&self.inner, a, b, x, &e).py(py)?;
-        Ok(to_array2(py, (0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])).collect(), 3, 3))
+        Ok(to_array2(
+            py,
+            (0..3)
+                .flat_map(|i| (0..3).map(move |j| d[(i, j)]))
+                .collect(),
+            3,
+            3,
+        ))
     }
     /// Entrywise max of |F_a - F_b| (3, 3) over an n x n grid (triangles: n per edge) of the
     /// common face; column j is the jump of r_Xj.
@@ -270,18 +345,39 @@ impl PyMesh {
         e: &Bound<'py, PyAny>,
         n: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (a, b) = (element_index(py, element_a, self.inner.n_elements())?, element_index(py, element_b, self.inner.n_elements())?);
+        let (a, b) = (
+            element_index(py, element_a, self.inner.n_elements())?,
+            element_index(py, element_b, self.inner.n_elements())?,
+        );
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let d = max_interface_jump(&self.inner, a, b, &e, n).py(py)?;
-        Ok(to_array2(py, (0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])).collect(), 3, 3))
+        Ok(to_array2(
+            py,
+            (0..3)
+                .flat_map(|i| (0..3).map(move |j| d[(i, j)]))
+                .collect(),
+            3,
+            3,
+        ))
     }
     /// Write state e (n_dofs,) to a ParaView .vtu file, bricks subdivided n per direction.
     #[pyo3(signature = (path, e, subdivisions = 4))]
-    fn write_vtu(&self, py: Python<'_>, path: std::path::PathBuf, e: &Bound<'_, PyAny>, subdivisions: usize) -> PyResult<()> {
+    fn write_vtu(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        e: &Bound<'_, PyAny>,
+        subdivisions: usize,
+    ) -> PyResult<()> {
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         ancf_core::vtk::write_vtu(&path, &self.inner, &e, subdivisions).py(py)
     }
-    fn nodes_on_plane<'py>(&self, py: Python<'py>, axis: usize, value: f64) -> PyResult<Vec<usize>> {
+    fn nodes_on_plane<'py>(
+        &self,
+        py: Python<'py>,
+        axis: usize,
+        value: f64,
+    ) -> PyResult<Vec<usize>> {
         nodes_on_plane(&self.inner, axis, value).py(py)
     }
     fn __repr__(&self) -> String {
@@ -297,7 +393,10 @@ impl PyMesh {
 
 fn element_index(py: Python<'_>, element: i64, n: usize) -> PyResult<usize> {
     if element < 0 || element as usize >= n {
-        return Err(input_error(py, format!("element {element} does not exist (the mesh has {n} elements)")));
+        return Err(input_error(
+            py,
+            format!("element {element} does not exist (the mesh has {n} elements)"),
+        ));
     }
     Ok(element as usize)
 }
@@ -312,8 +411,15 @@ macro_rules! material_class {
         #[pymethods]
         impl $py {
             #[new]
-            fn new(py: Python<'_>, young_modulus: f64, poisson_ratio: f64, density: f64) -> PyResult<Self> {
-                Ok(Self { inner: Arc::new(<$core>::new(young_modulus, poisson_ratio, density).py(py)?) })
+            fn new(
+                py: Python<'_>,
+                young_modulus: f64,
+                poisson_ratio: f64,
+                density: f64,
+            ) -> PyResult<Self> {
+                Ok(Self {
+                    inner: Arc::new(<$core>::new(young_modulus, poisson_ratio, density).py(py)?),
+                })
             }
             #[getter]
             fn young_modulus(&self) -> f64 {
@@ -328,23 +434,37 @@ macro_rules! material_class {
                 self.inner.density
             }
             /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3).
-            fn second_pk<'py>(&self, py: Python<'py>, f: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+            fn second_pk<'py>(
+                &self,
+                py: Python<'py>,
+                f: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyArray2<f64>>> {
                 let (v, shape) = f64_array(py, f, "F")?;
                 if shape != [3, 3] {
-                    return Err(input_error(py, format!("F must have shape (3, 3), got {shape:?}")));
+                    return Err(input_error(
+                        py,
+                        format!("F must have shape (3, 3), got {shape:?}"),
+                    ));
                 }
                 let fm = nalgebra::Matrix3::from_row_slice(&v);
                 let s = self.inner.second_pk(&fm, &nalgebra::Matrix3::zeros());
-                let sv: Vec<f64> = (0..3).flat_map(|i| (0..3).map(move |j| s[(i, j)])).collect();
+                let sv: Vec<f64> = (0..3)
+                    .flat_map(|i| (0..3).map(move |j| s[(i, j)]))
+                    .collect();
                 Ok(to_array2(py, sv, 3, 3))
             }
             /// Strain energy density W(F).
             fn energy_density(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
                 let (v, shape) = f64_array(py, f, "F")?;
                 if shape != [3, 3] {
-                    return Err(input_error(py, format!("F must have shape (3, 3), got {shape:?}")));
+                    return Err(input_error(
+                        py,
+                        format!("F must have shape (3, 3), got {shape:?}"),
+                    ));
                 }
-                Ok(self.inner.energy_density(&nalgebra::Matrix3::from_row_slice(&v)))
+                Ok(self
+                    .inner
+                    .energy_density(&nalgebra::Matrix3::from_row_slice(&v)))
             }
             fn __repr__(&self) -> String {
                 format!(
@@ -366,7 +486,10 @@ fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn Mat
     if let Ok(m) = obj.cast::<PyNeoHookean>() {
         return Ok(m.get().inner.clone());
     }
-    Err(input_error(py, "material must be ancf.SaintVenantKirchhoff or ancf.NeoHookean".into()))
+    Err(input_error(
+        py,
+        "material must be ancf.SaintVenantKirchhoff or ancf.NeoHookean".into(),
+    ))
 }
 
 /// A mesh with a material (`ancf.Model` wraps it and returns scipy matrices).
@@ -375,10 +498,20 @@ pub struct PyModel {
     inner: Arc<Model>,
 }
 
-type Csc<'py> = (Bound<'py, PyArray1<f64>>, Vec<usize>, Vec<usize>, (usize, usize));
+type Csc<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Vec<usize>,
+    Vec<usize>,
+    (usize, usize),
+);
 
 fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
-    (to_array1(py, m.values.clone()), m.row_idx.clone(), m.col_ptr.clone(), (m.nrows, m.ncols))
+    (
+        to_array1(py, m.values.clone()),
+        m.row_idx.clone(),
+        m.col_ptr.clone(),
+        (m.nrows, m.ncols),
+    )
 }
 
 #[pymethods]
@@ -407,7 +540,12 @@ impl PyModel {
         let mesh = self.inner.mesh().clone();
         let n = mesh.n_dofs();
         let mut all = match constraints {
-            Some(c) => c.get().inner.lock().unwrap_or_else(|p| p.into_inner()).clone(),
+            Some(c) => c
+                .get()
+                .inner
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .clone(),
             None => Constraints::new(mesh.clone()),
         };
         let slots: Vec<usize> = (0..mesh.dofs_per_node() / 3).collect();
@@ -427,7 +565,11 @@ impl PyModel {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
         };
-        let located: Vec<(usize, [f64; 3])> = pts.iter().map(|p| mesh.locate(*p)).collect::<ancf_core::Result<_>>().py(py)?;
+        let located: Vec<(usize, [f64; 3])> = pts
+            .iter()
+            .map(|p| mesh.locate(*p))
+            .collect::<ancf_core::Result<_>>()
+            .py(py)?;
         let opts = ancf_core::dynamics::DynamicOptions {
             dt,
             t_end,
@@ -441,14 +583,22 @@ impl PyModel {
         let mut rec: Vec<[f64; 6]> = Vec::new();
         let mut probe_pos: Vec<f64> = Vec::new();
         let result = py.detach(|| {
-            self.inner.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
-                rec.push([info.t, info.kinetic, info.strain, info.external_work, info.constraint_violation, info.newton_iterations as f64]);
-                for (el, xi) in &located {
-                    let r = mesh.evaluate(*el, *xi, e)?.0;
-                    probe_pos.extend_from_slice(r.as_slice());
-                }
-                Ok(())
-            })
+            self.inner
+                .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+                    rec.push([
+                        info.t,
+                        info.kinetic,
+                        info.strain,
+                        info.external_work,
+                        info.constraint_violation,
+                        info.newton_iterations as f64,
+                    ]);
+                    for (el, xi) in &located {
+                        let r = mesh.evaluate(*el, *xi, e)?.0;
+                        probe_pos.extend_from_slice(r.as_slice());
+                    }
+                    Ok(())
+                })
         });
         let out = PyDict::new(py);
         let col = |k: usize| rec.iter().map(|r| r[k]).collect::<Vec<f64>>();
@@ -461,7 +611,8 @@ impl PyModel {
         let np = pts.len();
         let steps = rec.len();
         let probes_arr = numpy::IntoPyArray::into_pyarray(
-            numpy::ndarray::Array3::from_shape_vec((steps, np, 3), probe_pos).expect("probe layout"),
+            numpy::ndarray::Array3::from_shape_vec((steps, np, 3), probe_pos)
+                .expect("probe layout"),
             py,
         );
         out.set_item("probes", probes_arr)?;
@@ -486,7 +637,12 @@ impl PyModel {
 
     #[new]
     #[pyo3(signature = (mesh, material, quadrature = None))]
-    fn new(py: Python<'_>, mesh: &Bound<'_, PyMesh>, material: &Bound<'_, PyAny>, quadrature: Option<usize>) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        mesh: &Bound<'_, PyMesh>,
+        material: &Bound<'_, PyAny>,
+        quadrature: Option<usize>,
+    ) -> PyResult<Self> {
         let mesh = mesh.get().inner.clone();
         let mat = material_from(py, material)?;
         let kind = mesh.kind();
@@ -495,7 +651,9 @@ impl PyModel {
             Some(n) => rule_for(kind, n).and_then(|rule| Model::with_rule(mesh, mat, rule)),
         }
         .py(py)?;
-        Ok(Self { inner: Arc::new(model) })
+        Ok(Self {
+            inner: Arc::new(model),
+        })
     }
     #[getter]
     fn n_dofs(&self) -> usize {
@@ -513,16 +671,28 @@ impl PyModel {
         let m = py.detach(|| self.inner.mass_matrix().clone());
         csc(py, &m)
     }
-    fn tangent_stiffness_csc<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Csc<'py>> {
+    fn tangent_stiffness_csc<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Csc<'py>> {
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let k = py.detach(|| self.inner.tangent_stiffness(&e)).py(py)?;
         Ok(csc(py, &k))
     }
-    fn gravity_forces<'py>(&self, py: Python<'py>, g: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn gravity_forces<'py>(
+        &self,
+        py: Python<'py>,
+        g: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let g = vec3(py, g, "g")?;
         Ok(to_array1(py, self.inner.gravity_forces(g)))
     }
-    fn internal_forces<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn internal_forces<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         let f = py.detach(|| self.inner.internal_forces(&e)).py(py)?;
         Ok(to_array1(py, f))
@@ -562,14 +732,20 @@ impl PyModel {
         let mut clamp = Vec::with_capacity(clamped_nodes.len());
         for c in clamped_nodes {
             if c < 0 || c as usize >= n_nodes {
-                return Err(input_error(py, format!("clamped node {c} does not exist (the mesh has {n_nodes} nodes)")));
+                return Err(input_error(
+                    py,
+                    format!("clamped node {c} does not exist (the mesh has {n_nodes} nodes)"),
+                ));
             }
             clamp.push(c as usize);
         }
         let mut fixed = self.inner.node_dofs(&clamp).py(py)?;
         for d in fixed_dofs.unwrap_or_default() {
             if d < 0 || d as usize >= n {
-                return Err(input_error(py, format!("fixed DOF {d} does not exist (the model has {n} DOF)")));
+                return Err(input_error(
+                    py,
+                    format!("fixed DOF {d} does not exist (the model has {n} DOF)"),
+                ));
             }
             fixed.push(d as usize);
         }
@@ -578,15 +754,26 @@ impl PyModel {
         let mut nf = Vec::new();
         if let Some(d) = nodal_forces {
             for (k, v) in d.iter() {
-                let node: i64 = k.extract().map_err(|_| input_error(py, format!("nodal_forces key {k} is not a node index")))?;
+                let node: i64 = k.extract().map_err(|_| {
+                    input_error(py, format!("nodal_forces key {k} is not a node index"))
+                })?;
                 if node < 0 || node as usize >= n_nodes {
-                    return Err(input_error(py, format!("nodal force on node {node}, but the mesh has {n_nodes} nodes")));
+                    return Err(input_error(
+                        py,
+                        format!("nodal force on node {node}, but the mesh has {n_nodes} nodes"),
+                    ));
                 }
-                nf.push((node as usize, vec3(py, &v, &format!("nodal_forces[{node}]"))?));
+                nf.push((
+                    node as usize,
+                    vec3(py, &v, &format!("nodal_forces[{node}]"))?,
+                ));
             }
         }
         if load_steps < 1 {
-            return Err(input_error(py, format!("load_steps must be at least 1, got {load_steps}")));
+            return Err(input_error(
+                py,
+                format!("load_steps must be at least 1, got {load_steps}"),
+            ));
         }
         let problem = StaticProblem {
             fixed_dofs: fixed,
@@ -594,14 +781,24 @@ impl PyModel {
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
-        let opts = StaticOptions { load_steps: load_steps as usize, max_iterations, rtol: tol, initial: None };
+        let opts = StaticOptions {
+            load_steps: load_steps as usize,
+            max_iterations,
+            rtol: tol,
+            initial: None,
+        };
         let info = PyDict::new(py);
         let sol = match constraints {
-            None => py.detach(|| self.inner.solve_static(&problem, &opts)).py(py)?,
+            None => py
+                .detach(|| self.inner.solve_static(&problem, &opts))
+                .py(py)?,
             Some(c) => {
                 let c = c.get();
                 if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && c.mesh.n_dofs() != n {
-                    return Err(input_error(py, "the constraints belong to another mesh".into()));
+                    return Err(input_error(
+                        py,
+                        "the constraints belong to another mesh".into(),
+                    ));
                 }
                 // supports become rows of the same elimination
                 let mut all = c.inner.lock().unwrap_or_else(|p| p.into_inner()).clone();
@@ -612,8 +809,12 @@ impl PyModel {
                 info.set_item("n_reduced", red.n_reduced)?;
                 info.set_item("rank", red.rank)?;
                 info.set_item("redundant", red.redundant.len())?;
-                let p2 = StaticProblem { fixed_dofs: Vec::new(), ..problem };
-                py.detach(|| self.inner.solve_static_reduced(&p2, &red, &opts)).py(py)?
+                let p2 = StaticProblem {
+                    fixed_dofs: Vec::new(),
+                    ..problem
+                };
+                py.detach(|| self.inner.solve_static_reduced(&p2, &red, &opts))
+                    .py(py)?
             }
         };
         info.set_item("iterations", sol.iterations)?;
@@ -636,18 +837,29 @@ pub struct PyTimeFunction {
 impl PyTimeFunction {
     #[staticmethod]
     fn constant(value: f64) -> Self {
-        Self { inner: TimeFunction::Constant(value) }
+        Self {
+            inner: TimeFunction::Constant(value),
+        }
     }
     /// `offset + amplitude sin(omega t + phase)`
     #[staticmethod]
     #[pyo3(signature = (amplitude, omega, phase = 0.0, offset = 0.0))]
     fn harmonic(amplitude: f64, omega: f64, phase: f64, offset: f64) -> Self {
-        Self { inner: TimeFunction::Harmonic { offset, amplitude, omega, phase } }
+        Self {
+            inner: TimeFunction::Harmonic {
+                offset,
+                amplitude,
+                omega,
+                phase,
+            },
+        }
     }
     /// `sum_k c[k] t^k`
     #[staticmethod]
     fn polynomial(coefficients: Vec<f64>) -> Self {
-        Self { inner: TimeFunction::Polynomial(coefficients) }
+        Self {
+            inner: TimeFunction::Polynomial(coefficients),
+        }
     }
     /// Piecewise linear through (t, v).
     #[staticmethod]
@@ -672,7 +884,10 @@ fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) 
             Ok(At::Node(n as usize))
         }
         (None, Some(p)) => Ok(At::Point(vec3(py, p, "point")?)),
-        _ => Err(input_error(py, "give exactly one of node= or point=".into())),
+        _ => Err(input_error(
+            py,
+            "give exactly one of node= or point=".into(),
+        )),
     }
 }
 
@@ -700,7 +915,11 @@ pub struct PyConstraints {
 }
 
 impl PyConstraints {
-    fn with<T>(&self, py: Python<'_>, f: impl FnOnce(&mut Constraints) -> ancf_core::Result<T>) -> PyResult<T> {
+    fn with<T>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut Constraints) -> ancf_core::Result<T>,
+    ) -> PyResult<T> {
         let mut g = self.inner.lock().unwrap_or_else(|p| p.into_inner());
         f(&mut g).py(py)
     }
@@ -715,7 +934,10 @@ impl PyConstraints {
     #[new]
     fn new(mesh: &Bound<'_, PyMesh>) -> Self {
         let m = mesh.get().inner.clone();
-        Self { inner: Mutex::new(Constraints::new(m.clone())), mesh: m }
+        Self {
+            inner: Mutex::new(Constraints::new(m.clone())),
+            mesh: m,
+        }
     }
     #[getter]
     fn n_rows(&self) -> usize {
@@ -723,7 +945,13 @@ impl PyConstraints {
     }
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.inner.lock().unwrap_or_else(|p| p.into_inner()).rows().iter().map(|r| r.name.clone()).collect()
+        self.inner
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .rows()
+            .iter()
+            .map(|r| r.name.clone())
+            .collect()
     }
     #[pyo3(signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None))]
     #[allow(clippy::too_many_arguments)]
@@ -747,13 +975,19 @@ impl PyConstraints {
         let axes = axes_from(py, axes)?;
         for &(i, j) in &components {
             if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
-                return Err(input_error(py, format!("curvature component ({i}, {j}) must use indices 1..3")));
+                return Err(input_error(
+                    py,
+                    format!("curvature component ({i}, {j}) must use indices 1..3"),
+                ));
             }
         }
         self.with(py, |c| {
             let mut n = 0;
             for &(i, j) in &components {
-                let q = Quantity::Curvature(nalgebra::Vector3::ith(i - 1, 1.0), nalgebra::Vector3::ith(j - 1, 1.0));
+                let q = Quantity::Curvature(
+                    nalgebra::Vector3::ith(i - 1, 1.0),
+                    nalgebra::Vector3::ith(j - 1, 1.0),
+                );
                 n += c.equate(q, a, at, b, at_b, &axes)?;
             }
             Ok(n)
@@ -787,13 +1021,21 @@ impl PyConstraints {
                     if (1..=3).contains(&j) {
                         Ok(nalgebra::Vector3::ith(j - 1, 1.0))
                     } else {
-                        Err(input_error(py, format!("gradient index {j} must be 1, 2 or 3")))
+                        Err(input_error(
+                            py,
+                            format!("gradient index {j} must be 1, 2 or 3"),
+                        ))
                     }
                 })
                 .collect::<PyResult<_>>()?,
             (None, Some(d)) => vec![nalgebra::Vector3::from(vec3(py, d, "direction")?)],
             (None, None) => (0..3).map(|j| nalgebra::Vector3::ith(j, 1.0)).collect(),
-            _ => return Err(input_error(py, "give gradients= or direction=, not both".into())),
+            _ => {
+                return Err(input_error(
+                    py,
+                    "give gradients= or direction=, not both".into(),
+                ))
+            }
         };
         self.with(py, |c| {
             let mut n = 0;
@@ -844,14 +1086,27 @@ impl PyConstraints {
     fn fix_dofs(&self, py: Python<'_>, dofs: Vec<usize>, values: Option<Vec<f64>>) -> PyResult<()> {
         let n = self.mesh.n_dofs();
         if let Some(&d) = dofs.iter().find(|&&d| d >= n) {
-            return Err(input_error(py, format!("DOF {d} does not exist (the mesh has {n} DOF)")));
+            return Err(input_error(
+                py,
+                format!("DOF {d} does not exist (the mesh has {n} DOF)"),
+            ));
         }
-        let v = values.unwrap_or_else(|| dofs.iter().map(|&d| self.mesh.reference_state()[d]).collect());
+        let v = values.unwrap_or_else(|| {
+            dofs.iter()
+                .map(|&d| self.mesh.reference_state()[d])
+                .collect()
+        });
         self.with(py, |c| c.fix_dofs(&dofs, &v))
     }
     /// Nodes slide on the plane n . r = offset(t) (offset a number or an ancf.TimeFunction).
     #[pyo3(signature = (nodes, normal, offset = None))]
-    fn slip_plane(&self, py: Python<'_>, nodes: Vec<usize>, normal: &Bound<'_, PyAny>, offset: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    fn slip_plane(
+        &self,
+        py: Python<'_>,
+        nodes: Vec<usize>,
+        normal: &Bound<'_, PyAny>,
+        offset: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let n = vec3(py, normal, "normal")?;
         let f = match offset {
             None => TimeFunction::Constant(0.0),
@@ -859,7 +1114,9 @@ impl PyConstraints {
                 if let Ok(tf) = o.cast::<PyTimeFunction>() {
                     tf.get().inner.clone()
                 } else {
-                    TimeFunction::Constant(o.extract::<f64>().map_err(|_| input_error(py, "offset must be a number or an ancf.TimeFunction".into()))?)
+                    TimeFunction::Constant(o.extract::<f64>().map_err(|_| {
+                        input_error(py, "offset must be a number or an ancf.TimeFunction".into())
+                    })?)
                 }
             }
         };
@@ -883,17 +1140,24 @@ impl PyConstraints {
         let f = if let Ok(tf) = value.cast::<PyTimeFunction>() {
             tf.get().inner.clone()
         } else {
-            TimeFunction::Constant(value.extract::<f64>().map_err(|_| input_error(py, "value must be a number or an ancf.TimeFunction".into()))?)
+            TimeFunction::Constant(value.extract::<f64>().map_err(|_| {
+                input_error(py, "value must be a number or an ancf.TimeFunction".into())
+            })?)
         };
         self.with(py, |c| c.prescribe_position(e, at, axis, f))
     }
     /// Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,).
     fn linear(&self, py: Python<'_>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
         let n = self.mesh.n_dofs();
-        let coo = py.import("scipy.sparse")?.call_method1("coo_matrix", (c,))?;
+        let coo = py
+            .import("scipy.sparse")?
+            .call_method1("coo_matrix", (c,))?;
         let shape: (usize, usize) = coo.getattr("shape")?.extract()?;
         if shape.1 != n {
-            return Err(input_error(py, format!("C must have {n} columns (the mesh's DOF), got shape {shape:?}")));
+            return Err(input_error(
+                py,
+                format!("C must have {n} columns (the mesh's DOF), got shape {shape:?}"),
+            ));
         }
         let rows: Vec<i64> = coo.getattr("row")?.call_method0("tolist")?.extract()?;
         let cols: Vec<i64> = coo.getattr("col")?.call_method0("tolist")?.extract()?;
@@ -912,7 +1176,9 @@ impl PyConstraints {
     /// Eliminate: e = B q + e_p(t).
     fn reduce(&self, py: Python<'_>) -> PyResult<PyReduction> {
         let red = self.with(py, |c| c.reduce())?;
-        Ok(PyReduction { inner: Arc::new(red) })
+        Ok(PyReduction {
+            inner: Arc::new(red),
+        })
     }
 }
 
@@ -958,23 +1224,44 @@ impl PyReduction {
         let sp = py.import("scipy.sparse")?;
         sp.call_method1(
             "csc_matrix",
-            ((to_array1(py, b.values.clone()), b.row_idx.clone(), b.col_ptr.clone()), (b.nrows, b.ncols)),
+            (
+                (
+                    to_array1(py, b.values.clone()),
+                    b.row_idx.clone(),
+                    b.col_ptr.clone(),
+                ),
+                (b.nrows, b.ncols),
+            ),
         )
     }
     /// e = B q + e_p(t), (n_full,).
     #[pyo3(signature = (q, t = 0.0))]
-    fn expand<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, t: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn expand<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        t: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = vector(py, q, "q", self.inner.n_reduced)?;
         Ok(to_array1(py, self.inner.expand(&q, t).py(py)?))
     }
     /// The reduced coordinates (n_reduced,) of a full state.
-    fn project<'py>(&self, py: Python<'py>, e: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn project<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let e = vector(py, e, "e", self.inner.n_full)?;
         Ok(to_array1(py, self.inner.project(&e)))
     }
     /// e_p(t) (derivative = 0), its velocity (1) or acceleration (2), (n_full,).
     #[pyo3(signature = (t = 0.0, derivative = 0))]
-    fn e_p<'py>(&self, py: Python<'py>, t: f64, derivative: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn e_p<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        derivative: usize,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if derivative > 2 {
             return Err(input_error(py, "derivative must be 0, 1 or 2".into()));
         }
@@ -1007,11 +1294,15 @@ pub struct PyScene {
 impl PyScene {
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        Ok(Self { inner: ancf_core::scene::Scene::from_file(&path).py(py)? })
+        Ok(Self {
+            inner: ancf_core::scene::Scene::from_file(&path).py(py)?,
+        })
     }
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
-        Ok(Self { inner: ancf_core::scene::Scene::from_toml(text).py(py)? })
+        Ok(Self {
+            inner: ancf_core::scene::Scene::from_toml(text).py(py)?,
+        })
     }
     #[getter]
     fn is_dynamic(&self) -> bool {
@@ -1019,9 +1310,21 @@ impl PyScene {
     }
     /// A copy with other dynamic settings (any left None keep their value).
     #[pyo3(signature = (dt = None, rho_inf = None, t_end = None, output_every = None))]
-    fn with_dynamics(&self, py: Python<'_>, dt: Option<f64>, rho_inf: Option<f64>, t_end: Option<f64>, output_every: Option<usize>) -> PyResult<Self> {
+    fn with_dynamics(
+        &self,
+        py: Python<'_>,
+        dt: Option<f64>,
+        rho_inf: Option<f64>,
+        t_end: Option<f64>,
+        output_every: Option<usize>,
+    ) -> PyResult<Self> {
         let mut s = self.inner.clone();
-        let d = s.dynamics.as_mut().ok_or_else(|| error::to_py(py, ancf_core::AncfError::Scene("the scene has no [dynamics] section".into())))?;
+        let d = s.dynamics.as_mut().ok_or_else(|| {
+            error::to_py(
+                py,
+                ancf_core::AncfError::Scene("the scene has no [dynamics] section".into()),
+            )
+        })?;
         if let Some(v) = dt {
             d.dt = v;
         }

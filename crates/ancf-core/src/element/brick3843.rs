@@ -45,12 +45,48 @@ const NODES: [[f64; 3]; 8] = [
 ];
 
 static FACES: [Face; 6] = [
-    Face { nodes: &[0, 3, 7, 4], shape: FaceShape::Quad { axis: 0, value: 0.0 } },
-    Face { nodes: &[1, 2, 6, 5], shape: FaceShape::Quad { axis: 0, value: 1.0 } },
-    Face { nodes: &[0, 1, 5, 4], shape: FaceShape::Quad { axis: 1, value: 0.0 } },
-    Face { nodes: &[3, 2, 6, 7], shape: FaceShape::Quad { axis: 1, value: 1.0 } },
-    Face { nodes: &[0, 1, 2, 3], shape: FaceShape::Quad { axis: 2, value: 0.0 } },
-    Face { nodes: &[4, 5, 6, 7], shape: FaceShape::Quad { axis: 2, value: 1.0 } },
+    Face {
+        nodes: &[0, 3, 7, 4],
+        shape: FaceShape::Quad {
+            axis: 0,
+            value: 0.0,
+        },
+    },
+    Face {
+        nodes: &[1, 2, 6, 5],
+        shape: FaceShape::Quad {
+            axis: 0,
+            value: 1.0,
+        },
+    },
+    Face {
+        nodes: &[0, 1, 5, 4],
+        shape: FaceShape::Quad {
+            axis: 1,
+            value: 0.0,
+        },
+    },
+    Face {
+        nodes: &[3, 2, 6, 7],
+        shape: FaceShape::Quad {
+            axis: 1,
+            value: 1.0,
+        },
+    },
+    Face {
+        nodes: &[0, 1, 2, 3],
+        shape: FaceShape::Quad {
+            axis: 2,
+            value: 0.0,
+        },
+    },
+    Face {
+        nodes: &[4, 5, 6, 7],
+        shape: FaceShape::Quad {
+            axis: 2,
+            value: 1.0,
+        },
+    },
 ];
 
 /// (value, first, second derivative) of the linear factor.
@@ -67,7 +103,11 @@ fn lin(t: f64, tk: f64) -> [f64; 3] {
 #[inline(always)]
 fn herm(t: f64, tk: f64) -> [f64; 3] {
     if tk == 0.0 {
-        [t * (1.0 - t) * (1.0 - t), 1.0 - 4.0 * t + 3.0 * t * t, -4.0 + 6.0 * t]
+        [
+            t * (1.0 - t) * (1.0 - t),
+            1.0 - 4.0 * t + 3.0 * t * t,
+            -4.0 + 6.0 * t,
+        ]
     } else {
         [t * t * (t - 1.0), 3.0 * t * t - 2.0 * t, 6.0 * t - 2.0]
     }
@@ -107,7 +147,13 @@ impl Element for Brick3843 {
         NODES[k]
     }
 
-    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], mut d2: Option<&mut [[f64; 6]]>) {
+    fn eval(
+        &self,
+        xi: [f64; 3],
+        n: &mut [f64],
+        d1: &mut [[f64; 3]],
+        mut d2: Option<&mut [[f64; 6]]>,
+    ) {
         debug_assert!(n.len() >= 32 && d1.len() >= 32);
         for (k, nk) in NODES.iter().enumerate() {
             let l = [lin(xi[0], nk[0]), lin(xi[1], nk[1]), lin(xi[2], nk[2])];

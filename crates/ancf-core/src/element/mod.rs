@@ -57,8 +57,12 @@ impl ElementKind {
     pub fn element(self) -> &'static dyn Element {
         match self {
             ElementKind::Brick3843 => &Brick3843,
-            ElementKind::TetAncf => &TetAncf { variant: TetVariant::Paper },
-            ElementKind::TetAncfQp => &TetAncf { variant: TetVariant::QuadraticPrecision },
+            ElementKind::TetAncf => &TetAncf {
+                variant: TetVariant::Paper,
+            },
+            ElementKind::TetAncfQp => &TetAncf {
+                variant: TetVariant::QuadraticPrecision,
+            },
             ElementKind::Tet4 => &Tet4,
         }
     }
@@ -94,7 +98,12 @@ impl ElementKind {
         !matches!(self, ElementKind::Brick3843)
     }
     /// Every kind (the test battery loops over these).
-    pub const ALL: [ElementKind; 4] = [ElementKind::Brick3843, ElementKind::TetAncf, ElementKind::TetAncfQp, ElementKind::Tet4];
+    pub const ALL: [ElementKind; 4] = [
+        ElementKind::Brick3843,
+        ElementKind::TetAncf,
+        ElementKind::TetAncfQp,
+        ElementKind::Tet4,
+    ];
 }
 
 /// Shape of a reference face.
@@ -146,7 +155,12 @@ impl Face {
                         let mut t2 = [0.0; 3];
                         t1[free[0]] = 1.0;
                         t2[free[1]] = 1.0;
-                        out.push(FacePoint { xi, t1, t2, w: w[i] * w[j] });
+                        out.push(FacePoint {
+                            xi,
+                            t1,
+                            t2,
+                            w: w[i] * w[j],
+                        });
                     }
                     FaceShape::Triangle(c) => {
                         // Duffy: (s, t) in the unit square -> u = s, v = t (1 - s), Jacobian 1 - s.
@@ -154,7 +168,12 @@ impl Face {
                         let t1: [f64; 3] = std::array::from_fn(|d| c[1][d] - c[0][d]);
                         let t2: [f64; 3] = std::array::from_fn(|d| c[2][d] - c[0][d]);
                         let xi = std::array::from_fn(|d| c[0][d] + u * t1[d] + v * t2[d]);
-                        out.push(FacePoint { xi, t1, t2, w: w[i] * w[j] * (1.0 - x[i]) });
+                        out.push(FacePoint {
+                            xi,
+                            t1,
+                            t2,
+                            w: w[i] * w[j] * (1.0 - x[i]),
+                        });
                     }
                 }
             }

@@ -21,15 +21,31 @@ impl Element for Tet4 {
         1
     }
     fn node_param(&self, k: usize) -> [f64; 3] {
-        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]][k]
+        [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ][k]
     }
-    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], mut d2: Option<&mut [[f64; 6]]>) {
+    fn eval(
+        &self,
+        xi: [f64; 3],
+        n: &mut [f64],
+        d1: &mut [[f64; 3]],
+        mut d2: Option<&mut [[f64; 6]]>,
+    ) {
         let l = volume_coords(xi);
         for k in 0..4 {
             n[k] = l[k];
             let mut g = [0.0; 4];
             g[k] = 1.0;
-            to_params(&g, &[[0.0; 4]; 4], &mut d1[k], d2.as_deref_mut().map(|d| &mut d[k]));
+            to_params(
+                &g,
+                &[[0.0; 4]; 4],
+                &mut d1[k],
+                d2.as_deref_mut().map(|d| &mut d[k]),
+            );
         }
     }
     /// Degree 2: exact for the mass matrix; F is constant so forces are exact with any rule.

@@ -46,13 +46,30 @@ pub struct TetAncf {
     pub variant: TetVariant,
 }
 
-const NODES: [[f64; 3]; 4] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+const NODES: [[f64; 3]; 4] = [
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, 0.0, 1.0],
+];
 
 pub(crate) static TET_FACES: [Face; 4] = [
-    Face { nodes: &[1, 2, 3], shape: FaceShape::Triangle([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]) },
-    Face { nodes: &[0, 2, 3], shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]) },
-    Face { nodes: &[0, 1, 3], shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]) },
-    Face { nodes: &[0, 1, 2], shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]) },
+    Face {
+        nodes: &[1, 2, 3],
+        shape: FaceShape::Triangle([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+    },
+    Face {
+        nodes: &[0, 2, 3],
+        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+    },
+    Face {
+        nodes: &[0, 1, 3],
+        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
+    },
+    Face {
+        nodes: &[0, 1, 2],
+        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+    },
 ];
 
 /// Volume coordinates of the parameters.
@@ -63,7 +80,12 @@ pub(crate) fn volume_coords(p: [f64; 3]) -> [f64; 4] {
 
 /// Convert a gradient (4) and Hessian (4x4) in volume coordinates to parameter derivatives.
 #[inline]
-pub(crate) fn to_params(g: &[f64; 4], h: &[[f64; 4]; 4], d1: &mut [f64; 3], d2: Option<&mut [f64; 6]>) {
+pub(crate) fn to_params(
+    g: &[f64; 4],
+    h: &[[f64; 4]; 4],
+    d1: &mut [f64; 3],
+    d2: Option<&mut [f64; 6]>,
+) {
     for p in 0..3 {
         d1[p] = g[p + 1] - g[0];
     }
@@ -99,7 +121,13 @@ impl Element for TetAncf {
     fn node_param(&self, k: usize) -> [f64; 3] {
         NODES[k]
     }
-    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], mut d2: Option<&mut [[f64; 6]]>) {
+    fn eval(
+        &self,
+        xi: [f64; 3],
+        n: &mut [f64],
+        d1: &mut [[f64; 3]],
+        mut d2: Option<&mut [[f64; 6]]>,
+    ) {
         let l = volume_coords(xi);
         let c = self.c();
         for k in 0..4 {
@@ -162,7 +190,12 @@ impl Element for TetAncf {
                     }
                 }
                 n[a + j] = x[0] * x[0] * x[j] + c * x[0] * x[j] * t;
-                to_params(&g, &h, &mut d1[a + j], d2.as_deref_mut().map(|d| &mut d[a + j]));
+                to_params(
+                    &g,
+                    &h,
+                    &mut d1[a + j],
+                    d2.as_deref_mut().map(|d| &mut d[a + j]),
+                );
             }
         }
     }

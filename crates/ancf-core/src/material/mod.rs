@@ -101,7 +101,8 @@ pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64
         )));
     }
     let mu = young_modulus / (2.0 * (1.0 + poisson_ratio));
-    let lambda = young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
+    let lambda =
+        young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
     Ok((lambda, mu))
 }
 

@@ -21,7 +21,13 @@ impl NeoHookean {
     /// Checks E > 0, -1 < nu < 0.5, rho > 0.
     pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
         let (lambda, mu) = lame(young_modulus, poisson_ratio, density)?;
-        Ok(Self { young_modulus, poisson_ratio, density, lambda, mu })
+        Ok(Self {
+            young_modulus,
+            poisson_ratio,
+            density,
+            lambda,
+            mu,
+        })
     }
 }
 

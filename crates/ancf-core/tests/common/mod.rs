@@ -16,8 +16,14 @@ pub fn rng(seed: u64) -> StdRng {
 
 pub fn materials() -> Vec<(&'static str, Arc<dyn Material>)> {
     vec![
-        ("svk", Arc::new(SaintVenantKirchhoff::new(1.0e6, 0.3, 1000.0).unwrap())),
-        ("neo_hookean", Arc::new(NeoHookean::new(1.0e6, 0.3, 1000.0).unwrap())),
+        (
+            "svk",
+            Arc::new(SaintVenantKirchhoff::new(1.0e6, 0.3, 1000.0).unwrap()),
+        ),
+        (
+            "neo_hookean",
+            Arc::new(NeoHookean::new(1.0e6, 0.3, 1000.0).unwrap()),
+        ),
     ]
 }
 
