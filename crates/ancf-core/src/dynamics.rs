@@ -192,22 +192,25 @@ impl Model {
             let s = o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
             f_grav.iter().zip(&f_load).map(|(g, l)| g + s * l).collect()
         };
-        let m_full = self.mass_matrix().clone();
-        let mq = red.reduce_matrix(&m_full);
+        // mq keeps the tangent's pattern (the iteration matrix adds them value by value); the
+        // products use copies without the stored zeros (M's off-diagonal spatial blocks)
+        let m_full = self.mass_matrix().compact();
+        let mq = red.reduce_matrix(self.mass_matrix());
+        let mq_mul = mq.compact();
+        let rheonomic = red.is_rheonomic();
         // rheonomic force -M e_p''(t) and the reduced residual
         let residual = |e: &[f64], acc: &[f64], t: f64| -> Result<Vec<f64>> {
             let f_ext = f_ext_at(t);
             let fint = self.internal_forces(e)?;
-            let app = red.e_p(t, 2);
-            let mapp = m_full.mul_vec(&app);
-            let full: Vec<f64> = fint
-                .iter()
-                .zip(&mapp)
-                .zip(&f_ext)
-                .map(|((a, b), c)| a + b - c)
-                .collect();
+            let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
+            if rheonomic {
+                let mapp = m_full.mul_vec(&red.e_p(t, 2));
+                for (x, y) in full.iter_mut().zip(mapp) {
+                    *x += y;
+                }
+            }
             let mut r = red.reduce_vector(&full);
-            let ma = mq.mul_vec(acc);
+            let ma = mq_mul.mul_vec(acc);
             for (x, y) in r.iter_mut().zip(ma) {
                 *x += y;
             }
@@ -488,7 +491,7 @@ impl Model {
                 o.dt
             )));
         }
-        let m_full = self.mass_matrix().clone();
+        let m_full = self.mass_matrix().compact();
         let mq = red.reduce_matrix(&m_full);
         let mut lu = SparseLu::new(&mq)?;
         lu.factorize(&mq)?;

@@ -221,6 +221,13 @@ impl Reduction {
         out
     }
 
+    /// Whether `e_p` depends on time (some kept row has a time function).
+    pub fn is_rheonomic(&self) -> bool {
+        self.dependent
+            .iter()
+            .any(|(_, comb)| comb.keys().any(|&r| self.rows[r].rhs_fn.is_some()))
+    }
+
     /// `e = B q + e_p(t)`.
     pub fn expand(&self, q: &[f64], t: f64) -> Result<Vec<f64>> {
         if q.len() != self.n_reduced {

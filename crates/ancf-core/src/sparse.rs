@@ -57,6 +57,31 @@ impl CscMatrix {
         rows.binary_search(&r).ok().map(|p| p + self.col_ptr[c])
     }
 
+    /// The same matrix without its stored zeros (for products; patterns shared with other
+    /// matrices keep them).
+    pub fn compact(&self) -> CscMatrix {
+        let mut col_ptr = Vec::with_capacity(self.ncols + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::new();
+        let mut values = Vec::new();
+        for c in 0..self.ncols {
+            for p in self.col_ptr[c]..self.col_ptr[c + 1] {
+                if self.values[p] != 0.0 {
+                    row_idx.push(self.row_idx[p]);
+                    values.push(self.values[p]);
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        CscMatrix {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+
     /// Transpose.
     pub fn transpose(&self) -> CscMatrix {
         let mut count = vec![0usize; self.nrows + 1];
@@ -260,6 +285,8 @@ enum LuKind {
     Sparse {
         symbolic: SymbolicLu<usize>,
         numeric: NumericLu<usize, f64>,
+        /// Scratch of the solves, allocated once (solves run every Newton iteration).
+        solve_mem: std::cell::RefCell<MemBuffer>,
     },
     Dense {
         lu: Option<faer::linalg::solvers::PartialPivLu<f64>>,
@@ -297,9 +324,13 @@ impl SparseLu {
             );
             let symbolic = factorize_symbolic_lu(sym, Default::default())
                 .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
+            let solve_mem = std::cell::RefCell::new(MemBuffer::new(
+                symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+            ));
             LuKind::Sparse {
                 symbolic,
                 numeric: NumericLu::new(),
+                solve_mem,
             }
         };
         Ok(Self {
@@ -320,7 +351,9 @@ impl SparseLu {
             )));
         }
         match &mut self.kind {
-            LuKind::Sparse { symbolic, numeric } => {
+            LuKind::Sparse {
+                symbolic, numeric, ..
+            } => {
                 let mut mem = MemBuffer::new(
                     symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
                 );
@@ -361,9 +394,13 @@ impl SparseLu {
         }
         let n = b.len();
         match &self.kind {
-            LuKind::Sparse { symbolic, numeric } => {
+            LuKind::Sparse {
+                symbolic,
+                numeric,
+                solve_mem,
+            } => {
                 let lu = faer::sparse::linalg::lu::LuRef::new_unchecked(symbolic, numeric);
-                let mut mem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+                let mut mem = solve_mem.borrow_mut();
                 let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
                 lu.solve_in_place_with_conj(faer::Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
             }
