@@ -107,6 +107,45 @@ pub struct MultibodySystem<'a> {
     pub model: &'a Model,
     pub bodies: Vec<RigidBody>,
     pub drivers: Vec<Driver>,
+    /// Bilinear constraints of joints between bodies (axis alignment of revolute joints).
+    joint_rows: Vec<Bilinear>,
+}
+
+/// A bilinear scalar constraint `sum_p c_p (x[i_p..i_p+3] . x[j_p..j_p+3]) = rhs` on body
+/// vectors: rigidity (`u_i . u_j = delta_ij`) and the axis conditions of revolute joints
+/// between bodies. Its Hessian pairs give both the `lambda`-Hessian and the velocity term
+/// `2 sum c_p x'_i . x'_j` of its second time derivative.
+#[derive(Debug, Clone)]
+struct Bilinear {
+    pairs: Vec<(usize, usize, f64)>,
+    rhs: f64,
+}
+
+impl Bilinear {
+    fn value(&self, e: &[f64]) -> f64 {
+        self.pairs
+            .iter()
+            .map(|&(i, j, c)| c * (0..3).map(|k| e[i + k] * e[j + k]).sum::<f64>())
+            .sum::<f64>()
+            - self.rhs
+    }
+    fn row(&self, e: &[f64]) -> Vec<(usize, f64)> {
+        let mut r = Vec::with_capacity(6 * self.pairs.len());
+        for &(i, j, c) in &self.pairs {
+            for k in 0..3 {
+                r.push((i + k, c * e[j + k]));
+                r.push((j + k, c * e[i + k]));
+            }
+        }
+        r
+    }
+    fn velocity_term(&self, v: &[f64]) -> f64 {
+        2.0 * self
+            .pairs
+            .iter()
+            .map(|&(i, j, c)| c * (0..3).map(|k| v[i + k] * v[j + k]).sum::<f64>())
+            .sum::<f64>()
+    }
 }
 
 impl<'a> MultibodySystem<'a> {
@@ -125,6 +164,7 @@ impl<'a> MultibodySystem<'a> {
             model,
             bodies,
             drivers: Vec::new(),
+            joint_rows: Vec::new(),
         })
     }
 
@@ -139,6 +179,97 @@ impl<'a> MultibodySystem<'a> {
         }
         self.drivers.push(d);
         Ok(())
+    }
+
+    /// All bilinear constraints: the rigidity of each body, then the joints'.
+    fn bilinear(&self) -> Vec<Bilinear> {
+        let mut out = Vec::with_capacity(6 * self.bodies.len() + self.joint_rows.len());
+        for b in 0..self.bodies.len() {
+            let off = self.body_offset(b) + 3;
+            for (i, j) in PAIRS {
+                out.push(Bilinear {
+                    pairs: vec![(off + 3 * i, off + 3 * j, 1.0)],
+                    rhs: if i == j { 1.0 } else { 0.0 },
+                });
+            }
+        }
+        out.extend(self.joint_rows.iter().cloned());
+        out
+    }
+
+    /// Revolute joint between bodies a and b: the points `s_a` of a and `s_b` of b coincide
+    /// (three linear rows, returned for the elimination) and a's axis `axis_a` stays normal to two
+    /// vectors normal to b's axis `axis_b` (two bilinear rows, kept in the augmented system).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_revolute(
+        &mut self,
+        a: usize,
+        s_a: [f64; 3],
+        axis_a: [f64; 3],
+        b: usize,
+        s_b: [f64; 3],
+        axis_b: [f64; 3],
+    ) -> Result<Vec<ConstraintRow>> {
+        self.check_body(a)?;
+        self.check_body(b)?;
+        if a == b {
+            return Err(AncfError::input(
+                "a revolute joint needs two different bodies",
+            ));
+        }
+        let (aa, ab) = (Vector3::from(axis_a), Vector3::from(axis_b));
+        if !(aa.norm() > 0.0 && ab.norm() > 0.0) {
+            return Err(AncfError::input("revolute joint axes must be non-zero"));
+        }
+        let (aa, ab) = (aa.normalize(), ab.normalize());
+        // the axes must be aligned in the initial pose
+        let wa = self.bodies[a].orientation * aa;
+        let wb = self.bodies[b].orientation * ab;
+        if (wa - wb).norm() > 1e-9 {
+            return Err(AncfError::input(format!(
+                "revolute joint between bodies {a} and {b}: the axes are not aligned initially"
+            )));
+        }
+        let helper = if ab[0].abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let n1 = ab.cross(&helper).normalize();
+        let n2 = ab.cross(&n1);
+        let (oa, ob) = (self.body_offset(a) + 3, self.body_offset(b) + 3);
+        for n in [n1, n2] {
+            let mut pairs = Vec::new();
+            for k in 0..3 {
+                for l in 0..3 {
+                    let c = aa[k] * n[l];
+                    if c.abs() > 1e-15 {
+                        pairs.push((oa + 3 * k, ob + 3 * l, c));
+                    }
+                }
+            }
+            self.joint_rows.push(Bilinear { pairs, rhs: 0.0 });
+        }
+        let (pa, pb) = (self.body_offset(a), self.body_offset(b));
+        Ok((0..3)
+            .map(|i| {
+                let mut entries = vec![(pa + i, 1.0), (pb + i, -1.0)];
+                for k in 0..3 {
+                    if s_a[k] != 0.0 {
+                        entries.push((pa + 3 + 3 * k + i, s_a[k]));
+                    }
+                    if s_b[k] != 0.0 {
+                        entries.push((pb + 3 + 3 * k + i, -s_b[k]));
+                    }
+                }
+                ConstraintRow {
+                    name: format!("revolute joint bodies {a}/{b}: point, component {}", i + 1),
+                    entries,
+                    rhs: 0.0,
+                    rhs_fn: None,
+                }
+            })
+            .collect())
     }
 
     /// Unit vectors (w1, w2) of a driver's plane and the body vector.
@@ -163,22 +294,12 @@ impl<'a> MultibodySystem<'a> {
         Vec<Vec<(usize, f64)>>,
         Vec<f64>,
     ) {
-        let mut phi = self.rigidity(e);
-        let mut rows = Vec::with_capacity(phi.len() + self.drivers.len());
+        let bil = self.bilinear();
+        let mut phi: Vec<f64> = bil.iter().map(|r| r.value(e)).collect();
+        let mut rows: Vec<Vec<(usize, f64)>> = bil.iter().map(|r| r.row(e)).collect();
         let mut phi_t = vec![0.0; phi.len()];
         let mut rows_t = vec![Vec::new(); phi.len()];
         let mut phi_tt = vec![0.0; phi.len()];
-        for b in 0..self.bodies.len() {
-            let off = self.body_offset(b) + 3;
-            for (i, j) in PAIRS {
-                let mut r = Vec::new();
-                for c in 0..3 {
-                    r.push((off + 3 * i + c, e[off + 3 * j + c]));
-                    r.push((off + 3 * j + c, e[off + 3 * i + c]));
-                }
-                rows.push(r);
-            }
-        }
         for d in &self.drivers {
             let (w1, w2, v) = self.driver_frame(d);
             let [ph, dph, ddph] = d.phi.eval(t);
@@ -339,43 +460,30 @@ impl<'a> MultibodySystem<'a> {
         Ok(rows)
     }
 
-    /// Values of the rigidity constraints `u_i . u_j - delta_ij` (6 per body).
-    fn rigidity(&self, e: &[f64]) -> Vec<f64> {
-        let mut out = Vec::with_capacity(6 * self.bodies.len());
-        for b in 0..self.bodies.len() {
-            let u =
-                |k: usize| Vector3::from_column_slice(&e[self.body_offset(b) + 3 + 3 * k..][..3]);
-            for (i, j) in PAIRS {
-                out.push(u(i).dot(&u(j)) - if i == j { 1.0 } else { 0.0 });
-            }
-        }
-        out
-    }
-
     /// Mass matrix on the full coordinates: the model's (its pattern) followed by body blocks.
     fn mass(&self) -> Result<CscMatrix> {
-        let mut blocks = Vec::new();
-        for b in &self.bodies {
-            let m = b.mass_block()?;
-            let mut full = [[0.0; 12]; 12];
+        let nbc = 12 * self.bodies.len();
+        let mut dense = vec![vec![0.0; nbc]; nbc];
+        for (b, body) in self.bodies.iter().enumerate() {
+            let m = body.mass_block()?;
             for k in 0..4 {
                 for l in 0..4 {
                     for i in 0..3 {
-                        full[3 * k + i][3 * l + i] = m[k][l];
+                        dense[12 * b + 3 * k + i][12 * b + 3 * l + i] = m[k][l];
                     }
                 }
             }
-            blocks.push(full);
         }
-        Ok(append_blocks(self.model.mass_matrix(), &blocks))
+        Ok(append_dense(self.model.mass_matrix(), &dense))
     }
 }
 
 const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
 
-/// `[[a, 0], [0, blockdiag(blocks)]]` as CSC (dense 12x12 blocks).
-fn append_blocks(a: &CscMatrix, blocks: &[[[f64; 12]; 12]]) -> CscMatrix {
-    let n = a.nrows + 12 * blocks.len();
+/// `[[a, 0], [0, d]]` as CSC, with the body block d dense (small: 12 per body).
+fn append_dense(a: &CscMatrix, d: &[Vec<f64>]) -> CscMatrix {
+    let m = d.len();
+    let n = a.nrows + m;
     let mut out = CscMatrix {
         nrows: n,
         ncols: n,
@@ -383,15 +491,12 @@ fn append_blocks(a: &CscMatrix, blocks: &[[[f64; 12]; 12]]) -> CscMatrix {
         row_idx: a.row_idx.clone(),
         values: a.values.clone(),
     };
-    for (b, blk) in blocks.iter().enumerate() {
-        let o = a.nrows + 12 * b;
-        for c in 0..12 {
-            for r in 0..12 {
-                out.row_idx.push(o + r);
-                out.values.push(blk[r][c]);
-            }
-            out.col_ptr.push(out.row_idx.len());
+    for c in 0..m {
+        for (r, row) in d.iter().enumerate() {
+            out.row_idx.push(a.nrows + r);
+            out.values.push(row[c]);
         }
+        out.col_ptr.push(out.row_idx.len());
     }
     out
 }
@@ -440,7 +545,9 @@ impl MultibodySystem<'_> {
         let n = self.n_full();
         let nm = self.n_mesh();
         let nb = self.bodies.len();
-        let nc = 6 * nb + self.drivers.len();
+        let bil = self.bilinear();
+        let nb_rows = bil.len();
+        let nc = nb_rows + self.drivers.len();
         if red.n_full != n || e0.len() != n || v0.len() != n {
             return Err(AncfError::input(format!(
                 "the reduction and the states must have the system's {n} coordinates"
@@ -548,15 +655,8 @@ impl MultibodySystem<'_> {
         let app = red.e_p(0.0, 2);
         for (k, row) in jr.iter().enumerate() {
             let mut gmm: f64 = row.iter().map(|&(c, gv)| gv * app[c]).sum();
-            if k < 6 * nb {
-                // rigidity: 2 u_i' . u_j'
-                let (b, p) = (k / 6, k % 6);
-                let (i, j) = PAIRS[p];
-                let off = self.body_offset(b) + 3;
-                gmm += 2.0
-                    * (0..3)
-                        .map(|c| ev[off + 3 * i + c] * ev[off + 3 * j + c])
-                        .sum::<f64>();
+            if k < nb_rows {
+                gmm += bil[k].velocity_term(&ev);
             } else {
                 gmm += 2.0 * rows_t0[k].iter().map(|&(c, gv)| gv * ev[c]).sum::<f64>() + phi_tt0[k];
             }
@@ -629,17 +729,18 @@ impl MultibodySystem<'_> {
                 // iteration matrix: M_q + c_K (K_q + B^T H B)
                 k_full.values.fill(0.0);
                 self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
-                let mut blocks = vec![[[0.0; 12]; 12]; nb];
-                for (b, blk) in blocks.iter_mut().enumerate() {
-                    for (p, &(i, j)) in PAIRS.iter().enumerate() {
-                        let l = lam1[6 * b + p];
-                        for c in 0..3 {
-                            blk[3 + 3 * i + c][3 + 3 * j + c] += l;
-                            blk[3 + 3 * j + c][3 + 3 * i + c] += l;
+                // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
+                let nbc = 12 * nb;
+                let mut hess = vec![vec![0.0; nbc]; nbc];
+                for (row, l) in bil.iter().zip(&lam1) {
+                    for &(i, j, c) in &row.pairs {
+                        for k in 0..3 {
+                            hess[i + k - nm][j + k - nm] += l * c;
+                            hess[j + k - nm][i + k - nm] += l * c;
                         }
                     }
                 }
-                let k_sys = append_blocks(&k_full, &blocks);
+                let k_sys = append_dense(&k_full, &hess);
                 let mut s = red.reduce_matrix(&k_sys);
                 for (x, m) in s.values.iter_mut().zip(&mq.values) {
                     *x = m + ck * *x;

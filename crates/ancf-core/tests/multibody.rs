@@ -300,3 +300,88 @@ fn driven_body_pendulum_matches_prescribed_points() {
     assert!(viol < 1e-9);
     assert!(diff < 1e-7, "tip histories differ by {diff}");
 }
+
+/// A double pendulum of two rods (revolute to ground, revolute between them, both about X2),
+/// released from the horizontal: with rho_inf = 1 the kinetic energy equals the work of gravity
+/// to 1e-3 of its largest value over 2 s (a chaotic motion), and every joint and rigidity
+/// condition holds at the Newton tolerance.
+#[test]
+fn double_pendulum_conserves_energy() {
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [0.1, 0.1, 0.1],
+            [1, 1, 1],
+            ElementKind::Brick3843,
+            [5.0, 5.0, 5.0],
+        )
+        .unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
+    )
+    .unwrap();
+    let (m, l, r) = (1.0, 1.0, 0.01);
+    let i_end = m * l * l / 3.0 + m * r * r / 4.0;
+    let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(m * r * r / 2.0, i_end, i_end));
+    let rod = |x0: f64| RigidBody {
+        mass: m,
+        com: [0.5 * l, 0.0, 0.0],
+        inertia,
+        position: [x0, 0.0, 0.0],
+        orientation: Matrix3::identity(),
+    };
+    let mut sys = MultibodySystem::new(&model, vec![rod(0.0), rod(l)]).unwrap();
+    let mut rows: Vec<ConstraintRow> = (0..mesh.n_dofs())
+        .map(|d| ConstraintRow {
+            name: format!("fixed {d}"),
+            entries: vec![(d, 1.0)],
+            rhs: mesh.reference_state()[d],
+            rhs_fn: None,
+        })
+        .collect();
+    rows.extend(
+        sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
+            .unwrap(),
+    );
+    rows.extend(
+        sys.add_revolute(
+            0,
+            [l, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            1,
+            [0.0; 3],
+            [0.0, 1.0, 0.0],
+        )
+        .unwrap(),
+    );
+    let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let opts = DynamicOptions {
+        dt: 1e-3,
+        t_end: 2.0,
+        rho_inf: 1.0,
+        gravity: Some([0.0, 0.0, -G]),
+        tol: 1e-12,
+        ..Default::default()
+    };
+    let e0 = sys.initial_state();
+    let v0 = vec![0.0; sys.n_full()];
+    let (mut wmax, mut dev, mut viol): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let o1 = sys.body_offset(1);
+    let mut lowest: f64 = 0.0;
+    sys.simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+        wmax = wmax.max(info.external_work.abs());
+        dev = dev.max((info.kinetic - info.external_work).abs());
+        viol = viol.max(info.constraint_violation);
+        lowest = lowest.min(e[o1 + 2] + l * e[o1 + 5]); // tip of the second rod
+        Ok(())
+    })
+    .unwrap();
+    eprintln!("double pendulum: energy deviation {:.2e} of the work {wmax:.3e}, max violation {viol:.1e}, lowest tip z {lowest:.3}", dev / wmax);
+    assert!(dev < 1e-3 * wmax, "energy deviation {}", dev / wmax);
+    assert!(viol < 1e-9, "violation {viol}");
+    assert!(
+        lowest < -1.0 && lowest >= -2.0 - 1e-9,
+        "the tip stays within reach: {lowest}"
+    );
+}
