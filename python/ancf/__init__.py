@@ -239,7 +239,8 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,)):
 
     def final(dt, rho):
         out = scene.with_dynamics(dt=dt, rho_inf=rho).run()
-        cols = [k for k in out if k not in ("t", "summary")]
+        skip = {"t", "summary", "kinetic", "strain_energy", "external_work", "violation", "newton"}
+        cols = [k for k in out if k not in skip]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 
     ref, _ = final(reference_dt, rho_inf[0])

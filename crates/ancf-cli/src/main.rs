@@ -76,9 +76,11 @@ fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usiz
     d.output_every = usize::MAX;
     sc.output.vtu_every = 0;
     let mut last = Vec::new();
+    // the probe columns, without the trailing energies / violation / Newton count
+    let n_probe = sc.probe_columns().len() - 5;
     let rep = sc
         .run_dynamic(&mut |_, _, v, _| {
-            last = v.to_vec();
+            last = v[..n_probe].to_vec();
             Ok(())
         })
         .map_err(|e| e.to_string())?;

@@ -158,9 +158,15 @@ fn dynamic_pendulum_scene_writes_probes() {
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 21); // t = 0 and every 5th of 100 steps
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     for r in &rows {
         assert!(r[1].abs() < 1e-10, "jump of r_X1 at B: {}", r[1]);
+        assert!(r[col("violation")] < 1e-10);
     }
+    // the tip moves on a circle-like path at about rate x radius: |v| ~ 2 rad/s x 2 m at t = 0
+    let v0 = (rows[0][col("A_v_vx")].powi(2) + rows[0][col("A_v_vz")].powi(2)).sqrt();
+    assert!((v0 - 2.0 * 2.0).abs() < 1e-9, "initial tip speed {v0}");
+    assert!(rows.last().unwrap()[col("kinetic")] > 0.0);
 }
 
 #[test]
@@ -169,7 +175,7 @@ fn dynamic_scene_errors_name_the_field() {
     let path = dir.join("bad.toml");
     std::fs::write(
         &path,
-        pendulum_text().replace("kind = \"position\"", "kind = \"velocity\""),
+        pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
     )
     .unwrap();
     let o = bin()
@@ -182,7 +188,7 @@ fn dynamic_scene_errors_name_the_field() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("probe[1] (A).kind") && err.contains("velocity"),
+        err.contains("probe[1] (A).kind") && err.contains("acceleration"),
         "{err}"
     );
 }

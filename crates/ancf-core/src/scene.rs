@@ -125,7 +125,7 @@ pub struct ConstraintSpec {
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
     pub name: String,
-    /// "position" (3 columns), "gradient_jump" (9 columns: F_a - F_b, row-major),
+    /// "position" or "velocity" (3 columns), "gradient_jump" (9 columns: F_a - F_b, row-major),
     /// "strain" (Green-Lagrange normal strain E_11, E_22, E_33).
     pub kind: String,
     pub point: [f64; 3],
@@ -446,6 +446,7 @@ impl Scene {
         let mut out = Vec::new();
         for p in &self.probe {
             let comps: Vec<String> = match p.kind.as_str() {
+                "velocity" => ["vx", "vy", "vz"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
                 "position" => ["x", "y", "z"]
                     .iter()
                     .map(|c| format!("{}_{c}", p.name))
@@ -461,6 +462,8 @@ impl Scene {
             };
             out.extend(comps);
         }
+        // every row ends with the energies, the constraint violation and the Newton iterations
+        out.extend(["kinetic", "strain_energy", "external_work", "violation", "newton"].map(String::from));
         out
     }
 
@@ -530,7 +533,7 @@ impl Scene {
         for (k, p) in self.probe.iter().enumerate() {
             let name = format!("probe[{k}] ({})", p.name);
             match p.kind.as_str() {
-                "position" | "strain" => probes.push((p.kind.clone(), mesh.locate(p.point).map_err(|e| field(&name, e))?, None)),
+                "position" | "velocity" | "strain" => probes.push((p.kind.clone(), mesh.locate(p.point).map_err(|e| field(&name, e))?, None)),
                 "gradient_jump" => {
                     let [ea, eb] = p.elements.ok_or_else(|| AncfError::Scene(format!("{name}: a gradient_jump needs elements = [a, b]")))?;
                     let xa = mesh.locate_in(ea, p.point).map_err(|e| field(&name, e))?;
@@ -539,7 +542,7 @@ impl Scene {
                 }
                 other => {
                     return Err(AncfError::Scene(format!(
-                        "{name}.kind: unknown probe kind {other:?}; known: \"position\", \"gradient_jump\", \"strain\""
+                        "{name}.kind: unknown probe kind {other:?}; known: \"position\", \"velocity\", \"gradient_jump\", \"strain\""
                     )))
                 }
             }
@@ -556,7 +559,7 @@ impl Scene {
         let mut max_violation: f64 = 0.0;
         let mut last = (0.0, 0.0);
         let mut values = Vec::new();
-        let sum = model.simulate(&red, &eo, &v0, &opts, &mut |info, e, _| {
+        let sum = model.simulate(&red, &eo, &v0, &opts, &mut |info, e, ev| {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
             if step % dy.output_every == 0 || info.t >= dy.t_end * (1.0 - 1e-12) {
@@ -565,6 +568,10 @@ impl Scene {
                     let (r, f) = mesh.evaluate(*ea, *xa, e)?;
                     match kind.as_str() {
                         "position" => values.extend_from_slice(r.as_slice()),
+                        "velocity" => {
+                            let sh = mesh.effective_shape(*ea, *xa, false);
+                            values.extend_from_slice(mesh.interpolate(*ea, &sh, ev).as_slice());
+                        }
                         "strain" => {
                             let c = f.transpose() * f;
                             values.extend((0..3).map(|i| 0.5 * (c[(i, i)] - 1.0)));
@@ -577,6 +584,13 @@ impl Scene {
                         }
                     }
                 }
+                values.extend_from_slice(&[
+                    info.kinetic,
+                    info.strain,
+                    info.external_work,
+                    info.constraint_violation,
+                    info.newton_iterations as f64,
+                ]);
                 observe(step, info.t, &values, e)?;
             }
             step += 1;
