@@ -109,6 +109,8 @@ pub struct MultibodySystem<'a> {
     pub drivers: Vec<Driver>,
     /// Bilinear constraints of joints between bodies (axis alignment of revolute joints).
     joint_rows: Vec<Bilinear>,
+    /// Bodies welded to the ground (all coordinates fixed; their rigidity rows are dropped).
+    fixed: Vec<bool>,
 }
 
 /// A bilinear scalar constraint `sum_p c_p (x[i_p..i_p+3] . x[j_p..j_p+3]) = rhs` on body
@@ -160,11 +162,13 @@ impl<'a> MultibodySystem<'a> {
                 )));
             }
         }
+        let n = bodies.len();
         Ok(Self {
             model,
             bodies,
             drivers: Vec::new(),
             joint_rows: Vec::new(),
+            fixed: vec![false; n],
         })
     }
 
@@ -181,10 +185,31 @@ impl<'a> MultibodySystem<'a> {
         Ok(())
     }
 
-    /// All bilinear constraints: the rigidity of each body, then the joints'.
+    /// A fixed joint to the ground: the body keeps its initial pose. Returns the 12 linear rows
+    /// (every coordinate held); its rigidity rows leave the augmented system, where they would
+    /// be dependent on these.
+    pub fn fix_body(&mut self, b: usize) -> Result<Vec<ConstraintRow>> {
+        self.check_body(b)?;
+        self.fixed[b] = true;
+        let o = self.body_offset(b);
+        let c = self.bodies[b].coordinates();
+        Ok((0..12)
+            .map(|k| ConstraintRow {
+                name: format!("fixed joint body {b}: coordinate {k}"),
+                entries: vec![(o + k, 1.0)],
+                rhs: c[k],
+                rhs_fn: None,
+            })
+            .collect())
+    }
+
+    /// All bilinear constraints: the rigidity of each free body, then the joints'.
     fn bilinear(&self) -> Vec<Bilinear> {
         let mut out = Vec::with_capacity(6 * self.bodies.len() + self.joint_rows.len());
         for b in 0..self.bodies.len() {
+            if self.fixed[b] {
+                continue;
+            }
             let off = self.body_offset(b) + 3;
             for (i, j) in PAIRS {
                 out.push(Bilinear {
@@ -688,9 +713,10 @@ impl MultibodySystem<'_> {
         let mut k_full = self.model.pattern();
         let mut lu: Option<SparseLu> = None;
         let (mut t, mut steps, mut total_it) = (0.0, 0usize, 0usize);
-        let h = o.dt;
+        let mut h_nom = o.dt;
+        let mut rejected = 0usize;
         while t < o.t_end * (1.0 - 1e-12) {
-            let h = h.min(o.t_end - t);
+            let h = h_nom.min(o.t_end - t);
             let t1 = t + h;
             let ratio = (1.0 - af) / (1.0 - am);
             let ck = h * h * beta * ratio;
@@ -707,75 +733,91 @@ impl MultibodySystem<'_> {
                 }
                 (a1, q1, v1)
             };
-            let mut converged = false;
-            let mut its = 0;
-            for it in 1..=o.max_iterations {
-                its = it;
-                let (_, q1, _) = state(&acc1);
-                let e = red.expand(&q1, t1)?;
-                let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
-                let g = g_of(&jr);
-                // residuals
-                let mut f = forces(&e, t1)?;
-                for (row, l) in jr.iter().zip(&lam1) {
-                    for &(c, v) in row {
-                        f[c] += v * l;
-                    }
-                }
-                let mut r = red.reduce_vector(&f);
-                for (x, y) in r.iter_mut().zip(mq.mul_vec(&acc1)) {
-                    *x += y;
-                }
-                // iteration matrix: M_q + c_K (K_q + B^T H B)
-                k_full.values.fill(0.0);
-                self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
-                // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
-                let nbc = 12 * nb;
-                let mut hess = vec![vec![0.0; nbc]; nbc];
-                for (row, l) in bil.iter().zip(&lam1) {
-                    for &(i, j, c) in &row.pairs {
-                        for k in 0..3 {
-                            hess[i + k - nm][j + k - nm] += l * c;
-                            hess[j + k - nm][i + k - nm] += l * c;
+            // one Newton solve; None (or an error) rejects the step
+            let mut attempt = || -> Result<Option<usize>> {
+                for it in 1..=o.max_iterations {
+                    let (_, q1, _) = state(&acc1);
+                    let e = red.expand(&q1, t1)?;
+                    let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
+                    let g = g_of(&jr);
+                    // residuals
+                    let mut f = forces(&e, t1)?;
+                    for (row, l) in jr.iter().zip(&lam1) {
+                        for &(c, v) in row {
+                            f[c] += v * l;
                         }
                     }
+                    let mut r = red.reduce_vector(&f);
+                    for (x, y) in r.iter_mut().zip(mq.mul_vec(&acc1)) {
+                        *x += y;
+                    }
+                    // iteration matrix: M_q + c_K (K_q + B^T H B)
+                    k_full.values.fill(0.0);
+                    self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
+                    // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
+                    let nbc = 12 * nb;
+                    let mut hess = vec![vec![0.0; nbc]; nbc];
+                    for (row, l) in bil.iter().zip(&lam1) {
+                        for &(i, j, c) in &row.pairs {
+                            for k in 0..3 {
+                                hess[i + k - nm][j + k - nm] += l * c;
+                                hess[j + k - nm][i + k - nm] += l * c;
+                            }
+                        }
+                    }
+                    let k_sys = append_dense(&k_full, &hess);
+                    let mut s = red.reduce_matrix(&k_sys);
+                    for (x, m) in s.values.iter_mut().zip(&mq.values) {
+                        *x = m + ck * *x;
+                    }
+                    let aug = augmented(&s, &g);
+                    if lu.is_none() {
+                        lu = Some(SparseLu::new(&aug)?);
+                    }
+                    let solver = lu.as_mut().expect("set");
+                    solver.factorize(&aug)?;
+                    let mut d: Vec<f64> = r
+                        .iter()
+                        .map(|x| -x)
+                        .chain(phi.iter().map(|p| -p / ck))
+                        .collect();
+                    solver.solve_in_place(&mut d)?;
+                    for i in 0..nq {
+                        acc1[i] += d[i];
+                    }
+                    for i in 0..nc {
+                        lam1[i] += d[nq + i];
+                    }
+                    let dq = ck * d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    if dq <= o.tol * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tol * scale) {
+                        return Ok(Some(it));
+                    }
                 }
-                let k_sys = append_dense(&k_full, &hess);
-                let mut s = red.reduce_matrix(&k_sys);
-                for (x, m) in s.values.iter_mut().zip(&mq.values) {
-                    *x = m + ck * *x;
+                Ok(None)
+            };
+            let its = match attempt() {
+                Ok(Some(its)) => its,
+                outcome => {
+                    rejected += 1;
+                    h_nom *= 0.5;
+                    if h_nom < o.min_dt {
+                        let why = match outcome {
+                            Err(e) => e.to_string(),
+                            _ => format!(
+                                "Newton did not converge in {} iterations",
+                                o.max_iterations
+                            ),
+                        };
+                        return Err(AncfError::Convergence(format!(
+                            "time step rejected down to {h_nom:.3e} < min_dt {:.1e} at t = {t:.6}: {why}",
+                            o.min_dt
+                        )));
+                    }
+                    continue;
                 }
-                let aug = augmented(&s, &g);
-                if lu.is_none() {
-                    lu = Some(SparseLu::new(&aug)?);
-                }
-                let solver = lu.as_mut().expect("set");
-                solver.factorize(&aug)?;
-                let mut d: Vec<f64> = r
-                    .iter()
-                    .map(|x| -x)
-                    .chain(phi.iter().map(|p| -p / ck))
-                    .collect();
-                solver.solve_in_place(&mut d)?;
-                for i in 0..nq {
-                    acc1[i] += d[i];
-                }
-                for i in 0..nc {
-                    lam1[i] += d[nq + i];
-                }
-                let dq = ck * d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                if dq <= o.tol * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tol * scale) {
-                    converged = true;
-                    break;
-                }
-            }
-            if !converged {
-                return Err(AncfError::Convergence(format!(
-                    "Newton did not converge in {} iterations at t = {t1:.6} (step {h:.3e})",
-                    o.max_iterations
-                )));
-            }
+            };
+            h_nom = (2.0 * h_nom).min(o.dt);
             total_it += its;
             steps += 1;
             let (a1, q1, mut v1) = state(&acc1);
@@ -842,7 +884,7 @@ impl MultibodySystem<'_> {
         }
         Ok(DynamicSummary {
             steps,
-            rejected_steps: 0,
+            rejected_steps: rejected,
             newton_iterations: total_it,
             wall_time: wall.elapsed().as_secs_f64(),
             t_final: t,

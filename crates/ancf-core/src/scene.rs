@@ -446,7 +446,10 @@ impl Scene {
         let mut out = Vec::new();
         for p in &self.probe {
             let comps: Vec<String> = match p.kind.as_str() {
-                "velocity" => ["vx", "vy", "vz"].iter().map(|c| format!("{}_{c}", p.name)).collect(),
+                "velocity" => ["vx", "vy", "vz"]
+                    .iter()
+                    .map(|c| format!("{}_{c}", p.name))
+                    .collect(),
                 "position" => ["x", "y", "z"]
                     .iter()
                     .map(|c| format!("{}_{c}", p.name))
@@ -463,7 +466,16 @@ impl Scene {
             out.extend(comps);
         }
         // every row ends with the energies, the constraint violation and the Newton iterations
-        out.extend(["kinetic", "strain_energy", "external_work", "violation", "newton"].map(String::from));
+        out.extend(
+            [
+                "kinetic",
+                "strain_energy",
+                "external_work",
+                "violation",
+                "newton",
+            ]
+            .map(String::from),
+        );
         out
     }
 

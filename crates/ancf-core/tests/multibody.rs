@@ -385,3 +385,95 @@ fn double_pendulum_conserves_energy() {
         "the tip stays within reach: {lowest}"
     );
 }
+
+/// A soft bar hanging from a body welded to the ground (fixed joint) by four spherical joints
+/// behaves as the bar clamped in position at those points: same tip history as with the
+/// prescribed (fixed) positions, and the body does not move.
+#[test]
+fn fixed_body_matches_fixed_points() {
+    use ancf_core::Constraints;
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [1.0, 0.2, 0.2],
+            [2, 1, 1],
+            ElementKind::Brick3843,
+            [0.0, -0.1, -0.1],
+        )
+        .unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
+    )
+    .unwrap();
+    let opts = DynamicOptions {
+        dt: 2e-3,
+        t_end: 0.2,
+        rho_inf: 0.8,
+        gravity: Some([0.0, 0.0, -G]),
+        tol: 1e-12,
+        ..Default::default()
+    };
+    let (el, xi) = mesh.locate([1.0, 0.0, 0.0]).unwrap();
+    let corners = ancf_core::loads::nodes_on_plane(&mesh, 0, 0.0).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    for &nd in &corners {
+        c.fix_node(nd, &[0]).unwrap();
+    }
+    let red = c.reduce().unwrap();
+    let e0 = mesh.reference_state().to_vec();
+    let mut tip_a = Vec::new();
+    model
+        .simulate(
+            &red,
+            &e0,
+            &vec![0.0; mesh.n_dofs()],
+            &opts,
+            &mut |_, e, _| {
+                tip_a.push(mesh.evaluate(el, xi, e)?.0);
+                Ok(())
+            },
+        )
+        .unwrap();
+    let body = RigidBody {
+        mass: 1.0,
+        com: [0.0; 3],
+        inertia: Matrix3::identity() * 0.01,
+        position: [0.0; 3],
+        orientation: Matrix3::identity(),
+    };
+    let mut sys = MultibodySystem::new(&model, vec![body]).unwrap();
+    let mut rows = sys.fix_body(0).unwrap();
+    for &nd in &corners {
+        let x = mesh.nodes()[nd];
+        rows.extend(sys.spherical(0, x, 0, x).unwrap());
+    }
+    let red2 = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let e1 = sys.initial_state();
+    let o = sys.body_offset(0);
+    let mut tip_b = Vec::new();
+    let mut moved: f64 = 0.0;
+    sys.simulate(
+        &red2,
+        &e1,
+        &vec![0.0; sys.n_full()],
+        &opts,
+        &mut |_, e, _| {
+            tip_b.push(mesh.evaluate(el, xi, &e[..mesh.n_dofs()])?.0);
+            moved = moved.max(
+                (0..12)
+                    .map(|k| (e[o + k] - e1[o + k]).abs())
+                    .fold(0.0, f64::max),
+            );
+            Ok(())
+        },
+    )
+    .unwrap();
+    let diff = tip_a
+        .iter()
+        .zip(&tip_b)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(moved < 1e-14, "the welded body moved by {moved}");
+    assert!(diff < 1e-8, "tip histories differ by {diff}");
+}
