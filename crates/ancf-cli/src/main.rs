@@ -240,7 +240,8 @@ fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
     let mut rows = 0usize;
     let vtu_every = scene.output.vtu_every;
     let subdiv = scene.output.vtu_subdivisions;
-    let mesh = scene.build().map_err(|e| e.to_string())?.0.mesh().clone();
+    // only the mesh is needed for the VTU frames: the model is built once, by run_dynamic
+    let mesh = scene.build_mesh().map_err(|e| e.to_string())?;
     let mut pvd = ancf_core::vtk::PvdSeries::new(&out.join("series.pvd"));
     if vtu_every > 0 {
         std::fs::create_dir_all(out.join("vtu")).map_err(|e| format!("cannot create vtu/: {e}"))?;

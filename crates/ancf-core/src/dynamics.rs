@@ -90,15 +90,16 @@ pub struct DynamicSummary {
     pub factorizations: usize,
 }
 
-struct Coeffs {
-    am: f64,
-    af: f64,
-    gamma: f64,
-    beta: f64,
+/// Generalized-alpha parameters from the spectral radius (shared with the multibody integrator).
+pub(crate) struct Coeffs {
+    pub(crate) am: f64,
+    pub(crate) af: f64,
+    pub(crate) gamma: f64,
+    pub(crate) beta: f64,
 }
 
 impl Coeffs {
-    fn new(rho: f64) -> Self {
+    pub(crate) fn new(rho: f64) -> Self {
         let am = (2.0 * rho - 1.0) / (rho + 1.0);
         let af = rho / (rho + 1.0);
         let gamma = 0.5 + af - am;
@@ -216,13 +217,6 @@ impl Model {
             }
             Ok(r)
         };
-        let expand_v = |v: &[f64], t: f64| -> Vec<f64> {
-            let mut ev = red.b.mul_vec(v);
-            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
-                *x += y;
-            }
-            ev
-        };
         // consistent initial accelerations: M_q q''0 = -B^T(...)(e0)
         let mut st = DynamicState {
             t: 0.0,
@@ -252,7 +246,7 @@ impl Model {
         let mut rejected = 0;
         let mut total_it = 0;
         let mut work = 0.0;
-        let ev0 = expand_v(&st.v, 0.0);
+        let ev0 = red.expand_velocity(&st.v, 0.0);
         let info0 = StepInfo {
             t: 0.0,
             kinetic: 0.5 * dot(&ev0, &m_full.mul_vec(&ev0)),
@@ -285,7 +279,7 @@ impl Model {
                     steps += 1;
                     st = next;
                     let e = red.expand(&st.q, st.t)?;
-                    let ev = expand_v(&st.v, st.t);
+                    let ev = red.expand_velocity(&st.v, st.t);
                     let power = load_power(st.t, &ev);
                     work += 0.5 * hstep * (power + prev_power);
                     prev_power = power;
@@ -515,10 +509,7 @@ impl Model {
         let mut steps = 0;
         let info = |q: &[f64], v: &[f64], t: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
             let e = red.expand(q, t)?;
-            let mut ev = red.b.mul_vec(v);
-            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
-                *x += y;
-            }
+            let ev = red.expand_velocity(v, t);
             let kin = 0.5 * dot(&ev, &m_full.mul_vec(&ev));
             let work: f64 = f_ext
                 .iter()

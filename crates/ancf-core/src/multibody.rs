@@ -578,12 +578,12 @@ impl MultibodySystem<'_> {
                 "the reduction and the states must have the system's {n} coordinates"
             )));
         }
-        let (am, af) = (
-            (2.0 * o.rho_inf - 1.0) / (o.rho_inf + 1.0),
-            o.rho_inf / (o.rho_inf + 1.0),
-        );
-        let gamma = 0.5 + af - am;
-        let beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
+        let crate::dynamics::Coeffs {
+            am,
+            af,
+            gamma,
+            beta,
+        } = crate::dynamics::Coeffs::new(o.rho_inf);
         let m_full = self.mass()?;
         let mq = red.reduce_matrix(&m_full);
         let mut f_ext = vec![0.0; n];
@@ -628,13 +628,6 @@ impl MultibodySystem<'_> {
             }
             Ok(f)
         };
-        let expand_v = |v: &[f64], t: f64| -> Vec<f64> {
-            let mut ev = red.b.mul_vec(v);
-            for (x, y) in ev.iter_mut().zip(red.e_p(t, 1)) {
-                *x += y;
-            }
-            ev
-        };
         let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
             let mv = m_full.mul_vec(ev);
             Ok((
@@ -665,7 +658,7 @@ impl MultibodySystem<'_> {
         let mut q = red.project(e0);
         let mut v = red.project(v0);
         let e = red.expand(&q, 0.0)?;
-        let ev = expand_v(&v, 0.0);
+        let ev = red.expand_velocity(&v, 0.0);
         let (_, jr, phi_t0, rows_t0, phi_tt0) = self.nonlinear(&e, 0.0);
         let g = g_of(&jr);
         let a0 = augmented(&mq, &g);
@@ -851,7 +844,7 @@ impl MultibodySystem<'_> {
             lam = lam1;
             t = t1;
             let e = red.expand(&q, t)?;
-            let ev = expand_v(&v, t);
+            let ev = red.expand_velocity(&v, t);
             let (kin, strain) = energy(&e, &ev)?;
             let work: f64 = f_ext
                 .iter()

@@ -244,6 +244,15 @@ impl Reduction {
         Ok(e)
     }
 
+    /// The full velocity `e' = B q' + e_p'(t)`.
+    pub fn expand_velocity(&self, v: &[f64], t: f64) -> Vec<f64> {
+        let mut ev = self.b.mul_vec(v);
+        for (x, y) in ev.iter_mut().zip(self.e_p(t, 1)) {
+            *x += y;
+        }
+        ev
+    }
+
     /// The reduced coordinates of a full state (its independent coordinates).
     pub fn project(&self, e: &[f64]) -> Vec<f64> {
         self.independent.iter().map(|&c| e[c]).collect()

@@ -315,8 +315,8 @@ impl Scene {
         })
     }
 
-    /// The mesh, model and static problem of the scene.
-    pub fn build(&self) -> Result<(Arc<Model>, StaticProblem, StaticOptions)> {
+    /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
+    pub fn build_mesh(&self) -> Result<Mesh> {
         let kind = ElementKind::from_name(&self.mesh.element).ok_or_else(|| {
             AncfError::Scene(format!(
                 "mesh.element: unknown kind {:?}; known: {}",
@@ -324,14 +324,20 @@ impl Scene {
                 ElementKind::known_names()
             ))
         })?;
-        let mesh = Mesh::box_mesh_tets(
+        Mesh::box_mesh_tets(
             self.mesh.size,
             self.mesh.cells,
             kind,
             self.mesh.origin,
             self.mesh.tets_per_cell,
         )
-        .map_err(|e| field("mesh", e))?;
+        .map_err(|e| field("mesh", e))
+    }
+
+    /// The mesh, model and static problem of the scene.
+    pub fn build(&self) -> Result<(Arc<Model>, StaticProblem, StaticOptions)> {
+        let mesh = self.build_mesh()?;
+        let kind = mesh.kind();
         let m = &self.material;
         let material: Arc<dyn Material> = match m.model {
             MaterialKind::SaintVenantKirchhoff => Arc::new(
