@@ -47,7 +47,7 @@ fn falling(cells: [usize; 3]) {
         })
         .unwrap();
     println!(
-        "falling cantilever {:?}: {} DOF ({} free), {} steps ({} rejected), wall {:.2} s, {:.2} ms/step, {:.2} Newton/step",
+        "falling cantilever {:?}: {} DOF ({} free), {} steps ({} rejected), wall {:.2} s, {:.2} ms/step, {:.2} Newton/step, {} factorizations",
         cells,
         m.n_dofs(),
         red.n_reduced,
@@ -55,7 +55,8 @@ fn falling(cells: [usize; 3]) {
         sum.rejected_steps,
         sum.wall_time,
         1e3 * sum.wall_time / sum.steps as f64,
-        sum.newton_iterations as f64 / sum.steps as f64
+        sum.newton_iterations as f64 / sum.steps as f64,
+        sum.factorizations
     );
     println!(
         "  tip z (centre of the free end): {}",

@@ -205,13 +205,13 @@ impl Model {
             let fint = self.internal_forces(e)?;
             let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
             if rheonomic {
-                let mapp = m_full.mul_vec(&red.e_p(t, 2));
+                let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
                 for (x, y) in full.iter_mut().zip(mapp) {
                     *x += y;
                 }
             }
             let mut r = red.reduce_vector(&full);
-            let ma = mq_mul.mul_vec(acc);
+            let ma = mq_mul.mul_vec_symmetric(acc);
             for (x, y) in r.iter_mut().zip(ma) {
                 *x += y;
             }
@@ -225,7 +225,7 @@ impl Model {
             acc: vec![0.0; red.n_reduced],
             a: vec![0.0; red.n_reduced],
         };
-        let mut lu_m = SparseLu::new(&mq)?;
+        let mut lu_m = SparseLu::new_symmetric(&mq)?;
         lu_m.factorize(&mq)?;
         let e = red.expand(&st.q, 0.0)?;
         let mut r0 = residual(&e, &st.acc, 0.0)?;
@@ -249,7 +249,7 @@ impl Model {
         let ev0 = red.expand_velocity(&st.v, 0.0);
         let info0 = StepInfo {
             t: 0.0,
-            kinetic: 0.5 * dot(&ev0, &m_full.mul_vec(&ev0)),
+            kinetic: 0.5 * dot(&ev0, &m_full.mul_vec_symmetric(&ev0)),
             strain: self.strain_energy(&e)?,
             external_work: 0.0,
             newton_iterations: 0,
@@ -291,7 +291,7 @@ impl Model {
                         .sum();
                     let info = StepInfo {
                         t: st.t,
-                        kinetic: 0.5 * dot(&ev, &m_full.mul_vec(&ev)),
+                        kinetic: 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev)),
                         strain: self.strain_energy(&e)?,
                         external_work: work + grav_work,
                         newton_iterations: its,
@@ -347,7 +347,8 @@ impl Model {
         let ratio = (1.0 - c.af) / (1.0 - c.am);
         let ck = h * h * c.beta * ratio;
         let nq = st.q.len();
-        // predictor: q''1 = q''0
+        // predictor: q''1 = q''0 (a linear extrapolation from the last two steps was tried: it
+        // costs iterations, since q'' carries the damped high-frequency content)
         let mut acc = st.acc.clone();
         let state_of = |acc: &[f64]| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
             let mut a1 = vec![0.0; nq];
@@ -388,7 +389,7 @@ impl Model {
                     *x = m + ck * *x;
                 }
                 if jac.lu.is_none() {
-                    jac.lu = Some(SparseLu::new(&hq)?);
+                    jac.lu = Some(SparseLu::new_symmetric(&hq)?);
                 }
                 jac.lu.as_mut().expect("set above").factorize(&hq)?;
                 jac.ck = Some(ck);
@@ -405,7 +406,10 @@ impl Model {
             if stale {
                 prev_d = f64::INFINITY;
             }
-            let dq = ck * norm_inf(&d);
+            let dq = ck * last_d;
+            // (A Hairer-Wanner stop on theta/(1 - theta) |d| was tried: one iteration fewer
+            // per step, but the energy drift of a free vibration at rho_inf = 1 grew from 7e-8
+            // to 9e-5; the plain test on the last correction keeps the error below theta tol.)
             if dq <= o.tol * (1.0 + norm_inf(&q1)) {
                 let (a1, q1, v1) = state_of(&acc);
                 return Ok((
@@ -432,7 +436,7 @@ impl Model {
     /// from a power iteration on `M_q^-1 K_q` (30 iterations: an estimate, a little optimistic).
     pub fn critical_step(&self, red: &Reduction, e: &[f64]) -> Result<f64> {
         let mq = red.reduce_matrix(self.mass_matrix());
-        let mut lu = SparseLu::new(&mq)?;
+        let mut lu = SparseLu::new_symmetric(&mq)?;
         lu.factorize(&mq)?;
         let k = red.reduce_matrix(&self.tangent_stiffness(e)?);
         let n = red.n_reduced;
@@ -487,7 +491,7 @@ impl Model {
         }
         let m_full = self.mass_matrix().compact();
         let mq = red.reduce_matrix(&m_full);
-        let mut lu = SparseLu::new(&mq)?;
+        let mut lu = SparseLu::new_symmetric(&mq)?;
         lu.factorize(&mq)?;
         let f_ext = match o.gravity {
             Some(g) => self.gravity_forces(g),
@@ -496,7 +500,7 @@ impl Model {
         let accel = |q: &[f64], t: f64| -> Result<Vec<f64>> {
             let e = red.expand(q, t)?;
             let fint = self.internal_forces(&e)?;
-            let mapp = m_full.mul_vec(&red.e_p(t, 2));
+            let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
             let full: Vec<f64> = (0..n).map(|i| f_ext[i] - fint[i] - mapp[i]).collect();
             let mut a = red.reduce_vector(&full);
             lu.solve_in_place(&mut a)?;
@@ -510,7 +514,7 @@ impl Model {
         let info = |q: &[f64], v: &[f64], t: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
             let e = red.expand(q, t)?;
             let ev = red.expand_velocity(v, t);
-            let kin = 0.5 * dot(&ev, &m_full.mul_vec(&ev));
+            let kin = 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev));
             let work: f64 = f_ext
                 .iter()
                 .zip(&e)

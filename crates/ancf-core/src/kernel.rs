@@ -39,7 +39,22 @@ pub struct Workspace {
     bm: Vec<f64>,
 }
 
+thread_local! {
+    static WORKSPACE: std::cell::RefCell<Workspace> = std::cell::RefCell::new(Workspace::default());
+}
+
 impl Workspace {
+    /// Run `f` with this thread's workspace: the buffers are allocated once per thread, not once
+    /// per rayon task (rayon's `map_init` calls its init for every split, and zeroing fresh
+    /// buffers cost as much as the element forces themselves).
+    pub fn with<R>(f: impl FnOnce(&mut Workspace) -> R) -> R {
+        WORKSPACE.with(|w| match w.try_borrow_mut() {
+            Ok(mut ws) => f(&mut ws),
+            // re-entered on this thread (a nested parallel call): use a private one
+            Err(_) => f(&mut Workspace::default()),
+        })
+    }
+
     fn fit(&mut self, nf: usize, nq: usize, nq_pad: usize) {
         let grow = |v: &mut Vec<f64>, n: usize| {
             if v.len() < n {

@@ -214,11 +214,11 @@ impl Model {
             let per: Vec<[[f64; NF]; 3]> = with_material!(self.material.as_ref(), mat => {
                 (0..mesh.n_elements())
                     .into_par_iter()
-                    .map_init(Workspace::default, |ws, el| {
+                    .map(|el| {
                         let x = mesh.gather::<NF>(el, e);
                         let vx = v.map(|v| mesh.gather::<NF>(el, v));
                         let mut f = [[0.0; NF]; 3];
-                        element_forces::<NF, _>(self.geometry.of(el), &x, vx.as_ref(), mat, ws, &mut f);
+                        Workspace::with(|ws| element_forces::<NF, _>(self.geometry.of(el), &x, vx.as_ref(), mat, ws, &mut f));
                         f
                     })
                     .collect()
@@ -279,13 +279,12 @@ impl Model {
             for start in (0..n_el).step_by(batch) {
                 let end = (start + batch).min(n_el);
                 with_material!(self.material.as_ref(), mat => {
-                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each_init(
-                        Workspace::default,
-                        |ws, (j, p)| {
+                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each(
+                        |(j, p)| {
                             let e_idx = start + j;
                             let x = mesh.gather::<NF>(e_idx, e);
                             let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
-                            element_tangent::<NF, _>(self.geometry.of(e_idx), &x, vx.as_ref(), mat, ws, p);
+                            Workspace::with(|ws| element_tangent::<NF, _>(self.geometry.of(e_idx), &x, vx.as_ref(), mat, ws, p));
                         },
                     )
                 });

@@ -622,14 +622,14 @@ impl MultibodySystem<'_> {
         let forces = |e: &[f64], t: f64| -> Result<Vec<f64>> {
             let mut f = vec![0.0; n];
             f[..nm].copy_from_slice(&self.model.internal_forces(&e[..nm])?);
-            let mapp = m_full.mul_vec(&red.e_p(t, 2));
+            let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
             for i in 0..n {
                 f[i] += mapp[i] - f_ext[i];
             }
             Ok(f)
         };
         let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
-            let mv = m_full.mul_vec(ev);
+            let mv = m_full.mul_vec_symmetric(ev);
             Ok((
                 0.5 * ev.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>(),
                 self.model.strain_energy(&e[..nm])?,
@@ -741,7 +741,7 @@ impl MultibodySystem<'_> {
                         }
                     }
                     let mut r = red.reduce_vector(&f);
-                    for (x, y) in r.iter_mut().zip(mq.mul_vec(&acc1)) {
+                    for (x, y) in r.iter_mut().zip(mq.mul_vec_symmetric(&acc1)) {
                         *x += y;
                     }
                     // iteration matrix: M_q + c_K (K_q + B^T H B)

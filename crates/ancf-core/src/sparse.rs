@@ -8,7 +8,13 @@
 
 use crate::error::{AncfError, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{MatMut, Par};
 
@@ -38,6 +44,25 @@ impl CscMatrix {
             }
         }
         y
+    }
+
+    /// `y = A x` for a structurally and numerically symmetric A: column j of A is row j, so each
+    /// entry is a gathered dot product (no scattered writes; faster than [`CscMatrix::mul_vec`]).
+    pub fn mul_vec_symmetric(&self, x: &[f64]) -> Vec<f64> {
+        assert_eq!(
+            self.nrows, self.ncols,
+            "mul_vec_symmetric needs a square matrix"
+        );
+        (0..self.ncols)
+            .map(|c| {
+                let (p0, p1) = (self.col_ptr[c], self.col_ptr[c + 1]);
+                self.row_idx[p0..p1]
+                    .iter()
+                    .zip(&self.values[p0..p1])
+                    .map(|(&r, &v)| v * x[r])
+                    .sum()
+            })
+            .collect()
     }
 
     /// Dense copy (tests, small problems).
@@ -291,6 +316,13 @@ enum LuKind {
     Dense {
         lu: Option<faer::linalg::solvers::PartialPivLu<f64>>,
     },
+    /// Sparse Cholesky (AMD ordering) of a symmetric matrix; becomes `Sparse` LU the first
+    /// time a matrix is not positive definite.
+    Cholesky {
+        symbolic: SymbolicCholesky<usize>,
+        values: Vec<f64>,
+        solve_mem: std::cell::RefCell<MemBuffer>,
+    },
 }
 
 impl std::fmt::Debug for SparseLu {
@@ -298,6 +330,7 @@ impl std::fmt::Debug for SparseLu {
         let k = match self.kind {
             LuKind::Sparse { .. } => "sparse",
             LuKind::Dense { .. } => "dense",
+            LuKind::Cholesky { .. } => "sparse Cholesky",
         };
         write!(f, "SparseLu(n = {}, {k})", self.n)
     }
@@ -311,8 +344,7 @@ impl SparseLu {
         }
         faer::set_global_parallelism(Par::Seq);
         let n = pattern.nrows;
-        let dense = n <= 300 || (pattern.nnz() as f64) > 0.2 * (n as f64) * (n as f64);
-        let kind = if dense {
+        let kind = if Self::is_dense(pattern) {
             LuKind::Dense { lu: None }
         } else {
             let sym = SymbolicSparseColMatRef::new_checked(
@@ -340,6 +372,58 @@ impl SparseLu {
         })
     }
 
+    /// Like [`SparseLu::new`] for a symmetric pattern whose matrices are expected to be positive
+    /// definite (mass matrices, `M + c_K K` of the reduced equations of motion): a sparse
+    /// Cholesky with the AMD ordering, about half the work and fill of the LU; a matrix that is
+    /// not positive definite switches the solver to LU for good (same results, slower).
+    pub fn new_symmetric(pattern: &CscMatrix) -> Result<Self> {
+        if pattern.nrows != pattern.ncols || Self::is_dense(pattern) {
+            return Self::new(pattern);
+        }
+        faer::set_global_parallelism(Par::Seq);
+        {
+            let n = pattern.nrows;
+            let sym = SymbolicSparseColMatRef::new_checked(
+                n,
+                n,
+                &pattern.col_ptr,
+                None,
+                &pattern.row_idx,
+            );
+            let symbolic = factorize_symbolic_cholesky(
+                sym,
+                faer::Side::Upper,
+                SymmetricOrdering::Amd,
+                // supernodal always: faer's flop-ratio heuristic picks the simplicial
+                // factorization for the banded systems of slender bars, whose solves are then
+                // 20% slower than the LU's; the supernodal one halves the time of both
+                CholeskySymbolicParams {
+                    supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| AncfError::Linear(format!("symbolic Cholesky failed: {e:?}")))?;
+            let solve_mem = std::cell::RefCell::new(MemBuffer::new(
+                symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+            ));
+            Ok(Self {
+                kind: LuKind::Cholesky {
+                    values: vec![0.0; symbolic.len_val()],
+                    symbolic,
+                    solve_mem,
+                },
+                n,
+                factored: false,
+            })
+        }
+    }
+
+    /// The dense path: n <= 300 or more than 20% of the entries stored.
+    fn is_dense(pattern: &CscMatrix) -> bool {
+        let n = pattern.nrows;
+        n <= 300 || (pattern.nnz() as f64) > 0.2 * (n as f64) * (n as f64)
+    }
+
     /// Numeric factorization of `a` (same pattern as at construction).
     pub fn factorize(&mut self, a: &CscMatrix) -> Result<()> {
         debug_assert_eq!(a.nrows, self.n);
@@ -350,7 +434,33 @@ impl SparseLu {
                 a.values[i]
             )));
         }
+        if let LuKind::Cholesky {
+            symbolic, values, ..
+        } = &mut self.kind
+        {
+            let mut mem = MemBuffer::new(
+                symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            );
+            let ok = symbolic
+                .factorize_numeric_llt(
+                    values,
+                    a.as_faer(),
+                    faer::Side::Upper,
+                    LltRegularization::default(),
+                    Par::Seq,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .is_ok();
+            if ok {
+                self.factored = true;
+                return Ok(());
+            }
+            // not positive definite: LU from now on
+            *self = Self::new(a)?;
+        }
         match &mut self.kind {
+            LuKind::Cholesky { .. } => unreachable!("handled above"),
             LuKind::Sparse {
                 symbolic, numeric, ..
             } => {
@@ -394,6 +504,21 @@ impl SparseLu {
         }
         let n = b.len();
         match &self.kind {
+            LuKind::Cholesky {
+                symbolic,
+                values,
+                solve_mem,
+            } => {
+                let llt = LltRef::<'_, usize, f64>::new(symbolic, values);
+                let mut mem = solve_mem.borrow_mut();
+                let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
+                llt.solve_in_place_with_conj(
+                    faer::Conj::No,
+                    rhs,
+                    Par::Seq,
+                    MemStack::new(&mut mem),
+                );
+            }
             LuKind::Sparse {
                 symbolic,
                 numeric,
@@ -417,5 +542,93 @@ impl SparseLu {
             )));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 5-point Laplacian on an m x m grid plus `shift` on the diagonal (n = m^2, symmetric).
+    fn laplacian(m: usize, shift: f64) -> CscMatrix {
+        let n = m * m;
+        let (mut col_ptr, mut row_idx, mut values) = (vec![0], Vec::new(), Vec::new());
+        for c in 0..n {
+            let (i, j) = (c / m, c % m);
+            let mut col = vec![(c, 4.0 + shift)];
+            if i > 0 {
+                col.push((c - m, -1.0));
+            }
+            if j > 0 {
+                col.push((c - 1, -1.0));
+            }
+            if j + 1 < m {
+                col.push((c + 1, -1.0));
+            }
+            if i + 1 < m {
+                col.push((c + m, -1.0));
+            }
+            col.sort_by_key(|e| e.0);
+            for (r, v) in col {
+                row_idx.push(r);
+                values.push(v);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        CscMatrix {
+            nrows: n,
+            ncols: n,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+
+    fn residual(a: &CscMatrix, x: &[f64], b: &[f64]) -> f64 {
+        a.mul_vec(x)
+            .iter()
+            .zip(b)
+            .fold(0.0, |m, (ax, b)| m.max((ax - b).abs()))
+    }
+
+    #[test]
+    fn cholesky_and_lu_solve_a_positive_definite_system() {
+        let a = laplacian(30, 0.01);
+        let b: Vec<f64> = (0..a.nrows).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+        let mut chol = SparseLu::new_symmetric(&a).unwrap();
+        assert!(format!("{chol:?}").contains("Cholesky"));
+        chol.factorize(&a).unwrap();
+        let mut x = b.clone();
+        chol.solve_in_place(&mut x).unwrap();
+        assert!(residual(&a, &x, &b) < 1e-10, "{}", residual(&a, &x, &b));
+        let mut lu = SparseLu::new(&a).unwrap();
+        lu.factorize(&a).unwrap();
+        let mut y = b.clone();
+        lu.solve_in_place(&mut y).unwrap();
+        let diff = x
+            .iter()
+            .zip(&y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        assert!(diff < 1e-10, "{diff}");
+        // symmetric products agree with the general one
+        let d = a
+            .mul_vec(&b)
+            .iter()
+            .zip(a.mul_vec_symmetric(&b))
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        assert!(d < 1e-12);
+    }
+
+    #[test]
+    fn an_indefinite_matrix_falls_back_to_lu() {
+        // eigenvalues of the Laplacian lie in (0, 8): shifting by -3 makes it indefinite
+        let a = laplacian(30, -3.0);
+        let b: Vec<f64> = (0..a.nrows).map(|i| (i % 7) as f64).collect();
+        let mut s = SparseLu::new_symmetric(&a).unwrap();
+        s.factorize(&a).unwrap();
+        assert!(format!("{s:?}").contains("sparse)"), "{s:?}");
+        let mut x = b.clone();
+        s.solve_in_place(&mut x).unwrap();
+        assert!(residual(&a, &x, &b) < 1e-8, "{}", residual(&a, &x, &b));
     }
 }

@@ -139,7 +139,7 @@ impl Model {
         };
         let mut k = self.pattern();
         let (mut kf, src) = k.principal_submatrix(&free);
-        let mut lu = SparseLu::new(&kf)?;
+        let mut lu = SparseLu::new_symmetric(&kf)?;
         let mut total = 0;
         let mut per_step = Vec::with_capacity(o.load_steps);
         let mut last = (0.0, 0.0);
@@ -280,7 +280,7 @@ impl Model {
                 self.add_tangent(&e, None, 1.0, &mut k)?;
                 let kq = red.reduce_matrix(&k);
                 if lu.is_none() {
-                    lu = Some(SparseLu::new(&kq)?);
+                    lu = Some(SparseLu::new_symmetric(&kq)?);
                 }
                 let solver = lu.as_mut().expect("set above");
                 solver.factorize(&kq)?;
