@@ -145,7 +145,10 @@ fn dynamic_pendulum_scene_writes_probes() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "ok");
-    assert_eq!(s["n_reduced"], 108);
+    // 144 bar coordinates - 36 independent joint/curvature rows (as with the prescribed joint
+    // points), plus the body's 12 natural coordinates less the revolute joint's 5 linear rows
+    // (rigidity and drive stay in the augmented system)
+    assert_eq!(s["n_reduced"], 108 + 7);
     assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
     let mut lines = csv.lines();

@@ -195,20 +195,31 @@ impl Rotation {
     /// it).
     pub fn rigid_velocity(&self, mesh: &Mesh) -> Result<Vec<f64>> {
         let w = self.unit_axis()? * self.rate;
-        let c = Vector3::from(self.point);
-        let eo = mesh.reference_state();
-        let dpn = mesh.dofs_per_node();
-        let mut v = vec![0.0; mesh.n_dofs()];
-        for n in 0..mesh.n_nodes() {
-            let b = n * dpn;
-            for s in 0..dpn / 3 {
-                let x = Vector3::new(eo[b + 3 * s], eo[b + 3 * s + 1], eo[b + 3 * s + 2]);
-                let r = if s == 0 { x - c } else { x };
-                v[b + 3 * s..b + 3 * s + 3].copy_from_slice(w.cross(&r).as_slice());
-            }
-        }
-        Ok(v)
+        Ok(rigid_motion_velocity(mesh, [0.0; 3], self.point, w.into()))
     }
+}
+
+/// The velocity field of a rigid motion of the mesh's reference state, with velocity `v_c` of
+/// the point `c` and angular velocity `omega`: `v_c + omega x (r - c)` for the positions,
+/// `omega x r_X` for the gradients.
+pub fn rigid_motion_velocity(mesh: &Mesh, v_c: [f64; 3], c: [f64; 3], omega: [f64; 3]) -> Vec<f64> {
+    let (w, c, vc) = (Vector3::from(omega), Vector3::from(c), Vector3::from(v_c));
+    let eo = mesh.reference_state();
+    let dpn = mesh.dofs_per_node();
+    let mut v = vec![0.0; mesh.n_dofs()];
+    for n in 0..mesh.n_nodes() {
+        let b = n * dpn;
+        for s in 0..dpn / 3 {
+            let x = Vector3::new(eo[b + 3 * s], eo[b + 3 * s + 1], eo[b + 3 * s + 2]);
+            let vel = if s == 0 {
+                vc + w.cross(&(x - c))
+            } else {
+                w.cross(&x)
+            };
+            v[b + 3 * s..b + 3 * s + 3].copy_from_slice(vel.as_slice());
+        }
+    }
+    v
 }
 
 /// A builder of linear constraints on one mesh.

@@ -109,8 +109,11 @@ pub struct MultibodySystem<'a> {
     pub drivers: Vec<Driver>,
     /// Bilinear constraints of joints between bodies (axis alignment of revolute joints).
     joint_rows: Vec<Bilinear>,
-    /// Bodies welded to the ground (all coordinates fixed; their rigidity rows are dropped).
+    /// Bodies welded to the ground or to another body (their pose follows from linear rows;
+    /// their rigidity rows are dropped).
     fixed: Vec<bool>,
+    /// The body each welded body follows (None: free, or welded to the ground).
+    follows: Vec<Option<usize>>,
 }
 
 /// A bilinear scalar constraint `sum_p c_p (x[i_p..i_p+3] . x[j_p..j_p+3]) = rhs` on body
@@ -169,6 +172,7 @@ impl<'a> MultibodySystem<'a> {
             drivers: Vec::new(),
             joint_rows: Vec::new(),
             fixed: vec![false; n],
+            follows: vec![None; n],
         })
     }
 
@@ -190,6 +194,11 @@ impl<'a> MultibodySystem<'a> {
     /// be dependent on these.
     pub fn fix_body(&mut self, b: usize) -> Result<Vec<ConstraintRow>> {
         self.check_body(b)?;
+        if self.fixed[b] {
+            return Err(AncfError::input(format!(
+                "body {b} is already fixed (to the ground or to another body)"
+            )));
+        }
         self.fixed[b] = true;
         let o = self.body_offset(b);
         let c = self.bodies[b].coordinates();
@@ -201,6 +210,153 @@ impl<'a> MultibodySystem<'a> {
                 rhs_fn: None,
             })
             .collect())
+    }
+
+    /// A fixed joint between bodies: `follower` keeps its initial pose relative to `leader`.
+    /// In natural coordinates this is linear: with `C = A_l0^T A_f0` and `d = A_l0^T (r_f0 -
+    /// r_l0)`, `u_f,k = sum_j C_jk u_l,j` (9 rows) and `r_f = r_l + sum_j d_j u_l,j` (3 rows),
+    /// returned for the elimination. The follower's rigidity then follows from the leader's, so
+    /// its rigidity rows leave the augmented system (they would be dependent). A body can
+    /// follow only one other body and the chain must end at a body that is not a follower.
+    pub fn weld(&mut self, follower: usize, leader: usize) -> Result<Vec<ConstraintRow>> {
+        self.check_body(follower)?;
+        self.check_body(leader)?;
+        if follower == leader {
+            return Err(AncfError::input("a fixed joint needs two different bodies"));
+        }
+        if self.fixed[follower] {
+            return Err(AncfError::input(format!(
+                "fixed joint bodies {follower}/{leader}: body {follower} is already fixed (to the ground or to another body); weld body {leader} to it instead"
+            )));
+        }
+        // walk the leader's chain: it must not come back to the follower
+        let mut b = leader;
+        while let Some(next) = self.follows[b] {
+            if next == follower {
+                return Err(AncfError::input(format!(
+                    "fixed joint bodies {follower}/{leader}: the fixed joints form a cycle"
+                )));
+            }
+            b = next;
+        }
+        let (bf, bl) = (&self.bodies[follower], &self.bodies[leader]);
+        let c = bl.orientation.transpose() * bf.orientation;
+        let d =
+            bl.orientation.transpose() * (Vector3::from(bf.position) - Vector3::from(bl.position));
+        let (of, ol) = (self.body_offset(follower), self.body_offset(leader));
+        let mut rows = Vec::with_capacity(12);
+        for i in 0..3 {
+            let mut entries = vec![(of + i, 1.0), (ol + i, -1.0)];
+            for j in 0..3 {
+                if d[j] != 0.0 {
+                    entries.push((ol + 3 + 3 * j + i, -d[j]));
+                }
+            }
+            rows.push(ConstraintRow {
+                name: format!("fixed joint bodies {follower}/{leader}: position {}", i + 1),
+                entries,
+                rhs: 0.0,
+                rhs_fn: None,
+            });
+        }
+        for k in 0..3 {
+            for i in 0..3 {
+                let mut entries = vec![(of + 3 + 3 * k + i, 1.0)];
+                for j in 0..3 {
+                    if c[(j, k)].abs() > 1e-15 {
+                        entries.push((ol + 3 + 3 * j + i, -c[(j, k)]));
+                    }
+                }
+                rows.push(ConstraintRow {
+                    name: format!(
+                        "fixed joint bodies {follower}/{leader}: axis u{} component {}",
+                        k + 1,
+                        i + 1
+                    ),
+                    entries,
+                    rhs: 0.0,
+                    rhs_fn: None,
+                });
+            }
+        }
+        self.fixed[follower] = true;
+        self.follows[follower] = Some(leader);
+        Ok(rows)
+    }
+
+    /// Spherical joint between the points `s_a` of body a and `s_b` of body b (local
+    /// coordinates), or, with `b = None`, between `s_a` and the ground point `c`: three linear
+    /// rows.
+    pub fn spherical_bodies(
+        &self,
+        a: usize,
+        s_a: [f64; 3],
+        b: Option<(usize, [f64; 3])>,
+        c: [f64; 3],
+    ) -> Result<Vec<ConstraintRow>> {
+        self.check_body(a)?;
+        if let Some((b, _)) = b {
+            self.check_body(b)?;
+            if a == b {
+                return Err(AncfError::input(
+                    "a spherical joint between bodies needs two different bodies",
+                ));
+            }
+        }
+        let pa = self.body_offset(a);
+        Ok((0..3)
+            .map(|i| {
+                let mut entries = vec![(pa + i, 1.0)];
+                for k in 0..3 {
+                    if s_a[k] != 0.0 {
+                        entries.push((pa + 3 + 3 * k + i, s_a[k]));
+                    }
+                }
+                let mut rhs = c[i];
+                if let Some((b, s_b)) = b {
+                    rhs = 0.0;
+                    let pb = self.body_offset(b);
+                    entries.push((pb + i, -1.0));
+                    for k in 0..3 {
+                        if s_b[k] != 0.0 {
+                            entries.push((pb + 3 + 3 * k + i, -s_b[k]));
+                        }
+                    }
+                }
+                ConstraintRow {
+                    name: match b {
+                        Some((b, _)) => {
+                            format!("spherical joint bodies {a}/{b}: component {}", i + 1)
+                        }
+                        None => format!("spherical joint body {a} / ground: component {}", i + 1),
+                    },
+                    entries,
+                    rhs,
+                    rhs_fn: None,
+                }
+            })
+            .collect())
+    }
+
+    /// The rigid velocity of every body with the given velocity of its local origin and angular
+    /// velocity (world frame): `r0' = v`, `u_k' = omega x u_k` (12 per body, after the mesh).
+    pub fn body_velocities(&self, v: &[[f64; 3]], omega: &[[f64; 3]]) -> Result<Vec<f64>> {
+        if v.len() != self.bodies.len() || omega.len() != self.bodies.len() {
+            return Err(AncfError::input(format!(
+                "body velocities: expected {} entries",
+                self.bodies.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(12 * self.bodies.len());
+        for (b, body) in self.bodies.iter().enumerate() {
+            out.extend_from_slice(&v[b]);
+            let w = Vector3::from(omega[b]);
+            for k in 0..3 {
+                let u: Vector3<f64> = body.orientation.column(k).into();
+                out.extend_from_slice(w.cross(&u).as_slice());
+            }
+        }
+        Ok(out)
     }
 
     /// All bilinear constraints: the rigidity of each free body, then the joints'.
@@ -586,7 +742,22 @@ impl MultibodySystem<'_> {
         } = crate::dynamics::Coeffs::new(o.rho_inf);
         let m_full = self.mass()?;
         let mq = red.reduce_matrix(&m_full);
+        // gravity (constant: its work is exact) and the mesh loads scaled by force_scale(t)
         let mut f_ext = vec![0.0; n];
+        let f_load = match &o.forces {
+            Some(f) => {
+                self.model.mesh().check_state("forces", f)?;
+                f.clone()
+            }
+            None => vec![0.0; nm],
+        };
+        if let Some(f) = &o.force_scale {
+            f.validate()?;
+        }
+        let scale_at = |t: f64| o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
+        let load_power = |t: f64, v: &[f64]| -> f64 {
+            scale_at(t) * f_load.iter().zip(v).map(|(a, b)| a * b).sum::<f64>()
+        };
         if let Some(g) = o.gravity {
             f_ext[..nm].copy_from_slice(&self.model.gravity_forces(g));
             for (b, body) in self.bodies.iter().enumerate() {
@@ -626,6 +797,10 @@ impl MultibodySystem<'_> {
             for i in 0..n {
                 f[i] += mapp[i] - f_ext[i];
             }
+            let sc = scale_at(t);
+            for i in 0..nm {
+                f[i] -= sc * f_load[i];
+            }
             Ok(f)
         };
         let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
@@ -654,9 +829,40 @@ impl MultibodySystem<'_> {
             }
             from_triplets(nq + nc, &mut t)
         };
-        // consistent start: [[M_q, G^T], [G, 0]] [acc; lambda] = [-B^T f; -gamma]
+        // Velocities onto the constraint manifold in the mass metric (the smallest change in
+        // kinetic energy): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -Phi'], Phi' = Phi_e (B v + e_p')
+        // + Phi_t. The pattern of the matrix is the same at every step: analysed once.
+        let mut proj_lu: Option<SparseLu> = None;
+        let mut project = |q1: &[f64], v1: &mut [f64], t1: f64| -> Result<()> {
+            let e1 = red.expand(q1, t1)?;
+            let (_, jr1, phi_t1, _, _) = self.nonlinear(&e1, t1);
+            let g1 = g_of(&jr1);
+            let p = augmented(&mq, &g1);
+            if proj_lu.is_none() {
+                proj_lu = Some(SparseLu::new(&p)?);
+            }
+            let plu = proj_lu.as_mut().expect("set above");
+            plu.factorize(&p)?;
+            let mut rhs = vec![0.0; nq + nc];
+            let evp = red.e_p(t1, 1);
+            for (i, row) in jr1.iter().enumerate() {
+                rhs[nq + i] = -row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>() - phi_t1[i];
+            }
+            for (i, row) in g1.iter().enumerate() {
+                rhs[nq + i] -= row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
+            }
+            plu.solve_in_place(&mut rhs)?;
+            for k in 0..nq {
+                v1[k] += rhs[k];
+            }
+            Ok(())
+        };
+        // consistent start: the velocities projected (given ones that violate the joints, e.g.
+        // a body at rest with a driver starting at a non-zero rate, are corrected), then
+        // [[M_q, G^T], [G, 0]] [acc; lambda] = [-B^T f; -gamma]
         let mut q = red.project(e0);
         let mut v = red.project(v0);
+        project(&q, &mut v, 0.0)?;
         let e = red.expand(&q, 0.0)?;
         let ev = red.expand_velocity(&v, 0.0);
         let (_, jr, phi_t0, rows_t0, phi_tt0) = self.nonlinear(&e, 0.0);
@@ -686,6 +892,8 @@ impl MultibodySystem<'_> {
         let mut lam: Vec<f64> = rhs[nq..].to_vec();
         let mut a = acc.clone();
         let (k0, u0) = energy(&e, &ev)?;
+        let mut load_work = 0.0;
+        let mut prev_power = load_power(0.0, &ev);
         let viol0 = self
             .nonlinear(&e, 0.0)
             .0
@@ -705,6 +913,11 @@ impl MultibodySystem<'_> {
         )?;
         let mut k_full = self.model.pattern();
         let mut lu: Option<SparseLu> = None;
+        // modified Newton as in the flexible integrator: the factorized iteration matrix is kept
+        // across iterations and steps while the corrections shrink at least by half; `lu_ck` is
+        // the c_K it was built with (None: stale)
+        let mut lu_ck: Option<f64> = None;
+        let mut factorizations = 0usize;
         let (mut t, mut steps, mut total_it) = (0.0, 0usize, 0usize);
         let mut h_nom = o.dt;
         let mut rejected = 0usize;
@@ -728,7 +941,13 @@ impl MultibodySystem<'_> {
             };
             // one Newton solve; None (or an error) rejects the step
             let mut attempt = || -> Result<Option<usize>> {
-                for it in 1..=o.max_iterations {
+                let (mut last_d, mut prev_d) = (f64::INFINITY, f64::INFINITY);
+                let max_it = if o.reuse_jacobian {
+                    3 * o.max_iterations
+                } else {
+                    o.max_iterations
+                };
+                for it in 1..=max_it {
                     let (_, q1, _) = state(&acc1);
                     let e = red.expand(&q1, t1)?;
                     let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
@@ -744,31 +963,39 @@ impl MultibodySystem<'_> {
                     for (x, y) in r.iter_mut().zip(mq.mul_vec_symmetric(&acc1)) {
                         *x += y;
                     }
-                    // iteration matrix: M_q + c_K (K_q + B^T H B)
-                    k_full.values.fill(0.0);
-                    self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
-                    // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
-                    let nbc = 12 * nb;
-                    let mut hess = vec![vec![0.0; nbc]; nbc];
-                    for (row, l) in bil.iter().zip(&lam1) {
-                        for &(i, j, c) in &row.pairs {
-                            for k in 0..3 {
-                                hess[i + k - nm][j + k - nm] += l * c;
-                                hess[j + k - nm][i + k - nm] += l * c;
+                    let stale = lu_ck != Some(ck)
+                        || !o.reuse_jacobian
+                        || (it > 1 && prev_d <= 2.0 * last_d);
+                    if stale {
+                        // iteration matrix: M_q + c_K (K_q + B^T H B)
+                        k_full.values.fill(0.0);
+                        self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
+                        // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
+                        let nbc = 12 * nb;
+                        let mut hess = vec![vec![0.0; nbc]; nbc];
+                        for (row, l) in bil.iter().zip(&lam1) {
+                            for &(i, j, c) in &row.pairs {
+                                for k in 0..3 {
+                                    hess[i + k - nm][j + k - nm] += l * c;
+                                    hess[j + k - nm][i + k - nm] += l * c;
+                                }
                             }
                         }
+                        let k_sys = append_dense(&k_full, &hess);
+                        let mut s = red.reduce_matrix(&k_sys);
+                        for (x, m) in s.values.iter_mut().zip(&mq.values) {
+                            *x = m + ck * *x;
+                        }
+                        let aug = augmented(&s, &g);
+                        if lu.is_none() {
+                            lu = Some(SparseLu::new(&aug)?);
+                        }
+                        let solver = lu.as_mut().expect("set");
+                        solver.factorize(&aug)?;
+                        lu_ck = Some(ck);
+                        factorizations += 1;
                     }
-                    let k_sys = append_dense(&k_full, &hess);
-                    let mut s = red.reduce_matrix(&k_sys);
-                    for (x, m) in s.values.iter_mut().zip(&mq.values) {
-                        *x = m + ck * *x;
-                    }
-                    let aug = augmented(&s, &g);
-                    if lu.is_none() {
-                        lu = Some(SparseLu::new(&aug)?);
-                    }
-                    let solver = lu.as_mut().expect("set");
-                    solver.factorize(&aug)?;
+                    let solver = lu.as_ref().expect("factorized above");
                     let mut d: Vec<f64> = r
                         .iter()
                         .map(|x| -x)
@@ -781,7 +1008,10 @@ impl MultibodySystem<'_> {
                     for i in 0..nc {
                         lam1[i] += d[nq + i];
                     }
-                    let dq = ck * d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let dn = d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    prev_d = if stale { f64::INFINITY } else { last_d };
+                    last_d = dn;
+                    let dq = ck * dn;
                     let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                     if dq <= o.tol * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tol * scale) {
                         return Ok(Some(it));
@@ -814,29 +1044,8 @@ impl MultibodySystem<'_> {
             total_it += its;
             steps += 1;
             let (a1, q1, mut v1) = state(&acc1);
-            // Index 3 leaves the velocities off the constraint manifold by O(h): project them
-            // (mass metric): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -G v].
-            {
-                let e1 = red.expand(&q1, t1)?;
-                let (_, jr1, phi_t1, _, _) = self.nonlinear(&e1, t1);
-                let g1 = g_of(&jr1);
-                let p = augmented(&mq, &g1);
-                let mut plu = SparseLu::new(&p)?;
-                plu.factorize(&p)?;
-                let mut rhs = vec![0.0; nq + nc];
-                let evp = red.e_p(t1, 1);
-                // Phi' = Phi_e (B v + e_p') + Phi_t = 0
-                for (i, row) in jr1.iter().enumerate() {
-                    rhs[nq + i] = -row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>() - phi_t1[i];
-                }
-                for (i, row) in g1.iter().enumerate() {
-                    rhs[nq + i] -= row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
-                }
-                plu.solve_in_place(&mut rhs)?;
-                for k in 0..nq {
-                    v1[k] += rhs[k];
-                }
-            }
+            // Index 3 leaves the velocities off the constraint manifold by O(h): project them.
+            project(&q1, &mut v1, t1)?;
             a = a1;
             q = q1;
             v = v1;
@@ -846,12 +1055,16 @@ impl MultibodySystem<'_> {
             let e = red.expand(&q, t)?;
             let ev = red.expand_velocity(&v, t);
             let (kin, strain) = energy(&e, &ev)?;
-            let work: f64 = f_ext
-                .iter()
-                .zip(&e)
-                .zip(e0)
-                .map(|((f, x), x0)| f * (x - x0))
-                .sum();
+            let power = load_power(t, &ev);
+            load_work += 0.5 * h * (power + prev_power);
+            prev_power = power;
+            let work: f64 = load_work
+                + f_ext
+                    .iter()
+                    .zip(&e)
+                    .zip(e0)
+                    .map(|((f, x), x0)| f * (x - x0))
+                    .sum::<f64>();
             let viol = self
                 .nonlinear(&e, t)
                 .0
@@ -882,7 +1095,7 @@ impl MultibodySystem<'_> {
             wall_time: wall.elapsed().as_secs_f64(),
             t_final: t,
             n_reduced: nq,
-            factorizations: total_it,
+            factorizations,
         })
     }
 }

@@ -74,8 +74,121 @@ pub struct Scene {
     pub driver: Option<DriverSpec>,
     #[serde(default)]
     pub constraints: ConstraintSpec,
+    /// Rigid bodies (natural coordinates, see [`crate::multibody`]); with any, the run solves
+    /// the augmented system (Eq. 17).
+    #[serde(default)]
+    pub body: Vec<BodySpec>,
+    /// Joints between bodies, the ground and the mesh.
+    #[serde(default)]
+    pub joint: Vec<JointSpec>,
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
+}
+
+/// A rigid body; its local origin is its centre of mass.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Referenced by joints and probes ("ground" and "mesh" are reserved).
+    pub name: String,
+    pub mass: f64,
+    /// About the centre of mass in body axes: principal moments `[I1, I2, I3]` or a 3x3 tensor.
+    pub inertia: InertiaSpec,
+    /// Centre of mass at t = 0 (world).
+    pub position: [f64; 3],
+    /// Body-to-world rotation matrix at t = 0, by rows (default: identity).
+    #[serde(default)]
+    pub orientation: Option<[[f64; 3]; 3]>,
+    /// Initial velocity of the centre of mass. Default: zero, or the rotation about the joint
+    /// for a body driven by a revolute joint's drive.
+    #[serde(default)]
+    pub velocity: Option<[f64; 3]>,
+    /// Initial angular velocity (world). Default: zero, or `phi'(0) axis` for a body driven
+    /// by a revolute joint's drive. (The run projects the initial velocities on the joints'
+    /// velocity constraints, so inconsistent ones are corrected, at least kinetic energy.)
+    #[serde(default)]
+    pub angular_velocity: Option<[f64; 3]>,
+    /// The mesh starts with this body's rigid velocity field (a consistent start for a bar
+    /// carried by the body).
+    #[serde(default)]
+    pub carries_mesh: bool,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum InertiaSpec {
+    Principal([f64; 3]),
+    Tensor([[f64; 3]; 3]),
+}
+
+/// A joint. `kind`: "revolute" (a point and an axis, to the ground or another body; may carry
+/// a `drive`), "spherical" (a point, to the mesh (default), the ground or another body),
+/// "fixed" (to the ground (default) or another body). Points and axes are world quantities at
+/// t = 0.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    pub kind: String,
+    pub body: String,
+    /// "ground", "mesh" or a body name.
+    #[serde(default)]
+    pub to: Option<String>,
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// Spherical joint to the mesh: the element holding the point (default: located).
+    #[serde(default)]
+    pub element: Option<usize>,
+    /// Driving constraint on the joint angle phi(t) (revolute joints to the ground).
+    #[serde(default)]
+    pub drive: Option<DriveSpec>,
+}
+
+/// A joint angle phi(t) (rad), phi(0) = 0.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum DriveSpec {
+    /// phi = rate t
+    Rate(f64),
+    /// phi = sum_k c_k t^k
+    Polynomial(Vec<f64>),
+    /// phi = offset + amplitude sin(omega t + phase)
+    Harmonic {
+        amplitude: f64,
+        omega: f64,
+        #[serde(default)]
+        phase: f64,
+        #[serde(default)]
+        offset: f64,
+    },
+    /// piecewise linear through (t_k, v_k)
+    Table { t: Vec<f64>, v: Vec<f64> },
+}
+
+impl DriveSpec {
+    pub fn to_function(&self) -> crate::constraint::TimeFunction {
+        use crate::constraint::TimeFunction as F;
+        match self {
+            DriveSpec::Rate(r) => F::Polynomial(vec![0.0, *r]),
+            DriveSpec::Polynomial(c) => F::Polynomial(c.clone()),
+            DriveSpec::Harmonic {
+                amplitude,
+                omega,
+                phase,
+                offset,
+            } => F::Harmonic {
+                offset: *offset,
+                amplitude: *amplitude,
+                omega: *omega,
+                phase: *phase,
+            },
+            DriveSpec::Table { t, v } => F::Table {
+                t: t.clone(),
+                v: v.clone(),
+            },
+        }
+    }
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -126,12 +239,18 @@ pub struct ConstraintSpec {
 pub struct ProbeSpec {
     pub name: String,
     /// "position" or "velocity" (3 columns), "gradient_jump" (9 columns: F_a - F_b, row-major),
-    /// "strain" (Green-Lagrange normal strain E_11, E_22, E_33).
+    /// "strain" (Green-Lagrange normal strain E_11, E_22, E_33), "body" (3 columns).
     pub kind: String,
-    pub point: [f64; 3],
+    /// Material point (reference configuration); for "body" probes a world point at t = 0
+    /// attached to the body (default: its centre of mass).
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
     /// The two elements of a gradient jump.
     #[serde(default)]
     pub elements: Option<[usize; 2]>,
+    /// The body of a "body" probe (position of a body point, 3 columns).
+    #[serde(default)]
+    pub body: Option<String>,
 }
 
 /// What a dynamic run reports.
@@ -139,6 +258,7 @@ pub struct ProbeSpec {
 pub struct DynamicReport {
     pub element: String,
     pub n_dofs: usize,
+    pub n_bodies: usize,
     pub n_reduced: usize,
     pub constraint_rows: usize,
     pub redundant_constraints: usize,
@@ -447,6 +567,243 @@ impl Scene {
         Ok((report, sol, model))
     }
 
+    /// Index of the body called `name`.
+    fn body_index(&self, name: &str) -> Result<usize> {
+        self.body
+            .iter()
+            .position(|b| b.name == name)
+            .ok_or_else(|| {
+                AncfError::Scene(format!(
+                    "no body called {name:?} (bodies: {})",
+                    self.body
+                        .iter()
+                        .map(|b| format!("{:?}", b.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            })
+    }
+
+    /// Initial rotation of body b (validated in `build_bodies`).
+    fn orientation(&self, b: usize) -> nalgebra::Matrix3<f64> {
+        match self.body[b].orientation {
+            Some(r) => nalgebra::Matrix3::from_fn(|i, j| r[i][j]),
+            None => nalgebra::Matrix3::identity(),
+        }
+    }
+
+    /// A world point at t = 0 in body b's local coordinates.
+    fn to_local(&self, b: usize, x: [f64; 3]) -> Result<[f64; 3]> {
+        let d = nalgebra::Vector3::from(x) - nalgebra::Vector3::from(self.body[b].position);
+        Ok((self.orientation(b).transpose() * d).into())
+    }
+
+    /// Initial velocity of the centre of mass and angular velocity of body b: given, or the
+    /// rotation at phi'(0) about the axis of its driven revolute joint, or zero.
+    fn body_motion(&self, b: usize) -> Result<([f64; 3], [f64; 3])> {
+        use nalgebra::Vector3;
+        let spec = &self.body[b];
+        let mut v = spec.velocity;
+        let mut w = spec.angular_velocity;
+        for j in &self.joint {
+            if let (Some(d), Some(axis), Some(x)) = (&j.drive, j.axis, j.point) {
+                let a = Vector3::from(axis);
+                if self.body_index(&j.body)? == b && a.norm() > 0.0 {
+                    let om = a.normalize() * d.to_function().eval(0.0)[1];
+                    let om = Vector3::from(*w.get_or_insert(om.into()));
+                    let r = Vector3::from(spec.position) - Vector3::from(x);
+                    v.get_or_insert(om.cross(&r).into());
+                }
+            }
+        }
+        Ok((v.unwrap_or([0.0; 3]), w.unwrap_or([0.0; 3])))
+    }
+
+    /// The rigid bodies and joints: the system, the joints' linear rows (full coordinates) and
+    /// the bodies' initial velocities (12 per body). None without bodies.
+    #[allow(clippy::type_complexity)]
+    fn build_bodies<'m>(
+        &self,
+        model: &'m Model,
+    ) -> Result<
+        Option<(
+            crate::multibody::MultibodySystem<'m>,
+            Vec<crate::constraint::ConstraintRow>,
+            Vec<f64>,
+        )>,
+    > {
+        use crate::multibody::{Driver, MultibodySystem, RigidBody};
+        use nalgebra::{Matrix3, Vector3};
+        if self.body.is_empty() {
+            if !self.joint.is_empty() {
+                return Err(AncfError::Scene(
+                    "joint: joints need at least one [[body]]".into(),
+                ));
+            }
+            return Ok(None);
+        }
+        let mut bodies = Vec::new();
+        for (k, b) in self.body.iter().enumerate() {
+            let name = format!("body[{k}] ({})", b.name);
+            if b.name == "ground" || b.name == "mesh" {
+                return Err(AncfError::Scene(format!(
+                    "{name}.name: \"ground\" and \"mesh\" are reserved"
+                )));
+            }
+            if self.body[..k].iter().any(|o| o.name == b.name) {
+                return Err(AncfError::Scene(format!(
+                    "{name}.name: two bodies have this name"
+                )));
+            }
+            let inertia = match b.inertia {
+                InertiaSpec::Principal(d) => Matrix3::from_diagonal(&Vector3::from(d)),
+                InertiaSpec::Tensor(t) => Matrix3::from_fn(|i, j| t[i][j]),
+            };
+            if (inertia - inertia.transpose()).norm() > 1e-12 * inertia.norm() {
+                return Err(AncfError::Scene(format!(
+                    "{name}.inertia: the tensor must be symmetric"
+                )));
+            }
+            let r = self.orientation(k);
+            if (r.transpose() * r - Matrix3::identity()).norm() > 1e-10 || r.determinant() <= 0.0 {
+                return Err(AncfError::Scene(format!(
+                    "{name}.orientation: not a rotation matrix (orthonormal rows, determinant 1)"
+                )));
+            }
+            // about the centre of mass = the local origin
+            let body = RigidBody {
+                mass: b.mass,
+                com: [0.0; 3],
+                inertia,
+                position: b.position,
+                orientation: r,
+            };
+            body.mass_block().map_err(|e| field(&name, e))?;
+            bodies.push(body);
+            if self.body[..k].iter().any(|o| o.carries_mesh) && b.carries_mesh {
+                return Err(AncfError::Scene(format!(
+                    "{name}.carries_mesh: only one body can carry the mesh"
+                )));
+            }
+        }
+        let mut sys = MultibodySystem::new(model, bodies)?;
+        let mesh = model.mesh();
+        let mut rows = Vec::new();
+        for (k, j) in self.joint.iter().enumerate() {
+            let name = format!("joint[{k}] ({} {})", j.kind, j.body);
+            let ctx = |e: AncfError| field(&name, e);
+            if !matches!(j.kind.as_str(), "revolute" | "spherical" | "fixed") {
+                return Err(AncfError::Scene(format!(
+                    "{name}.kind: unknown joint kind {:?}; known: \"revolute\", \"spherical\", \"fixed\"",
+                    j.kind
+                )));
+            }
+            let a = self
+                .body_index(&j.body)
+                .map_err(|e| field(&format!("{name}.body"), e))?;
+            let default_to = if j.kind == "spherical" {
+                "mesh"
+            } else {
+                "ground"
+            };
+            let to = j.to.as_deref().unwrap_or(default_to);
+            let other = match to {
+                "ground" | "mesh" => None,
+                b => Some(
+                    self.body_index(b)
+                        .map_err(|e| field(&format!("{name}.to"), e))?,
+                ),
+            };
+            let point = || {
+                j.point.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.point: required for a {} joint", j.kind))
+                })
+            };
+            let axis = || {
+                j.axis.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.axis: required for a revolute joint"))
+                })
+            };
+            if j.drive.is_some() && (j.kind != "revolute" || to != "ground") {
+                return Err(AncfError::Scene(format!(
+                    "{name}.drive: drives are supported on revolute joints to the ground"
+                )));
+            }
+            if j.element.is_some() && !(j.kind == "spherical" && to == "mesh") {
+                return Err(AncfError::Scene(format!(
+                    "{name}.element: only spherical joints to the mesh take an element"
+                )));
+            }
+            match (j.kind.as_str(), to) {
+                ("revolute", "mesh") | ("fixed", "mesh") => {
+                    return Err(AncfError::Scene(format!(
+                        "{name}.to: a {} joint connects a body to the ground or another body; join bodies to the mesh with spherical joints",
+                        j.kind
+                    )))
+                }
+                ("revolute", _) => {
+                    let (x, ax) = (point()?, axis()?);
+                    let s_a = self.to_local(a, x)?;
+                    let ax_a: [f64; 3] = (self.orientation(a).transpose() * Vector3::from(ax)).into();
+                    match other {
+                        None => {
+                            rows.extend(sys.revolute_ground(a, s_a, ax_a, x, ax).map_err(ctx)?);
+                            if let Some(d) = &j.drive {
+                                let axn = Vector3::from(ax).normalize();
+                                let helper = if axn[0].abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+                                let n = axn.cross(&helper).normalize();
+                                sys.add_driver(Driver {
+                                    body: a,
+                                    vector: (self.orientation(a).transpose() * n).into(),
+                                    axis: ax,
+                                    phi: d.to_function(),
+                                })
+                                .map_err(|e| field(&format!("{name}.drive"), e))?;
+                            }
+                        }
+                        Some(b) => {
+                            let s_b = self.to_local(b, x)?;
+                            let ax_b: [f64; 3] = (self.orientation(b).transpose() * Vector3::from(ax)).into();
+                            rows.extend(sys.add_revolute(a, s_a, ax_a, b, s_b, ax_b).map_err(ctx)?);
+                        }
+                    }
+                }
+                ("spherical", _) => {
+                    let x = point()?;
+                    let s_a = self.to_local(a, x)?;
+                    match (to, other) {
+                        ("mesh", _) => {
+                            let el = match j.element {
+                                Some(el) => el,
+                                None => mesh.locate(x).map_err(|e| field(&format!("{name}.point"), e))?.0,
+                            };
+                            rows.extend(sys.spherical(a, s_a, el, x).map_err(ctx)?);
+                        }
+                        (_, None) => rows.extend(sys.spherical_bodies(a, s_a, None, x).map_err(ctx)?),
+                        (_, Some(b)) => {
+                            let s_b = self.to_local(b, x)?;
+                            rows.extend(sys.spherical_bodies(a, s_a, Some((b, s_b)), x).map_err(ctx)?);
+                        }
+                    }
+                }
+                ("fixed", _) => match other {
+                    None => rows.extend(sys.fix_body(a).map_err(ctx)?),
+                    Some(b) => rows.extend(sys.weld(a, b).map_err(ctx)?),
+                },
+                _ => unreachable!("kind checked above"),
+            }
+        }
+        let mut v = Vec::new();
+        let mut w = Vec::new();
+        for k in 0..self.body.len() {
+            let (vk, wk) = self.body_motion(k)?;
+            v.push(vk);
+            w.push(wk);
+        }
+        let vb = sys.body_velocities(&v, &w)?;
+        Ok(Some((sys, rows, vb)))
+    }
+
     /// Names of the probe columns, in output order.
     pub fn probe_columns(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -456,7 +813,7 @@ impl Scene {
                     .iter()
                     .map(|c| format!("{}_{c}", p.name))
                     .collect(),
-                "position" => ["x", "y", "z"]
+                "position" | "body" => ["x", "y", "z"]
                     .iter()
                     .map(|c| format!("{}_{c}", p.name))
                     .collect(),
@@ -545,22 +902,66 @@ impl Scene {
             c.curvature_continuity_on_interfaces()
                 .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
         }
-        let red = c.reduce()?;
+        let nm = mesh.n_dofs();
+        let sys = self.build_bodies(&model)?;
+        let red = match &sys {
+            None => c.reduce()?,
+            Some((sys, rows, _)) => {
+                let mut all = c.rows().to_vec();
+                all.extend(rows.iter().cloned());
+                crate::reduce::Reduction::new(sys.n_full(), &all, 1e-10)?
+            }
+        };
+        let (e0, v0) = match &sys {
+            None => (eo.clone(), v0),
+            Some((sys, _, vb)) => {
+                let mut v = v0;
+                if let Some(k) = self.body.iter().position(|b| b.carries_mesh) {
+                    let (vc, w) = self.body_motion(k)?;
+                    v = crate::constraint::rigid_motion_velocity(
+                        &mesh,
+                        vc,
+                        self.body[k].position,
+                        w,
+                    );
+                }
+                v.extend_from_slice(vb);
+                (sys.initial_state(), v)
+            }
+        };
         // probes: located once
+        enum Probe {
+            Mesh(String, (usize, [f64; 3]), Option<(usize, [f64; 3])>),
+            Body(usize, [f64; 3]),
+        }
         let mut probes = Vec::new();
         for (k, p) in self.probe.iter().enumerate() {
             let name = format!("probe[{k}] ({})", p.name);
+            let point = || {
+                p.point.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.point: required for a {:?} probe", p.kind))
+                })
+            };
             match p.kind.as_str() {
-                "position" | "velocity" | "strain" => probes.push((p.kind.clone(), mesh.locate(p.point).map_err(|e| field(&name, e))?, None)),
+                "position" | "velocity" | "strain" => probes.push(Probe::Mesh(p.kind.clone(), mesh.locate(point()?).map_err(|e| field(&name, e))?, None)),
                 "gradient_jump" => {
                     let [ea, eb] = p.elements.ok_or_else(|| AncfError::Scene(format!("{name}: a gradient_jump needs elements = [a, b]")))?;
-                    let xa = mesh.locate_in(ea, p.point).map_err(|e| field(&name, e))?;
-                    let xb = mesh.locate_in(eb, p.point).map_err(|e| field(&name, e))?;
-                    probes.push((p.kind.clone(), (ea, xa), Some((eb, xb))));
+                    let xa = mesh.locate_in(ea, point()?).map_err(|e| field(&name, e))?;
+                    let xb = mesh.locate_in(eb, point()?).map_err(|e| field(&name, e))?;
+                    probes.push(Probe::Mesh(p.kind.clone(), (ea, xa), Some((eb, xb))));
+                }
+                "body" => {
+                    let bname = p.body.as_deref().ok_or_else(|| AncfError::Scene(format!("{name}.body: required for a body probe")))?;
+                    let b = self.body_index(bname).map_err(|e| field(&format!("{name}.body"), e))?;
+                    let s = match p.point {
+                        Some(x) => self.to_local(b, x)?,
+                        None => [0.0; 3],
+                    };
+                    probes.push(Probe::Body(b, s));
                 }
                 other => {
                     return Err(AncfError::Scene(format!(
-                        "{name}.kind: unknown probe kind {other:?}; known: \"position\", \"velocity\", \"gradient_jump\", \"strain\""
+                        "{name}.kind: unknown probe kind {other:?}; known: \"position\", \"velocity\", \"gradient_jump\", \"strain\", \"body\""
                     )))
                 }
             }
@@ -577,18 +978,34 @@ impl Scene {
         let mut max_violation: f64 = 0.0;
         let mut last = (0.0, 0.0);
         let mut values = Vec::new();
-        let sum = model.simulate(&red, &eo, &v0, &opts, &mut |info, e, ev| {
+        let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
             if step % dy.output_every == 0 || info.t >= dy.t_end * (1.0 - 1e-12) {
                 values.clear();
-                for (kind, (ea, xa), b) in &probes {
-                    let (r, f) = mesh.evaluate(*ea, *xa, e)?;
+                let em = &e[..nm];
+                for p in &probes {
+                    let (kind, (ea, xa), b) = match p {
+                        Probe::Body(b, s) => {
+                            let o = nm + 12 * b;
+                            for i in 0..3 {
+                                values.push(
+                                    e[o + i]
+                                        + (0..3).map(|k| s[k] * e[o + 3 + 3 * k + i]).sum::<f64>(),
+                                );
+                            }
+                            continue;
+                        }
+                        Probe::Mesh(kind, a, b) => (kind, a, b),
+                    };
+                    let (r, f) = mesh.evaluate(*ea, *xa, em)?;
                     match kind.as_str() {
                         "position" => values.extend_from_slice(r.as_slice()),
                         "velocity" => {
                             let sh = mesh.effective_shape(*ea, *xa, false);
-                            values.extend_from_slice(mesh.interpolate(*ea, &sh, ev).as_slice());
+                            values.extend_from_slice(
+                                mesh.interpolate(*ea, &sh, &ev[..nm]).as_slice(),
+                            );
                         }
                         "strain" => {
                             let c = f.transpose() * f;
@@ -596,7 +1013,7 @@ impl Scene {
                         }
                         _ => {
                             let (eb, xb) = b.expect("jump has two elements");
-                            let (_, fb) = mesh.evaluate(eb, xb, e)?;
+                            let (_, fb) = mesh.evaluate(eb, xb, em)?;
                             let d = f - fb;
                             values.extend((0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])));
                         }
@@ -609,16 +1026,21 @@ impl Scene {
                     info.constraint_violation,
                     info.newton_iterations as f64,
                 ]);
-                observe(step, info.t, &values, e)?;
+                observe(step, info.t, &values, em)?;
             }
             step += 1;
             Ok(())
-        })?;
+        };
+        let sum = match &sys {
+            None => model.simulate(&red, &e0, &v0, &opts, &mut record)?,
+            Some((sys, _, _)) => sys.simulate(&red, &e0, &v0, &opts, &mut record)?,
+        };
         Ok(DynamicReport {
             element: mesh.kind().name().to_string(),
             n_dofs: mesh.n_dofs(),
+            n_bodies: self.body.len(),
             n_reduced: red.n_reduced,
-            constraint_rows: c.len(),
+            constraint_rows: red.rank + red.redundant.len(),
             redundant_constraints: red.redundant.len(),
             steps: sum.steps,
             rejected_steps: sum.rejected_steps,

@@ -477,3 +477,178 @@ fn fixed_body_matches_fixed_points() {
     assert!(moved < 1e-14, "the welded body moved by {moved}");
     assert!(diff < 1e-8, "tip histories differ by {diff}");
 }
+
+/// A composite pendulum: a rod (mass 2, length 1) on a revolute joint to the ground at its end,
+/// and a second body (mass 1, inertia 0.01 I about its centre, turned by an arbitrary rotation)
+/// welded at the rod's tip by a fixed joint. Small-amplitude period against
+/// `2 pi sqrt(I_O / (g (m_a l/2 + m_b l)))`, `I_O = m_a l^2/3 + I_b + m_b l^2`; and the same
+/// rod with a spherical joint to the ground instead of the revolute one (released in the x-z
+/// plane, it stays there): the same period. The welded body keeps its relative pose.
+#[test]
+fn welded_composite_pendulum_and_spherical_pivot() {
+    let mesh = Arc::new(
+        Mesh::box_mesh(
+            [0.1, 0.1, 0.1],
+            [1, 1, 1],
+            ElementKind::Brick3843,
+            [5.0, 5.0, 5.0],
+        )
+        .unwrap(),
+    );
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
+    )
+    .unwrap();
+    let (ma, l, mb, ib) = (2.0, 1.0, 1.0, 0.01);
+    let theta0: f64 = 0.05;
+    let alpha = std::f64::consts::FRAC_PI_2 - theta0;
+    let rot_y = |a: f64| Matrix3::new(a.cos(), 0.0, a.sin(), 0.0, 1.0, 0.0, -a.sin(), 0.0, a.cos());
+    let rod = RigidBody {
+        mass: ma,
+        com: [0.5 * l, 0.0, 0.0],
+        inertia: Matrix3::from_diagonal(&nalgebra::Vector3::new(
+            1e-4,
+            ma * l * l / 3.0,
+            ma * l * l / 3.0,
+        )),
+        position: [0.0; 3],
+        orientation: rot_y(alpha),
+    };
+    let tip = rot_y(alpha) * nalgebra::Vector3::new(l, 0.0, 0.0);
+    // an arbitrary proper rotation for the welded body
+    let q = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1);
+    let ball = RigidBody {
+        mass: mb,
+        com: [0.0; 3],
+        inertia: Matrix3::identity() * ib,
+        position: [tip[0], tip[1], tip[2]],
+        orientation: *q.to_rotation_matrix().matrix(),
+    };
+    let period_theory = {
+        let io = ma * l * l / 3.0 + ib + mb * l * l;
+        2.0 * std::f64::consts::PI * (io / (G * (0.5 * ma * l + mb * l))).sqrt()
+    };
+    let fixed_mesh: Vec<ConstraintRow> = (0..mesh.n_dofs())
+        .map(|d| ConstraintRow {
+            name: format!("fixed {d}"),
+            entries: vec![(d, 1.0)],
+            rhs: mesh.reference_state()[d],
+            rhs_fn: None,
+        })
+        .collect();
+    let run = |with_ball: bool, spherical: bool| -> (f64, f64, f64) {
+        let bodies = if with_ball {
+            vec![rod.clone(), ball.clone()]
+        } else {
+            vec![rod.clone()]
+        };
+        let mut sys = MultibodySystem::new(&model, bodies).unwrap();
+        let mut rows = fixed_mesh.clone();
+        if spherical {
+            rows.extend(sys.spherical_bodies(0, [0.0; 3], None, [0.0; 3]).unwrap());
+        } else {
+            rows.extend(
+                sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
+                    .unwrap(),
+            );
+        }
+        if with_ball {
+            rows.extend(sys.weld(1, 0).unwrap());
+        }
+        let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+        let period = if with_ball {
+            period_theory
+        } else {
+            2.0 * std::f64::consts::PI * ((ma * l * l / 3.0) / (ma * G * 0.5 * l)).sqrt()
+        };
+        let opts = DynamicOptions {
+            dt: period / 400.0,
+            t_end: 3.0 * period,
+            rho_inf: 1.0,
+            gravity: Some([0.0, 0.0, -G]),
+            tol: 1e-12,
+            ..Default::default()
+        };
+        let e0 = sys.initial_state();
+        let o = sys.body_offset(0);
+        let (mut xs, mut viol, mut rel) = (Vec::new(), 0.0f64, 0.0f64);
+        sys.simulate(
+            &red,
+            &e0,
+            &vec![0.0; sys.n_full()],
+            &opts,
+            &mut |info, e, _| {
+                xs.push((info.t, e[o] + 0.5 * l * e[o + 3]));
+                viol = viol.max(info.constraint_violation);
+                if with_ball {
+                    // the ball's axes in the rod's frame stay as they started
+                    let ua = |b: usize, k: usize| {
+                        let p = sys.body_offset(b) + 3 + 3 * k;
+                        nalgebra::Vector3::new(e[p], e[p + 1], e[p + 2])
+                    };
+                    let ua0 = |b: usize, k: usize| {
+                        let p = sys.body_offset(b) + 3 + 3 * k;
+                        nalgebra::Vector3::new(e0[p], e0[p + 1], e0[p + 2])
+                    };
+                    for j in 0..3 {
+                        for k in 0..3 {
+                            rel = rel
+                                .max((ua(0, j).dot(&ua(1, k)) - ua0(0, j).dot(&ua0(1, k))).abs());
+                        }
+                    }
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+        let mut crossings = Vec::new();
+        for w in xs.windows(2) {
+            if w[0].1 > 0.0 && w[1].1 <= 0.0 {
+                crossings.push(w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1));
+            }
+        }
+        let measured =
+            (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        ((measured - period).abs() / period, viol, rel)
+    };
+    let (err, viol, rel) = run(true, false);
+    eprintln!("welded composite pendulum: period error {err:.2e}, violation {viol:.1e}, relative pose drift {rel:.1e}");
+    assert!(err < 5e-4, "composite period error {err}");
+    assert!(
+        viol < 1e-9 && rel < 1e-9,
+        "violation {viol}, relative pose {rel}"
+    );
+    let (err_r, _, _) = run(false, false);
+    let (err_s, viol_s, _) = run(false, true);
+    eprintln!("rod pendulum: revolute period error {err_r:.2e}, spherical {err_s:.2e} (violation {viol_s:.1e})");
+    assert!(
+        err_s < 5e-4 && (err_s - err_r).abs() < 1e-6,
+        "spherical {err_s} vs revolute {err_r}"
+    );
+    assert!(viol_s < 1e-9);
+}
+
+/// Fixed joints: a body cannot follow two bodies, and welds cannot form a cycle.
+#[test]
+fn weld_errors_name_the_bodies() {
+    let mesh =
+        Arc::new(Mesh::box_mesh([0.1; 3], [1, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let model = Model::new(mesh, Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap())).unwrap();
+    let b = RigidBody {
+        mass: 1.0,
+        com: [0.0; 3],
+        inertia: Matrix3::identity() * 0.01,
+        position: [0.0; 3],
+        orientation: Matrix3::identity(),
+    };
+    let mut sys = MultibodySystem::new(&model, vec![b.clone(), b.clone(), b]).unwrap();
+    sys.weld(0, 1).unwrap();
+    sys.weld(1, 2).unwrap();
+    let e = sys.weld(0, 2).unwrap_err().to_string();
+    assert!(e.contains("body 0 is already fixed"), "{e}");
+    let e = sys.weld(2, 0).unwrap_err().to_string();
+    assert!(e.contains("cycle"), "{e}");
+    let e = sys.weld(1, 1).unwrap_err().to_string();
+    assert!(e.contains("two different bodies"), "{e}");
+}

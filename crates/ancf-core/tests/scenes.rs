@@ -1,0 +1,219 @@
+//! Scene files with rigid bodies and joints (issue 5): the soft pendulum written with a body, a
+//! driven revolute joint and four spherical joints (Eq. 17) moves exactly as the same pendulum
+//! with the body's motion prescribed on the joint points; a free-swinging body carrying a soft
+//! bar conserves energy at rho_inf = 1; bad joints get errors that name the field.
+
+use ancf_core::scene::Scene;
+
+fn scene(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenes/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// Runs a scene, returning (t, values) rows.
+fn run(
+    text: &str,
+) -> (
+    Vec<String>,
+    Vec<(f64, Vec<f64>)>,
+    ancf_core::scene::DynamicReport,
+) {
+    let s = Scene::from_toml(text).unwrap();
+    let mut rows = Vec::new();
+    let rep = s
+        .run_dynamic(&mut |_, t, v, _| {
+            rows.push((t, v.to_vec()));
+            Ok(())
+        })
+        .unwrap();
+    (s.probe_columns(), rows, rep)
+}
+
+fn short(text: &str, t_end: f64) -> String {
+    text.replace("t_end = 2.0", &format!("t_end = {t_end}"))
+        .replace("vtu_every = 50", "vtu_every = 0")
+}
+
+#[test]
+fn body_and_joints_pendulum_matches_prescribed_joint_points() {
+    let (cols, a, rep_a) = run(&short(&scene("pendulum_bricks_curvature"), 0.4));
+    let (cols_b, b, rep_b) = run(&short(&scene("pendulum_bricks_prescribed"), 0.4));
+    assert_eq!(cols, cols_b);
+    assert_eq!(a.len(), b.len());
+    assert_eq!(rep_a.n_bodies, 1);
+    // 24 body-coordinate DOF: 12 body coordinates, 5 revolute rows, 12 spherical rows whose
+    // dependent bar coordinates the curvature conditions had partly taken already
+    assert!(
+        rep_a.n_reduced > rep_b.n_reduced,
+        "{} vs {}",
+        rep_a.n_reduced,
+        rep_b.n_reduced
+    );
+    let ax = cols.iter().position(|c| c == "A_x").unwrap();
+    let jump = cols.iter().position(|c| c == "B_dF11").unwrap();
+    let mut diff: f64 = 0.0;
+    for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
+        assert!((ta - tb).abs() < 1e-12);
+        for k in ax..ax + 3 {
+            diff = diff.max((va[k] - vb[k]).abs());
+        }
+        // curvature conditions hold the r_X1 jump at B at round-off in both
+        assert!(va[jump].abs() < 1e-12 && vb[jump].abs() < 1e-12);
+    }
+    eprintln!(
+        "body+joints vs prescribed points: tip difference {diff:.2e} over {} rows",
+        a.len()
+    );
+    assert!(diff < 1e-6, "tip histories differ by {diff}");
+    assert!(rep_a.max_constraint_violation < 1e-9);
+}
+
+/// A rigid holder hanging from a revolute joint to the ground, swinging freely under gravity
+/// with a soft bar attached by four spherical joints; rho_inf = 1 (no numerical damping):
+/// kinetic + strain energy equals the work of gravity, and the holder's centre stays on its
+/// circle about the joint axis.
+#[test]
+fn free_swinging_body_with_a_bar_conserves_energy() {
+    let text = r#"
+[mesh]
+element = "brick"
+size = [0.6, 0.1, 0.1]
+cells = [2, 1, 1]
+
+[material]
+model = "neo_hookean"
+young_modulus = 2e5
+poisson_ratio = 0.3
+density = 1000.0
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[[body]]
+name = "holder"
+mass = 2.0
+inertia = [0.01, 0.01, 0.01]
+position = [-0.05, 0.05, 0.05]
+
+[[joint]]
+kind = "revolute"
+body = "holder"
+point = [-0.05, 0.05, 0.3]
+axis = [0.0, 1.0, 0.0]
+
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.0, 0.0]
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.1, 0.0]
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.0, 0.1]
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.1, 0.1]
+
+[dynamics]
+t_end = 0.6
+dt = 2e-3
+rho_inf = 1.0
+
+[[probe]]
+name = "C"
+kind = "body"
+body = "holder"
+"#;
+    let (cols, rows, rep) = run(text);
+    let k = cols.iter().position(|c| c == "kinetic").unwrap();
+    let cx = cols.iter().position(|c| c == "C_x").unwrap();
+    let (mut dev, mut wmax, mut radius): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for (_, v) in &rows {
+        let (kin, strain, work) = (v[k], v[k + 1], v[k + 2]);
+        wmax = wmax.max(work.abs());
+        dev = dev.max((kin + strain - work).abs());
+        let r = ((v[cx] + 0.05).powi(2) + (v[cx + 2] - 0.3).powi(2)).sqrt();
+        radius = radius.max((r - 0.25).abs());
+        assert!((v[cx + 1] - 0.05).abs() < 1e-9, "the holder left its plane");
+    }
+    eprintln!(
+        "free-swinging holder + bar: energy error {:.2e} of the work {wmax:.3} J; radius error {radius:.1e}; {} steps, {} Newton",
+        dev / wmax, rep.steps, rep.newton_iterations
+    );
+    assert!(wmax > 0.5, "it should swing: work {wmax}");
+    assert!(dev / wmax < 2e-3, "energy error {}", dev / wmax);
+    assert!(radius < 1e-9);
+}
+
+fn err(text: &str) -> String {
+    let s = Scene::from_toml(text).map_err(|e| e.to_string());
+    match s {
+        Err(e) => e,
+        Ok(s) => s
+            .run_dynamic(&mut |_, _, _, _| Ok(()))
+            .map(|_| String::new())
+            .unwrap_or_else(|e| e.to_string()),
+    }
+}
+
+#[test]
+fn joint_errors_name_the_field() {
+    let base = short(&scene("pendulum_bricks_plain"), 0.01);
+    let cases = [
+        (
+            base.replacen("body = \"holder\"\npoint = [0.0, 0.2, 0.0]", "body = \"holdr\"\npoint = [0.0, 0.2, 0.0]", 1),
+            "joint[2] (spherical holdr).body: no body called \"holdr\"",
+        ),
+        (
+            base.replacen("kind = \"revolute\"", "kind = \"hinge\"", 1),
+            "joint[0] (hinge holder).kind: unknown joint kind \"hinge\"",
+        ),
+        (
+            base.replacen("axis = [0.0, 1.0, 0.0]\ndrive", "drive", 1),
+            "joint[0] (revolute holder).axis: required",
+        ),
+        (
+            base.replacen("name = \"holder\"", "name = \"ground\"", 1),
+            "\"ground\" and \"mesh\" are reserved",
+        ),
+        (
+            base.replacen("kind = \"spherical\"", "kind = \"spherical\"\ndrive = { rate = 1.0 }", 1),
+            "joint[1] (spherical holder).drive: drives are supported on revolute joints",
+        ),
+        (
+            base.replacen("point = [0.0, 0.2, 0.2]", "point = [0.0, 0.2, 0.9]", 1),
+            "joint[4] (spherical holder).point",
+        ),
+        (
+            base.replacen("drive = { rate = 2.0 }", "drive = { harmonic = { amplitude = 1.0, omega = 1.0, phase = 1.0 } }", 1),
+            "joint[0] (revolute holder).drive: driver: phi(0) must be 0",
+        ),
+        (
+            base.replacen("mass = 15.6", "mass = -1.0", 1),
+            "body[0] (holder): rigid body mass must be positive",
+        ),
+        (
+            base.replacen("inertia = [0.104, 0.05525, 0.05525]", "inertia = [0.104, 0.01, 0.2]", 1),
+            "body[0] (holder): rigid body mass properties are not physical",
+        ),
+        (
+            base.replacen("carries_mesh = true", "carries_mesh = true\norientation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0]]", 1),
+            "body[0] (holder).orientation: not a rotation matrix",
+        ),
+        (
+            base.replacen("drive = { rate = 2.0 }", "drive = { speed = 2.0 }", 1),
+            "unknown variant `speed`",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = err(&text);
+        assert!(e.contains(want), "expected {want:?} in {e:?}");
+    }
+}
