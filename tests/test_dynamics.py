@@ -75,9 +75,10 @@ def test_scene_from_file_runs_the_pendulum(tmp_path):
     out = scene.run()
     assert out["t"][0] == 0.0 and out["t"][-1] == pytest.approx(0.1)
     assert np.abs(out["B_dF11"]).max() < 1e-10
-    assert out["summary"]["n_reduced"] == 108
+    # 108 bar coordinates as with prescribed joint points, + 12 body coordinates - 5 revolute rows
+    assert out["summary"]["n_reduced"] == 115 and out["summary"]["n_bodies"] == 1
     p = tmp_path / "s.toml"
-    p.write_text(text.replace("rate = 2.0", "rate = 2.0\nspeed = 1"))
+    p.write_text(text.replace("carries_mesh = true", "carries_mesh = true\nspeed = 1"))
     with pytest.raises(ancf.SceneError, match="unknown field `speed`"):
         ancf.Scene.from_file(p)
     static = ancf.Scene.from_file(Path(__file__).parents[1] / "scenes" / "cantilever.toml").run()
@@ -96,3 +97,60 @@ def test_work_precision_and_figure_script():
     assert rows[1]["error"] < rows[0]["error"] and rows[1]["steps"] == 50
     r = pendulum.run(t_end=0.1)
     assert r["max_jump_curvature"] < 1e-10 < r["max_jump_plain"]
+
+
+def _pendulum_dict(t_end):
+    import tomllib
+    from pathlib import Path
+
+    with open(Path(__file__).parents[1] / "scenes" / "pendulum_bricks_curvature.toml", "rb") as f:
+        d = tomllib.load(f)
+    d["dynamics"]["t_end"] = t_end
+    d["output"]["vtu_every"] = 0
+    return d
+
+
+def test_scene_from_dict_equals_the_file():
+    from pathlib import Path
+
+    text = (Path(__file__).parents[1] / "scenes" / "pendulum_bricks_curvature.toml").read_text()
+    a = ancf.Scene.from_toml(text.replace("t_end = 2.0", "t_end = 0.1")).run()
+    scene = ancf.Scene.from_dict(_pendulum_dict(0.1))
+    b = scene.run()
+    c = ancf.Scene.from_dict(scene.to_dict()).run()
+    for k in ("t", "A_x", "A_z", "B_dF11", "kinetic"):
+        np.testing.assert_array_equal(a[k], b[k])
+        np.testing.assert_array_equal(b[k], c[k])
+    bad = _pendulum_dict(0.1)
+    bad["body"][0]["mass"] = "heavy"
+    with pytest.raises(ancf.SceneError, match="invalid type: string \"heavy\""):
+        ancf.Scene.from_dict(bad)
+    bad = _pendulum_dict(0.1)
+    bad["joint"][1]["body"] = "holdr"
+    with pytest.raises(ancf.SceneError, match=r"joint\[1\] \(spherical holdr\)\.body: no body called"):
+        ancf.Scene.from_dict(bad).run()
+
+
+def test_scene_built_in_python_with_a_free_body():
+    """A soft bar hanging from a holder that swings freely on a revolute joint, built from Python
+    dicts: the holder's centre stays on its circle, energy balances at rho_inf = 1."""
+    holder = dict(name="holder", mass=2.0, inertia=[0.01, 0.01, 0.01], position=[-0.05, 0.05, 0.05])
+    joints = [dict(kind="revolute", body="holder", point=[-0.05, 0.05, 0.3], axis=[0.0, 1.0, 0.0])]
+    joints += [dict(kind="spherical", body="holder", point=[0.0, y, z]) for y in (0.0, 0.1) for z in (0.0, 0.1)]
+    scene = ancf.Scene.from_dict(
+        dict(
+            mesh=dict(element="brick", size=[0.6, 0.1, 0.1], cells=[2, 1, 1]),
+            material=dict(model="neo_hookean", young_modulus=2e5, poisson_ratio=0.3, density=1000.0),
+            loads=dict(gravity=[0.0, 0.0, -9.81]),
+            body=[holder],
+            joint=joints,
+            dynamics=dict(t_end=0.3, dt=2e-3, rho_inf=1.0),
+            probe=[dict(name="C", kind="body", body="holder"), dict(name="A", kind="position", point=[0.6, 0.05, 0.05])],
+        )
+    )
+    out = scene.run()
+    r = np.hypot(out["C_x"] + 0.05, out["C_z"] - 0.3)
+    np.testing.assert_allclose(r, 0.25, atol=1e-9)
+    balance = out["kinetic"] + out["strain_energy"] - out["external_work"]
+    assert np.abs(balance).max() < 2e-3 * np.abs(out["external_work"]).max()
+    assert out["external_work"][-1] > 0.1 and out["summary"]["n_bodies"] == 1

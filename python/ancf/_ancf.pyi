@@ -185,6 +185,10 @@ class Scene:
     def from_file(path: Any) -> Scene: ...
     @staticmethod
     def from_toml(text: str) -> Scene: ...
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> Scene:
+        """The scene file's sections as a dict (``mesh``, ``material``, ``body``, ``joint``, ...)."""
+    def to_dict(self) -> dict[str, Any]: ...
     is_dynamic: bool
     def with_dynamics(
         self, dt: float | None = None, rho_inf: float | None = None, t_end: float | None = None, output_every: int | None = None

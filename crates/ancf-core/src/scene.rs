@@ -253,6 +253,11 @@ pub struct ProbeSpec {
     pub body: Option<String>,
 }
 
+/// A dynamic run's report as JSON.
+pub fn report_json(rep: &DynamicReport) -> Result<String> {
+    serde_json::to_string(rep).map_err(|e| AncfError::Scene(e.to_string()))
+}
+
 /// What a dynamic run reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct DynamicReport {
@@ -423,6 +428,17 @@ impl Scene {
     /// Parse a scene from TOML text.
     pub fn from_toml(text: &str) -> Result<Self> {
         toml::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+    }
+
+    /// Parse a scene from JSON text (the same fields as the TOML file; what the Python
+    /// `Scene.from_dict` sends).
+    pub fn from_json(text: &str) -> Result<Self> {
+        serde_json::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+    }
+
+    /// The scene as JSON (round-trips through [`Scene::from_json`]).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self).map_err(|e| AncfError::Scene(e.to_string()))
     }
 
     /// Read and parse a scene file.

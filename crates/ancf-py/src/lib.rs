@@ -1284,7 +1284,8 @@ impl PyReduction {
     }
 }
 
-/// A scene file (TOML): `Scene.from_file(path)`, `Scene.from_toml(text)`, `scene.run()`.
+/// A scene file (TOML): `Scene.from_file(path)`, `Scene.from_toml(text)`,
+/// `Scene.from_dict(d)`, `scene.run()`.
 #[pyclass(name = "Scene", module = "ancf._ancf", frozen)]
 pub struct PyScene {
     inner: ancf_core::scene::Scene,
@@ -1303,6 +1304,24 @@ impl PyScene {
         Ok(Self {
             inner: ancf_core::scene::Scene::from_toml(text).py(py)?,
         })
+    }
+    /// A scene from a dict with the scene file's sections (`{"mesh": {...}, "body": [...]}`),
+    /// e.g. built in Python or read with `tomllib`.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let text: String = py
+            .import("json")?
+            .call_method1("dumps", (d,))?
+            .extract()?;
+        Ok(Self {
+            inner: ancf_core::scene::Scene::from_json(&text).py(py)?,
+        })
+    }
+    /// The scene as a dict (all fields, defaults filled in): edit it and pass it back to
+    /// `Scene.from_dict`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self.inner.to_json().py(py)?;
+        py.import("json")?.call_method1("loads", (text,))
     }
     #[getter]
     fn is_dynamic(&self) -> bool {
@@ -1363,14 +1382,10 @@ impl PyScene {
             for (c, d) in cols.into_iter().zip(data) {
                 out.set_item(c, to_array1(py, d))?;
             }
-            let summary = PyDict::new(py);
-            summary.set_item("n_dofs", rep.n_dofs)?;
-            summary.set_item("n_reduced", rep.n_reduced)?;
-            summary.set_item("steps", rep.steps)?;
-            summary.set_item("rejected_steps", rep.rejected_steps)?;
-            summary.set_item("newton_iterations", rep.newton_iterations)?;
+            // every field of the run summary (as in summary.json), plus `wall_time`
+            let text = ancf_core::scene::report_json(&rep).py(py)?;
+            let summary = py.import("json")?.call_method1("loads", (text,))?;
             summary.set_item("wall_time", rep.wall_time_s)?;
-            summary.set_item("max_constraint_violation", rep.max_constraint_violation)?;
             out.set_item("summary", summary)?;
         } else {
             let (rep, sol, _) = py.detach(|| self.inner.run_static()).py(py)?;
