@@ -154,3 +154,24 @@ def test_scene_built_in_python_with_a_free_body():
     balance = out["kinetic"] + out["strain_energy"] - out["external_work"]
     assert np.abs(balance).max() < 2e-3 * np.abs(out["external_work"]).max()
     assert out["external_work"][-1] > 0.1 and out["summary"]["n_bodies"] == 1
+
+
+def test_kelvin_voigt_damping_from_python():
+    """A damped bar released from a sag: the vibration dies out, kinetic + strain + dissipated
+    stays at the initial energy (gravity's work included), and bad damping names the field."""
+    mat = ancf.SaintVenantKirchhoff(1e6, 0.3, 1000.0, damping=5e-3)
+    assert mat.damping == 5e-3
+    with pytest.raises(ancf.MaterialError, match="damping"):
+        ancf.NeoHookean(1e6, 0.3, 1000.0, damping=-1.0)
+    mesh = ancf.Mesh.box((1.0, 0.1, 0.1), (4, 1, 1))
+    model = ancf.Model(mesh, mat)
+    out = model.simulate(0.5, 2e-3, clamped_nodes=mesh.nodes_on_plane(0, 0.0), gravity=(0, 0, -9.81))
+    d = out["dissipated"]
+    assert d[0] == 0.0 and np.all(np.diff(d) >= -1e-12) and d[-1] > 0
+    balance = out["kinetic"] + out["strain"] + d - out["external_work"]
+    assert np.abs(balance).max() < 1e-2 * out["external_work"].max()
+    undamped = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1e6, 0.3, 1000.0)).simulate(
+        0.5, 2e-3, clamped_nodes=mesh.nodes_on_plane(0, 0.0), gravity=(0, 0, -9.81)
+    )
+    assert np.all(undamped["dissipated"] == 0.0)
+    assert out["kinetic"][-50:].max() < undamped["kinetic"][-50:].max()

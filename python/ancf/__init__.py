@@ -203,7 +203,7 @@ class Model:
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
 
         Returns a dict of arrays over the output times: ``t`` (n,), ``kinetic``, ``strain``,
-        ``external_work``, ``violation`` (max |C e - d(t)|), ``newton`` (iterations per step),
+        ``external_work``, ``dissipated`` (viscous), ``violation`` (max |C e - d(t)|), ``newton`` (iterations per step),
         ``probes`` (n, n_probes, 3) positions of the reference points ``probes`` (n_probes, 3),
         plus ``steps``, ``rejected_steps``, ``newton_iterations``, ``factorizations``,
         ``wall_time``, ``n_reduced``. On failure the raised ``ancf.ConvergenceError`` carries the
@@ -239,7 +239,7 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,)):
 
     def final(dt, rho):
         out = scene.with_dynamics(dt=dt, rho_inf=rho).run()
-        skip = {"t", "summary", "kinetic", "strain_energy", "external_work", "violation", "newton"}
+        skip = {"t", "summary", "kinetic", "strain_energy", "external_work", "dissipated", "violation", "newton"}
         cols = [k for k in out if k not in skip]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 

@@ -66,19 +66,23 @@ class Mesh:
         """Nodes with reference coordinate X[axis] == value."""
 
 class SaintVenantKirchhoff:
-    def __init__(self, young_modulus: float, poisson_ratio: float, density: float) -> None: ...
+    def __init__(self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0) -> None:
+        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio damping * omega / 2."""
     young_modulus: float
     poisson_ratio: float
     density: float
+    damping: float
     def second_pk(self, F: ArrayLike) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress (3, 3) at F (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...
 
 class NeoHookean:
-    def __init__(self, young_modulus: float, poisson_ratio: float, density: float) -> None: ...
+    def __init__(self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0) -> None:
+        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio damping * omega / 2."""
     young_modulus: float
     poisson_ratio: float
     density: float
+    damping: float
     def second_pk(self, F: ArrayLike) -> npt.NDArray[np.float64]: ...
     def energy_density(self, F: ArrayLike) -> float: ...
 

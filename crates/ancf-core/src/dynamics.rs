@@ -73,6 +73,10 @@ pub struct StepInfo {
     /// Work of the external forces since t = 0: exact for gravity (`Q_g . (e - e_0)`),
     /// trapezoidal in time for the scaled loads.
     pub external_work: f64,
+    /// Energy dissipated by the material's viscous stress since t = 0 (trapezoidal in time;
+    /// zero for rate-independent materials): kinetic + strain - external work + dissipated
+    /// stays constant up to the scheme's numerical dissipation.
+    pub dissipated: f64,
     pub newton_iterations: usize,
     pub constraint_violation: f64,
 }
@@ -199,10 +203,16 @@ impl Model {
         let mq = red.reduce_matrix(self.mass_matrix());
         let mq_mul = mq.compact();
         let rheonomic = red.is_rheonomic();
-        // rheonomic force -M e_p''(t) and the reduced residual
-        let residual = |e: &[f64], acc: &[f64], t: f64| -> Result<Vec<f64>> {
+        // rheonomic force -M e_p''(t) and the reduced residual (the velocities only matter for
+        // rate-dependent materials: the others never expand them)
+        let rate = self.is_rate_dependent();
+        let residual = |e: &[f64], ev: &[f64], acc: &[f64], t: f64| -> Result<Vec<f64>> {
             let f_ext = f_ext_at(t);
-            let fint = self.internal_forces(e)?;
+            let fint = if rate {
+                self.internal_forces_with_velocity(e, Some(ev))?
+            } else {
+                self.internal_forces(e)?
+            };
             let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
             if rheonomic {
                 let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
@@ -228,7 +238,8 @@ impl Model {
         let mut lu_m = SparseLu::new_symmetric(&mq)?;
         lu_m.factorize(&mq)?;
         let e = red.expand(&st.q, 0.0)?;
-        let mut r0 = residual(&e, &st.acc, 0.0)?;
+        let ev0 = red.expand_velocity(&st.v, 0.0);
+        let mut r0 = residual(&e, &ev0, &st.acc, 0.0)?;
         for x in r0.iter_mut() {
             *x = -*x;
         }
@@ -246,12 +257,14 @@ impl Model {
         let mut rejected = 0;
         let mut total_it = 0;
         let mut work = 0.0;
-        let ev0 = red.expand_velocity(&st.v, 0.0);
+        let mut dissipated = 0.0;
+        let mut prev_viscous = self.viscous_power(&e, &ev0)?;
         let info0 = StepInfo {
             t: 0.0,
             kinetic: 0.5 * dot(&ev0, &m_full.mul_vec_symmetric(&ev0)),
             strain: self.strain_energy(&e)?,
             external_work: 0.0,
+            dissipated: 0.0,
             newton_iterations: 0,
             constraint_violation: red.violation(&e, 0.0),
         };
@@ -283,6 +296,9 @@ impl Model {
                     let power = load_power(st.t, &ev);
                     work += 0.5 * hstep * (power + prev_power);
                     prev_power = power;
+                    let pv = self.viscous_power(&e, &ev)?;
+                    dissipated += 0.5 * hstep * (pv + prev_viscous);
+                    prev_viscous = pv;
                     let grav_work: f64 = f_grav
                         .iter()
                         .zip(&e)
@@ -294,6 +310,7 @@ impl Model {
                         kinetic: 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev)),
                         strain: self.strain_energy(&e)?,
                         external_work: work + grav_work,
+                        dissipated,
                         newton_iterations: its,
                         constraint_violation: red.violation(&e, st.t),
                     };
@@ -339,7 +356,7 @@ impl Model {
         h: f64,
         o: &DynamicOptions,
         mq: &CscMatrix,
-        residual: &dyn Fn(&[f64], &[f64], f64) -> Result<Vec<f64>>,
+        residual: &dyn Fn(&[f64], &[f64], &[f64], f64) -> Result<Vec<f64>>,
         k_full: &mut CscMatrix,
         jac: &mut Jacobian,
     ) -> Result<(DynamicState, usize)> {
@@ -369,9 +386,15 @@ impl Model {
             o.max_iterations
         };
         for it in 1..=max_it {
-            let (_, q1, _) = state_of(&acc);
+            let (_, q1, v1) = state_of(&acc);
             let e = red.expand(&q1, t1)?;
-            let r = residual(&e, &acc, t1)?;
+            let rate = self.is_rate_dependent();
+            let ev = if rate {
+                red.expand_velocity(&v1, t1)
+            } else {
+                Vec::new()
+            };
+            let r = residual(&e, &ev, &acc, t1)?;
             if r.iter().any(|v| !v.is_finite()) {
                 return Err(AncfError::Convergence(format!(
                     "non-finite residual at t = {t1}"
@@ -383,7 +406,14 @@ impl Model {
                 jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
             if stale {
                 k_full.values.fill(0.0);
-                self.add_tangent(&e, None, 1.0, k_full)?;
+                if rate {
+                    // c_K K + c_C C = c_K (K + (c_C / c_K) C)
+                    let cc = h * c.gamma * ratio;
+                    self.add_tangent(&e, Some(&ev), 1.0, k_full)?;
+                    self.add_damping(&e, &ev, cc / ck, k_full)?;
+                } else {
+                    self.add_tangent(&e, None, 1.0, k_full)?;
+                }
                 let mut hq = red.reduce_matrix(k_full);
                 for (x, m) in hq.values.iter_mut().zip(&mq.values) {
                     *x = m + ck * *x;
@@ -432,6 +462,21 @@ impl Model {
 }
 
 impl Model {
+    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (one more force evaluation, only
+    /// for rate-dependent materials; 0 otherwise).
+    pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
+        if !self.is_rate_dependent() {
+            return Ok(0.0);
+        }
+        let qv = self.internal_forces_with_velocity(e, Some(ev))?;
+        let q0 = self.internal_forces(e)?;
+        Ok(ev
+            .iter()
+            .zip(qv.iter().zip(&q0))
+            .map(|(v, (a, b))| v * (a - b))
+            .sum())
+    }
+
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,
     /// from a power iteration on `M_q^-1 K_q` (30 iterations: an estimate, a little optimistic).
     pub fn critical_step(&self, red: &Reduction, e: &[f64]) -> Result<f64> {
@@ -497,9 +542,16 @@ impl Model {
             Some(g) => self.gravity_forces(g),
             None => vec![0.0; n],
         };
-        let accel = |q: &[f64], t: f64| -> Result<Vec<f64>> {
+        // velocity-dependent forces (damping) use the half-step velocity, as usual for central
+        // differences
+        let rate = self.is_rate_dependent();
+        let accel = |q: &[f64], v: &[f64], t: f64| -> Result<Vec<f64>> {
             let e = red.expand(q, t)?;
-            let fint = self.internal_forces(&e)?;
+            let fint = if rate {
+                self.internal_forces_with_velocity(&e, Some(&red.expand_velocity(v, t)))?
+            } else {
+                self.internal_forces(&e)?
+            };
             let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
             let full: Vec<f64> = (0..n).map(|i| f_ext[i] - fint[i] - mapp[i]).collect();
             let mut a = red.reduce_vector(&full);
@@ -508,7 +560,7 @@ impl Model {
         };
         let mut q = red.project(e0);
         let mut v = red.project(v0);
-        let mut a = accel(&q, 0.0)?;
+        let mut a = accel(&q, &v, 0.0)?;
         let mut t = 0.0;
         let mut steps = 0;
         let info = |q: &[f64], v: &[f64], t: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
@@ -526,12 +578,15 @@ impl Model {
                 kinetic: kin,
                 strain: self.strain_energy(&e)?,
                 external_work: work,
+                dissipated: 0.0,
                 newton_iterations: 0,
                 constraint_violation: red.violation(&e, t),
             };
             Ok((s, e, ev))
         };
         let (i0, e, ev) = info(&q, &v, 0.0)?;
+        let mut dissipated = 0.0;
+        let mut prev_viscous = self.viscous_power(&e, &ev)?;
         let scale = (i0.kinetic + i0.strain).abs().max(1e-12);
         observe(&i0, &e, &ev)?;
         while t < o.t_end * (1.0 - 1e-12) {
@@ -541,12 +596,16 @@ impl Model {
                 q[i] += h * v[i];
             }
             t += h;
-            a = accel(&q, t)?;
+            a = accel(&q, &v, t)?;
             for i in 0..q.len() {
                 v[i] += 0.5 * h * a[i];
             }
             steps += 1;
-            let (s, e, ev) = info(&q, &v, t)?;
+            let (mut s, e, ev) = info(&q, &v, t)?;
+            let pv = self.viscous_power(&e, &ev)?;
+            dissipated += 0.5 * h * (pv + prev_viscous);
+            prev_viscous = pv;
+            s.dissipated = dissipated;
             let energy = s.kinetic + s.strain;
             if !energy.is_finite() || energy > 1e6 * (scale + s.external_work.abs()) {
                 return Err(AncfError::Convergence(format!(

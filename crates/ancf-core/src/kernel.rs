@@ -24,7 +24,7 @@
 //! Every sum runs in a fixed order, so results are bitwise reproducible whatever the thread count.
 
 use crate::geometry::ElementGeometry;
-use crate::material::Material;
+use crate::material::{Material, TangentTerms};
 use multiversion::multiversion;
 use nalgebra::Matrix3;
 
@@ -176,6 +176,7 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
     mat: &M,
+    damping: bool,
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
@@ -193,7 +194,13 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
         } else {
             Matrix3::zeros()
         };
-        let t = mat.tangent_terms(&f, &fd).scaled(geo.wdet[q]);
+        let t = if damping {
+            mat.damping_terms(&f, &fd)
+                .unwrap_or_else(TangentTerms::zero)
+        } else {
+            mat.tangent_terms(&f, &fd)
+        }
+        .scaled(geo.wdet[q]);
         let (am, bmat) = match t.ab {
             Some((a, b)) => {
                 has_b = true;
@@ -349,9 +356,27 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     planes: &mut [f64],
 ) {
     if NF % 8 == 0 {
-        tangent_body::<NF, 8, M>(geo, x, v, mat, ws, planes)
+        tangent_body::<NF, 8, M>(geo, x, v, mat, false, ws, planes)
     } else {
-        tangent_body::<NF, 4, M>(geo, x, v, mat, ws, planes)
+        tangent_body::<NF, 4, M>(geo, x, v, mat, false, ws, planes)
+    }
+}
+
+/// Damping matrix `dQ_int/de_dot` of one element, same layout as [`element_tangent`]; zero for
+/// rate-independent materials.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_damping<const NF: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    if NF % 8 == 0 {
+        tangent_body::<NF, 8, M>(geo, x, v, mat, true, ws, planes)
+    } else {
+        tangent_body::<NF, 4, M>(geo, x, v, mat, true, ws, planes)
     }
 }
 

@@ -7,7 +7,9 @@
 
 use crate::error::{AncfError, Result};
 use crate::geometry::GeometryCache;
-use crate::kernel::{element_energy, element_forces, element_mass, element_tangent, Workspace};
+use crate::kernel::{
+    element_damping, element_energy, element_forces, element_mass, element_tangent, Workspace,
+};
 use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::quadrature::QuadratureRule;
@@ -246,12 +248,47 @@ impl Model {
     }
 
     /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
+    /// With velocities and a rate-dependent material, K holds the viscous stress in its
+    /// geometric term; the term of `dE'/de` (`E' = sym(F^T F')`, non-symmetric, of relative size
+    /// `alpha |F'|`) is left out, so Newton on a damped model is a (convergent) modified Newton.
     pub fn add_tangent(
         &self,
         e: &[f64],
         velocity: Option<&[f64]>,
         scale: f64,
         out: &mut CscMatrix,
+    ) -> Result<()> {
+        self.add_matrix(e, velocity, scale, out, false)
+    }
+
+    /// `out += scale * C(e, e')`, the damping matrix `dQ_int/de'` (nothing for rate-independent
+    /// materials).
+    pub fn add_damping(
+        &self,
+        e: &[f64],
+        velocity: &[f64],
+        scale: f64,
+        out: &mut CscMatrix,
+    ) -> Result<()> {
+        self.mesh.check_state("velocity", velocity)?;
+        if !self.material.is_rate_dependent() {
+            return Ok(());
+        }
+        self.add_matrix(e, Some(velocity), scale, out, true)
+    }
+
+    /// Whether the internal forces depend on the velocities.
+    pub fn is_rate_dependent(&self) -> bool {
+        self.material.is_rate_dependent()
+    }
+
+    fn add_matrix(
+        &self,
+        e: &[f64],
+        velocity: Option<&[f64]>,
+        scale: f64,
+        out: &mut CscMatrix,
+        damping: bool,
     ) -> Result<()> {
         self.mesh.check_state("e", e)?;
         if out.values.len() != self.pattern.matrix.values.len() {
@@ -284,7 +321,12 @@ impl Model {
                             let e_idx = start + j;
                             let x = mesh.gather::<NF>(e_idx, e);
                             let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
-                            Workspace::with(|ws| element_tangent::<NF, _>(self.geometry.of(e_idx), &x, vx.as_ref(), mat, ws, p));
+                            let geo = self.geometry.of(e_idx);
+                            Workspace::with(|ws| if damping {
+                                element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
+                            } else {
+                                element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
+                            });
                         },
                     )
                 });

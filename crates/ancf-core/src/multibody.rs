@@ -790,9 +790,17 @@ impl MultibodySystem<'_> {
                 })
                 .collect()
         };
-        let forces = |e: &[f64], t: f64| -> Result<Vec<f64>> {
+        let rate = self.model.is_rate_dependent();
+        // (the velocities only matter for rate-dependent materials)
+        let forces = |e: &[f64], ev: &[f64], t: f64| -> Result<Vec<f64>> {
             let mut f = vec![0.0; n];
-            f[..nm].copy_from_slice(&self.model.internal_forces(&e[..nm])?);
+            let fint = if rate {
+                self.model
+                    .internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
+            } else {
+                self.model.internal_forces(&e[..nm])?
+            };
+            f[..nm].copy_from_slice(&fint);
             let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
             for i in 0..n {
                 f[i] += mapp[i] - f_ext[i];
@@ -871,7 +879,7 @@ impl MultibodySystem<'_> {
         let mut lu0 = SparseLu::new(&a0)?;
         lu0.factorize(&a0)?;
         let mut rhs: Vec<f64> = red
-            .reduce_vector(&forces(&e, 0.0)?)
+            .reduce_vector(&forces(&e, &ev, 0.0)?)
             .iter()
             .map(|x| -x)
             .collect();
@@ -894,6 +902,8 @@ impl MultibodySystem<'_> {
         let (k0, u0) = energy(&e, &ev)?;
         let mut load_work = 0.0;
         let mut prev_power = load_power(0.0, &ev);
+        let mut dissipated = 0.0;
+        let mut prev_viscous = self.model.viscous_power(&e[..nm], &ev[..nm])?;
         let viol0 = self
             .nonlinear(&e, 0.0)
             .0
@@ -905,6 +915,7 @@ impl MultibodySystem<'_> {
                 kinetic: k0,
                 strain: u0,
                 external_work: 0.0,
+                dissipated: 0.0,
                 newton_iterations: 0,
                 constraint_violation: viol0,
             },
@@ -948,12 +959,17 @@ impl MultibodySystem<'_> {
                     o.max_iterations
                 };
                 for it in 1..=max_it {
-                    let (_, q1, _) = state(&acc1);
+                    let (_, q1, v1) = state(&acc1);
                     let e = red.expand(&q1, t1)?;
+                    let ev = if rate {
+                        red.expand_velocity(&v1, t1)
+                    } else {
+                        Vec::new()
+                    };
                     let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
                     let g = g_of(&jr);
                     // residuals
-                    let mut f = forces(&e, t1)?;
+                    let mut f = forces(&e, &ev, t1)?;
                     for (row, l) in jr.iter().zip(&lam1) {
                         for &(c, v) in row {
                             f[c] += v * l;
@@ -969,7 +985,15 @@ impl MultibodySystem<'_> {
                     if stale {
                         // iteration matrix: M_q + c_K (K_q + B^T H B)
                         k_full.values.fill(0.0);
-                        self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
+                        if rate {
+                            let cc = h * gamma * ratio;
+                            self.model
+                                .add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut k_full)?;
+                            self.model
+                                .add_damping(&e[..nm], &ev[..nm], cc / ck, &mut k_full)?;
+                        } else {
+                            self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
+                        }
                         // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
                         let nbc = 12 * nb;
                         let mut hess = vec![vec![0.0; nbc]; nbc];
@@ -1058,6 +1082,9 @@ impl MultibodySystem<'_> {
             let power = load_power(t, &ev);
             load_work += 0.5 * h * (power + prev_power);
             prev_power = power;
+            let pv = self.model.viscous_power(&e[..nm], &ev[..nm])?;
+            dissipated += 0.5 * h * (pv + prev_viscous);
+            prev_viscous = pv;
             let work: f64 = load_work
                 + f_ext
                     .iter()
@@ -1081,6 +1108,7 @@ impl MultibodySystem<'_> {
                     kinetic: kin,
                     strain,
                     external_work: work,
+                    dissipated,
                     newton_iterations: its,
                     constraint_violation: viol,
                 },

@@ -304,6 +304,10 @@ pub struct MaterialSpec {
     pub young_modulus: f64,
     pub poisson_ratio: f64,
     pub density: f64,
+    /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
+    /// modal damping ratio `damping omega / 2`. Default 0 (none).
+    #[serde(default)]
+    pub damping: f64,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -478,10 +482,12 @@ impl Scene {
         let material: Arc<dyn Material> = match m.model {
             MaterialKind::SaintVenantKirchhoff => Arc::new(
                 SaintVenantKirchhoff::new(m.young_modulus, m.poisson_ratio, m.density)
+                    .and_then(|l| l.with_damping(m.damping))
                     .map_err(|e| field("material", e))?,
             ),
             MaterialKind::NeoHookean => Arc::new(
                 NeoHookean::new(m.young_modulus, m.poisson_ratio, m.density)
+                    .and_then(|l| l.with_damping(m.damping))
                     .map_err(|e| field("material", e))?,
             ),
         };
@@ -850,6 +856,7 @@ impl Scene {
                 "kinetic",
                 "strain_energy",
                 "external_work",
+                "dissipated",
                 "violation",
                 "newton",
             ]
@@ -1039,6 +1046,7 @@ impl Scene {
                     info.kinetic,
                     info.strain,
                     info.external_work,
+                    info.dissipated,
                     info.constraint_violation,
                     info.newton_iterations as f64,
                 ]);

@@ -342,3 +342,81 @@ fn explicit_central_differences() {
         .to_string();
     assert!(msg.contains("critical step"), "{msg}");
 }
+
+/// Kelvin-Voigt damping: with retardation time alpha, a linear mode of frequency omega decays
+/// at the damping ratio zeta = alpha omega / 2. The slender cantilever released from a static
+/// deflection, alpha set for zeta_1 = 0.02 on the Euler-Bernoulli first mode, rho_inf = 1 (no
+/// numerical damping): the logarithmic decrement of the tip's peaks gives zeta within 3%, and
+/// kinetic + strain + dissipated energy stays at the initial strain energy within 1%: the
+/// dissipated energy integrates the viscous power by the trapezoidal rule, an O(h^2) error
+/// dominated by the strongly damped higher modes of the first period (measured 2.1e-2, 5.9e-3,
+/// 1.6e-3 at T/100, T/200, T/400).
+#[test]
+fn kelvin_voigt_damping_ratio_and_energy_balance() {
+    let (mesh, _, red, e0) = released_cantilever(8);
+    let i = H.powi(4) / 12.0;
+    let omega1 = 1.875104f64.powi(2) * (E * i / (RHO * H * H * L.powi(4))).sqrt();
+    let zeta = 0.02;
+    let alpha = 2.0 * zeta / omega1;
+    let m = Model::new(
+        mesh.clone(),
+        Arc::new(
+            SaintVenantKirchhoff::new(E, 0.0, RHO)
+                .unwrap()
+                .with_damping(alpha)
+                .unwrap(),
+        ),
+    )
+    .unwrap();
+    let period = 2.0 * std::f64::consts::PI / omega1;
+    let opts = DynamicOptions {
+        dt: period / 200.0,
+        t_end: 5.2 * period,
+        rho_inf: 1.0,
+        ..Default::default()
+    };
+    let mut samples = Vec::new();
+    let mut balance: f64 = 0.0;
+    let mut u0 = None;
+    let mut last_dissipated = 0.0;
+    m.simulate(
+        &red,
+        &e0,
+        &vec![0.0; m.n_dofs()],
+        &opts,
+        &mut |info, e, _| {
+            samples.push((info.t, tip_z(&mesh, e)));
+            let u0 = *u0.get_or_insert(info.strain);
+            balance = balance.max((info.kinetic + info.strain + info.dissipated - u0).abs() / u0);
+            last_dissipated = info.dissipated / u0;
+            Ok(())
+        },
+    )
+    .unwrap();
+    // peaks of -tip_z (the release is downward): parabolic interpolation of local maxima
+    let mut peaks = Vec::new();
+    for w in samples.windows(3) {
+        let (a, b, c) = (-w[0].1, -w[1].1, -w[2].1);
+        if b > a && b >= c && b > 0.0 {
+            let d = a - 2.0 * b + c;
+            peaks.push(b - 0.125 * (a - c) * (a - c) / d);
+        }
+    }
+    assert!(peaks.len() >= 4, "peaks {peaks:?}");
+    // skip the first cycle (higher modes, damped faster, are still present)
+    let n = peaks.len() - 1;
+    let delta = (peaks[1] / peaks[n]).ln() / (n - 1) as f64;
+    let measured =
+        delta / (4.0 * std::f64::consts::PI * std::f64::consts::PI + delta * delta).sqrt();
+    let err = (measured - zeta).abs() / zeta;
+    eprintln!(
+        "Kelvin-Voigt: zeta {measured:.5} vs alpha omega / 2 = {zeta} (rel. {err:.2e}) over {} peaks; energy balance {balance:.1e}, dissipated {last_dissipated:.3} of U0",
+        peaks.len()
+    );
+    assert!(err < 0.03, "damping ratio {measured} vs {zeta}");
+    assert!(balance < 1e-2, "energy balance {balance}");
+    assert!(
+        last_dissipated > 0.5,
+        "most of the energy is dissipated after 5 periods"
+    );
+}

@@ -290,3 +290,90 @@ fn patch_test_distorted_mesh() {
         }
     }
 }
+
+/// Kelvin-Voigt damping: the damping matrix equals the central difference of the internal
+/// forces in the velocities (they are linear in them: exact up to round-off), and a rigid
+/// velocity field (translation + rotation) produces no viscous force (`E' = sym(F^T W F) = 0`).
+#[test]
+fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
+    use ancf_core::{NeoHookean, SaintVenantKirchhoff};
+    let damped: Vec<(&str, Arc<dyn ancf_core::Material>)> = vec![
+        (
+            "svk",
+            Arc::new(
+                SaintVenantKirchhoff::new(1e6, 0.3, 1000.0)
+                    .unwrap()
+                    .with_damping(0.02)
+                    .unwrap(),
+            ),
+        ),
+        (
+            "neo_hookean",
+            Arc::new(
+                NeoHookean::new(1e6, 0.3, 1000.0)
+                    .unwrap()
+                    .with_damping(0.02)
+                    .unwrap(),
+            ),
+        ),
+    ];
+    for &kind in ALL_KINDS {
+        for (name, mat) in &damped {
+            let mesh = meshes(kind).remove(1);
+            let m = model(mesh, mat.clone());
+            assert!(m.is_rate_dependent());
+            let e = random_state(m.mesh(), 0.05, 5);
+            let v: Vec<f64> = random_state(m.mesh(), 0.3, 6)
+                .iter()
+                .zip(m.mesh().reference_state())
+                .map(|(a, b)| (a - b) * 10.0)
+                .collect();
+            let mut c = m.pattern();
+            m.add_damping(&e, &v, 1.0, &mut c).unwrap();
+            let cd = c.to_dense();
+            let cmax = cd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+            assert!(cmax > 0.0);
+            let h = 1e-3;
+            for j in 0..m.n_dofs() {
+                let (mut vp, mut vm) = (v.clone(), v.clone());
+                vp[j] += h;
+                vm[j] -= h;
+                let fp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
+                let fm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
+                for i in 0..m.n_dofs() {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - cd[i][j]).abs() < 1e-9 * cmax,
+                        "{kind:?}/{name}: C[{i}][{j}] = {} vs FD {fd} (max {cmax})",
+                        cd[i][j]
+                    );
+                }
+            }
+            // rigid velocity of the deformed state e: v = w x r + v0 (positions), w x r_X
+            let w = Vector3::new(0.3, -1.1, 0.7);
+            let dpn = m.mesh().dofs_per_node();
+            let mut vr = vec![0.0; m.n_dofs()];
+            for n in 0..m.mesh().n_nodes() {
+                for s in 0..dpn / 3 {
+                    let b = n * dpn + 3 * s;
+                    let r = Vector3::new(e[b], e[b + 1], e[b + 2]);
+                    let mut u = w.cross(&r);
+                    if s == 0 {
+                        u += Vector3::new(0.5, 0.2, -0.4);
+                    }
+                    vr[b..b + 3].copy_from_slice(u.as_slice());
+                }
+            }
+            let f0 = m.internal_forces(&e).unwrap();
+            let fr = m.internal_forces_with_velocity(&e, Some(&vr)).unwrap();
+            let scale = norm(&f0);
+            let d: Vec<f64> = fr.iter().zip(&f0).map(|(a, b)| a - b).collect();
+            assert!(
+                norm(&d) < 1e-10 * scale,
+                "{kind:?}/{name}: viscous force of a rigid motion {}",
+                norm(&d)
+            );
+            assert!(m.viscous_power(&e, &vr).unwrap().abs() < 1e-9 * scale);
+        }
+    }
+}

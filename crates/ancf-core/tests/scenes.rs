@@ -133,6 +133,7 @@ body = "holder"
 "#;
     let (cols, rows, rep) = run(text);
     let k = cols.iter().position(|c| c == "kinetic").unwrap();
+    assert_eq!(cols[k + 3], "dissipated");
     let cx = cols.iter().position(|c| c == "C_x").unwrap();
     let (mut dev, mut wmax, mut radius): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for (_, v) in &rows {
@@ -150,6 +151,17 @@ body = "holder"
     assert!(wmax > 0.5, "it should swing: work {wmax}");
     assert!(dev / wmax < 2e-3, "energy error {}", dev / wmax);
     assert!(radius < 1e-9);
+    // the same with a damped (Kelvin-Voigt) bar: the balance includes the dissipated energy
+    let damped = text.replace("density = 1000.0", "density = 1000.0\ndamping = 0.01");
+    let (_, rows, _) = run(&damped);
+    let (mut dev, mut dmax): (f64, f64) = (0.0, 0.0);
+    for (_, v) in &rows {
+        dev = dev.max((v[k] + v[k + 1] - v[k + 2] + v[k + 3]).abs());
+        dmax = dmax.max(v[k + 3]);
+    }
+    eprintln!("damped bar: dissipated {dmax:.3e} J, balance {:.2e} of the work", dev / wmax);
+    assert!(dmax > 1e-3 * wmax, "the bar's vibration should dissipate: {dmax}");
+    assert!(dev / wmax < 2e-3, "damped energy balance {}", dev / wmax);
 }
 
 fn err(text: &str) -> String {

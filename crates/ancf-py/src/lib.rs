@@ -403,7 +403,7 @@ fn element_index(py: Python<'_>, element: i64, n: usize) -> PyResult<usize> {
 
 macro_rules! material_class {
     ($py:ident, $name:literal, $core:ty) => {
-        #[doc = concat!("`ancf.", $name, "(young_modulus, poisson_ratio, density)`")]
+        #[doc = concat!("`ancf.", $name, "(young_modulus, poisson_ratio, density, damping=0.0)`; `damping` is the Kelvin-Voigt retardation time (s)")]
         #[pyclass(name = $name, module = "ancf._ancf", frozen)]
         pub struct $py {
             pub inner: Arc<$core>,
@@ -411,15 +411,25 @@ macro_rules! material_class {
         #[pymethods]
         impl $py {
             #[new]
+            #[pyo3(signature = (young_modulus, poisson_ratio, density, damping = 0.0))]
             fn new(
                 py: Python<'_>,
                 young_modulus: f64,
                 poisson_ratio: f64,
                 density: f64,
+                damping: f64,
             ) -> PyResult<Self> {
                 Ok(Self {
-                    inner: Arc::new(<$core>::new(young_modulus, poisson_ratio, density).py(py)?),
+                    inner: Arc::new(
+                        <$core>::new(young_modulus, poisson_ratio, density)
+                            .and_then(|m| m.with_damping(damping))
+                            .py(py)?,
+                    ),
                 })
+            }
+            #[getter]
+            fn damping(&self) -> f64 {
+                self.inner.damping
             }
             #[getter]
             fn young_modulus(&self) -> f64 {
@@ -517,7 +527,7 @@ fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
 #[pymethods]
 impl PyModel {
     /// Generalized-alpha dynamics in the reduced coordinates of `constraints` (plus clamps).
-    /// Returns a dict of numpy arrays: t (n,), kinetic, strain, external_work, violation,
+    /// Returns a dict of numpy arrays: t (n,), kinetic, strain, external_work, dissipated, violation,
     /// newton (n,), probes (n, n_probes, 3) positions of the probe points, and the run summary.
     #[pyo3(signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = 0.8, probes = None, forces = None, max_iterations = 12, tol = 1e-10))]
     #[allow(clippy::too_many_arguments)]
@@ -580,7 +590,7 @@ impl PyModel {
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             ..Default::default()
         };
-        let mut rec: Vec<[f64; 6]> = Vec::new();
+        let mut rec: Vec<[f64; 7]> = Vec::new();
         let mut probe_pos: Vec<f64> = Vec::new();
         let result = py.detach(|| {
             self.inner
@@ -592,6 +602,7 @@ impl PyModel {
                         info.external_work,
                         info.constraint_violation,
                         info.newton_iterations as f64,
+                        info.dissipated,
                     ]);
                     for (el, xi) in &located {
                         let r = mesh.evaluate(*el, *xi, e)?.0;
@@ -608,6 +619,7 @@ impl PyModel {
         out.set_item("external_work", to_array1(py, col(3)))?;
         out.set_item("violation", to_array1(py, col(4)))?;
         out.set_item("newton", to_array1(py, col(5)))?;
+        out.set_item("dissipated", to_array1(py, col(6)))?;
         let np = pts.len();
         let steps = rec.len();
         let probes_arr = numpy::IntoPyArray::into_pyarray(
@@ -1309,10 +1321,7 @@ impl PyScene {
     /// e.g. built in Python or read with `tomllib`.
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let text: String = py
-            .import("json")?
-            .call_method1("dumps", (d,))?
-            .extract()?;
+        let text: String = py.import("json")?.call_method1("dumps", (d,))?.extract()?;
         Ok(Self {
             inner: ancf_core::scene::Scene::from_json(&text).py(py)?,
         })

@@ -41,6 +41,17 @@ pub struct TangentTerms {
 }
 
 impl TangentTerms {
+    /// All terms zero.
+    pub fn zero() -> Self {
+        Self {
+            c1: 0.0,
+            c2: 0.0,
+            l: Matrix3::zeros(),
+            ab: None,
+            sg: Matrix3::zeros(),
+        }
+    }
+
     /// Multiply every term by `s` (quadrature weight, `c_K` of an iteration matrix).
     pub fn scaled(mut self, s: f64) -> Self {
         self.c1 *= s;
@@ -75,6 +86,11 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64>;
     /// The structured stiffness tangent `dS/dE` plus the geometric term at `F`.
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms;
+    /// The structured tangent of `S` with respect to `F_dot` (the damping matrix
+    /// `dQ_int/de_dot`); None for rate-independent laws.
+    fn damping_terms(&self, _f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        None
+    }
     /// Whether the stress depends on `F_dot` (then the damping matrix is built).
     fn is_rate_dependent(&self) -> bool {
         false
@@ -104,6 +120,45 @@ pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64
     let lambda =
         young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
     Ok((lambda, mu))
+}
+
+/// Kelvin-Voigt (stiffness-proportional) viscous stress with retardation time `alpha`:
+/// `S_v = alpha (lambda tr(E') I + 2 mu E')`, `E' = sym(F^T F')`, the elastic moduli applied to
+/// the strain rate, so every linear mode of a body is damped at `zeta = alpha omega / 2`.
+pub fn kelvin_voigt_stress(
+    alpha: f64,
+    lambda: f64,
+    mu: f64,
+    f: &Matrix3<f64>,
+    f_dot: &Matrix3<f64>,
+) -> Matrix3<f64> {
+    let g = f.tr_mul(f_dot);
+    let ed = 0.5 * (g + g.transpose());
+    (Matrix3::identity() * (lambda * ed.trace()) + ed * (2.0 * mu)) * alpha
+}
+
+/// The damping terms of [`kelvin_voigt_stress`]: `dS_v/dE'` has the structure of the St.
+/// Venant-Kirchhoff tangent (`L = F`, `c1 = alpha lambda`, `c2 = alpha mu`, `A = alpha mu I`,
+/// `B = F F^T`) with no geometric term.
+pub fn kelvin_voigt_terms(alpha: f64, lambda: f64, mu: f64, f: &Matrix3<f64>) -> TangentTerms {
+    TangentTerms {
+        c1: alpha * lambda,
+        c2: alpha * mu,
+        l: *f,
+        ab: Some((Matrix3::identity() * (alpha * mu), f * f.transpose())),
+        sg: Matrix3::zeros(),
+    }
+}
+
+/// Checks a Kelvin-Voigt retardation time.
+pub fn check_damping(alpha: f64) -> Result<f64> {
+    if alpha.is_finite() && alpha >= 0.0 {
+        Ok(alpha)
+    } else {
+        Err(AncfError::Material(format!(
+            "damping (Kelvin-Voigt retardation time, s) must be finite and non-negative, got {alpha}"
+        )))
+    }
 }
 
 /// First Piola-Kirchhoff stress `P = F S`.

@@ -13,6 +13,9 @@ pub struct NeoHookean {
     pub young_modulus: f64,
     pub poisson_ratio: f64,
     pub density: f64,
+    /// Kelvin-Voigt retardation time (s), 0 without damping (see
+    /// [`super::kelvin_voigt_stress`]).
+    pub damping: f64,
     lambda: f64,
     mu: f64,
 }
@@ -25,9 +28,16 @@ impl NeoHookean {
             young_modulus,
             poisson_ratio,
             density,
+            damping: 0.0,
             lambda,
             mu,
         })
+    }
+
+    /// The same law with Kelvin-Voigt damping of retardation time `alpha` (s).
+    pub fn with_damping(mut self, alpha: f64) -> Result<Self> {
+        self.damping = super::check_damping(alpha)?;
+        Ok(self)
     }
 }
 
@@ -50,14 +60,19 @@ impl Material for NeoHookean {
         let lj = j.ln();
         0.5 * self.mu * (i1 - 3.0) - self.mu * lj + 0.5 * self.lambda * lj * lj
     }
-    fn second_pk(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
         let c = f.transpose() * f;
         let j = f.determinant();
-        match c.try_inverse() {
+        let s = match c.try_inverse() {
             Some(ci) if j > 0.0 => {
                 Matrix3::identity() * self.mu + ci * (self.lambda * j.ln() - self.mu)
             }
             _ => Matrix3::repeat(f64::NAN),
+        };
+        if self.damping > 0.0 {
+            s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
+        } else {
+            s
         }
     }
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
@@ -74,6 +89,13 @@ impl Material for NeoHookean {
             ab: None,
             sg: self.second_pk(f, f_dot) + ci * c2,
         }
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        (self.damping > 0.0)
+            .then(|| super::kelvin_voigt_terms(self.damping, self.lambda, self.mu, f))
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.damping > 0.0
     }
     fn elastic_constants(&self) -> (f64, f64) {
         (self.young_modulus, self.poisson_ratio)

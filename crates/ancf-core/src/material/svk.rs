@@ -12,6 +12,9 @@ pub struct SaintVenantKirchhoff {
     pub young_modulus: f64,
     pub poisson_ratio: f64,
     pub density: f64,
+    /// Kelvin-Voigt retardation time (s), 0 without damping (see
+    /// [`super::kelvin_voigt_stress`]).
+    pub damping: f64,
     lambda: f64,
     mu: f64,
 }
@@ -24,9 +27,16 @@ impl SaintVenantKirchhoff {
             young_modulus,
             poisson_ratio,
             density,
+            damping: 0.0,
             lambda,
             mu,
         })
+    }
+
+    /// The same law with Kelvin-Voigt damping of retardation time `alpha` (s).
+    pub fn with_damping(mut self, alpha: f64) -> Result<Self> {
+        self.damping = super::check_damping(alpha)?;
+        Ok(self)
     }
 }
 
@@ -50,7 +60,7 @@ impl Material for SaintVenantKirchhoff {
         0.5 * self.lambda * tr * tr + self.mu * e.component_mul(&e).sum()
     }
     #[inline]
-    fn second_pk(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
         // S = lambda tr(E) I + 2 mu E with E = (C - I)/2, written out on the 6 independent
         // entries of C (this runs at every quadrature point).
         let c = f.tr_mul(f);
@@ -60,7 +70,12 @@ impl Material for SaintVenantKirchhoff {
         let s11 = l + m * (c[(1, 1)] - 1.0);
         let s22 = l + m * (c[(2, 2)] - 1.0);
         let (s01, s02, s12) = (m * c[(0, 1)], m * c[(0, 2)], m * c[(1, 2)]);
-        Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22)
+        let s = Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22);
+        if self.damping > 0.0 {
+            s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
+        } else {
+            s
+        }
     }
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
         TangentTerms {
@@ -70,6 +85,13 @@ impl Material for SaintVenantKirchhoff {
             ab: Some((Matrix3::identity() * self.mu, f * f.transpose())),
             sg: self.second_pk(f, f_dot),
         }
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        (self.damping > 0.0)
+            .then(|| super::kelvin_voigt_terms(self.damping, self.lambda, self.mu, f))
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.damping > 0.0
     }
     fn elastic_constants(&self) -> (f64, f64) {
         (self.young_modulus, self.poisson_ratio)
