@@ -116,6 +116,91 @@ impl Coeffs {
     }
 }
 
+/// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
+/// running energy bookkeeping: the work of the scaled loads and the dissipated energy are
+/// integrated by the trapezoidal rule, gravity's work is exact (`Q_g . (e - e0)`).
+pub(crate) struct Energetics<'a> {
+    grav: Vec<f64>,
+    load: Vec<f64>,
+    scale: Option<&'a crate::constraint::TimeFunction>,
+    // (Cells: the residual closure borrows the loads while the step loop records.)
+    load_work: std::cell::Cell<f64>,
+    dissipated: std::cell::Cell<f64>,
+    /// (load power, viscous power) at the last recorded state
+    last: std::cell::Cell<(f64, f64)>,
+}
+
+impl<'a> Energetics<'a> {
+    pub(crate) fn new(model: &Model, o: &'a DynamicOptions) -> Result<Self> {
+        let n = model.n_dofs();
+        let load = match &o.forces {
+            Some(f) => {
+                model.mesh().check_state("forces", f)?;
+                f.clone()
+            }
+            None => vec![0.0; n],
+        };
+        if let Some(f) = &o.force_scale {
+            f.validate()?;
+        }
+        Ok(Self {
+            grav: match o.gravity {
+                Some(g) => model.gravity_forces(g),
+                None => vec![0.0; n],
+            },
+            load,
+            scale: o.force_scale.as_ref(),
+            load_work: Default::default(),
+            dissipated: Default::default(),
+            last: Default::default(),
+        })
+    }
+    fn scale_at(&self, t: f64) -> f64 {
+        self.scale.map_or(1.0, |f| f.eval(t)[0])
+    }
+    /// The external forces at t.
+    pub(crate) fn forces_at(&self, t: f64) -> Vec<f64> {
+        let s = self.scale_at(t);
+        self.grav
+            .iter()
+            .zip(&self.load)
+            .map(|(g, l)| g + s * l)
+            .collect()
+    }
+    /// Record the state (e, e') at t: the first call sets the start, later ones advance the
+    /// integrals over the step h. Returns (external work, dissipated energy) since t = 0.
+    pub(crate) fn record(
+        &self,
+        model: &Model,
+        t: f64,
+        h: f64,
+        e: &[f64],
+        ev: &[f64],
+        e0: &[f64],
+    ) -> Result<(f64, f64)> {
+        let power = (
+            self.scale_at(t) * dot(&self.load, ev),
+            model.viscous_power(e, ev)?,
+        );
+        if h > 0.0 {
+            let last = self.last.get();
+            self.load_work
+                .set(self.load_work.get() + 0.5 * h * (power.0 + last.0));
+            self.dissipated
+                .set(self.dissipated.get() + 0.5 * h * (power.1 + last.1));
+        }
+        self.last.set(power);
+        let grav_work: f64 = self
+            .grav
+            .iter()
+            .zip(e)
+            .zip(e0)
+            .map(|((g, a), b)| g * (a - b))
+            .sum();
+        Ok((self.load_work.get() + grav_work, self.dissipated.get()))
+    }
+}
+
 fn norm_inf(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
@@ -179,24 +264,7 @@ impl Model {
             )));
         }
         let c = Coeffs::new(o.rho_inf);
-        let f_grav = match o.gravity {
-            Some(g) => self.gravity_forces(g),
-            None => vec![0.0; n],
-        };
-        let f_load = match &o.forces {
-            Some(f) => {
-                self.mesh().check_state("forces", f)?;
-                f.clone()
-            }
-            None => vec![0.0; n],
-        };
-        if let Some(f) = &o.force_scale {
-            f.validate()?;
-        }
-        let f_ext_at = |t: f64| -> Vec<f64> {
-            let s = o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
-            f_grav.iter().zip(&f_load).map(|(g, l)| g + s * l).collect()
-        };
+        let energetics = Energetics::new(self, o)?;
         // mq keeps the tangent's pattern (the iteration matrix adds them value by value); the
         // products use copies without the stored zeros (M's off-diagonal spatial blocks)
         let m_full = self.mass_matrix().compact();
@@ -207,7 +275,7 @@ impl Model {
         // rate-dependent materials: the others never expand them)
         let rate = self.is_rate_dependent();
         let residual = |e: &[f64], ev: &[f64], acc: &[f64], t: f64| -> Result<Vec<f64>> {
-            let f_ext = f_ext_at(t);
+            let f_ext = energetics.forces_at(t);
             let fint = if rate {
                 self.internal_forces_with_velocity(e, Some(ev))?
             } else {
@@ -256,9 +324,7 @@ impl Model {
         let mut steps = 0;
         let mut rejected = 0;
         let mut total_it = 0;
-        let mut work = 0.0;
-        let mut dissipated = 0.0;
-        let mut prev_viscous = self.viscous_power(&e, &ev0)?;
+        energetics.record(self, 0.0, 0.0, &e, &ev0, e0)?;
         let info0 = StepInfo {
             t: 0.0,
             kinetic: 0.5 * dot(&ev0, &m_full.mul_vec_symmetric(&ev0)),
@@ -269,11 +335,6 @@ impl Model {
             constraint_violation: red.violation(&e, 0.0),
         };
         observe(&info0, &e, &ev0)?;
-        let load_power = |t: f64, v: &[f64]| -> f64 {
-            let s = o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
-            s * dot(&f_load, v)
-        };
-        let mut prev_power = load_power(0.0, &ev0);
         while st.t < o.t_end * (1.0 - 1e-12) {
             let hstep = h.min(o.t_end - st.t);
             match self.try_step(
@@ -293,23 +354,12 @@ impl Model {
                     st = next;
                     let e = red.expand(&st.q, st.t)?;
                     let ev = red.expand_velocity(&st.v, st.t);
-                    let power = load_power(st.t, &ev);
-                    work += 0.5 * hstep * (power + prev_power);
-                    prev_power = power;
-                    let pv = self.viscous_power(&e, &ev)?;
-                    dissipated += 0.5 * hstep * (pv + prev_viscous);
-                    prev_viscous = pv;
-                    let grav_work: f64 = f_grav
-                        .iter()
-                        .zip(&e)
-                        .zip(e0)
-                        .map(|((g, a), b)| g * (a - b))
-                        .sum();
+                    let (work, dissipated) = energetics.record(self, st.t, hstep, &e, &ev, e0)?;
                     let info = StepInfo {
                         t: st.t,
                         kinetic: 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev)),
                         strain: self.strain_energy(&e)?,
-                        external_work: work + grav_work,
+                        external_work: work,
                         dissipated,
                         newton_iterations: its,
                         constraint_violation: red.violation(&e, st.t),
@@ -538,10 +588,7 @@ impl Model {
         let mq = red.reduce_matrix(&m_full);
         let mut lu = SparseLu::new_symmetric(&mq)?;
         lu.factorize(&mq)?;
-        let f_ext = match o.gravity {
-            Some(g) => self.gravity_forces(g),
-            None => vec![0.0; n],
-        };
+        let energetics = Energetics::new(self, o)?;
         // velocity-dependent forces (damping) use the half-step velocity, as usual for central
         // differences
         let rate = self.is_rate_dependent();
@@ -553,6 +600,7 @@ impl Model {
                 self.internal_forces(&e)?
             };
             let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
+            let f_ext = energetics.forces_at(t);
             let full: Vec<f64> = (0..n).map(|i| f_ext[i] - fint[i] - mapp[i]).collect();
             let mut a = red.reduce_vector(&full);
             lu.solve_in_place(&mut a)?;
@@ -563,30 +611,24 @@ impl Model {
         let mut a = accel(&q, &v, 0.0)?;
         let mut t = 0.0;
         let mut steps = 0;
-        let info = |q: &[f64], v: &[f64], t: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
-            let e = red.expand(q, t)?;
-            let ev = red.expand_velocity(v, t);
-            let kin = 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev));
-            let work: f64 = f_ext
-                .iter()
-                .zip(&e)
-                .zip(e0)
-                .map(|((f, x), x0)| f * (x - x0))
-                .sum();
-            let s = StepInfo {
-                t,
-                kinetic: kin,
-                strain: self.strain_energy(&e)?,
-                external_work: work,
-                dissipated: 0.0,
-                newton_iterations: 0,
-                constraint_violation: red.violation(&e, t),
+        let info =
+            |q: &[f64], v: &[f64], t: f64, h: f64| -> Result<(StepInfo, Vec<f64>, Vec<f64>)> {
+                let e = red.expand(q, t)?;
+                let ev = red.expand_velocity(v, t);
+                let kin = 0.5 * dot(&ev, &m_full.mul_vec_symmetric(&ev));
+                let (work, dissipated) = energetics.record(self, t, h, &e, &ev, e0)?;
+                let s = StepInfo {
+                    t,
+                    kinetic: kin,
+                    strain: self.strain_energy(&e)?,
+                    external_work: work,
+                    dissipated,
+                    newton_iterations: 0,
+                    constraint_violation: red.violation(&e, t),
+                };
+                Ok((s, e, ev))
             };
-            Ok((s, e, ev))
-        };
-        let (i0, e, ev) = info(&q, &v, 0.0)?;
-        let mut dissipated = 0.0;
-        let mut prev_viscous = self.viscous_power(&e, &ev)?;
+        let (i0, e, ev) = info(&q, &v, 0.0, 0.0)?;
         let scale = (i0.kinetic + i0.strain).abs().max(1e-12);
         observe(&i0, &e, &ev)?;
         while t < o.t_end * (1.0 - 1e-12) {
@@ -601,11 +643,7 @@ impl Model {
                 v[i] += 0.5 * h * a[i];
             }
             steps += 1;
-            let (mut s, e, ev) = info(&q, &v, t)?;
-            let pv = self.viscous_power(&e, &ev)?;
-            dissipated += 0.5 * h * (pv + prev_viscous);
-            prev_viscous = pv;
-            s.dissipated = dissipated;
+            let (s, e, ev) = info(&q, &v, t, h)?;
             let energy = s.kinetic + s.strain;
             if !energy.is_finite() || energy > 1e6 * (scale + s.external_work.abs()) {
                 return Err(AncfError::Convergence(format!(

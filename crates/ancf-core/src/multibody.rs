@@ -682,35 +682,6 @@ fn append_dense(a: &CscMatrix, d: &[Vec<f64>]) -> CscMatrix {
     out
 }
 
-/// CSC from (row, col, value) triplets, duplicates summed.
-fn from_triplets(n: usize, t: &mut [(usize, usize, f64)]) -> CscMatrix {
-    t.sort_unstable_by_key(|&(r, c, _)| (c, r));
-    let mut col_ptr = vec![0usize; n + 1];
-    let mut row_idx: Vec<usize> = Vec::with_capacity(t.len());
-    let mut values: Vec<f64> = Vec::with_capacity(t.len());
-    let mut last: Option<(usize, usize)> = None;
-    for &(r, c, v) in t.iter() {
-        if last == Some((r, c)) {
-            *values.last_mut().expect("entry") += v;
-            continue;
-        }
-        row_idx.push(r);
-        values.push(v);
-        col_ptr[c + 1] += 1;
-        last = Some((r, c));
-    }
-    for c in 0..n {
-        col_ptr[c + 1] += col_ptr[c];
-    }
-    CscMatrix {
-        nrows: n,
-        ncols: n,
-        col_ptr,
-        row_idx,
-        values,
-    }
-}
-
 impl MultibodySystem<'_> {
     /// Integrate the augmented system (generalized-alpha, index 3). `red` eliminates the linear
     /// constraints on the full coordinates (`n_full`); `e0`, `v0` full state and velocity.
@@ -771,13 +742,14 @@ impl MultibodySystem<'_> {
             }
         }
         // G = Phi_e B as dense rows over the reduced coordinates
-        let g_of = |rows: &[Vec<(usize, f64)>]| -> Vec<Vec<(usize, f64)>> {
-            let mut col_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-            for k in 0..red.n_reduced {
-                for p in red.b.col_ptr[k]..red.b.col_ptr[k + 1] {
-                    col_of[red.b.row_idx[p]].push((k, red.b.values[p]));
-                }
+        // (B by rows, built once)
+        let mut col_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+        for k in 0..red.n_reduced {
+            for p in red.b.col_ptr[k]..red.b.col_ptr[k + 1] {
+                col_of[red.b.row_idx[p]].push((k, red.b.values[p]));
             }
+        }
+        let g_of = |rows: &[Vec<(usize, f64)>]| -> Vec<Vec<(usize, f64)>> {
             rows.iter()
                 .map(|r| {
                     let mut acc = std::collections::BTreeMap::new();
@@ -820,22 +792,46 @@ impl MultibodySystem<'_> {
         };
         let nq = red.n_reduced;
         // augmented matrix [[S, G^T], [G, 0]] from S (reduced CSC) and G rows
+        // [[S, G^T], [G, 0]] in CSC directly: S's rows are < nq, the G^T rows nq + i come after
+        // them in increasing i, and the columns nq + i hold G's row i (sorted) and the diagonal
+        // (kept in the pattern), so no sort is needed
         let augmented = |s: &CscMatrix, g: &[Vec<(usize, f64)>]| -> CscMatrix {
-            let mut t =
-                Vec::with_capacity(s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc);
-            for c in 0..s.ncols {
-                for p in s.col_ptr[c]..s.col_ptr[c + 1] {
-                    t.push((s.row_idx[p], c, s.values[p]));
+            let mut gt: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nq];
+            for (i, r) in g.iter().enumerate() {
+                for &(k, v) in r {
+                    gt[k].push((nq + i, v));
                 }
+            }
+            let nnz = s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc;
+            let mut out = CscMatrix {
+                nrows: nq + nc,
+                ncols: nq + nc,
+                col_ptr: Vec::with_capacity(nq + nc + 1),
+                row_idx: Vec::with_capacity(nnz),
+                values: Vec::with_capacity(nnz),
+            };
+            out.col_ptr.push(0);
+            for c in 0..nq {
+                out.row_idx
+                    .extend_from_slice(&s.row_idx[s.col_ptr[c]..s.col_ptr[c + 1]]);
+                out.values
+                    .extend_from_slice(&s.values[s.col_ptr[c]..s.col_ptr[c + 1]]);
+                for &(r, v) in &gt[c] {
+                    out.row_idx.push(r);
+                    out.values.push(v);
+                }
+                out.col_ptr.push(out.row_idx.len());
             }
             for (i, r) in g.iter().enumerate() {
                 for &(k, v) in r {
-                    t.push((nq + i, k, v));
-                    t.push((k, nq + i, v));
+                    out.row_idx.push(k);
+                    out.values.push(v);
                 }
-                t.push((nq + i, nq + i, 0.0)); // keep the diagonal in the pattern
+                out.row_idx.push(nq + i);
+                out.values.push(0.0);
+                out.col_ptr.push(out.row_idx.len());
             }
-            from_triplets(nq + nc, &mut t)
+            out
         };
         // Velocities onto the constraint manifold in the mass metric (the smallest change in
         // kinetic energy): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -Phi'], Phi' = Phi_e (B v + e_p')

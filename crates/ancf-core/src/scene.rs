@@ -201,6 +201,24 @@ pub struct DynamicSpec {
     /// Write the probes every this many steps (default 1).
     #[serde(default = "one")]
     pub output_every: usize,
+    /// "generalized_alpha" (implicit, default) or "central_difference" (explicit, for
+    /// comparison: conditionally stable, no rigid bodies).
+    #[serde(default = "generalized_alpha")]
+    pub integrator: String,
+    /// Newton tolerance on the correction of q, relative to 1 + max|q| (default 1e-10).
+    #[serde(default = "tol")]
+    pub tolerance: f64,
+    /// Newton iterations per step before the step is rejected (default 12; 3x with the
+    /// Jacobian reuse).
+    #[serde(default = "dyn_max_it")]
+    pub max_iterations: usize,
+}
+
+fn generalized_alpha() -> String {
+    "generalized_alpha".into()
+}
+fn dyn_max_it() -> usize {
+    12
 }
 
 fn rho_default() -> f64 {
@@ -894,6 +912,31 @@ impl Scene {
                 "dynamics.output_every must be at least 1".into(),
             ));
         }
+        let explicit = match dy.integrator.as_str() {
+            "generalized_alpha" => false,
+            "central_difference" => true,
+            other => {
+                return Err(AncfError::Scene(format!(
+                    "dynamics.integrator: unknown integrator {other:?}; known: \"generalized_alpha\", \"central_difference\""
+                )))
+            }
+        };
+        if !(dy.tolerance > 0.0 && dy.tolerance < 1.0) {
+            return Err(AncfError::Scene(format!(
+                "dynamics.tolerance must lie in (0, 1), got {}",
+                dy.tolerance
+            )));
+        }
+        if dy.max_iterations == 0 {
+            return Err(AncfError::Scene(
+                "dynamics.max_iterations must be at least 1".into(),
+            ));
+        }
+        if explicit && !self.body.is_empty() {
+            return Err(AncfError::Scene(
+                "dynamics.integrator: central_difference does not handle rigid bodies (the augmented system); use generalized_alpha".into(),
+            ));
+        }
         let (model, problem, _) = self.build()?;
         let mesh = model.mesh().clone();
         let mut c = crate::constraint::Constraints::new(mesh.clone());
@@ -995,6 +1038,8 @@ impl Scene {
             rho_inf: dy.rho_inf,
             gravity: problem.gravity,
             forces: problem.forces.clone(),
+            tol: dy.tolerance,
+            max_iterations: dy.max_iterations,
             ..Default::default()
         };
         let mut step = 0usize;
@@ -1056,6 +1101,7 @@ impl Scene {
             Ok(())
         };
         let sum = match &sys {
+            None if explicit => model.simulate_explicit(&red, &e0, &v0, &opts, &mut record)?,
             None => model.simulate(&red, &e0, &v0, &opts, &mut record)?,
             Some((sys, _, _)) => sys.simulate(&red, &e0, &v0, &opts, &mut record)?,
         };

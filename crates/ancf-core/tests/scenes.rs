@@ -159,8 +159,14 @@ body = "holder"
         dev = dev.max((v[k] + v[k + 1] - v[k + 2] + v[k + 3]).abs());
         dmax = dmax.max(v[k + 3]);
     }
-    eprintln!("damped bar: dissipated {dmax:.3e} J, balance {:.2e} of the work", dev / wmax);
-    assert!(dmax > 1e-3 * wmax, "the bar's vibration should dissipate: {dmax}");
+    eprintln!(
+        "damped bar: dissipated {dmax:.3e} J, balance {:.2e} of the work",
+        dev / wmax
+    );
+    assert!(
+        dmax > 1e-3 * wmax,
+        "the bar's vibration should dissipate: {dmax}"
+    );
     assert!(dev / wmax < 2e-3, "damped energy balance {}", dev / wmax);
 }
 
@@ -228,4 +234,80 @@ fn joint_errors_name_the_field() {
         let e = err(&text);
         assert!(e.contains(want), "expected {want:?} in {e:?}");
     }
+}
+
+/// The integrator is a scene setting: a soft cantilever under a tip traction (step load) run with
+/// central differences (explicit, dt below the critical step) and generalized-alpha (rho_inf =
+/// 1) gives the same tip history to the time discretization, and both balance the energy with
+/// the traction's work; unknown integrators, and the explicit one with rigid bodies, are errors.
+#[test]
+fn explicit_and_implicit_integrators_agree_on_a_loaded_cantilever() {
+    let text = |integrator: &str, dt: f64| {
+        format!(
+            r#"
+[mesh]
+element = "brick"
+size = [1.0, 0.1, 0.1]
+cells = [4, 1, 1]
+[material]
+model = "neo_hookean"
+young_modulus = 1e5
+poisson_ratio = 0.3
+density = 1000.0
+[[clamp]]
+axis = 0
+value = 0.0
+[[loads.traction]]
+axis = 0
+value = 1.0
+traction = [0.0, 0.0, -20.0]
+[dynamics]
+t_end = 0.3
+dt = {dt}
+rho_inf = 1.0
+integrator = "{integrator}"
+output_every = 10
+[[probe]]
+name = "A"
+kind = "position"
+point = [1.0, 0.05, 0.05]
+"#
+        )
+    };
+    let (cols, ex, _) = run(&text("central_difference", 1e-5));
+    let (_, im, rep) = run(&text("generalized_alpha", 1e-4));
+    let az = cols.iter().position(|c| c == "A_z").unwrap();
+    let k = cols.iter().position(|c| c == "kinetic").unwrap();
+    let mut diff: f64 = 0.0;
+    let mut zmax: f64 = 0.0;
+    // common output times: explicit every 1e-4, implicit every 1e-3
+    for (t, v) in &im {
+        let (_, w) = ex.iter().find(|(te, _)| (te - t).abs() < 1e-9).unwrap();
+        diff = diff.max((v[az] - w[az]).abs());
+        zmax = zmax.max((v[az] - 0.05).abs());
+    }
+    for rows in [&ex, &im] {
+        let (_, last) = rows.last().unwrap();
+        let (kin, strain, work) = (last[k], last[k + 1], last[k + 2]);
+        assert!(
+            work > 0.0 && ((kin + strain - work) / work).abs() < 1e-2,
+            "balance {kin} + {strain} vs {work}"
+        );
+    }
+    eprintln!("explicit vs implicit tip z: max difference {diff:.2e} of a deflection {zmax:.3e}; implicit {} steps", rep.steps);
+    assert!(zmax > 1e-3, "the tip should move: {zmax}");
+    assert!(diff < 1e-2 * zmax, "explicit and implicit differ by {diff}");
+    let e = err(&text("rk4", 1e-4));
+    assert!(
+        e.contains("dynamics.integrator: unknown integrator \"rk4\""),
+        "{e}"
+    );
+    let e = err(&short(&scene("pendulum_bricks_plain"), 0.01).replace(
+        "rho_inf = 0.8",
+        "rho_inf = 0.8\nintegrator = \"central_difference\"",
+    ));
+    assert!(
+        e.contains("central_difference does not handle rigid bodies"),
+        "{e}"
+    );
 }
