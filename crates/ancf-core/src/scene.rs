@@ -38,6 +38,12 @@
 //! [output]
 //! probes = [[1.0, 0.05, 0.05]]  # reference points whose displacement is reported
 //! ```
+//!
+//! A dynamic run adds `[dynamics]` (`t_end`, `dt`, `rho_inf`, `output_every`, `integrator`,
+//! `tolerance`, `max_iterations`), `[[probe]]`s, optionally `[constraints]`, rigid bodies
+//! (`[[body]]`: name, mass, inertia about the centre, position, orientation, velocities,
+//! `carries_mesh`) and `[[joint]]`s (revolute / spherical / fixed, to the ground, the mesh or a
+//! body, with a `drive` on revolute joints to the ground). See `scenes/pendulum_*.toml`.
 
 use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
