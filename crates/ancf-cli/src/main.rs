@@ -243,14 +243,22 @@ fn run_dynamic(scene: &Scene, name: &str, out: &Path) -> Result<(), String> {
     // only the mesh is needed for the VTU frames: the model is built once, by run_dynamic
     let mesh = scene.build_mesh().map_err(|e| e.to_string())?;
     let mut pvd = ancf_core::vtk::PvdSeries::new(&out.join("series.pvd"));
+    let mut bodies_pvd = ancf_core::vtk::PvdSeries::new(&out.join("bodies.pvd"));
+    let nm = mesh.n_dofs();
     if vtu_every > 0 {
         std::fs::create_dir_all(out.join("vtu")).map_err(|e| format!("cannot create vtu/: {e}"))?;
     }
     let res = scene.run_dynamic(&mut |step, t, v, e| {
         if vtu_every > 0 && step % vtu_every == 0 {
             let name = format!("vtu/frame_{step:06}.vtu");
-            ancf_core::vtk::write_vtu(&out.join(&name), &mesh, e, subdiv)?;
+            ancf_core::vtk::write_vtu(&out.join(&name), &mesh, &e[..nm], subdiv)?;
             pvd.push(t, &name)?;
+            let boxes = scene.body_boxes(nm, e);
+            if !boxes.is_empty() {
+                let name = format!("vtu/bodies_{step:06}.vtu");
+                ancf_core::vtk::write_boxes_vtu(&out.join(&name), &boxes)?;
+                bodies_pvd.push(t, &name)?;
+            }
         }
         let line: Vec<String> = std::iter::once(format!("{t:.9e}"))
             .chain(v.iter().map(|x| format!("{x:.12e}")))

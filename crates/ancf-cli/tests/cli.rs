@@ -288,4 +288,43 @@ fn default_main_job_is_the_soft_pendulum() {
         .fold(0.0, f64::max);
     assert!(max_jump < 1e-10, "r_X1 jump at B {max_jump}");
     assert!(out.join("series.pvd").exists());
+    // the holder is drawn as a box (bodies.pvd): at t = 2 s it keeps its edges (0.05, 0.2, 0.2)
+    // and has turned by phi = 2 t = 4 rad about +X2: its first axis is (cos 4, 0, -sin 4)
+    assert!(std::fs::read_to_string(out.join("bodies.pvd"))
+        .unwrap()
+        .contains("vtu/bodies_001000.vtu"));
+    let vtu = std::fs::read_to_string(out.join("vtu/bodies_001000.vtu")).unwrap();
+    let pts_text = vtu
+        .split("<Points>")
+        .nth(1)
+        .unwrap()
+        .split("format=\"ascii\">")
+        .nth(1)
+        .unwrap()
+        .split("</DataArray>")
+        .next()
+        .unwrap();
+    let p: Vec<[f64; 3]> = pts_text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    assert_eq!(p.len(), 8);
+    let d = |a: usize, b: usize| -> [f64; 3] { std::array::from_fn(|i| p[b][i] - p[a][i]) };
+    let len = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    for (a, b, l) in [(0, 1, 0.05), (0, 3, 0.2), (0, 4, 0.2)] {
+        assert!(
+            (len(d(a, b)) - l).abs() < 1e-9,
+            "edge {a}-{b}: {}",
+            len(d(a, b))
+        );
+    }
+    let x = d(0, 1).map(|c| c / 0.05);
+    let want = [4f64.cos(), 0.0, -4f64.sin()];
+    for i in 0..3 {
+        assert!((x[i] - want[i]).abs() < 1e-8, "axis {x:?} vs {want:?}");
+    }
 }

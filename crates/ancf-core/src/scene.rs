@@ -99,7 +99,13 @@ pub struct BodySpec {
     pub name: String,
     pub mass: f64,
     /// About the centre of mass in body axes: principal moments `[I1, I2, I3]` or a 3x3 tensor.
-    pub inertia: InertiaSpec,
+    /// Default: a solid box of `size`.
+    #[serde(default)]
+    pub inertia: Option<InertiaSpec>,
+    /// Box edge lengths along the body axes, centred on the centre of mass: drawn in the VTU
+    /// output (`bodies.pvd`) and the default inertia.
+    #[serde(default)]
+    pub size: Option<[f64; 3]>,
     /// Centre of mass at t = 0 (world).
     pub position: [f64; 3],
     /// Body-to-world rotation matrix at t = 0, by rows (default: identity).
@@ -613,6 +619,41 @@ impl Scene {
         Ok((report, sol, model))
     }
 
+    /// The boxes of the bodies that have a `size`, at the full state `e` (mesh coordinates, then
+    /// 12 per body): (body index, 8 corners in the brick node order).
+    pub fn body_boxes(&self, n_mesh: usize, e: &[f64]) -> Vec<(usize, [[f64; 3]; 8])> {
+        let mut out = Vec::new();
+        for (b, spec) in self.body.iter().enumerate() {
+            let (Some(sz), o) = (spec.size, n_mesh + 12 * b) else {
+                continue;
+            };
+            if e.len() < o + 12 {
+                continue;
+            }
+            let corner = |s: [f64; 3]| -> [f64; 3] {
+                std::array::from_fn(|i| {
+                    e[o + i] + (0..3).map(|k| s[k] * e[o + 3 + 3 * k + i]).sum::<f64>()
+                })
+            };
+            let h = sz.map(|x| 0.5 * x);
+            let signs = [
+                [-1.0, -1.0, -1.0],
+                [1.0, -1.0, -1.0],
+                [1.0, 1.0, -1.0],
+                [-1.0, 1.0, -1.0],
+                [-1.0, -1.0, 1.0],
+                [1.0, -1.0, 1.0],
+                [1.0, 1.0, 1.0],
+                [-1.0, 1.0, 1.0],
+            ];
+            out.push((
+                b,
+                signs.map(|sg| corner([sg[0] * h[0], sg[1] * h[1], sg[2] * h[2]])),
+            ));
+        }
+        out
+    }
+
     /// Index of the body called `name`.
     fn body_index(&self, name: &str) -> Result<usize> {
         self.body
@@ -701,9 +742,26 @@ impl Scene {
                     "{name}.name: two bodies have this name"
                 )));
             }
-            let inertia = match b.inertia {
-                InertiaSpec::Principal(d) => Matrix3::from_diagonal(&Vector3::from(d)),
-                InertiaSpec::Tensor(t) => Matrix3::from_fn(|i, j| t[i][j]),
+            if let Some(sz) = b.size {
+                if !sz.iter().all(|x| x.is_finite() && *x > 0.0) {
+                    return Err(AncfError::Scene(format!(
+                        "{name}.size: box edge lengths must be positive, got {sz:?}"
+                    )));
+                }
+            }
+            let inertia = match (&b.inertia, b.size) {
+                (Some(InertiaSpec::Principal(d)), _) => Matrix3::from_diagonal(&Vector3::from(*d)),
+                (Some(InertiaSpec::Tensor(t)), _) => Matrix3::from_fn(|i, j| t[i][j]),
+                (None, Some([a, bb, c])) => Matrix3::from_diagonal(&Vector3::new(
+                    b.mass / 12.0 * (bb * bb + c * c),
+                    b.mass / 12.0 * (a * a + c * c),
+                    b.mass / 12.0 * (a * a + bb * bb),
+                )),
+                (None, None) => {
+                    return Err(AncfError::Scene(format!(
+                        "{name}.inertia: give the inertia or the box size"
+                    )))
+                }
             };
             if (inertia - inertia.transpose()).norm() > 1e-12 * inertia.norm() {
                 return Err(AncfError::Scene(format!(
@@ -890,7 +948,7 @@ impl Scene {
     }
 
     /// Build and run the dynamic problem. `observe(step, t, values, e)` receives the probe values
-    /// and the full state every
+    /// and the full state (the mesh's coordinates, then 12 natural coordinates per body) every
     /// `output_every` steps (and at t = 0); an error in the run is returned after the values
     /// computed so far were handed out.
     pub fn run_dynamic(
@@ -1101,7 +1159,7 @@ impl Scene {
                     info.constraint_violation,
                     info.newton_iterations as f64,
                 ]);
-                observe(step, info.t, &values, em)?;
+                observe(step, info.t, &values, e)?;
             }
             step += 1;
             Ok(())

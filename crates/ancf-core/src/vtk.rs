@@ -92,6 +92,38 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
             }
         }
     }
+    write_grid(
+        path,
+        &pts,
+        Some(("displacement", &disp)),
+        ("element", &cell_elem),
+        &conn,
+        &offsets,
+        &types,
+    )
+}
+
+/// Rigid bodies as boxes: one linear hexahedron per body from its 8 corners (in the brick node
+/// order), cell data `body` (the body index).
+pub fn write_boxes_vtu(path: &Path, boxes: &[(usize, [[f64; 3]; 8])]) -> Result<()> {
+    let pts: Vec<[f64; 3]> = boxes.iter().flat_map(|(_, c)| c.iter().copied()).collect();
+    let conn: Vec<usize> = (0..pts.len()).collect();
+    let offsets: Vec<usize> = (1..=boxes.len()).map(|k| 8 * k).collect();
+    let types = vec![VTK_HEXAHEDRON; boxes.len()];
+    let ids: Vec<usize> = boxes.iter().map(|(b, _)| *b).collect();
+    write_grid(path, &pts, None, ("body", &ids), &conn, &offsets, &types)
+}
+
+/// The XML of an unstructured grid (ASCII).
+fn write_grid(
+    path: &Path,
+    pts: &[[f64; 3]],
+    point_vectors: Option<(&str, &[[f64; 3]])>,
+    cell_scalars: (&str, &[usize]),
+    conn: &[usize],
+    offsets: &[usize],
+    types: &[u8],
+) -> Result<()> {
     let mut s = String::new();
     let fmt3 = |v: &[[f64; 3]]| {
         v.iter()
@@ -106,9 +138,12 @@ pub fn write_vtu(path: &Path, mesh: &Mesh, e: &[f64], n: usize) -> Result<()> {
         pts.len(),
         types.len()
     );
-    let _ = write!(s, "<PointData Vectors=\"displacement\">\n<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">\n{}\n</DataArray>\n</PointData>\n", fmt3(&disp));
-    let _ = write!(s, "<CellData Scalars=\"element\">\n<DataArray type=\"Int64\" Name=\"element\" format=\"ascii\">\n{}\n</DataArray>\n</CellData>\n", join(&mut cell_elem.iter().map(|v| v.to_string())));
-    let _ = write!(s, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n{}\n</DataArray>\n</Points>\n", fmt3(&pts));
+    if let Some((name, v)) = point_vectors {
+        let _ = write!(s, "<PointData Vectors=\"{name}\">\n<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"3\" format=\"ascii\">\n{}\n</DataArray>\n</PointData>\n", fmt3(v));
+    }
+    let (cname, cv) = cell_scalars;
+    let _ = write!(s, "<CellData Scalars=\"{cname}\">\n<DataArray type=\"Int64\" Name=\"{cname}\" format=\"ascii\">\n{}\n</DataArray>\n</CellData>\n", join(&mut cv.iter().map(|v| v.to_string())));
+    let _ = write!(s, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n{}\n</DataArray>\n</Points>\n", fmt3(pts));
     let _ = write!(
         s,
         "<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n{}\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n{}\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n{}\n</DataArray>\n</Cells>\n",

@@ -218,12 +218,20 @@ fn joint_errors_name_the_field() {
             "body[0] (holder): rigid body mass must be positive",
         ),
         (
-            base.replacen("inertia = [0.104, 0.05525, 0.05525]", "inertia = [0.104, 0.01, 0.2]", 1),
+            base.replacen("mass = 15.6", "mass = 15.6\ninertia = [0.104, 0.01, 0.2]", 1),
             "body[0] (holder): rigid body mass properties are not physical",
         ),
         (
             base.replacen("carries_mesh = true", "carries_mesh = true\norientation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0]]", 1),
             "body[0] (holder).orientation: not a rotation matrix",
+        ),
+        (
+            base.replacen("size = [0.05, 0.2, 0.2]", "size = [0.05, 0.0, 0.2]", 1),
+            "body[0] (holder).size: box edge lengths must be positive",
+        ),
+        (
+            base.replacen("size = [0.05, 0.2, 0.2]", "", 1),
+            "body[0] (holder).inertia: give the inertia or the box size",
         ),
         (
             base.replacen("drive = { rate = 2.0 }", "drive = { speed = 2.0 }", 1),
