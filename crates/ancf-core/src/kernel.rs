@@ -143,15 +143,19 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
     if let Some(v) = v {
         all_gradients(geo, v, &mut ws.fd);
     }
-    for q in 0..nq {
-        let f = point_matrix(&ws.f, nqp, q);
-        let fd = if v.is_some() {
-            point_matrix(&ws.fd, nqp, q)
-        } else {
-            Matrix3::zeros()
-        };
-        let p = (f * mat.second_pk(&f, &fd)) * geo.wdet[q];
-        ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
+    if v.is_some() {
+        for q in 0..nq {
+            let f = point_matrix(&ws.f, nqp, q);
+            let fd = point_matrix(&ws.fd, nqp, q);
+            let p = (f * mat.second_pk(&f, &fd)) * geo.wdet[q];
+            ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
+        }
+    } else {
+        for q in 0..nq {
+            let f = point_matrix(&ws.f, nqp, q);
+            let p = (f * mat.elastic_pk(&f)) * geo.wdet[q];
+            ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
+        }
     }
     // A local accumulator (3 x NF values) stays in registers across the point loop.
     let mut acc = [[0.0f64; NF]; 3];
@@ -355,10 +359,24 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
+    tangent_blocks(geo, x, v, mat, false, ws, planes)
+}
+
+/// The tangent body with the widest vector blocks that divide NF (8, else 4).
+#[inline(always)]
+fn tangent_blocks<const NF: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    damping: bool,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
     if NF % 8 == 0 {
-        tangent_body::<NF, 8, M>(geo, x, v, mat, false, ws, planes)
+        tangent_body::<NF, 8, M>(geo, x, v, mat, damping, ws, planes)
     } else {
-        tangent_body::<NF, 4, M>(geo, x, v, mat, false, ws, planes)
+        tangent_body::<NF, 4, M>(geo, x, v, mat, damping, ws, planes)
     }
 }
 
@@ -373,11 +391,7 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    if NF % 8 == 0 {
-        tangent_body::<NF, 8, M>(geo, x, v, mat, true, ws, planes)
-    } else {
-        tangent_body::<NF, 4, M>(geo, x, v, mat, true, ws, planes)
-    }
+    tangent_blocks(geo, x, v, mat, true, ws, planes)
 }
 
 /// Strain energy of one element.

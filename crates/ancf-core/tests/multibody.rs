@@ -12,11 +12,8 @@ use std::sync::Arc;
 
 const G: f64 = 9.81;
 
-/// A thin rod (length 1, mass 2, radius 0.01) pivoted at its end (the local origin), released
-/// at angle theta0 from the downward vertical; returns (period estimate, max |K - W| / max W,
-/// max rigidity/joint violation).
-fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64, f64) {
-    // the flexible part: one brick, held fixed (the system needs a model; it takes no part)
+/// A one-brick mesh far from the bodies, held fixed: the systems need a model, it takes no part.
+fn idle_model() -> (Arc<Mesh>, Model) {
     let mesh = Arc::new(
         Mesh::box_mesh(
             [0.1, 0.1, 0.1],
@@ -31,21 +28,47 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
         Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
     )
     .unwrap();
+    (mesh, model)
+}
+
+/// Every mesh coordinate held at its reference value.
+fn fixed_mesh_rows(mesh: &Mesh) -> Vec<ConstraintRow> {
+    (0..mesh.n_dofs())
+        .map(|d| ConstraintRow {
+            name: format!("fixed {d}"),
+            entries: vec![(d, 1.0)],
+            rhs: mesh.reference_state()[d],
+            rhs_fn: None,
+        })
+        .collect()
+}
+
+/// Rotation by `a` about X2.
+fn rot_y(a: f64) -> Matrix3<f64> {
+    Matrix3::new(a.cos(), 0.0, a.sin(), 0.0, 1.0, 0.0, -a.sin(), 0.0, a.cos())
+}
+
+/// Mean period from the downward zero crossings of a sampled signal (t, x).
+fn period_from_crossings(xs: &[(f64, f64)]) -> f64 {
+    let mut crossings = Vec::new();
+    for w in xs.windows(2) {
+        if w[0].1 > 0.0 && w[1].1 <= 0.0 {
+            crossings.push(w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1));
+        }
+    }
+    (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64
+}
+
+/// A thin rod (length 1, mass 2, radius 0.01) pivoted at its end (the local origin), released
+/// at angle theta0 from the downward vertical; returns (period estimate, max |K - W| / max W,
+/// max rigidity/joint violation).
+fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64, f64) {
+    let (mesh, model) = idle_model();
     let (m, l, r) = (2.0, 1.0, 0.01);
     let i_end = m * l * l / 3.0 + m * r * r / 4.0;
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(m * r * r / 2.0, i_end, i_end));
     let alpha = std::f64::consts::FRAC_PI_2 - theta0;
-    let orientation = Matrix3::new(
-        alpha.cos(),
-        0.0,
-        alpha.sin(),
-        0.0,
-        1.0,
-        0.0,
-        -alpha.sin(),
-        0.0,
-        alpha.cos(),
-    );
+    let orientation = rot_y(alpha);
     let body = RigidBody {
         mass: m,
         com: [0.5 * l, 0.0, 0.0],
@@ -54,14 +77,7 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
         orientation,
     };
     let sys = MultibodySystem::new(&model, vec![body]).unwrap();
-    let mut rows: Vec<ConstraintRow> = (0..mesh.n_dofs())
-        .map(|d| ConstraintRow {
-            name: format!("fixed {d}"),
-            entries: vec![(d, 1.0)],
-            rhs: mesh.reference_state()[d],
-            rhs_fn: None,
-        })
-        .collect();
+    let mut rows: Vec<ConstraintRow> = fixed_mesh_rows(&mesh);
     rows.extend(
         sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
             .unwrap(),
@@ -89,13 +105,7 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
         Ok(())
     })
     .unwrap();
-    let mut crossings = Vec::new();
-    for w in xs.windows(2) {
-        if w[0].1 > 0.0 && w[1].1 <= 0.0 {
-            crossings.push(w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1));
-        }
-    }
-    let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let period = period_from_crossings(&xs);
     (period, period_theory, dev / wmax.max(1e-300), viol)
 }
 
@@ -307,20 +317,7 @@ fn driven_body_pendulum_matches_prescribed_points() {
 /// condition holds at the Newton tolerance.
 #[test]
 fn double_pendulum_conserves_energy() {
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [0.1, 0.1, 0.1],
-            [1, 1, 1],
-            ElementKind::Brick3843,
-            [5.0, 5.0, 5.0],
-        )
-        .unwrap(),
-    );
-    let model = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, model) = idle_model();
     let (m, l, r) = (1.0, 1.0, 0.01);
     let i_end = m * l * l / 3.0 + m * r * r / 4.0;
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(m * r * r / 2.0, i_end, i_end));
@@ -332,14 +329,7 @@ fn double_pendulum_conserves_energy() {
         orientation: Matrix3::identity(),
     };
     let mut sys = MultibodySystem::new(&model, vec![rod(0.0), rod(l)]).unwrap();
-    let mut rows: Vec<ConstraintRow> = (0..mesh.n_dofs())
-        .map(|d| ConstraintRow {
-            name: format!("fixed {d}"),
-            entries: vec![(d, 1.0)],
-            rhs: mesh.reference_state()[d],
-            rhs_fn: None,
-        })
-        .collect();
+    let mut rows: Vec<ConstraintRow> = fixed_mesh_rows(&mesh);
     rows.extend(
         sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0])
             .unwrap(),
@@ -486,24 +476,10 @@ fn fixed_body_matches_fixed_points() {
 /// plane, it stays there): the same period. The welded body keeps its relative pose.
 #[test]
 fn welded_composite_pendulum_and_spherical_pivot() {
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [0.1, 0.1, 0.1],
-            [1, 1, 1],
-            ElementKind::Brick3843,
-            [5.0, 5.0, 5.0],
-        )
-        .unwrap(),
-    );
-    let model = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, model) = idle_model();
     let (ma, l, mb, ib) = (2.0, 1.0, 1.0, 0.01);
     let theta0: f64 = 0.05;
     let alpha = std::f64::consts::FRAC_PI_2 - theta0;
-    let rot_y = |a: f64| Matrix3::new(a.cos(), 0.0, a.sin(), 0.0, 1.0, 0.0, -a.sin(), 0.0, a.cos());
     let rod = RigidBody {
         mass: ma,
         com: [0.5 * l, 0.0, 0.0],
@@ -529,14 +505,7 @@ fn welded_composite_pendulum_and_spherical_pivot() {
         let io = ma * l * l / 3.0 + ib + mb * l * l;
         2.0 * std::f64::consts::PI * (io / (G * (0.5 * ma * l + mb * l))).sqrt()
     };
-    let fixed_mesh: Vec<ConstraintRow> = (0..mesh.n_dofs())
-        .map(|d| ConstraintRow {
-            name: format!("fixed {d}"),
-            entries: vec![(d, 1.0)],
-            rhs: mesh.reference_state()[d],
-            rhs_fn: None,
-        })
-        .collect();
+    let fixed_mesh: Vec<ConstraintRow> = fixed_mesh_rows(&mesh);
     let run = |with_ball: bool, spherical: bool| -> (f64, f64, f64) {
         let bodies = if with_ball {
             vec![rod.clone(), ball.clone()]
@@ -602,14 +571,7 @@ fn welded_composite_pendulum_and_spherical_pivot() {
             },
         )
         .unwrap();
-        let mut crossings = Vec::new();
-        for w in xs.windows(2) {
-            if w[0].1 > 0.0 && w[1].1 <= 0.0 {
-                crossings.push(w[0].0 + (w[1].0 - w[0].0) * w[0].1 / (w[0].1 - w[1].1));
-            }
-        }
-        let measured =
-            (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        let measured = period_from_crossings(&xs);
         ((measured - period).abs() / period, viol, rel)
     };
     let (err, viol, rel) = run(true, false);

@@ -84,6 +84,11 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn energy_density(&self, f: &Matrix3<f64>) -> f64;
     /// Second Piola-Kirchhoff stress `S(F, F_dot)`.
     fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64>;
+    /// The rate-independent part `S(F, 0)` (what the force kernel calls when there are no
+    /// velocities: it stays small enough to inline).
+    fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
+        self.second_pk(f, &Matrix3::zeros())
+    }
     /// The structured stiffness tangent `dS/dE` plus the geometric term at `F`.
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms;
     /// The structured tangent of `S` with respect to `F_dot` (the damping matrix
@@ -125,6 +130,9 @@ pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64
 /// Kelvin-Voigt (stiffness-proportional) viscous stress with retardation time `alpha`:
 /// `S_v = alpha (lambda tr(E') I + 2 mu E')`, `E' = sym(F^T F')`, the elastic moduli applied to
 /// the strain rate, so every linear mode of a body is damped at `zeta = alpha omega / 2`.
+/// (Kept out of line: inlined, it makes the elastic `second_pk` of the hot force kernel too big
+/// to inline there, which cost 2x in the undamped forces.)
+#[inline(never)]
 pub fn kelvin_voigt_stress(
     alpha: f64,
     lambda: f64,

@@ -60,15 +60,18 @@ impl Material for NeoHookean {
         let lj = j.ln();
         0.5 * self.mu * (i1 - 3.0) - self.mu * lj + 0.5 * self.lambda * lj * lj
     }
-    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+    fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
         let c = f.transpose() * f;
         let j = f.determinant();
-        let s = match c.try_inverse() {
+        match c.try_inverse() {
             Some(ci) if j > 0.0 => {
                 Matrix3::identity() * self.mu + ci * (self.lambda * j.ln() - self.mu)
             }
             _ => Matrix3::repeat(f64::NAN),
-        };
+        }
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        let s = self.elastic_pk(f);
         if self.damping > 0.0 {
             s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
         } else {

@@ -61,6 +61,15 @@ impl Material for SaintVenantKirchhoff {
     }
     #[inline]
     fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        let s = self.elastic_pk(f);
+        if self.damping > 0.0 {
+            s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
+        } else {
+            s
+        }
+    }
+    #[inline]
+    fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
         // S = lambda tr(E) I + 2 mu E with E = (C - I)/2, written out on the 6 independent
         // entries of C (this runs at every quadrature point).
         let c = f.tr_mul(f);
@@ -70,12 +79,7 @@ impl Material for SaintVenantKirchhoff {
         let s11 = l + m * (c[(1, 1)] - 1.0);
         let s22 = l + m * (c[(2, 2)] - 1.0);
         let (s01, s02, s12) = (m * c[(0, 1)], m * c[(0, 2)], m * c[(1, 2)]);
-        let s = Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22);
-        if self.damping > 0.0 {
-            s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
-        } else {
-            s
-        }
+        Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22)
     }
     fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
         TangentTerms {
