@@ -319,3 +319,44 @@ point = [1.0, 0.05, 0.05]
         "{e}"
     );
 }
+
+/// A long run of the soft pendulum (three times the paper's 2 s, no curvature conditions):
+/// the four spherical joints hold, measured directly as the distance between the holder's corner
+/// (a body probe) and the bar's corner (a position probe), and the constraint violation stays at
+/// the Newton tolerance on every row.
+#[test]
+fn long_pendulum_run_keeps_the_joints() {
+    let mut text = scene("pendulum_bricks_plain")
+        .replace("t_end = 2.0", "t_end = 6.0")
+        .replace("vtu_every = 50", "vtu_every = 0");
+    let corners = [
+        [0.0, 0.0, 0.0],
+        [0.0, 0.2, 0.0],
+        [0.0, 0.0, 0.2],
+        [0.0, 0.2, 0.2],
+    ];
+    for (k, c) in corners.iter().enumerate() {
+        text.push_str(&format!(
+            "\n[[probe]]\nname = \"hb{k}\"\nkind = \"body\"\nbody = \"holder\"\npoint = {c:?}\n\n[[probe]]\nname = \"hm{k}\"\nkind = \"position\"\npoint = {c:?}\n"
+        ));
+    }
+    let (cols, rows, rep) = run(&text);
+    let col = |n: &str| cols.iter().position(|c| c == n).unwrap();
+    let (mut dist, mut viol): (f64, f64) = (0.0, 0.0);
+    for (_, v) in &rows {
+        for k in 0..4 {
+            let (b, m) = (col(&format!("hb{k}_x")), col(&format!("hm{k}_x")));
+            let d = (0..3)
+                .map(|i| (v[b + i] - v[m + i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            dist = dist.max(d);
+        }
+        viol = viol.max(v[col("violation")]);
+        assert!(v[col("kinetic")].is_finite());
+    }
+    eprintln!("long pendulum run (6 s, {} steps, {} rejected): joint distance {dist:.1e}, violation {viol:.1e}", rep.steps, rep.rejected_steps);
+    assert!((rows.last().unwrap().0 - 6.0).abs() < 1e-9);
+    assert!(dist < 1e-9, "joint distance {dist}");
+    assert!(viol < 1e-9, "violation {viol}");
+}
