@@ -175,3 +175,21 @@ def test_kelvin_voigt_damping_from_python():
     )
     assert np.all(undamped["dissipated"] == 0.0)
     assert out["kinetic"][-50:].max() < undamped["kinetic"][-50:].max()
+
+
+def test_work_precision_over_meshes():
+    """The mesh ladder: at the same step the coarser meshes are further from the finest."""
+    scene = ancf.Scene.from_dict(
+        dict(
+            mesh=dict(element="brick", size=[1.0, 0.2, 0.2], cells=[2, 1, 1]),
+            material=dict(model="saint_venant_kirchhoff", young_modulus=1.2e6, poisson_ratio=0.3, density=1500.0),
+            clamp=[dict(axis=0, value=0.0)],
+            loads=dict(gravity=[0.0, 0.0, -9.81]),
+            dynamics=dict(t_end=0.1, dt=1e-3),
+            probe=[dict(name="tip", kind="position", point=[1.0, 0.1, 0.1])],
+        )
+    )
+    rows = ancf.work_precision(scene, [2e-3], 1e-3, meshes=[(1, 1, 1), (2, 1, 1), (4, 1, 1)])
+    assert [r["cells"] for r in rows] == [(1, 1, 1), (2, 1, 1), (4, 1, 1)]
+    err = [r["error"] for r in rows]
+    assert err[0] > err[1] > err[2]

@@ -228,34 +228,40 @@ class Model:
         return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"
 
 
-def work_precision(scene, dts, reference_dt, rho_inf=(0.8,)):
+def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
     """Error against run time of a dynamic scene (the Python twin of ``ancf sweep``).
 
-    Runs ``scene`` (an ``ancf.Scene``) with every step in ``dts`` and every spectral radius in
-    ``rho_inf``, and a reference run with ``reference_dt``; the error is the largest difference of
-    the probe values at ``t_end``. Returns a list of dicts (rho_inf, dt, steps, newton_iterations,
-    wall_time, error).
+    Runs ``scene`` (an ``ancf.Scene``) with every step in ``dts``, every spectral radius in
+    ``rho_inf`` and every mesh in ``meshes`` (``mesh.cells`` triples; default the scene's), and
+    a reference run with ``reference_dt`` on the last mesh; the error is the largest difference of
+    the probe values at ``t_end``. Returns a list of dicts (cells, rho_inf, dt, steps,
+    newton_iterations, wall_time, error).
     """
+    base = scene.to_dict()
+    meshes = [tuple(base["mesh"]["cells"])] if meshes is None else [tuple(m) for m in meshes]
 
-    def final(dt, rho):
-        out = scene.with_dynamics(dt=dt, rho_inf=rho).run()
+    def final(cells, dt, rho):
+        d = dict(base, mesh=dict(base["mesh"], cells=list(cells)))
+        out = Scene.from_dict(d).with_dynamics(dt=dt, rho_inf=rho).run()
         skip = {"t", "summary", "kinetic", "strain_energy", "external_work", "dissipated", "violation", "newton"}
         cols = [k for k in out if k not in skip]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 
-    ref, _ = final(reference_dt, rho_inf[0])
+    ref, _ = final(meshes[-1], reference_dt, rho_inf[0])
     rows = []
-    for rho in rho_inf:
-        for dt in dts:
-            v, s = final(dt, rho)
-            rows.append(
-                dict(
-                    rho_inf=rho,
-                    dt=dt,
-                    steps=s["steps"],
-                    newton_iterations=s["newton_iterations"],
-                    wall_time=s["wall_time"],
-                    error=float(np.abs(v - ref).max()),
+    for cells in meshes:
+        for rho in rho_inf:
+            for dt in dts:
+                v, s = final(cells, dt, rho)
+                rows.append(
+                    dict(
+                        cells=cells,
+                        rho_inf=rho,
+                        dt=dt,
+                        steps=s["steps"],
+                        newton_iterations=s["newton_iterations"],
+                        wall_time=s["wall_time"],
+                        error=float(np.abs(v - ref).max()),
+                    )
                 )
-            )
     return rows

@@ -59,14 +59,25 @@ enum Command {
         /// Spectral radii, comma separated (one curve each).
         #[arg(long, value_delimiter = ',', default_values_t = vec![0.8])]
         rho_inf: Vec<f64>,
+        /// Meshes (`mesh.cells`), comma separated, e.g. `2x1x1,4x1x1` (one curve each; the
+        /// reference runs on the last). Default: the scene's.
+        #[arg(long, value_delimiter = ',')]
+        cells: Vec<String>,
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
     },
 }
 
-/// Final probe values and (wall time, steps, Newton iterations) of a scene run with (dt, rho).
-fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usize, usize), String> {
+/// Final probe values and (wall time, steps, Newton iterations) of a scene run with (dt, rho)
+/// on the mesh `cells`.
+fn final_values(
+    scene: &Scene,
+    cells: [usize; 3],
+    dt: f64,
+    rho: f64,
+) -> Result<(Vec<f64>, f64, usize, usize), String> {
     let mut sc = scene.clone();
+    sc.mesh.cells = cells;
     let d = sc
         .dynamics
         .as_mut()
@@ -77,7 +88,7 @@ fn final_values(scene: &Scene, dt: f64, rho: f64) -> Result<(Vec<f64>, f64, usiz
     sc.output.vtu_every = 0;
     let mut last = Vec::new();
     // the probe columns, without the trailing energies / violation / Newton count
-    let n_probe = sc.probe_columns().len() - 5;
+    let n_probe = sc.n_probe_values();
     let rep = sc
         .run_dynamic(&mut |_, _, v, _| {
             last = v[..n_probe].to_vec();
@@ -160,33 +171,68 @@ fn loglog_svg(series: &[(String, Vec<(f64, f64)>)], xlabel: &str, ylabel: &str) 
     s + "</svg>\n"
 }
 
+fn parse_cells(text: &str) -> Result<[usize; 3], String> {
+    let v: Vec<usize> = text
+        .split('x')
+        .map(|x| x.trim().parse::<usize>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("--cells: {text:?} is not of the form NXxNYxNZ (e.g. 4x1x1)"))?;
+    match v[..] {
+        [a, b, c] if a > 0 && b > 0 && c > 0 => Ok([a, b, c]),
+        _ => Err(format!(
+            "--cells: {text:?} is not of the form NXxNYxNZ (e.g. 4x1x1)"
+        )),
+    }
+}
+
 fn sweep(
     scene: PathBuf,
     dts: Vec<f64>,
     reference_dt: f64,
     rhos: Vec<f64>,
+    cells: Vec<String>,
     out: PathBuf,
 ) -> Result<(), String> {
     let (sc, name) = load(Some(&scene))?;
+    let meshes: Vec<[usize; 3]> = if cells.is_empty() {
+        vec![sc.mesh.cells]
+    } else {
+        cells
+            .iter()
+            .map(|c| parse_cells(c))
+            .collect::<Result<_, _>>()?
+    };
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    eprintln!("ancf: sweep of {name}: reference dt {reference_dt:e}");
-    let (reference, ref_wall, _, _) = final_values(&sc, reference_dt, rhos[0])?;
-    let mut csv = String::from("rho_inf,dt,steps,newton_iterations,wall_time_s,error\n");
+    let finest = *meshes.last().expect("at least one mesh");
+    eprintln!(
+        "ancf: sweep of {name}: reference dt {reference_dt:e} on {}x{}x{} cells",
+        finest[0], finest[1], finest[2]
+    );
+    let (reference, ref_wall, _, _) = final_values(&sc, finest, reference_dt, rhos[0])?;
+    let mut csv = String::from("cells,rho_inf,dt,steps,newton_iterations,wall_time_s,error\n");
     let mut series = Vec::new();
-    for &rho in &rhos {
-        let mut pts = Vec::new();
-        for &dt in &dts {
-            let (v, wall, steps, newton) = final_values(&sc, dt, rho)?;
-            let err = v
-                .iter()
-                .zip(&reference)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
-            csv += &format!("{rho},{dt:e},{steps},{newton},{wall:.6},{err:e}\n");
-            println!("rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}");
-            pts.push((wall, err));
+    for m in &meshes {
+        let tag = format!("{}x{}x{}", m[0], m[1], m[2]);
+        for &rho in &rhos {
+            let mut pts = Vec::new();
+            for &dt in &dts {
+                let (v, wall, steps, newton) = final_values(&sc, *m, dt, rho)?;
+                let err = v
+                    .iter()
+                    .zip(&reference)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                csv += &format!("{tag},{rho},{dt:e},{steps},{newton},{wall:.6},{err:e}\n");
+                println!("cells {tag}, rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}");
+                pts.push((wall, err));
+            }
+            let label = if meshes.len() > 1 {
+                format!("{tag}, rho_inf = {rho}")
+            } else {
+                format!("rho_inf = {rho}")
+            };
+            series.push((label, pts));
         }
-        series.push((format!("rho_inf = {rho}"), pts));
     }
     std::fs::write(out.join("work_precision.csv"), csv).map_err(|e| e.to_string())?;
     let svg = loglog_svg(&series, "wall time [s]", "max probe error at t_end");
@@ -381,8 +427,9 @@ fn main() -> ExitCode {
             dt,
             reference_dt,
             rho_inf,
+            cells,
             out,
-        } => sweep(scene, dt, reference_dt, rho_inf, out),
+        } => sweep(scene, dt, reference_dt, rho_inf, cells, out),
         Command::Check { scene } => load(Some(&scene)).and_then(|(s, name)| {
             let (model, problem, _) = s.build().map_err(|e| e.to_string())?;
             println!(

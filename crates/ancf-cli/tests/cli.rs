@@ -260,12 +260,84 @@ fn sweep_writes_work_precision() {
         .collect();
     assert_eq!(rows.len(), 4);
     for pair in rows.chunks(2) {
-        let e0: f64 = pair[0][5].parse().unwrap();
-        let e1: f64 = pair[1][5].parse().unwrap();
+        let e0: f64 = pair[0][6].parse().unwrap();
+        let e1: f64 = pair[1][6].parse().unwrap();
         assert!(e0 > 0.0 && e1 > 0.0 && e1 < e0, "errors {e0} -> {e1}");
     }
     let svg = std::fs::read_to_string(out.join("work_precision.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.matches("<polyline").count() == 2);
+}
+
+/// A mesh ladder in the sweep: a soft cantilever falling under gravity, tip position at t_end,
+/// meshes 1, 2 and 4 bricks long against the 4-brick reference; at the same step the coarser
+/// meshes are further from it (the spatial error dominates), and bad `--cells` are named.
+#[test]
+fn sweep_over_meshes() {
+    let dir = tmp("sweep_meshes");
+    let path = dir.join("c.toml");
+    std::fs::write(
+        &path,
+        r#"
+[mesh]
+element = "brick"
+size = [1.0, 0.2, 0.2]
+cells = [2, 1, 1]
+[material]
+model = "saint_venant_kirchhoff"
+young_modulus = 1.2e6
+poisson_ratio = 0.3
+density = 1500.0
+[[clamp]]
+axis = 0
+value = 0.0
+[loads]
+gravity = [0.0, 0.0, -9.81]
+[dynamics]
+t_end = 0.1
+dt = 1e-3
+[[probe]]
+name = "tip"
+kind = "position"
+point = [1.0, 0.1, 0.1]
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let st = bin()
+        .arg("sweep")
+        .arg(&path)
+        .args([
+            "--dt",
+            "2e-3",
+            "--reference-dt",
+            "1e-3",
+            "--cells",
+            "1x1x1,2x1x1,4x1x1",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
+    let rows: Vec<Vec<String>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[0][0], "1x1x1");
+    let err: Vec<f64> = rows.iter().map(|r| r[6].parse().unwrap()).collect();
+    assert!(err[0] > err[1] && err[1] > err[2], "errors {err:?}");
+    let o = bin()
+        .arg("sweep")
+        .arg(&path)
+        .args(["--cells", "2x1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--cells: \"2x1\" is not of the form"));
 }
 
 /// The embedded default main job is the soft pendulum: it runs to t = 2 s, the joints hold and

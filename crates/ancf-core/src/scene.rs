@@ -283,6 +283,16 @@ pub struct ProbeSpec {
     pub body: Option<String>,
 }
 
+/// The columns after the probe values on every row of a dynamic run.
+pub const TRAILING_COLUMNS: [&str; 6] = [
+    "kinetic",
+    "strain_energy",
+    "external_work",
+    "dissipated",
+    "violation",
+    "newton",
+];
+
 /// A dynamic run's report as JSON.
 pub fn report_json(rep: &DynamicReport) -> Result<String> {
     serde_json::to_string(rep).map_err(|e| AncfError::Scene(e.to_string()))
@@ -908,6 +918,12 @@ impl Scene {
         Ok(Some((sys, rows, vb)))
     }
 
+    /// How many of [`Scene::probe_columns`] are probe values (the rest: energies, violation,
+    /// Newton iterations).
+    pub fn n_probe_values(&self) -> usize {
+        self.probe_columns().len() - TRAILING_COLUMNS.len()
+    }
+
     /// Names of the probe columns, in output order.
     pub fn probe_columns(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -933,17 +949,7 @@ impl Scene {
             out.extend(comps);
         }
         // every row ends with the energies, the constraint violation and the Newton iterations
-        out.extend(
-            [
-                "kinetic",
-                "strain_energy",
-                "external_work",
-                "dissipated",
-                "violation",
-                "newton",
-            ]
-            .map(String::from),
-        );
+        out.extend(TRAILING_COLUMNS.map(String::from));
         out
     }
 
