@@ -63,6 +63,58 @@ pub struct StaticSolution {
     pub n_free: usize,
 }
 
+/// Newton with load stepping, shared by the full and the reduced statics: at load factor
+/// `lam = step / load_steps`, `residual(e, lam)` gives the residual and |Q_int|, `correct(e, r)`
+/// solves the tangent system and updates `e`, returning the size of the correction. Converged
+/// when the residual is below `rtol` times max(lam |Q_ext|, |Q_int|), or the correction is at the
+/// round-off level of the state (the residual of a stiff model cannot fall below ~eps x stress x
+/// area). Returns (iterations, iterations per step, (last residual, its scale)).
+#[allow(clippy::type_complexity)]
+fn newton_load_steps(
+    o: &StaticOptions,
+    f_ext_norm: f64,
+    e: &mut Vec<f64>,
+    residual: &mut dyn FnMut(&[f64], f64) -> Result<(Vec<f64>, f64)>,
+    correct: &mut dyn FnMut(&mut Vec<f64>, &[f64]) -> Result<f64>,
+) -> Result<(usize, Vec<usize>, (f64, f64))> {
+    let mut total = 0;
+    let mut per_step = Vec::with_capacity(o.load_steps);
+    let mut last = (0.0, 0.0);
+    for step in 1..=o.load_steps {
+        let lam = step as f64 / o.load_steps as f64;
+        let fe_norm = lam * f_ext_norm;
+        let mut it = 0;
+        let mut du_norm = f64::INFINITY;
+        loop {
+            let (r, fint_norm) = residual(e, lam)?;
+            let rn = norm(&r);
+            let scale = fe_norm.max(fint_norm).max(f64::MIN_POSITIVE);
+            last = (rn, scale);
+            if !rn.is_finite() {
+                return Err(AncfError::Convergence(format!(
+                    "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
+                    o.load_steps
+                )));
+            }
+            if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(e) {
+                break;
+            }
+            if it >= o.max_iterations {
+                return Err(AncfError::Convergence(format!(
+                    "Newton did not converge at load step {step}/{} after {it} iterations: \
+                     residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
+                    o.load_steps, o.rtol
+                )));
+            }
+            du_norm = correct(e, &r)?;
+            it += 1;
+            total += 1;
+        }
+        per_step.push(it);
+    }
+    Ok((total, per_step, last))
+}
+
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -107,6 +159,17 @@ impl Model {
         Ok(f)
     }
 
+    /// The state Newton starts from: `o.initial` (checked) or the reference state.
+    fn static_start(&self, o: &StaticOptions) -> Result<Vec<f64>> {
+        match &o.initial {
+            Some(e0) => {
+                self.mesh().check_state("initial", e0)?;
+                Ok(e0.clone())
+            }
+            None => Ok(self.mesh().reference_state().to_vec()),
+        }
+    }
+
     /// Solve the static problem.
     pub fn solve_static(&self, p: &StaticProblem, o: &StaticOptions) -> Result<StaticSolution> {
         let t0 = Instant::now();
@@ -130,68 +193,35 @@ impl Model {
             ));
         }
         let f_ext = self.external_forces(p)?;
-        let mut e = match &o.initial {
-            Some(e0) => {
-                self.mesh().check_state("initial", e0)?;
-                e0.clone()
-            }
-            None => self.mesh().reference_state().to_vec(),
-        };
+        let mut e = self.static_start(o)?;
         let mut k = self.pattern();
         let (mut kf, src) = k.principal_submatrix(&free);
         let mut lu = SparseLu::new_symmetric(&kf)?;
-        let mut total = 0;
-        let mut per_step = Vec::with_capacity(o.load_steps);
-        let mut last = (0.0, 0.0);
-        let mut r = vec![0.0; free.len()];
-        for step in 1..=o.load_steps {
-            let lam = step as f64 / o.load_steps as f64;
-            let fe_norm = lam * norm(&free.iter().map(|&d| f_ext[d]).collect::<Vec<_>>());
-            let mut it = 0;
-            let mut du_norm = f64::INFINITY;
-            loop {
-                let fint = self.internal_forces(&e)?;
-                for (ri, &d) in r.iter_mut().zip(&free) {
-                    *ri = fint[d] - lam * f_ext[d];
-                }
-                let rn = norm(&r);
-                let scale = fe_norm.max(norm(&fint)).max(f64::MIN_POSITIVE);
-                last = (rn, scale);
-                if !rn.is_finite() {
-                    return Err(AncfError::Convergence(format!(
-                        "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
-                        o.load_steps
-                    )));
-                }
-                // Residual small, or the last correction was at the round-off level of the state
-                // (the residual of a stiff model cannot fall below ~eps x stress x area).
-                if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(&e) {
-                    break;
-                }
-                if it >= o.max_iterations {
-                    return Err(AncfError::Convergence(format!(
-                        "Newton did not converge at load step {step}/{} after {it} iterations: \
-                         residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
-                        o.load_steps, o.rtol
-                    )));
-                }
+        let fe: Vec<f64> = free.iter().map(|&d| f_ext[d]).collect();
+        let (total, per_step, last) = newton_load_steps(
+            o,
+            norm(&fe),
+            &mut e,
+            &mut |e, lam| {
+                let fint = self.internal_forces(e)?;
+                let r = free.iter().map(|&d| fint[d] - lam * f_ext[d]).collect();
+                Ok((r, norm(&fint)))
+            },
+            &mut |e, r| {
                 k.values.fill(0.0);
-                self.add_tangent(&e, None, 1.0, &mut k)?;
+                self.add_tangent(e, None, 1.0, &mut k)?;
                 for (v, &s) in kf.values.iter_mut().zip(&src) {
                     *v = k.values[s];
                 }
                 lu.factorize(&kf)?;
                 let mut du: Vec<f64> = r.iter().map(|x| -x).collect();
                 lu.solve_in_place(&mut du)?;
-                du_norm = norm(&du);
                 for (&d, dv) in free.iter().zip(&du) {
                     e[d] += dv;
                 }
-                it += 1;
-                total += 1;
-            }
-            per_step.push(it);
-        }
+                Ok(norm(&du))
+            },
+        )?;
         Ok(StaticSolution {
             e,
             iterations: total,
@@ -234,50 +264,24 @@ impl Model {
         }
         let f_ext = self.external_forces(p)?;
         let fq_ext = red.reduce_vector(&f_ext);
-        let e0 = match &o.initial {
-            Some(e0) => {
-                self.mesh().check_state("initial", e0)?;
-                e0.clone()
-            }
-            None => self.mesh().reference_state().to_vec(),
-        };
+        let e0 = self.static_start(o)?;
         let mut q = red.project(&e0);
         let mut e = red.expand(&q, 0.0)?;
         let mut k = self.pattern();
         let mut lu: Option<SparseLu> = None;
-        let mut total = 0;
-        let mut per_step = Vec::with_capacity(o.load_steps);
-        let mut last = (0.0, 0.0);
-        for step in 1..=o.load_steps {
-            let lam = step as f64 / o.load_steps as f64;
-            let fe_norm = lam * norm(&fq_ext);
-            let mut it = 0;
-            let mut du_norm = f64::INFINITY;
-            loop {
-                let fint = self.internal_forces(&e)?;
+        let (total, per_step, last) = newton_load_steps(
+            o,
+            norm(&fq_ext),
+            &mut e,
+            &mut |e, lam| {
+                let fint = self.internal_forces(e)?;
                 let fq = red.reduce_vector(&fint);
-                let r: Vec<f64> = fq.iter().zip(&fq_ext).map(|(a, b)| a - lam * b).collect();
-                let rn = norm(&r);
-                let scale = fe_norm.max(norm(&fint)).max(f64::MIN_POSITIVE);
-                last = (rn, scale);
-                if !rn.is_finite() {
-                    return Err(AncfError::Convergence(format!(
-                        "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
-                        o.load_steps
-                    )));
-                }
-                if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(&e) {
-                    break;
-                }
-                if it >= o.max_iterations {
-                    return Err(AncfError::Convergence(format!(
-                        "Newton did not converge at load step {step}/{} after {it} iterations: \
-                         residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
-                        o.load_steps, o.rtol
-                    )));
-                }
+                let r = fq.iter().zip(&fq_ext).map(|(a, b)| a - lam * b).collect();
+                Ok((r, norm(&fint)))
+            },
+            &mut |e, r| {
                 k.values.fill(0.0);
-                self.add_tangent(&e, None, 1.0, &mut k)?;
+                self.add_tangent(e, None, 1.0, &mut k)?;
                 let kq = red.reduce_matrix(&k);
                 if lu.is_none() {
                     lu = Some(SparseLu::new_symmetric(&kq)?);
@@ -286,16 +290,13 @@ impl Model {
                 solver.factorize(&kq)?;
                 let mut dq: Vec<f64> = r.iter().map(|x| -x).collect();
                 solver.solve_in_place(&mut dq)?;
-                du_norm = norm(&dq);
                 for (a, b) in q.iter_mut().zip(&dq) {
                     *a += b;
                 }
-                e = red.expand(&q, 0.0)?;
-                it += 1;
-                total += 1;
-            }
-            per_step.push(it);
-        }
+                *e = red.expand(&q, 0.0)?;
+                Ok(norm(&dq))
+            },
+        )?;
         Ok(StaticSolution {
             e,
             iterations: total,
