@@ -47,6 +47,26 @@ pub struct DynamicOptions {
     pub reuse_jacobian: bool,
 }
 
+impl DynamicOptions {
+    /// dt positive, t_end non-negative (both finite), rho_inf in [0, 1].
+    pub fn validate(&self) -> Result<()> {
+        if !(self.dt > 0.0 && self.dt.is_finite()) || !(self.t_end >= 0.0 && self.t_end.is_finite())
+        {
+            return Err(AncfError::input(format!(
+                "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
+                self.dt, self.t_end
+            )));
+        }
+        if !(0.0..=1.0).contains(&self.rho_inf) {
+            return Err(AncfError::input(format!(
+                "rho_inf must lie in [0, 1], got {}",
+                self.rho_inf
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Default for DynamicOptions {
     fn default() -> Self {
         Self {
@@ -242,27 +262,8 @@ impl Model {
         observe: &mut dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()>,
     ) -> Result<DynamicSummary> {
         let wall = Instant::now();
-        let n = self.n_dofs();
-        if red.n_full != n {
-            return Err(AncfError::input(format!(
-                "the reduction is for {} coordinates, the model has {n}",
-                red.n_full
-            )));
-        }
-        self.mesh().check_state("initial state", e0)?;
-        self.mesh().check_state("initial velocity", v0)?;
-        if !(o.dt > 0.0 && o.dt.is_finite()) || !(o.t_end >= 0.0 && o.t_end.is_finite()) {
-            return Err(AncfError::input(format!(
-                "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
-                o.dt, o.t_end
-            )));
-        }
-        if !(0.0..=1.0).contains(&o.rho_inf) {
-            return Err(AncfError::input(format!(
-                "rho_inf must lie in [0, 1], got {}",
-                o.rho_inf
-            )));
-        }
+        self.check_run(red, e0, v0)?;
+        o.validate()?;
         let c = Coeffs::new(o.rho_inf);
         let energetics = Energetics::new(self, o)?;
         // mq keeps the tangent's pattern (the iteration matrix adds them value by value); the
@@ -512,6 +513,19 @@ impl Model {
 }
 
 impl Model {
+    /// The reduction and the initial state and velocity of a run belong to this model.
+    fn check_run(&self, red: &Reduction, e0: &[f64], v0: &[f64]) -> Result<()> {
+        if red.n_full != self.n_dofs() {
+            return Err(AncfError::input(format!(
+                "the reduction is for {} coordinates, the model has {}",
+                red.n_full,
+                self.n_dofs()
+            )));
+        }
+        self.mesh().check_state("initial state", e0)?;
+        self.mesh().check_state("initial velocity", v0)
+    }
+
     /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (one more force evaluation, only
     /// for rate-dependent materials; 0 otherwise).
     pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
@@ -571,12 +585,8 @@ impl Model {
     ) -> Result<DynamicSummary> {
         let wall = Instant::now();
         let n = self.n_dofs();
-        if red.n_full != n {
-            return Err(AncfError::input(format!(
-                "the reduction is for {} coordinates, the model has {n}",
-                red.n_full
-            )));
-        }
+        self.check_run(red, e0, v0)?;
+        o.validate()?;
         let h_crit = self.critical_step(red, e0)?;
         if o.dt > h_crit {
             return Err(AncfError::input(format!(

@@ -705,6 +705,7 @@ impl MultibodySystem<'_> {
                 "the reduction and the states must have the system's {n} coordinates"
             )));
         }
+        o.validate()?;
         let crate::dynamics::Coeffs {
             am,
             af,
