@@ -939,6 +939,28 @@ impl PyConstraints {
         let n = self.mesh.n_elements();
         Ok((element_index(py, a, n)?, element_index(py, b, n)?))
     }
+
+    /// The two sites of a continuity condition and its axes: (element a, where on a, element b,
+    /// where on b (`point_b`, else the same), axes).
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn sites(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+    ) -> PyResult<(usize, At, usize, At, Vec<usize>)> {
+        let (a, b) = self.elements(py, element_a, element_b)?;
+        let at = at_from(py, node, point)?;
+        let at_b = match point_b {
+            Some(p) => At::Point(vec3(py, p, "point_b")?),
+            None => at,
+        };
+        Ok((a, at, b, at_b, axes_from(py, axes)?))
+    }
 }
 
 #[pymethods]
@@ -978,13 +1000,8 @@ impl PyConstraints {
         axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        let (a, b) = self.elements(py, element_a, element_b)?;
-        let at = at_from(py, node, point)?;
-        let at_b = match point_b {
-            Some(p) => At::Point(vec3(py, p, "point_b")?),
-            None => at,
-        };
-        let axes = axes_from(py, axes)?;
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
         for &(i, j) in &components {
             if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
                 return Err(input_error(
@@ -1019,13 +1036,8 @@ impl PyConstraints {
         axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        let (a, b) = self.elements(py, element_a, element_b)?;
-        let at = at_from(py, node, point)?;
-        let at_b = match point_b {
-            Some(p) => At::Point(vec3(py, p, "point_b")?),
-            None => at,
-        };
-        let axes = axes_from(py, axes)?;
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
         let dirs: Vec<nalgebra::Vector3<f64>> = match (gradients, direction) {
             (Some(g), None) => g
                 .into_iter()
@@ -1069,13 +1081,8 @@ impl PyConstraints {
         axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        let (a, b) = self.elements(py, element_a, element_b)?;
-        let at = at_from(py, node, point)?;
-        let at_b = match point_b {
-            Some(p) => At::Point(vec3(py, p, "point_b")?),
-            None => at,
-        };
-        let axes = axes_from(py, axes)?;
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
         self.with(py, |c| c.equate(Quantity::Position, a, at, b, at_b, &axes))
     }
     /// Hold node coordinates at their reference values: position and/or gradients.
