@@ -714,30 +714,17 @@ impl MultibodySystem<'_> {
         } = crate::dynamics::Coeffs::new(o.rho_inf);
         let m_full = self.mass()?;
         let mq = red.reduce_matrix(&m_full);
-        // gravity (constant: its work is exact) and the mesh loads scaled by force_scale(t)
-        let mut f_ext = vec![0.0; n];
-        let f_load = match &o.forces {
-            Some(f) => {
-                self.model.mesh().check_state("forces", f)?;
-                f.clone()
-            }
-            None => vec![0.0; nm],
-        };
-        if let Some(f) = &o.force_scale {
-            f.validate()?;
-        }
-        let scale_at = |t: f64| o.force_scale.as_ref().map_or(1.0, |f| f.eval(t)[0]);
-        let load_power = |t: f64, v: &[f64]| -> f64 {
-            scale_at(t) * f_load.iter().zip(v).map(|(a, b)| a * b).sum::<f64>()
-        };
+        // the mesh's external forces and energy bookkeeping as in the flexible integrator, plus
+        // the bodies' gravity (constant: its work is exact)
+        let energetics = crate::dynamics::Energetics::new(self.model, o)?;
+        let mut g_body = vec![0.0; n];
         if let Some(g) = o.gravity {
-            f_ext[..nm].copy_from_slice(&self.model.gravity_forces(g));
             for (b, body) in self.bodies.iter().enumerate() {
                 let off = self.body_offset(b);
                 for i in 0..3 {
-                    f_ext[off + i] = body.mass * g[i];
+                    g_body[off + i] = body.mass * g[i];
                     for k in 0..3 {
-                        f_ext[off + 3 + 3 * k + i] = body.mass * body.com[k] * g[i];
+                        g_body[off + 3 + 3 * k + i] = body.mass * body.com[k] * g[i];
                     }
                 }
             }
@@ -773,14 +760,13 @@ impl MultibodySystem<'_> {
             } else {
                 self.model.internal_forces(&e[..nm])?
             };
-            f[..nm].copy_from_slice(&fint);
+            let f_mesh = energetics.forces_at(t);
+            for i in 0..nm {
+                f[i] = fint[i] - f_mesh[i];
+            }
             let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
             for i in 0..n {
-                f[i] += mapp[i] - f_ext[i];
-            }
-            let sc = scale_at(t);
-            for i in 0..nm {
-                f[i] -= sc * f_load[i];
+                f[i] += mapp[i] - g_body[i];
             }
             Ok(f)
         };
@@ -897,10 +883,7 @@ impl MultibodySystem<'_> {
         let mut lam: Vec<f64> = rhs[nq..].to_vec();
         let mut a = acc.clone();
         let (k0, u0) = energy(&e, &ev)?;
-        let mut load_work = 0.0;
-        let mut prev_power = load_power(0.0, &ev);
-        let mut dissipated = 0.0;
-        let mut prev_viscous = self.model.viscous_power(&e[..nm], &ev[..nm])?;
+        energetics.record(self.model, 0.0, 0.0, &e[..nm], &ev[..nm], &e0[..nm])?;
         let viol0 = self
             .nonlinear(&e, 0.0)
             .0
@@ -1076,14 +1059,10 @@ impl MultibodySystem<'_> {
             let e = red.expand(&q, t)?;
             let ev = red.expand_velocity(&v, t);
             let (kin, strain) = energy(&e, &ev)?;
-            let power = load_power(t, &ev);
-            load_work += 0.5 * h * (power + prev_power);
-            prev_power = power;
-            let pv = self.model.viscous_power(&e[..nm], &ev[..nm])?;
-            dissipated += 0.5 * h * (pv + prev_viscous);
-            prev_viscous = pv;
-            let work: f64 = load_work
-                + f_ext
+            let (mesh_work, dissipated) =
+                energetics.record(self.model, t, h, &e[..nm], &ev[..nm], &e0[..nm])?;
+            let work: f64 = mesh_work
+                + g_body
                     .iter()
                     .zip(&e)
                     .zip(e0)
