@@ -690,9 +690,9 @@ impl Scene {
     }
 
     /// A world point at t = 0 in body b's local coordinates.
-    fn to_local(&self, b: usize, x: [f64; 3]) -> Result<[f64; 3]> {
+    fn to_local(&self, b: usize, x: [f64; 3]) -> [f64; 3] {
         let d = nalgebra::Vector3::from(x) - nalgebra::Vector3::from(self.body[b].position);
-        Ok((self.orientation(b).transpose() * d).into())
+        (self.orientation(b).transpose() * d).into()
     }
 
     /// Initial velocity of the centre of mass and angular velocity of body b: given, or the
@@ -857,7 +857,7 @@ impl Scene {
                 }
                 ("revolute", _) => {
                     let (x, ax) = (point()?, axis()?);
-                    let s_a = self.to_local(a, x)?;
+                    let s_a = self.to_local(a, x);
                     let ax_a: [f64; 3] = (self.orientation(a).transpose() * Vector3::from(ax)).into();
                     match other {
                         None => {
@@ -876,7 +876,7 @@ impl Scene {
                             }
                         }
                         Some(b) => {
-                            let s_b = self.to_local(b, x)?;
+                            let s_b = self.to_local(b, x);
                             let ax_b: [f64; 3] = (self.orientation(b).transpose() * Vector3::from(ax)).into();
                             rows.extend(sys.add_revolute(a, s_a, ax_a, b, s_b, ax_b).map_err(ctx)?);
                         }
@@ -884,7 +884,7 @@ impl Scene {
                 }
                 ("spherical", _) => {
                     let x = point()?;
-                    let s_a = self.to_local(a, x)?;
+                    let s_a = self.to_local(a, x);
                     match (to, other) {
                         ("mesh", _) => {
                             let el = match j.element {
@@ -895,7 +895,7 @@ impl Scene {
                         }
                         (_, None) => rows.extend(sys.spherical_bodies(a, s_a, None, x).map_err(ctx)?),
                         (_, Some(b)) => {
-                            let s_b = self.to_local(b, x)?;
+                            let s_b = self.to_local(b, x);
                             rows.extend(sys.spherical_bodies(a, s_a, Some((b, s_b)), x).map_err(ctx)?);
                         }
                     }
@@ -1090,7 +1090,7 @@ impl Scene {
                     let bname = p.body.as_deref().ok_or_else(|| AncfError::Scene(format!("{name}.body: required for a body probe")))?;
                     let b = self.body_index(bname).map_err(|e| field(&format!("{name}.body"), e))?;
                     let s = match p.point {
-                        Some(x) => self.to_local(b, x)?,
+                        Some(x) => self.to_local(b, x),
                         None => [0.0; 3],
                     };
                     probes.push(Probe::Body(b, s));
