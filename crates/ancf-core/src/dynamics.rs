@@ -35,7 +35,7 @@ pub struct DynamicOptions {
     pub rho_inf: f64,
     pub max_iterations: usize,
     /// Newton converges when the correction of q is below `tol * (1 + max|q|)`.
-    pub tol: f64,
+    pub tolerance: f64,
     /// Smallest step the rejection may reach.
     pub min_dt: f64,
     pub gravity: Option<[f64; 3]>,
@@ -74,7 +74,7 @@ impl Default for DynamicOptions {
             t_end: 1.0,
             rho_inf: 0.8,
             max_iterations: 12,
-            tol: 1e-10,
+            tolerance: 1e-10,
             min_dt: 1e-9,
             gravity: None,
             forces: None,
@@ -491,7 +491,7 @@ impl Model {
             // (A Hairer-Wanner stop on theta/(1 - theta) |d| was tried: one iteration fewer
             // per step, but the energy drift of a free vibration at rho_inf = 1 grew from 7e-8
             // to 9e-5; the plain test on the last correction keeps the error below theta tol.)
-            if dq <= o.tol * (1.0 + norm_inf(&q1)) {
+            if dq <= o.tolerance * (1.0 + norm_inf(&q1)) {
                 let (a1, q1, v1) = state_of(&acc);
                 return Ok((
                     DynamicState {

@@ -581,7 +581,7 @@ impl Scene {
         let opts = StaticOptions {
             load_steps: self.statics.load_steps,
             max_iterations: self.statics.max_iterations,
-            rtol: self.statics.tolerance,
+            tolerance: self.statics.tolerance,
             initial: None,
         };
         Ok((Arc::new(model), problem, opts))
@@ -1108,7 +1108,7 @@ impl Scene {
             rho_inf: dy.rho_inf,
             gravity: problem.gravity,
             forces: problem.forces.clone(),
-            tol: dy.tolerance,
+            tolerance: dy.tolerance,
             max_iterations: dy.max_iterations,
             ..Default::default()
         };

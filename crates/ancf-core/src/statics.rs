@@ -32,7 +32,7 @@ pub struct StaticProblem {
 pub struct StaticOptions {
     pub load_steps: usize,
     pub max_iterations: usize,
-    pub rtol: f64,
+    pub tolerance: f64,
     /// Initial state (default: the reference state). Fixed coordinates keep these values.
     pub initial: Option<Vec<f64>>,
 }
@@ -42,7 +42,7 @@ impl Default for StaticOptions {
         Self {
             load_steps: 1,
             max_iterations: 25,
-            rtol: 1e-10,
+            tolerance: 1e-10,
             initial: None,
         }
     }
@@ -96,14 +96,14 @@ fn newton_load_steps(
                     o.load_steps
                 )));
             }
-            if rn <= o.rtol * scale || rn == 0.0 || du_norm <= 1e-13 * norm(e) {
+            if rn <= o.tolerance * scale || rn == 0.0 || du_norm <= 1e-13 * norm(e) {
                 break;
             }
             if it >= o.max_iterations {
                 return Err(AncfError::Convergence(format!(
                     "Newton did not converge at load step {step}/{} after {it} iterations: \
                      residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
-                    o.load_steps, o.rtol
+                    o.load_steps, o.tolerance
                 )));
             }
             du_norm = correct(e, &r)?;

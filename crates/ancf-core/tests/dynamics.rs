@@ -135,7 +135,7 @@ fn time_convergence_order() {
             dt,
             t_end: 0.5 * period,
             rho_inf: 0.8,
-            tol: 1e-13,
+            tolerance: 1e-13,
             forces: Some(tip.clone()),
             // (1 - cos(w t)) / 2 = 1/2 - 1/2 sin(w t + pi/2)
             force_scale: Some(TimeFunction::Harmonic {

@@ -89,7 +89,7 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
         t_end: periods * period_theory,
         rho_inf: rho,
         gravity: Some([0.0, 0.0, -G]),
-        tol: 1e-12,
+        tolerance: 1e-12,
         ..Default::default()
     };
     let e0 = sys.initial_state();
@@ -234,7 +234,7 @@ fn driven_body_pendulum_matches_prescribed_points() {
         dt: 2e-3,
         t_end: 0.6,
         rho_inf: 0.8,
-        tol: 1e-12,
+        tolerance: 1e-12,
         ..Default::default()
     };
     let (el, xi) = mesh.locate([2.0, 0.1, 0.1]).unwrap();
@@ -351,7 +351,7 @@ fn double_pendulum_conserves_energy() {
         t_end: 2.0,
         rho_inf: 1.0,
         gravity: Some([0.0, 0.0, -G]),
-        tol: 1e-12,
+        tolerance: 1e-12,
         ..Default::default()
     };
     let e0 = sys.initial_state();
@@ -401,7 +401,7 @@ fn fixed_body_matches_fixed_points() {
         t_end: 0.2,
         rho_inf: 0.8,
         gravity: Some([0.0, 0.0, -G]),
-        tol: 1e-12,
+        tolerance: 1e-12,
         ..Default::default()
     };
     let (el, xi) = mesh.locate([1.0, 0.0, 0.0]).unwrap();
@@ -536,7 +536,7 @@ fn welded_composite_pendulum_and_spherical_pivot() {
             t_end: 3.0 * period,
             rho_inf: 1.0,
             gravity: Some([0.0, 0.0, -G]),
-            tol: 1e-12,
+            tolerance: 1e-12,
             ..Default::default()
         };
         let e0 = sys.initial_state();

@@ -585,7 +585,7 @@ impl PyModel {
             t_end,
             rho_inf,
             max_iterations,
-            tol,
+            tolerance: tol,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             ..Default::default()
@@ -796,7 +796,7 @@ impl PyModel {
         let opts = StaticOptions {
             load_steps: load_steps as usize,
             max_iterations,
-            rtol: tol,
+            tolerance: tol,
             initial: None,
         };
         let info = PyDict::new(py);
