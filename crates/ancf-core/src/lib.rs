@@ -27,6 +27,7 @@ pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod geometry;
+pub mod integrator;
 pub mod interface;
 pub mod kernel;
 pub mod loads;

@@ -17,23 +17,20 @@
 //! `A a_b` along the ground axis (its two normal components zero; the third follows from
 //! rigidity). Only the rigidity constraints are nonlinear.
 //!
-//! ## Augmented Newton (index 3, generalized-alpha)
-//! Unknowns q'' and lambda; residuals `M_q q'' + B^T (Q_int + M e_p'' - Q_ext + Phi_e^T lambda)`
-//! and `Phi(q) / c_K` (scaled by the step's c_K for conditioning); iteration matrix
-//! `[[M_q + c_K (K_q + B^T H_lambda B), G^T], [G, 0]]`, `G = Phi_e B`, `H_lambda` the Hessian of
-//! `lambda . Phi`. The run starts from consistent accelerations and multipliers (the system
-//! solved at t = 0 with `G q'' = -gamma`, the velocity terms of Phi''). After each step the
-//! velocities are projected on the constraint manifold in the mass metric (index 3 alone leaves
-//! them off it by O(h), which shows as an energy error of the rigid modes).
+//! ## The augmented system
+//! The bodies with the nonlinear (rigidity, bilinear joint and driving) constraints form the
+//! augmented equations of motion (Eq. 17), integrated as a
+//! [`crate::integrator::SecondOrderSystem`]: see [`system`].
+
+mod system;
+
+pub use system::AugmentedSystem;
 
 use crate::constraint::ConstraintRow;
-use crate::dynamics::{DynamicOptions, DynamicSummary, StepInfo};
 use crate::error::{AncfError, Result};
 use crate::model::Model;
-use crate::reduce::Reduction;
-use crate::sparse::{CscMatrix, SparseLu};
+use crate::sparse::CscMatrix;
 use nalgebra::{Matrix3, Vector3};
-use std::time::Instant;
 
 /// A rigid body: mass, centre of mass and inertia tensor about its local origin (local frame),
 /// and its initial pose.
@@ -462,19 +459,8 @@ impl<'a> MultibodySystem<'a> {
     }
 
     /// Nonlinear constraints at (e, t): values, Jacobian rows on the full coordinates, and the
-    /// time derivatives of the values and of the rows (for consistent starts and projection):
-    /// returns (phi, rows, phi_t (partial in t), rows_t . e' terms are formed by the caller).
-    fn nonlinear(
-        &self,
-        e: &[f64],
-        t: f64,
-    ) -> (
-        Vec<f64>,
-        Vec<Vec<(usize, f64)>>,
-        Vec<f64>,
-        Vec<Vec<(usize, f64)>>,
-        Vec<f64>,
-    ) {
+    /// time derivatives of the values and of the rows (for consistent starts and projection).
+    fn nonlinear(&self, e: &[f64], t: f64) -> Nonlinear {
         let bil = self.bilinear();
         let mut phi: Vec<f64> = bil.iter().map(|r| r.value(e)).collect();
         let mut rows: Vec<Vec<(usize, f64)>> = bil.iter().map(|r| r.row(e)).collect();
@@ -508,7 +494,13 @@ impl<'a> MultibodySystem<'a> {
             rows_t.push(rt);
             phi_tt.push(val_tt);
         }
-        (phi, rows, phi_t, rows_t, phi_tt)
+        Nonlinear {
+            phi,
+            rows,
+            phi_t,
+            rows_t,
+            phi_tt,
+        }
     }
     pub fn n_mesh(&self) -> usize {
         self.model.n_dofs()
@@ -659,6 +651,20 @@ impl<'a> MultibodySystem<'a> {
     }
 }
 
+/// The nonlinear constraints at a state: rigidity and bilinear joint rows first, then the drivers.
+struct Nonlinear {
+    /// Values Phi.
+    phi: Vec<f64>,
+    /// Jacobian rows Phi_e on the full coordinates.
+    rows: Vec<Vec<(usize, f64)>>,
+    /// Partial time derivatives of the values (drivers).
+    phi_t: Vec<f64>,
+    /// Partial time derivatives of the rows (drivers; empty for the bilinear rows).
+    rows_t: Vec<Vec<(usize, f64)>>,
+    /// Second partial time derivatives of the values (drivers).
+    phi_tt: Vec<f64>,
+}
+
 const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
 
 /// `[[a, 0], [0, d]]` as CSC, with the body block d dense (small: 12 per body).
@@ -680,426 +686,4 @@ fn append_dense(a: &CscMatrix, d: &[Vec<f64>]) -> CscMatrix {
         out.col_ptr.push(out.row_idx.len());
     }
     out
-}
-
-impl MultibodySystem<'_> {
-    /// Integrate the augmented system (generalized-alpha, index 3). `red` eliminates the linear
-    /// constraints on the full coordinates (`n_full`); `e0`, `v0` full state and velocity.
-    pub fn simulate(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &DynamicOptions,
-        observe: &mut dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()>,
-    ) -> Result<DynamicSummary> {
-        let wall = Instant::now();
-        let n = self.n_full();
-        let nm = self.n_mesh();
-        let nb = self.bodies.len();
-        let bil = self.bilinear();
-        let nb_rows = bil.len();
-        let nc = nb_rows + self.drivers.len();
-        if red.n_full != n || e0.len() != n || v0.len() != n {
-            return Err(AncfError::input(format!(
-                "the reduction and the states must have the system's {n} coordinates"
-            )));
-        }
-        o.validate()?;
-        let crate::dynamics::Coeffs {
-            am,
-            af,
-            gamma,
-            beta,
-        } = crate::dynamics::Coeffs::new(o.rho_inf);
-        let m_full = self.mass()?;
-        let mq = red.reduce_matrix(&m_full);
-        // the mesh's external forces and energy bookkeeping as in the flexible integrator, plus
-        // the bodies' gravity (constant: its work is exact)
-        let energetics = crate::dynamics::Energetics::new(self.model, o)?;
-        let mut g_body = vec![0.0; n];
-        if let Some(g) = o.gravity {
-            for (b, body) in self.bodies.iter().enumerate() {
-                let off = self.body_offset(b);
-                for i in 0..3 {
-                    g_body[off + i] = body.mass * g[i];
-                    for k in 0..3 {
-                        g_body[off + 3 + 3 * k + i] = body.mass * body.com[k] * g[i];
-                    }
-                }
-            }
-        }
-        // G = Phi_e B as dense rows over the reduced coordinates
-        // (B by rows, built once)
-        let mut col_of: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-        for k in 0..red.n_reduced {
-            for p in red.b.col_ptr[k]..red.b.col_ptr[k + 1] {
-                col_of[red.b.row_idx[p]].push((k, red.b.values[p]));
-            }
-        }
-        let g_of = |rows: &[Vec<(usize, f64)>]| -> Vec<Vec<(usize, f64)>> {
-            rows.iter()
-                .map(|r| {
-                    let mut acc = std::collections::BTreeMap::new();
-                    for &(c, v) in r {
-                        for &(k, bv) in &col_of[c] {
-                            *acc.entry(k).or_insert(0.0) += v * bv;
-                        }
-                    }
-                    acc.into_iter().collect()
-                })
-                .collect()
-        };
-        let rate = self.model.is_rate_dependent();
-        // (the velocities only matter for rate-dependent materials)
-        let forces = |e: &[f64], ev: &[f64], t: f64| -> Result<Vec<f64>> {
-            let mut f = vec![0.0; n];
-            let fint = if rate {
-                self.model
-                    .internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
-            } else {
-                self.model.internal_forces(&e[..nm])?
-            };
-            let f_mesh = energetics.forces_at(t);
-            for i in 0..nm {
-                f[i] = fint[i] - f_mesh[i];
-            }
-            let mapp = m_full.mul_vec_symmetric(&red.e_p(t, 2));
-            for i in 0..n {
-                f[i] += mapp[i] - g_body[i];
-            }
-            Ok(f)
-        };
-        let energy = |e: &[f64], ev: &[f64]| -> Result<(f64, f64)> {
-            let mv = m_full.mul_vec_symmetric(ev);
-            Ok((
-                0.5 * ev.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>(),
-                self.model.strain_energy(&e[..nm])?,
-            ))
-        };
-        let nq = red.n_reduced;
-        // augmented matrix [[S, G^T], [G, 0]] from S (reduced CSC) and G rows
-        // [[S, G^T], [G, 0]] in CSC directly: S's rows are < nq, the G^T rows nq + i come after
-        // them in increasing i, and the columns nq + i hold G's row i (sorted) and the diagonal
-        // (kept in the pattern), so no sort is needed
-        let augmented = |s: &CscMatrix, g: &[Vec<(usize, f64)>]| -> CscMatrix {
-            let mut gt: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nq];
-            for (i, r) in g.iter().enumerate() {
-                for &(k, v) in r {
-                    gt[k].push((nq + i, v));
-                }
-            }
-            let nnz = s.nnz() + 2 * g.iter().map(|r| r.len()).sum::<usize>() + nc;
-            let mut out = CscMatrix {
-                nrows: nq + nc,
-                ncols: nq + nc,
-                col_ptr: Vec::with_capacity(nq + nc + 1),
-                row_idx: Vec::with_capacity(nnz),
-                values: Vec::with_capacity(nnz),
-            };
-            out.col_ptr.push(0);
-            for c in 0..nq {
-                out.row_idx
-                    .extend_from_slice(&s.row_idx[s.col_ptr[c]..s.col_ptr[c + 1]]);
-                out.values
-                    .extend_from_slice(&s.values[s.col_ptr[c]..s.col_ptr[c + 1]]);
-                for &(r, v) in &gt[c] {
-                    out.row_idx.push(r);
-                    out.values.push(v);
-                }
-                out.col_ptr.push(out.row_idx.len());
-            }
-            for (i, r) in g.iter().enumerate() {
-                for &(k, v) in r {
-                    out.row_idx.push(k);
-                    out.values.push(v);
-                }
-                out.row_idx.push(nq + i);
-                out.values.push(0.0);
-                out.col_ptr.push(out.row_idx.len());
-            }
-            out
-        };
-        // Velocities onto the constraint manifold in the mass metric (the smallest change in
-        // kinetic energy): [[M_q, G^T], [G, 0]] [dv; mu] = [0; -Phi'], Phi' = Phi_e (B v + e_p')
-        // + Phi_t. The pattern of the matrix is the same at every step: analysed once.
-        let mut proj_lu: Option<SparseLu> = None;
-        let mut project = |q1: &[f64], v1: &mut [f64], t1: f64| -> Result<()> {
-            let e1 = red.expand(q1, t1)?;
-            let (_, jr1, phi_t1, _, _) = self.nonlinear(&e1, t1);
-            let g1 = g_of(&jr1);
-            let p = augmented(&mq, &g1);
-            if proj_lu.is_none() {
-                proj_lu = Some(SparseLu::new(&p)?);
-            }
-            let plu = proj_lu.as_mut().expect("set above");
-            plu.factorize(&p)?;
-            let mut rhs = vec![0.0; nq + nc];
-            let evp = red.e_p(t1, 1);
-            for (i, row) in jr1.iter().enumerate() {
-                rhs[nq + i] = -row.iter().map(|&(c, gv)| gv * evp[c]).sum::<f64>() - phi_t1[i];
-            }
-            for (i, row) in g1.iter().enumerate() {
-                rhs[nq + i] -= row.iter().map(|&(k, gv)| gv * v1[k]).sum::<f64>();
-            }
-            plu.solve_in_place(&mut rhs)?;
-            for k in 0..nq {
-                v1[k] += rhs[k];
-            }
-            Ok(())
-        };
-        // consistent start: the velocities projected (given ones that violate the joints, e.g.
-        // a body at rest with a driver starting at a non-zero rate, are corrected), then
-        // [[M_q, G^T], [G, 0]] [acc; lambda] = [-B^T f; -gamma]
-        let mut q = red.project(e0);
-        let mut v = red.project(v0);
-        project(&q, &mut v, 0.0)?;
-        let e = red.expand(&q, 0.0)?;
-        let ev = red.expand_velocity(&v, 0.0);
-        let (_, jr, phi_t0, rows_t0, phi_tt0) = self.nonlinear(&e, 0.0);
-        let g = g_of(&jr);
-        let a0 = augmented(&mq, &g);
-        let mut lu0 = SparseLu::new(&a0)?;
-        lu0.factorize(&a0)?;
-        let mut rhs: Vec<f64> = red
-            .reduce_vector(&forces(&e, &ev, 0.0)?)
-            .iter()
-            .map(|x| -x)
-            .collect();
-        // G q'' = -(Phi_e e_p'' + (Phi_e)' e' + (Phi_e)_t e' + Phi_tt), the velocity terms of Phi''
-        let app = red.e_p(0.0, 2);
-        for (k, row) in jr.iter().enumerate() {
-            let mut gmm: f64 = row.iter().map(|&(c, gv)| gv * app[c]).sum();
-            if k < nb_rows {
-                gmm += bil[k].velocity_term(&ev);
-            } else {
-                gmm += 2.0 * rows_t0[k].iter().map(|&(c, gv)| gv * ev[c]).sum::<f64>() + phi_tt0[k];
-            }
-            rhs.push(-gmm);
-        }
-        let _ = &phi_t0;
-        lu0.solve_in_place(&mut rhs)?;
-        let mut acc: Vec<f64> = rhs[..nq].to_vec();
-        let mut lam: Vec<f64> = rhs[nq..].to_vec();
-        let mut a = acc.clone();
-        let (k0, u0) = energy(&e, &ev)?;
-        energetics.record(self.model, 0.0, 0.0, &e[..nm], &ev[..nm], &e0[..nm])?;
-        let viol0 = self
-            .nonlinear(&e, 0.0)
-            .0
-            .iter()
-            .fold(red.violation(&e, 0.0), |m, x| m.max(x.abs()));
-        observe(
-            &StepInfo {
-                t: 0.0,
-                kinetic: k0,
-                strain: u0,
-                external_work: 0.0,
-                dissipated: 0.0,
-                newton_iterations: 0,
-                constraint_violation: viol0,
-            },
-            &e,
-            &ev,
-        )?;
-        let mut k_full = self.model.pattern();
-        let mut lu: Option<SparseLu> = None;
-        // modified Newton as in the flexible integrator: the factorized iteration matrix is kept
-        // across iterations and steps while the corrections shrink at least by half; `lu_ck` is
-        // the c_K it was built with (None: stale)
-        let mut lu_ck: Option<f64> = None;
-        let mut factorizations = 0usize;
-        let (mut t, mut steps, mut total_it) = (0.0, 0usize, 0usize);
-        let mut h_nom = o.dt;
-        let mut rejected = 0usize;
-        while t < o.t_end * (1.0 - 1e-12) {
-            let h = h_nom.min(o.t_end - t);
-            let t1 = t + h;
-            let ratio = (1.0 - af) / (1.0 - am);
-            let ck = h * h * beta * ratio;
-            let mut acc1 = acc.clone();
-            let mut lam1 = lam.clone();
-            let state = |acc1: &[f64]| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-                let mut a1 = vec![0.0; nq];
-                let mut q1 = vec![0.0; nq];
-                let mut v1 = vec![0.0; nq];
-                for i in 0..nq {
-                    a1[i] = ((1.0 - af) * acc1[i] + af * acc[i] - am * a[i]) / (1.0 - am);
-                    q1[i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a1[i]);
-                    v1[i] = v[i] + h * ((1.0 - gamma) * a[i] + gamma * a1[i]);
-                }
-                (a1, q1, v1)
-            };
-            // one Newton solve; None (or an error) rejects the step
-            let mut attempt = || -> Result<Option<usize>> {
-                let (mut last_d, mut prev_d) = (f64::INFINITY, f64::INFINITY);
-                let max_it = if o.reuse_jacobian {
-                    3 * o.max_iterations
-                } else {
-                    o.max_iterations
-                };
-                for it in 1..=max_it {
-                    let (_, q1, v1) = state(&acc1);
-                    let e = red.expand(&q1, t1)?;
-                    let ev = if rate {
-                        red.expand_velocity(&v1, t1)
-                    } else {
-                        Vec::new()
-                    };
-                    let (phi, jr, _, _, _) = self.nonlinear(&e, t1);
-                    let g = g_of(&jr);
-                    // residuals
-                    let mut f = forces(&e, &ev, t1)?;
-                    for (row, l) in jr.iter().zip(&lam1) {
-                        for &(c, v) in row {
-                            f[c] += v * l;
-                        }
-                    }
-                    let mut r = red.reduce_vector(&f);
-                    for (x, y) in r.iter_mut().zip(mq.mul_vec_symmetric(&acc1)) {
-                        *x += y;
-                    }
-                    let stale = lu_ck != Some(ck)
-                        || !o.reuse_jacobian
-                        || (it > 1 && prev_d <= 2.0 * last_d);
-                    if stale {
-                        // iteration matrix: M_q + c_K (K_q + B^T H B)
-                        k_full.values.fill(0.0);
-                        if rate {
-                            let cc = h * gamma * ratio;
-                            self.model
-                                .add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut k_full)?;
-                            self.model
-                                .add_damping(&e[..nm], &ev[..nm], cc / ck, &mut k_full)?;
-                        } else {
-                            self.model.add_tangent(&e[..nm], None, 1.0, &mut k_full)?;
-                        }
-                        // lambda-Hessian of the bilinear rows on the body coordinates (dense, small)
-                        let nbc = 12 * nb;
-                        let mut hess = vec![vec![0.0; nbc]; nbc];
-                        for (row, l) in bil.iter().zip(&lam1) {
-                            for &(i, j, c) in &row.pairs {
-                                for k in 0..3 {
-                                    hess[i + k - nm][j + k - nm] += l * c;
-                                    hess[j + k - nm][i + k - nm] += l * c;
-                                }
-                            }
-                        }
-                        let k_sys = append_dense(&k_full, &hess);
-                        let mut s = red.reduce_matrix(&k_sys);
-                        for (x, m) in s.values.iter_mut().zip(&mq.values) {
-                            *x = m + ck * *x;
-                        }
-                        let aug = augmented(&s, &g);
-                        if lu.is_none() {
-                            lu = Some(SparseLu::new(&aug)?);
-                        }
-                        let solver = lu.as_mut().expect("set");
-                        solver.factorize(&aug)?;
-                        lu_ck = Some(ck);
-                        factorizations += 1;
-                    }
-                    let solver = lu.as_ref().expect("factorized above");
-                    let mut d: Vec<f64> = r
-                        .iter()
-                        .map(|x| -x)
-                        .chain(phi.iter().map(|p| -p / ck))
-                        .collect();
-                    solver.solve_in_place(&mut d)?;
-                    for i in 0..nq {
-                        acc1[i] += d[i];
-                    }
-                    for i in 0..nc {
-                        lam1[i] += d[nq + i];
-                    }
-                    let dn = d[..nq].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    prev_d = if stale { f64::INFINITY } else { last_d };
-                    last_d = dn;
-                    let dq = ck * dn;
-                    let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    if dq <= o.tolerance * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tolerance * scale) {
-                        return Ok(Some(it));
-                    }
-                }
-                Ok(None)
-            };
-            let its = match attempt() {
-                Ok(Some(its)) => its,
-                outcome => {
-                    rejected += 1;
-                    h_nom *= 0.5;
-                    if h_nom < o.min_dt {
-                        let why = match outcome {
-                            Err(e) => e.to_string(),
-                            _ => format!(
-                                "Newton did not converge in {} iterations",
-                                o.max_iterations
-                            ),
-                        };
-                        return Err(AncfError::Convergence(format!(
-                            "time step rejected down to {h_nom:.3e} < min_dt {:.1e} at t = {t:.6}: {why}",
-                            o.min_dt
-                        )));
-                    }
-                    continue;
-                }
-            };
-            h_nom = (2.0 * h_nom).min(o.dt);
-            total_it += its;
-            steps += 1;
-            let (a1, q1, mut v1) = state(&acc1);
-            // Index 3 leaves the velocities off the constraint manifold by O(h): project them.
-            project(&q1, &mut v1, t1)?;
-            a = a1;
-            q = q1;
-            v = v1;
-            acc = acc1;
-            lam = lam1;
-            t = t1;
-            let e = red.expand(&q, t)?;
-            let ev = red.expand_velocity(&v, t);
-            let (kin, strain) = energy(&e, &ev)?;
-            let (mesh_work, dissipated) =
-                energetics.record(self.model, t, h, &e[..nm], &ev[..nm], &e0[..nm])?;
-            let work: f64 = mesh_work
-                + g_body
-                    .iter()
-                    .zip(&e)
-                    .zip(e0)
-                    .map(|((f, x), x0)| f * (x - x0))
-                    .sum::<f64>();
-            let viol = self
-                .nonlinear(&e, t)
-                .0
-                .iter()
-                .fold(red.violation(&e, t), |m, x| m.max(x.abs()));
-            if !(kin.is_finite() && strain.is_finite()) {
-                return Err(AncfError::Convergence(format!(
-                    "non-finite energy at t = {t}"
-                )));
-            }
-            observe(
-                &StepInfo {
-                    t,
-                    kinetic: kin,
-                    strain,
-                    external_work: work,
-                    dissipated,
-                    newton_iterations: its,
-                    constraint_violation: viol,
-                },
-                &e,
-                &ev,
-            )?;
-        }
-        Ok(DynamicSummary {
-            steps,
-            rejected_steps: rejected,
-            newton_iterations: total_it,
-            wall_time: wall.elapsed().as_secs_f64(),
-            t_final: t,
-            n_reduced: nq,
-            factorizations,
-        })
-    }
 }

@@ -1,0 +1,87 @@
+//! Explicit central differences (velocity Verlet) on a [`SecondOrderSystem`] without nonlinear
+//! constraints, for comparison with the implicit scheme:
+//! ```text
+//! v_1/2 = v0 + h/2 a0,   q1 = q0 + h v_1/2,   a1 = -M^-1 f(q1, v_1/2, t1),   v1 = v_1/2 + h/2 a1
+//! ```
+//! One factorization of the constant M, no Newton; velocity-dependent forces (damping) use the
+//! half-step velocity, as usual for central differences. Conditionally stable: the caller checks
+//! the step against the critical step; energy growing without bound stops the run with an error.
+
+use super::{DynamicOptions, DynamicSummary, MatrixStructure, Observer, SecondOrderSystem};
+use crate::error::{AncfError, Result};
+use crate::sparse::SparseLu;
+use std::time::Instant;
+
+/// Integrate `sys` from (q0, v0); `h_crit` (the estimated critical step) is named in the error
+/// of an unstable run.
+pub fn integrate<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    mut q: Vec<f64>,
+    mut v: Vec<f64>,
+    o: &DynamicOptions,
+    h_crit: f64,
+    observe: &mut Observer<'_>,
+) -> Result<DynamicSummary> {
+    let wall = Instant::now();
+    o.validate()?;
+    let n = sys.n();
+    if sys.n_constraints() > 0 {
+        return Err(AncfError::input(
+            "central differences do not handle nonlinear constraints (the augmented system); use generalized_alpha",
+        ));
+    }
+    if q.len() != n || v.len() != n {
+        return Err(AncfError::input(format!(
+            "the initial state and velocity must have the system's {n} coordinates"
+        )));
+    }
+    debug_assert_eq!(sys.structure(), MatrixStructure::SymmetricPositiveDefinite);
+    let mut lu = SparseLu::new_symmetric(sys.mass())?;
+    lu.factorize(sys.mass())?;
+    let zeros = vec![0.0; n];
+    let accel = |sys: &S, q: &[f64], v: &[f64], t: f64| -> Result<Vec<f64>> {
+        let mut a: Vec<f64> = sys
+            .residual(q, v, &zeros, &[], t)?
+            .iter()
+            .map(|x| -x)
+            .collect();
+        lu.solve_in_place(&mut a)?;
+        Ok(a)
+    };
+    let mut a = accel(sys, &q, &v, 0.0)?;
+    let mut t = 0.0;
+    let mut steps = 0;
+    let r0 = sys.report(&q, &v, 0.0, 0.0)?;
+    let scale = (r0.info.kinetic + r0.info.strain).abs().max(1e-12);
+    observe(&r0.info, &r0.e, &r0.ev)?;
+    while t < o.t_end * (1.0 - 1e-12) {
+        let h = o.dt.min(o.t_end - t);
+        for i in 0..n {
+            v[i] += 0.5 * h * a[i];
+            q[i] += h * v[i];
+        }
+        t += h;
+        a = accel(sys, &q, &v, t)?;
+        for i in 0..n {
+            v[i] += 0.5 * h * a[i];
+        }
+        steps += 1;
+        let r = sys.report(&q, &v, t, h)?;
+        let energy = r.info.kinetic + r.info.strain;
+        if !energy.is_finite() || energy > 1e6 * (scale + r.info.external_work.abs()) {
+            return Err(AncfError::Convergence(format!(
+                "explicit integration unstable at t = {t:.6} (energy {energy:.3e}); the critical step was estimated at {h_crit:.3e}"
+            )));
+        }
+        observe(&r.info, &r.e, &r.ev)?;
+    }
+    Ok(DynamicSummary {
+        steps,
+        rejected_steps: 0,
+        newton_iterations: 0,
+        wall_time: wall.elapsed().as_secs_f64(),
+        t_final: t,
+        n_reduced: n,
+        factorizations: 1,
+    })
+}

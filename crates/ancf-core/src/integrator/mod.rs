@@ -1,0 +1,262 @@
+//! Time integrators over one abstract second-order system (DESIGN §5).
+//!
+//! An integrator sees only [`SecondOrderSystem`]: unknowns `q` (reduced coordinates, after the
+//! linear constraints were eliminated, `e = B q + e_p(t)`), a constant mass matrix, the residual of
+//! the equations of motion, an iteration matrix `c_M M + c_C C + c_K K` in a cached pattern and,
+//! optionally, nonlinear constraints `Phi(q, t) = 0` with Lagrange multipliers (the augmented
+//! equations of motion, Eq. 17):
+//! ```text
+//! M q'' + f(q, q', t) + G^T lambda = 0,     Phi(q, t) = 0,     G = Phi_q
+//! ```
+//! The flexible model with its reduction ([`crate::dynamics::FlexibleSystem`]) and the rigid
+//! bodies with their joints ([`crate::multibody::AugmentedSystem`]) implement it, so Newton,
+//! Jacobian reuse, step rejection and the consistent start exist once:
+//! - [`generalized_alpha`]: the implicit generalized-alpha scheme (index 3 with velocity
+//!   projection when there are constraints);
+//! - [`explicit`]: central differences, for comparison.
+//!
+//! The solver of the iteration matrix is chosen per system ([`MatrixStructure`]): a sparse
+//! Cholesky for symmetric positive definite matrices, LU otherwise (the augmented matrix is
+//! indefinite; a fluid's tangent is not symmetric), so a new kind of system plugs in without
+//! touching the drivers.
+
+pub mod explicit;
+pub mod generalized_alpha;
+
+use crate::constraint::TimeFunction;
+use crate::error::{AncfError, Result};
+use crate::sparse::CscMatrix;
+
+/// Settings of a dynamic run (one set of defaults: [`DynamicOptions::default`]).
+#[derive(Debug, Clone)]
+pub struct DynamicOptions {
+    pub dt: f64,
+    pub t_end: f64,
+    /// Spectral radius at infinite frequency, in [0, 1].
+    pub rho_inf: f64,
+    /// Newton iterations per step before the step is rejected (3x with the Jacobian reuse).
+    pub max_iterations: usize,
+    /// Newton converges when the correction of q is below `tolerance * (1 + max|q|)`.
+    pub tolerance: f64,
+    /// Smallest step the rejection may reach.
+    pub min_dt: f64,
+    pub gravity: Option<[f64; 3]>,
+    /// Generalized external forces (n_full), multiplied by `force_scale(t)` if given.
+    pub forces: Option<Vec<f64>>,
+    pub force_scale: Option<TimeFunction>,
+    /// Keep the factorized iteration matrix across iterations and steps (modified Newton) while
+    /// the corrections shrink fast enough; refactorize when they do not, or the step changes.
+    pub reuse_jacobian: bool,
+}
+
+impl DynamicOptions {
+    /// dt positive, t_end non-negative (both finite), rho_inf in [0, 1], a tolerance in (0, 1),
+    /// at least one Newton iteration.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.dt > 0.0 && self.dt.is_finite()) || !(self.t_end >= 0.0 && self.t_end.is_finite())
+        {
+            return Err(AncfError::input(format!(
+                "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
+                self.dt, self.t_end
+            )));
+        }
+        if !(0.0..=1.0).contains(&self.rho_inf) {
+            return Err(AncfError::input(format!(
+                "rho_inf must lie in [0, 1], got {}",
+                self.rho_inf
+            )));
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(AncfError::input(format!(
+                "tolerance must lie in (0, 1), got {}",
+                self.tolerance
+            )));
+        }
+        if self.max_iterations == 0 {
+            return Err(AncfError::input("max_iterations must be at least 1"));
+        }
+        if !(self.min_dt > 0.0) {
+            return Err(AncfError::input(format!(
+                "min_dt must be positive, got {}",
+                self.min_dt
+            )));
+        }
+        if let Some(g) = self.gravity {
+            if !g.iter().all(|x| x.is_finite()) {
+                return Err(AncfError::input(format!("gravity is not finite: {g:?}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for DynamicOptions {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            t_end: 1.0,
+            rho_inf: 0.8,
+            max_iterations: 12,
+            tolerance: 1e-10,
+            min_dt: 1e-9,
+            gravity: None,
+            forces: None,
+            force_scale: None,
+            reuse_jacobian: true,
+        }
+    }
+}
+
+/// What a step hands to the observer.
+#[derive(Debug, Clone, Default)]
+pub struct StepInfo {
+    pub t: f64,
+    pub kinetic: f64,
+    pub strain: f64,
+    /// Work of the external forces since t = 0: exact for gravity (`Q_g . (e - e_0)`),
+    /// trapezoidal in time for the scaled loads.
+    pub external_work: f64,
+    /// Energy dissipated by the material's viscous stress since t = 0 (trapezoidal in time;
+    /// zero for rate-independent materials): kinetic + strain - external work + dissipated
+    /// stays constant up to the scheme's numerical dissipation.
+    pub dissipated: f64,
+    pub newton_iterations: usize,
+    pub constraint_violation: f64,
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone)]
+pub struct DynamicSummary {
+    pub steps: usize,
+    pub rejected_steps: usize,
+    pub newton_iterations: usize,
+    pub wall_time: f64,
+    pub t_final: f64,
+    pub n_reduced: usize,
+    /// Numeric factorizations of the iteration matrix.
+    pub factorizations: usize,
+}
+
+/// The observer of a run: step information, full position and full velocity.
+pub type Observer<'o> = dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()> + 'o;
+
+/// What the system reports of an accepted state: energies and violation (the Newton count is
+/// the driver's), and the full position and velocity handed to the observer.
+#[derive(Debug, Clone)]
+pub struct StateReport {
+    pub info: StepInfo,
+    pub e: Vec<f64>,
+    pub ev: Vec<f64>,
+}
+
+/// How the iteration matrix can be factorized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatrixStructure {
+    /// Symmetric positive definite: sparse Cholesky (LU if a matrix turns out indefinite).
+    SymmetricPositiveDefinite,
+    /// Anything else (augmented saddle point systems, non-symmetric tangents): LU.
+    General,
+}
+
+/// The weights of the iteration matrix `c_M M + c_C C + c_K K` (`c_M = 1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterationCoefficients {
+    pub c_k: f64,
+    pub c_c: f64,
+}
+
+/// The second-order system an integrator sees. `n` unknowns `q`, `m` multipliers `lambda`.
+///
+/// The matrices it returns keep their pattern from call to call (the drivers analyse each
+/// pattern once).
+pub trait SecondOrderSystem {
+    /// Number of unknowns.
+    fn n(&self) -> usize;
+    /// Number of nonlinear constraints (Lagrange multipliers); 0 for none.
+    fn n_constraints(&self) -> usize {
+        0
+    }
+    /// How to factorize the iteration matrix (for the `n_constraints() == 0` case; the augmented
+    /// matrix is always factorized by LU).
+    fn structure(&self) -> MatrixStructure;
+    /// The constant mass matrix (n x n).
+    fn mass(&self) -> &CscMatrix;
+    /// `[M q'' + f(q, q', t) + G^T lambda; Phi(q, t)]` (length n + m).
+    fn residual(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        acc: &[f64],
+        lambda: &[f64],
+        t: f64,
+    ) -> Result<Vec<f64>>;
+    /// The iteration matrix `[[M + c_C C + c_K (K + H_lambda), G^T], [G, 0]]` at the state
+    /// (without the constraint blocks when there are none), in a fixed pattern.
+    fn iteration_matrix(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        lambda: &[f64],
+        t: f64,
+        c: IterationCoefficients,
+    ) -> Result<&CscMatrix>;
+    /// `[[M, G^T], [G, 0]]` at (q, t), for the consistent start and the velocity projection
+    /// (only called when there are constraints).
+    fn constrained_mass(&mut self, _q: &[f64], _t: f64) -> Result<&CscMatrix> {
+        Err(AncfError::input("the system has no nonlinear constraints"))
+    }
+    /// `Phi'(q, q', t) = G q' + Phi_t` (length m).
+    fn constraint_velocity(&self, _q: &[f64], _v: &[f64], _t: f64) -> Result<Vec<f64>> {
+        Ok(Vec::new())
+    }
+    /// The velocity terms `gamma` of `Phi'' = G q'' + gamma` (length m).
+    fn constraint_acceleration_terms(&self, _q: &[f64], _v: &[f64], _t: f64) -> Result<Vec<f64>> {
+        Ok(Vec::new())
+    }
+    /// Energies, work and violation at an accepted state reached by a step `h` (0 at the start;
+    /// the running integrals of load work and dissipation advance by h).
+    fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> Result<StateReport>;
+}
+
+/// Generalized-alpha parameters from the spectral radius (Chung & Hulbert 1993).
+#[derive(Debug, Clone, Copy)]
+pub struct Coeffs {
+    pub am: f64,
+    pub af: f64,
+    pub gamma: f64,
+    pub beta: f64,
+}
+
+impl Coeffs {
+    pub fn new(rho: f64) -> Self {
+        let am = (2.0 * rho - 1.0) / (rho + 1.0);
+        let af = rho / (rho + 1.0);
+        let gamma = 0.5 + af - am;
+        Self {
+            am,
+            af,
+            gamma,
+            beta: 0.25 * (gamma + 0.5) * (gamma + 0.5),
+        }
+    }
+}
+
+pub(crate) fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The report of an accepted state must be finite: a run that blows up stops with an error
+/// instead of writing NaN.
+fn check_finite(r: &StateReport) -> Result<()> {
+    if !(r.info.kinetic.is_finite() && r.info.strain.is_finite()) {
+        return Err(AncfError::Convergence(format!(
+            "non-finite energy at t = {}",
+            r.info.t
+        )));
+    }
+    Ok(())
+}
