@@ -9,6 +9,8 @@
 //! step, the iteration count and the last residual.
 
 use crate::error::{AncfError, Result};
+pub use crate::integrator::statics::StaticOptions;
+use crate::integrator::statics::{newton_load_steps, norm};
 use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::SparseLu;
@@ -27,27 +29,6 @@ pub struct StaticProblem {
     pub gravity: Option<[f64; 3]>,
 }
 
-/// Solver settings.
-#[derive(Debug, Clone)]
-pub struct StaticOptions {
-    pub load_steps: usize,
-    pub max_iterations: usize,
-    pub tolerance: f64,
-    /// Initial state (default: the reference state). Fixed coordinates keep these values.
-    pub initial: Option<Vec<f64>>,
-}
-
-impl Default for StaticOptions {
-    fn default() -> Self {
-        Self {
-            load_steps: 1,
-            max_iterations: 25,
-            tolerance: 1e-10,
-            initial: None,
-        }
-    }
-}
-
 /// The equilibrium state and how it was reached.
 #[derive(Debug, Clone)]
 pub struct StaticSolution {
@@ -61,62 +42,6 @@ pub struct StaticSolution {
     pub residual_scale: f64,
     pub wall_time: f64,
     pub n_free: usize,
-}
-
-/// Newton with load stepping, shared by the full and the reduced statics: at load factor
-/// `lam = step / load_steps`, `residual(e, lam)` gives the residual and |Q_int|, `correct(e, r)`
-/// solves the tangent system and updates `e`, returning the size of the correction. Converged
-/// when the residual is below `rtol` times max(lam |Q_ext|, |Q_int|), or the correction is at the
-/// round-off level of the state (the residual of a stiff model cannot fall below ~eps x stress x
-/// area). Returns (iterations, iterations per step, (last residual, its scale)).
-#[allow(clippy::type_complexity)]
-fn newton_load_steps(
-    o: &StaticOptions,
-    f_ext_norm: f64,
-    e: &mut Vec<f64>,
-    residual: &mut dyn FnMut(&[f64], f64) -> Result<(Vec<f64>, f64)>,
-    correct: &mut dyn FnMut(&mut Vec<f64>, &[f64]) -> Result<f64>,
-) -> Result<(usize, Vec<usize>, (f64, f64))> {
-    let mut total = 0;
-    let mut per_step = Vec::with_capacity(o.load_steps);
-    let mut last = (0.0, 0.0);
-    for step in 1..=o.load_steps {
-        let lam = step as f64 / o.load_steps as f64;
-        let fe_norm = lam * f_ext_norm;
-        let mut it = 0;
-        let mut du_norm = f64::INFINITY;
-        loop {
-            let (r, fint_norm) = residual(e, lam)?;
-            let rn = norm(&r);
-            let scale = fe_norm.max(fint_norm).max(f64::MIN_POSITIVE);
-            last = (rn, scale);
-            if !rn.is_finite() {
-                return Err(AncfError::Convergence(format!(
-                    "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
-                    o.load_steps
-                )));
-            }
-            if rn <= o.tolerance * scale || rn == 0.0 || du_norm <= 1e-13 * norm(e) {
-                break;
-            }
-            if it >= o.max_iterations {
-                return Err(AncfError::Convergence(format!(
-                    "Newton did not converge at load step {step}/{} after {it} iterations: \
-                     residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
-                    o.load_steps, o.tolerance
-                )));
-            }
-            du_norm = correct(e, &r)?;
-            it += 1;
-            total += 1;
-        }
-        per_step.push(it);
-    }
-    Ok((total, per_step, last))
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 impl Model {

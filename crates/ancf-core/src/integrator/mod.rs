@@ -22,6 +22,7 @@
 
 pub mod explicit;
 pub mod generalized_alpha;
+pub mod statics;
 
 use crate::constraint::TimeFunction;
 use crate::error::{AncfError, Result};

@@ -1,0 +1,88 @@
+//! The static Newton driver: Newton's method with load stepping on a residual and a correction
+//! supplied by the caller (the full and the reduced statics of [`crate::statics`] share it).
+//!
+//! At load factor `lam = step / load_steps` Newton iterates until
+//! `|R| <= tolerance * max(lam |Q_ext|, |Q_int|)` (Q_int over all DOF, so reactions set the scale
+//! when there is no applied load), or the last correction is below 1e-13 |e| (the residual of a
+//! stiff model stalls at round-off, ~eps x stress x area, before a relative test is met).
+//! Failure to converge is an error naming the load step, the iteration count and the residual.
+
+use crate::error::{AncfError, Result};
+
+/// Solver settings.
+#[derive(Debug, Clone)]
+pub struct StaticOptions {
+    pub load_steps: usize,
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    /// Initial state (default: the reference state). Fixed coordinates keep these values.
+    pub initial: Option<Vec<f64>>,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        Self {
+            load_steps: 1,
+            max_iterations: 25,
+            tolerance: 1e-10,
+            initial: None,
+        }
+    }
+}
+
+/// Newton with load stepping, shared by the full and the reduced statics: at load factor
+/// `lam = step / load_steps`, `residual(e, lam)` gives the residual and |Q_int|, `correct(e, r)`
+/// solves the tangent system and updates `e`, returning the size of the correction. Converged
+/// when the residual is below `tolerance` times max(lam |Q_ext|, |Q_int|), or the correction is at the
+/// round-off level of the state (the residual of a stiff model cannot fall below ~eps x stress x
+/// area). Returns (iterations, iterations per step, (last residual, its scale)).
+#[allow(clippy::type_complexity)]
+pub(crate) fn newton_load_steps(
+    o: &StaticOptions,
+    f_ext_norm: f64,
+    e: &mut Vec<f64>,
+    residual: &mut dyn FnMut(&[f64], f64) -> Result<(Vec<f64>, f64)>,
+    correct: &mut dyn FnMut(&mut Vec<f64>, &[f64]) -> Result<f64>,
+) -> Result<(usize, Vec<usize>, (f64, f64))> {
+    let mut total = 0;
+    let mut per_step = Vec::with_capacity(o.load_steps);
+    let mut last = (0.0, 0.0);
+    for step in 1..=o.load_steps {
+        let lam = step as f64 / o.load_steps as f64;
+        let fe_norm = lam * f_ext_norm;
+        let mut it = 0;
+        let mut du_norm = f64::INFINITY;
+        loop {
+            let (r, fint_norm) = residual(e, lam)?;
+            let rn = norm(&r);
+            let scale = fe_norm.max(fint_norm).max(f64::MIN_POSITIVE);
+            last = (rn, scale);
+            if !rn.is_finite() {
+                return Err(AncfError::Convergence(format!(
+                    "Newton diverged at load step {step}/{} iteration {it}: non-finite residual",
+                    o.load_steps
+                )));
+            }
+            if rn <= o.tolerance * scale || rn == 0.0 || du_norm <= 1e-13 * norm(e) {
+                break;
+            }
+            if it >= o.max_iterations {
+                return Err(AncfError::Convergence(format!(
+                    "Newton did not converge at load step {step}/{} after {it} iterations: \
+                     residual {rn:.3e} > {:.1e} x {scale:.3e}; try more load_steps",
+                    o.load_steps, o.tolerance
+                )));
+            }
+            du_norm = correct(e, &r)?;
+            it += 1;
+            total += 1;
+        }
+        per_step.push(it);
+    }
+    Ok((total, per_step, last))
+}
+
+/// The Euclidean norm.
+pub(crate) fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
