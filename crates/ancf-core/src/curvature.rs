@@ -13,7 +13,7 @@
 //! the same for the three spatial components.
 
 use crate::element::d2_index;
-use crate::error::{AncfError, Result};
+use crate::error::Result;
 use crate::mesh::Mesh;
 use nalgebra::{Matrix3, Vector3};
 
@@ -34,9 +34,7 @@ pub fn shape_derivatives_x(
     let sh = mesh.effective_shape(e, xi, true);
     let eo = mesh.reference_state();
     let jo = mesh.parameter_gradient(e, &sh, eo);
-    let joi = jo
-        .try_inverse()
-        .ok_or_else(|| AncfError::mesh(format!("element {e}: J_o is singular at xi = {xi:?}")))?;
+    let joi = crate::kinematics::reference_inverse(&jo, || format!("element {e} at xi = {xi:?}"))?;
     // Hessians of the reference map components: hx[k] = d2X_k/dxi2
     let mut hx = [Matrix3::zeros(); 3];
     for a in 0..sh.nf {

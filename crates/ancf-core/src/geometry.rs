@@ -83,7 +83,11 @@ impl GeometryCache {
                         "element {e} is inverted or degenerate: det J_o = {det:.3e} at quadrature point {q} (xi = {xi:?})"
                     )));
                 }
-                let joi_t = jo.try_inverse().expect("det > 0").transpose();
+                // shape-function X-gradients J_o^-T dN/dxi (see crate::kinematics)
+                let joi_t = crate::kinematics::reference_inverse(&jo, || {
+                    format!("element {e} at quadrature point {q}")
+                })?
+                .transpose();
                 for a in 0..nf {
                     let ga = joi_t * Vector3::from(sh.d1[a]);
                     for j in 0..3 {

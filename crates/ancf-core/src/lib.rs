@@ -30,6 +30,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod interface;
 pub mod kernel;
+pub mod kinematics;
 pub mod loads;
 pub mod material;
 pub mod mesh;

@@ -12,6 +12,7 @@
 
 use crate::element::{Element, ElementKind, MAX_FUNCS};
 use crate::error::{AncfError, Result};
+use crate::kinematics;
 use nalgebra::{Matrix3, Vector3};
 
 /// A mesh of one element kind.
@@ -467,12 +468,11 @@ impl Mesh {
         let sh = self.effective_shape(e, xi, false);
         let jo = self.parameter_gradient(e, &sh, &self.reference);
         let je = self.parameter_gradient(e, &sh, state);
-        let joi = jo.try_inverse().ok_or_else(|| {
-            AncfError::mesh(format!(
-                "element {e}: reference Jacobian J_o is singular at xi = {xi:?}"
-            ))
-        })?;
-        Ok((self.interpolate(e, &sh, state), je * joi))
+        let joi = kinematics::reference_inverse(&jo, || format!("element {e} at xi = {xi:?}"))?;
+        Ok((
+            self.interpolate(e, &sh, state),
+            kinematics::deformation_gradient(&je, &joi),
+        ))
     }
 
     /// Parameters of the reference point `x` in element `e` (Newton on the reference map); an

@@ -140,8 +140,7 @@ pub fn kelvin_voigt_stress(
     f: &Matrix3<f64>,
     f_dot: &Matrix3<f64>,
 ) -> Matrix3<f64> {
-    let g = f.tr_mul(f_dot);
-    let ed = 0.5 * (g + g.transpose());
+    let ed = crate::kinematics::green_lagrange_rate(f, f_dot);
     (Matrix3::identity() * (lambda * ed.trace()) + ed * (2.0 * mu)) * alpha
 }
 

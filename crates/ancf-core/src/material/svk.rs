@@ -40,9 +40,7 @@ impl SaintVenantKirchhoff {
     }
 }
 
-fn green(f: &Matrix3<f64>) -> Matrix3<f64> {
-    0.5 * (f.transpose() * f - Matrix3::identity())
-}
+use crate::kinematics::green_lagrange as green;
 
 impl Material for SaintVenantKirchhoff {
     fn as_any(&self) -> &dyn std::any::Any {
