@@ -82,8 +82,10 @@ fn timoshenko(p: f64, nu: f64) -> f64 {
 
 /// Tip load on a cantilever (L/h = 10, nu = 0 so the clamp adds no Poisson constraint): the
 /// error against Timoshenko falls monotonically over 2, 4, 8, 16 elements with the full clamp,
-/// with an observed order of at least 0.8 (the r_X1 clamp effect is O(h)), ending below 3%.
-/// With r_X1 left free at the root the finest mesh is within 1%.
+/// with an observed order of at least 0.8 (the r_X1 clamp effect is O(h)) and a least-squares
+/// order over 4, 8, 16 elements in [0.9, 1.3], ending below 3%. With r_X1 left free at the root
+/// the finest mesh is within 1% (there the error against Timoshenko levels off at ~4e-5, the
+/// difference between 3D elasticity near the clamp and beam theory, so no order is fitted).
 #[test]
 fn cantilever_tip_load_against_timoshenko() {
     let p = -1.0; // N: deflection ~ 4e-5 L, linear regime
@@ -105,6 +107,18 @@ fn cantilever_tip_load_against_timoshenko() {
     }
     let order = (errs[2] / errs[3]).log2();
     assert!(order > 0.8, "observed order {order:.2} (errors {errs:?})");
+    // Fitted order over the three finest meshes. Theory: the clamp pins r_X1 = e_1 at the root
+    // nodes, so the bending strain vanishes there and the curvature is lost over a fixed fraction
+    // of the first element: the root rotation, and with it the tip deflection, is short by
+    // O(h_el), order 1, approached from above (terms of relative size h_el on coarse meshes;
+    // measured 1.20 then 1.08 per halving). Band [0.9, 1.3].
+    let hs: Vec<f64> = [4.0, 8.0, 16.0].iter().map(|n| L / n).collect();
+    let fitted = common::fitted_order(&hs, &errs[1..]);
+    eprintln!("full clamp: fitted order {fitted:.3}");
+    assert!(
+        (0.9..1.3).contains(&fitted),
+        "full clamp: fitted order {fitted:.2}, theory 1 (errors {errs:?})"
+    );
     assert!(errs[3] < 0.03, "finest error {:.3e}", errs[3]);
     let mut free = Vec::new();
     for n in [2, 4, 8, 16] {

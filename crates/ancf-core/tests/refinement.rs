@@ -91,6 +91,7 @@ fn cantilever_ladders_all_kinds() {
                 "{kind:?}: error must fall under refinement: {errs:?}"
             );
         }
+        assert_fitted_order(*kind, cells, &errs);
         results.push((*kind, errs));
     }
     // Equal-DOF comparison against Tet4, interpolating its error log-log between its meshes.
@@ -126,6 +127,37 @@ fn cantilever_ladders_all_kinds() {
             }
         }
     }
+}
+
+/// The observed order of a ladder (least-squares slope of log error against log h, h = L / n1,
+/// the element length along the bar, which resolves the bending), where theory gives one:
+/// - TetAncfQp reproduces complete quadratics, so a point displacement converges at order
+///   p + 1 = 3 (its ladder refines the section once, but bending is linear across it and
+///   represented exactly); measured 2.9, 3.4, 2.4 per step (the last nearing the ~4e-5 floor
+///   of 3D elasticity against beam theory), fitted 2.98. Band [2.5, 3.5].
+/// - Tet4 locks in bending: its deflection is `w_h = w / (1 + x)` with the parasitic shear
+///   stiffness ratio `x ~ c (h/t)^2`, so `x = err / (1 - err)` falls at order 2 exactly even
+///   where the error itself does not yet (measured x ratios 3.97 and 4.01 per uniform halving).
+///   Fitted over the three uniform refinements, band [1.85, 2.15].
+/// - Brick3843 and TetAncf: none. The brick's error (3e-4 on one element) levels off at the
+///   floor of ~4e-5 (3D elasticity near the clamp against beam theory), and TetAncf's ladder
+///   mixes section and length refinement in its locking regime (ratios 1.1, 1.3, 2.8).
+fn assert_fitted_order(kind: ElementKind, cells: &[[usize; 3]], errs: &[(usize, f64)]) {
+    let h: Vec<f64> = cells.iter().map(|c| 1.0 / c[0] as f64).collect();
+    let e: Vec<f64> = errs.iter().map(|&(_, e)| e).collect();
+    let (order, band) = match kind {
+        ElementKind::TetAncfQp => (common::fitted_order(&h, &e), 2.5..3.5),
+        ElementKind::Tet4 => {
+            let x: Vec<f64> = e[1..].iter().map(|e| e / (1.0 - e)).collect();
+            (common::fitted_order(&h[1..], &x), 1.85..2.15)
+        }
+        _ => return,
+    };
+    eprintln!("{:12} fitted order {order:.3}", kind.name());
+    assert!(
+        band.contains(&order),
+        "{kind:?}: fitted order {order:.3} outside {band:?} (errors {errs:?})"
+    );
 }
 
 /// Quarter-circle cantilever (centreline radius R = 1, square section h = 0.05, R/h = 20, nu = 0),

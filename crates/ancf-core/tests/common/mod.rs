@@ -89,3 +89,18 @@ pub fn eigenvalues(k: &ancf_core::CscMatrix) -> Vec<f64> {
     ev.sort_by(f64::total_cmp);
     ev
 }
+
+/// Least-squares slope of `ln err` against `ln h`: the observed order of convergence of a
+/// refinement ladder (scikit-fem's `polyfit` of the log-log points).
+pub fn fitted_order(h: &[f64], err: &[f64]) -> f64 {
+    assert!(
+        h.len() == err.len() && h.len() >= 2,
+        "need two or more (h, error) pairs"
+    );
+    let (x, y): (Vec<f64>, Vec<f64>) = h.iter().zip(err).map(|(h, e)| (h.ln(), e.ln())).unzip();
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(&y).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = x.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
