@@ -28,7 +28,16 @@ def test_box_mesh_properties(two_bricks):
 def test_origin_and_evaluate_at_nodes(rng):
     m = ancf.Mesh.box((1.0, 0.5, 0.25), (2, 2, 1), origin=(1.0, -2.0, 3.0))
     e = m.reference_state()
-    corners = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+    corners = [
+        (0, 0, 0),
+        (1, 0, 0),
+        (1, 1, 0),
+        (0, 1, 0),
+        (0, 0, 1),
+        (1, 0, 1),
+        (1, 1, 1),
+        (0, 1, 1),
+    ]
     for el in range(m.n_elements):
         for k, xi in enumerate(corners):
             r, F = m.evaluate(el, xi, e)
@@ -38,8 +47,8 @@ def test_origin_and_evaluate_at_nodes(rng):
     e = e + 0.01 * rng.standard_normal(e.shape)
     node = m.elements[3, 6]
     r, F = m.evaluate(3, (1, 1, 1), e)
-    np.testing.assert_allclose(r, e[12 * node:12 * node + 3], atol=1e-14)
-    np.testing.assert_allclose(F, e[12 * node + 3:12 * node + 12].reshape(3, 3).T, atol=1e-13)
+    np.testing.assert_allclose(r, e[12 * node : 12 * node + 3], atol=1e-14)
+    np.testing.assert_allclose(F, e[12 * node + 3 : 12 * node + 12].reshape(3, 3).T, atol=1e-13)
 
 
 def test_mass_and_gravity(two_bricks, svk):
@@ -108,25 +117,53 @@ def test_solve_static_nodal_forces_and_gravity():
     exact = q * L**4 / (8 * E * i) + q * L**2 / (2 * (5 / 6) * (E / 2) * b * h)
     # full clamp (all 12 coordinates): stiffer by the root effect, ~2% at 16 elements
     assert -(r[2] - h / 2) == pytest.approx(exact, rel=0.04)
+    # point loads: P = 1 N as 0.25 N on each of the four tip corner nodes; Timoshenko tip
+    # deflection P L^3 / (3 E I) + P L / (kappa G A), kappa = 5/6 (nu = 0). The full clamp pins
+    # the root's axial strain and stiffens the first element, an O(element length) error that is
+    # -2.2% at 16 elements (beam_theory.rs: below 3%, falling with refinement), so the tip is
+    # stiffer than beam theory by 0 to 3%.
+    P = 1.0
     tip_nodes = mesh.nodes_on_plane(0, L)
-    e2 = model.solve_static(root, nodal_forces={n: (0.0, 0.0, -0.25) for n in tip_nodes})
+    e2 = model.solve_static(root, nodal_forces={n: (0.0, 0.0, -P / 4) for n in tip_nodes})
     r2, _ = mesh.evaluate(el, xi, e2)
-    assert r2[2] - h / 2 < 0
+    timoshenko = P * L**3 / (3 * E * i) + P * L / ((5 / 6) * (E / 2) * b * h)
+    ratio = -(r2[2] - h / 2) / timoshenko
+    assert 0.97 < ratio < 1.0
+    # The corner loads differ from a uniform end traction of the same resultant by a
+    # self-equilibrated load, whose effect decays within about one section height (Saint-Venant)
+    # and at the centre of the tip face is measured at 0.02%: the two agree within 0.1%.
+    tip = model.traction_forces(0, L, (0.0, 0.0, -P / (b * h)))
+    r3, _ = mesh.evaluate(el, xi, model.solve_static(root, forces=tip))
+    assert r2[2] - h / 2 == pytest.approx(r3[2] - h / 2, rel=1e-3)
 
 
 def test_threads_give_identical_bits(tmp_path):
+    """Every sum runs in a fixed order (kernel.rs, assembly), so 1 and 2 threads must give the
+    same bits: internal forces, energy, the whole tangent (values and pattern) and a short
+    dynamic run (every output array), compared byte for byte."""
     code = (
-        "import ancf, numpy as np, sys;"
-        "m=ancf.Mesh.box((1,0.4,0.3),(4,2,2));"
-        "mod=ancf.Model(m, ancf.NeoHookean(1e6,0.3,1000));"
-        "e=m.reference_state()+1e-3*np.sin(np.arange(m.n_dofs));"
-        "f=mod.internal_forces(e); K=mod.tangent_stiffness(e);"
-        "sys.stdout.write(f.tobytes().hex()[:4000] + K.data.tobytes().hex()[-4000:])"
+        "import ancf, numpy as np, sys\n"
+        "m = ancf.Mesh.box((1, 0.4, 0.3), (4, 2, 2))\n"
+        "mod = ancf.Model(m, ancf.NeoHookean(1e6, 0.3, 1000))\n"
+        "e = m.reference_state() + 1e-3 * np.sin(np.arange(m.n_dofs))\n"
+        "K = mod.tangent_stiffness(e)\n"
+        "parts = [mod.internal_forces(e), np.array([mod.strain_energy(e)]),\n"
+        "         K.data, K.indices.astype(np.int64), K.indptr.astype(np.int64)]\n"
+        "out = mod.simulate(0.01, 2e-3, clamped_nodes=m.nodes_on_plane(0, 0.0),\n"
+        "                   gravity=(0, 0, -9.81), probes=[(1.0, 0.2, 0.15)])\n"
+        "for k in sorted(out):\n"
+        "    if isinstance(out[k], np.ndarray):\n"
+        "        parts.append(np.ascontiguousarray(out[k], dtype=np.float64))\n"
+        "sys.stdout.buffer.write(b''.join(p.tobytes() for p in parts))\n"
     )
     outs = []
     for threads in ("1", "2"):
         env = dict(os.environ, RAYON_NUM_THREADS=threads)
-        outs.append(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, check=True).stdout)
+        run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, check=True)
+        outs.append(run.stdout)
+    # 45 nodes x 12 = 540 coordinates: the forces alone are 8 x 540 bytes, the tangent's values
+    # over a hundred times that; everything is in the comparison, not a prefix
+    assert len(outs[0]) > 8 * 540 * 100
     assert outs[0] == outs[1]
 
 
@@ -181,7 +218,9 @@ def test_from_arrays_validation():
         ancf.Mesh.from_arrays("brick", nodes, np.array([[0, 0, 2, 3, 4, 5, 6, 7]]))
     pushed = nodes.copy()
     pushed[6] = (0.8, 0.2, 0.2)  # node 6 = corner (0,1,1), local 7, pushed through the cell
-    with pytest.raises(ancf.MeshError, match=r"inverted or degenerate .* \(at local node 7, node 6\)"):
+    with pytest.raises(
+        ancf.MeshError, match=r"inverted or degenerate .* \(at local node 7, node 6\)"
+    ):
         ancf.Mesh.from_arrays("brick", pushed, elements)
     with pytest.raises(ancf.InputError, match="integers"):
         ancf.Mesh.from_arrays("brick", nodes, elements.astype(float))

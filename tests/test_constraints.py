@@ -59,12 +59,16 @@ def test_static_solve_with_constraints(two_bricks, svk):
     e_free = model.solve_static(root, forces=tip, load_steps=2)
     c = ancf.Constraints(two_bricks)
     c.curvature_continuity_on_interfaces()
-    e_con, info = model.solve_static(root, forces=tip, load_steps=2, constraints=c, return_info=True)
+    e_con, info = model.solve_static(
+        root, forces=tip, load_steps=2, constraints=c, return_info=True
+    )
     assert info["n_reduced"] == 144 - 48 - 24 and info["rank"] == 72
     assert two_bricks.max_interface_jump(0, 1, e_free)[:, 0].max() > 1e-4
     assert two_bricks.max_interface_jump(0, 1, e_con).max() < 1e-9
     # the clamp holds in the constrained solution
-    np.testing.assert_allclose(e_con.reshape(12, 12)[root], two_bricks.reference_state().reshape(12, 12)[root], atol=1e-12)
+    np.testing.assert_allclose(
+        e_con.reshape(12, 12)[root], two_bricks.reference_state().reshape(12, 12)[root], atol=1e-12
+    )
 
 
 def test_redundant_and_inconsistent(two_bricks):

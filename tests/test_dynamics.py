@@ -24,7 +24,9 @@ def pendulum_constraints(mesh, with_curvature):
         dz = x[2] - cz
         c.prescribe_position(0, 0, ancf.TimeFunction.harmonic(dz, 2.0), node=n)
         c.prescribe_position(0, 1, float(x[1]), node=n)
-        c.prescribe_position(0, 2, ancf.TimeFunction.harmonic(dz, 2.0, phase=np.pi / 2, offset=cz), node=n)
+        c.prescribe_position(
+            0, 2, ancf.TimeFunction.harmonic(dz, 2.0, phase=np.pi / 2, offset=cz), node=n
+        )
     if with_curvature:
         c.curvature_continuity_on_interfaces()
     return c
@@ -45,14 +47,31 @@ def test_soft_pendulum_short_run(with_curvature):
     model = ancf.Model(mesh, ancf.NeoHookean(1.2e6, 0.3, 1500.0))
     c = pendulum_constraints(mesh, with_curvature)
     out = model.simulate(
-        0.3, 2e-3, constraints=c, initial_velocity=rigid_velocity(mesh, 2.0, 0.1), probes=[(1.0, 0.1, 0.1), (2.0, 0.1, 0.1)]
+        0.3,
+        2e-3,
+        constraints=c,
+        initial_velocity=rigid_velocity(mesh, 2.0, 0.1),
+        probes=[(1.0, 0.1, 0.1), (2.0, 0.1, 0.1)],
     )
     assert out["violation"].max() < 1e-10
     assert out["n_reduced"] == (108 if with_curvature else 132)
-    # the bar swings: the tip A has rotated about X2 by roughly phi = 2 t (lagging, it is soft)
-    a = out["probes"][-1, 1]
-    angle = np.arctan2(-(a[2] - 0.1), a[0])
-    assert 0.2 < angle < 0.7
+    # The drive turns the root face about X2 at phi = 2 t and the bar starts with that rigid
+    # rotation's velocity, so the tip A follows phi: at t = 0.3 s, 0.6 rad. It lags a little: the
+    # centrifugal stretch (below) moves A outwards, and the Coriolis force of that radial motion,
+    # -2 omega x v, bends the soft bar backwards. The lag is at most 0.0094 rad over the run
+    # (converged in dt: 2e-3, 1e-3 and 5e-4 give the same to 1e-5); bound: 0 < lag < 0.012 rad.
+    t = out["t"]
+    a = out["probes"][:, 1]
+    lag = 2.0 * t - np.arctan2(-(a[:, 2] - 0.1), a[:, 0])
+    assert t[-1] == pytest.approx(0.3)
+    assert np.all(lag[1:] > 0) and np.abs(lag).max() < 0.012
+    # The centrifugal load rho A omega^2 x, applied suddenly at t = 0 (the bar starts
+    # unstretched), stretches the bar by up to twice its static elongation
+    # rho omega^2 L^3 / (3 E) = 0.0133 m (undamped step response of the first axial mode, period
+    # 0.28 s, so the first maximum falls inside the run): within 5%.
+    static_stretch = 1500.0 * 2.0**2 * 2.0**3 / (3 * 1.2e6)
+    stretch = np.hypot(a[:, 0], a[:, 2] - 0.1) - 2.0
+    assert stretch.max() == pytest.approx(2 * static_stretch, rel=0.05)
     assert np.isfinite(out["kinetic"]).all() and out["rejected_steps"] == 0
 
 
@@ -82,7 +101,20 @@ def test_scene_from_file_runs_the_pendulum(tmp_path):
     with pytest.raises(ancf.SceneError, match="unknown field `speed`"):
         ancf.Scene.from_file(p)
     static = ancf.Scene.from_file(Path(__file__).parents[1] / "scenes" / "cantilever.toml").run()
-    assert static["summary"]["tip_displacement"][2] < 0
+    # P = 10 N, E = 1e7, nu = 0.3, 1 x 0.1 x 0.1 m: Timoshenko P L^3/(3EI) + P L/(kappa G A),
+    # kappa = 10 (1 + nu)/(12 + 11 nu), 4.03e-2 m. The full clamp is stiffer (pinned axial strain
+    # and Poisson contraction at the root, ~2-3% at 16 bricks) and the large deflection (4% of L)
+    # shortens the lever arm: measured -3.4%, asserted in (-5%, 0).
+    ux, _, uz = static["summary"]["tip_displacement"]
+    p, e_mod, nu, length, side = 10.0, 1e7, 0.3, 1.0, 0.1
+    kappa = 10 * (1 + nu) / (12 + 11 * nu)
+    timoshenko = p * length**3 / (3 * e_mod * side**4 / 12) + p * length / (
+        kappa * e_mod / (2 * (1 + nu)) * side**2
+    )
+    assert 0.95 < -uz / timoshenko < 1.0
+    # the tip moves back by the arc-length shortening int w'^2/2 = 0.6 w^2/L of the cubic
+    # deflection line (inextensible centreline; shear and extension shift it ~1%): within 5%
+    assert -ux == pytest.approx(0.6 * uz**2 / length, rel=0.05)
 
 
 def test_work_precision_and_figure_script():
@@ -100,8 +132,9 @@ def test_work_precision_and_figure_script():
 
 
 def _pendulum_dict(t_end):
-    import tomllib
     from pathlib import Path
+
+    import tomllib
 
     with open(Path(__file__).parents[1] / "scenes" / "pendulum_bricks_curvature.toml", "rb") as f:
         d = tomllib.load(f)
@@ -123,11 +156,13 @@ def test_scene_from_dict_equals_the_file():
         np.testing.assert_array_equal(b[k], c[k])
     bad = _pendulum_dict(0.1)
     bad["body"][0]["mass"] = "heavy"
-    with pytest.raises(ancf.SceneError, match="invalid type: string \"heavy\""):
+    with pytest.raises(ancf.SceneError, match='invalid type: string "heavy"'):
         ancf.Scene.from_dict(bad)
     bad = _pendulum_dict(0.1)
     bad["joint"][1]["body"] = "holdr"
-    with pytest.raises(ancf.SceneError, match=r"joint\[1\] \(spherical holdr\)\.body: no body called"):
+    with pytest.raises(
+        ancf.SceneError, match=r"joint\[1\] \(spherical holdr\)\.body: no body called"
+    ):
         ancf.Scene.from_dict(bad).run()
 
 
@@ -136,16 +171,25 @@ def test_scene_built_in_python_with_a_free_body():
     dicts: the holder's centre stays on its circle, energy balances at rho_inf = 1."""
     holder = dict(name="holder", mass=2.0, inertia=[0.01, 0.01, 0.01], position=[-0.05, 0.05, 0.05])
     joints = [dict(kind="revolute", body="holder", point=[-0.05, 0.05, 0.3], axis=[0.0, 1.0, 0.0])]
-    joints += [dict(kind="spherical", body="holder", point=[0.0, y, z]) for y in (0.0, 0.1) for z in (0.0, 0.1)]
+    joints += [
+        dict(kind="spherical", body="holder", point=[0.0, y, z])
+        for y in (0.0, 0.1)
+        for z in (0.0, 0.1)
+    ]
     scene = ancf.Scene.from_dict(
         dict(
             mesh=dict(element="brick", size=[0.6, 0.1, 0.1], cells=[2, 1, 1]),
-            material=dict(model="neo_hookean", young_modulus=2e5, poisson_ratio=0.3, density=1000.0),
+            material=dict(
+                model="neo_hookean", young_modulus=2e5, poisson_ratio=0.3, density=1000.0
+            ),
             loads=dict(gravity=[0.0, 0.0, -9.81]),
             body=[holder],
             joint=joints,
             dynamics=dict(t_end=0.3, dt=2e-3, rho_inf=1.0),
-            probe=[dict(name="C", kind="body", body="holder"), dict(name="A", kind="position", point=[0.6, 0.05, 0.05])],
+            probe=[
+                dict(name="C", kind="body", body="holder"),
+                dict(name="A", kind="position", point=[0.6, 0.05, 0.05]),
+            ],
         )
     )
     out = scene.run()
@@ -165,7 +209,9 @@ def test_kelvin_voigt_damping_from_python():
         ancf.NeoHookean(1e6, 0.3, 1000.0, damping=-1.0)
     mesh = ancf.Mesh.box((1.0, 0.1, 0.1), (4, 1, 1))
     model = ancf.Model(mesh, mat)
-    out = model.simulate(0.5, 2e-3, clamped_nodes=mesh.nodes_on_plane(0, 0.0), gravity=(0, 0, -9.81))
+    out = model.simulate(
+        0.5, 2e-3, clamped_nodes=mesh.nodes_on_plane(0, 0.0), gravity=(0, 0, -9.81)
+    )
     d = out["dissipated"]
     assert d[0] == 0.0 and np.all(np.diff(d) >= -1e-12) and d[-1] > 0
     balance = out["kinetic"] + out["strain"] + d - out["external_work"]
@@ -182,7 +228,12 @@ def test_work_precision_over_meshes():
     scene = ancf.Scene.from_dict(
         dict(
             mesh=dict(element="brick", size=[1.0, 0.2, 0.2], cells=[2, 1, 1]),
-            material=dict(model="saint_venant_kirchhoff", young_modulus=1.2e6, poisson_ratio=0.3, density=1500.0),
+            material=dict(
+                model="saint_venant_kirchhoff",
+                young_modulus=1.2e6,
+                poisson_ratio=0.3,
+                density=1500.0,
+            ),
             clamp=[dict(axis=0, value=0.0)],
             loads=dict(gravity=[0.0, 0.0, -9.81]),
             dynamics=dict(t_end=0.1, dt=1e-3),

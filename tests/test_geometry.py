@@ -58,11 +58,15 @@ def test_gmsh_import_hex_and_tet():
     assert hexes.kind == "brick"
     # the point and quad cells are ignored, and the point-only node 13 dropped
     assert (hexes.n_nodes, hexes.n_elements) == (12, 2)
-    assert ancf.Model(hexes, ancf.SaintVenantKirchhoff(1e6, 0.3, 1.0)).volume == pytest.approx(2.0, rel=1e-13)
+    assert ancf.Model(hexes, ancf.SaintVenantKirchhoff(1e6, 0.3, 1.0)).volume == pytest.approx(
+        2.0, rel=1e-13
+    )
     for kind in TET_KINDS:
         tets = ancf.Mesh.from_file(DATA / "cube_5tets.msh", tet_element=kind)
         assert tets.kind == kind and (tets.n_nodes, tets.n_elements) == (8, 5)
-        assert ancf.Model(tets, ancf.SaintVenantKirchhoff(1e6, 0.3, 1.0)).volume == pytest.approx(1.0, rel=1e-13)
+        assert ancf.Model(tets, ancf.SaintVenantKirchhoff(1e6, 0.3, 1.0)).volume == pytest.approx(
+            1.0, rel=1e-13
+        )
 
 
 def test_gmsh_import_errors(tmp_path):
@@ -82,7 +86,16 @@ def test_general_hexahedron_is_mapped_exactly():
     """A non-parallelepiped hexahedron is mapped by its trilinear geometry, which the brick
     interpolates exactly: the volume is the trilinear one and affine fields stay exact."""
     nodes = np.array(
-        [[0, 0, 0], [1.2, 0, 0], [1.0, 1.1, 0.1], [0, 0.9, 0], [0, 0, 1], [1.1, 0.1, 1.0], [1.3, 1.2, 1.2], [0.1, 1, 1.1]],
+        [
+            [0, 0, 0],
+            [1.2, 0, 0],
+            [1.0, 1.1, 0.1],
+            [0, 0.9, 0],
+            [0, 0, 1],
+            [1.1, 0.1, 1.0],
+            [1.3, 1.2, 1.2],
+            [0.1, 1, 1.1],
+        ],
         dtype=float,
     )
     mesh = ancf.Mesh.from_arrays("brick", nodes, np.arange(8)[None, :])
@@ -91,7 +104,9 @@ def test_general_hexahedron_is_mapped_exactly():
     g, w = np.polynomial.legendre.leggauss(8)
     g, w = (g + 1) / 2, w / 2
     vol = 0.0
-    c = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]])
+    c = np.array(
+        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+    )
     for a, wa in zip(g, w):
         for b, wb in zip(g, w):
             for d, wd in zip(g, w):
