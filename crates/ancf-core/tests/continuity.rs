@@ -1,5 +1,8 @@
 //! Curvature vectors, linear constraints, null-space elimination and interface jumps (issue 4).
 
+// Index loops here mirror the formulas (i, j, a are tensor and function indices).
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use ancf_core::curvature::{curvature, curvature_row};
@@ -231,7 +234,8 @@ fn five_tet_block_jumps() {
 }
 
 /// The two-brick cantilever under a tip load with and without the curvature conditions: both
-/// converge; the constrained solution has a continuous r_X1 at the interface.
+/// converge to a deflection consistent with beam theory on this coarse mesh, the constrained one
+/// stiffer; the constrained solution has a continuous r_X1 at the interface.
 #[test]
 fn static_solve_with_and_without_curvature_constraints() {
     let mesh = Arc::new(
@@ -288,7 +292,27 @@ fn static_solve_with_and_without_curvature_constraints() {
     eprintln!("two-brick cantilever: r_X1 jump {:.3e} free, {:.3e} constrained; tip z {tip_free:.5} / {tip_con:.5}", j_free.column(0).amax(), j_con.amax());
     assert!(j_free.column(0).amax() > 1e-4);
     assert!(j_con.amax() < 1e-9);
-    assert!(tip_free < 0.0 && tip_con < 0.0);
+    // Timoshenko (P = 500 Pa x 0.04 m^2 = 20 N, L = 2, nu = 0.3): P L^3/(3EI) + P L/(kappa G A)
+    // = 0.336 m. Two bricks under the full clamp are 27% too stiff (beam_theory.rs, same L/h),
+    // and the deflection (12% of L) shortens the lever arm a little more: both tips at 0.6 to
+    // 0.75 of it (measured 0.70 free, 0.66 constrained).
+    let (p, e, nu, l, a): (f64, f64, f64, f64, f64) = (20.0, 1.2e6, 0.3, 2.0, 0.2);
+    let kappa = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+    let timoshenko = p * l.powi(3) / (3.0 * e * a.powi(4) / 12.0)
+        + p * l / (kappa * e / (2.0 * (1.0 + nu)) * a * a);
+    for (name, tip) in [("free", tip_free), ("constrained", tip_con)] {
+        let ratio = -tip / timoshenko;
+        assert!(
+            (0.6..0.75).contains(&ratio),
+            "{name}: tip {tip:.5} is {ratio:.3} of Timoshenko's {timoshenko:.5}"
+        );
+    }
+    // The conditions restrict the admissible states to a subspace, so the constrained bar is
+    // stiffer (minimum potential energy over a subspace; measured 5.6% less deflection).
+    assert!(
+        tip_con > tip_free,
+        "constrained tip {tip_con} should deflect less than the free one {tip_free}"
+    );
 }
 
 #[test]

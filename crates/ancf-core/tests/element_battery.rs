@@ -1,6 +1,9 @@
 //! The shared element battery (STYLE habit 2): every kind in `ALL_KINDS` gets nodal
 //! interpolation, field reproduction and finite-difference checks of its derivatives.
 
+// Index loops here mirror the formulas (i, j, a are tensor and function indices).
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use ancf_core::element::{d2_index, D2_PAIRS, MAX_FUNCS};
@@ -266,7 +269,7 @@ fn brick_reproduces_complete_cubic() {
     for i in 0..=3 {
         for j in 0..=3 - i {
             for k in 0..=3 - i - j {
-                monos.push([i as i32, j as i32, k as i32]);
+                monos.push([i, j, k]);
             }
         }
     }

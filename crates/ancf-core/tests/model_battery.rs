@@ -2,6 +2,9 @@
 //! zero-energy modes, analytic tangent and forces against finite differences, patch test,
 //! determinism across thread counts.
 
+// Index loops here mirror the formulas (i, j, a are tensor and function indices).
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use ancf_core::{ElementKind, Mesh, Model, StaticOptions, StaticProblem};

@@ -371,7 +371,7 @@ fn double_pendulum_conserves_energy() {
     assert!(dev < 1e-3 * wmax, "energy deviation {}", dev / wmax);
     assert!(viol < 1e-9, "violation {viol}");
     assert!(
-        lowest < -1.0 && lowest >= -2.0 - 1e-9,
+        (-2.0 - 1e-9..-1.0).contains(&lowest),
         "the tip stays within reach: {lowest}"
     );
 }

@@ -14,6 +14,7 @@ fn scene(name: &str) -> String {
 }
 
 /// Runs a scene, returning (t, values) rows.
+#[allow(clippy::type_complexity)]
 fn run(
     text: &str,
 ) -> (
@@ -245,8 +246,8 @@ fn joint_errors_name_the_field() {
 }
 
 /// The integrator is a scene setting: a soft cantilever under a tip traction (step load) run with
-/// central differences (explicit, dt below the critical step) and generalized-alpha (rho_inf =
-/// 1) gives the same tip history to the time discretization, and both balance the energy with
+/// central differences (explicit, dt below the critical step) and generalized-alpha
+/// (rho_inf = 1) gives the same tip history to the time discretization, and both balance the energy with
 /// the traction's work; unknown integrators, and the explicit one with rigid bodies, are errors.
 #[test]
 fn explicit_and_implicit_integrators_agree_on_a_loaded_cantilever() {
