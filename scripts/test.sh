@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Build everything and run every test: the Rust tests (cargo test) and the Python tests (pytest)
-# against a freshly built extension. Installs what it needs into .venv (maturin, numpy, scipy,
-# pytest). Exits non-zero when any test fails.
+# Build everything and run every test: first the lint gates (cargo fmt, cargo clippy with
+# warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
+# Python tests (pytest) against a freshly built extension. Installs what it needs into .venv
+# (maturin, numpy, scipy, pytest, meshio, ruff). Exits non-zero when any gate or test fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,7 +12,19 @@ fi
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "meshio>=5"
+python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "meshio>=5" ruff
+
+# The gates come first: they are fast and a formatting slip should not wait for the test suite.
+# clippy runs on the release profile so the tests below reuse its build of the dependencies.
+echo "== cargo fmt --check =="
+cargo fmt --all --check
+
+echo "== cargo clippy (warnings are errors) =="
+cargo clippy --release --workspace --all-targets -- -D warnings
+
+echo "== ruff check / ruff format --check (config: pyproject.toml [tool.ruff]) =="
+ruff check .
+ruff format --check .
 
 echo "== cargo test (Rust) =="
 cargo test --release --workspace --exclude ancf-py
