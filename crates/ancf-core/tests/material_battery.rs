@@ -447,6 +447,12 @@ macro_rules! battery {
     )*};
 }
 
+// A new law is one line here, with a constructor giving its scales. For the Newtonian fluid
+// (S = J F^-1 (-p I + 2 mu D) F^-T, p = -k (J - 1)) that is `stiffness: k` (bulk penalty),
+// `viscosity: mu`, `rate: 1.0`, `hooke: None` and `rate_terms_in_stiffness: true`: its stress
+// depends on F at fixed F_dot through F^-1 and J, so its stiffness must carry those terms, and
+// its tangent is not symmetric (checked entry by entry here). If `TangentTerms` grows a field for
+// it, `block` above grows the same term (it mirrors kernel.rs).
 battery! {
     svk => svk(1.0e6, 0.3, 0.0),
     svk_poisson_zero => svk(2.0e11, 0.0, 0.0),
