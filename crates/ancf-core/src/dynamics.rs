@@ -25,7 +25,7 @@ pub use crate::integrator::{Coeffs, DynamicOptions, DynamicSummary, Observer, St
 pub(crate) struct Energetics<'a> {
     grav: Vec<f64>,
     load: Vec<f64>,
-    scale: Option<&'a crate::constraint::TimeFunction>,
+    scale: Option<&'a crate::time_function::TimeFunction>,
     // (Cells: `report` takes &self; the integrals advance once per accepted state.)
     load_work: std::cell::Cell<f64>,
     dissipated: std::cell::Cell<f64>,

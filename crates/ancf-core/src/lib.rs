@@ -22,13 +22,11 @@
 //! Position-only kinds (the linear tetrahedron) own `[3k, 3k + 3)`.
 
 pub mod constraint;
-pub mod curvature;
 pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod geometry;
 pub mod integrator;
-pub mod interface;
 pub mod kernel;
 pub mod kinematics;
 pub mod loads;
@@ -36,19 +34,23 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod multibody;
+pub mod output;
 pub mod quadrature;
 pub mod reduce;
 pub mod scene;
 pub mod sparse;
 pub mod statics;
-pub mod vtk;
+pub mod time_function;
 
 pub use constraint::{At, Constraints, Quantity, TimeFunction};
+// The modules' earlier paths, kept for scripts and crates that name them.
+pub use constraint::{curvature, interface};
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
 pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 pub use mesh::Mesh;
 pub use model::Model;
+pub use output::vtk;
 pub use reduce::Reduction;
 pub use sparse::CscMatrix;
 pub use statics::{StaticOptions, StaticProblem, StaticSolution};

@@ -13,10 +13,33 @@
 //! original right-hand sides, so `e_p = d_p(t) - sum c_k q_k`: B has the identity on independent
 //! coordinates and `-c` on dependent ones, `e_p(t)` has `d_p(t)` on dependent coordinates.
 
-use crate::constraint::ConstraintRow;
 use crate::error::{AncfError, Result};
 use crate::sparse::CscMatrix;
+use crate::time_function::TimeFunction;
 use std::collections::{BTreeMap, HashMap};
+
+/// One scalar constraint `sum c_i e_i = rhs + f(t)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstraintRow {
+    pub name: String,
+    pub entries: Vec<(usize, f64)>,
+    pub rhs: f64,
+    pub rhs_fn: Option<TimeFunction>,
+}
+
+impl ConstraintRow {
+    /// `d(t)` and its first two time derivatives.
+    pub fn d(&self, t: f64) -> [f64; 3] {
+        let mut out = [self.rhs, 0.0, 0.0];
+        if let Some(f) = &self.rhs_fn {
+            let v = f.eval(t);
+            for k in 0..3 {
+                out[k] += v[k];
+            }
+        }
+        out
+    }
+}
 
 /// A pivot row: coefficient 1 at `col`, free entries elsewhere, rhs as a combination of rows.
 #[derive(Debug, Clone)]

@@ -24,9 +24,9 @@ pub mod explicit;
 pub mod generalized_alpha;
 pub mod statics;
 
-use crate::constraint::TimeFunction;
 use crate::error::{AncfError, Result};
 use crate::sparse::CscMatrix;
+use crate::time_function::TimeFunction;
 
 /// Settings of a dynamic run (one set of defaults: [`DynamicOptions::default`]).
 #[derive(Debug, Clone)]
