@@ -40,7 +40,7 @@ fn falling(cells: [usize; 3]) {
     let sum = m
         .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
             let k = (info.t * 1000.0).round() as usize;
-            if k % 50 == 0 {
+            if k.is_multiple_of(50) {
                 hist.push((info.t, mesh.evaluate(el, xi, e)?.0[2] - 0.1));
             }
             Ok(())

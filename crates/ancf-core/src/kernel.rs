@@ -270,7 +270,7 @@ fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(
     debug_assert!(
         ws.sc.len() >= 12 * nq * NF && ws.u.len() >= 3 * nq * NF && ws.bm.len() >= 6 * nq
     );
-    debug_assert!(geo.g.len() >= 3 * nq * NF && NF % W == 0);
+    debug_assert!(geo.g.len() >= 3 * nq * NF && NF.is_multiple_of(W));
     for a in 0..NF {
         for bc in a / W..nblocks {
             let b0 = bc * W;
@@ -373,7 +373,7 @@ fn tangent_blocks<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    if NF % 8 == 0 {
+    if NF.is_multiple_of(8) {
         tangent_body::<NF, 8, M>(geo, x, v, mat, damping, ws, planes)
     } else {
         tangent_body::<NF, 4, M>(geo, x, v, mat, damping, ws, planes)

@@ -208,7 +208,8 @@ impl Mesh {
                         let corners: Vec<[usize; 3]> = (0..8)
                             .map(|b| [b & 1, (b >> 1) & 1, (b >> 2) & 1])
                             .collect();
-                        let even = |d: &[usize; 3]| (i + j + k + d[0] + d[1] + d[2]) % 2 == 0;
+                        let even =
+                            |d: &[usize; 3]| (i + j + k + d[0] + d[1] + d[2]).is_multiple_of(2);
                         let ev: Vec<[usize; 3]> = corners.iter().copied().filter(even).collect();
                         tets.push([ev[0], ev[1], ev[2], ev[3]]);
                         for o in corners.iter().filter(|d| !even(d)) {

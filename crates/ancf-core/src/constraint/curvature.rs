@@ -25,12 +25,11 @@ pub struct QuantityRow {
     pub coef: Vec<f64>,
 }
 
+/// Values, X-gradients and X-Hessians of the effective shape functions at a point.
+pub type ShapeDerivativesX = (Vec<f64>, Vec<Vector3<f64>>, Vec<Matrix3<f64>>);
+
 /// X-gradients and X-Hessians of all effective shape functions of element `e` at `xi`.
-pub fn shape_derivatives_x(
-    mesh: &Mesh,
-    e: usize,
-    xi: [f64; 3],
-) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<Matrix3<f64>>)> {
+pub fn shape_derivatives_x(mesh: &Mesh, e: usize, xi: [f64; 3]) -> Result<ShapeDerivativesX> {
     let sh = mesh.effective_shape(e, xi, true);
     let eo = mesh.reference_state();
     let jo = mesh.parameter_gradient(e, &sh, eo);

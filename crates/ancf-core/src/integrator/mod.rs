@@ -54,8 +54,9 @@ impl DynamicOptions {
     /// dt positive, t_end non-negative (both finite), rho_inf in [0, 1], a tolerance in (0, 1),
     /// at least one Newton iteration.
     pub fn validate(&self) -> Result<()> {
-        if !(self.dt > 0.0 && self.dt.is_finite()) || !(self.t_end >= 0.0 && self.t_end.is_finite())
-        {
+        let dt_ok = self.dt > 0.0 && self.dt.is_finite();
+        let t_end_ok = self.t_end >= 0.0 && self.t_end.is_finite();
+        if !(dt_ok && t_end_ok) {
             return Err(AncfError::input(format!(
                 "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
                 self.dt, self.t_end
