@@ -202,7 +202,7 @@ def test_bad_evaluate_and_model_arguments(two_bricks, svk):
         model.internal_forces(bad)
     with pytest.raises(ancf.InputError, match="material"):
         ancf.Model(two_bricks, "steel")
-    with pytest.raises(ancf.InputError, match="clamped node 99"):
+    with pytest.raises(ancf.InputError, match="clamped_nodes: node 99"):
         model.solve_static([99])
     with pytest.raises(ancf.InputError, match="node 40"):
         model.solve_static([0], nodal_forces={40: (0, 0, 1)})

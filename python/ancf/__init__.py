@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import _ancf
+from . import _ancf, io
 from .errors import (
     AncfError,
     ConvergenceError,
@@ -52,8 +52,12 @@ __all__ = [
 
 __version__ = _ancf.__version__
 
-#: A mesh of one element kind; build it with ``Mesh.box`` or ``Mesh.from_arrays``.
+#: A mesh of one element kind; build it with ``Mesh.box``, ``Mesh.from_arrays`` or
+#: ``Mesh.from_file`` (meshio, see :mod:`ancf.io`).
 Mesh = _ancf.Mesh
+# File import is Python (numpy + meshio) ending in Mesh.from_arrays; attached here so that
+# ``ancf.Mesh.from_file(path, tet_element="ancf_tet")`` keeps working.
+Mesh.from_file = staticmethod(io.read_mesh)
 #: St. Venant-Kirchhoff solid ``(young_modulus, poisson_ratio, density)``.
 SaintVenantKirchhoff = _ancf.SaintVenantKirchhoff
 #: Compressible Neo-Hookean solid ``(young_modulus, poisson_ratio, density)``.
@@ -69,6 +73,19 @@ Reduction = _ancf.Reduction
 TimeFunction = _ancf.TimeFunction
 #: A scene file: ``Scene.from_file(path)``, ``scene.run()`` -> probe series as numpy arrays.
 Scene = _ancf.Scene
+
+
+def _tolerance(tolerance, tol):
+    """The Newton tolerance from ``tolerance=`` or its older alias ``tol=`` (one of them)."""
+    if tol is None:
+        return tolerance
+    if tolerance is not None:
+        raise TypeError("give tolerance= or its alias tol=, not both")
+    return tol
+
+
+def _optional(convert, value):
+    return None if value is None else convert(value)
 
 
 def _csc(parts) -> sp.csc_matrix:
@@ -132,12 +149,13 @@ class Model:
         clamped_nodes,
         nodal_forces=None,
         gravity=None,
-        load_steps: int = 1,
+        load_steps: int | None = None,
         *,
         forces=None,
         fixed_dofs=None,
-        max_iterations: int = 25,
-        tol: float = 1e-10,
+        max_iterations: int | None = None,
+        tolerance: float | None = None,
+        tol: float | None = None,
         constraints=None,
         return_info: bool = False,
     ):
@@ -150,11 +168,17 @@ class Model:
         nodal_forces : dict {node: (fx, fy, fz)}, optional
             Forces on nodal positions.
         gravity : (3,), optional
-        load_steps : int
+        load_steps : int, optional
+            Load increments (default: the core's ``StaticOptions``, one step).
         forces : (n_dofs,), optional
             Any further generalized force vector (e.g. from ``traction_forces``).
         fixed_dofs : sequence of int, optional
             Further single coordinates held at their reference values.
+        max_iterations : int, optional
+            Newton iterations per load step (default: the core's ``StaticOptions``).
+        tolerance : float, optional
+            Newton tolerance on the residual norm, relative to the force scale (default: the
+            core's ``StaticOptions``). ``tol=`` is accepted as an alias.
         constraints : Constraints, optional
             Linear constraints; the supports join them in one elimination and Newton runs in the
             reduced coordinates q (info then holds n_reduced, rank, redundant).
@@ -172,14 +196,14 @@ class Model:
         """
         e, info = self._inner.solve_static(
             [int(n) for n in clamped_nodes],
-            nodal_forces,
-            gravity,
-            int(load_steps),
-            forces,
-            None if fixed_dofs is None else [int(d) for d in fixed_dofs],
-            int(max_iterations),
-            float(tol),
-            constraints,
+            nodal_forces=nodal_forces,
+            gravity=gravity,
+            load_steps=_optional(int, load_steps),
+            forces=forces,
+            fixed_dofs=_optional(lambda d: [int(i) for i in d], fixed_dofs),
+            max_iterations=_optional(int, max_iterations),
+            tolerance=_optional(float, _tolerance(tolerance, tol)),
+            constraints=constraints,
         )
         return (e, info) if return_info else e
 
@@ -193,11 +217,12 @@ class Model:
         initial_state=None,
         initial_velocity=None,
         gravity=None,
-        rho_inf: float = 0.8,
+        rho_inf: float | None = None,
         probes=None,
         forces=None,
-        max_iterations: int = 12,
-        tol: float = 1e-10,
+        max_iterations: int | None = None,
+        tolerance: float | None = None,
+        tol: float | None = None,
     ) -> dict:
         """Implicit generalized-alpha dynamics (second order; rho_inf = 1 conserves energy,
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
@@ -208,20 +233,24 @@ class Model:
         plus ``steps``, ``rejected_steps``, ``newton_iterations``, ``factorizations``,
         ``wall_time``, ``n_reduced``. On failure the raised ``ancf.ConvergenceError`` carries the
         series computed so far as ``err.partial``.
+
+        ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
+        tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take
+        the core's defaults (``DynamicOptions``).
         """
         return self._inner.simulate(
             float(t_end),
             float(dt),
             [int(n) for n in clamped_nodes],
-            constraints,
-            initial_state,
-            initial_velocity,
-            gravity,
-            float(rho_inf),
-            probes,
-            forces,
-            int(max_iterations),
-            float(tol),
+            constraints=constraints,
+            initial_state=initial_state,
+            initial_velocity=initial_velocity,
+            gravity=gravity,
+            rho_inf=_optional(float, rho_inf),
+            probes=probes,
+            forces=forces,
+            max_iterations=_optional(int, max_iterations),
+            tolerance=_optional(float, _tolerance(tolerance, tol)),
         )
 
     def __repr__(self) -> str:

@@ -8,6 +8,9 @@ import numpy.typing as npt
 ArrayLike = npt.ArrayLike
 __version__: str
 
+def _is_tetrahedral(kind: str) -> bool:
+    """Whether the element kind is tetrahedral (InputError for an unknown kind)."""
+
 class Mesh:
     @staticmethod
     def box(
@@ -59,7 +62,8 @@ class Mesh:
         """func(nodes (n, 3)) -> (x (n, 3), J (n, 3, 3)): a curved stress-free reference."""
     @staticmethod
     def from_file(path: Any, tet_element: str = "ancf_tet") -> Mesh:
-        """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element."""
+        """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element.
+        Defined in Python (``ancf.io.read_mesh``), attached to the class when ``ancf`` is imported."""
     def write_vtu(self, path: Any, e: ArrayLike, subdivisions: int = 4) -> None:
         """ParaView .vtu of state e (n_dofs,); bricks subdivided, ANCF tets as quadratic tets."""
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
@@ -91,7 +95,22 @@ class Model:
     n_dofs: int
     volume: float
     n_quadrature_points: int
-    def simulate(self, *args: Any) -> dict[str, Any]: ...
+    def simulate(
+        self,
+        t_end: float,
+        dt: float,
+        clamped_nodes: Sequence[int] = (),
+        constraints: Constraints | None = None,
+        initial_state: ArrayLike | None = None,
+        initial_velocity: ArrayLike | None = None,
+        gravity: ArrayLike | None = None,
+        rho_inf: float | None = None,
+        probes: ArrayLike | None = None,
+        forces: ArrayLike | None = None,
+        max_iterations: int | None = None,
+        tolerance: float | None = None,
+    ) -> dict[str, Any]:
+        """Settings left None take the core's DynamicOptions defaults."""
     def mass_matrix_csc(self) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
     def tangent_stiffness_csc(self, e: ArrayLike) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
     def gravity_forces(self, g: ArrayLike) -> npt.NDArray[np.float64]: ...
@@ -103,13 +122,14 @@ class Model:
         clamped_nodes: Sequence[int],
         nodal_forces: dict[int, ArrayLike] | None = None,
         gravity: ArrayLike | None = None,
-        load_steps: int = 1,
+        load_steps: int | None = None,
         forces: ArrayLike | None = None,
         fixed_dofs: Sequence[int] | None = None,
-        max_iterations: int = 25,
-        tol: float = 1e-10,
+        max_iterations: int | None = None,
+        tolerance: float | None = None,
         constraints: Constraints | None = None,
-    ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]: ...
+    ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]:
+        """Settings left None take the core's StaticOptions defaults."""
 
 class TimeFunction:
     @staticmethod

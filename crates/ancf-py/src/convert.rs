@@ -1,10 +1,63 @@
 //! numpy <-> Rust conversion with shape checks that name the argument.
+//!
+//! Only what the conversion itself must know is checked here (shapes, integer signs, names of
+//! element kinds); ranges and values (a node index past the mesh, a non-finite state) are
+//! checked by the core, which names the argument in its message.
 
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use ancf_core::ElementKind;
+use nalgebra::Matrix3;
+use numpy::ndarray::{Array2, Array3};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 
 use crate::error::input_error;
+
+/// An element kind by name ("brick", "ancf_tet", ...).
+pub fn kind_from(py: Python<'_>, name: &str) -> PyResult<ElementKind> {
+    ElementKind::from_name(name).ok_or_else(|| {
+        input_error(
+            py,
+            format!(
+                "unknown element kind {name:?}; known: {}",
+                ElementKind::known_names()
+            ),
+        )
+    })
+}
+
+/// A Python integer used as an index (`what` names it: "element", "clamped node"). Python
+/// callers pass signed integers, so a negative one is rejected here; an index past the end is
+/// the core's to reject (it knows the sizes and says them).
+pub fn index(py: Python<'_>, value: i64, what: &str) -> PyResult<usize> {
+    usize::try_from(value).map_err(|_| input_error(py, format!("{what} {value} does not exist")))
+}
+
+/// A list of indices, see [`index`].
+pub fn indices(py: Python<'_>, values: &[i64], what: &str) -> PyResult<Vec<usize>> {
+    values.iter().map(|&v| index(py, v, what)).collect()
+}
+
+/// A (3, 3) matrix (row-major from numpy).
+pub fn matrix3(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix3<f64>> {
+    let (v, shape) = f64_array(py, obj, name)?;
+    if shape != [3, 3] {
+        return Err(input_error(
+            py,
+            format!("{name} must have shape (3, 3), got {shape:?}"),
+        ));
+    }
+    Ok(Matrix3::from_row_slice(&v))
+}
+
+/// A (3, 3) matrix as a numpy array.
+pub fn from_matrix3<'py>(py: Python<'py>, m: &Matrix3<f64>) -> Bound<'py, PyArray2<f64>> {
+    let v = (0..3)
+        .flat_map(|i| (0..3).map(move |j| m[(i, j)]))
+        .collect();
+    to_array2(py, v, 3, 3)
+}
 
 /// Any array-like as a contiguous f64 array: (values, shape).
 pub fn f64_array(
@@ -118,6 +171,16 @@ pub fn to_index_array2<'py>(
     cols: usize,
 ) -> Bound<'py, PyArray2<i64>> {
     Array2::from_shape_vec((rows, cols), v)
+        .expect("shape matches")
+        .into_pyarray(py)
+}
+
+pub fn to_array3<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    shape: (usize, usize, usize),
+) -> Bound<'py, PyArray3<f64>> {
+    Array3::from_shape_vec(shape, v)
         .expect("shape matches")
         .into_pyarray(py)
 }

@@ -45,3 +45,12 @@ impl<T> IntoPy<T> for Result<T, AncfError> {
         self.map_err(|e| to_py(py, e))
     }
 }
+
+/// A core input error about the argument `arg`, with the argument named in the message
+/// (`clamped_nodes: node 99 does not exist ...`); other errors pass through.
+pub fn named(arg: &str, e: AncfError) -> AncfError {
+    match e {
+        AncfError::Input(m) => AncfError::Input(format!("{arg}: {m}")),
+        other => other,
+    }
+}

@@ -1,0 +1,409 @@
+//! `ancf.Constraints` (a builder of linear constraints `C e = d(t)`: continuity of position,
+//! gradients and curvature, fixed coordinates, slip planes, prescribed motion, raw rows) and
+//! `ancf.Reduction`, the elimination `e = B q + e_p(t)` it reduces to.
+
+use ancf_core::{At, Constraints, Mesh, Quantity, Reduction};
+use nalgebra::Vector3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use std::sync::{Arc, Mutex};
+
+use crate::convert::*;
+use crate::error::{input_error, IntoPy};
+use crate::mesh::PyMesh;
+use crate::time_function::time_function_from;
+
+/// Where on an element: exactly one of a node (of the element) or a reference point.
+fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) -> PyResult<At> {
+    match (node, point) {
+        (Some(n), None) => Ok(At::Node(index(py, n, "node")?)),
+        (None, Some(p)) => Ok(At::Point(vec3(py, p, "point")?)),
+        _ => Err(input_error(
+            py,
+            "give exactly one of node= or point=".into(),
+        )),
+    }
+}
+
+/// The unit vector of the 1-based structure direction `j` of a gradient r_Xj.
+fn gradient_direction(py: Python<'_>, j: usize) -> PyResult<Vector3<f64>> {
+    if (1..=3).contains(&j) {
+        Ok(Vector3::ith(j - 1, 1.0))
+    } else {
+        Err(input_error(
+            py,
+            format!("gradient index {j} must be 1, 2 or 3"),
+        ))
+    }
+}
+
+/// A builder of linear constraints `C e = d(t)` on a mesh. See `ancf.Constraints`.
+#[pyclass(name = "Constraints", module = "ancf._ancf", frozen)]
+pub struct PyConstraints {
+    pub inner: Mutex<Constraints>,
+    pub mesh: Arc<Mesh>,
+}
+
+impl PyConstraints {
+    /// A copy of the rows built so far.
+    pub fn snapshot(&self) -> Constraints {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    /// Run a builder call on the constraints; a call that fails adds no rows (the core adds
+    /// rows one by one and may stop half-way, e.g. at the second of two axes).
+    fn with<T>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut Constraints) -> ancf_core::Result<T>,
+    ) -> PyResult<T> {
+        let mut g = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let mut trial = g.clone();
+        let out = f(&mut trial).py(py)?;
+        *g = trial;
+        Ok(out)
+    }
+
+    /// The two sites of a continuity condition and its axes: (element a, where on a, element b,
+    /// where on b (`point_b`, else the same), axes).
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn sites(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+    ) -> PyResult<(usize, At, usize, At, Vec<usize>)> {
+        let a = index(py, element_a, "element")?;
+        let b = index(py, element_b, "element")?;
+        let at = at_from(py, node, point)?;
+        let at_b = match point_b {
+            Some(p) => At::Point(vec3(py, p, "point_b")?),
+            None => at,
+        };
+        let axes = match axes {
+            Some(v) => indices(py, &v, "axis")?,
+            None => vec![0, 1, 2],
+        };
+        Ok((a, at, b, at_b, axes))
+    }
+}
+
+#[pymethods]
+impl PyConstraints {
+    #[new]
+    fn new(mesh: &Bound<'_, PyMesh>) -> Self {
+        let m = mesh.get().inner.clone();
+        Self {
+            inner: Mutex::new(Constraints::new(m.clone())),
+            mesh: m,
+        }
+    }
+    #[getter]
+    fn n_rows(&self) -> usize {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).len()
+    }
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.inner
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .rows()
+            .iter()
+            .map(|r| r.name.clone())
+            .collect()
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn curvature_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        components: Vec<(usize, usize)>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
+        let quantities = components
+            .iter()
+            .map(|&(i, j)| {
+                if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
+                    return Err(input_error(
+                        py,
+                        format!("curvature component ({i}, {j}) must use indices 1..3"),
+                    ));
+                }
+                Ok(Quantity::Curvature(
+                    Vector3::ith(i - 1, 1.0),
+                    Vector3::ith(j - 1, 1.0),
+                ))
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        self.with(py, |c| {
+            let mut n = 0;
+            for q in quantities {
+                n += c.equate(q, a, at, b, at_b, &axes)?;
+            }
+            Ok(n)
+        })
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, gradients = None, direction = None, axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn gradient_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        gradients: Option<Vec<usize>>,
+        direction: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
+        let dirs: Vec<Vector3<f64>> = match (gradients, direction) {
+            (Some(g), None) => g
+                .into_iter()
+                .map(|j| gradient_direction(py, j))
+                .collect::<PyResult<_>>()?,
+            (None, Some(d)) => vec![Vector3::from(vec3(py, d, "direction")?)],
+            (None, None) => (0..3).map(|j| Vector3::ith(j, 1.0)).collect(),
+            _ => {
+                return Err(input_error(
+                    py,
+                    "give gradients= or direction=, not both".into(),
+                ))
+            }
+        };
+        self.with(py, |c| {
+            let mut n = 0;
+            for d in dirs {
+                n += c.equate(Quantity::Gradient(d), a, at, b, at_b, &axes)?;
+            }
+            Ok(n)
+        })
+    }
+    #[pyo3(signature = (element_a, element_b, node = None, point = None, axes = None, point_b = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn position_continuity(
+        &self,
+        py: Python<'_>,
+        element_a: i64,
+        element_b: i64,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+        axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let (a, at, b, at_b, axes) =
+            self.sites(py, element_a, element_b, node, point, point_b, axes)?;
+        self.with(py, |c| c.equate(Quantity::Position, a, at, b, at_b, &axes))
+    }
+    /// Hold node coordinates at their reference values: position and/or gradients.
+    #[pyo3(signature = (node, position = true, gradients = true))]
+    fn fix_node(&self, py: Python<'_>, node: i64, position: bool, gradients: bool) -> PyResult<()> {
+        let node = index(py, node, "node")?;
+        let mut slots = Vec::new();
+        if position {
+            slots.push(0);
+        }
+        if gradients && self.mesh.dofs_per_node() == 12 {
+            slots.extend([1, 2, 3]);
+        }
+        self.with(py, |c| c.fix_node(node, &slots))
+    }
+    /// Hold single coordinates at given values (default: their reference values).
+    #[pyo3(signature = (dofs, values = None))]
+    fn fix_dofs(&self, py: Python<'_>, dofs: Vec<i64>, values: Option<Vec<f64>>) -> PyResult<()> {
+        let dofs = indices(py, &dofs, "DOF")?;
+        // an index past the end gets a placeholder value: the core rejects it, naming the DOF
+        let reference = self.mesh.reference_state();
+        let v = values.unwrap_or_else(|| {
+            dofs.iter()
+                .map(|&d| reference.get(d).copied().unwrap_or(0.0))
+                .collect()
+        });
+        self.with(py, |c| c.fix_dofs(&dofs, &v))
+    }
+    /// Nodes slide on the plane n . r = offset(t) (offset a number or an ancf.TimeFunction).
+    #[pyo3(signature = (nodes, normal, offset = None))]
+    fn slip_plane(
+        &self,
+        py: Python<'_>,
+        nodes: Vec<i64>,
+        normal: &Bound<'_, PyAny>,
+        offset: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let nodes = indices(py, &nodes, "node")?;
+        let n = vec3(py, normal, "normal")?;
+        let f = match offset {
+            None => ancf_core::TimeFunction::Constant(0.0),
+            Some(o) => time_function_from(py, o, "offset")?,
+        };
+        self.with(py, |c| c.slip_plane(&nodes, n, f))
+    }
+    /// Prescribe a position component (axis 0-2) of a material point of an element:
+    /// r_axis = value(t), value a number or an ancf.TimeFunction (a spherical joint to a body
+    /// whose motion is prescribed).
+    #[pyo3(signature = (element, axis, value, node = None, point = None))]
+    fn prescribe_position(
+        &self,
+        py: Python<'_>,
+        element: i64,
+        axis: usize,
+        value: &Bound<'_, PyAny>,
+        node: Option<i64>,
+        point: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let e = index(py, element, "element")?;
+        let at = at_from(py, node, point)?;
+        let f = time_function_from(py, value, "value")?;
+        self.with(py, |c| c.prescribe_position(e, at, axis, f))
+    }
+    /// Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,).
+    fn linear(&self, py: Python<'_>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.mesh.n_dofs();
+        let coo = py
+            .import("scipy.sparse")?
+            .call_method1("coo_matrix", (c,))?;
+        let shape: (usize, usize) = coo.getattr("shape")?.extract()?;
+        if shape.1 != n {
+            return Err(input_error(
+                py,
+                format!("C must have {n} columns (the mesh's DOF), got shape {shape:?}"),
+            ));
+        }
+        // scipy's COO indices lie inside the shape, checked above against the mesh
+        let rows: Vec<usize> = coo.getattr("row")?.call_method0("tolist")?.extract()?;
+        let cols: Vec<usize> = coo.getattr("col")?.call_method0("tolist")?.extract()?;
+        let vals: Vec<f64> = coo.getattr("data")?.call_method0("tolist")?.extract()?;
+        let d = vector(py, d, "d", shape.0)?;
+        let mut out: Vec<(Vec<(usize, f64)>, f64)> = d.iter().map(|&v| (Vec::new(), v)).collect();
+        for ((r, c), v) in rows.into_iter().zip(cols).zip(vals) {
+            out[r].0.push((c, v));
+        }
+        self.with(py, |cs| cs.linear(out))
+    }
+    /// Curvature continuity on every shared face (see the docs); returns the rows added.
+    fn curvature_continuity_on_interfaces(&self, py: Python<'_>) -> PyResult<usize> {
+        self.with(py, |c| c.curvature_continuity_on_interfaces())
+    }
+    /// Eliminate: e = B q + e_p(t).
+    fn reduce(&self, py: Python<'_>) -> PyResult<PyReduction> {
+        let red = self.snapshot().reduce().py(py)?;
+        Ok(PyReduction {
+            inner: Arc::new(red),
+        })
+    }
+}
+
+/// `e = B q + e_p(t)`: the result of `Constraints.reduce()`.
+#[pyclass(name = "Reduction", module = "ancf._ancf", frozen)]
+pub struct PyReduction {
+    inner: Arc<Reduction>,
+}
+
+#[pymethods]
+impl PyReduction {
+    #[getter]
+    fn n_full(&self) -> usize {
+        self.inner.n_full
+    }
+    #[getter]
+    fn n_reduced(&self) -> usize {
+        self.inner.n_reduced
+    }
+    #[getter]
+    fn rank(&self) -> usize {
+        self.inner.rank
+    }
+    /// The dropped (redundant) constraints, by name.
+    #[getter]
+    fn redundant(&self) -> Vec<String> {
+        self.inner.redundant.clone()
+    }
+    #[getter]
+    fn redundant_rows(&self) -> Vec<usize> {
+        self.inner.redundant_rows.clone()
+    }
+    /// Full index of each reduced coordinate (n_reduced,).
+    #[getter]
+    fn independent(&self) -> Vec<usize> {
+        self.inner.independent.clone()
+    }
+    /// B, scipy.sparse (n_full, n_reduced).
+    #[getter]
+    #[allow(non_snake_case)]
+    fn B<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let b = &self.inner.b;
+        let sp = py.import("scipy.sparse")?;
+        sp.call_method1(
+            "csc_matrix",
+            (
+                (
+                    to_array1(py, b.values.clone()),
+                    b.row_idx.clone(),
+                    b.col_ptr.clone(),
+                ),
+                (b.nrows, b.ncols),
+            ),
+        )
+    }
+    /// e = B q + e_p(t), (n_full,).
+    #[pyo3(signature = (q, t = 0.0))]
+    fn expand<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        t: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = vector(py, q, "q", self.inner.n_reduced)?;
+        Ok(to_array1(py, self.inner.expand(&q, t).py(py)?))
+    }
+    /// The reduced coordinates (n_reduced,) of a full state.
+    fn project<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let e = vector(py, e, "e", self.inner.n_full)?;
+        Ok(to_array1(py, self.inner.project(&e)))
+    }
+    /// e_p(t) (derivative = 0), its velocity (1) or acceleration (2), (n_full,).
+    #[pyo3(signature = (t = 0.0, derivative = 0))]
+    fn e_p<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        derivative: usize,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if derivative > 2 {
+            return Err(input_error(py, "derivative must be 0, 1 or 2".into()));
+        }
+        Ok(to_array1(py, self.inner.e_p(t, derivative)))
+    }
+    /// max |C e - d(t)|.
+    #[pyo3(signature = (e, t = 0.0))]
+    fn violation(&self, py: Python<'_>, e: &Bound<'_, PyAny>, t: f64) -> PyResult<f64> {
+        let e = vector(py, e, "e", self.inner.n_full)?;
+        Ok(self.inner.violation(&e, t))
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Reduction(n_full={}, n_reduced={}, rank={}, redundant={})",
+            self.inner.n_full,
+            self.inner.n_reduced,
+            self.inner.rank,
+            self.inner.redundant.len()
+        )
+    }
+}
