@@ -436,6 +436,20 @@ impl Constraints {
         Ok(())
     }
 
+    /// Clamp nodes: every coordinate of each node (position and, for ANCF kinds, the three
+    /// gradients) held at its reference value. Nodes are taken in ascending order, once each, so
+    /// a node clamped twice (two clamp planes meeting at an edge) adds no redundant rows.
+    pub fn fix_nodes(&mut self, nodes: &[usize]) -> Result<()> {
+        let mut nodes = nodes.to_vec();
+        nodes.sort_unstable();
+        nodes.dedup();
+        let slots: Vec<usize> = (0..self.mesh.dofs_per_node() / 3).collect();
+        for n in nodes {
+            self.fix_node(n, &slots)?;
+        }
+        Ok(())
+    }
+
     /// A slip plane for nodes: `n . r = offset(t)` and `n . (r_X t_k) = 0` for two tangents of the
     /// plane (the normal components of the in-plane gradients), so the nodes slide on the plane
     /// and the body's surface stays tangent to it.

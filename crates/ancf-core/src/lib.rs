@@ -34,6 +34,7 @@ pub mod material;
 pub mod mesh;
 pub mod model;
 pub mod multibody;
+pub mod probe;
 pub mod quadrature;
 pub mod reduce;
 pub mod scene;

@@ -1,0 +1,186 @@
+//! Probes: quantities reported along a run at points located once, before it starts.
+//!
+//! A probe is located on the reference configuration (element and parameters `xi` of a material
+//! point, or a body and a point in its axes) and evaluated on full states: the mesh's
+//! coordinates, then 12 natural coordinates per rigid body (`[r, u, v, w]`, see
+//! [`crate::multibody`]). The values:
+//! - position `r(xi)` and velocity `v(xi) = sum_a N_a(xi) e'_a` (3 values each);
+//! - Green-Lagrange normal strains `E_ii = (C_ii - 1) / 2`, `C = F^T F` (3 values);
+//! - the jump of the deformation gradient across two elements at a shared point, `F_a - F_b`
+//!   row-major (9 values: zero where the curvature conditions hold the gradient continuous);
+//! - a body point `r_b + sum_k s_k u_k` (3 values).
+
+use crate::error::{AncfError, Result};
+use crate::mesh::Mesh;
+use crate::scene::build::field;
+use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
+
+/// A located probe.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Probe {
+    Position {
+        element: usize,
+        xi: [f64; 3],
+    },
+    Velocity {
+        element: usize,
+        xi: [f64; 3],
+    },
+    Strain {
+        element: usize,
+        xi: [f64; 3],
+    },
+    GradientJump {
+        a: (usize, [f64; 3]),
+        b: (usize, [f64; 3]),
+    },
+    /// Body `body` (index among the bodies), point `local` in its axes.
+    Body {
+        body: usize,
+        local: [f64; 3],
+    },
+}
+
+impl Probe {
+    /// A position probe at the reference point `x` (the first element holding it).
+    pub fn at_point(mesh: &Mesh, x: [f64; 3]) -> Result<Self> {
+        let (element, xi) = mesh.locate(x)?;
+        Ok(Probe::Position { element, xi })
+    }
+
+    /// Locate the probe `spec` (number `index` in the scene, for error messages) on `mesh`, with
+    /// the scene's `bodies` for body probes. Errors name the probe: `probe[0] (B).point: ...`.
+    pub fn locate(
+        index: usize,
+        spec: &ProbeSpec,
+        mesh: &Mesh,
+        bodies: &[BodySpec],
+    ) -> Result<Self> {
+        let name = format!("probe[{index}] ({})", spec.name);
+        let point = || {
+            spec.point.ok_or_else(|| {
+                AncfError::Scene(format!(
+                    "{name}.point: required for a {:?} probe",
+                    spec.kind.name()
+                ))
+            })
+        };
+        let here = || mesh.locate(point()?).map_err(|e| field(&name, e));
+        Ok(match spec.kind {
+            ProbeKind::Position => {
+                let (element, xi) = here()?;
+                Probe::Position { element, xi }
+            }
+            ProbeKind::Velocity => {
+                let (element, xi) = here()?;
+                Probe::Velocity { element, xi }
+            }
+            ProbeKind::Strain => {
+                let (element, xi) = here()?;
+                Probe::Strain { element, xi }
+            }
+            ProbeKind::GradientJump => {
+                let [ea, eb] = spec.elements.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}: a gradient_jump needs elements = [a, b]"))
+                })?;
+                let x = point()?;
+                let xa = mesh.locate_in(ea, x).map_err(|e| field(&name, e))?;
+                let xb = mesh.locate_in(eb, x).map_err(|e| field(&name, e))?;
+                Probe::GradientJump {
+                    a: (ea, xa),
+                    b: (eb, xb),
+                }
+            }
+            ProbeKind::Body => {
+                let bname = spec.body.as_deref().ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.body: required for a body probe"))
+                })?;
+                let body =
+                    body_index(bodies, bname).map_err(|e| field(&format!("{name}.body"), e))?;
+                let local = match spec.point {
+                    Some(x) => bodies[body].to_local(x),
+                    None => [0.0; 3],
+                };
+                Probe::Body { body, local }
+            }
+        })
+    }
+
+    /// The kind of probe.
+    pub fn kind(&self) -> ProbeKind {
+        match self {
+            Probe::Position { .. } => ProbeKind::Position,
+            Probe::Velocity { .. } => ProbeKind::Velocity,
+            Probe::Strain { .. } => ProbeKind::Strain,
+            Probe::GradientJump { .. } => ProbeKind::GradientJump,
+            Probe::Body { .. } => ProbeKind::Body,
+        }
+    }
+
+    /// Output column names for a probe called `name` (`A_x`, `B_dF11`, `C_E22`, ...).
+    pub fn columns(&self, name: &str) -> Vec<String> {
+        self.kind().columns(name)
+    }
+
+    /// How many values [`Probe::evaluate`] appends.
+    pub fn n_values(&self) -> usize {
+        match self {
+            Probe::GradientJump { .. } => 9,
+            _ => 3,
+        }
+    }
+
+    /// Append the probe's values at the full state `e` with velocities `ev` (mesh coordinates,
+    /// then 12 per body; `ev` is read by velocity probes only) to `out`.
+    pub fn evaluate(&self, mesh: &Mesh, e: &[f64], ev: &[f64], out: &mut Vec<f64>) -> Result<()> {
+        let nm = mesh.n_dofs();
+        let mesh_part = |s: &[f64], what: &str| -> Result<usize> {
+            if s.len() < nm {
+                return Err(AncfError::input(format!(
+                    "probe: the {what} has {} values, the mesh alone has {nm}",
+                    s.len()
+                )));
+            }
+            Ok(nm)
+        };
+        match *self {
+            Probe::Position { element, xi } => {
+                let n = mesh_part(e, "state")?;
+                let (r, _) = mesh.evaluate(element, xi, &e[..n])?;
+                out.extend_from_slice(r.as_slice());
+            }
+            Probe::Velocity { element, xi } => {
+                mesh.check_element(element)?;
+                let n = mesh_part(ev, "velocity")?;
+                let sh = mesh.effective_shape(element, xi, false);
+                out.extend_from_slice(mesh.interpolate(element, &sh, &ev[..n]).as_slice());
+            }
+            Probe::Strain { element, xi } => {
+                let n = mesh_part(e, "state")?;
+                let (_, f) = mesh.evaluate(element, xi, &e[..n])?;
+                let c = f.transpose() * f;
+                out.extend((0..3).map(|i| 0.5 * (c[(i, i)] - 1.0)));
+            }
+            Probe::GradientJump { a, b } => {
+                let n = mesh_part(e, "state")?;
+                let (_, fa) = mesh.evaluate(a.0, a.1, &e[..n])?;
+                let (_, fb) = mesh.evaluate(b.0, b.1, &e[..n])?;
+                let d = fa - fb;
+                out.extend((0..3).flat_map(|i| (0..3).map(move |j| d[(i, j)])));
+            }
+            Probe::Body { body, local: s } => {
+                let o = nm + 12 * body;
+                if e.len() < o + 12 {
+                    return Err(AncfError::input(format!(
+                        "probe: the state has no body {body} ({} values, {nm} for the mesh)",
+                        e.len()
+                    )));
+                }
+                for i in 0..3 {
+                    out.push(e[o + i] + (0..3).map(|k| s[k] * e[o + 3 + 3 * k + i]).sum::<f64>());
+                }
+            }
+        }
+        Ok(())
+    }
+}

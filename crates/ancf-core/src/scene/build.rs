@@ -1,0 +1,500 @@
+//! The one path from a scene spec to what a run needs: the model, the mesh's constraints (the
+//! supports ALWAYS as constraint rows, eliminated with every other linear condition, DESIGN §4),
+//! the rigid bodies and their joints (the augmented system, Eq. 17), the reduction
+//! `e = B q + e_p(t)`, the initial state and velocity, the located probes and the solver
+//! options. The CLI and the Python bindings run scenes through [`super::Scene`], which calls
+//! only this; every error names the scene field it comes from.
+
+use super::spec::{
+    body_index, DynamicSpec, InertiaSpec, IntegratorKind, JointKind, JointSpec, MaterialSpec, Scene,
+};
+use crate::constraint::{ConstraintRow, Constraints, Rotation};
+use crate::dynamics::DynamicOptions;
+use crate::error::{AncfError, Result};
+use crate::loads::{nodes_on_plane, traction_forces};
+use crate::material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
+use crate::mesh::Mesh;
+use crate::model::Model;
+use crate::multibody::{Driver, MultibodySystem, RigidBody};
+use crate::probe::Probe;
+use crate::quadrature::rule_for;
+use crate::reduce::Reduction;
+use crate::statics::{StaticOptions, StaticProblem};
+use nalgebra::{Matrix3, Vector3};
+use std::sync::Arc;
+
+/// Relative rank tolerance of the elimination (as [`Constraints::reduce`]).
+const RANK_TOL: f64 = 1e-10;
+
+/// Prefix a user-caused error with the scene field it comes from (`material: ...`).
+pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
+    let msg = match e {
+        AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => {
+            m
+        }
+        other => return other,
+    };
+    AncfError::Scene(format!("{name}: {msg}"))
+}
+
+/// The model and the loads: what static and dynamic runs share.
+pub struct Parts {
+    pub model: Arc<Model>,
+    /// The loads; `fixed_dofs` is empty: the supports are rows of `constraints`.
+    pub problem: StaticProblem,
+    /// The supports (all coordinates of the clamped nodes at their reference values).
+    pub constraints: Constraints,
+    /// The clamped nodes, ascending.
+    pub clamped: Vec<usize>,
+    pub static_options: StaticOptions,
+}
+
+/// Everything a dynamic run needs (`'m`: the model the bodies' system refers to).
+pub struct DynamicRun<'m> {
+    /// The rigid bodies and joints; None without bodies (the mesh alone).
+    pub system: Option<MultibodySystem<'m>>,
+    pub reduction: Reduction,
+    /// Initial state and velocity: the mesh's coordinates, then 12 per body.
+    pub e0: Vec<f64>,
+    pub v0: Vec<f64>,
+    pub probes: Vec<Probe>,
+    pub options: DynamicOptions,
+    pub integrator: IntegratorKind,
+    pub output_every: usize,
+}
+
+/// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
+pub fn mesh(s: &Scene) -> Result<Mesh> {
+    let m = &s.mesh;
+    Mesh::box_mesh_tets(m.size, m.cells, m.element, m.origin, m.tets_per_cell)
+        .map_err(|e| field("mesh", e))
+}
+
+fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
+    let law: Arc<dyn Material> = match m.model {
+        MaterialKind::SaintVenantKirchhoff => Arc::new(
+            SaintVenantKirchhoff::new(m.young_modulus, m.poisson_ratio, m.density)
+                .and_then(|l| l.with_damping(m.damping))
+                .map_err(|e| field("material", e))?,
+        ),
+        MaterialKind::NeoHookean => Arc::new(
+            NeoHookean::new(m.young_modulus, m.poisson_ratio, m.density)
+                .and_then(|l| l.with_damping(m.damping))
+                .map_err(|e| field("material", e))?,
+        ),
+    };
+    Ok(law)
+}
+
+/// The nodes on the clamp planes, ascending, once each.
+fn clamped_nodes(s: &Scene, mesh: &Mesh) -> Result<Vec<usize>> {
+    let mut nodes = Vec::new();
+    for (i, c) in s.clamp.iter().enumerate() {
+        nodes.extend(
+            nodes_on_plane(mesh, c.axis, c.value).map_err(|e| field(&format!("clamp[{i}]"), e))?,
+        );
+    }
+    nodes.sort_unstable();
+    nodes.dedup();
+    Ok(nodes)
+}
+
+/// Tractions, nodal forces and gravity (no supports).
+fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
+    let mut forces = vec![0.0; mesh.n_dofs()];
+    for (i, t) in s.loads.traction.iter().enumerate() {
+        let tr = t.traction;
+        let f = traction_forces(mesh, t.axis, t.value, &|_| tr)
+            .map_err(|e| field(&format!("loads.traction[{i}]"), e))?;
+        for (a, b) in forces.iter_mut().zip(f) {
+            *a += b;
+        }
+    }
+    for (i, n) in s.loads.nodal.iter().enumerate() {
+        if n.node >= mesh.n_nodes() {
+            return Err(AncfError::Scene(format!(
+                "loads.nodal[{i}].node: node {} does not exist (the mesh has {} nodes)",
+                n.node,
+                mesh.n_nodes()
+            )));
+        }
+    }
+    Ok(StaticProblem {
+        fixed_dofs: Vec::new(),
+        nodal_forces: s.loads.nodal.iter().map(|n| (n.node, n.force)).collect(),
+        forces: Some(forces),
+        gravity: s.loads.gravity,
+    })
+}
+
+/// The model, loads, supports and static settings (checked).
+pub fn parts(s: &Scene) -> Result<Parts> {
+    let mesh = Arc::new(mesh(s)?);
+    let law = material(&s.material)?;
+    let model = match s.mesh.quadrature {
+        Some(n) => rule_for(mesh.kind(), n).and_then(|r| Model::with_rule(mesh.clone(), law, r)),
+        None => Model::new(mesh.clone(), law),
+    }
+    .map_err(|e| field("mesh.quadrature", e))?;
+    let clamped = clamped_nodes(s, &mesh)?;
+    let mut constraints = Constraints::new(mesh.clone());
+    constraints
+        .fix_nodes(&clamped)
+        .map_err(|e| field("clamp", e))?;
+    let problem = loads(s, &mesh)?;
+    for (i, p) in s.output.probes.iter().enumerate() {
+        mesh.locate(*p)
+            .map_err(|e| field(&format!("output.probes[{i}]"), e))?;
+    }
+    if s.statics.load_steps == 0 {
+        return Err(AncfError::Scene(
+            "static.load_steps: must be at least 1".into(),
+        ));
+    }
+    let static_options = StaticOptions {
+        load_steps: s.statics.load_steps,
+        max_iterations: s.statics.max_iterations,
+        tolerance: s.statics.tolerance,
+        initial: None,
+    };
+    Ok(Parts {
+        model: Arc::new(model),
+        problem,
+        constraints,
+        clamped,
+        static_options,
+    })
+}
+
+/// The `[dynamics]` section, checked.
+pub fn dynamics(s: &Scene) -> Result<&DynamicSpec> {
+    let dy = s
+        .dynamics
+        .as_ref()
+        .ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
+    let bad = |m: String| Err(AncfError::Scene(format!("dynamics.{m}")));
+    if !(dy.dt > 0.0) || !(dy.t_end > 0.0) {
+        return Err(AncfError::Scene(
+            "dynamics.dt and dynamics.t_end must be positive".into(),
+        ));
+    }
+    if !(0.0..=1.0).contains(&dy.rho_inf) {
+        return bad(format!("rho_inf must lie in [0, 1], got {}", dy.rho_inf));
+    }
+    if dy.output_every == 0 {
+        return bad("output_every must be at least 1".into());
+    }
+    if !(dy.tolerance > 0.0 && dy.tolerance < 1.0) {
+        return bad(format!(
+            "tolerance must lie in (0, 1), got {}",
+            dy.tolerance
+        ));
+    }
+    if dy.max_iterations == 0 {
+        return bad("max_iterations must be at least 1".into());
+    }
+    if dy.integrator == IntegratorKind::CentralDifference && !s.body.is_empty() {
+        return bad("integrator: central_difference does not handle rigid bodies (the augmented system); use generalized_alpha".into());
+    }
+    Ok(dy)
+}
+
+/// The mesh's rheonomic conditions of the scene (the `[driver]`'s prescribed joints, the
+/// curvature conditions) added to `c`; returns the mesh's initial velocity.
+fn mesh_conditions(s: &Scene, c: &mut Constraints) -> Result<Vec<f64>> {
+    let mesh = c.mesh().clone();
+    let mut v0 = vec![0.0; mesh.n_dofs()];
+    if let Some(d) = &s.driver {
+        let rot = Rotation {
+            axis: d.axis,
+            point: d.point,
+            rate: d.rate,
+        };
+        for (k, j) in d.joints.iter().enumerate() {
+            c.rotate_point(*j, &rot)
+                .map_err(|e| field(&format!("driver.joints[{k}]"), e))?;
+        }
+        if d.initial_rotation {
+            v0 = rot.rigid_velocity(&mesh).map_err(|e| field("driver", e))?;
+        }
+    }
+    if s.constraints.curvature_on_interfaces {
+        c.curvature_continuity_on_interfaces()
+            .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
+    }
+    Ok(v0)
+}
+
+/// Build a dynamic run on `parts` (from [`parts`]).
+pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
+    let dy = dynamics(s)?;
+    let model = &parts.model;
+    let mesh = model.mesh().clone();
+    let mut c = parts.constraints.clone();
+    let mut v0 = mesh_conditions(s, &mut c)?;
+    let bodies = bodies(s, model)?;
+    let (system, reduction, e0) = match bodies {
+        None => (None, c.reduce()?, mesh.reference_state().to_vec()),
+        Some((sys, rows, vb)) => {
+            let mut all = c.rows().to_vec();
+            all.extend(rows);
+            let red = Reduction::new(sys.n_full(), &all, RANK_TOL)?;
+            if let Some(k) = s.body.iter().position(|b| b.carries_mesh) {
+                let (vc, w) = body_motion(s, k)?;
+                v0 = crate::constraint::rigid_motion_velocity(&mesh, vc, s.body[k].position, w);
+            }
+            v0.extend_from_slice(&vb);
+            let e0 = sys.initial_state();
+            (Some(sys), red, e0)
+        }
+    };
+    let probes = s
+        .probe
+        .iter()
+        .enumerate()
+        .map(|(k, p)| Probe::locate(k, p, &mesh, &s.body))
+        .collect::<Result<Vec<_>>>()?;
+    let options = DynamicOptions {
+        dt: dy.dt,
+        t_end: dy.t_end,
+        rho_inf: dy.rho_inf,
+        gravity: parts.problem.gravity,
+        forces: parts.problem.forces.clone(),
+        tolerance: dy.tolerance,
+        max_iterations: dy.max_iterations,
+        ..Default::default()
+    };
+    Ok(DynamicRun {
+        system,
+        reduction,
+        e0,
+        v0,
+        probes,
+        options,
+        integrator: dy.integrator,
+        output_every: dy.output_every,
+    })
+}
+
+/// Initial velocity of the centre of mass and angular velocity of body b: given, or the
+/// rotation at phi'(0) about the axis of its driven revolute joint, or zero.
+pub(crate) fn body_motion(s: &Scene, b: usize) -> Result<([f64; 3], [f64; 3])> {
+    let spec = &s.body[b];
+    let mut v = spec.velocity;
+    let mut w = spec.angular_velocity;
+    for j in &s.joint {
+        if let (Some(d), Some(axis), Some(x)) = (&j.drive, j.axis, j.point) {
+            let a = Vector3::from(axis);
+            if body_index(&s.body, &j.body)? == b && a.norm() > 0.0 {
+                let om = a.normalize() * d.to_function().eval(0.0)[1];
+                let om = Vector3::from(*w.get_or_insert(om.into()));
+                let r = Vector3::from(spec.position) - Vector3::from(x);
+                v.get_or_insert(om.cross(&r).into());
+            }
+        }
+    }
+    Ok((v.unwrap_or([0.0; 3]), w.unwrap_or([0.0; 3])))
+}
+
+/// The rigid bodies of the scene, checked (names, size, inertia, orientation, mass).
+fn rigid_bodies(s: &Scene) -> Result<Vec<RigidBody>> {
+    let mut out = Vec::new();
+    for (k, b) in s.body.iter().enumerate() {
+        let name = format!("body[{k}] ({})", b.name);
+        let fail = |f: &str, m: &str| Err(AncfError::Scene(format!("{name}.{f}: {m}")));
+        if b.name == "ground" || b.name == "mesh" {
+            return fail("name", "\"ground\" and \"mesh\" are reserved");
+        }
+        if s.body[..k].iter().any(|o| o.name == b.name) {
+            return fail("name", "two bodies have this name");
+        }
+        if let Some(sz) = b.size {
+            if !sz.iter().all(|x| x.is_finite() && *x > 0.0) {
+                return fail(
+                    "size",
+                    &format!("box edge lengths must be positive, got {sz:?}"),
+                );
+            }
+        }
+        let inertia = match (&b.inertia, b.size) {
+            (Some(InertiaSpec::Principal(d)), _) => Matrix3::from_diagonal(&Vector3::from(*d)),
+            (Some(InertiaSpec::Tensor(t)), _) => Matrix3::from_fn(|i, j| t[i][j]),
+            (None, Some([a, bb, c])) => Matrix3::from_diagonal(&Vector3::new(
+                b.mass / 12.0 * (bb * bb + c * c),
+                b.mass / 12.0 * (a * a + c * c),
+                b.mass / 12.0 * (a * a + bb * bb),
+            )),
+            (None, None) => return fail("inertia", "give the inertia or the box size"),
+        };
+        if (inertia - inertia.transpose()).norm() > 1e-12 * inertia.norm() {
+            return fail("inertia", "the tensor must be symmetric");
+        }
+        let r = b.rotation();
+        if (r.transpose() * r - Matrix3::identity()).norm() > 1e-10 || r.determinant() <= 0.0 {
+            return fail(
+                "orientation",
+                "not a rotation matrix (orthonormal rows, determinant 1)",
+            );
+        }
+        // about the centre of mass = the local origin
+        let body = RigidBody {
+            mass: b.mass,
+            com: [0.0; 3],
+            inertia,
+            position: b.position,
+            orientation: r,
+        };
+        body.mass_block().map_err(|e| field(&name, e))?;
+        out.push(body);
+        if s.body[..k].iter().any(|o| o.carries_mesh) && b.carries_mesh {
+            return fail("carries_mesh", "only one body can carry the mesh");
+        }
+    }
+    Ok(out)
+}
+
+/// The rigid bodies and joints: the system, the joints' linear rows (full coordinates) and
+/// the bodies' initial velocities (12 per body). None without bodies.
+#[allow(clippy::type_complexity)]
+fn bodies<'m>(
+    s: &Scene,
+    model: &'m Model,
+) -> Result<Option<(MultibodySystem<'m>, Vec<ConstraintRow>, Vec<f64>)>> {
+    if s.body.is_empty() {
+        if !s.joint.is_empty() {
+            return Err(AncfError::Scene(
+                "joint: joints need at least one [[body]]".into(),
+            ));
+        }
+        return Ok(None);
+    }
+    let mut sys = MultibodySystem::new(model, rigid_bodies(s)?)?;
+    let mut rows = Vec::new();
+    for (k, j) in s.joint.iter().enumerate() {
+        rows.extend(joint(s, &mut sys, k, j)?);
+    }
+    let mut v = Vec::new();
+    let mut w = Vec::new();
+    for k in 0..s.body.len() {
+        let (vk, wk) = body_motion(s, k)?;
+        v.push(vk);
+        w.push(wk);
+    }
+    let vb = sys.body_velocities(&v, &w)?;
+    Ok(Some((sys, rows, vb)))
+}
+
+/// Joint `k` of the scene added to `sys`: its linear rows (the nonlinear ones and drives are
+/// held by the system).
+fn joint(
+    s: &Scene,
+    sys: &mut MultibodySystem<'_>,
+    k: usize,
+    j: &JointSpec,
+) -> Result<Vec<ConstraintRow>> {
+    let name = format!("joint[{k}] ({} {})", j.kind.name(), j.body);
+    let ctx = |e: AncfError| field(&name, e);
+    let fail = |f: &str, m: String| Err(AncfError::Scene(format!("{name}.{f}: {m}")));
+    let a = body_index(&s.body, &j.body).map_err(|e| field(&format!("{name}.body"), e))?;
+    let to = j.to.as_deref().unwrap_or(match j.kind {
+        JointKind::Spherical => "mesh",
+        _ => "ground",
+    });
+    let other = match to {
+        "ground" | "mesh" => None,
+        b => Some(body_index(&s.body, b).map_err(|e| field(&format!("{name}.to"), e))?),
+    };
+    let point = || {
+        j.point.ok_or_else(|| {
+            AncfError::Scene(format!(
+                "{name}.point: required for a {} joint",
+                j.kind.name()
+            ))
+        })
+    };
+    if j.drive.is_some() && (j.kind != JointKind::Revolute || to != "ground") {
+        return fail(
+            "drive",
+            "drives are supported on revolute joints to the ground".into(),
+        );
+    }
+    if j.element.is_some() && !(j.kind == JointKind::Spherical && to == "mesh") {
+        return fail(
+            "element",
+            "only spherical joints to the mesh take an element".into(),
+        );
+    }
+    if j.kind != JointKind::Spherical && to == "mesh" {
+        return fail("to", format!("a {} joint connects a body to the ground or another body; join bodies to the mesh with spherical joints", j.kind.name()));
+    }
+    let bodies = &s.body;
+    match j.kind {
+        JointKind::Revolute => {
+            let x = point()?;
+            let ax = j.axis.ok_or_else(|| {
+                AncfError::Scene(format!("{name}.axis: required for a revolute joint"))
+            })?;
+            let local_axis = |b: usize| -> [f64; 3] {
+                (bodies[b].rotation().transpose() * Vector3::from(ax)).into()
+            };
+            let s_a = bodies[a].to_local(x);
+            match other {
+                None => {
+                    let rows = sys
+                        .revolute_ground(a, s_a, local_axis(a), x, ax)
+                        .map_err(ctx)?;
+                    if let Some(d) = &j.drive {
+                        // the driven angle is that of a body vector normal to the axis
+                        let axn = Vector3::from(ax).normalize();
+                        let helper = if axn[0].abs() < 0.9 {
+                            Vector3::x()
+                        } else {
+                            Vector3::y()
+                        };
+                        let n = axn.cross(&helper).normalize();
+                        sys.add_driver(Driver {
+                            body: a,
+                            vector: (bodies[a].rotation().transpose() * n).into(),
+                            axis: ax,
+                            phi: d.to_function(),
+                        })
+                        .map_err(|e| field(&format!("{name}.drive"), e))?;
+                    }
+                    Ok(rows)
+                }
+                Some(b) => {
+                    let s_b = bodies[b].to_local(x);
+                    sys.add_revolute(a, s_a, local_axis(a), b, s_b, local_axis(b))
+                        .map_err(ctx)
+                }
+            }
+        }
+        JointKind::Spherical => {
+            let x = point()?;
+            let s_a = bodies[a].to_local(x);
+            match (to, other) {
+                ("mesh", _) => {
+                    let el = match j.element {
+                        Some(el) => el,
+                        None => {
+                            let mesh = sys.model.mesh();
+                            mesh.locate(x)
+                                .map_err(|e| field(&format!("{name}.point"), e))?
+                                .0
+                        }
+                    };
+                    sys.spherical(a, s_a, el, x).map_err(ctx)
+                }
+                (_, None) => sys.spherical_bodies(a, s_a, None, x).map_err(ctx),
+                (_, Some(b)) => {
+                    let s_b = bodies[b].to_local(x);
+                    sys.spherical_bodies(a, s_a, Some((b, s_b)), x).map_err(ctx)
+                }
+            }
+        }
+        JointKind::Fixed => match other {
+            None => sys.fix_body(a).map_err(ctx),
+            Some(b) => sys.weld(a, b).map_err(ctx),
+        },
+    }
+}

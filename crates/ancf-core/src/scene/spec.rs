@@ -1,0 +1,476 @@
+//! The scene file's fields (serde structs): what a user writes, before anything is built.
+//! Every kind (element, material, probe, joint, drive, integrator) is an enum, so a misspelled
+//! kind is a parse error that shows the field's line and the accepted values; unknown fields
+//! are errors too (`deny_unknown_fields`). Range checks happen in [`super::build`].
+
+use crate::constraint::TimeFunction;
+use crate::error::{AncfError, Result};
+use crate::material::MaterialKind;
+use crate::ElementKind;
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// A whole scene file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub mesh: MeshSpec,
+    pub material: MaterialSpec,
+    #[serde(default)]
+    pub clamp: Vec<PlaneSpec>,
+    #[serde(default)]
+    pub loads: LoadSpec,
+    #[serde(default, rename = "static")]
+    pub statics: StaticSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// A dynamic run instead of a static one.
+    #[serde(default)]
+    pub dynamics: Option<DynamicSpec>,
+    /// A rigid body on a revolute joint driven at phi(t) = rate t, holding the mesh through
+    /// spherical joints at material points (its motion is prescribed, so the joints are
+    /// prescribed motions of those points, eliminated as linear rheonomic constraints).
+    #[serde(default)]
+    pub driver: Option<DriverSpec>,
+    #[serde(default)]
+    pub constraints: ConstraintSpec,
+    /// Rigid bodies (natural coordinates, see [`crate::multibody`]); with any, the run solves
+    /// the augmented system (Eq. 17).
+    #[serde(default)]
+    pub body: Vec<BodySpec>,
+    /// Joints between bodies, the ground and the mesh.
+    #[serde(default)]
+    pub joint: Vec<JointSpec>,
+    #[serde(default)]
+    pub probe: Vec<ProbeSpec>,
+}
+
+/// A rigid body; its local origin is its centre of mass.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Referenced by joints and probes ("ground" and "mesh" are reserved).
+    pub name: String,
+    pub mass: f64,
+    /// About the centre of mass in body axes: principal moments `[I1, I2, I3]` or a 3x3 tensor.
+    /// Default: a solid box of `size`.
+    #[serde(default)]
+    pub inertia: Option<InertiaSpec>,
+    /// Box edge lengths along the body axes, centred on the centre of mass: drawn in the VTU
+    /// output (`bodies.pvd`) and the default inertia.
+    #[serde(default)]
+    pub size: Option<[f64; 3]>,
+    /// Centre of mass at t = 0 (world).
+    pub position: [f64; 3],
+    /// Body-to-world rotation matrix at t = 0, by rows (default: identity).
+    #[serde(default)]
+    pub orientation: Option<[[f64; 3]; 3]>,
+    /// Initial velocity of the centre of mass. Default: zero, or the rotation about the joint
+    /// for a body driven by a revolute joint's drive.
+    #[serde(default)]
+    pub velocity: Option<[f64; 3]>,
+    /// Initial angular velocity (world). Default: zero, or `phi'(0) axis` for a body driven
+    /// by a revolute joint's drive. (The run projects the initial velocities on the joints'
+    /// velocity constraints, so inconsistent ones are corrected, at least kinetic energy.)
+    #[serde(default)]
+    pub angular_velocity: Option<[f64; 3]>,
+    /// The mesh starts with this body's rigid velocity field (a consistent start for a bar
+    /// carried by the body).
+    #[serde(default)]
+    pub carries_mesh: bool,
+}
+
+impl BodySpec {
+    /// Initial rotation (body to world); checked to be a rotation when the bodies are built.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        match self.orientation {
+            Some(r) => Matrix3::from_fn(|i, j| r[i][j]),
+            None => Matrix3::identity(),
+        }
+    }
+
+    /// A world point at t = 0 in the body's local coordinates.
+    pub fn to_local(&self, x: [f64; 3]) -> [f64; 3] {
+        let d = Vector3::from(x) - Vector3::from(self.position);
+        (self.rotation().transpose() * d).into()
+    }
+}
+
+/// Index of the body called `name`, or an error listing the bodies.
+pub fn body_index(bodies: &[BodySpec], name: &str) -> Result<usize> {
+    bodies.iter().position(|b| b.name == name).ok_or_else(|| {
+        AncfError::Scene(format!(
+            "no body called {name:?} (bodies: {})",
+            bodies
+                .iter()
+                .map(|b| format!("{:?}", b.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum InertiaSpec {
+    Principal([f64; 3]),
+    Tensor([[f64; 3]; 3]),
+}
+
+/// What a joint holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// A point and an axis, to the ground or another body; may carry a `drive`.
+    Revolute,
+    /// A point, to the mesh (default), the ground or another body.
+    Spherical,
+    /// All six motions, to the ground (default) or another body.
+    Fixed,
+}
+
+impl JointKind {
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Spherical => "spherical",
+            JointKind::Fixed => "fixed",
+        }
+    }
+}
+
+/// A joint. Points and axes are world quantities at t = 0.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    pub kind: JointKind,
+    pub body: String,
+    /// "ground", "mesh" or a body name.
+    #[serde(default)]
+    pub to: Option<String>,
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub axis: Option<[f64; 3]>,
+    /// Spherical joint to the mesh: the element holding the point (default: located).
+    #[serde(default)]
+    pub element: Option<usize>,
+    /// Driving constraint on the joint angle phi(t) (revolute joints to the ground).
+    #[serde(default)]
+    pub drive: Option<DriveSpec>,
+}
+
+/// A joint angle phi(t) (rad), phi(0) = 0.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum DriveSpec {
+    /// phi = rate t
+    Rate(f64),
+    /// phi = sum_k c_k t^k
+    Polynomial(Vec<f64>),
+    /// phi = offset + amplitude sin(omega t + phase)
+    Harmonic {
+        amplitude: f64,
+        omega: f64,
+        #[serde(default)]
+        phase: f64,
+        #[serde(default)]
+        offset: f64,
+    },
+    /// piecewise linear through (t_k, v_k)
+    Table { t: Vec<f64>, v: Vec<f64> },
+}
+
+impl DriveSpec {
+    pub fn to_function(&self) -> TimeFunction {
+        use TimeFunction as F;
+        match self {
+            DriveSpec::Rate(r) => F::Polynomial(vec![0.0, *r]),
+            DriveSpec::Polynomial(c) => F::Polynomial(c.clone()),
+            DriveSpec::Harmonic {
+                amplitude,
+                omega,
+                phase,
+                offset,
+            } => F::Harmonic {
+                offset: *offset,
+                amplitude: *amplitude,
+                omega: *omega,
+                phase: *phase,
+            },
+            DriveSpec::Table { t, v } => F::Table {
+                t: t.clone(),
+                v: v.clone(),
+            },
+        }
+    }
+}
+
+/// The time integrator of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Implicit generalized-alpha (the default).
+    #[default]
+    GeneralizedAlpha,
+    /// Explicit central differences, for comparison: conditionally stable, no rigid bodies.
+    CentralDifference,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicSpec {
+    pub t_end: f64,
+    pub dt: f64,
+    #[serde(default = "rho_default")]
+    pub rho_inf: f64,
+    /// Write the probes every this many steps (default 1).
+    #[serde(default = "one")]
+    pub output_every: usize,
+    /// "generalized_alpha" (default) or "central_difference".
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Newton tolerance on the correction of q, relative to 1 + max|q| (default 1e-10).
+    #[serde(default = "tol")]
+    pub tolerance: f64,
+    /// Newton iterations per step before the step is rejected (default 12; 3x with the
+    /// Jacobian reuse).
+    #[serde(default = "dyn_max_it")]
+    pub max_iterations: usize,
+}
+
+fn dyn_max_it() -> usize {
+    12
+}
+
+fn rho_default() -> f64 {
+    0.8
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriverSpec {
+    /// Revolute axis direction and a point on it.
+    pub axis: [f64; 3],
+    pub point: [f64; 3],
+    /// phi(t) = rate t (rad/s).
+    pub rate: f64,
+    /// Reference points of the spherical joints (material points of the mesh).
+    pub joints: Vec<[f64; 3]>,
+    /// Start the mesh with the body's rigid rotation (default true): consistent initial velocity.
+    #[serde(default = "yes")]
+    pub initial_rotation: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintSpec {
+    /// Curvature continuity on every shared face.
+    #[serde(default)]
+    pub curvature_on_interfaces: bool,
+}
+
+/// What a probe reports (see [`crate::probe::Probe`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProbeKind {
+    /// Position of a material point (3 columns `_x, _y, _z`).
+    Position,
+    /// Velocity of a material point (3 columns `_vx, _vy, _vz`).
+    Velocity,
+    /// Jump of the deformation gradient across two elements, F_a - F_b row-major (9 columns).
+    GradientJump,
+    /// Green-Lagrange normal strains E_11, E_22, E_33 at a material point (3 columns).
+    Strain,
+    /// Position of a point attached to a rigid body (3 columns).
+    Body,
+}
+
+impl ProbeKind {
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProbeKind::Position => "position",
+            ProbeKind::Velocity => "velocity",
+            ProbeKind::GradientJump => "gradient_jump",
+            ProbeKind::Strain => "strain",
+            ProbeKind::Body => "body",
+        }
+    }
+
+    /// Output column names of a probe of this kind called `name`.
+    pub fn columns(self, name: &str) -> Vec<String> {
+        let comps: &[&str] = match self {
+            ProbeKind::Velocity => &["vx", "vy", "vz"],
+            ProbeKind::Position | ProbeKind::Body => &["x", "y", "z"],
+            ProbeKind::Strain => &["E11", "E22", "E33"],
+            ProbeKind::GradientJump => {
+                return (1..=3)
+                    .flat_map(|i| (1..=3).map(move |j| format!("{name}_dF{i}{j}")))
+                    .collect()
+            }
+        };
+        comps.iter().map(|c| format!("{name}_{c}")).collect()
+    }
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    pub name: String,
+    pub kind: ProbeKind,
+    /// Material point (reference configuration); for "body" probes a world point at t = 0
+    /// attached to the body (default: its centre of mass).
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    /// The two elements of a gradient jump.
+    #[serde(default)]
+    pub elements: Option<[usize; 2]>,
+    /// The body of a "body" probe (position of a body point, 3 columns).
+    #[serde(default)]
+    pub body: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshSpec {
+    /// Any name [`ElementKind::from_name`] accepts; written back as the kind's canonical name.
+    #[serde(with = "element_kind")]
+    pub element: ElementKind,
+    pub size: [f64; 3],
+    pub cells: [usize; 3],
+    #[serde(default)]
+    pub origin: [f64; 3],
+    #[serde(default)]
+    pub quadrature: Option<usize>,
+    /// Tetrahedra per cell for tetrahedral kinds (5 or 6).
+    #[serde(default = "five")]
+    pub tets_per_cell: usize,
+}
+
+/// `mesh.element` through [`ElementKind::from_name`], the one list of accepted names (with
+/// its aliases), rather than a second list in serde attributes.
+mod element_kind {
+    use crate::ElementKind;
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(k: &ElementKind, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(k.name())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ElementKind, D::Error> {
+        let name = String::deserialize(d)?;
+        ElementKind::from_name(&name).ok_or_else(|| {
+            D::Error::custom(format!(
+                "unknown element kind {name:?}; known: {}",
+                ElementKind::known_names()
+            ))
+        })
+    }
+}
+
+fn five() -> usize {
+    5
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    pub model: MaterialKind,
+    pub young_modulus: f64,
+    pub poisson_ratio: f64,
+    pub density: f64,
+    /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
+    /// modal damping ratio `damping omega / 2`. Default 0 (none).
+    #[serde(default)]
+    pub damping: f64,
+}
+
+/// The nodes on the plane `X[axis] = value` (reference configuration).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    pub axis: usize,
+    pub value: f64,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    #[serde(default)]
+    pub gravity: Option<[f64; 3]>,
+    #[serde(default)]
+    pub traction: Vec<TractionSpec>,
+    #[serde(default)]
+    pub nodal: Vec<NodalSpec>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TractionSpec {
+    pub axis: usize,
+    pub value: f64,
+    pub traction: [f64; 3],
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodalSpec {
+    pub node: usize,
+    pub force: [f64; 3],
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StaticSpec {
+    #[serde(default = "one")]
+    pub load_steps: usize,
+    #[serde(default = "max_it")]
+    pub max_iterations: usize,
+    #[serde(default = "tol")]
+    pub tolerance: f64,
+}
+
+fn one() -> usize {
+    1
+}
+fn max_it() -> usize {
+    25
+}
+fn tol() -> f64 {
+    1e-10
+}
+
+impl Default for StaticSpec {
+    fn default() -> Self {
+        Self {
+            load_steps: one(),
+            max_iterations: max_it(),
+            tolerance: tol(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Reference points whose displacement a static run reports.
+    #[serde(default)]
+    pub probes: Vec<[f64; 3]>,
+    /// Write a VTU frame every this many steps (dynamic runs; 0 = never). Static runs always
+    /// write the deformed state.
+    #[serde(default)]
+    pub vtu_every: usize,
+    /// Subdivisions per direction of each brick in the VTU output.
+    #[serde(default = "four")]
+    pub vtu_subdivisions: usize,
+}
+
+fn four() -> usize {
+    4
+}
