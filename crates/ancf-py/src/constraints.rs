@@ -13,6 +13,15 @@ use crate::error::{input_error, IntoPy};
 use crate::mesh::PyMesh;
 use crate::time_function::time_function_from;
 
+/// The reference values of coordinates `dofs` (a DOF past the end gets a placeholder: the
+/// core rejects it, naming the DOF).
+pub fn reference_values(mesh: &Mesh, dofs: &[usize]) -> Vec<f64> {
+    let reference = mesh.reference_state();
+    dofs.iter()
+        .map(|&d| reference.get(d).copied().unwrap_or(0.0))
+        .collect()
+}
+
 /// Where on an element: exactly one of a node (of the element) or a reference point.
 fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) -> PyResult<At> {
     match (node, point) {
@@ -225,13 +234,7 @@ impl PyConstraints {
     #[pyo3(signature = (dofs, values = None))]
     fn fix_dofs(&self, py: Python<'_>, dofs: Vec<i64>, values: Option<Vec<f64>>) -> PyResult<()> {
         let dofs = indices(py, &dofs, "DOF")?;
-        // an index past the end gets a placeholder value: the core rejects it, naming the DOF
-        let reference = self.mesh.reference_state();
-        let v = values.unwrap_or_else(|| {
-            dofs.iter()
-                .map(|&d| reference.get(d).copied().unwrap_or(0.0))
-                .collect()
-        });
+        let v = values.unwrap_or_else(|| reference_values(&self.mesh, &dofs));
         self.with(py, |c| c.fix_dofs(&dofs, &v))
     }
     /// Nodes slide on the plane n . r = offset(t) (offset a number or an ancf.TimeFunction).

@@ -6,6 +6,7 @@
 
 use ancf_core::dynamics::{DynamicOptions, DynamicSummary, StepInfo};
 use ancf_core::loads::traction_forces;
+use ancf_core::probe::Probe;
 use ancf_core::quadrature::rule_for;
 use ancf_core::{Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
 use numpy::PyArray1;
@@ -13,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
 
-use crate::constraints::PyConstraints;
+use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
 use crate::error::{self, input_error, named, IntoPy};
 use crate::material::material_from;
@@ -155,12 +156,9 @@ impl PyModel {
             Some(c) => self.own(py, c)?.snapshot(),
             None => Constraints::new(mesh.clone()),
         };
-        let slots: Vec<usize> = (0..mesh.dofs_per_node() / 3).collect();
-        for &nd in clamped {
-            all.fix_node(nd, &slots)
-                .map_err(|e| named("clamped_nodes", e))
-                .py(py)?;
-        }
+        all.fix_nodes(clamped)
+            .map_err(|e| named("clamped_nodes", e))
+            .py(py)?;
         Ok(all)
     }
 
@@ -180,35 +178,29 @@ impl PyModel {
         Ok(c)
     }
 
-    /// Solve with the supports as rows of `constraints`, in the reduced coordinates.
+    /// Solve in the reduced coordinates of `constraints` with the supports (clamped nodes,
+    /// then fixed DOFs at their reference values) as rows of the same elimination.
+    #[allow(clippy::too_many_arguments)]
     fn solve_constrained(
         &self,
         py: Python<'_>,
-        problem: StaticProblem,
+        problem: &StaticProblem,
         opts: &StaticOptions,
         constraints: &Bound<'_, PyConstraints>,
+        clamped: &[usize],
+        fixed_dofs: &[usize],
         info: &Bound<'_, PyDict>,
     ) -> PyResult<StaticSolution> {
-        let mut all = self.own(py, constraints)?.snapshot();
-        let reference = self.inner.mesh().reference_state();
-        let fixed = &problem.fixed_dofs;
-        // a DOF past the end gets a placeholder value: the core rejects it, naming the DOF
-        let values: Vec<f64> = fixed
-            .iter()
-            .map(|&d| reference.get(d).copied().unwrap_or(0.0))
-            .collect();
-        all.fix_dofs(fixed, &values)
+        let mut all = self.with_clamps(py, Some(constraints), clamped)?;
+        let values = reference_values(self.inner.mesh(), fixed_dofs);
+        all.fix_dofs(fixed_dofs, &values)
             .map_err(|e| named("fixed_dofs", e))
             .py(py)?;
         let red = all.reduce().py(py)?;
         info.set_item("n_reduced", red.n_reduced)?;
         info.set_item("rank", red.rank)?;
         info.set_item("redundant", red.redundant.len())?;
-        let problem = StaticProblem {
-            fixed_dofs: Vec::new(),
-            ..problem
-        };
-        py.detach(|| self.inner.solve_static_reduced(&problem, &red, opts))
+        py.detach(|| self.inner.solve_static_reduced(problem, &red, opts))
             .py(py)
     }
 }
@@ -334,9 +326,9 @@ impl PyModel {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
         };
-        let located: Vec<(usize, [f64; 3])> = points
+        let located: Vec<Probe> = points
             .iter()
-            .map(|p| mesh.locate(*p))
+            .map(|&x| Probe::at_point(&mesh, x))
             .collect::<ancf_core::Result<_>>()
             .map_err(|e| named("probes", e))
             .py(py)?;
@@ -354,11 +346,10 @@ impl PyModel {
         let mut series = Series::default();
         let result = py.detach(|| {
             self.inner
-                .simulate(&red, &e0, &v0, &opts, &mut |info, e, _| {
+                .simulate(&red, &e0, &v0, &opts, &mut |info, e, ev| {
                     series.push(info);
-                    for (el, xi) in &located {
-                        let r = mesh.evaluate(*el, *xi, e)?.0;
-                        series.probes.extend_from_slice(r.as_slice());
+                    for p in &located {
+                        p.evaluate(&mesh, e, ev, &mut series.probes)?;
                     }
                     Ok(())
                 })
@@ -387,16 +378,9 @@ impl PyModel {
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let n = self.inner.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped node")?;
-        let mut fixed = self
-            .inner
-            .node_dofs(&clamped)
-            .map_err(|e| named("clamped_nodes", e))
-            .py(py)?;
-        fixed.extend(indices(py, &fixed_dofs.unwrap_or_default(), "fixed DOF")?);
-        fixed.sort_unstable();
-        fixed.dedup();
-        let problem = StaticProblem {
-            fixed_dofs: fixed,
+        let fixed_dofs = indices(py, &fixed_dofs.unwrap_or_default(), "fixed DOF")?;
+        let mut problem = StaticProblem {
+            fixed_dofs: Vec::new(),
             nodal_forces: nodal_forces_from(py, nodal_forces)?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
@@ -416,10 +400,20 @@ impl PyModel {
         };
         let info = PyDict::new(py);
         let sol = match constraints {
-            None => py
-                .detach(|| self.inner.solve_static(&problem, &opts))
-                .py(py)?,
-            Some(c) => self.solve_constrained(py, problem, &opts, c, &info)?,
+            None => {
+                // the supports as the problem's fixed DOFs (the core checks both lists)
+                problem.fixed_dofs = self
+                    .inner
+                    .node_dofs(&clamped)
+                    .map_err(|e| named("clamped_nodes", e))
+                    .py(py)?;
+                problem.fixed_dofs.extend(fixed_dofs);
+                py.detach(|| self.inner.solve_static(&problem, &opts))
+                    .py(py)?
+            }
+            Some(c) => {
+                self.solve_constrained(py, &problem, &opts, c, &clamped, &fixed_dofs, &info)?
+            }
         };
         static_info(&sol, &info)?;
         Ok((to_array1(py, sol.e), info))
