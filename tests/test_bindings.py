@@ -40,7 +40,9 @@ def test_static_defaults_come_from_the_core(cantilever):
     step, 25 iterations, 1e-10) give the same bits; two load steps do not."""
     model, root, tip = cantilever
     e_default, info = model.solve_static(root, forces=tip, return_info=True)
-    e_explicit = model.solve_static(root, forces=tip, load_steps=1, max_iterations=25, tolerance=1e-10)
+    e_explicit = model.solve_static(
+        root, forces=tip, load_steps=1, max_iterations=25, tolerance=1e-10
+    )
     np.testing.assert_array_equal(e_default, e_explicit)
     assert len(info["iterations_per_step"]) == 1
     _, two = model.solve_static(root, forces=tip, load_steps=2, return_info=True)

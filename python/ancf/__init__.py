@@ -90,7 +90,9 @@ def _optional(convert, value):
 
 def _csc(parts) -> sp.csc_matrix:
     data, indices, indptr, shape = parts
-    return sp.csc_matrix((data, np.asarray(indices, dtype=np.int64), np.asarray(indptr, dtype=np.int64)), shape=shape)
+    return sp.csc_matrix(
+        (data, np.asarray(indices, dtype=np.int64), np.asarray(indptr, dtype=np.int64)), shape=shape
+    )
 
 
 class Model:
@@ -228,11 +230,11 @@ class Model:
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
 
         Returns a dict of arrays over the output times: ``t`` (n,), ``kinetic``, ``strain``,
-        ``external_work``, ``dissipated`` (viscous), ``violation`` (max |C e - d(t)|), ``newton`` (iterations per step),
-        ``probes`` (n, n_probes, 3) positions of the reference points ``probes`` (n_probes, 3),
-        plus ``steps``, ``rejected_steps``, ``newton_iterations``, ``factorizations``,
-        ``wall_time``, ``n_reduced``. On failure the raised ``ancf.ConvergenceError`` carries the
-        series computed so far as ``err.partial``.
+        ``external_work``, ``dissipated`` (viscous), ``violation`` (max |C e - d(t)|),
+        ``newton`` (iterations per step), ``probes`` (n, n_probes, 3) positions of the reference
+        points ``probes`` (n_probes, 3), plus ``steps``, ``rejected_steps``,
+        ``newton_iterations``, ``factorizations``, ``wall_time``, ``n_reduced``. On failure the
+        raised ``ancf.ConvergenceError`` carries the series computed so far as ``err.partial``.
 
         ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
         tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take
@@ -272,7 +274,16 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
     def final(cells, dt, rho):
         d = dict(base, mesh=dict(base["mesh"], cells=list(cells)))
         out = Scene.from_dict(d).with_dynamics(dt=dt, rho_inf=rho).run()
-        skip = {"t", "summary", "kinetic", "strain_energy", "external_work", "dissipated", "violation", "newton"}
+        skip = {
+            "t",
+            "summary",
+            "kinetic",
+            "strain_energy",
+            "external_work",
+            "dissipated",
+            "violation",
+            "newton",
+        }
         cols = [k for k in out if k not in skip]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 

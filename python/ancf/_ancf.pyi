@@ -1,6 +1,7 @@
 """Type stubs of the compiled module ancf._ancf (array shapes in the docstrings)."""
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -23,8 +24,11 @@ class Mesh:
         """Box [origin, origin + size] split into cells (nx, ny, nz).
         element: "brick", "ancf_tet", "ancf_tet_qp" or "tet4" (5 or 6 tetrahedra per cell)."""
     @staticmethod
-    def from_arrays(kind: str, nodes: ArrayLike, elements: ArrayLike, reference_state: ArrayLike | None = None) -> Mesh:
-        """nodes (n_nodes, 3), elements (n_elements, nodes_per_element), reference_state (n_dofs,)."""
+    def from_arrays(
+        kind: str, nodes: ArrayLike, elements: ArrayLike, reference_state: ArrayLike | None = None
+    ) -> Mesh:
+        """nodes (n_nodes, 3), elements (n_elements, nodes_per_element),
+        reference_state (n_dofs,)."""
     @property
     def kind(self) -> str: ...
     @property
@@ -54,24 +58,31 @@ class Mesh:
         """Element and local coordinates xi (3,) of a reference point (3,)."""
     def curvature(self, element: int, xi: ArrayLike, e: ArrayLike) -> npt.NDArray[np.float64]:
         """(3, 3, 3) with [i, j, :] = r_XiXj at xi of element, state e (n_dofs,)."""
-    def interface_jump(self, element_a: int, element_b: int, point: ArrayLike, e: ArrayLike) -> npt.NDArray[np.float64]:
+    def interface_jump(
+        self, element_a: int, element_b: int, point: ArrayLike, e: ArrayLike
+    ) -> npt.NDArray[np.float64]:
         """F_a - F_b (3, 3) at the reference point (3,)."""
-    def max_interface_jump(self, element_a: int, element_b: int, e: ArrayLike, n: int = 20) -> npt.NDArray[np.float64]:
+    def max_interface_jump(
+        self, element_a: int, element_b: int, e: ArrayLike, n: int = 20
+    ) -> npt.NDArray[np.float64]:
         """Entrywise max |F_a - F_b| (3, 3) over a grid of the common face."""
     def with_mapped_reference(self, func: Any) -> Mesh:
         """func(nodes (n, 3)) -> (x (n, 3), J (n, 3, 3)): a curved stress-free reference."""
     @staticmethod
     def from_file(path: Any, tet_element: str = "ancf_tet") -> Mesh:
         """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element.
-        Defined in Python (``ancf.io.read_mesh``), attached to the class when ``ancf`` is imported."""
+        Defined in Python (``ancf.io.read_mesh``), attached to the class by ``import ancf``."""
     def write_vtu(self, path: Any, e: ArrayLike, subdivisions: int = 4) -> None:
         """ParaView .vtu of state e (n_dofs,); bricks subdivided, ANCF tets as quadratic tets."""
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 
 class SaintVenantKirchhoff:
-    def __init__(self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0) -> None:
-        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio damping * omega / 2."""
+    def __init__(
+        self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
+    ) -> None:
+        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
+        damping * omega / 2."""
     young_modulus: float
     poisson_ratio: float
     density: float
@@ -81,8 +92,11 @@ class SaintVenantKirchhoff:
     def energy_density(self, F: ArrayLike) -> float: ...
 
 class NeoHookean:
-    def __init__(self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0) -> None:
-        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio damping * omega / 2."""
+    def __init__(
+        self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
+    ) -> None:
+        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
+        damping * omega / 2."""
     young_modulus: float
     poisson_ratio: float
     density: float
@@ -112,11 +126,15 @@ class Model:
     ) -> dict[str, Any]:
         """Settings left None take the core's DynamicOptions defaults."""
     def mass_matrix_csc(self) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
-    def tangent_stiffness_csc(self, e: ArrayLike) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
+    def tangent_stiffness_csc(
+        self, e: ArrayLike
+    ) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
     def gravity_forces(self, g: ArrayLike) -> npt.NDArray[np.float64]: ...
     def internal_forces(self, e: ArrayLike) -> npt.NDArray[np.float64]: ...
     def strain_energy(self, e: ArrayLike) -> float: ...
-    def traction_forces(self, axis: int, value: float, traction: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def traction_forces(
+        self, axis: int, value: float, traction: ArrayLike
+    ) -> npt.NDArray[np.float64]: ...
     def solve_static(
         self,
         clamped_nodes: Sequence[int],
@@ -135,7 +153,9 @@ class TimeFunction:
     @staticmethod
     def constant(value: float) -> TimeFunction: ...
     @staticmethod
-    def harmonic(amplitude: float, omega: float, phase: float = 0.0, offset: float = 0.0) -> TimeFunction: ...
+    def harmonic(
+        amplitude: float, omega: float, phase: float = 0.0, offset: float = 0.0
+    ) -> TimeFunction: ...
     @staticmethod
     def polynomial(coefficients: Sequence[float]) -> TimeFunction: ...
     @staticmethod
@@ -172,7 +192,8 @@ class Constraints:
         point_b: ArrayLike | None = None,
     ) -> int:
         """r_XiXj (pairs 1-based) of element_a equal to element_b's at a node or reference point;
-        axes selects spatial components (default all three); point_b another point (same element allowed)."""
+        axes selects spatial components (default all three); point_b another point (same element
+        allowed)."""
     def gradient_continuity(
         self,
         element_a: int,
@@ -195,12 +216,19 @@ class Constraints:
     ) -> int: ...
     def fix_node(self, node: int, position: bool = True, gradients: bool = True) -> None: ...
     def fix_dofs(self, dofs: Sequence[int], values: Sequence[float] | None = None) -> None: ...
-    def slip_plane(self, nodes: Sequence[int], normal: ArrayLike, offset: float | TimeFunction | None = None) -> None: ...
+    def slip_plane(
+        self, nodes: Sequence[int], normal: ArrayLike, offset: float | TimeFunction | None = None
+    ) -> None: ...
     def linear(self, C: Any, d: ArrayLike) -> None:
         """Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,)."""
     def curvature_continuity_on_interfaces(self) -> int: ...
     def prescribe_position(
-        self, element: int, axis: int, value: float | TimeFunction, node: int | None = None, point: ArrayLike | None = None
+        self,
+        element: int,
+        axis: int,
+        value: float | TimeFunction,
+        node: int | None = None,
+        point: ArrayLike | None = None,
     ) -> None: ...
     def reduce(self) -> Reduction: ...
 
@@ -211,11 +239,17 @@ class Scene:
     def from_toml(text: str) -> Scene: ...
     @staticmethod
     def from_dict(d: dict[str, Any]) -> Scene:
-        """The scene file's sections as a dict (``mesh``, ``material``, ``body``, ``joint``, ...)."""
+        """The scene file's sections as a dict (``mesh``, ``material``, ``body``, ``joint``,
+        ...)."""
     def to_dict(self) -> dict[str, Any]: ...
     is_dynamic: bool
     def with_dynamics(
-        self, dt: float | None = None, rho_inf: float | None = None, t_end: float | None = None, output_every: int | None = None
+        self,
+        dt: float | None = None,
+        rho_inf: float | None = None,
+        t_end: float | None = None,
+        output_every: int | None = None,
     ) -> Scene: ...
     def run(self) -> dict[str, Any]:
-        """Dynamic: t (n,) and one (n,) array per probe column plus summary; static: e and summary."""
+        """Dynamic: t (n,) and one (n,) array per probe column plus summary; static: e and
+        summary."""

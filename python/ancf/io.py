@@ -26,7 +26,10 @@ def _compact(points: np.ndarray, cells: np.ndarray, path) -> tuple[np.ndarray, n
     n_points = len(points)
     if cells.size and (cells.min() < 0 or cells.max() >= n_points):
         bad = cells.min() if cells.min() < 0 else cells.max()
-        raise MeshError(f"invalid mesh: {path}: a cell refers to point {bad}, but the file has {n_points} points")
+        raise MeshError(
+            f"invalid mesh: {path}: a cell refers to point {bad}, "
+            f"but the file has {n_points} points"
+        )
     flat = cells.ravel()
     used, first = np.unique(flat, return_index=True)
     kept = used[np.argsort(first, kind="stable")]
@@ -53,12 +56,15 @@ def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.M
         to a missing point.
     """
     if not _ancf._is_tetrahedral(tet_element):
-        raise InputError(f"invalid input: tet_element must be a tetrahedral kind, got {tet_element!r}")
+        raise InputError(
+            f"invalid input: tet_element must be a tetrahedral kind, got {tet_element!r}"
+        )
     try:
         import meshio
     except ImportError:
         raise InputError(
-            'invalid input: Mesh.from_file needs the meshio package (pip install "ancf[io]" or pip install meshio)'
+            "invalid input: Mesh.from_file needs the meshio package "
+            '(pip install "ancf[io]" or pip install meshio)'
         ) from None
     try:
         m = meshio.read(path)
@@ -71,7 +77,8 @@ def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.M
     hexes, tets = (np.concatenate(b) if b else np.empty((0, 0), np.int64) for b in blocks.values())
     if len(hexes) and len(tets):
         raise MeshError(
-            f"invalid mesh: {path} mixes {len(hexes)} hexahedra and {len(tets)} tetrahedra; a mesh holds one element kind"
+            f"invalid mesh: {path} mixes {len(hexes)} hexahedra and {len(tets)} tetrahedra; "
+            "a mesh holds one element kind"
         )
     if len(hexes):
         kind, cells = "brick", hexes

@@ -21,9 +21,13 @@ SCENES = Path(__file__).resolve().parents[3] / "scenes"
 def run(t_end: float = 2.0) -> dict:
     out = {}
     for variant in ("plain", "curvature"):
-        scene = ancf.Scene.from_file(SCENES / f"pendulum_bricks_{variant}.toml").with_dynamics(t_end=t_end)
+        scene = ancf.Scene.from_file(SCENES / f"pendulum_bricks_{variant}.toml").with_dynamics(
+            t_end=t_end
+        )
         res = scene.run()
-        out[variant] = dict(t=res["t"], jump=res["B_dF11"], tip=np.stack([res["A_x"], res["A_z"]], axis=1))
+        out[variant] = dict(
+            t=res["t"], jump=res["B_dF11"], tip=np.stack([res["A_x"], res["A_z"]], axis=1)
+        )
     return dict(
         series=out,
         max_jump_plain=float(np.abs(out["plain"]["jump"]).max()),
@@ -37,7 +41,10 @@ def main(argv=None) -> dict:
     p.add_argument("--plot", type=Path)
     a = p.parse_args(argv)
     r = run(a.t_end)
-    print(f"max |delta r_X1(1)| at B: {r['max_jump_plain']:.3e} without, {r['max_jump_curvature']:.3e} with curvature conditions")
+    print(
+        f"max |delta r_X1(1)| at B: {r['max_jump_plain']:.3e} without, "
+        f"{r['max_jump_curvature']:.3e} with curvature conditions"
+    )
     if a.plot:
         import matplotlib.pyplot as plt  # optional
 
