@@ -35,6 +35,7 @@ pub mod mesh;
 pub mod model;
 pub mod multibody;
 pub mod output;
+pub mod probe;
 pub mod quadrature;
 pub mod reduce;
 pub mod scene;
