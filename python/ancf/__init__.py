@@ -27,6 +27,7 @@ from .errors import (
     LinearSolverError,
     MaterialError,
     MeshError,
+    RunInterrupted,
     SceneError,
 )
 
@@ -47,6 +48,7 @@ __all__ = [
     "SceneError",
     "ConvergenceError",
     "LinearSolverError",
+    "RunInterrupted",
     "__version__",
 ]
 

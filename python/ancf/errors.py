@@ -9,6 +9,7 @@ __all__ = [
     "SceneError",
     "ConvergenceError",
     "LinearSolverError",
+    "RunInterrupted",
 ]
 
 
@@ -38,3 +39,7 @@ class ConvergenceError(AncfError, RuntimeError):
 
 class LinearSolverError(AncfError, RuntimeError):
     """A singular or non-finite linear system."""
+
+
+class RunInterrupted(AncfError, KeyboardInterrupt):
+    """A run stopped on request (Ctrl-C): a ``KeyboardInterrupt`` that is also an ``AncfError``."""

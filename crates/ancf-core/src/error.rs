@@ -27,6 +27,10 @@ pub enum AncfError {
     /// A linear system was singular or produced non-finite values.
     #[error("linear solver: {0}")]
     Linear(String),
+    /// The run was stopped on request (a signal, or an observer that asked to stop); what was
+    /// handed to the observer so far is valid.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
 }
 
 impl AncfError {

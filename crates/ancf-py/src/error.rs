@@ -26,6 +26,7 @@ pub fn to_py(py: Python<'_>, e: AncfError) -> PyErr {
         AncfError::Scene(_) => "SceneError",
         AncfError::Convergence(_) => "ConvergenceError",
         AncfError::Linear(_) => "LinearSolverError",
+        AncfError::Interrupted(_) => "RunInterrupted",
     };
     raise(py, class, msg)
 }
