@@ -191,7 +191,7 @@ fn dynamic_scene_errors_name_the_field() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("probe[1] (A).kind") && err.contains("acceleration"),
+        err.contains("kind = \"acceleration\"") && err.contains("unknown variant `acceleration`"),
         "{err}"
     );
 }

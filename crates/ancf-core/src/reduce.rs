@@ -43,6 +43,9 @@ pub struct Reduction {
     pub redundant_rows: Vec<usize>,
     dependent: Vec<(usize, BTreeMap<usize, f64>)>,
     rows: Vec<ConstraintRow>,
+    /// B only selects the independent coordinates (every dependent one is prescribed, as with
+    /// supports): `B^T K B` is then K's principal submatrix, gathered without products.
+    selection: bool,
 }
 
 fn rhs_at(rows: &[ConstraintRow], comb: &BTreeMap<usize, f64>, t: f64, k: usize) -> f64 {
@@ -198,7 +201,9 @@ impl Reduction {
             values,
         };
         let bt = b.transpose();
+        let selection = b.values.len() == independent.len();
         Ok(Self {
+            selection,
             n_full,
             n_reduced: independent.len(),
             rank,
@@ -271,6 +276,9 @@ impl Reduction {
 
     /// `B^T K B` (pattern and values; the pattern depends only on those of K and B).
     pub fn reduce_matrix(&self, k: &CscMatrix) -> CscMatrix {
+        if self.selection {
+            return k.principal_submatrix(&self.independent).0;
+        }
         let kb = k.matmul(&self.b);
         self.bt.matmul(&kb)
     }

@@ -1,13 +1,16 @@
 //! Static equilibrium `Q_int(e) = lambda Q_ext` by Newton's method with load stepping.
 //!
-//! Fixed coordinates hold the values of the initial state (the reference state unless given);
-//! the remaining ones are solved for. The reduced tangent keeps its pattern, so the symbolic LU
-//! is computed once and only the numeric factorization is redone per iteration.
+//! Supports are linear constraints like any other: fixed coordinates become rows holding the
+//! values of the initial state (the reference state unless given), eliminated once
+//! (`e = B q + e_p`, [`crate::reduce`]), and Newton solves for the reduced coordinates `q`. The
+//! reduced tangent `B^T K B` keeps its pattern, so the symbolic LU is computed once and only the
+//! numeric factorization is redone per iteration.
 //! Convergence: `|R| <= rtol * max(|lambda Q_ext|, |Q_int|)` (Q_int over all DOF, so reactions set
 //! the scale when there is no applied load), or a last correction below 1e-13 |e| (the residual
 //! of a stiff model stalls at round-off, ~eps x stress x area, before a relative test is met). Failure to converge is an error naming the load
 //! step, the iteration count and the last residual.
 
+use crate::constraint::Constraints;
 use crate::error::{AncfError, Result};
 use crate::model::Model;
 use crate::reduce::Reduction;
@@ -170,67 +173,39 @@ impl Model {
         }
     }
 
-    /// Solve the static problem.
+    /// Solve the static problem: the `fixed_dofs` become constraint rows holding the values of
+    /// the initial state, eliminated like any other linear condition, and the reduced Newton of
+    /// [`Model::solve_static_reduced`] solves for the rest (one path for every support).
     pub fn solve_static(&self, p: &StaticProblem, o: &StaticOptions) -> Result<StaticSolution> {
         let t0 = Instant::now();
         let n = self.n_dofs();
         if o.load_steps == 0 {
             return Err(AncfError::input("load_steps must be at least 1"));
         }
-        let mut fixed = vec![false; n];
-        for &d in &p.fixed_dofs {
-            if d >= n {
-                return Err(AncfError::input(format!(
-                    "fixed DOF {d} does not exist (the model has {n} DOF)"
-                )));
-            }
-            fixed[d] = true;
+        let mut fixed = p.fixed_dofs.clone();
+        fixed.sort_unstable();
+        fixed.dedup();
+        if let Some(&d) = fixed.last().filter(|&&d| d >= n) {
+            return Err(AncfError::input(format!(
+                "fixed DOF {d} does not exist (the model has {n} DOF)"
+            )));
         }
-        let free: Vec<usize> = (0..n).filter(|&d| !fixed[d]).collect();
-        if free.is_empty() {
+        if fixed.len() == n {
             return Err(AncfError::input(
                 "every coordinate is fixed: nothing to solve",
             ));
         }
-        let f_ext = self.external_forces(p)?;
-        let mut e = self.static_start(o)?;
-        let mut k = self.pattern();
-        let (mut kf, src) = k.principal_submatrix(&free);
-        let mut lu = SparseLu::new_symmetric(&kf)?;
-        let fe: Vec<f64> = free.iter().map(|&d| f_ext[d]).collect();
-        let (total, per_step, last) = newton_load_steps(
-            o,
-            norm(&fe),
-            &mut e,
-            &mut |e, lam| {
-                let fint = self.internal_forces(e)?;
-                let r = free.iter().map(|&d| fint[d] - lam * f_ext[d]).collect();
-                Ok((r, norm(&fint)))
-            },
-            &mut |e, r| {
-                k.values.fill(0.0);
-                self.add_tangent(e, None, 1.0, &mut k)?;
-                for (v, &s) in kf.values.iter_mut().zip(&src) {
-                    *v = k.values[s];
-                }
-                lu.factorize(&kf)?;
-                let mut du: Vec<f64> = r.iter().map(|x| -x).collect();
-                lu.solve_in_place(&mut du)?;
-                for (&d, dv) in free.iter().zip(&du) {
-                    e[d] += dv;
-                }
-                Ok(norm(&du))
-            },
-        )?;
-        Ok(StaticSolution {
-            e,
-            iterations: total,
-            iterations_per_step: per_step,
-            residual: last.0,
-            residual_scale: last.1,
-            wall_time: t0.elapsed().as_secs_f64(),
-            n_free: free.len(),
-        })
+        let e0 = self.static_start(o)?;
+        let mut supports = Constraints::new(self.mesh().clone());
+        supports.fix_dofs(&fixed, &fixed.iter().map(|&d| e0[d]).collect::<Vec<_>>())?;
+        let red = supports.reduce()?;
+        let free = StaticProblem {
+            fixed_dofs: Vec::new(),
+            ..p.clone()
+        };
+        let mut sol = self.solve_static_reduced(&free, &red, o)?;
+        sol.wall_time = t0.elapsed().as_secs_f64();
+        Ok(sol)
     }
 
     /// Solve a static problem in the reduced coordinates of linear constraints:

@@ -191,7 +191,9 @@ fn joint_errors_name_the_field() {
         ),
         (
             base.replacen("kind = \"revolute\"", "kind = \"hinge\"", 1),
-            "joint[0] (hinge holder).kind: unknown joint kind \"hinge\"",
+            // a kind is an enum: the parse error shows the field's line, the value and the
+            // accepted ones
+            "^^^^^^^\nunknown variant `hinge`, expected one of `revolute`, `spherical`, `fixed`",
         ),
         (
             base.replacen("axis = [0.0, 1.0, 0.0]\ndrive", "drive", 1),
@@ -307,7 +309,10 @@ point = [1.0, 0.05, 0.05]
     assert!(diff < 1e-2 * zmax, "explicit and implicit differ by {diff}");
     let e = err(&text("rk4", 1e-4));
     assert!(
-        e.contains("dynamics.integrator: unknown integrator \"rk4\""),
+        e.contains("integrator = \"rk4\"")
+            && e.contains(
+                "unknown variant `rk4`, expected `generalized_alpha` or `central_difference`"
+            ),
         "{e}"
     );
     let e = err(&short(&scene("pendulum_bricks_plain"), 0.01).replace(
