@@ -48,6 +48,7 @@ pub use error::{AncfError, Result};
 pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 pub use mesh::Mesh;
 pub use model::Model;
+pub use probe::Probe;
 pub use reduce::Reduction;
 pub use sparse::CscMatrix;
 pub use statics::{StaticOptions, StaticProblem, StaticSolution};

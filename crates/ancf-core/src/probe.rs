@@ -184,3 +184,71 @@ impl Probe {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ElementKind;
+
+    /// Under the homogeneous stretch `x = diag(l) X + t` (exact for every element kind: the
+    /// interpolation holds linear fields), a probe reads `r = diag(l) X + t`, the strains
+    /// `(l_i^2 - 1) / 2`, a zero gradient jump, and with the nodal velocity field of a
+    /// translation `u` the velocity `u`; a body probe reads `r_b + sum_k s_k u_k`.
+    #[test]
+    fn probes_read_a_homogeneous_stretch_exactly() {
+        let mesh =
+            Mesh::box_mesh([2.0, 1.0, 1.0], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap();
+        let (l, t, u) = ([1.1, 0.9, 1.2], [0.3, -0.2, 0.1], [1.0, 2.0, -3.0]);
+        let mut e = mesh.reference_state().to_vec();
+        let mut v = vec![0.0; e.len()];
+        for node in e.chunks_mut(12).zip(v.chunks_mut(12)) {
+            let (x, dx) = node;
+            for i in 0..3 {
+                x[i] = l[i] * x[i] + t[i];
+                x[3 * (i + 1) + i] = l[i];
+                dx[i] = u[i];
+            }
+        }
+        // one body after the mesh: origin (1, 2, 3), axes 2 I
+        e.extend([1.0, 2.0, 3.0, 2.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 2.0]);
+        v.extend([0.0; 12]);
+        let x = [1.0, 0.5, 0.25]; // on the face shared by the two elements
+        let read = |p: &Probe| {
+            let mut out = Vec::new();
+            p.evaluate(&mesh, &e, &v, &mut out).unwrap();
+            assert_eq!(out.len(), p.n_values());
+            out
+        };
+        let Probe::Position { element, xi } = Probe::at_point(&mesh, x).unwrap() else {
+            panic!("at_point gives a position probe")
+        };
+        let r = read(&Probe::Position { element, xi });
+        let s = read(&Probe::Strain { element, xi });
+        let w = read(&Probe::Velocity { element, xi });
+        for i in 0..3 {
+            assert!((r[i] - (l[i] * x[i] + t[i])).abs() < 1e-13, "{r:?}");
+            assert!((s[i] - 0.5 * (l[i] * l[i] - 1.0)).abs() < 1e-13, "{s:?}");
+            assert!((w[i] - u[i]).abs() < 1e-13, "{w:?}");
+        }
+        let a = (0, mesh.locate_in(0, x).unwrap());
+        let b = (1, mesh.locate_in(1, x).unwrap());
+        let jump = read(&Probe::GradientJump { a, b });
+        assert!(jump.iter().all(|d| d.abs() < 1e-13), "{jump:?}");
+        let body = read(&Probe::Body {
+            body: 0,
+            local: [0.5, 0.0, -1.0],
+        });
+        assert_eq!(body, vec![2.0, 2.0, 1.0]);
+        assert_eq!(
+            Probe::GradientJump { a, b }.columns("B")[..2],
+            ["B_dF11", "B_dF12"]
+        );
+        // a body the state does not hold is an error, not a panic
+        let mut out = Vec::new();
+        let far = Probe::Body {
+            body: 1,
+            local: [0.0; 3],
+        };
+        assert!(far.evaluate(&mesh, &e, &v, &mut out).is_err());
+    }
+}

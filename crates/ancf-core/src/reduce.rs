@@ -46,6 +46,9 @@ pub struct Reduction {
     /// B only selects the independent coordinates (every dependent one is prescribed, as with
     /// supports): `B^T K B` is then K's principal submatrix, gathered without products.
     selection: bool,
+    /// For a selection: the first K pattern seen, its principal submatrix and the positions
+    /// of its values in K (a model's tangent keeps its pattern, so later calls only gather).
+    gather: std::sync::OnceLock<(CscMatrix, CscMatrix, Vec<usize>)>,
 }
 
 fn rhs_at(rows: &[ConstraintRow], comb: &BTreeMap<usize, f64>, t: f64, k: usize) -> f64 {
@@ -204,6 +207,7 @@ impl Reduction {
         let selection = b.values.len() == independent.len();
         Ok(Self {
             selection,
+            gather: std::sync::OnceLock::new(),
             n_full,
             n_reduced: independent.len(),
             rank,
@@ -276,11 +280,42 @@ impl Reduction {
 
     /// `B^T K B` (pattern and values; the pattern depends only on those of K and B).
     pub fn reduce_matrix(&self, k: &CscMatrix) -> CscMatrix {
-        if self.selection {
-            return k.principal_submatrix(&self.independent).0;
+        let mut out = CscMatrix {
+            nrows: 0,
+            ncols: 0,
+            col_ptr: vec![0],
+            row_idx: Vec::new(),
+            values: Vec::new(),
+        };
+        self.reduce_matrix_into(k, &mut out);
+        out
+    }
+
+    /// `B^T K B` into `out`. When B is a selection (supports only) and K has the pattern of the
+    /// first call, only the values are gathered into `out`'s storage (Newton loops call this
+    /// every iteration on a tangent of fixed pattern).
+    pub fn reduce_matrix_into(&self, k: &CscMatrix, out: &mut CscMatrix) {
+        if !self.selection {
+            let kb = k.matmul(&self.b);
+            *out = self.bt.matmul(&kb);
+            return;
         }
-        let kb = k.matmul(&self.b);
-        self.bt.matmul(&kb)
+        let (pattern, sub, src) = self.gather.get_or_init(|| {
+            let (sub, src) = k.principal_submatrix(&self.independent);
+            let mut pattern = k.clone();
+            pattern.values = Vec::new();
+            (pattern, sub, src)
+        });
+        if k.col_ptr != pattern.col_ptr || k.row_idx != pattern.row_idx {
+            *out = k.principal_submatrix(&self.independent).0;
+            return;
+        }
+        if out.col_ptr != sub.col_ptr || out.row_idx != sub.row_idx {
+            *out = sub.clone();
+        }
+        for (v, &p) in out.values.iter_mut().zip(src) {
+            *v = k.values[p];
+        }
     }
 
     /// Largest constraint violation `|C e - d(t)|` over the kept rows.

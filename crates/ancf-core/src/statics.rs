@@ -244,6 +244,7 @@ impl Model {
         let mut e = red.expand(&q, 0.0)?;
         let mut k = self.pattern();
         let mut lu: Option<SparseLu> = None;
+        let mut kq = red.reduce_matrix(&k);
         let (total, per_step, last) = newton_load_steps(
             o,
             norm(&fq_ext),
@@ -257,7 +258,7 @@ impl Model {
             &mut |e, r| {
                 k.values.fill(0.0);
                 self.add_tangent(e, None, 1.0, &mut k)?;
-                let kq = red.reduce_matrix(&k);
+                red.reduce_matrix_into(&k, &mut kq);
                 if lu.is_none() {
                     lu = Some(SparseLu::new_symmetric(&kq)?);
                 }

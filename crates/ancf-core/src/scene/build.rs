@@ -173,7 +173,9 @@ pub fn dynamics(s: &Scene) -> Result<&DynamicSpec> {
         .as_ref()
         .ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
     let bad = |m: String| Err(AncfError::Scene(format!("dynamics.{m}")));
-    if !(dy.dt > 0.0) || !(dy.t_end > 0.0) {
+    // NaN is not positive either
+    let positive = |x: f64| x > 0.0;
+    if !positive(dy.dt) || !positive(dy.t_end) {
         return Err(AncfError::Scene(
             "dynamics.dt and dynamics.t_end must be positive".into(),
         ));
@@ -430,44 +432,10 @@ fn joint(
     let bodies = &s.body;
     match j.kind {
         JointKind::Revolute => {
-            let x = point()?;
             let ax = j.axis.ok_or_else(|| {
                 AncfError::Scene(format!("{name}.axis: required for a revolute joint"))
             })?;
-            let local_axis = |b: usize| -> [f64; 3] {
-                (bodies[b].rotation().transpose() * Vector3::from(ax)).into()
-            };
-            let s_a = bodies[a].to_local(x);
-            match other {
-                None => {
-                    let rows = sys
-                        .revolute_ground(a, s_a, local_axis(a), x, ax)
-                        .map_err(ctx)?;
-                    if let Some(d) = &j.drive {
-                        // the driven angle is that of a body vector normal to the axis
-                        let axn = Vector3::from(ax).normalize();
-                        let helper = if axn[0].abs() < 0.9 {
-                            Vector3::x()
-                        } else {
-                            Vector3::y()
-                        };
-                        let n = axn.cross(&helper).normalize();
-                        sys.add_driver(Driver {
-                            body: a,
-                            vector: (bodies[a].rotation().transpose() * n).into(),
-                            axis: ax,
-                            phi: d.to_function(),
-                        })
-                        .map_err(|e| field(&format!("{name}.drive"), e))?;
-                    }
-                    Ok(rows)
-                }
-                Some(b) => {
-                    let s_b = bodies[b].to_local(x);
-                    sys.add_revolute(a, s_a, local_axis(a), b, s_b, local_axis(b))
-                        .map_err(ctx)
-                }
-            }
+            revolute(s, sys, &name, (a, other), point()?, ax, j)
         }
         JointKind::Spherical => {
             let x = point()?;
@@ -497,4 +465,48 @@ fn joint(
             Some(b) => sys.weld(a, b).map_err(ctx),
         },
     }
+}
+
+/// A revolute joint of body `a` to the ground (`other` None; with its drive) or to body
+/// `other` through the world point `x` about the world axis `ax`.
+fn revolute(
+    s: &Scene,
+    sys: &mut MultibodySystem<'_>,
+    name: &str,
+    (a, other): (usize, Option<usize>),
+    x: [f64; 3],
+    ax: [f64; 3],
+    j: &JointSpec,
+) -> Result<Vec<ConstraintRow>> {
+    let bodies = &s.body;
+    let ctx = |e: AncfError| field(name, e);
+    let local_axis =
+        |b: usize| -> [f64; 3] { (bodies[b].rotation().transpose() * Vector3::from(ax)).into() };
+    let s_a = bodies[a].to_local(x);
+    let Some(b) = other else {
+        let rows = sys
+            .revolute_ground(a, s_a, local_axis(a), x, ax)
+            .map_err(ctx)?;
+        if let Some(d) = &j.drive {
+            // the driven angle is that of a body vector normal to the axis
+            let axn = Vector3::from(ax).normalize();
+            let helper = if axn[0].abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            let n = axn.cross(&helper).normalize();
+            sys.add_driver(Driver {
+                body: a,
+                vector: (bodies[a].rotation().transpose() * n).into(),
+                axis: ax,
+                phi: d.to_function(),
+            })
+            .map_err(|e| field(&format!("{name}.drive"), e))?;
+        }
+        return Ok(rows);
+    };
+    let s_b = bodies[b].to_local(x);
+    sys.add_revolute(a, s_a, local_axis(a), b, s_b, local_axis(b))
+        .map_err(ctx)
 }

@@ -62,6 +62,9 @@ use build::{field, DynamicRun};
 use serde::Serialize;
 use std::sync::Arc;
 
+/// What [`Scene::run_dynamic`] hands the rows to: `(step, t, values, full state)`.
+pub type Observer<'a> = dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()> + 'a;
+
 /// The columns after the probe values on every row of a dynamic run.
 pub const TRAILING_COLUMNS: [&str; 6] = [
     "kinetic",
@@ -168,8 +171,9 @@ impl Scene {
     /// Build and solve the static problem (the supports and the loads of [`build::parts`], the
     /// reduced Newton of [`Model::solve_static_reduced`]).
     pub fn run_static(&self) -> Result<(StaticReport, StaticSolution, Arc<Model>)> {
-        let t0 = std::time::Instant::now();
         let parts = build::parts(self)?;
+        // the solver's time, as Model::solve_static reports it: elimination and Newton
+        let t0 = std::time::Instant::now();
         let red = parts.constraints.reduce().map_err(|e| field("clamp", e))?;
         let model = parts.model;
         let opts = parts.static_options;
@@ -274,10 +278,7 @@ impl Scene {
     /// and the full state (the mesh's coordinates, then 12 natural coordinates per body) every
     /// `output_every` steps (and at t = 0 and t_end); an error in the run is returned after the
     /// values computed so far were handed out.
-    pub fn run_dynamic(
-        &self,
-        observe: &mut dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()>,
-    ) -> Result<DynamicReport> {
+    pub fn run_dynamic(&self, observe: &mut Observer<'_>) -> Result<DynamicReport> {
         build::dynamics(self)?;
         let parts = build::parts(self)?;
         let run = build::dynamic_run(self, &parts)?;
@@ -301,7 +302,7 @@ impl Scene {
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
-            if step % output_every == 0 || info.t >= t_end * (1.0 - 1e-12) {
+            if step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
