@@ -15,6 +15,12 @@ use crate::mesh::Mesh;
 use crate::scene::build::field;
 use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
 
+/// The world position of the point `s` (body axes) of a body with natural coordinates
+/// `q = [r, u, v, w]` (12 values): `r + s_1 u + s_2 v + s_3 w`.
+pub fn body_point(q: &[f64], s: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| q[i] + (0..3).map(|k| s[k] * q[3 + 3 * k + i]).sum::<f64>())
+}
+
 /// A located probe.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
@@ -176,9 +182,7 @@ impl Probe {
                         e.len()
                     )));
                 }
-                for i in 0..3 {
-                    out.push(e[o + i] + (0..3).map(|k| s[k] * e[o + 3 + 3 * k + i]).sum::<f64>());
-                }
+                out.extend_from_slice(&body_point(&e[o..o + 12], s));
             }
         }
         Ok(())

@@ -232,11 +232,7 @@ impl Scene {
             if e.len() < o + 12 {
                 continue;
             }
-            let corner = |s: [f64; 3]| -> [f64; 3] {
-                std::array::from_fn(|i| {
-                    e[o + i] + (0..3).map(|k| s[k] * e[o + 3 + 3 * k + i]).sum::<f64>()
-                })
-            };
+            let corner = |s: [f64; 3]| crate::probe::body_point(&e[o..o + 12], s);
             let h = sz.map(|x| 0.5 * x);
             let signs = [
                 [-1.0, -1.0, -1.0],
