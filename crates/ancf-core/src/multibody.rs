@@ -1017,9 +1017,7 @@ impl MultibodySystem<'_> {
                     last_d = dn;
                     let dq = ck * dn;
                     let scale = 1.0 + q1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-                    if dq <= o.tolerance * scale
-                        && phi.iter().all(|p| p.abs() <= 1e3 * o.tolerance * scale)
-                    {
+                    if dq <= o.tolerance * scale && phi.iter().all(|p| p.abs() <= 1e3 * o.tolerance * scale) {
                         return Ok(Some(it));
                     }
                 }
