@@ -52,6 +52,7 @@ pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 pub use mesh::Mesh;
 pub use model::Model;
 pub use output::vtk;
+pub use probe::Probe;
 pub use reduce::Reduction;
 pub use sparse::CscMatrix;
 pub use statics::{StaticOptions, StaticProblem, StaticSolution};
