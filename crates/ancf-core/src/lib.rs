@@ -4,18 +4,29 @@
 //! "ANCF curvature continuity: application to soft and fluid materials" (the paper; equation
 //! numbers below are the paper's).
 //!
-//! Layers, each knowing only the one below it:
+//! Layers, each knowing only the ones above it in this list:
 //! - [`element`]: interpolation only (shape functions and their derivatives on a reference domain);
+//! - [`quadrature`]: Gauss-Legendre tensor rules and symmetric tetrahedron rules;
+//! - [`kinematics`]: Eq. 3 (`F = J_e J_o^-1`) and the strain measures (E, E', D);
 //! - [`material`]: stress only (`S(F, F_dot)`, energy, and a structured consistent tangent);
 //! - [`mesh`]: nodes, connectivity, the reference state `e_o` and the per-node maps from global
-//!   Cartesian gradients to element parameter gradients;
+//!   Cartesian gradients to element parameter gradients; [`loads`]: nodal sets, tractions;
 //! - [`geometry`]: what ANCF makes constant, precomputed once per distinct element geometry
 //!   (shape-function gradients with respect to X at the quadrature points, weights times det J_o);
 //! - [`kernel`]: element integrals (internal force, tangent, energy) on stack buffers, no allocation;
 //! - [`model`]: the element loop (rayon, deterministic scatter) into global vectors and a sparse
-//!   matrix whose pattern is computed once;
-//! - [`statics`]: Newton with load stepping on the sparse system (faer LU, symbolic analysis once).
-//!
+//!   matrix whose pattern is computed once; [`sparse`]: CSC storage, Cholesky / LU (faer);
+//! - [`time_function`]: functions of time (rheonomic right-hand sides, drives) and rigid motions;
+//! - [`constraint`]: the linear constraint builder (position / gradient / curvature continuity,
+//!   Eqs. 9-13, supports, slip planes, prescribed motions) and interface jumps;
+//!   [`reduce`]: their elimination in preprocessing, `e = B q + e_p(t)`;
+//! - [`integrator`]: the [`integrator::SecondOrderSystem`] trait, generalized-alpha, central
+//!   differences and the static Newton driver; [`statics`]: the static problems of a model;
+//!   [`dynamics`]: the flexible model as a second-order system;
+//! - [`multibody`]: rigid bodies in natural coordinates and joints, the augmented system (Eq. 17);
+//! - [`output`]: probes and VTU output; [`scene`]: scene files (spec), the one build path from a
+//!   spec to a run, and the runs.
+
 //! ## Global coordinates (DESIGN §1)
 //! Node `k` owns the contiguous block `[12k, 12k + 12)` = `[r, r_X1, r_X2, r_X3]` for ANCF kinds:
 //! the position and its three gradients with respect to the structure coordinates X.
@@ -35,7 +46,6 @@ pub mod mesh;
 pub mod model;
 pub mod multibody;
 pub mod output;
-pub mod probe;
 pub mod quadrature;
 pub mod reduce;
 pub mod scene;
@@ -51,7 +61,7 @@ pub use error::{AncfError, Result};
 pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 pub use mesh::Mesh;
 pub use model::Model;
-pub use output::vtk;
+pub use output::{probe, vtk};
 pub use probe::Probe;
 pub use reduce::Reduction;
 pub use sparse::CscMatrix;

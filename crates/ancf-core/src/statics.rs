@@ -5,10 +5,7 @@
 //! (`e = B q + e_p`, [`crate::reduce`]), and Newton solves for the reduced coordinates `q`. The
 //! reduced tangent `B^T K B` keeps its pattern, so the symbolic LU is computed once and only the
 //! numeric factorization is redone per iteration.
-//! Convergence: `|R| <= rtol * max(|lambda Q_ext|, |Q_int|)` (Q_int over all DOF, so reactions set
-//! the scale when there is no applied load), or a last correction below 1e-13 |e| (the residual
-//! of a stiff model stalls at round-off, ~eps x stress x area, before a relative test is met). Failure to converge is an error naming the load
-//! step, the iteration count and the last residual.
+//! Newton itself (load stepping, the convergence test) is [`crate::integrator::statics`].
 
 use crate::constraint::Constraints;
 use crate::error::{AncfError, Result};

@@ -1,3 +1,5 @@
-//! What a run writes: VTU + PVD series for ParaView ([`vtk`]).
+//! What a run reports and writes: probes evaluated on the states ([`probe`]) and VTU + PVD
+//! series for ParaView ([`vtk`]).
 
+pub mod probe;
 pub mod vtk;

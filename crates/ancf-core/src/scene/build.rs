@@ -16,7 +16,7 @@ use crate::material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::multibody::{Driver, MultibodySystem, RigidBody};
-use crate::probe::Probe;
+use crate::output::probe::Probe;
 use crate::quadrature::rule_for;
 use crate::reduce::Reduction;
 use crate::statics::{StaticOptions, StaticProblem};

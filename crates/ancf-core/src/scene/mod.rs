@@ -56,7 +56,7 @@ pub use spec::*;
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
-use crate::probe::Probe;
+use crate::output::probe::Probe;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
 use build::{field, DynamicRun};
 use serde::Serialize;
@@ -232,7 +232,7 @@ impl Scene {
             if e.len() < o + 12 {
                 continue;
             }
-            let corner = |s: [f64; 3]| crate::probe::body_point(&e[o..o + 12], s);
+            let corner = |s: [f64; 3]| crate::output::probe::body_point(&e[o..o + 12], s);
             let h = sz.map(|x| 0.5 * x);
             let signs = [
                 [-1.0, -1.0, -1.0],

@@ -275,7 +275,7 @@ pub struct ConstraintSpec {
     pub curvature_on_interfaces: bool,
 }
 
-/// What a probe reports (see [`crate::probe::Probe`]).
+/// What a probe reports (see [`crate::output::probe::Probe`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ProbeKind {
