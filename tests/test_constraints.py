@@ -122,7 +122,9 @@ def test_constraint_argument_errors(two_bricks):
         c.curvature_continuity(0, 1, point=(1.5, 0.1, 0.1))
     with pytest.raises(ancf.InputError, match="144 columns"):
         c.linear(np.zeros((1, 10)), [0.0])
-    with pytest.raises(ancf.InputError, match=r"the times must increase strictly, got t = \[0.0, 0.0\]"):
+    with pytest.raises(
+        ancf.InputError, match=r"the times must increase strictly, got t = \[0.0, 0.0\]"
+    ):
         ancf.TimeFunction.table([0.0, 0.0], [1.0, 2.0])
     tet4 = ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="tet4")
     with pytest.raises(ancf.InputError, match="positions only"):
