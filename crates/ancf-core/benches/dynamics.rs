@@ -166,6 +166,106 @@ fn scaling(n: usize) {
     }
 }
 
+/// A chain of `n` soft links (2 bricks each, 0.4 x 0.05 x 0.05 m, Neo-Hookean E = 1e7 Pa, rho
+/// 1000) hanging horizontally from a revolute joint to the ground and swinging under gravity.
+/// Each link is held at both ends by a light rigid hub (4 spherical joints to the face corners);
+/// the tip hub of link k-1 and the root hub of link k share a revolute joint about Y. 2n bodies,
+/// 2n - 1 revolute joints between bodies (bilinear axis rows in the augmented system), 8n
+/// spherical joints (linear, eliminated). Prints the cost per step for the exponent against n.
+fn chain(n: usize) -> f64 {
+    use ancf_core::multibody::{MultibodySystem, RigidBody};
+    use ancf_core::Reduction;
+    // links do not touch (a mesh has no duplicate nodes): a gap g, the revolute joint in its
+    // middle
+    let (l, w, g) = (0.2, 0.05, 0.02);
+    let x0 = |k: usize| (2.0 * l + g) * k as f64;
+    let mut nodes = Vec::new();
+    let mut elements = Vec::new();
+    for k in 0..n {
+        let base = nodes.len();
+        for i in 0..3 {
+            for (y, z) in [(0.0, 0.0), (w, 0.0), (w, w), (0.0, w)] {
+                nodes.push([x0(k) + l * i as f64, y, z]);
+            }
+        }
+        for b in 0..2 {
+            let (p, q) = (base + 4 * b, base + 4 * b + 4);
+            // brick order (0,0,0) (1,0,0) (1,1,0) (0,1,0) (0,0,1) (1,0,1) (1,1,1) (0,1,1)
+            elements.push(vec![p, q, q + 1, p + 1, p + 3, q + 3, q + 2, p + 2]);
+        }
+    }
+    let mesh = Arc::new(Mesh::new(ElementKind::Brick3843, nodes, elements, None).unwrap());
+    let model = Model::new(
+        mesh.clone(),
+        Arc::new(NeoHookean::new(1e7, 0.3, 1000.0).unwrap()),
+    )
+    .unwrap();
+    let hub = |x: f64| RigidBody {
+        mass: 0.05,
+        com: [0.0; 3],
+        inertia: nalgebra::Matrix3::identity() * 1e-4,
+        position: [x, 0.5 * w, 0.5 * w],
+        orientation: nalgebra::Matrix3::identity(),
+    };
+    let mut bodies = Vec::new();
+    for k in 0..n {
+        bodies.push(hub(x0(k)));
+        bodies.push(hub(x0(k) + 2.0 * l));
+    }
+    let mut sys = MultibodySystem::new(&model, bodies).unwrap();
+    let mut rows = Vec::new();
+    let corners = [(0.0, 0.0), (w, 0.0), (w, w), (0.0, w)];
+    for k in 0..n {
+        for (end, el, x) in [(0, 2 * k, x0(k)), (1, 2 * k + 1, x0(k) + 2.0 * l)] {
+            for (y, z) in corners {
+                let s = [0.0, y - 0.5 * w, z - 0.5 * w];
+                rows.extend(sys.spherical(2 * k + end, s, el, [x, y, z]).unwrap());
+            }
+        }
+        let c = [x0(k), 0.5 * w, 0.5 * w];
+        if k == 0 {
+            rows.extend(
+                sys.revolute_ground(0, [0.0; 3], [0.0, 1.0, 0.0], c, [0.0, 1.0, 0.0])
+                    .unwrap(),
+            );
+        } else {
+            let y = [0.0, 1.0, 0.0];
+            rows.extend(
+                sys.add_revolute(2 * k, [0.0; 3], y, 2 * k - 1, [0.0; 3], y)
+                    .unwrap(),
+            );
+        }
+    }
+    let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let e0 = sys.initial_state();
+    let v0 = vec![0.0; sys.n_full()];
+    let opts = DynamicOptions {
+        dt: 1e-3,
+        t_end: 0.03,
+        rho_inf: 0.8,
+        gravity: Some([0.0, 0.0, -9.81]),
+        ..Default::default()
+    };
+    let mut violation: f64 = 0.0;
+    let sum = sys
+        .simulate(&red, &e0, &v0, &opts, &mut |info, _, _| {
+            violation = violation.max(info.constraint_violation);
+            Ok(())
+        })
+        .unwrap();
+    let per_step = sum.wall_time / sum.steps as f64;
+    println!(
+        "chain of {n:2} soft links: {} bodies, {} free coordinates, {} steps, {:.2} ms/step, {:.2} Newton/step, {} factorizations, max violation {violation:.1e}",
+        2 * n,
+        red.n_reduced,
+        sum.steps,
+        1e3 * per_step,
+        sum.newton_iterations as f64 / sum.steps as f64,
+        sum.factorizations
+    );
+    per_step
+}
+
 fn main() {
     let args: Vec<String> = std::env::args()
         .skip(1)
@@ -184,6 +284,24 @@ fn main() {
     }
     if want("6x6x6") {
         falling([6, 6, 6]);
+    }
+    if want("chain") {
+        let ns = [10usize, 25, 50];
+        let t: Vec<f64> = ns.iter().map(|&n| chain(n)).collect();
+        // least-squares slope of log(cost) against log(n)
+        let (x, y): (Vec<f64>, Vec<f64>) = ns
+            .iter()
+            .zip(&t)
+            .map(|(&n, &c)| ((n as f64).ln(), c.ln()))
+            .unzip();
+        let (mx, my) = (x.iter().sum::<f64>() / 3.0, y.iter().sum::<f64>() / 3.0);
+        let slope = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - mx) * (b - my))
+            .sum::<f64>()
+            / x.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>();
+        println!("chain: cost per step ~ n^{slope:.2}");
     }
     for n in [2usize, 4, 6, 8, 12] {
         if want(&format!("scaling{n}")) || (all && n <= 8) {

@@ -635,21 +635,45 @@ impl<'a> MultibodySystem<'a> {
 
     /// Mass matrix on the full coordinates: the model's (its pattern) followed by body blocks.
     fn mass(&self) -> Result<CscMatrix> {
-        let nbc = 12 * self.bodies.len();
-        let mut dense = vec![vec![0.0; nbc]; nbc];
+        let mut blocks = self.body_blocks();
         for (b, body) in self.bodies.iter().enumerate() {
             let m = body.mass_block()?;
+            let block = blocks.get_mut(&(b, b)).expect("every body has its own block");
             for k in 0..4 {
                 for l in 0..4 {
                     for i in 0..3 {
-                        dense[12 * b + 3 * k + i][12 * b + 3 * l + i] = m[k][l];
+                        block[3 * k + i][3 * l + i] = m[k][l];
                     }
                 }
             }
         }
-        Ok(append_dense(self.model.mass_matrix(), &dense))
+        Ok(append_blocks(self.model.mass_matrix(), &blocks))
+    }
+
+    /// The 12 x 12 blocks of the body coordinates a full matrix can fill, all zero: every body's
+    /// own block and, both ways, the blocks of two bodies joined by a bilinear row (the
+    /// lambda-Hessian couples them). Mass, tangent and iteration matrices share this pattern,
+    /// which grows with the number of bodies and joints, not with its square.
+    fn body_blocks(&self) -> BodyBlocks {
+        let nm = self.n_mesh();
+        let mut blocks = BodyBlocks::new();
+        for b in 0..self.bodies.len() {
+            blocks.insert((b, b), [[0.0; 12]; 12]);
+        }
+        for row in &self.joint_rows {
+            for &(i, j, _) in &row.pairs {
+                let (bi, bj) = ((i - nm) / 12, (j - nm) / 12);
+                blocks.insert((bi, bj), [[0.0; 12]; 12]);
+                blocks.insert((bj, bi), [[0.0; 12]; 12]);
+            }
+        }
+        blocks
     }
 }
+
+/// 12 x 12 blocks of the body coordinates keyed by (column body, row body): the iteration order
+/// is the column-major order of the CSC they are appended to.
+type BodyBlocks = std::collections::BTreeMap<(usize, usize), [[f64; 12]; 12]>;
 
 /// The nonlinear constraints at a state: rigidity and bilinear joint rows first, then the drivers.
 struct Nonlinear {
@@ -667,23 +691,32 @@ struct Nonlinear {
 
 const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
 
-/// `[[a, 0], [0, d]]` as CSC, with the body block d dense (small: 12 per body).
-fn append_dense(a: &CscMatrix, d: &[Vec<f64>]) -> CscMatrix {
-    let m = d.len();
-    let n = a.nrows + m;
+/// `[[a, 0], [0, D]]` as CSC, with the body part D given by its 12 x 12 blocks (keys (column
+/// body, row body), each block by rows).
+fn append_blocks(a: &CscMatrix, blocks: &BodyBlocks) -> CscMatrix {
+    let nbc = 12 * (blocks.keys().map(|k| k.0 + 1).max().unwrap_or(0));
+    let n = a.nrows + nbc;
+    let nnz = a.nnz() + 144 * blocks.len();
     let mut out = CscMatrix {
         nrows: n,
         ncols: n,
-        col_ptr: a.col_ptr.clone(),
-        row_idx: a.row_idx.clone(),
-        values: a.values.clone(),
+        col_ptr: Vec::with_capacity(n + 1),
+        row_idx: Vec::with_capacity(nnz),
+        values: Vec::with_capacity(nnz),
     };
-    for c in 0..m {
-        for (r, row) in d.iter().enumerate() {
-            out.row_idx.push(a.nrows + r);
-            out.values.push(row[c]);
+    out.col_ptr.extend_from_slice(&a.col_ptr);
+    out.row_idx.extend_from_slice(&a.row_idx);
+    out.values.extend_from_slice(&a.values);
+    for cb in 0..nbc / 12 {
+        for j in 0..12 {
+            for (&(_, rb), block) in blocks.range((cb, 0)..(cb + 1, 0)) {
+                for (i, row) in block.iter().enumerate() {
+                    out.row_idx.push(a.nrows + 12 * rb + i);
+                    out.values.push(row[j]);
+                }
+            }
+            out.col_ptr.push(out.row_idx.len());
         }
-        out.col_ptr.push(out.row_idx.len());
     }
     out
 }

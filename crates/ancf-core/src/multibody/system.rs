@@ -12,7 +12,7 @@
 //! terms of `Phi''` are `2 sum c_p x'_i . x'_j` for the bilinear rows and
 //! `2 (Phi_e)_t e' + Phi_tt` for the drivers.
 
-use super::{append_dense, MultibodySystem};
+use super::{append_blocks, BodyBlocks, MultibodySystem};
 use crate::dynamics::{DynamicOptions, DynamicSummary, Energetics, Observer, StepInfo};
 use crate::error::{AncfError, Result};
 use crate::integrator::{
@@ -34,6 +34,8 @@ pub struct AugmentedSystem<'s, 'm> {
     /// B by rows: for each full coordinate, its (reduced coordinate, value) entries.
     b_rows: Vec<Vec<(usize, f64)>>,
     rate: bool,
+    /// The bilinear constraints (constant: built once).
+    bilinear: Vec<super::Bilinear>,
     n_constraints: usize,
     k_full: CscMatrix,
     matrix: CscMatrix,
@@ -83,6 +85,7 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
             m_full,
             b_rows,
             rate: sys.model.is_rate_dependent(),
+            bilinear: sys.bilinear(),
             n_constraints: sys.bilinear().len() + sys.drivers.len(),
             k_full: sys.model.pattern(),
             matrix: CscMatrix {
@@ -142,16 +145,21 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
         }
     }
 
-    /// The lambda-Hessian of the bilinear rows on the body coordinates (dense, small).
-    fn constraint_hessian(&self, lambda: &[f64]) -> Vec<Vec<f64>> {
+    /// The lambda-Hessian of the bilinear rows on the body coordinates, in the body blocks'
+    /// pattern (see `MultibodySystem::body_blocks`).
+    fn constraint_hessian(&self, lambda: &[f64]) -> BodyBlocks {
         let nm = self.sys.n_mesh();
-        let nbc = 12 * self.sys.bodies.len();
-        let mut hess = vec![vec![0.0; nbc]; nbc];
-        for (row, l) in self.sys.bilinear().iter().zip(lambda) {
+        let mut hess = self.sys.body_blocks();
+        for (row, l) in self.bilinear.iter().zip(lambda) {
             for &(i, j, c) in &row.pairs {
+                let (bi, bj) = ((i - nm) / 12, (j - nm) / 12);
+                let (oi, oj) = (i - nm - 12 * bi, j - nm - 12 * bj);
                 for k in 0..3 {
-                    hess[i + k - nm][j + k - nm] += l * c;
-                    hess[j + k - nm][i + k - nm] += l * c;
+                    // d2(c x_i . x_j)/dx_i dx_j: block (row bi, column bj) and its transpose
+                    hess.get_mut(&(bj, bi)).expect("joined bodies have a block")[oi + k][oj + k] +=
+                        l * c;
+                    hess.get_mut(&(bi, bj)).expect("joined bodies have a block")[oj + k][oi + k] +=
+                        l * c;
                 }
             }
         }
@@ -258,7 +266,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         } else {
             model.add_tangent(&e[..nm], None, 1.0, &mut self.k_full)?;
         }
-        let k_sys = append_dense(&self.k_full, &self.constraint_hessian(lambda));
+        let k_sys = append_blocks(&self.k_full, &self.constraint_hessian(lambda));
         let mut s = self.red.reduce_matrix(&k_sys);
         for (x, m) in s.values.iter_mut().zip(&self.mq.values) {
             *x = m + c.c_k * *x;
@@ -296,7 +304,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         let e = self.red.expand(q, t)?;
         let ev = self.red.expand_velocity(v, t);
         let nl = self.sys.nonlinear(&e, t);
-        let bil = self.sys.bilinear();
+        let bil = &self.bilinear;
         let app = self.red.e_p(t, 2);
         Ok(nl
             .rows
