@@ -64,7 +64,11 @@ pub struct Reduction {
     pub redundant: Vec<String>,
     /// Indices of the dropped rows.
     pub redundant_rows: Vec<usize>,
-    dependent: Vec<(usize, BTreeMap<usize, f64>)>,
+    /// `e_p` of the rows without time functions (constant), computed once.
+    e_p_static: Vec<f64>,
+    /// The dependent coordinates whose right-hand side combines rows with time functions, and
+    /// those rows' coefficients (only these are evaluated at each time).
+    timed: Vec<(usize, Vec<(usize, f64)>)>,
     rows: Vec<ConstraintRow>,
     /// B only selects the independent coordinates (every dependent one is prescribed, as with
     /// supports): `B^T K B` is then K's principal submatrix, gathered without products.
@@ -228,6 +232,21 @@ impl Reduction {
         };
         let bt = b.transpose();
         let selection = b.values.len() == independent.len();
+        // e_p splits into the constant right-hand sides (once) and the time functions (per call)
+        let mut e_p_static = vec![0.0; n_full];
+        let mut timed = Vec::new();
+        for p in &pivots {
+            e_p_static[p.col] = p.rhs.iter().map(|(&r, &c)| c * rows[r].rhs).sum();
+            let terms: Vec<(usize, f64)> = p
+                .rhs
+                .iter()
+                .filter(|(&r, _)| rows[r].rhs_fn.is_some())
+                .map(|(&r, &c)| (r, c))
+                .collect();
+            if !terms.is_empty() {
+                timed.push((p.col, terms));
+            }
+        }
         Ok(Self {
             selection,
             gather: std::sync::OnceLock::new(),
@@ -239,25 +258,34 @@ impl Reduction {
             independent,
             redundant,
             redundant_rows,
-            dependent: pivots.into_iter().map(|p| (p.col, p.rhs)).collect(),
+            e_p_static,
+            timed,
             rows: rows.to_vec(),
         })
     }
 
     /// The rheonomic part `e_p(t)` (k = 0), its velocity (1) or acceleration (2).
     pub fn e_p(&self, t: f64, k: usize) -> Vec<f64> {
-        let mut out = vec![0.0; self.n_full];
-        for (col, comb) in &self.dependent {
-            out[*col] = rhs_at(&self.rows, comb, t, k);
+        let mut out = if k == 0 {
+            self.e_p_static.clone()
+        } else {
+            vec![0.0; self.n_full]
+        };
+        for (col, terms) in &self.timed {
+            out[*col] += terms
+                .iter()
+                .map(|&(r, c)| {
+                    let f = self.rows[r].rhs_fn.as_ref().expect("timed rows have one");
+                    c * f.eval(t)[k]
+                })
+                .sum::<f64>();
         }
         out
     }
 
     /// Whether `e_p` depends on time (some kept row has a time function).
     pub fn is_rheonomic(&self) -> bool {
-        self.dependent
-            .iter()
-            .any(|(_, comb)| comb.keys().any(|&r| self.rows[r].rhs_fn.is_some()))
+        !self.timed.is_empty()
     }
 
     /// `e = B q + e_p(t)`.

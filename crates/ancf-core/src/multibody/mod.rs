@@ -638,7 +638,9 @@ impl<'a> MultibodySystem<'a> {
         let mut blocks = self.body_blocks();
         for (b, body) in self.bodies.iter().enumerate() {
             let m = body.mass_block()?;
-            let block = blocks.get_mut(&(b, b)).expect("every body has its own block");
+            let block = blocks
+                .get_mut(&(b, b))
+                .expect("every body has its own block");
             for k in 0..4 {
                 for l in 0..4 {
                     for i in 0..3 {
