@@ -58,6 +58,16 @@ fn falling(cells: [usize; 3]) {
         sum.newton_iterations as f64 / sum.steps as f64,
         sum.factorizations
     );
+    let tm = sum.timings;
+    println!(
+        "  time split: residual {:.2} s, assembly {:.2} s, factorization {:.2} s, solves {:.2} s, output {:.2} s; peak memory {:.0} MB",
+        tm.residual,
+        tm.assembly,
+        tm.factorization,
+        tm.solve,
+        tm.output,
+        sum.peak_memory.unwrap_or(0) as f64 / 1e6
+    );
     println!(
         "  tip z (centre of the free end): {}",
         hist.iter()
@@ -156,12 +166,18 @@ fn scaling(n: usize) {
             m.simulate(&red, &e0, &v0, &opts, &mut |_, _, _| Ok(()))
                 .unwrap()
         });
+        let tm = sum.timings;
         println!(
-            "step scaling {n:2}^3 bricks, {:6} DOF, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step)",
+            "step scaling {n:2}^3 bricks, {:6} DOF, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step); split: residual {:.0}%, assembly {:.0}%, factorization {:.0}%, solves {:.0}%; peak memory {:.0} MB",
             red.n_reduced,
             1e3 * sum.wall_time / sum.steps as f64,
             1e3 * sum.wall_time / sum.newton_iterations as f64,
-            sum.newton_iterations as f64 / sum.steps as f64
+            sum.newton_iterations as f64 / sum.steps as f64,
+            100.0 * tm.residual / sum.wall_time,
+            100.0 * tm.assembly / sum.wall_time,
+            100.0 * tm.factorization / sum.wall_time,
+            100.0 * tm.solve / sum.wall_time,
+            sum.peak_memory.unwrap_or(0) as f64 / 1e6,
         );
     }
 }

@@ -17,7 +17,7 @@ use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu};
 
-pub use crate::integrator::{Coeffs, DynamicOptions, DynamicSummary, Observer, StepInfo};
+pub use crate::integrator::{Coeffs, DynamicOptions, DynamicSummary, Observer, StepInfo, Timings};
 
 /// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
 /// running energy bookkeeping: the work of the scaled loads and the dissipated energy are

@@ -83,5 +83,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         t_final: t,
         n_reduced: n,
         factorizations: 1,
+        timings: Default::default(),
+        peak_memory: super::peak_memory(),
     })
 }

@@ -25,7 +25,7 @@
 
 use super::{
     check_finite, norm_inf, Coeffs, DynamicOptions, DynamicSummary, IterationCoefficients,
-    MatrixStructure, Observer, SecondOrderSystem,
+    MatrixStructure, Observer, SecondOrderSystem, Timings,
 };
 use crate::error::{AncfError, Result};
 use crate::sparse::{CscMatrix, SparseLu};
@@ -50,6 +50,7 @@ struct Jacobian {
     /// `c_K` it was assembled with (None: stale).
     ck: Option<f64>,
     factorizations: usize,
+    timings: Timings,
 }
 
 /// A solver for a matrix of fixed pattern: analysed on first use (Cholesky or LU), numeric
@@ -98,14 +99,19 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     }
     let c = Coeffs::new(o.rho_inf);
     let mut projection: Option<SparseLu> = None;
-    let mut st = consistent_start(sys, q0, v0, &mut projection)?;
-    let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
-    observe(&r0.info, &r0.e, &r0.ev)?;
     let mut jac = Jacobian {
         lu: None,
         ck: None,
         factorizations: 0,
+        timings: Timings::default(),
     };
+    let mut st = Timings::time(&mut jac.timings.constraints, || {
+        consistent_start(sys, q0, v0, &mut projection)
+    })?;
+    Timings::time(&mut jac.timings.output, || -> Result<()> {
+        let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
+        observe(&r0.info, &r0.e, &r0.ev)
+    })?;
     let (mut steps, mut rejected, mut total_it) = (0, 0, 0);
     let mut h = o.dt;
     while st.t < o.t_end * (1.0 - 1e-12) {
@@ -114,15 +120,19 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
             Ok((mut next, its)) => {
                 if sys.n_constraints() > 0 {
                     // index 3 leaves the velocities off the constraint manifold by O(h)
-                    project_velocity(sys, &next.q, &mut next.v, next.t, &mut projection)?;
+                    Timings::time(&mut jac.timings.constraints, || {
+                        project_velocity(sys, &next.q, &mut next.v, next.t, &mut projection)
+                    })?;
                 }
                 total_it += its;
                 steps += 1;
                 st = next;
-                let mut r = sys.report(&st.q, &st.v, st.t, hstep)?;
-                r.info.newton_iterations = its;
-                check_finite(&r)?;
-                observe(&r.info, &r.e, &r.ev)?;
+                Timings::time(&mut jac.timings.output, || -> Result<()> {
+                    let mut r = sys.report(&st.q, &st.v, st.t, hstep)?;
+                    r.info.newton_iterations = its;
+                    check_finite(&r)?;
+                    observe(&r.info, &r.e, &r.ev)
+                })?;
                 h = (2.0 * h).min(o.dt);
             }
             Err(err) => {
@@ -146,6 +156,8 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         t_final: st.t,
         n_reduced: sys.n(),
         factorizations: jac.factorizations,
+        timings: jac.timings,
+        peak_memory: super::peak_memory(),
     })
 }
 
@@ -262,7 +274,9 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
     };
     for it in 1..=max_it {
         let (_, q1, v1) = advance(c, st, h, &acc);
-        let r = sys.residual(&q1, &v1, &acc, &lambda, t1)?;
+        let r = Timings::time(&mut jac.timings.residual, || {
+            sys.residual(&q1, &v1, &acc, &lambda, t1)
+        })?;
         if r.iter().any(|v| !v.is_finite()) {
             return Err(AncfError::Convergence(format!(
                 "non-finite residual at t = {t1}"
@@ -272,8 +286,12 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         // off, or when the last correction did not shrink by half (slow modified Newton).
         let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
         if stale {
+            let start = Instant::now();
             let hm = sys.iteration_matrix(&q1, &v1, &lambda, t1, coeffs)?;
+            let assembled = Instant::now();
             factorize(&mut jac.lu, hm, structure)?;
+            jac.timings.assembly += (assembled - start).as_secs_f64();
+            jac.timings.factorization += assembled.elapsed().as_secs_f64();
             jac.ck = Some(ck);
             jac.factorizations += 1;
         }
@@ -283,7 +301,7 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             .map(|x| -x)
             .chain(r[n..].iter().map(|p| -p / ck))
             .collect();
-        solver.solve_in_place(&mut d)?;
+        Timings::time(&mut jac.timings.solve, || solver.solve_in_place(&mut d))?;
         for (a, b) in acc.iter_mut().zip(&d[..n]) {
             *a += b;
         }

@@ -137,6 +137,46 @@ pub struct DynamicSummary {
     pub n_reduced: usize,
     /// Numeric factorizations of the iteration matrix.
     pub factorizations: usize,
+    /// Where the wall time went.
+    pub timings: Timings,
+    /// Peak resident memory of the process at the end of the run (bytes; Linux only).
+    pub peak_memory: Option<u64>,
+}
+
+/// The wall time of a run split by activity (seconds). What is left of `wall_time` is the
+/// scheme's own vector work.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    /// Residual evaluations (internal and external forces, the constraint values).
+    pub residual: f64,
+    /// Assembly of the iteration matrix (tangent, damping, constraint blocks).
+    pub assembly: f64,
+    /// Numeric factorizations (and their symbolic analysis, once per pattern).
+    pub factorization: f64,
+    /// Triangular solves.
+    pub solve: f64,
+    /// Constraint work of the augmented system: consistent start and velocity projection.
+    pub constraints: f64,
+    /// Reports of the accepted states (energies, violation) and the observer (probes, output).
+    pub output: f64,
+}
+
+impl Timings {
+    /// Run `f`, adding its wall time to the counter `slot`.
+    pub(crate) fn time<T>(slot: &mut f64, f: impl FnOnce() -> T) -> T {
+        let t0 = std::time::Instant::now();
+        let out = f();
+        *slot += t0.elapsed().as_secs_f64();
+        out
+    }
+}
+
+/// Peak resident memory of this process (`VmHWM` of /proc/self/status), None where unknown.
+pub fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// The observer of a run: step information, full position and full velocity.
