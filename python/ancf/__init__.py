@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import _ancf, io
+from . import _ancf, _progress, io
 from .errors import (
     AncfError,
     ConvergenceError,
@@ -88,6 +88,30 @@ def _tolerance(tolerance, tol):
 
 def _optional(convert, value):
     return None if value is None else convert(value)
+
+
+def _int(value, name: str) -> int:
+    """An integer argument (a bool or a float with a fraction is refused, naming ``name``)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        try:
+            as_float = float(value)
+        except (TypeError, ValueError):
+            raise TypeError(f"{name} must be an integer, got {value!r}") from None
+        if not as_float.is_integer():
+            raise InputError(f"invalid input: {name} must be an integer, got {value!r}")
+        return int(as_float)
+    return int(value)
+
+
+def _ints(values, name: str) -> list[int]:
+    """A sequence of integers (node or DOF indices), naming ``name`` when it is not one."""
+    if isinstance(values, (str, bytes)):
+        raise TypeError(f"{name} must be a sequence of integers, got {values!r}")
+    try:
+        items = list(np.asarray(values).ravel()) if isinstance(values, np.ndarray) else list(values)
+    except TypeError:
+        raise TypeError(f"{name} must be a sequence of integers, got {values!r}") from None
+    return [_int(v, f"{name}[{i}]") for i, v in enumerate(items)]
 
 
 def _csc(parts) -> sp.csc_matrix:
@@ -199,14 +223,14 @@ class Model:
             Newton did not converge (the message gives the step, iterations and residual).
         """
         e, info = self._inner.solve_static(
-            [int(n) for n in clamped_nodes],
+            _ints(clamped_nodes, "clamped_nodes"),
             nodal_forces=nodal_forces,
             gravity=gravity,
-            load_steps=_optional(int, load_steps),
+            load_steps=_optional(lambda v: _int(v, "load_steps"), load_steps),
             forces=forces,
-            fixed_dofs=_optional(lambda d: [int(i) for i in d], fixed_dofs),
-            max_iterations=_optional(int, max_iterations),
-            tolerance=_optional(float, _tolerance(tolerance, tol)),
+            fixed_dofs=_optional(lambda d: _ints(d, "fixed_dofs"), fixed_dofs),
+            max_iterations=_optional(lambda v: _int(v, "max_iterations"), max_iterations),
+            tolerance=_tolerance(tolerance, tol),
             constraints=constraints,
         )
         return (e, info) if return_info else e
@@ -227,34 +251,69 @@ class Model:
         max_iterations: int | None = None,
         tolerance: float | None = None,
         tol: float | None = None,
+        callback=None,
+        progress: bool = False,
+        states_every: int | None = None,
     ) -> dict:
         """Implicit generalized-alpha dynamics (second order; rho_inf = 1 conserves energy,
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
 
-        Returns a dict of arrays over the output times: ``t`` (n,), ``kinetic``, ``strain``,
-        ``external_work``, ``dissipated`` (viscous), ``violation`` (max |C e - d(t)|),
-        ``newton`` (iterations per step), ``probes`` (n, n_probes, 3) positions of the reference
-        points ``probes`` (n_probes, 3), plus ``steps``, ``rejected_steps``,
-        ``newton_iterations``, ``factorizations``, ``wall_time``, ``n_reduced``. On failure the
-        raised ``ancf.ConvergenceError`` carries the series computed so far as ``err.partial``.
+        Returns a dict of arrays over the steps: ``t`` (n,), ``kinetic``, ``strain_energy``
+        (alias ``strain``), ``external_work``, ``dissipated`` (viscous), ``violation``
+        (max |C e - d(t)|), ``newton`` (iterations per step), ``probes`` (n, n_probes, 3)
+        positions of the reference points ``probes`` (n_probes, 3); ``state`` and ``velocity``
+        (n_dofs,) at the end; with ``states_every=k`` also ``states`` (m, n_dofs) every k-th step
+        at the times ``states_t`` (m,); and the summary ``steps``, ``rejected_steps``,
+        ``newton_iterations``, ``factorizations``, ``wall_time``, ``t_final``, ``n_reduced``,
+        ``status`` ("completed" or "stopped"), at the top level and as ``out["summary"]``.
+
+        ``callback(step_info)`` runs after every step with a dict (``t``, ``step``, ``newton``,
+        ``kinetic``, ``strain_energy``, ``external_work``, ``dissipated``, ``violation``,
+        ``state``, ``velocity`` (copies)); returning True stops the run, which then returns
+        normally with status "stopped" (the counters the core keeps, rejected_steps and
+        factorizations, are None then). ``progress=True`` shows a tqdm bar (if tqdm is
+        installed). Ctrl-C raises ``ancf.RunInterrupted`` (a KeyboardInterrupt) within a step,
+        with the result up to there as ``exc.partial``; a failed run raises its error (e.g.
+        ``ancf.ConvergenceError``) with ``err.partial`` likewise.
 
         ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
         tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take
         the core's defaults (``DynamicOptions``).
         """
+        close = None
+        if progress:
+            callback, close = _progress.wrap(callback, t_end, "simulate")
+        try:
+            return self._simulate(
+                t_end, dt, clamped_nodes, constraints, initial_state, initial_velocity, gravity,
+                rho_inf, probes, forces, max_iterations, _tolerance(tolerance, tol), callback,
+                states_every,
+            )
+        finally:
+            if close is not None:
+                close()
+
+    def _simulate(
+        self, t_end, dt, clamped_nodes, constraints, initial_state, initial_velocity, gravity,
+        rho_inf, probes, forces, max_iterations, tolerance, callback, states_every,
+    ) -> dict:
+        if callback is not None and not callable(callback):
+            raise TypeError(f"callback must be callable, got {callback!r}")
         return self._inner.simulate(
-            float(t_end),
-            float(dt),
-            [int(n) for n in clamped_nodes],
+            t_end,
+            dt,
+            _ints(clamped_nodes, "clamped_nodes"),
             constraints=constraints,
             initial_state=initial_state,
             initial_velocity=initial_velocity,
             gravity=gravity,
-            rho_inf=_optional(float, rho_inf),
+            rho_inf=rho_inf,
             probes=probes,
             forces=forces,
-            max_iterations=_optional(int, max_iterations),
-            tolerance=_optional(float, _tolerance(tolerance, tol)),
+            max_iterations=_optional(lambda v: _int(v, "max_iterations"), max_iterations),
+            tolerance=tolerance,
+            callback=callback,
+            states_every=_optional(lambda v: _int(v, "states_every"), states_every),
         )
 
     def __repr__(self) -> str:

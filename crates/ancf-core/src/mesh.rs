@@ -46,6 +46,11 @@ impl Mesh {
     ) -> Result<Self> {
         let el = kind.element();
         let npe = el.n_nodes();
+        check_dofs(
+            "nodes",
+            nodes.len().checked_mul(kind.dofs_per_node()),
+            nodes.len(),
+        )?;
         if nodes.is_empty() {
             return Err(AncfError::mesh("the mesh has no nodes"));
         }
@@ -166,6 +171,8 @@ impl Mesh {
                 "tets_per_cell must be 5 or 6, got {tets_per_cell}"
             )));
         }
+        let per_cell = if kind.is_tet() { tets_per_cell } else { 1 };
+        check_box_size(cells, kind, per_cell)?;
         let [nx, ny, nz] = cells;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
         for k in 0..=nz {
@@ -549,6 +556,58 @@ impl Mesh {
     }
 }
 
+/// The largest mesh the library builds, in nodal coordinates (DOF): 2e7 DOF take about 1.6 GB
+/// for the nodal data alone (reference state, node maps) and far more for a mass matrix or a
+/// tangent, so a larger request is almost certainly a typo (`cells = (100000, 100000, 1000)`)
+/// that would otherwise abort the process with a failed allocation.
+pub const MAX_DOFS: usize = 20_000_000;
+
+/// Bytes per DOF of a mesh's own arrays (nodes, reference state, node maps), for the message.
+const BYTES_PER_DOF: usize = 80;
+
+/// `dofs` (None: it overflowed `usize`) within [`MAX_DOFS`], else an error naming `what`.
+fn check_dofs(what: &str, dofs: Option<usize>, nodes: usize) -> Result<()> {
+    match dofs {
+        Some(d) if d <= MAX_DOFS => Ok(()),
+        Some(d) => Err(AncfError::input(format!(
+            "{what}: {nodes} nodes make {d} DOF (about {:.1} GB), above the limit of {MAX_DOFS} DOF",
+            (d as f64) * BYTES_PER_DOF as f64 / 1e9
+        ))),
+        None => Err(AncfError::input(format!(
+            "{what}: the mesh would have more DOF than fit in memory (limit {MAX_DOFS} DOF)"
+        ))),
+    }
+}
+
+/// The node, element and DOF counts of a box mesh checked (with checked arithmetic) before
+/// anything is allocated: an error names `cells` and the size it would take.
+fn check_box_size(cells: [usize; 3], kind: ElementKind, per_cell: usize) -> Result<()> {
+    let [nx, ny, nz] = cells;
+    let nodes = (nx.checked_add(1))
+        .and_then(|a| a.checked_mul(ny.checked_add(1)?))
+        .and_then(|a| a.checked_mul(nz.checked_add(1)?));
+    let elements = nx
+        .checked_mul(ny)
+        .and_then(|a| a.checked_mul(nz))
+        .and_then(|a| a.checked_mul(per_cell));
+    let dofs = nodes.and_then(|n| n.checked_mul(kind.dofs_per_node()));
+    let too_big = |d: Option<usize>| d.is_none_or(|d| d > MAX_DOFS);
+    // an element needs a few hundred bytes of connectivity and maps: bound it like the DOF
+    if too_big(dofs) || too_big(elements) {
+        let size = match (dofs, nodes) {
+            (Some(d), Some(n)) => format!(
+                "{n} nodes and {d} DOF (about {:.1} GB)",
+                d as f64 * BYTES_PER_DOF as f64 / 1e9
+            ),
+            _ => "more DOF than fit in memory".to_string(),
+        };
+        return Err(AncfError::input(format!(
+            "cells {cells:?} would make {size}; the limit is {MAX_DOFS} DOF"
+        )));
+    }
+    Ok(())
+}
+
 /// The straight reference state `[X_k, I, I, I]` (or `[X_k]` for position-only kinds).
 fn straight_reference(kind: ElementKind, nodes: &[[f64; 3]]) -> Vec<f64> {
     let dpn = kind.dofs_per_node();
@@ -673,4 +732,25 @@ fn check_duplicate_nodes(nodes: &[[f64; 3]]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Sizes that overflow `usize` or exceed the limit are errors naming `cells` before any
+    /// allocation (they used to panic with "capacity overflow" or abort the process).
+    #[test]
+    fn huge_boxes_are_refused_before_allocating() {
+        for cells in [
+            [1_000_000_000_000, 1_000_000_000_000, 1],
+            [100_000, 100_000, 1000],
+            [usize::MAX, 1, 1],
+        ] {
+            let err = Mesh::box_mesh([1.0, 0.1, 0.1], cells, ElementKind::Brick3843, [0.0; 3])
+                .expect_err("a huge box must be refused");
+            let msg = err.to_string();
+            assert!(msg.contains("cells") && msg.contains("limit"), "{msg}");
+        }
+    }
 }

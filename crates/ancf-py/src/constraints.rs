@@ -35,15 +35,9 @@ fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) 
 }
 
 /// The unit vector of the 1-based structure direction `j` of a gradient r_Xj.
-fn gradient_direction(py: Python<'_>, j: usize) -> PyResult<Vector3<f64>> {
-    if (1..=3).contains(&j) {
-        Ok(Vector3::ith(j - 1, 1.0))
-    } else {
-        Err(input_error(
-            py,
-            format!("gradient index {j} must be 1, 2 or 3"),
-        ))
-    }
+fn gradient_direction(py: Python<'_>, j: i64) -> PyResult<Vector3<f64>> {
+    let j = int_in(py, j, "gradients: gradient index", 1, 3)?;
+    Ok(Vector3::ith(j - 1, 1.0))
 }
 
 /// A builder of linear constraints `C e = d(t)` on a mesh. See `ancf.Constraints`.
@@ -94,7 +88,10 @@ impl PyConstraints {
             None => at,
         };
         let axes = match axes {
-            Some(v) => indices(py, &v, "axis")?,
+            Some(v) => v
+                .into_iter()
+                .map(|a| int_in(py, a, "axes: axis", 0, 2))
+                .collect::<PyResult<_>>()?,
             None => vec![0, 1, 2],
         };
         Ok((a, at, b, at_b, axes))
@@ -103,6 +100,7 @@ impl PyConstraints {
 
 #[pymethods]
 impl PyConstraints {
+    /// An empty set of constraints on `mesh`.
     #[new]
     fn new(mesh: &Bound<'_, PyMesh>) -> Self {
         let m = mesh.get().inner.clone();
@@ -111,10 +109,12 @@ impl PyConstraints {
             mesh: m,
         }
     }
+    /// Number of constraint rows built so far.
     #[getter]
     fn n_rows(&self) -> usize {
         self.inner.lock().unwrap_or_else(|p| p.into_inner()).len()
     }
+    /// Names of the rows built so far (one per row).
     #[getter]
     fn names(&self) -> Vec<String> {
         self.inner
@@ -125,6 +125,9 @@ impl PyConstraints {
             .map(|r| r.name.clone())
             .collect()
     }
+    /// r_XiXj (`components`: pairs (i, j), 1-based) of element_a equal to element_b's at a
+    /// node or a reference point (3,); `axes` selects spatial components (default all three);
+    /// `point_b` another point on element_b. Returns the rows added.
     #[pyo3(signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None))]
     #[allow(clippy::too_many_arguments)]
     fn curvature_continuity(
@@ -134,7 +137,7 @@ impl PyConstraints {
         element_b: i64,
         node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
-        components: Vec<(usize, usize)>,
+        components: Vec<(i64, i64)>,
         axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
@@ -146,12 +149,12 @@ impl PyConstraints {
                 if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
                     return Err(input_error(
                         py,
-                        format!("curvature component ({i}, {j}) must use indices 1..3"),
+                        format!("components: curvature component ({i}, {j}) must use indices 1..3"),
                     ));
                 }
                 Ok(Quantity::Curvature(
-                    Vector3::ith(i - 1, 1.0),
-                    Vector3::ith(j - 1, 1.0),
+                    Vector3::ith(i as usize - 1, 1.0),
+                    Vector3::ith(j as usize - 1, 1.0),
                 ))
             })
             .collect::<PyResult<Vec<_>>>()?;
@@ -163,6 +166,9 @@ impl PyConstraints {
             Ok(n)
         })
     }
+    /// Gradients r_Xj (`gradients`: j 1-based, default all three) or the directional gradient
+    /// along `direction` (3,) of element_a equal to element_b's at a node or reference point
+    /// (3,). Returns the rows added.
     #[pyo3(signature = (element_a, element_b, node = None, point = None, gradients = None, direction = None, axes = None, point_b = None))]
     #[allow(clippy::too_many_arguments)]
     fn gradient_continuity(
@@ -172,7 +178,7 @@ impl PyConstraints {
         element_b: i64,
         node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
-        gradients: Option<Vec<usize>>,
+        gradients: Option<Vec<i64>>,
         direction: Option<&Bound<'_, PyAny>>,
         axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
@@ -201,6 +207,8 @@ impl PyConstraints {
             Ok(n)
         })
     }
+    /// Position of element_a equal to element_b's at a node or reference point (3,), `axes`
+    /// (default all three). Returns the rows added.
     #[pyo3(signature = (element_a, element_b, node = None, point = None, axes = None, point_b = None))]
     #[allow(clippy::too_many_arguments)]
     fn position_continuity(
@@ -233,7 +241,10 @@ impl PyConstraints {
     /// Hold single coordinates at given values (default: their reference values).
     #[pyo3(signature = (dofs, values = None))]
     fn fix_dofs(&self, py: Python<'_>, dofs: Vec<i64>, values: Option<Vec<f64>>) -> PyResult<()> {
-        let dofs = indices(py, &dofs, "DOF")?;
+        let dofs = indices(py, &dofs, "dofs: DOF")?;
+        if let Some(v) = &values {
+            all_finite(py, v, &[v.len()], "values")?;
+        }
         let v = values.unwrap_or_else(|| reference_values(&self.mesh, &dofs));
         self.with(py, |c| c.fix_dofs(&dofs, &v))
     }
@@ -246,7 +257,7 @@ impl PyConstraints {
         normal: &Bound<'_, PyAny>,
         offset: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let nodes = indices(py, &nodes, "node")?;
+        let nodes = indices(py, &nodes, "nodes: node")?;
         let n = vec3(py, normal, "normal")?;
         let f = match offset {
             None => ancf_core::TimeFunction::Constant(0.0),
@@ -262,22 +273,26 @@ impl PyConstraints {
         &self,
         py: Python<'_>,
         element: i64,
-        axis: usize,
+        axis: i64,
         value: &Bound<'_, PyAny>,
         node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
+        let axis = int_in(py, axis, "axis", 0, 2)?;
         let e = index(py, element, "element")?;
         let at = at_from(py, node, point)?;
         let f = time_function_from(py, value, "value")?;
         self.with(py, |c| c.prescribe_position(e, at, axis, f))
     }
-    /// Raw rows: C (m, n_dofs) dense or scipy.sparse, d (m,).
-    fn linear(&self, py: Python<'_>, c: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
+    /// Raw rows `C e = d`: C (m, n_dofs) dense or scipy.sparse, d (m,).
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (C, d))]
+    fn linear(&self, py: Python<'_>, C: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
         let n = self.mesh.n_dofs();
         let coo = py
             .import("scipy.sparse")?
-            .call_method1("coo_matrix", (c,))?;
+            .call_method1("coo_matrix", (C,))
+            .map_err(|e| input_error(py, format!("C must be a 2D matrix of numbers ({e})")))?;
         let shape: (usize, usize) = coo.getattr("shape")?.extract()?;
         if shape.1 != n {
             return Err(input_error(
@@ -288,7 +303,12 @@ impl PyConstraints {
         // scipy's COO indices lie inside the shape, checked above against the mesh
         let rows: Vec<usize> = coo.getattr("row")?.call_method0("tolist")?.extract()?;
         let cols: Vec<usize> = coo.getattr("col")?.call_method0("tolist")?.extract()?;
-        let vals: Vec<f64> = coo.getattr("data")?.call_method0("tolist")?.extract()?;
+        let vals: Vec<f64> = coo
+            .getattr("data")?
+            .call_method0("tolist")?
+            .extract()
+            .map_err(|_| input_error(py, "C must hold real numbers".into()))?;
+        all_finite(py, &vals, &[vals.len()], "C (nonzero entry)")?;
         let d = vector(py, d, "d", shape.0)?;
         let mut out: Vec<(Vec<(usize, f64)>, f64)> = d.iter().map(|&v| (Vec::new(), v)).collect();
         for ((r, c), v) in rows.into_iter().zip(cols).zip(vals) {
@@ -300,7 +320,7 @@ impl PyConstraints {
     fn curvature_continuity_on_interfaces(&self, py: Python<'_>) -> PyResult<usize> {
         self.with(py, |c| c.curvature_continuity_on_interfaces())
     }
-    /// Eliminate: e = B q + e_p(t).
+    /// Eliminate: e = B q + e_p(t) (a `Reduction`).
     fn reduce(&self, py: Python<'_>) -> PyResult<PyReduction> {
         let red = self.snapshot().reduce().py(py)?;
         Ok(PyReduction {
@@ -317,14 +337,17 @@ pub struct PyReduction {
 
 #[pymethods]
 impl PyReduction {
+    /// Number of full coordinates.
     #[getter]
     fn n_full(&self) -> usize {
         self.inner.n_full
     }
+    /// Number of reduced (independent) coordinates q.
     #[getter]
     fn n_reduced(&self) -> usize {
         self.inner.n_reduced
     }
+    /// Rank of the constraint matrix (independent rows).
     #[getter]
     fn rank(&self) -> usize {
         self.inner.rank
@@ -334,6 +357,7 @@ impl PyReduction {
     fn redundant(&self) -> Vec<String> {
         self.inner.redundant.clone()
     }
+    /// Indices of the dropped (redundant) rows.
     #[getter]
     fn redundant_rows(&self) -> Vec<usize> {
         self.inner.redundant_rows.clone()
@@ -369,6 +393,7 @@ impl PyReduction {
         q: &Bound<'py, PyAny>,
         t: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let t = finite(py, t, "t")?;
         let q = vector(py, q, "q", self.inner.n_reduced)?;
         Ok(to_array1(py, self.inner.expand(&q, t).py(py)?))
     }
@@ -387,16 +412,16 @@ impl PyReduction {
         &self,
         py: Python<'py>,
         t: f64,
-        derivative: usize,
+        derivative: i64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        if derivative > 2 {
-            return Err(input_error(py, "derivative must be 0, 1 or 2".into()));
-        }
+        let t = finite(py, t, "t")?;
+        let derivative = int_in(py, derivative, "derivative", 0, 2)?;
         Ok(to_array1(py, self.inner.e_p(t, derivative)))
     }
     /// max |C e - d(t)|.
     #[pyo3(signature = (e, t = 0.0))]
     fn violation(&self, py: Python<'_>, e: &Bound<'_, PyAny>, t: f64) -> PyResult<f64> {
+        let t = finite(py, t, "t")?;
         let e = vector(py, e, "e", self.inner.n_full)?;
         Ok(self.inner.violation(&e, t))
     }

@@ -1,8 +1,8 @@
 //! numpy <-> Rust conversion with shape checks that name the argument.
 //!
-//! Only what the conversion itself must know is checked here (shapes, integer signs, names of
-//! element kinds); ranges and values (a node index past the mesh, a non-finite state) are
-//! checked by the core, which names the argument in its message.
+//! Checked here: shapes, integer signs and ranges of settings, finiteness of every number and
+//! array (so a NaN is named where it enters), names of element kinds; ranges the core knows
+//! (a node index past the mesh) are checked by the core, which names the argument.
 
 use ancf_core::ElementKind;
 use nalgebra::Matrix3;
@@ -32,6 +32,70 @@ pub fn kind_from(py: Python<'_>, name: &str) -> PyResult<ElementKind> {
 /// the core's to reject (it knows the sizes and says them).
 pub fn index(py: Python<'_>, value: i64, what: &str) -> PyResult<usize> {
     usize::try_from(value).map_err(|_| input_error(py, format!("{what} {value} does not exist")))
+}
+
+/// A Python integer count or setting in `lo..=hi` (`name` names it in the error): Python
+/// callers pass signed integers, so `usize` parameters would turn a negative one into an
+/// `OverflowError` naming nothing.
+pub fn int_in(py: Python<'_>, value: i64, name: &str, lo: usize, hi: usize) -> PyResult<usize> {
+    match usize::try_from(value) {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(input_error(
+            py,
+            format!("{name} must be in {lo}..={hi}, got {value}"),
+        )),
+    }
+}
+
+/// An optional [`int_in`].
+pub fn opt_int_in(
+    py: Python<'_>,
+    value: Option<i64>,
+    name: &str,
+    lo: usize,
+    hi: usize,
+) -> PyResult<Option<usize>> {
+    value.map(|v| int_in(py, v, name, lo, hi)).transpose()
+}
+
+/// A finite number (`name` names it): NaN or infinity in a setting is refused at the door
+/// rather than surfacing later as a singular matrix or a failed Newton iteration.
+pub fn finite(py: Python<'_>, value: f64, name: &str) -> PyResult<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(input_error(py, format!("{name} must be finite, got {value}")))
+    }
+}
+
+/// An optional [`finite`].
+pub fn opt_finite(py: Python<'_>, value: Option<f64>, name: &str) -> PyResult<Option<f64>> {
+    value.map(|v| finite(py, v, name)).transpose()
+}
+
+/// Every entry of `v` finite, else an error naming `name[index]` (`shape`: its array shape, for
+/// a multi-index).
+pub fn all_finite(py: Python<'_>, v: &[f64], shape: &[usize], name: &str) -> PyResult<()> {
+    let Some(flat) = v.iter().position(|x| !x.is_finite()) else {
+        return Ok(());
+    };
+    let mut idx = vec![0usize; shape.len()];
+    let mut rest = flat;
+    for (d, &n) in shape.iter().enumerate().rev() {
+        if n > 0 {
+            idx[d] = rest % n;
+            rest /= n;
+        }
+    }
+    let at = idx
+        .iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    Err(input_error(
+        py,
+        format!("{name}[{at}] must be finite, got {}", v[flat]),
+    ))
 }
 
 /// A list of indices, see [`index`].
@@ -78,6 +142,7 @@ pub fn f64_array(
         .as_slice()
         .map_err(|e| input_error(py, format!("{name}: {e}")))?
         .to_vec();
+    all_finite(py, &v, &shape, name)?;
     Ok((v, shape))
 }
 

@@ -10,6 +10,7 @@ mod error;
 mod material;
 mod mesh;
 mod model;
+mod run;
 mod scene;
 mod time_function;
 

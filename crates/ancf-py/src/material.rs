@@ -27,6 +27,7 @@ macro_rules! material_class {
                 density: f64,
                 damping: f64,
             ) -> PyResult<Self> {
+                // the core checks the constants (MaterialError naming each, NaN included)
                 Ok(Self {
                     inner: Arc::new(
                         <$core>::new(young_modulus, poisson_ratio, density)
@@ -35,35 +36,43 @@ macro_rules! material_class {
                     ),
                 })
             }
+            /// Kelvin-Voigt retardation time (s).
             #[getter]
             fn damping(&self) -> f64 {
                 self.inner.damping
             }
+            /// Young's modulus (Pa).
             #[getter]
             fn young_modulus(&self) -> f64 {
                 self.inner.young_modulus
             }
+            /// Poisson's ratio.
             #[getter]
             fn poisson_ratio(&self) -> f64 {
                 self.inner.poisson_ratio
             }
+            /// Density (kg/m^3).
             #[getter]
             fn density(&self) -> f64 {
                 self.inner.density
             }
-            /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3).
+            /// Second Piola-Kirchhoff stress (3, 3) at deformation gradient F (3, 3).
+            #[allow(non_snake_case)]
+            #[pyo3(signature = (F))]
             fn second_pk<'py>(
                 &self,
                 py: Python<'py>,
-                f: &Bound<'py, PyAny>,
+                F: &Bound<'py, PyAny>,
             ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-                let f = matrix3(py, f, "F")?;
+                let f = matrix3(py, F, "F")?;
                 let s = self.inner.second_pk(&f, &nalgebra::Matrix3::zeros());
                 Ok(from_matrix3(py, &s))
             }
-            /// Strain energy density W(F).
-            fn energy_density(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
-                Ok(self.inner.energy_density(&matrix3(py, f, "F")?))
+            /// Strain energy density W(F) (J/m^3) at deformation gradient F (3, 3).
+            #[allow(non_snake_case)]
+            #[pyo3(signature = (F))]
+            fn energy_density(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
+                Ok(self.inner.energy_density(&matrix3(py, F, "F")?))
             }
             fn __repr__(&self) -> String {
                 format!(

@@ -21,6 +21,11 @@ pub struct PyMesh {
     pub inner: Arc<Mesh>,
 }
 
+/// The largest face grid of `max_interface_jump` (n^2 evaluations).
+const MAX_FACE_GRID: usize = 1000;
+/// The largest VTU subdivision (n^3 points per brick).
+const MAX_SUBDIVISIONS: usize = 64;
+
 /// `Mesh.evaluate`'s result: r (3,) and F (3, 3).
 type PositionAndGradient<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
 
@@ -40,10 +45,28 @@ impl PyMesh {
     fn state(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         vector(py, e, "e", self.inner.n_dofs())
     }
+    /// Element-local coordinates (3,), inside the reference element (tolerance 1e-9) unless
+    /// `extrapolate`: a point outside used to be extrapolated silently.
+    fn local(&self, py: Python<'_>, xi: &Bound<'_, PyAny>, extrapolate: bool) -> PyResult<[f64; 3]> {
+        let xi = vec3(py, xi, "xi")?;
+        if !extrapolate && !self.inner.element().contains(xi, 1e-9) {
+            return Err(input_error(
+                py,
+                format!(
+                    "xi {xi:?} lies outside the {} reference element (pass extrapolate=True to evaluate there)",
+                    self.inner.kind().name()
+                ),
+            ));
+        }
+        Ok(xi)
+    }
 }
 
 #[pymethods]
 impl PyMesh {
+    /// Box `[origin, origin + size]` (size, origin (3,)) split into cells (nx, ny, nz).
+    /// element: "brick", "ancf_tet", "ancf_tet_qp" or "tet4" (tets_per_cell = 5 or 6 tetrahedra
+    /// per cell). Meshes above `MAX_DOFS` (2e7 DOF) are refused with an `InputError` naming cells.
     #[staticmethod]
     #[pyo3(signature = (size, cells, element = "brick", origin = None, tets_per_cell = 5))]
     fn r#box(
@@ -52,7 +75,7 @@ impl PyMesh {
         cells: (i64, i64, i64),
         element: &str,
         origin: Option<&Bound<'_, PyAny>>,
-        tets_per_cell: usize,
+        tets_per_cell: i64,
     ) -> PyResult<Self> {
         let size = vec3(py, size, "size")?;
         let origin = match origin {
@@ -70,11 +93,19 @@ impl PyMesh {
             c[d] = v as usize;
         }
         let kind = kind_from(py, element)?;
+        // only tetrahedral kinds split cells; bricks ignore the setting
+        let per_cell = if kind.is_tet() {
+            int_in(py, tets_per_cell, "tets_per_cell", 5, 6)?
+        } else {
+            5
+        };
         Ok(Self::wrap(
-            Mesh::box_mesh_tets(size, c, kind, origin, tets_per_cell).py(py)?,
+            Mesh::box_mesh_tets(size, c, kind, origin, per_cell).py(py)?,
         ))
     }
 
+    /// A mesh of `kind` from nodes (n_nodes, 3), elements (n_elements, nodes_per_element) of
+    /// node indices and an optional curved stress-free state reference_state (n_dofs,).
     #[staticmethod]
     #[pyo3(signature = (kind, nodes, elements, reference_state = None))]
     fn from_arrays(
@@ -133,31 +164,38 @@ impl PyMesh {
         Ok(Self::wrap(m))
     }
 
+    /// The element kind's name ("brick", "ancf_tet", ...).
     #[getter]
     fn kind(&self) -> &'static str {
         self.inner.kind().name()
     }
+    /// Number of nodes.
     #[getter]
     fn n_nodes(&self) -> usize {
         self.inner.n_nodes()
     }
+    /// Number of nodal coordinates (12 per node for ANCF kinds, 3 for tet4).
     #[getter]
     fn n_dofs(&self) -> usize {
         self.inner.n_dofs()
     }
+    /// Number of elements.
     #[getter]
     fn n_elements(&self) -> usize {
         self.inner.n_elements()
     }
+    /// Coordinates per node: 12 (position and three gradients) or 3.
     #[getter]
     fn dofs_per_node(&self) -> usize {
         self.inner.dofs_per_node()
     }
+    /// (n_nodes, 3) reference positions (structure coordinates).
     #[getter]
     fn nodes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v: Vec<f64> = self.inner.nodes().iter().flatten().copied().collect();
         to_array2(py, v, self.inner.n_nodes(), 3)
     }
+    /// (n_elements, nodes_per_element) node indices.
     #[getter]
     fn elements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
         let npe = self.inner.element().n_nodes();
@@ -169,9 +207,11 @@ impl PyMesh {
             .collect();
         to_index_array2(py, v, self.inner.n_elements(), npe)
     }
+    /// (n_dofs,) stress-free state e_o; node k: e_o[12k:12k+12] = [r, r_X1, r_X2, r_X3].
     fn reference_state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         to_array1(py, self.inner.reference_state().to_vec())
     }
+    /// The same mesh with another stress-free state reference_state (n_dofs,).
     fn with_reference_state(
         &self,
         py: Python<'_>,
@@ -181,19 +221,25 @@ impl PyMesh {
         let m = (*self.inner).clone().with_reference(r).py(py)?;
         Ok(Self::wrap(m))
     }
+    /// Position r (3,) and gradient matrix F (3, 3) (columns r_X1, r_X2, r_X3) at element-local
+    /// coordinates xi (3,) of `element` (bricks: [0, 1]^3; tetrahedra: the unit simplex), state
+    /// e (n_dofs,). A xi outside the element is an `InputError` unless `extrapolate=True`.
+    #[pyo3(signature = (element, xi, e, extrapolate = false))]
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
         element: i64,
         xi: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
+        extrapolate: bool,
     ) -> PyResult<PositionAndGradient<'py>> {
         let el = index(py, element, "element")?;
-        let xi = vec3(py, xi, "xi")?;
+        let xi = self.local(py, xi, extrapolate)?;
         let e = self.state(py, e)?;
         let (r, f) = self.inner.evaluate(el, xi, &e).py(py)?;
         Ok((to_array1(py, r.as_slice().to_vec()), from_matrix3(py, &f)))
     }
+    /// The element and local coordinates xi (3,) of a reference point (3,).
     fn locate<'py>(
         &self,
         py: Python<'py>,
@@ -203,16 +249,19 @@ impl PyMesh {
         let (e, xi) = self.inner.locate(x).py(py)?;
         Ok((e, to_array1(py, xi.to_vec())))
     }
-    /// Curvature vectors (3, 3, 3): `[i, j, :] = r_XiXj` at xi of element.
+    /// Curvature vectors (3, 3, 3): `[i, j, :] = r_XiXj` at xi (3,) of element, state
+    /// e (n_dofs,). A xi outside the element is an `InputError` unless `extrapolate=True`.
+    #[pyo3(signature = (element, xi, e, extrapolate = false))]
     fn curvature<'py>(
         &self,
         py: Python<'py>,
         element: i64,
         xi: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
+        extrapolate: bool,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let el = index(py, element, "element")?;
-        let xi = vec3(py, xi, "xi")?;
+        let xi = self.local(py, xi, extrapolate)?;
         let e = self.state(py, e)?;
         let c = curvature(&self.inner, el, xi, &e).py(py)?;
         let v: Vec<f64> = c
@@ -221,7 +270,8 @@ impl PyMesh {
             .collect();
         Ok(to_array3(py, v, (3, 3, 3)))
     }
-    /// `F_a - F_b` (3, 3) at the reference point X on the common face of two elements.
+    /// `F_a - F_b` (3, 3) at the reference point X (3,) on the common face of two elements,
+    /// state e (n_dofs,).
     fn interface_jump<'py>(
         &self,
         py: Python<'py>,
@@ -238,7 +288,7 @@ impl PyMesh {
         Ok(from_matrix3(py, &d))
     }
     /// Entrywise max of |F_a - F_b| (3, 3) over an n x n grid (triangles: n per edge) of the
-    /// common face; column j is the jump of r_Xj.
+    /// common face (n in 1..=1000); column j is the jump of r_Xj; state e (n_dofs,).
     #[pyo3(signature = (element_a, element_b, e, n = 20))]
     fn max_interface_jump<'py>(
         &self,
@@ -246,27 +296,33 @@ impl PyMesh {
         element_a: i64,
         element_b: i64,
         e: &Bound<'py, PyAny>,
-        n: usize,
+        n: i64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = int_in(py, n, "n", 1, MAX_FACE_GRID)?;
         let a = index(py, element_a, "element")?;
         let b = index(py, element_b, "element")?;
         let e = self.state(py, e)?;
         let d = max_interface_jump(&self.inner, a, b, &e, n).py(py)?;
         Ok(from_matrix3(py, &d))
     }
-    /// Write state e (n_dofs,) to a ParaView .vtu file, bricks subdivided n per direction.
+    /// Write state e (n_dofs,) to a ParaView .vtu file, bricks subdivided `subdivisions`
+    /// (1..=64) per direction; ANCF tetrahedra as quadratic tetrahedra.
     #[pyo3(signature = (path, e, subdivisions = 4))]
     fn write_vtu(
         &self,
         py: Python<'_>,
         path: std::path::PathBuf,
         e: &Bound<'_, PyAny>,
-        subdivisions: usize,
+        subdivisions: i64,
     ) -> PyResult<()> {
+        let subdivisions = int_in(py, subdivisions, "subdivisions", 1, MAX_SUBDIVISIONS)?;
         let e = self.state(py, e)?;
         ancf_core::vtk::write_vtu(&path, &self.inner, &e, subdivisions).py(py)
     }
-    fn nodes_on_plane(&self, py: Python<'_>, axis: usize, value: f64) -> PyResult<Vec<usize>> {
+    /// Nodes (list of int) with reference coordinate X[axis] == value (axis 0, 1 or 2).
+    fn nodes_on_plane(&self, py: Python<'_>, axis: i64, value: f64) -> PyResult<Vec<usize>> {
+        let axis = int_in(py, axis, "axis", 0, 2)?;
+        let value = finite(py, value, "value")?;
         nodes_on_plane(&self.inner, axis, value).py(py)
     }
     fn __repr__(&self) -> String {

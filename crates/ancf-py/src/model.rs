@@ -16,9 +16,14 @@ use std::sync::Arc;
 
 use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
-use crate::error::{self, input_error, named, IntoPy};
+use crate::run::{interruptible, set_status, unfinished, Watch};
+use crate::error::{input_error, named, IntoPy};
 use crate::material::material_from;
 use crate::mesh::PyMesh;
+
+/// The most Newton iterations per step and load steps a run takes (a larger value is a typo).
+const MAX_ITERATIONS: usize = 100_000;
+const MAX_LOAD_STEPS: usize = 1_000_000;
 
 /// A mesh with a material (`ancf.Model` wraps it and returns scipy matrices).
 #[pyclass(name = "Model", module = "ancf._ancf", frozen)]
@@ -42,17 +47,26 @@ fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
     )
 }
 
-/// The series a dynamic run records per output step (columns of `Model.simulate`'s dict).
+/// The series a dynamic run records per step (columns of `Model.simulate`'s dict), the kept
+/// states and the last state.
 #[derive(Default)]
 struct Series {
     columns: Vec<[f64; 7]>,
     probes: Vec<f64>,
+    /// Keep the full state every `states_every` steps (0: none).
+    states_every: usize,
+    states: Vec<f64>,
+    states_t: Vec<f64>,
+    last_e: Vec<f64>,
+    last_v: Vec<f64>,
 }
 
+/// The names of the series, the same as the trailing columns of a scene's probes.csv
+/// (`ancf_core::scene::TRAILING_COLUMNS`) after `t`.
 const SERIES_NAMES: [&str; 7] = [
     "t",
     "kinetic",
-    "strain",
+    "strain_energy",
     "external_work",
     "violation",
     "newton",
@@ -60,7 +74,8 @@ const SERIES_NAMES: [&str; 7] = [
 ];
 
 impl Series {
-    fn push(&mut self, info: &StepInfo) {
+    fn push(&mut self, info: &StepInfo, e: &[f64], ev: &[f64]) {
+        let step = self.columns.len();
         self.columns.push([
             info.t,
             info.kinetic,
@@ -70,43 +85,120 @@ impl Series {
             info.newton_iterations as f64,
             info.dissipated,
         ]);
+        if self.states_every > 0 && step.is_multiple_of(self.states_every) {
+            self.states.extend_from_slice(e);
+            self.states_t.push(info.t);
+        }
+        self.last_e.clear();
+        self.last_e.extend_from_slice(e);
+        self.last_v.clear();
+        self.last_v.extend_from_slice(ev);
     }
 
-    /// The series as a dict of numpy arrays; `probes` is (steps, n_probes, 3).
+    /// The series as a dict of numpy arrays; `probes` is (steps, n_probes, 3); `state` and
+    /// `velocity` the last (n,), `states` (k, n) at `states_t` (k,) when asked for.
     fn to_dict<'py>(&self, py: Python<'py>, n_probes: usize) -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);
         for (k, name) in SERIES_NAMES.iter().enumerate() {
             let col: Vec<f64> = self.columns.iter().map(|r| r[k]).collect();
             out.set_item(name, to_array1(py, col))?;
         }
+        // the older name of the strain energy series
+        out.set_item("strain", out.get_item("strain_energy")?)?;
         let shape = (self.columns.len(), n_probes, 3);
         out.set_item("probes", to_array3(py, self.probes.clone(), shape))?;
+        out.set_item("state", to_array1(py, self.last_e.clone()))?;
+        out.set_item("velocity", to_array1(py, self.last_v.clone()))?;
+        if self.states_every > 0 {
+            let n = self.last_e.len().max(1);
+            let k = self.states_t.len();
+            out.set_item("states", to_array2(py, self.states.clone(), k, n))?;
+            out.set_item("states_t", to_array1(py, self.states_t.clone()))?;
+        }
         Ok(out)
+    }
+
+    /// The summary of a run the core did not finish (stopped by the callback): what the
+    /// series know (steps, Newton iterations, time reached); the core's counters of rejected
+    /// steps and factorizations are unknown (None).
+    fn partial_summary(&self) -> (usize, usize, f64) {
+        let steps = self.columns.len().saturating_sub(1);
+        let newton: f64 = self.columns.iter().map(|r| r[5]).sum();
+        let t = self.columns.last().map_or(0.0, |r| r[0]);
+        (steps, newton as usize, t)
     }
 }
 
-/// The summary of a run into `out`, or on failure the error carrying `out` (the series computed
-/// so far) as `err.partial`.
+/// The per-step information handed to `simulate`'s callback: t, step, newton, the energies,
+/// violation and copies of the state and velocity (n,).
+fn step_info<'py>(
+    py: Python<'py>,
+    step: usize,
+    info: &StepInfo,
+    e: &[f64],
+    ev: &[f64],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", info.t)?;
+    d.set_item("step", step)?;
+    d.set_item("newton", info.newton_iterations)?;
+    d.set_item("kinetic", info.kinetic)?;
+    d.set_item("strain_energy", info.strain)?;
+    d.set_item("external_work", info.external_work)?;
+    d.set_item("dissipated", info.dissipated)?;
+    d.set_item("violation", info.constraint_violation)?;
+    d.set_item("state", to_array1(py, e.to_vec()))?;
+    d.set_item("velocity", to_array1(py, ev.to_vec()))?;
+    Ok(d)
+}
+
+/// The summary of a run into `out` (top level, as before, and as `out["summary"]`), or on
+/// failure the error carrying `out` (the series computed so far) as `err.partial`.
 fn finish_run<'py>(
     py: Python<'py>,
     out: Bound<'py, PyDict>,
+    series: &Series,
     result: ancf_core::Result<DynamicSummary>,
+    watch: Watch,
+    wall_time: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    match result {
+    let summary = PyDict::new(py);
+    out.set_item("summary", &summary)?;
+    summary.set_item("n_reduced", out.get_item("n_reduced")?)?;
+    let status = match result {
         Ok(sum) => {
-            out.set_item("steps", sum.steps)?;
-            out.set_item("rejected_steps", sum.rejected_steps)?;
-            out.set_item("newton_iterations", sum.newton_iterations)?;
-            out.set_item("factorizations", sum.factorizations)?;
-            out.set_item("wall_time", sum.wall_time)?;
-            Ok(out)
+            summary.set_item("steps", sum.steps)?;
+            summary.set_item("rejected_steps", sum.rejected_steps)?;
+            summary.set_item("newton_iterations", sum.newton_iterations)?;
+            summary.set_item("factorizations", sum.factorizations)?;
+            summary.set_item("wall_time", sum.wall_time)?;
+            summary.set_item("t_final", sum.t_final)?;
+            "completed"
         }
         Err(e) => {
-            let err = error::to_py(py, e);
-            err.value(py).setattr("partial", out)?;
-            Err(err)
+            let (steps, newton, t) = series.partial_summary();
+            summary.set_item("steps", steps)?;
+            summary.set_item("rejected_steps", py.None())?;
+            summary.set_item("newton_iterations", newton)?;
+            summary.set_item("factorizations", py.None())?;
+            summary.set_item("wall_time", wall_time)?;
+            summary.set_item("t_final", t)?;
+            copy_summary(&out, &summary)?;
+            let at = format!("at t = {t} after {steps} steps");
+            unfinished(py, watch.stop, e, &out, &at)?
         }
+    };
+    copy_summary(&out, &summary)?;
+    set_status(&out, status)?;
+    Ok(out)
+}
+
+/// The summary's counters also at the top level of the result (where scripts read them).
+fn copy_summary(out: &Bound<'_, PyDict>, summary: &Bound<'_, PyDict>) -> PyResult<()> {
+    for (k, v) in summary.iter() {
+        out.set_item(k, v)?;
     }
+    Ok(())
 }
 
 /// How a static solution was reached, into `info`.
@@ -135,7 +227,7 @@ fn nodal_forces_from(
             })?;
             let name = format!("nodal_forces[{node}]");
             Ok((
-                index(py, node, "nodal force on node")?,
+                index(py, node, "nodal_forces: node")?,
                 vec3(py, &v, &name)?,
             ))
         })
@@ -200,21 +292,27 @@ impl PyModel {
         info.set_item("n_reduced", red.n_reduced)?;
         info.set_item("rank", red.rank)?;
         info.set_item("redundant", red.redundant.len())?;
-        py.detach(|| self.inner.solve_static_reduced(problem, &red, opts))
-            .py(py)
+        let (model, problem, opts) = (self.inner.clone(), problem.clone(), opts.clone());
+        interruptible(py, "solve_static", move || {
+            model.solve_static_reduced(&problem, &red, &opts)
+        })?
+        .py(py)
     }
 }
 
 #[pymethods]
 impl PyModel {
+    /// A mesh with a material; `quadrature`: Gauss points per direction (bricks, 1..=64) or
+    /// the degree (tetrahedra: 2 or 6); None takes the element's rule.
     #[new]
     #[pyo3(signature = (mesh, material, quadrature = None))]
     fn new(
         py: Python<'_>,
         mesh: &Bound<'_, PyMesh>,
         material: &Bound<'_, PyAny>,
-        quadrature: Option<usize>,
+        quadrature: Option<i64>,
     ) -> PyResult<Self> {
+        let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
         let mesh = mesh.get().inner.clone();
         let mat = material_from(py, material)?;
         let kind = mesh.kind();
@@ -227,22 +325,27 @@ impl PyModel {
             inner: Arc::new(model),
         })
     }
+    /// Number of nodal coordinates.
     #[getter]
     fn n_dofs(&self) -> usize {
         self.inner.n_dofs()
     }
+    /// Reference volume.
     #[getter]
     fn volume(&self) -> f64 {
         self.inner.volume()
     }
+    /// Quadrature points per element.
     #[getter]
     fn n_quadrature_points(&self) -> usize {
         self.inner.rule().len()
     }
+    /// The constant mass matrix (n_dofs, n_dofs) as CSC parts (data, indices, indptr, shape).
     fn mass_matrix_csc<'py>(&self, py: Python<'py>) -> Csc<'py> {
         let m = py.detach(|| self.inner.mass_matrix().clone());
         csc(py, &m)
     }
+    /// The tangent stiffness at e (n_dofs,) as CSC parts (data, indices, indptr, shape).
     fn tangent_stiffness_csc<'py>(
         &self,
         py: Python<'py>,
@@ -252,6 +355,7 @@ impl PyModel {
         let k = py.detach(|| self.inner.tangent_stiffness(&e)).py(py)?;
         Ok(csc(py, &k))
     }
+    /// Generalized gravity forces (n_dofs,) for the acceleration g (3,).
     fn gravity_forces<'py>(
         &self,
         py: Python<'py>,
@@ -260,6 +364,7 @@ impl PyModel {
         let g = vec3(py, g, "g")?;
         Ok(to_array1(py, self.inner.gravity_forces(g)))
     }
+    /// Internal elastic forces (n_dofs,) at e (n_dofs,).
     fn internal_forces<'py>(
         &self,
         py: Python<'py>,
@@ -269,27 +374,39 @@ impl PyModel {
         let f = py.detach(|| self.inner.internal_forces(&e)).py(py)?;
         Ok(to_array1(py, f))
     }
+    /// Strain energy at e (n_dofs,).
     fn strain_energy(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<f64> {
         let e = vector(py, e, "e", self.inner.n_dofs())?;
         py.detach(|| self.inner.strain_energy(&e)).py(py)
     }
+    /// Consistent forces (n_dofs,) of a uniform traction (3,) on the faces in the plane
+    /// X[axis] = value (axis 0, 1 or 2).
     fn traction_forces<'py>(
         &self,
         py: Python<'py>,
-        axis: usize,
+        axis: i64,
         value: f64,
         traction: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let axis = int_in(py, axis, "axis", 0, 2)?;
+        let value = finite(py, value, "value")?;
         let t = vec3(py, traction, "traction")?;
         let f = traction_forces(self.inner.mesh(), axis, value, &|_| t).py(py)?;
         Ok(to_array1(py, f))
     }
 
     /// Generalized-alpha dynamics in the reduced coordinates of `constraints` (plus clamps).
-    /// Returns a dict of numpy arrays: t (n,), kinetic, strain, external_work, dissipated, violation,
-    /// newton (n,), probes (n, n_probes, 3) positions of the probe points, and the run summary.
+    /// Returns a dict of numpy arrays: t (n,), kinetic, strain_energy (alias strain),
+    /// external_work, dissipated, violation, newton (n,), probes (n, n_probes, 3) positions of
+    /// the probe points, state and velocity (n_dofs,) at the end, states (k, n_dofs) at
+    /// states_t (k,) every `states_every` steps (if given), and the run summary (steps,
+    /// rejected_steps, newton_iterations, factorizations, wall_time, t_final, n_reduced,
+    /// status) both at the top level and as `summary`. `callback(step_info)` is called after
+    /// every step (step_info: t, step, newton, kinetic, strain_energy, external_work,
+    /// dissipated, violation, state, velocity); a true return value stops the run (status
+    /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
     /// Settings left None take `DynamicOptions::default()`.
-    #[pyo3(signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None))]
+    #[pyo3(signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -304,12 +421,14 @@ impl PyModel {
         rho_inf: Option<f64>,
         probes: Option<&Bound<'py, PyAny>>,
         forces: Option<&Bound<'py, PyAny>>,
-        max_iterations: Option<usize>,
+        max_iterations: Option<i64>,
         tolerance: Option<f64>,
+        callback: Option<Py<PyAny>>,
+        states_every: Option<i64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mesh = self.inner.mesh().clone();
         let n = mesh.n_dofs();
-        let clamped = indices(py, &clamped_nodes, "clamped node")?;
+        let clamped = indices(py, &clamped_nodes, "clamped_nodes: node")?;
         let red = self
             .with_clamps(py, constraints, &clamped)?
             .reduce()
@@ -334,29 +453,42 @@ impl PyModel {
             .py(py)?;
         let defaults = DynamicOptions::default();
         let opts = DynamicOptions {
-            dt,
-            t_end,
-            rho_inf: rho_inf.unwrap_or(defaults.rho_inf),
-            max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
-            tolerance: tolerance.unwrap_or(defaults.tolerance),
+            dt: finite(py, dt, "dt")?,
+            t_end: finite(py, t_end, "t_end")?,
+            rho_inf: opt_finite(py, rho_inf, "rho_inf")?.unwrap_or(defaults.rho_inf),
+            max_iterations: opt_int_in(py, max_iterations, "max_iterations", 1, MAX_ITERATIONS)?
+                .unwrap_or(defaults.max_iterations),
+            tolerance: opt_finite(py, tolerance, "tolerance")?.unwrap_or(defaults.tolerance),
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             ..defaults
         };
-        let mut series = Series::default();
+        let mut series = Series {
+            states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?
+                .unwrap_or(0),
+            ..Series::default()
+        };
+        let mut watch = Watch::new(callback);
+        let t0 = std::time::Instant::now();
         let result = py.detach(|| {
             self.inner
                 .simulate(&red, &e0, &v0, &opts, &mut |info, e, ev| {
-                    series.push(info);
+                    let step = series.columns.len();
+                    series.push(info, e, ev);
                     for p in &located {
                         p.evaluate(&mesh, e, ev, &mut series.probes)?;
                     }
-                    Ok(())
+                    if watch.has_callback() {
+                        watch.step(|py| step_info(py, step, info, e, ev))
+                    } else {
+                        watch.step(|py| Ok(PyDict::new(py)))
+                    }
                 })
         });
+        let wall_time = t0.elapsed().as_secs_f64();
         let out = series.to_dict(py, located.len())?;
         out.set_item("n_reduced", red.n_reduced)?;
-        finish_run(py, out, result)
+        finish_run(py, out, &series, result, watch, wall_time)
     }
 
     /// Static equilibrium; settings left None take `StaticOptions::default()`. Returns the state
@@ -372,13 +504,19 @@ impl PyModel {
         load_steps: Option<i64>,
         forces: Option<&Bound<'py, PyAny>>,
         fixed_dofs: Option<Vec<i64>>,
-        max_iterations: Option<usize>,
+        max_iterations: Option<i64>,
         tolerance: Option<f64>,
         constraints: Option<&Bound<'py, PyConstraints>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let n = self.inner.n_dofs();
-        let clamped = indices(py, &clamped_nodes, "clamped node")?;
-        let fixed_dofs = indices(py, &fixed_dofs.unwrap_or_default(), "fixed DOF")?;
+        let clamped = indices(py, &clamped_nodes, "clamped_nodes: node")?;
+        let fixed_dofs = indices(py, &fixed_dofs.unwrap_or_default(), "fixed_dofs: DOF")?;
+        if clamped.is_empty() && fixed_dofs.is_empty() && constraints.is_none() {
+            return Err(input_error(
+                py,
+                "clamped_nodes: the model has no supports (no clamped nodes, fixed DOFs or constraints), so its rigid-body motion is free and the static problem is singular; clamp nodes or fix DOFs".into(),
+            ));
+        }
         let mut problem = StaticProblem {
             fixed_dofs: Vec::new(),
             nodal_forces: nodal_forces_from(py, nodal_forces)?,
@@ -386,16 +524,12 @@ impl PyModel {
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
         let defaults = StaticOptions::default();
-        let load_steps = match load_steps {
-            // zero is the core's to reject, with the same message
-            Some(s) => usize::try_from(s)
-                .map_err(|_| input_error(py, format!("load_steps must be at least 1, got {s}")))?,
-            None => defaults.load_steps,
-        };
         let opts = StaticOptions {
-            load_steps,
-            max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
-            tolerance: tolerance.unwrap_or(defaults.tolerance),
+            load_steps: opt_int_in(py, load_steps, "load_steps", 1, MAX_LOAD_STEPS)?
+                .unwrap_or(defaults.load_steps),
+            max_iterations: opt_int_in(py, max_iterations, "max_iterations", 1, MAX_ITERATIONS)?
+                .unwrap_or(defaults.max_iterations),
+            tolerance: opt_finite(py, tolerance, "tolerance")?.unwrap_or(defaults.tolerance),
             ..defaults
         };
         let info = PyDict::new(py);
@@ -408,8 +542,11 @@ impl PyModel {
                     .map_err(|e| named("clamped_nodes", e))
                     .py(py)?;
                 problem.fixed_dofs.extend(fixed_dofs);
-                py.detach(|| self.inner.solve_static(&problem, &opts))
-                    .py(py)?
+                let model = self.inner.clone();
+                interruptible(py, "solve_static", move || {
+                    model.solve_static(&problem, &opts)
+                })?
+                .py(py)?
             }
             Some(c) => {
                 self.solve_constrained(py, &problem, &opts, c, &clamped, &fixed_dofs, &info)?

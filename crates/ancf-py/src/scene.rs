@@ -2,10 +2,45 @@
 //! the core; a run's probe series and summary come back as numpy arrays and dicts.
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyFloat, PyList, PyTuple};
 
-use crate::convert::to_array1;
+use crate::convert::{opt_finite, opt_int_in, to_array1, to_array2};
 use crate::error::{self, IntoPy};
+use crate::run::{interruptible, set_status, unfinished, Watch};
+
+/// Every float in a scene dict finite, else a `SceneError` naming its path
+/// (`body[0].velocity[2]`): JSON has no NaN, so the parser would only cite a column of an
+/// internal text.
+fn check_numbers(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyResult<()> {
+    if let Ok(d) = obj.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            let key: String = k.str()?.extract()?;
+            let sub = if path.is_empty() {
+                key
+            } else {
+                format!("{path}.{key}")
+            };
+            check_numbers(py, &v, &sub)?;
+        }
+    } else if let Ok(l) = obj.cast::<PyList>() {
+        for (i, v) in l.iter().enumerate() {
+            check_numbers(py, &v, &format!("{path}[{i}]"))?;
+        }
+    } else if let Ok(t) = obj.cast::<PyTuple>() {
+        for (i, v) in t.iter().enumerate() {
+            check_numbers(py, &v, &format!("{path}[{i}]"))?;
+        }
+    } else if let Ok(f) = obj.cast::<PyFloat>() {
+        let v = f.value();
+        if !v.is_finite() {
+            return Err(error::to_py(
+                py,
+                ancf_core::AncfError::Scene(format!("{path} must be finite, got {v}")),
+            ));
+        }
+    }
+    Ok(())
+}
 
 /// A scene file (TOML): `Scene.from_file(path)`, `Scene.from_toml(text)`,
 /// `Scene.from_dict(d)`, `scene.run()`.
@@ -16,12 +51,14 @@ pub struct PyScene {
 
 #[pymethods]
 impl PyScene {
+    /// A scene from a TOML (or JSON) file.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         Ok(Self {
             inner: ancf_core::scene::Scene::from_file(&path).py(py)?,
         })
     }
+    /// A scene from TOML text.
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
         Ok(Self {
@@ -32,7 +69,19 @@ impl PyScene {
     /// e.g. built in Python or read with `tomllib`.
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let text: String = py.import("json")?.call_method1("dumps", (d,))?.extract()?;
+        check_numbers(py, d, "")?;
+        let text: String = py
+            .import("json")?
+            .call_method1("dumps", (d,))
+            .map_err(|e| {
+                error::to_py(
+                    py,
+                    ancf_core::AncfError::Scene(format!(
+                        "the scene dict must hold dicts, lists, strings, numbers and booleans only ({e})"
+                    )),
+                )
+            })?
+            .extract()?;
         Ok(Self {
             inner: ancf_core::scene::Scene::from_json(&text).py(py)?,
         })
@@ -43,6 +92,7 @@ impl PyScene {
         let text = self.inner.to_json().py(py)?;
         py.import("json")?.call_method1("loads", (text,))
     }
+    /// Whether the scene has a [dynamics] section.
     #[getter]
     fn is_dynamic(&self) -> bool {
         self.inner.dynamics.is_some()
@@ -55,8 +105,12 @@ impl PyScene {
         dt: Option<f64>,
         rho_inf: Option<f64>,
         t_end: Option<f64>,
-        output_every: Option<usize>,
+        output_every: Option<i64>,
     ) -> PyResult<Self> {
+        let dt = opt_finite(py, dt, "dt")?;
+        let rho_inf = opt_finite(py, rho_inf, "rho_inf")?;
+        let t_end = opt_finite(py, t_end, "t_end")?;
+        let output_every = opt_int_in(py, output_every, "output_every", 1, usize::MAX)?;
         let mut s = self.inner.clone();
         let d = s.dynamics.as_mut().ok_or_else(|| {
             error::to_py(
@@ -79,44 +133,177 @@ impl PyScene {
         s.output.vtu_every = 0;
         Ok(Self { inner: s })
     }
-    /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as in
-    /// probes.csv, e.g. `A_x`, `B_dF11`) and `summary`. Static: `e` (n_dofs,) and `summary`.
-    fn run<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let out = PyDict::new(py);
-        if self.inner.dynamics.is_some() {
-            let cols = self.inner.probe_columns();
-            let mut t: Vec<f64> = Vec::new();
-            let mut data: Vec<Vec<f64>> = vec![Vec::new(); cols.len()];
-            let rep = py
-                .detach(|| {
-                    self.inner.run_dynamic(&mut |_, ti, v, _| {
-                        t.push(ti);
-                        for (d, x) in data.iter_mut().zip(v) {
-                            d.push(*x);
-                        }
-                        Ok(())
-                    })
-                })
-                .py(py)?;
-            out.set_item("t", to_array1(py, t))?;
-            for (c, d) in cols.into_iter().zip(data) {
-                out.set_item(c, to_array1(py, d))?;
+    /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as
+    /// in probes.csv, e.g. `A_x`, `B_dF11`, then kinetic, strain_energy, external_work,
+    /// dissipated, violation, newton), `state` (n,) the last full state (mesh coordinates,
+    /// then 12 per body), with `states=True` also `states` (n_rows, n) at every row, and
+    /// `summary` (every field of summary.json plus `wall_time` and `status`). Rows come every
+    /// `output_every` steps. `callback(step_info)` is called at every row (step_info: t, step,
+    /// newton, the energies, violation, `values` (dict of the probe columns), state); a true
+    /// return stops the run (status "stopped"). Static: `e` (alias `state`) and `summary`.
+    /// `progress=True` shows a tqdm bar over the simulated time (if tqdm is installed).
+    /// Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
+    #[pyo3(signature = (callback = None, states = false, progress = false))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        callback: Option<Py<PyAny>>,
+        states: bool,
+        progress: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if let Some(cb) = &callback {
+            if !cb.bind(py).is_callable() {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "callback must be callable",
+                ));
             }
-            // every field of the run summary (as in summary.json), plus `wall_time`
-            let text = ancf_core::scene::report_json(&rep).py(py)?;
-            let summary = py.import("json")?.call_method1("loads", (text,))?;
-            summary.set_item("wall_time", rep.wall_time_s)?;
-            out.set_item("summary", summary)?;
-        } else {
-            let (rep, sol, _) = py.detach(|| self.inner.run_static()).py(py)?;
-            out.set_item("e", to_array1(py, sol.e))?;
-            let summary = PyDict::new(py);
-            summary.set_item("n_dofs", rep.n_dofs)?;
-            summary.set_item("newton_iterations", rep.newton_iterations)?;
-            summary.set_item("tip_displacement", rep.tip_displacement.to_vec())?;
-            summary.set_item("wall_time", rep.wall_time_s)?;
-            out.set_item("summary", summary)?;
         }
+        if let Some(d) = &self.inner.dynamics {
+            if !progress {
+                return self.run_dynamic(py, callback, states);
+            }
+            let cb = callback.map_or_else(|| py.None(), |c| c.clone_ref(py));
+            let (on_step, close): (Py<PyAny>, Py<PyAny>) = py
+                .import("ancf._progress")?
+                .call_method1("wrap", (cb, d.t_end, "Scene.run"))?
+                .extract()?;
+            let out = self.run_dynamic(py, Some(on_step), states);
+            close.call0(py)?;
+            return out;
+        }
+        let scene = self.inner.clone();
+        let (rep, sol, _) = interruptible(py, "Scene.run", move || scene.run_static())?.py(py)?;
+        let out = PyDict::new(py);
+        out.set_item("e", to_array1(py, sol.e.clone()))?;
+        out.set_item("state", out.get_item("e")?)?;
+        let text = serde_json::to_string(&rep)
+            .map_err(|e| error::input_error(py, format!("the static report: {e}")))?;
+        let summary = py.import("json")?.call_method1("loads", (text,))?;
+        summary.set_item("wall_time", rep.wall_time_s)?;
+        out.set_item("summary", summary)?;
+        set_status(&out, "completed")?;
+        Ok(out)
+    }
+}
+
+/// The rows of a dynamic scene run as they arrive.
+#[derive(Default)]
+struct Rows {
+    t: Vec<f64>,
+    data: Vec<Vec<f64>>,
+    keep_states: bool,
+    states: Vec<f64>,
+    last_e: Vec<f64>,
+    last_step: usize,
+}
+
+impl Rows {
+    fn push(&mut self, step: usize, t: f64, values: &[f64], e: &[f64]) {
+        self.t.push(t);
+        for (d, x) in self.data.iter_mut().zip(values) {
+            d.push(*x);
+        }
+        if self.keep_states {
+            self.states.extend_from_slice(e);
+        }
+        self.last_e.clear();
+        self.last_e.extend_from_slice(e);
+        self.last_step = step;
+    }
+
+    fn to_dict<'py>(&self, py: Python<'py>, cols: &[String]) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        out.set_item("t", to_array1(py, self.t.clone()))?;
+        for (c, d) in cols.iter().zip(&self.data) {
+            out.set_item(c, to_array1(py, d.clone()))?;
+        }
+        out.set_item("state", to_array1(py, self.last_e.clone()))?;
+        if self.keep_states {
+            let n = self.last_e.len().max(1);
+            out.set_item("states", to_array2(py, self.states.clone(), self.t.len(), n))?;
+        }
+        Ok(out)
+    }
+}
+
+/// The information handed to `Scene.run`'s callback at a row.
+fn row_info<'py>(
+    py: Python<'py>,
+    cols: &[String],
+    step: usize,
+    t: f64,
+    values: &[f64],
+    e: &[f64],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", t)?;
+    d.set_item("step", step)?;
+    let row = PyDict::new(py);
+    for (c, v) in cols.iter().zip(values) {
+        row.set_item(c, v)?;
+    }
+    // the trailing columns (energies, violation, Newton iterations) at the top level too
+    for name in ancf_core::scene::TRAILING_COLUMNS {
+        d.set_item(name, row.get_item(name)?)?;
+    }
+    d.set_item("values", row)?;
+    d.set_item("state", to_array1(py, e.to_vec()))?;
+    Ok(d)
+}
+
+impl PyScene {
+    fn run_dynamic<'py>(
+        &self,
+        py: Python<'py>,
+        callback: Option<Py<PyAny>>,
+        states: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let cols = self.inner.probe_columns();
+        let mut rows = Rows {
+            data: vec![Vec::new(); cols.len()],
+            keep_states: states,
+            ..Rows::default()
+        };
+        let mut watch = Watch::new(callback);
+        let t0 = std::time::Instant::now();
+        let result = py.detach(|| {
+            self.inner.run_dynamic(&mut |step, t, values, e| {
+                rows.push(step, t, values, e);
+                if watch.has_callback() {
+                    watch.step(|py| row_info(py, &cols, step, t, values, e))
+                } else {
+                    watch.step(|py| Ok(PyDict::new(py)))
+                }
+            })
+        });
+        let out = rows.to_dict(py, &cols)?;
+        let status = match result {
+            Ok(rep) => {
+                // every field of the run summary (as in summary.json), plus `wall_time`
+                let text = ancf_core::scene::report_json(&rep).py(py)?;
+                let summary = py.import("json")?.call_method1("loads", (text,))?;
+                summary.set_item("wall_time", rep.wall_time_s)?;
+                out.set_item("summary", summary)?;
+                "completed"
+            }
+            Err(e) => {
+                // what the rows know; the core's counters are lost with the run
+                let summary = PyDict::new(py);
+                let wall = t0.elapsed().as_secs_f64();
+                summary.set_item("steps", rows.last_step)?;
+                summary.set_item("t_final", rows.t.last().copied().unwrap_or(0.0))?;
+                summary.set_item("wall_time", wall)?;
+                summary.set_item("wall_time_s", wall)?;
+                out.set_item("summary", summary)?;
+                let at = format!(
+                    "at t = {} (step {})",
+                    rows.t.last().copied().unwrap_or(0.0),
+                    rows.last_step
+                );
+                unfinished(py, watch.stop, e, &out, &at)?
+            }
+        };
+        set_status(&out, status)?;
         Ok(out)
     }
 }

@@ -4,6 +4,7 @@
 use ancf_core::TimeFunction;
 use pyo3::prelude::*;
 
+use crate::convert::{all_finite, finite};
 use crate::error::{input_error, IntoPy};
 
 /// A scalar function of time for constraint right-hand sides.
@@ -28,47 +29,51 @@ pub fn time_function_from(
             format!("{name} must be a number or an ancf.TimeFunction"),
         )
     })?;
-    Ok(TimeFunction::Constant(v))
+    Ok(TimeFunction::Constant(finite(py, v, name)?))
 }
 
 #[pymethods]
 impl PyTimeFunction {
+    /// The constant `value`.
     #[staticmethod]
-    fn constant(value: f64) -> Self {
-        Self {
-            inner: TimeFunction::Constant(value),
-        }
+    fn constant(py: Python<'_>, value: f64) -> PyResult<Self> {
+        Ok(Self {
+            inner: TimeFunction::Constant(finite(py, value, "value")?),
+        })
     }
     /// `offset + amplitude sin(omega t + phase)`
     #[staticmethod]
     #[pyo3(signature = (amplitude, omega, phase = 0.0, offset = 0.0))]
-    fn harmonic(amplitude: f64, omega: f64, phase: f64, offset: f64) -> Self {
-        Self {
+    fn harmonic(py: Python<'_>, amplitude: f64, omega: f64, phase: f64, offset: f64) -> PyResult<Self> {
+        Ok(Self {
             inner: TimeFunction::Harmonic {
-                offset,
-                amplitude,
-                omega,
-                phase,
+                offset: finite(py, offset, "offset")?,
+                amplitude: finite(py, amplitude, "amplitude")?,
+                omega: finite(py, omega, "omega")?,
+                phase: finite(py, phase, "phase")?,
             },
-        }
+        })
     }
-    /// `sum_k c[k] t^k`
+    /// `sum_k c[k] t^k` with coefficients c (n,).
     #[staticmethod]
-    fn polynomial(coefficients: Vec<f64>) -> Self {
-        Self {
+    fn polynomial(py: Python<'_>, coefficients: Vec<f64>) -> PyResult<Self> {
+        all_finite(py, &coefficients, &[coefficients.len()], "coefficients")?;
+        Ok(Self {
             inner: TimeFunction::Polynomial(coefficients),
-        }
+        })
     }
-    /// Piecewise linear through (t, v).
+    /// Piecewise linear through the points (t[i], v[i]); t (n,) strictly increasing, v (n,).
     #[staticmethod]
     fn table(py: Python<'_>, t: Vec<f64>, v: Vec<f64>) -> PyResult<Self> {
+        all_finite(py, &t, &[t.len()], "t")?;
+        all_finite(py, &v, &[v.len()], "v")?;
         let f = TimeFunction::Table { t, v };
         f.validate().py(py)?;
         Ok(Self { inner: f })
     }
-    /// (value, first derivative, second derivative) at t.
-    fn __call__(&self, t: f64) -> (f64, f64, f64) {
-        let v = self.inner.eval(t);
-        (v[0], v[1], v[2])
+    /// (value, first derivative, second derivative) at time t.
+    fn __call__(&self, py: Python<'_>, t: f64) -> PyResult<(f64, f64, f64)> {
+        let v = self.inner.eval(finite(py, t, "t")?);
+        Ok((v[0], v[1], v[2]))
     }
 }

@@ -1,0 +1,165 @@
+//! What the long calls share: the GIL released for the run, Ctrl-C seen every step, the
+//! Python callback that watches (and may stop) a run, and the end of a run as a result or an
+//! error carrying the partial result.
+//!
+//! A run executes with the GIL released (`Python::detach`); its observer re-acquires the GIL
+//! for a moment every step to run the pending signal handlers (`Python::check_signals`, so
+//! Ctrl-C raises `KeyboardInterrupt` there) and to call the callback. Either one stops the run
+//! by returning `AncfError::Interrupted` to the core, which ends the integration at once; the
+//! [`Stop`] recorded here says why, so the binding can tell a requested stop (a normal result)
+//! from Ctrl-C (`ancf.RunInterrupted` with `.partial`) and from a failing callback (its own
+//! exception, also with `.partial`).
+
+use ancf_core::AncfError;
+use pyo3::exceptions::PyKeyboardInterrupt;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::mpsc;
+use std::time::Duration;
+
+use crate::error;
+
+/// Why a run stopped before its end.
+pub enum Stop {
+    /// The callback returned a true value: the result so far is returned normally.
+    Callback,
+    /// Ctrl-C (a `KeyboardInterrupt` from the signal handlers).
+    Interrupt,
+    /// The callback raised (the exception is re-raised with the partial result).
+    Raised(PyErr),
+}
+
+/// The per-step watch of a run: signal checks and the optional callback.
+pub struct Watch {
+    callback: Option<Py<PyAny>>,
+    /// Why the run stopped early, once it did.
+    pub stop: Option<Stop>,
+}
+
+impl Watch {
+    pub fn new(callback: Option<Py<PyAny>>) -> Self {
+        Self {
+            callback,
+            stop: None,
+        }
+    }
+
+    /// Whether a callback was given (the step information is built only then).
+    pub fn has_callback(&self) -> bool {
+        self.callback.is_some()
+    }
+
+    /// One step, called from the run's observer without the GIL: check the signals, then call
+    /// the callback with the dict `info(py)` builds. `Err(Interrupted)` stops the core's run.
+    pub fn step(
+        &mut self,
+        info: impl FnOnce(Python<'_>) -> PyResult<Bound<'_, PyDict>>,
+    ) -> ancf_core::Result<()> {
+        let callback = self.callback.as_ref();
+        let outcome = Python::attach(|py| -> PyResult<bool> {
+            py.check_signals()?;
+            let Some(cb) = callback else {
+                return Ok(false);
+            };
+            let ret = cb.bind(py).call1((info(py)?,))?;
+            ret.is_truthy()
+        });
+        let stop = match outcome {
+            Ok(false) => return Ok(()),
+            Ok(true) => Stop::Callback,
+            Err(e) if Python::attach(|py| e.is_instance_of::<PyKeyboardInterrupt>(py)) => {
+                Stop::Interrupt
+            }
+            Err(e) => Stop::Raised(e),
+        };
+        self.stop = Some(stop);
+        Err(AncfError::Interrupted("the run was stopped".into()))
+    }
+}
+
+/// The end of a run that did not finish: `Ok(status)` ("stopped") when the callback asked for
+/// it, else the Python error carrying `partial` (status "interrupted" or "failed" set on it):
+/// `ancf.RunInterrupted` on Ctrl-C, the callback's own exception, or the core's error.
+pub fn unfinished<'py>(
+    py: Python<'py>,
+    stop: Option<Stop>,
+    core_error: AncfError,
+    partial: &Bound<'py, PyDict>,
+    at: &str,
+) -> PyResult<&'static str> {
+    let (err, status) = match stop {
+        Some(Stop::Callback) => return Ok("stopped"),
+        Some(Stop::Interrupt) => (
+            error::to_py(
+                py,
+                AncfError::Interrupted(format!(
+                    "run interrupted (Ctrl-C) {at}; the result up to there is on .partial"
+                )),
+            ),
+            "interrupted",
+        ),
+        Some(Stop::Raised(e)) => (e, "failed"),
+        None => (error::to_py(py, core_error), "failed"),
+    };
+    set_status(partial, status)?;
+    // best effort: some exception types do not take attributes
+    let _ = err.value(py).setattr("partial", partial);
+    Err(err)
+}
+
+/// `status` into the result's summary (and the result itself).
+pub fn set_status(out: &Bound<'_, PyDict>, status: &str) -> PyResult<()> {
+    out.set_item("status", status)?;
+    if let Some(s) = out.get_item("summary")? {
+        s.set_item("status", status)?;
+    }
+    Ok(())
+}
+
+/// Run `f` on a worker thread with the GIL released, checking the signals every 50 ms: Ctrl-C
+/// returns `ancf.RunInterrupted` at once. For calls without an observer to stop them (the
+/// static Newton): the abandoned worker runs to its end in the background and its result is
+/// dropped.
+pub fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    what: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .name(format!("ancf {what}"))
+        .spawn(move || {
+            // the receiver is gone after an interrupt: nobody wants the result then
+            let _ = tx.send(f());
+        })
+        .map_err(|e| error::input_error(py, format!("cannot start the {what} thread: {e}")))?;
+    py.detach(move || loop {
+        match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(v) => return Ok(v),
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                Python::attach(|py| py.check_signals()).map_err(|e| {
+                    Python::attach(|py| {
+                        if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                            error::to_py(
+                                py,
+                                AncfError::Interrupted(format!("{what} interrupted (Ctrl-C)")),
+                            )
+                        } else {
+                            e
+                        }
+                    })
+                })?
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(Python::attach(|py| {
+                    error::to_py(
+                        py,
+                        AncfError::Convergence(format!(
+                            "the {what} thread stopped without a result (an internal error)"
+                        )),
+                    )
+                }))
+            }
+        }
+    })
+}
