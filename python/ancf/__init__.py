@@ -285,8 +285,19 @@ class Model:
             callback, close = _progress.wrap(callback, t_end, "simulate")
         try:
             return self._simulate(
-                t_end, dt, clamped_nodes, constraints, initial_state, initial_velocity, gravity,
-                rho_inf, probes, forces, max_iterations, _tolerance(tolerance, tol), callback,
+                t_end,
+                dt,
+                clamped_nodes,
+                constraints,
+                initial_state,
+                initial_velocity,
+                gravity,
+                rho_inf,
+                probes,
+                forces,
+                max_iterations,
+                _tolerance(tolerance, tol),
+                callback,
                 states_every,
             )
         finally:
@@ -294,8 +305,21 @@ class Model:
                 close()
 
     def _simulate(
-        self, t_end, dt, clamped_nodes, constraints, initial_state, initial_velocity, gravity,
-        rho_inf, probes, forces, max_iterations, tolerance, callback, states_every,
+        self,
+        t_end,
+        dt,
+        clamped_nodes,
+        constraints,
+        initial_state,
+        initial_velocity,
+        gravity,
+        rho_inf,
+        probes,
+        forces,
+        max_iterations,
+        tolerance,
+        callback,
+        states_every,
     ) -> dict:
         if callback is not None and not callable(callback):
             raise TypeError(f"callback must be callable, got {callback!r}")
@@ -338,6 +362,10 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
         skip = {
             "t",
             "summary",
+            "status",
+            "state",
+            "states",
+            "strain",
             "kinetic",
             "strain_energy",
             "external_work",

@@ -14,7 +14,9 @@ def wrap(callback, t_end: float, desc: str = "ancf"):
     try:
         from tqdm.auto import tqdm
     except ImportError:
-        sys.stderr.write("ancf: progress=True needs tqdm (pip install tqdm); running without a bar\n")
+        sys.stderr.write(
+            "ancf: progress=True needs tqdm (pip install tqdm); running without a bar\n"
+        )
         return callback, lambda: None
     total = float(t_end) if t_end and t_end > 0 else None
     bar = tqdm(
@@ -22,7 +24,10 @@ def wrap(callback, t_end: float, desc: str = "ancf"):
         desc=desc,
         unit="s",
         unit_scale=False,
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g} / {total:.4g} s [{elapsed}<{remaining}]{postfix}",
+        bar_format=(
+            "{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g} / {total:.4g} s "
+            "[{elapsed}<{remaining}]{postfix}"
+        ),
     )
 
     def on_step(info):

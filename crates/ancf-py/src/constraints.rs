@@ -88,10 +88,15 @@ impl PyConstraints {
             None => at,
         };
         let axes = match axes {
-            Some(v) => v
-                .into_iter()
-                .map(|a| int_in(py, a, "axes: axis", 0, 2))
-                .collect::<PyResult<_>>()?,
+            Some(v) => {
+                v.into_iter()
+                    .map(|a| {
+                        usize::try_from(a).ok().filter(|&a| a < 3).ok_or_else(|| {
+                            input_error(py, format!("axes: axis {a} must be 0, 1 or 2"))
+                        })
+                    })
+                    .collect::<PyResult<_>>()?
+            }
             None => vec![0, 1, 2],
         };
         Ok((a, at, b, at_b, axes))

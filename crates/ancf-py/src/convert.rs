@@ -14,13 +14,13 @@ use pyo3::prelude::*;
 
 use crate::error::input_error;
 
-/// An element kind by name ("brick", "ancf_tet", ...).
-pub fn kind_from(py: Python<'_>, name: &str) -> PyResult<ElementKind> {
+/// An element kind by name ("brick", "ancf_tet", ...); `arg` names the argument.
+pub fn kind_from(py: Python<'_>, name: &str, arg: &str) -> PyResult<ElementKind> {
     ElementKind::from_name(name).ok_or_else(|| {
         input_error(
             py,
             format!(
-                "unknown element kind {name:?}; known: {}",
+                "{arg}: unknown element kind {name:?}; known: {}",
                 ElementKind::known_names()
             ),
         )
@@ -40,6 +40,10 @@ pub fn index(py: Python<'_>, value: i64, what: &str) -> PyResult<usize> {
 pub fn int_in(py: Python<'_>, value: i64, name: &str, lo: usize, hi: usize) -> PyResult<usize> {
     match usize::try_from(value) {
         Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ if hi == usize::MAX => Err(input_error(
+            py,
+            format!("{name} must be at least {lo}, got {value}"),
+        )),
         _ => Err(input_error(
             py,
             format!("{name} must be in {lo}..={hi}, got {value}"),
@@ -64,7 +68,10 @@ pub fn finite(py: Python<'_>, value: f64, name: &str) -> PyResult<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(input_error(py, format!("{name} must be finite, got {value}")))
+        Err(input_error(
+            py,
+            format!("{name} is not finite (got {value})"),
+        ))
     }
 }
 
@@ -94,7 +101,7 @@ pub fn all_finite(py: Python<'_>, v: &[f64], shape: &[usize], name: &str) -> PyR
         .join(", ");
     Err(input_error(
         py,
-        format!("{name}[{at}] must be finite, got {}", v[flat]),
+        format!("{name}[{at}] is not finite (got {})", v[flat]),
     ))
 }
 

@@ -33,7 +33,46 @@ type PositionAndGradient<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<
 /// tetrahedra onto it); an unknown name is an `InputError` listing the known ones.
 #[pyfunction]
 pub fn _is_tetrahedral(py: Python<'_>, kind: &str) -> PyResult<bool> {
-    Ok(kind_from(py, kind)?.is_tet())
+    Ok(kind_from(py, kind, "kind")?.is_tet())
+}
+
+/// `cells` (nx, ny, nz): three integers of at least 1 (the size limit is the core's).
+fn cells_from(py: Python<'_>, cells: &Bound<'_, PyAny>) -> PyResult<[usize; 3]> {
+    let items: Vec<Bound<'_, PyAny>> = cells.extract().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "cells must be a sequence of three integers (nx, ny, nz), got {cells}"
+        ))
+    })?;
+    if items.len() != 3 {
+        return Err(input_error(
+            py,
+            format!(
+                "cells must have three entries (nx, ny, nz), got {}",
+                items.len()
+            ),
+        ));
+    }
+    let mut c = [0usize; 3];
+    for (d, item) in items.iter().enumerate() {
+        if item.is_instance_of::<pyo3::types::PyBool>()
+            || item.is_instance_of::<pyo3::types::PyFloat>()
+        {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "cells[{d}] must be an integer, got {item}"
+            )));
+        }
+        let v: i64 = item.extract().map_err(|e: PyErr| {
+            if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(py) {
+                input_error(py, format!("cells[{d}] = {item} is too large"))
+            } else {
+                pyo3::exceptions::PyTypeError::new_err(format!(
+                    "cells[{d}] must be an integer, got {item}"
+                ))
+            }
+        })?;
+        c[d] = int_in(py, v, &format!("cells[{d}]"), 1, usize::MAX)?;
+    }
+    Ok(c)
 }
 
 impl PyMesh {
@@ -47,7 +86,12 @@ impl PyMesh {
     }
     /// Element-local coordinates (3,), inside the reference element (tolerance 1e-9) unless
     /// `extrapolate`: a point outside used to be extrapolated silently.
-    fn local(&self, py: Python<'_>, xi: &Bound<'_, PyAny>, extrapolate: bool) -> PyResult<[f64; 3]> {
+    fn local(
+        &self,
+        py: Python<'_>,
+        xi: &Bound<'_, PyAny>,
+        extrapolate: bool,
+    ) -> PyResult<[f64; 3]> {
         let xi = vec3(py, xi, "xi")?;
         if !extrapolate && !self.inner.element().contains(xi, 1e-9) {
             return Err(input_error(
@@ -72,7 +116,7 @@ impl PyMesh {
     fn r#box(
         py: Python<'_>,
         size: &Bound<'_, PyAny>,
-        cells: (i64, i64, i64),
+        cells: &Bound<'_, PyAny>,
         element: &str,
         origin: Option<&Bound<'_, PyAny>>,
         tets_per_cell: i64,
@@ -82,20 +126,19 @@ impl PyMesh {
             Some(o) => vec3(py, o, "origin")?,
             None => [0.0; 3],
         };
-        let mut c = [0usize; 3];
-        for (d, v) in [cells.0, cells.1, cells.2].into_iter().enumerate() {
-            if v < 1 {
-                return Err(input_error(
-                    py,
-                    format!("cells[{d}] must be at least 1, got {v}"),
-                ));
-            }
-            c[d] = v as usize;
-        }
-        let kind = kind_from(py, element)?;
+        let c = cells_from(py, cells)?;
+        let kind = kind_from(py, element, "element")?;
         // only tetrahedral kinds split cells; bricks ignore the setting
         let per_cell = if kind.is_tet() {
-            int_in(py, tets_per_cell, "tets_per_cell", 5, 6)?
+            match tets_per_cell {
+                5 | 6 => tets_per_cell as usize,
+                n => {
+                    return Err(input_error(
+                        py,
+                        format!("tets_per_cell must be 5 or 6, got {n}"),
+                    ))
+                }
+            }
         } else {
             5
         };
@@ -115,7 +158,7 @@ impl PyMesh {
         elements: &Bound<'_, PyAny>,
         reference_state: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let kind = kind_from(py, kind)?;
+        let kind = kind_from(py, kind, "kind")?;
         let nodes = points(py, nodes, "nodes")?;
         let elements = index_rows(py, elements, "elements")?;
         let reference = match reference_state {

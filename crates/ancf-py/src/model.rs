@@ -16,10 +16,10 @@ use std::sync::Arc;
 
 use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
-use crate::run::{interruptible, set_status, unfinished, Watch};
 use crate::error::{input_error, named, IntoPy};
 use crate::material::material_from;
 use crate::mesh::PyMesh;
+use crate::run::{interruptible, set_status, unfinished, Watch};
 
 /// The most Newton iterations per step and load steps a run takes (a larger value is a typo).
 const MAX_ITERATIONS: usize = 100_000;
@@ -216,6 +216,7 @@ fn static_info(sol: &StaticSolution, info: &Bound<'_, PyDict>) -> PyResult<()> {
 fn nodal_forces_from(
     py: Python<'_>,
     d: Option<&Bound<'_, PyDict>>,
+    n_nodes: usize,
 ) -> PyResult<Vec<(usize, [f64; 3])>> {
     let Some(d) = d else {
         return Ok(Vec::new());
@@ -226,10 +227,14 @@ fn nodal_forces_from(
                 input_error(py, format!("nodal_forces key {k} is not a node index"))
             })?;
             let name = format!("nodal_forces[{node}]");
-            Ok((
-                index(py, node, "nodal_forces: node")?,
-                vec3(py, &v, &name)?,
-            ))
+            let k = index(py, node, "nodal_forces: node")?;
+            if k >= n_nodes {
+                return Err(input_error(
+                    py,
+                    format!("nodal_forces: node {k} does not exist (the mesh has {n_nodes} nodes)"),
+                ));
+            }
+            Ok((k, vec3(py, &v, &name)?))
         })
         .collect()
 }
@@ -428,7 +433,7 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyDict>> {
         let mesh = self.inner.mesh().clone();
         let n = mesh.n_dofs();
-        let clamped = indices(py, &clamped_nodes, "clamped_nodes: node")?;
+        let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
         let red = self
             .with_clamps(py, constraints, &clamped)?
             .reduce()
@@ -464,8 +469,7 @@ impl PyModel {
             ..defaults
         };
         let mut series = Series {
-            states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?
-                .unwrap_or(0),
+            states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
             ..Series::default()
         };
         let mut watch = Watch::new(callback);
@@ -509,8 +513,14 @@ impl PyModel {
         constraints: Option<&Bound<'py, PyConstraints>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let n = self.inner.n_dofs();
-        let clamped = indices(py, &clamped_nodes, "clamped_nodes: node")?;
+        let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
         let fixed_dofs = indices(py, &fixed_dofs.unwrap_or_default(), "fixed_dofs: DOF")?;
+        if let Some(d) = fixed_dofs.iter().find(|&&d| d >= n) {
+            return Err(input_error(
+                py,
+                format!("fixed_dofs: fixed DOF {d} does not exist (the model has {n} DOF)"),
+            ));
+        }
         if clamped.is_empty() && fixed_dofs.is_empty() && constraints.is_none() {
             return Err(input_error(
                 py,
@@ -519,7 +529,7 @@ impl PyModel {
         }
         let mut problem = StaticProblem {
             fixed_dofs: Vec::new(),
-            nodal_forces: nodal_forces_from(py, nodal_forces)?,
+            nodal_forces: nodal_forces_from(py, nodal_forces, self.inner.mesh().n_nodes())?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };

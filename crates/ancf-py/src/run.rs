@@ -136,8 +136,8 @@ pub fn interruptible<T: Send + 'static>(
     py.detach(move || loop {
         match rx.recv_timeout(Duration::from_millis(50)) {
             Ok(v) => return Ok(v),
-            Err(mpsc::RecvTimeoutError::Timeout) => {
-                Python::attach(|py| py.check_signals()).map_err(|e| {
+            Err(mpsc::RecvTimeoutError::Timeout) => Python::attach(|py| py.check_signals())
+                .map_err(|e| {
                     Python::attach(|py| {
                         if e.is_instance_of::<PyKeyboardInterrupt>(py) {
                             error::to_py(
@@ -148,8 +148,7 @@ pub fn interruptible<T: Send + 'static>(
                             e
                         }
                     })
-                })?
-            }
+                })?,
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(Python::attach(|py| {
                     error::to_py(

@@ -35,11 +35,97 @@ fn check_numbers(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyResult
         if !v.is_finite() {
             return Err(error::to_py(
                 py,
-                ancf_core::AncfError::Scene(format!("{path} must be finite, got {v}")),
+                ancf_core::AncfError::Scene(format!("{path} is not finite (got {v})")),
             ));
         }
     }
     Ok(())
+}
+
+/// A JSON parser message `... at line 1 column N` about the internal text of a scene dict,
+/// with the position replaced by the dict path there (`mesh.cells[0]: ...`): the user never
+/// saw that text.
+fn cite_path(msg: &str, text: &str) -> String {
+    let Some(at) = msg.rfind(" at line 1 column ") else {
+        return msg.to_string();
+    };
+    let Ok(col) = msg[at + " at line 1 column ".len()..]
+        .trim()
+        .parse::<usize>()
+    else {
+        return msg.to_string();
+    };
+    let path = json_path_at(text, col);
+    let head = &msg[..at];
+    if path.is_empty() {
+        head.to_string()
+    } else {
+        format!("{path}: {head}")
+    }
+}
+
+/// The key path (`body[0].velocity[2]`) of the value at the 1-based character `col` of a
+/// one-line JSON text.
+fn json_path_at(text: &str, col: usize) -> String {
+    enum Frame {
+        Object(Option<String>),
+        Array(usize),
+    }
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut expecting_key = false;
+    let mut chars = text.chars().take(col.saturating_sub(1)).peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                let mut s = String::new();
+                while let Some(d) = chars.next() {
+                    match d {
+                        '\\' => {
+                            if let Some(x) = chars.next() {
+                                s.push(x);
+                            }
+                        }
+                        '"' => break,
+                        _ => s.push(d),
+                    }
+                }
+                if expecting_key {
+                    if let Some(Frame::Object(k)) = stack.last_mut() {
+                        *k = Some(s);
+                    }
+                    expecting_key = false;
+                }
+            }
+            '{' => {
+                stack.push(Frame::Object(None));
+                expecting_key = true;
+            }
+            '[' => stack.push(Frame::Array(0)),
+            '}' | ']' => {
+                stack.pop();
+            }
+            ',' => match stack.last_mut() {
+                Some(Frame::Array(n)) => *n += 1,
+                Some(Frame::Object(_)) => expecting_key = true,
+                None => {}
+            },
+            _ => {}
+        }
+    }
+    let mut out = String::new();
+    for f in &stack {
+        match f {
+            Frame::Object(Some(k)) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(k);
+            }
+            Frame::Object(None) => {}
+            Frame::Array(n) => out.push_str(&format!("[{n}]")),
+        }
+    }
+    out
 }
 
 /// A scene file (TOML): `Scene.from_file(path)`, `Scene.from_toml(text)`,
@@ -82,8 +168,12 @@ impl PyScene {
                 )
             })?
             .extract()?;
+        let scene = ancf_core::scene::Scene::from_json(&text).map_err(|e| match e {
+            ancf_core::AncfError::Scene(m) => ancf_core::AncfError::Scene(cite_path(&m, &text)),
+            other => other,
+        });
         Ok(Self {
-            inner: ancf_core::scene::Scene::from_json(&text).py(py)?,
+            inner: scene.py(py)?,
         })
     }
     /// The scene as a dict (all fields, defaults filled in): edit it and pass it back to
@@ -220,7 +310,10 @@ impl Rows {
         out.set_item("state", to_array1(py, self.last_e.clone()))?;
         if self.keep_states {
             let n = self.last_e.len().max(1);
-            out.set_item("states", to_array2(py, self.states.clone(), self.t.len(), n))?;
+            out.set_item(
+                "states",
+                to_array2(py, self.states.clone(), self.t.len(), n),
+            )?;
         }
         Ok(out)
     }

@@ -44,7 +44,13 @@ impl PyTimeFunction {
     /// `offset + amplitude sin(omega t + phase)`
     #[staticmethod]
     #[pyo3(signature = (amplitude, omega, phase = 0.0, offset = 0.0))]
-    fn harmonic(py: Python<'_>, amplitude: f64, omega: f64, phase: f64, offset: f64) -> PyResult<Self> {
+    fn harmonic(
+        py: Python<'_>,
+        amplitude: f64,
+        omega: f64,
+        phase: f64,
+        offset: f64,
+    ) -> PyResult<Self> {
         Ok(Self {
             inner: TimeFunction::Harmonic {
                 offset: finite(py, offset, "offset")?,
