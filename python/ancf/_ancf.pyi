@@ -1,17 +1,34 @@
 """Type stubs of the compiled module ancf._ancf (array shapes in the docstrings)."""
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
+from numpy.typing import ArrayLike
+from typing_extensions import Self
 
-ArrayLike = npt.ArrayLike
+__all__ = [
+    "Mesh",
+    "_is_tetrahedral",
+    "SaintVenantKirchhoff",
+    "NeoHookean",
+    "Model",
+    "Constraints",
+    "Reduction",
+    "TimeFunction",
+    "Scene",
+    "__version__",
+]
 __version__: str
+
+#: ``callback(step_info) -> bool | None`` of the long runs (True stops the run).
+_StepCallback = Callable[[dict[str, Any]], bool | None]
 
 def _is_tetrahedral(kind: str) -> bool:
     """Whether the element kind is tetrahedral (InputError for an unknown kind)."""
 
+@final
 class Mesh:
     @staticmethod
     def box(
@@ -50,13 +67,16 @@ class Mesh:
     def with_reference_state(self, reference_state: ArrayLike) -> Mesh:
         """The same mesh with another stress-free state (n_dofs,)."""
     def evaluate(
-        self, element: int, xi: ArrayLike, e: ArrayLike
+        self, element: int, xi: ArrayLike, e: ArrayLike, extrapolate: bool = False
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Position r (3,) and gradient matrix F (3, 3), columns r_X1, r_X2, r_X3, at element-local
-        coordinates xi (3,) in [0, 1]^3 of state e (n_dofs,)."""
+        coordinates xi (3,) in [0, 1]^3 of state e (n_dofs,); outside the element an InputError
+        unless extrapolate=True."""
     def locate(self, point: ArrayLike) -> tuple[int, npt.NDArray[np.float64]]:
         """Element and local coordinates xi (3,) of a reference point (3,)."""
-    def curvature(self, element: int, xi: ArrayLike, e: ArrayLike) -> npt.NDArray[np.float64]:
+    def curvature(
+        self, element: int, xi: ArrayLike, e: ArrayLike, extrapolate: bool = False
+    ) -> npt.NDArray[np.float64]:
         """(3, 3, 3) with [i, j, :] = r_XiXj at xi of element, state e (n_dofs,)."""
     def interface_jump(
         self, element_a: int, element_b: int, point: ArrayLike, e: ArrayLike
@@ -77,10 +97,11 @@ class Mesh:
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 
+@final
 class SaintVenantKirchhoff:
-    def __init__(
-        self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
-    ) -> None:
+    def __new__(
+        cls, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
+    ) -> Self:
         """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
         damping * omega / 2."""
     young_modulus: float
@@ -91,10 +112,11 @@ class SaintVenantKirchhoff:
         """Second Piola-Kirchhoff stress (3, 3) at F (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...
 
+@final
 class NeoHookean:
-    def __init__(
-        self, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
-    ) -> None:
+    def __new__(
+        cls, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
+    ) -> Self:
         """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
         damping * omega / 2."""
     young_modulus: float
@@ -104,8 +126,10 @@ class NeoHookean:
     def second_pk(self, F: ArrayLike) -> npt.NDArray[np.float64]: ...
     def energy_density(self, F: ArrayLike) -> float: ...
 
+@final
 class Model:
-    def __init__(self, mesh: Mesh, material: Any, quadrature: int | None = None) -> None: ...
+    def __new__(cls, mesh: Mesh, material: Any, quadrature: int | None = None) -> Self:
+        """quadrature: Gauss points per direction (bricks, 1..=64) or degree (tets: 2 or 6)."""
     n_dofs: int
     volume: float
     n_quadrature_points: int
@@ -123,8 +147,11 @@ class Model:
         forces: ArrayLike | None = None,
         max_iterations: int | None = None,
         tolerance: float | None = None,
+        callback: _StepCallback | None = None,
+        states_every: int | None = None,
     ) -> dict[str, Any]:
-        """Settings left None take the core's DynamicOptions defaults."""
+        """Settings left None take the core's DynamicOptions defaults. See ``ancf.Model.simulate``
+        for the result keys, the callback and Ctrl-C."""
     def mass_matrix_csc(self) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
     def tangent_stiffness_csc(
         self, e: ArrayLike
@@ -149,6 +176,7 @@ class Model:
     ) -> tuple[npt.NDArray[np.float64], dict[str, Any]]:
         """Settings left None take the core's StaticOptions defaults."""
 
+@final
 class TimeFunction:
     @staticmethod
     def constant(value: float) -> TimeFunction: ...
@@ -162,6 +190,7 @@ class TimeFunction:
     def table(t: Sequence[float], v: Sequence[float]) -> TimeFunction: ...
     def __call__(self, t: float) -> tuple[float, float, float]: ...
 
+@final
 class Reduction:
     n_full: int
     n_reduced: int
@@ -177,8 +206,9 @@ class Reduction:
     def e_p(self, t: float = 0.0, derivative: int = 0) -> npt.NDArray[np.float64]: ...
     def violation(self, e: ArrayLike, t: float = 0.0) -> float: ...
 
+@final
 class Constraints:
-    def __init__(self, mesh: Mesh) -> None: ...
+    def __new__(cls, mesh: Mesh) -> Self: ...
     n_rows: int
     names: list[str]
     def curvature_continuity(
@@ -232,6 +262,7 @@ class Constraints:
     ) -> None: ...
     def reduce(self) -> Reduction: ...
 
+@final
 class Scene:
     @staticmethod
     def from_file(path: Any) -> Scene: ...
@@ -250,6 +281,10 @@ class Scene:
         t_end: float | None = None,
         output_every: int | None = None,
     ) -> Scene: ...
-    def run(self) -> dict[str, Any]:
-        """Dynamic: t (n,) and one (n,) array per probe column plus summary; static: e and
-        summary."""
+    def run(
+        self, callback: _StepCallback | None = None, states: bool = False, progress: bool = False
+    ) -> dict[str, Any]:
+        """Dynamic: t (n,), one (n,) array per probe column, state (n,), with states=True states
+        (n, n_state), and summary; static: e (alias state) and summary. callback(step_info) at
+        every row (True stops the run); progress=True: a tqdm bar; Ctrl-C raises
+        ancf.RunInterrupted with .partial."""

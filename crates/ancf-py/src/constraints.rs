@@ -133,7 +133,10 @@ impl PyConstraints {
     /// r_XiXj (`components`: pairs (i, j), 1-based) of element_a equal to element_b's at a
     /// node or a reference point (3,); `axes` selects spatial components (default all three);
     /// `point_b` another point on element_b. Returns the rows added.
-    #[pyo3(signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None))]
+    #[pyo3(
+        signature = (element_a, element_b, node = None, point = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None),
+        text_signature = "(self, /, element_a, element_b, node=None, point=None, components=((1, 2), (1, 3)), axes=None, point_b=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn curvature_continuity(
         &self,

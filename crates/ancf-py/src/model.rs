@@ -411,7 +411,10 @@ impl PyModel {
     /// dissipated, violation, state, velocity); a true return value stops the run (status
     /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
     /// Settings left None take `DynamicOptions::default()`.
-    #[pyo3(signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None))]
+    #[pyo3(
+        signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None),
+        text_signature = "(self, /, t_end, dt, clamped_nodes=(), constraints=None, initial_state=None, initial_velocity=None, gravity=None, rho_inf=None, probes=None, forces=None, max_iterations=None, tolerance=None, callback=None, states_every=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
