@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Build everything and run every test: first the lint gates (cargo fmt, cargo clippy with
 # warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
-# Python tests (pytest) against a freshly built extension. Installs what it needs into .venv
-# (maturin, numpy, scipy, pytest, meshio, ruff, mypy for stubtest, tqdm for progress bars). Exits non-zero when any gate or test fails.
+# Python tests (stubtest, pytest) against a freshly built extension. Installs what it needs into
+# .venv (maturin, numpy, scipy, pytest, meshio, ruff, mypy for stubtest, tqdm for progress bars).
+# Exits non-zero when any gate or test fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
