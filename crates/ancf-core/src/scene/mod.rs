@@ -275,6 +275,17 @@ impl Scene {
     /// `output_every` steps (and at t = 0 and t_end); an error in the run is returned after the
     /// values computed so far were handed out.
     pub fn run_dynamic(&self, observe: &mut Observer<'_>) -> Result<DynamicReport> {
+        self.run_dynamic_until(observe, &mut || false)
+    }
+
+    /// [`Scene::run_dynamic`] that asks `stop()` after every accepted step: when it says true,
+    /// that step's row goes to `observe` (whatever `output_every` says) and the run ends with
+    /// [`AncfError::Interrupted`] naming the time reached. The CLI stops on SIGINT / SIGTERM so.
+    pub fn run_dynamic_until(
+        &self,
+        observe: &mut Observer<'_>,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<DynamicReport> {
         build::dynamics(self)?;
         let parts = build::parts(self)?;
         let run = build::dynamic_run(self, &parts)?;
@@ -298,7 +309,8 @@ impl Scene {
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
-            if step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
+            let stopped = stop();
+            if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
@@ -312,6 +324,12 @@ impl Scene {
                     info.newton_iterations as f64,
                 ]);
                 observe(step, info.t, &values, e)?;
+            }
+            if stopped {
+                return Err(AncfError::Interrupted(format!(
+                    "stopped at t = {:.6} (step {step}) on request",
+                    info.t
+                )));
             }
             step += 1;
             Ok(())

@@ -1,0 +1,259 @@
+//! The files a scene run writes into its output folder, one writer for the CLI (`ancf run`) and
+//! for Python's `Scene.run(out_dir=...)`, so both leave the same folder:
+//!
+//! - `probes.csv` (dynamic runs): a header `t,<probe columns>,kinetic,...,newton`, then one row
+//!   per output step, flushed as it is written so a failed or interrupted run keeps its rows;
+//! - `vtu/frame_NNNNNN.vtu` + `series.pvd` every `output.vtu_every` steps, and
+//!   `vtu/bodies_NNNNNN.vtu` + `bodies.pvd` when bodies have a `size`;
+//! - `deformed.vtu` and `state.csv` (static runs: one row per node, its coordinates);
+//! - `summary.json`: the run's report with `"status": "ok"` and `"scene"` (dynamic runs add
+//!   `"probe_rows"`), or `{"status": "failed" | "interrupted", "scene", "error"[, "probe_rows"]}`.
+//!
+//! Every failure has a summary: [`write_failure_summary`] covers a run that never got a scene
+//! (a file that does not parse), [`RunFiles::finish_failed`] everything after.
+
+use crate::error::{AncfError, Result};
+use crate::mesh::Mesh;
+use crate::output::vtk;
+use crate::scene::{DynamicReport, Scene, StaticReport};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// How a run ended, as `summary.json` says it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunStatus {
+    Ok,
+    Failed,
+    /// Stopped on request (SIGINT / SIGTERM, or a callback): the rows written so far are valid.
+    Interrupted,
+}
+
+impl RunStatus {
+    /// The word in `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Failed => "failed",
+            RunStatus::Interrupted => "interrupted",
+        }
+    }
+
+    /// The status of a run that ended with `err`.
+    pub fn of_error(err: &AncfError) -> Self {
+        match err {
+            AncfError::Interrupted(_) => RunStatus::Interrupted,
+            _ => RunStatus::Failed,
+        }
+    }
+}
+
+fn io_err(path: &Path, e: std::io::Error) -> AncfError {
+    AncfError::Input(format!("cannot write {}: {e}", path.display()))
+}
+
+/// Write `value` as pretty JSON (with a final newline) to `path`.
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| AncfError::Input(e.to_string()))?;
+    std::fs::write(path, text + "\n").map_err(|e| io_err(path, e))
+}
+
+/// `summary.json` of a run that ended before a [`RunFiles`] existed (the scene did not parse or
+/// the folder could not be prepared): `{"status", "scene", "error"}`. Creates `dir`.
+pub fn write_failure_summary(
+    dir: &Path,
+    scene_name: &str,
+    status: RunStatus,
+    error: &str,
+) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let path = dir.join("summary.json");
+    let v = serde_json::json!({ "status": status.as_str(), "scene": scene_name, "error": error });
+    write_json(&path, &v)?;
+    Ok(path)
+}
+
+/// The column names of a node's coordinates in `state.csv`.
+const STATE_COLUMNS: [&str; 12] = [
+    "x", "y", "z", "x_X1", "y_X1", "z_X1", "x_X2", "y_X2", "z_X2", "x_X3", "y_X3", "z_X3",
+];
+
+/// The writer of one run's output folder.
+///
+/// A dynamic run: [`RunFiles::create`], then [`RunFiles::row`] for every row the run hands out
+/// ([`Scene::run_dynamic`]'s observer arguments), then [`RunFiles::finish_dynamic`] or
+/// [`RunFiles::finish_failed`]. A static run: `create`, then [`RunFiles::finish_static`] or
+/// `finish_failed`.
+#[derive(Debug)]
+pub struct RunFiles {
+    dir: PathBuf,
+    scene_name: String,
+    dynamic: bool,
+    csv: Option<std::io::BufWriter<std::fs::File>>,
+    rows: usize,
+    t_last: Option<f64>,
+    vtu_every: usize,
+    subdivisions: usize,
+    mesh: Option<Mesh>,
+    bodies: Scene,
+    pvd: vtk::PvdSeries,
+    bodies_pvd: vtk::PvdSeries,
+}
+
+impl RunFiles {
+    /// Create `dir` (and `dir/vtu` when frames are written) and, for a dynamic scene, the header
+    /// of `probes.csv`. `scene_name` goes into `summary.json` (the CLI gives the file's path).
+    /// The scene's mesh is built here for the frames; if that fails the error is returned and
+    /// nothing but the folder and `probes.csv`'s header exists: call [`write_failure_summary`].
+    pub fn create(dir: &Path, scene: &Scene, scene_name: &str) -> Result<Self> {
+        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+        let dynamic = scene.dynamics.is_some();
+        let mut files = RunFiles {
+            dir: dir.to_path_buf(),
+            scene_name: scene_name.to_string(),
+            dynamic,
+            csv: None,
+            rows: 0,
+            t_last: None,
+            vtu_every: scene.output.vtu_every,
+            subdivisions: scene.output.vtu_subdivisions,
+            mesh: None,
+            bodies: scene.clone(),
+            pvd: vtk::PvdSeries::new(&dir.join("series.pvd")),
+            bodies_pvd: vtk::PvdSeries::new(&dir.join("bodies.pvd")),
+        };
+        if !dynamic {
+            return Ok(files);
+        }
+        let csv_path = dir.join("probes.csv");
+        let mut csv = std::io::BufWriter::new(
+            std::fs::File::create(&csv_path).map_err(|e| io_err(&csv_path, e))?,
+        );
+        let cols = scene.probe_columns();
+        writeln!(
+            csv,
+            "t{}{}",
+            if cols.is_empty() { "" } else { "," },
+            cols.join(",")
+        )
+        .and_then(|_| csv.flush())
+        .map_err(|e| io_err(&csv_path, e))?;
+        files.csv = Some(csv);
+        // only the mesh is needed for the frames: the model is built once, by the run
+        files.mesh = Some(scene.build_mesh()?);
+        if files.vtu_every > 0 {
+            let vtu = dir.join("vtu");
+            std::fs::create_dir_all(&vtu).map_err(|e| io_err(&vtu, e))?;
+        }
+        Ok(files)
+    }
+
+    /// The output folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// How many rows `probes.csv` holds so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The time of the last row written.
+    pub fn t_last(&self) -> Option<f64> {
+        self.t_last
+    }
+
+    /// One output row of a dynamic run: `(step, t, values, e)` as [`Scene::run_dynamic`] hands
+    /// them out. Writes the VTU frames of this step (every `vtu_every` steps) and appends the row
+    /// to `probes.csv` (flushed).
+    pub fn row(&mut self, step: usize, t: f64, values: &[f64], e: &[f64]) -> Result<()> {
+        let (Some(csv), Some(mesh)) = (self.csv.as_mut(), self.mesh.as_ref()) else {
+            return Err(AncfError::Input(
+                "RunFiles::row: not a dynamic run (the scene has no [dynamics])".into(),
+            ));
+        };
+        let nm = mesh.n_dofs();
+        if e.len() < nm {
+            return Err(AncfError::Input(format!(
+                "RunFiles::row: the state has {} coordinates, the mesh {nm}",
+                e.len()
+            )));
+        }
+        if self.vtu_every > 0 && step.is_multiple_of(self.vtu_every) {
+            let name = format!("vtu/frame_{step:06}.vtu");
+            vtk::write_vtu(&self.dir.join(&name), mesh, &e[..nm], self.subdivisions)?;
+            self.pvd.push(t, &name)?;
+            let boxes = self.bodies.body_boxes(nm, e);
+            if !boxes.is_empty() {
+                let name = format!("vtu/bodies_{step:06}.vtu");
+                vtk::write_boxes_vtu(&self.dir.join(&name), &boxes)?;
+                self.bodies_pvd.push(t, &name)?;
+            }
+        }
+        let line: Vec<String> = std::iter::once(format!("{t:.9e}"))
+            .chain(values.iter().map(|x| format!("{x:.12e}")))
+            .collect();
+        let csv_path = self.dir.join("probes.csv");
+        writeln!(csv, "{}", line.join(","))
+            .and_then(|_| csv.flush())
+            .map_err(|e| io_err(&csv_path, e))?;
+        self.rows += 1;
+        self.t_last = Some(t);
+        Ok(())
+    }
+
+    /// A dynamic run that ended: `summary.json` = the report + status "ok", scene, probe_rows.
+    pub fn finish_dynamic(&mut self, report: &DynamicReport) -> Result<PathBuf> {
+        let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
+        v["status"] = RunStatus::Ok.as_str().into();
+        v["scene"] = self.scene_name.clone().into();
+        v["probe_rows"] = self.rows.into();
+        let path = self.dir.join("summary.json");
+        write_json(&path, &v)?;
+        Ok(path)
+    }
+
+    /// A static run that converged: `summary.json` (the report + status "ok", scene), then
+    /// `deformed.vtu` and `state.csv` of the solution `e` on `mesh`.
+    pub fn finish_static(&mut self, report: &StaticReport, mesh: &Mesh, e: &[f64]) -> Result<()> {
+        let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
+        v["status"] = RunStatus::Ok.as_str().into();
+        v["scene"] = self.scene_name.clone().into();
+        write_json(&self.dir.join("summary.json"), &v)?;
+        vtk::write_vtu(&self.dir.join("deformed.vtu"), mesh, e, self.subdivisions)?;
+        mesh.check_state("e", e)?;
+        let path = self.dir.join("state.csv");
+        let mut f =
+            std::io::BufWriter::new(std::fs::File::create(&path).map_err(|er| io_err(&path, er))?);
+        let dpn = mesh.dofs_per_node();
+        let mut text = format!("node,{}\n", STATE_COLUMNS[..dpn].join(","));
+        for n in 0..mesh.n_nodes() {
+            let row: Vec<String> = e[n * dpn..(n + 1) * dpn]
+                .iter()
+                .map(|x| format!("{x:.17e}"))
+                .collect();
+            text += &format!("{n},{}\n", row.join(","));
+        }
+        f.write_all(text.as_bytes())
+            .and_then(|_| f.flush())
+            .map_err(|er| io_err(&path, er))
+    }
+
+    /// A run that failed or was interrupted: `summary.json` = status, scene, the error's text
+    /// and (dynamic runs) the rows kept in `probes.csv`.
+    pub fn finish_failed(&mut self, status: RunStatus, error: &str) -> Result<PathBuf> {
+        let mut v = serde_json::json!({
+            "status": status.as_str(),
+            "scene": self.scene_name,
+            "error": error,
+        });
+        if self.dynamic {
+            v["probe_rows"] = self.rows.into();
+            if let Some(t) = self.t_last {
+                v["t_last"] = t.into();
+            }
+        }
+        let path = self.dir.join("summary.json");
+        write_json(&path, &v)?;
+        Ok(path)
+    }
+}
