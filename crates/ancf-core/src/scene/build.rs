@@ -65,6 +65,8 @@ pub struct DynamicRun<'m> {
 
 /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
 pub fn mesh(s: &Scene) -> Result<Mesh> {
+    // a scene changed after parsing (the sweep's dt and cells, Python's edits) is checked again
+    super::validate::validate(s)?;
     let m = &s.mesh;
     Mesh::box_mesh_tets(m.size, m.cells, m.element, m.origin, m.tets_per_cell)
         .map_err(|e| field("mesh", e))

@@ -50,6 +50,7 @@
 
 pub mod build;
 pub mod spec;
+pub mod validate;
 
 pub use spec::*;
 
@@ -128,14 +129,27 @@ pub struct StaticReport {
 
 impl Scene {
     /// Parse a scene from TOML text.
+    /// Every number is checked finite ([`Scene::validate`]).
     pub fn from_toml(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+        let s: Scene = toml::from_str(text)
+            .map_err(|e| AncfError::Scene(validate::clean_message(&e.to_string())))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check what needs no mesh: every number finite, sizes positive, cells at least 1 (the
+    /// error names the field, e.g. `body[0] (holder).velocity[1]`). Parsing and building call it.
+    pub fn validate(&self) -> Result<()> {
+        validate::validate(self)
     }
 
     /// Parse a scene from JSON text (the same fields as the TOML file; what the Python
     /// `Scene.from_dict` sends).
+    /// Errors name the field's path (`material.density: ...`).
     pub fn from_json(text: &str) -> Result<Self> {
-        serde_json::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+        let s = validate::from_json(text)?;
+        s.validate()?;
+        Ok(s)
     }
 
     /// The scene as JSON (round-trips through [`Scene::from_json`]).

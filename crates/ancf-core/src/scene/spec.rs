@@ -328,9 +328,14 @@ pub struct ProbeSpec {
     /// attached to the body (default: its centre of mass).
     #[serde(default)]
     pub point: Option<[f64; 3]>,
-    /// The two elements of a gradient jump.
+    /// The two elements of a gradient jump (default: the two sharing the face through `point`,
+    /// located on the mesh, so the probe means the same on every mesh of a ladder).
     #[serde(default)]
     pub elements: Option<[usize; 2]>,
+    /// Gradient jump: a direction across the interface through `point` (default: found from the
+    /// point, which must then lie on exactly one interface).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f64; 3]>,
     /// The body of a "body" probe (position of a body point, 3 columns).
     #[serde(default)]
     pub body: Option<String>,

@@ -1,0 +1,185 @@
+//! Every failed `ancf run`, whatever the stage, leaves `summary.json` with `"status": "failed"`
+//! and the error; SIGINT / SIGTERM stop a run after its current row with
+//! `"status": "interrupted"` and the exit codes 130 / 143.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ancf"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ancf-fail-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenes/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn summary(out: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("summary.json"))
+        .unwrap_or_else(|e| panic!("no summary.json in {}: {e}", out.display()));
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Run `text` as a scene file; the run must fail (exit code 1) and leave a failed summary whose
+/// error contains every one of `want` (as does the message on stderr).
+fn assert_failed_run(tag: &str, text: &str, want: &[&str]) {
+    let dir = tmp(tag);
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{tag}: {o:?}");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed", "{tag}: {s}");
+    assert_eq!(s["scene"], path.display().to_string(), "{tag}");
+    let err = s["error"].as_str().unwrap();
+    for w in want {
+        assert!(err.contains(w), "{tag}: summary error {err:?} lacks {w:?}");
+        assert!(stderr.contains(w), "{tag}: stderr {stderr:?} lacks {w:?}");
+    }
+}
+
+#[test]
+fn toml_syntax_error_leaves_a_failed_summary() {
+    let text = scene("cantilever").replace("[material]", "[material");
+    assert_failed_run("syntax", &text, &["line"]);
+}
+
+#[test]
+fn unknown_field_leaves_a_failed_summary() {
+    let text = scene("cantilever").replace("young_modulus", "youngs_modulus");
+    assert_failed_run("unknown_field", &text, &["youngs_modulus"]);
+    let text = scene("pendulum_bricks_curvature").replace("t_end = 2.0", "t_ende = 2.0");
+    assert_failed_run("unknown_field_dyn", &text, &["t_ende"]);
+}
+
+#[test]
+fn mesh_that_cannot_be_built_leaves_a_failed_summary() {
+    for (tag, name) in [
+        ("cells_s", "cantilever"),
+        ("cells_d", "pendulum_bricks_curvature"),
+    ] {
+        let text = scene(name)
+            .replace("cells = [16, 1, 1]", "cells = [0, 1, 1]")
+            .replace("cells = [2, 1, 1]", "cells = [0, 1, 1]");
+        assert_failed_run(tag, &text, &["mesh.cells[0]"]);
+    }
+}
+
+#[test]
+fn negative_size_leaves_a_failed_summary() {
+    let text = scene("cantilever").replace("size = [1.0, 0.1, 0.1]", "size = [-1.0, 0.1, 0.1]");
+    assert_failed_run("size_s", &text, &["mesh.size"]);
+    let text = scene("pendulum_bricks_curvature")
+        .replace("size = [2.0, 0.2, 0.2]", "size = [2.0, -0.2, 0.2]");
+    assert_failed_run("size_d", &text, &["mesh.size"]);
+}
+
+#[test]
+fn unknown_element_leaves_a_failed_summary() {
+    let text = scene("pendulum_bricks_curvature")
+        .replace("element = \"brick\"", "element = \"hexahedron27\"");
+    assert_failed_run("element", &text, &["hexahedron27"]);
+}
+
+#[test]
+fn missing_scene_file_leaves_a_failed_summary() {
+    let dir = tmp("missing");
+    let out = dir.join("out");
+    let o = bin()
+        .arg("run")
+        .arg(dir.join("nope.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed");
+    assert!(s["error"].as_str().unwrap().contains("cannot read"), "{s}");
+}
+
+/// A long run (the soft pendulum to 200 s, a row every step) stopped by `signal` once probes.csv
+/// has rows: exit code `code`, summary.json "interrupted" with the rows kept, every kept row
+/// complete.
+fn interrupt_long_run(tag: &str, signal: &str, code: i32) {
+    let dir = tmp(tag);
+    let path = dir.join("long.toml");
+    let text = scene("pendulum_bricks_curvature")
+        .replace("t_end = 2.0", "t_end = 200.0")
+        .replace("output_every = 5", "output_every = 1");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let mut child = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let csv = out.join("probes.csv");
+    let t0 = std::time::Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+        if rows >= 3 {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 120, "{tag}: no rows after 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let st = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(code), "{tag}: {o:?}");
+    let s = summary(&out);
+    assert_eq!(s["status"], "interrupted", "{tag}: {s}");
+    assert!(
+        s["error"].as_str().unwrap().contains("stopped at t ="),
+        "{s}"
+    );
+    let rows = s["probe_rows"].as_u64().unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let ncol = text.lines().next().unwrap().split(',').count();
+    assert_eq!(text.lines().count() as u64, rows + 1, "{tag}: rows kept");
+    assert!(rows >= 3);
+    for l in text.lines().skip(1) {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(v.len(), ncol, "{tag}: a truncated row {l}");
+    }
+    // the last row is the step the run stopped after: far from t_end
+    let t_last = s["t_last"].as_f64().unwrap();
+    assert!(t_last > 0.0 && t_last < 200.0, "t_last {t_last}");
+}
+
+#[test]
+fn sigint_stops_a_run_with_its_summary() {
+    interrupt_long_run("sigint", "INT", 130);
+}
+
+#[test]
+fn sigterm_stops_a_run_with_its_summary() {
+    interrupt_long_run("sigterm", "TERM", 143);
+}

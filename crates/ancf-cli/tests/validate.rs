@@ -1,0 +1,207 @@
+//! Non-finite numbers and bad sizes in a scene: each mutation of a valid scene (the soft
+//! pendulum with a body, joints and probes) is rejected with an error that names the field, the
+//! same way from the scene's own check, a TOML file (`nan`, `inf`) and a JSON text (what Python's
+//! `json.dumps` writes: `NaN`, `Infinity`).
+
+use ancf_core::scene::{DriveSpec, Scene};
+
+fn pendulum() -> Scene {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/pendulum_bricks_curvature.toml"
+    ))
+    .unwrap();
+    Scene::from_toml(&text).unwrap()
+}
+
+/// A value no scene holds, written into the JSON text and then replaced by a non-finite token.
+const MARK: f64 = 1.234_567_891_234_5e300;
+
+type Mutation = (&'static str, fn(&mut Scene, f64));
+
+fn mutations() -> Vec<Mutation> {
+    vec![
+        ("material.density", |s, x| s.material.density = x),
+        ("material.young_modulus", |s, x| {
+            s.material.young_modulus = x
+        }),
+        ("material.poisson_ratio", |s, x| {
+            s.material.poisson_ratio = x
+        }),
+        ("material.damping", |s, x| s.material.damping = x),
+        ("mesh.origin[1]", |s, x| s.mesh.origin[1] = x),
+        ("mesh.size[0]", |s, x| s.mesh.size[0] = x),
+        ("loads.gravity[2]", |s, x| {
+            s.loads.gravity = Some([0.0, 0.0, x])
+        }),
+        ("dynamics.dt", |s, x| s.dynamics.as_mut().unwrap().dt = x),
+        ("dynamics.t_end", |s, x| {
+            s.dynamics.as_mut().unwrap().t_end = x
+        }),
+        ("dynamics.rho_inf", |s, x| {
+            s.dynamics.as_mut().unwrap().rho_inf = x
+        }),
+        ("dynamics.tolerance", |s, x| {
+            s.dynamics.as_mut().unwrap().tolerance = x
+        }),
+        ("body[0] (holder).mass", |s, x| s.body[0].mass = x),
+        ("body[0] (holder).size[2]", |s, x| {
+            s.body[0].size = Some([0.05, 0.2, x])
+        }),
+        ("body[0] (holder).position[0]", |s, x| {
+            s.body[0].position[0] = x
+        }),
+        ("body[0] (holder).velocity[1]", |s, x| {
+            s.body[0].velocity = Some([0.0, x, 0.0])
+        }),
+        ("body[0] (holder).angular_velocity[0]", |s, x| {
+            s.body[0].angular_velocity = Some([x, 0.0, 0.0])
+        }),
+        ("body[0] (holder).inertia[1]", |s, x| {
+            s.body[0].inertia = Some(ancf_core::scene::InertiaSpec::Principal([1.0, x, 1.0]))
+        }),
+        ("body[0] (holder).orientation[2][2]", |s, x| {
+            s.body[0].orientation = Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, x]])
+        }),
+        ("joint[0] (revolute holder).axis[1]", |s, x| {
+            s.joint[0].axis = Some([0.0, x, 0.0])
+        }),
+        ("joint[0] (revolute holder).drive.rate", |s, x| {
+            s.joint[0].drive = Some(DriveSpec::Rate(x))
+        }),
+        ("joint[1] (spherical holder).point[2]", |s, x| {
+            s.joint[1].point = Some([0.0, 0.0, x])
+        }),
+        ("probe[1] (A).point[0]", |s, x| {
+            s.probe[1].point = Some([x, 0.1, 0.1])
+        }),
+    ]
+}
+
+fn expect_named(err: Result<Scene, ancf_core::AncfError>, field: &str, how: &str) -> String {
+    let msg = match err {
+        Ok(_) => panic!("{how}: {field} accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(msg.contains(field), "{how}: {msg:?} does not name {field}");
+    msg
+}
+
+#[test]
+fn non_finite_numbers_are_rejected_naming_the_field() {
+    for (field, mutate) in mutations() {
+        for (bad, toml_tok, json_tok) in [
+            (f64::NAN, "nan", "NaN"),
+            (f64::INFINITY, "inf", "Infinity"),
+            (f64::NEG_INFINITY, "-inf", "-Infinity"),
+        ] {
+            let mut s = pendulum();
+            mutate(&mut s, bad);
+            let msg = expect_named(s.validate().map(|_| s.clone()), field, "validate");
+            assert!(msg.contains("finite"), "{msg}");
+            // the same scene through a TOML file and a JSON text
+            let mut m = pendulum();
+            mutate(&mut m, MARK);
+            let toml_text = toml::to_string(&m).unwrap();
+            let mark = format!("{MARK:e}");
+            let plain = format!("{MARK}");
+            assert!(
+                toml_text.contains(&mark) || toml_text.contains(&plain),
+                "{field}: mark not in {toml_text}"
+            );
+            let toml_text = toml_text
+                .replace(&format!("{plain}.0"), toml_tok)
+                .replace(&mark, toml_tok)
+                .replace(&plain, toml_tok);
+            expect_named(Scene::from_toml(&toml_text), field, "toml");
+            let json = m.to_json().unwrap();
+            let json_mark = serde_json::to_string(&MARK).unwrap();
+            assert!(json.contains(&json_mark), "{field}: mark not in {json}");
+            let json = json.replace(&json_mark, json_tok);
+            let msg = expect_named(Scene::from_json(&json), field_path(field), "json");
+            assert!(msg.contains("finite"), "{msg}");
+            assert!(!msg.contains("line 1 column"), "{msg}");
+            // and a scene changed after parsing is checked when it is built
+            let mut s = pendulum();
+            mutate(&mut s, bad);
+            let err = s.run_dynamic(&mut |_, _, _, _| Ok(())).unwrap_err();
+            assert!(err.to_string().contains(field), "run: {err}");
+        }
+    }
+}
+
+/// The JSON path of a field named as the build names it (`body[0] (holder).mass` ->
+/// `body[0].mass`; serde's path knows no names).
+fn field_path(field: &str) -> &'static str {
+    let mut out = String::new();
+    let mut skip = false;
+    for c in field.chars() {
+        match c {
+            ' ' if !skip => skip = true,
+            ')' if skip => skip = false,
+            _ if skip => {}
+            _ => out.push(c),
+        }
+    }
+    // the JSON path stops at the array (the component is not a struct field)
+    let out = match out.rfind('[') {
+        Some(i) if out.ends_with(']') && !out[..i].ends_with(']') => out[..i].to_string(),
+        _ => out,
+    };
+    Box::leak(out.into_boxed_str())
+}
+
+#[test]
+fn bad_sizes_and_cells_name_the_field() {
+    type Case = (&'static str, fn(&mut Scene));
+    let cases: [Case; 5] = [
+        ("mesh.size[1]", |s| s.mesh.size[1] = -0.2),
+        ("mesh.size[0]", |s| s.mesh.size[0] = 0.0),
+        ("mesh.cells[2]", |s| s.mesh.cells[2] = 0),
+        ("mesh.cells[0]", |s| s.mesh.cells[0] = 0),
+        ("body[0] (holder).size", |s| {
+            s.body[0].size = Some([0.05, -0.2, 0.2])
+        }),
+    ];
+    for (field, mutate) in cases {
+        let mut s = pendulum();
+        mutate(&mut s);
+        let json = s.to_json().unwrap();
+        let err = s
+            .run_dynamic(&mut |_, _, _, _| Ok(()))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(field), "run: {err:?} does not name {field}");
+        if field.starts_with("mesh") {
+            expect_named(Scene::from_json(&json), field, "json");
+        }
+    }
+}
+
+/// JSON errors name the path, not a column of a text the user never wrote, nor internal types.
+#[test]
+fn json_errors_name_the_path() {
+    let base = pendulum().to_json().unwrap();
+    let v: serde_json::Value = serde_json::from_str(&base).unwrap();
+    let case = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut w = v.clone();
+        f(&mut w);
+        Scene::from_json(&w.to_string()).unwrap_err().to_string()
+    };
+    let e = case(&|w| w["mesh"]["cells"] = serde_json::json!([-1, 1, 1]));
+    assert!(e.contains("mesh.cells[0]") && !e.contains("line 1"), "{e}");
+    let e = case(&|w| w["mesh"] = serde_json::json!(3));
+    assert!(e.contains("mesh") && !e.contains("MeshSpec"), "{e}");
+    let e = case(&|w| w["body"][0]["mass"] = serde_json::json!("heavy"));
+    assert!(
+        e.contains("body[0].mass") && e.contains("invalid type: string \"heavy\""),
+        "{e}"
+    );
+    let e = case(&|w| w["material"]["densty"] = serde_json::json!(1.0));
+    assert!(e.contains("material") && e.contains("densty"), "{e}");
+    let e = case(&|w| w["body"][0]["inertia"] = serde_json::json!([1.0, 2.0]));
+    assert!(
+        e.contains("body[0].inertia") && !e.contains("InertiaSpec"),
+        "{e}"
+    );
+}

@@ -1,0 +1,216 @@
+//! Checks of a parsed scene that need no mesh: every number finite (NaN and infinity are
+//! rejected with the field's path, e.g. `body[0] (holder).velocity[1]`), sizes positive, cell
+//! counts at least 1; and the parse errors' wording (the field's path instead of a position in
+//! a JSON text the user never wrote, no internal struct names). Range checks that need the
+//! built parts (a point inside the mesh, a material's admissible constants) stay in
+//! [`super::build`].
+
+use super::spec::{DriveSpec, InertiaSpec, Scene};
+use crate::error::{AncfError, Result};
+
+fn fail(path: &str, msg: String) -> AncfError {
+    AncfError::Scene(format!("{path}: {msg}"))
+}
+
+/// `x` finite, or an error naming `path`.
+fn finite(path: &str, x: f64) -> Result<()> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(fail(path, format!("must be a finite number, got {x}")))
+    }
+}
+
+/// Every component of `v` finite (the error names the component: `path[i]`).
+fn finite_all(path: &str, v: &[f64]) -> Result<()> {
+    for (i, x) in v.iter().enumerate() {
+        finite(&format!("{path}[{i}]"), *x)?;
+    }
+    Ok(())
+}
+
+fn finite_opt(path: &str, v: &Option<[f64; 3]>) -> Result<()> {
+    v.as_ref().map_or(Ok(()), |v| finite_all(path, v))
+}
+
+/// The mesh's box: finite origin, positive finite edge lengths, at least one cell each way.
+fn mesh(s: &Scene) -> Result<()> {
+    let m = &s.mesh;
+    for (i, x) in m.size.iter().enumerate() {
+        // NaN fails `> 0.0` too
+        if !(x.is_finite() && *x > 0.0) {
+            return Err(fail(
+                &format!("mesh.size[{i}]"),
+                format!("box edge lengths must be positive and finite, got {x}"),
+            ));
+        }
+    }
+    for (i, n) in m.cells.iter().enumerate() {
+        if *n == 0 {
+            return Err(fail(
+                &format!("mesh.cells[{i}]"),
+                "must be at least 1, got 0".into(),
+            ));
+        }
+    }
+    finite_all("mesh.origin", &m.origin)
+}
+
+fn drive(path: &str, d: &DriveSpec) -> Result<()> {
+    match d {
+        DriveSpec::Rate(r) => finite(&format!("{path}.rate"), *r),
+        DriveSpec::Polynomial(c) => finite_all(&format!("{path}.polynomial"), c),
+        DriveSpec::Harmonic {
+            amplitude,
+            omega,
+            phase,
+            offset,
+        } => {
+            finite(&format!("{path}.harmonic.amplitude"), *amplitude)?;
+            finite(&format!("{path}.harmonic.omega"), *omega)?;
+            finite(&format!("{path}.harmonic.phase"), *phase)?;
+            finite(&format!("{path}.harmonic.offset"), *offset)
+        }
+        DriveSpec::Table { t, v } => {
+            finite_all(&format!("{path}.table.t"), t)?;
+            finite_all(&format!("{path}.table.v"), v)
+        }
+    }
+}
+
+/// Bodies, joints and probes: the names in the paths are those of the build's errors
+/// (`body[0] (holder)`, `joint[1] (spherical holder)`, `probe[0] (A)`).
+fn multibody(s: &Scene) -> Result<()> {
+    for (k, b) in s.body.iter().enumerate() {
+        let p = format!("body[{k}] ({})", b.name);
+        finite(&format!("{p}.mass"), b.mass)?;
+        match &b.inertia {
+            Some(InertiaSpec::Principal(d)) => finite_all(&format!("{p}.inertia"), d)?,
+            Some(InertiaSpec::Tensor(t)) => {
+                for (i, row) in t.iter().enumerate() {
+                    finite_all(&format!("{p}.inertia[{i}]"), row)?;
+                }
+            }
+            None => {}
+        }
+        finite_opt(&format!("{p}.size"), &b.size)?;
+        finite_all(&format!("{p}.position"), &b.position)?;
+        if let Some(r) = &b.orientation {
+            for (i, row) in r.iter().enumerate() {
+                finite_all(&format!("{p}.orientation[{i}]"), row)?;
+            }
+        }
+        finite_opt(&format!("{p}.velocity"), &b.velocity)?;
+        finite_opt(&format!("{p}.angular_velocity"), &b.angular_velocity)?;
+    }
+    for (k, j) in s.joint.iter().enumerate() {
+        let p = format!("joint[{k}] ({} {})", j.kind.name(), j.body);
+        finite_opt(&format!("{p}.point"), &j.point)?;
+        finite_opt(&format!("{p}.axis"), &j.axis)?;
+        if let Some(d) = &j.drive {
+            drive(&format!("{p}.drive"), d)?;
+        }
+    }
+    for (k, pr) in s.probe.iter().enumerate() {
+        let p = format!("probe[{k}] ({})", pr.name);
+        finite_opt(&format!("{p}.point"), &pr.point)?;
+        finite_opt(&format!("{p}.direction"), &pr.direction)?;
+    }
+    Ok(())
+}
+
+/// Check every number of the scene (see the module doc); the first offending field is named.
+pub fn validate(s: &Scene) -> Result<()> {
+    mesh(s)?;
+    let m = &s.material;
+    finite("material.young_modulus", m.young_modulus)?;
+    finite("material.poisson_ratio", m.poisson_ratio)?;
+    finite("material.density", m.density)?;
+    finite("material.damping", m.damping)?;
+    for (i, c) in s.clamp.iter().enumerate() {
+        finite(&format!("clamp[{i}].value"), c.value)?;
+    }
+    finite_opt("loads.gravity", &s.loads.gravity)?;
+    for (i, t) in s.loads.traction.iter().enumerate() {
+        finite(&format!("loads.traction[{i}].value"), t.value)?;
+        finite_all(&format!("loads.traction[{i}].traction"), &t.traction)?;
+    }
+    for (i, n) in s.loads.nodal.iter().enumerate() {
+        finite_all(&format!("loads.nodal[{i}].force"), &n.force)?;
+    }
+    finite("static.tolerance", s.statics.tolerance)?;
+    for (i, p) in s.output.probes.iter().enumerate() {
+        finite_all(&format!("output.probes[{i}]"), p)?;
+    }
+    if let Some(d) = &s.dynamics {
+        finite("dynamics.t_end", d.t_end)?;
+        finite("dynamics.dt", d.dt)?;
+        finite("dynamics.rho_inf", d.rho_inf)?;
+        finite("dynamics.tolerance", d.tolerance)?;
+    }
+    if let Some(d) = &s.driver {
+        finite_all("driver.axis", &d.axis)?;
+        finite_all("driver.point", &d.point)?;
+        finite("driver.rate", d.rate)?;
+        for (k, j) in d.joints.iter().enumerate() {
+            finite_all(&format!("driver.joints[{k}]"), j)?;
+        }
+    }
+    multibody(s)
+}
+
+/// A serde message without the internal type names (`expected struct MeshSpec` -> `expected a
+/// table`; `untagged enum InertiaSpec` -> what the field takes).
+pub(crate) fn clean_message(msg: &str) -> String {
+    let mut out = msg.replace(
+        "data did not match any variant of untagged enum InertiaSpec",
+        "expected principal moments [I1, I2, I3] or a 3x3 tensor",
+    );
+    for (kind, word) in [("struct ", "a table"), ("enum ", "a table")] {
+        while let Some(i) = out.find(&format!("expected {kind}")) {
+            let start = i + "expected ".len();
+            let name_end = out[start + kind.len()..]
+                .find(|c: char| !c.is_alphanumeric() && c != '_')
+                .map_or(out.len(), |e| start + kind.len() + e);
+            out.replace_range(start..name_end, word);
+        }
+    }
+    out
+}
+
+/// A JSON scene parsed with the failing field's path in the error. A text on one line (what the
+/// Python `Scene.from_dict` sends) gets no "line 1 column N"; NaN and infinity (which JSON does
+/// not have, and Python's `json.dumps` writes as `NaN` / `Infinity`) are named as such.
+pub(crate) fn from_json(text: &str) -> Result<Scene> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let res: std::result::Result<Scene, _> = serde_path_to_error::deserialize(de);
+    let err = match res {
+        Ok(s) => return Ok(s),
+        Err(e) => e,
+    };
+    let path = err.path().to_string();
+    let inner = err.into_inner();
+    let (line, col) = (inner.line(), inner.column());
+    let mut msg = clean_message(&inner.to_string());
+    let one_line = !text.trim_end().contains('\n');
+    if one_line {
+        let tail = format!(" at line {line} column {col}");
+        if let Some(stripped) = msg.strip_suffix(&tail) {
+            msg = stripped.to_string();
+        }
+    }
+    if inner.is_syntax() && line >= 1 {
+        // the offending token: just before the reported column of its line
+        let l = text.lines().nth(line - 1).unwrap_or("").as_bytes();
+        let (lo, hi) = (col.saturating_sub(12).min(l.len()), (col + 3).min(l.len()));
+        let near = String::from_utf8_lossy(&l[lo..hi]);
+        if near.contains("NaN") || near.contains("Inf") {
+            msg = "must be a finite number, got NaN or infinity".into();
+        }
+    }
+    Err(AncfError::Scene(if path.is_empty() || path == "." {
+        msg
+    } else {
+        format!("{path}: {msg}")
+    }))
+}
