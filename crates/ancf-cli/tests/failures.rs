@@ -127,7 +127,7 @@ fn interrupt_long_run(tag: &str, signal: &str, code: i32) {
         .replace("output_every = 5", "output_every = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let mut child = bin()
+    let child = bin()
         .arg("run")
         .arg(&path)
         .arg("--out")
