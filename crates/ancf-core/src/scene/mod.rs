@@ -50,6 +50,7 @@
 
 pub mod build;
 pub mod spec;
+pub mod validate;
 
 pub use spec::*;
 
@@ -128,14 +129,27 @@ pub struct StaticReport {
 
 impl Scene {
     /// Parse a scene from TOML text.
+    /// Every number is checked finite ([`Scene::validate`]).
     pub fn from_toml(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+        let s: Scene = toml::from_str(text)
+            .map_err(|e| AncfError::Scene(validate::clean_message(&e.to_string())))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check what needs no mesh: every number finite, sizes positive, cells at least 1 (the
+    /// error names the field, e.g. `body[0] (holder).velocity[1]`). Parsing and building call it.
+    pub fn validate(&self) -> Result<()> {
+        validate::validate(self)
     }
 
     /// Parse a scene from JSON text (the same fields as the TOML file; what the Python
     /// `Scene.from_dict` sends).
+    /// Errors name the field's path (`material.density: ...`).
     pub fn from_json(text: &str) -> Result<Self> {
-        serde_json::from_str(text).map_err(|e| AncfError::Scene(e.to_string()))
+        let s = validate::from_json(text)?;
+        s.validate()?;
+        Ok(s)
     }
 
     /// The scene as JSON (round-trips through [`Scene::from_json`]).
@@ -275,6 +289,17 @@ impl Scene {
     /// `output_every` steps (and at t = 0 and t_end); an error in the run is returned after the
     /// values computed so far were handed out.
     pub fn run_dynamic(&self, observe: &mut Observer<'_>) -> Result<DynamicReport> {
+        self.run_dynamic_until(observe, &mut || false)
+    }
+
+    /// [`Scene::run_dynamic`] that asks `stop()` after every accepted step: when it says true,
+    /// that step's row goes to `observe` (whatever `output_every` says) and the run ends with
+    /// [`AncfError::Interrupted`] naming the time reached. The CLI stops on SIGINT / SIGTERM so.
+    pub fn run_dynamic_until(
+        &self,
+        observe: &mut Observer<'_>,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<DynamicReport> {
         build::dynamics(self)?;
         let parts = build::parts(self)?;
         let run = build::dynamic_run(self, &parts)?;
@@ -298,7 +323,8 @@ impl Scene {
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
-            if step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
+            let stopped = stop();
+            if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
@@ -312,6 +338,12 @@ impl Scene {
                     info.newton_iterations as f64,
                 ]);
                 observe(step, info.t, &values, e)?;
+            }
+            if stopped {
+                return Err(AncfError::Interrupted(format!(
+                    "stopped at t = {:.6} (step {step}) on request",
+                    info.t
+                )));
             }
             step += 1;
             Ok(())

@@ -1,0 +1,140 @@
+//! `ancf`: batch runs of scene files.
+//!
+//! ```text
+//! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (the soft pendulum,
+//!                                     # scenes/pendulum_bricks_curvature.toml)
+//! ancf check SCENE.toml               # parse and build only, report the sizes
+//! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
+//! ```
+//! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
+//! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
+//! `DIR/deformed.vtu` (ParaView). A dynamic scene (with `[dynamics]`) writes `DIR/probes.csv`
+//! row by row, VTU frames with `DIR/series.pvd` when `output.vtu_every > 0`, and `summary.json`.
+//! Every run that fails, at whatever stage (the file does not parse, the mesh cannot be built,
+//! Newton gives up midway), still writes `summary.json` with `"status": "failed"` and the error
+//! (and keeps the rows and frames written so far), and exits with 1. SIGINT / SIGTERM during a
+//! dynamic run finish the current step and its row, write `summary.json` with
+//! `"status": "interrupted"` and exit with 130 / 143 (a second signal ends the process at once).
+//! The files are written by [`ancf_core::output::run_files`], as Python's `Scene.run` writes them.
+
+use ancf_core::scene::Scene;
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+
+mod plot;
+mod run;
+mod signals;
+mod sweep;
+
+/// The embedded default main job: the paper's soft pendulum (two bricks, curvature conditions).
+pub(crate) const DEFAULT_SCENE: &str =
+    include_str!("../../../scenes/pendulum_bricks_curvature.toml");
+/// What `summary.json` calls the embedded default scene.
+pub(crate) const DEFAULT_SCENE_NAME: &str = "<embedded scenes/pendulum_bricks_curvature.toml>";
+
+#[derive(Parser)]
+#[command(
+    name = "ancf",
+    version,
+    about = "ANCF soft-body simulator: batch runs of scene files"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene (default: the embedded soft pendulum) and write its outputs.
+    Run {
+        /// Scene file (TOML); omitted: the embedded default scene.
+        scene: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Parse and build a scene without solving it.
+    Check { scene: PathBuf },
+    /// Error against run time: run a dynamic scene over a ladder of step sizes (and spectral
+    /// radii) against a reference run with a much smaller step; writes work_precision.csv and
+    /// work_precision.svg (log-log error vs wall time per setting).
+    Sweep {
+        scene: PathBuf,
+        /// Step sizes, comma separated.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![4e-3, 2e-3, 1e-3])]
+        dt: Vec<f64>,
+        /// Step of the reference run.
+        #[arg(long, default_value_t = 1.25e-4)]
+        reference_dt: f64,
+        /// Spectral radii, comma separated (one curve each).
+        #[arg(long, value_delimiter = ',', default_values_t = vec![0.8])]
+        rho_inf: Vec<f64>,
+        /// Meshes (`mesh.cells`), comma separated, e.g. `2x1x1,4x1x1` (one curve each; the
+        /// reference runs on the last). Default: the scene's.
+        #[arg(long, value_delimiter = ',')]
+        cells: Vec<String>,
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+}
+pub(crate) fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
+    match scene {
+        Some(p) => Scene::from_file(p)
+            .map(|s| (s, p.display().to_string()))
+            .map_err(|e| e.to_string()),
+        None => Scene::from_toml(DEFAULT_SCENE)
+            .map(|s| (s, DEFAULT_SCENE_NAME.into()))
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// How a command failed: an error (exit code 1), or a run stopped by a signal (its exit code,
+/// 128 + the signal number).
+pub(crate) enum Failure {
+    Error(String),
+    Interrupted(String, i32),
+}
+
+impl From<String> for Failure {
+    fn from(msg: String) -> Self {
+        Failure::Error(msg)
+    }
+}
+
+/// Runs the `ancf` command line on `args` (the program name first, as `std::env::args()` gives
+/// it) and returns the process exit code: 0 on success, 1 for a failed run, 2 for a usage error
+/// (clap's), 0 for `--help` / `--version`. The binary and the Python wheel's `ancf` entry point
+/// both call this, so they behave the same.
+pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            // help and version go to stdout with code 0, usage errors to stderr with code 2
+            let _ = e.print();
+            return e.exit_code();
+        }
+    };
+    let res = match cli.command {
+        Command::Run { scene, out } => run::run(scene, out),
+        Command::Sweep {
+            scene,
+            dt,
+            reference_dt,
+            rho_inf,
+            cells,
+            out,
+        } => sweep::sweep(scene, dt, reference_dt, rho_inf, cells, out).map_err(Failure::Error),
+        Command::Check { scene } => run::check(&scene),
+    };
+    match res {
+        Ok(()) => 0,
+        Err(Failure::Error(msg)) => {
+            eprintln!("ancf: error: {msg}");
+            1
+        }
+        Err(Failure::Interrupted(msg, code)) => {
+            eprintln!("ancf: {msg}");
+            code
+        }
+    }
+}
