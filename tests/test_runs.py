@@ -219,3 +219,43 @@ def test_scene_run_callback_stops_the_run():
     out = scene.run(callback=lambda info: info["step"] >= 3)
     assert out["status"] == "stopped"
     assert len(out["t"]) == 4
+
+
+def test_scene_run_out_dir_writes_the_cli_files(tmp_path):
+    """Scene.run(out_dir=...) writes through the CLI's writer (ancf_core::output::run_files):
+    probes.csv (a header and one line per row), VTU frames with series.pvd, summary.json with
+    the status; a static scene summary.json, state.csv and deformed.vtu."""
+    d = ancf.Scene.from_file(SCENES / "pendulum_bricks_plain.toml").to_dict()
+    d["dynamics"].update(t_end=0.004, output_every=1)
+    d["output"]["vtu_every"] = 2
+    out = ancf.Scene.from_dict(d).run(out_dir=tmp_path / "dyn")
+    files = {p.name for p in (tmp_path / "dyn").iterdir()}
+    assert {"probes.csv", "summary.json", "series.pvd"} <= files, files
+    lines = (tmp_path / "dyn" / "probes.csv").read_text().splitlines()
+    assert len(lines) == 1 + len(out["t"])
+    summary = json.loads((tmp_path / "dyn" / "summary.json").read_text())
+    assert summary["status"] == "ok"
+    assert summary["steps"] == out["summary"]["steps"]
+    assert any((tmp_path / "dyn").rglob("*.vtu"))
+
+    ancf.Scene.from_file(SCENES / "cantilever.toml").run(out_dir=tmp_path / "static")
+    files = {p.name for p in (tmp_path / "static").iterdir()}
+    assert {"summary.json", "state.csv", "deformed.vtu"} <= files, files
+
+
+def test_scene_run_out_dir_records_a_stopped_or_failed_run(tmp_path):
+    scene = ancf.Scene.from_file(SCENES / "pendulum_bricks_plain.toml").with_dynamics(
+        t_end=1.0, output_every=1
+    )
+    out = scene.run(callback=lambda info: info["step"] >= 2, out_dir=tmp_path / "stopped")
+    assert out["status"] == "stopped"
+    summary = json.loads((tmp_path / "stopped" / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and "callback" in summary["error"]
+
+    def boom(info):
+        raise ValueError("no")
+
+    with pytest.raises(ValueError, match="no"):
+        scene.run(callback=boom, out_dir=tmp_path / "failed")
+    summary = json.loads((tmp_path / "failed" / "summary.json").read_text())
+    assert summary["status"] == "failed" and "no" in summary["error"]

@@ -1,5 +1,6 @@
 """Type stubs of the compiled module ancf._ancf (array shapes in the docstrings)."""
 
+import os
 from collections.abc import Callable, Sequence
 from typing import Any, final
 
@@ -282,9 +283,13 @@ class Scene:
         output_every: int | None = None,
     ) -> Scene: ...
     def run(
-        self, callback: _StepCallback | None = None, states: bool = False, progress: bool = False
+        self,
+        callback: _StepCallback | None = None,
+        states: bool = False,
+        progress: bool = False,
+        out_dir: str | os.PathLike[str] | None = None,
     ) -> dict[str, Any]:
         """Dynamic: t (n,), one (n,) array per probe column, state (n,), with states=True states
         (n, n_state), and summary; static: e (alias state) and summary. callback(step_info) at
         every row (True stops the run); progress=True: a tqdm bar; Ctrl-C raises
-        ancf.RunInterrupted with .partial."""
+        ancf.RunInterrupted with .partial. out_dir: write the files ``ancf run --out`` writes."""

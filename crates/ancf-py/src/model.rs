@@ -185,7 +185,7 @@ fn finish_run<'py>(
             summary.set_item("t_final", t)?;
             copy_summary(&out, &summary)?;
             let at = format!("at t = {t} after {steps} steps");
-            unfinished(py, watch.stop, e, &out, &at)?
+            unfinished(py, watch.into_stop(), e, &out, &at)?
         }
     };
     copy_summary(&out, &summary)?;
@@ -475,7 +475,7 @@ impl PyModel {
             states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
             ..Series::default()
         };
-        let mut watch = Watch::new(callback);
+        let watch = Watch::new(callback);
         let t0 = std::time::Instant::now();
         let result = py.detach(|| {
             self.inner
@@ -518,7 +518,11 @@ impl PyModel {
         let n = self.inner.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
         let fixed_dofs = indices(py, &fixed_dofs.unwrap_or_default(), "fixed_dofs: DOF")?;
-        if let Some(d) = fixed_dofs.iter().find(|&&d| d >= n) {
+        // (with constraints the elimination names them: `fixed_dofs: DOF ...`)
+        if let Some(d) = fixed_dofs
+            .iter()
+            .find(|&&d| d >= n && constraints.is_none())
+        {
             return Err(input_error(
                 py,
                 format!("fixed_dofs: fixed DOF {d} does not exist (the model has {n} DOF)"),

@@ -14,7 +14,7 @@ use ancf_core::AncfError;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::sync::mpsc;
+use std::sync::{mpsc, Mutex};
 use std::time::Duration;
 
 use crate::error;
@@ -29,18 +29,20 @@ pub enum Stop {
     Raised(PyErr),
 }
 
-/// The per-step watch of a run: signal checks and the optional callback.
+/// The per-step watch of a run: signal checks and the optional callback. Shared by the run's
+/// observer and its stop hook (hence `&self` and a mutex: the run executes without the GIL, so
+/// what it holds must be `Send`).
 pub struct Watch {
     callback: Option<Py<PyAny>>,
     /// Why the run stopped early, once it did.
-    pub stop: Option<Stop>,
+    stop: Mutex<Option<Stop>>,
 }
 
 impl Watch {
     pub fn new(callback: Option<Py<PyAny>>) -> Self {
         Self {
             callback,
-            stop: None,
+            stop: Mutex::new(None),
         }
     }
 
@@ -49,10 +51,42 @@ impl Watch {
         self.callback.is_some()
     }
 
+    /// Why the run stopped early (None: it did not, or the core failed on its own).
+    pub fn into_stop(self) -> Option<Stop> {
+        self.stop.into_inner().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn record(&self, stop: Stop) {
+        let mut s = self.stop.lock().unwrap_or_else(|p| p.into_inner());
+        if s.is_none() {
+            *s = Some(stop);
+        }
+    }
+
+    fn classify(e: PyErr) -> Stop {
+        if Python::attach(|py| e.is_instance_of::<PyKeyboardInterrupt>(py)) {
+            Stop::Interrupt
+        } else {
+            Stop::Raised(e)
+        }
+    }
+
+    /// Run the pending signal handlers (a stop hook for runs that ask after every step):
+    /// true when Ctrl-C (or a handler's exception) asks the run to stop.
+    pub fn signalled(&self) -> bool {
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => false,
+            Err(e) => {
+                self.record(Self::classify(e));
+                true
+            }
+        }
+    }
+
     /// One step, called from the run's observer without the GIL: check the signals, then call
     /// the callback with the dict `info(py)` builds. `Err(Interrupted)` stops the core's run.
     pub fn step(
-        &mut self,
+        &self,
         info: impl FnOnce(Python<'_>) -> PyResult<Bound<'_, PyDict>>,
     ) -> ancf_core::Result<()> {
         let callback = self.callback.as_ref();
@@ -67,12 +101,9 @@ impl Watch {
         let stop = match outcome {
             Ok(false) => return Ok(()),
             Ok(true) => Stop::Callback,
-            Err(e) if Python::attach(|py| e.is_instance_of::<PyKeyboardInterrupt>(py)) => {
-                Stop::Interrupt
-            }
-            Err(e) => Stop::Raised(e),
+            Err(e) => Self::classify(e),
         };
-        self.stop = Some(stop);
+        self.record(stop);
         Err(AncfError::Interrupted("the run was stopped".into()))
     }
 }

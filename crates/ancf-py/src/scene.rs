@@ -5,8 +5,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList, PyTuple};
 
 use crate::convert::{opt_finite, opt_int_in, to_array1, to_array2};
+use crate::error::named;
 use crate::error::{self, IntoPy};
-use crate::run::{interruptible, set_status, unfinished, Watch};
+use crate::run::{interruptible, set_status, unfinished, Stop, Watch};
+use ancf_core::output::run_files::{write_failure_summary, RunFiles, RunStatus};
+use std::path::{Path, PathBuf};
 
 /// Every float in a scene dict finite, else a `SceneError` naming its path
 /// (`body[0].velocity[2]`): JSON has no NaN, so the parser would only cite a column of an
@@ -133,6 +136,8 @@ fn json_path_at(text: &str, col: usize) -> String {
 #[pyclass(name = "Scene", module = "ancf._ancf", frozen)]
 pub struct PyScene {
     inner: ancf_core::scene::Scene,
+    /// The name summary.json gives the scene: its file, or where it came from.
+    name: String,
 }
 
 #[pymethods]
@@ -142,6 +147,7 @@ impl PyScene {
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         Ok(Self {
             inner: ancf_core::scene::Scene::from_file(&path).py(py)?,
+            name: path.display().to_string(),
         })
     }
     /// A scene from TOML text.
@@ -149,6 +155,7 @@ impl PyScene {
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
         Ok(Self {
             inner: ancf_core::scene::Scene::from_toml(text).py(py)?,
+            name: "<Scene.from_toml>".into(),
         })
     }
     /// A scene from a dict with the scene file's sections (`{"mesh": {...}, "body": [...]}`),
@@ -174,6 +181,7 @@ impl PyScene {
         });
         Ok(Self {
             inner: scene.py(py)?,
+            name: "<Scene.from_dict>".into(),
         })
     }
     /// The scene as a dict (all fields, defaults filled in): edit it and pass it back to
@@ -221,7 +229,10 @@ impl PyScene {
             d.output_every = v;
         }
         s.output.vtu_every = 0;
-        Ok(Self { inner: s })
+        Ok(Self {
+            inner: s,
+            name: self.name.clone(),
+        })
     }
     /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as
     /// in probes.csv, e.g. `A_x`, `B_dF11`, then kinetic, strain_energy, external_work,
@@ -232,14 +243,18 @@ impl PyScene {
     /// newton, the energies, violation, `values` (dict of the probe columns), state); a true
     /// return stops the run (status "stopped"). Static: `e` (alias `state`) and `summary`.
     /// `progress=True` shows a tqdm bar over the simulated time (if tqdm is installed).
+    /// `out_dir`: write the files `ancf run --out DIR` writes (probes.csv, VTU frames,
+    /// series.pvd, summary.json; static: summary.json, state.csv, deformed.vtu), also when
+    /// the run fails or is interrupted (summary.json with the status and the error).
     /// Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
-    #[pyo3(signature = (callback = None, states = false, progress = false))]
+    #[pyo3(signature = (callback = None, states = false, progress = false, out_dir = None))]
     fn run<'py>(
         &self,
         py: Python<'py>,
         callback: Option<Py<PyAny>>,
         states: bool,
         progress: bool,
+        out_dir: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyDict>> {
         if let Some(cb) = &callback {
             if !cb.bind(py).is_callable() {
@@ -248,21 +263,70 @@ impl PyScene {
                 ));
             }
         }
-        if let Some(d) = &self.inner.dynamics {
-            if !progress {
-                return self.run_dynamic(py, callback, states);
-            }
-            let cb = callback.map_or_else(|| py.None(), |c| c.clone_ref(py));
-            let (on_step, close): (Py<PyAny>, Py<PyAny>) = py
-                .import("ancf._progress")?
-                .call_method1("wrap", (cb, d.t_end, "Scene.run"))?
-                .extract()?;
-            let out = self.run_dynamic(py, Some(on_step), states);
-            close.call0(py)?;
-            return out;
+        let files = match &out_dir {
+            None => None,
+            Some(dir) => Some(self.create_files(py, dir)?),
+        };
+        let Some(d) = &self.inner.dynamics else {
+            return self.run_static(py, files);
+        };
+        if !progress {
+            return self.run_dynamic(py, callback, states, files);
         }
+        let cb = callback.map_or_else(|| py.None(), |c| c.clone_ref(py));
+        let (on_step, close): (Py<PyAny>, Py<PyAny>) = py
+            .import("ancf._progress")?
+            .call_method1("wrap", (cb, d.t_end, "Scene.run"))?
+            .extract()?;
+        let out = self.run_dynamic(py, Some(on_step), states, files);
+        close.call0(py)?;
+        out
+    }
+}
+
+/// A run folder's error as a Python error (the folder could not be written).
+fn files_error(py: Python<'_>, e: ancf_core::AncfError) -> PyErr {
+    error::to_py(py, named("out_dir", e))
+}
+
+impl PyScene {
+    /// The run folder `dir` (summary.json with the error if even that fails).
+    fn create_files(&self, py: Python<'_>, dir: &Path) -> PyResult<RunFiles> {
+        RunFiles::create(dir, &self.inner, &self.name).map_err(|e| {
+            let msg = e.to_string();
+            // best effort: the folder may be what cannot be written
+            let _ = write_failure_summary(dir, &self.name, RunStatus::Failed, &msg);
+            files_error(py, e)
+        })
+    }
+
+    /// A static run (on a worker thread, so Ctrl-C returns at once), its files if asked.
+    fn run_static<'py>(
+        &self,
+        py: Python<'py>,
+        mut files: Option<RunFiles>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let scene = self.inner.clone();
-        let (rep, sol, _) = interruptible(py, "Scene.run", move || scene.run_static())?.py(py)?;
+        let solved = interruptible(py, "Scene.run", move || scene.run_static());
+        let (rep, sol, model) = match solved {
+            Ok(Ok(r)) => r,
+            Ok(Err(e)) => {
+                if let Some(f) = files.as_mut() {
+                    let _ = f.finish_failed(RunStatus::of_error(&e), &e.to_string());
+                }
+                return Err(error::to_py(py, e));
+            }
+            Err(err) => {
+                if let Some(f) = files.as_mut() {
+                    let _ = f.finish_failed(RunStatus::Interrupted, &err.to_string());
+                }
+                return Err(err);
+            }
+        };
+        if let Some(f) = files.as_mut() {
+            f.finish_static(&rep, model.mesh(), &sol.e)
+                .map_err(|e| files_error(py, e))?;
+        }
         let out = PyDict::new(py);
         out.set_item("e", to_array1(py, sol.e.clone()))?;
         out.set_item("state", out.get_item("e")?)?;
@@ -350,6 +414,7 @@ impl PyScene {
         py: Python<'py>,
         callback: Option<Py<PyAny>>,
         states: bool,
+        mut files: Option<RunFiles>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let cols = self.inner.probe_columns();
         let mut rows = Rows {
@@ -357,21 +422,31 @@ impl PyScene {
             keep_states: states,
             ..Rows::default()
         };
-        let mut watch = Watch::new(callback);
+        let watch = Watch::new(callback);
         let t0 = std::time::Instant::now();
         let result = py.detach(|| {
-            self.inner.run_dynamic(&mut |step, t, values, e| {
-                rows.push(step, t, values, e);
-                if watch.has_callback() {
-                    watch.step(|py| row_info(py, &cols, step, t, values, e))
-                } else {
-                    watch.step(|py| Ok(PyDict::new(py)))
-                }
-            })
+            self.inner.run_dynamic_until(
+                &mut |step, t, values, e| {
+                    rows.push(step, t, values, e);
+                    if let Some(f) = files.as_mut() {
+                        f.row(step, t, values, e)?;
+                    }
+                    if watch.has_callback() {
+                        watch.step(|py| row_info(py, &cols, step, t, values, e))
+                    } else {
+                        Ok(())
+                    }
+                },
+                // Ctrl-C is seen after every step, not only at the rows
+                &mut || watch.signalled(),
+            )
         });
         let out = rows.to_dict(py, &cols)?;
         let status = match result {
             Ok(rep) => {
+                if let Some(f) = files.as_mut() {
+                    f.finish_dynamic(&rep).map_err(|e| files_error(py, e))?;
+                }
                 // every field of the run summary (as in summary.json), plus `wall_time`
                 let text = ancf_core::scene::report_json(&rep).py(py)?;
                 let summary = py.import("json")?.call_method1("loads", (text,))?;
@@ -380,20 +455,31 @@ impl PyScene {
                 "completed"
             }
             Err(e) => {
+                let stop = watch.into_stop();
+                if let Some(f) = files.as_mut() {
+                    let status = match stop {
+                        Some(Stop::Interrupt) | Some(Stop::Callback) => RunStatus::Interrupted,
+                        Some(Stop::Raised(_)) => RunStatus::Failed,
+                        None => RunStatus::of_error(&e),
+                    };
+                    let msg = match &stop {
+                        Some(Stop::Raised(err)) => format!("the callback raised: {err}"),
+                        Some(Stop::Callback) => "stopped by the callback".to_string(),
+                        _ => e.to_string(),
+                    };
+                    let _ = f.finish_failed(status, &msg);
+                }
                 // what the rows know; the core's counters are lost with the run
                 let summary = PyDict::new(py);
                 let wall = t0.elapsed().as_secs_f64();
+                let t_last = rows.t.last().copied().unwrap_or(0.0);
                 summary.set_item("steps", rows.last_step)?;
-                summary.set_item("t_final", rows.t.last().copied().unwrap_or(0.0))?;
+                summary.set_item("t_final", t_last)?;
                 summary.set_item("wall_time", wall)?;
                 summary.set_item("wall_time_s", wall)?;
                 out.set_item("summary", summary)?;
-                let at = format!(
-                    "at t = {} (step {})",
-                    rows.t.last().copied().unwrap_or(0.0),
-                    rows.last_step
-                );
-                unfinished(py, watch.stop, e, &out, &at)?
+                let at = format!("at t = {t_last} (step {})", rows.last_step);
+                unfinished(py, stop, e, &out, &at)?
             }
         };
         set_status(&out, status)?;
