@@ -73,7 +73,9 @@ Constraints = _ancf.Constraints
 Reduction = _ancf.Reduction
 #: Scalar function of time (constant, harmonic, polynomial, table) for constraint offsets.
 TimeFunction = _ancf.TimeFunction
-#: A scene file: ``Scene.from_file(path)``, ``scene.run()`` -> probe series as numpy arrays.
+#: A scene file: ``Scene.from_file(path)``, ``scene.run(callback=None, states=False,
+#: progress=False, out_dir=None)`` -> probe series as numpy arrays, the final state and the
+#: summary; ``out_dir`` writes the files ``ancf run --out`` writes.
 Scene = _ancf.Scene
 
 

@@ -541,6 +541,12 @@ impl PyModel {
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
         let defaults = StaticOptions::default();
+        if let Some(t) = tolerance.filter(|&t| t.is_finite() && t <= 0.0) {
+            return Err(input_error(
+                py,
+                format!("tolerance must be positive, got {t}"),
+            ));
+        }
         let opts = StaticOptions {
             load_steps: opt_int_in(py, load_steps, "load_steps", 1, MAX_LOAD_STEPS)?
                 .unwrap_or(defaults.load_steps),
