@@ -39,7 +39,8 @@ CASES = {
     """,
     "scene": f"""
         scene = ancf.Scene.from_file({str(SCENES / "pendulum_bricks_plain.toml")!r})
-        scene = scene.with_dynamics(t_end=1000.0, output_every=1)
+        # rows only every 100000 steps: Ctrl-C must be seen between rows
+        scene = scene.with_dynamics(t_end=1000.0, output_every=100000)
         call = lambda: scene.run()
     """,
     "solve_static": """
