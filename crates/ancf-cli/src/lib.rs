@@ -58,24 +58,7 @@ enum Command {
     /// Error against run time: run a dynamic scene over a ladder of step sizes (and spectral
     /// radii) against a reference run with a much smaller step; writes work_precision.csv and
     /// work_precision.svg (log-log error vs wall time per setting).
-    Sweep {
-        scene: PathBuf,
-        /// Step sizes, comma separated.
-        #[arg(long, value_delimiter = ',', default_values_t = vec![4e-3, 2e-3, 1e-3])]
-        dt: Vec<f64>,
-        /// Step of the reference run.
-        #[arg(long, default_value_t = 1.25e-4)]
-        reference_dt: f64,
-        /// Spectral radii, comma separated (one curve each).
-        #[arg(long, value_delimiter = ',', default_values_t = vec![0.8])]
-        rho_inf: Vec<f64>,
-        /// Meshes (`mesh.cells`), comma separated, e.g. `2x1x1,4x1x1` (one curve each; the
-        /// reference runs on the last). Default: the scene's.
-        #[arg(long, value_delimiter = ',')]
-        cells: Vec<String>,
-        #[arg(long, default_value = "out/sweep")]
-        out: PathBuf,
-    },
+    Sweep(sweep::SweepArgs),
 }
 pub(crate) fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
     match scene {
@@ -116,14 +99,7 @@ pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
     };
     let res = match cli.command {
         Command::Run { scene, out } => run::run(scene, out),
-        Command::Sweep {
-            scene,
-            dt,
-            reference_dt,
-            rho_inf,
-            cells,
-            out,
-        } => sweep::sweep(scene, dt, reference_dt, rho_inf, cells, out).map_err(Failure::Error),
+        Command::Sweep(args) => sweep::sweep(args).map_err(Failure::Error),
         Command::Check { scene } => run::check(&scene),
     };
     match res {

@@ -147,16 +147,37 @@ fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `ancf check`: parse and build.
+/// `ancf check`: parse and build everything `run` builds (not integrating), print the sizes.
 pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
     let (s, name) = load(Some(scene))?;
-    let (model, problem, _) = s.build().map_err(|e| e.to_string())?;
+    let r = s.check().map_err(|e| e.to_string())?;
     println!(
-        "{name}: {} elements, {} nodes, {} DOF, {} fixed",
-        model.mesh().n_elements(),
-        model.mesh().n_nodes(),
-        model.n_dofs(),
-        problem.fixed_dofs.len()
+        "{name}: {} scene, {} {} elements, {} nodes, {} DOF, {} clamped nodes",
+        r.kind, r.n_elements, r.element, r.n_nodes, r.n_dofs, r.clamped_nodes
     );
+    if r.n_coordinates > r.n_dofs {
+        println!(
+            "  {} coordinates with the bodies' ({} each)",
+            r.n_coordinates, 12
+        );
+    }
+    println!(
+        "  constraints: {} rows, rank {} ({} redundant); reduced DOF {}",
+        r.constraint_rows,
+        r.constraint_rank,
+        r.constraint_rows - r.constraint_rank,
+        r.n_reduced
+    );
+    let list = |what: &str, items: &[String]| {
+        let text = if items.is_empty() {
+            "none".to_string()
+        } else {
+            items.join("; ")
+        };
+        println!("  {what} ({}): {text}", items.len());
+    };
+    list("bodies", &r.bodies);
+    list("joints", &r.joints);
+    list("probes", &r.probes);
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! against a reference run with a much smaller step on the finest mesh.
 
 use crate::load;
-use crate::plot::loglog_svg;
+use crate::plot::{loglog_svg, Point, Series};
 use ancf_core::scene::Scene;
 use std::path::PathBuf;
 
@@ -15,6 +15,13 @@ fn final_values(
     rho: f64,
 ) -> Result<(Vec<f64>, f64, usize, usize), String> {
     let mut sc = scene.clone();
+    if sc.mesh.cells != cells {
+        // element indices mean other elements on another mesh: gradient jumps are found from
+        // their point (and direction) on each mesh of the ladder
+        for p in &mut sc.probe {
+            p.elements = None;
+        }
+    }
     sc.mesh.cells = cells;
     let d = sc
         .dynamics
@@ -50,57 +57,130 @@ fn parse_cells(text: &str) -> Result<[usize; 3], String> {
     }
 }
 
-pub(crate) fn sweep(
+/// The options of `ancf sweep` (flags unchanged; `--t-end` added).
+#[derive(clap::Args)]
+pub(crate) struct SweepArgs {
     scene: PathBuf,
-    dts: Vec<f64>,
+    /// Step sizes, comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![4e-3, 2e-3, 1e-3])]
+    dt: Vec<f64>,
+    /// Step of the reference run.
+    #[arg(long, default_value_t = 1.25e-4)]
     reference_dt: f64,
-    rhos: Vec<f64>,
+    /// Spectral radii, comma separated (one curve each).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![0.8])]
+    rho_inf: Vec<f64>,
+    /// Meshes (`mesh.cells`), comma separated, e.g. `2x1x1,4x1x1` (one curve each; the
+    /// reference runs on the last). Default: the scene's. Gradient-jump probes are located
+    /// from their point on each mesh.
+    #[arg(long, value_delimiter = ',')]
     cells: Vec<String>,
+    /// End time of every run (default: the scene's `dynamics.t_end`).
+    #[arg(long)]
+    t_end: Option<f64>,
+    #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
-) -> Result<(), String> {
-    let (sc, name) = load(Some(&scene))?;
-    let meshes: Vec<[usize; 3]> = if cells.is_empty() {
+}
+
+/// The bar over the runs of a sweep (drawn only on a terminal).
+fn runs_bar(n: usize) -> Result<indicatif::ProgressBar, String> {
+    let bar = indicatif::ProgressBar::new(n as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] run {pos}/{len}: {msg}, ETA {eta}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
+    );
+    bar.set_message("reference");
+    Ok(bar)
+}
+
+fn check_steps(a: &SweepArgs) -> Result<(), String> {
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if let Some(bad) = a.dt.iter().find(|x| !positive(**x)) {
+        return Err(format!("--dt: {bad} is not a positive step"));
+    }
+    if !positive(a.reference_dt) {
+        return Err(format!(
+            "--reference-dt: {} is not a positive step",
+            a.reference_dt
+        ));
+    }
+    if let Some(t) = a.t_end.filter(|t| !positive(*t)) {
+        return Err(format!("--t-end: {t} is not a positive time"));
+    }
+    if a.rho_inf.is_empty() || a.dt.is_empty() {
+        return Err("--dt and --rho-inf need at least one value each".into());
+    }
+    Ok(())
+}
+
+pub(crate) fn sweep(a: SweepArgs) -> Result<(), String> {
+    check_steps(&a)?;
+    let (mut sc, name) = load(Some(&a.scene))?;
+    if let (Some(t), Some(d)) = (a.t_end, sc.dynamics.as_mut()) {
+        d.t_end = t;
+    }
+    let meshes: Vec<[usize; 3]> = if a.cells.is_empty() {
         vec![sc.mesh.cells]
     } else {
-        cells
+        a.cells
             .iter()
             .map(|c| parse_cells(c))
             .collect::<Result<_, _>>()?
     };
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let finest = *meshes.last().expect("at least one mesh");
+    let out = &a.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let finest = *meshes.last().ok_or("--cells: no mesh given")?;
     eprintln!(
-        "ancf: sweep of {name}: reference dt {reference_dt:e} on {}x{}x{} cells",
-        finest[0], finest[1], finest[2]
+        "ancf: sweep of {name}: reference dt {:e} on {}x{}x{} cells",
+        a.reference_dt, finest[0], finest[1], finest[2]
     );
-    let (reference, ref_wall, _, _) = final_values(&sc, finest, reference_dt, rhos[0])?;
+    let bar = runs_bar(1 + meshes.len() * a.rho_inf.len() * a.dt.len())?;
+    let (reference, ref_wall, _, _) = final_values(&sc, finest, a.reference_dt, a.rho_inf[0])?;
+    bar.inc(1);
     let mut csv = String::from("cells,rho_inf,dt,steps,newton_iterations,wall_time_s,error\n");
     let mut series = Vec::new();
     for m in &meshes {
         let tag = format!("{}x{}x{}", m[0], m[1], m[2]);
-        for &rho in &rhos {
+        for &rho in &a.rho_inf {
             let mut pts = Vec::new();
-            for &dt in &dts {
+            for &dt in &a.dt {
+                bar.set_message(format!("cells {tag}, rho_inf {rho}, dt {dt:e}"));
                 let (v, wall, steps, newton) = final_values(&sc, *m, dt, rho)?;
+                bar.inc(1);
                 let err = v
                     .iter()
                     .zip(&reference)
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 csv += &format!("{tag},{rho},{dt:e},{steps},{newton},{wall:.6},{err:e}\n");
-                println!("cells {tag}, rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}");
-                pts.push((wall, err));
+                // on stdout (the bar is on stderr), also when the bar is hidden
+                bar.suspend(|| println!("cells {tag}, rho_inf {rho}: dt {dt:.3e}: {steps} steps, {newton} Newton, {wall:.3} s, error {err:.3e}"));
+                pts.push(Point {
+                    x: wall,
+                    y: err,
+                    label: format!("dt = {dt:e}"),
+                });
             }
             let label = if meshes.len() > 1 {
                 format!("{tag}, rho_inf = {rho}")
             } else {
                 format!("rho_inf = {rho}")
             };
-            series.push((label, pts));
+            series.push(Series { label, points: pts });
         }
     }
+    bar.finish_and_clear();
     std::fs::write(out.join("work_precision.csv"), csv).map_err(|e| e.to_string())?;
-    let svg = loglog_svg(&series, "wall time [s]", "max probe error at t_end");
+    let stem = a
+        .scene
+        .file_stem()
+        .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
+    let t_end = sc.dynamics.as_ref().map_or(0.0, |d| d.t_end);
+    let title = format!("{stem}: work precision at t_end = {t_end} s");
+    let svg = loglog_svg(&series, &title, "wall time [s]", "max probe error at t_end");
     std::fs::write(out.join("work_precision.svg"), svg).map_err(|e| e.to_string())?;
     println!(
         "reference run {ref_wall:.2} s; wrote {0}/work_precision.csv and {0}/work_precision.svg",

@@ -8,6 +8,8 @@
 //! - Green-Lagrange normal strains `E_ii = (C_ii - 1) / 2`, `C = F^T F` (3 values);
 //! - the jump of the deformation gradient across two elements at a shared point, `F_a - F_b`
 //!   row-major (9 values: zero where the curvature conditions hold the gradient continuous);
+//!   the two elements are found from the point (and optionally a direction across the
+//!   interface, from `a` into `b`) on the mesh at hand ([`interface_pair`]);
 //! - a body point `r_b + sum_k s_k u_k` (3 values).
 
 use crate::error::{AncfError, Result};
@@ -19,6 +21,117 @@ use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
 /// `q = [r, u, v, w]` (12 values): `r + s_1 u + s_2 v + s_3 w`.
 pub fn body_point(q: &[f64], s: [f64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| q[i] + (0..3).map(|k| s[k] * q[3 + 3 * k + i]).sum::<f64>())
+}
+
+/// The elements whose reference bounding box (enlarged by a quarter of its diagonal, for
+/// curved elements) holds `x`, and of those the ones that contain it, with its parameters.
+fn elements_at(mesh: &Mesh, x: [f64; 3]) -> Vec<(usize, [f64; 3])> {
+    let dpn = mesh.dofs_per_node();
+    let reference = mesh.reference_state();
+    (0..mesh.n_elements())
+        .filter(|&e| {
+            let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+            for &n in mesh.element_nodes(e) {
+                for d in 0..3 {
+                    lo[d] = lo[d].min(reference[n * dpn + d]);
+                    hi[d] = hi[d].max(reference[n * dpn + d]);
+                }
+            }
+            let diag = (0..3).map(|d| (hi[d] - lo[d]).powi(2)).sum::<f64>().sqrt();
+            (0..3).all(|d| x[d] >= lo[d] - 0.25 * diag && x[d] <= hi[d] + 0.25 * diag)
+        })
+        .filter_map(|e| mesh.locate_in(e, x).ok().map(|xi| (e, xi)))
+        .collect()
+}
+
+/// The two elements of a gradient jump at the interface point `x`, with its parameters in each:
+/// `elements = [a, b]` as given (both must hold `x`); else with a `direction` the element on its
+/// negative side (`x - h d`) first; else the two elements holding `x`, lower index first (a point
+/// on exactly one interface). Located on the mesh at hand, so the probe means the same on every
+/// mesh of a ladder.
+#[allow(clippy::type_complexity)]
+pub fn interface_pair(
+    mesh: &Mesh,
+    x: [f64; 3],
+    elements: Option<[usize; 2]>,
+    direction: Option<[f64; 3]>,
+) -> Result<((usize, [f64; 3]), (usize, [f64; 3]))> {
+    if let Some([ea, eb]) = elements {
+        let xa = mesh.locate_in(ea, x)?;
+        let xb = mesh.locate_in(eb, x)?;
+        return Ok(((ea, xa), (eb, xb)));
+    }
+    let found = elements_at(mesh, x);
+    let list = || {
+        found
+            .iter()
+            .map(|(e, _)| e.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if let Some(d) = direction {
+        let n = d.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if !(n > 0.0 && n.is_finite()) {
+            return Err(AncfError::Scene(format!(
+                "direction: must be a nonzero finite vector, got {d:?}"
+            )));
+        }
+        if found.len() < 2 {
+            return Err(AncfError::Scene(format!(
+                "point: {x:?} is on no interface (it lies in element(s) [{}])",
+                list()
+            )));
+        }
+        // a step of 1e-6 of the box: off the interface, well inside both neighbours
+        let h = 1e-6 * mesh_scale(mesh) / n;
+        let side = |sign: f64| -> Vec<usize> {
+            let y: [f64; 3] = std::array::from_fn(|i| x[i] + sign * h * d[i]);
+            found
+                .iter()
+                .filter(|(e, _)| mesh.locate_in(*e, y).is_ok())
+                .map(|(e, _)| *e)
+                .collect()
+        };
+        let (neg, pos) = (side(-1.0), side(1.0));
+        return match (&neg[..], &pos[..]) {
+            ([a], [b]) if a != b => {
+                let pick = |e: usize| found.iter().find(|f| f.0 == e).copied();
+                match (pick(*a), pick(*b)) {
+                    (Some(pa), Some(pb)) => Ok((pa, pb)),
+                    _ => unreachable!("both sides are among the elements found"),
+                }
+            }
+            _ => Err(AncfError::Scene(format!(
+                "direction: {d:?} does not cross one interface at {x:?} (elements [{}] hold the point; the direction must point from one of them into another)",
+                list()
+            ))),
+        };
+    }
+    match found[..] {
+        [a, b] => Ok((a, b)),
+        [] => Err(AncfError::Scene(format!(
+            "point: {x:?} lies in no element of the mesh"
+        ))),
+        [(e, _)] => Err(AncfError::Scene(format!(
+            "point: {x:?} is inside element {e}, not on an interface between two elements"
+        ))),
+        _ => Err(AncfError::Scene(format!(
+            "point: {x:?} is shared by elements [{}] (an edge or a corner): give a `direction` across the interface meant, or `elements = [a, b]`",
+            list()
+        ))),
+    }
+}
+
+/// The largest edge of the mesh's reference bounding box.
+fn mesh_scale(mesh: &Mesh) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in mesh.nodes() {
+        for d in 0..3 {
+            lo[d] = lo[d].min(p[d]);
+            hi[d] = hi[d].max(p[d]);
+        }
+    }
+    (0..3).map(|d| hi[d] - lo[d]).fold(0.0, f64::max)
 }
 
 /// A located probe.
@@ -86,16 +199,9 @@ impl Probe {
                 Probe::Strain { element, xi }
             }
             ProbeKind::GradientJump => {
-                let [ea, eb] = spec.elements.ok_or_else(|| {
-                    AncfError::Scene(format!("{name}: a gradient_jump needs elements = [a, b]"))
-                })?;
-                let x = point()?;
-                let xa = mesh.locate_in(ea, x).map_err(|e| field(&name, e))?;
-                let xb = mesh.locate_in(eb, x).map_err(|e| field(&name, e))?;
-                Probe::GradientJump {
-                    a: (ea, xa),
-                    b: (eb, xb),
-                }
+                let (a, b) = interface_pair(mesh, point()?, spec.elements, spec.direction)
+                    .map_err(|e| field(&name, e))?;
+                Probe::GradientJump { a, b }
             }
             ProbeKind::Body => {
                 let bname = spec.body.as_deref().ok_or_else(|| {

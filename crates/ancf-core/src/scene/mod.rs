@@ -49,9 +49,11 @@
 //! body, with a `drive` on revolute joints to the ground). See `scenes/pendulum_*.toml`.
 
 pub mod build;
+pub mod check;
 pub mod spec;
 pub mod validate;
 
+pub use check::CheckReport;
 pub use spec::*;
 
 use crate::error::{AncfError, Result};
@@ -165,6 +167,12 @@ impl Scene {
             AncfError::Scene(m) => AncfError::Scene(format!("{}: {m}", path.display())),
             other => other,
         })
+    }
+
+    /// Build everything a run builds (model, supports, conditions, bodies, joints, reduction,
+    /// probes) without integrating, and report the sizes ([`check::check`]).
+    pub fn check(&self) -> Result<CheckReport> {
+        check::check(self)
     }
 
     /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
