@@ -7,7 +7,8 @@
 //! M_q q'' + B^T ( Q_int(e, e') + M e_p''(t) - Q_ext ) = 0,    M_q = B^T M B
 //! ```
 //! with the iteration matrix `M_q + c_C C_q + c_K K_q` (reduced, symmetric positive definite for
-//! the solids: Cholesky). The schemes themselves are in [`crate::integrator`].
+//! the solids: Cholesky; not symmetric for a viscous fluid: LU). The schemes themselves are in
+//! [`crate::integrator`].
 
 use crate::error::{AncfError, Result};
 use crate::integrator::{
@@ -167,7 +168,12 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         self.red.n_reduced
     }
     fn structure(&self) -> MatrixStructure {
-        MatrixStructure::SymmetricPositiveDefinite
+        // a fluid's stiffness at fixed F' is not symmetric: LU there, Cholesky for the solids
+        if self.model.has_symmetric_tangent() {
+            MatrixStructure::SymmetricPositiveDefinite
+        } else {
+            MatrixStructure::General
+        }
     }
     fn mass(&self) -> &CscMatrix {
         &self.mq

@@ -37,6 +37,8 @@ pub struct Workspace {
     u: Vec<f64>,
     sc: Vec<f64>,
     bm: Vec<f64>,
+    /// The general kernel's `U[a][q][(i, k, l)] = sum_j g_a[j] A[(i,j),(k,l)]` (27 nq NF).
+    ug: Vec<f64>,
 }
 
 thread_local! {
@@ -331,6 +333,127 @@ fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(
                 planes[(m * NF + a) * NF + b0..][..W].copy_from_slice(&acc[m]);
             }
         }
+    }
+}
+
+/// The general tangent (materials whose tangent is not the structured symmetric one, see
+/// [`crate::material`] "Full tangent"): every block
+/// `K_ab[i][k] = sum_q w_q det J_o sum_{j,l} g_a[j] A_q[(i,j),(k,l)] g_b[l]`.
+/// A is contracted with `g_a` first (`U[a][q][(i,k,l)]`, 81 multiply-adds per (q, a)); the main
+/// loop then runs, as the structured one, over (a, block of W b's) with the sum over q
+/// innermost and the 9 x W accumulators in registers: 27 vector multiply-adds per (a, block,
+/// q), over all blocks (no a <= b symmetry): about 2.5x the structured kernel's work.
+#[inline(always)]
+fn general_tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    damping: bool,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    let (nq, nqp) = (geo.nq, geo.nq_pad);
+    ws.fit(NF, nq, nqp);
+    if ws.ug.len() < 27 * nq * NF {
+        ws.ug.resize(27 * nq * NF, 0.0);
+    }
+    all_gradients(geo, x, &mut ws.f);
+    if let Some(v) = v {
+        all_gradients(geo, v, &mut ws.fd);
+    }
+    for q in 0..nq {
+        let f = point_matrix(&ws.f, nqp, q);
+        let fd = if v.is_some() {
+            point_matrix(&ws.fd, nqp, q)
+        } else {
+            Matrix3::zeros()
+        };
+        let t = if damping {
+            mat.damping_tangent(&f, &fd)
+        } else {
+            mat.stiffness_tangent(&f, &fd)
+        } * geo.wdet[q];
+        let g: [&[f64; NF]; 3] =
+            [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        for a in 0..NF {
+            let ga = [g[0][a], g[1][a], g[2][a]];
+            let u: &mut [f64; 27] = (&mut ws.ug[(a * nq + q) * 27..][..27]).try_into().unwrap();
+            for i in 0..3 {
+                for c in 0..9 {
+                    u[9 * i + c] = ga[0] * t[(3 * i, c)]
+                        + ga[1] * t[(3 * i + 1, c)]
+                        + ga[2] * t[(3 * i + 2, c)];
+                }
+            }
+        }
+    }
+    for a in 0..NF {
+        for b0 in (0..NF).step_by(W) {
+            let mut acc = [[0.0f64; W]; 9];
+            for q in 0..nq {
+                let u: &[f64; 27] = ws.ug[(a * nq + q) * 27..][..27].try_into().unwrap();
+                let gq = &geo.g[q * 3 * NF..][..3 * NF];
+                let g0: &[f64; W] = gq[b0..][..W].try_into().unwrap();
+                let g1: &[f64; W] = gq[NF + b0..][..W].try_into().unwrap();
+                let g2: &[f64; W] = gq[2 * NF + b0..][..W].try_into().unwrap();
+                for m in 0..9 {
+                    let (u0, u1, u2) = (u[3 * m], u[3 * m + 1], u[3 * m + 2]);
+                    for l in 0..W {
+                        acc[m][l] =
+                            u0.mul_add(g0[l], u1.mul_add(g1[l], u2.mul_add(g2[l], acc[m][l])));
+                    }
+                }
+            }
+            for m in 0..9 {
+                planes[(m * NF + a) * NF + b0..][..W].copy_from_slice(&acc[m]);
+            }
+        }
+    }
+}
+
+/// The general tangent stiffness `dQ_int/de` of one element (all blocks, plane layout
+/// `planes[((3 i + k) * NF + a) * NF + b]`), from [`Material::stiffness_tangent`].
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_tangent_general<const NF: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    general_blocks(geo, x, v, mat, false, ws, planes)
+}
+
+/// The general damping matrix `dQ_int/de'` of one element (all blocks), from
+/// [`Material::damping_tangent`].
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_damping_general<const NF: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    general_blocks(geo, x, v, mat, true, ws, planes)
+}
+
+#[inline(always)]
+fn general_blocks<const NF: usize, M: Material + ?Sized>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    mat: &M,
+    damping: bool,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    if NF.is_multiple_of(8) {
+        general_tangent_body::<NF, 8, M>(geo, x, v, mat, damping, ws, planes)
+    } else {
+        general_tangent_body::<NF, 4, M>(geo, x, v, mat, damping, ws, planes)
     }
 }
 

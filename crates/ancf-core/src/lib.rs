@@ -48,7 +48,7 @@ pub use constraint::{At, Constraints, Quantity, TimeFunction};
 pub use constraint::{curvature, interface};
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
-pub use material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
+pub use material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 pub use mesh::Mesh;
 pub use model::Model;
 pub use output::vtk;

@@ -8,7 +8,8 @@
 use crate::error::{AncfError, Result};
 use crate::geometry::GeometryCache;
 use crate::kernel::{
-    element_damping, element_energy, element_forces, element_mass, element_tangent, Workspace,
+    element_damping, element_damping_general, element_energy, element_forces, element_mass,
+    element_tangent, element_tangent_general, Workspace,
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -49,6 +50,8 @@ macro_rules! with_material {
         if let Some($m) = any.downcast_ref::<crate::material::SaintVenantKirchhoff>() {
             $body
         } else if let Some($m) = any.downcast_ref::<crate::material::NeoHookean>() {
+            $body
+        } else if let Some($m) = any.downcast_ref::<crate::material::NewtonianFluid>() {
             $body
         } else {
             let $m: &dyn Material = $mat;
@@ -248,9 +251,12 @@ impl Model {
     }
 
     /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
-    /// With velocities and a rate-dependent material, K holds the viscous stress in its
-    /// geometric term; the term of `dE'/de` (`E' = sym(F^T F')`, non-symmetric, of relative size
-    /// `alpha |F'|`) is left out, so Newton on a damped model is a (convergent) modified Newton.
+    /// With velocities and a rate-dependent material, K is the material's stiffness tangent at
+    /// fixed `F'`: for the Kelvin-Voigt solids it holds the viscous stress in its geometric term
+    /// only (the term of `dE'/de`, `E' = sym(F^T F')`, non-symmetric, of relative size
+    /// `alpha |F'|`, is left out, so Newton on a damped solid is a convergent modified Newton);
+    /// for a law without a symmetric tangent (the Newtonian fluid) it is the full consistent
+    /// `dQ_int/de`, all blocks assembled (see [`Model::has_symmetric_tangent`]).
     pub fn add_tangent(
         &self,
         e: &[f64],
@@ -282,6 +288,13 @@ impl Model {
         self.material.is_rate_dependent()
     }
 
+    /// Whether the tangent and damping matrices are symmetric (the material's
+    /// [`Material::has_symmetric_tangent`]): then only the blocks a <= b of each element are
+    /// computed and mirrored, else every block is (and a solver must not assume symmetry).
+    pub fn has_symmetric_tangent(&self) -> bool {
+        self.material.has_symmetric_tangent()
+    }
+
     fn add_matrix(
         &self,
         e: &[f64],
@@ -304,6 +317,7 @@ impl Model {
         } else {
             None
         };
+        let general = !self.material.has_symmetric_tangent();
         with_nf!(nf, NF => {
             let n_el = mesh.n_elements();
             let batch = TANGENT_BATCH.min(n_el);
@@ -322,10 +336,11 @@ impl Model {
                             let x = mesh.gather::<NF>(e_idx, e);
                             let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
                             let geo = self.geometry.of(e_idx);
-                            Workspace::with(|ws| if damping {
-                                element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
-                            } else {
-                                element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
+                            Workspace::with(|ws| match (general, damping) {
+                                (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                             });
                         },
                     )
@@ -361,7 +376,8 @@ impl Model {
                                     let base = self.pattern.pos(col0 + k, rank, r0) - offset;
                                     let dst = &mut vals[base..base + 3];
                                     for i in 0..3 {
-                                        let val = if a <= b {
+                                        // the structured kernels fill a <= b only (symmetric)
+                                        let val = if general || a <= b {
                                             p[((3 * i + k) * NF + a) * NF + b]
                                         } else {
                                             p[((3 * k + i) * NF + b) * NF + a]

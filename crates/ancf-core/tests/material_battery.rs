@@ -11,10 +11,15 @@
 //!    `F = sum_b x_b (x) g_b`) against central differences of `P` in `F`, every one of the 81
 //!    entries `dP_iJ/dF_kL` (taking `g_a = e_J`, `g_b = e_L`: the contraction is bilinear in the
 //!    g's, so the basis vectors test it completely). The blocks (a, b) and (b, a) are checked
-//!    separately: no symmetry of the tangent is assumed (the Newtonian fluid's is not
-//!    symmetric);
-//! 3. the damping tangent (`damping_terms`, the same structure for `dP/dF_dot`) against central
-//!    differences of `P` in `F_dot`; a rate-independent law must ignore `F_dot` and have none;
+//!    separately: no symmetry of the tangent is assumed. The full 9x9 `stiffness_tangent` (what
+//!    the general kernel uses; the Newtonian fluid's is not symmetric) is checked the same way,
+//!    and `has_symmetric_tangent()` against it: a law claiming symmetry must have a symmetric
+//!    full tangent, a law denying it must show an asymmetry somewhere (else the flag costs an LU
+//!    for nothing). For a law without a symmetric tangent the structured terms are only claimed
+//!    at `F_dot = 0` (the static path) and checked there;
+//! 3. the damping tangent (`damping_terms`, the same structure for `dP/dF_dot`, and the full
+//!    `damping_tangent`) against central differences of `P` in `F_dot`; a rate-independent law
+//!    must ignore `F_dot` and have none;
 //! 4. objectivity: `W(QF) = W(F)`, `S(QF, QF_dot) = S(F, F_dot)` for random rotations `Q`, and
 //!    spin invariance `S(F, F_dot + W F) = S(F, F_dot)` for `W` skew (so the viscous stress of a
 //!    rigid rotation rate `F_dot = W F` is zero);
@@ -38,8 +43,8 @@
 
 mod common;
 
-use ancf_core::material::TangentTerms;
-use ancf_core::{Material, NeoHookean, SaintVenantKirchhoff};
+use ancf_core::material::{Tangent9, TangentTerms};
+use ancf_core::{Material, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use nalgebra::{Matrix3, Vector3};
 use rand::rngs::StdRng;
 use rand::Rng;
@@ -63,7 +68,8 @@ struct Law {
     /// `(E, nu)` the law must linearize to at `F = I` (None: not a Hookean solid there, e.g. a
     /// fluid).
     hooke: Option<(f64, f64)>,
-    /// Whether `tangent_terms` is the consistent `dP/dF` also where `F_dot != 0`. False is a
+    /// Whether the stiffness tangent (`stiffness_tangent`, and `tangent_terms` for a law with a
+    /// symmetric tangent) is the consistent `dP/dF` also where `F_dot != 0`. False is a
     /// known gap, tested as such (see [`stiffness_tangent_matches_stress`]): the law's
     /// stiffness leaves out `F dS_rate/dF` at fixed `F_dot` (Newton on it is then a
     /// quasi-Newton method for rate-dependent stresses).
@@ -109,6 +115,23 @@ fn neo_hookean(e: f64, nu: f64, alpha: f64) -> Law {
         .with_damping(alpha)
         .unwrap();
     solid(Box::new(m), e, nu, alpha)
+}
+
+/// A Newtonian fluid (`S = J F^-1 (-p I + 2 mu D + lambda_v tr(D) I) F^-T`, `p = -k (J - 1)`).
+/// Its `dP/dF` sums the penalty (~ k) and the viscous stress's dependence on F (~ (2 mu +
+/// lambda_v) x rate), `dP/dF_dot` is ~ 2 mu + lambda_v: `rate` sets how much of the stiffness
+/// check the viscous terms carry (rate = k / mu makes them as large as the penalty's, so a
+/// wrong viscous term shows at the same relative size as a wrong pressure term).
+fn fluid(mu: f64, k: f64, lambda_v: f64, rate: f64) -> Law {
+    let m = NewtonianFluid::new(1000.0, mu, k, lambda_v).unwrap();
+    Law {
+        mat: Box::new(m),
+        stiffness: k + (2.0 * mu + lambda_v) * rate,
+        viscosity: 2.0 * mu + lambda_v,
+        rate,
+        hooke: None,
+        rate_terms_in_stiffness: true,
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -204,6 +227,22 @@ fn tangent_error(t: &TangentTerms, dp: &dyn Fn(usize, usize) -> Matrix3<f64>) ->
     worst
 }
 
+/// The same comparison for a full tangent `A[(i,J),(k,L)]` (material/mod.rs "Full tangent").
+fn tangent9_error(a: &Tangent9, dp: &dyn Fn(usize, usize) -> Matrix3<f64>) -> f64 {
+    let mut worst: f64 = 0.0;
+    for k in 0..3 {
+        for big_l in 0..3 {
+            let d = dp(k, big_l);
+            for i in 0..3 {
+                for big_j in 0..3 {
+                    worst = worst.max((a[(3 * i + big_j, 3 * k + big_l)] - d[(i, big_j)]).abs());
+                }
+            }
+        }
+    }
+    worst
+}
+
 fn assert_finite(m: &Matrix3<f64>, what: &str, f: &Matrix3<f64>) {
     assert!(
         m.iter().all(|x| x.is_finite()),
@@ -245,15 +284,33 @@ fn stress_is_energy_gradient(law: &Law, seed: u64) {
 fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
     let mut worst: f64 = 0.0;
     let mut gap: f64 = 0.0;
+    let mut asymmetry: f64 = 0.0;
+    let symmetric = law.mat.has_symmetric_tangent();
     for (f, fd) in states(law, seed) {
         let t = law.mat.tangent_terms(&f, &fd);
+        let a9 = law.mat.stiffness_tangent(&f, &fd);
+        let asym = (a9 - a9.transpose()).amax() / law.stiffness;
+        asymmetry = asymmetry.max(asym);
+        if symmetric {
+            assert!(
+                asym < EXACT_TOL,
+                "has_symmetric_tangent() but the full tangent is asymmetric by {asym:.2e}"
+            );
+        }
         let full = |k: usize, l: usize| {
             let d = unit(k, l) * H;
             (first_pk(law, &(f + d), &fd) - first_pk(law, &(f - d), &fd)) / (2.0 * H)
         };
         let err_full = tangent_error(&t, &full) / law.stiffness;
-        let err = if law.rate_terms_in_stiffness {
-            err_full
+        let err9_full = tangent9_error(&a9, &full) / law.stiffness;
+        let (err, err9) = if law.rate_terms_in_stiffness {
+            // the structured terms of a law without a symmetric tangent: at F_dot = 0 only
+            let err = if symmetric || fd.amax() == 0.0 {
+                err_full
+            } else {
+                0.0
+            };
+            (err, err9_full)
         } else {
             let rate_part = law.mat.second_pk(&f, &fd) - law.mat.elastic_pk(&f);
             let frozen = |g: &Matrix3<f64>| g * (law.mat.elastic_pk(g) + rate_part);
@@ -264,20 +321,33 @@ fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
             if fd.amax() > 0.0 {
                 gap = gap.max(err_full);
                 assert!(
-                    err_full > 1e3 * FD_TOL,
+                    err_full > 1e3 * FD_TOL && err9_full > 1e3 * FD_TOL,
                     "the stiffness tangent is now consistent at F_dot != 0 (error {err_full:.2e}): \
                      set rate_terms_in_stiffness = true for this law"
                 );
             }
-            tangent_error(&t, &dp) / law.stiffness
+            (
+                tangent_error(&t, &dp) / law.stiffness,
+                tangent9_error(&a9, &dp) / law.stiffness,
+            )
         };
         assert!(
             err < FD_TOL,
-            "stiffness tangent differs from dP/dF by {err:.2e} x stiffness at F = {f}, F_dot = {fd}"
+            "structured stiffness tangent differs from dP/dF by {err:.2e} x stiffness at F = {f}, F_dot = {fd}"
         );
-        worst = worst.max(err);
+        assert!(
+            err9 < FD_TOL,
+            "full stiffness tangent differs from dP/dF by {err9:.2e} x stiffness at F = {f}, F_dot = {fd}"
+        );
+        worst = worst.max(err).max(err9);
     }
-    eprintln!("|K - dP/dF| / stiffness <= {worst:.2e}");
+    eprintln!("|K - dP/dF| / stiffness <= {worst:.2e}; asymmetry {asymmetry:.2e}");
+    if !symmetric {
+        assert!(
+            asymmetry > 1e3 * FD_TOL,
+            "has_symmetric_tangent() is false but the tangent is symmetric ({asymmetry:.2e})"
+        );
+    }
     if !law.rate_terms_in_stiffness {
         eprintln!("known gap: the rate terms left out of K reach {gap:.2e} x stiffness");
     }
@@ -300,6 +370,10 @@ fn damping_tangent_matches_stress(law: &Law, seed: u64) {
                 terms.is_none(),
                 "a rate-independent law returned damping terms"
             );
+            assert!(
+                law.mat.damping_tangent(&f, &fd).amax() == 0.0,
+                "a rate-independent law returned a damping tangent"
+            );
             let s0 = law.mat.second_pk(&f, &Matrix3::zeros());
             let s1 = law.mat.second_pk(&f, &(fd + Matrix3::repeat(law.rate)));
             let err = (s1 - s0).amax() / law.stiffness;
@@ -320,7 +394,12 @@ fn damping_tangent_matches_stress(law: &Law, seed: u64) {
             err < FD_TOL,
             "damping tangent differs from dP/dF_dot by {err:.2e} x viscosity at F = {f}, F_dot = {fd}"
         );
-        worst = worst.max(err);
+        let err9 = tangent9_error(&law.mat.damping_tangent(&f, &fd), &dp) / law.viscosity;
+        assert!(
+            err9 < FD_TOL,
+            "full damping tangent differs from dP/dF_dot by {err9:.2e} x viscosity at F = {f}, F_dot = {fd}"
+        );
+        worst = worst.max(err).max(err9);
     }
     eprintln!("|D - dP/dF_dot| / viscosity <= {worst:.2e}");
 }
@@ -387,8 +466,11 @@ fn reference_state_is_stress_free(law: &Law, seed: u64) {
 /// Check 6: At `F = I` the stiffness tangent is Hooke's `dP_iJ/dF_kL = lambda d_iJ d_kL + mu (d_ik
 /// d_JL + d_iL d_Jk)` for the law's own `(E, nu)` (and `elastic_constants()` reports them).
 fn linearizes_to_hooke(law: &Law, _seed: u64) {
-    let Some((e, nu)) = law.hooke else { return };
-    assert_eq!(law.mat.elastic_constants(), (e, nu));
+    let Some((e, nu)) = law.hooke else {
+        assert_eq!(law.mat.elastic_constants(), None);
+        return;
+    };
+    assert_eq!(law.mat.elastic_constants(), Some((e, nu)));
     let (lambda, mu) = lame(e, nu);
     let d = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
     let t = law
@@ -447,12 +529,7 @@ macro_rules! battery {
     )*};
 }
 
-// A new law is one line here, with a constructor giving its scales. For the Newtonian fluid
-// (S = J F^-1 (-p I + 2 mu D) F^-T, p = -k (J - 1)) that is `stiffness: k` (bulk penalty),
-// `viscosity: mu`, `rate: 1.0`, `hooke: None` and `rate_terms_in_stiffness: true`: its stress
-// depends on F at fixed F_dot through F^-1 and J, so its stiffness must carry those terms, and
-// its tangent is not symmetric (checked entry by entry here). If `TangentTerms` grows a field for
-// it, `block` above grows the same term (it mirrors kernel.rs).
+// A new law is one line here, with a constructor giving its scales.
 battery! {
     svk => svk(1.0e6, 0.3, 0.0),
     svk_poisson_zero => svk(2.0e11, 0.0, 0.0),
@@ -464,4 +541,98 @@ battery! {
     neo_hookean_poisson_zero => neo_hookean(1.0e7, 0.0, 0.0),
     neo_hookean_kelvin_voigt => neo_hookean(1.0e6, 0.3, 0.01),
     neo_hookean_kelvin_voigt_soft => neo_hookean(1.2e6, 0.45, 0.05),
+    // viscous and penalty terms of the same size (rate = k / mu)
+    newtonian_fluid => fluid(1.0, 1.0e6, 0.0, 1.0e6),
+    newtonian_fluid_bulk_viscosity => fluid(0.5, 2.0e5, 2.0, 1.0e5),
+    // the paper's water at the sloshing test's penalty; the rate (1e6 /s) keeps the viscous
+    // terms at 2e-3 of the stiffness, far above the FD tolerance, and the F_dot step of the
+    // damping check (1e-5 rate) large enough that the round-off of P (~ eps k / step, P being
+    // dominated by the pressure) stays below 1e-8 x viscosity
+    newtonian_fluid_water => fluid(1.0e-3, 1.0e6, 0.0, 1.0e6),
+    // inviscid: rate-independent, hyperelastic, symmetric tangent
+    newtonian_fluid_inviscid => fluid(0.0, 1.0e6, 0.0, 1.0),
+}
+
+/// Checks of the Newtonian fluid's stress against closed forms (not differences).
+mod newtonian_fluid_stress {
+    use super::*;
+
+    const MU: f64 = 0.7;
+    const K: f64 = 2.0e3;
+    const LV: f64 = 0.3;
+
+    fn law() -> NewtonianFluid {
+        NewtonianFluid::new(1000.0, MU, K, LV).unwrap()
+    }
+
+    fn deformed(seed: u64) -> Matrix3<f64> {
+        let mut r = common::rng(seed);
+        random_rotation(&mut r) * (Matrix3::identity() + uniform(&mut r) * 0.2)
+    }
+
+    /// `F_dot = W F`, W skew: `D = sym(W) = 0`, so `S(F, W F) = S(F, 0)` (and the dissipation
+    /// `S : E'` is zero). Exact up to the round-off of `F^-1` (~1e-15 relative to |S|).
+    #[test]
+    fn rigid_rotation_rate_has_no_viscous_stress() {
+        let m = law();
+        let mut r = common::rng(11);
+        for s in 0..5 {
+            let f = deformed(s);
+            let w = random_skew(&mut r) * 10.0;
+            let sv = m.second_pk(&f, &(w * f)) - m.elastic_pk(&f);
+            let scale = MU * 10.0 + K;
+            assert!(sv.amax() < 1e-12 * scale, "viscous S {sv} of a rigid spin");
+        }
+    }
+
+    /// At `F_dot = 0`: `S = -p J C^-1` with `p = -k (J - 1)`, i.e. `sigma = -p I` (hydrostatic).
+    #[test]
+    fn hydrostatic_stress_at_rest() {
+        let m = law();
+        for s in 0..5 {
+            let f = deformed(100 + s);
+            let j = f.determinant();
+            let p = -K * (j - 1.0);
+            let expect = (f.transpose() * f).try_inverse().unwrap() * (-p * j);
+            let got = m.second_pk(&f, &Matrix3::zeros());
+            assert!(
+                (got - expect).amax() < 1e-12 * K,
+                "S = {got}, -p J C^-1 = {expect}"
+            );
+            assert!((m.pressure(&f) - p).abs() < 1e-12 * K);
+        }
+    }
+
+    /// A pure shear rate `F_dot = G F` with `G = gamma (e1 (x) e2 + e2 (x) e1) / 2` (so
+    /// `L = G`, `D = G`, tr D = 0): `sigma = -p I + 2 mu D`, off-diagonal `mu gamma`; checked
+    /// through `sigma = J^-1 F S F^T`, and with a dilatation rate added (`D += d I`) the bulk
+    /// viscosity's `3 lambda_v d` on the diagonal.
+    #[test]
+    fn cauchy_stress_of_a_shear_rate() {
+        let m = law();
+        let gamma = 3.0;
+        for s in 0..5 {
+            let f = deformed(200 + s);
+            let j = f.determinant();
+            let p = m.pressure(&f);
+            let mut g = Matrix3::zeros();
+            g[(0, 1)] = 0.5 * gamma;
+            g[(1, 0)] = 0.5 * gamma;
+            let sigma = f * m.second_pk(&f, &(g * f)) * f.transpose() / j;
+            let expect = Matrix3::identity() * (-p) + g * (2.0 * MU);
+            assert!(
+                (sigma - expect).amax() < 1e-11 * K,
+                "sigma {sigma} vs {expect}"
+            );
+            assert!((sigma[(0, 1)] - MU * gamma).abs() < 1e-11 * K);
+            let dil = 0.4;
+            let g2 = g + Matrix3::identity() * dil;
+            let sigma2 = f * m.second_pk(&f, &(g2 * f)) * f.transpose() / j;
+            let expect2 = expect + Matrix3::identity() * (2.0 * MU * dil + 3.0 * LV * dil);
+            assert!(
+                (sigma2 - expect2).amax() < 1e-11 * K,
+                "sigma {sigma2} vs {expect2}"
+            );
+        }
+    }
 }

@@ -1,7 +1,7 @@
 //! Materials: stress only (DESIGN §3).
 //!
 //! A material maps the deformation gradient `F` (and its rate `F_dot`, for rate-dependent models
-//! such as the Newtonian fluid to come) to the second Piola-Kirchhoff stress `S`, the strain
+//! such as the Newtonian fluid) to the second Piola-Kirchhoff stress `S`, the strain
 //! energy density `W(F)`, and a *structured* consistent tangent.
 //!
 //! ## Structured tangent
@@ -18,15 +18,30 @@
 //! and add the geometric term `g_a . S g_b`.) This is the "stress contraction" of fenris in a form
 //! that lets the element kernel work on 32-long arrays with no 4th-order tensor and no 6x6 matrix.
 //! Every material's tangent is checked against finite differences of its forces in the tests.
+//!
+//! ## Full tangent
+//! A law whose tangent is not of that symmetric form (the Newtonian fluid: its viscous stress
+//! depends on F through `F^-1` and `J` at fixed `F_dot`) gives the full 9x9 `dP/dF` and
+//! `dP/dF_dot` ([`Material::stiffness_tangent`], [`Material::damping_tangent`], rows `3 i + j`
+//! for `P_ij`, columns `3 k + l` for `F_kl`) and says [`Material::has_symmetric_tangent`] = false;
+//! the element kernel then computes every block
+//! `K_ab[i][k] = sum_q w_q det J_o sum_{j,l} g_a[j] A[(i,j),(k,l)] g_b[l]`. For the laws with a
+//! structured tangent the full one is derived from it (`A = c1 L_ij L_kl + c2 L_kj L_il +
+//! A_jl B_ik + Sg_jl d_ik`), so both paths mean the same.
 
 mod neo_hookean;
+mod newtonian_fluid;
 mod svk;
 
 pub use neo_hookean::NeoHookean;
+pub use newtonian_fluid::NewtonianFluid;
 pub use svk::SaintVenantKirchhoff;
 
 use crate::error::{AncfError, Result};
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, SMatrix};
+
+/// A full tangent `dP_ij/dX_kl` (X = F or F_dot): row `3 i + j`, column `3 k + l`.
+pub type Tangent9 = SMatrix<f64, 9, 9>;
 
 /// Terms of the structured tangent (see the module docs), already multiplied by the quadrature
 /// weight by the kernel.
@@ -62,6 +77,23 @@ impl TangentTerms {
         self.sg *= s;
         self
     }
+
+    /// The full tangent these terms contract to (module docs):
+    /// `A[(i,j),(k,l)] = c1 L_ij L_kl + c2 L_kj L_il + A_jl B_ik + Sg_jl d_ik`.
+    pub fn to_full(&self) -> Tangent9 {
+        let (l, sg) = (&self.l, &self.sg);
+        Tangent9::from_fn(|r, c| {
+            let (i, j, k, m) = (r / 3, r % 3, c / 3, c % 3);
+            let mut v = self.c1 * l[(i, j)] * l[(k, m)] + self.c2 * l[(k, j)] * l[(i, m)];
+            if let Some((a, b)) = &self.ab {
+                v += a[(j, m)] * b[(i, k)];
+            }
+            if i == k {
+                v += sg[(j, m)];
+            }
+            v
+        })
+    }
 }
 
 /// Which constitutive law (for scenes, bindings and error messages).
@@ -70,6 +102,7 @@ impl TangentTerms {
 pub enum MaterialKind {
     SaintVenantKirchhoff,
     NeoHookean,
+    NewtonianFluid,
 }
 
 /// A constitutive law: stress only.
@@ -100,8 +133,27 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn is_rate_dependent(&self) -> bool {
         false
     }
-    /// Young's modulus and Poisson's ratio, when the law is parameterized by them.
-    fn elastic_constants(&self) -> (f64, f64);
+    /// Whether [`Material::tangent_terms`] and [`Material::damping_terms`] are the law's whole
+    /// tangent (symmetric, the fast structured kernels, Cholesky); false: the model uses
+    /// [`Material::stiffness_tangent`] and [`Material::damping_tangent`] in the general kernel
+    /// and the integrator an LU.
+    fn has_symmetric_tangent(&self) -> bool {
+        true
+    }
+    /// The full stiffness tangent `dP/dF` at fixed `F_dot` (module docs, "Full tangent");
+    /// by default the structured terms written out.
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        self.tangent_terms(f, f_dot).to_full()
+    }
+    /// The full damping tangent `dP/dF_dot`; by default the structured damping terms written
+    /// out (zero for rate-independent laws).
+    fn damping_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        self.damping_terms(f, f_dot)
+            .map_or_else(Tangent9::zeros, |t| t.to_full())
+    }
+    /// Young's modulus and Poisson's ratio, when the law is parameterized by them (None for a
+    /// fluid).
+    fn elastic_constants(&self) -> Option<(f64, f64)>;
 }
 
 /// Lame constants from (E, nu), checking the admissible range.

@@ -100,7 +100,7 @@ impl Material for NeoHookean {
     fn is_rate_dependent(&self) -> bool {
         self.damping > 0.0
     }
-    fn elastic_constants(&self) -> (f64, f64) {
-        (self.young_modulus, self.poisson_ratio)
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        Some((self.young_modulus, self.poisson_ratio))
     }
 }

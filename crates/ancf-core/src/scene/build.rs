@@ -82,6 +82,12 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
                 .and_then(|l| l.with_damping(m.damping))
                 .map_err(|e| field("material", e))?,
         ),
+        MaterialKind::NewtonianFluid => {
+            return Err(field(
+                "material",
+                AncfError::Scene("newtonian_fluid scenes are not supported yet (issue 10)".into()),
+            ))
+        }
     };
     Ok(law)
 }

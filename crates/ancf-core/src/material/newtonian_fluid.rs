@@ -1,0 +1,215 @@
+//! Newtonian fluid with a penalty on the volume change (DESIGN §3; the paper's Section 5.3):
+//! ```text
+//! sigma = -p I + 2 mu D + lambda_v tr(D) I,   D = sym(F' F^-1),   p = -k (J - 1)
+//! S = J F^-1 sigma F^-T,                      W = k/2 (J - 1)^2  (per reference volume)
+//! ```
+//! `mu` the shear viscosity, `lambda_v` the bulk (second) viscosity, `k` the bulk modulus of the
+//! penalty. A rigid motion (`F' = W F`, W skew) has `D = 0`: no viscous stress, no dissipation;
+//! the dissipation density is `J (2 mu D:D + lambda_v tr(D)^2)` per reference volume.
+//!
+//! ## Tangents
+//! With `H = F^-T`, `L = F' F^-1`, `tau = 2 mu D + lambda_v tr(D) I` and `P = F S = J sigma H`
+//! (so `P_ij = -p J H_ij + J tau_im H_mj`), the first Piola-Kirchhoff stress has, at fixed F',
+//! ```text
+//! dP_ij/dF_kl = k (2J - 1) J H_ij H_kl - k (J - 1) J H_il H_kj                (pressure)
+//!             + J H_kl (tau H)_ij - J (tau H)_il H_kj                          (J and F^-T)
+//!             - J mu (L_ik (H^T H)_lj + H_il (L^T H)_kj) - J lambda_v (L^T H)_kl H_ij   (L(F))
+//! ```
+//! (`dJ = J H : dF`, `dH = -H dF^T H`, `dL = -L dF F^-1`), which is not symmetric in (ij, kl)
+//! when F' != 0: [`Material::stiffness_tangent`] returns it and [`Material::has_symmetric_tangent`]
+//! is false, so the model assembles it with the general kernel and the integrator uses LU. The
+//! damping tangent is linear in nothing but F:
+//! ```text
+//! dP_ij/dF'_kl = J mu (d_ik (H^T H)_lj + H_il H_kj) + J lambda_v H_kl H_ij
+//! ```
+//! symmetric, and of the structured form (material/mod.rs) with `L = F^-T`, `c1 = J lambda_v`,
+//! `c2 = J mu`, `Sg = J mu C^-1`. The structured stiffness terms hold the pressure part only
+//! (`c1 = k (2J - 1) J`, `c2 = -k (J - 1) J`, `L = F^-T`): exact at F' = 0.
+//!
+//! At `J <= 0` (an inverted element) the energy is infinite and the stress NaN, which the solvers
+//! catch (as for the Neo-Hookean solid).
+
+use super::{Material, MaterialKind, Tangent9, TangentTerms};
+use crate::error::{AncfError, Result};
+use nalgebra::Matrix3;
+
+/// Newtonian fluid with a bulk penalty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonianFluid {
+    pub density: f64,
+    /// Shear viscosity mu (Pa s).
+    pub viscosity: f64,
+    /// Penalty bulk modulus k (Pa): `p = -k (J - 1)`.
+    pub bulk_modulus: f64,
+    /// Bulk viscosity lambda_v (Pa s), the coefficient of `tr(D) I`.
+    pub bulk_viscosity: f64,
+}
+
+fn check(name: &str, value: f64, positive: bool) -> Result<f64> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(value)
+    } else {
+        let want = if positive { "positive" } else { "non-negative" };
+        Err(AncfError::Material(format!(
+            "{name} must be {want} and finite, got {value}"
+        )))
+    }
+}
+
+impl NewtonianFluid {
+    /// Checks density > 0, viscosity >= 0, bulk_modulus > 0, bulk_viscosity >= 0 (all finite).
+    pub fn new(
+        density: f64,
+        viscosity: f64,
+        bulk_modulus: f64,
+        bulk_viscosity: f64,
+    ) -> Result<Self> {
+        Ok(Self {
+            density: check("density", density, true)?,
+            viscosity: check("viscosity", viscosity, false)?,
+            bulk_modulus: check("bulk_modulus", bulk_modulus, true)?,
+            bulk_viscosity: check("bulk_viscosity", bulk_viscosity, false)?,
+        })
+    }
+
+    /// The penalty pressure `p = -k (J - 1)`.
+    pub fn pressure(&self, f: &Matrix3<f64>) -> f64 {
+        -self.bulk_modulus * (f.determinant() - 1.0)
+    }
+
+    /// Cauchy stress `sigma = -p I + 2 mu D + lambda_v tr(D) I` (NaN when F is singular).
+    pub fn cauchy_stress(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        match crate::kinematics::rate_of_deformation(f, f_dot) {
+            Some(d) => {
+                Matrix3::identity() * (-self.pressure(f) + self.bulk_viscosity * d.trace())
+                    + d * (2.0 * self.viscosity)
+            }
+            None => Matrix3::repeat(f64::NAN),
+        }
+    }
+
+    /// `(J, F^-1)` when `J > 0`.
+    fn inverse(f: &Matrix3<f64>) -> Option<(f64, Matrix3<f64>)> {
+        let j = f.determinant();
+        if j > 0.0 {
+            f.try_inverse().map(|fi| (j, fi))
+        } else {
+            None
+        }
+    }
+}
+
+impl Material for NewtonianFluid {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn kind(&self) -> MaterialKind {
+        MaterialKind::NewtonianFluid
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        let j = f.determinant();
+        if j <= 0.0 {
+            return f64::INFINITY;
+        }
+        0.5 * self.bulk_modulus * (j - 1.0) * (j - 1.0)
+    }
+    fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
+        // S = J F^-1 (-p I) F^-T = k (J - 1) J C^-1
+        match Self::inverse(f) {
+            Some((j, fi)) => fi * fi.transpose() * (self.bulk_modulus * (j - 1.0) * j),
+            None => Matrix3::repeat(f64::NAN),
+        }
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        match Self::inverse(f) {
+            Some((j, fi)) => fi * self.cauchy_stress(f, f_dot) * fi.transpose() * j,
+            None => Matrix3::repeat(f64::NAN),
+        }
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> TangentTerms {
+        let (j, h) = match Self::inverse(f) {
+            Some((j, fi)) => (j, fi.transpose()),
+            None => (f64::NAN, Matrix3::repeat(f64::NAN)),
+        };
+        let k = self.bulk_modulus;
+        TangentTerms {
+            c1: k * (2.0 * j - 1.0) * j,
+            c2: -k * (j - 1.0) * j,
+            l: h,
+            ab: None,
+            sg: Matrix3::zeros(),
+        }
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        if !self.is_rate_dependent() {
+            return None;
+        }
+        let (j, fi) = Self::inverse(f).unwrap_or((f64::NAN, Matrix3::repeat(f64::NAN)));
+        Some(TangentTerms {
+            c1: j * self.bulk_viscosity,
+            c2: j * self.viscosity,
+            l: fi.transpose(),
+            ab: None,
+            sg: fi * fi.transpose() * (j * self.viscosity),
+        })
+    }
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        let Some((j, fi)) = Self::inverse(f) else {
+            return Tangent9::repeat(f64::NAN);
+        };
+        let h = fi.transpose();
+        let l = f_dot * fi;
+        let d = 0.5 * (l + l.transpose());
+        let tau =
+            d * (2.0 * self.viscosity) + Matrix3::identity() * (self.bulk_viscosity * d.trace());
+        let th = tau * h;
+        let hth = h.transpose() * h;
+        let lth = l.transpose() * h;
+        let k = self.bulk_modulus;
+        let (c_hh, c_x) = (k * (2.0 * j - 1.0) * j, -k * (j - 1.0) * j);
+        let (jm, jl) = (j * self.viscosity, j * self.bulk_viscosity);
+        Tangent9::from_fn(|r, c| {
+            let (i, jj) = (r / 3, r % 3);
+            let (kk, ll) = (c / 3, c % 3);
+            c_hh * h[(i, jj)] * h[(kk, ll)]
+                + c_x * h[(i, ll)] * h[(kk, jj)]
+                + j * (h[(kk, ll)] * th[(i, jj)] - th[(i, ll)] * h[(kk, jj)])
+                - jm * (l[(i, kk)] * hth[(ll, jj)] + h[(i, ll)] * lth[(kk, jj)])
+                - jl * lth[(kk, ll)] * h[(i, jj)]
+        })
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        // inviscid: hyperelastic, symmetric (and the fast structured kernels apply)
+        !self.is_rate_dependent()
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.viscosity > 0.0 || self.bulk_viscosity > 0.0
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameters_are_checked_by_name() {
+        assert!(NewtonianFluid::new(1000.0, 1e-3, 1e6, 0.0).is_ok());
+        for (args, name) in [
+            ((0.0, 1e-3, 1e6, 0.0), "density"),
+            ((1000.0, -1.0, 1e6, 0.0), "viscosity"),
+            ((1000.0, 1e-3, 0.0, 0.0), "bulk_modulus"),
+            ((1000.0, 1e-3, 1e6, f64::NAN), "bulk_viscosity"),
+            ((f64::INFINITY, 1e-3, 1e6, 0.0), "density"),
+        ] {
+            let err = NewtonianFluid::new(args.0, args.1, args.2, args.3).unwrap_err();
+            assert!(err.to_string().contains(name), "{err} should name {name}");
+        }
+    }
+}
