@@ -1,0 +1,253 @@
+//! The Newtonian fluid at model level (issue 10, item 1): the assembled consistent tangent and
+//! damping matrices against finite differences of the assembled forces, the general (all
+//! blocks) kernel against the structured one, zero viscous force and power under rigid motion,
+//! Newton's quadratic rate on a dynamic step in a slip-wall box, and the hydrostatic column.
+
+// Index loops here mirror the formulas (i, j, a are tensor and function indices).
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+
+use ancf_core::integrator::{
+    generalized_alpha, IterationCoefficients, MatrixStructure, SecondOrderSystem, StateReport,
+};
+use ancf_core::loads::nodes_on_plane;
+use ancf_core::material::{Tangent9, TangentTerms};
+use ancf_core::{
+    Constraints, CscMatrix, ElementKind, Material, MaterialKind, Mesh, Model, NewtonianFluid,
+    SaintVenantKirchhoff, TimeFunction,
+};
+use common::*;
+use nalgebra::{Matrix3, Vector3};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+fn fluid(mu: f64, k: f64, lambda_v: f64) -> Arc<dyn Material> {
+    Arc::new(NewtonianFluid::new(1000.0, mu, k, lambda_v).unwrap())
+}
+
+fn dense_max(d: &[Vec<f64>]) -> f64 {
+    d.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()))
+}
+
+/// A velocity field of relative size `amp` per second (random, every coordinate).
+fn random_velocity(m: &Model, amp: f64, seed: u64) -> Vec<f64> {
+    random_state(m.mesh(), amp, seed)
+        .iter()
+        .zip(m.mesh().reference_state())
+        .map(|(a, b)| a - b)
+        .collect()
+}
+
+/// The rigid velocity `v0 + w x r` of a (deformed) state e: `w x r_X` for the gradients.
+fn rigid_velocity_of(m: &Model, e: &[f64], v0: [f64; 3], w: [f64; 3]) -> Vec<f64> {
+    let (w, v0) = (Vector3::from(w), Vector3::from(v0));
+    let dpn = m.mesh().dofs_per_node();
+    let mut v = vec![0.0; m.n_dofs()];
+    for n in 0..m.mesh().n_nodes() {
+        for s in 0..dpn / 3 {
+            let b = n * dpn + 3 * s;
+            let mut u = w.cross(&Vector3::new(e[b], e[b + 1], e[b + 2]));
+            if s == 0 {
+                u += v0;
+            }
+            v[b..b + 3].copy_from_slice(u.as_slice());
+        }
+    }
+    v
+}
+
+/// K = dQ_int/de at fixed e' and C = dQ_int/de' of a deformed, moving fluid mesh against
+/// central differences of the assembled forces, every entry. The viscous stress (mu |F'| ~ 10 x
+/// 50 Pa) is of the size of the penalty's (k |J - 1| ~ 1e4 x 0.05): the viscous part of K,
+/// which is what makes it non-symmetric, is a large part of it. Error bounds: K with h = 1e-6 has
+/// truncation ~h^2 |Q'''| and round-off ~eps |Q| / h ~ 1e-10 |K|: 1e-7 x max|K| keeps a margin
+/// while a missing term (the F-dependence of the viscous stress is 10-50% of K) fails by 1e5;
+/// the forces are linear in e', so C's differences are exact up to round-off (1e-9).
+#[test]
+fn fluid_tangent_and_damping_match_finite_differences() {
+    let mat = fluid(10.0, 1.0e4, 3.0);
+    for kind in [ElementKind::Brick3843, ElementKind::TetAncf, ElementKind::Tet4] {
+        let mesh = Mesh::box_mesh([1.0, 0.8, 0.6], [2, 1, 1], kind, [0.1, 0.0, -0.2]).unwrap();
+        let m = model(mesh, mat.clone());
+        assert!(!m.has_symmetric_tangent() && m.is_rate_dependent());
+        let e = random_state(m.mesh(), 0.05, 21);
+        let v = random_velocity(&m, 50.0, 22);
+        let mut k = m.pattern();
+        m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
+        let kd = k.to_dense();
+        let mut c = m.pattern();
+        m.add_damping(&e, &v, 1.0, &mut c).unwrap();
+        let cd = c.to_dense();
+        let (kmax, cmax) = (dense_max(&kd), dense_max(&cd));
+        let n = m.n_dofs();
+        let (mut err_k, mut err_c, mut asym): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        for j in 0..n {
+            let h = 1e-6;
+            let (mut ep, mut em) = (e.clone(), e.clone());
+            ep[j] += h;
+            em[j] -= h;
+            let fp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
+            let fm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
+            let hv = 1e-3;
+            let (mut vp, mut vm) = (v.clone(), v.clone());
+            vp[j] += hv;
+            vm[j] -= hv;
+            let gp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
+            let gm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
+            for i in 0..n {
+                err_k = err_k.max(((fp[i] - fm[i]) / (2.0 * h) - kd[i][j]).abs());
+                err_c = err_c.max(((gp[i] - gm[i]) / (2.0 * hv) - cd[i][j]).abs());
+                asym = asym.max((kd[i][j] - kd[j][i]).abs());
+            }
+        }
+        let (err_k, err_c, asym) = (err_k / kmax, err_c / cmax, asym / kmax);
+        eprintln!("{kind:?}: |K - FD| / max|K| = {err_k:.2e}, |C - FD| / max|C| = {err_c:.2e}, asymmetry of K {asym:.2e}");
+        assert!(err_k < 1e-7, "{kind:?}: K differs from FD by {err_k:.2e}");
+        assert!(err_c < 1e-9, "{kind:?}: C differs from FD by {err_c:.2e}");
+        // the general path is needed: a mirrored upper triangle would be this far off
+        assert!(asym > 1e-3, "{kind:?}: K is symmetric ({asym:.2e})?");
+    }
+}
+
+/// A solid claiming a general tangent: the model then runs the general kernel and the scatter
+/// without the mirror; both must give the structured path's matrices (the full tangent of a
+/// solid is its structured terms written out, so only round-off differs: 1e-12 x max).
+#[derive(Debug)]
+struct GeneralPath(SaintVenantKirchhoff);
+
+impl Material for GeneralPath {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn kind(&self) -> MaterialKind {
+        self.0.kind()
+    }
+    fn density(&self) -> f64 {
+        self.0.density()
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        self.0.energy_density(f)
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        self.0.second_pk(f, f_dot)
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
+        self.0.tangent_terms(f, f_dot)
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        self.0.damping_terms(f, f_dot)
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.0.is_rate_dependent()
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        false
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        self.0.elastic_constants()
+    }
+}
+
+#[test]
+fn general_kernel_equals_the_structured_one_for_solids() {
+    let svk = SaintVenantKirchhoff::new(1.0e6, 0.3, 1000.0)
+        .unwrap()
+        .with_damping(0.01)
+        .unwrap();
+    for &kind in ALL_KINDS {
+        let mesh = Arc::new(Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], kind, [0.0; 3]).unwrap());
+        let a = Model::new(mesh.clone(), Arc::new(svk)).unwrap();
+        let b = Model::new(mesh, Arc::new(GeneralPath(svk))).unwrap();
+        assert!(a.has_symmetric_tangent() && !b.has_symmetric_tangent());
+        let e = random_state(a.mesh(), 0.05, 3);
+        let v = random_velocity(&a, 20.0, 4);
+        for damping in [false, true] {
+            let (mut ka, mut kb) = (a.pattern(), b.pattern());
+            if damping {
+                a.add_damping(&e, &v, 1.0, &mut ka).unwrap();
+                b.add_damping(&e, &v, 1.0, &mut kb).unwrap();
+            } else {
+                a.add_tangent(&e, Some(&v), 1.0, &mut ka).unwrap();
+                b.add_tangent(&e, Some(&v), 1.0, &mut kb).unwrap();
+            }
+            let kmax = ka.values.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let err = ka
+                .values
+                .iter()
+                .zip(&kb.values)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                err < 1e-12 * kmax,
+                "{kind:?} (damping {damping}): general kernel off by {err:.2e} (max {kmax:.2e})"
+            );
+        }
+    }
+    let t: Tangent9 = svk.stiffness_tangent(&Matrix3::identity(), &Matrix3::zeros());
+    assert!((t - t.transpose()).amax() < 1e-9);
+}
+
+/// A rigid motion with angular velocity carries no viscous force and dissipates nothing:
+/// `F' = W F` gives `D = sym(W) = 0` at every point. At the reference state
+/// (`rigid_motion_velocity`) and at a deformed one (`v = v0 + w x r`), for bricks and ANCF tets.
+/// Scale: the elastic force |Q(e, 0)| of the deformed state; what is left is round-off of F^-1
+/// (1e-12 of it), against a viscous force of mu |w| ~ 1e3 x |w| per area if D were not zero.
+#[test]
+fn rigid_motion_has_no_viscous_force_or_power() {
+    let mat = fluid(1.0e3, 1.0e6, 50.0);
+    for kind in [ElementKind::Brick3843, ElementKind::TetAncf] {
+        let mesh = Mesh::box_mesh([1.0, 0.8, 0.6], [2, 1, 1], kind, [0.1, 0.0, -0.2]).unwrap();
+        let m = model(mesh, mat.clone());
+        let (w, v0) = ([0.3, -1.1, 0.7], [0.5, 0.2, -0.4]);
+        let e0 = m.mesh().reference_state().to_vec();
+        let vr = ancf_core::time_function::rigid_motion_velocity(m.mesh(), v0, [0.2, 0.1, 0.0], w);
+        let q = m.internal_forces_with_velocity(&e0, Some(&vr)).unwrap();
+        // a generic velocity of the same size does produce viscous forces of the order mu |w|
+        let scale = 1.0e3 * 1.0 * m.volume();
+        assert!(norm(&q) < 1e-10 * scale, "{kind:?}: |Q| = {:.2e} at rest", norm(&q));
+        assert!(m.viscous_power(&e0, &vr).unwrap().abs() < 1e-10 * scale);
+        let generic = random_velocity(&m, 1.0, 9);
+        assert!(m.viscous_power(&e0, &generic).unwrap() > 1e-3 * scale);
+
+        let e = random_state(m.mesh(), 0.05, 8);
+        let vr = rigid_velocity_of(&m, &e, v0, w);
+        let f0 = m.internal_forces(&e).unwrap();
+        let fr = m.internal_forces_with_velocity(&e, Some(&vr)).unwrap();
+        let d: Vec<f64> = fr.iter().zip(&f0).map(|(a, b)| a - b).collect();
+        let scale = norm(&f0);
+        eprintln!(
+            "{kind:?}: rigid motion of a deformed state: |Q_visc| / |Q| = {:.2e}, power {:.2e}",
+            norm(&d) / scale,
+            m.viscous_power(&e, &vr).unwrap()
+        );
+        assert!(norm(&d) < 1e-10 * scale, "{kind:?}: viscous force {:.2e}", norm(&d));
+        assert!(m.viscous_power(&e, &vr).unwrap().abs() < 1e-9 * scale);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The slip-wall box (open top)
+
+const G: f64 = 9.81;
+
+/// The unit cube of fluid on `cells` bricks with slip walls at X3 = 0 and on the four sides.
+fn boxed(cells: usize, mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction, Vec<usize>) {
+    let mesh = Arc::new(
+        Mesh::box_mesh([1.0; 3], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(mesh.clone(), mat).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
+    c.slip_plane(&bottom, [0.0, 0.0, 1.0], TimeFunction::Constant(0.0))
+        .unwrap();
+    for axis in 0..2 {
+        for side in [0.0, 1.0] {
+            let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
+            let mut n = [0.0; 3];
+            n[axis] = 1.0;
+            c.slip_plane(&nodes, n, TimeFunction::Constant(side)).unwrap();
+        }
+    }
+    let red = c.reduce().unwrap();
+    (m, red, bottom)
+}
