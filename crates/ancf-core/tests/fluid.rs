@@ -26,6 +26,11 @@ fn fluid(mu: f64, k: f64, lambda_v: f64) -> Arc<dyn Material> {
     Arc::new(NewtonianFluid::new(1000.0, mu, k, lambda_v).unwrap())
 }
 
+fn sci(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| format!("{x:.3e}")).collect();
+    format!("[{}]", parts.join(", "))
+}
+
 fn dense_max(d: &[Vec<f64>]) -> f64 {
     d.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()))
 }
@@ -250,4 +255,187 @@ fn boxed(cells: usize, mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction, 
     }
     let red = c.reduce().unwrap();
     (m, red, bottom)
+}
+
+/// The integrator's system with the residual norm of every evaluation recorded (Newton
+/// evaluates the residual once per iteration, at the current iterate).
+struct Recording<'a> {
+    inner: ancf_core::dynamics::FlexibleSystem<'a>,
+    norms: RefCell<Vec<f64>>,
+}
+
+impl SecondOrderSystem for Recording<'_> {
+    fn n(&self) -> usize {
+        self.inner.n()
+    }
+    fn structure(&self) -> MatrixStructure {
+        self.inner.structure()
+    }
+    fn mass(&self) -> &CscMatrix {
+        self.inner.mass()
+    }
+    fn residual(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        acc: &[f64],
+        lambda: &[f64],
+        t: f64,
+    ) -> ancf_core::Result<Vec<f64>> {
+        let r = self.inner.residual(q, v, acc, lambda, t)?;
+        self.norms.borrow_mut().push(norm(&r));
+        Ok(r)
+    }
+    fn iteration_matrix(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        lambda: &[f64],
+        t: f64,
+        c: IterationCoefficients,
+    ) -> ancf_core::Result<&CscMatrix> {
+        self.inner.iteration_matrix(q, v, lambda, t, c)
+    }
+    fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> ancf_core::Result<StateReport> {
+        self.inner.report(q, v, t, h)
+    }
+}
+
+/// A swirl in the X1-X3 plane that satisfies the walls: stream function
+/// `psi = A sin(pi X1) sin(pi X3) / pi`, `v1 = A sin(pi X1) cos(pi X3)`,
+/// `v3 = -A cos(pi X1) sin(pi X3)` (divergence-free, `v . n = 0` and `dv_n/dX_t = 0` on the
+/// bottom and the sides), as nodal positions' and gradients' rates.
+fn swirl(m: &Model, a: f64) -> Vec<f64> {
+    use std::f64::consts::PI;
+    let dpn = m.mesh().dofs_per_node();
+    let mut v = vec![0.0; m.n_dofs()];
+    for (n, x) in m.mesh().nodes().iter().enumerate() {
+        let (s1, c1, s3, c3) = (
+            (PI * x[0]).sin(),
+            (PI * x[0]).cos(),
+            (PI * x[2]).sin(),
+            (PI * x[2]).cos(),
+        );
+        let b = n * dpn;
+        v[b] = a * s1 * c3;
+        v[b + 2] = -a * c1 * s3;
+        // d/dX1 (slot 1) and d/dX3 (slot 3); nothing depends on X2
+        v[b + 3] = a * PI * c1 * c3;
+        v[b + 5] = a * PI * s1 * s3;
+        v[b + 9] = -a * PI * s1 * s3;
+        v[b + 11] = -a * PI * c1 * c3;
+    }
+    v
+}
+
+/// One generalized-alpha step of the fluid cube in its box, Newton with a fresh Jacobian
+/// every iteration; returns the residual norms of the step's iterations.
+fn newton_sequence(mat: Arc<dyn Material>, dt: f64) -> Vec<f64> {
+    let (m, red, _) = boxed(2, mat);
+    let e0 = m.mesh().reference_state().to_vec();
+    let v0 = swirl(&m, 1.0);
+    assert!(red.violation(&e0, 0.0) < 1e-12);
+    let o = ancf_core::dynamics::DynamicOptions {
+        dt,
+        t_end: dt,
+        gravity: Some([0.0, 0.0, -G]),
+        reuse_jacobian: false,
+        tolerance: 1e-13,
+        max_iterations: 20,
+        min_dt: 0.9 * dt,
+        ..Default::default()
+    };
+    let mut sys = Recording {
+        inner: ancf_core::dynamics::FlexibleSystem::new(&m, &red, &e0, &o).unwrap(),
+        norms: RefCell::new(Vec::new()),
+    };
+    let general = !m.has_symmetric_tangent();
+    assert_eq!(sys.structure() == MatrixStructure::General, general);
+    // (the consistent start evaluates the residual once: the step's sequence starts after it)
+    generalized_alpha::integrate(
+        &mut sys,
+        red.project(&e0),
+        red.project(&v0),
+        &o,
+        &mut |_, _, _| Ok(()),
+    )
+    .unwrap();
+    let norms = sys.norms.into_inner();
+    norms[1..].to_vec()
+}
+
+/// Newton on a dynamic fluid step converges quadratically with the consistent (non-symmetric)
+/// tangent: the cube of 2^3 bricks (rho 1000, mu = 50 so that the viscous stiffness is not
+/// negligible against the penalty's at this step, k = 1e6) in the open slip-wall box under
+/// gravity, with a 1 m/s swirl, dt = 0.01, a fresh Jacobian per iteration. Quadratic:
+/// `r_{k+1} / r_0 <= C (r_k / r_0)^2` while the residual is above round-off (1e-12 r_0; the
+/// floor is ~1e-13 r_0, eps times the penalty forces); C = 10 allows for the constants of the
+/// rate. A linearly convergent iteration (the same step with the structured, pressure-only
+/// stiffness, what a symmetric assembly would use) is run too and must fail the same test, so
+/// the check can tell the two apart (measured: consistent [8.7e2, 1.8e0, 1.8e-5, 8.6e-11];
+/// without the viscous stiffness [8.7e2, 1.8e0, 7.1e-4, 9.3e-8, 1.1e-10], a rate of ~1e-4 per
+/// iteration). (At dt = 0.05, mu = 50 the undamped Newton inverts an element in its first
+/// correction from the predictor and the step is halved; mu = 1, dt = 0.05 converges
+/// quadratically in 5 iterations.)
+#[test]
+fn newton_converges_quadratically_on_a_fluid_step() {
+    let mat = NewtonianFluid::new(1000.0, 50.0, 1.0e6, 0.0).unwrap();
+    let quadratic = |r: &[f64]| -> bool {
+        let r0 = r[0];
+        r.windows(2)
+            .take_while(|w| w[1] > 1e-12 * r0)
+            .all(|w| w[1] / r0 <= 10.0 * (w[0] / r0).powi(2))
+    };
+    let seq = newton_sequence(Arc::new(mat), 0.01);
+    eprintln!("consistent tangent: residual norms {}", sci(&seq));
+    let rel: Vec<f64> = seq.iter().map(|x| x / seq[0]).collect();
+    eprintln!("relative: {}", sci(&rel));
+    assert!(seq.len() >= 3, "too few iterations to see a rate: {seq:?}");
+    assert!(quadratic(&seq), "not quadratic: {}", sci(&rel));
+    let seq_mod = newton_sequence(Arc::new(SymmetricClaim(mat)), 0.01);
+    let rel_mod: Vec<f64> = seq_mod.iter().map(|x| x / seq_mod[0]).collect();
+    eprintln!("without the viscous stiffness terms: {}", sci(&rel_mod));
+    assert!(!quadratic(&seq_mod), "the modified Newton looks quadratic too: {}", sci(&rel_mod));
+    assert!(seq.len() < seq_mod.len());
+    // a longer sequence: the larger step with water-like mu = 1 takes 5 iterations
+    let mat = NewtonianFluid::new(1000.0, 1.0, 1.0e6, 0.0).unwrap();
+    let seq = newton_sequence(Arc::new(mat), 0.05);
+    let rel: Vec<f64> = seq.iter().map(|x| x / seq[0]).collect();
+    eprintln!("mu = 1, dt = 0.05: residual norms {}, relative {}", sci(&seq), sci(&rel));
+    assert!(seq.len() >= 4 && quadratic(&seq), "not quadratic: {}", sci(&rel));
+}
+
+/// The fluid with its structured tangent only (pressure stiffness, structured damping): what a
+/// symmetric assembly would use.
+#[derive(Debug)]
+struct SymmetricClaim(NewtonianFluid);
+
+impl Material for SymmetricClaim {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn kind(&self) -> MaterialKind {
+        self.0.kind()
+    }
+    fn density(&self) -> f64 {
+        self.0.density()
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        self.0.energy_density(f)
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        self.0.second_pk(f, f_dot)
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
+        self.0.tangent_terms(f, f_dot)
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+        self.0.damping_terms(f, f_dot)
+    }
+    fn is_rate_dependent(&self) -> bool {
+        true
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
