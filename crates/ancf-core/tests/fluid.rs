@@ -72,7 +72,11 @@ fn rigid_velocity_of(m: &Model, e: &[f64], v0: [f64; 3], w: [f64; 3]) -> Vec<f64
 #[test]
 fn fluid_tangent_and_damping_match_finite_differences() {
     let mat = fluid(10.0, 1.0e4, 3.0);
-    for kind in [ElementKind::Brick3843, ElementKind::TetAncf, ElementKind::Tet4] {
+    for kind in [
+        ElementKind::Brick3843,
+        ElementKind::TetAncf,
+        ElementKind::Tet4,
+    ] {
         let mesh = Mesh::box_mesh([1.0, 0.8, 0.6], [2, 1, 1], kind, [0.1, 0.0, -0.2]).unwrap();
         let m = model(mesh, mat.clone());
         assert!(!m.has_symmetric_tangent() && m.is_rate_dependent());
@@ -209,7 +213,11 @@ fn rigid_motion_has_no_viscous_force_or_power() {
         let q = m.internal_forces_with_velocity(&e0, Some(&vr)).unwrap();
         // a generic velocity of the same size does produce viscous forces of the order mu |w|
         let scale = 1.0e3 * 1.0 * m.volume();
-        assert!(norm(&q) < 1e-10 * scale, "{kind:?}: |Q| = {:.2e} at rest", norm(&q));
+        assert!(
+            norm(&q) < 1e-10 * scale,
+            "{kind:?}: |Q| = {:.2e} at rest",
+            norm(&q)
+        );
         assert!(m.viscous_power(&e0, &vr).unwrap().abs() < 1e-10 * scale);
         let generic = random_velocity(&m, 1.0, 9);
         assert!(m.viscous_power(&e0, &generic).unwrap() > 1e-3 * scale);
@@ -225,7 +233,11 @@ fn rigid_motion_has_no_viscous_force_or_power() {
             norm(&d) / scale,
             m.viscous_power(&e, &vr).unwrap()
         );
-        assert!(norm(&d) < 1e-10 * scale, "{kind:?}: viscous force {:.2e}", norm(&d));
+        assert!(
+            norm(&d) < 1e-10 * scale,
+            "{kind:?}: viscous force {:.2e}",
+            norm(&d)
+        );
         assert!(m.viscous_power(&e, &vr).unwrap().abs() < 1e-9 * scale);
     }
 }
@@ -237,9 +249,8 @@ const G: f64 = 9.81;
 
 /// The unit cube of fluid on `cells` bricks with slip walls at X3 = 0 and on the four sides.
 fn boxed(cells: usize, mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction, Vec<usize>) {
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0; 3], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
+    let mesh =
+        Arc::new(Mesh::box_mesh([1.0; 3], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap());
     let m = Model::new(mesh.clone(), mat).unwrap();
     let mut c = Constraints::new(mesh.clone());
     let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
@@ -250,7 +261,8 @@ fn boxed(cells: usize, mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction, 
             let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
             let mut n = [0.0; 3];
             n[axis] = 1.0;
-            c.slip_plane(&nodes, n, TimeFunction::Constant(side)).unwrap();
+            c.slip_plane(&nodes, n, TimeFunction::Constant(side))
+                .unwrap();
         }
     }
     let red = c.reduce().unwrap();
@@ -395,14 +407,26 @@ fn newton_converges_quadratically_on_a_fluid_step() {
     let seq_mod = newton_sequence(Arc::new(SymmetricClaim(mat)), 0.01);
     let rel_mod: Vec<f64> = seq_mod.iter().map(|x| x / seq_mod[0]).collect();
     eprintln!("without the viscous stiffness terms: {}", sci(&rel_mod));
-    assert!(!quadratic(&seq_mod), "the modified Newton looks quadratic too: {}", sci(&rel_mod));
+    assert!(
+        !quadratic(&seq_mod),
+        "the modified Newton looks quadratic too: {}",
+        sci(&rel_mod)
+    );
     assert!(seq.len() < seq_mod.len());
     // a longer sequence: the larger step with water-like mu = 1 takes 5 iterations
     let mat = NewtonianFluid::new(1000.0, 1.0, 1.0e6, 0.0).unwrap();
     let seq = newton_sequence(Arc::new(mat), 0.05);
     let rel: Vec<f64> = seq.iter().map(|x| x / seq[0]).collect();
-    eprintln!("mu = 1, dt = 0.05: residual norms {}, relative {}", sci(&seq), sci(&rel));
-    assert!(seq.len() >= 4 && quadratic(&seq), "not quadratic: {}", sci(&rel));
+    eprintln!(
+        "mu = 1, dt = 0.05: residual norms {}, relative {}",
+        sci(&seq),
+        sci(&rel)
+    );
+    assert!(
+        seq.len() >= 4 && quadratic(&seq),
+        "not quadratic: {}",
+        sci(&rel)
+    );
 }
 
 /// The fluid with its structured tangent only (pressure stiffness, structured damping): what a
@@ -438,4 +462,91 @@ impl Material for SymmetricClaim {
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         None
     }
+}
+
+/// The fluid column at rest under gravity in the open slip-wall box (1 m cube, 2^3 bricks,
+/// rho = 1000, k = 1e6), brought to rest by a damped dynamic run from the reference state (a
+/// static Newton cannot start there: the penalty's tangent is singular on the divergence-free
+/// modes, about 1/7 of the free coordinates, and at rest nothing else stiffens them). The
+/// bulk viscosity lambda_v = 2e4 damps the first compression mode (omega ~ pi c / (2 h) = 50
+/// rad/s, c = sqrt(k / rho)) at zeta = lambda_v omega / (2 k) ~ 0.5; gravity does not excite
+/// the sloshing modes (it is orthogonal to the divergence-free fields in the box); 2 s is
+/// ~50 decay times of the slowest mode.
+///
+/// The continuum solution is exact in the element's space: `Div P = rho g e3` with
+/// `F = diag(1, 1, J(X3))` gives `P33 = -p`, so `p = rho g (h - X3)` (free top, p(h) = 0) in
+/// reference coordinates, `J = 1 - p / k`, and `x3 = X3 - rho g (h X3 - X3^2 / 2) / k`, a
+/// quadratic the cubic brick represents (the 4^3 rule integrates the weak form exactly): the
+/// surface settles by `rho g h^2 / (2 k)` (4.9 mm), the bottom is compressed by `rho g h / k`
+/// (1%). So the discrete rest state is this one up to what is left of the motion: p at every
+/// quadrature point within 1e-6 rho g h, the settlement within 1e-5 of it. The bottom's
+/// reaction, the residual `Q_int - Q_ext` of the unconstrained equations summed over the bottom
+/// nodes' vertical positions, equals the weight `rho g V` (to 1e-6).
+#[test]
+fn hydrostatic_column_in_the_open_box() {
+    use ancf_core::dynamics::DynamicOptions;
+    use ancf_core::kernel::deformation_gradient;
+    let (rho, k, h) = (1000.0, 1.0e6, 1.0);
+    let mat = NewtonianFluid::new(rho, 100.0, k, 2.0e4).unwrap();
+    let (m, red, bottom) = boxed(2, Arc::new(mat));
+    let o = DynamicOptions {
+        dt: 0.01,
+        t_end: 2.0,
+        rho_inf: 0.5,
+        gravity: Some([0.0, 0.0, -G]),
+        ..Default::default()
+    };
+    let e0 = m.mesh().reference_state().to_vec();
+    let v0 = vec![0.0; m.n_dofs()];
+    let mut last = (Vec::new(), Vec::new());
+    let summary = m
+        .simulate(&red, &e0, &v0, &o, &mut |_, e, v| {
+            last = (e.to_vec(), v.to_vec());
+            Ok(())
+        })
+        .unwrap();
+    let (e, v) = (&last.0, &last.1);
+    let mesh = m.mesh();
+    let eo = mesh.reference_state();
+    let dpn = mesh.dofs_per_node();
+    let vmax = (0..mesh.n_nodes())
+        .map(|n| v[n * dpn + 2].abs())
+        .fold(0.0, f64::max);
+    let pg = rho * G * h;
+    let mut worst_p: f64 = 0.0;
+    for el in 0..mesh.n_elements() {
+        let geo = m.geometry().of(el);
+        let x = mesh.gather::<32>(el, e);
+        let xo = mesh.gather::<32>(el, eo);
+        for q in 0..geo.nq {
+            let f = deformation_gradient::<32>(geo, q, &x);
+            let x3: f64 = (0..32).map(|a| geo.n[q * 32 + a] * xo[2][a]).sum();
+            worst_p = worst_p.max((mat.pressure(&f) - rho * G * (h - x3)).abs() / pg);
+        }
+    }
+    // settlement of the surface nodes (X3 = h)
+    let settle = rho * G * h * h / (2.0 * k);
+    let mut worst_s: f64 = 0.0;
+    for n in nodes_on_plane(mesh, 2, h).unwrap() {
+        let u3 = e[n * dpn + 2] - eo[n * dpn + 2];
+        worst_s = worst_s.max((u3 + settle).abs() / settle);
+    }
+    // the bottom's reaction: the residual of the unconstrained equations (at rest: no inertia)
+    let fint = m.internal_forces(e).unwrap();
+    let grav = m.gravity_forces([0.0, 0.0, -G]);
+    let reaction: f64 = bottom
+        .iter()
+        .map(|&n| fint[n * dpn + 2] - grav[n * dpn + 2])
+        .sum();
+    let weight = rho * G * m.volume();
+    let err_r = (reaction - weight).abs() / weight;
+    eprintln!(
+        "hydrostatics after {} steps ({} Newton iterations, {:.2} s): max |v3| {vmax:.2e} m/s; \
+         |p - rho g (h - X3)| / (rho g h) <= {worst_p:.2e}; settlement {settle:.4e} m, error \
+         {worst_s:.2e}; bottom reaction {reaction:.6e} N vs weight {weight:.6e} N ({err_r:.2e})",
+        summary.steps, summary.newton_iterations, summary.wall_time
+    );
+    assert!(worst_p < 1e-6, "pressure off by {worst_p:.2e} rho g h");
+    assert!(worst_s < 1e-5, "settlement off by {worst_s:.2e}");
+    assert!(err_r < 1e-6, "bottom reaction off by {err_r:.2e}");
 }
