@@ -40,6 +40,7 @@ __all__ = [
     "work_precision",
     "SaintVenantKirchhoff",
     "NeoHookean",
+    "NewtonianFluid",
     "AncfError",
     "InputError",
     "MeshError",
@@ -62,6 +63,9 @@ Mesh.from_file = staticmethod(io.read_mesh)
 SaintVenantKirchhoff = _ancf.SaintVenantKirchhoff
 #: Compressible Neo-Hookean solid ``(young_modulus, poisson_ratio, density)``.
 NeoHookean = _ancf.NeoHookean
+#: Newtonian fluid ``(density, viscosity, bulk_modulus, bulk_viscosity=0.0)``: Cauchy stress
+#: ``-p I + 2 mu D + lambda_v tr(D) I`` with the penalty pressure ``p = -k (J - 1)``.
+NewtonianFluid = _ancf.NewtonianFluid
 #: Builder of linear constraints ``C e = d(t)`` on a mesh: position, gradient and curvature
 #: continuity (per scalar component, at nodes or any reference points), fixed coordinates,
 #: slip planes, raw rows; ``reduce()`` eliminates them: ``e = B q + e_p(t)``.
@@ -101,7 +105,7 @@ class Model:
     Parameters
     ----------
     mesh : Mesh
-    material : SaintVenantKirchhoff | NeoHookean
+    material : SaintVenantKirchhoff | NeoHookean | NewtonianFluid
     quadrature : int, optional
         Gauss points per direction (default: the element's rule, 4 x 4 x 4 for the brick).
     """

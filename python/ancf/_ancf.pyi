@@ -87,8 +87,8 @@ class SaintVenantKirchhoff:
     poisson_ratio: float
     density: float
     damping: float
-    def second_pk(self, F: ArrayLike) -> npt.NDArray[np.float64]:
-        """Second Piola-Kirchhoff stress (3, 3) at F (3, 3)."""
+    def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
+        """Second Piola-Kirchhoff stress (3, 3) at F (3, 3) and its rate F_dot (default 0)."""
     def energy_density(self, F: ArrayLike) -> float: ...
 
 class NeoHookean:
@@ -101,8 +101,28 @@ class NeoHookean:
     poisson_ratio: float
     density: float
     damping: float
-    def second_pk(self, F: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def second_pk(
+        self, F: ArrayLike, F_dot: ArrayLike | None = None
+    ) -> npt.NDArray[np.float64]: ...
     def energy_density(self, F: ArrayLike) -> float: ...
+
+class NewtonianFluid:
+    def __init__(
+        self, density: float, viscosity: float, bulk_modulus: float, bulk_viscosity: float = 0.0
+    ) -> None:
+        """Cauchy stress ``-p I + 2 mu D + lambda_v tr(D) I``, ``D = sym(F_dot F^-1)``, penalty
+        pressure ``p = -k (J - 1)`` (energy ``k/2 (J - 1)^2``)."""
+    density: float
+    viscosity: float
+    bulk_modulus: float
+    bulk_viscosity: float
+    def second_pk(
+        self, F: ArrayLike, F_dot: ArrayLike | None = None
+    ) -> npt.NDArray[np.float64]:
+        """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
+    def energy_density(self, F: ArrayLike) -> float: ...
+    def pressure(self, F: ArrayLike) -> float:
+        """The penalty pressure ``-k (det F - 1)``."""
 
 class Model:
     def __init__(self, mesh: Mesh, material: Any, quadrature: int | None = None) -> None: ...

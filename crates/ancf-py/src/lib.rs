@@ -21,6 +21,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mesh::_is_tetrahedral, m)?)?;
     m.add_class::<material::PySvk>()?;
     m.add_class::<material::PyNeoHookean>()?;
+    m.add_class::<material::PyNewtonianFluid>()?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<constraints::PyConstraints>()?;
     m.add_class::<constraints::PyReduction>()?;

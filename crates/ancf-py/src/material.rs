@@ -1,7 +1,8 @@
 //! `ancf.SaintVenantKirchhoff` and `ancf.NeoHookean`: the hyperelastic solids (with optional
-//! Kelvin-Voigt damping), their stress and energy density at a deformation gradient.
+//! Kelvin-Voigt damping), and `ancf.NewtonianFluid`: their stress at a deformation gradient and
+//! its rate, and the energy density.
 
-use ancf_core::{Material, NeoHookean, SaintVenantKirchhoff};
+use ancf_core::{Material, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use std::sync::Arc;
@@ -51,15 +52,17 @@ macro_rules! material_class {
             fn density(&self) -> f64 {
                 self.inner.density
             }
-            /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3).
+            /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3) and its rate
+            /// F_dot (3, 3; default zero: the elastic stress).
+            #[pyo3(signature = (f, F_dot = None))]
+            #[allow(non_snake_case)]
             fn second_pk<'py>(
                 &self,
                 py: Python<'py>,
                 f: &Bound<'py, PyAny>,
+                F_dot: Option<&Bound<'py, PyAny>>,
             ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-                let f = matrix3(py, f, "F")?;
-                let s = self.inner.second_pk(&f, &nalgebra::Matrix3::zeros());
-                Ok(from_matrix3(py, &s))
+                second_pk(py, self.inner.as_ref(), f, F_dot)
             }
             /// Strain energy density W(F).
             fn energy_density(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
@@ -75,6 +78,90 @@ macro_rules! material_class {
     };
 }
 
+/// `S(F, F_dot)` of any law, with the shape checks naming the argument.
+fn second_pk<'py>(
+    py: Python<'py>,
+    mat: &dyn Material,
+    f: &Bound<'py, PyAny>,
+    f_dot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let f = matrix3(py, f, "F")?;
+    let fd = match f_dot {
+        Some(v) => matrix3(py, v, "F_dot")?,
+        None => nalgebra::Matrix3::zeros(),
+    };
+    Ok(from_matrix3(py, &mat.second_pk(&f, &fd)))
+}
+
+/// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0)`: Cauchy stress
+/// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
+#[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
+pub struct PyNewtonianFluid {
+    pub inner: Arc<NewtonianFluid>,
+}
+
+#[pymethods]
+impl PyNewtonianFluid {
+    #[new]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0))]
+    fn new(
+        py: Python<'_>,
+        density: f64,
+        viscosity: f64,
+        bulk_modulus: f64,
+        bulk_viscosity: f64,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            inner: Arc::new(
+                NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity).py(py)?,
+            ),
+        })
+    }
+    #[getter]
+    fn density(&self) -> f64 {
+        self.inner.density
+    }
+    #[getter]
+    fn viscosity(&self) -> f64 {
+        self.inner.viscosity
+    }
+    #[getter]
+    fn bulk_modulus(&self) -> f64 {
+        self.inner.bulk_modulus
+    }
+    #[getter]
+    fn bulk_viscosity(&self) -> f64 {
+        self.inner.bulk_viscosity
+    }
+    /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3) and its rate F_dot (3, 3;
+    /// default zero: the hydrostatic stress `-p J C^-1`).
+    #[pyo3(signature = (f, F_dot = None))]
+    #[allow(non_snake_case)]
+    fn second_pk<'py>(
+        &self,
+        py: Python<'py>,
+        f: &Bound<'py, PyAny>,
+        F_dot: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        second_pk(py, self.inner.as_ref(), f, F_dot)
+    }
+    /// Penalty energy density `k/2 (J - 1)^2` per reference volume.
+    fn energy_density(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.energy_density(&matrix3(py, f, "F")?))
+    }
+    /// The penalty pressure `p = -k (det F - 1)`.
+    fn pressure(&self, py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.pressure(&matrix3(py, f, "F")?))
+    }
+    fn __repr__(&self) -> String {
+        let m = &self.inner;
+        format!(
+            "NewtonianFluid(density={}, viscosity={}, bulk_modulus={}, bulk_viscosity={})",
+            m.density, m.viscosity, m.bulk_modulus, m.bulk_viscosity
+        )
+    }
+}
+
 material_class!(PySvk, "SaintVenantKirchhoff", SaintVenantKirchhoff);
 material_class!(PyNeoHookean, "NeoHookean", NeoHookean);
 
@@ -86,8 +173,11 @@ pub fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn
     if let Ok(m) = obj.cast::<PyNeoHookean>() {
         return Ok(m.get().inner.clone());
     }
+    if let Ok(m) = obj.cast::<PyNewtonianFluid>() {
+        return Ok(m.get().inner.clone());
+    }
     Err(input_error(
         py,
-        "material must be ancf.SaintVenantKirchhoff or ancf.NeoHookean".into(),
+        "material must be ancf.SaintVenantKirchhoff, ancf.NeoHookean or ancf.NewtonianFluid".into(),
     ))
 }

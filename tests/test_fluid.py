@@ -1,0 +1,81 @@
+"""ancf.NewtonianFluid from Python: parameters checked by name, the stress of a shear rate and
+of a rigid spin against closed forms, every material's ``second_pk`` taking the rate, and a
+fluid model that assembles and runs (its viscous power vanishes under rigid motion)."""
+
+import numpy as np
+import pytest
+
+import ancf
+
+MU, K, LV = 0.7, 2.0e3, 0.3
+
+
+@pytest.fixture
+def fluid():
+    return ancf.NewtonianFluid(1000.0, MU, K, bulk_viscosity=LV)
+
+
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((0.0, 1e-3, 1e6), "density"),
+        ((1000.0, -1.0, 1e6), "viscosity"),
+        ((1000.0, 1e-3, 0.0), "bulk_modulus"),
+        ((1000.0, 1e-3, 1e6, float("nan")), "bulk_viscosity"),
+    ],
+)
+def test_parameters_are_checked_by_name(args, name):
+    with pytest.raises(ancf.MaterialError, match=name):
+        ancf.NewtonianFluid(*args)
+
+
+def test_stress_of_a_shear_rate_and_of_a_spin(fluid):
+    # F = diag(1.1, 0.95, 1), J = 1.045: p = -k (J - 1); a shear rate F_dot = G F with
+    # G = gamma sym(e1 e2) gives D = G, sigma = -p I + 2 mu G (exact, up to round-off of F^-1)
+    F = np.diag([1.1, 0.95, 1.0])
+    J = np.linalg.det(F)
+    p = -K * (J - 1.0)
+    assert fluid.pressure(F) == pytest.approx(p, rel=1e-14)
+    assert fluid.energy_density(F) == pytest.approx(0.5 * K * (J - 1.0) ** 2, rel=1e-14)
+    S0 = fluid.second_pk(F)
+    np.testing.assert_allclose(S0, -p * J * np.linalg.inv(F.T @ F), rtol=1e-13, atol=1e-12)
+    gamma = 2.0
+    G = np.zeros((3, 3))
+    G[0, 1] = G[1, 0] = 0.5 * gamma
+    S = fluid.second_pk(F, F_dot=G @ F)
+    sigma = F @ S @ F.T / J
+    np.testing.assert_allclose(sigma, -p * np.eye(3) + 2.0 * MU * G, atol=1e-10)
+    # a rigid spin W F carries no viscous stress
+    W = np.array([[0.0, -0.3, 0.2], [0.3, 0.0, -0.1], [-0.2, 0.1, 0.0]])
+    np.testing.assert_allclose(fluid.second_pk(F, W @ F), S0, atol=1e-10)
+    with pytest.raises(ancf.InputError, match="F_dot"):
+        fluid.second_pk(F, np.zeros(3))
+
+
+def test_solids_take_the_rate():
+    svk = ancf.SaintVenantKirchhoff(1e6, 0.3, 1000.0, damping=0.01)
+    F = np.diag([1.01, 1.0, 1.0])
+    Fd = np.diag([0.5, 0.0, 0.0])
+    # Kelvin-Voigt: S(F, F_dot) - S(F, 0) = alpha (lambda tr E' I + 2 mu E'), E' = sym(F^T F_dot)
+    lam = 1e6 * 0.3 / (1.3 * 0.4)
+    mu = 1e6 / 2.6
+    Ed = 0.5 * (F.T @ Fd + Fd.T @ F)
+    expect = 0.01 * (lam * np.trace(Ed) * np.eye(3) + 2.0 * mu * Ed)
+    np.testing.assert_allclose(svk.second_pk(F, Fd) - svk.second_pk(F), expect, rtol=1e-12)
+    nh = ancf.NeoHookean(1e6, 0.3, 1000.0)
+    np.testing.assert_array_equal(nh.second_pk(F, Fd), nh.second_pk(F))
+    assert svk.young_modulus == 1e6 and nh.poisson_ratio == 0.3
+
+
+def test_fluid_model_runs(fluid):
+    mesh = ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1))
+    model = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 1.0, 1e5))
+    assert model.n_dofs == 96
+    e = np.array(mesh.reference_state())
+    assert np.abs(model.internal_forces(e)).max() == 0.0
+    K = model.tangent_stiffness(e)
+    assert K.shape == (96, 96)
+    bottom = mesh.nodes_on_plane(2, 0.0)
+    out = model.simulate(0.02, 0.01, clamped_nodes=bottom, gravity=(0.0, 0.0, -9.81))
+    assert np.all(np.isfinite(out["kinetic"])) and out["steps"] == 2
+    assert np.all(np.asarray(out["dissipated"]) >= 0.0)
