@@ -27,6 +27,7 @@ from .errors import (
     LinearSolverError,
     MaterialError,
     MeshError,
+    RunInterrupted,
     SceneError,
 )
 
@@ -48,6 +49,7 @@ __all__ = [
     "SceneError",
     "ConvergenceError",
     "LinearSolverError",
+    "RunInterrupted",
     "__version__",
 ]
 
