@@ -182,7 +182,14 @@ impl Model {
                 self.add_tangent(e, None, 1.0, &mut k)?;
                 red.reduce_matrix_into(&k, &mut kq);
                 if lu.is_none() {
-                    lu = Some(SparseLu::new_symmetric(&kq)?);
+                    // Cholesky only where the material promises a symmetric tangent (the
+                    // general kernel's matrices are not mirrored, so the upper triangle alone
+                    // would not be the matrix)
+                    lu = Some(if self.has_symmetric_tangent() {
+                        SparseLu::new_symmetric(&kq)?
+                    } else {
+                        SparseLu::new(&kq)?
+                    });
                 }
                 let solver = lu.as_mut().expect("set above");
                 solver.factorize(&kq)?;
