@@ -5,7 +5,9 @@
 //! "elem/s" inverts to microseconds per element), and one static cantilever solve end to end.
 
 use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::{ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use ancf_core::{
+    ElementKind, Mesh, Model, NewtonianFluid, SaintVenantKirchhoff, StaticOptions, StaticProblem,
+};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::sync::Arc;
 
@@ -71,7 +73,7 @@ fn bench_kernels(c: &mut Criterion) {
 /// One element's kernels alone (no assembly): the per-element cost comparable to Chrono's
 /// element-level numbers.
 fn bench_element(c: &mut Criterion) {
-    use ancf_core::kernel::{element_forces, element_tangent, Workspace};
+    use ancf_core::kernel::{element_forces, element_tangent, element_tangent_general, Workspace};
     fn one<const NF: usize>(c: &mut Criterion, kind: ElementKind, name: &str) {
         let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [1, 1, 1], kind, [0.0; 3]).unwrap();
         let svk = Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap());
@@ -88,6 +90,14 @@ fn bench_element(c: &mut Criterion) {
         });
         g.bench_function("tangent", |b| {
             b.iter(|| element_tangent::<NF, _>(geo, &x, None, svk.as_ref(), &mut ws, &mut planes))
+        });
+        // the general kernel (all blocks, full 9x9 material tangent) on a moving fluid
+        let fluid = NewtonianFluid::new(1000.0, 1.0, 1.0e6, 0.0).unwrap();
+        let v = m.mesh().gather::<NF>(0, &deformed(&m));
+        g.bench_function("tangent_general_fluid", |b| {
+            b.iter(|| {
+                element_tangent_general::<NF, _>(geo, &x, Some(&v), &fluid, &mut ws, &mut planes)
+            })
         });
         g.finish();
     }

@@ -372,17 +372,19 @@ impl Model {
                             for a in 0..NF {
                                 let rank = ranks[(a / s) * npe + b / s];
                                 let r0 = 3 * (a % s);
+                                // K_ab[i][k] at off + i si + k sk: the general kernels fill every
+                                // block, the structured ones a <= b only (the rest is the
+                                // mirror, K_ab[i][k] = K_ba[k][i])
+                                let (off, si, sk) = if general || a <= b {
+                                    (a * NF + b, 3 * NF * NF, NF * NF)
+                                } else {
+                                    (b * NF + a, NF * NF, 3 * NF * NF)
+                                };
                                 for k in 0..3 {
                                     let base = self.pattern.pos(col0 + k, rank, r0) - offset;
                                     let dst = &mut vals[base..base + 3];
                                     for i in 0..3 {
-                                        // the structured kernels fill a <= b only (symmetric)
-                                        let val = if general || a <= b {
-                                            p[((3 * i + k) * NF + a) * NF + b]
-                                        } else {
-                                            p[((3 * k + i) * NF + b) * NF + a]
-                                        };
-                                        dst[i] += scale * val;
+                                        dst[i] += scale * p[off + i * si + k * sk];
                                     }
                                 }
                             }
