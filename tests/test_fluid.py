@@ -72,7 +72,8 @@ def test_fluid_model_runs(fluid):
     model = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 1.0, 1e5))
     assert model.n_dofs == 96
     e = np.array(mesh.reference_state())
-    assert np.abs(model.internal_forces(e)).max() == 0.0
+    # no stress at rest in the reference state (round-off of det F: eps k)
+    assert np.abs(model.internal_forces(e)).max() < 1e-14 * 1e5 * 100
     K = model.tangent_stiffness(e)
     assert K.shape == (96, 96)
     bottom = mesh.nodes_on_plane(2, 0.0)

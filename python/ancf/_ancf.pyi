@@ -116,9 +116,7 @@ class NewtonianFluid:
     viscosity: float
     bulk_modulus: float
     bulk_viscosity: float
-    def second_pk(
-        self, F: ArrayLike, F_dot: ArrayLike | None = None
-    ) -> npt.NDArray[np.float64]:
+    def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...
     def pressure(self, F: ArrayLike) -> float:

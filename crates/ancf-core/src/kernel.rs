@@ -17,6 +17,12 @@
 //! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
 //! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
 //!
+//! A material without a symmetric structured tangent (the Newtonian fluid) goes through the
+//! general kernels [`element_tangent_general`] / [`element_damping_general`]: the full 9x9
+//! `dP/dF` (or `dP/dF_dot`) per point, contracted with `g_a` first, then every block (a, b),
+//! 27 vector multiply-adds per (a, block of b's, q); measured at 1.1x (brick) to 1.5x (ANCF
+//! tet) the time of the structured kernel on the same element.
+//!
 //! The kernels are generic over the material type: the model calls them with the concrete law
 //! (SVK, Neo-Hookean) so the stress evaluation is inlined into the vectorized function, and with
 //! `dyn Material` for any other law.

@@ -7,7 +7,7 @@
 //! half-step velocity, as usual for central differences. Conditionally stable: the caller checks
 //! the step against the critical step; energy growing without bound stops the run with an error.
 
-use super::{DynamicOptions, DynamicSummary, MatrixStructure, Observer, SecondOrderSystem};
+use super::{DynamicOptions, DynamicSummary, Observer, SecondOrderSystem};
 use crate::error::{AncfError, Result};
 use crate::sparse::SparseLu;
 use std::time::Instant;
@@ -35,7 +35,8 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
             "the initial state and velocity must have the system's {n} coordinates"
         )));
     }
-    debug_assert_eq!(sys.structure(), MatrixStructure::SymmetricPositiveDefinite);
+    // only the mass is factorized: symmetric positive definite whatever `structure()` says
+    // of the iteration matrix (a fluid's is not symmetric)
     let mut lu = SparseLu::new_symmetric(sys.mass())?;
     lu.factorize(sys.mass())?;
     let zeros = vec![0.0; n];
