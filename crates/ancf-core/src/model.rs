@@ -8,7 +8,8 @@
 use crate::error::{AncfError, Result};
 use crate::geometry::GeometryCache;
 use crate::kernel::{
-    element_damping, element_energy, element_forces, element_mass, element_tangent, Workspace,
+    element_damping, element_damping_general, element_energy, element_forces, element_mass,
+    element_tangent, element_tangent_general, Workspace,
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -49,6 +50,8 @@ macro_rules! with_material {
         if let Some($m) = any.downcast_ref::<crate::material::SaintVenantKirchhoff>() {
             $body
         } else if let Some($m) = any.downcast_ref::<crate::material::NeoHookean>() {
+            $body
+        } else if let Some($m) = any.downcast_ref::<crate::material::NewtonianFluid>() {
             $body
         } else {
             let $m: &dyn Material = $mat;
@@ -248,9 +251,12 @@ impl Model {
     }
 
     /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
-    /// With velocities and a rate-dependent material, K holds the viscous stress in its
-    /// geometric term; the term of `dE'/de` (`E' = sym(F^T F')`, non-symmetric, of relative size
-    /// `alpha |F'|`) is left out, so Newton on a damped model is a (convergent) modified Newton.
+    /// With velocities and a rate-dependent material, K is the material's stiffness tangent at
+    /// fixed `F'`: for the Kelvin-Voigt solids it holds the viscous stress in its geometric term
+    /// only (the term of `dE'/de`, `E' = sym(F^T F')`, non-symmetric, of relative size
+    /// `alpha |F'|`, is left out, so Newton on a damped solid is a convergent modified Newton);
+    /// for a law without a symmetric tangent (the Newtonian fluid) it is the full consistent
+    /// `dQ_int/de`, all blocks assembled (see [`Model::has_symmetric_tangent`]).
     pub fn add_tangent(
         &self,
         e: &[f64],
@@ -282,6 +288,13 @@ impl Model {
         self.material.is_rate_dependent()
     }
 
+    /// Whether the tangent and damping matrices are symmetric (the material's
+    /// [`Material::has_symmetric_tangent`]): then only the blocks a <= b of each element are
+    /// computed and mirrored, else every block is (and a solver must not assume symmetry).
+    pub fn has_symmetric_tangent(&self) -> bool {
+        self.material.has_symmetric_tangent()
+    }
+
     fn add_matrix(
         &self,
         e: &[f64],
@@ -304,6 +317,7 @@ impl Model {
         } else {
             None
         };
+        let general = !self.material.has_symmetric_tangent();
         with_nf!(nf, NF => {
             let n_el = mesh.n_elements();
             let batch = TANGENT_BATCH.min(n_el);
@@ -322,10 +336,11 @@ impl Model {
                             let x = mesh.gather::<NF>(e_idx, e);
                             let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
                             let geo = self.geometry.of(e_idx);
-                            Workspace::with(|ws| if damping {
-                                element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
-                            } else {
-                                element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p)
+                            Workspace::with(|ws| match (general, damping) {
+                                (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
+                                (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                             });
                         },
                     )
@@ -357,16 +372,19 @@ impl Model {
                             for a in 0..NF {
                                 let rank = ranks[(a / s) * npe + b / s];
                                 let r0 = 3 * (a % s);
+                                // K_ab[i][k] at off + i si + k sk: the general kernels fill every
+                                // block, the structured ones a <= b only (the rest is the
+                                // mirror, K_ab[i][k] = K_ba[k][i])
+                                let (off, si, sk) = if general || a <= b {
+                                    (a * NF + b, 3 * NF * NF, NF * NF)
+                                } else {
+                                    (b * NF + a, NF * NF, 3 * NF * NF)
+                                };
                                 for k in 0..3 {
                                     let base = self.pattern.pos(col0 + k, rank, r0) - offset;
                                     let dst = &mut vals[base..base + 3];
                                     for i in 0..3 {
-                                        let val = if a <= b {
-                                            p[((3 * i + k) * NF + a) * NF + b]
-                                        } else {
-                                            p[((3 * k + i) * NF + b) * NF + a]
-                                        };
-                                        dst[i] += scale * val;
+                                        dst[i] += scale * p[off + i * si + k * sk];
                                     }
                                 }
                             }
