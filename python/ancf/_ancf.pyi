@@ -14,6 +14,7 @@ __all__ = [
     "_is_tetrahedral",
     "SaintVenantKirchhoff",
     "NeoHookean",
+    "NewtonianFluid",
     "Model",
     "Constraints",
     "Reduction",

@@ -124,18 +124,22 @@ impl PyNewtonianFluid {
             ),
         })
     }
+    /// Mass density (kg/m^3).
     #[getter]
     fn density(&self) -> f64 {
         self.inner.density
     }
+    /// Dynamic viscosity mu (Pa s).
     #[getter]
     fn viscosity(&self) -> f64 {
         self.inner.viscosity
     }
+    /// Penalty bulk modulus k (Pa).
     #[getter]
     fn bulk_modulus(&self) -> f64 {
         self.inner.bulk_modulus
     }
+    /// Bulk viscosity lambda_v (Pa s).
     #[getter]
     fn bulk_viscosity(&self) -> f64 {
         self.inner.bulk_viscosity
