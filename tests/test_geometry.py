@@ -197,7 +197,7 @@ def test_vtu_output_reads_back(tmp_path, kind):
     m = meshio.read(path)
     if kind == "brick":
         assert m.cells[0].type == "hexahedron" and len(m.cells[0].data) == 2 * 27
-        assert len(m.points) == 2 * 64
+        assert len(m.points) == 7 * 4 * 4  # the refined lattice: points shared between elements
     elif kind == "ancf_tet":
         assert m.cells[0].type == "tetra10" and len(m.cells[0].data) == 10
     else:

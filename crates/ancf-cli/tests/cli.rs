@@ -365,25 +365,7 @@ fn default_main_job_is_the_soft_pendulum() {
     assert!(std::fs::read_to_string(out.join("bodies.pvd"))
         .unwrap()
         .contains("vtu/bodies_001000.vtu"));
-    let vtu = std::fs::read_to_string(out.join("vtu/bodies_001000.vtu")).unwrap();
-    let pts_text = vtu
-        .split("<Points>")
-        .nth(1)
-        .unwrap()
-        .split("format=\"ascii\">")
-        .nth(1)
-        .unwrap()
-        .split("</DataArray>")
-        .next()
-        .unwrap();
-    let p: Vec<[f64; 3]> = pts_text
-        .lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let p = ancf_core::vtk::read_points(&out.join("vtu/bodies_001000.vtu")).unwrap();
     assert_eq!(p.len(), 8);
     let d = |a: usize, b: usize| -> [f64; 3] { std::array::from_fn(|i| p[b][i] - p[a][i]) };
     let len = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();

@@ -468,6 +468,53 @@ impl Appended {
     }
 }
 
+/// The points of a `.vtu` file this module wrote (tests and tools that check a frame without a
+/// VTK reader); an error for any other layout.
+pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
+    let bad = |what: &str| AncfError::Input(format!("{}: {what}", path.display()));
+    let raw = std::fs::read(path).map_err(|err| bad(&format!("cannot read: {err}")))?;
+    let tag = b"<AppendedData encoding=\"raw\">\n_";
+    let start = raw
+        .windows(tag.len())
+        .position(|w| w == tag)
+        .ok_or_else(|| bad("no raw appended data"))?;
+    let xml = String::from_utf8_lossy(&raw[..start]);
+    let data = &raw[start + tag.len()..];
+    let offset: usize = xml
+        .split("<Points>")
+        .nth(1)
+        .and_then(|s| s.split("offset=\"").nth(1))
+        .and_then(|s| s.split('"').next())
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(|| bad("no Points array"))?;
+    let word = |i: usize| -> Result<usize> {
+        let b = data
+            .get(offset + 8 * i..offset + 8 * i + 8)
+            .ok_or_else(|| bad("truncated header"))?;
+        Ok(u64::from_le_bytes(b.try_into().expect("8 bytes")) as usize)
+    };
+    let n_blocks = word(0)?;
+    let mut at = offset + 8 * (3 + n_blocks);
+    let mut bytes = Vec::new();
+    for k in 0..n_blocks {
+        let len = word(3 + k)?;
+        let block = data
+            .get(at..at + len)
+            .ok_or_else(|| bad("truncated block"))?;
+        std::io::Read::read_to_end(&mut flate2::read::ZlibDecoder::new(block), &mut bytes)
+            .map_err(|err| bad(&format!("corrupt block: {err}")))?;
+        at += len;
+    }
+    Ok(bytes
+        .chunks_exact(24)
+        .map(|c| {
+            std::array::from_fn(|d| {
+                f64::from_le_bytes(c[8 * d..8 * d + 8].try_into().expect("8 bytes"))
+            })
+        })
+        .collect())
+}
+
 fn io_err(err: std::io::Error) -> AncfError {
     AncfError::Input(format!("VTU compression failed: {err}"))
 }
@@ -536,6 +583,33 @@ mod tests {
         assert_eq!(sub.n_points, 8 + 18);
         let mesh = Mesh::box_mesh([1.0, 1.0, 1.0], [1, 1, 1], ElementKind::Tet4, [0.0; 3]).unwrap();
         assert_eq!(Subdivision::new(&mesh, 4).unwrap().n_points, 8);
+    }
+
+    /// The written points decode back to the deformed positions: a translated box of 2 bricks.
+    #[test]
+    fn points_read_back() {
+        let mesh =
+            Mesh::box_mesh([2.0, 1.0, 1.0], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap();
+        let mut e = mesh.reference_state().to_vec();
+        for k in 0..mesh.n_nodes() {
+            e[12 * k + 2] += 0.5;
+        }
+        let path = std::env::temp_dir().join(format!("ancf_vtk_{}.vtu", std::process::id()));
+        write_vtu(&path, &mesh, &e, 2).unwrap();
+        let p = read_points(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(p.len(), 5 * 3 * 3);
+        // the reference lattice (steps 0.5) shifted by 0.5 in X3, every lattice point once
+        let on = |v: f64| (2.0 * v - (2.0 * v).round()).abs() < 1e-12;
+        assert!(p.iter().all(|x| on(x[0]) && on(x[1]) && on(x[2])));
+        assert!(p.iter().all(|x| x[2] >= 0.5 - 1e-12 && x[2] <= 1.5 + 1e-12));
+        let mut keys: Vec<[i64; 3]> = p
+            .iter()
+            .map(|x| x.map(|v| (2.0 * v).round() as i64))
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys.len(), p.len());
     }
 
     #[test]
