@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import _ancf, io
+from . import _ancf, io, scenes
 from .errors import (
     AncfError,
     ConvergenceError,
@@ -49,6 +49,7 @@ __all__ = [
     "ConvergenceError",
     "LinearSolverError",
     "RunInterrupted",
+    "scenes",
     "__version__",
 ]
 
