@@ -12,6 +12,9 @@ __version__: str
 def _is_tetrahedral(kind: str) -> bool:
     """Whether the element kind is tetrahedral (InputError for an unknown kind)."""
 
+def _cli_main(argv: list[str]) -> int:
+    """Run the ``ancf`` command line (program name first); its exit code (see ancf.__main__)."""
+
 class Mesh:
     @staticmethod
     def box(

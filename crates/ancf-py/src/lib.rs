@@ -4,6 +4,7 @@
 //! calls the core, and converts back; the core checks ranges and values. One module per class
 //! group; the public surface is `python/ancf/__init__.py` (file import in `python/ancf/io.py`).
 
+mod cli;
 mod constraints;
 mod convert;
 mod error;
@@ -26,6 +27,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<constraints::PyReduction>()?;
     m.add_class::<time_function::PyTimeFunction>()?;
     m.add_class::<scene::PyScene>()?;
+    m.add_function(wrap_pyfunction!(cli::_cli_main, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -3,7 +3,9 @@ pendulum with and without curvature conditions, and the work-precision of the in
 
     python -m ancf.figures.pendulum [--t-end 2.0] [--plot out.png]
 
-Returns (and prints) the headline numbers; plots only when matplotlib is installed.
+Returns (and prints) the headline numbers; plots only when matplotlib is installed (the
+``plot`` extra). The scenes come from :mod:`ancf.scenes`, so this runs from an installed wheel
+as well as from a checkout.
 """
 
 from __future__ import annotations
@@ -15,15 +17,11 @@ import numpy as np
 
 import ancf
 
-SCENES = Path(__file__).resolve().parents[3] / "scenes"
-
 
 def run(t_end: float = 2.0) -> dict:
     out = {}
     for variant in ("plain", "curvature"):
-        scene = ancf.Scene.from_file(SCENES / f"pendulum_bricks_{variant}.toml").with_dynamics(
-            t_end=t_end
-        )
+        scene = ancf.scenes.load(f"pendulum_bricks_{variant}").with_dynamics(t_end=t_end)
         res = scene.run()
         out[variant] = dict(
             t=res["t"], jump=res["B_dF11"], tip=np.stack([res["A_x"], res["A_z"]], axis=1)

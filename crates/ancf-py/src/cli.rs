@@ -1,0 +1,14 @@
+//! `_cli_main(argv) -> int`: the `ancf` command line (`crates/ancf-cli`, the same code as the
+//! Rust binary) run inside Python, so a wheel ships the CLI: the console script `ancf` and
+//! `python -m ancf` call it from `python/ancf/__main__.py`.
+
+use pyo3::prelude::*;
+
+/// Run the `ancf` command line with `argv` (the program name first, as ``sys.argv``) and return
+/// its exit code: 0 ok, 1 a failed run, 2 a usage error, 130 / 143 a run stopped by SIGINT /
+/// SIGTERM. It prints to the process's stdout and stderr. The GIL is released while it runs.
+#[pyfunction]
+#[pyo3(signature = (argv))]
+pub fn _cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
+    py.detach(|| ancf_cli::run_cli(argv))
+}
