@@ -70,6 +70,38 @@ def test_python_dash_m_ancf(tmp_path):
     assert r.returncode == 2 and "Usage: ancf" in r.stderr
 
 
+def test_ctrl_c_in_python_dash_m_ancf(tmp_path):
+    """SIGINT to ``python -m ancf run``: the CLI inside the extension stops after the current
+    step, writes summary.json with "status": "interrupted" and the process exits 130 (Python's
+    own SIGINT handler sees the signal too; the entry point keeps the CLI's code)."""
+    import signal
+    import time
+
+    text = ancf.scenes.path("pendulum_bricks_curvature").read_text()
+    assert "t_end = 2.0" in text
+    (tmp_path / "long.toml").write_text(text.replace("t_end = 2.0", "t_end = 500.0"))
+    p = subprocess.Popen(
+        [sys.executable, "-m", "ancf", "run", "long.toml", "--out", "o"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        csv = tmp_path / "o" / "probes.csv"
+        deadline = time.monotonic() + 60
+        while not (csv.is_file() and csv.read_text().count("\n") > 5):
+            assert time.monotonic() < deadline and p.poll() is None, "the run did not start"
+            time.sleep(0.1)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+    assert p.returncode == 130, err
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["t_last"] < 500.0
+
+
 def _run(cmd, **kw):
     r = subprocess.run(cmd, capture_output=True, text=True, **kw)
     assert r.returncode == 0, f"{cmd} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}"

@@ -28,7 +28,7 @@ mod sweep;
 
 /// The embedded default main job: the paper's soft pendulum (two bricks, curvature conditions).
 pub(crate) const DEFAULT_SCENE: &str =
-    include_str!("../../../scenes/pendulum_bricks_curvature.toml");
+    include_str!("../../../python/ancf/scenes/pendulum_bricks_curvature.toml");
 /// What `summary.json` calls the embedded default scene.
 pub(crate) const DEFAULT_SCENE_NAME: &str = "<embedded scenes/pendulum_bricks_curvature.toml>";
 
