@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import _ancf, _progress, io
+from . import _ancf, _progress, io, scenes
 from .errors import (
     AncfError,
     ConvergenceError,
@@ -50,6 +50,7 @@ __all__ = [
     "ConvergenceError",
     "LinearSolverError",
     "RunInterrupted",
+    "scenes",
     "__version__",
 ]
 

@@ -30,6 +30,9 @@ _StepCallback = Callable[[dict[str, Any]], bool | None]
 def _is_tetrahedral(kind: str) -> bool:
     """Whether the element kind is tetrahedral (InputError for an unknown kind)."""
 
+def _cli_main(argv: list[str]) -> int:
+    """Run the ``ancf`` command line (program name first); its exit code (see ancf.__main__)."""
+
 @final
 class Mesh:
     @staticmethod
