@@ -119,7 +119,17 @@ fn run_dynamic(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
 
 /// A static scene: summary.json, state.csv and deformed.vtu.
 fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
-    let (report, sol, model) = match scene.run_static() {
+    // a static solve has no steps to stop between: a signal writes the summary and exits
+    let signals = StopSignals::install();
+    let (dir, name) = (files.dir().to_path_buf(), files.scene_name().to_string());
+    let watcher = signals.exit_on_signal(move |code| {
+        let msg = format!("stopped by a signal during the static solve (exit code {code})");
+        let _ = write_failure_summary(&dir, &name, RunStatus::Interrupted, &msg);
+        eprintln!("ancf: interrupted: {msg}");
+    });
+    let res = scene.run_static();
+    drop(watcher);
+    let (report, sol, model) = match res {
         Ok(r) => r,
         Err(e) => return Err(finish_error(files, e, 1)),
     };

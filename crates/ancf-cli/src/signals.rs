@@ -52,6 +52,43 @@ impl StopSignals {
     }
 }
 
+impl StopSignals {
+    /// For a stage that cannot stop between steps (a static solve): a watcher thread that, on
+    /// the first signal, runs `on_signal(exit code)` (writes the summary) and ends the process
+    /// with the signal's exit code. The watcher ends when the returned guard is dropped.
+    pub(crate) fn exit_on_signal(
+        &self,
+        on_signal: impl FnOnce(i32) + Send + 'static,
+    ) -> WatcherGuard {
+        let (requested, code) = (self.requested.clone(), self.code.clone());
+        let done = Arc::new(AtomicBool::new(false));
+        let finished = done.clone();
+        std::thread::spawn(move || {
+            while !finished.load(Ordering::SeqCst) {
+                if requested.load(Ordering::SeqCst) {
+                    let c = match code.load(Ordering::SeqCst) {
+                        0 => 130,
+                        c => c as i32,
+                    };
+                    on_signal(c);
+                    std::process::exit(c);
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+        });
+        WatcherGuard(done)
+    }
+}
+
+/// Stops the watcher of [`StopSignals::exit_on_signal`] when dropped.
+pub(crate) struct WatcherGuard(Arc<AtomicBool>);
+
+impl Drop for WatcherGuard {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::SeqCst);
+    }
+}
+
 impl Drop for StopSignals {
     fn drop(&mut self) {
         for id in self.ids.drain(..) {

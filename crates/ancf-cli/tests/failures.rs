@@ -183,3 +183,45 @@ fn sigint_stops_a_run_with_its_summary() {
 fn sigterm_stops_a_run_with_its_summary() {
     interrupt_long_run("sigterm", "TERM", 143);
 }
+
+/// A static solve cannot stop between steps: SIGINT during it writes summary.json with
+/// "interrupted" and exits with 130 at once (a large cantilever in many load steps, which would
+/// take far longer than the test waits).
+#[test]
+fn sigint_during_a_static_solve_writes_its_summary() {
+    let dir = tmp("sigint_static");
+    let path = dir.join("big.toml");
+    let text = scene("cantilever")
+        .replace("cells = [16, 1, 1]", "cells = [48, 4, 4]")
+        .replace("load_steps = 4", "load_steps = 200");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let child = bin()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !out.exists() {
+        assert!(t0.elapsed().as_secs() < 60, "no output folder");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // past the folder's creation the handlers are installed within microseconds
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let st = Command::new("kill")
+        .arg("-INT")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{o:?}");
+    let s = summary(&out);
+    assert_eq!(s["status"], "interrupted", "{s}");
+    assert!(s["error"].as_str().unwrap().contains("static solve"), "{s}");
+    assert!(t0.elapsed().as_secs() < 30);
+}

@@ -152,6 +152,11 @@ impl RunFiles {
         &self.dir
     }
 
+    /// The scene's name in `summary.json`.
+    pub fn scene_name(&self) -> &str {
+        &self.scene_name
+    }
+
     /// How many rows `probes.csv` holds so far.
     pub fn rows(&self) -> usize {
         self.rows
