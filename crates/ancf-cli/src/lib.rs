@@ -3,8 +3,10 @@
 //! ```text
 //! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (the soft pendulum,
 //!                                     # scenes/pendulum_bricks_curvature.toml)
-//! ancf check SCENE.toml               # parse and build only, report the sizes
+//! ancf check SCENE.toml               # build all a run builds (no solve): DOF, reduced DOF,
+//!                                     # constraint rank, bodies, joints, probes
 //! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
+//!            [--cells 2x1x1,4x1x1] [--t-end T]   # work_precision.csv / .svg
 //! ```
 //! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
 //! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
@@ -14,7 +16,8 @@
 //! Newton gives up midway), still writes `summary.json` with `"status": "failed"` and the error
 //! (and keeps the rows and frames written so far), and exits with 1. SIGINT / SIGTERM during a
 //! dynamic run finish the current step and its row, write `summary.json` with
-//! `"status": "interrupted"` and exit with 130 / 143 (a second signal ends the process at once).
+//! `"status": "interrupted"` and exit with 130 / 143 (a second signal ends the process at once;
+//! during a static solve, which has no steps, the first writes the summary and exits).
 //! The files are written by [`ancf_core::output::run_files`], as Python's `Scene.run` writes them.
 
 use ancf_core::scene::Scene;
