@@ -85,8 +85,8 @@ fn run_dynamic(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
     let res = scene.run_dynamic_until(
         &mut |step, t, v, e| {
             files.row(step, t, v, e)?;
-            bar.set_position((1000.0 * t / t_end) as u64);
             bar.set_message(format!("t = {t:.4} / {t_end} s"));
+            bar.set_position((1000.0 * t / t_end) as u64);
             Ok(())
         },
         &mut || signals.requested(),

@@ -87,7 +87,7 @@ fn runs_bar(n: usize) -> Result<indicatif::ProgressBar, String> {
     let bar = indicatif::ProgressBar::new(n as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] run {pos}/{len}: {msg}, ETA {eta}",
+            "{elapsed_precise} [{bar:40}] {pos}/{len} runs done, now {msg}, ETA {eta}",
         )
         .map_err(|e| e.to_string())?
         .progress_chars("=> "),

@@ -1,0 +1,78 @@
+//! The progress bars as a terminal shows them (through `script`, which gives the binary a
+//! pseudo-terminal; indicatif draws nothing elsewhere): `ancf run` shows t / t_end and an ETA
+//! from its first frame on, `ancf sweep` a bar over its runs.
+
+use std::process::Command;
+
+/// The terminal output of the `ancf` arguments `args`, or None where `script` is missing.
+fn on_a_terminal(args: &str) -> Option<String> {
+    let cmd = format!("{} {args}", env!("CARGO_BIN_EXE_ancf"));
+    let o = Command::new("script")
+        .args(["-qfec", &cmd, "/dev/null"])
+        .output()
+        .ok()?;
+    assert!(o.status.success(), "{o:?}");
+    Some(String::from_utf8_lossy(&o.stdout).into_owned())
+}
+
+fn short_pendulum(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/pendulum_bricks_curvature.toml"
+    ))
+    .unwrap()
+    .replace("t_end = 2.0", "t_end = 0.2")
+    .replace("vtu_every = 50", "vtu_every = 0");
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("p.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn run_bar_shows_t_of_t_end_and_an_eta() {
+    let dir = std::env::temp_dir().join(format!("ancf-bar-{}", std::process::id()));
+    let p = short_pendulum(&dir);
+    let Some(out) = on_a_terminal(&format!(
+        "run {} --out {}",
+        p.display(),
+        dir.join("out").display()
+    )) else {
+        eprintln!("no `script` on this machine: the bar is not checked");
+        return;
+    };
+    // every frame carries the end time and an ETA; the first one already t = 0
+    let frames: Vec<&str> = out.split('\r').filter(|f| f.contains("] t =")).collect();
+    assert!(!frames.is_empty(), "no bar in {out:?}");
+    assert!(frames[0].contains("t = 0.0000 / 0.2 s"), "{:?}", frames[0]);
+    assert!(
+        frames.iter().all(|f| f.contains("/ 0.2 s, ETA ")),
+        "{frames:?}"
+    );
+    assert!(!out.contains("t =  s"), "{out:?}");
+}
+
+#[test]
+fn sweep_bar_counts_the_runs() {
+    let dir = std::env::temp_dir().join(format!("ancf-sweepbar-{}", std::process::id()));
+    let p = short_pendulum(&dir);
+    let Some(out) = on_a_terminal(&format!(
+        "sweep {} --dt 4e-3,2e-3 --reference-dt 1e-3 --t-end 0.02 --out {}",
+        p.display(),
+        dir.join("out").display()
+    )) else {
+        eprintln!("no `script` on this machine: the bar is not checked");
+        return;
+    };
+    assert!(out.contains("0/3 runs done, now reference"), "{out:?}");
+    assert!(
+        out.contains("2/3 runs done, now cells 2x1x1, rho_inf 0.8, dt 2e-3"),
+        "{out:?}"
+    );
+    assert!(out.contains("ETA"), "{out:?}");
+    // the per-run lines are still printed
+    assert!(
+        out.contains("cells 2x1x1, rho_inf 0.8: dt 4.000e-3"),
+        "{out:?}"
+    );
+}
