@@ -83,6 +83,20 @@ fn mesh_that_cannot_be_built_leaves_a_failed_summary() {
     }
 }
 
+/// Cell counts whose arrays could not be allocated are an error before anything is built, not
+/// a panic ("capacity overflow") or an abort.
+#[test]
+fn huge_mesh_leaves_a_failed_summary() {
+    for (tag, cells) in [
+        ("huge1", "[1000000000000, 1000000000000, 1]"),
+        ("huge2", "[100000, 100000, 1000]"),
+        ("huge3", "[18446744073709551615, 2, 1]"),
+    ] {
+        let text = scene("cantilever").replace("cells = [16, 1, 1]", &format!("cells = {cells}"));
+        assert_failed_run(tag, &text, &["mesh.cells", "at most 1e7"]);
+    }
+}
+
 #[test]
 fn negative_size_leaves_a_failed_summary() {
     let text = scene("cantilever").replace("size = [1.0, 0.1, 0.1]", "size = [-1.0, 0.1, 0.1]");

@@ -33,7 +33,8 @@ fn finite_opt(path: &str, v: &Option<[f64; 3]>) -> Result<()> {
     v.as_ref().map_or(Ok(()), |v| finite_all(path, v))
 }
 
-/// The mesh's box: finite origin, positive finite edge lengths, at least one cell each way.
+/// The mesh's box: finite origin, positive finite edge lengths, at least one cell each way and
+/// at most [`MAX_CELLS`] in all.
 fn mesh(s: &Scene) -> Result<()> {
     let m = &s.mesh;
     for (i, x) in m.size.iter().enumerate() {
@@ -53,8 +54,29 @@ fn mesh(s: &Scene) -> Result<()> {
             ));
         }
     }
+    // the mesh's arrays are sized from the cells: checked before anything is allocated
+    let n_cells = m.cells.iter().try_fold(1usize, |a, &n| a.checked_mul(n));
+    match n_cells {
+        Some(n) if n <= MAX_CELLS => {}
+        _ => {
+            let total: f64 = m.cells.iter().map(|&n| n as f64).product();
+            return Err(fail(
+                "mesh.cells",
+                format!(
+                    "{:?} makes {total:.3e} cells; a scene mesh has at most {MAX_CELLS:.0e} (the element matrices of a brick alone take 74 kB each: {:.1e} GB)",
+                    m.cells,
+                    total * 96.0 * 96.0 * 8.0 / 1e9
+                ),
+            ));
+        }
+    }
     finite_all("mesh.origin", &m.origin)
 }
+
+/// The most cells a scene's box mesh may have: 10^7 bricks would need ~0.7 TB for their
+/// element matrices alone, far beyond any machine this runs on, so larger counts are typos
+/// (and would overflow or abort in the allocator instead of giving an error).
+const MAX_CELLS: usize = 10_000_000;
 
 fn drive(path: &str, d: &DriveSpec) -> Result<()> {
     match d {
