@@ -97,7 +97,7 @@ def test_tet_frames(tmp_path, kind, cell_type, per_cell):
 
 def test_bad_subdivisions_name_the_argument(tmp_path, two_bricks):
     e = two_bricks.reference_state()
-    with pytest.raises(ancf.AncfError, match="subdivisions must be at least 1"):
+    with pytest.raises(ancf.AncfError, match=r"subdivisions must be in 1\.\.=64, got 0"):
         two_bricks.write_vtu(tmp_path / "x.vtu", e, subdivisions=0)
-    with pytest.raises(ancf.AncfError, match="subdivisions = 10000"):
+    with pytest.raises(ancf.AncfError, match="subdivisions must be in 1..=64, got 10000"):
         two_bricks.write_vtu(tmp_path / "x.vtu", e, subdivisions=10000)

@@ -12,6 +12,7 @@ from typing_extensions import Self
 __all__ = [
     "Mesh",
     "_is_tetrahedral",
+    "_cli_main",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
