@@ -244,3 +244,17 @@ def test_work_precision_over_meshes():
     assert [r["cells"] for r in rows] == [(1, 1, 1), (2, 1, 1), (4, 1, 1)]
     err = [r["error"] for r in rows]
     assert err[0] > err[1] > err[2]
+
+
+def test_work_precision_meshes_with_a_gradient_jump_probe():
+    """Issue 11: the README pendulum's gradient-jump probe names elements [0, 1] of the 2-brick
+    mesh; on a 4-brick ladder rung the jump at B must be found from its point (B = (1, 0.1, 0.1)
+    lies on the interface of elements 1 and 2 there), not fail with "not inside element 0"."""
+    d = ancf.scenes.load("pendulum_bricks_plain").to_dict()
+    d["dynamics"]["t_end"] = 0.02
+    assert any(p["kind"] == "gradient_jump" and p.get("elements") for p in d["probe"])
+    rows = ancf.work_precision(ancf.Scene.from_dict(d), [4e-3], 1e-3, meshes=[(2, 1, 1), (4, 1, 1)])
+    assert [r["cells"] for r in rows] == [(2, 1, 1), (4, 1, 1)]
+    # the reference is the 4-brick mesh at dt 1e-3: its own rung at dt 4e-3 is closer to it
+    assert rows[1]["error"] < rows[0]["error"]
+    assert all(np.isfinite(r["error"]) for r in rows)

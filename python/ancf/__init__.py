@@ -365,6 +365,13 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
 
     def final(cells, dt, rho):
         d = dict(base, mesh=dict(base["mesh"], cells=list(cells)))
+        if list(cells) != list(base["mesh"]["cells"]):
+            # element indices mean other elements on another mesh: gradient jumps are found
+            # from their point (as `ancf sweep --cells` does)
+            d["probe"] = [
+                dict(p, elements=None) if p.get("kind") == "gradient_jump" else p
+                for p in base.get("probe", [])
+            ]
         out = Scene.from_dict(d).with_dynamics(dt=dt, rho_inf=rho).run()
         skip = {
             "t",
