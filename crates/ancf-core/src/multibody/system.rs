@@ -218,7 +218,13 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         self.n_constraints
     }
     fn structure(&self) -> MatrixStructure {
-        MatrixStructure::SymmetricPositiveDefinite
+        // (with constraints the driver factorizes the saddle-point matrix by LU anyway; this
+        // matters for a system whose bodies are all welded: no multipliers)
+        if self.sys.model.has_symmetric_tangent() {
+            MatrixStructure::SymmetricPositiveDefinite
+        } else {
+            MatrixStructure::General
+        }
     }
     fn mass(&self) -> &CscMatrix {
         &self.mq
