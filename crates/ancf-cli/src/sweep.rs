@@ -3,6 +3,7 @@
 
 use crate::load;
 use crate::plot::{loglog_svg, Point, Series};
+use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::Scene;
 use std::path::PathBuf;
 
@@ -116,8 +117,22 @@ fn check_steps(a: &SweepArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// Run the sweep; a failure at any stage leaves `summary.json` in the output folder with
+/// `"status": "failed"` and the error, as `ancf run` does (the CSV and SVG are written only by a
+/// sweep that finished).
 pub(crate) fn sweep(a: SweepArgs) -> Result<(), String> {
-    check_steps(&a)?;
+    let res = sweep_runs(&a);
+    if let Err(msg) = &res {
+        let name = a.scene.display().to_string();
+        if let Err(e) = write_failure_summary(&a.out, &name, RunStatus::Failed, msg) {
+            eprintln!("ancf: could not write the failure summary: {e}");
+        }
+    }
+    res
+}
+
+fn sweep_runs(a: &SweepArgs) -> Result<(), String> {
+    check_steps(a)?;
     let (mut sc, name) = load(Some(&a.scene))?;
     if let (Some(t), Some(d)) = (a.t_end, sc.dynamics.as_mut()) {
         d.t_end = t;

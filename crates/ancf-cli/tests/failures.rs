@@ -239,3 +239,40 @@ fn sigint_during_a_static_solve_writes_its_summary() {
     assert!(s["error"].as_str().unwrap().contains("static solve"), "{s}");
     assert!(t0.elapsed().as_secs() < 30);
 }
+
+/// `ancf sweep` too: a sweep whose scene cannot be built (here a NaN density) fails with exit
+/// code 1 and leaves a failed summary naming the field, and writes no work-precision table.
+#[test]
+fn failed_sweep_leaves_a_failed_summary() {
+    let dir = tmp("sweep");
+    let path = dir.join("scene.toml");
+    let text = scene("pendulum_bricks_plain").replace("density = 1500.0", "density = nan");
+    assert!(
+        text.contains("density = nan"),
+        "the scene has no density line to break"
+    );
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = bin()
+        .args(["sweep"])
+        .arg(&path)
+        .args([
+            "--dt",
+            "4e-3",
+            "--reference-dt",
+            "2e-3",
+            "--t-end",
+            "0.01",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed", "{s}");
+    assert_eq!(s["scene"], path.display().to_string());
+    let err = s["error"].as_str().unwrap();
+    assert!(err.contains("material.density"), "{err}");
+    assert!(!out.join("work_precision.csv").exists());
+}
