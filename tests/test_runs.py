@@ -204,6 +204,19 @@ def test_one_set_of_result_keys(bar):
     np.testing.assert_array_equal(run["states"][-1], run["state"])
     assert [r["t"] for r in rows] == list(run["t"])
     assert rows[-1]["values"]["kinetic"] == run["kinetic"][-1]
+    # issue 13: the wall time split by activity and the peak memory, in both summaries
+    for summ in (sim["summary"], run["summary"]):
+        split = summ["time_split_s"]
+        assert set(split) == {
+            "residual",
+            "assembly",
+            "factorization",
+            "solve",
+            "constraints",
+            "output",
+        }
+        assert 0.0 <= sum(split.values()) <= summ["wall_time"] * (1 + 1e-9)
+        assert summ["peak_memory_bytes"] is None or summ["peak_memory_bytes"] > 1e6
 
     static = ancf.Scene.from_file(SCENES / "cantilever.toml").run()
     summary = static["summary"]

@@ -366,3 +366,36 @@ fn long_pendulum_run_keeps_the_joints() {
     assert!(dist < 1e-9, "joint distance {dist}");
     assert!(viol < 1e-9, "violation {viol}");
 }
+
+/// Issue 13 item 4: a run's report splits its wall time by activity and gives the peak memory.
+/// The parts are measured inside the run, so they cannot add up to more than its wall time; the
+/// pendulum (bodies and joints) spends time in every part, residuals most.
+#[test]
+fn report_splits_the_wall_time_and_gives_the_peak_memory() {
+    let (_, _, rep) = run(&short(&scene("pendulum_bricks_curvature"), 0.05));
+    let t = rep.time_split_s;
+    let parts = [
+        t.residual,
+        t.assembly,
+        t.factorization,
+        t.solve,
+        t.constraints,
+        t.output,
+    ];
+    assert!(parts.iter().all(|&p| p > 0.0), "{t:?}");
+    let sum: f64 = parts.iter().sum();
+    assert!(
+        sum <= rep.wall_time_s * (1.0 + 1e-9),
+        "{sum} > {}",
+        rep.wall_time_s
+    );
+    assert!(t.residual >= t.solve, "{t:?}");
+    if cfg!(target_os = "linux") {
+        // the process holds at least its model (a few MB)
+        assert!(
+            rep.peak_memory_bytes.unwrap() > 1_000_000,
+            "{:?}",
+            rep.peak_memory_bytes
+        );
+    }
+}

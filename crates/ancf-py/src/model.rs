@@ -173,6 +173,20 @@ fn finish_run<'py>(
             summary.set_item("factorizations", sum.factorizations)?;
             summary.set_item("wall_time", sum.wall_time)?;
             summary.set_item("t_final", sum.t_final)?;
+            let t = sum.timings;
+            let split = PyDict::new(py);
+            for (k, v) in [
+                ("residual", t.residual),
+                ("assembly", t.assembly),
+                ("factorization", t.factorization),
+                ("solve", t.solve),
+                ("constraints", t.constraints),
+                ("output", t.output),
+            ] {
+                split.set_item(k, v)?;
+            }
+            summary.set_item("time_split_s", split)?;
+            summary.set_item("peak_memory_bytes", sum.peak_memory)?;
             "completed"
         }
         Err(e) => {

@@ -145,7 +145,7 @@ pub struct DynamicSummary {
 
 /// The wall time of a run split by activity (seconds). What is left of `wall_time` is the
 /// scheme's own vector work.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct Timings {
     /// Residual evaluations (internal and external forces, the constraint values).
     pub residual: f64,

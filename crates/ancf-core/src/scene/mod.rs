@@ -101,6 +101,10 @@ pub struct DynamicReport {
     pub max_constraint_violation: f64,
     pub final_kinetic: f64,
     pub final_strain: f64,
+    /// Where the wall time went (residual, assembly, factorization, solve, constraints, output).
+    pub time_split_s: crate::integrator::Timings,
+    /// Peak resident memory of the process at the end of the run (bytes; Linux only).
+    pub peak_memory_bytes: Option<u64>,
 }
 
 /// Displacement of a probe point.
@@ -379,6 +383,8 @@ impl Scene {
             max_constraint_violation: max_violation,
             final_kinetic: last.0,
             final_strain: last.1,
+            time_split_s: sum.timings,
+            peak_memory_bytes: sum.peak_memory,
         })
     }
 }
