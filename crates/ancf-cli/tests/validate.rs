@@ -23,10 +23,10 @@ fn mutations() -> Vec<Mutation> {
     vec![
         ("material.density", |s, x| s.material.density = x),
         ("material.young_modulus", |s, x| {
-            s.material.young_modulus = x
+            s.material.young_modulus = Some(x)
         }),
         ("material.poisson_ratio", |s, x| {
-            s.material.poisson_ratio = x
+            s.material.poisson_ratio = Some(x)
         }),
         ("material.damping", |s, x| s.material.damping = x),
         ("mesh.origin[1]", |s, x| s.mesh.origin[1] = x),

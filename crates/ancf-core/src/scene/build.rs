@@ -8,11 +8,11 @@
 use super::spec::{
     body_index, DynamicSpec, InertiaSpec, IntegratorKind, JointKind, JointSpec, MaterialSpec, Scene,
 };
-use crate::constraint::{ConstraintRow, Constraints, Rotation};
+use crate::constraint::{ConstraintRow, Constraints, Rotation, TimeFunction};
 use crate::dynamics::DynamicOptions;
 use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
-use crate::material::{Material, MaterialKind, NeoHookean, SaintVenantKirchhoff};
+use crate::material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::multibody::{Driver, MultibodySystem, RigidBody};
@@ -46,6 +46,8 @@ pub struct Parts {
     pub constraints: Constraints,
     /// The clamped nodes, ascending.
     pub clamped: Vec<usize>,
+    /// The container's walls (empty without a `[container]`).
+    pub walls: Vec<Wall>,
     pub static_options: StaticOptions,
 }
 
@@ -73,25 +75,169 @@ pub fn mesh(s: &Scene) -> Result<Mesh> {
 }
 
 fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
+    let fluid = m.model == MaterialKind::NewtonianFluid;
+    // A field of the other family is a mistake (a solid with a viscosity, a fluid with a
+    // Young's modulus): name it instead of ignoring it.
+    let foreign: [(&str, bool); 5] = [
+        ("young_modulus", fluid && m.young_modulus.is_some()),
+        ("poisson_ratio", fluid && m.poisson_ratio.is_some()),
+        ("viscosity", !fluid && m.viscosity.is_some()),
+        ("bulk_modulus", !fluid && m.bulk_modulus.is_some()),
+        ("bulk_viscosity", !fluid && m.bulk_viscosity.is_some()),
+    ];
+    if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
+        return Err(AncfError::Scene(format!(
+            "material.{name}: not a parameter of model {:?}",
+            model_name(m.model)
+        )));
+    }
+    let required = |name: &str, v: Option<f64>| {
+        v.ok_or_else(|| {
+            AncfError::Scene(format!(
+                "material.{name}: required for model {:?}",
+                model_name(m.model)
+            ))
+        })
+    };
     let law: Arc<dyn Material> = match m.model {
         MaterialKind::SaintVenantKirchhoff => Arc::new(
-            SaintVenantKirchhoff::new(m.young_modulus, m.poisson_ratio, m.density)
-                .and_then(|l| l.with_damping(m.damping))
-                .map_err(|e| field("material", e))?,
+            SaintVenantKirchhoff::new(
+                required("young_modulus", m.young_modulus)?,
+                required("poisson_ratio", m.poisson_ratio)?,
+                m.density,
+            )
+            .and_then(|l| l.with_damping(m.damping))
+            .map_err(|e| field("material", e))?,
         ),
         MaterialKind::NeoHookean => Arc::new(
-            NeoHookean::new(m.young_modulus, m.poisson_ratio, m.density)
-                .and_then(|l| l.with_damping(m.damping))
-                .map_err(|e| field("material", e))?,
+            NeoHookean::new(
+                required("young_modulus", m.young_modulus)?,
+                required("poisson_ratio", m.poisson_ratio)?,
+                m.density,
+            )
+            .and_then(|l| l.with_damping(m.damping))
+            .map_err(|e| field("material", e))?,
         ),
         MaterialKind::NewtonianFluid => {
-            return Err(field(
-                "material",
-                AncfError::Scene("newtonian_fluid scenes are not supported yet (issue 10)".into()),
-            ))
+            if m.damping != 0.0 {
+                return Err(AncfError::Scene(
+                    "material.damping: not a parameter of model \"newtonian_fluid\" (its \
+                     viscosity is `viscosity` and `bulk_viscosity`)"
+                        .into(),
+                ));
+            }
+            Arc::new(
+                NewtonianFluid::new(
+                    m.density,
+                    required("viscosity", m.viscosity)?,
+                    required("bulk_modulus", m.bulk_modulus)?,
+                    m.bulk_viscosity.unwrap_or(0.0),
+                )
+                .map_err(|e| field("material", e))?,
+            )
         }
     };
     Ok(law)
+}
+
+/// The scene name of a material model.
+fn model_name(k: MaterialKind) -> &'static str {
+    match k {
+        MaterialKind::SaintVenantKirchhoff => "saint_venant_kirchhoff",
+        MaterialKind::NeoHookean => "neo_hookean",
+        MaterialKind::NewtonianFluid => "newtonian_fluid",
+    }
+}
+
+/// One wall of the container: the plane `X[axis] = position + x_c[axis](t)`.
+#[derive(Debug, Clone)]
+pub struct Wall {
+    /// "x-", "x+", "y-", "y+", "bottom" or "lid".
+    pub name: String,
+    pub axis: usize,
+    /// Outward normal sign of the wall (from the fluid into the wall): -1 or +1.
+    pub outward: f64,
+    /// The mesh nodes on the wall (ascending).
+    pub nodes: Vec<usize>,
+}
+
+/// The container's walls as moving slip planes (Eq.: `n . r = offset0 + x_c(t) . n`, with
+/// `n` the axis' unit vector, and the normal components of the in-plane gradients zero, see
+/// [`Constraints::slip_plane`]). A node on two walls (an edge of the tank) gets both.
+fn container_walls(
+    c: &super::spec::ContainerSpec,
+    ms: &super::spec::MeshSpec,
+    mesh: &Mesh,
+    constraints: &mut Constraints,
+) -> Result<Vec<Wall>> {
+    let origin = c.origin.unwrap_or(ms.origin);
+    let motion = c.motion.functions();
+    let mut out: Vec<Wall> = Vec::new();
+    for (i, name) in c.walls.iter().enumerate() {
+        let (axis, outward, upper) = match name.as_str() {
+            "x-" => (0, -1.0, false),
+            "x+" => (0, 1.0, true),
+            "y-" => (1, -1.0, false),
+            "y+" => (1, 1.0, true),
+            "bottom" => (2, -1.0, false),
+            "lid" => (2, 1.0, true),
+            other => {
+                return Err(AncfError::Scene(format!(
+                    "container.walls[{i}]: unknown wall {other:?}; known: \"x-\", \"x+\", \
+                     \"y-\", \"y+\", \"bottom\", \"lid\""
+                )))
+            }
+        };
+        if out.iter().any(|w| &w.name == name) {
+            return Err(AncfError::Scene(format!(
+                "container.walls[{i}]: wall {name:?} given twice"
+            )));
+        }
+        let position = origin[axis] + if upper { c.size[axis] } else { 0.0 };
+        // a wall no node touches holds nothing (a tank larger than the fluid)
+        let nodes = nodes_on_plane(mesh, axis, position).unwrap_or_default();
+        let mut normal = [0.0; 3];
+        normal[axis] = 1.0;
+        constraints
+            .slip_plane(&nodes, normal, shifted(&motion[axis], position))
+            .map_err(|e| field(&format!("container.walls[{i}]"), e))?;
+        out.push(Wall {
+            name: name.clone(),
+            axis,
+            outward,
+            nodes,
+        });
+    }
+    Ok(out)
+}
+
+/// `f(t) + c`.
+fn shifted(f: &TimeFunction, c: f64) -> TimeFunction {
+    match f.clone() {
+        TimeFunction::Constant(v) => TimeFunction::Constant(v + c),
+        TimeFunction::Harmonic {
+            offset,
+            amplitude,
+            omega,
+            phase,
+        } => TimeFunction::Harmonic {
+            offset: offset + c,
+            amplitude,
+            omega,
+            phase,
+        },
+        TimeFunction::Polynomial(mut p) => {
+            if p.is_empty() {
+                p.push(0.0);
+            }
+            p[0] += c;
+            TimeFunction::Polynomial(p)
+        }
+        TimeFunction::Table { t, v } => TimeFunction::Table {
+            t,
+            v: v.into_iter().map(|x| x + c).collect(),
+        },
+    }
 }
 
 /// The nodes on the clamp planes, ascending, once each.
@@ -149,6 +295,10 @@ pub fn parts(s: &Scene) -> Result<Parts> {
     constraints
         .fix_nodes(&clamped)
         .map_err(|e| field("clamp", e))?;
+    let walls = match &s.container {
+        Some(c) => container_walls(c, &s.mesh, &mesh, &mut constraints)?,
+        None => Vec::new(),
+    };
     let problem = loads(s, &mesh)?;
     for (i, p) in s.output.probes.iter().enumerate() {
         mesh.locate(*p)
@@ -170,6 +320,7 @@ pub fn parts(s: &Scene) -> Result<Parts> {
         problem,
         constraints,
         clamped,
+        walls,
         static_options,
     })
 }
@@ -242,6 +393,16 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
     let mesh = model.mesh().clone();
     let mut c = parts.constraints.clone();
     let mut v0 = mesh_conditions(s, &mut c)?;
+    if let Some(ct) = &s.container {
+        // the fluid starts at rest relative to the tank: every node moves with x_c'(0)
+        let vc = ct.motion.functions().map(|f| f.eval(0.0)[1]);
+        let dpn = mesh.dofs_per_node();
+        for n in 0..mesh.n_nodes() {
+            for (a, v) in vc.iter().enumerate() {
+                v0[n * dpn + a] += v;
+            }
+        }
+    }
     let bodies = bodies(s, model)?;
     let (system, reduction, e0) = match bodies {
         None => (None, c.reduce()?, mesh.reference_state().to_vec()),

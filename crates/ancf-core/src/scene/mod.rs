@@ -52,6 +52,7 @@ pub mod build;
 pub mod check;
 pub mod spec;
 pub mod validate;
+pub mod walls;
 
 pub use check::CheckReport;
 pub use spec::*;
@@ -287,6 +288,12 @@ impl Scene {
             .iter()
             .flat_map(|p| p.kind.columns(&p.name))
             .collect();
+        // then the container's wall forces (N, on the wall by the fluid; see [`walls`])
+        if let Some(c) = &self.container {
+            for w in &c.walls {
+                out.extend(["fx", "fy", "fz"].map(|k| format!("wall_{w}_{k}")));
+            }
+        }
         // every row ends with the energies, the constraint violation and the Newton iterations
         out.extend(TRAILING_COLUMNS.map(String::from));
         out
@@ -328,15 +335,19 @@ impl Scene {
         let mut max_violation: f64 = 0.0;
         let mut last = (0.0, 0.0);
         let mut values = Vec::new();
+        let mut walls =
+            walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref());
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
             let stopped = stop();
+            walls.step(info.t, ev);
             if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
                 }
+                walls.evaluate(model, e, ev, &mut values)?;
                 values.extend_from_slice(&[
                     info.kinetic,
                     info.strain,

@@ -43,6 +43,57 @@ pub struct Scene {
     pub joint: Vec<JointSpec>,
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
+    /// A moving tank of slip walls (issue 10 item 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub container: Option<ContainerSpec>,
+}
+
+/// A box tank: each wall is a moving slip plane on the mesh nodes lying on it.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContainerSpec {
+    /// Edge lengths `[a, b, c]` (m).
+    pub size: [f64; 3],
+    /// The corner with the smallest coordinates (default: the mesh's origin).
+    #[serde(default)]
+    pub origin: Option<[f64; 3]>,
+    /// Which walls exist: "x-", "x+", "y-", "y+", "bottom", "lid" (default: the open tank,
+    /// the four side walls and the bottom).
+    #[serde(default = "default_walls")]
+    pub walls: Vec<String>,
+    /// The container's displacement per axis `x_c(t)` (default: at rest).
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+fn default_walls() -> Vec<String> {
+    ["x-", "x+", "y-", "y+", "bottom"]
+        .iter()
+        .map(|w| w.to_string())
+        .collect()
+}
+
+/// A time function per axis (m); a missing axis does not move.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    #[serde(default)]
+    pub x: Option<DriveSpec>,
+    #[serde(default)]
+    pub y: Option<DriveSpec>,
+    #[serde(default)]
+    pub z: Option<DriveSpec>,
+}
+
+impl MotionSpec {
+    /// The three axes' functions (a missing axis is the constant 0).
+    pub fn functions(&self) -> [TimeFunction; 3] {
+        let f = |d: &Option<DriveSpec>| {
+            d.as_ref()
+                .map_or(TimeFunction::Constant(0.0), DriveSpec::to_function)
+        };
+        [f(&self.x), f(&self.y), f(&self.z)]
+    }
 }
 
 /// A rigid body; its local origin is its centre of mass.
@@ -387,9 +438,22 @@ fn five() -> usize {
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
     pub model: MaterialKind,
-    pub young_modulus: f64,
-    pub poisson_ratio: f64,
+    /// Solids only (required there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub young_modulus: Option<f64>,
+    /// Solids only (required there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
     pub density: f64,
+    /// Newtonian fluid only (required there): dynamic viscosity mu (Pa s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity: Option<f64>,
+    /// Newtonian fluid only (required there): penalty bulk modulus k (Pa), `p = -k (J - 1)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_modulus: Option<f64>,
+    /// Newtonian fluid only: bulk viscosity lambda_v (Pa s), default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulk_viscosity: Option<f64>,
     /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
     /// modal damping ratio `damping omega / 2`. Default 0 (none).
     #[serde(default)]

@@ -141,12 +141,43 @@ fn multibody(s: &Scene) -> Result<()> {
     Ok(())
 }
 
+/// The container's box and motion.
+fn container(c: &super::spec::ContainerSpec) -> Result<()> {
+    for (i, x) in c.size.iter().enumerate() {
+        if !(x.is_finite() && *x > 0.0) {
+            return Err(fail(
+                &format!("container.size[{i}]"),
+                format!("must be a positive finite length, got {x}"),
+            ));
+        }
+    }
+    finite_opt("container.origin", &c.origin)?;
+    for (axis, d) in [("x", &c.motion.x), ("y", &c.motion.y), ("z", &c.motion.z)] {
+        if let Some(d) = d {
+            drive(&format!("container.motion.{axis}"), d)?;
+        }
+    }
+    Ok(())
+}
+
 /// Check every number of the scene (see the module doc); the first offending field is named.
 pub fn validate(s: &Scene) -> Result<()> {
     mesh(s)?;
+    if let Some(c) = &s.container {
+        container(c)?;
+    }
     let m = &s.material;
-    finite("material.young_modulus", m.young_modulus)?;
-    finite("material.poisson_ratio", m.poisson_ratio)?;
+    for (name, v) in [
+        ("material.young_modulus", m.young_modulus),
+        ("material.poisson_ratio", m.poisson_ratio),
+        ("material.viscosity", m.viscosity),
+        ("material.bulk_modulus", m.bulk_modulus),
+        ("material.bulk_viscosity", m.bulk_viscosity),
+    ] {
+        if let Some(x) = v {
+            finite(name, x)?;
+        }
+    }
     finite("material.density", m.density)?;
     finite("material.damping", m.damping)?;
     for (i, c) in s.clamp.iter().enumerate() {

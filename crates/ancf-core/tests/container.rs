@@ -1,0 +1,179 @@
+//! The `[container]` scene section (issue 10 item 3): fluid scenes, moving slip walls and the
+//! wall reaction forces (force ON the wall BY the fluid, N; see `ancf_core::scene::walls`).
+
+use ancf_core::scene::Scene;
+
+/// The 1 m water cube (2 x 2 x 2 bricks) with a `[container]` section and dynamics appended.
+fn scene(extra: &str) -> Scene {
+    let text = format!(
+        r#"
+[mesh]
+element = "brick"
+size = [1.0, 1.0, 1.0]
+cells = [2, 2, 2]
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+{extra}
+"#
+    );
+    Scene::from_toml(&text).unwrap()
+}
+
+/// Run and return (columns, rows of (t, values)).
+fn run(s: &Scene) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
+    let mut rows = Vec::new();
+    s.run_dynamic(&mut |_, t, v, _| {
+        rows.push((t, v.to_vec()));
+        Ok(())
+    })
+    .unwrap();
+    (s.probe_columns(), rows)
+}
+
+fn column(cols: &[String], name: &str) -> usize {
+    cols.iter().position(|c| c == name).unwrap()
+}
+
+fn build_error(extra: &str) -> String {
+    let s = scene(extra);
+    match s.check() {
+        Ok(_) => String::new(),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn material_fields_are_checked_per_model() {
+    let fluid = "[material]\nmodel = \"newtonian_fluid\"\ndensity = 1000.0\n";
+    let e = build_error(&format!("{fluid}viscosity = 1e-3\n"));
+    assert!(e.contains("material.bulk_modulus"), "{e}");
+    let e = build_error(&format!(
+        "{fluid}viscosity = 1e-3\nbulk_modulus = 1e6\nyoung_modulus = 1e6\n"
+    ));
+    assert!(e.contains("material.young_modulus"), "{e}");
+    let e = build_error(&format!("{fluid}viscosity = -1.0\nbulk_modulus = 1e6\n"));
+    assert!(e.contains("viscosity"), "{e}");
+    let solid = "[material]\nmodel = \"neo_hookean\"\ndensity = 1000.0\nyoung_modulus = 1e6\n";
+    let e = build_error(&format!("{solid}poisson_ratio = 0.3\nviscosity = 1.0\n"));
+    assert!(e.contains("material.viscosity"), "{e}");
+    let e = build_error(solid);
+    assert!(e.contains("material.poisson_ratio"), "{e}");
+    let ok = format!("{fluid}viscosity = 1e-3\nbulk_modulus = 1e6\n");
+    assert_eq!(build_error(&ok), "");
+    let e = build_error(&format!(
+        "{ok}[container]\nsize = [1.0, 1.0, 1.0]\nwalls = [\"top\"]\n"
+    ));
+    assert!(e.contains("container.walls[0]"), "{e}");
+}
+
+/// Hydrostatics: the column at rest in the open tank carries its weight on the bottom,
+/// `rho g V = 1000 * 9.81 * 1 = 9810 N` (downward on the wall). The viscosities (mu 100,
+/// lambda_v 2e4, as in tests/fluid.rs) only damp the start-up so the column settles in 2 s;
+/// at rest they carry nothing. The exact state lies in the cubic brick's space, so the force is
+/// exact up to the settling left after 2 s: tolerance 0.1% (the brief's).
+#[test]
+fn hydrostatic_bottom_force_is_the_weight() {
+    let s = scene(
+        r#"
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 100.0
+bulk_modulus = 1.0e6
+bulk_viscosity = 2.0e4
+
+[dynamics]
+t_end = 2.0
+dt = 0.01
+rho_inf = 0.5
+output_every = 10
+
+[container]
+size = [1.0, 1.0, 1.0]
+"#,
+    );
+    let (cols, rows) = run(&s);
+    let (_, last) = rows.last().unwrap();
+    let fz = last[column(&cols, "wall_bottom_fz")];
+    let weight = 1000.0 * 9.81 * 1.0;
+    println!("bottom fz = {fz} N (weight {weight} N)");
+    assert!((fz + weight).abs() < 1e-3 * weight, "bottom fz = {fz}");
+    // the side walls carry the horizontal pressure, symmetric: x- and x+ opposite
+    let fxm = last[column(&cols, "wall_x-_fx")];
+    let fxp = last[column(&cols, "wall_x+_fx")];
+    println!("side walls: x- {fxm} N, x+ {fxp} N");
+    assert!((fxm + fxp).abs() < 1e-3 * weight);
+}
+
+/// The closed full tank (lid) moved at `x_c = 0.3 sin(3 t)`: the fluid moves rigidly with it,
+/// so the x-walls together push `m a = 1000 kg * 0.3 m * 9 s^-2 = 2700 N` at the extremes.
+/// Within 1%: the backward-difference acceleration and the scheme's phase error are
+/// O((omega dt)^2) ~ 1e-5 at dt = 1e-3.
+#[test]
+fn closed_tank_moved_harmonically_pushes_m_a() {
+    let s = scene(
+        r#"
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 0.01
+bulk_modulus = 1.0e6
+
+[dynamics]
+t_end = 2.1
+dt = 0.002
+output_every = 1
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom", "lid"]
+motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
+"#,
+    );
+    let (cols, rows) = run(&s);
+    let (im, ip) = (column(&cols, "wall_x-_fx"), column(&cols, "wall_x+_fx"));
+    // least squares `F = a sin(3 t) + b cos(3 t) + c` over the run: the amplitude without the
+    // high-frequency compression ripple of the start
+    let mut ata = [[0.0f64; 3]; 3];
+    let mut atf = [0.0f64; 3];
+    let mut peak: f64 = 0.0;
+    for (t, v) in rows.iter().skip(1) {
+        let f = v[im] + v[ip];
+        peak = peak.max(f.abs());
+        let phi = [(3.0 * t).sin(), (3.0 * t).cos(), 1.0];
+        for i in 0..3 {
+            atf[i] += phi[i] * f;
+            for j in 0..3 {
+                ata[i][j] += phi[i] * phi[j];
+            }
+        }
+    }
+    let x = solve3(ata, atf);
+    let amp = x[0].hypot(x[1]);
+    println!(
+        "x-walls: fitted amplitude {amp} N (sin {}, cos {}, mean {}), max {peak} N; m a = 2700 N",
+        x[0], x[1], x[2]
+    );
+    assert!((amp - 2700.0).abs() < 0.01 * 2700.0, "amplitude {amp}");
+}
+
+/// Cramer's rule for the 3 x 3 normal equations.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(a);
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
+        }
+        *xk = det(m) / d;
+    }
+    x
+}
