@@ -103,8 +103,15 @@ size = [1.0, 1.0, 1.0]
     // the side walls carry the horizontal pressure, symmetric: x- and x+ opposite
     let fxm = last[column(&cols, "wall_x-_fx")];
     let fxp = last[column(&cols, "wall_x+_fx")];
-    println!("side walls: x- {fxm} N, x+ {fxp} N");
-    assert!((fxm + fxp).abs() < 1e-3 * weight);
+    // side wall: int_0^h p dz over the compressed height, with p = rho g (h - X3) and
+    // dz = J dX3, J = 1 - p / k: rho g h^2 b / 2 - (rho g)^2 h^3 b / (3 k) = 4905 - 32.08 N
+    let (rg, k) = (1000.0 * 9.81, 1.0e6);
+    let side = rg / 2.0 - rg * rg / (3.0 * k);
+    println!("side walls: x- {fxm} N, x+ {fxp} N (expected -/+ {side} N)");
+    assert!((fxp - side).abs() < 1e-3 * side, "x+ fx = {fxp}");
+    assert!((fxm + side).abs() < 1e-3 * side, "x- fx = {fxm}");
+    // frictionless: no tangential force
+    assert_eq!(last[column(&cols, "wall_bottom_fx")], 0.0);
 }
 
 /// The closed full tank (lid) moved at `x_c = 0.3 sin(3 t)`: the fluid moves rigidly with it,

@@ -47,6 +47,21 @@
 //! (`[[body]]`: name, mass, inertia about the centre, position, orientation, velocities,
 //! `carries_mesh`) and `[[joint]]`s (revolute / spherical / fixed, to the ground, the mesh or a
 //! body, with a `drive` on revolute joints to the ground). See `scenes/pendulum_*.toml`.
+//!
+//! A fluid: `[material] model = "newtonian_fluid"` with `density`, `viscosity`, `bulk_modulus`
+//! and optionally `bulk_viscosity` (no `young_modulus` / `poisson_ratio` / `damping`), usually
+//! in a tank:
+//!
+//! ```toml
+//! [container]
+//! size = [1.0, 1.0, 1.0]        # a, b, c (m)
+//! origin = [0.0, 0.0, 0.0]      # optional: default the mesh's origin
+//! walls = ["x-", "x+", "y-", "y+", "bottom"]   # the default (open top); "lid" closes it
+//! motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }   # x_c(t) per axis
+//! ```
+//!
+//! Each wall is a moving slip plane on the mesh nodes lying on it; the rows gain the columns
+//! `wall_<name>_fx, _fy, _fz` (N, the force on the wall by the fluid, see [`walls`]).
 
 pub mod build;
 pub mod check;

@@ -4,7 +4,10 @@
 //! The reduced equations hold `T^T R = 0` with `R = M e'' + Q_int(e, e') - Q_ext`; what is left
 //! in `R` at a wall's normal position coordinates is the constraint force the wall exerts on the
 //! fluid. The reported force is the one ON the wall BY the fluid, `-R` summed over the wall's
-//! nodes' position coordinates (so a fluid at rest on the bottom gives `fz = -m g`, downward).
+//! nodes' position coordinates along the wall's normal (so a fluid at rest on the bottom gives
+//! `fz = -m g`, downward). A slip wall is frictionless: the two tangential columns are zero.
+//! Summing position coordinates gives the net force because the position shape functions of
+//! ANCF elements sum to one (a translation moves only the position coordinates).
 //! The acceleration is the backward difference of the velocities of two accepted steps
 //! (`(e'_n - e'_{n-1}) / (t_n - t_{n-1})`, first order in time); the row at t = 0 takes
 //! `e'' = 0`.
@@ -77,11 +80,11 @@ impl<'a> WallForces<'a> {
         }
         let dpn = model.mesh().dofs_per_node();
         for w in self.walls {
+            // a slip wall pushes only along its normal; the residual's tangential components at
+            // a node on an edge of the tank are the other wall's normal force, not this one's
             let mut f = [0.0; 3];
             for &node in &w.nodes {
-                for (a, fa) in f.iter_mut().enumerate() {
-                    *fa -= r[node * dpn + a];
-                }
+                f[w.axis] -= r[node * dpn + w.axis];
             }
             out.extend_from_slice(&f);
         }
