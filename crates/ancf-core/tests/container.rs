@@ -164,6 +164,9 @@ motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
         x[0], x[1], x[2]
     );
     assert!((amp - 2700.0).abs() < 0.01 * 2700.0, "amplitude {amp}");
+    // the sign: the walls accelerate the fluid with `a_c = -2.7 sin(3 t)`, so the fluid pushes
+    // the walls with `-m a_c = +2700 sin(3 t)` (in phase with the displacement)
+    assert!(x[0] > 0.99 * 2700.0, "sin coefficient {}", x[0]);
 }
 
 /// Cramer's rule for the 3 x 3 normal equations.
