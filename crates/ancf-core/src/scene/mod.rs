@@ -47,11 +47,27 @@
 //! (`[[body]]`: name, mass, inertia about the centre, position, orientation, velocities,
 //! `carries_mesh`) and `[[joint]]`s (revolute / spherical / fixed, to the ground, the mesh or a
 //! body, with a `drive` on revolute joints to the ground). See `scenes/pendulum_*.toml`.
+//!
+//! A fluid: `[material] model = "newtonian_fluid"` with `density`, `viscosity`, `bulk_modulus`
+//! and optionally `bulk_viscosity` (no `young_modulus` / `poisson_ratio` / `damping`), usually
+//! in a tank:
+//!
+//! ```toml
+//! [container]
+//! size = [1.0, 1.0, 1.0]        # a, b, c (m)
+//! origin = [0.0, 0.0, 0.0]      # optional: default the mesh's origin
+//! walls = ["x-", "x+", "y-", "y+", "bottom"]   # the default (open top); "lid" closes it
+//! motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }   # x_c(t) per axis
+//! ```
+//!
+//! Each wall is a moving slip plane on the mesh nodes lying on it; the rows gain the columns
+//! `wall_<name>_fx, _fy, _fz` (N, the force on the wall by the fluid, see [`walls`]).
 
 pub mod build;
 pub mod check;
 pub mod spec;
 pub mod validate;
+pub mod walls;
 
 pub use check::CheckReport;
 pub use spec::*;
@@ -291,6 +307,12 @@ impl Scene {
             .iter()
             .flat_map(|p| p.kind.columns(&p.name))
             .collect();
+        // then the container's wall forces (N, on the wall by the fluid; see [`walls`])
+        if let Some(c) = &self.container {
+            for w in &c.walls {
+                out.extend(["fx", "fy", "fz"].map(|k| format!("wall_{w}_{k}")));
+            }
+        }
         // every row ends with the energies, the constraint violation and the Newton iterations
         out.extend(TRAILING_COLUMNS.map(String::from));
         out
@@ -332,15 +354,19 @@ impl Scene {
         let mut max_violation: f64 = 0.0;
         let mut last = (0.0, 0.0);
         let mut values = Vec::new();
+        let mut walls =
+            walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref());
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
             let stopped = stop();
+            walls.step(info.t, ev);
             if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
                 }
+                walls.evaluate(model, e, ev, &mut values)?;
                 values.extend_from_slice(&[
                     info.kinetic,
                     info.strain,
