@@ -222,7 +222,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         } else {
             self.model.add_tangent(&e, None, 1.0, &mut self.k_full)?;
         }
-        self.h = self.red.reduce_matrix(&self.k_full);
+        self.red.reduce_matrix_into(&self.k_full, &mut self.h);
         for (x, m) in self.h.values.iter_mut().zip(&self.mq.values) {
             *x = m + c.c_k * *x;
         }

@@ -460,8 +460,9 @@ impl<'a> MultibodySystem<'a> {
 
     /// Nonlinear constraints at (e, t): values, Jacobian rows on the full coordinates, and the
     /// time derivatives of the values and of the rows (for consistent starts and projection).
-    fn nonlinear(&self, e: &[f64], t: f64) -> Nonlinear {
-        let bil = self.bilinear();
+    /// `bil` are the system's bilinear rows ([`MultibodySystem::bilinear`], built once by the
+    /// caller: they do not depend on the state).
+    fn nonlinear(&self, bil: &[Bilinear], e: &[f64], t: f64) -> Nonlinear {
         let mut phi: Vec<f64> = bil.iter().map(|r| r.value(e)).collect();
         let mut rows: Vec<Vec<(usize, f64)>> = bil.iter().map(|r| r.row(e)).collect();
         let mut phi_t = vec![0.0; phi.len()];

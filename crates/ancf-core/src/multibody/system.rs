@@ -69,6 +69,7 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
                 }
             }
         }
+        let bilinear = sys.bilinear();
         let mut b_rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
         for k in 0..red.n_reduced {
             for p in red.b.col_ptr[k]..red.b.col_ptr[k + 1] {
@@ -85,8 +86,8 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
             m_full,
             b_rows,
             rate: sys.model.is_rate_dependent(),
-            bilinear: sys.bilinear(),
-            n_constraints: sys.bilinear().len() + sys.drivers.len(),
+            n_constraints: bilinear.len() + sys.drivers.len(),
+            bilinear,
             k_full: sys.model.pattern(),
             matrix: CscMatrix {
                 nrows: 0,
@@ -239,7 +240,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
     ) -> Result<Vec<f64>> {
         let e = self.red.expand(q, t)?;
         let ev = self.velocity_if_needed(v, t);
-        let nl = self.sys.nonlinear(&e, t);
+        let nl = self.sys.nonlinear(&self.bilinear, &e, t);
         let mut f = self.forces(&e, &ev, t)?;
         for (row, l) in nl.rows.iter().zip(lambda) {
             for &(c, v) in row {
@@ -277,20 +278,20 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         for (x, m) in s.values.iter_mut().zip(&self.mq.values) {
             *x = m + c.c_k * *x;
         }
-        let g = self.g_of(&self.sys.nonlinear(&e, t).rows);
+        let g = self.g_of(&self.sys.nonlinear(&self.bilinear, &e, t).rows);
         self.matrix = augmented(&s, &g);
         Ok(&self.matrix)
     }
     fn constrained_mass(&mut self, q: &[f64], t: f64) -> Result<&CscMatrix> {
         let e = self.red.expand(q, t)?;
-        let g = self.g_of(&self.sys.nonlinear(&e, t).rows);
+        let g = self.g_of(&self.sys.nonlinear(&self.bilinear, &e, t).rows);
         self.matrix = augmented(&self.mq, &g);
         Ok(&self.matrix)
     }
     fn constraint_velocity(&self, q: &[f64], v: &[f64], t: f64) -> Result<Vec<f64>> {
         // Phi' = Phi_e (B v + e_p') + Phi_t
         let e = self.red.expand(q, t)?;
-        let nl = self.sys.nonlinear(&e, t);
+        let nl = self.sys.nonlinear(&self.bilinear, &e, t);
         let evp = self.red.e_p(t, 1);
         let g = self.g_of(&nl.rows);
         Ok(nl
@@ -309,7 +310,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         // Phi'' = G q'' + Phi_e e_p'' + (Phi_e)' e' + (Phi_e)_t e' + Phi_tt
         let e = self.red.expand(q, t)?;
         let ev = self.red.expand_velocity(v, t);
-        let nl = self.sys.nonlinear(&e, t);
+        let nl = self.sys.nonlinear(&self.bilinear, &e, t);
         let bil = &self.bilinear;
         let app = self.red.e_p(t, 2);
         Ok(nl
@@ -344,7 +345,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
             .sum();
         let violation = self
             .sys
-            .nonlinear(&e, t)
+            .nonlinear(&self.bilinear, &e, t)
             .phi
             .iter()
             .fold(self.red.violation(&e, t), |m, x| m.max(x.abs()));
