@@ -258,3 +258,24 @@ def test_work_precision_meshes_with_a_gradient_jump_probe():
     # the reference is the 4-brick mesh at dt 1e-3: its own rung at dt 4e-3 is closer to it
     assert rows[1]["error"] < rows[0]["error"]
     assert all(np.isfinite(r["error"]) for r in rows)
+
+
+def test_linear_solver_choice_gives_the_same_motion():
+    """The Krylov path (preconditioned CG) reaches the direct solver's states to the Newton
+    tolerance (1e-10 relative): a clamped soft block sagging under gravity."""
+    mesh = ancf.Mesh.box((1.0, 0.2, 0.2), (4, 1, 1))
+    model = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1.2e6, 0.3, 1500.0))
+    clamped = mesh.nodes_on_plane(0, 0.0)
+    runs = {
+        s: model.simulate(0.02, 2e-3, clamped_nodes=clamped, gravity=(0, 0, -9.81), linear_solver=s)
+        for s in ("direct", "iterative")
+    }
+    assert runs["direct"]["summary"]["linear_solver"] == "direct"
+    assert runs["iterative"]["summary"]["linear_solver"] == "iterative"
+    assert runs["direct"]["summary"]["linear_iterations"] == 0
+    assert runs["iterative"]["summary"]["linear_iterations"] > 0
+    sag = mesh.reference_state()[-12 + 2] - runs["direct"]["state"][-12 + 2]
+    assert sag > 1e-4  # the far top corner has moved down (the run did something)
+    np.testing.assert_allclose(runs["iterative"]["state"], runs["direct"]["state"], atol=1e-9)
+    with pytest.raises(ancf.AncfError, match="linear_solver"):
+        model.simulate(0.01, 1e-3, clamped_nodes=clamped, linear_solver="cholesky")

@@ -261,6 +261,7 @@ class Model:
         callback=None,
         progress: bool = False,
         states_every: int | None = None,
+        linear_solver: str | None = None,
     ) -> dict:
         """Implicit generalized-alpha dynamics (second order; rho_inf = 1 conserves energy,
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
@@ -285,7 +286,10 @@ class Model:
 
         ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
         tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take
-        the core's defaults (``DynamicOptions``).
+        the core's defaults (``DynamicOptions``). ``linear_solver`` is ``"auto"`` (default:
+        sparse Cholesky / LU below 5000 reduced unknowns, preconditioned CG / BiCGStab above),
+        ``"direct"`` or ``"iterative"``; the summary reports ``linear_solver`` and
+        ``linear_iterations`` (Krylov iterations over the run).
         """
         close = None
         if progress:
@@ -306,6 +310,7 @@ class Model:
                 _tolerance(tolerance, tol),
                 callback,
                 states_every,
+                linear_solver,
             )
         finally:
             if close is not None:
@@ -327,6 +332,7 @@ class Model:
         tolerance,
         callback,
         states_every,
+        linear_solver=None,
     ) -> dict:
         if callback is not None and not callable(callback):
             raise TypeError(f"callback must be callable, got {callback!r}")
@@ -345,6 +351,7 @@ class Model:
             tolerance=tolerance,
             callback=callback,
             states_every=_optional(lambda v: _int(v, "states_every"), states_every),
+            linear_solver=linear_solver,
         )
 
     def __repr__(self) -> str:

@@ -174,6 +174,7 @@ class Model:
         tolerance: float | None = None,
         callback: _StepCallback | None = None,
         states_every: int | None = None,
+        linear_solver: str | None = None,
     ) -> dict[str, Any]:
         """Settings left None take the core's DynamicOptions defaults. See ``ancf.Model.simulate``
         for the result keys, the callback and Ctrl-C."""

@@ -8,7 +8,7 @@
 //! request). Prints wall time, ms/step, Newton iterations/step and the tip history.
 
 use ancf_core::constraint::Rotation;
-use ancf_core::dynamics::DynamicOptions;
+use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::loads::nodes_on_plane;
 use ancf_core::{Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
 use std::sync::Arc;
@@ -133,7 +133,7 @@ fn pendulum() {
 
 /// Wall time of one implicit step (full Newton, refactorizing every iteration) of a clamped
 /// 1 x 1 x 1 block of n^3 bricks falling under gravity, with 1 and 2 threads.
-fn scaling(n: usize) {
+fn scaling(n: usize, solver: LinearSolverKind) -> f64 {
     let mesh = Arc::new(
         Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], ElementKind::Brick3843, [0.0; 3]).unwrap(),
     );
@@ -149,6 +149,7 @@ fn scaling(n: usize) {
     let red = c.reduce().unwrap();
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
+    let mut per_step = 0.0;
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -160,6 +161,7 @@ fn scaling(n: usize) {
             rho_inf: 0.8,
             gravity: Some([0.0, 0.0, -9.81]),
             reuse_jacobian: false,
+            linear_solver: solver,
             ..Default::default()
         };
         let sum = pool.install(|| {
@@ -167,12 +169,15 @@ fn scaling(n: usize) {
                 .unwrap()
         });
         let tm = sum.timings;
+        per_step = sum.wall_time / sum.steps as f64;
         println!(
-            "step scaling {n:2}^3 bricks, {:6} DOF, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step); split: residual {:.0}%, assembly {:.0}%, factorization {:.0}%, solves {:.0}%; peak memory {:.0} MB",
+            "step scaling {n:2}^3 bricks, {:6} DOF, {} solver, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step, {:.0} linear iterations/Newton iteration); split: residual {:.0}%, assembly {:.0}%, factorization {:.0}%, solves {:.0}%; peak memory {:.0} MB",
             red.n_reduced,
-            1e3 * sum.wall_time / sum.steps as f64,
+            sum.linear_solver,
+            1e3 * per_step,
             1e3 * sum.wall_time / sum.newton_iterations as f64,
             sum.newton_iterations as f64 / sum.steps as f64,
+            sum.linear_iterations as f64 / sum.newton_iterations as f64,
             100.0 * tm.residual / sum.wall_time,
             100.0 * tm.assembly / sum.wall_time,
             100.0 * tm.factorization / sum.wall_time,
@@ -180,6 +185,19 @@ fn scaling(n: usize) {
             sum.peak_memory.unwrap_or(0) as f64 / 1e6,
         );
     }
+    per_step
+}
+
+/// Least-squares slope of log(y) against log(x).
+fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let (lx, ly): (Vec<f64>, Vec<f64>) = x.iter().zip(y).map(|(a, b)| (a.ln(), b.ln())).unzip();
+    let k = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / k, ly.iter().sum::<f64>() / k);
+    lx.iter()
+        .zip(&ly)
+        .map(|(a, b)| (a - mx) * (b - my))
+        .sum::<f64>()
+        / lx.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>()
 }
 
 /// A chain of `n` soft links (2 bricks each, 0.4 x 0.05 x 0.05 m, Neo-Hookean E = 1e7 Pa, rho
@@ -319,9 +337,30 @@ fn main() {
             / x.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>();
         println!("chain: cost per step ~ n^{slope:.2}");
     }
-    for n in [2usize, 4, 6, 8, 12] {
+    // "scaling8" (direct and iterative), "scaling12-iterative", "scaling16-iterative", and
+    // "scaling-iterative" (8^3 ... 16^3 and the fitted exponent of cost against DOF)
+    for n in [2usize, 4, 6, 8, 12, 16] {
         if want(&format!("scaling{n}")) || (all && n <= 8) {
-            scaling(n);
+            scaling(n, LinearSolverKind::Direct);
+            scaling(n, LinearSolverKind::Iterative);
+        } else if want(&format!("scaling{n}-iterative")) {
+            scaling(n, LinearSolverKind::Iterative);
         }
+    }
+    if want("scaling-iterative") {
+        let ns = [8usize, 12, 16];
+        let t: Vec<f64> = ns
+            .iter()
+            .map(|&n| scaling(n, LinearSolverKind::Iterative))
+            .collect();
+        // reduced DOF of the clamped n^3 cube: 12 (n + 1)^3 minus the clamped face's 12 (n + 1)^2
+        let dof: Vec<f64> = ns
+            .iter()
+            .map(|&n| (12 * (n + 1) * (n + 1) * n) as f64)
+            .collect();
+        println!(
+            "iterative step cost ~ DOF^{:.2} (8^3 .. 16^3, 2 threads)",
+            slope(&dof, &t)
+        );
     }
 }

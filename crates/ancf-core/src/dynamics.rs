@@ -18,7 +18,9 @@ use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu};
 
-pub use crate::integrator::{Coeffs, DynamicOptions, DynamicSummary, Observer, StepInfo, Timings};
+pub use crate::integrator::{
+    Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, StepInfo, Timings,
+};
 
 /// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
 /// running energy bookkeeping: the work of the scaled loads and the dissipated energy are
@@ -167,6 +169,21 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
     fn n(&self) -> usize {
         self.red.n_reduced
     }
+    fn unknown_groups(&self) -> Option<Vec<u32>> {
+        // the node a reduced coordinate mostly moves: the largest entry of its column of B
+        let (b, dpn) = (&self.red.b, self.model.mesh().dofs_per_node());
+        Some(
+            (0..b.ncols)
+                .map(|c| {
+                    let (p0, p1) = (b.col_ptr[c], b.col_ptr[c + 1]);
+                    let p = (p0..p1)
+                        .max_by(|&x, &y| b.values[x].abs().total_cmp(&b.values[y].abs()))
+                        .unwrap_or(p0);
+                    b.row_idx.get(p).map_or(u32::MAX, |&r| (r / dpn) as u32)
+                })
+                .collect(),
+        )
+    }
     fn structure(&self) -> MatrixStructure {
         // a fluid's stiffness at fixed F' is not symmetric: LU there, Cholesky for the solids
         if self.model.has_symmetric_tangent() {
@@ -241,6 +258,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
             external_work: work,
             dissipated,
             newton_iterations: 0,
+            linear_iterations: 0,
             constraint_violation: self.red.violation(&e, t),
         };
         Ok(StateReport { info, e, ev })

@@ -40,6 +40,7 @@ pub mod geometry;
 pub mod integrator;
 pub mod kernel;
 pub mod kinematics;
+pub mod linsolve;
 pub mod loads;
 pub mod material;
 pub mod mesh;

@@ -4,7 +4,7 @@
 //! Solver settings left `None` take the core's defaults (`StaticOptions::default()`,
 //! `DynamicOptions::default()`): the one place they are stated.
 
-use ancf_core::dynamics::{DynamicOptions, DynamicSummary, StepInfo};
+use ancf_core::dynamics::{DynamicOptions, DynamicSummary, LinearSolverKind, StepInfo};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
 use ancf_core::quadrature::rule_for;
@@ -171,6 +171,8 @@ fn finish_run<'py>(
             summary.set_item("rejected_steps", sum.rejected_steps)?;
             summary.set_item("newton_iterations", sum.newton_iterations)?;
             summary.set_item("factorizations", sum.factorizations)?;
+            summary.set_item("linear_solver", sum.linear_solver)?;
+            summary.set_item("linear_iterations", sum.linear_iterations)?;
             summary.set_item("wall_time", sum.wall_time)?;
             summary.set_item("t_final", sum.t_final)?;
             let t = sum.timings;
@@ -426,8 +428,8 @@ impl PyModel {
     /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
     /// Settings left None take `DynamicOptions::default()`.
     #[pyo3(
-        signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None),
-        text_signature = "(self, /, t_end, dt, clamped_nodes=(), constraints=None, initial_state=None, initial_velocity=None, gravity=None, rho_inf=None, probes=None, forces=None, max_iterations=None, tolerance=None, callback=None, states_every=None)"
+        signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None, linear_solver = None),
+        text_signature = "(self, /, t_end, dt, clamped_nodes=(), constraints=None, initial_state=None, initial_velocity=None, gravity=None, rho_inf=None, probes=None, forces=None, max_iterations=None, tolerance=None, callback=None, states_every=None, linear_solver=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -447,6 +449,7 @@ impl PyModel {
         tolerance: Option<f64>,
         callback: Option<Py<PyAny>>,
         states_every: Option<i64>,
+        linear_solver: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mesh = self.inner.mesh().clone();
         let n = mesh.n_dofs();
@@ -483,6 +486,11 @@ impl PyModel {
             tolerance: opt_finite(py, tolerance, "tolerance")?.unwrap_or(defaults.tolerance),
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
+            linear_solver: linear_solver
+                .map(LinearSolverKind::from_name)
+                .transpose()
+                .py(py)?
+                .unwrap_or_default(),
             ..defaults
         };
         let mut series = Series {

@@ -84,6 +84,8 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         t_final: t,
         n_reduced: n,
         factorizations: 1,
+        linear_iterations: 0,
+        linear_solver: "direct",
         timings: Default::default(),
         peak_memory: super::peak_memory(),
     })

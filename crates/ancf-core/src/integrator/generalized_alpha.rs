@@ -28,6 +28,7 @@ use super::{
     MatrixStructure, Observer, SecondOrderSystem, Timings,
 };
 use crate::error::{AncfError, Result};
+use crate::linsolve::LinearSolver;
 use crate::sparse::{CscMatrix, SparseLu};
 use std::time::Instant;
 
@@ -46,7 +47,9 @@ struct State {
 
 /// The factorized iteration matrix and the step it was built for.
 struct Jacobian {
-    lu: Option<SparseLu>,
+    lu: Option<LinearSolver>,
+    /// Krylov iterations so far (0 with the direct solver).
+    linear_iterations: usize,
     /// `c_K` it was assembled with (None: stale).
     ck: Option<f64>,
     factorizations: usize,
@@ -101,6 +104,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     let mut projection: Option<SparseLu> = None;
     let mut jac = Jacobian {
         lu: None,
+        linear_iterations: 0,
         ck: None,
         factorizations: 0,
         timings: Timings::default(),
@@ -116,6 +120,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     let mut h = o.dt;
     while st.t < o.t_end * (1.0 - 1e-12) {
         let hstep = h.min(o.t_end - st.t);
+        let linear_before = jac.linear_iterations;
         match try_step(sys, &c, &st, hstep, o, &mut jac) {
             Ok((mut next, its)) => {
                 if sys.n_constraints() > 0 {
@@ -130,6 +135,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
                 Timings::time(&mut jac.timings.output, || -> Result<()> {
                     let mut r = sys.report(&st.q, &st.v, st.t, hstep)?;
                     r.info.newton_iterations = its;
+                    r.info.linear_iterations = jac.linear_iterations - linear_before;
                     check_finite(&r)?;
                     observe(&r.info, &r.e, &r.ev)
                 })?;
@@ -156,6 +162,8 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         t_final: st.t,
         n_reduced: sys.n(),
         factorizations: jac.factorizations,
+        linear_iterations: jac.linear_iterations,
+        linear_solver: jac.lu.as_ref().map_or("direct", |l| l.name()),
         timings: jac.timings,
         peak_memory: super::peak_memory(),
     })
@@ -287,9 +295,24 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
         if stale {
             let start = Instant::now();
+            let krylov = o.linear_solver.uses_krylov(n, m > 0);
+            let groups = if krylov && jac.lu.is_none() {
+                sys.unknown_groups()
+            } else {
+                None
+            };
             let hm = sys.iteration_matrix(&q1, &v1, &lambda, t1, coeffs)?;
             let assembled = Instant::now();
-            factorize(&mut jac.lu, hm, structure)?;
+            if jac.lu.is_none() {
+                jac.lu = Some(LinearSolver::new(
+                    hm,
+                    structure,
+                    krylov,
+                    groups.as_deref(),
+                    o.tolerance,
+                )?);
+            }
+            jac.lu.as_mut().expect("set above").factorize(hm)?;
             jac.timings.assembly += (assembled - start).as_secs_f64();
             jac.timings.factorization += assembled.elapsed().as_secs_f64();
             jac.ck = Some(ck);
@@ -301,7 +324,8 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             .map(|x| -x)
             .chain(r[n..].iter().map(|p| -p / ck))
             .collect();
-        Timings::time(&mut jac.timings.solve, || solver.solve_in_place(&mut d))?;
+        jac.linear_iterations +=
+            Timings::time(&mut jac.timings.solve, || solver.solve_in_place(&mut d))?;
         for (a, b) in acc.iter_mut().zip(&d[..n]) {
             *a += b;
         }

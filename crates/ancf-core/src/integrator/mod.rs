@@ -25,6 +25,7 @@ pub mod generalized_alpha;
 pub mod statics;
 
 use crate::error::{AncfError, Result};
+pub use crate::linsolve::LinearSolverKind;
 use crate::sparse::CscMatrix;
 use crate::time_function::TimeFunction;
 
@@ -48,6 +49,8 @@ pub struct DynamicOptions {
     /// Keep the factorized iteration matrix across iterations and steps (modified Newton) while
     /// the corrections shrink fast enough; refactorize when they do not, or the step changes.
     pub reuse_jacobian: bool,
+    /// The iteration matrix's solver: direct, Krylov, or chosen by size ([`LinearSolverKind`]).
+    pub linear_solver: LinearSolverKind,
 }
 
 impl DynamicOptions {
@@ -105,6 +108,7 @@ impl Default for DynamicOptions {
             forces: None,
             force_scale: None,
             reuse_jacobian: true,
+            linear_solver: LinearSolverKind::Auto,
         }
     }
 }
@@ -123,6 +127,8 @@ pub struct StepInfo {
     /// stays constant up to the scheme's numerical dissipation.
     pub dissipated: f64,
     pub newton_iterations: usize,
+    /// Krylov iterations of the step's linear solves (0 with the direct solver).
+    pub linear_iterations: usize,
     pub constraint_violation: f64,
 }
 
@@ -135,8 +141,12 @@ pub struct DynamicSummary {
     pub wall_time: f64,
     pub t_final: f64,
     pub n_reduced: usize,
-    /// Numeric factorizations of the iteration matrix.
+    /// Numeric factorizations of the iteration matrix (preconditioner updates for Krylov).
     pub factorizations: usize,
+    /// Krylov iterations over the run (0 with the direct solver).
+    pub linear_iterations: usize,
+    /// The solver the iteration matrix got: "direct" or "iterative".
+    pub linear_solver: &'static str,
     /// Where the wall time went.
     pub timings: Timings,
     /// Peak resident memory of the process at the end of the run (bytes; Linux only).
@@ -258,6 +268,11 @@ pub trait SecondOrderSystem {
     /// Energies, work and violation at an accepted state reached by a step `h` (0 at the start;
     /// the running integrals of load work and dissipation advance by h).
     fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> Result<StateReport>;
+    /// The group (mesh node) of each unknown, for the Krylov solver's block preconditioner
+    /// (`None`: point Jacobi).
+    fn unknown_groups(&self) -> Option<Vec<u32>> {
+        None
+    }
 }
 
 /// Generalized-alpha parameters from the spectral radius (Chung & Hulbert 1993).

@@ -356,6 +356,7 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
             external_work: mesh_work + body_work,
             dissipated,
             newton_iterations: 0,
+            linear_iterations: 0,
             constraint_violation: violation,
         };
         Ok(StateReport { info, e, ev })

@@ -433,6 +433,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         forces: parts.problem.forces.clone(),
         tolerance: dy.tolerance,
         max_iterations: dy.max_iterations,
+        linear_solver: dy.linear_solver,
         ..Default::default()
     };
     Ok(DynamicRun {

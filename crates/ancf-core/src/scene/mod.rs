@@ -112,6 +112,9 @@ pub struct DynamicReport {
     pub rejected_steps: usize,
     pub newton_iterations: usize,
     pub factorizations: usize,
+    /// "direct" or "iterative", and the Krylov iterations over the run.
+    pub linear_solver: &'static str,
+    pub linear_iterations: usize,
     pub wall_time_s: f64,
     pub t_final: f64,
     pub max_constraint_violation: f64,
@@ -404,6 +407,8 @@ impl Scene {
             rejected_steps: sum.rejected_steps,
             newton_iterations: sum.newton_iterations,
             factorizations: sum.factorizations,
+            linear_solver: sum.linear_solver,
+            linear_iterations: sum.linear_iterations,
             wall_time_s: sum.wall_time,
             t_final: sum.t_final,
             max_constraint_violation: max_violation,

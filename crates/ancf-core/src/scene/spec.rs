@@ -289,6 +289,10 @@ pub struct DynamicSpec {
     /// Jacobian reuse).
     #[serde(default = "dyn_max_it")]
     pub max_iterations: usize,
+    /// The iteration matrix's solver: "auto" (default: direct below 5000 unknowns, Krylov
+    /// above), "direct" or "iterative".
+    #[serde(default)]
+    pub linear_solver: crate::linsolve::LinearSolverKind,
 }
 
 fn dyn_max_it() -> usize {
