@@ -223,7 +223,8 @@ impl Krylov {
             // tolerance when that is looser than 1e-10) is far below the modified Newton's own
             // contraction; the accepted state still meets the Newton tolerance
             rel_tolerance: (1e4 * tolerance).clamp(1e-10, 1e-6),
-            max_iterations: 20 * n.max(50),
+            // (typical: 40-90; a solve that needs thousands is better done directly)
+            max_iterations: 2000,
             mem: std::cell::RefCell::new(MemBuffer::new(scratch.or(StackReq::EMPTY))),
             updated: Cell::new(false),
         })

@@ -28,7 +28,7 @@ use super::{
     MatrixStructure, Observer, SecondOrderSystem, Timings,
 };
 use crate::error::{AncfError, Result};
-use crate::linsolve::LinearSolver;
+use crate::linsolve::{LinearSolver, LinearSolverKind};
 use crate::sparse::{CscMatrix, SparseLu};
 use std::time::Instant;
 
@@ -50,6 +50,8 @@ struct Jacobian {
     lu: Option<LinearSolver>,
     /// Krylov iterations so far (0 with the direct solver).
     linear_iterations: usize,
+    /// A Krylov solve failed under `LinearSolverKind::Auto`: direct from then on.
+    force_direct: bool,
     /// `c_K` it was assembled with (None: stale).
     ck: Option<f64>,
     factorizations: usize,
@@ -105,6 +107,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     let mut jac = Jacobian {
         lu: None,
         linear_iterations: 0,
+        force_direct: false,
         ck: None,
         factorizations: 0,
         timings: Timings::default(),
@@ -295,7 +298,7 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
         if stale {
             let start = Instant::now();
-            let krylov = o.linear_solver.uses_krylov(n, m > 0);
+            let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
             let groups = if krylov && jac.lu.is_none() {
                 sys.unknown_groups()
             } else {
@@ -324,8 +327,17 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             .map(|x| -x)
             .chain(r[n..].iter().map(|p| -p / ck))
             .collect();
-        jac.linear_iterations +=
-            Timings::time(&mut jac.timings.solve, || solver.solve_in_place(&mut d))?;
+        match Timings::time(&mut jac.timings.solve, || solver.solve_in_place(&mut d)) {
+            Ok(its) => jac.linear_iterations += its,
+            Err(e) if o.linear_solver == LinearSolverKind::Auto && solver.name() == "iterative" => {
+                // the automatic choice falls back to the direct solver (the step is retried)
+                jac.force_direct = true;
+                jac.lu = None;
+                jac.ck = None;
+                return Err(e);
+            }
+            Err(e) => return Err(e),
+        }
         for (a, b) in acc.iter_mut().zip(&d[..n]) {
             *a += b;
         }
