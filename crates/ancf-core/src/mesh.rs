@@ -126,7 +126,8 @@ impl Mesh {
         })
     }
 
-    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks), or
+    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks: the ANCF
+    /// `brick` or the trilinear `hex8`), or
     /// into 5 tetrahedra per cell for the tetrahedral kinds (see [`Mesh::box_mesh_tets`]).
     /// Node `(i, j, k)` of the grid has index `i + (nx + 1) (j + (ny + 1) k)`; cells are numbered
     /// the same way with i fastest.
@@ -171,7 +172,7 @@ impl Mesh {
                 "tets_per_cell must be 5 or 6, got {tets_per_cell}"
             )));
         }
-        let per_cell = if kind.is_tet() { tets_per_cell } else { 1 };
+        let per_cell = if kind.is_hex() { 1 } else { tets_per_cell };
         check_box_size(cells, kind, per_cell)?;
         let [nx, ny, nz] = cells;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
@@ -192,7 +193,7 @@ impl Mesh {
             for j in 0..ny {
                 for i in 0..nx {
                     let c = |d: [usize; 3]| id(i + d[0], j + d[1], k + d[2]);
-                    if !kind.is_tet() {
+                    if kind.is_hex() {
                         elements.push(
                             [
                                 [0, 0, 0],
@@ -643,11 +644,12 @@ fn straight_maps(
         Ok(())
     };
     match kind {
-        ElementKind::Brick3843 => {
+        ElementKind::Brick3843 | ElementKind::Hex8 => {
             // Trilinear map X(xi) through the eight nodes; at corner k its Jacobian has the three
             // edges leaving k (oriented along +xi_j). The brick's span contains every trilinear
             // field, so any hexahedron with positive Jacobian is represented exactly; for a
-            // parallelepiped all eight maps coincide.
+            // parallelepiped all eight maps coincide. The trilinear Hex8 has no gradient slots:
+            // the corner Jacobians only check the shape, its maps are the identity (unused).
             let el = kind.element();
             let corner = |p: [f64; 3]| -> usize {
                 (0..8)
@@ -673,6 +675,9 @@ fn straight_maps(
                     other => other,
                 })?;
                 maps.push(t);
+            }
+            if kind == ElementKind::Hex8 {
+                return Ok(vec![Matrix3::identity(); 8]);
             }
             Ok(maps)
         }

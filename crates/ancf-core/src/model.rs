@@ -33,6 +33,10 @@ macro_rules! with_nf {
                 const $nf: usize = 16;
                 $body
             }
+            8 => {
+                const $nf: usize = 8;
+                $body
+            }
             4 => {
                 const $nf: usize = 4;
                 $body

@@ -449,9 +449,11 @@ impl Constraints {
     pub fn curvature_continuity_on_interfaces(&mut self) -> Result<usize> {
         let mesh = self.mesh.clone();
         if mesh.dofs_per_node() != 12 {
-            return Err(AncfError::input(
-                "curvature continuity needs an ANCF mesh (nodal gradients)",
-            ));
+            return Err(AncfError::input(format!(
+                "curvature continuity needs an ANCF mesh (nodal gradients); a {} mesh has \
+                 positions only",
+                mesh.kind().name()
+            )));
         }
         let el = mesh.element();
         // faces keyed by their sorted node list

@@ -44,7 +44,7 @@ const NODES: [[f64; 3]; 8] = [
     [0.0, 1.0, 1.0],
 ];
 
-static FACES: [Face; 6] = [
+pub(super) static FACES: [Face; 6] = [
     Face {
         nodes: &[0, 3, 7, 4],
         shape: FaceShape::Quad {

@@ -11,10 +11,12 @@
 //! Second derivatives are stored in Voigt order [`D2_PAIRS`].
 
 mod brick3843;
+mod hex8;
 mod tet4;
 mod tet_ancf;
 
 pub use brick3843::Brick3843;
+pub use hex8::Hex8;
 pub use tet4::Tet4;
 pub use tet_ancf::{TetAncf, TetVariant};
 
@@ -50,6 +52,8 @@ pub enum ElementKind {
     TetAncfQp,
     /// Conventional linear tetrahedron, 12 DOF (Eqs. A.1-A.4).
     Tet4,
+    /// Conventional trilinear 8-node brick, 24 DOF (the paper's Fig. 26 comparison element).
+    Hex8,
 }
 
 impl ElementKind {
@@ -64,6 +68,7 @@ impl ElementKind {
                 variant: TetVariant::QuadraticPrecision,
             },
             ElementKind::Tet4 => &Tet4,
+            ElementKind::Hex8 => &Hex8,
         }
     }
     /// Parse the user-facing name (`"brick"`).
@@ -73,6 +78,7 @@ impl ElementKind {
             "ancf_tet" | "TetAncf" => Some(ElementKind::TetAncf),
             "ancf_tet_qp" | "TetAncfQp" => Some(ElementKind::TetAncfQp),
             "tet4" | "Tet4" => Some(ElementKind::Tet4),
+            "hex8" | "Hex8" => Some(ElementKind::Hex8),
             _ => None,
         }
     }
@@ -83,11 +89,12 @@ impl ElementKind {
             ElementKind::TetAncf => "ancf_tet",
             ElementKind::TetAncfQp => "ancf_tet_qp",
             ElementKind::Tet4 => "tet4",
+            ElementKind::Hex8 => "hex8",
         }
     }
     /// Names accepted by [`ElementKind::from_name`], for error messages.
     pub fn known_names() -> &'static str {
-        "\"brick\", \"ancf_tet\", \"ancf_tet_qp\", \"tet4\""
+        "\"brick\", \"ancf_tet\", \"ancf_tet_qp\", \"tet4\", \"hex8\""
     }
     /// Scalar coordinates per node: 12 for ANCF kinds, 3 for position-only kinds.
     pub fn dofs_per_node(self) -> usize {
@@ -95,14 +102,20 @@ impl ElementKind {
     }
     /// Whether the kind is a tetrahedron.
     pub fn is_tet(self) -> bool {
-        !matches!(self, ElementKind::Brick3843)
+        !self.is_hex()
+    }
+    /// Whether the kind is a hexahedron (the ANCF brick or the trilinear brick): box meshes
+    /// with one element per cell, VTU hexahedra, Gauss rules by points per direction.
+    pub fn is_hex(self) -> bool {
+        matches!(self, ElementKind::Brick3843 | ElementKind::Hex8)
     }
     /// Every kind (the test battery loops over these).
-    pub const ALL: [ElementKind; 4] = [
+    pub const ALL: [ElementKind; 5] = [
         ElementKind::Brick3843,
         ElementKind::TetAncf,
         ElementKind::TetAncfQp,
         ElementKind::Tet4,
+        ElementKind::Hex8,
     ];
 }
 

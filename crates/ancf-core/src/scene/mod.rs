@@ -7,7 +7,7 @@
 //!
 //! ```toml
 //! [mesh]
-//! element = "brick"            # element kind
+//! element = "brick"            # "brick", "hex8", "ancf_tet", "ancf_tet_qp" or "tet4"
 //! size = [1.0, 0.1, 0.1]        # box edge lengths (m)
 //! cells = [16, 1, 1]
 //! origin = [0.0, 0.0, 0.0]      # optional
