@@ -11,6 +11,7 @@ from typing_extensions import Self
 
 __all__ = [
     "Mesh",
+    "_is_hexahedral",
     "_is_tetrahedral",
     "_cli_main",
     "SaintVenantKirchhoff",
@@ -27,6 +28,9 @@ __version__: str
 
 #: ``callback(step_info) -> bool | None`` of the long runs (True stops the run).
 _StepCallback = Callable[[dict[str, Any]], bool | None]
+
+def _is_hexahedral(kind: str) -> bool:
+    """Whether the element kind is hexahedral (InputError for an unknown kind)."""
 
 def _is_tetrahedral(kind: str) -> bool:
     """Whether the element kind is tetrahedral (InputError for an unknown kind)."""
@@ -45,7 +49,8 @@ class Mesh:
         tets_per_cell: int = 5,
     ) -> Mesh:
         """Box [origin, origin + size] split into cells (nx, ny, nz).
-        element: "brick", "ancf_tet", "ancf_tet_qp" or "tet4" (5 or 6 tetrahedra per cell)."""
+        element: "brick", "hex8" (the trilinear 8-node brick, 24 DOF), "ancf_tet", "ancf_tet_qp"
+        or "tet4" (5 or 6 tetrahedra per cell)."""
     @staticmethod
     def from_arrays(
         kind: str, nodes: ArrayLike, elements: ArrayLike, reference_state: ArrayLike | None = None
@@ -95,8 +100,9 @@ class Mesh:
     def with_mapped_reference(self, func: Any) -> Mesh:
         """func(nodes (n, 3)) -> (x (n, 3), J (n, 3, 3)): a curved stress-free reference."""
     @staticmethod
-    def from_file(path: Any, tet_element: str = "ancf_tet") -> Mesh:
-        """gmsh .msh (or any meshio format): hexahedra -> bricks, tetrahedra -> tet_element.
+    def from_file(path: Any, tet_element: str = "ancf_tet", hex_element: str = "brick") -> Mesh:
+        """gmsh .msh (or any meshio format): hexahedra -> hex_element ("brick" or "hex8"),
+        tetrahedra -> tet_element.
         Defined in Python (``ancf.io.read_mesh``), attached to the class by ``import ancf``."""
     def write_vtu(self, path: Any, e: ArrayLike, subdivisions: int = 4) -> None:
         """ParaView .vtu of state e (n_dofs,); bricks subdivided, ANCF tets as quadratic tets."""

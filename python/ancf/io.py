@@ -1,9 +1,10 @@
 """Mesh files: gmsh ``.msh`` (or any format meshio reads) to an :class:`ancf.Mesh`.
 
 meshio is an optional dependency (``pip install "ancf[io]"``). The reader keeps the volume
-cells only (hexahedra become bricks, 4-node tetrahedra ``tet_element``), drops the points no
-volume cell uses (geometry vertices, surface-only nodes) and numbers the kept nodes in the order
-the cells first use them; the arrays then go to ``Mesh.from_arrays``, which checks the mesh.
+cells only (8-node hexahedra become ``hex_element``, 4-node tetrahedra ``tet_element``), drops
+the points no volume cell uses (geometry vertices, surface-only nodes) and numbers the kept nodes
+in the order the cells first use them; the arrays then go to ``Mesh.from_arrays``, which checks
+the mesh.
 """
 
 from __future__ import annotations
@@ -38,7 +39,9 @@ def _compact(points: np.ndarray, cells: np.ndarray, path) -> tuple[np.ndarray, n
     return points[kept], new_index[cells]
 
 
-def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.Mesh:
+def read_mesh(
+    path: str | os.PathLike, tet_element: str = "ancf_tet", hex_element: str = "brick"
+) -> _ancf.Mesh:
     """Read a gmsh ``.msh`` (or any format meshio reads) into a mesh of one element kind.
 
     Parameters
@@ -46,11 +49,15 @@ def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.M
     path : str or path-like
     tet_element : str
         Element kind for tetrahedra: ``"ancf_tet"``, ``"ancf_tet_qp"`` or ``"tet4"``.
+    hex_element : str
+        Element kind for hexahedra: ``"brick"`` (ANCF) or ``"hex8"`` (trilinear); meshio's
+        hexahedron node order is the elements' own.
 
     Raises
     ------
     InputError
-        meshio is missing, the file cannot be read, or ``tet_element`` is not tetrahedral.
+        meshio is missing, the file cannot be read, ``tet_element`` is not tetrahedral or
+        ``hex_element`` not hexahedral.
     MeshError
         The file mixes hexahedra and tetrahedra, has neither (surface meshes), or a cell refers
         to a missing point.
@@ -58,6 +65,10 @@ def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.M
     if not _ancf._is_tetrahedral(tet_element):
         raise InputError(
             f"invalid input: tet_element must be a tetrahedral kind, got {tet_element!r}"
+        )
+    if not _ancf._is_hexahedral(hex_element):
+        raise InputError(
+            f"invalid input: hex_element must be a hexahedral kind, got {hex_element!r}"
         )
     try:
         import meshio
@@ -81,7 +92,7 @@ def read_mesh(path: str | os.PathLike, tet_element: str = "ancf_tet") -> _ancf.M
             "a mesh holds one element kind"
         )
     if len(hexes):
-        kind, cells = "brick", hexes
+        kind, cells = hex_element, hexes
     elif len(tets):
         kind, cells = tet_element, tets
     else:

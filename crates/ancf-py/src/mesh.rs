@@ -36,6 +36,13 @@ pub fn _is_tetrahedral(py: Python<'_>, kind: &str) -> PyResult<bool> {
     Ok(kind_from(py, kind, "kind")?.is_tet())
 }
 
+/// Whether the element kind `kind` is hexahedral ("brick" or "hex8", for `ancf.io`, which maps
+/// a file's hexahedra onto it); an unknown name is an `InputError` listing the known ones.
+#[pyfunction]
+pub fn _is_hexahedral(py: Python<'_>, kind: &str) -> PyResult<bool> {
+    Ok(kind_from(py, kind, "kind")?.is_hex())
+}
+
 /// `cells` (nx, ny, nz): three integers of at least 1 (the size limit is the core's).
 fn cells_from(py: Python<'_>, cells: &Bound<'_, PyAny>) -> PyResult<[usize; 3]> {
     let items: Vec<Bound<'_, PyAny>> = cells.extract().map_err(|_| {
@@ -109,8 +116,8 @@ impl PyMesh {
 #[pymethods]
 impl PyMesh {
     /// Box `[origin, origin + size]` (size, origin (3,)) split into cells (nx, ny, nz).
-    /// element: "brick", "ancf_tet", "ancf_tet_qp" or "tet4" (tets_per_cell = 5 or 6 tetrahedra
-    /// per cell). Meshes above `MAX_DOFS` (2e7 DOF) are refused with an `InputError` naming cells.
+    /// element: "brick", "hex8" (trilinear 8-node brick), "ancf_tet", "ancf_tet_qp" or "tet4"
+    /// (tets_per_cell = 5 or 6 tetrahedra per cell). Meshes above `MAX_DOFS` (2e7 DOF) are refused with an `InputError` naming cells.
     #[staticmethod]
     #[pyo3(signature = (size, cells, element = "brick", origin = None, tets_per_cell = 5))]
     fn r#box(
