@@ -3,6 +3,7 @@ back by meshio (ParaView's VTK_HEXAHEDRON), file import with ``hex_element``, th
 the refusal of the gradient constraints by name. The physics tests are in
 crates/ancf-core/tests/hex8.rs."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -77,3 +78,32 @@ def test_file_import_as_hex8():
     assert hexes.n_dofs == 3 * hexes.n_nodes
     with pytest.raises(ancf.InputError, match="hex_element"):
         ancf.Mesh.from_file(DATA / "two_hex.msh", hex_element="tet4")
+
+
+def test_ladder_script(tmp_path):
+    """scripts/hex8_ladder.py on a 0.05 s water cube in the tank: one row per mesh with the DOF
+    (ANCF bricks 12 per node, hex8 3), the reference's own difference 0, the others finite."""
+    import importlib.util
+
+    path = Path(__file__).parents[1] / "scripts" / "hex8_ladder.py"
+    spec = importlib.util.spec_from_file_location("hex8_ladder", path)
+    ladder = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ladder)
+    scene = tmp_path / "cube.toml"
+    scene.write_text(
+        "[mesh]\nelement = 'brick'\nsize = [1.0, 1.0, 1.0]\ncells = [2, 2, 2]\n"
+        "[material]\nmodel = 'newtonian_fluid'\ndensity = 1000.0\nviscosity = 0.001\n"
+        "bulk_modulus = 1.0e6\n[loads]\ngravity = [0.0, 0.0, -9.81]\n"
+        "[container]\nsize = [1.0, 1.0, 1.0]\n"
+        "motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }\n"
+        "[dynamics]\nt_end = 0.05\ndt = 0.005\n"
+    )
+    out = tmp_path / "ladder.json"
+    argv = ["--scene", str(scene), "--reference", "brick:2,2,2", "hex8:2,2,2", "hex8:4,4,4"]
+    assert ladder.main([*argv, "--out", str(out)]) == 0
+    rows = json.loads(out.read_text())
+    assert [r["dofs"] for r in rows] == [324, 81, 375]
+    assert rows[0]["dx3_difference"] == 0.0
+    assert all(np.isfinite(r["dx3_difference"]) and r["wall_time_s"] > 0 for r in rows)
+    with pytest.raises(SystemExit, match="KIND:NX,NY,NZ"):
+        ladder.main(["--scene", str(scene), "hex8:2,2"])
