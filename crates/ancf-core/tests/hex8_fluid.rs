@@ -1,7 +1,6 @@
-//! The hex8 fluid in the open tank (issue 10 items 2 and 4): why the trilinear brick needs the
-//! element-level pressure ("selective" / mean-dilatation volumetric integration) before it can
-//! slosh, measured on the linearized spectrum of the water cube (1 m, k = 1e6 Pa, walls x-, x+,
-//! y-, y+, bottom; the slip walls eliminated like every linear constraint).
+//! The hex8 fluid in the open tank (issue 10 items 2 and 4): what the trilinear brick needs
+//! before it can slosh, measured on the linearized spectrum of the water cube (1 m, k = 1e6 Pa,
+//! walls x-, x+, y-, y+, bottom; the slip walls eliminated like every linear constraint).
 //!
 //! - Divergence-free modes: the null space of the reduced stiffness `B^T K B` at the stress-free
 //!   reference (a fluid has no deviatoric stiffness, so K is the penalty's `k (grad . u)^2` alone
@@ -11,28 +10,37 @@
 //!   `omega_1 = sqrt(g k1 tanh(k1 h))`, `k1 = pi / L` = 5.541 rad/s (5.5407 for the penalty
 //!   continuum at k = 1e6).
 //!
-//! Measured (full 2^3 rule / 1-point rule for the stiffness, mass always with the full rule):
+//! Measured (`-- --nocapture`; "sloshing": the stable mode closest, mass-weighted, to the
+//! potential-flow mode `grad(cos(pi X1) cosh(pi X3))`):
 //! ```text
-//!  cells  free DOF  div-free 2^3  div-free 1pt  omega_1 2^3  omega^2 < 0 (1pt)
-//!  1^3        4         0           3 (75%)       54.8          0
-//!  2^3       36         0          28 (78%)       19.6          3
-//!  4^3      250         0         186 (74%)        9.55        45
-//!  6^3      784         0         568 (72%)        7.14       175
+//!  cells  free | 2^3: div-free  sloshing      | 1-point, Q1/P0: div-free  sloshing  omega^2<0
+//!  1^3      4  |      0        54.77 (+888%) |         3 (75%)         -          0 / 0
+//!  2^3     36  |      0        62.88         |        28 (78%)   7.118 (+28%)     3 / 7
+//!  4^3    250  |      0        11.73 (+112%) |       186 (74%)   5.987 (+8.0%)   45 / 75
+//!  6^3    784  |      0         8.33 (+50%)  |       568 (72%)   5.719 (+3.2%)  175 / 255
 //! ```
+//! (most negative omega^2 on 6^3: -159 (1-point), -297 s^-2 (Q1/P0), growth times ~0.06 s.)
 //! So the fully integrated hex8 fluid is completely locked (not one divergence-free mode: 8
-//! volumetric constraints per element against 3 DOF per node); its lowest mode is a compression
-//! mode that comes down only slowly under refinement (+253%, +72%, +29% at 2^3, 4^3, 6^3). The
-//! 1-point rule frees about three quarters of the DOF but leaves the hydrostatic state unstable
-//! (hourglass modes destabilised by the pressure prestress, dozens of `omega^2 < 0`): the known
-//! reason for hourglass control in LS-DYNA's fluid bricks. Neither is a usable sloshing element;
-//! the hex8 fluid waits for the mixed (Q1/P0) option of `incompressibility = "mixed"`.
+//! volumetric constraints per element against 3 DOF per node), its sloshing comes down only
+//! slowly (+112%, +50%). Relaxing the volumetric term to one value per element (the 1-point rule
+//! or the mean dilatation Q1/P0, "selective integration" for a fluid, which has no deviatoric
+//! stiffness) frees three quarters of the DOF and gives the right sloshing mode with O(h^2)
+//! convergence, but leaves the hydrostatic state unstable: the pressure prestress acting on the
+//! freed vortical / hourglass modes (measured growing with refinement; the Q1/P0 Hessian checked
+//! against its energy below). This is why LS-DYNA's fluid bricks need hourglass control, and
+//! what the hex8 sloshing comparison will need on top of `incompressibility = "mixed"`.
 
+use ancf_core::curvature::shape_derivatives_x;
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
-use ancf_core::{CscMatrix, Model, Reduction, StaticOptions, StaticProblem};
-use nalgebra::DMatrix;
+use ancf_core::{CscMatrix, Mesh, Model, Reduction, StaticOptions, StaticProblem};
+use nalgebra::{DMatrix, DVector};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use std::sync::Arc;
 
 const G: f64 = 9.81;
+const K: f64 = 1.0e6;
 
 fn dense(m: &CscMatrix) -> DMatrix<f64> {
     let d = m.to_dense();
@@ -48,10 +56,98 @@ struct Spectrum {
     divergence_free: usize,
     /// omega^2 at the hydrostatic equilibrium, ascending.
     omega2: Vec<f64>,
+    /// omega of the stable mode most like the potential-flow sloshing mode, and its overlap.
+    sloshing: f64,
+    sloshing_overlap: f64,
 }
 
-/// The water cube on `n^3` hex8 cells with a `quad^3` Gauss rule for the forces and tangent.
-fn spectrum(n: usize, quad: usize) -> Spectrum {
+/// The volumetric form of the linearization.
+#[derive(Clone, Copy, PartialEq)]
+enum Volumetric {
+    /// The penalty at every point of a `n^3` Gauss rule.
+    Rule(usize),
+    /// Q1/P0 (mean dilatation): the penalty of the element mean `Jbar = int J dV / V_e`,
+    /// energy `k V_e (Jbar - 1)^2 / 2`, built here from the 2^3 model (see [`q1p0_shift`]).
+    MeanDilatation,
+}
+
+/// `K_Q1P0 - K_2^3` at a state with J constant in every element (the reference, the
+/// hydrostatic column): the Hessians of `k V_e (Jbar - 1)^2 / 2` and of `int k (J - 1)^2 / 2 dV`
+/// share the term `k (J - 1) int d2J dV` there, so they differ by
+/// `(k / V_e) b b^T - k int dJ dJ^T dV` per element, `b = int dJ dV`, `dJ/de_(a,i) = J (F^-T g_a)_i`.
+fn q1p0_shift(model: &Model, e: &[f64], k: f64) -> DMatrix<f64> {
+    let mesh = model.mesh();
+    let n = mesh.n_dofs();
+    let mut out = DMatrix::zeros(n, n);
+    let rule = model.rule();
+    for el in 0..mesh.n_elements() {
+        let nodes = mesh.element_nodes(el);
+        let dofs: Vec<usize> = nodes
+            .iter()
+            .flat_map(|&a| [3 * a, 3 * a + 1, 3 * a + 2])
+            .collect();
+        let mut b = DVector::zeros(24);
+        let mut full = DMatrix::zeros(24, 24);
+        let mut volume = 0.0;
+        for (xi, w) in rule.points.iter().zip(&rule.weights) {
+            let (_, g, _) = shape_derivatives_x(mesh, el, *xi).unwrap();
+            let sh = mesh.effective_shape(el, *xi, false);
+            let dv = w * mesh
+                .parameter_gradient(el, &sh, mesh.reference_state())
+                .determinant();
+            let (_, f) = mesh.evaluate(el, *xi, e).unwrap();
+            let j = f.determinant();
+            let fit = f.try_inverse().unwrap().transpose();
+            let mut dj = DVector::zeros(24);
+            for a in 0..8 {
+                let v = j * (fit * g[a]);
+                for i in 0..3 {
+                    dj[3 * a + i] = v[i];
+                }
+            }
+            b += &dj * dv;
+            full += &dj * dj.transpose() * (k * dv);
+            volume += dv;
+        }
+        let local = &b * b.transpose() * (k / volume) - full;
+        for (p, &dp) in dofs.iter().enumerate() {
+            for (q, &dq) in dofs.iter().enumerate() {
+                out[(dp, dq)] += local[(p, q)];
+            }
+        }
+    }
+    out
+}
+
+/// The first sloshing mode of potential flow in the 1 m tank filled 1 m, at the nodes:
+/// `u = grad phi`, `phi = cos(pi X1) cosh(pi X3)` (a standing wave along X1).
+fn potential_mode(mesh: &Mesh) -> DVector<f64> {
+    let pi = std::f64::consts::PI;
+    let mut u = DVector::zeros(mesh.n_dofs());
+    for (a, x) in mesh.nodes().iter().enumerate() {
+        u[3 * a] = -pi * (pi * x[0]).sin() * (pi * x[2]).cosh();
+        u[3 * a + 2] = pi * (pi * x[0]).cos() * (pi * x[2]).sinh();
+    }
+    u
+}
+
+/// `|u . M w| / sqrt(u . M u  w . M w)`: 1 for the same shape, 0 for M-orthogonal ones.
+fn overlap(m: &DMatrix<f64>, u: &DVector<f64>, w: &DVector<f64>) -> f64 {
+    (u.dot(&(m * w))).abs() / (u.dot(&(m * u)) * w.dot(&(m * w))).sqrt()
+}
+
+/// The water cube on `n^3` hex8 cells at hydrostatic equilibrium.
+struct Column {
+    /// With the `quad^3` rule for forces and tangent.
+    model: Arc<Model>,
+    /// With the full 2^3 rule (the mass; a 1-point rule leaves M singular).
+    full: Model,
+    red: Reduction,
+    /// The hydrostatic equilibrium e*.
+    e: Vec<f64>,
+}
+
+fn column(n: usize, quad: usize) -> Column {
     let text = format!(
         r#"
 [mesh]
@@ -63,7 +159,7 @@ quadrature = {quad}
 model = "newtonian_fluid"
 density = 1000.0
 viscosity = 0.001
-bulk_modulus = 1.0e6
+bulk_modulus = {K:e}
 [loads]
 gravity = [0.0, 0.0, -{G}]
 [container]
@@ -76,21 +172,11 @@ dt = 0.01
     );
     let p = parts(&Scene::from_toml(&text).unwrap()).unwrap();
     let red: Reduction = p.constraints.reduce().unwrap();
-    let m = &p.model;
-    let b = dense(&red.b);
-    // the mass with the full rule (the 1-point rule leaves M singular)
-    let full = Model::new(m.mesh().clone(), m.material().clone()).unwrap();
-    let mr = sym(b.transpose() * dense(full.mass_matrix()) * &b);
-    let e0 = m.mesh().reference_state().to_vec();
-    let k0 = sym(b.transpose() * dense(&m.tangent_stiffness(&e0).unwrap()) * &b);
-    let kmax = k0.amax();
-    let divergence_free = k0
-        .symmetric_eigenvalues()
-        .iter()
-        .filter(|v| v.abs() < 1e-9 * kmax)
-        .count();
+    let model = p.model;
+    let full = Model::new(model.mesh().clone(), model.material().clone()).unwrap();
     // Hydrostatic equilibrium, solved with the full rule: it is one-dimensional (u3(X3), linear
-    // in each element), so F is constant in every element and each rule gives the same forces.
+    // in each element), so F is constant in every element and each rule (and the element mean
+    // of Q1/P0) gives the same forces there: checked on the reduced residual.
     let sol = full
         .solve_static_reduced(
             &StaticProblem {
@@ -101,8 +187,8 @@ dt = 0.01
             &StaticOptions::default(),
         )
         .unwrap();
-    let r = red.reduce_vector(&m.internal_forces(&sol.e).unwrap());
-    let g = red.reduce_vector(&m.gravity_forces([0.0, 0.0, -G]));
+    let r = red.reduce_vector(&model.internal_forces(&sol.e).unwrap());
+    let g = red.reduce_vector(&model.gravity_forces([0.0, 0.0, -G]));
     let res = r
         .iter()
         .zip(&g)
@@ -111,61 +197,212 @@ dt = 0.01
         res < 1e-8 * 1000.0 * G,
         "{quad}^3 rule: not in equilibrium ({res:e} N)"
     );
-    let ks = sym(b.transpose() * dense(&m.tangent_stiffness(&sol.e).unwrap()) * &b);
-    let linv = mr.cholesky().unwrap().l().try_inverse().unwrap();
-    let a = sym(&linv * ks * linv.transpose());
-    let mut omega2: Vec<f64> = a.symmetric_eigenvalues().iter().copied().collect();
-    omega2.sort_by(f64::total_cmp);
-    Spectrum {
-        free: red.n_reduced,
-        divergence_free,
-        omega2,
+    Column {
+        model,
+        full,
+        red,
+        e: sol.e,
     }
 }
 
-/// The table of the module doc, asserted: the full rule has no divergence-free mode, a stable
-/// spectrum and a lowest frequency far above the sloshing one (locking: at 4^3 cells more than
-/// 1.5 x omega_1) that falls monotonically under refinement; the 1-point rule has over 70% of the
-/// free DOF divergence-free and, from 2^3 cells on, modes with omega^2 < 0 (of size ~ g / h_el,
-/// far beyond round-off: below -10 s^-2).
+/// The spectrum of the water cube on `n^3` hex8 cells with the volumetric form `vol`.
+fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
+    let quad = match vol {
+        Volumetric::Rule(q) => q,
+        Volumetric::MeanDilatation => 2,
+    };
+    let c = column(n, quad);
+    let m = &c.model;
+    let b = dense(&c.red.b);
+    let mfull = dense(c.full.mass_matrix());
+    let mr = sym(b.transpose() * &mfull * &b);
+    let stiffness = |e: &[f64]| {
+        let k = dense(&m.tangent_stiffness(e).unwrap());
+        match vol {
+            Volumetric::MeanDilatation => k + q1p0_shift(m, e, K),
+            Volumetric::Rule(_) => k,
+        }
+    };
+    let e0 = m.mesh().reference_state().to_vec();
+    let k0 = sym(b.transpose() * stiffness(&e0) * &b);
+    let kmax = k0.amax();
+    let divergence_free = k0
+        .symmetric_eigenvalues()
+        .iter()
+        .filter(|v| v.abs() < 1e-9 * kmax)
+        .count();
+    let ks = sym(b.transpose() * stiffness(&c.e) * &b);
+    let linv = mr.cholesky().unwrap().l().try_inverse().unwrap();
+    let a = sym(&linv * ks * linv.transpose());
+    let eig = a.symmetric_eigen();
+    let mut omega2: Vec<f64> = eig.eigenvalues.iter().copied().collect();
+    omega2.sort_by(f64::total_cmp);
+    // the stable mode closest in shape (mass-weighted) to the potential-flow sloshing mode
+    let target = potential_mode(m.mesh());
+    let mut best = (0.0, f64::NAN);
+    for (i, &w2) in eig.eigenvalues.iter().enumerate() {
+        if w2 > 0.0 {
+            let u = &b * (linv.transpose() * eig.eigenvectors.column(i));
+            let o = overlap(&mfull, &u, &target);
+            if o > best.0 {
+                best = (o, w2.sqrt());
+            }
+        }
+    }
+    Spectrum {
+        free: c.red.n_reduced,
+        divergence_free,
+        omega2,
+        sloshing: best.1,
+        sloshing_overlap: best.0,
+    }
+}
+
+/// The Q1/P0 linearization [`q1p0_shift`] is the Hessian of its energy: at the hydrostatic state
+/// of 2^3 cells, `d . (K_2^3 + shift) d` against the central second difference of
+/// `U(e) = sum_e k V_e (Jbar_e - 1)^2 / 2` along random directions (step 1e-4 of the size:
+/// truncation ~1e-8 relative; tolerance 1e-5), and the 2^3 model's tangent against its own
+/// strain energy the same way.
 #[test]
-fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_with_one_point() {
+fn mean_dilatation_linearization_is_the_energy_hessian() {
+    let c = column(2, 2);
+    let m = &c.model;
+    let mesh = m.mesh();
+    let rule = m.rule().clone();
+    let energy = |e: &[f64]| -> f64 {
+        (0..mesh.n_elements())
+            .map(|el| {
+                let (mut jv, mut v) = (0.0, 0.0);
+                for (xi, w) in rule.points.iter().zip(&rule.weights) {
+                    let sh = mesh.effective_shape(el, *xi, false);
+                    let dv = w * mesh
+                        .parameter_gradient(el, &sh, mesh.reference_state())
+                        .determinant();
+                    jv += mesh.evaluate(el, *xi, e).unwrap().1.determinant() * dv;
+                    v += dv;
+                }
+                0.5 * K * v * (jv / v - 1.0).powi(2)
+            })
+            .sum()
+    };
+    let k = dense(&m.tangent_stiffness(&c.e).unwrap());
+    let kmd = &k + q1p0_shift(m, &c.e, K);
+    let mut r = StdRng::seed_from_u64(87);
+    let h = 1e-4;
+    for _ in 0..5 {
+        let d = DVector::from_fn(mesh.n_dofs(), |_, _| r.random::<f64>() - 0.5);
+        let at =
+            |s: f64| -> Vec<f64> { c.e.iter().zip(d.iter()).map(|(e, d)| e + s * d).collect() };
+        let second = |f: &dyn Fn(&[f64]) -> f64| (f(&at(h)) - 2.0 * f(&c.e) + f(&at(-h))) / (h * h);
+        let fd_md = second(&energy);
+        let fd_full = second(&|e| m.strain_energy(e).unwrap());
+        let (an_md, an_full) = (d.dot(&(&kmd * &d)), d.dot(&(&k * &d)));
+        println!(
+            "d.K.d: Q1/P0 {an_md:.6e} vs FD {fd_md:.6e}; 2^3 {an_full:.6e} vs FD {fd_full:.6e}"
+        );
+        assert!(
+            (an_md - fd_md).abs() < 1e-5 * an_full.abs(),
+            "Q1/P0: {an_md} vs {fd_md}"
+        );
+        assert!(
+            (an_full - fd_full).abs() < 1e-5 * an_full.abs(),
+            "2^3: {an_full} vs {fd_full}"
+        );
+    }
+}
+
+/// The table of the module doc, asserted (omega_1 = 5.5411 rad/s):
+/// - 2^3 rule: no divergence-free mode on any mesh (locked), a stable spectrum, and the
+///   sloshing-shaped mode far too stiff (more than +40% on 6^3 cells), falling under refinement;
+/// - 1-point rule and Q1/P0: over 70% of the free DOF divergence-free (the same null space: on a
+///   parallelepiped the element mean of `div u` is its centre value), the sloshing mode within
+///   4% on 6^3 cells and converging (O(h^2): +28%, +8.0%, +3.2%), but from 2^3 cells on modes
+///   with `omega^2 < 0` below -10 s^-2 (of size p / (rho h_el^2): the hydrostatic prestress on
+///   the freed vortical and hourglass modes), more of them with every refinement.
+#[test]
+fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
     let (k1, h) = (std::f64::consts::PI, 1.0);
     let omega1 = (G * k1 * (k1 * h).tanh()).sqrt();
-    let mut previous = f64::INFINITY;
+    let mut previous = [f64::INFINITY; 2];
+    let mut negatives = [0usize; 2];
     for n in [1, 2, 4, 6] {
-        let full = spectrum(n, 2);
-        let one = spectrum(n, 1);
-        let lowest = full.omega2[0].sqrt();
-        let negative = one.omega2.iter().filter(|w| **w < -1e-6).count();
+        let full = spectrum(n, Volumetric::Rule(2));
+        let relaxed = [
+            spectrum(n, Volumetric::Rule(1)),
+            spectrum(n, Volumetric::MeanDilatation),
+        ];
         println!(
-            "hex8 {n}^3: {} free DOF; 2^3 rule: {} divergence-free, omega_min {lowest:.4} rad/s \
-             ({:+.1}% vs omega_1 = {omega1:.4}); 1-point: {} divergence-free ({:.0}%), {negative} \
-             modes with omega^2 < 0 (min {:.3e})",
+            "hex8 {n}^3: {} free DOF; 2^3 rule: {} divergence-free, lowest omega {:.4}, sloshing \
+             mode {:.4} rad/s ({:+.1}%, overlap {:.2})",
             full.free,
             full.divergence_free,
-            100.0 * (lowest / omega1 - 1.0),
-            one.divergence_free,
-            100.0 * one.divergence_free as f64 / one.free as f64,
-            one.omega2[0]
+            full.omega2[0].sqrt(),
+            full.sloshing,
+            100.0 * (full.sloshing / omega1 - 1.0),
+            full.sloshing_overlap
         );
         assert_eq!(full.divergence_free, 0, "{n}^3: the full rule locks");
         assert!(full.omega2[0] > 0.0, "{n}^3: full rule unstable");
-        assert!(
-            lowest < previous,
-            "{n}^3: omega_min must fall ({lowest} after {previous})"
-        );
-        previous = lowest;
-        if n == 4 {
-            assert!(lowest > 1.5 * omega1, "4^3: omega_min {lowest}");
-        }
-        assert!(one.divergence_free as f64 > 0.7 * one.free as f64);
         if n >= 2 {
             assert!(
-                one.omega2[0] < -10.0,
-                "{n}^3: 1-point min omega^2 {}",
-                one.omega2[0]
+                full.sloshing < previous[0],
+                "{n}^3: {} after {}",
+                full.sloshing,
+                previous[0]
             );
+            previous[0] = full.sloshing;
+        }
+        for (k, (name, s)) in ["1-point", "Q1/P0"].iter().zip(&relaxed).enumerate() {
+            let neg = s.omega2.iter().filter(|w| **w < -1e-6).count();
+            println!(
+                "    {name}: {} divergence-free ({:.0}%), {neg} modes with omega^2 < 0 (min \
+                 {:.3e}), sloshing mode {:.4} rad/s ({:+.2}%, overlap {:.2})",
+                s.divergence_free,
+                100.0 * s.divergence_free as f64 / s.free as f64,
+                s.omega2[0],
+                s.sloshing,
+                100.0 * (s.sloshing / omega1 - 1.0),
+                s.sloshing_overlap
+            );
+            assert!(
+                s.divergence_free as f64 > 0.7 * s.free as f64,
+                "{name} {n}^3"
+            );
+            assert_eq!(
+                s.divergence_free, relaxed[0].divergence_free,
+                "{name} {n}^3"
+            );
+            if n >= 2 {
+                assert!(
+                    s.omega2[0] < -10.0,
+                    "{name} {n}^3: min omega^2 {}",
+                    s.omega2[0]
+                );
+                assert!(neg > negatives[k], "{name} {n}^3: {neg} unstable modes");
+                assert!(
+                    s.sloshing < previous[1] + 1e-9,
+                    "{name} {n}^3: {}",
+                    s.sloshing
+                );
+                negatives[k] = neg;
+            }
+        }
+        if n >= 2 {
+            previous[1] = relaxed[1].sloshing;
+        }
+        if n == 6 {
+            assert!(
+                full.sloshing > 1.4 * omega1,
+                "6^3 full rule: {}",
+                full.sloshing
+            );
+            for s in &relaxed {
+                assert!(
+                    (s.sloshing / omega1 - 1.0).abs() < 0.04,
+                    "6^3: {}",
+                    s.sloshing
+                );
+            }
         }
     }
 }
