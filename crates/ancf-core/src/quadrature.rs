@@ -141,9 +141,17 @@ pub fn keast_degree6() -> QuadratureRule {
     ])
 }
 
-/// A rule selected by a number: Gauss points per direction for the brick (`n x n x n`), the
-/// polynomial degree for tetrahedra (2 or 6, Keast's symmetric rules).
+/// A rule selected by a number: Gauss points per direction for the bricks (`n x n x n`), the
+/// polynomial degree for tetrahedra (2 or 6, Keast's symmetric rules). The trilinear hex8 needs
+/// n >= 2: one point leaves its mass matrix singular (and 12 hourglass modes per element), which
+/// would otherwise surface as a singular-matrix error of the linear solver.
 pub fn rule_for(kind: crate::ElementKind, n: usize) -> Result<QuadratureRule> {
+    if kind == crate::ElementKind::Hex8 && n < 2 {
+        return Err(AncfError::input(format!(
+            "a hex8 mesh needs at least 2 Gauss points per direction (got {n}): one point leaves \
+             the mass matrix singular"
+        )));
+    }
     if kind.is_tet() {
         match n {
             2 => Ok(keast_degree2()),

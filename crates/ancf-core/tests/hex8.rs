@@ -413,6 +413,30 @@ fn cantilever_converges_to_timoshenko_with_shear_locking() {
     assert!(errs[3] < 0.05, "finest error {:.3e}", errs[3]);
 }
 
+/// `mesh.quadrature = 1` on hex8 is refused by field (it would leave the mass singular and fail
+/// later as a singular-matrix error); 2 and more are accepted.
+#[test]
+fn one_point_rule_is_refused_by_field() {
+    let text = |q: usize| {
+        format!(
+            "[mesh]\nelement = \"hex8\"\nsize = [1.0, 1.0, 1.0]\ncells = [1, 1, 1]\nquadrature = {q}\n\
+             [material]\nmodel = \"saint_venant_kirchhoff\"\nyoung_modulus = 1e6\n\
+             poisson_ratio = 0.3\ndensity = 1000.0\n[static]\n"
+        )
+    };
+    let err = Scene::from_toml(&text(1))
+        .unwrap()
+        .check()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("mesh.quadrature") && err.contains("hex8"),
+        "{err}"
+    );
+    assert!(Scene::from_toml(&text(3)).unwrap().check().is_ok());
+    assert!(ancf_core::quadrature::rule_for(HEX8, 2).is_ok());
+}
+
 /// Gradient-coordinate constraints are refused by name on a positions-only mesh; a slip plane
 /// on hex8 nodes holds the normal position only (one row per node).
 #[test]

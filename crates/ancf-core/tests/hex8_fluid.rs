@@ -31,6 +31,7 @@
 //! what the hex8 sloshing comparison will need on top of `incompressibility = "mixed"`.
 
 use ancf_core::curvature::shape_derivatives_x;
+use ancf_core::quadrature::gauss_cube;
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
 use ancf_core::{CscMatrix, Mesh, Model, Reduction, StaticOptions, StaticProblem};
@@ -154,7 +155,6 @@ fn column(n: usize, quad: usize) -> Column {
 element = "hex8"
 size = [1.0, 1.0, 1.0]
 cells = [{n}, {n}, {n}]
-quadrature = {quad}
 [material]
 model = "newtonian_fluid"
 density = 1000.0
@@ -172,8 +172,12 @@ dt = 0.01
     );
     let p = parts(&Scene::from_toml(&text).unwrap()).unwrap();
     let red: Reduction = p.constraints.reduce().unwrap();
-    let model = p.model;
-    let full = Model::new(model.mesh().clone(), model.material().clone()).unwrap();
+    // scenes refuse a 1-point hex8 rule (singular mass): the model is built here directly
+    let full = Model::new(p.model.mesh().clone(), p.model.material().clone()).unwrap();
+    let rule = gauss_cube([quad; 3]).unwrap();
+    let model = Arc::new(
+        Model::with_rule(p.model.mesh().clone(), p.model.material().clone(), rule).unwrap(),
+    );
     // Hydrostatic equilibrium, solved with the full rule: it is one-dimensional (u3(X3), linear
     // in each element), so F is constant in every element and each rule (and the element mean
     // of Q1/P0) gives the same forces there: checked on the reduced residual.
