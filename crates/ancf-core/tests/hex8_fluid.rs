@@ -28,7 +28,9 @@
 //! convergence, but leaves the hydrostatic state unstable: the pressure prestress acting on the
 //! freed vortical / hourglass modes (measured growing with refinement; the Q1/P0 Hessian checked
 //! against its energy below). This is why LS-DYNA's fluid bricks need hourglass control, and
-//! what the hex8 sloshing comparison will need on top of `incompressibility = "mixed"`.
+//! what the hex8 sloshing comparison will need on top of `incompressibility = "mixed"`: a
+//! Flanagan-Belytschko hourglass stiffness of 0.2 rho g h h_el removes every unstable mode here
+//! (sloshing then +15% on 4^3, +8.1% on 6^3; see the last test).
 
 use ancf_core::curvature::shape_derivatives_x;
 use ancf_core::quadrature::gauss_cube;
@@ -65,6 +67,8 @@ struct Spectrum {
 /// The volumetric form of the linearization.
 #[derive(Clone, Copy, PartialEq)]
 enum Volumetric {
+    /// Q1/P0 plus a Flanagan-Belytschko hourglass stiffness (coefficient, see [`hourglass`]).
+    MeanDilatationHourglass(f64),
     /// The penalty at every point of a `n^3` Gauss rule.
     Rule(usize),
     /// Q1/P0 (mean dilatation): the penalty of the element mean `Jbar = int J dV / V_e`,
@@ -114,6 +118,52 @@ fn q1p0_shift(model: &Model, e: &[f64], k: f64) -> DMatrix<f64> {
         for (p, &dp) in dofs.iter().enumerate() {
             for (q, &dq) in dofs.iter().enumerate() {
                 out[(dp, dq)] += local[(p, q)];
+            }
+        }
+    }
+    out
+}
+
+/// Flanagan-Belytschko hourglass stiffness, `alpha rho g h h_el sum_q gamma_q gamma_q^T` per
+/// element and spatial component: `gamma_q = h_q - (h_q . x_b) B_b` with the four hourglass base
+/// vectors `h_q` (products of the nodes' +-1 parameter signs) made orthogonal to every linear
+/// field (B: the shape-function X-gradients at the centre), so it resists only the hourglass
+/// modes; `alpha` is relative to the bottom pressure times the element size.
+fn hourglass(model: &Model, alpha: f64) -> DMatrix<f64> {
+    let mesh = model.mesh();
+    let n = mesh.n_dofs();
+    let mut out = DMatrix::zeros(n, n);
+    let el0 = mesh.element();
+    let sign: Vec<[f64; 3]> = (0..8)
+        .map(|a| el0.node_param(a).map(|t| 2.0 * t - 1.0))
+        .collect();
+    let base: [Vec<f64>; 4] = [
+        sign.iter().map(|s| s[0] * s[1]).collect(),
+        sign.iter().map(|s| s[1] * s[2]).collect(),
+        sign.iter().map(|s| s[2] * s[0]).collect(),
+        sign.iter().map(|s| s[0] * s[1] * s[2]).collect(),
+    ];
+    for el in 0..mesh.n_elements() {
+        let nodes = mesh.element_nodes(el);
+        let (_, g, _) = shape_derivatives_x(mesh, el, [0.5; 3]).unwrap();
+        let x: Vec<[f64; 3]> = nodes.iter().map(|&a| mesh.nodes()[a]).collect();
+        let size = (0..3)
+            .map(|d| x[6][d] - x[0][d])
+            .fold(0.0f64, |s, v| s.max(v.abs()));
+        let c = alpha * 1000.0 * G * 1.0 * size;
+        for h in &base {
+            let hx: [f64; 3] = std::array::from_fn(|j| (0..8).map(|b| h[b] * x[b][j]).sum());
+            let gamma: Vec<f64> = (0..8)
+                .map(|a| h[a] - (0..3).map(|j| hx[j] * g[a][j]).sum::<f64>())
+                .collect();
+            let norm2: f64 = gamma.iter().map(|v| v * v).sum();
+            for a in 0..8 {
+                for b in 0..8 {
+                    for i in 0..3 {
+                        out[(3 * nodes[a] + i, 3 * nodes[b] + i)] +=
+                            c * gamma[a] * gamma[b] / norm2;
+                    }
+                }
             }
         }
     }
@@ -213,7 +263,7 @@ dt = 0.01
 fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
     let quad = match vol {
         Volumetric::Rule(q) => q,
-        Volumetric::MeanDilatation => 2,
+        Volumetric::MeanDilatation | Volumetric::MeanDilatationHourglass(_) => 2,
     };
     let c = column(n, quad);
     let m = &c.model;
@@ -224,6 +274,7 @@ fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
         let k = dense(&m.tangent_stiffness(e).unwrap());
         match vol {
             Volumetric::MeanDilatation => k + q1p0_shift(m, e, K),
+            Volumetric::MeanDilatationHourglass(a) => k + q1p0_shift(m, e, K) + hourglass(m, a),
             Volumetric::Rule(_) => k,
         }
     };
@@ -409,4 +460,44 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
             }
         }
     }
+}
+
+/// Hourglass control (measured here in the linearization; the element code has none yet): the
+/// Flanagan-Belytschko stiffness [`hourglass`] on top of Q1/P0, coefficient alpha relative to
+/// `rho g h h_el`. Measured (negative omega^2 count (min), sloshing mode):
+/// ```text
+///  alpha   4^3 cells                6^3 cells
+///  0       75 (-181), 5.987 (+8.0%)  255 (-297), 5.719 (+3.2%)
+///  0.1      2 (-0.05), -             2 (-0.05), -
+///  0.2      0,        6.383 (+15%)   0,        5.988 (+8.1%)
+///  0.5      0,        6.462 (+17%)   0,        6.307 (+14%)
+///  1        0,        7.874 (+42%)   0,        6.182 (+12%)
+///  10       0,        9.406          0,        6.923
+/// ```
+/// (at alpha = 0.1 the mode closest to the sloshing shape mixes with the slow spurious ones: no
+/// clean frequency). So a stiffness-type hourglass control of about alpha = 0.2 removes every
+/// unstable mode of the hydrostatic state, at the price of a stiffer sloshing (+8.1% on 6^3,
+/// falling with h since the control scales with h_el). Asserted: alpha = 0.2 on 4^3 and 6^3 has
+/// no omega^2 < 0, and the sloshing error falls and is below 10% on 6^3.
+#[test]
+fn hourglass_stiffness_stabilizes_the_mean_dilatation_column() {
+    let omega1 = (G * std::f64::consts::PI * std::f64::consts::PI.tanh()).sqrt();
+    let mut previous = f64::INFINITY;
+    for n in [4, 6] {
+        let s = spectrum(n, Volumetric::MeanDilatationHourglass(0.2));
+        let neg = s.omega2.iter().filter(|w| **w < -1e-6).count();
+        let err = s.sloshing / omega1 - 1.0;
+        println!(
+            "hex8 {n}^3 Q1/P0 + hourglass 0.2: {neg} modes with omega^2 < 0 (min {:.3e}), \
+             sloshing {:.4} rad/s ({:+.2}%, overlap {:.2})",
+            s.omega2[0],
+            s.sloshing,
+            100.0 * err,
+            s.sloshing_overlap
+        );
+        assert_eq!(neg, 0, "{n}^3: unstable modes left, min {}", s.omega2[0]);
+        assert!(err.abs() < previous, "{n}^3: sloshing error {err}");
+        previous = err.abs();
+    }
+    assert!(previous < 0.10, "6^3 sloshing error {previous}");
 }
