@@ -30,6 +30,7 @@ from .errors import (
     RunInterrupted,
     SceneError,
 )
+from .studies import Run, study
 
 __all__ = [
     "Mesh",
@@ -51,6 +52,8 @@ __all__ = [
     "LinearSolverError",
     "RunInterrupted",
     "scenes",
+    "study",
+    "Run",
     "__version__",
 ]
 
