@@ -1,0 +1,97 @@
+"""Fig. 26 of the paper: ANCF against the conventional 8-node brick (the paper: LS-DYNA's
+Lagrangian hex8, here this code's ``element = "hex8"``) on the sloshing cube without curvature
+conditions: the X3 displacement of the surface point (X1, X3) = (1, 1) (taken at X2 = 0.5)
+for the ANCF 6 x 6 x 6 brick mesh and a ladder of hex8 meshes. The runs are a study.
+
+Headline numbers: per mesh the DOF, the wall time and the largest difference of the history
+from the ANCF one, relative to the ANCF amplitude. The paper's claim: 6^3 ANCF bricks converge
+where the conventional element needs about 60^3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..studies import Run
+from . import _sloshing
+from ._common import execute_outputs, pyplot, save, scene_dict
+
+TITLE = "Fig. 26: sloshing, ANCF 6x6x6 bricks vs hex8 meshes, surface point X3 displacement"
+POINT = [1.0, 0.5, 1.0]
+
+
+def unavailable() -> str | None:
+    why = _sloshing.unavailable()
+    if why:
+        return why
+    try:
+        from .. import Scene
+
+        d = scene_dict("sloshing_bricks_plain")
+        d["mesh"] = dict(d["mesh"], element="hex8", cells=[2, 2, 2])
+        Scene.from_dict(d)
+    except Exception as exc:  # no hex8 element in this build
+        return f"the hex8 element is not available here: {exc}"
+    return None
+
+
+def ladder(fast: bool) -> dict:
+    if fast:
+        return {"ancf": [2, 2, 2], "hex8": [[4, 4, 4], [8, 8, 8]]}
+    return {"ancf": [6, 6, 6], "hex8": [[6, 6, 6], [12, 12, 12], [24, 24, 24]]}
+
+
+def runs(fast: bool) -> list:
+    base = _sloshing.scene("bricks", "plain", fast)
+    base["dynamics"]["output_every"] = 1
+    base["probe"] = [{"name": "P", "kind": "position", "point": POINT}]
+    base.get("constraints", {})["curvature_on_interfaces"] = False
+    cfg = ladder(fast)
+    out = [Run(base, {"mesh.cells": cfg["ancf"]}, name="ancf", series=True)]
+    for cells in cfg["hex8"]:
+        out.append(
+            Run(
+                base,
+                {"mesh.element": "hex8", "mesh.cells": cells},
+                name=f"hex8 {'x'.join(map(str, cells))}",
+                series=True,
+            )
+        )
+    return out
+
+
+def run(fast: bool = False, client=None) -> dict:
+    items = runs(fast)
+    rows, outs = execute_outputs(items, client)
+    series, table = {}, []
+    for r, o in zip(items, outs):
+        if o is not None:
+            series[r.name] = dict(t=np.asarray(o["t"]), u3=np.asarray(o["P_z"]) - o["P_z"][0])
+    ref = series.get("ancf")
+    for r, row in zip(items, rows):
+        rec = dict(
+            mesh=r.name,
+            dof=row.get("n_dofs"),
+            wall_time=row.get("wall_time"),
+            status=row["status"],
+            error=row.get("error", ""),
+        )
+        s = series.get(r.name)
+        if s is not None and ref is not None:
+            n = min(len(s["u3"]), len(ref["u3"]))
+            amp = max(float(np.abs(ref["u3"]).max()), 1e-300)
+            rec["max_difference_to_ancf"] = float(np.abs(s["u3"][:n] - ref["u3"][:n]).max()) / amp
+        table.append(rec)
+    return {"series": series, "table": table}
+
+
+def plot(result: dict, path) -> None:
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, s in result["series"].items():
+        ax.plot(s["t"], s["u3"], "-" if name == "ancf" else "--", label=name)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("$u_3$ at $(X_1, X_3) = (1, 1)$ [m]")
+    ax.legend()
+    ax.set_title(TITLE, fontsize=10)
+    save(fig, path)

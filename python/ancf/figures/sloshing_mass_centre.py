@@ -1,0 +1,57 @@
+"""Figs. 18-21 of the paper: the X3 displacement and velocity of the fluid's mass centre in the
+sloshing cube, bricks (Figs. 18-19) and tets (Figs. 20-21), without and with the curvature
+conditions (the ``mass_centre`` probe).
+
+Headline numbers: per run the extreme X3 displacement and velocity of the mass centre, and per
+mesh the largest difference plain vs curvature (the paper: larger for the tets). A physical
+bound: the fluid cannot gain potential energy beyond the work of the walls, so the mass centre
+rises by millimetres, far below the container amplitude 0.3 m.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _sloshing
+from ._common import pyplot, save
+
+TITLE = r"Figs. 18-21: sloshing, mass centre $X_3$ displacement and velocity"
+
+
+def unavailable() -> str | None:
+    return _sloshing.unavailable("mass_centre")
+
+
+def run(fast: bool = False) -> dict:
+    out: dict = {"series": {}}
+    for mesh in _sloshing.MESHES:
+        for variant in _sloshing.VARIANTS:
+            r = _sloshing.run(mesh, variant, fast)
+            key = f"{mesh}_{variant}"
+            u3 = r["z"] - r["z"][0]
+            out["series"][key] = dict(t=r["t"], u3=u3, v3=r["vz"])
+            out[f"max_abs_u3_{key}"] = float(np.abs(u3).max())
+            out[f"max_abs_v3_{key}"] = float(np.abs(r["vz"]).max())
+        p, c = out["series"][f"{mesh}_plain"], out["series"][f"{mesh}_curvature"]
+        n = min(len(p["u3"]), len(c["u3"]))
+        out[f"max_u3_difference_{mesh}"] = float(np.abs(p["u3"][:n] - c["u3"][:n]).max())
+    return out
+
+
+def plot(result: dict, path) -> None:
+    plt = pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    what = {"u3": ("displacement", "$u_3$ [m]"), "v3": ("velocity", "$v_3$ [m/s]")}
+    for col, mesh in enumerate(_sloshing.MESHES):
+        for row, q in enumerate(("u3", "v3")):
+            ax = axes[row, col]
+            for variant, style in (("plain", "-"), ("curvature", "--")):
+                v = result["series"][f"{mesh}_{variant}"]
+                ax.plot(v["t"], v[q], style, label=variant)
+            ax.set_title(f"Fig. {18 + 2 * col + row}: {mesh}, mass centre $X_3$ {what[q][0]}")
+            ax.set_ylabel(what[q][1])
+            ax.legend()
+            if row == 1:
+                ax.set_xlabel("t [s]")
+    fig.suptitle(TITLE)
+    save(fig, path)
