@@ -2,6 +2,11 @@
 the console script ``ancf`` of the wheel. Both run the Rust CLI compiled into ``ancf._ancf``
 (``crates/ancf-cli``, the same code as the ``ancf`` binary built with cargo); ``ancf --help``
 lists the commands. The shipped scenes are in :mod:`ancf.scenes`.
+
+Two commands are Python's (they need matplotlib / dask, not the Rust core): ``ancf report
+[--fast] --out DIR [--scheduler ADDRESS]`` (:mod:`ancf.report`), and ``ancf sweep ...
+--scheduler ADDRESS|local [--workers N]``, the sweep's runs as Dask tasks (:mod:`ancf.dask_sweep`;
+without ``--scheduler`` the sweep is the Rust one, unchanged).
 """
 
 from __future__ import annotations
@@ -16,6 +21,16 @@ def main(argv: list[str] | None = None) -> int:
     from ancf._ancf import _cli_main
 
     args = sys.argv[1:] if argv is None else list(argv)
+    if args[:1] == ["report"]:
+        from ancf import report
+
+        return report.main(args[1:])
+    if args[:1] == ["sweep"] and any(
+        a == "--scheduler" or a.startswith("--scheduler=") for a in args
+    ):
+        from ancf import dask_sweep
+
+        return dask_sweep.main(args[1:])
     try:
         return _cli_main(["ancf", *args])
     except KeyboardInterrupt:
