@@ -1,0 +1,122 @@
+"""The figure groups in fast mode: their headline numbers against physics and the paper's
+qualitative claims (never against snapshots of their own output), and every PNG written."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ancf import figures
+from ancf.figures import pendulum_jump, pendulum_strain, pendulum_tip, work_precision
+
+
+def test_pendulum_jump_at_b():
+    r = pendulum_jump.run(fast=True)
+    # bricks: with the 24 curvature rows the r_X1 field is continuous across the interface, so
+    # the jump at B is round-off of O(1) gradients: a few ulp, 1e-13 in the paper; 1e-12 bound
+    assert r["max_jump_x1_bricks_curvature"] < 1e-12
+    # without them the jump is visible (2.6e-3 here, the paper's Fig. 3 shows 1e-3 .. 1e-2)
+    assert r["max_jump_x1_bricks_plain"] > 1e-4
+    # tets: smaller with than without (the paper: 1e-11 with); here round-off as well
+    assert r["max_jump_tets_curvature"] < 1e-3 * r["max_jump_tets_plain"]
+    assert r["max_jump_tets_curvature"] < 1e-10
+    assert r["max_jump_tets_plain"] > 1e-5
+
+
+def test_pendulum_tip_follows_the_driven_rotation():
+    r = pendulum_tip.run(fast=True)
+    for mesh, a in (("bricks", 2.0), ("tets", 1.0)):
+        for variant in ("plain", "curvature"):
+            key = f"{mesh}_{variant}"
+            # the holder turns at 2 rad/s: in 1 s the rigid tip passes X3 = 0.1 - a (phi = pi/2
+            # at t = 0.785 s); the soft bar lags and stretches by a few % of a (centrifugal
+            # strain rho Omega^2 a^2 / (2 E) ~ 1%, plus the bending lag of the impulsive start)
+            assert r[f"min_u3_{key}"] == pytest.approx(-a, rel=0.03)
+            assert r[f"max_rigid_deviation_{key}"] < 0.05
+            # the tip starts with the rigid velocity Omega a (carries_mesh), and |v3| stays there
+            assert r[f"max_abs_v3_{key}"] == pytest.approx(2.0 * a, rel=0.03)
+    # the paper (Figs. 5-8): the conditions change the tets' motion more than the bricks'
+    assert r["max_u3_difference_tets"] > r["max_u3_difference_bricks"]
+
+
+def test_pendulum_strain_about_the_centrifugal_stretch():
+    r = pendulum_strain.run(fast=True)
+    for mesh in ("bricks", "tets"):
+        est = r[f"centrifugal_E11_{mesh}"]
+        for variant in ("plain", "curvature"):
+            # E11 oscillates about sigma / E = rho Omega^2 (a^2 - X1^2) / (2 E) (the impulsive
+            # start excites the axial mode; Green strain and Poisson contraction shift the mean
+            # by a few %): the time mean within 25%, the peak under 2.5x the estimate
+            assert r[f"mean_E11_{mesh}_{variant}"] == pytest.approx(est, rel=0.25)
+            assert 0.0 < r[f"max_E11_{mesh}_{variant}"] < 2.5 * est
+
+
+def test_work_precision_is_second_order():
+    r = work_precision.run(fast=True)
+    # generalized-alpha is second order for every rho_inf: slope of log error vs log h ~ 2
+    # (the reference at h/8 of the finest step costs < 2% of the finest error at order 2)
+    for rho in (0.8, 1.0):
+        assert 1.7 < r[f"order_rho_{rho}"] < 2.4
+    for rho in (0.8, 1.0):
+        errs = [t["error"] for t in r["table"] if t["rho_inf"] == rho]
+        assert all(b < a for a, b in zip(errs, errs[1:]))  # smaller step, smaller error
+        steps = [t["steps"] for t in r["table"] if t["rho_inf"] == rho]
+        assert steps == [63, 125, 250]  # ceil(0.25 / h)
+
+
+def test_every_available_group_plots(tmp_path):
+    pytest.importorskip("matplotlib")
+    from ancf.figures.__main__ import main
+
+    assert main(["--fast", "--out", str(tmp_path)]) == 0
+    for name in figures.names():
+        png = tmp_path / f"{name}.png"
+        if figures.unavailable(name) is None:
+            assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+        else:
+            assert not png.exists()
+
+
+def test_sloshing_groups_report_why_they_cannot_run():
+    from ancf import scenes
+
+    have = "sloshing_bricks_plain" in scenes.names()
+    for name in figures.names():
+        why = figures.unavailable(name)
+        if name.startswith("sloshing") or name == "locking":
+            assert (why is None) or not have, (name, why)
+            if not have:
+                assert "sloshing" in why
+        else:
+            assert why is None
+
+
+@pytest.mark.skipif(
+    "sloshing_bricks_plain" not in __import__("ancf").scenes.names(),
+    reason="the sloshing scenes come with the fluid work (issue 10)",
+)
+def test_sloshing_gradient_claims():
+    from ancf.figures import sloshing_gradient
+
+    r = sloshing_gradient.run(fast=True)
+    # the paper (Figs. 12-16): bricks continuous with the conditions, tets' jump smaller
+    assert r["max_jump_x1_bricks_curvature"] < 1e-10 < r["max_jump_x1_bricks_plain"]
+    assert r["max_jump_tets_curvature"] < r["max_jump_tets_plain"]
+
+
+@pytest.mark.skipif(
+    "sloshing_bricks_plain" not in __import__("ancf").scenes.names(),
+    reason="the sloshing scenes come with the fluid work (issue 10)",
+)
+def test_sloshing_penalty_and_refinement_claims():
+    from ancf.figures import sloshing_penalty, sloshing_refinement
+
+    r = sloshing_penalty.run(fast=True)
+    for mesh in ("bricks", "tets"):
+        jumps = [t["max_jump_x1"] for t in r["table"] if t["mesh"] == mesh]
+        assert all(np.isfinite(jumps)) and jumps[-1] < jumps[0]  # the jump decreases with k
+    r = sloshing_refinement.run(fast=True)
+    bricks = [
+        t["final_jump_x1"] for t in r["table"] if t["mesh"] == "bricks" and t["status"] == "ok"
+    ]
+    assert len(bricks) >= 2 and bricks[-1] < bricks[0]  # decreasing with elements
