@@ -43,7 +43,9 @@ def environment(client=None) -> dict:
         "scipy": scipy.__version__,
         "cpu": _cpu_model(),
         "cores": os.cpu_count(),
-        "RAYON_NUM_THREADS": os.environ.get("RAYON_NUM_THREADS", "(unset: all cores)"),
+        "RAYON_NUM_THREADS (this process; Dask workers: 1)": os.environ.get(
+            "RAYON_NUM_THREADS", "(unset: all cores)"
+        ),
         "git commit": _git_commit(),
         "load average": " ".join(f"{x:.2f}" for x in os.getloadavg()),
     }
@@ -119,6 +121,10 @@ def scene_table(client=None) -> list[dict]:
         rows_c = _num(r.get("constraint_rows"))
         red = _num(r.get("redundant_constraints"))
         reduced = _num(r.get("n_reduced"))
+        if reduced is None and _num(r.get("n_free")) is not None and n is not None:
+            # a static scene: the clamps are its constraint rows (all independent)
+            reduced = _num(r.get("n_free"))
+            rows_c, red = n - reduced, 0
         out.append(
             dict(
                 scene=run.name,

@@ -57,6 +57,7 @@ _SUMMARY = (
     "element",
     "n_dofs",
     "n_reduced",
+    "n_free",
     "constraint_rows",
     "redundant_constraints",
     "steps",
