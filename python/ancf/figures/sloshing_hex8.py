@@ -1,6 +1,6 @@
 """Fig. 26 of the paper: ANCF against the conventional 8-node brick (the paper: LS-DYNA's
 Lagrangian hex8, here this code's ``element = "hex8"``) on the sloshing cube without curvature
-conditions: the X3 displacement of the surface point (X1, X3) = (1, 1) (taken at X2 = 0.5)
+conditions: the X3 displacement of the surface corner (1, 1, 1) (the scenes' probe "S")
 for the ANCF 6 x 6 x 6 brick mesh and a ladder of hex8 meshes. The runs are a study.
 
 Headline numbers: per mesh the DOF, the wall time and the largest difference of the history
@@ -17,7 +17,7 @@ from . import _sloshing
 from ._common import execute_outputs, pyplot, save, scene_dict
 
 TITLE = "Fig. 26: sloshing, ANCF 6x6x6 bricks vs hex8 meshes, surface point X3 displacement"
-POINT = [1.0, 0.5, 1.0]
+POINT = [1.0, 1.0, 1.0]
 
 
 def unavailable() -> str | None:
