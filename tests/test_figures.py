@@ -81,14 +81,25 @@ def test_sloshing_groups_report_why_they_cannot_run():
     from ancf import scenes
 
     have = "sloshing_bricks_plain" in scenes.names()
+    # these need only the four sloshing scenes; hex8 and locking also the hex8 element and the
+    # locking-free option
+    scene_only = {
+        "sloshing_gradient",
+        "sloshing_mass_centre",
+        "sloshing_penalty",
+        "sloshing_refinement",
+        "sloshing_surface",
+    }
     for name in figures.names():
         why = figures.unavailable(name)
-        if name.startswith("sloshing") or name == "locking":
-            assert (why is None) or not have, (name, why)
-            if not have:
-                assert "sloshing" in why
+        if not (name.startswith("sloshing") or name == "locking"):
+            assert why is None, (name, why)
+        elif not have:
+            assert "sloshing" in why, (name, why)
+        elif name in scene_only:
+            assert why is None, (name, why)
         else:
-            assert why is None
+            assert why is None or ("hex8" in why or "incompressibility" in why), (name, why)
 
 
 @pytest.mark.skipif(
@@ -116,7 +127,5 @@ def test_sloshing_penalty_and_refinement_claims():
         jumps = [t["max_jump_x1"] for t in r["table"] if t["mesh"] == mesh]
         assert all(np.isfinite(jumps)) and jumps[-1] < jumps[0]  # the jump decreases with k
     r = sloshing_refinement.run(fast=True)
-    bricks = [
-        t["final_jump_x1"] for t in r["table"] if t["mesh"] == "bricks" and t["status"] == "ok"
-    ]
+    bricks = [t["max_jump_x1"] for t in r["table"] if t["mesh"] == "bricks" and t["status"] == "ok"]
     assert len(bricks) >= 2 and bricks[-1] < bricks[0]  # decreasing with elements
