@@ -8,8 +8,11 @@ load (1e6 g on the softest bar: must stop with "time step rejected"). The fluid 
 penalty k from 1e5 to 1e9, the container amplitude x3, the step from 1e-4 to 2e-2, a 20 s run)
 join once the sloshing scenes are shipped.
 
-Energy bound (as in extreme.rs): with rho_inf < 1, kinetic + strain energy never exceeds the
-work of gravity by more than ``tol`` of that work (1%, 5% for the step of T1/11).
+Energy bound (as in extreme.rs): with rho_inf < 1, the energy (kinetic + strain + dissipated)
+gained since t = 0 never exceeds the work done on the body since then (gravity, and the walls
+of a container) by more than ``tol`` of the energy scale (the largest work, or the initial
+kinetic energy of a tank that starts moving): 1% for the solids (5% for the step of T1/11),
+5% for the fluid. A fluid case passes with bounded energy or with a clear error.
 """
 
 from __future__ import annotations
@@ -37,9 +40,9 @@ def _nh(e: float, nu: float) -> dict:
 
 
 def cases(fast: bool = False) -> list[tuple[Run, str, float]]:
-    """``(run, expected, tol)``: expected "bounded" (energy within ``tol`` of the work) or
-    "error" (a clear error). Fast mode shortens the long run (20 s -> 4 s) and the large-step
-    run (1 s -> 0.5 s)."""
+    """``(run, expected, tol)``: expected "bounded" (energy within ``tol`` of the work),
+    "error" (a clear error) or "either" (the fluid cases). Fast mode shortens the long run
+    (20 s -> 4 s) and the large-step run (1 s -> 0.5 s)."""
     svk = {
         "model": "saint_venant_kirchhoff",
         "young_modulus": 1.2e9,
@@ -80,7 +83,32 @@ def cases(fast: bool = False) -> list[tuple[Run, str, float]]:
             0.0,
         ),
     ]
+    out += fluid_cases(fast)
     return [(Run(r.scene, r.overrides, r.name, series=True), e, tol) for r, e, tol in out]
+
+
+def fluid_cases(fast: bool = False) -> list[tuple[Run, str, float]]:
+    """The sloshing cube's stiff and extreme cases (issue 10), when the scenes are shipped:
+    the penalty k = 1e5 and 1e9, the container amplitude x3, the steps 1e-4 and 2e-2, a 20 s run
+    (fast mode: shorter runs). Expected: bounded energy or a clear error ("either")."""
+    from . import scenes
+
+    if "sloshing_bricks_plain" not in scenes.names():
+        return []
+    d = scenes.load("sloshing_bricks_plain").to_dict()
+    d["output"]["vtu_every"] = 0
+    d["dynamics"]["output_every"] = 1
+    t = 0.5 if fast else 5.0
+    amp = "container.motion.x.harmonic.amplitude"
+    cases = [
+        ("fluid k = 1e5", {"material.bulk_modulus": 1e5, "dynamics.t_end": t}),
+        ("fluid k = 1e9", {"material.bulk_modulus": 1e9, "dynamics.t_end": t}),
+        ("fluid amplitude x3", {amp: 0.9, "dynamics.t_end": t}),
+        ("fluid dt = 1e-4", {"dynamics.dt": 1e-4, "dynamics.t_end": 0.05 if fast else 0.5}),
+        ("fluid dt = 2e-2", {"dynamics.dt": 2e-2, "dynamics.t_end": 2 * t}),
+        ("fluid 20 s", {"dynamics.t_end": 5.0 if fast else 20.0}),
+    ]
+    return [(Run(d, o, name=n), "either", 5e-2) for n, o in cases]
 
 
 def outcomes(fast: bool = False, client=None) -> list[dict]:
@@ -104,18 +132,21 @@ def outcomes(fast: bool = False, client=None) -> list[dict]:
             err = str(row.get("error", ""))
             rec.update(outcome="error", error=err, excess=None)
             clear = bool(err) and "nan" not in err.lower().split()
-            rec["pass"] = expected == "error" and clear
+            rec["pass"] = expected in ("error", "either") and clear
         else:
-            energy = np.asarray(out["kinetic"]) + np.asarray(out["strain_energy"])
-            work = np.asarray(out["external_work"])
+            kin = np.asarray(out["kinetic"])
+            energy = kin + np.asarray(out["strain_energy"]) + np.asarray(out["dissipated"])
+            work = np.asarray(out["external_work"]) + np.asarray(out.get("wall_work", 0.0 * kin))
             finite = bool(np.isfinite(energy).all() and np.isfinite(out["state"]).all())
-            excess = float(np.max(energy - work)) / max(float(np.max(work)), 1e-300)
+            gain = (energy - energy[0]) - (work - work[0])
+            scale = max(float(np.max(np.abs(work - work[0]))), float(kin[0]), 1e-300)
+            excess = float(np.max(gain)) / scale
             ok = finite and excess <= tol
             rec.update(
                 outcome="bounded" if ok else ("unbounded" if finite else "NaN"),
                 error="",
                 excess=excess,
             )
-            rec["pass"] = expected == "bounded" and ok
+            rec["pass"] = expected in ("bounded", "either") and ok
         result.append(rec)
     return result
