@@ -32,7 +32,14 @@ def main(argv: list[str] | None = None) -> int:
 
         return dask_sweep.main(args[1:])
     try:
-        return _cli_main(["ancf", *args])
+        code = _cli_main(["ancf", *args])
+        if args in (["--help"], ["-h"], ["help"]):
+            print(
+                "Python commands of the wheel's ancf:\n"
+                "  report  Run the figure groups into one HTML page (ancf report --help)\n"
+                "  sweep ... --scheduler ADDRESS|local  The sweep's runs as Dask tasks"
+            )
+        return code
     except KeyboardInterrupt:
         # the CLI finished the current step and wrote summary.json; Python's own handler saw
         # the same SIGINT and raises once the call returns: keep the CLI's exit code
