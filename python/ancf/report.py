@@ -257,8 +257,9 @@ def _html(data: dict, out: Path) -> str:
             f"<h2 id='{g['group']}'>{html.escape(g['title'])}</h2>",
             f"<p>{html.escape(g['doc'])}</p>",
             f"<img alt='{g['group']}' src='data:image/png;base64,{img}'>",
-            _table([{"number": k, "value": v} for k, v in nums.items()]),
         ]
+        if nums:
+            parts.append(_table([{"number": k, "value": v} for k, v in nums.items()]))
         for k, v in g["numbers"].items():
             if isinstance(v, list):
                 parts += [f"<h3>{html.escape(g['group'])}: {html.escape(k)}</h3>", _table(v)]
@@ -266,8 +267,10 @@ def _html(data: dict, out: Path) -> str:
         "<h2>Scenes: DOF, constraint rank, reduced DOF</h2>",
         _table(data["scenes"]),
         "<h2>Stability matrix: stiff and extreme cases</h2>",
-        "<p>Each case must finish with bounded energy (kinetic + strain energy over the work of "
-        "gravity within the stated fraction) or stop with a clear error; never NaN.</p>",
+        "<p>Each case must finish with bounded energy (the energy gained since t = 0, kinetic + "
+        "strain + dissipated, over the work done since then by gravity and the walls: "
+        "<i>excess</i>, within 1% for the solids, 5% for the step of T1/11 and the fluid) or "
+        "stop with a clear error (expected <i>either</i>: the fluid cases); never NaN.</p>",
         _table(data["stability"]),
         "<h2>Environment</h2>",
         _table([{"item": k, "value": v} for k, v in data["environment"].items()]),
