@@ -129,3 +129,19 @@ def test_sloshing_penalty_and_refinement_claims():
     r = sloshing_refinement.run(fast=True)
     bricks = [t["max_jump_x1"] for t in r["table"] if t["mesh"] == "bricks" and t["status"] == "ok"]
     assert len(bricks) >= 2 and bricks[-1] < bricks[0]  # decreasing with elements
+
+
+def test_sloshing_hex8_converges_towards_ancf():
+    from ancf.figures import sloshing_hex8
+
+    why = sloshing_hex8.unavailable()
+    if why:
+        pytest.skip(why)
+    r = sloshing_hex8.run(fast=True)
+    hex8 = [t for t in r["table"] if t["mesh"].startswith("hex8")]
+    assert all(t["status"] == "ok" for t in r["table"]), r["table"]
+    # the paper (Fig. 26): the conventional brick needs far more elements; refining it moves its
+    # surface history towards the ANCF one (relative difference of the histories)
+    diffs = [t["max_difference_to_ancf"] for t in hex8]
+    assert diffs[-1] < diffs[0]
+    assert hex8[-1]["dof"] > hex8[0]["dof"]

@@ -16,7 +16,7 @@ from ..studies import Run
 from . import _sloshing
 from ._common import execute_outputs, pyplot, save, scene_dict
 
-TITLE = "Fig. 26: sloshing, ANCF 6x6x6 bricks vs hex8 meshes, surface point X3 displacement"
+TITLE = "Fig. 26: sloshing, ANCF bricks vs hex8 meshes, X3 displacement of the corner (1, 1, 1)"
 POINT = [1.0, 1.0, 1.0]
 
 
@@ -38,7 +38,8 @@ def unavailable() -> str | None:
 def ladder(fast: bool) -> dict:
     if fast:
         return {"ancf": [2, 2, 2], "hex8": [[4, 4, 4], [8, 8, 8]]}
-    return {"ancf": [6, 6, 6], "hex8": [[6, 6, 6], [12, 12, 12], [24, 24, 24]]}
+    # 24^3 (the paper goes to 60^3) would take most of an hour here: scripts/hex8_ladder.py
+    return {"ancf": [6, 6, 6], "hex8": [[6, 6, 6], [12, 12, 12], [16, 16, 16]]}
 
 
 def runs(fast: bool) -> list:
@@ -47,7 +48,8 @@ def runs(fast: bool) -> list:
     base["probe"] = [{"name": "P", "kind": "position", "point": POINT}]
     base.get("constraints", {})["curvature_on_interfaces"] = False
     cfg = ladder(fast)
-    out = [Run(base, {"mesh.cells": cfg["ancf"]}, name="ancf", series=True)]
+    tag = "x".join(map(str, cfg["ancf"]))
+    out = [Run(base, {"mesh.cells": cfg["ancf"]}, name=f"ancf {tag}", series=True)]
     for cells in cfg["hex8"]:
         out.append(
             Run(
@@ -67,7 +69,7 @@ def run(fast: bool = False, client=None) -> dict:
     for r, o in zip(items, outs):
         if o is not None:
             series[r.name] = dict(t=np.asarray(o["t"]), u3=np.asarray(o["P_z"]) - o["P_z"][0])
-    ref = series.get("ancf")
+    ref = series.get(items[0].name)
     for r, row in zip(items, rows):
         rec = dict(
             mesh=r.name,
@@ -89,9 +91,9 @@ def plot(result: dict, path) -> None:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, s in result["series"].items():
-        ax.plot(s["t"], s["u3"], "-" if name == "ancf" else "--", label=name)
+        ax.plot(s["t"], s["u3"], "-" if name.startswith("ancf") else "--", label=name)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("$u_3$ at $(X_1, X_3) = (1, 1)$ [m]")
+    ax.set_ylabel("$u_3$ at $X = (1, 1, 1)$ [m]")
     ax.legend()
     ax.set_title(TITLE, fontsize=10)
     save(fig, path)
