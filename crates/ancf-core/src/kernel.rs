@@ -37,14 +37,17 @@ use nalgebra::Matrix3;
 /// Scratch buffers of the kernels, sized for one element geometry (reused across elements).
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
-    f: Vec<f64>,
-    fd: Vec<f64>,
-    p: Vec<f64>,
+    pub(crate) f: Vec<f64>,
+    pub(crate) fd: Vec<f64>,
+    pub(crate) p: Vec<f64>,
     u: Vec<f64>,
     sc: Vec<f64>,
     bm: Vec<f64>,
     /// The general kernel's `U[a][q][(i, k, l)] = sum_j g_a[j] A[(i,j),(k,l)]` (27 nq NF).
     ug: Vec<f64>,
+    /// The mixed kernels' per-point projected pressures and the rows `G` (kernel_mixed.rs).
+    pub(crate) pt: Vec<f64>,
+    pub(crate) gr: Vec<f64>,
 }
 
 thread_local! {
@@ -63,7 +66,7 @@ impl Workspace {
         })
     }
 
-    fn fit(&mut self, nf: usize, nq: usize, nq_pad: usize) {
+    pub(crate) fn fit(&mut self, nf: usize, nq: usize, nq_pad: usize) {
         let grow = |v: &mut Vec<f64>, n: usize| {
             if v.len() < n {
                 v.resize(n, 0.0);
@@ -80,7 +83,11 @@ impl Workspace {
 
 /// `F` at every point, `out[(3 i + j) * nq_pad + q]`, vectorized over blocks of 8 points.
 #[inline(always)]
-fn all_gradients<const NF: usize>(geo: &ElementGeometry, x: &[[f64; NF]; 3], out: &mut [f64]) {
+pub(crate) fn all_gradients<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    out: &mut [f64],
+) {
     let nqp = geo.nq_pad;
     for qc in (0..nqp).step_by(8) {
         let mut acc = [[0.0f64; 8]; 9];
@@ -104,7 +111,7 @@ fn all_gradients<const NF: usize>(geo: &ElementGeometry, x: &[[f64; NF]; 3], out
 }
 
 #[inline(always)]
-fn point_matrix(buf: &[f64], nqp: usize, q: usize) -> Matrix3<f64> {
+pub(crate) fn point_matrix(buf: &[f64], nqp: usize, q: usize) -> Matrix3<f64> {
     Matrix3::new(
         buf[q],
         buf[nqp + q],
@@ -165,10 +172,21 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
             ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
         }
     }
+    accumulate_forces(geo, &ws.p, out);
+}
+
+/// `out[i][a] = sum_q P_q[i][j] g_a[j]` from the weighted stresses `p[9 q..]` (column-major).
+#[inline(always)]
+pub(crate) fn accumulate_forces<const NF: usize>(
+    geo: &ElementGeometry,
+    pbuf: &[f64],
+    out: &mut [[f64; NF]; 3],
+) {
+    let nq = geo.nq;
     // A local accumulator (3 x NF values) stays in registers across the point loop.
     let mut acc = [[0.0f64; NF]; 3];
     for q in 0..nq {
-        let p: &[f64; 9] = ws.p[9 * q..9 * q + 9].try_into().unwrap(); // column-major: p[3 j + i] = P_ij
+        let p: &[f64; 9] = pbuf[9 * q..9 * q + 9].try_into().unwrap(); // column-major: p[3 j + i] = P_ij
         let gq: &[f64] = &geo.g[q * 3 * NF..(q + 1) * 3 * NF];
         let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| gq[j * NF..(j + 1) * NF].try_into().unwrap());
         for i in 0..3 {
@@ -350,12 +368,11 @@ fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(
 /// innermost and the 9 x W accumulators in registers: 27 vector multiply-adds per (a, block,
 /// q), over all blocks (no a <= b symmetry): about 2.5x the structured kernel's work.
 #[inline(always)]
-fn general_tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
+pub(crate) fn general_tangent_body<const NF: usize, const W: usize>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &M,
-    damping: bool,
+    tangent_at: impl Fn(usize, &Matrix3<f64>, &Matrix3<f64>) -> crate::material::Tangent9,
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
@@ -375,11 +392,7 @@ fn general_tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
         } else {
             Matrix3::zeros()
         };
-        let t = if damping {
-            mat.damping_tangent(&f, &fd)
-        } else {
-            mat.stiffness_tangent(&f, &fd)
-        } * geo.wdet[q];
+        let t = tangent_at(q, &f, &fd) * geo.wdet[q];
         let g: [&[f64; NF]; 3] =
             [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
         for a in 0..NF {
@@ -456,10 +469,17 @@ fn general_blocks<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
+    let tangent_at = |_: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| {
+        if damping {
+            mat.damping_tangent(f, fd)
+        } else {
+            mat.stiffness_tangent(f, fd)
+        }
+    };
     if NF.is_multiple_of(8) {
-        general_tangent_body::<NF, 8, M>(geo, x, v, mat, damping, ws, planes)
+        general_tangent_body::<NF, 8>(geo, x, v, tangent_at, ws, planes)
     } else {
-        general_tangent_body::<NF, 4, M>(geo, x, v, mat, damping, ws, planes)
+        general_tangent_body::<NF, 4>(geo, x, v, tangent_at, ws, planes)
     }
 }
 

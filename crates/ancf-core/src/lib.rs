@@ -39,6 +39,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrator;
 pub mod kernel;
+pub mod kernel_mixed;
 pub mod kinematics;
 pub mod loads;
 pub mod material;
@@ -58,7 +59,10 @@ pub use constraint::{At, Constraints, Quantity, TimeFunction};
 pub use constraint::{curvature, interface};
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
-pub use material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
+pub use material::{
+    Incompressibility, Material, MaterialKind, NeoHookean, NewtonianFluid, PressureSpace,
+    SaintVenantKirchhoff,
+};
 pub use mesh::Mesh;
 pub use model::Model;
 pub use output::{probe, vtk};

@@ -11,7 +11,11 @@ use crate::kernel::{
     element_damping, element_damping_general, element_energy, element_forces, element_mass,
     element_tangent, element_tangent_general, Workspace,
 };
-use crate::material::Material;
+use crate::kernel_mixed::{
+    element_energy_mixed, element_forces_mixed, element_pressures_mixed, element_tangent_mixed,
+    PressureBasis,
+};
+use crate::material::{Incompressibility, Material, NewtonianFluid};
 use crate::mesh::Mesh;
 use crate::quadrature::QuadratureRule;
 use crate::sparse::{BlockPattern, CscMatrix};
@@ -71,6 +75,16 @@ pub struct Model {
     mass: OnceLock<CscMatrix>,
     /// Per-element tangent buffers of one batch, kept between calls (no page faults per call).
     tangent_buffers: Mutex<Vec<f64>>,
+    /// The fluid and its per-geometry pressure bases when the fluid's incompressibility is
+    /// the mixed form (kernel_mixed.rs); None for every other material.
+    mixed: Option<Mixed>,
+}
+
+/// A fluid with the mixed volumetric form.
+#[derive(Debug)]
+struct Mixed {
+    fluid: NewtonianFluid,
+    bases: Vec<PressureBasis>,
 }
 
 impl Model {
@@ -97,6 +111,16 @@ impl Model {
             el.n_nodes(),
             mesh.connectivity(),
         );
+        let mixed = match material.as_any().downcast_ref::<NewtonianFluid>() {
+            Some(fl) => match fl.incompressibility {
+                Incompressibility::Mixed(space) => Some(Mixed {
+                    fluid: *fl,
+                    bases: crate::kernel_mixed::pressure_bases(&mesh, &geometry, space)?,
+                }),
+                Incompressibility::Penalty => None,
+            },
+            None => None,
+        };
         Ok(Self {
             mesh,
             material,
@@ -105,6 +129,7 @@ impl Model {
             pattern,
             mass: OnceLock::new(),
             tangent_buffers: Mutex::new(Vec::new()),
+            mixed,
         })
     }
 
@@ -216,7 +241,19 @@ impl Model {
         };
         let mut out = vec![0.0; mesh.n_dofs()];
         with_nf!(nf, NF => {
-            let per: Vec<[[f64; NF]; 3]> = with_material!(self.material.as_ref(), mat => {
+            let per: Vec<[[f64; NF]; 3]> = if let Some(mx) = &self.mixed {
+                (0..mesh.n_elements())
+                    .into_par_iter()
+                    .map(|el| {
+                        let x = mesh.gather::<NF>(el, e);
+                        let vx = v.map(|v| mesh.gather::<NF>(el, v));
+                        let basis = &mx.bases[self.geometry.of_element[el] as usize];
+                        let mut f = [[0.0; NF]; 3];
+                        Workspace::with(|ws| element_forces_mixed::<NF>(self.geometry.of(el), basis, &x, vx.as_ref(), &mx.fluid, ws, &mut f));
+                        f
+                    })
+                    .collect()
+            } else { with_material!(self.material.as_ref(), mat => {
                 (0..mesh.n_elements())
                     .into_par_iter()
                     .map(|el| {
@@ -227,7 +264,7 @@ impl Model {
                         f
                     })
                     .collect()
-            });
+            }) };
             for (el, f) in per.iter().enumerate() {
                 if f.iter().flatten().any(|v| !v.is_finite()) {
                     return Err(non_finite(el));
@@ -317,7 +354,9 @@ impl Model {
         } else {
             None
         };
-        let general = !self.material.has_symmetric_tangent();
+        // the mixed fluid's stiffness comes from its own (all blocks) kernel
+        let mixed = if damping { None } else { self.mixed.as_ref() };
+        let general = !self.material.has_symmetric_tangent() || mixed.is_some();
         with_nf!(nf, NF => {
             let n_el = mesh.n_elements();
             let batch = TANGENT_BATCH.min(n_el);
@@ -337,6 +376,10 @@ impl Model {
                             let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
                             let geo = self.geometry.of(e_idx);
                             Workspace::with(|ws| match (general, damping) {
+                                _ if let Some(mx) = mixed => {
+                                    let basis = &mx.bases[self.geometry.of_element[e_idx] as usize];
+                                    element_tangent_mixed::<NF>(geo, basis, &x, vx.as_ref(), &mx.fluid, ws, p)
+                                }
                                 (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                                 (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                                 (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
@@ -402,15 +445,59 @@ impl Model {
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
         let per: Vec<f64> = with_nf!(nf, NF => {
-            (0..mesh.n_elements())
-                .into_par_iter()
-                .map(|el| element_energy::<NF>(self.geometry.of(el), &mesh.gather::<NF>(el, e), self.material.as_ref()))
-                .collect()
+            if let Some(mx) = &self.mixed {
+                (0..mesh.n_elements())
+                    .into_par_iter()
+                    .map(|el| {
+                        let basis = &mx.bases[self.geometry.of_element[el] as usize];
+                        Workspace::with(|ws| element_energy_mixed::<NF>(self.geometry.of(el), basis, &mesh.gather::<NF>(el, e), &mx.fluid, ws))
+                    })
+                    .collect()
+            } else {
+                (0..mesh.n_elements())
+                    .into_par_iter()
+                    .map(|el| element_energy::<NF>(self.geometry.of(el), &mesh.gather::<NF>(el, e), self.material.as_ref()))
+                    .collect()
+            }
         });
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
             return Err(non_finite(el));
         }
         Ok(per.iter().sum())
+    }
+
+    /// The fluid pressure at every quadrature point, `out[el * nq + q]` (Pa): `-k (J - 1)` for
+    /// the penalty, `-k Pi(J - 1)` (the element projection) for the mixed form. An error for a
+    /// solid.
+    pub fn point_pressures(&self, e: &[f64]) -> Result<Vec<f64>> {
+        self.mesh.check_state("e", e)?;
+        let Some(fl) = self.material.as_any().downcast_ref::<NewtonianFluid>() else {
+            return Err(AncfError::input(
+                "point_pressures: the material is not a fluid",
+            ));
+        };
+        let mesh = &self.mesh;
+        let nf = mesh.element().n_funcs();
+        let nq = self.rule.len();
+        let mut out = vec![0.0; mesh.n_elements() * nq];
+        with_nf!(nf, NF => {
+            for (el, o) in out.chunks_mut(nq).enumerate() {
+                let geo = self.geometry.of(el);
+                let x = mesh.gather::<NF>(el, e);
+                match &self.mixed {
+                    Some(mx) => {
+                        let basis = &mx.bases[self.geometry.of_element[el] as usize];
+                        Workspace::with(|ws| element_pressures_mixed::<NF>(geo, basis, &x, &mx.fluid, ws, o));
+                    }
+                    None => {
+                        for (q, p) in o.iter_mut().enumerate() {
+                            *p = fl.pressure(&crate::kernel::deformation_gradient(geo, q, &x));
+                        }
+                    }
+                }
+            }
+        });
+        Ok(out)
     }
 
     /// The global DOF of the given nodes (all coordinates of each), sorted.

@@ -34,7 +34,7 @@ mod newtonian_fluid;
 mod svk;
 
 pub use neo_hookean::NeoHookean;
-pub use newtonian_fluid::NewtonianFluid;
+pub use newtonian_fluid::{Incompressibility, NewtonianFluid, PressureSpace};
 pub use svk::SaintVenantKirchhoff;
 
 use crate::error::{AncfError, Result};

@@ -33,6 +33,78 @@ use super::{Material, MaterialKind, Tangent9, TangentTerms};
 use crate::error::{AncfError, Result};
 use nalgebra::Matrix3;
 
+/// The pressure space of the mixed (u/p) volumetric treatment: per element, discontinuous.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressureSpace {
+    /// P0 = {1}: one pressure per element (mean dilatation).
+    Constant,
+    /// P1 = {1, X - Xc, Y - Yc, Z - Zc}: linear in the reference coordinates (Xc the element's
+    /// volume centroid), so a hydrostatic pressure is represented exactly.
+    Linear,
+    /// P2: the complete quadratics in `X - Xc` (10 functions).
+    Quadratic,
+    /// P3: the complete cubics in `X - Xc` (20 functions).
+    Cubic,
+}
+
+impl PressureSpace {
+    /// Polynomial degree of the space.
+    pub fn degree(&self) -> usize {
+        match self {
+            Self::Constant => 0,
+            Self::Linear => 1,
+            Self::Quadratic => 2,
+            Self::Cubic => 3,
+        }
+    }
+}
+
+/// How the volume change is penalized (see [`crate::kernel_mixed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Incompressibility {
+    /// The paper's model: `p = -k (J - 1)` at every quadrature point.
+    #[default]
+    Penalty,
+    /// The element-level perturbed-Lagrangian mixed form: `p = -k Pi(J - 1)`, Pi the L2
+    /// projection onto the element's pressure space, condensed element by element.
+    Mixed(PressureSpace),
+}
+
+impl Incompressibility {
+    /// Parse the scene / Python names: `"penalty"`, `"mixed"` (= linear pressure),
+    /// `"mixed_constant"`, `"mixed_linear"`.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "penalty" => Ok(Self::Penalty),
+            "mixed" | "mixed_linear" => Ok(Self::Mixed(PressureSpace::Linear)),
+            "mixed_constant" => Ok(Self::Mixed(PressureSpace::Constant)),
+            "mixed_quadratic" => Ok(Self::Mixed(PressureSpace::Quadratic)),
+            "mixed_cubic" => Ok(Self::Mixed(PressureSpace::Cubic)),
+            other => Err(AncfError::Material(format!(
+                "incompressibility must be \"penalty\", \"mixed\", \"mixed_constant\", \"mixed_linear\", \"mixed_quadratic\" or \"mixed_cubic\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// The name [`Incompressibility::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Penalty => "penalty",
+            Self::Mixed(PressureSpace::Linear) => "mixed",
+            Self::Mixed(PressureSpace::Constant) => "mixed_constant",
+            Self::Mixed(PressureSpace::Quadratic) => "mixed_quadratic",
+            Self::Mixed(PressureSpace::Cubic) => "mixed_cubic",
+        }
+    }
+}
+
+/// The default `k_s` of the mixed form (Pa), chosen in the locking study
+/// (examples/locking_study.rs): 1e6 is the bulk modulus at which the plain penalty still gives
+/// the right sloshing frequency; below it (k_s = 0, 1e4, 1e5) the hydrostatic state of the
+/// 1 m tank has unstable modes with omega^2 down to -1e2 s^-2, at 1e6 only a few with
+/// omega^2 ~ -0.06 s^-2 (k = 1e8, P1).
+pub const DEFAULT_PRESSURE_STABILIZATION: f64 = 1.0e6;
+
 /// Newtonian fluid with a bulk penalty.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonianFluid {
@@ -43,6 +115,14 @@ pub struct NewtonianFluid {
     pub bulk_modulus: f64,
     /// Bulk viscosity lambda_v (Pa s), the coefficient of `tr(D) I`.
     pub bulk_viscosity: f64,
+    /// Pointwise penalty (default) or the element-level mixed form. The point law below
+    /// ([`Material`]) is always the penalty's; the model replaces `k (J - 1)` by its element
+    /// projection when this is `Mixed`.
+    pub incompressibility: Incompressibility,
+    /// The mixed form's pointwise stabilization modulus `k_s` (Pa; used only by `Mixed`, capped
+    /// at k): the part of `J - 1` outside the pressure space is penalized with `k_s` instead of
+    /// nothing (see [`crate::kernel_mixed`], "Stabilization").
+    pub pressure_stabilization: f64,
 }
 
 fn check(name: &str, value: f64, positive: bool) -> Result<f64> {
@@ -70,6 +150,68 @@ impl NewtonianFluid {
             viscosity: check("viscosity", viscosity, false)?,
             bulk_modulus: check("bulk_modulus", bulk_modulus, true)?,
             bulk_viscosity: check("bulk_viscosity", bulk_viscosity, false)?,
+            incompressibility: Incompressibility::Penalty,
+            pressure_stabilization: DEFAULT_PRESSURE_STABILIZATION,
+        })
+    }
+
+    /// The same fluid with another volumetric treatment.
+    pub fn with_incompressibility(mut self, incompressibility: Incompressibility) -> Self {
+        self.incompressibility = incompressibility;
+        self
+    }
+
+    /// The same fluid with another mixed-form stabilization modulus `k_s` (Pa, finite, >= 0).
+    pub fn with_pressure_stabilization(mut self, ks: f64) -> Result<Self> {
+        self.pressure_stabilization = check("pressure_stabilization", ks, false)?;
+        Ok(self)
+    }
+
+    /// The viscous part of S, `J F^-1 tau F^-T`, `tau = 2 mu D + lambda_v tr(D) I` (no
+    /// pressure; NaN when J <= 0).
+    pub fn viscous_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        match Self::inverse(f) {
+            Some((j, fi)) => {
+                let d = crate::kinematics::rate_of_deformation(f, f_dot)
+                    .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+                let tau = d * (2.0 * self.viscosity)
+                    + Matrix3::identity() * (self.bulk_viscosity * d.trace());
+                fi * tau * fi.transpose() * j
+            }
+            None => Matrix3::repeat(f64::NAN),
+        }
+    }
+
+    /// The viscous part of `dP/dF` at fixed F' (the module doc's "J and F^-T" and "L(F)"
+    /// lines; zero at F' = 0).
+    pub fn viscous_stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        self.tangent_parts(f, f_dot, false)
+    }
+
+    /// `dP/dF`: the pressure part (when `pressure`) plus the viscous part.
+    fn tangent_parts(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>, pressure: bool) -> Tangent9 {
+        let Some((j, fi)) = Self::inverse(f) else {
+            return Tangent9::repeat(f64::NAN);
+        };
+        let h = fi.transpose();
+        let l = f_dot * fi;
+        let d = 0.5 * (l + l.transpose());
+        let tau =
+            d * (2.0 * self.viscosity) + Matrix3::identity() * (self.bulk_viscosity * d.trace());
+        let th = tau * h;
+        let hth = h.transpose() * h;
+        let lth = l.transpose() * h;
+        let k = if pressure { self.bulk_modulus } else { 0.0 };
+        let (c_hh, c_x) = (k * (2.0 * j - 1.0) * j, -k * (j - 1.0) * j);
+        let (jm, jl) = (j * self.viscosity, j * self.bulk_viscosity);
+        Tangent9::from_fn(|r, c| {
+            let (i, jj) = (r / 3, r % 3);
+            let (kk, ll) = (c / 3, c % 3);
+            c_hh * h[(i, jj)] * h[(kk, ll)]
+                + c_x * h[(i, ll)] * h[(kk, jj)]
+                + j * (h[(kk, ll)] * th[(i, jj)] - th[(i, ll)] * h[(kk, jj)])
+                - jm * (l[(i, kk)] * hth[(ll, jj)] + h[(i, ll)] * lth[(kk, jj)])
+                - jl * lth[(kk, ll)] * h[(i, jj)]
         })
     }
 
@@ -158,29 +300,7 @@ impl Material for NewtonianFluid {
         })
     }
     fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
-        let Some((j, fi)) = Self::inverse(f) else {
-            return Tangent9::repeat(f64::NAN);
-        };
-        let h = fi.transpose();
-        let l = f_dot * fi;
-        let d = 0.5 * (l + l.transpose());
-        let tau =
-            d * (2.0 * self.viscosity) + Matrix3::identity() * (self.bulk_viscosity * d.trace());
-        let th = tau * h;
-        let hth = h.transpose() * h;
-        let lth = l.transpose() * h;
-        let k = self.bulk_modulus;
-        let (c_hh, c_x) = (k * (2.0 * j - 1.0) * j, -k * (j - 1.0) * j);
-        let (jm, jl) = (j * self.viscosity, j * self.bulk_viscosity);
-        Tangent9::from_fn(|r, c| {
-            let (i, jj) = (r / 3, r % 3);
-            let (kk, ll) = (c / 3, c % 3);
-            c_hh * h[(i, jj)] * h[(kk, ll)]
-                + c_x * h[(i, ll)] * h[(kk, jj)]
-                + j * (h[(kk, ll)] * th[(i, jj)] - th[(i, ll)] * h[(kk, jj)])
-                - jm * (l[(i, kk)] * hth[(ll, jj)] + h[(i, ll)] * lth[(kk, jj)])
-                - jl * lth[(kk, ll)] * h[(i, jj)]
-        })
+        self.tangent_parts(f, f_dot, true)
     }
     fn has_symmetric_tangent(&self) -> bool {
         // inviscid: hyperelastic, symmetric (and the fast structured kernels apply)

@@ -1,0 +1,377 @@
+//! The locking-free volumetric option of the Newtonian fluid (issue 10 item 2): an element-level
+//! discontinuous pressure, condensed (perturbed-Lagrangian mixed u/p form).
+//!
+//! ## Formulation
+//! Per element a pressure space `P = span{phi_i}`: P0 = {1} (mean dilatation) or
+//! P1 = {1, X - Xc, Y - Yc, Z - Zc} (reference coordinates relative to the element's volume
+//! centroid: translation-invariant, so one basis per deduplicated geometry). The basis is stored
+//! orthonormal in the element's `L2(dV)` inner product (`phi = L^-1 N_p`, `L L^T = M_p =
+//! int N_p N_p^T dV`), so `M_p^-1` disappears from every formula below. The perturbed Lagrangian
+//! `int p (J - 1) - p^2 / (2k) dV` with p in P, the pressure eliminated element by element, gives
+//! the volumetric energy
+//! ```text
+//! W = k/2 int (Pi (J - 1))^2 dV = k/2 |g|^2,    g_i = int phi_i (J - 1) dV
+//! ```
+//! (Pi the L2 projection onto P), whose gradient and Hessian are
+//! ```text
+//! Q = int ptil dJ/de dV,                   ptil(X) = k phi(X) . g   (fluid pressure p = -ptil)
+//! K = int ptil d2J/de2 dV + k G^T G,       G_i = int phi_i cof(F) : dF/de dV
+//! ```
+//! with `dJ/dF = cof F = J F^-T` and `d2J/dF_ij dF_kl = J (H_ij H_kl - H_il H_kj)`, `H = F^-T`:
+//! the penalty's `k (J - 1)` at each point is replaced by its projection `ptil`, and the
+//! penalty's rank-one-per-point `k J^2 H (x) H` by the rank-`n_p` element term `k G^T G`. That is
+//! what removes the locking: the penalty constrains `J = 1` at each of the 64 points of a brick,
+//! the mixed form only `n_p` (1 or 4) moments of it per element. Symmetric, element-local. The
+//! viscous (deviatoric, rate) stress stays pointwise as in the penalty model; the damping matrix
+//! (`dQ/de'`) does not involve the pressure and is the penalty model's.
+//!
+//! ## Stabilization
+//! Measured (examples/locking_study.rs): the bare mixed form (every P0 ... P3 space) leaves the
+//! hydrostatic state of the open tank unstable: the pressure's geometric term `int ptil d2J`
+//! acts on the part of `J - 1` outside the pressure space, which nothing else controls (2^3
+//! bricks, P1: 64 modes with omega^2 < 0, down to -123 s^-2). So the part outside is penalized
+//! pointwise with a modulus `k_s` far below k (`pressure_stabilization`, capped at k):
+//! ```text
+//! W = (k - k_s)/2 |g|^2 + k_s/2 int (J - 1)^2 dV,   ptil = (k - k_s) phi . g + k_s (J - 1)
+//! K += int k_s J^2 H (x) H dV                      (the penalty's rank-one term at k_s)
+//! ```
+//! i.e. the penalty at `k_s` plus the mixed form at `k - k_s`: the locking stays at the level of
+//! the penalty at `k_s` whatever k, while k enforces the volume. `k_s = k` is the penalty.
+//!
+//! A homogeneous deformation (J constant) is projected exactly (constants lie in P), so there the
+//! mixed energy equals the penalty's; P1 represents the hydrostatic pressure `rho g (h - X3)`
+//! exactly.
+//!
+//! The kernels follow [`crate::kernel`]: F at every point first (vectorized), then the
+//! projection (a pass over the points for J), then the stresses; the tangent reuses the general
+//! (all blocks) kernel with per-point coefficients and adds the dense rank-`n_p` update.
+
+use crate::error::{AncfError, Result};
+use crate::geometry::ElementGeometry;
+use crate::geometry::GeometryCache;
+use crate::kernel::{
+    accumulate_forces, all_gradients, general_tangent_body, point_matrix, Workspace,
+};
+use crate::material::{NewtonianFluid, PressureSpace, Tangent9};
+use crate::mesh::Mesh;
+use multiversion::multiversion;
+use nalgebra::{DMatrix, Matrix3};
+
+/// Largest pressure space (P3).
+pub const MAX_NP: usize = 20;
+
+/// The exponents of the monomials of total degree <= d (the raw basis, in X - Xc).
+fn monomials(d: usize) -> Vec<[usize; 3]> {
+    let mut out = Vec::new();
+    for total in 0..=d {
+        for a in (0..=total).rev() {
+            for b in (0..=total - a).rev() {
+                out.push([a, b, total - a - b]);
+            }
+        }
+    }
+    out
+}
+
+/// The orthonormal pressure basis of one element geometry at its quadrature points.
+#[derive(Debug, Clone)]
+pub struct PressureBasis {
+    /// Dimension of the pressure space (1, 4, 10 or 20).
+    pub np: usize,
+    /// `phi[q * np + i]`: basis function i at point q, `sum_q wdet_q phi_qi phi_qj = d_ij`.
+    pub phi: Vec<f64>,
+}
+
+impl PressureBasis {
+    #[inline]
+    fn at(&self, q: usize) -> &[f64] {
+        &self.phi[q * self.np..(q + 1) * self.np]
+    }
+}
+
+/// The pressure bases of every geometry of `geometry` (indexed like `geometry.geoms`).
+pub fn pressure_bases(
+    mesh: &Mesh,
+    geometry: &GeometryCache,
+    space: PressureSpace,
+) -> Result<Vec<PressureBasis>> {
+    let e_o = mesh.reference_state();
+    let mut first = vec![usize::MAX; geometry.geoms.len()];
+    for (e, &id) in geometry.of_element.iter().enumerate() {
+        if first[id as usize] == usize::MAX {
+            first[id as usize] = e;
+        }
+    }
+    geometry
+        .geoms
+        .iter()
+        .zip(&first)
+        .map(|(geo, &e)| {
+            let (nq, nf) = (geo.nq, geo.nf);
+            // reference positions of the points, X_q = sum_a N_a(q) X_a
+            let xq: Vec<[f64; 3]> = (0..nq)
+                .map(|q| {
+                    std::array::from_fn(|i| {
+                        (0..nf)
+                            .map(|a| geo.n[q * nf + a] * e_o[mesh.dof(e, a, i)])
+                            .sum()
+                    })
+                })
+                .collect();
+            let xc: [f64; 3] = std::array::from_fn(|i| {
+                (0..nq).map(|q| geo.wdet[q] * xq[q][i]).sum::<f64>() / geo.volume
+            });
+            let mono = monomials(space.degree());
+            let np = mono.len();
+            // scaled by the element size so the Gram matrix stays well conditioned
+            let size = geo.volume.cbrt();
+            let raw = |q: usize, i: usize| {
+                (0..3)
+                    .map(|d| ((xq[q][d] - xc[d]) / size).powi(mono[i][d] as i32))
+                    .product::<f64>()
+            };
+            let gram = DMatrix::from_fn(np, np, |i, j| {
+                (0..nq).map(|q| geo.wdet[q] * raw(q, i) * raw(q, j)).sum()
+            });
+            let chol = gram.cholesky().ok_or_else(|| {
+                AncfError::mesh(format!(
+                    "element {e}: the pressure space's Gram matrix is singular (degenerate element or quadrature rule)"
+                ))
+            })?;
+            let l = chol.l();
+            let mut phi = vec![0.0; nq * np];
+            for q in 0..nq {
+                let rhs = nalgebra::DVector::from_fn(np, |i, _| raw(q, i));
+                let y = l.solve_lower_triangular(&rhs).ok_or_else(|| {
+                    AncfError::mesh(format!("element {e}: singular pressure basis"))
+                })?;
+                phi[q * np..(q + 1) * np].copy_from_slice(y.as_slice());
+            }
+            Ok(PressureBasis { np, phi })
+        })
+        .collect()
+}
+
+/// `g = int phi (J - 1) dV` from the deformation gradients in `ws.f`, and `ws.pt[q] = ptil_q =
+/// k phi_q . g`. None when J <= 0 somewhere (inverted element).
+#[inline(always)]
+fn project(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    moduli: (f64, f64),
+    ws: &mut Workspace,
+) -> Option<Projection> {
+    let (nq, nqp, np) = (geo.nq, geo.nq_pad, basis.np);
+    let (km, ks) = moduli;
+    if ws.pt.len() < nq {
+        ws.pt.resize(nq, 0.0);
+    }
+    let mut g = [0.0; MAX_NP];
+    let mut pointwise = 0.0;
+    for q in 0..nq {
+        let j = point_matrix(&ws.f, nqp, q).determinant();
+        if !(j > 0.0) {
+            return None;
+        }
+        let c = geo.wdet[q] * (j - 1.0);
+        pointwise += c * (j - 1.0);
+        for (gi, phi) in g.iter_mut().zip(basis.at(q)) {
+            *gi += c * phi;
+        }
+        ws.pt[q] = ks * (j - 1.0);
+    }
+    for q in 0..nq {
+        let phi = basis.at(q);
+        ws.pt[q] += km * (0..np).map(|i| phi[i] * g[i]).sum::<f64>();
+    }
+    let energy = 0.5 * km * g[..np].iter().map(|v| v * v).sum::<f64>() + 0.5 * ks * pointwise;
+    Some(Projection { energy })
+}
+
+/// What the projection pass returns besides the per-point pressures.
+struct Projection {
+    /// The element's volumetric energy.
+    energy: f64,
+}
+
+/// `(k - k_s, k_s)`: the moduli of the projected and of the pointwise parts (module docs,
+/// "Stabilization").
+#[inline]
+fn moduli(fluid: &NewtonianFluid) -> (f64, f64) {
+    let ks = fluid.pressure_stabilization.min(fluid.bulk_modulus);
+    (fluid.bulk_modulus - ks, ks)
+}
+
+/// Internal force of one element of a mixed fluid (`out[i][a]`): the viscous stress pointwise
+/// plus `ptil cof F`. NaN when an element is inverted (the model reports it).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_forces_mixed<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    fluid: &NewtonianFluid,
+    ws: &mut Workspace,
+    out: &mut [[f64; NF]; 3],
+) {
+    let (nq, nqp) = (geo.nq, geo.nq_pad);
+    ws.fit(NF, nq, nqp);
+    all_gradients(geo, x, &mut ws.f);
+    if project(geo, basis, moduli(fluid), ws).is_none() {
+        *out = [[f64::NAN; NF]; 3];
+        return;
+    }
+    if let Some(v) = v {
+        all_gradients(geo, v, &mut ws.fd);
+    }
+    for q in 0..nq {
+        let f = point_matrix(&ws.f, nqp, q);
+        let mut p = cofactor(&f) * ws.pt[q];
+        if v.is_some() {
+            let fd = point_matrix(&ws.fd, nqp, q);
+            p += f * fluid.viscous_pk(&f, &fd);
+        }
+        p *= geo.wdet[q];
+        ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
+    }
+    accumulate_forces(geo, &ws.p, out);
+}
+
+/// Tangent stiffness `dQ/de` (at fixed e') of one element of a mixed fluid, every block, plane
+/// layout `planes[((3 i + k) * NF + a) * NF + b]` (as [`crate::kernel::element_tangent_general`]).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_tangent_mixed<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    v: Option<&[[f64; NF]; 3]>,
+    fluid: &NewtonianFluid,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    let (nq, nqp, np) = (geo.nq, geo.nq_pad, basis.np);
+    let (k, ks) = moduli(fluid);
+    ws.fit(NF, nq, nqp);
+    all_gradients(geo, x, &mut ws.f);
+    if project(geo, basis, (k, ks), ws).is_none() {
+        planes[..9 * NF * NF].fill(f64::NAN);
+        return;
+    }
+    // G_i[m][a] = sum_q wdet phi_qi (cof F_q g_a)_m, rows gr[(i * 3 + m) * NF + a]
+    if ws.gr.len() < 3 * MAX_NP * NF {
+        ws.gr.resize(3 * MAX_NP * NF, 0.0);
+    }
+    let gr = &mut ws.gr[..3 * np * NF];
+    gr.fill(0.0);
+    for q in 0..nq {
+        let cof = cofactor(&point_matrix(&ws.f, nqp, q));
+        let g: [&[f64]; 3] = [0, 1, 2].map(|j| &geo.g[(q * 3 + j) * NF..][..NF]);
+        let phi = basis.at(q);
+        for m in 0..3 {
+            let (c0, c1, c2) = (cof[(m, 0)], cof[(m, 1)], cof[(m, 2)]);
+            for i in 0..np {
+                let w = geo.wdet[q] * phi[i];
+                let row = &mut gr[(i * 3 + m) * NF..][..NF];
+                for a in 0..NF {
+                    row[a] += w * (c0 * g[0][a] + c1 * g[1][a] + c2 * g[2][a]);
+                }
+            }
+        }
+    }
+    // the pointwise part: viscous stiffness + ptil d2J/dF2 (the buffer of ptil moves out of
+    // the workspace for the duration, so the general body can borrow the workspace)
+    let pt = std::mem::take(&mut ws.pt);
+    let tangent_at = |q: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| {
+        let mut t = second_derivative_of_j(f, pt[q], ks);
+        if v.is_some() {
+            t += fluid.viscous_stiffness_tangent(f, fd);
+        }
+        t
+    };
+    if NF.is_multiple_of(8) {
+        general_tangent_body::<NF, 8>(geo, x, v, tangent_at, ws, planes);
+    } else {
+        general_tangent_body::<NF, 4>(geo, x, v, tangent_at, ws, planes);
+    }
+    ws.pt = pt;
+    // + k G^T G
+    let gr = &ws.gr[..3 * np * NF];
+    for m in 0..3 {
+        for n in 0..3 {
+            for a in 0..NF {
+                let plane = &mut planes[((3 * m + n) * NF + a) * NF..][..NF];
+                for i in 0..np {
+                    let ga = k * gr[(i * 3 + m) * NF + a];
+                    let gb = &gr[(i * 3 + n) * NF..][..NF];
+                    for b in 0..NF {
+                        plane[b] += ga * gb[b];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Volumetric (stored) energy of one element of a mixed fluid, `k/2 |g|^2` (+inf when an
+/// element is inverted). The viscous stress stores no energy.
+pub fn element_energy_mixed<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    fluid: &NewtonianFluid,
+    ws: &mut Workspace,
+) -> f64 {
+    ws.fit(NF, geo.nq, geo.nq_pad);
+    all_gradients(geo, x, &mut ws.f);
+    match project(geo, basis, moduli(fluid), ws) {
+        Some(p) => p.energy,
+        None => f64::INFINITY,
+    }
+}
+
+/// The fluid pressure `p = -ptil` at the element's quadrature points (NaN if inverted).
+pub fn element_pressures_mixed<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    fluid: &NewtonianFluid,
+    ws: &mut Workspace,
+    out: &mut [f64],
+) {
+    ws.fit(NF, geo.nq, geo.nq_pad);
+    all_gradients(geo, x, &mut ws.f);
+    match project(geo, basis, moduli(fluid), ws) {
+        Some(_) => {
+            for q in 0..geo.nq {
+                out[q] = -ws.pt[q];
+            }
+        }
+        None => out[..geo.nq].fill(f64::NAN),
+    }
+}
+
+/// `cof F = J F^-T` (no inverse needed: the adjugate transposed).
+#[inline(always)]
+fn cofactor(f: &Matrix3<f64>) -> Matrix3<f64> {
+    let c0 = f.column(1).cross(&f.column(2));
+    let c1 = f.column(2).cross(&f.column(0));
+    let c2 = f.column(0).cross(&f.column(1));
+    // (cof F)_ij = dJ/dF_ij: row i of cof is the i-th components of the three cross products
+    Matrix3::from_columns(&[c0, c1, c2])
+}
+
+/// `p d2J/dF_ij dF_kl + ks dJ/dF_ij dJ/dF_kl = p J (H_ij H_kl - H_il H_kj) + ks J^2 H_ij H_kl`,
+/// `H = F^-T`, rows `3 i + j`, columns `3 k + l`.
+#[inline(always)]
+fn second_derivative_of_j(f: &Matrix3<f64>, p: f64, ks: f64) -> Tangent9 {
+    let j = f.determinant();
+    let h = match f.try_inverse() {
+        Some(fi) => fi.transpose(),
+        None => return Tangent9::repeat(f64::NAN),
+    };
+    let (c, cs) = (p * j, ks * j * j);
+    Tangent9::from_fn(|r, s| {
+        let (i, jj, kk, l) = (r / 3, r % 3, s / 3, s % 3);
+        (c + cs) * h[(i, jj)] * h[(kk, l)] - c * h[(i, l)] * h[(kk, jj)]
+    })
+}

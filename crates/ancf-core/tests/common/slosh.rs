@@ -1,0 +1,172 @@
+//! The free-sloshing set-up shared by tests/sloshing.rs and examples/locking_study.rs: the 1 m
+//! tank (slip walls x-, x+, y-, y+, bottom; top open) filled to h, the exact hydrostatic state of
+//! the penalty continuum, the potential-flow first mode's velocity and a least-squares sine fit.
+#![allow(dead_code)]
+
+use ancf_core::dynamics::DynamicOptions;
+use ancf_core::loads::nodes_on_plane;
+use ancf_core::{Constraints, ElementKind, Material, Mesh, Model, Reduction, TimeFunction};
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+pub const G: f64 = 9.81;
+pub const RHO: f64 = 1000.0;
+
+/// Potential flow, first mode of the tank of length 1 m and depth h:
+/// `omega_1 = sqrt(g k1 tanh(k1 h))`, `k1 = pi`.
+pub fn omega_theory(h: f64) -> f64 {
+    (G * PI * (PI * h).tanh()).sqrt()
+}
+
+/// The unit-cube tank on `cells^3` elements of `kind`, filled to 1 m, and its reduction.
+pub fn tank(kind: ElementKind, cells: usize, mat: Arc<dyn Material>) -> (Model, Reduction) {
+    let mesh = Arc::new(Mesh::box_mesh([1.0; 3], [cells; 3], kind, [0.0; 3]).unwrap());
+    let m = Model::new(mesh.clone(), mat).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
+    c.slip_plane(&bottom, [0.0, 0.0, 1.0], TimeFunction::Constant(0.0))
+        .unwrap();
+    for axis in 0..2 {
+        for side in [0.0, 1.0] {
+            let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
+            let mut n = [0.0; 3];
+            n[axis] = 1.0;
+            c.slip_plane(&nodes, n, TimeFunction::Constant(side))
+                .unwrap();
+        }
+    }
+    let red = c.reduce().unwrap();
+    (m, red)
+}
+
+/// The hydrostatic state of the compressible penalty continuum, `p = rho g (h - X3) =
+/// -k (J - 1)`: `x3 = X3 - (rho g / k) (h X3 - X3^2 / 2)`, `r_X3 = (0, 0, J(X3))` (quadratic,
+/// so a cubic ANCF brick holds it exactly; the mixed form with a linear pressure too).
+pub fn hydrostatic_state(m: &Model, k: f64, h: f64) -> Vec<f64> {
+    let mesh = m.mesh();
+    let dpn = mesh.dofs_per_node();
+    let mut e = mesh.reference_state().to_vec();
+    let c = RHO * G / k;
+    for (n, x) in mesh.nodes().iter().enumerate() {
+        let z = x[2];
+        e[n * dpn + 2] = z - c * (h * z - 0.5 * z * z);
+        if dpn == 12 {
+            e[n * dpn + 11] = 1.0 - c * (h - z);
+        }
+    }
+    e
+}
+
+/// The first mode's velocity `u = grad phi`, `phi = A cos(pi X1) cosh(pi X3)`, with the nodal
+/// gradients' rates `grad u` (it satisfies every wall: `u . n = 0` and `d u_n / d X_t = 0`).
+pub fn mode_velocity(m: &Model, a: f64) -> Vec<f64> {
+    let mesh = m.mesh();
+    let dpn = mesh.dofs_per_node();
+    let k = PI;
+    let mut v = vec![0.0; mesh.n_dofs()];
+    for (n, x) in mesh.nodes().iter().enumerate() {
+        let (s, c) = ((k * x[0]).sin(), (k * x[0]).cos());
+        let (sh, ch) = ((k * x[2]).sinh(), (k * x[2]).cosh());
+        let b = n * dpn;
+        v[b] = -a * k * s * ch;
+        v[b + 2] = a * k * c * sh;
+        if dpn == 12 {
+            let kk = a * k * k;
+            v[b + 3] = -kk * c * ch; // du1/dX1
+            v[b + 5] = -kk * s * sh; // du3/dX1
+            v[b + 9] = -kk * s * sh; // du1/dX3
+            v[b + 11] = kk * c * ch; // du3/dX3
+        }
+    }
+    v
+}
+
+/// Least-squares fit of `s(t) = a sin(w t) + b cos(w t) + c` over w (a scan then golden
+/// section on the residual): returns (w, amplitude, relative rms residual).
+pub fn fit_sine(t: &[f64], s: &[f64], w_lo: f64, w_hi: f64) -> (f64, f64, f64) {
+    let resid = |w: f64| -> (f64, f64) {
+        // normal equations of the 3 linear unknowns
+        let mut ata = nalgebra::Matrix3::<f64>::zeros();
+        let mut atb = nalgebra::Vector3::<f64>::zeros();
+        for (&ti, &si) in t.iter().zip(s) {
+            let r = nalgebra::Vector3::new((w * ti).sin(), (w * ti).cos(), 1.0);
+            ata += r * r.transpose();
+            atb += r * si;
+        }
+        let x = ata.try_inverse().map(|i| i * atb).unwrap_or_default();
+        let res: f64 = t
+            .iter()
+            .zip(s)
+            .map(|(&ti, &si)| {
+                let f = x[0] * (w * ti).sin() + x[1] * (w * ti).cos() + x[2];
+                (si - f).powi(2)
+            })
+            .sum();
+        (res, x[0].hypot(x[1]))
+    };
+    let n = 400;
+    let mut best = (f64::INFINITY, w_lo);
+    for i in 0..=n {
+        let w = w_lo + (w_hi - w_lo) * i as f64 / n as f64;
+        let r = resid(w).0;
+        if r < best.0 {
+            best = (r, w);
+        }
+    }
+    let dw = (w_hi - w_lo) / n as f64;
+    let (mut lo, mut hi) = (best.1 - dw, best.1 + dw);
+    let gr = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..80 {
+        let (x1, x2) = (hi - gr * (hi - lo), lo + gr * (hi - lo));
+        if resid(x1).0 < resid(x2).0 {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    let w = 0.5 * (lo + hi);
+    let (r, amp) = resid(w);
+    let mean = s.iter().sum::<f64>() / s.len() as f64;
+    let var: f64 = s.iter().map(|x| (x - mean).powi(2)).sum();
+    (w, amp, (r / var).sqrt())
+}
+
+/// One free-sloshing run: hydrostatic state + first mode of amplitude `a`, `t_end` at `dt`;
+/// the surface signal is the X3 of the node at (0, 0, 1) (the mode's crest). Returns the fitted
+/// omega, the fit's relative rms residual, the run summary.
+pub fn slosh_run(
+    m: &Model,
+    red: &Reduction,
+    k: f64,
+    a: f64,
+    dt: f64,
+    t_end: f64,
+    rho_inf: f64,
+) -> ancf_core::Result<(f64, f64, ancf_core::integrator::DynamicSummary)> {
+    let mesh = m.mesh();
+    let dpn = mesh.dofs_per_node();
+    let probe = mesh
+        .nodes()
+        .iter()
+        .position(|x| x[0].abs() < 1e-12 && x[1].abs() < 1e-12 && (x[2] - 1.0).abs() < 1e-12)
+        .expect("a node at (0, 0, 1)");
+    let e0 = hydrostatic_state(m, k, 1.0);
+    let v0 = mode_velocity(m, a);
+    let o = DynamicOptions {
+        dt,
+        t_end,
+        rho_inf,
+        gravity: Some([0.0, 0.0, -G]),
+        max_iterations: 20,
+        ..Default::default()
+    };
+    let (mut ts, mut ss) = (Vec::new(), Vec::new());
+    let summary = m.simulate(red, &e0, &v0, &o, &mut |info, e, _| {
+        ts.push(info.t);
+        ss.push(e[probe * dpn + 2]);
+        Ok(())
+    })?;
+    let w0 = omega_theory(1.0);
+    let (w, _, rel) = fit_sine(&ts, &ss, 0.8 * w0, 1.2 * w0);
+    Ok((w, rel, summary))
+}

@@ -1,0 +1,276 @@
+//! The mixed (element pressure, condensed) incompressibility of the Newtonian fluid (issue 10
+//! item 2, src/kernel_mixed.rs): its forces are the gradient of its energy, its tangent the
+//! derivative of its forces (P0 and P1, deformed random states, with viscosity), rigid motions
+//! cost nothing, a homogeneous deformation is projected exactly (mixed = penalty), and the
+//! hydrostatic pressure `rho g (h - X3)` is represented exactly by the linear pressure.
+
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+#[path = "common/slosh.rs"]
+mod slosh;
+
+use ancf_core::{
+    ElementKind, Incompressibility, Material, Mesh, Model, NewtonianFluid, PressureSpace,
+};
+use common::*;
+use nalgebra::Matrix3;
+use slosh::{hydrostatic_state, tank, G, RHO};
+use std::sync::Arc;
+
+const SPACES: [PressureSpace; 3] = [
+    PressureSpace::Constant,
+    PressureSpace::Linear,
+    PressureSpace::Quadratic,
+];
+const KINDS: [ElementKind; 2] = [ElementKind::Brick3843, ElementKind::TetAncf];
+
+/// A mixed fluid with the stabilization at 0.3 k, so both parts of the volumetric term matter.
+fn mixed(mu: f64, k: f64, lambda_v: f64, space: PressureSpace) -> NewtonianFluid {
+    NewtonianFluid::new(1000.0, mu, k, lambda_v)
+        .unwrap()
+        .with_incompressibility(Incompressibility::Mixed(space))
+        .with_pressure_stabilization(0.3 * k)
+        .unwrap()
+}
+
+fn small_mesh(kind: ElementKind) -> Mesh {
+    Mesh::box_mesh([1.0, 0.8, 0.6], [2, 1, 1], kind, [0.1, 0.0, -0.2]).unwrap()
+}
+
+fn rel_max(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+/// Q = dU/de: central differences of the energy (h = 1e-6, error ~h^2 |U'''| + eps |U| / h, ~1e-9
+/// relative) on a deformed random state (|J - 1| ~ 0.1), inviscid so that all of Q is elastic.
+/// Tolerance 1e-6: a missing factor or term (e.g. the point value k(J-1) instead of its
+/// projection, which differs by O(1) on these states) fails by orders of magnitude.
+#[test]
+fn mixed_forces_are_the_gradient_of_the_energy() {
+    for kind in KINDS {
+        for space in SPACES {
+            let m = model(small_mesh(kind), Arc::new(mixed(0.0, 1.0e4, 0.0, space)));
+            let e = random_state(m.mesh(), 0.05, 3);
+            let q = m.internal_forces(&e).unwrap();
+            let h = 1e-6;
+            let fd: Vec<f64> = (0..e.len())
+                .map(|i| {
+                    let (mut ep, mut em) = (e.clone(), e.clone());
+                    ep[i] += h;
+                    em[i] -= h;
+                    (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h)
+                })
+                .collect();
+            let err = rel_max(&q, &fd);
+            // and the projection matters on this state: the penalty's forces differ
+            let pen = model(
+                small_mesh(kind),
+                Arc::new(NewtonianFluid::new(1000.0, 0.0, 1.0e4, 0.0).unwrap()),
+            );
+            let diff = rel_max(&q, &pen.internal_forces(&e).unwrap());
+            eprintln!("{kind:?} {space:?}: |Q - dU/de| / max|Q| = {err:.2e} (penalty differs by {diff:.2e})");
+            assert!(err < 1e-6, "{kind:?} {space:?}: {err:.2e}");
+            assert!(
+                diff > 1e-5,
+                "{kind:?} {space:?}: mixed = penalty ({diff:.2e})"
+            );
+        }
+    }
+}
+
+/// K = dQ/de at fixed e' against central differences of the forces, with a viscous stress of the
+/// size of the volumetric one (mu 10 at rates ~50/s against k |J - 1| ~ 1e3), so the viscous
+/// F-dependence and the rank-n_p term both matter. Tolerance 1e-7 of max|K| (as tests/fluid.rs:
+/// truncation and round-off ~1e-10).
+#[test]
+fn mixed_tangent_is_the_derivative_of_the_forces() {
+    for kind in KINDS {
+        for space in SPACES {
+            let m = model(small_mesh(kind), Arc::new(mixed(10.0, 1.0e4, 3.0, space)));
+            let e = random_state(m.mesh(), 0.05, 4);
+            let v: Vec<f64> = random_state(m.mesh(), 50.0, 5)
+                .iter()
+                .zip(m.mesh().reference_state())
+                .map(|(a, b)| a - b)
+                .collect();
+            let k = m.pattern();
+            let mut k = k;
+            m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
+            let kd = k.to_dense();
+            let h = 1e-6;
+            let n = e.len();
+            let mut err: f64 = 0.0;
+            let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+            for j in 0..n {
+                let (mut ep, mut em) = (e.clone(), e.clone());
+                ep[j] += h;
+                em[j] -= h;
+                let qp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
+                let qm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
+                for i in 0..n {
+                    err = err.max((kd[i][j] - (qp[i] - qm[i]) / (2.0 * h)).abs());
+                }
+            }
+            eprintln!("{kind:?} {space:?}: |K - FD| / max|K| = {:.2e}", err / kmax);
+            assert!(err < 1e-7 * kmax, "{kind:?} {space:?}: {:.2e}", err / kmax);
+        }
+        // inviscid: the mixed tangent is symmetric (Cholesky applies)
+        let m = model(
+            small_mesh(kind),
+            Arc::new(mixed(0.0, 1.0e4, 0.0, PressureSpace::Linear)),
+        );
+        assert!(m.has_symmetric_tangent());
+        let e = random_state(m.mesh(), 0.05, 6);
+        let kd = m.tangent_stiffness(&e).unwrap().to_dense();
+        let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+        let mut asym: f64 = 0.0;
+        for i in 0..kd.len() {
+            for j in 0..kd.len() {
+                asym = asym.max((kd[i][j] - kd[j][i]).abs());
+            }
+        }
+        assert!(
+            asym < 1e-12 * kmax,
+            "{kind:?}: asymmetry {:.2e}",
+            asym / kmax
+        );
+    }
+}
+
+/// A homogeneous deformation `r -> A r + c` has J constant, which the projection keeps exactly:
+/// the mixed energy and forces equal the penalty's (to round-off, 1e-12), for both spaces; and a
+/// rigid motion of a deformed state changes neither the energy nor |Q| (frame invariance), and
+/// leaves no force at the reference.
+#[test]
+fn homogeneous_deformation_and_rigid_motion() {
+    let a = Matrix3::new(1.05, 0.1, -0.02, 0.03, 0.97, 0.05, -0.04, 0.02, 1.08);
+    for kind in KINDS {
+        let pen = model(
+            small_mesh(kind),
+            Arc::new(NewtonianFluid::new(1000.0, 0.0, 1.0e6, 0.0).unwrap()),
+        );
+        let e = affine_state(
+            pen.mesh(),
+            pen.mesh().reference_state(),
+            &a,
+            [0.1, -0.2, 0.3],
+        );
+        let (wp, qp) = (
+            pen.strain_energy(&e).unwrap(),
+            pen.internal_forces(&e).unwrap(),
+        );
+        let rot = rotation([0.3, -1.0, 0.5], 0.7);
+        for space in SPACES {
+            let m = model(small_mesh(kind), Arc::new(mixed(0.0, 1.0e6, 0.0, space)));
+            let (wm, qm) = (m.strain_energy(&e).unwrap(), m.internal_forces(&e).unwrap());
+            assert!(
+                (wm - wp).abs() < 1e-12 * wp,
+                "{kind:?} {space:?}: W {wm} vs {wp}"
+            );
+            let err = rel_max(&qp, &qm);
+            assert!(err < 1e-12, "{kind:?} {space:?}: Q differs by {err:.2e}");
+            let q0 = m.internal_forces(m.mesh().reference_state()).unwrap();
+            // (round-off of J = 1: eps k per point)
+            assert!(
+                norm(&q0) < 1e-8 * 1.0e6,
+                "{kind:?} {space:?}: force at rest {:.2e}",
+                norm(&q0)
+            );
+            // rigid motion of a non-homogeneous deformed state
+            let ed = random_state(m.mesh(), 0.05, 7);
+            let er = affine_state(m.mesh(), &ed, &rot, [1.0, 2.0, -0.5]);
+            let (w1, w2) = (m.strain_energy(&ed).unwrap(), m.strain_energy(&er).unwrap());
+            let (n1, n2) = (
+                norm(&m.internal_forces(&ed).unwrap()),
+                norm(&m.internal_forces(&er).unwrap()),
+            );
+            assert!(
+                (w1 - w2).abs() < 1e-12 * w1,
+                "{kind:?} {space:?}: W {w1} vs {w2}"
+            );
+            assert!(
+                (n1 - n2).abs() < 1e-11 * n1,
+                "{kind:?} {space:?}: |Q| {n1} vs {n2}"
+            );
+        }
+    }
+}
+
+/// Hydrostatics with the linear pressure: at the compressed column of the penalty continuum
+/// (`p = rho g (h - X3) = -k (J - 1)`, `x3` quadratic in X3, which the cubic brick holds
+/// exactly), the mixed P1 pressure at every quadrature point equals `rho g (h - X3)` to
+/// round-off (1e-10 rho g h: J - 1 is linear in X3, so its projection onto P1 is itself), and the
+/// reduced residual `B^T (Q_int - Q_g)` vanishes to round-off of the forces (1e-10 of rho g V):
+/// it is the discrete equilibrium. With P0 (constant per element) the pressure is the element
+/// mean: off by up to rho g (h/cells)/2 at the points, by construction (checked too, so the test
+/// can tell the spaces apart).
+#[test]
+fn hydrostatic_pressure_is_exact_with_the_linear_pressure() {
+    let (k, h, cells) = (1.0e6, 1.0, 2);
+    for space in [PressureSpace::Constant, PressureSpace::Linear] {
+        let mat = mixed(1.0e-3, k, 0.0, space);
+        let (m, red) = tank(ElementKind::Brick3843, cells, Arc::new(mat));
+        let e = hydrostatic_state(&m, k, h);
+        let p = m.point_pressures(&e).unwrap();
+        let mesh = m.mesh();
+        let eo = mesh.reference_state();
+        let pg = RHO * G * h;
+        let mut worst: f64 = 0.0;
+        for el in 0..mesh.n_elements() {
+            let geo = m.geometry().of(el);
+            let xo = mesh.gather::<32>(el, eo);
+            for q in 0..geo.nq {
+                let x3: f64 = (0..32).map(|a| geo.n[q * 32 + a] * xo[2][a]).sum();
+                worst = worst.max((p[el * geo.nq + q] - RHO * G * (h - x3)).abs() / pg);
+            }
+        }
+        let fint = m.internal_forces(&e).unwrap();
+        let grav = m.gravity_forces([0.0, 0.0, -G]);
+        let r: Vec<f64> = fint.iter().zip(&grav).map(|(a, b)| a - b).collect();
+        let rr = norm(&red.reduce_vector(&r)) / (RHO * G * m.volume());
+        eprintln!("{space:?}: |p - rho g (h - X3)| / (rho g h) <= {worst:.2e}; |B^T R| / (rho g V) = {rr:.2e}");
+        match space {
+            PressureSpace::Linear => {
+                assert!(worst < 1e-10, "P1 pressure off by {worst:.2e}");
+                assert!(rr < 1e-10, "P1 residual {rr:.2e}");
+            }
+            _ => {
+                assert!(worst > 0.1 / cells as f64, "P0 should be the element mean");
+            }
+        }
+    }
+}
+
+/// Bad input: a single-point rule cannot carry a linear pressure (singular Gram matrix): a clear
+/// error naming the element, not a panic; unknown names are errors naming the choices.
+#[test]
+fn degenerate_pressure_space_and_names() {
+    let mesh = Mesh::box_mesh([1.0; 3], [1, 1, 1], ElementKind::Tet4, [0.0; 3]).unwrap();
+    let mat: Arc<dyn Material> = Arc::new(mixed(0.0, 1e6, 0.0, PressureSpace::Linear));
+    let rule = ancf_core::quadrature::QuadratureRule {
+        points: vec![[0.25, 0.25, 0.25]],
+        weights: vec![1.0 / 6.0],
+    };
+    match Model::with_rule(Arc::new(mesh), mat, rule) {
+        Ok(_) => panic!("a one-point rule with P1 must fail"),
+        Err(e) => assert!(e.to_string().contains("Gram"), "{e}"),
+    }
+    let err = Incompressibility::parse("locking").unwrap_err().to_string();
+    assert!(err.contains("penalty") && err.contains("mixed"), "{err}");
+    for name in [
+        "penalty",
+        "mixed",
+        "mixed_constant",
+        "mixed_linear",
+        "mixed_quadratic",
+        "mixed_cubic",
+    ] {
+        let i = Incompressibility::parse(name).unwrap();
+        assert_eq!(Incompressibility::parse(i.name()).unwrap(), i);
+    }
+}
