@@ -274,3 +274,49 @@ fn degenerate_pressure_space_and_names() {
         assert_eq!(Incompressibility::parse(i.name()).unwrap(), i);
     }
 }
+
+/// Scenes: `[material] incompressibility = "mixed"` (and `pressure_stabilization`) build a
+/// mixed fluid; a bad name or a negative k_s is an error naming the field; a solid with either
+/// field is an error naming it.
+#[test]
+fn scene_fields_build_the_mixed_fluid() {
+    use ancf_core::scene::Scene;
+    let base = "[mesh]\nelement = \"brick\"\nsize = [1.0, 1.0, 1.0]\ncells = [1, 1, 1]\n\
+                [material]\nmodel = \"newtonian_fluid\"\ndensity = 1000.0\nviscosity = 1e-3\n\
+                bulk_modulus = 1e8\n";
+    let build = |extra: &str| Scene::from_toml(&format!("{base}{extra}")).and_then(|s| s.build());
+    let (m, _, _) = build("incompressibility = \"mixed\"\npressure_stabilization = 2e5\n").unwrap();
+    let f = m
+        .material()
+        .as_any()
+        .downcast_ref::<NewtonianFluid>()
+        .unwrap();
+    assert_eq!(
+        f.incompressibility,
+        Incompressibility::Mixed(PressureSpace::Linear)
+    );
+    assert_eq!(f.pressure_stabilization, 2e5);
+    let (m, _, _) = build("").unwrap();
+    let f = m
+        .material()
+        .as_any()
+        .downcast_ref::<NewtonianFluid>()
+        .unwrap();
+    assert_eq!(f.incompressibility, Incompressibility::Penalty);
+    let e = build("incompressibility = \"bbar\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("material.incompressibility"), "{e}");
+    let e = build("incompressibility = \"mixed\"\npressure_stabilization = -1.0\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pressure_stabilization"), "{e}");
+    let solid = "[mesh]\nelement = \"brick\"\nsize = [1.0, 1.0, 1.0]\ncells = [1, 1, 1]\n\
+                 [material]\nmodel = \"neo_hookean\"\ndensity = 1000.0\nyoung_modulus = 1e6\n\
+                 poisson_ratio = 0.3\nincompressibility = \"mixed\"\n";
+    let e = Scene::from_toml(solid)
+        .and_then(|s| s.build())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("material.incompressibility"), "{e}");
+}

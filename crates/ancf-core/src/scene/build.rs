@@ -78,12 +78,17 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     let fluid = m.model == MaterialKind::NewtonianFluid;
     // A field of the other family is a mistake (a solid with a viscosity, a fluid with a
     // Young's modulus): name it instead of ignoring it.
-    let foreign: [(&str, bool); 5] = [
+    let foreign: [(&str, bool); 7] = [
         ("young_modulus", fluid && m.young_modulus.is_some()),
         ("poisson_ratio", fluid && m.poisson_ratio.is_some()),
         ("viscosity", !fluid && m.viscosity.is_some()),
         ("bulk_modulus", !fluid && m.bulk_modulus.is_some()),
         ("bulk_viscosity", !fluid && m.bulk_viscosity.is_some()),
+        ("incompressibility", !fluid && m.incompressibility.is_some()),
+        (
+            "pressure_stabilization",
+            !fluid && m.pressure_stabilization.is_some(),
+        ),
     ];
     if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
         return Err(AncfError::Scene(format!(
@@ -133,11 +138,28 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
                     required("bulk_modulus", m.bulk_modulus)?,
                     m.bulk_viscosity.unwrap_or(0.0),
                 )
-                .map_err(|e| field("material", e))?,
+                .map_err(|e| field("material", e))
+                .and_then(|f| fluid_volumetric(f, m))?,
             )
         }
     };
     Ok(law)
+}
+
+/// The fluid's `incompressibility` and `pressure_stabilization` fields.
+fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFluid> {
+    let mut f = f;
+    if let Some(name) = &m.incompressibility {
+        let inc = crate::material::Incompressibility::parse(name)
+            .map_err(|e| field("material.incompressibility", e))?;
+        f = f.with_incompressibility(inc);
+    }
+    if let Some(ks) = m.pressure_stabilization {
+        f = f
+            .with_pressure_stabilization(ks)
+            .map_err(|e| field("material", e))?;
+    }
+    Ok(f)
 }
 
 /// The scene name of a material model.

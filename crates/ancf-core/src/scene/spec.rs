@@ -454,6 +454,15 @@ pub struct MaterialSpec {
     /// Newtonian fluid only: bulk viscosity lambda_v (Pa s), default 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bulk_viscosity: Option<f64>,
+    /// Newtonian fluid only: `"penalty"` (default, the paper's pointwise `k (J - 1)`) or the
+    /// locking-free element pressure `"mixed"` (linear; also `"mixed_constant"`,
+    /// `"mixed_quadratic"`, `"mixed_cubic"`), see kernel_mixed.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub incompressibility: Option<String>,
+    /// Newtonian fluid, mixed form only: the pointwise stabilization modulus k_s (Pa), default
+    /// 1e6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_stabilization: Option<f64>,
     /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
     /// modal damping ratio `damping omega / 2`. Default 0 (none).
     #[serde(default)]

@@ -173,6 +173,7 @@ pub fn validate(s: &Scene) -> Result<()> {
         ("material.viscosity", m.viscosity),
         ("material.bulk_modulus", m.bulk_modulus),
         ("material.bulk_viscosity", m.bulk_viscosity),
+        ("material.pressure_stabilization", m.pressure_stabilization),
     ] {
         if let Some(x) = v {
             finite(name, x)?;

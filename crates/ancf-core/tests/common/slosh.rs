@@ -131,9 +131,11 @@ pub fn fit_sine(t: &[f64], s: &[f64], w_lo: f64, w_hi: f64) -> (f64, f64, f64) {
     (w, amp, (r / var).sqrt())
 }
 
-/// One free-sloshing run: hydrostatic state + first mode of amplitude `a`, `t_end` at `dt`;
-/// the surface signal is the X3 of the node at (0, 0, 1) (the mode's crest). Returns the fitted
-/// omega, the fit's relative rms residual, the run summary.
+/// One free-sloshing run: hydrostatic state + first mode of amplitude `a`, `t_end` at `dt`.
+/// The signal is the first surface mode's amplitude, `s(t) = sum_n w_n cos(pi X1_n) x3_n(t)`
+/// over the surface nodes (trapezoid weights in X1), which filters the other standing waves
+/// (cos(n pi X1) are orthogonal under those weights) and the bulk compression ripple. Returns
+/// the fitted omega, the fit's relative rms residual, the run summary.
 pub fn slosh_run(
     m: &Model,
     red: &Reduction,
@@ -145,11 +147,16 @@ pub fn slosh_run(
 ) -> ancf_core::Result<(f64, f64, ancf_core::integrator::DynamicSummary)> {
     let mesh = m.mesh();
     let dpn = mesh.dofs_per_node();
-    let probe = mesh
+    let surface: Vec<(usize, f64)> = mesh
         .nodes()
         .iter()
-        .position(|x| x[0].abs() < 1e-12 && x[1].abs() < 1e-12 && (x[2] - 1.0).abs() < 1e-12)
-        .expect("a node at (0, 0, 1)");
+        .enumerate()
+        .filter(|(_, x)| (x[2] - 1.0).abs() < 1e-12)
+        .map(|(n, x)| {
+            let edge = x[0].abs() < 1e-12 || (x[0] - 1.0).abs() < 1e-12;
+            (n, (PI * x[0]).cos() * if edge { 0.5 } else { 1.0 })
+        })
+        .collect();
     let e0 = hydrostatic_state(m, k, 1.0);
     let v0 = mode_velocity(m, a);
     let o = DynamicOptions {
@@ -163,7 +170,12 @@ pub fn slosh_run(
     let (mut ts, mut ss) = (Vec::new(), Vec::new());
     let summary = m.simulate(red, &e0, &v0, &o, &mut |info, e, _| {
         ts.push(info.t);
-        ss.push(e[probe * dpn + 2]);
+        ss.push(
+            surface
+                .iter()
+                .map(|&(n, w)| w * e[n * dpn + 2])
+                .sum::<f64>(),
+        );
         Ok(())
     })?;
     let w0 = omega_theory(1.0);
