@@ -80,3 +80,23 @@ def test_fluid_model_runs(fluid):
     out = model.simulate(0.02, 0.01, clamped_nodes=bottom, gravity=(0.0, 0.0, -9.81))
     assert np.all(np.isfinite(out["kinetic"])) and out["steps"] == 2
     assert np.all(np.asarray(out["dissipated"]) >= 0.0)
+
+
+def test_mixed_incompressibility_keyword():
+    f = ancf.NewtonianFluid(1000.0, 1e-3, 1e8, incompressibility="mixed")
+    assert f.incompressibility == "mixed" and f.pressure_stabilization == 1e6
+    assert ancf.NewtonianFluid(1000.0, 1e-3, 1e8).incompressibility == "penalty"
+    g = ancf.NewtonianFluid(
+        1000.0, 1e-3, 1e8, incompressibility="mixed_constant", pressure_stabilization=2e5
+    )
+    assert g.incompressibility == "mixed_constant" and g.pressure_stabilization == 2e5
+    with pytest.raises(ancf.AncfError, match="incompressibility"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e8, incompressibility="bbar")
+    with pytest.raises(ancf.AncfError, match="pressure_stabilization"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e8, incompressibility="mixed", pressure_stabilization=-1)
+    # a homogeneous dilatation: the projection is exact, the mixed forces equal the penalty's
+    mesh = ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1))
+    e = np.array(mesh.reference_state()) * 1.01
+    fm = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 0.0, 1e6, incompressibility="mixed"))
+    fp = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 0.0, 1e6))
+    np.testing.assert_allclose(fm.internal_forces(e), fp.internal_forces(e), rtol=1e-10, atol=1e-6)

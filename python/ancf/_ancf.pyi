@@ -137,14 +137,25 @@ class NeoHookean:
 @final
 class NewtonianFluid:
     def __new__(
-        cls, density: float, viscosity: float, bulk_modulus: float, bulk_viscosity: float = 0.0
+        cls,
+        density: float,
+        viscosity: float,
+        bulk_modulus: float,
+        bulk_viscosity: float = 0.0,
+        incompressibility: str = "penalty",
+        pressure_stabilization: float | None = None,
     ) -> Self:
         """Cauchy stress ``-p I + 2 mu D + lambda_v tr(D) I``, ``D = sym(F_dot F^-1)``, penalty
-        pressure ``p = -k (J - 1)`` (energy ``k/2 (J - 1)^2``)."""
+        pressure ``p = -k (J - 1)`` (energy ``k/2 (J - 1)^2``). incompressibility: "penalty"
+        (pointwise, the default) or "mixed" (element pressure, linear; also "mixed_constant",
+        "mixed_quadratic", "mixed_cubic"), with the pointwise stabilization modulus
+        pressure_stabilization (Pa, default 1e6)."""
     density: float
     viscosity: float
     bulk_modulus: float
     bulk_viscosity: float
+    incompressibility: str
+    pressure_stabilization: float
     def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...

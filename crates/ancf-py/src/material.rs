@@ -100,7 +100,8 @@ fn second_pk<'py>(
     Ok(from_matrix3(py, &mat.second_pk(&f, &fd)))
 }
 
-/// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0)`: Cauchy stress
+/// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0,
+/// incompressibility="penalty", pressure_stabilization=None)`: Cauchy stress
 /// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
 #[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
 pub struct PyNewtonianFluid {
@@ -110,19 +111,37 @@ pub struct PyNewtonianFluid {
 #[pymethods]
 impl PyNewtonianFluid {
     #[new]
-    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0))]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None))]
     fn new(
         py: Python<'_>,
         density: f64,
         viscosity: f64,
         bulk_modulus: f64,
         bulk_viscosity: f64,
+        incompressibility: &str,
+        pressure_stabilization: Option<f64>,
     ) -> PyResult<Self> {
+        let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
+        let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)
+            .py(py)?
+            .with_incompressibility(inc);
+        if let Some(ks) = pressure_stabilization {
+            fluid = fluid.with_pressure_stabilization(ks).py(py)?;
+        }
         Ok(Self {
-            inner: Arc::new(
-                NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity).py(py)?,
-            ),
+            inner: Arc::new(fluid),
         })
+    }
+    /// `"penalty"` (pointwise `k (J - 1)`) or the element pressure `"mixed"` (linear; also
+    /// `"mixed_constant"`, `"mixed_quadratic"`, `"mixed_cubic"`).
+    #[getter]
+    fn incompressibility(&self) -> &'static str {
+        self.inner.incompressibility.name()
+    }
+    /// The mixed form's pointwise stabilization modulus k_s (Pa).
+    #[getter]
+    fn pressure_stabilization(&self) -> f64 {
+        self.inner.pressure_stabilization
     }
     /// Mass density (kg/m^3).
     #[getter]
@@ -171,8 +190,12 @@ impl PyNewtonianFluid {
     fn __repr__(&self) -> String {
         let m = &self.inner;
         format!(
-            "NewtonianFluid(density={}, viscosity={}, bulk_modulus={}, bulk_viscosity={})",
-            m.density, m.viscosity, m.bulk_modulus, m.bulk_viscosity
+            "NewtonianFluid(density={}, viscosity={}, bulk_modulus={}, bulk_viscosity={}, incompressibility={:?})",
+            m.density,
+            m.viscosity,
+            m.bulk_modulus,
+            m.bulk_viscosity,
+            m.incompressibility.name()
         )
     }
 }
