@@ -7,7 +7,7 @@
 //! - `omega_1` for k = 1e5 ... 1e9 from free sloshing, Newton iterations per step and CPU time
 //!   per simulated second.
 //!
-//! Run: `cargo run --release -p ancf-core --example locking_study -- [spectrum|slosh|all]
+//! Run: `cargo run --release -p ancf-core --example locking_study -- [spectrum|slosh|cost|all]
 //! [--cells 2,3,4] [--kinds brick,tet] [--forms penalty,mixed,mixed_constant] [--k 1e6,1e8]`
 
 #[path = "../tests/common/slosh.rs"]
@@ -151,6 +151,52 @@ fn main() {
             }
         }
     }
+    if what == "cost" {
+        // kernel cost, interleaved so that the machine's load hits both forms alike
+        println!("| mesh | form | k | forces (ms) | tangent (ms) | energy (ms) |");
+        println!("|---|---|---|---|---|---|");
+        for &kind in &kinds {
+            for &c in &cells {
+                let models: Vec<(Incompressibility, Model, Vec<f64>, Vec<f64>)> = forms
+                    .iter()
+                    .map(|&inc| {
+                        let (m, red) = slosh::tank(kind, c, fluid(ks[0], inc, 1e-3));
+                        let e = slosh::hydrostatic_state(&m, ks[0], 1.0);
+                        let v =
+                            red.expand_velocity(&red.project(&slosh::mode_velocity(&m, 1e-2)), 0.0);
+                        (inc, m, e, v)
+                    })
+                    .collect();
+                let mut tf = vec![0.0; models.len()];
+                let mut tk = vec![0.0; models.len()];
+                let mut tw = vec![0.0; models.len()];
+                for _ in 0..10 {
+                    for (i, (_, m, e, v)) in models.iter().enumerate() {
+                        let t0 = std::time::Instant::now();
+                        m.internal_forces_with_velocity(e, Some(v)).unwrap();
+                        tf[i] += t0.elapsed().as_secs_f64() * 100.0;
+                        let mut kk = m.pattern();
+                        let t0 = std::time::Instant::now();
+                        m.add_tangent(e, Some(v), 1.0, &mut kk).unwrap();
+                        tk[i] += t0.elapsed().as_secs_f64() * 100.0;
+                        let t0 = std::time::Instant::now();
+                        m.strain_energy(e).unwrap();
+                        tw[i] += t0.elapsed().as_secs_f64() * 100.0;
+                    }
+                }
+                for (i, (inc, _, _, _)) in models.iter().enumerate() {
+                    println!(
+                        "| {c}^3 {kind:?} | {} | {:.0e} | {:.2} | {:.1} | {:.2} |",
+                        inc.name(),
+                        ks[0],
+                        tf[i],
+                        tk[i],
+                        tw[i]
+                    );
+                }
+            }
+        }
+    }
     if what == "slosh" || what == "all" {
         let th = slosh::omega_theory(1.0);
         println!("| mesh | form | k | omega_1 | error vs {th:.4} | fit rms | Newton it./step | CPU s per simulated s |");
@@ -161,15 +207,32 @@ fn main() {
                     for &k in &ks {
                         let (m, red) = slosh::tank(kind, c, fluid(k, inc, 1e-3));
                         let t_end = 4.0 * std::f64::consts::PI / th;
-                        match slosh::slosh_run(&m, &red, k, 1e-4, 0.01, t_end, 0.5) {
-                            Ok((w, rel, s)) => println!(
+                        // bricks: the continuum's state is the discrete equilibrium; tets: polish
+                        let e0 = if kind == ElementKind::Brick3843 {
+                            slosh::hydrostatic_state(&m, k, 1.0)
+                        } else {
+                            hydro(&m, &red, k)
+                        };
+                        match slosh::slosh_run(&m, &red, &e0, 1e-4, 0.01, t_end, 0.5) {
+                            Ok((w, rel, s)) => {
+                                eprintln!(
+                                    "{c}^3 {kind:?} {} {k:.0e}: {:?}, factorizations {}",
+                                    inc.name(),
+                                    s.timings,
+                                    s.factorizations
+                                );
+                                println!(
                                 "| {c}^3 {kind:?} | {} | {k:.0e} | {w:.4} | {:+.2}% | {rel:.1e} | {:.2} | {:.2} |",
                                 inc.name(),
                                 100.0 * (w / th - 1.0),
                                 s.newton_iterations as f64 / s.steps as f64,
                                 s.wall_time / s.t_final
+                            )
+                            }
+                            Err(e) => println!(
+                                "| {c}^3 {kind:?} | {} | {k:.0e} | failed: {e} |",
+                                inc.name()
                             ),
-                            Err(e) => println!("| {c}^3 {kind:?} | {} | {k:.0e} | failed: {e} |", inc.name()),
                         }
                     }
                 }

@@ -313,7 +313,9 @@ pub fn element_tangent_mixed<const NF: usize>(
 }
 
 /// Volumetric (stored) energy of one element of a mixed fluid, `k/2 |g|^2` (+inf when an
-/// element is inverted). The viscous stress stores no energy.
+/// element is inverted). The viscous stress stores no energy. (Multiversioned like the other
+/// kernels: `all_gradients` uses `mul_add`, a library call without the FMA target feature.)
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
 pub fn element_energy_mixed<const NF: usize>(
     geo: &ElementGeometry,
     basis: &PressureBasis,
@@ -330,6 +332,7 @@ pub fn element_energy_mixed<const NF: usize>(
 }
 
 /// The fluid pressure `p = -ptil` at the element's quadrature points (NaN if inverted).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
 pub fn element_pressures_mixed<const NF: usize>(
     geo: &ElementGeometry,
     basis: &PressureBasis,

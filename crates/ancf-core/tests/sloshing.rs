@@ -24,7 +24,7 @@ mod common;
 mod slosh;
 
 use ancf_core::{ElementKind, Incompressibility, Material, NewtonianFluid, PressureSpace};
-use slosh::{omega_theory, slosh_run, tank};
+use slosh::{hydrostatic_state, omega_theory, slosh_run, tank};
 use std::sync::Arc;
 
 const A: f64 = 1.0e-4;
@@ -43,7 +43,8 @@ fn fluid(k: f64, inc: Incompressibility) -> Arc<dyn Material> {
 fn omega(cells: usize, k: f64, inc: Incompressibility) -> f64 {
     let (m, red) = tank(ElementKind::Brick3843, cells, fluid(k, inc));
     let t_end = 2.0 * 2.0 * std::f64::consts::PI / omega_theory(1.0);
-    let (w, rel, s) = slosh_run(&m, &red, k, A, DT, t_end, RHO_INF).unwrap();
+    let e0 = hydrostatic_state(&m, k, 1.0);
+    let (w, rel, s) = slosh_run(&m, &red, &e0, A, DT, t_end, RHO_INF).unwrap();
     let th = omega_theory(1.0);
     eprintln!(
         "{cells}^3 bricks, {} k = {k:.0e}: omega_1 = {w:.5} rad/s ({:+.3}% vs {th:.5}), fit rms {rel:.1e}; {} steps, {} Newton iterations, {:.1} s",

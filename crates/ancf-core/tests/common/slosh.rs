@@ -131,7 +131,8 @@ pub fn fit_sine(t: &[f64], s: &[f64], w_lo: f64, w_hi: f64) -> (f64, f64, f64) {
     (w, amp, (r / var).sqrt())
 }
 
-/// One free-sloshing run: hydrostatic state + first mode of amplitude `a`, `t_end` at `dt`.
+/// One free-sloshing run from the rest state `e0` (the hydrostatic state) plus the first mode
+/// of amplitude `a`, `t_end` at `dt`.
 /// The signal is the first surface mode's amplitude, `s(t) = sum_n w_n cos(pi X1_n) x3_n(t)`
 /// over the surface nodes (trapezoid weights in X1), which filters the other standing waves
 /// (cos(n pi X1) are orthogonal under those weights) and the bulk compression ripple. Returns
@@ -139,7 +140,7 @@ pub fn fit_sine(t: &[f64], s: &[f64], w_lo: f64, w_hi: f64) -> (f64, f64, f64) {
 pub fn slosh_run(
     m: &Model,
     red: &Reduction,
-    k: f64,
+    e0: &[f64],
     a: f64,
     dt: f64,
     t_end: f64,
@@ -157,7 +158,6 @@ pub fn slosh_run(
             (n, (PI * x[0]).cos() * if edge { 0.5 } else { 1.0 })
         })
         .collect();
-    let e0 = hydrostatic_state(m, k, 1.0);
     let v0 = mode_velocity(m, a);
     let o = DynamicOptions {
         dt,
@@ -168,7 +168,7 @@ pub fn slosh_run(
         ..Default::default()
     };
     let (mut ts, mut ss) = (Vec::new(), Vec::new());
-    let summary = m.simulate(red, &e0, &v0, &o, &mut |info, e, _| {
+    let summary = m.simulate(red, e0, &v0, &o, &mut |info, e, _| {
         ts.push(info.t);
         ss.push(
             surface
