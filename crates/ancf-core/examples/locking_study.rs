@@ -86,6 +86,10 @@ fn hydro(m: &Model, red: &Reduction, k: f64) -> Vec<f64> {
         let r: Vec<f64> = f.iter().zip(&grav).map(|(a, b)| a - b).collect();
         let rr = red.reduce_vector(&r);
         let nr = rr.iter().map(|x| x * x).sum::<f64>().sqrt();
+        eprintln!(
+            "hydrostatic polish: |B^T R| / (rho g V) = {:.2e}",
+            nr / (slosh::RHO * slosh::G)
+        );
         if nr < 1e-9 * slosh::RHO * slosh::G {
             break;
         }
