@@ -23,6 +23,9 @@
 //! 27 vector multiply-adds per (a, block of b's, q); measured at 1.1x (brick) to 1.5x (ANCF
 //! tet) the time of the structured kernel on the same element.
 //!
+//! The fluid's mixed (element pressure) volumetric form has its own kernels in
+//! [`crate::kernel_mixed`]; they reuse `general_tangent_body` with per-point coefficients.
+//!
 //! The kernels are generic over the material type: the model calls them with the concrete law
 //! (SVK, Neo-Hookean) so the stress evaluation is inlined into the vectorized function, and with
 //! `dyn Material` for any other law.
