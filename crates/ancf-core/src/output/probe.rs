@@ -10,10 +10,18 @@
 //!   row-major (9 values: zero where the curvature conditions hold the gradient continuous);
 //!   the two elements are found from the point (and optionally a direction across the
 //!   interface, from `a` into `b`) on the mesh at hand ([`interface_pair`]);
-//! - a body point `r_b + sum_k s_k u_k` (3 values).
+//! - a body point `r_b + sum_k s_k u_k` (3 values);
+//! - the mass centre of the mesh, position and velocity (6 values), exact for the consistent
+//!   mass: `x_c = (1/m) int rho r dV = w_d . e` with the row vector `w_d = M u_d / m`, `u_d` the
+//!   unit translation along axis d (the position shape functions sum to one, so `S u_d = e_d`
+//!   and `M u_d = int rho S^T e_d dV`, the generalized gravity of a unit field along d);
+//!   `v_c = w_d . e'` likewise (Figs. 18-21 of the paper plot its X3 component);
+//! - the volume ratio `J = det F` and the penalty pressure `p = -k (J - 1)` of a fluid at a
+//!   material point (2 values).
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
+use crate::model::Model;
 use crate::scene::build::field;
 use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
 
@@ -158,6 +166,17 @@ pub enum Probe {
         body: usize,
         local: [f64; 3],
     },
+    /// The mesh's mass centre: `w` holds the three row vectors `w_d = M u_d / m` one after the
+    /// other (3 x n_dofs of the mesh).
+    MassCentre {
+        w: Vec<f64>,
+    },
+    /// J and `p = -k (J - 1)` at a material point of a fluid with bulk modulus k.
+    Pressure {
+        element: usize,
+        xi: [f64; 3],
+        bulk_modulus: f64,
+    },
 }
 
 impl Probe {
@@ -167,8 +186,70 @@ impl Probe {
         Ok(Probe::Position { element, xi })
     }
 
+    /// The mass-centre probe of `model` (its consistent mass, see the module doc).
+    pub fn mass_centre(model: &Model) -> Result<Self> {
+        let mesh = model.mesh();
+        let (n, dpn) = (mesh.n_dofs(), mesh.dofs_per_node());
+        let mut w = Vec::with_capacity(3 * n);
+        for d in 0..3 {
+            let mut g = [0.0; 3];
+            g[d] = 1.0;
+            let q = model.gravity_forces(g);
+            // the mass: the unit translation along d moves the nodes' position coordinates
+            let m: f64 = (0..mesh.n_nodes()).map(|a| q[a * dpn + d]).sum();
+            if !(m > 0.0 && m.is_finite()) {
+                return Err(AncfError::input(format!(
+                    "mass_centre probe: the mesh's mass is {m}, not positive"
+                )));
+            }
+            w.extend(q.iter().map(|x| x / m));
+        }
+        Ok(Probe::MassCentre { w })
+    }
+
+    /// [`Probe::locate`] with the model at hand: also the kinds that need it (`mass_centre`
+    /// reads the mass matrix; `pressure` the fluid's bulk modulus, `None` for a solid).
+    pub fn locate_in_model(
+        index: usize,
+        spec: &ProbeSpec,
+        model: &Model,
+        bodies: &[BodySpec],
+        bulk_modulus: Option<f64>,
+    ) -> Result<Self> {
+        let name = format!("probe[{index}] ({})", spec.name);
+        match spec.kind {
+            ProbeKind::MassCentre => {
+                if spec.point.is_some() || spec.elements.is_some() || spec.body.is_some() {
+                    return Err(AncfError::Scene(format!(
+                        "{name}: a mass_centre probe takes no point, elements or body"
+                    )));
+                }
+                Probe::mass_centre(model).map_err(|e| field(&name, e))
+            }
+            ProbeKind::Pressure => {
+                let k = bulk_modulus.ok_or_else(|| {
+                    AncfError::Scene(format!(
+                        "{name}.kind: a pressure probe needs a fluid (material.model = \"newtonian_fluid\")"
+                    ))
+                })?;
+                let x = spec.point.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
+                })?;
+                let (element, xi) = model.mesh().locate(x).map_err(|e| field(&name, e))?;
+                Ok(Probe::Pressure {
+                    element,
+                    xi,
+                    bulk_modulus: k,
+                })
+            }
+            _ => Probe::locate(index, spec, model.mesh(), bodies),
+        }
+    }
+
     /// Locate the probe `spec` (number `index` in the scene, for error messages) on `mesh`, with
     /// the scene's `bodies` for body probes. Errors name the probe: `probe[0] (B).point: ...`.
+    /// The kinds that need the model (`mass_centre`, `pressure`) are located by
+    /// [`Probe::locate_in_model`].
     pub fn locate(
         index: usize,
         spec: &ProbeSpec,
@@ -215,6 +296,12 @@ impl Probe {
                 };
                 Probe::Body { body, local }
             }
+            ProbeKind::MassCentre | ProbeKind::Pressure => {
+                return Err(AncfError::Scene(format!(
+                    "{name}.kind: a {:?} probe is located on the model (Probe::locate_in_model)",
+                    spec.kind.name()
+                )))
+            }
         })
     }
 
@@ -226,6 +313,8 @@ impl Probe {
             Probe::Strain { .. } => ProbeKind::Strain,
             Probe::GradientJump { .. } => ProbeKind::GradientJump,
             Probe::Body { .. } => ProbeKind::Body,
+            Probe::MassCentre { .. } => ProbeKind::MassCentre,
+            Probe::Pressure { .. } => ProbeKind::Pressure,
         }
     }
 
@@ -238,6 +327,8 @@ impl Probe {
     pub fn n_values(&self) -> usize {
         match self {
             Probe::GradientJump { .. } => 9,
+            Probe::MassCentre { .. } => 6,
+            Probe::Pressure { .. } => 2,
             _ => 3,
         }
     }
@@ -289,6 +380,24 @@ impl Probe {
                     )));
                 }
                 out.extend_from_slice(&body_point(&e[o..o + 12], s));
+            }
+            Probe::MassCentre { ref w } => {
+                let n = mesh_part(e, "state")?;
+                mesh_part(ev, "velocity")?;
+                let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+                for s in [e, ev] {
+                    out.extend(w.chunks(n).map(|wd| dot(wd, &s[..n])));
+                }
+            }
+            Probe::Pressure {
+                element,
+                xi,
+                bulk_modulus,
+            } => {
+                let n = mesh_part(e, "state")?;
+                let (_, f) = mesh.evaluate(element, xi, &e[..n])?;
+                let j = f.determinant();
+                out.extend_from_slice(&[j, -bulk_modulus * (j - 1.0)]);
             }
         }
         Ok(())

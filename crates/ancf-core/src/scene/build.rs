@@ -140,6 +140,13 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     Ok(law)
 }
 
+/// The bulk modulus k of a fluid scene (what a `pressure` probe needs), None for a solid.
+fn fluid_bulk_modulus(s: &Scene) -> Option<f64> {
+    (s.material.model == MaterialKind::NewtonianFluid)
+        .then_some(s.material.bulk_modulus)
+        .flatten()
+}
+
 /// The scene name of a material model.
 fn model_name(k: MaterialKind) -> &'static str {
     match k {
@@ -423,7 +430,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         .probe
         .iter()
         .enumerate()
-        .map(|(k, p)| Probe::locate(k, p, &mesh, &s.body))
+        .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(s)))
         .collect::<Result<Vec<_>>>()?;
     let options = DynamicOptions {
         dt: dy.dt,

@@ -72,10 +72,12 @@ pub fn check(s: &Scene) -> Result<CheckReport> {
                     }
                     crate::output::probe::Probe::Position { element, .. }
                     | crate::output::probe::Probe::Velocity { element, .. }
-                    | crate::output::probe::Probe::Strain { element, .. } => {
+                    | crate::output::probe::Probe::Strain { element, .. }
+                    | crate::output::probe::Probe::Pressure { element, .. } => {
                         format!(" in element {element}")
                     }
-                    crate::output::probe::Probe::Body { .. } => String::new(),
+                    crate::output::probe::Probe::Body { .. }
+                    | crate::output::probe::Probe::MassCentre { .. } => String::new(),
                 };
                 format!("{} {}{at}", spec.name, spec.kind.name())
             })

@@ -61,7 +61,11 @@
 //! ```
 //!
 //! Each wall is a moving slip plane on the mesh nodes lying on it; the rows gain the columns
-//! `wall_<name>_fx, _fy, _fz` (N, the force on the wall by the fluid, see [`walls`]).
+//! `wall_<name>_fx, _fy, _fz` (N, the force on the wall by the fluid, see [`walls`]) and
+//! `wall_work` (J, the work the moving walls did on the fluid since t = 0: the energy balance
+//! is `kinetic + strain_energy - external_work + dissipated - wall_work = const`).
+//! Probe kinds for fluids: `mass_centre` (no point; 6 columns, position and velocity of the
+//! mass centre) and `pressure` (at a point; `_J, _p`, the penalty pressure `-k (J - 1)`).
 
 pub mod build;
 pub mod check;
@@ -312,6 +316,8 @@ impl Scene {
             for w in &c.walls {
                 out.extend(["fx", "fy", "fz"].map(|k| format!("wall_{w}_{k}")));
             }
+            // the work of the moving walls since t = 0 (J, see [`walls`])
+            out.push("wall_work".into());
         }
         // every row ends with the energies, the constraint violation and the Newton iterations
         out.extend(TRAILING_COLUMNS.map(String::from));
@@ -355,18 +361,19 @@ impl Scene {
         let mut last = (0.0, 0.0);
         let mut values = Vec::new();
         let mut walls =
-            walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref());
+            walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref())
+                .with_reduction(&red);
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);
             let stopped = stop();
-            walls.step(info.t, ev);
+            walls.step(model, info.t, e, ev)?;
             if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
                 }
-                walls.evaluate(model, e, ev, &mut values)?;
+                walls.evaluate(model, &mut values)?;
                 values.extend_from_slice(&[
                     info.kinetic,
                     info.strain,

@@ -340,6 +340,12 @@ pub enum ProbeKind {
     Strain,
     /// Position of a point attached to a rigid body (3 columns).
     Body,
+    /// Position and velocity of the mesh's mass centre, exact from the consistent mass
+    /// (6 columns `_x, _y, _z, _vx, _vy, _vz`; no `point`).
+    MassCentre,
+    /// Volume ratio J = det F and penalty pressure p = -k (J - 1) of a fluid at a material
+    /// point (2 columns `_J, _p`; `newtonian_fluid` only).
+    Pressure,
 }
 
 impl ProbeKind {
@@ -351,6 +357,8 @@ impl ProbeKind {
             ProbeKind::GradientJump => "gradient_jump",
             ProbeKind::Strain => "strain",
             ProbeKind::Body => "body",
+            ProbeKind::MassCentre => "mass_centre",
+            ProbeKind::Pressure => "pressure",
         }
     }
 
@@ -360,6 +368,8 @@ impl ProbeKind {
             ProbeKind::Velocity => &["vx", "vy", "vz"],
             ProbeKind::Position | ProbeKind::Body => &["x", "y", "z"],
             ProbeKind::Strain => &["E11", "E22", "E33"],
+            ProbeKind::MassCentre => &["x", "y", "z", "vx", "vy", "vz"],
+            ProbeKind::Pressure => &["J", "p"],
             ProbeKind::GradientJump => {
                 return (1..=3)
                     .flat_map(|i| (1..=3).map(move |j| format!("{name}_dF{i}{j}")))

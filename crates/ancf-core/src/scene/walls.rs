@@ -1,7 +1,7 @@
 //! Container wall reaction forces (issue 10 item 3), from the residual of the unconstrained
-//! equations of motion at the constrained coordinates.
+//! equations of motion at the constrained coordinates, and the work the moving walls do.
 //!
-//! The reduced equations hold `T^T R = 0` with `R = M e'' + Q_int(e, e') - Q_ext`; what is left
+//! The reduced equations hold `B^T R = 0` with `R = M e'' + Q_int(e, e') - Q_ext`; what is left
 //! in `R` at a wall's normal position coordinates is the constraint force the wall exerts on the
 //! fluid. The reported force is the one ON the wall BY the fluid, `-R` summed over the wall's
 //! nodes' position coordinates along the wall's normal (so a fluid at rest on the bottom gives
@@ -11,18 +11,38 @@
 //! The acceleration is the backward difference of the velocities of two accepted steps
 //! (`(e'_n - e'_{n-1}) / (t_n - t_{n-1})`, first order in time); the row at t = 0 takes
 //! `e'' = 0`.
+//!
+//! **Wall work** (column `wall_work`, J): the power of the constraint forces is `R . e'`, and
+//! with `e' = B q' + e_p'(t)` and `B^T R = 0` it is `R . e_p'(t)`: only the prescribed
+//! (rheonomic) velocities of the walls work. To avoid the first-order acceleration, the inertia
+//! part is integrated by parts,
+//! ```text
+//! W(t) = [e'^T M e_p']_0^t + int_0^t ( (Q_int - Q_ext) . e_p' - e'^T M e_p'' ) dt
+//! ```
+//! (trapezoidal rule over the accepted steps, second order). The energy balance of a run in a
+//! moving tank is then `kinetic + strain_energy - external_work + dissipated - wall_work =
+//! kinetic(0) + strain_energy(0)`, up to the scheme's numerical dissipation (`external_work`
+//! keeps its meaning: gravity and loads only).
 
 use super::build::Wall;
 use crate::error::Result;
 use crate::model::Model;
+use crate::reduce::Reduction;
 
-/// The state the forces need between steps.
+/// The state the forces and the wall work need between steps.
 pub struct WallForces<'a> {
     walls: &'a [Wall],
+    /// The reduction whose `e_p(t)` holds the walls' prescribed motion (None: no wall work).
+    reduction: Option<&'a Reduction>,
     /// Gravity and the loads (n_dofs of the mesh).
     q_ext: Vec<f64>,
     previous: Option<(f64, Vec<f64>)>,
     accel: Vec<f64>,
+    /// `Q_int(e, e') - Q_ext` at the last recorded state.
+    q_net: Vec<f64>,
+    /// The boundary term at t = 0, the integrand at the last state, and the integral so far.
+    work: Option<(f64, f64, f64)>,
+    work_now: f64,
 }
 
 impl<'a> WallForces<'a> {
@@ -41,17 +61,33 @@ impl<'a> WallForces<'a> {
         }
         Self {
             walls,
+            reduction: None,
             q_ext,
             previous: None,
             accel: vec![0.0; n],
+            q_net: vec![0.0; n],
+            work: None,
+            work_now: 0.0,
         }
     }
 
-    /// Record an accepted step's velocity (every step, so the difference spans one step).
-    pub fn step(&mut self, t: f64, ev: &[f64]) {
+    /// Integrate the walls' work with the prescribed motion `e_p(t)` of `red`.
+    pub fn with_reduction(mut self, red: &'a Reduction) -> Self {
+        if red.is_rheonomic() {
+            self.reduction = Some(red);
+        }
+        self
+    }
+
+    /// Record an accepted step's state (every step, so the difference spans one step and the
+    /// work integral sees every step).
+    pub fn step(&mut self, model: &Model, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
+        if self.walls.is_empty() {
+            return Ok(());
+        }
         let n = self.accel.len();
-        if let Some((t0, v0)) = &self.previous {
-            let h = t - t0;
+        let h = self.previous.as_ref().map_or(0.0, |(t0, _)| t - t0);
+        if let Some((_, v0)) = &self.previous {
             if h > 0.0 {
                 for ((a, v), v0) in self.accel.iter_mut().zip(&ev[..n]).zip(v0) {
                     *a = (v - v0) / h;
@@ -65,18 +101,36 @@ impl<'a> WallForces<'a> {
             }
             None => self.previous = Some((t, ev[..n].to_vec())),
         }
+        let q = model.internal_forces_with_velocity(&e[..n], Some(&ev[..n]))?;
+        for ((r, q), f) in self.q_net.iter_mut().zip(q).zip(&self.q_ext) {
+            *r = q - f;
+        }
+        if let Some(red) = self.reduction {
+            let (ep1, ep2) = (red.e_p(t, 1), red.e_p(t, 2));
+            let (ep1, ep2) = (&ep1[..n], &ep2[..n]);
+            let m = model.mass_matrix();
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let boundary = dot(&ev[..n], &m.mul_vec(ep1));
+            let integrand = dot(&self.q_net, ep1) - dot(&ev[..n], &m.mul_vec(ep2));
+            let (b0, integral) = match self.work {
+                None => (boundary, 0.0),
+                Some((b0, last, integral)) => (b0, integral + 0.5 * h * (integrand + last)),
+            };
+            self.work = Some((b0, integrand, integral));
+            self.work_now = boundary - b0 + integral;
+        }
+        Ok(())
     }
 
-    /// Append `fx, fy, fz` per wall (N) at the state `e, e'`.
-    pub fn evaluate(&self, model: &Model, e: &[f64], ev: &[f64], out: &mut Vec<f64>) -> Result<()> {
+    /// Append `fx, fy, fz` per wall (N) and the wall work (J) at the state last given to
+    /// [`WallForces::step`] (nothing without walls).
+    pub fn evaluate(&self, model: &Model, out: &mut Vec<f64>) -> Result<()> {
         if self.walls.is_empty() {
             return Ok(());
         }
-        let n = self.accel.len();
         let mut r = model.mass_matrix().mul_vec(&self.accel);
-        let q = model.internal_forces_with_velocity(&e[..n], Some(&ev[..n]))?;
-        for ((r, q), f) in r.iter_mut().zip(q).zip(&self.q_ext) {
-            *r += q - f;
+        for (r, q) in r.iter_mut().zip(&self.q_net) {
+            *r += q;
         }
         let dpn = model.mesh().dofs_per_node();
         for w in self.walls {
@@ -88,6 +142,7 @@ impl<'a> WallForces<'a> {
             }
             out.extend_from_slice(&f);
         }
+        out.push(self.work_now);
         Ok(())
     }
 }
