@@ -7,6 +7,8 @@
 //!                                     # constraint rank, bodies, joints, probes
 //! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
 //!            [--cells 2x1x1,4x1x1] [--t-end T]   # work_precision.csv / .svg
+//! ancf scan SCENE.toml [--set material.bulk_modulus=1e5,1e6] [--cells 2x1x1,6x6x6]
+//!            [--t-end T] [--dt DT]              # scan.csv, scan_jump.svg, scan_time.svg
 //! ```
 //! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
 //! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
@@ -26,6 +28,7 @@ use std::path::{Path, PathBuf};
 
 mod plot;
 mod run;
+mod scan;
 mod signals;
 mod sweep;
 
@@ -62,6 +65,10 @@ enum Command {
     /// radii) against a reference run with a much smaller step; writes work_precision.csv and
     /// work_precision.svg (log-log error vs wall time per setting).
     Sweep(sweep::SweepArgs),
+    /// Run a scene over values of one scene field (`--set material.bulk_modulus=1e5,1e6`)
+    /// and/or meshes (`--cells 2x1x1,6x6x6`); writes scan.csv, scan_jump.svg (largest gradient
+    /// jump per jump probe) and scan_time.svg (wall time) against the value or element count.
+    Scan(scan::ScanArgs),
 }
 pub(crate) fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
     match scene {
@@ -103,6 +110,7 @@ pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
     let res = match cli.command {
         Command::Run { scene, out } => run::run(scene, out),
         Command::Sweep(args) => sweep::sweep(args).map_err(Failure::Error),
+        Command::Scan(args) => scan::scan(args).map_err(Failure::Error),
         Command::Check { scene } => run::check(&scene),
     };
     match res {

@@ -44,7 +44,7 @@ fn final_values(
     Ok((last, rep.wall_time_s, rep.steps, rep.newton_iterations))
 }
 
-fn parse_cells(text: &str) -> Result<[usize; 3], String> {
+pub(crate) fn parse_cells(text: &str) -> Result<[usize; 3], String> {
     let v: Vec<usize> = text
         .split('x')
         .map(|x| x.trim().parse::<usize>())

@@ -54,7 +54,8 @@ fn elements_at(mesh: &Mesh, x: [f64; 3]) -> Vec<(usize, [f64; 3])> {
 
 /// The two elements of a gradient jump at the interface point `x`, with its parameters in each:
 /// `elements = [a, b]` as given (both must hold `x`); else with a `direction` the element on its
-/// negative side (`x - h d`) first; else the two elements holding `x`, lower index first (a point
+/// negative side (`x - h d`) first (on an edge or corner where several elements meet on each
+/// side, the lowest-numbered on the negative side and its neighbour across the interface); else the two elements holding `x`, lower index first (a point
 /// on exactly one interface). Located on the mesh at hand, so the probe means the same on every
 /// mesh of a ladder.
 #[allow(clippy::type_complexity)]
@@ -100,7 +101,21 @@ pub fn interface_pair(
                 .map(|(e, _)| *e)
                 .collect()
         };
-        let (neg, pos) = (side(-1.0), side(1.0));
+        let (mut neg, mut pos) = (side(-1.0), side(1.0));
+        if neg.len() > 1 && !pos.is_empty() {
+            // the point lies on an edge (a corner) where several elements meet on each side of
+            // the interface (point C of a 6^3 mesh): take the lowest on the negative side, and
+            // its neighbour across, seen from a point moved slightly into it along the interface
+            let a = neg[0];
+            let c = element_centre(mesh, a);
+            let dn: [f64; 3] = std::array::from_fn(|i| d[i] / n);
+            let to_c: [f64; 3] = std::array::from_fn(|i| c[i] - x[i]);
+            let along: f64 = (0..3).map(|i| to_c[i] * dn[i]).sum();
+            let y: [f64; 3] =
+                std::array::from_fn(|i| x[i] + 1e-4 * (to_c[i] - along * dn[i]) + h * d[i]);
+            pos.retain(|&e| mesh.locate_in(e, y).is_ok());
+            neg.truncate(1);
+        }
         return match (&neg[..], &pos[..]) {
             ([a], [b]) if a != b => {
                 let pick = |e: usize| found.iter().find(|f| f.0 == e).copied();
@@ -128,6 +143,13 @@ pub fn interface_pair(
             list()
         ))),
     }
+}
+
+/// The mean of an element's nodes (reference configuration).
+fn element_centre(mesh: &Mesh, e: usize) -> [f64; 3] {
+    let nodes = mesh.element_nodes(e);
+    let k = nodes.len() as f64;
+    std::array::from_fn(|i| nodes.iter().map(|&a| mesh.nodes()[a][i]).sum::<f64>() / k)
 }
 
 /// The largest edge of the mesh's reference bounding box.
@@ -408,6 +430,7 @@ impl Probe {
 mod tests {
     use super::*;
     use crate::ElementKind;
+    use std::sync::Arc;
 
     /// Under the homogeneous stretch `x = diag(l) X + t` (exact for every element kind: the
     /// interpolation holds linear fields), a probe reads `r = diag(l) X + t`, the strains
@@ -469,5 +492,39 @@ mod tests {
             local: [0.0; 3],
         };
         assert!(far.evaluate(&mesh, &e, &v, &mut out).is_err());
+    }
+
+    /// On 6^3 bricks the paper's point C = (0.5, 0.25, 0.5) lies on an edge (X1 = 0.5 and
+    /// X3 = 0.5 are interfaces): with the direction X1 the pair is the lowest element on the
+    /// negative side and its neighbour across X1 = 0.5 (centres one cell apart along X1 only).
+    /// The mass centre of the reference cube is its centre, of a translated state the centre
+    /// translated, exactly.
+    #[test]
+    fn edge_points_and_the_mass_centre() {
+        let mesh = Mesh::box_mesh([1.0; 3], [6, 6, 6], ElementKind::Brick3843, [0.0; 3]).unwrap();
+        let x = [0.5, 0.25, 0.5];
+        assert!(interface_pair(&mesh, x, None, None).is_err());
+        let (a, b) = interface_pair(&mesh, x, None, Some([1.0, 0.0, 0.0])).unwrap();
+        let (ca, cb) = (element_centre(&mesh, a.0), element_centre(&mesh, b.0));
+        assert!((cb[0] - ca[0] - 1.0 / 6.0).abs() < 1e-12, "{ca:?} {cb:?}");
+        assert!((cb[1] - ca[1]).abs() < 1e-12 && (cb[2] - ca[2]).abs() < 1e-12);
+        let mesh = Arc::new(
+            Mesh::box_mesh([1.0, 2.0, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+        );
+        let law = Arc::new(crate::NewtonianFluid::new(1000.0, 1e-3, 1e6, 0.0).unwrap());
+        let model = Model::new(mesh.clone(), law).unwrap();
+        let p = Probe::mass_centre(&model).unwrap();
+        let mut e = mesh.reference_state().to_vec();
+        let mut v = vec![0.0; e.len()];
+        for n in 0..mesh.n_nodes() {
+            e[n * 12 + 2] += 0.3;
+            v[n * 12] = 2.0;
+        }
+        let mut out = Vec::new();
+        p.evaluate(&mesh, &e, &v, &mut out).unwrap();
+        let want = [0.5, 1.0, 0.55, 2.0, 0.0, 0.0];
+        for (o, w) in out.iter().zip(want) {
+            assert!((o - w).abs() < 1e-14, "{out:?}");
+        }
     }
 }

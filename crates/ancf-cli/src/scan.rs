@@ -1,0 +1,378 @@
+//! `ancf scan`: a scene run over a ladder of values of one scene field (`--set
+//! material.bulk_modulus=1e5,1e6,1e7`, any numeric field by its dotted path) and/or of meshes
+//! (`--cells 2x1x1,6x6x6`), writing a table of what each run gives and two log-log plots: the
+//! largest gradient jump over the run at each `gradient_jump` probe, and the wall time, against
+//! the value (or the number of elements). The paper's penalty study (Figs. 22-23: the jump at B
+//! and the CPU time against k) and its mesh refinements (Figs. 24-25: the jump at C or D against
+//! the number of elements) are
+//! ```text
+//! ancf scan scenes/sloshing_bricks_plain.toml --set material.bulk_modulus=1e5,1e6,1e7,1e8
+//! ancf scan scenes/sloshing_bricks_plain.toml --cells 2x1x1,2x2x2,4x4x4,6x6x6
+//! ```
+//! (with a `gradient_jump` probe at C, `direction = [1, 0, 0]`, for the mesh ladder: a probe is
+//! located from its point on each mesh, so element numbers are dropped). A run that fails (a
+//! step rejected down to the smallest step, a scene value out of range) is a row with its
+//! status and empty numbers (never a NaN), and the scan goes on; the command fails only when
+//! every run failed.
+
+use crate::load;
+use crate::plot::{loglog_svg, Point, Series};
+use ancf_core::output::probe::interface_pair;
+use ancf_core::output::run_files::{write_failure_summary, RunStatus};
+use ancf_core::scene::{ProbeKind, Scene};
+use std::path::PathBuf;
+
+/// The options of `ancf scan`.
+#[derive(clap::Args)]
+pub(crate) struct ScanArgs {
+    scene: PathBuf,
+    /// A scene field and its values, `PATH=v1,v2,...` (dotted path into the scene, array
+    /// indices as numbers: `material.bulk_modulus=1e5,1e6`,
+    /// `container.motion.x.harmonic.amplitude=0.1,0.3`).
+    #[arg(long)]
+    set: Option<String>,
+    /// Meshes (`mesh.cells`), comma separated, e.g. `2x1x1,6x6x6`.
+    #[arg(long, value_delimiter = ',')]
+    cells: Vec<String>,
+    /// End time of every run (default: the scene's `dynamics.t_end`).
+    #[arg(long)]
+    t_end: Option<f64>,
+    /// Step of every run (default: the scene's `dynamics.dt`).
+    #[arg(long)]
+    dt: Option<f64>,
+    #[arg(long, default_value = "out/scan")]
+    out: PathBuf,
+}
+
+/// `PATH=v1,v2,...` into the path and the values.
+fn parse_set(text: &str) -> Result<(String, Vec<f64>), String> {
+    let bad = || {
+        format!("--set: {text:?} is not of the form PATH=v1,v2,... (e.g. material.bulk_modulus=1e5,1e6)")
+    };
+    let (path, values) = text.split_once('=').ok_or_else(bad)?;
+    let values: Vec<f64> = values
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    if path.trim().is_empty() || values.is_empty() || !values.iter().all(|v| v.is_finite()) {
+        return Err(bad());
+    }
+    Ok((path.trim().to_string(), values))
+}
+
+/// The scene with the field at the dotted `path` set to `value` (an integer where the field
+/// holds one), through its JSON form, so every field of every section is reachable and the
+/// result is checked like any scene (an unknown field is an error naming it).
+fn with_field(scene: &Scene, path: &str, value: f64) -> Result<Scene, String> {
+    let mut json: serde_json::Value =
+        serde_json::from_str(&scene.to_json().map_err(|e| e.to_string())?)
+            .map_err(|e| e.to_string())?;
+    let keys: Vec<&str> = path.split('.').collect();
+    let mut at = &mut json;
+    for (i, key) in keys.iter().enumerate() {
+        let last = i + 1 == keys.len();
+        let here = keys[..=i].join(".");
+        at = match at {
+            serde_json::Value::Array(a) => {
+                let k: usize = key
+                    .parse()
+                    .map_err(|_| format!("--set: {here}: {key:?} is not an index of an array"))?;
+                let n = a.len();
+                a.get_mut(k)
+                    .ok_or_else(|| format!("--set: {here}: index {k} out of range (length {n})"))?
+            }
+            serde_json::Value::Object(o) => {
+                if last && !o.contains_key(*key) {
+                    // an optional field left out of the JSON (e.g. material.bulk_viscosity)
+                    o.insert(key.to_string(), serde_json::Value::Null);
+                }
+                o.get_mut(*key)
+                    .ok_or_else(|| format!("--set: {here}: the scene has no such field"))?
+            }
+            _ => return Err(format!("--set: {here}: the scene has no such field")),
+        };
+    }
+    let integral = value.fract() == 0.0 && value.abs() < 9e15;
+    *at = if at.is_u64() && integral && value >= 0.0 {
+        serde_json::Value::from(value as u64)
+    } else if at.is_i64() && integral {
+        serde_json::Value::from(value as i64)
+    } else {
+        serde_json::Value::from(value)
+    };
+    Scene::from_json(&json.to_string()).map_err(|e| format!("--set {path}={value}: {e}"))
+}
+
+/// What one run gives: sizes, cost, the largest |F_a - F_b| per jump probe, the final probe
+/// values (or the error).
+struct Outcome {
+    n_elements: usize,
+    n_dofs: usize,
+    n_reduced: usize,
+    steps: usize,
+    newton: usize,
+    wall: f64,
+    jumps: Vec<Option<f64>>,
+    finals: Vec<Option<f64>>,
+}
+
+/// Run `sc`; its jump maxima and final values are given in the order of the header's
+/// `jump_names` and `probe_cols` (None for a probe this run does not have).
+fn run_one(sc: &Scene, jump_names: &[String], probe_cols: &[String]) -> Result<Outcome, String> {
+    let cols = sc.probe_columns();
+    let n_probe = sc.n_probe_values();
+    let jump_cols: Vec<Vec<usize>> = jump_names
+        .iter()
+        .map(|name| {
+            (0..n_probe)
+                .filter(|&i| cols[i].starts_with(&format!("{name}_dF")))
+                .collect()
+        })
+        .collect();
+    let mut jumps = vec![0.0f64; jump_cols.len()];
+    let mut last = Vec::new();
+    let rep = sc
+        .run_dynamic(&mut |_, _, v, _| {
+            for (j, c) in jumps.iter_mut().zip(&jump_cols) {
+                *j = c.iter().map(|&i| v[i].abs()).fold(*j, f64::max);
+            }
+            last = v[..n_probe].to_vec();
+            Ok(())
+        })
+        .map_err(|e| e.to_string())?;
+    let finals = probe_cols
+        .iter()
+        .map(|c| cols[..n_probe].iter().position(|x| x == c).map(|i| last[i]))
+        .collect();
+    let jumps = jumps
+        .into_iter()
+        .zip(&jump_cols)
+        .map(|(j, c)| (!c.is_empty()).then_some(j))
+        .collect();
+    Ok(Outcome {
+        n_elements: sc.build_mesh().map_err(|e| e.to_string())?.n_elements(),
+        n_dofs: rep.n_dofs,
+        n_reduced: rep.n_reduced,
+        steps: rep.steps,
+        newton: rep.newton_iterations,
+        wall: rep.wall_time_s,
+        jumps,
+        finals,
+    })
+}
+
+/// On another mesh, the gradient-jump probes whose point is on no interface of that mesh (or
+/// is ambiguous there) are left out of the run, with a note: their columns stay empty.
+fn drop_unlocatable(sc: &mut Scene) -> Result<(), String> {
+    let mesh = sc.build_mesh().map_err(|e| e.to_string())?;
+    sc.probe.retain(|p| {
+        if p.kind != ProbeKind::GradientJump {
+            return true;
+        }
+        let Some(x) = p.point else { return true };
+        match interface_pair(&mesh, x, None, p.direction) {
+            Ok(_) => true,
+            Err(e) => {
+                let cells = sc.mesh.cells;
+                println!(
+                    "note: probe {} left out on {}x{}x{} cells: {e}",
+                    p.name, cells[0], cells[1], cells[2]
+                );
+                false
+            }
+        }
+    });
+    Ok(())
+}
+
+/// `,v` per value (`,` alone for a missing one: the CSV never holds a NaN).
+fn cells_of(values: &[Option<f64>]) -> String {
+    values
+        .iter()
+        .map(|v| v.map_or(",".to_string(), |x| format!(",{x:e}")))
+        .collect()
+}
+
+/// Run the scan; a failure before the runs (bad arguments, a scene that does not parse) leaves
+/// `summary.json` with `"status": "failed"`, as `ancf sweep` does.
+pub(crate) fn scan(a: ScanArgs) -> Result<(), String> {
+    let res = scan_runs(&a);
+    if let Err(msg) = &res {
+        let name = a.scene.display().to_string();
+        if let Err(e) = write_failure_summary(&a.out, &name, RunStatus::Failed, msg) {
+            eprintln!("ancf: could not write the failure summary: {e}");
+        }
+    }
+    res
+}
+
+fn scan_runs(a: &ScanArgs) -> Result<(), String> {
+    let (mut sc, name) = load(Some(&a.scene))?;
+    let d = sc
+        .dynamics
+        .as_mut()
+        .ok_or("the scene has no [dynamics] section")?;
+    if let Some(t) = a.t_end {
+        d.t_end = t;
+    }
+    if let Some(dt) = a.dt {
+        d.dt = dt;
+    }
+    d.output_every = 1;
+    sc.output.vtu_every = 0;
+    let set = a.set.as_deref().map(parse_set).transpose()?;
+    if set.is_none() && a.cells.is_empty() {
+        return Err("give --set PATH=v1,v2,... and/or --cells NXxNYxNZ,...".into());
+    }
+    let meshes: Vec<Option<[usize; 3]>> = if a.cells.is_empty() {
+        vec![None]
+    } else {
+        a.cells
+            .iter()
+            .map(|c| crate::sweep::parse_cells(c).map(Some))
+            .collect::<Result<_, _>>()?
+    };
+    let values: Vec<Option<f64>> = match &set {
+        Some((_, v)) => v.iter().map(|x| Some(*x)).collect(),
+        None => vec![None],
+    };
+    let field = set.as_ref().map_or("value".to_string(), |s| s.0.clone());
+    let out = &a.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let jump_names: Vec<String> = sc
+        .probe
+        .iter()
+        .filter(|p| p.kind == ProbeKind::GradientJump)
+        .map(|p| p.name.clone())
+        .collect();
+    let probe_cols: Vec<String> = sc.probe_columns()[..sc.n_probe_values()].to_vec();
+    let mut csv = format!(
+        "cells,{field},n_elements,n_dofs,n_reduced,steps,newton_iterations,wall_time_s,status{}{}\n",
+        jump_names.iter().map(|j| format!(",{j}_max_jump")).collect::<String>(),
+        probe_cols.iter().map(|c| format!(",{c}_final")).collect::<String>(),
+    );
+    let (mut jump_series, mut time_series) = (Vec::new(), Vec::new());
+    let mut failures = 0;
+    for m in &meshes {
+        let tag = m.map_or("scene".to_string(), |m| {
+            format!("{}x{}x{}", m[0], m[1], m[2])
+        });
+        let mut jp: Vec<Vec<Point>> = jump_names.iter().map(|_| Vec::new()).collect();
+        let mut tp = Vec::new();
+        for v in &values {
+            let mut run_scene = match v {
+                Some(x) => with_field(&sc, &field, *x)?,
+                None => sc.clone(),
+            };
+            if let Some(cells) = m {
+                if run_scene.mesh.cells != *cells {
+                    for p in &mut run_scene.probe {
+                        p.elements = None;
+                    }
+                    run_scene.mesh.cells = *cells;
+                    drop_unlocatable(&mut run_scene)?;
+                }
+            }
+            let what = match v {
+                Some(x) => format!("cells {tag}, {field} = {x:e}"),
+                None => format!("cells {tag}"),
+            };
+            let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
+            match run_one(&run_scene, &jump_names, &probe_cols) {
+                Ok(o) => {
+                    println!(
+                        "{what}: {} elements, {} steps, {} Newton, {:.3} s, max jump {:?}",
+                        o.n_elements, o.steps, o.newton, o.wall, o.jumps
+                    );
+                    csv += &format!(
+                        "{tag},{vtext},{},{},{},{},{},{:.6},ok{}{}\n",
+                        o.n_elements,
+                        o.n_dofs,
+                        o.n_reduced,
+                        o.steps,
+                        o.newton,
+                        o.wall,
+                        cells_of(&o.jumps),
+                        cells_of(&o.finals),
+                    );
+                    let x = v.unwrap_or(o.n_elements as f64);
+                    let label = v.map_or(tag.clone(), |_| String::new());
+                    for (p, j) in jp.iter_mut().zip(&o.jumps) {
+                        if let Some(y) = *j {
+                            p.push(Point {
+                                x,
+                                y,
+                                label: label.clone(),
+                            });
+                        }
+                    }
+                    tp.push(Point {
+                        x,
+                        y: o.wall,
+                        label,
+                    });
+                }
+                Err(e) => {
+                    failures += 1;
+                    println!("{what}: failed: {e}");
+                    let status = format!("\"failed: {}\"", e.replace('"', "'"));
+                    let empty = ",".repeat(jump_names.len() + probe_cols.len());
+                    csv += &format!("{tag},{vtext},,,,,,,{status}{empty}\n");
+                }
+            }
+        }
+        let suffix = if meshes.len() > 1 && values.len() > 1 {
+            format!(" ({tag})")
+        } else {
+            String::new()
+        };
+        for (n, p) in jump_names.iter().zip(jp) {
+            jump_series.push(Series {
+                label: format!("{n}{suffix}"),
+                points: p,
+            });
+        }
+        time_series.push(Series {
+            label: format!("wall time{suffix}"),
+            points: tp,
+        });
+    }
+    std::fs::write(out.join("scan.csv"), csv).map_err(|e| e.to_string())?;
+    let stem = a
+        .scene
+        .file_stem()
+        .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
+    let xlabel = if values.len() > 1 {
+        field.clone()
+    } else {
+        "number of elements".into()
+    };
+    let t_end = sc.dynamics.as_ref().map_or(0.0, |d| d.t_end);
+    let svg = loglog_svg(
+        &jump_series,
+        &format!("{stem}: gradient jump over {t_end} s"),
+        &xlabel,
+        "max |F_a - F_b| over the run",
+    );
+    std::fs::write(out.join("scan_jump.svg"), svg).map_err(|e| e.to_string())?;
+    let svg = loglog_svg(
+        &time_series,
+        &format!("{stem}: wall time of {t_end} s"),
+        &xlabel,
+        "wall time [s]",
+    );
+    std::fs::write(out.join("scan_time.svg"), svg).map_err(|e| e.to_string())?;
+    let runs = meshes.len() * values.len();
+    if failures == runs {
+        return Err(format!(
+            "every run of the scan failed (see {}/scan.csv)",
+            out.display()
+        ));
+    }
+    println!(
+        "{failures} of {runs} runs failed; wrote {0}/scan.csv, {0}/scan_jump.svg and {0}/scan_time.svg",
+        out.display()
+    );
+    Ok(())
+}
