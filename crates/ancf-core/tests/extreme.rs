@@ -141,3 +141,128 @@ fn impossible_load_stops_with_a_clear_error() {
         "{err}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// The sloshing fluid (issue 10): the paper's scene on two bricks at extreme settings
+
+/// What a sloshing run gave: Ok((rows, largest energy excess over the supply)) or the error
+/// (with the rows handed out before it). Every row handed out must be finite.
+#[allow(clippy::type_complexity)]
+fn slosh(k: f64, amplitude: f64, dt: f64, t_end: f64) -> (usize, Result<(f64, f64), String>) {
+    slosh_at(k, amplitude, 3.0, dt, t_end)
+}
+
+/// [`slosh`] with the tank's angular frequency `omega`: (rows, Ok((largest excess, largest
+/// deficit)) or the error).
+#[allow(clippy::type_complexity)]
+fn slosh_at(
+    k: f64,
+    amplitude: f64,
+    omega: f64,
+    dt: f64,
+    t_end: f64,
+) -> (usize, Result<(f64, f64), String>) {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/sloshing_bricks_plain.toml"
+    ))
+    .unwrap()
+    .replace("bulk_modulus = 1.0e6", &format!("bulk_modulus = {k:e}"))
+    .replace("amplitude = 0.3", &format!("amplitude = {amplitude}"))
+    .replace("omega = 3.0", &format!("omega = {omega:?}"))
+    .replace("dt = 5e-3", &format!("dt = {dt:e}"))
+    .replace("t_end = 5.0", &format!("t_end = {t_end}"))
+    .replace("vtu_every = 20", "vtu_every = 0");
+    let s = ancf_core::scene::Scene::from_toml(&text).unwrap();
+    let cols = s.probe_columns();
+    let at = |n: &str| cols.iter().position(|c| c == n).unwrap();
+    let [ke, u, w, d, ww] = [
+        "kinetic",
+        "strain_energy",
+        "external_work",
+        "dissipated",
+        "wall_work",
+    ]
+    .map(at);
+    let mut rows = 0;
+    let mut e0 = None;
+    let (mut excess, mut deficit): (f64, f64) = (0.0, 0.0);
+    let res = s.run_dynamic(&mut |_, t, v, _| {
+        assert!(
+            v.iter().all(|x| x.is_finite()),
+            "non-finite row at t = {t}: {v:?}"
+        );
+        rows += 1;
+        let e = v[ke] + v[u];
+        let e0 = *e0.get_or_insert(e);
+        // the energy in the fluid beyond what gravity and the walls supplied, relative to the
+        // largest of the energies in play
+        let supplied = e0 + v[w] + v[ww] - v[d];
+        let scale = e0.max(v[w].abs()).max(v[ww].abs()).max(e);
+        excess = excess.max((e - supplied) / scale);
+        deficit = deficit.max((supplied - e) / scale);
+        Ok(())
+    });
+    (
+        rows,
+        res.map(|_| (excess, deficit)).map_err(|e| e.to_string()),
+    )
+}
+
+/// A run that finishes: the energy in the fluid never exceeds what gravity and the walls
+/// supplied (minus the viscous dissipation) by more than 1e-3 of the largest energy in play
+/// (the worst measured: 2.3e-4), and the numerical dissipation of rho_inf = 0.5 takes at most
+/// half of it (measured up to 0.41 at 20 s or a 10x faster shaking: a damped scheme loses
+/// energy, it must not create any).
+fn bounded_slosh(what: &str, (rows, r): (usize, Result<(f64, f64), String>)) {
+    let (excess, deficit) = r.unwrap_or_else(|e| panic!("{what}: {e}"));
+    eprintln!("{what}: {rows} rows, excess {excess:.2e}, deficit {deficit:.3}");
+    assert!(rows > 2, "{what}");
+    assert!(excess <= 1e-3, "{what}: energy grows: {excess}");
+    assert!(deficit <= 0.5, "{what}: energy lost: {deficit}");
+}
+
+/// The paper's sloshing scene (2 bricks, x_c = 0.3 sin 3t) at penalty k = 1e5 ... 1e9 (c from
+/// 10 to 1000 m/s: the compression modes go from resolved to far beyond 1 / dt), 2 s each.
+#[test]
+fn sloshing_penalty_from_1e5_to_1e9() {
+    for k in [1e5, 1e6, 1e7, 1e8, 1e9] {
+        bounded_slosh(&format!("k = {k:e}"), slosh(k, 0.3, 5e-3, 2.0));
+    }
+}
+
+/// Steps from 1e-4 (0.05 s: 500 steps) to 2e-2 (5 s; and with k = 1e9 where the step is
+/// rejected and halved a few times), and three times the paper's amplitude (0.9 m) at 5e-3
+/// and 2e-2.
+#[test]
+fn sloshing_steps_and_amplitudes() {
+    bounded_slosh("dt = 1e-4", slosh(1e6, 0.3, 1e-4, 0.05));
+    bounded_slosh("dt = 2e-2", slosh(1e6, 0.3, 2e-2, 5.0));
+    bounded_slosh("dt = 2e-2, k = 1e9", slosh(1e9, 0.3, 2e-2, 2.0));
+    bounded_slosh("A = 0.9 m", slosh(1e6, 0.9, 5e-3, 5.0));
+    bounded_slosh("A = 0.9 m, dt = 2e-2", slosh(1e6, 0.9, 2e-2, 5.0));
+    bounded_slosh("omega = 30", slosh_at(1e6, 0.3, 30.0, 5e-3, 1.0));
+}
+
+/// 20 s of the paper's scene on 2 bricks (4000 steps, 2.6 s).
+#[test]
+fn sloshing_twenty_seconds() {
+    bounded_slosh("20 s", slosh(1e6, 0.3, 5e-3, 20.0));
+}
+
+/// Shaking the tank at omega = 100 and 300 rad/s (3000 and 27000 m/s^2) inverts an element
+/// within a few steps: the run stops with the cause (the step rejected down to min_dt, the
+/// time, the inverted element), and the rows handed out before are finite (checked in
+/// `slosh_at`).
+#[test]
+fn impossible_shaking_stops_with_a_clear_error() {
+    for om in [100.0, 300.0] {
+        let (rows, r) = slosh_at(1e6, 0.3, om, 5e-3, 1.0);
+        let err = r.unwrap_err();
+        eprintln!("omega {om}: {rows} rows, {err}");
+        assert!(rows >= 1, "{err}");
+        for want in ["time step rejected", "at t =", "inverted element"] {
+            assert!(err.contains(want), "{err}");
+        }
+    }
+}
