@@ -405,14 +405,16 @@ fn pressure_probe_reads_the_hydrostatic_column() {
 }
 
 /// The paper's four sloshing scenes (Section 5.3), 5 s each as shipped (dt = 5e-3, rho_inf
-/// 0.5, k = 1e6; VTU frames off): every value of every row finite; with the curvature
+/// 0.8, k = 1e6; VTU frames off): every value of every row finite; with the curvature
 /// conditions the gradient jump at the interface centre B stays at round-off for the bricks
-/// (Fig. 14: measured 4.4e-16, tolerance 1e-12) and is far smaller than without them for the
-/// tetrahedra (Figs. 15-16: here it is at round-off too, 6e-16 against 1.2e-2 plain; asserted
-/// below 1e-3 of the plain one); without them the jump is clearly nonzero (bricks: 1.1, tets:
-/// 1.2e-2 measured; asserted > 1e-3). The mass centre rises with the slosh (bricks: G_z up
-/// to 0.524 m) and sinks with the compression (at least rho g h^2 / (3 k) = 3.3e-3 below
-/// 0.5 at some time). Run time: 0.5 to 1.1 s per scene on this machine.
+/// (Fig. 14: measured max over the run and the 9 entries 6.7e-16, tolerance 1e-12) and is far
+/// smaller than without them for the tetrahedra (Figs. 15-16; here it is at round-off too,
+/// 6.7e-16 against 1.16e-2 plain; asserted below 1e-3 of the plain one); without them the jump
+/// is clearly nonzero (bricks 1.12, tets 1.16e-2 measured; asserted > 1e-3). The mass centre
+/// rises with the slosh (bricks: G_z up to 0.524 m) and sinks with the compression (at least
+/// 3.2e-3 below 0.5 at some time; the static compression lowers it by rho g h^2 / (3 k) =
+/// 3.3e-3, and the start from the uncompressed state overshoots). Run time: 0.3 to 0.7 s per
+/// scene (1000 steps; 9200 Newton iterations on the bricks, 3400 to 5200 on the tets).
 #[test]
 fn the_four_sloshing_scenes_run_five_seconds() {
     let mut jumps = std::collections::HashMap::new();

@@ -28,6 +28,7 @@ use super::build::Wall;
 use crate::error::Result;
 use crate::model::Model;
 use crate::reduce::Reduction;
+use crate::sparse::CscMatrix;
 
 /// The state the forces and the wall work need between steps.
 pub struct WallForces<'a> {
@@ -36,8 +37,11 @@ pub struct WallForces<'a> {
     reduction: Option<&'a Reduction>,
     /// Gravity and the loads (n_dofs of the mesh).
     q_ext: Vec<f64>,
+    /// The mass matrix without its stored zeros (empty without walls).
+    mass: Option<CscMatrix>,
+    /// `(t, M e')` at the last recorded state, and `M e''` (the backward difference).
     previous: Option<(f64, Vec<f64>)>,
-    accel: Vec<f64>,
+    m_accel: Vec<f64>,
     /// `Q_int(e, e') - Q_ext` at the last recorded state.
     q_net: Vec<f64>,
     /// The boundary term at t = 0, the integrand at the last state, and the integral so far.
@@ -63,8 +67,9 @@ impl<'a> WallForces<'a> {
             walls,
             reduction: None,
             q_ext,
+            mass: (!walls.is_empty()).then(|| model.mass_matrix().compact()),
             previous: None,
-            accel: vec![0.0; n],
+            m_accel: vec![0.0; n],
             q_net: vec![0.0; n],
             work: None,
             work_now: 0.0,
@@ -82,24 +87,19 @@ impl<'a> WallForces<'a> {
     /// Record an accepted step's state (every step, so the difference spans one step and the
     /// work integral sees every step).
     pub fn step(&mut self, model: &Model, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
-        if self.walls.is_empty() {
+        let Some(mass) = &self.mass else {
             return Ok(());
-        }
-        let n = self.accel.len();
+        };
+        let n = self.m_accel.len();
+        // M e' once per step: the backward-difference inertia `M e''` and both work terms
+        let mv = mass.mul_vec_symmetric(&ev[..n]);
         let h = self.previous.as_ref().map_or(0.0, |(t0, _)| t - t0);
-        if let Some((_, v0)) = &self.previous {
+        if let Some((_, mv0)) = &self.previous {
             if h > 0.0 {
-                for ((a, v), v0) in self.accel.iter_mut().zip(&ev[..n]).zip(v0) {
+                for ((a, v), v0) in self.m_accel.iter_mut().zip(&mv).zip(mv0) {
                     *a = (v - v0) / h;
                 }
             }
-        }
-        match &mut self.previous {
-            Some((t0, v0)) => {
-                *t0 = t;
-                v0.copy_from_slice(&ev[..n]);
-            }
-            None => self.previous = Some((t, ev[..n].to_vec())),
         }
         let q = model.internal_forces_with_velocity(&e[..n], Some(&ev[..n]))?;
         for ((r, q), f) in self.q_net.iter_mut().zip(q).zip(&self.q_ext) {
@@ -107,11 +107,10 @@ impl<'a> WallForces<'a> {
         }
         if let Some(red) = self.reduction {
             let (ep1, ep2) = (red.e_p(t, 1), red.e_p(t, 2));
-            let (ep1, ep2) = (&ep1[..n], &ep2[..n]);
-            let m = model.mass_matrix();
             let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-            let boundary = dot(&ev[..n], &m.mul_vec(ep1));
-            let integrand = dot(&self.q_net, ep1) - dot(&ev[..n], &m.mul_vec(ep2));
+            // (M symmetric: e'^T M e_p' = (M e') . e_p')
+            let boundary = dot(&mv, &ep1[..n]);
+            let integrand = dot(&self.q_net, &ep1[..n]) - dot(&mv, &ep2[..n]);
             let (b0, integral) = match self.work {
                 None => (boundary, 0.0),
                 Some((b0, last, integral)) => (b0, integral + 0.5 * h * (integrand + last)),
@@ -119,6 +118,7 @@ impl<'a> WallForces<'a> {
             self.work = Some((b0, integrand, integral));
             self.work_now = boundary - b0 + integral;
         }
+        self.previous = Some((t, mv));
         Ok(())
     }
 
@@ -128,10 +128,12 @@ impl<'a> WallForces<'a> {
         if self.walls.is_empty() {
             return Ok(());
         }
-        let mut r = model.mass_matrix().mul_vec(&self.accel);
-        for (r, q) in r.iter_mut().zip(&self.q_net) {
-            *r += q;
-        }
+        let r: Vec<f64> = self
+            .m_accel
+            .iter()
+            .zip(&self.q_net)
+            .map(|(a, q)| a + q)
+            .collect();
         let dpn = model.mesh().dofs_per_node();
         for w in self.walls {
             // a slip wall pushes only along its normal; the residual's tangential components at
