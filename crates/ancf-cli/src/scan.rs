@@ -322,21 +322,24 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
                 }
             }
         }
+        // one curve per jump probe (and per mesh when values are scanned on several meshes);
+        // a mesh ladder alone is one curve over the meshes, against the element count
         let suffix = if meshes.len() > 1 && values.len() > 1 {
             format!(" ({tag})")
         } else {
             String::new()
         };
+        let add = |series: &mut Vec<Series>, label: String, points: Vec<Point>| match series
+            .iter_mut()
+            .find(|s| s.label == label)
+        {
+            Some(s) => s.points.extend(points),
+            None => series.push(Series { label, points }),
+        };
         for (n, p) in jump_names.iter().zip(jp) {
-            jump_series.push(Series {
-                label: format!("{n}{suffix}"),
-                points: p,
-            });
+            add(&mut jump_series, format!("{n}{suffix}"), p);
         }
-        time_series.push(Series {
-            label: format!("wall time{suffix}"),
-            points: tp,
-        });
+        add(&mut time_series, format!("wall time{suffix}"), tp);
     }
     std::fs::write(out.join("scan.csv"), csv).map_err(|e| e.to_string())?;
     let stem = a

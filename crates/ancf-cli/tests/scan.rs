@@ -78,6 +78,12 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
         assert!(svg.contains(title), "{svg}");
         assert!(svg.contains("material.bulk_modulus"));
     }
+    // one curve per jump probe (B and C) of three points; one wall-time curve
+    let svg = std::fs::read_to_string(out.join("scan_jump.svg")).unwrap();
+    assert_eq!(svg.matches("<polyline").count(), 2);
+    assert_eq!(svg.matches("<circle").count(), 6);
+    let svg = std::fs::read_to_string(out.join("scan_time.svg")).unwrap();
+    assert_eq!(svg.matches("<polyline").count(), 1);
 }
 
 /// Gradient-jump probes are located from their point on each mesh: on the tetrahedra B and D
@@ -102,6 +108,11 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
     let at = |name: &str| head.iter().position(|h| h == name).unwrap();
     let n = at("n_elements");
     assert_eq!((rows[0][n].as_str(), rows[1][n].as_str()), ("5", "40"));
+    // against the element count: one curve per jump probe over both meshes
+    let svg = std::fs::read_to_string(out.join("scan_jump.svg")).unwrap();
+    assert!(svg.contains("number of elements"));
+    assert_eq!(svg.matches("<polyline").count(), 2);
+    assert_eq!(svg.matches("<circle").count(), 4);
     for r in &rows {
         for p in ["B_max_jump", "D_max_jump"] {
             let j: f64 = r[at(p)].parse().unwrap();
