@@ -472,3 +472,45 @@ fn the_four_sloshing_scenes_run_five_seconds() {
         "{jumps:?}"
     );
 }
+
+/// The wall work in closed form: a full closed tank (lid) without gravity, moved as
+/// `x_c = 0.3 sin 3t`, carries the water almost rigidly, so the walls' work is nearly the change
+/// of its kinetic energy as a rigid body, `m/2 (x_c'(t)^2 - x_c'(0)^2)` (`x_c' = 0.9 cos 3t`,
+/// m = 1000 kg: a swing of 405 J, all of it through the inertia part of the wall work). Not
+/// exactly: accelerating the water takes the pressure gradient `rho a` (up to 2700 Pa/m), which
+/// compresses it (strain energy up to 0.28 J) and sets the free coordinates oscillating.
+/// Measured: |W - m/2 (v^2 - v0^2)| <= 1.21 J (3e-3 of 405 J, the same at dt = 1.25e-3: it is
+/// physics, not time error), asserted 1%; and the balance `W = kinetic - kinetic(0) + strain +
+/// dissipated` to 1e-3 of 405 J (measured 2.1e-3 J = 5e-6). A sign error or a missing inertia part is off by
+/// hundreds of J.
+#[test]
+fn wall_work_of_a_rigidly_carried_fluid_is_its_kinetic_energy() {
+    let mut s = tank(
+        [2, 1, 1],
+        "viscosity = 1.0\nbulk_modulus = 1.0e6",
+        r#"
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom", "lid"]
+motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
+
+[dynamics]
+t_end = 2.1
+dt = 5e-3
+rho_inf = 0.8
+"#,
+    );
+    s.loads.gravity = None;
+    let (cols, rows, _) = run(&s);
+    let [ww, ke, u, d] =
+        ["wall_work", "kinetic", "strain_energy", "dissipated"].map(|c| col(&cols, c));
+    let (mut rigid, mut balance): (f64, f64) = (0.0, 0.0);
+    for (t, v) in &rows {
+        let vc = 0.9 * (3.0 * t).cos();
+        rigid = rigid.max((v[ww] - 500.0 * (vc * vc - 0.81)).abs());
+        balance = balance.max((v[ww] - (v[ke] - 405.0 + v[u] + v[d])).abs());
+    }
+    eprintln!("wall work: vs rigid {rigid:.3e} J, vs the balance {balance:.3e} J (of 405 J)");
+    assert!(rigid < 1e-2 * 405.0, "{rigid}");
+    assert!(balance < 1e-3 * 405.0, "{balance}");
+}
