@@ -140,13 +140,6 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     Ok(law)
 }
 
-/// The bulk modulus k of a fluid scene (what a `pressure` probe needs), None for a solid.
-fn fluid_bulk_modulus(s: &Scene) -> Option<f64> {
-    (s.material.model == MaterialKind::NewtonianFluid)
-        .then_some(s.material.bulk_modulus)
-        .flatten()
-}
-
 /// The scene name of a material model.
 fn model_name(k: MaterialKind) -> &'static str {
     match k {
@@ -452,6 +445,13 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         integrator: dy.integrator,
         output_every: dy.output_every,
     })
+}
+
+/// The bulk modulus k of a fluid scene (what a `pressure` probe needs), None for a solid.
+fn fluid_bulk_modulus(s: &Scene) -> Option<f64> {
+    (s.material.model == MaterialKind::NewtonianFluid)
+        .then_some(s.material.bulk_modulus)
+        .flatten()
 }
 
 /// Initial velocity of the centre of mass and angular velocity of body b: given, or the
