@@ -48,8 +48,8 @@ def test_sloshing_dict_scene_reports_walls_and_mass_centre():
     assert -2.5 * 9810.0 < fz.mean() < -0.3 * 9810.0
     # frictionless walls: no tangential force
     assert np.all(res["wall_x-_fy"] == 0.0) and np.all(res["wall_bottom_fx"] == 0.0)
-    # energy balance with the walls' work (rho_inf = 1, see crates/ancf-core/tests/tank.rs), to 1e-3 of the
-    # energies in play
+    # energy balance with the walls' work (rho_inf = 1, see crates/ancf-core/tests/tank.rs), to
+    # 1e-3 of the energies in play
     e = res["kinetic"] + res["strain_energy"] - res["external_work"] + res["dissipated"]
     imbalance = e - res["wall_work"] - e[0]
     scale = max(np.abs(res["external_work"]).max(), res["kinetic"].max())
