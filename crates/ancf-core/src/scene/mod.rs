@@ -7,7 +7,7 @@
 //!
 //! ```toml
 //! [mesh]
-//! element = "brick"            # element kind
+//! element = "brick"            # "brick", "hex8", "ancf_tet", "ancf_tet_qp" or "tet4"
 //! size = [1.0, 0.1, 0.1]        # box edge lengths (m)
 //! cells = [16, 1, 1]
 //! origin = [0.0, 0.0, 0.0]      # optional
@@ -116,6 +116,9 @@ pub struct DynamicReport {
     pub rejected_steps: usize,
     pub newton_iterations: usize,
     pub factorizations: usize,
+    /// "direct" or "iterative", and the Krylov iterations over the run.
+    pub linear_solver: &'static str,
+    pub linear_iterations: usize,
     pub wall_time_s: f64,
     pub t_final: f64,
     pub max_constraint_violation: f64,
@@ -411,6 +414,8 @@ impl Scene {
             rejected_steps: sum.rejected_steps,
             newton_iterations: sum.newton_iterations,
             factorizations: sum.factorizations,
+            linear_solver: sum.linear_solver,
+            linear_iterations: sum.linear_iterations,
             wall_time_s: sum.wall_time,
             t_final: sum.t_final,
             max_constraint_violation: max_violation,
