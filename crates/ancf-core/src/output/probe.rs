@@ -10,10 +10,18 @@
 //!   row-major (9 values: zero where the curvature conditions hold the gradient continuous);
 //!   the two elements are found from the point (and optionally a direction across the
 //!   interface, from `a` into `b`) on the mesh at hand ([`interface_pair`]);
-//! - a body point `r_b + sum_k s_k u_k` (3 values).
+//! - a body point `r_b + sum_k s_k u_k` (3 values);
+//! - the mass centre of the mesh, position and velocity (6 values), exact for the consistent
+//!   mass: `x_c = (1/m) int rho r dV = w_d . e` with the row vector `w_d = M u_d / m`, `u_d` the
+//!   unit translation along axis d (the position shape functions sum to one, so `S u_d = e_d`
+//!   and `M u_d = int rho S^T e_d dV`, the generalized gravity of a unit field along d);
+//!   `v_c = w_d . e'` likewise (Figs. 18-21 of the paper plot its X3 component);
+//! - the volume ratio `J = det F` and the penalty pressure `p = -k (J - 1)` of a fluid at a
+//!   material point (2 values).
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
+use crate::model::Model;
 use crate::scene::build::field;
 use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
 
@@ -46,7 +54,8 @@ fn elements_at(mesh: &Mesh, x: [f64; 3]) -> Vec<(usize, [f64; 3])> {
 
 /// The two elements of a gradient jump at the interface point `x`, with its parameters in each:
 /// `elements = [a, b]` as given (both must hold `x`); else with a `direction` the element on its
-/// negative side (`x - h d`) first; else the two elements holding `x`, lower index first (a point
+/// negative side (`x - h d`) first (on an edge or corner where several elements meet on each
+/// side, the lowest-numbered on the negative side and its neighbour across the interface); else the two elements holding `x`, lower index first (a point
 /// on exactly one interface). Located on the mesh at hand, so the probe means the same on every
 /// mesh of a ladder.
 #[allow(clippy::type_complexity)]
@@ -92,7 +101,21 @@ pub fn interface_pair(
                 .map(|(e, _)| *e)
                 .collect()
         };
-        let (neg, pos) = (side(-1.0), side(1.0));
+        let (mut neg, mut pos) = (side(-1.0), side(1.0));
+        if neg.len() > 1 && !pos.is_empty() {
+            // the point lies on an edge (a corner) where several elements meet on each side of
+            // the interface (point C of a 6^3 mesh): take the lowest on the negative side, and
+            // its neighbour across, seen from a point moved slightly into it along the interface
+            let a = neg[0];
+            let c = element_centre(mesh, a);
+            let dn: [f64; 3] = std::array::from_fn(|i| d[i] / n);
+            let to_c: [f64; 3] = std::array::from_fn(|i| c[i] - x[i]);
+            let along: f64 = (0..3).map(|i| to_c[i] * dn[i]).sum();
+            let y: [f64; 3] =
+                std::array::from_fn(|i| x[i] + 1e-4 * (to_c[i] - along * dn[i]) + h * d[i]);
+            pos.retain(|&e| mesh.locate_in(e, y).is_ok());
+            neg.truncate(1);
+        }
         return match (&neg[..], &pos[..]) {
             ([a], [b]) if a != b => {
                 let pick = |e: usize| found.iter().find(|f| f.0 == e).copied();
@@ -120,6 +143,13 @@ pub fn interface_pair(
             list()
         ))),
     }
+}
+
+/// The mean of an element's nodes (reference configuration).
+fn element_centre(mesh: &Mesh, e: usize) -> [f64; 3] {
+    let nodes = mesh.element_nodes(e);
+    let k = nodes.len() as f64;
+    std::array::from_fn(|i| nodes.iter().map(|&a| mesh.nodes()[a][i]).sum::<f64>() / k)
 }
 
 /// The largest edge of the mesh's reference bounding box.
@@ -158,6 +188,17 @@ pub enum Probe {
         body: usize,
         local: [f64; 3],
     },
+    /// The mesh's mass centre: `w` holds the three row vectors `w_d = M u_d / m` one after the
+    /// other (3 x n_dofs of the mesh).
+    MassCentre {
+        w: Vec<f64>,
+    },
+    /// J and `p = -k (J - 1)` at a material point of a fluid with bulk modulus k.
+    Pressure {
+        element: usize,
+        xi: [f64; 3],
+        bulk_modulus: f64,
+    },
 }
 
 impl Probe {
@@ -167,8 +208,70 @@ impl Probe {
         Ok(Probe::Position { element, xi })
     }
 
+    /// The mass-centre probe of `model` (its consistent mass, see the module doc).
+    pub fn mass_centre(model: &Model) -> Result<Self> {
+        let mesh = model.mesh();
+        let (n, dpn) = (mesh.n_dofs(), mesh.dofs_per_node());
+        let mut w = Vec::with_capacity(3 * n);
+        for d in 0..3 {
+            let mut g = [0.0; 3];
+            g[d] = 1.0;
+            let q = model.gravity_forces(g);
+            // the mass: the unit translation along d moves the nodes' position coordinates
+            let m: f64 = (0..mesh.n_nodes()).map(|a| q[a * dpn + d]).sum();
+            if !(m > 0.0 && m.is_finite()) {
+                return Err(AncfError::input(format!(
+                    "mass_centre probe: the mesh's mass is {m}, not positive"
+                )));
+            }
+            w.extend(q.iter().map(|x| x / m));
+        }
+        Ok(Probe::MassCentre { w })
+    }
+
+    /// [`Probe::locate`] with the model at hand: also the kinds that need it (`mass_centre`
+    /// reads the mass matrix; `pressure` the fluid's bulk modulus, `None` for a solid).
+    pub fn locate_in_model(
+        index: usize,
+        spec: &ProbeSpec,
+        model: &Model,
+        bodies: &[BodySpec],
+        bulk_modulus: Option<f64>,
+    ) -> Result<Self> {
+        let name = format!("probe[{index}] ({})", spec.name);
+        match spec.kind {
+            ProbeKind::MassCentre => {
+                if spec.point.is_some() || spec.elements.is_some() || spec.body.is_some() {
+                    return Err(AncfError::Scene(format!(
+                        "{name}: a mass_centre probe takes no point, elements or body"
+                    )));
+                }
+                Probe::mass_centre(model).map_err(|e| field(&name, e))
+            }
+            ProbeKind::Pressure => {
+                let k = bulk_modulus.ok_or_else(|| {
+                    AncfError::Scene(format!(
+                        "{name}.kind: a pressure probe needs a fluid (material.model = \"newtonian_fluid\")"
+                    ))
+                })?;
+                let x = spec.point.ok_or_else(|| {
+                    AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
+                })?;
+                let (element, xi) = model.mesh().locate(x).map_err(|e| field(&name, e))?;
+                Ok(Probe::Pressure {
+                    element,
+                    xi,
+                    bulk_modulus: k,
+                })
+            }
+            _ => Probe::locate(index, spec, model.mesh(), bodies),
+        }
+    }
+
     /// Locate the probe `spec` (number `index` in the scene, for error messages) on `mesh`, with
     /// the scene's `bodies` for body probes. Errors name the probe: `probe[0] (B).point: ...`.
+    /// The kinds that need the model (`mass_centre`, `pressure`) are located by
+    /// [`Probe::locate_in_model`].
     pub fn locate(
         index: usize,
         spec: &ProbeSpec,
@@ -215,6 +318,12 @@ impl Probe {
                 };
                 Probe::Body { body, local }
             }
+            ProbeKind::MassCentre | ProbeKind::Pressure => {
+                return Err(AncfError::Scene(format!(
+                    "{name}.kind: a {:?} probe is located on the model (Probe::locate_in_model)",
+                    spec.kind.name()
+                )))
+            }
         })
     }
 
@@ -226,6 +335,8 @@ impl Probe {
             Probe::Strain { .. } => ProbeKind::Strain,
             Probe::GradientJump { .. } => ProbeKind::GradientJump,
             Probe::Body { .. } => ProbeKind::Body,
+            Probe::MassCentre { .. } => ProbeKind::MassCentre,
+            Probe::Pressure { .. } => ProbeKind::Pressure,
         }
     }
 
@@ -238,6 +349,8 @@ impl Probe {
     pub fn n_values(&self) -> usize {
         match self {
             Probe::GradientJump { .. } => 9,
+            Probe::MassCentre { .. } => 6,
+            Probe::Pressure { .. } => 2,
             _ => 3,
         }
     }
@@ -290,6 +403,24 @@ impl Probe {
                 }
                 out.extend_from_slice(&body_point(&e[o..o + 12], s));
             }
+            Probe::MassCentre { ref w } => {
+                let n = mesh_part(e, "state")?;
+                mesh_part(ev, "velocity")?;
+                let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+                for s in [e, ev] {
+                    out.extend(w.chunks(n).map(|wd| dot(wd, &s[..n])));
+                }
+            }
+            Probe::Pressure {
+                element,
+                xi,
+                bulk_modulus,
+            } => {
+                let n = mesh_part(e, "state")?;
+                let (_, f) = mesh.evaluate(element, xi, &e[..n])?;
+                let j = f.determinant();
+                out.extend_from_slice(&[j, -bulk_modulus * (j - 1.0)]);
+            }
         }
         Ok(())
     }
@@ -299,6 +430,7 @@ impl Probe {
 mod tests {
     use super::*;
     use crate::ElementKind;
+    use std::sync::Arc;
 
     /// Under the homogeneous stretch `x = diag(l) X + t` (exact for every element kind: the
     /// interpolation holds linear fields), a probe reads `r = diag(l) X + t`, the strains
@@ -360,5 +492,39 @@ mod tests {
             local: [0.0; 3],
         };
         assert!(far.evaluate(&mesh, &e, &v, &mut out).is_err());
+    }
+
+    /// On 6^3 bricks the paper's point C = (0.5, 0.25, 0.5) lies on an edge (X1 = 0.5 and
+    /// X3 = 0.5 are interfaces): with the direction X1 the pair is the lowest element on the
+    /// negative side and its neighbour across X1 = 0.5 (centres one cell apart along X1 only).
+    /// The mass centre of the reference cube is its centre, of a translated state the centre
+    /// translated, exactly.
+    #[test]
+    fn edge_points_and_the_mass_centre() {
+        let mesh = Mesh::box_mesh([1.0; 3], [6, 6, 6], ElementKind::Brick3843, [0.0; 3]).unwrap();
+        let x = [0.5, 0.25, 0.5];
+        assert!(interface_pair(&mesh, x, None, None).is_err());
+        let (a, b) = interface_pair(&mesh, x, None, Some([1.0, 0.0, 0.0])).unwrap();
+        let (ca, cb) = (element_centre(&mesh, a.0), element_centre(&mesh, b.0));
+        assert!((cb[0] - ca[0] - 1.0 / 6.0).abs() < 1e-12, "{ca:?} {cb:?}");
+        assert!((cb[1] - ca[1]).abs() < 1e-12 && (cb[2] - ca[2]).abs() < 1e-12);
+        let mesh = Arc::new(
+            Mesh::box_mesh([1.0, 2.0, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+        );
+        let law = Arc::new(crate::NewtonianFluid::new(1000.0, 1e-3, 1e6, 0.0).unwrap());
+        let model = Model::new(mesh.clone(), law).unwrap();
+        let p = Probe::mass_centre(&model).unwrap();
+        let mut e = mesh.reference_state().to_vec();
+        let mut v = vec![0.0; e.len()];
+        for n in 0..mesh.n_nodes() {
+            e[n * 12 + 2] += 0.3;
+            v[n * 12] = 2.0;
+        }
+        let mut out = Vec::new();
+        p.evaluate(&mesh, &e, &v, &mut out).unwrap();
+        let want = [0.5, 1.0, 0.55, 2.0, 0.0, 0.0];
+        for (o, w) in out.iter().zip(want) {
+            assert!((o - w).abs() < 1e-14, "{out:?}");
+        }
     }
 }

@@ -445,7 +445,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         .probe
         .iter()
         .enumerate()
-        .map(|(k, p)| Probe::locate(k, p, &mesh, &s.body))
+        .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(s)))
         .collect::<Result<Vec<_>>>()?;
     let options = DynamicOptions {
         dt: dy.dt,
@@ -468,6 +468,13 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         integrator: dy.integrator,
         output_every: dy.output_every,
     })
+}
+
+/// The bulk modulus k of a fluid scene (what a `pressure` probe needs), None for a solid.
+fn fluid_bulk_modulus(s: &Scene) -> Option<f64> {
+    (s.material.model == MaterialKind::NewtonianFluid)
+        .then_some(s.material.bulk_modulus)
+        .flatten()
 }
 
 /// Initial velocity of the centre of mass and angular velocity of body b: given, or the
