@@ -113,7 +113,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         timings: Timings::default(),
     };
     let mut st = Timings::time(&mut jac.timings.constraints, || {
-        consistent_start(sys, q0, v0, &mut projection)
+        consistent_start(sys, q0, v0, o, &mut projection)
     })?;
     Timings::time(&mut jac.timings.output, || -> Result<()> {
         let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
@@ -179,6 +179,7 @@ fn consistent_start<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
     q: Vec<f64>,
     mut v: Vec<f64>,
+    o: &DynamicOptions,
     projection: &mut Option<SparseLu>,
 ) -> Result<State> {
     let (n, m) = (sys.n(), sys.n_constraints());
@@ -198,13 +199,16 @@ fn consistent_start<S: SecondOrderSystem + ?Sized>(
         )?;
         lu.solve_in_place(&mut rhs)?;
     } else {
-        let mut lu = None;
-        factorize(
-            &mut lu,
-            sys.mass(),
-            MatrixStructure::SymmetricPositiveDefinite,
-        )?
-        .solve_in_place(&mut rhs)?;
+        // M q'' = -f with the run's solver choice: on a large mesh the mass matrix's sparse
+        // Cholesky costs as much as a direct step (measured: most of a 16^3 brick run's first
+        // step), while CG on M converges in a few dozen iterations
+        let krylov = o.linear_solver.uses_krylov(n, false);
+        let groups = if krylov { sys.unknown_groups() } else { None };
+        let spd = MatrixStructure::SymmetricPositiveDefinite;
+        let mut solver =
+            LinearSolver::new(sys.mass(), spd, krylov, groups.as_deref(), o.tolerance)?;
+        solver.factorize(sys.mass())?;
+        solver.solve_in_place(&mut rhs)?;
     }
     let lambda = rhs.split_off(n);
     Ok(State {
