@@ -205,8 +205,9 @@ fn consistent_start<S: SecondOrderSystem + ?Sized>(
         let krylov = o.linear_solver.uses_krylov(n, false);
         let groups = if krylov { sys.unknown_groups() } else { None };
         let spd = MatrixStructure::SymmetricPositiveDefinite;
-        let mut solver =
-            LinearSolver::new(sys.mass(), spd, krylov, groups.as_deref(), o.tolerance)?;
+        // (one solve: at the tightest Krylov tolerance, 1e-10 relative, since an error in the
+        // initial accelerations is carried by the scheme's acceleration variable)
+        let mut solver = LinearSolver::new(sys.mass(), spd, krylov, groups.as_deref(), 0.0)?;
         solver.factorize(sys.mass())?;
         solver.solve_in_place(&mut rhs)?;
     }
