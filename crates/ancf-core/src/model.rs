@@ -372,8 +372,10 @@ impl Model {
             }
             for start in (0..n_el).step_by(batch) {
                 let end = (start + batch).min(n_el);
-                with_material!(self.material.as_ref(), mat => {
-                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().for_each(
+                // each task checks its own block for non-finite values (serial, the check kept
+                // the second thread idle for about a tenth of the kernel time)
+                let finite: Vec<bool> = with_material!(self.material.as_ref(), mat => {
+                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().map(
                         |(j, p)| {
                             let e_idx = start + j;
                             let x = mesh.gather::<NF>(e_idx, e);
@@ -389,16 +391,15 @@ impl Model {
                                 (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                                 (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
                             });
+                            p.iter().all(|v| v.is_finite())
                         },
-                    )
+                    ).collect()
                 });
-                // Non-finite check first (names the element), then a parallel scatter in which
-                // each task owns a range of columns: every entry still receives its
-                // contributions in element order, so the sum does not depend on the partition.
-                for (j, p) in bufs[..(end - start) * plane_len].chunks(plane_len).enumerate() {
-                    if p.iter().any(|v| !v.is_finite()) {
-                        return Err(non_finite(start + j));
-                    }
+                // A non-finite block is an error naming the first such element; then a parallel
+                // scatter in which each task owns a range of columns: every entry still receives
+                // its contributions in element order, so the sum does not depend on the partition.
+                if let Some(j) = finite.iter().position(|ok| !ok) {
+                    return Err(non_finite(start + j));
                 }
                 let parts = split_by_nodes(&mut out.values, &self.pattern.matrix.col_ptr, mesh.n_nodes(), dpn, SCATTER_PARTS);
                 let bufs_ref: &[f64] = &bufs[..(end - start) * plane_len];
