@@ -129,6 +129,13 @@ def test_sloshing_penalty_and_refinement_claims():
     r = sloshing_refinement.run(fast=True)
     bricks = [t["max_jump_x1"] for t in r["table"] if t["mesh"] == "bricks" and t["status"] == "ok"]
     assert len(bricks) >= 2 and bricks[-1] < bricks[0]  # decreasing with elements
+    # Fig. 25 at the scenes' D = (0.25, 0.25, 0) (the paper's (0.75, 0.25, 0) is inside a boundary
+    # face of the five-tet block): every tet mesh has the interface there, and the jump is finite
+    # and nonzero without the curvature conditions
+    tets = [t for t in r["table"] if t["mesh"] == "tets"]
+    assert all(t["status"] == "ok" for t in tets), tets
+    assert r["points"]["D"] == [0.25, 0.25, 0.0]
+    assert all(0.0 < t["max_jump_x1"] < 1.0 for t in tets), tets
 
 
 def test_sloshing_hex8_converges_towards_ancf():
@@ -145,3 +152,48 @@ def test_sloshing_hex8_converges_towards_ancf():
     diffs = [t["max_difference_to_ancf"] for t in hex8]
     assert diffs[-1] < diffs[0]
     assert hex8[-1]["dof"] > hex8[0]["dof"]
+
+
+def _locking():
+    from ancf.figures import locking
+
+    why = locking.unavailable()
+    if why:
+        pytest.skip(why)
+    return locking
+
+
+def test_locking_study_fast_mode():
+    """The locking figure's fast mode (2^3 bricks, k = 1e6 and 1e8): the free first sloshing mode
+    against potential flow, omega_1 = sqrt(g pi tanh(pi)) = 5.5411 rad/s, with the set-up of
+    crates/ancf-core/tests/sloshing.rs through ancf.Model. The core measures -0.20% (penalty,
+    1e6) and +0.33% (mixed, 1e8) on 2^3 (mixed.md); this gives -0.203% / +0.325%. Bound 1%: the
+    2^3 discretization error plus the integrator's ~3e-4 (omega dt = 0.055), with room; 3^3
+    would not do (+2.3..2.6% for both forms, the odd cell count), and the old push + zero-crossing
+    signal gave +122%. The fit must be one sine (rms residual < 5%; measured 2.1%). At k = 1e6
+    the mixed form is the penalty (k_s is capped at k); at 1e8 the penalty locks and is further
+    off than the mixed form (+0.84% vs +0.33%)."""
+    locking = _locking()
+    r = locking.run(fast=True)
+    assert r["cells"] == 2
+    assert all(t["status"] == "ok" for t in r["table"]), r["table"]
+    rows = {(t["option"], t["k"]): t for t in r["table"]}
+    for key in [("penalty", 1e6), ("mixed", 1e8)]:
+        assert abs(rows[key]["relative_error"]) < 0.01, rows[key]
+        assert rows[key]["fit_rms"] < 0.05, rows[key]
+    assert rows[("mixed", 1e6)]["omega_1"] == pytest.approx(rows[("penalty", 1e6)]["omega_1"])
+    assert abs(rows[("mixed", 1e8)]["relative_error"]) < abs(
+        rows[("penalty", 1e8)]["relative_error"]
+    )
+
+
+def test_locking_study_on_four_cubed_bricks():
+    """The full mode's mesh (4^3 bricks), the acceptance of crates/ancf-core/tests/sloshing.rs:
+    penalty k = 1e6 and mixed k = 1e8 within 1% of 5.5411 rad/s (the core measures +0.496% and
+    +0.484%; this gives the same). Only these two runs (~6 s), not the full sweep of k."""
+    locking = _locking()
+    for k, option in [(1e6, "penalty"), (1e8, "mixed")]:
+        t = locking.omega_1(4, k, option)
+        assert t["status"] == "ok", t
+        assert abs(t["relative_error"]) < 0.01, t
+        assert t["fit_rms"] < 0.05, t

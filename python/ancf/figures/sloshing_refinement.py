@@ -1,7 +1,11 @@
 """Figs. 24-25 of the paper: the gradient jump against the number of elements, without the
-curvature conditions: at C = (0.5, 0.25, 0.5) on brick meshes (Fig. 24) and at D = (0.75, 0.25,
-0) on tet meshes (Fig. 25). The runs are a study (Dask tasks with a ``client``); a mesh on which
-the point is not on an element interface is a failed row with the probe's error.
+curvature conditions: at C = (0.5, 0.25, 0.5) on brick meshes (Fig. 24) and at D on tet meshes
+(Fig. 25). The paper's D = (0.75, 0.25, 0) lies on the bottom face's diagonal; our five-tet block's
+bottom diagonal is the other one, (0,0,0)-(1,1,0), so the paper's point is inside a boundary face
+(no interface there). The probes are the scenes' own: D is the mirror image (0.25, 0.25, 0)
+(X1 -> 1 - X1), the jump taken across the diagonal (direction (1, -1, 0)), as in
+``sloshing_tets_plain``. The runs are a study (Dask tasks with a ``client``); a mesh on which the
+point is not on an element interface is a failed row with the probe's error.
 
 Headline numbers: per mesh the element count, DOF and the largest |Delta r_x1(1)| over the run.
 The paper: refinement shrinks the jump but does not remove it.
@@ -14,7 +18,19 @@ from . import _sloshing
 from ._common import execute_outputs, finite_max, pyplot, save
 
 TITLE = r"Figs. 24-25: sloshing, gradient jump at C (bricks) and D (tets) vs elements"
-POINTS = {"bricks": ("C", [0.5, 0.25, 0.5]), "tets": ("D", [0.75, 0.25, 0.0])}
+#: the probe of each mesh's scene (``sloshing_<mesh>_plain``) whose jump is plotted
+PROBES = {"bricks": "C", "tets": "D"}
+#: the paper's points; ours are the scenes' (D mirrored: see the module doc)
+PAPER_POINTS = {"C": (0.5, 0.25, 0.5), "D": (0.75, 0.25, 0.0)}
+
+
+def probe(mesh: str, d: dict) -> dict:
+    """The scene's jump probe for ``mesh`` (C on bricks, D on tets)."""
+    name = PROBES[mesh]
+    for p in d.get("probe", []) or []:
+        if p.get("name") == name:
+            return dict(p)
+    raise KeyError(f"scene sloshing_{mesh}_plain has no probe {name!r}")
 
 
 def unavailable() -> str | None:
@@ -23,8 +39,7 @@ def unavailable() -> str | None:
 
 def ladders(fast: bool) -> dict:
     """The meshes (``mesh.cells``; tets: 5 per cell). C lies on an edge of the n^3 brick meshes
-    and D on the bottom face of the 5-tet block (a failed row there until the probe resolves
-    edges)."""
+    (the probe's direction picks the pair across X1)."""
     if fast:
         return {"bricks": [[2, 1, 1], [4, 1, 1], [6, 1, 1]], "tets": [[1, 1, 1], [2, 2, 2]]}
     return {
@@ -36,13 +51,9 @@ def ladders(fast: bool) -> dict:
 def runs(fast: bool) -> list:
     out = []
     for mesh, ladder in ladders(fast).items():
-        name, point = POINTS[mesh]
         d = _sloshing.scene(mesh, "plain", fast)
         d["dynamics"]["output_every"] = 1
-        # the direction picks the pair across X1 where the point lies on an edge (C on n^3)
-        d["probe"] = [
-            {"name": name, "kind": "gradient_jump", "point": point, "direction": [1.0, 0.0, 0.0]}
-        ]
+        d["probe"] = [probe(mesh, d)]
         for cells in ladder:
             tag = "x".join(map(str, cells))
             out.append(Run(d, {"mesh.cells": cells}, name=f"{mesh} {tag}", series=True))
@@ -50,14 +61,19 @@ def runs(fast: bool) -> list:
 
 
 def run(fast: bool = False, client=None) -> dict:
-    rows, outs = execute_outputs(runs(fast), client)
+    items = runs(fast)
+    rows, outs = execute_outputs(items, client)
+    points = {}
+    for r in items:
+        p = r.scene["probe"][0]
+        points[p["name"]] = [float(x) for x in p["point"]]
     table = []
     for r, o in zip(rows, outs):
         mesh, cells = r["name"].split()
         n = 1
         for c in cells.split("x"):
             n *= int(c)
-        name = POINTS[mesh][0]
+        name = PROBES[mesh]
         table.append(
             dict(
                 mesh=mesh,
@@ -70,7 +86,7 @@ def run(fast: bool = False, client=None) -> dict:
                 wall_time=r.get("wall_time"),
             )
         )
-    return {"table": table}
+    return {"table": table, "points": points}
 
 
 def plot(result: dict, path) -> None:
@@ -79,8 +95,12 @@ def plot(result: dict, path) -> None:
     for ax, mesh, fig_no in zip(axes, _sloshing.MESHES, (24, 25)):
         rows = [r for r in result["table"] if r["mesh"] == mesh and r["status"] == "ok"]
         ax.loglog([r["elements"] for r in rows], [r["max_jump_x1"] for r in rows], "o-")
-        name = POINTS[mesh][0]
-        ax.set_title(f"Fig. {fig_no}: {mesh}, jump at {name}")
+        name = PROBES[mesh]
+        x = result.get("points", {}).get(name, PAPER_POINTS[name])
+        at = f"{name} = ({', '.join(f'{v:g}' for v in x)})"
+        if tuple(x) != PAPER_POINTS[name]:
+            at += f"\n(the paper's {name} = {PAPER_POINTS[name]} is inside a boundary face here)"
+        ax.set_title(f"Fig. {fig_no}: {mesh}, jump at {at}", fontsize=9)
         ax.set_xlabel("number of elements")
         ax.set_ylabel(rf"max $|\Delta\mathbf{{r}}_{{x_1}}(1)|$ at {name} [-]")
     fig.suptitle(TITLE)
