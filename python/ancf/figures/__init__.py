@@ -30,7 +30,7 @@ GROUPS = {
     "locking": "locking study: omega_1 against k, penalty vs the locking-free option",
 }
 #: The figures the README shows (``--docs``).
-DOCS = ("pendulum_jump", "pendulum_tip", "work_precision")
+DOCS = ("pendulum_jump", "pendulum_tip", "work_precision", "sloshing_gradient")
 
 __all__ = ["GROUPS", "DOCS", "group", "unavailable", "names"]
 

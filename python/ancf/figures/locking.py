@@ -214,7 +214,7 @@ def plot(result: dict, path) -> None:
     n = result.get("cells")
     ax.set_xlabel("penalty k [Pa]")
     ax.set_ylabel(r"$\omega_1$ [rad/s]")
-    ax.set_title(f"free sloshing, first mode, {n}^3 bricks", fontsize=10)
+    ax.set_title(f"free sloshing, first mode, {n}$^3$ bricks", fontsize=10)
     ax.legend()
     for y in (-0.5, 0.5):
         ax2.axhline(y, color="k", ls=":", lw=0.8)
