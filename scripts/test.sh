@@ -31,6 +31,14 @@ ruff format --check .
 echo "== cargo test (Rust) =="
 cargo test --release --workspace --exclude ancf-py
 
+# The fluid, tank and extreme suites again with the Krylov solvers forced (CG / BiCGStab instead
+# of the direct ones the small test meshes get); the whole dynamics suite passes this way too
+# (ANCF_LINEAR_SOLVER=iterative cargo test --release -p ancf-core), but its slender beams take
+# minutes with Krylov.
+echo "== cargo test, Krylov solvers forced =="
+ANCF_LINEAR_SOLVER=iterative cargo test --release -p ancf-core --test fluid --test container \
+    --test tank --test extreme --test iterative
+
 echo "== maturin develop (Python extension) =="
 maturin develop --release --quiet
 
