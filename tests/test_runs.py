@@ -69,6 +69,10 @@ except ancf.RunInterrupted as exc:
 """
 
 
+def _default_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_ctrl_c_ends_a_long_run_within_a_second_with_the_partial_result(case):
     code = SETUP + textwrap.dedent(CASES[case]) + REPORT
@@ -78,6 +82,10 @@ def test_ctrl_c_ends_a_long_run_within_a_second_with_the_partial_result(case):
         stderr=subprocess.PIPE,
         text=True,
         env=dict(os.environ, PYTHONUNBUFFERED="1"),
+        # a test suite started in the background by a non-interactive shell (`cmd &`) inherits
+        # SIGINT ignored, and Python then installs no KeyboardInterrupt handler: give the child
+        # the default disposition, as an interactive terminal would
+        preexec_fn=_default_sigint,
     )
     try:
         assert proc.stdout.readline().strip() == "ready", proc.stderr.read()
