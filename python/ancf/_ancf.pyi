@@ -150,18 +150,22 @@ class NewtonianFluid:
         bulk_viscosity: float = 0.0,
         incompressibility: str = "penalty",
         pressure_stabilization: float | None = None,
+        hourglass_modulus: float = 0.0,
     ) -> Self:
         """Cauchy stress ``-p I + 2 mu D + lambda_v tr(D) I``, ``D = sym(F_dot F^-1)``, penalty
         pressure ``p = -k (J - 1)`` (energy ``k/2 (J - 1)^2``). incompressibility: "penalty"
         (pointwise, the default) or "mixed" (element pressure, linear; also "mixed_constant",
         "mixed_quadratic", "mixed_cubic"), with the pointwise stabilization modulus
-        pressure_stabilization (Pa, default 1e6)."""
+        pressure_stabilization (Pa, default 1e6). hourglass_modulus: the hex8 mesh's
+        Flanagan-Belytschko hourglass control G_hg (Pa, default 0 = none; about 0.2 rho g h with
+        "mixed_constant" and pressure_stabilization=0)."""
     density: float
     viscosity: float
     bulk_modulus: float
     bulk_viscosity: float
     incompressibility: str
     pressure_stabilization: float
+    hourglass_modulus: float
     def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...

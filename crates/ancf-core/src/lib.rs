@@ -37,6 +37,7 @@ pub mod dynamics;
 pub mod element;
 pub mod error;
 pub mod geometry;
+pub mod hourglass;
 pub mod integrator;
 pub mod kernel;
 pub mod kernel_mixed;

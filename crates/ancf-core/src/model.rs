@@ -82,6 +82,8 @@ pub struct Model {
     /// The fluid and its per-geometry pressure bases when the fluid's incompressibility is
     /// the mixed form (kernel_mixed.rs); None for every other material.
     mixed: Option<Mixed>,
+    /// The hex8 fluid's hourglass control (hourglass.rs), when its modulus is > 0.
+    hourglass: Option<crate::hourglass::Hourglass>,
 }
 
 /// A fluid with the mixed volumetric form.
@@ -125,6 +127,14 @@ impl Model {
             },
             None => None,
         };
+        let hourglass = match material.as_any().downcast_ref::<NewtonianFluid>() {
+            Some(fl) if fl.hourglass_modulus > 0.0 => Some(crate::hourglass::Hourglass::build(
+                &mesh,
+                fl.hourglass_modulus,
+                |e| geometry.of(e).volume,
+            )?),
+            _ => None,
+        };
         Ok(Self {
             mesh,
             material,
@@ -134,6 +144,7 @@ impl Model {
             mass: OnceLock::new(),
             tangent_buffers: Mutex::new(Vec::new()),
             mixed,
+            hourglass,
         })
     }
 
@@ -281,6 +292,9 @@ impl Model {
                 }
             }
         });
+        if let Some(hg) = &self.hourglass {
+            hg.add_forces(mesh, e, &mut out);
+        }
         Ok(out)
     }
 
@@ -440,10 +454,13 @@ impl Model {
                 });
             }
         });
+        if let (Some(hg), false) = (&self.hourglass, damping) {
+            hg.add_stiffness(mesh, &self.pattern, scale, out);
+        }
         Ok(())
     }
 
-    /// Strain energy `U(e)`.
+    /// Strain energy `U(e)` (with the hourglass energy when there is hourglass control).
     pub fn strain_energy(&self, e: &[f64]) -> Result<f64> {
         self.mesh.check_state("e", e)?;
         let mesh = &self.mesh;
@@ -467,7 +484,8 @@ impl Model {
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
             return Err(non_finite(el));
         }
-        Ok(per.iter().sum())
+        let hourglass = self.hourglass.as_ref().map_or(0.0, |hg| hg.energy(mesh, e));
+        Ok(per.iter().sum::<f64>() + hourglass)
     }
 
     /// The fluid pressure at every quadrature point, `out[el * nq + q]` (Pa): `-k (J - 1)` for

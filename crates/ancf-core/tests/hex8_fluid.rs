@@ -210,6 +210,7 @@ model = "newtonian_fluid"
 density = 1000.0
 viscosity = 0.001
 bulk_modulus = {K:e}
+incompressibility = "penalty"
 [loads]
 gravity = [0.0, 0.0, -{G}]
 [container]

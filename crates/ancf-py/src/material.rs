@@ -101,7 +101,7 @@ fn second_pk<'py>(
 }
 
 /// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0,
-/// incompressibility="penalty", pressure_stabilization=None)`: Cauchy stress
+/// incompressibility="penalty", pressure_stabilization=None, hourglass_modulus=0.0)`: Cauchy stress
 /// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
 #[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
 pub struct PyNewtonianFluid {
@@ -111,7 +111,8 @@ pub struct PyNewtonianFluid {
 #[pymethods]
 impl PyNewtonianFluid {
     #[new]
-    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None))]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         density: f64,
@@ -120,6 +121,7 @@ impl PyNewtonianFluid {
         bulk_viscosity: f64,
         incompressibility: &str,
         pressure_stabilization: Option<f64>,
+        hourglass_modulus: f64,
     ) -> PyResult<Self> {
         let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
         let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)
@@ -128,6 +130,7 @@ impl PyNewtonianFluid {
         if let Some(ks) = pressure_stabilization {
             fluid = fluid.with_pressure_stabilization(ks).py(py)?;
         }
+        let fluid = fluid.with_hourglass_modulus(hourglass_modulus).py(py)?;
         Ok(Self {
             inner: Arc::new(fluid),
         })
@@ -142,6 +145,11 @@ impl PyNewtonianFluid {
     #[getter]
     fn pressure_stabilization(&self) -> f64 {
         self.inner.pressure_stabilization
+    }
+    /// The hex8 hourglass-control modulus G_hg (Pa; 0 = none).
+    #[getter]
+    fn hourglass_modulus(&self) -> f64 {
+        self.inner.hourglass_modulus
     }
     /// Mass density (kg/m^3).
     #[getter]

@@ -123,6 +123,11 @@ pub struct NewtonianFluid {
     /// at k): the part of `J - 1` outside the pressure space is penalized with `k_s` instead of
     /// nothing (see [`crate::kernel_mixed`], "Stabilization").
     pub pressure_stabilization: f64,
+    /// Hourglass-control modulus `G_hg` (Pa, default 0 = none), hex8 meshes only: the
+    /// Flanagan-Belytschko stiffness `G_hg h_e sum_q gamma_q gamma_q^T / |gamma_q|^2` per element
+    /// and component (see [`crate::hourglass`]); about 0.2 rho g h stabilizes the hex8 fluid
+    /// with `mixed_constant`.
+    pub hourglass_modulus: f64,
 }
 
 fn check(name: &str, value: f64, positive: bool) -> Result<f64> {
@@ -152,6 +157,7 @@ impl NewtonianFluid {
             bulk_viscosity: check("bulk_viscosity", bulk_viscosity, false)?,
             incompressibility: Incompressibility::Penalty,
             pressure_stabilization: DEFAULT_PRESSURE_STABILIZATION,
+            hourglass_modulus: 0.0,
         })
     }
 
@@ -164,6 +170,12 @@ impl NewtonianFluid {
     /// The same fluid with another mixed-form stabilization modulus `k_s` (Pa, finite, >= 0).
     pub fn with_pressure_stabilization(mut self, ks: f64) -> Result<Self> {
         self.pressure_stabilization = check("pressure_stabilization", ks, false)?;
+        Ok(self)
+    }
+
+    /// The same fluid with an hourglass-control modulus `G_hg` (Pa, finite, >= 0; hex8 only).
+    pub fn with_hourglass_modulus(mut self, modulus: f64) -> Result<Self> {
+        self.hourglass_modulus = check("hourglass_modulus", modulus, false)?;
         Ok(self)
     }
 

@@ -10,6 +10,7 @@ use super::spec::{
 };
 use crate::constraint::{ConstraintRow, Constraints, Rotation, TimeFunction};
 use crate::dynamics::DynamicOptions;
+use crate::element::ElementKind;
 use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
 use crate::material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
@@ -78,7 +79,7 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     let fluid = m.model == MaterialKind::NewtonianFluid;
     // A field of the other family is a mistake (a solid with a viscosity, a fluid with a
     // Young's modulus): name it instead of ignoring it.
-    let foreign: [(&str, bool); 7] = [
+    let foreign: [(&str, bool); 8] = [
         ("young_modulus", fluid && m.young_modulus.is_some()),
         ("poisson_ratio", fluid && m.poisson_ratio.is_some()),
         ("viscosity", !fluid && m.viscosity.is_some()),
@@ -89,6 +90,7 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
             "pressure_stabilization",
             !fluid && m.pressure_stabilization.is_some(),
         ),
+        ("hourglass_modulus", !fluid && m.hourglass_modulus.is_some()),
     ];
     if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
         return Err(AncfError::Scene(format!(
@@ -146,7 +148,43 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     Ok(law)
 }
 
-/// The fluid's `incompressibility` and `pressure_stabilization` fields.
+/// The hex8 fluid's defaults (measured, tests/hex8_fluid.rs and tests/hex8_hourglass.rs): the
+/// fully integrated penalty locks the trilinear brick completely (no divergence-free mode), so
+/// an unset `incompressibility` is `"mixed_constant"` (Q1/P0, one volumetric value per element,
+/// the conventional selective 1-point volumetric integration), an unset
+/// `pressure_stabilization` is 0 (the pointwise penalty would re-lock it), and an unset
+/// `hourglass_modulus` is `0.2 rho |g| h` (h: the container's height, else the mesh's), the
+/// smallest tried that removes every unstable mode of the hydrostatic state (0 without
+/// gravity, which has no prestress; 0 when `incompressibility = "penalty"` is asked for, the
+/// full rule has no hourglass modes). Every other mesh and material: the spec unchanged.
+fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
+    let mut m = s.material.clone();
+    if s.mesh.element != ElementKind::Hex8 || m.model != MaterialKind::NewtonianFluid {
+        return m;
+    }
+    let inc = m
+        .incompressibility
+        .get_or_insert_with(|| "mixed_constant".into())
+        .clone();
+    if inc == "penalty" {
+        return m;
+    }
+    m.pressure_stabilization.get_or_insert(0.0);
+    let g = s
+        .loads
+        .gravity
+        .map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
+    let h = s.container.as_ref().map_or(s.mesh.size[2], |c| c.size[2]);
+    m.hourglass_modulus
+        .get_or_insert(HEX8_HOURGLASS * m.density * g * h);
+    m
+}
+
+/// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (see
+/// [`hex8_fluid_defaults`]).
+pub const HEX8_HOURGLASS: f64 = 0.2;
+
+/// The fluid's `incompressibility`, `pressure_stabilization` and `hourglass_modulus` fields.
 fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFluid> {
     let mut f = f;
     if let Some(name) = &m.incompressibility {
@@ -157,6 +195,11 @@ fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFlui
     if let Some(ks) = m.pressure_stabilization {
         f = f
             .with_pressure_stabilization(ks)
+            .map_err(|e| field("material", e))?;
+    }
+    if let Some(g) = m.hourglass_modulus {
+        f = f
+            .with_hourglass_modulus(g)
             .map_err(|e| field("material", e))?;
     }
     Ok(f)
@@ -306,7 +349,15 @@ fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
 /// The model, loads, supports and static settings (checked).
 pub fn parts(s: &Scene) -> Result<Parts> {
     let mesh = Arc::new(mesh(s)?);
-    let law = material(&s.material)?;
+    let spec = hex8_fluid_defaults(s);
+    if spec.hourglass_modulus.is_some_and(|g| g > 0.0) && s.mesh.element != ElementKind::Hex8 {
+        return Err(AncfError::Scene(format!(
+            "material.hourglass_modulus: hourglass control exists for element \"hex8\" only, \
+             the mesh is {:?} (its full quadrature has no hourglass modes)",
+            s.mesh.element.name()
+        )));
+    }
+    let law = material(&spec)?;
     let model = match s.mesh.quadrature {
         Some(n) => rule_for(mesh.kind(), n).and_then(|r| Model::with_rule(mesh.clone(), law, r)),
         None => Model::new(mesh.clone(), law),

@@ -477,6 +477,10 @@ pub struct MaterialSpec {
     /// 1e6.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_stabilization: Option<f64>,
+    /// Newtonian fluid on hex8 meshes only: the hourglass-control modulus G_hg (Pa, default 0 =
+    /// none; about 0.2 rho g h with `incompressibility = "mixed_constant"`), see hourglass.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hourglass_modulus: Option<f64>,
     /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
     /// modal damping ratio `damping omega / 2`. Default 0 (none).
     #[serde(default)]

@@ -174,6 +174,7 @@ pub fn validate(s: &Scene) -> Result<()> {
         ("material.bulk_modulus", m.bulk_modulus),
         ("material.bulk_viscosity", m.bulk_viscosity),
         ("material.pressure_stabilization", m.pressure_stabilization),
+        ("material.hourglass_modulus", m.hourglass_modulus),
     ] {
         if let Some(x) = v {
             finite(name, x)?;
