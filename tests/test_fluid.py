@@ -100,3 +100,19 @@ def test_mixed_incompressibility_keyword():
     fm = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 0.0, 1e6, incompressibility="mixed"))
     fp = ancf.Model(mesh, ancf.NewtonianFluid(1000.0, 0.0, 1e6))
     np.testing.assert_allclose(fm.internal_forces(e), fp.internal_forces(e), rtol=1e-10, atol=1e-6)
+
+
+def test_hourglass_modulus_keyword():
+    # the hex8 fluid's hourglass control (crates/ancf-core/src/hourglass.rs): 0 = none
+    f = ancf.NewtonianFluid(1000.0, 1e-3, 1e6)
+    assert f.hourglass_modulus == 0.0
+    g = ancf.NewtonianFluid(
+        1000.0, 1e-3, 1e6, incompressibility="mixed_constant", hourglass_modulus=1962.0
+    )
+    assert g.hourglass_modulus == 1962.0
+    with pytest.raises(ancf.AncfError, match="hourglass_modulus"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=-1.0)
+    # hex8 only: an ANCF brick has no hourglass modes
+    with pytest.raises(ancf.AncfError, match="hourglass_modulus"):
+        ancf.Model(ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="brick"), g)
+    ancf.Model(ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="hex8"), g)
