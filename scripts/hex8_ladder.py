@@ -12,7 +12,10 @@ force of a unit vertical acceleration, which holds for any element kind).
 Everything but the mesh is the scene's (gravity, fluid, container motion, time step); the
 curvature conditions are switched off (a hex8 mesh has no gradients to join) unless
 ``--keep-curvature``, VTU output is dropped, and probes other than the mass centre are dropped
-(a probe at a fixed element pair does not mean the same on another mesh).
+(a probe at a fixed element pair does not mean the same on another mesh). A hex8 fluid gets the
+scene builder's hex8 defaults unless the scene sets them (``incompressibility = "mixed_constant"``,
+``pressure_stabilization = 0``, ``hourglass_modulus = 0.2 rho g h``; scene/build.rs): the
+full-rule hex8 fluid is locked.
 
     python scripts/hex8_ladder.py --reference brick:6,6,6 hex8:6,6,6 hex8:12,12,12 \\
         hex8:24,24,24 --t-end 5 --out hex8_ladder.json
