@@ -38,8 +38,10 @@ def unavailable() -> str | None:
 def ladder(fast: bool) -> dict:
     if fast:
         return {"ancf": [2, 2, 2], "hex8": [[4, 4, 4], [8, 8, 8]]}
-    # 24^3 (the paper goes to 60^3) would take most of an hour here: scripts/hex8_ladder.py
-    return {"ancf": [6, 6, 6], "hex8": [[6, 6, 6], [12, 12, 12], [16, 16, 16]]}
+    # 16^3 for 5 s alone takes about 20 min on 2 cores, 24^3 (the paper goes to 60^3) most of an
+    # hour: the report stops at 12^3; the longer ladder is scripts/hex8_ladder.py (measured to 20^3
+    # for 2 s: differences 0.48, 0.15, 0.091, 0.060 at 6^3, 12^3, 16^3, 20^3)
+    return {"ancf": [6, 6, 6], "hex8": [[6, 6, 6], [12, 12, 12]]}
 
 
 def runs(fast: bool) -> list:
