@@ -232,12 +232,7 @@ impl Krylov {
 
     fn update(&mut self, a: &CscMatrix) -> Result<()> {
         self.updated.set(false);
-        if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::Linear(format!(
-                "the matrix has a non-finite entry (value {i} = {})",
-                a.values[i]
-            )));
-        }
+        a.check_finite()?;
         match &self.perm {
             None => self.rows.values.copy_from_slice(&a.values),
             Some(p) => {

@@ -65,6 +65,17 @@ impl CscMatrix {
             .collect()
     }
 
+    /// An error naming the first non-finite stored value (before a factorization).
+    pub fn check_finite(&self) -> Result<()> {
+        match self.values.iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(AncfError::Linear(format!(
+                "the matrix has a non-finite entry (value {i} = {})",
+                self.values[i]
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// Dense copy (tests, small problems).
     pub fn to_dense(&self) -> Vec<Vec<f64>> {
         let mut d = vec![vec![0.0; self.ncols]; self.nrows];
@@ -428,12 +439,7 @@ impl SparseLu {
     pub fn factorize(&mut self, a: &CscMatrix) -> Result<()> {
         debug_assert_eq!(a.nrows, self.n);
         self.factored = false;
-        if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::Linear(format!(
-                "the matrix has a non-finite entry (value {i} = {})",
-                a.values[i]
-            )));
-        }
+        a.check_finite()?;
         if let LuKind::Cholesky {
             symbolic, values, ..
         } = &mut self.kind

@@ -303,15 +303,14 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
         if stale {
             let start = Instant::now();
-            let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
-            let groups = if krylov && jac.lu.is_none() {
-                sys.unknown_groups()
-            } else {
-                None
-            };
+            // the solver (and the preconditioner's groups) are chosen once, with the first matrix
+            let choice = jac.lu.is_none().then(|| {
+                let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
+                (krylov, if krylov { sys.unknown_groups() } else { None })
+            });
             let hm = sys.iteration_matrix(&q1, &v1, &lambda, t1, coeffs)?;
             let assembled = Instant::now();
-            if jac.lu.is_none() {
+            if let Some((krylov, groups)) = choice {
                 jac.lu = Some(LinearSolver::new(
                     hm,
                     structure,
