@@ -132,11 +132,15 @@ fn pendulum() {
 }
 
 /// Wall time of one implicit step (full Newton, refactorizing every iteration) of a clamped
-/// 1 x 1 x 1 block of n^3 bricks falling under gravity, with 1 and 2 threads.
+/// 1 x 1 x 1 block of n^3 ANCF bricks falling under gravity, with 1 and 2 threads.
 fn scaling(n: usize, solver: LinearSolverKind) -> f64 {
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
+    scaling_of(ElementKind::Brick3843, n, solver)
+}
+
+/// [`scaling`] for any element kind (the hex8 meshes: positions only, 3 DOF per node).
+fn scaling_of(kind: ElementKind, n: usize, solver: LinearSolverKind) -> f64 {
+    let mesh = Arc::new(Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], kind, [0.0; 3]).unwrap());
+    let slots: Vec<usize> = (0..mesh.dofs_per_node() / 3).collect();
     let m = Model::new(
         mesh.clone(),
         Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
@@ -144,12 +148,16 @@ fn scaling(n: usize, solver: LinearSolverKind) -> f64 {
     .unwrap();
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
+        c.fix_node(nd, &slots).unwrap();
     }
     let red = c.reduce().unwrap();
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
     let mut per_step = 0.0;
+    let name = match kind {
+        ElementKind::Hex8 => "hex8",
+        _ => "bricks",
+    };
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -171,7 +179,7 @@ fn scaling(n: usize, solver: LinearSolverKind) -> f64 {
         let tm = sum.timings;
         per_step = sum.wall_time / sum.steps as f64;
         println!(
-            "step scaling {n:2}^3 bricks, {:6} DOF, {} solver, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step, {:.0} linear iterations/Newton iteration); split: residual {:.0}%, assembly {:.0}%, factorization {:.0}%, solves {:.0}%; peak memory {:.0} MB",
+            "step scaling {n:2}^3 {name}, {:6} DOF, {} solver, {threads} thread(s): {:.1} ms/step, {:.1} ms/Newton iteration ({:.1} iterations/step, {:.0} linear iterations/Newton iteration); split: residual {:.0}%, assembly {:.0}%, factorization {:.0}%, solves {:.0}%; peak memory {:.0} MB",
             red.n_reduced,
             sum.linear_solver,
             1e3 * per_step,
@@ -346,6 +354,22 @@ fn main() {
         } else if want(&format!("scaling{n}-iterative")) {
             scaling(n, LinearSolverKind::Iterative);
         }
+    }
+    // "scaling-hex8": one step on hex8 meshes 8^3 ... 32^3 (107k DOF) with the Krylov solver
+    if want("scaling-hex8") {
+        let ns = [8usize, 16, 24, 32];
+        let t: Vec<f64> = ns
+            .iter()
+            .map(|&n| scaling_of(ElementKind::Hex8, n, LinearSolverKind::Iterative))
+            .collect();
+        let dof: Vec<f64> = ns
+            .iter()
+            .map(|&n| (3 * (n + 1) * (n + 1) * n) as f64)
+            .collect();
+        println!(
+            "hex8 iterative step cost ~ DOF^{:.2} (8^3 .. 32^3, 2 threads)",
+            slope(&dof, &t)
+        );
     }
     if want("scaling-iterative") {
         let ns = [8usize, 12, 16];
