@@ -85,12 +85,40 @@ pub struct PressureBasis {
     pub np: usize,
     /// `phi[q * np + i]`: basis function i at point q, `sum_q wdet_q phi_qi phi_qj = d_ij`.
     pub phi: Vec<f64>,
+    /// The raw monomials' exponents, the element's volume centroid and size (the raw basis is
+    /// `prod_d ((X_d - Xc_d) / size)^mono[i][d]`), and the Cholesky factor L of their Gram
+    /// matrix (`phi = L^-1 raw`): what [`PressureBasis::at_reference_point`] needs.
+    mono: Vec<[usize; 3]>,
+    xc: [f64; 3],
+    size: f64,
+    l: DMatrix<f64>,
 }
 
 impl PressureBasis {
     #[inline]
     fn at(&self, q: usize) -> &[f64] {
         &self.phi[q * self.np..(q + 1) * self.np]
+    }
+
+    /// The basis functions at the reference position `x` of the element this basis was built
+    /// on, translated by `shift` (the deduplicated geometries share a basis: another element
+    /// of the same geometry evaluates at `x - its centroid + this one's`, see
+    /// [`Model::point_pressure`](crate::Model::point_pressure)).
+    pub(crate) fn at_reference_point(&self, x: [f64; 3]) -> Vec<f64> {
+        let raw = nalgebra::DVector::from_fn(self.np, |i, _| {
+            (0..3)
+                .map(|d| ((x[d] - self.xc[d]) / self.size).powi(self.mono[i][d] as i32))
+                .product::<f64>()
+        });
+        self.l
+            .solve_lower_triangular(&raw)
+            .map(|y| y.as_slice().to_vec())
+            .unwrap_or_else(|| vec![f64::NAN; self.np])
+    }
+
+    /// The volume centroid of the element the basis was built on.
+    pub(crate) fn centroid(&self) -> [f64; 3] {
+        self.xc
     }
 }
 
@@ -152,7 +180,14 @@ pub fn pressure_bases(
                 })?;
                 phi[q * np..(q + 1) * np].copy_from_slice(y.as_slice());
             }
-            Ok(PressureBasis { np, phi })
+            Ok(PressureBasis {
+                np,
+                phi,
+                mono,
+                xc,
+                size,
+                l: l.clone_owned(),
+            })
         })
         .collect()
 }
@@ -197,6 +232,65 @@ fn project(
 struct Projection {
     /// The element's volumetric energy.
     energy: f64,
+}
+
+/// What reading the mixed form's pressure at one material point of one element takes:
+/// `p = -((k - k_s) phi(X) . g + k_s (J - 1))` with `g_i = sum_q wdet_q phi_qi (J_q - 1)` over
+/// the element's quadrature points. The scene's pressure probe holds one under
+/// `incompressibility = "mixed"`, so it reads the law's pressure, not the pointwise `-k (J - 1)`
+/// (which, at a large k, is the locking noise the mixed form removes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MixedPointPressure {
+    /// The element parameters of the quadrature points, and `w_q det J_o` there.
+    points: Vec<[f64; 3]>,
+    wdet: Vec<f64>,
+    /// The orthonormal basis at the points (`nq * np`) and at the probe point (`np`).
+    phi: Vec<f64>,
+    phi_x: Vec<f64>,
+    /// `k - k_s` and `k_s`.
+    km: f64,
+    ks: f64,
+}
+
+impl MixedPointPressure {
+    /// For the point with reference position `x` of an element whose quadrature points are
+    /// `points` (weights `wdet`) and reference volume centroid `centroid`, with the pressure
+    /// basis of its geometry.
+    pub(crate) fn new(
+        basis: &PressureBasis,
+        points: &[[f64; 3]],
+        wdet: &[f64],
+        centroid: [f64; 3],
+        x: [f64; 3],
+        fluid: &NewtonianFluid,
+    ) -> Self {
+        // the basis was built on another element of the same geometry: shift by the centroids
+        let xc = basis.centroid();
+        let phi_x = basis.at_reference_point(std::array::from_fn(|d| x[d] - centroid[d] + xc[d]));
+        let (km, ks) = moduli(fluid);
+        Self {
+            points: points.to_vec(),
+            wdet: wdet.to_vec(),
+            phi: basis.phi.clone(),
+            phi_x,
+            km,
+            ks,
+        }
+    }
+
+    /// The pressure at the state `e` (mesh coordinates), with `j = det F` at the point.
+    pub fn pressure(&self, mesh: &Mesh, element: usize, e: &[f64], j: f64) -> Result<f64> {
+        let np = self.phi_x.len();
+        let mut g = [0.0; MAX_NP];
+        for (q, (&xi, &w)) in self.points.iter().zip(&self.wdet).enumerate() {
+            let jq = mesh.evaluate(element, xi, e)?.1.determinant();
+            for (gi, phi) in g.iter_mut().zip(&self.phi[q * np..(q + 1) * np]) {
+                *gi += w * (jq - 1.0) * phi;
+            }
+        }
+        let projected: f64 = self.phi_x.iter().zip(&g).map(|(a, b)| a * b).sum();
+        Ok(-(self.km * projected + self.ks * (j - 1.0)))
+    }
 }
 
 /// `(k - k_s, k_s)`: the moduli of the projected and of the pointwise parts (module docs,

@@ -13,7 +13,7 @@ use crate::kernel::{
 };
 use crate::kernel_mixed::{
     element_energy_mixed, element_forces_mixed, element_pressures_mixed, element_tangent_mixed,
-    PressureBasis,
+    MixedPointPressure, PressureBasis,
 };
 use crate::material::{Incompressibility, Material, NewtonianFluid};
 use crate::mesh::Mesh;
@@ -521,6 +521,58 @@ impl Model {
             }
         });
         Ok(out)
+    }
+
+    /// How to read the fluid pressure at the material point `xi` of `element`: `None` for the
+    /// penalty (`p = -k (J - 1)` there), the mixed form's projected pressure otherwise (see
+    /// [`MixedPointPressure`]). An error for a solid or a point outside the element's range.
+    pub fn mixed_point_pressure(
+        &self,
+        element: usize,
+        xi: [f64; 3],
+    ) -> Result<Option<MixedPointPressure>> {
+        let Some(mx) = &self.mixed else {
+            return Ok(None);
+        };
+        let mesh = &self.mesh;
+        let reference = mesh.reference_state();
+        let geo = self.geometry.of(element);
+        let mut centroid = [0.0; 3];
+        for (p, w) in self.rule.points.iter().zip(&geo.wdet) {
+            let (x, _) = mesh.evaluate(element, *p, reference)?;
+            for d in 0..3 {
+                centroid[d] += w * x[d] / geo.volume;
+            }
+        }
+        let (x, _) = mesh.evaluate(element, xi, reference)?;
+        let basis = &mx.bases[self.geometry.of_element[element] as usize];
+        Ok(Some(MixedPointPressure::new(
+            basis,
+            &self.rule.points,
+            &geo.wdet,
+            centroid,
+            [x[0], x[1], x[2]],
+            &mx.fluid,
+        )))
+    }
+
+    /// `(J, p)`, the volume ratio and the fluid pressure at the material point `xi` of
+    /// `element` at the state `e`: the penalty's `-k (J - 1)`, or the mixed form's projected
+    /// pressure (the law's, as [`Model::point_pressures`] at the quadrature points). An error
+    /// for a solid.
+    pub fn point_pressure(&self, element: usize, xi: [f64; 3], e: &[f64]) -> Result<(f64, f64)> {
+        self.mesh.check_state("e", e)?;
+        let Some(fl) = self.material.as_any().downcast_ref::<NewtonianFluid>() else {
+            return Err(AncfError::input(
+                "point_pressure: the material is not a fluid",
+            ));
+        };
+        let (_, f) = self.mesh.evaluate(element, xi, e)?;
+        let j = f.determinant();
+        match self.mixed_point_pressure(element, xi)? {
+            Some(mp) => Ok((j, mp.pressure(&self.mesh, element, e, j)?)),
+            None => Ok((j, fl.pressure(&f))),
+        }
     }
 
     /// The global DOF of the given nodes (all coordinates of each), sorted.

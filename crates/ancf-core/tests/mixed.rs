@@ -320,3 +320,67 @@ fn scene_fields_build_the_mixed_fluid() {
         .to_string();
     assert!(e.contains("material.incompressibility"), "{e}");
 }
+
+/// The pressure a probe reads under the mixed form is the law's projected pressure, at any point
+/// of any element: at the quadrature points of each element of a 2-element mesh (the two share
+/// one deduplicated geometry and pressure basis, so the second one exercises the shift between
+/// their centroids) [`Model::point_pressure`] equals [`Model::point_pressures`] (computed by the
+/// kernels) to round-off, for P0, P1 and P2 and both element kinds, at a random deformed state
+/// where J varies within the element (so the projection differs from the pointwise
+/// `-k (J - 1)` by far more than the tolerance: checked, so a probe still reading the pointwise
+/// value fails); and the scene probe (`Probe::locate_in_model` + `evaluate`) reads the same.
+#[test]
+fn pressure_probe_reads_the_mixed_law_pressure() {
+    use ancf_core::output::probe::Probe;
+    use ancf_core::scene::spec::{ProbeKind, ProbeSpec};
+    let k = 1.0e8;
+    for kind in KINDS {
+        for space in SPACES {
+            let mesh = small_mesh(kind);
+            let m = Model::new(Arc::new(mesh), Arc::new(mixed(1e-3, k, 0.0, space))).unwrap();
+            let mesh = m.mesh().clone();
+            let e = random_state(&mesh, 0.03, 7);
+            let pq = m.point_pressures(&e).unwrap();
+            let nq = m.rule().len();
+            let (mut worst, mut apart): (f64, f64) = (0.0, 0.0);
+            let scale = pq.iter().fold(0.0f64, |a, p| a.max(p.abs()));
+            for el in 0..mesh.n_elements() {
+                for (q, &xi) in m.rule().points.iter().enumerate() {
+                    let (j, p) = m.point_pressure(el, xi, &e).unwrap();
+                    worst = worst.max((p - pq[el * nq + q]).abs() / scale);
+                    apart = apart.max((p + k * (j - 1.0)).abs() / scale);
+                }
+            }
+            eprintln!("{kind:?} {space:?}: |probe - kernel| <= {worst:.1e}, |probe - pointwise| up to {apart:.2} (of max |p| = {scale:.3e})");
+            assert!(worst < 1e-9, "{kind:?} {space:?}: probe off by {worst:.2e}");
+            assert!(
+                apart > 1e-3,
+                "{kind:?} {space:?}: the state does not tell the readings apart"
+            );
+            // the scene probe at the last element's first quadrature point
+            let el = mesh.n_elements() - 1;
+            let xi = m.rule().points[0];
+            let (x, _) = mesh.evaluate(el, xi, mesh.reference_state()).unwrap();
+            let spec = ProbeSpec {
+                name: "P".into(),
+                kind: ProbeKind::Pressure,
+                point: Some([x[0], x[1], x[2]]),
+                elements: None,
+                direction: None,
+                body: None,
+            };
+            let probe = Probe::locate_in_model(0, &spec, &m, &[], Some(k)).unwrap();
+            let mut out = Vec::new();
+            probe
+                .evaluate(&mesh, &e, &vec![0.0; e.len()], &mut out)
+                .unwrap();
+            let (j, p) = m.point_pressure(el, xi, &e).unwrap();
+            // the probe locates the point itself (Newton on the map): its parameters agree with
+            // xi to ~1e-12, not bitwise
+            assert!(
+                (out[0] - j).abs() < 1e-9 && (out[1] - p).abs() < 1e-8 * scale,
+                "{kind:?} {space:?}: probe {out:?} vs ({j}, {p})"
+            );
+        }
+    }
+}

@@ -16,8 +16,9 @@
 //!   unit translation along axis d (the position shape functions sum to one, so `S u_d = e_d`
 //!   and `M u_d = int rho S^T e_d dV`, the generalized gravity of a unit field along d);
 //!   `v_c = w_d . e'` likewise (Figs. 18-21 of the paper plot its X3 component);
-//! - the volume ratio `J = det F` and the penalty pressure `p = -k (J - 1)` of a fluid at a
-//!   material point (2 values).
+//! - the volume ratio `J = det F` and the fluid pressure at a material point (2 values): the
+//!   penalty's `p = -k (J - 1)`, or under `incompressibility = "mixed"` the law's projected
+//!   pressure ([`crate::kernel_mixed::MixedPointPressure`]).
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
@@ -193,11 +194,13 @@ pub enum Probe {
     MassCentre {
         w: Vec<f64>,
     },
-    /// J and `p = -k (J - 1)` at a material point of a fluid with bulk modulus k.
+    /// J and the fluid pressure at a material point of a fluid with bulk modulus k: `p = -k (J -
+    /// 1)` for the penalty, the projected pressure of the mixed form (`mixed`).
     Pressure {
         element: usize,
         xi: [f64; 3],
         bulk_modulus: f64,
+        mixed: Option<Box<crate::kernel_mixed::MixedPointPressure>>,
     },
 }
 
@@ -258,10 +261,15 @@ impl Probe {
                     AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
                 })?;
                 let (element, xi) = model.mesh().locate(x).map_err(|e| field(&name, e))?;
+                let mixed = model
+                    .mixed_point_pressure(element, xi)
+                    .map_err(|e| field(&name, e))?
+                    .map(Box::new);
                 Ok(Probe::Pressure {
                     element,
                     xi,
                     bulk_modulus: k,
+                    mixed,
                 })
             }
             _ => Probe::locate(index, spec, model.mesh(), bodies),
@@ -415,11 +423,16 @@ impl Probe {
                 element,
                 xi,
                 bulk_modulus,
+                ref mixed,
             } => {
                 let n = mesh_part(e, "state")?;
                 let (_, f) = mesh.evaluate(element, xi, &e[..n])?;
                 let j = f.determinant();
-                out.extend_from_slice(&[j, -bulk_modulus * (j - 1.0)]);
+                let p = match mixed {
+                    Some(mp) => mp.pressure(mesh, element, &e[..n], j)?,
+                    None => -bulk_modulus * (j - 1.0),
+                };
+                out.extend_from_slice(&[j, p]);
             }
         }
         Ok(())
