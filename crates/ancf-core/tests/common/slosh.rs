@@ -18,9 +18,49 @@ pub fn omega_theory(h: f64) -> f64 {
     (G * PI * (PI * h).tanh()).sqrt()
 }
 
+/// The first mode of the compressible penalty continuum (`p = -k (J - 1)`, barotropic, sound
+/// speed `c^2 = k / rho`) in the same tank, about its hydrostatic state (depth `h' = h (1 - rho g
+/// h / (2 k))` after the compression). Linearized potential flow with the base density gradient
+/// `rho0'/rho0 = -g / c^2`: `lap phi - (g / c^2) phi_z - phi_tt / c^2 = 0`, bottom `phi_z = 0`,
+/// free surface `phi_tt + g phi_z = 0`; with `phi = cos(pi x) f(z) e^{i w t}`,
+/// `f = s2 e^{s1 z} - s1 e^{s2 z}`, `s_{1,2} = g/(2c^2) +- sqrt(g^2/(4c^4) + pi^2 - w^2/c^2)`,
+/// and w the root of `-w^2 f(h') + g f'(h') = 0` near [`omega_theory`] (bisection). At k = 1e6:
+/// 5.54070 rad/s (-0.0077% from the incompressible 5.54113, mostly the shallower depth); at 1e8:
+/// -7.6e-7.
+pub fn omega_compressible(h: f64, k: f64) -> f64 {
+    let c2 = k / RHO;
+    let hc = h * (1.0 - RHO * G * h / (2.0 * k));
+    let f = |w: f64| {
+        let a = G / (2.0 * c2);
+        let b = (a * a + PI * PI - w * w / c2).sqrt();
+        let (s1, s2) = (a + b, a - b);
+        let (e1, e2) = ((s1 * hc).exp(), (s2 * hc).exp());
+        let (f, fp) = (s2 * e1 - s1 * e2, s1 * s2 * (e1 - e2));
+        -w * w * f + G * fp
+    };
+    let w0 = omega_theory(h);
+    let (mut lo, mut hi) = (0.9 * w0, 1.1 * w0);
+    assert!(f(lo) * f(hi) < 0.0, "no root bracketed");
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// The unit-cube tank on `cells^3` elements of `kind`, filled to 1 m, and its reduction.
 pub fn tank(kind: ElementKind, cells: usize, mat: Arc<dyn Material>) -> (Model, Reduction) {
     let mesh = Arc::new(Mesh::box_mesh([1.0; 3], [cells; 3], kind, [0.0; 3]).unwrap());
+    tank_on(mesh, mat)
+}
+
+/// The unit-cube tank on a given mesh of it (e.g. `nx x 1 x nz` bricks for the y-uniform first
+/// mode), and its reduction.
+pub fn tank_on(mesh: Arc<Mesh>, mat: Arc<dyn Material>) -> (Model, Reduction) {
     let m = Model::new(mesh.clone(), mat).unwrap();
     let mut c = Constraints::new(mesh.clone());
     let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
@@ -146,6 +186,22 @@ pub fn slosh_run(
     t_end: f64,
     rho_inf: f64,
 ) -> ancf_core::Result<(f64, f64, ancf_core::integrator::DynamicSummary)> {
+    let (ts, ss, summary) = slosh_signal(m, red, e0, a, dt, t_end, rho_inf)?;
+    let w0 = omega_theory(1.0);
+    let (w, _, rel) = fit_sine(&ts, &ss, 0.8 * w0, 1.2 * w0);
+    Ok((w, rel, summary))
+}
+
+/// The run of [`slosh_run`]: the times, the first surface mode's amplitude, the summary.
+pub fn slosh_signal(
+    m: &Model,
+    red: &Reduction,
+    e0: &[f64],
+    a: f64,
+    dt: f64,
+    t_end: f64,
+    rho_inf: f64,
+) -> ancf_core::Result<(Vec<f64>, Vec<f64>, ancf_core::integrator::DynamicSummary)> {
     let mesh = m.mesh();
     let dpn = mesh.dofs_per_node();
     let surface: Vec<(usize, f64)> = mesh
@@ -178,7 +234,38 @@ pub fn slosh_run(
         );
         Ok(())
     })?;
-    let w0 = omega_theory(1.0);
-    let (w, _, rel) = fit_sine(&ts, &ss, 0.8 * w0, 1.2 * w0);
-    Ok((w, rel, summary))
+    Ok((ts, ss, summary))
+}
+
+/// `B^T K B` dense and symmetrized.
+pub fn reduced_dense(red: &Reduction, k: &ancf_core::CscMatrix) -> nalgebra::DMatrix<f64> {
+    let d = red.reduce_matrix(k).to_dense();
+    let n = d.len();
+    nalgebra::DMatrix::from_fn(n, n, |i, j| 0.5 * (d[i][j] + d[j][i]))
+}
+
+/// The first sloshing frequency of the discretization itself: the linearized eigenproblem at the
+/// hydrostatic state (`K w = omega^2 M w` on the reduced coordinates, dense), the mode with the
+/// largest mass-weighted overlap with the potential-flow first mode. Returns (omega, overlap
+/// `|w^T M v| / (|w|_M |v|_M)`). (The free sloshing runs' time signal must agree with it: that is
+/// the frequency extraction's error.) Use an inviscid fluid (at rest the viscous stress is zero
+/// anyway; the damping matrix is not part of this).
+pub fn eigen_omega(m: &Model, red: &Reduction, k: f64) -> (f64, f64) {
+    let e = hydrostatic_state(m, k, 1.0);
+    let kh = reduced_dense(red, &m.tangent_stiffness(&e).unwrap());
+    let mm = reduced_dense(red, m.mass_matrix());
+    let l = mm.cholesky().expect("mass SPD").l();
+    let li = l.clone().try_inverse().unwrap();
+    let a = &li * kh * li.transpose();
+    let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+    let v = mode_velocity(m, 1.0);
+    let y = l.transpose() * nalgebra::DVector::from_vec(red.project(&v));
+    let mut best = (0.0, 0.0);
+    for (i, &lam) in eig.eigenvalues.iter().enumerate() {
+        let c = eig.eigenvectors.column(i).dot(&y).abs();
+        if c > best.0 {
+            best = (c, lam);
+        }
+    }
+    (best.1.max(0.0).sqrt(), best.0 / y.norm())
 }
