@@ -10,9 +10,11 @@
 //! round-off for the cubic bricks: tests/mixed.rs) plus the potential-flow first mode's velocity
 //! `u = grad phi`, `phi = A cos(pi X1) cosh(pi X3)`, A = 1e-4 m^2/s (surface amplitude
 //! ~ A pi sinh(pi) / omega = 6.6e-4 m, so the nonlinear correction (k1 eta)^2 ~ 4e-6 is
-//! negligible). The signal is the X3 of the surface node at (0, 0, 1), the mode's crest; omega
-//! is the least-squares fit of `a sin(w t) + b cos(w t) + c` over two periods (not zero
-//! crossings).
+//! negligible). The signal is the first surface mode's amplitude `sum_n w_n cos(pi X1_n) x3_n`
+//! over the surface nodes (`slosh::slosh_signal`); omega is the least-squares fit of
+//! `a sin(w t) + b cos(w t) + c`. The continuum mode is not the discrete one (mass overlap 0.995
+//! on 4x1x4), so the signal carries the neighbouring discrete modes: its error against the
+//! discretization's own frequency is measured in `time_signal_agrees_with_the_eigenvalue`.
 //!
 //! Time stepping: dt = 0.01 (omega_1 dt = 0.055: generalized-alpha's period error is
 //! ~(omega dt)^2 / 12 = 2.6e-4 of omega, a fortieth of the 1% tolerance), rho_inf = 0.5
