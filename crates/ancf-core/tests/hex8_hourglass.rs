@@ -412,3 +412,48 @@ fn sloshing_hex8_scene_runs_finite() {
     assert!(rows > 50, "{rows}");
     assert!(dz > 1e-5 && dz < 0.1, "mass centre excursion {dz}");
 }
+
+/// The hex8 fluid's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells shaken
+/// at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s. With a tenth of the
+/// default hourglass stiffness (200 Pa = 0.02 rho g h) the hourglass modes grow until an element
+/// inverts (measured at t = 0.49 s): the run stops with an error that names the element and
+/// points at `material.hourglass_modulus` (not at the time step, which does not help: see
+/// examples/hex8_jmin.rs); with the default 0.2 rho g h the same run completes, every value
+/// finite.
+#[test]
+fn hex8_fluid_inversion_names_the_hourglass_remedy() {
+    let scene = |hg: f64| {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/sloshing_hex8.toml"
+        ))
+        .unwrap()
+        .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
+        .replace("amplitude = 0.3", "amplitude = 1.5")
+        .replace(
+            "hourglass_modulus = 1962.0",
+            &format!("hourglass_modulus = {hg:.1}"),
+        )
+        .replace("t_end = 5.0", "t_end = 0.8")
+        .replace("vtu_every = 20", "vtu_every = 0");
+        Scene::from_toml(&text).unwrap()
+    };
+    let err = scene(200.0)
+        .run_dynamic(&mut |_, _, _, _| Ok(()))
+        .unwrap_err()
+        .to_string();
+    println!("{err}");
+    assert!(
+        err.contains("non-finite stress in element") && err.contains("material.hourglass_modulus"),
+        "{err}"
+    );
+    let mut rows = 0;
+    scene(1962.0)
+        .run_dynamic(&mut |_, t, v, _| {
+            assert!(v.iter().all(|x| x.is_finite()), "t = {t}: {v:?}");
+            rows += 1;
+            Ok(())
+        })
+        .unwrap();
+    assert!(rows > 70, "{rows}");
+}
