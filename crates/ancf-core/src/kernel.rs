@@ -16,6 +16,12 @@
 //! plane (36, fused): about 80 (a, b-block) pairs x 64 points x 36 = 184k vector FMAs per element
 //! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
 //! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
+//! On AVX2 (16 ymm registers) the 9 x 8 accumulators do not fit and spill; W = 4 there was 50%
+//! slower still (twice the broadcasts per multiply-add).
+//!
+//! Assembled (model.rs, 512 bricks, AVX2 machine, `perf record` of 1 thread): the kernel is
+//! about 3/4 of the tangent's time, the scatter into the CSC matrix the rest, most of it waiting
+//! for the matrix's cache lines (each element adds 73 kB spread over its 96 columns).
 //!
 //! A material without a symmetric structured tangent (the Newtonian fluid) goes through the
 //! general kernels [`element_tangent_general`] / [`element_damping_general`]: the full 9x9
@@ -51,6 +57,8 @@ pub struct Workspace {
     /// The mixed kernels' per-point projected pressures and the rows `G` (kernel_mixed.rs).
     pub(crate) pt: Vec<f64>,
     pub(crate) gr: Vec<f64>,
+    /// The model's per-element tangent planes (filled by the caller, not by the kernels).
+    pub(crate) planes: Vec<f64>,
 }
 
 thread_local! {

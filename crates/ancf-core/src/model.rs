@@ -1,9 +1,17 @@
 //! A mesh with a material: the element loop over the constant geometry into global vectors and
 //! the sparse node-block pattern (DESIGN §5-6).
 //!
-//! Parallel and deterministic: elements are evaluated in parallel (rayon) into per-element
-//! buffers kept in element order, then scattered sequentially, so every global entry is summed in
-//! the same order whatever the thread count (bitwise identical results with 1 or N threads).
+//! Parallel and deterministic: the elements are coloured once (greedy, in element order) so that
+//! no two elements of a colour share a node. The colours run one after the other; the elements
+//! of a colour run in parallel (rayon), each computed into its thread's buffers and added
+//! straight into the global vector or matrix: they write disjoint entries (their nodes differ),
+//! so no locks and no per-element result buffers are needed, and every global entry receives its
+//! contributions in colour order, whatever the thread count (bitwise identical results with 1
+//! or N threads).
+//!
+//! The matrix scatter needs no search: in the node-block pattern (sparse.rs) the rows of element
+//! node A in a column of node B are `dpn` consecutive entries at `col_ptr[col] + dpn rank(A, B)`,
+//! so an element adds `n_nodes^2 x dpn` runs of `dpn` values.
 
 use crate::error::{AncfError, Result};
 use crate::geometry::GeometryCache;
@@ -20,10 +28,8 @@ use crate::mesh::Mesh;
 use crate::quadrature::QuadratureRule;
 use crate::sparse::{BlockPattern, CscMatrix};
 use rayon::prelude::*;
-use std::sync::{Arc, Mutex, OnceLock};
-
-/// Elements evaluated per parallel batch of the tangent (bounds the buffer memory).
-const TANGENT_BATCH: usize = 64;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, OnceLock};
 
 /// Run `$body` with the const `$nf` bound to the element's function count.
 macro_rules! with_nf {
@@ -77,8 +83,10 @@ pub struct Model {
     geometry: GeometryCache,
     pattern: BlockPattern,
     mass: OnceLock<CscMatrix>,
-    /// Per-element tangent buffers of one batch, kept between calls (no page faults per call).
-    tangent_buffers: Mutex<Vec<f64>>,
+    /// The elements by colour (no two elements of a colour share a node): global colours for
+    /// the vectors, colours per window of [`MATRIX_WINDOW`] elements for the matrices.
+    colours: Colouring,
+    matrix_colours: Colouring,
     /// The fluid and its per-geometry pressure bases when the fluid's incompressibility is
     /// the mixed form (kernel_mixed.rs); None for every other material.
     mixed: Option<Mixed>,
@@ -135,6 +143,8 @@ impl Model {
             )?),
             _ => None,
         };
+        let colours = Colouring::greedy(&mesh, mesh.n_elements());
+        let matrix_colours = Colouring::greedy(&mesh, MATRIX_WINDOW);
         Ok(Self {
             mesh,
             material,
@@ -142,7 +152,8 @@ impl Model {
             geometry,
             pattern,
             mass: OnceLock::new(),
-            tangent_buffers: Mutex::new(Vec::new()),
+            colours,
+            matrix_colours,
             mixed,
             hourglass,
         })
@@ -255,43 +266,44 @@ impl Model {
             None
         };
         let mut out = vec![0.0; mesh.n_dofs()];
+        let shared = SharedMut(out.as_mut_ptr());
+        let failed = FirstFailure::new();
         with_nf!(nf, NF => {
-            let per: Vec<[[f64; NF]; 3]> = if let Some(mx) = &self.mixed {
-                (0..mesh.n_elements())
-                    .into_par_iter()
-                    .map(|el| {
-                        let x = mesh.gather::<NF>(el, e);
-                        let vx = v.map(|v| mesh.gather::<NF>(el, v));
-                        let basis = &mx.bases[self.geometry.of_element[el] as usize];
-                        let mut f = [[0.0; NF]; 3];
-                        Workspace::with(|ws| element_forces_mixed::<NF>(self.geometry.of(el), basis, &x, vx.as_ref(), &mx.fluid, ws, &mut f));
-                        f
-                    })
-                    .collect()
-            } else { with_material!(self.material.as_ref(), mat => {
-                (0..mesh.n_elements())
-                    .into_par_iter()
-                    .map(|el| {
-                        let x = mesh.gather::<NF>(el, e);
-                        let vx = v.map(|v| mesh.gather::<NF>(el, v));
-                        let mut f = [[0.0; NF]; 3];
-                        Workspace::with(|ws| element_forces::<NF, _>(self.geometry.of(el), &x, vx.as_ref(), mat, ws, &mut f));
-                        f
-                    })
-                    .collect()
-            }) };
-            for (el, f) in per.iter().enumerate() {
+            // one element: its forces, added into `out` unless non-finite
+            let add = |el: usize, f: &[[f64; NF]; 3]| {
                 if f.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(non_finite(el));
+                    failed.record(el);
+                    return;
                 }
                 for a in 0..NF {
                     let d = mesh.dof(el, a, 0);
-                    for i in 0..3 {
-                        out[d + i] += f[i][a];
+                    for (i, fi) in f.iter().enumerate() {
+                        // SAFETY: d + i < n_dofs, and the elements of one colour share no node,
+                        // so no other task of the colour writes this entry (`Colouring`).
+                        unsafe { *shared.at(d + i) += fi[a] };
                     }
                 }
-            }
+            };
+            if let Some(mx) = &self.mixed {
+                self.colours.for_each(|el| {
+                    let x = mesh.gather::<NF>(el, e);
+                    let vx = v.map(|v| mesh.gather::<NF>(el, v));
+                    let basis = &mx.bases[self.geometry.of_element[el] as usize];
+                    let mut f = [[0.0; NF]; 3];
+                    Workspace::with(|ws| element_forces_mixed::<NF>(self.geometry.of(el), basis, &x, vx.as_ref(), &mx.fluid, ws, &mut f));
+                    add(el, &f);
+                });
+            } else { with_material!(self.material.as_ref(), mat => {
+                self.colours.for_each(|el| {
+                    let x = mesh.gather::<NF>(el, e);
+                    let vx = v.map(|v| mesh.gather::<NF>(el, v));
+                    let mut f = [[0.0; NF]; 3];
+                    Workspace::with(|ws| element_forces::<NF, _>(self.geometry.of(el), &x, vx.as_ref(), mat, ws, &mut f));
+                    add(el, &f);
+                });
+            }) };
         });
+        failed.check()?;
         if let Some(hg) = &self.hourglass {
             hg.add_forces(mesh, e, &mut out);
         }
@@ -305,7 +317,8 @@ impl Model {
         Ok(k)
     }
 
-    /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]).
+    /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]; on
+    /// an error, a non-finite element block, `out` holds part of the sum).
     /// With velocities and a rate-dependent material, K is the material's stiffness tangent at
     /// fixed `F'`: for the Kelvin-Voigt solids it holds the viscous stress in its geometric term
     /// only (the term of `dE'/de`, `E' = sym(F^T F')`, non-symmetric, of relative size
@@ -366,7 +379,7 @@ impl Model {
         }
         let mesh = &self.mesh;
         let el = mesh.element();
-        let (nf, s, npe, dpn) = (el.n_funcs(), el.slots(), el.n_nodes(), mesh.dofs_per_node());
+        let nf = el.n_funcs();
         let v = if self.material.is_rate_dependent() {
             velocity
         } else {
@@ -375,90 +388,115 @@ impl Model {
         // the mixed fluid's stiffness comes from its own (all blocks) kernel
         let mixed = if damping { None } else { self.mixed.as_ref() };
         let general = !self.material.has_symmetric_tangent() || mixed.is_some();
+        let shared = SharedMut(out.values.as_mut_ptr());
+        let failed = FirstFailure::new();
         with_nf!(nf, NF => {
-            let n_el = mesh.n_elements();
-            let batch = TANGENT_BATCH.min(n_el);
-            let plane_len = 9 * NF * NF;
-            let mut guard = self.tangent_buffers.lock().unwrap_or_else(|p| p.into_inner());
-            let bufs: &mut Vec<f64> = &mut guard;
-            if bufs.len() < batch * plane_len {
-                bufs.resize(batch * plane_len, 0.0);
-            }
-            for start in (0..n_el).step_by(batch) {
-                let end = (start + batch).min(n_el);
-                // each task checks its own block for non-finite values (serial, the check kept
-                // the second thread idle for about a tenth of the kernel time)
-                let finite: Vec<bool> = with_material!(self.material.as_ref(), mat => {
-                    bufs[..(end - start) * plane_len].par_chunks_mut(plane_len).enumerate().map(
-                        |(j, p)| {
-                            let e_idx = start + j;
-                            let x = mesh.gather::<NF>(e_idx, e);
-                            let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
-                            let geo = self.geometry.of(e_idx);
-                            Workspace::with(|ws| match (general, damping) {
-                                _ if let Some(mx) = mixed => {
-                                    let basis = &mx.bases[self.geometry.of_element[e_idx] as usize];
-                                    element_tangent_mixed::<NF>(geo, basis, &x, vx.as_ref(), &mx.fluid, ws, p)
-                                }
-                                (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
-                                (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
-                                (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
-                                (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, p),
-                            });
-                            p.iter().all(|v| v.is_finite())
-                        },
-                    ).collect()
-                });
-                // A non-finite block is an error naming the first such element; then a parallel
-                // scatter in which each task owns a range of columns: every entry still receives
-                // its contributions in element order, so the sum does not depend on the partition.
-                if let Some(j) = finite.iter().position(|ok| !ok) {
-                    return Err(non_finite(start + j));
-                }
-                let parts = split_by_nodes(&mut out.values, &self.pattern.matrix.col_ptr, mesh.n_nodes(), dpn, SCATTER_PARTS);
-                let bufs_ref: &[f64] = &bufs[..(end - start) * plane_len];
-                parts.into_par_iter().for_each(|(n0, n1, vals, offset)| {
-                    for (j, p) in bufs_ref.chunks(plane_len).enumerate() {
-                        let e_idx = start + j;
-                        let nodes = mesh.element_nodes(e_idx);
-                        if !nodes.iter().any(|&n| n >= n0 && n < n1) {
-                            continue;
-                        }
-                        let ranks = &self.pattern.ranks[e_idx * npe * npe..(e_idx + 1) * npe * npe];
-                        for b in 0..NF {
-                            let nb = nodes[b / s];
-                            if nb < n0 || nb >= n1 {
-                                continue;
+            with_material!(self.material.as_ref(), mat => {
+                self.matrix_colours.for_each(|e_idx| {
+                    let x = mesh.gather::<NF>(e_idx, e);
+                    let vx = v.map(|v| mesh.gather::<NF>(e_idx, v));
+                    let geo = self.geometry.of(e_idx);
+                    Workspace::with(|ws| {
+                        // the planes live in the thread's workspace (taken out while the kernel
+                        // borrows the rest): hot in cache for the scatter that follows
+                        let mut p = std::mem::take(&mut ws.planes);
+                        p.resize(9 * NF * NF, 0.0);
+                        match (general, damping) {
+                            _ if let Some(mx) = mixed => {
+                                let basis = &mx.bases[self.geometry.of_element[e_idx] as usize];
+                                element_tangent_mixed::<NF>(geo, basis, &x, vx.as_ref(), &mx.fluid, ws, &mut p)
                             }
-                            let col0 = nb * dpn + 3 * (b % s);
-                            for a in 0..NF {
-                                let rank = ranks[(a / s) * npe + b / s];
-                                let r0 = 3 * (a % s);
-                                // K_ab[i][k] at off + i si + k sk: the general kernels fill every
-                                // block, the structured ones a <= b only (the rest is the
-                                // mirror, K_ab[i][k] = K_ba[k][i])
-                                let (off, si, sk) = if general || a <= b {
-                                    (a * NF + b, 3 * NF * NF, NF * NF)
-                                } else {
-                                    (b * NF + a, NF * NF, 3 * NF * NF)
-                                };
-                                for k in 0..3 {
-                                    let base = self.pattern.pos(col0 + k, rank, r0) - offset;
-                                    let dst = &mut vals[base..base + 3];
-                                    for i in 0..3 {
-                                        dst[i] += scale * p[off + i * si + k * sk];
-                                    }
-                                }
-                            }
+                            (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
+                            (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
+                            (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
+                            (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
                         }
-                    }
+                        // SAFETY: `shared` points into `out.values`, which has the model's
+                        // pattern (checked above), and no other task of this colour writes the
+                        // columns of this element's nodes (`Colouring`).
+                        if !unsafe { self.scatter_planes::<NF>(e_idx, &p, general, scale, shared) } {
+                            failed.record(e_idx);
+                        }
+                        ws.planes = p;
+                    });
                 });
-            }
+            });
         });
+        failed.check()?;
         if let (Some(hg), false) = (&self.hourglass, damping) {
             hg.add_stiffness(mesh, &self.pattern, scale, out);
         }
         Ok(())
+    }
+
+    /// `values += scale * K_e` for element `el` from its planes `p[((3 i + k) NF + a) NF + b]`
+    /// (every block when `general`, else the blocks a <= b, the others being the mirror
+    /// `K_ab[i][k] = K_ba[k][i]`). Column by column (function b, component k), each element node
+    /// A adds one run of `dpn` consecutive rows. Returns false, having added them anyway, when a
+    /// value is not finite.
+    ///
+    /// # Safety
+    /// `values` points to the values of a matrix with the model's pattern, and no other thread
+    /// reads or writes the columns of this element's nodes meanwhile.
+    #[inline]
+    unsafe fn scatter_planes<const NF: usize>(
+        &self,
+        el: usize,
+        p: &[f64],
+        general: bool,
+        scale: f64,
+        values: SharedMut,
+    ) -> bool {
+        let mesh = &self.mesh;
+        let (s, npe, dpn) = (mesh.element().slots(), self.pattern.npe, self.pattern.dpn);
+        assert!(p.len() >= 9 * NF * NF && NF == s * npe && 3 * s <= dpn.min(12));
+        let nodes = mesh.element_nodes(el);
+        let ranks = &self.pattern.ranks[el * npe * npe..(el + 1) * npe * npe];
+        let col_ptr = &self.pattern.matrix.col_ptr;
+        let nn = NF * NF;
+        // where the run of rows of node na starts in column c = 3 b + k of the element
+        let start = |c: usize, na: usize| {
+            let (b, k) = (c / 3, c % 3);
+            let (nb, sb) = (b / s, b % s);
+            col_ptr[nodes[nb] * dpn + 3 * sb + k] + dpn * ranks[na * npe + nb] as usize
+        };
+        let mut finite = true;
+        for c in 0..3 * NF {
+            let (b, k) = (c / 3, c % 3);
+            // The runs are scattered over the matrix and mostly not in cache: ask for those of a
+            // later column now, so that many misses are in flight instead of one or two.
+            if c + SCATTER_LOOKAHEAD < 3 * NF {
+                for na in 0..npe {
+                    let run = values.at(start(c + SCATTER_LOOKAHEAD, na));
+                    prefetch(run);
+                    prefetch(run.wrapping_add(3 * s - 1));
+                }
+            }
+            for na in 0..npe {
+                // gather the run, then add it (K_ab[i][k] at off + i si)
+                let mut run = [0.0f64; 12];
+                for sa in 0..s {
+                    let a = s * na + sa;
+                    let (off, si) = if general || a <= b {
+                        (k * nn + a * NF + b, 3 * nn)
+                    } else {
+                        (3 * k * nn + b * NF + a, nn)
+                    };
+                    for i in 0..3 {
+                        run[3 * sa + i] = p[off + i * si];
+                    }
+                }
+                let run = &run[..3 * s];
+                finite &= run.iter().fold(true, |ok, v| ok & v.is_finite());
+                // SAFETY (caller): the run is inside the column's rows of node `na`, which only
+                // this thread touches.
+                let dst = unsafe { std::slice::from_raw_parts_mut(values.at(start(c, na)), 3 * s) };
+                for (d, v) in dst.iter_mut().zip(run) {
+                    *d += scale * v;
+                }
+            }
+        }
+        finite
     }
 
     /// Strain energy `U(e)` (with the hourglass energy when there is hourglass control).
@@ -542,36 +580,171 @@ impl Model {
     }
 }
 
-/// Column ranges of the parallel scatter (fixed: the result does not depend on it anyway).
-const SCATTER_PARTS: usize = 8;
+/// Elements per colouring window of the matrix assembly: each element adds `(3 NF)^2` values
+/// spread over its nodes' columns (73 kB for a brick), which the next elements sharing those
+/// nodes should find in cache (with one colouring of the whole mesh, consecutive phases sweep
+/// the whole matrix, and the scatter waited for memory half of its time). A constant, so the
+/// phases, and the results, do not depend on the thread count.
+const MATRIX_WINDOW: usize = 64;
 
-/// Split `values` into disjoint slices, each holding the columns of a contiguous node range:
-/// `(first node, end node, slice, offset of the slice in values)`.
-fn split_by_nodes<'a>(
-    values: &'a mut [f64],
-    col_ptr: &[usize],
-    n_nodes: usize,
-    dpn: usize,
-    parts: usize,
-) -> Vec<(usize, usize, &'a mut [f64], usize)> {
-    let parts = parts.min(n_nodes).max(1);
-    let mut out = Vec::with_capacity(parts);
-    let mut rest = values;
-    let mut offset = 0;
-    for p in 0..parts {
-        let n0 = p * n_nodes / parts;
-        let n1 = (p + 1) * n_nodes / parts;
-        let end = col_ptr[n1 * dpn];
-        let (head, tail) = rest.split_at_mut(end - offset);
-        out.push((n0, n1, head, offset));
-        rest = tail;
-        offset = end;
+/// The elements grouped by colour, no two elements of a colour sharing a node: the tasks of a
+/// colour write disjoint entries of the global vectors and matrices.
+#[derive(Debug)]
+struct Colouring {
+    /// The elements of colour c are `elements[offsets[c]..offsets[c + 1]]`, increasing.
+    offsets: Vec<usize>,
+    elements: Vec<usize>,
+}
+
+impl Colouring {
+    /// Greedy colouring, window by window of `window` consecutive elements: each element takes
+    /// the lowest colour that none of the elements of its window sharing one of its nodes has
+    /// (on a box mesh, the parities of the cells). The phases are the colours of the first
+    /// window, then those of the next one, and so on: a short window keeps the matrix columns
+    /// that consecutive phases write in cache, a long one makes longer parallel phases.
+    fn greedy(mesh: &Mesh, window: usize) -> Self {
+        let (n_el, n_nodes) = (mesh.n_elements(), mesh.n_nodes());
+        // the elements of every node (CSR)
+        let mut ptr = vec![0usize; n_nodes + 1];
+        for &n in mesh.connectivity() {
+            ptr[n + 1] += 1;
+        }
+        for i in 0..n_nodes {
+            ptr[i + 1] += ptr[i];
+        }
+        let mut fill = ptr.clone();
+        let mut of_node = vec![0usize; ptr[n_nodes]];
+        for el in 0..n_el {
+            for &n in mesh.element_nodes(el) {
+                of_node[fill[n]] = el;
+                fill[n] += 1;
+            }
+        }
+        let mut offsets = vec![0usize];
+        let mut elements = Vec::with_capacity(n_el);
+        let mut colour = vec![usize::MAX; n_el];
+        let window = window.max(1);
+        for w0 in (0..n_el).step_by(window) {
+            let w1 = (w0 + window).min(n_el);
+            // taken[c] == el: colour c is used by a neighbour of el in the window
+            let mut taken: Vec<usize> = Vec::new();
+            for el in w0..w1 {
+                for &n in mesh.element_nodes(el) {
+                    for &other in &of_node[ptr[n]..ptr[n + 1]] {
+                        if (w0..el).contains(&other) {
+                            taken[colour[other]] = el;
+                        }
+                    }
+                }
+                let c = (0..taken.len())
+                    .find(|&c| taken[c] != el)
+                    .unwrap_or(taken.len());
+                if c == taken.len() {
+                    taken.push(usize::MAX);
+                }
+                colour[el] = c;
+            }
+            for c in 0..taken.len() {
+                elements.extend((w0..w1).filter(|&el| colour[el] == c));
+                offsets.push(elements.len());
+            }
+        }
+        Self { offsets, elements }
     }
-    out
+
+    /// Run `f` on every element: colour after colour, the elements of a colour in parallel.
+    fn for_each(&self, f: impl Fn(usize) + Sync) {
+        for c in self.offsets.windows(2) {
+            self.elements[c[0]..c[1]].par_iter().for_each(|&el| f(el));
+        }
+    }
+}
+
+/// Columns of an element the scatter prefetches ahead (each `n_nodes` runs of `dpn` values).
+const SCATTER_LOOKAHEAD: usize = 3;
+
+/// A hint to bring the cache line of `p` into the cache (never faults, whatever the address).
+#[inline(always)]
+fn prefetch(p: *const f64) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: prefetching has no architectural effect and does not fault on any address.
+    #[allow(unused_unsafe)]
+    unsafe {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        _mm_prefetch::<_MM_HINT_T0>(p.cast::<i8>())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
+/// A global vector's values shared by the tasks of one colour, which write disjoint entries.
+#[derive(Clone, Copy)]
+struct SharedMut(*mut f64);
+
+// SAFETY: a plain address; every dereference is an `unsafe` site that relies on the colouring
+// (no two tasks of a colour touch the same entry).
+unsafe impl Send for SharedMut {}
+unsafe impl Sync for SharedMut {}
+
+impl SharedMut {
+    /// The address of entry `i` (dereferenced by the caller).
+    #[inline(always)]
+    fn at(self, i: usize) -> *mut f64 {
+        self.0.wrapping_add(i)
+    }
+}
+
+/// The lowest element index that failed (a non-finite result), whichever task saw it first.
+struct FirstFailure(AtomicUsize);
+
+impl FirstFailure {
+    fn new() -> Self {
+        Self(AtomicUsize::new(usize::MAX))
+    }
+    fn record(&self, el: usize) {
+        self.0.fetch_min(el, Ordering::Relaxed);
+    }
+    fn check(&self) -> Result<()> {
+        match self.0.load(Ordering::Relaxed) {
+            usize::MAX => Ok(()),
+            el => Err(non_finite(el)),
+        }
+    }
 }
 
 fn non_finite(el: usize) -> AncfError {
     AncfError::Convergence(format!(
         "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::ElementKind;
+
+    /// Every element in exactly one colour, no two elements of a colour sharing a node, and the
+    /// 8 cell parities on a box mesh (a greedy colouring cannot do with fewer: 8 cells share a
+    /// node).
+    #[test]
+    fn colourings_are_conflict_free() {
+        let mesh = Mesh::box_mesh([1.0; 3], [5, 4, 3], ElementKind::Brick3843, [0.0; 3]).unwrap();
+        for window in [1, 7, 64, mesh.n_elements()] {
+            let col = Colouring::greedy(&mesh, window);
+            let mut seen = vec![0usize; mesh.n_elements()];
+            for c in col.offsets.windows(2) {
+                let mut used = vec![false; mesh.n_nodes()];
+                for &el in &col.elements[c[0]..c[1]] {
+                    seen[el] += 1;
+                    for &n in mesh.element_nodes(el) {
+                        assert!(!used[n], "node {n} twice in one colour (window {window})");
+                        used[n] = true;
+                    }
+                }
+            }
+            assert!(seen.iter().all(|&k| k == 1), "window {window}");
+        }
+        let global = Colouring::greedy(&mesh, mesh.n_elements());
+        assert_eq!(global.offsets.len() - 1, 8);
+    }
 }

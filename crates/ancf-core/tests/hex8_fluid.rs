@@ -293,17 +293,34 @@ fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
     let eig = a.symmetric_eigen();
     let mut omega2: Vec<f64> = eig.eigenvalues.iter().copied().collect();
     omega2.sort_by(f64::total_cmp);
-    // the stable mode closest in shape (mass-weighted) to the potential-flow sloshing mode
+    // The stable mode closest in shape (mass-weighted) to the potential-flow sloshing mode. The
+    // cube's symmetry makes eigenvalues multiple, and the basis the solver returns for their
+    // eigenspace is arbitrary (it changes with the rounding of the assembly): the overlap is the
+    // cosine to the whole eigenspace, sqrt(sum o_i^2) over its M-orthonormal vectors.
     let target = potential_mode(m.mesh());
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     let mut best = (0.0, f64::NAN);
-    for (i, &w2) in eig.eigenvalues.iter().enumerate() {
+    let mut start = 0;
+    while start < order.len() {
+        let w2 = eig.eigenvalues[order[start]];
+        let mut end = start + 1;
+        while end < order.len() && eig.eigenvalues[order[end]] - w2 <= 1e-8 * w2.abs().max(1.0) {
+            end += 1;
+        }
         if w2 > 0.0 {
-            let u = &b * (linv.transpose() * eig.eigenvectors.column(i));
-            let o = overlap(&mfull, &u, &target);
-            if o > best.0 {
-                best = (o, w2.sqrt());
+            let o2: f64 = order[start..end]
+                .iter()
+                .map(|&i| {
+                    let u = &b * (linv.transpose() * eig.eigenvectors.column(i));
+                    overlap(&mfull, &u, &target).powi(2)
+                })
+                .sum();
+            if o2.sqrt() > best.0 {
+                best = (o2.sqrt(), w2.sqrt());
             }
         }
+        start = end;
     }
     Spectrum {
         free: c.red.n_reduced,
