@@ -123,6 +123,11 @@ pub struct FlexibleSystem<'a> {
     rate: bool,
     k_full: CscMatrix,
     h: CscMatrix,
+    /// Symmetrize a non-symmetric iteration matrix (`DynamicOptions::symmetric_iteration_matrix`
+    /// with a non-symmetric tangent); `mirror[p]` is the position of the transposed entry of
+    /// entry p in the iteration matrix's (structurally symmetric) pattern.
+    symmetrize: bool,
+    mirror: Vec<usize>,
 }
 
 impl<'a> FlexibleSystem<'a> {
@@ -143,6 +148,7 @@ impl<'a> FlexibleSystem<'a> {
         }
         model.mesh().check_state("initial state", e0)?;
         let mq = red.reduce_matrix(model.mass_matrix());
+        let symmetrize = o.symmetric_iteration_matrix && !model.has_symmetric_tangent();
         Ok(Self {
             model,
             red,
@@ -161,8 +167,19 @@ impl<'a> FlexibleSystem<'a> {
                 row_idx: Vec::new(),
                 values: Vec::new(),
             },
+            symmetrize,
+            mirror: Vec::new(),
         })
     }
+}
+
+/// For each stored entry (r, c) of `a`, the position of (c, r); None if the pattern is not
+/// structurally symmetric.
+fn mirror_positions(a: &CscMatrix) -> Option<Vec<usize>> {
+    (0..a.ncols)
+        .flat_map(|c| (a.col_ptr[c]..a.col_ptr[c + 1]).map(move |p| (p, c)))
+        .map(|(p, c)| a.position(c, a.row_idx[p]))
+        .collect()
 }
 
 impl SecondOrderSystem for FlexibleSystem<'_> {
@@ -185,8 +202,9 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         )
     }
     fn structure(&self) -> MatrixStructure {
-        // a fluid's stiffness at fixed F' is not symmetric: LU there, Cholesky for the solids
-        if self.model.has_symmetric_tangent() {
+        // a fluid's stiffness at fixed F' is not symmetric: LU there (or Cholesky of the
+        // symmetric part), Cholesky for the solids
+        if self.model.has_symmetric_tangent() || self.symmetrize {
             MatrixStructure::SymmetricPositiveDefinite
         } else {
             MatrixStructure::General
@@ -242,6 +260,21 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         self.red.reduce_matrix_into(&self.k_full, &mut self.h);
         for (x, m) in self.h.values.iter_mut().zip(&self.mq.values) {
             *x = m + c.c_k * *x;
+        }
+        if self.symmetrize {
+            if self.mirror.len() != self.h.values.len() {
+                self.mirror = mirror_positions(&self.h).ok_or_else(|| {
+                    AncfError::Linear("the iteration matrix's pattern is not symmetric".into())
+                })?;
+            }
+            // (A + A^T) / 2, each pair once
+            for (p, &q) in self.mirror.iter().enumerate() {
+                if p < q {
+                    let v = 0.5 * (self.h.values[p] + self.h.values[q]);
+                    self.h.values[p] = v;
+                    self.h.values[q] = v;
+                }
+            }
         }
         Ok(&self.h)
     }
@@ -320,19 +353,14 @@ impl Model {
         )
     }
 
-    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (one more force evaluation, only
-    /// for rate-dependent materials; 0 otherwise).
+    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (only for rate-dependent
+    /// materials; 0 otherwise).
     pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
         if !self.is_rate_dependent() {
             return Ok(0.0);
         }
-        let qv = self.internal_forces_with_velocity(e, Some(ev))?;
-        let q0 = self.internal_forces(e)?;
-        Ok(ev
-            .iter()
-            .zip(qv.iter().zip(&q0))
-            .map(|(v, (a, b))| v * (a - b))
-            .sum())
+        // (one element pass at the quadrature points instead of two force evaluations)
+        self.viscous_power_at_points(e, ev)
     }
 
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,

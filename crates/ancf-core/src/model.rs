@@ -489,6 +489,41 @@ impl Model {
         Ok(per.iter().sum::<f64>() + hourglass)
     }
 
+    /// Power of the viscous stresses `sum_q w_q (P(F, F') - P(F, 0)) : F'` over the quadrature
+    /// points ([`Material::dissipation_density`]): the same as `e'.(Q(e, e') - Q(e, 0))` (`Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`),
+    /// in one element pass without assembling the two force vectors. 0 for rate-independent
+    /// materials.
+    pub(crate) fn viscous_power_at_points(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
+        if !self.material.is_rate_dependent() {
+            return Ok(0.0);
+        }
+        self.mesh.check_state("e", e)?;
+        self.mesh.check_state("velocity", ev)?;
+        let mesh = &self.mesh;
+        let nf = mesh.element().n_funcs();
+        let mat = self.material.as_ref();
+        let per: Vec<f64> = with_nf!(nf, NF => {
+            (0..mesh.n_elements())
+                .into_par_iter()
+                .map(|el| {
+                    let geo = self.geometry.of(el);
+                    let (x, v) = (mesh.gather::<NF>(el, e), mesh.gather::<NF>(el, ev));
+                    let mut w = 0.0;
+                    for q in 0..geo.nq {
+                        let f = crate::kernel::deformation_gradient(geo, q, &x);
+                        let fd = crate::kernel::deformation_gradient(geo, q, &v);
+                        w += geo.wdet[q] * mat.dissipation_density(&f, &fd);
+                    }
+                    w
+                })
+                .collect()
+        });
+        if let Some(el) = per.iter().position(|w| !w.is_finite()) {
+            return Err(non_finite(el));
+        }
+        Ok(per.iter().sum())
+    }
+
     /// The fluid pressure at every quadrature point, `out[el * nq + q]` (Pa): `-k (J - 1)` for
     /// the penalty, `-k Pi(J - 1)` (the element projection) for the mixed form. An error for a
     /// solid.

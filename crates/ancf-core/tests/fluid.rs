@@ -352,6 +352,8 @@ fn newton_sequence(mat: Arc<dyn Material>, dt: f64) -> Vec<f64> {
         t_end: dt,
         gravity: Some([0.0, 0.0, -G]),
         reuse_jacobian: false,
+        // the consistent (non-symmetric) matrix itself: its symmetric part converges linearly
+        symmetric_iteration_matrix: false,
         tolerance: 1e-13,
         max_iterations: 20,
         min_dt: 0.9 * dt,
@@ -549,4 +551,34 @@ fn hydrostatic_column_in_the_open_box() {
     assert!(worst_p < 1e-6, "pressure off by {worst_p:.2e} rho g h");
     assert!(worst_s < 1e-5, "settlement off by {worst_s:.2e}");
     assert!(err_r < 1e-6, "bottom reaction off by {err_r:.2e}");
+}
+
+/// The fluid's dissipation density `(P(F, F') - P(F, 0)) : F'` is `J (2 mu D:D + lambda_v
+/// tr(D)^2)`: on a uniform stretch rate `F = diag(s)`, `F' = diag(s')`, `D = diag(s'/s)`;
+/// zero under a rigid rotation rate `F' = W F`; and the override equals the stress form.
+#[test]
+fn dissipation_density_is_the_viscous_stress_power() {
+    let (mu, lv) = (0.7, 0.3);
+    let mat = NewtonianFluid::new(1000.0, mu, 1.0e6, lv).unwrap();
+    let (s, sd) = ([1.1, 0.9, 1.2], [0.3, -0.2, 0.5]);
+    let f = Matrix3::from_diagonal(&Vector3::from(s));
+    let fd = Matrix3::from_diagonal(&Vector3::from(sd));
+    let d: Vec<f64> = (0..3).map(|i| sd[i] / s[i]).collect();
+    let j = s[0] * s[1] * s[2];
+    let tr: f64 = d.iter().sum();
+    let want = j * (2.0 * mu * d.iter().map(|x| x * x).sum::<f64>() + lv * tr * tr);
+    let got = mat.dissipation_density(&f, &fd);
+    assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    // a general F and F': the stress form P_v : F'
+    let f = Matrix3::new(1.1, 0.2, 0.0, -0.1, 0.9, 0.3, 0.05, 0.0, 1.2);
+    let fd = Matrix3::new(0.3, -0.1, 0.2, 0.4, 0.1, -0.2, 0.0, 0.25, -0.15);
+    let stress = (f * (mat.second_pk(&f, &fd) - mat.second_pk(&f, &Matrix3::zeros()))).dot(&fd);
+    let got = mat.dissipation_density(&f, &fd);
+    assert!(
+        (got - stress).abs() <= 1e-10 * stress.abs(),
+        "{got} vs {stress}"
+    );
+    assert!(got > 0.0);
+    let w = Matrix3::new(0.0, -0.3, 0.2, 0.3, 0.0, -0.1, -0.2, 0.1, 0.0);
+    assert!(mat.dissipation_density(&f, &(w * f)).abs() < 1e-12);
 }

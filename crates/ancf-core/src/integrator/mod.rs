@@ -51,6 +51,12 @@ pub struct DynamicOptions {
     pub reuse_jacobian: bool,
     /// The iteration matrix's solver: direct, Krylov, or chosen by size ([`LinearSolverKind`]).
     pub linear_solver: LinearSolverKind,
+    /// A non-symmetric iteration matrix (a viscous fluid's) is replaced by its symmetric part,
+    /// factorized by Cholesky (about half the factorization and solve time of the LU). Newton
+    /// still converges to the same tolerance on the true residual: the matrix only steers the
+    /// corrections (modified Newton), and the fluid's asymmetry (the viscous stiffness at fixed
+    /// F', O(mu |grad v|)) is tiny next to `M`. Default true.
+    pub symmetric_iteration_matrix: bool,
 }
 
 impl DynamicOptions {
@@ -109,6 +115,7 @@ impl Default for DynamicOptions {
             force_scale: None,
             reuse_jacobian: true,
             linear_solver: LinearSolverKind::Auto,
+            symmetric_iteration_matrix: true,
         }
     }
 }

@@ -129,6 +129,14 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn damping_terms(&self, _f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
         None
     }
+    /// Viscous power per unit reference volume, `(P(F, F') - P(F, 0)) : F'` (0 for
+    /// rate-independent laws; the energy balance's dissipation rate).
+    fn dissipation_density(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> f64 {
+        if !self.is_rate_dependent() {
+            return 0.0;
+        }
+        (f * (self.second_pk(f, f_dot) - self.elastic_pk(f))).dot(f_dot)
+    }
     /// Whether the stress depends on `F_dot` (then the damping matrix is built).
     fn is_rate_dependent(&self) -> bool {
         false

@@ -318,6 +318,17 @@ impl Material for NewtonianFluid {
         // inviscid: hyperelastic, symmetric (and the fast structured kernels apply)
         !self.is_rate_dependent()
     }
+    fn dissipation_density(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> f64 {
+        // P_v : F' = J tau : (F' F^-1) = J tau : D (tau symmetric)
+        let j = f.determinant();
+        match (j > 0.0, crate::kinematics::rate_of_deformation(f, f_dot)) {
+            (true, Some(d)) => {
+                let tr = d.trace();
+                j * (2.0 * self.viscosity * d.norm_squared() + self.bulk_viscosity * tr * tr)
+            }
+            _ => f64::NAN,
+        }
+    }
     fn is_rate_dependent(&self) -> bool {
         self.viscosity > 0.0 || self.bulk_viscosity > 0.0
     }

@@ -507,6 +507,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         tolerance: dy.tolerance,
         max_iterations: dy.max_iterations,
         linear_solver: dy.linear_solver,
+        symmetric_iteration_matrix: dy.symmetric_iteration_matrix,
         ..Default::default()
     };
     Ok(DynamicRun {

@@ -293,6 +293,11 @@ pub struct DynamicSpec {
     /// above), "direct" or "iterative".
     #[serde(default)]
     pub linear_solver: crate::linsolve::LinearSolverKind,
+    /// Factorize the symmetric part of a non-symmetric iteration matrix (a viscous fluid's) by
+    /// Cholesky instead of the full matrix by LU (default true; Newton converges to the same
+    /// tolerance, see `DynamicOptions::symmetric_iteration_matrix`).
+    #[serde(default = "yes")]
+    pub symmetric_iteration_matrix: bool,
 }
 
 fn dyn_max_it() -> usize {
