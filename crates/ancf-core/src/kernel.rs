@@ -554,18 +554,45 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     tangent_blocks(geo, x, v, mat, true, ws, planes)
 }
 
-/// Strain energy of one element.
+/// Strain energy of one element (F at every point at once, vectorized as in the forces).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
 pub fn element_energy<const NF: usize>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     mat: &dyn Material,
 ) -> f64 {
-    let mut w = 0.0;
-    for q in 0..geo.nq {
-        let f = deformation_gradient(geo, q, x);
-        w += geo.wdet[q] * mat.energy_density(&f);
-    }
-    w
+    Workspace::with(|ws| {
+        ws.fit(NF, geo.nq, geo.nq_pad);
+        all_gradients(geo, x, &mut ws.f);
+        let mut w = 0.0;
+        for q in 0..geo.nq {
+            w += geo.wdet[q] * mat.energy_density(&point_matrix(&ws.f, geo.nq_pad, q));
+        }
+        w
+    })
+}
+
+/// Power of the viscous stresses of one element, `sum_q w_q det J_o` times
+/// [`Material::dissipation_density`]`(F, F')` (F and F' vectorized as in the forces).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_viscous_power<const NF: usize>(
+    geo: &ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: &[[f64; NF]; 3],
+    mat: &dyn Material,
+) -> f64 {
+    Workspace::with(|ws| {
+        let nqp = geo.nq_pad;
+        ws.fit(NF, geo.nq, nqp);
+        all_gradients(geo, x, &mut ws.f);
+        all_gradients(geo, v, &mut ws.fd);
+        let mut w = 0.0;
+        for q in 0..geo.nq {
+            let (f, fd) = (point_matrix(&ws.f, nqp, q), point_matrix(&ws.fd, nqp, q));
+            w += geo.wdet[q] * mat.dissipation_density(&f, &fd);
+        }
+        w
+    })
 }
 
 /// Consistent mass matrix of one element (scalar, `M_ab I_3`), full `nf x nf` row-major.

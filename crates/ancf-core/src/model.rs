@@ -546,13 +546,7 @@ impl Model {
                 .map(|el| {
                     let geo = self.geometry.of(el);
                     let (x, v) = (mesh.gather::<NF>(el, e), mesh.gather::<NF>(el, ev));
-                    let mut w = 0.0;
-                    for q in 0..geo.nq {
-                        let f = crate::kernel::deformation_gradient(geo, q, &x);
-                        let fd = crate::kernel::deformation_gradient(geo, q, &v);
-                        w += geo.wdet[q] * mat.dissipation_density(&f, &fd);
-                    }
-                    w
+                    crate::kernel::element_viscous_power::<NF>(geo, &x, &v, mat)
                 })
                 .collect()
         });
