@@ -196,6 +196,26 @@ fn scaling_of(kind: ElementKind, n: usize, solver: LinearSolverKind) -> f64 {
     per_step
 }
 
+/// [`scaling_of`] with the Krylov solver on the n^3 meshes `ns`, and the fitted exponent of the
+/// cost against the reduced DOF: `dpn (n + 1)^3` minus the clamped face's `dpn (n + 1)^2`.
+fn scaling_ladder(kind: ElementKind, ns: &[usize]) {
+    let t: Vec<f64> = ns
+        .iter()
+        .map(|&n| scaling_of(kind, n, LinearSolverKind::Iterative))
+        .collect();
+    let dpn = if kind == ElementKind::Hex8 { 3 } else { 12 };
+    let dof: Vec<f64> = ns
+        .iter()
+        .map(|&n| (dpn * (n + 1) * (n + 1) * n) as f64)
+        .collect();
+    println!(
+        "{kind:?} iterative step cost ~ DOF^{:.2} ({}^3 .. {}^3, 2 threads)",
+        slope(&dof, &t),
+        ns[0],
+        ns[ns.len() - 1]
+    );
+}
+
 /// Least-squares slope of log(y) against log(x).
 fn slope(x: &[f64], y: &[f64]) -> f64 {
     let (lx, ly): (Vec<f64>, Vec<f64>) = x.iter().zip(y).map(|(a, b)| (a.ln(), b.ln())).unzip();
@@ -330,19 +350,8 @@ fn main() {
     if want("chain") {
         let ns = [10usize, 25, 50];
         let t: Vec<f64> = ns.iter().map(|&n| chain(n)).collect();
-        // least-squares slope of log(cost) against log(n)
-        let (x, y): (Vec<f64>, Vec<f64>) = ns
-            .iter()
-            .zip(&t)
-            .map(|(&n, &c)| ((n as f64).ln(), c.ln()))
-            .unzip();
-        let (mx, my) = (x.iter().sum::<f64>() / 3.0, y.iter().sum::<f64>() / 3.0);
-        let slope = x
-            .iter()
-            .zip(&y)
-            .map(|(a, b)| (a - mx) * (b - my))
-            .sum::<f64>()
-            / x.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>();
+        let n: Vec<f64> = ns.iter().map(|&n| n as f64).collect();
+        let slope = slope(&n, &t);
         println!("chain: cost per step ~ n^{slope:.2}");
     }
     // "scaling8" (direct and iterative), "scaling12-iterative", "scaling16-iterative", and
@@ -357,34 +366,9 @@ fn main() {
     }
     // "scaling-hex8": one step on hex8 meshes 8^3 ... 32^3 (107k DOF) with the Krylov solver
     if want("scaling-hex8") {
-        let ns = [8usize, 16, 24, 32];
-        let t: Vec<f64> = ns
-            .iter()
-            .map(|&n| scaling_of(ElementKind::Hex8, n, LinearSolverKind::Iterative))
-            .collect();
-        let dof: Vec<f64> = ns
-            .iter()
-            .map(|&n| (3 * (n + 1) * (n + 1) * n) as f64)
-            .collect();
-        println!(
-            "hex8 iterative step cost ~ DOF^{:.2} (8^3 .. 32^3, 2 threads)",
-            slope(&dof, &t)
-        );
+        scaling_ladder(ElementKind::Hex8, &[8, 16, 24, 32]);
     }
     if want("scaling-iterative") {
-        let ns = [8usize, 12, 16];
-        let t: Vec<f64> = ns
-            .iter()
-            .map(|&n| scaling(n, LinearSolverKind::Iterative))
-            .collect();
-        // reduced DOF of the clamped n^3 cube: 12 (n + 1)^3 minus the clamped face's 12 (n + 1)^2
-        let dof: Vec<f64> = ns
-            .iter()
-            .map(|&n| (12 * (n + 1) * (n + 1) * n) as f64)
-            .collect();
-        println!(
-            "iterative step cost ~ DOF^{:.2} (8^3 .. 16^3, 2 threads)",
-            slope(&dof, &t)
-        );
+        scaling_ladder(ElementKind::Brick3843, &[8, 12, 16]);
     }
 }

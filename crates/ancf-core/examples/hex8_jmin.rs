@@ -6,18 +6,13 @@
 //! Run: `cargo run --release -p ancf-core --example hex8_jmin -- [--scene FILE] [--cells 8]
 //! [--t-end 5] [--amplitude 0.3] [--dt 5e-3] [--set 'key = value' (a TOML line replaced by key)]`
 
+#[path = "common/cli.rs"]
+mod cli;
 use ancf_core::scene::Scene;
-
-fn arg(args: &[String], flag: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == flag)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let path = arg(&args, "--scene").unwrap_or_else(|| "scenes/sloshing_hex8.toml".into());
+    let path = cli::arg(&args, "--scene").unwrap_or_else(|| "scenes/sloshing_hex8.toml".into());
     let mut text = std::fs::read_to_string(&path).unwrap();
     let mut set = |key: &str, line: String| {
         let out: Vec<String> = text
@@ -41,16 +36,16 @@ fn main() {
             );
         }
     };
-    if let Some(c) = arg(&args, "--cells") {
+    if let Some(c) = cli::arg(&args, "--cells") {
         set("cells", format!("cells = [{c}, {c}, {c}]"));
     }
-    if let Some(t) = arg(&args, "--t-end") {
+    if let Some(t) = cli::arg(&args, "--t-end") {
         set("t_end", format!("t_end = {t}"));
     }
-    if let Some(d) = arg(&args, "--dt") {
+    if let Some(d) = cli::arg(&args, "--dt") {
         set("dt ", format!("dt = {d}"));
     }
-    if let Some(a) = arg(&args, "--amplitude") {
+    if let Some(a) = cli::arg(&args, "--amplitude") {
         set(
             "motion",
             format!("motion = {{ x = {{ harmonic = {{ amplitude = {a}, omega = 3.0 }} }} }}"),
@@ -66,7 +61,7 @@ fn main() {
     set("vtu_every", "vtu_every = 0".into());
     let scene = Scene::from_toml(&text).unwrap();
     let mesh = scene.build_mesh().unwrap();
-    let every: usize = arg(&args, "--every").map_or(5, |s| s.parse().unwrap());
+    let every: usize = cli::arg(&args, "--every").map_or(5, |s| s.parse().unwrap());
     let corners = [
         [0.0, 0.0, 0.0],
         [1.0, 0.0, 0.0],

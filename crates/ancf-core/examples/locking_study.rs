@@ -13,6 +13,8 @@
 #[path = "../tests/common/slosh.rs"]
 mod slosh;
 
+#[path = "common/cli.rs"]
+mod cli;
 use ancf_core::{ElementKind, Incompressibility, Material, Model, NewtonianFluid, Reduction};
 use nalgebra::DMatrix;
 use std::sync::Arc;
@@ -110,32 +112,22 @@ fn hydro(m: &Model, red: &Reduction, k: f64) -> Vec<f64> {
     e
 }
 
-fn parse_list<T>(args: &[String], flag: &str, default: &str, f: impl Fn(&str) -> T) -> Vec<T> {
-    let v = args
-        .iter()
-        .position(|a| a == flag)
-        .and_then(|i| args.get(i + 1))
-        .map(|s| s.as_str())
-        .unwrap_or(default);
-    v.split(',').map(f).collect()
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let what = args.first().cloned().unwrap_or_else(|| "all".into());
-    let cells = parse_list(&args, "--cells", "2,3,4", |s| s.parse::<usize>().unwrap());
-    let kinds = parse_list(&args, "--kinds", "brick,tet", |s| match s {
+    let cells = cli::parse_list(&args, "--cells", "2,3,4", |s| s.parse::<usize>().unwrap());
+    let kinds = cli::parse_list(&args, "--kinds", "brick,tet", |s| match s {
         "brick" => ElementKind::Brick3843,
         "tet" => ElementKind::TetAncf,
         o => panic!("unknown kind {o}"),
     });
-    let forms = parse_list(
+    let forms = cli::parse_list(
         &args,
         "--forms",
         "penalty,mixed_constant,mixed,mixed_quadratic,mixed_cubic",
         |s| Incompressibility::parse(s).unwrap(),
     );
-    let ks = parse_list(&args, "--k", "1e5,1e6,1e7,1e8,1e9", |s| {
+    let ks = cli::parse_list(&args, "--k", "1e5,1e6,1e7,1e8,1e9", |s| {
         s.parse::<f64>().unwrap()
     });
     if what == "spectrum" || what == "all" {

@@ -10,6 +10,8 @@
 #[path = "../tests/common/slosh.rs"]
 mod slosh;
 
+#[path = "common/cli.rs"]
+mod cli;
 use ancf_core::{ElementKind, Incompressibility, Material, NewtonianFluid};
 use std::sync::Arc;
 
@@ -21,31 +23,21 @@ fn fluid(k: f64, inc: Incompressibility, mu: f64) -> Arc<dyn Material> {
     )
 }
 
-fn parse_list<T>(args: &[String], flag: &str, default: &str, f: impl Fn(&str) -> T) -> Vec<T> {
-    let v = args
-        .iter()
-        .position(|a| a == flag)
-        .and_then(|i| args.get(i + 1))
-        .map(|s| s.as_str())
-        .unwrap_or(default);
-    v.split(',').map(f).collect()
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let meshes = parse_list(&args, "--meshes", "2x1x2,4x1x4", |s| {
+    let meshes = cli::parse_list(&args, "--meshes", "2x1x2,4x1x4", |s| {
         let v: Vec<usize> = s.split('x').map(|c| c.parse().unwrap()).collect();
         [v[0], v[1], v[2]]
     });
-    let forms = parse_list(&args, "--forms", "penalty,mixed", |s| {
+    let forms = cli::parse_list(&args, "--forms", "penalty,mixed", |s| {
         Incompressibility::parse(s).unwrap()
     });
-    let ks = parse_list(&args, "--k", "1e6,1e8", |s| s.parse::<f64>().unwrap());
-    let periods = parse_list(&args, "--periods", "2", |s| s.parse::<f64>().unwrap())[0];
-    let dt = parse_list(&args, "--dt", "0.01", |s| s.parse::<f64>().unwrap())[0];
-    let eig = parse_list(&args, "--eig", "1", |s| s == "1")[0];
-    let skip = parse_list(&args, "--skip", "0", |s| s.parse::<f64>().unwrap())[0];
-    let sig = parse_list(&args, "--sig", "1", |s| s == "1")[0];
+    let ks = cli::parse_list(&args, "--k", "1e6,1e8", |s| s.parse::<f64>().unwrap());
+    let periods = cli::parse_list(&args, "--periods", "2", |s| s.parse::<f64>().unwrap())[0];
+    let dt = cli::parse_list(&args, "--dt", "0.01", |s| s.parse::<f64>().unwrap())[0];
+    let eig = cli::parse_list(&args, "--eig", "1", |s| s == "1")[0];
+    let skip = cli::parse_list(&args, "--skip", "0", |s| s.parse::<f64>().unwrap())[0];
+    let sig = cli::parse_list(&args, "--sig", "1", |s| s == "1")[0];
     let dump = args
         .iter()
         .position(|a| a == "--dump")
