@@ -353,16 +353,6 @@ impl Model {
         )
     }
 
-    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (only for rate-dependent
-    /// materials; 0 otherwise).
-    pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
-        if !self.is_rate_dependent() {
-            return Ok(0.0);
-        }
-        // (one element pass at the quadrature points instead of two force evaluations)
-        self.viscous_power_at_points(e, ev)
-    }
-
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,
     /// from a power iteration on `M_q^-1 K_q` (30 iterations: an estimate, a little optimistic).
     pub fn critical_step(&self, red: &Reduction, e: &[f64]) -> Result<f64> {

@@ -122,13 +122,32 @@ impl PressureBasis {
     }
 }
 
+/// The reference positions of the quadrature points of element `e` (geometry `geo`),
+/// `X_q = sum_a N_a(q) X_a`.
+pub(crate) fn reference_points(mesh: &Mesh, geo: &ElementGeometry, e: usize) -> Vec<[f64; 3]> {
+    let (e_o, nf) = (mesh.reference_state(), geo.nf);
+    (0..geo.nq)
+        .map(|q| {
+            std::array::from_fn(|i| {
+                (0..nf)
+                    .map(|a| geo.n[q * nf + a] * e_o[mesh.dof(e, a, i)])
+                    .sum()
+            })
+        })
+        .collect()
+}
+
+/// The volume centroid of an element from its quadrature points' reference positions `xq`.
+pub(crate) fn centroid(geo: &ElementGeometry, xq: &[[f64; 3]]) -> [f64; 3] {
+    std::array::from_fn(|i| (0..geo.nq).map(|q| geo.wdet[q] * xq[q][i]).sum::<f64>() / geo.volume)
+}
+
 /// The pressure bases of every geometry of `geometry` (indexed like `geometry.geoms`).
 pub fn pressure_bases(
     mesh: &Mesh,
     geometry: &GeometryCache,
     space: PressureSpace,
 ) -> Result<Vec<PressureBasis>> {
-    let e_o = mesh.reference_state();
     let mut first = vec![usize::MAX; geometry.geoms.len()];
     for (e, &id) in geometry.of_element.iter().enumerate() {
         if first[id as usize] == usize::MAX {
@@ -140,20 +159,9 @@ pub fn pressure_bases(
         .iter()
         .zip(&first)
         .map(|(geo, &e)| {
-            let (nq, nf) = (geo.nq, geo.nf);
-            // reference positions of the points, X_q = sum_a N_a(q) X_a
-            let xq: Vec<[f64; 3]> = (0..nq)
-                .map(|q| {
-                    std::array::from_fn(|i| {
-                        (0..nf)
-                            .map(|a| geo.n[q * nf + a] * e_o[mesh.dof(e, a, i)])
-                            .sum()
-                    })
-                })
-                .collect();
-            let xc: [f64; 3] = std::array::from_fn(|i| {
-                (0..nq).map(|q| geo.wdet[q] * xq[q][i]).sum::<f64>() / geo.volume
-            });
+            let nq = geo.nq;
+            let xq = reference_points(mesh, geo, e);
+            let xc = centroid(geo, &xq);
             let mono = monomials(space.degree());
             let np = mono.len();
             // scaled by the element size so the Gram matrix stays well conditioned

@@ -32,6 +32,7 @@
 //! the position and its three gradients with respect to the structure coordinates X.
 //! Position-only kinds (the linear tetrahedron) own `[3k, 3k + 3)`.
 
+pub(crate) mod colouring;
 pub mod constraint;
 pub mod dynamics;
 pub mod element;

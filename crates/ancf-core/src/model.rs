@@ -13,6 +13,7 @@
 //! node A in a column of node B are `dpn` consecutive entries at `col_ptr[col] + dpn rank(A, B)`,
 //! so an element adds `n_nodes^2 x dpn` runs of `dpn` values.
 
+use crate::colouring::{Colouring, SharedMut, MATRIX_WINDOW};
 use crate::error::{AncfError, Result};
 use crate::geometry::GeometryCache;
 use crate::kernel::{
@@ -303,7 +304,7 @@ impl Model {
                 });
             }) };
         });
-        failed.check()?;
+        failed.check(self)?;
         if let Some(hg) = &self.hourglass {
             hg.add_forces(mesh, e, &mut out);
         }
@@ -422,7 +423,7 @@ impl Model {
                 });
             });
         });
-        failed.check()?;
+        failed.check(self)?;
         if let (Some(hg), false) = (&self.hourglass, damping) {
             hg.add_stiffness(mesh, &self.pattern, scale, out);
         }
@@ -521,17 +522,17 @@ impl Model {
             }
         });
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
-            return Err(non_finite(el));
+            return Err(self.non_finite(el));
         }
         let hourglass = self.hourglass.as_ref().map_or(0.0, |hg| hg.energy(mesh, e));
         Ok(per.iter().sum::<f64>() + hourglass)
     }
 
-    /// Power of the viscous stresses `sum_q w_q (P(F, F') - P(F, 0)) : F'` over the quadrature
-    /// points ([`Material::dissipation_density`]): the same as `e'.(Q(e, e') - Q(e, 0))` (`Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`),
-    /// in one element pass without assembling the two force vectors. 0 for rate-independent
-    /// materials.
-    pub(crate) fn viscous_power_at_points(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
+    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (0 for rate-independent
+    /// materials), summed at the quadrature points as `sum_q w_q (P(F, F') - P(F, 0)) : F'`
+    /// ([`Material::dissipation_density`]; `Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`): one
+    /// element pass, without assembling the two force vectors.
+    pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
         if !self.material.is_rate_dependent() {
             return Ok(0.0);
         }
@@ -551,7 +552,7 @@ impl Model {
                 .collect()
         });
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
-            return Err(non_finite(el));
+            return Err(self.non_finite(el));
         }
         Ok(per.iter().sum())
     }
@@ -602,16 +603,12 @@ impl Model {
             return Ok(None);
         };
         let mesh = &self.mesh;
-        let reference = mesh.reference_state();
+        let (x, _) = mesh.evaluate(element, xi, mesh.reference_state())?;
         let geo = self.geometry.of(element);
-        let mut centroid = [0.0; 3];
-        for (p, w) in self.rule.points.iter().zip(&geo.wdet) {
-            let (x, _) = mesh.evaluate(element, *p, reference)?;
-            for d in 0..3 {
-                centroid[d] += w * x[d] / geo.volume;
-            }
-        }
-        let (x, _) = mesh.evaluate(element, xi, reference)?;
+        let centroid = crate::kernel_mixed::centroid(
+            geo,
+            &crate::kernel_mixed::reference_points(mesh, geo, element),
+        );
         let basis = &mx.bases[self.geometry.of_element[element] as usize];
         Ok(Some(MixedPointPressure::new(
             basis,
@@ -661,86 +658,6 @@ impl Model {
     }
 }
 
-/// Elements per colouring window of the matrix assembly: each element adds `(3 NF)^2` values
-/// spread over its nodes' columns (73 kB for a brick), which the next elements sharing those
-/// nodes should find in cache (with one colouring of the whole mesh, consecutive phases sweep
-/// the whole matrix, and the scatter waited for memory half of its time). A constant, so the
-/// phases, and the results, do not depend on the thread count.
-const MATRIX_WINDOW: usize = 64;
-
-/// The elements grouped by colour, no two elements of a colour sharing a node: the tasks of a
-/// colour write disjoint entries of the global vectors and matrices.
-#[derive(Debug)]
-struct Colouring {
-    /// The elements of colour c are `elements[offsets[c]..offsets[c + 1]]`, increasing.
-    offsets: Vec<usize>,
-    elements: Vec<usize>,
-}
-
-impl Colouring {
-    /// Greedy colouring, window by window of `window` consecutive elements: each element takes
-    /// the lowest colour that none of the elements of its window sharing one of its nodes has
-    /// (on a box mesh, the parities of the cells). The phases are the colours of the first
-    /// window, then those of the next one, and so on: a short window keeps the matrix columns
-    /// that consecutive phases write in cache, a long one makes longer parallel phases.
-    fn greedy(mesh: &Mesh, window: usize) -> Self {
-        let (n_el, n_nodes) = (mesh.n_elements(), mesh.n_nodes());
-        // the elements of every node (CSR)
-        let mut ptr = vec![0usize; n_nodes + 1];
-        for &n in mesh.connectivity() {
-            ptr[n + 1] += 1;
-        }
-        for i in 0..n_nodes {
-            ptr[i + 1] += ptr[i];
-        }
-        let mut fill = ptr.clone();
-        let mut of_node = vec![0usize; ptr[n_nodes]];
-        for el in 0..n_el {
-            for &n in mesh.element_nodes(el) {
-                of_node[fill[n]] = el;
-                fill[n] += 1;
-            }
-        }
-        let mut offsets = vec![0usize];
-        let mut elements = Vec::with_capacity(n_el);
-        let mut colour = vec![usize::MAX; n_el];
-        let window = window.max(1);
-        for w0 in (0..n_el).step_by(window) {
-            let w1 = (w0 + window).min(n_el);
-            // taken[c] == el: colour c is used by a neighbour of el in the window
-            let mut taken: Vec<usize> = Vec::new();
-            for el in w0..w1 {
-                for &n in mesh.element_nodes(el) {
-                    for &other in &of_node[ptr[n]..ptr[n + 1]] {
-                        if (w0..el).contains(&other) {
-                            taken[colour[other]] = el;
-                        }
-                    }
-                }
-                let c = (0..taken.len())
-                    .find(|&c| taken[c] != el)
-                    .unwrap_or(taken.len());
-                if c == taken.len() {
-                    taken.push(usize::MAX);
-                }
-                colour[el] = c;
-            }
-            for c in 0..taken.len() {
-                elements.extend((w0..w1).filter(|&el| colour[el] == c));
-                offsets.push(elements.len());
-            }
-        }
-        Self { offsets, elements }
-    }
-
-    /// Run `f` on every element: colour after colour, the elements of a colour in parallel.
-    fn for_each(&self, f: impl Fn(usize) + Sync) {
-        for c in self.offsets.windows(2) {
-            self.elements[c[0]..c[1]].par_iter().for_each(|&el| f(el));
-        }
-    }
-}
-
 /// Columns of an element the scatter prefetches ahead (each `n_nodes` runs of `dpn` values).
 const SCATTER_LOOKAHEAD: usize = 3;
 
@@ -758,23 +675,6 @@ fn prefetch(p: *const f64) {
     let _ = p;
 }
 
-/// A global vector's values shared by the tasks of one colour, which write disjoint entries.
-#[derive(Clone, Copy)]
-struct SharedMut(*mut f64);
-
-// SAFETY: a plain address; every dereference is an `unsafe` site that relies on the colouring
-// (no two tasks of a colour touch the same entry).
-unsafe impl Send for SharedMut {}
-unsafe impl Sync for SharedMut {}
-
-impl SharedMut {
-    /// The address of entry `i` (dereferenced by the caller).
-    #[inline(always)]
-    fn at(self, i: usize) -> *mut f64 {
-        self.0.wrapping_add(i)
-    }
-}
-
 /// The lowest element index that failed (a non-finite result), whichever task saw it first.
 struct FirstFailure(AtomicUsize);
 
@@ -785,47 +685,35 @@ impl FirstFailure {
     fn record(&self, el: usize) {
         self.0.fetch_min(el, Ordering::Relaxed);
     }
-    fn check(&self) -> Result<()> {
+    fn check(&self, model: &Model) -> Result<()> {
         match self.0.load(Ordering::Relaxed) {
             usize::MAX => Ok(()),
-            el => Err(non_finite(el)),
+            el => Err(model.non_finite(el)),
         }
     }
 }
 
-fn non_finite(el: usize) -> AncfError {
-    AncfError::Convergence(format!(
-        "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
-    ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::element::ElementKind;
-
-    /// Every element in exactly one colour, no two elements of a colour sharing a node, and the
-    /// 8 cell parities on a box mesh (a greedy colouring cannot do with fewer: 8 cells share a
-    /// node).
-    #[test]
-    fn colourings_are_conflict_free() {
-        let mesh = Mesh::box_mesh([1.0; 3], [5, 4, 3], ElementKind::Brick3843, [0.0; 3]).unwrap();
-        for window in [1, 7, 64, mesh.n_elements()] {
-            let col = Colouring::greedy(&mesh, window);
-            let mut seen = vec![0usize; mesh.n_elements()];
-            for c in col.offsets.windows(2) {
-                let mut used = vec![false; mesh.n_nodes()];
-                for &el in &col.elements[c[0]..c[1]] {
-                    seen[el] += 1;
-                    for &n in mesh.element_nodes(el) {
-                        assert!(!used[n], "node {n} twice in one colour (window {window})");
-                        used[n] = true;
-                    }
-                }
-            }
-            assert!(seen.iter().all(|&k| k == 1), "window {window}");
+impl Model {
+    /// The error of a non-finite element result (an inverted element, as a rule). For a hex8
+    /// fluid it names the likely cause and the remedy (measured on the sloshing cube,
+    /// examples/hex8_jmin.rs: the Q1/P0 element's hourglass modes grow under the slosh at the
+    /// wall / free-surface corner until an element inverts; the step rejection cannot recover an
+    /// accepted state that is already tangled; 12^3 inverts at t = 4.6 s with the default
+    /// 0.2 rho g h and runs the 5 s with 0.4 rho g h, J_min >= 0.62).
+    fn non_finite(&self, el: usize) -> AncfError {
+        let mut m = format!(
+            "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
+        );
+        let fluid = self.material.as_any().is::<NewtonianFluid>();
+        if fluid && self.mesh.kind() == crate::element::ElementKind::Hex8 {
+            m.push_str(
+                "; a hex8 fluid element inverts when its hourglass modes grow (at the wall / \
+                 free-surface corner of a slosh): a larger hourglass modulus (scene: \
+                 material.hourglass_modulus; Python: NewtonianFluid(hourglass_modulus=...)), e.g. \
+                 0.4 rho g h instead of the default 0.2, keeps the elements from tangling, at \
+                 some cost in accuracy; a smaller time step does not help",
+            );
         }
-        let global = Colouring::greedy(&mesh, mesh.n_elements());
-        assert_eq!(global.offsets.len() - 1, 8);
+        AncfError::Convergence(m)
     }
 }

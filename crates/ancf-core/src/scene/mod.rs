@@ -76,7 +76,6 @@ pub mod walls;
 pub use check::CheckReport;
 pub use spec::*;
 
-use crate::element::ElementKind;
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
@@ -401,9 +400,7 @@ impl Scene {
             None if integrator == IntegratorKind::CentralDifference => {
                 model.simulate_explicit(&red, &e0, &v0, &opts, &mut record)?
             }
-            None => model
-                .simulate(&red, &e0, &v0, &opts, &mut record)
-                .map_err(|e| hex8_fluid_hint(e, self))?,
+            None => model.simulate(&red, &e0, &v0, &opts, &mut record)?,
             Some(sys) => sys.simulate(&red, &e0, &v0, &opts, &mut record)?,
         };
         Ok(DynamicReport {
@@ -427,27 +424,5 @@ impl Scene {
             time_split_s: sum.timings,
             peak_memory_bytes: sum.peak_memory,
         })
-    }
-}
-
-/// A hex8 fluid run that stops on an inverted element gets the likely cause and the remedy
-/// appended (measured on the sloshing cube, examples/hex8_jmin.rs: the Q1/P0 element's hourglass
-/// modes grow under the slosh at the wall / free-surface corner until an element inverts; the
-/// step rejection cannot recover an accepted state that is already tangled; 12^3 inverts at
-/// t = 4.6 s with the default 0.2 rho g h and runs the 5 s with 0.4 rho g h, J_min >= 0.62).
-fn hex8_fluid_hint(e: AncfError, s: &Scene) -> AncfError {
-    let fluid = s.material.model == crate::material::MaterialKind::NewtonianFluid;
-    match e {
-        AncfError::Convergence(m)
-            if fluid && s.mesh.element == ElementKind::Hex8 && m.contains("non-finite stress") =>
-        {
-            AncfError::Convergence(format!(
-                "{m}; a hex8 fluid element inverts when its hourglass modes grow (at the wall / \
-                 free-surface corner of a slosh): a larger material.hourglass_modulus (e.g. 0.4 \
-                 rho g h instead of the default 0.2) keeps the elements from tangling, at some \
-                 cost in accuracy; a smaller time step does not help"
-            ))
-        }
-        other => other,
     }
 }
