@@ -16,6 +16,9 @@
 //! plane (36, fused): about 80 (a, b-block) pairs x 64 points x 36 = 184k vector FMAs per element
 //! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
 //! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
+//! `.cargo/config.toml` sets `multiversion_allow_slow_avx512`, so that Skylake/Cascade Lake
+//! Xeons (AVX-512 without the Ice Lake extensions) take the AVX-512 clone too: without it they
+//! ran the AVX2 one, 1.7x slower on the assembled tangent (`examples/assembly_time.rs`).
 //! On AVX2 (16 ymm registers) the 9 x 8 accumulators do not fit and spill; W = 4 there was 50%
 //! slower still (twice the broadcasts per multiply-add).
 //!
@@ -608,5 +611,19 @@ pub fn element_mass(geo: &ElementGeometry, rho: f64, out: &mut [f64]) {
                 out[a * nf + b] += wa * n[b];
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The build keeps `.cargo/config.toml`'s cfg (a RUSTFLAGS variable would replace it and
+    /// silently send Skylake-class CPUs back to the AVX2 kernels).
+    #[test]
+    fn avx512_dispatch_cfg_is_set() {
+        assert!(
+            cfg!(multiversion_allow_slow_avx512),
+            "built without --cfg multiversion_allow_slow_avx512 (RUSTFLAGS replaces \
+             .cargo/config.toml's rustflags: add it there)"
+        );
     }
 }
