@@ -619,6 +619,8 @@ mod tests {
     /// The build keeps `.cargo/config.toml`'s cfg (a RUSTFLAGS variable would replace it and
     /// silently send Skylake-class CPUs back to the AVX2 kernels).
     #[test]
+    // the constant is the point: it is the build's configuration
+    #[allow(clippy::assertions_on_constants)]
     fn avx512_dispatch_cfg_is_set() {
         assert!(
             cfg!(multiversion_allow_slow_avx512),
