@@ -11,29 +11,9 @@ use ancf_core::{
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::sync::Arc;
 
-fn deformed(m: &Model) -> Vec<f64> {
-    // A smooth bending-plus-stretch field, so every element is strained.
-    let mut e = m.mesh().reference_state().to_vec();
-    for (i, v) in e.iter_mut().enumerate() {
-        *v += 1e-3 * ((i as f64) * 0.37).sin();
-    }
-    e
-}
-
-fn model(cells: usize) -> Model {
-    let mesh = Mesh::box_mesh(
-        [1.0, 1.0, 1.0],
-        [cells; 3],
-        ElementKind::Brick3843,
-        [0.0; 3],
-    )
-    .unwrap();
-    Model::new(
-        Arc::new(mesh),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap()
-}
+#[path = "../examples/common/brick_state.rs"]
+mod brick_state;
+use brick_state::{deformed, model};
 
 fn bench_kernels(c: &mut Criterion) {
     for threads in [1usize, 2] {

@@ -1,12 +1,17 @@
-//! Assembled forces and tangent of 512 bricks on one thread, timed call by call: prints the
-//! minimum and the median time per element over many calls. On a shared (noisy) machine the
+//! Assembled forces and tangent of 512 bricks (on `--threads` threads, default 1), timed call by
+//! call: prints the minimum and the median time per element over many calls, and the minimum of
+//! one element's kernels alone. On a shared (noisy) machine the
 //! minimum is the stable figure for A/B comparisons between commits (criterion's mean moves
 //! with the neighbours' load); the same state as `benches/kernels.rs` (`brick_*_1t/512`).
 //!
 //! `cargo run --release -p ancf-core --example assembly_time -- [--calls N] [--threads T]`
 
-use ancf_core::{ElementKind, Mesh, Model, SaintVenantKirchhoff};
-use std::sync::Arc;
+#[path = "common/brick_state.rs"]
+mod brick_state;
+#[path = "common/cli.rs"]
+mod cli;
+
+use ancf_core::SaintVenantKirchhoff;
 use std::time::Instant;
 
 fn stats(mut t: Vec<f64>, per: f64) -> (f64, f64) {
@@ -16,23 +21,15 @@ fn stats(mut t: Vec<f64>, per: f64) -> (f64, f64) {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str, default: usize| {
-        args.iter()
-            .position(|a| a == name)
-            .map(|i| args[i + 1].parse().expect("a number"))
-            .unwrap_or(default)
+    let count = |flag: &str, default: usize| -> usize {
+        cli::arg(&args, flag).map_or(default, |v| {
+            v.parse()
+                .unwrap_or_else(|_| panic!("{flag} takes a count, got {v:?}"))
+        })
     };
-    let (calls, threads) = (arg("--calls", 40), arg("--threads", 1));
-    let mesh = Mesh::box_mesh([1.0; 3], [8; 3], ElementKind::Brick3843, [0.0; 3]).unwrap();
-    let m = Model::new(
-        Arc::new(mesh),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
-    let mut e = m.mesh().reference_state().to_vec();
-    for (i, v) in e.iter_mut().enumerate() {
-        *v += 1e-3 * ((i as f64) * 0.37).sin();
-    }
+    let (calls, threads) = (count("--calls", 40), count("--threads", 1));
+    let m = brick_state::model(8);
+    let e = brick_state::deformed(&m);
     let n = m.mesh().n_elements() as f64;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -57,17 +54,22 @@ fn main() {
     let (mut ef, mut ek) = (Vec::new(), Vec::new());
     {
         use ancf_core::kernel::{element_forces, element_tangent, Workspace};
-        let svk = SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap();
+        // the model's law as the concrete type, as the model's assembly calls the kernels
+        let svk = m
+            .material()
+            .as_any()
+            .downcast_ref::<SaintVenantKirchhoff>()
+            .unwrap();
         let geo = m.geometry().of(0);
         let x = m.mesh().gather::<32>(0, &e);
         let mut ws = Workspace::default();
         let (mut f, mut planes) = ([[0.0; 32]; 3], vec![0.0; 9 * 32 * 32]);
         for _ in 0..20 * calls {
             let t = Instant::now();
-            element_forces::<32, _>(geo, &x, None, &svk, &mut ws, &mut f);
+            element_forces::<32, _>(geo, &x, None, svk, &mut ws, &mut f);
             ef.push(t.elapsed().as_secs_f64());
             let t = Instant::now();
-            element_tangent::<32, _>(geo, &x, None, &svk, &mut ws, &mut planes);
+            element_tangent::<32, _>(geo, &x, None, svk, &mut ws, &mut planes);
             ek.push(t.elapsed().as_secs_f64());
         }
         std::hint::black_box((f, planes));
