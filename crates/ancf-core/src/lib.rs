@@ -27,7 +27,7 @@
 //! - [`output`]: probes and VTU output; [`scene`]: scene files (spec), the one build path from a
 //!   spec to a run, and the runs.
 
-//! ## Global coordinates (DESIGN §1)
+//! ## Global coordinates (docs/design.md §1)
 //! Node `k` owns the contiguous block `[12k, 12k + 12)` = `[r, r_X1, r_X2, r_X3]` for ANCF kinds:
 //! the position and its three gradients with respect to the structure coordinates X.
 //! Position-only kinds (the linear tetrahedron) own `[3k, 3k + 3)`.

@@ -1,5 +1,5 @@
 //! A mesh with a material: the element loop over the constant geometry into global vectors and
-//! the sparse node-block pattern (DESIGN §5-6).
+//! the sparse node-block pattern (docs/design.md §5-6).
 //!
 //! Parallel and deterministic: the elements are coloured once (greedy, in element order) so that
 //! no two elements of a colour share a node. The colours run one after the other; the elements

@@ -1,4 +1,4 @@
-//! Elimination of linear constraints in preprocessing: `e = B q + e_p(t)` (DESIGN §4).
+//! Elimination of linear constraints in preprocessing: `e = B q + e_p(t)` (docs/design.md §4).
 //!
 //! A sparse reduced-row-echelon elimination of `C`, row by row in the given order, with threshold
 //! pivoting (|pivot| >= 0.5 of the row's largest entry) and, among the admissible columns, the one

@@ -22,7 +22,8 @@ that signal is dominated by the compression modes, not the sloshing mode, and ga
 Headline numbers: omega_1 and its relative error per (option, k). The issue's goal: the mixed
 option within 0.5% from k = 1e6 to 1e9; the penalty drifts for k >= 1e7 (locking). Measured by
 the core on 4^3 bricks: penalty +0.16 / +0.50 / +2.80 / -1.37 / -1.06 % and mixed
-+0.16 / +0.50 / +0.49 / +0.48 / +0.48 % for k = 1e5 .. 1e9 (/work/coord/mixed.md).
++0.16 / +0.50 / +0.49 / +0.48 / +0.48 % for k = 1e5 .. 1e9 (``crates/ancf-core/tests/sloshing.rs``
+and ``crates/ancf-core/tests/mixed.rs`` hold the core's own checks).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-//! Linear constraints `C e = d(t)` (DESIGN §4), built per scalar equation.
+//! Linear constraints `C e = d(t)` (docs/design.md §4), built per scalar equation.
 //!
 //! Every constraint here is linear with constant coefficients: fixed coordinates, position /
 //! gradient / curvature continuity between points of two elements (or two points of one element,

@@ -20,7 +20,7 @@
 //! - position: `s^{k,1} = l_xi l_eta l_zeta (1 + sum_d (t_d - t_dk)(1 - 2 t_d))`;
 //! - gradient in direction d: `h_d(t_d) * prod_{e != d} l_e(t_e)`.
 //!
-//! This is Eq. A.8 with its misprint corrected (DESIGN §2): the printed `xi^{xi_k + 1}` in
+//! This is Eq. A.8 with its misprint corrected (docs/design.md §2): the printed `xi^{xi_k + 1}` in
 //! `s^{k,3}`, `s^{k,4}` and the eta factor of `s^{k,4}` must be the linear factors, otherwise the
 //! nodal interpolation fails. The size factors a, b, c of Eq. A.8 live in the node maps `T_k`
 //! (see [`crate::element`]). The 32 functions span the monomials of Eq. A.6 (a complete cubic plus

@@ -3,7 +3,7 @@
 //! An element is a set of scalar shape functions on a reference parameter domain, grouped per node
 //! into `slots`: slot 0 multiplies the nodal position, slots 1..=3 (ANCF kinds) multiply the nodal
 //! *parameter* gradients `dr/dxi_j`. The mesh turns these into functions of the global Cartesian
-//! gradients with a per-node map `T_k = dX/dxi` (DESIGN §1):
+//! gradients with a per-node map `T_k = dX/dxi` (docs/design.md §1):
 //! `r_xi_j = sum_m r_X_m T_k[m][j]`, so the effective function multiplying `r_X_m` at node k is
 //! `sum_j N_(k,j) T_k[m][j]`. For an axis-aligned a x b x c brick, `T_k = diag(a, b, c)`, which is
 //! exactly the factor a, b, c in Eq. A.8.

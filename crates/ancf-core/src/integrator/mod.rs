@@ -1,4 +1,4 @@
-//! Time integrators over one abstract second-order system (DESIGN §5).
+//! Time integrators over one abstract second-order system (docs/design.md §5).
 //!
 //! An integrator sees only [`SecondOrderSystem`]: unknowns `q` (reduced coordinates, after the
 //! linear constraints were eliminated, `e = B q + e_p(t)`), a constant mass matrix, the residual of

@@ -1,4 +1,4 @@
-//! Materials: stress only (DESIGN §3).
+//! Materials: stress only (docs/design.md §3).
 //!
 //! A material maps the deformation gradient `F` (and its rate `F_dot`, for rate-dependent models
 //! such as the Newtonian fluid) to the second Piola-Kirchhoff stress `S`, the strain

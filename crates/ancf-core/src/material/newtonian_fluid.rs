@@ -1,4 +1,4 @@
-//! Newtonian fluid with a penalty on the volume change (DESIGN §3; the paper's Section 5.3):
+//! Newtonian fluid with a penalty on the volume change (docs/design.md §3; the paper's Section 5.3):
 //! ```text
 //! sigma = -p I + 2 mu D + lambda_v tr(D) I,   D = sym(F' F^-1),   p = -k (J - 1)
 //! S = J F^-1 sigma F^-T,                      W = k/2 (J - 1)^2  (per reference volume)

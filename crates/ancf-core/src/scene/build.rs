@@ -1,5 +1,5 @@
 //! The one path from a scene spec to what a run needs: the model, the mesh's constraints (the
-//! supports ALWAYS as constraint rows, eliminated with every other linear condition, DESIGN §4),
+//! supports ALWAYS as constraint rows, eliminated with every other linear condition, docs/design.md §4),
 //! the rigid bodies and their joints (the augmented system, Eq. 17), the reduction
 //! `e = B q + e_p(t)`, the initial state and velocity, the located probes and the solver
 //! options. The CLI and the Python bindings run scenes through [`super::Scene`], which calls
