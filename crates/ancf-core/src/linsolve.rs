@@ -18,7 +18,6 @@
 //! the Newton tolerance (tests/iterative.rs).
 
 use crate::error::{AncfError, Result};
-use crate::integrator::MatrixStructure;
 use crate::sparse::{CscMatrix, SparseLu};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::matrix_free::bicgstab::{bicgstab, bicgstab_scratch, BicgParams};
@@ -29,6 +28,16 @@ use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 use std::cell::Cell;
+
+/// How the iteration matrix can be factorized (it lives with the solvers that use it; the
+/// integrators re-export it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatrixStructure {
+    /// Symmetric positive definite: sparse Cholesky (LU if a matrix turns out indefinite).
+    SymmetricPositiveDefinite,
+    /// Anything else (augmented saddle point systems, non-symmetric tangents): LU.
+    General,
+}
 
 /// Which linear solver the implicit drivers use for the iteration matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

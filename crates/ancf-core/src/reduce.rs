@@ -82,171 +82,221 @@ fn rhs_at(rows: &[ConstraintRow], comb: &BTreeMap<usize, f64>, t: f64, k: usize)
     comb.iter().map(|(&r, &c)| c * rows[r].d(t)[k]).sum()
 }
 
+/// The pivot rows of a sparse Gauss-Jordan elimination of the constraint rows, and the rows
+/// found redundant on the way.
+struct Elimination {
+    pivots: Vec<Pivot>,
+    redundant: Vec<String>,
+    redundant_rows: Vec<usize>,
+}
+
+/// Row by row: reduce against the pivots so far, drop a dependent row (redundant) or refuse it
+/// (inconsistent), else take its pivot by threshold and fewest occurrences (ties: the lowest
+/// column) and eliminate that column from the earlier pivot rows.
+fn eliminate(n_full: usize, rows: &[ConstraintRow], tol: f64) -> Result<Elimination> {
+    let mut pivots: Vec<Pivot> = Vec::new();
+    let mut pivot_of: HashMap<usize, usize> = HashMap::new();
+    let mut occurs: HashMap<usize, Vec<usize>> = HashMap::new(); // free col -> pivot rows
+    let mut redundant = Vec::new();
+    let mut redundant_rows = Vec::new();
+    for (ri, row) in rows.iter().enumerate() {
+        for &(c, v) in &row.entries {
+            if c >= n_full || !v.is_finite() {
+                return Err(AncfError::input(format!(
+                    "constraint '{}' has a bad entry ({c}, {v})",
+                    row.name
+                )));
+            }
+        }
+        let mut r: BTreeMap<usize, f64> = BTreeMap::new();
+        for &(c, v) in &row.entries {
+            *r.entry(c).or_default() += v;
+        }
+        let norm0 = r.values().map(|v| v * v).sum::<f64>().sqrt();
+        let mut rhs: BTreeMap<usize, f64> = BTreeMap::from([(ri, 1.0)]);
+        // eliminate existing pivot columns (pivot rows hold no other pivot column)
+        let hits: Vec<(usize, f64)> = r
+            .iter()
+            .filter_map(|(&c, &v)| pivot_of.get(&c).map(|&p| (p, v)))
+            .collect();
+        for (p, v) in hits {
+            let pv = &pivots[p];
+            r.remove(&pv.col);
+            for (&c, &w) in &pv.free {
+                *r.entry(c).or_default() -= v * w;
+            }
+            for (&k, &w) in &pv.rhs {
+                *rhs.entry(k).or_default() -= v * w;
+            }
+        }
+        let max = r.values().fold(0.0f64, |m, v| m.max(v.abs()));
+        r.retain(|_, v| v.abs() > 1e-14 * max.max(norm0));
+        if norm0 == 0.0 || max <= tol * norm0 {
+            // dependent: redundant if the rhs also vanishes, an error otherwise
+            dependent_row(rows, ri, &rhs, tol)?;
+            redundant.push(row.name.clone());
+            redundant_rows.push(ri);
+            continue;
+        }
+        // threshold + fewest-occurrence pivot choice (ties: lowest column)
+        let (&col, &pv) = r
+            .iter()
+            .filter(|(_, v)| v.abs() >= 0.5 * max)
+            .min_by_key(|(c, _)| (occurs.get(c).map_or(0, |l| l.len()), **c))
+            .expect("non-empty row");
+        r.remove(&col);
+        for v in r.values_mut() {
+            *v /= pv;
+        }
+        for v in rhs.values_mut() {
+            *v /= pv;
+        }
+        let new_id = pivots.len();
+        // eliminate the new pivot column from the pivot rows that hold it
+        if let Some(list) = occurs.remove(&col) {
+            for p in list {
+                let Some(w) = pivots[p].free.remove(&col) else {
+                    continue;
+                };
+                for (&c, &v) in &r {
+                    let e = pivots[p].free.entry(c).or_default();
+                    *e -= w * v;
+                    occurs.entry(c).or_default().push(p);
+                }
+                for (&k, &v) in &rhs {
+                    *pivots[p].rhs.entry(k).or_default() -= w * v;
+                }
+                pivots[p].free.retain(|_, v| *v != 0.0);
+            }
+        }
+        for &c in r.keys() {
+            occurs.entry(c).or_default().push(new_id);
+        }
+        pivot_of.insert(col, new_id);
+        pivots.push(Pivot { col, free: r, rhs });
+    }
+    Ok(Elimination {
+        pivots,
+        redundant,
+        redundant_rows,
+    })
+}
+
+/// A row that reduced to zero: `Ok` when its right-hand side vanishes too (checked at several
+/// times: the row is redundant), an error naming the rows it contradicts otherwise.
+fn dependent_row(
+    rows: &[ConstraintRow],
+    ri: usize,
+    rhs: &BTreeMap<usize, f64>,
+    tol: f64,
+) -> Result<()> {
+    let scale = rhs
+        .iter()
+        .map(|(&k, &c)| c.abs() * rows[k].d(0.0)[0].abs().max(1.0))
+        .sum::<f64>();
+    let consistent = [0.0, 0.37, 1.3, 2.9]
+        .iter()
+        .all(|&t| rhs_at(rows, rhs, t, 0).abs() <= 1e3 * tol * scale);
+    if consistent {
+        return Ok(());
+    }
+    let others: Vec<String> = rhs
+        .iter()
+        .filter(|(&k, c)| k != ri && c.abs() > tol)
+        .map(|(&k, _)| format!("'{}'", rows[k].name))
+        .collect();
+    Err(AncfError::input(format!(
+        "inconsistent constraints: '{}' contradicts {} (no state satisfies them all)",
+        rows[ri].name,
+        if others.is_empty() {
+            "itself".to_string()
+        } else {
+            others.join(", ")
+        }
+    )))
+}
+
+/// The independent coordinates and B, column by column: independent coordinate k has 1 at its
+/// own row and `-c` at the dependent rows whose pivot row holds it.
+fn null_space_basis(n_full: usize, pivots: &[Pivot]) -> (Vec<usize>, CscMatrix) {
+    let mut is_dep = vec![false; n_full];
+    for p in pivots {
+        is_dep[p.col] = true;
+    }
+    let independent: Vec<usize> = (0..n_full).filter(|&c| !is_dep[c]).collect();
+    let mut qi = vec![usize::MAX; n_full];
+    for (k, &c) in independent.iter().enumerate() {
+        qi[c] = k;
+    }
+    // B column by column: independent coordinate k -> 1 at its row, -c at dependent rows.
+    let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); independent.len()];
+    for (k, &c) in independent.iter().enumerate() {
+        cols[k].push((c, 1.0));
+    }
+    for p in pivots {
+        for (&c, &v) in &p.free {
+            cols[qi[c]].push((p.col, -v));
+        }
+    }
+    let mut col_ptr = vec![0];
+    let mut row_idx = Vec::new();
+    let mut values = Vec::new();
+    for mut col in cols {
+        col.sort_by_key(|&(r, _)| r);
+        for (r, v) in col {
+            row_idx.push(r);
+            values.push(v);
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let b = CscMatrix {
+        nrows: n_full,
+        ncols: independent.len(),
+        col_ptr,
+        row_idx,
+        values,
+    };
+    (independent, b)
+}
+
+/// `e_p` split into the constant right-hand sides (computed once) and, per dependent
+/// coordinate, the rows with time functions and their coefficients (evaluated per call).
+#[allow(clippy::type_complexity)] // (coordinate, [(row, coefficient)]) as stored in Reduction
+fn rheonomic_parts(
+    n_full: usize,
+    pivots: &[Pivot],
+    rows: &[ConstraintRow],
+) -> (Vec<f64>, Vec<(usize, Vec<(usize, f64)>)>) {
+    let mut e_p_static = vec![0.0; n_full];
+    let mut timed = Vec::new();
+    for p in pivots {
+        e_p_static[p.col] = p.rhs.iter().map(|(&r, &c)| c * rows[r].rhs).sum();
+        let terms: Vec<(usize, f64)> = p
+            .rhs
+            .iter()
+            .filter(|(&r, _)| rows[r].rhs_fn.is_some())
+            .map(|(&r, &c)| (r, c))
+            .collect();
+        if !terms.is_empty() {
+            timed.push((p.col, terms));
+        }
+    }
+    (e_p_static, timed)
+}
+
 impl Reduction {
     /// Eliminate `rows` on `n_full` coordinates; `tol` is the relative rank tolerance.
     pub fn new(n_full: usize, rows: &[ConstraintRow], tol: f64) -> Result<Self> {
-        let mut pivots: Vec<Pivot> = Vec::new();
-        let mut pivot_of: HashMap<usize, usize> = HashMap::new();
-        let mut occurs: HashMap<usize, Vec<usize>> = HashMap::new(); // free col -> pivot rows
-        let mut redundant = Vec::new();
-        let mut redundant_rows = Vec::new();
-        for (ri, row) in rows.iter().enumerate() {
-            for &(c, v) in &row.entries {
-                if c >= n_full || !v.is_finite() {
-                    return Err(AncfError::input(format!(
-                        "constraint '{}' has a bad entry ({c}, {v})",
-                        row.name
-                    )));
-                }
-            }
-            let mut r: BTreeMap<usize, f64> = BTreeMap::new();
-            for &(c, v) in &row.entries {
-                *r.entry(c).or_default() += v;
-            }
-            let norm0 = r.values().map(|v| v * v).sum::<f64>().sqrt();
-            let mut rhs: BTreeMap<usize, f64> = BTreeMap::from([(ri, 1.0)]);
-            // eliminate existing pivot columns (pivot rows hold no other pivot column)
-            let hits: Vec<(usize, f64)> = r
-                .iter()
-                .filter_map(|(&c, &v)| pivot_of.get(&c).map(|&p| (p, v)))
-                .collect();
-            for (p, v) in hits {
-                let pv = &pivots[p];
-                r.remove(&pv.col);
-                for (&c, &w) in &pv.free {
-                    *r.entry(c).or_default() -= v * w;
-                }
-                for (&k, &w) in &pv.rhs {
-                    *rhs.entry(k).or_default() -= v * w;
-                }
-            }
-            let max = r.values().fold(0.0f64, |m, v| m.max(v.abs()));
-            r.retain(|_, v| v.abs() > 1e-14 * max.max(norm0));
-            if norm0 == 0.0 || max <= tol * norm0 {
-                // dependent: redundant if the rhs also vanishes (checked at several times)
-                let scale = rhs
-                    .iter()
-                    .map(|(&k, &c)| c.abs() * rows[k].d(0.0)[0].abs().max(1.0))
-                    .sum::<f64>();
-                let consistent = [0.0, 0.37, 1.3, 2.9]
-                    .iter()
-                    .all(|&t| rhs_at(rows, &rhs, t, 0).abs() <= 1e3 * tol * scale);
-                if consistent {
-                    redundant.push(row.name.clone());
-                    redundant_rows.push(ri);
-                    continue;
-                }
-                let others: Vec<String> = rhs
-                    .iter()
-                    .filter(|(&k, c)| k != ri && c.abs() > tol)
-                    .map(|(&k, _)| format!("'{}'", rows[k].name))
-                    .collect();
-                return Err(AncfError::input(format!(
-                    "inconsistent constraints: '{}' contradicts {} (no state satisfies them all)",
-                    row.name,
-                    if others.is_empty() {
-                        "itself".to_string()
-                    } else {
-                        others.join(", ")
-                    }
-                )));
-            }
-            // threshold + fewest-occurrence pivot choice (ties: lowest column)
-            let (&col, &pv) = r
-                .iter()
-                .filter(|(_, v)| v.abs() >= 0.5 * max)
-                .min_by_key(|(c, _)| (occurs.get(c).map_or(0, |l| l.len()), **c))
-                .expect("non-empty row");
-            r.remove(&col);
-            for v in r.values_mut() {
-                *v /= pv;
-            }
-            for v in rhs.values_mut() {
-                *v /= pv;
-            }
-            let new_id = pivots.len();
-            // eliminate the new pivot column from the pivot rows that hold it
-            if let Some(list) = occurs.remove(&col) {
-                for p in list {
-                    let Some(w) = pivots[p].free.remove(&col) else {
-                        continue;
-                    };
-                    for (&c, &v) in &r {
-                        let e = pivots[p].free.entry(c).or_default();
-                        *e -= w * v;
-                        occurs.entry(c).or_default().push(p);
-                    }
-                    for (&k, &v) in &rhs {
-                        *pivots[p].rhs.entry(k).or_default() -= w * v;
-                    }
-                    pivots[p].free.retain(|_, v| *v != 0.0);
-                }
-            }
-            for &c in r.keys() {
-                occurs.entry(c).or_default().push(new_id);
-            }
-            pivot_of.insert(col, new_id);
-            pivots.push(Pivot { col, free: r, rhs });
-        }
-        for l in occurs.values_mut() {
-            l.sort_unstable();
-            l.dedup();
-        }
+        let Elimination {
+            pivots,
+            redundant,
+            redundant_rows,
+        } = eliminate(n_full, rows, tol)?;
         let rank = pivots.len();
-        let mut is_dep = vec![false; n_full];
-        for p in &pivots {
-            is_dep[p.col] = true;
-        }
-        let independent: Vec<usize> = (0..n_full).filter(|&c| !is_dep[c]).collect();
-        let mut qi = vec![usize::MAX; n_full];
-        for (k, &c) in independent.iter().enumerate() {
-            qi[c] = k;
-        }
-        // B column by column: independent coordinate k -> 1 at its row, -c at dependent rows.
-        let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); independent.len()];
-        for (k, &c) in independent.iter().enumerate() {
-            cols[k].push((c, 1.0));
-        }
-        for p in &pivots {
-            for (&c, &v) in &p.free {
-                cols[qi[c]].push((p.col, -v));
-            }
-        }
-        let mut col_ptr = vec![0];
-        let mut row_idx = Vec::new();
-        let mut values = Vec::new();
-        for mut col in cols {
-            col.sort_by_key(|&(r, _)| r);
-            for (r, v) in col {
-                row_idx.push(r);
-                values.push(v);
-            }
-            col_ptr.push(row_idx.len());
-        }
-        let b = CscMatrix {
-            nrows: n_full,
-            ncols: independent.len(),
-            col_ptr,
-            row_idx,
-            values,
-        };
+        let (independent, b) = null_space_basis(n_full, &pivots);
         let bt = b.transpose();
         let selection = b.values.len() == independent.len();
-        // e_p splits into the constant right-hand sides (once) and the time functions (per call)
-        let mut e_p_static = vec![0.0; n_full];
-        let mut timed = Vec::new();
-        for p in &pivots {
-            e_p_static[p.col] = p.rhs.iter().map(|(&r, &c)| c * rows[r].rhs).sum();
-            let terms: Vec<(usize, f64)> = p
-                .rhs
-                .iter()
-                .filter(|(&r, _)| rows[r].rhs_fn.is_some())
-                .map(|(&r, &c)| (r, c))
-                .collect();
-            if !terms.is_empty() {
-                timed.push((p.col, terms));
-            }
-        }
+        let (e_p_static, timed) = rheonomic_parts(n_full, &pivots, rows);
         Ok(Self {
             selection,
             gather: std::sync::OnceLock::new(),

@@ -25,7 +25,7 @@ pub mod generalized_alpha;
 pub mod statics;
 
 use crate::error::{AncfError, Result};
-pub use crate::linsolve::LinearSolverKind;
+pub use crate::linsolve::{LinearSolverKind, MatrixStructure};
 use crate::sparse::CscMatrix;
 use crate::time_function::TimeFunction;
 
@@ -206,15 +206,6 @@ pub struct StateReport {
     pub info: StepInfo,
     pub e: Vec<f64>,
     pub ev: Vec<f64>,
-}
-
-/// How the iteration matrix can be factorized.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MatrixStructure {
-    /// Symmetric positive definite: sparse Cholesky (LU if a matrix turns out indefinite).
-    SymmetricPositiveDefinite,
-    /// Anything else (augmented saddle point systems, non-symmetric tangents): LU.
-    General,
 }
 
 /// The weights of the iteration matrix `c_M M + c_C C + c_K K` (`c_M = 1`).
