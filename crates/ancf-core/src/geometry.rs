@@ -15,13 +15,16 @@ use std::collections::HashMap;
 /// Per-point data of one element geometry.
 #[derive(Debug, Clone)]
 pub struct ElementGeometry {
+    /// Number of quadrature points.
     pub nq: usize,
+    /// Number of effective shape functions of the element.
     pub nf: usize,
     /// `g[(q * 3 + j) * nf + a] = dN_a/dX_j` at point q.
     pub g: Vec<f64>,
     /// The same gradients transposed for vectorizing over points:
     /// `gt[(j * nf + a) * nq_pad + q]`, points padded with zeros to a multiple of 8.
     pub gt: Vec<f64>,
+    /// `nq` rounded up to a multiple of 8 (the row stride of `gt`).
     pub nq_pad: usize,
     /// `n[q * nf + a] = N_a` at point q.
     pub n: Vec<f64>,
@@ -48,7 +51,9 @@ impl ElementGeometry {
 /// Geometry of every element, deduplicated.
 #[derive(Debug, Clone)]
 pub struct GeometryCache {
+    /// The distinct geometries, in order of first appearance.
     pub geoms: Vec<ElementGeometry>,
+    /// Index into `geoms` of each element (length `n_elements`).
     pub of_element: Vec<u32>,
 }
 

@@ -29,9 +29,15 @@ pub struct Mesh {
 /// functions multiplying the *global* nodal vectors (see [`crate::element`]).
 #[derive(Debug, Clone, Copy)]
 pub struct EffectiveShape {
+    /// Number of effective shape functions in use (`n_funcs` of the element; entries past it are
+    /// unused).
     pub nf: usize,
+    /// Values `N_a` at the point.
     pub n: [f64; MAX_FUNCS],
+    /// Parameter gradients `dN_a/dxi_j`.
     pub d1: [[f64; 3]; MAX_FUNCS],
+    /// Second parameter derivatives in Voigt order ([`crate::element::D2_PAIRS`]); zero unless asked
+    /// for.
     pub d2: [[f64; 6]; MAX_FUNCS],
 }
 
@@ -298,21 +304,28 @@ impl Mesh {
         Ok(self)
     }
 
+    /// The element kind of every cell.
     pub fn kind(&self) -> ElementKind {
         self.kind
     }
+    /// The interpolation of the mesh's element kind.
     pub fn element(&self) -> &'static dyn Element {
         self.kind.element()
     }
+    /// Number of nodes.
     pub fn n_nodes(&self) -> usize {
         self.nodes.len()
     }
+    /// Number of elements (cells).
     pub fn n_elements(&self) -> usize {
         self.elements.len() / self.element().n_nodes()
     }
+    /// Global coordinates per node: 12 for the ANCF kinds (`[r, r_X1, r_X2, r_X3]`), 3 for the
+    /// position-only ones.
     pub fn dofs_per_node(&self) -> usize {
         self.kind.dofs_per_node()
     }
+    /// Length of the global coordinate vector `e`: `n_nodes * dofs_per_node`.
     pub fn n_dofs(&self) -> usize {
         self.nodes.len() * self.dofs_per_node()
     }

@@ -11,14 +11,18 @@ use crate::error::{AncfError, Result};
 /// domain's measure (1 for the unit cube).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuadratureRule {
+    /// Points in the reference parameter domain.
     pub points: Vec<[f64; 3]>,
+    /// Weights, one per point.
     pub weights: Vec<f64>,
 }
 
 impl QuadratureRule {
+    /// Number of points.
     pub fn len(&self) -> usize {
         self.points.len()
     }
+    /// True for a rule without points (rejected by [`crate::model::Model::with_rule`]).
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

@@ -21,9 +21,13 @@ use std::collections::{BTreeMap, HashMap};
 /// One scalar constraint `sum c_i e_i = rhs + f(t)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConstraintRow {
+    /// Name for reports (redundant and inconsistent rows are named by it).
     pub name: String,
+    /// Coefficients `(i, c_i)` over global coordinates.
     pub entries: Vec<(usize, f64)>,
+    /// Constant right-hand side.
     pub rhs: f64,
+    /// Time-dependent part `f(t)` of the right-hand side, if any.
     pub rhs_fn: Option<TimeFunction>,
 }
 
@@ -52,8 +56,11 @@ struct Pivot {
 /// The reduced coordinates of a constrained model.
 #[derive(Debug, Clone)]
 pub struct Reduction {
+    /// Number of full coordinates `e`.
     pub n_full: usize,
+    /// Number of reduced coordinates `q` (independent coordinates): `n_full - rank`.
     pub n_reduced: usize,
+    /// Number of independent constraint rows kept (pivot rows).
     pub rank: usize,
     /// `n_full x n_reduced`
     pub b: CscMatrix,

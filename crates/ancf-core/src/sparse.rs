@@ -21,10 +21,15 @@ use faer::{MatMut, Par};
 /// A square or rectangular CSC matrix with sorted row indices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CscMatrix {
+    /// Number of rows.
     pub nrows: usize,
+    /// Number of columns.
     pub ncols: usize,
+    /// Start of each column in `row_idx` / `values` (length `ncols + 1`, last entry `nnz`).
     pub col_ptr: Vec<usize>,
+    /// Row index of each stored entry, increasing within a column.
     pub row_idx: Vec<usize>,
+    /// Value of each stored entry.
     pub values: Vec<f64>,
 }
 
@@ -239,10 +244,13 @@ impl CscMatrix {
 /// The node-block sparsity pattern of a mesh and the per-element neighbour ranks.
 #[derive(Debug, Clone)]
 pub struct BlockPattern {
+    /// Coordinates per node (the size of a node block).
     pub dpn: usize,
+    /// The pattern as a matrix (values zero), `n_nodes * dpn` square.
     pub matrix: CscMatrix,
     /// `ranks[e * npe * npe + A * npe + B]`: rank of node(A) in the neighbour list of node(B).
     pub ranks: Vec<u32>,
+    /// Nodes per element.
     pub npe: usize,
 }
 

@@ -9,19 +9,26 @@ use nalgebra::Vector3;
 /// A scalar function of time for right-hand sides `d(t)`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TimeFunction {
+    /// A constant value.
     Constant(f64),
     /// `offset + amplitude sin(omega t + phase)`
     Harmonic {
+        /// Mean value.
         offset: f64,
+        /// Amplitude.
         amplitude: f64,
+        /// Angular frequency (rad/s).
         omega: f64,
+        /// Phase (rad).
         phase: f64,
     },
     /// `sum_k c_k t^k`
     Polynomial(Vec<f64>),
     /// Piecewise linear through (t_k, v_k), constant outside.
     Table {
+        /// Times, strictly increasing.
         t: Vec<f64>,
+        /// Values at those times.
         v: Vec<f64>,
     },
 }
@@ -114,8 +121,11 @@ impl TimeFunction {
 /// starting from the reference configuration at t = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rotation {
+    /// Direction of the axis (normalized by [`Rotation::unit_axis`]; must not be zero).
     pub axis: [f64; 3],
+    /// A point on the axis (reference coordinates, m).
     pub point: [f64; 3],
+    /// Angular rate (rad/s), positive counter-clockwise about `axis`.
     pub rate: f64,
 }
 

@@ -21,7 +21,10 @@ use nalgebra::{Matrix3, Vector3};
 /// `quantity = sum_a coef[a] e_a` (each a 3-vector equation).
 #[derive(Debug, Clone)]
 pub struct QuantityRow {
+    /// The element whose shape functions the coefficients belong to.
     pub element: usize,
+    /// One coefficient per effective shape function of the element (length `n_funcs`), the same for
+    /// the three spatial components.
     pub coef: Vec<f64>,
 }
 

@@ -29,6 +29,7 @@ pub enum At {
 /// What is made equal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Quantity {
+    /// The position `r` itself (C0 continuity, Eq. 9).
     Position,
     /// `r_X beta`
     Gradient(Vector3<f64>),
@@ -62,21 +63,27 @@ pub struct Constraints {
 }
 
 impl Constraints {
+    /// An empty builder for `mesh`; the rows added later refer to its global coordinates.
     pub fn new(mesh: Arc<Mesh>) -> Self {
         Self {
             mesh,
             rows: Vec::new(),
         }
     }
+    /// The mesh the rows are written for.
     pub fn mesh(&self) -> &Arc<Mesh> {
         &self.mesh
     }
+    /// The scalar rows added so far, in insertion order (the order the elimination of
+    /// [`crate::reduce`] processes them in).
     pub fn rows(&self) -> &[ConstraintRow] {
         &self.rows
     }
+    /// Number of scalar rows (a vector condition adds three).
     pub fn len(&self) -> usize {
         self.rows.len()
     }
+    /// True when no row was added.
     pub fn is_empty(&self) -> bool {
         self.rows.is_empty()
     }

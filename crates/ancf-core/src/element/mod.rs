@@ -123,7 +123,12 @@ impl ElementKind {
 #[derive(Debug, Clone, Copy)]
 pub enum FaceShape {
     /// The face `xi[axis] = value` of the unit cube.
-    Quad { axis: usize, value: f64 },
+    Quad {
+        /// The parameter axis normal to the face (0, 1, 2).
+        axis: usize,
+        /// The face's parameter value on that axis (0 or 1).
+        value: f64,
+    },
     /// A triangle with these three corners in parameter space.
     Triangle([[f64; 3]; 3]),
 }
@@ -131,7 +136,9 @@ pub enum FaceShape {
 /// A face of the reference element: its local nodes and shape.
 #[derive(Debug, Clone, Copy)]
 pub struct Face {
+    /// The element's local nodes on the face.
     pub nodes: &'static [usize],
+    /// Where the face lies in the parameter domain.
     pub shape: FaceShape,
 }
 
@@ -139,9 +146,14 @@ pub struct Face {
 /// (`dA = |J_o t1 x J_o t2| w`).
 #[derive(Debug, Clone, Copy)]
 pub struct FacePoint {
+    /// Element parameters of the point.
     pub xi: [f64; 3],
+    /// `dxi/ds` of the face's parameterization (s, t) in the unit square: a unit axis on a
+    /// quad, the edge `c1 - c0` on a triangle.
     pub t1: [f64; 3],
+    /// `dxi/dt` likewise (the edge `c2 - c0` on a triangle); only `|J_o t1 x J_o t2|` is used.
     pub t2: [f64; 3],
+    /// Weight on the parameterization of the face (`dA = |J_o t1 x J_o t2| w`).
     pub w: f64,
 }
 
