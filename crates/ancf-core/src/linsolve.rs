@@ -95,7 +95,9 @@ impl LinearSolverKind {
 #[derive(Debug)]
 #[allow(clippy::large_enum_variant)] // one per run: boxing the direct solver buys nothing
 pub enum LinearSolver {
+    /// Sparse Cholesky or LU factorization, solved by triangular substitution.
     Direct(SparseLu),
+    /// Preconditioned CG or BiCGStab on the matrix with its node-block Jacobi preconditioner.
     Krylov(Box<Krylov>),
 }
 

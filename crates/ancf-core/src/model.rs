@@ -160,18 +160,24 @@ impl Model {
         })
     }
 
+    /// The mesh the model was built on.
     pub fn mesh(&self) -> &Arc<Mesh> {
         &self.mesh
     }
+    /// The constitutive law shared by every element.
     pub fn material(&self) -> &Arc<dyn Material> {
         &self.material
     }
+    /// The quadrature rule of every element (the element's default unless given to
+    /// [`Model::with_rule`]).
     pub fn rule(&self) -> &QuadratureRule {
         &self.rule
     }
+    /// The per-point shape-function data, precomputed once per distinct element geometry.
     pub fn geometry(&self) -> &GeometryCache {
         &self.geometry
     }
+    /// Length of the global coordinate vector (the mesh's [`Mesh::n_dofs`]).
     pub fn n_dofs(&self) -> usize {
         self.mesh.n_dofs()
     }

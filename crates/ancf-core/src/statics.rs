@@ -32,6 +32,7 @@ pub struct StaticProblem {
 /// The equilibrium state and how it was reached.
 #[derive(Debug, Clone)]
 pub struct StaticSolution {
+    /// The equilibrium state (full coordinates, length `n_dofs`).
     pub e: Vec<f64>,
     /// Newton iterations summed over the load steps.
     pub iterations: usize,
@@ -39,8 +40,11 @@ pub struct StaticSolution {
     pub iterations_per_step: Vec<usize>,
     /// Final residual norm and the scale it was compared with.
     pub residual: f64,
+    /// The scale `max(lam |Q_ext|, |Q_int|)` the residual was compared with.
     pub residual_scale: f64,
+    /// Wall-clock time of the solve (s).
     pub wall_time: f64,
+    /// Number of unknowns solved for (reduced coordinates after the supports and constraints).
     pub n_free: usize,
 }
 

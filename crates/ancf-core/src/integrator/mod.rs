@@ -32,7 +32,9 @@ use crate::time_function::TimeFunction;
 /// Settings of a dynamic run (one set of defaults: [`DynamicOptions::default`]).
 #[derive(Debug, Clone)]
 pub struct DynamicOptions {
+    /// Time step (s): the first one, and the largest the rejection returns to.
     pub dt: f64,
+    /// End time (s); the run starts at t = 0.
     pub t_end: f64,
     /// Spectral radius at infinite frequency, in [0, 1].
     pub rho_inf: f64,
@@ -42,9 +44,11 @@ pub struct DynamicOptions {
     pub tolerance: f64,
     /// Smallest step the rejection may reach.
     pub min_dt: f64,
+    /// Uniform acceleration (m/s^2) applied to the mass, e.g. `[0, 0, -9.81]`.
     pub gravity: Option<[f64; 3]>,
     /// Generalized external forces (n_full), multiplied by `force_scale(t)` if given.
     pub forces: Option<Vec<f64>>,
+    /// Time function scaling `forces` (its value; a missing one means a constant factor 1).
     pub force_scale: Option<TimeFunction>,
     /// Keep the factorized iteration matrix across iterations and steps (modified Newton) while
     /// the corrections shrink fast enough; refactorize when they do not, or the step changes.
@@ -123,8 +127,11 @@ impl Default for DynamicOptions {
 /// What a step hands to the observer.
 #[derive(Debug, Clone, Default)]
 pub struct StepInfo {
+    /// Time (s) of the accepted state.
     pub t: f64,
+    /// Kinetic energy `q'^T M q' / 2` (J).
     pub kinetic: f64,
+    /// Stored energy of the material (J; for a fluid, its volumetric part `k (J - 1)^2 / 2`).
     pub strain: f64,
     /// Work of the external forces since t = 0: exact for gravity (`Q_g . (e - e_0)`),
     /// trapezoidal in time for the scaled loads.
@@ -133,20 +140,29 @@ pub struct StepInfo {
     /// zero for rate-independent materials): kinetic + strain - external work + dissipated
     /// stays constant up to the scheme's numerical dissipation.
     pub dissipated: f64,
+    /// Newton iterations the step took (0 for the initial state and explicit steps).
     pub newton_iterations: usize,
     /// Krylov iterations of the step's linear solves (0 with the direct solver).
     pub linear_iterations: usize,
+    /// Largest violation of the constraints at the state: `|C e - d(t)|` over the linear rows and
+    /// `|Phi(q, t)|` over the joints (max norm, in the constraints' units).
     pub constraint_violation: f64,
 }
 
 /// Summary of a run.
 #[derive(Debug, Clone)]
 pub struct DynamicSummary {
+    /// Accepted steps.
     pub steps: usize,
+    /// Steps rejected (Newton did not converge) and retried with half the step.
     pub rejected_steps: usize,
+    /// Newton iterations over all accepted steps.
     pub newton_iterations: usize,
+    /// Wall-clock time of the run (s).
     pub wall_time: f64,
+    /// Time of the last accepted state (s), `t_end` up to round-off.
     pub t_final: f64,
+    /// Number of unknowns the integrator solved for (reduced coordinates).
     pub n_reduced: usize,
     /// Numeric factorizations of the iteration matrix (preconditioner updates for Krylov).
     pub factorizations: usize,
@@ -203,8 +219,12 @@ pub type Observer<'o> = dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()> + 'o;
 /// the driver's), and the full position and velocity handed to the observer.
 #[derive(Debug, Clone)]
 pub struct StateReport {
+    /// The energies, work and violation of the state ([`StepInfo::newton_iterations`] is filled in
+    /// by the driver).
     pub info: StepInfo,
+    /// Full coordinates `e` (length `n_full`, the mesh's global layout).
     pub e: Vec<f64>,
+    /// Full velocities `e'` (length `n_full`).
     pub ev: Vec<f64>,
 }
 
@@ -220,7 +240,9 @@ pub enum MatrixStructure {
 /// The weights of the iteration matrix `c_M M + c_C C + c_K K` (`c_M = 1`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IterationCoefficients {
+    /// Weight of the stiffness `K` (for generalized-alpha `beta h^2 (1 - alpha_f) / (1 - alpha_m)`).
     pub c_k: f64,
+    /// Weight of the damping `C` (for generalized-alpha `gamma h (1 - alpha_f) / (1 - alpha_m)`).
     pub c_c: f64,
 }
 
@@ -285,13 +307,19 @@ pub trait SecondOrderSystem {
 /// Generalized-alpha parameters from the spectral radius (Chung & Hulbert 1993).
 #[derive(Debug, Clone, Copy)]
 pub struct Coeffs {
+    /// `alpha_m = (2 rho - 1) / (rho + 1)`.
     pub am: f64,
+    /// `alpha_f = rho / (rho + 1)`.
     pub af: f64,
+    /// Newmark `gamma = 1/2 + alpha_f - alpha_m` (second-order accuracy).
     pub gamma: f64,
+    /// Newmark `beta = (gamma + 1/2)^2 / 4` (unconditional stability).
     pub beta: f64,
 }
 
 impl Coeffs {
+    /// The coefficients for spectral radius at infinite frequency `rho` in [0, 1] (1: no numerical
+    /// dissipation, trapezoidal rule; 0: asymptotic annihilation).
     pub fn new(rho: f64) -> Self {
         let am = (2.0 * rho - 1.0) / (rho + 1.0);
         let af = rho / (rho + 1.0);

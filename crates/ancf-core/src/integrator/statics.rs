@@ -12,8 +12,11 @@ use crate::error::{AncfError, Result};
 /// Solver settings.
 #[derive(Debug, Clone)]
 pub struct StaticOptions {
+    /// Number of equal load increments: the load factor runs `1/n, 2/n, ..., 1` (at least 1).
     pub load_steps: usize,
+    /// Newton iterations allowed per load step before the solve fails.
     pub max_iterations: usize,
+    /// Relative residual tolerance: converged when `|R| <= tolerance * max(lam |Q_ext|, |Q_int|)`.
     pub tolerance: f64,
     /// Initial state (default: the reference state). Fixed coordinates keep these values.
     pub initial: Option<Vec<f64>>,

@@ -47,11 +47,15 @@ pub type Tangent9 = SMatrix<f64, 9, 9>;
 /// weight by the kernel.
 #[derive(Debug, Clone, Copy)]
 pub struct TangentTerms {
+    /// Weight of `(L g_a)(L g_b)^T` (lambda for both solids).
     pub c1: f64,
+    /// Weight of `(L g_b)(L g_a)^T` (mu for SVK, `mu - lambda ln J` for Neo-Hookean).
     pub c2: f64,
+    /// The 3x3 matrix `L` (`F` for SVK, `F^-T` for Neo-Hookean).
     pub l: Matrix3<f64>,
     /// `A` and `B`; `None` when the term is absent (saves the work).
     pub ab: Option<(Matrix3<f64>, Matrix3<f64>)>,
+    /// The geometric-stress matrix `Sg` of the term `(g_a . Sg g_b) I` (`S` for SVK).
     pub sg: Matrix3<f64>,
 }
 
@@ -100,8 +104,11 @@ impl TangentTerms {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MaterialKind {
+    /// [`SaintVenantKirchhoff`]: linear in the Green-Lagrange strain.
     SaintVenantKirchhoff,
+    /// [`NeoHookean`]: compressible, for large strain and compression.
     NeoHookean,
+    /// [`NewtonianFluid`]: viscous stress of the rate of deformation plus a bulk penalty.
     NewtonianFluid,
 }
 

@@ -108,6 +108,7 @@ pub const DEFAULT_PRESSURE_STABILIZATION: f64 = 1.0e6;
 /// Newtonian fluid with a bulk penalty.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonianFluid {
+    /// Mass density in the reference configuration (kg/m^3).
     pub density: f64,
     /// Shear viscosity mu (Pa s).
     pub viscosity: f64,

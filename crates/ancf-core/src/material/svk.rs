@@ -9,8 +9,12 @@ use nalgebra::Matrix3;
 /// St. Venant-Kirchhoff solid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SaintVenantKirchhoff {
+    /// Young's modulus E (Pa). Read-only in effect: the Lame constants are derived from it by
+    /// [`SaintVenantKirchhoff::new`].
     pub young_modulus: f64,
+    /// Poisson's ratio nu, in (-1, 0.5).
     pub poisson_ratio: f64,
+    /// Mass density in the reference configuration (kg/m^3).
     pub density: f64,
     /// Kelvin-Voigt retardation time (s), 0 without damping (see
     /// [`super::kelvin_voigt_stress`]).

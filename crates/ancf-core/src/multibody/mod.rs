@@ -36,11 +36,16 @@ use nalgebra::{Matrix3, Vector3};
 /// and its initial pose.
 #[derive(Debug, Clone)]
 pub struct RigidBody {
+    /// Mass m (kg), positive.
     pub mass: f64,
+    /// Centre of mass c in the local frame (m, relative to the local origin).
     pub com: [f64; 3],
     /// Inertia tensor about the local origin, in the local frame.
     pub inertia: Matrix3<f64>,
+    /// Initial world position of the local origin (m).
     pub position: [f64; 3],
+    /// Initial rotation matrix A (local to world): its columns are the body axes `u1, u2, u3` in world
+    /// coordinates; must be proper orthogonal.
     pub orientation: Matrix3<f64>,
 }
 
@@ -92,17 +97,24 @@ impl RigidBody {
 /// coordinates with time-dependent coefficients, so it stays in the augmented system.
 #[derive(Debug, Clone)]
 pub struct Driver {
+    /// Index of the driven body in [`MultibodySystem::bodies`].
     pub body: usize,
+    /// The body vector v (local frame), normal to the revolute joint's body axis.
     pub vector: [f64; 3],
+    /// The ground axis of rotation (world frame).
     pub axis: [f64; 3],
+    /// The prescribed angle phi(t) (rad); `phi(0)` must be 0.
     pub phi: crate::constraint::TimeFunction,
 }
 
 /// A flexible model plus rigid bodies. Full coordinates: the mesh's, then 12 per body.
 #[derive(Debug)]
 pub struct MultibodySystem<'a> {
+    /// The flexible model; its coordinates come first in the full vector.
     pub model: &'a Model,
+    /// The rigid bodies, 12 natural coordinates each after the mesh's.
     pub bodies: Vec<RigidBody>,
+    /// The driving constraints added with [`MultibodySystem::add_driver`].
     pub drivers: Vec<Driver>,
     /// Bilinear constraints of joints between bodies (axis alignment of revolute joints).
     joint_rows: Vec<Bilinear>,
@@ -151,6 +163,9 @@ impl Bilinear {
 }
 
 impl<'a> MultibodySystem<'a> {
+    /// The system of `model` and `bodies`, without joints or drivers. Errors when a body's mass
+    /// properties are not physical (mass not positive, mass block not positive definite) or its
+    /// orientation is not a rotation matrix, naming the body.
     pub fn new(model: &'a Model, bodies: Vec<RigidBody>) -> Result<Self> {
         for (b, body) in bodies.iter().enumerate() {
             body.mass_block()
@@ -503,9 +518,11 @@ impl<'a> MultibodySystem<'a> {
             phi_tt,
         }
     }
+    /// Number of mesh coordinates (the first block of the full vector).
     pub fn n_mesh(&self) -> usize {
         self.model.n_dofs()
     }
+    /// Number of full coordinates: the mesh's plus 12 per body.
     pub fn n_full(&self) -> usize {
         self.n_mesh() + 12 * self.bodies.len()
     }
