@@ -168,38 +168,58 @@ fn mesh_scale(mesh: &Mesh) -> f64 {
 /// A located probe.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Probe {
+    /// Position `r(xi)` of a material point (3 values, m).
     Position {
+        /// Element holding the point.
         element: usize,
+        /// Parameters of the point in that element.
         xi: [f64; 3],
     },
+    /// Velocity `sum_a N_a(xi) e'_a` of a material point (3 values, m/s).
     Velocity {
+        /// Element holding the point.
         element: usize,
+        /// Parameters of the point in that element.
         xi: [f64; 3],
     },
+    /// Green-Lagrange normal strains `E_ii = (C_ii - 1) / 2` at a material point (3 values).
     Strain {
+        /// Element holding the point.
         element: usize,
+        /// Parameters of the point in that element.
         xi: [f64; 3],
     },
+    /// The jump `F_a - F_b` of the deformation gradient at one point seen from two elements
+    /// (9 values, row-major).
     GradientJump {
+        /// The element `a` and the point's parameters in it.
         a: (usize, [f64; 3]),
+        /// The element `b` and the point's parameters in it.
         b: (usize, [f64; 3]),
     },
     /// Body `body` (index among the bodies), point `local` in its axes.
     Body {
+        /// Index of the body among the system's bodies.
         body: usize,
+        /// The point in the body's local axes (m).
         local: [f64; 3],
     },
     /// The mesh's mass centre: `w` holds the three row vectors `w_d = M u_d / m` one after the
     /// other (3 x n_dofs of the mesh).
     MassCentre {
+        /// The three weight rows `w_1, w_2, w_3` (`3 * n_dofs` values).
         w: Vec<f64>,
     },
     /// J and the fluid pressure at a material point of a fluid with bulk modulus k: `p = -k (J -
     /// 1)` for the penalty, the projected pressure of the mixed form (`mixed`).
     Pressure {
+        /// Element holding the point.
         element: usize,
+        /// Parameters of the point in that element.
         xi: [f64; 3],
+        /// The penalty bulk modulus k (Pa) of the fluid.
         bulk_modulus: f64,
+        /// The mixed form's pressure interpolation at the point; `None` for the penalty form.
         mixed: Option<Box<crate::kernel_mixed::MixedPointPressure>>,
     },
 }

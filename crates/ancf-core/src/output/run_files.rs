@@ -22,7 +22,9 @@ use std::path::{Path, PathBuf};
 /// How a run ended, as `summary.json` says it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RunStatus {
+    /// The run reached its end (`t_end`, or the static equilibrium).
     Ok,
+    /// The run stopped on an error; `summary.json` carries it.
     Failed,
     /// Stopped on request (SIGINT / SIGTERM, or a callback): the rows written so far are valid.
     Interrupted,

@@ -528,6 +528,7 @@ pub struct PvdSeries {
 }
 
 impl PvdSeries {
+    /// An empty collection to be written at `path` (nothing is written before the first frame).
     pub fn new(path: &Path) -> Self {
         Self {
             path: path.to_path_buf(),

@@ -40,6 +40,7 @@ pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
 
 /// The model and the loads: what static and dynamic runs share.
 pub struct Parts {
+    /// The flexible model (mesh, material, quadrature, geometry cache).
     pub model: Arc<Model>,
     /// The loads; `fixed_dofs` is empty: the supports are rows of `constraints`.
     pub problem: StaticProblem,
@@ -49,6 +50,7 @@ pub struct Parts {
     pub clamped: Vec<usize>,
     /// The container's walls (empty without a `[container]`).
     pub walls: Vec<Wall>,
+    /// The `[static]` settings (load steps, iterations, tolerance).
     pub static_options: StaticOptions,
 }
 
@@ -56,13 +58,19 @@ pub struct Parts {
 pub struct DynamicRun<'m> {
     /// The rigid bodies and joints; None without bodies (the mesh alone).
     pub system: Option<MultibodySystem<'m>>,
+    /// The elimination of every linear constraint row, `e = B q + e_p(t)`.
     pub reduction: Reduction,
     /// Initial state and velocity: the mesh's coordinates, then 12 per body.
     pub e0: Vec<f64>,
+    /// The initial velocities, laid out like `e0`.
     pub v0: Vec<f64>,
+    /// The `[[probe]]`s, located on the reference configuration, in the order of their columns.
     pub probes: Vec<Probe>,
+    /// The `[dynamics]` settings (step, end time, Newton, loads, linear solver).
     pub options: DynamicOptions,
+    /// Implicit generalized-alpha or explicit central differences.
     pub integrator: IntegratorKind,
+    /// A row (probes, energies) every `output_every` accepted steps (at least 1).
     pub output_every: usize,
 }
 
@@ -219,6 +227,7 @@ fn model_name(k: MaterialKind) -> &'static str {
 pub struct Wall {
     /// "x-", "x+", "y-", "y+", "bottom" or "lid".
     pub name: String,
+    /// The normal axis of the wall (0, 1, 2 for x, y, z).
     pub axis: usize,
     /// Outward normal sign of the wall (from the fluid into the wall): -1 or +1.
     pub outward: f64,

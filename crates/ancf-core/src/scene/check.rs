@@ -13,8 +13,11 @@ use serde::Serialize;
 pub struct CheckReport {
     /// "dynamic" (with `[dynamics]`) or "static".
     pub kind: String,
+    /// The element kind's scene name.
     pub element: String,
+    /// Number of elements.
     pub n_elements: usize,
+    /// Number of mesh nodes.
     pub n_nodes: usize,
     /// Coordinates of the mesh (as `summary.json`'s `n_dofs`).
     pub n_dofs: usize,
@@ -25,7 +28,9 @@ pub struct CheckReport {
     pub n_reduced: usize,
     /// Linear constraint rows and their rank (rows - rank are redundant).
     pub constraint_rows: usize,
+    /// Rank of the linear constraint rows (the rows kept by the elimination).
     pub constraint_rank: usize,
+    /// Number of mesh nodes held by the `[[clamp]]` planes.
     pub clamped_nodes: usize,
     /// `name (mass kg)` per body.
     pub bodies: Vec<String>,

@@ -106,23 +106,40 @@ pub fn report_json(rep: &DynamicReport) -> Result<String> {
 /// What a dynamic run reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct DynamicReport {
+    /// The element kind's scene name (`"brick"`, `"hex8"`, `"ancf_tet"`, ...).
     pub element: String,
+    /// Coordinates of the mesh.
     pub n_dofs: usize,
+    /// Number of rigid bodies (12 natural coordinates each, after the mesh's).
     pub n_bodies: usize,
+    /// Unknowns the integrator solved for, after the linear constraints were eliminated.
     pub n_reduced: usize,
+    /// Scalar linear constraint rows given to the elimination (kept and redundant).
     pub constraint_rows: usize,
+    /// Rows dropped as redundant (dependent with a consistent right-hand side).
     pub redundant_constraints: usize,
+    /// Accepted time steps.
     pub steps: usize,
+    /// Steps rejected and retried with a smaller step.
     pub rejected_steps: usize,
+    /// Newton iterations over the run.
     pub newton_iterations: usize,
+    /// Numeric factorizations of the iteration matrix (preconditioner updates for Krylov).
     pub factorizations: usize,
     /// "direct" or "iterative", and the Krylov iterations over the run.
     pub linear_solver: &'static str,
+    /// Krylov iterations over the run (0 with the direct solver).
     pub linear_iterations: usize,
+    /// Wall-clock time of the integration (s).
     pub wall_time_s: f64,
+    /// Time of the last accepted state (s).
     pub t_final: f64,
+    /// Largest constraint violation over the accepted states (see
+    /// [`crate::integrator::StepInfo::constraint_violation`]).
     pub max_constraint_violation: f64,
+    /// Kinetic energy at the last state (J).
     pub final_kinetic: f64,
+    /// Strain energy at the last state (J).
     pub final_strain: f64,
     /// Where the wall time went (residual, assembly, factorization, solve, constraints, output).
     pub time_split_s: crate::integrator::Timings,
@@ -133,26 +150,43 @@ pub struct DynamicReport {
 /// Displacement of a probe point.
 #[derive(Debug, Clone, Serialize)]
 pub struct ProbeResult {
+    /// The reference point asked for (m).
     pub point: [f64; 3],
+    /// The element it was located in (the first holding it).
     pub element: usize,
+    /// Its position at equilibrium (m).
     pub position: [f64; 3],
+    /// Position minus reference position (m).
     pub displacement: [f64; 3],
 }
 
 /// What a static run reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct StaticReport {
+    /// The element kind's scene name.
     pub element: String,
+    /// Number of mesh nodes.
     pub n_nodes: usize,
+    /// Number of elements.
     pub n_elements: usize,
+    /// Coordinates of the mesh.
     pub n_dofs: usize,
+    /// Unknowns solved for (coordinates left free by the clamps and constraints).
     pub n_free: usize,
+    /// Load increments of the Newton driver.
     pub load_steps: usize,
+    /// Newton iterations summed over the load steps.
     pub newton_iterations: usize,
+    /// Newton iterations of each load step.
     pub iterations_per_step: Vec<usize>,
+    /// Final residual norm.
     pub residual: f64,
+    /// Wall-clock time of the elimination and the Newton solve (s).
     pub wall_time_s: f64,
+    /// Displacement (m) of the point at the centre of the box's `X1 = max` face (`origin + (a, b/2,
+    /// c/2)`), the cantilever's tip.
     pub tip_displacement: [f64; 3],
+    /// The `[output] probes` points, in their order.
     pub probes: Vec<ProbeResult>,
 }
 
