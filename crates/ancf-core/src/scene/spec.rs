@@ -14,14 +14,20 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// `[mesh]`: the box mesh (element kind, size, cells).
     pub mesh: MeshSpec,
+    /// `[material]`: the constitutive law and its parameters.
     pub material: MaterialSpec,
+    /// `[[clamp]]`: planes whose nodes have every coordinate held at its reference value.
     #[serde(default)]
     pub clamp: Vec<PlaneSpec>,
+    /// `[loads]`: gravity, surface tractions and nodal forces.
     #[serde(default)]
     pub loads: LoadSpec,
+    /// `[static]`: the Newton settings of a static run.
     #[serde(default, rename = "static")]
     pub statics: StaticSpec,
+    /// `[output]`: static probe points and the VTU output.
     #[serde(default)]
     pub output: OutputSpec,
     /// A dynamic run instead of a static one.
@@ -32,6 +38,7 @@ pub struct Scene {
     /// prescribed motions of those points, eliminated as linear rheonomic constraints).
     #[serde(default)]
     pub driver: Option<DriverSpec>,
+    /// `[constraints]`: curvature continuity conditions.
     #[serde(default)]
     pub constraints: ConstraintSpec,
     /// Rigid bodies (natural coordinates, see [`crate::multibody`]); with any, the run solves
@@ -41,6 +48,7 @@ pub struct Scene {
     /// Joints between bodies, the ground and the mesh.
     #[serde(default)]
     pub joint: Vec<JointSpec>,
+    /// `[[probe]]`: the quantities a dynamic run writes per row.
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
     /// A moving tank of slip walls (issue 10 item 3).
@@ -77,10 +85,13 @@ fn default_walls() -> Vec<String> {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotionSpec {
+    /// Displacement along x (m).
     #[serde(default)]
     pub x: Option<DriveSpec>,
+    /// Displacement along y (m).
     #[serde(default)]
     pub y: Option<DriveSpec>,
+    /// Displacement along z (m).
     #[serde(default)]
     pub z: Option<DriveSpec>,
 }
@@ -102,6 +113,7 @@ impl MotionSpec {
 pub struct BodySpec {
     /// Referenced by joints and probes ("ground" and "mesh" are reserved).
     pub name: String,
+    /// Mass (kg), positive.
     pub mass: f64,
     /// About the centre of mass in body axes: principal moments `[I1, I2, I3]` or a 3x3 tensor.
     /// Default: a solid box of `size`.
@@ -161,10 +173,13 @@ pub fn body_index(bodies: &[BodySpec], name: &str) -> Result<usize> {
     })
 }
 
+/// A body's inertia tensor about its centre of mass, in body axes (kg m^2).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(untagged)]
 pub enum InertiaSpec {
+    /// Principal moments `[I1, I2, I3]` about the body axes (a diagonal tensor).
     Principal([f64; 3]),
+    /// The full symmetric 3x3 tensor, by rows.
     Tensor([[f64; 3]; 3]),
 }
 
@@ -195,13 +210,17 @@ impl JointKind {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointSpec {
+    /// Revolute, spherical or fixed.
     pub kind: JointKind,
+    /// Name of the body the joint holds.
     pub body: String,
     /// "ground", "mesh" or a body name.
     #[serde(default)]
     pub to: Option<String>,
+    /// The joint point (world, m, at t = 0); required for revolute and spherical joints.
     #[serde(default)]
     pub point: Option<[f64; 3]>,
+    /// The revolute joint's axis direction (world, at t = 0); required for revolute joints.
     #[serde(default)]
     pub axis: Option<[f64; 3]>,
     /// Spherical joint to the mesh: the element holding the point (default: located).
@@ -212,7 +231,7 @@ pub struct JointSpec {
     pub drive: Option<DriveSpec>,
 }
 
-/// A joint angle phi(t) (rad), phi(0) = 0.
+/// A function of time: a joint angle phi(t) (rad, phi(0) = 0) or a container displacement (m).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriveSpec {
@@ -222,18 +241,28 @@ pub enum DriveSpec {
     Polynomial(Vec<f64>),
     /// phi = offset + amplitude sin(omega t + phase)
     Harmonic {
+        /// Amplitude (rad for a joint drive, m for a container motion).
         amplitude: f64,
+        /// Angular frequency (rad/s).
         omega: f64,
+        /// Phase (rad), default 0.
         #[serde(default)]
         phase: f64,
+        /// Offset, default 0 (a joint drive still needs phi(0) = 0).
         #[serde(default)]
         offset: f64,
     },
     /// piecewise linear through (t_k, v_k)
-    Table { t: Vec<f64>, v: Vec<f64> },
+    Table {
+        /// Times (s), strictly increasing.
+        t: Vec<f64>,
+        /// Values at those times (rad, or m for a container motion).
+        v: Vec<f64>,
+    },
 }
 
 impl DriveSpec {
+    /// The function of time this drive describes.
     pub fn to_function(&self) -> TimeFunction {
         use TimeFunction as F;
         match self {
@@ -269,11 +298,16 @@ pub enum IntegratorKind {
     CentralDifference,
 }
 
+/// `[dynamics]`: a dynamic run from t = 0 to `t_end`.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DynamicSpec {
+    /// End time (s), non-negative.
     pub t_end: f64,
+    /// Time step (s), positive; step rejection may halve it temporarily.
     pub dt: f64,
+    /// Spectral radius at infinite frequency of generalized-alpha, in [0, 1] (default 0.8; 1: no
+    /// numerical damping).
     #[serde(default = "rho_default")]
     pub rho_inf: f64,
     /// Write the probes every this many steps (default 1).
@@ -308,11 +342,14 @@ fn rho_default() -> f64 {
     0.8
 }
 
+/// `[driver]`: a rigid body rotating at a constant rate about a ground axis, holding the mesh at
+/// material points (prescribed motions of those points).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DriverSpec {
     /// Revolute axis direction and a point on it.
     pub axis: [f64; 3],
+    /// A point on the axis (m).
     pub point: [f64; 3],
     /// phi(t) = rate t (rad/s).
     pub rate: f64,
@@ -327,6 +364,7 @@ fn yes() -> bool {
     true
 }
 
+/// `[constraints]`: conditions between the elements of the mesh.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintSpec {
@@ -389,10 +427,13 @@ impl ProbeKind {
     }
 }
 
+/// A `[[probe]]`: a named quantity written as columns of every row of a dynamic run.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
+    /// Column prefix of the probe's values (`<name>_x`, ...).
     pub name: String,
+    /// What the probe reports.
     pub kind: ProbeKind,
     /// Material point (reference configuration); for "body" probes a world point at t = 0
     /// attached to the body (default: its centre of mass).
@@ -411,16 +452,22 @@ pub struct ProbeSpec {
     pub body: Option<String>,
 }
 
+/// `[mesh]`: a structured box mesh `origin + [0, a] x [0, b] x [0, c]`.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSpec {
     /// Any name [`ElementKind::from_name`] accepts; written back as the kind's canonical name.
     #[serde(with = "element_kind")]
     pub element: ElementKind,
+    /// Box edge lengths `[a, b, c]` (m), positive.
     pub size: [f64; 3],
+    /// Cells per direction, at least 1 each.
     pub cells: [usize; 3],
+    /// The box corner with the smallest coordinates (m), default the origin.
     #[serde(default)]
     pub origin: [f64; 3],
+    /// Quadrature: Gauss points per direction for bricks (hex8: at least 2), the polynomial degree
+    /// (2 or 6) for tetrahedra; default the element's own rule.
     #[serde(default)]
     pub quadrature: Option<usize>,
     /// Tetrahedra per cell for tetrahedral kinds (5 or 6).
@@ -453,9 +500,11 @@ fn five() -> usize {
     5
 }
 
+/// `[material]`: the law and its parameters (solid or fluid fields, per `model`).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
+    /// `"saint_venant_kirchhoff"`, `"neo_hookean"` or `"newtonian_fluid"`.
     pub model: MaterialKind,
     /// Solids only (required there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -463,6 +512,7 @@ pub struct MaterialSpec {
     /// Solids only (required there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poisson_ratio: Option<f64>,
+    /// Mass density in the reference configuration (kg/m^3), positive.
     pub density: f64,
     /// Newtonian fluid only (required there): dynamic viscosity mu (Pa s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -496,43 +546,61 @@ pub struct MaterialSpec {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlaneSpec {
+    /// The normal axis of the plane: 0, 1 or 2 (X1, X2, X3).
     pub axis: usize,
+    /// The plane's coordinate on that axis (m).
     pub value: f64,
 }
 
+/// `[loads]`: the external loads, applied fully in dynamic runs and in `load_steps` increments in
+/// static ones.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadSpec {
+    /// Gravitational acceleration (m/s^2), e.g. `[0, 0, -9.81]`.
     #[serde(default)]
     pub gravity: Option<[f64; 3]>,
+    /// `[[loads.traction]]`: uniform tractions on boundary faces.
     #[serde(default)]
     pub traction: Vec<TractionSpec>,
+    /// `[[loads.nodal]]`: point forces on nodes.
     #[serde(default)]
     pub nodal: Vec<NodalSpec>,
 }
 
+/// A uniform traction on the element faces lying in the plane `X[axis] = value`.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TractionSpec {
+    /// The normal axis of the plane: 0, 1 or 2.
     pub axis: usize,
+    /// The plane's coordinate on that axis (m).
     pub value: f64,
+    /// Force per reference area (N/m^2), a fixed direction (not a follower load).
     pub traction: [f64; 3],
 }
 
+/// A force on the position coordinates of one node.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodalSpec {
+    /// Node index (0-based, in the mesh's node order).
     pub node: usize,
+    /// Force (N).
     pub force: [f64; 3],
 }
 
+/// `[static]`: the Newton driver with load stepping.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StaticSpec {
+    /// Equal load increments (default 1).
     #[serde(default = "one")]
     pub load_steps: usize,
+    /// Newton iterations per load step (default 25).
     #[serde(default = "max_it")]
     pub max_iterations: usize,
+    /// Relative residual tolerance (default 1e-10).
     #[serde(default = "tol")]
     pub tolerance: f64,
 }
@@ -557,6 +625,7 @@ impl Default for StaticSpec {
     }
 }
 
+/// `[output]`: what a run writes besides its report.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
