@@ -32,6 +32,8 @@
 //! the position and its three gradients with respect to the structure coordinates X.
 //! Position-only kinds (the linear tetrahedron) own `[3k, 3k + 3)`.
 
+#![deny(missing_docs)]
+
 pub(crate) mod colouring;
 pub mod constraint;
 pub mod dynamics;

@@ -20,7 +20,7 @@
 //! ## The augmented system
 //! The bodies with the nonlinear (rigidity, bilinear joint and driving) constraints form the
 //! augmented equations of motion (Eq. 17), integrated as a
-//! [`crate::integrator::SecondOrderSystem`]: see [`system`].
+//! [`crate::integrator::SecondOrderSystem`]: see [`AugmentedSystem`].
 
 mod system;
 

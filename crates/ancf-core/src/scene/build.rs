@@ -188,8 +188,8 @@ fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
     m
 }
 
-/// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (see
-/// [`hex8_fluid_defaults`]).
+/// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (a scene's hex8 fluid
+/// under gravity gets it unless it sets `hourglass_modulus`, see `hex8_fluid_defaults`).
 pub const HEX8_HOURGLASS: f64 = 0.2;
 
 /// The fluid's `incompressibility`, `pressure_stabilization` and `hourglass_modulus` fields.
