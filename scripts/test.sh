@@ -24,6 +24,13 @@ cargo fmt --all --check
 echo "== cargo clippy (warnings are errors) =="
 cargo clippy --release --workspace --all-targets -- -D warnings
 
+# The Rust API documentation of ancf-core: its lib.rs denies missing_docs (every public item is
+# documented), and rustdoc's own lints (broken or private intra-doc links, bare URLs, invalid
+# HTML) are errors here. (The first run checks the dependencies once more, with the library's
+# features rather than clippy's --all-targets ones; later runs reuse that.)
+echo "== cargo doc -p ancf-core (warnings are errors) =="
+RUSTDOCFLAGS="-D warnings" cargo doc --release -p ancf-core --no-deps
+
 echo "== ruff check / ruff format --check (config: pyproject.toml [tool.ruff]) =="
 ruff check .
 ruff format --check .

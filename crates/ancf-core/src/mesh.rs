@@ -36,8 +36,8 @@ pub struct EffectiveShape {
     pub n: [f64; MAX_FUNCS],
     /// Parameter gradients `dN_a/dxi_j`.
     pub d1: [[f64; 3]; MAX_FUNCS],
-    /// Second parameter derivatives in Voigt order ([`crate::element::D2_PAIRS`]); zero unless asked
-    /// for.
+    /// Second parameter derivatives in Voigt order ([`crate::element::D2_PAIRS`]); zero unless
+    /// asked for.
     pub d2: [[f64; 6]; MAX_FUNCS],
 }
 

@@ -23,7 +23,7 @@ use std::collections::{BTreeMap, HashMap};
 pub struct ConstraintRow {
     /// Name for reports (redundant and inconsistent rows are named by it).
     pub name: String,
-    /// Coefficients `(i, c_i)` over global coordinates.
+    /// The nonzero coefficients `(i, c_i)`, `i` a full coordinate index.
     pub entries: Vec<(usize, f64)>,
     /// Constant right-hand side.
     pub rhs: f64,

@@ -43,7 +43,8 @@ pub enum TetVariant {
 /// The 48-DOF ANCF tetrahedron.
 #[derive(Debug, Clone, Copy)]
 pub struct TetAncf {
-    /// Which face-point rule defines the shape functions (Eq. A.13 or its quadratic-precision variant).
+    /// Which face-point rule defines the shape functions (Eq. A.13 or its quadratic-precision
+    /// variant).
     pub variant: TetVariant,
 }
 

@@ -129,7 +129,7 @@ impl Default for DynamicOptions {
 pub struct StepInfo {
     /// Time (s) of the accepted state.
     pub t: f64,
-    /// Kinetic energy `q'^T M q' / 2` (J).
+    /// Kinetic energy `e'^T M e' / 2` (J).
     pub kinetic: f64,
     /// Stored energy of the material (J; for a fluid, its volumetric part `k (J - 1)^2 / 2`).
     pub strain: f64,
@@ -240,7 +240,8 @@ pub enum MatrixStructure {
 /// The weights of the iteration matrix `c_M M + c_C C + c_K K` (`c_M = 1`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IterationCoefficients {
-    /// Weight of the stiffness `K` (for generalized-alpha `beta h^2 (1 - alpha_f) / (1 - alpha_m)`).
+    /// Weight of the stiffness `K` (for generalized-alpha
+    /// `beta h^2 (1 - alpha_f) / (1 - alpha_m)`).
     pub c_k: f64,
     /// Weight of the damping `C` (for generalized-alpha `gamma h (1 - alpha_f) / (1 - alpha_m)`).
     pub c_c: f64,

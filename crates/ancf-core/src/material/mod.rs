@@ -55,7 +55,8 @@ pub struct TangentTerms {
     pub l: Matrix3<f64>,
     /// `A` and `B`; `None` when the term is absent (saves the work).
     pub ab: Option<(Matrix3<f64>, Matrix3<f64>)>,
-    /// The geometric-stress matrix `Sg` of the term `(g_a . Sg g_b) I` (`S` for SVK).
+    /// The matrix `Sg` of the geometric term `(g_a . Sg g_b) I` (`S` for SVK, `S + c2 C^-1` for
+    /// Neo-Hookean).
     pub sg: Matrix3<f64>,
 }
 

@@ -44,8 +44,8 @@ pub struct RigidBody {
     pub inertia: Matrix3<f64>,
     /// Initial world position of the local origin (m).
     pub position: [f64; 3],
-    /// Initial rotation matrix A (local to world): its columns are the body axes `u1, u2, u3` in world
-    /// coordinates; must be proper orthogonal.
+    /// Initial rotation matrix A (local to world): its columns are the body axes `u1, u2, u3` in
+    /// world coordinates; must be proper orthogonal.
     pub orientation: Matrix3<f64>,
 }
 

@@ -51,8 +51,9 @@ pub struct WallForces<'a> {
 
 impl<'a> WallForces<'a> {
     /// The force and work bookkeeping for `walls` of `model`, with the external loads of the run
-    /// (`gravity`, m/s^2, and the generalized `forces`, length `n_dofs` of the mesh) that the residual
-    /// subtracts. The wall work is only integrated after [`WallForces::with_reduction`].
+    /// that the residual subtracts (`gravity`, m/s^2, and the generalized `forces`, length
+    /// `n_dofs` of the mesh). The wall work is only integrated after
+    /// [`WallForces::with_reduction`].
     pub fn new(
         model: &Model,
         walls: &'a [Wall],
