@@ -73,7 +73,7 @@ impl LinearSolverKind {
         }
     }
 
-    /// Whether a system of `n` unknowns with `structure` (and `constrained`: multipliers in the
+    /// Whether a system of `n` unknowns (`constrained`: with multipliers in the
     /// matrix) gets the Krylov solver.
     /// `Auto` follows the environment variable `ANCF_LINEAR_SOLVER` (`direct` or `iterative`)
     /// when it is set, so a whole test suite can be rerun with either solver forced.
