@@ -82,7 +82,7 @@ impl LinearSolverKind {
         }
     }
 
-    /// Whether a system of `n` unknowns with `structure` (and `constrained`: multipliers in the
+    /// Whether a system of `n` unknowns (`constrained`: with multipliers in the
     /// matrix) gets the Krylov solver.
     /// `Auto` follows the environment variable `ANCF_LINEAR_SOLVER` (`direct` or `iterative`)
     /// when it is set, so a whole test suite can be rerun with either solver forced.
@@ -104,7 +104,9 @@ impl LinearSolverKind {
 #[derive(Debug)]
 #[allow(clippy::large_enum_variant)] // one per run: boxing the direct solver buys nothing
 pub enum LinearSolver {
+    /// Sparse Cholesky or LU factorization, solved by triangular substitution.
     Direct(SparseLu),
+    /// Preconditioned CG or BiCGStab on the matrix with its node-block Jacobi preconditioner.
     Krylov(Box<Krylov>),
 }
 
