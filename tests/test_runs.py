@@ -131,7 +131,9 @@ def test_callback_sees_every_step_and_can_stop_the_run(bar):
     assert [s["step"] for s in seen] == list(range(6))
     assert len(out["t"]) == 6 and out["steps"] == 5
     assert out["t"][-1] == pytest.approx(5e-3)
-    assert out["rejected_steps"] is None and out["factorizations"] is None
+    # a stopped run has the counters of a finished one, up to where it got
+    assert out["rejected_steps"] == 0 and out["factorizations"] >= 1
+    assert out["t_final"] == out["t"][-1]
     last = seen[-1]
     for key in ("t", "newton", "kinetic", "strain_energy", "external_work", "dissipated"):
         assert key in last
@@ -160,7 +162,7 @@ def test_a_callback_that_raises_ends_the_run_with_its_own_error_and_the_partial_
 def test_final_state_and_states_every(bar):
     mesh, model, root = bar
     out = model.simulate(0.01, 1e-3, clamped_nodes=root, gravity=(0, 0, -9.81), states_every=4)
-    assert out["status"] == "completed"
+    assert out["status"] == "finished"
     n = len(out["t"])
     assert n == 11
     # steps 0, 4, 8
@@ -179,12 +181,12 @@ def test_progress_bar_with_and_without_tqdm(bar, capsys, monkeypatch):
     _, model, root = bar
     pytest.importorskip("tqdm")
     out = model.simulate(0.005, 1e-3, clamped_nodes=root, progress=True)
-    assert out["status"] == "completed"
+    assert out["status"] == "finished"
     assert "t = 0.005 / 0.005 s" in capsys.readouterr().err
     # without tqdm: one line saying so, the run goes on
     monkeypatch.setitem(sys.modules, "tqdm.auto", None)
     out = model.simulate(0.002, 1e-3, clamped_nodes=root, progress=True)
-    assert out["status"] == "completed"
+    assert out["status"] == "finished"
     assert "needs tqdm" in capsys.readouterr().err
 
 
@@ -230,7 +232,7 @@ def test_one_set_of_result_keys(bar):
     summary = static["summary"]
     for key in ("n_dofs", "n_free", "load_steps", "newton_iterations", "residual", "probes"):
         assert key in summary
-    assert summary["wall_time"] == summary["wall_time_s"] and summary["status"] == "completed"
+    assert summary["wall_time"] == summary["wall_time_s"] and summary["status"] == "finished"
     np.testing.assert_array_equal(static["state"], static["e"])
 
 
@@ -256,7 +258,7 @@ def test_scene_run_out_dir_writes_the_cli_files(tmp_path):
     lines = (tmp_path / "dyn" / "probes.csv").read_text().splitlines()
     assert len(lines) == 1 + len(out["t"])
     summary = json.loads((tmp_path / "dyn" / "summary.json").read_text())
-    assert summary["status"] == "ok"
+    assert summary["status"] == "finished"
     assert summary["steps"] == out["summary"]["steps"]
     assert any((tmp_path / "dyn").rglob("*.vtu"))
 

@@ -53,7 +53,7 @@ def test_cli_in_process(tmp_path, capfd):
     assert main(["frobnicate"]) == 2
     out = tmp_path / "out"
     assert main(["run", str(ancf.scenes.path("cantilever")), "--out", str(out)]) == 0
-    assert json.loads((out / "summary.json").read_text())["status"] == "ok"
+    assert json.loads((out / "summary.json").read_text())["status"] == "finished"
     assert (out / "deformed.vtu").is_file()
     assert main(["run", str(tmp_path / "missing.toml"), "--out", str(out)]) == 1
 
@@ -146,12 +146,12 @@ def test_wheel_installs_and_runs_outside_the_checkout(tmp_path):
     # the console script: the default scene (the 2 s soft pendulum)
     _run([str(venv / "bin" / "ancf"), "run", "--out", "run"], cwd=work, env=env)
     summary = json.loads((work / "run" / "summary.json").read_text())
-    assert summary["status"] == "ok" and abs(summary["t_final"] - 2.0) < 1e-12
+    assert summary["status"] == "finished" and abs(summary["t_final"] - 2.0) < 1e-12
     assert (work / "run" / "probes.csv").is_file()
     # a shipped scene by its installed path
     scene = where[1]
     _run([str(venv / "bin" / "ancf"), "run", scene, "--out", "static"], cwd=work, env=env)
-    assert json.loads((work / "static" / "summary.json").read_text())["status"] == "ok"
+    assert json.loads((work / "static" / "summary.json").read_text())["status"] == "finished"
 
     fig = _run([str(py), "-m", "ancf.figures.pendulum"], cwd=work, env=env).stdout
     assert "with curvature conditions" in fig

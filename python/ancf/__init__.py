@@ -20,6 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import _ancf, _progress, io, scenes
+from ._status import Status
 from .errors import (
     AncfError,
     ConvergenceError,
@@ -51,6 +52,7 @@ __all__ = [
     "ConvergenceError",
     "LinearSolverError",
     "RunInterrupted",
+    "Status",
     "scenes",
     "study",
     "Run",
@@ -276,13 +278,14 @@ class Model:
         (n_dofs,) at the end; with ``states_every=k`` also ``states`` (m, n_dofs) every k-th step
         at the times ``states_t`` (m,); and the summary ``steps``, ``rejected_steps``,
         ``newton_iterations``, ``factorizations``, ``wall_time``, ``t_final``, ``n_reduced``,
-        ``status`` ("completed" or "stopped"), at the top level and as ``out["summary"]``.
+        ``smallest_step``, ``warnings`` (dt > t_end, more rejected than accepted steps, a step
+        halved below dt / 8), ``status`` (an :class:`ancf.Status`: "finished" or "stopped"; it
+        also equals the older "completed" / "ok"), at the top level and as ``out["summary"]``.
 
         ``callback(step_info)`` runs after every step with a dict (``t``, ``step``, ``newton``,
         ``kinetic``, ``strain_energy``, ``external_work``, ``dissipated``, ``violation``,
         ``state``, ``velocity`` (copies)); returning True stops the run, which then returns
-        normally with status "stopped" (the counters the core keeps, rejected_steps and
-        factorizations, are None then). ``progress=True`` shows a tqdm bar (if tqdm is
+        normally with status "stopped" (with every counter up to there). ``progress=True`` shows a tqdm bar (if tqdm is
         installed). Ctrl-C raises ``ancf.RunInterrupted`` (a KeyboardInterrupt) within a step,
         with the result up to there as ``exc.partial``; a failed run raises its error (e.g.
         ``ancf.ConvergenceError``) with ``err.partial`` likewise.

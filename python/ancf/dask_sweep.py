@@ -12,6 +12,8 @@ import json
 import sys
 from pathlib import Path
 
+from ._status import is_finished
+
 
 def _floats(text: str) -> list[float]:
     return [float(x) for x in text.split(",") if x.strip()]
@@ -101,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
         close()
     rows = table.to_dict("records")
     probes = [c for c in table.columns if c.startswith("final_")]
-    if rows[0]["status"] != "ok":
+    if not is_finished(rows[0]["status"]):
         print(f"ancf: error: the reference run failed: {rows[0]['error']}", file=sys.stderr)
         return 1
     ref = np.array([rows[0][c] for c in probes], dtype=float)
@@ -109,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     failed = 0
     for r, row in zip(items[1:], rows[1:]):
         cells = "x".join(map(str, r.overrides["mesh.cells"]))
-        if row["status"] != "ok":
+        if not is_finished(row["status"]):
             failed += 1
             print(f"{r.name}: failed: {row['error']}", file=sys.stderr)
             continue
@@ -124,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     (a.out / "work_precision.csv").write_text("\n".join(lines) + "\n")
     (a.out / "summary.json").write_text(
-        json.dumps({"status": "failed" if failed else "ok", "runs": len(rows), "failed": failed})
+        json.dumps({"status": "failed" if failed else "finished", "runs": len(rows), "failed": failed})
         + "\n"
     )
     print(f"wrote {a.out / 'work_precision.csv'} and {a.out / 'study.csv'}")

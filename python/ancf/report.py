@@ -25,6 +25,8 @@ import sys
 import time
 from pathlib import Path
 
+from ._status import Status, is_finished
+
 __all__ = ["main", "build", "environment", "scene_table"]
 
 
@@ -170,7 +172,7 @@ def _run_group(name: str, fast: bool, client, out: Path) -> dict:
     from .figures.__main__ import headline
 
     rec.update(
-        status="ok",
+        status=Status("finished"),
         seconds=time.perf_counter() - t0,
         png=png.name,
         numbers=headline(res),
@@ -227,7 +229,7 @@ def _table(rows: list[dict], cols: list[str] | None = None) -> str:
 
 def _html(data: dict, out: Path) -> str:
     groups = data["groups"]
-    ran = sum(g["status"] == "ok" for g in groups)
+    ran = sum(is_finished(g["status"]) for g in groups)
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>ancf report</title>",
         f"<style>{_CSS}</style></head><body>",
@@ -249,7 +251,7 @@ def _html(data: dict, out: Path) -> str:
         ),
     ]
     for g in groups:
-        if g["status"] != "ok":
+        if not is_finished(g["status"]):
             continue
         img = base64.b64encode((out / g["png"]).read_bytes()).decode("ascii")
         nums = {k: v for k, v in g["numbers"].items() if not isinstance(v, list)}

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .studies import Run
+from ._status import is_finished
 
 __all__ = ["cases", "outcomes"]
 
@@ -128,7 +129,7 @@ def outcomes(fast: bool = False, client=None) -> list[dict]:
     result = []
     for (run, expected, tol), row, out in zip(items, rows, outs):
         rec = dict(name=run.name, expected=expected, wall_time=row.get("wall_time"))
-        if row.get("status") != "ok" or out is None:
+        if not is_finished(row.get("status")) or out is None:
             err = str(row.get("error", ""))
             rec.update(outcome="error", error=err, excess=None)
             clear = bool(err) and "nan" not in err.lower().split()

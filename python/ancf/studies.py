@@ -10,7 +10,8 @@ package) plus overrides::
     table = ancf.study(runs)                 # a pandas DataFrame, one row per run
     table = ancf.study(runs, scheduler="tcp://10.0.0.5:8786", csv="study.csv")
 
-Each row has ``name``, ``status`` ("ok" or "failed"), ``error`` (the exception text of a failed
+Each row has ``name``, ``status`` (an :class:`ancf.Status`: "finished" or "failed"; "ok" is
+accepted as an alias), ``error`` (the exception text of a failed
 run, empty otherwise), ``wall_time`` (s, the task around the run on its worker), ``worker`` (the
 worker's address), the summary numbers (``steps``, ``newton_iterations``, ``n_dofs``,
 ``n_reduced``, ...), the overrides as columns and the last value of every probe column as
@@ -32,6 +33,8 @@ import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from ._status import Status, is_finished
 
 __all__ = ["Run", "study", "sequential", "run_one", "apply_overrides", "local_client"]
 
@@ -149,7 +152,7 @@ def run_one(scene: dict, overrides: dict | None = None, series: bool = False) ->
     from . import Scene
 
     row: dict[str, Any] = {
-        "status": "ok",
+        "status": Status("finished"),
         "error": "",
         "worker": _worker_name(),
         "pid": os.getpid(),
@@ -159,7 +162,7 @@ def run_one(scene: dict, overrides: dict | None = None, series: bool = False) ->
         d = apply_overrides(scene, overrides or {})
         out = Scene.from_dict(d).run()
     except Exception as exc:  # a failed run is a row, not a failed study
-        row.update(status="failed", error=f"{type(exc).__name__}: {exc}")
+        row.update(status=Status("failed"), error=f"{type(exc).__name__}: {exc}")
         row["wall_time"] = time.perf_counter() - t0
         return row
     row["wall_time"] = time.perf_counter() - t0
@@ -308,7 +311,7 @@ def study(
                     rows[i] = {"status": "failed", "error": f"{type(exc).__name__}: {exc}"}
                 if bar is not None:
                     bar.update(1)
-                    bar.set_postfix(failed=sum(1 for r in rows if r and r["status"] != "ok"))
+                    bar.set_postfix(failed=sum(1 for r in rows if r and not is_finished(r["status"])))
         finally:
             if bar is not None:
                 bar.close()

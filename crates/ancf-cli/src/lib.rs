@@ -1,7 +1,8 @@
 //! `ancf`: batch runs of scene files.
 //!
 //! ```text
-//! ancf run [SCENE.toml] [--out DIR]   # no scene: the embedded default (the soft pendulum,
+//! ancf run [SCENE.toml] [--out DIR] [--set PATH=VALUE ...] [--t-end T] [--dt DT] [--quiet]
+//!                                     # no scene: the embedded default (the soft pendulum,
 //!                                     # scenes/pendulum_bricks_curvature.toml)
 //! ancf check SCENE.toml               # build all a run builds (no solve): DOF, reduced DOF,
 //!                                     # constraint rank, bodies, joints, probes
@@ -12,8 +13,13 @@
 //! ```
 //! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
 //! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
-//! `DIR/deformed.vtu` (ParaView). A dynamic scene (with `[dynamics]`) writes `DIR/probes.csv`
+//! `DIR/deformed.vtu` (ParaView). `--set` overrides scene fields (the syntax of `ancf scan
+//! --set`, one value each), recorded in summary.json under `"overrides"`. A dynamic scene (with `[dynamics]`) writes `DIR/probes.csv`
 //! row by row, VTU frames with `DIR/series.pvd` when `output.vtu_every > 0`, and `summary.json`.
+//! The status in summary.json is `finished`, `stopped`, `interrupted` or `failed`; warnings
+//! (dt > t_end, more rejected than accepted steps, a step halved below dt / 8) go to stderr and
+//! to summary.json's `"warnings"`. Progress: a bar on a terminal, else a line to stderr every
+//! 10 s (`ANCF_PROGRESS_INTERVAL` seconds), none with `--quiet`.
 //! Every run that fails, at whatever stage (the file does not parse, the mesh cannot be built,
 //! Newton gives up midway), still writes `summary.json` with `"status": "failed"` and the error
 //! (and keeps the rows and frames written so far), and exits with 1. SIGINT / SIGTERM during a
@@ -52,13 +58,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene (default: the embedded soft pendulum) and write its outputs.
-    Run {
-        /// Scene file (TOML); omitted: the embedded default scene.
-        scene: Option<PathBuf>,
-        /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
-    },
+    Run(run::RunArgs),
     /// Parse and build a scene without solving it.
     Check { scene: PathBuf },
     /// Error against run time: run a dynamic scene over a ladder of step sizes (and spectral
@@ -99,6 +99,18 @@ impl From<String> for Failure {
 /// (clap's), 0 for `--help` / `--version`. The binary and the Python wheel's `ancf` entry point
 /// both call this, so they behave the same.
 pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
+    let args: Vec<String> = args.into_iter().collect();
+    // `ancf run` takes SIGINT / SIGTERM before anything else (a signal while the arguments are
+    // parsed or the scene is read still leaves a summary, status "interrupted")
+    let stop_signals =
+        (args.get(1).map(String::as_str) == Some("run")).then(signals::StopSignals::install);
+    if let Some(ms) = std::env::var("ANCF_TEST_START_DELAY_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        // a test hook: time to send a signal before the arguments are parsed
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) => {
@@ -108,7 +120,7 @@ pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
         }
     };
     let res = match cli.command {
-        Command::Run { scene, out } => run::run(scene, out),
+        Command::Run(a) => run::run(a, stop_signals.unwrap_or_else(signals::StopSignals::install)),
         Command::Sweep(args) => sweep::sweep(args).map_err(Failure::Error),
         Command::Scan(args) => scan::scan(args).map_err(Failure::Error),
         Command::Check { scene } => run::check(&scene),

@@ -2,49 +2,192 @@
 //! [`ancf_core::output::run_files::RunFiles`] (also on failure: every stage leaves a
 //! `summary.json`).
 
+use crate::scan::{parse_set, set_field};
 use crate::signals::StopSignals;
-use crate::{load, Failure, DEFAULT_SCENE_NAME};
-use ancf_core::output::run_files::{write_failure_summary, RunFiles, RunStatus};
-use ancf_core::scene::Scene;
+use crate::{load, Failure, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
+use ancf_core::output::run_files::{
+    write_failure_summary, write_failure_summary_with, RunFiles, RunStatus,
+};
+use ancf_core::scene::{DynamicReport, Scene};
 use std::path::{Path, PathBuf};
+
+/// The options of `ancf run`.
+#[derive(clap::Args)]
+pub(crate) struct RunArgs {
+    /// Scene file (TOML); omitted: the embedded default scene.
+    scene: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Override a scene field, `PATH=VALUE` (the dotted paths of `ancf scan --set`, one value
+    /// each: `--set dynamics.t_end=1 --set material.density=900`, or `a=1,b=2`); applied
+    /// before the scene is checked, recorded in summary.json under "overrides".
+    #[arg(long)]
+    set: Vec<String>,
+    /// End time (the same as `--set dynamics.t_end=T`).
+    #[arg(long)]
+    t_end: Option<f64>,
+    /// Time step (the same as `--set dynamics.dt=DT`).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// No progress output (no bar, no progress lines).
+    #[arg(long, short)]
+    quiet: bool,
+}
 
 /// The name `summary.json` gives the scene: its path, or the embedded default's.
 fn scene_name(scene: Option<&Path>) -> String {
     scene.map_or(DEFAULT_SCENE_NAME.to_string(), |p| p.display().to_string())
 }
 
+/// The overrides of `--set` (each `PATH=VALUE`, or several `a=1,b=2`), `--t-end` and `--dt`, in
+/// the order given: (path, value). A list of values for one field is an error naming the flag.
+fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
+    let mut out = Vec::new();
+    for text in &a.set {
+        let pieces: Vec<&str> = text.split(',').collect();
+        let items: Vec<&str> = if pieces.len() > 1 && pieces.iter().all(|p| p.contains('=')) {
+            pieces
+        } else {
+            vec![text.as_str()]
+        };
+        for item in items {
+            let (path, values) = parse_set(item)?;
+            if values.len() != 1 {
+                return Err(format!(
+                    "--set: {item:?} gives {} values; `ancf run` takes one value per field (a list of values is for `ancf scan --set`)",
+                    values.len()
+                ));
+            }
+            out.push((path, values[0]));
+        }
+    }
+    for (flag, path, v) in [("--t-end", "dynamics.t_end", a.t_end), ("--dt", "dynamics.dt", a.dt)] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(format!("{flag} must be a finite number, got {v}"));
+            }
+            out.push((path.to_string(), v));
+        }
+    }
+    Ok(out)
+}
+
+/// The scene (its file, or the embedded default) with the overrides applied, and the scene's
+/// text. The overrides go into the scene's JSON form before it is checked, so an override may
+/// mend a field the file has out of range; without overrides the file's own errors (with their
+/// line) are given.
+fn load_with(scene: Option<&Path>, set: &[(String, f64)]) -> Result<(Scene, String), String> {
+    let text = match scene {
+        Some(p) => std::fs::read_to_string(p).ok(),
+        None => Some(DEFAULT_SCENE.to_string()),
+    };
+    let loaded = load(scene);
+    if set.is_empty() {
+        return loaded.map(|(s, _)| (s, text.unwrap_or_default()));
+    }
+    let base: serde_json::Value = match (&loaded, &text) {
+        (Ok((s, _)), _) => {
+            serde_json::from_str(&s.to_json().map_err(|e| e.to_string())?).map_err(|e| e.to_string())?
+        }
+        // the file as written (its values unchecked), if it parses at all
+        (Err(msg), Some(t)) => toml::from_str(t).map_err(|_| msg.clone())?,
+        (Err(msg), None) => return Err(msg.clone()),
+    };
+    let mut json = base;
+    for (path, v) in set {
+        if (path == "dynamics.t_end" || path == "dynamics.dt")
+            && json.get("dynamics").is_none_or(|d| d.is_null())
+        {
+            return Err(format!(
+                "{path}: the scene has no [dynamics] section (a static scene has no time to set)"
+            ));
+        }
+        set_field(&mut json, path, *v)?;
+    }
+    let what: Vec<String> = set.iter().map(|(p, v)| format!("{p}={v}")).collect();
+    match Scene::from_json(&json.to_string()) {
+        Ok(s) => Ok((s, text.unwrap_or_default())),
+        Err(e) => match loaded {
+            // the file's own error, with its line, when the overrides are not what is wrong
+            Err(msg) => Err(msg),
+            Ok(_) => Err(format!("with --set {}: {e}", what.join(" "))),
+        },
+    }
+}
+
 /// Write the failure summary of a run that has no [`RunFiles`] yet and hand back the error
 /// (with a note if even the summary cannot be written).
-fn fail_early(out: &Path, name: &str, msg: String) -> Failure {
-    match write_failure_summary(out, name, RunStatus::Failed, &msg) {
+fn fail_early(out: &Path, name: &str, status: RunStatus, msg: String, extra: &Extra) -> Failure {
+    match write_failure_summary_with(out, name, status, &msg, extra) {
+        Ok(_) if status == RunStatus::Interrupted => Failure::Interrupted(msg, 130),
         Ok(_) => Failure::Error(msg),
         Err(e) => Failure::Error(format!("{msg} (and no summary.json: {e})")),
     }
 }
 
-pub(crate) fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), Failure> {
-    let name = scene_name(scene.as_deref());
-    let scene = match load(scene.as_deref()) {
-        Ok((s, _)) => s,
-        Err(msg) => return Err(fail_early(&out, &name, msg)),
-    };
-    let mut files = match RunFiles::create(&out, &scene, &name) {
-        Ok(f) => f,
-        Err(e) => return Err(fail_early(&out, &name, e.to_string())),
-    };
-    eprintln!("ancf: running {name}");
-    if scene.dynamics.is_some() {
-        run_dynamic(&scene, &mut files)
-    } else {
-        run_static(&scene, &mut files)
+type Extra = serde_json::Map<String, serde_json::Value>;
+
+/// The stop of a run signalled before it began (exit code 130 / 143).
+fn early_signal(signals: &StopSignals, out: &Path, name: &str, extra: &Extra) -> Result<(), Failure> {
+    if !signals.requested() {
+        return Ok(());
+    }
+    let code = signals.exit_code();
+    let msg = format!("stopped by a signal before the run began (exit code {code})");
+    match fail_early(out, name, RunStatus::Interrupted, msg, extra) {
+        Failure::Interrupted(m, _) => Err(Failure::Interrupted(m, code)),
+        f => Err(f),
     }
 }
 
-/// Finish the summary of a run that ended in `err` and turn it into the command's failure.
-fn finish_error(files: &mut RunFiles, err: ancf_core::AncfError, exit_code: i32) -> Failure {
+pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
+    let name = scene_name(a.scene.as_deref());
+    let out = a.out.clone();
+    let mut extra = Extra::new();
+    early_signal(&signals, &out, &name, &extra)?;
+    let set = match overrides(&a) {
+        Ok(s) => s,
+        Err(msg) => return Err(fail_early(&out, &name, RunStatus::Failed, msg, &extra)),
+    };
+    if !set.is_empty() {
+        let map: Extra = set.iter().map(|(p, v)| (p.clone(), (*v).into())).collect();
+        extra.insert("overrides".into(), map.into());
+    }
+    let (scene, text) = match load_with(a.scene.as_deref(), &set) {
+        Ok(s) => s,
+        Err(msg) => return Err(fail_early(&out, &name, RunStatus::Failed, msg, &extra)),
+    };
+    early_signal(&signals, &out, &name, &extra)?;
+    let mut files = match RunFiles::create(&out, &scene, &name) {
+        Ok(f) => f,
+        Err(e) => return Err(fail_early(&out, &name, RunStatus::Failed, e.to_string(), &extra)),
+    };
+    for (k, v) in extra {
+        files.add_to_summary(&k, v);
+    }
+    eprintln!("ancf: running {name}");
+    if scene.dynamics.is_some() {
+        run_dynamic(&scene, &text, &mut files, &signals, a.quiet)
+    } else {
+        run_static(&scene, &text, &mut files, &signals)
+    }
+}
+
+/// Finish the summary of a run that ended in `err` (with the counters of `report`, the run up
+/// to there) and turn it into the command's failure.
+fn finish_error(
+    files: &mut RunFiles,
+    err: ancf_core::AncfError,
+    report: Option<&DynamicReport>,
+    exit_code: i32,
+) -> Failure {
     let status = RunStatus::of_error(&err);
     let msg = err.to_string();
-    let written = files.finish_failed(status, &msg);
+    if let Some(r) = report {
+        warn(&r.warnings);
+    }
+    let written = files.finish_failed(status, &msg, report);
     let msg = match written {
         Ok(path) if status == RunStatus::Interrupted => {
             return Failure::Interrupted(
@@ -63,6 +206,13 @@ fn finish_error(files: &mut RunFiles, err: ancf_core::AncfError, exit_code: i32)
     Failure::Error(msg)
 }
 
+/// The run's warnings, to stderr.
+fn warn(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("ancf: warning: {w}");
+    }
+}
+
 /// The progress bar of a dynamic run (drawn only on a terminal): t / t_end and the ETA.
 fn progress_bar(t_end: f64) -> Result<indicatif::ProgressBar, String> {
     let bar = indicatif::ProgressBar::new(1000);
@@ -76,27 +226,171 @@ fn progress_bar(t_end: f64) -> Result<indicatif::ProgressBar, String> {
     Ok(bar)
 }
 
+/// A duration for a person: `31 s`, `1 min 38 s`, `2 h 05 min`.
+pub(crate) fn human_duration(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min {} s", s / 60, s % 60),
+        _ => format!("{} h {:02} min", s / 3600, (s % 3600) / 60),
+    }
+}
+
+/// The progress line of a run without a terminal:
+/// `t = 1.20 / 5.00 s (24 %), 31 s elapsed, ETA 1 min 38 s`.
+pub(crate) fn progress_line(t: f64, t_end: f64, elapsed: f64) -> String {
+    let frac = if t_end > 0.0 { (t / t_end).clamp(0.0, 1.0) } else { 1.0 };
+    let eta = if frac > 0.0 {
+        human_duration(elapsed * (1.0 - frac) / frac)
+    } else {
+        "unknown".to_string()
+    };
+    format!(
+        "t = {t:.2} / {t_end:.2} s ({:.0} %), {} elapsed, ETA {eta}",
+        100.0 * frac,
+        human_duration(elapsed)
+    )
+}
+
+/// How a dynamic run shows its progress: a bar on a terminal, a line every `interval` seconds
+/// otherwise (`ANCF_PROGRESS_INTERVAL`, default 10), nothing with `--quiet`.
+enum Progress {
+    Quiet,
+    Bar(indicatif::ProgressBar),
+    Lines {
+        start: std::time::Instant,
+        next: f64,
+        interval: f64,
+    },
+}
+
+impl Progress {
+    fn new(t_end: f64, quiet: bool) -> Result<Self, String> {
+        use std::io::IsTerminal;
+        if quiet {
+            return Ok(Progress::Quiet);
+        }
+        if std::io::stderr().is_terminal() {
+            return Ok(Progress::Bar(progress_bar(t_end)?));
+        }
+        let interval = std::env::var("ANCF_PROGRESS_INTERVAL")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .unwrap_or(10.0);
+        Ok(Progress::Lines {
+            start: std::time::Instant::now(),
+            next: interval,
+            interval,
+        })
+    }
+
+    fn update(&mut self, t: f64, t_end: f64) {
+        match self {
+            Progress::Quiet => {}
+            Progress::Bar(bar) => {
+                bar.set_message(format!("t = {t:.4} / {t_end} s"));
+                bar.set_position((1000.0 * t / t_end) as u64);
+            }
+            Progress::Lines {
+                start,
+                next,
+                interval,
+            } => {
+                let el = start.elapsed().as_secs_f64();
+                if el >= *next {
+                    eprintln!("{}", progress_line(t, t_end, el));
+                    *next = el + *interval;
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Progress::Bar(bar) = self {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// What the scene is, for the run's last lines: the first sentence of the file's opening
+/// comment (e.g. "The paper's soft pendulum (Sections 2.1, 5.2), two ANCF bricks of 1 x 0.2 x
+/// 0.2 m"), then the sizes.
+fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
+    let comment: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| l.starts_with('#'))
+        .map(|l| l.trim_start_matches('#').trim())
+        .collect();
+    let joined = comment.join(" ");
+    let first = match joined.find(". ") {
+        Some(i) => &joined[..i],
+        None => joined.trim_end_matches('.'),
+    };
+    let plural = |n: usize, one: &str, many: &str| {
+        format!("{n} {}", if n == 1 { one } else { many })
+    };
+    let mut sizes = vec![format!(
+        "{} {}",
+        n_elements,
+        if n_elements == 1 {
+            format!("{} element", scene.mesh.element.name())
+        } else {
+            format!("{} elements", scene.mesh.element.name())
+        }
+    )];
+    if !scene.body.is_empty() {
+        sizes.push(plural(scene.body.len(), "rigid body", "rigid bodies"));
+    }
+    if !scene.joint.is_empty() {
+        sizes.push(plural(scene.joint.len(), "joint", "joints"));
+    }
+    if let Some(d) = &scene.dynamics {
+        sizes.push(format!("t = 0 to {} s with dt = {}", d.t_end, d.dt));
+    }
+    if first.is_empty() {
+        sizes.join(", ")
+    } else {
+        format!("{first}: {}", sizes.join(", "))
+    }
+}
+
 /// A dynamic scene: rows as the run hands them out, summary.json at the end (also on failure
 /// and on SIGINT / SIGTERM, which stop the run after the current step).
-fn run_dynamic(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
+fn run_dynamic(
+    scene: &Scene,
+    text: &str,
+    files: &mut RunFiles,
+    signals: &StopSignals,
+    quiet: bool,
+) -> Result<(), Failure> {
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
-    let bar = progress_bar(t_end)?;
-    let signals = StopSignals::install();
-    let res = scene.run_dynamic_until(
+    let mut progress = Progress::new(t_end, quiet)?;
+    let res = scene.run_dynamic_counted(
         &mut |step, t, v, e| {
             files.row(step, t, v, e)?;
-            bar.set_message(format!("t = {t:.4} / {t_end} s"));
-            bar.set_position((1000.0 * t / t_end) as u64);
+            progress.update(t, t_end);
             Ok(())
         },
         &mut || signals.requested(),
     );
-    bar.finish_and_clear();
+    progress.finish();
     let report = match res {
         Ok(r) => r,
-        Err(e) => return Err(finish_error(files, e, signals.exit_code())),
+        Err(f) => {
+            return Err(finish_error(
+                files,
+                f.error,
+                f.report.as_ref(),
+                signals.exit_code(),
+            ))
+        }
     };
     let summary = files.finish_dynamic(&report).map_err(|e| e.to_string())?;
+    warn(&report.warnings);
+    let n_elements = scene.build_mesh().map_or(0, |m| m.n_elements());
+    println!("ran {}", describe(scene, text, n_elements));
     println!(
         "{} DOF ({} reduced), {} steps ({} rejected), {} Newton iterations, {} factorizations, {:.2} s; max constraint violation {:.1e}",
         report.n_dofs,
@@ -108,19 +402,50 @@ fn run_dynamic(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
         report.wall_time_s,
         report.max_constraint_violation
     );
+    let dir = files.dir();
+    println!("wrote:");
     println!(
-        "wrote {} ({} rows) and {}",
-        files.dir().join("probes.csv").display(),
-        files.rows(),
-        summary.display()
+        "  {} ({} rows; the columns and their units are listed in summary.json)",
+        dir.join("probes.csv").display(),
+        files.rows()
     );
+    println!("  {} (status, counters, warnings)", summary.display());
+    let (frames, body_frames) = files.frames();
+    if frames > 0 {
+        println!(
+            "  {} ({frames} VTU frames in {})",
+            dir.join("series.pvd").display(),
+            dir.join("vtu").display()
+        );
+    }
+    if body_frames > 0 {
+        println!(
+            "  {} ({body_frames} VTU frames of the rigid bodies)",
+            dir.join("bodies.pvd").display()
+        );
+    }
+    if frames > 0 {
+        let bodies = if body_frames > 0 {
+            format!(" {}", dir.join("bodies.pvd").display())
+        } else {
+            String::new()
+        };
+        println!(
+            "open it in ParaView: paraview {}{bodies}   (then Apply and press Play)",
+            dir.join("series.pvd").display()
+        );
+    }
     Ok(())
 }
 
 /// A static scene: summary.json, state.csv and deformed.vtu.
-fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
+fn run_static(
+    scene: &Scene,
+    text: &str,
+    files: &mut RunFiles,
+    signals: &StopSignals,
+) -> Result<(), Failure> {
     // a static solve has no steps to stop between: a signal writes the summary and exits
-    let signals = StopSignals::install();
     let (dir, name) = (files.dir().to_path_buf(), files.scene_name().to_string());
     let watcher = signals.exit_on_signal(move |code| {
         let msg = format!("stopped by a signal during the static solve (exit code {code})");
@@ -131,11 +456,12 @@ fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
     drop(watcher);
     let (report, sol, model) = match res {
         Ok(r) => r,
-        Err(e) => return Err(finish_error(files, e, 1)),
+        Err(e) => return Err(finish_error(files, e, None, 1)),
     };
     files
         .finish_static(&report, model.mesh(), &sol.e)
         .map_err(|e| e.to_string())?;
+    println!("ran {}", describe(scene, text, report.n_elements));
     println!(
         "{} DOF ({} free), {} Newton iterations in {} load steps, {:.3} s; tip displacement [{:.6e}, {:.6e}, {:.6e}] m",
         report.n_dofs,
@@ -148,10 +474,15 @@ fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
         report.tip_displacement[2]
     );
     let dir = files.dir();
+    println!("wrote:");
+    println!("  {} (status, counters)", dir.join("summary.json").display());
     println!(
-        "wrote {}, {} and {}",
-        dir.join("summary.json").display(),
-        dir.join("state.csv").display(),
+        "  {} (one row per node: position in m, gradients; columns and units in summary.json)",
+        dir.join("state.csv").display()
+    );
+    println!("  {}", dir.join("deformed.vtu").display());
+    println!(
+        "open it in ParaView: paraview {}",
         dir.join("deformed.vtu").display()
     );
     Ok(())

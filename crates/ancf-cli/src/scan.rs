@@ -44,8 +44,8 @@ pub(crate) struct ScanArgs {
     out: PathBuf,
 }
 
-/// `PATH=v1,v2,...` into the path and the values.
-fn parse_set(text: &str) -> Result<(String, Vec<f64>), String> {
+/// `PATH=v1,v2,...` into the path and the values (`ancf run --set` takes them too, one value).
+pub(crate) fn parse_set(text: &str) -> Result<(String, Vec<f64>), String> {
     let bad = || {
         format!("--set: {text:?} is not of the form PATH=v1,v2,... (e.g. material.bulk_modulus=1e5,1e6)")
     };
@@ -68,8 +68,16 @@ fn with_field(scene: &Scene, path: &str, value: f64) -> Result<Scene, String> {
     let mut json: serde_json::Value =
         serde_json::from_str(&scene.to_json().map_err(|e| e.to_string())?)
             .map_err(|e| e.to_string())?;
+    set_field(&mut json, path, value)?;
+    Scene::from_json(&json.to_string()).map_err(|e| format!("--set {path}={value}: {e}"))
+}
+
+/// Set the field at the dotted `path` of a scene's JSON form to `value` (an integer where the
+/// field holds one); an optional field left out is added. `ancf run --set` applies its
+/// overrides so.
+pub(crate) fn set_field(json: &mut serde_json::Value, path: &str, value: f64) -> Result<(), String> {
     let keys: Vec<&str> = path.split('.').collect();
-    let mut at = &mut json;
+    let mut at = json;
     for (i, key) in keys.iter().enumerate() {
         let last = i + 1 == keys.len();
         let here = keys[..=i].join(".");
@@ -101,7 +109,7 @@ fn with_field(scene: &Scene, path: &str, value: f64) -> Result<Scene, String> {
     } else {
         serde_json::Value::from(value)
     };
-    Scene::from_json(&json.to_string()).map_err(|e| format!("--set {path}={value}: {e}"))
+    Ok(())
 }
 
 /// What one run gives: sizes, cost, the largest |F_a - F_b| per jump probe, the final probe
@@ -286,7 +294,7 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
                         o.n_elements, o.steps, o.newton, o.wall, o.jumps
                     );
                     csv += &format!(
-                        "{tag},{vtext},{},{},{},{},{},{:.6},ok{}{}\n",
+                        "{tag},{vtext},{},{},{},{},{},{:.6},finished{}{}\n",
                         o.n_elements,
                         o.n_dofs,
                         o.n_reduced,

@@ -38,7 +38,7 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
     assert!(st.success());
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["status"], "ok");
+    assert_eq!(s["status"], "finished");
     assert_eq!(s["n_dofs"], 816);
     let (e, nu, l, b, h, p) = (1.0e7, 0.3, 1.0, 0.1, 0.1, 10.0);
     let i = b * h * h * h / 12.0;
@@ -144,7 +144,7 @@ fn dynamic_pendulum_scene_writes_probes() {
     assert!(st.success());
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["status"], "ok");
+    assert_eq!(s["status"], "finished");
     // 144 bar coordinates - 36 independent joint/curvature rows (as with the prescribed joint
     // points), plus the body's 12 natural coordinates less the revolute joint's 5 linear rows
     // (rigidity and drive stay in the augmented system)
@@ -349,7 +349,7 @@ fn default_main_job_is_the_soft_pendulum() {
     assert!(st.success());
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["status"], "ok");
+    assert_eq!(s["status"], "finished");
     assert!((s["t_final"].as_f64().unwrap() - 2.0).abs() < 1e-12);
     assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();

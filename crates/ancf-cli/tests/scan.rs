@@ -58,7 +58,7 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
     let gz = head.iter().position(|h| h == "G_z_final").unwrap();
     assert_eq!(rows.len(), 3);
     for (r, k) in rows.iter().zip(["1e5", "1e6", "1e7"]) {
-        assert_eq!((r[1].as_str(), r[8].as_str()), (k, "ok"), "{r:?}");
+        assert_eq!((r[1].as_str(), r[8].as_str()), (k, "finished"), "{r:?}");
         let jump: f64 = r[jb].parse().unwrap();
         let z: f64 = r[gz].parse().unwrap();
         assert!(jump > 0.0 && jump.is_finite(), "{r:?}");
@@ -174,7 +174,7 @@ fn failed_runs_are_rows_and_bad_paths_are_errors() {
         "{rows:?}"
     );
     assert!(rows[0][2].is_empty(), "{rows:?}");
-    assert_eq!(rows[1][8], "ok");
+    assert_eq!(rows[1][8], "finished");
     let o = scan(
         &[&scene("sloshing_bricks_plain"), "--set", "material.nope=1"],
         &out_dir("path"),

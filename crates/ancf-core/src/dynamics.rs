@@ -19,7 +19,7 @@ use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu};
 
 pub use crate::integrator::{
-    Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, StepInfo, Timings,
+    Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, RunResult, StepInfo, Timings, Unfinished,
 };
 
 /// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
@@ -311,9 +311,24 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.mesh().check_state("initial velocity", v0)?;
-        let mut sys = FlexibleSystem::new(self, red, e0, o)?;
-        integrator::generalized_alpha::integrate(
+        self.simulate_counted(red, e0, v0, o, observe)
+            .map_err(|u| u.error)
+    }
+
+    /// [`Model::simulate`] that also hands back the counters of a run that ended early
+    /// ([`integrator::Unfinished`]).
+    pub fn simulate_counted(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+    ) -> RunResult {
+        let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
+        self.mesh().check_state("initial velocity", v0).map_err(early)?;
+        let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
+        integrator::generalized_alpha::integrate_counted(
             &mut sys,
             red.project(e0),
             red.project(v0),
@@ -333,17 +348,31 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.mesh().check_state("initial velocity", v0)?;
-        let mut sys = FlexibleSystem::new(self, red, e0, o)?;
-        o.validate()?;
-        let h_crit = self.critical_step(red, e0)?;
+        self.simulate_explicit_counted(red, e0, v0, o, observe)
+            .map_err(|u| u.error)
+    }
+
+    /// [`Model::simulate_explicit`] that also hands back the counters of a run that ended early.
+    pub fn simulate_explicit_counted(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+    ) -> RunResult {
+        let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
+        self.mesh().check_state("initial velocity", v0).map_err(early)?;
+        let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
+        o.validate().map_err(early)?;
+        let h_crit = self.critical_step(red, e0).map_err(early)?;
         if o.dt > h_crit {
-            return Err(AncfError::input(format!(
+            return Err(early(AncfError::input(format!(
                 "explicit step {:.3e} exceeds the critical step {h_crit:.3e} (2 / omega_max): use the implicit integrator or a smaller dt",
                 o.dt
-            )));
+            ))));
         }
-        integrator::explicit::integrate(
+        integrator::explicit::integrate_counted(
             &mut sys,
             red.project(e0),
             red.project(v0),

@@ -4,7 +4,7 @@
 //! Solver settings left `None` take the core's defaults (`StaticOptions::default()`,
 //! `DynamicOptions::default()`): the one place they are stated.
 
-use ancf_core::dynamics::{DynamicOptions, DynamicSummary, LinearSolverKind, StepInfo};
+use ancf_core::dynamics::{DynamicOptions, LinearSolverKind, StepInfo};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
 use ancf_core::quadrature::rule_for;
@@ -117,16 +117,7 @@ impl Series {
         }
         Ok(out)
     }
-
-    /// The summary of a run the core did not finish (stopped by the callback): what the
-    /// series know (steps, Newton iterations, time reached); the core's counters of rejected
-    /// steps and factorizations are unknown (None).
-    fn partial_summary(&self) -> (usize, usize, f64) {
-        let steps = self.columns.len().saturating_sub(1);
-        let newton: f64 = self.columns.iter().map(|r| r[5]).sum();
-        let t = self.columns.last().map_or(0.0, |r| r[0]);
-        (steps, newton as usize, t)
-    }
+}
 }
 
 /// The per-step information handed to `simulate`'s callback: t, step, newton, the energies,
@@ -157,54 +148,50 @@ fn step_info<'py>(
 fn finish_run<'py>(
     py: Python<'py>,
     out: Bound<'py, PyDict>,
-    series: &Series,
-    result: ancf_core::Result<DynamicSummary>,
+    opts: &DynamicOptions,
+    result: ancf_core::dynamics::RunResult,
     watch: Watch,
-    wall_time: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let summary = PyDict::new(py);
     out.set_item("summary", &summary)?;
     summary.set_item("n_reduced", out.get_item("n_reduced")?)?;
-    let status = match result {
-        Ok(sum) => {
-            summary.set_item("steps", sum.steps)?;
-            summary.set_item("rejected_steps", sum.rejected_steps)?;
-            summary.set_item("newton_iterations", sum.newton_iterations)?;
-            summary.set_item("factorizations", sum.factorizations)?;
-            summary.set_item("linear_solver", sum.linear_solver)?;
-            summary.set_item("linear_iterations", sum.linear_iterations)?;
-            summary.set_item("wall_time", sum.wall_time)?;
-            summary.set_item("t_final", sum.t_final)?;
-            let t = sum.timings;
-            let split = PyDict::new(py);
-            for (k, v) in [
-                ("residual", t.residual),
-                ("assembly", t.assembly),
-                ("factorization", t.factorization),
-                ("solve", t.solve),
-                ("constraints", t.constraints),
-                ("output", t.output),
-            ] {
-                split.set_item(k, v)?;
-            }
-            summary.set_item("time_split_s", split)?;
-            summary.set_item("peak_memory_bytes", sum.peak_memory)?;
-            "completed"
-        }
-        Err(e) => {
-            let (steps, newton, t) = series.partial_summary();
-            summary.set_item("steps", steps)?;
-            summary.set_item("rejected_steps", py.None())?;
-            summary.set_item("newton_iterations", newton)?;
-            summary.set_item("factorizations", py.None())?;
-            summary.set_item("wall_time", wall_time)?;
-            summary.set_item("t_final", t)?;
-            copy_summary(&out, &summary)?;
-            let at = format!("at t = {t} after {steps} steps");
+    // a run that ended early has the same counters, up to where it got
+    let (sum, error) = match result {
+        Ok(sum) => (sum, None),
+        Err(u) => (u.summary, Some(u.error)),
+    };
+    summary.set_item("steps", sum.steps)?;
+    summary.set_item("rejected_steps", sum.rejected_steps)?;
+    summary.set_item("newton_iterations", sum.newton_iterations)?;
+    summary.set_item("factorizations", sum.factorizations)?;
+    summary.set_item("linear_solver", sum.linear_solver)?;
+    summary.set_item("linear_iterations", sum.linear_iterations)?;
+    summary.set_item("wall_time", sum.wall_time)?;
+    summary.set_item("t_final", sum.t_final)?;
+    summary.set_item("smallest_step", sum.smallest_step)?;
+    let t = sum.timings;
+    let split = PyDict::new(py);
+    for (k, v) in [
+        ("residual", t.residual),
+        ("assembly", t.assembly),
+        ("factorization", t.factorization),
+        ("solve", t.solve),
+        ("constraints", t.constraints),
+        ("output", t.output),
+    ] {
+        split.set_item(k, v)?;
+    }
+    summary.set_item("time_split_s", split)?;
+    summary.set_item("peak_memory_bytes", sum.peak_memory)?;
+    summary.set_item("warnings", ancf_core::integrator::run_warnings(opts, &sum))?;
+    copy_summary(&out, &summary)?;
+    let status = match error {
+        None => "finished",
+        Some(e) => {
+            let at = format!("at t = {} after {} steps", sum.t_final, sum.steps);
             unfinished(py, watch.into_stop(), e, &out, &at)?
         }
     };
-    copy_summary(&out, &summary)?;
     set_status(&out, status)?;
     Ok(out)
 }
@@ -422,7 +409,7 @@ impl PyModel {
     /// the probe points, state and velocity (n_dofs,) at the end, states (k, n_dofs) at
     /// states_t (k,) every `states_every` steps (if given), and the run summary (steps,
     /// rejected_steps, newton_iterations, factorizations, wall_time, t_final, n_reduced,
-    /// status) both at the top level and as `summary`. `callback(step_info)` is called after
+    /// smallest_step, warnings, status) both at the top level and as `summary`. `callback(step_info)` is called after
     /// every step (step_info: t, step, newton, kinetic, strain_energy, external_work,
     /// dissipated, violation, state, velocity); a true return value stops the run (status
     /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
@@ -498,10 +485,9 @@ impl PyModel {
             ..Series::default()
         };
         let watch = Watch::new(callback);
-        let t0 = std::time::Instant::now();
         let result = py.detach(|| {
             self.inner
-                .simulate(&red, &e0, &v0, &opts, &mut |info, e, ev| {
+                .simulate_counted(&red, &e0, &v0, &opts, &mut |info, e, ev| {
                     let step = series.columns.len();
                     series.push(info, e, ev);
                     for p in &located {
@@ -514,10 +500,9 @@ impl PyModel {
                     }
                 })
         });
-        let wall_time = t0.elapsed().as_secs_f64();
         let out = series.to_dict(py, located.len())?;
         out.set_item("n_reduced", red.n_reduced)?;
-        finish_run(py, out, &series, result, watch, wall_time)
+        finish_run(py, out, &opts, result, watch)
     }
 
     /// Static equilibrium; settings left None take `StaticOptions::default()`. Returns the state

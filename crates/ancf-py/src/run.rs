@@ -138,11 +138,17 @@ pub fn unfinished<'py>(
     Err(err)
 }
 
-/// `status` into the result's summary (and the result itself).
+/// `status` into the result's summary (and the result itself), as an `ancf.Status` (a `str`
+/// equal to its aliases: "ok" and "completed" for "finished").
 pub fn set_status(out: &Bound<'_, PyDict>, status: &str) -> PyResult<()> {
-    out.set_item("status", status)?;
+    let word = out
+        .py()
+        .import("ancf._status")?
+        .getattr("Status")?
+        .call1((status,))?;
+    out.set_item("status", &word)?;
     if let Some(s) = out.get_item("summary")? {
-        s.set_item("status", status)?;
+        s.set_item("status", &word)?;
     }
     Ok(())
 }

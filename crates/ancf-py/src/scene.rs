@@ -9,6 +9,7 @@ use crate::error::named;
 use crate::error::{self, IntoPy};
 use crate::run::{interruptible, set_status, unfinished, Stop, Watch};
 use ancf_core::output::run_files::{write_failure_summary, RunFiles, RunStatus};
+use ancf_core::scene::FailedRun;
 use std::path::{Path, PathBuf};
 
 /// Every float in a scene dict finite, else a `SceneError` naming its path
@@ -312,13 +313,13 @@ impl PyScene {
             Ok(Ok(r)) => r,
             Ok(Err(e)) => {
                 if let Some(f) = files.as_mut() {
-                    let _ = f.finish_failed(RunStatus::of_error(&e), &e.to_string());
+                    let _ = f.finish_failed(RunStatus::of_error(&e), &e.to_string(), None);
                 }
                 return Err(error::to_py(py, e));
             }
             Err(err) => {
                 if let Some(f) = files.as_mut() {
-                    let _ = f.finish_failed(RunStatus::Interrupted, &err.to_string());
+                    let _ = f.finish_failed(RunStatus::Interrupted, &err.to_string(), None);
                 }
                 return Err(err);
             }
@@ -334,8 +335,9 @@ impl PyScene {
             .map_err(|e| error::input_error(py, format!("the static report: {e}")))?;
         let summary = py.import("json")?.call_method1("loads", (text,))?;
         summary.set_item("wall_time", rep.wall_time_s)?;
+        summary.set_item("warnings", PyList::empty(py))?;
         out.set_item("summary", summary)?;
-        set_status(&out, "completed")?;
+        set_status(&out, "finished")?;
         Ok(out)
     }
 }
@@ -423,9 +425,8 @@ impl PyScene {
             ..Rows::default()
         };
         let watch = Watch::new(callback);
-        let t0 = std::time::Instant::now();
         let result = py.detach(|| {
-            self.inner.run_dynamic_until(
+            self.inner.run_dynamic_counted(
                 &mut |step, t, values, e| {
                     rows.push(step, t, values, e);
                     if let Some(f) = files.as_mut() {
@@ -442,23 +443,29 @@ impl PyScene {
             )
         });
         let out = rows.to_dict(py, &cols)?;
+        // every field of the run summary (as in summary.json), plus `wall_time`; a run that
+        // ended early has the same counters, up to where it got
+        let summary_of = |rep: &ancf_core::scene::DynamicReport| -> PyResult<Bound<'py, PyAny>> {
+            let text = ancf_core::scene::report_json(rep).py(py)?;
+            let summary = py.import("json")?.call_method1("loads", (text,))?;
+            summary.set_item("wall_time", rep.wall_time_s)?;
+            Ok(summary)
+        };
         let status = match result {
             Ok(rep) => {
                 if let Some(f) = files.as_mut() {
                     f.finish_dynamic(&rep).map_err(|e| files_error(py, e))?;
                 }
-                // every field of the run summary (as in summary.json), plus `wall_time`
-                let text = ancf_core::scene::report_json(&rep).py(py)?;
-                let summary = py.import("json")?.call_method1("loads", (text,))?;
-                summary.set_item("wall_time", rep.wall_time_s)?;
-                out.set_item("summary", summary)?;
-                "completed"
+                out.set_item("summary", summary_of(&rep)?)?;
+                "finished"
             }
-            Err(e) => {
+            Err(failed) => {
+                let FailedRun { error: e, report } = *failed;
                 let stop = watch.into_stop();
                 if let Some(f) = files.as_mut() {
                     let status = match stop {
-                        Some(Stop::Interrupt) | Some(Stop::Callback) => RunStatus::Interrupted,
+                        Some(Stop::Interrupt) => RunStatus::Interrupted,
+                        Some(Stop::Callback) => RunStatus::Stopped,
                         Some(Stop::Raised(_)) => RunStatus::Failed,
                         None => RunStatus::of_error(&e),
                     };
@@ -467,16 +474,20 @@ impl PyScene {
                         Some(Stop::Callback) => "stopped by the callback".to_string(),
                         _ => e.to_string(),
                     };
-                    let _ = f.finish_failed(status, &msg);
+                    let _ = f.finish_failed(status, &msg, report.as_ref());
                 }
-                // what the rows know; the core's counters are lost with the run
-                let summary = PyDict::new(py);
-                let wall = t0.elapsed().as_secs_f64();
                 let t_last = rows.t.last().copied().unwrap_or(0.0);
-                summary.set_item("steps", rows.last_step)?;
-                summary.set_item("t_final", t_last)?;
-                summary.set_item("wall_time", wall)?;
-                summary.set_item("wall_time_s", wall)?;
+                let summary = match &report {
+                    Some(rep) => summary_of(rep)?,
+                    None => {
+                        // it failed before its first step: no counters yet
+                        let summary = PyDict::new(py);
+                        summary.set_item("steps", 0)?;
+                        summary.set_item("t_final", t_last)?;
+                        summary.into_any()
+                    }
+                };
+                summary.set_item("t_last", t_last)?;
                 out.set_item("summary", summary)?;
                 let at = format!("at t = {t_last} (step {})", rows.last_step);
                 unfinished(py, stop, e, &out, &at)?

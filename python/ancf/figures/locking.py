@@ -32,6 +32,7 @@ import time
 import numpy as np
 
 from ._common import pyplot, save
+from .._status import Status, is_finished
 
 TITLE = r"Locking study: first sloshing frequency $\omega_1$ vs penalty k"
 G = 9.81
@@ -173,7 +174,7 @@ def omega_1(cells: int, k: float, option: str) -> dict:
             fit_rms=rel,
             steps=int(out["steps"]),
             newton_iterations=int(out["newton_iterations"]),
-            status="ok",
+            status=Status("finished"),
             error="",
         )
     except Exception as exc:
@@ -199,7 +200,7 @@ def plot(result: dict, path) -> None:
     plt = pyplot()
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
     for i, option in enumerate(OPTIONS):
-        rows = [r for r in result["table"] if r["option"] == option and r["status"] == "ok"]
+        rows = [r for r in result["table"] if r["option"] == option and is_finished(r["status"])]
         ks = [r["k"] for r in rows]
         ax.semilogx(ks, [r["omega_1"] for r in rows], "o-", color=f"C{i}", label=option)
         ax2.semilogx(

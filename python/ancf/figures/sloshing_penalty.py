@@ -10,6 +10,7 @@ motion) and the CPU time grows.
 from __future__ import annotations
 
 from ..studies import Run
+from .._status import is_finished
 from . import _sloshing
 from ._common import execute_outputs, pyplot, save
 
@@ -60,7 +61,7 @@ def plot(result: dict, path) -> None:
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for i, mesh in enumerate(_sloshing.MESHES):
-        rows = [r for r in result["table"] if r["mesh"] == mesh and r["status"] == "ok"]
+        rows = [r for r in result["table"] if r["mesh"] == mesh and is_finished(r["status"])]
         k = [r["k"] for r in rows]
         axes[0].loglog(k, [r["max_jump_x1"] for r in rows], "o-", color=f"C{i}", label=mesh)
         axes[1].loglog(k, [r["wall_time"] for r in rows], "o-", color=f"C{i}", label=mesh)

@@ -14,6 +14,7 @@ The paper: refinement shrinks the jump but does not remove it.
 from __future__ import annotations
 
 from ..studies import Run
+from .._status import is_finished
 from . import _sloshing
 from ._common import execute_outputs, finite_max, pyplot, save
 
@@ -93,7 +94,7 @@ def plot(result: dict, path) -> None:
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, mesh, fig_no in zip(axes, _sloshing.MESHES, (24, 25)):
-        rows = [r for r in result["table"] if r["mesh"] == mesh and r["status"] == "ok"]
+        rows = [r for r in result["table"] if r["mesh"] == mesh and is_finished(r["status"])]
         ax.loglog([r["elements"] for r in rows], [r["max_jump_x1"] for r in rows], "o-")
         name = PROBES[mesh]
         x = result.get("points", {}).get(name, PAPER_POINTS[name])

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..studies import Run
+from .._status import is_finished
 from ._common import execute, pyplot, save, scene_dict
 
 TITLE = r"Work-precision: soft pendulum, tip A error at $t_{end}$ vs wall time"
@@ -64,7 +65,7 @@ def _tip(row: dict) -> np.ndarray:
 def run(fast: bool = False, client=None) -> dict:
     cfg = settings(fast)
     rows = execute(runs(fast), client)
-    failed = [r for r in rows if r["status"] != "ok"]
+    failed = [r for r in rows if not is_finished(r["status"])]
     if failed:
         raise RuntimeError(f"work-precision run {failed[0]['name']} failed: {failed[0]['error']}")
     ref = _tip(rows[0])

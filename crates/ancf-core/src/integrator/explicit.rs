@@ -7,7 +7,7 @@
 //! half-step velocity, as usual for central differences. Conditionally stable: the caller checks
 //! the step against the critical step; energy growing without bound stops the run with an error.
 
-use super::{DynamicOptions, DynamicSummary, Observer, SecondOrderSystem};
+use super::{DynamicOptions, DynamicSummary, Observer, RunResult, SecondOrderSystem, Unfinished};
 use crate::error::{AncfError, Result};
 use crate::sparse::SparseLu;
 use std::time::Instant;
@@ -16,13 +16,53 @@ use std::time::Instant;
 /// of an unstable run.
 pub fn integrate<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    o: &DynamicOptions,
+    h_crit: f64,
+    observe: &mut Observer<'_>,
+) -> Result<DynamicSummary> {
+    integrate_counted(sys, q, v, o, h_crit, observe).map_err(|u| u.error)
+}
+
+/// [`integrate`] that also hands back the counters of a run that ended early.
+pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    o: &DynamicOptions,
+    h_crit: f64,
+    observe: &mut Observer<'_>,
+) -> RunResult {
+    let wall = Instant::now();
+    let mut sum = DynamicSummary {
+        smallest_step: o.dt,
+        n_reduced: sys.n(),
+        linear_solver: "direct",
+        ..DynamicSummary::default()
+    };
+    let res = steps(sys, q, v, o, h_crit, observe, &mut sum);
+    sum.wall_time = wall.elapsed().as_secs_f64();
+    sum.peak_memory = super::peak_memory();
+    match res {
+        Ok(()) => Ok(sum),
+        Err(error) => Err(Box::new(Unfinished {
+            error,
+            summary: sum,
+        })),
+    }
+}
+
+/// The stepping of [`integrate_counted`], counting into `sum`.
+fn steps<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
     mut q: Vec<f64>,
     mut v: Vec<f64>,
     o: &DynamicOptions,
     h_crit: f64,
     observe: &mut Observer<'_>,
-) -> Result<DynamicSummary> {
-    let wall = Instant::now();
+    sum: &mut DynamicSummary,
+) -> Result<()> {
     o.validate()?;
     let n = sys.n();
     if sys.n_constraints() > 0 {
@@ -39,6 +79,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     // of the iteration matrix (a fluid's is not symmetric)
     let mut lu = SparseLu::new_symmetric(sys.mass())?;
     lu.factorize(sys.mass())?;
+    sum.factorizations = 1;
     let zeros = vec![0.0; n];
     let accel = |sys: &S, q: &[f64], v: &[f64], t: f64| -> Result<Vec<f64>> {
         let mut a: Vec<f64> = sys
@@ -51,22 +92,22 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     };
     let mut a = accel(sys, &q, &v, 0.0)?;
     let mut t = 0.0;
-    let mut steps = 0;
     let r0 = sys.report(&q, &v, 0.0, 0.0)?;
     let scale = (r0.info.kinetic + r0.info.strain).abs().max(1e-12);
     observe(&r0.info, &r0.e, &r0.ev)?;
-    while t < o.t_end * (1.0 - 1e-12) {
-        let h = o.dt.min(o.t_end - t);
+    while t < o.t_end {
+        let (t1, h) = super::generalized_alpha::next_time(t, o.dt, o.dt, o.t_end);
         for i in 0..n {
             v[i] += 0.5 * h * a[i];
             q[i] += h * v[i];
         }
-        t += h;
+        t = t1;
         a = accel(sys, &q, &v, t)?;
         for i in 0..n {
             v[i] += 0.5 * h * a[i];
         }
-        steps += 1;
+        sum.steps += 1;
+        sum.t_final = t;
         let r = sys.report(&q, &v, t, h)?;
         let energy = r.info.kinetic + r.info.strain;
         if !energy.is_finite() || energy > 1e6 * (scale + r.info.external_work.abs()) {
@@ -76,17 +117,5 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         }
         observe(&r.info, &r.e, &r.ev)?;
     }
-    Ok(DynamicSummary {
-        steps,
-        rejected_steps: 0,
-        newton_iterations: 0,
-        wall_time: wall.elapsed().as_secs_f64(),
-        t_final: t,
-        n_reduced: n,
-        factorizations: 1,
-        linear_iterations: 0,
-        linear_solver: "direct",
-        timings: Default::default(),
-        peak_memory: super::peak_memory(),
-    })
+    Ok(())
 }

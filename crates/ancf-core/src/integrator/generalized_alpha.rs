@@ -19,13 +19,15 @@
 //!   each correction shrinks at least by half; it is rebuilt when it does not, or the step changes.
 //! - **Step rejection**: a step whose Newton fails is retried with half the step (down to
 //!   `min_dt`, then an error naming the time and the cause); the step grows back after success.
+//! - **Time**: full steps land on the grid `t = k dt` (snapped, not an accumulated sum), the
+//!   last step is shortened to land on `t_end` exactly ([`next_time`]).
 //! - **Velocity projection** (with constraints): index 3 alone leaves the velocities off the
 //!   constraint manifold by O(h), so after each step they are projected in the mass metric,
 //!   `[[M, G^T], [G, 0]] [dv; mu] = [0; -Phi']` (the smallest change in kinetic energy).
 
 use super::{
     check_finite, norm_inf, Coeffs, DynamicOptions, DynamicSummary, IterationCoefficients,
-    MatrixStructure, Observer, SecondOrderSystem, Timings,
+    MatrixStructure, Observer, RunResult, SecondOrderSystem, Timings, Unfinished,
 };
 use crate::error::{AncfError, Result};
 use crate::linsolve::{LinearSolver, LinearSolverKind};
@@ -94,7 +96,79 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     o: &DynamicOptions,
     observe: &mut Observer<'_>,
 ) -> Result<DynamicSummary> {
+    integrate_counted(sys, q0, v0, o, observe).map_err(|u| u.error)
+}
+
+/// [`integrate`] that also hands back the counters of a run that ended early (a failed step, an
+/// observer's error or stop request): the steps, rejections, Newton iterations, factorizations,
+/// wall time and its split, and the time reached.
+pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    o: &DynamicOptions,
+    observe: &mut Observer<'_>,
+) -> RunResult {
     let wall = Instant::now();
+    let mut sum = DynamicSummary {
+        smallest_step: o.dt,
+        n_reduced: sys.n(),
+        linear_solver: "direct",
+        ..DynamicSummary::default()
+    };
+    let mut jac = Jacobian {
+        lu: None,
+        linear_iterations: 0,
+        force_direct: false,
+        ck: None,
+        factorizations: 0,
+        timings: Timings::default(),
+    };
+    let res = steps(sys, q0, v0, o, observe, &mut sum, &mut jac);
+    sum.wall_time = wall.elapsed().as_secs_f64();
+    sum.factorizations = jac.factorizations;
+    sum.linear_iterations = jac.linear_iterations;
+    sum.linear_solver = jac.lu.as_ref().map_or("direct", |l| l.name());
+    sum.timings = jac.timings;
+    sum.peak_memory = super::peak_memory();
+    match res {
+        Ok(()) => Ok(sum),
+        Err(error) => Err(Box::new(Unfinished {
+            error,
+            summary: sum,
+        })),
+    }
+}
+
+/// The time `t1` of the step of (at most) `h` from `t` towards `t_end`, and the step `t1 - t`:
+/// `t_end` itself when it is within reach (a rest below `1e-3 h` is taken into this step, so
+/// no sliver step follows), else `t + h` snapped to the grid `k dt` when it lies within
+/// rounding of it, so a run of full steps reaches `t = k dt` (not an accumulated sum) and the
+/// last step lands on `t_end` exactly.
+pub(crate) fn next_time(t: f64, h: f64, dt: f64, t_end: f64) -> (f64, f64) {
+    if t + h * (1.0 + 1e-3) >= t_end {
+        return (t_end, t_end - t);
+    }
+    let t1 = t + h;
+    let k = (t1 / dt).round();
+    let t1 = if (t1 - k * dt).abs() <= 1e-9 * dt && k * dt > t {
+        k * dt
+    } else {
+        t1
+    };
+    (t1, t1 - t)
+}
+
+/// The stepping of [`integrate_counted`], counting into `sum` (and `jac`) as it goes.
+fn steps<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    o: &DynamicOptions,
+    observe: &mut Observer<'_>,
+    sum: &mut DynamicSummary,
+    jac: &mut Jacobian,
+) -> Result<()> {
     o.validate()?;
     if q0.len() != sys.n() || v0.len() != sys.n() {
         return Err(AncfError::input(format!(
@@ -104,14 +178,6 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     }
     let c = Coeffs::new(o.rho_inf);
     let mut projection: Option<SparseLu> = None;
-    let mut jac = Jacobian {
-        lu: None,
-        linear_iterations: 0,
-        force_direct: false,
-        ck: None,
-        factorizations: 0,
-        timings: Timings::default(),
-    };
     let mut st = Timings::time(&mut jac.timings.constraints, || {
         consistent_start(sys, q0, v0, o, &mut projection)
     })?;
@@ -119,12 +185,11 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
         let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
         observe(&r0.info, &r0.e, &r0.ev)
     })?;
-    let (mut steps, mut rejected, mut total_it) = (0, 0, 0);
     let mut h = o.dt;
-    while st.t < o.t_end * (1.0 - 1e-12) {
-        let hstep = h.min(o.t_end - st.t);
+    while st.t < o.t_end {
+        let (t1, hstep) = next_time(st.t, h, o.dt, o.t_end);
         let linear_before = jac.linear_iterations;
-        match try_step(sys, &c, &st, hstep, o, &mut jac) {
+        match try_step(sys, &c, &st, t1, hstep, o, jac) {
             Ok((mut next, its)) => {
                 if sys.n_constraints() > 0 {
                     // index 3 leaves the velocities off the constraint manifold by O(h)
@@ -132,9 +197,10 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
                         project_velocity(sys, &next.q, &mut next.v, next.t, &mut projection)
                     })?;
                 }
-                total_it += its;
-                steps += 1;
+                sum.newton_iterations += its;
+                sum.steps += 1;
                 st = next;
+                sum.t_final = st.t;
                 Timings::time(&mut jac.timings.output, || -> Result<()> {
                     let mut r = sys.report(&st.q, &st.v, st.t, hstep)?;
                     r.info.newton_iterations = its;
@@ -145,9 +211,10 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
                 h = (2.0 * h).min(o.dt);
             }
             Err(err) => {
-                rejected += 1;
+                sum.rejected_steps += 1;
                 jac.ck = None;
                 h *= 0.5;
+                sum.smallest_step = sum.smallest_step.min(h);
                 if h < o.min_dt {
                     return Err(AncfError::Convergence(format!(
                         "time step rejected down to {h:.3e} < min_dt {:.1e} at t = {:.6}: {err}",
@@ -157,19 +224,7 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
             }
         }
     }
-    Ok(DynamicSummary {
-        steps,
-        rejected_steps: rejected,
-        newton_iterations: total_it,
-        wall_time: wall.elapsed().as_secs_f64(),
-        t_final: st.t,
-        n_reduced: sys.n(),
-        factorizations: jac.factorizations,
-        linear_iterations: jac.linear_iterations,
-        linear_solver: jac.lu.as_ref().map_or("direct", |l| l.name()),
-        timings: jac.timings,
-        peak_memory: super::peak_memory(),
-    })
+    Ok(())
 }
 
 /// Velocities projected on the constraints (given ones that violate the joints, e.g. a body at
@@ -265,12 +320,12 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
     c: &Coeffs,
     st: &State,
+    t1: f64,
     h: f64,
     o: &DynamicOptions,
     jac: &mut Jacobian,
 ) -> Result<(State, usize)> {
     let (n, m) = (sys.n(), sys.n_constraints());
-    let t1 = st.t + h;
     let ratio = (1.0 - c.af) / (1.0 - c.am);
     let coeffs = IterationCoefficients {
         c_k: h * h * c.beta * ratio,

@@ -139,14 +139,17 @@ pub struct StepInfo {
     pub constraint_violation: f64,
 }
 
-/// Summary of a run.
-#[derive(Debug, Clone)]
+/// Summary of a run (of a run that ended early: the counters up to there, see [`Unfinished`]).
+#[derive(Debug, Clone, Default)]
 pub struct DynamicSummary {
     pub steps: usize,
     pub rejected_steps: usize,
     pub newton_iterations: usize,
     pub wall_time: f64,
+    /// The time of the last accepted step (`t_end` exactly for a run that finished).
     pub t_final: f64,
+    /// The smallest step size the step rejection reached (`dt` when no step was rejected).
+    pub smallest_step: f64,
     pub n_reduced: usize,
     /// Numeric factorizations of the iteration matrix (preconditioner updates for Krylov).
     pub factorizations: usize,
@@ -158,6 +161,58 @@ pub struct DynamicSummary {
     pub timings: Timings,
     /// Peak resident memory of the process at the end of the run (bytes; Linux only).
     pub peak_memory: Option<u64>,
+}
+
+/// A run that ended before `t_end` (a step rejected below `min_dt`, an observer's error or
+/// stop request): the error, and the counters up to there.
+#[derive(Debug, Clone)]
+pub struct Unfinished {
+    pub error: AncfError,
+    pub summary: DynamicSummary,
+}
+
+impl Unfinished {
+    /// A run that failed before its first step (zero counters, `n_reduced` unknowns).
+    pub fn before_start(error: AncfError, n_reduced: usize) -> Self {
+        Unfinished {
+            error,
+            summary: DynamicSummary {
+                n_reduced,
+                linear_solver: "direct",
+                ..DynamicSummary::default()
+            },
+        }
+    }
+}
+
+/// What the counting drivers return: the summary, or the error with the summary so far.
+pub type RunResult = std::result::Result<DynamicSummary, Box<Unfinished>>;
+
+/// What a user should know about a run that went through (or got as far as `s`) with the
+/// settings `o`: a step larger than the run, more rejected than accepted steps, a step halved
+/// below dt / 8. One sentence each, naming the numbers.
+pub fn run_warnings(o: &DynamicOptions, s: &DynamicSummary) -> Vec<String> {
+    let mut out = Vec::new();
+    if o.dt > o.t_end {
+        out.push(format!(
+            "dt = {} is larger than t_end = {}: the run is a single shortened step (or its halvings)",
+            o.dt, o.t_end
+        ));
+    }
+    if s.rejected_steps > s.steps {
+        out.push(format!(
+            "{} rejected steps outnumber the {} accepted ones: dt = {} is too large for Newton to converge; a smaller dt runs faster",
+            s.rejected_steps, s.steps, o.dt
+        ));
+    }
+    if s.smallest_step < o.dt / 8.0 {
+        out.push(format!(
+            "the step was halved down to {:.3e} (below dt / 8 = {:.3e}) to converge: the solution is hard to follow there; consider a smaller dt",
+            s.smallest_step,
+            o.dt / 8.0
+        ));
+    }
+    out
 }
 
 /// The wall time of a run split by activity (seconds). What is left of `wall_time` is the

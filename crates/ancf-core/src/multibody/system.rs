@@ -375,14 +375,29 @@ impl MultibodySystem<'_> {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
+        self.simulate_counted(red, e0, v0, o, observe)
+            .map_err(|u| u.error)
+    }
+
+    /// [`MultibodySystem::simulate`] that also hands back the counters of a run that ended
+    /// early ([`integrator::Unfinished`]).
+    pub fn simulate_counted(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+    ) -> integrator::RunResult {
+        let early = |error| Box::new(integrator::Unfinished::before_start(error, red.n_reduced));
         if v0.len() != self.n_full() {
-            return Err(AncfError::input(format!(
+            return Err(early(AncfError::input(format!(
                 "the reduction and the states must have the system's {} coordinates",
                 self.n_full()
-            )));
+            ))));
         }
-        let mut aug = AugmentedSystem::new(self, red, e0, o)?;
-        integrator::generalized_alpha::integrate(
+        let mut aug = AugmentedSystem::new(self, red, e0, o).map_err(early)?;
+        integrator::generalized_alpha::integrate_counted(
             &mut aug,
             red.project(e0),
             red.project(v0),

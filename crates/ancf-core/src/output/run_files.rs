@@ -6,8 +6,13 @@
 //! - `vtu/frame_NNNNNN.vtu` + `series.pvd` every `output.vtu_every` steps, and
 //!   `vtu/bodies_NNNNNN.vtu` + `bodies.pvd` when bodies have a `size`;
 //! - `deformed.vtu` and `state.csv` (static runs: one row per node, its coordinates);
-//! - `summary.json`: the run's report with `"status": "ok"` and `"scene"` (dynamic runs add
-//!   `"probe_rows"`), or `{"status": "failed" | "interrupted", "scene", "error"[, "probe_rows"]}`.
+//! - `summary.json`: the run's report with `"status"` ([`RunStatus`]: `finished`, `stopped`,
+//!   `interrupted` or `failed`), `"scene"`, `"columns"` (every CSV column with its unit) and
+//!   `"warnings"` (dynamic runs add `"probe_rows"`, and the run's `"overrides"` when it has
+//!   any). A dynamic run that failed midway or was stopped has the same counters (steps,
+//!   rejected steps, Newton iterations, factorizations, wall time and its split, DOF, reduced
+//!   DOF, t_final) plus `"error"` and `"t_last"` (the time of the last row); one that failed
+//!   before its first step (the scene did not build) has `{"status", "scene", "error"}`.
 //!
 //! Every failure has a summary: [`write_failure_summary`] covers a run that never got a scene
 //! (a file that does not parse), [`RunFiles::finish_failed`] everything after.
@@ -19,23 +24,39 @@ use crate::scene::{DynamicReport, Scene, StaticReport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// How a run ended, as `summary.json` says it.
+/// How a run ended, as `summary.json` says it. The older words are aliases
+/// ([`RunStatus::from_word`]): "ok" and "completed" mean `finished`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RunStatus {
-    Ok,
-    Failed,
-    /// Stopped on request (SIGINT / SIGTERM, or a callback): the rows written so far are valid.
+    /// Ran to `t_end` (a static run: converged).
+    Finished,
+    /// A callback asked the run to stop: the rows written so far are valid.
+    Stopped,
+    /// SIGINT / SIGTERM / Ctrl-C: the rows written so far are valid.
     Interrupted,
+    Failed,
 }
 
 impl RunStatus {
     /// The word in `summary.json`.
     pub fn as_str(self) -> &'static str {
         match self {
-            RunStatus::Ok => "ok",
-            RunStatus::Failed => "failed",
+            RunStatus::Finished => "finished",
+            RunStatus::Stopped => "stopped",
             RunStatus::Interrupted => "interrupted",
+            RunStatus::Failed => "failed",
         }
+    }
+
+    /// The status a word names, the old aliases included ("ok", "completed": finished).
+    pub fn from_word(word: &str) -> Option<Self> {
+        Some(match word {
+            "finished" | "ok" | "completed" => RunStatus::Finished,
+            "stopped" => RunStatus::Stopped,
+            "interrupted" => RunStatus::Interrupted,
+            "failed" => RunStatus::Failed,
+            _ => return None,
+        })
     }
 
     /// The status of a run that ended with `err`.
@@ -67,15 +88,51 @@ pub fn write_failure_summary(
 ) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     let path = dir.join("summary.json");
-    let v = serde_json::json!({ "status": status.as_str(), "scene": scene_name, "error": error });
+    write_failure_summary_with(dir, scene_name, status, error, &serde_json::Map::new())
+}
+
+/// [`write_failure_summary`] with more fields (e.g. the run's `"overrides"`).
+pub fn write_failure_summary_with(
+    dir: &Path,
+    scene_name: &str,
+    status: RunStatus,
+    error: &str,
+    extra: &serde_json::Map<String, serde_json::Value>,
+) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let path = dir.join("summary.json");
+    let mut v = serde_json::json!({ "status": status.as_str(), "scene": scene_name, "error": error });
+    for (k, x) in extra {
+        v[k] = x.clone();
+    }
     write_json(&path, &v)?;
     Ok(path)
+}
+
+/// `[{"name", "unit"}, ...]` of the CSV columns `cols` (name, unit).
+fn columns_json(cols: &[(String, &'static str)]) -> serde_json::Value {
+    cols.iter()
+        .map(|(name, unit)| serde_json::json!({ "name": name, "unit": unit }))
+        .collect()
 }
 
 /// The column names of a node's coordinates in `state.csv`.
 const STATE_COLUMNS: [&str; 12] = [
     "x", "y", "z", "x_X1", "y_X1", "z_X1", "x_X2", "y_X2", "z_X2", "x_X3", "y_X3", "z_X3",
 ];
+
+/// The columns of `state.csv` with their units: the node's index, its position (m), its
+/// position gradients (dimensionless).
+fn state_columns(dofs_per_node: usize) -> Vec<(String, &'static str)> {
+    std::iter::once(("node".to_string(), "1"))
+        .chain(
+            STATE_COLUMNS[..dofs_per_node]
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (c.to_string(), if i < 3 { "m" } else { "1" })),
+        )
+        .collect()
+}
 
 /// The writer of one run's output folder.
 ///
@@ -97,6 +154,10 @@ pub struct RunFiles {
     bodies: Scene,
     pvd: vtk::PvdSeries,
     bodies_pvd: vtk::PvdSeries,
+    /// Fields added to every summary (the run's `"overrides"`).
+    extra: serde_json::Map<String, serde_json::Value>,
+    frames: usize,
+    body_frames: usize,
 }
 
 impl RunFiles {
@@ -120,6 +181,9 @@ impl RunFiles {
             bodies: scene.clone(),
             pvd: vtk::PvdSeries::new(&dir.join("series.pvd")),
             bodies_pvd: vtk::PvdSeries::new(&dir.join("bodies.pvd")),
+            extra: serde_json::Map::new(),
+            frames: 0,
+            body_frames: 0,
         };
         if !dynamic {
             return Ok(files);
@@ -145,6 +209,16 @@ impl RunFiles {
             std::fs::create_dir_all(&vtu).map_err(|e| io_err(&vtu, e))?;
         }
         Ok(files)
+    }
+
+    /// Add `key: value` to every summary this writer writes (e.g. the run's `"overrides"`).
+    pub fn add_to_summary(&mut self, key: &str, value: serde_json::Value) {
+        self.extra.insert(key.to_string(), value);
+    }
+
+    /// How many VTU frames (`series.pvd`) and body frames (`bodies.pvd`) were written.
+    pub fn frames(&self) -> (usize, usize) {
+        (self.frames, self.body_frames)
     }
 
     /// The output folder.
@@ -187,11 +261,13 @@ impl RunFiles {
             let name = format!("vtu/frame_{step:06}.vtu");
             vtk::write_vtu(&self.dir.join(&name), mesh, &e[..nm], self.subdivisions)?;
             self.pvd.push(t, &name)?;
+            self.frames += 1;
             let boxes = self.bodies.body_boxes(nm, e);
             if !boxes.is_empty() {
                 let name = format!("vtu/bodies_{step:06}.vtu");
                 vtk::write_boxes_vtu(&self.dir.join(&name), &boxes)?;
                 self.bodies_pvd.push(t, &name)?;
+                self.body_frames += 1;
             }
         }
         let line: Vec<String> = std::iter::once(format!("{t:.9e}"))
@@ -206,23 +282,48 @@ impl RunFiles {
         Ok(())
     }
 
-    /// A dynamic run that ended: `summary.json` = the report + status "ok", scene, probe_rows.
+    /// A dynamic run that finished: `summary.json` = the report + status "finished", scene,
+    /// probe_rows, columns.
     pub fn finish_dynamic(&mut self, report: &DynamicReport) -> Result<PathBuf> {
-        let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
-        v["status"] = RunStatus::Ok.as_str().into();
-        v["scene"] = self.scene_name.clone().into();
-        v["probe_rows"] = self.rows.into();
+        let v = self.dynamic_summary(RunStatus::Finished, Some(report))?;
         let path = self.dir.join("summary.json");
         write_json(&path, &v)?;
         Ok(path)
     }
 
-    /// A static run that converged: `summary.json` (the report + status "ok", scene), then
-    /// `deformed.vtu` and `state.csv` of the solution `e` on `mesh`.
+    /// The summary of a dynamic run that ended with `status`: the report's counters (if any),
+    /// status, scene, probe_rows, columns and the extra fields.
+    fn dynamic_summary(
+        &self,
+        status: RunStatus,
+        report: Option<&DynamicReport>,
+    ) -> Result<serde_json::Value> {
+        let mut v = match report {
+            Some(r) => serde_json::to_value(r).map_err(|e| AncfError::Input(e.to_string()))?,
+            None => serde_json::json!({}),
+        };
+        v["status"] = status.as_str().into();
+        v["scene"] = self.scene_name.clone().into();
+        v["probe_rows"] = self.rows.into();
+        v["columns"] = columns_json(&self.bodies.csv_columns());
+        for (k, x) in &self.extra {
+            v[k] = x.clone();
+        }
+        Ok(v)
+    }
+
+    /// A static run that converged: `summary.json` (the report + status "finished", scene,
+    /// the columns of state.csv), then `deformed.vtu` and `state.csv` of the solution `e` on
+    /// `mesh`.
     pub fn finish_static(&mut self, report: &StaticReport, mesh: &Mesh, e: &[f64]) -> Result<()> {
         let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
-        v["status"] = RunStatus::Ok.as_str().into();
+        v["status"] = RunStatus::Finished.as_str().into();
         v["scene"] = self.scene_name.clone().into();
+        v["columns"] = columns_json(&state_columns(mesh.dofs_per_node()));
+        v["warnings"] = serde_json::json!([]);
+        for (k, x) in &self.extra {
+            v[k] = x.clone();
+        }
         write_json(&self.dir.join("summary.json"), &v)?;
         vtk::write_vtu(&self.dir.join("deformed.vtu"), mesh, e, self.subdivisions)?;
         mesh.check_state("e", e)?;
@@ -243,20 +344,30 @@ impl RunFiles {
             .map_err(|er| io_err(&path, er))
     }
 
-    /// A run that failed or was interrupted: `summary.json` = status, scene, the error's text
-    /// and (dynamic runs) the rows kept in `probes.csv`.
-    pub fn finish_failed(&mut self, status: RunStatus, error: &str) -> Result<PathBuf> {
-        let mut v = serde_json::json!({
-            "status": status.as_str(),
-            "scene": self.scene_name,
-            "error": error,
-        });
-        if self.dynamic {
-            v["probe_rows"] = self.rows.into();
+    /// A run that failed, was stopped or interrupted: `summary.json` = status, scene, the
+    /// error's text and, for dynamic runs, the rows kept in `probes.csv`, the time of the last
+    /// one (`t_last`) and the counters of `report` (the run up to where it got, None if it
+    /// failed before its first step).
+    pub fn finish_failed(
+        &mut self,
+        status: RunStatus,
+        error: &str,
+        report: Option<&DynamicReport>,
+    ) -> Result<PathBuf> {
+        let mut v = if self.dynamic {
+            let mut v = self.dynamic_summary(status, report)?;
             if let Some(t) = self.t_last {
                 v["t_last"] = t.into();
             }
-        }
+            v
+        } else {
+            let mut v = serde_json::json!({ "status": status.as_str(), "scene": self.scene_name });
+            for (k, x) in &self.extra {
+                v[k] = x.clone();
+            }
+            v
+        };
+        v["error"] = error.into();
         let path = self.dir.join("summary.json");
         write_json(&path, &v)?;
         Ok(path)

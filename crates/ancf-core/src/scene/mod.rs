@@ -120,7 +120,10 @@ pub struct DynamicReport {
     pub linear_solver: &'static str,
     pub linear_iterations: usize,
     pub wall_time_s: f64,
+    /// The time of the last accepted step: `dynamics.t_end` exactly for a finished run.
     pub t_final: f64,
+    /// The smallest step the step rejection reached (`dynamics.dt` when none was rejected).
+    pub smallest_step: f64,
     pub max_constraint_violation: f64,
     pub final_kinetic: f64,
     pub final_strain: f64,
@@ -128,6 +131,17 @@ pub struct DynamicReport {
     pub time_split_s: crate::integrator::Timings,
     /// Peak resident memory of the process at the end of the run (bytes; Linux only).
     pub peak_memory_bytes: Option<u64>,
+    /// What the user should know ([`crate::integrator::run_warnings`]): dt > t_end, more
+    /// rejected than accepted steps, a step halved below dt / 8.
+    pub warnings: Vec<String>,
+}
+
+/// A dynamic run that did not finish: the error that ended it, and the report of the run up
+/// to there (None when it failed before its first step: the scene did not build).
+#[derive(Debug, Clone)]
+pub struct FailedRun {
+    pub error: AncfError,
+    pub report: Option<DynamicReport>,
 }
 
 /// Displacement of a probe point.
@@ -307,6 +321,32 @@ impl Scene {
         self.probe_columns().len() - TRAILING_COLUMNS.len()
     }
 
+    /// The columns of `probes.csv` (`t` first, then [`Scene::probe_columns`]) with their units:
+    /// s, m, m/s, Pa, N, J, or "1" for dimensionless values (strains, gradient jumps, J, the
+    /// Newton count); the constraint violation mixes position rows (m) and gradient rows (1).
+    pub fn csv_columns(&self) -> Vec<(String, &'static str)> {
+        let mut units: Vec<&'static str> = vec!["s"];
+        for p in &self.probe {
+            units.extend_from_slice(match p.kind {
+                ProbeKind::Velocity => &["m/s"; 3][..],
+                ProbeKind::Position | ProbeKind::Body => &["m"; 3][..],
+                ProbeKind::Strain => &["1"; 3][..],
+                ProbeKind::MassCentre => &["m", "m", "m", "m/s", "m/s", "m/s"][..],
+                ProbeKind::Pressure => &["1", "Pa"][..],
+                ProbeKind::GradientJump => &["1"; 9][..],
+            });
+        }
+        if let Some(c) = &self.container {
+            units.extend(std::iter::repeat_n("N", 3 * c.walls.len()));
+            units.push("J");
+        }
+        units.extend_from_slice(&["J", "J", "J", "J", "m or 1", "1"]);
+        std::iter::once("t".to_string())
+            .chain(self.probe_columns())
+            .zip(units)
+            .collect()
+    }
+
     /// Names of the probe columns, in output order.
     pub fn probe_columns(&self) -> Vec<String> {
         let mut out: Vec<String> = self
@@ -343,9 +383,27 @@ impl Scene {
         observe: &mut Observer<'_>,
         stop: &mut dyn FnMut() -> bool,
     ) -> Result<DynamicReport> {
-        build::dynamics(self)?;
-        let parts = build::parts(self)?;
-        let run = build::dynamic_run(self, &parts)?;
+        self.run_dynamic_counted(observe, stop)
+            .map_err(|f| f.error)
+    }
+
+    /// [`Scene::run_dynamic_until`] that, when the run ends early (a failure midway, a stop),
+    /// also hands back the report up to there: the same counters as a finished run (steps,
+    /// rejections, Newton iterations, factorizations, wall time and its split, DOF, t_final).
+    pub fn run_dynamic_counted(
+        &self,
+        observe: &mut Observer<'_>,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
+        let unbuilt = |error| {
+            Box::new(FailedRun {
+                error,
+                report: None,
+            })
+        };
+        build::dynamics(self).map_err(unbuilt)?;
+        let parts = build::parts(self).map_err(unbuilt)?;
+        let run = build::dynamic_run(self, &parts).map_err(unbuilt)?;
         let model = &parts.model;
         let mesh = model.mesh();
         let DynamicRun {
@@ -371,7 +429,7 @@ impl Scene {
             last = (info.kinetic, info.strain);
             let stopped = stop();
             walls.step(model, info.t, e, ev)?;
-            if stopped || step.is_multiple_of(output_every) || info.t >= t_end * (1.0 - 1e-12) {
+            if stopped || step.is_multiple_of(output_every) || info.t >= t_end {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
@@ -396,14 +454,14 @@ impl Scene {
             step += 1;
             Ok(())
         };
-        let sum = match &system {
+        let res = match &system {
             None if integrator == IntegratorKind::CentralDifference => {
-                model.simulate_explicit(&red, &e0, &v0, &opts, &mut record)?
+                model.simulate_explicit_counted(&red, &e0, &v0, &opts, &mut record)
             }
-            None => model.simulate(&red, &e0, &v0, &opts, &mut record)?,
-            Some(sys) => sys.simulate(&red, &e0, &v0, &opts, &mut record)?,
+            None => model.simulate_counted(&red, &e0, &v0, &opts, &mut record),
+            Some(sys) => sys.simulate_counted(&red, &e0, &v0, &opts, &mut record),
         };
-        Ok(DynamicReport {
+        let report = |sum: &crate::dynamics::DynamicSummary| DynamicReport {
             element: mesh.kind().name().to_string(),
             n_dofs: mesh.n_dofs(),
             n_bodies: self.body.len(),
@@ -418,11 +476,20 @@ impl Scene {
             linear_iterations: sum.linear_iterations,
             wall_time_s: sum.wall_time,
             t_final: sum.t_final,
+            smallest_step: sum.smallest_step,
             max_constraint_violation: max_violation,
             final_kinetic: last.0,
             final_strain: last.1,
             time_split_s: sum.timings,
             peak_memory_bytes: sum.peak_memory,
-        })
+            warnings: crate::integrator::run_warnings(&opts, sum),
+        };
+        match res {
+            Ok(sum) => Ok(report(&sum)),
+            Err(u) => Err(Box::new(FailedRun {
+                report: Some(report(&u.summary)),
+                error: u.error,
+            })),
+        }
     }
 }
