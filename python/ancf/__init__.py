@@ -285,10 +285,11 @@ class Model:
         ``callback(step_info)`` runs after every step with a dict (``t``, ``step``, ``newton``,
         ``kinetic``, ``strain_energy``, ``external_work``, ``dissipated``, ``violation``,
         ``state``, ``velocity`` (copies)); returning True stops the run, which then returns
-        normally with status "stopped" (with every counter up to there). ``progress=True`` shows a tqdm bar (if tqdm is
-        installed). Ctrl-C raises ``ancf.RunInterrupted`` (a KeyboardInterrupt) within a step,
-        with the result up to there as ``exc.partial``; a failed run raises its error (e.g.
-        ``ancf.ConvergenceError``) with ``err.partial`` likewise.
+        normally with status "stopped" (with every counter up to there). ``progress=True``
+        shows a tqdm bar (if tqdm is installed). Ctrl-C raises ``ancf.RunInterrupted`` (a
+        KeyboardInterrupt) within a step, with the result up to there as ``exc.partial``; a
+        failed run raises its error (e.g. ``ancf.ConvergenceError``) with ``err.partial``
+        likewise.
 
         ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
         tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take

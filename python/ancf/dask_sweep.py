@@ -126,7 +126,9 @@ def main(argv: list[str] | None = None) -> int:
         )
     (a.out / "work_precision.csv").write_text("\n".join(lines) + "\n")
     (a.out / "summary.json").write_text(
-        json.dumps({"status": "failed" if failed else "finished", "runs": len(rows), "failed": failed})
+        json.dumps(
+            {"status": "failed" if failed else "finished", "runs": len(rows), "failed": failed}
+        )
         + "\n"
     )
     print(f"wrote {a.out / 'work_precision.csv'} and {a.out / 'study.csv'}")

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .studies import Run
 from ._status import is_finished
+from .studies import Run
 
 __all__ = ["cases", "outcomes"]
 

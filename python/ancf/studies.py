@@ -311,7 +311,9 @@ def study(
                     rows[i] = {"status": "failed", "error": f"{type(exc).__name__}: {exc}"}
                 if bar is not None:
                     bar.update(1)
-                    bar.set_postfix(failed=sum(1 for r in rows if r and not is_finished(r["status"])))
+                    bar.set_postfix(
+                        failed=sum(1 for r in rows if r and not is_finished(r["status"]))
+                    )
         finally:
             if bar is not None:
                 bar.close()

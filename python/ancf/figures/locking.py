@@ -31,8 +31,8 @@ import time
 
 import numpy as np
 
-from ._common import pyplot, save
 from .._status import Status, is_finished
+from ._common import pyplot, save
 
 TITLE = r"Locking study: first sloshing frequency $\omega_1$ vs penalty k"
 G = 9.81

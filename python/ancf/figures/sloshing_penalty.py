@@ -9,8 +9,8 @@ motion) and the CPU time grows.
 
 from __future__ import annotations
 
-from ..studies import Run
 from .._status import is_finished
+from ..studies import Run
 from . import _sloshing
 from ._common import execute_outputs, pyplot, save
 

@@ -13,8 +13,8 @@ The paper: refinement shrinks the jump but does not remove it.
 
 from __future__ import annotations
 
-from ..studies import Run
 from .._status import is_finished
+from ..studies import Run
 from . import _sloshing
 from ._common import execute_outputs, finite_max, pyplot, save
 

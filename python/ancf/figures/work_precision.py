@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..studies import Run
 from .._status import is_finished
+from ..studies import Run
 from ._common import execute, pyplot, save, scene_dict
 
 TITLE = r"Work-precision: soft pendulum, tip A error at $t_{end}$ vs wall time"
