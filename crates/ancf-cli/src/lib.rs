@@ -120,7 +120,10 @@ pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
         }
     };
     let res = match cli.command {
-        Command::Run(a) => run::run(a, stop_signals.unwrap_or_else(signals::StopSignals::install)),
+        Command::Run(a) => run::run(
+            a,
+            stop_signals.unwrap_or_else(signals::StopSignals::install),
+        ),
         Command::Sweep(args) => sweep::sweep(args).map_err(Failure::Error),
         Command::Scan(args) => scan::scan(args).map_err(Failure::Error),
         Command::Check { scene } => run::check(&scene),

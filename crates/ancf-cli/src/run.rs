@@ -62,7 +62,10 @@ fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
             out.push((path, values[0]));
         }
     }
-    for (flag, path, v) in [("--t-end", "dynamics.t_end", a.t_end), ("--dt", "dynamics.dt", a.dt)] {
+    for (flag, path, v) in [
+        ("--t-end", "dynamics.t_end", a.t_end),
+        ("--dt", "dynamics.dt", a.dt),
+    ] {
         if let Some(v) = v {
             if !v.is_finite() {
                 return Err(format!("{flag} must be a finite number, got {v}"));
@@ -87,9 +90,8 @@ fn load_with(scene: Option<&Path>, set: &[(String, f64)]) -> Result<(Scene, Stri
         return loaded.map(|(s, _)| (s, text.unwrap_or_default()));
     }
     let base: serde_json::Value = match (&loaded, &text) {
-        (Ok((s, _)), _) => {
-            serde_json::from_str(&s.to_json().map_err(|e| e.to_string())?).map_err(|e| e.to_string())?
-        }
+        (Ok((s, _)), _) => serde_json::from_str(&s.to_json().map_err(|e| e.to_string())?)
+            .map_err(|e| e.to_string())?,
         // the file as written (its values unchecked), if it parses at all
         (Err(msg), Some(t)) => toml::from_str(t).map_err(|_| msg.clone())?,
         (Err(msg), None) => return Err(msg.clone()),
@@ -129,7 +131,12 @@ fn fail_early(out: &Path, name: &str, status: RunStatus, msg: String, extra: &Ex
 type Extra = serde_json::Map<String, serde_json::Value>;
 
 /// The stop of a run signalled before it began (exit code 130 / 143).
-fn early_signal(signals: &StopSignals, out: &Path, name: &str, extra: &Extra) -> Result<(), Failure> {
+fn early_signal(
+    signals: &StopSignals,
+    out: &Path,
+    name: &str,
+    extra: &Extra,
+) -> Result<(), Failure> {
     if !signals.requested() {
         return Ok(());
     }
@@ -161,7 +168,15 @@ pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
     early_signal(&signals, &out, &name, &extra)?;
     let mut files = match RunFiles::create(&out, &scene, &name) {
         Ok(f) => f,
-        Err(e) => return Err(fail_early(&out, &name, RunStatus::Failed, e.to_string(), &extra)),
+        Err(e) => {
+            return Err(fail_early(
+                &out,
+                &name,
+                RunStatus::Failed,
+                e.to_string(),
+                &extra,
+            ))
+        }
     };
     for (k, v) in extra {
         files.add_to_summary(&k, v);
@@ -239,7 +254,11 @@ pub(crate) fn human_duration(s: f64) -> String {
 /// The progress line of a run without a terminal:
 /// `t = 1.20 / 5.00 s (24 %), 31 s elapsed, ETA 1 min 38 s`.
 pub(crate) fn progress_line(t: f64, t_end: f64, elapsed: f64) -> String {
-    let frac = if t_end > 0.0 { (t / t_end).clamp(0.0, 1.0) } else { 1.0 };
+    let frac = if t_end > 0.0 {
+        (t / t_end).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     let eta = if frac > 0.0 {
         human_duration(elapsed * (1.0 - frac) / frac)
     } else {
@@ -328,9 +347,8 @@ fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
         Some(i) => &joined[..i],
         None => joined.trim_end_matches('.'),
     };
-    let plural = |n: usize, one: &str, many: &str| {
-        format!("{n} {}", if n == 1 { one } else { many })
-    };
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     let mut sizes = vec![format!(
         "{} {}",
         n_elements,
@@ -475,7 +493,10 @@ fn run_static(
     );
     let dir = files.dir();
     println!("wrote:");
-    println!("  {} (status, counters)", dir.join("summary.json").display());
+    println!(
+        "  {} (status, counters)",
+        dir.join("summary.json").display()
+    );
     println!(
         "  {} (one row per node: position in m, gradients; columns and units in summary.json)",
         dir.join("state.csv").display()

@@ -75,7 +75,11 @@ fn with_field(scene: &Scene, path: &str, value: f64) -> Result<Scene, String> {
 /// Set the field at the dotted `path` of a scene's JSON form to `value` (an integer where the
 /// field holds one); an optional field left out is added. `ancf run --set` applies its
 /// overrides so.
-pub(crate) fn set_field(json: &mut serde_json::Value, path: &str, value: f64) -> Result<(), String> {
+pub(crate) fn set_field(
+    json: &mut serde_json::Value,
+    path: &str,
+    value: f64,
+) -> Result<(), String> {
     let keys: Vec<&str> = path.split('.').collect();
     let mut at = json;
     for (i, key) in keys.iter().enumerate() {

@@ -79,10 +79,22 @@ fn t_final_is_t_end_exactly() {
     assert_eq!(s["overrides"]["output.vtu_every"], 0.0);
     // the last row is at t_end
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
-    let t_last: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    let t_last: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert_eq!(t_last, 5.0);
     let out = tmp("tfinal_short");
-    let o = run(&scene, &out, &["--t-end", "0.0105", "--dt", "1e-3", "--quiet"]);
+    let o = run(
+        &scene,
+        &out,
+        &["--t-end", "0.0105", "--dt", "1e-3", "--quiet"],
+    );
     assert!(o.status.success(), "{o:?}");
     let s = summary(&out);
     assert_eq!(s["t_final"].as_f64(), Some(0.0105), "{s}");
@@ -100,25 +112,58 @@ fn warnings_go_to_stderr_and_the_summary() {
     assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"));
     // dt > t_end: a single (shortened) step, which converges here
     let out = tmp("warn_dt");
-    let o = run(&scene, &out, &["--t-end", "1e-3", "--dt", "2e-3", "--set", "output.vtu_every=0"]);
+    let o = run(
+        &scene,
+        &out,
+        &[
+            "--t-end",
+            "1e-3",
+            "--dt",
+            "2e-3",
+            "--set",
+            "output.vtu_every=0",
+        ],
+    );
     assert!(o.status.success(), "{o:?}");
     let s = summary(&out);
-    let w: Vec<&str> = s["warnings"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+    let w: Vec<&str> = s["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].contains("dt = 0.002 is larger than t_end = 0.001"), "{w:?}");
+    assert!(
+        w[0].contains("dt = 0.002 is larger than t_end = 0.001"),
+        "{w:?}"
+    );
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.contains("ancf: warning: dt = 0.002 is larger than t_end"), "{stderr}");
+    assert!(
+        stderr.contains("ancf: warning: dt = 0.002 is larger than t_end"),
+        "{stderr}"
+    );
     // a step far too large for the drive: rejected steps outnumber the accepted ones and the
     // step is halved below dt / 8 (the dt = 10 for t_end = 5, here on 0.5 s)
     let out = tmp("warn_reject");
-    let o = run(&scene, &out, &["--t-end", "0.5", "--dt", "1", "--set", "output.vtu_every=0"]);
+    let o = run(
+        &scene,
+        &out,
+        &["--t-end", "0.5", "--dt", "1", "--set", "output.vtu_every=0"],
+    );
     let s = summary(&out);
     let w = s["warnings"].as_array().unwrap();
     let text: Vec<&str> = w.iter().map(|x| x.as_str().unwrap()).collect();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(s["rejected_steps"].as_u64() > s["steps"].as_u64(), "{s}");
-    for want in ["is larger than t_end", "rejected steps outnumber the", "below dt / 8"] {
-        assert!(text.iter().any(|t| t.contains(want)), "{want:?} not in {text:?}");
+    for want in [
+        "is larger than t_end",
+        "rejected steps outnumber the",
+        "below dt / 8",
+    ] {
+        assert!(
+            text.iter().any(|t| t.contains(want)),
+            "{want:?} not in {text:?}"
+        );
         assert!(stderr.contains(want), "{want:?} not on stderr {stderr}");
     }
 }
@@ -164,7 +209,10 @@ fn failed_and_interrupted_runs_have_the_counters() {
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
     let missing: Vec<_> = finished.difference(&keys(&s)).collect();
-    assert!(missing.is_empty(), "the failed summary lacks {missing:?}: {s}");
+    assert!(
+        missing.is_empty(),
+        "the failed summary lacks {missing:?}: {s}"
+    );
     assert!(s["steps"].as_u64().unwrap() >= 1 && s["rejected_steps"].as_u64().unwrap() >= 1);
     assert!(s["t_final"].as_f64().unwrap() > 0.0 && s["t_final"].as_f64().unwrap() < 1.0);
     assert_eq!(s["t_final"], s["t_last"]);
@@ -173,7 +221,12 @@ fn failed_and_interrupted_runs_have_the_counters() {
     let child = bin()
         .args(["run", &scene, "--out"])
         .arg(&out)
-        .args(["--t-end", "200", "--set", "output.vtu_every=0,dynamics.output_every=1"])
+        .args([
+            "--t-end",
+            "200",
+            "--set",
+            "output.vtu_every=0,dynamics.output_every=1",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -190,7 +243,10 @@ fn failed_and_interrupted_runs_have_the_counters() {
     let s = summary(&out);
     assert_eq!(s["status"], "interrupted");
     let missing: Vec<_> = finished.difference(&keys(&s)).collect();
-    assert!(missing.is_empty(), "the interrupted summary lacks {missing:?}: {s}");
+    assert!(
+        missing.is_empty(),
+        "the interrupted summary lacks {missing:?}: {s}"
+    );
     assert!(s["steps"].as_u64().unwrap() >= 3, "{s}");
 }
 
@@ -212,7 +268,10 @@ fn run_takes_overrides() {
     let o = run(&scene, &out, &["--set", "material.density=900,1000"]);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--set") && err.contains("one value per field"), "{err}");
+    assert!(
+        err.contains("--set") && err.contains("one value per field"),
+        "{err}"
+    );
     assert_eq!(summary(&out)["status"], "failed");
     let o = run(&scene, &out, &["--set", "material.densty=900"]);
     assert_eq!(o.status.code(), Some(1));
@@ -223,11 +282,17 @@ fn run_takes_overrides() {
     // an override out of range is the scene's own error naming the field
     let o = run(&scene, &out, &["--dt", "-1"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("dynamics.dt"), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("dynamics.dt"),
+        "{o:?}"
+    );
     // a static scene has no time to set
     let o = run(&scene_path("cantilever"), &out, &["--t-end", "1"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("no [dynamics]"), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("no [dynamics]"),
+        "{o:?}"
+    );
     // applied before the check: a file with dt = 0 runs with --dt
     let dir = tmp("set_mend");
     let text = std::fs::read_to_string(&scene)
@@ -384,5 +449,11 @@ fn early_sigint_leaves_an_interrupted_summary() {
     assert_eq!(o.status.code(), Some(130), "{o:?}");
     let s = summary(&out);
     assert_eq!(s["status"], "interrupted", "{s}");
-    assert!(s["error"].as_str().unwrap().contains("before the run began"), "{s}");
+    assert!(
+        s["error"]
+            .as_str()
+            .unwrap()
+            .contains("before the run began"),
+        "{s}"
+    );
 }

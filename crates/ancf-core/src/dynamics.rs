@@ -19,7 +19,8 @@ use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu};
 
 pub use crate::integrator::{
-    Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, RunResult, StepInfo, Timings, Unfinished,
+    Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, RunResult, StepInfo,
+    Timings, Unfinished,
 };
 
 /// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
@@ -326,7 +327,9 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        self.mesh().check_state("initial velocity", v0).map_err(early)?;
+        self.mesh()
+            .check_state("initial velocity", v0)
+            .map_err(early)?;
         let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
         integrator::generalized_alpha::integrate_counted(
             &mut sys,
@@ -362,7 +365,9 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        self.mesh().check_state("initial velocity", v0).map_err(early)?;
+        self.mesh()
+            .check_state("initial velocity", v0)
+            .map_err(early)?;
         let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
         o.validate().map_err(early)?;
         let h_crit = self.critical_step(red, e0).map_err(early)?;

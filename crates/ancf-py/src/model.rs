@@ -118,7 +118,6 @@ impl Series {
         Ok(out)
     }
 }
-}
 
 /// The per-step information handed to `simulate`'s callback: t, step, newton, the energies,
 /// violation and copies of the state and velocity (n,).

@@ -101,7 +101,8 @@ pub fn write_failure_summary_with(
 ) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     let path = dir.join("summary.json");
-    let mut v = serde_json::json!({ "status": status.as_str(), "scene": scene_name, "error": error });
+    let mut v =
+        serde_json::json!({ "status": status.as_str(), "scene": scene_name, "error": error });
     for (k, x) in extra {
         v[k] = x.clone();
     }

@@ -383,8 +383,7 @@ impl Scene {
         observe: &mut Observer<'_>,
         stop: &mut dyn FnMut() -> bool,
     ) -> Result<DynamicReport> {
-        self.run_dynamic_counted(observe, stop)
-            .map_err(|f| f.error)
+        self.run_dynamic_counted(observe, stop).map_err(|f| f.error)
     }
 
     /// [`Scene::run_dynamic_until`] that, when the run ends early (a failure midway, a stop),
