@@ -25,10 +25,10 @@ pub(crate) struct RunArgs {
     #[arg(long)]
     set: Vec<String>,
     /// End time (the same as `--set dynamics.t_end=T`).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Time step (the same as `--set dynamics.dt=DT`).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
     /// No progress output (no bar, no progress lines).
     #[arg(long, short)]

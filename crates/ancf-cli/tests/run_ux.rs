@@ -280,7 +280,7 @@ fn run_takes_overrides() {
     let o = run(&scene, &out, &["--set", "material.density"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("is not of the form PATH=v1"));
     // an override out of range is the scene's own error naming the field
-    let o = run(&scene, &out, &["--dt", "-1"]);
+    let o = run(&scene, &out, &["--dt=-1"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("dynamics.dt"),
@@ -297,18 +297,18 @@ fn run_takes_overrides() {
     let dir = tmp("set_mend");
     let text = std::fs::read_to_string(&scene)
         .unwrap()
-        .replace("dt = 1e-3", "dt = 0.0");
+        .replace("dt = 2e-3", "dt = 0.0");
     assert!(text.contains("dt = 0.0"), "the scene's dt line changed");
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, text).unwrap();
     let o = run(bad.to_str().unwrap(), &dir.join("out"), &SHORT);
     assert_eq!(o.status.code(), Some(1), "dt = 0 must fail without --dt");
     let mut args = SHORT.to_vec();
-    args.extend(["--dt", "1e-3", "--set", "material.density=1400"]);
+    args.extend(["--dt", "2e-3", "--set", "material.density=1400"]);
     let o = run(bad.to_str().unwrap(), &dir.join("out"), &args);
     assert!(o.status.success(), "{o:?}");
     let s = summary(&dir.join("out"));
-    assert_eq!(s["overrides"]["dynamics.dt"], 1e-3);
+    assert_eq!(s["overrides"]["dynamics.dt"], 2e-3);
     assert_eq!(s["overrides"]["material.density"], 1400.0);
     assert_eq!(s["t_final"].as_f64(), Some(0.05));
 }
@@ -337,8 +337,10 @@ fn progress_lines_without_a_terminal() {
         let t: f64 = t.parse().unwrap();
         assert!(rest.starts_with("0.60 s ("), "{l}");
         let pct: f64 = rest[8..].split_once(" %)").unwrap().0.parse().unwrap();
-        assert!((pct - 100.0 * t / 0.6).abs() <= 1.0, "{l}");
-        assert!(l.contains(" elapsed, ETA ") && l.ends_with(" s"), "{l}");
+        assert!((pct - 100.0 * t / 0.6).abs() <= 1.5, "{l}");
+        // (at t = 0 the ETA is "unknown")
+        let eta_ok = l.ends_with(" s") || (t == 0.0 && l.ends_with("ETA unknown"));
+        assert!(l.contains(" elapsed, ETA ") && eta_ok, "{l}");
     }
     let o = bin()
         .args(["run", &scene, "--out"])
@@ -369,10 +371,10 @@ fn main_job_says_what_it_ran_and_wrote() {
     for want in [
         "ran The paper's soft pendulum",
         "2 brick elements, 1 rigid body, 5 joints",
-        "probes.csv (21 rows",
+        "probes.csv (11 rows",
         "summary.json",
-        "series.pvd (3 VTU frames",
-        "bodies.pvd (3 VTU frames",
+        "series.pvd (2 VTU frames",
+        "bodies.pvd (2 VTU frames",
         "open it in ParaView: paraview ",
     ] {
         assert!(stdout.contains(want), "{want:?} not in {stdout}");

@@ -408,8 +408,8 @@ impl PyModel {
     /// the probe points, state and velocity (n_dofs,) at the end, states (k, n_dofs) at
     /// states_t (k,) every `states_every` steps (if given), and the run summary (steps,
     /// rejected_steps, newton_iterations, factorizations, wall_time, t_final, n_reduced,
-    /// smallest_step, warnings, status) both at the top level and as `summary`. `callback(step_info)` is called after
-    /// every step (step_info: t, step, newton, kinetic, strain_energy, external_work,
+    /// smallest_step, warnings, status) both at the top level and as `summary` (a run that
+    /// ended early: the counters up to there). `callback(step_info)` is called after every step (step_info: t, step, newton, kinetic, strain_energy, external_work,
     /// dissipated, violation, state, velocity); a true return value stops the run (status
     /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
     /// Settings left None take `DynamicOptions::default()`.
