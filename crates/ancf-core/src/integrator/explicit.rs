@@ -44,13 +44,7 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
     let res = steps(sys, q, v, o, h_crit, observe, &mut sum);
     sum.wall_time = wall.elapsed().as_secs_f64();
     sum.peak_memory = super::peak_memory();
-    match res {
-        Ok(()) => Ok(sum),
-        Err(error) => Err(Box::new(Unfinished {
-            error,
-            summary: sum,
-        })),
-    }
+    Unfinished::result(res, sum)
 }
 
 /// The stepping of [`integrate_counted`], counting into `sum`.

@@ -131,13 +131,7 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
     sum.linear_solver = jac.lu.as_ref().map_or("direct", |l| l.name());
     sum.timings = jac.timings;
     sum.peak_memory = super::peak_memory();
-    match res {
-        Ok(()) => Ok(sum),
-        Err(error) => Err(Box::new(Unfinished {
-            error,
-            summary: sum,
-        })),
-    }
+    Unfinished::result(res, sum)
 }
 
 /// The time `t1` of the step of (at most) `h` from `t` towards `t_end`, and the step `t1 - t`:

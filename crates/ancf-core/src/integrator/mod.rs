@@ -172,6 +172,14 @@ pub struct Unfinished {
 }
 
 impl Unfinished {
+    /// The end of a counting driver: `sum` as the result, or with the error that ended it.
+    pub(crate) fn result(res: Result<()>, summary: DynamicSummary) -> RunResult {
+        match res {
+            Ok(()) => Ok(summary),
+            Err(error) => Err(Box::new(Unfinished { error, summary })),
+        }
+    }
+
     /// A run that failed before its first step (zero counters, `n_reduced` unknowns).
     pub fn before_start(error: AncfError, n_reduced: usize) -> Self {
         Unfinished {

@@ -86,8 +86,6 @@ pub fn write_failure_summary(
     status: RunStatus,
     error: &str,
 ) -> Result<PathBuf> {
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let path = dir.join("summary.json");
     write_failure_summary_with(dir, scene_name, status, error, &serde_json::Map::new())
 }
 
