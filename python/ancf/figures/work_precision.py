@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._status import is_finished
 from ..studies import Run
 from ._common import execute, pyplot, save, scene_dict
 
@@ -64,7 +65,7 @@ def _tip(row: dict) -> np.ndarray:
 def run(fast: bool = False, client=None) -> dict:
     cfg = settings(fast)
     rows = execute(runs(fast), client)
-    failed = [r for r in rows if r["status"] != "ok"]
+    failed = [r for r in rows if not is_finished(r["status"])]
     if failed:
         raise RuntimeError(f"work-precision run {failed[0]['name']} failed: {failed[0]['error']}")
     ref = _tip(rows[0])
