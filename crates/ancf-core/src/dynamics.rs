@@ -311,6 +311,8 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
+        // the settings first (the rules a scene's [dynamics] is checked by)
+        o.validate()?;
         self.mesh().check_state("initial velocity", v0)?;
         let mut sys = FlexibleSystem::new(self, red, e0, o)?;
         integrator::generalized_alpha::integrate(
@@ -333,9 +335,9 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
+        o.validate()?;
         self.mesh().check_state("initial velocity", v0)?;
         let mut sys = FlexibleSystem::new(self, red, e0, o)?;
-        o.validate()?;
         let h_crit = self.critical_step(red, e0)?;
         if o.dt > h_crit {
             return Err(AncfError::input(format!(

@@ -60,41 +60,42 @@ pub struct DynamicOptions {
 }
 
 impl DynamicOptions {
-    /// dt positive, t_end non-negative (both finite), rho_inf in [0, 1], a tolerance in (0, 1),
-    /// at least one Newton iteration.
+    /// dt and t_end positive and finite, rho_inf in [0, 1], a tolerance in (0, 1), at least
+    /// one Newton iteration. The one set of rules: a scene's `[dynamics]` is checked by it too
+    /// ([`DynamicOptions::validate_named`]), so Python's `Model.simulate` and the CLI refuse
+    /// the same values.
     pub fn validate(&self) -> Result<()> {
-        let dt_ok = self.dt > 0.0 && self.dt.is_finite();
-        let t_end_ok = self.t_end >= 0.0 && self.t_end.is_finite();
-        if !(dt_ok && t_end_ok) {
-            return Err(AncfError::input(format!(
-                "dt must be positive and t_end non-negative, got dt = {}, t_end = {}",
-                self.dt, self.t_end
-            )));
+        self.validate_named("")
+    }
+
+    /// [`DynamicOptions::validate`] with the fields named `<prefix><field>` (`dynamics.dt must
+    /// be positive, got 0`).
+    pub fn validate_named(&self, prefix: &str) -> Result<()> {
+        let bad = |f: &str, rule: &str, got: String| {
+            Err(AncfError::input(format!("{prefix}{f} must be {rule}, got {got}")))
+        };
+        // NaN fails every comparison: it is refused as not positive
+        if !(self.dt > 0.0 && self.dt.is_finite()) {
+            return bad("dt", "positive and finite", self.dt.to_string());
+        }
+        if !(self.t_end > 0.0 && self.t_end.is_finite()) {
+            return bad("t_end", "positive and finite", self.t_end.to_string());
         }
         if !(0.0..=1.0).contains(&self.rho_inf) {
-            return Err(AncfError::input(format!(
-                "rho_inf must lie in [0, 1], got {}",
-                self.rho_inf
-            )));
+            return bad("rho_inf", "in [0, 1]", self.rho_inf.to_string());
         }
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(AncfError::input(format!(
-                "tolerance must lie in (0, 1), got {}",
-                self.tolerance
-            )));
+            return bad("tolerance", "in (0, 1)", self.tolerance.to_string());
         }
         if self.max_iterations == 0 {
-            return Err(AncfError::input("max_iterations must be at least 1"));
+            return bad("max_iterations", "a positive integer", "0".into());
         }
         if !(self.min_dt > 0.0) {
-            return Err(AncfError::input(format!(
-                "min_dt must be positive, got {}",
-                self.min_dt
-            )));
+            return bad("min_dt", "positive", self.min_dt.to_string());
         }
         if let Some(g) = self.gravity {
-            if !g.iter().all(|x| x.is_finite()) {
-                return Err(AncfError::input(format!("gravity is not finite: {g:?}")));
+            if let Some(i) = g.iter().position(|x| !x.is_finite()) {
+                return bad(&format!("gravity[{i}]"), "a finite number", g[i].to_string());
             }
         }
         Ok(())

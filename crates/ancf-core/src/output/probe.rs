@@ -260,7 +260,7 @@ impl Probe {
                 let x = spec.point.ok_or_else(|| {
                     AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
                 })?;
-                let (element, xi) = model.mesh().locate(x).map_err(|e| field(&name, e))?;
+                let (element, xi) = model.mesh().locate(x).map_err(|e| field(&format!("{name}.point"), e))?;
                 let mixed = model
                     .mixed_point_pressure(element, xi)
                     .map_err(|e| field(&name, e))?
@@ -295,7 +295,10 @@ impl Probe {
                 ))
             })
         };
-        let here = || mesh.locate(point()?).map_err(|e| field(&name, e));
+        let here = || {
+            mesh.locate(point()?)
+                .map_err(|e| field(&format!("{name}.point"), e))
+        };
         Ok(match spec.kind {
             ProbeKind::Position => {
                 let (element, xi) = here()?;

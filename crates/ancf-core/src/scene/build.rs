@@ -27,7 +27,10 @@ use std::sync::Arc;
 /// Relative rank tolerance of the elimination (as [`Constraints::reduce`]).
 const RANK_TOL: f64 = 1e-10;
 
-/// Prefix a user-caused error with the scene field it comes from (`material: ...`).
+/// Prefix a user-caused error with the scene field it comes from: `material: ...`, or
+/// `material.density must be ...` when the message starts with the sub-field it is about
+/// (`density must be positive and finite, got -1`), so range errors read
+/// `<field path> must be <rule>, got <value>`.
 pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
     let msg = match e {
         AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => {
@@ -35,6 +38,17 @@ pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
         }
         other => return other,
     };
+    // a message that already starts with this path (or is a sub-path of it) stays as it is
+    if msg.starts_with(&format!("{name}.")) || msg.starts_with(&format!("{name} ")) {
+        return AncfError::Scene(msg);
+    }
+    let word_end = msg
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '[' || c == ']'))
+        .unwrap_or(msg.len());
+    let (word, rest) = msg.split_at(word_end);
+    if !word.is_empty() && (rest.starts_with(" must ") || rest.starts_with(" is ")) {
+        return AncfError::Scene(format!("{name}.{word}{rest}"));
+    }
     AncfError::Scene(format!("{name}: {msg}"))
 }
 
@@ -94,14 +108,14 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     ];
     if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
         return Err(AncfError::Scene(format!(
-            "material.{name}: not a parameter of model {:?}",
+            "material.{name} is not a parameter of model {:?}",
             model_name(m.model)
         )));
     }
     let required = |name: &str, v: Option<f64>| {
         v.ok_or_else(|| {
             AncfError::Scene(format!(
-                "material.{name}: required for model {:?}",
+                "material.{name} is required for model {:?}",
                 model_name(m.model)
             ))
         })
@@ -128,7 +142,7 @@ fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
         MaterialKind::NewtonianFluid => {
             if m.damping != 0.0 {
                 return Err(AncfError::Scene(
-                    "material.damping: not a parameter of model \"newtonian_fluid\" (its \
+                    "material.damping is not a parameter of model \"newtonian_fluid\" (its \
                      viscosity is `viscosity` and `bulk_viscosity`)"
                         .into(),
                 ));
@@ -346,18 +360,35 @@ fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
     })
 }
 
-/// The model, loads, supports and static settings (checked).
-pub fn parts(s: &Scene) -> Result<Parts> {
-    let mesh = Arc::new(mesh(s)?);
+/// The scene's material law (with the hex8 fluid's defaults), checked: needs no mesh, so
+/// [`super::validate`] calls it when the scene is parsed.
+pub(crate) fn material_law(s: &Scene) -> Result<Arc<dyn Material>> {
     let spec = hex8_fluid_defaults(s);
     if spec.hourglass_modulus.is_some_and(|g| g > 0.0) && s.mesh.element != ElementKind::Hex8 {
         return Err(AncfError::Scene(format!(
-            "material.hourglass_modulus: hourglass control exists for element \"hex8\" only, \
-             the mesh is {:?} (its full quadrature has no hourglass modes)",
+            "material.hourglass_modulus is for element \"hex8\" only, the mesh is {:?} (its \
+             full quadrature has no hourglass modes)",
             s.mesh.element.name()
         )));
     }
-    let law = material(&spec)?;
+    let penalty = spec
+        .incompressibility
+        .as_deref()
+        .is_none_or(|i| i == "penalty");
+    if penalty && spec.pressure_stabilization.is_some() {
+        return Err(AncfError::Scene(
+            "material.pressure_stabilization is not used by incompressibility = \"penalty\" \
+             (it stabilizes the mixed forms' element pressure)"
+                .into(),
+        ));
+    }
+    material(&spec)
+}
+
+/// The model, loads, supports and static settings (checked).
+pub fn parts(s: &Scene) -> Result<Parts> {
+    let mesh = Arc::new(mesh(s)?);
+    let law = material_law(s)?;
     let model = match s.mesh.quadrature {
         Some(n) => rule_for(mesh.kind(), n).and_then(|r| Model::with_rule(mesh.clone(), law, r)),
         None => Model::new(mesh.clone(), law),
@@ -376,11 +407,6 @@ pub fn parts(s: &Scene) -> Result<Parts> {
     for (i, p) in s.output.probes.iter().enumerate() {
         mesh.locate(*p)
             .map_err(|e| field(&format!("output.probes[{i}]"), e))?;
-    }
-    if s.statics.load_steps == 0 {
-        return Err(AncfError::Scene(
-            "static.load_steps: must be at least 1".into(),
-        ));
     }
     let static_options = StaticOptions {
         load_steps: s.statics.load_steps,
@@ -404,32 +430,9 @@ pub fn dynamics(s: &Scene) -> Result<&DynamicSpec> {
         .dynamics
         .as_ref()
         .ok_or_else(|| AncfError::Scene("the scene has no [dynamics] section".into()))?;
-    let bad = |m: String| Err(AncfError::Scene(format!("dynamics.{m}")));
-    // NaN is not positive either
-    let positive = |x: f64| x > 0.0;
-    if !positive(dy.dt) || !positive(dy.t_end) {
-        return Err(AncfError::Scene(
-            "dynamics.dt and dynamics.t_end must be positive".into(),
-        ));
-    }
-    if !(0.0..=1.0).contains(&dy.rho_inf) {
-        return bad(format!("rho_inf must lie in [0, 1], got {}", dy.rho_inf));
-    }
-    if dy.output_every == 0 {
-        return bad("output_every must be at least 1".into());
-    }
-    if !(dy.tolerance > 0.0 && dy.tolerance < 1.0) {
-        return bad(format!(
-            "tolerance must lie in (0, 1), got {}",
-            dy.tolerance
-        ));
-    }
-    if dy.max_iterations == 0 {
-        return bad("max_iterations must be at least 1".into());
-    }
-    if dy.integrator == IntegratorKind::CentralDifference && !s.body.is_empty() {
-        return bad("integrator: central_difference does not handle rigid bodies (the augmented system); use generalized_alpha".into());
-    }
+    // the ranges (the rules of DynamicOptions::validate) and the fields the integrator does
+    // not take, for a scene changed after parsing
+    super::validate::validate(s)?;
     Ok(dy)
 }
 
@@ -459,10 +462,29 @@ fn mesh_conditions(s: &Scene, c: &mut Constraints) -> Result<Vec<f64>> {
     Ok(v0)
 }
 
+/// The constraints of a static run: the supports and walls of `parts`, and the curvature
+/// conditions when `[constraints] curvature_on_interfaces` asks for them (a static run takes
+/// no `[driver]`, see [`super::validate`]).
+pub fn static_constraints(s: &Scene, parts: &Parts) -> Result<Constraints> {
+    let mut c = parts.constraints.clone();
+    if s.constraints.curvature_on_interfaces {
+        c.curvature_continuity_on_interfaces()
+            .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
+    }
+    Ok(c)
+}
+
 /// Build a dynamic run on `parts` (from [`parts`]).
 pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
     let dy = dynamics(s)?;
     let model = &parts.model;
+    if !dy.symmetric_iteration_matrix && model.has_symmetric_tangent() {
+        return Err(AncfError::Scene(
+            "dynamics.symmetric_iteration_matrix = false is not used: this model's iteration \
+             matrix is symmetric (the setting is for a fluid's)"
+                .into(),
+        ));
+    }
     let mesh = model.mesh().clone();
     let mut c = parts.constraints.clone();
     let mut v0 = mesh_conditions(s, &mut c)?;

@@ -84,7 +84,9 @@ pub fn check(s: &Scene) -> Result<CheckReport> {
             .collect();
         ("dynamic", run.reduction, probes)
     } else {
-        let red = parts.constraints.reduce().map_err(|e| field("clamp", e))?;
+        let red = build::static_constraints(s, &parts)?
+            .reduce()
+            .map_err(|e| field("clamp", e))?;
         let probes = s
             .output
             .probes

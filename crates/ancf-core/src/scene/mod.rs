@@ -69,6 +69,7 @@
 
 pub mod build;
 pub mod check;
+pub mod locate;
 pub mod spec;
 pub mod validate;
 pub mod walls;
@@ -160,9 +161,14 @@ impl Scene {
     /// Parse a scene from TOML text.
     /// Every number is checked finite ([`Scene::validate`]).
     pub fn from_toml(text: &str) -> Result<Self> {
-        let s: Scene = toml::from_str(text)
-            .map_err(|e| AncfError::Scene(validate::clean_message(&e.to_string())))?;
-        s.validate()?;
+        Self::from_toml_named(text, "<toml>")
+    }
+
+    /// [`Scene::from_toml`] with errors citing `file` (`dynamics.dt must be positive and
+    /// finite, got 0 (scene.toml:14)`, then the line and a caret).
+    pub fn from_toml_named(text: &str, file: &str) -> Result<Self> {
+        let s = locate::parse_toml(text, file)?;
+        s.validate().map_err(|e| locate::locate(e, text, file))?;
         Ok(s)
     }
 
@@ -190,10 +196,7 @@ impl Scene {
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| AncfError::Scene(format!("cannot read {}: {e}", path.display())))?;
-        Self::from_toml(&text).map_err(|e| match e {
-            AncfError::Scene(m) => AncfError::Scene(format!("{}: {m}", path.display())),
-            other => other,
-        })
+        Self::from_toml_named(&text, &path.display().to_string())
     }
 
     /// Build everything a run builds (model, supports, conditions, bodies, joints, reduction,
@@ -223,7 +226,9 @@ impl Scene {
         let parts = build::parts(self)?;
         // the solver's time, as Model::solve_static reports it: elimination and Newton
         let t0 = std::time::Instant::now();
-        let red = parts.constraints.reduce().map_err(|e| field("clamp", e))?;
+        let red = build::static_constraints(self, &parts)?
+            .reduce()
+            .map_err(|e| field("clamp", e))?;
         let model = parts.model;
         let opts = parts.static_options;
         let mut sol = model.solve_static_reduced(&parts.problem, &red, &opts)?;

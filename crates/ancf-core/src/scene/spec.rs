@@ -442,7 +442,7 @@ mod element_kind {
         let name = String::deserialize(d)?;
         ElementKind::from_name(&name).ok_or_else(|| {
             D::Error::custom(format!(
-                "unknown element kind {name:?}; known: {}",
+                "must be one of {}, got {name:?}",
                 ElementKind::known_names()
             ))
         })

@@ -8,8 +8,9 @@
 use super::spec::{DriveSpec, InertiaSpec, Scene};
 use crate::error::{AncfError, Result};
 
+/// `<path> <msg>` (msg: `must be <rule>, got <value>`, or another phrase about the field).
 fn fail(path: &str, msg: String) -> AncfError {
-    AncfError::Scene(format!("{path}: {msg}"))
+    AncfError::Scene(format!("{path} {msg}"))
 }
 
 /// `x` finite, or an error naming `path`.
@@ -42,7 +43,7 @@ fn mesh(s: &Scene) -> Result<()> {
         if !(x.is_finite() && *x > 0.0) {
             return Err(fail(
                 &format!("mesh.size[{i}]"),
-                format!("box edge lengths must be positive and finite, got {x}"),
+                format!("must be a positive length (box edge, m), got {x}"),
             ));
         }
     }
@@ -50,7 +51,7 @@ fn mesh(s: &Scene) -> Result<()> {
         if *n == 0 {
             return Err(fail(
                 &format!("mesh.cells[{i}]"),
-                "must be at least 1, got 0".into(),
+                "must be a positive integer, got 0".into(),
             ));
         }
     }
@@ -63,7 +64,7 @@ fn mesh(s: &Scene) -> Result<()> {
             return Err(fail(
                 "mesh.cells",
                 format!(
-                    "{:?} makes {total:.3e} cells; a scene mesh has at most {MAX_CELLS:.0e} (the element matrices of a brick alone take 74 kB each: {:.1e} GB)",
+                    "must make at most {MAX_CELLS:.0e} cells, got {:?} = {total:.3e} cells (the element matrices of a brick alone take 74 kB each: {:.1e} GB)",
                     m.cells,
                     total * 96.0 * 96.0 * 8.0 / 1e9
                 ),
@@ -147,7 +148,7 @@ fn container(c: &super::spec::ContainerSpec) -> Result<()> {
         if !(x.is_finite() && *x > 0.0) {
             return Err(fail(
                 &format!("container.size[{i}]"),
-                format!("must be a positive finite length, got {x}"),
+                format!("must be a positive length (m), got {x}"),
             ));
         }
     }
@@ -194,6 +195,7 @@ pub fn validate(s: &Scene) -> Result<()> {
         finite_all(&format!("loads.nodal[{i}].force"), &n.force)?;
     }
     finite("static.tolerance", s.statics.tolerance)?;
+    ranges(s)?;
     for (i, p) in s.output.probes.iter().enumerate() {
         finite_all(&format!("output.probes[{i}]"), p)?;
     }
@@ -211,7 +213,211 @@ pub fn validate(s: &Scene) -> Result<()> {
             finite_all(&format!("driver.joints[{k}]"), j)?;
         }
     }
-    multibody(s)
+    multibody(s)?;
+    unused(s)
+}
+
+/// The ranges that need no mesh: axes, counts, tolerances, the `[dynamics]` settings (the
+/// rules of [`crate::dynamics::DynamicOptions::validate`], so Python's `Model.simulate`
+/// refuses what a scene refuses) and the material's constants (its law built, as the run
+/// builds it).
+fn ranges(s: &Scene) -> Result<()> {
+    let m = &s.mesh;
+    if m.element.is_tet() && m.tets_per_cell != 5 && m.tets_per_cell != 6 {
+        return Err(fail(
+            "mesh.tets_per_cell",
+            format!("must be 5 or 6, got {}", m.tets_per_cell),
+        ));
+    }
+    if m.quadrature == Some(0) {
+        return Err(fail("mesh.quadrature", "must be a positive integer, got 0".into()));
+    }
+    let axis = |path: String, a: usize| {
+        if a > 2 {
+            Err(fail(&path, format!("must be 0, 1 or 2, got {a}")))
+        } else {
+            Ok(())
+        }
+    };
+    for (i, c) in s.clamp.iter().enumerate() {
+        axis(format!("clamp[{i}].axis"), c.axis)?;
+    }
+    for (i, t) in s.loads.traction.iter().enumerate() {
+        axis(format!("loads.traction[{i}].axis"), t.axis)?;
+    }
+    let st = &s.statics;
+    for (name, n) in [
+        ("static.load_steps", st.load_steps),
+        ("static.max_iterations", st.max_iterations),
+        ("output.vtu_subdivisions", s.output.vtu_subdivisions),
+    ] {
+        if n == 0 {
+            return Err(fail(name, "must be a positive integer, got 0".into()));
+        }
+    }
+    if !(st.tolerance > 0.0 && st.tolerance < 1.0) {
+        return Err(fail(
+            "static.tolerance",
+            format!("must lie in (0, 1), got {}", st.tolerance),
+        ));
+    }
+    if let Some(d) = &s.dynamics {
+        if d.output_every == 0 {
+            return Err(fail(
+                "dynamics.output_every",
+                "must be a positive integer, got 0".into(),
+            ));
+        }
+        let o = crate::dynamics::DynamicOptions {
+            dt: d.dt,
+            t_end: d.t_end,
+            rho_inf: d.rho_inf,
+            tolerance: d.tolerance,
+            max_iterations: d.max_iterations,
+            ..Default::default()
+        };
+        o.validate_named("dynamics.")
+            .map_err(|e| super::build::field("dynamics", e))?;
+    }
+    super::build::material_law(s).map(|_| ())
+}
+
+/// A field the run kind does not use is refused, naming the field and why (issue 21: nothing
+/// a user writes is silently ignored). A field at its default is harmless (the run is the
+/// same as without it), so only set values are refused.
+fn unused(s: &Scene) -> Result<()> {
+    let refuse = |path: &str, why: &str| Err(AncfError::Scene(format!("{path} {why}")));
+    let m = &s.mesh;
+    if !m.element.is_tet() && m.tets_per_cell != 5 {
+        return refuse(
+            "mesh.tets_per_cell",
+            &format!(
+                "is for tetrahedral elements only, the mesh is {:?}",
+                m.element.name()
+            ),
+        );
+    }
+    for (k, p) in s.probe.iter().enumerate() {
+        use super::spec::ProbeKind as K;
+        let name = format!("probe[{k}] ({})", p.name);
+        let kind = p.kind.name();
+        let takes = |f: &str| match f {
+            "elements" | "direction" => p.kind == K::GradientJump,
+            "body" => p.kind == K::Body,
+            _ => true,
+        };
+        for (f, given) in [
+            ("elements", p.elements.is_some()),
+            ("direction", p.direction.is_some()),
+            ("body", p.body.is_some()),
+        ] {
+            if given && !takes(f) {
+                return refuse(
+                    &format!("{name}.{f}"),
+                    &format!("is not used by a {kind:?} probe"),
+                );
+            }
+        }
+    }
+    let Some(d) = &s.dynamics else {
+        // a static run: one solve of the equilibrium, no time
+        let why = "is not used by a static run (no [dynamics] section)";
+        if s.driver.is_some() {
+            return refuse("driver", &format!("{why}: it prescribes a motion in time"));
+        }
+        if !s.body.is_empty() {
+            return refuse("body", &format!("{why}: rigid bodies run in dynamic runs only"));
+        }
+        if !s.joint.is_empty() {
+            return refuse("joint", &format!("{why}: joints run in dynamic runs only"));
+        }
+        if !s.probe.is_empty() {
+            return refuse(
+                "probe",
+                &format!("{why}: a static run reports the displacement at output.probes"),
+            );
+        }
+        if s.output.vtu_every != 0 {
+            return refuse(
+                "output.vtu_every",
+                &format!("{why}: a static run writes its one deformed state"),
+            );
+        }
+        if let Some(c) = &s.container {
+            let mo = &c.motion;
+            if mo.x.is_some() || mo.y.is_some() || mo.z.is_some() {
+                return refuse(
+                    "container.motion",
+                    &format!("{why}: the walls stand at their t = 0 place"),
+                );
+            }
+        }
+        if s.material.model == crate::material::MaterialKind::NewtonianFluid {
+            return refuse(
+                "material.model",
+                "= \"newtonian_fluid\" needs a dynamic run ([dynamics]): a fluid has no \
+                 static shear stiffness, its static problem is singular",
+            );
+        }
+        if s.material.damping != 0.0 {
+            return refuse(
+                "material.damping",
+                &format!("{why}: Kelvin-Voigt damping acts on strain rates"),
+            );
+        }
+        if s.material.bulk_viscosity.is_some_and(|x| x != 0.0) {
+            return refuse(
+                "material.bulk_viscosity",
+                &format!("{why}: a viscosity acts on rates of deformation"),
+            );
+        }
+        return Ok(());
+    };
+    // a dynamic run
+    let st = &s.statics;
+    let def = super::spec::StaticSpec::default();
+    for (f, set) in [
+        ("load_steps", st.load_steps != def.load_steps),
+        ("max_iterations", st.max_iterations != def.max_iterations),
+        ("tolerance", st.tolerance != def.tolerance),
+    ] {
+        if set {
+            return refuse(
+                &format!("static.{f}"),
+                "is not used by a dynamic run (the step's Newton settings are in [dynamics])",
+            );
+        }
+    }
+    if !s.output.probes.is_empty() {
+        return refuse(
+            "output.probes",
+            "is not used by a dynamic run (it records the [[probe]]s; output.probes are a static run's)",
+        );
+    }
+    // (output.vtu_subdivisions with vtu_every = 0 is not refused: sweeps, scans and Python's
+    // with_dynamics switch the frames off on a scene that has them)
+    if d.integrator == super::spec::IntegratorKind::CentralDifference {
+        if !s.body.is_empty() {
+            return refuse(
+                "dynamics.integrator",
+                "= \"central_difference\" does not handle rigid bodies (the augmented system); \
+                 use \"generalized_alpha\"",
+            );
+        }
+        let why = "is not used by the explicit integrator \"central_difference\" (no Newton iteration, no damping parameter)";
+        for (f, set) in [
+            ("rho_inf", d.rho_inf != 0.8),
+            ("tolerance", d.tolerance != 1e-10),
+            ("max_iterations", d.max_iterations != 12),
+            ("linear_solver", d.linear_solver != Default::default()),
+            ("symmetric_iteration_matrix", !d.symmetric_iteration_matrix),
+        ] {
+            if set {
+                return refuse(&format!("dynamics.{f}"), why);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A serde message without the internal type names (`expected struct MeshSpec` -> `expected a
@@ -243,10 +449,10 @@ pub(crate) fn from_json(text: &str) -> Result<Scene> {
         Ok(s) => return Ok(s),
         Err(e) => e,
     };
-    let path = err.path().to_string();
+    let path = super::locate::path_string(err.path());
     let inner = err.into_inner();
     let (line, col) = (inner.line(), inner.column());
-    let mut msg = clean_message(&inner.to_string());
+    let mut msg = inner.to_string();
     let one_line = !text.trim_end().contains('\n');
     if one_line {
         let tail = format!(" at line {line} column {col}");
@@ -263,9 +469,5 @@ pub(crate) fn from_json(text: &str) -> Result<Scene> {
             msg = "must be a finite number, got NaN or infinity".into();
         }
     }
-    Err(AncfError::Scene(if path.is_empty() || path == "." {
-        msg
-    } else {
-        format!("{path}: {msg}")
-    }))
+    Err(AncfError::Scene(super::locate::user_words(&path, &msg)))
 }
