@@ -75,9 +75,23 @@ pub(crate) fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
         Some(p) => Scene::from_file(p)
             .map(|s| (s, p.display().to_string()))
             .map_err(|e| e.to_string()),
-        None => Scene::from_toml(DEFAULT_SCENE)
+        None => Scene::from_toml_named(DEFAULT_SCENE, DEFAULT_SCENE_NAME)
             .map(|s| (s, DEFAULT_SCENE_NAME.into()))
             .map_err(|e| e.to_string()),
+    }
+}
+
+/// A scene error from building or running the scene called `name` (a file, or the embedded
+/// default) with the field's file, line and caret, as parse errors have them.
+pub(crate) fn located(e: ancf_core::AncfError, name: &str) -> ancf_core::AncfError {
+    let text = if name == DEFAULT_SCENE_NAME {
+        Some(DEFAULT_SCENE.to_string())
+    } else {
+        std::fs::read_to_string(name).ok()
+    };
+    match text {
+        Some(t) => ancf_core::scene::locate::locate(e, &t, name),
+        None => e,
     }
 }
 

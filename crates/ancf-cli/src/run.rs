@@ -42,6 +42,7 @@ pub(crate) fn run(scene: Option<PathBuf>, out: PathBuf) -> Result<(), Failure> {
 
 /// Finish the summary of a run that ended in `err` and turn it into the command's failure.
 fn finish_error(files: &mut RunFiles, err: ancf_core::AncfError, exit_code: i32) -> Failure {
+    let err = crate::located(err, files.scene_name());
     let status = RunStatus::of_error(&err);
     let msg = err.to_string();
     let written = files.finish_failed(status, &msg);
@@ -160,7 +161,9 @@ fn run_static(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
 /// `ancf check`: parse and build everything `run` builds (not integrating), print the sizes.
 pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
     let (s, name) = load(Some(scene))?;
-    let r = s.check().map_err(|e| e.to_string())?;
+    let r = s
+        .check()
+        .map_err(|e| crate::located(e, &name).to_string())?;
     println!(
         "{name}: {} scene, {} {} elements, {} nodes, {} DOF, {} clamped nodes",
         r.kind, r.n_elements, r.element, r.n_nodes, r.n_dofs, r.clamped_nodes

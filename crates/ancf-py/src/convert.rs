@@ -42,7 +42,11 @@ pub fn int_in(py: Python<'_>, value: i64, name: &str, lo: usize, hi: usize) -> P
         Ok(v) if (lo..=hi).contains(&v) => Ok(v),
         _ if hi == usize::MAX => Err(input_error(
             py,
-            format!("{name} must be at least {lo}, got {value}"),
+            match lo {
+                0 => format!("{name} must be a non-negative integer, got {value}"),
+                1 => format!("{name} must be a positive integer, got {value}"),
+                _ => format!("{name} must be at least {lo}, got {value}"),
+            },
         )),
         _ => Err(input_error(
             py,
@@ -70,7 +74,7 @@ pub fn finite(py: Python<'_>, value: f64, name: &str) -> PyResult<f64> {
     } else {
         Err(input_error(
             py,
-            format!("{name} is not finite (got {value})"),
+            format!("{name} must be a finite number, got {value}"),
         ))
     }
 }

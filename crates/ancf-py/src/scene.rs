@@ -38,7 +38,7 @@ fn check_numbers(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyResult
         if !v.is_finite() {
             return Err(error::to_py(
                 py,
-                ancf_core::AncfError::Scene(format!("{path} is not finite (got {v})")),
+                ancf_core::AncfError::Scene(format!("{path} must be a finite number, got {v}")),
             ));
         }
     }
@@ -154,7 +154,7 @@ impl PyScene {
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
         Ok(Self {
-            inner: ancf_core::scene::Scene::from_toml(text).py(py)?,
+            inner: ancf_core::scene::Scene::from_toml_named(text, "<Scene.from_toml>").py(py)?,
             name: "<Scene.from_toml>".into(),
         })
     }
