@@ -388,3 +388,75 @@ def test_time_function_table_message_is_plain():
     with pytest.raises(ancf.InputError) as info:
         ancf.TimeFunction.table([1, 0], [0, 1])
     assert str(info.value).startswith("invalid input: time function table: the times must increase")
+
+
+# The same bad values through a TOML file (the CLI), a dict (`Scene.from_dict`, the JSON path)
+# and `Model.simulate`'s arguments: each is refused naming the same field / argument and the
+# value, in one style: `<field> must be <rule>, got <value>`; the TOML file's error adds
+# `(<file>:<line>)`, the line and a caret (issue 24 point 7).
+SAME_RANGES = [
+    # (field in [dynamics], bad value, what the message says after the field)
+    ("dt", 0.0, r"must be positive and finite, got 0"),
+    ("dt", -1e-3, r"must be positive and finite, got -0\.001"),
+    ("t_end", 0.0, r"must be positive and finite, got 0"),
+    ("t_end", -1.0, r"must be positive and finite, got -1"),
+    ("rho_inf", 1.5, r"must be in \[0, 1\], got 1\.5"),
+    ("tolerance", 2.0, r"must be in \(0, 1\), got 2"),
+]
+
+
+def _toml_value(x):
+    return repr(float(x))
+
+
+@pytest.mark.parametrize("field, value, rule", SAME_RANGES, ids=[f"{f}={v}" for f, v, _ in SAME_RANGES])
+def test_cli_dict_and_python_refuse_the_same_values(tmp_path, field, value, rule):
+    import subprocess
+    import sys
+
+    text = PENDULUM
+    if f"{field} = " in text:
+        text = re.sub(rf"^{field} = .*$", f"{field} = {_toml_value(value)}", text, flags=re.M)
+    else:
+        text = text.replace("[dynamics]\n", f"[dynamics]\n{field} = {_toml_value(value)}\n")
+    path = tmp_path / "scene.toml"
+    path.write_text(text)
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if s.startswith(f"{field} = "))
+    # the CLI (the wheel's `ancf`, the Rust CLI's code)
+    proc = subprocess.run(
+        [sys.executable, "-m", "ancf", "check", str(path)], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 1, proc.stderr
+    assert re.search(rf"dynamics\.{field} {rule} \({re.escape(str(path))}:{line}\)", proc.stderr), proc.stderr
+    assert f"{line} | {field} = " in proc.stderr and "^" in proc.stderr, proc.stderr
+    # Scene.from_toml and Scene.from_dict (JSON)
+    with pytest.raises(ancf.SceneError, match=rf"dynamics\.{field} {rule}"):
+        ancf.Scene.from_toml(text)
+    d = ancf.Scene.from_toml(PENDULUM).to_dict()
+    d["dynamics"][field] = value
+    with pytest.raises(ancf.SceneError, match=rf"dynamics\.{field} {rule}") as info:
+        ancf.Scene.from_dict(d)
+    assert "line" not in str(info.value), info.value
+    # the Python API's argument of the same name
+    with pytest.raises(ancf.InputError, match=rf"(?<![.\w]){field} {rule}"):
+        _sim(**{field: value})()
+
+
+def test_scene_errors_speak_no_serde():
+    """No serde type names (`usize`, `f64`, "invalid type") in any scene message."""
+    d = ancf.Scene.from_toml(PENDULUM).to_dict()
+    cases = [
+        (("mesh", "cells", [-1, 1, 1]), r"mesh\.cells\[0\] must be a positive integer, got -1"),
+        (("material", "density", "a"), r"material\.density must be a number, got \"a\""),
+        (("dynamics", "output_every", 1.5), r"dynamics\.output_every must be a positive integer, got 1\.5"),
+        (("dynamics", "dtt", 1.0), r"dynamics\.dtt is not a field of \[dynamics\] \(did you mean `dt`\?\)"),
+    ]
+    for (section, key, value), pattern in cases:
+        e = {k: (dict(v) if isinstance(v, dict) else v) for k, v in d.items()}
+        e[section][key] = value
+        with pytest.raises(ancf.SceneError) as info:
+            ancf.Scene.from_dict(e)
+        msg = str(info.value)
+        assert re.search(pattern, msg), msg
+        for word in ("usize", "f64", "invalid type", "invalid value"):
+            assert word not in msg, msg

@@ -98,7 +98,7 @@ def test_scene_from_file_runs_the_pendulum(tmp_path):
     assert out["summary"]["n_reduced"] == 115 and out["summary"]["n_bodies"] == 1
     p = tmp_path / "s.toml"
     p.write_text(text.replace("carries_mesh = true", "carries_mesh = true\nspeed = 1"))
-    with pytest.raises(ancf.SceneError, match="unknown field `speed`"):
+    with pytest.raises(ancf.SceneError, match=r"body\[0\]\.speed is not a field of \[body\]"):
         ancf.Scene.from_file(p)
     static = ancf.Scene.from_file(Path(__file__).parents[1] / "scenes" / "cantilever.toml").run()
     # P = 10 N, E = 1e7, nu = 0.3, 1 x 0.1 x 0.1 m: Timoshenko P L^3/(3EI) + P L/(kappa G A),
@@ -156,7 +156,7 @@ def test_scene_from_dict_equals_the_file():
         np.testing.assert_array_equal(b[k], c[k])
     bad = _pendulum_dict(0.1)
     bad["body"][0]["mass"] = "heavy"
-    with pytest.raises(ancf.SceneError, match='invalid type: string "heavy"'):
+    with pytest.raises(ancf.SceneError, match=r'body\[0\]\.mass must be a number, got "heavy"'):
         ancf.Scene.from_dict(bad)
     bad = _pendulum_dict(0.1)
     bad["joint"][1]["body"] = "holdr"

@@ -191,7 +191,9 @@ fn dynamic_scene_errors_name_the_field() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("kind = \"acceleration\"") && err.contains("unknown variant `acceleration`"),
+        err.contains("kind = \"acceleration\"")
+            && err.contains(".kind must be one of \"position\"")
+            && err.contains("got \"acceleration\""),
         "{err}"
     );
 }

@@ -194,7 +194,7 @@ fn json_errors_name_the_path() {
     assert!(e.contains("mesh") && !e.contains("MeshSpec"), "{e}");
     let e = case(&|w| w["body"][0]["mass"] = serde_json::json!("heavy"));
     assert!(
-        e.contains("body[0].mass") && e.contains("invalid type: string \"heavy\""),
+        e.contains("body[0].mass must be a number, got \"heavy\""),
         "{e}"
     );
     let e = case(&|w| w["material"]["densty"] = serde_json::json!(1.0));
@@ -204,4 +204,101 @@ fn json_errors_name_the_path() {
         e.contains("body[0].inertia") && !e.contains("InertiaSpec"),
         "{e}"
     );
+}
+
+/// `ancf check FILE` on `text`: (exit code, stderr).
+fn check_file(name: &str, text: &str) -> (i32, String, String) {
+    let dir = std::env::temp_dir().join(format!("ancf-validate-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(["check"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        path.display().to_string(),
+    )
+}
+
+/// The cantilever with `[dynamics]`, then `replace` applied once; the line of `needle` in it.
+fn bad_scene(from: &str, to: &str) -> (String, usize) {
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/cantilever.toml"
+    ))
+    .unwrap()
+    .replace("[static]\nload_steps = 4\n", "")
+    .replace("[output]\nprobes = [[0.5, 0.05, 0.05], [1.0, 0.05, 0.05]]\n", "")
+        + "\n[dynamics]\nt_end = 0.01\ndt = 1e-3\n\n[[probe]]\nname = \"A\"\nkind = \"position\"\npoint = [1.0, 0.05, 0.05]\n";
+    assert!(base.contains(from), "{from:?} not in the scene");
+    let text = base.replacen(from, to, 1);
+    let line = text[..text.find(to).unwrap()].matches('\n').count() + 1;
+    (text, line)
+}
+
+/// One error style (issue 24 point 7, issue 23 point 5): `<field> must be <rule>, got <value>
+/// (<file>:<line>)`, then the line and a caret under the value, for range errors found when the
+/// scene is parsed, for serde's type errors (in words, no `usize` / `f64`), for unknown fields
+/// (with the closest known one) and for errors only the build finds (a probe outside the mesh).
+#[test]
+fn scene_errors_name_the_field_the_value_and_the_line() {
+    let cases: [(&str, &str, &str, &str); 7] = [
+        ("dt = 1e-3", "dt = 0", "dynamics.dt must be positive and finite, got 0", "dt = 0"),
+        (
+            "t_end = 0.01",
+            "t_end = -1.0",
+            "dynamics.t_end must be positive and finite, got -1",
+            "t_end = -1.0",
+        ),
+        (
+            "cells = [16, 1, 1]",
+            "cells = [-1, 1, 1]",
+            "mesh.cells[0] must be a positive integer, got -1",
+            "cells = [-1, 1, 1]",
+        ),
+        (
+            "density = 1000.0",
+            "density = \"a\"",
+            "material.density must be a number, got \"a\"",
+            "density = \"a\"",
+        ),
+        (
+            "density = 1000.0",
+            "density = -5.0",
+            "material.density must be positive and finite, got -5",
+            "density = -5.0",
+        ),
+        (
+            "dt = 1e-3",
+            "dtt = 1e-3",
+            "dynamics.dtt is not a field of [dynamics] (did you mean `dt`?)",
+            "dtt = 1e-3",
+        ),
+        (
+            "point = [1.0, 0.05, 0.05]",
+            "point = [3.0, 0.05, 0.05]",
+            "probe[0] (A)",
+            "point = [3.0, 0.05, 0.05]",
+        ),
+    ];
+    for (i, (from, to, want, line_text)) in cases.iter().enumerate() {
+        let (text, line) = bad_scene(from, to);
+        let (code, err, path) = check_file(&format!("case{i}"), &text);
+        assert_eq!(code, 1, "{to}: {err}");
+        assert!(err.contains(want), "{to}: {err:?} does not say {want:?}");
+        let cite = format!("({path}:{line})");
+        assert!(err.contains(&cite), "{to}: {err:?} does not cite {cite}");
+        let src = format!("{line} | {line_text}");
+        assert!(err.contains(&src), "{to}: {err:?} does not show {src:?}");
+        assert!(err.contains('^'), "{to}: no caret in {err:?}");
+        for serde_word in ["usize", "f64", "invalid type", "invalid value", "expected"] {
+            assert!(!err.contains(serde_word), "{to}: {err:?} says {serde_word:?}");
+        }
+    }
 }

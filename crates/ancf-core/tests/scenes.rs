@@ -192,9 +192,9 @@ fn joint_errors_name_the_field() {
         ),
         (
             base.replacen("kind = \"revolute\"", "kind = \"hinge\"", 1),
-            // a kind is an enum: the parse error shows the field's line, the value and the
-            // accepted ones
-            "^^^^^^^\nunknown variant `hinge`, expected one of `revolute`, `spherical`, `fixed`",
+            // a kind is an enum: the parse error names the field, the accepted values and the
+            // value, then shows the field's line
+            "joint[0].kind must be one of \"revolute\", \"spherical\", \"fixed\", got \"hinge\"",
         ),
         (
             base.replacen("axis = [0.0, 1.0, 0.0]\ndrive", "drive", 1),
@@ -238,7 +238,7 @@ fn joint_errors_name_the_field() {
         ),
         (
             base.replacen("drive = { rate = 2.0 }", "drive = { speed = 2.0 }", 1),
-            "unknown variant `speed`",
+            "got \"speed\"",
         ),
     ];
     for (text, want) in cases {
@@ -312,7 +312,7 @@ point = [1.0, 0.05, 0.05]
     assert!(
         e.contains("integrator = \"rk4\"")
             && e.contains(
-                "unknown variant `rk4`, expected `generalized_alpha` or `central_difference`"
+                "dynamics.integrator must be one of \"generalized_alpha\", \"central_difference\", got \"rk4\""
             ),
         "{e}"
     );
@@ -321,7 +321,7 @@ point = [1.0, 0.05, 0.05]
         "rho_inf = 0.8\nintegrator = \"central_difference\"",
     ));
     assert!(
-        e.contains("central_difference does not handle rigid bodies"),
+        e.contains("dynamics.integrator = \"central_difference\" does not handle rigid bodies"),
         "{e}"
     );
 }
@@ -397,5 +397,104 @@ fn report_splits_the_wall_time_and_gives_the_peak_memory() {
             "{:?}",
             rep.peak_memory_bytes
         );
+    }
+}
+
+/// A static scene honours `[constraints] curvature_on_interfaces` (issue 21 point 1; the rows
+/// were added only for dynamic runs, so the static result was silently the unconstrained one):
+/// the two-brick cantilever under a tip traction (tests/continuity.rs's, as a scene) has an
+/// r_X1 jump of order 1e-2 at its interface without the conditions and one at round-off with
+/// them, and a different (stiffer) tip deflection; `ancf check` counts the rows.
+#[test]
+fn static_scenes_honour_curvature_on_interfaces() {
+    let text = |on: bool| {
+        format!(
+            r#"
+[mesh]
+element = "brick"
+size = [2.0, 0.2, 0.2]
+cells = [2, 1, 1]
+[material]
+model = "saint_venant_kirchhoff"
+young_modulus = 1.2e6
+poisson_ratio = 0.3
+density = 1500.0
+[[clamp]]
+axis = 0
+value = 0.0
+[[loads.traction]]
+axis = 0
+value = 2.0
+traction = [0.0, 0.0, -500.0]
+[static]
+load_steps = 2
+[constraints]
+curvature_on_interfaces = {on}
+"#
+        )
+    };
+    let jump_and_tip = |on: bool| {
+        let s = Scene::from_toml(&text(on)).unwrap();
+        let (rep, sol, model) = s.run_static().unwrap();
+        let j = ancf_core::interface::max_interface_jump(model.mesh(), 0, 1, &sol.e, 20).unwrap();
+        let check = s.check().unwrap();
+        (j, rep.tip_displacement[2], check.n_reduced)
+    };
+    let (j_free, tip_free, n_free) = jump_and_tip(false);
+    let (j_con, tip_con, n_con) = jump_and_tip(true);
+    eprintln!(
+        "static scene: r_X1 jump {:.3e} free, {:.3e} constrained; tip z {tip_free:.5} / {tip_con:.5}; reduced DOF {n_free} / {n_con}",
+        j_free.column(0).amax(),
+        j_con.amax()
+    );
+    assert!(j_free.column(0).amax() > 1e-4, "{j_free}");
+    assert!(j_con.amax() < 1e-9, "{j_con}");
+    assert!(
+        (tip_free - tip_con).abs() > 1e-3 * tip_free.abs(),
+        "{tip_free} vs {tip_con}"
+    );
+    // 144 coordinates - 48 clamped - 24 curvature conditions
+    assert_eq!((n_free, n_con), (96, 72));
+}
+
+/// Fields a run kind does not use are refused naming the field and why (issue 21 point 1; the
+/// full walk over every field is tests/scene_fields.rs).
+#[test]
+fn unused_fields_are_refused_with_the_reason() {
+    let cantilever = scene("cantilever");
+    let dynamic = short(&scene("pendulum_bricks_plain"), 0.01);
+    let cases = [
+        (
+            dynamic.replace("rho_inf = 0.8", "rho_inf = 0.5\nintegrator = \"central_difference\""),
+            "dynamics.rho_inf is not used by the explicit integrator",
+        ),
+        (
+            format!("{cantilever}\n[[probe]]\nname = \"A\"\nkind = \"position\"\npoint = [1.0, 0.05, 0.05]\n"),
+            "probe is not used by a static run",
+        ),
+        (
+            cantilever.replace("density = 1000.0", "density = 1000.0\ndamping = 0.01"),
+            "material.damping is not used by a static run",
+        ),
+        (
+            format!("{dynamic}\n[static]\nload_steps = 3\n"),
+            "static.load_steps is not used by a dynamic run",
+        ),
+        (
+            cantilever.replace("cells = [16, 1, 1]", "cells = [16, 1, 1]\ntets_per_cell = 6"),
+            "mesh.tets_per_cell is for tetrahedral elements only",
+        ),
+        (
+            dynamic.replace("rho_inf = 0.8", "rho_inf = 0.8\nsymmetric_iteration_matrix = false"),
+            "dynamics.symmetric_iteration_matrix = false is not used",
+        ),
+    ];
+    for (text, want) in cases {
+        let s = Scene::from_toml(&text).map_err(|e| e.to_string());
+        let e = match s {
+            Err(e) => e,
+            Ok(s) => s.check().map(|_| String::new()).unwrap_or_else(|e| e.to_string()),
+        };
+        assert!(e.contains(want), "expected {want:?} in {e:?}");
     }
 }
