@@ -409,7 +409,9 @@ def _toml_value(x):
     return repr(float(x))
 
 
-@pytest.mark.parametrize("field, value, rule", SAME_RANGES, ids=[f"{f}={v}" for f, v, _ in SAME_RANGES])
+@pytest.mark.parametrize(
+    "field, value, rule", SAME_RANGES, ids=[f"{f}={v}" for f, v, _ in SAME_RANGES]
+)
 def test_cli_dict_and_python_refuse_the_same_values(tmp_path, field, value, rule):
     import subprocess
     import sys
@@ -423,11 +425,11 @@ def test_cli_dict_and_python_refuse_the_same_values(tmp_path, field, value, rule
     path.write_text(text)
     line = next(i for i, s in enumerate(text.splitlines(), 1) if s.startswith(f"{field} = "))
     # the CLI (the wheel's `ancf`, the Rust CLI's code)
-    proc = subprocess.run(
-        [sys.executable, "-m", "ancf", "check", str(path)], capture_output=True, text=True, timeout=120
-    )
+    cmd = [sys.executable, "-m", "ancf", "check", str(path)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 1, proc.stderr
-    assert re.search(rf"dynamics\.{field} {rule} \({re.escape(str(path))}:{line}\)", proc.stderr), proc.stderr
+    cite = rf"dynamics\.{field} {rule} \({re.escape(str(path))}:{line}\)"
+    assert re.search(cite, proc.stderr), proc.stderr
     assert f"{line} | {field} = " in proc.stderr and "^" in proc.stderr, proc.stderr
     # Scene.from_toml and Scene.from_dict (JSON)
     with pytest.raises(ancf.SceneError, match=rf"dynamics\.{field} {rule}"):
@@ -448,8 +450,14 @@ def test_scene_errors_speak_no_serde():
     cases = [
         (("mesh", "cells", [-1, 1, 1]), r"mesh\.cells\[0\] must be a positive integer, got -1"),
         (("material", "density", "a"), r"material\.density must be a number, got \"a\""),
-        (("dynamics", "output_every", 1.5), r"dynamics\.output_every must be a positive integer, got 1\.5"),
-        (("dynamics", "dtt", 1.0), r"dynamics\.dtt is not a field of \[dynamics\] \(did you mean `dt`\?\)"),
+        (
+            ("dynamics", "output_every", 1.5),
+            r"dynamics\.output_every must be a positive integer, got 1\.5",
+        ),
+        (
+            ("dynamics", "dtt", 1.0),
+            r"dynamics\.dtt is not a field of \[dynamics\] \(did you mean `dt`\?\)",
+        ),
     ]
     for (section, key, value), pattern in cases:
         e = {k: (dict(v) if isinstance(v, dict) else v) for k, v in d.items()}

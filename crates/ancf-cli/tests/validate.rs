@@ -249,7 +249,12 @@ fn bad_scene(from: &str, to: &str) -> (String, usize) {
 #[test]
 fn scene_errors_name_the_field_the_value_and_the_line() {
     let cases: [(&str, &str, &str, &str); 7] = [
-        ("dt = 1e-3", "dt = 0", "dynamics.dt must be positive and finite, got 0", "dt = 0"),
+        (
+            "dt = 1e-3",
+            "dt = 0",
+            "dynamics.dt must be positive and finite, got 0",
+            "dt = 0",
+        ),
         (
             "t_end = 0.01",
             "t_end = -1.0",
@@ -298,7 +303,10 @@ fn scene_errors_name_the_field_the_value_and_the_line() {
         assert!(err.contains(&src), "{to}: {err:?} does not show {src:?}");
         assert!(err.contains('^'), "{to}: no caret in {err:?}");
         for serde_word in ["usize", "f64", "invalid type", "invalid value", "expected"] {
-            assert!(!err.contains(serde_word), "{to}: {err:?} says {serde_word:?}");
+            assert!(
+                !err.contains(serde_word),
+                "{to}: {err:?} says {serde_word:?}"
+            );
         }
     }
 }

@@ -48,7 +48,11 @@ impl<'de> Deserializer<'de> for Fields<'_> {
 fn fields_of<T: for<'de> serde::Deserialize<'de>>() -> Vec<&'static str> {
     let mut out = Vec::new();
     let _ = T::deserialize(Fields(&mut out));
-    assert!(!out.is_empty(), "no fields read for {}", std::any::type_name::<T>());
+    assert!(
+        !out.is_empty(),
+        "no fields read for {}",
+        std::any::type_name::<T>()
+    );
     out
 }
 
@@ -267,7 +271,10 @@ fn base(b: Base, k: Kind) -> toml::Table {
                 t["probe"].as_array_mut().unwrap().truncate(1);
             }
             if b == Base::Walled {
-                t.insert("container".into(), table("size = [1.0, 0.1, 0.1]\nwalls = [\"x+\"]").into());
+                t.insert(
+                    "container".into(),
+                    table("size = [1.0, 0.1, 0.1]\nwalls = [\"x+\"]").into(),
+                );
             }
             t
         }
@@ -351,10 +358,7 @@ fn outcome(t: &toml::Table, tag: &str) -> Outcome {
         Ok(s) => s,
         Err(e) => return Outcome::Refused(e.to_string()),
     };
-    let dir = std::env::temp_dir().join(format!(
-        "ancf_scene_fields_{}_{tag}",
-        std::process::id()
-    ));
+    let dir = std::env::temp_dir().join(format!("ancf_scene_fields_{}_{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let res = (|| -> ancf_core::Result<()> {
         let mut f = RunFiles::create(&dir, &scene, "scene")?;
@@ -430,12 +434,24 @@ const COMPOSITE: [&str; 17] = [
 fn entries() -> Vec<(&'static str, Base, Edit)> {
     use Base::*;
     vec![
-        ("mesh.element", Solid, |t| set(t, "mesh", "element", v("hex8"))),
-        ("mesh.size", Solid, |t| set(t, "mesh", "size", v([1.2, 0.1, 0.1]))),
-        ("mesh.cells", Solid, |t| set(t, "mesh", "cells", v([4, 1, 1]))),
-        ("mesh.origin", Solid, |t| set(t, "mesh", "origin", v([0.0, 0.0, 0.01]))),
-        ("mesh.quadrature", Solid, |t| set(t, "mesh", "quadrature", v(5))),
-        ("mesh.tets_per_cell", Tet, |t| set(t, "mesh", "tets_per_cell", v(6))),
+        ("mesh.element", Solid, |t| {
+            set(t, "mesh", "element", v("hex8"))
+        }),
+        ("mesh.size", Solid, |t| {
+            set(t, "mesh", "size", v([1.2, 0.1, 0.1]))
+        }),
+        ("mesh.cells", Solid, |t| {
+            set(t, "mesh", "cells", v([4, 1, 1]))
+        }),
+        ("mesh.origin", Solid, |t| {
+            set(t, "mesh", "origin", v([0.0, 0.0, 0.01]))
+        }),
+        ("mesh.quadrature", Solid, |t| {
+            set(t, "mesh", "quadrature", v(5))
+        }),
+        ("mesh.tets_per_cell", Tet, |t| {
+            set(t, "mesh", "tets_per_cell", v(6))
+        }),
         ("material.model", Solid, |t| {
             set(t, "material", "model", v("saint_venant_kirchhoff"))
         }),
@@ -445,8 +461,12 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("material.poisson_ratio", Solid, |t| {
             set(t, "material", "poisson_ratio", v(0.25))
         }),
-        ("material.density", Solid, |t| set(t, "material", "density", v(1200.0))),
-        ("material.viscosity", Fluid, |t| set(t, "material", "viscosity", v(0.5))),
+        ("material.density", Solid, |t| {
+            set(t, "material", "density", v(1200.0))
+        }),
+        ("material.viscosity", Fluid, |t| {
+            set(t, "material", "viscosity", v(0.5))
+        }),
         ("material.bulk_modulus", Fluid, |t| {
             set(t, "material", "bulk_modulus", v(2.0e5))
         }),
@@ -462,7 +482,9 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("material.hourglass_modulus", FluidHex8, |t| {
             set(t, "material", "hourglass_modulus", v(5.0e3))
         }),
-        ("material.damping", Solid, |t| set(t, "material", "damping", v(0.01))),
+        ("material.damping", Solid, |t| {
+            set(t, "material", "damping", v(0.01))
+        }),
         ("clamp.axis", Solid, |t| set(t, "clamp", "axis", v(2))),
         ("clamp.value", Solid, |t| set(t, "clamp", "value", v(0.5))),
         ("loads.gravity", Solid, |t| {
@@ -478,31 +500,47 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("loads.traction.traction", Solid, |t| {
             set(t, "loads.traction", "traction", v([0.0, 0.0, -2.0e2]))
         }),
-        ("loads.nodal.node", Solid, |t| set(t, "loads.nodal", "node", v(4))),
+        ("loads.nodal.node", Solid, |t| {
+            set(t, "loads.nodal", "node", v(4))
+        }),
         ("loads.nodal.force", Solid, |t| {
             set(t, "loads.nodal", "force", v([0.0, -1.0, 0.0]))
         }),
-        ("static.load_steps", Solid, |t| set(t, "static", "load_steps", v(2))),
+        ("static.load_steps", Solid, |t| {
+            set(t, "static", "load_steps", v(2))
+        }),
         ("static.max_iterations", Solid, |t| {
             set(t, "static", "max_iterations", v(1))
         }),
-        ("static.tolerance", Solid, |t| set(t, "static", "tolerance", v(1e-4))),
+        ("static.tolerance", Solid, |t| {
+            set(t, "static", "tolerance", v(1e-4))
+        }),
         ("output.probes", Solid, |t| {
             set(t, "output", "probes", v([[0.5, 0.05, 0.05]]))
         }),
-        ("output.vtu_every", Solid, |t| set(t, "output", "vtu_every", v(2))),
+        ("output.vtu_every", Solid, |t| {
+            set(t, "output", "vtu_every", v(2))
+        }),
         ("output.vtu_subdivisions", Solid, |t| {
             set(t, "output", "vtu_subdivisions", v(2))
         }),
         ("dynamics.t_end", Solid, |t| {
-            let te = t.get("dynamics").and_then(|d| d.get("t_end")).and_then(|x| x.as_float());
+            let te = t
+                .get("dynamics")
+                .and_then(|d| d.get("t_end"))
+                .and_then(|x| x.as_float());
             set(t, "dynamics", "t_end", v(te.unwrap_or(3e-3) * 2.0 / 3.0))
         }),
         ("dynamics.dt", Solid, |t| {
-            let dt = t.get("dynamics").and_then(|d| d.get("dt")).and_then(|x| x.as_float());
+            let dt = t
+                .get("dynamics")
+                .and_then(|d| d.get("dt"))
+                .and_then(|x| x.as_float());
             set(t, "dynamics", "dt", v(dt.unwrap_or(1e-3) / 2.0))
         }),
-        ("dynamics.rho_inf", Solid, |t| set(t, "dynamics", "rho_inf", v(0.5))),
+        ("dynamics.rho_inf", Solid, |t| {
+            set(t, "dynamics", "rho_inf", v(0.5))
+        }),
         ("dynamics.output_every", Solid, |t| {
             set(t, "dynamics", "output_every", v(2))
         }),
@@ -518,7 +556,9 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
             };
             set(t, "dynamics", "integrator", v(other))
         }),
-        ("dynamics.tolerance", Solid, |t| set(t, "dynamics", "tolerance", v(1e-5))),
+        ("dynamics.tolerance", Solid, |t| {
+            set(t, "dynamics", "tolerance", v(1e-5))
+        }),
         ("dynamics.max_iterations", Solid, |t| {
             set(t, "dynamics", "max_iterations", v(1))
         }),
@@ -528,7 +568,9 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("dynamics.symmetric_iteration_matrix", Fluid, |t| {
             set(t, "dynamics", "symmetric_iteration_matrix", v(false))
         }),
-        ("driver.axis", Driver, |t| set(t, "driver", "axis", v([0.0, 0.0, 1.0]))),
+        ("driver.axis", Driver, |t| {
+            set(t, "driver", "axis", v([0.0, 0.0, 1.0]))
+        }),
         ("driver.point", Driver, |t| {
             set(t, "driver", "point", v([0.0, 0.1, 0.0]))
         }),
@@ -547,7 +589,9 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("body.inertia", Bodies, |t| {
             set(t, "body", "inertia", v([0.02, 0.02, 0.03]))
         }),
-        ("body.size", Bodies, |t| set(t, "body", "size", v([0.1, 0.1, 0.1]))),
+        ("body.size", Bodies, |t| {
+            set(t, "body", "size", v([0.1, 0.1, 0.1]))
+        }),
         ("body.position", Bodies, |t| {
             set(t, "body", "position", v([-0.06, 0.05, 0.05]))
         }),
@@ -565,14 +609,22 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("body.angular_velocity", Bodies, |t| {
             set(t, "body", "angular_velocity", v([0.0, 0.8, 0.0]))
         }),
-        ("body.carries_mesh", Bodies, |t| set(t, "body", "carries_mesh", v(true))),
-        ("joint.kind", Bodies, |t| set(t, "joint", "kind", v("fixed"))),
-        ("joint.body", Bodies, |t| set(t, "joint", "body", v("holdr"))),
+        ("body.carries_mesh", Bodies, |t| {
+            set(t, "body", "carries_mesh", v(true))
+        }),
+        ("joint.kind", Bodies, |t| {
+            set(t, "joint", "kind", v("fixed"))
+        }),
+        ("joint.body", Bodies, |t| {
+            set(t, "joint", "body", v("holdr"))
+        }),
         ("joint.to", Bodies, |t| set(t, "joint", "to", v("mesh"))),
         ("joint.point", Bodies, |t| {
             set(t, "joint", "point", v([-0.05, 0.05, 0.4]))
         }),
-        ("joint.axis", Bodies, |t| set(t, "joint", "axis", v([1.0, 0.0, 0.0]))),
+        ("joint.axis", Bodies, |t| {
+            set(t, "joint", "axis", v([1.0, 0.0, 0.0]))
+        }),
         ("joint.element", Bodies, |t| {
             // on the first spherical joint (to the mesh): the element holding its point
             let j = t["joint"].as_array_mut().unwrap();
@@ -609,15 +661,21 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
             )
         }),
         ("probe.name", Solid, |t| set(t, "probe", "name", v("Tip"))),
-        ("probe.kind", Solid, |t| set(t, "probe", "kind", v("velocity"))),
+        ("probe.kind", Solid, |t| {
+            set(t, "probe", "kind", v("velocity"))
+        }),
         ("probe.point", Solid, |t| {
             set(t, "probe", "point", v([0.75, 0.05, 0.05]))
         }),
-        ("probe.elements", Solid, |t| set(t, "probe", "elements", v([0, 1]))),
+        ("probe.elements", Solid, |t| {
+            set(t, "probe", "elements", v([0, 1]))
+        }),
         ("probe.direction", Solid, |t| {
             set(t, "probe", "direction", v([1.0, 0.0, 0.0]))
         }),
-        ("probe.body", Solid, |t| set(t, "probe", "body", v("holder"))),
+        ("probe.body", Solid, |t| {
+            set(t, "probe", "body", v("holder"))
+        }),
         ("container.size", Walled, |t| {
             set(t, "container", "size", v([0.9, 0.1, 0.1]))
         }),
@@ -636,13 +694,28 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
             )
         }),
         ("container.motion.x", Fluid, |t| {
-            set(t, "container.motion", "x", toml::Value::Table(table("rate = 0.5")))
+            set(
+                t,
+                "container.motion",
+                "x",
+                toml::Value::Table(table("rate = 0.5")),
+            )
         }),
         ("container.motion.y", Fluid, |t| {
-            set(t, "container.motion", "y", toml::Value::Table(table("rate = 0.5")))
+            set(
+                t,
+                "container.motion",
+                "y",
+                toml::Value::Table(table("rate = 0.5")),
+            )
         }),
         ("container.motion.z", Fluid, |t| {
-            set(t, "container.motion", "z", toml::Value::Table(table("rate = 0.5")))
+            set(
+                t,
+                "container.motion",
+                "z",
+                toml::Value::Table(table("rate = 0.5")),
+            )
         }),
     ]
 }
@@ -664,8 +737,14 @@ fn the_table_covers_every_spec_field() {
     let spec = spec_fields();
     let missing: Vec<_> = spec.difference(&covered).collect();
     let extra: Vec<_> = covered.difference(&spec).collect();
-    assert!(missing.is_empty(), "spec fields without an entry: {missing:?}");
-    assert!(extra.is_empty(), "entries that are not spec fields: {extra:?}");
+    assert!(
+        missing.is_empty(),
+        "spec fields without an entry: {missing:?}"
+    );
+    assert!(
+        extra.is_empty(),
+        "entries that are not spec fields: {extra:?}"
+    );
 }
 
 #[test]
@@ -689,7 +768,9 @@ fn every_field_is_used_or_refused_by_every_run_kind() {
                 // ignored
                 (Outcome::Refused(m), Outcome::Refused(mb)) if m == mb => "refused (as its base)",
                 (Outcome::Refused(m), _) => {
-                    bad.push(format!("{path} ({k:?}, {b:?}): refused without naming it: {m}"));
+                    bad.push(format!(
+                        "{path} ({k:?}, {b:?}): refused without naming it: {m}"
+                    ));
                     "?"
                 }
                 (o, ob) if o == ob => {
@@ -700,7 +781,10 @@ fn every_field_is_used_or_refused_by_every_run_kind() {
                 _ => "used",
             };
             if let Outcome::Refused(m) = &out {
-                report.push(format!("{path:40} {k:?}: {verdict}: {}", m.lines().next().unwrap_or("")));
+                report.push(format!(
+                    "{path:40} {k:?}: {verdict}: {}",
+                    m.lines().next().unwrap_or("")
+                ));
             } else {
                 report.push(format!("{path:40} {k:?}: {verdict}"));
             }

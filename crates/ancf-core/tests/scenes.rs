@@ -493,7 +493,10 @@ fn unused_fields_are_refused_with_the_reason() {
         let s = Scene::from_toml(&text).map_err(|e| e.to_string());
         let e = match s {
             Err(e) => e,
-            Ok(s) => s.check().map(|_| String::new()).unwrap_or_else(|e| e.to_string()),
+            Ok(s) => s
+                .check()
+                .map(|_| String::new())
+                .unwrap_or_else(|e| e.to_string()),
         };
         assert!(e.contains(want), "expected {want:?} in {e:?}");
     }

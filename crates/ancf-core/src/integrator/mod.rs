@@ -72,7 +72,9 @@ impl DynamicOptions {
     /// be positive, got 0`).
     pub fn validate_named(&self, prefix: &str) -> Result<()> {
         let bad = |f: &str, rule: &str, got: String| {
-            Err(AncfError::input(format!("{prefix}{f} must be {rule}, got {got}")))
+            Err(AncfError::input(format!(
+                "{prefix}{f} must be {rule}, got {got}"
+            )))
         };
         // NaN fails every comparison: it is refused as not positive
         if !(self.dt > 0.0 && self.dt.is_finite()) {
@@ -95,7 +97,11 @@ impl DynamicOptions {
         }
         if let Some(g) = self.gravity {
             if let Some(i) = g.iter().position(|x| !x.is_finite()) {
-                return bad(&format!("gravity[{i}]"), "a finite number", g[i].to_string());
+                return bad(
+                    &format!("gravity[{i}]"),
+                    "a finite number",
+                    g[i].to_string(),
+                );
             }
         }
         Ok(())

@@ -260,7 +260,10 @@ impl Probe {
                 let x = spec.point.ok_or_else(|| {
                     AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
                 })?;
-                let (element, xi) = model.mesh().locate(x).map_err(|e| field(&format!("{name}.point"), e))?;
+                let (element, xi) = model
+                    .mesh()
+                    .locate(x)
+                    .map_err(|e| field(&format!("{name}.point"), e))?;
                 let mixed = model
                     .mixed_point_pressure(element, xi)
                     .map_err(|e| field(&name, e))?

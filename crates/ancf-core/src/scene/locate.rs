@@ -48,7 +48,8 @@ fn leading_path(msg: &str) -> Option<Vec<Seg>> {
     }
     // a path is followed by a space, a colon or the end (not "foo bar" prose of one word)
     let next = msg[i..].chars().next();
-    let named = segs.len() > 1 || matches!(segs.first(), Some(Seg::Key(k)) if TOP.contains(&k.as_str()));
+    let named =
+        segs.len() > 1 || matches!(segs.first(), Some(Seg::Key(k)) if TOP.contains(&k.as_str()));
     (named && matches!(next, None | Some(' ') | Some(':'))).then_some(segs)
 }
 
@@ -206,7 +207,10 @@ pub(crate) fn user_words(path: &str, msg: &str) -> String {
         let (name, known) = rest.split_once('`').unwrap_or((rest, ""));
         let known = names(known);
         // the path ends with the unknown key (serde_path_to_error records it)
-        let parent = path.strip_suffix(name).unwrap_or(path).trim_end_matches('.');
+        let parent = path
+            .strip_suffix(name)
+            .unwrap_or(path)
+            .trim_end_matches('.');
         let full = if parent.is_empty() {
             name.to_string()
         } else {
@@ -279,9 +283,7 @@ fn expected_words(path: &str, want: &str) -> String {
         "a boolean" => "true or false".into(),
         "a string" | "a borrowed string" => "a string".into(),
         "a sequence" => "an array".into(),
-        w if w.starts_with("struct ") || w.starts_with("enum ") || w == "a map" => {
-            "a table".into()
-        }
+        w if w.starts_with("struct ") || w.starts_with("enum ") || w == "a map" => "a table".into(),
         w if w.starts_with("an array of length ") => {
             format!("an array of {} values", &w["an array of length ".len()..])
         }
@@ -291,7 +293,13 @@ fn expected_words(path: &str, want: &str) -> String {
 
 /// serde's "unexpected" value in words: `integer `-1`` -> `-1`, `string "a"` -> `"a"`.
 fn got_words(got: &str) -> String {
-    for p in ["integer ", "floating point ", "boolean ", "string ", "char "] {
+    for p in [
+        "integer ",
+        "floating point ",
+        "boolean ",
+        "string ",
+        "char ",
+    ] {
         if let Some(v) = got.strip_prefix(p) {
             return v.trim_matches('`').to_string();
         }
@@ -380,7 +388,10 @@ mod tests {
     #[test]
     fn serde_words_are_replaced() {
         assert_eq!(
-            user_words("mesh.cells[0]", "invalid value: integer `-1`, expected usize"),
+            user_words(
+                "mesh.cells[0]",
+                "invalid value: integer `-1`, expected usize"
+            ),
             "mesh.cells[0] must be a positive integer, got -1"
         );
         assert_eq!(
@@ -391,7 +402,10 @@ mod tests {
             "dynamics.dtt",
             "unknown field `dtt`, expected one of `t_end`, `dt`, `rho_inf`",
         );
-        assert!(m.starts_with("dynamics.dtt is not a field of [dynamics]"), "{m}");
+        assert!(
+            m.starts_with("dynamics.dtt is not a field of [dynamics]"),
+            "{m}"
+        );
         assert!(m.contains("did you mean `dt`?"), "{m}");
         assert_eq!(edit_distance("densty", "density"), 1);
     }
@@ -400,7 +414,10 @@ mod tests {
     fn the_caret_points_at_the_value() {
         let text = "[mesh]\nx = 1\n[dynamics]\nt_end = 1.0\ndt = 0\n";
         let m = locate_message("dynamics.dt must be positive, got 0", text, "s.toml");
-        assert!(m.starts_with("dynamics.dt must be positive, got 0 (s.toml:5)"), "{m}");
+        assert!(
+            m.starts_with("dynamics.dt must be positive, got 0 (s.toml:5)"),
+            "{m}"
+        );
         assert!(m.contains("5 | dt = 0\n  |      ^"), "{m}");
     }
 }

@@ -230,7 +230,10 @@ fn ranges(s: &Scene) -> Result<()> {
         ));
     }
     if m.quadrature == Some(0) {
-        return Err(fail("mesh.quadrature", "must be a positive integer, got 0".into()));
+        return Err(fail(
+            "mesh.quadrature",
+            "must be a positive integer, got 0".into(),
+        ));
     }
     let axis = |path: String, a: usize| {
         if a > 2 {
@@ -326,7 +329,10 @@ fn unused(s: &Scene) -> Result<()> {
             return refuse("driver", &format!("{why}: it prescribes a motion in time"));
         }
         if !s.body.is_empty() {
-            return refuse("body", &format!("{why}: rigid bodies run in dynamic runs only"));
+            return refuse(
+                "body",
+                &format!("{why}: rigid bodies run in dynamic runs only"),
+            );
         }
         if !s.joint.is_empty() {
             return refuse("joint", &format!("{why}: joints run in dynamic runs only"));
