@@ -520,12 +520,24 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         .enumerate()
         .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(s)))
         .collect::<Result<Vec<_>>>()?;
+    // the nodal forces too (loads.nodal was left out of dynamic runs: found by
+    // tests/scene_fields.rs)
+    let mut forces = parts.problem.forces.clone();
+    if !parts.problem.nodal_forces.is_empty() {
+        let f = forces.get_or_insert_with(|| vec![0.0; mesh.n_dofs()]);
+        let dpn = mesh.dofs_per_node();
+        for (node, force) in &parts.problem.nodal_forces {
+            for (a, x) in force.iter().enumerate() {
+                f[node * dpn + a] += x;
+            }
+        }
+    }
     let options = DynamicOptions {
         dt: dy.dt,
         t_end: dy.t_end,
         rho_inf: dy.rho_inf,
         gravity: parts.problem.gravity,
-        forces: parts.problem.forces.clone(),
+        forces,
         tolerance: dy.tolerance,
         max_iterations: dy.max_iterations,
         linear_solver: dy.linear_solver,
