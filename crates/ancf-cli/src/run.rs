@@ -197,6 +197,7 @@ fn finish_error(
     report: Option<&DynamicReport>,
     exit_code: i32,
 ) -> Failure {
+    let err = crate::located(err, files.scene_name());
     let status = RunStatus::of_error(&err);
     let msg = err.to_string();
     if let Some(r) = report {
@@ -512,7 +513,9 @@ fn run_static(
 /// `ancf check`: parse and build everything `run` builds (not integrating), print the sizes.
 pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
     let (s, name) = load(Some(scene))?;
-    let r = s.check().map_err(|e| e.to_string())?;
+    let r = s
+        .check()
+        .map_err(|e| crate::located(e, &name).to_string())?;
     println!(
         "{name}: {} scene, {} {} elements, {} nodes, {} DOF, {} clamped nodes",
         r.kind, r.n_elements, r.element, r.n_nodes, r.n_dofs, r.clamped_nodes

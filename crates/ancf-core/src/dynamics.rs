@@ -327,6 +327,8 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
+        // the settings first (the rules a scene's [dynamics] is checked by)
+        o.validate().map_err(early)?;
         self.mesh()
             .check_state("initial velocity", v0)
             .map_err(early)?;
@@ -365,11 +367,11 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
+        o.validate().map_err(early)?;
         self.mesh()
             .check_state("initial velocity", v0)
             .map_err(early)?;
         let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
-        o.validate().map_err(early)?;
         let h_crit = self.critical_step(red, e0).map_err(early)?;
         if o.dt > h_crit {
             return Err(early(AncfError::input(format!(
