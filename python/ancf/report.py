@@ -20,6 +20,7 @@ import inspect
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -186,6 +187,8 @@ def build(out, fast: bool = False, client=None, groups=None) -> dict:
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    # a report that fails leaves no index.html (not even an older run's)
+    (out / "index.html").unlink(missing_ok=True)
     t0 = time.perf_counter()
     data: dict = {"fast": fast, "environment": environment(client)}
     data["scenes"] = scene_table(client)
@@ -208,17 +211,158 @@ img { max-width: 100%; border: 1px solid #ddd; } h2 { border-bottom: 1px solid #
 """
 
 
+# ---- text and labels ------------------------------------------------------------------------
+
+_ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`]+)`")
+_LITERAL = re.compile(r"``([^`]+)``")
+_INTERPRETED = re.compile(r"`([^`]+)`")
+_EMPHASIS = re.compile(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])")
+_MATH = {
+    r"\rho_\infty": "\u03c1\u221e",
+    r"\omega_1": "\u03c9\u2081",
+    r"\omega": "\u03c9",
+    r"\Delta": "\u0394",
+    r"\mathbf": "",
+    "omega_1": "\u03c9\u2081",
+}
+
+
+def _text(doc: str) -> str:
+    """A docstring paragraph as HTML: RST roles (``:mod:`x```), literals (````x````) and
+    interpreted text as ``<code>``, ``*x*`` as ``<i>``, line breaks joined; no markup left."""
+    out = html.escape(" ".join(doc.split()), quote=False)
+    out = _ROLE.sub(lambda m: f"<code>{m.group(1)}</code>", out)
+    out = _LITERAL.sub(lambda m: f"<code>{m.group(1)}</code>", out)
+    out = _INTERPRETED.sub(lambda m: f"<code>{m.group(1)}</code>", out)
+    return _EMPHASIS.sub(lambda m: f"<i>{m.group(1)}</i>", out)
+
+
+def _plain(title: str) -> str:
+    """A matplotlib title (mathtext in ``$...$``) as plain HTML text."""
+    out = title
+    for k, v in _MATH.items():
+        out = out.replace(k, v)
+    out = re.sub(r"_\{([^}]*)\}", r"\1", out)
+    out = out.replace("{", "").replace("}", "").replace("$", "")
+    return html.escape(out, quote=False)
+
+
+#: What the mesh / variant parts of a headline number's name mean.
+_VARIANTS = {
+    "bricks": "bricks",
+    "tets": "tetrahedra",
+    "plain": "plain",
+    "curvature": "curvature conditions",
+}
+
+#: Headline numbers by the start of their name: (label, unit); the rest of the name (the mesh
+#: and variant, or rho_inf) goes in parentheses. Per group first, then for every group.
+_NUMBERS: dict[tuple[str | None, str], tuple[str, str]] = {
+    (None, "max_jump_x1"): ("largest gradient jump across the interface, X1 direction", "-"),
+    (None, "max_jump"): ("largest gradient jump across the interface, any direction", "-"),
+    (None, "centrifugal_E11"): ("centrifugal strain E11 (theory)", "-"),
+    (None, "mean_E11"): ("mean normal strain E11 at B", "-"),
+    (None, "max_E11"): ("largest normal strain E11 at B", "-"),
+    (None, "min_u3"): ("lowest tip X3 displacement", "m"),
+    (None, "max_abs_v3"): ("largest |X3 velocity|", "m/s"),
+    (None, "max_abs_u3"): ("largest |X3 displacement| of the mass centre", "m"),
+    ("pendulum_tip", "max_rigid_deviation"): (
+        "largest deviation of the tip from the rigid circle",
+        "fraction of the length",
+    ),
+    ("pendulum_tip", "max_u3_difference"): (
+        "largest X3 difference, plain against curvature conditions",
+        "fraction of the length",
+    ),
+    ("sloshing_mass_centre", "max_u3_difference"): (
+        "largest X3 difference, plain against curvature conditions",
+        "m",
+    ),
+    (None, "max_elevation_range"): ("largest free-surface elevation range", "m"),
+    (None, "max_slope_jump"): ("largest free-surface slope jump", "-"),
+    (None, "order_rho"): ("observed order of the error in dt", ""),
+    (None, "t_end"): ("end time", "s"),
+    (None, "reference_dt"): ("reference run's step", "s"),
+    (None, "omega_theory"): ("\u03c9\u2081 of potential flow (theory)", "rad/s"),
+    (None, "cells"): ("cells per direction", ""),
+}
+
+#: Table columns: (label, unit).
+_COLUMNS: dict[str, tuple[str, str]] = {
+    "rho_inf": ("\u03c1\u221e", ""),
+    "dt": ("step dt", "s"),
+    "steps": ("steps", ""),
+    "newton_iterations": ("Newton iterations", ""),
+    "wall_time": ("wall time", "s"),
+    "error": ("error", ""),
+    "option": ("option", ""),
+    "k": ("bulk modulus k", "Pa"),
+    "cells": ("cells", ""),
+    "omega_1": ("\u03c9\u2081", "rad/s"),
+    "fit_rms": ("sine fit rms", "relative"),
+    "relative_error": ("\u03c9\u2081 error", "relative"),
+    "status": ("status", ""),
+    "mesh": ("mesh", ""),
+    "max_jump_x1": ("largest gradient jump, X1 direction", "-"),
+    "elements": ("elements", ""),
+    "dof": ("DOF", ""),
+    "max_difference_to_ancf": ("largest difference to ANCF", "fraction of the amplitude"),
+    "scene": ("scene", ""),
+    "element": ("element", ""),
+    "bodies": ("bodies", ""),
+    "constraint_rows": ("constraint rows", ""),
+    "constraint_rank": ("constraint rank", ""),
+    "reduced_dof": ("reduced DOF", ""),
+}
+
+#: The work-precision table's error is a length.
+_GROUP_COLUMNS = {("work_precision", "error"): ("tip A error", "m")}
+
+
+def _with_unit(label: str, unit: str) -> str:
+    """``label (unit)``; ``-`` is a dimensionless quantity, ``""`` a count or a name."""
+    if unit == "-":
+        unit = "dimensionless"
+    return f"{label} ({unit})" if unit else label
+
+
+def number_label(name: str, group: str | None = None) -> str:
+    """A headline number's name as words with its unit, e.g. ``max_rigid_deviation_bricks_plain``
+    -> "largest deviation of the tip from the rigid circle, bricks, plain (fraction of the
+    length)"."""
+    for key in sorted(_NUMBERS, key=lambda k: (k[0] is None, -len(k[1]))):
+        g, start = key
+        if g not in (None, group) or not (name == start or name.startswith(start + "_")):
+            continue
+        label, unit = _NUMBERS[key]
+        rest = name[len(start) :].strip("_")
+        if start == "order_rho":
+            label += f", \u03c1\u221e = {rest}"
+        elif rest:
+            label += ", " + ", ".join(_VARIANTS.get(p, p) for p in rest.split("_"))
+        return _with_unit(label, unit)
+    return name.replace("_", " ")
+
+
+def column_label(name: str, group: str | None = None) -> str:
+    """A table column's name as words with its unit (``wall_time`` -> "wall time (s)")."""
+    label, unit = _GROUP_COLUMNS.get((group, name)) or _COLUMNS.get(name) or (name, "")
+    return _with_unit(label.replace("_", " "), unit)
+
+
 def _fmt(v) -> str:
     if isinstance(v, float):
         return f"{v:.4g}"
     return html.escape("" if v is None else str(v))
 
 
-def _table(rows: list[dict], cols: list[str] | None = None) -> str:
+def _table(rows: list[dict], cols: list[str] | None = None, labels=None) -> str:
+    """An HTML table; ``labels(column) -> header text`` (default: the column's name)."""
     if not rows:
         return "<p>(none)</p>"
     cols = cols or list(dict.fromkeys(k for r in rows for k in r))
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    label = labels or (lambda c: c)
+    head = "".join(f"<th>{html.escape(label(c))}</th>" for c in cols)
     body = "".join(
         "<tr>" + "".join(f"<td>{_fmt(r.get(c))}</td>" for c in cols) + "</tr>" for r in rows
     )
@@ -241,7 +385,7 @@ def _html(data: dict, out: Path) -> str:
                     "group": g["group"],
                     "shows": g["title"],
                     "status": g["status"],
-                    "s": g.get("seconds"),
+                    "time (s)": g.get("seconds"),
                     "why not": g.get("reason", ""),
                 }
                 for g in groups
@@ -253,25 +397,30 @@ def _html(data: dict, out: Path) -> str:
             continue
         img = base64.b64encode((out / g["png"]).read_bytes()).decode("ascii")
         nums = {k: v for k, v in g["numbers"].items() if not isinstance(v, list)}
+        name = g["group"]
         parts += [
-            f"<h2 id='{g['group']}'>{html.escape(g['title'])}</h2>",
-            f"<p>{html.escape(g['doc'])}</p>",
-            f"<img alt='{g['group']}' src='data:image/png;base64,{img}'>",
+            f"<h2 id='{name}'>{_plain(g['title'])}</h2>",
+            f"<p>{_text(g['doc'])}</p>",
+            f"<img alt='{name}' src='data:image/png;base64,{img}'>",
         ]
         if nums:
-            parts.append(_table([{"number": k, "value": v} for k, v in nums.items()]))
+            rows = [{"quantity": number_label(k, name), "value": v} for k, v in nums.items()]
+            parts.append(_table(rows))
         for k, v in g["numbers"].items():
             if isinstance(v, list):
-                parts += [f"<h3>{html.escape(g['group'])}: {html.escape(k)}</h3>", _table(v)]
+                parts += [
+                    f"<h3>{_plain(g['title'])}: {html.escape(k.replace('_', ' '))}</h3>",
+                    _table(v, labels=lambda c, name=name: column_label(c, name)),
+                ]
     parts += [
         "<h2>Scenes: DOF, constraint rank, reduced DOF</h2>",
-        _table(data["scenes"]),
+        _table(data["scenes"], labels=column_label),
         "<h2>Stability matrix: stiff and extreme cases</h2>",
         "<p>Each case must finish with bounded energy (the energy gained since t = 0, kinetic + "
         "strain + dissipated, over the work done since then by gravity and the walls: "
         "<i>excess</i>, within 1% for the solids, 5% for the step of T1/11 and the fluid) or "
         "stop with a clear error (expected <i>either</i>: the fluid cases); never NaN.</p>",
-        _table(data["stability"]),
+        _table(data["stability"], labels=column_label),
         "<h2>Environment</h2>",
         _table([{"item": k, "value": v} for k, v in data["environment"].items()]),
         "</body></html>",
@@ -311,6 +460,26 @@ def client_from_args(a) -> tuple:
     return client, close
 
 
+#: The modules the report cannot do without, with the extra that installs each.
+REQUIRED = {"matplotlib": "plot"}
+
+
+def missing_dependencies() -> list[tuple[str, str]]:
+    """``(module, extra)`` of every required module that does not import (the report checks
+    before any work: without matplotlib no figure could be drawn)."""
+    import importlib.util
+
+    out = []
+    for mod, extra in REQUIRED.items():
+        try:
+            found = importlib.util.find_spec(mod) is not None
+        except (ImportError, ValueError):
+            found = False
+        if not found:
+            out.append((mod, extra))
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="ancf report", description=__doc__.split("\n\n")[0])
     p.add_argument("--fast", action="store_true", help="short runs (CI smoke test, minutes)")
@@ -325,6 +494,16 @@ def main(argv: list[str] | None = None) -> int:
     for g in a.groups or []:
         if g not in figures.GROUPS:
             p.error(f"--groups: no figure group {g!r}; groups: {', '.join(figures.GROUPS)}")
+    missing = missing_dependencies()
+    if missing:
+        mods = ", ".join(m for m, _ in missing)
+        extras = ",".join(sorted({x for _, x in missing}))
+        print(
+            f'ancf report: needs {mods}, not installed: pip install "ancf[{extras}]"'
+            f" (nothing was run, no {a.out / 'index.html'} written)",
+            file=sys.stderr,
+        )
+        return 2
     client, close = client_from_args(a)
     try:
         data = build(a.out, a.fast, client, a.groups)

@@ -91,6 +91,8 @@ def run(fast: bool = False, client=None) -> dict:
 
 def plot(result: dict, path) -> None:
     plt = pyplot()
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
+
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     rhos = sorted({t["rho_inf"] for t in result["table"]})
     for i, rho in enumerate(rhos):
@@ -99,9 +101,31 @@ def plot(result: dict, path) -> None:
         e = [p["error"] for p in pts]
         label = rf"$\rho_\infty$ = {rho} (order {result[f'order_rho_{rho}']:.2f})"
         axes[0].loglog(w, e, "o-", color=f"C{i}", label=label)
-        for p in pts:
-            axes[0].annotate(f"{p['dt']:g}", (p["wall_time"], p["error"]), fontsize=7)
+        if i == 0:
+            # one label per step (the settings' points of a step lie close together), set off
+            # from its point so neither the points nor the other labels are covered
+            for p in pts:
+                axes[0].annotate(
+                    f"h = {p['dt']:g}",
+                    (p["wall_time"], p["error"]),
+                    xytext=(6, -10),
+                    textcoords="offset points",
+                    fontsize=7,
+                    color=f"C{i}",
+                )
         axes[1].loglog([p["dt"] for p in pts], e, "o-", color=f"C{i}", label=label)
+    # the step axis: a tick at each step, plainly labelled (log minor labels overlap there)
+    dts = sorted({t["dt"] for t in result["table"]})
+    axes[1].xaxis.set_major_locator(FixedLocator(dts))
+    axes[1].xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    axes[1].xaxis.set_minor_locator(NullLocator())
+    # the wall-time axis spans less than a decade: a few plain ticks, no minor labels
+    walls = [t["wall_time"] for t in result["table"] if t["wall_time"] > 0]
+    if walls:
+        ticks = np.geomspace(min(walls), max(walls), 4)
+        axes[0].xaxis.set_major_locator(FixedLocator([float(f"{x:.2g}") for x in ticks]))
+        axes[0].xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:.2g}"))
+        axes[0].xaxis.set_minor_formatter(NullFormatter())
     axes[0].set_xlabel("wall time [s]")
     axes[0].set_ylabel(r"error of $\mathbf{r}_A(t_{end})$ [m]")
     axes[0].set_title("error vs wall time (labels: h [s])")
