@@ -101,3 +101,127 @@ def test_bad_subdivisions_name_the_argument(tmp_path, two_bricks):
         two_bricks.write_vtu(tmp_path / "x.vtu", e, subdivisions=0)
     with pytest.raises(ancf.AncfError, match="subdivisions must be in 1..=64, got 10000"):
         two_bricks.write_vtu(tmp_path / "x.vtu", e, subdivisions=10000)
+
+
+# ---- the fields of a model's frame: velocity, and for a fluid pressure, J and D ------------
+
+RHO, MU, K = 1000.0, 0.001, 1.0e6
+
+
+def skew(w):
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def rotation(axis, angle):
+    """Rodrigues: the rotation by `angle` about the unit `axis`."""
+    w = skew(np.asarray(axis, float) / np.linalg.norm(axis))
+    return np.eye(3) + np.sin(angle) * w + (1.0 - np.cos(angle)) * w @ w
+
+
+def model_frame(model, e, v, path, n=2):
+    model.write_vtu(path, e, velocity=v, subdivisions=n)
+    return meshio.read(path)
+
+
+@pytest.mark.parametrize(
+    "kind, form",
+    [("brick", "penalty"), ("brick", "mixed"), ("hex8", "mixed_constant"), ("ancf_tet", "penalty")],
+)
+def test_fluid_fields_of_a_rigid_motion_with_dilation(tmp_path, kind, form):
+    """x = s R X + b moving rigidly, v = W x + c (W skew): velocity W x + c at every point,
+    D = sym(F' F^-1) = sym(W) = 0, J = s^3 and the pressure -k (s^3 - 1) (a uniform J: the
+    law's pressure, and the mixed forms' projection of a constant is that constant)."""
+    mesh = ancf.Mesh.box((2.0, 1.0, 1.0), (2, 1, 1), element=kind)
+    fluid = ancf.NewtonianFluid(RHO, MU, K, incompressibility=form)
+    model = ancf.Model(mesh, fluid)
+    s, b = 1.001, SHIFT
+    a = s * rotation([1.0, 2.0, 0.5], 0.7)
+    w, c = skew([0.3, -1.1, 0.4]), np.array([0.2, 0.0, -0.5])
+    e = affine_state(mesh, a, b)
+    v = affine_state(mesh, w @ a, w @ b + c)  # r' = W (A X + b) + c, gradient rates W A
+    m = model_frame(model, e, v, tmp_path / "rigid.vtu")
+    pd = m.point_data
+    assert {"displacement", "velocity", "green_lagrange_strain", "pressure", "J", "D"} <= set(pd)
+    np.testing.assert_allclose(pd["velocity"], m.points @ w.T + c, rtol=0, atol=1e-12)
+    assert pd["D"].reshape(-1, 9).shape == (len(m.points), 9)
+    np.testing.assert_allclose(pd["D"], 0.0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(pd["J"], s**3, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(pd["pressure"], -K * (s**3 - 1.0), rtol=1e-9, atol=1e-6)
+
+
+def test_rate_of_deformation_of_a_stretch_rate(tmp_path):
+    """F = diag(s), F' = diag(s'): D = diag(s' / s), the symmetric 3 x 3 tensor as 9 components
+    (row-major); the solid's frame has the velocity but no fluid fields."""
+    mesh = ancf.Mesh.box((2.0, 1.0, 1.0), (2, 1, 1))
+    st, rate = np.array([1.2, 0.9, 1.05]), np.array([0.3, -0.2, 0.1])
+    e, v = affine_state(mesh, np.diag(st), SHIFT), affine_state(mesh, np.diag(rate), np.zeros(3))
+    fluid = ancf.Model(mesh, ancf.NewtonianFluid(RHO, MU, K))
+    d = model_frame(fluid, e, v, tmp_path / "rate.vtu").point_data["D"].reshape(-1, 3, 3)
+    np.testing.assert_allclose(d, np.broadcast_to(np.diag(rate / st), d.shape), atol=1e-12)
+    solid = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1e7, 0.3, 1000.0))
+    pd = model_frame(solid, e, v, tmp_path / "solid.vtu").point_data
+    assert set(pd) == {"displacement", "velocity", "green_lagrange_strain"}
+    # without a velocity: no velocity and no D, the fluid's pressure and J still
+    fluid.write_vtu(tmp_path / "still.vtu", e)
+    assert set(meshio.read(tmp_path / "still.vtu").point_data) == {
+        "displacement",
+        "green_lagrange_strain",
+        "pressure",
+        "J",
+    }
+
+
+HYDROSTATIC = """
+[mesh]
+element = "brick"
+size = [1.0, 1.0, 1.0]
+cells = [2, 2, 2]
+
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 100.0          # heavily damped: at rest after 2 s
+bulk_viscosity = 2.0e4
+bulk_modulus = 1.0e6
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom"]
+
+[dynamics]
+t_end = 2.0
+dt = 0.01
+rho_inf = 0.5
+output_every = 20
+
+[output]
+vtu_every = 100
+vtu_subdivisions = 2
+"""
+
+
+def test_run_frames_of_a_fluid_at_rest_are_hydrostatic(tmp_path):
+    """A water column at rest in the open tank (Scene.run's frames, as `ancf run` writes them):
+    p = rho g (h - X3) at every point of the last frame (the cubic brick represents the
+    hydrostatic state exactly), J = 1 - p / k, velocity and D zero (what is left of the
+    settling motion), within 1e-5 of rho g h and its velocity scale."""
+    out = tmp_path / "run"
+    ancf.Scene.from_toml(HYDROSTATIC).run(out_dir=str(out))
+    frames = sorted((out / "vtu").glob("frame_*.vtu"))
+    assert [f.name for f in frames] == [f"frame_{s:06d}.vtu" for s in (0, 100, 200)]
+    m = meshio.read(frames[-1])
+    pd = m.point_data
+    x3 = (m.points - pd["displacement"])[:, 2]
+    pg = RHO * 9.81 * 1.0
+    np.testing.assert_allclose(pd["pressure"], pg * (1.0 - x3), rtol=0, atol=1e-5 * pg)
+    np.testing.assert_allclose(pd["J"], 1.0 - pd["pressure"] / K, rtol=0, atol=1e-12)
+    v_scale = 9.81 * 0.01  # g dt
+    assert np.abs(pd["velocity"]).max() < 1e-5 * v_scale
+    assert np.abs(pd["D"]).max() < 1e-5 * v_scale
+    # the first frame is the reference state: no pressure, J = 1
+    m0 = meshio.read(frames[0])
+    np.testing.assert_allclose(m0.point_data["J"], 1.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(m0.point_data["pressure"], 0.0, rtol=0, atol=1e-9)

@@ -177,6 +177,14 @@ class Model:
         """Strain energy at state e (n_dofs,)."""
         return self._inner.strain_energy(e)
 
+    def write_vtu(self, path, e, velocity=None, subdivisions: int = 4) -> None:
+        """Write state e (n_dofs,) and, optionally, the velocity (n_dofs,) to a ParaView .vtu
+        file. Point fields: ``displacement``, ``velocity`` (with a velocity),
+        ``green_lagrange_strain``; for a fluid also ``pressure`` (the law's, the projected one
+        under the mixed forms), ``J`` and ``D`` (the rate of deformation, with a velocity).
+        Tensors have 9 components, row-major."""
+        self._inner.write_vtu(path, e, velocity, subdivisions)
+
     def traction_forces(self, axis: int, value: float, traction) -> np.ndarray:
         """Consistent generalized forces (n_dofs,) of a uniform traction (3,) (force per reference
         area) on every element face lying on the plane X[axis] = value."""

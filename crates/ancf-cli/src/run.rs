@@ -82,9 +82,10 @@ fn run_dynamic(scene: &Scene, files: &mut RunFiles) -> Result<(), Failure> {
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
     let bar = progress_bar(t_end)?;
     let signals = StopSignals::install();
-    let res = scene.run_dynamic_until(
-        &mut |step, t, v, e| {
-            files.row(step, t, v, e)?;
+    let res = scene.run_dynamic_rows(
+        &mut |row| {
+            files.row_with(row)?;
+            let t = row.t;
             bar.set_message(format!("t = {t:.4} / {t_end} s"));
             bar.set_position((1000.0 * t / t_end) as u64);
             Ok(())

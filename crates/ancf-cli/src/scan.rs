@@ -104,6 +104,47 @@ fn with_field(scene: &Scene, path: &str, value: f64) -> Result<Scene, String> {
     Scene::from_json(&json.to_string()).map_err(|e| format!("--set {path}={value}: {e}"))
 }
 
+/// The unit of a scene field by its dotted path (its last name decides; the motion's
+/// amplitude and offset are lengths, the container's and bodies' motions being positions),
+/// `None` for a count or a ratio.
+pub(crate) fn field_unit(path: &str) -> Option<&'static str> {
+    let last = path.rsplit('.').find(|k| k.parse::<usize>().is_err())?;
+    Some(match last {
+        "young_modulus" | "bulk_modulus" | "hourglass_modulus" | "pressure_stabilization" => "Pa",
+        "viscosity" | "bulk_viscosity" => "Pa s",
+        "density" => "kg/m^3",
+        "t_end" | "dt" => "s",
+        "phase" => "rad",
+        "omega" | "rate" | "angular_velocity" => "rad/s",
+        "amplitude" | "offset" | "size" | "origin" | "position" | "point" => "m",
+        "gravity" => "m/s^2",
+        "velocity" => "m/s",
+        "mass" => "kg",
+        "traction" => "Pa",
+        "force" => "N",
+        "damping" => "s",
+        _ => return None,
+    })
+}
+
+/// An axis label: the field and its unit, `material.bulk_modulus (Pa)`.
+pub(crate) fn axis_label(path: &str) -> String {
+    match field_unit(path) {
+        Some(u) => format!("{path} ({u})"),
+        None => path.to_string(),
+    }
+}
+
+/// Numbers as a person reads them: 4 significant digits, `-` for a missing one
+/// (`[Some(0.0631), None]` -> `0.06310, -`).
+fn plain_numbers(values: &[Option<f64>]) -> String {
+    let texts: Vec<String> = values
+        .iter()
+        .map(|v| v.map_or("-".to_string(), |x| format!("{x:.4e}")))
+        .collect();
+    texts.join(", ")
+}
+
 /// What one run gives: sizes, cost, the largest |F_a - F_b| per jump probe, the final probe
 /// values (or the error).
 struct Outcome {
@@ -274,16 +315,26 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
                     drop_unlocatable(&mut run_scene)?;
                 }
             }
+            let unit = field_unit(&field).map_or(String::new(), |u| format!(" {u}"));
             let what = match v {
-                Some(x) => format!("cells {tag}, {field} = {x:e}"),
+                Some(x) => format!("cells {tag}, {field} = {x:e}{unit}"),
                 None => format!("cells {tag}"),
             };
             let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
             match run_one(&run_scene, &jump_names, &probe_cols) {
                 Ok(o) => {
+                    let jumps = if jump_names.is_empty() {
+                        String::new()
+                    } else {
+                        format!(
+                            ", max jump ({}) {}",
+                            jump_names.join(", "),
+                            plain_numbers(&o.jumps)
+                        )
+                    };
                     println!(
-                        "{what}: {} elements, {} steps, {} Newton, {:.3} s, max jump {:?}",
-                        o.n_elements, o.steps, o.newton, o.wall, o.jumps
+                        "{what}: {} elements, {} steps, {} Newton, {:.3} s{jumps}",
+                        o.n_elements, o.steps, o.newton, o.wall
                     );
                     csv += &format!(
                         "{tag},{vtext},{},{},{},{},{},{:.6},ok{}{}\n",
@@ -347,7 +398,7 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
         .file_stem()
         .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
     let xlabel = if values.len() > 1 {
-        field.clone()
+        axis_label(&field)
     } else {
         "number of elements".into()
     };
@@ -356,14 +407,14 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
         &jump_series,
         &format!("{stem}: gradient jump over {t_end} s"),
         &xlabel,
-        "max |F_a - F_b| over the run",
+        "max |F_a - F_b| over the run (-)",
     );
     std::fs::write(out.join("scan_jump.svg"), svg).map_err(|e| e.to_string())?;
     let svg = loglog_svg(
         &time_series,
         &format!("{stem}: wall time of {t_end} s"),
         &xlabel,
-        "wall time [s]",
+        "wall time (s)",
     );
     std::fs::write(out.join("scan_time.svg"), svg).map_err(|e| e.to_string())?;
     let runs = meshes.len() * values.len();

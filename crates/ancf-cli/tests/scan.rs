@@ -52,6 +52,21 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
         &out,
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the lines a person reads: plain numbers with the field's unit, no Rust debug text
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        !stdout.contains("Some(") && !stdout.contains("None") && !stdout.contains('['),
+        "{stdout}"
+    );
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("material.bulk_modulus = 1e6 Pa"))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let jumps = line.split("max jump (B, C) ").nth(1).unwrap_or_else(|| panic!("{line}"));
+    for j in jumps.split(", ") {
+        let x: f64 = j.parse().unwrap_or_else(|_| panic!("{line}"));
+        assert!(x > 0.0 && x.is_finite(), "{line}");
+    }
     let (head, rows) = table(&out);
     assert_eq!(head[1], "material.bulk_modulus");
     let jb = head.iter().position(|h| h == "B_max_jump").unwrap();
@@ -76,8 +91,11 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
     ] {
         let svg = std::fs::read_to_string(out.join(file)).unwrap();
         assert!(svg.contains(title), "{svg}");
-        assert!(svg.contains("material.bulk_modulus"));
+        // the axes carry their units
+        assert!(svg.contains(">material.bulk_modulus (Pa)</text>"), "{svg}");
     }
+    let svg = std::fs::read_to_string(out.join("scan_time.svg")).unwrap();
+    assert!(svg.contains(">wall time (s)</text>"), "{svg}");
     // one curve per jump probe (B and C) of three points; one wall-time curve
     let svg = std::fs::read_to_string(out.join("scan_jump.svg")).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 2);

@@ -423,15 +423,18 @@ fn sloshing_hex8_scene_runs_finite() {
 #[test]
 fn hex8_fluid_inversion_names_the_hourglass_remedy() {
     let scene = |hg: f64| {
-        let text = std::fs::read_to_string(concat!(
+        let shipped = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../scenes/sloshing_hex8.toml"
         ))
-        .unwrap()
+        .unwrap();
+        // the shipped value (the stiffer one until a robust hex8 control lands) is replaced
+        assert!(shipped.contains("hourglass_modulus = 4905.0"));
+        let text = shipped
         .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
         .replace("amplitude = 0.3", "amplitude = 1.5")
         .replace(
-            "hourglass_modulus = 1962.0",
+            "hourglass_modulus = 4905.0",
             &format!("hourglass_modulus = {hg:.1}"),
         )
         .replace("t_end = 5.0", "t_end = 0.8")

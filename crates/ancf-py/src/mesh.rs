@@ -24,7 +24,7 @@ pub struct PyMesh {
 /// The largest face grid of `max_interface_jump` (n^2 evaluations).
 const MAX_FACE_GRID: usize = 1000;
 /// The largest VTU subdivision (n^3 points per brick).
-const MAX_SUBDIVISIONS: usize = 64;
+pub(crate) const MAX_SUBDIVISIONS: usize = 64;
 
 /// `Mesh.evaluate`'s result: r (3,) and F (3, 3).
 type PositionAndGradient<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);

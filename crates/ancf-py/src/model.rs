@@ -395,6 +395,33 @@ impl PyModel {
         let f = py.detach(|| self.inner.internal_forces(&e)).py(py)?;
         Ok(to_array1(py, f))
     }
+    /// Write state e (n_dofs,) and velocity (n_dofs,) to a ParaView .vtu file: displacement,
+    /// velocity, green_lagrange_strain, and for a fluid pressure, J and D (the rate of
+    /// deformation, 9 components row-major; with a velocity).
+    #[pyo3(signature = (path, e, velocity = None, subdivisions = 4))]
+    fn write_vtu(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        e: &Bound<'_, PyAny>,
+        velocity: Option<&Bound<'_, PyAny>>,
+        subdivisions: i64,
+    ) -> PyResult<()> {
+        let n = self.inner.n_dofs();
+        let subdivisions = int_in(
+            py,
+            subdivisions,
+            "subdivisions",
+            1,
+            crate::mesh::MAX_SUBDIVISIONS,
+        )?;
+        let e = vector(py, e, "e", n)?;
+        let v = velocity.map(|v| vector(py, v, "velocity", n)).transpose()?;
+        py.detach(|| {
+            ancf_core::vtk::write_model_vtu(&path, &self.inner, &e, v.as_deref(), subdivisions)
+        })
+        .py(py)
+    }
     /// Strain energy at e (n_dofs,).
     fn strain_energy(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<f64> {
         let e = vector(py, e, "e", self.inner.n_dofs())?;

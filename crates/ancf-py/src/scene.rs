@@ -425,11 +425,12 @@ impl PyScene {
         let watch = Watch::new(callback);
         let t0 = std::time::Instant::now();
         let result = py.detach(|| {
-            self.inner.run_dynamic_until(
-                &mut |step, t, values, e| {
+            self.inner.run_dynamic_rows(
+                &mut |row| {
+                    let (step, t, values, e) = (row.step, row.t, row.values, row.e);
                     rows.push(step, t, values, e);
                     if let Some(f) = files.as_mut() {
-                        f.row(step, t, values, e)?;
+                        f.row_with(row)?;
                     }
                     if watch.has_callback() {
                         watch.step(|py| row_info(py, &cols, step, t, values, e))

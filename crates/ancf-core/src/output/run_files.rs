@@ -15,7 +15,8 @@
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::output::vtk;
-use crate::scene::{DynamicReport, Scene, StaticReport};
+use crate::model::Model;
+use crate::scene::{DynamicReport, Row, Scene, StaticReport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -171,6 +172,24 @@ impl RunFiles {
     /// them out. Writes the VTU frames of this step (every `vtu_every` steps) and appends the row
     /// to `probes.csv` (flushed).
     pub fn row(&mut self, step: usize, t: f64, values: &[f64], e: &[f64]) -> Result<()> {
+        self.write_row(step, t, values, e, None)
+    }
+
+    /// [`RunFiles::row`] of a [`Row`] ([`Scene::run_dynamic_rows`]): the frames carry the
+    /// velocity, and for a fluid the pressure, `J` and the rate of deformation `D` as well
+    /// ([`vtk::write_model_vtu`]).
+    pub fn row_with(&mut self, row: &Row<'_>) -> Result<()> {
+        self.write_row(row.step, row.t, row.values, row.e, Some((row.model, row.v)))
+    }
+
+    fn write_row(
+        &mut self,
+        step: usize,
+        t: f64,
+        values: &[f64],
+        e: &[f64],
+        model: Option<(&Model, &[f64])>,
+    ) -> Result<()> {
         let (Some(csv), Some(mesh)) = (self.csv.as_mut(), self.mesh.as_ref()) else {
             return Err(AncfError::Input(
                 "RunFiles::row: not a dynamic run (the scene has no [dynamics])".into(),
@@ -185,7 +204,13 @@ impl RunFiles {
         }
         if self.vtu_every > 0 && step.is_multiple_of(self.vtu_every) {
             let name = format!("vtu/frame_{step:06}.vtu");
-            vtk::write_vtu(&self.dir.join(&name), mesh, &e[..nm], self.subdivisions)?;
+            let path = self.dir.join(&name);
+            match model {
+                Some((model, v)) if v.len() >= nm => {
+                    vtk::write_model_vtu(&path, model, &e[..nm], Some(&v[..nm]), self.subdivisions)?
+                }
+                _ => vtk::write_vtu(&path, mesh, &e[..nm], self.subdivisions)?,
+            }
             self.pvd.push(t, &name)?;
             let boxes = self.bodies.body_boxes(nm, e);
             if !boxes.is_empty() {

@@ -12,9 +12,12 @@
 //! which two conforming neighbours compute alike, so no tolerance is involved.
 //!
 //! Point data: `displacement` (from the reference state), `velocity` (when given), the
-//! Green-Lagrange strain `E = (F^T F - I)/2` (9 components, row-major) and any named scalar a
-//! caller computes from the point's `F` and `F'` (the fluid's pressure). Position and velocity are
-//! C0 across interfaces; the strain and scalars are not (the gradient jumps the curvature
+//! Green-Lagrange strain `E = (F^T F - I)/2` (9 components, row-major) and any named scalar or
+//! tensor a caller computes from the point's `F` and `F'`; [`write_model_vtu`] adds, for a fluid,
+//! `pressure` (the law's: `-k (J - 1)`, the projected pressure under the mixed forms), `J = det F`
+//! and the rate of deformation `D = (L + L^T) / 2`, `L = F' F^-1` (9 components, row-major, the
+//! layout ParaView reads as a 3 x 3 tensor; symmetric). Position and velocity are C0 across
+//! interfaces; the strain, scalars and tensors are not (the gradient jumps the curvature
 //! conditions are about), so at a shared point they are the mean over the elements meeting there.
 //! Cell data: the element index.
 //!
@@ -24,7 +27,9 @@
 
 use crate::error::{AncfError, Result};
 use crate::kinematics;
+use crate::material::NewtonianFluid;
 use crate::mesh::Mesh;
+use crate::model::Model;
 use flate2::write::ZlibEncoder;
 use flate2::Compression;
 use nalgebra::{Matrix3, Vector3};
@@ -61,7 +66,10 @@ pub struct PointSample {
 }
 
 /// A named point scalar, e.g. `("pressure", &|s| ...)`, averaged over the elements at a point.
-pub type PointScalar<'a> = (&'a str, &'a dyn Fn(&PointSample) -> f64);
+pub type PointScalar<'a> = (&'a str, &'a dyn Fn(&PointSample) -> Result<f64>);
+
+/// A named point tensor (written with 9 components, row-major), averaged like the scalars.
+pub type PointTensor<'a> = (&'a str, &'a dyn Fn(&PointSample) -> Result<Matrix3<f64>>);
 
 /// The point fields of a frame beyond the displacement.
 #[derive(Clone, Copy)]
@@ -72,6 +80,8 @@ pub struct VtuFields<'a> {
     pub strain: bool,
     /// Extra named scalars (see [`PointScalar`]).
     pub scalars: &'a [PointScalar<'a>],
+    /// Extra named tensors (see [`PointTensor`]).
+    pub tensors: &'a [PointTensor<'a>],
 }
 
 impl Default for VtuFields<'_> {
@@ -80,6 +90,7 @@ impl Default for VtuFields<'_> {
             velocity: None,
             strain: true,
             scalars: &[],
+            tensors: &[],
         }
     }
 }
@@ -92,6 +103,10 @@ impl std::fmt::Debug for VtuFields<'_> {
             .field(
                 "scalars",
                 &self.scalars.iter().map(|s| s.0).collect::<Vec<_>>(),
+            )
+            .field(
+                "tensors",
+                &self.tensors.iter().map(|s| s.0).collect::<Vec<_>>(),
             )
             .finish()
     }
@@ -133,6 +148,9 @@ pub fn write_vtu_fields(
     for ((name, _), col) in fields.scalars.iter().zip(&values.scalars) {
         w.array("Float64", name, 1, &f64_bytes(col))?;
     }
+    for ((name, _), col) in fields.tensors.iter().zip(&values.tensors) {
+        w.array("Float64", name, 9, &f64_bytes(col))?;
+    }
     w.xml.push_str("</PointData>\n");
     w.cells_and_points(
         "element",
@@ -143,6 +161,67 @@ pub fn write_vtu_fields(
         &sub.types,
     )?;
     w.write(path, values.points.len() / 3, sub.types.len())
+}
+
+/// The rate of deformation `D = (L + L^T) / 2` of the velocity gradient `L = F' F^-1`.
+pub fn rate_of_deformation(f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let l = f_dot * f.try_inverse()?;
+    Some(0.5 * (l + l.transpose()))
+}
+
+/// A frame of `model` at the state `e` (the mesh's coordinates) and velocity `v` (optional):
+/// `displacement`, `velocity` (with `v`), `green_lagrange_strain`, and for a fluid `pressure`
+/// (the law's; the projected one under the mixed forms, as [`Model::point_pressure`]), `J` and
+/// (with `v`) the rate of deformation `D` (9 components, row-major).
+pub fn write_model_vtu(
+    path: &Path,
+    model: &Model,
+    e: &[f64],
+    v: Option<&[f64]>,
+    n: usize,
+) -> Result<()> {
+    let mesh = model.mesh();
+    let law = model.material().as_any().downcast_ref::<NewtonianFluid>();
+    let fluid = law.is_some();
+    // as Model::point_pressure, from the sample's F (the state is checked once, by the writer)
+    let pressure = |s: &PointSample| -> Result<f64> {
+        match model.mixed_point_pressure(s.element, s.xi)? {
+            Some(mp) => mp.pressure(mesh, s.element, e, s.f.determinant()),
+            None => Ok(law.map_or(0.0, |fl| fl.pressure(&s.f))),
+        }
+    };
+    let volume_ratio = |s: &PointSample| -> Result<f64> { Ok(s.f.determinant()) };
+    let rate = |s: &PointSample| -> Result<Matrix3<f64>> {
+        let fd = s.f_dot.unwrap_or_else(Matrix3::zeros);
+        rate_of_deformation(&s.f, &fd).ok_or_else(|| {
+            AncfError::input(format!(
+                "VTU output: singular F in element {} at xi = {:?} (D = sym(F' F^-1))",
+                s.element, s.xi
+            ))
+        })
+    };
+    type Scalar<'a> = &'a dyn Fn(&PointSample) -> Result<f64>;
+    type Tensor<'a> = &'a dyn Fn(&PointSample) -> Result<Matrix3<f64>>;
+    let scalars: Vec<PointScalar> = if fluid {
+        vec![
+            ("pressure", &pressure as Scalar),
+            ("J", &volume_ratio as Scalar),
+        ]
+    } else {
+        Vec::new()
+    };
+    let tensors: Vec<PointTensor> = if fluid && v.is_some() {
+        vec![("D", &rate as Tensor)]
+    } else {
+        Vec::new()
+    };
+    let fields = VtuFields {
+        velocity: v,
+        strain: true,
+        scalars: &scalars,
+        tensors: &tensors,
+    };
+    write_vtu_fields(path, mesh, e, n, &fields)
 }
 
 /// Rigid bodies as boxes: one linear hexahedron per body from its 8 corners (in the brick node
@@ -290,13 +369,14 @@ impl Subdivision {
     fn evaluate(&self, mesh: &Mesh, e: &[f64], fields: &VtuFields) -> Result<PointValues> {
         let np = self.n_points;
         let eo = mesh.reference_state();
-        let need_f = fields.strain || !fields.scalars.is_empty();
+        let need_f = fields.strain || !fields.scalars.is_empty() || !fields.tensors.is_empty();
         let mut out = PointValues {
             points: vec![0.0; 3 * np],
             disp: vec![0.0; 3 * np],
             vel: fields.velocity.map(|_| vec![0.0; 3 * np]),
             strain: fields.strain.then(|| vec![0.0; 9 * np]),
             scalars: vec![vec![0.0; np]; fields.scalars.len()],
+            tensors: vec![vec![0.0; 9 * np]; fields.tensors.len()],
         };
         let mut count = vec![0usize; np];
         for &(elem, xi, p) in &self.samples {
@@ -338,7 +418,15 @@ impl Subdivision {
                 f_dot: v.map(|(v, _)| mesh.parameter_gradient(elem, &sh, v) * joi),
             };
             for ((_, scalar), col) in fields.scalars.iter().zip(&mut out.scalars) {
-                col[p] += scalar(&sample);
+                col[p] += scalar(&sample)?;
+            }
+            for ((_, tensor), col) in fields.tensors.iter().zip(&mut out.tensors) {
+                let t = tensor(&sample)?;
+                for a in 0..3 {
+                    for b in 0..3 {
+                        col[9 * p + 3 * a + b] += t[(a, b)];
+                    }
+                }
             }
         }
         let mean = |col: &mut [f64], comps: usize| {
@@ -359,6 +447,9 @@ impl Subdivision {
         for col in &mut out.scalars {
             mean(col, 1);
         }
+        for col in &mut out.tensors {
+            mean(col, 9);
+        }
         Ok(out)
     }
 }
@@ -370,6 +461,7 @@ struct PointValues {
     vel: Option<Vec<f64>>,
     strain: Option<Vec<f64>>,
     scalars: Vec<Vec<f64>>,
+    tensors: Vec<Vec<f64>>,
 }
 
 fn f64_bytes(v: &[f64]) -> Vec<u8> {

@@ -88,6 +88,22 @@ use std::sync::Arc;
 /// What [`Scene::run_dynamic`] hands the rows to: `(step, t, values, full state)`.
 pub type Observer<'a> = dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()> + 'a;
 
+/// One output row of a dynamic run as [`Scene::run_dynamic_rows`] hands it out: the step, the
+/// time, the probe values, the full state and velocity (the mesh's coordinates, then 12
+/// natural coordinates per body) and the model (for the fields of a VTU frame).
+#[derive(Debug, Clone, Copy)]
+pub struct Row<'a> {
+    pub step: usize,
+    pub t: f64,
+    pub values: &'a [f64],
+    pub e: &'a [f64],
+    pub v: &'a [f64],
+    pub model: &'a Model,
+}
+
+/// What [`Scene::run_dynamic_rows`] hands the rows to.
+pub type RowObserver<'a> = dyn FnMut(&Row<'_>) -> Result<()> + 'a;
+
 /// The columns after the probe values on every row of a dynamic run.
 pub const TRAILING_COLUMNS: [&str; 6] = [
     "kinetic",
@@ -343,6 +359,17 @@ impl Scene {
         observe: &mut Observer<'_>,
         stop: &mut dyn FnMut() -> bool,
     ) -> Result<DynamicReport> {
+        self.run_dynamic_rows(&mut |r| observe(r.step, r.t, r.values, r.e), stop)
+    }
+
+    /// [`Scene::run_dynamic_until`] handing out [`Row`]s: the velocity and the model as well
+    /// (what [`RunFiles::row_with`](crate::output::run_files::RunFiles::row_with) writes the
+    /// VTU frames' velocity, pressure, `J` and `D` from).
+    pub fn run_dynamic_rows(
+        &self,
+        observe: &mut RowObserver<'_>,
+        stop: &mut dyn FnMut() -> bool,
+    ) -> Result<DynamicReport> {
         build::dynamics(self)?;
         let parts = build::parts(self)?;
         let run = build::dynamic_run(self, &parts)?;
@@ -385,7 +412,14 @@ impl Scene {
                     info.constraint_violation,
                     info.newton_iterations as f64,
                 ]);
-                observe(step, info.t, &values, e)?;
+                observe(&Row {
+                    step,
+                    t: info.t,
+                    values: &values,
+                    e,
+                    v: ev,
+                    model,
+                })?;
             }
             if stopped {
                 return Err(AncfError::Interrupted(format!(

@@ -1,0 +1,170 @@
+//! Every shipped scene (`scenes/*.toml`) finishes as shipped, through `ancf run` as a new user
+//! runs it: exit code 0, `summary.json` says finished, the run reached `t_end` in `t_end / dt`
+//! steps or more (rejected steps halve the step), every VTU frame `series.pvd` lists exists and
+//! holds the documented point fields (`velocity`; a fluid's `pressure`, `J`, `D`).
+//!
+//! The short scenes (each a few seconds on a loaded 2-core machine) are tests here; the long
+//! ones (the soft pendulum with its holder body, 12-15 s; `sloshing_hex8`, 12^3 hex8 cells for
+//! 5 s, minutes) are `#[ignore]`d: `cargo test --release -p ancf-cli --test shipped --
+//! --ignored`, or `python scripts/run_shipped_scenes.py` for the table of all of them.
+
+use ancf_core::scene::Scene;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"))
+}
+
+/// `ancf run scenes/NAME.toml`: the summary, after checking the run and its files.
+fn runs_to_its_end(name: &str) -> serde_json::Value {
+    let path = scene_path(name);
+    let scene = Scene::from_file(&path).unwrap();
+    let out = std::env::temp_dir().join(format!("ancf-shipped-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{name}: {stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    // "ok" is the word summary.json wrote before "finished"
+    let status = summary["status"].as_str().unwrap();
+    assert!(
+        ["finished", "ok"].contains(&status),
+        "{name}: {status}: {summary}"
+    );
+    let Some(d) = &scene.dynamics else {
+        assert!(out.join("deformed.vtu").exists(), "{name}");
+        let _ = std::fs::remove_dir_all(&out);
+        return summary;
+    };
+    let t_final = summary["t_final"].as_f64().unwrap();
+    assert!(
+        (t_final - d.t_end).abs() <= 1e-9 * d.t_end,
+        "{name}: t_final {t_final} of {}",
+        d.t_end
+    );
+    let steps = summary["steps"].as_u64().unwrap() as f64;
+    assert!(steps >= (d.t_end / d.dt).round(), "{name}: {steps} steps");
+    let pvd = std::fs::read_to_string(out.join("series.pvd")).unwrap();
+    let frames: Vec<&str> = pvd
+        .split("file=\"")
+        .skip(1)
+        .filter_map(|s| s.split('"').next())
+        .collect();
+    let every = scene.output.vtu_every;
+    assert_eq!(frames.len(), d_frames(steps as usize, every), "{name}: {pvd}");
+    let fluid = scene.material.model == ancf_core::material::MaterialKind::NewtonianFluid;
+    for f in &frames {
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]).into_owned();
+        let mut fields = vec!["displacement", "velocity", "green_lagrange_strain"];
+        if fluid {
+            fields.extend(["pressure", "J", "D"]);
+        }
+        for field in fields {
+            assert!(
+                head.contains(&format!("Name=\"{field}\"")),
+                "{name}: {f} has no {field}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    summary
+}
+
+/// Frames at steps 0, every, 2 every, ... up to `steps`.
+fn d_frames(steps: usize, every: usize) -> usize {
+    if every == 0 {
+        0
+    } else {
+        steps / every + 1
+    }
+}
+
+#[test]
+fn cantilever() {
+    let s = runs_to_its_end("cantilever");
+    assert!(s["tip_displacement"][2].as_f64().unwrap() < 0.0, "{s}");
+}
+
+#[test]
+fn pendulum_bricks_prescribed() {
+    runs_to_its_end("pendulum_bricks_prescribed");
+}
+
+#[test]
+fn pendulum_tets_plain() {
+    runs_to_its_end("pendulum_tets_plain");
+}
+
+#[test]
+fn pendulum_tets_curvature() {
+    runs_to_its_end("pendulum_tets_curvature");
+}
+
+#[test]
+fn sloshing_bricks_plain() {
+    runs_to_its_end("sloshing_bricks_plain");
+}
+
+#[test]
+fn sloshing_bricks_curvature() {
+    runs_to_its_end("sloshing_bricks_curvature");
+}
+
+#[test]
+fn sloshing_tets_plain() {
+    runs_to_its_end("sloshing_tets_plain");
+}
+
+#[test]
+fn sloshing_tets_curvature() {
+    runs_to_its_end("sloshing_tets_curvature");
+}
+
+#[test]
+#[ignore = "long: 12-15 s on a loaded machine (cargo test -- --ignored)"]
+fn pendulum_bricks_plain() {
+    runs_to_its_end("pendulum_bricks_plain");
+}
+
+#[test]
+#[ignore = "long: 12-15 s on a loaded machine (cargo test -- --ignored)"]
+fn pendulum_bricks_curvature() {
+    runs_to_its_end("pendulum_bricks_curvature");
+}
+
+#[test]
+#[ignore = "long: 12^3 hex8 cells for 5 s, minutes (cargo test -- --ignored)"]
+fn sloshing_hex8() {
+    runs_to_its_end("sloshing_hex8");
+}
+
+/// The list above is every shipped scene: a new scene needs a test here.
+#[test]
+fn every_shipped_scene_is_listed() {
+    let this = std::fs::read_to_string(file!()).unwrap_or_else(|_| {
+        std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shipped.rs"),
+        )
+        .unwrap()
+    });
+    let dir = scene_path("x").parent().unwrap().to_path_buf();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+            assert!(
+                this.contains(&format!("fn {stem}()")),
+                "scenes/{stem}.toml has no test in tests/shipped.rs"
+            );
+        }
+    }
+}
