@@ -8,7 +8,6 @@ from __future__ import annotations
 import json
 import re
 import sys
-import time
 
 import pytest
 
@@ -44,16 +43,20 @@ def test_report_fast(tmp_path):
 
 def test_missing_matplotlib_is_one_message_exit_2_and_no_page(tmp_path, monkeypatch, capsys):
     """matplotlib made unimportable (``sys.modules[name] = None``): the report stops before any
-    run (well under a second) with one line naming the extra, exit code 2, no index.html."""
+    work (no run, no Dask cluster) with one line naming the extra, exit code 2, no index.html."""
     from ancf import report
     from ancf.__main__ import main
 
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     assert report.missing_dependencies() == [("matplotlib", "plot")]
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the report started work without its dependencies")
+
+    monkeypatch.setattr(report, "build", no_work)
+    monkeypatch.setattr(report, "client_from_args", no_work)
     out = tmp_path / "r"
-    t0 = time.perf_counter()
     assert main(["report", "--fast", "--out", str(out), "--no-dask"]) == 2
-    assert time.perf_counter() - t0 < 5.0
     err = capsys.readouterr().err
     assert err.count('pip install "ancf[plot]"') == 1, err
     assert "Traceback" not in err and "ImportError" not in err, err
@@ -112,12 +115,11 @@ def test_page_text_is_rendered_not_markup(tmp_path):
 
 def test_tables_are_labelled_in_words_with_units(tmp_path):
     """The number tables say what a number is and its unit, not the variable's name."""
-    from ancf import report
+    from ancf import figures, report
 
     label = report.number_label
     assert label("max_rigid_deviation_bricks_plain", "pendulum_tip") == (
-        "largest deviation of the tip from the rigid circle, bricks, plain "
-        "(fraction of the length)"
+        "largest deviation of the tip from the rigid circle, bricks, plain (fraction of the length)"
     )
     assert label("min_u3_tets_curvature", "pendulum_tip") == (
         "lowest tip X3 displacement, tetrahedra, curvature conditions (m)"
@@ -128,6 +130,9 @@ def test_tables_are_labelled_in_words_with_units(tmp_path):
     assert report.column_label("error", "work_precision") == "tip A error (m)"
     page = report._html(_fake_report(tmp_path), tmp_path)
     cells = re.findall(r"<t[dh]>([^<]*)</t[dh]>", page)
-    names = [c for c in cells if re.fullmatch(r"[a-z0-9]+(_[a-z0-9.]+)+", c)]
+    # (the groups' names are identifiers, `--groups` takes them)
+    names = [
+        c for c in cells if re.fullmatch(r"[a-z0-9]+(_[a-z0-9.]+)+", c) and c not in figures.names()
+    ]
     assert not names, names
     assert "<th>step dt (s)</th>" in page and "<th>wall time (s)</th>" in page
