@@ -102,13 +102,13 @@ def plot(result: dict, path) -> None:
         label = rf"$\rho_\infty$ = {rho} (order {result[f'order_rho_{rho}']:.2f})"
         axes[0].loglog(w, e, "o-", color=f"C{i}", label=label)
         if i == 0:
-            # one label per step (the settings' points of a step lie close together), set off
-            # from its point so neither the points nor the other labels are covered
+            # one label per step (the settings' points of a step lie close together), above
+            # and right of its point: off the falling line, clear of the other labels
             for p in pts:
                 axes[0].annotate(
                     f"h = {p['dt']:g}",
                     (p["wall_time"], p["error"]),
-                    xytext=(6, -10),
+                    xytext=(6, 6),
                     textcoords="offset points",
                     fontsize=7,
                     color=f"C{i}",
@@ -126,6 +126,7 @@ def plot(result: dict, path) -> None:
         axes[0].xaxis.set_major_locator(FixedLocator([float(f"{x:.2g}") for x in ticks]))
         axes[0].xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:.2g}"))
         axes[0].xaxis.set_minor_formatter(NullFormatter())
+    axes[0].margins(x=0.12, y=0.12)  # room for the labels of the outer points
     axes[0].set_xlabel("wall time [s]")
     axes[0].set_ylabel(r"error of $\mathbf{r}_A(t_{end})$ [m]")
     axes[0].set_title("error vs wall time (labels: h [s])")
