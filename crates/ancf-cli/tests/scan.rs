@@ -62,7 +62,10 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
         .lines()
         .find(|l| l.contains("material.bulk_modulus = 1e6 Pa"))
         .unwrap_or_else(|| panic!("{stdout}"));
-    let jumps = line.split("max jump (B, C) ").nth(1).unwrap_or_else(|| panic!("{line}"));
+    let jumps = line
+        .split("max jump (B, C) ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{line}"));
     for j in jumps.split(", ") {
         let x: f64 = j.parse().unwrap_or_else(|_| panic!("{line}"));
         assert!(x > 0.0 && x.is_finite(), "{line}");

@@ -59,7 +59,11 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         .filter_map(|s| s.split('"').next())
         .collect();
     let every = scene.output.vtu_every;
-    assert_eq!(frames.len(), d_frames(steps as usize, every), "{name}: {pvd}");
+    assert_eq!(
+        frames.len(),
+        d_frames(steps as usize, every),
+        "{name}: {pvd}"
+    );
     let fluid = scene.material.model == ancf_core::material::MaterialKind::NewtonianFluid;
     for f in &frames {
         let bytes = std::fs::read(out.join(f)).unwrap();
@@ -151,10 +155,8 @@ fn sloshing_hex8() {
 #[test]
 fn every_shipped_scene_is_listed() {
     let this = std::fs::read_to_string(file!()).unwrap_or_else(|_| {
-        std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shipped.rs"),
-        )
-        .unwrap()
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shipped.rs"))
+            .unwrap()
     });
     let dir = scene_path("x").parent().unwrap().to_path_buf();
     for entry in std::fs::read_dir(dir).unwrap() {

@@ -431,14 +431,14 @@ fn hex8_fluid_inversion_names_the_hourglass_remedy() {
         // the shipped value (the stiffer one until a robust hex8 control lands) is replaced
         assert!(shipped.contains("hourglass_modulus = 4905.0"));
         let text = shipped
-        .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
-        .replace("amplitude = 0.3", "amplitude = 1.5")
-        .replace(
-            "hourglass_modulus = 4905.0",
-            &format!("hourglass_modulus = {hg:.1}"),
-        )
-        .replace("t_end = 5.0", "t_end = 0.8")
-        .replace("vtu_every = 20", "vtu_every = 0");
+            .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
+            .replace("amplitude = 0.3", "amplitude = 1.5")
+            .replace(
+                "hourglass_modulus = 4905.0",
+                &format!("hourglass_modulus = {hg:.1}"),
+            )
+            .replace("t_end = 5.0", "t_end = 0.8")
+            .replace("vtu_every = 20", "vtu_every = 0");
         Scene::from_toml(&text).unwrap()
     };
     let err = scene(200.0)

@@ -14,8 +14,8 @@
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
-use crate::output::vtk;
 use crate::model::Model;
+use crate::output::vtk;
 use crate::scene::{DynamicReport, Row, Scene, StaticReport};
 use std::io::Write;
 use std::path::{Path, PathBuf};
