@@ -387,9 +387,9 @@ fn run_dynamic(
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
     let mut progress = Progress::new(t_end, quiet)?;
     let res = scene.run_dynamic_counted(
-        &mut |step, t, v, e| {
-            files.row(step, t, v, e)?;
-            progress.update(t, t_end);
+        &mut |row| {
+            files.row_with(row)?;
+            progress.update(row.t, t_end);
             Ok(())
         },
         &mut || signals.requested(),
