@@ -9,6 +9,7 @@
 //!            [--cells 2x1x1,4x1x1] [--t-end T]   # work_precision.csv / .svg
 //! ancf scan SCENE.toml [--set material.bulk_modulus=1e5,1e6] [--cells 2x1x1,6x6x6]
 //!            [--t-end T] [--dt DT]              # scan.csv, scan_jump.svg, scan_time.svg
+//! ancf schema > scene.schema.json     # the scene format's JSON Schema (for editors)
 //! ```
 //! A static run writes `DIR/summary.json` (status, DOF, Newton iterations, wall time, tip and
 //! probe displacements), `DIR/state.csv` (one row per node: its coordinates) and
@@ -69,7 +70,22 @@ enum Command {
     /// and/or meshes (`--cells 2x1x1,6x6x6`); writes scan.csv, scan_jump.svg (largest gradient
     /// jump per jump probe) and scan_time.svg (wall time) against the value or element count.
     Scan(scan::ScanArgs),
+    /// Print the JSON Schema of the scene format (what python/ancf/scenes/scene.schema.json
+    /// holds; TOML editors validate and complete scenes with it).
+    Schema,
+    /// A command of the Python package (the figure groups into one HTML page): pip install .
+    /// then ancf report.
+    #[command(disable_help_flag = true)]
+    Report {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
 }
+
+/// What the Rust binary says to `ancf report` (exit code 2): the command is the Python
+/// package's (`python/ancf/__main__.py` runs it before the CLI sees it).
+pub const REPORT_ELSEWHERE: &str =
+    "ancf report is a command of the Python package: pip install . then ancf report";
 pub(crate) fn load(scene: Option<&Path>) -> Result<(Scene, String), String> {
     match scene {
         Some(p) => Scene::from_file(p)
@@ -112,6 +128,14 @@ pub fn run_cli<I: IntoIterator<Item = String>>(args: I) -> i32 {
         Command::Sweep(args) => sweep::sweep(args).map_err(Failure::Error),
         Command::Scan(args) => scan::scan(args).map_err(Failure::Error),
         Command::Check { scene } => run::check(&scene),
+        Command::Schema => {
+            print!("{}", ancf_core::scene::schema::scene_schema_json());
+            Ok(())
+        }
+        Command::Report { .. } => {
+            eprintln!("ancf: {REPORT_ELSEWHERE}");
+            return 2;
+        }
     };
     match res {
         Ok(()) => 0,

@@ -31,7 +31,17 @@ use rayon::prelude::*;
 use std::cell::Cell;
 
 /// Which linear solver the implicit drivers use for the iteration matrix.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum LinearSolverKind {
     /// Direct below [`ITERATIVE_THRESHOLD`] unknowns (or with nonlinear constraints), Krylov

@@ -97,11 +97,18 @@ impl TangentTerms {
 }
 
 /// Which constitutive law (for scenes, bindings and error messages).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum MaterialKind {
+    /// St. Venant-Kirchhoff solid: `S = lambda tr(E) I + 2 mu E` (`young_modulus`,
+    /// `poisson_ratio`).
     SaintVenantKirchhoff,
+    /// Compressible Neo-Hookean solid (`young_modulus`, `poisson_ratio`).
     NeoHookean,
+    /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
+    /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus`).
     NewtonianFluid,
 }
 

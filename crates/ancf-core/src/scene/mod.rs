@@ -69,6 +69,7 @@
 
 pub mod build;
 pub mod check;
+pub mod schema;
 pub mod spec;
 pub mod validate;
 pub mod walls;

@@ -10,18 +10,26 @@ use crate::ElementKind;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-/// A whole scene file.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// An ancf scene file (TOML, or the same fields as JSON): a mesh, a material, supports, loads,
+/// solver settings, rigid bodies and joints, probes and output. A scene with `[dynamics]` is a
+/// dynamic run, without it a static one.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// The box mesh.
     pub mesh: MeshSpec,
+    /// The constitutive law and its constants.
     pub material: MaterialSpec,
+    /// Supports: every coordinate of the nodes on a plane is held.
     #[serde(default)]
     pub clamp: Vec<PlaneSpec>,
+    /// Gravity, surface tractions and nodal forces.
     #[serde(default)]
     pub loads: LoadSpec,
+    /// The static solve's settings (a scene without `[dynamics]`).
     #[serde(default, rename = "static")]
     pub statics: StaticSpec,
+    /// What a run writes besides the probes.
     #[serde(default)]
     pub output: OutputSpec,
     /// A dynamic run instead of a static one.
@@ -32,6 +40,7 @@ pub struct Scene {
     /// prescribed motions of those points, eliminated as linear rheonomic constraints).
     #[serde(default)]
     pub driver: Option<DriverSpec>,
+    /// Conditions between the elements of the mesh.
     #[serde(default)]
     pub constraints: ConstraintSpec,
     /// Rigid bodies (natural coordinates, see [`crate::multibody`]); with any, the run solves
@@ -41,27 +50,31 @@ pub struct Scene {
     /// Joints between bodies, the ground and the mesh.
     #[serde(default)]
     pub joint: Vec<JointSpec>,
+    /// Quantities a dynamic run writes every `output_every` steps (columns of probes.csv).
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
-    /// A moving tank of slip walls (issue 10 item 3).
+    /// A moving tank of slip walls.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub container: Option<ContainerSpec>,
 }
 
 /// A box tank: each wall is a moving slip plane on the mesh nodes lying on it.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContainerSpec {
     /// Edge lengths `[a, b, c]` (m).
+    #[schemars(extend("x-unit" = "m", "items" = {"type": "number", "exclusiveMinimum": 0}))]
     pub size: [f64; 3],
     /// The corner with the smallest coordinates (default: the mesh's origin).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub origin: Option<[f64; 3]>,
     /// Which walls exist: "x-", "x+", "y-", "y+", "bottom", "lid" (default: the open tank,
     /// the four side walls and the bottom).
     #[serde(default = "default_walls")]
+    #[schemars(extend("items" = {"type": "string", "enum": ["x-", "x+", "y-", "y+", "bottom", "lid"]}, "uniqueItems" = true))]
     pub walls: Vec<String>,
-    /// The container's displacement per axis `x_c(t)` (default: at rest).
+    /// The container's displacement per axis `x_c(t)` (m; default: at rest).
     #[serde(default)]
     pub motion: MotionSpec,
 }
@@ -74,14 +87,20 @@ fn default_walls() -> Vec<String> {
 }
 
 /// A time function per axis (m); a missing axis does not move.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotionSpec {
+    /// Displacement along x (m) as a function of time.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub x: Option<DriveSpec>,
+    /// Displacement along y (m) as a function of time.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub y: Option<DriveSpec>,
+    /// Displacement along z (m) as a function of time.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub z: Option<DriveSpec>,
 }
 
@@ -97,33 +116,40 @@ impl MotionSpec {
 }
 
 /// A rigid body; its local origin is its centre of mass.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BodySpec {
     /// Referenced by joints and probes ("ground" and "mesh" are reserved).
     pub name: String,
+    /// Mass (kg).
+    #[schemars(extend("x-unit" = "kg", "exclusiveMinimum" = 0))]
     pub mass: f64,
-    /// About the centre of mass in body axes: principal moments `[I1, I2, I3]` or a 3x3 tensor.
-    /// Default: a solid box of `size`.
+    /// About the centre of mass in body axes (kg m^2): principal moments `[I1, I2, I3]` or a 3x3
+    /// tensor. Default: a solid box of `size`.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "kg m^2"))]
     pub inertia: Option<InertiaSpec>,
     /// Box edge lengths along the body axes, centred on the centre of mass: drawn in the VTU
-    /// output (`bodies.pvd`) and the default inertia.
+    /// output (`bodies.pvd`) and the default inertia (m).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub size: Option<[f64; 3]>,
-    /// Centre of mass at t = 0 (world).
+    /// Centre of mass at t = 0 (world, m).
+    #[schemars(extend("x-unit" = "m"))]
     pub position: [f64; 3],
     /// Body-to-world rotation matrix at t = 0, by rows (default: identity).
     #[serde(default)]
     pub orientation: Option<[[f64; 3]; 3]>,
-    /// Initial velocity of the centre of mass. Default: zero, or the rotation about the joint
-    /// for a body driven by a revolute joint's drive.
+    /// Initial velocity of the centre of mass (m/s). Default: zero, or the rotation about the
+    /// joint for a body driven by a revolute joint's drive.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m/s"))]
     pub velocity: Option<[f64; 3]>,
-    /// Initial angular velocity (world). Default: zero, or `phi'(0) axis` for a body driven
+    /// Initial angular velocity (world, rad/s). Default: zero, or `phi'(0) axis` for a body driven
     /// by a revolute joint's drive. (The run projects the initial velocities on the joints'
     /// velocity constraints, so inconsistent ones are corrected, at least kinetic energy.)
     #[serde(default)]
+    #[schemars(extend("x-unit" = "rad/s"))]
     pub angular_velocity: Option<[f64; 3]>,
     /// The mesh starts with this body's rigid velocity field (a consistent start for a bar
     /// carried by the body).
@@ -161,7 +187,8 @@ pub fn body_index(bodies: &[BodySpec], name: &str) -> Result<usize> {
     })
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// Principal moments `[I1, I2, I3]` or a 3x3 tensor (kg m^2).
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum InertiaSpec {
     Principal([f64; 3]),
@@ -169,7 +196,7 @@ pub enum InertiaSpec {
 }
 
 /// What a joint holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum JointKind {
     /// A point and an axis, to the ground or another body; may carry a `drive`.
@@ -192,28 +219,35 @@ impl JointKind {
 }
 
 /// A joint. Points and axes are world quantities at t = 0.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct JointSpec {
+    /// What the joint holds.
     pub kind: JointKind,
+    /// The body (a `[[body]]` name) the joint attaches.
     pub body: String,
     /// "ground", "mesh" or a body name.
     #[serde(default)]
     pub to: Option<String>,
+    /// The joint's point (world, m, at t = 0; default: the body's centre of mass).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub point: Option<[f64; 3]>,
+    /// A revolute joint's axis direction (world; required there).
     #[serde(default)]
     pub axis: Option<[f64; 3]>,
     /// Spherical joint to the mesh: the element holding the point (default: located).
     #[serde(default)]
     pub element: Option<usize>,
-    /// Driving constraint on the joint angle phi(t) (revolute joints to the ground).
+    /// Driving constraint on the joint angle phi(t) (rad; revolute joints to the ground).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "rad"))]
     pub drive: Option<DriveSpec>,
 }
 
-/// A joint angle phi(t) (rad), phi(0) = 0.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A function of time: a joint angle phi(t) (rad), phi(0) = 0, or a container displacement
+/// (m). Exactly one of `rate`, `polynomial`, `harmonic`, `table`.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriveSpec {
     /// phi = rate t
@@ -222,15 +256,27 @@ pub enum DriveSpec {
     Polynomial(Vec<f64>),
     /// phi = offset + amplitude sin(omega t + phase)
     Harmonic {
+        /// The amplitude (rad, or m for a container).
         amplitude: f64,
+        /// The angular frequency (rad/s).
+        #[schemars(extend("x-unit" = "rad/s"))]
         omega: f64,
+        /// The phase (rad).
         #[serde(default)]
+        #[schemars(extend("x-unit" = "rad"))]
         phase: f64,
+        /// The offset (rad, or m for a container).
         #[serde(default)]
         offset: f64,
     },
     /// piecewise linear through (t_k, v_k)
-    Table { t: Vec<f64>, v: Vec<f64> },
+    Table {
+        /// The times t_k (s), increasing.
+        #[schemars(extend("x-unit" = "s"))]
+        t: Vec<f64>,
+        /// The values v_k (rad, or m for a container).
+        v: Vec<f64>,
+    },
 }
 
 impl DriveSpec {
@@ -259,7 +305,7 @@ impl DriveSpec {
 }
 
 /// The time integrator of a dynamic run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorKind {
     /// Implicit generalized-alpha (the default).
@@ -269,25 +315,37 @@ pub enum IntegratorKind {
     CentralDifference,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A dynamic run: the time span, the step and the integrator's settings.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DynamicSpec {
+    /// The end time (s); the run starts at t = 0.
+    #[schemars(extend("x-unit" = "s", "exclusiveMinimum" = 0))]
     pub t_end: f64,
+    /// The time step (s).
+    #[schemars(extend("x-unit" = "s", "exclusiveMinimum" = 0))]
     pub dt: f64,
+    /// The generalized-alpha integrator's spectral radius at infinite frequency, in [0, 1]
+    /// (1: no numerical damping; default 0.8).
     #[serde(default = "rho_default")]
+    #[schemars(range(min = 0.0, max = 1.0))]
     pub rho_inf: f64,
     /// Write the probes every this many steps (default 1).
     #[serde(default = "one")]
+    #[schemars(range(min = 1))]
     pub output_every: usize,
     /// "generalized_alpha" (default) or "central_difference".
     #[serde(default)]
     pub integrator: IntegratorKind,
-    /// Newton tolerance on the correction of q, relative to 1 + max|q| (default 1e-10).
+    /// Newton tolerance on the correction of q, relative to 1 + max|q|, in (0, 1) (default
+    /// 1e-10).
     #[serde(default = "tol")]
+    #[schemars(extend("exclusiveMinimum" = 0, "exclusiveMaximum" = 1))]
     pub tolerance: f64,
     /// Newton iterations per step before the step is rejected (default 12; 3x with the
     /// Jacobian reuse).
     #[serde(default = "dyn_max_it")]
+    #[schemars(range(min = 1))]
     pub max_iterations: usize,
     /// The iteration matrix's solver: "auto" (default: direct below 5000 unknowns, Krylov
     /// above), "direct" or "iterative".
@@ -308,15 +366,20 @@ fn rho_default() -> f64 {
     0.8
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A prescribed rotation of the mesh's joint points about an axis (no rigid body is solved).
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DriverSpec {
-    /// Revolute axis direction and a point on it.
+    /// Revolute axis direction.
     pub axis: [f64; 3],
+    /// A point on the axis (m).
+    #[schemars(extend("x-unit" = "m"))]
     pub point: [f64; 3],
     /// phi(t) = rate t (rad/s).
+    #[schemars(extend("x-unit" = "rad/s"))]
     pub rate: f64,
-    /// Reference points of the spherical joints (material points of the mesh).
+    /// Reference points of the spherical joints (material points of the mesh, m).
+    #[schemars(extend("x-unit" = "m"))]
     pub joints: Vec<[f64; 3]>,
     /// Start the mesh with the body's rigid rotation (default true): consistent initial velocity.
     #[serde(default = "yes")]
@@ -327,16 +390,17 @@ fn yes() -> bool {
     true
 }
 
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+/// Conditions between the mesh's elements.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConstraintSpec {
-    /// Curvature continuity on every shared face.
+    /// Curvature continuity on every shared face (the paper's Eqs. 9-13; default false).
     #[serde(default)]
     pub curvature_on_interfaces: bool,
 }
 
 /// What a probe reports (see [`crate::output::probe::Probe`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ProbeKind {
     /// Position of a material point (3 columns `_x, _y, _z`).
@@ -389,14 +453,18 @@ impl ProbeKind {
     }
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A probe: a quantity written as columns of probes.csv (named `<name>_<component>`).
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
+    /// The probe's name: its columns are `<name>_<component>`.
     pub name: String,
+    /// What the probe reports.
     pub kind: ProbeKind,
-    /// Material point (reference configuration); for "body" probes a world point at t = 0
+    /// Material point (reference configuration, m); for "body" probes a world point at t = 0
     /// attached to the body (default: its centre of mass).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub point: Option<[f64; 3]>,
     /// The two elements of a gradient jump (default: the two sharing the face through `point`,
     /// located on the mesh, so the probe means the same on every mesh of a ladder).
@@ -411,20 +479,34 @@ pub struct ProbeSpec {
     pub body: Option<String>,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A box `size` divided into `cells`, meshed with one element kind.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSpec {
-    /// Any name [`ElementKind::from_name`] accepts; written back as the kind's canonical name.
+    /// The element kind: a canonical name or an alias, written back as the canonical name
+    /// (the names of `ElementKind::from_name`).
     #[serde(with = "element_kind")]
+    #[schemars(schema_with = "super::schema::element_kind")]
     pub element: ElementKind,
+    /// The box's edge lengths (m).
+    #[schemars(extend("x-unit" = "m", "items" = {"type": "number", "exclusiveMinimum": 0}))]
     pub size: [f64; 3],
+    /// Cells per direction (at least 1 each; a tetrahedral kind splits each cell into
+    /// `tets_per_cell` tetrahedra).
+    #[schemars(inner(range(min = 1)))]
     pub cells: [usize; 3],
+    /// The box's corner with the smallest coordinates (m; default the origin).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub origin: [f64; 3],
+    /// Quadrature: Gauss points per direction on hexahedra (1 to 64), the Keast rule's
+    /// degree on tetrahedra (2 or 6). Default: the element's own rule.
     #[serde(default)]
+    #[schemars(range(min = 1, max = 64))]
     pub quadrature: Option<usize>,
     /// Tetrahedra per cell for tetrahedral kinds (5 or 6).
     #[serde(default = "five")]
+    #[schemars(extend("enum" = [5, 6]))]
     pub tets_per_cell: usize,
 }
 
@@ -453,86 +535,128 @@ fn five() -> usize {
     5
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// The constitutive law: a solid (`saint_venant_kirchhoff`, `neo_hookean`: `young_modulus`,
+/// `poisson_ratio`, optionally `damping`) or a fluid (`newtonian_fluid`: `viscosity`,
+/// `bulk_modulus` and the optional volumetric settings); `density` for every law.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(transform = super::schema::material_rules)]
 pub struct MaterialSpec {
+    /// The constitutive law.
     pub model: MaterialKind,
-    /// Solids only (required there).
+    /// Young's modulus E (Pa); solids only (required there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
     pub young_modulus: Option<f64>,
-    /// Solids only (required there).
+    /// Poisson's ratio nu, in (-1, 0.5); solids only (required there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = -1, "exclusiveMaximum" = 0.5))]
     pub poisson_ratio: Option<f64>,
+    /// Mass density rho in the reference configuration (kg/m^3).
+    #[schemars(extend("x-unit" = "kg/m^3", "exclusiveMinimum" = 0))]
     pub density: f64,
     /// Newtonian fluid only (required there): dynamic viscosity mu (Pa s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
     pub viscosity: Option<f64>,
     /// Newtonian fluid only (required there): penalty bulk modulus k (Pa), `p = -k (J - 1)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
     pub bulk_modulus: Option<f64>,
     /// Newtonian fluid only: bulk viscosity lambda_v (Pa s), default 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
     pub bulk_viscosity: Option<f64>,
     /// Newtonian fluid only: `"penalty"` (default, the paper's pointwise `k (J - 1)`) or the
     /// locking-free element pressure `"mixed"` (linear; also `"mixed_constant"`,
     /// `"mixed_quadratic"`, `"mixed_cubic"`), see kernel_mixed.rs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("enum" = super::schema::INCOMPRESSIBILITY))]
     pub incompressibility: Option<String>,
     /// Newtonian fluid, mixed form only: the pointwise stabilization modulus k_s (Pa), default
     /// 1e6.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
     pub pressure_stabilization: Option<f64>,
     /// Newtonian fluid on hex8 meshes only: the hourglass-control modulus G_hg (Pa, default 0 =
     /// none; about 0.2 rho g h with `incompressibility = "mixed_constant"`), see hourglass.rs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
     pub hourglass_modulus: Option<f64>,
     /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
     /// modal damping ratio `damping omega / 2`. Default 0 (none).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "s", "minimum" = 0))]
     pub damping: f64,
 }
 
 /// The nodes on the plane `X[axis] = value` (reference configuration).
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlaneSpec {
+    /// The plane's normal axis: 0 (X1), 1 (X2) or 2 (X3).
+    #[schemars(range(max = 2))]
     pub axis: usize,
+    /// The plane's coordinate X[axis] (m).
+    #[schemars(extend("x-unit" = "m"))]
     pub value: f64,
 }
 
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+/// The loads.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LoadSpec {
+    /// The gravitational acceleration (m/s^2; default none), e.g. `[0.0, 0.0, -9.81]`.
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m/s^2"))]
     pub gravity: Option<[f64; 3]>,
+    /// Uniform tractions on the mesh's boundary faces in a plane.
     #[serde(default)]
     pub traction: Vec<TractionSpec>,
+    /// Forces on the position coordinates of single nodes.
     #[serde(default)]
     pub nodal: Vec<NodalSpec>,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A uniform traction on the boundary faces in the plane `X[axis] = value` (reference
+/// configuration).
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TractionSpec {
+    /// The plane's normal axis: 0 (X1), 1 (X2) or 2 (X3).
+    #[schemars(range(max = 2))]
     pub axis: usize,
+    /// The plane's coordinate X[axis] (m).
+    #[schemars(extend("x-unit" = "m"))]
     pub value: f64,
+    /// The traction vector, force per reference area (Pa = N/m^2).
+    #[schemars(extend("x-unit" = "Pa"))]
     pub traction: [f64; 3],
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// A force on one node's position.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NodalSpec {
+    /// The node's index in the box mesh.
     pub node: usize,
+    /// The force (N).
+    #[schemars(extend("x-unit" = "N"))]
     pub force: [f64; 3],
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
+/// The static solve: Newton in load steps.
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StaticSpec {
+    /// The load is applied in this many equal increments (default 1).
     #[serde(default = "one")]
+    #[schemars(range(min = 1))]
     pub load_steps: usize,
+    /// Newton iterations per load step (default 25).
     #[serde(default = "max_it")]
     pub max_iterations: usize,
+    /// Newton tolerance on the residual, relative (default 1e-10).
     #[serde(default = "tol")]
     pub tolerance: f64,
 }
@@ -557,17 +681,19 @@ impl Default for StaticSpec {
     }
 }
 
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+/// What a run writes.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
-    /// Reference points whose displacement a static run reports.
+    /// Reference points whose displacement a static run reports (m).
     #[serde(default)]
+    #[schemars(extend("x-unit" = "m"))]
     pub probes: Vec<[f64; 3]>,
     /// Write a VTU frame every this many steps (dynamic runs; 0 = never). Static runs always
     /// write the deformed state.
     #[serde(default)]
     pub vtu_every: usize,
-    /// Subdivisions per direction of each brick in the VTU output.
+    /// Subdivisions per direction of each brick in the VTU output (default 4).
     #[serde(default = "four")]
     pub vtu_subdivisions: usize,
 }
