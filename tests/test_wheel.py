@@ -46,6 +46,21 @@ def test_scene_name_must_be_a_string():
         ancf.scenes.path(3)
 
 
+def test_the_extension_is_built_for_the_stable_abi():
+    """The compiled module is an abi3 extension (``_ancf.abi3.so``): one wheel serves every
+    CPython >= 3.9 (``crates/ancf-py/Cargo.toml``: pyo3's ``abi3-py39``)."""
+    from ancf import _ancf
+
+    assert Path(_ancf.__file__).name.endswith((".abi3.so", ".pyd")), _ancf.__file__
+
+
+def test_the_schema_ships_beside_the_scenes():
+    p = Path(ancf.scenes.__file__).parent / "scene.schema.json"
+    assert json.loads(p.read_text()) == ancf.scene_schema()
+    for name in SHIPPED:
+        assert ancf.scenes.path(name).read_text().startswith("#:schema ./scene.schema.json\n")
+
+
 def test_cli_in_process(tmp_path, capfd):
     """main() returns the CLI's exit code: 0 for --version and a run, 2 for a usage error."""
     assert main(["--version"]) == 0
@@ -119,9 +134,14 @@ def test_wheel_installs_and_runs_outside_the_checkout(tmp_path):
         cwd=ROOT,
     )
     (wheel,) = dist.glob("ancf-*.whl")
+    # one wheel for every CPython >= 3.9: the stable ABI (pyo3's abi3-py39)
+    assert wheel.name.split("-")[2:4] == ["cp39", "abi3"], wheel.name
     names = zipfile.ZipFile(wheel).namelist()
     for scene in SHIPPED:
         assert f"ancf/scenes/{scene}.toml" in names
+    # the scenes' #:schema directive finds the schema beside them
+    assert "ancf/scenes/scene.schema.json" in names
+    assert any(n.startswith("ancf/_ancf") and n.endswith(".abi3.so") for n in names), names
     assert "ancf/__main__.py" in names
     assert any(n.endswith("entry_points.txt") for n in names)
 

@@ -40,6 +40,7 @@ __all__ = [
     "TimeFunction",
     "Scene",
     "work_precision",
+    "scene_schema",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
@@ -359,6 +360,17 @@ class Model:
 
     def __repr__(self) -> str:
         return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"
+
+
+def scene_schema() -> dict:
+    """The JSON Schema (draft 7) of the scene format as a dict: every section and field with its
+    type, ``description``, ``x-unit`` (SI unit), ``default`` and accepted values, generated from
+    the Rust spec types (what ``ancf schema`` prints; the wheel ships it as
+    ``ancf/scenes/scene.schema.json``, which the shipped scenes name on their first line for
+    TOML editors)."""
+    import json
+
+    return json.loads(_ancf._scene_schema())
 
 
 def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):

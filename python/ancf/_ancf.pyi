@@ -14,6 +14,7 @@ __all__ = [
     "_is_hexahedral",
     "_is_tetrahedral",
     "_cli_main",
+    "_scene_schema",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
@@ -37,6 +38,9 @@ def _is_tetrahedral(kind: str) -> bool:
 
 def _cli_main(argv: list[str]) -> int:
     """Run the ``ancf`` command line (program name first); its exit code (see ancf.__main__)."""
+
+def _scene_schema() -> str:
+    """The scene format's JSON Schema as JSON text (``ancf schema``'s output)."""
 
 @final
 class Mesh:

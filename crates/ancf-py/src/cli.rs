@@ -12,3 +12,10 @@ use pyo3::prelude::*;
 pub fn _cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
     py.detach(|| ancf_cli::run_cli(argv))
 }
+
+/// The scene format's JSON Schema as JSON text (`ancf schema`'s output; `ancf.scene_schema()`
+/// parses it into a dict).
+#[pyfunction]
+pub fn _scene_schema() -> String {
+    ancf_core::scene::schema::scene_schema_json()
+}

@@ -31,6 +31,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<time_function::PyTimeFunction>()?;
     m.add_class::<scene::PyScene>()?;
     m.add_function(wrap_pyfunction!(cli::_cli_main, m)?)?;
+    m.add_function(wrap_pyfunction!(cli::_scene_schema, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
