@@ -154,7 +154,10 @@ class Writer:
         if desc:
             self.out += [desc, ""]
         required = set(node.get("required", []))
-        rows = ["| Key | Type | Unit | Default | Allowed | Description |", "|---|---|---|---|---|---|"]
+        rows = [
+            "| Key | Type | Unit | Default | Allowed | Description |",
+            "|---|---|---|---|---|---|",
+        ]
         nested: list[tuple[str, dict, bool, str]] = []
         for name, field in node["properties"].items():
             target = resolve(self.schema, field)
@@ -184,14 +187,18 @@ class Writer:
             return
         self.out += [f"({DRIVES})=", "## Time functions", ""]
         self.out += [node.get("description", ""), ""]
-        rows = ["| Key | Type | Unit | Default | Allowed | Description |", "|---|---|---|---|---|---|"]
+        rows = [
+            "| Key | Type | Unit | Default | Allowed | Description |",
+            "|---|---|---|---|---|---|",
+        ]
         for alt in table_alternatives(self.schema, node) or []:
             ((name, field),) = alt["properties"].items()
             target = resolve(self.schema, field)
             desc = alt.get("description", "") or field.get("description", "")
             rows.append(
-                f"| `{name}` | {cell(type_of(self.schema, field))} | {cell(field.get('x-unit', ''))}"
-                f" | | {cell(allowed(self.schema, field))} | {cell(desc)} |"
+                f"| `{name}` | {cell(type_of(self.schema, field))} "
+                f"| {cell(field.get('x-unit', ''))} "
+                f"| | {cell(allowed(self.schema, field))} | {cell(desc)} |"
             )
             if is_table(target):
                 required = set(target.get("required", []))

@@ -18,7 +18,9 @@ DRIVE_WORDS = {"rate", "polynomial", "harmonic", "table"}
 
 @pytest.fixture(scope="module")
 def gen():
-    spec = importlib.util.spec_from_file_location("scene_reference", ROOT / "docs" / "scene_reference.py")
+    spec = importlib.util.spec_from_file_location(
+        "scene_reference", ROOT / "docs" / "scene_reference.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod

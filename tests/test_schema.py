@@ -166,7 +166,9 @@ BAD = {
     "unknown material": BASE.replace("saint_venant_kirchhoff", "rubber"),
     "poisson ratio 0.5": BASE.replace("poisson_ratio = 0.3", "poisson_ratio = 0.5"),
     "no young's modulus": BASE.replace("young_modulus = 1.0e7\n", ""),
-    "a solid with a viscosity": BASE.replace("density = 1000.0", "density = 1000.0\nviscosity = 1.0"),
+    "a solid with a viscosity": BASE.replace(
+        "density = 1000.0", "density = 1000.0\nviscosity = 1.0"
+    ),
     "zero young's modulus": BASE.replace("1.0e7", "0.0"),
     "clamp axis 3": BASE.replace("axis = 0", "axis = 3"),
     "seven tets per cell": BASE.replace('"brick"', '"tet4"').replace(
@@ -195,7 +197,9 @@ BAD = {
         "{ rate = 1.0, harmonic = { amplitude = 0.3, omega = 3.0 } }",
     ),
     "a harmonic without omega": FLUID.replace(", omega = 3.0", ""),
-    "negative container size": FLUID.replace("size = [1.0, 1.0, 1.0]\nwalls", "size = [1.0, -1.0, 1.0]\nwalls"),
+    "negative container size": FLUID.replace(
+        "size = [1.0, 1.0, 1.0]\nwalls", "size = [1.0, -1.0, 1.0]\nwalls"
+    ),
     "a misspelled section": BASE.replace("[mesh]", "[meshes]"),
 }
 
@@ -233,9 +237,10 @@ def test_the_schema_describes_fields_with_units_and_defaults():
     s = ancf.scene_schema()
     assert s["$schema"] == "http://json-schema.org/draft-07/schema#"
     mat = s["definitions"]["MaterialSpec"]["properties"]
-    assert mat["young_modulus"]["x-unit"] == "Pa" and "Young's modulus" in mat["young_modulus"][
-        "description"
-    ]
+    assert (
+        mat["young_modulus"]["x-unit"] == "Pa"
+        and "Young's modulus" in mat["young_modulus"]["description"]
+    )
     assert mat["density"]["x-unit"] == "kg/m^3"
     dyn = s["definitions"]["DynamicSpec"]["properties"]
     assert dyn["rho_inf"]["default"] == 0.8 and dyn["dt"]["x-unit"] == "s"

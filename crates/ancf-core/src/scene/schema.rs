@@ -10,7 +10,7 @@
 //! value's type only (serde's `null` for `None` is dropped).
 
 use super::spec::Scene;
-use schemars::{json_schema, generate::SchemaSettings, Schema, SchemaGenerator};
+use schemars::{generate::SchemaSettings, json_schema, Schema, SchemaGenerator};
 use serde_json::{Map, Value};
 
 /// The names `mesh.element` accepts ([`crate::ElementKind::from_name`]): the canonical name of
@@ -28,7 +28,10 @@ pub const ELEMENT_NAMES: [(&str, &str); 5] = [
         "ancf_tet_qp",
         "The 4-node ANCF tetrahedron with quadratic-precision face points, 48 coordinates.",
     ),
-    ("tet4", "The conventional linear tetrahedron, 12 coordinates."),
+    (
+        "tet4",
+        "The conventional linear tetrahedron, 12 coordinates.",
+    ),
     (
         "hex8",
         "The conventional trilinear 8-node brick, 24 coordinates (the paper's Fig. 26).",
@@ -36,7 +39,14 @@ pub const ELEMENT_NAMES: [(&str, &str); 5] = [
 ];
 
 /// Other spellings `mesh.element` accepts (written back as the canonical name).
-pub const ELEMENT_ALIASES: [&str; 6] = ["brick3843", "Brick3843", "TetAncf", "TetAncfQp", "Tet4", "Hex8"];
+pub const ELEMENT_ALIASES: [&str; 6] = [
+    "brick3843",
+    "Brick3843",
+    "TetAncf",
+    "TetAncfQp",
+    "Tet4",
+    "Hex8",
+];
 
 /// The words `material.incompressibility` accepts
 /// ([`crate::material::Incompressibility::parse`]).
@@ -163,7 +173,15 @@ fn tidy(v: &mut Value) {
             if m.get("format").and_then(Value::as_str).is_some_and(|f| {
                 matches!(
                     f,
-                    "double" | "float" | "uint" | "uint8" | "uint32" | "uint64" | "int" | "int32" | "int64"
+                    "double"
+                        | "float"
+                        | "uint"
+                        | "uint8"
+                        | "uint32"
+                        | "uint64"
+                        | "int"
+                        | "int32"
+                        | "int64"
                 )
             }) {
                 m.remove("format");
@@ -281,7 +299,10 @@ mod tests {
         fn unit_variant(self) -> Result<(), Found> {
             Err(Found(Vec::new()))
         }
-        fn newtype_variant_seed<S: de::DeserializeSeed<'de>>(self, _: S) -> Result<S::Value, Found> {
+        fn newtype_variant_seed<S: de::DeserializeSeed<'de>>(
+            self,
+            _: S,
+        ) -> Result<S::Value, Found> {
             Err(Found(Vec::new()))
         }
         fn tuple_variant<V: Visitor<'de>>(self, _: usize, _: V) -> Result<V::Value, Found> {
@@ -341,9 +362,22 @@ mod tests {
             )*};
         }
         same!(
-            MeshSpec, MaterialSpec, PlaneSpec, LoadSpec, TractionSpec, NodalSpec, StaticSpec,
-            OutputSpec, DynamicSpec, DriverSpec, ConstraintSpec, BodySpec, JointSpec, ProbeSpec,
-            ContainerSpec, MotionSpec
+            MeshSpec,
+            MaterialSpec,
+            PlaneSpec,
+            LoadSpec,
+            TractionSpec,
+            NodalSpec,
+            StaticSpec,
+            OutputSpec,
+            DynamicSpec,
+            DriverSpec,
+            ConstraintSpec,
+            BodySpec,
+            JointSpec,
+            ProbeSpec,
+            ContainerSpec,
+            MotionSpec
         );
         // the drives: one alternative per variant, with the struct variants' fields
         let drive = definition(&s, "DriveSpec")["oneOf"].as_array().unwrap();
@@ -414,7 +448,10 @@ mod tests {
         assert_eq!(d["rho_inf"]["maximum"], 1.0);
         assert_eq!(d["max_iterations"]["default"], 12);
         let mesh = &definition(&s, "MeshSpec");
-        assert_eq!(mesh["required"], serde_json::json!(["element", "size", "cells"]));
+        assert_eq!(
+            mesh["required"],
+            serde_json::json!(["element", "size", "cells"])
+        );
         assert_eq!(mesh["properties"]["cells"]["items"]["minimum"], 1);
         // descriptions are prose: no doc-comment line breaks, no intra-doc link brackets
         let text = scene_schema_json();

@@ -305,7 +305,9 @@ impl DriveSpec {
 }
 
 /// The time integrator of a dynamic run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum IntegratorKind {
     /// Implicit generalized-alpha (the default).
