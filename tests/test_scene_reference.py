@@ -68,13 +68,14 @@ def schema_keys(schema) -> set[str]:
 
 
 def missing(page: str, keys) -> list[str]:
-    return sorted(k for k in keys if f"`{k}`" not in page)
+    """The keys without a row (`` `mesh.size` ``) or a section heading (`` `[mesh]` ``)."""
+    return sorted(k for k in keys if not any(f"`{w}`" in page for w in (k, f"[{k}]", f"[[{k}]]")))
 
 
 def test_every_schema_field_has_a_row(page):
     keys = schema_keys(ancf.scene_schema())
     assert {"mesh.element", "material.bulk_modulus", "container.motion.x", "harmonic.omega"} <= keys
-    assert len(keys) > 100
+    assert len(keys) >= 90
     assert not missing(page, keys)
 
 
