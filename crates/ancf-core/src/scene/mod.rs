@@ -70,6 +70,7 @@
 pub mod build;
 pub mod check;
 pub mod locate;
+pub mod schema;
 pub mod spec;
 pub mod validate;
 pub mod walls;
