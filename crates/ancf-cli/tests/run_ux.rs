@@ -208,7 +208,8 @@ fn failed_and_interrupted_runs_have_the_counters() {
     assert_eq!(o.status.code(), Some(1), "{o:?}");
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
-    let missing: Vec<_> = finished.difference(&keys(&s)).collect();
+    let have = keys(&s);
+    let missing: Vec<_> = finished.difference(&have).collect();
     assert!(
         missing.is_empty(),
         "the failed summary lacks {missing:?}: {s}"
@@ -242,7 +243,8 @@ fn failed_and_interrupted_runs_have_the_counters() {
     assert_eq!(o.status.code(), Some(130));
     let s = summary(&out);
     assert_eq!(s["status"], "interrupted");
-    let missing: Vec<_> = finished.difference(&keys(&s)).collect();
+    let have = keys(&s);
+    let missing: Vec<_> = finished.difference(&have).collect();
     assert!(
         missing.is_empty(),
         "the interrupted summary lacks {missing:?}: {s}"
