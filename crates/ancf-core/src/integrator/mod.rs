@@ -189,7 +189,9 @@ pub struct DynamicSummary {
 /// stop request): the error, and the counters up to there.
 #[derive(Debug, Clone)]
 pub struct Unfinished {
+    /// What ended the run.
     pub error: AncfError,
+    /// The counters of the run up to there.
     pub summary: DynamicSummary,
 }
 

@@ -95,11 +95,17 @@ pub type Observer<'a> = dyn FnMut(usize, f64, &[f64], &[f64]) -> Result<()> + 'a
 /// natural coordinates per body) and the model (for the fields of a VTU frame).
 #[derive(Debug, Clone, Copy)]
 pub struct Row<'a> {
+    /// The accepted step's number (0 at t = 0).
     pub step: usize,
+    /// Time (s).
     pub t: f64,
+    /// The row's values, in the order of [`Scene::probe_columns`].
     pub values: &'a [f64],
+    /// The full state: the mesh's coordinates, then 12 natural coordinates per body.
     pub e: &'a [f64],
+    /// Its time derivative.
     pub v: &'a [f64],
+    /// The model the state belongs to.
     pub model: &'a Model,
 }
 
@@ -154,6 +160,8 @@ pub struct DynamicReport {
     pub t_final: f64,
     /// The smallest step the step rejection reached (`dynamics.dt` when none was rejected).
     pub smallest_step: f64,
+    /// Largest constraint violation over the accepted states (see
+    /// [`crate::integrator::StepInfo::constraint_violation`]).
     pub max_constraint_violation: f64,
     /// Kinetic energy at the last state (J).
     pub final_kinetic: f64,
@@ -172,7 +180,9 @@ pub struct DynamicReport {
 /// to there (None when it failed before its first step: the scene did not build).
 #[derive(Debug, Clone)]
 pub struct FailedRun {
+    /// What ended the run.
     pub error: AncfError,
+    /// The report of the run up to there (None: it failed before its first step).
     pub report: Option<DynamicReport>,
 }
 
