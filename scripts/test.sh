@@ -3,7 +3,9 @@
 # warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
 # Python tests (stubtest, pytest) against a freshly built extension. Installs what it needs into
 # .venv (maturin, numpy, scipy, pytest, meshio, ruff, mypy for stubtest, tqdm for progress bars,
-# matplotlib, dask[distributed] and pandas for the figures, the report and the Dask studies).
+# matplotlib, dask[distributed] and pandas for the figures, the report and the Dask studies, and
+# pyproject.toml's `docs` extra for the documentation site), and finally builds the site in
+# docs/ with warnings as errors, its gallery executed in the fast mode (ANCF_DOCS_FAST=1).
 # Exits non-zero when any gate or test fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +17,15 @@ fi
 . .venv/bin/activate
 python -m pip install --quiet --upgrade pip
 python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "meshio>=5" ruff mypy tqdm matplotlib "dask[distributed]" pandas
+# the `docs` extra of pyproject.toml (Sphinx, furo, MyST, sphinx-gallery), read from the file so
+# the two cannot drift apart
+mapfile -t docs_deps < <(python - <<'PY'
+import re
+text = open("pyproject.toml").read()
+print("\n".join(re.findall(r'"([^"]+)"', re.search(r"^docs = \[(.*?)\]", text, re.M).group(1))))
+PY
+)
+python -m pip install --quiet "${docs_deps[@]}"
 
 # The gates come first: they are fast and a formatting slip should not wait for the test suite.
 # clippy runs on the release profile so the tests below reuse its build of the dependencies.
@@ -47,3 +58,8 @@ python -m mypy.stubtest ancf._ancf --allowlist tests/stubtest_allowlist.txt
 
 echo "== pytest (Python) =="
 python -m pytest -q tests
+
+# The site: the API pages import the extension built above, the gallery runs every example
+# (fast mode: shorter runs, coarser meshes). -W: a warning fails the build.
+echo "== sphinx-build (docs/, warnings are errors, gallery in fast mode) =="
+ANCF_DOCS_FAST=1 python -m sphinx -W --keep-going -b html docs docs/_build/html
