@@ -102,13 +102,30 @@ def _scene_reference() -> None:
 # "Other"), so the reference cannot miss a public item.
 API_GROUPS = {
     "Meshes, materials, models": [
-        "Mesh", "Model", "SaintVenantKirchhoff", "NeoHookean", "NewtonianFluid",
+        "Mesh",
+        "Model",
+        "SaintVenantKirchhoff",
+        "NeoHookean",
+        "NewtonianFluid",
     ],
     "Constraints": ["Constraints", "Reduction", "TimeFunction"],
-    "Scenes, runs and studies": ["Scene", "Status", "scene_schema", "work_precision", "study", "Run"],
+    "Scenes, runs and studies": [
+        "Scene",
+        "Status",
+        "scene_schema",
+        "work_precision",
+        "study",
+        "Run",
+    ],
     "Errors": [
-        "AncfError", "InputError", "MeshError", "MaterialError", "SceneError",
-        "ConvergenceError", "LinearSolverError", "RunInterrupted",
+        "AncfError",
+        "InputError",
+        "MeshError",
+        "MaterialError",
+        "SceneError",
+        "ConvergenceError",
+        "LinearSolverError",
+        "RunInterrupted",
     ],
 }
 API_MODULES = ["ancf.scenes", "ancf.io", "ancf.studies", "ancf.stability", "ancf.report"]

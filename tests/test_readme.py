@@ -26,8 +26,15 @@ import pytest
 
 ROOT = Path(__file__).parents[1]
 README = ROOT / "README.md"
-PAGES = [README, ROOT / "docs" / "getting_started.md", *sorted((ROOT / "docs" / "guide").glob("*.md"))]
-BLOCK = re.compile(r"^(<!-- not-run: (?P<why>.*?) -->\n)?```(?P<lang>\w+)\n(?P<code>.*?)^```", re.DOTALL | re.MULTILINE)
+PAGES = [
+    README,
+    ROOT / "docs" / "getting_started.md",
+    *sorted((ROOT / "docs" / "guide").glob("*.md")),
+]
+BLOCK = re.compile(
+    r"^(<!-- not-run: (?P<why>.*?) -->\n)?```(?P<lang>\w+)\n(?P<code>.*?)^```",
+    re.DOTALL | re.MULTILINE,
+)
 # flags of this wave's CLI work (`ancf run --set/--t-end/--dt`): documented already, checked
 # once the CLI has them
 PENDING = {("run", "--set"), ("run", "--t-end"), ("run", "--dt")}
@@ -193,5 +200,7 @@ def test_shell_blocks_name_real_commands(page):
         for k, line in enumerate(code.splitlines()):
             _check_line(line, f"{page_id(page)}:{first + k}", pending)
     if pending:
-        pytest.skip("every other line checked; these flags land with this wave's CLI branch: "
-                    + "; ".join(pending))
+        pytest.skip(
+            "every other line checked; these flags land with this wave's CLI branch: "
+            + "; ".join(pending)
+        )

@@ -23,7 +23,8 @@ fig, ax = plt.subplots(figsize=(6, 4))
 for option in ("penalty", "mixed"):
     rows = [locking.omega_1(cells, k, option) for k in ks]
     for r in rows:
-        print(f"{option:8s} k = {r['k']:.0e}: omega_1 {r['omega_1']:.4f} ({100 * r['relative_error']:+.2f} %)")
+        err = 100 * r["relative_error"]
+        print(f"{option:8s} k = {r['k']:.0e}: omega_1 {r['omega_1']:.4f} ({err:+.2f} %)")
     ax.semilogx(ks, [100 * r["relative_error"] for r in rows], "o-", label=option)
 ax.axhline(0.0, color="k", lw=0.5)
 ax.set(xlabel="penalty k (Pa)", ylabel="omega_1 error (%)", title=f"{cells}^3 bricks")
