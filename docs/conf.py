@@ -167,3 +167,12 @@ def _api_reference() -> None:
 
 _scene_reference()
 _api_reference()
+
+
+def _escape_bars(app, what, name, obj, options, lines) -> None:
+    """Docstrings write norms as ``|F_a - F_b|``; reST would read them as substitutions."""
+    lines[:] = [line.replace("|", "\\|") for line in lines]
+
+
+def setup(app) -> None:
+    app.connect("autodoc-process-docstring", _escape_bars)
