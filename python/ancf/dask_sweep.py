@@ -28,6 +28,7 @@ def _cells(text: str) -> list[list[int]]:
 
 
 def parser() -> argparse.ArgumentParser:
+    """The argument parser of ``ancf sweep ... --scheduler ADDRESS|local``."""
     p = argparse.ArgumentParser(prog="ancf sweep", description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
     p.add_argument("--dt", type=_floats, default=[4e-3, 2e-3, 1e-3])
@@ -72,6 +73,7 @@ def runs(scene: dict, a) -> list:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancf sweep ... --scheduler``: the sweep's runs as Dask tasks; returns the exit code."""
     a = parser().parse_args(argv)
     import numpy as np
 

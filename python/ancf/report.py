@@ -312,6 +312,7 @@ def client_from_args(a) -> tuple:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``ancf report [--fast] --out DIR [--scheduler ADDRESS]``; returns the exit code."""
     p = argparse.ArgumentParser(prog="ancf report", description=__doc__.split("\n\n")[0])
     p.add_argument("--fast", action="store_true", help="short runs (CI smoke test, minutes)")
     p.add_argument("--out", type=Path, default=Path("report"), help="output folder")
