@@ -117,16 +117,7 @@ API_GROUPS = {
         "study",
         "Run",
     ],
-    "Errors": [
-        "AncfError",
-        "InputError",
-        "MeshError",
-        "MaterialError",
-        "SceneError",
-        "ConvergenceError",
-        "LinearSolverError",
-        "RunInterrupted",
-    ],
+    # "Errors": every exception class of ancf.__all__, found by type below
 }
 API_MODULES = ["ancf.scenes", "ancf.io", "ancf.studies", "ancf.stability", "ancf.report"]
 
@@ -143,8 +134,14 @@ def _directive(name: str) -> str:
 def _api_reference() -> None:
     """Write docs/reference/api.md from ``ancf.__all__``."""
     public = [n for n in ancf.__all__ if not n.startswith("_") and n != "scenes"]
-    grouped = {n for names in API_GROUPS.values() for n in names}
+    errors = [
+        n
+        for n in public
+        if isinstance(getattr(ancf, n), type) and issubclass(getattr(ancf, n), BaseException)
+    ]
+    grouped = {n for names in API_GROUPS.values() for n in names} | set(errors)
     groups = {title: [n for n in names if n in public] for title, names in API_GROUPS.items()}
+    groups["Errors"] = errors
     groups["Other"] = [n for n in public if n not in grouped]
     text = [
         "# Python API\n\n",
