@@ -36,6 +36,8 @@ assert out["status"] == "stopped"
 
 # %%
 # Ctrl-C: a long run (100 s of simulated time) interrupted after half a second of wall time.
+# (An interactive Python has this handler; a background job may have started with SIGINT ignored.)
+signal.signal(signal.SIGINT, signal.default_int_handler)
 timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
 timer.start()
 try:
