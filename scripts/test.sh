@@ -2,7 +2,7 @@
 # Build everything and run every test: first the lint gates (cargo fmt, cargo clippy with
 # warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
 # Python tests (stubtest, pytest) against a freshly built extension. Installs what it needs into
-# .venv (maturin, numpy, scipy, pytest, meshio, ruff, mypy for stubtest, tqdm for progress bars,
+# .venv (maturin, numpy, scipy, pytest, hypothesis, meshio, ruff, mypy for stubtest, tqdm for progress bars,
 # matplotlib, dask[distributed] and pandas for the figures, the report and the Dask studies).
 # Exits non-zero when any gate or test fails.
 set -euo pipefail
@@ -14,7 +14,7 @@ fi
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "meshio>=5" ruff mypy tqdm matplotlib "dask[distributed]" pandas
+python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "hypothesis>=6" "meshio>=5" ruff mypy tqdm matplotlib "dask[distributed]" pandas
 
 # The gates come first: they are fast and a formatting slip should not wait for the test suite.
 # clippy runs on the release profile so the tests below reuse its build of the dependencies.

@@ -37,6 +37,7 @@ pub mod constraint;
 pub mod dynamics;
 pub mod element;
 pub mod error;
+pub mod fuzzing;
 pub mod geometry;
 pub mod hourglass;
 pub mod integrator;

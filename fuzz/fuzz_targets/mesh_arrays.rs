@@ -1,0 +1,4 @@
+//! `ancf_core::fuzzing::mesh_arrays` under libFuzzer (see `crates/ancf-core/src/fuzzing.rs`).
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| ancf_core::fuzzing::mesh_arrays(data));
