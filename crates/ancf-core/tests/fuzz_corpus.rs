@@ -6,7 +6,8 @@
 //! the generated seeds (the shipped scenes as JSON, small meshes) after a scene or mesh change.
 
 use ancf_core::fuzzing;
-use ancf_core::{ElementKind, Mesh, Scene};
+use ancf_core::scene::Scene;
+use ancf_core::{ElementKind, Mesh};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -114,8 +115,10 @@ fn mesh_seeds() -> Vec<(String, ElementKind, Vec<[f64; 3]>, Vec<Vec<usize>>)> {
     out
 }
 
-/// Rewrites the generated seeds: `scene_json/<scene>.json` from the shipped scenes and
-/// `mesh_arrays/<kind>_<cell|pair>.bin`; copies the shipped scenes into `scene_toml/`.
+/// Rewrites the generated seeds: the shipped scenes into `scene_toml/`, their full JSON form
+/// (`Scene::to_json`, what `Scene.to_dict` gives) as `scene_json/<scene>.full.json`, and
+/// `mesh_arrays/<kind>_<cell|pair>.bin`. (`scene_json/<scene>.json` are the TOML files as JSON,
+/// only the fields written, as a user's `Scene.from_dict` dict: `python3 -c` with `tomllib`.)
 #[test]
 #[ignore = "writes fuzz/corpus; run by hand after a scene or mesh format change"]
 fn write_seeds() {
@@ -128,7 +131,7 @@ fn write_seeds() {
         std::fs::copy(&s, dir.join("scene_toml").join(format!("{name}.toml"))).unwrap();
         let scene = Scene::from_file(&s).unwrap();
         std::fs::write(
-            dir.join("scene_json").join(format!("{name}.json")),
+            dir.join("scene_json").join(format!("{name}.full.json")),
             scene.to_json().unwrap(),
         )
         .unwrap();

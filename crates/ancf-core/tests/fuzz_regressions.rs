@@ -2,7 +2,7 @@
 //! bug. The inputs are also in `fuzz/corpus/<target>/` (named the same), which
 //! `tests/fuzz_corpus.rs` replays through the harness functions.
 
-use ancf_core::Scene;
+use ancf_core::scene::Scene;
 
 /// A scene with `value` as the material's density.
 fn scene_with_density(value: &str) -> String {
