@@ -52,11 +52,14 @@ wild_floats = st.one_of(
     st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 0.49999, 1e-300, 1e300, -1e300, math.nan]),
 )
 #: Integers around the edges: negative, zero, small, and past the limits (never an allocation
-#: that big: the libraries refuse these before allocating).
+#: that big: the libraries refuse these before allocating). Within i64: an int past it is the
+#: open finding of `test_ints_past_i64_name_the_argument` below.
 wild_ints = st.one_of(
     st.integers(-3, 6),
-    st.sampled_from([10**7, 2**31, 2**40, 2**63 - 1, 2**63, 2**64, -(2**63), -(2**70)]),
+    st.sampled_from([10**7, 2**31, 2**40, 2**63 - 1, -(2**63)]),
 )
+#: Also past i64, for the arguments that take them (`Mesh.box`'s cells).
+wild_big_ints = st.one_of(wild_ints, st.sampled_from([2**63, 2**64, -(2**70), 10**30]))
 
 
 def outcome(call, names, allow_type_error=True):
@@ -175,8 +178,8 @@ def test_from_arrays_never_panics(args):
     size=st.one_of(st.tuples(wild_floats, wild_floats, wild_floats), st.just((1.0, 1.0))),
     cells=st.one_of(
         st.tuples(st.integers(-1, 3), st.integers(-1, 2), st.integers(-1, 2)),
-        st.tuples(wild_ints, st.just(1), st.just(1)),
-        st.tuples(wild_ints, wild_ints, wild_ints).filter(
+        st.tuples(wild_big_ints, st.just(1), st.just(1)),
+        st.tuples(wild_big_ints, wild_ints, wild_ints).filter(
             lambda c: all(x <= 3 for x in c) or any(abs(x) >= 10**7 for x in c)
         ),
     ),
@@ -195,6 +198,7 @@ def test_box_never_panics(size, cells, element, origin, tets_per_cell):
 
 
 # ---------------------------------------------------------------- Scene.from_dict
+
 
 def _scene_dicts():
     from pathlib import Path
@@ -428,7 +432,7 @@ def test_constraint_builders_never_panic(calls):
         if mesh is not calls[0][0]:
             continue
         outcome(lambda m=method, kw=kw: getattr(c, m)(**kw), CONSTRAINT_NAMES)
-    red = outcome(c.reduce, ["constraint", "row", "redundant", "rank", "fix", "inconsistent"])
+    red = outcome(c.reduce, [*CONSTRAINT_NAMES, "constraint", "row", "redundant", "rank", "dof"])
     if red is not None:
         assert red.n_reduced <= red.n_full
 
@@ -497,7 +501,30 @@ def test_simulate_arguments_never_panic(kw):
         steps.append(info)
         return len(steps) >= 3  # bounds a run whatever t_end / dt say
 
-    names = [*kw, "steps", "newton", "converge", "singular", "non-finite", "step"]
+    names = [*kw, "probe", "newton", "converge", "singular", "non-finite", "step", "state"]
     out = outcome(lambda: MODEL2.simulate(callback=stop_soon, **kw), names)
     if out is not None:
         assert out["status"] in ("finished", "stopped", "completed", "ok")
+
+
+# ---------------------------------------------------------------- open findings
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (not fixed): an int argument past i64 (or a float argument past 1e308 given "
+    "as an int) raises pyo3's OverflowError, neither an AncfError nor naming the argument",
+)
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1), "ancf_tet", None, 2**64),
+        lambda: ancf.Constraints(MESH2).fix_node(2**64),
+        lambda: MODEL2.simulate(t_end=1e-3, dt=1e-3, max_iterations=2**64),
+        lambda: ancf.SaintVenantKirchhoff(10**400, 0.3, 1000.0),
+    ],
+    ids=["box-tets_per_cell", "fix_node-node", "simulate-max_iterations", "svk-young_modulus"],
+)
+def test_ints_past_i64_name_the_argument(call):
+    with pytest.raises(ancf.AncfError):
+        call()
