@@ -14,32 +14,19 @@ Profiles: ``ci`` (the default, a few examples per test, a few seconds in all) an
 from __future__ import annotations
 
 import math
-import os
 import time
 
 import numpy as np
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis")
-from hypothesis import HealthCheck, given, settings  # noqa: E402
+import hypothesis_profiles  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import ancf  # noqa: E402
 
-settings.register_profile(
-    "ci",
-    max_examples=25,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-)
-settings.register_profile(
-    "dev",
-    max_examples=1000,
-    deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-)
-settings.load_profile(os.environ.get("ANCF_HYPOTHESIS", "ci"))
+hypothesis_profiles.load(ci_examples=25)
 
 #: The longest a single generated call may take (s): beyond it the call is taken as a hang.
 MAX_CALL_S = 30.0

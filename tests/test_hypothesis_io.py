@@ -10,7 +10,6 @@ Profiles as in ``test_hypothesis_bindings.py`` (``ANCF_HYPOTHESIS=dev`` for many
 
 from __future__ import annotations
 
-import os
 import tempfile
 import warnings
 from pathlib import Path
@@ -20,25 +19,13 @@ import pytest
 
 pytest.importorskip("hypothesis")
 meshio = pytest.importorskip("meshio")
-from hypothesis import HealthCheck, given, settings  # noqa: E402
+import hypothesis_profiles  # noqa: E402
+from hypothesis import given  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import ancf  # noqa: E402
 
-settings.register_profile(
-    "ci",
-    max_examples=20,
-    deadline=None,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-)
-settings.register_profile(
-    "dev",
-    max_examples=500,
-    deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-)
-settings.load_profile(os.environ.get("ANCF_HYPOTHESIS", "ci"))
+hypothesis_profiles.load(ci_examples=20)
 
 #: (file suffix, meshio file_format)
 FORMATS = [(".msh", "gmsh22"), (".msh", "gmsh"), (".vtu", "vtu"), (".vtk", "vtk")]

@@ -56,7 +56,11 @@ fn scene_built(s: &Scene) {
         .unwrap_or_else(|e| panic!("a parsed scene's JSON does not parse back: {e}\n{json}"));
     let again = back.to_json().expect("a parsed scene serializes to JSON");
     assert_eq!(json, again, "the scene changed through its JSON form");
-    let cells = s.mesh.cells.iter().try_fold(1usize, |a, &c| a.checked_mul(c));
+    let cells = s
+        .mesh
+        .cells
+        .iter()
+        .try_fold(1usize, |a, &c| a.checked_mul(c));
     let per_cell = if s.mesh.element.is_tet() { 6 } else { 1 };
     if cells.is_some_and(|c| c * per_cell <= MAX_CELLS) {
         let _ = s.check();
@@ -134,11 +138,19 @@ pub fn decode_mesh(data: &[u8]) -> MeshArrays {
 pub fn encode_mesh(kind: ElementKind, nodes: &[[f64; 3]], elements: &[Vec<usize>]) -> Vec<u8> {
     assert!((1..=32).contains(&nodes.len()) && (1..=8).contains(&elements.len()));
     let k = KINDS.iter().position(|&x| x == kind).expect("a known kind");
-    let mut out = vec![k as u8, (nodes.len() - 1) as u8, (elements.len() - 1) as u8, 0];
+    let mut out = vec![
+        k as u8,
+        (nodes.len() - 1) as u8,
+        (elements.len() - 1) as u8,
+        0,
+    ];
     for x in nodes {
         for &v in x {
             let q = (v * 4.0).round();
-            assert!(q.abs() <= 127.0 && q / 4.0 == v, "coordinate {v} not encodable");
+            assert!(
+                q.abs() <= 127.0 && q / 4.0 == v,
+                "coordinate {v} not encodable"
+            );
             out.push(q as i8 as u8);
         }
     }
