@@ -12,6 +12,8 @@
 # fuzz/work/<target>/, a crash to fuzz/artifacts/<target>/. A fixed finding's input belongs in
 # fuzz/corpus/<target>/ (named for the bug): `cargo test -p ancf-core --test fuzz_corpus`
 # replays every file there through the same harness functions (ancf_core::fuzzing).
+# The first run builds every dependency instrumented (faer included): more than 35 min on the
+# shared 2-core machine, hence no real fuzzing in scripts/test.sh (its corpus replay is the smoke run).
 # Exits non-zero when a target found a crash.
 set -euo pipefail
 cd "$(dirname "$0")/.."
