@@ -2,9 +2,9 @@
 # Build everything and run every test: first the lint gates (cargo fmt, cargo clippy with
 # warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
 # Python tests (stubtest, pytest) against a freshly built extension. Installs what it needs into
-# .venv (maturin, numpy, scipy, pytest, meshio, ruff, mypy for stubtest, tqdm for progress bars,
-# matplotlib, dask[distributed] and pandas for the figures, the report and the Dask studies,
-# jsonschema for the scene schema's tests, and pyproject.toml's `docs` extra for the
+# .venv (maturin, numpy, scipy, pytest, hypothesis, meshio, ruff, mypy for stubtest, tqdm for
+# progress bars, matplotlib, dask[distributed] and pandas for the figures, the report and the Dask
+# studies, jsonschema for the scene schema's tests, and pyproject.toml's `docs` extra for the
 # documentation site), and finally builds the site in docs/ with warnings as errors, its gallery
 # executed in the fast mode (ANCF_DOCS_FAST=1).
 # Exits non-zero when any gate or test fails.
@@ -17,7 +17,7 @@ fi
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "meshio>=5" ruff mypy tqdm matplotlib "dask[distributed]" pandas "jsonschema>=4"
+python -m pip install --quiet "maturin>=1.9.4,<2" "numpy>=1.24" "scipy>=1.10" "pytest>=7" "hypothesis>=6" "meshio>=5" ruff mypy tqdm matplotlib "dask[distributed]" pandas "jsonschema>=4"
 # the `docs` extra of pyproject.toml (Sphinx, furo, MyST, sphinx-gallery), read from the file so
 # the two cannot drift apart
 mapfile -t docs_deps < <(python - <<'PY'
