@@ -85,8 +85,11 @@ fn coordinate(b: u8) -> f64 {
 /// A mesh's arrays as `Mesh.from_arrays` takes them.
 #[derive(Debug, Clone)]
 pub struct MeshArrays {
+    /// The element kind.
     pub kind: ElementKind,
+    /// Reference node positions (m).
     pub nodes: Vec<[f64; 3]>,
+    /// Node indices per element.
     pub elements: Vec<Vec<usize>>,
     /// The stress-free state as offsets from the straight one ([`mesh_arrays`] adds them; one
     /// of the wrong length is passed as it is).
