@@ -85,11 +85,7 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
 
 /// Frames at steps 0, every, 2 every, ... up to `steps`.
 fn d_frames(steps: usize, every: usize) -> usize {
-    if every == 0 {
-        0
-    } else {
-        steps / every + 1
-    }
+    steps.checked_div(every).map_or(0, |n| n + 1)
 }
 
 #[test]
