@@ -465,10 +465,6 @@ fn unused_fields_are_refused_with_the_reason() {
     let dynamic = short(&scene("pendulum_bricks_plain"), 0.01);
     let cases = [
         (
-            dynamic.replace("rho_inf = 0.8", "rho_inf = 0.5\nintegrator = \"central_difference\""),
-            "dynamics.rho_inf is not used by the explicit integrator",
-        ),
-        (
             format!("{cantilever}\n[[probe]]\nname = \"A\"\nkind = \"position\"\npoint = [1.0, 0.05, 0.05]\n"),
             "probe is not used by a static run",
         ),

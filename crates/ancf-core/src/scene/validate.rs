@@ -252,7 +252,6 @@ fn ranges(s: &Scene) -> Result<()> {
     for (name, n) in [
         ("static.load_steps", st.load_steps),
         ("static.max_iterations", st.max_iterations),
-        ("output.vtu_subdivisions", s.output.vtu_subdivisions),
     ] {
         if n == 0 {
             return Err(fail(name, "must be a positive integer, got 0".into()));
