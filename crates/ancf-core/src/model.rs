@@ -321,11 +321,12 @@ impl Model {
     /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]; on
     /// an error, a non-finite element block, `out` holds part of the sum).
     /// With velocities and a rate-dependent material, K is the material's stiffness tangent at
-    /// fixed `F'`: for the Kelvin-Voigt solids it holds the viscous stress in its geometric term
-    /// only (the term of `dE'/de`, `E' = sym(F^T F')`, non-symmetric, of relative size
-    /// `alpha |F'|`, is left out, so Newton on a damped solid is a convergent modified Newton);
-    /// for a law without a symmetric tangent (the Newtonian fluid) it is the full consistent
-    /// `dQ_int/de`, all blocks assembled (see [`Model::has_symmetric_tangent`]).
+    /// fixed `F'`, the full consistent `dQ_int/de`: for a law without a symmetric tangent (the
+    /// Newtonian fluid, a Kelvin-Voigt solid with its term `F dS_v/dF`,
+    /// [`crate::material::kelvin_voigt_stiffness`]) all blocks are assembled (see
+    /// [`Model::has_symmetric_tangent`]); without velocities the structured symmetric kernel
+    /// serves the laws whose tangent is symmetric at rest
+    /// ([`Material::symmetric_tangent_at_rest`]).
     pub fn add_tangent(
         &self,
         e: &[f64],
@@ -364,6 +365,13 @@ impl Model {
         self.material.has_symmetric_tangent()
     }
 
+    /// Whether the tangent without velocities (statics) is symmetric
+    /// ([`Material::symmetric_tangent_at_rest`]): a damped solid's is, a viscous fluid's is
+    /// treated as not.
+    pub fn has_symmetric_tangent_at_rest(&self) -> bool {
+        self.material.symmetric_tangent_at_rest()
+    }
+
     fn add_matrix(
         &self,
         e: &[f64],
@@ -388,7 +396,12 @@ impl Model {
         };
         // the mixed fluid's stiffness comes from its own (all blocks) kernel
         let mixed = if damping { None } else { self.mixed.as_ref() };
-        let general = !self.material.has_symmetric_tangent() || mixed.is_some();
+        // a law symmetric at rest (the Kelvin-Voigt solids) has its asymmetric term only in the
+        // stiffness with velocities: without them, and in its damping matrix, the structured
+        // kernel is exact
+        let symmetric = self.material.has_symmetric_tangent()
+            || ((v.is_none() || damping) && self.material.symmetric_tangent_at_rest());
+        let general = !symmetric || mixed.is_some();
         let shared = SharedMut(out.values.as_mut_ptr());
         let failed = FirstFailure::new();
         with_nf!(nf, NF => {

@@ -420,3 +420,179 @@ fn kelvin_voigt_damping_ratio_and_energy_balance() {
         "most of the energy is dissipated after 5 periods"
     );
 }
+
+/// A Kelvin-Voigt solid whose stiffness is the structured terms alone (the tangent before
+/// issue 21: the viscous stress in the geometric term only, `F dS_v/dF` left out), claimed
+/// symmetric: Newton on it is a quasi-Newton iteration.
+#[derive(Debug)]
+struct WithoutViscousStiffness(SaintVenantKirchhoff);
+
+impl ancf_core::Material for WithoutViscousStiffness {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn kind(&self) -> ancf_core::material::MaterialKind {
+        self.0.kind()
+    }
+    fn density(&self) -> f64 {
+        self.0.density()
+    }
+    fn energy_density(&self, f: &nalgebra::Matrix3<f64>) -> f64 {
+        self.0.energy_density(f)
+    }
+    fn second_pk(
+        &self,
+        f: &nalgebra::Matrix3<f64>,
+        fd: &nalgebra::Matrix3<f64>,
+    ) -> nalgebra::Matrix3<f64> {
+        self.0.second_pk(f, fd)
+    }
+    fn tangent_terms(
+        &self,
+        f: &nalgebra::Matrix3<f64>,
+        fd: &nalgebra::Matrix3<f64>,
+    ) -> ancf_core::material::TangentTerms {
+        self.0.tangent_terms(f, fd)
+    }
+    fn damping_terms(
+        &self,
+        f: &nalgebra::Matrix3<f64>,
+        fd: &nalgebra::Matrix3<f64>,
+    ) -> Option<ancf_core::material::TangentTerms> {
+        self.0.damping_terms(f, fd)
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.0.is_rate_dependent()
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        self.0.elastic_constants()
+    }
+}
+
+/// Newton's residual norms on one implicit step (trapezoidal Newmark, beta = 1/4, gamma = 1/2,
+/// unknown e1, predictor e0 + h v0): `R = M a1 + Q(e1, v1)` with the iteration matrix
+/// `M / (beta h^2) + gamma / (beta h) C + K`, assembled from the model and solved dense.
+fn newton_residuals(m: &Model, e0: &[f64], v0: &[f64], h: f64, iterations: usize) -> Vec<f64> {
+    let (beta, gamma) = (0.25, 0.5);
+    let n = m.n_dofs();
+    let mass = m.mass_matrix().to_dense();
+    let mut e1: Vec<f64> = e0.iter().zip(v0).map(|(e, v)| e + h * v).collect();
+    let mut out = Vec::new();
+    for _ in 0..=iterations {
+        // a0 = 0: a1 = (e1 - e0 - h v0) / (beta h^2), v1 = v0 + h gamma a1
+        let a1: Vec<f64> = (0..n)
+            .map(|i| (e1[i] - e0[i] - h * v0[i]) / (beta * h * h))
+            .collect();
+        let v1: Vec<f64> = (0..n).map(|i| v0[i] + h * gamma * a1[i]).collect();
+        let q = m.internal_forces_with_velocity(&e1, Some(&v1)).unwrap();
+        let r: Vec<f64> = (0..n)
+            .map(|i| q[i] + (0..n).map(|j| mass[i][j] * a1[j]).sum::<f64>())
+            .collect();
+        out.push(common::norm(&r));
+        if out.last() == Some(&0.0) {
+            break;
+        }
+        let mut k = m.pattern();
+        m.add_tangent(&e1, Some(&v1), 1.0, &mut k).unwrap();
+        m.add_damping(&e1, &v1, gamma / (beta * h), &mut k).unwrap();
+        let kd = k.to_dense();
+        let jac =
+            nalgebra::DMatrix::from_fn(n, n, |i, j| kd[i][j] + mass[i][j] / (beta * h * h));
+        let d = jac
+            .lu()
+            .solve(&nalgebra::DVector::from_vec(r))
+            .expect("the iteration matrix is regular");
+        for (x, dx) in e1.iter_mut().zip(d.iter()) {
+            *x -= dx;
+        }
+    }
+    out
+}
+
+/// Issue 21: with the viscous stiffness `F dS_v/dF` in the tangent, Newton on a damped solid's
+/// implicit step converges quadratically: `r_{k+1} / r_k^2` (residuals relative to the first)
+/// stays bounded while the residual falls from 1 to round-off, in at most 5 iterations. Without
+/// it (the tangent before, [`WithoutViscousStiffness`]) the same step contracts linearly, by a
+/// fixed factor ~ alpha |F'| / (1 + gamma alpha / (beta h) + ...) per iteration. The state: a
+/// free 2-brick block stretched and sheared 15 % (F = I + 0.15 X) and moving with a strain
+/// rate of 20 /s (plus a random part), alpha = 0.05 s (the viscous stress as large as the
+/// elastic one), h = 0.02 s. Then the real integrator (generalized-alpha, full Newton: no
+/// Jacobian reuse, no symmetrized matrix) needs fewer iterations on 10 such steps.
+#[test]
+fn kelvin_voigt_newton_converges_quadratically() {
+    let svk = SaintVenantKirchhoff::new(1.0e6, 0.3, 1000.0)
+        .unwrap()
+        .with_damping(0.05)
+        .unwrap();
+    let mesh =
+        Arc::new(Mesh::box_mesh([1.0, 0.5, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let full = Model::new(mesh.clone(), Arc::new(svk)).unwrap();
+    let quasi = Model::new(mesh.clone(), Arc::new(WithoutViscousStiffness(svk))).unwrap();
+    assert!(!full.has_symmetric_tangent() && quasi.has_symmetric_tangent());
+    let x = nalgebra::Matrix3::new(0.3, -0.8, 0.5, 0.9, -0.2, -0.6, 0.1, 0.7, -0.4);
+    let reference = mesh.reference_state().to_vec();
+    let e0 = common::affine_state(&mesh, &reference, &(nalgebra::Matrix3::identity() + x * 0.15), [0.0; 3]);
+    let g = nalgebra::Matrix3::new(0.5, 1.0, -0.3, -0.7, 0.2, 0.9, 0.4, -0.6, -0.5) * 20.0;
+    let rand = common::random_state(&mesh, 0.02, 9);
+    let v0: Vec<f64> = common::affine_state(&mesh, &reference, &g, [0.0; 3])
+        .iter()
+        .zip(rand.iter().zip(&reference))
+        .map(|(v, (r, x))| v + 20.0 * (r - x))
+        .collect();
+    let h = 0.02;
+    let rel = |r: Vec<f64>| r.iter().map(|x| x / r[0]).collect::<Vec<_>>();
+    let new = rel(newton_residuals(&full, &e0, &v0, h, 8));
+    let old = rel(newton_residuals(&quasi, &e0, &v0, h, 8));
+    eprintln!("full Newton:  {new:.2e?}");
+    eprintln!("before (quasi-Newton): {old:.2e?}");
+    let quadratic: Vec<f64> = new.windows(2).map(|w| w[1] / (w[0] * w[0])).collect();
+    let linear: Vec<f64> = old.windows(2).map(|w| w[1] / w[0]).collect();
+    eprintln!("full: r_k+1 / r_k^2 = {quadratic:.2e?}; before: r_k+1 / r_k = {linear:.2e?}");
+    // converged to round-off (1e-13 of the first residual) within 5 iterations ...
+    let done = new.iter().position(|&r| r < 1e-13).expect("full Newton converges");
+    assert!(done <= 5, "full Newton took {done} iterations: {new:.2e?}");
+    // ... quadratically: every step above round-off squares the residual (times a bound)
+    for (k, w) in new.windows(2).enumerate().take(done) {
+        if w[1] > 1e-12 {
+            assert!(
+                w[1] < 10.0 * w[0] * w[0],
+                "iteration {k}: r {:.2e} -> {:.2e} is not quadratic",
+                w[0],
+                w[1]
+            );
+        }
+    }
+    // the quasi-Newton iteration: linear, the same contraction every iteration
+    let mid = &linear[1..5];
+    assert!(
+        mid.iter().all(|&c| c > 1e-3 && c < 0.5),
+        "the tangent without F dS_v/dF should contract linearly: {linear:.2e?}"
+    );
+    assert!(
+        old[done] > 1e3 * new[done].max(1e-16),
+        "at iteration {done} the quasi-Newton residual {:.2e} should lag far behind",
+        old[done]
+    );
+
+    // the integrator: 10 steps of generalized-alpha with full Newton
+    let red = Constraints::new(mesh.clone()).reduce().unwrap();
+    let opts = DynamicOptions {
+        dt: h,
+        t_end: 10.0 * h,
+        reuse_jacobian: false,
+        symmetric_iteration_matrix: false,
+        tolerance: 1e-12,
+        ..Default::default()
+    };
+    let iterations = |m: &Model| {
+        m.simulate(&red, &e0, &v0, &opts, &mut |_, _, _| Ok(()))
+            .unwrap()
+            .newton_iterations
+    };
+    let (it_full, it_quasi) = (iterations(&full), iterations(&quasi));
+    eprintln!("generalized-alpha, 10 steps: {it_full} Newton iterations (full), {it_quasi} (before)");
+    assert!(
+        it_full < it_quasi,
+        "full Newton took {it_full} iterations, the quasi-Newton {it_quasi}"
+    );
+}

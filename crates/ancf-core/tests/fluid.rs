@@ -119,11 +119,13 @@ fn fluid_tangent_and_damping_match_finite_differences() {
     }
 }
 
-/// A solid claiming a general tangent: the model then runs the general kernel and the scatter
-/// without the mirror; both must give the structured path's matrices (the full tangent of a
-/// solid is its structured terms written out, so only round-off differs: 1e-12 x max).
+/// A solid whose tangent is its structured terms (a damped solid's without the viscous
+/// stiffness `F dS_v/dF`), claimed symmetric (`.1 = true`: the structured kernel and the
+/// mirrored scatter) or not (`false`: the general kernel and the scatter without the mirror);
+/// both must give the same matrices (the full tangent is the structured terms written out, so
+/// only round-off differs: 1e-12 x max).
 #[derive(Debug)]
-struct GeneralPath(SaintVenantKirchhoff);
+struct GeneralPath(SaintVenantKirchhoff, bool);
 
 impl Material for GeneralPath {
     fn as_any(&self) -> &dyn std::any::Any {
@@ -151,7 +153,10 @@ impl Material for GeneralPath {
         self.0.is_rate_dependent()
     }
     fn has_symmetric_tangent(&self) -> bool {
-        false
+        self.1
+    }
+    fn symmetric_tangent_at_rest(&self) -> bool {
+        self.1
     }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         self.0.elastic_constants()
@@ -166,8 +171,8 @@ fn general_kernel_equals_the_structured_one_for_solids() {
         .unwrap();
     for &kind in ALL_KINDS {
         let mesh = Arc::new(Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], kind, [0.0; 3]).unwrap());
-        let a = Model::new(mesh.clone(), Arc::new(svk)).unwrap();
-        let b = Model::new(mesh, Arc::new(GeneralPath(svk))).unwrap();
+        let a = Model::new(mesh.clone(), Arc::new(GeneralPath(svk, true))).unwrap();
+        let b = Model::new(mesh, Arc::new(GeneralPath(svk, false))).unwrap();
         assert!(a.has_symmetric_tangent() && !b.has_symmetric_tangent());
         let e = random_state(a.mesh(), 0.05, 3);
         let v = random_velocity(&a, 20.0, 4);

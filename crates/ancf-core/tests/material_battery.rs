@@ -16,7 +16,9 @@
 //!    and `has_symmetric_tangent()` against it: a law claiming symmetry must have a symmetric
 //!    full tangent, a law denying it must show an asymmetry somewhere (else the flag costs an LU
 //!    for nothing). For a law without a symmetric tangent the structured terms are only claimed
-//!    at `F_dot = 0` (the static path) and checked there;
+//!    at `F_dot = 0` (the static path) and checked there (the Kelvin-Voigt solids' viscous
+//!    stiffness `F dS_v/dF` included, at strain rates that make the viscous stress as large as
+//!    the elastic one);
 //! 3. the damping tangent (`damping_terms`, the same structure for `dP/dF_dot`, and the full
 //!    `damping_tangent`) against central differences of `P` in `F_dot`; a rate-independent law
 //!    must ignore `F_dot` and have none;
@@ -68,12 +70,6 @@ struct Law {
     /// `(E, nu)` the law must linearize to at `F = I` (None: not a Hookean solid there, e.g. a
     /// fluid).
     hooke: Option<(f64, f64)>,
-    /// Whether the stiffness tangent (`stiffness_tangent`, and `tangent_terms` for a law with a
-    /// symmetric tangent) is the consistent `dP/dF` also where `F_dot != 0`. False is a
-    /// known gap, tested as such (see [`stiffness_tangent_matches_stress`]): the law's
-    /// stiffness leaves out `F dS_rate/dF` at fixed `F_dot` (Newton on it is then a
-    /// quasi-Newton method for rate-dependent stresses).
-    rate_terms_in_stiffness: bool,
 }
 
 fn lame(e: f64, nu: f64) -> (f64, f64) {
@@ -95,9 +91,6 @@ fn solid(mat: Box<dyn Material>, e: f64, nu: f64, alpha: f64) -> Law {
         // check that F_dot is ignored
         rate: if alpha > 0.0 { 1.0 / alpha } else { 1.0 },
         hooke: Some((e, nu)),
-        // Kelvin-Voigt (material/mod.rs): the stiffness holds the viscous stress in the
-        // geometric term only, not the change of E' = sym(F^T F_dot) with F
-        rate_terms_in_stiffness: alpha == 0.0,
     }
 }
 
@@ -130,7 +123,6 @@ fn fluid(mu: f64, k: f64, lambda_v: f64, rate: f64) -> Law {
         viscosity: 2.0 * mu + lambda_v,
         rate,
         hooke: None,
-        rate_terms_in_stiffness: true,
     }
 }
 
@@ -275,62 +267,44 @@ fn stress_is_energy_gradient(law: &Law, seed: u64) {
     );
 }
 
-/// Check 2: The stiffness tangent against differences of `P(F, F_dot)` in `F` (F_dot held).
-///
-/// A law with `rate_terms_in_stiffness = false` is checked against `P` with its rate part
-/// `S(F, F_dot) - S(F, 0)` frozen at the base state (what its tangent claims to be), and must
-/// *fail* the full check wherever `F_dot != 0`: once the missing term is added, this test says
-/// so and the flag is to be flipped (a strict expected failure, not a silenced one).
+/// Check 2: The stiffness tangent against differences of `P(F, F_dot)` in `F` (F_dot held):
+/// the full `stiffness_tangent` everywhere, the structured `tangent_terms` wherever the law
+/// claims them whole (a symmetric law everywhere, any law at `F_dot = 0`). A law with
+/// `symmetric_tangent_at_rest()` must be symmetric at `F_dot = 0`. (Until issue 21 the
+/// Kelvin-Voigt solids left `F dS_v/dF` out at `F_dot != 0`: that gap reached 1.6e-1 x stiffness
+/// on these states and failed the full check by six decades.)
 fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
     let mut worst: f64 = 0.0;
-    let mut gap: f64 = 0.0;
     let mut asymmetry: f64 = 0.0;
+    let mut gap: f64 = 0.0;
     let symmetric = law.mat.has_symmetric_tangent();
+    let at_rest = law.mat.symmetric_tangent_at_rest();
     for (f, fd) in states(law, seed) {
         let t = law.mat.tangent_terms(&f, &fd);
         let a9 = law.mat.stiffness_tangent(&f, &fd);
         let asym = (a9 - a9.transpose()).amax() / law.stiffness;
         asymmetry = asymmetry.max(asym);
-        if symmetric {
+        if symmetric || (at_rest && fd.amax() == 0.0) {
             assert!(
                 asym < EXACT_TOL,
-                "has_symmetric_tangent() but the full tangent is asymmetric by {asym:.2e}"
+                "has_symmetric_tangent() (or symmetric_tangent_at_rest() at F_dot = 0) but the \
+                 full tangent is asymmetric by {asym:.2e}"
             );
         }
         let full = |k: usize, l: usize| {
             let d = unit(k, l) * H;
             (first_pk(law, &(f + d), &fd) - first_pk(law, &(f - d), &fd)) / (2.0 * H)
         };
-        let err_full = tangent_error(&t, &full) / law.stiffness;
-        let err9_full = tangent9_error(&a9, &full) / law.stiffness;
-        let (err, err9) = if law.rate_terms_in_stiffness {
-            // the structured terms of a law without a symmetric tangent: at F_dot = 0 only
-            let err = if symmetric || fd.amax() == 0.0 {
-                err_full
-            } else {
-                0.0
-            };
-            (err, err9_full)
+        // the structured terms of a law without a symmetric tangent: at F_dot = 0 only (what
+        // they leave out elsewhere is reported as the gap)
+        let err_structured = tangent_error(&t, &full) / law.stiffness;
+        let err = if symmetric || fd.amax() == 0.0 {
+            err_structured
         } else {
-            let rate_part = law.mat.second_pk(&f, &fd) - law.mat.elastic_pk(&f);
-            let frozen = |g: &Matrix3<f64>| g * (law.mat.elastic_pk(g) + rate_part);
-            let dp = |k: usize, l: usize| {
-                let d = unit(k, l) * H;
-                (frozen(&(f + d)) - frozen(&(f - d))) / (2.0 * H)
-            };
-            if fd.amax() > 0.0 {
-                gap = gap.max(err_full);
-                assert!(
-                    err_full > 1e3 * FD_TOL && err9_full > 1e3 * FD_TOL,
-                    "the stiffness tangent is now consistent at F_dot != 0 (error {err_full:.2e}): \
-                     set rate_terms_in_stiffness = true for this law"
-                );
-            }
-            (
-                tangent_error(&t, &dp) / law.stiffness,
-                tangent9_error(&a9, &dp) / law.stiffness,
-            )
+            gap = gap.max(err_structured);
+            0.0
         };
+        let err9 = tangent9_error(&a9, &full) / law.stiffness;
         assert!(
             err < FD_TOL,
             "structured stiffness tangent differs from dP/dF by {err:.2e} x stiffness at F = {f}, F_dot = {fd}"
@@ -341,15 +315,15 @@ fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
         );
         worst = worst.max(err).max(err9);
     }
-    eprintln!("|K - dP/dF| / stiffness <= {worst:.2e}; asymmetry {asymmetry:.2e}");
+    eprintln!(
+        "|K - dP/dF| / stiffness <= {worst:.2e}; asymmetry {asymmetry:.2e}; the structured \
+         terms alone would be off by {gap:.2e} at F_dot != 0"
+    );
     if !symmetric {
         assert!(
             asymmetry > 1e3 * FD_TOL,
             "has_symmetric_tangent() is false but the tangent is symmetric ({asymmetry:.2e})"
         );
-    }
-    if !law.rate_terms_in_stiffness {
-        eprintln!("known gap: the rate terms left out of K reach {gap:.2e} x stiffness");
     }
 }
 

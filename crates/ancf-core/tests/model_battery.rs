@@ -295,7 +295,9 @@ fn patch_test_distorted_mesh() {
 }
 
 /// Kelvin-Voigt damping: the damping matrix equals the central difference of the internal
-/// forces in the velocities (they are linear in them: exact up to round-off), and a rigid
+/// forces in the velocities (they are linear in them: exact up to round-off), the stiffness at
+/// fixed velocities the central difference in the positions (issue 21: it holds the viscous
+/// stiffness `F dS_v/dF`, so Newton on a damped solid is Newton), and a rigid
 /// velocity field (translation + rotation) produces no viscous force (`E' = sym(F^T W F) = 0`).
 #[test]
 fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
@@ -352,6 +354,37 @@ fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
                     );
                 }
             }
+            // the stiffness at fixed velocities, dQ(e, v)/de, with the viscous term F dS_v/dF
+            // (not symmetric: the general kernel): central differences in e, truncation
+            // ~h^2 |Q'''| ~ 1e-12 x max|K|, against an error of that term's size (alpha |F'|
+            // ~ 0.02 x 3 of the elastic stiffness) if it were left out
+            let mut k = m.pattern();
+            m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
+            let kd = k.to_dense();
+            let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+            let (mut err_k, mut asym): (f64, f64) = (0.0, 0.0);
+            let h = 1e-6;
+            for j in 0..m.n_dofs() {
+                let (mut ep, mut em) = (e.clone(), e.clone());
+                ep[j] += h;
+                em[j] -= h;
+                let fp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
+                let fm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
+                for i in 0..m.n_dofs() {
+                    err_k = err_k.max(((fp[i] - fm[i]) / (2.0 * h) - kd[i][j]).abs());
+                    asym = asym.max((kd[i][j] - kd[j][i]).abs());
+                }
+            }
+            let (err_k, asym) = (err_k / kmax, asym / kmax);
+            eprintln!("{kind:?}/{name}: |K(e, v) - FD| / max|K| = {err_k:.2e}, asymmetry {asym:.2e}");
+            assert!(
+                err_k < 1e-7,
+                "{kind:?}/{name}: K(e, v) differs from FD by {err_k:.2e} x max|K|"
+            );
+            assert!(
+                asym > 1e-4,
+                "{kind:?}/{name}: K(e, v) symmetric ({asym:.2e})? the viscous stiffness is missing"
+            );
             // rigid velocity of the deformed state e: v = w x r + v0 (positions), w x r_X
             let w = Vector3::new(0.3, -1.1, 0.7);
             let dpn = m.mesh().dofs_per_node();

@@ -21,7 +21,8 @@
 //!
 //! ## Full tangent
 //! A law whose tangent is not of that symmetric form (the Newtonian fluid: its viscous stress
-//! depends on F through `F^-1` and `J` at fixed `F_dot`) gives the full 9x9 `dP/dF` and
+//! depends on F through `F^-1` and `J` at fixed `F_dot`; a Kelvin-Voigt solid: through
+//! `E' = sym(F^T F_dot)`, [`kelvin_voigt_stiffness`]) gives the full 9x9 `dP/dF` and
 //! `dP/dF_dot` ([`Material::stiffness_tangent`], [`Material::damping_tangent`], rows `3 i + j`
 //! for `P_ij`, columns `3 k + l` for `F_kl`) and says [`Material::has_symmetric_tangent`] = false;
 //! the element kernel then computes every block
@@ -148,6 +149,16 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn has_symmetric_tangent(&self) -> bool {
         true
     }
+    /// Whether the tangent is symmetric at `F_dot = 0` (the static path: no velocities), where
+    /// the structured terms are exact for every law here; by default
+    /// [`Material::has_symmetric_tangent`]. The Kelvin-Voigt solids say true: their only
+    /// asymmetric term, [`kelvin_voigt_stiffness`], vanishes at rest, so statics keeps the
+    /// structured kernel and Cholesky. A law saying true must also have its whole damping
+    /// tangent in [`Material::damping_terms`] (the model assembles it with the structured
+    /// kernel).
+    fn symmetric_tangent_at_rest(&self) -> bool {
+        self.has_symmetric_tangent()
+    }
     /// The full stiffness tangent `dP/dF` at fixed `F_dot` (module docs, "Full tangent");
     /// by default the structured terms written out.
     fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
@@ -215,6 +226,32 @@ pub fn kelvin_voigt_terms(alpha: f64, lambda: f64, mu: f64, f: &Matrix3<f64>) ->
         ab: Some((Matrix3::identity() * (alpha * mu), f * f.transpose())),
         sg: Matrix3::zeros(),
     }
+}
+
+/// The part of `dP_v/dF` at fixed `F'` that [`kelvin_voigt_terms`]' geometric term leaves out:
+/// `F dS_v/dF`, the change of `E' = sym(F^T F')` with F. With `dE' = sym(dF^T F')`,
+/// `dS_v = alpha (lambda tr(dE') I + 2 mu dE')` and `P_v = F S_v`,
+/// ```text
+/// F dS_v/dF [(i,j),(k,l)] = alpha (lambda F_ij F'_kl + mu F_il F'_kj + mu (F F'^T)_ik d_jl)
+/// ```
+/// not symmetric in (ij, kl) when `F' != 0` (so a damped solid's consistent tangent goes
+/// through the general kernel, see [`Material::has_symmetric_tangent`]); zero at `F' = 0`.
+pub fn kelvin_voigt_stiffness(
+    alpha: f64,
+    lambda: f64,
+    mu: f64,
+    f: &Matrix3<f64>,
+    f_dot: &Matrix3<f64>,
+) -> Tangent9 {
+    let ffd = f * f_dot.transpose();
+    Tangent9::from_fn(|r, c| {
+        let (i, j, k, l) = (r / 3, r % 3, c / 3, c % 3);
+        let mut v = lambda * f[(i, j)] * f_dot[(k, l)] + mu * f[(i, l)] * f_dot[(k, j)];
+        if j == l {
+            v += mu * ffd[(i, k)];
+        }
+        alpha * v
+    })
 }
 
 /// Checks a Kelvin-Voigt retardation time.

@@ -3,7 +3,7 @@
 //! the same (E, nu) for small strain; robust at large strain. Requires `J = det F > 0`:
 //! at `J <= 0` the energy is infinite and the stress is reported as NaN, which the solvers catch.
 
-use super::{lame, Material, MaterialKind, TangentTerms};
+use super::{lame, Material, MaterialKind, Tangent9, TangentTerms};
 use crate::error::Result;
 use nalgebra::Matrix3;
 
@@ -99,6 +99,21 @@ impl Material for NeoHookean {
     }
     fn is_rate_dependent(&self) -> bool {
         self.damping > 0.0
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
+        self.damping == 0.0
+    }
+    fn symmetric_tangent_at_rest(&self) -> bool {
+        true
+    }
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        let t = self.tangent_terms(f, f_dot).to_full();
+        if self.damping > 0.0 {
+            t + super::kelvin_voigt_stiffness(self.damping, self.lambda, self.mu, f, f_dot)
+        } else {
+            t
+        }
     }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         Some((self.young_modulus, self.poisson_ratio))

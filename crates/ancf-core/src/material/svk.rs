@@ -2,7 +2,7 @@
 //! `E = (F^T F - I) / 2`. The law Chrono's `ChElementHexaANCF_3843` uses; not stable in strong
 //! compression (use [`super::NeoHookean`] there).
 
-use super::{lame, Material, MaterialKind, TangentTerms};
+use super::{lame, Material, MaterialKind, Tangent9, TangentTerms};
 use crate::error::Result;
 use nalgebra::Matrix3;
 
@@ -94,6 +94,21 @@ impl Material for SaintVenantKirchhoff {
     }
     fn is_rate_dependent(&self) -> bool {
         self.damping > 0.0
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
+        self.damping == 0.0
+    }
+    fn symmetric_tangent_at_rest(&self) -> bool {
+        true
+    }
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        let t = self.tangent_terms(f, f_dot).to_full();
+        if self.damping > 0.0 {
+            t + super::kelvin_voigt_stiffness(self.damping, self.lambda, self.mu, f, f_dot)
+        } else {
+            t
+        }
     }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         Some((self.young_modulus, self.poisson_ratio))
