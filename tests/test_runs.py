@@ -56,15 +56,29 @@ try:
     print(json.dumps({"caught": None}))
 except ancf.RunInterrupted as exc:
     p = getattr(exc, "partial", None)
+    # CPU time of the process over the next 0.5 s: a solve left running in the background
+    # would burn it
+    c0 = time.process_time()
+    time.sleep(0.5)
+    busy = time.process_time() - c0
     print(json.dumps({
         "caught": type(exc).__name__,
         "keyboard": isinstance(exc, KeyboardInterrupt),
         "ancf": isinstance(exc, ancf.AncfError),
         "message": str(exc),
-        "rows": None if p is None else len(p["t"]),
-        "state": None if p is None else len(p["state"]),
+        "busy": busy,
+        "rows": None if p is None or "t" not in p else len(p["t"]),
+        "state": None if p is None or "state" not in p else len(p["state"]),
         "status": None if p is None else p["status"],
-        "summary_status": None if p is None else p["summary"]["status"],
+        "summary_status": None if p is None or "summary" not in p else p["summary"]["status"],
+        "static": None if p is None or "e" not in p else {
+            "e": len(p["e"]),
+            "load_steps_done": p["load_steps_done"],
+            "load_factor": p["load_factor"],
+            "iterations": p["iterations"],
+            "per_step": len(p["iterations_per_step"]),
+            "moved": float(np.abs(p["e"] - mesh.reference_state()).max()),
+        },
     }), flush=True)
 """
 
@@ -103,11 +117,22 @@ def test_ctrl_c_ends_a_long_run_within_a_second_with_the_partial_result(case):
     assert got["caught"] == "RunInterrupted", got
     assert got["keyboard"] and got["ancf"], got
     assert "PanicException" not in err, err
+    # nothing goes on after the exception (issue 21: the static Newton used to finish in
+    # the background; it now checks a cancel token every iteration)
+    assert got["busy"] < 0.2, f"the process used {got['busy']:.2f} s of CPU after the interrupt"
     if case != "solve_static":
         # the partial result: the rows up to the interrupt and the state there
         assert got["rows"] >= 2, got
         assert got["state"] > 0, got
         assert got["status"] == got["summary_status"] == "interrupted", got
+    else:
+        # the state of the last converged load step, with the counts up to there
+        st = got["static"]
+        assert got["status"] == "interrupted", got
+        assert st is not None and st["e"] > 0, got
+        assert st["load_steps_done"] >= 1 and st["per_step"] == st["load_steps_done"], got
+        assert st["load_factor"] == st["load_steps_done"] / 1000000, got
+        assert st["iterations"] >= st["load_steps_done"] and st["moved"] > 0.0, got
 
 
 @pytest.fixture

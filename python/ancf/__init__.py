@@ -231,6 +231,10 @@ class Model:
         ------
         ConvergenceError
             Newton did not converge (the message gives the step, iterations and residual).
+        RunInterrupted
+            Ctrl-C: the solve stops at its next Newton iteration; ``.partial`` holds the state
+            of the last converged load step (``"e"``), ``load_steps_done``, ``load_factor``,
+            the iterations so far and ``status`` ("interrupted").
         """
         e, info = self._inner.solve_static(
             _ints(clamped_nodes, "clamped_nodes"),

@@ -72,4 +72,4 @@ pub use output::{probe, vtk};
 pub use probe::Probe;
 pub use reduce::Reduction;
 pub use sparse::CscMatrix;
-pub use statics::{StaticOptions, StaticProblem, StaticSolution};
+pub use statics::{CancelToken, StaticOptions, StaticProblem, StaticSolution};

@@ -9,7 +9,7 @@
 
 use crate::constraint::Constraints;
 use crate::error::{AncfError, Result};
-pub use crate::integrator::statics::StaticOptions;
+pub use crate::integrator::statics::{CancelToken, StaticOptions};
 use crate::integrator::statics::{newton_load_steps, norm};
 use crate::model::Model;
 use crate::reduce::Reduction;
@@ -167,7 +167,7 @@ impl Model {
         let mut k = self.pattern();
         let mut lu: Option<SparseLu> = None;
         let mut kq = red.reduce_matrix(&k);
-        let (total, per_step, last) = newton_load_steps(
+        let outcome = newton_load_steps(
             o,
             norm(&fq_ext),
             &mut e,
@@ -185,7 +185,7 @@ impl Model {
                     // Cholesky only where the material promises a symmetric tangent (the
                     // general kernel's matrices are not mirrored, so the upper triangle alone
                     // would not be the matrix)
-                    lu = Some(if self.has_symmetric_tangent() {
+                    lu = Some(if self.has_symmetric_tangent_at_rest() {
                         SparseLu::new_symmetric(&kq)?
                     } else {
                         SparseLu::new(&kq)?
@@ -202,14 +202,21 @@ impl Model {
                 Ok(norm(&dq))
             },
         )?;
-        Ok(StaticSolution {
+        let sol = StaticSolution {
             e,
-            iterations: total,
-            iterations_per_step: per_step,
-            residual: last.0,
-            residual_scale: last.1,
+            iterations: outcome.iterations,
+            iterations_per_step: outcome.per_step,
+            residual: outcome.last.0,
+            residual_scale: outcome.last.1,
             wall_time: t0.elapsed().as_secs_f64(),
             n_free: red.n_reduced,
-        })
+        };
+        match (outcome.cancelled, &o.cancel) {
+            (Some(why), Some(token)) => {
+                token.set_partial(sol);
+                Err(AncfError::Interrupted(why))
+            }
+            _ => Ok(sol),
+        }
     }
 }

@@ -8,7 +8,7 @@ use ancf_core::dynamics::{DynamicOptions, DynamicSummary, LinearSolverKind, Step
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
 use ancf_core::quadrature::rule_for;
-use ancf_core::{Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
+use ancf_core::{CancelToken, Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -16,10 +16,10 @@ use std::sync::Arc;
 
 use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
-use crate::error::{input_error, named, IntoPy};
+use crate::error::{self, input_error, named, IntoPy};
 use crate::material::material_from;
 use crate::mesh::PyMesh;
-use crate::run::{interruptible, set_status, unfinished, Watch};
+use crate::run::{set_status, unfinished, Watch};
 
 /// The most Newton iterations per step and load steps a run takes (a larger value is a typo).
 const MAX_ITERATIONS: usize = 100_000;
@@ -217,6 +217,81 @@ fn copy_summary(out: &Bound<'_, PyDict>, summary: &Bound<'_, PyDict>) -> PyResul
     Ok(())
 }
 
+/// Run a static solve (`solve(opts)`, `opts` carrying a fresh cancel token) on a worker thread
+/// with the GIL released, checking the signals every 50 ms. On Ctrl-C the token is cancelled,
+/// the solve stops at its next Newton iteration and is waited for (nothing goes on in the
+/// background), and `ancf.RunInterrupted` is raised with `.partial`: the state of the last
+/// converged load step as `"e"`, the solve info so far (`iterations`, `iterations_per_step` of
+/// the completed load steps, ...), `load_steps_done`, `load_factor` and `status`
+/// ("interrupted").
+fn cancellable_static(
+    py: Python<'_>,
+    mut opts: StaticOptions,
+    solve: impl FnOnce(StaticOptions) -> ancf_core::Result<StaticSolution> + Send + 'static,
+) -> PyResult<StaticSolution> {
+    use std::sync::mpsc;
+    use std::time::Duration;
+    let token = CancelToken::new();
+    opts.cancel = Some(token.clone());
+    let load_steps = opts.load_steps;
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .name("ancf solve_static".into())
+        .spawn(move || {
+            let _ = tx.send(solve(opts));
+        })
+        .map_err(|e| input_error(py, format!("cannot start the solve_static thread: {e}")))?;
+    let interrupted = py.detach(|| loop {
+        match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(v) => return Ok(v),
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    token.cancel();
+                    // the solve ends at its next iteration: wait for it
+                    return Err((e, rx.recv().ok()));
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Ok(Err(ancf_core::AncfError::Convergence(
+                    "the solve_static thread stopped without a result (an internal error)".into(),
+                )))
+            }
+        }
+    });
+    let (signal_error, result) = match interrupted {
+        Ok(result) => return result.py(py),
+        Err(x) => x,
+    };
+    let why = match result {
+        // it finished before it saw the token: the result stands
+        Some(Ok(sol)) => return Ok(sol),
+        Some(Err(ancf_core::AncfError::Interrupted(why))) => why,
+        Some(Err(other)) => return Err(error::to_py(py, other)),
+        None => "the solve_static thread stopped without a result".into(),
+    };
+    if !signal_error.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
+        // another exception from a signal handler: that one
+        return Err(signal_error);
+    }
+    let err = error::to_py(
+        py,
+        ancf_core::AncfError::Interrupted(format!(
+            "solve_static interrupted (Ctrl-C): {why}; the result up to there is on .partial"
+        )),
+    );
+    if let Some(sol) = token.take_partial() {
+        let partial = PyDict::new(py);
+        static_info(&sol, &partial)?;
+        let done = sol.iterations_per_step.len();
+        partial.set_item("load_steps_done", done)?;
+        partial.set_item("load_factor", done as f64 / load_steps as f64)?;
+        partial.set_item("e", to_array1(py, sol.e))?;
+        set_status(&partial, "interrupted")?;
+        let _ = err.value(py).setattr("partial", partial);
+    }
+    Err(err)
+}
+
 /// How a static solution was reached, into `info`.
 fn static_info(sol: &StaticSolution, info: &Bound<'_, PyDict>) -> PyResult<()> {
     info.set_item("iterations", sol.iterations)?;
@@ -313,11 +388,10 @@ impl PyModel {
         info.set_item("n_reduced", red.n_reduced)?;
         info.set_item("rank", red.rank)?;
         info.set_item("redundant", red.redundant.len())?;
-        let (model, problem, opts) = (self.inner.clone(), problem.clone(), opts.clone());
-        interruptible(py, "solve_static", move || {
+        let (model, problem) = (self.inner.clone(), problem.clone());
+        cancellable_static(py, opts.clone(), move |opts| {
             model.solve_static_reduced(&problem, &red, &opts)
-        })?
-        .py(py)
+        })
     }
 }
 
@@ -588,10 +662,7 @@ impl PyModel {
                     .py(py)?;
                 problem.fixed_dofs.extend(fixed_dofs);
                 let model = self.inner.clone();
-                interruptible(py, "solve_static", move || {
-                    model.solve_static(&problem, &opts)
-                })?
-                .py(py)?
+                cancellable_static(py, opts, move |opts| model.solve_static(&problem, &opts))?
             }
             Some(c) => {
                 self.solve_constrained(py, &problem, &opts, c, &clamped, &fixed_dofs, &info)?

@@ -387,6 +387,7 @@ pub fn parts(s: &Scene) -> Result<Parts> {
         max_iterations: s.statics.max_iterations,
         tolerance: s.statics.tolerance,
         initial: None,
+        cancel: None,
     };
     Ok(Parts {
         model: Arc::new(model),
