@@ -1,6 +1,8 @@
 //! The `[container]` scene section (issue 10 item 3): fluid scenes, moving slip walls and the
 //! wall reaction forces (force ON the wall BY the fluid, N; see `ancf_core::scene::walls`).
 
+mod common;
+
 use ancf_core::scene::Scene;
 
 /// The 1 m water cube (2 x 2 x 2 bricks) with a `[container]` section and dynamics appended.
@@ -116,8 +118,8 @@ size = [1.0, 1.0, 1.0]
 
 /// The closed full tank (lid) moved at `x_c = 0.3 sin(3 t)`: the fluid moves rigidly with it,
 /// so the x-walls together push `m a = 1000 kg * 0.3 m * 9 s^-2 = 2700 N` at the extremes.
-/// Within 1%: the backward-difference acceleration and the scheme's phase error are
-/// O((omega dt)^2) ~ 1e-5 at dt = 1e-3.
+/// Within 1%: the scheme's phase error (and that of the acceleration, taken from the equations of
+/// motion at each step) is O((omega dt)^2) ~ 1e-5 at dt = 2e-3.
 #[test]
 fn closed_tank_moved_harmonically_pushes_m_a() {
     let s = scene(
@@ -186,4 +188,67 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
         *xk = det(m) / d;
     }
     x
+}
+
+/// Issue 21: the wall forces are second order in time. The closed full tank pushed from rest
+/// as `x_c = t^3 / 3` (so `a_c = 2 t`, zero jerk-free start: the fluid moves with the tank up to
+/// a damped compression ripple); the x-walls' total force at t = 0.1, 0.2, 0.3 on a dt ladder
+/// against a run at dt / 8 of the finest. The acceleration from the equations of motion at the
+/// recorded state gives the order of the state (2, generalized-alpha); the backward difference
+/// it replaced was first order (its error `h/2 m a_c' = 1000 h N` dominated: measured order
+/// 1.0). The force itself is `m a_c = 2000 t N` up to the ripple (checked at 1 %).
+#[test]
+fn wall_forces_are_second_order_in_time() {
+    let run_at = |dt: f64| {
+        let s = scene(&format!(
+            r#"
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 10.0
+bulk_modulus = 1.0e6
+bulk_viscosity = 2.0e3
+
+[dynamics]
+t_end = 0.3
+dt = {dt}
+output_every = 1
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom", "lid"]
+motion = {{ x = {{ polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] }} }}
+"#
+        ));
+        let (cols, rows) = run(&s);
+        let (im, ip) = (column(&cols, "wall_x-_fx"), column(&cols, "wall_x+_fx"));
+        // the force at t = 0.1, 0.2, 0.3 (rows at multiples of dt)
+        [0.1, 0.2, 0.3].map(|t| {
+            let (_, v) = rows
+                .iter()
+                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                .unwrap();
+            v[im] + v[ip]
+        })
+    };
+    let reference = run_at(2.5e-4);
+    for (k, t) in [0.1, 0.2, 0.3].iter().enumerate() {
+        let ma = 2000.0 * t;
+        assert!(
+            (reference[k] - ma).abs() < 0.01 * ma,
+            "x-walls at t = {t}: {} N vs m a = {ma} N",
+            reference[k]
+        );
+    }
+    let dts = [4e-3, 2e-3, 1e-3];
+    let errors: Vec<f64> = dts
+        .iter()
+        .map(|&dt| {
+            let f = run_at(dt);
+            (0..3).map(|k| (f[k] - reference[k]).abs()).fold(0.0, f64::max)
+        })
+        .collect();
+    let order = common::fitted_order(&dts, &errors);
+    println!("wall force error against dt = 2.5e-4: {errors:.3e?} N at dt {dts:?}: order {order:.2}");
+    assert!(order > 1.7, "the wall force converges at order {order:.2} in dt");
 }

@@ -366,6 +366,10 @@ impl Scene {
         let mut walls =
             walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref())
                 .with_reduction(&red);
+        if system.is_none() {
+            // no multipliers: the walls' accelerations from the equations of motion
+            walls = walls.with_equations_of_motion(model, &red)?;
+        }
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);
             last = (info.kinetic, info.strain);

@@ -8,9 +8,15 @@
 //! `fz = -m g`, downward). A slip wall is frictionless: the two tangential columns are zero.
 //! Summing position coordinates gives the net force because the position shape functions of
 //! ANCF elements sum to one (a translation moves only the position coordinates).
-//! The acceleration is the backward difference of the velocities of two accepted steps
-//! (`(e'_n - e'_{n-1}) / (t_n - t_{n-1})`, first order in time); the row at t = 0 takes
-//! `e'' = 0`.
+//! The acceleration is the one the equations of motion give at the recorded state (issue 21):
+//! `M_q q'' = -B^T (Q_int(e, e') - Q_ext + M e_p''(t))`, `e'' = B q'' + e_p''(t)` (M_q
+//! factorized once per run), which is the implicit integrator's own `q''` (generalized-alpha
+//! solves for the accelerations that satisfy equilibrium at t_n) up to its Newton tolerance, and
+//! the same at t = 0. The force then has the accuracy of the state: second order in time (it
+//! was the backward difference `(e'_n - e'_{n-1}) / h`, first order, until issue 21). With
+//! bodies and joints the equations hold multipliers the walls do not see: there the acceleration
+//! is the three-point backward difference of the velocities (second order on any step
+//! sequence; the first step takes the two-point one, the row at t = 0 `e'' = 0`).
 //!
 //! **Wall work** (column `wall_work`, J): the power of the constraint forces is `R . e'`, and
 //! with `e' = B q' + e_p'(t)` and `B^T R = 0` it is `R . e_p'(t)`: only the prescribed
@@ -28,7 +34,13 @@ use super::build::Wall;
 use crate::error::Result;
 use crate::model::Model;
 use crate::reduce::Reduction;
-use crate::sparse::CscMatrix;
+use crate::sparse::{CscMatrix, SparseLu};
+
+/// The accelerations from the equations of motion: the reduction and the factorized `M_q`.
+struct Equations<'a> {
+    red: &'a Reduction,
+    mq: SparseLu,
+}
 
 /// The state the forces and the wall work need between steps.
 pub struct WallForces<'a> {
@@ -39,8 +51,11 @@ pub struct WallForces<'a> {
     q_ext: Vec<f64>,
     /// The mass matrix without its stored zeros (empty without walls).
     mass: Option<CscMatrix>,
-    /// `(t, M e')` at the last recorded state, and `M e''` (the backward difference).
-    previous: Option<(f64, Vec<f64>)>,
+    /// Where `e''` comes from: the equations of motion (None: the difference of the velocities).
+    equations: Option<Equations<'a>>,
+    /// `(t, M e')` at the last two recorded states (the newest last; the work integral's step
+    /// and, without `equations`, the difference), and `M e''`.
+    previous: Vec<(f64, Vec<f64>)>,
     m_accel: Vec<f64>,
     /// `Q_int(e, e') - Q_ext` at the last recorded state.
     q_net: Vec<f64>,
@@ -68,7 +83,8 @@ impl<'a> WallForces<'a> {
             reduction: None,
             q_ext,
             mass: (!walls.is_empty()).then(|| model.mass_matrix().compact()),
-            previous: None,
+            equations: None,
+            previous: Vec::new(),
             m_accel: vec![0.0; n],
             q_net: vec![0.0; n],
             work: None,
@@ -84,6 +100,19 @@ impl<'a> WallForces<'a> {
         self
     }
 
+    /// Take the accelerations from the equations of motion of the flexible system reduced by
+    /// `red` (no bodies, no joints: the reduced equations are then `B^T R = 0` alone), with its
+    /// mass matrix factorized here once (nothing without walls).
+    pub fn with_equations_of_motion(mut self, model: &Model, red: &'a Reduction) -> Result<Self> {
+        if self.mass.is_some() && red.n_reduced > 0 {
+            let m = red.reduce_matrix(model.mass_matrix());
+            let mut mq = SparseLu::new_symmetric(&m)?;
+            mq.factorize(&m)?;
+            self.equations = Some(Equations { red, mq });
+        }
+        Ok(self)
+    }
+
     /// Record an accepted step's state (every step, so the difference spans one step and the
     /// work integral sees every step).
     pub fn step(&mut self, model: &Model, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
@@ -91,19 +120,48 @@ impl<'a> WallForces<'a> {
             return Ok(());
         };
         let n = self.m_accel.len();
-        // M e' once per step: the backward-difference inertia `M e''` and both work terms
+        // M e' once per step: both work terms (and the difference's inertia)
         let mv = mass.mul_vec_symmetric(&ev[..n]);
-        let h = self.previous.as_ref().map_or(0.0, |(t0, _)| t - t0);
-        if let Some((_, mv0)) = &self.previous {
-            if h > 0.0 {
-                for ((a, v), v0) in self.m_accel.iter_mut().zip(&mv).zip(mv0) {
-                    *a = (v - v0) / h;
-                }
-            }
-        }
+        let h = self.previous.last().map_or(0.0, |(t0, _)| t - t0);
         let q = model.internal_forces_with_velocity(&e[..n], Some(&ev[..n]))?;
         for ((r, q), f) in self.q_net.iter_mut().zip(q).zip(&self.q_ext) {
             *r = q - f;
+        }
+        if let Some(eq) = &self.equations {
+            // M_q q'' = -B^T (Q_int - Q_ext + M e_p''), M e'' = M (B q'' + e_p'')
+            let ep2 = eq.red.e_p(t, 2);
+            let mut rhs = self.q_net.clone();
+            if eq.red.is_rheonomic() {
+                for (r, m) in rhs.iter_mut().zip(mass.mul_vec_symmetric(&ep2[..n])) {
+                    *r += m;
+                }
+            }
+            let mut qa: Vec<f64> = eq.red.reduce_vector(&rhs).iter().map(|x| -x).collect();
+            eq.mq.solve_in_place(&mut qa)?;
+            let mut acc = eq.red.b.mul_vec(&qa);
+            for (a, p) in acc.iter_mut().zip(&ep2) {
+                *a += p;
+            }
+            self.m_accel = mass.mul_vec_symmetric(&acc[..n]);
+        } else if let Some((t1, mv1)) = self.previous.last().filter(|_| h > 0.0) {
+            let h1 = t - t1;
+            match self.previous.first().filter(|(t2, _)| t1 - t2 > 0.0) {
+                // three points: the derivative at t of the parabola through them
+                Some((t2, mv2)) if self.previous.len() == 2 => {
+                    let h2 = t1 - t2;
+                    let c0 = (2.0 * h1 + h2) / (h1 * (h1 + h2));
+                    let c1 = -(h1 + h2) / (h1 * h2);
+                    let c2 = h1 / (h2 * (h1 + h2));
+                    for (((a, v), v1), v2) in self.m_accel.iter_mut().zip(&mv).zip(mv1).zip(mv2) {
+                        *a = c0 * v + c1 * v1 + c2 * v2;
+                    }
+                }
+                _ => {
+                    for ((a, v), v1) in self.m_accel.iter_mut().zip(&mv).zip(mv1) {
+                        *a = (v - v1) / h1;
+                    }
+                }
+            }
         }
         if let Some(red) = self.reduction {
             let (ep1, ep2) = (red.e_p(t, 1), red.e_p(t, 2));
@@ -118,7 +176,10 @@ impl<'a> WallForces<'a> {
             self.work = Some((b0, integrand, integral));
             self.work_now = boundary - b0 + integral;
         }
-        self.previous = Some((t, mv));
+        if self.previous.len() == 2 {
+            self.previous.remove(0);
+        }
+        self.previous.push((t, mv));
         Ok(())
     }
 
