@@ -466,3 +466,87 @@ fn constrained_plate_refinement() {
     );
     assert!((ratios[2] - 1.0).abs() < 0.05, "ratios {ratios:?}");
 }
+
+/// Issue 21, "the point D question": the sloshing tets' gradient jump at D = (0.25, 0.25, 0)
+/// (the scenes' mirror image of the paper's point, see `sloshing_tets_plain.toml`) grows from
+/// 1.4e-2 (1^3 cells, 5 tets) to 3.6e-2 (2^3) over the 5 s run. The element and the probe are
+/// not the cause: a fixed smooth deformation `x = X + eps u(X)` put on the nodes (the exact
+/// nodal positions and gradients, as the ANCF coordinates are) has a jump at D that falls with
+/// the cell size h at order ~1 (the ANCF tetrahedron does not reproduce complete quadratics,
+/// tests/refinement.rs; the jump is the gradient's interpolation error, O(h |u''|)) on every
+/// mesh where D lies on an interface (n = 1, 2, 3, 6). What grows in the runs is the
+/// deformation itself: the coarse five-tet blocks are stiff (locked by the penalty, 36 reduced
+/// DOF on 1^3), so the strain at D grows with refinement faster than the jump does (max |E|
+/// 3.2e-2, 4.1e-2, 9.4e-2 on 1^3, 2^3, 3^3, the jump 2.3e-2, 5.8e-2, 5.7e-2: their ratio falls
+/// 0.73 -> 1.42 -> 0.61 with no trend the jump alone would show, measured with `ancf run` on
+/// the scene plus a strain probe at D). Also shown here: on 4^3 (and any n divisible by 4) D is a
+/// mesh node, where ANCF elements share F exactly: the probe refuses it (no interface to cross),
+/// which is why the figure's 4^3 row fails. On D the two elements are *edge* neighbours (on
+/// 1^3 the corner tetrahedra at (1, 0, 0) and (0, 1, 0) meet only on the bottom diagonal, an
+/// edge of the central one): only the derivative along the edge is continuous there, so
+/// `dF_i1 = -dF_i2` (checked) while every other direction may jump.
+#[test]
+fn point_d_jump_of_a_smooth_field_falls_with_refinement() {
+    let eps = 0.05;
+    let pi = std::f64::consts::PI;
+    // a smooth, non-polynomial deformation and its gradient
+    let map = |x: [f64; 3]| -> (Vector3<f64>, Matrix3<f64>) {
+        let (s1, c1) = (pi * x[0]).sin_cos();
+        let (s2, c2) = (pi * x[1]).sin_cos();
+        let z2 = x[2] * x[2];
+        let u = Vector3::new(s1 * c2 * (1.0 + z2), c1 * s2 + x[0] * x[2], s1 * s2 * x[2]);
+        #[rustfmt::skip]
+        let g = Matrix3::new(
+            pi * c1 * c2 * (1.0 + z2), -pi * s1 * s2 * (1.0 + z2), 2.0 * s1 * c2 * x[2],
+            -pi * s1 * s2 + x[2], pi * c1 * c2, x[0],
+            pi * c1 * s2 * x[2], pi * s1 * c2 * x[2], s1 * s2,
+        );
+        (Vector3::from(x) + u * eps, Matrix3::identity() + g * eps)
+    };
+    let d = [0.25, 0.25, 0.0];
+    let mut hs = Vec::new();
+    let mut jumps = Vec::new();
+    for n in [1usize, 2, 3, 6] {
+        let mesh = Mesh::box_mesh([1.0; 3], [n; 3], ElementKind::TetAncf, [0.0; 3]).unwrap();
+        let dpn = mesh.dofs_per_node();
+        let mut e = mesh.reference_state().to_vec();
+        for (node, x) in mesh.nodes().iter().enumerate() {
+            let (r, f) = map(*x);
+            for i in 0..3 {
+                e[node * dpn + i] = r[i];
+                for j in 0..3 {
+                    e[node * dpn + 3 * (j + 1) + i] = f[(i, j)];
+                }
+            }
+        }
+        let ((a, xa), (b, xb)) =
+            ancf_core::probe::interface_pair(&mesh, d, None, Some([1.0, -1.0, 0.0])).unwrap();
+        let (ra, fa) = mesh.evaluate(a, xa, &e).unwrap();
+        let (rb, fb) = mesh.evaluate(b, xb, &e).unwrap();
+        let jump = fa - fb;
+        eprintln!(
+            "{n}^3: D between elements {a} and {b}: max |dF| = {:.3e}, position gap {:.1e}",
+            jump.amax(),
+            (ra - rb).norm()
+        );
+        assert!((ra - rb).norm() < 1e-12, "the elements meet at D");
+        // edge neighbours: the derivative along the edge (1, 1, 0) is continuous
+        let along = jump * Vector3::new(1.0, 1.0, 0.0);
+        assert!(along.amax() < 1e-12 * (1.0 + jump.amax()), "dF (1,1,0) = {along}");
+        hs.push(1.0 / n as f64);
+        jumps.push(jump.amax());
+    }
+    let order = fitted_order(&hs, &jumps);
+    eprintln!("jump at D of the interpolated field: {jumps:.3e?}, fitted order in h {order:.2}");
+    assert!(
+        jumps.windows(2).all(|w| w[1] < w[0]),
+        "the jump must fall with refinement: {jumps:?}"
+    );
+    assert!(order > 0.8, "order {order:.2} of the jump at D");
+    // 4^3: D is a node (vertex (1, 1, 0) of the cells): no interface to cross
+    let mesh = Mesh::box_mesh([1.0; 3], [4; 3], ElementKind::TetAncf, [0.0; 3]).unwrap();
+    let err = ancf_core::probe::interface_pair(&mesh, d, None, Some([1.0, -1.0, 0.0]))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("does not cross one interface"), "{err}");
+}
