@@ -9,8 +9,8 @@
 
 use crate::constraint::Constraints;
 use crate::error::{AncfError, Result};
-pub use crate::integrator::statics::{CancelToken, StaticOptions};
 use crate::integrator::statics::{newton_load_steps, norm};
+pub use crate::integrator::statics::{CancelToken, StaticOptions};
 use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::SparseLu;

@@ -245,10 +245,22 @@ motion = {{ x = {{ polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] }} }}
         .iter()
         .map(|&dt| {
             let f = run_at(dt);
-            (0..3).map(|k| (f[k] - reference[k]).abs()).fold(0.0, f64::max)
+            (0..3)
+                .map(|k| (f[k] - reference[k]).abs())
+                .fold(0.0, f64::max)
         })
         .collect();
     let order = common::fitted_order(&dts, &errors);
-    println!("wall force error against dt = 2.5e-4: {errors:.3e?} N at dt {dts:?}: order {order:.2}");
-    assert!(order > 1.7, "the wall force converges at order {order:.2} in dt");
+    let errors_s = sci(&errors);
+    println!("wall force error against dt = 2.5e-4: {errors_s} N at dt {dts:?}: order {order:.2}");
+    assert!(
+        order > 1.7,
+        "the wall force converges at order {order:.2} in dt"
+    );
+}
+
+/// `[1.00e0, 2.50e-3, ...]` (the Debug list of a vector in scientific notation).
+fn sci(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:.2e}")).collect();
+    format!("[{}]", items.join(", "))
 }

@@ -532,12 +532,16 @@ fn point_d_jump_of_a_smooth_field_falls_with_refinement() {
         assert!((ra - rb).norm() < 1e-12, "the elements meet at D");
         // edge neighbours: the derivative along the edge (1, 1, 0) is continuous
         let along = jump * Vector3::new(1.0, 1.0, 0.0);
-        assert!(along.amax() < 1e-12 * (1.0 + jump.amax()), "dF (1,1,0) = {along}");
+        assert!(
+            along.amax() < 1e-12 * (1.0 + jump.amax()),
+            "dF (1,1,0) = {along}"
+        );
         hs.push(1.0 / n as f64);
         jumps.push(jump.amax());
     }
     let order = fitted_order(&hs, &jumps);
-    eprintln!("jump at D of the interpolated field: {jumps:.3e?}, fitted order in h {order:.2}");
+    let jumps_s = sci(&jumps);
+    eprintln!("jump at D of the interpolated field: {jumps_s}, fitted order in h {order:.2}");
     assert!(
         jumps.windows(2).all(|w| w[1] < w[0]),
         "the jump must fall with refinement: {jumps:?}"
@@ -549,4 +553,10 @@ fn point_d_jump_of_a_smooth_field_falls_with_refinement() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("does not cross one interface"), "{err}");
+}
+
+/// `[1.00e0, 2.50e-3, ...]` (the Debug list of a vector in scientific notation).
+fn sci(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:.2e}")).collect();
+    format!("[{}]", items.join(", "))
 }

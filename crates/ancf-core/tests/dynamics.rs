@@ -9,6 +9,7 @@ use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::DynamicOptions;
 use ancf_core::interface::max_interface_jump;
 use ancf_core::loads::{nodes_on_plane, traction_forces};
+use ancf_core::Material;
 use ancf_core::{
     Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions,
     StaticProblem, TimeFunction,
@@ -496,8 +497,7 @@ fn newton_residuals(m: &Model, e0: &[f64], v0: &[f64], h: f64, iterations: usize
         m.add_tangent(&e1, Some(&v1), 1.0, &mut k).unwrap();
         m.add_damping(&e1, &v1, gamma / (beta * h), &mut k).unwrap();
         let kd = k.to_dense();
-        let jac =
-            nalgebra::DMatrix::from_fn(n, n, |i, j| kd[i][j] + mass[i][j] / (beta * h * h));
+        let jac = nalgebra::DMatrix::from_fn(n, n, |i, j| kd[i][j] + mass[i][j] / (beta * h * h));
         let d = jac
             .lu()
             .solve(&nalgebra::DVector::from_vec(r))
@@ -524,14 +524,20 @@ fn kelvin_voigt_newton_converges_quadratically() {
         .unwrap()
         .with_damping(0.05)
         .unwrap();
-    let mesh =
-        Arc::new(Mesh::box_mesh([1.0, 0.5, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let mesh = Arc::new(
+        Mesh::box_mesh([1.0, 0.5, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
     let full = Model::new(mesh.clone(), Arc::new(svk)).unwrap();
     let quasi = Model::new(mesh.clone(), Arc::new(WithoutViscousStiffness(svk))).unwrap();
     assert!(!full.has_symmetric_tangent() && quasi.has_symmetric_tangent());
     let x = nalgebra::Matrix3::new(0.3, -0.8, 0.5, 0.9, -0.2, -0.6, 0.1, 0.7, -0.4);
     let reference = mesh.reference_state().to_vec();
-    let e0 = common::affine_state(&mesh, &reference, &(nalgebra::Matrix3::identity() + x * 0.15), [0.0; 3]);
+    let e0 = common::affine_state(
+        &mesh,
+        &reference,
+        &(nalgebra::Matrix3::identity() + x * 0.15),
+        [0.0; 3],
+    );
     let g = nalgebra::Matrix3::new(0.5, 1.0, -0.3, -0.7, 0.2, 0.9, 0.4, -0.6, -0.5) * 20.0;
     let rand = common::random_state(&mesh, 0.02, 9);
     let v0: Vec<f64> = common::affine_state(&mesh, &reference, &g, [0.0; 3])
@@ -543,14 +549,21 @@ fn kelvin_voigt_newton_converges_quadratically() {
     let rel = |r: Vec<f64>| r.iter().map(|x| x / r[0]).collect::<Vec<_>>();
     let new = rel(newton_residuals(&full, &e0, &v0, h, 8));
     let old = rel(newton_residuals(&quasi, &e0, &v0, h, 8));
-    eprintln!("full Newton:  {new:.2e?}");
-    eprintln!("before (quasi-Newton): {old:.2e?}");
+    let new_s = sci(&new);
+    eprintln!("full Newton:  {new_s}");
+    let old_s = sci(&old);
+    eprintln!("before (quasi-Newton): {old_s}");
     let quadratic: Vec<f64> = new.windows(2).map(|w| w[1] / (w[0] * w[0])).collect();
     let linear: Vec<f64> = old.windows(2).map(|w| w[1] / w[0]).collect();
-    eprintln!("full: r_k+1 / r_k^2 = {quadratic:.2e?}; before: r_k+1 / r_k = {linear:.2e?}");
+    let linear_s = sci(&linear);
+    let quadratic_s = sci(&quadratic);
+    eprintln!("full: r_k+1 / r_k^2 = {quadratic_s}; before: r_k+1 / r_k = {linear_s}");
     // converged to round-off (1e-13 of the first residual) within 5 iterations ...
-    let done = new.iter().position(|&r| r < 1e-13).expect("full Newton converges");
-    assert!(done <= 5, "full Newton took {done} iterations: {new:.2e?}");
+    let done = new
+        .iter()
+        .position(|&r| r < 1e-13)
+        .expect("full Newton converges");
+    assert!(done <= 5, "full Newton took {done} iterations: {new_s}");
     // ... quadratically: every step above round-off squares the residual (times a bound)
     for (k, w) in new.windows(2).enumerate().take(done) {
         if w[1] > 1e-12 {
@@ -566,7 +579,7 @@ fn kelvin_voigt_newton_converges_quadratically() {
     let mid = &linear[1..5];
     assert!(
         mid.iter().all(|&c| c > 1e-3 && c < 0.5),
-        "the tangent without F dS_v/dF should contract linearly: {linear:.2e?}"
+        "the tangent without F dS_v/dF should contract linearly: {linear_s}"
     );
     assert!(
         old[done] > 1e3 * new[done].max(1e-16),
@@ -590,9 +603,17 @@ fn kelvin_voigt_newton_converges_quadratically() {
             .newton_iterations
     };
     let (it_full, it_quasi) = (iterations(&full), iterations(&quasi));
-    eprintln!("generalized-alpha, 10 steps: {it_full} Newton iterations (full), {it_quasi} (before)");
+    eprintln!(
+        "generalized-alpha, 10 steps: {it_full} Newton iterations (full), {it_quasi} (before)"
+    );
     assert!(
         it_full < it_quasi,
         "full Newton took {it_full} iterations, the quasi-Newton {it_quasi}"
     );
+}
+
+/// `[1.00e0, 2.50e-3, ...]` (the Debug list of a vector in scientific notation).
+fn sci(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:.2e}")).collect();
+    format!("[{}]", items.join(", "))
 }

@@ -376,7 +376,9 @@ fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
                 }
             }
             let (err_k, asym) = (err_k / kmax, asym / kmax);
-            eprintln!("{kind:?}/{name}: |K(e, v) - FD| / max|K| = {err_k:.2e}, asymmetry {asym:.2e}");
+            eprintln!(
+                "{kind:?}/{name}: |K(e, v) - FD| / max|K| = {err_k:.2e}, asymmetry {asym:.2e}"
+            );
             assert!(
                 err_k < 1e-7,
                 "{kind:?}/{name}: K(e, v) differs from FD by {err_k:.2e} x max|K|"

@@ -241,12 +241,13 @@ fn cancellable_static(
             let _ = tx.send(solve(opts));
         })
         .map_err(|e| input_error(py, format!("cannot start the solve_static thread: {e}")))?;
-    let interrupted = py.detach(|| loop {
+    let watch = token.clone();
+    let interrupted = py.detach(move || loop {
         match rx.recv_timeout(Duration::from_millis(50)) {
             Ok(v) => return Ok(v),
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if let Err(e) = Python::attach(|py| py.check_signals()) {
-                    token.cancel();
+                    watch.cancel();
                     // the solve ends at its next iteration: wait for it
                     return Err((e, rx.recv().ok()));
                 }

@@ -45,7 +45,10 @@ impl CancelToken {
     /// initial state if none), the iterations so far, `iterations_per_step` holding the
     /// completed load steps only.
     pub fn take_partial(&self) -> Option<StaticSolution> {
-        self.partial.lock().unwrap_or_else(|p| p.into_inner()).take()
+        self.partial
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
     }
 
     pub(crate) fn set_partial(&self, sol: StaticSolution) {
