@@ -271,8 +271,9 @@ fn stress_is_energy_gradient(law: &Law, seed: u64) {
 /// the full `stiffness_tangent` everywhere, the structured `tangent_terms` wherever the law
 /// claims them whole (a symmetric law everywhere, any law at `F_dot = 0`). A law with
 /// `symmetric_tangent_at_rest()` must be symmetric at `F_dot = 0`. (Until issue 21 the
-/// Kelvin-Voigt solids left `F dS_v/dF` out at `F_dot != 0`: that gap reached 1.6e-1 x stiffness
-/// on these states and failed the full check by six decades.)
+/// Kelvin-Voigt solids left `F dS_v/dF` out at `F_dot != 0`: what the structured terms alone
+/// miss, printed as the gap, is 1.0 to 1.2 x stiffness on these states, seven decades above
+/// the tolerance.)
 fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
     let mut worst: f64 = 0.0;
     let mut asymmetry: f64 = 0.0;
