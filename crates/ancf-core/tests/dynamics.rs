@@ -9,7 +9,6 @@ use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::DynamicOptions;
 use ancf_core::interface::max_interface_jump;
 use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::Material;
 use ancf_core::{
     Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions,
     StaticProblem, TimeFunction,
