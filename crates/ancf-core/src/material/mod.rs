@@ -254,6 +254,22 @@ pub fn kelvin_voigt_stiffness(
     })
 }
 
+/// A Kelvin-Voigt solid's full stiffness tangent: its structured terms `t` written out plus
+/// [`kelvin_voigt_stiffness`] with `(alpha, lambda, mu)` (nothing added when alpha = 0).
+pub fn with_kelvin_voigt(
+    t: TangentTerms,
+    (alpha, lambda, mu): (f64, f64, f64),
+    f: &Matrix3<f64>,
+    f_dot: &Matrix3<f64>,
+) -> Tangent9 {
+    let full = t.to_full();
+    if alpha > 0.0 {
+        full + kelvin_voigt_stiffness(alpha, lambda, mu, f, f_dot)
+    } else {
+        full
+    }
+}
+
 /// Checks a Kelvin-Voigt retardation time.
 pub fn check_damping(alpha: f64) -> Result<f64> {
     if alpha.is_finite() && alpha >= 0.0 {

@@ -108,12 +108,8 @@ impl Material for NeoHookean {
         true
     }
     fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
-        let t = self.tangent_terms(f, f_dot).to_full();
-        if self.damping > 0.0 {
-            t + super::kelvin_voigt_stiffness(self.damping, self.lambda, self.mu, f, f_dot)
-        } else {
-            t
-        }
+        let t = self.tangent_terms(f, f_dot);
+        super::with_kelvin_voigt(t, (self.damping, self.lambda, self.mu), f, f_dot)
     }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         Some((self.young_modulus, self.poisson_ratio))
