@@ -225,3 +225,35 @@ def test_run_frames_of_a_fluid_at_rest_are_hydrostatic(tmp_path):
     m0 = meshio.read(frames[0])
     np.testing.assert_allclose(m0.point_data["J"], 1.0, rtol=0, atol=1e-15)
     np.testing.assert_allclose(m0.point_data["pressure"], 0.0, rtol=0, atol=1e-9)
+
+
+def _readme_section(title):
+    import pathlib
+
+    text = (pathlib.Path(__file__).resolve().parent.parent / "README.md").read_text()
+    start = text.index(f"## {title}")
+    end = text.find("\n## ", start + 1)
+    return text[start : end if end > 0 else None]
+
+
+def test_the_readme_lists_exactly_the_fields_and_statuses_a_run_writes(tmp_path):
+    """The README's "What a run writes" names the VTU point fields of a fluid run's frame and
+    the status words: both lists are read from the README and compared with what the code
+    writes (the frame's point data, the status vocabulary of ``ancf.Status``), so a field or a
+    word added, renamed or dropped on either side fails here."""
+    import re
+
+    section = _readme_section("What a run writes")
+    vtu_part = section[section.index("series.pvd") : section.index("summary.json")]
+    listed = set(re.findall(r"`([A-Za-z_]+)`", vtu_part)) - {"series.pvd"}
+    out = tmp_path / "run"
+    ancf.Scene.from_toml(HYDROSTATIC).run(out_dir=str(out))
+    frame = sorted((out / "vtu").glob("frame_*.vtu"))[-1]
+    written = set(meshio.read(frame).point_data)
+    assert listed == written, (listed, written)
+
+    status_part = section[section.index("`status`") :]
+    words = tuple(re.findall(r"`([a-z]+ed)`", status_part))
+    from ancf._status import WORDS
+
+    assert words == WORDS, words

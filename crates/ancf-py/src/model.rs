@@ -235,7 +235,7 @@ fn cancellable_static(
                 if let Err(e) = Python::attach(|py| py.check_signals()) {
                     watch.cancel();
                     // the solve ends at its next iteration: wait for it
-                    return Err((e, rx.recv().ok()));
+                    return Err(Box::new((e, rx.recv().ok())));
                 }
             }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
@@ -247,7 +247,7 @@ fn cancellable_static(
     });
     let (signal_error, result) = match interrupted {
         Ok(result) => return result.py(py),
-        Err(x) => x,
+        Err(x) => *x,
     };
     let why = match result {
         // it finished before it saw the token: the result stands

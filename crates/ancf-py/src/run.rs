@@ -15,7 +15,9 @@ use ancf_core::AncfError;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::mpsc;
 use std::sync::Mutex;
+use std::time::Duration;
 
 use crate::error;
 
@@ -151,4 +153,51 @@ pub fn set_status(out: &Bound<'_, PyDict>, status: &str) -> PyResult<()> {
         s.set_item("status", &word)?;
     }
     Ok(())
+}
+
+/// Run `f` on a worker thread with the GIL released, checking the signals every 50 ms: Ctrl-C
+/// returns `ancf.RunInterrupted` at once. For calls without an observer or cancel token (a
+/// scene's static run): the abandoned worker runs to its end in the background and its
+/// result is dropped.
+pub fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    what: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::Builder::new()
+        .name(format!("ancf {what}"))
+        .spawn(move || {
+            // the receiver is gone after an interrupt: nobody wants the result then
+            let _ = tx.send(f());
+        })
+        .map_err(|e| error::input_error(py, format!("cannot start the {what} thread: {e}")))?;
+    py.detach(move || loop {
+        match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(v) => return Ok(v),
+            Err(mpsc::RecvTimeoutError::Timeout) => Python::attach(|py| py.check_signals())
+                .map_err(|e| {
+                    Python::attach(|py| {
+                        if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                            error::to_py(
+                                py,
+                                AncfError::Interrupted(format!("{what} interrupted (Ctrl-C)")),
+                            )
+                        } else {
+                            e
+                        }
+                    })
+                })?,
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(Python::attach(|py| {
+                    error::to_py(
+                        py,
+                        AncfError::Convergence(format!(
+                            "the {what} thread stopped without a result (an internal error)"
+                        )),
+                    )
+                }))
+            }
+        }
+    })
 }

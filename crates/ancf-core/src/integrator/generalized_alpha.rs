@@ -20,7 +20,7 @@
 //! - **Step rejection**: a step whose Newton fails is retried with half the step (down to
 //!   `min_dt`, then an error naming the time and the cause); the step grows back after success.
 //! - **Time**: full steps land on the grid `t = k dt` (snapped, not an accumulated sum), the
-//!   last step is shortened to land on `t_end` exactly ([`next_time`]).
+//!   last step is shortened to land on `t_end` exactly (`next_time`).
 //! - **Velocity projection** (with constraints): index 3 alone leaves the velocities off the
 //!   constraint manifold by O(h), so after each step they are projected in the mass metric,
 //!   `[[M, G^T], [G, 0]] [dv; mu] = [0; -Phi']` (the smallest change in kinetic energy).

@@ -122,7 +122,7 @@ pub(crate) fn locate_message(msg: &str, text: &str, file: &str) -> String {
     }
 }
 
-/// A scene error with the field's file, line and caret (see [`locate_message`]); other errors
+/// A scene error with the field's file, line and caret (see `locate_message`); other errors
 /// pass through.
 pub fn locate(e: AncfError, text: &str, file: &str) -> AncfError {
     match e {

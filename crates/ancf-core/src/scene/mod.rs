@@ -500,7 +500,9 @@ impl Scene {
                 .with_reduction(&red);
         if system.is_none() {
             // no multipliers: the walls' accelerations from the equations of motion
-            walls = walls.with_equations_of_motion(model, &red)?;
+            walls = walls
+                .with_equations_of_motion(model, &red)
+                .map_err(unbuilt)?;
         }
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             max_violation = max_violation.max(info.constraint_violation);

@@ -602,7 +602,7 @@ pub struct PlaneSpec {
     /// The plane's normal axis: 0 (X1), 1 (X2) or 2 (X3).
     #[schemars(range(max = 2))]
     pub axis: usize,
-    /// The plane's coordinate X[axis] (m).
+    /// The plane's coordinate `X[axis]` (m).
     #[schemars(extend("x-unit" = "m"))]
     pub value: f64,
 }
@@ -631,7 +631,7 @@ pub struct TractionSpec {
     /// The plane's normal axis: 0 (X1), 1 (X2) or 2 (X3).
     #[schemars(range(max = 2))]
     pub axis: usize,
-    /// The plane's coordinate X[axis] (m).
+    /// The plane's coordinate `X[axis]` (m).
     #[schemars(extend("x-unit" = "m"))]
     pub value: f64,
     /// The traction vector, force per reference area (Pa = N/m^2).
