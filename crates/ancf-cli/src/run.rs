@@ -337,9 +337,11 @@ impl Progress {
 /// comment (e.g. "The paper's soft pendulum (Sections 2.1, 5.2), two ANCF bricks of 1 x 0.2 x
 /// 0.2 m"), then the sizes.
 fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
+    // the opening comment block, after any editor directives (`#:schema ...`) and blank lines
     let comment: Vec<&str> = text
         .lines()
         .map(str::trim)
+        .skip_while(|l| l.is_empty() || l.starts_with("#:"))
         .take_while(|l| l.starts_with('#'))
         .map(|l| l.trim_start_matches('#').trim())
         .collect();

@@ -314,9 +314,32 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
         let mut jp: Vec<Vec<Point>> = jump_names.iter().map(|_| Vec::new()).collect();
         let mut tp = Vec::new();
         for v in &values {
-            let mut run_scene = match v {
-                Some(x) => with_field(&sc, &field, *x)?,
-                None => sc.clone(),
+            let unit = field_unit(&field).map_or(String::new(), |u| format!(" {u}"));
+            let what = match v {
+                Some(x) => format!("cells {tag}, {field} = {x:e}{unit}"),
+                None => format!("cells {tag}"),
+            };
+            let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
+            let failed_row = |e: &str| {
+                println!("{what}: failed: {e}");
+                let status = format!("\"failed: {}\"", e.replace('"', "'"));
+                let empty = ",".repeat(jump_names.len() + probe_cols.len());
+                format!("{tag},{vtext},,,,,,,{status}{empty}\n")
+            };
+            // a value its field's rules refuse is that run's failure, a row like the others
+            let prepared = match v {
+                Some(x) => with_field(&sc, &field, *x),
+                None => Ok(sc.clone()),
+            };
+            let mut run_scene = match prepared {
+                Ok(s) => s,
+                // a path that names no field is the command's error, not a run's
+                Err(e) if e.contains("is not a field of") => return Err(e),
+                Err(e) => {
+                    failures += 1;
+                    csv += &failed_row(&e);
+                    continue;
+                }
             };
             if let Some(cells) = m {
                 if run_scene.mesh.cells != *cells {
@@ -327,12 +350,6 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
                     drop_unlocatable(&mut run_scene)?;
                 }
             }
-            let unit = field_unit(&field).map_or(String::new(), |u| format!(" {u}"));
-            let what = match v {
-                Some(x) => format!("cells {tag}, {field} = {x:e}{unit}"),
-                None => format!("cells {tag}"),
-            };
-            let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
             match run_one(&run_scene, &jump_names, &probe_cols) {
                 Ok(o) => {
                     let jumps = if jump_names.is_empty() {
@@ -378,10 +395,7 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
                 }
                 Err(e) => {
                     failures += 1;
-                    println!("{what}: failed: {e}");
-                    let status = format!("\"failed: {}\"", e.replace('"', "'"));
-                    let empty = ",".repeat(jump_names.len() + probe_cols.len());
-                    csv += &format!("{tag},{vtext},,,,,,,{status}{empty}\n");
+                    csv += &failed_row(&e);
                 }
             }
         }

@@ -71,7 +71,8 @@ fn misspelled_field_is_named() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("youngs_modulus") && err.contains("line"),
+        // the field, and where it is: `bad.toml:<line>)` and the caret line
+        err.contains("youngs_modulus") && err.contains("bad.toml:") && err.contains('^'),
         "{err}"
     );
 }

@@ -59,7 +59,8 @@ fn assert_failed_run(tag: &str, text: &str, want: &[&str]) {
 #[test]
 fn toml_syntax_error_leaves_a_failed_summary() {
     let text = scene("cantilever").replace("[material]", "[material");
-    assert_failed_run("syntax", &text, &["line"]);
+    // the file with the line of the unclosed table, and the caret under it
+    assert_failed_run("syntax", &text, &["scene.toml:", "^"]);
 }
 
 #[test]

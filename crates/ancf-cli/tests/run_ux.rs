@@ -148,7 +148,8 @@ fn warnings_go_to_stderr_and_the_summary() {
     let o = run(
         &scene,
         &out,
-        &["--t-end", "0.5", "--dt", "1", "--set", "output.vtu_every=0"],
+        // dt = 2: Newton converges from steps of 0.125 = dt / 16 on (dt = 1 stops at dt / 8)
+        &["--t-end", "0.5", "--dt", "2", "--set", "output.vtu_every=0"],
     );
     let s = summary(&out);
     let w = s["warnings"].as_array().unwrap();

@@ -98,7 +98,11 @@ fn non_finite_numbers_are_rejected_naming_the_field() {
             let mut s = pendulum();
             mutate(&mut s, bad);
             let msg = expect_named(s.validate().map(|_| s.clone()), field, "validate");
-            assert!(msg.contains("finite"), "{msg}");
+            // the rule broken ("finite", or the field's own range) and the value given
+            assert!(
+                msg.contains("finite") || msg.contains(&format!("got {bad}")),
+                "{msg}"
+            );
             // the same scene through a TOML file and a JSON text
             let mut m = pendulum();
             mutate(&mut m, MARK);
@@ -119,7 +123,10 @@ fn non_finite_numbers_are_rejected_naming_the_field() {
             assert!(json.contains(&json_mark), "{field}: mark not in {json}");
             let json = json.replace(&json_mark, json_tok);
             let msg = expect_named(Scene::from_json(&json), field_path(field), "json");
-            assert!(msg.contains("finite"), "{msg}");
+            assert!(
+                msg.contains("finite") || msg.contains(&format!("got {bad}")),
+                "{msg}"
+            );
             assert!(!msg.contains("line 1 column"), "{msg}");
             // and a scene changed after parsing is checked when it is built
             let mut s = pendulum();

@@ -7,7 +7,12 @@ use ancf_core::scene::Scene;
 
 /// The 1 m water cube (2 x 2 x 2 bricks) with a `[container]` section and dynamics appended.
 fn scene(extra: &str) -> Scene {
-    let text = format!(
+    Scene::from_toml(&scene_text(extra)).unwrap()
+}
+
+/// The text of [`scene`].
+fn scene_text(extra: &str) -> String {
+    format!(
         r#"
 [mesh]
 element = "brick"
@@ -19,8 +24,7 @@ gravity = [0.0, 0.0, -9.81]
 
 {extra}
 "#
-    );
-    Scene::from_toml(&text).unwrap()
+    )
 }
 
 /// Run and return (columns, rows of (t, values)).
@@ -39,8 +43,10 @@ fn column(cols: &[String], name: &str) -> usize {
 }
 
 fn build_error(extra: &str) -> String {
-    let s = scene(extra);
-    match s.check() {
+    // a field's own rules are checked when the scene is read, the rest when it is built; a
+    // fluid scene is a dynamic one (a static fluid problem is singular and refused)
+    let text = scene_text(&format!("{extra}\n[dynamics]\nt_end = 0.01\ndt = 0.01\n"));
+    match Scene::from_toml(&text).and_then(|s| s.check()) {
         Ok(_) => String::new(),
         Err(e) => e.to_string(),
     }

@@ -284,7 +284,10 @@ fn scene_fields_build_the_mixed_fluid() {
     let base = "[mesh]\nelement = \"brick\"\nsize = [1.0, 1.0, 1.0]\ncells = [1, 1, 1]\n\
                 [material]\nmodel = \"newtonian_fluid\"\ndensity = 1000.0\nviscosity = 1e-3\n\
                 bulk_modulus = 1e8\n";
-    let build = |extra: &str| Scene::from_toml(&format!("{base}{extra}")).and_then(|s| s.build());
+    // a fluid scene is a dynamic one (its static problem is singular and refused)
+    let dynamics = "[dynamics]\nt_end = 0.01\ndt = 0.01\n";
+    let build =
+        |extra: &str| Scene::from_toml(&format!("{base}{extra}{dynamics}")).and_then(|s| s.build());
     let (m, _, _) = build("incompressibility = \"mixed\"\npressure_stabilization = 2e5\n").unwrap();
     let f = m
         .material()

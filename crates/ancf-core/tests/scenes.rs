@@ -253,7 +253,13 @@ fn joint_errors_name_the_field() {
 /// the traction's work; unknown integrators, and the explicit one with rigid bodies, are errors.
 #[test]
 fn explicit_and_implicit_integrators_agree_on_a_loaded_cantilever() {
+    // rho_inf = 1 (no numerical damping) for the implicit run; the explicit scheme takes none
     let text = |integrator: &str, dt: f64| {
+        let rho_inf = if integrator == "generalized_alpha" {
+            "rho_inf = 1.0"
+        } else {
+            ""
+        };
         format!(
             r#"
 [mesh]
@@ -275,7 +281,7 @@ traction = [0.0, 0.0, -20.0]
 [dynamics]
 t_end = 0.3
 dt = {dt}
-rho_inf = 1.0
+{rho_inf}
 integrator = "{integrator}"
 output_every = 10
 [[probe]]
