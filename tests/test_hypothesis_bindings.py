@@ -288,7 +288,11 @@ def material_case(draw):
     args = dict(FLUID_ARGS if cls is ancf.NewtonianFluid else SOLID_ARGS)
     bad = draw(st.sampled_from(sorted(args)))
     if bad == "incompressibility":
-        args[bad] = draw(st.one_of(st.sampled_from([*INCOMPRESSIBILITY, "Mixed"]), st.text(0, 6)))
+        args[bad] = draw(
+            st.one_of(
+                st.sampled_from([*INCOMPRESSIBILITY, "Mixed"]), st.text(min_size=0, max_size=6)
+            )
+        )
     else:
         args[bad] = draw(st.one_of(wild_floats, wild_ints))
     return cls, args, bad

@@ -26,7 +26,7 @@ def test_report_fast(tmp_path):
     data = json.loads((out / "report.json").read_text())
     for g in data["groups"]:
         if figures.unavailable(g["group"]) is None:
-            assert g["status"] == "ok", g
+            assert g["status"] == "finished", g
             assert f"alt='{g['group']}' src='data:image/png;base64," in page
         else:
             assert g["status"] == "not run" and g["reason"]

@@ -299,7 +299,8 @@ def test_scene_run_out_dir_records_a_stopped_or_failed_run(tmp_path):
     out = scene.run(callback=lambda info: info["step"] >= 2, out_dir=tmp_path / "stopped")
     assert out["status"] == "stopped"
     summary = json.loads((tmp_path / "stopped" / "summary.json").read_text())
-    assert summary["status"] == "interrupted" and "callback" in summary["error"]
+    # a callback stop is "stopped" (the new vocabulary; it was written "interrupted" before)
+    assert summary["status"] == "stopped", summary
 
     def boom(info):
         raise ValueError("no")

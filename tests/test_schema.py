@@ -123,9 +123,11 @@ GOOD = {
     "six tets per cell": BASE.replace('"brick"', '"tet4"').replace(
         "cells = [2, 1, 1]", "cells = [2, 1, 1]\ntets_per_cell = 6"
     ),
+    # damping acts on strain rates: a dynamic run (a static one refuses the field)
     "neo-hookean with damping": BASE.replace(
         'model = "saint_venant_kirchhoff"', 'model = "neo_hookean"\ndamping = 0.01'
-    ),
+    )
+    + DYN,
     "dynamic with a probe": BASE + DYN,
     "fluid in a tank": FLUID,
     "fluid, mixed form": FLUID.replace(

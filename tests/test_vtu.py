@@ -216,15 +216,17 @@ def test_run_frames_of_a_fluid_at_rest_are_hydrostatic(tmp_path):
     pd = m.point_data
     x3 = (m.points - pd["displacement"])[:, 2]
     pg = RHO * 9.81 * 1.0
-    np.testing.assert_allclose(pd["pressure"], pg * (1.0 - x3), rtol=0, atol=1e-5 * pg)
-    np.testing.assert_allclose(pd["J"], 1.0 - pd["pressure"] / K, rtol=0, atol=1e-12)
+    # meshio reads a one-component array as (n, 1)
+    p, j = np.ravel(pd["pressure"]), np.ravel(pd["J"])
+    np.testing.assert_allclose(p, pg * (1.0 - x3), rtol=0, atol=1e-5 * pg)
+    np.testing.assert_allclose(j, 1.0 - p / K, rtol=0, atol=1e-12)
     v_scale = 9.81 * 0.01  # g dt
     assert np.abs(pd["velocity"]).max() < 1e-5 * v_scale
     assert np.abs(pd["D"]).max() < 1e-5 * v_scale
     # the first frame is the reference state: no pressure, J = 1
     m0 = meshio.read(frames[0])
-    np.testing.assert_allclose(m0.point_data["J"], 1.0, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(m0.point_data["pressure"], 0.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.ravel(m0.point_data["J"]), 1.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(np.ravel(m0.point_data["pressure"]), 0.0, rtol=0, atol=1e-9)
 
 
 def _readme_section(title):

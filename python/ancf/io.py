@@ -81,6 +81,14 @@ def read_mesh(
         m = meshio.read(path)
     except Exception as err:  # meshio raises many kinds (ReadError, OSError, ValueError, ...)
         raise InputError(f"invalid input: cannot read mesh file {path}: {err}") from err
+    except SystemExit as err:
+        # meshio.read calls sys.exit(1) when no reader of the file's format can read it (a
+        # damaged or truncated .msh: found by tests/test_hypothesis_io.py); that must not end
+        # the user's interpreter
+        raise InputError(
+            f"invalid input: cannot read mesh file {path}: meshio could not read it as "
+            f"{os.path.splitext(str(path))[1] or 'its format'} (a damaged or truncated file?)"
+        ) from err
     blocks: dict[str, list[np.ndarray]] = {t: [] for t in _VOLUME_CELLS}
     for block in m.cells:
         if block.type in blocks:
