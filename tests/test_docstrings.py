@@ -12,13 +12,10 @@ import pkgutil
 import ancf
 
 # the submodules whose public functions are the package's API
-# ancf.figures (the report's per-figure modules, run / plot / settings) is not covered yet: its
-# helpers lack docstrings (a list for the next pass, see the docs helper's report)
 SUBMODULES = sorted(
     m.name
     for m in pkgutil.walk_packages(ancf.__path__, "ancf.")
     if not any(part.startswith("_") for part in m.name.split("."))
-    and not m.name.startswith("ancf.figures")
 )
 
 

@@ -49,6 +49,8 @@ OMEGA_THEORY = float(np.sqrt(G * np.pi * np.tanh(np.pi * H)))
 
 
 def unavailable() -> str | None:
+    """None when this build has the locking-free option (a ``NewtonianFluid`` with
+    ``incompressibility = "mixed"`` can be made), else the reason."""
     try:
         from .. import NewtonianFluid
 
@@ -198,6 +200,9 @@ def run(fast: bool = False, client=None) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """omega_1 (left, the potential-flow value dotted) and its relative error in % (right, the
+    0.5% goal dotted) against k, a line per option (finished rows only), from ``result`` of
+    :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
     for i, option in enumerate(OPTIONS):

@@ -19,6 +19,9 @@ import ancf
 
 
 def run(t_end: float = 2.0) -> dict:
+    """The plain and the curvature two-brick pendulum runs to ``t_end`` (s): ``series`` per
+    variant (t, the jump dF11 at B, the tip A's (x, z)) and the largest |jump| of each,
+    ``max_jump_plain`` and ``max_jump_curvature``."""
     out = {}
     for variant in ("plain", "curvature"):
         scene = ancf.scenes.load(f"pendulum_bricks_{variant}").with_dynamics(t_end=t_end)
@@ -34,6 +37,9 @@ def run(t_end: float = 2.0) -> dict:
 
 
 def main(argv=None) -> dict:
+    """The command line (``argv``, default ``sys.argv[1:]``): run to ``--t-end``, print the two
+    largest jumps and, with ``--plot``, plot the jumps there (needs matplotlib); returns
+    :func:`run`'s dict."""
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--t-end", type=float, default=2.0)
     p.add_argument("--plot", type=Path)

@@ -18,6 +18,10 @@ TITLE = r"Figs. 3-4: gradient jump $\Delta\mathbf{r}_{x_j}(j)$ at B (soft pendul
 
 
 def run(fast: bool = False) -> dict:
+    """The four soft-pendulum runs (``fast``: 1 s instead of 2 s): ``series`` per
+    ``<mesh>_<variant>`` (t, the diagonal jumps Delta r_xj(j) at B, (n, 3)) and the headline
+    numbers ``max_jump_x1_<mesh>_<variant>`` (Delta r_x1(1) alone) and
+    ``max_jump_<mesh>_<variant>`` (all three)."""
     runs = _pendulum.all_runs(fast)
     out: dict = {"series": {}}
     for (mesh, variant), r in runs.items():
@@ -29,6 +33,9 @@ def run(fast: bool = False) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 3 (bricks, Delta r_x1(1), its maximum in the legend) and Fig. 4 (tets, the three
+    Delta r_xj(j)) side by side, plain solid, curvature dashed, from ``result`` of :func:`run`;
+    a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     s = result["series"]

@@ -18,11 +18,16 @@ DENSITY, YOUNG = 1500.0, 1.2e6
 
 
 def centrifugal_strain(mesh: str, x1: float) -> float:
+    """The centrifugal estimate rho Omega^2 (a^2 - x1^2) / (2 E) of E11 at the reference X1 =
+    ``x1`` of the bar of ``mesh`` ("bricks": a = 2 m, "tets": a = 1 m)."""
     a = _pendulum.LENGTH[mesh]
     return DENSITY * _pendulum.OMEGA**2 * (a**2 - x1**2) / 2.0 / YOUNG
 
 
 def run(fast: bool = False) -> dict:
+    """The four soft-pendulum runs (``fast``: 1 s instead of 2 s): ``series`` per
+    ``<mesh>_<variant>`` (t, E11 at B) and the headline numbers ``centrifugal_E11_<mesh>``,
+    ``mean_E11_<mesh>_<variant>`` and ``max_E11_<mesh>_<variant>``."""
     runs = _pendulum.all_runs(fast)
     out: dict = {"series": {}}
     x1_b = {"bricks": 1.0, "tets": 2.0 / 3.0}
@@ -38,6 +43,8 @@ def run(fast: bool = False) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 9 (bricks) and Fig. 10 (tets): E11 at B against t, plain solid, curvature dashed,
+    the centrifugal estimate dotted, from ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     s = result["series"]

@@ -19,6 +19,11 @@ TITLE = r"Figs. 5-8: tip A, $X_3$ displacement and velocity (soft pendulum)"
 
 
 def run(fast: bool = False) -> dict:
+    """The four soft-pendulum runs (``fast``: 1 s instead of 2 s): ``series`` per
+    ``<mesh>_<variant>`` (t, the X3 displacement u3 and velocity v3 of the tip A) and the
+    headline numbers ``min_u3_<key>``, ``max_abs_v3_<key>``, ``max_rigid_deviation_<key>``
+    (relative to the bar length a) and ``max_u3_difference_<mesh>`` (plain vs curvature,
+    relative to a)."""
     runs = _pendulum.all_runs(fast)
     out: dict = {"series": {}}
     for (mesh, variant), r in runs.items():
@@ -41,6 +46,9 @@ def run(fast: bool = False) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Figs. 5-8 as a 2 x 2 grid: u3 (top) and v3 (bottom) of the tip A against t, bricks left,
+    tets right, plain solid, curvature dashed, from ``result`` of :func:`run`; a PNG at
+    ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     s = result["series"]

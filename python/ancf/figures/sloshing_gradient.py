@@ -16,10 +16,14 @@ TITLE = r"Figs. 12-16: sloshing, gradient jump $\Delta\mathbf{r}_{x_j}(j)$ at B"
 
 
 def unavailable() -> str | None:
+    """None when this build ships the four sloshing scenes, else the reason (a missing scene)."""
     return _sloshing.unavailable()
 
 
 def run(fast: bool = False) -> dict:
+    """The four sloshing runs (``fast``: 1 s instead of 5 s): ``series`` per
+    ``<mesh>_<variant>`` (t, the diagonal jumps Delta r_xj(j) at B, (n, 3)) and the headline
+    numbers ``max_jump_x1_<key>`` (Delta r_x1(1) alone) and ``max_jump_<key>`` (all three)."""
     out: dict = {"series": {}}
     for mesh in _sloshing.MESHES:
         for variant in _sloshing.VARIANTS:
@@ -33,6 +37,8 @@ def run(fast: bool = False) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Figs. 12-16 as a 2 x 2 grid (bricks top, tets bottom; plain left, curvature right): the
+    three Delta r_xj(j) at B against t, from ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     figs = {

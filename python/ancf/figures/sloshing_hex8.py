@@ -21,6 +21,7 @@ POINT = [1.0, 1.0, 1.0]
 
 
 def unavailable() -> str | None:
+    """None when this build ships the sloshing scenes and has the hex8 element, else the reason."""
     why = _sloshing.unavailable()
     if why:
         return why
@@ -36,6 +37,8 @@ def unavailable() -> str | None:
 
 
 def ladder(fast: bool) -> dict:
+    """The meshes (``mesh.cells``), ``{"ancf": cells, "hex8": [cells, ...]}``: fast 2^3 ANCF
+    bricks against hex8 4^3 and 8^3, full 6^3 against 6^3 and 12^3."""
     if fast:
         return {"ancf": [2, 2, 2], "hex8": [[4, 4, 4], [8, 8, 8]]}
     # 16^3 for 5 s alone takes about 20 min on 2 cores, 24^3 (the paper goes to 60^3) most of an
@@ -45,6 +48,9 @@ def ladder(fast: bool) -> dict:
 
 
 def runs(fast: bool) -> list:
+    """The study (``ancf.Run``, ``series=True``): the ANCF run first, then one per hex8 mesh of
+    :func:`ladder`, on ``sloshing_bricks_plain`` without curvature conditions and with the
+    single position probe "P" at the corner (1, 1, 1)."""
     base = _sloshing.scene("bricks", "plain", fast)
     base["dynamics"]["output_every"] = 1
     base["probe"] = [{"name": "P", "kind": "position", "point": POINT}]
@@ -65,6 +71,10 @@ def runs(fast: bool) -> list:
 
 
 def run(fast: bool = False, client=None) -> dict:
+    """Run the study (on a Dask ``client`` if given; ``fast``: the short ladder, 1 s instead of
+    5 s): ``series`` per mesh name (t, u3 of the corner) and ``table``, a row per mesh (mesh,
+    dof, wall_time, status, error and, where both histories exist, ``max_difference_to_ancf``
+    relative to the ANCF amplitude)."""
     items = runs(fast)
     rows, outs = execute_outputs(items, client)
     series, table = {}, []
@@ -90,6 +100,8 @@ def run(fast: bool = False, client=None) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 26: u3 of the corner (1, 1, 1) against t, ANCF solid, hex8 dashed, from ``result``
+    of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for name, s in result["series"].items():

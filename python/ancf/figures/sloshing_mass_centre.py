@@ -19,10 +19,16 @@ TITLE = r"Figs. 18-21: sloshing, mass centre $X_3$ displacement and velocity"
 
 
 def unavailable() -> str | None:
+    """None when this build ships the sloshing scenes with a ``mass_centre`` probe, else the
+    reason."""
     return _sloshing.unavailable("mass_centre")
 
 
 def run(fast: bool = False) -> dict:
+    """The four sloshing runs (``fast``: 1 s instead of 5 s): ``series`` per
+    ``<mesh>_<variant>`` (t, the X3 displacement u3 and velocity v3 of the mass centre) and the
+    headline numbers ``max_abs_u3_<key>``, ``max_abs_v3_<key>`` and ``max_u3_difference_<mesh>``
+    (plain vs curvature)."""
     out: dict = {"series": {}}
     for mesh in _sloshing.MESHES:
         for variant in _sloshing.VARIANTS:
@@ -39,6 +45,9 @@ def run(fast: bool = False) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Figs. 18-21 as a 2 x 2 grid: u3 (top) and v3 (bottom) of the mass centre against t,
+    bricks left, tets right, plain solid, curvature dashed, from ``result`` of :func:`run`; a
+    PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     what = {"u3": ("displacement", "$u_3$ [m]"), "v3": ("velocity", "$v_3$ [m/s]")}

@@ -18,14 +18,18 @@ TITLE = r"Figs. 22-23: sloshing, jump $\Delta\mathbf{r}_{x_1}(1)$ at B and CPU t
 
 
 def unavailable() -> str | None:
+    """None when this build ships the four sloshing scenes, else the reason (a missing scene)."""
     return _sloshing.unavailable()
 
 
 def penalties(fast: bool) -> list[float]:
+    """The penalties k (Pa), a decade apart: 1e5 .. 1e7 fast, 1e4 .. 1e8 full."""
     return [1e5, 1e6, 1e7] if fast else [1e4, 1e5, 1e6, 1e7, 1e8]
 
 
 def runs(fast: bool) -> list:
+    """The study (``ancf.Run``, ``series=True``): per mesh the plain sloshing scene once per k
+    of :func:`penalties` (``material.bulk_modulus``)."""
     out = []
     for mesh in _sloshing.MESHES:
         d = _sloshing.scene(mesh, "plain", fast)
@@ -36,6 +40,9 @@ def runs(fast: bool) -> list:
 
 
 def run(fast: bool = False, client=None) -> dict:
+    """Run the study (on a Dask ``client`` if given; ``fast``: fewer k, 1 s instead of 5 s):
+    ``table``, a row per (mesh, k) with status, ``max_jump_x1`` (the largest |Delta r_x1(1)| at
+    B; nan for a failed run), wall_time and error."""
     import numpy as np
 
     items = runs(fast)
@@ -58,6 +65,8 @@ def run(fast: bool = False, client=None) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 22 (the jump at B) and Fig. 23 (the wall time) against k, log-log, a line per mesh
+    (finished rows only), from ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for i, mesh in enumerate(_sloshing.MESHES):

@@ -35,6 +35,7 @@ def probe(mesh: str, d: dict) -> dict:
 
 
 def unavailable() -> str | None:
+    """None when this build ships the four sloshing scenes, else the reason (a missing scene)."""
     return _sloshing.unavailable()
 
 
@@ -50,6 +51,8 @@ def ladders(fast: bool) -> dict:
 
 
 def runs(fast: bool) -> list:
+    """The study (``ancf.Run``, ``series=True``): per mesh the plain sloshing scene with only
+    its jump probe (:func:`probe`), once per ``mesh.cells`` of :func:`ladders`."""
     out = []
     for mesh, ladder in ladders(fast).items():
         d = _sloshing.scene(mesh, "plain", fast)
@@ -62,6 +65,10 @@ def runs(fast: bool) -> list:
 
 
 def run(fast: bool = False, client=None) -> dict:
+    """Run the study (on a Dask ``client`` if given; ``fast``: the shorter ladders, 1 s instead
+    of 5 s): ``table``, a row per mesh (mesh, cells, elements, dof, status, error,
+    ``max_jump_x1`` at its probe, nan for a failed run, wall_time) and ``points``, probe name ->
+    point."""
     items = runs(fast)
     rows, outs = execute_outputs(items, client)
     points = {}
@@ -91,6 +98,9 @@ def run(fast: bool = False, client=None) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 24 (bricks, at C) and Fig. 25 (tets, at D): the largest jump against the number of
+    elements, log-log (finished rows only), noting a point that differs from the paper's, from
+    ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, mesh, fig_no in zip(axes, _sloshing.MESHES, (24, 25)):

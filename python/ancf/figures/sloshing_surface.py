@@ -22,6 +22,8 @@ TITLE = "Fig. 17: sloshing, free surface snapshots (two bricks)"
 
 
 def unavailable() -> str | None:
+    """None when this build ships the sloshing scenes and meshio is installed (it reads the VTU
+    frames), else the reason."""
     why = _sloshing.unavailable()
     if why:
         return why
@@ -64,6 +66,10 @@ def _slope_jump(ref_x1: np.ndarray, xz: np.ndarray, at: float = 0.5) -> float:
 
 
 def run(fast: bool = False) -> dict:
+    """The two-brick sloshing runs, plain and curvature (``fast``: 1 s instead of 5 s), each
+    writing about eight VTU frames to a temporary folder: ``series`` per variant, a snapshot per
+    frame (t, the surface line's x1 and x3, the slope jump at X1 = 0.5), and the headline
+    numbers ``max_elevation_range_<variant>`` and ``max_slope_jump_<variant>``."""
     out: dict = {"series": {}}
     for variant in _sloshing.VARIANTS:
         d = _sloshing.scene("bricks", variant, fast)
@@ -83,12 +89,16 @@ def run(fast: bool = False) -> dict:
 
 
 def run_dict_to(d: dict, folder) -> dict:
+    """Run the scene dict ``d`` with its output files (the VTU frames, ``series.pvd``) in
+    ``folder``; returns the run's result."""
     from .. import Scene
 
     return Scene.from_dict(d).run(out_dir=str(folder))
 
 
 def plot(result: dict, path) -> None:
+    """Fig. 17: the surface snapshots (x3 against x1, coloured by time), plain left, curvature
+    right, from ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     for ax, variant in zip(axes, _sloshing.VARIANTS):

@@ -23,6 +23,9 @@ SCENE = "pendulum_bricks_curvature"
 
 
 def settings(fast: bool) -> dict:
+    """The study's parameters: ``t_end``, the steps ``dts``, the ``rho_inf`` settings and the
+    reference run's ``reference_dt``; fast 0.25 s, three steps, two settings; full 1 s, five
+    steps, three settings."""
     if fast:
         return dict(t_end=0.25, dts=[4e-3, 2e-3, 1e-3], rho_inf=[0.8, 1.0], reference_dt=1.25e-4)
     return dict(
@@ -63,6 +66,11 @@ def _tip(row: dict) -> np.ndarray:
 
 
 def run(fast: bool = False, client=None) -> dict:
+    """Run the study of :func:`settings` (``fast``) on a Dask ``client`` if given: ``table``, a
+    row per (rho_inf, dt) with steps, Newton iterations, wall time and the tip A error against
+    the reference run;
+    ``t_end``, ``reference_dt`` and the headline numbers ``order_rho_<rho_inf>`` (the slope of
+    log error against log dt). A RuntimeError if any run failed."""
     cfg = settings(fast)
     rows = execute(runs(fast), client)
     failed = [r for r in rows if not is_finished(r["status"])]
@@ -91,6 +99,9 @@ def run(fast: bool = False, client=None) -> dict:
 
 
 def plot(result: dict, path) -> None:
+    """The error against the wall time (left, the steps labelled for the first setting) and
+    against the step (right), log-log, a line per rho_inf with its observed order, from
+    ``result`` of :func:`run`; a PNG at ``path``."""
     plt = pyplot()
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
 
