@@ -1,0 +1,148 @@
+//! The constitutive law of a scene's `[material]`: the fields each family takes, the hex8
+//! fluid's defaults and the fluid's volumetric settings (part of [`super`], the one build path).
+
+use super::super::spec::{MaterialSpec, Scene};
+use super::field;
+use crate::element::ElementKind;
+use crate::error::{AncfError, Result};
+use crate::material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
+use std::sync::Arc;
+
+pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
+    let fluid = m.model == MaterialKind::NewtonianFluid;
+    // A field of the other family is a mistake (a solid with a viscosity, a fluid with a
+    // Young's modulus): name it instead of ignoring it.
+    let foreign: [(&str, bool); 8] = [
+        ("young_modulus", fluid && m.young_modulus.is_some()),
+        ("poisson_ratio", fluid && m.poisson_ratio.is_some()),
+        ("viscosity", !fluid && m.viscosity.is_some()),
+        ("bulk_modulus", !fluid && m.bulk_modulus.is_some()),
+        ("bulk_viscosity", !fluid && m.bulk_viscosity.is_some()),
+        ("incompressibility", !fluid && m.incompressibility.is_some()),
+        (
+            "pressure_stabilization",
+            !fluid && m.pressure_stabilization.is_some(),
+        ),
+        ("hourglass_modulus", !fluid && m.hourglass_modulus.is_some()),
+    ];
+    if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
+        return Err(AncfError::Scene(format!(
+            "material.{name} is not a parameter of model {:?}",
+            model_name(m.model)
+        )));
+    }
+    let required = |name: &str, v: Option<f64>| {
+        v.ok_or_else(|| {
+            AncfError::Scene(format!(
+                "material.{name} is required for model {:?}",
+                model_name(m.model)
+            ))
+        })
+    };
+    let law: Arc<dyn Material> = match m.model {
+        MaterialKind::SaintVenantKirchhoff => Arc::new(
+            SaintVenantKirchhoff::new(
+                required("young_modulus", m.young_modulus)?,
+                required("poisson_ratio", m.poisson_ratio)?,
+                m.density,
+            )
+            .and_then(|l| l.with_damping(m.damping))
+            .map_err(|e| field("material", e))?,
+        ),
+        MaterialKind::NeoHookean => Arc::new(
+            NeoHookean::new(
+                required("young_modulus", m.young_modulus)?,
+                required("poisson_ratio", m.poisson_ratio)?,
+                m.density,
+            )
+            .and_then(|l| l.with_damping(m.damping))
+            .map_err(|e| field("material", e))?,
+        ),
+        MaterialKind::NewtonianFluid => {
+            if m.damping != 0.0 {
+                return Err(AncfError::Scene(
+                    "material.damping is not a parameter of model \"newtonian_fluid\" (its \
+                     viscosity is `viscosity` and `bulk_viscosity`)"
+                        .into(),
+                ));
+            }
+            Arc::new(
+                NewtonianFluid::new(
+                    m.density,
+                    required("viscosity", m.viscosity)?,
+                    required("bulk_modulus", m.bulk_modulus)?,
+                    m.bulk_viscosity.unwrap_or(0.0),
+                )
+                .map_err(|e| field("material", e))
+                .and_then(|f| fluid_volumetric(f, m))?,
+            )
+        }
+    };
+    Ok(law)
+}
+
+/// The hex8 fluid's defaults (measured, tests/hex8_fluid.rs and tests/hex8_hourglass.rs): the
+/// fully integrated penalty locks the trilinear brick completely (no divergence-free mode), so
+/// an unset `incompressibility` is `"mixed_constant"` (Q1/P0, one volumetric value per element,
+/// the conventional selective 1-point volumetric integration), an unset
+/// `pressure_stabilization` is 0 (the pointwise penalty would re-lock it), and an unset
+/// `hourglass_modulus` is `0.2 rho |g| h` (h: the container's height, else the mesh's), the
+/// smallest tried that removes every unstable mode of the hydrostatic state (0 without
+/// gravity, which has no prestress; 0 when `incompressibility = "penalty"` is asked for, the
+/// full rule has no hourglass modes). Every other mesh and material: the spec unchanged.
+pub(super) fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
+    let mut m = s.material.clone();
+    if s.mesh.element != ElementKind::Hex8 || m.model != MaterialKind::NewtonianFluid {
+        return m;
+    }
+    let inc = m
+        .incompressibility
+        .get_or_insert_with(|| "mixed_constant".into())
+        .clone();
+    if inc == "penalty" {
+        return m;
+    }
+    m.pressure_stabilization.get_or_insert(0.0);
+    let g = s
+        .loads
+        .gravity
+        .map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
+    let h = s.container.as_ref().map_or(s.mesh.size[2], |c| c.size[2]);
+    m.hourglass_modulus
+        .get_or_insert(HEX8_HOURGLASS * m.density * g * h);
+    m
+}
+
+/// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (a scene's hex8 fluid
+/// under gravity gets it unless it sets `hourglass_modulus`, see `hex8_fluid_defaults`).
+pub const HEX8_HOURGLASS: f64 = 0.2;
+
+/// The fluid's `incompressibility`, `pressure_stabilization` and `hourglass_modulus` fields.
+fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFluid> {
+    let mut f = f;
+    if let Some(name) = &m.incompressibility {
+        let inc = crate::material::Incompressibility::parse(name)
+            .map_err(|e| field("material.incompressibility", e))?;
+        f = f.with_incompressibility(inc);
+    }
+    if let Some(ks) = m.pressure_stabilization {
+        f = f
+            .with_pressure_stabilization(ks)
+            .map_err(|e| field("material", e))?;
+    }
+    if let Some(g) = m.hourglass_modulus {
+        f = f
+            .with_hourglass_modulus(g)
+            .map_err(|e| field("material", e))?;
+    }
+    Ok(f)
+}
+
+/// The scene name of a material model.
+fn model_name(k: MaterialKind) -> &'static str {
+    match k {
+        MaterialKind::SaintVenantKirchhoff => "saint_venant_kirchhoff",
+        MaterialKind::NeoHookean => "neo_hookean",
+        MaterialKind::NewtonianFluid => "newtonian_fluid",
+    }
+}
