@@ -316,6 +316,21 @@ impl Model {
             .map_err(|u| u.error)
     }
 
+    /// The checked settings and initial velocity, then the reduced system both integrators
+    /// run on.
+    fn flexible_system<'a>(
+        &'a self,
+        red: &'a Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &'a DynamicOptions,
+    ) -> Result<FlexibleSystem<'a>> {
+        // the settings first (the rules a scene's [dynamics] is checked by)
+        o.validate()?;
+        self.mesh().check_state("initial velocity", v0)?;
+        FlexibleSystem::new(self, red, e0, o)
+    }
+
     /// [`Model::simulate`] that also hands back the counters of a run that ended early
     /// ([`integrator::Unfinished`]).
     pub fn simulate_counted(
@@ -327,12 +342,7 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        // the settings first (the rules a scene's [dynamics] is checked by)
-        o.validate().map_err(early)?;
-        self.mesh()
-            .check_state("initial velocity", v0)
-            .map_err(early)?;
-        let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
+        let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
         integrator::generalized_alpha::integrate_counted(
             &mut sys,
             red.project(e0),
@@ -367,11 +377,7 @@ impl Model {
         observe: &mut Observer<'_>,
     ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        o.validate().map_err(early)?;
-        self.mesh()
-            .check_state("initial velocity", v0)
-            .map_err(early)?;
-        let mut sys = FlexibleSystem::new(self, red, e0, o).map_err(early)?;
+        let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
         let h_crit = self.critical_step(red, e0).map_err(early)?;
         if o.dt > h_crit {
             return Err(early(AncfError::input(format!(
