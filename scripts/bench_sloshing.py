@@ -21,7 +21,10 @@ import time
 import ancf
 
 
-def run(scene: str, cells, form: str, k: float, t_end: float, solver: str | None) -> dict:
+def sloshing_dict(scene: str, cells, form: str, k: float, t_end: float) -> dict:
+    """The scene as a dict on n^3 bricks (``cells``; None: its own mesh, curvature conditions
+    and probes), without VTU output, with the fluid's k and volumetric form and ``t_end``
+    (also used by scripts/mixed_weak_modes.py)."""
     d = ancf.scenes.load(scene).to_dict()
     if cells is not None:
         d["mesh"]["cells"] = [cells] * 3
@@ -31,6 +34,11 @@ def run(scene: str, cells, form: str, k: float, t_end: float, solver: str | None
     d["material"]["bulk_modulus"] = k
     d["material"]["incompressibility"] = form
     d["dynamics"]["t_end"] = t_end
+    return d
+
+
+def run(scene: str, cells, form: str, k: float, t_end: float, solver: str | None) -> dict:
+    d = sloshing_dict(scene, cells, form, k, t_end)
     if solver is not None:
         d["dynamics"]["linear_solver"] = solver
     sc = ancf.Scene.from_dict(d)

@@ -160,10 +160,11 @@ cells = [2, 1, 1]
 model = "newtonian_fluid"
 density = 1000.0
 viscosity = 1.0e-3
-bulk_modulus = 1.0e5
+bulk_modulus = 1.0e7
 incompressibility = "mixed"
 [loads]
 gravity = [0.0, 0.0, -9.81]
+nodal = [{ node = 11, force = [0.0, 0.0, -1.0] }]
 [container]
 size = [0.2, 0.1, 0.1]
 motion = { x = { harmonic = { amplitude = 0.01, omega = 6.0 } } }
@@ -196,7 +197,7 @@ gravity = [0.0, 0.0, -9.81]
 [[body]]
 name = "holder"
 mass = 2.0
-inertia = [0.01, 0.02, 0.03]
+inertia = [0.02, 0.02, 0.03]
 position = [-0.05, 0.05, 0.05]
 angular_velocity = [0.0, 0.4, 0.0]
 [[joint]]
@@ -474,7 +475,7 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
             set(t, "material", "viscosity", v(0.5))
         }),
         ("material.bulk_modulus", Fluid, |t| {
-            set(t, "material", "bulk_modulus", v(2.0e5))
+            set(t, "material", "bulk_modulus", v(2.0e7))
         }),
         ("material.bulk_viscosity", Fluid, |t| {
             set(t, "material", "bulk_viscosity", v(0.5))
@@ -565,7 +566,7 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("dynamics.tolerance", Solid, |t| {
             set(t, "dynamics", "tolerance", v(1e-5))
         }),
-        ("dynamics.max_iterations", Solid, |t| {
+        ("dynamics.max_iterations", Fluid, |t| {
             set(t, "dynamics", "max_iterations", v(1))
         }),
         ("dynamics.linear_solver", Solid, |t| {
@@ -593,7 +594,7 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("body.name", Bodies, |t| set(t, "body", "name", v("plate"))),
         ("body.mass", Bodies, |t| set(t, "body", "mass", v(3.0))),
         ("body.inertia", Bodies, |t| {
-            set(t, "body", "inertia", v([0.02, 0.02, 0.03]))
+            set(t, "body", "inertia", v([0.02, 0.03, 0.04]))
         }),
         ("body.size", Bodies, |t| {
             set(t, "body", "size", v([0.1, 0.1, 0.1]))
@@ -741,17 +742,13 @@ fn uncited(m: &str) -> &str {
     m.split(" (<toml>:").next().unwrap_or(m)
 }
 
-/// Fields this walk found without an effect that are not fixed yet (each in the closing note):
-/// `dynamics.max_iterations` caps Newton (3x with the Jacobian reuse), which these 3-step runs
-/// never reach; `material.incompressibility = "mixed"` and `"mixed_constant"` give the same
-/// bits on the 2-brick fluid in 3 steps; the explicit integrator leaves a hex8 fluid's
-/// `hourglass_modulus` without effect. The test prints them as "ignored (known, open)".
-const KNOWN_OPEN: [(&str, Kind); 4] = [
-    ("dynamics.max_iterations", Kind::Implicit),
-    ("material.incompressibility", Kind::Implicit),
-    ("material.incompressibility", Kind::Explicit),
-    ("material.hourglass_modulus", Kind::Explicit),
-];
+// (The last walk's three "known, open" fields are closed: `dynamics.max_iterations` is walked on
+// the fluid, whose steps need 4-5 Newton iterations, so a cap of 1 (3 with the Jacobian reuse)
+// rejects steps; the fluid's bulk modulus is 1e7, above the mixed form's default k_s = 1e6, below
+// which `incompressibility` had no effect (now refused, see
+// `a_mixed_form_without_effect_is_refused`); and the nodal force excites the hourglass patterns
+// that a 2-cell mesh under gravity alone never shows in 3 steps, so the explicit run's
+// `hourglass_modulus` shows.)
 
 #[test]
 fn the_table_covers_every_spec_field() {
@@ -781,6 +778,14 @@ fn every_field_is_used_or_refused_by_every_run_kind() {
             let base_out = bases
                 .entry(tag.clone())
                 .or_insert_with(|| outcome(&base(b, k), &format!("{tag}_base")));
+            // every base runs implicitly (a refused base would let all its fields pass as
+            // "refused (as its base)": the bodies' base did, with a degenerate inertia)
+            if k == Kind::Implicit {
+                assert!(
+                    !matches!(base_out, Outcome::Refused(_)),
+                    "the {b:?} base is refused by an implicit run: {base_out:?}"
+                );
+            }
             let mut t = base(b, k);
             edit(&mut t);
             let out = outcome(&t, &tag);
@@ -798,7 +803,6 @@ fn every_field_is_used_or_refused_by_every_run_kind() {
                     ));
                     "?"
                 }
-                (o, ob) if o == ob && KNOWN_OPEN.contains(&(path, k)) => "ignored (known, open)",
                 (o, ob) if o == ob => {
                     bad.push(format!("{path} ({k:?}, {b:?}): neither used nor refused"));
                     "ignored"
@@ -818,4 +822,27 @@ fn every_field_is_used_or_refused_by_every_run_kind() {
     }
     eprintln!("{}", report.join("\n"));
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn a_mixed_form_without_effect_is_refused() {
+    // k = 1e5 below the default k_s = 1e6: the pressure space drops out
+    let mut t = base(Base::Fluid, Kind::Implicit);
+    set(&mut t, "material", "bulk_modulus", v(1.0e5));
+    let Outcome::Refused(m) = outcome(&t, "mixed_low_k") else {
+        panic!("a mixed form at k <= k_s must be refused");
+    };
+    assert!(
+        m.contains("material.incompressibility") && m.contains("material.pressure_stabilization"),
+        "{m}"
+    );
+    // a k_s below k is accepted
+    set(&mut t, "material", "pressure_stabilization", v(1.0e4));
+    assert!(matches!(outcome(&t, "mixed_low_ks"), Outcome::Wrote(_)));
+    // the penalty takes no pressure_stabilization
+    set(&mut t, "material", "incompressibility", v("penalty"));
+    let Outcome::Refused(m) = outcome(&t, "penalty_ks") else {
+        panic!("pressure_stabilization under the penalty must be refused");
+    };
+    assert!(m.contains("material.pressure_stabilization"), "{m}");
 }

@@ -384,7 +384,9 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
                 let (vc, w) = body_motion(s, k)?;
                 v0 = crate::constraint::rigid_motion_velocity(&mesh, vc, s.body[k].position, w);
             }
+            let n_mesh = v0.len();
             v0.extend_from_slice(&vb);
+            given_body_velocities_kept(s, &red, &v0, n_mesh)?;
             let e0 = sys.initial_state();
             (Some(sys), red, e0)
         }
@@ -456,6 +458,48 @@ pub(crate) fn body_motion(s: &Scene, b: usize) -> Result<([f64; 3], [f64; 3])> {
         }
     }
     Ok((v.unwrap_or([0.0; 3]), w.unwrap_or([0.0; 3])))
+}
+
+/// Refuses a body's `velocity` / `angular_velocity` that the joints' linear rows do not allow:
+/// the reduction keeps the independent coordinates of the initial velocity only and rebuilds
+/// the dependent ones, so a body pinned to the ground by a revolute joint would start with the
+/// velocity its angular velocity implies, whatever `velocity` says (found by
+/// tests/scene_fields.rs). `n_mesh`: the mesh's coordinates before the bodies' 12 each.
+fn given_body_velocities_kept(s: &Scene, red: &Reduction, v0: &[f64], n_mesh: usize) -> Result<()> {
+    let kept = red.expand_velocity(&red.project(v0), 0.0);
+    for (k, b) in s.body.iter().enumerate() {
+        let o = n_mesh + 12 * k;
+        let fields = [
+            ("velocity", b.velocity.is_some(), o..o + 3),
+            (
+                "angular_velocity",
+                b.angular_velocity.is_some(),
+                o + 3..o + 12,
+            ),
+        ];
+        for (f, given, range) in fields {
+            let scale = 1.0
+                + v0[range.clone()]
+                    .iter()
+                    .fold(0.0_f64, |m, x| m.max(x.abs()));
+            let off = range
+                .clone()
+                .map(|i| (kept[i] - v0[i]).abs())
+                .fold(0.0_f64, f64::max);
+            if given && off > 1e-9 * scale {
+                let start: Vec<String> = kept[o..o + 3].iter().map(|x| format!("{x:.6}")).collect();
+                return Err(AncfError::Scene(format!(
+                    "body[{k}] ({}).{f}: the joints do not allow this initial motion (it is off \
+                     by {off:.3e} in the body's velocity coordinates); the motion they allow \
+                     from it starts with the centre's velocity [{}]: give a velocity the joints \
+                     allow, or leave it out",
+                    b.name,
+                    start.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The rigid bodies of the scene, checked (names, size, inertia, orientation, mass).

@@ -135,7 +135,43 @@ fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFlui
             .with_hourglass_modulus(g)
             .map_err(|e| field("material", e))?;
     }
+    unused_volumetric_fields(&f, m)?;
     Ok(f)
+}
+
+/// Refuses the volumetric settings that would have no effect (issue 21 point 1, found by the
+/// field walk of tests/scene_fields.rs): `pressure_stabilization` under the pointwise penalty,
+/// and a mixed form whose stabilization modulus reaches the bulk modulus. The mixed form
+/// penalizes the projected part of `J - 1` with `k - k_s` and the rest with `k_s`, `k_s`
+/// capped at `k` (kernel_mixed.rs), so at `k_s >= k` the pressure space drops out and the run
+/// is the penalty's, whatever `incompressibility` names.
+fn unused_volumetric_fields(f: &NewtonianFluid, m: &MaterialSpec) -> Result<()> {
+    use crate::material::Incompressibility;
+    match f.incompressibility {
+        Incompressibility::Penalty if m.pressure_stabilization.is_some() => Err(AncfError::input(
+            "scene: material.pressure_stabilization is used by the mixed forms only, but \
+                 material.incompressibility is \"penalty\" (set incompressibility = \"mixed\" \
+                 or remove pressure_stabilization)",
+        )),
+        Incompressibility::Mixed(_) if f.pressure_stabilization >= f.bulk_modulus => {
+            let given = if m.pressure_stabilization.is_some() {
+                ""
+            } else {
+                " (its default)"
+            };
+            Err(AncfError::input(format!(
+                "scene: material.incompressibility = \"{}\" has no effect: \
+                 material.pressure_stabilization = {:e} Pa{given} is not below \
+                 material.bulk_modulus = {:e} Pa, so the pressure space drops out and the run is \
+                 the penalty's; use incompressibility = \"penalty\" or a pressure_stabilization \
+                 below the bulk modulus",
+                f.incompressibility.name(),
+                f.pressure_stabilization,
+                f.bulk_modulus
+            )))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// The scene name of a material model.
