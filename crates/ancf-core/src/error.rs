@@ -41,3 +41,28 @@ impl AncfError {
         AncfError::Mesh(msg.into())
     }
 }
+
+/// Prefix a user-caused error with the scene field it comes from: `material: ...`, or
+/// `material.density must be ...` when the message starts with the sub-field it is about
+/// (`density must be positive and finite, got -1`), so range errors read
+/// `<field path> must be <rule>, got <value>`.
+pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
+    let msg = match e {
+        AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => {
+            m
+        }
+        other => return other,
+    };
+    // a message that already starts with this path (or is a sub-path of it) stays as it is
+    if msg.starts_with(&format!("{name}.")) || msg.starts_with(&format!("{name} ")) {
+        return AncfError::Scene(msg);
+    }
+    let word_end = msg
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '[' || c == ']'))
+        .unwrap_or(msg.len());
+    let (word, rest) = msg.split_at(word_end);
+    if !word.is_empty() && (rest.starts_with(" must ") || rest.starts_with(" is ")) {
+        return AncfError::Scene(format!("{name}.{word}{rest}"));
+    }
+    AncfError::Scene(format!("{name}: {msg}"))
+}

@@ -10,7 +10,7 @@
 use crate::constraint::Constraints;
 use crate::error::{AncfError, Result};
 use crate::integrator::statics::{newton_load_steps, norm};
-pub use crate::integrator::statics::{CancelToken, StaticOptions};
+pub use crate::integrator::statics::{CancelToken, StaticOptions, StaticSolution};
 use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::SparseLu;
@@ -27,25 +27,6 @@ pub struct StaticProblem {
     pub forces: Option<Vec<f64>>,
     /// Gravitational acceleration.
     pub gravity: Option<[f64; 3]>,
-}
-
-/// The equilibrium state and how it was reached.
-#[derive(Debug, Clone)]
-pub struct StaticSolution {
-    /// The equilibrium state (full coordinates, length `n_dofs`).
-    pub e: Vec<f64>,
-    /// Newton iterations summed over the load steps.
-    pub iterations: usize,
-    /// Newton iterations per load step.
-    pub iterations_per_step: Vec<usize>,
-    /// Final residual norm and the scale it was compared with.
-    pub residual: f64,
-    /// The scale `max(lam |Q_ext|, |Q_int|)` the residual was compared with.
-    pub residual_scale: f64,
-    /// Wall-clock time of the solve (s).
-    pub wall_time: f64,
-    /// Number of unknowns solved for (reduced coordinates after the supports and constraints).
-    pub n_free: usize,
 }
 
 impl Model {

@@ -11,7 +11,6 @@
 //! the token ([`CancelToken::take_partial`]).
 
 use crate::error::{AncfError, Result};
-use crate::statics::StaticSolution;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -177,4 +176,23 @@ pub(crate) struct NewtonOutcome {
 /// The Euclidean norm.
 pub(crate) fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The equilibrium state and how it was reached.
+#[derive(Debug, Clone)]
+pub struct StaticSolution {
+    /// The equilibrium state (full coordinates, length `n_dofs`).
+    pub e: Vec<f64>,
+    /// Newton iterations summed over the load steps.
+    pub iterations: usize,
+    /// Newton iterations per load step.
+    pub iterations_per_step: Vec<usize>,
+    /// Final residual norm and the scale it was compared with.
+    pub residual: f64,
+    /// The scale `max(lam |Q_ext|, |Q_int|)` the residual was compared with.
+    pub residual_scale: f64,
+    /// Wall-clock time of the solve (s).
+    pub wall_time: f64,
+    /// Number of unknowns solved for (reduced coordinates after the supports and constraints).
+    pub n_free: usize,
 }

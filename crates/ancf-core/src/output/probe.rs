@@ -20,10 +20,10 @@
 //!   penalty's `p = -k (J - 1)`, or under `incompressibility = "mixed"` the law's projected
 //!   pressure ([`crate::kernel_mixed::MixedPointPressure`]).
 
+use crate::error::field;
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
-use crate::scene::build::field;
 use crate::scene::spec::{body_index, BodySpec, ProbeKind, ProbeSpec};
 
 /// The world position of the point `s` (body axes) of a body with natural coordinates

@@ -31,30 +31,9 @@ use materials::{hex8_fluid_defaults, material};
 /// Relative rank tolerance of the elimination (as [`Constraints::reduce`]).
 const RANK_TOL: f64 = 1e-10;
 
-/// Prefix a user-caused error with the scene field it comes from: `material: ...`, or
-/// `material.density must be ...` when the message starts with the sub-field it is about
-/// (`density must be positive and finite, got -1`), so range errors read
-/// `<field path> must be <rule>, got <value>`.
-pub(crate) fn field(name: &str, e: AncfError) -> AncfError {
-    let msg = match e {
-        AncfError::Input(m) | AncfError::Mesh(m) | AncfError::Material(m) | AncfError::Scene(m) => {
-            m
-        }
-        other => return other,
-    };
-    // a message that already starts with this path (or is a sub-path of it) stays as it is
-    if msg.starts_with(&format!("{name}.")) || msg.starts_with(&format!("{name} ")) {
-        return AncfError::Scene(msg);
-    }
-    let word_end = msg
-        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '[' || c == ']'))
-        .unwrap_or(msg.len());
-    let (word, rest) = msg.split_at(word_end);
-    if !word.is_empty() && (rest.starts_with(" must ") || rest.starts_with(" is ")) {
-        return AncfError::Scene(format!("{name}.{word}{rest}"));
-    }
-    AncfError::Scene(format!("{name}: {msg}"))
-}
+// (`field` lives in error.rs, so output/probe.rs can use it without importing this module:
+// the two formed an import circle, issue 19)
+pub(crate) use crate::error::field;
 
 /// The model and the loads: what static and dynamic runs share.
 pub struct Parts {
