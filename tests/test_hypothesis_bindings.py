@@ -14,7 +14,9 @@ Profiles: ``ci`` (the default, a few examples per test, a few seconds in all) an
 from __future__ import annotations
 
 import math
+import re
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -498,14 +500,123 @@ def test_simulate_arguments_never_panic(kw):
         assert out["status"] in ("finished", "stopped", "completed", "ok")
 
 
-# ---------------------------------------------------------------- open findings
+# ---------------------------------------------------------------- ints past i64 / past 1e308
 
+#: The numbers each compiled-module argument cannot hold: an int past i64 for an int argument,
+#: an int past the float range (about 1.8e308) for a float one; both sides.
+past_i64 = st.one_of(st.integers(min_value=2**63), st.integers(max_value=-(2**63) - 1))
+past_float = st.one_of(st.integers(min_value=2**1024), st.integers(max_value=-(2**1024)))
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="finding (not fixed): an int argument past i64 (or a float argument past 1e308 given "
-    "as an int) raises pyo3's OverflowError, neither an AncfError nor naming the argument",
+_E2 = MODEL2.mesh.reference_state()
+_RED = ancf.Constraints(MESH2).reduce()
+_FIX = ancf.Constraints(MESH2)
+_SCENE = ancf.Scene.from_file(
+    Path(__file__).resolve().parents[1] / "scenes" / "pendulum_bricks_plain.toml"
 )
+_TF = ancf.TimeFunction.constant(1.0)
+_XI = np.zeros(3)
+_FLUID = (1000.0, 1e-3, 2e6, 0.0, "penalty", None, 0.0)
+
+
+def _fluid(k, v):
+    a = list(_FLUID)
+    a[k] = v
+    return ancf.NewtonianFluid(*a)
+
+
+#: (argument name as the message must say it, int or float argument, call with the value).
+#: Every int and float argument of the compiled module (the Python `Model` forwards to it).
+BIG_ARGUMENT_CALLS = [
+    # Mesh
+    (
+        "tets_per_cell",
+        int,
+        lambda v: ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1), "ancf_tet", None, v),
+    ),
+    ("element", int, lambda v: MESH2.evaluate(v, _XI, _E2)),
+    ("element", int, lambda v: MESH2.curvature(v, _XI, _E2)),
+    ("element_a", int, lambda v: MESH2.interface_jump(v, 1, _XI, _E2)),
+    ("element_b", int, lambda v: MESH2.interface_jump(0, v, _XI, _E2)),
+    ("element_a", int, lambda v: MESH2.max_interface_jump(v, 1, _E2)),
+    ("element_b", int, lambda v: MESH2.max_interface_jump(0, v, _E2)),
+    ("n", int, lambda v: MESH2.max_interface_jump(0, 1, _E2, n=v)),
+    ("subdivisions", int, lambda v: MESH2.write_vtu("never-written.vtu", _E2, subdivisions=v)),
+    ("axis", int, lambda v: MESH2.nodes_on_plane(v, 0.0)),
+    ("value", float, lambda v: MESH2.nodes_on_plane(0, v)),
+    # materials
+    ("young_modulus", float, lambda v: ancf.SaintVenantKirchhoff(v, 0.3, 1000.0)),
+    ("poisson_ratio", float, lambda v: ancf.SaintVenantKirchhoff(1e6, v, 1000.0)),
+    ("density", float, lambda v: ancf.NeoHookean(1e6, 0.3, v)),
+    ("damping", float, lambda v: ancf.NeoHookean(1e6, 0.3, 1000.0, v)),
+    ("density", float, lambda v: _fluid(0, v)),
+    ("viscosity", float, lambda v: _fluid(1, v)),
+    ("bulk_modulus", float, lambda v: _fluid(2, v)),
+    ("bulk_viscosity", float, lambda v: _fluid(3, v)),
+    ("pressure_stabilization", float, lambda v: _fluid(5, v)),
+    ("hourglass_modulus", float, lambda v: _fluid(6, v)),
+    # Constraints / Reduction
+    ("node", int, lambda v: _FIX.fix_node(v)),
+    ("dofs[0]", int, lambda v: _FIX.fix_dofs([v])),
+    ("values[1]", float, lambda v: _FIX.fix_dofs([0, 1], [0.0, v])),
+    ("nodes[1]", int, lambda v: _FIX.slip_plane([0, v], (0.0, 0.0, 1.0))),
+    ("offset", float, lambda v: _FIX.slip_plane([0], (0.0, 0.0, 1.0), v)),
+    ("element_a", int, lambda v: _FIX.position_continuity(v, 1, node=0)),
+    ("element_b", int, lambda v: _FIX.gradient_continuity(0, v, node=0)),
+    ("node", int, lambda v: _FIX.curvature_continuity(0, 1, node=v)),
+    ("components[0][1]", int, lambda v: _FIX.curvature_continuity(0, 1, 0, components=[(1, v)])),
+    ("axes[0]", int, lambda v: _FIX.position_continuity(0, 1, node=0, axes=[v])),
+    ("gradients[0]", int, lambda v: _FIX.gradient_continuity(0, 1, node=0, gradients=[v])),
+    ("element", int, lambda v: _FIX.prescribe_position(v, 0, 0.0, node=0)),
+    ("axis", int, lambda v: _FIX.prescribe_position(0, v, 0.0, node=0)),
+    ("value", float, lambda v: _FIX.prescribe_position(0, 0, v, node=0)),
+    ("t", float, lambda v: _RED.expand(np.zeros(_RED.n_reduced), v)),
+    ("t", float, lambda v: _RED.e_p(v)),
+    ("derivative", int, lambda v: _RED.e_p(0.0, v)),
+    ("t", float, lambda v: _RED.violation(_E2, v)),
+    # TimeFunction
+    ("value", float, lambda v: ancf.TimeFunction.constant(v)),
+    ("amplitude", float, lambda v: ancf.TimeFunction.harmonic(v, 1.0)),
+    ("omega", float, lambda v: ancf.TimeFunction.harmonic(1.0, v)),
+    ("phase", float, lambda v: ancf.TimeFunction.harmonic(1.0, 1.0, v)),
+    ("offset", float, lambda v: ancf.TimeFunction.harmonic(1.0, 1.0, 0.0, v)),
+    ("coefficients[1]", float, lambda v: ancf.TimeFunction.polynomial([1.0, v])),
+    ("t[1]", float, lambda v: ancf.TimeFunction.table([0.0, v], [0.0, 1.0])),
+    ("v[0]", float, lambda v: ancf.TimeFunction.table([0.0, 1.0], [v, 1.0])),
+    ("t", float, lambda v: _TF(v)),
+    # Model
+    ("quadrature", int, lambda v: ancf.Model(MESH2, MODEL2.material, v)),
+    ("subdivisions", int, lambda v: MODEL2.write_vtu("never-written.vtu", _E2, subdivisions=v)),
+    ("axis", int, lambda v: MODEL2.traction_forces(v, 0.0, (0.0, 0.0, 1.0))),
+    ("value", float, lambda v: MODEL2.traction_forces(0, v, (0.0, 0.0, 1.0))),
+    ("t_end", float, lambda v: MODEL2.simulate(v, 1e-3)),
+    ("dt", float, lambda v: MODEL2.simulate(1e-3, v)),
+    ("clamped_nodes[0]", int, lambda v: MODEL2.simulate(1e-3, 1e-3, clamped_nodes=[v])),
+    ("rho_inf", float, lambda v: MODEL2.simulate(1e-3, 1e-3, rho_inf=v)),
+    ("max_iterations", int, lambda v: MODEL2.simulate(1e-3, 1e-3, max_iterations=v)),
+    ("tolerance", float, lambda v: MODEL2.simulate(1e-3, 1e-3, tolerance=v)),
+    ("states_every", int, lambda v: MODEL2.simulate(1e-3, 1e-3, states_every=v)),
+    ("clamped_nodes[0]", int, lambda v: MODEL2.solve_static([v])),
+    ("load_steps", int, lambda v: MODEL2.solve_static([0], load_steps=v)),
+    ("fixed_dofs[0]", int, lambda v: MODEL2.solve_static([0], fixed_dofs=[v])),
+    ("max_iterations", int, lambda v: MODEL2.solve_static([0], max_iterations=v)),
+    ("tolerance", float, lambda v: MODEL2.solve_static([0], tolerance=v)),
+    # Scene
+    ("dt", float, lambda v: _SCENE.with_dynamics(dt=v)),
+    ("rho_inf", float, lambda v: _SCENE.with_dynamics(rho_inf=v)),
+    ("t_end", float, lambda v: _SCENE.with_dynamics(t_end=v)),
+    ("output_every", int, lambda v: _SCENE.with_dynamics(output_every=v)),
+]
+
+
+def _refused_by_name(call, name, value):
+    with pytest.raises(ancf.AncfError) as info:
+        call(value)
+    assert isinstance(info.value, ancf.InputError)
+    msg = str(info.value)
+    assert f"{name} must be" in msg, msg
+    assert len(msg) < 300, msg  # a huge int is cut in the message
+
+
 @pytest.mark.parametrize(
     "call",
     [
@@ -517,5 +628,78 @@ def test_simulate_arguments_never_panic(kw):
     ids=["box-tets_per_cell", "fix_node-node", "simulate-max_iterations", "svk-young_modulus"],
 )
 def test_ints_past_i64_name_the_argument(call):
-    with pytest.raises(ancf.AncfError):
+    """The issue's four cases: an InputError (an AncfError) naming the argument, with its range."""
+    name = {0: "tets_per_cell", 1: "node", 2: "max_iterations", 3: "young_modulus"}
+    with pytest.raises(ancf.InputError) as info:
         call()
+    msg = str(info.value)
+    assert any(f"{n} must be" in msg for n in name.values()), msg
+
+
+def test_past_i64_message_gives_the_range_and_value():
+    with pytest.raises(ancf.InputError) as info:
+        ancf.Constraints(MESH2).fix_node(2**64)
+    assert "node must be an integer in [-2^63, 2^63), got 18446744073709551616" in str(info.value)
+    with pytest.raises(ancf.InputError, match="young_modulus must be a finite number, got 1000"):
+        ancf.SaintVenantKirchhoff(10**400, 0.3, 1000.0)
+
+
+def test_every_int_and_float_argument_is_listed():
+    """The table above covers every argument the compiled layer converts with a named
+    extractor (`#[pyo3(from_py_with = args::<kind>::<name>)]` in crates/ancf-py/src): a new int
+    or float argument must join the table."""
+    src = Path(__file__).resolve().parents[1] / "crates" / "ancf-py" / "src"
+    if not src.is_dir():
+        pytest.skip("no source tree")
+    used = set()
+    for f in src.glob("*.rs"):
+        used |= set(re.findall(r"from_py_with = args::\w+::(\w+)", f.read_text()))
+    listed = {n.split("[")[0] for n, _, _ in BIG_ARGUMENT_CALLS}
+    assert len(used) >= 40, sorted(used)
+    assert used <= listed, f"not in BIG_ARGUMENT_CALLS: {sorted(used - listed)}"
+
+
+@settings(max_examples=60)
+@given(case=st.sampled_from(BIG_ARGUMENT_CALLS), data=st.data())
+def test_huge_numbers_are_refused_by_name(case, data):
+    name, kind, call = case
+    value = data.draw(past_i64 if kind is int else past_float)
+    _refused_by_name(call, name, value)
+
+
+@pytest.mark.parametrize("case", BIG_ARGUMENT_CALLS, ids=lambda c: c[0])
+def test_each_argument_refuses_a_huge_number_by_name(case):
+    """Every argument once (the hypothesis test samples them): 2**64 for an int argument,
+    -(10**400) for a float one."""
+    name, kind, call = case
+    _refused_by_name(call, name, 2**64 if kind is int else -(10**400))
+
+
+def test_numpy_integer_scalars():
+    """np.int64 works where an int does; np.uint64(2**64 - 1) is refused by name."""
+    c = ancf.Constraints(MESH2)
+    c.fix_node(np.int64(1))
+    c.fix_dofs([np.int64(0), np.uint64(2)], [np.float64(0.0), np.int64(1)])
+    assert c.n_rows > 0
+    m = ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1), "ancf_tet", None, np.int64(5))
+    assert m.n_elements == 5
+    assert ancf.SaintVenantKirchhoff(np.int64(10**6), 0.3, np.float32(1000.0)).young_modulus == 1e6
+    with pytest.raises(ancf.InputError, match=r"node must be an integer in \[-2\^63, 2\^63\)"):
+        c.fix_node(np.uint64(2**64 - 1))
+    with pytest.raises(ancf.InputError, match=r"dofs\[1\] must be an integer"):
+        c.fix_dofs([0, np.uint64(2**64 - 1)])
+    with pytest.raises(ancf.InputError, match="max_iterations must be an integer"):
+        MODEL2.simulate(1e-3, 1e-3, max_iterations=np.uint64(2**64 - 1))
+
+
+def test_wrong_types_stay_type_errors_naming_the_argument():
+    """A value of another type is still a TypeError (``except TypeError`` keeps working), now
+    naming the argument in its message."""
+    with pytest.raises(TypeError, match="node must be an integer, got 'a' \\(str\\)"):
+        ancf.Constraints(MESH2).fix_node("a")
+    with pytest.raises(TypeError, match="young_modulus must be a number"):
+        ancf.SaintVenantKirchhoff("x", 0.3, 1000.0)
+    with pytest.raises(TypeError, match="dofs must be a sequence of integers"):
+        ancf.Constraints(MESH2).fix_dofs("01")
+    with pytest.raises(TypeError, match=r"dofs\[0\] must be an integer"):
+        ancf.Constraints(MESH2).fix_dofs([0.5])

@@ -141,12 +141,12 @@ impl PyConstraints {
     fn curvature_continuity(
         &self,
         py: Python<'_>,
-        element_a: i64,
-        element_b: i64,
-        node: Option<i64>,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
+        #[pyo3(from_py_with = args::opt_int::node)] node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
-        components: Vec<(i64, i64)>,
-        axes: Option<Vec<i64>>,
+        #[pyo3(from_py_with = args::pairs::components)] components: Vec<(i64, i64)>,
+        #[pyo3(from_py_with = args::opt_ints::axes)] axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
         let (a, at, b, at_b, axes) =
@@ -182,13 +182,13 @@ impl PyConstraints {
     fn gradient_continuity(
         &self,
         py: Python<'_>,
-        element_a: i64,
-        element_b: i64,
-        node: Option<i64>,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
+        #[pyo3(from_py_with = args::opt_int::node)] node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
-        gradients: Option<Vec<i64>>,
+        #[pyo3(from_py_with = args::opt_ints::gradients)] gradients: Option<Vec<i64>>,
         direction: Option<&Bound<'_, PyAny>>,
-        axes: Option<Vec<i64>>,
+        #[pyo3(from_py_with = args::opt_ints::axes)] axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
         let (a, at, b, at_b, axes) =
@@ -222,11 +222,11 @@ impl PyConstraints {
     fn position_continuity(
         &self,
         py: Python<'_>,
-        element_a: i64,
-        element_b: i64,
-        node: Option<i64>,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
+        #[pyo3(from_py_with = args::opt_int::node)] node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
-        axes: Option<Vec<i64>>,
+        #[pyo3(from_py_with = args::opt_ints::axes)] axes: Option<Vec<i64>>,
         point_b: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
         let (a, at, b, at_b, axes) =
@@ -235,7 +235,13 @@ impl PyConstraints {
     }
     /// Hold node coordinates at their reference values: position and/or gradients.
     #[pyo3(signature = (node, position = true, gradients = true))]
-    fn fix_node(&self, py: Python<'_>, node: i64, position: bool, gradients: bool) -> PyResult<()> {
+    fn fix_node(
+        &self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::int::node)] node: i64,
+        position: bool,
+        gradients: bool,
+    ) -> PyResult<()> {
         let node = index(py, node, "node")?;
         let mut slots = Vec::new();
         if position {
@@ -248,7 +254,12 @@ impl PyConstraints {
     }
     /// Hold single coordinates at given values (default: their reference values).
     #[pyo3(signature = (dofs, values = None))]
-    fn fix_dofs(&self, py: Python<'_>, dofs: Vec<i64>, values: Option<Vec<f64>>) -> PyResult<()> {
+    fn fix_dofs(
+        &self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::ints::dofs)] dofs: Vec<i64>,
+        #[pyo3(from_py_with = args::opt_floats::values)] values: Option<Vec<f64>>,
+    ) -> PyResult<()> {
         let dofs = indices(py, &dofs, "dofs: DOF")?;
         if let Some(v) = &values {
             all_finite(py, v, &[v.len()], "values")?;
@@ -261,7 +272,7 @@ impl PyConstraints {
     fn slip_plane(
         &self,
         py: Python<'_>,
-        nodes: Vec<i64>,
+        #[pyo3(from_py_with = args::ints::nodes)] nodes: Vec<i64>,
         normal: &Bound<'_, PyAny>,
         offset: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
@@ -280,10 +291,10 @@ impl PyConstraints {
     fn prescribe_position(
         &self,
         py: Python<'_>,
-        element: i64,
-        axis: i64,
+        #[pyo3(from_py_with = args::int::element)] element: i64,
+        #[pyo3(from_py_with = args::int::axis)] axis: i64,
         value: &Bound<'_, PyAny>,
-        node: Option<i64>,
+        #[pyo3(from_py_with = args::opt_int::node)] node: Option<i64>,
         point: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
         let axis = int_in(py, axis, "axis", 0, 2)?;
@@ -399,7 +410,7 @@ impl PyReduction {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        t: f64,
+        #[pyo3(from_py_with = args::float::t)] t: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let t = finite(py, t, "t")?;
         let q = vector(py, q, "q", self.inner.n_reduced)?;
@@ -419,8 +430,8 @@ impl PyReduction {
     fn e_p<'py>(
         &self,
         py: Python<'py>,
-        t: f64,
-        derivative: i64,
+        #[pyo3(from_py_with = args::float::t)] t: f64,
+        #[pyo3(from_py_with = args::int::derivative)] derivative: i64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let t = finite(py, t, "t")?;
         let derivative = int_in(py, derivative, "derivative", 0, 2)?;
@@ -428,7 +439,12 @@ impl PyReduction {
     }
     /// max |C e - d(t)|.
     #[pyo3(signature = (e, t = 0.0))]
-    fn violation(&self, py: Python<'_>, e: &Bound<'_, PyAny>, t: f64) -> PyResult<f64> {
+    fn violation(
+        &self,
+        py: Python<'_>,
+        e: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = args::float::t)] t: f64,
+    ) -> PyResult<f64> {
         let t = finite(py, t, "t")?;
         let e = vector(py, e, "e", self.inner.n_full)?;
         Ok(self.inner.violation(&e, t))

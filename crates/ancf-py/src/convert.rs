@@ -10,7 +10,9 @@ use numpy::ndarray::{Array2, Array3};
 use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods,
 };
+use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
+use pyo3::types::PyString;
 
 use crate::error::input_error;
 
@@ -107,6 +109,264 @@ pub fn all_finite(py: Python<'_>, v: &[f64], shape: &[usize], name: &str) -> PyR
         py,
         format!("{name}[{at}] is not finite (got {})", v[flat]),
     ))
+}
+
+/// A short `repr` of a Python value for an error message (a huge int is cut, and one past
+/// Python's digit limit for `str` still gets a message).
+fn shown(obj: &Bound<'_, PyAny>) -> String {
+    let text = obj
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| format!("a {} too large to print", type_name(obj)));
+    if text.chars().count() > 60 {
+        let head: String = text.chars().take(40).collect();
+        format!(
+            "{head}... ({} digits)",
+            text.chars().filter(char::is_ascii_digit).count()
+        )
+    } else {
+        text
+    }
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "value".into())
+}
+
+/// An integer argument (`name` names it): an int past i64 is an `InputError` naming it (pyo3's
+/// own `OverflowError` names nothing), a value of another type a `TypeError` naming it.
+pub fn int_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<i64> {
+    let py = obj.py();
+    obj.extract::<i64>().map_err(|e| {
+        if e.is_instance_of::<PyOverflowError>(py) {
+            input_error(
+                py,
+                format!(
+                    "{name} must be an integer in [-2^63, 2^63), got {}",
+                    shown(obj)
+                ),
+            )
+        } else if e.is_instance_of::<PyTypeError>(py) {
+            PyTypeError::new_err(format!(
+                "{name} must be an integer, got {} ({})",
+                shown(obj),
+                type_name(obj)
+            ))
+        } else {
+            e
+        }
+    })
+}
+
+/// A float argument (`name` names it): an int past the float range (1e308) is an `InputError`
+/// naming it, a value of another type a `TypeError` naming it. Finiteness is [`finite`]'s.
+pub fn float_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    let py = obj.py();
+    obj.extract::<f64>().map_err(|e| {
+        if e.is_instance_of::<PyOverflowError>(py) {
+            input_error(
+                py,
+                format!("{name} must be a finite number, got {}", shown(obj)),
+            )
+        } else if e.is_instance_of::<PyTypeError>(py) {
+            PyTypeError::new_err(format!(
+                "{name} must be a number, got {} ({})",
+                shown(obj),
+                type_name(obj)
+            ))
+        } else {
+            e
+        }
+    })
+}
+
+/// The items of a sequence argument (a `str` is refused), each converted by `item` with the
+/// name `name[i]`.
+fn items_arg<T>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    what: &str,
+    item: fn(&Bound<'_, PyAny>, &str) -> PyResult<T>,
+) -> PyResult<Vec<T>> {
+    let refused = || {
+        PyTypeError::new_err(format!(
+            "{name} must be a sequence of {what}, got {} ({})",
+            shown(obj),
+            type_name(obj)
+        ))
+    };
+    if obj.is_instance_of::<PyString>() {
+        return Err(refused());
+    }
+    let seq = obj
+        .extract::<Vec<Bound<'_, PyAny>>>()
+        .map_err(|_| refused())?;
+    seq.iter()
+        .enumerate()
+        .map(|(i, v)| item(v, &format!("{name}[{i}]")))
+        .collect()
+}
+
+/// A sequence of integers, see [`int_arg`] (an item is named `name[i]`).
+pub fn ints_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<i64>> {
+    items_arg(obj, name, "integers", int_arg)
+}
+
+/// A sequence of numbers, see [`float_arg`] (an item is named `name[i]`).
+pub fn floats_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
+    items_arg(obj, name, "numbers", float_arg)
+}
+
+/// A sequence of integer pairs `(i, j)`, see [`int_arg`] (an entry is named `name[k][0]`).
+pub fn pairs_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<(i64, i64)>> {
+    fn pair(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<(i64, i64)> {
+        let v = ints_arg(obj, name)?;
+        match v[..] {
+            [i, j] => Ok((i, j)),
+            _ => Err(PyTypeError::new_err(format!(
+                "{name} must be a pair of integers, got {}",
+                shown(obj)
+            ))),
+        }
+    }
+    items_arg(obj, name, "integer pairs", pair)
+}
+
+/// Per-argument extractors for `#[pyo3(from_py_with = args::int::node)]`: each names its
+/// argument in its errors, which pyo3 cannot do for an `OverflowError` (it names only the
+/// arguments of a `TypeError`). `opt_*`: an optional argument (`None` passes).
+pub mod args {
+    use pyo3::prelude::*;
+
+    macro_rules! extractors {
+        ($module:ident, $ty:ty, $convert:path, [$($name:ident),* $(,)?]) => {
+            #[allow(non_snake_case, dead_code)]
+            pub mod $module {
+                use pyo3::prelude::*;
+                $(
+                    #[doc = concat!("The argument `", stringify!($name), "`.")]
+                    pub fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
+                        $convert(obj, stringify!($name))
+                    }
+                )*
+            }
+        };
+    }
+
+    fn opt<T>(
+        obj: &Bound<'_, PyAny>,
+        name: &str,
+        convert: fn(&Bound<'_, PyAny>, &str) -> PyResult<T>,
+    ) -> PyResult<Option<T>> {
+        if obj.is_none() {
+            Ok(None)
+        } else {
+            convert(obj, name).map(Some)
+        }
+    }
+
+    pub(crate) fn opt_int(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<i64>> {
+        opt(obj, name, super::int_arg)
+    }
+
+    pub(crate) fn opt_float(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<f64>> {
+        opt(obj, name, super::float_arg)
+    }
+
+    pub(crate) fn opt_ints(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<Vec<i64>>> {
+        opt(obj, name, super::ints_arg)
+    }
+
+    pub(crate) fn opt_floats(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<Vec<f64>>> {
+        opt(obj, name, super::floats_arg)
+    }
+
+    extractors!(
+        int,
+        i64,
+        crate::convert::int_arg,
+        [
+            axis,
+            derivative,
+            element,
+            element_a,
+            element_b,
+            n,
+            node,
+            subdivisions,
+            tets_per_cell,
+        ]
+    );
+    extractors!(
+        opt_int,
+        Option<i64>,
+        super::opt_int,
+        [
+            load_steps,
+            max_iterations,
+            node,
+            output_every,
+            quadrature,
+            states_every,
+        ]
+    );
+    extractors!(
+        float,
+        f64,
+        crate::convert::float_arg,
+        [
+            amplitude,
+            bulk_modulus,
+            bulk_viscosity,
+            damping,
+            density,
+            dt,
+            hourglass_modulus,
+            offset,
+            omega,
+            phase,
+            poisson_ratio,
+            t,
+            t_end,
+            value,
+            viscosity,
+            young_modulus,
+        ]
+    );
+    extractors!(
+        opt_float,
+        Option<f64>,
+        super::opt_float,
+        [dt, pressure_stabilization, rho_inf, t_end, tolerance,]
+    );
+    extractors!(
+        ints,
+        Vec<i64>,
+        crate::convert::ints_arg,
+        [clamped_nodes, dofs, nodes]
+    );
+    extractors!(
+        opt_ints,
+        Option<Vec<i64>>,
+        super::opt_ints,
+        [axes, fixed_dofs, gradients]
+    );
+    extractors!(
+        floats,
+        Vec<f64>,
+        crate::convert::floats_arg,
+        [coefficients, t, v]
+    );
+    extractors!(opt_floats, Option<Vec<f64>>, super::opt_floats, [values]);
+    extractors!(
+        pairs,
+        Vec<(i64, i64)>,
+        crate::convert::pairs_arg,
+        [components]
+    );
 }
 
 /// A list of indices, see [`index`].

@@ -7,7 +7,7 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use std::sync::Arc;
 
-use crate::convert::{from_matrix3, matrix3};
+use crate::convert::{args, from_matrix3, matrix3};
 use crate::error::{input_error, IntoPy};
 
 macro_rules! material_class {
@@ -23,9 +23,13 @@ macro_rules! material_class {
             #[pyo3(signature = (young_modulus, poisson_ratio, density, damping = 0.0))]
             fn new(
                 py: Python<'_>,
+                #[pyo3(from_py_with = args::float::young_modulus)]
                 young_modulus: f64,
+                #[pyo3(from_py_with = args::float::poisson_ratio)]
                 poisson_ratio: f64,
+                #[pyo3(from_py_with = args::float::density)]
                 density: f64,
+                #[pyo3(from_py_with = args::float::damping)]
                 damping: f64,
             ) -> PyResult<Self> {
                 // the core checks the constants (MaterialError naming each, NaN included)
@@ -115,13 +119,14 @@ impl PyNewtonianFluid {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        density: f64,
-        viscosity: f64,
-        bulk_modulus: f64,
-        bulk_viscosity: f64,
+        #[pyo3(from_py_with = args::float::density)] density: f64,
+        #[pyo3(from_py_with = args::float::viscosity)] viscosity: f64,
+        #[pyo3(from_py_with = args::float::bulk_modulus)] bulk_modulus: f64,
+        #[pyo3(from_py_with = args::float::bulk_viscosity)] bulk_viscosity: f64,
         incompressibility: &str,
+        #[pyo3(from_py_with = args::opt_float::pressure_stabilization)]
         pressure_stabilization: Option<f64>,
-        hourglass_modulus: f64,
+        #[pyo3(from_py_with = args::float::hourglass_modulus)] hourglass_modulus: f64,
     ) -> PyResult<Self> {
         let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
         let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)

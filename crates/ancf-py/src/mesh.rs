@@ -126,7 +126,7 @@ impl PyMesh {
         cells: &Bound<'_, PyAny>,
         element: &str,
         origin: Option<&Bound<'_, PyAny>>,
-        tets_per_cell: i64,
+        #[pyo3(from_py_with = args::int::tets_per_cell)] tets_per_cell: i64,
     ) -> PyResult<Self> {
         let size = vec3(py, size, "size")?;
         let origin = match origin {
@@ -278,7 +278,7 @@ impl PyMesh {
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
-        element: i64,
+        #[pyo3(from_py_with = args::int::element)] element: i64,
         xi: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
         extrapolate: bool,
@@ -305,7 +305,7 @@ impl PyMesh {
     fn curvature<'py>(
         &self,
         py: Python<'py>,
-        element: i64,
+        #[pyo3(from_py_with = args::int::element)] element: i64,
         xi: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
         extrapolate: bool,
@@ -325,8 +325,8 @@ impl PyMesh {
     fn interface_jump<'py>(
         &self,
         py: Python<'py>,
-        element_a: i64,
-        element_b: i64,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
         point: &Bound<'py, PyAny>,
         e: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -343,10 +343,10 @@ impl PyMesh {
     fn max_interface_jump<'py>(
         &self,
         py: Python<'py>,
-        element_a: i64,
-        element_b: i64,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
         e: &Bound<'py, PyAny>,
-        n: i64,
+        #[pyo3(from_py_with = args::int::n)] n: i64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = int_in(py, n, "n", 1, MAX_FACE_GRID)?;
         let a = index(py, element_a, "element")?;
@@ -363,14 +363,19 @@ impl PyMesh {
         py: Python<'_>,
         path: std::path::PathBuf,
         e: &Bound<'_, PyAny>,
-        subdivisions: i64,
+        #[pyo3(from_py_with = args::int::subdivisions)] subdivisions: i64,
     ) -> PyResult<()> {
         let subdivisions = int_in(py, subdivisions, "subdivisions", 1, MAX_SUBDIVISIONS)?;
         let e = self.state(py, e)?;
         ancf_core::vtk::write_vtu(&path, &self.inner, &e, subdivisions).py(py)
     }
     /// Nodes (list of int) with reference coordinate X[axis] == value (axis 0, 1 or 2).
-    fn nodes_on_plane(&self, py: Python<'_>, axis: i64, value: f64) -> PyResult<Vec<usize>> {
+    fn nodes_on_plane(
+        &self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::int::axis)] axis: i64,
+        #[pyo3(from_py_with = args::float::value)] value: f64,
+    ) -> PyResult<Vec<usize>> {
         let axis = int_in(py, axis, "axis", 0, 2)?;
         let value = finite(py, value, "value")?;
         nodes_on_plane(&self.inner, axis, value).py(py)

@@ -392,7 +392,7 @@ impl PyModel {
         py: Python<'_>,
         mesh: &Bound<'_, PyMesh>,
         material: &Bound<'_, PyAny>,
-        quadrature: Option<i64>,
+        #[pyo3(from_py_with = args::opt_int::quadrature)] quadrature: Option<i64>,
     ) -> PyResult<Self> {
         let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
         let mesh = mesh.get().inner.clone();
@@ -466,7 +466,7 @@ impl PyModel {
         path: std::path::PathBuf,
         e: &Bound<'_, PyAny>,
         velocity: Option<&Bound<'_, PyAny>>,
-        subdivisions: i64,
+        #[pyo3(from_py_with = args::int::subdivisions)] subdivisions: i64,
     ) -> PyResult<()> {
         let n = self.inner.n_dofs();
         let subdivisions = int_in(
@@ -493,8 +493,8 @@ impl PyModel {
     fn traction_forces<'py>(
         &self,
         py: Python<'py>,
-        axis: i64,
-        value: f64,
+        #[pyo3(from_py_with = args::int::axis)] axis: i64,
+        #[pyo3(from_py_with = args::float::value)] value: f64,
         traction: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let axis = int_in(py, axis, "axis", 0, 2)?;
@@ -523,20 +523,20 @@ impl PyModel {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        t_end: f64,
-        dt: f64,
-        clamped_nodes: Vec<i64>,
+        #[pyo3(from_py_with = args::float::t_end)] t_end: f64,
+        #[pyo3(from_py_with = args::float::dt)] dt: f64,
+        #[pyo3(from_py_with = args::ints::clamped_nodes)] clamped_nodes: Vec<i64>,
         constraints: Option<&Bound<'py, PyConstraints>>,
         initial_state: Option<&Bound<'py, PyAny>>,
         initial_velocity: Option<&Bound<'py, PyAny>>,
         gravity: Option<&Bound<'py, PyAny>>,
-        rho_inf: Option<f64>,
+        #[pyo3(from_py_with = args::opt_float::rho_inf)] rho_inf: Option<f64>,
         probes: Option<&Bound<'py, PyAny>>,
         forces: Option<&Bound<'py, PyAny>>,
-        max_iterations: Option<i64>,
-        tolerance: Option<f64>,
+        #[pyo3(from_py_with = args::opt_int::max_iterations)] max_iterations: Option<i64>,
+        #[pyo3(from_py_with = args::opt_float::tolerance)] tolerance: Option<f64>,
         callback: Option<Py<PyAny>>,
-        states_every: Option<i64>,
+        #[pyo3(from_py_with = args::opt_int::states_every)] states_every: Option<i64>,
         linear_solver: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let mesh = self.inner.mesh().clone();
@@ -613,14 +613,14 @@ impl PyModel {
     fn solve_static<'py>(
         &self,
         py: Python<'py>,
-        clamped_nodes: Vec<i64>,
+        #[pyo3(from_py_with = args::ints::clamped_nodes)] clamped_nodes: Vec<i64>,
         nodal_forces: Option<&Bound<'py, PyDict>>,
         gravity: Option<&Bound<'py, PyAny>>,
-        load_steps: Option<i64>,
+        #[pyo3(from_py_with = args::opt_int::load_steps)] load_steps: Option<i64>,
         forces: Option<&Bound<'py, PyAny>>,
-        fixed_dofs: Option<Vec<i64>>,
-        max_iterations: Option<i64>,
-        tolerance: Option<f64>,
+        #[pyo3(from_py_with = args::opt_ints::fixed_dofs)] fixed_dofs: Option<Vec<i64>>,
+        #[pyo3(from_py_with = args::opt_int::max_iterations)] max_iterations: Option<i64>,
+        #[pyo3(from_py_with = args::opt_float::tolerance)] tolerance: Option<f64>,
         constraints: Option<&Bound<'py, PyConstraints>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyDict>)> {
         let n = self.inner.n_dofs();

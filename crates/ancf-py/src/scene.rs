@@ -4,7 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList, PyTuple};
 
-use crate::convert::{opt_finite, opt_int_in, to_array1, to_array2};
+use crate::convert::{args, opt_finite, opt_int_in, to_array1, to_array2};
 use crate::error::named;
 use crate::error::{self, IntoPy};
 use crate::run::{interruptible, set_status, unfinished, Stop, Watch};
@@ -201,10 +201,10 @@ impl PyScene {
     fn with_dynamics(
         &self,
         py: Python<'_>,
-        dt: Option<f64>,
-        rho_inf: Option<f64>,
-        t_end: Option<f64>,
-        output_every: Option<i64>,
+        #[pyo3(from_py_with = args::opt_float::dt)] dt: Option<f64>,
+        #[pyo3(from_py_with = args::opt_float::rho_inf)] rho_inf: Option<f64>,
+        #[pyo3(from_py_with = args::opt_float::t_end)] t_end: Option<f64>,
+        #[pyo3(from_py_with = args::opt_int::output_every)] output_every: Option<i64>,
     ) -> PyResult<Self> {
         let dt = opt_finite(py, dt, "dt")?;
         let rho_inf = opt_finite(py, rho_inf, "rho_inf")?;

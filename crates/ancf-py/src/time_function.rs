@@ -4,7 +4,7 @@
 use ancf_core::TimeFunction;
 use pyo3::prelude::*;
 
-use crate::convert::{all_finite, finite};
+use crate::convert::{all_finite, args, finite};
 use crate::error::{input_error, IntoPy};
 
 /// A scalar function of time for constraint right-hand sides.
@@ -36,7 +36,10 @@ pub fn time_function_from(
 impl PyTimeFunction {
     /// The constant `value`.
     #[staticmethod]
-    fn constant(py: Python<'_>, value: f64) -> PyResult<Self> {
+    fn constant(
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::float::value)] value: f64,
+    ) -> PyResult<Self> {
         Ok(Self {
             inner: TimeFunction::Constant(finite(py, value, "value")?),
         })
@@ -46,10 +49,10 @@ impl PyTimeFunction {
     #[pyo3(signature = (amplitude, omega, phase = 0.0, offset = 0.0))]
     fn harmonic(
         py: Python<'_>,
-        amplitude: f64,
-        omega: f64,
-        phase: f64,
-        offset: f64,
+        #[pyo3(from_py_with = args::float::amplitude)] amplitude: f64,
+        #[pyo3(from_py_with = args::float::omega)] omega: f64,
+        #[pyo3(from_py_with = args::float::phase)] phase: f64,
+        #[pyo3(from_py_with = args::float::offset)] offset: f64,
     ) -> PyResult<Self> {
         Ok(Self {
             inner: TimeFunction::Harmonic {
@@ -62,7 +65,10 @@ impl PyTimeFunction {
     }
     /// `sum_k c[k] t^k` with coefficients c (n,).
     #[staticmethod]
-    fn polynomial(py: Python<'_>, coefficients: Vec<f64>) -> PyResult<Self> {
+    fn polynomial(
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::floats::coefficients)] coefficients: Vec<f64>,
+    ) -> PyResult<Self> {
         all_finite(py, &coefficients, &[coefficients.len()], "coefficients")?;
         Ok(Self {
             inner: TimeFunction::Polynomial(coefficients),
@@ -70,7 +76,11 @@ impl PyTimeFunction {
     }
     /// Piecewise linear through the points (t[i], v[i]); t (n,) strictly increasing, v (n,).
     #[staticmethod]
-    fn table(py: Python<'_>, t: Vec<f64>, v: Vec<f64>) -> PyResult<Self> {
+    fn table(
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::floats::t)] t: Vec<f64>,
+        #[pyo3(from_py_with = args::floats::v)] v: Vec<f64>,
+    ) -> PyResult<Self> {
         all_finite(py, &t, &[t.len()], "t")?;
         all_finite(py, &v, &[v.len()], "v")?;
         let f = TimeFunction::Table { t, v };
@@ -78,7 +88,11 @@ impl PyTimeFunction {
         Ok(Self { inner: f })
     }
     /// (value, first derivative, second derivative) at time t.
-    fn __call__(&self, py: Python<'_>, t: f64) -> PyResult<(f64, f64, f64)> {
+    fn __call__(
+        &self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = args::float::t)] t: f64,
+    ) -> PyResult<(f64, f64, f64)> {
         let v = self.inner.eval(finite(py, t, "t")?);
         Ok((v[0], v[1], v[2]))
     }
