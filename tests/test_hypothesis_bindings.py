@@ -41,8 +41,8 @@ wild_floats = st.one_of(
     st.sampled_from([0.0, -0.0, 1.0, -1.0, 0.5, 0.49999, 1e-300, 1e300, -1e300, math.nan]),
 )
 #: Integers around the edges: negative, zero, small, and past the limits (never an allocation
-#: that big: the libraries refuse these before allocating). Within i64: an int past it is the
-#: open finding of `test_ints_past_i64_name_the_argument` below.
+#: that big: the libraries refuse these before allocating). Within i64: an int past it is
+#: `test_huge_numbers_are_refused_by_name`'s (below).
 wild_ints = st.one_of(
     st.integers(-3, 6),
     st.sampled_from([10**7, 2**31, 2**40, 2**63 - 1, -(2**63)]),

@@ -136,22 +136,23 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .unwrap_or_else(|_| "value".into())
 }
 
-/// An integer argument (`name` names it): an int past i64 is an `InputError` naming it (pyo3's
-/// own `OverflowError` names nothing), a value of another type a `TypeError` naming it.
-pub fn int_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<i64> {
+/// `obj` extracted as `T`, with pyo3's errors named: an `OverflowError` (past `T`'s range)
+/// becomes an `InputError` "`name` must be `range`, got ...", a `TypeError` a `TypeError`
+/// "`name` must be `what`, got ... (type)".
+fn named_extract<'py, T: FromPyObjectOwned<'py>>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+    range: &str,
+    what: &str,
+) -> PyResult<T> {
     let py = obj.py();
-    obj.extract::<i64>().map_err(|e| {
+    obj.extract::<T>().map_err(|e| {
+        let e: PyErr = e.into();
         if e.is_instance_of::<PyOverflowError>(py) {
-            input_error(
-                py,
-                format!(
-                    "{name} must be an integer in [-2^63, 2^63), got {}",
-                    shown(obj)
-                ),
-            )
+            input_error(py, format!("{name} must be {range}, got {}", shown(obj)))
         } else if e.is_instance_of::<PyTypeError>(py) {
             PyTypeError::new_err(format!(
-                "{name} must be an integer, got {} ({})",
+                "{name} must be {what}, got {} ({})",
                 shown(obj),
                 type_name(obj)
             ))
@@ -161,26 +162,16 @@ pub fn int_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<i64> {
     })
 }
 
+/// An integer argument (`name` names it): an int past i64 is an `InputError` naming it (pyo3's
+/// own `OverflowError` names nothing), a value of another type a `TypeError` naming it.
+pub fn int_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<i64> {
+    named_extract(obj, name, "an integer in [-2^63, 2^63)", "an integer")
+}
+
 /// A float argument (`name` names it): an int past the float range (1e308) is an `InputError`
 /// naming it, a value of another type a `TypeError` naming it. Finiteness is [`finite`]'s.
 pub fn float_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
-    let py = obj.py();
-    obj.extract::<f64>().map_err(|e| {
-        if e.is_instance_of::<PyOverflowError>(py) {
-            input_error(
-                py,
-                format!("{name} must be a finite number, got {}", shown(obj)),
-            )
-        } else if e.is_instance_of::<PyTypeError>(py) {
-            PyTypeError::new_err(format!(
-                "{name} must be a number, got {} ({})",
-                shown(obj),
-                type_name(obj)
-            ))
-        } else {
-            e
-        }
-    })
+    named_extract(obj, name, "a finite number", "a number")
 }
 
 /// The items of a sequence argument (a `str` is refused), each converted by `item` with the
