@@ -692,6 +692,16 @@ def test_numpy_integer_scalars():
         MODEL2.simulate(1e-3, 1e-3, max_iterations=np.uint64(2**64 - 1))
 
 
+def test_uint64_connectivity_past_i64_names_elements():
+    """A uint64 connectivity entry past i64 (found while fixing the scalars): named, an
+    InputError, not pyo3's OverflowError."""
+    m = ancf.Mesh.box((1.0, 1.0, 1.0), (1, 1, 1))
+    elements = m.elements.astype(np.uint64)
+    elements[0, 0] = 2**64 - 1
+    with pytest.raises(ancf.InputError, match="elements must hold integers in"):
+        ancf.Mesh.from_arrays("brick", m.nodes, elements)
+
+
 def test_wrong_types_stay_type_errors_naming_the_argument():
     """A value of another type is still a TypeError (``except TypeError`` keeps working), now
     naming the argument in its message."""

@@ -461,7 +461,12 @@ pub fn index_rows(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResul
             format!("{name} must hold integers, got dtype kind '{kind}'"),
         ));
     }
-    let rows: Vec<Vec<i64>> = arr.call_method0("tolist")?.extract()?;
+    let rows: Vec<Vec<i64>> = arr.call_method0("tolist")?.extract().map_err(|_| {
+        input_error(
+            py,
+            format!("{name} must hold integers in [-2^63, 2^63) (dtype {kind})"),
+        )
+    })?;
     rows.into_iter()
         .enumerate()
         .map(|(e, r)| {
