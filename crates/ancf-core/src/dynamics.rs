@@ -62,6 +62,20 @@ impl<'a> Energetics<'a> {
             last: Default::default(),
         })
     }
+    /// The running integrals (a checkpoint's [`crate::checkpoint::SystemState`]).
+    pub(crate) fn save(&self) -> crate::checkpoint::SystemState {
+        crate::checkpoint::SystemState {
+            load_work: self.load_work.get(),
+            dissipated: self.dissipated.get(),
+            last_power: self.last.get(),
+        }
+    }
+    /// Continue from saved integrals.
+    pub(crate) fn restore(&self, s: &crate::checkpoint::SystemState) {
+        self.load_work.set(s.load_work);
+        self.dissipated.set(s.dissipated);
+        self.last.set(s.last_power);
+    }
     fn scale_at(&self, t: f64) -> f64 {
         self.scale.map_or(1.0, |f| f.eval(t)[0])
     }
@@ -202,6 +216,12 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
                 .collect(),
         )
     }
+    fn save_state(&self) -> crate::checkpoint::SystemState {
+        self.energetics.save()
+    }
+    fn restore_state(&mut self, state: &crate::checkpoint::SystemState) {
+        self.energetics.restore(state)
+    }
     fn structure(&self) -> MatrixStructure {
         // a fluid's stiffness at fixed F' is not symmetric: LU there (or Cholesky of the
         // symmetric part), Cholesky for the solids
@@ -341,15 +361,31 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> RunResult {
+        self.simulate_resumable(red, e0, v0, None, o, observe, None)
+    }
+
+    /// [`Model::simulate_counted`] that starts from the checkpoint's state `resume` when given
+    /// (`e0` stays the run's t = 0 state: the origin of gravity's work) and hands the state to
+    /// `hook` for checkpoints ([`integrator::generalized_alpha::integrate_from`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn simulate_resumable(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        resume: Option<&crate::checkpoint::SchemeState>,
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+        hook: Option<&mut integrator::CheckpointHook<'_>>,
+    ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
         let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
-        integrator::generalized_alpha::integrate_counted(
-            &mut sys,
-            red.project(e0),
-            red.project(v0),
-            o,
-            observe,
-        )
+        let (q0, qv0) = (red.project(e0), red.project(v0));
+        let start = match resume {
+            Some(s) => integrator::Start::Resume(s),
+            None => integrator::Start::Initial(&q0, &qv0),
+        };
+        integrator::generalized_alpha::integrate_from(&mut sys, start, o, observe, hook)
     }
 
     /// Explicit central differences on the reduced system (see [`integrator::explicit`]). The
@@ -376,6 +412,22 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> RunResult {
+        self.simulate_explicit_resumable(red, e0, v0, None, o, observe, None)
+    }
+
+    /// [`Model::simulate_explicit_counted`] from a checkpoint's state, with checkpoints (see
+    /// [`Model::simulate_resumable`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn simulate_explicit_resumable(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        resume: Option<&crate::checkpoint::SchemeState>,
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+        hook: Option<&mut integrator::CheckpointHook<'_>>,
+    ) -> RunResult {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
         let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
         let h_crit = self.critical_step(red, e0).map_err(early)?;
@@ -385,14 +437,12 @@ impl Model {
                 o.dt
             ))));
         }
-        integrator::explicit::integrate_counted(
-            &mut sys,
-            red.project(e0),
-            red.project(v0),
-            o,
-            h_crit,
-            observe,
-        )
+        let (q0, qv0) = (red.project(e0), red.project(v0));
+        let start = match resume {
+            Some(s) => integrator::Start::Resume(s),
+            None => integrator::Start::Initial(&q0, &qv0),
+        };
+        integrator::explicit::integrate_from(&mut sys, start, o, h_crit, observe, hook)
     }
 
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,

@@ -24,6 +24,7 @@
 //!   differences and the static Newton driver; [`statics`]: the static problems of a model;
 //!   [`dynamics`]: the flexible model as a second-order system;
 //! - [`multibody`]: rigid bodies in natural coordinates and joints, the augmented system (Eq. 17);
+//! - [`checkpoint`]: the saved state of a dynamic run and its file format (restart);
 //! - [`output`]: probes and VTU output; [`scene`]: scene files (spec), the one build path from a
 //!   spec to a run, and the runs.
 
@@ -34,6 +35,7 @@
 
 #![deny(missing_docs)]
 
+pub mod checkpoint;
 pub(crate) mod colouring;
 pub mod constraint;
 pub mod dynamics;

@@ -158,6 +158,11 @@ impl LinearSolver {
         }
     }
 
+    /// A direct solver that factorizes by LU (not Cholesky).
+    pub fn is_general_lu(&self) -> bool {
+        matches!(self, Self::Direct(lu) if !lu.is_cholesky())
+    }
+
     /// "direct" or "iterative".
     pub fn name(&self) -> &'static str {
         match self {

@@ -437,6 +437,12 @@ impl SparseLu {
         }
     }
 
+    /// Whether the matrices are factorized by Cholesky (false: LU, dense or sparse; a
+    /// [`SparseLu::new_symmetric`] solver that met a matrix not positive definite is LU).
+    pub fn is_cholesky(&self) -> bool {
+        matches!(self.kind, LuKind::Cholesky { .. })
+    }
+
     /// The dense path: n <= 300 or more than 20% of the entries stored.
     fn is_dense(pattern: &CscMatrix) -> bool {
         let n = pattern.nrows;

@@ -7,7 +7,11 @@
 //! half-step velocity, as usual for central differences. Conditionally stable: the caller checks
 //! the step against the critical step; energy growing without bound stops the run with an error.
 
-use super::{DynamicOptions, DynamicSummary, Observer, RunResult, SecondOrderSystem, Unfinished};
+use super::{
+    save_at_stop, CheckpointHook, DynamicOptions, DynamicSummary, Observer, RunResult,
+    SecondOrderSystem, Start, Unfinished,
+};
+use crate::checkpoint::{Counters, ExplicitState, Scheme, SchemeState};
 use crate::error::{AncfError, Result};
 use crate::sparse::SparseLu;
 use std::time::Instant;
@@ -34,6 +38,19 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
     h_crit: f64,
     observe: &mut Observer<'_>,
 ) -> RunResult {
+    integrate_from(sys, Start::Initial(&q, &v), o, h_crit, observe, None)
+}
+
+/// [`integrate_counted`] from a [`Start`] (t = 0, or a checkpoint's state), handing the state
+/// to `hook` for checkpoints (see [`super::CheckpointHook`]).
+pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    start: Start<'_>,
+    o: &DynamicOptions,
+    h_crit: f64,
+    observe: &mut Observer<'_>,
+    hook: Option<&mut CheckpointHook<'_>>,
+) -> RunResult {
     let wall = Instant::now();
     let mut sum = DynamicSummary {
         smallest_step: o.dt,
@@ -41,21 +58,44 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
         linear_solver: "direct",
         ..DynamicSummary::default()
     };
-    let res = steps(sys, q, v, o, h_crit, observe, &mut sum);
+    if let Start::Resume(s) = start {
+        sum.steps = s.counters.steps;
+        sum.t_final = s.counters.t_final;
+    }
+    let res = steps(sys, start, o, h_crit, observe, &mut sum, hook);
     sum.wall_time = wall.elapsed().as_secs_f64();
     sum.peak_memory = super::peak_memory();
     Unfinished::result(res, sum)
 }
 
-/// The stepping of [`integrate_counted`], counting into `sum`.
+/// The state for a checkpoint.
+fn snapshot<S: SecondOrderSystem + ?Sized>(
+    sys: &S,
+    st: ExplicitState,
+    sum: &DynamicSummary,
+) -> SchemeState {
+    SchemeState {
+        scheme: Scheme::CentralDifference(st),
+        counters: Counters {
+            steps: sum.steps,
+            factorizations: sum.factorizations,
+            smallest_step: sum.smallest_step,
+            t_final: sum.t_final,
+            ..Counters::default()
+        },
+        system: sys.save_state(),
+    }
+}
+
+/// The stepping of [`integrate_from`], counting into `sum`.
 fn steps<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
-    mut q: Vec<f64>,
-    mut v: Vec<f64>,
+    start: Start<'_>,
     o: &DynamicOptions,
     h_crit: f64,
     observe: &mut Observer<'_>,
     sum: &mut DynamicSummary,
+    mut hook: Option<&mut CheckpointHook<'_>>,
 ) -> Result<()> {
     o.validate()?;
     let n = sys.n();
@@ -63,11 +103,6 @@ fn steps<S: SecondOrderSystem + ?Sized>(
         return Err(AncfError::input(
             "central differences do not handle nonlinear constraints (the augmented system); use generalized_alpha",
         ));
-    }
-    if q.len() != n || v.len() != n {
-        return Err(AncfError::input(format!(
-            "the initial state and velocity must have the system's {n} coordinates"
-        )));
     }
     // only the mass is factorized: symmetric positive definite whatever `structure()` says
     // of the iteration matrix (a fluid's is not symmetric)
@@ -84,11 +119,34 @@ fn steps<S: SecondOrderSystem + ?Sized>(
         lu.solve_in_place(&mut a)?;
         Ok(a)
     };
-    let mut a = accel(sys, &q, &v, 0.0)?;
-    let mut t = 0.0;
-    let r0 = sys.report(&q, &v, 0.0, 0.0)?;
-    let scale = (r0.info.kinetic + r0.info.strain).abs().max(1e-12);
-    observe(&r0.info, &r0.e, &r0.ev)?;
+    let (mut t, mut q, mut v, mut a, scale) = match start {
+        Start::Initial(q, v) => {
+            if q.len() != n || v.len() != n {
+                return Err(AncfError::input(format!(
+                    "the initial state and velocity must have the system's {n} coordinates"
+                )));
+            }
+            let a = accel(sys, q, v, 0.0)?;
+            let r0 = sys.report(q, v, 0.0, 0.0)?;
+            let scale = (r0.info.kinetic + r0.info.strain).abs().max(1e-12);
+            observe(&r0.info, &r0.e, &r0.ev)?;
+            (0.0, q.to_vec(), v.to_vec(), a, scale)
+        }
+        Start::Resume(s) => {
+            let Scheme::CentralDifference(x) = &s.scheme else {
+                return Err(AncfError::input(
+                    "the checkpoint holds a generalized-alpha state; this run is central differences",
+                ));
+            };
+            if x.q.len() != n || x.v.len() != n || x.a.len() != n {
+                return Err(AncfError::input(format!(
+                    "the checkpoint's state does not have the system's {n} unknowns"
+                )));
+            }
+            sys.restore_state(&s.system);
+            (x.t, x.q.clone(), x.v.clone(), x.a.clone(), x.scale)
+        }
+    };
     while t < o.t_end {
         let (t1, h) = super::generalized_alpha::next_time(t, o.dt, o.dt, o.t_end);
         for i in 0..n {
@@ -109,7 +167,24 @@ fn steps<S: SecondOrderSystem + ?Sized>(
                 "explicit integration unstable at t = {t:.6} (energy {energy:.3e}); the critical step was estimated at {h_crit:.3e}"
             )));
         }
-        observe(&r.info, &r.e, &r.ev)?;
+        let seen = observe(&r.info, &r.e, &r.ev);
+        let state = || ExplicitState {
+            t,
+            q: q.clone(),
+            v: v.clone(),
+            a: a.clone(),
+            scale,
+        };
+        match seen {
+            Ok(()) => {}
+            Err(e @ AncfError::Interrupted(_)) => {
+                return Err(save_at_stop(&mut hook, || snapshot(sys, state(), sum), e))
+            }
+            Err(e) => return Err(e),
+        }
+        if let Some(hk) = hook.as_mut().filter(|hk| hk.due(sum.steps)) {
+            (hk.save)(&snapshot(sys, state(), sum))?;
+        }
     }
     Ok(())
 }

@@ -26,9 +26,11 @@
 //!   `[[M, G^T], [G, 0]] [dv; mu] = [0; -Phi']` (the smallest change in kinetic energy).
 
 use super::{
-    check_finite, norm_inf, Coeffs, DynamicOptions, DynamicSummary, IterationCoefficients,
-    MatrixStructure, Observer, RunResult, SecondOrderSystem, Timings, Unfinished,
+    check_finite, norm_inf, save_at_stop, CheckpointHook, Coeffs, DynamicOptions, DynamicSummary,
+    IterationCoefficients, MatrixStructure, Observer, RunResult, SecondOrderSystem, Start,
+    Timings, Unfinished,
 };
+use crate::checkpoint::{AlphaState, Counters, JacobianArgs, Scheme, SchemeState};
 use crate::error::{AncfError, Result};
 use crate::linsolve::{LinearSolver, LinearSolverKind};
 use crate::sparse::{CscMatrix, SparseLu};
@@ -56,8 +58,24 @@ struct Jacobian {
     force_direct: bool,
     /// `c_K` it was assembled with (None: stale).
     ck: Option<f64>,
+    /// Where it was assembled (what a checkpoint keeps instead of the matrix).
+    args: Option<JacobianArgs>,
+    /// Factorize by LU even for a symmetric structure (a resumed run whose solver had switched
+    /// from Cholesky to LU).
+    general_lu: bool,
     factorizations: usize,
     timings: Timings,
+}
+
+impl Jacobian {
+    /// The structure the solver is built for.
+    fn structure(&self, structure: MatrixStructure) -> MatrixStructure {
+        if self.general_lu {
+            MatrixStructure::General
+        } else {
+            structure
+        }
+    }
 }
 
 /// A solver for a matrix of fixed pattern: analysed on first use (Cholesky or LU), numeric
@@ -99,15 +117,16 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     integrate_counted(sys, q0, v0, o, observe).map_err(|u| u.error)
 }
 
-/// [`integrate`] that also hands back the counters of a run that ended early (a failed step, an
-/// observer's error or stop request): the steps, rejections, Newton iterations, factorizations,
-/// wall time and its split, and the time reached.
-pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
+/// [`integrate_counted`] from a [`Start`] (t = 0, or a checkpoint's state), handing the state
+/// to `hook` for checkpoints. A resumed run re-assembles the iteration matrix at the saved
+/// arguments and factorizes it (not counted: the counters continue the saved ones), so it takes
+/// the iterates the uninterrupted run takes: its states are bitwise the same.
+pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
-    q0: Vec<f64>,
-    v0: Vec<f64>,
+    start: Start<'_>,
     o: &DynamicOptions,
     observe: &mut Observer<'_>,
+    hook: Option<&mut CheckpointHook<'_>>,
 ) -> RunResult {
     let wall = Instant::now();
     let mut sum = DynamicSummary {
@@ -121,10 +140,22 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
         linear_iterations: 0,
         force_direct: false,
         ck: None,
+        args: None,
+        general_lu: false,
         factorizations: 0,
         timings: Timings::default(),
     };
-    let res = steps(sys, q0, v0, o, observe, &mut sum, &mut jac);
+    if let Start::Resume(s) = start {
+        let c = &s.counters;
+        sum.steps = c.steps;
+        sum.rejected_steps = c.rejected_steps;
+        sum.newton_iterations = c.newton_iterations;
+        sum.smallest_step = c.smallest_step;
+        sum.t_final = c.t_final;
+        jac.factorizations = c.factorizations;
+        jac.linear_iterations = c.linear_iterations;
+    }
+    let res = steps(sys, start, o, observe, &mut sum, &mut jac, hook);
     sum.wall_time = wall.elapsed().as_secs_f64();
     sum.factorizations = jac.factorizations;
     sum.linear_iterations = jac.linear_iterations;
@@ -132,6 +163,113 @@ pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
     sum.timings = jac.timings;
     sum.peak_memory = super::peak_memory();
     Unfinished::result(res, sum)
+}
+
+/// The scheme's state for a checkpoint: the accepted state `st`, the next step size `h`, the
+/// counters and the iteration matrix's arguments.
+fn snapshot<S: SecondOrderSystem + ?Sized>(
+    sys: &S,
+    st: &State,
+    h: f64,
+    sum: &DynamicSummary,
+    jac: &Jacobian,
+) -> SchemeState {
+    let spd = structure_with_constraints(sys) == MatrixStructure::SymmetricPositiveDefinite;
+    SchemeState {
+        scheme: Scheme::GeneralizedAlpha(AlphaState {
+            t: st.t,
+            q: st.q.clone(),
+            v: st.v.clone(),
+            acc: st.acc.clone(),
+            a: st.a.clone(),
+            lambda: st.lambda.clone(),
+            h,
+            jacobian: jac.ck.and(jac.args.clone()),
+            force_direct: jac.force_direct,
+            general_lu: jac.general_lu
+                || (spd && jac.lu.as_ref().is_some_and(|l| l.is_general_lu())),
+        }),
+        counters: Counters {
+            steps: sum.steps,
+            rejected_steps: sum.rejected_steps,
+            newton_iterations: sum.newton_iterations,
+            factorizations: jac.factorizations,
+            linear_iterations: jac.linear_iterations,
+            smallest_step: sum.smallest_step,
+            t_final: sum.t_final,
+        },
+        system: sys.save_state(),
+    }
+}
+
+/// The saved state as the scheme's, the system's integrals restored and the iteration matrix
+/// re-assembled at its saved arguments and factorized (not counted).
+fn resume<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    s: &SchemeState,
+    o: &DynamicOptions,
+    jac: &mut Jacobian,
+) -> Result<(State, f64)> {
+    let Scheme::GeneralizedAlpha(a) = &s.scheme else {
+        return Err(AncfError::input(
+            "the checkpoint holds a central-difference state; this run is generalized-alpha",
+        ));
+    };
+    let (n, m) = (sys.n(), sys.n_constraints());
+    let sizes_ok = [a.q.len(), a.v.len(), a.acc.len(), a.a.len()]
+        .iter()
+        .all(|&l| l == n)
+        && a.lambda.len() == m
+        && a.jacobian.as_ref().is_none_or(|j| {
+            j.q.len() == n && j.v.len() == n && j.lambda.len() == m
+        });
+    if !sizes_ok {
+        return Err(AncfError::input(format!(
+            "the checkpoint's state does not have the system's {n} unknowns and {m} multipliers"
+        )));
+    }
+    sys.restore_state(&s.system);
+    jac.force_direct = a.force_direct;
+    jac.general_lu = a.general_lu;
+    if let Some(args) = &a.jacobian {
+        let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
+        let groups = if krylov { sys.unknown_groups() } else { None };
+        let structure = jac.structure(structure_with_constraints(sys));
+        let coeffs = IterationCoefficients {
+            c_k: args.c_k,
+            c_c: args.c_c,
+        };
+        let hm = sys.iteration_matrix(&args.q, &args.v, &args.lambda, args.t, coeffs)?;
+        let mut lu = LinearSolver::new(hm, structure, krylov, groups.as_deref(), o.tolerance)?;
+        lu.factorize(hm)?;
+        jac.lu = Some(lu);
+        jac.ck = Some(args.c_k);
+        jac.args = Some(args.clone());
+    }
+    Ok((
+        State {
+            t: a.t,
+            q: a.q.clone(),
+            v: a.v.clone(),
+            acc: a.acc.clone(),
+            a: a.a.clone(),
+            lambda: a.lambda.clone(),
+        },
+        a.h,
+    ))
+}
+
+/// [`integrate`] that also hands back the counters of a run that ended early (a failed step, an
+/// observer's error or stop request): the steps, rejections, Newton iterations, factorizations,
+/// wall time and its split, and the time reached.
+pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    o: &DynamicOptions,
+    observe: &mut Observer<'_>,
+) -> RunResult {
+    integrate_from(sys, Start::Initial(&q0, &v0), o, observe, None)
 }
 
 /// The time `t1` of the step of (at most) `h` from `t` towards `t_end`, and the step `t1 - t`:
@@ -153,33 +291,40 @@ pub(crate) fn next_time(t: f64, h: f64, dt: f64, t_end: f64) -> (f64, f64) {
     (t1, t1 - t)
 }
 
-/// The stepping of [`integrate_counted`], counting into `sum` (and `jac`) as it goes.
+/// The stepping of [`integrate_from`], counting into `sum` (and `jac`) as it goes.
 fn steps<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
-    q0: Vec<f64>,
-    v0: Vec<f64>,
+    start: Start<'_>,
     o: &DynamicOptions,
     observe: &mut Observer<'_>,
     sum: &mut DynamicSummary,
     jac: &mut Jacobian,
+    mut hook: Option<&mut CheckpointHook<'_>>,
 ) -> Result<()> {
     o.validate()?;
-    if q0.len() != sys.n() || v0.len() != sys.n() {
-        return Err(AncfError::input(format!(
-            "the initial state and velocity must have the system's {} coordinates",
-            sys.n()
-        )));
-    }
     let c = Coeffs::new(o.rho_inf);
     let mut projection: Option<SparseLu> = None;
-    let mut st = Timings::time(&mut jac.timings.constraints, || {
-        consistent_start(sys, q0, v0, o, &mut projection)
-    })?;
-    Timings::time(&mut jac.timings.output, || -> Result<()> {
-        let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
-        observe(&r0.info, &r0.e, &r0.ev)
-    })?;
-    let mut h = o.dt;
+    let (mut st, mut h) = match start {
+        Start::Initial(q0, v0) => {
+            if q0.len() != sys.n() || v0.len() != sys.n() {
+                return Err(AncfError::input(format!(
+                    "the initial state and velocity must have the system's {} coordinates",
+                    sys.n()
+                )));
+            }
+            let st = Timings::time(&mut jac.timings.constraints, || {
+                consistent_start(sys, q0.to_vec(), v0.to_vec(), o, &mut projection)
+            })?;
+            Timings::time(&mut jac.timings.output, || -> Result<()> {
+                let r0 = sys.report(&st.q, &st.v, 0.0, 0.0)?;
+                observe(&r0.info, &r0.e, &r0.ev)
+            })?;
+            (st, o.dt)
+        }
+        Start::Resume(s) => resume(sys, s, o, jac)?,
+    };
+    // the state after the last accepted step, for a checkpoint at a failure
+    let mut last_good: Option<SchemeState> = None;
     while st.t < o.t_end {
         let (t1, hstep) = next_time(st.t, h, o.dt, o.t_end);
         let linear_before = jac.linear_iterations;
@@ -195,14 +340,30 @@ fn steps<S: SecondOrderSystem + ?Sized>(
                 sum.steps += 1;
                 st = next;
                 sum.t_final = st.t;
-                Timings::time(&mut jac.timings.output, || -> Result<()> {
+                let seen = Timings::time(&mut jac.timings.output, || -> Result<()> {
                     let mut r = sys.report(&st.q, &st.v, st.t, hstep)?;
                     r.info.newton_iterations = its;
                     r.info.linear_iterations = jac.linear_iterations - linear_before;
                     check_finite(&r)?;
                     observe(&r.info, &r.e, &r.ev)
-                })?;
+                });
                 h = (2.0 * h).min(o.dt);
+                if hook.is_some() {
+                    last_good = Some(snapshot(sys, &st, h, sum, jac));
+                }
+                match seen {
+                    Ok(()) => {}
+                    Err(e @ AncfError::Interrupted(_)) => {
+                        let snap = last_good.take();
+                        return Err(save_at_stop(&mut hook, || snap.expect("taken above"), e));
+                    }
+                    Err(e) => return Err(e),
+                }
+                if let (Some(hk), Some(snap)) = (hook.as_mut(), last_good.as_ref()) {
+                    if hk.due(sum.steps) {
+                        (hk.save)(snap)?;
+                    }
+                }
             }
             Err(err) => {
                 sum.rejected_steps += 1;
@@ -210,10 +371,15 @@ fn steps<S: SecondOrderSystem + ?Sized>(
                 h *= 0.5;
                 sum.smallest_step = sum.smallest_step.min(h);
                 if h < o.min_dt {
-                    return Err(AncfError::Convergence(format!(
+                    let e = AncfError::Convergence(format!(
                         "time step rejected down to {h:.3e} < min_dt {:.1e} at t = {:.6}: {err}",
                         o.min_dt, st.t
-                    )));
+                    ));
+                    // the checkpoint of the last accepted state (none before the first step)
+                    return Err(match last_good.take() {
+                        Some(snap) => save_at_stop(&mut hook, || snap, e),
+                        None => e,
+                    });
                 }
             }
         }
@@ -362,7 +528,7 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             if let Some((krylov, groups)) = choice {
                 jac.lu = Some(LinearSolver::new(
                     hm,
-                    structure,
+                    jac.structure(structure),
                     krylov,
                     groups.as_deref(),
                     o.tolerance,
@@ -372,6 +538,14 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             jac.timings.assembly += (assembled - start).as_secs_f64();
             jac.timings.factorization += assembled.elapsed().as_secs_f64();
             jac.ck = Some(ck);
+            jac.args = Some(JacobianArgs {
+                q: q1.clone(),
+                v: v1.clone(),
+                lambda: lambda.clone(),
+                t: t1,
+                c_k: coeffs.c_k,
+                c_c: coeffs.c_c,
+            });
             jac.factorizations += 1;
         }
         let solver = jac.lu.as_ref().expect("factorized above");

@@ -286,6 +286,55 @@ pub fn peak_memory() -> Option<u64> {
 /// The observer of a run: step information, full position and full velocity.
 pub type Observer<'o> = dyn FnMut(&StepInfo, &[f64], &[f64]) -> Result<()> + 'o;
 
+/// Where a run starts: at t = 0 from reduced coordinates and velocities (the consistent start
+/// solves the accelerations), or from a checkpoint's state (no report of the start, the
+/// counters and running integrals continue).
+#[derive(Debug, Clone, Copy)]
+pub enum Start<'s> {
+    /// t = 0 from (q, q').
+    Initial(&'s [f64], &'s [f64]),
+    /// The state a [`CheckpointHook`] handed out.
+    Resume(&'s crate::checkpoint::SchemeState),
+}
+
+/// Checkpoints of a run: the integrator hands its state ([`crate::checkpoint::SchemeState`]) to
+/// `save` after every `every` accepted steps (counted from t = 0; 0: never), after the observer
+/// call of that step, and when the run stops early: the observer stopped it
+/// ([`AncfError::Interrupted`]: the state of the step just reported) or a step failed (the
+/// last accepted state).
+pub struct CheckpointHook<'h> {
+    /// Every this many accepted steps (0: only at stops).
+    pub every: usize,
+    /// Receives the state.
+    pub save: &'h mut dyn FnMut(&crate::checkpoint::SchemeState) -> Result<()>,
+}
+
+impl CheckpointHook<'_> {
+    /// Whether a checkpoint is due after `steps` accepted steps.
+    pub(crate) fn due(&self, steps: usize) -> bool {
+        self.every > 0 && steps.is_multiple_of(self.every)
+    }
+}
+
+/// Save at an early end: the error `err` stays the run's (a failed save is added to its text).
+pub(crate) fn save_at_stop(
+    hook: &mut Option<&mut CheckpointHook<'_>>,
+    state: impl FnOnce() -> crate::checkpoint::SchemeState,
+    err: AncfError,
+) -> AncfError {
+    let Some(h) = hook.as_mut() else {
+        return err;
+    };
+    match (h.save)(&state()) {
+        Ok(()) => err,
+        Err(e) => match err {
+            AncfError::Interrupted(m) => AncfError::Interrupted(format!("{m} (no checkpoint: {e})")),
+            AncfError::Convergence(m) => AncfError::Convergence(format!("{m} (no checkpoint: {e})")),
+            other => other,
+        },
+    }
+}
+
 /// What the system reports of an accepted state: energies and violation (the Newton count is
 /// the driver's), and the full position and velocity handed to the observer.
 #[derive(Debug, Clone)]
@@ -365,6 +414,13 @@ pub trait SecondOrderSystem {
     fn unknown_groups(&self) -> Option<Vec<u32>> {
         None
     }
+    /// The running integrals the system keeps between reports (load work, dissipation), for a
+    /// checkpoint.
+    fn save_state(&self) -> crate::checkpoint::SystemState {
+        crate::checkpoint::SystemState::default()
+    }
+    /// Continue from the integrals of [`SecondOrderSystem::save_state`].
+    fn restore_state(&mut self, _state: &crate::checkpoint::SystemState) {}
 }
 
 /// Generalized-alpha parameters from the spectral radius (Chung & Hulbert 1993).

@@ -218,6 +218,12 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
     fn n_constraints(&self) -> usize {
         self.n_constraints
     }
+    fn save_state(&self) -> crate::checkpoint::SystemState {
+        self.energetics.save()
+    }
+    fn restore_state(&mut self, state: &crate::checkpoint::SystemState) {
+        self.energetics.restore(state)
+    }
     fn structure(&self) -> MatrixStructure {
         // (with constraints the driver factorizes the saddle-point matrix by LU anyway; this
         // matters for a system whose bodies are all welded: no multipliers)
@@ -389,6 +395,23 @@ impl MultibodySystem<'_> {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> integrator::RunResult {
+        self.simulate_resumable(red, e0, v0, None, o, observe, None)
+    }
+
+    /// [`MultibodySystem::simulate_counted`] from a checkpoint's state `resume` when given,
+    /// handing the state to `hook` for checkpoints
+    /// ([`integrator::generalized_alpha::integrate_from`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn simulate_resumable(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        resume: Option<&crate::checkpoint::SchemeState>,
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+        hook: Option<&mut integrator::CheckpointHook<'_>>,
+    ) -> integrator::RunResult {
         let early = |error| Box::new(integrator::Unfinished::before_start(error, red.n_reduced));
         if v0.len() != self.n_full() {
             return Err(early(AncfError::input(format!(
@@ -397,12 +420,11 @@ impl MultibodySystem<'_> {
             ))));
         }
         let mut aug = AugmentedSystem::new(self, red, e0, o).map_err(early)?;
-        integrator::generalized_alpha::integrate_counted(
-            &mut aug,
-            red.project(e0),
-            red.project(v0),
-            o,
-            observe,
-        )
+        let (q0, qv0) = (red.project(e0), red.project(v0));
+        let start = match resume {
+            Some(s) => integrator::Start::Resume(s),
+            None => integrator::Start::Initial(&q0, &qv0),
+        };
+        integrator::generalized_alpha::integrate_from(&mut aug, start, o, observe, hook)
     }
 }
