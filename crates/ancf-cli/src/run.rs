@@ -8,7 +8,8 @@ use crate::{load, Failure, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
 use ancf_core::output::run_files::{
     write_failure_summary, write_failure_summary_with, RunFiles, RunStatus,
 };
-use ancf_core::scene::{DynamicReport, Scene};
+use ancf_core::checkpoint::{self, Checkpoint};
+use ancf_core::scene::{CheckpointPlan, DynamicReport, Scene};
 use std::path::{Path, PathBuf};
 
 /// The options of `ancf run`.
@@ -16,9 +17,9 @@ use std::path::{Path, PathBuf};
 pub(crate) struct RunArgs {
     /// Scene file (TOML); omitted: the embedded default scene.
     scene: Option<PathBuf>,
-    /// Output folder.
-    #[arg(long, default_value = "out")]
-    out: PathBuf,
+    /// Output folder (default `out`; with `--resume DIR`, DIR).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Override a scene field, `PATH=VALUE` (the dotted paths of `ancf scan --set`, one value
     /// each: `--set dynamics.t_end=1 --set material.density=900`, or `a=1,b=2`); applied
     /// before the scene is checked, recorded in summary.json under "overrides".
@@ -33,6 +34,37 @@ pub(crate) struct RunArgs {
     /// No progress output (no bar, no progress lines).
     #[arg(long, short)]
     quiet: bool,
+    /// Continue the run in DIR from its checkpoint.bin (written every `output.checkpoint_every`
+    /// steps and whenever a run stops early): the scene saved in the checkpoint, or SCENE (with
+    /// the overrides) if given, which must be the same scene (a changed field is refused, named).
+    /// probes.csv is truncated to the checkpoint's rows and appended to; the result is bitwise
+    /// the uninterrupted run's.
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
+    /// Stop after K accepted steps of this invocation (status "stopped", a checkpoint written,
+    /// exit code 0): for splitting a long job, continued with `--resume`.
+    #[arg(long, value_name = "K")]
+    stop_after_steps: Option<usize>,
+    /// Stop after the first step that ends past this wall time in seconds (a cluster time
+    /// limit; status "stopped", a checkpoint written, exit code 0).
+    #[arg(long, value_name = "SECONDS")]
+    max_wall_time: Option<f64>,
+}
+
+/// Why `ancf run` stopped a dynamic run early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum StopCause {
+    Signal,
+    Steps,
+    WallTime,
+}
+
+/// The stop flags of a dynamic run.
+struct StopPlan {
+    after_steps: Option<usize>,
+    max_wall_time: Option<f64>,
+    /// The step the run starts from (0, or a checkpoint's).
+    first_step: usize,
 }
 
 /// The name `summary.json` gives the scene: its path, or the embedded default's.
@@ -149,8 +181,23 @@ fn early_signal(
 }
 
 pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
+    if a.stop_after_steps == Some(0) {
+        return Err(Failure::Error(
+            "--stop-after-steps must be a positive number of steps, got 0".into(),
+        ));
+    }
+    if let Some(w) = a.max_wall_time {
+        if !(w > 0.0 && w.is_finite()) {
+            return Err(Failure::Error(format!(
+                "--max-wall-time must be a positive number of seconds, got {w}"
+            )));
+        }
+    }
+    if let Some(dir) = a.resume.clone() {
+        return resume(a, &dir, signals);
+    }
     let name = scene_name(a.scene.as_deref());
-    let out = a.out.clone();
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out"));
     let mut extra = Extra::new();
     early_signal(&signals, &out, &name, &extra)?;
     let set = match overrides(&a) {
@@ -183,10 +230,86 @@ pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
     }
     eprintln!("ancf: running {name}");
     if scene.dynamics.is_some() {
-        run_dynamic(&scene, &text, &mut files, &signals, a.quiet)
+        // a checkpoint of an earlier run in this folder is not this run's
+        let _ = std::fs::remove_file(out.join(checkpoint::FILE_NAME));
+        let stops = StopPlan {
+            after_steps: a.stop_after_steps,
+            max_wall_time: a.max_wall_time,
+            first_step: 0,
+        };
+        run_dynamic(&scene, &text, files, &signals, a.quiet, &stops, None)
     } else {
+        if a.stop_after_steps.is_some() || a.max_wall_time.is_some() {
+            return Err(finish_error(
+                &mut files,
+                ancf_core::AncfError::Input(
+                    "--stop-after-steps and --max-wall-time are for dynamic runs: a static solve has no steps to stop between".into(),
+                ),
+                None,
+                1,
+                None,
+            ));
+        }
         run_static(&scene, &text, &mut files, &signals)
     }
+}
+
+/// `ancf run --resume DIR [SCENE]`: the checkpoint's scene (or SCENE, which must be the same),
+/// the folder's files continued from the checkpoint. Errors before the run leave the folder as
+/// it was.
+fn resume(a: RunArgs, dir: &Path, signals: StopSignals) -> Result<(), Failure> {
+    if let Some(out) = &a.out {
+        if out != dir {
+            return Err(Failure::Error(format!(
+                "--out {} and --resume {}: a resumed run continues its own folder",
+                out.display(),
+                dir.display()
+            )));
+        }
+    }
+    let ck = Checkpoint::read(&dir.join(checkpoint::FILE_NAME)).map_err(|e| e.to_string())?;
+    let summary = dir.join("summary.json");
+    if let Some(status) = std::fs::read_to_string(&summary)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.get("status").and_then(|s| s.as_str()).map(String::from))
+    {
+        if status == RunStatus::Finished.as_str() {
+            return Err(Failure::Error(format!(
+                "cannot resume: the run in {} finished (summary.json)",
+                dir.display()
+            )));
+        }
+    }
+    let set = overrides(&a)?;
+    let (scene, text, name) = if a.scene.is_some() || !set.is_empty() {
+        let (s, text) = load_with(a.scene.as_deref(), &set)?;
+        ck.check_scene(&s).map_err(|e| e.to_string())?;
+        (s, text, scene_name(a.scene.as_deref()))
+    } else {
+        let s = Scene::from_json(&ck.scene).map_err(|e| format!("the checkpoint's scene: {e}"))?;
+        let text = std::fs::read_to_string(&ck.scene_name).unwrap_or_default();
+        (s, text, ck.scene_name.clone())
+    };
+    let Some(output) = &ck.output else {
+        return Err(Failure::Error(format!(
+            "cannot resume: {} holds no output state",
+            dir.join(checkpoint::FILE_NAME).display()
+        )));
+    };
+    let mut files = RunFiles::resume(dir, &scene, &name, output).map_err(|e| e.to_string())?;
+    files.add_to_summary("resumed_at_step", ck.observer.step.into());
+    eprintln!(
+        "ancf: resuming {name} at t = {} (step {})",
+        ck.output.as_ref().and_then(|o| o.t_last).unwrap_or(0.0),
+        ck.observer.step
+    );
+    let stops = StopPlan {
+        after_steps: a.stop_after_steps,
+        max_wall_time: a.max_wall_time,
+        first_step: ck.observer.step,
+    };
+    run_dynamic(&scene, &text, files, &signals, a.quiet, &stops, Some(&ck))
 }
 
 /// Finish the summary of a run that ended in `err` (with the counters of `report`, the run up
@@ -196,25 +319,35 @@ fn finish_error(
     err: ancf_core::AncfError,
     report: Option<&DynamicReport>,
     exit_code: i32,
+    status: Option<RunStatus>,
 ) -> Failure {
     let err = crate::located(err, files.scene_name());
-    let status = RunStatus::of_error(&err);
+    let status = status.unwrap_or_else(|| RunStatus::of_error(&err));
     let msg = err.to_string();
     if let Some(r) = report {
         warn(&r.warnings);
     }
     let written = files.finish_failed(status, &msg, report);
     let msg = match written {
-        Ok(path) if status == RunStatus::Interrupted => {
+        Ok(path) if matches!(status, RunStatus::Interrupted | RunStatus::Stopped) => {
+            let ck = files.dir().join(checkpoint::FILE_NAME);
+            let hint = if ck.exists() {
+                format!(
+                    "; continue it with: ancf run --resume {}",
+                    files.dir().display()
+                )
+            } else {
+                String::new()
+            };
             return Failure::Interrupted(
                 format!(
-                    "{msg}; kept {} rows of {}, wrote {}",
+                    "{msg}; kept {} rows of {}, wrote {}{hint}",
                     files.rows(),
                     files.dir().join("probes.csv").display(),
                     path.display()
                 ),
                 exit_code,
-            )
+            );
         }
         Ok(_) => msg,
         Err(e) => format!("{msg} (and no summary.json: {e})"),
@@ -378,34 +511,78 @@ fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
 }
 
 /// A dynamic scene: rows as the run hands them out, summary.json at the end (also on failure
-/// and on SIGINT / SIGTERM, which stop the run after the current step).
+/// and on SIGINT / SIGTERM, which stop the run after the current step), `checkpoint.bin` every
+/// `output.checkpoint_every` steps and whenever the run stops early (from `resume` when given).
 fn run_dynamic(
     scene: &Scene,
     text: &str,
-    files: &mut RunFiles,
+    files: RunFiles,
     signals: &StopSignals,
     quiet: bool,
+    stops: &StopPlan,
+    resume: Option<&Checkpoint>,
 ) -> Result<(), Failure> {
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
     let mut progress = Progress::new(t_end, quiet)?;
-    let res = scene.run_dynamic_counted(
+    let files = std::cell::RefCell::new(files);
+    let cause = std::cell::Cell::new(None);
+    let started = std::time::Instant::now();
+    let mut stop = |step: usize| {
+        test_step_delay();
+        let ran = step - stops.first_step.min(step);
+        let c = if signals.requested() {
+            Some(StopCause::Signal)
+        } else if stops.after_steps.is_some_and(|k| ran >= k) {
+            Some(StopCause::Steps)
+        } else if ran > 0
+            && stops
+                .max_wall_time
+                .is_some_and(|w| started.elapsed().as_secs_f64() >= w)
+        {
+            Some(StopCause::WallTime)
+        } else {
+            None
+        };
+        cause.set(c);
+        c.is_some()
+    };
+    let mut save = |mut ck: Checkpoint| -> ancf_core::Result<()> {
+        let f = files.borrow();
+        ck.scene_name = f.scene_name().to_string();
+        ck.output = Some(f.output_state());
+        ck.write(&f.dir().join(checkpoint::FILE_NAME))
+    };
+    let plan = CheckpointPlan {
+        every: scene.output.checkpoint_every,
+        resume,
+        save: &mut save,
+    };
+    let res = scene.run_dynamic_checkpointed(
         &mut |row| {
-            files.row_with(row)?;
+            files.borrow_mut().row_with(row)?;
             progress.update(row.t, t_end);
             Ok(())
         },
-        &mut || signals.requested(),
+        &mut stop,
+        Some(plan),
     );
     progress.finish();
+    let mut files = files.into_inner();
+    let files = &mut files;
     let report = match res {
         Ok(r) => r,
         Err(f) => {
+            let (status, code) = match cause.get() {
+                Some(StopCause::Steps | StopCause::WallTime) => (Some(RunStatus::Stopped), 0),
+                _ => (None, signals.exit_code()),
+            };
             return Err(finish_error(
                 files,
                 f.error,
                 f.report.as_ref(),
-                signals.exit_code(),
-            ))
+                code,
+                status,
+            ));
         }
     };
     let summary = files.finish_dynamic(&report).map_err(|e| e.to_string())?;
@@ -477,7 +654,7 @@ fn run_static(
     drop(watcher);
     let (report, sol, model) = match res {
         Ok(r) => r,
-        Err(e) => return Err(finish_error(files, e, None, 1)),
+        Err(e) => return Err(finish_error(files, e, None, 1, None)),
     };
     files
         .finish_static(&report, model.mesh(), &sol.e)
@@ -547,4 +724,18 @@ pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
     list("joints", &r.joints);
     list("probes", &r.probes);
     Ok(())
+}
+
+/// A test hook: `ANCF_TEST_STEP_DELAY_MS` sleeps after every accepted step (time for a test to kill the
+/// process between two checkpoints).
+fn test_step_delay() {
+    static DELAY: std::sync::OnceLock<Option<u64>> = std::sync::OnceLock::new();
+    let ms = DELAY.get_or_init(|| {
+        std::env::var("ANCF_TEST_STEP_DELAY_MS")
+            .ok()
+            .and_then(|v| v.parse::<u64>().ok())
+    });
+    if let Some(ms) = ms {
+        std::thread::sleep(std::time::Duration::from_millis(*ms));
+    }
 }

@@ -195,7 +195,7 @@ pub struct OutputState {
 pub struct Checkpoint {
     /// The scene as canonical JSON ([`canonical_json`]).
     pub scene: String,
-    /// [`scene_hash`] of `scene`.
+    /// [`scene_hash`] of the [`comparable_json`] of `scene`.
     pub scene_hash: String,
     /// The scene's name in `summary.json` (the file's path).
     pub scene_name: String,
@@ -207,11 +207,22 @@ pub struct Checkpoint {
     pub output: Option<OutputState>,
 }
 
-/// The scene's JSON with sorted keys (serde_json's maps are ordered), the form the hash and the
-/// comparison of [`scene_changes`] take.
+/// The scene's JSON with sorted keys (serde_json's maps are ordered): what a checkpoint stores
+/// (a resumed run without a scene file runs it).
 pub fn canonical_json(scene: &crate::scene::Scene) -> Result<String> {
     let v: serde_json::Value = serde_json::from_str(&scene.to_json()?)
         .map_err(|e| AncfError::Scene(format!("scene JSON: {e}")))?;
+    Ok(v.to_string())
+}
+
+/// The form of a canonical scene JSON that is hashed and compared: without
+/// `output.checkpoint_every` (a resumed run may checkpoint at another rate).
+pub fn comparable_json(canonical: &str) -> Result<String> {
+    let mut v: serde_json::Value = serde_json::from_str(canonical)
+        .map_err(|e| AncfError::Scene(format!("scene JSON: {e}")))?;
+    if let Some(o) = v.get_mut("output").and_then(|o| o.as_object_mut()) {
+        o.remove("checkpoint_every");
+    }
     Ok(v.to_string())
 }
 
@@ -351,11 +362,12 @@ impl Checkpoint {
     /// Refuse to continue this checkpoint with `scene` if it changed, naming the changed fields:
     /// `cannot resume: the scene changed (dynamics.dt: 0.001 -> 0.002)`.
     pub fn check_scene(&self, scene: &crate::scene::Scene) -> Result<()> {
-        let now = canonical_json(scene)?;
-        if scene_hash(&now) == self.scene_hash && now == self.scene {
+        let now = comparable_json(&canonical_json(scene)?)?;
+        let then = comparable_json(&self.scene)?;
+        if scene_hash(&now) == self.scene_hash && now == then {
             return Ok(());
         }
-        let changes = scene_changes(&self.scene, &now)?;
+        let changes = scene_changes(&then, &now)?;
         Err(AncfError::Scene(format!(
             "cannot resume: the scene changed ({})",
             if changes.is_empty() {

@@ -147,6 +147,8 @@ pub struct RunFiles {
     scene_name: String,
     dynamic: bool,
     csv: Option<std::io::BufWriter<std::fs::File>>,
+    /// Bytes of `probes.csv` written (header included).
+    csv_bytes: u64,
     rows: usize,
     t_last: Option<f64>,
     vtu_every: usize,
@@ -174,6 +176,7 @@ impl RunFiles {
             scene_name: scene_name.to_string(),
             dynamic,
             csv: None,
+            csv_bytes: 0,
             rows: 0,
             t_last: None,
             vtu_every: scene.output.vtu_every,
@@ -194,14 +197,15 @@ impl RunFiles {
             std::fs::File::create(&csv_path).map_err(|e| io_err(&csv_path, e))?,
         );
         let cols = scene.probe_columns();
-        writeln!(
-            csv,
-            "t{}{}",
+        let header = format!(
+            "t{}{}\n",
             if cols.is_empty() { "" } else { "," },
             cols.join(",")
-        )
-        .and_then(|_| csv.flush())
-        .map_err(|e| io_err(&csv_path, e))?;
+        );
+        csv.write_all(header.as_bytes())
+            .and_then(|_| csv.flush())
+            .map_err(|e| io_err(&csv_path, e))?;
+        files.csv_bytes = header.len() as u64;
         files.csv = Some(csv);
         // only the mesh is needed for the frames: the model is built once, by the run
         files.mesh = Some(scene.build_mesh()?);
@@ -210,6 +214,88 @@ impl RunFiles {
             std::fs::create_dir_all(&vtu).map_err(|e| io_err(&vtu, e))?;
         }
         Ok(files)
+    }
+
+    /// What the folder holds now, for a checkpoint: the rows and bytes of `probes.csv`, the
+    /// time of the last row, the frames of the two collections.
+    pub fn output_state(&self) -> crate::checkpoint::OutputState {
+        crate::checkpoint::OutputState {
+            rows: self.rows,
+            csv_bytes: self.csv_bytes,
+            t_last: self.t_last,
+            frames: self.pvd.frames().to_vec(),
+            body_frames: self.bodies_pvd.frames().to_vec(),
+        }
+    }
+
+    /// The writer of a resumed run in `dir`: `probes.csv` truncated to the checkpoint's rows
+    /// (`state`, its header checked against the scene's columns) and appended to, the frame
+    /// collections continued (frames written after the checkpoint are overwritten as the run
+    /// reaches them again).
+    pub fn resume(
+        dir: &Path,
+        scene: &Scene,
+        scene_name: &str,
+        state: &crate::checkpoint::OutputState,
+    ) -> Result<Self> {
+        if scene.dynamics.is_none() {
+            return Err(AncfError::Input(
+                "only a dynamic run can be resumed (the scene has no [dynamics])".into(),
+            ));
+        }
+        let csv_path = dir.join("probes.csv");
+        let text = std::fs::read(&csv_path)
+            .map_err(|e| AncfError::Input(format!("cannot read {}: {e}", csv_path.display())))?;
+        let cols = scene.probe_columns();
+        let header = format!(
+            "t{}{}\n",
+            if cols.is_empty() { "" } else { "," },
+            cols.join(",")
+        );
+        if (text.len() as u64) < state.csv_bytes || !text.starts_with(header.as_bytes()) {
+            return Err(AncfError::Input(format!(
+                "cannot resume: {} has {} bytes (the checkpoint needs its first {}) or another header",
+                csv_path.display(),
+                text.len(),
+                state.csv_bytes
+            )));
+        }
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&csv_path)
+            .map_err(|e| io_err(&csv_path, e))?;
+        f.set_len(state.csv_bytes).map_err(|e| io_err(&csv_path, e))?;
+        drop(f);
+        let csv = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&csv_path)
+            .map_err(|e| io_err(&csv_path, e))?;
+        let vtu_every = scene.output.vtu_every;
+        if vtu_every > 0 {
+            let vtu = dir.join("vtu");
+            std::fs::create_dir_all(&vtu).map_err(|e| io_err(&vtu, e))?;
+        }
+        Ok(RunFiles {
+            dir: dir.to_path_buf(),
+            scene_name: scene_name.to_string(),
+            dynamic: true,
+            csv: Some(std::io::BufWriter::new(csv)),
+            csv_bytes: state.csv_bytes,
+            rows: state.rows,
+            t_last: state.t_last,
+            vtu_every,
+            subdivisions: scene.output.vtu_subdivisions,
+            mesh: Some(scene.build_mesh()?),
+            bodies: scene.clone(),
+            pvd: vtk::PvdSeries::with_frames(&dir.join("series.pvd"), state.frames.clone()),
+            bodies_pvd: vtk::PvdSeries::with_frames(
+                &dir.join("bodies.pvd"),
+                state.body_frames.clone(),
+            ),
+            extra: serde_json::Map::new(),
+            frames: state.frames.len(),
+            body_frames: state.body_frames.len(),
+        })
     }
 
     /// Add `key: value` to every summary this writer writes (e.g. the run's `"overrides"`).
@@ -299,9 +385,11 @@ impl RunFiles {
             .chain(values.iter().map(|x| format!("{x:.12e}")))
             .collect();
         let csv_path = self.dir.join("probes.csv");
-        writeln!(csv, "{}", line.join(","))
+        let text = line.join(",") + "\n";
+        csv.write_all(text.as_bytes())
             .and_then(|_| csv.flush())
             .map_err(|e| io_err(&csv_path, e))?;
+        self.csv_bytes += text.len() as u64;
         self.rows += 1;
         self.t_last = Some(t);
         Ok(())

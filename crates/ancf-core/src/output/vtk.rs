@@ -628,6 +628,19 @@ impl PvdSeries {
         }
     }
 
+    /// A collection that already holds `frames` (a resumed run's; rewritten at the next frame).
+    pub fn with_frames(path: &Path, frames: Vec<(f64, String)>) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            frames,
+        }
+    }
+
+    /// The frames so far: (time, file).
+    pub fn frames(&self) -> &[(f64, String)] {
+        &self.frames
+    }
+
     /// Add a frame (its file already written) and rewrite the collection.
     pub fn push(&mut self, t: f64, file: &str) -> Result<()> {
         self.frames.push((t, file.to_string()));

@@ -78,6 +78,7 @@ pub mod walls;
 pub use check::CheckReport;
 pub use spec::*;
 
+pub use crate::checkpoint::Checkpoint;
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
@@ -121,6 +122,27 @@ pub const TRAILING_COLUMNS: [&str; 6] = [
     "violation",
     "newton",
 ];
+
+/// Checkpoints of a scene run ([`Scene::run_dynamic_checkpointed`], see
+/// [`crate::checkpoint`]).
+pub struct CheckpointPlan<'a> {
+    /// A checkpoint every this many accepted steps (0: only when the run stops early); the
+    /// scene's `output.checkpoint_every` is the usual value.
+    pub every: usize,
+    /// Continue this checkpoint (its scene must be this scene).
+    pub resume: Option<&'a Checkpoint>,
+    /// Receives each checkpoint, without its `scene_name` and output state (the writer of the
+    /// run's files adds them, [`crate::output::run_files::RunFiles::output_state`]).
+    pub save: &'a mut dyn FnMut(Checkpoint) -> Result<()>,
+}
+
+/// What the scene's observer carries from step to step.
+struct Carried<'w> {
+    step: usize,
+    max_violation: f64,
+    last: (f64, f64),
+    walls: walls::WallForces<'w>,
+}
 
 /// A dynamic run's report as JSON.
 pub fn report_json(rep: &DynamicReport) -> Result<String> {
@@ -469,12 +491,42 @@ impl Scene {
         observe: &mut RowObserver<'_>,
         stop: &mut dyn FnMut() -> bool,
     ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
+        self.run_dynamic_checkpointed(observe, &mut |_| stop(), None)
+    }
+
+    /// [`Scene::run_dynamic_counted`] with checkpoints (`plan`, see [`CheckpointPlan`]): from
+    /// a checkpoint's state when `plan.resume` is given (refused if the scene changed, naming
+    /// the fields), handing a [`Checkpoint`] to `plan.save` every `plan.every` accepted steps
+    /// and when the run stops early (a stop request, a failed step). `stop(step)` is asked
+    /// after every accepted step with the step's number. At a stop, the stop's own row (of a
+    /// step that is not an output step) goes to `observe` after the checkpoint was saved, so
+    /// the checkpoint's output state holds only the rows an uninterrupted run writes.
+    pub fn run_dynamic_checkpointed(
+        &self,
+        observe: &mut RowObserver<'_>,
+        stop: &mut dyn FnMut(usize) -> bool,
+        mut plan: Option<CheckpointPlan<'_>>,
+    ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
         let unbuilt = |error| {
             Box::new(FailedRun {
                 error,
                 report: None,
             })
         };
+        let resume = plan.as_ref().and_then(|p| p.resume);
+        let scene_json = match &plan {
+            Some(_) => crate::checkpoint::canonical_json(self).map_err(unbuilt)?,
+            None => String::new(),
+        };
+        let scene_hash = match &plan {
+            Some(_) => crate::checkpoint::comparable_json(&scene_json)
+                .map(|j| crate::checkpoint::scene_hash(&j))
+                .map_err(unbuilt)?,
+            None => String::new(),
+        };
+        if let Some(ck) = resume {
+            ck.check_scene(self).map_err(unbuilt)?;
+        }
         build::dynamics(self).map_err(unbuilt)?;
         let parts = build::parts(self).map_err(unbuilt)?;
         let run = build::dynamic_run(self, &parts).map_err(unbuilt)?;
@@ -491,10 +543,6 @@ impl Scene {
             output_every,
         } = run;
         let t_end = opts.t_end;
-        let mut step = 0usize;
-        let mut max_violation: f64 = 0.0;
-        let mut last = (0.0, 0.0);
-        let mut values = Vec::new();
         let mut walls =
             walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref())
                 .with_reduction(&red);
@@ -504,17 +552,37 @@ impl Scene {
                 .with_equations_of_motion(model, &red)
                 .map_err(unbuilt)?;
         }
+        let mut carried = Carried {
+            step: 0,
+            max_violation: 0.0,
+            last: (0.0, 0.0),
+            walls,
+        };
+        if let Some(ck) = resume {
+            let o = &ck.observer;
+            carried.step = o.step;
+            carried.max_violation = o.max_violation;
+            carried.last = o.last_energies;
+            carried.walls.restore(&o.walls).map_err(unbuilt)?;
+        }
+        let carried = std::cell::RefCell::new(carried);
+        // the row of a stop at a step that is not an output step: handed out after the save
+        let mut pending: Option<(usize, f64, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+        let mut values = Vec::new();
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
-            max_violation = max_violation.max(info.constraint_violation);
-            last = (info.kinetic, info.strain);
-            let stopped = stop();
-            walls.step(model, info.t, e, ev)?;
-            if stopped || step.is_multiple_of(output_every) || info.t >= t_end {
+            let mut c = carried.borrow_mut();
+            c.max_violation = c.max_violation.max(info.constraint_violation);
+            c.last = (info.kinetic, info.strain);
+            let step = c.step;
+            let stopped = stop(step);
+            c.walls.step(model, info.t, e, ev)?;
+            let regular = step.is_multiple_of(output_every) || info.t >= t_end;
+            if stopped || regular {
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
                 }
-                walls.evaluate(model, &mut values)?;
+                c.walls.evaluate(model, &mut values)?;
                 values.extend_from_slice(&[
                     info.kinetic,
                     info.strain,
@@ -523,31 +591,80 @@ impl Scene {
                     info.constraint_violation,
                     info.newton_iterations as f64,
                 ]);
-                observe(&Row {
-                    step,
-                    t: info.t,
-                    values: &values,
-                    e,
-                    v: ev,
-                    model,
-                })?;
+                if regular {
+                    observe(&Row {
+                        step,
+                        t: info.t,
+                        values: &values,
+                        e,
+                        v: ev,
+                        model,
+                    })?;
+                } else {
+                    pending = Some((step, info.t, values.clone(), e.to_vec(), ev.to_vec()));
+                }
             }
+            c.step += 1;
             if stopped {
                 return Err(AncfError::Interrupted(format!(
                     "stopped at t = {:.6} (step {step}) on request",
                     info.t
                 )));
             }
-            step += 1;
             Ok(())
         };
-        let res = match &system {
-            None if integrator == IntegratorKind::CentralDifference => {
-                model.simulate_explicit_counted(&red, &e0, &v0, &opts, &mut record)
-            }
-            None => model.simulate_counted(&red, &e0, &v0, &opts, &mut record),
-            Some(sys) => sys.simulate_counted(&red, &e0, &v0, &opts, &mut record),
+        let every = plan.as_ref().map_or(0, |p| p.every);
+        let has_plan = plan.is_some();
+        let mut save_state = |state: &crate::checkpoint::SchemeState| -> Result<()> {
+            let Some(p) = plan.as_mut() else {
+                return Ok(());
+            };
+            let c = carried.borrow();
+            (p.save)(Checkpoint {
+                scene_hash: scene_hash.clone(),
+                scene: scene_json.clone(),
+                scene_name: String::new(),
+                state: state.clone(),
+                observer: crate::checkpoint::ObserverState {
+                    step: c.step,
+                    max_violation: c.max_violation,
+                    last_energies: c.last,
+                    walls: c.walls.save(),
+                },
+                output: None,
+            })
         };
+        let mut hook = crate::integrator::CheckpointHook {
+            every,
+            save: &mut save_state,
+        };
+        let hook = has_plan.then_some(&mut hook);
+        let start = resume.map(|ck| &ck.state);
+        let res = match &system {
+            None if integrator == IntegratorKind::CentralDifference => model
+                .simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
+            None => model.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
+            Some(sys) => sys.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
+        };
+        let res = match (res, pending.take()) {
+            (Err(mut u), Some((step, t, values, e, v))) => {
+                // the stop's row, after the checkpoint
+                if let Err(e) = observe(&Row {
+                    step,
+                    t,
+                    values: &values,
+                    e: &e,
+                    v: &v,
+                    model,
+                }) {
+                    u.error = e;
+                }
+                Err(u)
+            }
+            (res, _) => res,
+        };
+        let c = carried.into_inner();
+        let (max_violation, last) = (c.max_violation, c.last);
         let report = |sum: &crate::dynamics::DynamicSummary| DynamicReport {
             element: mesh.kind().name().to_string(),
             n_dofs: mesh.n_dofs(),

@@ -701,6 +701,16 @@ pub struct OutputSpec {
     /// Subdivisions per direction of each brick in the VTU output (default 4).
     #[serde(default = "four")]
     pub vtu_subdivisions: usize,
+    /// Write the run's state to `checkpoint.bin` in the output folder every this many
+    /// accepted steps (dynamic runs; 0 = only when the run stops early: a failure, SIGINT /
+    /// SIGTERM, `--stop-after-steps`, `--max-wall-time`). `ancf run --resume DIR` continues
+    /// it, bitwise identical to the uninterrupted run.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub checkpoint_every: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 fn four() -> usize {

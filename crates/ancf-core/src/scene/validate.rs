@@ -348,6 +348,12 @@ fn unused(s: &Scene) -> Result<()> {
                 &format!("{why}: a static run writes its one deformed state"),
             );
         }
+        if s.output.checkpoint_every != 0 {
+            return refuse(
+                "output.checkpoint_every",
+                &format!("{why}: a static solve has no steps to continue from"),
+            );
+        }
         if let Some(c) = &s.container {
             let mo = &c.motion;
             if mo.x.is_some() || mo.y.is_some() || mo.z.is_some() {

@@ -187,6 +187,34 @@ impl<'a> WallForces<'a> {
         Ok(())
     }
 
+    /// The history a checkpoint keeps ([`crate::checkpoint::WallState`]).
+    pub fn save(&self) -> crate::checkpoint::WallState {
+        crate::checkpoint::WallState {
+            previous: self.previous.clone(),
+            m_accel: self.m_accel.clone(),
+            q_net: self.q_net.clone(),
+            work: self.work,
+            work_now: self.work_now,
+        }
+    }
+
+    /// Continue from a saved history (its vectors must have the mesh's coordinates).
+    pub fn restore(&mut self, s: &crate::checkpoint::WallState) -> Result<()> {
+        let n = self.m_accel.len();
+        if s.m_accel.len() != n || s.q_net.len() != n || s.previous.iter().any(|p| p.1.len() != n)
+        {
+            return Err(crate::error::AncfError::Input(format!(
+                "the checkpoint's wall history does not have the mesh's {n} coordinates"
+            )));
+        }
+        self.previous = s.previous.clone();
+        self.m_accel = s.m_accel.clone();
+        self.q_net = s.q_net.clone();
+        self.work = s.work;
+        self.work_now = s.work_now;
+        Ok(())
+    }
+
     /// Append `fx, fy, fz` per wall (N) and the wall work (J) at the state last given to
     /// [`WallForces::step`] (nothing without walls).
     pub fn evaluate(&self, model: &Model, out: &mut Vec<f64>) -> Result<()> {

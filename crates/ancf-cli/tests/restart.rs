@@ -1,0 +1,330 @@
+//! Restart of `ancf run` (issue 21 point 2): a run stopped twice (`--stop-after-steps`) and
+//! resumed (`--resume DIR`) gives probes.csv byte for byte, the summary's counters and energies,
+//! the frames and the final state (the last checkpoint's q, q', q'', a, lambda, the wall
+//! history) bitwise equal to the uninterrupted run's, for a solid, a fluid in a moving tank
+//! with walls, and bodies with joints; a run killed by SIGKILL resumes from its last checkpoint
+//! to the same result; damaged checkpoints and changed scenes are refused with errors naming
+//! the file or the field.
+
+use ancf_core::checkpoint::Checkpoint;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A damped cantilever (4 SVK bricks) falling under gravity: Kelvin-Voigt damping makes the
+/// tangent rate dependent and the dissipated-energy integral non-zero.
+const SOLID: &str = r#"
+[mesh]
+element = "brick"
+size = [1.0, 0.1, 0.1]
+cells = [4, 1, 1]
+
+[material]
+model = "saint_venant_kirchhoff"
+young_modulus = 1.0e6
+poisson_ratio = 0.3
+density = 1000.0
+damping = 0.002
+
+[[clamp]]
+axis = 0
+value = 0.0
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[dynamics]
+t_end = 0.06
+dt = 2e-3
+rho_inf = 0.8
+output_every = 4
+
+[output]
+vtu_every = 10
+vtu_subdivisions = 1
+checkpoint_every = 5
+
+[[probe]]
+name = "A"
+kind = "position"
+point = [1.0, 0.05, 0.05]
+
+[[probe]]
+name = "A_v"
+kind = "velocity"
+point = [1.0, 0.05, 0.05]
+"#;
+
+/// A 2^3-brick fluid cube in a tank shaken along x (walls: forces and wall work).
+const FLUID: &str = r#"
+[mesh]
+element = "brick"
+size = [1.0, 1.0, 1.0]
+cells = [2, 2, 2]
+
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 0.001
+bulk_modulus = 1.0e6
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom"]
+motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
+
+[dynamics]
+t_end = 0.15
+dt = 5e-3
+rho_inf = 0.8
+output_every = 4
+tolerance = 1e-6
+
+[output]
+checkpoint_every = 5
+
+[[probe]]
+name = "G"
+kind = "mass_centre"
+
+[[probe]]
+name = "P"
+kind = "pressure"
+point = [0.5, 0.5, 0.0]
+"#;
+
+/// The paper's soft pendulum, shortened: a driven revolute joint, a body, four spherical joints.
+fn bodies() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/pendulum_bricks_curvature.toml"
+    ))
+    .unwrap()
+    .replace("t_end = 2.0", "t_end = 0.06")
+    .replace("vtu_every = 50", "vtu_every = 10\ncheckpoint_every = 5")
+    .replace("output_every = 5", "output_every = 4")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ancf-restart-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ancf(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(args)
+        .arg("--quiet")
+        .output()
+        .unwrap()
+}
+
+fn ok(o: &Output) -> String {
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    err
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The uninterrupted run and the split one agree: probes.csv byte for byte, the frames, the
+/// summary's counters and energies, the final checkpoint's state bitwise.
+fn assert_same_run(a: &Path, b: &Path) {
+    let (pa, pb) = (
+        std::fs::read(a.join("probes.csv")).unwrap(),
+        std::fs::read(b.join("probes.csv")).unwrap(),
+    );
+    assert!(
+        pa == pb,
+        "probes.csv differ:\n{}\n---\n{}",
+        String::from_utf8_lossy(&pa),
+        String::from_utf8_lossy(&pb)
+    );
+    for f in ["series.pvd", "bodies.pvd"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).ok(),
+            std::fs::read(b.join(f)).ok(),
+            "{f}"
+        );
+    }
+    let (sa, sb) = (summary(a), summary(b));
+    assert_eq!(sa["status"], "finished");
+    assert_eq!(sb["status"], "finished");
+    for k in [
+        "steps",
+        "rejected_steps",
+        "newton_iterations",
+        "factorizations",
+        "linear_iterations",
+        "t_final",
+        "smallest_step",
+        "max_constraint_violation",
+        "final_kinetic",
+        "final_strain",
+        "probe_rows",
+    ] {
+        assert_eq!(sa[k], sb[k], "summary.{k}");
+    }
+    // the last checkpoint is the final state in both (checkpoint_every divides the steps)
+    let ca = Checkpoint::read(&a.join("checkpoint.bin")).unwrap();
+    let cb = Checkpoint::read(&b.join("checkpoint.bin")).unwrap();
+    assert_eq!(ca.state.counters.steps, sa["steps"].as_u64().unwrap() as usize);
+    assert!(ca.state == cb.state, "the final states differ");
+    assert!(ca.observer == cb.observer, "the observers' states differ");
+    assert_eq!(ca.output, cb.output);
+}
+
+/// Run `scene` uninterrupted in `a`; in `b` stopped after `k1` steps, resumed and stopped
+/// after `k2` more, resumed to the end.
+fn split_run(name: &str, scene: &str, k1: usize, k2: usize) {
+    let d = temp(name);
+    let f = d.join("scene.toml");
+    std::fs::write(&f, scene).unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    ok(&ancf(&["run", s(&f), "--out", s(&a)]));
+    let err = ok(&ancf(&[
+        "run",
+        s(&f),
+        "--out",
+        s(&b),
+        "--stop-after-steps",
+        &k1.to_string(),
+    ]));
+    assert!(err.contains("--resume"), "{err}");
+    let sb = summary(&b);
+    assert_eq!(sb["status"], "stopped", "{sb}");
+    assert_eq!(sb["steps"], k1);
+    ok(&ancf(&[
+        "run",
+        "--resume",
+        s(&b),
+        "--stop-after-steps",
+        &k2.to_string(),
+    ]));
+    assert_eq!(summary(&b)["steps"], k1 + k2);
+    // the second resume names the scene file: the same scene, accepted
+    ok(&ancf(&["run", s(&f), "--resume", s(&b)]));
+    assert_same_run(&a, &b);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_solid_stopped_twice_resumes_bitwise() {
+    // stops at steps 7 and 7 + 11 = 18: neither an output step (4) nor a checkpoint step (5)
+    split_run("solid", SOLID, 7, 11);
+}
+
+#[test]
+fn a_fluid_with_walls_stopped_twice_resumes_bitwise() {
+    split_run("fluid", FLUID, 6, 13);
+}
+
+#[test]
+fn bodies_and_joints_stopped_twice_resume_bitwise() {
+    split_run("bodies", &bodies(), 9, 10);
+}
+
+#[test]
+fn an_explicit_run_stopped_twice_resumes_bitwise() {
+    let scene = SOLID
+        .replace("rho_inf = 0.8", "integrator = \"central_difference\"")
+        .replace("dt = 2e-3", "dt = 2e-5")
+        .replace("t_end = 0.06", "t_end = 6e-4")
+        .replace("damping = 0.002", "");
+    split_run("explicit", &scene, 7, 11);
+}
+
+#[test]
+fn a_killed_run_resumes_from_its_last_checkpoint() {
+    let d = temp("kill");
+    let f = d.join("scene.toml");
+    std::fs::write(&f, SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2")).unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    ok(&ancf(&["run", s(&f), "--out", s(&a)]));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ancf"))
+        .args(["run", s(&f), "--out", s(&b), "--quiet"])
+        .env("ANCF_TEST_STEP_DELAY_MS", "40")
+        .spawn()
+        .unwrap();
+    let ck = b.join("checkpoint.bin");
+    let t0 = std::time::Instant::now();
+    // wait for a checkpoint past a few steps (it is renamed into place whole)
+    loop {
+        if let Ok(c) = Checkpoint::read(&ck) {
+            if c.state.counters.steps >= 6 {
+                break;
+            }
+        }
+        assert!(t0.elapsed().as_secs() < 60, "no checkpoint appeared");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    child.kill().unwrap(); // SIGKILL
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+    assert!(!b.join("summary.json").exists(), "killed before its end");
+    let c = Checkpoint::read(&ck).unwrap();
+    assert!(c.state.counters.steps < 30, "it ran to the end before the kill");
+    ok(&ancf(&["run", "--resume", s(&b)]));
+    assert_same_run(&a, &b);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn damaged_checkpoints_and_changed_scenes_are_refused() {
+    let d = temp("errors");
+    let f = d.join("scene.toml");
+    std::fs::write(&f, SOLID).unwrap();
+    let b = d.join("b");
+    ok(&ancf(&["run", s(&f), "--out", s(&b), "--stop-after-steps", "3"]));
+    let ck = b.join("checkpoint.bin");
+    let good = std::fs::read(&ck).unwrap();
+    let fails = |needle: &[&str]| {
+        let o = ancf(&["run", "--resume", s(&b)]);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        for n in needle {
+            assert!(err.contains(n), "{n:?} not in {err}");
+        }
+    };
+    std::fs::write(&ck, &good[..good.len() / 2]).unwrap();
+    fails(&["checkpoint.bin", "truncated"]);
+    let mut m = good.clone();
+    m[..8].copy_from_slice(b"NOTANCF!");
+    std::fs::write(&ck, &m).unwrap();
+    fails(&["checkpoint.bin", "magic"]);
+    let mut c = good.clone();
+    let i = c.len() / 2;
+    c[i] ^= 0x40;
+    std::fs::write(&ck, &c).unwrap();
+    fails(&["checkpoint.bin", "checksum"]);
+    std::fs::write(&ck, &good).unwrap();
+    // a changed scene: the field and both values named
+    let changed = d.join("changed.toml");
+    std::fs::write(&changed, SOLID.replace("dt = 2e-3", "dt = 1e-3")).unwrap();
+    let o = ancf(&["run", s(&changed), "--resume", s(&b)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot resume: the scene changed (dynamics.dt: 0.002 -> 0.001)"),
+        "{err}"
+    );
+    let o = ancf(&["run", s(&f), "--resume", s(&b), "--set", "material.density=900"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("material.density: 1000.0 -> 900.0"), "{err}");
+    // the folder is untouched by the refusals: the resume still goes through to the end
+    ok(&ancf(&["run", "--resume", s(&b)]));
+    assert_eq!(summary(&b)["status"], "finished");
+    // a finished run has nothing to resume
+    let o = ancf(&["run", "--resume", s(&b)]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("finished"));
+    let _ = std::fs::remove_dir_all(&d);
+}
