@@ -63,7 +63,7 @@ enum StopCause {
 struct StopPlan {
     after_steps: Option<usize>,
     max_wall_time: Option<f64>,
-    /// The step the run starts from (0, or a checkpoint's).
+    /// The accepted steps before this invocation (0, or the checkpoint's).
     first_step: usize,
 }
 
@@ -307,7 +307,7 @@ fn resume(a: RunArgs, dir: &Path, signals: StopSignals) -> Result<(), Failure> {
     let stops = StopPlan {
         after_steps: a.stop_after_steps,
         max_wall_time: a.max_wall_time,
-        first_step: ck.observer.step,
+        first_step: ck.state.counters.steps,
     };
     run_dynamic(&scene, &text, files, &signals, a.quiet, &stops, Some(&ck))
 }
