@@ -345,8 +345,11 @@ class Scene:
         states: bool = False,
         progress: bool = False,
         out_dir: str | os.PathLike[str] | None = None,
+        resume: bool = False,
     ) -> dict[str, Any]:
         """Dynamic: t (n,), one (n,) array per probe column, state (n,), with states=True states
         (n, n_state), and summary; static: e (alias state) and summary. callback(step_info) at
         every row (True stops the run); progress=True: a tqdm bar; Ctrl-C raises
-        ancf.RunInterrupted with .partial. out_dir: write the files ``ancf run --out`` writes."""
+        ancf.RunInterrupted with .partial. out_dir: write the files ``ancf run --out`` writes
+        (with checkpoint.bin every output.checkpoint_every steps and at early stops);
+        resume=True: continue the run in out_dir from its checkpoint (``ancf run --resume``)."""

@@ -4,6 +4,8 @@
 //! ancf run [SCENE.toml] [--out DIR] [--set PATH=VALUE ...] [--t-end T] [--dt DT] [--quiet]
 //!                                     # no scene: the embedded default (the soft pendulum,
 //!                                     # scenes/pendulum_bricks_curvature.toml)
+//!          [--stop-after-steps K] [--max-wall-time S]   # stop early: status "stopped"
+//! ancf run --resume DIR [SCENE.toml]  # continue DIR from its checkpoint.bin
 //! ancf check SCENE.toml               # build all a run builds (no solve): DOF, reduced DOF,
 //!                                     # constraint rank, bodies, joints, probes
 //! ancf sweep SCENE.toml --dt 4e-3,2e-3,1e-3 --reference-dt 1.25e-4 [--rho-inf 0.8,1.0]
@@ -27,6 +29,9 @@
 //! dynamic run finish the current step and its row, write `summary.json` with
 //! `"status": "interrupted"` and exit with 130 / 143 (a second signal ends the process at once;
 //! during a static solve, which has no steps, the first writes the summary and exits).
+//! A dynamic run writes `DIR/checkpoint.bin` every `[output] checkpoint_every` steps and at
+//! every early stop (a failure, a signal, `--stop-after-steps`, `--max-wall-time`); `--resume
+//! DIR` continues it bitwise identical to the uninterrupted run ([`ancf_core::checkpoint`]).
 //! The files are written by [`ancf_core::output::run_files`], as Python's `Scene.run` writes them.
 
 use ancf_core::scene::Scene;

@@ -5,10 +5,10 @@
 use crate::scan::{parse_set, set_field};
 use crate::signals::StopSignals;
 use crate::{load, Failure, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
+use ancf_core::checkpoint::{self, Checkpoint};
 use ancf_core::output::run_files::{
     write_failure_summary, write_failure_summary_with, RunFiles, RunStatus,
 };
-use ancf_core::checkpoint::{self, Checkpoint};
 use ancf_core::scene::{CheckpointPlan, DynamicReport, Scene};
 use std::path::{Path, PathBuf};
 

@@ -177,7 +177,10 @@ fn assert_same_run(a: &Path, b: &Path) {
     // the last checkpoint is the final state in both (checkpoint_every divides the steps)
     let ca = Checkpoint::read(&a.join("checkpoint.bin")).unwrap();
     let cb = Checkpoint::read(&b.join("checkpoint.bin")).unwrap();
-    assert_eq!(ca.state.counters.steps, sa["steps"].as_u64().unwrap() as usize);
+    assert_eq!(
+        ca.state.counters.steps,
+        sa["steps"].as_u64().unwrap() as usize
+    );
     assert!(ca.state == cb.state, "the final states differ");
     assert!(ca.observer == cb.observer, "the observers' states differ");
     assert_eq!(ca.output, cb.output);
@@ -247,7 +250,11 @@ fn an_explicit_run_stopped_twice_resumes_bitwise() {
 fn a_killed_run_resumes_from_its_last_checkpoint() {
     let d = temp("kill");
     let f = d.join("scene.toml");
-    std::fs::write(&f, SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2")).unwrap();
+    std::fs::write(
+        &f,
+        SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2"),
+    )
+    .unwrap();
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
     let mut child = Command::new(env!("CARGO_BIN_EXE_ancf"))
@@ -272,7 +279,10 @@ fn a_killed_run_resumes_from_its_last_checkpoint() {
     assert!(!status.success());
     assert!(!b.join("summary.json").exists(), "killed before its end");
     let c = Checkpoint::read(&ck).unwrap();
-    assert!(c.state.counters.steps < 30, "it ran to the end before the kill");
+    assert!(
+        c.state.counters.steps < 30,
+        "it ran to the end before the kill"
+    );
     ok(&ancf(&["run", "--resume", s(&b)]));
     assert_same_run(&a, &b);
     let _ = std::fs::remove_dir_all(&d);
@@ -284,7 +294,14 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
     let f = d.join("scene.toml");
     std::fs::write(&f, SOLID).unwrap();
     let b = d.join("b");
-    ok(&ancf(&["run", s(&f), "--out", s(&b), "--stop-after-steps", "3"]));
+    ok(&ancf(&[
+        "run",
+        s(&f),
+        "--out",
+        s(&b),
+        "--stop-after-steps",
+        "3",
+    ]));
     let ck = b.join("checkpoint.bin");
     let good = std::fs::read(&ck).unwrap();
     let fails = |needle: &[&str]| {
@@ -317,7 +334,14 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
         err.contains("cannot resume: the scene changed (dynamics.dt: 0.002 -> 0.001)"),
         "{err}"
     );
-    let o = ancf(&["run", s(&f), "--resume", s(&b), "--set", "material.density=900"]);
+    let o = ancf(&[
+        "run",
+        s(&f),
+        "--resume",
+        s(&b),
+        "--set",
+        "material.density=900",
+    ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("material.density: 1000.0 -> 900.0"), "{err}");
     // the folder is untouched by the refusals: the resume still goes through to the end

@@ -311,7 +311,10 @@ impl Checkpoint {
             ));
         }
         if bytes.len() < 20 {
-            return bad(format!("truncated ({} bytes, the header has 20)", bytes.len()));
+            return bad(format!(
+                "truncated ({} bytes, the header has 20)",
+                bytes.len()
+            ));
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
         if version != FORMAT_VERSION {
@@ -342,7 +345,8 @@ impl Checkpoint {
     pub fn write(&self, path: &Path) -> Result<()> {
         let bytes = self.to_bytes()?;
         let tmp = path.with_extension("bin.tmp");
-        let io = |e: std::io::Error| AncfError::Input(format!("cannot write {}: {e}", path.display()));
+        let io =
+            |e: std::io::Error| AncfError::Input(format!("cannot write {}: {e}", path.display()));
         {
             use std::io::Write;
             let mut f = std::fs::File::create(&tmp).map_err(io)?;
@@ -418,8 +422,16 @@ mod tests {
     #[test]
     fn damaged_files_are_named_errors() {
         let b = sample().to_bytes().unwrap();
-        let msg = |bytes: &[u8]| Checkpoint::from_bytes(bytes, "ck.bin").unwrap_err().to_string();
-        assert!(msg(&b[..b.len() - 3]).contains("truncated"), "{}", msg(&b[..b.len() - 3]));
+        let msg = |bytes: &[u8]| {
+            Checkpoint::from_bytes(bytes, "ck.bin")
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(
+            msg(&b[..b.len() - 3]).contains("truncated"),
+            "{}",
+            msg(&b[..b.len() - 3])
+        );
         let mut m = b.clone();
         m[0] = b'X';
         assert!(msg(&m).contains("magic"));

@@ -8,8 +8,9 @@ use crate::convert::{opt_finite, opt_int_in, to_array1, to_array2};
 use crate::error::named;
 use crate::error::{self, IntoPy};
 use crate::run::{interruptible, set_status, unfinished, Stop, Watch};
+use ancf_core::checkpoint::Checkpoint;
 use ancf_core::output::run_files::{write_failure_summary, RunFiles, RunStatus};
-use ancf_core::scene::FailedRun;
+use ancf_core::scene::{CheckpointPlan, FailedRun};
 use std::path::{Path, PathBuf};
 
 /// Every float in a scene dict finite, else a `SceneError` naming its path
@@ -248,7 +249,11 @@ impl PyScene {
     /// series.pvd, summary.json; static: summary.json, state.csv, deformed.vtu), also when
     /// the run fails or is interrupted (summary.json with the status and the error).
     /// Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
-    #[pyo3(signature = (callback = None, states = false, progress = false, out_dir = None))]
+    /// A dynamic run with `out_dir` writes `checkpoint.bin` every `output.checkpoint_every`
+    /// steps and when it stops early; `resume=True` continues the run in `out_dir` from it
+    /// (as `ancf run --resume DIR`: the scene must be the checkpoint's; the files continue, and
+    /// the dict holds the rows of this call), bitwise the uninterrupted run.
+    #[pyo3(signature = (callback = None, states = false, progress = false, out_dir = None, resume = false))]
     fn run<'py>(
         &self,
         py: Python<'py>,
@@ -256,7 +261,11 @@ impl PyScene {
         states: bool,
         progress: bool,
         out_dir: Option<PathBuf>,
+        resume: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
+        if resume {
+            return self.resume(py, callback, states, progress, out_dir);
+        }
         if let Some(cb) = &callback {
             if !cb.bind(py).is_callable() {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
@@ -271,17 +280,84 @@ impl PyScene {
         let Some(d) = &self.inner.dynamics else {
             return self.run_static(py, files);
         };
+        if let Some(dir) = &out_dir {
+            // a checkpoint of an earlier run in this folder is not this run's
+            let _ = std::fs::remove_file(dir.join(ancf_core::checkpoint::FILE_NAME));
+        }
+        self.run_dynamic_progress(py, callback, states, progress, files, d.t_end, None)
+    }
+}
+
+impl PyScene {
+    /// A dynamic run, with a tqdm bar over `t_end` if asked.
+    #[allow(clippy::too_many_arguments)]
+    fn run_dynamic_progress<'py>(
+        &self,
+        py: Python<'py>,
+        callback: Option<Py<PyAny>>,
+        states: bool,
+        progress: bool,
+        files: Option<RunFiles>,
+        t_end: f64,
+        resume: Option<&Checkpoint>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         if !progress {
-            return self.run_dynamic(py, callback, states, files);
+            return self.run_dynamic(py, callback, states, files, resume);
         }
         let cb = callback.map_or_else(|| py.None(), |c| c.clone_ref(py));
         let (on_step, close): (Py<PyAny>, Py<PyAny>) = py
             .import("ancf._progress")?
-            .call_method1("wrap", (cb, d.t_end, "Scene.run"))?
+            .call_method1("wrap", (cb, t_end, "Scene.run"))?
             .extract()?;
-        let out = self.run_dynamic(py, Some(on_step), states, files);
+        let out = self.run_dynamic(py, Some(on_step), states, files, resume);
         close.call0(py)?;
         out
+    }
+
+    /// `run(out_dir=..., resume=True)`: the folder's checkpoint, checked against this scene.
+    fn resume<'py>(
+        &self,
+        py: Python<'py>,
+        callback: Option<Py<PyAny>>,
+        states: bool,
+        progress: bool,
+        out_dir: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let Some(dir) = out_dir else {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "resume=True needs out_dir: the folder of the run to continue",
+            ));
+        };
+        let Some(d) = &self.inner.dynamics else {
+            return Err(error::to_py(
+                py,
+                named(
+                    "resume",
+                    ancf_core::AncfError::Input(
+                        "only a dynamic run can be resumed (the scene has no [dynamics])".into(),
+                    ),
+                ),
+            ));
+        };
+        let named_err = |e| error::to_py(py, named("resume", e));
+        let ck =
+            Checkpoint::read(&dir.join(ancf_core::checkpoint::FILE_NAME)).map_err(named_err)?;
+        ck.check_scene(&self.inner).map_err(named_err)?;
+        let Some(output) = &ck.output else {
+            return Err(named_err(ancf_core::AncfError::Input(
+                "the checkpoint holds no output state".into(),
+            )));
+        };
+        let files = RunFiles::resume(&dir, &self.inner, &self.name, output).map_err(named_err)?;
+        self.run_dynamic_progress(
+            py,
+            callback,
+            states,
+            progress,
+            Some(files),
+            d.t_end,
+            Some(&ck),
+        )
     }
 }
 
@@ -416,7 +492,8 @@ impl PyScene {
         py: Python<'py>,
         callback: Option<Py<PyAny>>,
         states: bool,
-        mut files: Option<RunFiles>,
+        files: Option<RunFiles>,
+        resume: Option<&Checkpoint>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let cols = self.inner.probe_columns();
         let mut rows = Rows {
@@ -425,12 +502,34 @@ impl PyScene {
             ..Rows::default()
         };
         let watch = Watch::new(callback);
+        let has_files = files.is_some();
+        // (a Mutex, not a RefCell: the run goes to another thread with the GIL released)
+        let files = std::sync::Mutex::new(files);
+        let lock = |f: &std::sync::Mutex<Option<RunFiles>>| {
+            f.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+        };
+        let every = self.inner.output.checkpoint_every;
         let result = py.detach(|| {
-            self.inner.run_dynamic_counted(
+            // with files: checkpoints (every output.checkpoint_every steps and at early stops)
+            let mut save = |mut ck: Checkpoint| -> ancf_core::Result<()> {
+                let f = lock(&files);
+                let Some(f) = f.as_ref() else {
+                    return Ok(());
+                };
+                ck.scene_name = f.scene_name().to_string();
+                ck.output = Some(f.output_state());
+                ck.write(&f.dir().join(ancf_core::checkpoint::FILE_NAME))
+            };
+            let plan = has_files.then(|| CheckpointPlan {
+                every,
+                resume,
+                save: &mut save,
+            });
+            self.inner.run_dynamic_checkpointed(
                 &mut |row| {
                     let (step, t, values, e) = (row.step, row.t, row.values, row.e);
                     rows.push(step, t, values, e);
-                    if let Some(f) = files.as_mut() {
+                    if let Some(f) = lock(&files).as_mut() {
                         f.row_with(row)?;
                     }
                     if watch.has_callback() {
@@ -440,9 +539,13 @@ impl PyScene {
                     }
                 },
                 // Ctrl-C is seen after every step, not only at the rows
-                &mut || watch.signalled(),
+                &mut |_| watch.signalled(),
+                plan,
             )
         });
+        let mut files = files
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let out = rows.to_dict(py, &cols)?;
         // every field of the run summary (as in summary.json), plus `wall_time`; a run that
         // ended early has the same counters, up to where it got

@@ -27,8 +27,8 @@
 
 use super::{
     check_finite, norm_inf, save_at_stop, CheckpointHook, Coeffs, DynamicOptions, DynamicSummary,
-    IterationCoefficients, MatrixStructure, Observer, RunResult, SecondOrderSystem, Start,
-    Timings, Unfinished,
+    IterationCoefficients, MatrixStructure, Observer, RunResult, SecondOrderSystem, Start, Timings,
+    Unfinished,
 };
 use crate::checkpoint::{AlphaState, Counters, JacobianArgs, Scheme, SchemeState};
 use crate::error::{AncfError, Result};
@@ -220,9 +220,9 @@ fn resume<S: SecondOrderSystem + ?Sized>(
         .iter()
         .all(|&l| l == n)
         && a.lambda.len() == m
-        && a.jacobian.as_ref().is_none_or(|j| {
-            j.q.len() == n && j.v.len() == n && j.lambda.len() == m
-        });
+        && a.jacobian
+            .as_ref()
+            .is_none_or(|j| j.q.len() == n && j.v.len() == n && j.lambda.len() == m);
     if !sizes_ok {
         return Err(AncfError::input(format!(
             "the checkpoint's state does not have the system's {n} unknowns and {m} multipliers"

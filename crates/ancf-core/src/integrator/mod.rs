@@ -328,8 +328,12 @@ pub(crate) fn save_at_stop(
     match (h.save)(&state()) {
         Ok(()) => err,
         Err(e) => match err {
-            AncfError::Interrupted(m) => AncfError::Interrupted(format!("{m} (no checkpoint: {e})")),
-            AncfError::Convergence(m) => AncfError::Convergence(format!("{m} (no checkpoint: {e})")),
+            AncfError::Interrupted(m) => {
+                AncfError::Interrupted(format!("{m} (no checkpoint: {e})"))
+            }
+            AncfError::Convergence(m) => {
+                AncfError::Convergence(format!("{m} (no checkpoint: {e})"))
+            }
             other => other,
         },
     }

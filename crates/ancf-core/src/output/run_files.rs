@@ -264,7 +264,8 @@ impl RunFiles {
             .write(true)
             .open(&csv_path)
             .map_err(|e| io_err(&csv_path, e))?;
-        f.set_len(state.csv_bytes).map_err(|e| io_err(&csv_path, e))?;
+        f.set_len(state.csv_bytes)
+            .map_err(|e| io_err(&csv_path, e))?;
         drop(f);
         let csv = std::fs::OpenOptions::new()
             .append(true)

@@ -641,8 +641,9 @@ impl Scene {
         let hook = has_plan.then_some(&mut hook);
         let start = resume.map(|ck| &ck.state);
         let res = match &system {
-            None if integrator == IntegratorKind::CentralDifference => model
-                .simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
+            None if integrator == IntegratorKind::CentralDifference => {
+                model.simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook)
+            }
             None => model.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
             Some(sys) => sys.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
         };

@@ -201,8 +201,7 @@ impl<'a> WallForces<'a> {
     /// Continue from a saved history (its vectors must have the mesh's coordinates).
     pub fn restore(&mut self, s: &crate::checkpoint::WallState) -> Result<()> {
         let n = self.m_accel.len();
-        if s.m_accel.len() != n || s.q_net.len() != n || s.previous.iter().any(|p| p.1.len() != n)
-        {
+        if s.m_accel.len() != n || s.q_net.len() != n || s.previous.iter().any(|p| p.1.len() != n) {
             return Err(crate::error::AncfError::Input(format!(
                 "the checkpoint's wall history does not have the mesh's {n} coordinates"
             )));
