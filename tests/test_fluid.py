@@ -116,3 +116,34 @@ def test_hourglass_modulus_keyword():
     with pytest.raises(ancf.AncfError, match="hourglass_modulus"):
         ancf.Model(ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="brick"), g)
     ancf.Model(ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="hex8"), g)
+
+
+def test_hourglass_law_keyword():
+    # the control's law (issue 21): "stiffening" by default, "linear" the earlier one
+    f = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0)
+    assert f.hourglass == "stiffening" and f.hourglass_amplitude == 0.1
+    lin = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0, hourglass="linear")
+    assert lin.hourglass == "linear" and lin.hourglass_amplitude is None
+    s = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1.0, hourglass_amplitude=0.05)
+    assert s.hourglass_amplitude == 0.05
+    with pytest.raises(ancf.AncfError, match="hourglass must be"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass="quadratic")
+    with pytest.raises(ancf.AncfError, match="hourglass_amplitude"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass="linear", hourglass_amplitude=0.1)
+    with pytest.raises(ancf.AncfError, match="hourglass_amplitude"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_amplitude=0.0)
+    # a hex8 element with one hourglass mode of amplitude eps = 0.3 (x1 += d h_q, eps = 2 d / L):
+    # the stiffening force is (1 + (eps / eps_0)^2) = 10 times the linear one
+    mesh = ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="hex8")
+    x = np.asarray(mesh.nodes(), dtype=float)
+    h = np.sign(x[:, 0] - 0.5) * np.sign(x[:, 1] - 0.5)
+    e = mesh.reference_state().copy()
+    e[0::3] += 0.15 * h
+    forces = [
+        np.abs(ancf.Model(mesh, law).internal_forces(e) - ancf.Model(mesh, bare).internal_forces(e))
+        for law, bare in [
+            (f, ancf.NewtonianFluid(1000.0, 1e-3, 1e6)),
+            (lin, ancf.NewtonianFluid(1000.0, 1e-3, 1e6)),
+        ]
+    ]
+    np.testing.assert_allclose(forces[0].max() / forces[1].max(), 10.0, rtol=1e-9)

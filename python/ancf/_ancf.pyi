@@ -155,6 +155,8 @@ class NewtonianFluid:
         incompressibility: str = "penalty",
         pressure_stabilization: float | None = None,
         hourglass_modulus: float = 0.0,
+        hourglass: str = "stiffening",
+        hourglass_amplitude: float | None = None,
     ) -> Self:
         """Cauchy stress ``-p I + 2 mu D + lambda_v tr(D) I``, ``D = sym(F_dot F^-1)``, penalty
         pressure ``p = -k (J - 1)`` (energy ``k/2 (J - 1)^2``). incompressibility: "penalty"
@@ -162,7 +164,10 @@ class NewtonianFluid:
         "mixed_quadratic", "mixed_cubic"), with the pointwise stabilization modulus
         pressure_stabilization (Pa, default 1e6). hourglass_modulus: the hex8 mesh's
         Flanagan-Belytschko hourglass control G_hg (Pa, default 0 = none; about 0.2 rho g h with
-        "mixed_constant" and pressure_stabilization=0)."""
+        "mixed_constant" and pressure_stabilization=0). hourglass: the control's law,
+        "stiffening" (default: a quartic term stiffens a mode of amplitude eps by
+        1 + 3 (eps / hourglass_amplitude)^2, hourglass_amplitude default 0.1) or "linear" (the
+        constant stiffness alone, which takes no hourglass_amplitude)."""
     density: float
     viscosity: float
     bulk_modulus: float
@@ -170,6 +175,8 @@ class NewtonianFluid:
     incompressibility: str
     pressure_stabilization: float
     hourglass_modulus: float
+    hourglass: str
+    hourglass_amplitude: float | None
     def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
     def energy_density(self, F: ArrayLike) -> float: ...

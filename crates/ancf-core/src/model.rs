@@ -140,6 +140,7 @@ impl Model {
             Some(fl) if fl.hourglass_modulus > 0.0 => Some(crate::hourglass::Hourglass::build(
                 &mesh,
                 fl.hourglass_modulus,
+                fl.hourglass_control,
                 |e| geometry.of(e).volume,
             )?),
             _ => None,
@@ -444,7 +445,7 @@ impl Model {
         });
         failed.check(self)?;
         if let (Some(hg), false) = (&self.hourglass, damping) {
-            hg.add_stiffness(mesh, &self.pattern, scale, out);
+            hg.add_stiffness(mesh, e, &self.pattern, scale, out);
         }
         Ok(())
     }
@@ -717,21 +718,32 @@ impl Model {
     /// fluid it names the likely cause and the remedy (measured on the sloshing cube,
     /// examples/hex8_jmin.rs: the Q1/P0 element's hourglass modes grow under the slosh at the
     /// wall / free-surface corner until an element inverts; the step rejection cannot recover an
-    /// accepted state that is already tangled; 12^3 inverts at t = 4.6 s with the default
-    /// 0.2 rho g h and runs the 5 s with 0.4 rho g h, J_min >= 0.62).
+    /// accepted state that is already tangled; with the linear control at 0.2 rho g h the 12^3
+    /// cube inverts at t = 4.6 s, tests/hex8_stiffening.rs folds a 6^3 one shaken harder; the
+    /// stiffening control, the default, keeps both untangled).
     fn non_finite(&self, el: usize) -> AncfError {
         let mut m = format!(
             "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
         );
-        let fluid = self.material.as_any().is::<NewtonianFluid>();
-        if fluid && self.mesh.kind() == crate::element::ElementKind::Hex8 {
-            m.push_str(
+        let fluid = self.material.as_any().downcast_ref::<NewtonianFluid>();
+        if let Some(fl) = fluid.filter(|_| self.mesh.kind() == crate::element::ElementKind::Hex8) {
+            let remedy = match fl.hourglass_control {
+                crate::material::HourglassControl::Linear => {
+                    "the stiffening hourglass control (scene: material.hourglass = \"stiffening\", \
+                     the default; Python: NewtonianFluid(hourglass=\"stiffening\")) or a larger \
+                     material.hourglass_modulus"
+                }
+                crate::material::HourglassControl::Stiffening { .. } => {
+                    "a smaller material.hourglass_amplitude (the stiffening control's eps_0, \
+                     default 0.1) or a larger material.hourglass_modulus (Python: \
+                     NewtonianFluid(hourglass_modulus=...))"
+                }
+            };
+            m.push_str(&format!(
                 "; a hex8 fluid element inverts when its hourglass modes grow (at the wall / \
-                 free-surface corner of a slosh): a larger hourglass modulus (scene: \
-                 material.hourglass_modulus; Python: NewtonianFluid(hourglass_modulus=...)), e.g. \
-                 0.4 rho g h instead of the default 0.2, keeps the elements from tangling, at \
-                 some cost in accuracy; a smaller time step does not help",
-            );
+                 free-surface corner of a slosh): {remedy} keeps the elements from tangling; a \
+                 smaller time step does not help"
+            ));
         }
         AncfError::Convergence(m)
     }

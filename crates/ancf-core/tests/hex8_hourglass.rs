@@ -413,11 +413,13 @@ fn sloshing_hex8_scene_runs_finite() {
     assert!(dz > 1e-5 && dz < 0.1, "mass centre excursion {dz}");
 }
 
-/// The hex8 fluid's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells shaken
-/// at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s. With a tenth of the
-/// default hourglass stiffness (200 Pa = 0.02 rho g h) the hourglass modes grow until an element
-/// inverts (measured at t = 0.49 s): the run stops with an error that names the element and
-/// points at `material.hourglass_modulus` (not at the time step, which does not help: see
+/// The linear control's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells
+/// shaken at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s with
+/// `hourglass = "linear"` (the control before issue 21; the stiffening default is
+/// tests/hex8_stiffening.rs). With a tenth of the default hourglass stiffness (200 Pa =
+/// 0.02 rho g h) the hourglass modes grow until an element inverts (measured at t = 0.49 s): the
+/// run stops with an error that names the element and points at `material.hourglass` and
+/// `material.hourglass_modulus` (not at the time step, which does not help: see
 /// examples/hex8_jmin.rs); with the default 0.2 rho g h the same run completes, every value
 /// finite.
 #[test]
@@ -428,15 +430,23 @@ fn hex8_fluid_inversion_names_the_hourglass_remedy() {
             "/../../scenes/sloshing_hex8.toml"
         ))
         .unwrap();
-        // the shipped value (the stiffer one until a robust hex8 control lands) is replaced
-        assert!(shipped.contains("hourglass_modulus = 4905.0"));
-        let text = shipped
+        // the shipped hourglass lines (if any) replaced by the linear law at modulus hg
+        let text: Vec<String> = shipped
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("hourglass"))
+            .map(|l| {
+                let t = l.trim_start();
+                if t.starts_with("pressure_stabilization") {
+                    format!("{l}\nhourglass_modulus = {hg:.1}\nhourglass = \"linear\"")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        let text = text
+            .join("\n")
             .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
             .replace("amplitude = 0.3", "amplitude = 1.5")
-            .replace(
-                "hourglass_modulus = 4905.0",
-                &format!("hourglass_modulus = {hg:.1}"),
-            )
             .replace("t_end = 5.0", "t_end = 0.8")
             .replace("vtu_every = 20", "vtu_every = 0");
         Scene::from_toml(&text).unwrap()
@@ -447,7 +457,9 @@ fn hex8_fluid_inversion_names_the_hourglass_remedy() {
         .to_string();
     println!("{err}");
     assert!(
-        err.contains("non-finite stress in element") && err.contains("material.hourglass_modulus"),
+        err.contains("non-finite stress in element")
+            && err.contains("material.hourglass = \"stiffening\"")
+            && err.contains("material.hourglass_modulus"),
         "{err}"
     );
     let mut rows = 0;

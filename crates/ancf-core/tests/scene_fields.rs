@@ -488,6 +488,12 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("material.hourglass_modulus", FluidHex8, |t| {
             set(t, "material", "hourglass_modulus", v(5.0e3))
         }),
+        ("material.hourglass", FluidHex8, |t| {
+            set(t, "material", "hourglass", v("linear"))
+        }),
+        ("material.hourglass_amplitude", FluidHex8, |t| {
+            set(t, "material", "hourglass_amplitude", v(0.02))
+        }),
         ("material.damping", Solid, |t| {
             set(t, "material", "damping", v(0.01))
         }),

@@ -101,7 +101,8 @@ fn second_pk<'py>(
 }
 
 /// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0,
-/// incompressibility="penalty", pressure_stabilization=None, hourglass_modulus=0.0)`: Cauchy stress
+/// incompressibility="penalty", pressure_stabilization=None, hourglass_modulus=0.0,
+/// hourglass="stiffening", hourglass_amplitude=None)`: Cauchy stress
 /// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
 #[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
 pub struct PyNewtonianFluid {
@@ -111,7 +112,7 @@ pub struct PyNewtonianFluid {
 #[pymethods]
 impl PyNewtonianFluid {
     #[new]
-    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0))]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0, hourglass = "stiffening", hourglass_amplitude = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -122,6 +123,8 @@ impl PyNewtonianFluid {
         incompressibility: &str,
         pressure_stabilization: Option<f64>,
         hourglass_modulus: f64,
+        hourglass: &str,
+        hourglass_amplitude: Option<f64>,
     ) -> PyResult<Self> {
         let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
         let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)
@@ -130,7 +133,13 @@ impl PyNewtonianFluid {
         if let Some(ks) = pressure_stabilization {
             fluid = fluid.with_pressure_stabilization(ks).py(py)?;
         }
-        let fluid = fluid.with_hourglass_modulus(hourglass_modulus).py(py)?;
+        let control =
+            ancf_core::material::HourglassControl::parse(hourglass, hourglass_amplitude).py(py)?;
+        let fluid = fluid
+            .with_hourglass_modulus(hourglass_modulus)
+            .py(py)?
+            .with_hourglass_control(control)
+            .py(py)?;
         Ok(Self {
             inner: Arc::new(fluid),
         })
@@ -150,6 +159,19 @@ impl PyNewtonianFluid {
     #[getter]
     fn hourglass_modulus(&self) -> f64 {
         self.inner.hourglass_modulus
+    }
+    /// The hourglass control's law: `"stiffening"` (default) or `"linear"`.
+    #[getter]
+    fn hourglass(&self) -> &'static str {
+        self.inner.hourglass_control.name()
+    }
+    /// The stiffening law's eps_0 (None for the linear law).
+    #[getter]
+    fn hourglass_amplitude(&self) -> Option<f64> {
+        match self.inner.hourglass_control {
+            ancf_core::material::HourglassControl::Stiffening { amplitude } => Some(amplitude),
+            ancf_core::material::HourglassControl::Linear => None,
+        }
     }
     /// Mass density (kg/m^3).
     #[getter]

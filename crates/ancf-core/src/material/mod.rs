@@ -35,7 +35,9 @@ mod newtonian_fluid;
 mod svk;
 
 pub use neo_hookean::NeoHookean;
-pub use newtonian_fluid::{Incompressibility, NewtonianFluid, PressureSpace};
+pub use newtonian_fluid::{
+    HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_HOURGLASS_AMPLITUDE,
+};
 pub use svk::SaintVenantKirchhoff;
 
 use crate::error::{AncfError, Result};

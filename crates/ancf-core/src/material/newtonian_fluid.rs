@@ -98,6 +98,67 @@ impl Incompressibility {
     }
 }
 
+/// The hex8 fluid's hourglass control law (see [`crate::hourglass`]), used when
+/// [`NewtonianFluid::hourglass_modulus`] is > 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HourglassControl {
+    /// The Flanagan-Belytschko quadratic energy `1/2 G_hg h_e |r_q|^2`: a constant stiffness
+    /// (scene `"linear"`, the control before issue 21).
+    Linear,
+    /// The quadratic energy plus a quartic one that stiffens large hourglass modes (scene
+    /// `"stiffening"`, the default): along a mode of amplitude `eps` (= 1 - the corner
+    /// Jacobian ratio of that mode alone) the stiffness is `1 + 3 (eps / amplitude)^2` times
+    /// the linear one, so small modes (the accuracy) see the linear control and no element
+    /// can be folded inside out by a mode that the pressure or the flow drives.
+    Stiffening {
+        /// `eps_0` (dimensionless, > 0): the amplitude at which the stiffness is 4x the linear.
+        amplitude: f64,
+    },
+}
+
+/// The default `eps_0` of [`HourglassControl::Stiffening`] (chosen on the sloshing cube,
+/// scripts/hex8_ladder.py).
+pub const DEFAULT_HOURGLASS_AMPLITUDE: f64 = 0.1;
+
+impl Default for HourglassControl {
+    fn default() -> Self {
+        Self::Stiffening {
+            amplitude: DEFAULT_HOURGLASS_AMPLITUDE,
+        }
+    }
+}
+
+impl HourglassControl {
+    /// Parse the scene / Python names `"stiffening"` (with `amplitude`, default
+    /// [`DEFAULT_HOURGLASS_AMPLITUDE`]) and `"linear"` (which takes no amplitude).
+    pub fn parse(name: &str, amplitude: Option<f64>) -> Result<Self> {
+        match (name, amplitude) {
+            ("linear", None) => Ok(Self::Linear),
+            ("linear", Some(a)) => Err(AncfError::Material(format!(
+                "hourglass_amplitude must be unset for hourglass = \"linear\" (it belongs to \"stiffening\"), got {a}"
+            ))),
+            ("stiffening", a) => Ok(Self::Stiffening {
+                amplitude: check(
+                    "hourglass_amplitude",
+                    a.unwrap_or(DEFAULT_HOURGLASS_AMPLITUDE),
+                    true,
+                )?,
+            }),
+            (other, _) => Err(AncfError::Material(format!(
+                "hourglass must be \"stiffening\" or \"linear\", got {other:?}"
+            ))),
+        }
+    }
+
+    /// The name [`HourglassControl::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Stiffening { .. } => "stiffening",
+        }
+    }
+}
+
 /// The default `k_s` of the mixed form (Pa), chosen in the locking study
 /// (examples/locking_study.rs): 1e6 is the bulk modulus at which the plain penalty still gives
 /// the right sloshing frequency; below it (k_s = 0, 1e4, 1e5) the hydrostatic state of the
@@ -129,6 +190,8 @@ pub struct NewtonianFluid {
     /// and component (see [`crate::hourglass`]); about 0.2 rho g h stabilizes the hex8 fluid
     /// with `mixed_constant`.
     pub hourglass_modulus: f64,
+    /// The hourglass control's law (default [`HourglassControl::Stiffening`]).
+    pub hourglass_control: HourglassControl,
 }
 
 fn check(name: &str, value: f64, positive: bool) -> Result<f64> {
@@ -159,6 +222,7 @@ impl NewtonianFluid {
             incompressibility: Incompressibility::Penalty,
             pressure_stabilization: DEFAULT_PRESSURE_STABILIZATION,
             hourglass_modulus: 0.0,
+            hourglass_control: HourglassControl::default(),
         })
     }
 
@@ -177,6 +241,16 @@ impl NewtonianFluid {
     /// The same fluid with an hourglass-control modulus `G_hg` (Pa, finite, >= 0; hex8 only).
     pub fn with_hourglass_modulus(mut self, modulus: f64) -> Result<Self> {
         self.hourglass_modulus = check("hourglass_modulus", modulus, false)?;
+        Ok(self)
+    }
+
+    /// The same fluid with another hourglass control law (a `Stiffening` amplitude must be
+    /// positive and finite).
+    pub fn with_hourglass_control(mut self, control: HourglassControl) -> Result<Self> {
+        if let HourglassControl::Stiffening { amplitude } = control {
+            check("hourglass_amplitude", amplitude, true)?;
+        }
+        self.hourglass_control = control;
         Ok(self)
     }
 

@@ -85,6 +85,8 @@ pub(crate) fn material_rules(schema: &mut Schema) {
         "incompressibility",
         "pressure_stabilization",
         "hourglass_modulus",
+        "hourglass",
+        "hourglass_amplitude",
     ];
     let refuse = |names: &[&str]| -> Map<String, Value> {
         names

@@ -584,10 +584,24 @@ pub struct MaterialSpec {
     #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
     pub pressure_stabilization: Option<f64>,
     /// Newtonian fluid on hex8 meshes only: the hourglass-control modulus G_hg (Pa, default 0 =
-    /// none; about 0.2 rho g h with `incompressibility = "mixed_constant"`), see hourglass.rs.
+    /// none; 0.2 rho g h for a hex8 fluid under gravity with `incompressibility =
+    /// "mixed_constant"`), see hourglass.rs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
     pub hourglass_modulus: Option<f64>,
+    /// Newtonian fluid on hex8 meshes only, with `hourglass_modulus` > 0: the hourglass control's
+    /// law, `"stiffening"` (default: the Flanagan-Belytschko energy plus a quartic term that
+    /// stiffens large modes, so no element is folded by a growing mode) or `"linear"` (the
+    /// constant stiffness alone, the earlier control), see hourglass.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("enum" = ["stiffening", "linear"]))]
+    pub hourglass: Option<String>,
+    /// Newtonian fluid, `hourglass = "stiffening"` only: the mode amplitude eps_0 (1 - the
+    /// corner Jacobian ratio of one mode) at which the control is 4x its linear stiffness,
+    /// default 0.1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
+    pub hourglass_amplitude: Option<f64>,
     /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
     /// modal damping ratio `damping omega / 2`. Default 0 (none).
     #[serde(default)]

@@ -176,6 +176,7 @@ pub fn validate(s: &Scene) -> Result<()> {
         ("material.bulk_viscosity", m.bulk_viscosity),
         ("material.pressure_stabilization", m.pressure_stabilization),
         ("material.hourglass_modulus", m.hourglass_modulus),
+        ("material.hourglass_amplitude", m.hourglass_amplitude),
     ] {
         if let Some(x) = v {
             finite(name, x)?;

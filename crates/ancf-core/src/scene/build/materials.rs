@@ -12,7 +12,7 @@ pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     let fluid = m.model == MaterialKind::NewtonianFluid;
     // A field of the other family is a mistake (a solid with a viscosity, a fluid with a
     // Young's modulus): name it instead of ignoring it.
-    let foreign: [(&str, bool); 8] = [
+    let foreign: [(&str, bool); 10] = [
         ("young_modulus", fluid && m.young_modulus.is_some()),
         ("poisson_ratio", fluid && m.poisson_ratio.is_some()),
         ("viscosity", !fluid && m.viscosity.is_some()),
@@ -24,6 +24,11 @@ pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
             !fluid && m.pressure_stabilization.is_some(),
         ),
         ("hourglass_modulus", !fluid && m.hourglass_modulus.is_some()),
+        ("hourglass", !fluid && m.hourglass.is_some()),
+        (
+            "hourglass_amplitude",
+            !fluid && m.hourglass_amplitude.is_some(),
+        ),
     ];
     if let Some((name, _)) = foreign.iter().find(|(_, bad)| *bad) {
         return Err(AncfError::Scene(format!(
@@ -133,6 +138,24 @@ fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFlui
     if let Some(g) = m.hourglass_modulus {
         f = f
             .with_hourglass_modulus(g)
+            .map_err(|e| field("material", e))?;
+    }
+    if m.hourglass.is_some() || m.hourglass_amplitude.is_some() {
+        if !(f.hourglass_modulus > 0.0) {
+            let (name, value) = match (&m.hourglass, m.hourglass_amplitude) {
+                (Some(h), _) => ("hourglass", format!("{h:?}")),
+                (None, a) => ("hourglass_amplitude", format!("{}", a.unwrap_or(0.0))),
+            };
+            return Err(AncfError::Scene(format!(
+                "material.{name} must be unset without hourglass control (material.\
+                 hourglass_modulus > 0 on a hex8 mesh), got {value}"
+            )));
+        }
+        let name = m.hourglass.as_deref().unwrap_or("stiffening");
+        let control = crate::material::HourglassControl::parse(name, m.hourglass_amplitude)
+            .map_err(|e| field("material", e))?;
+        f = f
+            .with_hourglass_control(control)
             .map_err(|e| field("material", e))?;
     }
     Ok(f)
