@@ -101,9 +101,9 @@ class JacobianWatch:
     callback reading ``info["state"]``)."""
 
     def __init__(self, mesh: ancf.Mesh):
-        self.elements = np.asarray(mesh.elements(), dtype=np.int64)
+        self.elements = np.asarray(mesh.elements, dtype=np.int64)
         self.n = mesh.n_nodes
-        x0 = np.asarray(mesh.nodes(), dtype=float)
+        x0 = np.asarray(mesh.nodes, dtype=float)
         self.j0 = corner_jacobians(x0, self.elements)
         self.jmin, self.t_jmin, self.t_last = 1.0, 0.0, 0.0
 

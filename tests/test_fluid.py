@@ -135,7 +135,7 @@ def test_hourglass_law_keyword():
     # a hex8 element with one hourglass mode of amplitude eps = 0.3 (x1 += d h_q, eps = 2 d / L):
     # the stiffening force is (1 + (eps / eps_0)^2) = 10 times the linear one
     mesh = ancf.Mesh.box((1, 1, 1), (1, 1, 1), element="hex8")
-    x = np.asarray(mesh.nodes(), dtype=float)
+    x = np.asarray(mesh.nodes, dtype=float)
     h = np.sign(x[:, 0] - 0.5) * np.sign(x[:, 1] - 0.5)
     e = mesh.reference_state().copy()
     e[0::3] += 0.15 * h

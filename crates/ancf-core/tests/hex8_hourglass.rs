@@ -11,6 +11,8 @@
 //!   potential-flow mode `grad(cos(pi X1) cosh(pi X3))`), with the fitted order;
 //! - a short run of scenes/sloshing_hex8.toml with every output finite.
 
+mod common;
+
 use ancf_core::material::{Incompressibility, PressureSpace};
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
@@ -45,15 +47,8 @@ fn fluid(ks: f64, hg: f64) -> NewtonianFluid {
         .unwrap()
 }
 
-/// The 2^3 box of side 2 with its interior node moved (a non-parallelepiped mesh).
 fn distorted_box() -> Mesh {
-    let m = Mesh::box_mesh([2.0; 3], [2, 2, 2], HEX8, [0.0; 3]).unwrap();
-    let mut nodes = m.nodes().to_vec();
-    nodes[13] = [1.13, 0.91, 1.07];
-    let conn: Vec<Vec<usize>> = (0..m.n_elements())
-        .map(|e| m.element_nodes(e).to_vec())
-        .collect();
-    Mesh::new(HEX8, nodes, conn, None).unwrap()
+    common::distorted_hex8_box()
 }
 
 fn model(mesh: &Mesh, f: NewtonianFluid) -> Model {
@@ -425,31 +420,9 @@ fn sloshing_hex8_scene_runs_finite() {
 #[test]
 fn hex8_fluid_inversion_names_the_hourglass_remedy() {
     let scene = |hg: f64| {
-        let shipped = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenes/sloshing_hex8.toml"
-        ))
-        .unwrap();
         // the shipped hourglass lines (if any) replaced by the linear law at modulus hg
-        let text: Vec<String> = shipped
-            .lines()
-            .filter(|l| !l.trim_start().starts_with("hourglass"))
-            .map(|l| {
-                let t = l.trim_start();
-                if t.starts_with("pressure_stabilization") {
-                    format!("{l}\nhourglass_modulus = {hg:.1}\nhourglass = \"linear\"")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect();
-        let text = text
-            .join("\n")
-            .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
-            .replace("amplitude = 0.3", "amplitude = 1.5")
-            .replace("t_end = 5.0", "t_end = 0.8")
-            .replace("vtu_every = 20", "vtu_every = 0");
-        Scene::from_toml(&text).unwrap()
+        let law = format!("hourglass_modulus = {hg:.1}\nhourglass = \"linear\"");
+        Scene::from_toml(&common::sloshing_hex8(4, 1.5, 0.8, &law)).unwrap()
     };
     let err = scene(200.0)
         .run_dynamic(&mut |_, _, _, _| Ok(()))

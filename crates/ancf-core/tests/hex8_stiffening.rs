@@ -41,15 +41,8 @@ fn fluid(hg: f64, control: HourglassControl) -> NewtonianFluid {
 
 const STIFF: HourglassControl = HourglassControl::Stiffening { amplitude: 0.1 };
 
-/// The 2^3 box of side 2 with its interior node moved (a non-parallelepiped mesh).
 fn distorted_box() -> Mesh {
-    let m = Mesh::box_mesh([2.0; 3], [2, 2, 2], HEX8, [0.0; 3]).unwrap();
-    let mut nodes = m.nodes().to_vec();
-    nodes[13] = [1.13, 0.91, 1.07];
-    let conn: Vec<Vec<usize>> = (0..m.n_elements())
-        .map(|e| m.element_nodes(e).to_vec())
-        .collect();
-    Mesh::new(HEX8, nodes, conn, None).unwrap()
+    common::distorted_hex8_box()
 }
 
 fn model(mesh: &Mesh, f: NewtonianFluid) -> Model {
@@ -206,32 +199,8 @@ fn hourglass_control_is_objective() {
 #[test]
 fn stiffening_control_keeps_the_violent_slosh_untangled() {
     let scene = |control: &str| {
-        let shipped = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenes/sloshing_hex8.toml"
-        ))
-        .unwrap();
-        let text: Vec<String> = shipped
-            .lines()
-            .filter(|l| !l.trim_start().starts_with("hourglass"))
-            .map(|l| {
-                let t = l.trim_start();
-                if t.starts_with("cells") {
-                    "cells = [6, 6, 6]".into()
-                } else if t.starts_with("t_end") {
-                    "t_end = 1.4".into()
-                } else if t.starts_with("vtu_every") {
-                    "vtu_every = 0".into()
-                } else if t.starts_with("motion") {
-                    "motion = { x = { harmonic = { amplitude = 0.9, omega = 3.0 } } }".into()
-                } else if t.starts_with("pressure_stabilization") {
-                    format!("{l}\nhourglass_modulus = 1962.0\nhourglass = \"{control}\"")
-                } else {
-                    l.to_string()
-                }
-            })
-            .collect();
-        Scene::from_toml(&text.join("\n")).unwrap()
+        let law = format!("hourglass_modulus = 1962.0\nhourglass = \"{control}\"");
+        Scene::from_toml(&common::sloshing_hex8(6, 0.9, 1.4, &law)).unwrap()
     };
     let err = scene("linear")
         .run_dynamic(&mut |_, _, _, _| Ok(()))

@@ -104,3 +104,49 @@ pub fn fitted_order(h: &[f64], err: &[f64]) -> f64 {
     let sxx: f64 = x.iter().map(|x| (x - mx) * (x - mx)).sum();
     sxy / sxx
 }
+
+/// The hex8 2^3 box of side 2 with its interior node moved to (1.13, 0.91, 1.07): a mesh whose
+/// elements are not parallelepipeds (the hourglass tests).
+pub fn distorted_hex8_box() -> Mesh {
+    let m = Mesh::box_mesh([2.0; 3], [2, 2, 2], ElementKind::Hex8, [0.0; 3]).unwrap();
+    let mut nodes = m.nodes().to_vec();
+    nodes[13] = [1.13, 0.91, 1.07];
+    let conn: Vec<Vec<usize>> = (0..m.n_elements())
+        .map(|e| m.element_nodes(e).to_vec())
+        .collect();
+    Mesh::new(ElementKind::Hex8, nodes, conn, None).unwrap()
+}
+
+/// scenes/sloshing_hex8.toml with its `hourglass*` lines replaced by `hourglass` (TOML lines
+/// after `pressure_stabilization`), on `n^3` cells, shaken at `amplitude` (m, 3 rad/s) until
+/// `t_end`, without VTU frames.
+pub fn sloshing_hex8(n: usize, amplitude: f64, t_end: f64, hourglass: &str) -> String {
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/sloshing_hex8.toml"
+    ))
+    .unwrap();
+    let lines: Vec<String> = shipped
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("hourglass"))
+        .map(|l| {
+            let t = l.trim_start();
+            if t.starts_with("cells") {
+                format!("cells = [{n}, {n}, {n}]")
+            } else if t.starts_with("t_end") {
+                format!("t_end = {t_end:?}")
+            } else if t.starts_with("vtu_every") {
+                "vtu_every = 0".into()
+            } else if t.starts_with("motion") {
+                format!(
+                    "motion = {{ x = {{ harmonic = {{ amplitude = {amplitude:?}, omega = 3.0 }} }} }}"
+                )
+            } else if t.starts_with("pressure_stabilization") {
+                format!("{l}\n{hourglass}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    lines.join("\n")
+}
