@@ -26,7 +26,6 @@ use std::sync::Arc;
 
 const G: f64 = 9.81;
 const K: f64 = 1.0e6;
-const HEX8: ElementKind = ElementKind::Hex8;
 
 fn dense(m: &CscMatrix) -> DMatrix<f64> {
     let d = m.to_dense();

@@ -15,12 +15,10 @@ mod common;
 
 use ancf_core::material::{HourglassControl, Incompressibility, PressureSpace};
 use ancf_core::scene::Scene;
-use ancf_core::{CscMatrix, ElementKind, Mesh, Model, NewtonianFluid};
+use ancf_core::{CscMatrix, Mesh, Model, NewtonianFluid};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use rand::Rng;
 use std::sync::Arc;
-
-const HEX8: ElementKind = ElementKind::Hex8;
 
 fn dense(m: &CscMatrix) -> DMatrix<f64> {
     let d = m.to_dense();
