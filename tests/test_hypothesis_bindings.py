@@ -554,6 +554,7 @@ BIG_ARGUMENT_CALLS = [
     ("bulk_viscosity", float, lambda v: _fluid(3, v)),
     ("pressure_stabilization", float, lambda v: _fluid(5, v)),
     ("hourglass_modulus", float, lambda v: _fluid(6, v)),
+    ("hourglass_amplitude", float, lambda v: ancf.NewtonianFluid(*_FLUID, hourglass_amplitude=v)),
     # Constraints / Reduction
     ("node", int, lambda v: _FIX.fix_node(v)),
     ("dofs[0]", int, lambda v: _FIX.fix_dofs([v])),

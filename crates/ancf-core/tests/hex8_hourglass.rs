@@ -11,6 +11,8 @@
 //!   potential-flow mode `grad(cos(pi X1) cosh(pi X3))`), with the fitted order;
 //! - a short run of scenes/sloshing_hex8.toml with every output finite.
 
+mod common;
+
 use ancf_core::material::{Incompressibility, PressureSpace};
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
@@ -24,7 +26,6 @@ use std::sync::Arc;
 
 const G: f64 = 9.81;
 const K: f64 = 1.0e6;
-const HEX8: ElementKind = ElementKind::Hex8;
 
 fn dense(m: &CscMatrix) -> DMatrix<f64> {
     let d = m.to_dense();
@@ -45,15 +46,8 @@ fn fluid(ks: f64, hg: f64) -> NewtonianFluid {
         .unwrap()
 }
 
-/// The 2^3 box of side 2 with its interior node moved (a non-parallelepiped mesh).
 fn distorted_box() -> Mesh {
-    let m = Mesh::box_mesh([2.0; 3], [2, 2, 2], HEX8, [0.0; 3]).unwrap();
-    let mut nodes = m.nodes().to_vec();
-    nodes[13] = [1.13, 0.91, 1.07];
-    let conn: Vec<Vec<usize>> = (0..m.n_elements())
-        .map(|e| m.element_nodes(e).to_vec())
-        .collect();
-    Mesh::new(HEX8, nodes, conn, None).unwrap()
+    common::distorted_hex8_box()
 }
 
 fn model(mesh: &Mesh, f: NewtonianFluid) -> Model {
@@ -413,33 +407,21 @@ fn sloshing_hex8_scene_runs_finite() {
     assert!(dz > 1e-5 && dz < 0.1, "mass centre excursion {dz}");
 }
 
-/// The hex8 fluid's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells shaken
-/// at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s. With a tenth of the
-/// default hourglass stiffness (200 Pa = 0.02 rho g h) the hourglass modes grow until an element
-/// inverts (measured at t = 0.49 s): the run stops with an error that names the element and
-/// points at `material.hourglass_modulus` (not at the time step, which does not help: see
+/// The linear control's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells
+/// shaken at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s with
+/// `hourglass = "linear"` (the control before issue 21; the stiffening default is
+/// tests/hex8_stiffening.rs). With a tenth of the default hourglass stiffness (200 Pa =
+/// 0.02 rho g h) the hourglass modes grow until an element inverts (measured at t = 0.49 s): the
+/// run stops with an error that names the element and points at `material.hourglass` and
+/// `material.hourglass_modulus` (not at the time step, which does not help: see
 /// examples/hex8_jmin.rs); with the default 0.2 rho g h the same run completes, every value
 /// finite.
 #[test]
 fn hex8_fluid_inversion_names_the_hourglass_remedy() {
     let scene = |hg: f64| {
-        let shipped = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenes/sloshing_hex8.toml"
-        ))
-        .unwrap();
-        // the shipped value (the stiffer one until a robust hex8 control lands) is replaced
-        assert!(shipped.contains("hourglass_modulus = 4905.0"));
-        let text = shipped
-            .replace("cells = [12, 12, 12]", "cells = [4, 4, 4]")
-            .replace("amplitude = 0.3", "amplitude = 1.5")
-            .replace(
-                "hourglass_modulus = 4905.0",
-                &format!("hourglass_modulus = {hg:.1}"),
-            )
-            .replace("t_end = 5.0", "t_end = 0.8")
-            .replace("vtu_every = 20", "vtu_every = 0");
-        Scene::from_toml(&text).unwrap()
+        // the shipped hourglass lines (if any) replaced by the linear law at modulus hg
+        let law = format!("hourglass_modulus = {hg:.1}\nhourglass = \"linear\"");
+        Scene::from_toml(&common::sloshing_hex8(4, 1.5, 0.8, &law)).unwrap()
     };
     let err = scene(200.0)
         .run_dynamic(&mut |_, _, _, _| Ok(()))
@@ -447,7 +429,9 @@ fn hex8_fluid_inversion_names_the_hourglass_remedy() {
         .to_string();
     println!("{err}");
     assert!(
-        err.contains("non-finite stress in element") && err.contains("material.hourglass_modulus"),
+        err.contains("non-finite stress in element")
+            && err.contains("material.hourglass = \"stiffening\"")
+            && err.contains("material.hourglass_modulus"),
         "{err}"
     );
     let mut rows = 0;

@@ -284,6 +284,8 @@ fn base(b: Base, k: Kind) -> toml::Table {
             let mut t = table(FLUID);
             t["mesh"]["element"] = "hex8".into();
             t["material"]["incompressibility"] = "mixed_constant".into();
+            // eps_0 small enough that the stiffening term shows in 3 steps
+            t["material"]["hourglass_amplitude"] = 1.0e-6.into();
             t
         }
         Base::Bodies => table(BODIES),
@@ -488,6 +490,13 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         }),
         ("material.hourglass_modulus", FluidHex8, |t| {
             set(t, "material", "hourglass_modulus", v(5.0e3))
+        }),
+        ("material.hourglass", FluidHex8, |t| {
+            set(t, "material", "hourglass", v("linear"))
+        }),
+        ("material.hourglass_amplitude", FluidHex8, |t| {
+            // eps_0 far below the 3-step run's mode amplitudes (~1e-8): the quartic term shows
+            set(t, "material", "hourglass_amplitude", v(2.0e-6))
         }),
         ("material.damping", Solid, |t| {
             set(t, "material", "damping", v(0.01))
@@ -748,7 +757,8 @@ fn uncited(m: &str) -> &str {
 // which `incompressibility` had no effect (now refused, see
 // `a_mixed_form_without_effect_is_refused`); and the nodal force excites the hourglass patterns
 // that a 2-cell mesh under gravity alone never shows in 3 steps, so the explicit run's
-// `hourglass_modulus` shows.)
+// `hourglass_modulus` shows; the hex8 base's tiny `hourglass_amplitude` makes the stiffening
+// term show, so `hourglass = "linear"` and the amplitude are walked too.)
 
 #[test]
 fn the_table_covers_every_spec_field() {
