@@ -537,6 +537,9 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
         ("output.vtu_every", Solid, |t| {
             set(t, "output", "vtu_every", v(2))
         }),
+        ("output.checkpoint_every", Solid, |t| {
+            set(t, "output", "checkpoint_every", v(1))
+        }),
         ("output.vtu_subdivisions", Solid, |t| {
             set(t, "output", "vtu_subdivisions", v(2))
         }),

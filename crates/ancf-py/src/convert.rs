@@ -331,7 +331,14 @@ pub mod args {
         opt_float,
         Option<f64>,
         super::opt_float,
-        [dt, hourglass_amplitude, pressure_stabilization, rho_inf, t_end, tolerance,]
+        [
+            dt,
+            hourglass_amplitude,
+            pressure_stabilization,
+            rho_inf,
+            t_end,
+            tolerance,
+        ]
     );
     extractors!(
         ints,

@@ -129,8 +129,9 @@ impl PyNewtonianFluid {
         pressure_stabilization: Option<f64>,
         #[pyo3(from_py_with = args::float::hourglass_modulus)] hourglass_modulus: f64,
         hourglass: &str,
-        #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)]
-        hourglass_amplitude: Option<f64>,
+        #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)] hourglass_amplitude: Option<
+            f64,
+        >,
     ) -> PyResult<Self> {
         let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
         let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)
