@@ -505,9 +505,10 @@ impl PyScene {
         let has_files = files.is_some();
         // (a Mutex, not a RefCell: the run goes to another thread with the GIL released)
         let files = std::sync::Mutex::new(files);
-        let lock = |f: &std::sync::Mutex<Option<RunFiles>>| {
+        // (a fn, not a closure: the guard borrows from the argument)
+        fn lock<T>(f: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
             f.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-        };
+        }
         let every = self.inner.output.checkpoint_every;
         let result = py.detach(|| {
             // with files: checkpoints (every output.checkpoint_every steps and at early stops)
@@ -520,7 +521,7 @@ impl PyScene {
                 ck.output = Some(f.output_state());
                 ck.write(&f.dir().join(ancf_core::checkpoint::FILE_NAME))
             };
-            let plan = has_files.then(|| CheckpointPlan {
+            let plan = has_files.then_some(CheckpointPlan {
                 every,
                 resume,
                 save: &mut save,

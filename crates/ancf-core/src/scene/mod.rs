@@ -567,6 +567,8 @@ impl Scene {
         }
         let carried = std::cell::RefCell::new(carried);
         // the row of a stop at a step that is not an output step: handed out after the save
+        // (step, t, row values, e, ev)
+        #[allow(clippy::type_complexity)] // one local, read once below; a struct would be noise
         let mut pending: Option<(usize, f64, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
         let mut values = Vec::new();
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
