@@ -133,7 +133,8 @@ GOOD = {
     "fluid, mixed form": FLUID.replace(
         # k above the mixed form's default k_s = 1e6 (at or below it the form has no effect
         # and the scene is refused)
-        "bulk_modulus = 1.0e6", 'bulk_modulus = 1.0e8\nincompressibility = "mixed_constant"'
+        "bulk_modulus = 1.0e6",
+        'bulk_modulus = 1.0e8\nincompressibility = "mixed_constant"',
     ),
     "revolute joint driven": BASE.replace("[[clamp]]\naxis = 0\nvalue = 0.0\n", "")
     + DYN
