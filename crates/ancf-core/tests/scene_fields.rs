@@ -285,7 +285,10 @@ fn base(b: Base, k: Kind) -> toml::Table {
             t["mesh"]["element"] = "hex8".into();
             t["material"]["incompressibility"] = "mixed_constant".into();
             // eps_0 small enough that the stiffening term shows in 3 steps
-            t["material"]["hourglass_amplitude"] = 1.0e-6.into();
+            t["material"]
+                .as_table_mut()
+                .unwrap()
+                .insert("hourglass_amplitude".into(), 1.0e-6.into());
             t
         }
         Base::Bodies => table(BODIES),
@@ -366,8 +369,23 @@ fn outcome(t: &toml::Table, tag: &str) -> Outcome {
     let res = (|| -> ancf_core::Result<()> {
         let mut f = RunFiles::create(&dir, &scene, "scene")?;
         if scene.dynamics.is_some() {
-            let rep = scene.run_dynamic(&mut |step, t, v, e| f.row(step, t, v, e))?;
-            f.finish_dynamic(&rep)?;
+            // the CLI's path: checkpoints every output.checkpoint_every steps
+            let files = std::cell::RefCell::new(f);
+            let ck_path = dir.join(ancf_core::checkpoint::FILE_NAME);
+            let mut save = |ck: ancf_core::checkpoint::Checkpoint| ck.write(&ck_path);
+            let plan = ancf_core::scene::CheckpointPlan {
+                every: scene.output.checkpoint_every,
+                resume: None,
+                save: &mut save,
+            };
+            let rep = scene
+                .run_dynamic_checkpointed(
+                    &mut |row| files.borrow_mut().row_with(row),
+                    &mut |_| false,
+                    Some(plan),
+                )
+                .map_err(|b| b.error)?;
+            files.into_inner().finish_dynamic(&rep)?;
         } else {
             let (rep, sol, model) = scene.run_static()?;
             f.finish_static(&rep, model.mesh(), &sol.e)?;
@@ -492,7 +510,12 @@ fn entries() -> Vec<(&'static str, Base, Edit)> {
             set(t, "material", "hourglass_modulus", v(5.0e3))
         }),
         ("material.hourglass", FluidHex8, |t| {
-            set(t, "material", "hourglass", v("linear"))
+            set(t, "material", "hourglass", v("linear"));
+            // (the amplitude belongs to the stiffening law)
+            t["material"]
+                .as_table_mut()
+                .unwrap()
+                .remove("hourglass_amplitude");
         }),
         ("material.hourglass_amplitude", FluidHex8, |t| {
             // eps_0 far below the 3-step run's mode amplitudes (~1e-8): the quartic term shows
