@@ -381,10 +381,7 @@ impl Model {
         let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
         let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
         let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = match resume {
-            Some(s) => integrator::Start::Resume(s),
-            None => integrator::Start::Initial(&q0, &qv0),
-        };
+        let start = integrator::Start::new(resume, &q0, &qv0);
         integrator::generalized_alpha::integrate_from(&mut sys, start, o, observe, hook)
     }
 
@@ -438,10 +435,7 @@ impl Model {
             ))));
         }
         let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = match resume {
-            Some(s) => integrator::Start::Resume(s),
-            None => integrator::Start::Initial(&q0, &qv0),
-        };
+        let start = integrator::Start::new(resume, &q0, &qv0);
         integrator::explicit::integrate_from(&mut sys, start, o, h_crit, observe, hook)
     }
 

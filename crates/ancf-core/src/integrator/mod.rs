@@ -297,6 +297,17 @@ pub enum Start<'s> {
     Resume(&'s crate::checkpoint::SchemeState),
 }
 
+impl<'s> Start<'s> {
+    /// From the checkpoint's state when there is one, else at t = 0 from (q, q').
+    pub fn new(
+        resume: Option<&'s crate::checkpoint::SchemeState>,
+        q: &'s [f64],
+        v: &'s [f64],
+    ) -> Self {
+        resume.map_or(Start::Initial(q, v), Start::Resume)
+    }
+}
+
 /// Checkpoints of a run: the integrator hands its state ([`crate::checkpoint::SchemeState`]) to
 /// `save` after every `every` accepted steps (counted from t = 0; 0: never), after the observer
 /// call of that step, and when the run stops early: the observer stopped it

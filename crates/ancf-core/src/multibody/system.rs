@@ -421,10 +421,7 @@ impl MultibodySystem<'_> {
         }
         let mut aug = AugmentedSystem::new(self, red, e0, o).map_err(early)?;
         let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = match resume {
-            Some(s) => integrator::Start::Resume(s),
-            None => integrator::Start::Initial(&q0, &qv0),
-        };
+        let start = integrator::Start::new(resume, &q0, &qv0);
         integrator::generalized_alpha::integrate_from(&mut aug, start, o, observe, hook)
     }
 }
