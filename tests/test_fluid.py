@@ -119,8 +119,13 @@ def test_hourglass_modulus_keyword():
 
 
 def test_hourglass_law_keyword():
-    # the control's law (issue 21): "stiffening" by default, "linear" the earlier one
-    f = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0)
+    # the control's law (issue 21): the corner "barrier" by default (onset J = 1 - 0.5),
+    # "stiffening" (quartic, eps_0 = 0.1 by default), "linear" the earlier one
+    d = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0)
+    assert d.hourglass == "barrier" and d.hourglass_amplitude == 0.5
+    with pytest.raises(ancf.AncfError, match="hourglass_amplitude must be < 1"):
+        ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_amplitude=1.0)
+    f = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0, hourglass="stiffening")
     assert f.hourglass == "stiffening" and f.hourglass_amplitude == 0.1
     lin = ancf.NewtonianFluid(1000.0, 1e-3, 1e6, hourglass_modulus=1962.0, hourglass="linear")
     assert lin.hourglass == "linear" and lin.hourglass_amplitude is None
@@ -147,3 +152,12 @@ def test_hourglass_law_keyword():
         ]
     ]
     np.testing.assert_allclose(forces[0].max() / forces[1].max(), 10.0, rtol=1e-9)
+    # the barrier: nothing while the corners stay above J = 0.5 (this mode: J = 0.7 at the worst
+    # corner, bitwise the linear law), a force past it (d = 0.3: J = 0.4)
+    np.testing.assert_array_equal(
+        ancf.Model(mesh, d).internal_forces(e), ancf.Model(mesh, lin).internal_forces(e)
+    )
+    e[0::3] += 0.15 * h
+    assert np.abs(
+        ancf.Model(mesh, d).internal_forces(e) - ancf.Model(mesh, lin).internal_forces(e)
+    ).max() > 1.0

@@ -155,7 +155,7 @@ class NewtonianFluid:
         incompressibility: str = "penalty",
         pressure_stabilization: float | None = None,
         hourglass_modulus: float = 0.0,
-        hourglass: str = "stiffening",
+        hourglass: str = "barrier",
         hourglass_amplitude: float | None = None,
     ) -> Self:
         """Cauchy stress ``-p I + 2 mu D + lambda_v tr(D) I``, ``D = sym(F_dot F^-1)``, penalty
@@ -165,9 +165,11 @@ class NewtonianFluid:
         pressure_stabilization (Pa, default 1e6). hourglass_modulus: the hex8 mesh's
         Flanagan-Belytschko hourglass control G_hg (Pa, default 0 = none; about 0.2 rho g h with
         "mixed_constant" and pressure_stabilization=0). hourglass: the control's law,
-        "stiffening" (default: a quartic term stiffens a mode of amplitude eps by
-        1 + 3 (eps / hourglass_amplitude)^2, hourglass_amplitude default 0.1) or "linear" (the
-        constant stiffness alone, which takes no hourglass_amplitude)."""
+        "barrier" (default: the linear control plus a barrier in the current corner Jacobians,
+        acting below the corner Jacobian ratio 1 - hourglass_amplitude, default 0.5, unbounded
+        as a corner goes to zero), "stiffening" (a quartic term stiffens a mode of amplitude
+        eps by 1 + 3 (eps / hourglass_amplitude)^2, hourglass_amplitude default 0.1) or
+        "linear" (the constant stiffness alone, which takes no hourglass_amplitude)."""
     density: float
     viscosity: float
     bulk_modulus: float

@@ -26,7 +26,7 @@
 //! water tank) removes every unstable mode of the 4^3 and 6^3 columns, 0.1 leaves two weak ones
 //! (tests/hex8_fluid.rs, tests/hex8_hourglass.rs).
 //!
-//! ## The stiffening control (issue 21, the default)
+//! ## The stiffening control (issue 21, `hourglass = "stiffening"`)
 //! With `r_q = sum_a g_qa u_a` (a 3-vector: `g_q = gamma_q / |gamma_q|`, the component sums
 //! above gathered) the linear energy is `1/2 G_hg h_e sum_q |r_q|^2`. It is objective already:
 //! `sum_a g_qa X_a = 0`, so `r_q = sum_a g_qa x_a`, and a rigid motion `x -> R x + c` of any
@@ -50,6 +50,39 @@
 //!
 //! `f_a = g_qa G_hg h_e (1 + 2 c_e |r_q|^2) r_q`,
 //! `K_ab = g_qa g_qb G_hg h_e ((1 + 2 c_e |r_q|^2) I + 4 c_e r_q r_q^T)`.
+//!
+//! ## The corner barrier (`hourglass = "barrier"`, the default)
+//! The quartic term acts at every amplitude: on the sloshing cube the coarse mesh's elements
+//! carry hourglass content wherever the slosh is strong (J_min ~ 0.77 at 2 s), where `eps_0 =
+//! 0.1` already makes the control about 10x stiffer than the linear one, which costs accuracy
+//! (the 6^3 / 12^3 ladder: 66 / 20 % against 48 / 15 % with the linear law). And an amplitude
+//! measured on the reference shape does not see what folds an element: a corner inverts at a
+//! small mode amplitude once the element is flattened by the (isochoric, affine) flow; a
+//! threshold on `|r_q|` (linear below eps_t = 0.25, steep above) let the 12^3 slosh fold the
+//! free-surface corner element at t = 4.6 s, from J_min = 0.50 to -0.45 in 0.1 s.
+//!
+//! The barrier keeps the linear control and adds a term in the **current** corner Jacobians
+//! `J_c = det F(xi_c)` (the trilinear map's `F = dx/dX` at the 8 corners, `F = sum_a x_a (x)
+//! grad_X N_a(xi_c)`): zero while every corner of an element is above the onset `J_t`, so the
+//! flow runs exactly as with the linear control, and growing without bound as a corner goes
+//! to zero, so no accepted state has an inverted corner:
+//!
+//! `W_e = kappa V_e / 8 sum_c beta(J_c)`,  `beta(J) = u^3 / (J J_t^2)` for `u = J_t - J > 0`,
+//! else 0,
+//!
+//! `beta' = -u^2 (2 J + J_t) / (J_t^2 J^2)`, `beta'' = 6 u / (J_t^2 J) + 2 u^2 (2 J + J_t) /
+//! (J_t^2 J^3)` (C2 at the onset; `beta'' > 0` on `0 < J < J_t`), with `kappa = 10 G_hg` (the
+//! same modulus scale as the control) and `J_t = 1 - eps_t`, `eps_t = hourglass_amplitude`
+//! (default 0.5). With `f_j` the columns of F, `dJ/dF = [f_2 x f_3, f_3 x f_1, f_1 x f_2]`
+//! (the cofactor, no inverse), `dJ_c/dx_a = cof(F) g_a` (`g_a = grad_X N_a(xi_c)`) and
+//! `d2J_c/dx_a dx_b = -[F (g_a x g_b)]_x` (the cross-product matrix), so
+//!
+//! `f_a = kappa V_e / 8 sum_c beta' cof(F) g_a`,
+//! `K_ab = kappa V_e / 8 sum_c (beta'' (cof(F) g_a)(cof(F) g_b)^T - beta' [F (g_a x g_b)]_x)`.
+//!
+//! At `J_c <= 0` the energy and the forces are NaN: the Newton iteration rejects the step and
+//! the step-size control retries a smaller one, which the barrier's growing force keeps on the
+//! untangled side.
 
 use crate::constraint::curvature::shape_derivatives_x;
 use crate::element::ElementKind;
@@ -57,6 +90,75 @@ use crate::error::{AncfError, Result};
 use crate::material::HourglassControl;
 use crate::mesh::Mesh;
 use crate::sparse::{BlockPattern, CscMatrix};
+use nalgebra::{Matrix3, Vector3};
+
+/// The corner barrier's modulus `kappa` relative to the control's `G_hg`.
+pub const BARRIER_FACTOR: f64 = 10.0;
+
+/// The corner-Jacobian barrier of [`HourglassControl::Barrier`] (see the module docs).
+#[derive(Debug, Clone)]
+struct Barrier {
+    /// The onset `J_t`.
+    onset: f64,
+    /// `kappa V_e / 8` per element.
+    weights: Vec<f64>,
+    /// `grad_X N_a(xi_c)` per element, corner c and node a.
+    grads: Vec<[[Vector3<f64>; 8]; 8]>,
+}
+
+/// `(beta, beta', beta'')` at `j` for the onset `jt` (NaN at `j <= 0`).
+fn beta(j: f64, jt: f64) -> (f64, f64, f64) {
+    if j >= jt {
+        return (0.0, 0.0, 0.0);
+    }
+    if j <= 0.0 {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let u = jt - j;
+    let a = jt * jt;
+    (
+        u * u * u / (j * a),
+        -u * u * (2.0 * j + jt) / (a * j * j),
+        6.0 * u / (a * j) + 2.0 * u * u * (2.0 * j + jt) / (a * j * j * j),
+    )
+}
+
+/// The cross-product matrix `[w]_x` (`[w]_x v = w x v`).
+fn cross_matrix(w: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0)
+}
+
+impl Barrier {
+    /// `F` at corner `c` of element `e` from its nodal positions `x` (per component and node).
+    fn corner_f(&self, e: usize, c: usize, x: &[[f64; 8]; 3]) -> Matrix3<f64> {
+        let g = &self.grads[e][c];
+        Matrix3::from_fn(|i, j| (0..8).map(|a| x[i][a] * g[a][j]).sum())
+    }
+
+    /// The cofactor `dJ/dF` by the columns' cross products.
+    fn cofactor(f: &Matrix3<f64>) -> Matrix3<f64> {
+        let (f1, f2, f3) = (f.column(0), f.column(1), f.column(2));
+        Matrix3::from_columns(&[f2.cross(&f3), f3.cross(&f1), f1.cross(&f2)])
+    }
+
+    /// Calls `each(c, J_c, F_c)` for the corners of element `e` below the onset.
+    fn active(
+        &self,
+        mesh: &Mesh,
+        e: usize,
+        state: &[f64],
+        mut each: impl FnMut(usize, f64, &Matrix3<f64>),
+    ) {
+        let x = mesh.gather::<8>(e, state);
+        for c in 0..8 {
+            let f = self.corner_f(e, c, &x);
+            let j = f.determinant();
+            if !(j >= self.onset) {
+                each(c, j, &f);
+            }
+        }
+    }
+}
 
 /// The hourglass control of one hex8 mesh: per element the four unit vectors
 /// `gamma_q / |gamma_q|`, the modulus `G_hg h_e` and the quartic coefficient `c_e`.
@@ -67,6 +169,8 @@ pub struct Hourglass {
     coefficients: Vec<(f64, f64)>,
     /// `h_e = V_e^(1/3)` per element.
     sizes: Vec<f64>,
+    /// The corner barrier ([`HourglassControl::Barrier`] only).
+    barrier: Option<Barrier>,
 }
 
 /// `r_q` (per mode, a 3-vector) of an element's displacement `u` (per component and node).
@@ -105,7 +209,24 @@ impl Hourglass {
         let mut gammas = Vec::with_capacity(mesh.n_elements());
         let mut coefficients = Vec::with_capacity(mesh.n_elements());
         let mut sizes = Vec::with_capacity(mesh.n_elements());
+        let mut barrier = match control {
+            HourglassControl::Barrier { amplitude } => Some(Barrier {
+                onset: 1.0 - amplitude,
+                weights: Vec::with_capacity(mesh.n_elements()),
+                grads: Vec::with_capacity(mesh.n_elements()),
+            }),
+            _ => None,
+        };
         for e in 0..mesh.n_elements() {
+            if let Some(bar) = barrier.as_mut() {
+                bar.weights.push(BARRIER_FACTOR * modulus * volume(e) / 8.0);
+                let mut grads = [[Vector3::zeros(); 8]; 8];
+                for (c, gc) in grads.iter_mut().enumerate() {
+                    let (_, b, _) = shape_derivatives_x(mesh, e, el.node_param(c))?;
+                    gc.copy_from_slice(&b[..8]);
+                }
+                bar.grads.push(grads);
+            }
             let (_, b, _) = shape_derivatives_x(mesh, e, [0.5; 3])?;
             let x = mesh.gather::<8>(e, x0);
             let h_e = volume(e).cbrt();
@@ -122,7 +243,7 @@ impl Hourglass {
             }
             gammas.push(g);
             let c = match control {
-                HourglassControl::Linear => 0.0,
+                HourglassControl::Linear | HourglassControl::Barrier { .. } => 0.0,
                 HourglassControl::Stiffening { amplitude } => {
                     1.0 / (4.0 * h_e * h_e * amplitude * amplitude)
                 }
@@ -134,6 +255,7 @@ impl Hourglass {
             gammas,
             coefficients,
             sizes,
+            barrier,
         })
     }
 
@@ -173,6 +295,20 @@ impl Hourglass {
                 }
             }
         }
+        if let Some(bar) = &self.barrier {
+            for e in 0..self.gammas.len() {
+                bar.active(mesh, e, state, |c, j, f| {
+                    let s = bar.weights[e] * beta(j, bar.onset).1;
+                    let cof = Barrier::cofactor(f);
+                    for a in 0..8 {
+                        let d = cof * bar.grads[e][c][a];
+                        for i in 0..3 {
+                            out[mesh.dof(e, a, i)] += s * d[i];
+                        }
+                    }
+                });
+            }
+        }
     }
 
     /// The hourglass energy `sum_e W_e`.
@@ -182,6 +318,13 @@ impl Hourglass {
             for rq in modes(g, &Self::displacement(mesh, e, state)) {
                 let r2: f64 = rq.iter().map(|v| v * v).sum();
                 w += 0.5 * gh * (r2 + c * r2 * r2);
+            }
+        }
+        if let Some(bar) = &self.barrier {
+            for e in 0..self.gammas.len() {
+                bar.active(mesh, e, state, |_, j, _| {
+                    w += bar.weights[e] * beta(j, bar.onset).0;
+                });
             }
         }
         w
@@ -227,6 +370,28 @@ impl Hourglass {
                         }
                     }
                 }
+            }
+            if let Some(bar) = &self.barrier {
+                bar.active(mesh, e, state, |c, j, f| {
+                    let (_, d1, d2) = beta(j, bar.onset);
+                    let w = scale * bar.weights[e];
+                    let cof = Barrier::cofactor(f);
+                    let g = &bar.grads[e][c];
+                    let dj: [Vector3<f64>; 8] = std::array::from_fn(|a| cof * g[a]);
+                    for b in 0..8 {
+                        for a in 0..8 {
+                            let rank = ranks[a * npe + b];
+                            let h = cross_matrix(&(f * g[a].cross(&g[b])));
+                            let kab = (dj[a] * dj[b].transpose()) * (w * d2) - h * (w * d1);
+                            for k in 0..3 {
+                                let col = nodes[b] * dpn + k;
+                                for i in 0..3 {
+                                    out.values[pattern.pos(col, rank, i)] += kab[(i, k)];
+                                }
+                            }
+                        }
+                    }
+                });
             }
         }
     }

@@ -720,7 +720,7 @@ impl Model {
     /// wall / free-surface corner until an element inverts; the step rejection cannot recover an
     /// accepted state that is already tangled; with the linear control at 0.2 rho g h the 12^3
     /// cube inverts at t = 4.6 s, tests/hex8_stiffening.rs folds a 6^3 one shaken harder; the
-    /// stiffening control, the default, keeps both untangled).
+    /// stiffening control and the corner barrier, the default, keep both untangled).
     fn non_finite(&self, el: usize) -> AncfError {
         let mut m = format!(
             "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
@@ -729,13 +729,18 @@ impl Model {
         if let Some(fl) = fluid.filter(|_| self.mesh.kind() == crate::element::ElementKind::Hex8) {
             let remedy = match fl.hourglass_control {
                 crate::material::HourglassControl::Linear => {
-                    "the stiffening hourglass control (scene: material.hourglass = \"stiffening\", \
-                     the default; Python: NewtonianFluid(hourglass=\"stiffening\")) or a larger \
+                    "the corner barrier (scene: material.hourglass = \"barrier\", the default; \
+                     Python: NewtonianFluid(hourglass=\"barrier\")) or a larger \
                      material.hourglass_modulus"
                 }
                 crate::material::HourglassControl::Stiffening { .. } => {
                     "a smaller material.hourglass_amplitude (the stiffening control's eps_0, \
                      default 0.1) or a larger material.hourglass_modulus (Python: \
+                     NewtonianFluid(hourglass_modulus=...))"
+                }
+                crate::material::HourglassControl::Barrier { .. } => {
+                    "a smaller material.hourglass_amplitude (the barrier's eps_t, default 0.5: \
+                     it acts earlier) or a larger material.hourglass_modulus (Python: \
                      NewtonianFluid(hourglass_modulus=...))"
                 }
             };

@@ -106,7 +106,7 @@ fn second_pk<'py>(
 
 /// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0,
 /// incompressibility="penalty", pressure_stabilization=None, hourglass_modulus=0.0,
-/// hourglass="stiffening", hourglass_amplitude=None)`: Cauchy stress
+/// hourglass="barrier", hourglass_amplitude=None)`: Cauchy stress
 /// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
 #[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
 pub struct PyNewtonianFluid {
@@ -116,7 +116,7 @@ pub struct PyNewtonianFluid {
 #[pymethods]
 impl PyNewtonianFluid {
     #[new]
-    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0, hourglass = "stiffening", hourglass_amplitude = None))]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0, hourglass = "barrier", hourglass_amplitude = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -167,18 +167,15 @@ impl PyNewtonianFluid {
     fn hourglass_modulus(&self) -> f64 {
         self.inner.hourglass_modulus
     }
-    /// The hourglass control's law: `"stiffening"` (default) or `"linear"`.
+    /// The hourglass control's law: `"barrier"` (default), `"stiffening"` or `"linear"`.
     #[getter]
     fn hourglass(&self) -> &'static str {
         self.inner.hourglass_control.name()
     }
-    /// The stiffening law's eps_0 (None for the linear law).
+    /// The barrier's eps_t or the stiffening law's eps_0 (None for the linear law).
     #[getter]
     fn hourglass_amplitude(&self) -> Option<f64> {
-        match self.inner.hourglass_control {
-            ancf_core::material::HourglassControl::Stiffening { amplitude } => Some(amplitude),
-            ancf_core::material::HourglassControl::Linear => None,
-        }
+        self.inner.hourglass_control.amplitude()
     }
     /// Mass density (kg/m^3).
     #[getter]

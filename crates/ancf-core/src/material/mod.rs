@@ -36,7 +36,8 @@ mod svk;
 
 pub use neo_hookean::NeoHookean;
 pub use newtonian_fluid::{
-    HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_HOURGLASS_AMPLITUDE,
+    HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_BARRIER_AMPLITUDE,
+    DEFAULT_HOURGLASS_AMPLITUDE,
 };
 pub use svk::SaintVenantKirchhoff;
 

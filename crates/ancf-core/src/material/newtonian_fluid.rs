@@ -114,7 +114,20 @@ pub enum HourglassControl {
         /// `eps_0` (dimensionless, > 0): the amplitude at which the stiffness is 4x the linear.
         amplitude: f64,
     },
+    /// The linear control plus a barrier in the current corner Jacobians (scene `"barrier"`,
+    /// the default, see [`crate::hourglass`]): zero while every corner Jacobian ratio of an
+    /// element is above `1 - amplitude` (the flow runs exactly as with the linear control),
+    /// unbounded as a corner goes to zero (no accepted state has an inverted corner).
+    Barrier {
+        /// `eps_t` (dimensionless, in (0, 1)): the barrier acts below the corner Jacobian ratio
+        /// `1 - eps_t`.
+        amplitude: f64,
+    },
 }
+
+/// The default `eps_t` of [`HourglassControl::Barrier`] (the onset J = 0.5: the 2 s ladder of
+/// scripts/hex8_ladder.py keeps every corner above 0.65, so the barrier does not act there).
+pub const DEFAULT_BARRIER_AMPLITUDE: f64 = 0.5;
 
 /// The default `eps_0` of [`HourglassControl::Stiffening`] (chosen on the sloshing cube,
 /// scripts/hex8_ladder.py).
@@ -122,20 +135,21 @@ pub const DEFAULT_HOURGLASS_AMPLITUDE: f64 = 0.1;
 
 impl Default for HourglassControl {
     fn default() -> Self {
-        Self::Stiffening {
-            amplitude: DEFAULT_HOURGLASS_AMPLITUDE,
+        Self::Barrier {
+            amplitude: DEFAULT_BARRIER_AMPLITUDE,
         }
     }
 }
 
 impl HourglassControl {
-    /// Parse the scene / Python names `"stiffening"` (with `amplitude`, default
+    /// Parse the scene / Python names `"barrier"` (with `amplitude`, default
+    /// [`DEFAULT_BARRIER_AMPLITUDE`], < 1), `"stiffening"` (default
     /// [`DEFAULT_HOURGLASS_AMPLITUDE`]) and `"linear"` (which takes no amplitude).
     pub fn parse(name: &str, amplitude: Option<f64>) -> Result<Self> {
         match (name, amplitude) {
             ("linear", None) => Ok(Self::Linear),
             ("linear", Some(a)) => Err(AncfError::Material(format!(
-                "hourglass_amplitude must be unset for hourglass = \"linear\" (it belongs to \"stiffening\"), got {a}"
+                "hourglass_amplitude must be unset for hourglass = \"linear\" (it belongs to \"barrier\" and \"stiffening\"), got {a}"
             ))),
             ("stiffening", a) => Ok(Self::Stiffening {
                 amplitude: check(
@@ -144,8 +158,23 @@ impl HourglassControl {
                     true,
                 )?,
             }),
+            ("barrier", a) => {
+                let amplitude = check(
+                    "hourglass_amplitude",
+                    a.unwrap_or(DEFAULT_BARRIER_AMPLITUDE),
+                    true,
+                )?;
+                if amplitude >= 1.0 {
+                    return Err(AncfError::Material(format!(
+                        "hourglass_amplitude must be < 1 for hourglass = \"barrier\" (the \
+                         barrier acts below the corner Jacobian ratio 1 - hourglass_amplitude), \
+                         got {amplitude}"
+                    )));
+                }
+                Ok(Self::Barrier { amplitude })
+            }
             (other, _) => Err(AncfError::Material(format!(
-                "hourglass must be \"stiffening\" or \"linear\", got {other:?}"
+                "hourglass must be \"barrier\", \"stiffening\" or \"linear\", got {other:?}"
             ))),
         }
     }
@@ -155,6 +184,16 @@ impl HourglassControl {
         match self {
             Self::Linear => "linear",
             Self::Stiffening { .. } => "stiffening",
+            Self::Barrier { .. } => "barrier",
+        }
+    }
+
+    /// The amplitude parameter (the barrier's `eps_t`, the stiffening law's `eps_0`), `None`
+    /// for the linear law.
+    pub fn amplitude(&self) -> Option<f64> {
+        match *self {
+            Self::Linear => None,
+            Self::Stiffening { amplitude } | Self::Barrier { amplitude } => Some(amplitude),
         }
     }
 }
@@ -247,9 +286,8 @@ impl NewtonianFluid {
     /// The same fluid with another hourglass control law (a `Stiffening` amplitude must be
     /// positive and finite).
     pub fn with_hourglass_control(mut self, control: HourglassControl) -> Result<Self> {
-        if let HourglassControl::Stiffening { amplitude } = control {
-            check("hourglass_amplitude", amplitude, true)?;
-        }
+        // the amplitude's range (> 0, finite; < 1 for the barrier): the one parser's checks
+        HourglassControl::parse(control.name(), control.amplitude())?;
         self.hourglass_control = control;
         Ok(self)
     }

@@ -590,15 +590,19 @@ pub struct MaterialSpec {
     #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
     pub hourglass_modulus: Option<f64>,
     /// Newtonian fluid on hex8 meshes only, with `hourglass_modulus` > 0: the hourglass control's
-    /// law, `"stiffening"` (default: the Flanagan-Belytschko energy plus a quartic term that
-    /// stiffens large modes, so no element is folded by a growing mode) or `"linear"` (the
-    /// constant stiffness alone, the earlier control), see hourglass.rs.
+    /// law, `"barrier"` (default: the Flanagan-Belytschko energy plus a barrier in the current
+    /// corner Jacobians that acts only below the ratio 1 - `hourglass_amplitude` and grows
+    /// without bound as a corner goes to zero, so no element is folded and the flow above the
+    /// onset runs as with the linear control), `"stiffening"` (a quartic term that stiffens
+    /// large modes at every amplitude) or `"linear"` (the constant stiffness alone, the earlier
+    /// control), see hourglass.rs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("enum" = ["stiffening", "linear"]))]
+    #[schemars(extend("enum" = ["barrier", "stiffening", "linear"]))]
     pub hourglass: Option<String>,
-    /// Newtonian fluid, `hourglass = "stiffening"` only: the mode amplitude eps_0 (1 - the
-    /// corner Jacobian ratio of one mode) at which the control is 4x its linear stiffness,
-    /// default 0.1.
+    /// Newtonian fluid, `hourglass = "barrier"` or `"stiffening"` only: for the barrier eps_t in
+    /// (0, 1), the barrier acting below the corner Jacobian ratio 1 - eps_t (default 0.5); for
+    /// the stiffening law the mode amplitude eps_0 (1 - the corner Jacobian ratio of one mode)
+    /// at which the control is 4x its linear stiffness (default 0.1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0))]
     pub hourglass_amplitude: Option<f64>,

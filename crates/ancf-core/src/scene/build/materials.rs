@@ -151,7 +151,7 @@ fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFlui
                  hourglass_modulus > 0 on a hex8 mesh), got {value}"
             )));
         }
-        let name = m.hourglass.as_deref().unwrap_or("stiffening");
+        let name = m.hourglass.as_deref().unwrap_or("barrier");
         let control = crate::material::HourglassControl::parse(name, m.hourglass_amplitude)
             .map_err(|e| field("material", e))?;
         f = f
