@@ -68,8 +68,10 @@
 //! mass centre) and `pressure` (at a point; `_J, _p`, the penalty pressure `-k (J - 1)`).
 
 pub mod build;
+pub mod canonical;
 pub mod check;
 pub mod locate;
+mod observer;
 pub mod schema;
 pub mod spec;
 pub mod validate;
@@ -85,6 +87,9 @@ use crate::model::Model;
 use crate::output::probe::Probe;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
 use build::{field, DynamicRun};
+use observer::{
+    hand_out_stop_row, mesh_report, row_values, wall_forces, Carried, MeshReport, PendingRow,
+};
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -134,14 +139,6 @@ pub struct CheckpointPlan<'a> {
     /// Receives each checkpoint, without its `scene_name` and output state (the writer of the
     /// run's files adds them, [`crate::output::run_files::RunFiles::output_state`]).
     pub save: &'a mut dyn FnMut(Checkpoint) -> Result<()>,
-}
-
-/// What the scene's observer carries from step to step.
-struct Carried<'w> {
-    step: usize,
-    max_violation: f64,
-    last: (f64, f64),
-    walls: walls::WallForces<'w>,
 }
 
 /// A dynamic run's report as JSON.
@@ -514,15 +511,9 @@ impl Scene {
             })
         };
         let resume = plan.as_ref().and_then(|p| p.resume);
-        let scene_json = match &plan {
-            Some(_) => crate::checkpoint::canonical_json(self).map_err(unbuilt)?,
-            None => String::new(),
-        };
-        let scene_hash = match &plan {
-            Some(_) => crate::checkpoint::comparable_json(&scene_json)
-                .map(|j| crate::checkpoint::scene_hash(&j))
-                .map_err(unbuilt)?,
-            None => String::new(),
+        let (scene_json, scene_hash) = match &plan {
+            Some(_) => canonical::checkpoint_identity(self).map_err(unbuilt)?,
+            None => (String::new(), String::new()),
         };
         if let Some(ck) = resume {
             ck.check_scene(self).map_err(unbuilt)?;
@@ -531,7 +522,6 @@ impl Scene {
         let parts = build::parts(self).map_err(unbuilt)?;
         let run = build::dynamic_run(self, &parts).map_err(unbuilt)?;
         let model = &parts.model;
-        let mesh = model.mesh();
         let DynamicRun {
             system,
             reduction: red,
@@ -543,33 +533,11 @@ impl Scene {
             output_every,
         } = run;
         let t_end = opts.t_end;
-        let mut walls =
-            walls::WallForces::new(model, &parts.walls, opts.gravity, opts.forces.as_deref())
-                .with_reduction(&red);
-        if system.is_none() {
-            // no multipliers: the walls' accelerations from the equations of motion
-            walls = walls
-                .with_equations_of_motion(model, &red)
-                .map_err(unbuilt)?;
-        }
-        let mut carried = Carried {
-            step: 0,
-            max_violation: 0.0,
-            last: (0.0, 0.0),
-            walls,
-        };
-        if let Some(ck) = resume {
-            let o = &ck.observer;
-            carried.step = o.step;
-            carried.max_violation = o.max_violation;
-            carried.last = o.last_energies;
-            carried.walls.restore(&o.walls).map_err(unbuilt)?;
-        }
+        let walls = wall_forces(model, &parts.walls, &opts, &red, system.is_none());
+        let carried = Carried::new(walls.map_err(unbuilt)?, resume).map_err(unbuilt)?;
         let carried = std::cell::RefCell::new(carried);
         // the row of a stop at a step that is not an output step: handed out after the save
-        // (step, t, row values, e, ev)
-        #[allow(clippy::type_complexity)] // one local, read once below; a struct would be noise
-        let mut pending: Option<(usize, f64, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
+        let mut pending: Option<PendingRow> = None;
         let mut values = Vec::new();
         let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
             let mut c = carried.borrow_mut();
@@ -580,30 +548,19 @@ impl Scene {
             c.walls.step(model, info.t, e, ev)?;
             let regular = step.is_multiple_of(output_every) || info.t >= t_end;
             if stopped || regular {
-                values.clear();
-                for p in &probes {
-                    p.evaluate(mesh, e, ev, &mut values)?;
-                }
-                c.walls.evaluate(model, &mut values)?;
-                values.extend_from_slice(&[
-                    info.kinetic,
-                    info.strain,
-                    info.external_work,
-                    info.dissipated,
-                    info.constraint_violation,
-                    info.newton_iterations as f64,
-                ]);
+                row_values(&probes, model, &c.walls, info, e, ev, &mut values)?;
+                let row = Row {
+                    step,
+                    t: info.t,
+                    values: &values,
+                    e,
+                    v: ev,
+                    model,
+                };
                 if regular {
-                    observe(&Row {
-                        step,
-                        t: info.t,
-                        values: &values,
-                        e,
-                        v: ev,
-                        model,
-                    })?;
+                    observe(&row)?;
                 } else {
-                    pending = Some((step, info.t, values.clone(), e.to_vec(), ev.to_vec()));
+                    pending = Some(PendingRow::of(&row));
                 }
             }
             c.step += 1;
@@ -621,20 +578,7 @@ impl Scene {
             let Some(p) = plan.as_mut() else {
                 return Ok(());
             };
-            let c = carried.borrow();
-            (p.save)(Checkpoint {
-                scene_hash: scene_hash.clone(),
-                scene: scene_json.clone(),
-                scene_name: String::new(),
-                state: state.clone(),
-                observer: crate::checkpoint::ObserverState {
-                    step: c.step,
-                    max_violation: c.max_violation,
-                    last_energies: c.last,
-                    walls: c.walls.save(),
-                },
-                output: None,
-            })
+            (p.save)(carried.borrow().checkpoint(&scene_json, &scene_hash, state))
         };
         let mut hook = crate::integrator::CheckpointHook {
             every,
@@ -649,32 +593,36 @@ impl Scene {
             None => model.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
             Some(sys) => sys.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
         };
-        let res = match (res, pending.take()) {
-            (Err(mut u), Some((step, t, values, e, v))) => {
-                // the stop's row, after the checkpoint
-                if let Err(e) = observe(&Row {
-                    step,
-                    t,
-                    values: &values,
-                    e: &e,
-                    v: &v,
-                    model,
-                }) {
-                    u.error = e;
-                }
-                Err(u)
-            }
-            (res, _) => res,
-        };
+        let res = hand_out_stop_row(res, pending.take(), observe, model);
         let c = carried.into_inner();
-        let (max_violation, last) = (c.max_violation, c.last);
-        let report = |sum: &crate::dynamics::DynamicSummary| DynamicReport {
-            element: mesh.kind().name().to_string(),
-            n_dofs: mesh.n_dofs(),
+        let report = |sum: &crate::dynamics::DynamicSummary| {
+            self.dynamic_report(mesh_report(model, &red), &opts, sum, &c)
+        };
+        match res {
+            Ok(sum) => Ok(report(&sum)),
+            Err(u) => Err(Box::new(FailedRun {
+                report: Some(report(&u.summary)),
+                error: u.error,
+            })),
+        }
+    }
+
+    /// The report of a dynamic run: the sizes, the integrator's counters `sum`, what the
+    /// observer carried (the largest violation, the last energies) and the warnings.
+    fn dynamic_report(
+        &self,
+        sizes: MeshReport,
+        opts: &crate::dynamics::DynamicOptions,
+        sum: &crate::dynamics::DynamicSummary,
+        c: &Carried<'_>,
+    ) -> DynamicReport {
+        DynamicReport {
+            element: sizes.element,
+            n_dofs: sizes.n_dofs,
             n_bodies: self.body.len(),
-            n_reduced: red.n_reduced,
-            constraint_rows: red.rank + red.redundant.len(),
-            redundant_constraints: red.redundant.len(),
+            n_reduced: sizes.n_reduced,
+            constraint_rows: sizes.constraint_rows,
+            redundant_constraints: sizes.redundant_constraints,
             steps: sum.steps,
             rejected_steps: sum.rejected_steps,
             newton_iterations: sum.newton_iterations,
@@ -684,19 +632,12 @@ impl Scene {
             wall_time_s: sum.wall_time,
             t_final: sum.t_final,
             smallest_step: sum.smallest_step,
-            max_constraint_violation: max_violation,
-            final_kinetic: last.0,
-            final_strain: last.1,
+            max_constraint_violation: c.max_violation,
+            final_kinetic: c.last.0,
+            final_strain: c.last.1,
             time_split_s: sum.timings,
             peak_memory_bytes: sum.peak_memory,
-            warnings: crate::integrator::run_warnings(&opts, sum),
-        };
-        match res {
-            Ok(sum) => Ok(report(&sum)),
-            Err(u) => Err(Box::new(FailedRun {
-                report: Some(report(&u.summary)),
-                error: u.error,
-            })),
+            warnings: crate::integrator::run_warnings(opts, sum),
         }
     }
 }
