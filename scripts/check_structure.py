@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Structure check: module import circles of the Rust crates, the largest files (every tracked
-Rust and Python file) and the largest Rust functions.
+Rust and Python file), the largest Rust functions, the citations of the numerical design and
+paths outside the repository.
 
-    python3 scripts/check_structure.py [--max-file-lines N] [--max-fn-lines N] [--strict]
+    python3 scripts/check_structure.py [--max-file-lines N] [--max-fn-lines N] [--report-only]
 
 A module is a source file (``src/a/b.rs`` and ``src/a/b/mod.rs`` are ``a::b``). An edge ``A -> B``
 is any ``crate::b::...`` path in A's code (comments and strings are left out), resolved to the
@@ -10,14 +11,22 @@ longest module prefix that exists. Edges between a module and its own ancestors 
 are not counted (a child using its parent's items is how Rust modules are meant to be used). The
 strongly connected components of the rest with more than one module are the import circles.
 
-Without ``--strict`` it prints and exits 0; with it, it exits 1 when there is a circle, a file
-over ``--max-file-lines`` (default 800) or a function over ``--max-fn-lines`` (default 150).
+Citations: every ``docs/design.md §n`` (or ``§n-m``) in a tracked source or documentation file
+must name a section ``## §n`` of docs/design.md, and nothing may cite ``DESIGN §n`` (a document
+that is not in the repository). Paths: no tracked source or documentation file may name a path
+outside the repository (``/work/...``, ``../shared``).
+
+It exits 1 when there is a circle, a file over ``--max-file-lines`` (default 800), a function
+over ``--max-fn-lines`` (default 150), a dangling design citation or a path outside the
+repository; with ``--report-only`` it prints the same and exits 0. (``--strict``, the former
+switch for failing, is accepted and changes nothing.)
 """
 
 from __future__ import annotations
 
 import argparse
 import re
+import subprocess
 import sys
 from pathlib import Path
 
@@ -137,11 +146,70 @@ def tarjan(graph: dict) -> list[list]:
     return [c for c in comps if len(c) > 1]
 
 
+def git_files(*patterns: str) -> list[str]:
+    """The tracked files matching the patterns (git pathspecs), relative to the repository."""
+    out = subprocess.run(
+        ["git", "ls-files", *patterns], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout
+    return out.split()
+
+
+#: The files whose text is checked for citations and paths: source and documentation.
+TEXT_FILES = ("*.rs", "*.py", "*.pyi", "*.md", "*.toml", "*.sh", "*.txt", "*.rst")
+
+#: A citation of the design: ``docs/design.md §4``, ``docs/design.md §5-6``; group 1 the first
+#: section, group 2 the last of a range.
+DESIGN_CITATION = re.compile(r"docs/design\.md\s*§\s*(\d+)(?:\s*[-\u2013]\s*§?\s*(\d+))?")
+#: The old citation of a document outside the repository.
+OUTSIDE_CITATION = re.compile(r"\bDESIGN\s*§\s*\d+")
+#: A path outside the repository: an absolute ``/work/...`` (not ``fuzz/work/``) or ``../shared``.
+OUTSIDE_PATH = re.compile(r"(?<![\w.\-/])/work/|\.\./shared\b")
+
+
+def design_sections() -> set[int]:
+    """The section numbers of docs/design.md (its ``## §n Title`` headings)."""
+    path = ROOT / "docs" / "design.md"
+    if not path.is_file():
+        return set()
+    return {int(m.group(1)) for m in re.finditer(r"^##\s*§(\d+)\b", path.read_text(), re.M)}
+
+
+def citation_problems() -> list[str]:
+    """Dangling design citations and paths outside the repository, as ``file:line: what``."""
+    sections = design_sections()
+    problems = []
+    this = Path(__file__).resolve().relative_to(ROOT).as_posix()
+    for name in git_files(*TEXT_FILES):
+        path = ROOT / name
+        if name == this or not path.is_file():  # (this file spells the patterns out)
+            continue
+        try:
+            text = path.read_text()
+        except UnicodeDecodeError:
+            continue
+        for no, line in enumerate(text.splitlines(), 1):
+            for m in OUTSIDE_CITATION.finditer(line):
+                problems.append(f"{name}:{no}: cites {m.group(0)!r}: cite docs/design.md §n")
+            for m in DESIGN_CITATION.finditer(line):
+                first = int(m.group(1))
+                last = int(m.group(2) or first)
+                missing = [n for n in range(first, last + 1) if n not in sections]
+                if missing or last < first:
+                    problems.append(
+                        f"{name}:{no}: cites {m.group(0)!r}: docs/design.md has no section "
+                        + ", ".join(f"§{n}" for n in missing or [first])
+                    )
+            if OUTSIDE_PATH.search(line):
+                problems.append(f"{name}:{no}: names a path outside the repository: {line.strip()}")
+    return problems
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max-file-lines", type=int, default=800)
     ap.add_argument("--max-fn-lines", type=int, default=150)
-    ap.add_argument("--strict", action="store_true")
+    ap.add_argument("--report-only", action="store_true", help="print, but exit 0")
+    ap.add_argument("--strict", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--top", type=int, default=5)
     args = ap.parse_args()
 
@@ -174,11 +242,7 @@ def main() -> int:
             bad = True
             names = sorted("::".join(c) or "crate" for c in comp)
             print(f"circle in {crate}: " + " <-> ".join(names))
-    import subprocess
-
-    tracked = subprocess.run(
-        ["git", "ls-files", "*.rs", "*.py"], cwd=ROOT, capture_output=True, text=True, check=True
-    ).stdout.split()
+    tracked = git_files("*.rs", "*.py")
     seen = {str(f) for _, f in all_files}
     for name in tracked:
         if name not in seen and (ROOT / name).is_file():
@@ -199,9 +263,18 @@ def main() -> int:
     if over_fn:
         bad = True
         print(f"functions over {args.max_fn_lines} lines: {len(over_fn)}")
+    problems = citation_problems()
+    for p in problems:
+        print(p)
+    if problems:
+        bad = True
+        print(f"dangling design citations or paths outside the repository: {len(problems)}")
     if not bad:
-        print("no circle, no file or function over the limits")
-    return 1 if (bad and args.strict) else 0
+        print(
+            "no circle, no file or function over the limits, every design citation resolves, "
+            "no path outside the repository"
+        )
+    return 1 if (bad and not args.report_only) else 0
 
 
 if __name__ == "__main__":

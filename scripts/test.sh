@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Build everything and run every test: first the lint gates (cargo fmt, cargo clippy with
-# warnings as errors, ruff check and ruff format), then the Rust tests (cargo test) and the
-# Python tests (stubtest, pytest) against a freshly built extension. Installs what it needs into
-# .venv (maturin, numpy, scipy, pytest, hypothesis, meshio, ruff, mypy for stubtest, tqdm for
-# progress bars, matplotlib, dask[distributed] and pandas for the figures, the report and the Dask
-# studies, jsonschema for the scene schema's tests, and pyproject.toml's `docs` extra for the
-# documentation site), and finally builds the site in docs/ with warnings as errors, its gallery
-# executed in the fast mode (ANCF_DOCS_FAST=1).
+# warnings as errors, ruff check and ruff format, scripts/check_structure.py), then the Rust
+# tests (cargo test) and the Python tests (stubtest, pytest) against a freshly built extension.
+# Installs what it needs into .venv (maturin, numpy, scipy, pytest, hypothesis, meshio, ruff,
+# mypy for stubtest, tqdm for progress bars, matplotlib, dask[distributed] and pandas for the
+# figures, the report and the Dask studies, jsonschema for the scene schema's tests, and
+# pyproject.toml's `docs` extra for the documentation site), and finally builds the site in docs/
+# with warnings as errors, its gallery executed in the fast mode (ANCF_DOCS_FAST=1).
 # Exits non-zero when any gate or test fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -46,6 +46,11 @@ RUSTDOCFLAGS="-D warnings" cargo doc --release -p ancf-core --no-deps
 echo "== ruff check / ruff format --check (config: pyproject.toml [tool.ruff]) =="
 ruff check .
 ruff format --check .
+
+# No module import circle, no file over 800 lines, no Rust function over 150 lines, every
+# `docs/design.md §n` citation names a section there, no path outside the repository.
+echo "== structure (scripts/check_structure.py) =="
+python scripts/check_structure.py
 
 echo "== cargo test (Rust) =="
 cargo test --release --workspace --exclude ancf-py
