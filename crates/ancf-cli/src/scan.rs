@@ -261,6 +261,38 @@ pub(crate) fn scan(a: ScanArgs) -> Result<(), String> {
 }
 
 fn scan_runs(a: &ScanArgs) -> Result<(), String> {
+    let (sc, name) = scan_scene(a)?;
+    let ladder = Ladder::of(a)?;
+    let out = &a.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut table = Table::new(&sc, &ladder.field);
+    for m in &ladder.meshes {
+        scan_mesh(&sc, &ladder, *m, &mut table)?;
+    }
+    std::fs::write(out.join("scan.csv"), &table.csv).map_err(|e| e.to_string())?;
+    let stem = a
+        .scene
+        .file_stem()
+        .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
+    let t_end = sc.dynamics.as_ref().map_or(0.0, |d| d.t_end);
+    write_plots(out, &stem, t_end, &ladder, &table)?;
+    let (failures, runs) = (table.failures, ladder.meshes.len() * ladder.values.len());
+    if failures == runs {
+        return Err(format!(
+            "every run of the scan failed (see {}/scan.csv)",
+            out.display()
+        ));
+    }
+    println!(
+        "{failures} of {runs} runs failed; wrote {0}/scan.csv, {0}/scan_jump.svg and {0}/scan_time.svg",
+        out.display()
+    );
+    Ok(())
+}
+
+/// The scene of the scan: `--t-end` and `--dt` applied, a row every step, no VTU frames (and
+/// its name).
+fn scan_scene(a: &ScanArgs) -> Result<(Scene, String), String> {
     let (mut sc, name) = load(Some(&a.scene))?;
     let d = sc
         .dynamics
@@ -274,134 +306,124 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
     }
     d.output_every = 1;
     sc.output.vtu_every = 0;
-    let set = a.set.as_deref().map(parse_set).transpose()?;
-    if set.is_none() && a.cells.is_empty() {
-        return Err("give --set PATH=v1,v2,... and/or --cells NXxNYxNZ,...".into());
-    }
-    let meshes: Vec<Option<[usize; 3]>> = if a.cells.is_empty() {
-        vec![None]
-    } else {
-        a.cells
-            .iter()
-            .map(|c| crate::sweep::parse_cells(c).map(Some))
-            .collect::<Result<_, _>>()?
-    };
-    let values: Vec<Option<f64>> = match &set {
-        Some((_, v)) => v.iter().map(|x| Some(*x)).collect(),
-        None => vec![None],
-    };
-    let field = set.as_ref().map_or("value".to_string(), |s| s.0.clone());
-    let out = &a.out;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let jump_names: Vec<String> = sc
-        .probe
-        .iter()
-        .filter(|p| p.kind == ProbeKind::GradientJump)
-        .map(|p| p.name.clone())
-        .collect();
-    let probe_cols: Vec<String> = sc.probe_columns()[..sc.n_probe_values()].to_vec();
-    let mut csv = format!(
-        "cells,{field},n_elements,n_dofs,n_reduced,steps,newton_iterations,wall_time_s,status{}{}\n",
-        jump_names.iter().map(|j| format!(",{j}_max_jump")).collect::<String>(),
-        probe_cols.iter().map(|c| format!(",{c}_final")).collect::<String>(),
-    );
-    let (mut jump_series, mut time_series) = (Vec::new(), Vec::new());
-    let mut failures = 0;
-    for m in &meshes {
-        let tag = m.map_or("scene".to_string(), |m| {
-            format!("{}x{}x{}", m[0], m[1], m[2])
-        });
-        let mut jp: Vec<Vec<Point>> = jump_names.iter().map(|_| Vec::new()).collect();
-        let mut tp = Vec::new();
-        for v in &values {
-            let unit = field_unit(&field).map_or(String::new(), |u| format!(" {u}"));
-            let what = match v {
-                Some(x) => format!("cells {tag}, {field} = {x:e}{unit}"),
-                None => format!("cells {tag}"),
-            };
-            let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
-            let failed_row = |e: &str| {
-                println!("{what}: failed: {e}");
-                let status = format!("\"failed: {}\"", e.replace('"', "'"));
-                let empty = ",".repeat(jump_names.len() + probe_cols.len());
-                format!("{tag},{vtext},,,,,,,{status}{empty}\n")
-            };
-            // a value its field's rules refuse is that run's failure, a row like the others
-            let prepared = match v {
-                Some(x) => with_field(&sc, &field, *x),
-                None => Ok(sc.clone()),
-            };
-            let mut run_scene = match prepared {
-                Ok(s) => s,
-                // a path that names no field is the command's error, not a run's
-                Err(e) if e.contains("is not a field of") => return Err(e),
-                Err(e) => {
-                    failures += 1;
-                    csv += &failed_row(&e);
-                    continue;
-                }
-            };
-            if let Some(cells) = m {
-                if run_scene.mesh.cells != *cells {
-                    for p in &mut run_scene.probe {
-                        p.elements = None;
-                    }
-                    run_scene.mesh.cells = *cells;
-                    drop_unlocatable(&mut run_scene)?;
-                }
-            }
-            match run_one(&run_scene, &jump_names, &probe_cols) {
-                Ok(o) => {
-                    let jumps = if jump_names.is_empty() {
-                        String::new()
-                    } else {
-                        format!(
-                            ", max jump ({}) {}",
-                            jump_names.join(", "),
-                            plain_numbers(&o.jumps)
-                        )
-                    };
-                    println!(
-                        "{what}: {} elements, {} steps, {} Newton, {:.3} s{jumps}",
-                        o.n_elements, o.steps, o.newton, o.wall
-                    );
-                    csv += &format!(
-                        "{tag},{vtext},{},{},{},{},{},{:.6},finished{}{}\n",
-                        o.n_elements,
-                        o.n_dofs,
-                        o.n_reduced,
-                        o.steps,
-                        o.newton,
-                        o.wall,
-                        cells_of(&o.jumps),
-                        cells_of(&o.finals),
-                    );
-                    let x = v.unwrap_or(o.n_elements as f64);
-                    let label = v.map_or(tag.clone(), |_| String::new());
-                    for (p, j) in jp.iter_mut().zip(&o.jumps) {
-                        if let Some(y) = *j {
-                            p.push(Point {
-                                x,
-                                y,
-                                label: label.clone(),
-                            });
-                        }
-                    }
-                    tp.push(Point {
-                        x,
-                        y: o.wall,
-                        label,
-                    });
-                }
-                Err(e) => {
-                    failures += 1;
-                    csv += &failed_row(&e);
-                }
-            }
+    Ok((sc, name))
+}
+
+/// What the scan runs: every value of the field on every mesh (`None`: the scene's own).
+struct Ladder {
+    /// The `--set` path, or `value` without one.
+    field: String,
+    values: Vec<Option<f64>>,
+    meshes: Vec<Option<[usize; 3]>>,
+}
+
+impl Ladder {
+    /// From `--set` and `--cells` (one of them at least).
+    fn of(a: &ScanArgs) -> Result<Self, String> {
+        let set = a.set.as_deref().map(parse_set).transpose()?;
+        if set.is_none() && a.cells.is_empty() {
+            return Err("give --set PATH=v1,v2,... and/or --cells NXxNYxNZ,...".into());
         }
-        // one curve per jump probe (and per mesh when values are scanned on several meshes);
-        // a mesh ladder alone is one curve over the meshes, against the element count
-        let suffix = if meshes.len() > 1 && values.len() > 1 {
+        let meshes = if a.cells.is_empty() {
+            vec![None]
+        } else {
+            a.cells
+                .iter()
+                .map(|c| crate::sweep::parse_cells(c).map(Some))
+                .collect::<Result<_, _>>()?
+        };
+        let values = match &set {
+            Some((_, v)) => v.iter().map(|x| Some(*x)).collect(),
+            None => vec![None],
+        };
+        let field = set.map_or("value".to_string(), |s| s.0);
+        Ok(Ladder {
+            field,
+            values,
+            meshes,
+        })
+    }
+}
+
+/// What the scan collects: the table's text and the plots' curves (one per jump probe, and the
+/// wall time), and how many runs failed.
+struct Table {
+    jump_names: Vec<String>,
+    probe_cols: Vec<String>,
+    csv: String,
+    jump_series: Vec<Series>,
+    time_series: Vec<Series>,
+    failures: usize,
+}
+
+impl Table {
+    /// The header: the run's sizes and cost, the largest jump per `gradient_jump` probe and the
+    /// final value of every probe column.
+    fn new(sc: &Scene, field: &str) -> Self {
+        let jump_names: Vec<String> = sc
+            .probe
+            .iter()
+            .filter(|p| p.kind == ProbeKind::GradientJump)
+            .map(|p| p.name.clone())
+            .collect();
+        let probe_cols: Vec<String> = sc.probe_columns()[..sc.n_probe_values()].to_vec();
+        let csv = format!(
+            "cells,{field},n_elements,n_dofs,n_reduced,steps,newton_iterations,wall_time_s,status{}{}\n",
+            jump_names.iter().map(|j| format!(",{j}_max_jump")).collect::<String>(),
+            probe_cols.iter().map(|c| format!(",{c}_final")).collect::<String>(),
+        );
+        Table {
+            jump_names,
+            probe_cols,
+            csv,
+            jump_series: Vec::new(),
+            time_series: Vec::new(),
+            failures: 0,
+        }
+    }
+
+    /// A failed run's row: its status and empty numbers.
+    fn failed(&mut self, what: &str, tag: &str, vtext: &str, e: &str) {
+        println!("{what}: failed: {e}");
+        let status = format!("\"failed: {}\"", e.replace('"', "'"));
+        let empty = ",".repeat(self.jump_names.len() + self.probe_cols.len());
+        self.failures += 1;
+        self.csv += &format!("{tag},{vtext},,,,,,,{status}{empty}\n");
+    }
+
+    /// A finished run's row.
+    fn finished(&mut self, what: &str, tag: &str, vtext: &str, o: &Outcome) {
+        let jumps = if self.jump_names.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", max jump ({}) {}",
+                self.jump_names.join(", "),
+                plain_numbers(&o.jumps)
+            )
+        };
+        println!(
+            "{what}: {} elements, {} steps, {} Newton, {:.3} s{jumps}",
+            o.n_elements, o.steps, o.newton, o.wall
+        );
+        self.csv += &format!(
+            "{tag},{vtext},{},{},{},{},{},{:.6},finished{}{}\n",
+            o.n_elements,
+            o.n_dofs,
+            o.n_reduced,
+            o.steps,
+            o.newton,
+            o.wall,
+            cells_of(&o.jumps),
+            cells_of(&o.finals),
+        );
+    }
+
+    /// One mesh's points: one curve per jump probe (and per mesh when values are scanned on
+    /// several meshes); a mesh ladder alone is one curve over the meshes, against the element
+    /// count.
+    fn add_curves(&mut self, ladder: &Ladder, tag: &str, jp: Vec<Vec<Point>>, tp: Vec<Point>) {
+        let suffix = if ladder.meshes.len() > 1 && ladder.values.len() > 1 {
             format!(" ({tag})")
         } else {
             String::new()
@@ -413,46 +435,124 @@ fn scan_runs(a: &ScanArgs) -> Result<(), String> {
             Some(s) => s.points.extend(points),
             None => series.push(Series { label, points }),
         };
-        for (n, p) in jump_names.iter().zip(jp) {
-            add(&mut jump_series, format!("{n}{suffix}"), p);
+        for (n, p) in self.jump_names.iter().zip(jp) {
+            add(&mut self.jump_series, format!("{n}{suffix}"), p);
         }
-        add(&mut time_series, format!("wall time{suffix}"), tp);
+        add(&mut self.time_series, format!("wall time{suffix}"), tp);
     }
-    std::fs::write(out.join("scan.csv"), csv).map_err(|e| e.to_string())?;
-    let stem = a
-        .scene
-        .file_stem()
-        .map_or(name.clone(), |s| s.to_string_lossy().into_owned());
-    let xlabel = if values.len() > 1 {
-        axis_label(&field)
+}
+
+/// The scene of one run: the value `v` in the ladder's field, the mesh `m` (its probes located
+/// again: element numbers dropped, jump probes off that mesh's interfaces left out).
+/// `Ok(Err(e))`: a value its field's rules refuse, that run's failure; `Err`: the command's
+/// error (a path that names no field).
+fn run_scene(
+    sc: &Scene,
+    field: &str,
+    v: Option<f64>,
+    m: Option<[usize; 3]>,
+) -> Result<Result<Scene, String>, String> {
+    let prepared = match v {
+        Some(x) => with_field(sc, field, x),
+        None => Ok(sc.clone()),
+    };
+    let mut run_scene = match prepared {
+        Ok(s) => s,
+        Err(e) if e.contains("is not a field of") => return Err(e),
+        Err(e) => return Ok(Err(e)),
+    };
+    if let Some(cells) = m {
+        if run_scene.mesh.cells != cells {
+            for p in &mut run_scene.probe {
+                p.elements = None;
+            }
+            run_scene.mesh.cells = cells;
+            drop_unlocatable(&mut run_scene)?;
+        }
+    }
+    Ok(Ok(run_scene))
+}
+
+/// Every value of the ladder on the mesh `m`: a row each, and the mesh's curves.
+fn scan_mesh(
+    sc: &Scene,
+    ladder: &Ladder,
+    m: Option<[usize; 3]>,
+    table: &mut Table,
+) -> Result<(), String> {
+    let field = &ladder.field;
+    let tag = m.map_or("scene".to_string(), |m| {
+        format!("{}x{}x{}", m[0], m[1], m[2])
+    });
+    let mut jp: Vec<Vec<Point>> = table.jump_names.iter().map(|_| Vec::new()).collect();
+    let mut tp = Vec::new();
+    for v in &ladder.values {
+        let unit = field_unit(field).map_or(String::new(), |u| format!(" {u}"));
+        let what = match v {
+            Some(x) => format!("cells {tag}, {field} = {x:e}{unit}"),
+            None => format!("cells {tag}"),
+        };
+        let vtext = v.map_or(String::new(), |x| format!("{x:e}"));
+        let run_scene = match run_scene(sc, field, *v, m)? {
+            Ok(s) => s,
+            Err(e) => {
+                table.failed(&what, &tag, &vtext, &e);
+                continue;
+            }
+        };
+        match run_one(&run_scene, &table.jump_names, &table.probe_cols) {
+            Ok(o) => {
+                table.finished(&what, &tag, &vtext, &o);
+                let x = v.unwrap_or(o.n_elements as f64);
+                let label = v.map_or(tag.clone(), |_| String::new());
+                for (p, j) in jp.iter_mut().zip(&o.jumps) {
+                    if let Some(y) = *j {
+                        p.push(Point {
+                            x,
+                            y,
+                            label: label.clone(),
+                        });
+                    }
+                }
+                tp.push(Point {
+                    x,
+                    y: o.wall,
+                    label,
+                });
+            }
+            Err(e) => table.failed(&what, &tag, &vtext, &e),
+        }
+    }
+    table.add_curves(ladder, &tag, jp, tp);
+    Ok(())
+}
+
+/// The two log-log plots: the largest jump and the wall time against the value (or the number
+/// of elements).
+fn write_plots(
+    out: &std::path::Path,
+    stem: &str,
+    t_end: f64,
+    ladder: &Ladder,
+    table: &Table,
+) -> Result<(), String> {
+    let xlabel = if ladder.values.len() > 1 {
+        axis_label(&ladder.field)
     } else {
         "number of elements".into()
     };
-    let t_end = sc.dynamics.as_ref().map_or(0.0, |d| d.t_end);
     let svg = loglog_svg(
-        &jump_series,
+        &table.jump_series,
         &format!("{stem}: gradient jump over {t_end} s"),
         &xlabel,
         "max |F_a - F_b| over the run (-)",
     );
     std::fs::write(out.join("scan_jump.svg"), svg).map_err(|e| e.to_string())?;
     let svg = loglog_svg(
-        &time_series,
+        &table.time_series,
         &format!("{stem}: wall time of {t_end} s"),
         &xlabel,
         "wall time (s)",
     );
-    std::fs::write(out.join("scan_time.svg"), svg).map_err(|e| e.to_string())?;
-    let runs = meshes.len() * values.len();
-    if failures == runs {
-        return Err(format!(
-            "every run of the scan failed (see {}/scan.csv)",
-            out.display()
-        ));
-    }
-    println!(
-        "{failures} of {runs} runs failed; wrote {0}/scan.csv, {0}/scan_jump.svg and {0}/scan_time.svg",
-        out.display()
-    );
-    Ok(())
+    std::fs::write(out.join("scan_time.svg"), svg).map_err(|e| e.to_string())
 }
