@@ -32,37 +32,22 @@
 //! Flanagan-Belytschko hourglass stiffness of 0.2 rho g h h_el removes every unstable mode here
 //! (sloshing then +15% on 4^3, +8.1% on 6^3; see the last test).
 
+#[path = "common/spectrum.rs"]
+mod spectrum;
+
 use ancf_core::curvature::shape_derivatives_x;
 use ancf_core::quadrature::gauss_cube;
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
-use ancf_core::{CscMatrix, Mesh, Model, Reduction, StaticOptions, StaticProblem};
+use ancf_core::{Model, Reduction, StaticOptions, StaticProblem};
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use spectrum::{dense, potential_mode, sym, Closest, Spectrum};
 use std::sync::Arc;
 
 const G: f64 = 9.81;
 const K: f64 = 1.0e6;
-
-fn dense(m: &CscMatrix) -> DMatrix<f64> {
-    let d = m.to_dense();
-    DMatrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j])
-}
-
-fn sym(m: DMatrix<f64>) -> DMatrix<f64> {
-    0.5 * (&m + m.transpose())
-}
-
-struct Spectrum {
-    free: usize,
-    divergence_free: usize,
-    /// omega^2 at the hydrostatic equilibrium, ascending.
-    omega2: Vec<f64>,
-    /// omega of the stable mode most like the potential-flow sloshing mode, and its overlap.
-    sloshing: f64,
-    sloshing_overlap: f64,
-}
 
 /// The volumetric form of the linearization.
 #[derive(Clone, Copy, PartialEq)]
@@ -170,23 +155,6 @@ fn hourglass(model: &Model, alpha: f64) -> DMatrix<f64> {
     out
 }
 
-/// The first sloshing mode of potential flow in the 1 m tank filled 1 m, at the nodes:
-/// `u = grad phi`, `phi = cos(pi X1) cosh(pi X3)` (a standing wave along X1).
-fn potential_mode(mesh: &Mesh) -> DVector<f64> {
-    let pi = std::f64::consts::PI;
-    let mut u = DVector::zeros(mesh.n_dofs());
-    for (a, x) in mesh.nodes().iter().enumerate() {
-        u[3 * a] = -pi * (pi * x[0]).sin() * (pi * x[2]).cosh();
-        u[3 * a + 2] = pi * (pi * x[0]).cos() * (pi * x[2]).sinh();
-    }
-    u
-}
-
-/// `|u . M w| / sqrt(u . M u  w . M w)`: 1 for the same shape, 0 for M-orthogonal ones.
-fn overlap(m: &DMatrix<f64>, u: &DVector<f64>, w: &DVector<f64>) -> f64 {
-    (u.dot(&(m * w))).abs() / (u.dot(&(m * u)) * w.dot(&(m * w))).sqrt()
-}
-
 /// The water cube on `n^3` hex8 cells at hydrostatic equilibrium.
 struct Column {
     /// With the `quad^3` rule for forces and tangent.
@@ -260,8 +228,10 @@ dt = 0.01
     }
 }
 
-/// The spectrum of the water cube on `n^3` hex8 cells with the volumetric form `vol`.
-fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
+/// The spectrum of the water cube on `n^3` hex8 cells with the volumetric form `vol` at the
+/// hydrostatic equilibrium ("sloshing": the eigenspace closest to the potential-flow mode), and
+/// its divergence-free modes: the null space of the reduced stiffness at the reference.
+fn spectrum(n: usize, vol: Volumetric) -> (Spectrum, usize) {
     let quad = match vol {
         Volumetric::Rule(q) => q,
         Volumetric::MeanDilatation | Volumetric::MeanDilatationHourglass(_) => 2,
@@ -270,7 +240,6 @@ fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
     let m = &c.model;
     let b = dense(&c.red.b);
     let mfull = dense(c.full.mass_matrix());
-    let mr = sym(b.transpose() * &mfull * &b);
     let stiffness = |e: &[f64]| {
         let k = dense(&m.tangent_stiffness(e).unwrap());
         match vol {
@@ -287,48 +256,9 @@ fn spectrum(n: usize, vol: Volumetric) -> Spectrum {
         .iter()
         .filter(|v| v.abs() < 1e-9 * kmax)
         .count();
-    let ks = sym(b.transpose() * stiffness(&c.e) * &b);
-    let linv = mr.cholesky().unwrap().l().try_inverse().unwrap();
-    let a = sym(&linv * ks * linv.transpose());
-    let eig = a.symmetric_eigen();
-    let mut omega2: Vec<f64> = eig.eigenvalues.iter().copied().collect();
-    omega2.sort_by(f64::total_cmp);
-    // The stable mode closest in shape (mass-weighted) to the potential-flow sloshing mode. The
-    // cube's symmetry makes eigenvalues multiple, and the basis the solver returns for their
-    // eigenspace is arbitrary (it changes with the rounding of the assembly): the overlap is the
-    // cosine to the whole eigenspace, sqrt(sum o_i^2) over its M-orthonormal vectors.
     let target = potential_mode(m.mesh());
-    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
-    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let mut best = (0.0, f64::NAN);
-    let mut start = 0;
-    while start < order.len() {
-        let w2 = eig.eigenvalues[order[start]];
-        let mut end = start + 1;
-        while end < order.len() && eig.eigenvalues[order[end]] - w2 <= 1e-8 * w2.abs().max(1.0) {
-            end += 1;
-        }
-        if w2 > 0.0 {
-            let o2: f64 = order[start..end]
-                .iter()
-                .map(|&i| {
-                    let u = &b * (linv.transpose() * eig.eigenvectors.column(i));
-                    overlap(&mfull, &u, &target).powi(2)
-                })
-                .sum();
-            if o2.sqrt() > best.0 {
-                best = (o2.sqrt(), w2.sqrt());
-            }
-        }
-        start = end;
-    }
-    Spectrum {
-        free: c.red.n_reduced,
-        divergence_free,
-        omega2,
-        sloshing: best.1,
-        sloshing_overlap: best.0,
-    }
+    let s = spectrum::spectrum(&b, &mfull, &stiffness(&c.e), &target, Closest::Eigenspace);
+    (s, divergence_free)
 }
 
 /// The Q1/P0 linearization [`q1p0_shift`] is the Hessian of its energy: at the hydrostatic state
@@ -399,7 +329,7 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
     let mut previous = [f64::INFINITY; 2];
     let mut negatives = [0usize; 2];
     for n in [1, 2, 4, 6] {
-        let full = spectrum(n, Volumetric::Rule(2));
+        let (full, full_divergence_free) = spectrum(n, Volumetric::Rule(2));
         let relaxed = [
             spectrum(n, Volumetric::Rule(1)),
             spectrum(n, Volumetric::MeanDilatation),
@@ -408,13 +338,13 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
             "hex8 {n}^3: {} free DOF; 2^3 rule: {} divergence-free, lowest omega {:.4}, sloshing \
              mode {:.4} rad/s ({:+.1}%, overlap {:.2})",
             full.free,
-            full.divergence_free,
+            full_divergence_free,
             full.omega2[0].sqrt(),
             full.sloshing,
             100.0 * (full.sloshing / omega1 - 1.0),
-            full.sloshing_overlap
+            full.overlap
         );
-        assert_eq!(full.divergence_free, 0, "{n}^3: the full rule locks");
+        assert_eq!(full_divergence_free, 0, "{n}^3: the full rule locks");
         assert!(full.omega2[0] > 0.0, "{n}^3: full rule unstable");
         if n >= 2 {
             assert!(
@@ -425,26 +355,25 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
             );
             previous[0] = full.sloshing;
         }
-        for (k, (name, s)) in ["1-point", "Q1/P0"].iter().zip(&relaxed).enumerate() {
+        for (k, (name, (s, divergence_free))) in
+            ["1-point", "Q1/P0"].iter().zip(&relaxed).enumerate()
+        {
             let neg = s.omega2.iter().filter(|w| **w < -1e-6).count();
             println!(
                 "    {name}: {} divergence-free ({:.0}%), {neg} modes with omega^2 < 0 (min \
                  {:.3e}), sloshing mode {:.4} rad/s ({:+.2}%, overlap {:.2})",
-                s.divergence_free,
-                100.0 * s.divergence_free as f64 / s.free as f64,
+                divergence_free,
+                100.0 * *divergence_free as f64 / s.free as f64,
                 s.omega2[0],
                 s.sloshing,
                 100.0 * (s.sloshing / omega1 - 1.0),
-                s.sloshing_overlap
+                s.overlap
             );
             assert!(
-                s.divergence_free as f64 > 0.7 * s.free as f64,
+                *divergence_free as f64 > 0.7 * s.free as f64,
                 "{name} {n}^3"
             );
-            assert_eq!(
-                s.divergence_free, relaxed[0].divergence_free,
-                "{name} {n}^3"
-            );
+            assert_eq!(*divergence_free, relaxed[0].1, "{name} {n}^3");
             if n >= 2 {
                 assert!(
                     s.omega2[0] < -10.0,
@@ -461,7 +390,7 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
             }
         }
         if n >= 2 {
-            previous[1] = relaxed[1].sloshing;
+            previous[1] = relaxed[1].0.sloshing;
         }
         if n == 6 {
             assert!(
@@ -469,7 +398,7 @@ fn hex8_fluid_locks_with_the_full_rule_and_is_unstable_without_it() {
                 "6^3 full rule: {}",
                 full.sloshing
             );
-            for s in &relaxed {
+            for (s, _) in &relaxed {
                 assert!(
                     (s.sloshing / omega1 - 1.0).abs() < 0.04,
                     "6^3: {}",
@@ -502,7 +431,7 @@ fn hourglass_stiffness_stabilizes_the_mean_dilatation_column() {
     let omega1 = (G * std::f64::consts::PI * std::f64::consts::PI.tanh()).sqrt();
     let mut previous = f64::INFINITY;
     for n in [4, 6] {
-        let s = spectrum(n, Volumetric::MeanDilatationHourglass(0.2));
+        let (s, _) = spectrum(n, Volumetric::MeanDilatationHourglass(0.2));
         let neg = s.omega2.iter().filter(|w| **w < -1e-6).count();
         let err = s.sloshing / omega1 - 1.0;
         println!(
@@ -511,7 +440,7 @@ fn hourglass_stiffness_stabilizes_the_mean_dilatation_column() {
             s.omega2[0],
             s.sloshing,
             100.0 * err,
-            s.sloshing_overlap
+            s.overlap
         );
         assert_eq!(neg, 0, "{n}^3: unstable modes left, min {}", s.omega2[0]);
         assert!(err.abs() < previous, "{n}^3: sloshing error {err}");

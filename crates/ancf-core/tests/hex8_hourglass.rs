@@ -12,29 +12,20 @@
 //! - a short run of scenes/sloshing_hex8.toml with every output finite.
 
 mod common;
+#[path = "common/spectrum.rs"]
+mod spectrum;
 
 use ancf_core::material::{Incompressibility, PressureSpace};
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
-use ancf_core::{
-    CscMatrix, ElementKind, Mesh, Model, NewtonianFluid, StaticOptions, StaticProblem,
-};
-use nalgebra::{DMatrix, DVector};
+use ancf_core::{ElementKind, Mesh, Model, NewtonianFluid, StaticOptions, StaticProblem};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use spectrum::{dense, potential_mode, Closest, Spectrum};
 use std::sync::Arc;
 
 const G: f64 = 9.81;
 const K: f64 = 1.0e6;
-
-fn dense(m: &CscMatrix) -> DMatrix<f64> {
-    let d = m.to_dense();
-    DMatrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j])
-}
-
-fn sym(m: DMatrix<f64>) -> DMatrix<f64> {
-    0.5 * (&m + m.transpose())
-}
 
 fn fluid(ks: f64, hg: f64) -> NewtonianFluid {
     NewtonianFluid::new(1000.0, 1e-3, K, 0.0)
@@ -194,13 +185,6 @@ fn hourglass_field_and_errors() {
     assert!(solid.contains("material.hourglass_modulus"), "{solid}");
 }
 
-struct Spectrum {
-    /// omega^2 at the hydrostatic equilibrium, ascending.
-    omega2: Vec<f64>,
-    sloshing: f64,
-    overlap: f64,
-}
-
 /// The water cube scene on `n^3` hex8 cells with the given volumetric `[material]` lines.
 fn cube(n: usize, volumetric: &str) -> ancf_core::scene::build::Parts {
     let text = format!(
@@ -261,37 +245,9 @@ fn spectrum(n: usize, ks: f64, hg: f64) -> Spectrum {
         .fold(0.0f64, |s, (a, b)| s.max((a - b).abs()));
     assert!(res < 1e-8 * 1000.0 * G, "not in equilibrium ({res:e} N)");
     let b = dense(&red.b);
-    let mfull = dense(m.mass_matrix());
-    let mr = sym(b.transpose() * &mfull * &b);
-    let ks_m = sym(b.transpose() * dense(&m.tangent_stiffness(&sol.e).unwrap()) * &b);
-    let linv = mr.cholesky().unwrap().l().try_inverse().unwrap();
-    let a = sym(&linv * ks_m * linv.transpose());
-    let eig = a.symmetric_eigen();
-    let mut omega2: Vec<f64> = eig.eigenvalues.iter().copied().collect();
-    omega2.sort_by(f64::total_cmp);
-    let pi = std::f64::consts::PI;
-    let mut target = DVector::zeros(m.mesh().n_dofs());
-    for (a, x) in m.mesh().nodes().iter().enumerate() {
-        target[3 * a] = -pi * (pi * x[0]).sin() * (pi * x[2]).cosh();
-        target[3 * a + 2] = pi * (pi * x[0]).cos() * (pi * x[2]).sinh();
-    }
-    let mt = &mfull * &target;
-    let tt = target.dot(&mt);
-    let mut best = (0.0, f64::NAN);
-    for (i, &w2) in eig.eigenvalues.iter().enumerate() {
-        if w2 > 0.0 {
-            let u = &b * (linv.transpose() * eig.eigenvectors.column(i));
-            let o = u.dot(&mt).abs() / (u.dot(&(&mfull * &u)) * tt).sqrt();
-            if o > best.0 {
-                best = (o, w2.sqrt());
-            }
-        }
-    }
-    Spectrum {
-        omega2,
-        sloshing: best.1,
-        overlap: best.0,
-    }
+    let k = dense(&m.tangent_stiffness(&sol.e).unwrap());
+    let target = potential_mode(m.mesh());
+    spectrum::spectrum(&b, &dense(m.mass_matrix()), &k, &target, Closest::Vector)
 }
 
 fn omega1() -> f64 {

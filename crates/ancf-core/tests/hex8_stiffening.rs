@@ -12,18 +12,16 @@
 //!   runs untangled with the stiffening one.
 
 mod common;
+#[path = "common/spectrum.rs"]
+mod spectrum;
 
 use ancf_core::material::{HourglassControl, Incompressibility, PressureSpace};
 use ancf_core::scene::Scene;
-use ancf_core::{CscMatrix, Mesh, Model, NewtonianFluid};
+use ancf_core::{Mesh, Model, NewtonianFluid};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use rand::Rng;
+use spectrum::dense;
 use std::sync::Arc;
-
-fn dense(m: &CscMatrix) -> DMatrix<f64> {
-    let d = m.to_dense();
-    DMatrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j])
-}
 
 fn fluid(hg: f64, control: HourglassControl) -> NewtonianFluid {
     NewtonianFluid::new(1000.0, 1e-3, 1e6, 0.0)

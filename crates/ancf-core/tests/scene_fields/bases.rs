@@ -1,0 +1,231 @@
+//! The base scenes of the walk (each tiny: a run takes milliseconds) and the run kinds.
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Base {
+    /// Two bricks clamped at X1 = 0 under gravity, a traction and a nodal force.
+    Solid,
+    /// A solid on a tetrahedral mesh.
+    Tet,
+    /// The solid with a slip wall at its free end (a `[container]`).
+    Walled,
+    /// A fluid (bricks, the mixed pressure) in a moving tank.
+    Fluid,
+    /// A hex8 fluid (its hourglass control).
+    FluidHex8,
+    /// A free-swinging rigid body holding the bar through spherical joints.
+    Bodies,
+    /// The bar held by a `[driver]` (a prescribed rotating body).
+    Driver,
+}
+
+const SOLID: &str = r#"
+[mesh]
+element = "brick"
+size = [1.0, 0.1, 0.1]
+cells = [2, 1, 1]
+[material]
+model = "neo_hookean"
+young_modulus = 1.0e8
+poisson_ratio = 0.3
+density = 1000.0
+[[clamp]]
+axis = 0
+value = 0.0
+[loads]
+gravity = [0.0, 0.0, -9.81]
+[[loads.traction]]
+axis = 0
+value = 1.0
+traction = [0.0, 0.0, -1.0e2]
+[[loads.nodal]]
+node = 5
+force = [0.0, 0.0, -1.0]
+"#;
+
+const DYNAMIC: &str = r#"
+[dynamics]
+t_end = 3e-3
+dt = 1e-3
+[output]
+vtu_every = 1
+[[probe]]
+name = "A"
+kind = "position"
+point = [1.0, 0.05, 0.05]
+[[probe]]
+name = "B"
+kind = "gradient_jump"
+point = [0.5, 0.05, 0.05]
+elements = [0, 1]
+"#;
+
+const FLUID: &str = r#"
+[mesh]
+element = "brick"
+size = [0.2, 0.1, 0.1]
+cells = [2, 1, 1]
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 1.0e-3
+bulk_modulus = 1.0e7
+incompressibility = "mixed"
+[loads]
+gravity = [0.0, 0.0, -9.81]
+nodal = [{ node = 11, force = [0.0, 0.0, -1.0] }]
+[container]
+size = [0.2, 0.1, 0.1]
+motion = { x = { harmonic = { amplitude = 0.01, omega = 6.0 } } }
+[dynamics]
+t_end = 3e-3
+dt = 1e-3
+[output]
+vtu_every = 1
+[[probe]]
+name = "P"
+kind = "pressure"
+point = [0.1, 0.05, 0.05]
+[[probe]]
+name = "M"
+kind = "mass_centre"
+"#;
+
+const BODIES: &str = r#"
+[mesh]
+element = "brick"
+size = [0.6, 0.1, 0.1]
+cells = [2, 1, 1]
+[material]
+model = "neo_hookean"
+young_modulus = 2e5
+poisson_ratio = 0.3
+density = 1000.0
+[loads]
+gravity = [0.0, 0.0, -9.81]
+[[body]]
+name = "holder"
+mass = 2.0
+inertia = [0.02, 0.02, 0.03]
+position = [-0.05, 0.05, 0.05]
+angular_velocity = [0.0, 0.4, 0.0]
+[[joint]]
+kind = "revolute"
+body = "holder"
+point = [-0.05, 0.05, 0.3]
+axis = [0.0, 1.0, 0.0]
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.0, 0.0]
+[[joint]]
+kind = "spherical"
+body = "holder"
+point = [0.0, 0.1, 0.1]
+[dynamics]
+t_end = 3e-3
+dt = 1e-3
+[output]
+vtu_every = 1
+[[probe]]
+name = "C"
+kind = "body"
+body = "holder"
+"#;
+
+const DRIVER: &str = r#"
+[mesh]
+element = "brick"
+size = [2.0, 0.2, 0.2]
+cells = [2, 1, 1]
+[material]
+model = "neo_hookean"
+young_modulus = 1.2e6
+poisson_ratio = 0.3
+density = 1500.0
+[driver]
+axis = [0.0, 1.0, 0.0]
+point = [0.0, 0.1, 0.1]
+rate = 2.0
+joints = [[0.0, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.2], [0.0, 0.2, 0.2]]
+[dynamics]
+t_end = 3e-3
+dt = 1e-3
+[[probe]]
+name = "A"
+kind = "position"
+point = [2.0, 0.1, 0.1]
+"#;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    Static,
+    Implicit,
+    Explicit,
+}
+
+pub fn table(text: &str) -> toml::Table {
+    toml::from_str(text).unwrap()
+}
+
+/// The base scene for a run kind: static drops `[dynamics]` and the dynamic-only output;
+/// explicit takes central differences at a step below the critical one.
+pub fn base(b: Base, k: Kind) -> toml::Table {
+    let mut t = match b {
+        Base::Solid | Base::Tet | Base::Walled => {
+            let mut t = table(&format!("{SOLID}{DYNAMIC}"));
+            if b == Base::Tet {
+                t["mesh"]["element"] = "ancf_tet".into();
+                t["mesh"]["cells"] = toml::Value::try_from([2, 1, 1]).unwrap();
+                // a tet mesh's interfaces are not the bricks' (no jump probe between 0 and 1)
+                t["probe"].as_array_mut().unwrap().truncate(1);
+            }
+            if b == Base::Walled {
+                t.insert(
+                    "container".into(),
+                    table("size = [1.0, 0.1, 0.1]\nwalls = [\"x+\"]").into(),
+                );
+            }
+            t
+        }
+        Base::Fluid => table(FLUID),
+        Base::FluidHex8 => {
+            let mut t = table(FLUID);
+            t["mesh"]["element"] = "hex8".into();
+            t["material"]["incompressibility"] = "mixed_constant".into();
+            // eps_0 small enough that the stiffening term shows in 3 steps
+            t["material"]
+                .as_table_mut()
+                .unwrap()
+                .insert("hourglass_amplitude".into(), 1.0e-6.into());
+            t
+        }
+        Base::Bodies => table(BODIES),
+        Base::Driver => table(DRIVER),
+    };
+    match k {
+        Kind::Static => {
+            t.remove("dynamics");
+            t.remove("probe");
+            if let Some(o) = t.get_mut("output").and_then(|o| o.as_table_mut()) {
+                o.remove("vtu_every");
+            }
+            if b == Base::Solid || b == Base::Tet || b == Base::Walled {
+                t.insert(
+                    "output".into(),
+                    table("probes = [[1.0, 0.05, 0.05]]").into(),
+                );
+            }
+            if let Some(c) = t.get_mut("container").and_then(|c| c.as_table_mut()) {
+                c.remove("motion");
+            }
+        }
+        Kind::Implicit => {}
+        Kind::Explicit => {
+            let d = t["dynamics"].as_table_mut().unwrap();
+            d.insert("integrator".into(), "central_difference".into());
+            d.insert("dt".into(), 1e-6.into());
+            d.insert("t_end".into(), 3e-6.into());
+        }
+    }
+    t
+}
