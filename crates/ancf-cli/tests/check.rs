@@ -2,27 +2,16 @@
 //! integrating: it reports the sizes, and rejects at once the scenes `run` would reject before
 //! its first step.
 
-use std::process::Command;
+mod common;
 
-fn scene(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+use common::{bin, scene, tmp};
 
 /// `ancf check` of the scene text: (success, stdout, stderr).
 fn check(tag: &str, text: &str) -> (bool, String, String) {
-    let dir = std::env::temp_dir().join(format!("ancf-check-{}-{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = tmp(tag);
     let path = dir.join("scene.toml");
     std::fs::write(&path, text).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_ancf"))
-        .arg("check")
-        .arg(&path)
-        .output()
-        .unwrap();
+    let o = bin().arg("check").arg(&path).output().unwrap();
     (
         o.status.success(),
         String::from_utf8_lossy(&o.stdout).into_owned(),

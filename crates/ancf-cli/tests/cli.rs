@@ -1,26 +1,12 @@
 //! The CLI end to end: the embedded default scene, scene errors naming the field, and a failing
 //! run that still writes its summary.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ancf-cli-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{bin, scene, scene_path, summary, tmp};
 
 fn scene_text() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/cantilever.toml"
-    ))
-    .unwrap()
+    scene("cantilever")
 }
 
 /// The cantilever job: tip deflection of the 16-brick cantilever against Timoshenko,
@@ -29,15 +15,13 @@ fn scene_text() -> String {
 #[test]
 fn cantilever_scene_runs_and_matches_beam_theory() {
     let out = tmp("cantilever");
-    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cantilever.toml");
     let st = bin()
-        .args(["run", scene, "--out"])
+        .args(["run", &scene_path("cantilever"), "--out"])
         .arg(&out)
         .status()
         .unwrap();
     assert!(st.success());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&out);
     assert_eq!(s["status"], "finished");
     assert_eq!(s["n_dofs"], 816);
     let (e, nu, l, b, h, p) = (1.0e7, 0.3, 1.0, 0.1, 0.1, 10.0);
@@ -107,8 +91,7 @@ fn failed_run_writes_its_summary() {
         .output()
         .unwrap();
     assert!(!o.status.success());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&out);
     assert_eq!(s["status"], "failed");
     assert!(
         s["error"]
@@ -120,11 +103,7 @@ fn failed_run_writes_its_summary() {
 }
 
 fn pendulum_text() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pendulum_bricks_curvature.toml"
-    ))
-    .unwrap()
+    scene("pendulum_bricks_curvature")
 }
 
 /// The pendulum scene (shortened to 0.2 s): probes.csv with the documented columns, the r_X1 jump
@@ -143,8 +122,7 @@ fn dynamic_pendulum_scene_writes_probes() {
         .status()
         .unwrap();
     assert!(st.success());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&out);
     assert_eq!(s["status"], "finished");
     // 144 bar coordinates - 36 independent joint/curvature rows (as with the prescribed joint
     // points), plus the body's 12 natural coordinates less the revolute joint's 5 linear rows
@@ -219,8 +197,7 @@ fn failed_dynamic_run_keeps_its_rows() {
         .output()
         .unwrap();
     assert!(!o.status.success());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&out);
     assert_eq!(s["status"], "failed");
     let rows = s["probe_rows"].as_u64().unwrap();
     assert!(rows >= 1);
@@ -350,8 +327,7 @@ fn default_main_job_is_the_soft_pendulum() {
     let out = tmp("default");
     let st = bin().args(["run", "--out"]).arg(&out).status().unwrap();
     assert!(st.success());
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = summary(&out);
     assert_eq!(s["status"], "finished");
     assert!((s["t_final"].as_f64().unwrap() - 2.0).abs() < 1e-12);
     assert!(s["max_constraint_violation"].as_f64().unwrap() < 1e-10);

@@ -2,33 +2,10 @@
 //! and the error; SIGINT / SIGTERM stop a run after its current row with
 //! `"status": "interrupted"` and the exit codes 130 / 143.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{bin, scene, summary, tmp};
 use std::process::{Command, Stdio};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ancf-fail-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn scene(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
-
-fn summary(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("summary.json"))
-        .unwrap_or_else(|e| panic!("no summary.json in {}: {e}", out.display()));
-    serde_json::from_str(&text).unwrap()
-}
 
 /// Run `text` as a scene file; the run must fail (exit code 1) and leave a failed summary whose
 /// error contains every one of `want` (as does the message on stderr).

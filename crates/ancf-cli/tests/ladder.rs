@@ -3,9 +3,11 @@
 //! --cells 2x1x1,4x1x1` runs; the work-precision plot is titled with the scene and labels each
 //! point with its step.
 
+mod common;
+
 use ancf_core::output::probe::interface_pair;
 use ancf_core::{ElementKind, Mesh};
-use std::process::Command;
+use common::{bin, scene_path, tmp};
 
 fn bar(cells: usize) -> Mesh {
     Mesh::box_mesh(
@@ -84,14 +86,10 @@ fn gradient_jump_point_errors_say_why() {
 /// the scene and labels every point with its dt.
 #[test]
 fn readme_sweep_over_a_mesh_ladder_runs() {
-    let out = std::env::temp_dir().join(format!("ancf-ladder-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let scene = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pendulum_bricks_plain.toml"
-    );
-    let o = Command::new(env!("CARGO_BIN_EXE_ancf"))
-        .args(["sweep", scene, "--cells", "2x1x1,4x1x1"])
+    let out = tmp("ladder");
+    let scene = scene_path("pendulum_bricks_plain");
+    let o = bin()
+        .args(["sweep", &scene, "--cells", "2x1x1,4x1x1"])
         .args([
             "--t-end",
             "0.02",

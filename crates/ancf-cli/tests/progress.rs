@@ -2,11 +2,13 @@
 //! pseudo-terminal; indicatif draws nothing elsewhere): `ancf run` shows t / t_end and an ETA
 //! from its first frame on, `ancf sweep` a bar over its runs.
 
+mod common;
+
 use std::process::Command;
 
 /// The terminal output of the `ancf` arguments `args`, or None where `script` is missing.
 fn on_a_terminal(args: &str) -> Option<String> {
-    let cmd = format!("{} {args}", env!("CARGO_BIN_EXE_ancf"));
+    let cmd = format!("{} {args}", common::BIN);
     let o = Command::new("script")
         .args(["-qfec", &cmd, "/dev/null"])
         .output()
@@ -16,13 +18,9 @@ fn on_a_terminal(args: &str) -> Option<String> {
 }
 
 fn short_pendulum(dir: &std::path::Path) -> std::path::PathBuf {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pendulum_bricks_curvature.toml"
-    ))
-    .unwrap()
-    .replace("t_end = 2.0", "t_end = 0.2")
-    .replace("vtu_every = 50", "vtu_every = 0");
+    let text = common::scene("pendulum_bricks_curvature")
+        .replace("t_end = 2.0", "t_end = 0.2")
+        .replace("vtu_every = 50", "vtu_every = 0");
     std::fs::create_dir_all(dir).unwrap();
     let p = dir.join("p.toml");
     std::fs::write(&p, text).unwrap();
@@ -31,7 +29,7 @@ fn short_pendulum(dir: &std::path::Path) -> std::path::PathBuf {
 
 #[test]
 fn run_bar_shows_t_of_t_end_and_an_eta() {
-    let dir = std::env::temp_dir().join(format!("ancf-bar-{}", std::process::id()));
+    let dir = common::tmp("bar");
     let p = short_pendulum(&dir);
     let Some(out) = on_a_terminal(&format!(
         "run {} --out {}",
@@ -54,7 +52,7 @@ fn run_bar_shows_t_of_t_end_and_an_eta() {
 
 #[test]
 fn sweep_bar_counts_the_runs() {
-    let dir = std::env::temp_dir().join(format!("ancf-sweepbar-{}", std::process::id()));
+    let dir = common::tmp("sweepbar");
     let p = short_pendulum(&dir);
     let Some(out) = on_a_terminal(&format!(
         "sweep {} --dt 4e-3,2e-3 --reference-dt 1e-3 --t-end 0.02 --out {}",

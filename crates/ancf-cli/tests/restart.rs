@@ -6,9 +6,12 @@
 //! to the same result; damaged checkpoints and changed scenes are refused with errors naming
 //! the file or the field.
 
+mod common;
+
 use ancf_core::checkpoint::Checkpoint;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use common::{bin, scene, summary, tmp};
+use std::path::Path;
+use std::process::Output;
 
 /// A damped cantilever (4 SVK bricks) falling under gravity: Kelvin-Voigt damping makes the
 /// tangent rate dependent and the dissipated-energy integral non-zero.
@@ -97,39 +100,20 @@ point = [0.5, 0.5, 0.0]
 
 /// The paper's soft pendulum, shortened: a driven revolute joint, a body, four spherical joints.
 fn bodies() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pendulum_bricks_curvature.toml"
-    ))
-    .unwrap()
-    .replace("t_end = 2.0", "t_end = 0.06")
-    .replace("vtu_every = 50", "vtu_every = 10\ncheckpoint_every = 5")
-    .replace("output_every = 5", "output_every = 4")
-}
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ancf-restart-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    scene("pendulum_bricks_curvature")
+        .replace("t_end = 2.0", "t_end = 0.06")
+        .replace("vtu_every = 50", "vtu_every = 10\ncheckpoint_every = 5")
+        .replace("output_every = 5", "output_every = 4")
 }
 
 fn ancf(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
-        .args(args)
-        .arg("--quiet")
-        .output()
-        .unwrap()
+    bin().args(args).arg("--quiet").output().unwrap()
 }
 
 fn ok(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert_eq!(o.status.code(), Some(0), "{err}");
     err
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
 fn s(p: &Path) -> &str {
@@ -189,7 +173,7 @@ fn assert_same_run(a: &Path, b: &Path) {
 /// Run `scene` uninterrupted in `a`; in `b` stopped after `k1` steps, resumed and stopped
 /// after `k2` more, resumed to the end.
 fn split_run(name: &str, scene: &str, k1: usize, k2: usize) {
-    let d = temp(name);
+    let d = tmp(name);
     let f = d.join("scene.toml");
     std::fs::write(&f, scene).unwrap();
     let (a, b) = (d.join("a"), d.join("b"));
@@ -248,7 +232,7 @@ fn an_explicit_run_stopped_twice_resumes_bitwise() {
 
 #[test]
 fn a_killed_run_resumes_from_its_last_checkpoint() {
-    let d = temp("kill");
+    let d = tmp("kill");
     let f = d.join("scene.toml");
     std::fs::write(
         &f,
@@ -257,7 +241,7 @@ fn a_killed_run_resumes_from_its_last_checkpoint() {
     .unwrap();
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ancf"))
+    let mut child = bin()
         .args(["run", s(&f), "--out", s(&b), "--quiet"])
         .env("ANCF_TEST_STEP_DELAY_MS", "40")
         .spawn()
@@ -290,7 +274,7 @@ fn a_killed_run_resumes_from_its_last_checkpoint() {
 
 #[test]
 fn damaged_checkpoints_and_changed_scenes_are_refused() {
-    let d = temp("errors");
+    let d = tmp("errors");
     let f = d.join("scene.toml");
     std::fs::write(&f, SOLID).unwrap();
     let b = d.join("b");

@@ -3,31 +3,13 @@
 //! `--dt` overrides, progress lines without a terminal, the main job's last lines and the CSV
 //! columns' units, and signals caught before anything else.
 
+mod common;
+
+use common::{bin, scene_path, summary, tmp};
 use serde_json::Value;
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ancf-ux-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn scene_path(name: &str) -> String {
-    format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn summary(out: &Path) -> Value {
-    let text = std::fs::read_to_string(out.join("summary.json"))
-        .unwrap_or_else(|e| panic!("no summary.json in {}: {e}", out.display()));
-    serde_json::from_str(&text).unwrap()
-}
 
 /// `ancf run SCENE --out DIR ARGS...` with stderr piped (not a terminal).
 fn run(scene: &str, out: &Path, args: &[&str]) -> Output {

@@ -2,21 +2,14 @@
 //! meshes (the refinements, Figs. 24-25) writes a table and two plots; a run that fails is a row
 //! with its status (never a NaN) and the scan goes on; a bad field path is an error naming it.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn scene(name: &str) -> String {
-    format!("{}/../../scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn out_dir(tag: &str) -> PathBuf {
-    let out = std::env::temp_dir().join(format!("ancf-scan-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    out
-}
+use common::{bin, scene_path, tmp};
+use std::path::Path;
+use std::process::Output;
 
 fn scan(args: &[&str], out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
+    bin()
         .arg("scan")
         .args(args)
         .arg("--out")
@@ -40,10 +33,10 @@ fn table(out: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
-    let out = out_dir("k");
+    let out = tmp("k");
     let o = scan(
         &[
-            &scene("sloshing_bricks_plain"),
+            &scene_path("sloshing_bricks_plain"),
             "--set",
             "material.bulk_modulus=1e5,1e6,1e7",
             "--t-end",
@@ -113,10 +106,10 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
 /// inside an element: they are left out there with a note and empty cells.
 #[test]
 fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
-    let out = out_dir("cells");
+    let out = tmp("cells");
     let o = scan(
         &[
-            &scene("sloshing_tets_plain"),
+            &scene_path("sloshing_tets_plain"),
             "--cells",
             "1x1x1,2x2x2",
             "--t-end",
@@ -140,10 +133,10 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
             assert!(j.is_finite() && j > 0.0, "{p}: {r:?}");
         }
     }
-    let out = out_dir("cells-bricks");
+    let out = tmp("cells-bricks");
     let o = scan(
         &[
-            &scene("sloshing_bricks_plain"),
+            &scene_path("sloshing_bricks_plain"),
             "--cells",
             "2x1x1,3x1x1",
             "--t-end",
@@ -177,10 +170,10 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
 
 #[test]
 fn failed_runs_are_rows_and_bad_paths_are_errors() {
-    let out = out_dir("fail");
+    let out = tmp("fail");
     let o = scan(
         &[
-            &scene("sloshing_bricks_plain"),
+            &scene_path("sloshing_bricks_plain"),
             "--set",
             "material.bulk_modulus=-1,1e6",
             "--t-end",
@@ -197,13 +190,17 @@ fn failed_runs_are_rows_and_bad_paths_are_errors() {
     assert!(rows[0][2].is_empty(), "{rows:?}");
     assert_eq!(rows[1][8], "finished");
     let o = scan(
-        &[&scene("sloshing_bricks_plain"), "--set", "material.nope=1"],
-        &out_dir("path"),
+        &[
+            &scene_path("sloshing_bricks_plain"),
+            "--set",
+            "material.nope=1",
+        ],
+        &tmp("path"),
     );
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("material.nope"), "{err}");
-    let o = scan(&[&scene("sloshing_bricks_plain")], &out_dir("none"));
+    let o = scan(&[&scene_path("sloshing_bricks_plain")], &tmp("none"));
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--set"));
 }

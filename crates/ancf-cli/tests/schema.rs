@@ -2,13 +2,12 @@
 //! `python/ancf/scenes/scene.schema.json`; `ancf report` (a command of the Python package) says
 //! where it lives and exits with 2.
 
-use std::process::Command;
+mod common;
+
+use common::bin;
 
 fn ancf(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ancf"))
-        .args(args)
-        .output()
-        .unwrap()
+    bin().args(args).output().unwrap()
 }
 
 #[test]

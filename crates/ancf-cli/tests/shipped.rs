@@ -8,21 +8,19 @@
 //! 5 s, minutes) are `#[ignore]`d: `cargo test --release -p ancf-cli --test shipped --
 //! --ignored`, or `python scripts/run_shipped_scenes.py` for the table of all of them.
 
+mod common;
+
 use ancf_core::scene::Scene;
+use common::{bin, scene_path, summary, tmp};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn scene_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/{name}.toml"))
-}
-
 /// `ancf run scenes/NAME.toml`: the summary, after checking the run and its files.
 fn runs_to_its_end(name: &str) -> serde_json::Value {
-    let path = scene_path(name);
+    let path = PathBuf::from(scene_path(name));
     let scene = Scene::from_file(&path).unwrap();
-    let out = std::env::temp_dir().join(format!("ancf-shipped-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let o = Command::new(env!("CARGO_BIN_EXE_ancf"))
+    let out = tmp(name);
+    let o = bin()
         .arg("run")
         .arg(&path)
         .arg("--out")
@@ -31,8 +29,7 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{name}: {stderr}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = summary(&out);
     // "ok" is the word summary.json wrote before "finished"
     let status = summary["status"].as_str().unwrap();
     assert!(
@@ -154,7 +151,10 @@ fn every_shipped_scene_is_listed() {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shipped.rs"))
             .unwrap()
     });
-    let dir = scene_path("x").parent().unwrap().to_path_buf();
+    let dir = PathBuf::from(scene_path("x"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
     for entry in std::fs::read_dir(dir).unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {

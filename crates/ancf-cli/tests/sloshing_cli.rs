@@ -2,25 +2,21 @@
 //! inverts an element): the run fails with the cause in summary.json, and the rows of
 //! probes.csv written before are all finite numbers (never a NaN written as a result).
 
-use std::process::Command;
+mod common;
+
+use common::{bin, scene, summary, tmp};
 
 #[test]
 fn a_failed_sloshing_run_writes_no_nan() {
-    let dir = std::env::temp_dir().join(format!("ancf-slosh-fail-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/sloshing_bricks_plain.toml"
-    ))
-    .unwrap()
-    .replace("omega = 3.0", "omega = 300.0")
-    .replace("output_every = 2", "output_every = 1")
-    .replace("vtu_every = 20", "vtu_every = 0");
+    let dir = tmp("shaken");
+    let text = scene("sloshing_bricks_plain")
+        .replace("omega = 3.0", "omega = 300.0")
+        .replace("output_every = 2", "output_every = 1")
+        .replace("vtu_every = 20", "vtu_every = 0");
     let scene = dir.join("shaken.toml");
     std::fs::write(&scene, text).unwrap();
     let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_ancf"))
+    let o = bin()
         .arg("run")
         .arg(&scene)
         .arg("--out")
@@ -30,8 +26,7 @@ fn a_failed_sloshing_run_writes_no_nan() {
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("inverted element"), "{err}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = summary(&out);
     assert_eq!(summary["status"], "failed");
     assert!(summary["error"]
         .as_str()

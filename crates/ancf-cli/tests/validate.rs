@@ -3,15 +3,13 @@
 //! same way from the scene's own check, a TOML file (`nan`, `inf`) and a JSON text (what Python's
 //! `json.dumps` writes: `NaN`, `Infinity`).
 
+mod common;
+
 use ancf_core::scene::{DriveSpec, Scene};
+use common::{bin, scene, tmp};
 
 fn pendulum() -> Scene {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pendulum_bricks_curvature.toml"
-    ))
-    .unwrap();
-    Scene::from_toml(&text).unwrap()
+    Scene::from_toml(&scene("pendulum_bricks_curvature")).unwrap()
 }
 
 /// A value no scene holds, written into the JSON text and then replaced by a non-finite token.
@@ -215,16 +213,10 @@ fn json_errors_name_the_path() {
 
 /// `ancf check FILE` on `text`: (exit code, stderr).
 fn check_file(name: &str, text: &str) -> (i32, String, String) {
-    let dir = std::env::temp_dir().join(format!("ancf-validate-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = tmp(name);
     let path = dir.join("scene.toml");
     std::fs::write(&path, text).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ancf"))
-        .args(["check"])
-        .arg(&path)
-        .output()
-        .unwrap();
+    let out = bin().args(["check"]).arg(&path).output().unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     (
         out.status.code().unwrap_or(-1),
@@ -235,12 +227,8 @@ fn check_file(name: &str, text: &str) -> (i32, String, String) {
 
 /// The cantilever with `[dynamics]`, then `replace` applied once; the line of `needle` in it.
 fn bad_scene(from: &str, to: &str) -> (String, usize) {
-    let base = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/cantilever.toml"
-    ))
-    .unwrap()
-    .replace("[static]\nload_steps = 4\n", "")
+    let base = scene("cantilever")
+        .replace("[static]\nload_steps = 4\n", "")
     .replace("[output]\nprobes = [[0.5, 0.05, 0.05], [1.0, 0.05, 0.05]]\n", "")
         + "\n[dynamics]\nt_end = 0.01\ndt = 1e-3\n\n[[probe]]\nname = \"A\"\nkind = \"position\"\npoint = [1.0, 0.05, 0.05]\n";
     assert!(base.contains(from), "{from:?} not in the scene");
