@@ -13,7 +13,6 @@ mod common;
 use ancf_core::scene::Scene;
 use common::{bin, scene_path, summary, tmp};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// `ancf run scenes/NAME.toml`: the summary, after checking the run and its files.
 fn runs_to_its_end(name: &str) -> serde_json::Value {
