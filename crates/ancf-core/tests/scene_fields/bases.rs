@@ -197,6 +197,12 @@ pub fn base(b: Base, k: Kind) -> toml::Table {
                 .as_table_mut()
                 .unwrap()
                 .insert("hourglass_amplitude".into(), 1.0e-6.into());
+            // the stiffening law, not the default barrier: the barrier does not act in 3 steps
+            // of corner ratios ~1 - 1e-8, so `hourglass` and its amplitude would not show
+            t["material"]
+                .as_table_mut()
+                .unwrap()
+                .insert("hourglass".into(), "stiffening".into());
             t
         }
         Base::Bodies => table(BODIES),
