@@ -9,7 +9,7 @@ use ancf_core::checkpoint::{self, Checkpoint};
 use ancf_core::output::run_files::{
     write_failure_summary, write_failure_summary_with, RunFiles, RunStatus,
 };
-use ancf_core::scene::{CheckpointPlan, DynamicReport, Scene};
+use ancf_core::scene::{DynamicReport, Scene};
 use std::path::{Path, PathBuf};
 
 /// The options of `ancf run`.
@@ -230,8 +230,6 @@ pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
     }
     eprintln!("ancf: running {name}");
     if scene.dynamics.is_some() {
-        // a checkpoint of an earlier run in this folder is not this run's
-        let _ = std::fs::remove_file(out.join(checkpoint::FILE_NAME));
         let stops = StopPlan {
             after_steps: a.stop_after_steps,
             max_wall_time: a.max_wall_time,
@@ -267,38 +265,18 @@ fn resume(a: RunArgs, dir: &Path, signals: StopSignals) -> Result<(), Failure> {
             )));
         }
     }
-    let ck = Checkpoint::read(&dir.join(checkpoint::FILE_NAME)).map_err(|e| e.to_string())?;
-    let summary = dir.join("summary.json");
-    if let Some(status) = std::fs::read_to_string(&summary)
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v.get("status").and_then(|s| s.as_str()).map(String::from))
-    {
-        if status == RunStatus::Finished.as_str() {
-            return Err(Failure::Error(format!(
-                "cannot resume: the run in {} finished (summary.json)",
-                dir.display()
-            )));
-        }
-    }
+    let ck = RunFiles::read_checkpoint(dir).map_err(|e| e.to_string())?;
     let set = overrides(&a)?;
     let (scene, text, name) = if a.scene.is_some() || !set.is_empty() {
         let (s, text) = load_with(a.scene.as_deref(), &set)?;
-        ck.check_scene(&s).map_err(|e| e.to_string())?;
         (s, text, scene_name(a.scene.as_deref()))
     } else {
         let s = Scene::from_json(&ck.scene).map_err(|e| format!("the checkpoint's scene: {e}"))?;
         let text = std::fs::read_to_string(&ck.scene_name).unwrap_or_default();
         (s, text, ck.scene_name.clone())
     };
-    let Some(output) = &ck.output else {
-        return Err(Failure::Error(format!(
-            "cannot resume: {} holds no output state",
-            dir.join(checkpoint::FILE_NAME).display()
-        )));
-    };
-    let mut files = RunFiles::resume(dir, &scene, &name, output).map_err(|e| e.to_string())?;
-    files.add_to_summary("resumed_at_step", ck.observer.step.into());
+    let files =
+        RunFiles::resume_checkpoint(dir, &scene, &name, &ck).map_err(|e| e.to_string())?;
     eprintln!(
         "ancf: resuming {name} at t = {} (step {})",
         ck.output.as_ref().and_then(|o| o.t_last).unwrap_or(0.0),
@@ -516,7 +494,7 @@ fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
 fn run_dynamic(
     scene: &Scene,
     text: &str,
-    files: RunFiles,
+    mut files: RunFiles,
     signals: &StopSignals,
     quiet: bool,
     stops: &StopPlan,
@@ -524,7 +502,6 @@ fn run_dynamic(
 ) -> Result<(), Failure> {
     let t_end = scene.dynamics.as_ref().map_or(1.0, |d| d.t_end);
     let mut progress = Progress::new(t_end, quiet)?;
-    let files = std::cell::RefCell::new(files);
     let cause = std::cell::Cell::new(None);
     let started = std::time::Instant::now();
     let mut stop = |step: usize| {
@@ -546,28 +523,16 @@ fn run_dynamic(
         cause.set(c);
         c.is_some()
     };
-    let mut save = |mut ck: Checkpoint| -> ancf_core::Result<()> {
-        let f = files.borrow();
-        ck.scene_name = f.scene_name().to_string();
-        ck.output = Some(f.output_state());
-        ck.write(&f.dir().join(checkpoint::FILE_NAME))
-    };
-    let plan = CheckpointPlan {
-        every: scene.output.checkpoint_every,
+    let res = scene.run_dynamic_files(
+        Some(&mut files),
         resume,
-        save: &mut save,
-    };
-    let res = scene.run_dynamic_checkpointed(
         &mut |row| {
-            files.borrow_mut().row_with(row)?;
             progress.update(row.t, t_end);
             Ok(())
         },
         &mut stop,
-        Some(plan),
     );
     progress.finish();
-    let mut files = files.into_inner();
     let files = &mut files;
     let report = match res {
         Ok(r) => r,

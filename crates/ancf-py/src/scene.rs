@@ -10,7 +10,7 @@ use crate::error::{self, IntoPy};
 use crate::run::{interruptible, set_status, unfinished, Stop, Watch};
 use ancf_core::checkpoint::Checkpoint;
 use ancf_core::output::run_files::{write_failure_summary, RunFiles, RunStatus};
-use ancf_core::scene::{CheckpointPlan, FailedRun};
+use ancf_core::scene::FailedRun;
 use std::path::{Path, PathBuf};
 
 /// Every float in a scene dict finite, else a `SceneError` naming its path
@@ -280,10 +280,6 @@ impl PyScene {
         let Some(d) = &self.inner.dynamics else {
             return self.run_static(py, files);
         };
-        if let Some(dir) = &out_dir {
-            // a checkpoint of an earlier run in this folder is not this run's
-            let _ = std::fs::remove_file(dir.join(ancf_core::checkpoint::FILE_NAME));
-        }
         self.run_dynamic_progress(py, callback, states, progress, files, d.t_end, None)
     }
 }
@@ -340,15 +336,9 @@ impl PyScene {
             ));
         };
         let named_err = |e| error::to_py(py, named("resume", e));
-        let ck =
-            Checkpoint::read(&dir.join(ancf_core::checkpoint::FILE_NAME)).map_err(named_err)?;
-        ck.check_scene(&self.inner).map_err(named_err)?;
-        let Some(output) = &ck.output else {
-            return Err(named_err(ancf_core::AncfError::Input(
-                "the checkpoint holds no output state".into(),
-            )));
-        };
-        let files = RunFiles::resume(&dir, &self.inner, &self.name, output).map_err(named_err)?;
+        let ck = RunFiles::read_checkpoint(&dir).map_err(named_err)?;
+        let files =
+            RunFiles::resume_checkpoint(&dir, &self.inner, &self.name, &ck).map_err(named_err)?;
         self.run_dynamic_progress(
             py,
             callback,
@@ -492,7 +482,7 @@ impl PyScene {
         py: Python<'py>,
         callback: Option<Py<PyAny>>,
         states: bool,
-        files: Option<RunFiles>,
+        mut files: Option<RunFiles>,
         resume: Option<&Checkpoint>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let cols = self.inner.probe_columns();
@@ -502,37 +492,15 @@ impl PyScene {
             ..Rows::default()
         };
         let watch = Watch::new(callback);
-        let has_files = files.is_some();
-        // (a Mutex, not a RefCell: the run goes to another thread with the GIL released)
-        let files = std::sync::Mutex::new(files);
-        // (a fn, not a closure: the guard borrows from the argument)
-        fn lock<T>(f: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-            f.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-        }
-        let every = self.inner.output.checkpoint_every;
+        // the core's run path (the CLI's): rows to the files, checkpoints, then to `rows` and
+        // the callback
         let result = py.detach(|| {
-            // with files: checkpoints (every output.checkpoint_every steps and at early stops)
-            let mut save = |mut ck: Checkpoint| -> ancf_core::Result<()> {
-                let f = lock(&files);
-                let Some(f) = f.as_ref() else {
-                    return Ok(());
-                };
-                ck.scene_name = f.scene_name().to_string();
-                ck.output = Some(f.output_state());
-                ck.write(&f.dir().join(ancf_core::checkpoint::FILE_NAME))
-            };
-            let plan = has_files.then_some(CheckpointPlan {
-                every,
+            self.inner.run_dynamic_files(
+                files.as_mut(),
                 resume,
-                save: &mut save,
-            });
-            self.inner.run_dynamic_checkpointed(
                 &mut |row| {
                     let (step, t, values, e) = (row.step, row.t, row.values, row.e);
                     rows.push(step, t, values, e);
-                    if let Some(f) = lock(&files).as_mut() {
-                        f.row_with(row)?;
-                    }
                     if watch.has_callback() {
                         watch.step(|py| row_info(py, &cols, step, t, values, e))
                     } else {
@@ -541,12 +509,8 @@ impl PyScene {
                 },
                 // Ctrl-C is seen after every step, not only at the rows
                 &mut |_| watch.signalled(),
-                plan,
             )
         });
-        let mut files = files
-            .into_inner()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let out = rows.to_dict(py, &cols)?;
         // every field of the run summary (as in summary.json), plus `wall_time`; a run that
         // ended early has the same counters, up to where it got

@@ -299,6 +299,47 @@ impl RunFiles {
         })
     }
 
+    /// The checkpoint of the run in `dir` to continue (`dir/checkpoint.bin`, see
+    /// [`crate::checkpoint::FILE_NAME`]); refused when the run there finished (its
+    /// summary.json says so): `cannot resume: the run in DIR finished (summary.json)`.
+    pub fn read_checkpoint(dir: &Path) -> Result<crate::checkpoint::Checkpoint> {
+        let ck = crate::checkpoint::Checkpoint::read(&dir.join(crate::checkpoint::FILE_NAME))?;
+        let status = std::fs::read_to_string(dir.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v.get("status").and_then(|s| s.as_str()).and_then(RunStatus::from_word));
+        if status == Some(RunStatus::Finished) {
+            return Err(AncfError::Input(format!(
+                "cannot resume: the run in {} finished (summary.json)",
+                dir.display()
+            )));
+        }
+        Ok(ck)
+    }
+
+    /// The writer continuing the run in `dir` from its checkpoint `ck`
+    /// ([`RunFiles::read_checkpoint`]) with `scene`, which must be the checkpoint's (a changed
+    /// field is refused, named: [`crate::checkpoint::Checkpoint::check_scene`]); the files
+    /// are truncated to the checkpoint ([`RunFiles::resume`]) and the summary gains
+    /// `resumed_at_step`.
+    pub fn resume_checkpoint(
+        dir: &Path,
+        scene: &Scene,
+        scene_name: &str,
+        ck: &crate::checkpoint::Checkpoint,
+    ) -> Result<Self> {
+        ck.check_scene(scene)?;
+        let Some(output) = &ck.output else {
+            return Err(AncfError::Input(format!(
+                "cannot resume: {} holds no output state",
+                dir.join(crate::checkpoint::FILE_NAME).display()
+            )));
+        };
+        let mut files = Self::resume(dir, scene, scene_name, output)?;
+        files.add_to_summary("resumed_at_step", ck.observer.step.into());
+        Ok(files)
+    }
+
     /// Add `key: value` to every summary this writer writes (e.g. the run's `"overrides"`).
     pub fn add_to_summary(&mut self, key: &str, value: serde_json::Value) {
         self.extra.insert(key.to_string(), value);

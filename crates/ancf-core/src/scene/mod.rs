@@ -83,6 +83,7 @@ use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::output::probe::Probe;
+use crate::output::run_files::RunFiles;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
 use build::{field, DynamicRun};
 use serde::Serialize;
@@ -494,6 +495,55 @@ impl Scene {
         self.run_dynamic_checkpointed(observe, &mut |_| stop(), None)
     }
 
+    /// The one dynamic run of the front ends (`ancf run` and the Python `Scene.run`):
+    /// [`Scene::run_dynamic_checkpointed`] writing the run folder `files` when given: every
+    /// row goes to `files` ([`RunFiles::row_with`]: probes.csv, the VTU frames), then to
+    /// `observe`; `checkpoint.bin` ([`crate::checkpoint::FILE_NAME`], with the folder's output
+    /// state) is written every `output.checkpoint_every` accepted steps and when the run stops
+    /// early (a stop request, an observer's [`AncfError::Interrupted`], a failed step). From
+    /// `resume` when given (`files` then the writer [`RunFiles::resume_checkpoint`] opened on
+    /// it); a fresh run removes an earlier run's checkpoint from the folder first. Without
+    /// `files` nothing is written. Finishing the folder (summary.json) is the caller's: its
+    /// status and message are the front end's.
+    pub fn run_dynamic_files(
+        &self,
+        files: Option<&mut RunFiles>,
+        resume: Option<&Checkpoint>,
+        observe: &mut RowObserver<'_>,
+        stop: &mut dyn FnMut(usize) -> bool,
+    ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
+        if let (Some(f), None) = (&files, resume) {
+            // a checkpoint of an earlier run in this folder is not this run's
+            let _ = std::fs::remove_file(f.dir().join(crate::checkpoint::FILE_NAME));
+        }
+        let has_files = files.is_some();
+        let files = std::cell::RefCell::new(files);
+        let mut save = |mut ck: Checkpoint| -> Result<()> {
+            let f = files.borrow();
+            let Some(f) = f.as_deref() else {
+                return Ok(());
+            };
+            ck.scene_name = f.scene_name().to_string();
+            ck.output = Some(f.output_state());
+            ck.write(&f.dir().join(crate::checkpoint::FILE_NAME))
+        };
+        let plan = (has_files || resume.is_some()).then_some(CheckpointPlan {
+            every: self.output.checkpoint_every,
+            resume,
+            save: &mut save,
+        });
+        self.run_dynamic_checkpointed(
+            &mut |row| {
+                if let Some(f) = files.borrow_mut().as_deref_mut() {
+                    f.row_with(row)?;
+                }
+                observe(row)
+            },
+            stop,
+            plan,
+        )
+    }
+
     /// [`Scene::run_dynamic_counted`] with checkpoints (`plan`, see [`CheckpointPlan`]): from
     /// a checkpoint's state when `plan.resume` is given (refused if the scene changed, naming
     /// the fields), handing a [`Checkpoint`] to `plan.save` every `plan.every` accepted steps
@@ -579,7 +629,10 @@ impl Scene {
             let stopped = stop(step);
             c.walls.step(model, info.t, e, ev)?;
             let regular = step.is_multiple_of(output_every) || info.t >= t_end;
-            if stopped || regular {
+            let mut row = || -> Result<()> {
+                if !(stopped || regular) {
+                    return Ok(());
+                }
                 values.clear();
                 for p in &probes {
                     p.evaluate(mesh, e, ev, &mut values)?;
@@ -601,12 +654,19 @@ impl Scene {
                         e,
                         v: ev,
                         model,
-                    })?;
+                    })
                 } else {
                     pending = Some((step, info.t, values.clone(), e.to_vec(), ev.to_vec()));
+                    Ok(())
                 }
-            }
+            };
+            let seen = row();
+            // the step is done whatever the observer said: an observer that stops the run
+            // (the Python callback's `Interrupted`) is followed by the checkpoint of this
+            // step, whose observer state must count it (else the resumed run's rows and
+            // output steps come one step late)
             c.step += 1;
+            seen?;
             if stopped {
                 return Err(AncfError::Interrupted(format!(
                     "stopped at t = {:.6} (step {step}) on request",
