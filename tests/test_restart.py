@@ -19,29 +19,106 @@ def _scene(**dynamics):
     return ancf.Scene.from_dict(d)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open (found at the end of the session): the Python Scene.run resume after a "
-    "callback stop is not bitwise (probes.csv differs from the row after the stop on); the CLI's "
-    "--stop-after-steps / --resume is (crates/ancf-cli/tests/restart.rs)",
+# A 2^3-brick fluid cube in a tank shaken along x (wall forces and wall work): 30 steps
+FLUID = """
+[mesh]
+element = "brick"
+size = [1.0, 1.0, 1.0]
+cells = [2, 2, 2]
+
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = 0.001
+bulk_modulus = 1.0e6
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = ["x-", "x+", "y-", "y+", "bottom"]
+motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
+
+[dynamics]
+t_end = 0.15
+dt = 5e-3
+rho_inf = 0.8
+output_every = 4
+tolerance = 1e-6
+
+[output]
+checkpoint_every = 5
+
+[[probe]]
+name = "G"
+kind = "mass_centre"
+
+[[probe]]
+name = "P"
+kind = "pressure"
+point = [0.5, 0.5, 0.0]
+"""
+
+COUNTERS = (
+    "steps",
+    "rejected_steps",
+    "newton_iterations",
+    "factorizations",
+    "linear_iterations",
+    "t_final",
+    "smallest_step",
+    "max_constraint_violation",
+    "final_kinetic",
+    "final_strain",
 )
-def test_a_stopped_run_resumes_bitwise(tmp_path):
-    scene = _scene()
+
+
+def _stopped_twice(scene, tmp_path, k1, k2):
+    """The uninterrupted run in a; in b stopped by the callback at the rows of steps k1 and k2
+    (output steps, not checkpoint steps), resumed twice to the end: the same run."""
     whole = scene.run(out_dir=tmp_path / "a")
     assert whole["status"] == "finished"
-    out = scene.run(callback=lambda info: info["step"] >= 8, out_dir=tmp_path / "b")
+    b = tmp_path / "b"
+    out = scene.run(callback=lambda info: info["step"] >= k1, out_dir=b)
     assert out["status"] == "stopped"
-    assert (tmp_path / "b" / "checkpoint.bin").exists()
-    rest = scene.run(out_dir=tmp_path / "b", resume=True)
+    assert out["summary"]["steps"] == k1
+    assert (b / "checkpoint.bin").exists()
+    mid = scene.run(callback=lambda info: info["step"] >= k2, out_dir=b, resume=True)
+    assert mid["status"] == "stopped"
+    assert mid["summary"]["steps"] == k2
+    # the resumed call's rows: those after the checkpoint
+    assert mid["t"][0] > out["t"][-1]
+    rest = scene.run(out_dir=b, resume=True)
     assert rest["status"] == "finished"
-    a = (tmp_path / "a" / "probes.csv").read_bytes()
-    b = (tmp_path / "b" / "probes.csv").read_bytes()
-    assert a == b
-    for k in ("steps", "newton_iterations", "factorizations", "final_kinetic", "final_strain"):
+    pa = (tmp_path / "a" / "probes.csv").read_text()
+    pb = (b / "probes.csv").read_text()
+    assert pa == pb
+    for k in COUNTERS:
         assert rest["summary"][k] == whole["summary"][k], k
-    # the resumed call's rows: those after the checkpoint, the last one the run's last
     assert rest["t"][-1] == whole["t"][-1]
-    assert (rest["state"] == whole["state"]).all()
+    assert rest["state"].tobytes() == whole["state"].tobytes()
+    # every row of the three calls is the uninterrupted run's row, bitwise
+    t = list(out["t"]) + list(mid["t"]) + list(rest["t"])
+    assert t == list(whole["t"])
+    for c in whole:
+        if c not in ("t", "state", "summary", "status"):
+            assert list(out[c]) + list(mid[c]) + list(rest[c]) == list(whole[c]), c
+    # a finished run is not resumed
+    with pytest.raises(ancf.AncfError, match=r"finished \(summary\.json\)"):
+        scene.run(out_dir=b, resume=True)
+    return whole
+
+
+def test_bodies_and_joints_stopped_twice_resume_bitwise(tmp_path):
+    # the paper's pendulum (bricks, a body, joints): 15 steps, rows every 4, checkpoints
+    # every 5: stops at the rows of steps 4 and 8
+    _stopped_twice(_scene(), tmp_path, 4, 8)
+
+
+def test_a_fluid_with_walls_stopped_twice_resumes_bitwise(tmp_path):
+    whole = _stopped_twice(ancf.Scene.from_toml(FLUID), tmp_path, 8, 16)
+    assert whole["wall_work"][-1] != 0.0
 
 
 def test_resume_refuses_a_changed_scene_and_a_folder_without_checkpoint(tmp_path):

@@ -275,8 +275,7 @@ fn resume(a: RunArgs, dir: &Path, signals: StopSignals) -> Result<(), Failure> {
         let text = std::fs::read_to_string(&ck.scene_name).unwrap_or_default();
         (s, text, ck.scene_name.clone())
     };
-    let files =
-        RunFiles::resume_checkpoint(dir, &scene, &name, &ck).map_err(|e| e.to_string())?;
+    let files = RunFiles::resume_checkpoint(dir, &scene, &name, &ck).map_err(|e| e.to_string())?;
     eprintln!(
         "ancf: resuming {name} at t = {} (step {})",
         ck.output.as_ref().and_then(|o| o.t_last).unwrap_or(0.0),

@@ -119,7 +119,9 @@ fn invocation(
         Some(&mut files),
         ck.as_ref(),
         &mut |row| match stop_at {
-            Some(k) if row.step >= k => Err(AncfError::Interrupted("stopped by the observer".into())),
+            Some(k) if row.step >= k => {
+                Err(AncfError::Interrupted("stopped by the observer".into()))
+            }
             _ => Ok(()),
         },
         &mut |_| false,

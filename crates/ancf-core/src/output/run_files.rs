@@ -307,7 +307,11 @@ impl RunFiles {
         let status = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .and_then(|v| v.get("status").and_then(|s| s.as_str()).and_then(RunStatus::from_word));
+            .and_then(|v| {
+                v.get("status")
+                    .and_then(|s| s.as_str())
+                    .and_then(RunStatus::from_word)
+            });
         if status == Some(RunStatus::Finished) {
             return Err(AncfError::Input(format!(
                 "cannot resume: the run in {} finished (summary.json)",
