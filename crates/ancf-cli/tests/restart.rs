@@ -6,7 +6,7 @@
 //! to the same result; damaged checkpoints and changed scenes are refused with errors naming
 //! the file or the field.
 
-use ancf_core::checkpoint::Checkpoint;
+use ancf_core::checkpoint::{Checkpoint, Scheme};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -350,5 +350,99 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
     // a finished run has nothing to resume
     let o = ancf(&["run", "--resume", s(&b)]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("finished"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_failed_explicit_run_keeps_its_last_good_state() {
+    // a bar pulled hard at its free end stiffens (SVK in tension): a step just below the
+    // critical step estimated at the start becomes unstable as it stretches
+    let d = temp("explicit-failure");
+    let f = d.join("scene.toml");
+    let scene = |dt: &str| {
+        SOLID
+            .replace("rho_inf = 0.8", "integrator = \"central_difference\"")
+            .replace("dt = 2e-3", &format!("dt = {dt}"))
+            .replace("t_end = 0.06", "t_end = 0.2")
+            .replace("damping = 0.002", "")
+            .replace("output_every = 4", "output_every = 20")
+            .replace("vtu_every = 10", "vtu_every = 0")
+            // no checkpoint but at stops: the one found below is the failure's
+            .replace("checkpoint_every = 5", "checkpoint_every = 0")
+            .replace(
+                "[dynamics]",
+                "[[loads.traction]]\naxis = 0\nvalue = 1.0\ntraction = [4.0e5, 0.0, 0.0]\n\n[dynamics]",
+            )
+    };
+    // the critical step as the run estimates it (named in the refusal of a too large step)
+    std::fs::write(&f, scene("1e-2")).unwrap();
+    let o = ancf(&["run", s(&f), "--out", s(&d.join("probe"))]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    let h_crit: f64 = err
+        .split("exceeds the critical step ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no critical step in {err}"));
+    std::fs::write(&f, scene(&format!("{:e}", 0.9 * h_crit))).unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    let failed = |dir: &Path, args: &[&str]| {
+        let o = ancf(args);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let sm = summary(dir);
+        assert_eq!(sm["status"], "failed", "{sm}");
+        assert!(
+            sm["error"].as_str().is_some_and(|e| e.contains("unstable")),
+            "{sm}"
+        );
+        sm
+    };
+    let sa = failed(&a, &["run", s(&f), "--out", s(&a)]);
+    let ck = Checkpoint::read(&a.join("checkpoint.bin")).expect("the failure's checkpoint");
+    // the last good state: the step before the unstable one, with the rows written up to it
+    let steps = sa["steps"].as_u64().unwrap() as usize;
+    assert!(
+        steps > 20,
+        "unstable at once ({steps} steps): not a late failure"
+    );
+    assert_eq!(ck.state.counters.steps, steps - 1);
+    assert_eq!(ck.observer.step, steps);
+    let Scheme::CentralDifference(x) = &ck.state.scheme else {
+        panic!("not a central-difference state");
+    };
+    assert!(x.t < sa["t_final"].as_f64().unwrap());
+    assert!(x.q.iter().chain(&x.v).chain(&x.a).all(|v| v.is_finite()));
+    let csv = std::fs::read_to_string(a.join("probes.csv")).unwrap();
+    assert_eq!(ck.output.as_ref().unwrap().rows, csv.lines().count() - 1);
+    // resumed, it fails at the same step, to the same files: the split run is the whole one
+    std::fs::create_dir_all(&b).unwrap();
+    ok(&ancf(&[
+        "run",
+        s(&f),
+        "--out",
+        s(&b),
+        "--stop-after-steps",
+        &(steps / 2).to_string(),
+    ]));
+    let sb = failed(&b, &["run", "--resume", s(&b)]);
+    for k in [
+        "steps",
+        "t_final",
+        "error",
+        "final_kinetic",
+        "max_constraint_violation",
+    ] {
+        assert_eq!(sa[k], sb[k], "summary.{k}");
+    }
+    assert!(
+        std::fs::read(a.join("probes.csv")).unwrap()
+            == std::fs::read(b.join("probes.csv")).unwrap()
+    );
+    let cb = Checkpoint::read(&b.join("checkpoint.bin")).unwrap();
+    assert!(ck.state == cb.state && ck.observer == cb.observer);
+    // and the failure's checkpoint resumes to the same failure
+    failed(&a, &["run", "--resume", s(&a)]);
+    assert_eq!(summary(&a)["steps"], sa["steps"]);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -147,26 +147,41 @@ fn steps<S: SecondOrderSystem + ?Sized>(
             (x.t, x.q.clone(), x.v.clone(), x.a.clone(), x.scale)
         }
     };
+    // the state after the last accepted step, for a checkpoint at a failure (an unstable
+    // step, a force that cannot be evaluated): none before the first step
+    let mut last_good: Option<SchemeState> = None;
     while t < o.t_end {
         let (t1, h) = super::generalized_alpha::next_time(t, o.dt, o.dt, o.t_end);
-        for i in 0..n {
-            v[i] += 0.5 * h * a[i];
-            q[i] += h * v[i];
-        }
-        t = t1;
-        a = accel(sys, &q, &v, t)?;
-        for i in 0..n {
-            v[i] += 0.5 * h * a[i];
-        }
-        sum.steps += 1;
-        sum.t_final = t;
-        let r = sys.report(&q, &v, t, h)?;
-        let energy = r.info.kinetic + r.info.strain;
-        if !energy.is_finite() || energy > 1e6 * (scale + r.info.external_work.abs()) {
-            return Err(AncfError::Convergence(format!(
-                "explicit integration unstable at t = {t:.6} (energy {energy:.3e}); the critical step was estimated at {h_crit:.3e}"
-            )));
-        }
+        let stepped = (|| -> Result<super::StateReport> {
+            for i in 0..n {
+                v[i] += 0.5 * h * a[i];
+                q[i] += h * v[i];
+            }
+            t = t1;
+            a = accel(sys, &q, &v, t)?;
+            for i in 0..n {
+                v[i] += 0.5 * h * a[i];
+            }
+            sum.steps += 1;
+            sum.t_final = t;
+            let r = sys.report(&q, &v, t, h)?;
+            let energy = r.info.kinetic + r.info.strain;
+            if !energy.is_finite() || energy > 1e6 * (scale + r.info.external_work.abs()) {
+                return Err(AncfError::Convergence(format!(
+                    "explicit integration unstable at t = {t:.6} (energy {energy:.3e}); the critical step was estimated at {h_crit:.3e}"
+                )));
+            }
+            Ok(r)
+        })();
+        let r = match stepped {
+            Ok(r) => r,
+            Err(e) => {
+                return Err(match last_good.take() {
+                    Some(snap) => save_at_stop(&mut hook, || snap, e),
+                    None => e,
+                })
+            }
+        };
         let seen = observe(&r.info, &r.e, &r.ev);
         let state = || ExplicitState {
             t,
@@ -182,8 +197,12 @@ fn steps<S: SecondOrderSystem + ?Sized>(
             }
             Err(e) => return Err(e),
         }
-        if let Some(hk) = hook.as_mut().filter(|hk| hk.due(sum.steps)) {
-            (hk.save)(&snapshot(sys, state(), sum))?;
+        if let Some(hk) = hook.as_mut() {
+            let snap = snapshot(sys, state(), sum);
+            if hk.due(sum.steps) {
+                (hk.save)(&snap)?;
+            }
+            last_good = Some(snap);
         }
     }
     Ok(())
