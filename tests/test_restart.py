@@ -19,46 +19,8 @@ def _scene(**dynamics):
     return ancf.Scene.from_dict(d)
 
 
-# A 2^3-brick fluid cube in a tank shaken along x (wall forces and wall work): 30 steps
-FLUID = """
-[mesh]
-element = "brick"
-size = [1.0, 1.0, 1.0]
-cells = [2, 2, 2]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = 1.0e6
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
-
-[dynamics]
-t_end = 0.15
-dt = 5e-3
-rho_inf = 0.8
-output_every = 4
-tolerance = 1e-6
-
-[output]
-checkpoint_every = 5
-
-[[probe]]
-name = "G"
-kind = "mass_centre"
-
-[[probe]]
-name = "P"
-kind = "pressure"
-point = [0.5, 0.5, 0.0]
-"""
+# a 2^3-brick fluid cube in a tank shaken along x (wall forces and wall work): 30 steps
+FLUID = (Path(__file__).parent / "data" / "restart_fluid.toml").read_text()
 
 COUNTERS = (
     "steps",

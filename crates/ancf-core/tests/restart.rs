@@ -12,88 +12,11 @@ use ancf_core::scene::{DynamicReport, Scene};
 use ancf_core::AncfError;
 use std::path::{Path, PathBuf};
 
-/// A damped cantilever (4 SVK bricks) falling under gravity, 30 steps.
-const SOLID: &str = r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [4, 1, 1]
-
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.0e6
-poisson_ratio = 0.3
-density = 1000.0
-damping = 0.002
-
-[[clamp]]
-axis = 0
-value = 0.0
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[dynamics]
-t_end = 0.06
-dt = 2e-3
-rho_inf = 0.8
-output_every = 4
-
-[output]
-vtu_every = 0
-checkpoint_every = 5
-
-[[probe]]
-name = "A"
-kind = "position"
-point = [1.0, 0.05, 0.05]
-
-[[probe]]
-name = "A_v"
-kind = "velocity"
-point = [1.0, 0.05, 0.05]
-"#;
+/// A damped cantilever (4 SVK bricks) falling under gravity, 30 steps (VTU frames every 10).
+const SOLID: &str = include_str!("../../../tests/data/restart_solid.toml");
 
 /// A 2^3-brick fluid cube in a tank shaken along x (wall forces and wall work), 30 steps.
-const FLUID: &str = r#"
-[mesh]
-element = "brick"
-size = [1.0, 1.0, 1.0]
-cells = [2, 2, 2]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = 1.0e6
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
-
-[dynamics]
-t_end = 0.15
-dt = 5e-3
-rho_inf = 0.8
-output_every = 4
-tolerance = 1e-6
-
-[output]
-checkpoint_every = 5
-
-[[probe]]
-name = "G"
-kind = "mass_centre"
-
-[[probe]]
-name = "P"
-kind = "pressure"
-point = [0.5, 0.5, 0.0]
-"#;
+const FLUID: &str = include_str!("../../../tests/data/restart_fluid.toml");
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ancf-core-restart-{name}-{}", std::process::id()));
