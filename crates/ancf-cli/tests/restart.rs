@@ -8,95 +8,17 @@
 
 mod common;
 
-use ancf_core::checkpoint::Checkpoint;
+use ancf_core::checkpoint::{Checkpoint, Scheme};
 use common::{bin, scene, summary, tmp};
 use std::path::Path;
 use std::process::Output;
 
 /// A damped cantilever (4 SVK bricks) falling under gravity: Kelvin-Voigt damping makes the
 /// tangent rate dependent and the dissipated-energy integral non-zero.
-const SOLID: &str = r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [4, 1, 1]
-
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.0e6
-poisson_ratio = 0.3
-density = 1000.0
-damping = 0.002
-
-[[clamp]]
-axis = 0
-value = 0.0
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[dynamics]
-t_end = 0.06
-dt = 2e-3
-rho_inf = 0.8
-output_every = 4
-
-[output]
-vtu_every = 10
-vtu_subdivisions = 1
-checkpoint_every = 5
-
-[[probe]]
-name = "A"
-kind = "position"
-point = [1.0, 0.05, 0.05]
-
-[[probe]]
-name = "A_v"
-kind = "velocity"
-point = [1.0, 0.05, 0.05]
-"#;
+const SOLID: &str = include_str!("../../../tests/data/restart_solid.toml");
 
 /// A 2^3-brick fluid cube in a tank shaken along x (walls: forces and wall work).
-const FLUID: &str = r#"
-[mesh]
-element = "brick"
-size = [1.0, 1.0, 1.0]
-cells = [2, 2, 2]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = 1.0e6
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
-
-[dynamics]
-t_end = 0.15
-dt = 5e-3
-rho_inf = 0.8
-output_every = 4
-tolerance = 1e-6
-
-[output]
-checkpoint_every = 5
-
-[[probe]]
-name = "G"
-kind = "mass_centre"
-
-[[probe]]
-name = "P"
-kind = "pressure"
-point = [0.5, 0.5, 0.0]
-"#;
+const FLUID: &str = include_str!("../../../tests/data/restart_fluid.toml");
 
 /// The paper's soft pendulum, shortened: a driven revolute joint, a body, four spherical joints.
 fn bodies() -> String {
@@ -334,5 +256,99 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
     // a finished run has nothing to resume
     let o = ancf(&["run", "--resume", s(&b)]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("finished"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_failed_explicit_run_keeps_its_last_good_state() {
+    // a bar pulled hard at its free end stiffens (SVK in tension): a step just below the
+    // critical step estimated at the start becomes unstable as it stretches
+    let d = tmp("explicit-failure");
+    let f = d.join("scene.toml");
+    let scene = |dt: &str| {
+        SOLID
+            .replace("rho_inf = 0.8", "integrator = \"central_difference\"")
+            .replace("dt = 2e-3", &format!("dt = {dt}"))
+            .replace("t_end = 0.06", "t_end = 0.2")
+            .replace("damping = 0.002", "")
+            .replace("output_every = 4", "output_every = 20")
+            .replace("vtu_every = 10", "vtu_every = 0")
+            // no checkpoint but at stops: the one found below is the failure's
+            .replace("checkpoint_every = 5", "checkpoint_every = 0")
+            .replace(
+                "[dynamics]",
+                "[[loads.traction]]\naxis = 0\nvalue = 1.0\ntraction = [4.0e5, 0.0, 0.0]\n\n[dynamics]",
+            )
+    };
+    // the critical step as the run estimates it (named in the refusal of a too large step)
+    std::fs::write(&f, scene("1e-2")).unwrap();
+    let o = ancf(&["run", s(&f), "--out", s(&d.join("probe"))]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    let h_crit: f64 = err
+        .split("exceeds the critical step ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no critical step in {err}"));
+    std::fs::write(&f, scene(&format!("{:e}", 0.9 * h_crit))).unwrap();
+    let (a, b) = (d.join("a"), d.join("b"));
+    let failed = |dir: &Path, args: &[&str]| {
+        let o = ancf(args);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let sm = summary(dir);
+        assert_eq!(sm["status"], "failed", "{sm}");
+        assert!(
+            sm["error"].as_str().is_some_and(|e| e.contains("unstable")),
+            "{sm}"
+        );
+        sm
+    };
+    let sa = failed(&a, &["run", s(&f), "--out", s(&a)]);
+    let ck = Checkpoint::read(&a.join("checkpoint.bin")).expect("the failure's checkpoint");
+    // the last good state: the step before the unstable one, with the rows written up to it
+    let steps = sa["steps"].as_u64().unwrap() as usize;
+    assert!(
+        steps > 20,
+        "unstable at once ({steps} steps): not a late failure"
+    );
+    assert_eq!(ck.state.counters.steps, steps - 1);
+    assert_eq!(ck.observer.step, steps);
+    let Scheme::CentralDifference(x) = &ck.state.scheme else {
+        panic!("not a central-difference state");
+    };
+    assert!(x.t < sa["t_final"].as_f64().unwrap());
+    assert!(x.q.iter().chain(&x.v).chain(&x.a).all(|v| v.is_finite()));
+    let csv = std::fs::read_to_string(a.join("probes.csv")).unwrap();
+    assert_eq!(ck.output.as_ref().unwrap().rows, csv.lines().count() - 1);
+    // resumed, it fails at the same step, to the same files: the split run is the whole one
+    std::fs::create_dir_all(&b).unwrap();
+    ok(&ancf(&[
+        "run",
+        s(&f),
+        "--out",
+        s(&b),
+        "--stop-after-steps",
+        &(steps / 2).to_string(),
+    ]));
+    let sb = failed(&b, &["run", "--resume", s(&b)]);
+    for k in [
+        "steps",
+        "t_final",
+        "error",
+        "final_kinetic",
+        "max_constraint_violation",
+    ] {
+        assert_eq!(sa[k], sb[k], "summary.{k}");
+    }
+    assert!(
+        std::fs::read(a.join("probes.csv")).unwrap()
+            == std::fs::read(b.join("probes.csv")).unwrap()
+    );
+    let cb = Checkpoint::read(&b.join("checkpoint.bin")).unwrap();
+    assert!(ck.state == cb.state && ck.observer == cb.observer);
+    // and the failure's checkpoint resumes to the same failure
+    failed(&a, &["run", "--resume", s(&a)]);
+    assert_eq!(summary(&a)["steps"], sa["steps"]);
     let _ = std::fs::remove_dir_all(&d);
 }
