@@ -158,6 +158,9 @@ def test_hourglass_law_keyword():
         ancf.Model(mesh, d).internal_forces(e), ancf.Model(mesh, lin).internal_forces(e)
     )
     e[0::3] += 0.15 * h
-    assert np.abs(
-        ancf.Model(mesh, d).internal_forces(e) - ancf.Model(mesh, lin).internal_forces(e)
-    ).max() > 1.0
+    assert (
+        np.abs(
+            ancf.Model(mesh, d).internal_forces(e) - ancf.Model(mesh, lin).internal_forces(e)
+        ).max()
+        > 1.0
+    )
