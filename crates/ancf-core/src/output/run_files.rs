@@ -21,7 +21,9 @@ use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::output::vtk;
-use crate::scene::{DynamicReport, Row, Scene, StaticReport};
+use crate::scene::{
+    Checkpoint, CheckpointPlan, DynamicReport, FailedRun, Row, RowObserver, Scene, StaticReport,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -530,5 +532,58 @@ impl RunFiles {
         let path = self.dir.join("summary.json");
         write_json(&path, &v)?;
         Ok(path)
+    }
+}
+
+// The front ends' run with its folder lives beside the folder's writer (not in scene/, which
+// then needs no output module: no import circle).
+impl Scene {
+    /// The one dynamic run of the front ends (`ancf run` and the Python `Scene.run`):
+    /// [`Scene::run_dynamic_checkpointed`] writing the run folder `files` when given: every
+    /// row goes to `files` ([`RunFiles::row_with`]: probes.csv, the VTU frames), then to
+    /// `observe`; `checkpoint.bin` ([`crate::checkpoint::FILE_NAME`], with the folder's output
+    /// state) is written every `output.checkpoint_every` accepted steps and when the run stops
+    /// early (a stop request, an observer's [`AncfError::Interrupted`], a failed step). From
+    /// `resume` when given (`files` then the writer [`RunFiles::resume_checkpoint`] opened on
+    /// it); a fresh run removes an earlier run's checkpoint from the folder first. Without
+    /// `files` nothing is written. Finishing the folder (summary.json) is the caller's: its
+    /// status and message are the front end's.
+    pub fn run_dynamic_files(
+        &self,
+        files: Option<&mut RunFiles>,
+        resume: Option<&Checkpoint>,
+        observe: &mut RowObserver<'_>,
+        stop: &mut dyn FnMut(usize) -> bool,
+    ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
+        if let (Some(f), None) = (&files, resume) {
+            // a checkpoint of an earlier run in this folder is not this run's
+            let _ = std::fs::remove_file(f.dir().join(crate::checkpoint::FILE_NAME));
+        }
+        let has_files = files.is_some();
+        let files = std::cell::RefCell::new(files);
+        let mut save = |mut ck: Checkpoint| -> Result<()> {
+            let f = files.borrow();
+            let Some(f) = f.as_deref() else {
+                return Ok(());
+            };
+            ck.scene_name = f.scene_name().to_string();
+            ck.output = Some(f.output_state());
+            ck.write(&f.dir().join(crate::checkpoint::FILE_NAME))
+        };
+        let plan = (has_files || resume.is_some()).then_some(CheckpointPlan {
+            every: self.output.checkpoint_every,
+            resume,
+            save: &mut save,
+        });
+        self.run_dynamic_checkpointed(
+            &mut |row| {
+                if let Some(f) = files.borrow_mut().as_deref_mut() {
+                    f.row_with(row)?;
+                }
+                observe(row)
+            },
+            stop,
+            plan,
+        )
     }
 }

@@ -85,7 +85,6 @@ use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::output::probe::Probe;
-use crate::output::run_files::RunFiles;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
 use build::{field, DynamicRun};
 use observer::{
@@ -138,7 +137,7 @@ pub struct CheckpointPlan<'a> {
     /// Continue this checkpoint (its scene must be this scene).
     pub resume: Option<&'a Checkpoint>,
     /// Receives each checkpoint, without its `scene_name` and output state (the writer of the
-    /// run's files adds them, [`crate::output::run_files::RunFiles::output_state`]).
+    /// run's files adds them, `RunFiles::output_state` (output/run_files.rs)).
     pub save: &'a mut dyn FnMut(Checkpoint) -> Result<()>,
 }
 
@@ -471,7 +470,7 @@ impl Scene {
     }
 
     /// [`Scene::run_dynamic_until`] handing out [`Row`]s: the velocity and the model as well
-    /// (what [`RunFiles::row_with`](crate::output::run_files::RunFiles::row_with) writes the
+    /// (what `RunFiles::row_with` (output/run_files.rs) writes the
     /// VTU frames' velocity, pressure, `J` and `D` from).
     pub fn run_dynamic_rows(
         &self,
@@ -490,55 +489,6 @@ impl Scene {
         stop: &mut dyn FnMut() -> bool,
     ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
         self.run_dynamic_checkpointed(observe, &mut |_| stop(), None)
-    }
-
-    /// The one dynamic run of the front ends (`ancf run` and the Python `Scene.run`):
-    /// [`Scene::run_dynamic_checkpointed`] writing the run folder `files` when given: every
-    /// row goes to `files` ([`RunFiles::row_with`]: probes.csv, the VTU frames), then to
-    /// `observe`; `checkpoint.bin` ([`crate::checkpoint::FILE_NAME`], with the folder's output
-    /// state) is written every `output.checkpoint_every` accepted steps and when the run stops
-    /// early (a stop request, an observer's [`AncfError::Interrupted`], a failed step). From
-    /// `resume` when given (`files` then the writer [`RunFiles::resume_checkpoint`] opened on
-    /// it); a fresh run removes an earlier run's checkpoint from the folder first. Without
-    /// `files` nothing is written. Finishing the folder (summary.json) is the caller's: its
-    /// status and message are the front end's.
-    pub fn run_dynamic_files(
-        &self,
-        files: Option<&mut RunFiles>,
-        resume: Option<&Checkpoint>,
-        observe: &mut RowObserver<'_>,
-        stop: &mut dyn FnMut(usize) -> bool,
-    ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
-        if let (Some(f), None) = (&files, resume) {
-            // a checkpoint of an earlier run in this folder is not this run's
-            let _ = std::fs::remove_file(f.dir().join(crate::checkpoint::FILE_NAME));
-        }
-        let has_files = files.is_some();
-        let files = std::cell::RefCell::new(files);
-        let mut save = |mut ck: Checkpoint| -> Result<()> {
-            let f = files.borrow();
-            let Some(f) = f.as_deref() else {
-                return Ok(());
-            };
-            ck.scene_name = f.scene_name().to_string();
-            ck.output = Some(f.output_state());
-            ck.write(&f.dir().join(crate::checkpoint::FILE_NAME))
-        };
-        let plan = (has_files || resume.is_some()).then_some(CheckpointPlan {
-            every: self.output.checkpoint_every,
-            resume,
-            save: &mut save,
-        });
-        self.run_dynamic_checkpointed(
-            &mut |row| {
-                if let Some(f) = files.borrow_mut().as_deref_mut() {
-                    f.row_with(row)?;
-                }
-                observe(row)
-            },
-            stop,
-            plan,
-        )
     }
 
     /// [`Scene::run_dynamic_counted`] with checkpoints (`plan`, see [`CheckpointPlan`]): from
