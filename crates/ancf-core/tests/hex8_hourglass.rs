@@ -365,8 +365,8 @@ fn sloshing_hex8_scene_runs_finite() {
 
 /// The linear control's failure mode and its remedy: scenes/sloshing_hex8.toml on 4^3 cells
 /// shaken at five times the paper's amplitude (1.5 m at 3 rad/s) for 0.8 s with
-/// `hourglass = "linear"` (the control before issue 21; the stiffening default is
-/// tests/hex8_stiffening.rs). With a tenth of the default hourglass stiffness (200 Pa =
+/// `hourglass = "linear"` (the control before issue 21; the barrier default and the
+/// stiffening law are tests/hex8_stiffening.rs). With a tenth of the default hourglass stiffness (200 Pa =
 /// 0.02 rho g h) the hourglass modes grow until an element inverts (measured at t = 0.49 s): the
 /// run stops with an error that names the element and points at `material.hourglass` and
 /// `material.hourglass_modulus` (not at the time step, which does not help: see
@@ -386,7 +386,7 @@ fn hex8_fluid_inversion_names_the_hourglass_remedy() {
     println!("{err}");
     assert!(
         err.contains("non-finite stress in element")
-            && err.contains("material.hourglass = \"stiffening\"")
+            && err.contains("material.hourglass = \"barrier\"")
             && err.contains("material.hourglass_modulus"),
         "{err}"
     );
