@@ -4,13 +4,12 @@
 
 mod common;
 
-use common::{bin, scene, tmp};
+use common::{bin, scene, tmp, write};
 
 /// `ancf check` of the scene text: (success, stdout, stderr).
 fn check(tag: &str, text: &str) -> (bool, String, String) {
     let dir = tmp(tag);
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, text).unwrap();
+    let path = write(&dir, "scene.toml", &text);
     let o = bin().arg("check").arg(&path).output().unwrap();
     (
         o.status.success(),

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, scene, scene_path, summary, tmp};
+use common::{bin, failure, run, scene, scene_path, summary, tmp, write};
 
 fn scene_text() -> String {
     scene("cantilever")
@@ -39,21 +39,13 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
 #[test]
 fn misspelled_field_is_named() {
     let dir = tmp("bad");
-    let path = dir.join("bad.toml");
-    std::fs::write(
-        &path,
-        scene_text().replace("young_modulus", "youngs_modulus"),
-    )
-    .unwrap();
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let path = write(
+        &dir,
+        "bad.toml",
+        &scene_text().replace("young_modulus", "youngs_modulus"),
+    );
+    let o = run(&path, dir.join("out"));
+    let err = failure(&o);
     assert!(
         // the field, and where it is: `bad.toml:<line>)` and the caret line
         err.contains("youngs_modulus") && err.contains("bad.toml:") && err.contains('^'),
@@ -64,15 +56,13 @@ fn misspelled_field_is_named() {
 #[test]
 fn bad_value_is_named() {
     let dir = tmp("badvalue");
-    let path = dir.join("bad.toml");
-    std::fs::write(
-        &path,
-        scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]"),
-    )
-    .unwrap();
+    let path = write(
+        &dir,
+        "bad.toml",
+        &scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]"),
+    );
     let o = bin().arg("check").arg(&path).output().unwrap();
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = failure(&o);
     assert!(err.contains("mesh") && err.contains("cells[1]"), "{err}");
 }
 
@@ -83,13 +73,7 @@ fn failed_run_writes_its_summary() {
     let text = scene_text().replace("load_steps = 4", "load_steps = 1\nmax_iterations = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(&path, &out);
     assert!(!o.status.success());
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
@@ -111,16 +95,13 @@ fn pendulum_text() -> String {
 #[test]
 fn dynamic_pendulum_scene_writes_probes() {
     let dir = tmp("pendulum");
-    let path = dir.join("p.toml");
-    std::fs::write(&path, pendulum_text().replace("t_end = 2.0", "t_end = 0.2")).unwrap();
+    let path = write(
+        &dir,
+        "p.toml",
+        &pendulum_text().replace("t_end = 2.0", "t_end = 0.2"),
+    );
     let out = dir.join("out");
-    let st = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .status()
-        .unwrap();
+    let st = run(&path, &out).status;
     assert!(st.success());
     let s = summary(&out);
     assert_eq!(s["status"], "finished");
@@ -154,21 +135,13 @@ fn dynamic_pendulum_scene_writes_probes() {
 #[test]
 fn dynamic_scene_errors_name_the_field() {
     let dir = tmp("dynbad");
-    let path = dir.join("bad.toml");
-    std::fs::write(
-        &path,
-        pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
-    )
-    .unwrap();
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let path = write(
+        &dir,
+        "bad.toml",
+        &pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
+    );
+    let o = run(&path, dir.join("out"));
+    let err = failure(&o);
     assert!(
         err.contains("kind = \"acceleration\"")
             && err.contains(".kind must be one of \"position\"")
@@ -189,13 +162,7 @@ fn failed_dynamic_run_keeps_its_rows() {
         .replace("output_every = 5", "output_every = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(&path, &out);
     assert!(!o.status.success());
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
@@ -213,8 +180,11 @@ fn failed_dynamic_run_keeps_its_rows() {
 #[test]
 fn sweep_writes_work_precision() {
     let dir = tmp("sweep");
-    let path = dir.join("p.toml");
-    std::fs::write(&path, pendulum_text().replace("t_end = 2.0", "t_end = 0.1")).unwrap();
+    let path = write(
+        &dir,
+        "p.toml",
+        &pendulum_text().replace("t_end = 2.0", "t_end = 0.1"),
+    );
     let out = dir.join("out");
     let st = bin()
         .args(["sweep"])
@@ -254,10 +224,10 @@ fn sweep_writes_work_precision() {
 #[test]
 fn sweep_over_meshes() {
     let dir = tmp("sweep_meshes");
-    let path = dir.join("c.toml");
-    std::fs::write(
-        &path,
-        r#"
+    let path = write(
+        &dir,
+        "c.toml",
+        &r#"
 [mesh]
 element = "brick"
 size = [1.0, 0.2, 0.2]
@@ -280,8 +250,7 @@ name = "tip"
 kind = "position"
 point = [1.0, 0.1, 0.1]
 "#,
-    )
-    .unwrap();
+    );
     let out = dir.join("out");
     let st = bin()
         .arg("sweep")

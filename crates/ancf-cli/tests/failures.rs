@@ -4,23 +4,16 @@
 
 mod common;
 
-use common::{bin, scene, summary, tmp};
+use common::{bin, run, run_cmd, scene, summary, tmp, write};
 use std::process::{Command, Stdio};
 
 /// Run `text` as a scene file; the run must fail (exit code 1) and leave a failed summary whose
 /// error contains every one of `want` (as does the message on stderr).
 fn assert_failed_run(tag: &str, text: &str, want: &[&str]) {
     let dir = tmp(tag);
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, text).unwrap();
+    let path = write(&dir, "scene.toml", &text);
     let out = dir.join("out");
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(&path, &out);
     assert_eq!(o.status.code(), Some(1), "{tag}: {o:?}");
     let stderr = String::from_utf8_lossy(&o.stderr);
     let s = summary(&out);
@@ -95,13 +88,7 @@ fn unknown_element_leaves_a_failed_summary() {
 fn missing_scene_file_leaves_a_failed_summary() {
     let dir = tmp("missing");
     let out = dir.join("out");
-    let o = bin()
-        .arg("run")
-        .arg(dir.join("nope.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(dir.join("nope.toml"), &out);
     assert_eq!(o.status.code(), Some(1));
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
@@ -119,11 +106,7 @@ fn interrupt_long_run(tag: &str, signal: &str, code: i32) {
         .replace("output_every = 5", "output_every = 1");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let child = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
+    let child = run_cmd(&path, &out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -188,11 +171,7 @@ fn sigint_during_a_static_solve_writes_its_summary() {
         .replace("load_steps = 4", "load_steps = 200");
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let child = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
+    let child = run_cmd(&path, &out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()

@@ -9,7 +9,7 @@
 mod common;
 
 use ancf_core::checkpoint::{Checkpoint, Scheme};
-use common::{bin, scene, summary, tmp};
+use common::{bin, scene, summary, tmp, write};
 use std::path::Path;
 use std::process::Output;
 
@@ -96,8 +96,7 @@ fn assert_same_run(a: &Path, b: &Path) {
 /// after `k2` more, resumed to the end.
 fn split_run(name: &str, scene: &str, k1: usize, k2: usize) {
     let d = tmp(name);
-    let f = d.join("scene.toml");
-    std::fs::write(&f, scene).unwrap();
+    let f = write(&d, "scene.toml", &scene);
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
     let err = ok(&ancf(&[
@@ -155,12 +154,11 @@ fn an_explicit_run_stopped_twice_resumes_bitwise() {
 #[test]
 fn a_killed_run_resumes_from_its_last_checkpoint() {
     let d = tmp("kill");
-    let f = d.join("scene.toml");
-    std::fs::write(
-        &f,
-        SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2"),
-    )
-    .unwrap();
+    let f = write(
+        &d,
+        "scene.toml",
+        &SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2"),
+    );
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
     let mut child = bin()
@@ -197,8 +195,7 @@ fn a_killed_run_resumes_from_its_last_checkpoint() {
 #[test]
 fn damaged_checkpoints_and_changed_scenes_are_refused() {
     let d = tmp("errors");
-    let f = d.join("scene.toml");
-    std::fs::write(&f, SOLID).unwrap();
+    let f = write(&d, "scene.toml", &SOLID);
     let b = d.join("b");
     ok(&ancf(&[
         "run",
@@ -231,8 +228,7 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
     fails(&["checkpoint.bin", "checksum"]);
     std::fs::write(&ck, &good).unwrap();
     // a changed scene: the field and both values named
-    let changed = d.join("changed.toml");
-    std::fs::write(&changed, SOLID.replace("dt = 2e-3", "dt = 1e-3")).unwrap();
+    let changed = write(&d, "changed.toml", &SOLID.replace("dt = 2e-3", "dt = 1e-3"));
     let o = ancf(&["run", s(&changed), "--resume", s(&b)]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{bin, scene_path, summary, tmp};
+use common::{bin, run_cmd, scene_path, summary, tmp, write};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -13,14 +13,7 @@ use std::process::{Command, Output, Stdio};
 
 /// `ancf run SCENE --out DIR ARGS...` with stderr piped (not a terminal).
 fn run(scene: &str, out: &Path, args: &[&str]) -> Output {
-    bin()
-        .arg("run")
-        .arg(scene)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .output()
-        .unwrap()
+    run_cmd(scene, out).args(args).output().unwrap()
 }
 
 fn keys(v: &Value) -> BTreeSet<String> {
@@ -284,8 +277,7 @@ fn run_takes_overrides() {
         .unwrap()
         .replace("dt = 2e-3", "dt = 0.0");
     assert!(text.contains("dt = 0.0"), "the scene's dt line changed");
-    let bad = dir.join("bad.toml");
-    std::fs::write(&bad, text).unwrap();
+    let bad = write(&dir, "bad.toml", &text);
     let o = run(bad.to_str().unwrap(), &dir.join("out"), &SHORT);
     assert_eq!(o.status.code(), Some(1), "dt = 0 must fail without --dt");
     let mut args = SHORT.to_vec();

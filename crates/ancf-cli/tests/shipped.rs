@@ -11,7 +11,7 @@
 mod common;
 
 use ancf_core::scene::Scene;
-use common::{bin, scene_path, summary, tmp};
+use common::{run, scene_path, summary, tmp};
 use std::path::{Path, PathBuf};
 
 /// `ancf run scenes/NAME.toml`: the summary, after checking the run and its files.
@@ -19,13 +19,7 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
     let path = PathBuf::from(scene_path(name));
     let scene = Scene::from_file(&path).unwrap();
     let out = tmp(name);
-    let o = bin()
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(&path, &out);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{name}: {stderr}");
     let summary = summary(&out);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, scene, summary, tmp};
+use common::{run, scene, summary, tmp, write};
 
 #[test]
 fn a_failed_sloshing_run_writes_no_nan() {
@@ -13,16 +13,9 @@ fn a_failed_sloshing_run_writes_no_nan() {
         .replace("omega = 3.0", "omega = 300.0")
         .replace("output_every = 2", "output_every = 1")
         .replace("vtu_every = 20", "vtu_every = 0");
-    let scene = dir.join("shaken.toml");
-    std::fs::write(&scene, text).unwrap();
+    let scene = write(&dir, "shaken.toml", &text);
     let out = dir.join("out");
-    let o = bin()
-        .arg("run")
-        .arg(&scene)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = run(&scene, &out);
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("inverted element"), "{err}");

@@ -6,7 +6,7 @@
 mod common;
 
 use ancf_core::scene::{DriveSpec, Scene};
-use common::{bin, scene, tmp};
+use common::{bin, scene, tmp, write};
 
 fn pendulum() -> Scene {
     Scene::from_toml(&scene("pendulum_bricks_curvature")).unwrap()
@@ -214,8 +214,7 @@ fn json_errors_name_the_path() {
 /// `ancf check FILE` on `text`: (exit code, stderr).
 fn check_file(name: &str, text: &str) -> (i32, String, String) {
     let dir = tmp(name);
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, text).unwrap();
+    let path = write(&dir, "scene.toml", &text);
     let out = bin().args(["check"]).arg(&path).output().unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     (

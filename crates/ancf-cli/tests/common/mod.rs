@@ -2,8 +2,9 @@
 //! scenes (their path and text) and a run's `summary.json`.
 #![allow(dead_code)] // each test binary uses a part
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 /// The path of the `ancf` binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_ancf");
@@ -40,4 +41,29 @@ pub fn summary(out: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(out.join("summary.json"))
         .unwrap_or_else(|e| panic!("no summary.json in {}: {e}", out.display()));
     serde_json::from_str(&text).unwrap()
+}
+
+/// `ancf run SCENE --out OUT`, as a command to add arguments to.
+pub fn run_cmd(scene: impl AsRef<OsStr>, out: impl AsRef<OsStr>) -> Command {
+    let mut c = bin();
+    c.arg("run").arg(scene).arg("--out").arg(out);
+    c
+}
+
+/// `ancf run SCENE --out OUT`, run to its end.
+pub fn run(scene: impl AsRef<OsStr>, out: impl AsRef<OsStr>) -> Output {
+    run_cmd(scene, out).output().unwrap()
+}
+
+/// `text` written to `dir/name`; its path.
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The standard error of a command that must have failed (panics if it succeeded).
+pub fn failure(o: &Output) -> String {
+    assert!(!o.status.success(), "the command succeeded: {o:?}");
+    String::from_utf8_lossy(&o.stderr).into_owned()
 }
