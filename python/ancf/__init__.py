@@ -20,6 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from . import _ancf, _progress, io, scenes
+from ._columns import NOT_PROBES
 from ._status import Status
 from .errors import (
     AncfError,
@@ -411,21 +412,7 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
                 for p in base.get("probe", [])
             ]
         out = Scene.from_dict(d).with_dynamics(dt=dt, rho_inf=rho).run()
-        skip = {
-            "t",
-            "summary",
-            "status",
-            "state",
-            "states",
-            "strain",
-            "kinetic",
-            "strain_energy",
-            "external_work",
-            "dissipated",
-            "violation",
-            "newton",
-        }
-        cols = [k for k in out if k not in skip]
+        cols = [k for k in out if k not in NOT_PROBES]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 
     ref, _ = final(meshes[-1], reference_dt, rho_inf[0])

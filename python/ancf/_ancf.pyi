@@ -24,8 +24,10 @@ __all__ = [
     "TimeFunction",
     "Scene",
     "__version__",
+    "TRAILING_COLUMNS",
 ]
 __version__: str
+TRAILING_COLUMNS: list[str]
 
 #: ``callback(step_info) -> bool | None`` of the long runs (True stops the run).
 _StepCallback = Callable[[dict[str, Any]], bool | None]

@@ -34,27 +34,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ._columns import NOT_PROBES
 from ._status import Status, is_finished
 
 __all__ = ["Run", "study", "sequential", "run_one", "apply_overrides", "local_client"]
 
-#: Series of a scene run that are not probe columns (left out of the ``final_*`` columns).
-_NOT_PROBES = {
-    "t",
-    "summary",
-    "status",
-    "state",
-    "states",
-    "states_t",
-    "strain",
-    "e",
-    "kinetic",
-    "strain_energy",
-    "external_work",
-    "dissipated",
-    "violation",
-    "newton",
-}
 #: Summary fields copied into the table (when the run has them).
 _SUMMARY = (
     "element",
@@ -172,7 +156,7 @@ def run_one(scene: dict, overrides: dict | None = None, series: bool = False) ->
             row[k] = summary[k]
     row["run_time"] = summary.get("wall_time")
     for k, v in out.items():
-        if k in _NOT_PROBES:
+        if k in NOT_PROBES:
             continue
         a = np.asarray(v)
         if a.ndim == 1 and a.size:

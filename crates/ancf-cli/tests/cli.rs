@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, failure, run, scene, scene_path, summary, tmp, write};
+use common::{bin, failure, run, run_error, scene, scene_path, summary, tmp, write};
 
 fn scene_text() -> String {
     scene("cantilever")
@@ -38,14 +38,10 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
 
 #[test]
 fn misspelled_field_is_named() {
-    let dir = tmp("bad");
-    let path = write(
-        &dir,
-        "bad.toml",
+    let err = run_error(
+        "bad",
         &scene_text().replace("young_modulus", "youngs_modulus"),
     );
-    let o = run(&path, dir.join("out"));
-    let err = failure(&o);
     assert!(
         // the field, and where it is: `bad.toml:<line>)` and the caret line
         err.contains("youngs_modulus") && err.contains("bad.toml:") && err.contains('^'),
@@ -134,14 +130,10 @@ fn dynamic_pendulum_scene_writes_probes() {
 
 #[test]
 fn dynamic_scene_errors_name_the_field() {
-    let dir = tmp("dynbad");
-    let path = write(
-        &dir,
-        "bad.toml",
+    let err = run_error(
+        "dynbad",
         &pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
     );
-    let o = run(&path, dir.join("out"));
-    let err = failure(&o);
     assert!(
         err.contains("kind = \"acceleration\"")
             && err.contains(".kind must be one of \"position\"")

@@ -492,23 +492,13 @@ pub fn to_array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>>
     PyArray1::from_vec(py, v)
 }
 
-pub fn to_array2<'py>(
+/// `v` (row-major) as a (rows, cols) array of floats or indices.
+pub fn to_array2<'py, T: numpy::Element>(
     py: Python<'py>,
-    v: Vec<f64>,
+    v: Vec<T>,
     rows: usize,
     cols: usize,
-) -> Bound<'py, PyArray2<f64>> {
-    Array2::from_shape_vec((rows, cols), v)
-        .expect("shape matches")
-        .into_pyarray(py)
-}
-
-pub fn to_index_array2<'py>(
-    py: Python<'py>,
-    v: Vec<i64>,
-    rows: usize,
-    cols: usize,
-) -> Bound<'py, PyArray2<i64>> {
+) -> Bound<'py, PyArray2<T>> {
     Array2::from_shape_vec((rows, cols), v)
         .expect("shape matches")
         .into_pyarray(py)

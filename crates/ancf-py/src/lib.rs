@@ -33,5 +33,10 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cli::_cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(cli::_scene_schema, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // the names of the recorded series after `t` (the columns after the probes of probes.csv)
+    m.add(
+        "TRAILING_COLUMNS",
+        ancf_core::scene::TRAILING_COLUMNS.to_vec(),
+    )?;
     Ok(())
 }

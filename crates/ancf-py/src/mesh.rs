@@ -255,7 +255,7 @@ impl PyMesh {
             .iter()
             .map(|&i| i as i64)
             .collect();
-        to_index_array2(py, v, self.inner.n_elements(), npe)
+        to_array2(py, v, self.inner.n_elements(), npe)
     }
     /// (n_dofs,) stress-free state e_o; node k: e_o[12k:12k+12] = [r, r_X1, r_X2, r_X3].
     fn reference_state<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -4,10 +4,12 @@
 //! Solver settings left `None` take the core's defaults (`StaticOptions::default()`,
 //! `DynamicOptions::default()`): the one place they are stated.
 
-use ancf_core::dynamics::{DynamicOptions, LinearSolverKind, StepInfo};
+use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
 use ancf_core::quadrature::rule_for;
+use ancf_core::scene::problem::Problem;
+use ancf_core::scene::{Row, TRAILING_COLUMNS};
 use ancf_core::{CancelToken, Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -51,7 +53,7 @@ fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
 /// states and the last state.
 #[derive(Default)]
 struct Series {
-    columns: Vec<[f64; 7]>,
+    columns: Vec<[f64; 1 + TRAILING_COLUMNS.len()]>,
     probes: Vec<f64>,
     /// Keep the full state every `states_every` steps (0: none).
     states_every: usize,
@@ -61,45 +63,31 @@ struct Series {
     last_v: Vec<f64>,
 }
 
-/// The names of the series, the same as the trailing columns of a scene's probes.csv
-/// (`ancf_core::scene::TRAILING_COLUMNS`) after `t`.
-const SERIES_NAMES: [&str; 7] = [
-    "t",
-    "kinetic",
-    "strain_energy",
-    "external_work",
-    "violation",
-    "newton",
-    "dissipated",
-];
-
 impl Series {
-    fn push(&mut self, info: &StepInfo, e: &[f64], ev: &[f64]) {
+    /// An output row: `values` holds the probes' `n_probe_values`, then the recorded values.
+    fn push(&mut self, row: &Row<'_>, n_probe_values: usize) {
         let step = self.columns.len();
-        self.columns.push([
-            info.t,
-            info.kinetic,
-            info.strain,
-            info.external_work,
-            info.constraint_violation,
-            info.newton_iterations as f64,
-            info.dissipated,
-        ]);
+        let (probes, recorded) = row.values.split_at(n_probe_values);
+        let mut r = [row.t; 1 + TRAILING_COLUMNS.len()];
+        r[1..].copy_from_slice(recorded);
+        self.columns.push(r);
+        self.probes.extend_from_slice(probes);
         if self.states_every > 0 && step.is_multiple_of(self.states_every) {
-            self.states.extend_from_slice(e);
-            self.states_t.push(info.t);
+            self.states.extend_from_slice(row.e);
+            self.states_t.push(row.t);
         }
         self.last_e.clear();
-        self.last_e.extend_from_slice(e);
+        self.last_e.extend_from_slice(row.e);
         self.last_v.clear();
-        self.last_v.extend_from_slice(ev);
+        self.last_v.extend_from_slice(row.v);
     }
 
     /// The series as a dict of numpy arrays; `probes` is (steps, n_probes, 3); `state` and
     /// `velocity` the last (n,), `states` (k, n) at `states_t` (k,) when asked for.
     fn to_dict<'py>(&self, py: Python<'py>, n_probes: usize) -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);
-        for (k, name) in SERIES_NAMES.iter().enumerate() {
+        // `t`, then the columns after the probes of a scene's probes.csv
+        for (k, name) in std::iter::once("t").chain(TRAILING_COLUMNS).enumerate() {
             let col: Vec<f64> = self.columns.iter().map(|r| r[k]).collect();
             out.set_item(name, to_array1(py, col))?;
         }
@@ -123,22 +111,22 @@ impl Series {
 /// violation and copies of the state and velocity (n,).
 fn step_info<'py>(
     py: Python<'py>,
-    step: usize,
-    info: &StepInfo,
-    e: &[f64],
-    ev: &[f64],
+    row: &Row<'_>,
+    n_probe_values: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("t", info.t)?;
-    d.set_item("step", step)?;
-    d.set_item("newton", info.newton_iterations)?;
-    d.set_item("kinetic", info.kinetic)?;
-    d.set_item("strain_energy", info.strain)?;
-    d.set_item("external_work", info.external_work)?;
-    d.set_item("dissipated", info.dissipated)?;
-    d.set_item("violation", info.constraint_violation)?;
-    d.set_item("state", to_array1(py, e.to_vec()))?;
-    d.set_item("velocity", to_array1(py, ev.to_vec()))?;
+    d.set_item("t", row.t)?;
+    d.set_item("step", row.step)?;
+    for (name, v) in TRAILING_COLUMNS.iter().zip(&row.values[n_probe_values..]) {
+        if *name == "newton" {
+            // a count: an int, as the summary's
+            d.set_item(name, *v as usize)?;
+        } else {
+            d.set_item(name, v)?;
+        }
+    }
+    d.set_item("state", to_array1(py, row.e.to_vec()))?;
+    d.set_item("velocity", to_array1(py, row.v.to_vec()))?;
     Ok(d)
 }
 
@@ -585,25 +573,31 @@ impl PyModel {
             states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
             ..Series::default()
         };
+        let n_probes = located.len();
         let watch = Watch::new(callback);
-        let result = py.detach(|| {
-            self.inner
-                .simulate_counted(&red, &e0, &v0, &opts, &mut |info, e, ev| {
-                    let step = series.columns.len();
-                    series.push(info, e, ev);
-                    for p in &located {
-                        p.evaluate(&mesh, e, ev, &mut series.probes)?;
-                    }
+        // the run every front end shares (ancf_core::scene::problem): its rows are the probes'
+        // positions, then the recorded values (TRAILING_COLUMNS)
+        let problem = Problem::flexible(&self.inner, red, e0, v0, located, opts);
+        let outcome = py.detach(|| {
+            problem.run(
+                &mut |row| {
+                    series.push(row, 3 * n_probes);
                     if watch.has_callback() {
-                        watch.step(|py| step_info(py, step, info, e, ev))
+                        watch.step(|py| step_info(py, row, 3 * n_probes))
                     } else {
                         watch.step(|py| Ok(PyDict::new(py)))
                     }
-                })
+                },
+                &mut |_| false,
+                None,
+                ("", ""),
+            )
         });
-        let out = series.to_dict(py, located.len())?;
+        let result = outcome.py(py)?.result;
+        let (opts, red) = (&problem.run.options, &problem.run.reduction);
+        let out = series.to_dict(py, n_probes)?;
         out.set_item("n_reduced", red.n_reduced)?;
-        finish_run(py, out, &opts, result, watch)
+        finish_run(py, out, opts, result, watch)
     }
 
     /// Static equilibrium; settings left None take `StaticOptions::default()`. Returns the state

@@ -131,3 +131,26 @@ def execute_outputs(runs: list, client=None) -> tuple[list[dict], list]:
         outs.append(row.pop("output", None))
         rows.append(row)
     return rows, outs
+
+
+def plot_u3_v3_grid(series: dict, meshes, first_figure: int, what: str, title: str, path) -> None:
+    """The paper's 2 x 2 figure groups: u3 (top) and v3 (bottom) of a point against t, one mesh
+    a column, plain solid and curvature dashed (``series[f"{mesh}_{variant}"]`` with ``t``, ``u3``
+    and ``v3``); the panels are Figs. ``first_figure + 2 col + row``; a PNG at ``path``."""
+    plt = pyplot()
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    labels = {"u3": ("displacement", "$u_3$ [m]"), "v3": ("velocity", "$v_3$ [m/s]")}
+    for col, mesh in enumerate(meshes):
+        for row, q in enumerate(("u3", "v3")):
+            ax = axes[row, col]
+            for variant, style in (("plain", "-"), ("curvature", "--")):
+                v = series[f"{mesh}_{variant}"]
+                ax.plot(v["t"], v[q], style, label=variant)
+            n = first_figure + 2 * col + row
+            ax.set_title(f"Fig. {n}: {mesh}, {what} $X_3$ {labels[q][0]}")
+            ax.set_ylabel(labels[q][1])
+            ax.legend()
+            if row == 1:
+                ax.set_xlabel("t [s]")
+    fig.suptitle(title)
+    save(fig, path)

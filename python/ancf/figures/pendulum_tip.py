@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _pendulum
-from ._common import pyplot, save
+from ._common import plot_u3_v3_grid
 
 TITLE = r"Figs. 5-8: tip A, $X_3$ displacement and velocity (soft pendulum)"
 
@@ -49,21 +49,4 @@ def plot(result: dict, path) -> None:
     """Figs. 5-8 as a 2 x 2 grid: u3 (top) and v3 (bottom) of the tip A against t, bricks left,
     tets right, plain solid, curvature dashed, from ``result`` of :func:`run`; a PNG at
     ``path``."""
-    plt = pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
-    s = result["series"]
-    labels = {"u3": ("displacement", "$u_3$ [m]"), "v3": ("velocity", "$v_3$ [m/s]")}
-    for col, mesh in enumerate(_pendulum.MESHES):
-        for row, q in enumerate(("u3", "v3")):
-            ax = axes[row, col]
-            for variant, style in (("plain", "-"), ("curvature", "--")):
-                v = s[f"{mesh}_{variant}"]
-                ax.plot(v["t"], v[q], style, label=variant)
-            n = 5 + 2 * col + row
-            ax.set_title(f"Fig. {n}: {mesh}, tip A $X_3$ {labels[q][0]}")
-            ax.set_ylabel(labels[q][1])
-            ax.legend()
-            if row == 1:
-                ax.set_xlabel("t [s]")
-    fig.suptitle(TITLE)
-    save(fig, path)
+    plot_u3_v3_grid(result["series"], _pendulum.MESHES, 5, "tip A", TITLE, path)

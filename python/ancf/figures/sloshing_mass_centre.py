@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _sloshing
-from ._common import pyplot, save
+from ._common import plot_u3_v3_grid
 
 TITLE = r"Figs. 18-21: sloshing, mass centre $X_3$ displacement and velocity"
 
@@ -48,19 +48,4 @@ def plot(result: dict, path) -> None:
     """Figs. 18-21 as a 2 x 2 grid: u3 (top) and v3 (bottom) of the mass centre against t,
     bricks left, tets right, plain solid, curvature dashed, from ``result`` of :func:`run`; a
     PNG at ``path``."""
-    plt = pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
-    what = {"u3": ("displacement", "$u_3$ [m]"), "v3": ("velocity", "$v_3$ [m/s]")}
-    for col, mesh in enumerate(_sloshing.MESHES):
-        for row, q in enumerate(("u3", "v3")):
-            ax = axes[row, col]
-            for variant, style in (("plain", "-"), ("curvature", "--")):
-                v = result["series"][f"{mesh}_{variant}"]
-                ax.plot(v["t"], v[q], style, label=variant)
-            ax.set_title(f"Fig. {18 + 2 * col + row}: {mesh}, mass centre $X_3$ {what[q][0]}")
-            ax.set_ylabel(what[q][1])
-            ax.legend()
-            if row == 1:
-                ax.set_xlabel("t [s]")
-    fig.suptitle(TITLE)
-    save(fig, path)
+    plot_u3_v3_grid(result["series"], _sloshing.MESHES, 18, "mass centre", TITLE, path)

@@ -67,3 +67,10 @@ pub fn failure(o: &Output) -> String {
     assert!(!o.status.success(), "the command succeeded: {o:?}");
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// The error `ancf run` gives for the scene `text` (written to `bad.toml` in the fresh folder
+/// `name`; panics if the run succeeded).
+pub fn run_error(name: &str, text: &str) -> String {
+    let dir = tmp(name);
+    failure(&run(write(&dir, "bad.toml", text), dir.join("out")))
+}

@@ -156,6 +156,31 @@ pub struct StepInfo {
     pub constraint_violation: f64,
 }
 
+/// The names of a step's recorded values, in the order of [`StepInfo::recorded`]: the columns
+/// after the probes on every row of a scene's probes.csv, and the series of `Model.simulate`.
+pub const TRAILING_COLUMNS: [&str; 6] = [
+    "kinetic",
+    "strain_energy",
+    "external_work",
+    "dissipated",
+    "violation",
+    "newton",
+];
+
+impl StepInfo {
+    /// The step's recorded values, named by [`TRAILING_COLUMNS`] (in that order).
+    pub fn recorded(&self) -> [f64; 6] {
+        [
+            self.kinetic,
+            self.strain,
+            self.external_work,
+            self.dissipated,
+            self.constraint_violation,
+            self.newton_iterations as f64,
+        ]
+    }
+}
+
 /// Summary of a run (of a run that ended early: the counters up to there, see [`Unfinished`]).
 #[derive(Debug, Clone, Default)]
 pub struct DynamicSummary {

@@ -72,6 +72,7 @@ pub mod canonical;
 pub mod check;
 pub mod locate;
 mod observer;
+pub mod problem;
 pub mod schema;
 pub mod spec;
 pub mod validate;
@@ -86,10 +87,8 @@ use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::output::probe::Probe;
 use crate::statics::{StaticOptions, StaticProblem, StaticSolution};
-use build::{field, DynamicRun};
-use observer::{
-    hand_out_stop_row, mesh_report, row_values, wall_forces, Carried, MeshReport, PendingRow,
-};
+use build::field;
+use observer::{mesh_report, MeshReport};
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -118,15 +117,9 @@ pub struct Row<'a> {
 /// What [`Scene::run_dynamic_rows`] hands the rows to.
 pub type RowObserver<'a> = dyn FnMut(&Row<'_>) -> Result<()> + 'a;
 
-/// The columns after the probe values on every row of a dynamic run.
-pub const TRAILING_COLUMNS: [&str; 6] = [
-    "kinetic",
-    "strain_energy",
-    "external_work",
-    "dissipated",
-    "violation",
-    "newton",
-];
+/// The columns after the probe values on every row of a dynamic run (the step's recorded
+/// values, [`crate::dynamics::StepInfo::recorded`]).
+pub use crate::integrator::TRAILING_COLUMNS;
 
 /// Checkpoints of a scene run ([`Scene::run_dynamic_checkpointed`], see
 /// [`crate::checkpoint`]).
@@ -502,7 +495,7 @@ impl Scene {
         &self,
         observe: &mut RowObserver<'_>,
         stop: &mut dyn FnMut(usize) -> bool,
-        mut plan: Option<CheckpointPlan<'_>>,
+        plan: Option<CheckpointPlan<'_>>,
     ) -> std::result::Result<DynamicReport, Box<FailedRun>> {
         let unbuilt = |error| {
             Box::new(FailedRun {
@@ -521,98 +514,23 @@ impl Scene {
         build::dynamics(self).map_err(unbuilt)?;
         let parts = build::parts(self).map_err(unbuilt)?;
         let run = build::dynamic_run(self, &parts).map_err(unbuilt)?;
-        let model = &parts.model;
-        let DynamicRun {
-            system,
-            reduction: red,
-            e0,
-            v0,
-            probes,
-            options: opts,
-            integrator,
-            output_every,
-        } = run;
-        let t_end = opts.t_end;
-        let walls = wall_forces(model, &parts.walls, &opts, &red, system.is_none());
-        let carried = Carried::new(walls.map_err(unbuilt)?, resume).map_err(unbuilt)?;
-        let carried = std::cell::RefCell::new(carried);
-        // the row of a stop at a step that is not an output step: handed out after the save
-        let mut pending: Option<PendingRow> = None;
-        let mut values = Vec::new();
-        let mut record = |info: &crate::dynamics::StepInfo, e: &[f64], ev: &[f64]| -> Result<()> {
-            let mut c = carried.borrow_mut();
-            c.max_violation = c.max_violation.max(info.constraint_violation);
-            c.last = (info.kinetic, info.strain);
-            let step = c.step;
-            let stopped = stop(step);
-            c.walls.step(model, info.t, e, ev)?;
-            let regular = step.is_multiple_of(output_every) || info.t >= t_end;
-            let mut row = || -> Result<()> {
-                if !(stopped || regular) {
-                    return Ok(());
-                }
-                row_values(&probes, model, &c.walls, info, e, ev, &mut values)?;
-                let row = Row {
-                    step,
-                    t: info.t,
-                    values: &values,
-                    e,
-                    v: ev,
-                    model,
-                };
-                if regular {
-                    observe(&row)
-                } else {
-                    pending = Some(PendingRow::of(&row));
-                    Ok(())
-                }
-            };
-            let seen = row();
-            // the step is done whatever the observer said: an observer that stops the run
-            // (the Python callback's `Interrupted`) is followed by the checkpoint of this
-            // step, whose observer state must count it (else the resumed run's rows and
-            // output steps come one step late)
-            c.step += 1;
-            seen?;
-            if stopped {
-                return Err(AncfError::Interrupted(format!(
-                    "stopped at t = {:.6} (step {step}) on request",
-                    info.t
-                )));
-            }
-            Ok(())
+        let problem = problem::Problem {
+            model: &parts.model,
+            walls: &parts.walls,
+            run,
         };
-        let every = plan.as_ref().map_or(0, |p| p.every);
-        let has_plan = plan.is_some();
-        let mut save_state = |state: &crate::checkpoint::SchemeState| -> Result<()> {
-            let Some(p) = plan.as_mut() else {
-                return Ok(());
-            };
-            (p.save)(carried.borrow().checkpoint(&scene_json, &scene_hash, state))
-        };
-        let mut hook = crate::integrator::CheckpointHook {
-            every,
-            save: &mut save_state,
-        };
-        let hook = has_plan.then_some(&mut hook);
-        let start = resume.map(|ck| &ck.state);
-        let res = match &system {
-            None if integrator == IntegratorKind::CentralDifference => {
-                model.simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook)
-            }
-            None => model.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
-            Some(sys) => sys.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
-        };
-        let res = hand_out_stop_row(res, pending.take(), observe, model);
-        let c = carried.into_inner();
+        let out = problem
+            .run(observe, stop, plan, (&scene_json, &scene_hash))
+            .map_err(unbuilt)?;
+        let (model, red, opts) = (problem.model, &problem.run.reduction, &problem.run.options);
         let report = |sum: &crate::dynamics::DynamicSummary| {
-            self.dynamic_report(mesh_report(model, &red), &opts, sum, &c)
+            self.dynamic_report(mesh_report(model, red), opts, sum, &out)
         };
-        match res {
-            Ok(sum) => Ok(report(&sum)),
+        match &out.result {
+            Ok(sum) => Ok(report(sum)),
             Err(u) => Err(Box::new(FailedRun {
                 report: Some(report(&u.summary)),
-                error: u.error,
+                error: u.error.clone(),
             })),
         }
     }
@@ -624,7 +542,7 @@ impl Scene {
         sizes: MeshReport,
         opts: &crate::dynamics::DynamicOptions,
         sum: &crate::dynamics::DynamicSummary,
-        c: &Carried<'_>,
+        out: &problem::Outcome,
     ) -> DynamicReport {
         DynamicReport {
             element: sizes.element,
@@ -642,9 +560,9 @@ impl Scene {
             wall_time_s: sum.wall_time,
             t_final: sum.t_final,
             smallest_step: sum.smallest_step,
-            max_constraint_violation: c.max_violation,
-            final_kinetic: c.last.0,
-            final_strain: c.last.1,
+            max_constraint_violation: out.max_violation,
+            final_kinetic: out.last_energies.0,
+            final_strain: out.last_energies.1,
             time_split_s: sum.timings,
             peak_memory_bytes: sum.peak_memory,
             warnings: crate::integrator::run_warnings(opts, sum),

@@ -92,14 +92,7 @@ pub(super) fn row_values(
         p.evaluate(model.mesh(), e, ev, values)?;
     }
     walls.evaluate(model, values)?;
-    values.extend_from_slice(&[
-        info.kinetic,
-        info.strain,
-        info.external_work,
-        info.dissipated,
-        info.constraint_violation,
-        info.newton_iterations as f64,
-    ]);
+    values.extend_from_slice(&info.recorded());
     Ok(())
 }
 
