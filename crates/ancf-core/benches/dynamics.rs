@@ -13,19 +13,30 @@ use ancf_core::loads::nodes_on_plane;
 use ancf_core::{Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
 use std::sync::Arc;
 
-fn falling(cells: [usize; 3]) {
-    let mesh =
-        Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
+#[path = "../tests/common/pendulum.rs"]
+mod pendulum;
+
+/// A box of `kind` elements (the paper's SVK: E 1.2e6, nu 0.3, rho 1500) clamped at X1 = 0:
+/// (mesh, model, reduction).
+fn clamped(
+    kind: ElementKind,
+    size: [f64; 3],
+    cells: [usize; 3],
+) -> (Arc<Mesh>, Model, ancf_core::Reduction) {
+    let mesh = Arc::new(Mesh::box_mesh(size, cells, kind, [0.0; 3]).unwrap());
     let m = Model::new(
         mesh.clone(),
         Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
     )
     .unwrap();
     let mut c = Constraints::new(mesh.clone());
-    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
-    }
+    c.clamp_plane(0, 0.0).unwrap();
     let red = c.reduce().unwrap();
+    (mesh, m, red)
+}
+
+fn falling(cells: [usize; 3]) {
+    let (mesh, m, red) = clamped(ElementKind::Brick3843, [1.0, 0.2, 0.2], cells);
     let opts = DynamicOptions {
         dt: 1e-3,
         t_end: 0.5,
@@ -78,28 +89,14 @@ fn falling(cells: [usize; 3]) {
 }
 
 fn pendulum() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, m) = pendulum::bar();
     for with_curvature in [false, true] {
         let rot = Rotation {
             axis: [0.0, 1.0, 0.0],
             point: [0.0, 0.0, 0.1],
             rate: 2.0,
         };
-        let mut c = Constraints::new(mesh.clone());
-        for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-            c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
-        }
-        if with_curvature {
-            c.curvature_continuity_on_interfaces().unwrap();
-        }
-        let red = c.reduce().unwrap();
+        let red = pendulum::driven(&mesh, &rot, with_curvature);
         let e0 = mesh.reference_state().to_vec();
         let v0 = rot.rigid_velocity(&mesh).unwrap();
         for dt in [4e-3, 2e-3, 1e-3] {
@@ -139,18 +136,7 @@ fn scaling(n: usize, solver: LinearSolverKind) -> f64 {
 
 /// [`scaling`] for any element kind (the hex8 meshes: positions only, 3 DOF per node).
 fn scaling_of(kind: ElementKind, n: usize, solver: LinearSolverKind) -> f64 {
-    let mesh = Arc::new(Mesh::box_mesh([1.0, 1.0, 1.0], [n; 3], kind, [0.0; 3]).unwrap());
-    let slots: Vec<usize> = (0..mesh.dofs_per_node() / 3).collect();
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &slots).unwrap();
-    }
-    let red = c.reduce().unwrap();
+    let (mesh, m, red) = clamped(kind, [1.0, 1.0, 1.0], [n; 3]);
     let e0 = mesh.reference_state().to_vec();
     let v0 = vec![0.0; m.n_dofs()];
     let mut per_step = 0.0;

@@ -8,6 +8,7 @@
 
 #[path = "common/cli.rs"]
 mod cli;
+use ancf_core::element::Element;
 use ancf_core::scene::Scene;
 
 fn main() {
@@ -62,17 +63,12 @@ fn main() {
     let scene = Scene::from_toml(&text).unwrap();
     let mesh = scene.build_mesh().unwrap();
     let every: usize = cli::arg(&args, "--every").map_or(5, |s| s.parse().unwrap());
-    let corners = [
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [1.0, 0.0, 1.0],
-        [1.0, 1.0, 1.0],
-        [0.0, 1.0, 1.0],
-        [0.5, 0.5, 0.5],
-    ];
+    // the element's corners (its node parameters) and its centre
+    let element = mesh.kind().element();
+    let mut corners: Vec<[f64; 3]> = (0..element.n_nodes())
+        .map(|k| element.node_param(k))
+        .collect();
+    corners.push([0.5, 0.5, 0.5]);
     let x0 = mesh.reference_state().to_vec();
     let mut count = 0usize;
     let start = std::time::Instant::now();

@@ -24,13 +24,11 @@ struct Run {
 }
 
 fn cantilever(n: usize, nu: f64, clamp_rx1: bool, load: [f64; 3]) -> (Model, Vec<f64>, Run) {
-    let mesh =
-        Arc::new(Mesh::box_mesh([L, B, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(
-        mesh.clone(),
+    let (mesh, m) = common::bar(
+        [L, B, H],
+        [n, 1, 1],
         Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap()),
-    )
-    .unwrap();
+    );
     let root = nodes_on_plane(&mesh, 0, 0.0).unwrap();
     let mut fixed = Vec::new();
     for &r in &root {
@@ -43,16 +41,7 @@ fn cantilever(n: usize, nu: f64, clamp_rx1: bool, load: [f64; 3]) -> (Model, Vec
     let area = B * H;
     let t = [load[0] / area, load[1] / area, load[2] / area];
     let forces = traction_forces(&mesh, 0, L, &|_| t).unwrap();
-    let sol = m
-        .solve_static(
-            &StaticProblem {
-                fixed_dofs: fixed,
-                forces: Some(forces),
-                ..Default::default()
-            },
-            &StaticOptions::default(),
-        )
-        .unwrap();
+    let sol = common::solve_fixed(&m, fixed, forces);
     let (el, xi) = mesh.locate([L, B / 2.0, H / 2.0]).unwrap();
     let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();
     let d = if load[2] != 0.0 {
@@ -170,34 +159,17 @@ fn twist_of_a_square_bar() {
     let j = 0.140577 * a.powi(4);
     let torque = 1.0;
     let ip = a.powi(4) / 6.0;
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [L, a, a],
-            [10, 3, 3],
-            ElementKind::Brick3843,
-            [0.0, -a / 2.0, -a / 2.0],
-        )
-        .unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
+    let (mesh, m) = common::bar_at(
+        [L, a, a],
+        [10, 3, 3],
+        [0.0, -a / 2.0, -a / 2.0],
         Arc::new(SaintVenantKirchhoff::new(E, nu, 1000.0).unwrap()),
-    )
-    .unwrap();
+    );
     let root = nodes_on_plane(&mesh, 0, 0.0).unwrap();
     let fixed = m.node_dofs(&root).unwrap();
     let k = torque / ip;
     let forces = traction_forces(&mesh, 0, L, &|x| [0.0, -k * x[2], k * x[1]]).unwrap();
-    let sol = m
-        .solve_static(
-            &StaticProblem {
-                fixed_dofs: fixed,
-                forces: Some(forces),
-                ..Default::default()
-            },
-            &StaticOptions::default(),
-        )
-        .unwrap();
+    let sol = common::solve_fixed(&m, fixed, forces);
     let theta = |x1: f64| {
         let (el, xi) = mesh.locate([x1, a / 2.0, 0.0]).unwrap();
         let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();

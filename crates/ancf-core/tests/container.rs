@@ -2,44 +2,25 @@
 //! wall reaction forces (force ON the wall BY the fluid, N; see `ancf_core::scene::walls`).
 
 mod common;
+use common::col;
 
 use ancf_core::scene::Scene;
 
-/// The 1 m water cube (2 x 2 x 2 bricks) with a `[container]` section and dynamics appended.
+/// The 1 m water cube (2 x 2 x 2 bricks, `tests/data/water_cube_bricks.toml`) with a `[container]`
+/// section and dynamics appended.
 fn scene(extra: &str) -> Scene {
     Scene::from_toml(&scene_text(extra)).unwrap()
 }
 
 /// The text of [`scene`].
 fn scene_text(extra: &str) -> String {
-    format!(
-        r#"
-[mesh]
-element = "brick"
-size = [1.0, 1.0, 1.0]
-cells = [2, 2, 2]
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-{extra}
-"#
-    )
+    format!("{}{extra}\n", include_str!("data/water_cube_bricks.toml"))
 }
 
 /// Run and return (columns, rows of (t, values)).
-fn run(s: &Scene) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
-    let mut rows = Vec::new();
-    s.run_dynamic(&mut |_, t, v, _| {
-        rows.push((t, v.to_vec()));
-        Ok(())
-    })
-    .unwrap();
-    (s.probe_columns(), rows)
-}
-
-fn column(cols: &[String], name: &str) -> usize {
-    cols.iter().position(|c| c == name).unwrap()
+fn run(s: &Scene) -> (Vec<String>, common::Rows) {
+    let (cols, rows, _) = common::run_scene(s);
+    (cols, rows)
 }
 
 fn build_error(extra: &str) -> String {
@@ -83,34 +64,16 @@ fn material_fields_are_checked_per_model() {
 /// exact up to the settling left after 2 s: tolerance 0.1% (the brief's).
 #[test]
 fn hydrostatic_bottom_force_is_the_weight() {
-    let s = scene(
-        r#"
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 100.0
-bulk_modulus = 1.0e6
-bulk_viscosity = 2.0e4
-
-[dynamics]
-t_end = 2.0
-dt = 0.01
-rho_inf = 0.5
-output_every = 10
-
-[container]
-size = [1.0, 1.0, 1.0]
-"#,
-    );
+    let s = scene(include_str!("data/hydrostatic_column.toml"));
     let (cols, rows) = run(&s);
     let (_, last) = rows.last().unwrap();
-    let fz = last[column(&cols, "wall_bottom_fz")];
+    let fz = last[col(&cols, "wall_bottom_fz")];
     let weight = 1000.0 * 9.81 * 1.0;
     println!("bottom fz = {fz} N (weight {weight} N)");
     assert!((fz + weight).abs() < 1e-3 * weight, "bottom fz = {fz}");
     // the side walls carry the horizontal pressure, symmetric: x- and x+ opposite
-    let fxm = last[column(&cols, "wall_x-_fx")];
-    let fxp = last[column(&cols, "wall_x+_fx")];
+    let fxm = last[col(&cols, "wall_x-_fx")];
+    let fxp = last[col(&cols, "wall_x+_fx")];
     // side wall: int_0^h p dz over the compressed height, with p = rho g (h - X3) and
     // dz = J dX3, J = 1 - p / k: rho g h^2 b / 2 - (rho g)^2 h^3 b / (3 k) = 4905 - 32.08 N
     let (rg, k) = (1000.0 * 9.81, 1.0e6);
@@ -119,7 +82,7 @@ size = [1.0, 1.0, 1.0]
     assert!((fxp - side).abs() < 1e-3 * side, "x+ fx = {fxp}");
     assert!((fxm + side).abs() < 1e-3 * side, "x- fx = {fxm}");
     // frictionless: no tangential force
-    assert_eq!(last[column(&cols, "wall_bottom_fx")], 0.0);
+    assert_eq!(last[col(&cols, "wall_bottom_fx")], 0.0);
 }
 
 /// The closed full tank (lid) moved at `x_c = 0.3 sin(3 t)`: the fluid moves rigidly with it,
@@ -148,7 +111,7 @@ motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
 "#,
     );
     let (cols, rows) = run(&s);
-    let (im, ip) = (column(&cols, "wall_x-_fx"), column(&cols, "wall_x+_fx"));
+    let (im, ip) = (col(&cols, "wall_x-_fx"), col(&cols, "wall_x+_fx"));
     // least squares `F = a sin(3 t) + b cos(3 t) + c` over the run: the amplitude without the
     // high-frequency compression ripple of the start
     let mut ata = [[0.0f64; 3]; 3];
@@ -227,7 +190,7 @@ motion = {{ x = {{ polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] }} }}
 "#
         ));
         let (cols, rows) = run(&s);
-        let (im, ip) = (column(&cols, "wall_x-_fx"), column(&cols, "wall_x+_fx"));
+        let (im, ip) = (col(&cols, "wall_x-_fx"), col(&cols, "wall_x+_fx"));
         // the force at t = 0.1, 0.2, 0.3 (rows at multiples of dt)
         [0.1, 0.2, 0.3].map(|t| {
             let (_, v) = rows

@@ -10,6 +10,7 @@ use ancf_core::interface::{common_face_points, interface_jump, max_interface_jum
 use ancf_core::loads::traction_forces;
 use ancf_core::{
     At, Constraints, ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem,
+    StaticSolution,
 };
 use common::*;
 use nalgebra::{Matrix3, Vector3};
@@ -233,46 +234,29 @@ fn five_tet_block_jumps() {
     }
 }
 
-/// The two-brick cantilever under a tip load with and without the curvature conditions: both
-/// converge to a deflection consistent with beam theory on this coarse mesh, the constrained one
-/// stiffer; the constrained solution has a continuous r_X1 at the interface.
-#[test]
-fn static_solve_with_and_without_curvature_constraints() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
-    let tip = traction_forces(&mesh, 0, 2.0, &|_| [0.0, 0.0, -500.0]).unwrap();
-    let root: Vec<usize> = (0..mesh.n_nodes())
-        .filter(|&n| mesh.nodes()[n][0] == 0.0)
-        .collect();
-    // without: clamp by fixed DOF
+/// The static solution of `m` under the forces `tip`, its nodes `root` clamped: by fixed DOF
+/// (free: no conditions) and by constraint rows plus the curvature conditions on every interface
+/// (constrained). Returns (free, constrained, the constrained reduction).
+fn with_and_without_conditions(
+    m: &Model,
+    root: &[usize],
+    tip: Vec<f64>,
+    opts: &StaticOptions,
+) -> (StaticSolution, StaticSolution, ancf_core::Reduction) {
     let free = m
         .solve_static(
             &StaticProblem {
-                fixed_dofs: m.node_dofs(&root).unwrap(),
+                fixed_dofs: m.node_dofs(root).unwrap(),
                 forces: Some(tip.clone()),
                 ..Default::default()
             },
-            &StaticOptions {
-                load_steps: 2,
-                ..Default::default()
-            },
+            opts,
         )
         .unwrap();
-    let j_free = max_interface_jump(&mesh, 0, 1, &free.e, 20).unwrap();
-    // with: the same clamp as constraints plus the 24 curvature conditions
-    let mut c = Constraints::new(mesh.clone());
-    for &n in &root {
-        c.fix_node(n, &[0, 1, 2, 3]).unwrap();
-    }
+    let mut c = Constraints::new(m.mesh().clone());
+    c.fix_nodes(root).unwrap();
     c.curvature_continuity_on_interfaces().unwrap();
     let red = c.reduce().unwrap();
-    assert_eq!(red.n_reduced, 144 - 48 - 24);
     let con = m
         .solve_static_reduced(
             &StaticProblem {
@@ -280,12 +264,31 @@ fn static_solve_with_and_without_curvature_constraints() {
                 ..Default::default()
             },
             &red,
-            &StaticOptions {
-                load_steps: 2,
-                ..Default::default()
-            },
+            opts,
         )
         .unwrap();
+    (free, con, red)
+}
+
+/// The two-brick cantilever under a tip load with and without the curvature conditions: both
+/// converge to a deflection consistent with beam theory on this coarse mesh, the constrained one
+/// stiffer; the constrained solution has a continuous r_X1 at the interface.
+#[test]
+fn static_solve_with_and_without_curvature_constraints() {
+    let (mesh, m) = common::bar([2.0, 0.2, 0.2], [2, 1, 1], common::paper_svk());
+    let tip = traction_forces(&mesh, 0, 2.0, &|_| [0.0, 0.0, -500.0]).unwrap();
+    let root: Vec<usize> = (0..mesh.n_nodes())
+        .filter(|&n| mesh.nodes()[n][0] == 0.0)
+        .collect();
+    // without: clamp by fixed DOF; with: the same clamp as constraints plus the 24 curvature
+    // conditions
+    let opts = StaticOptions {
+        load_steps: 2,
+        ..Default::default()
+    };
+    let (free, con, red) = with_and_without_conditions(&m, &root, tip, &opts);
+    let j_free = max_interface_jump(&mesh, 0, 1, &free.e, 20).unwrap();
+    assert_eq!(red.n_reduced, 144 - 48 - 24);
     let j_con = max_interface_jump(&mesh, 0, 1, &con.e, 20).unwrap();
     let tip_free = free.e[12 * 2 + 2];
     let tip_con = con.e[12 * 2 + 2];
@@ -412,44 +415,17 @@ fn constrained_plate_refinement() {
     eprintln!("plate n   free tip w      constrained tip w   n_reduced");
     let mut ratios = Vec::new();
     for n in [2, 4, 6] {
-        let mesh = Arc::new(
-            Mesh::box_mesh([1.0, 1.0, 0.1], [n, n, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-        );
-        let m = Model::new(
-            mesh.clone(),
+        let (mesh, m) = common::bar(
+            [1.0, 1.0, 0.1],
+            [n, n, 1],
             Arc::new(SaintVenantKirchhoff::new(1e7, 0.0, 1000.0).unwrap()),
-        )
-        .unwrap();
+        );
         let tip = traction_forces(&mesh, 0, 1.0, &|_| [0.0, 0.0, -10.0]).unwrap();
         let root: Vec<usize> = (0..mesh.n_nodes())
             .filter(|&k| mesh.nodes()[k][0] == 0.0)
             .collect();
-        let free = m
-            .solve_static(
-                &StaticProblem {
-                    fixed_dofs: m.node_dofs(&root).unwrap(),
-                    forces: Some(tip.clone()),
-                    ..Default::default()
-                },
-                &StaticOptions::default(),
-            )
-            .unwrap();
-        let mut c = Constraints::new(mesh.clone());
-        for &k in &root {
-            c.fix_node(k, &[0, 1, 2, 3]).unwrap();
-        }
-        c.curvature_continuity_on_interfaces().unwrap();
-        let red = c.reduce().unwrap();
-        let con = m
-            .solve_static_reduced(
-                &StaticProblem {
-                    forces: Some(tip),
-                    ..Default::default()
-                },
-                &red,
-                &StaticOptions::default(),
-            )
-            .unwrap();
+        let (free, con, red) =
+            with_and_without_conditions(&m, &root, tip, &StaticOptions::default());
         let probe = |e: &[f64]| {
             let (el, xi) = mesh.locate([1.0, 0.5, 0.05]).unwrap();
             mesh.evaluate(el, xi, e).unwrap().0[2] - 0.05

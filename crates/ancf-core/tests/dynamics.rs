@@ -4,6 +4,8 @@
 //! through prescribed joint points.
 
 mod common;
+#[path = "common/pendulum.rs"]
+mod pendulum;
 
 use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::DynamicOptions;
@@ -20,21 +22,25 @@ const H: f64 = 0.02;
 const E: f64 = 1.0e7;
 const RHO: f64 = 1000.0;
 
-/// A slender cantilever (L/h = 50, nu = 0) clamped with positions, r_X2, r_X3 fixed; released
-/// from the static deflection of a small tip load. Returns (model, reduction, e0).
-fn released_cantilever(n: usize) -> (Arc<Mesh>, Model, ancf_core::Reduction, Vec<f64>) {
-    let mesh =
-        Arc::new(Mesh::box_mesh([L, H, H], [n, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(
-        mesh.clone(),
+/// A slender cantilever (L/h = 50, nu = 0) on `n` bricks clamped with positions, r_X2, r_X3
+/// fixed: (mesh, model, reduction).
+fn slender(n: usize) -> (Arc<Mesh>, Model, ancf_core::Reduction) {
+    let (mesh, m) = common::bar(
+        [L, H, H],
+        [n, 1, 1],
         Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap()),
-    )
-    .unwrap();
+    );
     let mut c = Constraints::new(mesh.clone());
     for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
         c.fix_node(nd, &[0, 2, 3]).unwrap();
     }
-    let red = c.reduce().unwrap();
+    (mesh, m, c.reduce().unwrap())
+}
+
+/// [`slender`] released from the static deflection of a small tip load. Returns (model,
+/// reduction, e0).
+fn released_cantilever(n: usize) -> (Arc<Mesh>, Model, ancf_core::Reduction, Vec<f64>) {
+    let (mesh, m, red) = slender(n);
     let tip = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, -1e-3 / (H * H)]).unwrap();
     let st = m
         .solve_static_reduced(
@@ -109,18 +115,7 @@ fn free_vibration_frequency_and_energy() {
 /// t = T1/2 with rho_inf = 0.8, steps T1/32, /64, /128 against T1/1024: close to 2.
 #[test]
 fn time_convergence_order() {
-    let mesh =
-        Arc::new(Mesh::box_mesh([L, H, H], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(E, 0.0, RHO).unwrap()),
-    )
-    .unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &[0, 2, 3]).unwrap();
-    }
-    let red = c.reduce().unwrap();
+    let (mesh, m, red) = slender(4);
     let i = H.powi(4) / 12.0;
     let period = 2.0 * std::f64::consts::PI
         / 1.875104f64.powi(2)
@@ -173,14 +168,7 @@ fn time_convergence_order() {
 /// exactly this case (nodal gradients zeroed when loading nodal forces).
 #[test]
 fn free_fall_is_exact() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0, 0.2, 0.2], [4, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, m) = common::bar([1.0, 0.2, 0.2], [4, 1, 1], common::paper_svk());
     let red = Constraints::new(mesh.clone()).reduce().unwrap();
     let g = 9.81;
     let opts = DynamicOptions {
@@ -221,14 +209,7 @@ fn tip_z_of(mesh: &Mesh, e: &[f64]) -> f64 {
 /// centre B stays at round-off; the joints hold to round-off.
 #[test]
 fn soft_pendulum_two_bricks() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, m) = pendulum::bar();
     let omega = 1.0;
     let rate = 2.0 * omega;
     let cz = 0.1; // the revolute axis passes through the end-face centre line (X1 = 0, X3 = 0.1)
@@ -238,14 +219,7 @@ fn soft_pendulum_two_bricks() {
             point: [0.0, 0.0, cz],
             rate,
         };
-        let mut c = Constraints::new(mesh.clone());
-        for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-            c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
-        }
-        if with_curvature {
-            c.curvature_continuity_on_interfaces().unwrap();
-        }
-        let red = c.reduce().unwrap();
+        let red = pendulum::driven(&mesh, &rot, with_curvature);
         // initial velocity: rigid rotation at rate about the axis (consistent with every constraint)
         let e0 = mesh.reference_state().to_vec();
         let v0 = rot.rigid_velocity(&mesh).unwrap();
@@ -523,10 +497,7 @@ fn kelvin_voigt_newton_converges_quadratically() {
         .unwrap()
         .with_damping(0.05)
         .unwrap();
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0, 0.5, 0.5], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let full = Model::new(mesh.clone(), Arc::new(svk)).unwrap();
+    let (mesh, full) = common::bar([1.0, 0.5, 0.5], [2, 1, 1], Arc::new(svk));
     let quasi = Model::new(mesh.clone(), Arc::new(WithoutViscousStiffness(svk))).unwrap();
     assert!(!full.has_symmetric_tangent() && quasi.has_symmetric_tangent());
     let x = nalgebra::Matrix3::new(0.3, -0.8, 0.5, 0.9, -0.2, -0.6, 0.1, 0.7, -0.4);

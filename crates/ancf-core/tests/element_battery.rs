@@ -6,7 +6,7 @@
 
 mod common;
 
-use ancf_core::element::{d2_index, D2_PAIRS, MAX_FUNCS};
+use ancf_core::element::{d2_index, Element, D2_PAIRS, MAX_FUNCS};
 use ancf_core::{ElementKind, Mesh};
 use common::*;
 use nalgebra::{Matrix3, Vector3};
@@ -94,23 +94,11 @@ fn skewed_element(kind: ElementKind) -> Mesh {
             [0.2, 0.5, 0.1],
             [0.1, 0.1, 0.4],
         );
-        let nodes: Vec<[f64; 3]> = [
-            [0, 0, 0],
-            [1, 0, 0],
-            [1, 1, 0],
-            [0, 1, 0],
-            [0, 0, 1],
-            [1, 0, 1],
-            [1, 1, 1],
-            [0, 1, 1],
-        ]
-        .iter()
-        .map(|d| {
-            std::array::from_fn(|i| {
-                o[i] + d[0] as f64 * a[i] + d[1] as f64 * b[i] + d[2] as f64 * c[i]
-            })
-        })
-        .collect();
+        // the unit cube's corners (the element's node parameters) mapped by `o + A d`
+        let nodes: Vec<[f64; 3]> = (0..8)
+            .map(|k| kind.element().node_param(k))
+            .map(|d| std::array::from_fn(|i| o[i] + d[0] * a[i] + d[1] * b[i] + d[2] * c[i]))
+            .collect();
         Mesh::new(kind, nodes, vec![(0..8).collect()], None).unwrap()
     }
 }

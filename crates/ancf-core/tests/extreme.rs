@@ -1,8 +1,8 @@
 //! Stiff and extreme cases: each either runs with bounded energy or stops with a clear error,
 //! never writes a NaN.
 
+mod common;
 use ancf_core::dynamics::DynamicOptions;
-use ancf_core::loads::nodes_on_plane;
 use ancf_core::{
     Constraints, ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff,
 };
@@ -18,13 +18,9 @@ fn run(
     t_end: f64,
     g: f64,
 ) -> Result<(f64, f64), String> {
-    let mesh =
-        Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), mat).unwrap();
+    let (mesh, m) = common::bar([1.0, 0.2, 0.2], cells, mat);
     let mut c = Constraints::new(mesh.clone());
-    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
-    }
+    c.clamp_plane(0, 0.0).unwrap();
     let red = c.reduce().unwrap();
     let opts = DynamicOptions {
         dt,
@@ -68,35 +64,35 @@ fn bounded_by(excess: f64, work: f64, tol: f64) -> bool {
     work > 0.0 && excess <= tol * work
 }
 
+/// [`run`] under 1 g is [`bounded`].
+fn assert_bounded(mat: Arc<dyn Material>, cells: [usize; 3], dt: f64, t_end: f64) {
+    let (emax, work) = run(mat, cells, dt, t_end, 9.81).unwrap();
+    assert!(bounded(emax, work), "energy {emax} vs work {work}");
+}
+
 #[test]
 fn stiff_material_e_times_1000() {
-    let (emax, work) = run(
+    assert_bounded(
         Arc::new(SaintVenantKirchhoff::new(1.2e9, 0.3, 1500.0).unwrap()),
         [8, 1, 1],
         1e-3,
         0.2,
-        9.81,
-    )
-    .unwrap();
-    assert!(bounded(emax, work), "energy {emax} vs work {work}");
+    );
 }
 
 #[test]
 fn nearly_incompressible_neo_hookean() {
-    let (emax, work) = run(
+    assert_bounded(
         Arc::new(NeoHookean::new(1.2e6, 0.49, 1500.0).unwrap()),
         [8, 1, 1],
         1e-3,
         0.2,
-        9.81,
-    )
-    .unwrap();
-    assert!(bounded(emax, work), "energy {emax} vs work {work}");
+    );
 }
 
 #[test]
 fn very_large_and_very_small_steps() {
-    let mat: Arc<dyn Material> = Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap());
+    let mat: Arc<dyn Material> = common::paper_neo_hookean();
     // h = T1/11: the discrete energy balance of a nonlinear implicit step is looser (5%),
     // and what matters is that it does not grow over the run
     let (emax, work) = run(mat.clone(), [4, 1, 1], 0.1, 1.0, 9.81).unwrap();
@@ -113,15 +109,7 @@ fn very_large_and_very_small_steps() {
 
 #[test]
 fn long_run_stays_bounded() {
-    let (emax, work) = run(
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-        [4, 1, 1],
-        1e-2,
-        20.0,
-        9.81,
-    )
-    .unwrap();
-    assert!(bounded(emax, work), "energy {emax} vs work {work}");
+    assert_bounded(common::paper_neo_hookean(), [4, 1, 1], 1e-2, 20.0);
 }
 
 /// Gravity of 1e6 g on the softest bar inverts elements: the run stops with a clear message
@@ -162,28 +150,16 @@ fn slosh_at(
     dt: f64,
     t_end: f64,
 ) -> (usize, Result<(f64, f64), String>) {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/sloshing_bricks_plain.toml"
-    ))
-    .unwrap()
-    .replace("bulk_modulus = 1.0e6", &format!("bulk_modulus = {k:e}"))
-    .replace("amplitude = 0.3", &format!("amplitude = {amplitude}"))
-    .replace("omega = 3.0", &format!("omega = {omega:?}"))
-    .replace("dt = 5e-3", &format!("dt = {dt:e}"))
-    .replace("t_end = 5.0", &format!("t_end = {t_end}"))
-    .replace("vtu_every = 20", "vtu_every = 0");
+    let text = common::shipped("sloshing_bricks_plain")
+        .replace("bulk_modulus = 1.0e6", &format!("bulk_modulus = {k:e}"))
+        .replace("amplitude = 0.3", &format!("amplitude = {amplitude}"))
+        .replace("omega = 3.0", &format!("omega = {omega:?}"))
+        .replace("dt = 5e-3", &format!("dt = {dt:e}"))
+        .replace("t_end = 5.0", &format!("t_end = {t_end}"))
+        .replace("vtu_every = 20", "vtu_every = 0");
     let s = ancf_core::scene::Scene::from_toml(&text).unwrap();
     let cols = s.probe_columns();
-    let at = |n: &str| cols.iter().position(|c| c == n).unwrap();
-    let [ke, u, w, d, ww] = [
-        "kinetic",
-        "strain_energy",
-        "external_work",
-        "dissipated",
-        "wall_work",
-    ]
-    .map(at);
+    let [ke, u, w, d, ww] = common::energy_columns(&cols);
     let mut rows = 0;
     let mut e0 = None;
     let (mut excess, mut deficit): (f64, f64) = (0.0, 0.0);

@@ -7,6 +7,8 @@
 #![allow(clippy::needless_range_loop)]
 
 mod common;
+#[path = "common/slosh.rs"]
+mod slosh;
 
 use ancf_core::integrator::{
     generalized_alpha, IterationCoefficients, MatrixStructure, SecondOrderSystem, StateReport,
@@ -33,15 +35,6 @@ fn sci(v: &[f64]) -> String {
 
 fn dense_max(d: &[Vec<f64>]) -> f64 {
     d.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()))
-}
-
-/// A velocity field of relative size `amp` per second (random, every coordinate).
-fn random_velocity(m: &Model, amp: f64, seed: u64) -> Vec<f64> {
-    random_state(m.mesh(), amp, seed)
-        .iter()
-        .zip(m.mesh().reference_state())
-        .map(|(a, b)| a - b)
-        .collect()
 }
 
 /// The rigid velocity `v0 + w x r` of a (deformed) state e: `w x r_X` for the gradients.
@@ -81,7 +74,7 @@ fn fluid_tangent_and_damping_match_finite_differences() {
         let m = model(mesh, mat.clone());
         assert!(!m.has_symmetric_tangent() && m.is_rate_dependent());
         let e = random_state(m.mesh(), 0.05, 21);
-        let v = random_velocity(&m, 50.0, 22);
+        let v = random_velocity(m.mesh(), 50.0, 22);
         let mut k = m.pattern();
         m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
         let kd = k.to_dense();
@@ -89,27 +82,13 @@ fn fluid_tangent_and_damping_match_finite_differences() {
         m.add_damping(&e, &v, 1.0, &mut c).unwrap();
         let cd = c.to_dense();
         let (kmax, cmax) = (dense_max(&kd), dense_max(&cd));
-        let n = m.n_dofs();
-        let (mut err_k, mut err_c, mut asym): (f64, f64, f64) = (0.0, 0.0, 0.0);
-        for j in 0..n {
-            let h = 1e-6;
-            let (mut ep, mut em) = (e.clone(), e.clone());
-            ep[j] += h;
-            em[j] -= h;
-            let fp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
-            let fm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
-            let hv = 1e-3;
-            let (mut vp, mut vm) = (v.clone(), v.clone());
-            vp[j] += hv;
-            vm[j] -= hv;
-            let gp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
-            let gm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
-            for i in 0..n {
-                err_k = err_k.max(((fp[i] - fm[i]) / (2.0 * h) - kd[i][j]).abs());
-                err_c = err_c.max(((gp[i] - gm[i]) / (2.0 * hv) - cd[i][j]).abs());
-                asym = asym.max((kd[i][j] - kd[j][i]).abs());
-            }
-        }
+        let err_k = common::fd_error(&kd, &e, 1e-6, |x| {
+            m.internal_forces_with_velocity(x, Some(&v)).unwrap()
+        });
+        let err_c = common::fd_error(&cd, &v, 1e-3, |x| {
+            m.internal_forces_with_velocity(&e, Some(x)).unwrap()
+        });
+        let asym = common::asymmetry(&kd);
         let (err_k, err_c, asym) = (err_k / kmax, err_c / cmax, asym / kmax);
         eprintln!("{kind:?}: |K - FD| / max|K| = {err_k:.2e}, |C - FD| / max|C| = {err_c:.2e}, asymmetry of K {asym:.2e}");
         assert!(err_k < 1e-7, "{kind:?}: K differs from FD by {err_k:.2e}");
@@ -117,6 +96,34 @@ fn fluid_tangent_and_damping_match_finite_differences() {
         // the general path is needed: a mirrored upper triangle would be this far off
         assert!(asym > 1e-3, "{kind:?}: K is symmetric ({asym:.2e})?");
     }
+}
+
+/// The law of a wrapper `struct W(M, ..)`: kind, density, energy, stress and both tangents are
+/// those of the wrapped material `self.0` (a wrapper overrides only its claims).
+macro_rules! delegate_law_to_0 {
+    () => {
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn kind(&self) -> MaterialKind {
+            self.0.kind()
+        }
+        fn density(&self) -> f64 {
+            self.0.density()
+        }
+        fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+            self.0.energy_density(f)
+        }
+        fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+            self.0.second_pk(f, f_dot)
+        }
+        fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
+            self.0.tangent_terms(f, f_dot)
+        }
+        fn damping_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+            self.0.damping_terms(f, f_dot)
+        }
+    };
 }
 
 /// A solid whose tangent is its structured terms (a damped solid's without the viscous
@@ -128,27 +135,7 @@ fn fluid_tangent_and_damping_match_finite_differences() {
 struct GeneralPath(SaintVenantKirchhoff, bool);
 
 impl Material for GeneralPath {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-    fn kind(&self) -> MaterialKind {
-        self.0.kind()
-    }
-    fn density(&self) -> f64 {
-        self.0.density()
-    }
-    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
-        self.0.energy_density(f)
-    }
-    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
-        self.0.second_pk(f, f_dot)
-    }
-    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
-        self.0.tangent_terms(f, f_dot)
-    }
-    fn damping_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
-        self.0.damping_terms(f, f_dot)
-    }
+    delegate_law_to_0!();
     fn is_rate_dependent(&self) -> bool {
         self.0.is_rate_dependent()
     }
@@ -175,7 +162,7 @@ fn general_kernel_equals_the_structured_one_for_solids() {
         let b = Model::new(mesh, Arc::new(GeneralPath(svk, false))).unwrap();
         assert!(a.has_symmetric_tangent() && !b.has_symmetric_tangent());
         let e = random_state(a.mesh(), 0.05, 3);
-        let v = random_velocity(&a, 20.0, 4);
+        let v = random_velocity(a.mesh(), 20.0, 4);
         for damping in [false, true] {
             let (mut ka, mut kb) = (a.pattern(), b.pattern());
             if damping {
@@ -224,7 +211,7 @@ fn rigid_motion_has_no_viscous_force_or_power() {
             norm(&q)
         );
         assert!(m.viscous_power(&e0, &vr).unwrap().abs() < 1e-10 * scale);
-        let generic = random_velocity(&m, 1.0, 9);
+        let generic = random_velocity(m.mesh(), 1.0, 9);
         assert!(m.viscous_power(&e0, &generic).unwrap() > 1e-3 * scale);
 
         let e = random_state(m.mesh(), 0.05, 8);
@@ -254,23 +241,8 @@ const G: f64 = 9.81;
 
 /// The unit cube of fluid on `cells` bricks with slip walls at X3 = 0 and on the four sides.
 fn boxed(cells: usize, mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction, Vec<usize>) {
-    let mesh =
-        Arc::new(Mesh::box_mesh([1.0; 3], [cells; 3], ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), mat).unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
-    c.slip_plane(&bottom, [0.0, 0.0, 1.0], TimeFunction::Constant(0.0))
-        .unwrap();
-    for axis in 0..2 {
-        for side in [0.0, 1.0] {
-            let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
-            let mut n = [0.0; 3];
-            n[axis] = 1.0;
-            c.slip_plane(&nodes, n, TimeFunction::Constant(side))
-                .unwrap();
-        }
-    }
-    let red = c.reduce().unwrap();
+    let (m, red) = slosh::tank(ElementKind::Brick3843, cells, mat);
+    let bottom = nodes_on_plane(m.mesh(), 2, 0.0).unwrap();
     (m, red, bottom)
 }
 
@@ -318,39 +290,12 @@ impl SecondOrderSystem for Recording<'_> {
     }
 }
 
-/// A swirl in the X1-X3 plane that satisfies the walls: stream function
-/// `psi = A sin(pi X1) sin(pi X3) / pi`, `v1 = A sin(pi X1) cos(pi X3)`,
-/// `v3 = -A cos(pi X1) sin(pi X3)` (divergence-free, `v . n = 0` and `dv_n/dX_t = 0` on the
-/// bottom and the sides), as nodal positions' and gradients' rates.
-fn swirl(m: &Model, a: f64) -> Vec<f64> {
-    use std::f64::consts::PI;
-    let dpn = m.mesh().dofs_per_node();
-    let mut v = vec![0.0; m.n_dofs()];
-    for (n, x) in m.mesh().nodes().iter().enumerate() {
-        let (s1, c1, s3, c3) = (
-            (PI * x[0]).sin(),
-            (PI * x[0]).cos(),
-            (PI * x[2]).sin(),
-            (PI * x[2]).cos(),
-        );
-        let b = n * dpn;
-        v[b] = a * s1 * c3;
-        v[b + 2] = -a * c1 * s3;
-        // d/dX1 (slot 1) and d/dX3 (slot 3); nothing depends on X2
-        v[b + 3] = a * PI * c1 * c3;
-        v[b + 5] = a * PI * s1 * s3;
-        v[b + 9] = -a * PI * s1 * s3;
-        v[b + 11] = -a * PI * c1 * c3;
-    }
-    v
-}
-
 /// One generalized-alpha step of the fluid cube in its box, Newton with a fresh Jacobian
 /// every iteration; returns the residual norms of the step's iterations.
 fn newton_sequence(mat: Arc<dyn Material>, dt: f64) -> Vec<f64> {
     let (m, red, _) = boxed(2, mat);
     let e0 = m.mesh().reference_state().to_vec();
-    let v0 = swirl(&m, 1.0);
+    let v0 = common::swirl(&m, 1.0);
     assert!(red.violation(&e0, 0.0) < 1e-12);
     let o = ancf_core::dynamics::DynamicOptions {
         dt,
@@ -442,27 +387,7 @@ fn newton_converges_quadratically_on_a_fluid_step() {
 struct SymmetricClaim(NewtonianFluid);
 
 impl Material for SymmetricClaim {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-    fn kind(&self) -> MaterialKind {
-        self.0.kind()
-    }
-    fn density(&self) -> f64 {
-        self.0.density()
-    }
-    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
-        self.0.energy_density(f)
-    }
-    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
-        self.0.second_pk(f, f_dot)
-    }
-    fn tangent_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> TangentTerms {
-        self.0.tangent_terms(f, f_dot)
-    }
-    fn damping_terms(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
-        self.0.damping_terms(f, f_dot)
-    }
+    delegate_law_to_0!();
     fn is_rate_dependent(&self) -> bool {
         true
     }

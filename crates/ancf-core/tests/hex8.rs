@@ -24,6 +24,15 @@ use std::sync::Arc;
 
 const HEX8: ElementKind = ElementKind::Hex8;
 
+/// The error `Scene::check` gives the scene `text` (which must be readable).
+fn check_error(text: &str) -> String {
+    Scene::from_toml(text)
+        .unwrap()
+        .check()
+        .unwrap_err()
+        .to_string()
+}
+
 /// The 2 x 2 x 2 box [0, 2]^3 with its interior node (the centre, node 13) moved off the grid:
 /// eight distorted, non-parallelepiped elements; the total volume stays 8.
 fn distorted_box() -> Mesh {
@@ -167,28 +176,15 @@ fn tangent_and_damping_match_finite_differences() {
     for (name, mat) in mats {
         let m = model(mesh.clone(), mat);
         let e = random_state(m.mesh(), 0.05, 83);
-        let v: Vec<f64> = random_state(m.mesh(), 0.3, 84)
-            .iter()
-            .zip(m.mesh().reference_state())
-            .map(|(a, b)| a - b)
-            .collect();
+        let v = common::random_velocity(m.mesh(), 0.3, 84);
         let vel = m.is_rate_dependent().then_some(&v[..]);
         let mut k = m.pattern();
         m.add_tangent(&e, vel, 1.0, &mut k).unwrap();
         let kd = k.to_dense();
         let kmax = kd.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
-        let mut worst: f64 = 0.0;
-        let h = 1e-6;
-        for j in 0..m.n_dofs() {
-            let (mut ep, mut em) = (e.clone(), e.clone());
-            ep[j] += h;
-            em[j] -= h;
-            let fp = m.internal_forces_with_velocity(&ep, vel).unwrap();
-            let fm = m.internal_forces_with_velocity(&em, vel).unwrap();
-            for i in 0..m.n_dofs() {
-                worst = worst.max(((fp[i] - fm[i]) / (2.0 * h) - kd[i][j]).abs());
-            }
-        }
+        let worst = common::fd_error(&kd, &e, 1e-6, |x| {
+            m.internal_forces_with_velocity(x, vel).unwrap()
+        });
         println!("{name}: |K - K_fd| = {worst:.2e} (|K| {kmax:.2e})");
         assert!(worst < 1e-6 * kmax, "{name}: tangent off by {worst:e}");
         if !m.is_rate_dependent() {
@@ -198,18 +194,9 @@ fn tangent_and_damping_match_finite_differences() {
         m.add_damping(&e, &v, 1.0, &mut c).unwrap();
         let cd = c.to_dense();
         let cmax = cd.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
-        let mut worst: f64 = 0.0;
-        let h = 1e-3;
-        for j in 0..m.n_dofs() {
-            let (mut vp, mut vm) = (v.clone(), v.clone());
-            vp[j] += h;
-            vm[j] -= h;
-            let fp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
-            let fm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
-            for i in 0..m.n_dofs() {
-                worst = worst.max(((fp[i] - fm[i]) / (2.0 * h) - cd[i][j]).abs());
-            }
-        }
+        let worst = common::fd_error(&cd, &v, 1e-3, |x| {
+            m.internal_forces_with_velocity(&e, Some(x)).unwrap()
+        });
         println!("{name}: |C - C_fd| = {worst:.2e} (|C| {cmax:.2e})");
         assert!(
             cmax > 0.0 && worst < 1e-9 * cmax,
@@ -350,16 +337,7 @@ fn hex8_cantilever(cells: [usize; 3], p: f64) -> (usize, f64) {
         .unwrap();
     let t = p / (B * H);
     let forces = traction_forces(&mesh, 0, L, &|_| [0.0, 0.0, t]).unwrap();
-    let sol = m
-        .solve_static(
-            &StaticProblem {
-                fixed_dofs: fixed,
-                forces: Some(forces),
-                ..Default::default()
-            },
-            &StaticOptions::default(),
-        )
-        .unwrap();
+    let sol = common::solve_fixed(&m, fixed, forces);
     let (el, xi) = mesh.locate([L, B / 2.0, H / 2.0]).unwrap();
     let (r, _) = mesh.evaluate(el, xi, &sol.e).unwrap();
     (m.n_dofs(), r[2] - H / 2.0)
@@ -424,11 +402,7 @@ fn one_point_rule_is_refused_by_field() {
              poisson_ratio = 0.3\ndensity = 1000.0\n[static]\n"
         )
     };
-    let err = Scene::from_toml(&text(1))
-        .unwrap()
-        .check()
-        .unwrap_err()
-        .to_string();
+    let err = check_error(&text(1));
     assert!(
         err.contains("mesh.quadrature") && err.contains("hex8"),
         "{err}"
@@ -483,27 +457,8 @@ fn gradient_constraints_are_refused_slip_planes_hold_the_normal_position() {
     assert_eq!(c.len(), bottom.len());
     assert!(c.rows().iter().all(|r| r.entries.len() == 1));
     // and the scene path names the field
-    let text = r#"
-[mesh]
-element = "hex8"
-size = [1.0, 1.0, 1.0]
-cells = [2, 1, 1]
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1e6
-poisson_ratio = 0.3
-density = 1000.0
-[constraints]
-curvature_on_interfaces = true
-[dynamics]
-t_end = 0.01
-dt = 0.01
-"#;
-    let err = Scene::from_toml(text)
-        .unwrap()
-        .check()
-        .unwrap_err()
-        .to_string();
+    let text = include_str!("data/hex8_curvature_refused.toml");
+    let err = check_error(text);
     assert!(
         err.contains("constraints.curvature_on_interfaces") && err.contains("hex8"),
         "{err}"
@@ -526,61 +481,15 @@ dt = 0.01
 /// - the top centre sinks by the compression `rho g h^2 / (2 k) = 4.905 mm`.
 #[test]
 fn hydrostatic_hex8_column_bottom_force_is_the_weight() {
-    let text = r#"
-[mesh]
-element = "hex8"
-size = [1.0, 1.0, 1.0]
-cells = [4, 4, 4]
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 100.0
-bulk_modulus = 1.0e6
-bulk_viscosity = 2.0e4
-
-[dynamics]
-t_end = 2.0
-dt = 0.01
-rho_inf = 0.5
-output_every = 10
-
-[container]
-size = [1.0, 1.0, 1.0]
-
-[[probe]]
-name = "top"
-kind = "position"
-point = [0.5, 0.5, 1.0]
-
-[[probe]]
-name = "topv"
-kind = "velocity"
-point = [0.5, 0.5, 1.0]
-
-[[probe]]
-name = "s"
-kind = "strain"
-point = [0.5, 0.5, 0.375]
-
-[[probe]]
-name = "j"
-kind = "gradient_jump"
-point = [0.375, 0.375, 0.5]
-direction = [0.0, 0.0, 1.0]
-"#;
-    let s = Scene::from_toml(text).unwrap();
-    let mut rows: Vec<Vec<f64>> = Vec::new();
-    s.run_dynamic(&mut |_, _, v, _| {
-        rows.push(v.to_vec());
-        Ok(())
-    })
-    .unwrap();
-    let cols = s.probe_columns();
-    let col = |n: &str| cols.iter().position(|c| c == n).unwrap();
+    // the column of tests/container.rs (tests/data/hydrostatic_column.toml) on hex8 cells, probed
+    let text = [
+        include_str!("data/hex8_column_probes.toml"),
+        include_str!("data/hydrostatic_column.toml"),
+    ]
+    .concat();
+    let (cols, rows, _) = common::run_scene(&Scene::from_toml(&text).unwrap());
+    let rows: Vec<Vec<f64>> = rows.into_iter().map(|(_, v)| v).collect();
+    let col = |n: &str| common::col(&cols, n);
     let last = rows.last().unwrap();
     assert!(rows.iter().flatten().all(|v| v.is_finite()));
     let (rg, k) = (1000.0 * 9.81, 1.0e6);

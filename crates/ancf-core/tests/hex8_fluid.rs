@@ -32,6 +32,7 @@
 //! Flanagan-Belytschko hourglass stiffness of 0.2 rho g h h_el removes every unstable mode here
 //! (sloshing then +15% on 4^3, +8.1% on 6^3; see the last test).
 
+mod common;
 #[path = "common/spectrum.rs"]
 mod spectrum;
 
@@ -39,7 +40,7 @@ use ancf_core::curvature::shape_derivatives_x;
 use ancf_core::quadrature::gauss_cube;
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
-use ancf_core::{Model, Reduction, StaticOptions, StaticProblem};
+use ancf_core::{Model, Reduction};
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -167,28 +168,7 @@ struct Column {
 }
 
 fn column(n: usize, quad: usize) -> Column {
-    let text = format!(
-        r#"
-[mesh]
-element = "hex8"
-size = [1.0, 1.0, 1.0]
-cells = [{n}, {n}, {n}]
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = {K:e}
-incompressibility = "penalty"
-[loads]
-gravity = [0.0, 0.0, -{G}]
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-[dynamics]
-t_end = 0.01
-dt = 0.01
-"#
-    );
+    let text = common::water_cube_hex8(n, K, G, "incompressibility = \"penalty\"");
     let p = parts(&Scene::from_toml(&text).unwrap()).unwrap();
     let red: Reduction = p.constraints.reduce().unwrap();
     // scenes refuse a 1-point hex8 rule (singular mass): the model is built here directly
@@ -200,22 +180,7 @@ dt = 0.01
     // Hydrostatic equilibrium, solved with the full rule: it is one-dimensional (u3(X3), linear
     // in each element), so F is constant in every element and each rule (and the element mean
     // of Q1/P0) gives the same forces there: checked on the reduced residual.
-    let sol = full
-        .solve_static_reduced(
-            &StaticProblem {
-                gravity: Some([0.0, 0.0, -G]),
-                ..Default::default()
-            },
-            &red,
-            &StaticOptions::default(),
-        )
-        .unwrap();
-    let r = red.reduce_vector(&model.internal_forces(&sol.e).unwrap());
-    let g = red.reduce_vector(&model.gravity_forces([0.0, 0.0, -G]));
-    let res = r
-        .iter()
-        .zip(&g)
-        .fold(0.0f64, |s, (a, b)| s.max((a - b).abs()));
+    let (e, res) = spectrum::hydrostatic(&full, &model, &red, G);
     assert!(
         res < 1e-8 * 1000.0 * G,
         "{quad}^3 rule: not in equilibrium ({res:e} N)"
@@ -224,7 +189,7 @@ dt = 0.01
         model,
         full,
         red,
-        e: sol.e,
+        e,
     }
 }
 

@@ -18,7 +18,7 @@ mod spectrum;
 use ancf_core::material::{Incompressibility, PressureSpace};
 use ancf_core::scene::build::parts;
 use ancf_core::scene::Scene;
-use ancf_core::{ElementKind, Mesh, Model, NewtonianFluid, StaticOptions, StaticProblem};
+use ancf_core::{ElementKind, Mesh, Model, NewtonianFluid};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use spectrum::{dense, potential_mode, Closest, Spectrum};
@@ -70,9 +70,7 @@ fn hourglass_forces_tangent_and_energy_are_consistent() {
     let kd = dense(&with.tangent_stiffness(&e).unwrap());
     let mut err_k = 0.0f64;
     for j in 0..n {
-        let (mut ep, mut em) = (e.clone(), e.clone());
-        ep[j] += h;
-        em[j] -= h;
+        let (ep, em) = common::plus_minus(&e, j, h);
         let du = (with.strain_energy(&ep).unwrap() - with.strain_energy(&em).unwrap()) / (2.0 * h);
         err_q = err_q.max((du - q[j]).abs());
         let qp = with.internal_forces(&ep).unwrap();
@@ -187,28 +185,7 @@ fn hourglass_field_and_errors() {
 
 /// The water cube scene on `n^3` hex8 cells with the given volumetric `[material]` lines.
 fn cube(n: usize, volumetric: &str) -> ancf_core::scene::build::Parts {
-    let text = format!(
-        r#"
-[mesh]
-element = "hex8"
-size = [1.0, 1.0, 1.0]
-cells = [{n}, {n}, {n}]
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = {K:e}
-{volumetric}
-[loads]
-gravity = [0.0, 0.0, -{G}]
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-[dynamics]
-t_end = 0.01
-dt = 0.01
-"#
-    );
+    let text = common::water_cube_hex8(n, K, G, volumetric);
     parts(&Scene::from_toml(&text).unwrap()).unwrap()
 }
 
@@ -226,26 +203,10 @@ fn spectrum(n: usize, ks: f64, hg: f64) -> Spectrum {
     let penalty = cube(n, "incompressibility = \"penalty\"");
     let red = p.constraints.reduce().unwrap();
     let m = &p.model;
-    let sol = penalty
-        .model
-        .solve_static_reduced(
-            &StaticProblem {
-                gravity: Some([0.0, 0.0, -G]),
-                ..Default::default()
-            },
-            &red,
-            &StaticOptions::default(),
-        )
-        .unwrap();
-    let r = red.reduce_vector(&m.internal_forces(&sol.e).unwrap());
-    let g = red.reduce_vector(&m.gravity_forces([0.0, 0.0, -G]));
-    let res = r
-        .iter()
-        .zip(&g)
-        .fold(0.0f64, |s, (a, b)| s.max((a - b).abs()));
+    let (e, res) = spectrum::hydrostatic(&penalty.model, m, &red, G);
     assert!(res < 1e-8 * 1000.0 * G, "not in equilibrium ({res:e} N)");
     let b = dense(&red.b);
-    let k = dense(&m.tangent_stiffness(&sol.e).unwrap());
+    let k = dense(&m.tangent_stiffness(&e).unwrap());
     let target = potential_mode(m.mesh());
     spectrum::spectrum(&b, &dense(m.mass_matrix()), &k, &target, Closest::Vector)
 }

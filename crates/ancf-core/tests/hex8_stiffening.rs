@@ -100,9 +100,7 @@ fn check_derivatives(control: HourglassControl) {
     let h = 1e-6;
     let (mut err_q, mut err_k) = (0.0f64, 0.0f64);
     for j in 0..e.len() {
-        let (mut ep, mut em) = (e.clone(), e.clone());
-        ep[j] += h;
-        em[j] -= h;
+        let (ep, em) = common::plus_minus(&e, j, h);
         let du = (with.strain_energy(&ep).unwrap() - with.strain_energy(&em).unwrap()) / (2.0 * h);
         err_q = err_q.max((du - q[j]).abs());
         let dq = diff(

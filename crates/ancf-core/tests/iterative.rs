@@ -4,6 +4,7 @@
 //! and reports its Krylov iterations. The whole dynamics suite can also be rerun with either
 //! solver forced: `ANCF_LINEAR_SOLVER=iterative cargo test --release -p ancf-core --test dynamics`.
 
+mod common;
 use ancf_core::dynamics::{DynamicOptions, DynamicSummary, LinearSolverKind};
 use ancf_core::loads::nodes_on_plane;
 use ancf_core::{
@@ -43,18 +44,9 @@ fn bound(o: &DynamicOptions, steps: usize, scale: f64) -> f64 {
 /// (CG) equals the direct one.
 #[test]
 fn cg_matches_the_direct_solver_on_a_falling_block() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0, 0.5, 0.5], [4, 2, 2], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, m) = common::bar([1.0, 0.5, 0.5], [4, 2, 2], common::paper_svk());
     let mut c = Constraints::new(mesh.clone());
-    for nd in nodes_on_plane(&mesh, 0, 0.0).unwrap() {
-        c.fix_node(nd, &[0, 1, 2, 3]).unwrap();
-    }
+    c.clamp_plane(0, 0.0).unwrap();
     let red = c.reduce().unwrap();
     let mut o = DynamicOptions {
         dt: 2e-3,
@@ -163,28 +155,17 @@ fn the_choice_follows_size_and_structure() {
 #[test]
 fn scene_field_selects_the_solver() {
     let scene = |solver: &str| {
-        format!(
-            r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.2, 0.2]
-cells = [4, 1, 1]
-
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.2e6
-poisson_ratio = 0.3
-density = 1500.0
-
-[[clamp]]
-axis = 0
-value = 0.0
-
+        common::soft_cantilever(
+            [1.0, 0.2, 0.2],
+            [4, 1, 1],
+            &format!(
+                r#"
 [dynamics]
 t_end = 0.01
 dt = 2e-3
 linear_solver = "{solver}"
 "#
+            ),
         )
     };
     let report = |solver: &str| {

@@ -60,9 +60,7 @@ fn mixed_forces_are_the_gradient_of_the_energy() {
             let h = 1e-6;
             let fd: Vec<f64> = (0..e.len())
                 .map(|i| {
-                    let (mut ep, mut em) = (e.clone(), e.clone());
-                    ep[i] += h;
-                    em[i] -= h;
+                    let (ep, em) = common::plus_minus(&e, i, h);
                     (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h)
                 })
                 .collect();
@@ -93,29 +91,15 @@ fn mixed_tangent_is_the_derivative_of_the_forces() {
         for space in SPACES {
             let m = model(small_mesh(kind), Arc::new(mixed(10.0, 1.0e4, 3.0, space)));
             let e = random_state(m.mesh(), 0.05, 4);
-            let v: Vec<f64> = random_state(m.mesh(), 50.0, 5)
-                .iter()
-                .zip(m.mesh().reference_state())
-                .map(|(a, b)| a - b)
-                .collect();
+            let v = common::random_velocity(m.mesh(), 50.0, 5);
             let k = m.pattern();
             let mut k = k;
             m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
             let kd = k.to_dense();
-            let h = 1e-6;
-            let n = e.len();
-            let mut err: f64 = 0.0;
             let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-            for j in 0..n {
-                let (mut ep, mut em) = (e.clone(), e.clone());
-                ep[j] += h;
-                em[j] -= h;
-                let qp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
-                let qm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
-                for i in 0..n {
-                    err = err.max((kd[i][j] - (qp[i] - qm[i]) / (2.0 * h)).abs());
-                }
-            }
+            let err = common::fd_error(&kd, &e, 1e-6, |x| {
+                m.internal_forces_with_velocity(x, Some(&v)).unwrap()
+            });
             eprintln!("{kind:?} {space:?}: |K - FD| / max|K| = {:.2e}", err / kmax);
             assert!(err < 1e-7 * kmax, "{kind:?} {space:?}: {:.2e}", err / kmax);
         }

@@ -137,10 +137,7 @@ fn tangent_matches_finite_differences() {
             let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
             let h = 1e-6;
             for j in 0..m.n_dofs() {
-                let mut ep = e.clone();
-                let mut em = e.clone();
-                ep[j] += h;
-                em[j] -= h;
+                let (ep, em) = common::plus_minus(&e, j, h);
                 let fp = m.internal_forces(&ep).unwrap();
                 let fm = m.internal_forces(&em).unwrap();
                 for i in 0..m.n_dofs() {
@@ -168,10 +165,7 @@ fn forces_are_the_energy_gradient() {
             let fmax = f.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             let h = 1e-6;
             for j in 0..m.n_dofs() {
-                let mut ep = e.clone();
-                let mut em = e.clone();
-                ep[j] += h;
-                em[j] -= h;
+                let (ep, em) = common::plus_minus(&e, j, h);
                 let fd =
                     (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h);
                 assert!(
@@ -340,9 +334,7 @@ fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
             assert!(cmax > 0.0);
             let h = 1e-3;
             for j in 0..m.n_dofs() {
-                let (mut vp, mut vm) = (v.clone(), v.clone());
-                vp[j] += h;
-                vm[j] -= h;
+                let (vp, vm) = common::plus_minus(&v, j, h);
                 let fp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
                 let fm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
                 for i in 0..m.n_dofs() {
@@ -362,20 +354,10 @@ fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
             m.add_tangent(&e, Some(&v), 1.0, &mut k).unwrap();
             let kd = k.to_dense();
             let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-            let (mut err_k, mut asym): (f64, f64) = (0.0, 0.0);
-            let h = 1e-6;
-            for j in 0..m.n_dofs() {
-                let (mut ep, mut em) = (e.clone(), e.clone());
-                ep[j] += h;
-                em[j] -= h;
-                let fp = m.internal_forces_with_velocity(&ep, Some(&v)).unwrap();
-                let fm = m.internal_forces_with_velocity(&em, Some(&v)).unwrap();
-                for i in 0..m.n_dofs() {
-                    err_k = err_k.max(((fp[i] - fm[i]) / (2.0 * h) - kd[i][j]).abs());
-                    asym = asym.max((kd[i][j] - kd[j][i]).abs());
-                }
-            }
-            let (err_k, asym) = (err_k / kmax, asym / kmax);
+            let err_k = common::fd_error(&kd, &e, 1e-6, |x| {
+                m.internal_forces_with_velocity(x, Some(&v)).unwrap()
+            });
+            let (err_k, asym) = (err_k / kmax, common::asymmetry(&kd) / kmax);
             eprintln!(
                 "{kind:?}/{name}: |K(e, v) - FD| / max|K| = {err_k:.2e}, asymmetry {asym:.2e}"
             );

@@ -2,33 +2,25 @@
 //! 2 pi sqrt(I / (m g l)), energy conservation at large amplitude, rigidity at tolerance, and a
 //! soft bar hanging from a rigid body through spherical joints.
 
+mod common;
 use ancf_core::constraint::ConstraintRow;
 use ancf_core::dynamics::DynamicOptions;
 use ancf_core::multibody::{MultibodySystem, RigidBody};
 use ancf_core::reduce::Reduction;
 use ancf_core::{ElementKind, Mesh, Model, NeoHookean};
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 
 const G: f64 = 9.81;
 
 /// A one-brick mesh far from the bodies, held fixed: the systems need a model, it takes no part.
 fn idle_model() -> (Arc<Mesh>, Model) {
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [0.1, 0.1, 0.1],
-            [1, 1, 1],
-            ElementKind::Brick3843,
-            [5.0, 5.0, 5.0],
-        )
-        .unwrap(),
-    );
-    let model = Model::new(
-        mesh.clone(),
+    common::bar_at(
+        [0.1, 0.1, 0.1],
+        [1, 1, 1],
+        [5.0, 5.0, 5.0],
         Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap()),
     )
-    .unwrap();
-    (mesh, model)
 }
 
 /// Every mesh coordinate held at its reference value.
@@ -41,6 +33,33 @@ fn fixed_mesh_rows(mesh: &Mesh) -> Vec<ConstraintRow> {
             rhs_fn: None,
         })
         .collect()
+}
+
+/// The history of the bar's point `(el, xi)` over a run of `model` alone.
+fn bar_history(
+    model: &Model,
+    red: &Reduction,
+    e0: &[f64],
+    v0: &[f64],
+    opts: &DynamicOptions,
+    (el, xi): (usize, [f64; 3]),
+) -> Vec<Vector3<f64>> {
+    let mut out = Vec::new();
+    model
+        .simulate(red, e0, v0, opts, &mut |_, e, _| {
+            out.push(model.mesh().evaluate(el, xi, e)?.0);
+            Ok(())
+        })
+        .unwrap();
+    out
+}
+
+/// The largest distance between the points of two histories.
+fn largest_distance(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max)
 }
 
 /// Rotation by `a` about X2.
@@ -143,20 +162,12 @@ fn rigid_pendulum_large_amplitude_conserves_energy() {
 /// hold, energy is bounded by the work of gravity (numerical damping rho_inf = 0.8).
 #[test]
 fn soft_bar_on_a_swinging_body() {
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [1.0, 0.2, 0.2],
-            [2, 1, 1],
-            ElementKind::Brick3843,
-            [0.1, -0.1, -0.1],
-        )
-        .unwrap(),
+    let (mesh, model) = common::bar_at(
+        [1.0, 0.2, 0.2],
+        [2, 1, 1],
+        [0.1, -0.1, -0.1],
+        common::paper_neo_hookean(),
     );
-    let model = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 0.01));
     let body = RigidBody {
         mass: 1.0,
@@ -211,14 +222,7 @@ fn driven_body_pendulum_matches_prescribed_points() {
     use ancf_core::constraint::Rotation;
     use ancf_core::multibody::Driver;
     use ancf_core::{Constraints, TimeFunction};
-    let mesh = Arc::new(
-        Mesh::box_mesh([2.0, 0.2, 0.2], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let model = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    let (mesh, model) = common::bar([2.0, 0.2, 0.2], [2, 1, 1], common::paper_neo_hookean());
     let (rate, cz) = (2.0, 0.1);
     let rot = Rotation {
         axis: [0.0, 1.0, 0.0],
@@ -244,13 +248,7 @@ fn driven_body_pendulum_matches_prescribed_points() {
         c.rotate_point(mesh.nodes()[nd], &rot).unwrap();
     }
     let red = c.reduce().unwrap();
-    let mut tip_a = Vec::new();
-    model
-        .simulate(&red, &eo, &v_bar, &opts, &mut |_, e, _| {
-            tip_a.push(mesh.evaluate(el, xi, e)?.0);
-            Ok(())
-        })
-        .unwrap();
+    let tip_a = bar_history(&model, &red, &eo, &v_bar, &opts, (el, xi));
     // (b) rigid body + revolute + driver + spherical joints, augmented
     let body = RigidBody {
         mass: 1.0,
@@ -301,11 +299,7 @@ fn driven_body_pendulum_matches_prescribed_points() {
     })
     .unwrap();
     assert_eq!(tip_a.len(), tip_b.len());
-    let diff = tip_a
-        .iter()
-        .zip(&tip_b)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max);
+    let diff = largest_distance(&tip_a, &tip_b);
     eprintln!("driven body vs prescribed points: max tip difference {diff:.2e} over {} steps; max violation {viol:.1e}", tip_a.len() - 1);
     assert!(viol < 1e-9);
     assert!(diff < 1e-7, "tip histories differ by {diff}");
@@ -382,20 +376,12 @@ fn double_pendulum_conserves_energy() {
 #[test]
 fn fixed_body_matches_fixed_points() {
     use ancf_core::Constraints;
-    let mesh = Arc::new(
-        Mesh::box_mesh(
-            [1.0, 0.2, 0.2],
-            [2, 1, 1],
-            ElementKind::Brick3843,
-            [0.0, -0.1, -0.1],
-        )
-        .unwrap(),
+    let (mesh, model) = common::bar_at(
+        [1.0, 0.2, 0.2],
+        [2, 1, 1],
+        [0.0, -0.1, -0.1],
+        common::paper_neo_hookean(),
     );
-    let model = Model::new(
-        mesh.clone(),
-        Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
     let opts = DynamicOptions {
         dt: 2e-3,
         t_end: 0.2,
@@ -412,19 +398,14 @@ fn fixed_body_matches_fixed_points() {
     }
     let red = c.reduce().unwrap();
     let e0 = mesh.reference_state().to_vec();
-    let mut tip_a = Vec::new();
-    model
-        .simulate(
-            &red,
-            &e0,
-            &vec![0.0; mesh.n_dofs()],
-            &opts,
-            &mut |_, e, _| {
-                tip_a.push(mesh.evaluate(el, xi, e)?.0);
-                Ok(())
-            },
-        )
-        .unwrap();
+    let tip_a = bar_history(
+        &model,
+        &red,
+        &e0,
+        &vec![0.0; mesh.n_dofs()],
+        &opts,
+        (el, xi),
+    );
     let body = RigidBody {
         mass: 1.0,
         com: [0.0; 3],
@@ -459,11 +440,7 @@ fn fixed_body_matches_fixed_points() {
         },
     )
     .unwrap();
-    let diff = tip_a
-        .iter()
-        .zip(&tip_b)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max);
+    let diff = largest_distance(&tip_a, &tip_b);
     assert!(moved < 1e-14, "the welded body moved by {moved}");
     assert!(diff < 1e-8, "tip histories differ by {diff}");
 }

@@ -4,33 +4,13 @@
 //! bar conserves energy at rho_inf = 1; bad joints get errors that name the field.
 
 use ancf_core::scene::Scene;
+use common::{col, run_scene, shipped as scene, Rows};
 
-fn scene(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+mod common;
 
-/// Runs a scene, returning (t, values) rows.
-#[allow(clippy::type_complexity)]
-fn run(
-    text: &str,
-) -> (
-    Vec<String>,
-    Vec<(f64, Vec<f64>)>,
-    ancf_core::scene::DynamicReport,
-) {
-    let s = Scene::from_toml(text).unwrap();
-    let mut rows = Vec::new();
-    let rep = s
-        .run_dynamic(&mut |_, t, v, _| {
-            rows.push((t, v.to_vec()));
-            Ok(())
-        })
-        .unwrap();
-    (s.probe_columns(), rows, rep)
+/// Runs a scene text: (columns, rows of (t, values), report).
+fn run(text: &str) -> (Vec<String>, Rows, ancf_core::scene::DynamicReport) {
+    run_scene(&Scene::from_toml(text).unwrap())
 }
 
 fn short(text: &str, t_end: f64) -> String {
@@ -53,8 +33,8 @@ fn body_and_joints_pendulum_matches_prescribed_joint_points() {
         rep_a.n_reduced,
         rep_b.n_reduced
     );
-    let ax = cols.iter().position(|c| c == "A_x").unwrap();
-    let jump = cols.iter().position(|c| c == "B_dF11").unwrap();
+    let ax = col(&cols, "A_x");
+    let jump = col(&cols, "B_dF11");
     let mut diff: f64 = 0.0;
     for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
         assert!((ta - tb).abs() < 1e-12);
@@ -78,64 +58,11 @@ fn body_and_joints_pendulum_matches_prescribed_joint_points() {
 /// circle about the joint axis.
 #[test]
 fn free_swinging_body_with_a_bar_conserves_energy() {
-    let text = r#"
-[mesh]
-element = "brick"
-size = [0.6, 0.1, 0.1]
-cells = [2, 1, 1]
-
-[material]
-model = "neo_hookean"
-young_modulus = 2e5
-poisson_ratio = 0.3
-density = 1000.0
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[[body]]
-name = "holder"
-mass = 2.0
-inertia = [0.01, 0.01, 0.01]
-position = [-0.05, 0.05, 0.05]
-
-[[joint]]
-kind = "revolute"
-body = "holder"
-point = [-0.05, 0.05, 0.3]
-axis = [0.0, 1.0, 0.0]
-
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.0, 0.0]
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.1, 0.0]
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.0, 0.1]
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.1, 0.1]
-
-[dynamics]
-t_end = 0.6
-dt = 2e-3
-rho_inf = 1.0
-
-[[probe]]
-name = "C"
-kind = "body"
-body = "holder"
-"#;
+    let text = include_str!("data/free_swinging_body.toml");
     let (cols, rows, rep) = run(text);
-    let k = cols.iter().position(|c| c == "kinetic").unwrap();
+    let k = col(&cols, "kinetic");
     assert_eq!(cols[k + 3], "dissipated");
-    let cx = cols.iter().position(|c| c == "C_x").unwrap();
+    let cx = col(&cols, "C_x");
     let (mut dev, mut wmax, mut radius): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for (_, v) in &rows {
         let (kin, strain, work) = (v[k], v[k + 1], v[k + 2]);
@@ -260,41 +187,23 @@ fn explicit_and_implicit_integrators_agree_on_a_loaded_cantilever() {
         } else {
             ""
         };
+        // the cantilever and its tip probe, with the integrator's `[dynamics]`
+        let base = include_str!("data/loaded_cantilever.toml");
         format!(
-            r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [4, 1, 1]
-[material]
-model = "neo_hookean"
-young_modulus = 1e5
-poisson_ratio = 0.3
-density = 1000.0
-[[clamp]]
-axis = 0
-value = 0.0
-[[loads.traction]]
-axis = 0
-value = 1.0
-traction = [0.0, 0.0, -20.0]
+            r#"{base}
 [dynamics]
 t_end = 0.3
 dt = {dt}
 {rho_inf}
 integrator = "{integrator}"
 output_every = 10
-[[probe]]
-name = "A"
-kind = "position"
-point = [1.0, 0.05, 0.05]
 "#
         )
     };
     let (cols, ex, _) = run(&text("central_difference", 1e-5));
     let (_, im, rep) = run(&text("generalized_alpha", 1e-4));
-    let az = cols.iter().position(|c| c == "A_z").unwrap();
-    let k = cols.iter().position(|c| c == "kinetic").unwrap();
+    let az = col(&cols, "A_z");
+    let k = col(&cols, "kinetic");
     let mut diff: f64 = 0.0;
     let mut zmax: f64 = 0.0;
     // common output times: explicit every 1e-4, implicit every 1e-3
@@ -414,20 +323,11 @@ fn report_splits_the_wall_time_and_gives_the_peak_memory() {
 #[test]
 fn static_scenes_honour_curvature_on_interfaces() {
     let text = |on: bool| {
-        format!(
-            r#"
-[mesh]
-element = "brick"
-size = [2.0, 0.2, 0.2]
-cells = [2, 1, 1]
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.2e6
-poisson_ratio = 0.3
-density = 1500.0
-[[clamp]]
-axis = 0
-value = 0.0
+        common::soft_cantilever(
+            [2.0, 0.2, 0.2],
+            [2, 1, 1],
+            &format!(
+                r#"
 [[loads.traction]]
 axis = 0
 value = 2.0
@@ -437,6 +337,7 @@ load_steps = 2
 [constraints]
 curvature_on_interfaces = {on}
 "#
+            ),
         )
     };
     let jump_and_tip = |on: bool| {

@@ -10,81 +10,23 @@ use ancf_core::{Constraints, ElementKind, Material, Mesh, Model, NewtonianFluid,
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-fn scene_text(name: &str) -> String {
-    std::fs::read_to_string(format!(
-        "{}/../../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
-
-/// Run a scene: (columns, rows of (t, values), report).
-#[allow(clippy::type_complexity)]
-fn run(
-    s: &Scene,
-) -> (
-    Vec<String>,
-    Vec<(f64, Vec<f64>)>,
-    ancf_core::scene::DynamicReport,
-) {
-    let mut rows = Vec::new();
-    let rep = s
-        .run_dynamic(&mut |_, t, v, _| {
-            rows.push((t, v.to_vec()));
-            Ok(())
-        })
-        .unwrap();
-    (s.probe_columns(), rows, rep)
-}
-
-fn col(cols: &[String], name: &str) -> usize {
-    cols.iter()
-        .position(|c| c == name)
-        .unwrap_or_else(|| panic!("no column {name} in {cols:?}"))
-}
+mod common;
+#[path = "common/slosh.rs"]
+mod slosh;
+use common::{col, run_scene as run, shipped as scene_text};
+use slosh::slip_faces;
 
 // ---------------------------------------------------------------------------------------------
 // Viscous decay of a standing shear wave
 
-/// The swirl `v1 = A sin(pi X1) cos(pi X3)`, `v3 = -A cos(pi X1) sin(pi X3)` (stream function
-/// `A sin(pi X1) sin(pi X3) / pi`) as nodal position and gradient rates: divergence-free, and
-/// on every wall of the unit box `v . n = 0` with zero shear stress `mu (dv_t/dn + dv_n/dt)`,
-/// so it satisfies the slip walls exactly.
-fn swirl(m: &Model, a: f64) -> Vec<f64> {
-    let dpn = m.mesh().dofs_per_node();
-    let mut v = vec![0.0; m.n_dofs()];
-    for (n, x) in m.mesh().nodes().iter().enumerate() {
-        let (s1, c1, s3, c3) = (
-            (PI * x[0]).sin(),
-            (PI * x[0]).cos(),
-            (PI * x[2]).sin(),
-            (PI * x[2]).cos(),
-        );
-        let b = n * dpn;
-        v[b] = a * s1 * c3;
-        v[b + 2] = -a * c1 * s3;
-        v[b + 3] = a * PI * c1 * c3;
-        v[b + 5] = a * PI * s1 * s3;
-        v[b + 9] = -a * PI * s1 * s3;
-        v[b + 11] = -a * PI * c1 * c3;
-    }
-    v
-}
-
 /// The fluid on `cells` bricks of the unit box with slip walls on all six faces (closed).
 fn closed_box(cells: [usize; 3], mat: Arc<dyn Material>) -> (Model, ancf_core::Reduction) {
-    let mesh = Arc::new(Mesh::box_mesh([1.0; 3], cells, ElementKind::Brick3843, [0.0; 3]).unwrap());
-    let m = Model::new(mesh.clone(), mat).unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    for axis in 0..3 {
-        for side in [0.0, 1.0] {
-            let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
-            let mut n = [0.0; 3];
-            n[axis] = 1.0;
-            c.slip_plane(&nodes, n, TimeFunction::Constant(side))
-                .unwrap();
-        }
-    }
+    let (mesh, m) = common::bar([1.0; 3], cells, mat);
+    let mut c = Constraints::new(mesh);
+    slip_faces(
+        &mut c,
+        &[(0, 0.0), (0, 1.0), (1, 0.0), (1, 1.0), (2, 0.0), (2, 1.0)],
+    );
     (m, c.reduce().unwrap())
 }
 
@@ -104,7 +46,7 @@ fn swirl_decay(cells: [usize; 3], mu: f64, k: f64, dt: f64, t_end: f64) -> (f64,
         cells,
         Arc::new(NewtonianFluid::new(1000.0, mu, k, 0.0).unwrap()),
     );
-    let v0 = swirl(&m, 1e-3);
+    let v0 = common::swirl(&m, 1e-3);
     let mv0 = m.mass_matrix().mul_vec(&v0);
     let norm: f64 = v0.iter().zip(&mv0).map(|(a, b)| a * b).sum();
     let opts = DynamicOptions {
@@ -223,14 +165,7 @@ rho_inf = {rho_inf}
 /// (largest |imbalance| / largest energy scale, final dissipated, final wall work, RMS |J - 1|)
 fn energy_balance(s: &Scene) -> (f64, f64, f64, f64) {
     let (cols, rows, _) = run(s);
-    let [ke, u, w, d, ww] = [
-        "kinetic",
-        "strain_energy",
-        "external_work",
-        "dissipated",
-        "wall_work",
-    ]
-    .map(|c| col(&cols, c));
+    let [ke, u, w, d, ww] = common::energy_columns(&cols);
     let e0 = rows[0].1[ke] + rows[0].1[u];
     let (mut worst, mut scale, mut rms): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for (_, v) in &rows {

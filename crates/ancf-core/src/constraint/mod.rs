@@ -289,6 +289,15 @@ impl Constraints {
         Ok(())
     }
 
+    /// Clamp the plane `X[axis] = value` of the reference configuration: every node on it (found
+    /// by [`nodes_on_plane`](crate::loads::nodes_on_plane)) held by [`Constraints::fix_nodes`].
+    /// Returns the clamped nodes (ascending); an `axis` above 2 is an error naming it.
+    pub fn clamp_plane(&mut self, axis: usize, value: f64) -> Result<Vec<usize>> {
+        let nodes = crate::loads::nodes_on_plane(&self.mesh, axis, value)?;
+        self.fix_nodes(&nodes)?;
+        Ok(nodes)
+    }
+
     /// A slip plane for nodes: `n . r = offset(t)` and `n . (r_X t_k) = 0` for two tangents of the
     /// plane (the normal components of the in-plane gradients), so the nodes slide on the plane
     /// and the body's surface stays tangent to it.

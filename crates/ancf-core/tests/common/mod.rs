@@ -1,10 +1,14 @@
 //! Shared helpers for the integration tests.
 #![allow(dead_code)]
 
-use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
+use ancf_core::{
+    ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions,
+    StaticProblem, StaticSolution,
+};
 use nalgebra::{Matrix3, Unit, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use std::f64::consts::PI;
 use std::sync::Arc;
 
 /// Every element kind: a new kind joins the battery by being listed here.
@@ -25,6 +29,47 @@ pub fn materials() -> Vec<(&'static str, Arc<dyn Material>)> {
             Arc::new(NeoHookean::new(1.0e6, 0.3, 1000.0).unwrap()),
         ),
     ]
+}
+
+/// A box of ANCF bricks (`Brick3843`, corner at the origin) of `size` on `cells`, and its model.
+pub fn bar(size: [f64; 3], cells: [usize; 3], mat: Arc<dyn Material>) -> (Arc<Mesh>, Model) {
+    bar_at(size, cells, [0.0; 3], mat)
+}
+
+/// [`bar`] with its corner at `origin`.
+pub fn bar_at(
+    size: [f64; 3],
+    cells: [usize; 3],
+    origin: [f64; 3],
+    mat: Arc<dyn Material>,
+) -> (Arc<Mesh>, Model) {
+    let mesh = Arc::new(Mesh::box_mesh(size, cells, ElementKind::Brick3843, origin).unwrap());
+    let m = Model::new(mesh.clone(), mat).unwrap();
+    (mesh, m)
+}
+
+/// The paper's soft solid, Saint Venant-Kirchhoff: E = 1.2 MPa, nu = 0.3, rho = 1500 kg/m^3.
+pub fn paper_svk() -> Arc<dyn Material> {
+    Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap())
+}
+
+/// The paper's soft solid as a neo-Hookean one (E = 1.2 MPa, nu = 0.3, rho = 1500 kg/m^3).
+pub fn paper_neo_hookean() -> Arc<dyn Material> {
+    Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap())
+}
+
+/// The static solution of `m` (default options) under `forces`, the DOF `fixed_dofs` held at
+/// their reference values.
+pub fn solve_fixed(m: &Model, fixed_dofs: Vec<usize>, forces: Vec<f64>) -> StaticSolution {
+    m.solve_static(
+        &StaticProblem {
+            fixed_dofs,
+            forces: Some(forces),
+            ..Default::default()
+        },
+        &StaticOptions::default(),
+    )
+    .unwrap()
 }
 
 pub fn model(mesh: Mesh, mat: Arc<dyn Material>) -> Model {
@@ -73,6 +118,140 @@ pub fn random_state(mesh: &Mesh, amp: f64, seed: u64) -> Vec<f64> {
             let s = if i % dpn < 3 { scale } else { 1.0 };
             v + amp * s * (r.random::<f64>() * 2.0 - 1.0)
         })
+        .collect()
+}
+
+/// The text of the shipped scene `scenes/<name>.toml`.
+pub fn shipped(name: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../scenes/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+/// The rows a dynamic scene run hands out: (t, probe values).
+pub type Rows = Vec<(f64, Vec<f64>)>;
+
+/// Run a dynamic scene: (columns, rows of (t, values), report).
+pub fn run_scene(
+    s: &ancf_core::scene::Scene,
+) -> (Vec<String>, Rows, ancf_core::scene::DynamicReport) {
+    let mut rows = Vec::new();
+    let rep = s
+        .run_dynamic(&mut |_, t, v, _| {
+            rows.push((t, v.to_vec()));
+            Ok(())
+        })
+        .unwrap();
+    (s.probe_columns(), rows, rep)
+}
+
+/// The index of column `name` (panics naming the columns when there is none).
+pub fn col(cols: &[String], name: &str) -> usize {
+    cols.iter()
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("no column {name} in {cols:?}"))
+}
+
+/// The columns of the energy budget: (kinetic, strain_energy, external_work, dissipated,
+/// wall_work).
+pub fn energy_columns(cols: &[String]) -> [usize; 5] {
+    [
+        "kinetic",
+        "strain_energy",
+        "external_work",
+        "dissipated",
+        "wall_work",
+    ]
+    .map(|c| col(cols, c))
+}
+
+/// The paper's soft SVK cantilever clamped at X1 = 0 (`tests/data/soft_cantilever.toml`, 1 x 0.2
+/// x 0.2 m on 4 bricks) on `size` and `cells`, followed by the sections `rest`.
+pub fn soft_cantilever(size: [f64; 3], cells: [usize; 3], rest: &str) -> String {
+    include_str!("../data/soft_cantilever.toml")
+        .replace("size = [1.0, 0.2, 0.2]", &format!("size = {size:?}"))
+        .replace("cells = [4, 1, 1]", &format!("cells = {cells:?}"))
+        + rest
+}
+
+/// The hex8 water cube (1 m, `n^3` cells, open tank, `bulk_modulus = {K}` in the `e` format,
+/// gravity `-{G}`) with the volumetric `[material]` lines `volumetric`: the text of
+/// `tests/data/water_cube_hex8.toml` with its `{..}` slots filled.
+pub fn water_cube_hex8(n: usize, k: f64, g: f64, volumetric: &str) -> String {
+    include_str!("../data/water_cube_hex8.toml")
+        .replace("{n}", &n.to_string())
+        .replace("{K}", &format!("{k:e}"))
+        .replace("{G}", &g.to_string())
+        .replace("{volumetric}", volumetric)
+}
+
+/// The swirl `v1 = A sin(pi X1) cos(pi X3)`, `v3 = -A cos(pi X1) sin(pi X3)` (stream function
+/// `A sin(pi X1) sin(pi X3) / pi`) as nodal position and gradient rates: divergence-free, and
+/// on every wall of the unit box `v . n = 0` with zero shear stress `mu (dv_t/dn + dv_n/dt)`,
+/// so it satisfies the slip walls exactly.
+pub fn swirl(m: &Model, a: f64) -> Vec<f64> {
+    let dpn = m.mesh().dofs_per_node();
+    let mut v = vec![0.0; m.n_dofs()];
+    for (n, x) in m.mesh().nodes().iter().enumerate() {
+        let (s1, c1, s3, c3) = (
+            (PI * x[0]).sin(),
+            (PI * x[0]).cos(),
+            (PI * x[2]).sin(),
+            (PI * x[2]).cos(),
+        );
+        let b = n * dpn;
+        v[b] = a * s1 * c3;
+        v[b + 2] = -a * c1 * s3;
+        // d/dX1 (slot 1) and d/dX3 (slot 3); nothing depends on X2
+        v[b + 3] = a * PI * c1 * c3;
+        v[b + 5] = a * PI * s1 * s3;
+        v[b + 9] = -a * PI * s1 * s3;
+        v[b + 11] = -a * PI * c1 * c3;
+    }
+    v
+}
+
+/// `(x + h e_j, x - h e_j)`: the two states of a central difference in coordinate `j`.
+pub fn plus_minus(x: &[f64], j: usize, h: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut p, mut m) = (x.to_vec(), x.to_vec());
+    p[j] += h;
+    m[j] -= h;
+    (p, m)
+}
+
+/// The largest entry of `|(f(x + h e_j) - f(x - h e_j)) / (2 h) - d[i][j]|`: how far the dense
+/// matrix `d` is from the central-difference derivative of `f` at `x`.
+pub fn fd_error(d: &[Vec<f64>], x: &[f64], h: f64, f: impl Fn(&[f64]) -> Vec<f64>) -> f64 {
+    let mut worst: f64 = 0.0;
+    for j in 0..x.len() {
+        let (xp, xm) = plus_minus(x, j, h);
+        let (fp, fm) = (f(&xp), f(&xm));
+        for i in 0..fp.len() {
+            worst = worst.max(((fp[i] - fm[i]) / (2.0 * h) - d[i][j]).abs());
+        }
+    }
+    worst
+}
+
+/// The largest `|d[i][j] - d[j][i]|` of a dense square matrix.
+pub fn asymmetry(d: &[Vec<f64>]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..d.len() {
+        for j in 0..d.len() {
+            worst = worst.max((d[i][j] - d[j][i]).abs());
+        }
+    }
+    worst
+}
+
+/// A random nodal velocity: [`random_state`]`(mesh, amp, seed)` minus the reference state.
+pub fn random_velocity(mesh: &Mesh, amp: f64, seed: u64) -> Vec<f64> {
+    random_state(mesh, amp, seed)
+        .iter()
+        .zip(mesh.reference_state())
+        .map(|(a, b)| a - b)
         .collect()
 }
 

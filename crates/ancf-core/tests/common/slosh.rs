@@ -52,6 +52,22 @@ pub fn omega_compressible(h: f64, k: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The walls of the open tank, bottom first: the faces `X[axis] = side` of [`slip_faces`].
+pub const OPEN_TOP: [(usize, f64); 5] = [(2, 0.0), (0, 0.0), (0, 1.0), (1, 0.0), (1, 1.0)];
+
+/// Slip walls on the faces `X[axis] = side` of the unit box, in the order given: the nodes on
+/// each face slide on it (`n . r = side`, normal `n = e_axis`, and their gradients stay tangent).
+pub fn slip_faces(c: &mut Constraints, faces: &[(usize, f64)]) {
+    let mesh = c.mesh().clone();
+    for &(axis, side) in faces {
+        let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
+        let mut n = [0.0; 3];
+        n[axis] = 1.0;
+        c.slip_plane(&nodes, n, TimeFunction::Constant(side))
+            .unwrap();
+    }
+}
+
 /// The unit-cube tank on `cells^3` elements of `kind`, filled to 1 m, and its reduction.
 pub fn tank(kind: ElementKind, cells: usize, mat: Arc<dyn Material>) -> (Model, Reduction) {
     let mesh = Arc::new(Mesh::box_mesh([1.0; 3], [cells; 3], kind, [0.0; 3]).unwrap());
@@ -63,18 +79,7 @@ pub fn tank(kind: ElementKind, cells: usize, mat: Arc<dyn Material>) -> (Model, 
 pub fn tank_on(mesh: Arc<Mesh>, mat: Arc<dyn Material>) -> (Model, Reduction) {
     let m = Model::new(mesh.clone(), mat).unwrap();
     let mut c = Constraints::new(mesh.clone());
-    let bottom = nodes_on_plane(&mesh, 2, 0.0).unwrap();
-    c.slip_plane(&bottom, [0.0, 0.0, 1.0], TimeFunction::Constant(0.0))
-        .unwrap();
-    for axis in 0..2 {
-        for side in [0.0, 1.0] {
-            let nodes = nodes_on_plane(&mesh, axis, side).unwrap();
-            let mut n = [0.0; 3];
-            n[axis] = 1.0;
-            c.slip_plane(&nodes, n, TimeFunction::Constant(side))
-                .unwrap();
-        }
-    }
+    slip_faces(&mut c, &OPEN_TOP);
     let red = c.reduce().unwrap();
     (m, red)
 }

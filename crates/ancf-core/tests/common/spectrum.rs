@@ -4,13 +4,36 @@
 //! mode closest (mass-weighted) to the potential-flow sloshing mode.
 #![allow(dead_code)]
 
-use ancf_core::{CscMatrix, Mesh};
+use ancf_core::{CscMatrix, Mesh, Model, Reduction, StaticOptions, StaticProblem};
 use nalgebra::{DMatrix, DVector};
 
 /// The dense form of a sparse matrix.
 pub fn dense(m: &CscMatrix) -> DMatrix<f64> {
     let d = m.to_dense();
     DMatrix::from_fn(d.len(), d[0].len(), |i, j| d[i][j])
+}
+
+/// The hydrostatic state of the water cube under gravity `-g` along X3: `solver` (a stable model of
+/// it) solved statically on `red`; and the largest reduced residual `|B^T (Q(e) - Q_g)|` (N) of
+/// `model` there (zero where `model` gives the same forces as `solver` on that state).
+pub fn hydrostatic(solver: &Model, model: &Model, red: &Reduction, g: f64) -> (Vec<f64>, f64) {
+    let sol = solver
+        .solve_static_reduced(
+            &StaticProblem {
+                gravity: Some([0.0, 0.0, -g]),
+                ..Default::default()
+            },
+            red,
+            &StaticOptions::default(),
+        )
+        .unwrap();
+    let r = red.reduce_vector(&model.internal_forces(&sol.e).unwrap());
+    let q = red.reduce_vector(&model.gravity_forces([0.0, 0.0, -g]));
+    let res = r
+        .iter()
+        .zip(&q)
+        .fold(0.0f64, |s, (a, b)| s.max((a - b).abs()));
+    (sol.e, res)
 }
 
 /// The symmetric part `(m + m^T) / 2`.

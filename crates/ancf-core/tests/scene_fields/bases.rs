@@ -1,4 +1,5 @@
-//! The base scenes of the walk (each tiny: a run takes milliseconds) and the run kinds.
+//! The base scenes of the walk (each tiny: a run takes milliseconds; their texts are
+//! `tests/data/fields_*.toml`) and the run kinds.
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Base {
@@ -18,143 +19,15 @@ pub enum Base {
     Driver,
 }
 
-const SOLID: &str = r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [2, 1, 1]
-[material]
-model = "neo_hookean"
-young_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 1000.0
-[[clamp]]
-axis = 0
-value = 0.0
-[loads]
-gravity = [0.0, 0.0, -9.81]
-[[loads.traction]]
-axis = 0
-value = 1.0
-traction = [0.0, 0.0, -1.0e2]
-[[loads.nodal]]
-node = 5
-force = [0.0, 0.0, -1.0]
-"#;
+const SOLID: &str = include_str!("../data/fields_solid.toml");
 
-const DYNAMIC: &str = r#"
-[dynamics]
-t_end = 3e-3
-dt = 1e-3
-[output]
-vtu_every = 1
-[[probe]]
-name = "A"
-kind = "position"
-point = [1.0, 0.05, 0.05]
-[[probe]]
-name = "B"
-kind = "gradient_jump"
-point = [0.5, 0.05, 0.05]
-elements = [0, 1]
-"#;
+const DYNAMIC: &str = include_str!("../data/fields_dynamic.toml");
 
-const FLUID: &str = r#"
-[mesh]
-element = "brick"
-size = [0.2, 0.1, 0.1]
-cells = [2, 1, 1]
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 1.0e-3
-bulk_modulus = 1.0e7
-incompressibility = "mixed"
-[loads]
-gravity = [0.0, 0.0, -9.81]
-nodal = [{ node = 11, force = [0.0, 0.0, -1.0] }]
-[container]
-size = [0.2, 0.1, 0.1]
-motion = { x = { harmonic = { amplitude = 0.01, omega = 6.0 } } }
-[dynamics]
-t_end = 3e-3
-dt = 1e-3
-[output]
-vtu_every = 1
-[[probe]]
-name = "P"
-kind = "pressure"
-point = [0.1, 0.05, 0.05]
-[[probe]]
-name = "M"
-kind = "mass_centre"
-"#;
+const FLUID: &str = include_str!("../data/fields_fluid.toml");
 
-const BODIES: &str = r#"
-[mesh]
-element = "brick"
-size = [0.6, 0.1, 0.1]
-cells = [2, 1, 1]
-[material]
-model = "neo_hookean"
-young_modulus = 2e5
-poisson_ratio = 0.3
-density = 1000.0
-[loads]
-gravity = [0.0, 0.0, -9.81]
-[[body]]
-name = "holder"
-mass = 2.0
-inertia = [0.02, 0.02, 0.03]
-position = [-0.05, 0.05, 0.05]
-angular_velocity = [0.0, 0.4, 0.0]
-[[joint]]
-kind = "revolute"
-body = "holder"
-point = [-0.05, 0.05, 0.3]
-axis = [0.0, 1.0, 0.0]
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.0, 0.0]
-[[joint]]
-kind = "spherical"
-body = "holder"
-point = [0.0, 0.1, 0.1]
-[dynamics]
-t_end = 3e-3
-dt = 1e-3
-[output]
-vtu_every = 1
-[[probe]]
-name = "C"
-kind = "body"
-body = "holder"
-"#;
+const BODIES: &str = include_str!("../data/fields_bodies.toml");
 
-const DRIVER: &str = r#"
-[mesh]
-element = "brick"
-size = [2.0, 0.2, 0.2]
-cells = [2, 1, 1]
-[material]
-model = "neo_hookean"
-young_modulus = 1.2e6
-poisson_ratio = 0.3
-density = 1500.0
-[driver]
-axis = [0.0, 1.0, 0.0]
-point = [0.0, 0.1, 0.1]
-rate = 2.0
-joints = [[0.0, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.2], [0.0, 0.2, 0.2]]
-[dynamics]
-t_end = 3e-3
-dt = 1e-3
-[[probe]]
-name = "A"
-kind = "position"
-point = [2.0, 0.1, 0.1]
-"#;
+const DRIVER: &str = include_str!("../data/fields_driver.toml");
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
