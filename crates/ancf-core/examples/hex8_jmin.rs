@@ -8,7 +8,6 @@
 
 #[path = "common/cli.rs"]
 mod cli;
-use ancf_core::element::Element;
 use ancf_core::scene::Scene;
 
 fn main() {

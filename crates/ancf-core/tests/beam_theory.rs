@@ -10,7 +10,7 @@
 mod common;
 
 use ancf_core::loads::{nodes_on_plane, traction_forces};
-use ancf_core::{ElementKind, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem};
+use ancf_core::{Model, SaintVenantKirchhoff};
 use std::sync::Arc;
 
 const E: f64 = 1.0e7;

@@ -12,8 +12,7 @@ use ancf_core::dynamics::DynamicOptions;
 use ancf_core::interface::max_interface_jump;
 use ancf_core::loads::{nodes_on_plane, traction_forces};
 use ancf_core::{
-    Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff, StaticOptions,
-    StaticProblem, TimeFunction,
+    Constraints, Mesh, Model, SaintVenantKirchhoff, StaticOptions, StaticProblem, TimeFunction,
 };
 use std::sync::Arc;
 

@@ -6,7 +6,7 @@
 
 mod common;
 
-use ancf_core::element::{d2_index, Element, D2_PAIRS, MAX_FUNCS};
+use ancf_core::element::{d2_index, D2_PAIRS, MAX_FUNCS};
 use ancf_core::{ElementKind, Mesh};
 use common::*;
 use nalgebra::{Matrix3, Vector3};

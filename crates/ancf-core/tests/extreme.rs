@@ -3,9 +3,7 @@
 
 mod common;
 use ancf_core::dynamics::DynamicOptions;
-use ancf_core::{
-    Constraints, ElementKind, Material, Mesh, Model, NeoHookean, SaintVenantKirchhoff,
-};
+use ancf_core::{Constraints, Material, NeoHookean, SaintVenantKirchhoff};
 use std::sync::Arc;
 
 /// A soft cantilever 1 x 0.2 x 0.2 (root clamped) falling under gravity; returns the largest

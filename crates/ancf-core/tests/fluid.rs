@@ -16,8 +16,8 @@ use ancf_core::integrator::{
 use ancf_core::loads::nodes_on_plane;
 use ancf_core::material::{Tangent9, TangentTerms};
 use ancf_core::{
-    Constraints, CscMatrix, ElementKind, Material, MaterialKind, Mesh, Model, NewtonianFluid,
-    SaintVenantKirchhoff, TimeFunction,
+    CscMatrix, ElementKind, Material, MaterialKind, Mesh, Model, NewtonianFluid,
+    SaintVenantKirchhoff,
 };
 use common::*;
 use nalgebra::{Matrix3, Vector3};

@@ -15,7 +15,7 @@ use ancf_core::quadrature::gauss_cube;
 use ancf_core::scene::Scene;
 use ancf_core::{
     At, Constraints, ElementKind, Material, Mesh, Model, NeoHookean, NewtonianFluid, Quantity,
-    SaintVenantKirchhoff, StaticOptions, StaticProblem, TimeFunction,
+    SaintVenantKirchhoff, TimeFunction,
 };
 use common::*;
 use nalgebra::{Matrix3, Vector3};

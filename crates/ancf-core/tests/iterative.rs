@@ -8,8 +8,7 @@ mod common;
 use ancf_core::dynamics::{DynamicOptions, DynamicSummary, LinearSolverKind};
 use ancf_core::loads::nodes_on_plane;
 use ancf_core::{
-    Constraints, ElementKind, Material, Mesh, Model, NewtonianFluid, Reduction,
-    SaintVenantKirchhoff, TimeFunction,
+    Constraints, ElementKind, Material, Mesh, Model, NewtonianFluid, Reduction, TimeFunction,
 };
 use std::sync::Arc;
 

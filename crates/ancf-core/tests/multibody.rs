@@ -162,7 +162,7 @@ fn rigid_pendulum_large_amplitude_conserves_energy() {
 /// hold, energy is bounded by the work of gravity (numerical damping rho_inf = 0.8).
 #[test]
 fn soft_bar_on_a_swinging_body() {
-    let (mesh, model) = common::bar_at(
+    let (_, model) = common::bar_at(
         [1.0, 0.2, 0.2],
         [2, 1, 1],
         [0.1, -0.1, -0.1],

@@ -4,9 +4,8 @@
 //! probe against hydrostatics, and the paper's four sloshing scenes (Section 5.3).
 
 use ancf_core::dynamics::DynamicOptions;
-use ancf_core::loads::nodes_on_plane;
 use ancf_core::scene::Scene;
-use ancf_core::{Constraints, ElementKind, Material, Mesh, Model, NewtonianFluid, TimeFunction};
+use ancf_core::{Constraints, Material, Model, NewtonianFluid};
 use std::f64::consts::PI;
 use std::sync::Arc;
 

@@ -7,11 +7,44 @@ pub type Edit = Box<dyn Fn(&mut toml::Table)>;
 
 /// The entry that sets the field `path` (`section.key`) to `value`.
 fn field(path: &'static str, b: Base, value: toml::Value) -> (&'static str, Base, Edit) {
-    let (section, key) = path.rsplit_once('.').unwrap();
+    field_at(path, b, path, value)
+}
+
+/// The entry of the field `path` that sets the field `at` (`section.key`: `path` or the
+/// composite field holding it) to `value`.
+fn field_at(
+    path: &'static str,
+    b: Base,
+    at: &'static str,
+    value: toml::Value,
+) -> (&'static str, Base, Edit) {
+    let (section, key) = at.rsplit_once('.').unwrap();
     (
         path,
         b,
         Box::new(move |t| set(t, section, key, value.clone())),
+    )
+}
+
+/// The entry of the `[dynamics]` float `path` that sets it to `change` of its base value
+/// (`default` where the base has none).
+fn dynamics_float(
+    path: &'static str,
+    b: Base,
+    default: f64,
+    change: fn(f64) -> f64,
+) -> (&'static str, Base, Edit) {
+    let key = path.rsplit_once('.').unwrap().1;
+    (
+        path,
+        b,
+        Box::new(move |t| {
+            let x = t
+                .get("dynamics")
+                .and_then(|d| d.get(key))
+                .and_then(|x| x.as_float());
+            set(t, "dynamics", key, v(change(x.unwrap_or(default))))
+        }),
     )
 }
 
