@@ -9,7 +9,6 @@
 
 use ancf_core::constraint::Rotation;
 use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
-use ancf_core::loads::nodes_on_plane;
 use ancf_core::{Constraints, ElementKind, Mesh, Model, NeoHookean, SaintVenantKirchhoff};
 use std::sync::Arc;
 
