@@ -539,3 +539,30 @@ fn sci(v: &[f64]) -> String {
     let items: Vec<String> = v.iter().map(|x| format!("{x:.2e}")).collect();
     format!("[{}]", items.join(", "))
 }
+
+/// `Constraints::clamp_plane` (the clamped-root set-up of the tests and benches) adds exactly
+/// the rows of `fix_node` on every node of the plane, all slots (4 on bricks, the position on
+/// hex8), in ascending node order; it returns those nodes, and a bad axis is an error naming it.
+#[test]
+fn clamp_plane_is_fix_node_on_the_plane() {
+    for (kind, slots) in [
+        (ElementKind::Brick3843, vec![0, 1, 2, 3]),
+        (ElementKind::Hex8, vec![0]),
+    ] {
+        let mesh = Arc::new(Mesh::box_mesh([1.0, 0.2, 0.2], [3, 1, 1], kind, [0.0; 3]).unwrap());
+        let mut by_hand = Constraints::new(mesh.clone());
+        let root: Vec<usize> = (0..mesh.n_nodes())
+            .filter(|&n| mesh.nodes()[n][0] == 1.0)
+            .collect();
+        for &n in &root {
+            by_hand.fix_node(n, &slots).unwrap();
+        }
+        let mut c = Constraints::new(mesh.clone());
+        assert_eq!(c.clamp_plane(0, 1.0).unwrap(), root);
+        assert_eq!(root.len(), 4);
+        assert_eq!(c.rows(), by_hand.rows());
+        assert_eq!(c.len(), 4 * 3 * slots.len());
+        let e = c.clamp_plane(3, 0.0).unwrap_err().to_string();
+        assert!(e.contains("axis") && e.contains('3'), "{e}");
+    }
+}
