@@ -26,14 +26,14 @@
 //! (see [`crate::element`]). The 32 functions span the monomials of Eq. A.6 (a complete cubic plus
 //! 12 higher terms), so any cubic field is reproduced exactly.
 
-use super::{Element, ElementKind, Face, FaceShape};
+use super::{Domain, Element, ElementInfo, ElementKind, Face, FaceShape};
 use crate::quadrature::{gauss_cube, QuadratureRule};
 
 /// The 96-DOF ANCF solid element.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Brick3843;
 
-const NODES: [[f64; 3]; 8] = [
+pub(super) const NODES: [[f64; 3]; 8] = [
     [0.0, 0.0, 0.0],
     [1.0, 0.0, 0.0],
     [1.0, 1.0, 0.0],
@@ -133,18 +133,21 @@ fn product(f: [[f64; 3]; 3]) -> (f64, [f64; 3], [f64; 6]) {
     (v, g, h)
 }
 
+pub(super) static INFO: ElementInfo = ElementInfo {
+    kind: ElementKind::Brick3843,
+    name: "brick",
+    aliases: &["brick3843", "Brick3843"],
+    slots: 4,
+    nodes: &NODES,
+    faces: &FACES,
+    domain: Domain::Cube,
+    vtk_cell: 12,
+    meshio_cell: "hexahedron",
+};
+
 impl Element for Brick3843 {
-    fn kind(&self) -> ElementKind {
-        ElementKind::Brick3843
-    }
-    fn n_nodes(&self) -> usize {
-        8
-    }
-    fn slots(&self) -> usize {
-        4
-    }
-    fn node_param(&self, k: usize) -> [f64; 3] {
-        NODES[k]
+    fn info(&self) -> &'static ElementInfo {
+        &INFO
     }
 
     fn eval(
@@ -193,13 +196,5 @@ impl Element for Brick3843 {
 
     fn default_rule(&self) -> QuadratureRule {
         gauss_cube([4, 4, 4]).expect("4-point Gauss rule exists")
-    }
-
-    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
-        xi.iter().all(|&t| t >= -tol && t <= 1.0 + tol)
-    }
-
-    fn faces(&self) -> &'static [Face] {
-        &FACES
     }
 }

@@ -16,25 +16,13 @@
 //! rule would leave 12 hourglass modes per element. With no gradient coordinates, gradient and
 //! curvature continuity are refused by name and a slip wall holds only the normal position.
 
-use super::brick3843::FACES;
-use super::{Element, ElementKind, Face};
+use super::brick3843::{FACES, NODES};
+use super::{Domain, Element, ElementInfo, ElementKind};
 use crate::quadrature::{gauss_cube, QuadratureRule};
 
 /// The 24-DOF trilinear brick.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Hex8;
-
-/// Node parameters, the order of [`super::Brick3843`].
-const NODES: [[f64; 3]; 8] = [
-    [0.0, 0.0, 0.0],
-    [1.0, 0.0, 0.0],
-    [1.0, 1.0, 0.0],
-    [0.0, 1.0, 0.0],
-    [0.0, 0.0, 1.0],
-    [1.0, 0.0, 1.0],
-    [1.0, 1.0, 1.0],
-    [0.0, 1.0, 1.0],
-];
 
 /// (value, derivative) of the linear factor `l(t; tk)`.
 #[inline(always)]
@@ -46,18 +34,21 @@ fn lin(t: f64, tk: f64) -> [f64; 2] {
     }
 }
 
+static INFO: ElementInfo = ElementInfo {
+    kind: ElementKind::Hex8,
+    name: "hex8",
+    aliases: &["Hex8"],
+    slots: 1,
+    nodes: &NODES,
+    faces: &FACES,
+    domain: Domain::Cube,
+    vtk_cell: 12,
+    meshio_cell: "hexahedron",
+};
+
 impl Element for Hex8 {
-    fn kind(&self) -> ElementKind {
-        ElementKind::Hex8
-    }
-    fn n_nodes(&self) -> usize {
-        8
-    }
-    fn slots(&self) -> usize {
-        1
-    }
-    fn node_param(&self, k: usize) -> [f64; 3] {
-        NODES[k]
+    fn info(&self) -> &'static ElementInfo {
+        &INFO
     }
 
     fn eval(
@@ -89,13 +80,5 @@ impl Element for Hex8 {
     /// 2^3 Gauss: exact for the mass matrix, no hourglass modes (full integration).
     fn default_rule(&self) -> QuadratureRule {
         gauss_cube([2, 2, 2]).expect("2-point Gauss rule exists")
-    }
-
-    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
-        xi.iter().all(|&t| t >= -tol && t <= 1.0 + tol)
-    }
-
-    fn faces(&self) -> &'static [Face] {
-        &FACES
     }
 }

@@ -71,30 +71,31 @@ impl ElementKind {
             ElementKind::Hex8 => &Hex8,
         }
     }
-    /// Parse the user-facing name (`"brick"`).
+    /// The kind's table ([`ElementInfo`]).
+    pub fn info(self) -> &'static ElementInfo {
+        self.element().info()
+    }
+    /// Parse the user-facing name (`"brick"`) or one of its aliases.
     pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "brick" | "brick3843" | "Brick3843" => Some(ElementKind::Brick3843),
-            "ancf_tet" | "TetAncf" => Some(ElementKind::TetAncf),
-            "ancf_tet_qp" | "TetAncfQp" => Some(ElementKind::TetAncfQp),
-            "tet4" | "Tet4" => Some(ElementKind::Tet4),
-            "hex8" | "Hex8" => Some(ElementKind::Hex8),
-            _ => None,
-        }
+        Self::ALL.into_iter().find(|k| {
+            let i = k.info();
+            i.name == name || i.aliases.contains(&name)
+        })
     }
     /// The user-facing name.
     pub fn name(self) -> &'static str {
-        match self {
-            ElementKind::Brick3843 => "brick",
-            ElementKind::TetAncf => "ancf_tet",
-            ElementKind::TetAncfQp => "ancf_tet_qp",
-            ElementKind::Tet4 => "tet4",
-            ElementKind::Hex8 => "hex8",
-        }
+        self.info().name
     }
     /// Names accepted by [`ElementKind::from_name`], for error messages.
     pub fn known_names() -> &'static str {
-        "\"brick\", \"ancf_tet\", \"ancf_tet_qp\", \"tet4\", \"hex8\""
+        static NAMES: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+        NAMES.get_or_init(|| {
+            let names: Vec<String> = Self::ALL
+                .iter()
+                .map(|k| format!("\"{}\"", k.name()))
+                .collect();
+            names.join(", ")
+        })
     }
     /// Scalar coordinates per node: 12 for ANCF kinds, 3 for position-only kinds.
     pub fn dofs_per_node(self) -> usize {
@@ -107,7 +108,7 @@ impl ElementKind {
     /// Whether the kind is a hexahedron (the ANCF brick or the trilinear brick): box meshes
     /// with one element per cell, VTU hexahedra, Gauss rules by points per direction.
     pub fn is_hex(self) -> bool {
-        matches!(self, ElementKind::Brick3843 | ElementKind::Hex8)
+        self.info().domain == Domain::Cube
     }
     /// Every kind (the test battery loops over these).
     pub const ALL: [ElementKind; 5] = [
@@ -207,27 +208,86 @@ impl Face {
     }
 }
 
+/// The reference domain of an element's parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Domain {
+    /// The unit cube `[0, 1]^3`.
+    Cube,
+    /// The unit tetrahedron `xi_j >= 0`, `xi_1 + xi_2 + xi_3 <= 1`.
+    Tetrahedron,
+}
+
+impl Domain {
+    /// Whether `xi` lies in the domain (with tolerance).
+    pub fn contains(self, xi: [f64; 3], tol: f64) -> bool {
+        match self {
+            Domain::Cube => xi.iter().all(|&t| t >= -tol && t <= 1.0 + tol),
+            Domain::Tetrahedron => {
+                xi.iter().all(|&t| t >= -tol) && xi.iter().sum::<f64>() <= 1.0 + tol
+            }
+        }
+    }
+}
+
+/// What an element kind is besides its shape functions, in one table per kind: its names, its
+/// node table, faces and domain, and the cell types the output writes it as.
+#[derive(Debug)]
+pub struct ElementInfo {
+    /// The kind.
+    pub kind: ElementKind,
+    /// The canonical user-facing name (scenes, errors, summaries).
+    pub name: &'static str,
+    /// Further names [`ElementKind::from_name`] accepts.
+    pub aliases: &'static [&'static str],
+    /// Shape functions per node: 4 (position + three parameter gradients) or 1 (position only).
+    pub slots: usize,
+    /// Parameter coordinates of the nodes.
+    pub nodes: &'static [[f64; 3]],
+    /// The faces of the reference element.
+    pub faces: &'static [Face],
+    /// The reference domain.
+    pub domain: Domain,
+    /// The VTK cell type of the element's (sub)cells: 12 (hexahedron) or 10 (tetrahedron).
+    pub vtk_cell: u8,
+    /// The meshio cell block name of its corner nodes (`"hexahedron"`, `"tetra"`).
+    pub meshio_cell: &'static str,
+}
+
 /// Interpolation on a reference parameter domain.
 pub trait Element: Send + Sync + std::fmt::Debug {
+    /// The kind's table: names, nodes, faces, domain, output cell types.
+    fn info(&self) -> &'static ElementInfo;
     /// The kind this element implements.
-    fn kind(&self) -> ElementKind;
+    fn kind(&self) -> ElementKind {
+        self.info().kind
+    }
     /// Number of nodes.
-    fn n_nodes(&self) -> usize;
+    fn n_nodes(&self) -> usize {
+        self.info().nodes.len()
+    }
     /// Shape functions per node: 4 (position + three parameter gradients) or 1 (position only).
-    fn slots(&self) -> usize;
+    fn slots(&self) -> usize {
+        self.info().slots
+    }
     /// Total number of scalar shape functions, `n_nodes * slots`.
     fn n_funcs(&self) -> usize {
         self.n_nodes() * self.slots()
     }
     /// Parameter coordinates of node `k`.
-    fn node_param(&self, k: usize) -> [f64; 3];
+    fn node_param(&self, k: usize) -> [f64; 3] {
+        self.info().nodes[k]
+    }
     /// Shape function values `n[a]`, first derivatives `d1[a][j] = dN_a/dxi_j` and, if asked,
     /// second derivatives `d2[a][v]` in Voigt order ([`D2_PAIRS`]). Function `a = slots*k + s`.
     fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], d2: Option<&mut [[f64; 6]]>);
     /// The default quadrature rule.
     fn default_rule(&self) -> QuadratureRule;
     /// Whether `xi` lies in the reference domain (with tolerance).
-    fn contains(&self, xi: [f64; 3], tol: f64) -> bool;
+    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
+        self.info().domain.contains(xi, tol)
+    }
     /// The faces of the reference element.
-    fn faces(&self) -> &'static [Face];
+    fn faces(&self) -> &'static [Face] {
+        self.info().faces
+    }
 }

@@ -2,31 +2,29 @@
 //! Shape functions are the volume coordinates `N_k = L_k` (Eq. A.3 in closed form); same reference
 //! domain and node order as [`super::TetAncf`]. F is constant in each element.
 
-use super::tet_ancf::{to_params, volume_coords, TET_FACES};
-use super::{Element, ElementKind, Face};
+use super::tet_ancf::{to_params, volume_coords, TET_FACES, TET_NODES};
+use super::{Domain, Element, ElementInfo, ElementKind};
 use crate::quadrature::{keast_degree2, QuadratureRule};
 
 /// The linear tetrahedron.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Tet4;
 
+static INFO: ElementInfo = ElementInfo {
+    kind: ElementKind::Tet4,
+    name: "tet4",
+    aliases: &["Tet4"],
+    slots: 1,
+    nodes: &TET_NODES,
+    faces: &TET_FACES,
+    domain: Domain::Tetrahedron,
+    vtk_cell: 10,
+    meshio_cell: "tetra",
+};
+
 impl Element for Tet4 {
-    fn kind(&self) -> ElementKind {
-        ElementKind::Tet4
-    }
-    fn n_nodes(&self) -> usize {
-        4
-    }
-    fn slots(&self) -> usize {
-        1
-    }
-    fn node_param(&self, k: usize) -> [f64; 3] {
-        [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, 0.0, 1.0],
-        ][k]
+    fn info(&self) -> &'static ElementInfo {
+        &INFO
     }
     fn eval(
         &self,
@@ -51,11 +49,5 @@ impl Element for Tet4 {
     /// Degree 2: exact for the mass matrix; F is constant so forces are exact with any rule.
     fn default_rule(&self) -> QuadratureRule {
         keast_degree2()
-    }
-    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
-        xi.iter().all(|&t| t >= -tol) && xi.iter().sum::<f64>() <= 1.0 + tol
-    }
-    fn faces(&self) -> &'static [Face] {
-        &TET_FACES
     }
 }

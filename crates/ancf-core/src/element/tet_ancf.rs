@@ -28,7 +28,7 @@
 //! field D != 0 and only `c_f = 1/12` gives the exact face point: **the paper's element
 //! reproduces exactly the affine fields, the variant every quadratic field** (tested).
 
-use super::{Element, ElementKind, Face, FaceShape};
+use super::{Domain, Element, ElementInfo, ElementKind, Face, FaceShape};
 use crate::quadrature::{keast_degree6, QuadratureRule};
 
 /// Which face-point rule.
@@ -48,7 +48,7 @@ pub struct TetAncf {
     pub variant: TetVariant,
 }
 
-const NODES: [[f64; 3]; 4] = [
+pub(crate) const TET_NODES: [[f64; 3]; 4] = [
     [0.0, 0.0, 0.0],
     [1.0, 0.0, 0.0],
     [0.0, 1.0, 0.0],
@@ -107,21 +107,37 @@ impl TetAncf {
     }
 }
 
+static INFO: [ElementInfo; 2] = [
+    ElementInfo {
+        kind: ElementKind::TetAncf,
+        name: "ancf_tet",
+        aliases: &["TetAncf"],
+        slots: 4,
+        nodes: &TET_NODES,
+        faces: &TET_FACES,
+        domain: Domain::Tetrahedron,
+        vtk_cell: 10,
+        meshio_cell: "tetra",
+    },
+    ElementInfo {
+        kind: ElementKind::TetAncfQp,
+        name: "ancf_tet_qp",
+        aliases: &["TetAncfQp"],
+        slots: 4,
+        nodes: &TET_NODES,
+        faces: &TET_FACES,
+        domain: Domain::Tetrahedron,
+        vtk_cell: 10,
+        meshio_cell: "tetra",
+    },
+];
+
 impl Element for TetAncf {
-    fn kind(&self) -> ElementKind {
+    fn info(&self) -> &'static ElementInfo {
         match self.variant {
-            TetVariant::Paper => ElementKind::TetAncf,
-            TetVariant::QuadraticPrecision => ElementKind::TetAncfQp,
+            TetVariant::Paper => &INFO[0],
+            TetVariant::QuadraticPrecision => &INFO[1],
         }
-    }
-    fn n_nodes(&self) -> usize {
-        4
-    }
-    fn slots(&self) -> usize {
-        4
-    }
-    fn node_param(&self, k: usize) -> [f64; 3] {
-        NODES[k]
     }
     fn eval(
         &self,
@@ -203,11 +219,5 @@ impl Element for TetAncf {
     }
     fn default_rule(&self) -> QuadratureRule {
         keast_degree6()
-    }
-    fn contains(&self, xi: [f64; 3], tol: f64) -> bool {
-        xi.iter().all(|&t| t >= -tol) && xi.iter().sum::<f64>() <= 1.0 + tol
-    }
-    fn faces(&self) -> &'static [Face] {
-        &TET_FACES
     }
 }

@@ -38,7 +38,6 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-const VTK_TETRA: u8 = 10;
 const VTK_HEXAHEDRON: u8 = 12;
 const VTK_QUADRATIC_TETRA: u8 = 24;
 /// Uncompressed bytes per zlib block (VTK's default is 32 KiB; larger blocks compress a bit
@@ -313,7 +312,7 @@ impl Subdivision {
                     }
                     sub.types.push(VTK_QUADRATIC_TETRA);
                 } else {
-                    sub.types.push(VTK_TETRA);
+                    sub.types.push(mesh.kind().info().vtk_cell);
                 }
                 sub.offsets.push(sub.conn.len() as i64);
                 sub.cell_elem.push(elem as i64);
@@ -355,7 +354,7 @@ impl Subdivision {
                             id(i, j + 1, k + 1),
                         ]);
                         sub.offsets.push(sub.conn.len() as i64);
-                        sub.types.push(VTK_HEXAHEDRON);
+                        sub.types.push(mesh.kind().info().vtk_cell);
                         sub.cell_elem.push(elem as i64);
                     }
                 }
