@@ -122,12 +122,33 @@ impl<'a> Energetics<'a> {
     }
 }
 
-/// The reduced flexible model: `M_q q'' + B^T (Q_int(e, e') + M e_p'' - Q_ext(t)) = 0`.
+/// Coordinates a [`FlexibleSystem`] carries after the mesh's (the rigid bodies of
+/// [`crate::multibody::AugmentedSystem`]): a constant mass and constant external forces, no
+/// internal forces of their own.
+pub(crate) struct Appended {
+    /// The mass matrix on all coordinates (the mesh's, then the appended ones).
+    pub(crate) mass: CscMatrix,
+    /// The pattern of the stiffness on all coordinates, all zero: the mesh's pattern first (its
+    /// values are the first ones of every column, in the same positions), then the appended
+    /// blocks (the mass's pattern).
+    pub(crate) stiffness: CscMatrix,
+    /// Constant external forces on all coordinates (zero on the mesh's: gravity on the bodies;
+    /// their work is exact).
+    pub(crate) forces: Vec<f64>,
+}
+
+/// The reduced flexible model: `M_q q'' + B^T (Q_int(e, e') + M e_p'' - Q_ext(t)) = 0`, on the
+/// mesh's coordinates and, for a run with rigid bodies, the appended ones ([`Appended`]: the
+/// multibody system adds its joint rows around this one).
 pub struct FlexibleSystem<'a> {
     model: &'a Model,
     red: &'a Reduction,
     e0: Vec<f64>,
     energetics: Energetics<'a>,
+    /// The mesh's coordinates (the first ones of the full vector).
+    n_mesh: usize,
+    /// The external forces on the appended coordinates (None: the mesh alone).
+    appended_forces: Option<Vec<f64>>,
     /// M without its stored zeros (the off-diagonal spatial blocks), for products.
     m_full: CscMatrix,
     /// M_q in the tangent's pattern (the iteration matrix adds them value by value) and a copy
@@ -136,7 +157,10 @@ pub struct FlexibleSystem<'a> {
     mq_mul: CscMatrix,
     rheonomic: bool,
     rate: bool,
+    /// The mesh's tangent (the model's pattern) and, with appended coordinates, the tangent on
+    /// all of them (the mesh's values copied in, then what the caller adds).
     k_full: CscMatrix,
+    k_appended: Option<CscMatrix>,
     h: CscMatrix,
     /// Symmetrize a non-symmetric iteration matrix (`DynamicOptions::symmetric_iteration_matrix`
     /// with a non-symmetric tangent); `mirror[p]` is the position of the transposed entry of
@@ -162,19 +186,39 @@ impl<'a> FlexibleSystem<'a> {
             )));
         }
         model.mesh().check_state("initial state", e0)?;
-        let mq = red.reduce_matrix(model.mass_matrix());
+        Self::with_appended(model, red, e0, o, None)
+    }
+
+    /// [`FlexibleSystem::new`] with the coordinates `appended` after the mesh's (`red` and `e0`
+    /// on all of them, checked by the caller).
+    pub(crate) fn with_appended(
+        model: &'a Model,
+        red: &'a Reduction,
+        e0: &[f64],
+        o: &'a DynamicOptions,
+        appended: Option<Appended>,
+    ) -> Result<Self> {
+        let (mass, k_appended, appended_forces) = match appended {
+            Some(a) => (Some(a.mass), Some(a.stiffness), Some(a.forces)),
+            None => (None, None, None),
+        };
+        let mass = mass.as_ref().unwrap_or(model.mass_matrix());
+        let mq = red.reduce_matrix(mass);
         let symmetrize = o.symmetric_iteration_matrix && !model.has_symmetric_tangent();
         Ok(Self {
             model,
             red,
             e0: e0.to_vec(),
             energetics: Energetics::new(model, o)?,
-            m_full: model.mass_matrix().compact(),
+            n_mesh: model.n_dofs(),
+            appended_forces,
+            m_full: mass.compact(),
             mq_mul: mq.compact(),
             mq,
             rheonomic: red.is_rheonomic(),
             rate: model.is_rate_dependent(),
             k_full: model.pattern(),
+            k_appended,
             h: CscMatrix {
                 nrows: 0,
                 ncols: 0,
@@ -185,6 +229,125 @@ impl<'a> FlexibleSystem<'a> {
             symmetrize,
             mirror: Vec::new(),
         })
+    }
+
+    /// `Q_int(e, e') - Q_ext(t) + M e_p''(t)` on the full coordinates at the full state `e` and
+    /// the reduced velocities `v` (expanded only for a rate-dependent material).
+    pub(crate) fn full_forces(&self, e: &[f64], v: &[f64], t: f64) -> Result<Vec<f64>> {
+        let nm = self.n_mesh;
+        // (the velocities only matter for rate-dependent materials: the others never expand them)
+        let fint = if self.rate {
+            let ev = self.red.expand_velocity(v, t);
+            self.model
+                .internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
+        } else {
+            self.model.internal_forces(&e[..nm])?
+        };
+        let f_ext = self.energetics.forces_at(t);
+        let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
+        full.resize(e.len(), 0.0);
+        if self.rheonomic {
+            let mapp = self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2));
+            for (x, y) in full.iter_mut().zip(mapp) {
+                *x += y;
+            }
+        }
+        if let Some(g) = &self.appended_forces {
+            for (x, y) in full.iter_mut().zip(g) {
+                *x -= y;
+            }
+        }
+        Ok(full)
+    }
+
+    /// `B^T f + M_q q''`.
+    pub(crate) fn reduce_with_inertia(&self, f: &[f64], acc: &[f64]) -> Vec<f64> {
+        let mut r = self.red.reduce_vector(f);
+        let ma = self.mq_mul.mul_vec_symmetric(acc);
+        for (x, y) in r.iter_mut().zip(ma) {
+            *x += y;
+        }
+        r
+    }
+
+    /// The stiffness `K + (c_C / c_K) C` at the full state `e` and the reduced velocities `v`
+    /// on the full coordinates (the appended ones zero), for the caller to add to before
+    /// [`FlexibleSystem::combine`].
+    pub(crate) fn stiffness(
+        &mut self,
+        e: &[f64],
+        v: &[f64],
+        t: f64,
+        c: IterationCoefficients,
+    ) -> Result<&mut CscMatrix> {
+        let nm = self.n_mesh;
+        self.k_full.values.fill(0.0);
+        if self.rate {
+            // c_K K + c_C C = c_K (K + (c_C / c_K) C)
+            let ev = self.red.expand_velocity(v, t);
+            self.model
+                .add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut self.k_full)?;
+            self.model
+                .add_damping(&e[..nm], &ev[..nm], c.c_c / c.c_k, &mut self.k_full)?;
+        } else {
+            self.model
+                .add_tangent(&e[..nm], None, 1.0, &mut self.k_full)?;
+        }
+        Ok(match &mut self.k_appended {
+            None => &mut self.k_full,
+            Some(k) => {
+                // the mesh's values lead every column of the appended pattern
+                let n = self.k_full.values.len();
+                k.values[..n].copy_from_slice(&self.k_full.values);
+                k.values[n..].fill(0.0);
+                k
+            }
+        })
+    }
+
+    /// `M_q + c_K B^T K B` from the stiffness of [`FlexibleSystem::stiffness`] (its symmetric
+    /// part when the run asks for it).
+    pub(crate) fn combine(&mut self, c: IterationCoefficients) -> Result<&CscMatrix> {
+        let k = self.k_appended.as_ref().unwrap_or(&self.k_full);
+        self.red.reduce_matrix_into(k, &mut self.h);
+        for (x, m) in self.h.values.iter_mut().zip(&self.mq.values) {
+            *x = m + c.c_k * *x;
+        }
+        if self.symmetrize {
+            if self.mirror.len() != self.h.values.len() {
+                self.mirror = mirror_positions(&self.h).ok_or_else(|| {
+                    AncfError::Linear("the iteration matrix's pattern is not symmetric".into())
+                })?;
+            }
+            // (A + A^T) / 2, each pair once
+            for (p, &q) in self.mirror.iter().enumerate() {
+                if p < q {
+                    let v = 0.5 * (self.h.values[p] + self.h.values[q]);
+                    self.h.values[p] = v;
+                    self.h.values[q] = v;
+                }
+            }
+        }
+        Ok(&self.h)
+    }
+
+    /// The critical step `2 / omega_max` of the explicit central-difference scheme at the full
+    /// state e (see [`Model::critical_step`]).
+    pub(crate) fn critical_step(&mut self, e: &[f64]) -> Result<f64> {
+        let nm = self.n_mesh;
+        self.k_full.values.fill(0.0);
+        self.model
+            .add_tangent(&e[..nm], None, 1.0, &mut self.k_full)?;
+        let k = match &mut self.k_appended {
+            None => &self.k_full,
+            Some(k) => {
+                let n = self.k_full.values.len();
+                k.values[..n].copy_from_slice(&self.k_full.values);
+                k.values[n..].fill(0.0);
+                &*k
+            }
+        };
+        power_critical_step(&self.mq, &self.red.reduce_matrix(k))
     }
 }
 
@@ -202,8 +365,17 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         self.red.n_reduced
     }
     fn unknown_groups(&self) -> Option<Vec<u32>> {
-        // the node a reduced coordinate mostly moves: the largest entry of its column of B
+        // the node a reduced coordinate mostly moves: the largest entry of its column of B; an
+        // appended coordinate's group is its body (12 coordinates) after the mesh's nodes
         let (b, dpn) = (&self.red.b, self.model.mesh().dofs_per_node());
+        let nm = self.n_mesh;
+        let group = |r: usize| {
+            if r < nm {
+                r / dpn
+            } else {
+                nm / dpn + (r - nm) / 12
+            }
+        };
         Some(
             (0..b.ncols)
                 .map(|c| {
@@ -211,7 +383,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
                     let p = (p0..p1)
                         .max_by(|&x, &y| b.values[x].abs().total_cmp(&b.values[y].abs()))
                         .unwrap_or(p0);
-                    b.row_idx.get(p).map_or(u32::MAX, |&r| (r / dpn) as u32)
+                    b.row_idx.get(p).map_or(u32::MAX, |&r| group(r) as u32)
                 })
                 .collect(),
         )
@@ -236,27 +408,8 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
     }
     fn residual(&self, q: &[f64], v: &[f64], acc: &[f64], _: &[f64], t: f64) -> Result<Vec<f64>> {
         let e = self.red.expand(q, t)?;
-        // (the velocities only matter for rate-dependent materials: the others never expand them)
-        let fint = if self.rate {
-            let ev = self.red.expand_velocity(v, t);
-            self.model.internal_forces_with_velocity(&e, Some(&ev))?
-        } else {
-            self.model.internal_forces(&e)?
-        };
-        let f_ext = self.energetics.forces_at(t);
-        let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
-        if self.rheonomic {
-            let mapp = self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2));
-            for (x, y) in full.iter_mut().zip(mapp) {
-                *x += y;
-            }
-        }
-        let mut r = self.red.reduce_vector(&full);
-        let ma = self.mq_mul.mul_vec_symmetric(acc);
-        for (x, y) in r.iter_mut().zip(ma) {
-            *x += y;
-        }
-        Ok(r)
+        let full = self.full_forces(&e, v, t)?;
+        Ok(self.reduce_with_inertia(&full, acc))
     }
     fn iteration_matrix(
         &mut self,
@@ -267,48 +420,29 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         c: IterationCoefficients,
     ) -> Result<&CscMatrix> {
         let e = self.red.expand(q, t)?;
-        self.k_full.values.fill(0.0);
-        if self.rate {
-            // c_K K + c_C C = c_K (K + (c_C / c_K) C)
-            let ev = self.red.expand_velocity(v, t);
-            self.model
-                .add_tangent(&e, Some(&ev), 1.0, &mut self.k_full)?;
-            self.model
-                .add_damping(&e, &ev, c.c_c / c.c_k, &mut self.k_full)?;
-        } else {
-            self.model.add_tangent(&e, None, 1.0, &mut self.k_full)?;
-        }
-        self.red.reduce_matrix_into(&self.k_full, &mut self.h);
-        for (x, m) in self.h.values.iter_mut().zip(&self.mq.values) {
-            *x = m + c.c_k * *x;
-        }
-        if self.symmetrize {
-            if self.mirror.len() != self.h.values.len() {
-                self.mirror = mirror_positions(&self.h).ok_or_else(|| {
-                    AncfError::Linear("the iteration matrix's pattern is not symmetric".into())
-                })?;
-            }
-            // (A + A^T) / 2, each pair once
-            for (p, &q) in self.mirror.iter().enumerate() {
-                if p < q {
-                    let v = 0.5 * (self.h.values[p] + self.h.values[q]);
-                    self.h.values[p] = v;
-                    self.h.values[q] = v;
-                }
-            }
-        }
-        Ok(&self.h)
+        self.stiffness(&e, v, t, c)?;
+        self.combine(c)
     }
     fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> Result<StateReport> {
+        let nm = self.n_mesh;
         let e = self.red.expand(q, t)?;
         let ev = self.red.expand_velocity(v, t);
-        let (work, dissipated) = self
-            .energetics
-            .record(self.model, t, h, &e, &ev, &self.e0)?;
+        let (mut work, dissipated) =
+            self.energetics
+                .record(self.model, t, h, &e[..nm], &ev[..nm], &self.e0[..nm])?;
+        if let Some(g) = &self.appended_forces {
+            // constant forces: exact work
+            work += g
+                .iter()
+                .zip(&e)
+                .zip(&self.e0)
+                .map(|((f, x), x0)| f * (x - x0))
+                .sum::<f64>();
+        }
         let info = StepInfo {
             t,
             kinetic: 0.5 * dot(&ev, &self.m_full.mul_vec_symmetric(&ev)),
-            strain: self.model.strain_energy(&e)?,
+            strain: self.model.strain_energy(&e[..nm])?,
             external_work: work,
             dissipated,
             newton_iterations: 0,
@@ -317,6 +451,93 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         };
         Ok(StateReport { info, e, ev })
     }
+}
+
+/// The scheme a run takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Scheme {
+    /// Implicit generalized-alpha ([`integrator::generalized_alpha`]).
+    GeneralizedAlpha,
+    /// Explicit central differences ([`integrator::explicit`]).
+    CentralDifference,
+}
+
+/// A system the run helper drives: the explicit scheme also needs its critical step.
+pub(crate) trait RunnableSystem: SecondOrderSystem {
+    /// The critical step `2 / omega_max` at the full state `e`.
+    fn critical_step(&mut self, e: &[f64]) -> Result<f64>;
+}
+
+impl RunnableSystem for FlexibleSystem<'_> {
+    fn critical_step(&mut self, e: &[f64]) -> Result<f64> {
+        FlexibleSystem::critical_step(self, e)
+    }
+}
+
+/// The one run of every system (the flexible model, the multibody system): `sys` as built
+/// (an error there is a run that ended before its start), from the full state `e0` and
+/// velocity `v0` (their independent coordinates under `red`), or from the checkpoint's state
+/// `resume`, with `scheme`. The explicit scheme refuses a step above the critical step and a
+/// system with nonlinear constraints.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_system<S: RunnableSystem>(
+    sys: Result<S>,
+    red: &Reduction,
+    e0: &[f64],
+    v0: &[f64],
+    resume: Option<&crate::checkpoint::SchemeState>,
+    o: &DynamicOptions,
+    scheme: Scheme,
+    observe: &mut Observer<'_>,
+    hook: Option<&mut integrator::CheckpointHook<'_>>,
+) -> RunResult {
+    let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
+    let mut sys = sys.map_err(early)?;
+    let (q0, qv0) = (red.project(e0), red.project(v0));
+    let start = integrator::Start::new(resume, &q0, &qv0);
+    match scheme {
+        Scheme::GeneralizedAlpha => {
+            integrator::generalized_alpha::integrate_from(&mut sys, start, o, observe, hook)
+        }
+        Scheme::CentralDifference => {
+            integrator::explicit::refuse_constraints(&sys).map_err(early)?;
+            let h_crit = sys.critical_step(e0).map_err(early)?;
+            if o.dt > h_crit {
+                return Err(early(AncfError::input(format!(
+                    "explicit step {:.3e} exceeds the critical step {h_crit:.3e} (2 / omega_max): use the implicit integrator or a smaller dt",
+                    o.dt
+                ))));
+            }
+            integrator::explicit::integrate_from(&mut sys, start, o, h_crit, observe, hook)
+        }
+    }
+}
+
+/// `2 / sqrt(lambda_max)` of `M_q^-1 K_q` by a power iteration (30 iterations: an estimate, a
+/// little optimistic); infinite for a zero stiffness.
+fn power_critical_step(mq: &CscMatrix, k: &CscMatrix) -> Result<f64> {
+    let mut lu = SparseLu::new_symmetric(mq)?;
+    lu.factorize(mq)?;
+    let n = mq.nrows;
+    let mut x: Vec<f64> = (0..n)
+        .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
+        .collect();
+    let mut lam = 0.0;
+    for _ in 0..30 {
+        let mut y = k.mul_vec(&x);
+        lu.solve_in_place(&mut y)?;
+        let ny = integrator::norm_inf(&y);
+        if !(ny > 0.0) {
+            break;
+        }
+        lam = ny / integrator::norm_inf(&x).max(f64::MIN_POSITIVE);
+        x = y.iter().map(|v| v / ny).collect();
+    }
+    Ok(if lam > 0.0 {
+        2.0 / lam.sqrt()
+    } else {
+        f64::INFINITY
+    })
 }
 
 impl Model {
@@ -378,11 +599,18 @@ impl Model {
         observe: &mut Observer<'_>,
         hook: Option<&mut integrator::CheckpointHook<'_>>,
     ) -> RunResult {
-        let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
-        let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = integrator::Start::new(resume, &q0, &qv0);
-        integrator::generalized_alpha::integrate_from(&mut sys, start, o, observe, hook)
+        let sys = self.flexible_system(red, e0, v0, o);
+        run_system(
+            sys,
+            red,
+            e0,
+            v0,
+            resume,
+            o,
+            Scheme::GeneralizedAlpha,
+            observe,
+            hook,
+        )
     }
 
     /// Explicit central differences on the reduced system (see [`integrator::explicit`]). The
@@ -396,7 +624,7 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.simulate_explicit_counted(red, e0, v0, o, observe)
+        self.simulate_explicit_resumable(red, e0, v0, None, o, observe, None)
             .map_err(|u| u.error)
     }
 
@@ -425,46 +653,25 @@ impl Model {
         observe: &mut Observer<'_>,
         hook: Option<&mut integrator::CheckpointHook<'_>>,
     ) -> RunResult {
-        let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
-        let mut sys = self.flexible_system(red, e0, v0, o).map_err(early)?;
-        let h_crit = self.critical_step(red, e0).map_err(early)?;
-        if o.dt > h_crit {
-            return Err(early(AncfError::input(format!(
-                "explicit step {:.3e} exceeds the critical step {h_crit:.3e} (2 / omega_max): use the implicit integrator or a smaller dt",
-                o.dt
-            ))));
-        }
-        let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = integrator::Start::new(resume, &q0, &qv0);
-        integrator::explicit::integrate_from(&mut sys, start, o, h_crit, observe, hook)
+        let sys = self.flexible_system(red, e0, v0, o);
+        run_system(
+            sys,
+            red,
+            e0,
+            v0,
+            resume,
+            o,
+            Scheme::CentralDifference,
+            observe,
+            hook,
+        )
     }
 
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,
     /// from a power iteration on `M_q^-1 K_q` (30 iterations: an estimate, a little optimistic).
     pub fn critical_step(&self, red: &Reduction, e: &[f64]) -> Result<f64> {
         let mq = red.reduce_matrix(self.mass_matrix());
-        let mut lu = SparseLu::new_symmetric(&mq)?;
-        lu.factorize(&mq)?;
         let k = red.reduce_matrix(&self.tangent_stiffness(e)?);
-        let n = red.n_reduced;
-        let mut x: Vec<f64> = (0..n)
-            .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
-            .collect();
-        let mut lam = 0.0;
-        for _ in 0..30 {
-            let mut y = k.mul_vec(&x);
-            lu.solve_in_place(&mut y)?;
-            let ny = integrator::norm_inf(&y);
-            if !(ny > 0.0) {
-                break;
-            }
-            lam = ny / integrator::norm_inf(&x).max(f64::MIN_POSITIVE);
-            x = y.iter().map(|v| v / ny).collect();
-        }
-        Ok(if lam > 0.0 {
-            2.0 / lam.sqrt()
-        } else {
-            f64::INFINITY
-        })
+        power_critical_step(&mq, &k)
     }
 }

@@ -59,8 +59,9 @@ pub enum LinearSolverKind {
     Auto,
     /// Sparse Cholesky (symmetric positive definite) or LU.
     Direct,
-    /// Preconditioned CG (symmetric positive definite) or BiCGStab (otherwise); systems with
-    /// nonlinear constraints (saddle points) stay direct.
+    /// Preconditioned CG (symmetric positive definite) or BiCGStab (otherwise); a system with
+    /// nonlinear constraints (a saddle point) gets BiCGStab only when its preconditioner groups
+    /// cover the multipliers (the multibody system's do), else it stays direct.
     Iterative,
 }
 
@@ -92,8 +93,8 @@ impl LinearSolverKind {
         }
     }
 
-    /// Whether a system of `n` unknowns (`constrained`: with multipliers in the
-    /// matrix) gets the Krylov solver.
+    /// Whether a system of `n` unknowns (`constrained`: with multipliers in the matrix that
+    /// the preconditioner's groups do not cover) gets the Krylov solver.
     /// `Auto` follows the environment variable `ANCF_LINEAR_SOLVER` (`direct` or `iterative`)
     /// when it is set, so a whole test suite can be rerun with either solver forced.
     pub fn uses_krylov(self, n: usize, constrained: bool) -> bool {

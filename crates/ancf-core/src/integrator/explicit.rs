@@ -87,6 +87,23 @@ fn snapshot<S: SecondOrderSystem + ?Sized>(
     }
 }
 
+/// Central differences need an ODE: a system with nonlinear constraints (the rigidity of free
+/// bodies, joints between bodies, drivers: an index-3 DAE, whose multipliers an explicit step
+/// cannot produce without a projection onto the constraint manifold) is refused, naming the
+/// reason. Welded bodies (linear rows only, no multipliers) are served.
+pub(crate) fn refuse_constraints<S: SecondOrderSystem + ?Sized>(sys: &S) -> Result<()> {
+    let m = sys.n_constraints();
+    if m > 0 {
+        return Err(AncfError::input(format!(
+            "the explicit integrator central_difference does not handle the {m} nonlinear \
+             constraints of this system (rigidity of free bodies, joints between bodies, \
+             drivers: an index-3 DAE whose multipliers need an implicit solve or a projection \
+             onto the constraints); use generalized_alpha"
+        )));
+    }
+    Ok(())
+}
+
 /// The stepping of [`integrate_from`], counting into `sum`.
 fn steps<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
@@ -99,11 +116,7 @@ fn steps<S: SecondOrderSystem + ?Sized>(
 ) -> Result<()> {
     o.validate()?;
     let n = sys.n();
-    if sys.n_constraints() > 0 {
-        return Err(AncfError::input(
-            "central differences do not handle nonlinear constraints (the augmented system); use generalized_alpha",
-        ));
-    }
+    refuse_constraints(sys)?;
     // only the mass is factorized: symmetric positive definite whatever `structure()` says
     // of the iteration matrix (a fluid's is not symmetric)
     let mut lu = SparseLu::new_symmetric(sys.mass())?;

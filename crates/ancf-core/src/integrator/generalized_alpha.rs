@@ -105,6 +105,33 @@ fn structure_with_constraints<S: SecondOrderSystem + ?Sized>(sys: &S) -> MatrixS
     }
 }
 
+/// Whether the iteration matrix gets the Krylov solver, and the groups of its block Jacobi
+/// preconditioner: without multipliers by [`LinearSolverKind::uses_krylov`]; with them (a
+/// saddle point, whose zero diagonal defeats point Jacobi) only when asked for
+/// ([`LinearSolverKind::Iterative`]) and when the system's groups cover the multipliers
+/// (length n + m: [`SecondOrderSystem::unknown_groups`]), else direct.
+fn krylov_choice<S: SecondOrderSystem + ?Sized>(
+    sys: &S,
+    o: &DynamicOptions,
+    force_direct: bool,
+) -> (bool, Option<Vec<u32>>) {
+    let (n, m) = (sys.n(), sys.n_constraints());
+    if force_direct {
+        return (false, None);
+    }
+    if m == 0 {
+        let krylov = o.linear_solver.uses_krylov(n, false);
+        return (krylov, if krylov { sys.unknown_groups() } else { None });
+    }
+    if o.linear_solver != LinearSolverKind::Iterative {
+        return (false, None);
+    }
+    match sys.unknown_groups() {
+        Some(g) if g.len() == n + m => (true, Some(g)),
+        _ => (false, None),
+    }
+}
+
 /// Integrate `sys` from (q0, v0) at t = 0 to `o.t_end`, calling `observe` after the initial
 /// state and after every accepted step with the full position and velocity.
 pub fn integrate<S: SecondOrderSystem + ?Sized>(
@@ -232,8 +259,7 @@ fn resume<S: SecondOrderSystem + ?Sized>(
     jac.force_direct = a.force_direct;
     jac.general_lu = a.general_lu;
     if let Some(args) = &a.jacobian {
-        let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
-        let groups = if krylov { sys.unknown_groups() } else { None };
+        let (krylov, groups) = krylov_choice(sys, o, jac.force_direct);
         let structure = jac.structure(structure_with_constraints(sys));
         let coeffs = IterationCoefficients {
             c_k: args.c_k,
@@ -519,10 +545,10 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         if stale {
             let start = Instant::now();
             // the solver (and the preconditioner's groups) are chosen once, with the first matrix
-            let choice = jac.lu.is_none().then(|| {
-                let krylov = !jac.force_direct && o.linear_solver.uses_krylov(n, m > 0);
-                (krylov, if krylov { sys.unknown_groups() } else { None })
-            });
+            let choice = jac
+                .lu
+                .is_none()
+                .then(|| krylov_choice(sys, o, jac.force_direct));
             let hm = sys.iteration_matrix(&q1, &v1, &lambda, t1, coeffs)?;
             let assembled = Instant::now();
             if let Some((krylov, groups)) = choice {

@@ -424,8 +424,10 @@ pub trait SecondOrderSystem {
     /// Energies, work and violation at an accepted state reached by a step `h` (0 at the start;
     /// the running integrals of load work and dissipation advance by h).
     fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> Result<StateReport>;
-    /// The group (mesh node) of each unknown, for the Krylov solver's block preconditioner
-    /// (`None`: point Jacobi).
+    /// The group (mesh node, rigid body) of each unknown, for the Krylov solver's block
+    /// preconditioner (`None`: point Jacobi). A system with multipliers may append one group
+    /// per multiplier (length n + m, the saddle point's blocks): only then does it get the
+    /// Krylov solver, and only when asked for ([`LinearSolverKind::Iterative`]).
     fn unknown_groups(&self) -> Option<Vec<u32>> {
         None
     }

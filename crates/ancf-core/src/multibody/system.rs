@@ -11,33 +11,36 @@
 //! `H_lambda` the Hessian of `lambda . Phi` (the bilinear rows' constant pairs). The velocity
 //! terms of `Phi''` are `2 sum c_p x'_i . x'_j` for the bilinear rows and
 //! `2 (Phi_e)_t e' + Phi_tt` for the drivers.
+//!
+//! The flexible half (reduction, `M e_p''`, loads, energetics, tangent, the symmetric part of a
+//! fluid's iteration matrix) is the [`FlexibleSystem`] on the full coordinates, the bodies
+//! appended to the mesh (their mass and gravity); this system adds only the joint rows.
 
-use super::{append_blocks, BodyBlocks, MultibodySystem};
-use crate::dynamics::{DynamicOptions, DynamicSummary, Energetics, Observer, StepInfo};
+use super::{append_blocks, MultibodySystem};
+use crate::dynamics::{
+    run_system, Appended, DynamicOptions, DynamicSummary, FlexibleSystem, Observer, RunnableSystem,
+    Scheme,
+};
 use crate::error::{AncfError, Result};
 use crate::integrator::{
-    self, dot, IterationCoefficients, MatrixStructure, SecondOrderSystem, StateReport,
+    self, IterationCoefficients, MatrixStructure, SecondOrderSystem, StateReport,
 };
 use crate::reduce::Reduction;
 use crate::sparse::CscMatrix;
 
-/// A run of a [`MultibodySystem`]: its reduction, loads and the cached matrices.
+/// A run of a [`MultibodySystem`]: the flexible system on its full coordinates and the joint
+/// rows.
 pub struct AugmentedSystem<'s, 'm> {
     sys: &'s MultibodySystem<'m>,
+    flex: FlexibleSystem<'s>,
     red: &'s Reduction,
-    e0: Vec<f64>,
-    energetics: Energetics<'s>,
-    /// Gravity on the bodies (constant: its work is exact).
-    g_body: Vec<f64>,
-    m_full: CscMatrix,
-    mq: CscMatrix,
     /// B by rows: for each full coordinate, its (reduced coordinate, value) entries.
     b_rows: Vec<Vec<(usize, f64)>>,
-    rate: bool,
     /// The bilinear constraints (constant: built once).
     bilinear: Vec<super::Bilinear>,
     n_constraints: usize,
-    k_full: CscMatrix,
+    /// The full initial state (the multipliers' groups are taken there).
+    e0: Vec<f64>,
     matrix: CscMatrix,
 }
 
@@ -56,7 +59,6 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
                 "the reduction and the states must have the system's {n} coordinates"
             )));
         }
-        let m_full = sys.mass()?;
         let mut g_body = vec![0.0; n];
         if let Some(g) = o.gravity {
             for (b, body) in sys.bodies.iter().enumerate() {
@@ -69,6 +71,12 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
                 }
             }
         }
+        let appended = Appended {
+            mass: sys.mass()?,
+            stiffness: append_blocks(&sys.model.pattern(), &sys.body_blocks()),
+            forces: g_body,
+        };
+        let flex = FlexibleSystem::with_appended(sys.model, red, e0, o, Some(appended))?;
         let bilinear = sys.bilinear();
         let mut b_rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
         for k in 0..red.n_reduced {
@@ -78,17 +86,12 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
         }
         Ok(Self {
             sys,
+            flex,
             red,
-            e0: e0.to_vec(),
-            energetics: Energetics::new(sys.model, o)?,
-            g_body,
-            mq: red.reduce_matrix(&m_full),
-            m_full,
             b_rows,
-            rate: sys.model.is_rate_dependent(),
             n_constraints: bilinear.len() + sys.drivers.len(),
             bilinear,
-            k_full: sys.model.pattern(),
+            e0: e0.to_vec(),
             matrix: CscMatrix {
                 nrows: 0,
                 ncols: 0,
@@ -114,57 +117,21 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
             })
             .collect()
     }
+}
 
-    /// The forces of the full system without the multipliers: `Q_int - Q_ext + M e_p''`.
-    fn forces(&self, e: &[f64], ev: &[f64], t: f64) -> Result<Vec<f64>> {
-        let nm = self.sys.n_mesh();
-        let mut f = vec![0.0; e.len()];
-        let fint = if self.rate {
-            self.sys
-                .model
-                .internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
-        } else {
-            self.sys.model.internal_forces(&e[..nm])?
-        };
-        let f_mesh = self.energetics.forces_at(t);
-        for i in 0..nm {
-            f[i] = fint[i] - f_mesh[i];
-        }
-        let mapp = self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2));
-        for (i, x) in f.iter_mut().enumerate() {
-            *x += mapp[i] - self.g_body[i];
-        }
-        Ok(f)
-    }
-
-    /// The velocity e' (expanded only for rate-dependent materials, the others never read it).
-    fn velocity_if_needed(&self, v: &[f64], t: f64) -> Vec<f64> {
-        if self.rate {
-            self.red.expand_velocity(v, t)
-        } else {
-            Vec::new()
-        }
-    }
-
-    /// The lambda-Hessian of the bilinear rows on the body coordinates, in the body blocks'
-    /// pattern (see `MultibodySystem::body_blocks`).
-    fn constraint_hessian(&self, lambda: &[f64]) -> BodyBlocks {
-        let nm = self.sys.n_mesh();
-        let mut hess = self.sys.body_blocks();
-        for (row, l) in self.bilinear.iter().zip(lambda) {
-            for &(i, j, c) in &row.pairs {
-                let (bi, bj) = ((i - nm) / 12, (j - nm) / 12);
-                let (oi, oj) = (i - nm - 12 * bi, j - nm - 12 * bj);
-                for k in 0..3 {
-                    // d2(c x_i . x_j)/dx_i dx_j: block (row bi, column bj) and its transpose
-                    hess.get_mut(&(bj, bi)).expect("joined bodies have a block")[oi + k][oj + k] +=
-                        l * c;
-                    hess.get_mut(&(bi, bj)).expect("joined bodies have a block")[oj + k][oi + k] +=
-                        l * c;
+/// `k += H_lambda`, the lambda-Hessian of the bilinear rows on the body coordinates of the
+/// full stiffness `k` (its body blocks, see `MultibodySystem::body_blocks`).
+fn add_constraint_hessian(k: &mut CscMatrix, bilinear: &[super::Bilinear], lambda: &[f64]) {
+    for (row, l) in bilinear.iter().zip(lambda) {
+        for &(i, j, c) in &row.pairs {
+            for d in 0..3 {
+                // d2(c x_i . x_j)/dx_i dx_j: entry (i, j) and its transpose (j, i)
+                for (r, col) in [(i + d, j + d), (j + d, i + d)] {
+                    let p = k.position(r, col).expect("joined bodies have a block");
+                    k.values[p] += l * c;
                 }
             }
         }
-        hess
     }
 }
 
@@ -213,28 +180,40 @@ fn augmented(s: &CscMatrix, g: &[Vec<(usize, f64)>]) -> CscMatrix {
 
 impl SecondOrderSystem for AugmentedSystem<'_, '_> {
     fn n(&self) -> usize {
-        self.red.n_reduced
+        self.flex.n()
     }
     fn n_constraints(&self) -> usize {
         self.n_constraints
     }
     fn save_state(&self) -> crate::checkpoint::SystemState {
-        self.energetics.save()
+        self.flex.save_state()
     }
     fn restore_state(&mut self, state: &crate::checkpoint::SystemState) {
-        self.energetics.restore(state)
+        self.flex.restore_state(state)
     }
     fn structure(&self) -> MatrixStructure {
         // (with constraints the driver factorizes the saddle-point matrix by LU anyway; this
         // matters for a system whose bodies are all welded: no multipliers)
-        if self.sys.model.has_symmetric_tangent() {
-            MatrixStructure::SymmetricPositiveDefinite
-        } else {
-            MatrixStructure::General
-        }
+        self.flex.structure()
     }
     fn mass(&self) -> &CscMatrix {
-        &self.mq
+        self.flex.mass()
+    }
+    fn unknown_groups(&self) -> Option<Vec<u32>> {
+        // the flexible groups (mesh nodes, then bodies); each multiplier joins the group of the
+        // reduced coordinate its row of G (at the initial state) weighs most, so the block of a
+        // body holds its rigidity rows ([[M_b, G_b^T], [G_b, 0]], invertible) and the Krylov
+        // solver's block Jacobi preconditioner serves the saddle-point matrix
+        let mut groups = self.flex.unknown_groups()?;
+        let nl = self.sys.nonlinear(&self.bilinear, &self.e0, 0.0);
+        for row in self.g_of(&nl.rows) {
+            let k = row
+                .iter()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .map(|&(k, _)| k);
+            groups.push(k.map_or(u32::MAX, |k| groups[k]));
+        }
+        Some(groups)
     }
     fn residual(
         &self,
@@ -245,18 +224,14 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         t: f64,
     ) -> Result<Vec<f64>> {
         let e = self.red.expand(q, t)?;
-        let ev = self.velocity_if_needed(v, t);
         let nl = self.sys.nonlinear(&self.bilinear, &e, t);
-        let mut f = self.forces(&e, &ev, t)?;
+        let mut f = self.flex.full_forces(&e, v, t)?;
         for (row, l) in nl.rows.iter().zip(lambda) {
             for &(c, v) in row {
                 f[c] += v * l;
             }
         }
-        let mut r = self.red.reduce_vector(&f);
-        for (x, y) in r.iter_mut().zip(self.mq.mul_vec_symmetric(acc)) {
-            *x += y;
-        }
+        let mut r = self.flex.reduce_with_inertia(&f, acc);
         r.extend_from_slice(&nl.phi);
         Ok(r)
     }
@@ -268,30 +243,18 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
         t: f64,
         c: IterationCoefficients,
     ) -> Result<&CscMatrix> {
-        let nm = self.sys.n_mesh();
         let e = self.red.expand(q, t)?;
-        let ev = self.velocity_if_needed(v, t);
-        self.k_full.values.fill(0.0);
-        let model = self.sys.model;
-        if self.rate {
-            model.add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut self.k_full)?;
-            model.add_damping(&e[..nm], &ev[..nm], c.c_c / c.c_k, &mut self.k_full)?;
-        } else {
-            model.add_tangent(&e[..nm], None, 1.0, &mut self.k_full)?;
-        }
-        let k_sys = append_blocks(&self.k_full, &self.constraint_hessian(lambda));
-        let mut s = self.red.reduce_matrix(&k_sys);
-        for (x, m) in s.values.iter_mut().zip(&self.mq.values) {
-            *x = m + c.c_k * *x;
-        }
+        let k = self.flex.stiffness(&e, v, t, c)?;
+        add_constraint_hessian(k, &self.bilinear, lambda);
         let g = self.g_of(&self.sys.nonlinear(&self.bilinear, &e, t).rows);
-        self.matrix = augmented(&s, &g);
+        let s = self.flex.combine(c)?;
+        self.matrix = augmented(s, &g);
         Ok(&self.matrix)
     }
     fn constrained_mass(&mut self, q: &[f64], t: f64) -> Result<&CscMatrix> {
         let e = self.red.expand(q, t)?;
         let g = self.g_of(&self.sys.nonlinear(&self.bilinear, &e, t).rows);
-        self.matrix = augmented(&self.mq, &g);
+        self.matrix = augmented(self.flex.mass(), &g);
         Ok(&self.matrix)
     }
     fn constraint_velocity(&self, q: &[f64], v: &[f64], t: f64) -> Result<Vec<f64>> {
@@ -336,40 +299,24 @@ impl SecondOrderSystem for AugmentedSystem<'_, '_> {
             .collect())
     }
     fn report(&self, q: &[f64], v: &[f64], t: f64, h: f64) -> Result<StateReport> {
-        let nm = self.sys.n_mesh();
-        let e = self.red.expand(q, t)?;
-        let ev = self.red.expand_velocity(v, t);
-        let (mesh_work, dissipated) =
-            self.energetics
-                .record(self.sys.model, t, h, &e[..nm], &ev[..nm], &self.e0[..nm])?;
-        let body_work: f64 = self
-            .g_body
-            .iter()
-            .zip(&e)
-            .zip(&self.e0)
-            .map(|((f, x), x0)| f * (x - x0))
-            .sum();
-        let violation = self
+        let mut r = self.flex.report(q, v, t, h)?;
+        r.info.constraint_violation = self
             .sys
-            .nonlinear(&self.bilinear, &e, t)
+            .nonlinear(&self.bilinear, &r.e, t)
             .phi
             .iter()
-            .fold(self.red.violation(&e, t), |m, x| m.max(x.abs()));
-        let info = StepInfo {
-            t,
-            kinetic: 0.5 * dot(&ev, &self.m_full.mul_vec_symmetric(&ev)),
-            strain: self.sys.model.strain_energy(&e[..nm])?,
-            external_work: mesh_work + body_work,
-            dissipated,
-            newton_iterations: 0,
-            linear_iterations: 0,
-            constraint_violation: violation,
-        };
-        Ok(StateReport { info, e, ev })
+            .fold(r.info.constraint_violation, |m, x| m.max(x.abs()));
+        Ok(r)
     }
 }
 
-impl MultibodySystem<'_> {
+impl RunnableSystem for AugmentedSystem<'_, '_> {
+    fn critical_step(&mut self, e: &[f64]) -> Result<f64> {
+        self.flex.critical_step(e)
+    }
+}
+
+impl<'m> MultibodySystem<'m> {
     /// Integrate the augmented system (generalized-alpha, index 3, velocity projection). `red`
     /// eliminates the linear constraints on the full coordinates (`n_full`); `e0`, `v0` full
     /// state and velocity.
@@ -381,7 +328,7 @@ impl MultibodySystem<'_> {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.simulate_counted(red, e0, v0, o, observe)
+        self.simulate_resumable(red, e0, v0, None, o, observe, None)
             .map_err(|u| u.error)
     }
 
@@ -412,16 +359,63 @@ impl MultibodySystem<'_> {
         observe: &mut Observer<'_>,
         hook: Option<&mut integrator::CheckpointHook<'_>>,
     ) -> integrator::RunResult {
-        let early = |error| Box::new(integrator::Unfinished::before_start(error, red.n_reduced));
+        let sys = self.system(red, e0, v0, o);
+        run_system(
+            sys,
+            red,
+            e0,
+            v0,
+            resume,
+            o,
+            Scheme::GeneralizedAlpha,
+            observe,
+            hook,
+        )
+    }
+
+    /// Explicit central differences on the system (see [`integrator::explicit`]): served for
+    /// bodies without nonlinear constraints (all welded: linear rows only); a system with
+    /// multipliers (free bodies' rigidity, joints between bodies, drivers: an index-3 DAE) is
+    /// refused with an error naming the reason, as is a step above the critical step.
+    #[allow(clippy::too_many_arguments)]
+    pub fn simulate_explicit_resumable(
+        &self,
+        red: &Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        resume: Option<&crate::checkpoint::SchemeState>,
+        o: &DynamicOptions,
+        observe: &mut Observer<'_>,
+        hook: Option<&mut integrator::CheckpointHook<'_>>,
+    ) -> integrator::RunResult {
+        let sys = self.system(red, e0, v0, o);
+        run_system(
+            sys,
+            red,
+            e0,
+            v0,
+            resume,
+            o,
+            Scheme::CentralDifference,
+            observe,
+            hook,
+        )
+    }
+
+    /// The checked velocity, then the augmented system the integrators run on.
+    fn system<'s>(
+        &'s self,
+        red: &'s Reduction,
+        e0: &[f64],
+        v0: &[f64],
+        o: &'s DynamicOptions,
+    ) -> Result<AugmentedSystem<'s, 'm>> {
         if v0.len() != self.n_full() {
-            return Err(early(AncfError::input(format!(
+            return Err(AncfError::input(format!(
                 "the reduction and the states must have the system's {} coordinates",
                 self.n_full()
-            ))));
+            )));
         }
-        let mut aug = AugmentedSystem::new(self, red, e0, o).map_err(early)?;
-        let (q0, qv0) = (red.project(e0), red.project(v0));
-        let start = integrator::Start::new(resume, &q0, &qv0);
-        integrator::generalized_alpha::integrate_from(&mut aug, start, o, observe, hook)
+        AugmentedSystem::new(self, red, e0, o)
     }
 }

@@ -601,6 +601,9 @@ impl Scene {
                 model.simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook)
             }
             None => model.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
+            Some(sys) if integrator == IntegratorKind::CentralDifference => {
+                sys.simulate_explicit_resumable(&red, &e0, &v0, start, &opts, &mut record, hook)
+            }
             Some(sys) => sys.simulate_resumable(&red, &e0, &v0, start, &opts, &mut record, hook),
         };
         let res = hand_out_stop_row(res, pending.take(), observe, model);
