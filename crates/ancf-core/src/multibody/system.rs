@@ -332,22 +332,9 @@ impl<'m> MultibodySystem<'m> {
             .map_err(|u| u.error)
     }
 
-    /// [`MultibodySystem::simulate`] that also hands back the counters of a run that ended
-    /// early ([`integrator::Unfinished`]).
-    pub fn simulate_counted(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-    ) -> integrator::RunResult {
-        self.simulate_resumable(red, e0, v0, None, o, observe, None)
-    }
-
-    /// [`MultibodySystem::simulate_counted`] from a checkpoint's state `resume` when given,
-    /// handing the state to `hook` for checkpoints
-    /// ([`integrator::generalized_alpha::integrate_from`]).
+    /// [`MultibodySystem::simulate`] from a checkpoint's state `resume` when given, handing
+    /// the state to `hook` for checkpoints ([`integrator::generalized_alpha::integrate_from`]),
+    /// with the counters of a run that ended early ([`integrator::Unfinished`]).
     #[allow(clippy::too_many_arguments)]
     pub fn simulate_resumable(
         &self,
