@@ -138,7 +138,7 @@ pub(crate) struct Appended {
 }
 
 /// The reduced flexible model: `M_q q'' + B^T (Q_int(e, e') + M e_p'' - Q_ext(t)) = 0`, on the
-/// mesh's coordinates and, for a run with rigid bodies, the appended ones ([`Appended`]: the
+/// mesh's coordinates and, for a run with rigid bodies, the appended ones (`Appended`: the
 /// multibody system adds its joint rows around this one).
 pub struct FlexibleSystem<'a> {
     model: &'a Model,
