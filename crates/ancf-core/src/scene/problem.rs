@@ -160,6 +160,9 @@ impl<'m> Problem<'m> {
                 model.simulate_explicit_resumable(red, e0, v0, start, opts, &mut record, hook)
             }
             None => model.simulate_resumable(red, e0, v0, start, opts, &mut record, hook),
+            Some(sys) if *integrator == IntegratorKind::CentralDifference => {
+                sys.simulate_explicit_resumable(red, e0, v0, start, opts, &mut record, hook)
+            }
             Some(sys) => sys.simulate_resumable(red, e0, v0, start, opts, &mut record, hook),
         };
         let result = hand_out_stop_row(res, pending.take(), observe, model);
