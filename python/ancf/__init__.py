@@ -143,12 +143,20 @@ class Model:
     material : SaintVenantKirchhoff | NeoHookean | NewtonianFluid
     quadrature : int, optional
         Gauss points per direction (default: the element's rule, 4 x 4 x 4 for the brick).
+    gravity : array_like (3,), optional
+        The run's gravity, for the element technology's defaults of a ``NewtonianFluid`` that
+        leaves them unset (the scene's, from one core function: on a hex8 mesh
+        ``"mixed_constant"``, ``pressure_stabilization=0`` and the hourglass modulus
+        ``0.2 rho |g| h``, sized as the scene's ``loads.gravity`` sizes it; None: 0).
+    height : float, optional
+        The fluid's height h in that modulus (default: the mesh's extent in z, as a scene
+        without a container).
     """
 
-    def __init__(self, mesh, material, quadrature: int | None = None):
+    def __init__(self, mesh, material, quadrature: int | None = None, gravity=None, height=None):
         self.mesh = mesh
         self.material = material
-        self._inner = _ancf.Model(mesh, material, quadrature)
+        self._inner = _ancf.Model(mesh, material, quadrature, gravity, height)
 
     @property
     def n_dofs(self) -> int:

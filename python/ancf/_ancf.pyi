@@ -152,9 +152,9 @@ class NewtonianFluid:
         viscosity: float,
         bulk_modulus: float,
         bulk_viscosity: float = 0.0,
-        incompressibility: str = "penalty",
+        incompressibility: str | None = None,
         pressure_stabilization: float | None = None,
-        hourglass_modulus: float = 0.0,
+        hourglass_modulus: float | None = None,
         hourglass: str = "barrier",
         hourglass_amplitude: float | None = None,
     ) -> Self:
@@ -169,7 +169,11 @@ class NewtonianFluid:
         acting below the corner Jacobian ratio 1 - hourglass_amplitude, default 0.5, unbounded
         as a corner goes to zero), "stiffening" (a quartic term stiffens a mode of amplitude
         eps by 1 + 3 (eps / hourglass_amplitude)^2, hourglass_amplitude default 0.1) or
-        "linear" (the constant stiffness alone, which takes no hourglass_amplitude)."""
+        "linear" (the constant stiffness alone, which takes no hourglass_amplitude). Settings
+        left None take the mesh's defaults in ``ancf.Model(mesh, fluid)``, as a scene's do (a
+        hex8 mesh: "mixed_constant", pressure_stabilization 0, hourglass_modulus 0.2 rho |g| h
+        with the Model's gravity and height); the fluid alone reads as "penalty" without
+        hourglass control."""
     density: float
     viscosity: float
     bulk_modulus: float
@@ -187,8 +191,19 @@ class NewtonianFluid:
 
 @final
 class Model:
-    def __new__(cls, mesh: Mesh, material: Any, quadrature: int | None = None) -> Self:
-        """quadrature: Gauss points per direction (bricks, 1..=64) or degree (tets: 2 or 6)."""
+    def __new__(
+        cls,
+        mesh: Mesh,
+        material: Any,
+        quadrature: int | None = None,
+        gravity: ArrayLike | None = None,
+        height: float | None = None,
+    ) -> Self:
+        """quadrature: Gauss points per direction (bricks, 1..=64) or degree (tets: 2 or 6).
+        gravity (3,) and height size the element technology's defaults of a NewtonianFluid
+        that leaves them unset, as the scene's loads.gravity and container height do (the
+        hex8 hourglass modulus 0.2 rho |g| h; gravity None: 0; height None: the mesh's extent
+        in z)."""
     n_dofs: int
     volume: float
     n_quadrature_points: int

@@ -55,11 +55,9 @@ fn main() {
     {
         use ancf_core::kernel::{element_forces, element_tangent, Workspace};
         // the model's law as the concrete type, as the model's assembly calls the kernels
-        let svk = m
-            .material()
-            .as_any()
-            .downcast_ref::<SaintVenantKirchhoff>()
-            .unwrap();
+        let ancf_core::material::Law::SaintVenantKirchhoff(svk) = m.material().law() else {
+            unreachable!("the model was built with a St. Venant-Kirchhoff law")
+        };
         let geo = m.geometry().of(0);
         let x = m.mesh().gather::<32>(0, &e);
         let mut ws = Workspace::default();

@@ -60,6 +60,7 @@ pub mod reduce;
 pub mod scene;
 pub mod sparse;
 pub mod statics;
+pub mod terms;
 pub mod time_function;
 
 pub use constraint::{At, Constraints, Quantity, TimeFunction};
@@ -68,8 +69,8 @@ pub use constraint::{curvature, interface};
 pub use element::ElementKind;
 pub use error::{AncfError, Result};
 pub use material::{
-    Incompressibility, Material, MaterialKind, NeoHookean, NewtonianFluid, PressureSpace,
-    SaintVenantKirchhoff,
+    Incompressibility, Material, MaterialKind, MooneyRivlin, NeoHookean, NewtonianFluid,
+    PressureSpace, SaintVenantKirchhoff,
 };
 pub use mesh::Mesh;
 pub use model::Model;

@@ -24,7 +24,8 @@ use crate::kernel_mixed::{
     element_energy_mixed, element_forces_mixed, element_pressures_mixed, element_tangent_mixed,
     MixedPointPressure, PressureBasis,
 };
-use crate::material::{Incompressibility, Material, NewtonianFluid};
+use crate::material::{Incompressibility, Law, Material, NewtonianFluid};
+use crate::terms::DomainTerms;
 use crate::mesh::Mesh;
 use crate::quadrature::QuadratureRule;
 use crate::sparse::{BlockPattern, CscMatrix};
@@ -58,19 +59,15 @@ macro_rules! with_nf {
 }
 
 /// Run `$body` with `$m` bound to the concrete material (static dispatch of the kernels) when it
-/// is one of the built-in laws, else to the trait object.
+/// is one of the built-in laws ([`Material::law`], one line per law), else to the trait object.
 macro_rules! with_material {
     ($mat:expr, $m:ident => $body:expr) => {{
-        let any = $mat.as_any();
-        if let Some($m) = any.downcast_ref::<crate::material::SaintVenantKirchhoff>() {
-            $body
-        } else if let Some($m) = any.downcast_ref::<crate::material::NeoHookean>() {
-            $body
-        } else if let Some($m) = any.downcast_ref::<crate::material::NewtonianFluid>() {
-            $body
-        } else {
-            let $m: &dyn Material = $mat;
-            $body
+        match $mat.law() {
+            Law::SaintVenantKirchhoff($m) => $body,
+            Law::NeoHookean($m) => $body,
+            Law::NewtonianFluid($m) => $body,
+            Law::MooneyRivlin($m) => $body,
+            Law::Other($m) => $body,
         }
     }};
 }
@@ -88,14 +85,18 @@ pub struct Model {
     /// the vectors, colours per window of [`MATRIX_WINDOW`] elements for the matrices.
     colours: Colouring,
     matrix_colours: Colouring,
-    /// The fluid and its per-geometry pressure bases when the fluid's incompressibility is
-    /// the mixed form (kernel_mixed.rs); None for every other material.
+    /// The element technology of the domain (terms.rs): the volumetric treatment and the
+    /// hourglass control.
+    terms: DomainTerms,
+    /// The fluid and its per-geometry pressure bases when the volumetric term is the mixed
+    /// form (kernel_mixed.rs); None for the law's pointwise volumetric stress.
     mixed: Option<Mixed>,
-    /// The hex8 fluid's hourglass control (hourglass.rs), when its modulus is > 0.
+    /// The hex8 hourglass control term (hourglass.rs).
     hourglass: Option<crate::hourglass::Hourglass>,
 }
 
-/// A fluid with the mixed volumetric form.
+/// A fluid with the mixed volumetric form (its `incompressibility` and
+/// `pressure_stabilization` those of the model's terms).
 #[derive(Debug)]
 struct Mixed {
     fluid: NewtonianFluid,
@@ -109,11 +110,25 @@ impl Model {
         Self::with_rule(mesh, material, rule)
     }
 
-    /// A model with a given quadrature rule.
+    /// A model with a given quadrature rule and the element technology the material's
+    /// parameters name ([`Material::domain_terms`]).
     pub fn with_rule(
         mesh: Arc<Mesh>,
         material: Arc<dyn Material>,
         rule: QuadratureRule,
+    ) -> Result<Self> {
+        let terms = material.domain_terms();
+        Self::with_terms(mesh, material, rule, terms)
+    }
+
+    /// A model with a given quadrature rule and element technology (terms.rs): the mixed
+    /// volumetric form needs a law with a pressure split (the Newtonian fluid), the hourglass
+    /// control a hex8 mesh.
+    pub fn with_terms(
+        mesh: Arc<Mesh>,
+        material: Arc<dyn Material>,
+        rule: QuadratureRule,
+        terms: DomainTerms,
     ) -> Result<Self> {
         if rule.is_empty() {
             return Err(AncfError::input("the quadrature rule has no points"));
@@ -126,21 +141,30 @@ impl Model {
             el.n_nodes(),
             mesh.connectivity(),
         );
-        let mixed = match material.as_any().downcast_ref::<NewtonianFluid>() {
-            Some(fl) => match fl.incompressibility {
-                Incompressibility::Mixed(space) => Some(Mixed {
-                    fluid: *fl,
-                    bases: crate::kernel_mixed::pressure_bases(&mesh, &geometry, space)?,
-                }),
-                Incompressibility::Penalty => None,
-            },
-            None => None,
+        let mixed = match (terms.incompressibility, material.law()) {
+            (Incompressibility::Penalty, _) => None,
+            (Incompressibility::Mixed(space), Law::NewtonianFluid(fl)) => Some(Mixed {
+                fluid: NewtonianFluid {
+                    incompressibility: terms.incompressibility,
+                    pressure_stabilization: terms.pressure_stabilization,
+                    ..*fl
+                },
+                bases: crate::kernel_mixed::pressure_bases(&mesh, &geometry, space)?,
+            }),
+            (inc, _) => {
+                return Err(AncfError::input(format!(
+                    "incompressibility = {:?} needs a law with a pressure split (newtonian_fluid), \
+                     the material is {:?}",
+                    inc.name(),
+                    material.kind()
+                )))
+            }
         };
-        let hourglass = match material.as_any().downcast_ref::<NewtonianFluid>() {
-            Some(fl) if fl.hourglass_modulus > 0.0 => Some(crate::hourglass::Hourglass::build(
+        let hourglass = match terms.hourglass {
+            Some(hg) if hg.modulus > 0.0 => Some(crate::hourglass::Hourglass::build(
                 &mesh,
-                fl.hourglass_modulus,
-                fl.hourglass_control,
+                hg.modulus,
+                hg.control,
                 |e| geometry.of(e).volume,
             )?),
             _ => None,
@@ -156,9 +180,15 @@ impl Model {
             mass: OnceLock::new(),
             colours,
             matrix_colours,
+            terms,
             mixed,
             hourglass,
         })
+    }
+
+    /// The element technology of the domain (terms.rs).
+    pub fn terms(&self) -> &DomainTerms {
+        &self.terms
     }
 
     /// The mesh the model was built on.
@@ -408,7 +438,7 @@ impl Model {
         // kernel is exact
         let symmetric = self.material.has_symmetric_tangent()
             || ((v.is_none() || damping) && self.material.symmetric_tangent_at_rest());
-        let general = !symmetric || mixed.is_some();
+        let general = !symmetric || mixed.is_some() || !self.material.has_structured_tangent();
         let shared = SharedMut(out.values.as_mut_ptr());
         let failed = FirstFailure::new();
         with_nf!(nf, NF => {
@@ -577,16 +607,12 @@ impl Model {
         Ok(per.iter().sum())
     }
 
-    /// The fluid pressure at every quadrature point, `out[el * nq + q]` (Pa): `-k (J - 1)` for
-    /// the penalty, `-k Pi(J - 1)` (the element projection) for the mixed form. An error for a
-    /// solid.
+    /// The pressure at every quadrature point, `out[el * nq + q]` (Pa): the law's
+    /// ([`Material::pressure`]: a fluid's `-k (J - 1)`, a solid's `-tr(sigma) / 3`), `-k Pi(J -
+    /// 1)` (the element projection) for the mixed form.
     pub fn point_pressures(&self, e: &[f64]) -> Result<Vec<f64>> {
         self.mesh.check_state("e", e)?;
-        let Some(fl) = self.material.as_any().downcast_ref::<NewtonianFluid>() else {
-            return Err(AncfError::input(
-                "point_pressures: the material is not a fluid",
-            ));
-        };
+        let fl = self.material.as_ref();
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
         let nq = self.rule.len();
@@ -640,17 +666,12 @@ impl Model {
         )))
     }
 
-    /// `(J, p)`, the volume ratio and the fluid pressure at the material point `xi` of
-    /// `element` at the state `e`: the penalty's `-k (J - 1)`, or the mixed form's projected
-    /// pressure (the law's, as [`Model::point_pressures`] at the quadrature points). An error
-    /// for a solid.
+    /// `(J, p)`, the volume ratio and the pressure at the material point `xi` of `element` at
+    /// the state `e`: the law's ([`Material::pressure`], the penalty's `-k (J - 1)`), or the
+    /// mixed form's projected pressure (as [`Model::point_pressures`] at the quadrature points).
     pub fn point_pressure(&self, element: usize, xi: [f64; 3], e: &[f64]) -> Result<(f64, f64)> {
         self.mesh.check_state("e", e)?;
-        let Some(fl) = self.material.as_any().downcast_ref::<NewtonianFluid>() else {
-            return Err(AncfError::input(
-                "point_pressure: the material is not a fluid",
-            ));
-        };
+        let fl = self.material.as_ref();
         let (_, f) = self.mesh.evaluate(element, xi, e)?;
         let j = f.determinant();
         match self.mixed_point_pressure(element, xi)? {
@@ -725,9 +746,10 @@ impl Model {
         let mut m = format!(
             "non-finite stress in element {el}: the state is outside the material's domain (inverted element, J <= 0?)"
         );
-        let fluid = self.material.as_any().downcast_ref::<NewtonianFluid>();
-        if let Some(fl) = fluid.filter(|_| self.mesh.kind() == crate::element::ElementKind::Hex8) {
-            let remedy = match fl.hourglass_control {
+        let fluid = matches!(self.material.law(), Law::NewtonianFluid(_));
+        if fluid && self.mesh.kind() == crate::element::ElementKind::Hex8 {
+            let control = self.terms.hourglass.map(|h| h.control).unwrap_or_default();
+            let remedy = match control {
                 crate::material::HourglassControl::Linear => {
                     "the corner barrier (scene: material.hourglass = \"barrier\", the default; \
                      Python: NewtonianFluid(hourglass=\"barrier\")) or a larger \

@@ -428,9 +428,6 @@ fn kelvin_voigt_damping_ratio_and_energy_balance() {
 struct WithoutViscousStiffness(SaintVenantKirchhoff);
 
 impl ancf_core::Material for WithoutViscousStiffness {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
     fn kind(&self) -> ancf_core::material::MaterialKind {
         self.0.kind()
     }

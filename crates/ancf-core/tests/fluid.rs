@@ -128,9 +128,6 @@ fn fluid_tangent_and_damping_match_finite_differences() {
 struct GeneralPath(SaintVenantKirchhoff, bool);
 
 impl Material for GeneralPath {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
     fn kind(&self) -> MaterialKind {
         self.0.kind()
     }
@@ -442,9 +439,6 @@ fn newton_converges_quadratically_on_a_fluid_step() {
 struct SymmetricClaim(NewtonianFluid);
 
 impl Material for SymmetricClaim {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
     fn kind(&self) -> MaterialKind {
         self.0.kind()
     }

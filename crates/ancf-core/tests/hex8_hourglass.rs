@@ -169,13 +169,7 @@ fn hourglass_field_and_errors() {
         .unwrap(),
     )
     .unwrap();
-    let f = p
-        .model
-        .material()
-        .as_any()
-        .downcast_ref::<NewtonianFluid>()
-        .unwrap();
-    assert_eq!(f.hourglass_modulus, 1962.0);
+    assert_eq!(p.model.terms().hourglass.unwrap().modulus, 1962.0);
     let solid = Scene::from_toml(&scene(
         "model = \"saint_venant_kirchhoff\"\ndensity = 1000.0\nyoung_modulus = 1e6\npoisson_ratio = 0.3\nhourglass_modulus = 1.0",
     ))

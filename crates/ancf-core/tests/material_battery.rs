@@ -46,7 +46,7 @@
 mod common;
 
 use ancf_core::material::{Tangent9, TangentTerms};
-use ancf_core::{Material, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
+use ancf_core::{Material, MooneyRivlin, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use nalgebra::{Matrix3, Vector3};
 use rand::rngs::StdRng;
 use rand::Rng;
@@ -123,6 +123,24 @@ fn fluid(mu: f64, k: f64, lambda_v: f64, rate: f64) -> Law {
         viscosity: 2.0 * mu + lambda_v,
         rate,
         hooke: None,
+    }
+}
+
+/// A compressible Mooney-Rivlin solid: Hookean at small strain with `mu = 2 (c10 + c01)` and
+/// the bulk modulus `kappa`, i.e. `E = 9 kappa mu / (3 kappa + mu)`,
+/// `nu = (3 kappa - 2 mu) / (2 (3 kappa + mu))` (what check 6 compares its tangent at F = I
+/// with, an independent statement of the reduction).
+fn mooney_rivlin(c10: f64, c01: f64, kappa: f64) -> Law {
+    let mu = 2.0 * (c10 + c01);
+    let e = 9.0 * kappa * mu / (3.0 * kappa + mu);
+    let nu = (3.0 * kappa - 2.0 * mu) / (2.0 * (3.0 * kappa + mu));
+    let m = MooneyRivlin::new(c10, c01, kappa, 1000.0).unwrap();
+    Law {
+        mat: Box::new(m),
+        stiffness: kappa + 4.0 / 3.0 * mu,
+        viscosity: 0.0,
+        rate: 1.0,
+        hooke: Some((e, nu)),
     }
 }
 
@@ -299,7 +317,10 @@ fn stiffness_tangent_matches_stress(law: &Law, seed: u64) {
         // the structured terms of a law without a symmetric tangent: at F_dot = 0 only (what
         // they leave out elsewhere is reported as the gap)
         let err_structured = tangent_error(&t, &full) / law.stiffness;
-        let err = if symmetric || fd.amax() == 0.0 {
+        // a law without the structured form (Mooney-Rivlin) is its full tangent alone
+        let err = if !law.mat.has_structured_tangent() {
+            0.0
+        } else if symmetric || fd.amax() == 0.0 {
             err_structured
         } else {
             gap = gap.max(err_structured);
@@ -456,7 +477,14 @@ fn linearizes_to_hooke(law: &Law, _seed: u64) {
             lambda * d(i, j) * d(k, l) + mu * (d(i, k) * d(j, l) + d(i, l) * d(j, k))
         })
     };
-    let err = tangent_error(&t, &hooke) / law.stiffness;
+    let err = if law.mat.has_structured_tangent() {
+        tangent_error(&t, &hooke)
+    } else {
+        let a9 = law
+            .mat
+            .stiffness_tangent(&Matrix3::identity(), &Matrix3::zeros());
+        tangent9_error(&a9, &hooke)
+    } / law.stiffness;
     assert!(
         err < EXACT_TOL,
         "tangent at F = I differs from Hooke's by {err:.2e}"
@@ -526,6 +554,10 @@ battery! {
     newtonian_fluid_water => fluid(1.0e-3, 1.0e6, 0.0, 1.0e6),
     // inviscid: rate-independent, hyperelastic, symmetric tangent
     newtonian_fluid_inviscid => fluid(0.0, 1.0e6, 0.0, 1.0),
+    mooney_rivlin => mooney_rivlin(3.0e5, 1.0e5, 2.0e6),
+    // c01 = 0: the Neo-Hookean-like (deviatoric) one-parameter law
+    mooney_rivlin_c01_zero => mooney_rivlin(4.0e5, 0.0, 1.0e7),
+    mooney_rivlin_nearly_incompressible => mooney_rivlin(1.0e5, 5.0e4, 1.0e8),
 }
 
 /// Checks of the Newtonian fluid's stress against closed forms (not differences).

@@ -289,22 +289,14 @@ fn scene_fields_build_the_mixed_fluid() {
     let build =
         |extra: &str| Scene::from_toml(&format!("{base}{extra}{dynamics}")).and_then(|s| s.build());
     let (m, _, _) = build("incompressibility = \"mixed\"\npressure_stabilization = 2e5\n").unwrap();
-    let f = m
-        .material()
-        .as_any()
-        .downcast_ref::<NewtonianFluid>()
-        .unwrap();
+    let f = m.terms();
     assert_eq!(
         f.incompressibility,
         Incompressibility::Mixed(PressureSpace::Linear)
     );
     assert_eq!(f.pressure_stabilization, 2e5);
     let (m, _, _) = build("").unwrap();
-    let f = m
-        .material()
-        .as_any()
-        .downcast_ref::<NewtonianFluid>()
-        .unwrap();
+    let f = m.terms();
     assert_eq!(f.incompressibility, Incompressibility::Penalty);
     let e = build("incompressibility = \"bbar\"\n")
         .unwrap_err()

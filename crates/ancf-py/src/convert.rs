@@ -333,7 +333,9 @@ pub mod args {
         super::opt_float,
         [
             dt,
+            height,
             hourglass_amplitude,
+            hourglass_modulus,
             pressure_stabilization,
             rho_inf,
             t_end,

@@ -105,18 +105,53 @@ fn second_pk<'py>(
 }
 
 /// `ancf.NewtonianFluid(density, viscosity, bulk_modulus, bulk_viscosity=0.0,
-/// incompressibility="penalty", pressure_stabilization=None, hourglass_modulus=0.0,
+/// incompressibility=None, pressure_stabilization=None, hourglass_modulus=None,
 /// hourglass="barrier", hourglass_amplitude=None)`: Cauchy stress
 /// `-p I + 2 mu D + lambda_v tr(D) I`, `D = sym(F_dot F^-1)`, penalty pressure `p = -k (J - 1)`.
+/// The element technology left None takes the mesh's defaults in `ancf.Model(mesh, fluid)`
+/// (the scene's, `ancf_core::terms::TermChoices::with_defaults`: a hex8 mesh gets
+/// `mixed_constant`, stabilization 0 and the hourglass modulus 0.2 rho |g| h); the fluid alone
+/// reads as the penalty without hourglass control.
 #[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
 pub struct PyNewtonianFluid {
     pub inner: Arc<NewtonianFluid>,
+    /// The technology settings given (None where left out), for the model's defaults.
+    pub given: ancf_core::terms::TermChoices,
+}
+
+impl PyNewtonianFluid {
+    /// The fluid with the element technology's defaults for `element` (gravity magnitude
+    /// `gravity`, fluid height `height`, see `TermChoices::with_defaults`): the settings given
+    /// are kept, the others filled as the scene build fills them.
+    pub fn for_mesh(
+        &self,
+        element: ancf_core::ElementKind,
+        gravity: f64,
+        height: f64,
+    ) -> ancf_core::Result<NewtonianFluid> {
+        let f = *self.inner;
+        let filled = self.given.with_defaults(
+            element,
+            ancf_core::MaterialKind::NewtonianFluid,
+            f.density,
+            gravity,
+            height,
+        );
+        let mut out = f.with_incompressibility(filled.incompressibility.unwrap_or_default());
+        if let Some(ks) = filled.pressure_stabilization {
+            out = out.with_pressure_stabilization(ks)?;
+        }
+        if let Some(g) = filled.hourglass_modulus {
+            out = out.with_hourglass_modulus(g)?;
+        }
+        Ok(out)
+    }
 }
 
 #[pymethods]
 impl PyNewtonianFluid {
     #[new]
-    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = "penalty", pressure_stabilization = None, hourglass_modulus = 0.0, hourglass = "barrier", hourglass_amplitude = None))]
+    #[pyo3(signature = (density, viscosity, bulk_modulus, bulk_viscosity = 0.0, incompressibility = None, pressure_stabilization = None, hourglass_modulus = None, hourglass = "barrier", hourglass_amplitude = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -124,31 +159,41 @@ impl PyNewtonianFluid {
         #[pyo3(from_py_with = args::float::viscosity)] viscosity: f64,
         #[pyo3(from_py_with = args::float::bulk_modulus)] bulk_modulus: f64,
         #[pyo3(from_py_with = args::float::bulk_viscosity)] bulk_viscosity: f64,
-        incompressibility: &str,
+        incompressibility: Option<&str>,
         #[pyo3(from_py_with = args::opt_float::pressure_stabilization)]
         pressure_stabilization: Option<f64>,
-        #[pyo3(from_py_with = args::float::hourglass_modulus)] hourglass_modulus: f64,
+        #[pyo3(from_py_with = args::opt_float::hourglass_modulus)] hourglass_modulus: Option<
+            f64,
+        >,
         hourglass: &str,
         #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)] hourglass_amplitude: Option<
             f64,
         >,
     ) -> PyResult<Self> {
-        let inc = ancf_core::Incompressibility::parse(incompressibility).py(py)?;
+        let inc = incompressibility
+            .map(ancf_core::Incompressibility::parse)
+            .transpose()
+            .py(py)?;
         let mut fluid = NewtonianFluid::new(density, viscosity, bulk_modulus, bulk_viscosity)
             .py(py)?
-            .with_incompressibility(inc);
+            .with_incompressibility(inc.unwrap_or_default());
         if let Some(ks) = pressure_stabilization {
             fluid = fluid.with_pressure_stabilization(ks).py(py)?;
         }
         let control =
             ancf_core::material::HourglassControl::parse(hourglass, hourglass_amplitude).py(py)?;
         let fluid = fluid
-            .with_hourglass_modulus(hourglass_modulus)
+            .with_hourglass_modulus(hourglass_modulus.unwrap_or(0.0))
             .py(py)?
             .with_hourglass_control(control)
             .py(py)?;
         Ok(Self {
             inner: Arc::new(fluid),
+            given: ancf_core::terms::TermChoices {
+                incompressibility: inc,
+                pressure_stabilization,
+                hourglass_modulus,
+            },
         })
     }
     /// `"penalty"` (pointwise `k (J - 1)`) or the element pressure `"mixed"` (linear; also

@@ -385,18 +385,46 @@ impl PyModel {
 #[pymethods]
 impl PyModel {
     /// A mesh with a material; `quadrature`: Gauss points per direction (bricks, 1..=64) or
-    /// the degree (tetrahedra: 2 or 6); None takes the element's rule.
+    /// the degree (tetrahedra: 2 or 6); None takes the element's rule. The element technology
+    /// a `NewtonianFluid` leaves unset takes the mesh's defaults, as a scene's does
+    /// (`ancf_core::terms::TermChoices::with_defaults`: on a hex8 mesh `mixed_constant`,
+    /// stabilization 0, hourglass modulus `0.2 rho |g| h`): `gravity` (3,) is the run's
+    /// gravity that sizes it (None: none, modulus 0, as a scene without gravity), `height` the
+    /// fluid's height h (None: the mesh's extent in z, as a scene without a container).
     #[new]
-    #[pyo3(signature = (mesh, material, quadrature = None))]
+    #[pyo3(signature = (mesh, material, quadrature = None, gravity = None, height = None))]
     fn new(
         py: Python<'_>,
         mesh: &Bound<'_, PyMesh>,
         material: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = args::opt_int::quadrature)] quadrature: Option<i64>,
+        gravity: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = args::opt_float::height)] height: Option<f64>,
     ) -> PyResult<Self> {
         let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
         let mesh = mesh.get().inner.clone();
-        let mat = material_from(py, material)?;
+        let g = gravity.map(|g| vec3(py, g, "gravity")).transpose()?;
+        let mat = match material.cast::<crate::material::PyNewtonianFluid>() {
+            Ok(fl) => {
+                let g = g.map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
+                let h = match height {
+                    Some(h) if h.is_finite() && h > 0.0 => h,
+                    Some(h) => {
+                        return Err(crate::error::input_error(
+                            py,
+                            format!("height must be positive and finite, got {h}"),
+                        ))
+                    }
+                    None => {
+                        let z = mesh.nodes().iter().map(|x| x[2]);
+                        z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
+                    }
+                };
+                let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
+                Arc::new(f) as Arc<dyn ancf_core::Material>
+            }
+            Err(_) => material_from(py, material)?,
+        };
         let kind = mesh.kind();
         let model = match quadrature {
             None => Model::new(mesh, mat),

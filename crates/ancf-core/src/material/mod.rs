@@ -30,10 +30,12 @@
 //! structured tangent the full one is derived from it (`A = c1 L_ij L_kl + c2 L_kj L_il +
 //! A_jl B_ik + Sg_jl d_ik`), so both paths mean the same.
 
+mod mooney_rivlin;
 mod neo_hookean;
 mod newtonian_fluid;
 mod svk;
 
+pub use mooney_rivlin::MooneyRivlin;
 pub use neo_hookean::NeoHookean;
 pub use newtonian_fluid::{
     HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_BARRIER_AMPLITUDE,
@@ -119,12 +121,49 @@ pub enum MaterialKind {
     /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
     /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus`).
     NewtonianFluid,
+    /// Compressible two-parameter Mooney-Rivlin solid (`c10`, `c01`, `bulk_modulus`): core and
+    /// battery only so far, not a scene model (hence skipped by serde and the schema).
+    #[serde(skip)]
+    MooneyRivlin,
+}
+
+/// The concrete law behind a [`Material`], for static dispatch of the element kernels (one
+/// variant per built-in law: the model's kernels are monomorphized on it, no dynamic call per
+/// quadrature point); `Other` for a law defined outside the crate (the kernels then call it
+/// through the trait object).
+#[derive(Debug, Clone, Copy)]
+pub enum Law<'a> {
+    /// [`SaintVenantKirchhoff`].
+    SaintVenantKirchhoff(&'a SaintVenantKirchhoff),
+    /// [`NeoHookean`].
+    NeoHookean(&'a NeoHookean),
+    /// [`NewtonianFluid`].
+    NewtonianFluid(&'a NewtonianFluid),
+    /// [`MooneyRivlin`].
+    MooneyRivlin(&'a MooneyRivlin),
+    /// Any other law.
+    Other(&'a dyn Material),
+}
+
+/// `&dyn Material` of any sized law (what [`Material::law`]'s default needs).
+pub trait AsMaterial {
+    /// The law as a trait object.
+    fn as_material(&self) -> &dyn Material;
+}
+
+impl<T: Material> AsMaterial for T {
+    fn as_material(&self) -> &dyn Material {
+        self
+    }
 }
 
 /// A constitutive law: stress only.
-pub trait Material: Send + Sync + std::fmt::Debug + 'static {
-    /// For static dispatch of the element kernels on the concrete law.
-    fn as_any(&self) -> &dyn std::any::Any;
+pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
+    /// The concrete law, for static dispatch of the element kernels ([`Law`]); `Law::Other`
+    /// by default (a law defined outside the crate).
+    fn law(&self) -> Law<'_> {
+        Law::Other(self.as_material())
+    }
     /// Which law this is.
     fn kind(&self) -> MaterialKind;
     /// Mass density in the reference configuration.
@@ -164,6 +203,13 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     fn has_symmetric_tangent(&self) -> bool {
         true
     }
+    /// Whether [`Material::tangent_terms`] is the law's stiffness tangent at `F_dot = 0` (the
+    /// structured form of the module docs, the fast kernels); false: the model assembles
+    /// [`Material::stiffness_tangent`] with the general kernel even when it is symmetric (the
+    /// Mooney-Rivlin solid, whose push-forward mixes `F` and `F^-T`).
+    fn has_structured_tangent(&self) -> bool {
+        true
+    }
     /// Whether the tangent is symmetric at `F_dot = 0` (the static path: no velocities), where
     /// the structured terms are exact for every law here; by default
     /// [`Material::has_symmetric_tangent`]. The Kelvin-Voigt solids say true: their only
@@ -188,6 +234,28 @@ pub trait Material: Send + Sync + std::fmt::Debug + 'static {
     /// Young's modulus and Poisson's ratio, when the law is parameterized by them (None for a
     /// fluid).
     fn elastic_constants(&self) -> Option<(f64, f64)>;
+    /// The small-strain bulk modulus `K` (Pa): `lambda + 2 mu / 3` of a solid, the penalty's k
+    /// of a fluid; by default from [`Material::elastic_constants`], `E / (3 (1 - 2 nu))`.
+    fn bulk_modulus(&self) -> Option<f64> {
+        self.elastic_constants()
+            .map(|(e, nu)| e / (3.0 * (1.0 - 2.0 * nu)))
+    }
+    /// The pressure `p = -tr(sigma) / 3` (Pa) of the elastic stress at `F` (the Cauchy stress
+    /// `sigma = J^-1 F S F^T` at `F_dot = 0`); a fluid's is its penalty `-k (J - 1)`. NaN
+    /// when `J <= 0`.
+    fn pressure(&self, f: &Matrix3<f64>) -> f64 {
+        let j = f.determinant();
+        if !(j > 0.0) {
+            return f64::NAN;
+        }
+        -(f * self.elastic_pk(f) * f.transpose()).trace() / (3.0 * j)
+    }
+    /// The element technology the law's parameters name (the fluid's `incompressibility`,
+    /// `pressure_stabilization`, `hourglass_modulus`, `hourglass`: see [`crate::terms`]); by
+    /// default none (the pointwise law, no hourglass control).
+    fn domain_terms(&self) -> crate::terms::DomainTerms {
+        crate::terms::DomainTerms::default()
+    }
 }
 
 /// Lame constants from (E, nu), checking the admissible range.

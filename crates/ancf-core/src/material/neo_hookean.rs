@@ -46,8 +46,8 @@ impl NeoHookean {
 }
 
 impl Material for NeoHookean {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+    fn law(&self) -> super::Law<'_> {
+        super::Law::NeoHookean(self)
     }
     fn kind(&self) -> MaterialKind {
         MaterialKind::NeoHookean

@@ -368,8 +368,8 @@ impl NewtonianFluid {
 }
 
 impl Material for NewtonianFluid {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+    fn law(&self) -> super::Law<'_> {
+        super::Law::NewtonianFluid(self)
     }
     fn kind(&self) -> MaterialKind {
         MaterialKind::NewtonianFluid
@@ -447,6 +447,22 @@ impl Material for NewtonianFluid {
     }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         None
+    }
+    fn bulk_modulus(&self) -> Option<f64> {
+        Some(self.bulk_modulus)
+    }
+    fn pressure(&self, f: &Matrix3<f64>) -> f64 {
+        NewtonianFluid::pressure(self, f)
+    }
+    fn domain_terms(&self) -> crate::terms::DomainTerms {
+        crate::terms::DomainTerms {
+            incompressibility: self.incompressibility,
+            pressure_stabilization: self.pressure_stabilization,
+            hourglass: (self.hourglass_modulus > 0.0).then_some(crate::terms::HourglassTerm {
+                modulus: self.hourglass_modulus,
+                control: self.hourglass_control,
+            }),
+        }
     }
 }
 

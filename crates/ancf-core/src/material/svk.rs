@@ -47,8 +47,8 @@ impl SaintVenantKirchhoff {
 use crate::kinematics::green_lagrange as green;
 
 impl Material for SaintVenantKirchhoff {
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
+    fn law(&self) -> super::Law<'_> {
+        super::Law::SaintVenantKirchhoff(self)
     }
     fn kind(&self) -> MaterialKind {
         MaterialKind::SaintVenantKirchhoff

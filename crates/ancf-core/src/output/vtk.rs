@@ -27,7 +27,7 @@
 
 use crate::error::{AncfError, Result};
 use crate::kinematics;
-use crate::material::NewtonianFluid;
+use crate::material::Law;
 use crate::mesh::Mesh;
 use crate::model::Model;
 use flate2::write::ZlibEncoder;
@@ -181,13 +181,13 @@ pub fn write_model_vtu(
     n: usize,
 ) -> Result<()> {
     let mesh = model.mesh();
-    let law = model.material().as_any().downcast_ref::<NewtonianFluid>();
-    let fluid = law.is_some();
+    let law = model.material().as_ref();
+    let fluid = matches!(law.law(), Law::NewtonianFluid(_));
     // as Model::point_pressure, from the sample's F (the state is checked once, by the writer)
     let pressure = |s: &PointSample| -> Result<f64> {
         match model.mixed_point_pressure(s.element, s.xi)? {
             Some(mp) => mp.pressure(mesh, s.element, e, s.f.determinant()),
-            None => Ok(law.map_or(0.0, |fl| fl.pressure(&s.f))),
+            None => Ok(law.pressure(&s.f)),
         }
     };
     let volume_ratio = |s: &PointSample| -> Result<f64> { Ok(s.f.determinant()) };

@@ -374,7 +374,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         .probe
         .iter()
         .enumerate()
-        .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(s)))
+        .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(model)))
         .collect::<Result<Vec<_>>>()?;
     // the nodal forces too (loads.nodal was left out of dynamic runs: found by
     // tests/scene_fields.rs)
@@ -412,10 +412,11 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
     })
 }
 
-/// The bulk modulus k of a fluid scene (what a `pressure` probe needs), None for a solid.
-fn fluid_bulk_modulus(s: &Scene) -> Option<f64> {
-    (s.material.model == MaterialKind::NewtonianFluid)
-        .then_some(s.material.bulk_modulus)
+/// The bulk modulus k of a fluid model's law (what a `pressure` probe needs), None for a solid.
+fn fluid_bulk_modulus(model: &Model) -> Option<f64> {
+    let law = model.material();
+    (law.kind() == MaterialKind::NewtonianFluid)
+        .then(|| law.bulk_modulus())
         .flatten()
 }
 

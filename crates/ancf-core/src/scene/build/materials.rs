@@ -3,9 +3,11 @@
 
 use super::super::spec::{MaterialSpec, Scene};
 use super::field;
-use crate::element::ElementKind;
 use crate::error::{AncfError, Result};
-use crate::material::{Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
+use crate::material::{
+    Incompressibility, Material, MaterialKind, NeoHookean, NewtonianFluid, SaintVenantKirchhoff,
+};
+use crate::terms::TermChoices;
 use std::sync::Arc;
 
 pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
@@ -45,6 +47,12 @@ pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
         })
     };
     let law: Arc<dyn Material> = match m.model {
+        // not a scene model (serde skips it): a spec cannot name it
+        MaterialKind::MooneyRivlin => {
+            return Err(AncfError::Scene(
+                "material.model = \"mooney_rivlin\" is not a scene model yet".into(),
+            ))
+        }
         MaterialKind::SaintVenantKirchhoff => Arc::new(
             SaintVenantKirchhoff::new(
                 required("young_modulus", m.young_modulus)?,
@@ -86,41 +94,44 @@ pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
     Ok(law)
 }
 
-/// The hex8 fluid's defaults (measured, tests/hex8_fluid.rs and tests/hex8_hourglass.rs): the
-/// fully integrated penalty locks the trilinear brick completely (no divergence-free mode), so
-/// an unset `incompressibility` is `"mixed_constant"` (Q1/P0, one volumetric value per element,
-/// the conventional selective 1-point volumetric integration), an unset
-/// `pressure_stabilization` is 0 (the pointwise penalty would re-lock it), and an unset
-/// `hourglass_modulus` is `0.2 rho |g| h` (h: the container's height, else the mesh's), the
-/// smallest tried that removes every unstable mode of the hydrostatic state (0 without
-/// gravity, which has no prestress; 0 when `incompressibility = "penalty"` is asked for, the
-/// full rule has no hourglass modes). Every other mesh and material: the spec unchanged.
+/// The spec with the element technology's defaults filled in: the one core function,
+/// [`TermChoices::with_defaults`] (the hex8 fluid's `mixed_constant`, `pressure_stabilization`
+/// 0 and `hourglass_modulus` `0.2 rho |g| h`, h the container's height, else the mesh's),
+/// which the Python `Model(mesh, material)` calls too. Every other mesh and material: the spec
+/// unchanged. (An `incompressibility` that does not parse is left for [`material`] to refuse by
+/// its field.)
 pub(super) fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
     let mut m = s.material.clone();
-    if s.mesh.element != ElementKind::Hex8 || m.model != MaterialKind::NewtonianFluid {
-        return m;
-    }
-    let inc = m
-        .incompressibility
-        .get_or_insert_with(|| "mixed_constant".into())
-        .clone();
-    if inc == "penalty" {
-        return m;
-    }
-    m.pressure_stabilization.get_or_insert(0.0);
+    let given = match m.incompressibility.as_deref() {
+        None => None,
+        Some(name) => match Incompressibility::parse(name) {
+            Ok(inc) => Some(inc),
+            // not "penalty": the other fields' defaults apply (the name is refused later)
+            Err(_) => Some(Incompressibility::Mixed(crate::material::PressureSpace::Linear)),
+        },
+    };
     let g = s
         .loads
         .gravity
         .map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
     let h = s.container.as_ref().map_or(s.mesh.size[2], |c| c.size[2]);
-    m.hourglass_modulus
-        .get_or_insert(HEX8_HOURGLASS * m.density * g * h);
+    let filled = TermChoices {
+        incompressibility: given,
+        pressure_stabilization: m.pressure_stabilization,
+        hourglass_modulus: m.hourglass_modulus,
+    }
+    .with_defaults(s.mesh.element, m.model, m.density, g, h);
+    if m.incompressibility.is_none() {
+        m.incompressibility = filled.incompressibility.map(|i| i.name().to_string());
+    }
+    m.pressure_stabilization = filled.pressure_stabilization;
+    m.hourglass_modulus = filled.hourglass_modulus;
     m
 }
 
 /// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (a scene's hex8 fluid
 /// under gravity gets it unless it sets `hourglass_modulus`, see `hex8_fluid_defaults`).
-pub const HEX8_HOURGLASS: f64 = 0.2;
+pub const HEX8_HOURGLASS: f64 = crate::terms::HEX8_HOURGLASS;
 
 /// The fluid's `incompressibility`, `pressure_stabilization` and `hourglass_modulus` fields.
 fn fluid_volumetric(f: NewtonianFluid, m: &MaterialSpec) -> Result<NewtonianFluid> {
@@ -203,5 +214,6 @@ fn model_name(k: MaterialKind) -> &'static str {
         MaterialKind::SaintVenantKirchhoff => "saint_venant_kirchhoff",
         MaterialKind::NeoHookean => "neo_hookean",
         MaterialKind::NewtonianFluid => "newtonian_fluid",
+        MaterialKind::MooneyRivlin => "mooney_rivlin",
     }
 }
