@@ -25,10 +25,10 @@ use crate::kernel_mixed::{
     MixedPointPressure, PressureBasis,
 };
 use crate::material::{Incompressibility, Law, Material, NewtonianFluid};
-use crate::terms::DomainTerms;
 use crate::mesh::Mesh;
 use crate::quadrature::QuadratureRule;
 use crate::sparse::{BlockPattern, CscMatrix};
+use crate::terms::DomainTerms;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};

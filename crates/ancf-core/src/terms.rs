@@ -82,9 +82,11 @@ impl TermChoices {
         if element != ElementKind::Hex8 || material != MaterialKind::NewtonianFluid {
             return self;
         }
-        let inc = *self.incompressibility.get_or_insert(Incompressibility::Mixed(
-            crate::material::PressureSpace::Constant,
-        ));
+        let inc = *self
+            .incompressibility
+            .get_or_insert(Incompressibility::Mixed(
+                crate::material::PressureSpace::Constant,
+            ));
         if inc == Incompressibility::Penalty {
             return self;
         }

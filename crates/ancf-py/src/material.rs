@@ -162,9 +162,7 @@ impl PyNewtonianFluid {
         incompressibility: Option<&str>,
         #[pyo3(from_py_with = args::opt_float::pressure_stabilization)]
         pressure_stabilization: Option<f64>,
-        #[pyo3(from_py_with = args::opt_float::hourglass_modulus)] hourglass_modulus: Option<
-            f64,
-        >,
+        #[pyo3(from_py_with = args::opt_float::hourglass_modulus)] hourglass_modulus: Option<f64>,
         hourglass: &str,
         #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)] hourglass_amplitude: Option<
             f64,

@@ -148,7 +148,8 @@ impl Material for MooneyRivlin {
                 * (-(d(p, q) * ci[(r, t)] + ci[(p, q)] * d(r, t)) / 3.0
                     + i1 / 9.0 * cixci
                     + i1 / 3.0 * cidci)
-                + w2 * (d(p, q) * d(r, t) - sym_id
+                + w2 * (d(p, q) * d(r, t)
+                    - sym_id
                     - 2.0 / 3.0 * (g[(p, q)] * ci[(r, t)] + ci[(p, q)] * g[(r, t)])
                     + 4.0 / 9.0 * i2 * cixci
                     + 2.0 / 3.0 * i2 * cidci)

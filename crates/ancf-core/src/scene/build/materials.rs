@@ -107,7 +107,9 @@ pub(super) fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
         Some(name) => match Incompressibility::parse(name) {
             Ok(inc) => Some(inc),
             // not "penalty": the other fields' defaults apply (the name is refused later)
-            Err(_) => Some(Incompressibility::Mixed(crate::material::PressureSpace::Linear)),
+            Err(_) => Some(Incompressibility::Mixed(
+                crate::material::PressureSpace::Linear,
+            )),
         },
     };
     let g = s
