@@ -102,9 +102,6 @@ fn fluid_tangent_and_damping_match_finite_differences() {
 /// those of the wrapped material `self.0` (a wrapper overrides only its claims).
 macro_rules! delegate_law_to_0 {
     () => {
-        fn as_any(&self) -> &dyn std::any::Any {
-            self
-        }
         fn kind(&self) -> MaterialKind {
             self.0.kind()
         }
