@@ -9,7 +9,7 @@ use common::{bin, scene, tmp, write};
 /// `ancf check` of the scene text: (success, stdout, stderr).
 fn check(tag: &str, text: &str) -> (bool, String, String) {
     let dir = tmp(tag);
-    let path = write(&dir, "scene.toml", &text);
+    let path = write(&dir, "scene.toml", text);
     let o = bin().arg("check").arg(&path).output().unwrap();
     (
         o.status.success(),

@@ -219,7 +219,7 @@ fn sweep_over_meshes() {
     let path = write(
         &dir,
         "c.toml",
-        &r#"
+        r#"
 [mesh]
 element = "brick"
 size = [1.0, 0.2, 0.2]

@@ -11,7 +11,7 @@ use std::process::{Command, Stdio};
 /// error contains every one of `want` (as does the message on stderr).
 fn assert_failed_run(tag: &str, text: &str, want: &[&str]) {
     let dir = tmp(tag);
-    let path = write(&dir, "scene.toml", &text);
+    let path = write(&dir, "scene.toml", text);
     let out = dir.join("out");
     let o = run(&path, &out);
     assert_eq!(o.status.code(), Some(1), "{tag}: {o:?}");

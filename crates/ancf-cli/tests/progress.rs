@@ -22,8 +22,8 @@ fn short_pendulum(dir: &std::path::Path) -> std::path::PathBuf {
         .replace("t_end = 2.0", "t_end = 0.2")
         .replace("vtu_every = 50", "vtu_every = 0");
     std::fs::create_dir_all(dir).unwrap();
-    let p = common::write(&dir, "p.toml", &text);
-    p
+
+    common::write(dir, "p.toml", &text)
 }
 
 #[test]

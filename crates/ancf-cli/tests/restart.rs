@@ -96,7 +96,7 @@ fn assert_same_run(a: &Path, b: &Path) {
 /// after `k2` more, resumed to the end.
 fn split_run(name: &str, scene: &str, k1: usize, k2: usize) {
     let d = tmp(name);
-    let f = write(&d, "scene.toml", &scene);
+    let f = write(&d, "scene.toml", scene);
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
     let err = ok(&ancf(&[
@@ -195,7 +195,7 @@ fn a_killed_run_resumes_from_its_last_checkpoint() {
 #[test]
 fn damaged_checkpoints_and_changed_scenes_are_refused() {
     let d = tmp("errors");
-    let f = write(&d, "scene.toml", &SOLID);
+    let f = write(&d, "scene.toml", SOLID);
     let b = d.join("b");
     ok(&ancf(&[
         "run",

@@ -214,7 +214,7 @@ fn json_errors_name_the_path() {
 /// `ancf check FILE` on `text`: (exit code, stderr).
 fn check_file(name: &str, text: &str) -> (i32, String, String) {
     let dir = tmp(name);
-    let path = write(&dir, "scene.toml", &text);
+    let path = write(&dir, "scene.toml", text);
     let out = bin().args(["check"]).arg(&path).output().unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     (

@@ -11,7 +11,6 @@ mod brick_state;
 #[path = "common/cli.rs"]
 mod cli;
 
-use ancf_core::SaintVenantKirchhoff;
 use std::time::Instant;
 
 fn stats(mut t: Vec<f64>, per: f64) -> (f64, f64) {

@@ -77,7 +77,7 @@ impl MooneyRivlin {
     }
 
     /// `(J, C, C^-1, I1, I2)` when `J > 0`.
-    fn invariants(f: &Matrix3<f64>) -> Option<(f64, Matrix3<f64>, Matrix3<f64>, f64, f64)> {
+    fn invariants(f: &Matrix3<f64>) -> Option<Invariants> {
         let j = f.determinant();
         let c = f.transpose() * f;
         let ci = c.try_inverse().filter(|_| j > 0.0)?;
@@ -86,6 +86,9 @@ impl MooneyRivlin {
         Some((j, c, ci, i1, i2))
     }
 }
+
+/// `(J, C, C^-1, I1, I2)` of a deformation gradient.
+type Invariants = (f64, Matrix3<f64>, Matrix3<f64>, f64, f64);
 
 impl Material for MooneyRivlin {
     fn law(&self) -> super::Law<'_> {
