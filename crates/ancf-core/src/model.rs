@@ -111,13 +111,13 @@ impl Model {
     }
 
     /// A model with a given quadrature rule and the element technology the material's
-    /// parameters name ([`Material::domain_terms`]).
+    /// parameters name ([`crate::terms::DomainTerms::of`]).
     pub fn with_rule(
         mesh: Arc<Mesh>,
         material: Arc<dyn Material>,
         rule: QuadratureRule,
     ) -> Result<Self> {
-        let terms = material.domain_terms();
+        let terms = crate::terms::DomainTerms::of(material.as_ref());
         Self::with_terms(mesh, material, rule, terms)
     }
 

@@ -9,7 +9,7 @@
 //! know the technology; the model holds both.
 //!
 //! The terms are configured on the model ([`crate::Model::with_terms`]); [`crate::Model::new`]
-//! takes the ones the material's parameters name ([`Material::domain_terms`]: the public
+//! takes the ones the material's parameters name ([`DomainTerms::of`]: the public
 //! spelling `NewtonianFluid(..., incompressibility=..., hourglass_modulus=...)` and the scene's
 //! `[material]` fields). The defaults per element kind and material live in one place,
 //! [`TermChoices::with_defaults`], which the scene build and the Python `Model(mesh, material)`
@@ -98,8 +98,21 @@ impl TermChoices {
 }
 
 impl DomainTerms {
-    /// The terms a material's parameters name ([`Material::domain_terms`]).
+    /// The terms a material's parameters name: the fluid's `incompressibility`,
+    /// `pressure_stabilization`, `hourglass_modulus` and `hourglass` (the public spelling
+    /// `NewtonianFluid(..., incompressibility=..., hourglass_modulus=...)`); none for the
+    /// other laws (the pointwise law, no hourglass control).
     pub fn of(material: &dyn Material) -> Self {
-        material.domain_terms()
+        match material.law() {
+            crate::material::Law::NewtonianFluid(fl) => DomainTerms {
+                incompressibility: fl.incompressibility,
+                pressure_stabilization: fl.pressure_stabilization,
+                hourglass: (fl.hourglass_modulus > 0.0).then_some(HourglassTerm {
+                    modulus: fl.hourglass_modulus,
+                    control: fl.hourglass_control,
+                }),
+            },
+            _ => DomainTerms::default(),
+        }
     }
 }

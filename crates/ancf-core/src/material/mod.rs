@@ -250,12 +250,6 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
         }
         -(f * self.elastic_pk(f) * f.transpose()).trace() / (3.0 * j)
     }
-    /// The element technology the law's parameters name (the fluid's `incompressibility`,
-    /// `pressure_stabilization`, `hourglass_modulus`, `hourglass`: see [`crate::terms`]); by
-    /// default none (the pointwise law, no hourglass control).
-    fn domain_terms(&self) -> crate::terms::DomainTerms {
-        crate::terms::DomainTerms::default()
-    }
 }
 
 /// Lame constants from (E, nu), checking the admissible range.

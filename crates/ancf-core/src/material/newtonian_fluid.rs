@@ -454,16 +454,6 @@ impl Material for NewtonianFluid {
     fn pressure(&self, f: &Matrix3<f64>) -> f64 {
         NewtonianFluid::pressure(self, f)
     }
-    fn domain_terms(&self) -> crate::terms::DomainTerms {
-        crate::terms::DomainTerms {
-            incompressibility: self.incompressibility,
-            pressure_stabilization: self.pressure_stabilization,
-            hourglass: (self.hourglass_modulus > 0.0).then_some(crate::terms::HourglassTerm {
-                modulus: self.hourglass_modulus,
-                control: self.hourglass_control,
-            }),
-        }
-    }
 }
 
 #[cfg(test)]
