@@ -72,7 +72,8 @@ def test_hex8_fluid_model_runs_as_the_scene():
     mesh = _mesh()
     ours = _simulate(ancf.Model(mesh, ancf.NewtonianFluid(RHO, MU, K), gravity=(0, 0, -G)), mesh)
     scene = np.asarray(_scene().run(states=True)["states"])[-1][: mesh.n_dofs]
-    np.testing.assert_allclose(ours, scene, rtol=0.0, atol=1e-12)
+    # the same run (scene::problem::Problem) filled by both front ends: bit for bit
+    np.testing.assert_array_equal(ours, scene)
     # the scene's explicit penalty (the locking brick) is a different run: the test can fail
     locked = np.asarray(_scene(penalty=True).run(states=True)["states"])[-1][: mesh.n_dofs]
     assert np.abs(locked - scene).max() > 1e-9
