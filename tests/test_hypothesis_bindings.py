@@ -586,6 +586,7 @@ BIG_ARGUMENT_CALLS = [
     ("t", float, lambda v: _TF(v)),
     # Model
     ("quadrature", int, lambda v: ancf.Model(MESH2, MODEL2.material, v)),
+    ("height", float, lambda v: ancf.Model(MESH2, MODEL2.material, height=v)),
     ("subdivisions", int, lambda v: MODEL2.write_vtu("never-written.vtu", _E2, subdivisions=v)),
     ("axis", int, lambda v: MODEL2.traction_forces(v, 0.0, (0.0, 0.0, 1.0))),
     ("value", float, lambda v: MODEL2.traction_forces(0, v, (0.0, 0.0, 1.0))),
