@@ -76,7 +76,11 @@ impl<'a> WallForces<'a> {
         forces: Option<&[f64]>,
     ) -> Self {
         let n = model.mesh().n_dofs();
-        let mut q_ext = gravity.map_or(vec![0.0; n], |g| model.gravity_forces(g));
+        // the external forces enter only the walls' balance: none to assemble without walls
+        let mut q_ext = match gravity {
+            Some(g) if !walls.is_empty() => model.gravity_forces(g),
+            _ => vec![0.0; n],
+        };
         if let Some(f) = forces {
             for (q, f) in q_ext.iter_mut().zip(f) {
                 *q += f;
