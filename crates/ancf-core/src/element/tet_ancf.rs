@@ -107,29 +107,28 @@ impl TetAncf {
     }
 }
 
+/// The table of an ANCF tetrahedron kind (the two variants differ only in their names).
+const fn info(
+    kind: ElementKind,
+    name: &'static str,
+    aliases: &'static [&'static str],
+) -> ElementInfo {
+    ElementInfo {
+        kind,
+        name,
+        aliases,
+        slots: 4,
+        nodes: &TET_NODES,
+        faces: &TET_FACES,
+        domain: Domain::Tetrahedron,
+        vtk_cell: 10,
+        meshio_cell: "tetra",
+    }
+}
+
 static INFO: [ElementInfo; 2] = [
-    ElementInfo {
-        kind: ElementKind::TetAncf,
-        name: "ancf_tet",
-        aliases: &["TetAncf"],
-        slots: 4,
-        nodes: &TET_NODES,
-        faces: &TET_FACES,
-        domain: Domain::Tetrahedron,
-        vtk_cell: 10,
-        meshio_cell: "tetra",
-    },
-    ElementInfo {
-        kind: ElementKind::TetAncfQp,
-        name: "ancf_tet_qp",
-        aliases: &["TetAncfQp"],
-        slots: 4,
-        nodes: &TET_NODES,
-        faces: &TET_FACES,
-        domain: Domain::Tetrahedron,
-        vtk_cell: 10,
-        meshio_cell: "tetra",
-    },
+    info(ElementKind::TetAncf, "ancf_tet", &["TetAncf"]),
+    info(ElementKind::TetAncfQp, "ancf_tet_qp", &["TetAncfQp"]),
 ];
 
 impl Element for TetAncf {
