@@ -3,11 +3,14 @@
 //! `symmetric_iteration_matrix` and the explicit scheme serve the augmented system, or are
 //! refused with the reason.
 
+mod common;
+
 use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::integrator::{IterationCoefficients, MatrixStructure, SecondOrderSystem};
 use ancf_core::multibody::{AugmentedSystem, MultibodySystem, RigidBody};
 use ancf_core::reduce::Reduction;
 use ancf_core::{ElementKind, Material, Mesh, Model, NeoHookean, NewtonianFluid};
+use common::max_diff;
 use nalgebra::Matrix3;
 use std::sync::Arc;
 
@@ -66,13 +69,6 @@ fn run_to_end(
         })
         .unwrap();
     (s, last)
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
 }
 
 /// A soft bar on a swinging body with `Iterative`: the multibody system's preconditioner

@@ -10,6 +10,7 @@ use ancf_core::loads::nodes_on_plane;
 use ancf_core::{
     Constraints, ElementKind, Material, Mesh, Model, NewtonianFluid, Reduction, TimeFunction,
 };
+use common::max_diff;
 use std::sync::Arc;
 
 /// Run and return (summary, final full state, the largest |e| over the run).
@@ -23,13 +24,6 @@ fn run(m: &Model, red: &Reduction, v0: &[f64], o: &DynamicOptions) -> (DynamicSu
         })
         .unwrap();
     (s, last)
-}
-
-fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
 }
 
 /// Newton stops when `c_K |d| <= tol (1 + |q|)`: two converged solutions of the same step agree

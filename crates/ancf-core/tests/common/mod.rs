@@ -329,3 +329,11 @@ pub fn sloshing_hex8(n: usize, amplitude: f64, t_end: f64, hourglass: &str) -> S
         .collect();
     lines.join("\n")
 }
+
+/// The largest |a_i - b_i|.
+pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
