@@ -14,7 +14,8 @@ strongly connected components of the rest with more than one module are the impo
 Citations: every ``docs/design.md §n`` (or ``§n-m``) in a tracked source or documentation file
 must name a section ``## §n`` of docs/design.md, and nothing may cite ``DESIGN §n`` (a document
 that is not in the repository). Paths: no tracked source or documentation file may name a path
-outside the repository (``/work/...``, ``../shared``).
+outside the repository (an absolute path of the development machine's work folder, or the
+shared folder beside the checkout).
 
 It exits 1 when there is a circle, a file over ``--max-file-lines`` (default 800), a function
 over ``--max-fn-lines`` (default 150), a dangling design citation or a path outside the
@@ -162,8 +163,11 @@ TEXT_FILES = ("*.rs", "*.py", "*.pyi", "*.md", "*.toml", "*.sh", "*.txt", "*.rst
 DESIGN_CITATION = re.compile(r"docs/design\.md\s*§\s*(\d+)(?:\s*[-\u2013]\s*§?\s*(\d+))?")
 #: The old citation of a document outside the repository.
 OUTSIDE_CITATION = re.compile(r"\bDESIGN\s*§\s*\d+")
-#: A path outside the repository: an absolute ``/work/...`` (not ``fuzz/work/``) or ``../shared``.
-OUTSIDE_PATH = re.compile(r"(?<![\w.\-/])/work/|\.\./shared\b")
+#: The development machine's folders outside the checkout (its work root and the shared folder
+#: beside it), spelled in parts so that this file does not name them itself.
+_ROOT, _SHARED = "work", "shared"
+#: A path outside the repository: the absolute work root (not ``fuzz/<root>/``) or ``../<shared>``.
+OUTSIDE_PATH = re.compile(rf"(?<![\w.\-/])/{_ROOT}/|\.\./{_SHARED}\b")
 
 
 def design_sections() -> set[int]:
