@@ -23,10 +23,12 @@ pub use crate::integrator::{
     Timings, Unfinished,
 };
 
-/// External forces of a run (gravity, constant; the loads, scaled by `force_scale(t)`) and the
-/// running energy bookkeeping: the work of the scaled loads and the dissipated energy are
+/// The loads of a run, as the system holds them: the external forces `Q_ext(t)` assembled once
+/// from the run's definition of them (`DynamicOptions::gravity`, constant; `forces`, scaled by
+/// `force_scale(t)`), read by the residual and by the [`Reactions`], and the running energy
+/// bookkeeping: the work of the scaled loads and the dissipated energy are
 /// integrated by the trapezoidal rule, gravity's work is exact (`Q_g . (e - e0)`).
-pub(crate) struct Energetics<'a> {
+pub(crate) struct Loads<'a> {
     grav: Vec<f64>,
     load: Vec<f64>,
     scale: Option<&'a crate::time_function::TimeFunction>,
@@ -37,7 +39,7 @@ pub(crate) struct Energetics<'a> {
     last: std::cell::Cell<(f64, f64)>,
 }
 
-impl<'a> Energetics<'a> {
+impl<'a> Loads<'a> {
     pub(crate) fn new(model: &Model, o: &'a DynamicOptions) -> Result<Self> {
         let n = model.n_dofs();
         let load = match &o.forces {
@@ -122,6 +124,106 @@ impl<'a> Energetics<'a> {
     }
 }
 
+/// `Q_int(e, e') - Q_ext(t)` on the mesh's coordinates at the full state `e` (and the full
+/// velocities `ev`, read only for a rate-dependent material): the flexible system's forces, with
+/// the loads of `loads`, for its residual and for the reactions.
+fn net_forces(
+    model: &Model,
+    loads: &Loads<'_>,
+    rate: bool,
+    e: &[f64],
+    ev: &[f64],
+    t: f64,
+) -> Result<Vec<f64>> {
+    let nm = model.n_dofs();
+    let fint = if rate {
+        model.internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
+    } else {
+        model.internal_forces(&e[..nm])?
+    };
+    let f_ext = loads.forces_at(t);
+    Ok(fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect())
+}
+
+/// The reactions of the flexible system's eliminated constraints at a recorded state: the
+/// residual `R = M e'' + Q_int(e, e') - Q_ext(t)` of the unconstrained equations, whose entries
+/// at the constrained coordinates are the constraint forces (the container walls' forces,
+/// [`crate::scene::walls`]). It holds the system's own loads (the same [`Loads`] the
+/// integrator's residual subtracts) and, for a run of the mesh alone, the factorized `M_q` from
+/// which `e''` follows the reduced equations of motion at the state:
+/// `M_q q'' = -B^T (Q_int - Q_ext + M e_p'')`, `e'' = B q'' + e_p''`.
+pub(crate) struct Reactions<'a> {
+    model: &'a Model,
+    red: &'a Reduction,
+    loads: Loads<'a>,
+    rate: bool,
+    /// The mesh's mass matrix without its stored zeros.
+    mass: CscMatrix,
+    /// The factorized `M_q` (None: a run with bodies, whose equations hold multipliers the
+    /// reactions do not see, or no free coordinate).
+    mq: Option<SparseLu>,
+}
+
+impl<'a> Reactions<'a> {
+    /// The reactions of `model` reduced by `red` (on the mesh's coordinates and, with bodies,
+    /// the appended ones) under the loads of `o`; `equations`: `e''` from the reduced equations
+    /// of motion (the mesh alone), else the caller supplies `M e''`.
+    pub(crate) fn new(
+        model: &'a Model,
+        red: &'a Reduction,
+        o: &'a DynamicOptions,
+        equations: bool,
+    ) -> Result<Self> {
+        let mq = match equations && red.n_reduced > 0 {
+            true => {
+                let m = red.reduce_matrix(model.mass_matrix());
+                let mut mq = SparseLu::new_symmetric(&m)?;
+                mq.factorize(&m)?;
+                Some(mq)
+            }
+            false => None,
+        };
+        Ok(Self {
+            model,
+            red,
+            loads: Loads::new(model, o)?,
+            rate: model.is_rate_dependent(),
+            mass: model.mass_matrix().compact(),
+            mq,
+        })
+    }
+    /// The mesh's mass matrix (for `M e'` and a difference of it).
+    pub(crate) fn mass(&self) -> &CscMatrix {
+        &self.mass
+    }
+    /// `Q_int(e, e') - Q_ext(t)` on the mesh's coordinates at the full state (e, e').
+    pub(crate) fn net_forces(&self, t: f64, e: &[f64], ev: &[f64]) -> Result<Vec<f64>> {
+        net_forces(self.model, &self.loads, self.rate, e, ev, t)
+    }
+    /// `M e''` on the mesh's coordinates from the reduced equations of motion at t with the
+    /// net forces `q_net` of [`Reactions::net_forces`] (None without them: a run with bodies).
+    pub(crate) fn inertia(&self, t: f64, q_net: &[f64]) -> Result<Option<Vec<f64>>> {
+        let Some(mq) = &self.mq else {
+            return Ok(None);
+        };
+        let n = q_net.len();
+        let ep2 = self.red.e_p(t, 2);
+        let mut rhs = q_net.to_vec();
+        if self.red.is_rheonomic() {
+            for (r, m) in rhs.iter_mut().zip(self.mass.mul_vec_symmetric(&ep2[..n])) {
+                *r += m;
+            }
+        }
+        let mut qa: Vec<f64> = self.red.reduce_vector(&rhs).iter().map(|x| -x).collect();
+        mq.solve_in_place(&mut qa)?;
+        let mut acc = self.red.b.mul_vec(&qa);
+        for (a, p) in acc.iter_mut().zip(&ep2) {
+            *a += p;
+        }
+        Ok(Some(self.mass.mul_vec_symmetric(&acc[..n])))
+    }
+}
+
 /// Coordinates a [`FlexibleSystem`] carries after the mesh's (the rigid bodies of
 /// [`crate::multibody::AugmentedSystem`]): a constant mass and constant external forces, no
 /// internal forces of their own.
@@ -144,7 +246,7 @@ pub struct FlexibleSystem<'a> {
     model: &'a Model,
     red: &'a Reduction,
     e0: Vec<f64>,
-    energetics: Energetics<'a>,
+    loads: Loads<'a>,
     /// The mesh's coordinates (the first ones of the full vector).
     n_mesh: usize,
     /// The external forces on the appended coordinates (None: the mesh alone).
@@ -209,7 +311,7 @@ impl<'a> FlexibleSystem<'a> {
             model,
             red,
             e0: e0.to_vec(),
-            energetics: Energetics::new(model, o)?,
+            loads: Loads::new(model, o)?,
             n_mesh: model.n_dofs(),
             appended_forces,
             m_full: mass.compact(),
@@ -234,17 +336,13 @@ impl<'a> FlexibleSystem<'a> {
     /// `Q_int(e, e') - Q_ext(t) + M e_p''(t)` on the full coordinates at the full state `e` and
     /// the reduced velocities `v` (expanded only for a rate-dependent material).
     pub(crate) fn full_forces(&self, e: &[f64], v: &[f64], t: f64) -> Result<Vec<f64>> {
-        let nm = self.n_mesh;
         // (the velocities only matter for rate-dependent materials: the others never expand them)
-        let fint = if self.rate {
-            let ev = self.red.expand_velocity(v, t);
-            self.model
-                .internal_forces_with_velocity(&e[..nm], Some(&ev[..nm]))?
+        let ev = if self.rate {
+            self.red.expand_velocity(v, t)
         } else {
-            self.model.internal_forces(&e[..nm])?
+            Vec::new()
         };
-        let f_ext = self.energetics.forces_at(t);
-        let mut full: Vec<f64> = fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect();
+        let mut full = net_forces(self.model, &self.loads, self.rate, e, &ev, t)?;
         full.resize(e.len(), 0.0);
         if self.rheonomic {
             let mapp = self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2));
@@ -389,10 +487,10 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         )
     }
     fn save_state(&self) -> crate::checkpoint::SystemState {
-        self.energetics.save()
+        self.loads.save()
     }
     fn restore_state(&mut self, state: &crate::checkpoint::SystemState) {
-        self.energetics.restore(state)
+        self.loads.restore(state)
     }
     fn structure(&self) -> MatrixStructure {
         // a fluid's stiffness at fixed F' is not symmetric: LU there (or Cholesky of the
@@ -428,7 +526,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         let e = self.red.expand(q, t)?;
         let ev = self.red.expand_velocity(v, t);
         let (mut work, dissipated) =
-            self.energetics
+            self.loads
                 .record(self.model, t, h, &e[..nm], &ev[..nm], &self.e0[..nm])?;
         if let Some(g) = &self.appended_forces {
             // constant forces: exact work

@@ -3,7 +3,7 @@
 //! walls' bookkeeping, a row's values, the row of a stop held back until the checkpoint is
 //! saved, and the sizes the report gives.
 
-use super::{build, walls, Checkpoint, Row, RowObserver};
+use super::{walls, Checkpoint, Row, RowObserver};
 use crate::error::Result;
 use crate::model::Model;
 use crate::output::probe::Probe;
@@ -57,23 +57,6 @@ impl<'w> Carried<'w> {
             output: None,
         }
     }
-}
-
-/// The container walls' force and work bookkeeping of a run (see [`walls`]); `flexible_only`
-/// (no bodies, so no multipliers): the walls' accelerations from the equations of motion.
-pub(super) fn wall_forces<'w>(
-    model: &Model,
-    walls: &'w [build::Wall],
-    opts: &crate::dynamics::DynamicOptions,
-    red: &'w crate::reduce::Reduction,
-    flexible_only: bool,
-) -> Result<walls::WallForces<'w>> {
-    let forces = walls::WallForces::new(model, walls, opts.gravity, opts.forces.as_deref())
-        .with_reduction(red);
-    if flexible_only {
-        return forces.with_equations_of_motion(model, red);
-    }
-    Ok(forces)
 }
 
 /// The values of an output row, in the order of [`super::Scene::probe_columns`]: the probes, the walls'

@@ -9,7 +9,8 @@
 //! are handled once.
 
 use super::build::{DynamicRun, Wall};
-use super::observer::{hand_out_stop_row, row_values, wall_forces, Carried, PendingRow};
+use super::observer::{hand_out_stop_row, row_values, Carried, PendingRow};
+use super::walls::WallForces;
 use super::spec::IntegratorKind;
 use super::{CheckpointPlan, Row, RowObserver};
 use crate::dynamics::DynamicOptions;
@@ -92,7 +93,7 @@ impl<'m> Problem<'m> {
         } = &self.run;
         let (t_end, output_every) = (opts.t_end, (*output_every).max(1));
         let resume = plan.as_ref().and_then(|p| p.resume);
-        let walls = wall_forces(model, self.walls, opts, red, system.is_none())?;
+        let walls = WallForces::new(model, self.walls, red, opts, system.is_none())?;
         let carried = std::cell::RefCell::new(Carried::new(walls, resume)?);
         // the row of a stop at a step that is not an output step: handed out after the save
         let mut pending: Option<PendingRow> = None;
@@ -103,7 +104,7 @@ impl<'m> Problem<'m> {
             c.last = (info.kinetic, info.strain);
             let step = c.step;
             let stopped = stop(step);
-            c.walls.step(model, info.t, e, ev)?;
+            c.walls.step(info.t, e, ev)?;
             let regular = step.is_multiple_of(output_every) || info.t >= t_end;
             let mut row = || -> Result<()> {
                 if !(stopped || regular) {

@@ -8,6 +8,9 @@
 //! `fz = -m g`, downward). A slip wall is frictionless: the two tangential columns are zero.
 //! Summing position coordinates gives the net force because the position shape functions of
 //! ANCF elements sum to one (a translation moves only the position coordinates).
+//! `R` is the flexible system's reaction (`dynamics::Reactions`: the system's own loads, the
+//! same `Q_ext(t)` its residual subtracts, force scale included, and its equations of motion);
+//! this module only sums it over the walls and integrates the walls' work.
 //! The acceleration is the one the equations of motion give at the recorded state (issue 21):
 //! `M_q q'' = -B^T (Q_int(e, e') - Q_ext + M e_p''(t))`, `e'' = B q'' + e_p''(t)` (M_q
 //! factorized once per run), which is the implicit integrator's own `q''` (generalized-alpha
@@ -31,30 +34,21 @@
 //! keeps its meaning: gravity and loads only).
 
 use super::build::Wall;
+use crate::dynamics::{DynamicOptions, Reactions};
 use crate::error::Result;
 use crate::model::Model;
 use crate::reduce::Reduction;
-use crate::sparse::{CscMatrix, SparseLu};
-
-/// The accelerations from the equations of motion: the reduction and the factorized `M_q`.
-struct Equations<'a> {
-    red: &'a Reduction,
-    mq: SparseLu,
-}
 
 /// The state the forces and the wall work need between steps.
 pub struct WallForces<'a> {
     walls: &'a [Wall],
     /// The reduction whose `e_p(t)` holds the walls' prescribed motion (None: no wall work).
     reduction: Option<&'a Reduction>,
-    /// Gravity and the loads (n_dofs of the mesh).
-    q_ext: Vec<f64>,
-    /// The mass matrix without its stored zeros (empty without walls).
-    mass: Option<CscMatrix>,
-    /// Where `e''` comes from: the equations of motion (None: the difference of the velocities).
-    equations: Option<Equations<'a>>,
+    /// The system's reactions: its loads, its mass and, for the mesh alone, its equations of
+    /// motion (None without walls).
+    reactions: Option<Reactions<'a>>,
     /// `(t, M e')` at the last two recorded states (the newest last; the work integral's step
-    /// and, without `equations`, the difference), and `M e''`.
+    /// and, without the equations of motion, the difference), and `M e''`.
     previous: Vec<(f64, Vec<f64>)>,
     m_accel: Vec<f64>,
     /// `Q_int(e, e') - Q_ext` at the last recorded state.
@@ -65,92 +59,49 @@ pub struct WallForces<'a> {
 }
 
 impl<'a> WallForces<'a> {
-    /// The force and work bookkeeping for `walls` of `model`, with the external loads of the run
-    /// that the residual subtracts (`gravity`, m/s^2, and the generalized `forces`, length
-    /// `n_dofs` of the mesh). The wall work is only integrated after
-    /// [`WallForces::with_reduction`].
+    /// The force and work bookkeeping for `walls` of `model` reduced by `red`, reading the
+    /// reactions of the flexible system with the loads of `o` (nothing is assembled without
+    /// walls). `equations`: the accelerations from the reduced equations of motion (the mesh
+    /// alone: they are then `B^T R = 0` alone, with `M_q` factorized here once); else (bodies
+    /// and joints) from the difference of the velocities. The walls' work is integrated when
+    /// `red` prescribes a motion.
     pub fn new(
-        model: &Model,
+        model: &'a Model,
         walls: &'a [Wall],
-        gravity: Option<[f64; 3]>,
-        forces: Option<&[f64]>,
-    ) -> Self {
+        red: &'a Reduction,
+        o: &'a DynamicOptions,
+        equations: bool,
+    ) -> Result<Self> {
         let n = model.mesh().n_dofs();
-        // the external forces enter only the walls' balance: none to assemble without walls
-        let mut q_ext = match gravity {
-            Some(g) if !walls.is_empty() => model.gravity_forces(g),
-            _ => vec![0.0; n],
+        let reactions = match walls.is_empty() {
+            true => None,
+            false => Some(Reactions::new(model, red, o, equations)?),
         };
-        if let Some(f) = forces {
-            for (q, f) in q_ext.iter_mut().zip(f) {
-                *q += f;
-            }
-        }
-        Self {
+        Ok(Self {
             walls,
-            reduction: None,
-            q_ext,
-            mass: (!walls.is_empty()).then(|| model.mass_matrix().compact()),
-            equations: None,
+            reduction: red.is_rheonomic().then_some(red),
+            reactions,
             previous: Vec::new(),
             m_accel: vec![0.0; n],
             q_net: vec![0.0; n],
             work: None,
             work_now: 0.0,
-        }
-    }
-
-    /// Integrate the walls' work with the prescribed motion `e_p(t)` of `red`.
-    pub fn with_reduction(mut self, red: &'a Reduction) -> Self {
-        if red.is_rheonomic() {
-            self.reduction = Some(red);
-        }
-        self
-    }
-
-    /// Take the accelerations from the equations of motion of the flexible system reduced by
-    /// `red` (no bodies, no joints: the reduced equations are then `B^T R = 0` alone), with its
-    /// mass matrix factorized here once (nothing without walls).
-    pub fn with_equations_of_motion(mut self, model: &Model, red: &'a Reduction) -> Result<Self> {
-        if self.mass.is_some() && red.n_reduced > 0 {
-            let m = red.reduce_matrix(model.mass_matrix());
-            let mut mq = SparseLu::new_symmetric(&m)?;
-            mq.factorize(&m)?;
-            self.equations = Some(Equations { red, mq });
-        }
-        Ok(self)
+        })
     }
 
     /// Record an accepted step's state (every step, so the difference spans one step and the
     /// work integral sees every step).
-    pub fn step(&mut self, model: &Model, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
-        let Some(mass) = &self.mass else {
+    pub fn step(&mut self, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
+        let Some(reactions) = &self.reactions else {
             return Ok(());
         };
         let n = self.m_accel.len();
         // M e' once per step: both work terms (and the difference's inertia)
-        let mv = mass.mul_vec_symmetric(&ev[..n]);
+        let mv = reactions.mass().mul_vec_symmetric(&ev[..n]);
         let h = self.previous.last().map_or(0.0, |(t0, _)| t - t0);
-        let q = model.internal_forces_with_velocity(&e[..n], Some(&ev[..n]))?;
-        for ((r, q), f) in self.q_net.iter_mut().zip(q).zip(&self.q_ext) {
-            *r = q - f;
-        }
-        if let Some(eq) = &self.equations {
-            // M_q q'' = -B^T (Q_int - Q_ext + M e_p''), M e'' = M (B q'' + e_p'')
-            let ep2 = eq.red.e_p(t, 2);
-            let mut rhs = self.q_net.clone();
-            if eq.red.is_rheonomic() {
-                for (r, m) in rhs.iter_mut().zip(mass.mul_vec_symmetric(&ep2[..n])) {
-                    *r += m;
-                }
-            }
-            let mut qa: Vec<f64> = eq.red.reduce_vector(&rhs).iter().map(|x| -x).collect();
-            eq.mq.solve_in_place(&mut qa)?;
-            let mut acc = eq.red.b.mul_vec(&qa);
-            for (a, p) in acc.iter_mut().zip(&ep2) {
-                *a += p;
-            }
-            self.m_accel = mass.mul_vec_symmetric(&acc[..n]);
+        self.q_net = reactions.net_forces(t, e, ev)?;
+        if let Some(m_accel) = reactions.inertia(t, &self.q_net)? {
+            self.m_accel = m_accel;
         } else if let Some((t1, mv1)) = self.previous.last().filter(|_| h > 0.0) {
             let h1 = t - t1;
             match self.previous.first().filter(|(t2, _)| t1 - t2 > 0.0) {
