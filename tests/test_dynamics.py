@@ -260,6 +260,24 @@ def test_work_precision_meshes_with_a_gradient_jump_probe():
     assert all(np.isfinite(r["error"]) for r in rows)
 
 
+def test_scene_on_cells_is_the_ladders_one_rule():
+    """Issue 19: the mesh ladders of `ancf sweep`, `ancf scan --cells`, `work_precision` and the
+    Dask sweep share `Scene.on_cells`: on another mesh the gradient jumps lose their element
+    indices (found from the point), on the same mesh the scene is unchanged."""
+    scene = ancf.scenes.load("pendulum_bricks_plain")
+    d = scene.to_dict()
+    jumps = [p for p in d["probe"] if p["kind"] == "gradient_jump"]
+    assert jumps and all(p.get("elements") for p in jumps)
+    same = scene.on_cells(d["mesh"]["cells"]).to_dict()
+    assert same == d
+    other = scene.on_cells([4, 1, 1]).to_dict()
+    assert other["mesh"]["cells"] == [4, 1, 1]
+    assert all(p.get("elements") is None for p in other["probe"])
+    assert [p["name"] for p in other["probe"]] == [p["name"] for p in d["probe"]]
+    with pytest.raises(ValueError, match=r"cells\[1\]"):
+        scene.on_cells([4, 0, 1])
+
+
 def test_linear_solver_choice_gives_the_same_motion():
     """The Krylov path (preconditioned CG) reaches the direct solver's states to the Newton
     tolerance (1e-10 relative): a clamped soft block sagging under gravity."""

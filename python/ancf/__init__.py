@@ -407,19 +407,13 @@ def work_precision(scene, dts, reference_dt, rho_inf=(0.8,), meshes=None):
     the probe values at ``t_end``. Returns a list of dicts (cells, rho_inf, dt, steps,
     newton_iterations, wall_time, error).
     """
-    base = scene.to_dict()
-    meshes = [tuple(base["mesh"]["cells"])] if meshes is None else [tuple(m) for m in meshes]
+    if meshes is None:
+        meshes = [scene.to_dict()["mesh"]["cells"]]
+    meshes = [tuple(m) for m in meshes]
 
     def final(cells, dt, rho):
-        d = dict(base, mesh=dict(base["mesh"], cells=list(cells)))
-        if list(cells) != list(base["mesh"]["cells"]):
-            # element indices mean other elements on another mesh: gradient jumps are found
-            # from their point (as `ancf sweep --cells` does)
-            d["probe"] = [
-                dict(p, elements=None) if p.get("kind") == "gradient_jump" else p
-                for p in base.get("probe", [])
-            ]
-        out = Scene.from_dict(d).with_dynamics(dt=dt, rho_inf=rho).run()
+        # (on another mesh the gradient jumps are found from their point, as `ancf sweep` does)
+        out = scene.on_cells(cells).with_dynamics(dt=dt, rho_inf=rho).run()
         cols = [k for k in out if k not in NOT_PROBES]
         return np.array([out[k][-1] for k in cols]), out["summary"]
 

@@ -365,6 +365,9 @@ class Scene:
         t_end: float | None = None,
         output_every: int | None = None,
     ) -> Scene: ...
+    def on_cells(self, cells: Sequence[int]) -> Scene:
+        """A copy on the mesh of ``cells`` (nx, ny, nz): on another mesh the probes' element
+        indices are dropped, so each gradient jump is found from its point on the new mesh."""
     def run(
         self,
         callback: _StepCallback | None = None,

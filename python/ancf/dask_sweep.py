@@ -46,6 +46,7 @@ def parser() -> argparse.ArgumentParser:
 
 def runs(scene: dict, a) -> list:
     """The reference run on the last mesh, then every (mesh, rho_inf, dt)."""
+    from . import Scene
     from .studies import Run
 
     base = dict(scene)
@@ -58,11 +59,8 @@ def runs(scene: dict, a) -> list:
     def over(cells, dt, rho):
         o = {"mesh.cells": cells, "dynamics.dt": dt, "dynamics.rho_inf": rho}
         if list(cells) != list(base["mesh"]["cells"]):
-            # element indices mean other elements on another mesh: find jumps from the point
-            o["probe"] = [
-                dict(p, elements=None) if p.get("kind") == "gradient_jump" else p
-                for p in base.get("probe", [])
-            ]
+            # the probes as the core puts them on another mesh (jumps found from their point)
+            o["probe"] = Scene.from_dict(base).on_cells(cells).to_dict()["probe"]
         return o
 
     out = [Run(base, over(meshes[-1], a.reference_dt, a.rho_inf[0]), name="reference")]

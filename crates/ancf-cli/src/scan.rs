@@ -463,10 +463,7 @@ fn run_scene(
     };
     if let Some(cells) = m {
         if run_scene.mesh.cells != cells {
-            for p in &mut run_scene.probe {
-                p.elements = None;
-            }
-            run_scene.mesh.cells = cells;
+            run_scene = run_scene.on_cells(cells);
             drop_unlocatable(&mut run_scene)?;
         }
     }

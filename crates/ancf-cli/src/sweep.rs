@@ -15,15 +15,7 @@ fn final_values(
     dt: f64,
     rho: f64,
 ) -> Result<(Vec<f64>, f64, usize, usize), String> {
-    let mut sc = scene.clone();
-    if sc.mesh.cells != cells {
-        // element indices mean other elements on another mesh: gradient jumps are found from
-        // their point (and direction) on each mesh of the ladder
-        for p in &mut sc.probe {
-            p.elements = None;
-        }
-    }
-    sc.mesh.cells = cells;
+    let mut sc = scene.on_cells(cells);
     let d = sc
         .dynamics
         .as_mut()

@@ -44,7 +44,7 @@ pub fn _is_hexahedral(py: Python<'_>, kind: &str) -> PyResult<bool> {
 }
 
 /// `cells` (nx, ny, nz): three integers of at least 1 (the size limit is the core's).
-fn cells_from(py: Python<'_>, cells: &Bound<'_, PyAny>) -> PyResult<[usize; 3]> {
+pub(crate) fn cells_from(py: Python<'_>, cells: &Bound<'_, PyAny>) -> PyResult<[usize; 3]> {
     let items: Vec<Bound<'_, PyAny>> = cells.extract().map_err(|_| {
         pyo3::exceptions::PyTypeError::new_err(format!(
             "cells must be a sequence of three integers (nx, ny, nz), got {cells}"

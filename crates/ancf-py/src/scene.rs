@@ -236,6 +236,15 @@ impl PyScene {
             name: self.name.clone(),
         })
     }
+    /// A copy on the mesh of `cells` (nx, ny, nz), as a study's mesh ladder takes it: on
+    /// another mesh the probes' element indices are dropped, so each gradient jump is found
+    /// from its point (and direction) on the new mesh.
+    fn on_cells(&self, py: Python<'_>, cells: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(Self {
+            inner: self.inner.on_cells(crate::mesh::cells_from(py, cells)?),
+            name: self.name.clone(),
+        })
+    }
     /// Run the scene. Dynamic: a dict with `t` (n,), one (n,) array per probe column (names as
     /// in probes.csv, e.g. `A_x`, `B_dF11`, then kinetic, strain_energy, external_work,
     /// dissipated, violation, newton), `state` (n,) the last full state (mesh coordinates,

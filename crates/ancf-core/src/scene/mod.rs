@@ -289,6 +289,21 @@ impl Scene {
         check::check(self)
     }
 
+    /// The scene on the mesh of `cells`, as a study's mesh ladder takes it (`ancf sweep` and
+    /// `ancf scan --cells`, Python's `work_precision`, the Dask sweep): on another mesh the
+    /// probes' element indices name other elements, so they are dropped and each gradient jump
+    /// is found from its point (and direction) on the new mesh. The same cells: a plain copy.
+    pub fn on_cells(&self, cells: [usize; 3]) -> Scene {
+        let mut sc = self.clone();
+        if sc.mesh.cells != cells {
+            for p in &mut sc.probe {
+                p.elements = None;
+            }
+            sc.mesh.cells = cells;
+        }
+        sc
+    }
+
     /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
     pub fn build_mesh(&self) -> Result<Mesh> {
         build::mesh(self)
