@@ -22,18 +22,8 @@ def _scene(**dynamics):
 # a 2^3-brick fluid cube in a tank shaken along x (wall forces and wall work): 30 steps
 FLUID = (Path(__file__).parent / "data" / "restart_fluid.toml").read_text()
 
-COUNTERS = (
-    "steps",
-    "rejected_steps",
-    "newton_iterations",
-    "factorizations",
-    "linear_iterations",
-    "t_final",
-    "smallest_step",
-    "max_constraint_violation",
-    "final_kinetic",
-    "final_strain",
-)
+# the summary's counters and energies a resumed run must reproduce (shared with the CLI's test)
+COUNTERS = tuple((Path(__file__).parent / "data" / "resume_counters.txt").read_text().split())
 
 
 def _stopped_twice(scene, tmp_path, k1, k2):

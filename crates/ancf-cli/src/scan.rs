@@ -20,7 +20,7 @@ use crate::plot::{loglog_svg, Point, Series};
 use ancf_core::output::probe::interface_pair;
 use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::{ProbeKind, Scene};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The options of `ancf scan`.
 #[derive(clap::Args)]
@@ -250,10 +250,19 @@ fn cells_of(values: &[Option<f64>]) -> String {
 /// Run the scan; a failure before the runs (bad arguments, a scene that does not parse) leaves
 /// `summary.json` with `"status": "failed"`, as `ancf sweep` does.
 pub(crate) fn scan(a: ScanArgs) -> Result<(), String> {
-    let res = scan_runs(&a);
+    with_failure_summary(&a.scene, &a.out, scan_runs(&a))
+}
+
+/// `res`, after writing the failure summary into `out` if it is an error (a note on stderr if
+/// even that cannot be written): the end of `ancf scan` and `ancf sweep`.
+pub(crate) fn with_failure_summary(
+    scene: &Path,
+    out: &Path,
+    res: Result<(), String>,
+) -> Result<(), String> {
     if let Err(msg) = &res {
-        let name = a.scene.display().to_string();
-        if let Err(e) = write_failure_summary(&a.out, &name, RunStatus::Failed, msg) {
+        let name = scene.display().to_string();
+        if let Err(e) = write_failure_summary(out, &name, RunStatus::Failed, msg) {
             eprintln!("ancf: could not write the failure summary: {e}");
         }
     }
@@ -530,7 +539,7 @@ fn scan_mesh(
 /// The two log-log plots: the largest jump and the wall time against the value (or the number
 /// of elements).
 fn write_plots(
-    out: &std::path::Path,
+    out: &Path,
     stem: &str,
     t_end: f64,
     ladder: &Ladder,

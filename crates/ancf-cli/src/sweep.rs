@@ -3,7 +3,6 @@
 
 use crate::load;
 use crate::plot::{loglog_svg, Point, Series};
-use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::Scene;
 use std::path::PathBuf;
 
@@ -121,14 +120,7 @@ fn check_steps(a: &SweepArgs) -> Result<(), String> {
 /// `"status": "failed"` and the error, as `ancf run` does (the CSV and SVG are written only by a
 /// sweep that finished).
 pub(crate) fn sweep(a: SweepArgs) -> Result<(), String> {
-    let res = sweep_runs(&a);
-    if let Err(msg) = &res {
-        let name = a.scene.display().to_string();
-        if let Err(e) = write_failure_summary(&a.out, &name, RunStatus::Failed, msg) {
-            eprintln!("ancf: could not write the failure summary: {e}");
-        }
-    }
-    res
+    crate::scan::with_failure_summary(&a.scene, &a.out, sweep_runs(&a))
 }
 
 fn sweep_runs(a: &SweepArgs) -> Result<(), String> {

@@ -3,7 +3,11 @@
 
 mod common;
 
-use common::{bin, failure, run, run_error, scene, scene_path, summary, tmp, write};
+use std::path::{Path, PathBuf};
+
+use common::{
+    bin, csv_rows, failure, run, run_error, scene, scene_path, summary, sweep, tmp, write,
+};
 
 fn scene_text() -> String {
     scene("cantilever")
@@ -82,21 +86,32 @@ fn failed_run_writes_its_summary() {
     );
 }
 
+/// `ancf sweep SCENE ARGS --out OUT` (ARGS split at the spaces), which must succeed; the rows
+/// of its work_precision.csv.
+fn work_precision(scene: &Path, args: &str, out: &Path) -> Vec<Vec<String>> {
+    let args: Vec<&str> = args.split(' ').collect();
+    let o = sweep(scene, &args, out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    csv_rows(&out.join("work_precision.csv"))
+}
+
 fn pendulum_text() -> String {
     scene("pendulum_bricks_curvature")
+}
+
+/// The pendulum scene with `t_end` (seconds) written into the fresh folder `tag`; its path and
+/// the output folder beside it.
+fn short_pendulum(tag: &str, t_end: &str) -> (PathBuf, PathBuf) {
+    let dir = tmp(tag);
+    let text = pendulum_text().replace("t_end = 2.0", &format!("t_end = {t_end}"));
+    (write(&dir, "p.toml", &text), dir.join("out"))
 }
 
 /// The pendulum scene (shortened to 0.2 s): probes.csv with the documented columns, the r_X1 jump
 /// at B at round-off with the curvature conditions, the joints held.
 #[test]
 fn dynamic_pendulum_scene_writes_probes() {
-    let dir = tmp("pendulum");
-    let path = write(
-        &dir,
-        "p.toml",
-        &pendulum_text().replace("t_end = 2.0", "t_end = 0.2"),
-    );
-    let out = dir.join("out");
+    let (path, out) = short_pendulum("pendulum", "0.2");
     let st = run(&path, &out).status;
     assert!(st.success());
     let s = summary(&out);
@@ -171,35 +186,9 @@ fn failed_dynamic_run_keeps_its_rows() {
 /// the errors are positive and fall with the step, and the plot is written.
 #[test]
 fn sweep_writes_work_precision() {
-    let dir = tmp("sweep");
-    let path = write(
-        &dir,
-        "p.toml",
-        &pendulum_text().replace("t_end = 2.0", "t_end = 0.1"),
-    );
-    let out = dir.join("out");
-    let st = bin()
-        .args(["sweep"])
-        .arg(&path)
-        .args([
-            "--dt",
-            "4e-3,2e-3",
-            "--reference-dt",
-            "2.5e-4",
-            "--rho-inf",
-            "0.8,1.0",
-            "--out",
-        ])
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    let (path, out) = short_pendulum("sweep", "0.1");
+    let args = "--dt 4e-3,2e-3 --reference-dt 2.5e-4 --rho-inf 0.8,1.0";
+    let rows = work_precision(&path, args, &out);
     assert_eq!(rows.len(), 4);
     for pair in rows.chunks(2) {
         let e0: f64 = pair[0][6].parse().unwrap();
@@ -216,67 +205,15 @@ fn sweep_writes_work_precision() {
 #[test]
 fn sweep_over_meshes() {
     let dir = tmp("sweep_meshes");
-    let path = write(
-        &dir,
-        "c.toml",
-        r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.2, 0.2]
-cells = [2, 1, 1]
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.2e6
-poisson_ratio = 0.3
-density = 1500.0
-[[clamp]]
-axis = 0
-value = 0.0
-[loads]
-gravity = [0.0, 0.0, -9.81]
-[dynamics]
-t_end = 0.1
-dt = 1e-3
-[[probe]]
-name = "tip"
-kind = "position"
-point = [1.0, 0.1, 0.1]
-"#,
-    );
+    let path = write(&dir, "c.toml", include_str!("data/falling_cantilever.toml"));
     let out = dir.join("out");
-    let st = bin()
-        .arg("sweep")
-        .arg(&path)
-        .args([
-            "--dt",
-            "2e-3",
-            "--reference-dt",
-            "1e-3",
-            "--cells",
-            "1x1x1,2x1x1,4x1x1",
-            "--out",
-        ])
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    let args = "--dt 2e-3 --reference-dt 1e-3 --cells 1x1x1,2x1x1,4x1x1";
+    let rows = work_precision(&path, args, &out);
     assert_eq!(rows.len(), 3);
     assert_eq!(rows[0][0], "1x1x1");
     let err: Vec<f64> = rows.iter().map(|r| r[6].parse().unwrap()).collect();
     assert!(err[0] > err[1] && err[1] > err[2], "errors {err:?}");
-    let o = bin()
-        .arg("sweep")
-        .arg(&path)
-        .args(["--cells", "2x1", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = sweep(&path, &["--cells", "2x1"], &out);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--cells: \"2x1\" is not of the form"));
 }

@@ -4,8 +4,11 @@
 
 mod common;
 
-use common::{bin, run, run_cmd, scene, summary, tmp, write};
-use std::process::{Command, Stdio};
+use common::{
+    interrupt, run, run_cmd, scene, spawn_quiet, summary, sweep, tmp, wait_for_rows, write,
+};
+use std::path::{Path, PathBuf};
+use std::process::Child;
 
 /// Run `text` as a scene file; the run must fail (exit code 1) and leave a failed summary whose
 /// error contains every one of `want` (as does the message on stderr).
@@ -24,6 +27,14 @@ fn assert_failed_run(tag: &str, text: &str, want: &[&str]) {
         assert!(err.contains(w), "{tag}: summary error {err:?} lacks {w:?}");
         assert!(stderr.contains(w), "{tag}: stderr {stderr:?} lacks {w:?}");
     }
+}
+
+/// `ancf run` of the scene `text` (written to `dir/scene.toml`) started; the child and its
+/// output folder.
+fn spawn_run(dir: &Path, text: &str) -> (Child, PathBuf) {
+    let path = write(dir, "scene.toml", text);
+    let out = dir.join("out");
+    (spawn_quiet(&mut run_cmd(&path, &out)), out)
 }
 
 #[test]
@@ -100,37 +111,13 @@ fn missing_scene_file_leaves_a_failed_summary() {
 /// complete.
 fn interrupt_long_run(tag: &str, signal: &str, code: i32) {
     let dir = tmp(tag);
-    let path = dir.join("long.toml");
     let text = scene("pendulum_bricks_curvature")
         .replace("t_end = 2.0", "t_end = 200.0")
         .replace("output_every = 5", "output_every = 1");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let child = run_cmd(&path, &out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (child, out) = spawn_run(&dir, &text);
     let csv = out.join("probes.csv");
-    let t0 = std::time::Instant::now();
-    loop {
-        let rows = std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count().saturating_sub(1));
-        if rows >= 3 {
-            break;
-        }
-        assert!(t0.elapsed().as_secs() < 120, "{tag}: no rows after 120 s");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    let st = Command::new("kill")
-        .arg(format!("-{signal}"))
-        .arg(child.id().to_string())
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(code), "{tag}: {o:?}");
-    let s = summary(&out);
-    assert_eq!(s["status"], "interrupted", "{tag}: {s}");
+    wait_for_rows(&csv, 3, tag);
+    let s = interrupt(child, signal, code, &out, tag);
     assert!(
         s["error"].as_str().unwrap().contains("stopped at t ="),
         "{s}"
@@ -165,17 +152,10 @@ fn sigterm_stops_a_run_with_its_summary() {
 #[test]
 fn sigint_during_a_static_solve_writes_its_summary() {
     let dir = tmp("sigint_static");
-    let path = dir.join("big.toml");
     let text = scene("cantilever")
         .replace("cells = [16, 1, 1]", "cells = [48, 4, 4]")
         .replace("load_steps = 4", "load_steps = 200");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let child = run_cmd(&path, &out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (child, out) = spawn_run(&dir, &text);
     let t0 = std::time::Instant::now();
     while !out.exists() {
         assert!(t0.elapsed().as_secs() < 60, "no output folder");
@@ -183,16 +163,7 @@ fn sigint_during_a_static_solve_writes_its_summary() {
     }
     // past the folder's creation the handlers are installed within microseconds
     std::thread::sleep(std::time::Duration::from_millis(300));
-    let st = Command::new("kill")
-        .arg("-INT")
-        .arg(child.id().to_string())
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{o:?}");
-    let s = summary(&out);
-    assert_eq!(s["status"], "interrupted", "{s}");
+    let s = interrupt(child, "INT", 130, &out, "static");
     assert!(s["error"].as_str().unwrap().contains("static solve"), "{s}");
     assert!(t0.elapsed().as_secs() < 30);
 }
@@ -202,29 +173,18 @@ fn sigint_during_a_static_solve_writes_its_summary() {
 #[test]
 fn failed_sweep_leaves_a_failed_summary() {
     let dir = tmp("sweep");
-    let path = dir.join("scene.toml");
     let text = scene("pendulum_bricks_plain").replace("density = 1500.0", "density = nan");
     assert!(
         text.contains("density = nan"),
         "the scene has no density line to break"
     );
-    std::fs::write(&path, text).unwrap();
+    let path = write(&dir, "scene.toml", &text);
     let out = dir.join("out");
-    let o = bin()
-        .args(["sweep"])
-        .arg(&path)
-        .args([
-            "--dt",
-            "4e-3",
-            "--reference-dt",
-            "2e-3",
-            "--t-end",
-            "0.01",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = sweep(
+        &path,
+        &["--dt", "4e-3", "--reference-dt", "2e-3", "--t-end", "0.01"],
+        &out,
+    );
     assert_eq!(o.status.code(), Some(1), "{o:?}");
     let s = summary(&out);
     assert_eq!(s["status"], "failed", "{s}");

@@ -26,16 +26,25 @@ fn short_pendulum(dir: &std::path::Path) -> std::path::PathBuf {
     common::write(dir, "p.toml", &text)
 }
 
-#[test]
-fn run_bar_shows_t_of_t_end_and_an_eta() {
-    let dir = common::tmp("bar");
+/// The terminal output of `ancf SUBCOMMAND <short pendulum> ARGS --out <folder>` in the fresh
+/// folder `tag`, or None (said on stderr) where `script` is missing.
+fn pendulum_on_a_terminal(tag: &str, subcommand: &str, args: &str) -> Option<String> {
+    let dir = common::tmp(tag);
     let p = short_pendulum(&dir);
-    let Some(out) = on_a_terminal(&format!(
-        "run {} --out {}",
+    let out = on_a_terminal(&format!(
+        "{subcommand} {} {args}--out {}",
         p.display(),
         dir.join("out").display()
-    )) else {
+    ));
+    if out.is_none() {
         eprintln!("no `script` on this machine: the bar is not checked");
+    }
+    out
+}
+
+#[test]
+fn run_bar_shows_t_of_t_end_and_an_eta() {
+    let Some(out) = pendulum_on_a_terminal("bar", "run", "") else {
         return;
     };
     // every frame carries the end time and an ETA; the first one already t = 0
@@ -51,14 +60,8 @@ fn run_bar_shows_t_of_t_end_and_an_eta() {
 
 #[test]
 fn sweep_bar_counts_the_runs() {
-    let dir = common::tmp("sweepbar");
-    let p = short_pendulum(&dir);
-    let Some(out) = on_a_terminal(&format!(
-        "sweep {} --dt 4e-3,2e-3 --reference-dt 1e-3 --t-end 0.02 --out {}",
-        p.display(),
-        dir.join("out").display()
-    )) else {
-        eprintln!("no `script` on this machine: the bar is not checked");
+    let args = "--dt 4e-3,2e-3 --reference-dt 1e-3 --t-end 0.02 ";
+    let Some(out) = pendulum_on_a_terminal("sweepbar", "sweep", args) else {
         return;
     };
     assert!(out.contains("0/3 runs done, now reference"), "{out:?}");

@@ -20,6 +20,10 @@ const SOLID: &str = include_str!("../../../tests/data/restart_solid.toml");
 /// A 2^3-brick fluid cube in a tank shaken along x (walls: forces and wall work).
 const FLUID: &str = include_str!("../../../tests/data/restart_fluid.toml");
 
+/// The summary's counters and energies a resumed run must reproduce, one a line (shared with
+/// tests/test_restart.py).
+const COUNTERS: &str = include_str!("../../../tests/data/resume_counters.txt");
+
 /// The paper's soft pendulum, shortened: a driven revolute joint, a body, four spherical joints.
 fn bodies() -> String {
     scene("pendulum_bricks_curvature")
@@ -40,6 +44,18 @@ fn ok(o: &Output) -> String {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
+}
+
+/// `ancf run SCENE --out OUT --stop-after-steps K`, which must succeed; its standard error.
+fn stop_after(scene: &Path, out: &Path, k: usize) -> String {
+    ok(&ancf(&[
+        "run",
+        s(scene),
+        "--out",
+        s(out),
+        "--stop-after-steps",
+        &k.to_string(),
+    ]))
 }
 
 /// The uninterrupted run and the split one agree: probes.csv byte for byte, the frames, the
@@ -65,19 +81,7 @@ fn assert_same_run(a: &Path, b: &Path) {
     let (sa, sb) = (summary(a), summary(b));
     assert_eq!(sa["status"], "finished");
     assert_eq!(sb["status"], "finished");
-    for k in [
-        "steps",
-        "rejected_steps",
-        "newton_iterations",
-        "factorizations",
-        "linear_iterations",
-        "t_final",
-        "smallest_step",
-        "max_constraint_violation",
-        "final_kinetic",
-        "final_strain",
-        "probe_rows",
-    ] {
+    for k in COUNTERS.lines().chain(["probe_rows"]) {
         assert_eq!(sa[k], sb[k], "summary.{k}");
     }
     // the last checkpoint is the final state in both (checkpoint_every divides the steps)
@@ -99,14 +103,7 @@ fn split_run(name: &str, scene: &str, k1: usize, k2: usize) {
     let f = write(&d, "scene.toml", scene);
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
-    let err = ok(&ancf(&[
-        "run",
-        s(&f),
-        "--out",
-        s(&b),
-        "--stop-after-steps",
-        &k1.to_string(),
-    ]));
+    let err = stop_after(&f, &b, k1);
     assert!(err.contains("--resume"), "{err}");
     let sb = summary(&b);
     assert_eq!(sb["status"], "stopped", "{sb}");
@@ -197,14 +194,7 @@ fn damaged_checkpoints_and_changed_scenes_are_refused() {
     let d = tmp("errors");
     let f = write(&d, "scene.toml", SOLID);
     let b = d.join("b");
-    ok(&ancf(&[
-        "run",
-        s(&f),
-        "--out",
-        s(&b),
-        "--stop-after-steps",
-        "3",
-    ]));
+    stop_after(&f, &b, 3);
     let ck = b.join("checkpoint.bin");
     let good = std::fs::read(&ck).unwrap();
     let fails = |needle: &[&str]| {
@@ -319,14 +309,7 @@ fn a_failed_explicit_run_keeps_its_last_good_state() {
     assert_eq!(ck.output.as_ref().unwrap().rows, csv.lines().count() - 1);
     // resumed, it fails at the same step, to the same files: the split run is the whole one
     std::fs::create_dir_all(&b).unwrap();
-    ok(&ancf(&[
-        "run",
-        s(&f),
-        "--out",
-        s(&b),
-        "--stop-after-steps",
-        &(steps / 2).to_string(),
-    ]));
+    stop_after(&f, &b, steps / 2);
     let sb = failed(&b, &["run", "--resume", s(&b)]);
     for k in [
         "steps",

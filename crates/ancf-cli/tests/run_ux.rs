@@ -5,11 +5,11 @@
 
 mod common;
 
-use common::{bin, run_cmd, scene_path, summary, tmp, write};
+use common::{bin, interrupt, run_cmd, scene_path, summary, tmp, wait_for_rows, write};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
 /// `ancf run SCENE --out DIR ARGS...` with stderr piped (not a terminal).
 fn run(scene: &str, out: &Path, args: &[&str]) -> Output {
@@ -208,17 +208,8 @@ fn failed_and_interrupted_runs_have_the_counters() {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let csv = out.join("probes.csv");
-    let t0 = std::time::Instant::now();
-    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 4 {
-        assert!(t0.elapsed().as_secs() < 120, "no rows after 120 s");
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-    kill("INT", child.id());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130));
-    let s = summary(&out);
-    assert_eq!(s["status"], "interrupted");
+    wait_for_rows(&out.join("probes.csv"), 3, "counters_int");
+    let s = interrupt(child, "INT", 130, &out, "counters");
     let have = keys(&s);
     let missing: Vec<_> = finished.difference(&have).collect();
     assert!(
@@ -226,15 +217,6 @@ fn failed_and_interrupted_runs_have_the_counters() {
         "the interrupted summary lacks {missing:?}: {s}"
     );
     assert!(s["steps"].as_u64().unwrap() >= 3, "{s}");
-}
-
-fn kill(signal: &str, pid: u32) {
-    let st = Command::new("kill")
-        .arg(format!("-{signal}"))
-        .arg(pid.to_string())
-        .status()
-        .unwrap();
-    assert!(st.success());
 }
 
 /// `--set` on `run`: scan's syntax, one value per field (a list names the flag), unknown fields
@@ -423,11 +405,7 @@ fn early_sigint_leaves_an_interrupted_summary() {
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(300));
-    kill("INT", child.id());
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{o:?}");
-    let s = summary(&out);
-    assert_eq!(s["status"], "interrupted", "{s}");
+    let s = interrupt(child, "INT", 130, &out, "early");
     assert!(
         s["error"]
             .as_str()

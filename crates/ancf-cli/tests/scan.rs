@@ -5,7 +5,7 @@
 mod common;
 
 use common::{bin, scene_path, tmp};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Output;
 
 fn scan(args: &[&str], out: &Path) -> Output {
@@ -18,9 +18,29 @@ fn scan(args: &[&str], out: &Path) -> Output {
         .unwrap()
 }
 
-/// (header, rows) of scan.csv
-fn table(out: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let csv = std::fs::read_to_string(out.join("scan.csv")).unwrap();
+/// `ancf scan scenes/SCENE.toml ARGS` into the fresh folder `tag`, which must succeed.
+fn short_scan(tag: &str, scene: &str, args: &[&str]) -> ScanRun {
+    let out = tmp(tag);
+    let mut all = vec![scene_path(scene)];
+    all.extend(args.iter().map(|a| a.to_string()));
+    let all: Vec<&str> = all.iter().map(String::as_str).collect();
+    let o = scan(&all, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ScanRun {
+        out,
+        stdout: o.stdout,
+    }
+}
+
+/// A scan that succeeded: its output folder and standard output.
+struct ScanRun {
+    out: PathBuf,
+    stdout: Vec<u8>,
+}
+
+/// (header, rows) of the scan's scan.csv
+fn table(o: &ScanRun) -> (Vec<String>, Vec<Vec<String>>) {
+    let csv = std::fs::read_to_string(o.out.join("scan.csv")).unwrap();
     assert!(!csv.to_lowercase().contains("nan"), "{csv}");
     let mut lines = csv.lines();
     let head = lines.next().unwrap().split(',').map(String::from).collect();
@@ -33,18 +53,16 @@ fn table(out: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
-    let out = tmp("k");
-    let o = scan(
+    let o = short_scan(
+        "k",
+        "sloshing_bricks_plain",
         &[
-            &scene_path("sloshing_bricks_plain"),
             "--set",
             "material.bulk_modulus=1e5,1e6,1e7",
             "--t-end",
             "0.05",
         ],
-        &out,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // the lines a person reads: plain numbers with the field's unit, no Rust debug text
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -63,7 +81,7 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
         let x: f64 = j.parse().unwrap_or_else(|_| panic!("{line}"));
         assert!(x > 0.0 && x.is_finite(), "{line}");
     }
-    let (head, rows) = table(&out);
+    let (head, rows) = table(&o);
     assert_eq!(head[1], "material.bulk_modulus");
     let jb = head.iter().position(|h| h == "B_max_jump").unwrap();
     let gz = head.iter().position(|h| h == "G_z_final").unwrap();
@@ -85,18 +103,18 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
             "sloshing_bricks_plain: wall time of 0.05 s",
         ),
     ] {
-        let svg = std::fs::read_to_string(out.join(file)).unwrap();
+        let svg = std::fs::read_to_string(o.out.join(file)).unwrap();
         assert!(svg.contains(title), "{svg}");
         // the axes carry their units
         assert!(svg.contains(">material.bulk_modulus (Pa)</text>"), "{svg}");
     }
-    let svg = std::fs::read_to_string(out.join("scan_time.svg")).unwrap();
+    let svg = std::fs::read_to_string(o.out.join("scan_time.svg")).unwrap();
     assert!(svg.contains(">wall time (s)</text>"), "{svg}");
     // one curve per jump probe (B and C) of three points; one wall-time curve
-    let svg = std::fs::read_to_string(out.join("scan_jump.svg")).unwrap();
+    let svg = std::fs::read_to_string(o.out.join("scan_jump.svg")).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 2);
     assert_eq!(svg.matches("<circle").count(), 6);
-    let svg = std::fs::read_to_string(out.join("scan_time.svg")).unwrap();
+    let svg = std::fs::read_to_string(o.out.join("scan_time.svg")).unwrap();
     assert_eq!(svg.matches("<polyline").count(), 1);
 }
 
@@ -106,24 +124,17 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
 /// inside an element: they are left out there with a note and empty cells.
 #[test]
 fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
-    let out = tmp("cells");
-    let o = scan(
-        &[
-            &scene_path("sloshing_tets_plain"),
-            "--cells",
-            "1x1x1,2x2x2",
-            "--t-end",
-            "0.02",
-        ],
-        &out,
+    let o = short_scan(
+        "cells",
+        "sloshing_tets_plain",
+        &["--cells", "1x1x1,2x2x2", "--t-end", "0.02"],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (head, rows) = table(&out);
+    let (head, rows) = table(&o);
     let at = |name: &str| head.iter().position(|h| h == name).unwrap();
     let n = at("n_elements");
     assert_eq!((rows[0][n].as_str(), rows[1][n].as_str()), ("5", "40"));
     // against the element count: one curve per jump probe over both meshes
-    let svg = std::fs::read_to_string(out.join("scan_jump.svg")).unwrap();
+    let svg = std::fs::read_to_string(o.out.join("scan_jump.svg")).unwrap();
     assert!(svg.contains("number of elements"));
     assert_eq!(svg.matches("<polyline").count(), 2);
     assert_eq!(svg.matches("<circle").count(), 4);
@@ -133,20 +144,13 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
             assert!(j.is_finite() && j > 0.0, "{p}: {r:?}");
         }
     }
-    let out = tmp("cells-bricks");
-    let o = scan(
-        &[
-            &scene_path("sloshing_bricks_plain"),
-            "--cells",
-            "2x1x1,3x1x1",
-            "--t-end",
-            "0.02",
-        ],
-        &out,
+    let o = short_scan(
+        "cells-bricks",
+        "sloshing_bricks_plain",
+        &["--cells", "2x1x1,3x1x1", "--t-end", "0.02"],
     );
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (head, rows) = table(&out);
+    let (head, rows) = table(&o);
     let at = |name: &str| head.iter().position(|h| h == name).unwrap();
     for p in ["B", "C"] {
         assert!(
@@ -170,19 +174,12 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
 
 #[test]
 fn failed_runs_are_rows_and_bad_paths_are_errors() {
-    let out = tmp("fail");
-    let o = scan(
-        &[
-            &scene_path("sloshing_bricks_plain"),
-            "--set",
-            "material.bulk_modulus=-1,1e6",
-            "--t-end",
-            "0.02",
-        ],
-        &out,
+    let o = short_scan(
+        "fail",
+        "sloshing_bricks_plain",
+        &["--set", "material.bulk_modulus=-1,1e6", "--t-end", "0.02"],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (_, rows) = table(&out);
+    let (_, rows) = table(&o);
     assert!(
         rows[0][8].contains("failed") && rows[0][8].contains("bulk_modulus"),
         "{rows:?}"

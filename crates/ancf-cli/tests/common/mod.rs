@@ -74,3 +74,74 @@ pub fn run_error(name: &str, text: &str) -> String {
     let dir = tmp(name);
     failure(&run(write(&dir, "bad.toml", text), dir.join("out")))
 }
+
+/// `ancf sweep SCENE ARGS.. --out OUT`, run to its end.
+pub fn sweep(scene: &Path, args: &[&str], out: &Path) -> Output {
+    bin()
+        .arg("sweep")
+        .arg(scene)
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+/// The rows of the CSV file `path` below its header, each split at the commas.
+pub fn csv_rows(path: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+/// `cmd` started with its standard output dropped and its standard error kept.
+pub fn spawn_quiet(cmd: &mut Command) -> std::process::Child {
+    cmd.stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Send `kill -SIGNAL` to the process `pid` (the signal must be delivered).
+pub fn kill(signal: &str, pid: u32) {
+    let st = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(pid.to_string())
+        .status()
+        .unwrap();
+    assert!(st.success());
+}
+
+/// Wait (at most 120 s, else panic naming `tag`) until the CSV file `csv` has `rows` rows below
+/// its header.
+pub fn wait_for_rows(csv: &Path, rows: usize, tag: &str) {
+    let t0 = std::time::Instant::now();
+    loop {
+        let have = std::fs::read_to_string(csv).map_or(0, |t| t.lines().count().saturating_sub(1));
+        if have >= rows {
+            return;
+        }
+        assert!(t0.elapsed().as_secs() < 120, "{tag}: no rows after 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
+/// Send `kill -SIGNAL` to the run `child` writing to `out`, wait for it: it must exit with
+/// `code` and leave an "interrupted" summary.json, which is returned (`tag` names the case).
+pub fn interrupt(
+    child: std::process::Child,
+    signal: &str,
+    code: i32,
+    out: &Path,
+    tag: &str,
+) -> serde_json::Value {
+    kill(signal, child.id());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(code), "{tag}: {o:?}");
+    let s = summary(out);
+    assert_eq!(s["status"], "interrupted", "{tag}: {s}");
+    s
+}
