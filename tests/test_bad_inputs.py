@@ -10,11 +10,14 @@ expression, case-insensitive) must occur in the message.
 
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import ancf
+
+DATA = Path(__file__).parent / "data"
 
 NAN, INF = math.nan, math.inf
 HUGE = 10**12
@@ -294,23 +297,7 @@ TIME_FUNCTION_CASES = [
     ("tf-table-type", lambda: ancf.TimeFunction.table("ab", [0, 1]), r"\bt\b"),
 ]
 
-PENDULUM = """
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [2, 1, 1]
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.0e6
-poisson_ratio = 0.3
-density = 1000.0
-[[clamp]]
-axis = 0
-value = 0.0
-[dynamics]
-t_end = 0.01
-dt = 0.005
-"""
+PENDULUM = (DATA / "short_bar_dynamic.toml").read_text()
 
 
 def _scene_dict(section, key, value):

@@ -344,22 +344,24 @@ def constraint_call(draw):
         )
     )
     a, b = draw(small_ints), draw(small_ints)
-    if method == "curvature_continuity":
-        kw = dict(
+    if method.endswith("_continuity"):
+        # the site the three continuity calls share, drawn first
+        site = dict(
             element_a=a,
             element_b=b,
             node=draw(st.one_of(st.none(), small_ints)),
             point=draw(points),
+        )
+    if method == "curvature_continuity":
+        kw = dict(
+            site,
             components=draw(st.lists(st.tuples(small_ints, small_ints), max_size=3)),
             axes=draw(axes),
             point_b=draw(points),
         )
     elif method == "gradient_continuity":
         kw = dict(
-            element_a=a,
-            element_b=b,
-            node=draw(st.one_of(st.none(), small_ints)),
-            point=draw(points),
+            site,
             gradients=draw(st.one_of(st.none(), st.lists(small_ints, max_size=4))),
             direction=draw(points),
             axes=draw(axes),
@@ -367,10 +369,7 @@ def constraint_call(draw):
         )
     elif method == "position_continuity":
         kw = dict(
-            element_a=a,
-            element_b=b,
-            node=draw(st.one_of(st.none(), small_ints)),
-            point=draw(points),
+            site,
             axes=draw(axes),
             point_b=draw(points),
         )

@@ -17,6 +17,8 @@ import ancf
 from ancf import _ancf
 from ancf.__main__ import main
 
+DATA = Path(__file__).parent / "data"
+
 jsonschema = pytest.importorskip("jsonschema")
 if sys.version_info >= (3, 11):
     import tomllib
@@ -56,51 +58,9 @@ def test_every_shipped_scene_names_the_schema_and_validates(path, validator):
     ancf.Scene.from_toml(text)
 
 
-BASE = """
-[mesh]
-element = "brick"
-size = [1.0, 0.1, 0.1]
-cells = [2, 1, 1]
+BASE = (DATA / "schema_base.toml").read_text()
 
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.0e7
-poisson_ratio = 0.3
-density = 1000.0
-
-[[clamp]]
-axis = 0
-value = 0.0
-"""
-
-FLUID = """
-[mesh]
-element = "ancf_tet"
-size = [1.0, 1.0, 1.0]
-cells = [1, 1, 1]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.001
-bulk_modulus = 1.0e6
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[dynamics]
-t_end = 0.01
-dt = 0.005
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
-
-[[probe]]
-name = "c"
-kind = "mass_centre"
-"""
+FLUID = (DATA / "schema_fluid.toml").read_text()
 
 DYN = """
 [dynamics]

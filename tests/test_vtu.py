@@ -8,10 +8,14 @@ form for affine motions x = A X + b:
 Every element kind reproduces affine fields exactly (the ANCF tetrahedra have linear precision),
 so the tolerance is round-off (1e-12 relative to the unit-sized values)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import ancf
+
+DATA = Path(__file__).parent / "data"
 
 meshio = pytest.importorskip("meshio")
 
@@ -171,36 +175,7 @@ def test_rate_of_deformation_of_a_stretch_rate(tmp_path):
     }
 
 
-HYDROSTATIC = """
-[mesh]
-element = "brick"
-size = [1.0, 1.0, 1.0]
-cells = [2, 2, 2]
-
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 100.0          # heavily damped: at rest after 2 s
-bulk_viscosity = 2.0e4
-bulk_modulus = 1.0e6
-
-[loads]
-gravity = [0.0, 0.0, -9.81]
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom"]
-
-[dynamics]
-t_end = 2.0
-dt = 0.01
-rho_inf = 0.5
-output_every = 20
-
-[output]
-vtu_every = 100
-vtu_subdivisions = 2
-"""
+HYDROSTATIC = (DATA / "hydrostatic_bricks.toml").read_text()
 
 
 def test_run_frames_of_a_fluid_at_rest_are_hydrostatic(tmp_path):

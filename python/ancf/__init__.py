@@ -19,19 +19,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import _ancf, _progress, io, scenes
+from . import _ancf, _progress, errors, io, scenes
 from ._columns import NOT_PROBES
 from ._status import Status
-from .errors import (
-    AncfError,
-    ConvergenceError,
-    InputError,
-    LinearSolverError,
-    MaterialError,
-    MeshError,
-    RunInterrupted,
-    SceneError,
-)
+from .errors import *  # noqa: F403 (the exceptions, re-exported through errors.__all__)
+from .errors import InputError
 from .studies import Run, study
 
 __all__ = [
@@ -46,14 +38,7 @@ __all__ = [
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
-    "AncfError",
-    "InputError",
-    "MeshError",
-    "MaterialError",
-    "SceneError",
-    "ConvergenceError",
-    "LinearSolverError",
-    "RunInterrupted",
+    *errors.__all__,
     "Status",
     "scenes",
     "study",
