@@ -40,27 +40,38 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
     assert!(s["newton_iterations"].as_u64().unwrap() >= 4);
 }
 
+/// `ancf run` of the scene `text` (in the fresh folder `tag`), which must fail; its
+/// summary.json, which must say "failed", and its output folder.
+fn failed_run(tag: &str, text: &str) -> (serde_json::Value, PathBuf) {
+    let dir = tmp(tag);
+    let path = write(&dir, "fail.toml", text);
+    let out = dir.join("out");
+    let o = run(&path, &out);
+    assert!(!o.status.success());
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed");
+    (s, out)
+}
+
+/// The error of `ancf run` on the scene `text` (in the fresh folder `tag`) holds every one of
+/// `want`.
+fn assert_run_error(tag: &str, text: &str, want: &[&str]) {
+    let err = run_error(tag, text);
+    assert!(want.iter().all(|w| err.contains(w)), "{err}");
+}
+
 #[test]
 fn misspelled_field_is_named() {
-    let err = run_error(
-        "bad",
-        &scene_text().replace("young_modulus", "youngs_modulus"),
-    );
-    assert!(
-        // the field, and where it is: `bad.toml:<line>)` and the caret line
-        err.contains("youngs_modulus") && err.contains("bad.toml:") && err.contains('^'),
-        "{err}"
-    );
+    let text = scene_text().replace("young_modulus", "youngs_modulus");
+    // the field, and where it is: `bad.toml:<line>)` and the caret line
+    assert_run_error("bad", &text, &["youngs_modulus", "bad.toml:", "^"]);
 }
 
 #[test]
 fn bad_value_is_named() {
     let dir = tmp("badvalue");
-    let path = write(
-        &dir,
-        "bad.toml",
-        &scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]"),
-    );
+    let text = scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]");
+    let path = write(&dir, "bad.toml", &text);
     let o = bin().arg("check").arg(&path).output().unwrap();
     let err = failure(&o);
     assert!(err.contains("mesh") && err.contains("cells[1]"), "{err}");
@@ -68,15 +79,8 @@ fn bad_value_is_named() {
 
 #[test]
 fn failed_run_writes_its_summary() {
-    let dir = tmp("fail");
-    let path = dir.join("fail.toml");
     let text = scene_text().replace("load_steps = 4", "load_steps = 1\nmax_iterations = 1");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let o = run(&path, &out);
-    assert!(!o.status.success());
-    let s = summary(&out);
-    assert_eq!(s["status"], "failed");
+    let (s, _) = failed_run("fail", &text);
     assert!(
         s["error"]
             .as_str()
@@ -145,34 +149,24 @@ fn dynamic_pendulum_scene_writes_probes() {
 
 #[test]
 fn dynamic_scene_errors_name_the_field() {
-    let err = run_error(
-        "dynbad",
-        &pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
-    );
-    assert!(
-        err.contains("kind = \"acceleration\"")
-            && err.contains(".kind must be one of \"position\"")
-            && err.contains("got \"acceleration\""),
-        "{err}"
-    );
+    let text = pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\"");
+    let want = [
+        "kind = \"acceleration\"",
+        ".kind must be one of \"position\"",
+        "got \"acceleration\"",
+    ];
+    assert_run_error("dynbad", &text, &want);
 }
 
 /// A dynamic run that fails keeps the probe rows written so far and says so in summary.json.
 #[test]
 fn failed_dynamic_run_keeps_its_rows() {
-    let dir = tmp("dynfail");
-    let path = dir.join("fail.toml");
     let text = pendulum_text()
         .replace("young_modulus = 1.2e6", "young_modulus = 1.2e2")
         .replace("rate = 2.0", "rate = 400.0")
         .replace("t_end = 2.0", "t_end = 1.0")
         .replace("output_every = 5", "output_every = 1");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let o = run(&path, &out);
-    assert!(!o.status.success());
-    let s = summary(&out);
-    assert_eq!(s["status"], "failed");
+    let (s, out) = failed_run("dynfail", &text);
     let rows = s["probe_rows"].as_u64().unwrap();
     assert!(rows >= 1);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();

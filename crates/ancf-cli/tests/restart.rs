@@ -151,11 +151,8 @@ fn an_explicit_run_stopped_twice_resumes_bitwise() {
 #[test]
 fn a_killed_run_resumes_from_its_last_checkpoint() {
     let d = tmp("kill");
-    let f = write(
-        &d,
-        "scene.toml",
-        &SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2"),
-    );
+    let text = SOLID.replace("checkpoint_every = 5", "checkpoint_every = 2");
+    let f = write(&d, "scene.toml", &text);
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&ancf(&["run", s(&f), "--out", s(&a)]));
     let mut child = bin()

@@ -8,12 +8,29 @@ mod common;
 use common::{bin, interrupt, run_cmd, scene_path, summary, tmp, wait_for_rows, write};
 use serde_json::Value;
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Output, Stdio};
 
 /// `ancf run SCENE --out DIR ARGS...` with stderr piped (not a terminal).
 fn run(scene: &str, out: &Path, args: &[&str]) -> Output {
     run_cmd(scene, out).args(args).output().unwrap()
+}
+
+/// [`run`] into the fresh folder `tag`, which must succeed: the output, the folder, its
+/// summary.json.
+fn finished(scene: &str, tag: &str, args: &[&str]) -> (Output, PathBuf, Value) {
+    let out = tmp(tag);
+    let o = run(scene, &out, args);
+    assert!(o.status.success(), "{o:?}");
+    let s = summary(&out);
+    (o, out, s)
+}
+
+/// `ancf run --out OUT` (the embedded main job), as a command to add arguments to.
+fn default_run(out: &Path) -> std::process::Command {
+    let mut c = bin();
+    c.args(["run", "--out"]).arg(out);
+    c
 }
 
 fn keys(v: &Value) -> BTreeSet<String> {
@@ -30,10 +47,9 @@ const SHORT: [&str; 4] = ["--t-end", "0.05", "--set", "output.vtu_every=0"];
 fn t_final_is_t_end_exactly() {
     // the case: a 5 s sloshing run (2 fluid bricks in the moving tank) at dt = 1e-3
     let scene = scene_path("sloshing_bricks_plain");
-    let out = tmp("tfinal");
-    let o = run(
+    let (_, out, s) = finished(
         &scene,
-        &out,
+        "tfinal",
         &[
             "--t-end",
             "5",
@@ -44,8 +60,6 @@ fn t_final_is_t_end_exactly() {
             "--quiet",
         ],
     );
-    assert!(o.status.success(), "{o:?}");
-    let s = summary(&out);
     assert_eq!(s["status"], "finished");
     assert_eq!(s["t_final"].as_f64(), Some(5.0), "{s}");
     assert_eq!(s["steps"], 5000);
@@ -64,14 +78,11 @@ fn t_final_is_t_end_exactly() {
         .parse()
         .unwrap();
     assert_eq!(t_last, 5.0);
-    let out = tmp("tfinal_short");
-    let o = run(
+    let (_, _, s) = finished(
         &scene,
-        &out,
+        "tfinal_short",
         &["--t-end", "0.0105", "--dt", "1e-3", "--quiet"],
     );
-    assert!(o.status.success(), "{o:?}");
-    let s = summary(&out);
     assert_eq!(s["t_final"].as_f64(), Some(0.0105), "{s}");
     assert_eq!(s["steps"], 11, "10 full steps and a half one");
 }
@@ -86,10 +97,9 @@ fn warnings_go_to_stderr_and_the_summary() {
     assert_eq!(summary(&out)["warnings"], serde_json::json!([]));
     assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"));
     // dt > t_end: a single (shortened) step, which converges here
-    let out = tmp("warn_dt");
-    let o = run(
+    let (o, _, s) = finished(
         &scene,
-        &out,
+        "warn_dt",
         &[
             "--t-end",
             "1e-3",
@@ -99,8 +109,6 @@ fn warnings_go_to_stderr_and_the_summary() {
             "output.vtu_every=0",
         ],
     );
-    assert!(o.status.success(), "{o:?}");
-    let s = summary(&out);
     let w: Vec<&str> = s["warnings"]
         .as_array()
         .unwrap()
@@ -319,12 +327,7 @@ fn progress_lines_without_a_terminal() {
 #[test]
 fn main_job_says_what_it_ran_and_wrote() {
     let out = tmp("mainjob");
-    let o = bin()
-        .args(["run", "--out"])
-        .arg(&out)
-        .args(["--t-end", "0.1"])
-        .output()
-        .unwrap();
+    let o = default_run(&out).args(["--t-end", "0.1"]).output().unwrap();
     assert!(o.status.success(), "{o:?}");
     let stdout = String::from_utf8_lossy(&o.stdout);
     for want in [
@@ -363,15 +366,9 @@ fn main_job_says_what_it_ran_and_wrote() {
 /// forces (N) and work (J), read from `ancf check`-free summary of a two-step run.
 #[test]
 fn fluid_columns_have_units() {
-    let out = tmp("fluid_units");
     let scene = scene_path("sloshing_bricks_plain");
-    let o = run(
-        &scene,
-        &out,
-        &["--t-end", "2e-3", "--set", "output.vtu_every=0", "--quiet"],
-    );
-    assert!(o.status.success(), "{o:?}");
-    let s = summary(&out);
+    let args = ["--t-end", "2e-3", "--set", "output.vtu_every=0", "--quiet"];
+    let (_, _, s) = finished(&scene, "fluid_units", &args);
     for c in s["columns"].as_array().unwrap() {
         let (n, u) = (c["name"].as_str().unwrap(), c["unit"].as_str().unwrap());
         let want = if n.starts_with("wall_") && n != "wall_work" {
@@ -396,9 +393,7 @@ fn fluid_columns_have_units() {
 #[test]
 fn early_sigint_leaves_an_interrupted_summary() {
     let out = tmp("early");
-    let child = bin()
-        .args(["run", "--out"])
-        .arg(&out)
+    let child = default_run(&out)
         .env("ANCF_TEST_START_DELAY_MS", "1500")
         .stdout(Stdio::null())
         .stderr(Stdio::piped())

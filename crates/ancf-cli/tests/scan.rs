@@ -53,16 +53,13 @@ fn table(o: &ScanRun) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
-    let o = short_scan(
-        "k",
-        "sloshing_bricks_plain",
-        &[
-            "--set",
-            "material.bulk_modulus=1e5,1e6,1e7",
-            "--t-end",
-            "0.05",
-        ],
-    );
+    let args = [
+        "--set",
+        "material.bulk_modulus=1e5,1e6,1e7",
+        "--t-end",
+        "0.05",
+    ];
+    let o = short_scan("k", "sloshing_bricks_plain", &args);
     // the lines a person reads: plain numbers with the field's unit, no Rust debug text
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -124,11 +121,8 @@ fn penalty_scan_writes_the_jump_and_the_cost_against_k() {
 /// inside an element: they are left out there with a note and empty cells.
 #[test]
 fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
-    let o = short_scan(
-        "cells",
-        "sloshing_tets_plain",
-        &["--cells", "1x1x1,2x2x2", "--t-end", "0.02"],
-    );
+    let args = ["--cells", "1x1x1,2x2x2", "--t-end", "0.02"];
+    let o = short_scan("cells", "sloshing_tets_plain", &args);
     let (head, rows) = table(&o);
     let at = |name: &str| head.iter().position(|h| h == name).unwrap();
     let n = at("n_elements");
@@ -144,11 +138,8 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
             assert!(j.is_finite() && j > 0.0, "{p}: {r:?}");
         }
     }
-    let o = short_scan(
-        "cells-bricks",
-        "sloshing_bricks_plain",
-        &["--cells", "2x1x1,3x1x1", "--t-end", "0.02"],
-    );
+    let args = ["--cells", "2x1x1,3x1x1", "--t-end", "0.02"];
+    let o = short_scan("cells-bricks", "sloshing_bricks_plain", &args);
     let stdout = String::from_utf8_lossy(&o.stdout);
     let (head, rows) = table(&o);
     let at = |name: &str| head.iter().position(|h| h == name).unwrap();
@@ -174,11 +165,8 @@ fn mesh_scan_locates_the_jump_probes_on_each_mesh() {
 
 #[test]
 fn failed_runs_are_rows_and_bad_paths_are_errors() {
-    let o = short_scan(
-        "fail",
-        "sloshing_bricks_plain",
-        &["--set", "material.bulk_modulus=-1,1e6", "--t-end", "0.02"],
-    );
+    let args = ["--set", "material.bulk_modulus=-1,1e6", "--t-end", "0.02"];
+    let o = short_scan("fail", "sloshing_bricks_plain", &args);
     let (_, rows) = table(&o);
     assert!(
         rows[0][8].contains("failed") && rows[0][8].contains("bulk_modulus"),

@@ -130,21 +130,26 @@ fn main() {
     let ks = cli::parse_list(&args, "--k", "1e5,1e6,1e7,1e8,1e9", |s| {
         s.parse::<f64>().unwrap()
     });
+    // every (element kind, cells, volumetric form, bulk modulus), in the tables' order
+    let mut cases = Vec::new();
+    for &kind in &kinds {
+        for &c in &cells {
+            for &inc in &forms {
+                for &k in &ks {
+                    cases.push((kind, c, inc, k));
+                }
+            }
+        }
+    }
     if what == "spectrum" || what == "all" {
         println!("| mesh | form | k | free DOF | div-free modes | min omega^2 (1/s^2) at hydrostatics | unstable modes |");
         println!("|---|---|---|---|---|---|---|");
-        for &kind in &kinds {
-            for &c in &cells {
-                for &inc in &forms {
-                    for &k in &ks {
-                        let (n, nd, lmin, nu) = spectrum(kind, c, inc, k);
-                        println!(
-                            "| {c}^3 {kind:?} | {} | {k:.0e} | {n} | {nd} | {lmin:.3e} | {nu} |",
-                            inc.name()
-                        );
-                    }
-                }
-            }
+        for &(kind, c, inc, k) in &cases {
+            let (n, nd, lmin, nu) = spectrum(kind, c, inc, k);
+            println!(
+                "| {c}^3 {kind:?} | {} | {k:.0e} | {n} | {nd} | {lmin:.3e} | {nu} |",
+                inc.name()
+            );
         }
     }
     if what == "cost" {
@@ -197,41 +202,35 @@ fn main() {
         let th = slosh::omega_theory(1.0);
         println!("| mesh | form | k | omega_1 | error vs {th:.4} | fit rms | Newton it./step | CPU s per simulated s |");
         println!("|---|---|---|---|---|---|---|---|");
-        for &kind in &kinds {
-            for &c in &cells {
-                for &inc in &forms {
-                    for &k in &ks {
-                        let (m, red) = slosh::tank(kind, c, fluid(k, inc, 1e-3));
-                        let t_end = 4.0 * std::f64::consts::PI / th;
-                        // bricks: the continuum's state is the discrete equilibrium; tets: polish
-                        let e0 = if kind == ElementKind::Brick3843 {
-                            slosh::hydrostatic_state(&m, k, 1.0)
-                        } else {
-                            hydro(&m, &red, k)
-                        };
-                        match slosh::slosh_run(&m, &red, &e0, 1e-4, 0.01, t_end, 0.5) {
-                            Ok((w, rel, s)) => {
-                                eprintln!(
-                                    "{c}^3 {kind:?} {} {k:.0e}: {:?}, factorizations {}",
-                                    inc.name(),
-                                    s.timings,
-                                    s.factorizations
-                                );
-                                println!(
-                                "| {c}^3 {kind:?} | {} | {k:.0e} | {w:.4} | {:+.2}% | {rel:.1e} | {:.2} | {:.2} |",
-                                inc.name(),
-                                100.0 * (w / th - 1.0),
-                                s.newton_iterations as f64 / s.steps as f64,
-                                s.wall_time / s.t_final
-                            )
-                            }
-                            Err(e) => println!(
-                                "| {c}^3 {kind:?} | {} | {k:.0e} | failed: {e} |",
-                                inc.name()
-                            ),
-                        }
-                    }
+        for &(kind, c, inc, k) in &cases {
+            let (m, red) = slosh::tank(kind, c, fluid(k, inc, 1e-3));
+            let t_end = 4.0 * std::f64::consts::PI / th;
+            // bricks: the continuum's state is the discrete equilibrium; tets: polish
+            let e0 = if kind == ElementKind::Brick3843 {
+                slosh::hydrostatic_state(&m, k, 1.0)
+            } else {
+                hydro(&m, &red, k)
+            };
+            match slosh::slosh_signal(&m, &red, &e0, 1e-4, 0.01, t_end, 0.5).map(slosh::fit_slosh) {
+                Ok((w, rel, s)) => {
+                    eprintln!(
+                        "{c}^3 {kind:?} {} {k:.0e}: {:?}, factorizations {}",
+                        inc.name(),
+                        s.timings,
+                        s.factorizations
+                    );
+                    println!(
+                    "| {c}^3 {kind:?} | {} | {k:.0e} | {w:.4} | {:+.2}% | {rel:.1e} | {:.2} | {:.2} |",
+                    inc.name(),
+                    100.0 * (w / th - 1.0),
+                    s.newton_iterations as f64 / s.steps as f64,
+                    s.wall_time / s.t_final
+                )
                 }
+                Err(e) => println!(
+                    "| {c}^3 {kind:?} | {} | {k:.0e} | failed: {e} |",
+                    inc.name()
+                ),
             }
         }
     }

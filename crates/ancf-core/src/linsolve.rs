@@ -307,7 +307,7 @@ impl Krylov {
                 max_iters: self.max_iterations,
                 ..Default::default()
             };
-            match conjugate_gradient(
+            let info = conjugate_gradient(
                 x.as_mut(),
                 &pre,
                 &op,
@@ -316,15 +316,9 @@ impl Krylov {
                 |_| {},
                 Par::Seq,
                 stack,
-            ) {
-                Ok(info) => (info.iter_count, info.rel_residual),
-                Err(e) => {
-                    return Err(AncfError::Linear(format!(
-                        "conjugate gradients failed on the iteration matrix ({e:?}); \
-                         try linear_solver = \"direct\""
-                    )))
-                }
-            }
+            )
+            .map_err(|e| krylov_failed("conjugate gradients", e))?;
+            (info.iter_count, info.rel_residual)
         } else {
             let p = BicgParams {
                 initial_guess: InitialGuessStatus::MaybeNonZero,
@@ -333,7 +327,7 @@ impl Krylov {
                 ..Default::default()
             };
             let id = IdentityOp { n };
-            match bicgstab(
+            let info = bicgstab(
                 x.as_mut(),
                 &id,
                 &pre,
@@ -343,15 +337,9 @@ impl Krylov {
                 |_| {},
                 Par::Seq,
                 stack,
-            ) {
-                Ok(info) => (info.iter_count, info.rel_residual),
-                Err(e) => {
-                    return Err(AncfError::Linear(format!(
-                        "BiCGStab failed on the iteration matrix ({e:?}); \
-                         try linear_solver = \"direct\""
-                    )))
-                }
-            }
+            )
+            .map_err(|e| krylov_failed("BiCGStab", e))?;
+            (info.iter_count, info.rel_residual)
         };
         if !residual.is_finite() {
             return Err(AncfError::Linear(
@@ -449,6 +437,13 @@ fn block_inverse(a: &CscMatrix, idx: &[usize]) -> Result<Vec<f64>> {
     Ok(inv)
 }
 
+/// The error of the Krylov method `method` that failed with `e`.
+fn krylov_failed(method: &str, e: impl std::fmt::Debug) -> AncfError {
+    AncfError::Linear(format!(
+        "{method} failed on the iteration matrix ({e:?}); try linear_solver = \"direct\""
+    ))
+}
+
 /// `y = A x` with A stored by rows: gathered dot products, rows split over threads (each row's
 /// sum in a fixed order: the same bits whatever the thread count).
 #[derive(Debug)]
@@ -471,16 +466,27 @@ fn col_slice_mut<'a>(m: MatMut<'a, f64>) -> &'a mut [f64] {
         .as_slice_mut()
 }
 
+/// The [`LinOp`] items the operators here share around their own `apply`: `n` x `n`, no
+/// scratch, and real, so that `conj_apply` is `apply`.
+macro_rules! square_real_op {
+    () => {
+        fn apply_scratch(&self, _: usize, _: Par) -> StackReq {
+            StackReq::EMPTY
+        }
+        fn nrows(&self) -> usize {
+            self.n
+        }
+        fn ncols(&self) -> usize {
+            self.n
+        }
+        fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, p: Par, s: &mut MemStack) {
+            self.apply(out, rhs, p, s)
+        }
+    };
+}
+
 impl LinOp<f64> for RowOp<'_> {
-    fn apply_scratch(&self, _: usize, _: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.n
-    }
-    fn ncols(&self) -> usize {
-        self.n
-    }
+    square_real_op!();
     fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, _: &mut MemStack) {
         let (x, y) = (col_slice(rhs), col_slice_mut(out));
         let a = self.rows;
@@ -496,9 +502,6 @@ impl LinOp<f64> for RowOp<'_> {
             }
         });
     }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, p: Par, s: &mut MemStack) {
-        self.apply(out, rhs, p, s)
-    }
 }
 
 #[derive(Debug)]
@@ -507,20 +510,9 @@ struct IdentityOp {
 }
 
 impl LinOp<f64> for IdentityOp {
-    fn apply_scratch(&self, _: usize, _: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.n
-    }
-    fn ncols(&self) -> usize {
-        self.n
-    }
+    square_real_op!();
     fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, _: &mut MemStack) {
         col_slice_mut(out).copy_from_slice(col_slice(rhs));
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, p: Par, s: &mut MemStack) {
-        self.apply(out, rhs, p, s)
     }
 }
 
@@ -541,15 +533,7 @@ struct BlockJacobi<'a> {
 }
 
 impl LinOp<f64> for BlockJacobi<'_> {
-    fn apply_scratch(&self, _: usize, _: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn nrows(&self) -> usize {
-        self.n
-    }
-    fn ncols(&self) -> usize {
-        self.n
-    }
+    square_real_op!();
     fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _: Par, _: &mut MemStack) {
         let (x, y) = (col_slice(rhs), col_slice_mut(out));
         for (b, inv) in self.blocks.iter().zip(self.inverses) {
@@ -563,9 +547,6 @@ impl LinOp<f64> for BlockJacobi<'_> {
             }
         }
     }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, p: Par, s: &mut MemStack) {
-        self.apply(out, rhs, p, s)
-    }
 }
 
 impl Precond<f64> for BlockJacobi<'_> {}
@@ -576,28 +557,20 @@ mod tests {
 
     /// A small SPD (and a non-symmetric) tridiagonal-block matrix: Krylov equals a dense solve.
     fn matrix(n: usize, skew: f64) -> CscMatrix {
-        let mut col_ptr = vec![0];
-        let (mut row_idx, mut values) = (Vec::new(), Vec::new());
-        for c in 0..n {
-            for r in c.saturating_sub(1)..(c + 2).min(n) {
-                row_idx.push(r);
-                values.push(if r == c {
-                    4.0 + (c % 3) as f64
-                } else if r < c {
-                    -1.0 + skew
-                } else {
-                    -1.0 - skew
-                });
-            }
-            col_ptr.push(row_idx.len());
-        }
-        CscMatrix {
-            nrows: n,
-            ncols: n,
-            col_ptr,
-            row_idx,
-            values,
-        }
+        CscMatrix::square_from_columns(n, |c| {
+            (c.saturating_sub(1)..(c + 2).min(n))
+                .map(|r| {
+                    let v = if r == c {
+                        4.0 + (c % 3) as f64
+                    } else if r < c {
+                        -1.0 + skew
+                    } else {
+                        -1.0 - skew
+                    };
+                    (r, v)
+                })
+                .collect()
+        })
     }
 
     #[test]

@@ -36,23 +36,14 @@ use std::sync::{Arc, OnceLock};
 /// Run `$body` with the const `$nf` bound to the element's function count.
 macro_rules! with_nf {
     ($n:expr, $nf:ident => $body:expr) => {
+        with_nf!(@counts $n, $nf, $body; 32 16 8 4)
+    };
+    (@counts $n:expr, $nf:ident, $body:expr; $($k:literal)*) => {
         match $n {
-            32 => {
-                const $nf: usize = 32;
+            $($k => {
+                const $nf: usize = $k;
                 $body
-            }
-            16 => {
-                const $nf: usize = 16;
-                $body
-            }
-            8 => {
-                const $nf: usize = 8;
-                $body
-            }
-            4 => {
-                const $nf: usize = 4;
-                $body
-            }
+            })*
             n => unreachable!("no element has {n} shape functions"),
         }
     };

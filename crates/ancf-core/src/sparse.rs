@@ -566,14 +566,38 @@ impl SparseLu {
 }
 
 #[cfg(test)]
+impl CscMatrix {
+    /// The `n` x `n` matrix whose column `c` holds the (row, value) entries `column(c)`, rows
+    /// increasing (the test matrices).
+    pub(crate) fn square_from_columns(
+        n: usize,
+        column: impl Fn(usize) -> Vec<(usize, f64)>,
+    ) -> CscMatrix {
+        let (mut col_ptr, mut row_idx, mut values) = (vec![0], Vec::new(), Vec::new());
+        for c in 0..n {
+            for (r, v) in column(c) {
+                row_idx.push(r);
+                values.push(v);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        CscMatrix {
+            nrows: n,
+            ncols: n,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
     /// 5-point Laplacian on an m x m grid plus `shift` on the diagonal (n = m^2, symmetric).
     fn laplacian(m: usize, shift: f64) -> CscMatrix {
-        let n = m * m;
-        let (mut col_ptr, mut row_idx, mut values) = (vec![0], Vec::new(), Vec::new());
-        for c in 0..n {
+        CscMatrix::square_from_columns(m * m, |c| {
             let (i, j) = (c / m, c % m);
             let mut col = vec![(c, 4.0 + shift)];
             if i > 0 {
@@ -589,19 +613,8 @@ mod tests {
                 col.push((c + m, -1.0));
             }
             col.sort_by_key(|e| e.0);
-            for (r, v) in col {
-                row_idx.push(r);
-                values.push(v);
-            }
-            col_ptr.push(row_idx.len());
-        }
-        CscMatrix {
-            nrows: n,
-            ncols: n,
-            col_ptr,
-            row_idx,
-            values,
-        }
+            col
+        })
     }
 
     fn residual(a: &CscMatrix, x: &[f64], b: &[f64]) -> f64 {

@@ -177,16 +177,10 @@ fn symmetric_iteration_matrix_is_honoured_with_bodies() {
 /// integrator and the reason.
 #[test]
 fn explicit_scheme_with_welded_bodies_and_refused_with_joints() {
-    use ancf_core::Constraints;
     let model = bar(1.0, Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap()));
     let mesh = model.mesh().clone();
     let (el, xi) = mesh.locate([1.1, 0.0, 0.0]).unwrap();
-    let face = ancf_core::loads::nodes_on_plane(&mesh, 0, 0.1).unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    for &nd in &face {
-        c.fix_node(nd, &[0]).unwrap();
-    }
-    let red = c.reduce().unwrap();
+    let red = common::fix_points_on_plane(&mesh, 0.1);
     let e0 = mesh.reference_state().to_vec();
     let dt = 0.5 * model.critical_step(&red, &e0).unwrap();
     let opts = DynamicOptions {
@@ -204,12 +198,7 @@ fn explicit_scheme_with_welded_bodies_and_refused_with_joints() {
         })
         .unwrap();
     let mut sys = MultibodySystem::new(&model, vec![body([0.0; 3])]).unwrap();
-    let mut rows = sys.fix_body(0).unwrap();
-    for &nd in &face {
-        let x = mesh.nodes()[nd];
-        rows.extend(sys.spherical(0, x, 0, x).unwrap());
-    }
-    let red2 = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let red2 = common::welded_to_fixed_body(&mut sys, &mesh, 0.1);
     let e1 = sys.initial_state();
     let v1 = vec![0.0; sys.n_full()];
     let mut tip_b = Vec::new();

@@ -79,11 +79,17 @@ fn timoshenko(p: f64, nu: f64) -> f64 {
 fn cantilever_tip_load_against_timoshenko() {
     let p = -1.0; // N: deflection ~ 4e-5 L, linear regime
     let exact = timoshenko(p, 0.0);
+    // (elements, the run, its relative tip error) on 2, 4, 8, 16 elements, r_X1 clamped or free
+    let refine = |full_clamp: bool| {
+        [2, 4, 8, 16].map(|n| {
+            let (_, _, run) = cantilever(n, 0.0, full_clamp, [0.0, 0.0, p]);
+            let err = ((run.deflection - exact) / exact).abs();
+            (n, run, err)
+        })
+    };
     let mut errs = Vec::new();
     let mut dofs = Vec::new();
-    for n in [2, 4, 8, 16] {
-        let (_, _, run) = cantilever(n, 0.0, true, [0.0, 0.0, p]);
-        let err = ((run.deflection - exact) / exact).abs();
+    for (n, run, err) in refine(true) {
         eprintln!(
             "full clamp n={n:2} dofs={:5} deflection={:.6e} exact={exact:.6e} rel.err={err:.3e}",
             run.dofs, run.deflection
@@ -110,9 +116,7 @@ fn cantilever_tip_load_against_timoshenko() {
     );
     assert!(errs[3] < 0.03, "finest error {:.3e}", errs[3]);
     let mut free = Vec::new();
-    for n in [2, 4, 8, 16] {
-        let (_, _, run) = cantilever(n, 0.0, false, [0.0, 0.0, p]);
-        let err = ((run.deflection - exact) / exact).abs();
+    for (n, run, err) in refine(false) {
         eprintln!(
             "r_X1 free n={n:2} deflection={:.6e} rel.err={err:.3e}",
             run.deflection

@@ -487,17 +487,7 @@ fn point_d_jump_of_a_smooth_field_falls_with_refinement() {
     let mut jumps = Vec::new();
     for n in [1usize, 2, 3, 6] {
         let mesh = Mesh::box_mesh([1.0; 3], [n; 3], ElementKind::TetAncf, [0.0; 3]).unwrap();
-        let dpn = mesh.dofs_per_node();
-        let mut e = mesh.reference_state().to_vec();
-        for (node, x) in mesh.nodes().iter().enumerate() {
-            let (r, f) = map(*x);
-            for i in 0..3 {
-                e[node * dpn + i] = r[i];
-                for j in 0..3 {
-                    e[node * dpn + 3 * (j + 1) + i] = f[(i, j)];
-                }
-            }
-        }
+        let e = nodal_state(&mesh, &map);
         let ((a, xa), (b, xb)) =
             ancf_core::probe::interface_pair(&mesh, d, None, Some([1.0, -1.0, 0.0])).unwrap();
         let (ra, fa) = mesh.evaluate(a, xa, &e).unwrap();

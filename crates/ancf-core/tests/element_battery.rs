@@ -141,24 +141,6 @@ fn nodal_interpolation_all_kinds() {
     }
 }
 
-/// Nodal data of a field p(X): positions and (ANCF kinds) gradients at the nodes.
-fn nodal_state(mesh: &Mesh, field: &dyn Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64>)) -> Vec<f64> {
-    let dpn = mesh.dofs_per_node();
-    let mut e = mesh.reference_state().to_vec();
-    for (n, x) in mesh.nodes().iter().enumerate() {
-        let (p, g) = field(*x);
-        for i in 0..3 {
-            e[dpn * n + i] = p[i];
-            if dpn == 12 {
-                for d in 0..3 {
-                    e[dpn * n + 3 + 3 * d + i] = g[(i, d)];
-                }
-            }
-        }
-    }
-    e
-}
-
 /// A random quadratic field and its gradient.
 fn quadratic_field(seed: u64) -> impl Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64>) {
     let mut r = rng(seed);

@@ -68,24 +68,21 @@ fn assert_bounded(mat: Arc<dyn Material>, cells: [usize; 3], dt: f64, t_end: f64
     assert!(bounded(emax, work), "energy {emax} vs work {work}");
 }
 
+/// [`assert_bounded`] on 8 bricks, 0.2 s at 1e-3 s.
+fn assert_bounded_bar(mat: Arc<dyn Material>) {
+    assert_bounded(mat, [8, 1, 1], 1e-3, 0.2);
+}
+
 #[test]
 fn stiff_material_e_times_1000() {
-    assert_bounded(
-        Arc::new(SaintVenantKirchhoff::new(1.2e9, 0.3, 1500.0).unwrap()),
-        [8, 1, 1],
-        1e-3,
-        0.2,
-    );
+    assert_bounded_bar(Arc::new(
+        SaintVenantKirchhoff::new(1.2e9, 0.3, 1500.0).unwrap(),
+    ));
 }
 
 #[test]
 fn nearly_incompressible_neo_hookean() {
-    assert_bounded(
-        Arc::new(NeoHookean::new(1.2e6, 0.49, 1500.0).unwrap()),
-        [8, 1, 1],
-        1e-3,
-        0.2,
-    );
+    assert_bounded_bar(Arc::new(NeoHookean::new(1.2e6, 0.49, 1500.0).unwrap()));
 }
 
 #[test]

@@ -397,16 +397,7 @@ fn hourglass_stiffness_stabilizes_the_mean_dilatation_column() {
     let mut previous = f64::INFINITY;
     for n in [4, 6] {
         let (s, _) = spectrum(n, Volumetric::MeanDilatationHourglass(0.2));
-        let neg = s.omega2.iter().filter(|w| **w < -1e-6).count();
-        let err = s.sloshing / omega1 - 1.0;
-        println!(
-            "hex8 {n}^3 Q1/P0 + hourglass 0.2: {neg} modes with omega^2 < 0 (min {:.3e}), \
-             sloshing {:.4} rad/s ({:+.2}%, overlap {:.2})",
-            s.omega2[0],
-            s.sloshing,
-            100.0 * err,
-            s.overlap
-        );
+        let (neg, err) = s.report(&format!("hex8 {n}^3 Q1/P0 + hourglass 0.2"), omega1);
         assert_eq!(neg, 0, "{n}^3: unstable modes left, min {}", s.omega2[0]);
         assert!(err.abs() < previous, "{n}^3: sloshing error {err}");
         previous = err.abs();

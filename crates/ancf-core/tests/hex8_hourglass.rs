@@ -255,16 +255,8 @@ fn hex8_default_is_stable_and_sloshing_converges() {
     let mut errs = Vec::new();
     for n in [4, 6, 8] {
         let s = spectrum(n, 0.0, hg);
-        let neg = s.omega2.iter().filter(|w| **w < NEG).count();
-        let err = s.sloshing / omega1() - 1.0;
-        println!(
-            "hex8 {n}^3 mixed_constant k_s 0 G_hg 1962 Pa: {neg} modes omega^2 < 0 (min {:.3e}), \
-             sloshing {:.4} rad/s ({:+.2}%, overlap {:.2})",
-            s.omega2[0],
-            s.sloshing,
-            100.0 * err,
-            s.overlap
-        );
+        let label = format!("hex8 {n}^3 mixed_constant k_s 0 G_hg 1962 Pa");
+        let (neg, err) = s.report(&label, omega1());
         assert_eq!(neg, 0, "{n}^3: unstable modes, min omega^2 {}", s.omega2[0]);
         assert!(
             s.overlap > 0.5,

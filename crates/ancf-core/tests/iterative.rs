@@ -33,6 +33,17 @@ fn bound(o: &DynamicOptions, steps: usize, scale: f64) -> f64 {
     10.0 * o.tolerance * (1.0 + scale) * steps as f64
 }
 
+/// 0.05 s under gravity at the step `dt`, with the direct solver.
+fn falling(dt: f64) -> DynamicOptions {
+    DynamicOptions {
+        dt,
+        t_end: 0.05,
+        gravity: Some([0.0, 0.0, -9.81]),
+        linear_solver: LinearSolverKind::Direct,
+        ..Default::default()
+    }
+}
+
 /// A soft SVK cube 4 x 2 x 2 bricks clamped at X1 = 0 falling under gravity: the Krylov path
 /// (CG) equals the direct one.
 #[test]
@@ -41,13 +52,7 @@ fn cg_matches_the_direct_solver_on_a_falling_block() {
     let mut c = Constraints::new(mesh.clone());
     c.clamp_plane(0, 0.0).unwrap();
     let red = c.reduce().unwrap();
-    let mut o = DynamicOptions {
-        dt: 2e-3,
-        t_end: 0.05,
-        gravity: Some([0.0, 0.0, -9.81]),
-        linear_solver: LinearSolverKind::Direct,
-        ..Default::default()
-    };
+    let mut o = falling(2e-3);
     let v0 = vec![0.0; m.n_dofs()];
     let (sd, ed) = run(&m, &red, &v0, &o);
     o.linear_solver = LinearSolverKind::Iterative;
@@ -107,13 +112,7 @@ fn bicgstab_matches_the_direct_solver_on_a_fluid_step() {
         v0[12 * k + 2] = -(pi * x[0]).cos() * (pi * x[2]).sin();
     }
     let v0 = red.expand_velocity(&red.project(&v0), 0.0);
-    let mut o = DynamicOptions {
-        dt: 5e-3,
-        t_end: 0.05,
-        gravity: Some([0.0, 0.0, -9.81]),
-        linear_solver: LinearSolverKind::Direct,
-        ..Default::default()
-    };
+    let mut o = falling(5e-3);
     let (sd, ed) = run(&m, &red, &v0, &o);
     o.linear_solver = LinearSolverKind::Iterative;
     let (si, ei) = run(&m, &red, &v0, &o);

@@ -52,32 +52,33 @@ fn rel_max(a: &[f64], b: &[f64]) -> f64 {
 /// projection, which differs by O(1) on these states) fails by orders of magnitude.
 #[test]
 fn mixed_forces_are_the_gradient_of_the_energy() {
-    for kind in KINDS {
-        for space in SPACES {
-            let m = model(small_mesh(kind), Arc::new(mixed(0.0, 1.0e4, 0.0, space)));
-            let e = random_state(m.mesh(), 0.05, 3);
-            let q = m.internal_forces(&e).unwrap();
-            let h = 1e-6;
-            let fd: Vec<f64> = (0..e.len())
-                .map(|i| {
-                    let (ep, em) = common::plus_minus(&e, i, h);
-                    (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h)
-                })
-                .collect();
-            let err = rel_max(&q, &fd);
-            // and the projection matters on this state: the penalty's forces differ
-            let pen = model(
-                small_mesh(kind),
-                Arc::new(NewtonianFluid::new(1000.0, 0.0, 1.0e4, 0.0).unwrap()),
-            );
-            let diff = rel_max(&q, &pen.internal_forces(&e).unwrap());
-            eprintln!("{kind:?} {space:?}: |Q - dU/de| / max|Q| = {err:.2e} (penalty differs by {diff:.2e})");
-            assert!(err < 1e-6, "{kind:?} {space:?}: {err:.2e}");
-            assert!(
-                diff > 1e-5,
-                "{kind:?} {space:?}: mixed = penalty ({diff:.2e})"
-            );
-        }
+    // every (kind, pressure space)
+    for (kind, space) in KINDS.into_iter().flat_map(|k| SPACES.map(|s| (k, s))) {
+        let m = model(small_mesh(kind), Arc::new(mixed(0.0, 1.0e4, 0.0, space)));
+        let e = random_state(m.mesh(), 0.05, 3);
+        let q = m.internal_forces(&e).unwrap();
+        let h = 1e-6;
+        let fd: Vec<f64> = (0..e.len())
+            .map(|i| {
+                let (ep, em) = common::plus_minus(&e, i, h);
+                (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h)
+            })
+            .collect();
+        let err = rel_max(&q, &fd);
+        // and the projection matters on this state: the penalty's forces differ
+        let pen = model(
+            small_mesh(kind),
+            Arc::new(NewtonianFluid::new(1000.0, 0.0, 1.0e4, 0.0).unwrap()),
+        );
+        let diff = rel_max(&q, &pen.internal_forces(&e).unwrap());
+        eprintln!(
+            "{kind:?} {space:?}: |Q - dU/de| / max|Q| = {err:.2e} (penalty differs by {diff:.2e})"
+        );
+        assert!(err < 1e-6, "{kind:?} {space:?}: {err:.2e}");
+        assert!(
+            diff > 1e-5,
+            "{kind:?} {space:?}: mixed = penalty ({diff:.2e})"
+        );
     }
 }
 

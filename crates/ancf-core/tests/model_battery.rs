@@ -19,6 +19,24 @@ fn meshes(kind: ElementKind) -> Vec<Mesh> {
     ]
 }
 
+/// The model of every kind and material of the battery on the kind's mesh `meshes(kind)[i]`
+/// (`mesh = Some(i)`) or on each of its meshes (`None`), with the kind and the material's name,
+/// in the loops' order (built one at a time).
+fn every_model(mesh: Option<usize>) -> impl Iterator<Item = (ElementKind, &'static str, Model)> {
+    ALL_KINDS.iter().flat_map(move |&kind| {
+        materials().into_iter().flat_map(move |(name, mat)| {
+            let mut all = meshes(kind);
+            let chosen = match mesh {
+                Some(i) => vec![all.remove(i)],
+                None => all,
+            };
+            chosen
+                .into_iter()
+                .map(move |m| (kind, name, model(m, mat.clone())))
+        })
+    })
+}
+
 /// M symmetric positive definite; the kinetic energy of a rigid translation v is 1/2 rho V |v|^2
 /// (exact: the position functions sum to one and the mass integrand is integrated exactly).
 #[test]
@@ -69,30 +87,23 @@ fn mass_matrix_spd_and_rigid_kinetic_energy() {
 /// E = 0 to round-off; the tolerance is relative to E * V / L, the force scale of unit strain.
 #[test]
 fn zero_force_under_rigid_motion() {
-    for &kind in ALL_KINDS {
-        for (name, mat) in materials() {
-            for mesh in meshes(kind) {
-                let m = model(mesh, mat.clone());
-                let scale = 1.0e6 * m.volume();
-                let e0 = m.mesh().reference_state().to_vec();
-                let f0 = m.internal_forces(&e0).unwrap();
-                assert!(
-                    norm(&f0) < 1e-10 * scale,
-                    "{kind:?}/{name}: reference force {}",
-                    norm(&f0)
-                );
-                assert!(m.strain_energy(&e0).unwrap().abs() < 1e-12 * scale);
-                let r = rotation([1.0, 2.0, 3.0], std::f64::consts::FRAC_PI_2);
-                let e = affine_state(m.mesh(), &e0, &r, [1.5, -0.3, 2.0]);
-                let f = m.internal_forces(&e).unwrap();
-                assert!(
-                    norm(&f) < 1e-9 * scale,
-                    "{kind:?}/{name}: rotated force {}",
-                    norm(&f)
-                );
-                assert!(m.strain_energy(&e).unwrap().abs() < 1e-10 * scale);
-            }
-        }
+    for (kind, name, m) in every_model(None) {
+        let scale = 1.0e6 * m.volume();
+        let e0 = m.mesh().reference_state().to_vec();
+        // no force (relative `f_tol`) and no energy (`w_tol`) in the state `e`
+        let unloaded = |e: &[f64], f_tol: f64, w_tol: f64, what: &str| {
+            let f = m.internal_forces(e).unwrap();
+            assert!(
+                norm(&f) < f_tol * scale,
+                "{kind:?}/{name}: {what} force {}",
+                norm(&f)
+            );
+            assert!(m.strain_energy(e).unwrap().abs() < w_tol * scale);
+        };
+        unloaded(&e0, 1e-10, 1e-12, "reference");
+        let r = rotation([1.0, 2.0, 3.0], std::f64::consts::FRAC_PI_2);
+        let e = affine_state(m.mesh(), &e0, &r, [1.5, -0.3, 2.0]);
+        unloaded(&e, 1e-9, 1e-10, "rotated");
     }
 }
 
@@ -100,26 +111,41 @@ fn zero_force_under_rigid_motion() {
 /// infinitesimal rotations); the seventh is well separated (> 1e-6 of the largest).
 #[test]
 fn six_rigid_modes_of_the_tangent() {
-    for &kind in ALL_KINDS {
-        for (name, mat) in materials() {
-            for mesh in meshes(kind) {
-                let m = model(mesh, mat.clone());
-                let k = m.tangent_stiffness(m.mesh().reference_state()).unwrap();
-                let ev = eigenvalues(&k);
-                let max = ev.last().unwrap().abs();
-                for (i, v) in ev.iter().take(6).enumerate() {
-                    assert!(
-                        v.abs() < 1e-10 * max,
-                        "{kind:?}/{name}: eigenvalue {i} = {v} (max {max})"
-                    );
-                }
-                assert!(
-                    ev[6] > 1e-6 * max,
-                    "{kind:?}/{name}: seventh eigenvalue {} too small",
-                    ev[6]
-                );
-            }
+    for (kind, name, m) in every_model(None) {
+        let k = m.tangent_stiffness(m.mesh().reference_state()).unwrap();
+        let ev = eigenvalues(&k);
+        let max = ev.last().unwrap().abs();
+        for (i, v) in ev.iter().take(6).enumerate() {
+            assert!(
+                v.abs() < 1e-10 * max,
+                "{kind:?}/{name}: eigenvalue {i} = {v} (max {max})"
+            );
         }
+        assert!(
+            ev[6] > 1e-6 * max,
+            "{kind:?}/{name}: seventh eigenvalue {} too small",
+            ev[6]
+        );
+    }
+}
+
+/// Column `j` of the dense matrix `d` (`label`, e.g. "Brick3843/svk: K") against the central
+/// differences `(fp - fm) / 2h` of the columns' function: every entry within `tol`.
+fn assert_fd_column(
+    label: &str,
+    d: &[Vec<f64>],
+    j: usize,
+    (fp, fm): (&[f64], &[f64]),
+    h: f64,
+    tol: f64,
+) {
+    for i in 0..fp.len() {
+        let fd = (fp[i] - fm[i]) / (2.0 * h);
+        assert!(
+            (fd - d[i][j]).abs() < tol,
+            "{label}[{i}][{j}] = {} vs FD {fd} (tolerance {tol})",
+            d[i][j]
+        );
     }
 }
 
@@ -127,28 +153,18 @@ fn six_rigid_modes_of_the_tangent() {
 /// (step 1e-6 relative; error ~1e-8 relative to |K|).
 #[test]
 fn tangent_matches_finite_differences() {
-    for &kind in ALL_KINDS {
-        for (name, mat) in materials() {
-            let mesh = meshes(kind).remove(1);
-            let m = model(mesh, mat.clone());
-            let e = random_state(m.mesh(), 0.05, 11);
-            let k = m.tangent_stiffness(&e).unwrap();
-            let kd = k.to_dense();
-            let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-            let h = 1e-6;
-            for j in 0..m.n_dofs() {
-                let (ep, em) = common::plus_minus(&e, j, h);
-                let fp = m.internal_forces(&ep).unwrap();
-                let fm = m.internal_forces(&em).unwrap();
-                for i in 0..m.n_dofs() {
-                    let fd = (fp[i] - fm[i]) / (2.0 * h);
-                    assert!(
-                        (fd - kd[i][j]).abs() < 1e-6 * kmax,
-                        "{kind:?}/{name}: K[{i}][{j}] = {} vs FD {fd} (max {kmax})",
-                        kd[i][j]
-                    );
-                }
-            }
+    for (kind, name, m) in every_model(Some(1)) {
+        let e = random_state(m.mesh(), 0.05, 11);
+        let k = m.tangent_stiffness(&e).unwrap();
+        let kd = k.to_dense();
+        let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+        let h = 1e-6;
+        for j in 0..m.n_dofs() {
+            let (ep, em) = common::plus_minus(&e, j, h);
+            let fp = m.internal_forces(&ep).unwrap();
+            let fm = m.internal_forces(&em).unwrap();
+            let label = format!("{kind:?}/{name}: K");
+            assert_fd_column(&label, &kd, j, (&fp, &fm), h, 1e-6 * kmax);
         }
     }
 }
@@ -156,24 +172,19 @@ fn tangent_matches_finite_differences() {
 /// The internal forces are the gradient of the strain energy (central differences).
 #[test]
 fn forces_are_the_energy_gradient() {
-    for &kind in ALL_KINDS {
-        for (name, mat) in materials() {
-            let mesh = meshes(kind).remove(0);
-            let m = model(mesh, mat.clone());
-            let e = random_state(m.mesh(), 0.05, 12);
-            let f = m.internal_forces(&e).unwrap();
-            let fmax = f.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            let h = 1e-6;
-            for j in 0..m.n_dofs() {
-                let (ep, em) = common::plus_minus(&e, j, h);
-                let fd =
-                    (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h);
-                assert!(
-                    (fd - f[j]).abs() < 1e-6 * fmax,
-                    "{kind:?}/{name}: f[{j}] = {} vs dU/de {fd}",
-                    f[j]
-                );
-            }
+    for (kind, name, m) in every_model(Some(0)) {
+        let e = random_state(m.mesh(), 0.05, 12);
+        let f = m.internal_forces(&e).unwrap();
+        let fmax = f.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let h = 1e-6;
+        for j in 0..m.n_dofs() {
+            let (ep, em) = common::plus_minus(&e, j, h);
+            let fd = (m.strain_energy(&ep).unwrap() - m.strain_energy(&em).unwrap()) / (2.0 * h);
+            assert!(
+                (fd - f[j]).abs() < 1e-6 * fmax,
+                "{kind:?}/{name}: f[{j}] = {} vs dU/de {fd}",
+                f[j]
+            );
         }
     }
 }
@@ -337,14 +348,8 @@ fn damping_matrix_matches_finite_differences_and_rigid_motion_is_free() {
                 let (vp, vm) = common::plus_minus(&v, j, h);
                 let fp = m.internal_forces_with_velocity(&e, Some(&vp)).unwrap();
                 let fm = m.internal_forces_with_velocity(&e, Some(&vm)).unwrap();
-                for i in 0..m.n_dofs() {
-                    let fd = (fp[i] - fm[i]) / (2.0 * h);
-                    assert!(
-                        (fd - cd[i][j]).abs() < 1e-9 * cmax,
-                        "{kind:?}/{name}: C[{i}][{j}] = {} vs FD {fd} (max {cmax})",
-                        cd[i][j]
-                    );
-                }
+                let label = format!("{kind:?}/{name}: C");
+                assert_fd_column(&label, &cd, j, (&fp, &fm), h, 1e-9 * cmax);
             }
             // the stiffness at fixed velocities, dQ(e, v)/de, with the viscous term F dS_v/dF
             // (not symmetric: the general kernel): central differences in e, truncation

@@ -103,14 +103,7 @@ fn rod_pendulum(theta0: f64, dt: f64, periods: f64, rho: f64) -> (f64, f64, f64,
     );
     let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
     let period_theory = 2.0 * std::f64::consts::PI * (i_end / (m * G * 0.5 * l)).sqrt();
-    let opts = DynamicOptions {
-        dt,
-        t_end: periods * period_theory,
-        rho_inf: rho,
-        gravity: Some([0.0, 0.0, -G]),
-        tolerance: 1e-12,
-        ..Default::default()
-    };
+    let opts = tight_under_gravity(dt, periods * period_theory, rho);
     let e0 = sys.initial_state();
     let v0 = vec![0.0; sys.n_full()];
     let o = sys.body_offset(0);
@@ -157,17 +150,45 @@ fn rigid_pendulum_large_amplitude_conserves_energy() {
     assert!(viol < 1e-9, "violation {viol}");
 }
 
+/// A 1 kg body at the origin, unrotated, its centre of mass there and its inertia 0.01 I.
+fn unit_body() -> RigidBody {
+    RigidBody {
+        mass: 1.0,
+        com: [0.0; 3],
+        inertia: Matrix3::identity() * 0.01,
+        position: [0.0; 3],
+        orientation: Matrix3::identity(),
+    }
+}
+
+/// `dt`, `t_end`, `rho_inf` under gravity, with Newton to 1e-12.
+fn tight_under_gravity(dt: f64, t_end: f64, rho_inf: f64) -> DynamicOptions {
+    DynamicOptions {
+        dt,
+        t_end,
+        rho_inf,
+        gravity: Some([0.0, 0.0, -G]),
+        tolerance: 1e-12,
+        ..Default::default()
+    }
+}
+
+/// The paper's soft Neo-Hookean bar, 1 x 0.2 x 0.2 m in 2 bricks, its corner at `origin`.
+fn soft_bar_at(origin: [f64; 3]) -> (Arc<Mesh>, Model) {
+    common::bar_at(
+        [1.0, 0.2, 0.2],
+        [2, 1, 1],
+        origin,
+        common::paper_neo_hookean(),
+    )
+}
+
 /// A soft bar hanging from a free-swinging rigid body (revolute to ground about X2) through four
 /// spherical joints at the corners of its end face, under gravity: runs, the joints and rigidity
 /// hold, energy is bounded by the work of gravity (numerical damping rho_inf = 0.8).
 #[test]
 fn soft_bar_on_a_swinging_body() {
-    let (_, model) = common::bar_at(
-        [1.0, 0.2, 0.2],
-        [2, 1, 1],
-        [0.1, -0.1, -0.1],
-        common::paper_neo_hookean(),
-    );
+    let (_, model) = soft_bar_at([0.1, -0.1, -0.1]);
     let inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 0.01));
     let body = RigidBody {
         mass: 1.0,
@@ -340,14 +361,7 @@ fn double_pendulum_conserves_energy() {
         .unwrap(),
     );
     let red = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
-    let opts = DynamicOptions {
-        dt: 1e-3,
-        t_end: 2.0,
-        rho_inf: 1.0,
-        gravity: Some([0.0, 0.0, -G]),
-        tolerance: 1e-12,
-        ..Default::default()
-    };
+    let opts = tight_under_gravity(1e-3, 2.0, 1.0);
     let e0 = sys.initial_state();
     let v0 = vec![0.0; sys.n_full()];
     let (mut wmax, mut dev, mut viol): (f64, f64, f64) = (0.0, 0.0, 0.0);
@@ -375,28 +389,10 @@ fn double_pendulum_conserves_energy() {
 /// prescribed (fixed) positions, and the body does not move.
 #[test]
 fn fixed_body_matches_fixed_points() {
-    use ancf_core::Constraints;
-    let (mesh, model) = common::bar_at(
-        [1.0, 0.2, 0.2],
-        [2, 1, 1],
-        [0.0, -0.1, -0.1],
-        common::paper_neo_hookean(),
-    );
-    let opts = DynamicOptions {
-        dt: 2e-3,
-        t_end: 0.2,
-        rho_inf: 0.8,
-        gravity: Some([0.0, 0.0, -G]),
-        tolerance: 1e-12,
-        ..Default::default()
-    };
+    let (mesh, model) = soft_bar_at([0.0, -0.1, -0.1]);
+    let opts = tight_under_gravity(2e-3, 0.2, 0.8);
     let (el, xi) = mesh.locate([1.0, 0.0, 0.0]).unwrap();
-    let corners = ancf_core::loads::nodes_on_plane(&mesh, 0, 0.0).unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    for &nd in &corners {
-        c.fix_node(nd, &[0]).unwrap();
-    }
-    let red = c.reduce().unwrap();
+    let red = common::fix_points_on_plane(&mesh, 0.0);
     let e0 = mesh.reference_state().to_vec();
     let tip_a = bar_history(
         &model,
@@ -406,39 +402,23 @@ fn fixed_body_matches_fixed_points() {
         &opts,
         (el, xi),
     );
-    let body = RigidBody {
-        mass: 1.0,
-        com: [0.0; 3],
-        inertia: Matrix3::identity() * 0.01,
-        position: [0.0; 3],
-        orientation: Matrix3::identity(),
-    };
+    let body = unit_body();
     let mut sys = MultibodySystem::new(&model, vec![body]).unwrap();
-    let mut rows = sys.fix_body(0).unwrap();
-    for &nd in &corners {
-        let x = mesh.nodes()[nd];
-        rows.extend(sys.spherical(0, x, 0, x).unwrap());
-    }
-    let red2 = Reduction::new(sys.n_full(), &rows, 1e-10).unwrap();
+    let red2 = common::welded_to_fixed_body(&mut sys, &mesh, 0.0);
     let e1 = sys.initial_state();
     let o = sys.body_offset(0);
     let mut tip_b = Vec::new();
     let mut moved: f64 = 0.0;
-    sys.simulate(
-        &red2,
-        &e1,
-        &vec![0.0; sys.n_full()],
-        &opts,
-        &mut |_, e, _| {
-            tip_b.push(mesh.evaluate(el, xi, &e[..mesh.n_dofs()])?.0);
-            moved = moved.max(
-                (0..12)
-                    .map(|k| (e[o + k] - e1[o + k]).abs())
-                    .fold(0.0, f64::max),
-            );
-            Ok(())
-        },
-    )
+    let v1 = vec![0.0; sys.n_full()];
+    sys.simulate(&red2, &e1, &v1, &opts, &mut |_, e, _| {
+        tip_b.push(mesh.evaluate(el, xi, &e[..mesh.n_dofs()])?.0);
+        moved = moved.max(
+            (0..12)
+                .map(|k| (e[o + k] - e1[o + k]).abs())
+                .fold(0.0, f64::max),
+        );
+        Ok(())
+    })
     .unwrap();
     let diff = largest_distance(&tip_a, &tip_b);
     assert!(moved < 1e-14, "the welded body moved by {moved}");
@@ -508,14 +488,7 @@ fn welded_composite_pendulum_and_spherical_pivot() {
         } else {
             2.0 * std::f64::consts::PI * ((ma * l * l / 3.0) / (ma * G * 0.5 * l)).sqrt()
         };
-        let opts = DynamicOptions {
-            dt: period / 400.0,
-            t_end: 3.0 * period,
-            rho_inf: 1.0,
-            gravity: Some([0.0, 0.0, -G]),
-            tolerance: 1e-12,
-            ..Default::default()
-        };
+        let opts = tight_under_gravity(period / 400.0, 3.0 * period, 1.0);
         let e0 = sys.initial_state();
         let o = sys.body_offset(0);
         let (mut xs, mut viol, mut rel) = (Vec::new(), 0.0f64, 0.0f64);
@@ -574,13 +547,7 @@ fn weld_errors_name_the_bodies() {
     let mesh =
         Arc::new(Mesh::box_mesh([0.1; 3], [1, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap());
     let model = Model::new(mesh, Arc::new(NeoHookean::new(1e6, 0.3, 1000.0).unwrap())).unwrap();
-    let b = RigidBody {
-        mass: 1.0,
-        com: [0.0; 3],
-        inertia: Matrix3::identity() * 0.01,
-        position: [0.0; 3],
-        orientation: Matrix3::identity(),
-    };
+    let b = unit_body();
     let mut sys = MultibodySystem::new(&model, vec![b.clone(), b.clone(), b]).unwrap();
     sys.weld(0, 1).unwrap();
     sys.weld(1, 2).unwrap();

@@ -28,7 +28,7 @@ mod slosh;
 
 use ancf_core::{ElementKind, Incompressibility, Material, Mesh, NewtonianFluid, PressureSpace};
 use slosh::{
-    eigen_omega, fit_sine, hydrostatic_state, omega_compressible, omega_theory, slosh_run,
+    eigen_omega, fit_sine, fit_slosh, hydrostatic_state, omega_compressible, omega_theory,
     slosh_signal, tank, tank_on,
 };
 use std::sync::Arc;
@@ -50,7 +50,7 @@ fn omega(cells: usize, k: f64, inc: Incompressibility) -> f64 {
     let (m, red) = tank(ElementKind::Brick3843, cells, fluid(k, inc));
     let t_end = 2.0 * 2.0 * std::f64::consts::PI / omega_theory(1.0);
     let e0 = hydrostatic_state(&m, k, 1.0);
-    let (w, rel, s) = slosh_run(&m, &red, &e0, A, DT, t_end, RHO_INF).unwrap();
+    let (w, rel, s) = fit_slosh(slosh_signal(&m, &red, &e0, A, DT, t_end, RHO_INF).unwrap());
     let th = omega_theory(1.0);
     eprintln!(
         "{cells}^3 bricks, {} k = {k:.0e}: omega_1 = {w:.5} rad/s ({:+.3}% vs {th:.5}), fit rms {rel:.1e}; {} steps, {} Newton iterations, {:.1} s",

@@ -26,7 +26,7 @@
 //! (see [`crate::element`]). The 32 functions span the monomials of Eq. A.6 (a complete cubic plus
 //! 12 higher terms), so any cubic field is reproduced exactly.
 
-use super::{Domain, Element, ElementInfo, ElementKind, Face, FaceShape};
+use super::{Domain, Element, ElementInfo, ElementKind, Face, D1, D2};
 use crate::quadrature::{gauss_cube, QuadratureRule};
 
 /// The 96-DOF ANCF solid element.
@@ -45,48 +45,12 @@ pub(super) const NODES: [[f64; 3]; 8] = [
 ];
 
 pub(super) static FACES: [Face; 6] = [
-    Face {
-        nodes: &[0, 3, 7, 4],
-        shape: FaceShape::Quad {
-            axis: 0,
-            value: 0.0,
-        },
-    },
-    Face {
-        nodes: &[1, 2, 6, 5],
-        shape: FaceShape::Quad {
-            axis: 0,
-            value: 1.0,
-        },
-    },
-    Face {
-        nodes: &[0, 1, 5, 4],
-        shape: FaceShape::Quad {
-            axis: 1,
-            value: 0.0,
-        },
-    },
-    Face {
-        nodes: &[3, 2, 6, 7],
-        shape: FaceShape::Quad {
-            axis: 1,
-            value: 1.0,
-        },
-    },
-    Face {
-        nodes: &[0, 1, 2, 3],
-        shape: FaceShape::Quad {
-            axis: 2,
-            value: 0.0,
-        },
-    },
-    Face {
-        nodes: &[4, 5, 6, 7],
-        shape: FaceShape::Quad {
-            axis: 2,
-            value: 1.0,
-        },
-    },
+    Face::quad(&[0, 3, 7, 4], 0, 0.0),
+    Face::quad(&[1, 2, 6, 5], 0, 1.0),
+    Face::quad(&[0, 1, 5, 4], 1, 0.0),
+    Face::quad(&[3, 2, 6, 7], 1, 1.0),
+    Face::quad(&[0, 1, 2, 3], 2, 0.0),
+    Face::quad(&[4, 5, 6, 7], 2, 1.0),
 ];
 
 /// (value, first, second derivative) of the linear factor.
@@ -133,30 +97,20 @@ fn product(f: [[f64; 3]; 3]) -> (f64, [f64; 3], [f64; 6]) {
     (v, g, h)
 }
 
-pub(super) static INFO: ElementInfo = ElementInfo {
-    kind: ElementKind::Brick3843,
-    name: "brick",
-    aliases: &["brick3843", "Brick3843"],
-    slots: 4,
-    nodes: &NODES,
-    faces: &FACES,
-    domain: Domain::Cube,
-    vtk_cell: 12,
-    meshio_cell: "hexahedron",
-};
+static INFO: ElementInfo = ElementInfo::on(
+    Domain::Cube,
+    ElementKind::Brick3843,
+    "brick",
+    &["brick3843", "Brick3843"],
+    4,
+);
 
 impl Element for Brick3843 {
     fn info(&self) -> &'static ElementInfo {
         &INFO
     }
 
-    fn eval(
-        &self,
-        xi: [f64; 3],
-        n: &mut [f64],
-        d1: &mut [[f64; 3]],
-        mut d2: Option<&mut [[f64; 6]]>,
-    ) {
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [D1], mut d2: Option<&mut [D2]>) {
         debug_assert!(n.len() >= 32 && d1.len() >= 32);
         for (k, nk) in NODES.iter().enumerate() {
             let l = [lin(xi[0], nk[0]), lin(xi[1], nk[1]), lin(xi[2], nk[2])];

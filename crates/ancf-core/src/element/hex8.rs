@@ -16,8 +16,8 @@
 //! rule would leave 12 hourglass modes per element. With no gradient coordinates, gradient and
 //! curvature continuity are refused by name and a slip wall holds only the normal position.
 
-use super::brick3843::{FACES, NODES};
-use super::{Domain, Element, ElementInfo, ElementKind};
+use super::brick3843::NODES;
+use super::{Domain, Element, ElementInfo, ElementKind, D1, D2};
 use crate::quadrature::{gauss_cube, QuadratureRule};
 
 /// The 24-DOF trilinear brick.
@@ -34,30 +34,14 @@ fn lin(t: f64, tk: f64) -> [f64; 2] {
     }
 }
 
-static INFO: ElementInfo = ElementInfo {
-    kind: ElementKind::Hex8,
-    name: "hex8",
-    aliases: &["Hex8"],
-    slots: 1,
-    nodes: &NODES,
-    faces: &FACES,
-    domain: Domain::Cube,
-    vtk_cell: 12,
-    meshio_cell: "hexahedron",
-};
+static INFO: ElementInfo = ElementInfo::on(Domain::Cube, ElementKind::Hex8, "hex8", &["Hex8"], 1);
 
 impl Element for Hex8 {
     fn info(&self) -> &'static ElementInfo {
         &INFO
     }
 
-    fn eval(
-        &self,
-        xi: [f64; 3],
-        n: &mut [f64],
-        d1: &mut [[f64; 3]],
-        mut d2: Option<&mut [[f64; 6]]>,
-    ) {
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [D1], mut d2: Option<&mut [D2]>) {
         debug_assert!(n.len() >= 8 && d1.len() >= 8);
         for (k, nk) in NODES.iter().enumerate() {
             let [a, b, c] = [lin(xi[0], nk[0]), lin(xi[1], nk[1]), lin(xi[2], nk[2])];

@@ -28,6 +28,12 @@ pub const MAX_FUNCS: usize = 32;
 /// Index pairs of the second derivatives, Voigt order: 00, 11, 22, 12, 02, 01.
 pub const D2_PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (1, 2), (0, 2), (0, 1)];
 
+/// One shape function's first derivatives in the parameters, `d/dxi_j`.
+pub type D1 = [f64; 3];
+
+/// One shape function's second derivatives in the parameters, Voigt order ([`D2_PAIRS`]).
+pub type D2 = [f64; 6];
+
 /// Voigt index of the pair (i, j) (symmetric).
 pub fn d2_index(i: usize, j: usize) -> usize {
     match (i.min(j), i.max(j)) {
@@ -143,6 +149,28 @@ pub struct Face {
     pub shape: FaceShape,
 }
 
+impl Face {
+    /// The face `xi[axis] = value` of the unit cube through the local `nodes`.
+    pub(crate) const fn quad(nodes: &'static [usize], axis: usize, value: f64) -> Face {
+        Face {
+            nodes,
+            shape: FaceShape::Quad { axis, value },
+        }
+    }
+
+    /// The triangle through the local `nodes`, its corners their parameters in `node_params`.
+    pub(crate) const fn triangle(nodes: &'static [usize; 3], node_params: &[[f64; 3]]) -> Face {
+        Face {
+            nodes,
+            shape: FaceShape::Triangle([
+                node_params[nodes[0]],
+                node_params[nodes[1]],
+                node_params[nodes[2]],
+            ]),
+        }
+    }
+}
+
 /// A face quadrature point: parameters, the two parameter-space tangents and the weight
 /// (`dA = |J_o t1 x J_o t2| w`).
 #[derive(Debug, Clone, Copy)]
@@ -253,6 +281,35 @@ pub struct ElementInfo {
     pub meshio_cell: &'static str,
 }
 
+impl ElementInfo {
+    /// The table of a kind on `domain` with `slots` functions per node: the domain fixes the
+    /// nodes, the faces and the output cell types (the brick and hex8 share them, as do the
+    /// three tetrahedra).
+    pub(crate) const fn on(
+        domain: Domain,
+        kind: ElementKind,
+        name: &'static str,
+        aliases: &'static [&'static str],
+        slots: usize,
+    ) -> ElementInfo {
+        let (nodes, faces, vtk_cell, meshio_cell): (&[[f64; 3]], &[Face], u8, &str) = match domain {
+            Domain::Cube => (&brick3843::NODES, &brick3843::FACES, 12, "hexahedron"),
+            Domain::Tetrahedron => (&tet_ancf::TET_NODES, &tet_ancf::TET_FACES, 10, "tetra"),
+        };
+        ElementInfo {
+            kind,
+            name,
+            aliases,
+            slots,
+            nodes,
+            faces,
+            domain,
+            vtk_cell,
+            meshio_cell,
+        }
+    }
+}
+
 /// Interpolation on a reference parameter domain.
 pub trait Element: Send + Sync + std::fmt::Debug {
     /// The kind's table: names, nodes, faces, domain, output cell types.
@@ -279,7 +336,7 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     }
     /// Shape function values `n[a]`, first derivatives `d1[a][j] = dN_a/dxi_j` and, if asked,
     /// second derivatives `d2[a][v]` in Voigt order ([`D2_PAIRS`]). Function `a = slots*k + s`.
-    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [[f64; 3]], d2: Option<&mut [[f64; 6]]>);
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [D1], d2: Option<&mut [D2]>);
     /// The default quadrature rule.
     fn default_rule(&self) -> QuadratureRule;
     /// Whether `xi` lies in the reference domain (with tolerance).

@@ -2,37 +2,22 @@
 //! Shape functions are the volume coordinates `N_k = L_k` (Eq. A.3 in closed form); same reference
 //! domain and node order as [`super::TetAncf`]. F is constant in each element.
 
-use super::tet_ancf::{to_params, volume_coords, TET_FACES, TET_NODES};
-use super::{Domain, Element, ElementInfo, ElementKind};
+use super::tet_ancf::{to_params, volume_coords};
+use super::{Domain, Element, ElementInfo, ElementKind, D1, D2};
 use crate::quadrature::{keast_degree2, QuadratureRule};
 
 /// The linear tetrahedron.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Tet4;
 
-static INFO: ElementInfo = ElementInfo {
-    kind: ElementKind::Tet4,
-    name: "tet4",
-    aliases: &["Tet4"],
-    slots: 1,
-    nodes: &TET_NODES,
-    faces: &TET_FACES,
-    domain: Domain::Tetrahedron,
-    vtk_cell: 10,
-    meshio_cell: "tetra",
-};
+static INFO: ElementInfo =
+    ElementInfo::on(Domain::Tetrahedron, ElementKind::Tet4, "tet4", &["Tet4"], 1);
 
 impl Element for Tet4 {
     fn info(&self) -> &'static ElementInfo {
         &INFO
     }
-    fn eval(
-        &self,
-        xi: [f64; 3],
-        n: &mut [f64],
-        d1: &mut [[f64; 3]],
-        mut d2: Option<&mut [[f64; 6]]>,
-    ) {
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [D1], mut d2: Option<&mut [D2]>) {
         let l = volume_coords(xi);
         for k in 0..4 {
             n[k] = l[k];

@@ -28,7 +28,7 @@
 //! field D != 0 and only `c_f = 1/12` gives the exact face point: **the paper's element
 //! reproduces exactly the affine fields, the variant every quadratic field** (tested).
 
-use super::{Domain, Element, ElementInfo, ElementKind, Face, FaceShape};
+use super::{Domain, Element, ElementInfo, ElementKind, Face, D1, D2};
 use crate::quadrature::{keast_degree6, QuadratureRule};
 
 /// Which face-point rule.
@@ -55,23 +55,12 @@ pub(crate) const TET_NODES: [[f64; 3]; 4] = [
     [0.0, 0.0, 1.0],
 ];
 
+/// The faces, each opposite the node it leaves out; their corners are the nodes' parameters.
 pub(crate) static TET_FACES: [Face; 4] = [
-    Face {
-        nodes: &[1, 2, 3],
-        shape: FaceShape::Triangle([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
-    },
-    Face {
-        nodes: &[0, 2, 3],
-        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
-    },
-    Face {
-        nodes: &[0, 1, 3],
-        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
-    },
-    Face {
-        nodes: &[0, 1, 2],
-        shape: FaceShape::Triangle([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
-    },
+    Face::triangle(&[1, 2, 3], &TET_NODES),
+    Face::triangle(&[0, 2, 3], &TET_NODES),
+    Face::triangle(&[0, 1, 3], &TET_NODES),
+    Face::triangle(&[0, 1, 2], &TET_NODES),
 ];
 
 /// Volume coordinates of the parameters.
@@ -107,28 +96,21 @@ impl TetAncf {
     }
 }
 
-/// The table of an ANCF tetrahedron kind (the two variants differ only in their names).
-const fn info(
-    kind: ElementKind,
-    name: &'static str,
-    aliases: &'static [&'static str],
-) -> ElementInfo {
-    ElementInfo {
-        kind,
-        name,
-        aliases,
-        slots: 4,
-        nodes: &TET_NODES,
-        faces: &TET_FACES,
-        domain: Domain::Tetrahedron,
-        vtk_cell: 10,
-        meshio_cell: "tetra",
-    }
-}
-
 static INFO: [ElementInfo; 2] = [
-    info(ElementKind::TetAncf, "ancf_tet", &["TetAncf"]),
-    info(ElementKind::TetAncfQp, "ancf_tet_qp", &["TetAncfQp"]),
+    ElementInfo::on(
+        Domain::Tetrahedron,
+        ElementKind::TetAncf,
+        "ancf_tet",
+        &["TetAncf"],
+        4,
+    ),
+    ElementInfo::on(
+        Domain::Tetrahedron,
+        ElementKind::TetAncfQp,
+        "ancf_tet_qp",
+        &["TetAncfQp"],
+        4,
+    ),
 ];
 
 impl Element for TetAncf {
@@ -138,13 +120,7 @@ impl Element for TetAncf {
             TetVariant::QuadraticPrecision => &INFO[1],
         }
     }
-    fn eval(
-        &self,
-        xi: [f64; 3],
-        n: &mut [f64],
-        d1: &mut [[f64; 3]],
-        mut d2: Option<&mut [[f64; 6]]>,
-    ) {
+    fn eval(&self, xi: [f64; 3], n: &mut [f64], d1: &mut [D1], mut d2: Option<&mut [D2]>) {
         let l = volume_coords(xi);
         let c = self.c();
         for k in 0..4 {

@@ -337,3 +337,49 @@ pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
 }
+
+/// Nodal data of a field p(X): positions and (ANCF kinds) gradients at the nodes.
+pub fn nodal_state(
+    mesh: &Mesh,
+    field: &dyn Fn([f64; 3]) -> (Vector3<f64>, Matrix3<f64>),
+) -> Vec<f64> {
+    let dpn = mesh.dofs_per_node();
+    let mut e = mesh.reference_state().to_vec();
+    for (n, x) in mesh.nodes().iter().enumerate() {
+        let (p, g) = field(*x);
+        for i in 0..3 {
+            e[dpn * n + i] = p[i];
+            if dpn == 12 {
+                for d in 0..3 {
+                    e[dpn * n + 3 + 3 * d + i] = g[(i, d)];
+                }
+            }
+        }
+    }
+    e
+}
+
+/// The reduction with the positions (slot 0: the node points) of the nodes on the plane
+/// `X1 = x1` fixed, gradients free: the plane's points held as by welded bodies.
+pub fn fix_points_on_plane(mesh: &Arc<Mesh>, x1: f64) -> ancf_core::Reduction {
+    let mut c = ancf_core::Constraints::new(mesh.clone());
+    for &nd in &ancf_core::loads::nodes_on_plane(mesh, 0, x1).unwrap() {
+        c.fix_node(nd, &[0]).unwrap();
+    }
+    c.reduce().unwrap()
+}
+
+/// The same hold as [`fix_points_on_plane`] through body 0 of `sys`: the body fixed and the
+/// points of the nodes on the plane `X1 = x1` joined to it by spherical joints where they are.
+pub fn welded_to_fixed_body(
+    sys: &mut ancf_core::multibody::MultibodySystem<'_>,
+    mesh: &Mesh,
+    x1: f64,
+) -> ancf_core::Reduction {
+    let mut rows = sys.fix_body(0).unwrap();
+    for &nd in &ancf_core::loads::nodes_on_plane(mesh, 0, x1).unwrap() {
+        let x = mesh.nodes()[nd];
+        rows.extend(sys.spherical(0, x, 0, x).unwrap());
+    }
+    ancf_core::Reduction::new(sys.n_full(), &rows, 1e-10).unwrap()
+}

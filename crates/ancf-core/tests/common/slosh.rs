@@ -176,28 +176,21 @@ pub fn fit_sine(t: &[f64], s: &[f64], w_lo: f64, w_hi: f64) -> (f64, f64, f64) {
     (w, amp, (r / var).sqrt())
 }
 
-/// One free-sloshing run from the rest state `e0` (the hydrostatic state) plus the first mode
-/// of amplitude `a`, `t_end` at `dt`.
-/// The signal is the first surface mode's amplitude, `s(t) = sum_n w_n cos(pi X1_n) x3_n(t)`
+/// The first-mode frequency of a free-sloshing run of [`slosh_signal`], fitted to its signal:
+/// the first surface mode's amplitude, `s(t) = sum_n w_n cos(pi X1_n) x3_n(t)`
 /// over the surface nodes (trapezoid weights in X1), which filters the other standing waves
 /// (cos(n pi X1) are orthogonal under those weights) and the bulk compression ripple. Returns
 /// the fitted omega, the fit's relative rms residual, the run summary.
-pub fn slosh_run(
-    m: &Model,
-    red: &Reduction,
-    e0: &[f64],
-    a: f64,
-    dt: f64,
-    t_end: f64,
-    rho_inf: f64,
-) -> ancf_core::Result<(f64, f64, ancf_core::integrator::DynamicSummary)> {
-    let (ts, ss, summary) = slosh_signal(m, red, e0, a, dt, t_end, rho_inf)?;
+pub fn fit_slosh(
+    (ts, ss, summary): (Vec<f64>, Vec<f64>, ancf_core::integrator::DynamicSummary),
+) -> (f64, f64, ancf_core::integrator::DynamicSummary) {
     let w0 = omega_theory(1.0);
     let (w, _, rel) = fit_sine(&ts, &ss, 0.8 * w0, 1.2 * w0);
-    Ok((w, rel, summary))
+    (w, rel, summary)
 }
 
-/// The run of [`slosh_run`]: the times, the first surface mode's amplitude, the summary.
+/// One free-sloshing run from the rest state `e0` (the hydrostatic state) plus the first mode
+/// of amplitude `a`, `t_end` at `dt`, for [`fit_slosh`]: the times, the first surface mode's amplitude, the summary.
 pub fn slosh_signal(
     m: &Model,
     red: &Reduction,

@@ -70,6 +70,25 @@ pub struct Spectrum {
     pub overlap: f64,
 }
 
+impl Spectrum {
+    /// Print under `label` the modes with omega^2 < -1e-6 (unstable beyond round-off), the
+    /// smallest omega^2 and the sloshing mode against the theory's `omega1`; (that count, the
+    /// sloshing frequency's relative error).
+    pub fn report(&self, label: &str, omega1: f64) -> (usize, f64) {
+        let neg = self.omega2.iter().filter(|w| **w < -1e-6).count();
+        let err = self.sloshing / omega1 - 1.0;
+        println!(
+            "{label}: {neg} modes with omega^2 < 0 (min {:.3e}), \
+             sloshing {:.4} rad/s ({:+.2}%, overlap {:.2})",
+            self.omega2[0],
+            self.sloshing,
+            100.0 * err,
+            self.overlap
+        );
+        (neg, err)
+    }
+}
+
 /// How the mode most like the target is picked.
 #[derive(Clone, Copy, PartialEq)]
 pub enum Closest {
