@@ -34,6 +34,7 @@
 //! DIR` continues it bitwise identical to the uninterrupted run ([`ancf_core::checkpoint`]).
 //! The files are written by [`ancf_core::output::run_files`], as Python's `Scene.run` writes them.
 
+use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::Scene;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -85,6 +86,22 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
         args: Vec<String>,
     },
+}
+
+/// `res`, after writing the failure summary into `out` if it is an error (a note on stderr if
+/// even that cannot be written): the end of `ancf scan` and `ancf sweep`.
+pub(crate) fn with_failure_summary(
+    scene: &Path,
+    out: &Path,
+    res: Result<(), String>,
+) -> Result<(), String> {
+    if let Err(msg) = &res {
+        let name = scene.display().to_string();
+        if let Err(e) = write_failure_summary(out, &name, RunStatus::Failed, msg) {
+            eprintln!("ancf: could not write the failure summary: {e}");
+        }
+    }
+    res
 }
 
 /// What the Rust binary says to `ancf report` (exit code 2): the command is the Python

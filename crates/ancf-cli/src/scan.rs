@@ -18,7 +18,6 @@
 use crate::load;
 use crate::plot::{loglog_svg, Point, Series};
 use ancf_core::output::probe::interface_pair;
-use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::{ProbeKind, Scene};
 use std::path::{Path, PathBuf};
 
@@ -250,23 +249,7 @@ fn cells_of(values: &[Option<f64>]) -> String {
 /// Run the scan; a failure before the runs (bad arguments, a scene that does not parse) leaves
 /// `summary.json` with `"status": "failed"`, as `ancf sweep` does.
 pub(crate) fn scan(a: ScanArgs) -> Result<(), String> {
-    with_failure_summary(&a.scene, &a.out, scan_runs(&a))
-}
-
-/// `res`, after writing the failure summary into `out` if it is an error (a note on stderr if
-/// even that cannot be written): the end of `ancf scan` and `ancf sweep`.
-pub(crate) fn with_failure_summary(
-    scene: &Path,
-    out: &Path,
-    res: Result<(), String>,
-) -> Result<(), String> {
-    if let Err(msg) = &res {
-        let name = scene.display().to_string();
-        if let Err(e) = write_failure_summary(out, &name, RunStatus::Failed, msg) {
-            eprintln!("ancf: could not write the failure summary: {e}");
-        }
-    }
-    res
+    crate::with_failure_summary(&a.scene, &a.out, scan_runs(&a))
 }
 
 fn scan_runs(a: &ScanArgs) -> Result<(), String> {

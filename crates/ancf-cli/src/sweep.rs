@@ -120,7 +120,7 @@ fn check_steps(a: &SweepArgs) -> Result<(), String> {
 /// `"status": "failed"` and the error, as `ancf run` does (the CSV and SVG are written only by a
 /// sweep that finished).
 pub(crate) fn sweep(a: SweepArgs) -> Result<(), String> {
-    crate::scan::with_failure_summary(&a.scene, &a.out, sweep_runs(&a))
+    crate::with_failure_summary(&a.scene, &a.out, sweep_runs(&a))
 }
 
 fn sweep_runs(a: &SweepArgs) -> Result<(), String> {
