@@ -18,9 +18,8 @@
 use crate::load;
 use crate::plot::{loglog_svg, Point, Series};
 use ancf_core::output::probe::interface_pair;
-use ancf_core::output::run_files::{write_failure_summary, RunStatus};
 use ancf_core::scene::{ProbeKind, Scene};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The options of `ancf scan`.
 #[derive(clap::Args)]
@@ -250,14 +249,7 @@ fn cells_of(values: &[Option<f64>]) -> String {
 /// Run the scan; a failure before the runs (bad arguments, a scene that does not parse) leaves
 /// `summary.json` with `"status": "failed"`, as `ancf sweep` does.
 pub(crate) fn scan(a: ScanArgs) -> Result<(), String> {
-    let res = scan_runs(&a);
-    if let Err(msg) = &res {
-        let name = a.scene.display().to_string();
-        if let Err(e) = write_failure_summary(&a.out, &name, RunStatus::Failed, msg) {
-            eprintln!("ancf: could not write the failure summary: {e}");
-        }
-    }
-    res
+    crate::with_failure_summary(&a.scene, &a.out, scan_runs(&a))
 }
 
 fn scan_runs(a: &ScanArgs) -> Result<(), String> {
@@ -527,7 +519,7 @@ fn scan_mesh(
 /// The two log-log plots: the largest jump and the wall time against the value (or the number
 /// of elements).
 fn write_plots(
-    out: &std::path::Path,
+    out: &Path,
     stem: &str,
     t_end: f64,
     ladder: &Ladder,

@@ -3,7 +3,11 @@
 
 mod common;
 
-use common::{bin, failure, run, run_error, scene, scene_path, summary, tmp, write};
+use std::path::{Path, PathBuf};
+
+use common::{
+    bin, csv_rows, failure, run, run_error, scene, scene_path, summary, sweep, tmp, write,
+};
 
 fn scene_text() -> String {
     scene("cantilever")
@@ -36,27 +40,38 @@ fn cantilever_scene_runs_and_matches_beam_theory() {
     assert!(s["newton_iterations"].as_u64().unwrap() >= 4);
 }
 
+/// `ancf run` of the scene `text` (in the fresh folder `tag`), which must fail; its
+/// summary.json, which must say "failed", and its output folder.
+fn failed_run(tag: &str, text: &str) -> (serde_json::Value, PathBuf) {
+    let dir = tmp(tag);
+    let path = write(&dir, "fail.toml", text);
+    let out = dir.join("out");
+    let o = run(&path, &out);
+    assert!(!o.status.success());
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed");
+    (s, out)
+}
+
+/// The error of `ancf run` on the scene `text` (in the fresh folder `tag`) holds every one of
+/// `want`.
+fn assert_run_error(tag: &str, text: &str, want: &[&str]) {
+    let err = run_error(tag, text);
+    assert!(want.iter().all(|w| err.contains(w)), "{err}");
+}
+
 #[test]
 fn misspelled_field_is_named() {
-    let err = run_error(
-        "bad",
-        &scene_text().replace("young_modulus", "youngs_modulus"),
-    );
-    assert!(
-        // the field, and where it is: `bad.toml:<line>)` and the caret line
-        err.contains("youngs_modulus") && err.contains("bad.toml:") && err.contains('^'),
-        "{err}"
-    );
+    let text = scene_text().replace("young_modulus", "youngs_modulus");
+    // the field, and where it is: `bad.toml:<line>)` and the caret line
+    assert_run_error("bad", &text, &["youngs_modulus", "bad.toml:", "^"]);
 }
 
 #[test]
 fn bad_value_is_named() {
     let dir = tmp("badvalue");
-    let path = write(
-        &dir,
-        "bad.toml",
-        &scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]"),
-    );
+    let text = scene_text().replace("cells = [16, 1, 1]", "cells = [16, 0, 1]");
+    let path = write(&dir, "bad.toml", &text);
     let o = bin().arg("check").arg(&path).output().unwrap();
     let err = failure(&o);
     assert!(err.contains("mesh") && err.contains("cells[1]"), "{err}");
@@ -64,15 +79,8 @@ fn bad_value_is_named() {
 
 #[test]
 fn failed_run_writes_its_summary() {
-    let dir = tmp("fail");
-    let path = dir.join("fail.toml");
     let text = scene_text().replace("load_steps = 4", "load_steps = 1\nmax_iterations = 1");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let o = run(&path, &out);
-    assert!(!o.status.success());
-    let s = summary(&out);
-    assert_eq!(s["status"], "failed");
+    let (s, _) = failed_run("fail", &text);
     assert!(
         s["error"]
             .as_str()
@@ -82,21 +90,32 @@ fn failed_run_writes_its_summary() {
     );
 }
 
+/// `ancf sweep SCENE ARGS --out OUT` (ARGS split at the spaces), which must succeed; the rows
+/// of its work_precision.csv.
+fn work_precision(scene: &Path, args: &str, out: &Path) -> Vec<Vec<String>> {
+    let args: Vec<&str> = args.split(' ').collect();
+    let o = sweep(scene, &args, out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    csv_rows(&out.join("work_precision.csv"))
+}
+
 fn pendulum_text() -> String {
     scene("pendulum_bricks_curvature")
+}
+
+/// The pendulum scene with `t_end` (seconds) written into the fresh folder `tag`; its path and
+/// the output folder beside it.
+fn short_pendulum(tag: &str, t_end: &str) -> (PathBuf, PathBuf) {
+    let dir = tmp(tag);
+    let text = pendulum_text().replace("t_end = 2.0", &format!("t_end = {t_end}"));
+    (write(&dir, "p.toml", &text), dir.join("out"))
 }
 
 /// The pendulum scene (shortened to 0.2 s): probes.csv with the documented columns, the r_X1 jump
 /// at B at round-off with the curvature conditions, the joints held.
 #[test]
 fn dynamic_pendulum_scene_writes_probes() {
-    let dir = tmp("pendulum");
-    let path = write(
-        &dir,
-        "p.toml",
-        &pendulum_text().replace("t_end = 2.0", "t_end = 0.2"),
-    );
-    let out = dir.join("out");
+    let (path, out) = short_pendulum("pendulum", "0.2");
     let st = run(&path, &out).status;
     assert!(st.success());
     let s = summary(&out);
@@ -130,34 +149,24 @@ fn dynamic_pendulum_scene_writes_probes() {
 
 #[test]
 fn dynamic_scene_errors_name_the_field() {
-    let err = run_error(
-        "dynbad",
-        &pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\""),
-    );
-    assert!(
-        err.contains("kind = \"acceleration\"")
-            && err.contains(".kind must be one of \"position\"")
-            && err.contains("got \"acceleration\""),
-        "{err}"
-    );
+    let text = pendulum_text().replace("kind = \"position\"", "kind = \"acceleration\"");
+    let want = [
+        "kind = \"acceleration\"",
+        ".kind must be one of \"position\"",
+        "got \"acceleration\"",
+    ];
+    assert_run_error("dynbad", &text, &want);
 }
 
 /// A dynamic run that fails keeps the probe rows written so far and says so in summary.json.
 #[test]
 fn failed_dynamic_run_keeps_its_rows() {
-    let dir = tmp("dynfail");
-    let path = dir.join("fail.toml");
     let text = pendulum_text()
         .replace("young_modulus = 1.2e6", "young_modulus = 1.2e2")
         .replace("rate = 2.0", "rate = 400.0")
         .replace("t_end = 2.0", "t_end = 1.0")
         .replace("output_every = 5", "output_every = 1");
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let o = run(&path, &out);
-    assert!(!o.status.success());
-    let s = summary(&out);
-    assert_eq!(s["status"], "failed");
+    let (s, out) = failed_run("dynfail", &text);
     let rows = s["probe_rows"].as_u64().unwrap();
     assert!(rows >= 1);
     let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
@@ -171,35 +180,9 @@ fn failed_dynamic_run_keeps_its_rows() {
 /// the errors are positive and fall with the step, and the plot is written.
 #[test]
 fn sweep_writes_work_precision() {
-    let dir = tmp("sweep");
-    let path = write(
-        &dir,
-        "p.toml",
-        &pendulum_text().replace("t_end = 2.0", "t_end = 0.1"),
-    );
-    let out = dir.join("out");
-    let st = bin()
-        .args(["sweep"])
-        .arg(&path)
-        .args([
-            "--dt",
-            "4e-3,2e-3",
-            "--reference-dt",
-            "2.5e-4",
-            "--rho-inf",
-            "0.8,1.0",
-            "--out",
-        ])
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    let (path, out) = short_pendulum("sweep", "0.1");
+    let args = "--dt 4e-3,2e-3 --reference-dt 2.5e-4 --rho-inf 0.8,1.0";
+    let rows = work_precision(&path, args, &out);
     assert_eq!(rows.len(), 4);
     for pair in rows.chunks(2) {
         let e0: f64 = pair[0][6].parse().unwrap();
@@ -216,67 +199,15 @@ fn sweep_writes_work_precision() {
 #[test]
 fn sweep_over_meshes() {
     let dir = tmp("sweep_meshes");
-    let path = write(
-        &dir,
-        "c.toml",
-        r#"
-[mesh]
-element = "brick"
-size = [1.0, 0.2, 0.2]
-cells = [2, 1, 1]
-[material]
-model = "saint_venant_kirchhoff"
-young_modulus = 1.2e6
-poisson_ratio = 0.3
-density = 1500.0
-[[clamp]]
-axis = 0
-value = 0.0
-[loads]
-gravity = [0.0, 0.0, -9.81]
-[dynamics]
-t_end = 0.1
-dt = 1e-3
-[[probe]]
-name = "tip"
-kind = "position"
-point = [1.0, 0.1, 0.1]
-"#,
-    );
+    let path = write(&dir, "c.toml", include_str!("data/falling_cantilever.toml"));
     let out = dir.join("out");
-    let st = bin()
-        .arg("sweep")
-        .arg(&path)
-        .args([
-            "--dt",
-            "2e-3",
-            "--reference-dt",
-            "1e-3",
-            "--cells",
-            "1x1x1,2x1x1,4x1x1",
-            "--out",
-        ])
-        .arg(&out)
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let csv = std::fs::read_to_string(out.join("work_precision.csv")).unwrap();
-    let rows: Vec<Vec<String>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    let args = "--dt 2e-3 --reference-dt 1e-3 --cells 1x1x1,2x1x1,4x1x1";
+    let rows = work_precision(&path, args, &out);
     assert_eq!(rows.len(), 3);
     assert_eq!(rows[0][0], "1x1x1");
     let err: Vec<f64> = rows.iter().map(|r| r[6].parse().unwrap()).collect();
     assert!(err[0] > err[1] && err[1] > err[2], "errors {err:?}");
-    let o = bin()
-        .arg("sweep")
-        .arg(&path)
-        .args(["--cells", "2x1", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = sweep(&path, &["--cells", "2x1"], &out);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--cells: \"2x1\" is not of the form"));
 }
