@@ -553,7 +553,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
 
 /// The scheme a run takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Scheme {
+pub enum Scheme {
     /// Implicit generalized-alpha ([`integrator::generalized_alpha`]).
     GeneralizedAlpha,
     /// Explicit central differences ([`integrator::explicit`]).
@@ -572,6 +572,41 @@ impl RunnableSystem for FlexibleSystem<'_> {
     }
 }
 
+/// What a run starts from: the reduction, the full initial state and velocity (both satisfying
+/// the constraints at t = 0; the initial state stays the origin of gravity's work when the run
+/// continues from a checkpoint's `resume`), and the run's options.
+#[derive(Clone, Copy)]
+pub struct RunStart<'a> {
+    /// The elimination of the linear constraints, `e = B q + e_p(t)`.
+    pub red: &'a Reduction,
+    /// The full state at t = 0.
+    pub e0: &'a [f64],
+    /// The full velocity at t = 0.
+    pub v0: &'a [f64],
+    /// The checkpoint's scheme state to continue from (None: start at t = 0).
+    pub resume: Option<&'a crate::checkpoint::SchemeState>,
+    /// The run's settings and loads.
+    pub options: &'a DynamicOptions,
+}
+
+impl<'a> RunStart<'a> {
+    /// A run from t = 0.
+    pub fn new(
+        red: &'a Reduction,
+        e0: &'a [f64],
+        v0: &'a [f64],
+        options: &'a DynamicOptions,
+    ) -> Self {
+        Self {
+            red,
+            e0,
+            v0,
+            resume: None,
+            options,
+        }
+    }
+}
+
 /// The one run of every system (the flexible model, the multibody system): `sys` as built
 /// (an error there is a run that ended before its start), from the full state `e0` and
 /// velocity `v0` (their independent coordinates under `red`), or from the checkpoint's state
@@ -580,15 +615,18 @@ impl RunnableSystem for FlexibleSystem<'_> {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_system<S: RunnableSystem>(
     sys: Result<S>,
-    red: &Reduction,
-    e0: &[f64],
-    v0: &[f64],
-    resume: Option<&crate::checkpoint::SchemeState>,
-    o: &DynamicOptions,
+    start: RunStart<'_>,
     scheme: Scheme,
     observe: &mut Observer<'_>,
     hook: Option<&mut integrator::CheckpointHook<'_>>,
 ) -> RunResult {
+    let RunStart {
+        red,
+        e0,
+        v0,
+        resume,
+        options: o,
+    } = start;
     let early = |error| Box::new(Unfinished::before_start(error, red.n_reduced));
     let mut sys = sys.map_err(early)?;
     let (q0, qv0) = (red.project(e0), red.project(v0));
@@ -651,118 +689,44 @@ impl Model {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.simulate_counted(red, e0, v0, o, observe)
+        let start = RunStart::new(red, e0, v0, o);
+        self.simulate_from(Scheme::GeneralizedAlpha, start, observe, None)
             .map_err(|u| u.error)
+    }
+
+    /// Explicit central differences on the reduced system (see [`integrator::explicit`]) from
+    /// `start`. The step must stay below [`Model::critical_step`]: a step above it is an error
+    /// naming the critical step.
+    pub fn simulate_explicit(
+        &self,
+        start: RunStart<'_>,
+        observe: &mut Observer<'_>,
+    ) -> Result<DynamicSummary> {
+        self.simulate_from(Scheme::CentralDifference, start, observe, None)
+            .map_err(|u| u.error)
+    }
+
+    /// A run of `scheme` from `start` (its `resume`: a checkpoint's state, `e0` staying the
+    /// run's t = 0 state: the origin of gravity's work), handing the state to `hook` for
+    /// checkpoints ([`integrator::generalized_alpha::integrate_from`]), with the counters of a
+    /// run that ended early ([`integrator::Unfinished`]).
+    pub fn simulate_from(
+        &self,
+        scheme: Scheme,
+        start: RunStart<'_>,
+        observe: &mut Observer<'_>,
+        hook: Option<&mut integrator::CheckpointHook<'_>>,
+    ) -> RunResult {
+        run_system(self.flexible_system(start), start, scheme, observe, hook)
     }
 
     /// The checked settings and initial velocity, then the reduced system both integrators
     /// run on.
-    fn flexible_system<'a>(
-        &'a self,
-        red: &'a Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &'a DynamicOptions,
-    ) -> Result<FlexibleSystem<'a>> {
+    fn flexible_system<'a>(&'a self, s: RunStart<'a>) -> Result<FlexibleSystem<'a>> {
         // the settings first (the rules a scene's [dynamics] is checked by)
-        o.validate()?;
-        self.mesh().check_state("initial velocity", v0)?;
-        FlexibleSystem::new(self, red, e0, o)
-    }
-
-    /// [`Model::simulate`] that also hands back the counters of a run that ended early
-    /// ([`integrator::Unfinished`]).
-    pub fn simulate_counted(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-    ) -> RunResult {
-        self.simulate_resumable(red, e0, v0, None, o, observe, None)
-    }
-
-    /// [`Model::simulate_counted`] that starts from the checkpoint's state `resume` when given
-    /// (`e0` stays the run's t = 0 state: the origin of gravity's work) and hands the state to
-    /// `hook` for checkpoints ([`integrator::generalized_alpha::integrate_from`]).
-    #[allow(clippy::too_many_arguments)]
-    pub fn simulate_resumable(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        resume: Option<&crate::checkpoint::SchemeState>,
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-        hook: Option<&mut integrator::CheckpointHook<'_>>,
-    ) -> RunResult {
-        let sys = self.flexible_system(red, e0, v0, o);
-        run_system(
-            sys,
-            red,
-            e0,
-            v0,
-            resume,
-            o,
-            Scheme::GeneralizedAlpha,
-            observe,
-            hook,
-        )
-    }
-
-    /// Explicit central differences on the reduced system (see [`integrator::explicit`]). The
-    /// step must stay below [`Model::critical_step`]: a step above it is an error naming the
-    /// critical step.
-    pub fn simulate_explicit(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-    ) -> Result<DynamicSummary> {
-        self.simulate_explicit_resumable(red, e0, v0, None, o, observe, None)
-            .map_err(|u| u.error)
-    }
-
-    /// [`Model::simulate_explicit`] that also hands back the counters of a run that ended early.
-    pub fn simulate_explicit_counted(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-    ) -> RunResult {
-        self.simulate_explicit_resumable(red, e0, v0, None, o, observe, None)
-    }
-
-    /// [`Model::simulate_explicit_counted`] from a checkpoint's state, with checkpoints (see
-    /// [`Model::simulate_resumable`]).
-    #[allow(clippy::too_many_arguments)]
-    pub fn simulate_explicit_resumable(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        resume: Option<&crate::checkpoint::SchemeState>,
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-        hook: Option<&mut integrator::CheckpointHook<'_>>,
-    ) -> RunResult {
-        let sys = self.flexible_system(red, e0, v0, o);
-        run_system(
-            sys,
-            red,
-            e0,
-            v0,
-            resume,
-            o,
-            Scheme::CentralDifference,
-            observe,
-            hook,
-        )
+        s.options.validate()?;
+        self.mesh().check_state("initial velocity", s.v0)?;
+        FlexibleSystem::new(self, s.red, s.e0, s.options)
     }
 
     /// The critical step `2 / omega_max` of the explicit central-difference scheme at state e,

@@ -5,7 +5,7 @@
 
 mod common;
 
-use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
+use ancf_core::dynamics::{DynamicOptions, LinearSolverKind, RunStart, Scheme::CentralDifference};
 use ancf_core::integrator::{IterationCoefficients, MatrixStructure, SecondOrderSystem};
 use ancf_core::multibody::{AugmentedSystem, MultibodySystem, RigidBody};
 use ancf_core::reduce::Reduction;
@@ -192,7 +192,7 @@ fn explicit_scheme_with_welded_bodies_and_refused_with_joints() {
     let zero = vec![0.0; mesh.n_dofs()];
     let mut tip_a = Vec::new();
     model
-        .simulate_explicit(&red, &e0, &zero, &opts, &mut |_, e, _| {
+        .simulate_explicit(RunStart::new(&red, &e0, &zero, &opts), &mut |_, e, _| {
             tip_a.push(mesh.evaluate(el, xi, e)?.0);
             Ok(())
         })
@@ -207,7 +207,12 @@ fn explicit_scheme_with_welded_bodies_and_refused_with_joints() {
         Ok(())
     };
     let sum = sys
-        .simulate_explicit_resumable(&red2, &e1, &v1, None, &opts, &mut record, None)
+        .simulate_from(
+            CentralDifference,
+            RunStart::new(&red2, &e1, &v1, &opts),
+            &mut record,
+            None,
+        )
         .unwrap();
     assert_eq!(sum.steps, 200);
     let sag = (tip_a.last().unwrap() - tip_a[0]).norm();
@@ -222,12 +227,14 @@ fn explicit_scheme_with_welded_bodies_and_refused_with_joints() {
     // a free body: rigidity multipliers
     let (free, red3) = swinging(&model);
     let err = free
-        .simulate_explicit_resumable(
-            &red3,
-            &free.initial_state(),
-            &vec![0.0; free.n_full()],
-            None,
-            &opts,
+        .simulate_from(
+            CentralDifference,
+            RunStart::new(
+                &red3,
+                &free.initial_state(),
+                &vec![0.0; free.n_full()],
+                &opts,
+            ),
             &mut |_, _, _| Ok(()),
             None,
         )

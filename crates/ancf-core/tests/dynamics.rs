@@ -8,7 +8,7 @@ mod common;
 mod pendulum;
 
 use ancf_core::constraint::Rotation;
-use ancf_core::dynamics::DynamicOptions;
+use ancf_core::dynamics::{DynamicOptions, RunStart};
 use ancf_core::interface::max_interface_jump;
 use ancf_core::loads::{nodes_on_plane, traction_forces};
 use ancf_core::{
@@ -284,7 +284,7 @@ fn explicit_central_differences() {
         ..Default::default()
     };
     let sum = m
-        .simulate_explicit(&red, &e0, &v0, &opts, &mut |info, e, _| {
+        .simulate_explicit(RunStart::new(&red, &e0, &v0, &opts), &mut |info, e, _| {
             samples.push((info.t, tip_z(&mesh, e)));
             Ok(())
         })
@@ -310,7 +310,9 @@ fn explicit_central_differences() {
         ..Default::default()
     };
     let msg = m
-        .simulate_explicit(&red, &e0, &v0, &too_big, &mut |_, _, _| Ok(()))
+        .simulate_explicit(RunStart::new(&red, &e0, &v0, &too_big), &mut |_, _, _| {
+            Ok(())
+        })
         .unwrap_err()
         .to_string();
     assert!(msg.contains("critical step"), "{msg}");

@@ -18,8 +18,8 @@
 
 use super::{append_blocks, MultibodySystem};
 use crate::dynamics::{
-    run_system, Appended, DynamicOptions, DynamicSummary, FlexibleSystem, Observer, RunnableSystem,
-    Scheme,
+    run_system, Appended, DynamicOptions, DynamicSummary, FlexibleSystem, Observer, RunStart,
+    RunnableSystem, Scheme,
 };
 use crate::error::{AncfError, Result};
 use crate::integrator::{
@@ -328,81 +328,36 @@ impl<'m> MultibodySystem<'m> {
         o: &DynamicOptions,
         observe: &mut Observer<'_>,
     ) -> Result<DynamicSummary> {
-        self.simulate_resumable(red, e0, v0, None, o, observe, None)
+        let start = RunStart::new(red, e0, v0, o);
+        self.simulate_from(Scheme::GeneralizedAlpha, start, observe, None)
             .map_err(|u| u.error)
     }
 
-    /// [`MultibodySystem::simulate`] from a checkpoint's state `resume` when given, handing
-    /// the state to `hook` for checkpoints ([`integrator::generalized_alpha::integrate_from`]),
-    /// with the counters of a run that ended early ([`integrator::Unfinished`]).
-    #[allow(clippy::too_many_arguments)]
-    pub fn simulate_resumable(
+    /// A run of `scheme` from `start` (its `resume`: a checkpoint's state), handing the state
+    /// to `hook` for checkpoints ([`integrator::generalized_alpha::integrate_from`]), with the
+    /// counters of a run that ended early ([`integrator::Unfinished`]). Explicit central
+    /// differences serve bodies without nonlinear constraints (all welded: linear rows only); a
+    /// system with multipliers (free bodies' rigidity, joints between bodies, drivers: an
+    /// index-3 DAE) is refused with an error naming the reason, as is a step above the
+    /// critical step.
+    pub fn simulate_from(
         &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        resume: Option<&crate::checkpoint::SchemeState>,
-        o: &DynamicOptions,
+        scheme: Scheme,
+        start: RunStart<'_>,
         observe: &mut Observer<'_>,
         hook: Option<&mut integrator::CheckpointHook<'_>>,
     ) -> integrator::RunResult {
-        let sys = self.system(red, e0, v0, o);
-        run_system(
-            sys,
-            red,
-            e0,
-            v0,
-            resume,
-            o,
-            Scheme::GeneralizedAlpha,
-            observe,
-            hook,
-        )
-    }
-
-    /// Explicit central differences on the system (see [`integrator::explicit`]): served for
-    /// bodies without nonlinear constraints (all welded: linear rows only); a system with
-    /// multipliers (free bodies' rigidity, joints between bodies, drivers: an index-3 DAE) is
-    /// refused with an error naming the reason, as is a step above the critical step.
-    #[allow(clippy::too_many_arguments)]
-    pub fn simulate_explicit_resumable(
-        &self,
-        red: &Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        resume: Option<&crate::checkpoint::SchemeState>,
-        o: &DynamicOptions,
-        observe: &mut Observer<'_>,
-        hook: Option<&mut integrator::CheckpointHook<'_>>,
-    ) -> integrator::RunResult {
-        let sys = self.system(red, e0, v0, o);
-        run_system(
-            sys,
-            red,
-            e0,
-            v0,
-            resume,
-            o,
-            Scheme::CentralDifference,
-            observe,
-            hook,
-        )
+        run_system(self.system(start), start, scheme, observe, hook)
     }
 
     /// The checked velocity, then the augmented system the integrators run on.
-    fn system<'s>(
-        &'s self,
-        red: &'s Reduction,
-        e0: &[f64],
-        v0: &[f64],
-        o: &'s DynamicOptions,
-    ) -> Result<AugmentedSystem<'s, 'm>> {
-        if v0.len() != self.n_full() {
+    fn system<'s>(&'s self, s: RunStart<'s>) -> Result<AugmentedSystem<'s, 'm>> {
+        if s.v0.len() != self.n_full() {
             return Err(AncfError::input(format!(
                 "the reduction and the states must have the system's {} coordinates",
                 self.n_full()
             )));
         }
-        AugmentedSystem::new(self, red, e0, o)
+        AugmentedSystem::new(self, s.red, s.e0, s.options)
     }
 }

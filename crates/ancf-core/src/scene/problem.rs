@@ -10,10 +10,10 @@
 
 use super::build::{DynamicRun, Wall};
 use super::observer::{hand_out_stop_row, row_values, Carried, PendingRow};
-use super::walls::WallForces;
 use super::spec::IntegratorKind;
+use super::walls::WallForces;
 use super::{CheckpointPlan, Row, RowObserver};
-use crate::dynamics::DynamicOptions;
+use crate::dynamics::{DynamicOptions, RunStart, Scheme};
 use crate::error::{AncfError, Result};
 use crate::integrator::RunResult;
 use crate::model::Model;
@@ -155,16 +155,17 @@ impl<'m> Problem<'m> {
             save: &mut save_state,
         };
         let hook = has_plan.then_some(&mut hook);
-        let start = resume.map(|ck| &ck.state);
+        let start = RunStart {
+            resume: resume.map(|ck| &ck.state),
+            ..RunStart::new(red, e0, v0, opts)
+        };
+        let scheme = match integrator {
+            IntegratorKind::CentralDifference => Scheme::CentralDifference,
+            IntegratorKind::GeneralizedAlpha => Scheme::GeneralizedAlpha,
+        };
         let res = match system {
-            None if *integrator == IntegratorKind::CentralDifference => {
-                model.simulate_explicit_resumable(red, e0, v0, start, opts, &mut record, hook)
-            }
-            None => model.simulate_resumable(red, e0, v0, start, opts, &mut record, hook),
-            Some(sys) if *integrator == IntegratorKind::CentralDifference => {
-                sys.simulate_explicit_resumable(red, e0, v0, start, opts, &mut record, hook)
-            }
-            Some(sys) => sys.simulate_resumable(red, e0, v0, start, opts, &mut record, hook),
+            None => model.simulate_from(scheme, start, &mut record, hook),
+            Some(sys) => sys.simulate_from(scheme, start, &mut record, hook),
         };
         let result = hand_out_stop_row(res, pending.take(), observe, model);
         let c = carried.into_inner();
