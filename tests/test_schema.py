@@ -129,6 +129,10 @@ GOOD = {
     )
     + DYN,
     "dynamic with a probe": BASE + DYN,
+    "mooney-rivlin solid": BASE.replace(
+        'model = "saint_venant_kirchhoff"\nyoung_modulus = 1.0e7\npoisson_ratio = 0.3',
+        'model = "mooney_rivlin"\nc10 = 2.0e6\nc01 = 5.0e5\nbulk_modulus = 1.0e7',
+    ),
     "fluid in a tank": FLUID,
     "fluid, mixed form": FLUID.replace(
         # k above the mixed form's default k_s = 1e6 (at or below it the form has no effect
@@ -187,6 +191,10 @@ BAD = {
     "unknown linear solver": BASE + DYN.replace('"direct"', '"lu"'),
     "unknown probe kind": BASE + DYN.replace('"position"', '"positon"'),
     "a fluid without viscosity": FLUID.replace("viscosity = 0.001\n", ""),
+    "a mooney-rivlin solid with a Young's modulus": BASE.replace(
+        'model = "saint_venant_kirchhoff"\nyoung_modulus = 1.0e7\npoisson_ratio = 0.3',
+        'model = "mooney_rivlin"\nc10 = 2.0e6\nc01 = 5.0e5\nbulk_modulus = 1.0e7\nyoung_modulus = 1.0',
+    ),
     "a fluid with a Young's modulus": FLUID.replace(
         "density = 1000.0", "density = 1000.0\nyoung_modulus = 1.0e7"
     ),
@@ -241,7 +249,18 @@ def test_a_bad_scene_is_refused_by_the_schema_and_the_parser(name, validator, tm
 def test_the_schema_describes_fields_with_units_and_defaults():
     s = ancf.scene_schema()
     assert s["$schema"] == "http://json-schema.org/draft-07/schema#"
-    mat = s["definitions"]["MaterialSpec"]["properties"]
+    # one alternative per law (a oneOf on `model`), each with its own fields
+    laws = s["definitions"]["MaterialSpec"]["oneOf"]
+    by_model = {alt["properties"]["model"]["const"]: alt for alt in laws}
+    assert set(by_model["mooney_rivlin"]["properties"]) == {
+        "model",
+        "c10",
+        "c01",
+        "bulk_modulus",
+        "density",
+    }
+    assert by_model["mooney_rivlin"]["properties"]["c10"]["x-unit"] == "Pa"
+    mat = by_model["saint_venant_kirchhoff"]["properties"]
     assert (
         mat["young_modulus"]["x-unit"] == "Pa"
         and "Young's modulus" in mat["young_modulus"]["description"]

@@ -54,7 +54,7 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         d_frames(steps as usize, every),
         "{name}: {pvd}"
     );
-    let fluid = scene.material.model == ancf_core::material::MaterialKind::NewtonianFluid;
+    let fluid = scene.material.kind() == ancf_core::material::MaterialKind::NewtonianFluid;
     for f in &frames {
         let bytes = std::fs::read(out.join(f)).unwrap();
         let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]).into_owned();

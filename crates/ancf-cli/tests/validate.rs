@@ -17,16 +17,21 @@ const MARK: f64 = 1.234_567_891_234_5e300;
 
 type Mutation = (&'static str, fn(&mut Scene, f64));
 
+/// The solid's parameters (the scene's material is an elastic solid).
+fn elastic(s: &mut Scene) -> &mut ancf_core::material::ElasticParams {
+    use ancf_core::material::MaterialSpec as M;
+    match &mut s.material {
+        M::SaintVenantKirchhoff(p) | M::NeoHookean(p) => p,
+        other => panic!("not an elastic solid: {other:?}"),
+    }
+}
+
 fn mutations() -> Vec<Mutation> {
     vec![
-        ("material.density", |s, x| s.material.density = x),
-        ("material.young_modulus", |s, x| {
-            s.material.young_modulus = Some(x)
-        }),
-        ("material.poisson_ratio", |s, x| {
-            s.material.poisson_ratio = Some(x)
-        }),
-        ("material.damping", |s, x| s.material.damping = x),
+        ("material.density", |s, x| elastic(s).density = x),
+        ("material.young_modulus", |s, x| elastic(s).young_modulus = x),
+        ("material.poisson_ratio", |s, x| elastic(s).poisson_ratio = x),
+        ("material.damping", |s, x| elastic(s).damping = x),
         ("mesh.origin[1]", |s, x| s.mesh.origin[1] = x),
         ("mesh.size[0]", |s, x| s.mesh.size[0] = x),
         ("loads.gravity[2]", |s, x| {

@@ -58,19 +58,8 @@ macro_rules! with_nf {
     };
 }
 
-/// Run `$body` with `$m` bound to the concrete material (static dispatch of the kernels) when it
-/// is one of the built-in laws ([`Material::law`], one line per law), else to the trait object.
-macro_rules! with_material {
-    ($mat:expr, $m:ident => $body:expr) => {{
-        match $mat.law() {
-            Law::SaintVenantKirchhoff($m) => $body,
-            Law::NeoHookean($m) => $body,
-            Law::NewtonianFluid($m) => $body,
-            Law::MooneyRivlin($m) => $body,
-            Law::Other($m) => $body,
-        }
-    }};
-}
+/// The one dispatch on the registered laws ([`crate::material`]).
+use crate::material::with_law as with_material;
 
 /// A mesh and a material, with everything constant precomputed.
 #[derive(Debug)]

@@ -22,6 +22,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<mesh::PyMesh>()?;
     m.add_function(wrap_pyfunction!(mesh::_is_tetrahedral, m)?)?;
     m.add_function(wrap_pyfunction!(mesh::_is_hexahedral, m)?)?;
+    m.add_class::<material::PyMaterial>()?;
     m.add_class::<material::PySvk>()?;
     m.add_class::<material::PyNeoHookean>()?;
     m.add_class::<material::PyNewtonianFluid>()?;

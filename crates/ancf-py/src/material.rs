@@ -1,10 +1,14 @@
+//! `ancf.Material(model, **params)`: any registered law by its scene name, its keyword
+//! arguments the scene's `[material]` fields (the same parser, so a new law needs no binding);
 //! `ancf.SaintVenantKirchhoff` and `ancf.NeoHookean`: the hyperelastic solids (with optional
 //! Kelvin-Voigt damping), and `ancf.NewtonianFluid`: their stress at a deformation gradient and
 //! its rate, and the energy density.
 
+use ancf_core::material::MaterialSpec;
 use ancf_core::{Material, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use numpy::PyArray2;
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::sync::Arc;
 
 use crate::convert::{args, from_matrix3, matrix3};
@@ -87,6 +91,128 @@ macro_rules! material_class {
             }
         }
     };
+}
+
+/// `ancf.Material(model, **params)`: the law `model` names (`"mooney_rivlin"`, ...) with the
+/// scene's `[material]` fields as keyword arguments (a None argument is left unset).
+#[pyclass(name = "Material", module = "ancf._ancf", frozen)]
+pub struct PyMaterial {
+    /// The spec as the scene parser read it.
+    pub spec: MaterialSpec,
+    /// The law built from it.
+    pub inner: Arc<dyn Material>,
+}
+
+/// A keyword argument as the scene's TOML value (the error names the argument).
+fn param_value(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return match v.extract::<i64>() {
+            Ok(n) => Ok(toml::Value::Integer(n)),
+            Err(_) => Ok(toml::Value::Float(v.extract::<f64>()?)),
+        };
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    // numpy scalars and other numbers
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(x));
+    }
+    let ty = v.get_type().name()?;
+    Err(input_error(
+        py,
+        format!("{name} must be a number or a string, got {ty}"),
+    ))
+}
+
+#[pymethods]
+impl PyMaterial {
+    #[new]
+    #[pyo3(signature = (model, **params))]
+    fn new(
+        py: Python<'_>,
+        model: &Bound<'_, PyAny>,
+        params: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut table = toml::Table::new();
+        table.insert("model".into(), param_value(py, "model", model)?);
+        for (k, v) in params.into_iter().flat_map(|d| d.iter()) {
+            let k: String = k.extract()?;
+            if !v.is_none() {
+                let value = param_value(py, &k, &v)?;
+                table.insert(k, value);
+            }
+        }
+        let spec = MaterialSpec::from_value(toml::Value::Table(table), "")
+            .map_err(|m| input_error(py, m))?;
+        let inner = spec.build().py(py)?;
+        Ok(Self { spec, inner })
+    }
+    /// The law's scene name (`"mooney_rivlin"`).
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.spec.kind().name()
+    }
+    /// The parameters as the scene would write them (defaults filled in, no `model`).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.spec.to_table() {
+            match v {
+                toml::Value::Float(x) => d.set_item(k, x)?,
+                toml::Value::Integer(n) => d.set_item(k, n)?,
+                toml::Value::Boolean(b) => d.set_item(k, b)?,
+                toml::Value::String(s) if k != "model" => d.set_item(k, s)?,
+                _ => {}
+            }
+        }
+        Ok(d)
+    }
+    /// Mass density (kg/m^3).
+    #[getter]
+    fn density(&self) -> f64 {
+        self.inner.density()
+    }
+    /// Second Piola-Kirchhoff stress (3, 3) at deformation gradient F (3, 3) and its rate
+    /// F_dot (3, 3; default zero: the elastic stress).
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (F, F_dot = None))]
+    fn second_pk<'py>(
+        &self,
+        py: Python<'py>,
+        F: &Bound<'py, PyAny>,
+        F_dot: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        second_pk(py, self.inner.as_ref(), F, F_dot)
+    }
+    /// Strain energy density W(F) (J/m^3) at deformation gradient F (3, 3).
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (F))]
+    fn energy_density(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.energy_density(&matrix3(py, F, "F")?))
+    }
+    /// The pressure `-tr(sigma) / 3` (Pa) of the elastic stress at F (3, 3).
+    #[allow(non_snake_case)]
+    #[pyo3(signature = (F))]
+    fn pressure(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.pressure(&matrix3(py, F, "F")?))
+    }
+    fn __repr__(&self) -> String {
+        let args: Vec<String> = self
+            .spec
+            .to_table()
+            .into_iter()
+            .filter(|(k, _)| k != "model")
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        format!("Material({:?}, {})", self.model(), args.join(", "))
+    }
 }
 
 /// `S(F, F_dot)` of any law, with the shape checks naming the argument.
@@ -282,6 +408,9 @@ material_class!(PyNeoHookean, "NeoHookean", NeoHookean);
 
 /// The core material behind a Python material object.
 pub fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn Material>> {
+    if let Ok(m) = obj.cast::<PyMaterial>() {
+        return Ok(m.get().inner.clone());
+    }
     if let Ok(m) = obj.cast::<PySvk>() {
         return Ok(m.get().inner.clone());
     }
@@ -293,6 +422,8 @@ pub fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn
     }
     Err(input_error(
         py,
-        "material must be ancf.SaintVenantKirchhoff, ancf.NeoHookean or ancf.NewtonianFluid".into(),
+        "material must be ancf.Material, ancf.SaintVenantKirchhoff, ancf.NeoHookean or \
+         ancf.NewtonianFluid"
+            .into(),
     ))
 }

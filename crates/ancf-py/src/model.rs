@@ -392,26 +392,36 @@ impl PyModel {
         let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
         let mesh = mesh.get().inner.clone();
         let g = gravity.map(|g| vec3(py, g, "gravity")).transpose()?;
-        let mat = match material.cast::<crate::material::PyNewtonianFluid>() {
-            Ok(fl) => {
-                let g = g.map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
-                let h = match height {
-                    Some(h) if h.is_finite() && h > 0.0 => h,
-                    Some(h) => {
-                        return Err(crate::error::input_error(
-                            py,
-                            format!("height must be positive and finite, got {h}"),
-                        ))
-                    }
-                    None => {
-                        let z = mesh.nodes().iter().map(|x| x[2]);
-                        z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
-                    }
-                };
-                let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
-                Arc::new(f) as Arc<dyn ancf_core::Material>
-            }
-            Err(_) => material_from(py, material)?,
+        // the element technology's defaults (the scene's): gravity magnitude and fluid height
+        let sizes = || -> PyResult<(f64, f64)> {
+            let g = g.map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
+            let h = match height {
+                Some(h) if h.is_finite() && h > 0.0 => h,
+                Some(h) => {
+                    return Err(crate::error::input_error(
+                        py,
+                        format!("height must be positive and finite, got {h}"),
+                    ))
+                }
+                None => {
+                    let z = mesh.nodes().iter().map(|x| x[2]);
+                    z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
+                }
+            };
+            Ok((g, h))
+        };
+        let mat = if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
+            let (g, h) = sizes()?;
+            let mut spec = m.get().spec.clone();
+            spec.params_mut().fill_defaults(mesh.kind(), g, h);
+            spec.params().check_element(mesh.kind()).py(py)?;
+            spec.build().py(py)?
+        } else if let Ok(fl) = material.cast::<crate::material::PyNewtonianFluid>() {
+            let (g, h) = sizes()?;
+            let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
+            Arc::new(f) as Arc<dyn ancf_core::Material>
+        } else {
+            material_from(py, material)?
         };
         let kind = mesh.kind();
         let model = match quadrature {

@@ -33,15 +33,17 @@
 mod mooney_rivlin;
 mod neo_hookean;
 mod newtonian_fluid;
+mod params;
 mod svk;
 
-pub use mooney_rivlin::MooneyRivlin;
+pub use mooney_rivlin::{MooneyRivlin, MooneyRivlinParams};
 pub use neo_hookean::NeoHookean;
 pub use newtonian_fluid::{
-    HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_BARRIER_AMPLITUDE,
-    DEFAULT_HOURGLASS_AMPLITUDE,
+    FluidParams, HourglassControl, Incompressibility, NewtonianFluid, PressureSpace,
+    DEFAULT_BARRIER_AMPLITUDE, DEFAULT_HOURGLASS_AMPLITUDE,
 };
-pub use svk::SaintVenantKirchhoff;
+pub use params::{check_param, LawParams};
+pub use svk::{ElasticParams, SaintVenantKirchhoff};
 
 use crate::error::{AncfError, Result};
 use nalgebra::{Matrix3, SMatrix};
@@ -107,42 +109,120 @@ impl TangentTerms {
     }
 }
 
-/// Which constitutive law (for scenes, bindings and error messages).
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum MaterialKind {
-    /// St. Venant-Kirchhoff solid: `S = lambda tr(E) I + 2 mu E` (`young_modulus`,
-    /// `poisson_ratio`).
-    SaintVenantKirchhoff,
-    /// Compressible Neo-Hookean solid (`young_modulus`, `poisson_ratio`).
-    NeoHookean,
-    /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
-    /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus`).
-    NewtonianFluid,
-    /// Compressible two-parameter Mooney-Rivlin solid (`c10`, `c01`, `bulk_modulus`): core and
-    /// battery only so far, not a scene model (hence skipped by serde and the schema).
-    #[serde(skip)]
-    MooneyRivlin,
+/// The one registration of the built-in laws: each line gives the variant, its scene name,
+/// the law type and its parameter struct (defined beside the law, implementing [`LawParams`]).
+/// From it come [`MaterialKind`], [`Law`], [`MaterialSpec`] (the scene's `[material]`, a tagged
+/// enum on `model`), the scene names and every dispatch on them (`with_law!`). Adding a law:
+/// its file (the law and its parameter struct) and one line here.
+macro_rules! laws {
+    ($($(#[$doc:meta])* $variant:ident($name:literal, $law:ty, $params:ty),)*) => {
+        /// Which constitutive law (for scenes, bindings and error messages).
+        #[derive(
+            Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize,
+            schemars::JsonSchema,
+        )]
+        #[serde(rename_all = "snake_case")]
+        pub enum MaterialKind {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl MaterialKind {
+            /// Every built-in law, in registration order.
+            pub const ALL: &'static [MaterialKind] = &[$(MaterialKind::$variant,)*];
+
+            /// The scene / Python name (`"neo_hookean"`).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(MaterialKind::$variant => $name,)*
+                }
+            }
+
+            /// The law of a scene / Python name.
+            pub fn from_name(name: &str) -> Option<Self> {
+                Self::ALL.iter().copied().find(|k| k.name() == name)
+            }
+        }
+
+        /// The concrete law behind a [`Material`], for static dispatch of the element kernels
+        /// (one variant per built-in law: the model's kernels are monomorphized on it, no
+        /// dynamic call per quadrature point); `Other` for a law defined outside the crate (the
+        /// kernels then call it through the trait object).
+        #[derive(Debug, Clone, Copy)]
+        pub enum Law<'a> {
+            $(#[doc = concat!("[`", stringify!($law), "`].")] $variant(&'a $law),)*
+            /// Any other law.
+            Other(&'a dyn Material),
+        }
+
+        /// Run `$body` with `$m` bound to the concrete material (static dispatch of the
+        /// kernels) when it is one of the built-in laws ([`Material::law`]), else to the trait
+        /// object.
+        macro_rules! with_law {
+            ($mat:expr, $m:ident => $body:expr) => {{
+                match $mat.law() {
+                    $($crate::material::Law::$variant($m) => $body,)*
+                    $crate::material::Law::Other($m) => $body,
+                }
+            }};
+        }
+        pub(crate) use with_law;
+
+        /// A scene's `[material]`: the law (`model = "neo_hookean"`) and its parameters, the
+        /// law's parameter struct (serde: internally tagged on `model`, each struct refusing
+        /// unknown fields; parsed by [`MaterialSpec::from_value`], which names the field and
+        /// the model in its errors).
+        #[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+        #[serde(tag = "model", rename_all = "snake_case")]
+        pub enum MaterialSpec {
+            $($(#[$doc])* $variant($params),)*
+        }
+
+        impl MaterialSpec {
+            /// Which law.
+            pub fn kind(&self) -> MaterialKind {
+                match self {
+                    $(MaterialSpec::$variant(_) => MaterialKind::$variant,)*
+                }
+            }
+
+            /// The law's parameters.
+            pub fn params(&self) -> &dyn LawParams {
+                match self {
+                    $(MaterialSpec::$variant(p) => p,)*
+                }
+            }
+
+            /// The law's parameters, to fill defaults in.
+            pub fn params_mut(&mut self) -> &mut dyn LawParams {
+                match self {
+                    $(MaterialSpec::$variant(p) => p,)*
+                }
+            }
+
+            /// The parameters of law `kind` from a table without `model` (the scene's
+            /// `[material]` less its `model`, a Python call's keyword arguments).
+            fn params_from(kind: MaterialKind, table: toml::Value) -> params::Parsed<Self> {
+                match kind {
+                    $(MaterialKind::$variant => {
+                        params::parse::<$params>(table).map(MaterialSpec::$variant)
+                    })*
+                }
+            }
+        }
+    };
 }
 
-/// The concrete law behind a [`Material`], for static dispatch of the element kernels (one
-/// variant per built-in law: the model's kernels are monomorphized on it, no dynamic call per
-/// quadrature point); `Other` for a law defined outside the crate (the kernels then call it
-/// through the trait object).
-#[derive(Debug, Clone, Copy)]
-pub enum Law<'a> {
-    /// [`SaintVenantKirchhoff`].
-    SaintVenantKirchhoff(&'a SaintVenantKirchhoff),
-    /// [`NeoHookean`].
-    NeoHookean(&'a NeoHookean),
-    /// [`NewtonianFluid`].
-    NewtonianFluid(&'a NewtonianFluid),
-    /// [`MooneyRivlin`].
-    MooneyRivlin(&'a MooneyRivlin),
-    /// Any other law.
-    Other(&'a dyn Material),
+laws! {
+    /// St. Venant-Kirchhoff solid: `S = lambda tr(E) I + 2 mu E` (`young_modulus`,
+    /// `poisson_ratio`, optionally `damping`).
+    SaintVenantKirchhoff("saint_venant_kirchhoff", SaintVenantKirchhoff, ElasticParams),
+    /// Compressible Neo-Hookean solid (`young_modulus`, `poisson_ratio`, optionally `damping`).
+    NeoHookean("neo_hookean", NeoHookean, ElasticParams),
+    /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
+    /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus` and the optional volumetric settings).
+    NewtonianFluid("newtonian_fluid", NewtonianFluid, FluidParams),
+    /// Compressible two-parameter Mooney-Rivlin solid (`c10`, `c01`, `bulk_modulus`).
+    MooneyRivlin("mooney_rivlin", MooneyRivlin, MooneyRivlinParams),
 }
 
 /// `&dyn Material` of any sized law (what [`Material::law`]'s default needs).

@@ -23,9 +23,44 @@
 //! = `-dCi/dC`, `II` the symmetric identity), from `dJ/dC = J/2 Ci`, `dI1/dC = I`,
 //! `dI2/dC = I1 I - C`.
 
-use super::{Material, MaterialKind, Tangent9, TangentTerms};
+use super::{LawParams, Material, MaterialKind, Tangent9, TangentTerms};
 use crate::error::{AncfError, Result};
 use nalgebra::Matrix3;
+use std::sync::Arc;
+
+/// The parameters of the Mooney-Rivlin solid (`mooney_rivlin`): the scene's `[material]` fields
+/// and the Python keyword arguments.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MooneyRivlinParams {
+    /// `c10` (Pa), the weight of `I1bar - 3`; `c10 + c01 > 0` (half the shear modulus).
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
+    pub c10: f64,
+    /// `c01` (Pa), the weight of `I2bar - 3`.
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
+    pub c01: f64,
+    /// Bulk modulus kappa (Pa) of the volumetric energy `kappa/2 (J - 1)^2`.
+    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
+    pub bulk_modulus: f64,
+    /// Mass density rho in the reference configuration (kg/m^3).
+    #[schemars(extend("x-unit" = "kg/m^3", "exclusiveMinimum" = 0))]
+    pub density: f64,
+}
+
+impl LawParams for MooneyRivlinParams {
+    fn build(&self, _kind: MaterialKind) -> Result<Arc<dyn Material>> {
+        let p = self;
+        Ok(Arc::new(MooneyRivlin::new(
+            p.c10,
+            p.c01,
+            p.bulk_modulus,
+            p.density,
+        )?))
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+}
 
 /// Compressible two-parameter Mooney-Rivlin solid (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,20 +79,11 @@ impl MooneyRivlin {
     /// Checks `c10, c01 >= 0` with `c10 + c01 > 0`, `kappa > 0`, `rho > 0` (all finite; the
     /// error names the parameter).
     pub fn new(c10: f64, c01: f64, bulk_modulus: f64, density: f64) -> Result<Self> {
-        for (name, v, positive) in [
-            ("c10", c10, false),
-            ("c01", c01, false),
-            ("bulk_modulus", bulk_modulus, true),
-            ("density", density, true),
-        ] {
-            let ok = v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
-            if !ok {
-                let want = if positive { "positive" } else { "non-negative" };
-                return Err(AncfError::Material(format!(
-                    "{name} must be {want} and finite, got {v}"
-                )));
-            }
-        }
+        let check = super::params::check_param;
+        check("c10", c10, false)?;
+        check("c01", c01, false)?;
+        check("bulk_modulus", bulk_modulus, true)?;
+        check("density", density, true)?;
         if !(c10 + c01 > 0.0) {
             return Err(AncfError::Material(format!(
                 "c10 + c01 (half the shear modulus) must be positive, got c10 = {c10}, c01 = {c01}"

@@ -29,9 +29,208 @@
 //! At `J <= 0` (an inverted element) the energy is infinite and the stress NaN, which the solvers
 //! catch (as for the Neo-Hookean solid).
 
-use super::{Material, MaterialKind, Tangent9, TangentTerms};
+use super::{LawParams, Material, MaterialKind, Tangent9, TangentTerms};
 use crate::error::{AncfError, Result};
 use nalgebra::Matrix3;
+use std::sync::Arc;
+
+/// The parameters of the Newtonian fluid (`newtonian_fluid`) with its element technology (the
+/// volumetric treatment, the hex8 hourglass control): the scene's `[material]` fields and the
+/// Python keyword arguments.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FluidParams {
+    /// Mass density rho in the reference configuration (kg/m^3).
+    #[schemars(extend("x-unit" = "kg/m^3", "exclusiveMinimum" = 0))]
+    pub density: f64,
+    /// Dynamic viscosity mu (Pa s).
+    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
+    pub viscosity: f64,
+    /// Penalty bulk modulus k (Pa), `p = -k (J - 1)`.
+    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
+    pub bulk_modulus: f64,
+    /// Bulk viscosity lambda_v (Pa s), default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
+    pub bulk_viscosity: Option<f64>,
+    /// `"penalty"` (default, the paper's pointwise `k (J - 1)`) or the locking-free element
+    /// pressure `"mixed"` (linear; also `"mixed_constant"`, `"mixed_quadratic"`,
+    /// `"mixed_cubic"`), see kernel_mixed.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("enum" = crate::scene::schema::INCOMPRESSIBILITY))]
+    pub incompressibility: Option<String>,
+    /// Mixed form only: the pointwise stabilization modulus k_s (Pa), default 1e6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
+    pub pressure_stabilization: Option<f64>,
+    /// Hex8 meshes only: the hourglass-control modulus G_hg (Pa, default 0 = none; 0.2 rho g h
+    /// for a hex8 fluid under gravity with `incompressibility = "mixed_constant"`), see
+    /// hourglass.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
+    pub hourglass_modulus: Option<f64>,
+    /// Hex8 meshes only, with `hourglass_modulus` > 0: the hourglass control's law,
+    /// `"barrier"` (default: the Flanagan-Belytschko energy plus a barrier in the current
+    /// corner Jacobians that acts only below the ratio 1 - `hourglass_amplitude` and grows
+    /// without bound as a corner goes to zero, so no element is folded and the flow above the
+    /// onset runs as with the linear control), `"stiffening"` (a quartic term that stiffens
+    /// large modes at every amplitude) or `"linear"` (the constant stiffness alone, the earlier
+    /// control), see hourglass.rs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("enum" = ["barrier", "stiffening", "linear"]))]
+    pub hourglass: Option<String>,
+    /// `hourglass = "barrier"` or `"stiffening"` only: for the barrier eps_t in (0, 1), the
+    /// barrier acting below the corner Jacobian ratio 1 - eps_t (default 0.5); for the
+    /// stiffening law the mode amplitude eps_0 (1 - the corner Jacobian ratio of one mode) at
+    /// which the control is 4x its linear stiffness (default 0.1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0))]
+    pub hourglass_amplitude: Option<f64>,
+}
+
+impl LawParams for FluidParams {
+    fn build(&self, _kind: MaterialKind) -> Result<Arc<dyn Material>> {
+        let f = NewtonianFluid::new(
+            self.density,
+            self.viscosity,
+            self.bulk_modulus,
+            self.bulk_viscosity.unwrap_or(0.0),
+        )?;
+        Ok(Arc::new(self.volumetric(f)?))
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+    /// The hex8 fluid's defaults (`mixed_constant`, `pressure_stabilization` 0,
+    /// `hourglass_modulus` `0.2 rho |g| h`), the one core function
+    /// [`crate::terms::TermChoices::with_defaults`]. (An `incompressibility` that does not
+    /// parse is left for [`LawParams::build`] to refuse by its field.)
+    fn fill_defaults(&mut self, element: crate::ElementKind, gravity: f64, height: f64) {
+        let given = self.incompressibility.as_deref().map(|name| {
+            // not "penalty": the other fields' defaults apply (the name is refused later)
+            Incompressibility::parse(name).unwrap_or(Incompressibility::Mixed(PressureSpace::Linear))
+        });
+        let filled = crate::terms::TermChoices {
+            incompressibility: given,
+            pressure_stabilization: self.pressure_stabilization,
+            hourglass_modulus: self.hourglass_modulus,
+        }
+        .with_defaults(
+            element,
+            MaterialKind::NewtonianFluid,
+            self.density,
+            gravity,
+            height,
+        );
+        if self.incompressibility.is_none() {
+            self.incompressibility = filled.incompressibility.map(|i| i.name().to_string());
+        }
+        self.pressure_stabilization = filled.pressure_stabilization;
+        self.hourglass_modulus = filled.hourglass_modulus;
+    }
+    fn check_element(&self, element: crate::ElementKind) -> Result<()> {
+        if self.hourglass_modulus.is_some_and(|g| g > 0.0) && element != crate::ElementKind::Hex8
+        {
+            return Err(AncfError::Scene(format!(
+                "hourglass_modulus is for element \"hex8\" only, the mesh is {:?} (its \
+                 full quadrature has no hourglass modes)",
+                element.name()
+            )));
+        }
+        let penalty = self
+            .incompressibility
+            .as_deref()
+            .is_none_or(|i| i == "penalty");
+        if penalty && self.pressure_stabilization.is_some() {
+            return Err(AncfError::Scene(
+                "pressure_stabilization is not used by incompressibility = \"penalty\" \
+                 (it stabilizes the mixed forms' element pressure)"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+    fn static_refusal(&self, _why: &str) -> Option<(&'static str, String)> {
+        Some((
+            "model",
+            "= \"newtonian_fluid\" needs a dynamic run ([dynamics]): a fluid has no \
+             static shear stiffness, its static problem is singular"
+                .into(),
+        ))
+    }
+}
+
+impl FluidParams {
+    /// The fluid's `incompressibility`, `pressure_stabilization` and `hourglass*` fields.
+    fn volumetric(&self, f: NewtonianFluid) -> Result<NewtonianFluid> {
+        let mut f = f;
+        if let Some(name) = &self.incompressibility {
+            let inc = Incompressibility::parse(name).map_err(|e| {
+                crate::error::field("incompressibility", e)
+            })?;
+            f = f.with_incompressibility(inc);
+        }
+        if let Some(ks) = self.pressure_stabilization {
+            f = f.with_pressure_stabilization(ks)?;
+        }
+        if let Some(g) = self.hourglass_modulus {
+            f = f.with_hourglass_modulus(g)?;
+        }
+        if self.hourglass.is_some() || self.hourglass_amplitude.is_some() {
+            if !(f.hourglass_modulus > 0.0) {
+                let (name, value) = match (&self.hourglass, self.hourglass_amplitude) {
+                    (Some(h), _) => ("hourglass", format!("{h:?}")),
+                    (None, a) => ("hourglass_amplitude", format!("{}", a.unwrap_or(0.0))),
+                };
+                return Err(AncfError::Scene(format!(
+                    "material.{name} must be unset without hourglass control (material.\
+                     hourglass_modulus > 0 on a hex8 mesh), got {value}"
+                )));
+            }
+            let name = self.hourglass.as_deref().unwrap_or("barrier");
+            let control = HourglassControl::parse(name, self.hourglass_amplitude)?;
+            f = f.with_hourglass_control(control)?;
+        }
+        self.unused_volumetric_fields(&f)?;
+        Ok(f)
+    }
+
+    /// Refuses the volumetric settings that would have no effect (issue 21 point 1, found by
+    /// the field walk of tests/scene_fields.rs): `pressure_stabilization` under the pointwise
+    /// penalty, and a mixed form whose stabilization modulus reaches the bulk modulus. The
+    /// mixed form penalizes the projected part of `J - 1` with `k - k_s` and the rest with
+    /// `k_s`, `k_s` capped at `k` (kernel_mixed.rs), so at `k_s >= k` the pressure space drops
+    /// out and the run is the penalty's, whatever `incompressibility` names.
+    fn unused_volumetric_fields(&self, f: &NewtonianFluid) -> Result<()> {
+        match f.incompressibility {
+            Incompressibility::Penalty if self.pressure_stabilization.is_some() => {
+                Err(AncfError::input(
+                    "material.pressure_stabilization is used by the mixed forms only, but \
+                     material.incompressibility is \"penalty\" (set incompressibility = \
+                     \"mixed\" or remove pressure_stabilization)",
+                ))
+            }
+            Incompressibility::Mixed(_) if f.pressure_stabilization >= f.bulk_modulus => {
+                let given = if self.pressure_stabilization.is_some() {
+                    ""
+                } else {
+                    " (its default)"
+                };
+                Err(AncfError::input(format!(
+                    "material.incompressibility = \"{}\" has no effect: \
+                     material.pressure_stabilization = {:e} Pa{given} is not below \
+                     material.bulk_modulus = {:e} Pa, so the pressure space drops out and the \
+                     run is the penalty's; use incompressibility = \"penalty\" or a \
+                     pressure_stabilization below the bulk modulus",
+                    f.incompressibility.name(),
+                    f.pressure_stabilization,
+                    f.bulk_modulus
+                )))
+            }
+            _ => Ok(()),
+        }
+    }
+}
 
 /// The pressure space of the mixed (u/p) volumetric treatment: per element, discontinuous.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -233,17 +432,7 @@ pub struct NewtonianFluid {
     pub hourglass_control: HourglassControl,
 }
 
-fn check(name: &str, value: f64, positive: bool) -> Result<f64> {
-    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
-    if ok {
-        Ok(value)
-    } else {
-        let want = if positive { "positive" } else { "non-negative" };
-        Err(AncfError::Material(format!(
-            "{name} must be {want} and finite, got {value}"
-        )))
-    }
-}
+use super::params::check_param as check;
 
 impl NewtonianFluid {
     /// Checks density > 0, viscosity >= 0, bulk_modulus > 0, bulk_viscosity >= 0 (all finite).

@@ -2,9 +2,54 @@
 //! `E = (F^T F - I) / 2`. The law Chrono's `ChElementHexaANCF_3843` uses; not stable in strong
 //! compression (use [`super::NeoHookean`] there).
 
-use super::{lame, Material, MaterialKind, Tangent9, TangentTerms};
+use super::{lame, LawParams, Material, MaterialKind, NeoHookean, Tangent9, TangentTerms};
 use crate::error::Result;
 use nalgebra::Matrix3;
+use std::sync::Arc;
+
+/// The parameters of the elastic solids (`saint_venant_kirchhoff`, `neo_hookean`): the scene's
+/// `[material]` fields and the Python keyword arguments.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticParams {
+    /// Young's modulus E (Pa).
+    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
+    pub young_modulus: f64,
+    /// Poisson's ratio nu, in (-1, 0.5).
+    #[schemars(extend("exclusiveMinimum" = -1, "exclusiveMaximum" = 0.5))]
+    pub poisson_ratio: f64,
+    /// Mass density rho in the reference configuration (kg/m^3).
+    #[schemars(extend("x-unit" = "kg/m^3", "exclusiveMinimum" = 0))]
+    pub density: f64,
+    /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
+    /// modal damping ratio `damping omega / 2`. Default 0 (none).
+    #[serde(default)]
+    #[schemars(extend("x-unit" = "s", "minimum" = 0))]
+    pub damping: f64,
+}
+
+impl LawParams for ElasticParams {
+    fn build(&self, kind: MaterialKind) -> Result<Arc<dyn Material>> {
+        let (e, nu, rho) = (self.young_modulus, self.poisson_ratio, self.density);
+        Ok(match kind {
+            MaterialKind::NeoHookean => {
+                Arc::new(NeoHookean::new(e, nu, rho)?.with_damping(self.damping)?)
+            }
+            _ => Arc::new(SaintVenantKirchhoff::new(e, nu, rho)?.with_damping(self.damping)?),
+        })
+    }
+    fn density(&self) -> f64 {
+        self.density
+    }
+    fn static_refusal(&self, why: &str) -> Option<(&'static str, String)> {
+        (self.damping != 0.0).then(|| {
+            (
+                "damping",
+                format!("{why}: Kelvin-Voigt damping acts on strain rates"),
+            )
+        })
+    }
+}
 
 /// St. Venant-Kirchhoff solid.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,7 +10,7 @@ use super::spec::{
 };
 use crate::constraint::{ConstraintRow, Constraints, Rotation, TimeFunction};
 use crate::dynamics::DynamicOptions;
-use crate::element::ElementKind;
+
 use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
 use crate::material::{Material, MaterialKind};
@@ -217,24 +217,9 @@ fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
 /// [`super::validate`] calls it when the scene is parsed.
 pub(crate) fn material_law(s: &Scene) -> Result<Arc<dyn Material>> {
     let spec = hex8_fluid_defaults(s);
-    if spec.hourglass_modulus.is_some_and(|g| g > 0.0) && s.mesh.element != ElementKind::Hex8 {
-        return Err(AncfError::Scene(format!(
-            "material.hourglass_modulus is for element \"hex8\" only, the mesh is {:?} (its \
-             full quadrature has no hourglass modes)",
-            s.mesh.element.name()
-        )));
-    }
-    let penalty = spec
-        .incompressibility
-        .as_deref()
-        .is_none_or(|i| i == "penalty");
-    if penalty && spec.pressure_stabilization.is_some() {
-        return Err(AncfError::Scene(
-            "material.pressure_stabilization is not used by incompressibility = \"penalty\" \
-             (it stabilizes the mixed forms' element pressure)"
-                .into(),
-        ));
-    }
+    spec.params()
+        .check_element(s.mesh.element)
+        .map_err(|e| field("material", e))?;
     material(&spec)
 }
 

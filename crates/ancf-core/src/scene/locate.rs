@@ -148,8 +148,14 @@ pub(crate) fn parse_toml(text: &str, file: &str) -> Result<super::Scene, AncfErr
     let path = path_string(err.path());
     let inner = err.into_inner();
     let msg = user_words(&path, inner.message().trim_end());
-    let at = match inner.span() {
-        Some(s) if s.end > s.start => cite(text, file, s),
+    // the message's field when it is deeper than serde's path (a material's parameter: the
+    // tagged table is parsed as a whole), else the span toml gives
+    let deeper = (!path.is_empty() && msg.starts_with(&format!("{path}.")))
+        .then(|| leading_path(&msg).and_then(|p| span_of(text, &p)))
+        .flatten();
+    let at = match (deeper, inner.span()) {
+        (Some(s), _) => cite(text, file, s),
+        (None, Some(s)) if s.end > s.start => cite(text, file, s),
         _ => leading_path(&msg)
             .and_then(|p| span_of(text, &p))
             .map_or(String::new(), |s| cite(text, file, s)),
@@ -182,6 +188,10 @@ pub(crate) fn user_words(path: &str, msg: &str) -> String {
         .unwrap_or(msg)
         .trim_end()
         .to_string();
+    if !path.is_empty() && msg.starts_with(&format!("{path}.")) {
+        // already in the user's words, naming a field inside `path` (a material's parameter)
+        return msg;
+    }
     if let Some(rest) = msg
         .strip_prefix("invalid type: ")
         .or_else(|| msg.strip_prefix("invalid value: "))
@@ -312,7 +322,7 @@ fn got_words(got: &str) -> String {
 }
 
 /// The names of serde's "expected one of `a`, `b`" / "expected `a`".
-fn names(known: &str) -> Vec<String> {
+pub(crate) fn names(known: &str) -> Vec<String> {
     known
         .split('`')
         .skip(1)
@@ -336,7 +346,7 @@ fn strip_indices(p: &str) -> String {
 }
 
 /// ` (did you mean `x`?)` for the closest known name, if one is close.
-fn suggestion(name: &str, known: &[String]) -> String {
+pub(crate) fn suggestion(name: &str, known: &[String]) -> String {
     let best = known
         .iter()
         .map(|k| (edit_distance(name, k), k))

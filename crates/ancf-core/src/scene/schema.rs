@@ -11,7 +11,7 @@
 
 use super::spec::Scene;
 use schemars::{generate::SchemaSettings, json_schema, Schema, SchemaGenerator};
-use serde_json::{Map, Value};
+use serde_json::Value;
 
 /// The names `mesh.element` accepts ([`crate::ElementKind::from_name`]): the canonical name of
 /// every kind with what it is, then the aliases.
@@ -71,45 +71,6 @@ pub(crate) fn element_kind(_: &mut SchemaGenerator) -> Schema {
         "description": "Aliases of the names above (written back as the canonical name)."
     }));
     json_schema!({ "type": "string", "oneOf": one_of })
-}
-
-/// The fields each family of laws takes: a fluid requires `viscosity` and `bulk_modulus` and
-/// refuses the solid's constants (and a non-zero `damping`), a solid requires `young_modulus`
-/// and `poisson_ratio` and refuses the fluid's fields (what the build checks).
-pub(crate) fn material_rules(schema: &mut Schema) {
-    let solid_only = ["young_modulus", "poisson_ratio"];
-    let fluid_only = [
-        "viscosity",
-        "bulk_modulus",
-        "bulk_viscosity",
-        "incompressibility",
-        "pressure_stabilization",
-        "hourglass_modulus",
-        "hourglass",
-        "hourglass_amplitude",
-    ];
-    let refuse = |names: &[&str]| -> Map<String, Value> {
-        names
-            .iter()
-            .map(|n| (n.to_string(), Value::Bool(false)))
-            .collect()
-    };
-    let mut fluid_props = refuse(&solid_only);
-    fluid_props.insert("damping".into(), serde_json::json!({ "const": 0.0 }));
-    schema.insert(
-        "allOf".into(),
-        serde_json::json!([{
-            "if": {
-                "properties": { "model": { "const": "newtonian_fluid" } },
-                "required": ["model"]
-            },
-            "then": { "required": ["viscosity", "bulk_modulus"], "properties": fluid_props },
-            "else": {
-                "required": ["young_modulus", "poisson_ratio"],
-                "properties": refuse(&fluid_only)
-            }
-        }]),
-    );
 }
 
 /// The scene format's JSON Schema (draft 7) as a JSON value.
@@ -365,7 +326,6 @@ mod tests {
         }
         same!(
             MeshSpec,
-            MaterialSpec,
             PlaneSpec,
             LoadSpec,
             TractionSpec,
@@ -381,6 +341,24 @@ mod tests {
             ContainerSpec,
             MotionSpec
         );
+        // the material: one alternative per registered law, `model` and that law's fields
+        use crate::material::{ElasticParams, FluidParams, MaterialKind, MooneyRivlinParams};
+        let laws = definition(&s, "MaterialSpec")["oneOf"].as_array().unwrap();
+        assert_eq!(laws.len(), MaterialKind::ALL.len());
+        for (alt, kind) in laws.iter().zip(MaterialKind::ALL) {
+            assert_eq!(alt["properties"]["model"]["const"], kind.name());
+            assert_eq!(alt["additionalProperties"], Value::Bool(false), "{kind:?}");
+            let mut want = match kind {
+                MaterialKind::SaintVenantKirchhoff | MaterialKind::NeoHookean => {
+                    serde_names::<ElasticParams>(None)
+                }
+                MaterialKind::NewtonianFluid => serde_names::<FluidParams>(None),
+                MaterialKind::MooneyRivlin => serde_names::<MooneyRivlinParams>(None),
+            };
+            want.push("model".into());
+            want.sort();
+            assert_eq!(keys(alt), want, "{kind:?}");
+        }
         // the drives: one alternative per variant, with the struct variants' fields
         let drive = definition(&s, "DriveSpec")["oneOf"].as_array().unwrap();
         let mut variants: Vec<String> = drive.iter().flat_map(keys).collect();
@@ -437,7 +415,7 @@ mod tests {
     #[test]
     fn descriptions_units_and_defaults_reach_the_schema() {
         let s = scene_schema();
-        let m = &definition(&s, "MaterialSpec")["properties"];
+        let m = &definition(&s, "MaterialSpec")["oneOf"][0]["properties"];
         assert!(m["young_modulus"]["description"]
             .as_str()
             .unwrap()

@@ -5,7 +5,9 @@
 
 use crate::constraint::TimeFunction;
 use crate::error::{AncfError, Result};
-use crate::material::MaterialKind;
+/// The scene's `[material]`: the tagged enum of the laws' parameter structs, registered
+/// with the laws ([`crate::material`]).
+pub use crate::material::MaterialSpec;
 use crate::ElementKind;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -538,79 +540,6 @@ mod element_kind {
 
 fn five() -> usize {
     5
-}
-
-/// The constitutive law: a solid (`saint_venant_kirchhoff`, `neo_hookean`: `young_modulus`,
-/// `poisson_ratio`, optionally `damping`) or a fluid (`newtonian_fluid`: `viscosity`,
-/// `bulk_modulus` and the optional volumetric settings); `density` for every law.
-#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-#[schemars(transform = super::schema::material_rules)]
-pub struct MaterialSpec {
-    /// The constitutive law.
-    pub model: MaterialKind,
-    /// Young's modulus E (Pa); solids only (required there).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
-    pub young_modulus: Option<f64>,
-    /// Poisson's ratio nu, in (-1, 0.5); solids only (required there).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = -1, "exclusiveMaximum" = 0.5))]
-    pub poisson_ratio: Option<f64>,
-    /// Mass density rho in the reference configuration (kg/m^3).
-    #[schemars(extend("x-unit" = "kg/m^3", "exclusiveMinimum" = 0))]
-    pub density: f64,
-    /// Newtonian fluid only (required there): dynamic viscosity mu (Pa s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
-    pub viscosity: Option<f64>,
-    /// Newtonian fluid only (required there): penalty bulk modulus k (Pa), `p = -k (J - 1)`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa", "exclusiveMinimum" = 0))]
-    pub bulk_modulus: Option<f64>,
-    /// Newtonian fluid only: bulk viscosity lambda_v (Pa s), default 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa s", "minimum" = 0))]
-    pub bulk_viscosity: Option<f64>,
-    /// Newtonian fluid only: `"penalty"` (default, the paper's pointwise `k (J - 1)`) or the
-    /// locking-free element pressure `"mixed"` (linear; also `"mixed_constant"`,
-    /// `"mixed_quadratic"`, `"mixed_cubic"`), see kernel_mixed.rs.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("enum" = super::schema::INCOMPRESSIBILITY))]
-    pub incompressibility: Option<String>,
-    /// Newtonian fluid, mixed form only: the pointwise stabilization modulus k_s (Pa), default
-    /// 1e6.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
-    pub pressure_stabilization: Option<f64>,
-    /// Newtonian fluid on hex8 meshes only: the hourglass-control modulus G_hg (Pa, default 0 =
-    /// none; 0.2 rho g h for a hex8 fluid under gravity with `incompressibility =
-    /// "mixed_constant"`), see hourglass.rs.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("x-unit" = "Pa", "minimum" = 0))]
-    pub hourglass_modulus: Option<f64>,
-    /// Newtonian fluid on hex8 meshes only, with `hourglass_modulus` > 0: the hourglass control's
-    /// law, `"barrier"` (default: the Flanagan-Belytschko energy plus a barrier in the current
-    /// corner Jacobians that acts only below the ratio 1 - `hourglass_amplitude` and grows
-    /// without bound as a corner goes to zero, so no element is folded and the flow above the
-    /// onset runs as with the linear control), `"stiffening"` (a quartic term that stiffens
-    /// large modes at every amplitude) or `"linear"` (the constant stiffness alone, the earlier
-    /// control), see hourglass.rs.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("enum" = ["barrier", "stiffening", "linear"]))]
-    pub hourglass: Option<String>,
-    /// Newtonian fluid, `hourglass = "barrier"` or `"stiffening"` only: for the barrier eps_t in
-    /// (0, 1), the barrier acting below the corner Jacobian ratio 1 - eps_t (default 0.5); for
-    /// the stiffening law the mode amplitude eps_0 (1 - the corner Jacobian ratio of one mode)
-    /// at which the control is 4x its linear stiffness (default 0.1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(extend("exclusiveMinimum" = 0))]
-    pub hourglass_amplitude: Option<f64>,
-    /// Kelvin-Voigt retardation time (s): viscous stress `damping (lambda tr(E') I + 2 mu E')`,
-    /// modal damping ratio `damping omega / 2`. Default 0 (none).
-    #[serde(default)]
-    #[schemars(extend("x-unit" = "s", "minimum" = 0))]
-    pub damping: f64,
 }
 
 /// The nodes on the plane `X[axis] = value` (reference configuration).

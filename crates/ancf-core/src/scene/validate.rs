@@ -167,23 +167,9 @@ pub fn validate(s: &Scene) -> Result<()> {
     if let Some(c) = &s.container {
         container(c)?;
     }
-    let m = &s.material;
-    for (name, v) in [
-        ("material.young_modulus", m.young_modulus),
-        ("material.poisson_ratio", m.poisson_ratio),
-        ("material.viscosity", m.viscosity),
-        ("material.bulk_modulus", m.bulk_modulus),
-        ("material.bulk_viscosity", m.bulk_viscosity),
-        ("material.pressure_stabilization", m.pressure_stabilization),
-        ("material.hourglass_modulus", m.hourglass_modulus),
-        ("material.hourglass_amplitude", m.hourglass_amplitude),
-    ] {
-        if let Some(x) = v {
-            finite(name, x)?;
-        }
+    for (name, v) in s.material.numbers() {
+        finite(&format!("material.{name}"), v)?;
     }
-    finite("material.density", m.density)?;
-    finite("material.damping", m.damping)?;
     for (i, c) in s.clamp.iter().enumerate() {
         finite(&format!("clamp[{i}].value"), c.value)?;
     }
@@ -364,24 +350,8 @@ fn unused(s: &Scene) -> Result<()> {
                 );
             }
         }
-        if s.material.model == crate::material::MaterialKind::NewtonianFluid {
-            return refuse(
-                "material.model",
-                "= \"newtonian_fluid\" needs a dynamic run ([dynamics]): a fluid has no \
-                 static shear stiffness, its static problem is singular",
-            );
-        }
-        if s.material.damping != 0.0 {
-            return refuse(
-                "material.damping",
-                &format!("{why}: Kelvin-Voigt damping acts on strain rates"),
-            );
-        }
-        if s.material.bulk_viscosity.is_some_and(|x| x != 0.0) {
-            return refuse(
-                "material.bulk_viscosity",
-                &format!("{why}: a viscosity acts on rates of deformation"),
-            );
+        if let Some((name, rest)) = s.material.params().static_refusal(why) {
+            return refuse(&format!("material.{name}"), &rest);
         }
         return Ok(());
     };

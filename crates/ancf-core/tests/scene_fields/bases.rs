@@ -7,6 +7,8 @@ pub enum Base {
     Solid,
     /// A solid on a tetrahedral mesh.
     Tet,
+    /// The solid as a Mooney-Rivlin law (its `c10`, `c01`).
+    Mooney,
     /// The solid with a slip wall at its free end (a `[container]`).
     Walled,
     /// A fluid (bricks, the mixed pressure) in a moving tank.
@@ -44,8 +46,16 @@ pub fn table(text: &str) -> toml::Table {
 /// explicit takes central differences at a step below the critical one.
 pub fn base(b: Base, k: Kind) -> toml::Table {
     let mut t = match b {
-        Base::Solid | Base::Tet | Base::Walled => {
+        Base::Solid | Base::Tet | Base::Walled | Base::Mooney => {
             let mut t = table(&format!("{SOLID}{DYNAMIC}"));
+            if b == Base::Mooney {
+                // mu = 2 (c10 + c01) = 3.8e7, kappa = 8.3e7: the neo-Hookean's E = 1e8, nu = 0.3
+                t["material"] = table(
+                    "model = \"mooney_rivlin\"\nc10 = 1.5e7\nc01 = 4.0e6\nbulk_modulus = 8.3e7\n\
+                     density = 1000.0",
+                )
+                .into();
+            }
             if b == Base::Tet {
                 t["mesh"]["element"] = "ancf_tet".into();
                 t["mesh"]["cells"] = toml::Value::try_from([2, 1, 1]).unwrap();
@@ -88,7 +98,7 @@ pub fn base(b: Base, k: Kind) -> toml::Table {
             if let Some(o) = t.get_mut("output").and_then(|o| o.as_table_mut()) {
                 o.remove("vtu_every");
             }
-            if b == Base::Solid || b == Base::Tet || b == Base::Walled {
+            if matches!(b, Base::Solid | Base::Tet | Base::Walled | Base::Mooney) {
                 t.insert(
                     "output".into(),
                     table("probes = [[1.0, 0.05, 0.05]]").into(),

@@ -124,6 +124,8 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
         field("material.young_modulus", Solid, v(2.0e6)),
         field("material.poisson_ratio", Solid, v(0.25)),
         field("material.density", Solid, v(1200.0)),
+        field("material.c10", Mooney, v(1.0e7)),
+        field("material.c01", Mooney, v(1.0e6)),
         field("material.viscosity", Fluid, v(0.5)),
         field("material.bulk_modulus", Fluid, v(2.0e7)),
         field("material.bulk_viscosity", Fluid, v(0.5)),
