@@ -43,6 +43,7 @@ __all__ = [
     "Scene",
     "work_precision",
     "scene_schema",
+    "Material",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
@@ -69,6 +70,10 @@ Mesh = _ancf.Mesh
 # File import is Python (numpy + meshio) ending in Mesh.from_arrays; attached here so that
 # ``ancf.Mesh.from_file(path, tet_element="ancf_tet")`` keeps working.
 Mesh.from_file = staticmethod(io.read_mesh)
+#: Any registered law by its scene name with the scene's ``[material]`` fields as keyword
+#: arguments: ``Material("mooney_rivlin", c10=2e5, c01=5e4, bulk_modulus=1e7, density=1000.0)``
+#: (the base of the named classes below).
+Material = _ancf.Material
 #: St. Venant-Kirchhoff solid ``(young_modulus, poisson_ratio, density)``.
 SaintVenantKirchhoff = _ancf.SaintVenantKirchhoff
 #: Compressible Neo-Hookean solid ``(young_modulus, poisson_ratio, density)``.
@@ -141,7 +146,7 @@ class Model:
     Parameters
     ----------
     mesh : Mesh
-    material : SaintVenantKirchhoff | NeoHookean | NewtonianFluid
+    material : Material (SaintVenantKirchhoff, NeoHookean, NewtonianFluid, ...)
     quadrature : int, optional
         Gauss points per direction (default: the element's rule, 4 x 4 x 4 for the brick).
     gravity : array_like (3,), optional

@@ -115,23 +115,25 @@ class Mesh:
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 
-@final
-class SaintVenantKirchhoff:
-    def __new__(
-        cls, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
-    ) -> Self:
-        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
-        damping * omega / 2."""
-    young_modulus: float
-    poisson_ratio: float
+class Material:
+    def __new__(cls, model: str, **params: float | str | None) -> Self:
+        """Any registered law by its scene name (``"saint_venant_kirchhoff"``,
+        ``"neo_hookean"``, ``"newtonian_fluid"``, ``"mooney_rivlin"``, ...) with the scene's
+        ``[material]`` fields as keyword arguments, read by the scene's parser: an unknown or
+        missing argument, or a value out of range, raises InputError (a ValueError) naming
+        it. The base of the named law classes."""
+    model: str
+    params: dict[str, float | str]
     density: float
-    damping: float
     def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
         """Second Piola-Kirchhoff stress (3, 3) at F (3, 3) and its rate F_dot (default 0)."""
     def energy_density(self, F: ArrayLike) -> float: ...
+    def pressure(self, F: ArrayLike) -> float:
+        """The pressure ``-tr(sigma) / 3`` of the elastic stress (a fluid's penalty
+        ``-k (det F - 1)``)."""
 
 @final
-class NeoHookean:
+class SaintVenantKirchhoff(Material):
     def __new__(
         cls, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
     ) -> Self:
@@ -139,15 +141,21 @@ class NeoHookean:
         damping * omega / 2."""
     young_modulus: float
     poisson_ratio: float
-    density: float
     damping: float
-    def second_pk(
-        self, F: ArrayLike, F_dot: ArrayLike | None = None
-    ) -> npt.NDArray[np.float64]: ...
-    def energy_density(self, F: ArrayLike) -> float: ...
 
 @final
-class NewtonianFluid:
+class NeoHookean(Material):
+    def __new__(
+        cls, young_modulus: float, poisson_ratio: float, density: float, damping: float = 0.0
+    ) -> Self:
+        """``damping``: Kelvin-Voigt retardation time (s), modal damping ratio
+        damping * omega / 2."""
+    young_modulus: float
+    poisson_ratio: float
+    damping: float
+
+@final
+class NewtonianFluid(Material):
     def __new__(
         cls,
         density: float,
@@ -176,7 +184,6 @@ class NewtonianFluid:
         hex8 mesh: "mixed_constant", pressure_stabilization 0, hourglass_modulus 0.2 rho |g| h
         with the Model's gravity and height); the fluid alone reads as "penalty" without
         hourglass control."""
-    density: float
     viscosity: float
     bulk_modulus: float
     bulk_viscosity: float
@@ -185,11 +192,6 @@ class NewtonianFluid:
     hourglass_modulus: float
     hourglass: str
     hourglass_amplitude: float | None
-    def second_pk(self, F: ArrayLike, F_dot: ArrayLike | None = None) -> npt.NDArray[np.float64]:
-        """Second Piola-Kirchhoff stress ``J F^-1 sigma F^-T`` (3, 3)."""
-    def energy_density(self, F: ArrayLike) -> float: ...
-    def pressure(self, F: ArrayLike) -> float:
-        """The penalty pressure ``-k (det F - 1)``."""
 
 @final
 class Model:

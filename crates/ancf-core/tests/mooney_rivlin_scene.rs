@@ -42,28 +42,20 @@ fn a_mooney_rivlin_bar_stretches_by_f_l_over_e_a() {
 /// one, a bad value with its line.
 #[test]
 fn mooney_rivlin_scene_errors_name_the_field() {
-    let err = |text: String| Scene::from_toml_named(&text, "bar.toml").unwrap_err().to_string();
-    let e = err(BAR.replace("c01 = 1.0e5", "c01 = 1.0e5\nviscosity = 1.0"));
-    assert!(
-        e.contains("material.viscosity is not a parameter of model \"mooney_rivlin\"")
-            && e.contains("(bar.toml:14)"),
-        "{e}"
-    );
-    let e = err(BAR.replace("c01 = 1.0e5\n", ""));
-    assert!(
-        e.contains("material.c01 is required for model \"mooney_rivlin\""),
-        "{e}"
-    );
-    let e = err(BAR.replace("c10 = 3.0e5", "c10 = \"a\""));
-    assert!(
-        e.contains("material.c10 must be a number, got \"a\"") && e.contains("(bar.toml:12)"),
-        "{e}"
-    );
-    let e = err(BAR.replace("c10 = 3.0e5", "c10 = -1.0"));
-    assert!(
-        e.contains("material.c10 must be non-negative and finite, got -1"),
-        "{e}"
-    );
-    let e = err(BAR.replace("c10 = 3.0e5", "c1O = 3.0e5"));
-    assert!(e.contains("material.c1O") && e.contains("c10"), "{e}");
+    let expect = |from: &str, to: &str, words: &[&str]| {
+        let text = BAR.replace(from, to);
+        let e = Scene::from_toml_named(&text, "bar.toml").unwrap_err().to_string();
+        assert!(words.iter().all(|w| e.contains(w)), "{words:?}: {e}");
+    };
+    let c01 = "c01 = 1.0e5";
+    let foreign = "material.viscosity is not a parameter of model \"mooney_rivlin\"";
+    expect(c01, "c01 = 1.0e5\nviscosity = 1.0", &[foreign, "(bar.toml:14)"]);
+    let missing = "material.c01 is required for model \"mooney_rivlin\"";
+    expect("c01 = 1.0e5\n", "", &[missing]);
+    let c10 = "c10 = 3.0e5";
+    let number = "material.c10 must be a number, got \"a\"";
+    expect(c10, "c10 = \"a\"", &[number, "(bar.toml:12)"]);
+    let range = "material.c10 must be non-negative and finite, got -1";
+    expect(c10, "c10 = -1.0", &[range, "(bar.toml:12)"]);
+    expect(c10, "c1O = 3.0e5", &["material.c1O", "c10"]);
 }

@@ -15,9 +15,9 @@ use crate::convert::{args, from_matrix3, matrix3};
 use crate::error::{input_error, IntoPy};
 
 macro_rules! material_class {
-    ($py:ident, $name:literal, $core:ty) => {
-        #[doc = concat!("`ancf.", $name, "(young_modulus, poisson_ratio, density, damping=0.0)`; `damping` is the Kelvin-Voigt retardation time (s)")]
-        #[pyclass(name = $name, module = "ancf._ancf", frozen)]
+    ($py:ident, $name:literal, $core:ty, $variant:ident) => {
+        #[doc = concat!("`ancf.", $name, "(young_modulus, poisson_ratio, density, damping=0.0)`; `damping` is the Kelvin-Voigt retardation time (s); an `ancf.Material`")]
+        #[pyclass(name = $name, module = "ancf._ancf", frozen, extends = PyMaterial)]
         pub struct $py {
             pub inner: Arc<$core>,
         }
@@ -35,15 +35,20 @@ macro_rules! material_class {
                 density: f64,
                 #[pyo3(from_py_with = args::float::damping)]
                 damping: f64,
-            ) -> PyResult<Self> {
+            ) -> PyResult<(Self, PyMaterial)> {
                 // the core checks the constants (MaterialError naming each, NaN included)
-                Ok(Self {
-                    inner: Arc::new(
-                        <$core>::new(young_modulus, poisson_ratio, density)
-                            .and_then(|m| m.with_damping(damping))
-                            .py(py)?,
-                    ),
-                })
+                let law = Arc::new(
+                    <$core>::new(young_modulus, poisson_ratio, density)
+                        .and_then(|m| m.with_damping(damping))
+                        .py(py)?,
+                );
+                let spec = MaterialSpec::$variant(ancf_core::material::ElasticParams {
+                    young_modulus,
+                    poisson_ratio,
+                    density,
+                    damping,
+                });
+                Ok((Self { inner: law.clone() }, PyMaterial { spec, inner: law }))
             }
             /// Kelvin-Voigt retardation time (s).
             #[getter]
@@ -60,29 +65,6 @@ macro_rules! material_class {
             fn poisson_ratio(&self) -> f64 {
                 self.inner.poisson_ratio
             }
-            /// Density (kg/m^3).
-            #[getter]
-            fn density(&self) -> f64 {
-                self.inner.density
-            }
-            /// Second Piola-Kirchhoff stress (3, 3) at deformation gradient F (3, 3) and its
-            /// rate F_dot (3, 3; default zero: the elastic stress).
-            #[allow(non_snake_case)]
-            #[pyo3(signature = (F, F_dot = None))]
-            fn second_pk<'py>(
-                &self,
-                py: Python<'py>,
-                F: &Bound<'py, PyAny>,
-                F_dot: Option<&Bound<'py, PyAny>>,
-            ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-                second_pk(py, self.inner.as_ref(), F, F_dot)
-            }
-            /// Strain energy density W(F) (J/m^3) at deformation gradient F (3, 3).
-            #[allow(non_snake_case)]
-            #[pyo3(signature = (F))]
-            fn energy_density(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
-                Ok(self.inner.energy_density(&matrix3(py, F, "F")?))
-            }
             fn __repr__(&self) -> String {
                 format!(
                     "{}(young_modulus={}, poisson_ratio={}, density={})",
@@ -94,8 +76,9 @@ macro_rules! material_class {
 }
 
 /// `ancf.Material(model, **params)`: the law `model` names (`"mooney_rivlin"`, ...) with the
-/// scene's `[material]` fields as keyword arguments (a None argument is left unset).
-#[pyclass(name = "Material", module = "ancf._ancf", frozen)]
+/// scene's `[material]` fields as keyword arguments (a None argument is left unset). The base
+/// of the named law classes (`ancf.NeoHookean`, ...), whose stress and energy methods are these.
+#[pyclass(name = "Material", module = "ancf._ancf", frozen, subclass)]
 pub struct PyMaterial {
     /// The spec as the scene parser read it.
     pub spec: MaterialSpec,
@@ -109,13 +92,29 @@ fn param_value(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<tom
         return Ok(toml::Value::Boolean(v.extract()?));
     }
     if v.is_instance_of::<PyInt>() {
-        return match v.extract::<i64>() {
-            Ok(n) => Ok(toml::Value::Integer(n)),
-            Err(_) => Ok(toml::Value::Float(v.extract::<f64>()?)),
+        if let Ok(n) = v.extract::<i64>() {
+            return Ok(toml::Value::Integer(n));
+        }
+        // past i64: a float when it is one, else refused by name
+        return match v.extract::<f64>() {
+            Ok(x) if x.is_finite() => Ok(toml::Value::Float(x)),
+            _ => Err(input_error(
+                py,
+                format!("{name} must be a finite number, got an integer of {} bits", {
+                    v.call_method0("bit_length")?.extract::<u64>()?
+                }),
+            )),
         };
     }
     if v.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(v.extract()?));
+        let x: f64 = v.extract()?;
+        if !x.is_finite() {
+            return Err(input_error(
+                py,
+                format!("{name} must be a finite number, got {x}"),
+            ));
+        }
+        return Ok(toml::Value::Float(x));
     }
     if v.is_instance_of::<PyString>() {
         return Ok(toml::Value::String(v.extract()?));
@@ -238,7 +237,7 @@ fn second_pk<'py>(
 /// (the scene's, `ancf_core::terms::TermChoices::with_defaults`: a hex8 mesh gets
 /// `mixed_constant`, stabilization 0 and the hourglass modulus 0.2 rho |g| h); the fluid alone
 /// reads as the penalty without hourglass control.
-#[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen)]
+#[pyclass(name = "NewtonianFluid", module = "ancf._ancf", frozen, extends = PyMaterial)]
 pub struct PyNewtonianFluid {
     pub inner: Arc<NewtonianFluid>,
     /// The technology settings given (None where left out), for the model's defaults.
@@ -293,7 +292,7 @@ impl PyNewtonianFluid {
         #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)] hourglass_amplitude: Option<
             f64,
         >,
-    ) -> PyResult<Self> {
+    ) -> PyResult<(Self, PyMaterial)> {
         let inc = incompressibility
             .map(ancf_core::Incompressibility::parse)
             .transpose()
@@ -311,14 +310,31 @@ impl PyNewtonianFluid {
             .py(py)?
             .with_hourglass_control(control)
             .py(py)?;
-        Ok(Self {
-            inner: Arc::new(fluid),
-            given: ancf_core::terms::TermChoices {
-                incompressibility: inc,
-                pressure_stabilization,
-                hourglass_modulus,
-            },
-        })
+        // the spec of what was given (the control's law only with a modulus: alone it acts
+        // nowhere, as the Python default "barrier" says)
+        let with_control = hourglass_modulus.is_some();
+        let spec = MaterialSpec::NewtonianFluid(ancf_core::material::FluidParams {
+            density,
+            viscosity,
+            bulk_modulus,
+            bulk_viscosity: Some(bulk_viscosity),
+            incompressibility: incompressibility.map(String::from),
+            pressure_stabilization,
+            hourglass_modulus,
+            hourglass: with_control.then(|| hourglass.to_string()),
+            hourglass_amplitude: hourglass_amplitude.filter(|_| with_control),
+        });
+        let inner = Arc::new(fluid);
+        let base = PyMaterial {
+            spec,
+            inner: inner.clone(),
+        };
+        let given = ancf_core::terms::TermChoices {
+            incompressibility: inc,
+            pressure_stabilization,
+            hourglass_modulus,
+        };
+        Ok((Self { inner, given }, base))
     }
     /// `"penalty"` (pointwise `k (J - 1)`) or the element pressure `"mixed"` (linear; also
     /// `"mixed_constant"`, `"mixed_quadratic"`, `"mixed_cubic"`).
@@ -346,11 +362,6 @@ impl PyNewtonianFluid {
     fn hourglass_amplitude(&self) -> Option<f64> {
         self.inner.hourglass_control.amplitude()
     }
-    /// Mass density (kg/m^3).
-    #[getter]
-    fn density(&self) -> f64 {
-        self.inner.density
-    }
     /// Dynamic viscosity mu (Pa s).
     #[getter]
     fn viscosity(&self) -> f64 {
@@ -366,30 +377,6 @@ impl PyNewtonianFluid {
     fn bulk_viscosity(&self) -> f64 {
         self.inner.bulk_viscosity
     }
-    /// Second Piola-Kirchhoff stress at deformation gradient F (3, 3) and its rate F_dot (3, 3;
-    /// default zero: the hydrostatic stress `-p J C^-1`).
-    #[pyo3(signature = (F, F_dot = None))]
-    #[allow(non_snake_case)]
-    fn second_pk<'py>(
-        &self,
-        py: Python<'py>,
-        F: &Bound<'py, PyAny>,
-        F_dot: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        second_pk(py, self.inner.as_ref(), F, F_dot)
-    }
-    /// Penalty energy density `k/2 (J - 1)^2` (J/m^3) per reference volume at F (3, 3).
-    #[allow(non_snake_case)]
-    #[pyo3(signature = (F))]
-    fn energy_density(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.energy_density(&matrix3(py, F, "F")?))
-    }
-    /// The penalty pressure `p = -k (det F - 1)` (Pa) at F (3, 3).
-    #[allow(non_snake_case)]
-    #[pyo3(signature = (F))]
-    fn pressure(&self, py: Python<'_>, F: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.inner.pressure(&matrix3(py, F, "F")?))
-    }
     fn __repr__(&self) -> String {
         let m = &self.inner;
         format!(
@@ -403,27 +390,19 @@ impl PyNewtonianFluid {
     }
 }
 
-material_class!(PySvk, "SaintVenantKirchhoff", SaintVenantKirchhoff);
-material_class!(PyNeoHookean, "NeoHookean", NeoHookean);
+material_class!(PySvk, "SaintVenantKirchhoff", SaintVenantKirchhoff, SaintVenantKirchhoff);
+material_class!(PyNeoHookean, "NeoHookean", NeoHookean, NeoHookean);
 
-/// The core material behind a Python material object.
+/// The core material behind a Python material object (an `ancf.Material`, the named law
+/// classes included).
 pub fn material_from(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<dyn Material>> {
-    if let Ok(m) = obj.cast::<PyMaterial>() {
-        return Ok(m.get().inner.clone());
+    match obj.cast::<PyMaterial>() {
+        Ok(m) => Ok(m.get().inner.clone()),
+        Err(_) => Err(input_error(
+            py,
+            "material must be ancf.Material, ancf.SaintVenantKirchhoff, ancf.NeoHookean or \
+             ancf.NewtonianFluid"
+                .into(),
+        )),
     }
-    if let Ok(m) = obj.cast::<PySvk>() {
-        return Ok(m.get().inner.clone());
-    }
-    if let Ok(m) = obj.cast::<PyNeoHookean>() {
-        return Ok(m.get().inner.clone());
-    }
-    if let Ok(m) = obj.cast::<PyNewtonianFluid>() {
-        return Ok(m.get().inner.clone());
-    }
-    Err(input_error(
-        py,
-        "material must be ancf.Material, ancf.SaintVenantKirchhoff, ancf.NeoHookean or \
-         ancf.NewtonianFluid"
-            .into(),
-    ))
 }

@@ -410,16 +410,18 @@ impl PyModel {
             };
             Ok((g, h))
         };
-        let mat = if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
+        // a NewtonianFluid keeps its Python defaults (TermChoices); any other ancf.Material
+        // fills the technology its spec leaves unset as the scene does
+        let mat = if let Ok(fl) = material.cast::<crate::material::PyNewtonianFluid>() {
+            let (g, h) = sizes()?;
+            let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
+            Arc::new(f) as Arc<dyn ancf_core::Material>
+        } else if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
             let (g, h) = sizes()?;
             let mut spec = m.get().spec.clone();
             spec.params_mut().fill_defaults(mesh.kind(), g, h);
             spec.params().check_element(mesh.kind()).py(py)?;
             spec.build().py(py)?
-        } else if let Ok(fl) = material.cast::<crate::material::PyNewtonianFluid>() {
-            let (g, h) = sizes()?;
-            let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
-            Arc::new(f) as Arc<dyn ancf_core::Material>
         } else {
             material_from(py, material)?
         };

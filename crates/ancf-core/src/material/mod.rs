@@ -30,6 +30,103 @@
 //! structured tangent the full one is derived from it (`A = c1 L_ij L_kl + c2 L_kj L_il +
 //! A_jl B_ik + Sg_jl d_ik`), so both paths mean the same.
 
+/// The [`Material`] getters every built-in law has alike: `law` and `kind` (its registered
+/// variant) and `density` (its field).
+macro_rules! registered_law {
+    ($variant:ident) => {
+        fn law(&self) -> super::Law<'_> {
+            super::Law::$variant(self)
+        }
+        fn kind(&self) -> super::MaterialKind {
+            super::MaterialKind::$variant
+        }
+        fn density(&self) -> f64 {
+            self.density
+        }
+    };
+}
+
+/// An isotropic solid of constants (E, nu) with optional Kelvin-Voigt damping: the struct, its
+/// checked constructor and `with_damping` (the laws differ in their elastic stress only).
+macro_rules! kelvin_voigt_solid {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name {
+            /// Young's modulus E (Pa). Read-only in effect: the Lame constants are derived from
+            /// it by the constructor.
+            pub young_modulus: f64,
+            /// Poisson's ratio nu, in (-1, 0.5).
+            pub poisson_ratio: f64,
+            /// Mass density in the reference configuration (kg/m^3).
+            pub density: f64,
+            /// Kelvin-Voigt retardation time (s), 0 without damping (see
+            /// [`super::kelvin_voigt_stress`]).
+            pub damping: f64,
+            lambda: f64,
+            mu: f64,
+        }
+
+        impl $name {
+            /// Checks E > 0, -1 < nu < 0.5, rho > 0.
+            pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
+                let (lambda, mu) = super::lame(young_modulus, poisson_ratio, density)?;
+                Ok(Self {
+                    young_modulus,
+                    poisson_ratio,
+                    density,
+                    damping: 0.0,
+                    lambda,
+                    mu,
+                })
+            }
+
+            /// The same law with Kelvin-Voigt damping of retardation time `alpha` (s).
+            pub fn with_damping(mut self, alpha: f64) -> Result<Self> {
+                self.damping = super::check_damping(alpha)?;
+                Ok(self)
+            }
+        }
+    };
+}
+
+/// The [`Material`] methods of a [`kelvin_voigt_solid`] beyond its elastic law: the viscous
+/// stress and its tangents, the flags, `(E, nu)`.
+macro_rules! kelvin_voigt_methods {
+    () => {
+        #[inline]
+        fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+            let s = self.elastic_pk(f);
+            if self.damping > 0.0 {
+                s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
+            } else {
+                s
+            }
+        }
+        fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+            (self.damping > 0.0)
+                .then(|| super::kelvin_voigt_terms(self.damping, self.lambda, self.mu, f))
+        }
+        fn is_rate_dependent(&self) -> bool {
+            self.damping > 0.0
+        }
+        fn has_symmetric_tangent(&self) -> bool {
+            // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
+            self.damping == 0.0
+        }
+        fn symmetric_tangent_at_rest(&self) -> bool {
+            true
+        }
+        fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+            let t = self.tangent_terms(f, f_dot);
+            super::with_kelvin_voigt(t, (self.damping, self.lambda, self.mu), f, f_dot)
+        }
+        fn elastic_constants(&self) -> Option<(f64, f64)> {
+            Some((self.young_modulus, self.poisson_ratio))
+        }
+    };
+}
+
 mod mooney_rivlin;
 mod neo_hookean;
 mod newtonian_fluid;
@@ -334,21 +431,13 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
 
 /// Lame constants from (E, nu), checking the admissible range.
 pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64, f64)> {
-    if !young_modulus.is_finite() || young_modulus <= 0.0 {
-        return Err(AncfError::Material(format!(
-            "young_modulus must be positive and finite, got {young_modulus}"
-        )));
-    }
+    check_param("young_modulus", young_modulus, true)?;
     if !poisson_ratio.is_finite() || poisson_ratio <= -1.0 || poisson_ratio >= 0.5 {
         return Err(AncfError::Material(format!(
             "poisson_ratio must lie in (-1, 0.5), got {poisson_ratio} (0.5 is incompressible: use a value below it)"
         )));
     }
-    if !density.is_finite() || density <= 0.0 {
-        return Err(AncfError::Material(format!(
-            "density must be positive and finite, got {density}"
-        )));
-    }
+    check_param("density", density, true)?;
     let mu = young_modulus / (2.0 * (1.0 + poisson_ratio));
     let lambda =
         young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));

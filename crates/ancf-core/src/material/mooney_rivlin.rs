@@ -117,15 +117,7 @@ impl MooneyRivlin {
 type Invariants = (f64, Matrix3<f64>, Matrix3<f64>, f64, f64);
 
 impl Material for MooneyRivlin {
-    fn law(&self) -> super::Law<'_> {
-        super::Law::MooneyRivlin(self)
-    }
-    fn kind(&self) -> MaterialKind {
-        MaterialKind::MooneyRivlin
-    }
-    fn density(&self) -> f64 {
-        self.density
-    }
+    registered_law!(MooneyRivlin);
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let Some((j, _, _, i1, i2)) = Self::invariants(f) else {
             return f64::INFINITY;

@@ -557,15 +557,7 @@ impl NewtonianFluid {
 }
 
 impl Material for NewtonianFluid {
-    fn law(&self) -> super::Law<'_> {
-        super::Law::NewtonianFluid(self)
-    }
-    fn kind(&self) -> MaterialKind {
-        MaterialKind::NewtonianFluid
-    }
-    fn density(&self) -> f64 {
-        self.density
-    }
+    registered_law!(NewtonianFluid);
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let j = f.determinant();
         if j <= 0.0 {

@@ -2,7 +2,7 @@
 //! `E = (F^T F - I) / 2`. The law Chrono's `ChElementHexaANCF_3843` uses; not stable in strong
 //! compression (use [`super::NeoHookean`] there).
 
-use super::{lame, LawParams, Material, MaterialKind, NeoHookean, Tangent9, TangentTerms};
+use super::{LawParams, Material, MaterialKind, NeoHookean, Tangent9, TangentTerms};
 use crate::error::Result;
 use nalgebra::Matrix3;
 use std::sync::Arc;
@@ -51,69 +51,20 @@ impl LawParams for ElasticParams {
     }
 }
 
-/// St. Venant-Kirchhoff solid.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SaintVenantKirchhoff {
-    /// Young's modulus E (Pa). Read-only in effect: the Lame constants are derived from it by
-    /// [`SaintVenantKirchhoff::new`].
-    pub young_modulus: f64,
-    /// Poisson's ratio nu, in (-1, 0.5).
-    pub poisson_ratio: f64,
-    /// Mass density in the reference configuration (kg/m^3).
-    pub density: f64,
-    /// Kelvin-Voigt retardation time (s), 0 without damping (see
-    /// [`super::kelvin_voigt_stress`]).
-    pub damping: f64,
-    lambda: f64,
-    mu: f64,
-}
-
-impl SaintVenantKirchhoff {
-    /// Checks E > 0, -1 < nu < 0.5, rho > 0.
-    pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
-        let (lambda, mu) = lame(young_modulus, poisson_ratio, density)?;
-        Ok(Self {
-            young_modulus,
-            poisson_ratio,
-            density,
-            damping: 0.0,
-            lambda,
-            mu,
-        })
-    }
-
-    /// The same law with Kelvin-Voigt damping of retardation time `alpha` (s).
-    pub fn with_damping(mut self, alpha: f64) -> Result<Self> {
-        self.damping = super::check_damping(alpha)?;
-        Ok(self)
-    }
-}
+kelvin_voigt_solid!(
+    /// St. Venant-Kirchhoff solid.
+    SaintVenantKirchhoff
+);
 
 use crate::kinematics::green_lagrange as green;
 
 impl Material for SaintVenantKirchhoff {
-    fn law(&self) -> super::Law<'_> {
-        super::Law::SaintVenantKirchhoff(self)
-    }
-    fn kind(&self) -> MaterialKind {
-        MaterialKind::SaintVenantKirchhoff
-    }
-    fn density(&self) -> f64 {
-        self.density
-    }
+    registered_law!(SaintVenantKirchhoff);
+    kelvin_voigt_methods!();
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let e = green(f);
         let tr = e.trace();
         0.5 * self.lambda * tr * tr + self.mu * e.component_mul(&e).sum()
-    }
-    #[inline]
-    fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
-        let s = self.elastic_pk(f);
-        if self.damping > 0.0 {
-            s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
-        } else {
-            s
-        }
     }
     #[inline]
     fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
@@ -136,26 +87,5 @@ impl Material for SaintVenantKirchhoff {
             ab: Some((Matrix3::identity() * self.mu, f * f.transpose())),
             sg: self.second_pk(f, f_dot),
         }
-    }
-    fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
-        (self.damping > 0.0)
-            .then(|| super::kelvin_voigt_terms(self.damping, self.lambda, self.mu, f))
-    }
-    fn is_rate_dependent(&self) -> bool {
-        self.damping > 0.0
-    }
-    fn has_symmetric_tangent(&self) -> bool {
-        // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
-        self.damping == 0.0
-    }
-    fn symmetric_tangent_at_rest(&self) -> bool {
-        true
-    }
-    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
-        let t = self.tangent_terms(f, f_dot);
-        super::with_kelvin_voigt(t, (self.damping, self.lambda, self.mu), f, f_dot)
-    }
-    fn elastic_constants(&self) -> Option<(f64, f64)> {
-        Some((self.young_modulus, self.poisson_ratio))
     }
 }
