@@ -555,7 +555,11 @@ BIG_ARGUMENT_CALLS = [
     ("pressure_stabilization", float, lambda v: _fluid(5, v)),
     ("hourglass_modulus", float, lambda v: _fluid(6, v)),
     ("hourglass_amplitude", float, lambda v: ancf.NewtonianFluid(*_FLUID, hourglass_amplitude=v)),
-    ("c10", float, lambda v: ancf.Material("mooney_rivlin", c10=v, c01=0.0, bulk_modulus=1e7, density=1.0)),
+    (
+        "c10",
+        float,
+        lambda v: ancf.Material("mooney_rivlin", c10=v, c01=0.0, bulk_modulus=1e7, density=1.0),
+    ),
     # Constraints / Reduction
     ("node", int, lambda v: _FIX.fix_node(v)),
     ("dofs[0]", int, lambda v: _FIX.fix_dofs([v])),

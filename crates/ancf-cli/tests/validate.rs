@@ -29,8 +29,12 @@ fn elastic(s: &mut Scene) -> &mut ancf_core::material::ElasticParams {
 fn mutations() -> Vec<Mutation> {
     vec![
         ("material.density", |s, x| elastic(s).density = x),
-        ("material.young_modulus", |s, x| elastic(s).young_modulus = x),
-        ("material.poisson_ratio", |s, x| elastic(s).poisson_ratio = x),
+        ("material.young_modulus", |s, x| {
+            elastic(s).young_modulus = x
+        }),
+        ("material.poisson_ratio", |s, x| {
+            elastic(s).poisson_ratio = x
+        }),
         ("material.damping", |s, x| elastic(s).damping = x),
         ("mesh.origin[1]", |s, x| s.mesh.origin[1] = x),
         ("mesh.size[0]", |s, x| s.mesh.size[0] = x),

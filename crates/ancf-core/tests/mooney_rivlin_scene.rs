@@ -44,12 +44,18 @@ fn a_mooney_rivlin_bar_stretches_by_f_l_over_e_a() {
 fn mooney_rivlin_scene_errors_name_the_field() {
     let expect = |from: &str, to: &str, words: &[&str]| {
         let text = BAR.replace(from, to);
-        let e = Scene::from_toml_named(&text, "bar.toml").unwrap_err().to_string();
+        let e = Scene::from_toml_named(&text, "bar.toml")
+            .unwrap_err()
+            .to_string();
         assert!(words.iter().all(|w| e.contains(w)), "{words:?}: {e}");
     };
     let c01 = "c01 = 1.0e5";
     let foreign = "material.viscosity is not a parameter of model \"mooney_rivlin\"";
-    expect(c01, "c01 = 1.0e5\nviscosity = 1.0", &[foreign, "(bar.toml:14)"]);
+    expect(
+        c01,
+        "c01 = 1.0e5\nviscosity = 1.0",
+        &[foreign, "(bar.toml:14)"],
+    );
     let missing = "material.c01 is required for model \"mooney_rivlin\"";
     expect("c01 = 1.0e5\n", "", &[missing]);
     let c10 = "c10 = 3.0e5";

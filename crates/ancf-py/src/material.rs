@@ -100,9 +100,10 @@ fn param_value(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<tom
             Ok(x) if x.is_finite() => Ok(toml::Value::Float(x)),
             _ => Err(input_error(
                 py,
-                format!("{name} must be a finite number, got an integer of {} bits", {
-                    v.call_method0("bit_length")?.extract::<u64>()?
-                }),
+                format!(
+                    "{name} must be a finite number, got an integer of {} bits",
+                    { v.call_method0("bit_length")?.extract::<u64>()? }
+                ),
             )),
         };
     }
@@ -390,7 +391,12 @@ impl PyNewtonianFluid {
     }
 }
 
-material_class!(PySvk, "SaintVenantKirchhoff", SaintVenantKirchhoff, SaintVenantKirchhoff);
+material_class!(
+    PySvk,
+    "SaintVenantKirchhoff",
+    SaintVenantKirchhoff,
+    SaintVenantKirchhoff
+);
 material_class!(PyNeoHookean, "NeoHookean", NeoHookean, NeoHookean);
 
 /// The core material behind a Python material object (an `ancf.Material`, the named law

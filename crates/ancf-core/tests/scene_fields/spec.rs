@@ -63,9 +63,15 @@ pub fn spec_fields() -> BTreeSet<String> {
     add("mesh", fields_of::<MeshSpec>());
     // the tagged `[material]`: its `model` and every law's parameters
     add("material", vec!["model"]);
-    add("material", fields_of::<ancf_core::material::ElasticParams>());
+    add(
+        "material",
+        fields_of::<ancf_core::material::ElasticParams>(),
+    );
     add("material", fields_of::<ancf_core::material::FluidParams>());
-    add("material", fields_of::<ancf_core::material::MooneyRivlinParams>());
+    add(
+        "material",
+        fields_of::<ancf_core::material::MooneyRivlinParams>(),
+    );
     add("clamp", fields_of::<PlaneSpec>());
     add("loads", fields_of::<LoadSpec>());
     add("loads.traction", fields_of::<TractionSpec>());
