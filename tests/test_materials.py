@@ -3,12 +3,16 @@ scene name, through the scene's own parser, checked here on the Mooney-Rivlin so
 independent numpy derivative and against the scene's model."""
 
 import pathlib
-import tomllib
 
 import numpy as np
 import pytest
 
 import ancf
+
+try:
+    import tomllib
+except ImportError:  # Python < 3.11
+    tomllib = pytest.importorskip("tomli")
 
 MR = dict(c10=2.0e5, c01=5.0e4, bulk_modulus=1.0e7, density=1000.0)
 

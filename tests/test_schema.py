@@ -193,7 +193,8 @@ BAD = {
     "a fluid without viscosity": FLUID.replace("viscosity = 0.001\n", ""),
     "a mooney-rivlin solid with a Young's modulus": BASE.replace(
         'model = "saint_venant_kirchhoff"\nyoung_modulus = 1.0e7\npoisson_ratio = 0.3',
-        'model = "mooney_rivlin"\nc10 = 2.0e6\nc01 = 5.0e5\nbulk_modulus = 1.0e7\nyoung_modulus = 1.0',
+        'model = "mooney_rivlin"\nc10 = 2.0e6\nc01 = 5.0e5\nbulk_modulus = 1.0e7\n'
+        "young_modulus = 1.0",
     ),
     "a fluid with a Young's modulus": FLUID.replace(
         "density = 1000.0", "density = 1000.0\nyoung_modulus = 1.0e7"
