@@ -71,7 +71,7 @@ Mesh = _ancf.Mesh
 # ``ancf.Mesh.from_file(path, tet_element="ancf_tet")`` keeps working.
 Mesh.from_file = staticmethod(io.read_mesh)
 #: Any registered law by its scene name with the scene's ``[material]`` fields as keyword
-#: arguments: ``Material("mooney_rivlin", c10=2e5, c01=5e4, bulk_modulus=1e7, density=1000.0)``
+#: arguments: ``Material("neo_hookean", young_modulus=1e7, poisson_ratio=0.3, density=1000.0)``
 #: (the base of the named classes below).
 Material = _ancf.Material
 #: St. Venant-Kirchhoff solid ``(young_modulus, poisson_ratio, density)``.

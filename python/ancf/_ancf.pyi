@@ -118,7 +118,7 @@ class Mesh:
 class Material:
     def __new__(cls, model: str, **params: float | str | None) -> Self:
         """Any registered law by its scene name (``"saint_venant_kirchhoff"``,
-        ``"neo_hookean"``, ``"newtonian_fluid"``, ``"mooney_rivlin"``, ...) with the scene's
+        ``"neo_hookean"``, ``"newtonian_fluid"``, ...: the scene's ``model``) with the scene's
         ``[material]`` fields as keyword arguments, read by the scene's parser: an unknown or
         missing argument, or a value out of range, raises InputError (a ValueError) naming
         it. The base of the named law classes."""

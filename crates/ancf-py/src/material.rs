@@ -75,7 +75,7 @@ macro_rules! material_class {
     };
 }
 
-/// `ancf.Material(model, **params)`: the law `model` names (`"mooney_rivlin"`, ...) with the
+/// `ancf.Material(model, **params)`: the law `model` names (`"neo_hookean"`, ...) with the
 /// scene's `[material]` fields as keyword arguments (a None argument is left unset). The base
 /// of the named law classes (`ancf.NeoHookean`, ...), whose stress and energy methods are these.
 #[pyclass(name = "Material", module = "ancf._ancf", frozen, subclass)]
@@ -154,7 +154,7 @@ impl PyMaterial {
         let inner = spec.build().py(py)?;
         Ok(Self { spec, inner })
     }
-    /// The law's scene name (`"mooney_rivlin"`).
+    /// The law's scene name (`"neo_hookean"`).
     #[getter]
     fn model(&self) -> &'static str {
         self.spec.kind().name()
