@@ -45,6 +45,50 @@ def table_alternatives(schema: dict, node: dict) -> list[dict] | None:
     return alts if alts and all(is_table(a) for a in alts) else None
 
 
+def tagged_union(schema: dict, node: dict) -> dict | None:
+    """A ``oneOf`` of tables told apart by one constant field (``[material]``'s ``model``, one
+    alternative per law) as one table: the tag with its words, then every alternative's
+    fields, each saying which tag values take it."""
+    alts = table_alternatives(schema, node)
+    if not alts:
+        return None
+    first = alts[0]["properties"]
+    tags = [
+        k
+        for k in first
+        if all("const" in resolve(schema, a["properties"].get(k, {})) for a in alts)
+    ]
+    if not tags:
+        return None
+    tag = tags[0]
+    props: dict = {
+        tag: {
+            "type": "string",
+            "oneOf": [
+                {"const": a["properties"][tag]["const"], "description": a.get("description", "")}
+                for a in alts
+            ],
+            "description": "Which alternative (its fields below say which values take them).",
+        }
+    }
+    takers: dict[str, list[str]] = {}
+    for a in alts:
+        value = a["properties"][tag]["const"]
+        for name, field in a["properties"].items():
+            if name != tag:
+                props.setdefault(name, dict(field))
+                takers.setdefault(name, []).append(f"`{value}`")
+    for name, values in takers.items():
+        desc = props[name].get("description", "")
+        props[name]["description"] = f"{tag} = {', '.join(values)}: {desc}"
+    return {
+        "type": "object",
+        "description": node.get("description", ""),
+        "properties": props,
+        "required": [tag],
+    }
+
+
 def words(schema: dict, node: dict) -> list[tuple[object, str]]:
     """The accepted values of an enumeration: ``(value, description)`` pairs."""
     node = resolve(schema, node)
@@ -247,6 +291,7 @@ def reference(schema: dict) -> str:
     for name in order:
         field = props[name]
         target = resolve(schema, field)
+        target = tagged_union(schema, target) or target
         desc = field.get("description", "")
         if name in required:
             desc = "**Required.** " + desc

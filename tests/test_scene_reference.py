@@ -55,8 +55,11 @@ def schema_keys(schema) -> set[str]:
             return
         alts = [_target(schema, a) for a in node.get("oneOf", [])]
         if alts and all("properties" in a for a in alts):
+            # tables told apart by a constant field ([material]'s model) are the section's
+            # fields; the time functions' alternatives are their own words
+            tagged = all(any("const" in f for f in a["properties"].values()) for a in alts)
             for a in alts:
-                walk("", a)
+                walk(prefix if tagged else "", a)
             return
         for name, field in node.get("properties", {}).items():
             key = f"{prefix}.{name}" if prefix else name
