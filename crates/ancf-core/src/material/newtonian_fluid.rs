@@ -108,7 +108,8 @@ impl LawParams for FluidParams {
     fn fill_defaults(&mut self, element: crate::ElementKind, gravity: f64, height: f64) {
         let given = self.incompressibility.as_deref().map(|name| {
             // not "penalty": the other fields' defaults apply (the name is refused later)
-            Incompressibility::parse(name).unwrap_or(Incompressibility::Mixed(PressureSpace::Linear))
+            Incompressibility::parse(name)
+                .unwrap_or(Incompressibility::Mixed(PressureSpace::Linear))
         });
         let filled = crate::terms::TermChoices {
             incompressibility: given,
@@ -129,8 +130,7 @@ impl LawParams for FluidParams {
         self.hourglass_modulus = filled.hourglass_modulus;
     }
     fn check_element(&self, element: crate::ElementKind) -> Result<()> {
-        if self.hourglass_modulus.is_some_and(|g| g > 0.0) && element != crate::ElementKind::Hex8
-        {
+        if self.hourglass_modulus.is_some_and(|g| g > 0.0) && element != crate::ElementKind::Hex8 {
             return Err(AncfError::Scene(format!(
                 "hourglass_modulus is for element \"hex8\" only, the mesh is {:?} (its \
                  full quadrature has no hourglass modes)",
@@ -165,9 +165,8 @@ impl FluidParams {
     fn volumetric(&self, f: NewtonianFluid) -> Result<NewtonianFluid> {
         let mut f = f;
         if let Some(name) = &self.incompressibility {
-            let inc = Incompressibility::parse(name).map_err(|e| {
-                crate::error::field("incompressibility", e)
-            })?;
+            let inc = Incompressibility::parse(name)
+                .map_err(|e| crate::error::field("incompressibility", e))?;
             f = f.with_incompressibility(inc);
         }
         if let Some(ks) = self.pressure_stabilization {

@@ -52,7 +52,9 @@ pub(super) type Parsed<T> = std::result::Result<T, (String, String)>;
 pub(super) fn parse<P: serde::de::DeserializeOwned>(table: toml::Value) -> Parsed<P> {
     serde_path_to_error::deserialize(table).map_err(|e| {
         let path = crate::scene::locate::path_string(e.path());
-        (path, e.into_inner().to_string())
+        // toml's value deserializer adds "\nin `field`" (the path says it)
+        let msg = e.into_inner().to_string();
+        (path, msg.lines().next().unwrap_or_default().to_string())
     })
 }
 
