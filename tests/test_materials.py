@@ -84,7 +84,7 @@ def test_the_generic_material_is_the_named_classes():
     ],
 )
 def test_a_bad_argument_names_itself(kwargs, words):
-    with pytest.raises(ValueError, match="") as err:
+    with pytest.raises(ValueError) as err:
         ancf.Material("mooney_rivlin", **kwargs)
     assert words in str(err.value), str(err.value)
 
@@ -112,7 +112,7 @@ def test_a_python_model_has_the_scene_models_internal_forces():
     mesh = ancf.Mesh.box(m["size"], tuple(m["cells"]), element=m["element"])
     model = ancf.Model(mesh, ancf.Material(**spec["material"]))
     q = np.asarray(model.internal_forces(e)).reshape(-1, 3)
-    nodes = np.asarray(mesh.nodes())
+    nodes = np.asarray(mesh.nodes)
     load = spec["loads"]["traction"][0]["traction"][0] * m["size"][1] * m["size"][2]
     expected = np.zeros_like(q)
     tip = np.isclose(nodes[:, 0], m["size"][0])
