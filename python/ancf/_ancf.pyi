@@ -7,7 +7,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 from numpy.typing import ArrayLike
-from typing_extensions import Self
+from typing_extensions import Self, disjoint_base
 
 __all__ = [
     "Mesh",
@@ -15,6 +15,7 @@ __all__ = [
     "_is_tetrahedral",
     "_cli_main",
     "_scene_schema",
+    "Material",
     "SaintVenantKirchhoff",
     "NeoHookean",
     "NewtonianFluid",
@@ -115,6 +116,7 @@ class Mesh:
     def nodes_on_plane(self, axis: int, value: float) -> list[int]:
         """Nodes with reference coordinate X[axis] == value."""
 
+@disjoint_base
 class Material:
     def __new__(cls, model: str, **params: float | str | None) -> Self:
         """Any registered law by its scene name (``"saint_venant_kirchhoff"``,
