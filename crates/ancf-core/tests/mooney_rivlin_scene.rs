@@ -17,7 +17,7 @@ fn a_mooney_rivlin_bar_stretches_by_f_l_over_e_a() {
     let (c10, c01, kappa) = (3.0e5, 1.0e5, 5.333333333333333e5);
     let mu = 2.0 * (c10 + c01);
     let e = 9.0 * kappa * mu / (3.0 * kappa + mu);
-    let (traction, length, area) = (1.6, 1.0, 0.1 * 0.1);
+    let (traction, length, area): (f64, f64, f64) = (1.6, 1.0, 0.1 * 0.1);
     let expected = traction * area * length / (e * area);
     assert!(
         (expected / length - 1.0e-6).abs() < 1e-9,
