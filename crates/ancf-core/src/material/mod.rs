@@ -30,18 +30,117 @@
 //! structured tangent the full one is derived from it (`A = c1 L_ij L_kl + c2 L_kj L_il +
 //! A_jl B_ik + Sg_jl d_ik`), so both paths mean the same.
 
+/// The [`Material`] getters every built-in law has alike: `law` and `kind` (its registered
+/// variant) and `density` (its field).
+macro_rules! registered_law {
+    ($variant:ident) => {
+        fn law(&self) -> super::Law<'_> {
+            super::Law::$variant(self)
+        }
+        fn kind(&self) -> super::MaterialKind {
+            super::MaterialKind::$variant
+        }
+        fn density(&self) -> f64 {
+            self.density
+        }
+    };
+}
+
+/// An isotropic solid of constants (E, nu) with optional Kelvin-Voigt damping: the struct, its
+/// checked constructor and `with_damping` (the laws differ in their elastic stress only).
+macro_rules! kelvin_voigt_solid {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name {
+            /// Young's modulus E (Pa). Read-only in effect: the Lame constants are derived from
+            /// it by the constructor.
+            pub young_modulus: f64,
+            /// Poisson's ratio nu, in (-1, 0.5).
+            pub poisson_ratio: f64,
+            /// Mass density in the reference configuration (kg/m^3).
+            pub density: f64,
+            /// Kelvin-Voigt retardation time (s), 0 without damping (see
+            /// [`super::kelvin_voigt_stress`]).
+            pub damping: f64,
+            lambda: f64,
+            mu: f64,
+        }
+
+        impl $name {
+            /// Checks E > 0, -1 < nu < 0.5, rho > 0.
+            pub fn new(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<Self> {
+                let (lambda, mu) = super::lame(young_modulus, poisson_ratio, density)?;
+                Ok(Self {
+                    young_modulus,
+                    poisson_ratio,
+                    density,
+                    damping: 0.0,
+                    lambda,
+                    mu,
+                })
+            }
+
+            /// The same law with Kelvin-Voigt damping of retardation time `alpha` (s).
+            pub fn with_damping(mut self, alpha: f64) -> Result<Self> {
+                self.damping = super::check_damping(alpha)?;
+                Ok(self)
+            }
+        }
+    };
+}
+
+/// The [`Material`] methods of a [`kelvin_voigt_solid`] beyond its elastic law: the viscous
+/// stress and its tangents, the flags, `(E, nu)`.
+macro_rules! kelvin_voigt_methods {
+    () => {
+        #[inline]
+        fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+            let s = self.elastic_pk(f);
+            if self.damping > 0.0 {
+                s + super::kelvin_voigt_stress(self.damping, self.lambda, self.mu, f, f_dot)
+            } else {
+                s
+            }
+        }
+        fn damping_terms(&self, f: &Matrix3<f64>, _f_dot: &Matrix3<f64>) -> Option<TangentTerms> {
+            (self.damping > 0.0)
+                .then(|| super::kelvin_voigt_terms(self.damping, self.lambda, self.mu, f))
+        }
+        fn is_rate_dependent(&self) -> bool {
+            self.damping > 0.0
+        }
+        fn has_symmetric_tangent(&self) -> bool {
+            // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
+            self.damping == 0.0
+        }
+        fn symmetric_tangent_at_rest(&self) -> bool {
+            true
+        }
+        fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+            let t = self.tangent_terms(f, f_dot);
+            super::with_kelvin_voigt(t, (self.damping, self.lambda, self.mu), f, f_dot)
+        }
+        fn elastic_constants(&self) -> Option<(f64, f64)> {
+            Some((self.young_modulus, self.poisson_ratio))
+        }
+    };
+}
+
 mod mooney_rivlin;
 mod neo_hookean;
 mod newtonian_fluid;
+mod params;
 mod svk;
 
-pub use mooney_rivlin::MooneyRivlin;
+pub use mooney_rivlin::{MooneyRivlin, MooneyRivlinParams};
 pub use neo_hookean::NeoHookean;
 pub use newtonian_fluid::{
-    HourglassControl, Incompressibility, NewtonianFluid, PressureSpace, DEFAULT_BARRIER_AMPLITUDE,
-    DEFAULT_HOURGLASS_AMPLITUDE,
+    FluidParams, HourglassControl, Incompressibility, NewtonianFluid, PressureSpace,
+    DEFAULT_BARRIER_AMPLITUDE, DEFAULT_HOURGLASS_AMPLITUDE,
 };
-pub use svk::SaintVenantKirchhoff;
+pub use params::{check_param, LawParams};
+pub use svk::{ElasticParams, SaintVenantKirchhoff};
 
 use crate::error::{AncfError, Result};
 use nalgebra::{Matrix3, SMatrix};
@@ -107,42 +206,120 @@ impl TangentTerms {
     }
 }
 
-/// Which constitutive law (for scenes, bindings and error messages).
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum MaterialKind {
-    /// St. Venant-Kirchhoff solid: `S = lambda tr(E) I + 2 mu E` (`young_modulus`,
-    /// `poisson_ratio`).
-    SaintVenantKirchhoff,
-    /// Compressible Neo-Hookean solid (`young_modulus`, `poisson_ratio`).
-    NeoHookean,
-    /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
-    /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus`).
-    NewtonianFluid,
-    /// Compressible two-parameter Mooney-Rivlin solid (`c10`, `c01`, `bulk_modulus`): core and
-    /// battery only so far, not a scene model (hence skipped by serde and the schema).
-    #[serde(skip)]
-    MooneyRivlin,
+/// The one registration of the built-in laws: each line gives the variant, its scene name,
+/// the law type and its parameter struct (defined beside the law, implementing [`LawParams`]).
+/// From it come [`MaterialKind`], [`Law`], [`MaterialSpec`] (the scene's `[material]`, a tagged
+/// enum on `model`), the scene names and every dispatch on them (`with_law!`). Adding a law:
+/// its file (the law and its parameter struct) and one line here.
+macro_rules! laws {
+    ($($(#[$doc:meta])* $variant:ident($name:literal, $law:ty, $params:ty),)*) => {
+        /// Which constitutive law (for scenes, bindings and error messages).
+        #[derive(
+            Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize,
+            schemars::JsonSchema,
+        )]
+        #[serde(rename_all = "snake_case")]
+        pub enum MaterialKind {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl MaterialKind {
+            /// Every built-in law, in registration order.
+            pub const ALL: &'static [MaterialKind] = &[$(MaterialKind::$variant,)*];
+
+            /// The scene / Python name (`"neo_hookean"`).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(MaterialKind::$variant => $name,)*
+                }
+            }
+
+            /// The law of a scene / Python name.
+            pub fn from_name(name: &str) -> Option<Self> {
+                Self::ALL.iter().copied().find(|k| k.name() == name)
+            }
+        }
+
+        /// The concrete law behind a [`Material`], for static dispatch of the element kernels
+        /// (one variant per built-in law: the model's kernels are monomorphized on it, no
+        /// dynamic call per quadrature point); `Other` for a law defined outside the crate (the
+        /// kernels then call it through the trait object).
+        #[derive(Debug, Clone, Copy)]
+        pub enum Law<'a> {
+            $(#[doc = concat!("[`", stringify!($law), "`].")] $variant(&'a $law),)*
+            /// Any other law.
+            Other(&'a dyn Material),
+        }
+
+        /// Run `$body` with `$m` bound to the concrete material (static dispatch of the
+        /// kernels) when it is one of the built-in laws ([`Material::law`]), else to the trait
+        /// object.
+        macro_rules! with_law {
+            ($mat:expr, $m:ident => $body:expr) => {{
+                match $mat.law() {
+                    $($crate::material::Law::$variant($m) => $body,)*
+                    $crate::material::Law::Other($m) => $body,
+                }
+            }};
+        }
+        pub(crate) use with_law;
+
+        /// A scene's `[material]`: the law (`model = "neo_hookean"`) and its parameters, the
+        /// law's parameter struct (serde: internally tagged on `model`, each struct refusing
+        /// unknown fields; parsed by [`MaterialSpec::from_value`], which names the field and
+        /// the model in its errors).
+        #[derive(Debug, Clone, PartialEq, serde::Serialize, schemars::JsonSchema)]
+        #[serde(tag = "model", rename_all = "snake_case")]
+        pub enum MaterialSpec {
+            $($(#[$doc])* $variant($params),)*
+        }
+
+        impl MaterialSpec {
+            /// Which law.
+            pub fn kind(&self) -> MaterialKind {
+                match self {
+                    $(MaterialSpec::$variant(_) => MaterialKind::$variant,)*
+                }
+            }
+
+            /// The law's parameters.
+            pub fn params(&self) -> &dyn LawParams {
+                match self {
+                    $(MaterialSpec::$variant(p) => p,)*
+                }
+            }
+
+            /// The law's parameters, to fill defaults in.
+            pub fn params_mut(&mut self) -> &mut dyn LawParams {
+                match self {
+                    $(MaterialSpec::$variant(p) => p,)*
+                }
+            }
+
+            /// The parameters of law `kind` from a table without `model` (the scene's
+            /// `[material]` less its `model`, a Python call's keyword arguments).
+            fn params_from(kind: MaterialKind, table: toml::Value) -> params::Parsed<Self> {
+                match kind {
+                    $(MaterialKind::$variant => {
+                        params::parse::<$params>(table).map(MaterialSpec::$variant)
+                    })*
+                }
+            }
+        }
+    };
 }
 
-/// The concrete law behind a [`Material`], for static dispatch of the element kernels (one
-/// variant per built-in law: the model's kernels are monomorphized on it, no dynamic call per
-/// quadrature point); `Other` for a law defined outside the crate (the kernels then call it
-/// through the trait object).
-#[derive(Debug, Clone, Copy)]
-pub enum Law<'a> {
-    /// [`SaintVenantKirchhoff`].
-    SaintVenantKirchhoff(&'a SaintVenantKirchhoff),
-    /// [`NeoHookean`].
-    NeoHookean(&'a NeoHookean),
-    /// [`NewtonianFluid`].
-    NewtonianFluid(&'a NewtonianFluid),
-    /// [`MooneyRivlin`].
-    MooneyRivlin(&'a MooneyRivlin),
-    /// Any other law.
-    Other(&'a dyn Material),
+laws! {
+    /// St. Venant-Kirchhoff solid: `S = lambda tr(E) I + 2 mu E` (`young_modulus`,
+    /// `poisson_ratio`, optionally `damping`).
+    SaintVenantKirchhoff("saint_venant_kirchhoff", SaintVenantKirchhoff, ElasticParams),
+    /// Compressible Neo-Hookean solid (`young_modulus`, `poisson_ratio`, optionally `damping`).
+    NeoHookean("neo_hookean", NeoHookean, ElasticParams),
+    /// Newtonian fluid: `sigma = -p I + 2 mu D + lambda_v tr(D) I`, penalty pressure
+    /// `p = -k (J - 1)` (`viscosity`, `bulk_modulus` and the optional volumetric settings).
+    NewtonianFluid("newtonian_fluid", NewtonianFluid, FluidParams),
+    /// Compressible two-parameter Mooney-Rivlin solid (`c10`, `c01`, `bulk_modulus`).
+    MooneyRivlin("mooney_rivlin", MooneyRivlin, MooneyRivlinParams),
 }
 
 /// `&dyn Material` of any sized law (what [`Material::law`]'s default needs).
@@ -254,21 +431,13 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
 
 /// Lame constants from (E, nu), checking the admissible range.
 pub fn lame(young_modulus: f64, poisson_ratio: f64, density: f64) -> Result<(f64, f64)> {
-    if !young_modulus.is_finite() || young_modulus <= 0.0 {
-        return Err(AncfError::Material(format!(
-            "young_modulus must be positive and finite, got {young_modulus}"
-        )));
-    }
+    check_param("young_modulus", young_modulus, true)?;
     if !poisson_ratio.is_finite() || poisson_ratio <= -1.0 || poisson_ratio >= 0.5 {
         return Err(AncfError::Material(format!(
             "poisson_ratio must lie in (-1, 0.5), got {poisson_ratio} (0.5 is incompressible: use a value below it)"
         )));
     }
-    if !density.is_finite() || density <= 0.0 {
-        return Err(AncfError::Material(format!(
-            "density must be positive and finite, got {density}"
-        )));
-    }
+    check_param("density", density, true)?;
     let mu = young_modulus / (2.0 * (1.0 + poisson_ratio));
     let lambda =
         young_modulus * poisson_ratio / ((1.0 + poisson_ratio) * (1.0 - 2.0 * poisson_ratio));
