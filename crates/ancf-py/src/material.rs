@@ -35,7 +35,7 @@ macro_rules! material_class {
                 density: f64,
                 #[pyo3(from_py_with = args::float::damping)]
                 damping: f64,
-            ) -> PyResult<(Self, PyMaterial)> {
+            ) -> PyResult<PyClassInitializer<Self>> {
                 // the core checks the constants (MaterialError naming each, NaN included)
                 let law = Arc::new(
                     <$core>::new(young_modulus, poisson_ratio, density)
@@ -48,7 +48,11 @@ macro_rules! material_class {
                     density,
                     damping,
                 });
-                Ok((Self { inner: law.clone() }, PyMaterial { spec, inner: law }))
+                let base = PyMaterial {
+                    spec,
+                    inner: law.clone(),
+                };
+                Ok(PyClassInitializer::from(base).add_subclass(Self { inner: law }))
             }
             /// Kelvin-Voigt retardation time (s).
             #[getter]
@@ -293,7 +297,7 @@ impl PyNewtonianFluid {
         #[pyo3(from_py_with = args::opt_float::hourglass_amplitude)] hourglass_amplitude: Option<
             f64,
         >,
-    ) -> PyResult<(Self, PyMaterial)> {
+    ) -> PyResult<PyClassInitializer<Self>> {
         let inc = incompressibility
             .map(ancf_core::Incompressibility::parse)
             .transpose()
@@ -335,7 +339,7 @@ impl PyNewtonianFluid {
             pressure_stabilization,
             hourglass_modulus,
         };
-        Ok((Self { inner, given }, base))
+        Ok(PyClassInitializer::from(base).add_subclass(Self { inner, given }))
     }
     /// `"penalty"` (pointwise `k (J - 1)`) or the element pressure `"mixed"` (linear; also
     /// `"mixed_constant"`, `"mixed_quadratic"`, `"mixed_cubic"`).

@@ -26,22 +26,10 @@ pub fn integrate<S: SecondOrderSystem + ?Sized>(
     h_crit: f64,
     observe: &mut Observer<'_>,
 ) -> Result<DynamicSummary> {
-    integrate_counted(sys, q, v, o, h_crit, observe).map_err(|u| u.error)
+    integrate_from(sys, Start::Initial(&q, &v), o, h_crit, observe, None).map_err(|u| u.error)
 }
 
-/// [`integrate`] that also hands back the counters of a run that ended early.
-pub fn integrate_counted<S: SecondOrderSystem + ?Sized>(
-    sys: &mut S,
-    q: Vec<f64>,
-    v: Vec<f64>,
-    o: &DynamicOptions,
-    h_crit: f64,
-    observe: &mut Observer<'_>,
-) -> RunResult {
-    integrate_from(sys, Start::Initial(&q, &v), o, h_crit, observe, None)
-}
-
-/// [`integrate_counted`] from a [`Start`] (t = 0, or a checkpoint's state), handing the state
+/// [`integrate`] from a [`Start`] (t = 0, or a checkpoint's state), handing the state
 /// to `hook` for checkpoints (see [`super::CheckpointHook`]).
 pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
@@ -52,12 +40,7 @@ pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
     hook: Option<&mut CheckpointHook<'_>>,
 ) -> RunResult {
     let wall = Instant::now();
-    let mut sum = DynamicSummary {
-        smallest_step: o.dt,
-        n_reduced: sys.n(),
-        linear_solver: "direct",
-        ..DynamicSummary::default()
-    };
+    let mut sum = DynamicSummary::starting(o, sys.n());
     if let Start::Resume(s) = start {
         sum.steps = s.counters.steps;
         sum.t_final = s.counters.t_final;

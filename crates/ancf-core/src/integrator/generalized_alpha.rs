@@ -156,12 +156,7 @@ pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
     hook: Option<&mut CheckpointHook<'_>>,
 ) -> RunResult {
     let wall = Instant::now();
-    let mut sum = DynamicSummary {
-        smallest_step: o.dt,
-        n_reduced: sys.n(),
-        linear_solver: "direct",
-        ..DynamicSummary::default()
-    };
+    let mut sum = DynamicSummary::starting(o, sys.n());
     let mut jac = Jacobian {
         lu: None,
         linear_iterations: 0,

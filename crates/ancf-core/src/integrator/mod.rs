@@ -210,6 +210,19 @@ pub struct DynamicSummary {
     pub peak_memory: Option<u64>,
 }
 
+impl DynamicSummary {
+    /// The counters at the start of a run of `n` reduced unknowns with the settings `o` (no
+    /// step taken yet, the direct solver until a Krylov solve says otherwise).
+    pub(crate) fn starting(o: &DynamicOptions, n: usize) -> Self {
+        Self {
+            smallest_step: o.dt,
+            n_reduced: n,
+            linear_solver: "direct",
+            ..Self::default()
+        }
+    }
+}
+
 /// A run that ended before `t_end` (a step rejected below `min_dt`, an observer's error or
 /// stop request): the error, and the counters up to there.
 #[derive(Debug, Clone)]
