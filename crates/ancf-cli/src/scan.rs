@@ -450,7 +450,11 @@ fn run_scene(
     };
     let mut run_scene = match prepared {
         Ok(s) => s,
-        Err(e) if e.contains("is not a field of") => return Err(e),
+        // a path the scene does not have (a section's field, or a parameter the material's
+        // model does not take) is the scan's error, not a failed run
+        Err(e) if e.contains("is not a field of") || e.contains("is not a parameter of model") => {
+            return Err(e)
+        }
         Err(e) => return Ok(Err(e)),
     };
     if let Some(cells) = m {

@@ -389,9 +389,10 @@ mod tests {
             JointKind => "JointKind",
             ProbeKind => "ProbeKind",
             IntegratorKind => "IntegratorKind",
-            crate::material::MaterialKind => "MaterialKind",
             crate::linsolve::LinearSolverKind => "LinearSolverKind"
         );
+        // (the material models are the alternatives' `model` constants, checked above: the
+        // schema has no separate MaterialKind definition since the spec is a tagged enum)
     }
 
     #[test]
