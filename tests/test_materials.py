@@ -77,6 +77,7 @@ def test_the_generic_material_is_the_named_classes():
         ({**MR, "c10": -1.0}, "c10 must be non-negative and finite, got -1"),
         ({**MR, "c10": float("nan")}, "c10 must be a finite number, got NaN"),
         ({**MR, "c10": 10**400}, "c10 must be a finite number"),
+        ({**MR, "c10": np.float32("inf")}, "c10 must be a finite number, got inf"),
         ({**MR, "viscosity": 1.0}, 'viscosity is not a parameter of model "mooney_rivlin"'),
         ({**MR, "c1O": 1.0}, "c1O is not a parameter"),
         ({k: v for k, v in MR.items() if k != "c01"}, 'c01 is required for model "mooney_rivlin"'),

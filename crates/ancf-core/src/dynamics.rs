@@ -148,9 +148,10 @@ fn net_forces(
 /// The reactions of the flexible system's eliminated constraints at a recorded state: the
 /// residual `R = M e'' + Q_int(e, e') - Q_ext(t)` of the unconstrained equations, whose entries
 /// at the constrained coordinates are the constraint forces (the container walls' forces,
-/// [`crate::scene::walls`]). It holds the system's own loads (the same [`Loads`] the
-/// integrator's residual subtracts) and, for a run of the mesh alone, the factorized `M_q` from
-/// which `e''` follows the reduced equations of motion at the state:
+/// [`crate::scene::walls`]). It holds a [`Loads`] built from the run's definition as the
+/// system builds its own (the residual and the reactions subtract `Q_ext(t)` through the one
+/// [`net_forces`]) and, for a run of the mesh alone, the factorized `M_q` from which `e''`
+/// follows the reduced equations of motion at the state:
 /// `M_q q'' = -B^T (Q_int - Q_ext + M e_p'')`, `e'' = B q'' + e_p''`.
 pub(crate) struct Reactions<'a> {
     model: &'a Model,
@@ -612,7 +613,6 @@ impl<'a> RunStart<'a> {
 /// velocity `v0` (their independent coordinates under `red`), or from the checkpoint's state
 /// `resume`, with `scheme`. The explicit scheme refuses a step above the critical step and a
 /// system with nonlinear constraints.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn run_system<S: RunnableSystem>(
     sys: Result<S>,
     start: RunStart<'_>,

@@ -8,7 +8,7 @@ use ancf_core::material::MaterialSpec;
 use ancf_core::{Material, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
 use numpy::PyArray2;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
+use pyo3::types::{PyBool, PyDict, PyInt, PyString};
 use std::sync::Arc;
 
 use crate::convert::{args, from_matrix3, matrix3};
@@ -111,21 +111,17 @@ fn param_value(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<tom
             )),
         };
     }
-    if v.is_instance_of::<PyFloat>() {
-        let x: f64 = v.extract()?;
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    // floats, numpy scalars and other numbers: finite only
+    if let Ok(x) = v.extract::<f64>() {
         if !x.is_finite() {
             return Err(input_error(
                 py,
                 format!("{name} must be a finite number, got {x}"),
             ));
         }
-        return Ok(toml::Value::Float(x));
-    }
-    if v.is_instance_of::<PyString>() {
-        return Ok(toml::Value::String(v.extract()?));
-    }
-    // numpy scalars and other numbers
-    if let Ok(x) = v.extract::<f64>() {
         return Ok(toml::Value::Float(x));
     }
     let ty = v.get_type().name()?;

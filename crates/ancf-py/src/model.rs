@@ -418,10 +418,7 @@ impl PyModel {
             Arc::new(f) as Arc<dyn ancf_core::Material>
         } else if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
             let (g, h) = sizes()?;
-            let mut spec = m.get().spec.clone();
-            spec.params_mut().fill_defaults(mesh.kind(), g, h);
-            spec.params().check_element(mesh.kind()).py(py)?;
-            spec.build().py(py)?
+            m.get().spec.build_for(mesh.kind(), g, h).py(py)?
         } else {
             material_from(py, material)?
         };

@@ -117,6 +117,23 @@ impl MaterialSpec {
         self.params().build(self.kind())
     }
 
+    /// The law on elements of `element`, as the scene and Python's `Model(mesh, Material)`
+    /// both build it: the technology the spec leaves unset filled with that element's defaults
+    /// ([`LawParams::fill_defaults`]; `gravity` the magnitude of the run's gravity, `height` the
+    /// body's height), the settings checked against the element, then the law built (the errors
+    /// name the field without the `material.` prefix).
+    pub fn build_for(
+        &self,
+        element: ElementKind,
+        gravity: f64,
+        height: f64,
+    ) -> Result<Arc<dyn Material>> {
+        let mut spec = self.clone();
+        spec.params_mut().fill_defaults(element, gravity, height);
+        spec.params().check_element(element)?;
+        spec.build()
+    }
+
     /// Mass density in the reference configuration (kg/m^3).
     pub fn density(&self) -> f64 {
         self.params().density()

@@ -13,7 +13,7 @@ use crate::dynamics::DynamicOptions;
 
 use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
-use crate::material::{Material, MaterialKind};
+use crate::material::MaterialKind;
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::multibody::{Driver, MultibodySystem, RigidBody};
@@ -25,8 +25,10 @@ use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 
 mod materials;
+/// The scene's material law (with the hex8 fluid's defaults), checked: needs no mesh, so
+/// [`super::validate`] calls it when the scene is parsed.
+pub(crate) use materials::material as material_law;
 pub use materials::HEX8_HOURGLASS;
-use materials::{hex8_fluid_defaults, material};
 
 /// Relative rank tolerance of the elimination (as [`Constraints::reduce`]).
 const RANK_TOL: f64 = 1e-10;
@@ -211,16 +213,6 @@ fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
         forces: Some(forces),
         gravity: s.loads.gravity,
     })
-}
-
-/// The scene's material law (with the hex8 fluid's defaults), checked: needs no mesh, so
-/// [`super::validate`] calls it when the scene is parsed.
-pub(crate) fn material_law(s: &Scene) -> Result<Arc<dyn Material>> {
-    let spec = hex8_fluid_defaults(s);
-    spec.params()
-        .check_element(s.mesh.element)
-        .map_err(|e| field("material", e))?;
-    material(&spec)
 }
 
 /// The model, loads, supports and static settings (checked).

@@ -2,34 +2,26 @@
 //! of [`super`], the one build path). The laws' fields, their checks and their defaults are the
 //! parameter structs' ([`crate::material::LawParams`]): nothing here names a law.
 
-use super::super::spec::{MaterialSpec, Scene};
+use super::super::spec::Scene;
 use super::field;
 use crate::error::Result;
 use crate::material::Material;
 use std::sync::Arc;
 
-/// The law of a spec (checked; errors name `material.<field>`).
-pub(super) fn material(m: &MaterialSpec) -> Result<Arc<dyn Material>> {
-    m.build().map_err(|e| field("material", e))
-}
-
-/// The spec with the element technology's defaults filled in ([`LawParams::fill_defaults`]: the
-/// hex8 fluid's `mixed_constant`, `pressure_stabilization` 0 and `hourglass_modulus`
-/// `0.2 rho |g| h`, h the container's height, else the mesh's), the one core function the
-/// Python `Model(mesh, material)` calls too. Every other mesh and material: the spec unchanged.
-///
-/// [`LawParams::fill_defaults`]: crate::material::LawParams::fill_defaults
-pub(super) fn hex8_fluid_defaults(s: &Scene) -> MaterialSpec {
-    let mut m = s.material.clone();
+/// The scene's law on its mesh's elements ([`crate::material::MaterialSpec::build_for`]: the hex8 fluid's
+/// `mixed_constant`, `pressure_stabilization` 0 and `hourglass_modulus` `0.2 rho |g| h`, h the
+/// container's height, else the mesh's), checked; errors name `material.<field>`.
+pub(crate) fn material(s: &Scene) -> Result<Arc<dyn Material>> {
     let g = s
         .loads
         .gravity
         .map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
     let h = s.container.as_ref().map_or(s.mesh.size[2], |c| c.size[2]);
-    m.params_mut().fill_defaults(s.mesh.element, g, h);
-    m
+    s.material
+        .build_for(s.mesh.element, g, h)
+        .map_err(|e| field("material", e))
 }
 
 /// The hex8 fluid's default hourglass modulus in units of `rho |g| h` (a scene's hex8 fluid
-/// under gravity gets it unless it sets `hourglass_modulus`, see `hex8_fluid_defaults`).
+/// under gravity gets it unless it sets `hourglass_modulus`, see [`crate::material::MaterialSpec::build_for`]).
 pub const HEX8_HOURGLASS: f64 = crate::terms::HEX8_HOURGLASS;
