@@ -44,7 +44,7 @@ impl<'a> Loads<'a> {
         let n = model.n_dofs();
         let load = match &o.forces {
             Some(f) => {
-                model.mesh().check_state("forces", f)?;
+                model.check_state("forces", f)?;
                 f.clone()
             }
             None => vec![0.0; n],
@@ -288,7 +288,7 @@ impl<'a> FlexibleSystem<'a> {
                 model.n_dofs()
             )));
         }
-        model.mesh().check_state("initial state", e0)?;
+        model.check_state("initial state", e0)?;
         Self::with_appended(model, red, e0, o, None)
     }
 
@@ -466,13 +466,13 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
     fn unknown_groups(&self) -> Option<Vec<u32>> {
         // the node a reduced coordinate mostly moves: the largest entry of its column of B; an
         // appended coordinate's group is its body (12 coordinates) after the mesh's nodes
-        let (b, dpn) = (&self.red.b, self.model.mesh().dofs_per_node());
+        let (b, model) = (&self.red.b, self.model);
         let nm = self.n_mesh;
         let group = |r: usize| {
             if r < nm {
-                r / dpn
+                model.node_of_coordinate(r)
             } else {
-                nm / dpn + (r - nm) / 12
+                model.n_nodes() + (r - nm) / 12
             }
         };
         Some(
@@ -725,7 +725,7 @@ impl Model {
     fn flexible_system<'a>(&'a self, s: RunStart<'a>) -> Result<FlexibleSystem<'a>> {
         // the settings first (the rules a scene's [dynamics] is checked by)
         s.options.validate()?;
-        self.mesh().check_state("initial velocity", s.v0)?;
+        self.check_state("initial velocity", s.v0)?;
         FlexibleSystem::new(self, s.red, s.e0, s.options)
     }
 

@@ -40,6 +40,23 @@ impl AncfError {
     pub(crate) fn mesh(msg: impl Into<String>) -> Self {
         AncfError::Mesh(msg.into())
     }
+    /// The error with `part <name>: ` before its message (the error of one part of a model of
+    /// several; unchanged for an unnamed part).
+    pub(crate) fn in_part(self, name: &str) -> Self {
+        if name.is_empty() {
+            return self;
+        }
+        let p = |m: String| format!("part {name:?}: {m}");
+        match self {
+            AncfError::Input(m) => AncfError::Input(p(m)),
+            AncfError::Mesh(m) => AncfError::Mesh(p(m)),
+            AncfError::Material(m) => AncfError::Material(p(m)),
+            AncfError::Scene(m) => AncfError::Scene(p(m)),
+            AncfError::Convergence(m) => AncfError::Convergence(p(m)),
+            AncfError::Linear(m) => AncfError::Linear(p(m)),
+            AncfError::Interrupted(m) => AncfError::Interrupted(p(m)),
+        }
+    }
 }
 
 /// Prefix a user-caused error with the scene field it comes from: `material: ...`, or

@@ -89,7 +89,7 @@ use crate::element::ElementKind;
 use crate::error::{AncfError, Result};
 use crate::material::HourglassControl;
 use crate::mesh::Mesh;
-use crate::sparse::{BlockPattern, CscMatrix};
+use crate::sparse::BlockPattern;
 use nalgebra::{Matrix3, Vector3};
 
 /// The corner barrier's modulus `kappa` relative to the control's `G_hg`.
@@ -330,14 +330,15 @@ impl Hourglass {
         w
     }
 
-    /// `out += scale * K_hg(e)` in the model's pattern (the Hessian of the energy at `state`).
+    /// `values += scale * K_hg(e)`, `values` those of a matrix in the part's pattern (the Hessian
+    /// of the energy at `state`).
     pub fn add_stiffness(
         &self,
         mesh: &Mesh,
         state: &[f64],
         pattern: &BlockPattern,
         scale: f64,
-        out: &mut CscMatrix,
+        values: &mut [f64],
     ) {
         let npe = 8;
         let dpn = mesh.dofs_per_node();
@@ -366,7 +367,7 @@ impl Hourglass {
                             }
                             let kab: f64 =
                                 (0..4).map(|q| g[q][a] * g[q][b] * blocks[q][i][k]).sum();
-                            out.values[pattern.pos(col, rank, i)] += scale * kab;
+                            values[pattern.pos(col, rank, i)] += scale * kab;
                         }
                     }
                 }
@@ -386,7 +387,7 @@ impl Hourglass {
                             for k in 0..3 {
                                 let col = nodes[b] * dpn + k;
                                 for i in 0..3 {
-                                    out.values[pattern.pos(col, rank, i)] += kab[(i, k)];
+                                    values[pattern.pos(col, rank, i)] += kab[(i, k)];
                                 }
                             }
                         }

@@ -73,7 +73,7 @@ pub use material::{
     PressureSpace, SaintVenantKirchhoff,
 };
 pub use mesh::Mesh;
-pub use model::Model;
+pub use model::{Model, Part};
 pub use output::{probe, vtk};
 pub use probe::Probe;
 pub use reduce::Reduction;

@@ -34,6 +34,27 @@ pub struct CscMatrix {
 }
 
 impl CscMatrix {
+    /// The block-diagonal matrix of `blocks` (each block's entries contiguous in the values,
+    /// in the blocks' order).
+    pub fn block_diagonal(blocks: &[&CscMatrix]) -> CscMatrix {
+        let mut m = CscMatrix {
+            nrows: 0,
+            ncols: 0,
+            col_ptr: vec![0],
+            row_idx: Vec::new(),
+            values: Vec::new(),
+        };
+        for b in blocks {
+            let (r0, nnz0) = (m.nrows, m.row_idx.len());
+            m.col_ptr.extend(b.col_ptr[1..].iter().map(|&c| c + nnz0));
+            m.row_idx.extend(b.row_idx.iter().map(|&r| r + r0));
+            m.values.extend_from_slice(&b.values);
+            m.nrows += b.nrows;
+            m.ncols += b.ncols;
+        }
+        m
+    }
+
     /// Number of stored entries.
     pub fn nnz(&self) -> usize {
         self.row_idx.len()

@@ -33,27 +33,26 @@ impl Model {
     /// The total external force vector of a problem.
     pub fn external_forces(&self, p: &StaticProblem) -> Result<Vec<f64>> {
         let n = self.n_dofs();
-        let mesh = self.mesh();
-        let dpn = mesh.dofs_per_node();
         let mut f = vec![0.0; n];
         for &(node, v) in &p.nodal_forces {
-            if node >= mesh.n_nodes() {
+            if node >= self.n_nodes() {
                 return Err(AncfError::input(format!(
                     "nodal force on node {node}, but the mesh has {} nodes",
-                    mesh.n_nodes()
+                    self.n_nodes()
                 )));
             }
+            let d = self.node_coordinates(node)?.start;
             if v.iter().any(|x| !x.is_finite()) {
                 return Err(AncfError::input(format!(
                     "nodal force on node {node} is not finite"
                 )));
             }
             for i in 0..3 {
-                f[node * dpn + i] += v[i];
+                f[d + i] += v[i];
             }
         }
         if let Some(q) = &p.forces {
-            mesh.check_state("forces", q)?;
+            self.check_state("forces", q)?;
             for (a, b) in f.iter_mut().zip(q) {
                 *a += b;
             }
@@ -73,10 +72,10 @@ impl Model {
     fn static_start(&self, o: &StaticOptions) -> Result<Vec<f64>> {
         match &o.initial {
             Some(e0) => {
-                self.mesh().check_state("initial", e0)?;
+                self.check_state("initial", e0)?;
                 Ok(e0.clone())
             }
-            None => Ok(self.mesh().reference_state().to_vec()),
+            None => Ok(self.reference_state().to_vec()),
         }
     }
 
@@ -103,7 +102,7 @@ impl Model {
             ));
         }
         let e0 = self.static_start(o)?;
-        let mut supports = Constraints::new(self.mesh().clone());
+        let mut supports = Constraints::for_model(self, 0);
         supports.fix_dofs(&fixed, &fixed.iter().map(|&d| e0[d]).collect::<Vec<_>>())?;
         let red = supports.reduce()?;
         let free = StaticProblem {

@@ -7,6 +7,7 @@
 
 pub mod curvature;
 pub mod interface;
+pub mod ties;
 
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
@@ -16,6 +17,7 @@ use curvature::{curvature_row, gradient_row, position_row, QuantityRow};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use std::sync::Arc;
+pub use ties::{PointJoint, Tie, TieKind};
 
 /// Where a quantity is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,15 +62,56 @@ impl Quantity {
 pub struct Constraints {
     mesh: Arc<Mesh>,
     rows: Vec<ConstraintRow>,
+    /// The first global coordinate of the mesh's (its part's, in a model of several).
+    offset: usize,
+    /// The number of global coordinates (the model's).
+    n_full: usize,
 }
 
 impl Constraints {
     /// An empty builder for `mesh`; the rows added later refer to its global coordinates.
     pub fn new(mesh: Arc<Mesh>) -> Self {
         Self {
+            n_full: mesh.n_dofs(),
             mesh,
             rows: Vec::new(),
+            offset: 0,
         }
+    }
+
+    /// An empty builder for part `part` of `model`: the element, node and point arguments refer
+    /// to that part's mesh, the rows to the model's global coordinates (a raw DOF, as in
+    /// [`Constraints::fix_dofs`] and [`Constraints::linear`], is global). Builders of the parts
+    /// of one model combine with [`Constraints::absorb`].
+    pub fn for_model(model: &crate::Model, part: usize) -> Self {
+        Self {
+            mesh: model.part(part).mesh().clone(),
+            rows: Vec::new(),
+            offset: model.part_dofs(part).start,
+            n_full: model.n_dofs(),
+        }
+    }
+
+    /// Append the rows of `other`, a builder of the same model (another part's, or ties).
+    pub fn absorb(&mut self, other: Constraints) -> Result<()> {
+        if other.n_full != self.n_full {
+            return Err(AncfError::input(format!(
+                "the constraints are for {} coordinates, these for {}",
+                other.n_full, self.n_full
+            )));
+        }
+        self.rows.extend(other.rows);
+        Ok(())
+    }
+
+    /// The first global coordinate of the builder's mesh (0 unless built by
+    /// [`Constraints::for_model`] for a later part).
+    pub fn offset(&self) -> usize {
+        self.offset
+    }
+    /// The number of global coordinates the rows refer to.
+    pub fn n_full(&self) -> usize {
+        self.n_full
     }
     /// The mesh the rows are written for.
     pub fn mesh(&self) -> &Arc<Mesh> {
@@ -148,10 +191,12 @@ impl Constraints {
             }
             let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
             for (a, c) in ra.coef.iter().enumerate() {
-                *acc.entry(self.mesh.dof(ea, a, i)).or_default() += c;
+                *acc.entry(self.offset + self.mesh.dof(ea, a, i))
+                    .or_default() += c;
             }
             for (a, c) in rb.coef.iter().enumerate() {
-                *acc.entry(self.mesh.dof(eb, a, i)).or_default() -= c;
+                *acc.entry(self.offset + self.mesh.dof(eb, a, i))
+                    .or_default() -= c;
             }
             let scale = acc.values().fold(0.0f64, |m, v| m.max(v.abs()));
             let entries: Vec<(usize, f64)> = acc
@@ -225,10 +270,10 @@ impl Constraints {
             ));
         }
         for (&d, &v) in dofs.iter().zip(values) {
-            if d >= self.mesh.n_dofs() {
+            if d >= self.n_full {
                 return Err(AncfError::input(format!(
                     "DOF {d} does not exist (the mesh has {} DOF)",
-                    self.mesh.n_dofs()
+                    self.n_full
                 )));
             }
             self.rows.push(ConstraintRow {
@@ -258,7 +303,8 @@ impl Constraints {
                 )));
             }
             for i in 0..3 {
-                let d = node * dpn + 3 * s + i;
+                let local = node * dpn + 3 * s + i;
+                let d = self.offset + local;
                 let what = if s == 0 {
                     format!("r[{}]", i + 1)
                 } else {
@@ -267,7 +313,7 @@ impl Constraints {
                 self.rows.push(ConstraintRow {
                     name: format!("fixed {what} of node {node}"),
                     entries: vec![(d, 1.0)],
-                    rhs: self.mesh.reference_state()[d],
+                    rhs: self.mesh.reference_state()[local],
                     rhs_fn: None,
                 });
             }
@@ -329,7 +375,7 @@ impl Constraints {
                     "slip plane: node {node} does not exist"
                 )));
             }
-            let b = node * dpn;
+            let b = self.offset + node * dpn;
             self.rows.push(ConstraintRow {
                 name: format!("slip plane: normal position of node {node}"),
                 entries: (0..3)
@@ -386,7 +432,7 @@ impl Constraints {
             .iter()
             .enumerate()
             .filter(|(_, c)| c.abs() > 1e-15)
-            .map(|(a, &c)| (self.mesh.dof(e, a, axis), c))
+            .map(|(a, &c)| (self.offset + self.mesh.dof(e, a, axis), c))
             .collect();
         self.rows.push(ConstraintRow {
             name: format!("prescribed r[{}] of element {e} at {at:?}", axis + 1),
@@ -426,7 +472,7 @@ impl Constraints {
         let base = self.rows.len();
         for (k, (entries, d)) in rows.into_iter().enumerate() {
             for &(c, v) in &entries {
-                if c >= self.mesh.n_dofs() || !v.is_finite() {
+                if c >= self.n_full || !v.is_finite() {
                     return Err(AncfError::input(format!(
                         "linear row {k}: bad entry ({c}, {v})"
                     )));
@@ -449,7 +495,7 @@ impl Constraints {
 
     /// Eliminate the constraints: `e = B q + e_p(t)` (relative rank tolerance 1e-10).
     pub fn reduce(&self) -> Result<crate::reduce::Reduction> {
-        crate::reduce::Reduction::new(self.mesh.n_dofs(), &self.rows, 1e-10)
+        crate::reduce::Reduction::new(self.n_full, &self.rows, 1e-10)
     }
 
     /// Push a prepared row.

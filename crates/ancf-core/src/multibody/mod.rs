@@ -532,7 +532,7 @@ impl<'a> MultibodySystem<'a> {
     }
     /// Initial full state: the mesh's reference state and the bodies' poses.
     pub fn initial_state(&self) -> Vec<f64> {
-        let mut e = self.model.mesh().reference_state().to_vec();
+        let mut e = self.model.reference_state().to_vec();
         for b in &self.bodies {
             e.extend_from_slice(&b.coordinates());
         }
@@ -558,8 +558,28 @@ impl<'a> MultibodySystem<'a> {
         element: usize,
         x: [f64; 3],
     ) -> Result<Vec<ConstraintRow>> {
+        self.spherical_in_part(b, s, 0, element, x)
+    }
+
+    /// [`Self::spherical`] to the material point X of `element` of part `part` (a body joined to
+    /// any part of a model of several).
+    pub fn spherical_in_part(
+        &self,
+        b: usize,
+        s: [f64; 3],
+        part: usize,
+        element: usize,
+        x: [f64; 3],
+    ) -> Result<Vec<ConstraintRow>> {
         self.check_body(b)?;
-        let mesh = self.model.mesh();
+        if part >= self.model.n_parts() {
+            return Err(AncfError::input(format!(
+                "part {part} does not exist (the model has {} parts)",
+                self.model.n_parts()
+            )));
+        }
+        let mesh = self.model.part(part).mesh();
+        let off = self.model.part_dofs(part).start;
         let xi = mesh.locate_in(element, x)?;
         let sh = mesh.effective_shape(element, xi, false);
         let o = self.body_offset(b);
@@ -573,7 +593,7 @@ impl<'a> MultibodySystem<'a> {
                 }
                 for a in 0..sh.nf {
                     if sh.n[a].abs() > 1e-15 {
-                        entries.push((mesh.dof(element, a, i), -sh.n[a]));
+                        entries.push((off + mesh.dof(element, a, i), -sh.n[a]));
                     }
                 }
                 ConstraintRow {

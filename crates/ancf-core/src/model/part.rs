@@ -52,9 +52,12 @@ macro_rules! with_nf {
 /// The one dispatch on the registered laws ([`crate::material`]).
 use crate::material::with_law as with_material;
 
-/// A mesh and a material, with everything constant precomputed.
+/// One part of a [`super::Model`]: a mesh (one element kind) with its material and element
+/// technology, with everything constant precomputed.
 #[derive(Debug)]
-pub struct Model {
+pub struct Part {
+    /// The part's name (probes, output files and errors name it).
+    name: String,
     mesh: Arc<Mesh>,
     material: Arc<dyn Material>,
     rule: QuadratureRule,
@@ -83,7 +86,7 @@ struct Mixed {
     bases: Vec<PressureBasis>,
 }
 
-impl Model {
+impl Part {
     /// A model with the element's default quadrature rule.
     pub fn new(mesh: Arc<Mesh>, material: Arc<dyn Material>) -> Result<Self> {
         let rule = mesh.element().default_rule();
@@ -152,6 +155,7 @@ impl Model {
         let colours = Colouring::greedy(&mesh, mesh.n_elements());
         let matrix_colours = Colouring::greedy(&mesh, MATRIX_WINDOW);
         Ok(Self {
+            name: String::new(),
             mesh,
             material,
             rule,
@@ -164,6 +168,16 @@ impl Model {
             mixed,
             hourglass,
         })
+    }
+
+    /// The part with a name (probes, output files and errors name it).
+    pub fn named(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+    /// The part's name (empty unless given: a model of one part needs none).
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
     /// The element technology of the domain (terms.rs).
@@ -180,7 +194,7 @@ impl Model {
         &self.material
     }
     /// The quadrature rule of every element (the element's default unless given to
-    /// [`Model::with_rule`]).
+    /// [`Part::with_rule`]).
     pub fn rule(&self) -> &QuadratureRule {
         &self.rule
     }
@@ -199,9 +213,13 @@ impl Model {
             .sum()
     }
 
-    /// An all-zero matrix with the model's sparsity pattern.
+    /// An all-zero matrix with the part's sparsity pattern.
     pub fn pattern(&self) -> CscMatrix {
         self.pattern.matrix.clone()
+    }
+    /// Number of stored entries of the part's pattern.
+    pub(crate) fn pattern_nnz(&self) -> usize {
+        self.pattern.matrix.values.len()
     }
 
     /// The constant consistent mass matrix (assembled on first use).
@@ -335,13 +353,13 @@ impl Model {
         Ok(k)
     }
 
-    /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Model::pattern`]; on
+    /// `out += scale * K(e)` (out must have the model's pattern, e.g. from [`Part::pattern`]; on
     /// an error, a non-finite element block, `out` holds part of the sum).
     /// With velocities and a rate-dependent material, K is the material's stiffness tangent at
     /// fixed `F'`, the full consistent `dQ_int/de`: for a law without a symmetric tangent (the
     /// Newtonian fluid, a Kelvin-Voigt solid with its term `F dS_v/dF`,
     /// [`crate::material::kelvin_voigt_stiffness`]) all blocks are assembled (see
-    /// [`Model::has_symmetric_tangent`]); without velocities the structured symmetric kernel
+    /// [`Part::has_symmetric_tangent`]); without velocities the structured symmetric kernel
     /// serves the laws whose tangent is symmetric at rest
     /// ([`Material::symmetric_tangent_at_rest`]).
     pub fn add_tangent(
@@ -351,7 +369,7 @@ impl Model {
         scale: f64,
         out: &mut CscMatrix,
     ) -> Result<()> {
-        self.add_matrix(e, velocity, scale, out, false)
+        self.add_matrix(e, velocity, scale, &mut out.values, false)
     }
 
     /// `out += scale * C(e, e')`, the damping matrix `dQ_int/de'` (nothing for rate-independent
@@ -367,7 +385,7 @@ impl Model {
         if !self.material.is_rate_dependent() {
             return Ok(());
         }
-        self.add_matrix(e, Some(velocity), scale, out, true)
+        self.add_matrix(e, Some(velocity), scale, &mut out.values, true)
     }
 
     /// Whether the internal forces depend on the velocities.
@@ -389,16 +407,18 @@ impl Model {
         self.material.symmetric_tangent_at_rest()
     }
 
-    fn add_matrix(
+    /// `values += scale * K` (or the damping matrix `C` when `damping`), `values` those of a
+    /// matrix in the part's pattern ([`Part::add_tangent`], [`Part::add_damping`]).
+    pub(crate) fn add_matrix(
         &self,
         e: &[f64],
         velocity: Option<&[f64]>,
         scale: f64,
-        out: &mut CscMatrix,
+        values: &mut [f64],
         damping: bool,
     ) -> Result<()> {
         self.mesh.check_state("e", e)?;
-        if out.values.len() != self.pattern.matrix.values.len() {
+        if values.len() != self.pattern.matrix.values.len() {
             return Err(AncfError::input(
                 "the output matrix does not have the model's pattern",
             ));
@@ -419,7 +439,7 @@ impl Model {
         let symmetric = self.material.has_symmetric_tangent()
             || ((v.is_none() || damping) && self.material.symmetric_tangent_at_rest());
         let general = !symmetric || mixed.is_some() || !self.material.has_structured_tangent();
-        let shared = SharedMut(out.values.as_mut_ptr());
+        let shared = SharedMut(values.as_mut_ptr());
         let failed = FirstFailure::new();
         with_nf!(nf, NF => {
             with_material!(self.material.as_ref(), mat => {
@@ -442,7 +462,7 @@ impl Model {
                             (true, true) => element_damping_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
                             (true, false) => element_tangent_general::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
                         }
-                        // SAFETY: `shared` points into `out.values`, which has the model's
+                        // SAFETY: `shared` points into `values`, which has the model's
                         // pattern (checked above), and no other task of this colour writes the
                         // columns of this element's nodes (`Colouring`).
                         if !unsafe { self.scatter_planes::<NF>(e_idx, &p, general, scale, shared) } {
@@ -455,7 +475,7 @@ impl Model {
         });
         failed.check(self)?;
         if let (Some(hg), false) = (&self.hourglass, damping) {
-            hg.add_stiffness(mesh, e, &self.pattern, scale, out);
+            hg.add_stiffness(mesh, e, &self.pattern, scale, values);
         }
         Ok(())
     }
@@ -648,7 +668,7 @@ impl Model {
 
     /// `(J, p)`, the volume ratio and the pressure at the material point `xi` of `element` at
     /// the state `e`: the law's ([`Material::pressure`], the penalty's `-k (J - 1)`), or the
-    /// mixed form's projected pressure (as [`Model::point_pressures`] at the quadrature points).
+    /// mixed form's projected pressure (as [`Part::point_pressures`] at the quadrature points).
     pub fn point_pressure(&self, element: usize, xi: [f64; 3], e: &[f64]) -> Result<(f64, f64)> {
         self.mesh.check_state("e", e)?;
         let fl = self.material.as_ref();
@@ -706,7 +726,7 @@ impl FirstFailure {
     fn record(&self, el: usize) {
         self.0.fetch_min(el, Ordering::Relaxed);
     }
-    fn check(&self, model: &Model) -> Result<()> {
+    fn check(&self, model: &Part) -> Result<()> {
         match self.0.load(Ordering::Relaxed) {
             usize::MAX => Ok(()),
             el => Err(model.non_finite(el)),
@@ -714,7 +734,7 @@ impl FirstFailure {
     }
 }
 
-impl Model {
+impl Part {
     /// The error of a non-finite element result (an inverted element, as a rule). For a hex8
     /// fluid it names the likely cause and the remedy (measured on the sloshing cube,
     /// examples/hex8_jmin.rs: the Q1/P0 element's hourglass modes grow under the slosh at the
