@@ -462,13 +462,26 @@ fn describe(scene: &Scene, text: &str, n_elements: usize) -> String {
     };
     let plural =
         |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let kinds = match scene.part_views() {
+        Ok(v) if v.len() > 1 => {
+            let mut names: Vec<&str> = Vec::new();
+            for p in &v {
+                if !names.contains(&p.mesh.element.name()) {
+                    names.push(p.mesh.element.name());
+                }
+            }
+            format!("{} ({} parts)", names.join("+"), v.len())
+        }
+        Ok(v) => v[0].mesh.element.name().to_string(),
+        Err(_) => String::new(),
+    };
     let mut sizes = vec![format!(
         "{} {}",
         n_elements,
         if n_elements == 1 {
-            format!("{} element", scene.mesh.element.name())
+            format!("{kinds} element")
         } else {
-            format!("{} elements", scene.mesh.element.name())
+            format!("{kinds} elements")
         }
     )];
     if !scene.body.is_empty() {
@@ -621,7 +634,7 @@ fn run_static(
         Err(e) => return Err(finish_error(files, e, None, 1, None)),
     };
     files
-        .finish_static(&report, model.mesh(), &sol.e)
+        .finish_static(&report, &model, &sol.e)
         .map_err(|e| e.to_string())?;
     println!("ran {}", describe(scene, text, report.n_elements));
     println!(
@@ -645,11 +658,13 @@ fn run_static(
         "  {} (one row per node: position in m, gradients; columns and units in summary.json)",
         dir.join("state.csv").display()
     );
-    println!("  {}", dir.join("deformed.vtu").display());
-    println!(
-        "open it in ParaView: paraview {}",
-        dir.join("deformed.vtu").display()
-    );
+    // a model of several parts: the multiblock of the parts' files
+    let deformed = match dir.join("deformed.vtm") {
+        vtm if vtm.exists() => vtm,
+        _ => dir.join("deformed.vtu"),
+    };
+    println!("  {}", deformed.display());
+    println!("open it in ParaView: paraview {}", deformed.display());
     Ok(())
 }
 
@@ -669,6 +684,9 @@ pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
             r.n_coordinates, 12
         );
     }
+    for p in &r.parts {
+        println!("  part {p}");
+    }
     println!(
         "  constraints: {} rows, rank {} ({} redundant); reduced DOF {}",
         r.constraint_rows,
@@ -676,6 +694,9 @@ pub(crate) fn check(scene: &Path) -> Result<(), Failure> {
         r.constraint_rows - r.constraint_rank,
         r.n_reduced
     );
+    if r.tie_rows > 0 {
+        println!("  ties: {} rows", r.tie_rows);
+    }
     let list = |what: &str, items: &[String]| {
         let text = if items.is_empty() {
             "none".to_string()

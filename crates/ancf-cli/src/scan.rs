@@ -218,6 +218,7 @@ fn run_one(sc: &Scene, jump_names: &[String], probe_cols: &[String]) -> Result<O
 /// is ambiguous there) are left out of the run, with a note: their columns stay empty.
 fn drop_unlocatable(sc: &mut Scene) -> Result<(), String> {
     let mesh = sc.build_mesh().map_err(|e| e.to_string())?;
+    let cells = sc.single_mesh("a mesh ladder").map_or([0; 3], |m| m.cells);
     sc.probe.retain(|p| {
         if p.kind != ProbeKind::GradientJump {
             return true;
@@ -226,7 +227,6 @@ fn drop_unlocatable(sc: &mut Scene) -> Result<(), String> {
         match interface_pair(&mesh, x, None, p.direction) {
             Ok(_) => true,
             Err(e) => {
-                let cells = sc.mesh.cells;
                 println!(
                     "note: probe {} left out on {}x{}x{} cells: {e}",
                     p.name, cells[0], cells[1], cells[2]
@@ -458,7 +458,11 @@ fn run_scene(
         Err(e) => return Ok(Err(e)),
     };
     if let Some(cells) = m {
-        if run_scene.mesh.cells != cells {
+        let now = run_scene
+            .single_mesh("ancf scan --cells")
+            .map_err(|e| e.to_string())?
+            .cells;
+        if now != cells {
             run_scene = run_scene.on_cells(cells);
             drop_unlocatable(&mut run_scene)?;
         }

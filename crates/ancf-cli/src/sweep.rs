@@ -122,7 +122,11 @@ fn sweep_runs(a: &SweepArgs) -> Result<(), String> {
         d.t_end = t;
     }
     let meshes: Vec<[usize; 3]> = if a.cells.is_empty() {
-        vec![sc.mesh.cells]
+        vec![
+            sc.single_mesh("ancf sweep")
+                .map_err(|e| e.to_string())?
+                .cells,
+        ]
     } else {
         a.cells
             .iter()

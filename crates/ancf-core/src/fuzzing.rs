@@ -56,13 +56,19 @@ fn scene_built(s: &Scene) {
         .unwrap_or_else(|e| panic!("a parsed scene's JSON does not parse back: {e}\n{json}"));
     let again = back.to_json().expect("a parsed scene serializes to JSON");
     assert_eq!(json, again, "the scene changed through its JSON form");
-    let cells = s
-        .mesh
-        .cells
-        .iter()
-        .try_fold(1usize, |a, &c| a.checked_mul(c));
-    let per_cell = if s.mesh.element.is_tet() { 6 } else { 1 };
-    if cells.is_some_and(|c| c * per_cell <= MAX_CELLS) {
+    let Ok(views) = s.part_views() else {
+        return;
+    };
+    let small = views.iter().all(|v| {
+        let cells = v
+            .mesh
+            .cells
+            .iter()
+            .try_fold(1usize, |a, &c| a.checked_mul(c));
+        let per_cell = if v.mesh.element.is_tet() { 6 } else { 1 };
+        cells.is_some_and(|c| c * per_cell <= MAX_CELLS)
+    });
+    if small {
         let _ = s.check();
     }
 }

@@ -400,7 +400,7 @@ impl PyScene {
             }
         };
         if let Some(f) = files.as_mut() {
-            f.finish_static(&rep, model.mesh(), &sol.e)
+            f.finish_static(&rep, &model, &sol.e)
                 .map_err(|e| files_error(py, e))?;
         }
         let out = PyDict::new(py);

@@ -233,15 +233,17 @@ impl Probe {
 
     /// The mass-centre probe of `model` (its consistent mass, see the module doc).
     pub fn mass_centre(model: &Model) -> Result<Self> {
-        let mesh = model.mesh();
-        let (n, dpn) = (mesh.n_dofs(), mesh.dofs_per_node());
+        let n = model.n_dofs();
+        let firsts = (0..model.n_nodes())
+            .map(|a| model.node_coordinates(a).map(|r| r.start))
+            .collect::<Result<Vec<_>>>()?;
         let mut w = Vec::with_capacity(3 * n);
         for d in 0..3 {
             let mut g = [0.0; 3];
             g[d] = 1.0;
             let q = model.gravity_forces(g);
             // the mass: the unit translation along d moves the nodes' position coordinates
-            let m: f64 = (0..mesh.n_nodes()).map(|a| q[a * dpn + d]).sum();
+            let m: f64 = firsts.iter().map(|&a| q[a + d]).sum();
             if !(m > 0.0 && m.is_finite()) {
                 return Err(AncfError::input(format!(
                     "mass_centre probe: the mesh's mass is {m}, not positive"
@@ -261,6 +263,21 @@ impl Probe {
         bodies: &[BodySpec],
         bulk_modulus: Option<f64>,
     ) -> Result<Self> {
+        Self::locate_in_part(index, spec, model, 0, bodies, bulk_modulus)
+    }
+
+    /// [`Probe::locate_in_model`] in part `part` of the model: the kinds at a point in that
+    /// part's mesh (read by [`Probe::evaluate_in_model`] with the same part), the mass centre
+    /// of the whole model.
+    pub fn locate_in_part(
+        index: usize,
+        spec: &ProbeSpec,
+        model: &Model,
+        part: usize,
+        bodies: &[BodySpec],
+        bulk_modulus: Option<f64>,
+    ) -> Result<Self> {
+        let pm = model.part(part);
         let name = format!("probe[{index}] ({})", spec.name);
         match spec.kind {
             ProbeKind::MassCentre => {
@@ -280,11 +297,11 @@ impl Probe {
                 let x = spec.point.ok_or_else(|| {
                     AncfError::Scene(format!("{name}.point: required for a \"pressure\" probe"))
                 })?;
-                let (element, xi) = model
+                let (element, xi) = pm
                     .mesh()
                     .locate(x)
                     .map_err(|e| field(&format!("{name}.point"), e))?;
-                let mixed = model
+                let mixed = pm
                     .mixed_point_pressure(element, xi)
                     .map_err(|e| field(&name, e))?
                     .map(Box::new);
@@ -295,7 +312,7 @@ impl Probe {
                     mixed,
                 })
             }
-            _ => Probe::locate(index, spec, model.mesh(), bodies),
+            _ => Probe::locate(index, spec, pm.mesh(), bodies),
         }
     }
 
@@ -387,6 +404,54 @@ impl Probe {
             Probe::Pressure { .. } => 2,
             _ => 3,
         }
+    }
+
+    /// [`Probe::evaluate`] for a probe located in part `part` of `model`
+    /// ([`Probe::locate_in_part`]): `e` and `ev` hold the model's coordinates, then 12 per body.
+    pub fn evaluate_in_model(
+        &self,
+        model: &Model,
+        part: usize,
+        e: &[f64],
+        ev: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<()> {
+        if model.n_parts() == 1 {
+            return self.evaluate(model.mesh(), e, ev, out);
+        }
+        let n = model.n_dofs();
+        let short = |s: &[f64], what: &str| {
+            AncfError::input(format!(
+                "probe: the {what} has {} values, the model alone has {n}",
+                s.len()
+            ))
+        };
+        match *self {
+            Probe::Body { body, local } => {
+                let o = n + 12 * body;
+                let b = e.get(o..o + 12).ok_or_else(|| {
+                    AncfError::input(format!(
+                        "probe: the state has no body {body} ({} values, {n} for the model)",
+                        e.len()
+                    ))
+                })?;
+                out.extend_from_slice(&body_point(b, local));
+            }
+            Probe::MassCentre { ref w } => {
+                let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+                for (s, what) in [(e, "state"), (ev, "velocity")] {
+                    let s = s.get(..n).ok_or_else(|| short(s, what))?;
+                    out.extend(w.chunks(n).map(|wd| dot(wd, s)));
+                }
+            }
+            _ => {
+                let r = model.part_dofs(part);
+                let ep = e.get(r.clone()).ok_or_else(|| short(e, "state"))?;
+                let vp = ev.get(r).unwrap_or(&[]);
+                self.evaluate(model.part(part).mesh(), ep, vp, out)?;
+            }
+        }
+        Ok(())
     }
 
     /// Append the probe's values at the full state `e` with velocities `ev` (mesh coordinates,

@@ -155,7 +155,8 @@ pub struct RunFiles {
     t_last: Option<f64>,
     vtu_every: usize,
     subdivisions: usize,
-    mesh: Option<Mesh>,
+    /// The parts' names and meshes (the frames'; empty before they are built).
+    meshes: Vec<(String, Mesh)>,
     bodies: Scene,
     pvd: vtk::PvdSeries,
     bodies_pvd: vtk::PvdSeries,
@@ -183,7 +184,7 @@ impl RunFiles {
             t_last: None,
             vtu_every: scene.output.vtu_every,
             subdivisions: scene.output.vtu_subdivisions,
-            mesh: None,
+            meshes: Vec::new(),
             bodies: scene.clone(),
             pvd: vtk::PvdSeries::new(&dir.join("series.pvd")),
             bodies_pvd: vtk::PvdSeries::new(&dir.join("bodies.pvd")),
@@ -210,7 +211,7 @@ impl RunFiles {
         files.csv_bytes = header.len() as u64;
         files.csv = Some(csv);
         // only the mesh is needed for the frames: the model is built once, by the run
-        files.mesh = Some(scene.build_mesh()?);
+        files.meshes = scene.build_meshes()?;
         if files.vtu_every > 0 {
             let vtu = dir.join("vtu");
             std::fs::create_dir_all(&vtu).map_err(|e| io_err(&vtu, e))?;
@@ -288,7 +289,7 @@ impl RunFiles {
             t_last: state.t_last,
             vtu_every,
             subdivisions: scene.output.vtu_subdivisions,
-            mesh: Some(scene.build_mesh()?),
+            meshes: scene.build_meshes()?,
             bodies: scene.clone(),
             pvd: vtk::PvdSeries::with_frames(&dir.join("series.pvd"), state.frames.clone()),
             bodies_pvd: vtk::PvdSeries::with_frames(
@@ -398,12 +399,12 @@ impl RunFiles {
         e: &[f64],
         model: Option<(&Model, &[f64])>,
     ) -> Result<()> {
-        let (Some(csv), Some(mesh)) = (self.csv.as_mut(), self.mesh.as_ref()) else {
+        let (Some(csv), false) = (self.csv.as_mut(), self.meshes.is_empty()) else {
             return Err(AncfError::Input(
                 "RunFiles::row: not a dynamic run (the scene has no [dynamics])".into(),
             ));
         };
-        let nm = mesh.n_dofs();
+        let nm: usize = self.meshes.iter().map(|(_, m)| m.n_dofs()).sum();
         if e.len() < nm {
             return Err(AncfError::Input(format!(
                 "RunFiles::row: the state has {} coordinates, the mesh {nm}",
@@ -413,12 +414,17 @@ impl RunFiles {
         if self.vtu_every > 0 && step.is_multiple_of(self.vtu_every) {
             let name = format!("vtu/frame_{step:06}.vtu");
             let path = self.dir.join(&name);
-            match model {
-                Some((model, v)) if v.len() >= nm => {
-                    vtk::write_model_vtu(&path, model, &e[..nm], Some(&v[..nm]), self.subdivisions)?
-                }
-                _ => vtk::write_vtu(&path, mesh, &e[..nm], self.subdivisions)?,
-            }
+            let meshes: Vec<(String, &Mesh)> =
+                self.meshes.iter().map(|(n, m)| (n.clone(), m)).collect();
+            let (model, v) = match model {
+                Some((model, v)) if v.len() >= nm => (Some(model), Some(&v[..nm])),
+                _ => (None, None),
+            };
+            let written = vtk::write_frame(&path, &meshes, model, &e[..nm], v, self.subdivisions)?;
+            let name = match written.extension() {
+                Some(x) if x == "vtm" => format!("vtu/frame_{step:06}.vtm"),
+                _ => name,
+            };
             self.pvd.push(t, &name)?;
             self.frames += 1;
             let boxes = self.bodies.body_boxes(nm, e);
@@ -474,9 +480,14 @@ impl RunFiles {
     }
 
     /// A static run that converged: `summary.json` (the report + status "finished", scene,
-    /// the columns of state.csv), then `deformed.vtu` and `state.csv` of the solution `e` on
-    /// `mesh`.
-    pub fn finish_static(&mut self, report: &StaticReport, mesh: &Mesh, e: &[f64]) -> Result<()> {
+    /// the columns of state.csv), then `deformed.vtu` and `state.csv` of the solution `e` of
+    /// `model`. A model of several parts: `deformed.vtm` with `deformed_<part>.vtu` per part,
+    /// and `state.csv` with the part's name before each node (its number in the part).
+    pub fn finish_static(&mut self, report: &StaticReport, model: &Model, e: &[f64]) -> Result<()> {
+        if model.n_parts() > 1 {
+            return self.finish_static_parts(report, model, e);
+        }
+        let mesh = model.mesh();
         let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
         v["status"] = RunStatus::Finished.as_str().into();
         v["scene"] = self.scene_name.clone().into();
@@ -503,6 +514,56 @@ impl RunFiles {
         f.write_all(text.as_bytes())
             .and_then(|_| f.flush())
             .map_err(|er| io_err(&path, er))
+    }
+
+    fn finish_static_parts(
+        &mut self,
+        report: &StaticReport,
+        model: &Model,
+        e: &[f64],
+    ) -> Result<()> {
+        model.check_state("e", e)?;
+        let dpn = model
+            .parts()
+            .iter()
+            .map(|p| p.mesh().dofs_per_node())
+            .max()
+            .unwrap_or(3);
+        let mut cols = vec![("part".to_string(), "")];
+        cols.extend(state_columns(dpn));
+        let mut v = serde_json::to_value(report).map_err(|e| AncfError::Input(e.to_string()))?;
+        v["status"] = RunStatus::Finished.as_str().into();
+        v["scene"] = self.scene_name.clone().into();
+        v["columns"] = columns_json(&cols);
+        v["warnings"] = serde_json::json!([]);
+        for (k, x) in &self.extra {
+            v[k] = x.clone();
+        }
+        write_json(&self.dir.join("summary.json"), &v)?;
+        let meshes: Vec<(String, &Mesh)> = model
+            .parts()
+            .iter()
+            .map(|p| (p.name().to_string(), p.mesh().as_ref()))
+            .collect();
+        vtk::write_frame(
+            &self.dir.join("deformed.vtu"),
+            &meshes,
+            None,
+            e,
+            None,
+            self.subdivisions,
+        )?;
+        let path = self.dir.join("state.csv");
+        let mut text = format!("part,node,{}\n", STATE_COLUMNS[..dpn].join(","));
+        for (p, part) in model.parts().iter().enumerate() {
+            let (r, d) = (model.part_dofs(p), part.mesh().dofs_per_node());
+            for (n, x) in e[r].chunks(d).enumerate() {
+                let mut row: Vec<String> = x.iter().map(|x| format!("{x:.17e}")).collect();
+                row.resize(dpn, String::new());
+                text += &format!("{},{n},{}\n", part.name(), row.join(","));
+            }
+        }
+        std::fs::write(&path, text).map_err(|er| io_err(&path, er))
     }
 
     /// A run that failed, was stopped or interrupted: `summary.json` = status, scene, the

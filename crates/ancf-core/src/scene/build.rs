@@ -6,8 +6,10 @@
 //! only this; every error names the scene field it comes from.
 
 use super::spec::{
-    body_index, DynamicSpec, InertiaSpec, IntegratorKind, JointKind, JointSpec, Scene,
+    body_index, DynamicSpec, InertiaSpec, IntegratorKind, JointKind, JointSpec, PartView, Scene,
+    TieKindSpec,
 };
+use crate::constraint::TieKind;
 use crate::constraint::{ConstraintRow, Constraints, Rotation, TimeFunction};
 use crate::dynamics::DynamicOptions;
 
@@ -15,7 +17,7 @@ use crate::error::{AncfError, Result};
 use crate::loads::{nodes_on_plane, traction_forces};
 use crate::material::MaterialKind;
 use crate::mesh::Mesh;
-use crate::model::Model;
+use crate::model::{Model, Part};
 use crate::multibody::{Driver, MultibodySystem, RigidBody};
 use crate::output::probe::Probe;
 use crate::quadrature::rule_for;
@@ -65,6 +67,8 @@ pub struct DynamicRun<'m> {
     pub v0: Vec<f64>,
     /// The `[[probe]]`s, located on the reference configuration, in the order of their columns.
     pub probes: Vec<Probe>,
+    /// The part each probe is located in (0 for a scene of one mesh).
+    pub probe_parts: Vec<usize>,
     /// The `[dynamics]` settings (step, end time, Newton, loads, linear solver).
     pub options: DynamicOptions,
     /// Implicit generalized-alpha or explicit central differences.
@@ -73,13 +77,23 @@ pub struct DynamicRun<'m> {
     pub output_every: usize,
 }
 
-/// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
+/// The scene's mesh (cheap: no model, geometry cache or sparsity pattern); a scene of
+/// several parts: the first part's (see [`part_meshes`]).
 pub fn mesh(s: &Scene) -> Result<Mesh> {
+    Ok(part_meshes(s)?.swap_remove(0))
+}
+
+/// The parts' meshes, in the parts' order (one for a `[mesh]` scene).
+pub fn part_meshes(s: &Scene) -> Result<Vec<Mesh>> {
     // a scene changed after parsing (the sweep's dt and cells, Python's edits) is checked again
     super::validate::validate(s)?;
-    let m = &s.mesh;
+    s.part_views()?.iter().map(part_mesh).collect()
+}
+
+fn part_mesh(v: &PartView<'_>) -> Result<Mesh> {
+    let m = v.mesh;
     Mesh::box_mesh_tets(m.size, m.cells, m.element, m.origin, m.tets_per_cell)
-        .map_err(|e| field("mesh", e))
+        .map_err(|e| field(&format!("{}mesh", v.prefix), e))
 }
 
 /// One wall of the container: the plane `X[axis] = position + x_c[axis](t)`.
@@ -91,8 +105,10 @@ pub struct Wall {
     pub axis: usize,
     /// Outward normal sign of the wall (from the fluid into the wall): -1 or +1.
     pub outward: f64,
-    /// The mesh nodes on the wall (ascending).
+    /// The nodes on the wall (ascending), numbered in the container's part.
     pub nodes: Vec<usize>,
+    /// The container's part (0 for a scene of one mesh).
+    pub part: usize,
 }
 
 /// The container's walls as moving slip planes (Eq.: `n . r = offset0 + x_c(t) . n`, with
@@ -100,7 +116,7 @@ pub struct Wall {
 /// [`Constraints::slip_plane`]). A node on two walls (an edge of the tank) gets both.
 fn container_walls(
     c: &super::spec::ContainerSpec,
-    ms: &super::spec::MeshSpec,
+    (ms, part): (&super::spec::MeshSpec, usize),
     mesh: &Mesh,
     constraints: &mut Constraints,
 ) -> Result<Vec<Wall>> {
@@ -140,6 +156,7 @@ fn container_walls(
             axis,
             outward,
             nodes,
+            part,
         });
     }
     Ok(out)
@@ -174,36 +191,117 @@ fn shifted(f: &TimeFunction, c: f64) -> TimeFunction {
     }
 }
 
-/// The nodes on the clamp planes, ascending, once each.
-fn clamped_nodes(s: &Scene, mesh: &Mesh) -> Result<Vec<usize>> {
+/// `on(part mesh)` for every part, the results of the parts it holds for (an `Err` of a
+/// part: that part has nothing there) with the part's index; the error of the last part when
+/// none holds (a plane no node of any part lies on).
+fn on_parts<T>(model: &Model, mut on: impl FnMut(&Mesh) -> Result<T>) -> Result<Vec<(usize, T)>> {
+    let mut out = Vec::new();
+    let mut last = None;
+    for p in 0..model.n_parts() {
+        match on(model.part(p).mesh()) {
+            Ok(v) => out.push((p, v)),
+            Err(e) => last = Some(e),
+        }
+    }
+    match (out.is_empty(), last) {
+        (true, Some(e)) if model.n_parts() > 1 => {
+            Err(AncfError::input(format!("no part has it: {e}")))
+        }
+        (true, Some(e)) => Err(e),
+        _ => Ok(out),
+    }
+}
+
+/// The nodes on the clamp planes (the model's node numbers), ascending, once each.
+fn clamped_nodes(s: &Scene, model: &Model) -> Result<Vec<usize>> {
     let mut nodes = Vec::new();
     for (i, c) in s.clamp.iter().enumerate() {
-        nodes.extend(
-            nodes_on_plane(mesh, c.axis, c.value).map_err(|e| field(&format!("clamp[{i}]"), e))?,
-        );
+        let found = on_parts(model, |m| nodes_on_plane(m, c.axis, c.value))
+            .map_err(|e| field(&format!("clamp[{i}]"), e))?;
+        for (p, list) in found {
+            nodes.extend(list.into_iter().map(|n| n + model.node_offset(p)));
+        }
     }
     nodes.sort_unstable();
     nodes.dedup();
     Ok(nodes)
 }
 
+/// The clamps when one leaves its normal gradient free: each node (ascending, the model's
+/// numbers) holds the union of its planes' slots (0 the position, `1 + j` the gradient
+/// `r_Xj`; a plane with `free_normal_gradient` leaves out `1 + axis`).
+fn clamp_slots(s: &Scene, model: &Model, c: &mut Constraints) -> Result<()> {
+    let mut slots: std::collections::BTreeMap<usize, [bool; 4]> = Default::default();
+    for (i, cl) in s.clamp.iter().enumerate() {
+        let found = on_parts(model, |m| nodes_on_plane(m, cl.axis, cl.value))
+            .map_err(|e| field(&format!("clamp[{i}]"), e))?;
+        for (p, list) in found {
+            let dpn = model.part(p).mesh().dofs_per_node();
+            if cl.free_normal_gradient && dpn != 12 {
+                return Err(AncfError::Scene(format!(
+                    "clamp[{i}].free_normal_gradient is for ANCF elements (nodal gradients); \
+                     part {p} has positions only"
+                )));
+            }
+            for n in list {
+                let e = slots.entry(n + model.node_offset(p)).or_default();
+                for (k, slot) in e.iter_mut().enumerate().take(dpn / 3) {
+                    *slot |= !(cl.free_normal_gradient && k == 1 + cl.axis);
+                }
+            }
+        }
+    }
+    for (p, part) in model.parts().iter().enumerate() {
+        let mut cp = Constraints::for_model(model, p);
+        let (o, n) = (model.node_offset(p), part.mesh().n_nodes());
+        for (&g, held) in slots.range(o..o + n) {
+            let list: Vec<usize> = (0..4).filter(|&k| held[k]).collect();
+            cp.fix_node(g - o, &list).map_err(|e| field("clamp", e))?;
+        }
+        c.absorb(cp)?;
+    }
+    Ok(())
+}
+
+/// Clamp the model's nodes `nodes` (ascending): each part's through its own builder, in the
+/// parts' order, into `c`.
+fn fix_model_nodes(model: &Model, c: &mut Constraints, nodes: &[usize]) -> Result<()> {
+    if model.n_parts() == 1 {
+        return c.fix_nodes(nodes);
+    }
+    for p in 0..model.n_parts() {
+        let (o, n) = (model.node_offset(p), model.part(p).mesh().n_nodes());
+        let local: Vec<usize> = nodes
+            .iter()
+            .filter(|&&g| g >= o && g < o + n)
+            .map(|g| g - o)
+            .collect();
+        let mut cp = Constraints::for_model(model, p);
+        cp.fix_nodes(&local)?;
+        c.absorb(cp)?;
+    }
+    Ok(())
+}
+
 /// Tractions, nodal forces and gravity (no supports).
-fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
-    let mut forces = vec![0.0; mesh.n_dofs()];
+fn loads(s: &Scene, model: &Model) -> Result<StaticProblem> {
+    let mut forces = vec![0.0; model.n_dofs()];
     for (i, t) in s.loads.traction.iter().enumerate() {
         let tr = t.traction;
-        let f = traction_forces(mesh, t.axis, t.value, &|_| tr)
+        let found = on_parts(model, |m| traction_forces(m, t.axis, t.value, &|_| tr))
             .map_err(|e| field(&format!("loads.traction[{i}]"), e))?;
-        for (a, b) in forces.iter_mut().zip(f) {
-            *a += b;
+        for (p, f) in found {
+            for (a, b) in forces[model.part_dofs(p)].iter_mut().zip(f) {
+                *a += b;
+            }
         }
     }
     for (i, n) in s.loads.nodal.iter().enumerate() {
-        if n.node >= mesh.n_nodes() {
+        if n.node >= model.n_nodes() {
             return Err(AncfError::Scene(format!(
                 "loads.nodal[{i}].node: node {} does not exist (the mesh has {} nodes)",
                 n.node,
-                mesh.n_nodes()
+                model.n_nodes()
             )));
         }
     }
@@ -215,28 +313,77 @@ fn loads(s: &Scene, mesh: &Mesh) -> Result<StaticProblem> {
     })
 }
 
+/// The scene's model: one part per `[[part]]` (or the one of `[mesh]` and `[material]`), each
+/// with its law and quadrature.
+fn model(s: &Scene) -> Result<Model> {
+    let views = s.part_views()?;
+    let meshes = part_meshes(s)?;
+    let mut parts = Vec::with_capacity(views.len());
+    for (v, mesh) in views.iter().zip(meshes) {
+        let mesh = Arc::new(mesh);
+        let law = material_law(s, v)?;
+        let part = match v.mesh.quadrature {
+            Some(n) => rule_for(mesh.kind(), n).and_then(|r| Part::with_rule(mesh.clone(), law, r)),
+            None => Part::new(mesh.clone(), law),
+        }
+        .map_err(|e| field(&format!("{}mesh.quadrature", v.prefix), e))?;
+        parts.push(part.named(v.name));
+    }
+    Model::from_parts(parts)
+}
+
+/// The `[[tie]]`s as rows of `c`.
+pub(crate) fn ties(s: &Scene, model: &Model, c: &mut Constraints) -> Result<()> {
+    for (k, t) in s.tie.iter().enumerate() {
+        let index = |j: usize| {
+            model.part_index(&t.parts[j]).ok_or_else(|| {
+                AncfError::Scene(format!("tie[{k}].parts[{j}]: no part {:?}", t.parts[j]))
+            })
+        };
+        let kind = match t.kind {
+            TieKindSpec::Interface => TieKind::Interface,
+            TieKindSpec::Full => TieKind::Full,
+        };
+        c.tie_parts(model, index(0)?, index(1)?, kind)
+            .map_err(|e| field(&format!("tie[{k}]"), e))?;
+    }
+    Ok(())
+}
+
+/// The container's part: the named one, else the first.
+fn container_part(s: &Scene, model: &Model) -> usize {
+    s.container
+        .as_ref()
+        .and_then(|c| c.part.as_deref())
+        .and_then(|n| model.part_index(n))
+        .unwrap_or(0)
+}
+
 /// The model, loads, supports and static settings (checked).
 pub fn parts(s: &Scene) -> Result<Parts> {
-    let mesh = Arc::new(mesh(s)?);
-    let law = material_law(s)?;
-    let model = match s.mesh.quadrature {
-        Some(n) => rule_for(mesh.kind(), n).and_then(|r| Model::with_rule(mesh.clone(), law, r)),
-        None => Model::new(mesh.clone(), law),
+    let model = model(s)?;
+    let clamped = clamped_nodes(s, &model)?;
+    let mut constraints = Constraints::for_model(&model, 0);
+    if s.clamp.iter().any(|c| c.free_normal_gradient) {
+        clamp_slots(s, &model, &mut constraints)?;
+    } else {
+        fix_model_nodes(&model, &mut constraints, &clamped).map_err(|e| field("clamp", e))?;
     }
-    .map_err(|e| field("mesh.quadrature", e))?;
-    let clamped = clamped_nodes(s, &mesh)?;
-    let mut constraints = Constraints::new(mesh.clone());
-    constraints
-        .fix_nodes(&clamped)
-        .map_err(|e| field("clamp", e))?;
+    ties(s, &model, &mut constraints)?;
     let walls = match &s.container {
-        Some(c) => container_walls(c, &s.mesh, &mesh, &mut constraints)?,
+        Some(c) => {
+            let p = container_part(s, &model);
+            let views = s.part_views()?;
+            let mut cw = Constraints::for_model(&model, p);
+            let w = container_walls(c, (views[p].mesh, p), model.part(p).mesh(), &mut cw)?;
+            constraints.absorb(cw)?;
+            w
+        }
         None => Vec::new(),
     };
-    let problem = loads(s, &mesh)?;
+    let problem = loads(s, &model)?;
     for (i, p) in s.output.probes.iter().enumerate() {
-        mesh.locate(*p)
-            .map_err(|e| field(&format!("output.probes[{i}]"), e))?;
+        on_parts(&model, |m| m.locate(*p)).map_err(|e| field(&format!("output.probes[{i}]"), e))?;
     }
     let static_options = StaticOptions {
         load_steps: s.statics.load_steps,
@@ -269,7 +416,18 @@ pub fn dynamics(s: &Scene) -> Result<&DynamicSpec> {
 
 /// The mesh's rheonomic conditions of the scene (the `[driver]`'s prescribed joints, the
 /// curvature conditions) added to `c`; returns the mesh's initial velocity.
-fn mesh_conditions(s: &Scene, c: &mut Constraints) -> Result<Vec<f64>> {
+fn mesh_conditions(s: &Scene, model: &Model, c: &mut Constraints) -> Result<Vec<f64>> {
+    if model.n_parts() > 1 {
+        if s.driver.is_some() {
+            return Err(AncfError::Scene(
+                "driver: is for a scene of one [mesh]; drive a [[body]] on a revolute joint \
+                 and join it to the parts"
+                    .into(),
+            ));
+        }
+        curvature_conditions(s, model, c)?;
+        return Ok(vec![0.0; model.n_dofs()]);
+    }
     let mesh = c.mesh().clone();
     let mut v0 = vec![0.0; mesh.n_dofs()];
     if let Some(d) = &s.driver {
@@ -286,11 +444,34 @@ fn mesh_conditions(s: &Scene, c: &mut Constraints) -> Result<Vec<f64>> {
             v0 = rot.rigid_velocity(&mesh).map_err(|e| field("driver", e))?;
         }
     }
-    if s.constraints.curvature_on_interfaces {
-        c.curvature_continuity_on_interfaces()
-            .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
-    }
+    curvature_conditions(s, model, c)?;
     Ok(v0)
+}
+
+/// `[constraints] curvature_on_interfaces`: the curvature conditions on the element interfaces
+/// of the mesh (of each ANCF part of a scene of several; the parts' own interfaces, not the
+/// ties between parts) added to `c`.
+fn curvature_conditions(s: &Scene, model: &Model, c: &mut Constraints) -> Result<()> {
+    if !s.constraints.curvature_on_interfaces {
+        return Ok(());
+    }
+    let ctx = |e| field("constraints.curvature_on_interfaces", e);
+    if model.n_parts() == 1 {
+        return c
+            .curvature_continuity_on_interfaces()
+            .map(|_| ())
+            .map_err(ctx);
+    }
+    for p in 0..model.n_parts() {
+        if model.part(p).mesh().dofs_per_node() != 12 {
+            continue;
+        }
+        let mut cp = Constraints::for_model(model, p);
+        cp.curvature_continuity_on_interfaces()
+            .and_then(|_| c.absorb(cp))
+            .map_err(ctx)?;
+    }
+    Ok(())
 }
 
 /// The constraints of a static run: the supports and walls of `parts`, and the curvature
@@ -298,10 +479,7 @@ fn mesh_conditions(s: &Scene, c: &mut Constraints) -> Result<Vec<f64>> {
 /// no `[driver]`, see [`super::validate`]).
 pub fn static_constraints(s: &Scene, parts: &Parts) -> Result<Constraints> {
     let mut c = parts.constraints.clone();
-    if s.constraints.curvature_on_interfaces {
-        c.curvature_continuity_on_interfaces()
-            .map_err(|e| field("constraints.curvature_on_interfaces", e))?;
-    }
+    curvature_conditions(s, &parts.model, &mut c)?;
     Ok(c)
 }
 
@@ -316,29 +494,36 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
                 .into(),
         ));
     }
-    let mesh = model.mesh().clone();
     let mut c = parts.constraints.clone();
-    let mut v0 = mesh_conditions(s, &mut c)?;
+    let mut v0 = mesh_conditions(s, model, &mut c)?;
     if let Some(ct) = &s.container {
-        // the fluid starts at rest relative to the tank: every node moves with x_c'(0)
+        // the fluid starts at rest relative to the tank: every node of its part moves with
+        // x_c'(0)
         let vc = ct.motion.functions().map(|f| f.eval(0.0)[1]);
+        let p = container_part(s, model);
+        let (mesh, off) = (model.part(p).mesh(), model.part_dofs(p).start);
         let dpn = mesh.dofs_per_node();
         for n in 0..mesh.n_nodes() {
             for (a, v) in vc.iter().enumerate() {
-                v0[n * dpn + a] += v;
+                v0[off + n * dpn + a] += v;
             }
         }
     }
     let bodies = bodies(s, model)?;
     let (system, reduction, e0) = match bodies {
-        None => (None, c.reduce()?, mesh.reference_state().to_vec()),
+        None => (None, c.reduce()?, model.reference_state().to_vec()),
         Some((sys, rows, vb)) => {
             let mut all = c.rows().to_vec();
             all.extend(rows);
             let red = Reduction::new(sys.n_full(), &all, RANK_TOL)?;
             if let Some(k) = s.body.iter().position(|b| b.carries_mesh) {
                 let (vc, w) = body_motion(s, k)?;
-                v0 = crate::constraint::rigid_motion_velocity(&mesh, vc, s.body[k].position, w);
+                let at = s.body[k].position;
+                v0 = (0..model.n_parts())
+                    .flat_map(|p| {
+                        crate::constraint::rigid_motion_velocity(model.part(p).mesh(), vc, at, w)
+                    })
+                    .collect();
             }
             let n_mesh = v0.len();
             v0.extend_from_slice(&vb);
@@ -347,21 +532,16 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
             (Some(sys), red, e0)
         }
     };
-    let probes = s
-        .probe
-        .iter()
-        .enumerate()
-        .map(|(k, p)| Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(model)))
-        .collect::<Result<Vec<_>>>()?;
+    let (probes, probe_parts) = located_probes(s, model)?;
     // the nodal forces too (loads.nodal was left out of dynamic runs: found by
     // tests/scene_fields.rs)
     let mut forces = parts.problem.forces.clone();
     if !parts.problem.nodal_forces.is_empty() {
-        let f = forces.get_or_insert_with(|| vec![0.0; mesh.n_dofs()]);
-        let dpn = mesh.dofs_per_node();
+        let f = forces.get_or_insert_with(|| vec![0.0; model.n_dofs()]);
         for (node, force) in &parts.problem.nodal_forces {
+            let d = model.node_coordinates(*node)?.start;
             for (a, x) in force.iter().enumerate() {
-                f[node * dpn + a] += x;
+                f[d + a] += x;
             }
         }
     }
@@ -383,18 +563,51 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         e0,
         v0,
         probes,
+        probe_parts,
         options,
         integrator: dy.integrator,
         output_every: dy.output_every,
     })
 }
 
-/// The bulk modulus k of a fluid model's law (what a `pressure` probe needs), None for a solid.
-fn fluid_bulk_modulus(model: &Model) -> Option<f64> {
-    let law = model.material();
+/// The bulk modulus k of a fluid part's law (what a `pressure` probe needs), None for a solid.
+fn fluid_bulk_modulus(part: &Part) -> Option<f64> {
+    let law = part.material();
     (law.kind() == MaterialKind::NewtonianFluid)
         .then(|| law.bulk_modulus())
         .flatten()
+}
+
+/// The `[[probe]]`s located, with their parts: the named part, else (several parts) the first
+/// part whose mesh holds the probe's point (part 0 for the probes without a point).
+fn located_probes(s: &Scene, model: &Model) -> Result<(Vec<Probe>, Vec<usize>)> {
+    let mut probes = Vec::with_capacity(s.probe.len());
+    let mut at = Vec::with_capacity(s.probe.len());
+    for (k, p) in s.probe.iter().enumerate() {
+        let part = match (&p.part, p.point) {
+            (Some(n), _) => model.part_index(n).ok_or_else(|| {
+                AncfError::Scene(format!("probe[{k}] ({}).part: no part {n:?}", p.name))
+            })?,
+            (None, Some(x)) if model.n_parts() > 1 => (0..model.n_parts())
+                .find(|&q| model.part(q).mesh().locate(x).is_ok())
+                .ok_or_else(|| {
+                    AncfError::Scene(format!(
+                        "probe[{k}] ({}).point: {x:?} lies in no part",
+                        p.name
+                    ))
+                })?,
+            _ => 0,
+        };
+        let pm = model.part(part);
+        let probe = if model.n_parts() == 1 {
+            Probe::locate_in_model(k, p, model, &s.body, fluid_bulk_modulus(pm))?
+        } else {
+            Probe::locate_in_part(k, p, model, part, &s.body, fluid_bulk_modulus(pm))?
+        };
+        probes.push(probe);
+        at.push(part);
+    }
+    Ok((probes, at))
 }
 
 /// Initial velocity of the centre of mass and angular velocity of body b: given, or the
@@ -563,8 +776,16 @@ fn joint(
         JointKind::Spherical => "mesh",
         _ => "ground",
     });
+    // `to` names the ground, the mesh (the first part holding the point), a body or a part
+    let to_part = match to {
+        "ground" | "mesh" => None,
+        t if body_index(&s.body, t).is_ok() => None,
+        t => sys.model.part_index(t).filter(|_| sys.model.n_parts() > 1),
+    };
+    let to_mesh = to == "mesh" || to_part.is_some();
     let other = match to {
         "ground" | "mesh" => None,
+        _ if to_part.is_some() => None,
         b => Some(body_index(&s.body, b).map_err(|e| field(&format!("{name}.to"), e))?),
     };
     let point = || {
@@ -581,13 +802,13 @@ fn joint(
             "drives are supported on revolute joints to the ground".into(),
         );
     }
-    if j.element.is_some() && !(j.kind == JointKind::Spherical && to == "mesh") {
+    if j.element.is_some() && !(j.kind == JointKind::Spherical && to_mesh) {
         return fail(
             "element",
             "only spherical joints to the mesh take an element".into(),
         );
     }
-    if j.kind != JointKind::Spherical && to == "mesh" {
+    if j.kind != JointKind::Spherical && to_mesh {
         return fail("to", format!("a {} joint connects a body to the ground or another body; join bodies to the mesh with spherical joints", j.kind.name()));
     }
     let bodies = &s.body;
@@ -602,17 +823,23 @@ fn joint(
             let x = point()?;
             let s_a = bodies[a].to_local(x);
             match (to, other) {
-                ("mesh", _) => {
+                _ if to_mesh => {
+                    let model = sys.model;
+                    let part = to_part.unwrap_or_else(|| {
+                        (0..model.n_parts())
+                            .find(|&p| model.part(p).mesh().locate(x).is_ok())
+                            .unwrap_or(0)
+                    });
                     let el = match j.element {
                         Some(el) => el,
                         None => {
-                            let mesh = sys.model.mesh();
+                            let mesh = model.part(part).mesh();
                             mesh.locate(x)
                                 .map_err(|e| field(&format!("{name}.point"), e))?
                                 .0
                         }
                     };
-                    sys.spherical(a, s_a, el, x).map_err(ctx)
+                    sys.spherical_in_part(a, s_a, part, el, x).map_err(ctx)
                 }
                 (_, None) => sys.spherical_bodies(a, s_a, None, x).map_err(ctx),
                 (_, Some(b)) => {

@@ -38,12 +38,48 @@ pub struct CheckReport {
     pub joints: Vec<String>,
     /// `name kind: columns` per probe (dynamic runs) or the static `output.probes` points.
     pub probes: Vec<String>,
+    /// `name: element, elements, DOF, material` per part (a scene of `[[part]]`s; empty for
+    /// one `[mesh]`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub parts: Vec<String>,
+    /// Rows the `[[tie]]`s added (before the elimination drops the redundant ones).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub tie_rows: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Build `s` as [`Scene::run_static`] / [`Scene::run_dynamic`] would, and report it.
 pub fn check(s: &Scene) -> Result<CheckReport> {
     let parts = build::parts(s)?;
-    let mesh = parts.model.mesh().clone();
+    let model = parts.model.clone();
+    let mut tie_rows = 0;
+    if !s.tie.is_empty() {
+        let mut c = crate::constraint::Constraints::for_model(&model, 0);
+        build::ties(s, &model, &mut c)?;
+        tie_rows = c.len();
+    }
+    let part_lines = if model.n_parts() > 1 {
+        model
+            .parts()
+            .iter()
+            .zip(&s.part)
+            .map(|(p, spec)| {
+                format!(
+                    "{}: {}, {} elements, {} DOF, {}",
+                    p.name(),
+                    p.mesh().kind().name(),
+                    p.mesh().n_elements(),
+                    p.n_dofs(),
+                    spec.material.kind().name()
+                )
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let bodies = s
         .body
         .iter()
@@ -102,10 +138,10 @@ pub fn check(s: &Scene) -> Result<CheckReport> {
     };
     Ok(CheckReport {
         kind: kind.into(),
-        element: mesh.kind().name().to_string(),
-        n_elements: mesh.n_elements(),
-        n_nodes: mesh.n_nodes(),
-        n_dofs: mesh.n_dofs(),
+        element: super::element_names(&model),
+        n_elements: model.parts().iter().map(|p| p.mesh().n_elements()).sum(),
+        n_nodes: model.n_nodes(),
+        n_dofs: model.n_dofs(),
         n_coordinates: red.n_full,
         n_reduced: red.n_reduced,
         constraint_rows: red.rank + red.redundant.len(),
@@ -114,5 +150,7 @@ pub fn check(s: &Scene) -> Result<CheckReport> {
         bodies,
         joints,
         probes,
+        parts: part_lines,
+        tie_rows,
     })
 }

@@ -241,6 +241,19 @@ pub struct StaticReport {
     pub probes: Vec<ProbeResult>,
 }
 
+/// The element kind of a model (`brick3843`), or its parts' kinds joined by `+` in the parts'
+/// order, each once (`brick3843+hex8`).
+pub fn element_names(model: &Model) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for p in model.parts() {
+        let n = p.mesh().kind().name();
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names.join("+")
+}
+
 impl Scene {
     /// Parse a scene from TOML text.
     /// Every number is checked finite ([`Scene::validate`]).
@@ -295,18 +308,31 @@ impl Scene {
     /// is found from its point (and direction) on the new mesh. The same cells: a plain copy.
     pub fn on_cells(&self, cells: [usize; 3]) -> Scene {
         let mut sc = self.clone();
-        if sc.mesh.cells != cells {
+        // (a scene of [[part]]s has no one mesh ladder: the studies refuse it, see
+        // Scene::single_mesh)
+        if let Some(m) = sc.mesh.as_mut().filter(|m| m.cells != cells) {
+            m.cells = cells;
             for p in &mut sc.probe {
                 p.elements = None;
             }
-            sc.mesh.cells = cells;
         }
         sc
     }
 
-    /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern).
+    /// The scene's mesh (cheap: no model, geometry cache or sparsity pattern); for a scene of
+    /// `[[part]]`s the first part's ([`Scene::build_meshes`]).
     pub fn build_mesh(&self) -> Result<Mesh> {
         build::mesh(self)
+    }
+
+    /// The parts' names and meshes, in the parts' order (one, unnamed, for a `[mesh]` scene).
+    pub fn build_meshes(&self) -> Result<Vec<(String, Mesh)>> {
+        let names = self
+            .part_views()?
+            .iter()
+            .map(|v| v.name.to_string())
+            .collect::<Vec<_>>();
+        Ok(names.into_iter().zip(build::part_meshes(self)?).collect())
     }
 
     /// The model, the static problem and its options. The problem's `fixed_dofs` lists the
@@ -332,11 +358,15 @@ impl Scene {
         let opts = parts.static_options;
         let mut sol = model.solve_static_reduced(&parts.problem, &red, &opts)?;
         sol.wall_time = t0.elapsed().as_secs_f64();
-        let mesh = model.mesh();
         let probe = |p: [f64; 3]| -> Result<ProbeResult> {
+            // the first part holding the point (the one mesh of a [mesh] scene)
+            let part = (0..model.n_parts())
+                .find(|&q| model.part(q).mesh().locate(p).is_ok())
+                .unwrap_or(0);
+            let mesh = model.part(part).mesh();
             let pr = Probe::at_point(mesh, p)?;
             let (mut r, mut r0) = (Vec::with_capacity(3), Vec::with_capacity(3));
-            pr.evaluate(mesh, &sol.e, &[], &mut r)?;
+            pr.evaluate(mesh, &sol.e[model.part_dofs(part)], &[], &mut r)?;
             pr.evaluate(mesh, mesh.reference_state(), &[], &mut r0)?;
             let Probe::Position { element, .. } = pr else {
                 unreachable!("at_point gives a position probe")
@@ -348,8 +378,16 @@ impl Scene {
                 displacement: [r[0] - r0[0], r[1] - r0[1], r[2] - r0[2]],
             })
         };
-        let o = self.mesh.origin;
-        let s = self.mesh.size;
+        // the end of the parts' bounding box (the one mesh's box)
+        let views = self.part_views()?;
+        let (mut o, mut hi) = (views[0].mesh.origin, [f64::MIN; 3]);
+        for v in &views {
+            for d in 0..3 {
+                o[d] = o[d].min(v.mesh.origin[d]);
+                hi[d] = hi[d].max(v.mesh.origin[d] + v.mesh.size[d]);
+            }
+        }
+        let s: [f64; 3] = std::array::from_fn(|d| hi[d] - o[d]);
         let tip = probe([o[0] + s[0], o[1] + 0.5 * s[1], o[2] + 0.5 * s[2]])?;
         let probes = self
             .output
@@ -358,10 +396,10 @@ impl Scene {
             .map(|p| probe(*p))
             .collect::<Result<Vec<_>>>()?;
         let report = StaticReport {
-            element: mesh.kind().name().to_string(),
-            n_nodes: mesh.n_nodes(),
-            n_elements: mesh.n_elements(),
-            n_dofs: mesh.n_dofs(),
+            element: element_names(&model),
+            n_nodes: model.n_nodes(),
+            n_elements: model.parts().iter().map(|p| p.mesh().n_elements()).sum(),
+            n_dofs: model.n_dofs(),
             n_free: sol.n_free,
             load_steps: opts.load_steps,
             newton_iterations: sol.iterations,

@@ -62,7 +62,7 @@ impl<'w> Carried<'w> {
 /// The values of an output row, in the order of [`super::Scene::probe_columns`]: the probes, the walls'
 /// forces and work, then the [`super::TRAILING_COLUMNS`] (into `values`, cleared first).
 pub(super) fn row_values(
-    probes: &[Probe],
+    (probes, parts): (&[Probe], &[usize]),
     model: &Model,
     walls: &walls::WallForces<'_>,
     info: &crate::dynamics::StepInfo,
@@ -71,8 +71,8 @@ pub(super) fn row_values(
     values: &mut Vec<f64>,
 ) -> Result<()> {
     values.clear();
-    for p in probes {
-        p.evaluate(model.mesh(), e, ev, values)?;
+    for (p, &part) in probes.iter().zip(parts) {
+        p.evaluate_in_model(model, part, e, ev, values)?;
     }
     walls.evaluate(model, values)?;
     values.extend_from_slice(&info.recorded());

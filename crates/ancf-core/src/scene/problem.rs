@@ -59,6 +59,7 @@ impl<'m> Problem<'m> {
                 reduction,
                 e0,
                 v0,
+                probe_parts: vec![0; probes.len()],
                 probes,
                 options,
                 integrator: IntegratorKind::GeneralizedAlpha,
@@ -87,6 +88,7 @@ impl<'m> Problem<'m> {
             e0,
             v0,
             probes,
+            probe_parts,
             options: opts,
             integrator,
             output_every,
@@ -110,7 +112,15 @@ impl<'m> Problem<'m> {
                 if !(stopped || regular) {
                     return Ok(());
                 }
-                row_values(probes, model, &c.walls, info, e, ev, &mut values)?;
+                row_values(
+                    (probes, probe_parts),
+                    model,
+                    &c.walls,
+                    info,
+                    e,
+                    ev,
+                    &mut values,
+                )?;
                 let row = Row {
                     step,
                     t: info.t,

@@ -5,7 +5,7 @@
 //! built parts (a point inside the mesh, a material's admissible constants) stay in
 //! [`super::build`].
 
-use super::spec::{DriveSpec, InertiaSpec, Scene};
+use super::spec::{DriveSpec, InertiaSpec, MeshSpec, Scene};
 use crate::error::{AncfError, Result};
 
 /// `<path> <msg>` (msg: `must be <rule>, got <value>`, or another phrase about the field).
@@ -36,13 +36,12 @@ fn finite_opt(path: &str, v: &Option<[f64; 3]>) -> Result<()> {
 
 /// The mesh's box: finite origin, positive finite edge lengths, at least one cell each way and
 /// at most [`MAX_CELLS`] in all.
-fn mesh(s: &Scene) -> Result<()> {
-    let m = &s.mesh;
+fn mesh(pre: &str, m: &MeshSpec) -> Result<()> {
     for (i, x) in m.size.iter().enumerate() {
         // NaN fails `> 0.0` too
         if !(x.is_finite() && *x > 0.0) {
             return Err(fail(
-                &format!("mesh.size[{i}]"),
+                &format!("{pre}mesh.size[{i}]"),
                 format!("must be a positive length (box edge, m), got {x}"),
             ));
         }
@@ -50,7 +49,7 @@ fn mesh(s: &Scene) -> Result<()> {
     for (i, n) in m.cells.iter().enumerate() {
         if *n == 0 {
             return Err(fail(
-                &format!("mesh.cells[{i}]"),
+                &format!("{pre}mesh.cells[{i}]"),
                 "must be a positive integer, got 0".into(),
             ));
         }
@@ -62,7 +61,7 @@ fn mesh(s: &Scene) -> Result<()> {
         _ => {
             let total: f64 = m.cells.iter().map(|&n| n as f64).product();
             return Err(fail(
-                "mesh.cells",
+                &format!("{pre}mesh.cells"),
                 format!(
                     "must make at most {MAX_CELLS:.0e} cells, got {:?} = {total:.3e} cells (the element matrices of a brick alone take 74 kB each: {:.1e} GB)",
                     m.cells,
@@ -71,7 +70,7 @@ fn mesh(s: &Scene) -> Result<()> {
             ));
         }
     }
-    finite_all("mesh.origin", &m.origin)
+    finite_all(&format!("{pre}mesh.origin"), &m.origin)
 }
 
 /// The most cells a scene's box mesh may have: 10^7 bricks would need ~0.7 TB for their
@@ -163,12 +162,18 @@ fn container(c: &super::spec::ContainerSpec) -> Result<()> {
 
 /// Check every number of the scene (see the module doc); the first offending field is named.
 pub fn validate(s: &Scene) -> Result<()> {
-    mesh(s)?;
+    let views = s.part_views()?;
+    for v in &views {
+        mesh(&v.prefix, v.mesh)?;
+    }
+    parts(s)?;
     if let Some(c) = &s.container {
         container(c)?;
     }
-    for (name, v) in s.material.numbers() {
-        finite(&format!("material.{name}"), v)?;
+    for v in &views {
+        for (name, x) in v.material.numbers() {
+            finite(&format!("{}material.{name}", v.prefix), x)?;
+        }
     }
     for (i, c) in s.clamp.iter().enumerate() {
         finite(&format!("clamp[{i}].value"), c.value)?;
@@ -209,18 +214,20 @@ pub fn validate(s: &Scene) -> Result<()> {
 /// refuses what a scene refuses) and the material's constants (its law built, as the run
 /// builds it).
 fn ranges(s: &Scene) -> Result<()> {
-    let m = &s.mesh;
-    if m.element.is_tet() && m.tets_per_cell != 5 && m.tets_per_cell != 6 {
-        return Err(fail(
-            "mesh.tets_per_cell",
-            format!("must be 5 or 6, got {}", m.tets_per_cell),
-        ));
-    }
-    if m.quadrature == Some(0) {
-        return Err(fail(
-            "mesh.quadrature",
-            "must be a positive integer, got 0".into(),
-        ));
+    for v in s.part_views()? {
+        let (m, pre) = (v.mesh, &v.prefix);
+        if m.element.is_tet() && m.tets_per_cell != 5 && m.tets_per_cell != 6 {
+            return Err(fail(
+                &format!("{pre}mesh.tets_per_cell"),
+                format!("must be 5 or 6, got {}", m.tets_per_cell),
+            ));
+        }
+        if m.quadrature == Some(0) {
+            return Err(fail(
+                &format!("{pre}mesh.quadrature"),
+                "must be a positive integer, got 0".into(),
+            ));
+        }
     }
     let axis = |path: String, a: usize| {
         if a > 2 {
@@ -268,7 +275,74 @@ fn ranges(s: &Scene) -> Result<()> {
         o.validate_named("dynamics.")
             .map_err(|e| super::build::field("dynamics", e))?;
     }
-    super::build::material_law(s).map(|_| ())
+    for v in s.part_views()? {
+        super::build::material_law(s, &v)?;
+    }
+    Ok(())
+}
+
+/// The `[[part]]` names (non-empty, distinct), the ties' and the probes' and container's part
+/// names (existing; two distinct parts per tie).
+fn parts(s: &Scene) -> Result<()> {
+    for (i, p) in s.part.iter().enumerate() {
+        if p.name.is_empty() {
+            return Err(fail(&format!("part[{i}].name"), "must not be empty".into()));
+        }
+        if let Some(j) = s.part[..i].iter().position(|q| q.name == p.name) {
+            return Err(fail(
+                &format!("part[{i}].name"),
+                format!("must be unique, got {:?} (also part[{j}])", p.name),
+            ));
+        }
+    }
+    let names = || {
+        s.part
+            .iter()
+            .map(|p| format!("{:?}", p.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let known = |path: &str, name: &str| -> Result<()> {
+        if s.part.is_empty() {
+            return Err(fail(path, "is for scenes of [[part]] entries".into()));
+        }
+        if s.part_index(name).is_none() {
+            return Err(fail(
+                path,
+                format!("must name a part ({}), got {name:?}", names()),
+            ));
+        }
+        Ok(())
+    };
+    for (k, t) in s.tie.iter().enumerate() {
+        for (j, n) in t.parts.iter().enumerate() {
+            known(&format!("tie[{k}].parts[{j}]"), n)?;
+        }
+        if t.parts[0] == t.parts[1] {
+            return Err(fail(
+                &format!("tie[{k}].parts"),
+                format!("must name two different parts, got {:?} twice", t.parts[0]),
+            ));
+        }
+    }
+    for (k, p) in s.probe.iter().enumerate() {
+        if let Some(n) = &p.part {
+            known(&format!("probe[{k}] ({}).part", p.name), n)?;
+        }
+    }
+    if let Some(c) = &s.container {
+        match &c.part {
+            Some(n) => known("container.part", n)?,
+            None if s.part.len() > 1 => {
+                return Err(fail(
+                    "container.part",
+                    format!("is required with several parts: one of {}", names()),
+                ))
+            }
+            None => {}
+        }
+    }
+    Ok(())
 }
 
 /// A field the run kind does not use is refused, naming the field and why (issue 21: nothing
@@ -276,15 +350,17 @@ fn ranges(s: &Scene) -> Result<()> {
 /// same as without it), so only set values are refused.
 fn unused(s: &Scene) -> Result<()> {
     let refuse = |path: &str, why: &str| Err(AncfError::Scene(format!("{path} {why}")));
-    let m = &s.mesh;
-    if !m.element.is_tet() && m.tets_per_cell != 5 {
-        return refuse(
-            "mesh.tets_per_cell",
-            &format!(
-                "is for tetrahedral elements only, the mesh is {:?}",
-                m.element.name()
-            ),
-        );
+    for v in s.part_views()? {
+        let m = v.mesh;
+        if !m.element.is_tet() && m.tets_per_cell != 5 {
+            return refuse(
+                &format!("{}mesh.tets_per_cell", v.prefix),
+                &format!(
+                    "is for tetrahedral elements only, the mesh is {:?}",
+                    m.element.name()
+                ),
+            );
+        }
     }
     for (k, p) in s.probe.iter().enumerate() {
         use super::spec::ProbeKind as K;
@@ -350,8 +426,10 @@ fn unused(s: &Scene) -> Result<()> {
                 );
             }
         }
-        if let Some((name, rest)) = s.material.params().static_refusal(why) {
-            return refuse(&format!("material.{name}"), &rest);
+        for v in s.part_views()? {
+            if let Some((name, rest)) = v.material.params().static_refusal(why) {
+                return refuse(&format!("{}material.{name}", v.prefix), &rest);
+            }
         }
         return Ok(());
     };

@@ -72,7 +72,7 @@ impl<'a> WallForces<'a> {
         o: &'a DynamicOptions,
         equations: bool,
     ) -> Result<Self> {
-        let n = model.mesh().n_dofs();
+        let n = model.n_dofs();
         let reactions = match walls.is_empty() {
             true => None,
             false => Some(Reactions::new(model, red, o, equations)?),
@@ -181,13 +181,16 @@ impl<'a> WallForces<'a> {
             .zip(&self.q_net)
             .map(|(a, q)| a + q)
             .collect();
-        let dpn = model.mesh().dofs_per_node();
         for w in self.walls {
             // a slip wall pushes only along its normal; the residual's tangential components at
             // a node on an edge of the tank are the other wall's normal force, not this one's
+            let (dpn, off) = (
+                model.part(w.part).mesh().dofs_per_node(),
+                model.part_dofs(w.part).start,
+            );
             let mut f = [0.0; 3];
             for &node in &w.nodes {
-                f[w.axis] -= r[node * dpn + w.axis];
+                f[w.axis] -= r[off + node * dpn + w.axis];
             }
             out.extend_from_slice(&f);
         }
