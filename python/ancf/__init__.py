@@ -29,6 +29,7 @@ from .studies import Run, study
 __all__ = [
     "Mesh",
     "Model",
+    "Part",
     "Constraints",
     "Reduction",
     "TimeFunction",
@@ -125,8 +126,52 @@ def _csc(parts) -> sp.csc_matrix:
     )
 
 
+class Part:
+    """A mesh with its material and element technology, named: one part of a model of several
+    (:meth:`Model.from_parts`). The arguments are those of :class:`Model` (the same conversion:
+    a ``NewtonianFluid`` sized by ``gravity`` and ``height`` likewise).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    material : Material
+    name : str
+        The part's name (keyword only): the parts of a model have distinct names, which
+        ``Model.part_dofs``, ``Constraints.tie`` and the per-part VTU files use.
+    quadrature, gravity, height : optional
+        As for :class:`Model`.
+    """
+
+    def __init__(
+        self, mesh, material, *, name: str, quadrature: int | None = None, gravity=None, height=None
+    ):
+        self.mesh = mesh
+        self.material = material
+        self._inner = _ancf.Part(
+            mesh, material, name=name, quadrature=quadrature, gravity=gravity, height=height
+        )
+
+    @property
+    def name(self) -> str:
+        """The part's name."""
+        return self._inner.name
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of nodal coordinates of the part."""
+        return self._inner.n_dofs
+
+    def __repr__(self) -> str:
+        return f"Part({self.mesh!r}, {self.material!r}, name={self.name!r})"
+
+
 class Model:
     """A mesh with a material: mass matrix, forces, tangent and static solutions.
+
+    A model of several parts (:meth:`Model.from_parts`) has the parts' coordinates side by side
+    (part 0's first) and its nodes numbered likewise: ``clamped_nodes``, ``nodal_forces`` and
+    ``probes`` are global (``part_nodes`` gives a part's node numbers), ``write_vtu`` writes one
+    file per part, and ``Constraints.for_model(model, part)`` builds constraints and ties.
 
     Parameters
     ----------
@@ -145,9 +190,78 @@ class Model:
     """
 
     def __init__(self, mesh, material, quadrature: int | None = None, gravity=None, height=None):
-        self.mesh = mesh
-        self.material = material
+        self._mesh = mesh
+        self._material = material
+        self._parts: list[Part] | None = None
         self._inner = _ancf.Model(mesh, material, quadrature, gravity, height)
+
+    @classmethod
+    def from_parts(cls, parts) -> Model:
+        """A model of the given :class:`Part` s (distinct names), their coordinates side by side
+        in this order. A model of one part is the model ``Model(mesh, material)`` of its mesh
+        and material (the same forces to the bit)."""
+        parts = list(parts)
+        for i, p in enumerate(parts):
+            if not isinstance(p, Part):
+                raise TypeError(f"parts[{i}] must be an ancf.Part, got {type(p).__name__}")
+        self = cls.__new__(cls)
+        self._parts = parts
+        one = len(parts) == 1
+        self._mesh = parts[0].mesh if one else None
+        self._material = parts[0].material if one else None
+        self._inner = _ancf.Model.from_parts([p._inner for p in parts])
+        return self
+
+    def _one(self, what: str):
+        if self.n_parts > 1:
+            raise InputError(
+                f"invalid input: Model.{what}: the model has {self.n_parts} parts "
+                f"({', '.join(map(repr, self.parts))}); ask the part (model.part_mesh(part))"
+            )
+
+    @property
+    def mesh(self):
+        """The mesh (of a model of one part; a model of several: ``part_mesh(part)``)."""
+        self._one("mesh")
+        return self._mesh
+
+    @property
+    def material(self):
+        """The material (of a model of one part)."""
+        self._one("material")
+        return self._material
+
+    @property
+    def parts(self) -> list[str]:
+        """The parts' names, in the order of their coordinates (``[""]`` for ``Model(mesh,
+        material)``)."""
+        return self._inner.parts
+
+    @property
+    def n_parts(self) -> int:
+        """Number of parts."""
+        return self._inner.n_parts
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes of all parts."""
+        return self._inner.n_nodes
+
+    def part_dofs(self, part) -> slice:
+        """The global coordinates of ``part`` (a name or an index) as a slice: ``e[model.part_dofs
+        ("soft")]`` is that part's state (a view)."""
+        start, stop = self._inner.part_dofs(part)
+        return slice(start, stop)
+
+    def part_nodes(self, part) -> range:
+        """The global node numbers of ``part`` (a name or an index): its node ``i`` is the
+        model's node ``model.part_nodes(part)[i]``."""
+        start, stop = self._inner.part_nodes(part)
+        return range(start, stop)
+
+    def part_mesh(self, part):
+        """The :class:`Mesh` of ``part`` (a name or an index)."""
+        return self._inner.part_mesh(part)
 
     @property
     def n_dofs(self) -> int:
@@ -184,7 +298,8 @@ class Model:
         file. Point fields: ``displacement``, ``velocity`` (with a velocity),
         ``green_lagrange_strain``; for a fluid also ``pressure`` (the law's, the projected one
         under the mixed forms), ``J`` and ``D`` (the rate of deformation, with a velocity).
-        Tensors have 9 components, row-major."""
+        Tensors have 9 components, row-major. A model of several parts writes one file per
+        part, ``<stem>.<part>.vtu`` beside ``path`` (``frame.vtu``: ``frame.soft.vtu``, ...)."""
         self._inner.write_vtu(path, e, velocity, subdivisions)
 
     def traction_forces(self, axis: int, value: float, traction) -> np.ndarray:
@@ -212,7 +327,8 @@ class Model:
         Parameters
         ----------
         clamped_nodes : sequence of int
-            Nodes whose 12 coordinates are held at their reference values.
+            Nodes whose 12 coordinates are held at their reference values (global node numbers
+            of a model of several parts, see ``part_nodes``).
         nodal_forces : dict {node: (fx, fy, fz)}, optional
             Forces on nodal positions.
         gravity : (3,), optional
@@ -374,7 +490,9 @@ class Model:
         )
 
     def __repr__(self) -> str:
-        return f"Model({self.mesh!r}, {self.material!r}, n_dofs={self.n_dofs})"
+        if self.n_parts > 1:
+            return f"Model.from_parts({self._parts!r}, n_dofs={self.n_dofs})"
+        return f"Model({self._mesh!r}, {self._material!r}, n_dofs={self.n_dofs})"
 
 
 def scene_schema() -> dict:

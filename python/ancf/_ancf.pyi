@@ -20,6 +20,7 @@ __all__ = [
     "NeoHookean",
     "NewtonianFluid",
     "Model",
+    "Part",
     "Constraints",
     "Reduction",
     "TimeFunction",
@@ -210,9 +211,22 @@ class Model:
         that leaves them unset, as the scene's loads.gravity and container height do (the
         hex8 hourglass modulus 0.2 rho |g| h; gravity None: 0; height None: the mesh's extent
         in z)."""
+    @staticmethod
+    def from_parts(parts: Sequence[Any]) -> Model:
+        """A model of the parts (``Part``s or ``ancf.Part``s, distinct names), their
+        coordinates side by side in this order."""
+    parts: list[str]
+    n_parts: int
+    n_nodes: int
+    def part_dofs(self, part: str | int) -> tuple[int, int]:
+        """The part's global coordinates (start, stop)."""
+    def part_nodes(self, part: str | int) -> tuple[int, int]:
+        """The part's global nodes (start, stop)."""
+    def part_mesh(self, part: str | int) -> Mesh: ...
     n_dofs: int
     volume: float
     n_quadrature_points: int
+    """(a model of several parts: an InputError; ask the part)"""
     def simulate(
         self,
         t_end: float,
@@ -265,6 +279,24 @@ class Model:
         """Settings left None take the core's StaticOptions defaults."""
 
 @final
+class Part:
+    def __new__(
+        cls,
+        mesh: Mesh,
+        material: Any,
+        *,
+        name: str,
+        quadrature: int | None = None,
+        gravity: ArrayLike | None = None,
+        height: float | None = None,
+    ) -> Self:
+        """A part of a model (``Model.from_parts``): the arguments of ``Model``, named."""
+    name: str
+    mesh: Mesh
+    n_dofs: int
+    n_quadrature_points: int
+
+@final
 class TimeFunction:
     @staticmethod
     def constant(value: float) -> TimeFunction: ...
@@ -297,6 +329,20 @@ class Reduction:
 @final
 class Constraints:
     def __new__(cls, mesh: Mesh) -> Self: ...
+    @staticmethod
+    def for_model(model: Any, part: str | int | None = None) -> Constraints:
+        """Constraints on a model (``ancf.Model``): element, node and point arguments refer to
+        part ``part`` (default 0), the rows to the model's coordinates."""
+    def tie(
+        self, model: Any, a: str | int, b: str | int, kind: str = "interface"
+    ) -> npt.NDArray[np.int64]:
+        """Tie parts a and b where they share faces ("interface" or "full"); the tied node
+        pairs (n, 2), part-local."""
+    def join(
+        self, model: Any, a: str | int, b: str | int, point: ArrayLike, kind: str = "spherical"
+    ) -> int:
+        """A point joint ("spherical" or "fixed") between parts a and b at a reference point;
+        the rows added."""
     n_rows: int
     names: list[str]
     def curvature_continuity(

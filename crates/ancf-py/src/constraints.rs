@@ -2,21 +2,23 @@
 //! gradients and curvature, fixed coordinates, slip planes, prescribed motion, raw rows) and
 //! `ancf.Reduction`, the elimination `e = B q + e_p(t)` it reduces to.
 
-use ancf_core::{At, Constraints, Mesh, Quantity, Reduction};
+use ancf_core::constraint::{PointJoint, TieKind};
+use ancf_core::{At, Constraints, Mesh, Model, Quantity, Reduction};
 use nalgebra::Vector3;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
 use crate::convert::*;
 use crate::error::{input_error, IntoPy};
 use crate::mesh::PyMesh;
+use crate::model::model_of;
+use crate::part::part_index;
 use crate::time_function::time_function_from;
 
-/// The reference values of coordinates `dofs` (a DOF past the end gets a placeholder: the
-/// core rejects it, naming the DOF).
-pub fn reference_values(mesh: &Mesh, dofs: &[usize]) -> Vec<f64> {
-    let reference = mesh.reference_state();
+/// The reference values of coordinates `dofs` of the reference state `reference` (a DOF past
+/// the end gets a placeholder: the core rejects it, naming the DOF).
+pub fn reference_values(reference: &[f64], dofs: &[usize]) -> Vec<f64> {
     dofs.iter()
         .map(|&d| reference.get(d).copied().unwrap_or(0.0))
         .collect()
@@ -40,14 +42,66 @@ fn gradient_direction(py: Python<'_>, j: i64) -> PyResult<Vector3<f64>> {
     Ok(Vector3::ith(j - 1, 1.0))
 }
 
-/// A builder of linear constraints `C e = d(t)` on a mesh. See `ancf.Constraints`.
+/// A builder of linear constraints `C e = d(t)` on a mesh, or on a part of a model of several
+/// (`Constraints.for_model`). See `ancf.Constraints`.
 #[pyclass(name = "Constraints", module = "ancf._ancf", frozen)]
 pub struct PyConstraints {
     pub inner: Mutex<Constraints>,
+    /// The mesh the element, node and point arguments refer to (the part's).
     pub mesh: Arc<Mesh>,
+    /// The model of `Constraints.for_model` (None: `Constraints(mesh)`).
+    pub model: Option<Arc<Model>>,
+}
+
+/// The ends of a tie or joint: parts `a` and `b` (names or indices) of `model`.
+fn two_parts(
+    py: Python<'_>,
+    model: &Model,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+) -> PyResult<(usize, usize)> {
+    Ok((
+        part_index(py, model, a, "a")?,
+        part_index(py, model, b, "b")?,
+    ))
 }
 
 impl PyConstraints {
+    /// The number of global coordinates the rows refer to.
+    pub fn n_full(&self) -> usize {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).n_full()
+    }
+
+    /// The reference state of the coordinates the rows refer to (the model's, or the mesh's).
+    fn reference(&self) -> &[f64] {
+        match &self.model {
+            Some(m) => m.reference_state(),
+            None => self.mesh.reference_state(),
+        }
+    }
+
+    /// `model` (an `ancf.Model`) if it is the one these constraints are for: the model of
+    /// `for_model`, or for `Constraints(mesh)` any model with the mesh's coordinates.
+    fn own_model(&self, py: Python<'_>, model: &Bound<'_, PyAny>) -> PyResult<Arc<Model>> {
+        let m = model_of(model, "model")?;
+        match &self.model {
+            Some(own) if !Arc::ptr_eq(own, &m) => Err(input_error(
+                py,
+                "model: the constraints were built for another model (Constraints.for_model)"
+                    .into(),
+            )),
+            _ if m.n_dofs() != self.n_full() => Err(input_error(
+                py,
+                format!(
+                    "model: the constraints are for {} coordinates, the model has {}",
+                    self.n_full(),
+                    m.n_dofs()
+                ),
+            )),
+            _ => Ok(m),
+        }
+    }
+
     /// A copy of the rows built so far.
     pub fn snapshot(&self) -> Constraints {
         self.inner.lock().unwrap_or_else(|p| p.into_inner()).clone()
@@ -112,7 +166,87 @@ impl PyConstraints {
         Self {
             inner: Mutex::new(Constraints::new(m.clone())),
             mesh: m,
+            model: None,
         }
+    }
+    /// An empty set of constraints on a model (of several parts): the element, node and point
+    /// arguments of the builder calls refer to part `part` (a name or an index), the rows to
+    /// the model's coordinates (a raw DOF of `fix_dofs` or `linear` is global).
+    #[staticmethod]
+    #[pyo3(signature = (model, part = None))]
+    fn for_model(
+        py: Python<'_>,
+        model: &Bound<'_, PyAny>,
+        part: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let m = model_of(model, "model")?;
+        let p = match part {
+            Some(part) => part_index(py, &m, part, "part")?,
+            None => 0,
+        };
+        Ok(Self {
+            inner: Mutex::new(Constraints::for_model(&m, p)),
+            mesh: m.part(p).mesh().clone(),
+            model: Some(m),
+        })
+    }
+    /// Tie parts `a` and `b` (names or indices) of `model` where they share faces (coincident
+    /// nodes): `kind` "interface" (positions and the gradients along the interface, the
+    /// default) or "full" (every coordinate). Returns the tied node pairs (n, 2) (part-local
+    /// node numbers of a, of b).
+    #[pyo3(signature = (model, a, b, kind = "interface"))]
+    fn tie<'py>(
+        &self,
+        py: Python<'py>,
+        model: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+        b: &Bound<'py, PyAny>,
+        kind: &str,
+    ) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let m = self.own_model(py, model)?;
+        let (a, b) = two_parts(py, &m, a, b)?;
+        let kind = TieKind::from_name(kind).ok_or_else(|| {
+            input_error(
+                py,
+                format!("kind must be \"interface\" or \"full\", got {kind:?}"),
+            )
+        })?;
+        let tie = self.with(py, |c| c.tie_parts(&m, a, b, kind))?;
+        let n = tie.nodes.len();
+        let flat = tie
+            .nodes
+            .iter()
+            .flat_map(|&(x, y)| [x as i64, y as i64])
+            .collect();
+        Ok(to_array2(py, flat, n, 2))
+    }
+    /// A point joint between parts `a` and `b` (names or indices) of `model` at the reference
+    /// point (3,), located in each part: `kind` "spherical" (the positions equal) or "fixed"
+    /// (the positions and the three gradients). Returns the rows added.
+    #[pyo3(signature = (model, a, b, point, kind = "spherical"))]
+    fn join(
+        &self,
+        py: Python<'_>,
+        model: &Bound<'_, PyAny>,
+        a: &Bound<'_, PyAny>,
+        b: &Bound<'_, PyAny>,
+        point: &Bound<'_, PyAny>,
+        kind: &str,
+    ) -> PyResult<usize> {
+        let m = self.own_model(py, model)?;
+        let (a, b) = two_parts(py, &m, a, b)?;
+        let x = vec3(py, point, "point")?;
+        let joint = match kind {
+            "spherical" => PointJoint::Spherical,
+            "fixed" => PointJoint::Fixed,
+            _ => {
+                return Err(input_error(
+                    py,
+                    format!("kind must be \"spherical\" or \"fixed\", got {kind:?}"),
+                ))
+            }
+        };
+        self.with(py, |c| c.join_parts(&m, a, b, x, joint))
     }
     /// Number of constraint rows built so far.
     #[getter]
@@ -264,7 +398,7 @@ impl PyConstraints {
         if let Some(v) = &values {
             all_finite(py, v, &[v.len()], "values")?;
         }
-        let v = values.unwrap_or_else(|| reference_values(&self.mesh, &dofs));
+        let v = values.unwrap_or_else(|| reference_values(self.reference(), &dofs));
         self.with(py, |c| c.fix_dofs(&dofs, &v))
     }
     /// Nodes slide on the plane n . r = offset(t) (offset a number or an ancf.TimeFunction).
@@ -307,7 +441,7 @@ impl PyConstraints {
     #[allow(non_snake_case)]
     #[pyo3(signature = (C, d))]
     fn linear(&self, py: Python<'_>, C: &Bound<'_, PyAny>, d: &Bound<'_, PyAny>) -> PyResult<()> {
-        let n = self.mesh.n_dofs();
+        let n = self.n_full();
         let coo = py
             .import("scipy.sparse")?
             .call_method1("coo_matrix", (C,))
@@ -316,7 +450,7 @@ impl PyConstraints {
         if shape.1 != n {
             return Err(input_error(
                 py,
-                format!("C must have {n} columns (the mesh's DOF), got shape {shape:?}"),
+                format!("C must have {n} columns (the model's DOF), got shape {shape:?}"),
             ));
         }
         // scipy's COO indices lie inside the shape, checked above against the mesh

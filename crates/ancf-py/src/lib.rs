@@ -11,6 +11,7 @@ mod error;
 mod material;
 mod mesh;
 mod model;
+mod part;
 mod run;
 mod scene;
 mod time_function;
@@ -27,6 +28,7 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<material::PyNeoHookean>()?;
     m.add_class::<material::PyNewtonianFluid>()?;
     m.add_class::<model::PyModel>()?;
+    m.add_class::<part::PyPart>()?;
     m.add_class::<constraints::PyConstraints>()?;
     m.add_class::<constraints::PyReduction>()?;
     m.add_class::<time_function::PyTimeFunction>()?;

@@ -7,7 +7,6 @@
 use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
-use ancf_core::quadrature::rule_for;
 use ancf_core::scene::problem::Problem;
 use ancf_core::scene::{Row, TRAILING_COLUMNS};
 use ancf_core::{CancelToken, Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
@@ -19,8 +18,8 @@ use std::sync::Arc;
 use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
 use crate::error::{self, input_error, named, IntoPy};
-use crate::material::material_from;
 use crate::mesh::PyMesh;
+use crate::part::{part_index, PyPart};
 use crate::run::{set_status, unfinished, Watch};
 
 /// The most Newton iterations per step and load steps a run takes (a larger value is a typo).
@@ -30,7 +29,7 @@ const MAX_LOAD_STEPS: usize = 1_000_000;
 /// A mesh with a material (`ancf.Model` wraps it and returns scipy matrices).
 #[pyclass(name = "Model", module = "ancf._ancf", frozen)]
 pub struct PyModel {
-    inner: Arc<Model>,
+    pub(crate) inner: Arc<Model>,
 }
 
 type Csc<'py> = (
@@ -314,15 +313,49 @@ impl PyModel {
         constraints: Option<&Bound<'_, PyConstraints>>,
         clamped: &[usize],
     ) -> PyResult<Constraints> {
-        let mesh = self.inner.mesh();
+        let model = &self.inner;
         let mut all = match constraints {
             Some(c) => self.own(py, c)?.snapshot(),
-            None => Constraints::new(mesh.clone()),
+            None if model.n_parts() == 1 => Constraints::new(model.mesh().clone()),
+            None => Constraints::for_model(model, 0),
         };
-        all.fix_nodes(clamped)
-            .map_err(|e| named("clamped_nodes", e))
-            .py(py)?;
+        if model.n_parts() == 1 {
+            all.fix_nodes(clamped)
+                .map_err(|e| named("clamped_nodes", e))
+                .py(py)?;
+            return Ok(all);
+        }
+        // global node numbers: each part's clamps on its builder, in the parts' order
+        let mut by_part: Vec<Vec<usize>> = vec![Vec::new(); model.n_parts()];
+        for &node in clamped {
+            let (p, i) = model
+                .locate_node(node)
+                .map_err(|e| named("clamped_nodes", e))
+                .py(py)?;
+            by_part[p].push(i);
+        }
+        for (p, nodes) in by_part.iter().enumerate() {
+            if nodes.is_empty() {
+                continue;
+            }
+            let mut c = Constraints::for_model(model, p);
+            c.fix_nodes(nodes)
+                .map_err(|e| named(&format!("clamped_nodes: part {:?}", model.part(p).name()), e))
+                .py(py)?;
+            all.absorb(c).py(py)?;
+        }
         Ok(all)
+    }
+
+    /// An error naming `what` unless the model has one part.
+    fn one_part(&self, py: Python<'_>, what: &str) -> PyResult<()> {
+        match self.inner.n_parts() {
+            1 => Ok(()),
+            n => Err(input_error(
+                py,
+                format!("{what}: the model has {n} parts; ask the part (Part.{what})"),
+            )),
+        }
     }
 
     /// `c`, if it was built on this model's mesh.
@@ -332,13 +365,29 @@ impl PyModel {
         c: &'a Bound<'_, PyConstraints>,
     ) -> PyResult<&'a PyConstraints> {
         let c = c.get();
-        if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && c.mesh.n_dofs() != self.inner.n_dofs() {
-            return Err(input_error(
+        let n_full = c.n_full();
+        match &c.model {
+            Some(m) if !Arc::ptr_eq(m, &self.inner) => Err(input_error(
                 py,
-                "the constraints belong to another mesh".into(),
-            ));
+                "constraints: they were built for another model (Constraints.for_model)".into(),
+            )),
+            Some(_) => Ok(c),
+            None if self.inner.n_parts() > 1 => Err(input_error(
+                py,
+                format!(
+                    "constraints: built on a mesh (Constraints(mesh)), but the model has {} \
+                     parts; build them with Constraints.for_model(model, part)",
+                    self.inner.n_parts()
+                ),
+            )),
+            None if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && n_full != self.inner.n_dofs() => {
+                Err(input_error(
+                    py,
+                    "the constraints belong to another mesh".into(),
+                ))
+            }
+            None => Ok(c),
         }
-        Ok(c)
     }
 
     /// Solve in the reduced coordinates of `constraints` with the supports (clamped nodes,
@@ -355,7 +404,7 @@ impl PyModel {
         info: &Bound<'_, PyDict>,
     ) -> PyResult<StaticSolution> {
         let mut all = self.with_clamps(py, Some(constraints), clamped)?;
-        let values = reference_values(self.inner.mesh(), fixed_dofs);
+        let values = reference_values(self.inner.reference_state(), fixed_dofs);
         all.fix_dofs(fixed_dofs, &values)
             .map_err(|e| named("fixed_dofs", e))
             .py(py)?;
@@ -389,48 +438,70 @@ impl PyModel {
         gravity: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = args::opt_float::height)] height: Option<f64>,
     ) -> PyResult<Self> {
-        let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
-        let mesh = mesh.get().inner.clone();
-        let g = gravity.map(|g| vec3(py, g, "gravity")).transpose()?;
-        // the element technology's defaults (the scene's): gravity magnitude and fluid height
-        let sizes = || -> PyResult<(f64, f64)> {
-            let g = g.map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
-            let h = match height {
-                Some(h) if h.is_finite() && h > 0.0 => h,
-                Some(h) => {
-                    return Err(crate::error::input_error(
-                        py,
-                        format!("height must be positive and finite, got {h}"),
-                    ))
-                }
-                None => {
-                    let z = mesh.nodes().iter().map(|x| x[2]);
-                    z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
-                }
-            };
-            Ok((g, h))
-        };
-        // a NewtonianFluid keeps its Python defaults (TermChoices); any other ancf.Material
-        // fills the technology its spec leaves unset as the scene does
-        let mat = if let Ok(fl) = material.cast::<crate::material::PyNewtonianFluid>() {
-            let (g, h) = sizes()?;
-            let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
-            Arc::new(f) as Arc<dyn ancf_core::Material>
-        } else if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
-            let (g, h) = sizes()?;
-            m.get().spec.build_for(mesh.kind(), g, h).py(py)?
-        } else {
-            material_from(py, material)?
-        };
-        let kind = mesh.kind();
-        let model = match quadrature {
-            None => Model::new(mesh, mat),
-            Some(n) => rule_for(kind, n).and_then(|rule| Model::with_rule(mesh, mat, rule)),
-        }
-        .py(py)?;
+        let part = crate::part::part_from(py, mesh, material, quadrature, gravity, height)?;
+        let model = Model::from_parts(vec![part]).py(py)?;
         Ok(Self {
             inner: Arc::new(model),
         })
+    }
+    /// A model of the given parts (`ancf.Part`s, distinct names), their coordinates side by
+    /// side in this order (part 0's first); its nodes are numbered likewise.
+    #[staticmethod]
+    fn from_parts(py: Python<'_>, parts: Vec<Bound<'_, PyAny>>) -> PyResult<Self> {
+        let parts = parts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let p = part_of(p).map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(format!(
+                        "parts[{i}] must be an ancf.Part, got {}",
+                        p.get_type()
+                            .name()
+                            .map_or_else(|_| "?".into(), |n| n.to_string())
+                    ))
+                })?;
+                p.get().rebuilt(py)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let model = Model::from_parts(parts).map_err(|e| named("parts", e)).py(py)?;
+        Ok(Self {
+            inner: Arc::new(model),
+        })
+    }
+    /// The parts' names, in the order of their coordinates.
+    #[getter]
+    fn parts(&self) -> Vec<String> {
+        self.inner.parts().iter().map(|p| p.name().to_string()).collect()
+    }
+    /// Number of parts.
+    #[getter]
+    fn n_parts(&self) -> usize {
+        self.inner.n_parts()
+    }
+    /// The global coordinates of part `part` (a name or an index) as (start, stop).
+    fn part_dofs(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        let r = self.inner.part_dofs(p);
+        Ok((r.start, r.end))
+    }
+    /// The global nodes of part `part` (a name or an index) as (start, stop): its node `i` is
+    /// the model's node `start + i`.
+    fn part_nodes(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        let start = self.inner.node_offset(p);
+        Ok((start, start + self.inner.part(p).mesh().n_nodes()))
+    }
+    /// The mesh of part `part` (a name or an index).
+    fn part_mesh(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<PyMesh> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        Ok(PyMesh {
+            inner: self.inner.part(p).mesh().clone(),
+        })
+    }
+    /// Number of nodes of all parts.
+    #[getter]
+    fn n_nodes(&self) -> usize {
+        self.inner.n_nodes()
     }
     /// Number of nodal coordinates.
     #[getter]
@@ -444,8 +515,9 @@ impl PyModel {
     }
     /// Quadrature points per element.
     #[getter]
-    fn n_quadrature_points(&self) -> usize {
-        self.inner.rule().len()
+    fn n_quadrature_points(&self, py: Python<'_>) -> PyResult<usize> {
+        self.one_part(py, "n_quadrature_points")?;
+        Ok(self.inner.rule().len())
     }
     /// The constant mass matrix (n_dofs, n_dofs) as CSC parts (data, indices, indptr, shape).
     fn mass_matrix_csc<'py>(&self, py: Python<'py>) -> Csc<'py> {
@@ -503,10 +575,26 @@ impl PyModel {
         )?;
         let e = vector(py, e, "e", n)?;
         let v = velocity.map(|v| vector(py, v, "velocity", n)).transpose()?;
-        py.detach(|| {
-            ancf_core::vtk::write_model_vtu(&path, &self.inner, &e, v.as_deref(), subdivisions)
-        })
-        .py(py)
+        let model = &self.inner;
+        if model.n_parts() == 1 {
+            return py
+                .detach(|| {
+                    ancf_core::vtk::write_model_vtu(&path, model, &e, v.as_deref(), subdivisions)
+                })
+                .py(py);
+        }
+        // one file per part, `<stem>.<part>.vtu` beside `path`
+        for (p, part) in model.parts().iter().enumerate() {
+            let file = part_file(&path, part.name());
+            let r = model.part_dofs(p);
+            let vp = v.as_ref().map(|v| &v[r.clone()]);
+            py.detach(|| {
+                ancf_core::vtk::write_part_vtu(&file, part, &e[r.clone()], vp, subdivisions)
+            })
+            .map_err(|err| named(&format!("part {:?}", part.name()), err))
+            .py(py)?;
+        }
+        Ok(())
     }
     /// Strain energy at e (n_dofs,).
     fn strain_energy(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<f64> {
@@ -525,7 +613,29 @@ impl PyModel {
         let axis = int_in(py, axis, "axis", 0, 2)?;
         let value = finite(py, value, "value")?;
         let t = vec3(py, traction, "traction")?;
-        let f = traction_forces(self.inner.mesh(), axis, value, &|_| t).py(py)?;
+        let model = &self.inner;
+        if model.n_parts() == 1 {
+            let f = traction_forces(model.mesh(), axis, value, &|_| t).py(py)?;
+            return Ok(to_array1(py, f));
+        }
+        // every part with faces on the plane
+        let mut f = vec![0.0; model.n_dofs()];
+        let mut found = false;
+        for (p, part) in model.parts().iter().enumerate() {
+            if let Ok(fp) = traction_forces(part.mesh(), axis, value, &|_| t) {
+                f[model.part_dofs(p)].copy_from_slice(&fp);
+                found = true;
+            }
+        }
+        if !found {
+            return Err(input_error(
+                py,
+                format!(
+                    "no element face of any part lies on the plane X{} = {value}",
+                    axis + 1
+                ),
+            ));
+        }
         Ok(to_array1(py, f))
     }
 
@@ -564,8 +674,8 @@ impl PyModel {
         #[pyo3(from_py_with = args::opt_int::states_every)] states_every: Option<i64>,
         linear_solver: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let mesh = self.inner.mesh().clone();
-        let n = mesh.n_dofs();
+        let model = self.inner.clone();
+        let n = model.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
         let red = self
             .with_clamps(py, constraints, &clamped)?
@@ -573,7 +683,7 @@ impl PyModel {
             .py(py)?;
         let e0 = match initial_state {
             Some(e) => vector(py, e, "initial_state", n)?,
-            None => mesh.reference_state().to_vec(),
+            None => model.reference_state().to_vec(),
         };
         let v0 = match initial_velocity {
             Some(v) => vector(py, v, "initial_velocity", n)?,
@@ -583,12 +693,25 @@ impl PyModel {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
         };
-        let located: Vec<Probe> = points
-            .iter()
-            .map(|&x| Probe::at_point(&mesh, x))
-            .collect::<ancf_core::Result<_>>()
-            .map_err(|e| named("probes", e))
-            .py(py)?;
+        // a model of several parts: each probe in the first part holding its point, evaluated
+        // here on the part's coordinates (the core's probes read the first part's)
+        let (located, part_probes) = if model.n_parts() == 1 {
+            let located: Vec<Probe> = points
+                .iter()
+                .map(|&x| Probe::at_point(model.mesh(), x))
+                .collect::<ancf_core::Result<_>>()
+                .map_err(|e| named("probes", e))
+                .py(py)?;
+            (located, Vec::new())
+        } else {
+            let part_probes = points
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| part_probe(&model, x).map_err(|e| named(&format!("probes[{k}]"), e)))
+                .collect::<ancf_core::Result<Vec<_>>>()
+                .py(py)?;
+            (Vec::new(), part_probes)
+        };
         let defaults = DynamicOptions::default();
         let opts = DynamicOptions {
             dt: finite(py, dt, "dt")?,
@@ -610,15 +733,27 @@ impl PyModel {
             states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
             ..Series::default()
         };
-        let n_probes = located.len();
+        let n_probes = located.len() + part_probes.len();
         let watch = Watch::new(callback);
         // the run every front end shares (ancf_core::scene::problem): its rows are the probes'
         // positions, then the recorded values (TRAILING_COLUMNS)
-        let problem = Problem::flexible(&self.inner, red, e0, v0, located, opts);
+        let problem = Problem::flexible(&model, red, e0, v0, located, opts);
+        let mut values = Vec::new();
         let outcome = py.detach(|| {
             problem.run(
                 &mut |row| {
-                    series.push(row, 3 * n_probes);
+                    if part_probes.is_empty() {
+                        series.push(row, 3 * n_probes);
+                    } else {
+                        values.clear();
+                        for (p, probe) in &part_probes {
+                            let r = model.part_dofs(*p);
+                            let mesh = model.part(*p).mesh();
+                            probe.evaluate(mesh, &row.e[r.clone()], &row.v[r], &mut values)?;
+                        }
+                        values.extend_from_slice(row.values);
+                        series.push(&Row { values: &values, ..*row }, 3 * n_probes);
+                    }
                     if watch.has_callback() {
                         watch.step(|py| step_info(py, row, 3 * n_probes))
                     } else {
@@ -675,7 +810,7 @@ impl PyModel {
         }
         let mut problem = StaticProblem {
             fixed_dofs: Vec::new(),
-            nodal_forces: nodal_forces_from(py, nodal_forces, self.inner.mesh().n_nodes())?,
+            nodal_forces: nodal_forces_from(py, nodal_forces, self.inner.n_nodes())?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
@@ -714,4 +849,61 @@ impl PyModel {
         static_info(&sol, &info)?;
         Ok((to_array1(py, sol.e), info))
     }
+}
+
+/// `obj` as a compiled part: an `ancf._ancf.Part` or an `ancf.Part` (its `_inner`).
+pub(crate) fn part_of<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyPart>> {
+    if let Ok(p) = obj.cast::<PyPart>() {
+        return Ok(p.clone());
+    }
+    Ok(obj.getattr("_inner")?.cast_into::<PyPart>()?)
+}
+
+/// `obj` as a compiled model: an `ancf._ancf.Model` or an `ancf.Model` (its `_inner`); a
+/// `TypeError` naming `what` otherwise.
+pub(crate) fn model_of(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Arc<Model>> {
+    let found = match obj.cast::<PyModel>() {
+        Ok(m) => Some(m.get().inner.clone()),
+        Err(_) => obj
+            .getattr("_inner")
+            .ok()
+            .and_then(|i| i.cast::<PyModel>().ok().map(|m| m.get().inner.clone())),
+    };
+    found.ok_or_else(|| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "{what} must be an ancf.Model, got {}",
+            obj.get_type()
+                .name()
+                .map_or_else(|_| "?".into(), |n| n.to_string())
+        ))
+    })
+}
+
+/// The file of part `name` of a model's VTU frame `path`: `<stem>.<name>.vtu` beside it.
+fn part_file(path: &std::path::Path, name: &str) -> std::path::PathBuf {
+    let stem = path.file_stem().map_or_else(
+        || std::ffi::OsString::from("model"),
+        |s| s.to_os_string(),
+    );
+    let mut file = stem;
+    file.push(format!(".{name}.vtu"));
+    path.with_file_name(file)
+}
+
+/// A position probe at the reference point `x` of a model of several parts: the first part
+/// holding it and the probe located in its mesh.
+fn part_probe(model: &Model, x: [f64; 3]) -> ancf_core::Result<(usize, Probe)> {
+    let mut first = None;
+    for p in 0..model.n_parts() {
+        match Probe::at_point(model.part(p).mesh(), x) {
+            Ok(probe) => return Ok((p, probe)),
+            Err(e) => {
+                first.get_or_insert(e);
+            }
+        }
+    }
+    Err(ancf_core::AncfError::Input(format!(
+        "the point {x:?} lies in no part ({})",
+        first.map_or_else(String::new, |e| e.to_string())
+    )))
 }

@@ -29,7 +29,7 @@ use crate::error::{AncfError, Result};
 use crate::kinematics;
 use crate::material::Law;
 use crate::mesh::Mesh;
-use crate::model::Model;
+use crate::model::{Model, Part};
 use flate2::write::ZlibEncoder;
 use flate2::Compression;
 use nalgebra::{Matrix3, Vector3};
@@ -175,6 +175,24 @@ pub fn rate_of_deformation(f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Option<Mat
 pub fn write_model_vtu(
     path: &Path,
     model: &Model,
+    e: &[f64],
+    v: Option<&[f64]>,
+    n: usize,
+) -> Result<()> {
+    if model.n_parts() > 1 {
+        return Err(AncfError::input(format!(
+            "VTU output: the model has {} parts; write each part's frame (write_part_vtu)",
+            model.n_parts()
+        )));
+    }
+    write_part_vtu(path, model.part(0), e, v, n)
+}
+
+/// A frame of one part of a model at its state `e` (the part's coordinates) and velocity `v`:
+/// the fields of [`write_model_vtu`].
+pub fn write_part_vtu(
+    path: &Path,
+    model: &Part,
     e: &[f64],
     v: Option<&[f64]>,
     n: usize,

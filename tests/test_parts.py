@@ -1,0 +1,275 @@
+"""Models of several parts from Python (issue 20): ``ancf.Part``, ``Model.from_parts``, ties and
+joints of ``Constraints.for_model``, and the gmsh import of a file of hexahedra and tetrahedra
+(``ancf.io.read_model``), checked against bar theory and against the one-part model.
+
+Bimaterial bar (E1 | E2 in series, nu = 0, axial pull): the exact solution is a strain
+``F / (E_i A)`` on each side, which the bricks represent exactly, so with the interface tie
+(positions and in-plane gradients equal, ``r_X1`` free on each side) the elongation is
+``F L1 / (E1 A) + F L2 / (E2 A)`` to round-off; the full tie forces one ``r_X1`` at the shared
+nodes and is wrong by 4.0e-2 with one element per side (crates/ancf-core/tests/parts.rs measures
+the same).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ancf
+
+A_SIDE = 0.1
+
+
+def _svk(e: float):
+    return ancf.SaintVenantKirchhoff(e, 0.0, 1000.0)
+
+
+def _brick(name, size, cells, origin, e, element="brick"):
+    mesh = ancf.Mesh.box(size, cells, element, origin)
+    return ancf.Part(mesh, _svk(e), name=name)
+
+
+def _bar(e1=1e7, e2=4e7, l1=0.5, l2=0.5):
+    s = (A_SIDE, A_SIDE)
+    return ancf.Model.from_parts(
+        [
+            _brick("soft", (l1, *s), (1, 1, 1), (0.0, 0.0, 0.0), e1),
+            _brick("stiff", (l2, *s), (1, 1, 1), (l1, 0.0, 0.0), e2),
+        ]
+    )
+
+
+def _clamp_root(model, c):
+    """Hold the positions and the lateral gradients r_X2, r_X3 of the nodes on X1 = 0 (r_X1
+    free: the root's axial strain is not pinned), as tests/parts.rs does."""
+    for part in model.parts:
+        mesh = model.part_mesh(part)
+        try:
+            nodes = mesh.nodes_on_plane(0, 0.0)
+        except ancf.InputError:
+            continue  # a part with no node on the plane
+        start = model.part_dofs(part).start
+        c.fix_dofs([start + 12 * n + k for n in nodes for k in range(12) if not 3 <= k < 6])
+
+
+def _point(model, part, x, e):
+    mesh = model.part_mesh(part)
+    element, xi = mesh.locate(x)
+    r, _ = mesh.evaluate(element, xi, e[model.part_dofs(part)])
+    return r
+
+
+def _bar_elongation(kind):
+    l1, l2, e1, e2 = 0.5, 0.5, 1e7, 4e7
+    model = _bar(e1, e2, l1, l2)
+    c = ancf.Constraints.for_model(model, "soft")
+    _clamp_root(model, c)
+    pairs = c.tie(model, "soft", "stiff", kind=kind)
+    assert pairs.shape == (4, 2) and pairs.dtype.kind == "i"
+    area = A_SIDE * A_SIDE
+    f = 1e-3  # N: strain 1e-8, geometric nonlinearity ~1e-8 relative
+    forces = model.traction_forces(0, l1 + l2, (f / area, 0.0, 0.0))
+    e = model.solve_static([], forces=forces, constraints=c)
+    tip = _point(model, "stiff", (l1 + l2, A_SIDE / 2, A_SIDE / 2), e)
+    exact = f * l1 / (e1 * area) + f * l2 / (e2 * area)
+    return (tip[0] - (l1 + l2) - exact) / exact
+
+
+def test_bimaterial_bar_interface_tie_exact_full_tie_wrong():
+    """Acceptance 1 from Python: the interface tie gives the series elongation to 1e-6 (the
+    Rust test measures 2.4e-8), the full 12-coordinate tie is wrong by more than 1e-2 (4.0e-2)."""
+    rel = _bar_elongation("interface")
+    assert abs(rel) < 1e-6, rel
+    rel_full = _bar_elongation("full")
+    assert abs(rel_full) > 1e-2, rel_full
+
+
+def test_one_part_from_parts_is_model_bit_for_bit():
+    """Model.from_parts([Part(mesh, material)]) is Model(mesh, material): forces, tangent, mass
+    and gravity to the bit (the Part conversion is the Model's)."""
+    mesh = ancf.Mesh.box((1.0, 0.2, 0.1), (2, 1, 1))
+    mat = ancf.NeoHookean(1e6, 0.3, 1000.0)
+    for q in (None, 3):
+        a = ancf.Model(mesh, mat, q)
+        b = ancf.Model.from_parts([ancf.Part(mesh, mat, name="only", quadrature=q)])
+        assert b.parts == ["only"] and b.n_parts == 1 and a.parts == [""]
+        e = mesh.reference_state() + 1e-3 * np.sin(np.arange(mesh.n_dofs))
+        for f in ("internal_forces", "strain_energy"):
+            assert np.array_equal(getattr(a, f)(e), getattr(b, f)(e)), f
+        assert np.array_equal(a.tangent_stiffness(e).data, b.tangent_stiffness(e).data)
+        assert np.array_equal(a.mass_matrix().data, b.mass_matrix().data)
+        g = (0.0, 0.0, -9.81)
+        assert np.array_equal(a.gravity_forces(g), b.gravity_forces(g))
+        assert b.mesh is mesh and b.part_dofs(0) == slice(0, mesh.n_dofs)
+
+
+def test_parts_ranges_and_meshes():
+    """part_dofs / part_nodes side by side in the parts' order, by name or index."""
+    model = _bar()
+    n = model.part_mesh("soft").n_dofs
+    assert model.parts == ["soft", "stiff"] and model.n_parts == 2
+    assert model.part_dofs("soft") == slice(0, n) == model.part_dofs(0)
+    assert model.part_dofs("stiff") == slice(n, model.n_dofs) == model.part_dofs(1)
+    assert model.part_nodes("stiff") == range(8, 16) and model.n_nodes == 16
+    np.testing.assert_array_equal(
+        model.part_mesh("stiff").nodes[:, 0].min(), 0.5
+    )  # the stiff part's own mesh
+    # the model's reference state is the parts' side by side: no force there
+    ref = np.concatenate([model.part_mesh(p).reference_state() for p in model.parts])
+    assert np.abs(model.internal_forces(ref)).max() < 1e-9
+
+
+def test_errors_name_the_part_and_the_argument():
+    model = _bar()
+    with pytest.raises(ancf.InputError, match=r"no part named \"nope\".*\"soft\", \"stiff\""):
+        model.part_dofs("nope")
+    with pytest.raises(ancf.InputError, match=r"part 2 does not exist .*2 parts"):
+        model.part_mesh(2)
+    with pytest.raises(ancf.InputError, match=r"parts 0 and 1 are both named \"a\""):
+        ancf.Model.from_parts(
+            [
+                _brick("a", (0.5, 0.1, 0.1), (1, 1, 1), (0.0, 0.0, 0.0), 1e7),
+                _brick("a", (0.5, 0.1, 0.1), (1, 1, 1), (0.5, 0.0, 0.0), 1e7),
+            ]
+        )
+    with pytest.raises(TypeError, match=r"parts\[1\] must be an ancf.Part"):
+        ancf.Model.from_parts([_brick("a", (1, 1, 1), (1, 1, 1), (0, 0, 0), 1e7), "b"])
+    c = ancf.Constraints.for_model(model)
+    with pytest.raises(ancf.InputError, match=r"kind must be \"interface\" or \"full\", got \"glue\""):
+        c.tie(model, "soft", "stiff", kind="glue")
+    with pytest.raises(ancf.InputError, match=r"kind must be \"spherical\" or \"fixed\""):
+        c.join(model, "soft", "stiff", (0.5, 0.05, 0.05), kind="hinge")
+    with pytest.raises(ancf.InputError, match=r"b: the model has no part named \"x\""):
+        c.tie(model, "soft", "x")
+    assert c.n_rows == 0  # a refused call adds no rows
+    apart = ancf.Model.from_parts(
+        [
+            _brick("left", (0.5, 0.1, 0.1), (1, 1, 1), (0.0, 0.0, 0.0), 1e7),
+            _brick("right", (0.5, 0.1, 0.1), (1, 1, 1), (0.6, 0.0, 0.0), 1e7),
+        ]
+    )
+    with pytest.raises(ancf.InputError, match=r"\"left\" and \"right\" share no face"):
+        ancf.Constraints.for_model(apart).tie(apart, "left", "right")
+    # constraints of a mesh, or of another model, on a model of several parts
+    other = _bar()
+    with pytest.raises(ancf.InputError, match="built for another model"):
+        c.tie(other, 0, 1)
+    with pytest.raises(ancf.InputError, match=r"Constraints.for_model"):
+        model.solve_static([0], constraints=ancf.Constraints(model.part_mesh(0)))
+    with pytest.raises(ancf.InputError, match="n_quadrature_points: the model has 2 parts"):
+        model._inner.n_quadrature_points
+    with pytest.raises(ancf.InputError, match="Model.mesh: the model has 2 parts"):
+        model.mesh
+    with pytest.raises(ancf.InputError, match=r"clamped_nodes: node 99 does not exist"):
+        model.simulate(1e-3, 1e-3, clamped_nodes=[99])
+
+
+def test_join_and_global_clamps_dynamics(tmp_path):
+    """Two bars end to end joined by a fixed joint at the shared end point, clamped by global
+    node numbers, under gravity: the probes of each part follow their part's state, and the
+    joint's point moves together in both parts; write_vtu writes one file per part."""
+    model = _bar(1e6, 4e6)
+    c = ancf.Constraints.for_model(model)
+    assert c.join(model, "soft", "stiff", (0.5, 0.05, 0.05), kind="fixed") == 12
+    root = [model.part_nodes("soft")[n] for n in model.part_mesh("soft").nodes_on_plane(0, 0.0)]
+    tip = (1.0, 0.05, 0.05)
+    joint = (0.5, 0.05, 0.05)
+    out = model.simulate(
+        4e-3,
+        1e-3,
+        clamped_nodes=root,
+        constraints=c,
+        gravity=(0.0, 0.0, -9.81),
+        probes=[tip, joint],
+    )
+    assert out["status"] == "finished"
+    e = out["state"]
+    np.testing.assert_allclose(out["probes"][-1, 0], _point(model, "stiff", tip, e), rtol=0, atol=0)
+    a, b = _point(model, "soft", joint, e), _point(model, "stiff", joint, e)
+    assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+    assert out["probes"][-1, 0, 2] < 0.05 - 1e-7  # it fell
+    model.write_vtu(tmp_path / "frame.vtu", e)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["frame.soft.vtu", "frame.stiff.vtu"]
+
+
+# --- gmsh import of hexahedra and tetrahedra ---------------------------------------------------
+
+#: The 6 tetrahedra of a cube (corners numbered i + 2 j + 4 k), around the diagonal 0-7 (Kuhn):
+#: neighbouring cubes split their shared face along the same diagonal.
+_KUHN = [(0, 1, 3, 7), (0, 3, 2, 7), (0, 2, 6, 7), (0, 6, 4, 7), (0, 4, 5, 7), (0, 5, 1, 7)]
+
+
+def _mixed_file(path, n=2):
+    """A hex block [0,1]^3 of n^3 hexahedra and a tet block [1,2]x[0,1]^2 of 6 n^3 tetrahedra
+    sharing the points on x = 1, written by meshio as gmsh 2.2."""
+    meshio = pytest.importorskip("meshio")
+    g = np.linspace(0.0, 1.0, n + 1)
+    gx = np.linspace(0.0, 2.0, 2 * n + 1)
+    points = np.array([(x, y, z) for z in g for y in g for x in gx])
+    nx = 2 * n + 1
+
+    def pid(i, j, k):
+        return i + nx * (j + (n + 1) * k)
+
+    hexes, tets = [], []
+    for k in range(n):
+        for j in range(n):
+            for i in range(2 * n):
+                c = [pid(i + a, j + b, k + d) for d in (0, 1) for b in (0, 1) for a in (0, 1)]
+                if i < n:
+                    # meshio's (VTK's) hexahedron: the bottom face counterclockwise, then the top
+                    hexes.append([c[0], c[1], c[3], c[2], c[4], c[5], c[7], c[6]])
+                    continue
+                for t in _KUHN:
+                    tet = [c[v] for v in t]
+                    p = points[tet]
+                    if np.linalg.det(p[1:] - p[0]) < 0:
+                        tet[1], tet[2] = tet[2], tet[1]
+                    tets.append(tet)
+    tags = [np.ones(len(hexes), int), np.full(len(tets), 2)]  # gmsh's tags (meshio warns without)
+    mesh = meshio.Mesh(
+        points,
+        [("hexahedron", np.array(hexes)), ("tetra", np.array(tets))],
+        cell_data={"gmsh:physical": tags, "gmsh:geometrical": tags},
+    )
+    meshio.write(path, mesh, file_format="gmsh22", binary=False)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("hex_element", "tet_element"), [("brick", "ancf_tet"), ("hex8", "tet4")]
+)
+def test_mixed_gmsh_file_imports_runs_and_stays_continuous(tmp_path, hex_element, tet_element):
+    """Acceptance 5: a hex block and a tet block sharing the face x = 1 import as two parts,
+    tied at the 9 shared nodes; clamped at x = 0 and pulled at x = 2 the tied nodes' positions
+    agree to round-off (the ANCF pair ties the in-plane gradients too, tet4 / hex8 positions
+    only), and the interface moved."""
+    path = _mixed_file(tmp_path / "mixed.msh")
+    with pytest.raises(ancf.MeshError, match="read_parts or read_model"):
+        ancf.Mesh.from_file(path)
+    mat = ancf.NeoHookean(1e6, 0.3, 1000.0)
+    model, c, ties = ancf.io.read_model(
+        path, {"hex": mat, "tet": mat}, hex_element=hex_element, tet_element=tet_element
+    )
+    assert model.parts == ["hex", "tet"]
+    pairs = ties[("hex", "tet")]
+    assert pairs.shape == (9, 2)
+    hex_mesh, tet_mesh = model.part_mesh("hex"), model.part_mesh("tet")
+    assert (hex_mesh.kind, tet_mesh.kind) == (hex_element, tet_element)
+    assert (hex_mesh.n_elements, tet_mesh.n_elements) == (8, 48)
+    np.testing.assert_array_equal(hex_mesh.nodes[pairs[:, 0]], tet_mesh.nodes[pairs[:, 1]])
+    per_node = 3 if hex_element == "hex8" else 3 + 3 * 2  # positions, in-plane gradients
+    assert c.n_rows == 9 * per_node
+    root = [model.part_nodes("hex")[n] for n in hex_mesh.nodes_on_plane(0, 0.0)]
+    pull = model.traction_forces(0, 2.0, (2e4, 0.0, 0.0))  # the tet part's end: strain ~2 %
+    e = model.solve_static(root, forces=pull, constraints=c, load_steps=2)
+
+    def positions(part, nodes):
+        mesh = model.part_mesh(part)
+        ep = e[model.part_dofs(part)].reshape(mesh.n_nodes, mesh.dofs_per_node)
+        return ep[nodes, :3]
+
+    ra, rb = positions("hex", pairs[:, 0]), positions("tet", pairs[:, 1])
+    assert np.abs(ra - rb).max() <= 1e-12 * np.abs(ra).max()
+    moved = ra[:, 0] - hex_mesh.nodes[pairs[:, 0], 0]
+    assert moved.min() > 5e-3, moved  # the hex block stretched (about 2 %)
