@@ -104,6 +104,7 @@ API_GROUPS = {
     "Meshes, materials, models": [
         "Mesh",
         "Model",
+        "Part",
         "SaintVenantKirchhoff",
         "NeoHookean",
         "NewtonianFluid",

@@ -606,6 +606,15 @@ BIG_ARGUMENT_CALLS = [
     ("fixed_dofs[0]", int, lambda v: MODEL2.solve_static([0], fixed_dofs=[v])),
     ("max_iterations", int, lambda v: MODEL2.solve_static([0], max_iterations=v)),
     ("tolerance", float, lambda v: MODEL2.solve_static([0], tolerance=v)),
+    # parts
+    ("quadrature", int, lambda v: ancf.Part(MESH2, MODEL2.material, name="p", quadrature=v)),
+    ("height", float, lambda v: ancf.Part(MESH2, MODEL2.material, name="p", height=v)),
+    ("part", int, lambda v: MODEL2.part_dofs(v)),
+    ("part", int, lambda v: MODEL2.part_nodes(v)),
+    ("part", int, lambda v: MODEL2.part_mesh(v)),
+    ("part", int, lambda v: ancf.Constraints.for_model(MODEL2, v)),
+    ("a", int, lambda v: ancf.Constraints.for_model(MODEL2).tie(MODEL2, v, 0)),
+    ("b", int, lambda v: ancf.Constraints.for_model(MODEL2).join(MODEL2, 0, v, (0.5, 0.5, 0.5))),
     # Scene
     ("dt", float, lambda v: _SCENE.with_dynamics(dt=v)),
     ("rho_inf", float, lambda v: _SCENE.with_dynamics(rho_inf=v)),

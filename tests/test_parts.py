@@ -135,7 +135,8 @@ def test_errors_name_the_part_and_the_argument():
     with pytest.raises(TypeError, match=r"parts\[1\] must be an ancf.Part"):
         ancf.Model.from_parts([_brick("a", (1, 1, 1), (1, 1, 1), (0, 0, 0), 1e7), "b"])
     c = ancf.Constraints.for_model(model)
-    with pytest.raises(ancf.InputError, match=r"kind must be \"interface\" or \"full\", got \"glue\""):
+    bad_kind = r"kind must be \"interface\" or \"full\", got \"glue\""
+    with pytest.raises(ancf.InputError, match=bad_kind):
         c.tie(model, "soft", "stiff", kind="glue")
     with pytest.raises(ancf.InputError, match=r"kind must be \"spherical\" or \"fixed\""):
         c.join(model, "soft", "stiff", (0.5, 0.05, 0.05), kind="hinge")
@@ -157,9 +158,9 @@ def test_errors_name_the_part_and_the_argument():
     with pytest.raises(ancf.InputError, match=r"Constraints.for_model"):
         model.solve_static([0], constraints=ancf.Constraints(model.part_mesh(0)))
     with pytest.raises(ancf.InputError, match="n_quadrature_points: the model has 2 parts"):
-        model._inner.n_quadrature_points
+        getattr(model._inner, "n_quadrature_points")  # noqa: B009 (the getter raises)
     with pytest.raises(ancf.InputError, match="Model.mesh: the model has 2 parts"):
-        model.mesh
+        getattr(model, "mesh")  # noqa: B009 (the property raises)
     with pytest.raises(ancf.InputError, match=r"clamped_nodes: node 99 does not exist"):
         model.simulate(1e-3, 1e-3, clamped_nodes=[99])
 
@@ -190,6 +191,25 @@ def test_join_and_global_clamps_dynamics(tmp_path):
     assert out["probes"][-1, 0, 2] < 0.05 - 1e-7  # it fell
     model.write_vtu(tmp_path / "frame.vtu", e)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["frame.soft.vtu", "frame.stiff.vtu"]
+
+
+def test_equate_across_is_the_fixed_joint():
+    """Position and the three gradients equated across the parts at a point are the fixed
+    joint's rows: the same elimination (B to the bit)."""
+    model = _bar()
+    x = (0.5, 0.05, 0.05)
+    joint = ancf.Constraints.for_model(model)
+    assert joint.join(model, 0, 1, x, kind="fixed") == 12
+    across = ancf.Constraints.for_model(model)
+    assert across.equate_across(model, "soft", 0, "stiff", 0, x) == 3
+    assert across.equate_across(model, "soft", 0, "stiff", 0, x, quantity="gradient") == 9
+    a, b = joint.reduce(), across.reduce()
+    assert (a.n_reduced, a.rank) == (b.n_reduced, b.rank) == (model.n_dofs - 12, 12)
+    assert (a.B != b.B).nnz == 0
+    with pytest.raises(ancf.InputError, match=r"quantity must be .*got \"strain\""):
+        across.equate_across(model, 0, 0, 1, 0, x, quantity="strain")
+    with pytest.raises(ancf.InputError, match=r"a: the model has no part named \"x\""):
+        across.equate_across(model, "x", 0, 1, 0, x)
 
 
 # --- gmsh import of hexahedra and tetrahedra ---------------------------------------------------
@@ -236,9 +256,7 @@ def _mixed_file(path, n=2):
     return path
 
 
-@pytest.mark.parametrize(
-    ("hex_element", "tet_element"), [("brick", "ancf_tet"), ("hex8", "tet4")]
-)
+@pytest.mark.parametrize(("hex_element", "tet_element"), [("brick", "ancf_tet"), ("hex8", "tet4")])
 def test_mixed_gmsh_file_imports_runs_and_stays_continuous(tmp_path, hex_element, tet_element):
     """Acceptance 5: a hex block and a tet block sharing the face x = 1 import as two parts,
     tied at the 9 shared nodes; clamped at x = 0 and pulled at x = 2 the tied nodes' positions

@@ -338,6 +338,23 @@ class Constraints:
     ) -> npt.NDArray[np.int64]:
         """Tie parts a and b where they share faces ("interface" or "full"); the tied node
         pairs (n, 2), part-local."""
+    def equate_across(
+        self,
+        model: Any,
+        a: str | int,
+        element_a: int,
+        b: str | int,
+        element_b: int,
+        point: ArrayLike,
+        quantity: str = "position",
+        direction: ArrayLike | None = None,
+        components: Sequence[tuple[int, int]] = ((1, 2), (1, 3)),
+        axes: Sequence[int] | None = None,
+        point_b: ArrayLike | None = None,
+    ) -> int:
+        """quantity ("position", "gradient" along direction or each r_Xj, "curvature" of the
+        components) of part a's element_a equal to part b's element_b's at a reference point
+        (point_b: another on b); the rows added."""
     def join(
         self, model: Any, a: str | int, b: str | int, point: ArrayLike, kind: str = "spherical"
     ) -> int:

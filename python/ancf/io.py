@@ -182,7 +182,8 @@ def read_parts(
     if not (len(hexes) or len(tets)):
         raise MeshError(f"invalid mesh: {path} has no hexahedra or 4-node tetrahedra")
     parts = []
-    for cell_type, kind, cells in (("hexahedron", hex_element, hexes), ("tetra", tet_element, tets)):
+    kinds = (("hexahedron", hex_element, hexes), ("tetra", tet_element, tets))
+    for cell_type, kind, cells in kinds:
         if not len(cells):
             continue
         name = PART_NAMES[cell_type]

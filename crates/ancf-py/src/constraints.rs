@@ -11,8 +11,8 @@ use std::sync::{Arc, Mutex};
 
 use crate::convert::*;
 use crate::error::{input_error, IntoPy};
+use crate::handle::model_of;
 use crate::mesh::PyMesh;
-use crate::model::model_of;
 use crate::part::part_index;
 use crate::time_function::time_function_from;
 
@@ -34,6 +34,25 @@ fn at_from(py: Python<'_>, node: Option<i64>, point: Option<&Bound<'_, PyAny>>) 
             "give exactly one of node= or point=".into(),
         )),
     }
+}
+
+/// The curvatures `r_XiXj` of the 1-based pairs `components`.
+fn curvatures(py: Python<'_>, components: &[(i64, i64)]) -> PyResult<Vec<Quantity>> {
+    components
+        .iter()
+        .map(|&(i, j)| {
+            if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
+                return Err(input_error(
+                    py,
+                    format!("components: curvature component ({i}, {j}) must use indices 1..3"),
+                ));
+            }
+            Ok(Quantity::Curvature(
+                Vector3::ith(i as usize - 1, 1.0),
+                Vector3::ith(j as usize - 1, 1.0),
+            ))
+        })
+        .collect()
 }
 
 /// The unit vector of the 1-based structure direction `j` of a gradient r_Xj.
@@ -69,7 +88,10 @@ fn two_parts(
 impl PyConstraints {
     /// The number of global coordinates the rows refer to.
     pub fn n_full(&self) -> usize {
-        self.inner.lock().unwrap_or_else(|p| p.into_inner()).n_full()
+        self.inner
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .n_full()
     }
 
     /// The reference state of the coordinates the rows refer to (the model's, or the mesh's).
@@ -220,6 +242,62 @@ impl PyConstraints {
             .collect();
         Ok(to_array2(py, flat, n, 2))
     }
+    /// `quantity` of part `a`'s element `element_a` equal to part `b`'s element `element_b`'s
+    /// at the reference point (3,) (`point_b`: another point on b): "position", "gradient"
+    /// (along `direction` (3,), default each of r_X1, r_X2, r_X3) or "curvature" (the 1-based
+    /// `components`, default r_X1X2 and r_X1X3), for the spatial components `axes` (default all
+    /// three): continuity between elements of two parts (Eqs. 9-13). Returns the rows added.
+    #[pyo3(
+        signature = (model, a, element_a, b, element_b, point, quantity = "position", direction = None, components = vec![(1, 2), (1, 3)], axes = None, point_b = None),
+        text_signature = "(self, /, model, a, element_a, b, element_b, point, quantity='position', direction=None, components=((1, 2), (1, 3)), axes=None, point_b=None)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn equate_across(
+        &self,
+        py: Python<'_>,
+        model: &Bound<'_, PyAny>,
+        a: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = args::int::element_a)] element_a: i64,
+        b: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = args::int::element_b)] element_b: i64,
+        point: &Bound<'_, PyAny>,
+        quantity: &str,
+        direction: Option<&Bound<'_, PyAny>>,
+        #[pyo3(from_py_with = args::pairs::components)] components: Vec<(i64, i64)>,
+        #[pyo3(from_py_with = args::opt_ints::axes)] axes: Option<Vec<i64>>,
+        point_b: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        let m = self.own_model(py, model)?;
+        let (pa, pb) = two_parts(py, &m, a, b)?;
+        let (ea, at, eb, at_b, axes) =
+            self.sites(py, element_a, element_b, None, Some(point), point_b, axes)?;
+        let quantities = match quantity {
+            "position" => vec![Quantity::Position],
+            "gradient" => match direction {
+                Some(d) => vec![Quantity::Gradient(Vector3::from(vec3(py, d, "direction")?))],
+                None => (0..3)
+                    .map(|j| Quantity::Gradient(Vector3::ith(j, 1.0)))
+                    .collect(),
+            },
+            "curvature" => curvatures(py, &components)?,
+            _ => {
+                return Err(input_error(
+                    py,
+                    format!(
+                        "quantity must be \"position\", \"gradient\" or \"curvature\", got \
+                         {quantity:?}"
+                    ),
+                ))
+            }
+        };
+        self.with(py, |c| {
+            let mut n = 0;
+            for q in quantities {
+                n += c.equate_across(&m, q, (pa, ea, at), (pb, eb, at_b), &axes)?;
+            }
+            Ok(n)
+        })
+    }
     /// A point joint between parts `a` and `b` (names or indices) of `model` at the reference
     /// point (3,), located in each part: `kind` "spherical" (the positions equal) or "fixed"
     /// (the positions and the three gradients). Returns the rows added.
@@ -285,21 +363,7 @@ impl PyConstraints {
     ) -> PyResult<usize> {
         let (a, at, b, at_b, axes) =
             self.sites(py, element_a, element_b, node, point, point_b, axes)?;
-        let quantities = components
-            .iter()
-            .map(|&(i, j)| {
-                if !(1..=3).contains(&i) || !(1..=3).contains(&j) {
-                    return Err(input_error(
-                        py,
-                        format!("components: curvature component ({i}, {j}) must use indices 1..3"),
-                    ));
-                }
-                Ok(Quantity::Curvature(
-                    Vector3::ith(i as usize - 1, 1.0),
-                    Vector3::ith(j as usize - 1, 1.0),
-                ))
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+        let quantities = curvatures(py, &components)?;
         self.with(py, |c| {
             let mut n = 0;
             for q in quantities {
