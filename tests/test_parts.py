@@ -12,6 +12,11 @@ the same).
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -291,3 +296,35 @@ def test_mixed_gmsh_file_imports_runs_and_stays_continuous(tmp_path, hex_element
     assert np.abs(ra - rb).max() <= 1e-12 * np.abs(ra).max()
     moved = ra[:, 0] - hex_mesh.nodes[pairs[:, 0], 0]
     assert moved.min() > 5e-3, moved  # the hex block stretched (about 2 %)
+
+
+def test_mixed_model_threads_give_identical_bits(tmp_path):
+    """The mixed hex/tet model's short dynamic run under gravity (every output array) and its
+    tangent, byte for byte with 1 and 2 threads."""
+    path = _mixed_file(tmp_path / "mixed.msh")
+    code = (
+        "import ancf, numpy as np, sys\n"
+        "model, c, ties = ancf.io.read_model(sys.argv[1], ancf.NeoHookean(1e6, 0.3, 1000.0))\n"
+        "hex_mesh = model.part_mesh('hex')\n"
+        "root = [model.part_nodes('hex')[n] for n in hex_mesh.nodes_on_plane(0, 0.0)]\n"
+        "out = model.simulate(4e-3, 1e-3, clamped_nodes=root, constraints=c,\n"
+        "                     gravity=(0, 0, -9.81), probes=[(2.0, 0.5, 0.5)])\n"
+        "K = model.tangent_stiffness(out['state'])\n"
+        "parts = [K.data]\n"
+        "for k in sorted(out):\n"
+        "    if isinstance(out[k], np.ndarray):\n"
+        "        parts.append(np.ascontiguousarray(out[k], dtype=np.float64))\n"
+        "sys.stdout.buffer.write(b''.join(p.tobytes() for p in parts))\n"
+    )
+    outs = []
+    for threads in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=threads)
+        run = subprocess.run(
+            [sys.executable, "-c", code, str(path)],
+            env=env,
+            capture_output=True,
+            check=True,
+            cwd=Path(__file__).parent,
+        )
+        outs.append(run.stdout)
+    assert len(outs[0]) > 8 * 1000 and outs[0] == outs[1]
