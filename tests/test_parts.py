@@ -180,6 +180,7 @@ def test_join_and_global_clamps_dynamics(tmp_path):
     root = [model.part_nodes("soft")[n] for n in model.part_mesh("soft").nodes_on_plane(0, 0.0)]
     tip = (1.0, 0.05, 0.05)
     joint = (0.5, 0.05, 0.05)
+    seen = []
     out = model.simulate(
         4e-3,
         1e-3,
@@ -187,8 +188,12 @@ def test_join_and_global_clamps_dynamics(tmp_path):
         constraints=c,
         gravity=(0.0, 0.0, -9.81),
         probes=[tip, joint],
+        callback=lambda info: seen.append((info["kinetic"], info["violation"], info["newton"])),
     )
     assert out["status"] == "finished"
+    # the callback's values are the series' (after the probes' columns)
+    assert seen == list(zip(out["kinetic"], out["violation"], out["newton"]))
+    assert out["kinetic"][-1] > 0
     e = out["state"]
     np.testing.assert_allclose(out["probes"][-1, 0], _point(model, "stiff", tip, e), rtol=0, atol=0)
     a, b = _point(model, "soft", joint, e), _point(model, "stiff", joint, e)

@@ -522,8 +522,9 @@ impl PyModel {
         let outcome = py.detach(|| {
             problem.run(
                 &mut |row| {
-                    if part_probes.is_empty() {
-                        series.push(row, 3 * n_probes);
+                    // a model of several parts: its probes' values first, as the core's
+                    let row = if part_probes.is_empty() {
+                        Row { ..*row }
                     } else {
                         values.clear();
                         for (p, probe) in &part_probes {
@@ -532,16 +533,14 @@ impl PyModel {
                             probe.evaluate(mesh, &row.e[r.clone()], &row.v[r], &mut values)?;
                         }
                         values.extend_from_slice(row.values);
-                        series.push(
-                            &Row {
-                                values: &values,
-                                ..*row
-                            },
-                            3 * n_probes,
-                        );
-                    }
+                        Row {
+                            values: &values,
+                            ..*row
+                        }
+                    };
+                    series.push(&row, 3 * n_probes);
                     if watch.has_callback() {
-                        watch.step(|py| step_info(py, row, 3 * n_probes))
+                        watch.step(|py| step_info(py, &row, 3 * n_probes))
                     } else {
                         watch.step(|py| Ok(PyDict::new(py)))
                     }
