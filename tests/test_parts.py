@@ -201,6 +201,15 @@ def test_join_and_global_clamps_dynamics(tmp_path):
     assert out["probes"][-1, 0, 2] < 0.05 - 1e-7  # it fell
     model.write_vtu(tmp_path / "frame.vtu", e)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["frame.soft.vtu", "frame.stiff.vtu"]
+    try:
+        import meshio
+    except ImportError:
+        return
+    # each file holds its part: the stiff part's points span x in [0.5, 1] and fell with it
+    stiff = meshio.read(tmp_path / "frame.stiff.vtu")
+    ref = stiff.points - stiff.point_data["displacement"]
+    assert ref[:, 0].min() == pytest.approx(0.5) and ref[:, 0].max() == pytest.approx(1.0)
+    assert stiff.point_data["displacement"][:, 2].min() < -1e-7
 
 
 def test_equate_across_is_the_fixed_joint():
