@@ -15,7 +15,6 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -313,32 +312,30 @@ def test_mixed_gmsh_file_imports_runs_and_stays_continuous(tmp_path, hex_element
 
 
 def test_mixed_model_threads_give_identical_bits(tmp_path):
-    """The mixed hex/tet model's short dynamic run under gravity (every output array) and its
-    tangent, byte for byte with 1 and 2 threads."""
+    """The mixed hex/tet model's short dynamic run under gravity (every output array, by name)
+    and its tangent at the end, the same bits with 1 and 2 threads."""
     path = _mixed_file(tmp_path / "mixed.msh")
-    code = (
-        "import ancf, numpy as np, sys\n"
-        "model, c, ties = ancf.io.read_model(sys.argv[1], ancf.NeoHookean(1e6, 0.3, 1000.0))\n"
-        "hex_mesh = model.part_mesh('hex')\n"
-        "root = [model.part_nodes('hex')[n] for n in hex_mesh.nodes_on_plane(0, 0.0)]\n"
+    script = tmp_path / "run.py"
+    script.write_text(
+        "import sys, ancf, numpy as np\n"
+        "model, c, _ = ancf.io.read_model(sys.argv[1], ancf.NeoHookean(1e6, 0.3, 1000.0))\n"
+        "root = [model.part_nodes('hex')[n]\n"
+        "        for n in model.part_mesh('hex').nodes_on_plane(0, 0.0)]\n"
         "out = model.simulate(4e-3, 1e-3, clamped_nodes=root, constraints=c,\n"
         "                     gravity=(0, 0, -9.81), probes=[(2.0, 0.5, 0.5)])\n"
-        "K = model.tangent_stiffness(out['state'])\n"
-        "parts = [K.data]\n"
-        "for k in sorted(out):\n"
-        "    if isinstance(out[k], np.ndarray):\n"
-        "        parts.append(np.ascontiguousarray(out[k], dtype=np.float64))\n"
-        "sys.stdout.buffer.write(b''.join(p.tobytes() for p in parts))\n"
+        "arrays = {k: v for k, v in out.items() if isinstance(v, np.ndarray)}\n"
+        "np.savez(sys.argv[2], tangent=model.tangent_stiffness(out['state']).data, **arrays)\n"
     )
-    outs = []
-    for threads in ("1", "2"):
-        env = dict(os.environ, RAYON_NUM_THREADS=threads)
-        run = subprocess.run(
-            [sys.executable, "-c", code, str(path)],
-            env=env,
-            capture_output=True,
-            check=True,
-            cwd=Path(__file__).parent,
-        )
-        outs.append(run.stdout)
-    assert len(outs[0]) > 8 * 1000 and outs[0] == outs[1]
+
+    def arrays(threads: str) -> dict:
+        saved = tmp_path / f"threads{threads}.npz"
+        env = {**os.environ, "RAYON_NUM_THREADS": threads}
+        subprocess.run([sys.executable, str(script), str(path), str(saved)], env=env, check=True)
+        with np.load(saved) as z:
+            return {k: z[k] for k in z.files}
+
+    one, two = arrays("1"), arrays("2")
+    assert {"tangent", "state", "probes", "kinetic"} <= one.keys() == two.keys()
+    assert all(one[k].tobytes() == two[k].tobytes() for k in one), [
+        k for k in one if one[k].tobytes() != two[k].tobytes()
+    ]
