@@ -1,5 +1,8 @@
-//! `ancf._ancf.Model` (wrapped by `ancf.Model`): a mesh with a material; mass matrix, forces,
-//! tangent, static equilibrium (Newton with load steps) and generalized-alpha dynamics.
+//! `ancf._ancf.Model` (wrapped by `ancf.Model`): a mesh with a material, or several parts
+//! (`Model.from_parts`); mass matrix, forces, tangent, static equilibrium (Newton with load
+//! steps) and generalized-alpha dynamics. A model of several parts takes global node numbers
+//! (`clamped_nodes`, `nodal_forces`), locates each probe in the first part holding it, and
+//! writes one VTU file per part; what only a part has (its quadrature) is asked of the part.
 //!
 //! Solver settings left `None` take the core's defaults (`StaticOptions::default()`,
 //! `DynamicOptions::default()`): the one place they are stated.
@@ -7,10 +10,9 @@
 use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
-use ancf_core::quadrature::rule_for;
 use ancf_core::scene::problem::Problem;
-use ancf_core::scene::{Row, TRAILING_COLUMNS};
-use ancf_core::{CancelToken, Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
+use ancf_core::scene::Row;
+use ancf_core::{Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,20 +20,16 @@ use std::sync::Arc;
 
 use crate::constraints::{reference_values, PyConstraints};
 use crate::convert::*;
-use crate::error::{self, input_error, named, IntoPy};
-use crate::material::material_from;
+use crate::error::{input_error, named, IntoPy};
+use crate::handle::PyModel;
 use crate::mesh::PyMesh;
-use crate::run::{set_status, unfinished, Watch};
+use crate::model_run::{cancellable_static, finish_run, static_info, step_info, Series};
+use crate::part::{part_index, PyPart};
+use crate::run::Watch;
 
 /// The most Newton iterations per step and load steps a run takes (a larger value is a typo).
 const MAX_ITERATIONS: usize = 100_000;
 const MAX_LOAD_STEPS: usize = 1_000_000;
-
-/// A mesh with a material (`ancf.Model` wraps it and returns scipy matrices).
-#[pyclass(name = "Model", module = "ancf._ancf", frozen)]
-pub struct PyModel {
-    inner: Arc<Model>,
-}
 
 type Csc<'py> = (
     Bound<'py, PyArray1<f64>>,
@@ -47,235 +45,6 @@ fn csc<'py>(py: Python<'py>, m: &ancf_core::CscMatrix) -> Csc<'py> {
         m.col_ptr.clone(),
         (m.nrows, m.ncols),
     )
-}
-
-/// The series a dynamic run records per step (columns of `Model.simulate`'s dict), the kept
-/// states and the last state.
-#[derive(Default)]
-struct Series {
-    columns: Vec<[f64; 1 + TRAILING_COLUMNS.len()]>,
-    probes: Vec<f64>,
-    /// Keep the full state every `states_every` steps (0: none).
-    states_every: usize,
-    states: Vec<f64>,
-    states_t: Vec<f64>,
-    last_e: Vec<f64>,
-    last_v: Vec<f64>,
-}
-
-impl Series {
-    /// An output row: `values` holds the probes' `n_probe_values`, then the recorded values.
-    fn push(&mut self, row: &Row<'_>, n_probe_values: usize) {
-        let step = self.columns.len();
-        let (probes, recorded) = row.values.split_at(n_probe_values);
-        let mut r = [row.t; 1 + TRAILING_COLUMNS.len()];
-        r[1..].copy_from_slice(recorded);
-        self.columns.push(r);
-        self.probes.extend_from_slice(probes);
-        if self.states_every > 0 && step.is_multiple_of(self.states_every) {
-            self.states.extend_from_slice(row.e);
-            self.states_t.push(row.t);
-        }
-        self.last_e.clear();
-        self.last_e.extend_from_slice(row.e);
-        self.last_v.clear();
-        self.last_v.extend_from_slice(row.v);
-    }
-
-    /// The series as a dict of numpy arrays; `probes` is (steps, n_probes, 3); `state` and
-    /// `velocity` the last (n,), `states` (k, n) at `states_t` (k,) when asked for.
-    fn to_dict<'py>(&self, py: Python<'py>, n_probes: usize) -> PyResult<Bound<'py, PyDict>> {
-        let out = PyDict::new(py);
-        // `t`, then the columns after the probes of a scene's probes.csv
-        for (k, name) in std::iter::once("t").chain(TRAILING_COLUMNS).enumerate() {
-            let col: Vec<f64> = self.columns.iter().map(|r| r[k]).collect();
-            out.set_item(name, to_array1(py, col))?;
-        }
-        // the older name of the strain energy series
-        out.set_item("strain", out.get_item("strain_energy")?)?;
-        let shape = (self.columns.len(), n_probes, 3);
-        out.set_item("probes", to_array3(py, self.probes.clone(), shape))?;
-        out.set_item("state", to_array1(py, self.last_e.clone()))?;
-        out.set_item("velocity", to_array1(py, self.last_v.clone()))?;
-        if self.states_every > 0 {
-            let n = self.last_e.len().max(1);
-            let k = self.states_t.len();
-            out.set_item("states", to_array2(py, self.states.clone(), k, n))?;
-            out.set_item("states_t", to_array1(py, self.states_t.clone()))?;
-        }
-        Ok(out)
-    }
-}
-
-/// The per-step information handed to `simulate`'s callback: t, step, newton, the energies,
-/// violation and copies of the state and velocity (n,).
-fn step_info<'py>(
-    py: Python<'py>,
-    row: &Row<'_>,
-    n_probe_values: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("t", row.t)?;
-    d.set_item("step", row.step)?;
-    for (name, v) in TRAILING_COLUMNS.iter().zip(&row.values[n_probe_values..]) {
-        if *name == "newton" {
-            // a count: an int, as the summary's
-            d.set_item(name, *v as usize)?;
-        } else {
-            d.set_item(name, v)?;
-        }
-    }
-    d.set_item("state", to_array1(py, row.e.to_vec()))?;
-    d.set_item("velocity", to_array1(py, row.v.to_vec()))?;
-    Ok(d)
-}
-
-/// The summary of a run into `out` (top level, as before, and as `out["summary"]`), or on
-/// failure the error carrying `out` (the series computed so far) as `err.partial`.
-fn finish_run<'py>(
-    py: Python<'py>,
-    out: Bound<'py, PyDict>,
-    opts: &DynamicOptions,
-    result: ancf_core::dynamics::RunResult,
-    watch: Watch,
-) -> PyResult<Bound<'py, PyDict>> {
-    let summary = PyDict::new(py);
-    out.set_item("summary", &summary)?;
-    summary.set_item("n_reduced", out.get_item("n_reduced")?)?;
-    // a run that ended early has the same counters, up to where it got
-    let (sum, error) = match result {
-        Ok(sum) => (sum, None),
-        Err(u) => (u.summary, Some(u.error)),
-    };
-    summary.set_item("steps", sum.steps)?;
-    summary.set_item("rejected_steps", sum.rejected_steps)?;
-    summary.set_item("newton_iterations", sum.newton_iterations)?;
-    summary.set_item("factorizations", sum.factorizations)?;
-    summary.set_item("linear_solver", sum.linear_solver)?;
-    summary.set_item("linear_iterations", sum.linear_iterations)?;
-    summary.set_item("wall_time", sum.wall_time)?;
-    summary.set_item("t_final", sum.t_final)?;
-    summary.set_item("smallest_step", sum.smallest_step)?;
-    let t = sum.timings;
-    let split = PyDict::new(py);
-    for (k, v) in [
-        ("residual", t.residual),
-        ("assembly", t.assembly),
-        ("factorization", t.factorization),
-        ("solve", t.solve),
-        ("constraints", t.constraints),
-        ("output", t.output),
-    ] {
-        split.set_item(k, v)?;
-    }
-    summary.set_item("time_split_s", split)?;
-    summary.set_item("peak_memory_bytes", sum.peak_memory)?;
-    summary.set_item("warnings", ancf_core::integrator::run_warnings(opts, &sum))?;
-    copy_summary(&out, &summary)?;
-    let status = match error {
-        None => "finished",
-        Some(e) => {
-            let at = format!("at t = {} after {} steps", sum.t_final, sum.steps);
-            unfinished(py, watch.into_stop(), e, &out, &at)?
-        }
-    };
-    set_status(&out, status)?;
-    Ok(out)
-}
-
-/// The summary's counters also at the top level of the result (where scripts read them).
-fn copy_summary(out: &Bound<'_, PyDict>, summary: &Bound<'_, PyDict>) -> PyResult<()> {
-    for (k, v) in summary.iter() {
-        out.set_item(k, v)?;
-    }
-    Ok(())
-}
-
-/// Run a static solve (`solve(opts)`, `opts` carrying a fresh cancel token) on a worker thread
-/// with the GIL released, checking the signals every 50 ms. On Ctrl-C the token is cancelled,
-/// the solve stops at its next Newton iteration and is waited for (nothing goes on in the
-/// background), and `ancf.RunInterrupted` is raised with `.partial`: the state of the last
-/// converged load step as `"e"`, the solve info so far (`iterations`, `iterations_per_step` of
-/// the completed load steps, ...), `load_steps_done`, `load_factor` and `status`
-/// ("interrupted").
-fn cancellable_static(
-    py: Python<'_>,
-    mut opts: StaticOptions,
-    solve: impl FnOnce(StaticOptions) -> ancf_core::Result<StaticSolution> + Send + 'static,
-) -> PyResult<StaticSolution> {
-    use std::sync::mpsc;
-    use std::time::Duration;
-    let token = CancelToken::new();
-    opts.cancel = Some(token.clone());
-    let load_steps = opts.load_steps;
-    let (tx, rx) = mpsc::channel();
-    std::thread::Builder::new()
-        .name("ancf solve_static".into())
-        .spawn(move || {
-            let _ = tx.send(solve(opts));
-        })
-        .map_err(|e| input_error(py, format!("cannot start the solve_static thread: {e}")))?;
-    let watch = token.clone();
-    let interrupted = py.detach(move || loop {
-        match rx.recv_timeout(Duration::from_millis(50)) {
-            Ok(v) => return Ok(v),
-            Err(mpsc::RecvTimeoutError::Timeout) => {
-                if let Err(e) = Python::attach(|py| py.check_signals()) {
-                    watch.cancel();
-                    // the solve ends at its next iteration: wait for it
-                    return Err(Box::new((e, rx.recv().ok())));
-                }
-            }
-            Err(mpsc::RecvTimeoutError::Disconnected) => {
-                return Ok(Err(ancf_core::AncfError::Convergence(
-                    "the solve_static thread stopped without a result (an internal error)".into(),
-                )))
-            }
-        }
-    });
-    let (signal_error, result) = match interrupted {
-        Ok(result) => return result.py(py),
-        Err(x) => *x,
-    };
-    let why = match result {
-        // it finished before it saw the token: the result stands
-        Some(Ok(sol)) => return Ok(sol),
-        Some(Err(ancf_core::AncfError::Interrupted(why))) => why,
-        Some(Err(other)) => return Err(error::to_py(py, other)),
-        None => "the solve_static thread stopped without a result".into(),
-    };
-    if !signal_error.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
-        // another exception from a signal handler: that one
-        return Err(signal_error);
-    }
-    let err = error::to_py(
-        py,
-        ancf_core::AncfError::Interrupted(format!(
-            "solve_static interrupted (Ctrl-C): {why}; the result up to there is on .partial"
-        )),
-    );
-    if let Some(sol) = token.take_partial() {
-        let partial = PyDict::new(py);
-        static_info(&sol, &partial)?;
-        let done = sol.iterations_per_step.len();
-        partial.set_item("load_steps_done", done)?;
-        partial.set_item("load_factor", done as f64 / load_steps as f64)?;
-        partial.set_item("e", to_array1(py, sol.e))?;
-        set_status(&partial, "interrupted")?;
-        let _ = err.value(py).setattr("partial", partial);
-    }
-    Err(err)
-}
-
-/// How a static solution was reached, into `info`.
-fn static_info(sol: &StaticSolution, info: &Bound<'_, PyDict>) -> PyResult<()> {
-    info.set_item("iterations", sol.iterations)?;
-    info.set_item("iterations_per_step", sol.iterations_per_step.clone())?;
-    info.set_item("residual", sol.residual)?;
-    info.set_item("residual_scale", sol.residual_scale)?;
-    info.set_item("wall_time", sol.wall_time)?;
-    info.set_item("n_free", sol.n_free)?;
-    Ok(())
 }
 
 /// `{node: (fx, fy, fz)}` as (node, force) pairs (the core checks the nodes and values).
@@ -314,15 +83,54 @@ impl PyModel {
         constraints: Option<&Bound<'_, PyConstraints>>,
         clamped: &[usize],
     ) -> PyResult<Constraints> {
-        let mesh = self.inner.mesh();
+        let model = &self.inner;
         let mut all = match constraints {
             Some(c) => self.own(py, c)?.snapshot(),
-            None => Constraints::new(mesh.clone()),
+            None if model.n_parts() == 1 => Constraints::new(model.mesh().clone()),
+            None => Constraints::for_model(model, 0),
         };
-        all.fix_nodes(clamped)
-            .map_err(|e| named("clamped_nodes", e))
-            .py(py)?;
+        if model.n_parts() == 1 {
+            all.fix_nodes(clamped)
+                .map_err(|e| named("clamped_nodes", e))
+                .py(py)?;
+            return Ok(all);
+        }
+        // global node numbers: each part's clamps on its builder, in the parts' order
+        let mut by_part: Vec<Vec<usize>> = vec![Vec::new(); model.n_parts()];
+        for &node in clamped {
+            let (p, i) = model
+                .locate_node(node)
+                .map_err(|e| named("clamped_nodes", e))
+                .py(py)?;
+            by_part[p].push(i);
+        }
+        for (p, nodes) in by_part.iter().enumerate() {
+            if nodes.is_empty() {
+                continue;
+            }
+            let mut c = Constraints::for_model(model, p);
+            c.fix_nodes(nodes)
+                .map_err(|e| {
+                    named(
+                        &format!("clamped_nodes: part {:?}", model.part(p).name()),
+                        e,
+                    )
+                })
+                .py(py)?;
+            all.absorb(c).py(py)?;
+        }
         Ok(all)
+    }
+
+    /// An error naming `what` unless the model has one part.
+    fn one_part(&self, py: Python<'_>, what: &str) -> PyResult<()> {
+        match self.inner.n_parts() {
+            1 => Ok(()),
+            n => Err(input_error(
+                py,
+                format!("{what}: the model has {n} parts; ask the part (Part.{what})"),
+            )),
+        }
     }
 
     /// `c`, if it was built on this model's mesh.
@@ -332,13 +140,29 @@ impl PyModel {
         c: &'a Bound<'_, PyConstraints>,
     ) -> PyResult<&'a PyConstraints> {
         let c = c.get();
-        if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && c.mesh.n_dofs() != self.inner.n_dofs() {
-            return Err(input_error(
+        let n_full = c.n_full();
+        match &c.model {
+            Some(m) if !Arc::ptr_eq(m, &self.inner) => Err(input_error(
                 py,
-                "the constraints belong to another mesh".into(),
-            ));
+                "constraints: they were built for another model (Constraints.for_model)".into(),
+            )),
+            Some(_) => Ok(c),
+            None if self.inner.n_parts() > 1 => Err(input_error(
+                py,
+                format!(
+                    "constraints: built on a mesh (Constraints(mesh)), but the model has {} \
+                     parts; build them with Constraints.for_model(model, part)",
+                    self.inner.n_parts()
+                ),
+            )),
+            None if !Arc::ptr_eq(&c.mesh, self.inner.mesh()) && n_full != self.inner.n_dofs() => {
+                Err(input_error(
+                    py,
+                    "the constraints belong to another mesh".into(),
+                ))
+            }
+            None => Ok(c),
         }
-        Ok(c)
     }
 
     /// Solve in the reduced coordinates of `constraints` with the supports (clamped nodes,
@@ -355,7 +179,7 @@ impl PyModel {
         info: &Bound<'_, PyDict>,
     ) -> PyResult<StaticSolution> {
         let mut all = self.with_clamps(py, Some(constraints), clamped)?;
-        let values = reference_values(self.inner.mesh(), fixed_dofs);
+        let values = reference_values(self.inner.reference_state(), fixed_dofs);
         all.fix_dofs(fixed_dofs, &values)
             .map_err(|e| named("fixed_dofs", e))
             .py(py)?;
@@ -389,48 +213,76 @@ impl PyModel {
         gravity: Option<&Bound<'_, PyAny>>,
         #[pyo3(from_py_with = args::opt_float::height)] height: Option<f64>,
     ) -> PyResult<Self> {
-        let quadrature = opt_int_in(py, quadrature, "quadrature", 1, 64)?;
-        let mesh = mesh.get().inner.clone();
-        let g = gravity.map(|g| vec3(py, g, "gravity")).transpose()?;
-        // the element technology's defaults (the scene's): gravity magnitude and fluid height
-        let sizes = || -> PyResult<(f64, f64)> {
-            let g = g.map_or(0.0, |g| (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt());
-            let h = match height {
-                Some(h) if h.is_finite() && h > 0.0 => h,
-                Some(h) => {
-                    return Err(crate::error::input_error(
-                        py,
-                        format!("height must be positive and finite, got {h}"),
-                    ))
-                }
-                None => {
-                    let z = mesh.nodes().iter().map(|x| x[2]);
-                    z.clone().fold(f64::MIN, f64::max) - z.fold(f64::MAX, f64::min)
-                }
-            };
-            Ok((g, h))
-        };
-        // a NewtonianFluid keeps its Python defaults (TermChoices); any other ancf.Material
-        // fills the technology its spec leaves unset as the scene does
-        let mat = if let Ok(fl) = material.cast::<crate::material::PyNewtonianFluid>() {
-            let (g, h) = sizes()?;
-            let f = fl.get().for_mesh(mesh.kind(), g, h).py(py)?;
-            Arc::new(f) as Arc<dyn ancf_core::Material>
-        } else if let Ok(m) = material.cast::<crate::material::PyMaterial>() {
-            let (g, h) = sizes()?;
-            m.get().spec.build_for(mesh.kind(), g, h).py(py)?
-        } else {
-            material_from(py, material)?
-        };
-        let kind = mesh.kind();
-        let model = match quadrature {
-            None => Model::new(mesh, mat),
-            Some(n) => rule_for(kind, n).and_then(|rule| Model::with_rule(mesh, mat, rule)),
-        }
-        .py(py)?;
+        let part = crate::part::part_from(py, mesh, material, quadrature, gravity, height)?;
+        let model = Model::from_parts(vec![part]).py(py)?;
         Ok(Self {
             inner: Arc::new(model),
         })
+    }
+    /// A model of the given parts (`ancf.Part`s, distinct names), their coordinates side by
+    /// side in this order (part 0's first); its nodes are numbered likewise.
+    #[staticmethod]
+    fn from_parts(py: Python<'_>, parts: Vec<Bound<'_, PyAny>>) -> PyResult<Self> {
+        let parts = parts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let p = part_of(p).map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(format!(
+                        "parts[{i}] must be an ancf.Part, got {}",
+                        p.get_type()
+                            .name()
+                            .map_or_else(|_| "?".into(), |n| n.to_string())
+                    ))
+                })?;
+                p.get().rebuilt(py)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let model = Model::from_parts(parts)
+            .map_err(|e| named("parts", e))
+            .py(py)?;
+        Ok(Self {
+            inner: Arc::new(model),
+        })
+    }
+    /// The parts' names, in the order of their coordinates.
+    #[getter]
+    fn parts(&self) -> Vec<String> {
+        self.inner
+            .parts()
+            .iter()
+            .map(|p| p.name().to_string())
+            .collect()
+    }
+    /// Number of parts.
+    #[getter]
+    fn n_parts(&self) -> usize {
+        self.inner.n_parts()
+    }
+    /// The global coordinates of part `part` (a name or an index) as (start, stop).
+    fn part_dofs(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        let r = self.inner.part_dofs(p);
+        Ok((r.start, r.end))
+    }
+    /// The global nodes of part `part` (a name or an index) as (start, stop): its node `i` is
+    /// the model's node `start + i`.
+    fn part_nodes(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        let start = self.inner.node_offset(p);
+        Ok((start, start + self.inner.part(p).mesh().n_nodes()))
+    }
+    /// The mesh of part `part` (a name or an index).
+    fn part_mesh(&self, py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<PyMesh> {
+        let p = part_index(py, &self.inner, part, "part")?;
+        Ok(PyMesh {
+            inner: self.inner.part(p).mesh().clone(),
+        })
+    }
+    /// Number of nodes of all parts.
+    #[getter]
+    fn n_nodes(&self) -> usize {
+        self.inner.n_nodes()
     }
     /// Number of nodal coordinates.
     #[getter]
@@ -444,8 +296,9 @@ impl PyModel {
     }
     /// Quadrature points per element.
     #[getter]
-    fn n_quadrature_points(&self) -> usize {
-        self.inner.rule().len()
+    fn n_quadrature_points(&self, py: Python<'_>) -> PyResult<usize> {
+        self.one_part(py, "n_quadrature_points")?;
+        Ok(self.inner.rule().len())
     }
     /// The constant mass matrix (n_dofs, n_dofs) as CSC parts (data, indices, indptr, shape).
     fn mass_matrix_csc<'py>(&self, py: Python<'py>) -> Csc<'py> {
@@ -503,10 +356,26 @@ impl PyModel {
         )?;
         let e = vector(py, e, "e", n)?;
         let v = velocity.map(|v| vector(py, v, "velocity", n)).transpose()?;
-        py.detach(|| {
-            ancf_core::vtk::write_model_vtu(&path, &self.inner, &e, v.as_deref(), subdivisions)
-        })
-        .py(py)
+        let model = &self.inner;
+        if model.n_parts() == 1 {
+            return py
+                .detach(|| {
+                    ancf_core::vtk::write_model_vtu(&path, model, &e, v.as_deref(), subdivisions)
+                })
+                .py(py);
+        }
+        // one file per part, `<stem>.<part>.vtu` beside `path`
+        for (p, part) in model.parts().iter().enumerate() {
+            let file = part_file(&path, part.name());
+            let r = model.part_dofs(p);
+            let vp = v.as_ref().map(|v| &v[r.clone()]);
+            py.detach(|| {
+                ancf_core::vtk::write_part_vtu(&file, part, &e[r.clone()], vp, subdivisions)
+            })
+            .map_err(|err| named(&format!("part {:?}", part.name()), err))
+            .py(py)?;
+        }
+        Ok(())
     }
     /// Strain energy at e (n_dofs,).
     fn strain_energy(&self, py: Python<'_>, e: &Bound<'_, PyAny>) -> PyResult<f64> {
@@ -525,7 +394,29 @@ impl PyModel {
         let axis = int_in(py, axis, "axis", 0, 2)?;
         let value = finite(py, value, "value")?;
         let t = vec3(py, traction, "traction")?;
-        let f = traction_forces(self.inner.mesh(), axis, value, &|_| t).py(py)?;
+        let model = &self.inner;
+        if model.n_parts() == 1 {
+            let f = traction_forces(model.mesh(), axis, value, &|_| t).py(py)?;
+            return Ok(to_array1(py, f));
+        }
+        // every part with faces on the plane
+        let mut f = vec![0.0; model.n_dofs()];
+        let mut found = false;
+        for (p, part) in model.parts().iter().enumerate() {
+            if let Ok(fp) = traction_forces(part.mesh(), axis, value, &|_| t) {
+                f[model.part_dofs(p)].copy_from_slice(&fp);
+                found = true;
+            }
+        }
+        if !found {
+            return Err(input_error(
+                py,
+                format!(
+                    "no element face of any part lies on the plane X{} = {value}",
+                    axis + 1
+                ),
+            ));
+        }
         Ok(to_array1(py, f))
     }
 
@@ -564,8 +455,8 @@ impl PyModel {
         #[pyo3(from_py_with = args::opt_int::states_every)] states_every: Option<i64>,
         linear_solver: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let mesh = self.inner.mesh().clone();
-        let n = mesh.n_dofs();
+        let model = self.inner.clone();
+        let n = model.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
         let red = self
             .with_clamps(py, constraints, &clamped)?
@@ -573,7 +464,7 @@ impl PyModel {
             .py(py)?;
         let e0 = match initial_state {
             Some(e) => vector(py, e, "initial_state", n)?,
-            None => mesh.reference_state().to_vec(),
+            None => model.reference_state().to_vec(),
         };
         let v0 = match initial_velocity {
             Some(v) => vector(py, v, "initial_velocity", n)?,
@@ -583,12 +474,25 @@ impl PyModel {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
         };
-        let located: Vec<Probe> = points
-            .iter()
-            .map(|&x| Probe::at_point(&mesh, x))
-            .collect::<ancf_core::Result<_>>()
-            .map_err(|e| named("probes", e))
-            .py(py)?;
+        // a model of several parts: each probe in the first part holding its point, evaluated
+        // here on the part's coordinates (the core's probes read the first part's)
+        let (located, part_probes) = if model.n_parts() == 1 {
+            let located: Vec<Probe> = points
+                .iter()
+                .map(|&x| Probe::at_point(model.mesh(), x))
+                .collect::<ancf_core::Result<_>>()
+                .map_err(|e| named("probes", e))
+                .py(py)?;
+            (located, Vec::new())
+        } else {
+            let part_probes = points
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| part_probe(&model, x).map_err(|e| named(&format!("probes[{k}]"), e)))
+                .collect::<ancf_core::Result<Vec<_>>>()
+                .py(py)?;
+            (Vec::new(), part_probes)
+        };
         let defaults = DynamicOptions::default();
         let opts = DynamicOptions {
             dt: finite(py, dt, "dt")?,
@@ -606,21 +510,37 @@ impl PyModel {
                 .unwrap_or_default(),
             ..defaults
         };
-        let mut series = Series {
-            states_every: opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
-            ..Series::default()
-        };
-        let n_probes = located.len();
+        let mut series = Series::keeping(
+            opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
+        );
+        let n_probes = located.len() + part_probes.len();
         let watch = Watch::new(callback);
         // the run every front end shares (ancf_core::scene::problem): its rows are the probes'
         // positions, then the recorded values (TRAILING_COLUMNS)
-        let problem = Problem::flexible(&self.inner, red, e0, v0, located, opts);
+        let problem = Problem::flexible(&model, red, e0, v0, located, opts);
+        let mut values = Vec::new();
         let outcome = py.detach(|| {
             problem.run(
                 &mut |row| {
-                    series.push(row, 3 * n_probes);
+                    // a model of several parts: its probes' values first, as the core's
+                    let row = if part_probes.is_empty() {
+                        Row { ..*row }
+                    } else {
+                        values.clear();
+                        for (p, probe) in &part_probes {
+                            let r = model.part_dofs(*p);
+                            let mesh = model.part(*p).mesh();
+                            probe.evaluate(mesh, &row.e[r.clone()], &row.v[r], &mut values)?;
+                        }
+                        values.extend_from_slice(row.values);
+                        Row {
+                            values: &values,
+                            ..*row
+                        }
+                    };
+                    series.push(&row, 3 * n_probes);
                     if watch.has_callback() {
-                        watch.step(|py| step_info(py, row, 3 * n_probes))
+                        watch.step(|py| step_info(py, &row, 3 * n_probes))
                     } else {
                         watch.step(|py| Ok(PyDict::new(py)))
                     }
@@ -675,7 +595,7 @@ impl PyModel {
         }
         let mut problem = StaticProblem {
             fixed_dofs: Vec::new(),
-            nodal_forces: nodal_forces_from(py, nodal_forces, self.inner.mesh().n_nodes())?,
+            nodal_forces: nodal_forces_from(py, nodal_forces, self.inner.n_nodes())?,
             forces: forces.map(|f| vector(py, f, "forces", n)).transpose()?,
             gravity: gravity.map(|g| vec3(py, g, "gravity")).transpose()?,
         };
@@ -714,4 +634,40 @@ impl PyModel {
         static_info(&sol, &info)?;
         Ok((to_array1(py, sol.e), info))
     }
+}
+
+/// `obj` as a compiled part: an `ancf._ancf.Part` or an `ancf.Part` (its `_inner`).
+pub(crate) fn part_of<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyPart>> {
+    if let Ok(p) = obj.cast::<PyPart>() {
+        return Ok(p.clone());
+    }
+    Ok(obj.getattr("_inner")?.cast_into::<PyPart>()?)
+}
+
+/// The file of part `name` of a model's VTU frame `path`: `<stem>.<name>.vtu` beside it.
+fn part_file(path: &std::path::Path, name: &str) -> std::path::PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| std::ffi::OsString::from("model"), |s| s.to_os_string());
+    let mut file = stem;
+    file.push(format!(".{name}.vtu"));
+    path.with_file_name(file)
+}
+
+/// A position probe at the reference point `x` of a model of several parts: the first part
+/// holding it and the probe located in its mesh.
+fn part_probe(model: &Model, x: [f64; 3]) -> ancf_core::Result<(usize, Probe)> {
+    let mut first = None;
+    for p in 0..model.n_parts() {
+        match Probe::at_point(model.part(p).mesh(), x) {
+            Ok(probe) => return Ok((p, probe)),
+            Err(e) => {
+                first.get_or_insert(e);
+            }
+        }
+    }
+    Err(ancf_core::AncfError::Input(format!(
+        "the point {x:?} lies in no part ({})",
+        first.map_or_else(String::new, |e| e.to_string())
+    )))
 }
