@@ -30,7 +30,9 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         "{name}: {status}: {summary}"
     );
     let Some(d) = &scene.dynamics else {
-        assert!(out.join("deformed.vtu").exists(), "{name}");
+        // a model of several parts: the multiblock of its parts' files
+        let vtm = out.join("deformed.vtm");
+        assert!(out.join("deformed.vtu").exists() || vtm.exists(), "{name}");
         let _ = std::fs::remove_dir_all(&out);
         return summary;
     };
@@ -54,7 +56,11 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         d_frames(steps as usize, every),
         "{name}: {pvd}"
     );
-    let fluid = scene.material.kind() == ancf_core::material::MaterialKind::NewtonianFluid;
+    let fluid = scene
+        .part_views()
+        .unwrap()
+        .iter()
+        .any(|v| v.material.kind() == ancf_core::material::MaterialKind::NewtonianFluid);
     for f in &frames {
         let bytes = std::fs::read(out.join(f)).unwrap();
         let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]).into_owned();
@@ -76,6 +82,36 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
 /// Frames at steps 0, every, 2 every, ... up to `steps`.
 fn d_frames(steps: usize, every: usize) -> usize {
     steps.checked_div(every).map_or(0, |n| n + 1)
+}
+
+/// The bimaterial bar (two parts tied by the interface tie): the tip moves by the series
+/// elongation `F L1 / (E1 A) + F L2 / (E2 A)` = 6.25e-6 m, less the SVK bar's own geometric
+/// stiffening at strain 1e-5 (`eps (1 - 1.5 eps)`: 1.3e-5 relative measured); the output is one
+/// VTU file per part under `deformed.vtm`.
+#[test]
+fn bimaterial_bar() {
+    let name = "bimaterial_bar";
+    let out = tmp(name);
+    let o = run(Path::new(&scene_path(name)), &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = summary(&out);
+    let tip = summary["tip_displacement"][0].as_f64().unwrap();
+    let exact = 1.0 * 0.5 / (1e7 * 0.01) + 1.0 * 0.5 / (4e7 * 0.01);
+    let rel = tip / exact - 1.0;
+    assert!(
+        (-2e-5..-0.5e-5).contains(&rel),
+        "tip {tip:e} vs {exact:e}: {rel:e}"
+    );
+    let vtm = std::fs::read_to_string(out.join("deformed.vtm")).unwrap();
+    for part in ["soft", "stiff"] {
+        assert!(
+            vtm.contains(&format!("file=\"deformed_{part}.vtu\"")),
+            "{vtm}"
+        );
+        assert!(out.join(format!("deformed_{part}.vtu")).exists());
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    runs_to_its_end(name);
 }
 
 #[test]

@@ -20,7 +20,7 @@ type Mutation = (&'static str, fn(&mut Scene, f64));
 /// The solid's parameters (the scene's material is an elastic solid).
 fn elastic(s: &mut Scene) -> &mut ancf_core::material::ElasticParams {
     use ancf_core::material::MaterialSpec as M;
-    match &mut s.material {
+    match s.material.as_mut().unwrap() {
         M::SaintVenantKirchhoff(p) | M::NeoHookean(p) => p,
         other => panic!("not an elastic solid: {other:?}"),
     }
@@ -36,8 +36,10 @@ fn mutations() -> Vec<Mutation> {
             elastic(s).poisson_ratio = x
         }),
         ("material.damping", |s, x| elastic(s).damping = x),
-        ("mesh.origin[1]", |s, x| s.mesh.origin[1] = x),
-        ("mesh.size[0]", |s, x| s.mesh.size[0] = x),
+        ("mesh.origin[1]", |s, x| {
+            s.mesh.as_mut().unwrap().origin[1] = x
+        }),
+        ("mesh.size[0]", |s, x| s.mesh.as_mut().unwrap().size[0] = x),
         ("loads.gravity[2]", |s, x| {
             s.loads.gravity = Some([0.0, 0.0, x])
         }),
@@ -169,10 +171,10 @@ fn field_path(field: &str) -> &'static str {
 fn bad_sizes_and_cells_name_the_field() {
     type Case = (&'static str, fn(&mut Scene));
     let cases: [Case; 5] = [
-        ("mesh.size[1]", |s| s.mesh.size[1] = -0.2),
-        ("mesh.size[0]", |s| s.mesh.size[0] = 0.0),
-        ("mesh.cells[2]", |s| s.mesh.cells[2] = 0),
-        ("mesh.cells[0]", |s| s.mesh.cells[0] = 0),
+        ("mesh.size[1]", |s| s.mesh.as_mut().unwrap().size[1] = -0.2),
+        ("mesh.size[0]", |s| s.mesh.as_mut().unwrap().size[0] = 0.0),
+        ("mesh.cells[2]", |s| s.mesh.as_mut().unwrap().cells[2] = 0),
+        ("mesh.cells[0]", |s| s.mesh.as_mut().unwrap().cells[0] = 0),
         ("body[0] (holder).size", |s| {
             s.body[0].size = Some([0.05, -0.2, 0.2])
         }),

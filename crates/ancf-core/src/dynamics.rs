@@ -264,6 +264,10 @@ pub struct FlexibleSystem<'a> {
     /// all of them (the mesh's values copied in, then what the caller adds).
     k_full: CscMatrix,
     k_appended: Option<CscMatrix>,
+    /// Where each entry of the mesh's pattern sits in `k_appended`, when the mesh's values do
+    /// not lead its columns (walls carried by a body couple mesh rows to body columns); None:
+    /// they lead, a plain copy.
+    k_map: Option<Vec<usize>>,
     h: CscMatrix,
     /// Symmetrize a non-symmetric iteration matrix (`DynamicOptions::symmetric_iteration_matrix`
     /// with a non-symmetric tangent); `mirror[p]` is the position of the transposed entry of
@@ -307,6 +311,9 @@ impl<'a> FlexibleSystem<'a> {
         };
         let mass = mass.as_ref().unwrap_or(model.mass_matrix());
         let mq = red.reduce_matrix(mass);
+        let k_map = k_appended
+            .as_ref()
+            .and_then(|k| leading_map(&model.pattern(), k));
         let symmetrize = o.symmetric_iteration_matrix && !model.has_symmetric_tangent();
         Ok(Self {
             model,
@@ -322,6 +329,7 @@ impl<'a> FlexibleSystem<'a> {
             rate: model.is_rate_dependent(),
             k_full: model.pattern(),
             k_appended,
+            k_map,
             h: CscMatrix {
                 nrows: 0,
                 ncols: 0,
@@ -395,10 +403,7 @@ impl<'a> FlexibleSystem<'a> {
         Ok(match &mut self.k_appended {
             None => &mut self.k_full,
             Some(k) => {
-                // the mesh's values lead every column of the appended pattern
-                let n = self.k_full.values.len();
-                k.values[..n].copy_from_slice(&self.k_full.values);
-                k.values[n..].fill(0.0);
+                place(&self.k_full, self.k_map.as_deref(), k);
                 k
             }
         })
@@ -440,13 +445,46 @@ impl<'a> FlexibleSystem<'a> {
         let k = match &mut self.k_appended {
             None => &self.k_full,
             Some(k) => {
-                let n = self.k_full.values.len();
-                k.values[..n].copy_from_slice(&self.k_full.values);
-                k.values[n..].fill(0.0);
+                place(&self.k_full, self.k_map.as_deref(), k);
                 &*k
             }
         };
         power_critical_step(&self.mq, &self.red.reduce_matrix(k))
+    }
+}
+
+/// The positions in `big` of the entries of `small` (its leading rows and columns), or None
+/// when they are its first values in order (the mesh's values lead every column).
+fn leading_map(small: &CscMatrix, big: &CscMatrix) -> Option<Vec<usize>> {
+    // the appended pattern is the mesh's with more columns: no entry was added to a mesh column
+    if (0..=small.ncols).all(|c| big.col_ptr[c] == small.col_ptr[c]) {
+        return None;
+    }
+    Some(
+        (0..small.ncols)
+            .flat_map(|c| (small.col_ptr[c]..small.col_ptr[c + 1]).map(move |p| (p, c)))
+            .map(|(p, c)| {
+                big.position(small.row_idx[p], c)
+                    .expect("the appended pattern holds the mesh's")
+            })
+            .collect(),
+    )
+}
+
+/// `big`'s values: those of `small` (the mesh's stiffness) at their places, zero elsewhere.
+fn place(small: &CscMatrix, map: Option<&[usize]>, big: &mut CscMatrix) {
+    match map {
+        None => {
+            let n = small.values.len();
+            big.values[..n].copy_from_slice(&small.values);
+            big.values[n..].fill(0.0);
+        }
+        Some(map) => {
+            big.values.fill(0.0);
+            for (&p, v) in map.iter().zip(&small.values) {
+                big.values[p] = *v;
+            }
+        }
     }
 }
 

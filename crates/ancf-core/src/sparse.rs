@@ -55,6 +55,41 @@ impl CscMatrix {
         m
     }
 
+    /// The pattern with the entries `extra` (row, column) added where it has none (zero values;
+    /// the stored entries keep theirs).
+    pub fn with_entries(&self, extra: &[(usize, usize)]) -> CscMatrix {
+        let mut add: Vec<Vec<usize>> = vec![Vec::new(); self.ncols];
+        for &(r, c) in extra {
+            if self.position(r, c).is_none() {
+                add[c].push(r);
+            }
+        }
+        let mut out = CscMatrix {
+            nrows: self.nrows,
+            ncols: self.ncols,
+            col_ptr: Vec::with_capacity(self.ncols + 1),
+            row_idx: Vec::with_capacity(self.nnz() + extra.len()),
+            values: Vec::with_capacity(self.nnz() + extra.len()),
+        };
+        out.col_ptr.push(0);
+        for (c, rows) in add.iter_mut().enumerate() {
+            rows.sort_unstable();
+            rows.dedup();
+            let (p0, p1) = (self.col_ptr[c], self.col_ptr[c + 1]);
+            let mut entries: Vec<(usize, f64)> = (p0..p1)
+                .map(|p| (self.row_idx[p], self.values[p]))
+                .chain(rows.iter().map(|&r| (r, 0.0)))
+                .collect();
+            entries.sort_unstable_by_key(|e| e.0);
+            for (r, v) in entries {
+                out.row_idx.push(r);
+                out.values.push(v);
+            }
+            out.col_ptr.push(out.row_idx.len());
+        }
+        out
+    }
+
     /// Number of stored entries.
     pub fn nnz(&self) -> usize {
         self.row_idx.len()

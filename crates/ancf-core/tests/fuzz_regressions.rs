@@ -33,10 +33,10 @@ fn json_floats_parse_exactly() {
         let exact: f64 = text.parse().unwrap();
         let s = Scene::from_json(&scene_with_density(text)).unwrap();
         assert_eq!(
-            s.material.density().to_bits(),
+            s.material.as_ref().unwrap().density().to_bits(),
             exact.to_bits(),
             "{text} read as {:?}",
-            s.material.density()
+            s.material.as_ref().unwrap().density()
         );
         // and the TOML form of the same scene agrees bit for bit
         let toml_text = format!(
@@ -59,7 +59,11 @@ fn scene_json_round_trip_is_exact_for_random_floats() {
     for _ in 0..2000 {
         let d: f64 = rng.random_range(1e-3..1e4);
         let s = Scene::from_json(&scene_with_density(&format!("{d:?}"))).unwrap();
-        assert_eq!(s.material.density().to_bits(), d.to_bits(), "{d:?}");
+        assert_eq!(
+            s.material.as_ref().unwrap().density().to_bits(),
+            d.to_bits(),
+            "{d:?}"
+        );
         text.clear();
         text.push_str(&s.to_json().unwrap());
         let back = Scene::from_json(&text).unwrap();

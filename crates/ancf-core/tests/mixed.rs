@@ -348,6 +348,7 @@ fn pressure_probe_reads_the_mixed_law_pressure() {
                 elements: None,
                 direction: None,
                 body: None,
+                part: None,
             };
             let probe = Probe::locate_in_model(0, &spec, &m, &[], Some(k)).unwrap();
             let mut out = Vec::new();

@@ -11,7 +11,6 @@ use ancf_core::dynamics::{DynamicOptions, LinearSolverKind};
 use ancf_core::loads::traction_forces;
 use ancf_core::probe::Probe;
 use ancf_core::scene::problem::Problem;
-use ancf_core::scene::Row;
 use ancf_core::{Constraints, Model, StaticOptions, StaticProblem, StaticSolution};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -474,25 +473,22 @@ impl PyModel {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
         };
-        // a model of several parts: each probe in the first part holding its point, evaluated
-        // here on the part's coordinates (the core's probes read the first part's)
-        let (located, part_probes) = if model.n_parts() == 1 {
-            let located: Vec<Probe> = points
-                .iter()
-                .map(|&x| Probe::at_point(model.mesh(), x))
-                .collect::<ancf_core::Result<_>>()
-                .map_err(|e| named("probes", e))
-                .py(py)?;
-            (located, Vec::new())
-        } else {
-            let part_probes = points
-                .iter()
-                .enumerate()
-                .map(|(k, &x)| part_probe(&model, x).map_err(|e| named(&format!("probes[{k}]"), e)))
-                .collect::<ancf_core::Result<Vec<_>>>()
-                .py(py)?;
-            (Vec::new(), part_probes)
-        };
+        // each probe in its part (the first holding its point)
+        let located = points
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| {
+                Probe::at_point_in_model(&model, x).map_err(|e| {
+                    let name = if model.n_parts() == 1 {
+                        "probes".to_string()
+                    } else {
+                        format!("probes[{k}]")
+                    };
+                    named(&name, e)
+                })
+            })
+            .collect::<ancf_core::Result<Vec<_>>>()
+            .py(py)?;
         let defaults = DynamicOptions::default();
         let opts = DynamicOptions {
             dt: finite(py, dt, "dt")?,
@@ -513,34 +509,17 @@ impl PyModel {
         let mut series = Series::keeping(
             opt_int_in(py, states_every, "states_every", 1, usize::MAX)?.unwrap_or(0),
         );
-        let n_probes = located.len() + part_probes.len();
+        let n_probes = located.len();
         let watch = Watch::new(callback);
         // the run every front end shares (ancf_core::scene::problem): its rows are the probes'
         // positions, then the recorded values (TRAILING_COLUMNS)
         let problem = Problem::flexible(&model, red, e0, v0, located, opts);
-        let mut values = Vec::new();
         let outcome = py.detach(|| {
             problem.run(
                 &mut |row| {
-                    // a model of several parts: its probes' values first, as the core's
-                    let row = if part_probes.is_empty() {
-                        Row { ..*row }
-                    } else {
-                        values.clear();
-                        for (p, probe) in &part_probes {
-                            let r = model.part_dofs(*p);
-                            let mesh = model.part(*p).mesh();
-                            probe.evaluate(mesh, &row.e[r.clone()], &row.v[r], &mut values)?;
-                        }
-                        values.extend_from_slice(row.values);
-                        Row {
-                            values: &values,
-                            ..*row
-                        }
-                    };
-                    series.push(&row, 3 * n_probes);
+                    series.push(row, 3 * n_probes);
                     if watch.has_callback() {
-                        watch.step(|py| step_info(py, &row, 3 * n_probes))
+                        watch.step(|py| step_info(py, row, 3 * n_probes))
                     } else {
                         watch.step(|py| Ok(PyDict::new(py)))
                     }
@@ -652,22 +631,4 @@ fn part_file(path: &std::path::Path, name: &str) -> std::path::PathBuf {
     let mut file = stem;
     file.push(format!(".{name}.vtu"));
     path.with_file_name(file)
-}
-
-/// A position probe at the reference point `x` of a model of several parts: the first part
-/// holding it and the probe located in its mesh.
-fn part_probe(model: &Model, x: [f64; 3]) -> ancf_core::Result<(usize, Probe)> {
-    let mut first = None;
-    for p in 0..model.n_parts() {
-        match Probe::at_point(model.part(p).mesh(), x) {
-            Ok(probe) => return Ok((p, probe)),
-            Err(e) => {
-                first.get_or_insert(e);
-            }
-        }
-    }
-    Err(ancf_core::AncfError::Input(format!(
-        "the point {x:?} lies in no part ({})",
-        first.map_or_else(String::new, |e| e.to_string())
-    )))
 }

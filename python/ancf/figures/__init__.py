@@ -28,6 +28,7 @@ GROUPS = {
     "sloshing_refinement": "Figs. 24-25: jump at C and D against the number of elements",
     "sloshing_hex8": "Fig. 26: ANCF against the hex8 mesh ladder",
     "locking": "locking study: omega_1 against k, penalty vs the locking-free option",
+    "bimaterial_bar": "parts: a bar of two materials in series, interface vs full tie",
 }
 #: The figures the README shows (``--docs``).
 DOCS = ("pendulum_jump", "pendulum_tip", "work_precision", "sloshing_gradient")

@@ -73,7 +73,8 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
         }
         let appended = Appended {
             mass: sys.mass()?,
-            stiffness: append_blocks(&sys.model.pattern(), &sys.body_blocks()),
+            stiffness: append_blocks(&sys.model.pattern(), &sys.body_blocks())
+                .with_entries(&sys.coupling_entries()),
             forces: g_body,
         };
         let flex = FlexibleSystem::with_appended(sys.model, red, e0, o, Some(appended))?;

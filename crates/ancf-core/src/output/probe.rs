@@ -231,6 +231,28 @@ impl Probe {
         Ok(Probe::Position { element, xi })
     }
 
+    /// A position probe at the reference point `x` of `model`: in its one mesh, or in the
+    /// first part holding the point, with that part's index (what [`Probe::evaluate_in_model`]
+    /// takes).
+    pub fn at_point_in_model(model: &Model, x: [f64; 3]) -> Result<(usize, Self)> {
+        if model.n_parts() == 1 {
+            return Ok((0, Self::at_point(model.mesh(), x)?));
+        }
+        let mut first = None;
+        for p in 0..model.n_parts() {
+            match Self::at_point(model.part(p).mesh(), x) {
+                Ok(probe) => return Ok((p, probe)),
+                Err(e) => {
+                    first.get_or_insert(e);
+                }
+            }
+        }
+        Err(AncfError::input(format!(
+            "the point {x:?} lies in no part ({})",
+            first.map_or_else(String::new, |e| e.to_string())
+        )))
+    }
+
     /// The mass-centre probe of `model` (its consistent mass, see the module doc).
     pub fn mass_centre(model: &Model) -> Result<Self> {
         let n = model.n_dofs();

@@ -376,7 +376,11 @@ pub fn parts(s: &Scene) -> Result<Parts> {
             let views = s.part_views()?;
             let mut cw = Constraints::for_model(&model, p);
             let w = container_walls(c, (views[p].mesh, p), model.part(p).mesh(), &mut cw)?;
-            constraints.absorb(cw)?;
+            // a container carried by a body: its walls are bilinear rows of the system
+            // (`carried_walls`), not linear slip planes
+            if c.body.is_none() {
+                constraints.absorb(cw)?;
+            }
             w
         }
         None => Vec::new(),
@@ -509,7 +513,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
             }
         }
     }
-    let bodies = bodies(s, model)?;
+    let bodies = bodies(s, model, &parts.walls)?;
     let (system, reduction, e0) = match bodies {
         None => (None, c.reduce()?, model.reference_state().to_vec()),
         Some((sys, rows, vb)) => {
@@ -735,6 +739,7 @@ fn rigid_bodies(s: &Scene) -> Result<Vec<RigidBody>> {
 fn bodies<'m>(
     s: &Scene,
     model: &'m Model,
+    walls: &[Wall],
 ) -> Result<Option<(MultibodySystem<'m>, Vec<ConstraintRow>, Vec<f64>)>> {
     if s.body.is_empty() {
         if !s.joint.is_empty() {
@@ -749,6 +754,7 @@ fn bodies<'m>(
     for (k, j) in s.joint.iter().enumerate() {
         rows.extend(joint(s, &mut sys, k, j)?);
     }
+    carried_walls(s, &mut sys, walls)?;
     let mut v = Vec::new();
     let mut w = Vec::new();
     for k in 0..s.body.len() {
@@ -758,6 +764,51 @@ fn bodies<'m>(
     }
     let vb = sys.body_velocities(&v, &w)?;
     Ok(Some((sys, rows, vb)))
+}
+
+/// The walls of a container carried by a body (`container.body`) as the system's bilinear
+/// rows ([`MultibodySystem::carry_wall`]): each wall's plane `X[axis] = position` of the
+/// reference configuration, in the body's axes at t = 0.
+fn carried_walls(s: &Scene, sys: &mut MultibodySystem<'_>, walls: &[Wall]) -> Result<()> {
+    let Some(c) = &s.container else {
+        return Ok(());
+    };
+    let Some(name) = &c.body else {
+        return Ok(());
+    };
+    let b = body_index(&s.body, name).map_err(|e| field("container.body", e))?;
+    let (x_b, r0) = (Vector3::from(s.body[b].position), s.body[b].rotation());
+    let origin = c.origin.unwrap_or(
+        s.part_views()?[walls.first().map_or(0, |w| w.part)]
+            .mesh
+            .origin,
+    );
+    for w in walls {
+        let mesh = sys.model.part(w.part).mesh();
+        let (dpn, off) = (mesh.dofs_per_node(), sys.model.part_dofs(w.part).start);
+        let n = Vector3::ith(w.axis, 1.0);
+        let upper = w.outward > 0.0;
+        let position = origin[w.axis] + if upper { c.size[w.axis] } else { 0.0 };
+        let d = position - x_b[w.axis];
+        let helper = if w.axis == 0 {
+            Vector3::y()
+        } else {
+            Vector3::x()
+        };
+        let t1 = n.cross(&helper).normalize();
+        let t2 = n.cross(&t1);
+        let nodes: Vec<usize> = w.nodes.iter().map(|&k| off + k * dpn).collect();
+        sys.carry_wall(
+            b,
+            &nodes,
+            dpn == 12,
+            (r0.transpose() * n).into(),
+            d,
+            [t1.into(), t2.into()],
+        )
+        .map_err(|e| field(&format!("container.walls ({})", w.name), e))?;
+    }
+    Ok(())
 }
 
 /// Joint `k` of the scene added to `sys`: its linear rows (the nonlinear ones and drives are

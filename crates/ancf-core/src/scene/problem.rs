@@ -42,15 +42,17 @@ pub struct Outcome {
 
 impl<'m> Problem<'m> {
     /// The mesh alone (no bodies, no walls), the implicit scheme, a row every accepted step:
-    /// what Python's `Model.simulate` fills from its arguments.
+    /// what Python's `Model.simulate` fills from its arguments. `probes`: each with the part it
+    /// is located in ([`Probe::at_point_in_model`]).
     pub fn flexible(
         model: &'m Model,
         reduction: Reduction,
         e0: Vec<f64>,
         v0: Vec<f64>,
-        probes: Vec<Probe>,
+        probes: Vec<(usize, Probe)>,
         options: DynamicOptions,
     ) -> Self {
+        let (probe_parts, probes) = probes.into_iter().unzip();
         Problem {
             model,
             walls: &[],
@@ -59,7 +61,7 @@ impl<'m> Problem<'m> {
                 reduction,
                 e0,
                 v0,
-                probe_parts: vec![0; probes.len()],
+                probe_parts,
                 probes,
                 options,
                 integrator: IntegratorKind::GeneralizedAlpha,

@@ -213,6 +213,11 @@ pub struct ContainerSpec {
     /// The part the container holds (a scene of several parts: required).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub part: Option<String>,
+    /// The rigid body that carries the container (a `[[body]]` name): the walls move with it,
+    /// `(r - x_b) . (R n_b) = d` at the wall nodes (bilinear rows, Eq. 17), and the fluid's wall
+    /// forces act on the body. Without it the walls follow `motion`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
 }
 
 fn default_walls() -> Vec<String> {

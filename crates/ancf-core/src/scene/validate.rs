@@ -331,6 +331,24 @@ fn parts(s: &Scene) -> Result<()> {
         }
     }
     if let Some(c) = &s.container {
+        if let Some(b) = &c.body {
+            if !s.body.iter().any(|x| &x.name == b) {
+                let names: Vec<String> = s.body.iter().map(|x| format!("{:?}", x.name)).collect();
+                return Err(fail(
+                    "container.body",
+                    format!("must name a [[body]] ({}), got {b:?}", names.join(", ")),
+                ));
+            }
+            let m = &c.motion;
+            if m.x.is_some() || m.y.is_some() || m.z.is_some() {
+                return Err(fail(
+                    "container.motion",
+                    "is for a container without a body: a container carried by a body moves \
+                     with it"
+                        .into(),
+                ));
+            }
+        }
         match &c.part {
             Some(n) => known("container.part", n)?,
             None if s.part.len() > 1 => {

@@ -19,6 +19,8 @@ pub enum Base {
     Bodies,
     /// The bar held by a `[driver]` (a prescribed rotating body).
     Driver,
+    /// The solid as two `[[part]]`s of different stiffness tied at X1 = 0.5.
+    Parts,
 }
 
 const SOLID: &str = include_str!("../data/fields_solid.toml");
@@ -90,6 +92,32 @@ pub fn base(b: Base, k: Kind) -> toml::Table {
         }
         Base::Bodies => table(BODIES),
         Base::Driver => table(DRIVER),
+        Base::Parts => {
+            let mut t = table(&format!("{SOLID}{DYNAMIC}"));
+            let material = t.remove("material").unwrap();
+            t.remove("mesh");
+            let mut stiff = material.clone();
+            stiff["young_modulus"] = 4.0e8.into();
+            let part = |name: &str, x0: f64, m: toml::Value| {
+                let mut p = table(&format!(
+                    "name = \"{name}\"\nmesh = {{ element = \"brick\", size = [0.5, 0.1, 0.1], \
+                     cells = [1, 1, 1], origin = [{x0}, 0.0, 0.0] }}"
+                ));
+                p.insert("material".into(), m);
+                toml::Value::Table(p)
+            };
+            t.insert(
+                "part".into(),
+                toml::Value::Array(vec![part("left", 0.0, material), part("right", 0.5, stiff)]),
+            );
+            t.insert(
+                "tie".into(),
+                toml::Value::Array(vec![table("parts = [\"left\", \"right\"]").into()]),
+            );
+            // the gradient jump's elements are the one mesh's
+            t["probe"].as_array_mut().unwrap().truncate(1);
+            t
+        }
     };
     match k {
         Kind::Static => {

@@ -66,7 +66,7 @@ pub fn outcome(t: &toml::Table, tag: &str) -> Outcome {
             files.into_inner().finish_dynamic(&rep)?;
         } else {
             let (rep, sol, model) = scene.run_static()?;
-            f.finish_static(&rep, model.mesh(), &sol.e)?;
+            f.finish_static(&rep, &model, &sol.e)?;
         }
         Ok(())
     })();

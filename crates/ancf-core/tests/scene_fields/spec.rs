@@ -61,6 +61,8 @@ pub fn spec_fields() -> BTreeSet<String> {
     };
     add("", fields_of::<Scene>());
     add("mesh", fields_of::<MeshSpec>());
+    add("part", fields_of::<PartSpec>());
+    add("tie", fields_of::<TieSpec>());
     // the tagged `[material]`: its `model` and every law's parameters
     add("material", vec!["model"]);
     add(

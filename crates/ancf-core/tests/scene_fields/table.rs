@@ -79,9 +79,11 @@ pub fn set(t: &mut toml::Table, section: &str, key: &str, value: toml::Value) {
 }
 
 /// Sections whose fields are walked one by one (the section itself is composite).
-pub const COMPOSITE: [&str; 17] = [
+pub const COMPOSITE: [&str; 19] = [
     "mesh",
     "material",
+    "part",
+    "tie",
     "clamp",
     "loads",
     "loads.traction",
@@ -149,6 +151,20 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
         field("material.damping", Solid, v(0.01)),
         field("clamp.axis", Solid, v(2)),
         field("clamp.value", Solid, v(0.5)),
+        field("clamp.free_normal_gradient", Solid, v(true)),
+        field("part.name", Parts, v("middle")),
+        field_at("part.mesh", Parts, "part.mesh.cells", v([2, 1, 1])),
+        field_at(
+            "part.material",
+            Parts,
+            "part.material.young_modulus",
+            v(2.0e8),
+        ),
+        field("tie.parts", Parts, v(["left", "left"])),
+        field("tie.kind", Parts, v("full")),
+        field("probe.part", Parts, v("left")),
+        field("container.part", Walled, v("left")),
+        field("container.body", Walled, v("tank")),
         field("loads.gravity", Solid, v([0.0, -9.81, 0.0])),
         (
             "loads.traction.axis",
