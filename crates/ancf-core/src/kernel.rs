@@ -46,15 +46,20 @@ use crate::material::{Material, TangentTerms};
 use multiversion::multiversion;
 use nalgebra::Matrix3;
 
+mod simd;
+
 /// Scratch buffers of the kernels, sized for one element geometry (reused across elements).
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
     pub(crate) f: Vec<f64>,
     pub(crate) fd: Vec<f64>,
     pub(crate) p: Vec<f64>,
+    /// The structured tangent's lanes `g_b`, `u_b` in blocks (see [`simd::PlaneInputs`]).
     u: Vec<f64>,
+    /// Its per-(q, a) scalars and per-point `B` values and coefficients.
     sc: Vec<f64>,
     bm: Vec<f64>,
+    tc: Vec<f64>,
     /// The general kernel's `U[a][q][(i, k, l)] = sum_j g_a[j] A[(i,j),(k,l)]` (27 nq NF).
     ug: Vec<f64>,
     /// The mixed kernels' per-point projected pressures and the rows `G` (kernel_mixed.rs).
@@ -89,9 +94,10 @@ impl Workspace {
         grow(&mut self.f, 9 * nq_pad);
         grow(&mut self.fd, 9 * nq_pad);
         grow(&mut self.p, 9 * nq);
-        grow(&mut self.u, 3 * nq * nf);
-        grow(&mut self.sc, 12 * nq * nf);
+        grow(&mut self.u, 6 * nq * nf);
+        grow(&mut self.sc, simd::ROWS * nq_pad * nf);
         grow(&mut self.bm, 6 * nq);
+        grow(&mut self.tc, 29 * nq_pad);
     }
 }
 
@@ -215,7 +221,7 @@ pub(crate) fn accumulate_forces<const NF: usize>(
 }
 
 #[inline(always)]
-fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
+fn tangent_body<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
@@ -230,6 +236,8 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
     if let Some(v) = v {
         all_gradients(geo, v, &mut ws.fd);
     }
+    let level = simd::level();
+    let w = simd::block_width::<NF>(level);
     let mut has_b = false;
     for q in 0..nq {
         let f = point_matrix(&ws.f, nqp, q);
@@ -255,120 +263,95 @@ fn tangent_body<const NF: usize, const W: usize, M: Material + ?Sized>(
         let bm = &mut ws.bm[6 * q..6 * q + 6];
         bm.copy_from_slice(&[
             bmat[(0, 0)],
-            bmat[(0, 1)],
-            bmat[(0, 2)],
             bmat[(1, 1)],
-            bmat[(1, 2)],
             bmat[(2, 2)],
+            2.0 * bmat[(0, 1)],
+            2.0 * bmat[(0, 2)],
+            2.0 * bmat[(1, 2)],
         ]);
-        let g: [&[f64; NF]; 3] =
-            [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
-        // Rows over a (vectorized): u_i = L g, and the 12 per-(q, a) scalars of the main loop,
-        // sc[q][m][a]: c1 u (m = 0..3), c2 u (3..6), A^T g (6..9), Sg^T g (9..12).
-        let sc: &mut [f64] = &mut ws.sc[q * 12 * NF..(q + 1) * 12 * NF];
+        // the point's coefficients for the a side (vectorized over q below): L, A^T, Sg^T,
+        // c1 + c2, c1 - c2
         for i in 0..3 {
-            let (l0, l1, l2) = (t.l[(i, 0)], t.l[(i, 1)], t.l[(i, 2)]);
-            let (a0, a1, a2) = (am[(0, i)], am[(1, i)], am[(2, i)]);
-            let (s0, s1, s2) = (t.sg[(0, i)], t.sg[(1, i)], t.sg[(2, i)]);
-            let urow: &mut [f64; NF] = (&mut ws.u[(i * nq + q) * NF..][..NF]).try_into().unwrap();
-            for a in 0..NF {
-                urow[a] = l0 * g[0][a] + l1 * g[1][a] + l2 * g[2][a];
-            }
-            let (c1, c2) = (t.c1, t.c2);
-            let (r0, rest) = sc.split_at_mut(3 * NF);
-            let (r3, rest) = rest.split_at_mut(3 * NF);
-            let (r6, r9) = rest.split_at_mut(3 * NF);
-            let (r0, r3, r6, r9) = (
-                &mut r0[i * NF..][..NF],
-                &mut r3[i * NF..][..NF],
-                &mut r6[i * NF..][..NF],
-                &mut r9[i * NF..][..NF],
-            );
-            for a in 0..NF {
-                r0[a] = c1 * urow[a];
-                r3[a] = c2 * urow[a];
-                r6[a] = a0 * g[0][a] + a1 * g[1][a] + a2 * g[2][a];
-                r9[a] = s0 * g[0][a] + s1 * g[1][a] + s2 * g[2][a];
+            for j in 0..3 {
+                ws.tc[(3 * i + j) * nqp + q] = t.l[(i, j)];
+                ws.tc[(9 + 3 * i + j) * nqp + q] = am[(j, i)];
+                ws.tc[(18 + 3 * i + j) * nqp + q] = t.sg[(j, i)];
             }
         }
+        ws.tc[27 * nqp + q] = t.c1 + t.c2;
+        ws.tc[28 * nqp + q] = t.c1 - t.c2;
+        // the b side, vectorized over b: the lanes g_b and u_b = L g_b in blocks of w
+        let g: [&[f64; NF]; 3] =
+            [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        let mut u = [[0.0f64; NF]; 3];
+        for (i, ui) in u.iter_mut().enumerate() {
+            let (l0, l1, l2) = (t.l[(i, 0)], t.l[(i, 1)], t.l[(i, 2)]);
+            for b in 0..NF {
+                ui[b] = l0 * g[0][b] + l1 * g[1][b] + l2 * g[2][b];
+            }
+        }
+        let rows = [g[0], g[1], g[2], &u[0], &u[1], &u[2]];
+        match w {
+            8 => fill_lanes::<NF, 8>(&mut ws.u, nq, q, &rows),
+            4 => fill_lanes::<NF, 4>(&mut ws.u, nq, q, &rows),
+            _ => fill_lanes::<NF, 1>(&mut ws.u, nq, q, &rows),
+        }
     }
-    if has_b {
-        planes_loop::<NF, W, true>(geo, ws, planes);
-    } else {
-        planes_loop::<NF, W, false>(geo, ws, planes);
+    a_side_scalars::<NF>(geo, ws);
+    let inputs = simd::PlaneInputs {
+        nq,
+        qs: nqp,
+        sc: &ws.sc,
+        bm: &ws.bm,
+        lanes: &ws.u,
+        has_b,
+    };
+    simd::planes::<NF>(level, &inputs, planes);
+}
+
+/// Point q's rows `g_b`, `u_b` into the lanes, `lanes[((c nq + q) 6 + j) W + l]`.
+#[inline(always)]
+fn fill_lanes<const NF: usize, const W: usize>(
+    lanes: &mut [f64],
+    nq: usize,
+    q: usize,
+    rows: &[&[f64; NF]; 6],
+) {
+    for c in 0..NF / W {
+        let block: &mut [f64] = &mut lanes[(c * nq + q) * 6 * W..][..6 * W];
+        for (j, row) in rows.iter().enumerate() {
+            let dst: &mut [f64; W] = (&mut block[j * W..][..W]).try_into().unwrap();
+            *dst = row[c * W..][..W].try_into().unwrap();
+        }
     }
 }
 
+/// The per-(q, a) scalars of the planes loop, `sc[(a ROWS + r) nq_pad + q]` (see
+/// [`simd`]): `p = (c1 + c2) u_a`, `m = (c1 - c2) u_a`, `A^T g_a`, `Sg^T g_a`, vectorized over
+/// the points from the coefficients `ws.tc` and the transposed gradients `geo.gt`.
 #[inline(always)]
-fn planes_loop<const NF: usize, const W: usize, const HAS_B: bool>(
-    geo: &ElementGeometry,
-    ws: &Workspace,
-    planes: &mut [f64],
-) {
-    let nq = geo.nq;
-    let nblocks = NF / W;
-    debug_assert!(
-        ws.sc.len() >= 12 * nq * NF && ws.u.len() >= 3 * nq * NF && ws.bm.len() >= 6 * nq
-    );
-    debug_assert!(geo.g.len() >= 3 * nq * NF && NF.is_multiple_of(W));
-    for a in 0..NF {
-        for bc in a / W..nblocks {
-            let b0 = bc * W;
-            let mut acc = [[0.0f64; W]; 9];
-            for q in 0..nq {
-                // SAFETY: q < nq, m < 12, a < NF and b0 + W <= NF, so every index below is
-                // inside the buffers sized by `Workspace::fit` and the geometry (3 nq NF).
-                let (s, bm, g0, g1, g2, u0, u1, u2) = unsafe {
-                    let sc = ws.sc.as_ptr().add(q * 12 * NF + a);
-                    let s: [f64; 12] = std::array::from_fn(|m| *sc.add(m * NF));
-                    let bm: [f64; 6] = std::array::from_fn(|m| *ws.bm.get_unchecked(6 * q + m));
-                    let gp = geo.g.as_ptr().add(q * 3 * NF + b0);
-                    let up = ws.u.as_ptr().add(q * NF + b0);
-                    (
-                        s,
-                        bm,
-                        &*(gp as *const [f64; W]),
-                        &*(gp.add(NF) as *const [f64; W]),
-                        &*(gp.add(2 * NF) as *const [f64; W]),
-                        &*(up as *const [f64; W]),
-                        &*(up.add(nq * NF) as *const [f64; W]),
-                        &*(up.add(2 * nq * NF) as *const [f64; W]),
-                    )
-                };
-                let ub = [u0, u1, u2];
-                for l in 0..W {
-                    let gs = s[9].mul_add(g0[l], s[10].mul_add(g1[l], s[11] * g2[l]));
-                    let ga = if HAS_B {
-                        s[6].mul_add(g0[l], s[7].mul_add(g1[l], s[8] * g2[l]))
-                    } else {
-                        0.0
-                    };
-                    for i in 0..3 {
-                        for k in 0..3 {
-                            let m = 3 * i + k;
-                            let mut val = s[i].mul_add(ub[k][l], acc[m][l]);
-                            val = s[3 + k].mul_add(ub[i][l], val);
-                            if HAS_B {
-                                let bik = bm[match (i.min(k), i.max(k)) {
-                                    (0, 0) => 0,
-                                    (0, 1) => 1,
-                                    (0, 2) => 2,
-                                    (1, 1) => 3,
-                                    (1, 2) => 4,
-                                    _ => 5,
-                                }];
-                                val = bik.mul_add(ga, val);
-                            }
-                            if i == k {
-                                val += gs;
-                            }
-                            acc[m][l] = val;
-                        }
-                    }
+fn a_side_scalars<const NF: usize>(geo: &ElementGeometry, ws: &mut Workspace) {
+    let nqp = geo.nq_pad;
+    let rows = simd::ROWS;
+    for qc in (0..nqp).step_by(8) {
+        let ld = |buf: &[f64], m: usize| -> [f64; 8] { buf[m * nqp + qc..][..8].try_into().unwrap() };
+        let tc: [[f64; 8]; 29] = std::array::from_fn(|m| ld(&ws.tc, m));
+        for a in 0..NF {
+            let g: [[f64; 8]; 3] = [0, 1, 2].map(|j| ld(&geo.gt, j * NF + a));
+            let mut out = [[0.0f64; 8]; 12];
+            for i in 0..3 {
+                let (l, at, st) = (3 * i, 9 + 3 * i, 18 + 3 * i);
+                for k in 0..8 {
+                    let (g0, g1, g2) = (g[0][k], g[1][k], g[2][k]);
+                    let u = tc[l][k] * g0 + tc[l + 1][k] * g1 + tc[l + 2][k] * g2;
+                    out[i][k] = tc[27][k] * u;
+                    out[3 + i][k] = tc[28][k] * u;
+                    out[6 + i][k] = tc[at][k] * g0 + tc[at + 1][k] * g1 + tc[at + 2][k] * g2;
+                    out[9 + i][k] = tc[st][k] * g0 + tc[st + 1][k] * g1 + tc[st + 2][k] * g2;
                 }
             }
-            for m in 0..9 {
-                planes[(m * NF + a) * NF + b0..][..W].copy_from_slice(&acc[m]);
+            for (r, o) in out.iter().enumerate() {
+                ws.sc[(a * rows + r) * nqp + qc..][..8].copy_from_slice(o);
             }
         }
     }
@@ -522,25 +505,7 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_blocks(geo, x, v, mat, false, ws, planes)
-}
-
-/// The tangent body with the widest vector blocks that divide NF (8, else 4).
-#[inline(always)]
-fn tangent_blocks<const NF: usize, M: Material + ?Sized>(
-    geo: &ElementGeometry,
-    x: &[[f64; NF]; 3],
-    v: Option<&[[f64; NF]; 3]>,
-    mat: &M,
-    damping: bool,
-    ws: &mut Workspace,
-    planes: &mut [f64],
-) {
-    if NF.is_multiple_of(8) {
-        tangent_body::<NF, 8, M>(geo, x, v, mat, damping, ws, planes)
-    } else {
-        tangent_body::<NF, 4, M>(geo, x, v, mat, damping, ws, planes)
-    }
+    tangent_body(geo, x, v, mat, false, ws, planes)
 }
 
 /// Damping matrix `dQ_int/de_dot` of one element, same layout as [`element_tangent`]; zero for
@@ -554,7 +519,7 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_blocks(geo, x, v, mat, true, ws, planes)
+    tangent_body(geo, x, v, mat, true, ws, planes)
 }
 
 /// Strain energy of one element (F at every point at once, vectorized as in the forces).
