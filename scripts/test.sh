@@ -55,6 +55,12 @@ python scripts/check_structure.py
 echo "== cargo test (Rust) =="
 cargo test --release --workspace --exclude ancf-py
 
+# The structured tangent's AVX-512 and AVX2 bodies are vector code (packed FMAs on zmm / ymm in
+# the disassembly of examples/assembly_time, which the tests above built; a few seconds). Skips
+# with a message on other architectures or without objdump.
+echo "== SIMD kernels (scripts/check_simd.sh) =="
+bash scripts/check_simd.sh
+
 # The fluid, tank and extreme suites again with the Krylov solvers forced (CG / BiCGStab instead
 # of the direct ones the small test meshes get); the whole dynamics suite passes this way too
 # (ANCF_LINEAR_SOLVER=iterative cargo test --release -p ancf-core), but its slender beams take

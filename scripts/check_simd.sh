@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The structured tangent's SIMD bodies are SIMD: disassembles a release binary that links the
+# kernels (default: examples/assembly_time, which `cargo test --release` builds anyway) and
+# fails unless every instance of
+#   ancf_core::kernel::simd::x86::planes_avx512  has >= 36 packed FMAs on zmm registers,
+#   ancf_core::kernel::simd::x86::planes_avx2    has >= 36 packed FMAs on ymm registers (no zmm),
+# and neither has a scalar FMA (vfmadd...sd). One body holds the loops with and without the
+# A/B term: 26 + 18 packed FMAs when both are vectorized, so a scalar loop falls below 36.
+#
+#   bash scripts/check_simd.sh [BINARY]
+#
+# Skips (exit 0, with a message) on a machine that is not x86_64 or has no objdump (binutils).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if [ "$(uname -m)" != x86_64 ]; then
+    echo "check_simd: skipped (not x86_64: the portable scalar body is the only one)"
+    exit 0
+fi
+if ! command -v objdump >/dev/null 2>&1; then
+    echo "check_simd: skipped (objdump not found: install binutils to check the SIMD kernels)"
+    exit 0
+fi
+bin=${1:-}
+if [ -z "$bin" ]; then
+    bin=target/release/examples/assembly_time
+    cargo build --release --quiet -p ancf-core --example assembly_time
+fi
+
+objdump -d --no-show-raw-insn -C "$bin" | awk '
+function finish() {
+    if (name == "") return
+    if (name == "ancf_core::kernel::simd::x86::planes_avx512") {
+        n512++
+        if (zmm < 36 || sd > 0) { bad = 1; printf "check_simd: FAIL %s instance %d: %d zmm FMAs (want >= 36), %d scalar\n", name, n512, zmm, sd }
+        else printf "check_simd: ok   %s instance %d: %d zmm FMAs\n", name, n512, zmm
+    } else if (name == "ancf_core::kernel::simd::x86::planes_avx2") {
+        n256++
+        if (ymm < 36 || zmm > 0 || sd > 0) { bad = 1; printf "check_simd: FAIL %s instance %d: %d ymm FMAs (want >= 36), %d zmm, %d scalar\n", name, n256, ymm, zmm, sd }
+        else printf "check_simd: ok   %s instance %d: %d ymm FMAs\n", name, n256, ymm
+    }
+    name = ""
+}
+/^[0-9a-f]+ <.*>:$/ {
+    finish()
+    name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name)
+    zmm = 0; ymm = 0; sd = 0
+    next
+}
+/vfn?m(add|sub)[0-9]+pd/ { if ($0 ~ /%zmm/) zmm++; else if ($0 ~ /%ymm/) ymm++ }
+/vfn?m(add|sub)[0-9]+sd/ { sd++ }
+END {
+    finish()
+    if (n512 == 0) { bad = 1; print "check_simd: FAIL no planes_avx512 in the binary" }
+    if (n256 == 0) { bad = 1; print "check_simd: FAIL no planes_avx2 in the binary" }
+    exit bad
+}'
