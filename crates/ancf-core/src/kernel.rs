@@ -10,17 +10,25 @@
 //! ## Where the time goes (96-DOF brick, 4x4x4 points)
 //! Forces, per point: F 9 x 32 multiply-adds (vectorized over 8 points), the material law
 //! (scalar, ~100 flops for SVK), P g_a 9 x 32 multiply-adds (vectorized over a).
-//! Tangent: the 9 planes `K_ik[a][b]` (i, k spatial) are accumulated for a block of 8 b's at a
-//! time with the sum over the quadrature points innermost, so the 9 x 8 accumulators stay in
-//! registers and each (a, b-block, q) costs 6 multiply-adds for the two quadratic forms and 3 per
-//! plane (36, fused): about 80 (a, b-block) pairs x 64 points x 36 = 184k vector FMAs per element
-//! for the upper triangle (a <= b; the lower follows from symmetry). The functions are compiled
-//! for AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
+//! Tangent: the planes `K_ik[a][b]` (i, k spatial) are accumulated for a block of b's at a time
+//! with the sum over the quadrature points innermost, in explicit SIMD per CPU (the `simd`
+//! submodule: AVX-512, AVX2 + FMA, a portable scalar body; picked at run time, same bits on
+//! every one). The c1/c2 planes are accumulated as their diagonal, symmetric sums and
+//! antisymmetric differences (the 21-multiply-add form, the submodule's docs): 27 fused
+//! operations per (a, b lane, q) where the plain form took 36, about 80 (a, block of 8 b's) pairs
+//! x 64 points x 27 = 138k vector operations per element for the upper triangle (a <= b; the
+//! lower follows from symmetry). The per-(q, a) scalars are laid out a-major
+//! (`sc[(a ROWS + r) nq_pad + q]`) and the b lanes block-major (`g_b`, `u_b` of a block together
+//! for every q), so that the loop reads memory in order; with the former q-major layout the
+//! same loop ran 2x slower, waiting for L2. The AVX2 body takes blocks of 4 b's in two passes
+//! over the points (6 + 4 accumulators): all 10 accumulators at once, or blocks of 8 in two
+//! registers each, spill the 16 ymm registers. `ANCF_KERNEL_SIMD=avx2|scalar` caps the level
+//! (benchmarks). The rest of the tangent (F, the law, the scalars and lanes) is compiled for
+//! AVX-512 and AVX2+FMA and picked at run time (multiversion): the build stays portable.
 //! `.cargo/config.toml` sets `multiversion_allow_slow_avx512`, so that Skylake/Cascade Lake
 //! Xeons (AVX-512 without the Ice Lake extensions) take the AVX-512 clone too: without it they
 //! ran the AVX2 one, 1.7x slower on the assembled tangent (`examples/assembly_time.rs`).
-//! On AVX2 (16 ymm registers) the 9 x 8 accumulators do not fit and spill; W = 4 there was 50%
-//! slower still (twice the broadcasts per multiply-add).
+//! `scripts/check_simd.sh` fails when the AVX-512 or AVX2 body is not packed zmm / ymm FMAs.
 //!
 //! Assembled (model.rs, 512 bricks, AVX2 machine, `perf record` of 1 thread): the kernel is
 //! about 3/4 of the tangent's time, the scatter into the CSC matrix the rest, most of it waiting
