@@ -342,7 +342,8 @@ fn a_side_scalars<const NF: usize>(geo: &ElementGeometry, ws: &mut Workspace) {
     let nqp = geo.nq_pad;
     let rows = simd::ROWS;
     for qc in (0..nqp).step_by(8) {
-        let ld = |buf: &[f64], m: usize| -> [f64; 8] { buf[m * nqp + qc..][..8].try_into().unwrap() };
+        let ld =
+            |buf: &[f64], m: usize| -> [f64; 8] { buf[m * nqp + qc..][..8].try_into().unwrap() };
         let tc: [[f64; 8]; 29] = std::array::from_fn(|m| ld(&ws.tc, m));
         for a in 0..NF {
             let g: [[f64; 8]; 3] = [0, 1, 2].map(|j| ld(&geo.gt, j * NF + a));
@@ -604,7 +605,10 @@ mod tests {
     ) -> Vec<f64> {
         let mut k = vec![0.0; 9 * NF * NF];
         for q in 0..geo.nq {
-            let (f, fd) = (deformation_gradient(geo, q, x), deformation_gradient(geo, q, v));
+            let (f, fd) = (
+                deformation_gradient(geo, q, x),
+                deformation_gradient(geo, q, v),
+            );
             let t = if damping {
                 mat.damping_terms(&f, &fd).expect("a rate-dependent law")
             } else {
@@ -643,8 +647,14 @@ mod tests {
         for (i, v) in e.iter_mut().enumerate() {
             *v += 0.05 * (0.37 * i as f64).sin();
         }
-        let vel: Vec<f64> = (0..e.len()).map(|i| 0.3 * (0.21 * i as f64).cos()).collect();
-        let (geo, x, v) = (m.geometry().of(0), m.mesh().gather::<NF>(0, &e), m.mesh().gather::<NF>(0, &vel));
+        let vel: Vec<f64> = (0..e.len())
+            .map(|i| 0.3 * (0.21 * i as f64).cos())
+            .collect();
+        let (geo, x, v) = (
+            m.geometry().of(0),
+            m.mesh().gather::<NF>(0, &e),
+            m.mesh().gather::<NF>(0, &vel),
+        );
         let want = reference::<NF>(geo, &x, &v, mat.as_ref(), damping);
         let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let mut first: Option<Vec<f64>> = None;
@@ -652,7 +662,16 @@ mod tests {
         for &level in &levels {
             let mut ws = Workspace::default();
             let mut planes = vec![f64::NAN; 9 * NF * NF];
-            tangent_body::<NF, dyn Material>(geo, &x, Some(&v), mat.as_ref(), damping, level, &mut ws, &mut planes);
+            tangent_body::<NF, dyn Material>(
+                geo,
+                &x,
+                Some(&v),
+                mat.as_ref(),
+                damping,
+                level,
+                &mut ws,
+                &mut planes,
+            );
             for p in 0..9 {
                 for a in 0..NF {
                     for b in a..NF {
@@ -665,14 +684,22 @@ mod tests {
                             want[n]
                         );
                         if let Some(f) = &first {
-                            assert_eq!(f[n].to_bits(), planes[n].to_bits(), "{kind:?} {level:?} entry {n}");
+                            assert_eq!(
+                                f[n].to_bits(),
+                                planes[n].to_bits(),
+                                "{kind:?} {level:?} entry {n}"
+                            );
                         }
                     }
                 }
             }
             first.get_or_insert(planes);
         }
-        assert!(levels.len() >= 2 || !cfg!(target_arch = "x86_64") || !std::arch::is_x86_feature_detected!("avx2"));
+        assert!(
+            levels.len() >= 2
+                || !cfg!(target_arch = "x86_64")
+                || !std::arch::is_x86_feature_detected!("avx2")
+        );
     }
 
     #[test]

@@ -115,7 +115,10 @@ pub(crate) fn planes<const NF: usize>(level: Level, inp: &PlaneInputs, planes: &
             && planes.len() >= 9 * NF * NF,
         "planes: buffers too short for {nq} points and {NF} functions"
     );
-    assert!(level <= detected(), "planes: level {level:?} above the CPU's");
+    assert!(
+        level <= detected(),
+        "planes: level {level:?} above the CPU's"
+    );
     let p = Ptrs {
         nq,
         qs: inp.qs,
