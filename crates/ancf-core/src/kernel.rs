@@ -289,8 +289,9 @@ fn tangent_body<const NF: usize, M: Material + ?Sized>(
         ws.tc[27 * nqp + q] = t.c1 + t.c2;
         ws.tc[28 * nqp + q] = t.c1 - t.c2;
         // the b side, vectorized over b: the lanes g_b and u_b = L g_b in blocks of w
-        let g: [&[f64; NF]; 3] =
-            [0, 1, 2].map(|j| geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap());
+        // (an array literal, not `[0, 1, 2].map`: that one stayed a call per point)
+        let row = |j: usize| -> &[f64; NF] { geo.g[(q * 3 + j) * NF..][..NF].try_into().unwrap() };
+        let g = [row(0), row(1), row(2)];
         let mut u = [[0.0f64; NF]; 3];
         for (i, ui) in u.iter_mut().enumerate() {
             let (l0, l1, l2) = (t.l[(i, 0)], t.l[(i, 1)], t.l[(i, 2)]);
@@ -346,7 +347,7 @@ fn a_side_scalars<const NF: usize>(geo: &ElementGeometry, ws: &mut Workspace) {
             |buf: &[f64], m: usize| -> [f64; 8] { buf[m * nqp + qc..][..8].try_into().unwrap() };
         let tc: [[f64; 8]; 29] = std::array::from_fn(|m| ld(&ws.tc, m));
         for a in 0..NF {
-            let g: [[f64; 8]; 3] = [0, 1, 2].map(|j| ld(&geo.gt, j * NF + a));
+            let g = [ld(&geo.gt, a), ld(&geo.gt, NF + a), ld(&geo.gt, 2 * NF + a)];
             let mut out = [[0.0f64; 8]; 12];
             for i in 0..3 {
                 let (l, at, st) = (3 * i, 9 + 3 * i, 18 + 3 * i);
