@@ -234,8 +234,7 @@ fn tangent_body<const NF: usize, M: Material + ?Sized>(
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
     mat: &M,
-    damping: bool,
-    level: simd::Level,
+    (damping, level): (bool, simd::Level),
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
@@ -515,7 +514,7 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_body(geo, x, v, mat, false, simd::level(), ws, planes)
+    tangent_body(geo, x, v, mat, (false, simd::level()), ws, planes)
 }
 
 /// Damping matrix `dQ_int/de_dot` of one element, same layout as [`element_tangent`]; zero for
@@ -529,7 +528,7 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_body(geo, x, v, mat, true, simd::level(), ws, planes)
+    tangent_body(geo, x, v, mat, (true, simd::level()), ws, planes)
 }
 
 /// Strain energy of one element (F at every point at once, vectorized as in the forces).
@@ -668,8 +667,7 @@ mod tests {
                 &x,
                 Some(&v),
                 mat.as_ref(),
-                damping,
-                level,
+                (damping, level),
                 &mut ws,
                 &mut planes,
             );
