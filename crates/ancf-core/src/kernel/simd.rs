@@ -1,9 +1,9 @@
 //! The structured tangent's main loop (the `K_ik[a][b]` planes) in explicit SIMD: AVX-512
 //! (blocks of 8 b's, one zmm register per plane), AVX2 + FMA (blocks of 4 b's, one ymm per
 //! plane, the planes in two passes so that the accumulators fit the 16 registers), and a
-//! portable scalar body for every other target. All three run the same fused operations in the same order for
-//! every entry, so they give the same bits (a test checks it); the choice is made at run time
-//! from the CPU ([`level`]).
+//! portable scalar body for every other target. All three run the same fused operations in the
+//! same order for every entry, so they give the same bits (a test checks it); the choice is
+//! made at run time from the CPU ([`level`]).
 //!
 //! ## The 21-multiply-add form
 //! Per point q and pair (a, b), with the per-(q, a) scalars `p = (c1 + c2) u_a`,
