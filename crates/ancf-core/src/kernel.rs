@@ -29,6 +29,10 @@
 //! Xeons (AVX-512 without the Ice Lake extensions) take the AVX-512 clone too: without it they
 //! ran the AVX2 one, 1.7x slower on the assembled tangent (`examples/assembly_time.rs`).
 //! `scripts/check_simd.sh` fails when the AVX-512 or AVX2 body is not packed zmm / ymm FMAs.
+//! Measured (2-core AVX-512 Xeon at 2 GHz, shared, 1 thread, `examples/assembly_time`, medians of
+//! 5 interleaved rounds of per-call minima): one brick's tangent 106.7 us against 139.7 with the
+//! plain form and the q-major layout, the 512-brick assembled tangent 149.8 against 204.0 us per
+//! element; with `ANCF_KERNEL_SIMD=avx2`, 172.6 and 229.6.
 //!
 //! Assembled (model.rs, 512 bricks, AVX2 machine, `perf record` of 1 thread): the kernel is
 //! about 3/4 of the tangent's time, the scatter into the CSC matrix the rest, most of it waiting
