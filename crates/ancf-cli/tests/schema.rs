@@ -27,7 +27,12 @@ fn schema_prints_the_shipped_schema() {
     );
     let v: serde_json::Value = serde_json::from_str(&printed).unwrap();
     assert_eq!(v["$schema"], "http://json-schema.org/draft-07/schema#");
-    assert_eq!(v["required"], serde_json::json!(["mesh", "material"]));
+    // one [mesh] and [material], or [[part]] entries
+    assert_eq!(
+        v["oneOf"][0]["required"],
+        serde_json::json!(["mesh", "material"])
+    );
+    assert_eq!(v["oneOf"][1]["required"], serde_json::json!(["part"]));
 }
 
 #[test]
