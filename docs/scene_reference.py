@@ -212,8 +212,12 @@ class Writer:
                 f"| {cell(allowed(self.schema, field))} "
                 f"| {cell(req + field.get('description', ''))} |"
             )
+            # a tagged union inside a table (a part's `material`): its fields, as [material]'s
+            tagged = None if is_table(target) else tagged_union(self.schema, target)
             if is_table(target):
                 nested.append((f"{path}.{name}", target, False, field.get("description", "")))
+            elif tagged:
+                nested.append((f"{path}.{name}", tagged, False, field.get("description", "")))
             elif field.get("type") == "array" and is_table(
                 resolve(self.schema, field.get("items", {}))
             ):

@@ -48,7 +48,7 @@ def run(fast: bool = False) -> dict:
             d["tie"][0]["kind"] = kind
             for p in d["part"]:
                 p["mesh"]["cells"] = [n, 1, 1]
-            tip = run_dict(d)["tip_displacement"][0]
+            tip = run_dict(d)["summary"]["tip_displacement"][0]
             err = tip / exact() - 1.0
             out[f"error_{kind}_{n}"] = float(err)
             errors.append(abs(err))
