@@ -114,6 +114,37 @@ fn bimaterial_bar() {
     runs_to_its_end(name);
 }
 
+/// The tuned liquid damper (a tower of bricks, a tank body welded to its top, water in the
+/// body-carried container, a push at t = 0): runs to its end, the tower top sways (the push
+/// moves it by centimetres) and the water's mass centre moves with it.
+#[test]
+fn tuned_liquid_damper() {
+    let name = "tuned_liquid_damper";
+    let out = tmp(name);
+    let o = run(Path::new(&scene_path(name)), &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (top, g) = (
+        head.iter().position(|c| *c == "top_x").unwrap(),
+        head.iter().position(|c| *c == "G_x").unwrap(),
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let sway = rows.iter().map(|r| (r[top] - rows[0][top]).abs()).fold(0.0, f64::max);
+    let slosh = rows.iter().map(|r| (r[g] - rows[0][g]).abs()).fold(0.0, f64::max);
+    println!("largest sway {sway:.4e} m, water mass centre {slosh:.4e} m");
+    assert!(sway > 1e-3 && sway < 0.2, "{sway:e}");
+    assert!(slosh > 1e-4, "{slosh:e}");
+    let summary = summary(&out);
+    assert_eq!(summary["status"].as_str(), Some("finished"), "{summary}");
+    let t_final = summary["t_final"].as_f64().unwrap();
+    assert!((t_final - 15.0).abs() < 1e-9, "{summary}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 #[test]
 fn cantilever() {
     let s = runs_to_its_end("cantilever");

@@ -29,6 +29,7 @@ GROUPS = {
     "sloshing_hex8": "Fig. 26: ANCF against the hex8 mesh ladder",
     "locking": "locking study: omega_1 against k, penalty vs the locking-free option",
     "bimaterial_bar": "parts: a bar of two materials in series, interface vs full tie",
+    "tuned_liquid_damper": "parts: a tuned liquid damper, tower sway with the water and frozen",
 }
 #: The figures the README shows (``--docs``).
 DOCS = ("pendulum_jump", "pendulum_tip", "work_precision", "sloshing_gradient")

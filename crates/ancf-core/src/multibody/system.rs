@@ -42,6 +42,9 @@ pub struct AugmentedSystem<'s, 'm> {
     /// The full initial state (the multipliers' groups are taken there).
     e0: Vec<f64>,
     matrix: CscMatrix,
+    /// The LU of `[[M_q, G^T], [G, 0]]` for [`AugmentedSystem::multipliers`] (pattern analysed
+    /// once).
+    lu: Option<crate::sparse::SparseLu>,
 }
 
 impl<'s, 'm> AugmentedSystem<'s, 'm> {
@@ -100,7 +103,36 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
                 row_idx: Vec::new(),
                 values: Vec::new(),
             },
+            lu: None,
         })
+    }
+
+    /// The multipliers the equations of motion give at the full state `(e, e')` at time t (the
+    /// consistent accelerations' solve `[[M_q, G^T], [G, 0]] [q''; lambda] = [-B^T (Q_int -
+    /// Q_ext + M e_p''); -gamma]`), in the order of the system's nonlinear rows: the
+    /// generalized-alpha state's accelerations satisfy these equations at every accepted step,
+    /// so they are its multipliers up to the Newton tolerance. The carried walls' forces are
+    /// read from them ([`MultibodySystem::carried_wall_forces`]).
+    pub fn multipliers(&mut self, e: &[f64], ev: &[f64], t: f64) -> Result<Vec<f64>> {
+        let (q, v) = (self.red.project(e), self.red.project(ev));
+        let (n, m) = (self.n(), self.n_constraints());
+        let r = self.residual(&q, &v, &vec![0.0; n], &vec![0.0; m], t)?;
+        let mut rhs: Vec<f64> = r[..n].iter().map(|x| -x).collect();
+        let gamma = self.constraint_acceleration_terms(&q, &v, t)?;
+        rhs.extend(gamma.iter().map(|g| -g));
+        let a = self.constrained_mass(&q, t)?.clone();
+        if self.lu.is_none() {
+            self.lu = Some(crate::sparse::SparseLu::new(&a)?);
+        }
+        let lu = self.lu.as_mut().expect("set above");
+        lu.factorize(&a)?;
+        lu.solve_in_place(&mut rhs)?;
+        Ok(rhs.split_off(n))
+    }
+
+    /// The multibody system this runs.
+    pub fn system(&self) -> &MultibodySystem<'m> {
+        self.sys
     }
 
     /// G = Phi_e B as sparse rows over the reduced coordinates (sorted, every structural entry

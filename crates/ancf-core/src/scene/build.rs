@@ -311,7 +311,12 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
     if let Some(ct) = &s.container {
         // the fluid starts at rest relative to the tank: every node of its part moves with
         // x_c'(0)
-        let vc = ct.motion.functions().map(|f| f.eval(0.0)[1]);
+        // (a container carried by a driven body: the body's motion)
+        let carrier = ct.body.as_ref().and_then(|n| s.body.iter().find(|b| &b.name == n));
+        let motion = carrier
+            .and_then(|b| b.motion.as_ref())
+            .unwrap_or(&ct.motion);
+        let vc = motion.functions().map(|f| f.eval(0.0)[1]);
         let p = container_part(s, model);
         let (mesh, off) = (model.part(p).mesh(), model.part_dofs(p).start);
         let dpn = mesh.dofs_per_node();
@@ -367,6 +372,7 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         max_iterations: dy.max_iterations,
         linear_solver: dy.linear_solver,
         symmetric_iteration_matrix: dy.symmetric_iteration_matrix,
+        force_scale: s.loads.scale.as_ref().map(|d| d.to_function()),
         ..Default::default()
     };
     Ok(DynamicRun {
@@ -387,6 +393,10 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
 pub(crate) fn body_motion(s: &Scene, b: usize) -> Result<([f64; 3], [f64; 3])> {
     let spec = &s.body[b];
     let mut v = spec.velocity;
+    if let Some(m) = &spec.motion {
+        // a driven body starts with its prescribed velocity d'(0)
+        v.get_or_insert(m.functions().map(|f| f.eval(0.0)[1]));
+    }
     let mut w = spec.angular_velocity;
     for j in &s.joint {
         if let (Some(d), Some(axis), Some(x)) = (&j.drive, j.axis, j.point) {
@@ -522,6 +532,14 @@ fn bodies<'m>(
     for (k, j) in s.joint.iter().enumerate() {
         rows.extend(joint(s, &mut sys, k, j)?);
     }
+    for (k, b) in s.body.iter().enumerate() {
+        if let Some(m) = &b.motion {
+            rows.extend(
+                sys.drive_body(k, &m.functions())
+                    .map_err(|e| field(&format!("body[{k}] ({}).motion", b.name), e))?,
+            );
+        }
+    }
     carried_walls(s, &mut sys, walls)?;
     let mut v = Vec::new();
     let mut w = Vec::new();
@@ -576,15 +594,35 @@ fn joint(
             "drives are supported on revolute joints to the ground".into(),
         );
     }
-    if j.element.is_some() && !(j.kind == JointKind::Spherical && to_mesh) {
+    let point_to_mesh = matches!(j.kind, JointKind::Spherical | JointKind::Fixed) && to_mesh;
+    if j.element.is_some() && !point_to_mesh {
         return fail(
             "element",
-            "only spherical joints to the mesh take an element".into(),
+            "only spherical and fixed joints to the mesh take an element".into(),
         );
     }
-    if j.kind != JointKind::Spherical && to_mesh {
-        return fail("to", format!("a {} joint connects a body to the ground or another body; join bodies to the mesh with spherical joints", j.kind.name()));
+    if !point_to_mesh && to_mesh {
+        return fail("to", format!("a {} joint connects a body to the ground or another body; join bodies to the mesh with spherical or fixed joints", j.kind.name()));
     }
+    // the part and element of a joint to the mesh at the world point x
+    let mesh_point = |x: [f64; 3]| -> Result<(usize, usize)> {
+        let model = sys.model;
+        let part = to_part.unwrap_or_else(|| {
+            (0..model.n_parts())
+                .find(|&p| model.part(p).mesh().locate(x).is_ok())
+                .unwrap_or(0)
+        });
+        let el = match j.element {
+            Some(el) => el,
+            None => {
+                let mesh = model.part(part).mesh();
+                mesh.locate(x)
+                    .map_err(|e| field(&format!("{name}.point"), e))?
+                    .0
+            }
+        };
+        Ok((part, el))
+    };
     let bodies = &s.body;
     match j.kind {
         JointKind::Revolute => {
@@ -598,21 +636,7 @@ fn joint(
             let s_a = bodies[a].to_local(x);
             match (to, other) {
                 _ if to_mesh => {
-                    let model = sys.model;
-                    let part = to_part.unwrap_or_else(|| {
-                        (0..model.n_parts())
-                            .find(|&p| model.part(p).mesh().locate(x).is_ok())
-                            .unwrap_or(0)
-                    });
-                    let el = match j.element {
-                        Some(el) => el,
-                        None => {
-                            let mesh = model.part(part).mesh();
-                            mesh.locate(x)
-                                .map_err(|e| field(&format!("{name}.point"), e))?
-                                .0
-                        }
-                    };
+                    let (part, el) = mesh_point(x)?;
                     sys.spherical_in_part(a, s_a, part, el, x).map_err(ctx)
                 }
                 (_, None) => sys.spherical_bodies(a, s_a, None, x).map_err(ctx),
@@ -621,6 +645,13 @@ fn joint(
                     sys.spherical_bodies(a, s_a, Some((b, s_b)), x).map_err(ctx)
                 }
             }
+        }
+        JointKind::Fixed if to_mesh => {
+            // the body welded to the mesh at `point`
+            let x = point()?;
+            let (part, el) = mesh_point(x)?;
+            sys.weld_to_mesh(a, bodies[a].to_local(x), part, el, x)
+                .map_err(ctx)
         }
         JointKind::Fixed => match other {
             None => sys.fix_body(a).map_err(ctx),

@@ -97,7 +97,11 @@ impl<'m> Problem<'m> {
         } = &self.run;
         let (t_end, output_every) = (opts.t_end, (*output_every).max(1));
         let resume = plan.as_ref().and_then(|p| p.resume);
-        let walls = WallForces::new(model, self.walls, red, opts, system.is_none())?;
+        let mut walls = WallForces::new(model, self.walls, red, opts, system.is_none())?;
+        if let Some(sys) = system.as_ref().filter(|s| s.n_carried_walls() > 0) {
+            // a container carried by a body: the walls' forces are their rows' multipliers
+            walls.carried_by(crate::multibody::AugmentedSystem::new(sys, red, e0, opts)?);
+        }
         let carried = std::cell::RefCell::new(Carried::new(walls, resume)?);
         // the row of a stop at a step that is not an output step: handed out after the save
         let mut pending: Option<PendingRow> = None;

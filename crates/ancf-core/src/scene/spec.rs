@@ -178,6 +178,13 @@ pub struct BodySpec {
     /// carried by the body).
     #[serde(default)]
     pub carries_mesh: bool,
+    /// A prescribed translation `x_b(t) = position + d(t)` per axis (m; a missing axis stays
+    /// put) with the orientation held: linear rheonomic rows on the body's coordinates,
+    /// eliminated like a prescribed container's walls. The body then takes no joint to the
+    /// ground; a container it carries (`[container] body`) moves with it, and the fluid starts
+    /// with the velocity `d'(0)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
 }
 
 impl BodySpec {
@@ -228,7 +235,7 @@ pub enum JointKind {
     Revolute,
     /// A point, to the mesh (default), the ground or another body.
     Spherical,
-    /// All six motions, to the ground (default) or another body.
+    /// All six motions, to the ground (default), another body or a mesh point (`to = "mesh"`).
     Fixed,
 }
 
@@ -251,7 +258,9 @@ pub struct JointSpec {
     pub kind: JointKind,
     /// The body (a `[[body]]` name) the joint attaches.
     pub body: String,
-    /// "ground", "mesh" or a body name.
+    /// "ground", "mesh" (or a part's name) or a body name. A fixed joint to the mesh welds the
+    /// body to the material point `point`: its position and axes follow the mesh's position and
+    /// gradients there (elements with gradient coordinates only).
     #[serde(default)]
     pub to: Option<String>,
     /// The joint's point (world, m, at t = 0; default: the body's centre of mass).
@@ -261,7 +270,7 @@ pub struct JointSpec {
     /// A revolute joint's axis direction (world; required there).
     #[serde(default)]
     pub axis: Option<[f64; 3]>,
-    /// Spherical joint to the mesh: the element holding the point (default: located).
+    /// Spherical or fixed joint to the mesh: the element holding the point (default: located).
     #[serde(default)]
     pub element: Option<usize>,
     /// Driving constraint on the joint angle phi(t) (rad; revolute joints to the ground).
@@ -603,6 +612,12 @@ pub struct LoadSpec {
     /// Forces on the position coordinates of single nodes.
     #[serde(default)]
     pub nodal: Vec<NodalSpec>,
+    /// The tractions' and nodal forces' history in a dynamic run: they are multiplied by
+    /// `scale(t)` (default: constant 1; gravity is not scaled), e.g. a short pulse that starts a
+    /// free decay: `scale = { table = { t = [0.0, 0.05, 0.1], v = [0.0, 1.0, 0.0] } }`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "1"))]
+    pub scale: Option<DriveSpec>,
 }
 
 /// A uniform traction on the boundary faces in the plane `X[axis] = value` (reference

@@ -417,6 +417,12 @@ fn unused(s: &Scene) -> Result<()> {
         if !s.joint.is_empty() {
             return refuse("joint", &format!("{why}: joints run in dynamic runs only"));
         }
+        if s.loads.scale.is_some() {
+            return refuse(
+                "loads.scale",
+                &format!("{why}: it is the loads' history in time (a static run ramps them in load_steps)"),
+            );
+        }
         if !s.probe.is_empty() {
             return refuse(
                 "probe",

@@ -37,6 +37,7 @@ use super::build::Wall;
 use crate::dynamics::{DynamicOptions, Reactions};
 use crate::error::Result;
 use crate::model::Model;
+use crate::multibody::AugmentedSystem;
 use crate::reduce::Reduction;
 
 /// The state the forces and the wall work need between steps.
@@ -56,6 +57,9 @@ pub struct WallForces<'a> {
     /// The boundary term at t = 0, the integrand at the last state, and the integral so far.
     work: Option<(f64, f64, f64)>,
     work_now: f64,
+    /// A container carried by a body: the augmented system whose multipliers are the walls'
+    /// forces, and the forces at the last recorded state.
+    carried: Option<(AugmentedSystem<'a, 'a>, Vec<[f64; 3]>)>,
 }
 
 impl<'a> WallForces<'a> {
@@ -86,12 +90,39 @@ impl<'a> WallForces<'a> {
             q_net: vec![0.0; n],
             work: None,
             work_now: 0.0,
+            carried: None,
         })
+    }
+
+    /// The walls are carried by a body of `aug`'s system (`[container] body`): their forces
+    /// are the multipliers of their rows (the equations of motion solved for the accelerations
+    /// and multipliers at each recorded state, [`AugmentedSystem::multipliers`]), along the
+    /// walls' current normals, and their work the integral of the power of those forces on the
+    /// mesh (trapezoidal over the accepted steps).
+    pub fn carried_by(&mut self, aug: AugmentedSystem<'a, 'a>) {
+        let n = aug.system().n_carried_walls();
+        self.carried = Some((aug, vec![[0.0; 3]; n]));
     }
 
     /// Record an accepted step's state (every step, so the difference spans one step and the
     /// work integral sees every step).
     pub fn step(&mut self, t: f64, e: &[f64], ev: &[f64]) -> Result<()> {
+        if let Some((aug, forces)) = &mut self.carried {
+            let lambda = aug.multipliers(e, ev, t)?;
+            let sys = aug.system();
+            *forces = sys.carried_wall_forces(&lambda, e);
+            let power = sys.carried_wall_power(&lambda, e, ev);
+            let h = self.previous.last().map_or(0.0, |(t0, _)| t - t0);
+            let (last, integral) = match self.work {
+                None => (power, 0.0),
+                Some((_, last, integral)) => (power, integral + 0.5 * h * (power + last)),
+            };
+            self.work = Some((0.0, last, integral));
+            self.work_now = integral;
+            // (the time in the history a checkpoint keeps; no inertia is differenced here)
+            self.previous = vec![(t, vec![0.0; self.m_accel.len()])];
+            return Ok(());
+        }
         let Some(reactions) = &self.reactions else {
             return Ok(());
         };
@@ -173,6 +204,13 @@ impl<'a> WallForces<'a> {
     /// [`WallForces::step`] (nothing without walls).
     pub fn evaluate(&self, model: &Model, out: &mut Vec<f64>) -> Result<()> {
         if self.walls.is_empty() {
+            return Ok(());
+        }
+        if let Some((_, forces)) = &self.carried {
+            for f in forces {
+                out.extend_from_slice(f);
+            }
+            out.push(self.work_now);
             return Ok(());
         }
         let r: Vec<f64> = self

@@ -79,7 +79,7 @@ pub fn set(t: &mut toml::Table, section: &str, key: &str, value: toml::Value) {
 }
 
 /// Sections whose fields are walked one by one (the section itself is composite).
-pub const COMPOSITE: [&str; 19] = [
+pub const COMPOSITE: [&str; 20] = [
     "mesh",
     "material",
     "part",
@@ -99,6 +99,7 @@ pub const COMPOSITE: [&str; 19] = [
     "container",
     "container.motion",
     "joint.drive",
+    "body.motion",
 ];
 
 pub fn entries() -> Vec<(&'static str, Base, Edit)> {
@@ -178,6 +179,7 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
         field("loads.traction.traction", Solid, v([0.0, 0.0, -2.0e2])),
         field("loads.nodal.node", Solid, v(4)),
         field("loads.nodal.force", Solid, v([0.0, -1.0, 0.0])),
+        field("loads.scale", Solid, tv("rate = 2.0")),
         field("static.load_steps", Solid, v(2)),
         field("static.max_iterations", Solid, v(1)),
         field("static.tolerance", Solid, v(1e-4)),
@@ -233,6 +235,25 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
         field("body.velocity", Bodies, v([0.1, 0.0, 0.0])),
         field("body.angular_velocity", Bodies, v([0.0, 0.8, 0.0])),
         field("body.carries_mesh", Bodies, v(true)),
+        field("body.motion", Bodies, tv("x = { rate = 0.1 }")),
+        field_at(
+            "body.motion.x",
+            Bodies,
+            "body.motion",
+            tv("x = { rate = 0.1 }"),
+        ),
+        field_at(
+            "body.motion.y",
+            Bodies,
+            "body.motion",
+            tv("y = { rate = 0.1 }"),
+        ),
+        field_at(
+            "body.motion.z",
+            Bodies,
+            "body.motion",
+            tv("z = { rate = 0.1 }"),
+        ),
         field("joint.kind", Bodies, v("fixed")),
         field("joint.body", Bodies, v("holdr")),
         field("joint.to", Bodies, v("mesh")),
