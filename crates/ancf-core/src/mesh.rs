@@ -15,6 +15,8 @@ use crate::error::{AncfError, Result};
 use crate::kinematics;
 use nalgebra::{Matrix3, Vector3};
 
+mod grid;
+
 /// A mesh of one element kind.
 #[derive(Debug, Clone)]
 pub struct Mesh {
@@ -132,135 +134,6 @@ impl Mesh {
         })
     }
 
-    /// A box `[origin, origin + size]` split into `cells` parallelepiped cells (bricks: the ANCF
-    /// `brick` or the trilinear `hex8`), or
-    /// into 5 tetrahedra per cell for the tetrahedral kinds (see [`Mesh::box_mesh_tets`]).
-    /// Node `(i, j, k)` of the grid has index `i + (nx + 1) (j + (ny + 1) k)`; cells are numbered
-    /// the same way with i fastest.
-    pub fn box_mesh(
-        size: [f64; 3],
-        cells: [usize; 3],
-        kind: ElementKind,
-        origin: [f64; 3],
-    ) -> Result<Self> {
-        Self::box_mesh_tets(size, cells, kind, origin, 5)
-    }
-
-    /// A box mesh; tetrahedral kinds split each cell into `tets_per_cell` = 5 or 6 tetrahedra
-    /// with conforming faces. The 5-split has a central tetrahedron on the four corners of even
-    /// global parity `(i + j + k) % 2 == 0` and four corner tetrahedra, so neighbouring cells
-    /// alternate and every face is cut along the diagonal joining its even corners (the paper's
-    /// five-tetrahedron block is one such cell). The 6-split cuts every cell along its diagonal
-    /// from the lowest to the highest corner. Tetrahedra of cell c are numbered consecutively.
-    pub fn box_mesh_tets(
-        size: [f64; 3],
-        cells: [usize; 3],
-        kind: ElementKind,
-        origin: [f64; 3],
-        tets_per_cell: usize,
-    ) -> Result<Self> {
-        for d in 0..3 {
-            if !(size[d].is_finite() && size[d] > 0.0) {
-                return Err(AncfError::input(format!(
-                    "size[{d}] must be positive, got {}",
-                    size[d]
-                )));
-            }
-            if cells[d] == 0 {
-                return Err(AncfError::input(format!("cells[{d}] must be at least 1")));
-            }
-            if !origin[d].is_finite() {
-                return Err(AncfError::input(format!("origin[{d}] is not finite")));
-            }
-        }
-        if kind.is_tet() && tets_per_cell != 5 && tets_per_cell != 6 {
-            return Err(AncfError::input(format!(
-                "tets_per_cell must be 5 or 6, got {tets_per_cell}"
-            )));
-        }
-        let per_cell = if kind.is_hex() { 1 } else { tets_per_cell };
-        check_box_size(cells, kind, per_cell)?;
-        let [nx, ny, nz] = cells;
-        let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
-        for k in 0..=nz {
-            for j in 0..=ny {
-                for i in 0..=nx {
-                    nodes.push([
-                        origin[0] + size[0] * i as f64 / nx as f64,
-                        origin[1] + size[1] * j as f64 / ny as f64,
-                        origin[2] + size[2] * k as f64 / nz as f64,
-                    ]);
-                }
-            }
-        }
-        let id = |i: usize, j: usize, k: usize| i + (nx + 1) * (j + (ny + 1) * k);
-        let mut elements = Vec::with_capacity(nx * ny * nz);
-        for k in 0..nz {
-            for j in 0..ny {
-                for i in 0..nx {
-                    let c = |d: [usize; 3]| id(i + d[0], j + d[1], k + d[2]);
-                    if kind.is_hex() {
-                        elements.push(
-                            [
-                                [0, 0, 0],
-                                [1, 0, 0],
-                                [1, 1, 0],
-                                [0, 1, 0],
-                                [0, 0, 1],
-                                [1, 0, 1],
-                                [1, 1, 1],
-                                [0, 1, 1],
-                            ]
-                            .iter()
-                            .map(|&d| c(d))
-                            .collect(),
-                        );
-                        continue;
-                    }
-                    let mut tets: Vec<[[usize; 3]; 4]> = Vec::new();
-                    if tets_per_cell == 5 {
-                        let corners: Vec<[usize; 3]> = (0..8)
-                            .map(|b| [b & 1, (b >> 1) & 1, (b >> 2) & 1])
-                            .collect();
-                        let even =
-                            |d: &[usize; 3]| (i + j + k + d[0] + d[1] + d[2]).is_multiple_of(2);
-                        let ev: Vec<[usize; 3]> = corners.iter().copied().filter(even).collect();
-                        tets.push([ev[0], ev[1], ev[2], ev[3]]);
-                        for o in corners.iter().filter(|d| !even(d)) {
-                            let nb: Vec<[usize; 3]> = (0..3)
-                                .map(|a| {
-                                    let mut n = *o;
-                                    n[a] = 1 - n[a];
-                                    n
-                                })
-                                .collect();
-                            tets.push([*o, nb[0], nb[1], nb[2]]);
-                        }
-                    } else {
-                        for (a, b) in [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)] {
-                            let mut p1 = [0, 0, 0];
-                            p1[a] = 1;
-                            let mut p2 = p1;
-                            p2[b] = 1;
-                            tets.push([[0, 0, 0], p1, p2, [1, 1, 1]]);
-                        }
-                    }
-                    for t in tets {
-                        let mut conn: Vec<usize> = t.iter().map(|&d| c(d)).collect();
-                        let x = |n: usize| Vector3::from(nodes[conn[n]]);
-                        let det = Matrix3::from_columns(&[x(1) - x(0), x(2) - x(0), x(3) - x(0)])
-                            .determinant();
-                        if det < 0.0 {
-                            conn.swap(2, 3);
-                        }
-                        elements.push(conn);
-                    }
-                }
-            }
-        }
-        Self::new(kind, nodes, elements, None)
-    }
-
     /// The same mesh with a curved stress-free reference from a map of the structure coordinates:
     /// `map(k, X_k) = (x(X_k), dx/dX(X_k))`, the mapped position and its Jacobian at node k.
     /// E.g. a straight bar in X bent into an arc: `e = e_o` is then stress-free, and the
@@ -371,20 +244,7 @@ impl Mesh {
 
     /// Check a state vector's length and values.
     pub fn check_state(&self, name: &str, e: &[f64]) -> Result<()> {
-        if e.len() != self.n_dofs() {
-            return Err(AncfError::input(format!(
-                "{name} has {} entries, the mesh has {} DOF",
-                e.len(),
-                self.n_dofs()
-            )));
-        }
-        if let Some(i) = e.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::input(format!(
-                "{name}[{i}] is not finite ({})",
-                e[i]
-            )));
-        }
-        Ok(())
+        check_vector(name, e, self.n_dofs(), "mesh")
     }
 
     /// Effective shape functions of element `e` at parameters `xi` (second derivatives if asked).
@@ -593,30 +453,19 @@ fn check_dofs(what: &str, dofs: Option<usize>, nodes: usize) -> Result<()> {
     }
 }
 
-/// The node, element and DOF counts of a box mesh checked (with checked arithmetic) before
-/// anything is allocated: an error names `cells` and the size it would take.
-fn check_box_size(cells: [usize; 3], kind: ElementKind, per_cell: usize) -> Result<()> {
-    let [nx, ny, nz] = cells;
-    let nodes = (nx.checked_add(1))
-        .and_then(|a| a.checked_mul(ny.checked_add(1)?))
-        .and_then(|a| a.checked_mul(nz.checked_add(1)?));
-    let elements = nx
-        .checked_mul(ny)
-        .and_then(|a| a.checked_mul(nz))
-        .and_then(|a| a.checked_mul(per_cell));
-    let dofs = nodes.and_then(|n| n.checked_mul(kind.dofs_per_node()));
-    let too_big = |d: Option<usize>| d.is_none_or(|d| d > MAX_DOFS);
-    // an element needs a few hundred bytes of connectivity and maps: bound it like the DOF
-    if too_big(dofs) || too_big(elements) {
-        let size = match (dofs, nodes) {
-            (Some(d), Some(n)) => format!(
-                "{n} nodes and {d} DOF (about {:.1} GB)",
-                d as f64 * BYTES_PER_DOF as f64 / 1e9
-            ),
-            _ => "more DOF than fit in memory".to_string(),
-        };
+/// `e` has `n` entries (else an error naming `name` and the `owner`'s DOF) and every one is
+/// finite (else an error naming the entry).
+pub(crate) fn check_vector(name: &str, e: &[f64], n: usize, owner: &str) -> Result<()> {
+    if e.len() != n {
         return Err(AncfError::input(format!(
-            "cells {cells:?} would make {size}; the limit is {MAX_DOFS} DOF"
+            "{name} has {} entries, the {owner} has {n} DOF",
+            e.len()
+        )));
+    }
+    if let Some(i) = e.iter().position(|v| !v.is_finite()) {
+        return Err(AncfError::input(format!(
+            "{name}[{i}] is not finite ({})",
+            e[i]
         )));
     }
     Ok(())

@@ -189,20 +189,16 @@ impl Constraints {
             if i > 2 {
                 return Err(AncfError::input(format!("axis {i} is not 0, 1 or 2")));
             }
-            let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
-            for (a, c) in ra.coef.iter().enumerate() {
-                *acc.entry(self.offset + self.mesh.dof(ea, a, i))
-                    .or_default() += c;
-            }
-            for (a, c) in rb.coef.iter().enumerate() {
-                *acc.entry(self.offset + self.mesh.dof(eb, a, i))
-                    .or_default() -= c;
-            }
-            let scale = acc.values().fold(0.0f64, |m, v| m.max(v.abs()));
-            let entries: Vec<(usize, f64)> = acc
-                .into_iter()
-                .filter(|(_, v)| v.abs() > 1e-14 * scale)
-                .collect();
+            let entries = difference_entries(
+                ra.coef
+                    .iter()
+                    .enumerate()
+                    .map(|(a, &c)| (self.offset + self.mesh.dof(ea, a, i), c)),
+                rb.coef
+                    .iter()
+                    .enumerate()
+                    .map(|(a, &c)| (self.offset + self.mesh.dof(eb, a, i), c)),
+            );
             let name = if at_a == at_b && ea != eb {
                 format!(
                     "{}[{}] continuity, elements {ea}/{eb} at {}",
@@ -317,6 +313,28 @@ impl Constraints {
                     rhs_fn: None,
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// The position of `node` prescribed: `r_i = f_i(t)` (a moving support, e.g. a shaken
+    /// base; rheonomic rows, eliminated as `e = B q + e_p(t)`).
+    pub fn prescribe_node(&mut self, node: usize, f: [TimeFunction; 3]) -> Result<()> {
+        let dpn = self.mesh.dofs_per_node();
+        if node >= self.mesh.n_nodes() {
+            return Err(AncfError::input(format!(
+                "node {node} does not exist (the mesh has {} nodes)",
+                self.mesh.n_nodes()
+            )));
+        }
+        for (i, f) in f.into_iter().enumerate() {
+            f.validate()?;
+            self.rows.push(ConstraintRow {
+                name: format!("prescribed r[{}] of node {node}", i + 1),
+                entries: vec![(self.offset + node * dpn + i, 1.0)],
+                rhs: 0.0,
+                rhs_fn: Some(f),
+            });
         }
         Ok(())
     }
@@ -563,4 +581,25 @@ impl Constraints {
         }
         Ok(added)
     }
+}
+
+/// The entries of the row `sum c_a q_a - sum c_b q_b` (the `plus` and `minus` pairs of
+/// coordinate and coefficient): coefficients on one coordinate summed, in ascending order,
+/// those below 1e-14 of the largest dropped (empty when the difference vanishes identically,
+/// e.g. a gradient tangent to a shared brick face).
+pub(crate) fn difference_entries(
+    plus: impl IntoIterator<Item = (usize, f64)>,
+    minus: impl IntoIterator<Item = (usize, f64)>,
+) -> Vec<(usize, f64)> {
+    let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
+    for (d, c) in plus {
+        *acc.entry(d).or_default() += c;
+    }
+    for (d, c) in minus {
+        *acc.entry(d).or_default() -= c;
+    }
+    let scale = acc.values().fold(0.0f64, |m, v| m.max(v.abs()));
+    acc.into_iter()
+        .filter(|(_, v)| v.abs() > 1e-14 * scale)
+        .collect()
 }

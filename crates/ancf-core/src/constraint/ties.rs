@@ -16,7 +16,7 @@
 //!   fixed: the positions and the three gradients).
 
 use super::curvature::{curvature_row, gradient_row, position_row, QuantityRow};
-use super::{At, ConstraintRow, Constraints, Quantity};
+use super::{difference_entries, At, ConstraintRow, Constraints, Quantity};
 use crate::error::{AncfError, Result};
 use crate::mesh::Mesh;
 use crate::model::Model;
@@ -31,6 +31,11 @@ pub enum TieKind {
     Interface,
     /// Every nodal coordinate (positions and all three gradients).
     Full,
+    /// The normal components only (a fluid slipping on a wall that deforms): `n . r` and, on
+    /// ANCF parts, `n . (r_X t)` along the face's tangents t equal on both sides, for the
+    /// normal n of each shared face through the node; the tangential motion is free. The
+    /// rigid-wall limit is the container's slip plane.
+    Slip,
 }
 
 impl TieKind {
@@ -39,6 +44,7 @@ impl TieKind {
         match self {
             TieKind::Interface => "interface",
             TieKind::Full => "full",
+            TieKind::Slip => "slip",
         }
     }
     /// The kind of a name.
@@ -46,6 +52,7 @@ impl TieKind {
         match name {
             "interface" => Some(TieKind::Interface),
             "full" => Some(TieKind::Full),
+            "slip" => Some(TieKind::Slip),
             _ => None,
         }
     }
@@ -185,12 +192,42 @@ impl Constraints {
             }
             None
         };
+        // b's boundary faces through each of its nodes: a face of a is shared when its twins
+        // hold a boundary face of b or lie in one (a quad on two triangles, a triangle on a
+        // quad), not merely when its nodes sit on b's nodes (a free surface level with the rim
+        // of a tank's walls)
+        let faces_b: Vec<Vec<usize>> = boundary_faces(mb)
+            .into_iter()
+            .map(|mut f| {
+                f.sort_unstable();
+                f
+            })
+            .collect();
+        let mut through: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for (i, f) in faces_b.iter().enumerate() {
+            for &n in f {
+                through.entry(n).or_default().push(i);
+            }
+        }
+        let on_face_of_b = |twins: &[usize]| {
+            let has = |f: &[usize], n: &usize| f.binary_search(n).is_ok();
+            twins
+                .iter()
+                .flat_map(|n| through.get(n).into_iter().flatten())
+                .any(|&i| {
+                    let f = &faces_b[i];
+                    f.iter().all(|n| twins.contains(n)) || twins.iter().all(|n| has(f, n))
+                })
+        };
         // shared nodes with the normals of the shared faces through them
         let mut shared: BTreeMap<usize, (usize, Vec<Vector3<f64>>)> = BTreeMap::new();
         for face in boundary_faces(ma) {
             let pts: Vec<Vector3<f64>> = face.iter().map(|&n| pos(ma, n)).collect();
             let twins: Option<Vec<usize>> = pts.iter().map(&twin).collect();
             let Some(twins) = twins else { continue };
+            if !on_face_of_b(&twins) {
+                continue;
+            }
             let nrm = face_normal(&pts);
             for (&na, nb) in face.iter().zip(twins) {
                 shared.entry(na).or_insert((nb, Vec::new())).1.push(nrm);
@@ -210,6 +247,11 @@ impl Constraints {
         for (&na, (nb, normals)) in &shared {
             let (ba, bb) = (oa + na * da, ob + nb * db);
             let label = format!("tie {name_a}/{name_b}, nodes {na}/{nb}");
+            if kind == TieKind::Slip {
+                self.slip_rows(&label, (ba, bb), normals, gradients);
+                nodes.push((na, *nb));
+                continue;
+            }
             for i in 0..3 {
                 self.rows.push(ConstraintRow {
                     name: format!("{label}: r[{}]", i + 1),
@@ -220,7 +262,7 @@ impl Constraints {
             }
             if gradients {
                 let dirs = match kind {
-                    TieKind::Full => Vec::new(),
+                    TieKind::Full | TieKind::Slip => Vec::new(),
                     TieKind::Interface => tangents(normals),
                 };
                 // no tangent plane (a crease, or the full tie): all three gradients
@@ -254,6 +296,52 @@ impl Constraints {
             nodes,
             rows: self.rows.len() - before,
         })
+    }
+
+    /// The slip tie's rows at one shared node (coordinates from `ba` and `bb`): for each
+    /// distinct normal n of the faces through it, `n . (r_a - r_b) = 0` and, with gradients,
+    /// `n . ((r_a,X - r_b,X) t) = 0` along the face's two tangents t.
+    fn slip_rows(
+        &mut self,
+        label: &str,
+        (ba, bb): (usize, usize),
+        normals: &[Vector3<f64>],
+        gradients: bool,
+    ) {
+        let mut distinct: Vec<Vector3<f64>> = Vec::new();
+        for n in normals {
+            if distinct.iter().all(|m| m.cross(n).norm() > 1e-6) {
+                distinct.push(*n);
+            }
+        }
+        let mut push = |name: String, pairs: Vec<(usize, f64)>| {
+            let mut entries: Vec<(usize, f64)> = Vec::with_capacity(2 * pairs.len());
+            for (c, w) in pairs.into_iter().filter(|&(_, w)| w.abs() > 1e-14) {
+                entries.push((ba + c, w));
+                entries.push((bb + c, -w));
+            }
+            entries.sort_unstable_by_key(|&(c, _)| c);
+            self.rows.push(ConstraintRow {
+                name,
+                entries,
+                rhs: 0.0,
+                rhs_fn: None,
+            });
+        };
+        for (k, n) in distinct.iter().enumerate() {
+            push(
+                format!("{label}: n{} . r", k + 1),
+                (0..3).map(|i| (i, n[i])).collect(),
+            );
+            if gradients {
+                for (l, t) in tangents(std::slice::from_ref(n)).iter().enumerate() {
+                    let pairs = (0..3)
+                        .flat_map(|j| (0..3).map(move |i| (3 + 3 * j + i, n[i] * t[j])))
+                        .collect();
+                    push(format!("{label}: n{} . (r_X t{})", k + 1, l + 1), pairs);
+                }
+            }
+        }
     }
 
     /// `q(part a, element ea at at_a) - q(part b, element eb at at_b) = 0` for the spatial
@@ -307,18 +395,16 @@ impl Constraints {
             if i > 2 {
                 return Err(AncfError::input(format!("axis {i} is not 0, 1 or 2")));
             }
-            let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
-            for (k, c) in ra.coef.iter().enumerate() {
-                *acc.entry(oa + ma.dof(ea, k, i)).or_default() += c;
-            }
-            for (k, c) in rb.coef.iter().enumerate() {
-                *acc.entry(ob + mb.dof(eb, k, i)).or_default() -= c;
-            }
-            let scale = acc.values().fold(0.0f64, |m, v| m.max(v.abs()));
-            let entries: Vec<(usize, f64)> = acc
-                .into_iter()
-                .filter(|(_, v)| v.abs() > 1e-14 * scale)
-                .collect();
+            let entries = difference_entries(
+                ra.coef
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &c)| (oa + ma.dof(ea, k, i), c)),
+                rb.coef
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &c)| (ob + mb.dof(eb, k, i), c)),
+            );
             if entries.is_empty() {
                 continue;
             }

@@ -235,20 +235,7 @@ impl Model {
         if self.several.is_none() {
             return self.parts[0].mesh().check_state(name, e);
         }
-        if e.len() != self.n_dofs() {
-            return Err(AncfError::input(format!(
-                "{name} has {} entries, the model has {} DOF",
-                e.len(),
-                self.n_dofs()
-            )));
-        }
-        if let Some(i) = e.iter().position(|v| !v.is_finite()) {
-            return Err(AncfError::input(format!(
-                "{name}[{i}] is not finite ({})",
-                e[i]
-            )));
-        }
-        Ok(())
+        crate::mesh::check_vector(name, e, self.n_dofs(), "model")
     }
 
     /// An all-zero matrix with the model's sparsity pattern.

@@ -94,8 +94,23 @@ pub fn part_meshes(s: &Scene) -> Result<Vec<Mesh>> {
 
 fn part_mesh(v: &PartView<'_>) -> Result<Mesh> {
     let m = v.mesh;
-    Mesh::box_mesh_tets(m.size, m.cells, m.element, m.origin, m.tets_per_cell)
-        .map_err(|e| field(&format!("{}mesh", v.prefix), e))
+    let built = match &m.grid {
+        None if m.voids.is_empty() => {
+            Mesh::box_mesh_tets(m.size, m.cells, m.element, m.origin, m.tets_per_cell)
+        }
+        None => {
+            let lines = Mesh::uniform_lines(m.size, m.cells, m.origin);
+            let l = [&lines[0][..], &lines[1][..], &lines[2][..]];
+            Mesh::grid_mesh(l, m.element, m.tets_per_cell, &m.void_boxes())
+        }
+        Some(g) => Mesh::grid_mesh(
+            [&g[0], &g[1], &g[2]],
+            m.element,
+            m.tets_per_cell,
+            &m.void_boxes(),
+        ),
+    };
+    built.map_err(|e| field(&format!("{}mesh", v.prefix), e))
 }
 
 /// One wall of the container: the plane `X[axis] = position + x_c[axis](t)`.
@@ -165,7 +180,7 @@ fn container_walls(
 }
 
 /// `f(t) + c`.
-fn shifted(f: &TimeFunction, c: f64) -> TimeFunction {
+pub(super) fn shifted(f: &TimeFunction, c: f64) -> TimeFunction {
     match f.clone() {
         TimeFunction::Constant(v) => TimeFunction::Constant(v + c),
         TimeFunction::Harmonic {
@@ -198,7 +213,10 @@ pub fn parts(s: &Scene) -> Result<Parts> {
     let model = model(s)?;
     let clamped = clamped_nodes(s, &model)?;
     let mut constraints = Constraints::for_model(&model, 0);
-    if s.clamp.iter().any(|c| c.free_normal_gradient) {
+    if s.clamp
+        .iter()
+        .any(|c| c.free_normal_gradient || c.motion.is_some())
+    {
         clamp_slots(s, &model, &mut constraints)?;
     } else {
         fix_model_nodes(&model, &mut constraints, &clamped).map_err(|e| field("clamp", e))?;

@@ -142,7 +142,10 @@ pub(crate) fn parse_toml(text: &str, file: &str) -> Result<super::Scene, AncfErr
     })?;
     let res: Result<super::Scene, _> = serde_path_to_error::deserialize(de);
     let err = match res {
-        Ok(s) => return Ok(s),
+        Ok(mut s) => {
+            s.resolve_grids();
+            return Ok(s);
+        }
         Err(e) => e,
     };
     let path = path_string(err.path());

@@ -511,7 +511,8 @@ pub struct ProbeSpec {
     pub part: Option<String>,
 }
 
-/// A box `size` divided into `cells`, meshed with one element kind.
+/// A box `size` divided into `cells` (or a tensor grid `grid`), meshed with one element kind,
+/// without the cells inside the `voids`.
 #[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSpec {
@@ -520,13 +521,25 @@ pub struct MeshSpec {
     #[serde(with = "element_kind")]
     #[schemars(schema_with = "super::schema::element_kind")]
     pub element: ElementKind,
-    /// The box's edge lengths (m).
+    /// The box's edge lengths (m; required unless `grid` is given, which sets them).
+    #[serde(default)]
     #[schemars(extend("x-unit" = "m", "items" = {"type": "number", "exclusiveMinimum": 0}))]
     pub size: [f64; 3],
     /// Cells per direction (at least 1 each; a tetrahedral kind splits each cell into
-    /// `tets_per_cell` tetrahedra).
+    /// `tets_per_cell` tetrahedra; required unless `grid` is given, which sets them).
+    #[serde(default)]
     #[schemars(inner(range(min = 1)))]
     pub cells: [usize; 3],
+    /// The node planes per direction instead of a uniform division (m, strictly increasing, at
+    /// least two each), e.g. `[[-0.1, 0.0, 0.5, 1.0, 1.1], [-0.1, 0.0, 1.0, 1.1], [-0.1, 0.0,
+    /// 1.0]]`: thin walls next to large cells. Sets `size`, `cells` and `origin` (written back).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-unit" = "m"))]
+    pub grid: Option<[Vec<f64>; 3]>,
+    /// Boxes cut out of the mesh: the cells whose centre lies inside one are left out (a
+    /// tank's interior, a sleeve's bore), with the nodes no kept cell uses.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub voids: Vec<VoidSpec>,
     /// The box's corner with the smallest coordinates (m; default the origin).
     #[serde(default)]
     #[schemars(extend("x-unit" = "m"))]
@@ -540,6 +553,43 @@ pub struct MeshSpec {
     #[serde(default = "five")]
     #[schemars(extend("enum" = [5, 6]))]
     pub tets_per_cell: usize,
+}
+
+/// A box cut out of a mesh (`mesh.voids`).
+#[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VoidSpec {
+    /// The box's corner with the smallest coordinates (m).
+    #[schemars(extend("x-unit" = "m"))]
+    pub min: [f64; 3],
+    /// The box's corner with the largest coordinates (m).
+    #[schemars(extend("x-unit" = "m"))]
+    pub max: [f64; 3],
+}
+
+impl MeshSpec {
+    /// `size`, `cells` and `origin` from `grid` when one is given and they were left out (a
+    /// parsed scene has them: the build, the checks and the container's defaults read them).
+    pub fn resolve_grid(&mut self) {
+        let Some(g) = &self.grid else { return };
+        if g.iter().any(|l| l.len() < 2) {
+            return; // the validation names it
+        }
+        if self.cells == [0; 3] {
+            self.cells = std::array::from_fn(|d| g[d].len() - 1);
+        }
+        if self.size == [0.0; 3] {
+            self.size = std::array::from_fn(|d| g[d][g[d].len() - 1] - g[d][0]);
+        }
+        if self.origin == [0.0; 3] {
+            self.origin = std::array::from_fn(|d| g[d][0]);
+        }
+    }
+
+    /// The voids as `(min, max)` corners.
+    pub fn void_boxes(&self) -> Vec<([f64; 3], [f64; 3])> {
+        self.voids.iter().map(|v| (v.min, v.max)).collect()
+    }
 }
 
 /// `mesh.element` through [`ElementKind::from_name`], the one list of accepted names (with
@@ -583,6 +633,11 @@ pub struct PlaneSpec {
     /// coordinate held).
     #[serde(default, skip_serializing_if = "is_false")]
     pub free_normal_gradient: bool,
+    /// A clamp that moves: its nodes' positions follow `X + d(t)` (the gradients stay held),
+    /// e.g. `{ x = { harmonic = { amplitude = 0.01, omega = 6.0 } } }`, a base shaken along
+    /// X1 (default: held still).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
 }
 
 fn is_false(b: &bool) -> bool {

@@ -37,6 +37,19 @@ fn finite_opt(path: &str, v: &Option<[f64; 3]>) -> Result<()> {
 /// The mesh's box: finite origin, positive finite edge lengths, at least one cell each way and
 /// at most [`MAX_CELLS`] in all.
 fn mesh(pre: &str, m: &MeshSpec) -> Result<()> {
+    if let Some(g) = &m.grid {
+        grid(pre, m, g)?;
+    }
+    for (i, v) in m.voids.iter().enumerate() {
+        finite_all(&format!("{pre}mesh.voids[{i}].min"), &v.min)?;
+        finite_all(&format!("{pre}mesh.voids[{i}].max"), &v.max)?;
+        if let Some(d) = (0..3).find(|&d| v.max[d] <= v.min[d]) {
+            return Err(fail(
+                &format!("{pre}mesh.voids[{i}].max[{d}]"),
+                format!("must exceed min[{d}] = {}, got {}", v.min[d], v.max[d]),
+            ));
+        }
+    }
     for (i, x) in m.size.iter().enumerate() {
         // NaN fails `> 0.0` too
         if !(x.is_finite() && *x > 0.0) {
@@ -71,6 +84,51 @@ fn mesh(pre: &str, m: &MeshSpec) -> Result<()> {
         }
     }
     finite_all(&format!("{pre}mesh.origin"), &m.origin)
+}
+
+/// A grid's node planes: at least two per direction, finite, strictly increasing; `size`,
+/// `cells` and `origin` (set from it when left out) agree with it.
+fn grid(pre: &str, m: &MeshSpec, g: &[Vec<f64>; 3]) -> Result<()> {
+    for (d, l) in g.iter().enumerate() {
+        if l.len() < 2 {
+            return Err(fail(
+                &format!("{pre}mesh.grid[{d}]"),
+                format!("must hold at least two node planes, got {}", l.len()),
+            ));
+        }
+        finite_all(&format!("{pre}mesh.grid[{d}]"), l)?;
+        if let Some(k) = (1..l.len()).find(|&k| l[k] <= l[k - 1]) {
+            return Err(fail(
+                &format!("{pre}mesh.grid[{d}][{k}]"),
+                format!(
+                    "must exceed the plane before it ({}), got {}",
+                    l[k - 1],
+                    l[k]
+                ),
+            ));
+        }
+        let (n, size, origin) = (l.len() - 1, l[l.len() - 1] - l[0], l[0]);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        if m.cells[d] != n {
+            return Err(fail(
+                &format!("{pre}mesh.cells[{d}]"),
+                format!(
+                    "must be the grid's {n} cells (mesh.grid sets it: leave it out), got {}",
+                    m.cells[d]
+                ),
+            ));
+        }
+        if !close(m.size[d], size) || !close(m.origin[d], origin) {
+            return Err(fail(
+                &format!("{pre}mesh.size[{d}]"),
+                format!(
+                    "and origin[{d}] must be the grid's {size} and {origin} (mesh.grid sets them: leave them out), got {} and {}",
+                    m.size[d], m.origin[d]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The most cells a scene's box mesh may have: 10^7 bricks would need ~0.7 TB for their
@@ -524,7 +582,10 @@ pub(crate) fn from_json(text: &str) -> Result<Scene> {
     let de = &mut serde_json::Deserializer::from_str(text);
     let res: std::result::Result<Scene, _> = serde_path_to_error::deserialize(de);
     let err = match res {
-        Ok(s) => return Ok(s),
+        Ok(mut s) => {
+            s.resolve_grids();
+            return Ok(s);
+        }
         Err(e) => e,
     };
     let path = super::locate::path_string(err.path());

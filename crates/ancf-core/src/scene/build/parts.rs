@@ -61,6 +61,8 @@ pub(super) fn clamped_nodes(s: &Scene, model: &Model) -> Result<Vec<usize>> {
 /// `r_Xj`; a plane with `free_normal_gradient` leaves out `1 + axis`).
 pub(super) fn clamp_slots(s: &Scene, model: &Model, c: &mut Constraints) -> Result<()> {
     let mut slots: std::collections::BTreeMap<usize, [bool; 4]> = Default::default();
+    // the nodes of moving clamps: the first moving clamp through a node moves it
+    let mut moving: std::collections::BTreeMap<usize, usize> = Default::default();
     for (i, cl) in s.clamp.iter().enumerate() {
         let found = on_parts(model, |m| nodes_on_plane(m, cl.axis, cl.value))
             .map_err(|e| field(&format!("clamp[{i}]"), e))?;
@@ -73,6 +75,9 @@ pub(super) fn clamp_slots(s: &Scene, model: &Model, c: &mut Constraints) -> Resu
                 )));
             }
             for n in list {
+                if cl.motion.is_some() {
+                    moving.entry(n + model.node_offset(p)).or_insert(i);
+                }
                 let e = slots.entry(n + model.node_offset(p)).or_default();
                 for (k, slot) in e.iter_mut().enumerate().take(dpn / 3) {
                     *slot |= !(cl.free_normal_gradient && k == 1 + cl.axis);
@@ -84,8 +89,18 @@ pub(super) fn clamp_slots(s: &Scene, model: &Model, c: &mut Constraints) -> Resu
         let mut cp = Constraints::for_model(model, p);
         let (o, n) = (model.node_offset(p), part.mesh().n_nodes());
         for (&g, held) in slots.range(o..o + n) {
-            let list: Vec<usize> = (0..4).filter(|&k| held[k]).collect();
+            let motion = moving.get(&g).map(|&i| (i, &s.clamp[i]));
+            let list: Vec<usize> = (0..4)
+                .filter(|&k| held[k] && !(k == 0 && motion.is_some()))
+                .collect();
             cp.fix_node(g - o, &list).map_err(|e| field("clamp", e))?;
+            if let Some((i, cl)) = motion {
+                let d = cl.motion.as_ref().expect("moving").functions();
+                let x = part.mesh().nodes()[g - o];
+                let f = std::array::from_fn(|k| super::shifted(&d[k], x[k]));
+                cp.prescribe_node(g - o, f)
+                    .map_err(|e| field(&format!("clamp[{i}].motion"), e))?;
+            }
         }
         c.absorb(cp)?;
     }
@@ -172,6 +187,7 @@ pub(crate) fn ties(s: &Scene, model: &Model, c: &mut Constraints) -> Result<()> 
         let kind = match t.kind {
             TieKindSpec::Interface => TieKind::Interface,
             TieKindSpec::Full => TieKind::Full,
+            TieKindSpec::Slip => TieKind::Slip,
         };
         c.tie_parts(model, index(0)?, index(1)?, kind)
             .map_err(|e| field(&format!("tie[{k}]"), e))?;

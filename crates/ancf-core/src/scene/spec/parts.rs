@@ -22,6 +22,18 @@ pub struct PartView<'a> {
 }
 
 impl Scene {
+    /// Every mesh's `size`, `cells` and `origin` from its `grid` ([`MeshSpec::resolve_grid`]);
+    /// parsing calls it.
+    pub fn resolve_grids(&mut self) {
+        for m in self
+            .mesh
+            .iter_mut()
+            .chain(self.part.iter_mut().map(|p| &mut p.mesh))
+        {
+            m.resolve_grid();
+        }
+    }
+
     /// The scene's parts: the one of `[mesh]` and `[material]`, or the `[[part]]` list (an
     /// error naming what is missing, or that both forms were given).
     pub fn part_views(&self) -> Result<Vec<PartView<'_>>> {
@@ -114,6 +126,9 @@ pub enum TieKindSpec {
     Interface,
     /// Every nodal coordinate (positions and all gradients).
     Full,
+    /// The normal components only: a fluid slipping along a wall that deforms (the rigid
+    /// limit is the container's slip wall).
+    Slip,
 }
 
 /// A tie between two parts where they share faces (coincident nodes).
