@@ -339,3 +339,204 @@ def test_mixed_model_threads_give_identical_bits(tmp_path):
     assert all(one[k].tobytes() == two[k].tobytes() for k in one), [
         k for k in one if one[k].tobytes() != two[k].tobytes()
     ]
+
+
+# --- probes of every kind on a model of several parts (Model.probe) ----------------------------
+
+_PROBED_BAR = """
+[[part]]
+name = "soft"
+mesh = { element = "brick", size = [0.5, 0.1, 0.1], cells = [2, 1, 1] }
+[part.material]
+model = "saint_venant_kirchhoff"
+young_modulus = 1.0e6
+poisson_ratio = 0.0
+density = 1000.0
+
+[[part]]
+name = "stiff"
+mesh = { element = "brick", size = [0.5, 0.1, 0.1], cells = [2, 1, 1], origin = [0.5, 0.0, 0.0] }
+[part.material]
+model = "saint_venant_kirchhoff"
+young_modulus = 4.0e6
+poisson_ratio = 0.0
+density = 3000.0
+
+[[tie]]
+parts = ["soft", "stiff"]
+kind = "interface"
+
+[[clamp]]
+axis = 0
+value = 0.0
+
+[loads]
+gravity = [0.0, 0.0, -9.81]
+
+[dynamics]
+t_end = 0.01
+dt = 1e-3
+
+[output]
+vtu_every = 0
+
+[[probe]]
+name = "tip"
+kind = "position"
+point = [1.0, 0.05, 0.05]
+
+[[probe]]
+name = "s"
+kind = "strain"
+point = [0.8, 0.02, 0.07]
+
+[[probe]]
+name = "g"
+kind = "gradient_jump"
+point = [0.75, 0.05, 0.05]
+part = "stiff"
+
+[[probe]]
+name = "j"
+kind = "position"
+point = [0.5, 0.05, 0.05]
+part = "stiff"
+
+[[probe]]
+name = "c"
+kind = "mass_centre"
+"""
+
+
+def _probed_bar_model():
+    """The scene's model from Python: the same parts (meshes and materials)."""
+    svk = ancf.SaintVenantKirchhoff
+    return ancf.Model.from_parts(
+        [
+            ancf.Part(
+                ancf.Mesh.box((0.5, 0.1, 0.1), (2, 1, 1)), svk(1e6, 0.0, 1000.0), name="soft"
+            ),
+            ancf.Part(
+                ancf.Mesh.box((0.5, 0.1, 0.1), (2, 1, 1), "brick", (0.5, 0.0, 0.0)),
+                svk(4e6, 0.0, 3000.0),
+                name="stiff",
+            ),
+        ]
+    )
+
+
+def test_model_probe_reads_the_scene_probes_of_a_model_of_parts():
+    """Model.probe on the rows' states of a [[part]] scene run gives that run's probe columns
+    to the bit (the same core location and evaluation): a position in the part holding the
+    point, a strain, a gradient jump inside part "stiff", a point on the interface read in the
+    part named, the whole model's mass centre (its position half)."""
+    out = ancf.Scene.from_toml(_PROBED_BAR).run(states=True)
+    assert out["status"] == "finished"
+    states = out["states"]
+    model = _probed_bar_model()
+    assert states.shape == (len(out["t"]), model.n_dofs)
+    cases = [
+        ("tip", "position", (1.0, 0.05, 0.05), None, ("x", "y", "z")),
+        ("s", "strain", (0.8, 0.02, 0.07), None, ("E11", "E22", "E33")),
+        (
+            "g",
+            "gradient_jump",
+            (0.75, 0.05, 0.05),
+            "stiff",
+            [f"dF{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)],
+        ),
+        ("j", "position", (0.5, 0.05, 0.05), "stiff", ("x", "y", "z")),
+    ]
+    for name, kind, point, part, cols in cases:
+        got = model.probe(states, kind, point, part=part)
+        want = np.stack([out[f"{name}_{c}"] for c in cols], axis=1)
+        assert got.shape == want.shape, name
+        np.testing.assert_array_equal(got, want, err_msg=name)
+    got = model.probe(states, "mass_centre")
+    want = np.stack([out[f"c_{c}"] for c in "xyz"], axis=1)
+    np.testing.assert_array_equal(got[:, :3], want)
+    assert np.isnan(got[:, 3:]).all()  # no velocity given: its half is NaN
+    # the tip fell under gravity; the strain is not zero; the jump inside the stiff part is
+    # not zero either (no curvature conditions there), so the checks above compare something
+    assert out["tip_z"][-1] < 0.05 - 1e-8
+    assert np.abs(got[-1, :3] - (0.625, 0.05, 0.05)).max() > 0
+    assert np.abs(model.probe(states[-1], "gradient_jump", (0.75, 0.05, 0.05))).max() > 0
+
+
+def test_model_probe_kinds_against_theory():
+    """Under the homogeneous stretch x = diag(l) X + t with the translation velocity u on both
+    parts (exact for the bricks): position diag(l) X + t in either part, strains (l^2 - 1) / 2,
+    no gradient jump, velocity u, the mass centre diag(l) X_c + t with X_c the mass-weighted
+    centre of the parts (densities 1000 and 3000: X_c1 = 0.625) and velocity u; a fluid part's
+    J = l1 l2 l3 and penalty pressure -k (J - 1)."""
+    model = _probed_bar_model()
+    lam, t, u = np.array([1.1, 0.9, 1.2]), np.array([0.3, -0.2, 0.1]), np.array([1.0, 2.0, -3.0])
+    e = np.concatenate([model.part_mesh(p).reference_state() for p in model.parts])
+    nodes = e.reshape(-1, 12)
+    nodes[:, :3] = nodes[:, :3] * lam + t
+    for i in range(3):
+        nodes[:, 3 * (i + 1) : 3 * (i + 2)] *= lam  # the gradient columns r_Xi = l_i e_i
+    v = np.zeros_like(e).reshape(-1, 12)
+    v[:, :3] = u
+    v = v.ravel()
+    x = np.array([0.5, 0.05, 0.05])  # on the interface: in both parts
+    for part in ("soft", "stiff", None):
+        np.testing.assert_allclose(
+            model.probe(e, "position", x, part=part), lam * x + t, atol=1e-14
+        )
+    np.testing.assert_allclose(
+        model.probe(e, "strain", (0.3, 0.01, 0.09)), (lam**2 - 1) / 2, atol=1e-14
+    )
+    assert np.abs(model.probe(e, "gradient_jump", (0.25, 0.05, 0.05))).max() < 1e-14
+    np.testing.assert_allclose(model.probe(e, "velocity", x, velocity=v), u, atol=1e-14)
+    xc = np.array([0.625, 0.05, 0.05])
+    both = model.probe(np.stack([e, e]), "mass_centre", velocity=np.stack([v, v]))
+    assert both.shape == (2, 6)
+    np.testing.assert_allclose(both[1], np.concatenate([lam * xc + t, u]), atol=1e-13)
+    # a fluid part: J and the penalty pressure
+    k = 2e6
+    fluid = ancf.Model.from_parts(
+        [
+            ancf.Part(
+                ancf.Mesh.box((0.5, 0.1, 0.1), (1, 1, 1)),
+                ancf.NeoHookean(1e6, 0.3, 1000.0),
+                name="wall",
+            ),
+            ancf.Part(
+                ancf.Mesh.box((0.5, 0.1, 0.1), (1, 1, 1), "brick", (0.5, 0.0, 0.0)),
+                ancf.NewtonianFluid(1000.0, 1e-3, k),
+                name="water",
+            ),
+        ]
+    )
+    ef = np.concatenate([fluid.part_mesh(p).reference_state() for p in fluid.parts]).reshape(-1, 12)
+    for i in range(3):
+        ef[:, 3 * (i + 1) : 3 * (i + 2)] *= lam
+    ef[:, :3] *= lam
+    jp = fluid.probe(ef.ravel(), "pressure", (0.7, 0.05, 0.05))
+    np.testing.assert_allclose(jp, (lam.prod(), -k * (lam.prod() - 1)), rtol=1e-13)
+
+
+def test_model_probe_errors_name_the_argument():
+    model = _probed_bar_model()
+    e = np.concatenate([model.part_mesh(p).reference_state() for p in model.parts])
+    with pytest.raises(ancf.InputError, match=r"kind must be one of .*got \"stress\""):
+        model.probe(e, "stress", (0.1, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"kind: a \"body\" probe"):
+        model.probe(e, "body", (0.1, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"point: \[2\.0, 0\.05, 0\.05\] lies in no part"):
+        model.probe(e, "position", (2.0, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"part: the model has no part named \"x\""):
+        model.probe(e, "position", (0.1, 0.05, 0.05), part="x")
+    with pytest.raises(ancf.InputError, match=r"point"):
+        model.probe(e, "position", (0.9, 0.05, 0.05), part="soft")  # not in that part
+    with pytest.raises(ancf.InputError, match=r"velocity: required for a \"velocity\" probe"):
+        model.probe(e, "velocity", (0.1, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"e must have shape \(288,\) or \(k, 288\), got \[287\]"):
+        model.probe(e[:-1], "position", (0.1, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"velocity must have as many rows as e"):
+        model.probe(np.stack([e, e]), "velocity", (0.1, 0.05, 0.05), velocity=np.stack([e]))
+    with pytest.raises(ancf.InputError, match=r"pressure probe needs a fluid"):
+        model.probe(e, "pressure", (0.1, 0.05, 0.05))
+    with pytest.raises(ancf.InputError, match=r"point.*required"):
+        model.probe(e, "strain")

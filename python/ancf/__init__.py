@@ -263,6 +263,40 @@ class Model:
         """The :class:`Mesh` of ``part`` (a name or an index)."""
         return self._inner.part_mesh(part)
 
+    def probe(
+        self,
+        e,
+        kind: str = "position",
+        point=None,
+        *,
+        part=None,
+        velocity=None,
+        elements=None,
+        direction=None,
+    ) -> np.ndarray:
+        """A scene probe of any kind at the reference point ``point`` of ``part`` (a name or an
+        index; default the first part whose mesh holds the point), read at the state ``e``
+        (n_dofs,) or at every row of ``e`` (k, n_dofs), e.g. ``out["states"]`` of a run: the
+        values the scene's ``[[probe]]`` of that kind records, (n_values,) or (k, n_values).
+
+        kind : ``"position"`` (x y z), ``"velocity"`` (vx vy vz; needs ``velocity``),
+            ``"strain"`` (Green-Lagrange E11 E22 E33), ``"gradient_jump"`` (F_a - F_b across the
+            element face through the point, dF11 .. dF33 row-major; ``elements=(a, b)`` or a
+            ``direction`` across the face choose the pair), ``"mass_centre"`` (of the whole
+            model: x y z vx vy vz, the velocity half NaN without ``velocity``), ``"pressure"``
+            (J and the fluid's pressure p, on a ``NewtonianFluid`` part).
+        """
+        out = self._inner.probe(
+            e,
+            kind,
+            point,
+            part,
+            velocity,
+            None if elements is None else tuple(_ints(elements, "elements")),
+            direction,
+        )
+        return out[0] if np.ndim(e) == 1 else out
+
     @property
     def n_dofs(self) -> int:
         """Number of nodal coordinates."""

@@ -15,6 +15,7 @@ __all__ = [
     "_is_tetrahedral",
     "_cli_main",
     "_scene_schema",
+    "_rayon_inline",
     "Material",
     "SaintVenantKirchhoff",
     "NeoHookean",
@@ -45,6 +46,9 @@ def _cli_main(argv: list[str]) -> int:
 
 def _scene_schema() -> str:
     """The scene format's JSON Schema as JSON text (``ancf schema``'s output)."""
+
+def _rayon_inline() -> bool:
+    """Whether rayon's parallel loops run on the calling thread itself (one rayon thread)."""
 
 @final
 class Mesh:
@@ -223,6 +227,17 @@ class Model:
     def part_nodes(self, part: str | int) -> tuple[int, int]:
         """The part's global nodes (start, stop)."""
     def part_mesh(self, part: str | int) -> Mesh: ...
+    def probe(
+        self,
+        e: ArrayLike,
+        kind: str = "position",
+        point: ArrayLike | None = None,
+        part: str | int | None = None,
+        velocity: ArrayLike | None = None,
+        elements: tuple[int, int] | None = None,
+        direction: ArrayLike | None = None,
+    ) -> npt.NDArray[np.float64]:
+        """(k, n_values): the probe of ``kind`` at ``point`` of ``part`` at each state."""
     n_dofs: int
     volume: float
     n_quadrature_points: int

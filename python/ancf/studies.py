@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import copy
 import os
+import sys
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -169,11 +170,14 @@ def run_one(scene: dict, overrides: dict | None = None, series: bool = False) ->
 
 
 def _worker_name() -> str:
+    # a Dask worker has imported distributed; a sequence in this process need not pay for the
+    # import (0.5-1 s, once) just to learn that it is not on one
+    dist = sys.modules.get("distributed")
+    if dist is None:
+        return "local"
     try:
-        from distributed import get_worker
-
-        return str(get_worker().address)
-    except (ImportError, ValueError):
+        return str(dist.get_worker().address)
+    except (AttributeError, ValueError):
         return "local"
 
 

@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 #[pyfunction]
 #[pyo3(signature = (argv))]
 pub fn _cli_main(py: Python<'_>, argv: Vec<String>) -> i32 {
+    crate::run::inline_rayon();
     py.detach(|| ancf_cli::run_cli(argv))
 }
 

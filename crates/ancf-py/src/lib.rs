@@ -14,6 +14,7 @@ mod mesh;
 mod model;
 mod model_run;
 mod part;
+mod probe;
 mod run;
 mod scene;
 mod time_function;
@@ -37,6 +38,10 @@ fn _ancf(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_function(wrap_pyfunction!(cli::_cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(cli::_scene_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(run::_rayon_inline, m)?)?;
+    // the importing thread (usually the main one) runs rayon's loops itself when there is one
+    // rayon thread (run.rs `inline_rayon`); the run entry points do the same on their thread
+    run::inline_rayon();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // the names of the recorded series after `t` (the columns after the probes of probes.csv)
     m.add(

@@ -278,6 +278,34 @@ impl PyModel {
             inner: self.inner.part(p).mesh().clone(),
         })
     }
+    /// A probe of any scene kind (`position`, `velocity`, `strain`, `gradient_jump`,
+    /// `mass_centre`, `pressure`) at the reference point `point` of part `part` (a name or an
+    /// index; default the first part holding the point), read at the states `e` ((n,) or
+    /// (k, n)): a (k, n_values) array, the columns of the scene's probe (`x y z`, `vx vy vz`,
+    /// `E11 E22 E33`, `dF11 .. dF33`, `x y z vx vy vz`, `J p`). `velocity` (same shape as
+    /// `e`) for the velocity kinds; `elements` / `direction` choose a gradient jump's pair.
+    #[pyo3(signature = (e, kind = "position", point = None, part = None, velocity = None, elements = None, direction = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn probe<'py>(
+        &self,
+        py: Python<'py>,
+        e: &Bound<'py, PyAny>,
+        kind: &str,
+        point: Option<&Bound<'py, PyAny>>,
+        part: Option<&Bound<'py, PyAny>>,
+        velocity: Option<&Bound<'py, PyAny>>,
+        elements: Option<(i64, i64)>,
+        direction: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let args = crate::probe::ProbeArgs {
+            kind,
+            point,
+            part,
+            elements,
+            direction,
+        };
+        crate::probe::probe(py, &self.inner, e, velocity, args)
+    }
     /// Number of nodes of all parts.
     #[getter]
     fn n_nodes(&self) -> usize {
@@ -454,6 +482,7 @@ impl PyModel {
         #[pyo3(from_py_with = args::opt_int::states_every)] states_every: Option<i64>,
         linear_solver: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        crate::run::inline_rayon();
         let model = self.inner.clone();
         let n = model.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;

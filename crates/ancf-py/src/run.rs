@@ -15,11 +15,56 @@ use ancf_core::AncfError;
 use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::cell::RefCell;
 use std::sync::mpsc;
 use std::sync::Mutex;
 use std::time::Duration;
 
 use crate::error;
+
+thread_local! {
+    /// This thread's one-thread rayon pool (see [`inline_rayon`]); kept for the thread's life.
+    static INLINE_POOL: RefCell<Option<rayon::ThreadPool>> = const { RefCell::new(None) };
+}
+
+/// With one rayon thread (`RAYON_NUM_THREADS=1`, as a study's workers and its sequence run),
+/// make the calling thread the worker of a pool of its own, so the core's parallel loops run
+/// inline on it (issue 22 point 5). Without this a thread that is not a rayon worker hands
+/// every parallel loop to the global pool's one thread and sleeps until it is done: a
+/// futex wake-up and wait per loop (several per Newton iteration: each colour of the
+/// assembly, the energies), which cost most when the machine is otherwise idle (the woken
+/// thread's core has to be woken, on a VM a halted vCPU) and under load (the pool thread waits
+/// for a time slice). With more threads nothing changes (the global pool does the work).
+/// Once per thread; a no-op on a thread that is already a worker of some pool, and with
+/// `ANCF_INLINE_RAYON=0` in the environment (the hand-off kept, for `scripts/bench_study.py
+/// --ab`).
+pub fn inline_rayon() {
+    if rayon::current_thread_index().is_some()
+        || std::env::var_os("ANCF_INLINE_RAYON").is_some_and(|v| v == "0")
+        || rayon::current_num_threads() != 1
+    {
+        return;
+    }
+    INLINE_POOL.with(|p| {
+        let mut p = p.borrow_mut();
+        if p.is_none() {
+            // fails only if the thread is already in a pool (checked above): then leave it
+            *p = rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .use_current_thread()
+                .build()
+                .ok();
+        }
+    });
+}
+
+/// Whether rayon's parallel loops run on this thread itself ([`inline_rayon`] took effect, or
+/// the thread is a pool worker of one thread): `ancf._ancf._rayon_inline()`, for the test
+/// that the study's runs do not hand their loops to another thread.
+#[pyfunction]
+pub fn _rayon_inline() -> bool {
+    rayon::current_thread_index().is_some() && rayon::current_num_threads() == 1
+}
 
 /// Why a run stopped before its end.
 pub enum Stop {

@@ -272,6 +272,7 @@ impl PyScene {
         out_dir: Option<PathBuf>,
         resume: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
+        crate::run::inline_rayon();
         if resume {
             return self.resume(py, callback, states, progress, out_dir);
         }
