@@ -16,7 +16,8 @@ calling thread as rayon's one worker (the default, ``ancf._ancf._rayon_inline()`
 it (``ANCF_INLINE_RAYON=0``: every parallel loop handed to the global pool's thread, as before
 issue 22 point 5); prints the medians of the per-run time, of the context switches per run and
 of the caller thread's sleep per run (wall - CPU - run-queue wait, from
-/proc/thread-self/schedstat)."""
+/proc/thread-self/schedstat), then the time of one parallel loop after 500 us of serial work
+both ways (the hand-off's wake-up of the sleeping pool thread and back)."""
 
 from __future__ import annotations
 
@@ -81,6 +82,24 @@ def _sequence_only(t_end: float, n: int) -> None:
     print(json.dumps({"inline": ancf._ancf._rayon_inline(), "runs": per}))
 
 
+def _latency() -> None:
+    """One parallel loop (the strain energy of two bricks: rayon splits it) after 500 us of
+    serial work, as in a run's step (the pool's thread has fallen asleep by then): the
+    per-call times in us, as one JSON line (the --ab child)."""
+    mesh = ancf.Mesh.box((1.0, 0.1, 0.1), (2, 1, 1))
+    model = ancf.Model(mesh, ancf.SaintVenantKirchhoff(1e7, 0.3, 1000.0))
+    e = mesh.reference_state() + 1e-3
+    times = []
+    for _ in range(1000):
+        until = time.perf_counter() + 500e-6
+        while time.perf_counter() < until:
+            pass
+        t0 = time.perf_counter_ns()
+        model.strain_energy(e)
+        times.append((time.perf_counter_ns() - t0) / 1e3)
+    print(json.dumps({"inline": ancf._ancf._rayon_inline(), "us": times[50:]}))
+
+
 def _ab(rounds: int, t_end: float, n: int) -> None:
     """Interleaved rounds of the sequence with and without the inline pool."""
     results: dict[str, list] = {"inline": [], "hand-off": []}
@@ -111,6 +130,20 @@ def _ab(rounds: int, t_end: float, n: int) -> None:
     a = statistics.median(r["wall"] for r in results["hand-off"])
     b = statistics.median(r["wall"] for r in results["inline"])
     print(f"hand-off / inline per run: {a / b:.2f}")
+    for label, flag in (("inline", "1"), ("hand-off", "0")):
+        env = {**os.environ, "RAYON_NUM_THREADS": "1", "ANCF_INLINE_RAYON": flag}
+        out = subprocess.run(
+            [sys.executable, __file__, "--latency"],
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+        us = json.loads(out.strip().splitlines()[-1])["us"]
+        print(
+            f"{label:8s}: one parallel loop after 500 us of serial work: median "
+            f"{statistics.median(us):.1f} us, mean {statistics.fmean(us):.1f} us"
+        )
 
 
 def main() -> None:
@@ -119,11 +152,14 @@ def main() -> None:
     p.add_argument("--runs", type=int, default=8, choices=range(1, 9))
     p.add_argument("--ab", type=int, default=0, metavar="ROUNDS")
     p.add_argument("--sequence-only", action="store_true", help=argparse.SUPPRESS)
+    p.add_argument("--latency", action="store_true", help=argparse.SUPPRESS)
     a = p.parse_args()
     if os.environ.get("RAYON_NUM_THREADS") != "1":
         raise SystemExit("run with RAYON_NUM_THREADS=1 (the sequence on one thread)")
     if a.sequence_only:
         return _sequence_only(a.t_end, a.runs)
+    if a.latency:
+        return _latency()
     if a.ab:
         return _ab(a.ab, a.t_end, a.runs)
     runs = _runs(a.t_end, a.runs)
