@@ -532,7 +532,9 @@ def test_model_probe_errors_name_the_argument():
         model.probe(e, "position", (0.9, 0.05, 0.05), part="soft")  # not in that part
     with pytest.raises(ancf.InputError, match=r"velocity: required for a \"velocity\" probe"):
         model.probe(e, "velocity", (0.1, 0.05, 0.05))
-    with pytest.raises(ancf.InputError, match=r"e must have shape \(288,\) or \(k, 288\), got \[287\]"):
+    with pytest.raises(
+        ancf.InputError, match=r"e must have shape \(288,\) or \(k, 288\), got \[287\]"
+    ):
         model.probe(e[:-1], "position", (0.1, 0.05, 0.05))
     with pytest.raises(ancf.InputError, match=r"velocity must have as many rows as e"):
         model.probe(np.stack([e, e]), "velocity", (0.1, 0.05, 0.05), velocity=np.stack([e]))
@@ -540,3 +542,95 @@ def test_model_probe_errors_name_the_argument():
         model.probe(e, "pressure", (0.1, 0.05, 0.05))
     with pytest.raises(ancf.InputError, match=r"point.*required"):
         model.probe(e, "strain")
+
+
+# --- a rigid body joined to a part (Model.simulate(bodies=..., joints=...)) --------------------
+
+_BODY = """
+[[body]]
+name = "ball"
+mass = 0.5
+inertia = [2.0e-3, 2.5e-3, 3.0e-3]
+position = [1.1, 0.05, 0.0]
+
+[[joint]]
+kind = "spherical"
+body = "ball"
+to = "stiff"
+point = [1.0, 0.05, 0.05]
+"""
+
+
+def test_body_joined_to_a_part_is_the_scenes():
+    """A ball (mass 0.5 kg, off the bar's axis) on a spherical joint to the tip of part
+    "stiff" of the tied, clamped bar under gravity: Model.simulate with ancf.Body / ancf.Joint
+    follows the [[part]] + [[body]] + [[joint]] scene run to the bit (the same core system and
+    elimination): the states (the model's coordinates and the body's 12) at every step; the
+    joint holds (the body point and the tip coincide)."""
+    text = _PROBED_BAR.replace("t_end = 0.01", "t_end = 0.02\nrho_inf = 0.8\ntolerance = 1e-12")
+    out = ancf.Scene.from_toml(text + _BODY).run(states=True)
+    assert out["status"] == "finished"
+    model = _probed_bar_model()
+    c = ancf.Constraints.for_model(model)
+    c.tie(model, "soft", "stiff")
+    root = [model.part_nodes("soft")[n] for n in model.part_mesh("soft").nodes_on_plane(0, 0.0)]
+    ball = ancf.Body(0.5, (2e-3, 2.5e-3, 3e-3), (1.1, 0.05, 0.0), name="ball")
+    tip = (1.0, 0.05, 0.05)
+    py = model.simulate(
+        0.02,
+        1e-3,
+        clamped_nodes=root,
+        constraints=c,
+        gravity=(0.0, 0.0, -9.81),
+        rho_inf=0.8,
+        tolerance=1e-12,
+        bodies=[ball],
+        joints=[ancf.Joint("spherical", ball, tip, part="stiff")],
+        states_every=1,
+        probes=[tip],
+    )
+    assert py["status"] == "finished"
+    n = model.n_dofs
+    assert py["state"].shape == out["state"].shape == (n + 12,)
+    # the scene's rows are the Python run's steps (same times)
+    rows = np.searchsorted(py["states_t"], out["t"])
+    np.testing.assert_allclose(py["states_t"][rows], out["t"], rtol=0, atol=1e-15)
+    # the same rows in the same order (constraints, clamps, then the joint): to the bit
+    np.testing.assert_array_equal(py["states"][rows], out["states"])
+    # it moved: the ball fell and the tip with it
+    body = py["state"][n:]
+    assert body[2] < -1e-5, body[:3]
+    # the joint: the body point s = R^T (x - p) at the tip's position
+    s = ball.orientation.T @ (np.asarray(tip) - ball.position)
+    u = body[3:].reshape(3, 3)  # rows u1, u2, u3 (the body axes in world coordinates)
+    joint = body[:3] + s @ u
+    np.testing.assert_allclose(joint, py["probes"][-1, 0], rtol=0, atol=1e-10)
+    np.testing.assert_array_equal(py["probes"][rows, 0, 2], out["tip_z"])
+
+
+def test_body_and_joint_errors_name_the_argument():
+    model = _probed_bar_model()
+    ball = ancf.Body(0.5, (1e-3, 1e-3, 1e-3), (1.1, 0.05, 0.05))
+    run = lambda joints, bodies=(ball,): model.simulate(  # noqa: E731
+        1e-3, 1e-3, bodies=list(bodies), joints=joints
+    )
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.kind must be \"spherical\""):
+        run([ancf.Joint("hinge", 0, (1.0, 0.05, 0.05))])
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.part: the model has no part named"):
+        run([ancf.Joint("spherical", 0, (1.0, 0.05, 0.05), part="nope")])
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.body: body 3 does not exist"):
+        run([ancf.Joint("spherical", 3, (1.0, 0.05, 0.05), part=1)])
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.point"):
+        run([ancf.Joint("spherical", 0, (3.0, 0.05, 0.05), part="stiff")])
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.axis: required"):
+        run([ancf.Joint("revolute", 0, (1.0, 0.05, 0.05))])
+    with pytest.raises(ancf.InputError, match=r"joints\[0\]\.part: a \"fixed\" joint"):
+        run([ancf.Joint("fixed", 0, part=0)])
+    with pytest.raises(ancf.InputError, match=r"joints: joints need bodies"):
+        run([ancf.Joint("fixed", 0)], bodies=())
+    with pytest.raises(ancf.InputError, match=r"bodies.*mass"):
+        model.simulate(1e-3, 1e-3, bodies=[ancf.Body(-1.0, (1, 1, 1), (0, 0, 0))])
+    with pytest.raises(ancf.InputError, match=r"inertia must have shape"):
+        ancf.Body(1.0, (1, 1), (0, 0, 0))
+    with pytest.raises(TypeError, match=r"joints\[0\] must be an ancf.Joint"):
+        model.simulate(1e-3, 1e-3, bodies=[ball], joints=["spherical"])

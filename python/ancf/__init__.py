@@ -30,6 +30,8 @@ __all__ = [
     "Mesh",
     "Model",
     "Part",
+    "Body",
+    "Joint",
     "Constraints",
     "Reduction",
     "TimeFunction",
@@ -163,6 +165,93 @@ class Part:
 
     def __repr__(self) -> str:
         return f"Part({self.mesh!r}, {self.material!r}, name={self.name!r})"
+
+
+class Body:
+    """A rigid body for :meth:`Model.simulate` (``bodies=[...]``), as a scene's ``[[body]]``:
+    ``mass`` (kg), ``inertia`` about its centre of mass in its axes (kg m^2: the principal
+    moments (3,) or the tensor (3, 3)), ``position`` of the centre (3,) and ``orientation``
+    (3, 3) whose columns are the body axes in world coordinates (default the identity). It
+    starts at rest; the run's state holds its 12 natural coordinates ``[r, u1, u2, u3]`` after
+    the model's (``out["state"][model.n_dofs + 12 * i:][:12]``)."""
+
+    def __init__(self, mass: float, inertia, position, orientation=None, *, name: str = ""):
+        self.mass = float(mass)
+        i = np.asarray(inertia, dtype=float)
+        if i.shape == (3,):
+            i = np.diag(i)
+        if i.shape != (3, 3):
+            raise InputError(
+                f"invalid input: inertia must have shape (3,) or (3, 3), got {i.shape}"
+            )
+        self.inertia = i
+        self.position = np.asarray(position, dtype=float)
+        if self.position.shape != (3,):
+            raise InputError(
+                f"invalid input: position must have shape (3,), got {self.position.shape}"
+            )
+        r = np.eye(3) if orientation is None else np.asarray(orientation, dtype=float)
+        if r.shape != (3, 3):
+            raise InputError(f"invalid input: orientation must have shape (3, 3), got {r.shape}")
+        self.orientation = r
+        self.name = name
+
+    def _arg(self) -> tuple:
+        return (
+            self.mass,
+            tuple(self.inertia.ravel()),
+            tuple(self.position),
+            tuple(self.orientation.ravel()),
+        )
+
+    def __repr__(self) -> str:
+        return f"Body({self.name or '?'}, mass={self.mass}, position={self.position.tolist()})"
+
+
+class Joint:
+    """A joint of a :class:`Body` for :meth:`Model.simulate` (``joints=[...]``), as a scene's
+    ``[[joint]]``: ``Joint("spherical", body, point, part="stiff")`` joins the body's point at
+    the world point ``point`` (t = 0) to the material point ``point`` of that part (a name or
+    an index; three linear rows, eliminated with the constraints); without ``part`` the body
+    point is held at ``point`` (a ball joint to the ground). ``Joint("revolute", body, point,
+    axis=...)``: about a ground axis through ``point``; ``Joint("fixed", body)``: welded to the
+    ground. ``body`` is the :class:`Body` (one of ``bodies``) or its index."""
+
+    def __init__(self, kind: str, body, point=None, *, part=None, axis=None):
+        self.kind, self.body, self.point, self.part, self.axis = kind, body, point, part, axis
+
+    def _arg(self, model, bodies: list, k: int) -> tuple:
+        b = self.body
+        if isinstance(b, Body):
+            found = [i for i, x in enumerate(bodies) if x is b]
+            if not found:
+                raise InputError(f"invalid input: joints[{k}].body: {b!r} is not one of bodies")
+            b = found[0]
+        else:
+            b = _int(b, f"joints[{k}].body")
+        part = self.part
+        if isinstance(part, str):
+            if part not in model.parts:
+                raise InputError(
+                    f"invalid input: joints[{k}].part: the model has no part named {part!r} "
+                    f"(its parts: {', '.join(map(repr, model.parts))})"
+                )
+            part = model.parts.index(part)
+        elif part is not None:
+            part = _int(part, f"joints[{k}].part")
+
+        def vec(v, what):
+            if v is None:
+                return None
+            a = np.asarray(v, dtype=float)
+            if a.shape != (3,):
+                raise InputError(f"invalid input: joints[{k}].{what} must have shape (3,)")
+            return tuple(a)
+
+        return (str(self.kind), b, part, vec(self.point, "point"), vec(self.axis, "axis"))
+
+    def __repr__(self) -> str:
+        return f"Joint({self.kind!r}, {self.body!r}, {self.point!r}, part={self.part!r})"
 
 
 class Model:
@@ -429,6 +518,8 @@ class Model:
         progress: bool = False,
         states_every: int | None = None,
         linear_solver: str | None = None,
+        bodies=None,
+        joints=None,
     ) -> dict:
         """Implicit generalized-alpha dynamics (second order; rho_inf = 1 conserves energy,
         smaller values damp high frequencies) in the reduced coordinates of the constraints.
@@ -459,6 +550,11 @@ class Model:
         sparse Cholesky / LU below 5000 reduced unknowns, preconditioned CG / BiCGStab above),
         ``"direct"`` or ``"iterative"``; the summary reports ``linear_solver`` and
         ``linear_iterations`` (Krylov iterations over the run).
+
+        ``bodies`` (:class:`Body` s) and ``joints`` (:class:`Joint` s) add rigid bodies, joined
+        to parts or to the ground, as a scene's ``[[body]]`` and ``[[joint]]`` (the integration
+        of the augmented system); ``state`` and ``states`` then hold 12 coordinates per body
+        after the model's.
         """
         close = None
         if progress:
@@ -480,6 +576,8 @@ class Model:
                 callback,
                 states_every,
                 linear_solver,
+                bodies=bodies,
+                joints=joints,
             )
         finally:
             if close is not None:
@@ -502,9 +600,20 @@ class Model:
         callback,
         states_every,
         linear_solver=None,
+        bodies=None,
+        joints=None,
     ) -> dict:
         if callback is not None and not callable(callback):
             raise TypeError(f"callback must be callable, got {callback!r}")
+        bodies = list(bodies or [])
+        for i, b in enumerate(bodies):
+            if not isinstance(b, Body):
+                raise TypeError(f"bodies[{i}] must be an ancf.Body, got {type(b).__name__}")
+        joint_args = []
+        for k, j in enumerate(joints or []):
+            if not isinstance(j, Joint):
+                raise TypeError(f"joints[{k}] must be an ancf.Joint, got {type(j).__name__}")
+            joint_args.append(j._arg(self, bodies, k))
         return self._inner.simulate(
             t_end,
             dt,
@@ -521,6 +630,8 @@ class Model:
             callback=callback,
             states_every=_optional(lambda v: _int(v, "states_every"), states_every),
             linear_solver=linear_solver,
+            bodies=[b._arg() for b in bodies] or None,
+            joints=joint_args or None,
         )
 
     def __repr__(self) -> str:

@@ -259,9 +259,30 @@ class Model:
         callback: _StepCallback | None = None,
         states_every: int | None = None,
         linear_solver: str | None = None,
+        bodies: Sequence[
+            tuple[
+                float,
+                tuple[float, float, float, float, float, float, float, float, float],
+                tuple[float, float, float],
+                tuple[float, float, float, float, float, float, float, float, float],
+            ]
+        ]
+        | None = None,
+        joints: Sequence[
+            tuple[
+                str,
+                int,
+                int | None,
+                tuple[float, float, float] | None,
+                tuple[float, float, float] | None,
+            ]
+        ]
+        | None = None,
     ) -> dict[str, Any]:
         """Settings left None take the core's DynamicOptions defaults. See ``ancf.Model.simulate``
-        for the result keys, the callback and Ctrl-C."""
+        for the result keys, the callback and Ctrl-C. ``bodies``: (mass, inertia row-major,
+        position, orientation row-major) each; ``joints``: (kind, body, part or None, point,
+        axis) each (``ancf.Body`` / ``ancf.Joint`` build them)."""
     def mass_matrix_csc(self) -> tuple[Any, list[int], list[int], tuple[int, int]]: ...
     def tangent_stiffness_csc(
         self, e: ArrayLike

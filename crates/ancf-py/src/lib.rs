@@ -4,6 +4,7 @@
 //! calls the core, and converts back; the core checks ranges and values. One module per class
 //! group; the public surface is `python/ancf/__init__.py` (file import in `python/ancf/io.py`).
 
+mod bodies;
 mod cli;
 mod constraints;
 mod convert;

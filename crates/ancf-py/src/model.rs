@@ -459,8 +459,8 @@ impl PyModel {
     /// "stopped"). Ctrl-C raises `ancf.RunInterrupted` with the result so far as `.partial`.
     /// Settings left None take `DynamicOptions::default()`.
     #[pyo3(
-        signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None, linear_solver = None),
-        text_signature = "(self, /, t_end, dt, clamped_nodes=(), constraints=None, initial_state=None, initial_velocity=None, gravity=None, rho_inf=None, probes=None, forces=None, max_iterations=None, tolerance=None, callback=None, states_every=None, linear_solver=None)"
+        signature = (t_end, dt, clamped_nodes = Vec::new(), constraints = None, initial_state = None, initial_velocity = None, gravity = None, rho_inf = None, probes = None, forces = None, max_iterations = None, tolerance = None, callback = None, states_every = None, linear_solver = None, bodies = None, joints = None),
+        text_signature = "(self, /, t_end, dt, clamped_nodes=(), constraints=None, initial_state=None, initial_velocity=None, gravity=None, rho_inf=None, probes=None, forces=None, max_iterations=None, tolerance=None, callback=None, states_every=None, linear_solver=None, bodies=None, joints=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
@@ -481,23 +481,41 @@ impl PyModel {
         callback: Option<Py<PyAny>>,
         #[pyo3(from_py_with = args::opt_int::states_every)] states_every: Option<i64>,
         linear_solver: Option<&str>,
+        bodies: Option<Vec<crate::bodies::BodyArg>>,
+        joints: Option<Vec<crate::bodies::JointArg>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         crate::run::inline_rayon();
         let model = self.inner.clone();
         let n = model.n_dofs();
         let clamped = indices(py, &clamped_nodes, "clamped_nodes: clamped node")?;
-        let red = self
-            .with_clamps(py, constraints, &clamped)?
-            .reduce()
-            .py(py)?;
-        let e0 = match initial_state {
+        let cons = self.with_clamps(py, constraints, &clamped)?;
+        let (bodies, joints) = (bodies.unwrap_or_default(), joints.unwrap_or_default());
+        if bodies.is_empty() && !joints.is_empty() {
+            return Err(input_error(py, "joints: joints need bodies".into()));
+        }
+        // with bodies: the joints' rows after the constraints', one elimination of all
+        let (system, red) = if bodies.is_empty() {
+            (None, cons.reduce().py(py)?)
+        } else {
+            let (sys, rows) = crate::bodies::system(py, &model, &bodies, &joints)?;
+            let mut all = cons.rows().to_vec();
+            all.extend(rows);
+            let red = ancf_core::Reduction::new(sys.n_full(), &all, 1e-10).py(py)?;
+            (Some(sys), red)
+        };
+        let mut e0 = match initial_state {
             Some(e) => vector(py, e, "initial_state", n)?,
             None => model.reference_state().to_vec(),
         };
-        let v0 = match initial_velocity {
+        let mut v0 = match initial_velocity {
             Some(v) => vector(py, v, "initial_velocity", n)?,
             None => vec![0.0; n],
         };
+        if let Some(sys) = &system {
+            // the bodies at their given poses, at rest
+            e0.extend_from_slice(&sys.initial_state()[n..]);
+            v0.resize(sys.n_full(), 0.0);
+        }
         let points = match probes {
             Some(p) => points(py, p, "probes")?,
             None => Vec::new(),
@@ -542,7 +560,8 @@ impl PyModel {
         let watch = Watch::new(callback);
         // the run every front end shares (ancf_core::scene::problem): its rows are the probes'
         // positions, then the recorded values (TRAILING_COLUMNS)
-        let problem = Problem::flexible(&model, red, e0, v0, located, opts);
+        let mut problem = Problem::flexible(&model, red, e0, v0, located, opts);
+        problem.run.system = system;
         let outcome = py.detach(|| {
             problem.run(
                 &mut |row| {
