@@ -21,6 +21,11 @@ pub(crate) type BodyArg = (f64, [f64; 9], [f64; 3], [f64; 9]);
 /// joint to that part's material point; None: to the ground), world point, axis (revolute).
 pub(crate) type JointArg = (String, i64, Option<i64>, Option<[f64; 3]>, Option<[f64; 3]>);
 
+/// `i` as an index below `n`.
+fn below(i: i64, n: usize) -> Option<usize> {
+    usize::try_from(i).ok().filter(|&k| k < n)
+}
+
 fn m3(v: &[f64; 9]) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| v[3 * i + j])
 }
@@ -49,18 +54,13 @@ pub(crate) fn system<'m>(
     let mut rows = Vec::new();
     for (k, (kind, body, part, point, axis)) in joints.iter().enumerate() {
         let what = format!("joints[{k}]");
-        let b = usize::try_from(*body)
-            .ok()
-            .filter(|&b| b < bodies.len())
-            .ok_or_else(|| {
-                input_error(
-                    py,
-                    format!(
-                        "{what}.body: body {body} does not exist ({} bodies)",
-                        bodies.len()
-                    ),
-                )
-            })?;
+        let b = below(*body, bodies.len()).ok_or_else(|| {
+            let n = bodies.len();
+            input_error(
+                py,
+                format!("{what}.body: body {body} does not exist ({n} bodies)"),
+            )
+        })?;
         let (position, orientation) = (Vector3::from(bodies[b].2), m3(&bodies[b].3));
         let local = |x: [f64; 3]| -> [f64; 3] {
             (orientation.transpose() * (Vector3::from(x) - position)).into()
@@ -73,18 +73,13 @@ pub(crate) fn system<'m>(
         let ctx = |e| named(&what, e);
         let new = match (kind.as_str(), part) {
             ("spherical", Some(p)) => {
-                let p = usize::try_from(*p)
-                    .ok()
-                    .filter(|&p| p < model.n_parts())
-                    .ok_or_else(|| {
-                        input_error(
-                            py,
-                            format!(
-                                "{what}.part: part {p} does not exist (the model has {} parts)",
-                                model.n_parts()
-                            ),
-                        )
-                    })?;
+                let p = below(*p, model.n_parts()).ok_or_else(|| {
+                    let n = model.n_parts();
+                    input_error(
+                        py,
+                        format!("{what}.part: part {p} does not exist ({n} parts)"),
+                    )
+                })?;
                 let x = need_point()?;
                 let (el, _) = model
                     .part(p)
