@@ -101,6 +101,11 @@ pub struct AlphaState {
     /// The direct solver of a symmetric matrix switched from Cholesky to LU (a matrix was not
     /// positive definite): LU from the start on resume.
     pub general_lu: bool,
+    /// The Newton policy's contraction rate of a freshly factorized iteration matrix (what its
+    /// next refactorization decision assumes; None: the policy's prior). A file without it
+    /// reads as None.
+    #[serde(default)]
+    pub fresh_rate: Option<f64>,
 }
 
 /// The central-difference scheme between two steps.

@@ -164,6 +164,15 @@ impl LinearSolver {
         matches!(self, Self::Direct(lu) if !lu.is_cholesky())
     }
 
+    /// The direct solver's factor entries ([`SparseLu::factor_entries`]); None for Krylov or
+    /// where unknown.
+    pub fn factor_entries(&self) -> Option<usize> {
+        match self {
+            Self::Direct(lu) => lu.factor_entries(),
+            Self::Krylov(_) => None,
+        }
+    }
+
     /// "direct" or "iterative".
     pub fn name(&self) -> &'static str {
         match self {

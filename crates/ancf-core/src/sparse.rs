@@ -499,6 +499,17 @@ impl SparseLu {
         matches!(self.kind, LuKind::Cholesky { .. })
     }
 
+    /// The stored entries of the factor, where the analysis knows them: `L` of the sparse
+    /// Cholesky (supernodal, with its padding), `n^2` for the dense LU; None for the sparse LU
+    /// (its fill is known only after the pivoting). For cost models (the Newton policy).
+    pub fn factor_entries(&self) -> Option<usize> {
+        match &self.kind {
+            LuKind::Cholesky { symbolic, .. } => Some(symbolic.len_val()),
+            LuKind::Dense { .. } => Some(self.n * self.n),
+            LuKind::Sparse { .. } => None,
+        }
+    }
+
     /// The dense path: n <= 300 or more than 20% of the entries stored.
     fn is_dense(pattern: &CscMatrix) -> bool {
         let n = pattern.nrows;

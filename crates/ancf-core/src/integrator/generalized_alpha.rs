@@ -15,8 +15,13 @@
 //!
 //! - **Consistent start**: the accelerations (and multipliers) are solved at t = 0 (`[[M, G^T],
 //!   [G, 0]] [q''; lambda] = [-f; -gamma]`): starting from zero leaves a first-order error.
-//! - **Modified Newton**: the factorized iteration matrix is kept across iterations and steps while
-//!   each correction shrinks at least by half; it is rebuilt when it does not, or the step changes.
+//! - **Modified Newton with a cost policy** ([`NewtonPolicy`]): the factorized iteration matrix
+//!   is kept across iterations and steps while finishing with it is predicted to cost less than a
+//!   fresh one (from the observed contraction rate `theta = |d_k| / |d_k-1|` and a deterministic
+//!   cost model of a residual, a solve, an assembly and a factorization, as SUNDIALS' CVODE and
+//!   IDA decide); it is rebuilt when it is not, when it stops contracting, or the step changes.
+//!   Newton stops when the estimated error of the iterate, `c_K |d_k| max(1, theta / (1 -
+//!   theta))`, is below the tolerance.
 //! - **Step rejection**: a step whose Newton fails is retried with half the step (down to
 //!   `min_dt`, then an error naming the time and the cause); the step grows back after success.
 //! - **Time**: full steps land on the grid `t = k dt` (snapped, not an accumulated sum), the
@@ -65,6 +70,11 @@ struct Jacobian {
     general_lu: bool,
     factorizations: usize,
     timings: Timings,
+    /// The contraction rate a freshly factorized matrix showed last (None: not yet observed;
+    /// kept in the checkpoint, so a resumed run decides as the uninterrupted one).
+    fresh_rate: Option<f64>,
+    /// The cost model, from the first matrix's pattern and factor.
+    costs: Option<CostModel>,
 }
 
 impl Jacobian {
@@ -75,6 +85,118 @@ impl Jacobian {
         } else {
             structure
         }
+    }
+}
+
+/// What the Newton policy weighs, in one unit (about nanoseconds of one core of the 2 GHz
+/// AVX-512 Xeon it was calibrated on; only the ratio matters): an iteration (a residual and a
+/// solve) and a fresh iteration matrix (assembly and factorization). Estimated from counts,
+/// never from measured times: the decisions, and so the iterates, must be the same for any
+/// thread count, machine load and on a resumed run (bitwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostModel {
+    /// A residual and a solve with the factorized matrix.
+    pub iteration: f64,
+    /// An assembly of the iteration matrix and its factorization.
+    pub refresh: f64,
+}
+
+impl CostModel {
+    /// Work per stored entry of the iteration matrix for a residual (the element forces scale
+    /// with the element blocks the pattern holds).
+    const RESIDUAL_PER_ENTRY: f64 = 3.0;
+    /// Work per stored entry for an assembly (the element tangents: about 35 residuals).
+    const ASSEMBLY_PER_ENTRY: f64 = 100.0;
+    /// Work per factor entry for a solve (a multiply-add each way, memory bound).
+    const SOLVE_PER_FACTOR_ENTRY: f64 = 2.0;
+    /// Work per flop of the factorization (dense kernels: fast).
+    const FACTOR_PER_FLOP: f64 = 0.1;
+
+    /// The model of an `n` x `n` iteration matrix with `nnz` stored entries whose factor has
+    /// `factor` entries (None: the sparse LU or Krylov, taken as 8 `nnz`). The factorization's
+    /// flops are taken as `factor^2 / n` (exact for columns of equal count, a lower bound
+    /// otherwise).
+    pub fn new(n: usize, nnz: usize, factor: Option<usize>) -> Self {
+        let (n, nnz) = (n.max(1) as f64, nnz as f64);
+        let factor = factor.map_or(8.0 * nnz, |f| f as f64);
+        Self {
+            iteration: Self::RESIDUAL_PER_ENTRY * nnz + Self::SOLVE_PER_FACTOR_ENTRY * factor,
+            refresh: Self::ASSEMBLY_PER_ENTRY * nnz + Self::FACTOR_PER_FLOP * factor * factor / n,
+        }
+    }
+}
+
+/// The decisions of modified Newton (SUNDIALS-like): when to rebuild the iteration matrix and
+/// when to stop, from the contraction rate `theta = |d_k| / |d_k-1|` of the corrections on one
+/// matrix and a [`CostModel`].
+#[derive(Debug, Clone, Copy)]
+pub struct NewtonPolicy {
+    /// The costs weighed.
+    pub costs: CostModel,
+    /// The contraction rate a fresh matrix is expected to reach.
+    pub fresh_rate: f64,
+}
+
+impl NewtonPolicy {
+    /// A matrix whose corrections shrink slower than this is rebuilt (it needs 22 iterations
+    /// per decade).
+    pub const RATE_MAX: f64 = 0.9;
+    /// What a fresh matrix is expected to reach before one was observed.
+    pub const FRESH_RATE_PRIOR: f64 = 0.1;
+    /// The relative change of `c_K` a factorized matrix is kept across. The steps of a run on
+    /// the grid `t = k dt` differ in their last bits (`k dt - (k - 1) dt`: 472 of 1000 steps
+    /// change at dt = 5e-3), which an exact comparison took for a new step size: a
+    /// refactorization every other step. A change by `delta` moves the matrix `M + c_K K` by
+    /// at most `delta` relative, i.e. adds at most about `delta` to the contraction rate, which
+    /// the rate test watches anyway; halved or doubled steps (rejections) still refactorize.
+    pub const CK_CHANGE_MAX: f64 = 0.1;
+
+    /// Whether a matrix assembled with `c_K = old` serves a step with `c_K = new`.
+    pub fn same_matrix(old: f64, new: f64) -> bool {
+        (new / old - 1.0).abs() <= Self::CK_CHANGE_MAX
+    }
+
+    /// Iterations for corrections from `from` down to `to` at the rate `rate` (< 1).
+    pub fn iterations(rate: f64, from: f64, to: f64) -> f64 {
+        if from <= to {
+            0.0
+        } else {
+            ((to / from).ln() / rate.max(1e-12).ln()).ceil()
+        }
+    }
+
+    /// The estimated error of the iterate after the correction of size `d` (in the stopping
+    /// test's units) at the rate `theta` (None: the first correction on its matrix):
+    /// `d max(1, theta / (1 - theta))`, the geometric series of the corrections still to come,
+    /// and never less than the correction itself (the plain test of a fresh matrix's
+    /// quadratic convergence).
+    pub fn error_estimate(d: f64, theta: Option<f64>) -> f64 {
+        match theta {
+            Some(th) if th < 1.0 => d * (th / (1.0 - th)).max(1.0),
+            Some(_) => f64::INFINITY,
+            None => d,
+        }
+    }
+
+    /// Whether to rebuild the matrix for the next iteration, after a correction of size `d`
+    /// (the test's units) at the rate `theta` on the current matrix, with `left` iterations
+    /// left in the step and `target` the tolerance: when the corrections stopped contracting
+    /// (theta >= [`NewtonPolicy::RATE_MAX`]), when the stale matrix would not finish within
+    /// `left`, or when finishing with it costs more than a fresh matrix and its iterations (its
+    /// first correction the remaining error `d theta / (1 - theta)`, then at `fresh_rate`).
+    pub fn refresh(&self, d: f64, theta: Option<f64>, left: usize, target: f64) -> bool {
+        let Some(th) = theta else {
+            return false;
+        };
+        if th >= Self::RATE_MAX {
+            return true;
+        }
+        let stale = Self::iterations(th, d, target);
+        if stale > left as f64 {
+            return true;
+        }
+        let fresh = 1.0 + Self::iterations(self.fresh_rate, d * th / (1.0 - th), target);
+        stale * self.costs.iteration > self.costs.refresh + fresh * self.costs.iteration
     }
 }
 
@@ -166,6 +288,8 @@ pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
         general_lu: false,
         factorizations: 0,
         timings: Timings::default(),
+        fresh_rate: None,
+        costs: None,
     };
     if let Start::Resume(s) = start {
         let c = &s.counters;
@@ -184,6 +308,7 @@ pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
     sum.linear_solver = jac.lu.as_ref().map_or("direct", |l| l.name());
     sum.timings = jac.timings;
     sum.peak_memory = super::peak_memory();
+
     Unfinished::result(res, sum)
 }
 
@@ -210,6 +335,7 @@ fn snapshot<S: SecondOrderSystem + ?Sized>(
             force_direct: jac.force_direct,
             general_lu: jac.general_lu
                 || (spd && jac.lu.as_ref().is_some_and(|l| l.is_general_lu())),
+            fresh_rate: jac.fresh_rate,
         }),
         counters: Counters {
             steps: sum.steps,
@@ -253,6 +379,7 @@ fn resume<S: SecondOrderSystem + ?Sized>(
     sys.restore_state(&s.system);
     jac.force_direct = a.force_direct;
     jac.general_lu = a.general_lu;
+    jac.fresh_rate = a.fresh_rate;
     if let Some(args) = &a.jacobian {
         let (krylov, groups) = krylov_choice(sys, o, jac.force_direct);
         let structure = jac.structure(structure_with_constraints(sys));
@@ -263,6 +390,7 @@ fn resume<S: SecondOrderSystem + ?Sized>(
         let hm = sys.iteration_matrix(&args.q, &args.v, &args.lambda, args.t, coeffs)?;
         let mut lu = LinearSolver::new(hm, structure, krylov, groups.as_deref(), o.tolerance)?;
         lu.factorize(hm)?;
+        jac.costs = Some(CostModel::new(hm.nrows, hm.nnz(), lu.factor_entries()));
         jac.lu = Some(lu);
         jac.ck = Some(args.c_k);
         jac.args = Some(args.clone());
@@ -518,12 +646,17 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
     // costs iterations, since q'' carries the damped high-frequency content)
     let mut acc = st.acc.clone();
     let mut lambda = st.lambda.clone();
-    let (mut last_d, mut prev_d) = (f64::INFINITY, f64::INFINITY);
     let max_it = if o.reuse_jacobian {
         3 * o.max_iterations
     } else {
         o.max_iterations
     };
+    // the last correction's size and the iterations on the current matrix
+    let mut last_d = f64::INFINITY;
+    let mut on_matrix = 0usize;
+    // the matrix was assembled in this step (its first rate is a fresh matrix's)
+    let mut fresh = false;
+    let mut rebuild = false;
     for it in 1..=max_it {
         let (_, q1, v1) = advance(c, st, h, &acc);
         let r = Timings::time(&mut jac.timings.residual, || {
@@ -534,9 +667,12 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
                 "non-finite residual at t = {t1}"
             )));
         }
-        // (Re)build the iteration matrix when there is none for this step size, when reuse is
-        // off, or when the last correction did not shrink by half (slow modified Newton).
-        let stale = jac.ck != Some(ck) || !o.reuse_jacobian || (it > 1 && prev_d <= 2.0 * last_d);
+        // (Re)build the iteration matrix when there is none for this step size (c_K within
+        // NewtonPolicy::CK_CHANGE_MAX of the matrix's), when reuse is off, or when the policy
+        // said so after the last correction.
+        let stale = !jac.ck.is_some_and(|k| NewtonPolicy::same_matrix(k, ck))
+            || !o.reuse_jacobian
+            || rebuild;
         if stale {
             let start = Instant::now();
             // the solver (and the preconditioner's groups) are chosen once, with the first matrix
@@ -555,7 +691,11 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
                     o.tolerance,
                 )?);
             }
-            jac.lu.as_mut().expect("set above").factorize(hm)?;
+            let lu = jac.lu.as_mut().expect("set above");
+            lu.factorize(hm)?;
+            if jac.costs.is_none() {
+                jac.costs = Some(CostModel::new(hm.nrows, hm.nnz(), lu.factor_entries()));
+            }
             jac.timings.assembly += (assembled - start).as_secs_f64();
             jac.timings.factorization += assembled.elapsed().as_secs_f64();
             jac.ck = Some(ck);
@@ -568,6 +708,8 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
                 c_c: coeffs.c_c,
             });
             jac.factorizations += 1;
+            on_matrix = 0;
+            fresh = true;
         }
         let solver = jac.lu.as_ref().expect("factorized above");
         let mut d: Vec<f64> = r[..n]
@@ -592,14 +734,23 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         for (l, b) in lambda.iter_mut().zip(&d[n..]) {
             *l += b;
         }
-        prev_d = if stale { f64::INFINITY } else { last_d };
-        last_d = norm_inf(&d[..n]);
-        // (A Hairer-Wanner stop on theta/(1 - theta) |d| was tried: one iteration fewer per
-        // step, but the energy drift of a free vibration at rho_inf = 1 grew from 7e-8 to 9e-5;
-        // the plain test on the last correction keeps the error below theta tol.)
+        let dn = norm_inf(&d[..n]);
+        on_matrix += 1;
+        // the contraction rate of the corrections on this matrix
+        let theta = (on_matrix >= 2).then(|| dn / last_d);
+        if let (true, 2, Some(th)) = (fresh, on_matrix, theta) {
+            jac.fresh_rate = Some(th);
+        }
+        last_d = dn;
+        // The stop on the estimated error of the iterate, c_K |d| max(1, theta / (1 - theta)):
+        // never looser than the plain test on the last correction (a Hairer-Wanner stop on
+        // theta/(1 - theta) |d| alone saved an iteration per step, but the energy drift of a
+        // free vibration at rho_inf = 1 grew from 7e-8 to 9e-5), and tighter when the policy
+        // keeps a slowly contracting matrix (theta > 1/2).
         let scale = 1.0 + norm_inf(&q1);
+        let target = o.tolerance * scale;
         let phi_ok = r[n..].iter().all(|p| p.abs() <= 1e3 * o.tolerance * scale);
-        if ck * last_d <= o.tolerance * scale && phi_ok {
+        if NewtonPolicy::error_estimate(ck * dn, theta) <= target && phi_ok {
             let (a1, q1, v1) = advance(c, st, h, &acc);
             debug_assert_eq!(lambda.len(), m);
             return Ok((
@@ -614,6 +765,11 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
                 it,
             ));
         }
+        let policy = NewtonPolicy {
+            costs: jac.costs.expect("set with the first matrix"),
+            fresh_rate: jac.fresh_rate.unwrap_or(NewtonPolicy::FRESH_RATE_PRIOR),
+        };
+        rebuild = policy.refresh(ck * dn, theta, max_it - it, target);
     }
     jac.ck = None;
     Err(AncfError::Convergence(format!(
