@@ -79,10 +79,20 @@ impl Colouring {
     }
 
     /// Run `f` on every element: colour after colour, the elements of a colour in parallel.
+    /// One thread: in order on the calling thread (each entry still gets its elements' terms
+    /// colour after colour, so the same bits); more: all the colours in one task of the pool,
+    /// so that a caller outside the pool hands the work over once, not once per colour (each
+    /// hand-over waits for a sleeping worker: milliseconds on a loaded machine).
     pub(crate) fn for_each(&self, f: impl Fn(usize) + Sync) {
-        for c in self.offsets.windows(2) {
-            self.elements[c[0]..c[1]].par_iter().for_each(|&el| f(el));
+        if rayon::current_num_threads() == 1 {
+            self.elements.iter().for_each(|&el| f(el));
+            return;
         }
+        rayon::scope(|_| {
+            for c in self.offsets.windows(2) {
+                self.elements[c[0]..c[1]].par_iter().for_each(|&el| f(el));
+            }
+        });
     }
 }
 

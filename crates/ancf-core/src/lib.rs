@@ -60,6 +60,7 @@ pub mod reduce;
 pub mod scene;
 pub mod sparse;
 pub mod statics;
+mod supernodal;
 pub mod terms;
 pub mod time_function;
 

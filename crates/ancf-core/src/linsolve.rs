@@ -111,6 +111,12 @@ impl LinearSolverKind {
     }
 }
 
+/// Whether the Newton iteration matrices' Cholesky solves read the factor in f32: yes unless
+/// the environment variable `ANCF_MIXED_PRECISION` is `0` (the A/B switch of the benchmarks).
+fn mixed_precision() -> bool {
+    std::env::var("ANCF_MIXED_PRECISION").as_deref() != Ok("0")
+}
+
 /// A factorized (direct) or preconditioned (Krylov) iteration matrix.
 #[derive(Debug)]
 #[allow(clippy::large_enum_variant)] // one per run: boxing the direct solver buys nothing
@@ -123,7 +129,11 @@ pub enum LinearSolver {
 
 impl LinearSolver {
     /// A solver for matrices of `pattern`'s pattern. `groups[i]` is the group (mesh node) of
-    /// unknown i for the block preconditioner (`None`: point Jacobi).
+    /// unknown i for the block preconditioner (`None`: point Jacobi). A positive `tolerance`
+    /// (a Newton iteration matrix's: the Newton tolerance) allows inexact solves: the Krylov
+    /// solves' relative tolerance, and the supernodal Cholesky's mixed-precision solves
+    /// ([`SparseLu::set_mixed_precision`]: exact to ~1e-7 cond(A), far below the modified
+    /// Newton's own contraction; Newton converges on the exact residual). Zero: exact solves.
     pub fn new(
         pattern: &CscMatrix,
         structure: MatrixStructure,
@@ -137,7 +147,11 @@ impl LinearSolver {
             )?)))
         } else {
             Ok(Self::Direct(match structure {
-                MatrixStructure::SymmetricPositiveDefinite => SparseLu::new_symmetric(pattern)?,
+                MatrixStructure::SymmetricPositiveDefinite => {
+                    let mut s = SparseLu::new_symmetric(pattern)?;
+                    s.set_mixed_precision(tolerance > 0.0 && mixed_precision());
+                    s
+                }
                 MatrixStructure::General => SparseLu::new(pattern)?,
             }))
         }

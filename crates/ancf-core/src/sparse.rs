@@ -109,21 +109,42 @@ impl CscMatrix {
 
     /// `y = A x` for a structurally and numerically symmetric A: column j of A is row j, so each
     /// entry is a gathered dot product (no scattered writes; faster than [`CscMatrix::mul_vec`]).
+    /// Large matrices split their rows over the threads (each entry's sum in the same order:
+    /// the same bits whatever the thread count).
     pub fn mul_vec_symmetric(&self, x: &[f64]) -> Vec<f64> {
+        use rayon::prelude::*;
         assert_eq!(
             self.nrows, self.ncols,
             "mul_vec_symmetric needs a square matrix"
         );
-        (0..self.ncols)
-            .map(|c| {
-                let (p0, p1) = (self.col_ptr[c], self.col_ptr[c + 1]);
-                self.row_idx[p0..p1]
-                    .iter()
-                    .zip(&self.values[p0..p1])
-                    .map(|(&r, &v)| v * x[r])
-                    .sum()
-            })
-            .collect()
+        // four partial sums per entry (a fixed order: the sum is not one latency-bound chain)
+        let row = |c: usize| -> f64 {
+            let (p0, p1) = (self.col_ptr[c], self.col_ptr[c + 1]);
+            let (ri, vi) = (&self.row_idx[p0..p1], &self.values[p0..p1]);
+            let (rc, vc) = (ri.chunks_exact(4), vi.chunks_exact(4));
+            let (rr, vr) = (rc.remainder(), vc.remainder());
+            let mut acc = [0.0f64; 4];
+            for (r, v) in rc.zip(vc) {
+                for k in 0..4 {
+                    acc[k] += v[k] * x[r[k]];
+                }
+            }
+            let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            for (r, v) in rr.iter().zip(vr) {
+                s += v * x[*r];
+            }
+            s
+        };
+        if self.nnz() < 1 << 16 || rayon::current_num_threads() == 1 {
+            return (0..self.ncols).map(row).collect();
+        }
+        let mut y = vec![0.0; self.ncols];
+        y.par_chunks_mut(512).enumerate().for_each(|(k, chunk)| {
+            for (j, yj) in chunk.iter_mut().enumerate() {
+                *yj = row(512 * k + j);
+            }
+        });
+        y
     }
 
     /// An error naming the first non-finite stored value (before a factorization).
@@ -397,6 +418,11 @@ enum LuKind {
         symbolic: SymbolicCholesky<usize>,
         values: Vec<f64>,
         solve_mem: std::cell::RefCell<MemBuffer>,
+        /// The solves split over the elimination tree (None: faer's solve, a simplicial
+        /// factor).
+        plan: Option<crate::supernodal::SupernodalSolve>,
+        /// The factor rounded to f32 for the split solves ([`SparseLu::set_mixed_precision`]).
+        single: Option<Vec<f32>>,
     },
 }
 
@@ -484,6 +510,8 @@ impl SparseLu {
             Ok(Self {
                 kind: LuKind::Cholesky {
                     values: vec![0.0; symbolic.len_val()],
+                    plan: crate::supernodal::SupernodalSolve::new(&symbolic),
+                    single: None,
                     symbolic,
                     solve_mem,
                 },
@@ -499,6 +527,32 @@ impl SparseLu {
         matches!(self.kind, LuKind::Cholesky { .. })
     }
 
+    /// Mixed-precision solves (a supernodal Cholesky only; the others ignore it): the solves
+    /// read the factor rounded to f32, half the memory traffic of the f64 one, the arithmetic
+    /// staying f64. A solve is then exact to about `cond(A) 6e-8` relative, like an inexact
+    /// Krylov solve: right for the corrections of a Newton iteration, which converges on the
+    /// exact residual, not for a one-off solve that must be exact.
+    pub fn set_mixed_precision(&mut self, on: bool) {
+        if let LuKind::Cholesky {
+            values,
+            single,
+            plan: Some(_),
+            ..
+        } = &mut self.kind
+        {
+            *single = on.then(|| values.iter().map(|&v| v as f32).collect());
+        }
+    }
+
+    /// The number of independent tasks (subtrees of the elimination tree, solved in parallel)
+    /// of the triangular solves of a supernodal Cholesky factor; 0 for the other kinds.
+    pub fn split_tasks(&self) -> usize {
+        match &self.kind {
+            LuKind::Cholesky { plan: Some(p), .. } => p.n_tasks(),
+            _ => 0,
+        }
+    }
+
     /// The dense path: n <= 300 or more than 20% of the entries stored.
     fn is_dense(pattern: &CscMatrix) -> bool {
         let n = pattern.nrows;
@@ -511,7 +565,10 @@ impl SparseLu {
         self.factored = false;
         a.check_finite()?;
         if let LuKind::Cholesky {
-            symbolic, values, ..
+            symbolic,
+            values,
+            single,
+            ..
         } = &mut self.kind
         {
             let mut mem = MemBuffer::new(
@@ -529,6 +586,11 @@ impl SparseLu {
                 )
                 .is_ok();
             if ok {
+                if let Some(low) = single {
+                    for (l, v) in low.iter_mut().zip(values.iter()) {
+                        *l = *v as f32;
+                    }
+                }
                 self.factored = true;
                 return Ok(());
             }
@@ -581,9 +643,21 @@ impl SparseLu {
         let n = b.len();
         match &self.kind {
             LuKind::Cholesky {
+                plan: Some(plan),
+                single: Some(low),
+                ..
+            } => plan.solve_in_place(low, b),
+            LuKind::Cholesky {
+                plan: Some(plan),
+                values,
+                ..
+            } => plan.solve_in_place(values, b),
+            LuKind::Cholesky {
                 symbolic,
                 values,
                 solve_mem,
+                plan: None,
+                ..
             } => {
                 let llt = LltRef::<'_, usize, f64>::new(symbolic, values);
                 let mut mem = solve_mem.borrow_mut();
