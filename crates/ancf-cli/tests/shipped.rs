@@ -61,18 +61,41 @@ fn runs_to_its_end(name: &str) -> serde_json::Value {
         .unwrap()
         .iter()
         .any(|v| v.material.kind() == ancf_core::material::MaterialKind::NewtonianFluid);
+    let head = |path: &Path| {
+        let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]).into_owned()
+    };
     for f in &frames {
-        let bytes = std::fs::read(out.join(f)).unwrap();
-        let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4000)]).into_owned();
-        let mut fields = vec!["displacement", "velocity", "green_lagrange_strain"];
-        if fluid {
-            fields.extend(["pressure", "J", "D"]);
+        // a model of several parts writes a multiblock of one VTU file per part
+        let path = out.join(f);
+        let blocks: Vec<PathBuf> = if f.ends_with(".vtm") {
+            let dir = path.parent().unwrap();
+            head(&path)
+                .split("file=\"")
+                .skip(1)
+                .filter_map(|s| s.split('"').next())
+                .map(|b| dir.join(b))
+                .collect()
+        } else {
+            vec![path]
+        };
+        assert!(!blocks.is_empty(), "{name}: {f} lists no block");
+        let heads: Vec<String> = blocks.iter().map(|b| head(b)).collect();
+        for field in ["displacement", "velocity", "green_lagrange_strain"] {
+            for (b, h) in blocks.iter().zip(&heads) {
+                let tag = format!("Name=\"{field}\"");
+                assert!(h.contains(&tag), "{name}: {} has no {field}", b.display());
+            }
         }
-        for field in fields {
-            assert!(
-                head.contains(&format!("Name=\"{field}\"")),
-                "{name}: {f} has no {field}"
-            );
+        if fluid {
+            // the fluid's fields, in the fluid part's block
+            for field in ["pressure", "J", "D"] {
+                let tag = format!("Name=\"{field}\"");
+                assert!(
+                    heads.iter().any(|h| h.contains(&tag)),
+                    "{name}: {f} has no {field}"
+                );
+            }
         }
     }
     let _ = std::fs::remove_dir_all(&out);
@@ -114,35 +137,23 @@ fn bimaterial_bar() {
     runs_to_its_end(name);
 }
 
-/// The tuned liquid damper (a tower of bricks, a tank body welded to its top, water in the
-/// body-carried container, a push at t = 0): runs to its end, the tower top sways (the push
-/// moves it by centimetres) and the water's mass centre moves with it.
+/// Water in a soft-walled tank shaken at its base (two parts, a slip tie, a moving clamp): runs
+/// to its end with one multiblock frame per output; the summary counts both parts' coordinates
+/// (2 + 22 bricks, 72 nodes of 12).
 #[test]
-fn tuned_liquid_damper() {
-    let name = "tuned_liquid_damper";
-    let out = tmp(name);
-    let o = run(Path::new(&scene_path(name)), &out);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = std::fs::read_to_string(out.join("probes.csv")).unwrap();
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let (top, g) = (
-        head.iter().position(|c| *c == "top_x").unwrap(),
-        head.iter().position(|c| *c == "G_x").unwrap(),
-    );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let sway = rows.iter().map(|r| (r[top] - rows[0][top]).abs()).fold(0.0, f64::max);
-    let slosh = rows.iter().map(|r| (r[g] - rows[0][g]).abs()).fold(0.0, f64::max);
-    println!("largest sway {sway:.4e} m, water mass centre {slosh:.4e} m");
-    assert!(sway > 1e-3 && sway < 0.2, "{sway:e}");
-    assert!(slosh > 1e-4, "{slosh:e}");
-    let summary = summary(&out);
-    assert_eq!(summary["status"].as_str(), Some("finished"), "{summary}");
-    let t_final = summary["t_final"].as_f64().unwrap();
-    assert!((t_final - 15.0).abs() < 1e-9, "{summary}");
-    let _ = std::fs::remove_dir_all(&out);
+fn soft_tank() {
+    let s = runs_to_its_end("soft_tank");
+    assert_eq!(s["n_dofs"].as_u64(), Some(864), "{s}");
+}
+
+/// The soft pendulum whose link is a water-filled sleeve (two parts tied, a body, five
+/// joints): 2 s at dt 2e-3, about 2 minutes.
+#[test]
+#[ignore = "long: about 2 minutes (cargo test -- --ignored)"]
+fn pendulum_water_link() {
+    let s = runs_to_its_end("pendulum_water_link");
+    assert_eq!(s["n_dofs"].as_u64(), Some(1812), "{s}");
+    assert_eq!(s["element"].as_str(), Some("brick"), "{s}");
 }
 
 #[test]

@@ -132,7 +132,10 @@ fn main() {
                 Default::default(),
             )
             .unwrap();
-        println!("  factor values (supernodal, with the blocks' upper parts) {}", values.len());
+        println!(
+            "  factor values (supernodal, with the blocks' upper parts) {}",
+            values.len()
+        );
         let mut smem = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let llt = LltRef::<'_, usize, f64>::new(&symbolic, &values);
         let mut y = b.clone();
@@ -151,8 +154,14 @@ fn main() {
         lu.solve_in_place(&mut x).ok();
         x.copy_from_slice(&b);
         lu.solve_in_place(&mut x).unwrap();
-        let d = x.iter().zip(&y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-        println!("  split vs faer's solve: max difference {d:.1e}, split tasks {}", lu.split_tasks());
+        let d = x
+            .iter()
+            .zip(&y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        println!(
+            "  split vs faer's solve: max difference {d:.1e}, split tasks {}",
+            lu.split_tasks()
+        );
         lu.set_mixed_precision(true);
         lu.factorize(&h).unwrap();
         let mut z = b.clone();
@@ -164,7 +173,10 @@ fn main() {
             })
         );
         let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let d = z.iter().zip(&y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        let d = z
+            .iter()
+            .zip(&y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
         println!("  mixed vs f64: max difference {:.1e} relative", d / scale);
     }
     println!(

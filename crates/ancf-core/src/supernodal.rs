@@ -94,7 +94,10 @@ impl SupernodalSolve {
                 children[p].push(k);
             }
         }
-        let total: f64 = (0..ns).filter(|&k| parent[k].is_none()).map(|k| work[k]).sum();
+        let total: f64 = (0..ns)
+            .filter(|&k| parent[k].is_none())
+            .map(|k| work[k])
+            .sum();
         let threshold = TASK_SHARE * total;
         let (mut roots, mut top) = (Vec::new(), Vec::new());
         let mut stack: Vec<usize> = (0..ns).filter(|&k| parent[k].is_none()).collect();
@@ -293,7 +296,8 @@ fn backward<T: Value>(t: &Task, l: &[T], w: &mut [f64], par: bool) {
         tmp.extend(t.dst[nd.dst..nd.dst + nd.npat].iter().map(|&d| w[d]));
         let x = &mut w[nd.col..nd.col + nc];
         if nd.npat > 0 {
-            let col = |(j, xj): (usize, &mut f64)| *xj -= dot(&blk[j * ld + nc..(j + 1) * ld], &tmp);
+            let col =
+                |(j, xj): (usize, &mut f64)| *xj -= dot(&blk[j * ld + nc..(j + 1) * ld], &tmp);
             if par && nc * nd.npat >= PAR_BLOCK {
                 x.par_iter_mut().enumerate().for_each(col);
             } else {
@@ -348,4 +352,3 @@ impl Value for f32 {
         self as f64
     }
 }
-

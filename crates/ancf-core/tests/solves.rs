@@ -54,7 +54,10 @@ fn split_cholesky_solves_match_the_lu_on_any_thread_count() {
     chol.factorize(&a).unwrap();
     assert!(chol.is_cholesky());
     let tasks = chol.split_tasks();
-    assert!(tasks >= 4, "{tasks} tasks: the split must have parallel work");
+    assert!(
+        tasks >= 4,
+        "{tasks} tasks: the split must have parallel work"
+    );
     let b: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
     // (the solver is not Sync: each pool factorizes its own, sequentially, the same bits)
     let solve = |threads: usize| {

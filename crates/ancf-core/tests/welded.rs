@@ -59,7 +59,8 @@ max_iterations = 40
     )
 }
 
-const WELD: &str = "[[joint]]\nkind = \"fixed\"\nbody = \"tank\"\nto = \"mesh\"\npoint = [1.0, 0.1, 0.1]\n";
+const WELD: &str =
+    "[[joint]]\nkind = \"fixed\"\nbody = \"tank\"\nto = \"mesh\"\npoint = [1.0, 0.1, 0.1]\n";
 
 /// The body welded to the cantilever's tip: its axes are the mesh's gradients there (the tip
 /// rotation is the body's rotation) and the state it settles in is the static state under the
@@ -80,7 +81,13 @@ fn body_welded_to_a_cantilever_tip() {
     let (el, xi) = mesh.locate(TIP).unwrap();
     let (r, f) = mesh.evaluate(el, xi, &last[..n]).unwrap();
     // the tip rotation is the body's: u_k = F e_k, and x_b = r + a u_1
-    let u = |k: usize| Vector3::new(last[n + 3 + 3 * k], last[n + 4 + 3 * k], last[n + 5 + 3 * k]);
+    let u = |k: usize| {
+        Vector3::new(
+            last[n + 3 + 3 * k],
+            last[n + 4 + 3 * k],
+            last[n + 5 + 3 * k],
+        )
+    };
     let mut axes: f64 = 0.0;
     for k in 0..3 {
         axes = axes.max((u(k) - f.column(k)).norm());
@@ -93,7 +100,10 @@ fn body_welded_to_a_cantilever_tip() {
         rep.steps
     );
     assert!(axes < 1e-12 && arm < 1e-12, "{axes:e} {arm:e}");
-    assert!(tilt < -1e-3, "the tip should turn down under the load: {tilt:e}");
+    assert!(
+        tilt < -1e-3,
+        "the tip should turn down under the load: {tilt:e}"
+    );
 
     // the static state of the mesh alone under its weight and the body's through the arm
     let mat = common::paper_svk();
@@ -143,7 +153,10 @@ fn body_welded_to_a_cantilever_tip() {
 #[test]
 fn weld_to_a_position_only_mesh_is_refused() {
     let s = Scene::from_toml(&scene(WELD).replace("\"brick\"", "\"hex8\"")).unwrap();
-    let err = s.run_dynamic(&mut |_, _, _, _| Ok(())).unwrap_err().to_string();
+    let err = s
+        .run_dynamic(&mut |_, _, _, _| Ok(()))
+        .unwrap_err()
+        .to_string();
     println!("{err}");
     assert!(err.contains("joint[0] (fixed tank)"), "{err}");
     assert!(err.contains("gradient coordinates"), "{err}");

@@ -30,6 +30,8 @@ GROUPS = {
     "locking": "locking study: omega_1 against k, penalty vs the locking-free option",
     "bimaterial_bar": "parts: a bar of two materials in series, interface vs full tie",
     "tuned_liquid_damper": "parts: a tuned liquid damper, tower sway with the water and frozen",
+    "soft_tank": "parts: water in a soft-walled tank shaken at its base, against the rigid one",
+    "pendulum_water_link": "parts: the soft pendulum with a water-filled sleeve as its link",
 }
 #: The figures the README shows (``--docs``).
 DOCS = ("pendulum_jump", "pendulum_tip", "work_precision", "sloshing_gradient")

@@ -16,9 +16,21 @@ import copy
 
 import numpy as np
 
-from ._common import pyplot, run_dict, save, scene_dict
+from ._common import Unavailable, pyplot, run_dict, save, scene_dict
 
 TITLE = "Tuned liquid damper: tower top sway, water against water frozen"
+
+
+def unavailable() -> str | None:
+    """Why the group cannot run: the scene is not shipped yet (``docs/wip/``: a carried
+    container on a body welded to the mesh does not converge in its first step)."""
+    try:
+        scene_dict("tuned_liquid_damper")
+    except Unavailable as exc:
+        return f"{exc}; it waits in docs/wip/ (issue 20)"
+    return None
+
+
 #: the rigid-tank run's ramp of the tank (m over s)
 DELTA, TAU = 0.01, 0.1
 
@@ -126,3 +138,82 @@ def plot(result: dict, path) -> None:
     ax.set_title(TITLE, fontsize=9)
     ax.legend()
     save(fig, path)
+
+
+#: the extra tank mass (kg) of the frozen run that measures the tower mode's modal mass
+DM = 100.0
+
+
+def acceptance(base: dict | None = None) -> dict:
+    """Issue 20, acceptance 3: the coupled run against the two-degree-of-freedom equivalent
+    model built from the discretization's own numbers.
+
+    1. *rigid tank* (the water alone, the tank body driven by a ramp of ``DELTA`` over ``TAU``
+       and held): the water's first sloshing frequency ``w_f`` and its sloshing (modal) mass
+       ``m1`` from the mass centre's free sloshing, ``x_G(t) = DELTA (1 - (m1 / m_f) s cos(w_f
+       t + phi))`` after the ramp (``s = |sin(w_f TAU / 2) / (w_f TAU / 2)|``, the ramp's
+       spectral factor; Housner's equivalent: the sloshing mass stays behind while ``m_f - m1``
+       moves with the tank);
+    2. *frozen* (the water's mass, centre and inertia on the tank body): the tower's frequency
+       ``w_t``, and ``w_t2`` with ``DM`` more on the tank, which give that mode's modal mass
+       ``M_tot = DM w_t2^2 / (w_t^2 - w_t2^2)`` and stiffness ``K = M_tot w_t^2``;
+    3. *coupled* (the scene as shipped): the tower top's two frequencies (a matrix-pencil fit).
+
+    The model (a mass ``m1`` on the spring ``m1 w_f^2`` on the tower mass ``M_tot - m1`` on
+    ``K``) predicts two frequencies. Returns every number, ``relative_differences`` of the
+    coupled frequencies against the model's, the sway amplitudes over the tenth tower period
+    with the water and frozen, and ``passed`` (within 2 % and below the frozen sway)."""
+    if base is None:
+        base = scene_dict("tuned_liquid_damper")
+    base = copy.deepcopy(base)
+    base.setdefault("output", {})["vtu_every"] = 0
+    v = variants(base)
+    m_f = v["m_f"]
+    res: dict = {"m_f": m_f}
+
+    r = run_dict(v["rigid"])
+    t, x = np.asarray(r["t"]), np.asarray(r["G_x"])
+    keep = t > TAU + 0.2
+    fit = pencil(t[keep], x[keep] - x[keep].mean(), 4)
+    w_f = fit[0][0]
+    s = abs(np.sin(w_f * TAU / 2) / (w_f * TAU / 2))
+    res.update(w_f=w_f, m1=m_f * abs(fit[0][2]) / (DELTA * s))
+
+    def tower(d: dict) -> tuple[float, dict]:
+        r = run_dict(d)
+        t, x = np.asarray(r["t"]), np.asarray(r["top_x"])
+        keep = t > 0.3
+        return pencil(t[keep], x[keep] - x[keep].mean(), 2)[0][0], r
+
+    w_t, fr = tower(v["frozen"])
+    w_t2, _ = tower(variants(base, DM)["frozen"])
+    m_tot = DM * w_t2**2 / (w_t**2 - w_t2**2)
+    k = m_tot * w_t**2
+    res.update(w_t=w_t, w_t_dm=w_t2, M_tot=m_tot, K=k)
+
+    m1 = res["m1"]
+    k1 = m1 * w_f**2
+    stiff = np.array([[k + k1, -k1], [-k1, k1]])
+    mass = np.diag([m_tot - m1, m1])
+    model = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(mass, stiff)).real))
+    res["model_omegas"] = model.tolist()
+
+    c = run_dict(base)
+    t, x = np.asarray(c["t"]), np.asarray(c["top_x"])
+    keep = t > 0.3
+    fit = pencil(t[keep], x[keep] - x[keep].mean(), 4)
+    pair = sorted(fit[:2])
+    coupled = np.array([p[0] for p in pair])
+    res["coupled_omegas"] = coupled.tolist()
+    res["coupled_damping_ratios"] = [p[1] for p in pair]
+    res["relative_differences"] = (coupled / model - 1).tolist()
+
+    period = 2 * np.pi / w_t
+    res["sway_10th_period_fluid"] = sway_amplitude(c["t"], c["top_x"], period)
+    res["sway_10th_period_frozen"] = sway_amplitude(fr["t"], fr["top_x"], period)
+    res["sway_first_period_frozen"] = sway_amplitude(fr["t"], fr["top_x"], period, 0)
+    res["passed"] = bool(
+        all(abs(d) < 0.02 for d in res["relative_differences"])
+        and res["sway_10th_period_fluid"] < res["sway_10th_period_frozen"]
+    )
+    return res

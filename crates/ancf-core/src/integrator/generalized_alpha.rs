@@ -30,6 +30,7 @@
 //!   constraint manifold by O(h), so after each step they are projected in the mass metric,
 //!   `[[M, G^T], [G, 0]] [dv; mu] = [0; -Phi']` (the smallest change in kinetic energy).
 
+pub use super::newton_policy::{CostModel, NewtonPolicy};
 use super::{
     check_finite, norm_inf, save_at_stop, CheckpointHook, Coeffs, DynamicOptions, DynamicSummary,
     IterationCoefficients, MatrixStructure, Observer, RunResult, SecondOrderSystem, Start, Timings,
@@ -85,118 +86,6 @@ impl Jacobian {
         } else {
             structure
         }
-    }
-}
-
-/// What the Newton policy weighs, in one unit (about nanoseconds of one core of the 2 GHz
-/// AVX-512 Xeon it was calibrated on; only the ratio matters): an iteration (a residual and a
-/// solve) and a fresh iteration matrix (assembly and factorization). Estimated from counts,
-/// never from measured times: the decisions, and so the iterates, must be the same for any
-/// thread count, machine load and on a resumed run (bitwise).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CostModel {
-    /// A residual and a solve with the factorized matrix.
-    pub iteration: f64,
-    /// An assembly of the iteration matrix and its factorization.
-    pub refresh: f64,
-}
-
-impl CostModel {
-    /// Work per stored entry of the iteration matrix for a residual (the element forces scale
-    /// with the element blocks the pattern holds).
-    const RESIDUAL_PER_ENTRY: f64 = 3.0;
-    /// Work per stored entry for an assembly (the element tangents: about 35 residuals).
-    const ASSEMBLY_PER_ENTRY: f64 = 100.0;
-    /// Work per factor entry for a solve (a multiply-add each way, memory bound).
-    const SOLVE_PER_FACTOR_ENTRY: f64 = 2.0;
-    /// Work per flop of the factorization (dense kernels: fast).
-    const FACTOR_PER_FLOP: f64 = 0.1;
-
-    /// The model of an `n` x `n` iteration matrix with `nnz` stored entries whose factor has
-    /// `factor` entries (None: the sparse LU or Krylov, taken as 8 `nnz`). The factorization's
-    /// flops are taken as `factor^2 / n` (exact for columns of equal count, a lower bound
-    /// otherwise).
-    pub fn new(n: usize, nnz: usize, factor: Option<usize>) -> Self {
-        let (n, nnz) = (n.max(1) as f64, nnz as f64);
-        let factor = factor.map_or(8.0 * nnz, |f| f as f64);
-        Self {
-            iteration: Self::RESIDUAL_PER_ENTRY * nnz + Self::SOLVE_PER_FACTOR_ENTRY * factor,
-            refresh: Self::ASSEMBLY_PER_ENTRY * nnz + Self::FACTOR_PER_FLOP * factor * factor / n,
-        }
-    }
-}
-
-/// The decisions of modified Newton (SUNDIALS-like): when to rebuild the iteration matrix and
-/// when to stop, from the contraction rate `theta = |d_k| / |d_k-1|` of the corrections on one
-/// matrix and a [`CostModel`].
-#[derive(Debug, Clone, Copy)]
-pub struct NewtonPolicy {
-    /// The costs weighed.
-    pub costs: CostModel,
-    /// The contraction rate a fresh matrix is expected to reach.
-    pub fresh_rate: f64,
-}
-
-impl NewtonPolicy {
-    /// A matrix whose corrections shrink slower than this is rebuilt (it needs 22 iterations
-    /// per decade).
-    pub const RATE_MAX: f64 = 0.9;
-    /// What a fresh matrix is expected to reach before one was observed.
-    pub const FRESH_RATE_PRIOR: f64 = 0.1;
-    /// The relative change of `c_K` a factorized matrix is kept across. The steps of a run on
-    /// the grid `t = k dt` differ in their last bits (`k dt - (k - 1) dt`: 472 of 1000 steps
-    /// change at dt = 5e-3), which an exact comparison took for a new step size: a
-    /// refactorization every other step. A change by `delta` moves the matrix `M + c_K K` by
-    /// at most `delta` relative, i.e. adds at most about `delta` to the contraction rate, which
-    /// the rate test watches anyway; halved or doubled steps (rejections) still refactorize.
-    pub const CK_CHANGE_MAX: f64 = 0.1;
-
-    /// Whether a matrix assembled with `c_K = old` serves a step with `c_K = new`.
-    pub fn same_matrix(old: f64, new: f64) -> bool {
-        (new / old - 1.0).abs() <= Self::CK_CHANGE_MAX
-    }
-
-    /// Iterations for corrections from `from` down to `to` at the rate `rate` (< 1).
-    pub fn iterations(rate: f64, from: f64, to: f64) -> f64 {
-        if from <= to {
-            0.0
-        } else {
-            ((to / from).ln() / rate.max(1e-12).ln()).ceil()
-        }
-    }
-
-    /// The estimated error of the iterate after the correction of size `d` (in the stopping
-    /// test's units) at the rate `theta` (None: the first correction on its matrix):
-    /// `d max(1, theta / (1 - theta))`, the geometric series of the corrections still to come,
-    /// and never less than the correction itself (the plain test of a fresh matrix's
-    /// quadratic convergence).
-    pub fn error_estimate(d: f64, theta: Option<f64>) -> f64 {
-        match theta {
-            Some(th) if th < 1.0 => d * (th / (1.0 - th)).max(1.0),
-            Some(_) => f64::INFINITY,
-            None => d,
-        }
-    }
-
-    /// Whether to rebuild the matrix for the next iteration, after a correction of size `d`
-    /// (the test's units) at the rate `theta` on the current matrix, with `left` iterations
-    /// left in the step and `target` the tolerance: when the corrections stopped contracting
-    /// (theta >= [`NewtonPolicy::RATE_MAX`]), when the stale matrix would not finish within
-    /// `left`, or when finishing with it costs more than a fresh matrix and its iterations (its
-    /// first correction the remaining error `d theta / (1 - theta)`, then at `fresh_rate`).
-    pub fn refresh(&self, d: f64, theta: Option<f64>, left: usize, target: f64) -> bool {
-        let Some(th) = theta else {
-            return false;
-        };
-        if th >= Self::RATE_MAX {
-            return true;
-        }
-        let stale = Self::iterations(th, d, target);
-        if stale > left as f64 {
-            return true;
-        }
-        let fresh = 1.0 + Self::iterations(self.fresh_rate, d * th / (1.0 - th), target);
-        stale * self.costs.iteration > self.costs.refresh + fresh * self.costs.iteration
     }
 }
 
@@ -624,6 +513,49 @@ fn advance(c: &Coeffs, st: &State, h: f64, acc: &[f64]) -> (Vec<f64>, Vec<f64>, 
     (a1, q1, v1)
 }
 
+/// Assemble and factorize the iteration matrix at `args` (the solver, and the
+/// preconditioner's groups, chosen with the first matrix), with its timings and the cost model.
+fn refresh_matrix<S: SecondOrderSystem + ?Sized>(
+    sys: &mut S,
+    o: &DynamicOptions,
+    jac: &mut Jacobian,
+    args: JacobianArgs,
+    structure: MatrixStructure,
+) -> Result<()> {
+    let coeffs = IterationCoefficients {
+        c_k: args.c_k,
+        c_c: args.c_c,
+    };
+    let start = Instant::now();
+    // the solver (and the preconditioner's groups) are chosen once, with the first matrix
+    let choice = jac
+        .lu
+        .is_none()
+        .then(|| krylov_choice(sys, o, jac.force_direct));
+    let hm = sys.iteration_matrix(&args.q, &args.v, &args.lambda, args.t, coeffs)?;
+    let assembled = Instant::now();
+    if let Some((krylov, groups)) = choice {
+        jac.lu = Some(LinearSolver::new(
+            hm,
+            jac.structure(structure),
+            krylov,
+            groups.as_deref(),
+            o.tolerance,
+        )?);
+    }
+    let lu = jac.lu.as_mut().expect("set above");
+    lu.factorize(hm)?;
+    if jac.costs.is_none() {
+        jac.costs = Some(CostModel::new(hm.nrows, hm.nnz(), lu.factor_entries()));
+    }
+    jac.timings.assembly += (assembled - start).as_secs_f64();
+    jac.timings.factorization += assembled.elapsed().as_secs_f64();
+    jac.ck = Some(args.c_k);
+    jac.args = Some(args);
+    jac.factorizations += 1;
+    Ok(())
+}
+
 /// One Newton solve for the step h from `st`; an error rejects the step.
 fn try_step<S: SecondOrderSystem + ?Sized>(
     sys: &mut S,
@@ -641,16 +573,13 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         c_c: h * c.gamma * ratio,
     };
     let ck = coeffs.c_k;
+    let legacy = NewtonPolicy::legacy();
     let structure = structure_with_constraints(sys);
     // predictor: q''1 = q''0 (a linear extrapolation from the last two steps was tried: it
     // costs iterations, since q'' carries the damped high-frequency content)
     let mut acc = st.acc.clone();
     let mut lambda = st.lambda.clone();
-    let max_it = if o.reuse_jacobian {
-        3 * o.max_iterations
-    } else {
-        o.max_iterations
-    };
+    let max_it = if o.reuse_jacobian { 3 } else { 1 } * o.max_iterations;
     // the last correction's size and the iterations on the current matrix
     let mut last_d = f64::INFINITY;
     let mut on_matrix = 0usize;
@@ -670,44 +599,24 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         // (Re)build the iteration matrix when there is none for this step size (c_K within
         // NewtonPolicy::CK_CHANGE_MAX of the matrix's), when reuse is off, or when the policy
         // said so after the last correction.
-        let stale = !jac.ck.is_some_and(|k| NewtonPolicy::same_matrix(k, ck))
-            || !o.reuse_jacobian
-            || rebuild;
+        let same = |k: f64| {
+            if legacy {
+                k == ck
+            } else {
+                NewtonPolicy::same_matrix(k, ck)
+            }
+        };
+        let stale = !jac.ck.is_some_and(same) || !o.reuse_jacobian || rebuild;
         if stale {
-            let start = Instant::now();
-            // the solver (and the preconditioner's groups) are chosen once, with the first matrix
-            let choice = jac
-                .lu
-                .is_none()
-                .then(|| krylov_choice(sys, o, jac.force_direct));
-            let hm = sys.iteration_matrix(&q1, &v1, &lambda, t1, coeffs)?;
-            let assembled = Instant::now();
-            if let Some((krylov, groups)) = choice {
-                jac.lu = Some(LinearSolver::new(
-                    hm,
-                    jac.structure(structure),
-                    krylov,
-                    groups.as_deref(),
-                    o.tolerance,
-                )?);
-            }
-            let lu = jac.lu.as_mut().expect("set above");
-            lu.factorize(hm)?;
-            if jac.costs.is_none() {
-                jac.costs = Some(CostModel::new(hm.nrows, hm.nnz(), lu.factor_entries()));
-            }
-            jac.timings.assembly += (assembled - start).as_secs_f64();
-            jac.timings.factorization += assembled.elapsed().as_secs_f64();
-            jac.ck = Some(ck);
-            jac.args = Some(JacobianArgs {
+            let args = JacobianArgs {
                 q: q1.clone(),
                 v: v1.clone(),
                 lambda: lambda.clone(),
                 t: t1,
                 c_k: coeffs.c_k,
                 c_c: coeffs.c_c,
-            });
-            jac.factorizations += 1;
+            };
+            refresh_matrix(sys, o, jac, args, structure)?;
             on_matrix = 0;
             fresh = true;
         }
@@ -750,7 +659,12 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         let scale = 1.0 + norm_inf(&q1);
         let target = o.tolerance * scale;
         let phi_ok = r[n..].iter().all(|p| p.abs() <= 1e3 * o.tolerance * scale);
-        if NewtonPolicy::error_estimate(ck * dn, theta) <= target && phi_ok {
+        let error = if legacy {
+            ck * dn
+        } else {
+            NewtonPolicy::error_estimate(ck * dn, theta)
+        };
+        if error <= target && phi_ok {
             let (a1, q1, v1) = advance(c, st, h, &acc);
             debug_assert_eq!(lambda.len(), m);
             return Ok((
@@ -769,7 +683,11 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
             costs: jac.costs.expect("set with the first matrix"),
             fresh_rate: jac.fresh_rate.unwrap_or(NewtonPolicy::FRESH_RATE_PRIOR),
         };
-        rebuild = policy.refresh(ck * dn, theta, max_it - it, target);
+        rebuild = if legacy {
+            theta.is_some_and(|th| th >= 0.5)
+        } else {
+            policy.refresh(ck * dn, theta, max_it - it, target)
+        };
     }
     jac.ck = None;
     Err(AncfError::Convergence(format!(

@@ -22,6 +22,7 @@
 
 pub mod explicit;
 pub mod generalized_alpha;
+mod newton_policy;
 pub mod statics;
 
 use crate::error::{AncfError, Result};

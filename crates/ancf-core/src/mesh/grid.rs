@@ -53,6 +53,8 @@ impl Mesh {
                 "tets_per_cell must be 5 or 6, got {tets_per_cell}"
             )));
         }
+        // before the planes are allocated (a fuzzed cells = 1e12 asked for 8 TB)
+        check_box_size(cells, kind, if kind.is_hex() { 1 } else { tets_per_cell })?;
         let lines = Self::uniform_lines(size, cells, origin);
         Self::grid_mesh([&lines[0], &lines[1], &lines[2]], kind, tets_per_cell, &[])
     }

@@ -117,11 +117,11 @@ impl MultibodySystem<'_> {
     /// The force on each carried wall by the mesh (N, world frame, in the order of the
     /// [`MultibodySystem::carry_wall`] calls) from the multipliers `lambda` of the augmented
     /// system at the full state `e`: the multiplier of a node's position row is the normal
-    /// force there, along the wall's current normal `A n_b` (the equations hold `M e'' + Q_int
-    /// - Q_ext + Phi_e^T lambda = 0` and `Phi_r = A n_b`, so the wall pushes the node with `-A
-    /// n_b lambda` and the node the wall with `A n_b lambda`). A tank that rotates gets
+    /// force there, along the wall's current normal `A n_b` (the equations hold `M e'' +
+    /// Q_int - Q_ext + Phi_e^T lambda = 0` and `Phi_r = A n_b`, so the wall pushes the node
+    /// with `-A n_b lambda` and the node the wall with `A n_b lambda`). A tank that rotates gets
     /// rotated normals. `lambda`: the rigidity rows of the free bodies, then the joint rows
-    /// (the order of [`MultibodySystem::bilinear`]).
+    /// (the order of the bilinear rows).
     pub fn carried_wall_forces(&self, lambda: &[f64], e: &[f64]) -> Vec<[f64; 3]> {
         let n_rigid = 6 * self.fixed.iter().filter(|f| !**f).count();
         let mut out = vec![[0.0; 3]; self.n_carried_walls];

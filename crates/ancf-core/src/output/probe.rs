@@ -255,15 +255,28 @@ impl Probe {
 
     /// The mass-centre probe of `model` (its consistent mass, see the module doc).
     pub fn mass_centre(model: &Model) -> Result<Self> {
+        Self::mass_centre_of(model, None)
+    }
+
+    /// The mass-centre probe of part `part` of `model` (None: the whole model): the weights
+    /// of the other parts' coordinates are zero.
+    pub fn mass_centre_of(model: &Model, part: Option<usize>) -> Result<Self> {
         let n = model.n_dofs();
+        let range = part.map_or(0..n, |p| model.part_dofs(p));
         let firsts = (0..model.n_nodes())
             .map(|a| model.node_coordinates(a).map(|r| r.start))
+            .filter(|a| a.as_ref().map_or(true, |a| range.contains(a)))
             .collect::<Result<Vec<_>>>()?;
         let mut w = Vec::with_capacity(3 * n);
         for d in 0..3 {
             let mut g = [0.0; 3];
             g[d] = 1.0;
-            let q = model.gravity_forces(g);
+            let mut q = model.gravity_forces(g);
+            for (i, x) in q.iter_mut().enumerate() {
+                if !range.contains(&i) {
+                    *x = 0.0;
+                }
+            }
             // the mass: the unit translation along d moves the nodes' position coordinates
             let m: f64 = firsts.iter().map(|&a| q[a + d]).sum();
             if !(m > 0.0 && m.is_finite()) {
@@ -290,7 +303,7 @@ impl Probe {
 
     /// [`Probe::locate_in_model`] in part `part` of the model: the kinds at a point in that
     /// part's mesh (read by [`Probe::evaluate_in_model`] with the same part), the mass centre
-    /// of the whole model.
+    /// of that part when the spec names one (`part = "water"`), else of the whole model.
     pub fn locate_in_part(
         index: usize,
         spec: &ProbeSpec,
@@ -308,7 +321,8 @@ impl Probe {
                         "{name}: a mass_centre probe takes no point, elements or body"
                     )));
                 }
-                Probe::mass_centre(model).map_err(|e| field(&name, e))
+                let of = spec.part.is_some().then_some(part);
+                Probe::mass_centre_of(model, of).map_err(|e| field(&name, e))
             }
             ProbeKind::Pressure => {
                 let k = bulk_modulus.ok_or_else(|| {

@@ -330,18 +330,24 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         // the fluid starts at rest relative to the tank: every node of its part moves with
         // x_c'(0)
         // (a container carried by a driven body: the body's motion)
-        let carrier = ct.body.as_ref().and_then(|n| s.body.iter().find(|b| &b.name == n));
+        let carrier = ct
+            .body
+            .as_ref()
+            .and_then(|n| s.body.iter().find(|b| &b.name == n));
         let motion = carrier
             .and_then(|b| b.motion.as_ref())
             .unwrap_or(&ct.motion);
         let vc = motion.functions().map(|f| f.eval(0.0)[1]);
-        let p = container_part(s, model);
-        let (mesh, off) = (model.part(p).mesh(), model.part_dofs(p).start);
-        let dpn = mesh.dofs_per_node();
-        for n in 0..mesh.n_nodes() {
-            for (a, v) in vc.iter().enumerate() {
-                v0[off + n * dpn + a] += v;
-            }
+        add_part_velocity(&mut v0, model, container_part(s, model), vc);
+    }
+    if let Some(m) = s.clamp.iter().find_map(|c| c.motion.as_ref()) {
+        // the model starts at rest relative to its (first) moving clamp, as a container's
+        // fluid does: every node of the other parts moves with d'(0) (a harmonic shake would
+        // otherwise start with a velocity jump at the clamp)
+        let vc = m.functions().map(|f| f.eval(0.0)[1]);
+        let skip = s.container.as_ref().map(|_| container_part(s, model));
+        for p in (0..model.n_parts()).filter(|&p| Some(p) != skip) {
+            add_part_velocity(&mut v0, model, p, vc);
         }
     }
     let bodies = bodies(s, model, &parts.walls)?;
@@ -404,6 +410,18 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
         integrator: dy.integrator,
         output_every: dy.output_every,
     })
+}
+
+/// Every node of part `p` moves with the velocity `v` (added to the position coordinates'
+/// entries of the full initial velocity `v0`).
+fn add_part_velocity(v0: &mut [f64], model: &Model, p: usize, v: [f64; 3]) {
+    let (mesh, off) = (model.part(p).mesh(), model.part_dofs(p).start);
+    let dpn = mesh.dofs_per_node();
+    for n in 0..mesh.n_nodes() {
+        for (a, x) in v.iter().enumerate() {
+            v0[off + n * dpn + a] += x;
+        }
+    }
 }
 
 /// Initial velocity of the centre of mass and angular velocity of body b: given, or the

@@ -142,9 +142,10 @@ pub fn report_json(rep: &DynamicReport) -> Result<String> {
 /// What a dynamic run reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct DynamicReport {
-    /// The element kind's scene name (`"brick"`, `"hex8"`, `"ancf_tet"`, ...).
+    /// The element kind's scene name (`"brick"`, `"hex8"`, `"ancf_tet"`, ...; the parts' kinds
+    /// joined by `+` in a model of several kinds).
     pub element: String,
-    /// Coordinates of the mesh.
+    /// Coordinates of the mesh (of every part).
     pub n_dofs: usize,
     /// Number of rigid bodies (12 natural coordinates each, after the mesh's).
     pub n_bodies: usize,
@@ -220,7 +221,7 @@ pub struct StaticReport {
     pub n_nodes: usize,
     /// Number of elements.
     pub n_elements: usize,
-    /// Coordinates of the mesh.
+    /// Coordinates of the mesh (of every part).
     pub n_dofs: usize,
     /// Unknowns solved for (coordinates left free by the clamps and constraints).
     pub n_free: usize,

@@ -136,10 +136,17 @@ pub(super) struct MeshReport {
 }
 
 pub(super) fn mesh_report(model: &Model, red: &crate::reduce::Reduction) -> MeshReport {
-    let mesh = model.mesh();
+    // the parts' element kinds, each once ("brick", "brick+tet4"), and all their coordinates
+    let mut kinds: Vec<&str> = Vec::new();
+    for p in 0..model.n_parts() {
+        let name = model.part(p).mesh().kind().name();
+        if !kinds.contains(&name) {
+            kinds.push(name);
+        }
+    }
     MeshReport {
-        element: mesh.kind().name().to_string(),
-        n_dofs: mesh.n_dofs(),
+        element: kinds.join("+"),
+        n_dofs: model.n_dofs(),
         n_reduced: red.n_reduced,
         constraint_rows: red.rank + red.redundant.len(),
         redundant_constraints: red.redundant.len(),

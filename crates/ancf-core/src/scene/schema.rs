@@ -439,9 +439,11 @@ mod tests {
         assert_eq!(d["rho_inf"]["maximum"], 1.0);
         assert_eq!(d["max_iterations"]["default"], 12);
         let mesh = &definition(&s, "MeshSpec");
+        assert_eq!(mesh["required"], serde_json::json!(["element"]));
+        // a box (size and cells) or a grid of planes
         assert_eq!(
-            mesh["required"],
-            serde_json::json!(["element", "size", "cells"])
+            mesh["anyOf"],
+            serde_json::json!([{"required": ["size", "cells"]}, {"required": ["grid"]}])
         );
         assert_eq!(mesh["properties"]["cells"]["items"]["minimum"], 1);
         // descriptions are prose: no doc-comment line breaks, no intra-doc link brackets

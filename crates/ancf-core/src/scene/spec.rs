@@ -515,7 +515,8 @@ pub struct ProbeSpec {
     #[serde(default)]
     pub body: Option<String>,
     /// The part the probe's point is located in (a scene of several parts; default: the first
-    /// part holding the point).
+    /// part holding the point); a `mass_centre` probe that names a part reads that part's mass
+    /// centre (default: the whole model's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub part: Option<String>,
 }
@@ -524,6 +525,7 @@ pub struct ProbeSpec {
 /// without the cells inside the `voids`.
 #[derive(Debug, Clone, Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(extend("anyOf" = [{"required": ["size", "cells"]}, {"required": ["grid"]}]))]
 pub struct MeshSpec {
     /// The element kind: a canonical name or an alias, written back as the canonical name
     /// (the names of `ElementKind::from_name`).
@@ -642,7 +644,8 @@ pub struct PlaneSpec {
     /// coordinate held).
     #[serde(default, skip_serializing_if = "is_false")]
     pub free_normal_gradient: bool,
-    /// A clamp that moves: its nodes' positions follow `X + d(t)` (the gradients stay held),
+    /// A clamp that moves: its nodes' positions follow `X + d(t)` (the gradients stay held;
+    /// the parts start moving with `d'(0)`, at rest relative to the first moving clamp),
     /// e.g. `{ x = { harmonic = { amplitude = 0.01, omega = 6.0 } } }`, a base shaken along
     /// X1 (default: held still).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -508,6 +508,10 @@ fn unused(s: &Scene) -> Result<()> {
                 );
             }
         }
+        if let Some(k) = s.clamp.iter().position(|c| c.motion.is_some()) {
+            let path = format!("clamp[{k}].motion");
+            return refuse(&path, &format!("{why}: the clamp holds its t = 0 place"));
+        }
         for v in s.part_views()? {
             if let Some((name, rest)) = v.material.params().static_refusal(why) {
                 return refuse(&format!("{}material.{name}", v.prefix), &rest);

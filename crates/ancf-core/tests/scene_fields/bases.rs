@@ -21,6 +21,8 @@ pub enum Base {
     Driver,
     /// The solid as two `[[part]]`s of different stiffness tied at X1 = 0.5.
     Parts,
+    /// The solid on a grid of planes (`[mesh] grid`: 2 x 2 x 1 cells, none cut out).
+    Grid,
 }
 
 const SOLID: &str = include_str!("../data/fields_solid.toml");
@@ -48,6 +50,14 @@ pub fn table(text: &str) -> toml::Table {
 /// explicit takes central differences at a step below the critical one.
 pub fn base(b: Base, k: Kind) -> toml::Table {
     let mut t = match b {
+        Base::Grid => {
+            let mut t = table(&format!("{SOLID}{DYNAMIC}"));
+            t["mesh"] = table(
+                "element = \"brick\"\ngrid = [[0.0, 0.5, 1.0], [0.0, 0.05, 0.1], [0.0, 0.1]]",
+            )
+            .into();
+            t
+        }
         Base::Solid | Base::Tet | Base::Walled | Base::Mooney => {
             let mut t = table(&format!("{SOLID}{DYNAMIC}"));
             if b == Base::Mooney {
@@ -126,7 +136,10 @@ pub fn base(b: Base, k: Kind) -> toml::Table {
             if let Some(o) = t.get_mut("output").and_then(|o| o.as_table_mut()) {
                 o.remove("vtu_every");
             }
-            if matches!(b, Base::Solid | Base::Tet | Base::Walled | Base::Mooney) {
+            if matches!(
+                b,
+                Base::Solid | Base::Tet | Base::Walled | Base::Mooney | Base::Grid
+            ) {
                 t.insert(
                     "output".into(),
                     table("probes = [[1.0, 0.05, 0.05]]").into(),

@@ -88,6 +88,7 @@ pub fn spec_fields() -> BTreeSet<String> {
     add("probe", fields_of::<ProbeSpec>());
     add("container", fields_of::<ContainerSpec>());
     add("container.motion", fields_of::<MotionSpec>());
+    add("body.motion", fields_of::<MotionSpec>());
     add("joint.drive", fields_of::<DriveSpec>());
     out
 }

@@ -121,6 +121,18 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
             }),
         ),
         field("mesh.origin", Solid, v([0.0, 0.0, 0.01])),
+        // the y plane moves (the probes' point y = 0.05 stays in the first layer of cells)
+        field(
+            "mesh.grid",
+            Grid,
+            v([vec![0.0, 0.5, 1.0], vec![0.0, 0.06, 0.1], vec![0.0, 0.1]]),
+        ),
+        // the cell (1, 1) cut out: the probes and loads stay on the cells left
+        field(
+            "mesh.voids",
+            Grid,
+            v([tv("min = [0.5, 0.05, 0.0]\nmax = [1.0, 0.1, 0.1]")]),
+        ),
         field("mesh.quadrature", Solid, v(5)),
         field("mesh.tets_per_cell", Tet, v(6)),
         field("material.model", Solid, v("saint_venant_kirchhoff")),
@@ -153,6 +165,11 @@ pub fn entries() -> Vec<(&'static str, Base, Edit)> {
         field("clamp.axis", Solid, v(2)),
         field("clamp.value", Solid, v(0.5)),
         field("clamp.free_normal_gradient", Solid, v(true)),
+        field(
+            "clamp.motion",
+            Solid,
+            tv("z = { harmonic = { amplitude = 1e-3, omega = 300.0 } }"),
+        ),
         field("part.name", Parts, v("middle")),
         field_at("part.mesh", Parts, "part.mesh.cells", v([2, 1, 1])),
         field_at(
