@@ -414,6 +414,15 @@ impl<'a> FlexibleSystem<'a> {
     pub(crate) fn combine(&mut self, c: IterationCoefficients) -> Result<&CscMatrix> {
         let k = self.k_appended.as_ref().unwrap_or(&self.k_full);
         self.red.reduce_matrix_into(k, &mut self.h);
+        // the sum is taken value by value: the two reduced patterns must be one
+        if self.h.col_ptr != self.mq.col_ptr || self.h.row_idx != self.mq.row_idx {
+            return Err(AncfError::Linear(format!(
+                "the reduced stiffness ({} entries) and mass ({} entries) have different \
+                 patterns: the iteration matrix cannot be formed",
+                self.h.nnz(),
+                self.mq.nnz()
+            )));
+        }
         for (x, m) in self.h.values.iter_mut().zip(&self.mq.values) {
             *x = m + c.c_k * *x;
         }

@@ -235,12 +235,13 @@ fn tank_on_a_driven_body_reproduces_the_prescribed_container() {
 }
 
 /// Rotating tanks: the carried walls' forces lie along the walls' current normals `R n_b`.
+/// (This failed in its first step until the mass was given the stiffness's pattern: with the
+/// body's coordinates free, the reduced mesh-body coupling entries were in the stiffness only,
+/// and the iteration matrix added the two reduced matrices value by value, misaligned.)
 /// The tank turns about the vertical through its centre (a driven revolute joint, `phi = 2.5
 /// t^2`, from rest like the fluid); after 0.2 s the x+ wall's normal is `(cos 0.1, sin 0.1,
 /// 0)`: its force has that direction (an axis-aligned column would have no y component).
 #[test]
-#[ignore = "fails: Newton inverts a water element in the first step when the carrying body has \
-            free coordinates (a revolute joint), as with a body welded to the mesh"]
 fn rotating_tank_forces_follow_the_walls() {
     let s = Scene::from_toml(&format!(
         "{FLUID}\n[container]\nsize = [1.0, 1.0, 1.0]\nbody = \"tank\"\n\n[[body]]\nname = \

@@ -22,8 +22,8 @@ TITLE = "Tuned liquid damper: tower top sway, water against water frozen"
 
 
 def unavailable() -> str | None:
-    """Why the group cannot run: the scene is not shipped yet (``docs/wip/``: a carried
-    container on a body welded to the mesh does not converge in its first step)."""
+    """Why the group cannot run: the scene is not shipped yet (``docs/wip/``: it runs, but its
+    tower is not tuned to the water's sloshing frequency)."""
     try:
         scene_dict("tuned_liquid_damper")
     except Unavailable as exc:

@@ -75,7 +75,9 @@ impl<'s, 'm> AugmentedSystem<'s, 'm> {
             }
         }
         let appended = Appended {
-            mass: sys.mass()?,
+            // the mass on the stiffness's pattern (the mesh-body coupling entries as zeros):
+            // the iteration matrix adds the two reduced matrices value by value
+            mass: sys.mass()?.with_entries(&sys.coupling_entries()),
             stiffness: append_blocks(&sys.model.pattern(), &sys.body_blocks())
                 .with_entries(&sys.coupling_entries()),
             forces: g_body,
