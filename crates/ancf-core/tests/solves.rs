@@ -1,6 +1,8 @@
 //! The triangular solves of the supernodal Cholesky factor, split over its elimination tree
 //! (`src/supernodal.rs`): exact against the LU and bitwise independent of the thread count.
 
+mod common;
+
 use ancf_core::sparse::{CscMatrix, SparseLu};
 
 /// The 7-point Laplacian on an m^3 grid plus a varying diagonal shift (symmetric positive
@@ -96,16 +98,8 @@ fn split_cholesky_solves_match_the_lu_on_any_thread_count() {
 #[test]
 fn dynamic_run_is_bitwise_thread_independent() {
     use ancf_core::dynamics::DynamicOptions;
-    use ancf_core::{Constraints, ElementKind, Mesh, Model, SaintVenantKirchhoff};
-    use std::sync::Arc;
-    let mesh = Arc::new(
-        Mesh::box_mesh([1.0, 0.4, 0.4], [4, 4, 4], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let m = Model::new(
-        mesh.clone(),
-        Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap()),
-    )
-    .unwrap();
+    use ancf_core::Constraints;
+    let (mesh, m) = common::bar([1.0, 0.4, 0.4], [4, 4, 4], common::paper_svk());
     let mut c = Constraints::new(mesh.clone());
     c.clamp_plane(0, 0.0).unwrap();
     let red = c.reduce().unwrap();

@@ -48,13 +48,9 @@ impl Mesh {
                 return Err(AncfError::input(format!("origin[{d}] is not finite")));
             }
         }
-        if kind.is_tet() && tets_per_cell != 5 && tets_per_cell != 6 {
-            return Err(AncfError::input(format!(
-                "tets_per_cell must be 5 or 6, got {tets_per_cell}"
-            )));
-        }
-        // before the planes are allocated (a fuzzed cells = 1e12 asked for 8 TB)
-        check_box_size(cells, kind, if kind.is_hex() { 1 } else { tets_per_cell })?;
+        // before the planes are allocated (a fuzzed cells = 1e12 asked for 8 TB); grid_mesh
+        // checks tets_per_cell
+        check_box_size(cells, kind, tets_per_cell)?;
         let lines = Self::uniform_lines(size, cells, origin);
         Self::grid_mesh([&lines[0], &lines[1], &lines[2]], kind, tets_per_cell, &[])
     }
@@ -104,8 +100,7 @@ impl Mesh {
             )));
         }
         let cells = [lines[0].len() - 1, lines[1].len() - 1, lines[2].len() - 1];
-        let per_cell = if kind.is_hex() { 1 } else { tets_per_cell };
-        check_box_size(cells, kind, per_cell)?;
+        check_box_size(cells, kind, tets_per_cell)?;
         let [nx, ny, nz] = cells;
         let mut nodes = Vec::with_capacity((nx + 1) * (ny + 1) * (nz + 1));
         for k in 0..=nz {
@@ -221,8 +216,10 @@ impl Mesh {
 }
 
 /// The node, element and DOF counts of a box mesh checked (with checked arithmetic) before
-/// anything is allocated: an error names `cells` and the size it would take.
-fn check_box_size(cells: [usize; 3], kind: ElementKind, per_cell: usize) -> Result<()> {
+/// anything is allocated (`tets_per_cell` elements per cell of a tetrahedral kind, one of a
+/// hexahedral one): an error names `cells` and the size it would take.
+fn check_box_size(cells: [usize; 3], kind: ElementKind, tets_per_cell: usize) -> Result<()> {
+    let per_cell = if kind.is_hex() { 1 } else { tets_per_cell };
     let [nx, ny, nz] = cells;
     let nodes = (nx.checked_add(1))
         .and_then(|a| a.checked_mul(ny.checked_add(1)?))

@@ -412,15 +412,13 @@ pub fn dynamic_run<'m>(s: &Scene, parts: &'m Parts) -> Result<DynamicRun<'m>> {
     })
 }
 
-/// Every node of part `p` moves with the velocity `v` (added to the position coordinates'
-/// entries of the full initial velocity `v0`).
+/// Every node of part `p` moves with the velocity `v` (a rigid translation, added to the full
+/// initial velocity `v0`).
 fn add_part_velocity(v0: &mut [f64], model: &Model, p: usize, v: [f64; 3]) {
-    let (mesh, off) = (model.part(p).mesh(), model.part_dofs(p).start);
-    let dpn = mesh.dofs_per_node();
-    for n in 0..mesh.n_nodes() {
-        for (a, x) in v.iter().enumerate() {
-            v0[off + n * dpn + a] += x;
-        }
+    let moved =
+        crate::constraint::rigid_motion_velocity(model.part(p).mesh(), v, [0.0; 3], [0.0; 3]);
+    for (x, y) in v0[model.part_dofs(p)].iter_mut().zip(moved) {
+        *x += y;
     }
 }
 
