@@ -2,7 +2,7 @@
 //! [`ancf_core::output::run_files::RunFiles`] (also on failure: every stage leaves a
 //! `summary.json`).
 
-use crate::scan::{parse_set, set_field};
+use crate::scan::{field_mut, parse_set, set_field};
 use crate::signals::StopSignals;
 use crate::{load, Failure, DEFAULT_SCENE, DEFAULT_SCENE_NAME};
 use ancf_core::checkpoint::{self, Checkpoint};
@@ -21,8 +21,9 @@ pub(crate) struct RunArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Override a scene field, `PATH=VALUE` (the dotted paths of `ancf scan --set`, one value
-    /// each: `--set dynamics.t_end=1 --set material.density=900`, or `a=1,b=2`); applied
-    /// before the scene is checked, recorded in summary.json under "overrides".
+    /// each: `--set dynamics.t_end=1 --set material.density=900`, or `a=1,b=2`; a word for a
+    /// field that takes one: `--set dynamics.linear_solver=direct`); applied before the scene
+    /// is checked, recorded in summary.json under "overrides".
     #[arg(long)]
     set: Vec<String>,
     /// End time (the same as `--set dynamics.t_end=T`).
@@ -72,9 +73,52 @@ fn scene_name(scene: Option<&Path>) -> String {
     scene.map_or(DEFAULT_SCENE_NAME.to_string(), |p| p.display().to_string())
 }
 
+/// An override's value: a number, or a word for a field that takes one (`true` / `false`, or a
+/// name such as `dynamics.linear_solver=direct`; the scene's check names a wrong one).
+#[derive(Debug, Clone, PartialEq)]
+enum SetValue {
+    Number(f64),
+    Word(serde_json::Value),
+}
+
+impl SetValue {
+    fn json(&self) -> serde_json::Value {
+        match self {
+            SetValue::Number(v) => (*v).into(),
+            SetValue::Word(w) => w.clone(),
+        }
+    }
+}
+
+impl std::fmt::Display for SetValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SetValue::Number(v) => write!(f, "{v}"),
+            SetValue::Word(serde_json::Value::String(w)) => write!(f, "{w}"),
+            SetValue::Word(w) => write!(f, "{w}"),
+        }
+    }
+}
+
+/// `PATH=WORD` for a value that is not a number: the word as a string, `true` / `false` as
+/// booleans (surrounding quotes dropped). None when the value is a number or a list.
+fn word_override(item: &str) -> Option<(String, SetValue)> {
+    let (path, value) = item.split_once('=')?;
+    let (path, value) = (path.trim(), value.trim());
+    if path.is_empty() || value.is_empty() || value.contains(',') || value.parse::<f64>().is_ok() {
+        return None;
+    }
+    let word = match value {
+        "true" => serde_json::Value::Bool(true),
+        "false" => serde_json::Value::Bool(false),
+        w => serde_json::Value::String(w.trim_matches(|c| c == '"' || c == '\'').to_string()),
+    };
+    Some((path.to_string(), SetValue::Word(word)))
+}
+
 /// The overrides of `--set` (each `PATH=VALUE`, or several `a=1,b=2`), `--t-end` and `--dt`, in
 /// the order given: (path, value). A list of values for one field is an error naming the flag.
-fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
+fn overrides(a: &RunArgs) -> Result<Vec<(String, SetValue)>, String> {
     let mut out = Vec::new();
     for text in &a.set {
         let pieces: Vec<&str> = text.split(',').collect();
@@ -84,6 +128,10 @@ fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
             vec![text.as_str()]
         };
         for item in items {
+            if let Some(word) = word_override(item) {
+                out.push(word);
+                continue;
+            }
             let (path, values) = parse_set(item)?;
             if values.len() != 1 {
                 return Err(format!(
@@ -91,7 +139,7 @@ fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
                     values.len()
                 ));
             }
-            out.push((path, values[0]));
+            out.push((path, SetValue::Number(values[0])));
         }
     }
     for (flag, path, v) in [
@@ -102,7 +150,7 @@ fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
             if !v.is_finite() {
                 return Err(format!("{flag} must be a finite number, got {v}"));
             }
-            out.push((path.to_string(), v));
+            out.push((path.to_string(), SetValue::Number(v)));
         }
     }
     Ok(out)
@@ -112,7 +160,7 @@ fn overrides(a: &RunArgs) -> Result<Vec<(String, f64)>, String> {
 /// text. The overrides go into the scene's JSON form before it is checked, so an override may
 /// mend a field the file has out of range; without overrides the file's own errors (with their
 /// line) are given.
-fn load_with(scene: Option<&Path>, set: &[(String, f64)]) -> Result<(Scene, String), String> {
+fn load_with(scene: Option<&Path>, set: &[(String, SetValue)]) -> Result<(Scene, String), String> {
     let text = match scene {
         Some(p) => std::fs::read_to_string(p).ok(),
         None => Some(DEFAULT_SCENE.to_string()),
@@ -137,7 +185,10 @@ fn load_with(scene: Option<&Path>, set: &[(String, f64)]) -> Result<(Scene, Stri
                 "{path}: the scene has no [dynamics] section (a static scene has no time to set)"
             ));
         }
-        set_field(&mut json, path, *v)?;
+        match v {
+            SetValue::Number(x) => set_field(&mut json, path, *x)?,
+            SetValue::Word(w) => *field_mut(&mut json, path)? = w.clone(),
+        }
     }
     let what: Vec<String> = set.iter().map(|(p, v)| format!("{p}={v}")).collect();
     match Scene::from_json(&json.to_string()) {
@@ -205,7 +256,7 @@ pub(crate) fn run(a: RunArgs, signals: StopSignals) -> Result<(), Failure> {
         Err(msg) => return Err(fail_early(&out, &name, RunStatus::Failed, msg, &extra)),
     };
     if !set.is_empty() {
-        let map: Extra = set.iter().map(|(p, v)| (p.clone(), (*v).into())).collect();
+        let map: Extra = set.iter().map(|(p, v)| (p.clone(), v.json())).collect();
         extra.insert("overrides".into(), map.into());
     }
     let (scene, text) = match load_with(a.scene.as_deref(), &set) {

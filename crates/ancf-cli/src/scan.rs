@@ -79,6 +79,24 @@ pub(crate) fn set_field(
     path: &str,
     value: f64,
 ) -> Result<(), String> {
+    let at = field_mut(json, path)?;
+    let integral = value.fract() == 0.0 && value.abs() < 9e15;
+    *at = if at.is_u64() && integral && value >= 0.0 {
+        serde_json::Value::from(value as u64)
+    } else if at.is_i64() && integral {
+        serde_json::Value::from(value as i64)
+    } else {
+        serde_json::Value::from(value)
+    };
+    Ok(())
+}
+
+/// The field at the dotted `path` of a scene's JSON form (an optional field left out is added
+/// as null), for [`set_field`] and `ancf run --set` of a word (`dynamics.linear_solver=direct`).
+pub(crate) fn field_mut<'j>(
+    json: &'j mut serde_json::Value,
+    path: &str,
+) -> Result<&'j mut serde_json::Value, String> {
     let keys: Vec<&str> = path.split('.').collect();
     let mut at = json;
     for (i, key) in keys.iter().enumerate() {
@@ -104,15 +122,7 @@ pub(crate) fn set_field(
             _ => return Err(format!("--set: {here}: the scene has no such field")),
         };
     }
-    let integral = value.fract() == 0.0 && value.abs() < 9e15;
-    *at = if at.is_u64() && integral && value >= 0.0 {
-        serde_json::Value::from(value as u64)
-    } else if at.is_i64() && integral {
-        serde_json::Value::from(value as i64)
-    } else {
-        serde_json::Value::from(value)
-    };
-    Ok(())
+    Ok(at)
 }
 
 /// The unit of a scene field by its dotted path (its last name decides; the motion's

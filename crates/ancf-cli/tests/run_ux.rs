@@ -280,6 +280,26 @@ fn run_takes_overrides() {
     assert_eq!(s["t_final"].as_f64(), Some(0.05));
 }
 
+/// `--set` of a word: a field that takes a name (`dynamics.linear_solver=direct`) is set as
+/// written and recorded; a wrong word is the scene's own error naming the field.
+#[test]
+fn run_takes_word_overrides() {
+    let scene = scene_path("pendulum_bricks_curvature");
+    let mut args = SHORT.to_vec();
+    args.extend(["--set", "dynamics.linear_solver=iterative"]);
+    let (_, _, s) = finished(&scene, "set_word", &args);
+    assert_eq!(s["overrides"]["dynamics.linear_solver"], "iterative");
+    assert_eq!(s["linear_solver"], "iterative", "{s}");
+    let out = tmp("set_bad_word");
+    let o = run(&scene, &out, &["--set", "dynamics.linear_solver=fastest"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("linear_solver") && err.contains("fastest"),
+        "{err}"
+    );
+}
+
 /// Without a terminal a progress line every ANCF_PROGRESS_INTERVAL seconds to stderr, none with
 /// --quiet.
 #[test]

@@ -259,6 +259,10 @@ pub struct FlexibleSystem<'a> {
     mq: CscMatrix,
     mq_mul: CscMatrix,
     rheonomic: bool,
+    /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: the Newton iterations of a
+    /// step share their time, and the product with the full mass is a residual's largest term
+    /// after the element forces on a moving container (6^3 bricks: 13 % of the run).
+    prescribed_inertia: std::sync::Mutex<Option<(u64, Vec<f64>)>>,
     rate: bool,
     /// The mesh's tangent (the model's pattern) and, with appended coordinates, the tangent on
     /// all of them (the mesh's values copied in, then what the caller adds).
@@ -326,6 +330,7 @@ impl<'a> FlexibleSystem<'a> {
             mq_mul: mq.compact(),
             mq,
             rheonomic: red.is_rheonomic(),
+            prescribed_inertia: std::sync::Mutex::new(None),
             rate: model.is_rate_dependent(),
             k_full: model.pattern(),
             k_appended,
@@ -354,7 +359,17 @@ impl<'a> FlexibleSystem<'a> {
         let mut full = net_forces(self.model, &self.loads, self.rate, e, &ev, t)?;
         full.resize(e.len(), 0.0);
         if self.rheonomic {
-            let mapp = self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2));
+            let mut cache = self
+                .prescribed_inertia
+                .lock()
+                .unwrap_or_else(|e| e.into_inner());
+            if cache.as_ref().is_none_or(|(bits, _)| *bits != t.to_bits()) {
+                *cache = Some((
+                    t.to_bits(),
+                    self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2)),
+                ));
+            }
+            let (_, mapp) = cache.as_ref().expect("filled above");
             for (x, y) in full.iter_mut().zip(mapp) {
                 *x += y;
             }
