@@ -547,7 +547,7 @@ class Model:
         ``rho_inf``, ``max_iterations`` (Newton iterations per step) and ``tolerance`` (Newton
         tolerance on the correction, relative; ``tol=`` is accepted as an alias) left None take
         the core's defaults (``DynamicOptions``). ``linear_solver`` is ``"auto"`` (default:
-        sparse Cholesky / LU below 5000 reduced unknowns, preconditioned CG / BiCGStab above),
+        sparse Cholesky / LU below 30000 reduced unknowns, preconditioned CG / BiCGStab above),
         ``"direct"`` or ``"iterative"``; the summary reports ``linear_solver`` and
         ``linear_iterations`` (Krylov iterations over the run).
 

@@ -53,8 +53,8 @@ pub enum MatrixStructure {
 )]
 #[serde(rename_all = "snake_case")]
 pub enum LinearSolverKind {
-    /// Direct below [`ITERATIVE_THRESHOLD`] unknowns (or with nonlinear constraints), Krylov
-    /// above.
+    /// Direct below 30000 unknowns for a Newton matrix the run reuses (5000 for a matrix
+    /// solved once) or with nonlinear constraints, Krylov above.
     #[default]
     Auto,
     /// Sparse Cholesky (symmetric positive definite) or LU.
@@ -65,11 +65,22 @@ pub enum LinearSolverKind {
     Iterative,
 }
 
-/// Unknowns from which `Auto` picks the Krylov solver. The crossover measured on brick cubes
-/// (one iteration matrix, 2 threads): direct 11 ms vs 15 ms on 1200 DOF, 0.35 s vs 0.13 s on
-/// 7776 DOF; the direct solver keeps its edge (and its robustness for stiff static-like steps)
-/// on the small meshes most scenes use.
+/// Unknowns from which `Auto` picks the Krylov solver for a matrix solved once (the initial
+/// accelerations' mass matrix, a Newton matrix rebuilt every iteration). The crossover
+/// measured on brick cubes (one iteration matrix, 2 threads): direct 11 ms vs 15 ms on 1200
+/// DOF, 0.35 s vs 0.13 s on 7776 DOF; the direct solver keeps its edge (and its robustness
+/// for stiff static-like steps) on the small meshes most scenes use.
 pub const ITERATIVE_THRESHOLD: usize = 5000;
+
+/// Unknowns from which `Auto` picks the Krylov solver for a Newton matrix the run reuses
+/// (`reuse_jacobian`, the default: a factorization serves many solves). Measured on a 2-core
+/// Ice Lake Xeon (2.6 GHz), 8^3 bricks (7776 / 7533 reduced DOF): Neo-Hookean solid 3.95 s
+/// direct vs 21.6 s Krylov for 20 steps (one factorization, 89 solves: 21 ms against 222 ms
+/// per solve), the sloshing fluid 4.28 s vs 16.0 s; on a water core in a soft sleeve (6186
+/// DOF, k / E = 17) 22 s vs 257 s (52641 Krylov iterations); 12^3 bricks (24336 DOF): a
+/// factorization 4.2 s and 1.4 GB, then 97 ms per solve against the Krylov's 369 ms (25
+/// iterations), so the direct solver has paid for its factorization after 16 solves.
+pub const ITERATIVE_THRESHOLD_REUSED: usize = 30_000;
 
 impl LinearSolverKind {
     /// The name used in scene files and summaries.
@@ -98,12 +109,22 @@ impl LinearSolverKind {
     /// `Auto` follows the environment variable `ANCF_LINEAR_SOLVER` (`direct` or `iterative`)
     /// when it is set, so a whole test suite can be rerun with either solver forced.
     pub fn uses_krylov(self, n: usize, constrained: bool) -> bool {
+        self.krylov_above(n, constrained, ITERATIVE_THRESHOLD)
+    }
+
+    /// [`LinearSolverKind::uses_krylov`] for a Newton matrix whose factorization the run
+    /// reuses: `Auto` stays direct up to [`ITERATIVE_THRESHOLD_REUSED`] unknowns.
+    pub fn uses_krylov_reused(self, n: usize, constrained: bool) -> bool {
+        self.krylov_above(n, constrained, ITERATIVE_THRESHOLD_REUSED)
+    }
+
+    fn krylov_above(self, n: usize, constrained: bool, threshold: usize) -> bool {
         !constrained
             && match self {
                 Self::Auto => match std::env::var("ANCF_LINEAR_SOLVER").as_deref() {
                     Ok("iterative") => true,
                     Ok("direct") => false,
-                    _ => n >= ITERATIVE_THRESHOLD,
+                    _ => n >= threshold,
                 },
                 Self::Direct => false,
                 Self::Iterative => true,

@@ -117,7 +117,8 @@ fn structure_with_constraints<S: SecondOrderSystem + ?Sized>(sys: &S) -> MatrixS
 }
 
 /// Whether the iteration matrix gets the Krylov solver, and the groups of its block Jacobi
-/// preconditioner: without multipliers by [`LinearSolverKind::uses_krylov`]; with them (a
+/// preconditioner: without multipliers by [`LinearSolverKind::uses_krylov_reused`] (or
+/// [`LinearSolverKind::uses_krylov`] when the matrix is rebuilt every iteration); with them (a
 /// saddle point, whose zero diagonal defeats point Jacobi) only when asked for
 /// ([`LinearSolverKind::Iterative`]) and when the system's groups cover the multipliers
 /// (length n + m: [`SecondOrderSystem::unknown_groups`]), else direct.
@@ -131,7 +132,11 @@ fn krylov_choice<S: SecondOrderSystem + ?Sized>(
         return (false, None);
     }
     if m == 0 {
-        let krylov = o.linear_solver.uses_krylov(n, false);
+        let krylov = if o.reuse_jacobian {
+            o.linear_solver.uses_krylov_reused(n, false)
+        } else {
+            o.linear_solver.uses_krylov(n, false)
+        };
         return (krylov, if krylov { sys.unknown_groups() } else { None });
     }
     if o.linear_solver != LinearSolverKind::Iterative {

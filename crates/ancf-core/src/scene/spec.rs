@@ -384,8 +384,8 @@ pub struct DynamicSpec {
     #[serde(default = "dyn_max_it")]
     #[schemars(range(min = 1))]
     pub max_iterations: usize,
-    /// The iteration matrix's solver: "auto" (default: direct below 5000 unknowns, Krylov
-    /// above), "direct" or "iterative".
+    /// The iteration matrix's solver: "auto" (default: direct below 30000 unknowns, Krylov
+    /// above; 5000 when the matrix is not reused), "direct" or "iterative".
     #[serde(default)]
     pub linear_solver: crate::linsolve::LinearSolverKind,
     /// Factorize the symmetric part of a non-symmetric iteration matrix (a viscous fluid's) by
