@@ -115,13 +115,19 @@ fn pendulum() {
                 })
                 .unwrap();
             println!(
-                "pendulum 2 bricks, curvature {with_curvature}, dt {dt:.0e}: n_reduced {}, {:.0} steps/s, {:.2} Newton/step, wall {:.2} s, tip A(2 s) = ({:.6}, {:.6})",
+                "pendulum 2 bricks, curvature {with_curvature}, dt {dt:.0e}: n_reduced {}, {:.0} steps/s, {:.2} Newton/step, {} factorizations, wall {:.2} s, tip A(2 s) = ({:.6}, {:.6})",
                 red.n_reduced,
                 sum.steps as f64 / sum.wall_time,
                 sum.newton_iterations as f64 / sum.steps as f64,
+                sum.factorizations,
                 sum.wall_time,
                 tip[0],
                 tip[2]
+            );
+            let tm = sum.timings;
+            println!(
+                "  time split: residual {:.3} s, assembly {:.3} s, factorization {:.3} s, solves {:.3} s, output {:.3} s",
+                tm.residual, tm.assembly, tm.factorization, tm.solve, tm.output
             );
         }
     }

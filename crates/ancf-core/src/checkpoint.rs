@@ -106,6 +106,11 @@ pub struct AlphaState {
     /// reads as None.
     #[serde(default)]
     pub fresh_rate: Option<f64>,
+    /// The steps and iterations on the iteration matrix so far (the Newton policy's
+    /// [`MatrixCycle`](crate::integrator::generalized_alpha::MatrixCycle)). A file without
+    /// it reads as a matrix assembled just now.
+    #[serde(default)]
+    pub matrix_cycle: [usize; 2],
 }
 
 /// The central-difference scheme between two steps.

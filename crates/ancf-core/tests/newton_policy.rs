@@ -5,7 +5,7 @@
 //! 1e-8 (the case whose matrix was refactorized in most steps), against the same run at
 //! tolerance 1e-10, and with 1 and 2 threads.
 
-use ancf_core::integrator::generalized_alpha::{CostModel, NewtonPolicy};
+use ancf_core::integrator::generalized_alpha::{CostModel, MatrixCycle, NewtonPolicy};
 use ancf_core::scene::Scene;
 use common::{col, run_scene, shipped, Rows};
 
@@ -45,6 +45,44 @@ fn refresh_weighs_the_costs() {
     assert!(!p(1e9).refresh(1.0, Some(0.5), 20, 1e-6));
     // converged already: nothing to gain
     assert!(!p(0.0).refresh(1e-7, Some(0.5), 30, 1e-6));
+}
+
+/// The replacement rule across steps: renew when the last step cost at least the average step
+/// of the matrix's life, its assembly included; never after its first step, and a matrix that
+/// stays as good as fresh is kept.
+#[test]
+fn renew_when_a_step_costs_more_than_the_average() {
+    let p = policy(1.0, 20.0, 0.1);
+    let cycle = |steps, iterations| MatrixCycle { steps, iterations };
+    assert!(!p.renew(100, cycle(0, 0)));
+    // 10 steps of 3 iterations: the average (20 + 30) / 10 = 5
+    assert!(!p.renew(4, cycle(10, 30)));
+    assert!(p.renew(5, cycle(10, 30)));
+    // a dearer assembly keeps the matrix longer, a dearer iteration renews it sooner
+    assert!(!policy(1.0, 40.0, 0.1).renew(5, cycle(10, 30)));
+    assert!(policy(2.0, 20.0, 0.1).renew(4, cycle(10, 30)));
+    assert!(!p.renew(3, cycle(1000, 3000)));
+}
+
+/// The calibrated model against the ratio refresh / iteration measured from the time split of
+/// the benchmark runs (the counts of their first matrices): the falling cantilevers 32x1x1
+/// (measured 22) and 6x6x6 (18-19), the 6x6x6 sloshing tank (20), the two-brick pendulum
+/// (9-15), each within a factor 1.4.
+#[test]
+fn cost_model_matches_the_measured_ratios() {
+    for (n, nnz, factor, measured) in [
+        (1536, 216_576, 147_456, 22.0),
+        (3528, 831_744, 2_135_808, 18.5),
+        (3381, 754_965, 2_029_698, 20.0),
+        (132, 13_968, 17_424, 12.0),
+    ] {
+        let c = CostModel::new(n, nnz, Some(factor));
+        let ratio = c.refresh / c.iteration;
+        assert!(
+            ratio / measured < 1.4 && measured / ratio < 1.4,
+            "n {n}: model {ratio:.1}, measured {measured}"
+        );
+    }
 }
 
 /// `c_K` of the steps `k dt - (k - 1) dt` on the grid differ in their last bits: the same matrix;
@@ -98,9 +136,9 @@ fn gz(cols: &[String], rows: &Rows) -> Vec<f64> {
     rows.iter().map(|(_, v)| v[k]).collect()
 }
 
-/// The factorizations are a small fraction of the steps (main refactorized in over half of
-/// them: every step whose size changed in its last bits, and every slow correction), the
-/// iterations stay at a few per step, and the mass centre's height is the one of the run at
+/// The factorizations are a small fraction of the steps (the legacy rule refactorized in over
+/// half of them: every step whose size changed in its last bits, and every slow correction),
+/// the iterations stay at a few per step, and the mass centre's height is the one of the run at
 /// tolerance 1e-10 within 1e-6 of its range.
 #[test]
 fn mixed_tank_few_factorizations_same_answer() {
@@ -129,16 +167,19 @@ fn mixed_tank_few_factorizations_same_answer() {
         diff <= 1e-6 * range,
         "difference {diff:e} of range {range:e}"
     );
+    // (the policy weighs the factorizations against the iterations they save, so a small
+    // system like this one gets more of them than the 4 of the policy that kept its matrices
+    // as long as each step alone allowed)
     assert!(
-        rep.factorizations * 10 <= rep.steps,
+        rep.factorizations * 5 <= rep.steps,
         "{} factorizations in {} steps",
         rep.factorizations,
         rep.steps
     );
-    // measured 6.5 per step with 4 matrices in 100 steps (the same with
-    // ANCF_MIXED_PRECISION=0); `ANCF_NEWTON_POLICY=legacy` runs the rule before the policy
+    // measured 3.9 per step with 15 matrices in 100 steps (the policy before the renewal
+    // across steps: 6.5 with 4); `ANCF_NEWTON_POLICY=legacy` runs the rule before the policy
     assert!(
-        rep.newton_iterations <= 7 * rep.steps,
+        rep.newton_iterations <= 5 * rep.steps,
         "{} iterations in {} steps",
         rep.newton_iterations,
         rep.steps

@@ -19,7 +19,9 @@
 //!   is kept across iterations and steps while finishing with it is predicted to cost less than a
 //!   fresh one (from the observed contraction rate `theta = |d_k| / |d_k-1|` and a deterministic
 //!   cost model of a residual, a solve, an assembly and a factorization, as SUNDIALS' CVODE and
-//!   IDA decide); it is rebuilt when it is not, when it stops contracting, or the step changes.
+//!   IDA decide); it is rebuilt when it is not, when it stops contracting, or the step changes,
+//!   and renewed for the next step when the last step cost more than the matrix's average step
+//!   with its assembly (the replacement rule: a fresh matrix serves the steps after it too).
 //!   Newton stops when the estimated error of the iterate, `c_K |d_k| max(1, theta / (1 -
 //!   theta))`, is below the tolerance.
 //! - **Step rejection**: a step whose Newton fails is retried with half the step (down to
@@ -30,7 +32,7 @@
 //!   constraint manifold by O(h), so after each step they are projected in the mass metric,
 //!   `[[M, G^T], [G, 0]] [dv; mu] = [0; -Phi']` (the smallest change in kinetic energy).
 
-pub use super::newton_policy::{CostModel, NewtonPolicy};
+pub use super::newton_policy::{CostModel, MatrixCycle, NewtonPolicy};
 use super::{
     check_finite, norm_inf, save_at_stop, CheckpointHook, Coeffs, DynamicOptions, DynamicSummary,
     IterationCoefficients, MatrixStructure, Observer, RunResult, SecondOrderSystem, Start, Timings,
@@ -76,6 +78,8 @@ struct Jacobian {
     fresh_rate: Option<f64>,
     /// The cost model, from the first matrix's pattern and factor.
     costs: Option<CostModel>,
+    /// The steps and iterations on the current matrix (kept in the checkpoint).
+    cycle: MatrixCycle,
 }
 
 impl Jacobian {
@@ -179,6 +183,7 @@ pub fn integrate_from<S: SecondOrderSystem + ?Sized>(
         timings: Timings::default(),
         fresh_rate: None,
         costs: None,
+        cycle: MatrixCycle::default(),
     };
     if let Start::Resume(s) = start {
         let c = &s.counters;
@@ -225,6 +230,7 @@ fn snapshot<S: SecondOrderSystem + ?Sized>(
             general_lu: jac.general_lu
                 || (spd && jac.lu.as_ref().is_some_and(|l| l.is_general_lu())),
             fresh_rate: jac.fresh_rate,
+            matrix_cycle: [jac.cycle.steps, jac.cycle.iterations],
         }),
         counters: Counters {
             steps: sum.steps,
@@ -269,6 +275,8 @@ fn resume<S: SecondOrderSystem + ?Sized>(
     jac.force_direct = a.force_direct;
     jac.general_lu = a.general_lu;
     jac.fresh_rate = a.fresh_rate;
+    let [steps, iterations] = a.matrix_cycle;
+    jac.cycle = MatrixCycle { steps, iterations };
     if let Some(args) = &a.jacobian {
         let (krylov, groups) = krylov_choice(sys, o, jac.force_direct);
         let structure = jac.structure(structure_with_constraints(sys));
@@ -553,6 +561,7 @@ fn refresh_matrix<S: SecondOrderSystem + ?Sized>(
     jac.ck = Some(args.c_k);
     jac.args = Some(args);
     jac.factorizations += 1;
+    jac.cycle = MatrixCycle::default();
     Ok(())
 }
 
@@ -664,7 +673,18 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
         } else {
             NewtonPolicy::error_estimate(ck * dn, theta)
         };
+        let policy = NewtonPolicy {
+            costs: jac.costs.expect("set with the first matrix"),
+            fresh_rate: jac.fresh_rate.unwrap_or(NewtonPolicy::FRESH_RATE_PRIOR),
+        };
         if error <= target && phi_ok {
+            if !legacy && policy.renew(on_matrix, jac.cycle) {
+                // the next step starts on a fresh matrix (a stale one: what the checkpoint
+                // keeps, so a resumed run renews it too)
+                jac.ck = None;
+            }
+            jac.cycle.steps += 1;
+            jac.cycle.iterations += on_matrix;
             let (a1, q1, v1) = advance(c, st, h, &acc);
             debug_assert_eq!(lambda.len(), m);
             return Ok((
@@ -679,10 +699,6 @@ fn try_step<S: SecondOrderSystem + ?Sized>(
                 it,
             ));
         }
-        let policy = NewtonPolicy {
-            costs: jac.costs.expect("set with the first matrix"),
-            fresh_rate: jac.fresh_rate.unwrap_or(NewtonPolicy::FRESH_RATE_PRIOR),
-        };
         rebuild = if legacy {
             theta.is_some_and(|th| th >= 0.5)
         } else {

@@ -1,9 +1,13 @@
 //! The Newton policy of the implicit integrators (docs/design.md's modified Newton): when to
 //! rebuild the iteration matrix and when to stop, from the contraction rate of the corrections
-//! and a deterministic cost model.
+//! and a deterministic cost model. Within a step the matrix is rebuilt when finishing the step
+//! on it costs more than a fresh one ([`NewtonPolicy::refresh`]); across steps when its last
+//! step cost more than its average step, the assembly included ([`NewtonPolicy::renew`]): a
+//! fresh matrix serves the steps after it too, which the one-step comparison does not see (it
+//! kept a matrix at 10 iterations a step for the whole pendulum run).
 
-/// What the Newton policy weighs, in one unit (about nanoseconds of one core of the 2 GHz
-/// AVX-512 Xeon it was calibrated on; only the ratio matters): an iteration (a residual and a
+/// What the Newton policy weighs, in one unit (about nanoseconds of one core of the 2.6 GHz
+/// Xeon it was calibrated on; only the ratio matters): an iteration (a residual and a
 /// solve) and a fresh iteration matrix (assembly and factorization). Estimated from counts,
 /// never from measured times: the decisions, and so the iterates, must be the same for any
 /// thread count, machine load and on a resumed run (bitwise).
@@ -16,28 +20,57 @@ pub struct CostModel {
 }
 
 impl CostModel {
+    /// Fixed work of a residual (the expansion of the reduced state, the passes over the
+    /// elements and the reduction of the forces: measured about 20 us on the two-brick
+    /// pendulum, twice its per-entry work).
+    const RESIDUAL_FIXED: f64 = 2e4;
     /// Work per stored entry of the iteration matrix for a residual (the element forces scale
     /// with the element blocks the pattern holds).
-    const RESIDUAL_PER_ENTRY: f64 = 3.0;
-    /// Work per stored entry for an assembly (the element tangents: about 35 residuals).
-    const ASSEMBLY_PER_ENTRY: f64 = 100.0;
+    const RESIDUAL_PER_ENTRY: f64 = 1.5;
+    /// Work per stored entry for an assembly (the element tangents: about 23 residuals).
+    const ASSEMBLY_PER_ENTRY: f64 = 35.0;
     /// Work per factor entry for a solve (a multiply-add each way, memory bound).
-    const SOLVE_PER_FACTOR_ENTRY: f64 = 2.0;
-    /// Work per flop of the factorization (dense kernels: fast).
-    const FACTOR_PER_FLOP: f64 = 0.1;
+    const SOLVE_PER_FACTOR_ENTRY: f64 = 1.4;
+    /// Work per factor entry of a factorization (the supernodes of these meshes are narrow:
+    /// their time follows the factor's size more than its flops).
+    const FACTOR_PER_ENTRY: f64 = 18.0;
+    /// Work per flop of the factorization (dense kernels: fast; what dominates on the large
+    /// meshes, whose supernodes are wide).
+    const FACTOR_PER_FLOP: f64 = 0.02;
 
     /// The model of an `n` x `n` iteration matrix with `nnz` stored entries whose factor has
     /// `factor` entries (None: the sparse LU or Krylov, taken as 8 `nnz`). The factorization's
     /// flops are taken as `factor^2 / n` (exact for columns of equal count, a lower bound
     /// otherwise).
+    ///
+    /// Calibrated (issue 22) on the time split of runs on an Intel Xeon @ 2.60 GHz (a unit is
+    /// about a nanosecond there), against the measured ratio refresh / iteration: the falling
+    /// cantilevers 32x1x1 (model 19, measured 22) and 6x6x6 (22, 18-19), the 6x6x6 sloshing
+    /// tank (22, 20) and the two-brick pendulum (13, 9-15; with curvature conditions 12,
+    /// 18-27: their reduction of the tangent is not in the counts). The previous constants
+    /// (3, 100, 2, 0.1 per flop, no per-entry factorization) gave 21-31, a refresh too dear on
+    /// the large meshes.
     pub fn new(n: usize, nnz: usize, factor: Option<usize>) -> Self {
         let (n, nnz) = (n.max(1) as f64, nnz as f64);
         let factor = factor.map_or(8.0 * nnz, |f| f as f64);
         Self {
-            iteration: Self::RESIDUAL_PER_ENTRY * nnz + Self::SOLVE_PER_FACTOR_ENTRY * factor,
-            refresh: Self::ASSEMBLY_PER_ENTRY * nnz + Self::FACTOR_PER_FLOP * factor * factor / n,
+            iteration: Self::RESIDUAL_FIXED
+                + Self::RESIDUAL_PER_ENTRY * nnz
+                + Self::SOLVE_PER_FACTOR_ENTRY * factor,
+            refresh: Self::ASSEMBLY_PER_ENTRY * nnz
+                + Self::FACTOR_PER_ENTRY * factor
+                + Self::FACTOR_PER_FLOP * factor * factor / n,
         }
     }
+}
+
+/// The steps and iterations so far on the current iteration matrix (since its assembly).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MatrixCycle {
+    /// Accepted steps finished on it.
+    pub steps: usize,
+    /// Their iterations on it.
+    pub iterations: usize,
 }
 
 /// The decisions of modified Newton (SUNDIALS-like): when to rebuild the iteration matrix and
@@ -119,5 +152,19 @@ impl NewtonPolicy {
         }
         let fresh = 1.0 + Self::iterations(self.fresh_rate, d * th / (1.0 - th), target);
         stale * self.costs.iteration > self.costs.refresh + fresh * self.costs.iteration
+    }
+
+    /// Whether the next step starts on a fresh matrix, after an accepted step that took `step`
+    /// iterations on the current one, which had served `cycle` before it: the replacement rule
+    /// of a deteriorating asset (the matrix's steps cost more iterations as the state leaves
+    /// the one it was assembled at), renew when the last step cost more than the average step
+    /// of the matrix's life so far, its assembly included:
+    /// `step I >= (R + cycle.iterations I) / cycle.steps` (the age that minimizes the average
+    /// cost per step when the iterations per step grow with the age).
+    pub fn renew(&self, step: usize, cycle: MatrixCycle) -> bool {
+        let c = &self.costs;
+        cycle.steps > 0
+            && step as f64 * c.iteration * cycle.steps as f64
+                >= c.refresh + cycle.iterations as f64 * c.iteration
     }
 }
