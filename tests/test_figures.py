@@ -92,10 +92,7 @@ def test_sloshing_groups_report_why_they_cannot_run():
     }
     for name in figures.names():
         why = figures.unavailable(name)
-        if name == "tuned_liquid_damper" and "tuned_liquid_damper" not in scenes.names():
-            # its scene waits in docs/wip/ (docs/limits.md)
-            assert "docs/wip" in why, why
-        elif not (name.startswith("sloshing") or name == "locking"):
+        if not (name.startswith("sloshing") or name == "locking"):
             assert why is None, (name, why)
         elif not have:
             assert "sloshing" in why, (name, why)

@@ -146,6 +146,15 @@ fn soft_tank() {
     assert_eq!(s["n_dofs"].as_u64(), Some(864), "{s}");
 }
 
+/// The tuned liquid damper (a brick tower clamped at its base, a tank body welded to its top
+/// carrying water in its container, a traction pulse): 15 s at dt 0.02, 25-50 s; the summary
+/// counts both parts' coordinates (6 + 8 bricks, 58 nodes of 12).
+#[test]
+fn tuned_liquid_damper() {
+    let s = runs_to_its_end("tuned_liquid_damper");
+    assert_eq!(s["n_dofs"].as_u64(), Some(696), "{s}");
+}
+
 /// The soft pendulum whose link is a water-filled sleeve (two parts tied, a body, five
 /// joints): 2 s at dt 2e-3, about 2 minutes.
 #[test]
