@@ -615,7 +615,10 @@ fn run_dynamic(
     };
     let summary = files.finish_dynamic(&report).map_err(|e| e.to_string())?;
     warn(&report.warnings);
-    let n_elements = scene.build_mesh().map_or(0, |m| m.n_elements());
+    // every part's elements (the first part's alone said "4 elements" of a 4 + 8 brick scene)
+    let n_elements = scene
+        .build_meshes()
+        .map_or(0, |ms| ms.iter().map(|(_, m)| m.n_elements()).sum());
     println!("ran {}", describe(scene, text, n_elements));
     println!(
         "{} DOF ({} reduced), {} steps ({} rejected), {} Newton iterations, {} factorizations, {:.2} s; max constraint violation {:.1e}",

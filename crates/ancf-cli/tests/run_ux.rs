@@ -382,6 +382,22 @@ fn main_job_says_what_it_ran_and_wrote() {
     }
 }
 
+/// A scene of parts: the "ran" line counts every part's elements (the soft tank: 2 water
+/// bricks and the 22 bricks of its walls), not the first part's alone.
+#[test]
+fn ran_line_counts_every_part() {
+    let scene = scene_path("soft_tank");
+    let out = tmp("parts_ran");
+    let o = run(
+        &scene,
+        &out,
+        &["--t-end", "0.01", "--set", "output.vtu_every=0"],
+    );
+    assert!(o.status.success(), "{o:?}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("24 brick (2 parts) elements"), "{stdout}");
+}
+
 /// The units of a fluid's columns: pressure probe (J: 1, p: Pa), mass centre (m, m/s), wall
 /// forces (N) and work (J), read from `ancf check`-free summary of a two-step run.
 #[test]
