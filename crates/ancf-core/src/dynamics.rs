@@ -259,9 +259,8 @@ pub struct FlexibleSystem<'a> {
     mq: CscMatrix,
     mq_mul: CscMatrix,
     rheonomic: bool,
-    /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: the Newton iterations of a
-    /// step share their time, and the product with the full mass is a residual's largest term
-    /// after the element forces on a moving container (6^3 bricks: 13 % of the run).
+    /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: a step's Newton iterations
+    /// share it (a moving container's full-mass product: 13 % of a 6^3 slosh before).
     prescribed_inertia: std::sync::Mutex<Option<(u64, Vec<f64>)>>,
     rate: bool,
     /// The mesh's tangent (the model's pattern) and, with appended coordinates, the tangent on
