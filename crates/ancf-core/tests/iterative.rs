@@ -139,7 +139,7 @@ fn the_choice_follows_size_and_structure() {
     assert!(LinearSolverKind::Auto.uses_krylov(ITERATIVE_THRESHOLD, false));
     // a reused Newton matrix stays direct far longer (its factorization serves many solves)
     use ancf_core::linsolve::ITERATIVE_THRESHOLD_REUSED;
-    assert!(ITERATIVE_THRESHOLD_REUSED > ITERATIVE_THRESHOLD);
+    const { assert!(ITERATIVE_THRESHOLD_REUSED > ITERATIVE_THRESHOLD) };
     assert!(!LinearSolverKind::Auto.uses_krylov_reused(ITERATIVE_THRESHOLD_REUSED - 1, false));
     assert!(LinearSolverKind::Auto.uses_krylov_reused(ITERATIVE_THRESHOLD_REUSED, false));
     assert!(!LinearSolverKind::Auto.uses_krylov_reused(1 << 30, true));
