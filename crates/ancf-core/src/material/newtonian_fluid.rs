@@ -485,8 +485,9 @@ impl NewtonianFluid {
     pub fn viscous_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
         match Self::inverse(f) {
             Some((j, fi)) => {
-                let d = crate::kinematics::rate_of_deformation(f, f_dot)
-                    .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+                // D from the F^-1 at hand (`rate_of_deformation` would invert F again)
+                let l = f_dot * fi;
+                let d = 0.5 * (l + l.transpose());
                 let tau = d * (2.0 * self.viscosity)
                     + Matrix3::identity() * (self.bulk_viscosity * d.trace());
                 fi * tau * fi.transpose() * j
@@ -572,8 +573,18 @@ impl Material for NewtonianFluid {
         }
     }
     fn second_pk(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Matrix3<f64> {
+        // J F^-1 sigma F^-T with F^-1 and J computed once (sigma as `cauchy_stress` builds it,
+        // the same operations on the same F^-1 and J: the same bits; the point's pointwise
+        // material work was a sixth of a 6^3 slosh, three inverses of F among it)
         match Self::inverse(f) {
-            Some((j, fi)) => fi * self.cauchy_stress(f, f_dot) * fi.transpose() * j,
+            Some((j, fi)) => {
+                let l = f_dot * fi;
+                let d = 0.5 * (l + l.transpose());
+                let p = -self.bulk_modulus * (j - 1.0);
+                let sigma = Matrix3::identity() * (-p + self.bulk_viscosity * d.trace())
+                    + d * (2.0 * self.viscosity);
+                fi * sigma * fi.transpose() * j
+            }
             None => Matrix3::repeat(f64::NAN),
         }
     }
@@ -639,6 +650,31 @@ impl Material for NewtonianFluid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `second_pk` (one inverse of F) is bitwise `J F^-1 sigma F^-T` with `cauchy_stress`'s
+    /// sigma, and NaN for an inverted F.
+    #[test]
+    fn second_pk_is_the_pulled_back_cauchy_stress_bitwise() {
+        let fluid = NewtonianFluid::new(1000.0, 0.7, 2e6, 0.3).unwrap();
+        let f = Matrix3::new(1.1, 0.2, 0.0, -0.1, 0.9, 0.3, 0.05, 0.0, 1.2);
+        let fd = Matrix3::new(0.3, -0.2, 0.1, 0.05, -0.4, 0.2, 0.1, 0.3, 0.25);
+        let fi = f.try_inverse().unwrap();
+        let want = fi * fluid.cauchy_stress(&f, &fd) * fi.transpose() * f.determinant();
+        let got = Material::second_pk(&fluid, &f, &fd);
+        for (a, b) in got.iter().zip(want.iter()) {
+            assert_eq!(a.to_bits(), b.to_bits(), "{got} vs {want}");
+        }
+        // the viscous part alone: sigma without the pressure
+        let d = crate::kinematics::rate_of_deformation(&f, &fd).unwrap();
+        let tau = d * (2.0 * fluid.viscosity) + Matrix3::identity() * (0.3 * d.trace());
+        let want = fi * tau * fi.transpose() * f.determinant();
+        let got = fluid.viscous_pk(&f, &fd);
+        for (a, b) in got.iter().zip(want.iter()) {
+            assert_eq!(a.to_bits(), b.to_bits(), "{got} vs {want}");
+        }
+        let inverted = Matrix3::new(-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(Material::second_pk(&fluid, &inverted, &fd)[(0, 0)].is_nan());
+    }
 
     #[test]
     fn parameters_are_checked_by_name() {
