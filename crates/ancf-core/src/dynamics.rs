@@ -261,7 +261,7 @@ pub struct FlexibleSystem<'a> {
     rheonomic: bool,
     /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: a step's Newton iterations
     /// share it (a moving container's full-mass product: 13 % of a 6^3 slosh before).
-    prescribed_inertia: std::sync::Mutex<Option<(u64, Vec<f64>)>>,
+    prescribed_inertia: std::cell::RefCell<Option<(u64, Vec<f64>)>>,
     rate: bool,
     /// The mesh's tangent (the model's pattern) and, with appended coordinates, the tangent on
     /// all of them (the mesh's values copied in, then what the caller adds).
@@ -329,7 +329,7 @@ impl<'a> FlexibleSystem<'a> {
             mq_mul: mq.compact(),
             mq,
             rheonomic: red.is_rheonomic(),
-            prescribed_inertia: std::sync::Mutex::new(None),
+            prescribed_inertia: std::cell::RefCell::new(None),
             rate: model.is_rate_dependent(),
             k_full: model.pattern(),
             k_appended,
@@ -358,10 +358,7 @@ impl<'a> FlexibleSystem<'a> {
         let mut full = net_forces(self.model, &self.loads, self.rate, e, &ev, t)?;
         full.resize(e.len(), 0.0);
         if self.rheonomic {
-            let mut cache = self
-                .prescribed_inertia
-                .lock()
-                .unwrap_or_else(|e| e.into_inner());
+            let mut cache = self.prescribed_inertia.borrow_mut();
             if cache.as_ref().is_none_or(|(bits, _)| *bits != t.to_bits()) {
                 *cache = Some((
                     t.to_bits(),

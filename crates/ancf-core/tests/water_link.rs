@@ -5,7 +5,7 @@
 mod common;
 
 use ancf_core::scene::Scene;
-use common::{col, run_scene, shipped};
+use common::{col, line_fit, run_scene, shipped};
 
 /// The shipped link swinging freely: the holder's drive removed and the body (and with it the
 /// mesh, `carries_mesh`) started at the drive's 2 rad/s, rho_inf = 1 (no numerical
@@ -130,18 +130,11 @@ fn hanging_core_pressure(nx: usize, ny: usize) -> (f64, f64) {
         })
         .collect();
     // least-squares line through (X1, section mean)
-    let n = nx as f64;
-    let (xm, pm) = (mx.iter().sum::<f64>() / n, p.iter().sum::<f64>() / n);
-    let slope = mx
-        .iter()
-        .zip(&p)
-        .map(|(x, q)| (x - xm) * (q - pm))
-        .sum::<f64>()
-        / mx.iter().map(|x| (x - xm).powi(2)).sum::<f64>();
+    let (slope, p0) = line_fit(&mx, &p);
     let dev = mx
         .iter()
         .zip(&p)
-        .map(|(x, q)| (q - pm - slope * (x - xm)).abs())
+        .map(|(x, q)| (q - p0 - slope * x).abs())
         .fold(0.0, f64::max);
     let rho_g = 1000.0 * 9.81;
     println!(

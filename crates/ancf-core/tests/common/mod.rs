@@ -277,11 +277,17 @@ pub fn fitted_order(h: &[f64], err: &[f64]) -> f64 {
         "need two or more (h, error) pairs"
     );
     let (x, y): (Vec<f64>, Vec<f64>) = h.iter().zip(err).map(|(h, e)| (h.ln(), e.ln())).unzip();
+    line_fit(&x, &y).0
+}
+
+/// The least-squares line `y = a + b x` through the points: (b, a).
+pub fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64) {
     let n = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(&y).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(x, y)| (x - mx) * (y - my)).sum();
     let sxx: f64 = x.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
+    let b = sxy / sxx;
+    (b, my - b * mx)
 }
 
 /// The hex8 2^3 box of side 2 with its interior node moved to (1.13, 0.91, 1.07): a mesh whose
