@@ -14,6 +14,7 @@
 //! a reused iteration matrix, most of a modified-Newton run's time, did not scale with threads.
 
 use faer::sparse::linalg::cholesky::{SymbolicCholesky, SymbolicCholeskyRaw};
+use multiversion::multiversion;
 use rayon::prelude::*;
 
 /// One supernode of a task: its first column in the task's local vector, its width, where its
@@ -250,14 +251,7 @@ fn forward<T: Value>(t: &Task, l: &[T], w: &mut [f64], par: bool) {
         let (nc, ld) = (nd.ncols, nd.ncols + nd.npat);
         let blk = &l[nd.val..nd.val + ld * nc];
         let x = &mut w[nd.col..nd.col + nc];
-        for j in 0..nc {
-            let c = &blk[j * ld..(j + 1) * ld];
-            let xj = x[j] / c[j].get();
-            x[j] = xj;
-            for (xi, a) in x[j + 1..].iter_mut().zip(&c[j + 1..nc]) {
-                *xi -= a.get() * xj;
-            }
-        }
+        lower_solve(blk, ld, x);
         if nd.npat == 0 {
             continue;
         }
@@ -265,20 +259,13 @@ fn forward<T: Value>(t: &Task, l: &[T], w: &mut [f64], par: bool) {
         tmp.resize(nd.npat, 0.0);
         // tmp = L_bot x_top, column by column: each entry's sum in the same order however
         // the rows are split (big blocks: in row chunks over the threads)
-        let rows = |i0: usize, chunk: &mut [f64]| {
-            for (j, &xj) in x.iter().enumerate() {
-                let c = &blk[j * ld + nc + i0..j * ld + nc + i0 + chunk.len()];
-                for (ti, a) in chunk.iter_mut().zip(c) {
-                    *ti += a.get() * xj;
-                }
-            }
-        };
+        let x = &*x;
         if par && nc * nd.npat >= PAR_BLOCK {
             tmp.par_chunks_mut(CHUNK)
                 .enumerate()
-                .for_each(|(k, chunk)| rows(k * CHUNK, chunk));
+                .for_each(|(k, chunk)| add_columns(blk, ld, nc + k * CHUNK, x, chunk));
         } else {
-            rows(0, &mut tmp);
+            add_columns(blk, ld, nc, x, &mut tmp);
         }
         for (&d, v) in t.dst[nd.dst..nd.dst + nd.npat].iter().zip(&tmp) {
             w[d] -= v;
@@ -296,19 +283,111 @@ fn backward<T: Value>(t: &Task, l: &[T], w: &mut [f64], par: bool) {
         tmp.extend(t.dst[nd.dst..nd.dst + nd.npat].iter().map(|&d| w[d]));
         let x = &mut w[nd.col..nd.col + nc];
         if nd.npat > 0 {
-            let col =
-                |(j, xj): (usize, &mut f64)| *xj -= dot(&blk[j * ld + nc..(j + 1) * ld], &tmp);
             if par && nc * nd.npat >= PAR_BLOCK {
-                x.par_iter_mut().enumerate().for_each(col);
+                x.par_chunks_mut(DOT_CHUNK)
+                    .enumerate()
+                    .for_each(|(k, xs)| sub_dots(blk, ld, k * DOT_CHUNK, nc, &tmp, xs));
             } else {
-                x.iter_mut().enumerate().for_each(col);
+                sub_dots(blk, ld, 0, nc, &tmp, x);
             }
         }
-        for j in (0..nc).rev() {
-            let c = &blk[j * ld..j * ld + nc];
-            let s = x[j] - dot(&c[j + 1..], &x[j + 1..]);
-            x[j] = s / c[j].get();
+        upper_solve(blk, ld, x);
+    }
+}
+
+/// Columns of the backward products per parallel task.
+const DOT_CHUNK: usize = 16;
+
+// The loops below are the solves' arithmetic, compiled for AVX-512 and AVX2 (picked at run
+// time, like the element kernels) as well as the portable baseline: without it the solves ran
+// on SSE2's two lanes. They keep each entry's operations and their order (no fused
+// multiply-adds: Rust does not contract `a * b + c`), so every target gives the same bits.
+
+/// The diagonal block's forward substitution: `x <- L_11^-1 x` (`blk`: the supernode's
+/// columns, leading dimension `ld`; its first `x.len()` rows are the lower triangle).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+fn lower_solve<T: Value>(blk: &[T], ld: usize, x: &mut [f64]) {
+    let nc = x.len();
+    for j in 0..nc {
+        let c = &blk[j * ld..j * ld + nc];
+        let xj = x[j] / c[j].get();
+        x[j] = xj;
+        for (xi, a) in x[j + 1..].iter_mut().zip(&c[j + 1..]) {
+            *xi -= a.get() * xj;
         }
+    }
+}
+
+/// The diagonal block's backward substitution: `x <- L_11^-T x`.
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+fn upper_solve<T: Value>(blk: &[T], ld: usize, x: &mut [f64]) {
+    let nc = x.len();
+    for j in (0..nc).rev() {
+        let c = &blk[j * ld..j * ld + nc];
+        let s = x[j] - dot(&c[j + 1..], &x[j + 1..]);
+        x[j] = s / c[j].get();
+    }
+}
+
+/// `out[i] += sum_j blk[j ld + off + i] x[j]`, the columns j in increasing order for every
+/// entry (four columns per pass over `out`: one load and store of it per four columns, each
+/// entry's additions still one column after the other).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+fn add_columns<T: Value>(blk: &[T], ld: usize, off: usize, x: &[f64], out: &mut [f64]) {
+    let m = out.len();
+    let col = |j: usize| &blk[j * ld + off..j * ld + off + m];
+    let mut j = 0;
+    while j + 4 <= x.len() {
+        let (c0, c1, c2, c3) = (col(j), col(j + 1), col(j + 2), col(j + 3));
+        let (x0, x1, x2, x3) = (x[j], x[j + 1], x[j + 2], x[j + 3]);
+        for ((((o, a0), a1), a2), a3) in out.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
+            let mut s = *o;
+            s += a0.get() * x0;
+            s += a1.get() * x1;
+            s += a2.get() * x2;
+            s += a3.get() * x3;
+            *o = s;
+        }
+        j += 4;
+    }
+    for (j, &xj) in x.iter().enumerate().skip(j) {
+        for (o, a) in out.iter_mut().zip(col(j)) {
+            *o += a.get() * xj;
+        }
+    }
+}
+
+/// `x[k] -= dot(column j0 + k of the block below the diagonal, y)` for the columns
+/// `j0..j0 + x.len()` (`nc`: the diagonal block's rows, where the block below starts); four
+/// columns per pass over `y`, each column's dot the one of [`dot`].
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+fn sub_dots<T: Value>(blk: &[T], ld: usize, j0: usize, nc: usize, y: &[f64], x: &mut [f64]) {
+    let m = y.len();
+    let col = |j: usize| &blk[(j0 + j) * ld + nc..(j0 + j) * ld + nc + m];
+    let mut k = 0;
+    while k + 4 <= x.len() {
+        let cs = [col(k), col(k + 1), col(k + 2), col(k + 3)];
+        let mut acc = [[0.0f64; 4]; 4];
+        let full = m / 4 * 4;
+        for i in (0..full).step_by(4) {
+            let yi = [y[i], y[i + 1], y[i + 2], y[i + 3]];
+            for (a, c) in acc.iter_mut().zip(&cs) {
+                for l in 0..4 {
+                    a[l] += c[i + l].get() * yi[l];
+                }
+            }
+        }
+        for ((xk, a), c) in x[k..k + 4].iter_mut().zip(&acc).zip(&cs) {
+            let mut s = (a[0] + a[1]) + (a[2] + a[3]);
+            for (p, q) in c[full..].iter().zip(&y[full..]) {
+                s += p.get() * q;
+            }
+            *xk -= s;
+        }
+        k += 4;
+    }
+    for (k, xk) in x.iter_mut().enumerate().skip(k) {
+        *xk -= dot(col(k), y);
     }
 }
 
