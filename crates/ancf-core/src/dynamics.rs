@@ -16,7 +16,7 @@ use crate::integrator::{
 };
 use crate::model::Model;
 use crate::reduce::Reduction;
-use crate::sparse::{CscMatrix, SparseLu};
+use crate::sparse::{CscMatrix, SparseLu, SymmetricProduct};
 
 pub use crate::integrator::{
     Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, RunResult, StepInfo,
@@ -159,7 +159,7 @@ pub(crate) struct Reactions<'a> {
     loads: Loads<'a>,
     rate: bool,
     /// The mesh's mass matrix without its stored zeros.
-    mass: CscMatrix,
+    mass: SymmetricProduct,
     /// The factorized `M_q` (None: a run with bodies, whose equations hold multipliers the
     /// reactions do not see, or no free coordinate).
     mq: Option<SparseLu>,
@@ -189,12 +189,12 @@ impl<'a> Reactions<'a> {
             red,
             loads: Loads::new(model, o)?,
             rate: model.is_rate_dependent(),
-            mass: model.mass_matrix().compact(),
+            mass: SymmetricProduct::new(model.mass_matrix().compact()),
             mq,
         })
     }
     /// The mesh's mass matrix (for `M e'` and a difference of it).
-    pub(crate) fn mass(&self) -> &CscMatrix {
+    pub(crate) fn mass(&self) -> &SymmetricProduct {
         &self.mass
     }
     /// `Q_int(e, e') - Q_ext(t)` on the mesh's coordinates at the full state (e, e').
@@ -211,7 +211,7 @@ impl<'a> Reactions<'a> {
         let ep2 = self.red.e_p(t, 2);
         let mut rhs = q_net.to_vec();
         if self.red.is_rheonomic() {
-            for (r, m) in rhs.iter_mut().zip(self.mass.mul_vec_symmetric(&ep2[..n])) {
+            for (r, m) in rhs.iter_mut().zip(self.mass.mul(&ep2[..n])) {
                 *r += m;
             }
         }
@@ -221,7 +221,7 @@ impl<'a> Reactions<'a> {
         for (a, p) in acc.iter_mut().zip(&ep2) {
             *a += p;
         }
-        Ok(Some(self.mass.mul_vec_symmetric(&acc[..n])))
+        Ok(Some(self.mass.mul(&acc[..n])))
     }
 }
 
@@ -253,11 +253,11 @@ pub struct FlexibleSystem<'a> {
     /// The external forces on the appended coordinates (None: the mesh alone).
     appended_forces: Option<Vec<f64>>,
     /// M without its stored zeros (the off-diagonal spatial blocks), for products.
-    m_full: CscMatrix,
+    m_full: SymmetricProduct,
     /// M_q in the tangent's pattern (the iteration matrix adds them value by value) and a copy
     /// without stored zeros for products.
     mq: CscMatrix,
-    mq_mul: CscMatrix,
+    mq_mul: SymmetricProduct,
     rheonomic: bool,
     /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: a step's Newton iterations
     /// share it (a moving container's full-mass product: 13 % of a 6^3 slosh before).
@@ -325,8 +325,8 @@ impl<'a> FlexibleSystem<'a> {
             loads: Loads::new(model, o)?,
             n_mesh: model.n_dofs(),
             appended_forces,
-            m_full: mass.compact(),
-            mq_mul: mq.compact(),
+            m_full: SymmetricProduct::new(mass.compact()),
+            mq_mul: SymmetricProduct::new(mq.compact()),
             mq,
             rheonomic: red.is_rheonomic(),
             prescribed_inertia: std::cell::RefCell::new(None),
@@ -360,10 +360,7 @@ impl<'a> FlexibleSystem<'a> {
         if self.rheonomic {
             let mut cache = self.prescribed_inertia.borrow_mut();
             if cache.as_ref().is_none_or(|(bits, _)| *bits != t.to_bits()) {
-                *cache = Some((
-                    t.to_bits(),
-                    self.m_full.mul_vec_symmetric(&self.red.e_p(t, 2)),
-                ));
+                *cache = Some((t.to_bits(), self.m_full.mul(&self.red.e_p(t, 2))));
             }
             let (_, mapp) = cache.as_ref().expect("filled above");
             for (x, y) in full.iter_mut().zip(mapp) {
@@ -381,7 +378,7 @@ impl<'a> FlexibleSystem<'a> {
     /// `B^T f + M_q q''`.
     pub(crate) fn reduce_with_inertia(&self, f: &[f64], acc: &[f64]) -> Vec<f64> {
         let mut r = self.red.reduce_vector(f);
-        let ma = self.mq_mul.mul_vec_symmetric(acc);
+        let ma = self.mq_mul.mul(acc);
         for (x, y) in r.iter_mut().zip(ma) {
             *x += y;
         }
@@ -598,7 +595,7 @@ impl SecondOrderSystem for FlexibleSystem<'_> {
         }
         let info = StepInfo {
             t,
-            kinetic: 0.5 * dot(&ev, &self.m_full.mul_vec_symmetric(&ev)),
+            kinetic: 0.5 * dot(&ev, &self.m_full.mul(&ev)),
             strain: self.model.strain_energy(&e[..nm])?,
             external_work: work,
             dissipated,

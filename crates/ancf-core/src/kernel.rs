@@ -535,12 +535,14 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     tangent_body(geo, x, v, mat, (true, simd::level()), ws, planes)
 }
 
-/// Strain energy of one element (F at every point at once, vectorized as in the forces).
+/// Strain energy of one element (F at every point at once, vectorized as in the forces; generic
+/// over the law like the forces, so that its energy density is inlined into the vectorized
+/// function: through `dyn Material` it ran as baseline SSE2 code, a call per point).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
-pub fn element_energy<const NF: usize>(
+pub fn element_energy<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
-    mat: &dyn Material,
+    mat: &M,
 ) -> f64 {
     Workspace::with(|ws| {
         ws.fit(NF, geo.nq, geo.nq_pad);
@@ -554,13 +556,14 @@ pub fn element_energy<const NF: usize>(
 }
 
 /// Power of the viscous stresses of one element, `sum_q w_q det J_o` times
-/// [`Material::dissipation_density`]`(F, F')` (F and F' vectorized as in the forces).
+/// [`Material::dissipation_density`]`(F, F')` (F and F' vectorized as in the forces; generic
+/// over the law, as [`element_energy`]).
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
-pub fn element_viscous_power<const NF: usize>(
+pub fn element_viscous_power<const NF: usize, M: Material + ?Sized>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: &[[f64; NF]; 3],
-    mat: &dyn Material,
+    mat: &M,
 ) -> f64 {
     Workspace::with(|ws| {
         let nqp = geo.nq_pad;

@@ -6,6 +6,9 @@
 //! entry's position is `col_ptr[col] + dpn * rank(node_row in nbrs(node_col)) + local_row`, and
 //! the assembly only needs the rank per element node pair (64 numbers for a brick).
 
+mod symmetric;
+pub use symmetric::SymmetricProduct;
+
 use crate::error::{AncfError, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;

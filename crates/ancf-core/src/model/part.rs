@@ -565,10 +565,12 @@ impl Part {
                     })
                     .collect()
             } else {
-                (0..mesh.n_elements())
-                    .into_par_iter()
-                    .map(|el| element_energy::<NF>(self.geometry.of(el), &mesh.gather::<NF>(el, e), self.material.as_ref()))
-                    .collect()
+                with_material!(self.material.as_ref(), mat => {
+                    (0..mesh.n_elements())
+                        .into_par_iter()
+                        .map(|el| element_energy::<NF, _>(self.geometry.of(el), &mesh.gather::<NF>(el, e), mat))
+                        .collect()
+                })
             }
         });
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
@@ -590,16 +592,17 @@ impl Part {
         self.mesh.check_state("velocity", ev)?;
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
-        let mat = self.material.as_ref();
         let per: Vec<f64> = with_nf!(nf, NF => {
-            (0..mesh.n_elements())
-                .into_par_iter()
-                .map(|el| {
-                    let geo = self.geometry.of(el);
-                    let (x, v) = (mesh.gather::<NF>(el, e), mesh.gather::<NF>(el, ev));
-                    crate::kernel::element_viscous_power::<NF>(geo, &x, &v, mat)
-                })
-                .collect()
+            with_material!(self.material.as_ref(), mat => {
+                (0..mesh.n_elements())
+                    .into_par_iter()
+                    .map(|el| {
+                        let geo = self.geometry.of(el);
+                        let (x, v) = (mesh.gather::<NF>(el, e), mesh.gather::<NF>(el, ev));
+                        crate::kernel::element_viscous_power::<NF, _>(geo, &x, &v, mat)
+                    })
+                    .collect()
+            })
         });
         if let Some(el) = per.iter().position(|w| !w.is_finite()) {
             return Err(self.non_finite(el));

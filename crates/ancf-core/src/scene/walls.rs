@@ -128,7 +128,7 @@ impl<'a> WallForces<'a> {
         };
         let n = self.m_accel.len();
         // M e' once per step: both work terms (and the difference's inertia)
-        let mv = reactions.mass().mul_vec_symmetric(&ev[..n]);
+        let mv = reactions.mass().mul(&ev[..n]);
         let h = self.previous.last().map_or(0.0, |(t0, _)| t - t0);
         self.q_net = reactions.net_forces(t, e, ev)?;
         if let Some(m_accel) = reactions.inertia(t, &self.q_net)? {
