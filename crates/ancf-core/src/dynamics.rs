@@ -177,7 +177,11 @@ impl<'a> Reactions<'a> {
     ) -> Result<Self> {
         let mq = match equations && red.n_reduced > 0 {
             true => {
-                let m = red.reduce_matrix(model.mass_matrix());
+                // without the stored zeros of the tangent's pattern: the mass couples like
+                // components only, so where the reduction keeps components apart (walls,
+                // clamps) M_q falls into three blocks, and the ordering sees them: a third of
+                // the factor of the coupled pattern (6^3 slosh: 0.7 M instead of 2.1 M values)
+                let m = red.reduce_matrix(model.mass_matrix()).compact();
                 let mut mq = SparseLu::new_symmetric(&m)?;
                 mq.factorize(&m)?;
                 Some(mq)
