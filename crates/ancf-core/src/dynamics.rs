@@ -18,6 +18,9 @@ use crate::model::Model;
 use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu, SymmetricProduct};
 
+mod reactions;
+pub(crate) use reactions::Reactions;
+
 pub use crate::integrator::{
     Coeffs, DynamicOptions, DynamicSummary, LinearSolverKind, Observer, RunResult, StepInfo,
     Timings, Unfinished,
@@ -145,89 +148,10 @@ fn net_forces(
     Ok(fint.iter().zip(&f_ext).map(|(a, c)| a - c).collect())
 }
 
-/// The reactions of the flexible system's eliminated constraints at a recorded state: the
-/// residual `R = M e'' + Q_int(e, e') - Q_ext(t)` of the unconstrained equations, whose entries
-/// at the constrained coordinates are the constraint forces (the container walls' forces,
-/// [`crate::scene::walls`]). It holds a [`Loads`] built from the run's definition as the
-/// system builds its own (the residual and the reactions subtract `Q_ext(t)` through the one
-/// [`net_forces`]) and, for a run of the mesh alone, the factorized `M_q` from which `e''`
-/// follows the reduced equations of motion at the state:
-/// `M_q q'' = -B^T (Q_int - Q_ext + M e_p'')`, `e'' = B q'' + e_p''`.
-pub(crate) struct Reactions<'a> {
-    model: &'a Model,
-    red: &'a Reduction,
-    loads: Loads<'a>,
-    rate: bool,
-    /// The mesh's mass matrix without its stored zeros.
-    mass: SymmetricProduct,
-    /// The factorized `M_q` (None: a run with bodies, whose equations hold multipliers the
-    /// reactions do not see, or no free coordinate).
-    mq: Option<SparseLu>,
-}
-
-impl<'a> Reactions<'a> {
-    /// The reactions of `model` reduced by `red` (on the mesh's coordinates and, with bodies,
-    /// the appended ones) under the loads of `o`; `equations`: `e''` from the reduced equations
-    /// of motion (the mesh alone), else the caller supplies `M e''`.
-    pub(crate) fn new(
-        model: &'a Model,
-        red: &'a Reduction,
-        o: &'a DynamicOptions,
-        equations: bool,
-    ) -> Result<Self> {
-        let mq = match equations && red.n_reduced > 0 {
-            true => {
-                // without the stored zeros of the tangent's pattern: the mass couples like
-                // components only, so where the reduction keeps components apart (walls,
-                // clamps) M_q falls into three blocks, and the ordering sees them: a third of
-                // the factor of the coupled pattern (6^3 slosh: 0.7 M instead of 2.1 M values)
-                let m = red.reduce_matrix(model.mass_matrix()).compact();
-                let mut mq = SparseLu::new_symmetric(&m)?;
-                mq.factorize(&m)?;
-                Some(mq)
-            }
-            false => None,
-        };
-        Ok(Self {
-            model,
-            red,
-            loads: Loads::new(model, o)?,
-            rate: model.is_rate_dependent(),
-            mass: SymmetricProduct::new(model.mass_matrix().compact()),
-            mq,
-        })
-    }
-    /// The mesh's mass matrix (for `M e'` and a difference of it).
-    pub(crate) fn mass(&self) -> &SymmetricProduct {
-        &self.mass
-    }
-    /// `Q_int(e, e') - Q_ext(t)` on the mesh's coordinates at the full state (e, e').
-    pub(crate) fn net_forces(&self, t: f64, e: &[f64], ev: &[f64]) -> Result<Vec<f64>> {
-        net_forces(self.model, &self.loads, self.rate, e, ev, t)
-    }
-    /// `M e''` on the mesh's coordinates from the reduced equations of motion at t with the
-    /// net forces `q_net` of [`Reactions::net_forces`] (None without them: a run with bodies).
-    pub(crate) fn inertia(&self, t: f64, q_net: &[f64]) -> Result<Option<Vec<f64>>> {
-        let Some(mq) = &self.mq else {
-            return Ok(None);
-        };
-        let n = q_net.len();
-        let ep2 = self.red.e_p(t, 2);
-        let mut rhs = q_net.to_vec();
-        if self.red.is_rheonomic() {
-            for (r, m) in rhs.iter_mut().zip(self.mass.mul(&ep2[..n])) {
-                *r += m;
-            }
-        }
-        let mut qa: Vec<f64> = self.red.reduce_vector(&rhs).iter().map(|x| -x).collect();
-        mq.solve_in_place(&mut qa)?;
-        let mut acc = self.red.b.mul_vec(&qa);
-        for (a, p) in acc.iter_mut().zip(&ep2) {
-            *a += p;
-        }
-        Ok(Some(self.mass.mul(&acc[..n])))
-    }
-}
+/// The largest bound of the damping matrix's share of the iteration matrix at `F = I` for which
+/// it is left out: 1e-4, so that a deformation with `J |F^-1|^2` up to 100 (what the damping
+/// tangent grows by away from `F = I`) keeps the omitted share below 1 %.
+pub const DAMPING_SHARE_MIN: f64 = 1e-4;
 
 /// Coordinates a [`FlexibleSystem`] carries after the mesh's (the rigid bodies of
 /// [`crate::multibody::AugmentedSystem`]): a constant mass and constant external forces, no
@@ -267,6 +191,8 @@ pub struct FlexibleSystem<'a> {
     /// share it (a moving container's full-mass product: 13 % of a 6^3 slosh before).
     prescribed_inertia: std::cell::RefCell<Option<(u64, Vec<f64>)>>,
     rate: bool,
+    /// [`Model::damping_share`] (None: no bound, the damping matrix is always assembled).
+    damping_share: Option<f64>,
     /// The mesh's tangent (the model's pattern) and, with appended coordinates, the tangent on
     /// all of them (the mesh's values copied in, then what the caller adds).
     k_full: CscMatrix,
@@ -335,6 +261,7 @@ impl<'a> FlexibleSystem<'a> {
             rheonomic: red.is_rheonomic(),
             prescribed_inertia: std::cell::RefCell::new(None),
             rate: model.is_rate_dependent(),
+            damping_share: model.damping_share(),
             k_full: model.pattern(),
             k_appended,
             k_map,
@@ -389,6 +316,18 @@ impl<'a> FlexibleSystem<'a> {
         r
     }
 
+    /// Whether the damping matrix enters the iteration matrix `M + c_C C + c_K K`: not when its
+    /// bound `c_C C <= c_C share M` ([`Model::damping_share`], at `F = I`) is below
+    /// [`DAMPING_SHARE_MIN`]. Water's viscosity on the 6^3 sloshing mesh at dt = 5e-3 gives
+    /// 4e-5: its damping matrix, as much assembly work as the tangent, changed nothing but the
+    /// time (Newton converges on the exact residual; a matrix off by a share s contracts the
+    /// corrections by about s more per iteration). The 20 Pa s core of the water-filled link,
+    /// or a damped solid, keep it.
+    fn damping_matters(&self, c: IterationCoefficients) -> bool {
+        self.damping_share
+            .is_none_or(|share| c.c_c * share > DAMPING_SHARE_MIN)
+    }
+
     /// The stiffness `K + (c_C / c_K) C` at the full state `e` and the reduced velocities `v`
     /// on the full coordinates (the appended ones zero), for the caller to add to before
     /// [`FlexibleSystem::combine`].
@@ -406,8 +345,10 @@ impl<'a> FlexibleSystem<'a> {
             let ev = self.red.expand_velocity(v, t);
             self.model
                 .add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut self.k_full)?;
-            self.model
-                .add_damping(&e[..nm], &ev[..nm], c.c_c / c.c_k, &mut self.k_full)?;
+            if self.damping_matters(c) {
+                self.model
+                    .add_damping(&e[..nm], &ev[..nm], c.c_c / c.c_k, &mut self.k_full)?;
+            }
         } else {
             self.model
                 .add_tangent(&e[..nm], None, 1.0, &mut self.k_full)?;

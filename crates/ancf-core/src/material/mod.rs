@@ -110,6 +110,11 @@ macro_rules! kelvin_voigt_methods {
         fn is_rate_dependent(&self) -> bool {
             self.damping > 0.0
         }
+        fn damping_modulus(&self) -> Option<f64> {
+            // S_v = alpha (lambda tr(E') I + 2 mu E'), P_v = F S_v: at F = I the rate's
+            // isotropic part sees alpha (3 lambda + 2 mu), the deviatoric one 2 alpha mu
+            Some(self.damping * (3.0 * self.lambda.abs() + 2.0 * self.mu.abs()))
+        }
         fn has_symmetric_tangent(&self) -> bool {
             // damped: the consistent stiffness holds `F dS_v/dF` (not symmetric at F' != 0)
             self.damping == 0.0
@@ -372,6 +377,13 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
     /// Whether the stress depends on `F_dot` (then the damping matrix is built).
     fn is_rate_dependent(&self) -> bool {
         false
+    }
+    /// A bound of the damping tangent at `F = I`, `|dP/dF_dot| <= eta` (Pa s, the operator norm
+    /// on rates `F_dot`), from which the model bounds the damping matrix's share of the
+    /// iteration matrix ([`crate::model::Model::damping_share`]); zero for a rate-independent
+    /// law, None when the law gives none (its damping matrix is then always assembled).
+    fn damping_modulus(&self) -> Option<f64> {
+        (!self.is_rate_dependent()).then_some(0.0)
     }
     /// Whether [`Material::tangent_terms`] and [`Material::damping_terms`] are the law's whole
     /// tangent (symmetric, the fast structured kernels, Cholesky); false: the model uses

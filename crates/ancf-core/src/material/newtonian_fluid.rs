@@ -636,6 +636,11 @@ impl Material for NewtonianFluid {
     fn is_rate_dependent(&self) -> bool {
         self.viscosity > 0.0 || self.bulk_viscosity > 0.0
     }
+    fn damping_modulus(&self) -> Option<f64> {
+        // P_v = J (2 mu D + lambda_v tr(D) I) F^-T, D = sym(F' F^-1): at F = I, 2 mu on the
+        // deviatoric rates and 2 mu + 3 lambda_v on the isotropic one
+        Some(2.0 * self.viscosity + 3.0 * self.bulk_viscosity.abs())
+    }
     fn elastic_constants(&self) -> Option<(f64, f64)> {
         None
     }

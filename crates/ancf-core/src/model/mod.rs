@@ -414,6 +414,14 @@ impl Model {
             .sum())
     }
 
+    /// The largest [`Part::damping_share`] of the parts (1/s): `C <= share M` at `F = I`; None
+    /// when a part gives no bound.
+    pub fn damping_share(&self) -> Option<f64> {
+        self.parts
+            .iter()
+            .try_fold(0.0f64, |m, p| Some(m.max(p.damping_share()?)))
+    }
+
     /// Power of the viscous stresses of all parts ([`Part::viscous_power`]).
     pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
         if let [p] = self.parts.as_slice() {

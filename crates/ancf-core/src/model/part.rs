@@ -580,6 +580,22 @@ impl Part {
         Ok(per.iter().sum::<f64>() + hourglass)
     }
 
+    /// A bound of the damping matrix's share of the mass at `F = I`: `C <= share M` (1/s),
+    /// `eta / rho` times the largest [`crate::geometry::ElementGeometry::gradient_mass_ratio`]
+    /// (element by element: both matrices are sums of positive semi-definite element blocks);
+    /// 0 for a rate-independent law, None when the law or a geometry gives no bound.
+    pub fn damping_share(&self) -> Option<f64> {
+        let eta = self.material.damping_modulus()?;
+        if eta == 0.0 {
+            return Some(0.0);
+        }
+        let mut ratio = 0.0f64;
+        for g in &self.geometry.geoms {
+            ratio = ratio.max(g.gradient_mass_ratio()?);
+        }
+        Some(eta / self.material.density() * ratio)
+    }
+
     /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (0 for rate-independent
     /// materials), summed at the quadrature points as `sum_q w_q (P(F, F') - P(F, 0)) : F'`
     /// ([`Material::dissipation_density`]; `Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`): one

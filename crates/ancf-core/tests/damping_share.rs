@@ -1,0 +1,258 @@
+//! The damping matrix's bound `C <= share M` (`Model::damping_share`), by which the dynamic
+//! runs leave a negligible damping matrix out of the iteration matrix (`DAMPING_SHARE_MIN`):
+//! the bound holds against the largest generalized eigenvalue of the assembled (C, M) at rest,
+//! and is not loose by orders; water on the paper's sloshing mesh falls below the limit, a
+//! viscous fluid and a damped solid do not; the run with and without the damping matrix agree.
+
+mod common;
+
+use ancf_core::dynamics::{DynamicOptions, DAMPING_SHARE_MIN};
+use ancf_core::material::{Tangent9, TangentTerms};
+use ancf_core::{
+    Constraints, CscMatrix, ElementKind, Material, Mesh, Model, NewtonianFluid,
+    SaintVenantKirchhoff,
+};
+use nalgebra::{DMatrix, Matrix3};
+use std::sync::Arc;
+
+fn dense(a: &CscMatrix) -> DMatrix<f64> {
+    let mut d = DMatrix::zeros(a.nrows, a.ncols);
+    for c in 0..a.ncols {
+        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
+            d[(a.row_idx[p], c)] += a.values[p];
+        }
+    }
+    d
+}
+
+/// The largest generalized eigenvalue of (C, M) at the reference state, at rest.
+fn largest_ratio(m: &Model) -> f64 {
+    let e0 = m.reference_state().to_vec();
+    let v0 = vec![0.0; e0.len()];
+    let mut c = m.pattern();
+    c.values.fill(0.0);
+    m.add_damping(&e0, &v0, 1.0, &mut c).unwrap();
+    let (c, mass) = (dense(&c), dense(m.mass_matrix()));
+    let l_inv = mass.cholesky().unwrap().l().try_inverse().unwrap();
+    let a = &l_inv * c * l_inv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    a.symmetric_eigenvalues().max()
+}
+
+fn laws() -> Vec<(&'static str, Arc<dyn Material>)> {
+    vec![
+        (
+            "fluid",
+            Arc::new(NewtonianFluid::new(1000.0, 0.7, 2e6, 0.3).unwrap()),
+        ),
+        (
+            "fluid without bulk viscosity",
+            Arc::new(NewtonianFluid::new(1000.0, 20.0, 2e6, 0.0).unwrap()),
+        ),
+        (
+            "damped solid",
+            Arc::new(
+                SaintVenantKirchhoff::new(1e6, 0.3, 1100.0)
+                    .unwrap()
+                    .with_damping(0.01)
+                    .unwrap(),
+            ),
+        ),
+    ]
+}
+
+#[test]
+fn the_bound_holds_and_is_not_loose() {
+    for kind in [
+        ElementKind::Brick3843,
+        ElementKind::TetAncf,
+        ElementKind::Tet4,
+    ] {
+        let mesh = Arc::new(Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], kind, [0.0; 3]).unwrap());
+        for (name, law) in laws() {
+            let m = Model::new(mesh.clone(), law).unwrap();
+            let share = m.damping_share().expect("the laws here give a bound");
+            let exact = largest_ratio(&m);
+            assert!(
+                exact <= share * (1.0 + 1e-9),
+                "{kind:?} {name}: lambda_max(C, M) = {exact:.4e} above the bound {share:.4e}"
+            );
+            assert!(
+                exact >= share / 10.0,
+                "{kind:?} {name}: the bound {share:.4e} is loose, lambda_max = {exact:.4e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn rate_independent_laws_share_nothing() {
+    let mesh = Arc::new(
+        Mesh::box_mesh([1.0, 0.5, 0.4], [2, 1, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let m = Model::new(
+        mesh,
+        Arc::new(SaintVenantKirchhoff::new(1e6, 0.3, 1100.0).unwrap()),
+    )
+    .unwrap();
+    assert_eq!(m.damping_share(), Some(0.0));
+}
+
+/// Water (mu = 1e-3 Pa s) on the 6^3 mesh of the sloshing cube at dt = 5e-3 (c_C < dt): below
+/// the limit (7e-5 with c_C = dt), so its damping matrix is left out; the water-filled link's 20 Pa s core and
+/// a solid with a retardation time of 0.05 s (the tuned damper's tower) are above it.
+#[test]
+fn water_on_the_sloshing_mesh_is_below_the_limit() {
+    let share = |mesh: &Arc<Mesh>, law: Arc<dyn Material>| {
+        Model::new(mesh.clone(), law)
+            .unwrap()
+            .damping_share()
+            .unwrap()
+    };
+    let cube =
+        Arc::new(Mesh::box_mesh([1.0; 3], [6, 6, 6], ElementKind::Brick3843, [0.0; 3]).unwrap());
+    let water = share(
+        &cube,
+        Arc::new(NewtonianFluid::new(1000.0, 1e-3, 1e6, 0.0).unwrap()),
+    );
+    let dt = 5e-3;
+    assert!(
+        dt * water < DAMPING_SHARE_MIN,
+        "water: c_C share <= {:.3e}",
+        dt * water
+    );
+    let core = share(
+        &cube,
+        Arc::new(NewtonianFluid::new(1000.0, 20.0, 1e6, 0.0).unwrap()),
+    );
+    assert!(dt * core > DAMPING_SHARE_MIN, "20 Pa s: {:.3e}", dt * core);
+    let tower = share(
+        &cube,
+        Arc::new(
+            SaintVenantKirchhoff::new(4.44e8, 0.3, 1000.0)
+                .unwrap()
+                .with_damping(0.05)
+                .unwrap(),
+        ),
+    );
+    assert!(
+        dt * tower > DAMPING_SHARE_MIN,
+        "damped solid: {:.3e}",
+        dt * tower
+    );
+}
+
+/// Water that gives no bound: its damping matrix is always assembled (the law forwarded whole).
+#[derive(Debug)]
+struct Unbounded(NewtonianFluid);
+
+impl Material for Unbounded {
+    fn kind(&self) -> ancf_core::material::MaterialKind {
+        self.0.kind()
+    }
+    fn density(&self) -> f64 {
+        self.0.density()
+    }
+    fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
+        self.0.energy_density(f)
+    }
+    fn elastic_pk(&self, f: &Matrix3<f64>) -> Matrix3<f64> {
+        self.0.elastic_pk(f)
+    }
+    fn second_pk(&self, f: &Matrix3<f64>, fd: &Matrix3<f64>) -> Matrix3<f64> {
+        self.0.second_pk(f, fd)
+    }
+    fn tangent_terms(&self, f: &Matrix3<f64>, fd: &Matrix3<f64>) -> TangentTerms {
+        self.0.tangent_terms(f, fd)
+    }
+    fn damping_terms(&self, f: &Matrix3<f64>, fd: &Matrix3<f64>) -> Option<TangentTerms> {
+        self.0.damping_terms(f, fd)
+    }
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, fd: &Matrix3<f64>) -> Tangent9 {
+        self.0.stiffness_tangent(f, fd)
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        self.0.has_symmetric_tangent()
+    }
+    fn dissipation_density(&self, f: &Matrix3<f64>, fd: &Matrix3<f64>) -> f64 {
+        self.0.dissipation_density(f, fd)
+    }
+    fn is_rate_dependent(&self) -> bool {
+        self.0.is_rate_dependent()
+    }
+    fn damping_modulus(&self) -> Option<f64> {
+        None
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        self.0.elastic_constants()
+    }
+    fn bulk_modulus(&self) -> Option<f64> {
+        Material::bulk_modulus(&self.0)
+    }
+    fn pressure(&self, f: &Matrix3<f64>) -> f64 {
+        Material::pressure(&self.0, f)
+    }
+}
+
+/// A water block on a no-slip floor, thrown sideways under gravity (0.3 s, dt = 5e-3, Newton
+/// to 1e-10): the run that leaves the damping matrix out (the water's bound) and the one that
+/// assembles it every time (the same law giving no bound) reach the same states to 1e-9 of the
+/// motion, with their Newton counts within 5 %.
+#[test]
+fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
+    let mesh = Arc::new(
+        Mesh::box_mesh([0.4, 0.4, 0.2], [2, 2, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let water = NewtonianFluid::new(1000.0, 1e-3, 1e5, 0.0).unwrap();
+    let mut c = Constraints::new(mesh.clone());
+    c.clamp_plane(2, 0.0).unwrap();
+    let red = c.reduce().unwrap();
+    let e0 = mesh.reference_state().to_vec();
+    // the top layer's positions move at 0.5 m/s along x (the floor's nodes stay clamped)
+    let mut v0 = vec![0.0; e0.len()];
+    for (node, x) in mesh.nodes().iter().enumerate() {
+        if x[2] > 0.0 {
+            v0[node * mesh.dofs_per_node()] = 0.5;
+        }
+    }
+    let opts = DynamicOptions {
+        dt: 5e-3,
+        t_end: 0.3,
+        tolerance: 1e-10,
+        gravity: Some([0.0, 0.0, -9.81]),
+        ..Default::default()
+    };
+    let run = |law: Arc<dyn Material>| {
+        let m = Model::new(mesh.clone(), law).unwrap();
+        let mut last = Vec::new();
+        let sum = m
+            .simulate(&red, &e0, &v0, &opts, &mut |_, e, _| {
+                last = e.to_vec();
+                Ok(())
+            })
+            .unwrap();
+        (m.damping_share(), sum, last)
+    };
+    let (share, left_out, a) = run(Arc::new(water.clone()));
+    assert!(opts.dt * share.unwrap() < DAMPING_SHARE_MIN);
+    let (none, assembled, b) = run(Arc::new(Unbounded(water)));
+    assert!(none.is_none());
+    let motion = a
+        .iter()
+        .zip(&e0)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let diff = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(motion > 0.05, "the block moves: {motion}");
+    assert!(
+        diff <= 1e-9 * motion,
+        "states differ by {diff:.3e} (motion {motion:.3e})"
+    );
+    let (na, nb) = (left_out.newton_iterations, assembled.newton_iterations);
+    assert!(
+        (na as f64 - nb as f64).abs() <= 0.05 * nb as f64,
+        "Newton iterations {na} (left out) vs {nb} (assembled)"
+    );
+}
