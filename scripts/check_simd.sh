@@ -6,6 +6,9 @@
 #   ancf_core::kernel::simd::x86::planes_avx2    has >= 36 packed FMAs on ymm registers (no zmm),
 # and neither has a scalar FMA (vfmadd...sd). One body holds the loops with and without the
 # A/B term: 26 + 18 packed FMAs when both are vectorized, so a scalar loop falls below 36.
+# Then the supernodal solves' product loop (examples/solve_time links it):
+#   ancf_core::supernodal::add_columns's AVX-512 clone has packed zmm multiplies, its AVX2 clone
+#   packed ymm ones (>= 8 each: four columns of multiply-adds, unfused by design).
 #
 #   bash scripts/check_simd.sh [BINARY]
 #
@@ -55,3 +58,24 @@ END {
     if (n256 == 0) { bad = 1; print "check_simd: FAIL no planes_avx2 in the binary" }
     exit bad
 }'
+
+solves=target/release/examples/solve_time
+if [ -z "${1:-}" ]; then
+    cargo build --release --quiet -p ancf-core --example solve_time
+fi
+if [ -x "$solves" ]; then
+    objdump -d --no-show-raw-insn -C "$solves" | awk '
+    /^[0-9a-f]+ <.*>:$/ { name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name); next }
+    name ~ /^ancf_core::supernodal::add_columns::add_columns_avx512/ && /vmulp[sd].*%zmm/ { z++ }
+    name ~ /^ancf_core::supernodal::add_columns::add_columns_avx2/ && /vmulp[sd].*%ymm/ { y++ }
+    END {
+        bad = 0
+        if (z < 8) { bad = 1; printf "check_simd: FAIL add_columns AVX-512: %d zmm multiplies (want >= 8)\n", z }
+        else printf "check_simd: ok   add_columns AVX-512: %d zmm multiplies\n", z
+        if (y < 8) { bad = 1; printf "check_simd: FAIL add_columns AVX2: %d ymm multiplies (want >= 8)\n", y }
+        else printf "check_simd: ok   add_columns AVX2: %d ymm multiplies\n", y
+        exit bad
+    }'
+else
+    echo "check_simd: skipped the solves (no $solves)"
+fi

@@ -579,6 +579,32 @@ pub fn element_viscous_power<const NF: usize, M: Material + ?Sized>(
     })
 }
 
+/// The largest generalized eigenvalue of `(G, N)`, `G_ab = int grad N_a . grad N_b dV` and
+/// `N_ab = int N_a N_b dV` (1/m^2; about `c / h^2` for an element of size h): for a rate law
+/// whose damping tangent is at most `eta` at `F = I`
+/// ([`crate::material::Material::damping_modulus`]), the element's damping matrix is at
+/// most `eta / rho` times this times its mass matrix at `F = I` (both are scalar matrices
+/// times `I_3`). None when `N` is not positive definite.
+pub fn gradient_mass_ratio(geo: &ElementGeometry) -> Option<f64> {
+    let nf = geo.nf;
+    let mut n = vec![0.0; nf * nf];
+    element_mass(geo, 1.0, &mut n);
+    let n = nalgebra::DMatrix::from_row_slice(nf, nf, &n);
+    let mut g = nalgebra::DMatrix::<f64>::zeros(nf, nf);
+    for q in 0..geo.nq {
+        let rows = geo.g_rows(q);
+        for r in [rows.0, rows.1, rows.2] {
+            g += nalgebra::DVector::from_column_slice(r)
+                * nalgebra::RowDVector::from_row_slice(r)
+                * geo.wdet[q];
+        }
+    }
+    let l_inv = n.cholesky()?.l().try_inverse()?;
+    let a = &l_inv * g * l_inv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    a.symmetric_eigenvalues().max().into()
+}
+
 /// Consistent mass matrix of one element (scalar, `M_ab I_3`), full `nf x nf` row-major.
 pub fn element_mass(geo: &ElementGeometry, rho: f64, out: &mut [f64]) {
     let nf = geo.nf;

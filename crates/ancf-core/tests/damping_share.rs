@@ -233,7 +233,7 @@ fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
             .unwrap();
         (m.damping_share(), sum, last)
     };
-    let (share, left_out, a) = run(Arc::new(water.clone()));
+    let (share, left_out, a) = run(Arc::new(water));
     assert!(opts.dt * share.unwrap() < DAMPING_SHARE_MIN);
     let (none, assembled, b) = run(Arc::new(Unbounded(water)));
     assert!(none.is_none());

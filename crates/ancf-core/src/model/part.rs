@@ -581,7 +581,7 @@ impl Part {
     }
 
     /// A bound of the damping matrix's share of the mass at `F = I`: `C <= share M` (1/s),
-    /// `eta / rho` times the largest [`crate::geometry::ElementGeometry::gradient_mass_ratio`]
+    /// `eta / rho` times the largest [`crate::kernel::gradient_mass_ratio`]
     /// (element by element: both matrices are sums of positive semi-definite element blocks);
     /// 0 for a rate-independent law, None when the law or a geometry gives no bound.
     pub fn damping_share(&self) -> Option<f64> {
@@ -591,7 +591,7 @@ impl Part {
         }
         let mut ratio = 0.0f64;
         for g in &self.geometry.geoms {
-            ratio = ratio.max(g.gradient_mass_ratio()?);
+            ratio = ratio.max(crate::kernel::gradient_mass_ratio(g)?);
         }
         Some(eta / self.material.density() * ratio)
     }

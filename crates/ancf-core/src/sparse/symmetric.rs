@@ -97,7 +97,7 @@ impl SymmetricProduct {
 /// `a` has no other entries), or None.
 fn scalar_factor(a: &CscMatrix) -> Option<CscMatrix> {
     let n = a.ncols;
-    if n == 0 || n % 3 != 0 {
+    if n == 0 || !n.is_multiple_of(3) {
         return None;
     }
     let m = n / 3;
