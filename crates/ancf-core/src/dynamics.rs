@@ -149,8 +149,10 @@ fn net_forces(
 }
 
 /// The largest bound of the damping matrix's share of the iteration matrix at `F = I` for which
-/// it is left out: 1e-4, so that a deformation with `J |F^-1|^2` up to 100 (what the damping
-/// tangent grows by away from `F = I`) keeps the omitted share below 1 %.
+/// it is left out: 1e-4, so that a deformation by which the damping tangent grows away from
+/// `F = I` up to 100x (`J |F^-1|^2` for the fluid, `|F|^2` for Kelvin-Voigt) keeps the omitted
+/// share below 1 %. Not checked during the run: beyond that only Newton's contraction suffers
+/// (the residual is exact), a step that does not converge is halved, which halves c_C.
 pub const DAMPING_SHARE_MIN: f64 = 1e-4;
 
 /// Coordinates a [`FlexibleSystem`] carries after the mesh's (the rigid bodies of

@@ -2,11 +2,13 @@
 //! runs leave a negligible damping matrix out of the iteration matrix (`DAMPING_SHARE_MIN`):
 //! the bound holds against the largest generalized eigenvalue of the assembled (C, M) at rest,
 //! and is not loose by orders; water on the paper's sloshing mesh falls below the limit, a
-//! viscous fluid and a damped solid do not; the run with and without the damping matrix agree.
+//! viscous fluid and a damped solid do not; the iteration matrix holds `c_C C` exactly when the
+//! share is above the limit; the run with and without the damping matrix agree.
 
 mod common;
 
-use ancf_core::dynamics::{DynamicOptions, DAMPING_SHARE_MIN};
+use ancf_core::dynamics::{DynamicOptions, FlexibleSystem, DAMPING_SHARE_MIN};
+use ancf_core::integrator::{IterationCoefficients, SecondOrderSystem};
 use ancf_core::material::{Tangent9, TangentTerms};
 use ancf_core::{
     Constraints, CscMatrix, ElementKind, Material, Mesh, Model, NewtonianFluid,
@@ -196,7 +198,7 @@ impl Material for Unbounded {
 
 /// A water block on a no-slip floor, thrown sideways under gravity (0.3 s, dt = 5e-3, Newton
 /// to 1e-10): the run that leaves the damping matrix out (the water's bound) and the one that
-/// assembles it every time (the same law giving no bound) reach the same states to 1e-9 of the
+/// assembles it every time (the same law giving no bound) reach the same states to 1e-8 of the
 /// motion, with their Newton counts within 5 %.
 #[test]
 fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
@@ -254,5 +256,59 @@ fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
     assert!(
         (na as f64 - nb as f64).abs() <= 0.05 * nb as f64,
         "Newton iterations {na} (left out) vs {nb} (assembled)"
+    );
+}
+
+/// The iteration matrix of a moving water block does not depend on c_C (C is left out: the
+/// stiffness alone, at a state with velocities), and the same block of a 20 Pa s fluid does, by
+/// `c_C C` (C assembled): the skip happens where the share is small and only there.
+#[test]
+fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
+    let mesh = Arc::new(
+        Mesh::box_mesh([0.4, 0.4, 0.2], [2, 2, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let mut c = Constraints::new(mesh.clone());
+    c.clamp_plane(2, 0.0).unwrap();
+    let red = c.reduce().unwrap();
+    let e0 = mesh.reference_state().to_vec();
+    let mut v0 = vec![0.0; e0.len()];
+    for (node, x) in mesh.nodes().iter().enumerate() {
+        if x[2] > 0.0 {
+            v0[node * mesh.dofs_per_node()] = 0.5;
+        }
+    }
+    let (q, v) = (red.project(&e0), red.project(&v0));
+    let opts = DynamicOptions::default();
+    let matrix = |mu: f64, c_c: f64| -> Vec<f64> {
+        let m = Model::new(
+            mesh.clone(),
+            Arc::new(NewtonianFluid::new(1000.0, mu, 1e5, 0.0).unwrap()),
+        )
+        .unwrap();
+        let mut sys = FlexibleSystem::new(&m, &red, &e0, &opts).unwrap();
+        let c = IterationCoefficients { c_k: 1e-6, c_c };
+        sys.iteration_matrix(&q, &v, &[], 0.0, c)
+            .unwrap()
+            .values
+            .clone()
+    };
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    };
+    // water: c_C share = 1e-3 * share is below the limit for both c_C
+    let (w1, w2) = (matrix(1e-3, 1e-3), matrix(1e-3, 2e-3));
+    assert_eq!(
+        diff(&w1, &w2),
+        0.0,
+        "water's iteration matrix depends on c_C"
+    );
+    // 20 Pa s: above the limit, the difference is c_C C, non-zero
+    let (v1, v2) = (matrix(20.0, 1e-3), matrix(20.0, 2e-3));
+    let scale = v1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(
+        diff(&v1, &v2) > 1e-6 * scale,
+        "the viscous fluid's C is missing"
     );
 }

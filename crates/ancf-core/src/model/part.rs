@@ -591,7 +591,8 @@ impl Part {
         }
         let mut ratio = 0.0f64;
         for g in &self.geometry.geoms {
-            ratio = ratio.max(crate::kernel::gradient_mass_ratio(g)?);
+            // (a non-finite ratio gives no bound: f64::max would drop a NaN)
+            ratio = ratio.max(crate::kernel::gradient_mass_ratio(g).filter(|r| r.is_finite())?);
         }
         Some(eta / self.material.density() * ratio)
     }
