@@ -138,7 +138,7 @@ impl CscMatrix {
             }
             s
         };
-        if self.nnz() < 1 << 16 || rayon::current_num_threads() == 1 {
+        if self.nnz() < symmetric::PARALLEL_NNZ || rayon::current_num_threads() == 1 {
             return (0..self.ncols).map(row).collect();
         }
         let mut y = vec![0.0; self.ncols];

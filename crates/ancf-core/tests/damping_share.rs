@@ -18,13 +18,8 @@ use nalgebra::{DMatrix, Matrix3};
 use std::sync::Arc;
 
 fn dense(a: &CscMatrix) -> DMatrix<f64> {
-    let mut d = DMatrix::zeros(a.nrows, a.ncols);
-    for c in 0..a.ncols {
-        for p in a.col_ptr[c]..a.col_ptr[c + 1] {
-            d[(a.row_idx[p], c)] += a.values[p];
-        }
-    }
-    d
+    let d = a.to_dense();
+    DMatrix::from_fn(a.nrows, a.ncols, |i, j| d[i][j])
 }
 
 /// The largest generalized eigenvalue of (C, M) at the reference state, at rest.
@@ -144,6 +139,25 @@ fn water_on_the_sloshing_mesh_is_below_the_limit() {
     );
 }
 
+/// A 0.4 x 0.4 x 0.2 block of 2 x 2 x 1 bricks clamped on its floor (z = 0), its top layer's
+/// positions moving at 0.5 m/s along x: the reduction, the reference state and that velocity.
+fn thrown_block() -> (Arc<Mesh>, ancf_core::Reduction, Vec<f64>, Vec<f64>) {
+    let mesh = Arc::new(
+        Mesh::box_mesh([0.4, 0.4, 0.2], [2, 2, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
+    );
+    let mut c = Constraints::new(mesh.clone());
+    c.clamp_plane(2, 0.0).unwrap();
+    let red = c.reduce().unwrap();
+    let e0 = mesh.reference_state().to_vec();
+    let mut v0 = vec![0.0; e0.len()];
+    for (node, x) in mesh.nodes().iter().enumerate() {
+        if x[2] > 0.0 {
+            v0[node * mesh.dofs_per_node()] = 0.5;
+        }
+    }
+    (mesh, red, e0, v0)
+}
+
 /// Water that gives no bound: its damping matrix is always assembled (the law forwarded whole).
 #[derive(Debug)]
 struct Unbounded(NewtonianFluid);
@@ -198,25 +212,12 @@ impl Material for Unbounded {
 
 /// A water block on a no-slip floor, thrown sideways under gravity (0.3 s, dt = 5e-3, Newton
 /// to 1e-10): the run that leaves the damping matrix out (the water's bound) and the one that
-/// assembles it every time (the same law giving no bound) reach the same states to 1e-8 of the
+/// assembles it every time (the same law giving no bound) reach the same states to 1e-9 of the
 /// motion, with their Newton counts within 5 %.
 #[test]
 fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([0.4, 0.4, 0.2], [2, 2, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
+    let (mesh, red, e0, v0) = thrown_block();
     let water = NewtonianFluid::new(1000.0, 1e-3, 1e5, 0.0).unwrap();
-    let mut c = Constraints::new(mesh.clone());
-    c.clamp_plane(2, 0.0).unwrap();
-    let red = c.reduce().unwrap();
-    let e0 = mesh.reference_state().to_vec();
-    // the top layer's positions move at 0.5 m/s along x (the floor's nodes stay clamped)
-    let mut v0 = vec![0.0; e0.len()];
-    for (node, x) in mesh.nodes().iter().enumerate() {
-        if x[2] > 0.0 {
-            v0[node * mesh.dofs_per_node()] = 0.5;
-        }
-    }
     let opts = DynamicOptions {
         dt: 5e-3,
         t_end: 0.3,
@@ -239,14 +240,7 @@ fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
     assert!(opts.dt * share.unwrap() < DAMPING_SHARE_MIN);
     let (none, assembled, b) = run(Arc::new(Unbounded(water)));
     assert!(none.is_none());
-    let motion = a
-        .iter()
-        .zip(&e0)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    let diff = a
-        .iter()
-        .zip(&b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let (motion, diff) = (common::max_diff(&a, &e0), common::max_diff(&a, &b));
     assert!(motion > 0.05, "the block moves: {motion}");
     assert!(
         diff <= 1e-9 * motion,
@@ -264,19 +258,7 @@ fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
 /// `c_C C` (C assembled): the skip happens where the share is small and only there.
 #[test]
 fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
-    let mesh = Arc::new(
-        Mesh::box_mesh([0.4, 0.4, 0.2], [2, 2, 1], ElementKind::Brick3843, [0.0; 3]).unwrap(),
-    );
-    let mut c = Constraints::new(mesh.clone());
-    c.clamp_plane(2, 0.0).unwrap();
-    let red = c.reduce().unwrap();
-    let e0 = mesh.reference_state().to_vec();
-    let mut v0 = vec![0.0; e0.len()];
-    for (node, x) in mesh.nodes().iter().enumerate() {
-        if x[2] > 0.0 {
-            v0[node * mesh.dofs_per_node()] = 0.5;
-        }
-    }
+    let (mesh, red, e0, v0) = thrown_block();
     let (q, v) = (red.project(&e0), red.project(&v0));
     let opts = DynamicOptions::default();
     let matrix = |mu: f64, c_c: f64| -> Vec<f64> {
@@ -292,11 +274,7 @@ fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
             .values
             .clone()
     };
-    let diff = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-    };
+    let diff = common::max_diff;
     // water: c_C share = 1e-3 * share is below the limit for both c_C
     let (w1, w2) = (matrix(1e-3, 1e-3), matrix(1e-3, 2e-3));
     assert_eq!(

@@ -21,8 +21,9 @@ pub struct SymmetricProduct {
     scalar: Option<CscMatrix>,
 }
 
-/// Below this many stored values of `A`, products run on the calling thread.
-const PARALLEL_NNZ: usize = 1 << 16;
+/// Below this many stored values of `A`, products run on the calling thread (this one and
+/// [`CscMatrix::mul_vec_symmetric`]).
+pub(super) const PARALLEL_NNZ: usize = 1 << 16;
 
 impl SymmetricProduct {
     /// `a` (structurally and numerically symmetric, square) and its scalar factor if it has one.
