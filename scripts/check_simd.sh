@@ -8,7 +8,11 @@
 # A/B term: 26 + 18 packed FMAs when both are vectorized, so a scalar loop falls below 36.
 # Then the supernodal solves' product loop (examples/solve_time links it):
 #   ancf_core::supernodal::add_columns's AVX-512 clone has packed zmm multiplies, its AVX2 clone
-#   packed ymm ones (>= 8 each: four columns of multiply-adds, unfused by design).
+#   packed ymm ones (>= 8 each: four columns of multiply-adds, unfused by design);
+#   ancf_core::supernodal::sub_dots's AVX-512 and AVX2 clones (the backward solve's dots, four
+#   partial sums per column: one ymm register) have packed ymm multiplies and no xmm ones.
+# And the fluid's batched stress (kernel/fluid.rs) in the force kernel: the AVX-512 clones of
+#   ancf_core::kernel::element_forces divide in zmm (one division per point: vdivpd, no vdivsd).
 #
 #   bash scripts/check_simd.sh [BINARY]
 #
@@ -68,14 +72,29 @@ if [ -x "$solves" ]; then
     /^[0-9a-f]+ <.*>:$/ { name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name); next }
     name ~ /^ancf_core::supernodal::add_columns::add_columns_avx512/ && /vmulp[sd].*%zmm/ { z++ }
     name ~ /^ancf_core::supernodal::add_columns::add_columns_avx2/ && /vmulp[sd].*%ymm/ { y++ }
+    name ~ /^ancf_core::supernodal::sub_dots::sub_dots_avx(512|2)/ && /vmulpd.*%ymm/ { d++ }
+    name ~ /^ancf_core::supernodal::sub_dots::sub_dots_avx(512|2)/ && /vmulpd.*%xmm/ { dx++ }
     END {
         bad = 0
         if (z < 8) { bad = 1; printf "check_simd: FAIL add_columns AVX-512: %d zmm multiplies (want >= 8)\n", z }
         else printf "check_simd: ok   add_columns AVX-512: %d zmm multiplies\n", z
         if (y < 8) { bad = 1; printf "check_simd: FAIL add_columns AVX2: %d ymm multiplies (want >= 8)\n", y }
         else printf "check_simd: ok   add_columns AVX2: %d ymm multiplies\n", y
+        if (d < 16 || dx > 0) { bad = 1; printf "check_simd: FAIL sub_dots AVX-512/AVX2: %d ymm multiplies (want >= 16), %d xmm\n", d, dx }
+        else printf "check_simd: ok   sub_dots AVX-512/AVX2: %d ymm multiplies\n", d
         exit bad
     }'
 else
     echo "check_simd: skipped the solves (no $solves)"
 fi
+
+# the fluid's batched stress: its one division per point is packed (zmm) in the AVX-512 force
+# kernels, not scalar (the kernels of the other laws do not divide)
+objdump -d --no-show-raw-insn -C "$bin" | awk '
+/^[0-9a-f]+ <.*>:$/ { name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name); next }
+name ~ /^ancf_core::kernel::element_forces::element_forces_avx512/ && /vdivpd.*%zmm/ { z++ }
+name ~ /^ancf_core::kernel::element_forces::element_forces_avx512/ && /vdivsd/ { sd++ }
+END {
+    if (z < 1 || sd > 0) { printf "check_simd: FAIL element_forces AVX-512 (fluid stress): %d zmm divisions, %d scalar\n", z, sd; exit 1 }
+    printf "check_simd: ok   element_forces AVX-512 (fluid stress): %d zmm divisions\n", z
+}'

@@ -58,6 +58,7 @@ use crate::material::{Material, TangentTerms};
 use multiversion::multiversion;
 use nalgebra::Matrix3;
 
+pub(crate) mod fluid;
 mod simd;
 
 /// Scratch buffers of the kernels, sized for one element geometry (reused across elements).
@@ -105,7 +106,7 @@ impl Workspace {
         };
         grow(&mut self.f, 9 * nq_pad);
         grow(&mut self.fd, 9 * nq_pad);
-        grow(&mut self.p, 9 * nq);
+        grow(&mut self.p, 9 * nq_pad);
         grow(&mut self.u, 6 * nq * nf);
         grow(&mut self.sc, simd::ROWS * nq_pad * nf);
         grow(&mut self.bm, 6 * nq);
@@ -190,6 +191,13 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
     if let Some(v) = v {
         all_gradients(geo, v, &mut ws.fd);
     }
+    if let Some(m) = mat.newtonian_moduli() {
+        // the fluid's stress at all points at once (kernel/fluid.rs), weighted in the sum
+        fluid::first_pk(&ws.f, v.map(|_| &ws.fd[..]), nqp, m, None, &mut ws.p);
+        let (p, w) = (&ws.p, &geo.wdet);
+        accumulate_stresses(geo, |q| std::array::from_fn(|c| p[c * nqp + q] * w[q]), out);
+        return;
+    }
     if v.is_some() {
         for q in 0..nq {
             let f = point_matrix(&ws.f, nqp, q);
@@ -214,11 +222,22 @@ pub(crate) fn accumulate_forces<const NF: usize>(
     pbuf: &[f64],
     out: &mut [[f64; NF]; 3],
 ) {
+    accumulate_stresses(geo, |q| pbuf[9 * q..9 * q + 9].try_into().unwrap(), out);
+}
+
+/// `out[i][a] = sum_q P_q[i][j] g_a[j]` with `stress(q)` the weighted `P_q`, column-major
+/// (`[3 j + i] = P_ij`).
+#[inline(always)]
+pub(crate) fn accumulate_stresses<const NF: usize>(
+    geo: &ElementGeometry,
+    stress: impl Fn(usize) -> [f64; 9],
+    out: &mut [[f64; NF]; 3],
+) {
     let nq = geo.nq;
     // A local accumulator (3 x NF values) stays in registers across the point loop.
     let mut acc = [[0.0f64; NF]; 3];
     for q in 0..nq {
-        let p: &[f64; 9] = pbuf[9 * q..9 * q + 9].try_into().unwrap(); // column-major: p[3 j + i] = P_ij
+        let p = stress(q);
         let gq: &[f64] = &geo.g[q * 3 * NF..(q + 1) * 3 * NF];
         let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| gq[j * NF..(j + 1) * NF].try_into().unwrap());
         for i in 0..3 {
@@ -571,6 +590,13 @@ pub fn element_viscous_power<const NF: usize, M: Material + ?Sized>(
         all_gradients(geo, x, &mut ws.f);
         all_gradients(geo, v, &mut ws.fd);
         let mut w = 0.0;
+        if let Some(m) = mat.newtonian_moduli() {
+            fluid::viscous_power(&ws.f, &ws.fd, nqp, m, &mut ws.p);
+            for (wq, d) in geo.wdet.iter().zip(&ws.p) {
+                w += wq * d;
+            }
+            return w;
+        }
         for q in 0..geo.nq {
             let (f, fd) = (point_matrix(&ws.f, nqp, q), point_matrix(&ws.fd, nqp, q));
             w += geo.wdet[q] * mat.dissipation_density(&f, &fd);

@@ -55,7 +55,7 @@ use crate::error::{AncfError, Result};
 use crate::geometry::ElementGeometry;
 use crate::geometry::GeometryCache;
 use crate::kernel::{
-    accumulate_forces, all_gradients, general_tangent_body, point_matrix, Workspace,
+    accumulate_stresses, all_gradients, general_tangent_body, point_matrix, Workspace,
 };
 use crate::material::{NewtonianFluid, PressureSpace, Tangent9};
 use crate::mesh::Mesh;
@@ -331,17 +331,12 @@ pub fn element_forces_mixed<const NF: usize>(
     if let Some(v) = v {
         all_gradients(geo, v, &mut ws.fd);
     }
-    for q in 0..nq {
-        let f = point_matrix(&ws.f, nqp, q);
-        let mut p = cofactor(&f) * ws.pt[q];
-        if v.is_some() {
-            let fd = point_matrix(&ws.fd, nqp, q);
-            p += f * fluid.viscous_pk(&f, &fd);
-        }
-        p *= geo.wdet[q];
-        ws.p[9 * q..9 * q + 9].copy_from_slice(p.as_slice());
-    }
-    accumulate_forces(geo, &ws.p, out);
+    // ptil cof F + the viscous stress at all points at once (kernel/fluid.rs)
+    let m = fluid.moduli();
+    let fd = v.map(|_| &ws.fd[..]);
+    crate::kernel::fluid::first_pk(&ws.f, fd, nqp, m, Some(&ws.pt[..nq]), &mut ws.p);
+    let (p, w) = (&ws.p, &geo.wdet);
+    accumulate_stresses(geo, |q| std::array::from_fn(|c| p[c * nqp + q] * w[q]), out);
 }
 
 /// Tangent stiffness `dQ/de` (at fixed e') of one element of a mixed fluid, every block, plane

@@ -322,9 +322,13 @@ fn lower_solve<T: Value>(blk: &[T], ld: usize, x: &mut [f64]) {
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
 fn upper_solve<T: Value>(blk: &[T], ld: usize, x: &mut [f64]) {
     let nc = x.len();
+    let avx = multiversion::target::target_cfg_f!(any(
+        target_feature = "avx2",
+        target_feature = "avx512f"
+    ));
     for j in (0..nc).rev() {
         let c = &blk[j * ld..j * ld + nc];
-        let s = x[j] - dot(&c[j + 1..], &x[j + 1..]);
+        let s = x[j] - dot(&c[j + 1..], &x[j + 1..], avx);
         x[j] = s / c[j].get();
     }
 }
@@ -365,18 +369,14 @@ fn sub_dots<T: Value>(blk: &[T], ld: usize, j0: usize, nc: usize, y: &[f64], x: 
     let m = y.len();
     let col = |j: usize| &blk[(j0 + j) * ld + nc..(j0 + j) * ld + nc + m];
     let mut k = 0;
+    let full = m / 4 * 4;
+    let avx = multiversion::target::target_cfg_f!(any(
+        target_feature = "avx2",
+        target_feature = "avx512f"
+    ));
     while k + 4 <= x.len() {
+        let acc = dots(avx, [col(k), col(k + 1), col(k + 2), col(k + 3)], y, full);
         let cs = [col(k), col(k + 1), col(k + 2), col(k + 3)];
-        let mut acc = [[0.0f64; 4]; 4];
-        let full = m / 4 * 4;
-        for i in (0..full).step_by(4) {
-            let yi = [y[i], y[i + 1], y[i + 2], y[i + 3]];
-            for (a, c) in acc.iter_mut().zip(&cs) {
-                for l in 0..4 {
-                    a[l] += c[i + l].get() * yi[l];
-                }
-            }
-        }
         for ((xk, a), c) in x[k..k + 4].iter_mut().zip(&acc).zip(&cs) {
             let mut s = (a[0] + a[1]) + (a[2] + a[3]);
             for (p, q) in c[full..].iter().zip(&y[full..]) {
@@ -387,28 +387,95 @@ fn sub_dots<T: Value>(blk: &[T], ld: usize, j0: usize, nc: usize, y: &[f64], x: 
         k += 4;
     }
     for (k, xk) in x.iter_mut().enumerate().skip(k) {
-        *xk -= dot(col(k), y);
+        *xk -= dot(col(k), y, avx);
     }
 }
 
-/// `a . b` with four partial sums (a fixed order: vectorizable and reproducible).
-#[inline]
-fn dot<T: Value>(a: &[T], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k].get() * y[k];
+/// The K columns' partial sums of [`sub_dots`] (K = 4) and [`dot`] (K = 1): `acc[k][l] = sum c_k[i] y[i]` over the
+/// `i < full` with `i % 4 == l`, in increasing i (the portable loop; [`x86::dots4`] is the same
+/// in one ymm register per column).
+#[inline(always)]
+fn dots4<T: Value, const K: usize>(cs: [&[T]; K], y: &[f64], full: usize) -> [[f64; 4]; K] {
+    let mut acc = [[0.0f64; 4]; K];
+    for i in (0..full).step_by(4) {
+        let yi = [y[i], y[i + 1], y[i + 2], y[i + 3]];
+        for (a, c) in acc.iter_mut().zip(&cs) {
+            for l in 0..4 {
+                a[l] += c[i + l].get() * yi[l];
+            }
         }
     }
+    acc
+}
+
+/// [`dots4`] in AVX: LLVM's SLP vectorizer made xmm pairs of the portable loop (the backward
+/// solve's dots were its larger half). Each lane multiplies and then adds, rounded apart (no
+/// fused multiply-add), in the portable loop's order: the same bits.
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::Value;
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd};
+    use std::arch::x86_64::{_mm256_setzero_pd, _mm256_storeu_pd};
+
+    /// # Safety
+    /// The CPU runs AVX; every column and `y` hold at least `full` values (`full % 4 == 0`).
+    #[target_feature(enable = "avx")]
+    pub(super) unsafe fn dots4<T: Value, const K: usize>(
+        cs: [&[T]; K],
+        y: &[f64],
+        full: usize,
+    ) -> [[f64; 4]; K] {
+        assert!(full.is_multiple_of(4) && y.len() >= full && cs.iter().all(|c| c.len() >= full));
+        let mut acc = [_mm256_setzero_pd(); K];
+        for i in (0..full).step_by(4) {
+            // SAFETY: i + 4 <= full, within every slice (asserted)
+            unsafe {
+                let yv = _mm256_loadu_pd(y.as_ptr().add(i));
+                for (a, c) in acc.iter_mut().zip(&cs) {
+                    *a = _mm256_add_pd(*a, _mm256_mul_pd(T::load4(c.as_ptr().add(i)), yv));
+                }
+            }
+        }
+        acc.map(|a| {
+            let mut o = [0.0; 4];
+            // SAFETY: o holds four values
+            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), a) };
+            o
+        })
+    }
+}
+
+/// `a . b` with four partial sums (a fixed order: reproducible; [`dots`] with one column).
+#[inline(always)]
+fn dot<T: Value>(a: &[T], b: &[f64], avx: bool) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let full = n / 4 * 4;
+    let [acc] = dots(avx, [a], b, full);
     let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
+    for (x, y) in a[full..].iter().zip(&b[full..]) {
         s += x.get() * y;
     }
     s
+}
+
+/// [`dots4`] in AVX when `avx` (the calling clone's target has it: a constant there, so the
+/// AVX loop inlines into it), else the portable loop.
+#[inline(always)]
+fn dots<T: Value, const K: usize>(
+    avx: bool,
+    cs: [&[T]; K],
+    y: &[f64],
+    full: usize,
+) -> [[f64; 4]; K] {
+    #[cfg(target_arch = "x86_64")]
+    if avx {
+        // SAFETY: `avx` is true only in a clone compiled for (and dispatched to) a CPU with
+        // AVX; x86::dots4 checks the lengths
+        return unsafe { x86::dots4(cs, y, full) };
+    }
+    let _ = avx;
+    dots4(cs, y, full)
 }
 
 /// A stored factor value: f64, or f32 for the mixed-precision solves (half the memory traffic;
@@ -416,6 +483,12 @@ fn dot<T: Value>(a: &[T], b: &[f64]) -> f64 {
 pub(crate) trait Value: Copy + Send + Sync {
     /// The value as f64.
     fn get(self) -> f64;
+    /// Four values from `p` as f64 lanes.
+    ///
+    /// # Safety
+    /// The CPU runs AVX; `p` points to four values.
+    #[cfg(target_arch = "x86_64")]
+    unsafe fn load4(p: *const Self) -> std::arch::x86_64::__m256d;
 }
 
 impl Value for f64 {
@@ -423,11 +496,70 @@ impl Value for f64 {
     fn get(self) -> f64 {
         self
     }
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "avx")]
+    unsafe fn load4(p: *const f64) -> std::arch::x86_64::__m256d {
+        // SAFETY: the caller's
+        unsafe { std::arch::x86_64::_mm256_loadu_pd(p) }
+    }
 }
 
 impl Value for f32 {
     #[inline(always)]
     fn get(self) -> f64 {
         self as f64
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    #[target_feature(enable = "avx")]
+    unsafe fn load4(p: *const f32) -> std::arch::x86_64::__m256d {
+        use std::arch::x86_64::{_mm256_cvtps_pd, _mm_loadu_ps};
+        // SAFETY: the caller's (f32 to f64 is exact, as `get`)
+        unsafe { _mm256_cvtps_pd(_mm_loadu_ps(p)) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX dots give the portable loop's bits, for f64 and f32 factors, one and four
+    /// columns, every length 0..40 (the solves' "same bits on every target").
+    #[test]
+    fn avx_dots_are_the_portable_ones_bitwise() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            let val =
+                |i: usize| ((i * 7919 % 1013) as f64 / 1013.0 - 0.5) * (1.0 + i as f64).sqrt();
+            for n in 0..40 {
+                let full = n / 4 * 4;
+                let y: Vec<f64> = (0..n).map(|i| val(i + 5000)).collect();
+                let c64: Vec<Vec<f64>> = (0..4)
+                    .map(|k| (0..n).map(|i| val(i + 97 * k)).collect())
+                    .collect();
+                let c32: Vec<Vec<f32>> = c64
+                    .iter()
+                    .map(|c| c.iter().map(|&v| v as f32).collect())
+                    .collect();
+                let cs = [&c64[0][..], &c64[1], &c64[2], &c64[3]];
+                // SAFETY: the CPU runs AVX (checked above)
+                let got = unsafe { x86::dots4(cs, &y, full) };
+                assert_eq!(
+                    got.map(|a| a.map(f64::to_bits)),
+                    dots4(cs, &y, full).map(|a| a.map(f64::to_bits))
+                );
+                let cs = [&c32[0][..], &c32[1], &c32[2], &c32[3]];
+                // SAFETY: as above
+                let got = unsafe { x86::dots4(cs, &y, full) };
+                assert_eq!(
+                    got.map(|a| a.map(f64::to_bits)),
+                    dots4(cs, &y, full).map(|a| a.map(f64::to_bits))
+                );
+                let (a, b) = (dot(&c64[1], &y, true), dot(&c64[1], &y, false));
+                assert_eq!(a.to_bits(), b.to_bits(), "n = {n}");
+                assert!(n < 8 || a != 0.0, "a test that cannot see the sums");
+            }
+        }
     }
 }

@@ -196,6 +196,9 @@ impl Material for Unbounded {
     fn is_rate_dependent(&self) -> bool {
         self.0.is_rate_dependent()
     }
+    fn newtonian_moduli(&self) -> Option<[f64; 3]> {
+        self.0.newtonian_moduli()
+    }
     fn damping_modulus(&self) -> Option<f64> {
         None
     }

@@ -231,6 +231,74 @@ fn rigid_motion_has_no_viscous_force_or_power() {
     }
 }
 
+/// The fluid forwarded without its `newtonian_moduli`: the force kernel takes the per-point
+/// `second_pk` calls instead of the batched stress (kernel/fluid.rs).
+#[derive(Debug)]
+struct PerPoint(NewtonianFluid);
+
+impl Material for PerPoint {
+    delegate_law_to_0!();
+    fn is_rate_dependent(&self) -> bool {
+        self.0.is_rate_dependent()
+    }
+    fn has_symmetric_tangent(&self) -> bool {
+        self.0.has_symmetric_tangent()
+    }
+    fn stiffness_tangent(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> Tangent9 {
+        self.0.stiffness_tangent(f, f_dot)
+    }
+    fn dissipation_density(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> f64 {
+        self.0.dissipation_density(f, f_dot)
+    }
+    fn elastic_constants(&self) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+/// The batched fluid stress and viscous power (vectorized over the points) against the
+/// per-point law at a deformed, moving state of every element kind: forces with and without
+/// velocities within 1e-13 of |Q|, the power within 1e-13 (round-off apart: the batched form
+/// computes `J sigma F^-T` from the cofactor matrix, the per-point one `F S` from F^-1), and an
+/// inverted element is refused by both.
+#[test]
+fn batched_fluid_stress_is_the_per_point_one() {
+    let law = NewtonianFluid::new(1000.0, 3.0, 2.0e6, 40.0).unwrap();
+    assert!(PerPoint(law).newtonian_moduli().is_none() && law.newtonian_moduli().is_some());
+    for &kind in ALL_KINDS {
+        let mesh = Mesh::box_mesh([1.0, 0.8, 0.6], [2, 1, 1], kind, [0.0; 3]).unwrap();
+        let a = model(mesh.clone(), Arc::new(law));
+        let b = model(mesh, Arc::new(PerPoint(law)));
+        let e = random_state(a.mesh(), 0.05, 21);
+        let v = random_velocity(a.mesh(), 2.0, 22);
+        for vel in [None, Some(&v[..])] {
+            let (qa, qb) = (
+                a.internal_forces_with_velocity(&e, vel).unwrap(),
+                b.internal_forces_with_velocity(&e, vel).unwrap(),
+            );
+            let err = max_diff(&qa, &qb) / norm(&qb);
+            assert!(
+                err < 1e-13 && norm(&qb) > 0.0,
+                "{kind:?} {}: {err:.2e}",
+                vel.is_some()
+            );
+        }
+        let (pa, pb) = (
+            a.viscous_power(&e, &v).unwrap(),
+            b.viscous_power(&e, &v).unwrap(),
+        );
+        assert!(
+            pb > 0.0 && (pa - pb).abs() < 1e-13 * pb,
+            "{kind:?}: {pa} {pb}"
+        );
+        // mirrored in X1 (every x component of the positions and gradients): J < 0
+        let mut inv = e.clone();
+        for x in inv.iter_mut().step_by(3) {
+            *x = -*x;
+        }
+        assert!(a.internal_forces(&inv).is_err() && b.internal_forces(&inv).is_err());
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The slip-wall box (open top)
 

@@ -378,6 +378,14 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
     fn is_rate_dependent(&self) -> bool {
         false
     }
+    /// `[mu, lambda_v, k]` when `S` is the Newtonian fluid's with the penalty pressure,
+    /// `J F^-1 (k (J - 1) I + 2 mu D + lambda_v tr(D) I) F^-T`: the force kernel then evaluates
+    /// it at all points of an element at once, vectorized over the points, instead of calling
+    /// [`Material::second_pk`] per point (the same stress to round-off). None (the default):
+    /// the per-point calls.
+    fn newtonian_moduli(&self) -> Option<[f64; 3]> {
+        None
+    }
     /// A bound of the damping tangent at `F = I`, `|dP/dF_dot| <= eta` (Pa s, the operator norm
     /// on rates `F_dot`), from which the model bounds the damping matrix's share of the
     /// iteration matrix ([`crate::model::Model::damping_share`]); zero for a rate-independent

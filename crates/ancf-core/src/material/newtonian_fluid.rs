@@ -529,6 +529,12 @@ impl NewtonianFluid {
         })
     }
 
+    /// `[mu, lambda_v, k]`, the batched force kernel's moduli
+    /// ([`Material::newtonian_moduli`]).
+    pub(crate) fn moduli(&self) -> [f64; 3] {
+        [self.viscosity, self.bulk_viscosity, self.bulk_modulus]
+    }
+
     /// The penalty pressure `p = -k (J - 1)`.
     pub fn pressure(&self, f: &Matrix3<f64>) -> f64 {
         -self.bulk_modulus * (f.determinant() - 1.0)
@@ -635,6 +641,9 @@ impl Material for NewtonianFluid {
     }
     fn is_rate_dependent(&self) -> bool {
         self.viscosity > 0.0 || self.bulk_viscosity > 0.0
+    }
+    fn newtonian_moduli(&self) -> Option<[f64; 3]> {
+        Some(self.moduli())
     }
     fn damping_modulus(&self) -> Option<f64> {
         // P_v = J (2 mu D + lambda_v tr(D) I) F^-T, D = sym(F' F^-1): at F = I, 2 mu on the
