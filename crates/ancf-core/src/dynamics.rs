@@ -325,6 +325,24 @@ impl<'a> FlexibleSystem<'a> {
     /// time (Newton converges on the exact residual; a matrix off by a share s contracts the
     /// corrections by about s more per iteration). The 20 Pa s core of the water-filled link,
     /// or a damped solid, keep it.
+    /// Whether the viscous part of the stiffness at fixed `F'` can be left out of the iteration
+    /// matrix: its bound `c_K 3 |L| share M` ([`Model::max_rate`], [`Model::damping_share`])
+    /// below [`DAMPING_SHARE_MIN`]. The tangent is then the one at rest, which for the fluid is
+    /// symmetric and structured (half the blocks, the SIMD planes), the matrix the symmetrized
+    /// run factorizes anyway but for a term of that size. Only for a symmetrized iteration
+    /// matrix (a run asking for the exact one keeps it whole).
+    fn viscous_stiffness_negligible(
+        &self,
+        e: &[f64],
+        ev: &[f64],
+        c: IterationCoefficients,
+    ) -> Result<bool> {
+        let Some(share) = self.damping_share else {
+            return Ok(false);
+        };
+        Ok(c.c_k * 3.0 * self.model.max_rate(e, ev)? * share <= DAMPING_SHARE_MIN)
+    }
+
     fn damping_matters(&self, c: IterationCoefficients) -> bool {
         self.damping_share
             .is_none_or(|share| c.c_c * share > DAMPING_SHARE_MIN)
@@ -345,8 +363,13 @@ impl<'a> FlexibleSystem<'a> {
         if self.rate {
             // c_K K + c_C C = c_K (K + (c_C / c_K) C)
             let ev = self.red.expand_velocity(v, t);
+            // the tangent at rest (F' = 0: no viscous stiffness) where that part is negligible
+            let rest = self.symmetrize
+                && !self.damping_matters(c)
+                && self.viscous_stiffness_negligible(&e[..nm], &ev[..nm], c)?;
+            let vel = (!rest).then_some(&ev[..nm]);
             self.model
-                .add_tangent(&e[..nm], Some(&ev[..nm]), 1.0, &mut self.k_full)?;
+                .add_tangent(&e[..nm], vel, 1.0, &mut self.k_full)?;
             if self.damping_matters(c) {
                 self.model
                     .add_damping(&e[..nm], &ev[..nm], c.c_c / c.c_k, &mut self.k_full)?;

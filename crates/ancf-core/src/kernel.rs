@@ -59,7 +59,7 @@ use multiversion::multiversion;
 use nalgebra::Matrix3;
 
 pub(crate) mod fluid;
-mod simd;
+pub(crate) mod simd;
 
 /// Scratch buffers of the kernels, sized for one element geometry (reused across elements).
 #[derive(Debug, Clone, Default)]
@@ -194,8 +194,7 @@ fn forces_body<const NF: usize, M: Material + ?Sized>(
     if let Some(m) = mat.newtonian_moduli() {
         // the fluid's stress at all points at once (kernel/fluid.rs), weighted in the sum
         fluid::first_pk(&ws.f, v.map(|_| &ws.fd[..]), nqp, m, None, &mut ws.p);
-        let (p, w) = (&ws.p, &geo.wdet);
-        accumulate_stresses(geo, |q| std::array::from_fn(|c| p[c * nqp + q] * w[q]), out);
+        accumulate_stresses(geo, &Stresses::Points(&ws.p, nqp), out);
         return;
     }
     if v.is_some() {
@@ -222,22 +221,48 @@ pub(crate) fn accumulate_forces<const NF: usize>(
     pbuf: &[f64],
     out: &mut [[f64; NF]; 3],
 ) {
-    accumulate_stresses(geo, |q| pbuf[9 * q..9 * q + 9].try_into().unwrap(), out);
+    accumulate_stresses(geo, &Stresses::Weighted(pbuf), out);
 }
 
-/// `out[i][a] = sum_q P_q[i][j] g_a[j]` with `stress(q)` the weighted `P_q`, column-major
-/// (`[3 j + i] = P_ij`).
+/// Where [`accumulate_stresses`] reads the stresses (column-major, `[3 j + i] = P_ij`).
+pub(crate) enum Stresses<'a> {
+    /// Weighted, point by point: `P_q` at `[9 q..9 q + 9]`.
+    Weighted(&'a [f64]),
+    /// Unweighted, component by component (`P_ij` of point q at `[(3 j + i) nqp + q]`, the
+    /// batched stresses of kernel/fluid.rs), weighted by `w_q det J_o` as read.
+    Points(&'a [f64], usize),
+}
+
+impl Stresses<'_> {
+    /// The weighted `P_q`.
+    #[inline(always)]
+    fn at(&self, geo: &ElementGeometry, q: usize) -> [f64; 9] {
+        match *self {
+            Stresses::Weighted(p) => p[9 * q..9 * q + 9].try_into().unwrap(),
+            Stresses::Points(p, nqp) => {
+                // (a loop, not `array::from_fn`: that one was left out of line)
+                let (mut out, w) = ([0.0; 9], geo.wdet[q]);
+                for (c, o) in out.iter_mut().enumerate() {
+                    *o = p[c * nqp + q] * w;
+                }
+                out
+            }
+        }
+    }
+}
+
+/// `out[i][a] = sum_q P_q[i][j] g_a[j]` with the weighted `P_q` of `stress`.
 #[inline(always)]
 pub(crate) fn accumulate_stresses<const NF: usize>(
     geo: &ElementGeometry,
-    stress: impl Fn(usize) -> [f64; 9],
+    stress: &Stresses,
     out: &mut [[f64; NF]; 3],
 ) {
     let nq = geo.nq;
     // A local accumulator (3 x NF values) stays in registers across the point loop.
     let mut acc = [[0.0f64; NF]; 3];
     for q in 0..nq {
-        let p = stress(q);
+        let p = stress.at(geo, q);
         let gq: &[f64] = &geo.g[q * 3 * NF..(q + 1) * 3 * NF];
         let g: [&[f64; NF]; 3] = [0, 1, 2].map(|j| gq[j * NF..(j + 1) * NF].try_into().unwrap());
         for i in 0..3 {
@@ -251,13 +276,14 @@ pub(crate) fn accumulate_stresses<const NF: usize>(
     *out = acc;
 }
 
+/// The structured kernel with the point terms `terms(q, F, F')` (unweighted).
 #[inline(always)]
-fn tangent_body<const NF: usize, M: Material + ?Sized>(
+pub(crate) fn tangent_body<const NF: usize>(
     geo: &ElementGeometry,
     x: &[[f64; NF]; 3],
     v: Option<&[[f64; NF]; 3]>,
-    mat: &M,
-    (damping, level): (bool, simd::Level),
+    terms: impl Fn(usize, &Matrix3<f64>, &Matrix3<f64>) -> TangentTerms,
+    level: simd::Level,
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
@@ -276,13 +302,7 @@ fn tangent_body<const NF: usize, M: Material + ?Sized>(
         } else {
             Matrix3::zeros()
         };
-        let t = if damping {
-            mat.damping_terms(&f, &fd)
-                .unwrap_or_else(TangentTerms::zero)
-        } else {
-            mat.tangent_terms(&f, &fd)
-        }
-        .scaled(geo.wdet[q]);
+        let t = terms(q, &f, &fd).scaled(geo.wdet[q]);
         let (am, bmat) = match t.ab {
             Some((a, b)) => {
                 has_b = true;
@@ -537,7 +557,8 @@ pub fn element_tangent<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_body(geo, x, v, mat, (false, simd::level()), ws, planes)
+    let terms = |_: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| mat.tangent_terms(f, fd);
+    tangent_body(geo, x, v, terms, simd::level(), ws, planes)
 }
 
 /// Damping matrix `dQ_int/de_dot` of one element, same layout as [`element_tangent`]; zero for
@@ -551,7 +572,10 @@ pub fn element_damping<const NF: usize, M: Material + ?Sized>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    tangent_body(geo, x, v, mat, (true, simd::level()), ws, planes)
+    let terms = |_: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| {
+        mat.damping_terms(f, fd).unwrap_or_else(TangentTerms::zero)
+    };
+    tangent_body(geo, x, v, terms, simd::level(), ws, planes)
 }
 
 /// Strain energy of one element (F at every point at once, vectorized as in the forces; generic
@@ -648,141 +672,4 @@ pub fn element_mass(geo: &ElementGeometry, rho: f64, out: &mut [f64]) {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::{ElementKind, Mesh, Model, NeoHookean, NewtonianFluid, SaintVenantKirchhoff};
-    use std::sync::Arc;
-
-    /// The structured tangent by its definition, point by point and block by block in plain
-    /// arithmetic: `K_ab = c1 u_a u_b^T + c2 u_b u_a^T + (g_a.A g_b) B + (g_a.Sg g_b) I`.
-    fn reference<const NF: usize>(
-        geo: &ElementGeometry,
-        x: &[[f64; NF]; 3],
-        v: &[[f64; NF]; 3],
-        mat: &dyn Material,
-        damping: bool,
-    ) -> Vec<f64> {
-        let mut k = vec![0.0; 9 * NF * NF];
-        for q in 0..geo.nq {
-            let (f, fd) = (
-                deformation_gradient(geo, q, x),
-                deformation_gradient(geo, q, v),
-            );
-            let t = if damping {
-                mat.damping_terms(&f, &fd).expect("a rate-dependent law")
-            } else {
-                mat.tangent_terms(&f, &fd)
-            }
-            .scaled(geo.wdet[q]);
-            let (am, bm) = t.ab.unwrap_or((Matrix3::zeros(), Matrix3::zeros()));
-            let (g0, g1, g2) = geo.g_rows(q);
-            let g = |a: usize| nalgebra::Vector3::new(g0[a], g1[a], g2[a]);
-            for a in 0..NF {
-                for b in 0..NF {
-                    let (ua, ub) = (t.l * g(a), t.l * g(b));
-                    let (ga, gs) = (g(a).dot(&(am * g(b))), g(a).dot(&(t.sg * g(b))));
-                    let blk = ua * ub.transpose() * t.c1
-                        + ub * ua.transpose() * t.c2
-                        + bm * ga
-                        + Matrix3::identity() * gs;
-                    for i in 0..3 {
-                        for kk in 0..3 {
-                            k[((3 * i + kk) * NF + a) * NF + b] += blk[(i, kk)];
-                        }
-                    }
-                }
-            }
-        }
-        k
-    }
-
-    /// Every SIMD level this CPU runs gives the same bits as the scalar body (same fused
-    /// operations in the same order), and all agree with the definition to 1e-12 of the largest
-    /// entry, on every block a <= b (the planes start as NaN: an entry left out fails).
-    fn levels_agree<const NF: usize>(kind: ElementKind, mat: Arc<dyn Material>, damping: bool) {
-        let mesh = Mesh::box_mesh([1.0, 0.8, 0.6], [1, 1, 1], kind, [0.0; 3]).unwrap();
-        let m = Model::new(Arc::new(mesh), mat.clone()).unwrap();
-        let mut e = m.mesh().reference_state().to_vec();
-        for (i, v) in e.iter_mut().enumerate() {
-            *v += 0.05 * (0.37 * i as f64).sin();
-        }
-        let vel: Vec<f64> = (0..e.len())
-            .map(|i| 0.3 * (0.21 * i as f64).cos())
-            .collect();
-        let (geo, x, v) = (
-            m.geometry().of(0),
-            m.mesh().gather::<NF>(0, &e),
-            m.mesh().gather::<NF>(0, &vel),
-        );
-        let want = reference::<NF>(geo, &x, &v, mat.as_ref(), damping);
-        let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-        let mut first: Option<Vec<f64>> = None;
-        let levels = simd::Level::available();
-        for &level in &levels {
-            let mut ws = Workspace::default();
-            let mut planes = vec![f64::NAN; 9 * NF * NF];
-            tangent_body::<NF, dyn Material>(
-                geo,
-                &x,
-                Some(&v),
-                mat.as_ref(),
-                (damping, level),
-                &mut ws,
-                &mut planes,
-            );
-            for p in 0..9 {
-                for a in 0..NF {
-                    for b in a..NF {
-                        let n = (p * NF + a) * NF + b;
-                        let err = (planes[n] - want[n]).abs();
-                        assert!(
-                            err <= 1e-12 * scale,
-                            "{kind:?} {level:?} plane {p} a {a} b {b}: {} vs {} (scale {scale})",
-                            planes[n],
-                            want[n]
-                        );
-                        if let Some(f) = &first {
-                            assert_eq!(
-                                f[n].to_bits(),
-                                planes[n].to_bits(),
-                                "{kind:?} {level:?} entry {n}"
-                            );
-                        }
-                    }
-                }
-            }
-            first.get_or_insert(planes);
-        }
-        assert!(
-            levels.len() >= 2
-                || !cfg!(target_arch = "x86_64")
-                || !std::arch::is_x86_feature_detected!("avx2")
-        );
-    }
-
-    #[test]
-    fn simd_levels_agree_with_the_definition() {
-        let svk = || Arc::new(SaintVenantKirchhoff::new(1.2e6, 0.3, 1500.0).unwrap());
-        let nh = Arc::new(NeoHookean::new(1.2e6, 0.3, 1500.0).unwrap());
-        let fluid = Arc::new(NewtonianFluid::new(1000.0, 1.0, 1.0e6, 0.5).unwrap());
-        levels_agree::<32>(ElementKind::Brick3843, svk(), false);
-        levels_agree::<32>(ElementKind::Brick3843, nh.clone(), false);
-        levels_agree::<32>(ElementKind::Brick3843, fluid.clone(), true);
-        levels_agree::<16>(ElementKind::TetAncf, svk(), false);
-        levels_agree::<4>(ElementKind::Tet4, svk(), false);
-        levels_agree::<8>(ElementKind::Hex8, nh, false);
-    }
-
-    /// The build keeps `.cargo/config.toml`'s cfg (a RUSTFLAGS variable would replace it and
-    /// silently send Skylake-class CPUs back to the AVX2 kernels).
-    #[test]
-    // the constant is the point: it is the build's configuration
-    #[allow(clippy::assertions_on_constants)]
-    fn avx512_dispatch_cfg_is_set() {
-        assert!(
-            cfg!(multiversion_allow_slow_avx512),
-            "built without --cfg multiversion_allow_slow_avx512 (RUSTFLAGS replaces \
-             .cargo/config.toml's rustflags: add it there)"
-        );
-    }
-}
+mod tests;

@@ -55,9 +55,10 @@ use crate::error::{AncfError, Result};
 use crate::geometry::ElementGeometry;
 use crate::geometry::GeometryCache;
 use crate::kernel::{
-    accumulate_stresses, all_gradients, general_tangent_body, point_matrix, Workspace,
+    accumulate_stresses, all_gradients, general_tangent_body, point_matrix, tangent_body, Stresses,
+    Workspace,
 };
-use crate::material::{NewtonianFluid, PressureSpace, Tangent9};
+use crate::material::{NewtonianFluid, PressureSpace, Tangent9, TangentTerms};
 use crate::mesh::Mesh;
 use multiversion::multiversion;
 use nalgebra::{DMatrix, Matrix3};
@@ -335,8 +336,7 @@ pub fn element_forces_mixed<const NF: usize>(
     let m = fluid.moduli();
     let fd = v.map(|_| &ws.fd[..]);
     crate::kernel::fluid::first_pk(&ws.f, fd, nqp, m, Some(&ws.pt[..nq]), &mut ws.p);
-    let (p, w) = (&ws.p, &geo.wdet);
-    accumulate_stresses(geo, |q| std::array::from_fn(|c| p[c * nqp + q] * w[q]), out);
+    accumulate_stresses(geo, &Stresses::Points(&ws.p, nqp), out);
 }
 
 /// Tangent stiffness `dQ/de` (at fixed e') of one element of a mixed fluid, every block, plane
@@ -351,15 +351,92 @@ pub fn element_tangent_mixed<const NF: usize>(
     ws: &mut Workspace,
     planes: &mut [f64],
 ) {
-    let (nq, nqp, np) = (geo.nq, geo.nq_pad, basis.np);
     let (k, ks) = moduli(fluid);
-    ws.fit(NF, nq, nqp);
-    all_gradients(geo, x, &mut ws.f);
-    if project(geo, basis, (k, ks), ws).is_none() {
+    if !pressure_rows::<NF>(geo, basis, x, (k, ks), ws) {
         planes[..9 * NF * NF].fill(f64::NAN);
         return;
     }
-    // G_i[m][a] = sum_q wdet phi_qi (cof F_q g_a)_m, rows gr[(i * 3 + m) * NF + a]
+    // the pointwise part: viscous stiffness + ptil d2J/dF2 (the buffer of ptil moves out of
+    // the workspace for the duration, so the general body can borrow the workspace)
+    let pt = std::mem::take(&mut ws.pt);
+    let tangent_at = |q: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| {
+        let mut t = second_derivative_of_j(f, pt[q], ks);
+        if v.is_some() {
+            t += fluid.viscous_stiffness_tangent(f, fd);
+        }
+        t
+    };
+    if NF.is_multiple_of(8) {
+        general_tangent_body::<NF, 8>(geo, x, v, tangent_at, ws, planes);
+    } else {
+        general_tangent_body::<NF, 4>(geo, x, v, tangent_at, ws, planes);
+    }
+    ws.pt = pt;
+    add_projected::<NF>(basis.np, k, ws, planes);
+}
+
+/// [`element_tangent_mixed`] at rest (`F' = 0`: no viscous stiffness), which is symmetric:
+/// the structured kernel (blocks a <= b, the SIMD planes) with the point terms of `ptil
+/// d2J/dF2 + k_s dJ/dF (x) dJ/dF`, `c1 = ptil J + k_s J^2`, `c2 = -ptil J`, `L = F^-T`, plus `k
+/// G^T G`. Same layout; the blocks b < a are not all filled (a symmetric scatter mirrors them).
+#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub fn element_tangent_mixed_at_rest<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    fluid: &NewtonianFluid,
+    ws: &mut Workspace,
+    planes: &mut [f64],
+) {
+    let (k, ks) = moduli(fluid);
+    if !pressure_rows::<NF>(geo, basis, x, (k, ks), ws) {
+        planes[..9 * NF * NF].fill(f64::NAN);
+        return;
+    }
+    let pt = std::mem::take(&mut ws.pt);
+    let terms = |q: usize, f: &Matrix3<f64>, _: &Matrix3<f64>| {
+        let j = f.determinant();
+        let h = f
+            .try_inverse()
+            .map_or(Matrix3::repeat(f64::NAN), |fi| fi.transpose());
+        TangentTerms {
+            c1: pt[q] * j + ks * j * j,
+            c2: -pt[q] * j,
+            l: h,
+            ab: None,
+            sg: Matrix3::zeros(),
+        }
+    };
+    tangent_body::<NF>(
+        geo,
+        x,
+        None,
+        terms,
+        crate::kernel::simd::level(),
+        ws,
+        planes,
+    );
+    ws.pt = pt;
+    add_projected::<NF>(basis.np, k, ws, planes);
+}
+
+/// F at the points into `ws.f`, the projected pressures `ws.pt` and the rows `G_i[m][a] =
+/// sum_q wdet phi_qi (cof F_q g_a)_m` into `ws.gr[(i * 3 + m) * NF + a]`; false for an inverted
+/// element.
+#[inline(always)]
+fn pressure_rows<const NF: usize>(
+    geo: &ElementGeometry,
+    basis: &PressureBasis,
+    x: &[[f64; NF]; 3],
+    moduli: (f64, f64),
+    ws: &mut Workspace,
+) -> bool {
+    let (nq, nqp, np) = (geo.nq, geo.nq_pad, basis.np);
+    ws.fit(NF, nq, nqp);
+    all_gradients(geo, x, &mut ws.f);
+    if project(geo, basis, moduli, ws).is_none() {
+        return false;
+    }
     if ws.gr.len() < 3 * MAX_NP * NF {
         ws.gr.resize(3 * MAX_NP * NF, 0.0);
     }
@@ -380,23 +457,12 @@ pub fn element_tangent_mixed<const NF: usize>(
             }
         }
     }
-    // the pointwise part: viscous stiffness + ptil d2J/dF2 (the buffer of ptil moves out of
-    // the workspace for the duration, so the general body can borrow the workspace)
-    let pt = std::mem::take(&mut ws.pt);
-    let tangent_at = |q: usize, f: &Matrix3<f64>, fd: &Matrix3<f64>| {
-        let mut t = second_derivative_of_j(f, pt[q], ks);
-        if v.is_some() {
-            t += fluid.viscous_stiffness_tangent(f, fd);
-        }
-        t
-    };
-    if NF.is_multiple_of(8) {
-        general_tangent_body::<NF, 8>(geo, x, v, tangent_at, ws, planes);
-    } else {
-        general_tangent_body::<NF, 4>(geo, x, v, tangent_at, ws, planes);
-    }
-    ws.pt = pt;
-    // + k G^T G
+    true
+}
+
+/// `planes += k G^T G` (the rows of [`pressure_rows`]).
+#[inline(always)]
+fn add_projected<const NF: usize>(np: usize, k: f64, ws: &Workspace, planes: &mut [f64]) {
     let gr = &ws.gr[..3 * np * NF];
     for m in 0..3 {
         for n in 0..3 {

@@ -3,7 +3,10 @@
 //! the bound holds against the largest generalized eigenvalue of the assembled (C, M) at rest,
 //! and is not loose by orders; water on the paper's sloshing mesh falls below the limit, a
 //! viscous fluid and a damped solid do not; the iteration matrix holds `c_C C` exactly when the
-//! share is above the limit; the run with and without the damping matrix agree.
+//! share is above the limit; the run with and without the damping matrix agree. The viscous
+//! part of the stiffness, bounded by `3 |L|` times the damping's (`Model::max_rate`), is left
+//! out below the same limit (the tangent at rest, symmetric and structured): `max_rate` against
+//! a uniform velocity gradient, the iteration matrix with and without it.
 
 mod common;
 
@@ -214,9 +217,10 @@ impl Material for Unbounded {
 }
 
 /// A water block on a no-slip floor, thrown sideways under gravity (0.3 s, dt = 5e-3, Newton
-/// to 1e-10): the run that leaves the damping matrix out (the water's bound) and the one that
-/// assembles it every time (the same law giving no bound) reach the same states to 1e-9 of the
-/// motion, with their Newton counts within 5 %.
+/// to 1e-10): the run that leaves the damping matrix and the viscous stiffness out (the
+/// water's bound: the tangent at rest) and the one that assembles both every time (the same
+/// law giving no bound) reach the same states to 1e-9 of the motion, with their Newton counts
+/// within 5 %.
 #[test]
 fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
     let (mesh, red, e0, v0) = thrown_block();
@@ -291,5 +295,108 @@ fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
     assert!(
         diff(&v1, &v2) > 1e-6 * scale,
         "the viscous fluid's C is missing"
+    );
+}
+
+/// `Model::max_rate` is `|L|_F` for a uniform velocity gradient `v = L X` at the reference
+/// state (F = I, F' = L) on every element kind, 0 for a rate-independent law, and infinite on
+/// an inverted state.
+#[test]
+fn max_rate_is_the_velocity_gradient() {
+    let l = Matrix3::new(0.3, -1.2, 0.5, 0.7, -0.4, 2.0, -0.9, 0.1, 0.6);
+    let water: Arc<dyn Material> = Arc::new(NewtonianFluid::new(1000.0, 1e-3, 1e5, 0.0).unwrap());
+    let solid: Arc<dyn Material> = Arc::new(SaintVenantKirchhoff::new(1e6, 0.3, 1000.0).unwrap());
+    for &kind in common::ALL_KINDS {
+        let mesh =
+            Arc::new(Mesh::box_mesh([0.4, 0.3, 0.2], [2, 1, 1], kind, [0.1, 0.0, 0.0]).unwrap());
+        let e0 = mesh.reference_state().to_vec();
+        // every nodal triplet (positions and gradients) moves with L
+        let ev: Vec<f64> = e0
+            .chunks_exact(3)
+            .flat_map(|x| {
+                (l * nalgebra::Vector3::new(x[0], x[1], x[2]))
+                    .iter()
+                    .copied()
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let m = Model::new(mesh.clone(), water.clone()).unwrap();
+        let got = m.max_rate(&e0, &ev).unwrap();
+        assert!(
+            (got - l.norm()).abs() <= 1e-12 * l.norm(),
+            "{kind:?}: {got} vs {}",
+            l.norm()
+        );
+        let s = Model::new(mesh.clone(), solid.clone()).unwrap();
+        assert_eq!(s.max_rate(&e0, &ev).unwrap(), 0.0);
+        let inverted: Vec<f64> = e0
+            .iter()
+            .enumerate()
+            .map(|(i, x)| if i % 3 == 0 { -x } else { *x })
+            .collect();
+        assert_eq!(
+            m.max_rate(&inverted, &ev).unwrap(),
+            f64::INFINITY,
+            "{kind:?}"
+        );
+    }
+}
+
+/// Below the limit the iteration matrix is built from the tangent at rest: water's does not
+/// depend on the velocities (the matrix at v equals the one at v = 0, where the viscous
+/// stiffness vanishes), until the rates grow so large that `c_K 3 |L| share` passes the limit
+/// (v x 1e4); the 20 Pa s fluid's depends on them at any rate.
+#[test]
+fn the_viscous_stiffness_is_left_out_only_below_the_limit() {
+    let (mesh, red, e0, v0) = thrown_block();
+    let (q, v) = (red.project(&e0), red.project(&v0));
+    let opts = DynamicOptions::default();
+    let c = IterationCoefficients {
+        c_k: 1e-6,
+        c_c: 1e-3,
+    };
+    let water = Model::new(
+        mesh.clone(),
+        Arc::new(NewtonianFluid::new(1000.0, 1e-3, 1e5, 0.0).unwrap()),
+    )
+    .unwrap();
+    let share = water.damping_share().unwrap();
+    let bound = |scale: f64| {
+        let ev: Vec<f64> = v0.iter().map(|x| x * scale).collect();
+        c.c_k * 3.0 * water.max_rate(&e0, &ev).unwrap() * share
+    };
+    assert!(
+        c.c_c * share < DAMPING_SHARE_MIN
+            && bound(1.0) < DAMPING_SHARE_MIN
+            && bound(1e4) > DAMPING_SHARE_MIN
+    );
+    let matrix = |mu: f64, scale: f64| -> Vec<f64> {
+        let m = Model::new(
+            mesh.clone(),
+            Arc::new(NewtonianFluid::new(1000.0, mu, 1e5, 0.0).unwrap()),
+        )
+        .unwrap();
+        let mut sys = FlexibleSystem::new(&m, &red, &e0, &opts).unwrap();
+        let vs: Vec<f64> = v.iter().map(|x| x * scale).collect();
+        sys.iteration_matrix(&q, &vs, &[], 0.0, c)
+            .unwrap()
+            .values
+            .clone()
+    };
+    let diff = common::max_diff;
+    let water_rest = matrix(1e-3, 0.0);
+    assert_eq!(
+        diff(&matrix(1e-3, 1.0), &water_rest),
+        0.0,
+        "water's matrix sees the rates"
+    );
+    let scale = water_rest.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(
+        diff(&matrix(1e-3, 1e4), &water_rest) > 1e-12 * scale,
+        "violent rates are left out"
+    );
+    assert!(
+        diff(&matrix(20.0, 1.0), &matrix(20.0, 0.0)) > 1e-9 * scale,
+        "the 20 Pa s fluid's viscous terms are missing"
     );
 }

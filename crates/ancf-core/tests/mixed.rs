@@ -84,8 +84,9 @@ fn mixed_forces_are_the_gradient_of_the_energy() {
 
 /// K = dQ/de at fixed e' against central differences of the forces, with a viscous stress of the
 /// size of the volumetric one (mu 10 at rates ~50/s against k |J - 1| ~ 1e3), so the viscous
-/// F-dependence and the rank-n_p term both matter. Tolerance 1e-7 of max|K| (as tests/fluid.rs:
-/// truncation and round-off ~1e-10).
+/// F-dependence and the rank-n_p term both matter; and without velocities (the structured
+/// kernel at rest, `element_tangent_mixed_at_rest`). Tolerance 1e-7 of max|K| (as
+/// tests/fluid.rs: truncation and round-off ~1e-10).
 #[test]
 fn mixed_tangent_is_the_derivative_of_the_forces() {
     for kind in KINDS {
@@ -103,6 +104,21 @@ fn mixed_tangent_is_the_derivative_of_the_forces() {
             });
             eprintln!("{kind:?} {space:?}: |K - FD| / max|K| = {:.2e}", err / kmax);
             assert!(err < 1e-7 * kmax, "{kind:?} {space:?}: {:.2e}", err / kmax);
+            // without velocities: the structured kernel at rest (blocks a <= b, mirrored)
+            let mut k0 = m.pattern();
+            m.add_tangent(&e, None, 1.0, &mut k0).unwrap();
+            let kd = k0.to_dense();
+            let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+            let err = common::fd_error(&kd, &e, 1e-6, |x| m.internal_forces(x).unwrap());
+            eprintln!(
+                "{kind:?} {space:?} at rest: |K - FD| / max|K| = {:.2e}",
+                err / kmax
+            );
+            assert!(
+                err < 1e-7 * kmax,
+                "{kind:?} {space:?} at rest: {:.2e}",
+                err / kmax
+            );
         }
         // inviscid: the mixed tangent is symmetric (Cholesky applies)
         let m = model(

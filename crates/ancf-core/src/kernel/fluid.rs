@@ -14,6 +14,66 @@
 /// [`crate::material::Material::newtonian_moduli`]).
 pub(crate) type Moduli = [f64; 3];
 
+/// Eight points' values of one quantity: every operation is a loop over the 8 lanes, which the
+/// compiler turns into one zmm (two ymm) instruction. (Written per point on `[f64; 9]` arrays,
+/// the loop over a block's points was vectorized in one build and scalar in the next.)
+#[derive(Clone, Copy)]
+struct V8([f64; 8]);
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl std::ops::$tr for V8 {
+            type Output = V8;
+            #[inline(always)]
+            fn $f(self, o: V8) -> V8 {
+                let mut r = [0.0; 8];
+                for l in 0..8 {
+                    r[l] = self.0[l] $op o.0[l];
+                }
+                V8(r)
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl V8 {
+    #[inline(always)]
+    fn splat(x: f64) -> V8 {
+        V8([x; 8])
+    }
+    /// `self` where `j > 0`, else `bad`.
+    #[inline(always)]
+    fn where_positive(self, j: V8, bad: f64) -> V8 {
+        let mut r = [0.0; 8];
+        for l in 0..8 {
+            r[l] = if j.0[l] > 0.0 { self.0[l] } else { bad };
+        }
+        V8(r)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> V8 {
+        let mut r = [0.0; 8];
+        for l in 0..8 {
+            r[l] = self.0[l].sqrt();
+        }
+        V8(r)
+    }
+}
+
+/// The 9 components (row-major) of the 8 points from q = qc on.
+#[inline(always)]
+fn block(buf: &[f64], nqp: usize, qc: usize) -> [V8; 9] {
+    let mut out = [V8::splat(0.0); 9];
+    for (c, o) in out.iter_mut().enumerate() {
+        o.0.copy_from_slice(&buf[c * nqp + qc..][..8]);
+    }
+    out
+}
+
 /// `p[(3 j + i) nqp + q] = P_ij` at every point q < nqp (padding included: zero F gives NaN
 /// there, never read) from `f[(3 i + j) nqp + q] = F_ij` and, when present, F' in the same
 /// layout (`None`: F' = 0, the stress is the pressure's alone). The pressure term `s = -p` is
@@ -29,41 +89,38 @@ pub(crate) fn first_pk(
     pressure: Option<&[f64]>,
     p: &mut [f64],
 ) {
-    match (fd, pressure) {
-        (Some(fd), None) => points::<true, false>(f, fd, nqp, m, &[], p),
-        (None, None) => points::<false, false>(f, f, nqp, m, &[], p),
-        (Some(fd), Some(pt)) => points::<true, true>(f, fd, nqp, m, pt, p),
-        (None, Some(pt)) => points::<false, true>(f, f, nqp, m, pt, p),
-    }
-}
-
-#[inline(always)]
-fn points<const VISCOUS: bool, const GIVEN: bool>(
-    f: &[f64],
-    fd: &[f64],
-    nqp: usize,
-    m: Moduli,
-    pressure: &[f64],
-    p: &mut [f64],
-) {
-    // blocks of 8 points in local arrays (no aliasing between the 18 inputs and the 9
-    // outputs), the points of a block as the lanes of one loop
+    let [mu, lv, k] = m;
     for qc in (0..nqp).step_by(8) {
-        let xs: [[f64; 8]; 9] = std::array::from_fn(|c| f[c * nqp + qc..][..8].try_into().unwrap());
-        let ds: [[f64; 8]; 9] =
-            std::array::from_fn(|c| fd[c * nqp + qc..][..8].try_into().unwrap());
-        let sp: [f64; 8] = std::array::from_fn(|l| pressure.get(qc + l).copied().unwrap_or(0.0));
-        let mut out = [[0.0f64; 8]; 9];
-        for l in 0..8 {
-            let x: [f64; 9] = std::array::from_fn(|c| xs[c][l]);
-            let d: [f64; 9] = std::array::from_fn(|c| ds[c][l]);
-            let v = point::<VISCOUS, GIVEN>(&x, &d, m, sp[l]);
-            for c in 0..9 {
-                out[c][l] = v[c];
+        let (c, j) = cofactor(&block(f, nqp, qc));
+        let s = match pressure {
+            Some(pt) => {
+                let mut sp = [0.0f64; 8];
+                for (l, v) in sp.iter_mut().enumerate() {
+                    *v = pt.get(qc + l).copied().unwrap_or(0.0);
+                }
+                V8(sp)
+            }
+            None => V8::splat(k) * (j - V8::splat(1.0)),
+        };
+        // a = s I + tau (symmetric, row-major)
+        let z = V8::splat(0.0);
+        let mut a = [s, z, z, z, s, z, z, z, s];
+        if let Some(fd) = fd {
+            let jl = j_times_l(&block(fd, nqp, qc), &c);
+            let r = V8::splat(1.0) / j;
+            let m2 = V8::splat(mu) * r;
+            let lt = V8::splat(lv) * r * (jl[0] + jl[4] + jl[8]);
+            for i in 0..3 {
+                for l in 0..3 {
+                    a[3 * i + l] = a[3 * i + l] + m2 * (jl[3 * i + l] + jl[3 * l + i]);
+                }
+                a[4 * i] = a[4 * i] + lt;
             }
         }
-        for (c, o) in out.iter().enumerate() {
-            p[c * nqp + qc..][..8].copy_from_slice(o);
+        for r in 0..9 {
+            let (jj, i) = (r / 3, r % 3);
+            let v = a[3 * i] * c[jj] + a[3 * i + 1] * c[3 + jj] + a[3 * i + 2] * c[6 + jj];
+            p[r * nqp + qc..][..8].copy_from_slice(&v.where_positive(j, f64::NAN).0);
         }
     }
 }
@@ -75,30 +132,51 @@ fn points<const VISCOUS: bool, const GIVEN: bool>(
 pub(crate) fn viscous_power(f: &[f64], fd: &[f64], nqp: usize, m: Moduli, out: &mut [f64]) {
     let [mu, lv, _] = m;
     for qc in (0..nqp).step_by(8) {
-        let xs: [[f64; 8]; 9] = std::array::from_fn(|c| f[c * nqp + qc..][..8].try_into().unwrap());
-        let ds: [[f64; 8]; 9] =
-            std::array::from_fn(|c| fd[c * nqp + qc..][..8].try_into().unwrap());
-        let mut w = [0.0f64; 8];
-        for l in 0..8 {
-            let (c, j) = cofactor(&std::array::from_fn(|c| xs[c][l]));
-            let jl = j_times_l(&std::array::from_fn(|c| ds[c][l]), &c);
-            let (mut dd, tr) = (0.0, jl[0] + jl[4] + jl[8]);
-            for i in 0..3 {
-                for k in 0..3 {
-                    let d = 0.5 * (jl[3 * i + k] + jl[3 * k + i]);
-                    dd += d * d;
-                }
+        let (c, j) = cofactor(&block(f, nqp, qc));
+        let jl = j_times_l(&block(fd, nqp, qc), &c);
+        let (mut dd, tr) = (V8::splat(0.0), jl[0] + jl[4] + jl[8]);
+        for i in 0..3 {
+            for k in 0..3 {
+                let d = V8::splat(0.5) * (jl[3 * i + k] + jl[3 * k + i]);
+                dd = dd + d * d;
             }
-            let v = (2.0 * mu * dd + lv * tr * tr) / j;
-            w[l] = if j > 0.0 { v } else { f64::NAN };
         }
-        out[qc..qc + 8].copy_from_slice(&w);
+        let v = (V8::splat(2.0 * mu) * dd + V8::splat(lv) * tr * tr) / j;
+        out[qc..qc + 8].copy_from_slice(&v.where_positive(j, f64::NAN).0);
     }
+}
+
+/// The largest `|L|_F = |F' F^-1|_F` over the points q < nq (F, F' as in [`first_pk`]): what
+/// bounds the viscous part of the stiffness at fixed F' against the damping tangent
+/// ([`crate::model::Model::max_rate`]). Infinite where `J <= 0`.
+#[inline(always)]
+pub(crate) fn max_rate(f: &[f64], fd: &[f64], nqp: usize, nq: usize) -> f64 {
+    let mut worst = 0.0f64;
+    for qc in (0..nqp).step_by(8) {
+        let (c, j) = cofactor(&block(f, nqp, qc));
+        let jl = j_times_l(&block(fd, nqp, qc), &c);
+        let mut n2 = V8::splat(0.0);
+        for v in jl {
+            n2 = n2 + v * v;
+        }
+        let r = (n2.sqrt() / j).where_positive(j, f64::INFINITY);
+        for (l, v) in r.0.iter().enumerate() {
+            if qc + l < nq {
+                // NaN (a NaN state) counts as unbounded
+                worst = if v.is_nan() {
+                    f64::INFINITY
+                } else {
+                    worst.max(*v)
+                };
+            }
+        }
+    }
+    worst
 }
 
 /// `(cof F, J)` from F (row-major), `cof F = d J / d F`.
 #[inline(always)]
-fn cofactor(x: &[f64; 9]) -> ([f64; 9], f64) {
+fn cofactor(x: &[V8; 9]) -> ([V8; 9], V8) {
     let [f00, f01, f02, f10, f11, f12, f20, f21, f22] = *x;
     let c = [
         f11 * f22 - f12 * f21,
@@ -116,46 +194,28 @@ fn cofactor(x: &[f64; 9]) -> ([f64; 9], f64) {
 
 /// `J L = F' cof^T` (row-major): `(J L)_il = sum_k F'_ik cof_lk`.
 #[inline(always)]
-fn j_times_l(d: &[f64; 9], c: &[f64; 9]) -> [f64; 9] {
-    std::array::from_fn(|r| {
+fn j_times_l(d: &[V8; 9], c: &[V8; 9]) -> [V8; 9] {
+    let mut out = [V8::splat(0.0); 9];
+    for (r, o) in out.iter_mut().enumerate() {
         let (i, l) = (r / 3, r % 3);
-        d[3 * i] * c[3 * l] + d[3 * i + 1] * c[3 * l + 1] + d[3 * i + 2] * c[3 * l + 2]
-    })
+        *o = d[3 * i] * c[3 * l] + d[3 * i + 1] * c[3 * l + 1] + d[3 * i + 2] * c[3 * l + 2];
+    }
+    out
 }
 
-/// One point's `P` (column-major: `[3 j + i] = P_ij`) from F and F' (row-major).
-#[inline(always)]
-fn point<const VISCOUS: bool, const GIVEN: bool>(
-    x: &[f64; 9],
-    d: &[f64; 9],
-    m: Moduli,
-    given: f64,
-) -> [f64; 9] {
-    let [mu, lv, k] = m;
-    let (c, j) = cofactor(x);
-    let s = if GIVEN { given } else { k * (j - 1.0) };
-    // a = s I + tau (symmetric, row-major)
-    let mut a = [s, 0.0, 0.0, 0.0, s, 0.0, 0.0, 0.0, s];
-    if VISCOUS {
-        let jl = j_times_l(d, &c);
-        let r = 1.0 / j;
-        let (m2, lt) = (mu * r, lv * r * (jl[0] + jl[4] + jl[8]));
-        for i in 0..3 {
-            for l in 0..3 {
-                a[3 * i + l] += m2 * (jl[3 * i + l] + jl[3 * l + i]);
-            }
-            a[4 * i] += lt;
-        }
-    }
-    let ok = j > 0.0;
-    std::array::from_fn(|r| {
-        let (jj, i) = (r / 3, r % 3);
-        let v = a[3 * i] * c[jj] + a[3 * i + 1] * c[3 + jj] + a[3 * i + 2] * c[6 + jj];
-        if ok {
-            v
-        } else {
-            f64::NAN
-        }
+/// [`max_rate`] of one element at the nodal positions `x` and velocities `v`.
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+fma", "x86_64+avx2+fma"))]
+pub(crate) fn element_max_rate<const NF: usize>(
+    geo: &crate::geometry::ElementGeometry,
+    x: &[[f64; NF]; 3],
+    v: &[[f64; NF]; 3],
+) -> f64 {
+    super::Workspace::with(|ws| {
+        let nqp = geo.nq_pad;
+        ws.fit(NF, geo.nq, nqp);
+        super::all_gradients(geo, x, &mut ws.f);
+        super::all_gradients(geo, v, &mut ws.fd);
+        max_rate(&ws.f, &ws.fd, nqp, geo.nq)
     })
 }
 

@@ -628,6 +628,11 @@ impl Material for NewtonianFluid {
         // inviscid: hyperelastic, symmetric (and the fast structured kernels apply)
         !self.is_rate_dependent()
     }
+    fn symmetric_tangent_at_rest(&self) -> bool {
+        // at F' = 0 the tangent is the pressure's, `tangent_terms` whole; the damping tangent
+        // `dP/dF'` is `damping_terms` whole (both checked by tests/material_battery.rs)
+        true
+    }
     fn dissipation_density(&self, f: &Matrix3<f64>, f_dot: &Matrix3<f64>) -> f64 {
         // P_v : F' = J tau : (F' F^-1) = J tau : D (tau symmetric)
         let j = f.determinant();

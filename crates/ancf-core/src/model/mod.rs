@@ -422,6 +422,18 @@ impl Model {
             .try_fold(0.0f64, |m, p| Some(m.max(p.damping_share()?)))
     }
 
+    /// The largest velocity gradient `|F' F^-1|_F` (1/s) of the rate-dependent parts
+    /// ([`Part::max_rate`]). The viscous part of the stiffness at fixed `F'` is bounded by about
+    /// `3 |L|` times the damping tangent (each of its three terms, from `J`, `L` and `F^-T`, is
+    /// the viscous stress `|tau| <= eta |L|` times `dF`), so with [`Model::damping_share`] it
+    /// bounds that part's share of the iteration matrix, `c_K K_v <= 3 |L| c_K share M`.
+    pub fn max_rate(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
+        Ok(self
+            .each(e, Some(ev), |p, e, v| p.max_rate(e, v.expect("given")))?
+            .into_iter()
+            .fold(0.0, f64::max))
+    }
+
     /// Power of the viscous stresses of all parts ([`Part::viscous_power`]).
     pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
         if let [p] = self.parts.as_slice() {

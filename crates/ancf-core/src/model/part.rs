@@ -22,7 +22,7 @@ use crate::kernel::{
 };
 use crate::kernel_mixed::{
     element_energy_mixed, element_forces_mixed, element_pressures_mixed, element_tangent_mixed,
-    MixedPointPressure, PressureBasis,
+    element_tangent_mixed_at_rest, MixedPointPressure, PressureBasis,
 };
 use crate::material::{Incompressibility, Law, Material, NewtonianFluid};
 use crate::mesh::Mesh;
@@ -51,6 +51,8 @@ macro_rules! with_nf {
 
 /// The one dispatch on the registered laws ([`crate::material`]).
 use crate::material::with_law as with_material;
+
+mod rates;
 
 /// One part of a [`super::Model`]: a mesh (one element kind) with its material and element
 /// technology, with everything constant precomputed.
@@ -438,7 +440,10 @@ impl Part {
         // kernel is exact
         let symmetric = self.material.has_symmetric_tangent()
             || ((v.is_none() || damping) && self.material.symmetric_tangent_at_rest());
-        let general = !symmetric || mixed.is_some() || !self.material.has_structured_tangent();
+        // (the mixed form at rest is symmetric: its structured kernel)
+        let general = !symmetric
+            || (mixed.is_some() && v.is_some())
+            || !self.material.has_structured_tangent();
         let shared = SharedMut(values.as_mut_ptr());
         let failed = FirstFailure::new();
         with_nf!(nf, NF => {
@@ -455,7 +460,10 @@ impl Part {
                         match (general, damping) {
                             _ if let Some(mx) = mixed => {
                                 let basis = &mx.bases[self.geometry.of_element[e_idx] as usize];
-                                element_tangent_mixed::<NF>(geo, basis, &x, vx.as_ref(), &mx.fluid, ws, &mut p)
+                                match &vx {
+                                    Some(vx) => element_tangent_mixed::<NF>(geo, basis, &x, Some(vx), &mx.fluid, ws, &mut p),
+                                    None => element_tangent_mixed_at_rest::<NF>(geo, basis, &x, &mx.fluid, ws, &mut p),
+                                }
                             }
                             (false, true) => element_damping::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
                             (false, false) => element_tangent::<NF, _>(geo, &x, vx.as_ref(), mat, ws, &mut p),
@@ -595,36 +603,6 @@ impl Part {
             ratio = ratio.max(crate::kernel::gradient_mass_ratio(g).filter(|r| r.is_finite())?);
         }
         Some(eta / self.material.density() * ratio)
-    }
-
-    /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (0 for rate-independent
-    /// materials), summed at the quadrature points as `sum_q w_q (P(F, F') - P(F, 0)) : F'`
-    /// ([`Material::dissipation_density`]; `Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`): one
-    /// element pass, without assembling the two force vectors.
-    pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
-        if !self.material.is_rate_dependent() {
-            return Ok(0.0);
-        }
-        self.mesh.check_state("e", e)?;
-        self.mesh.check_state("velocity", ev)?;
-        let mesh = &self.mesh;
-        let nf = mesh.element().n_funcs();
-        let per: Vec<f64> = with_nf!(nf, NF => {
-            with_material!(self.material.as_ref(), mat => {
-                (0..mesh.n_elements())
-                    .into_par_iter()
-                    .map(|el| {
-                        let geo = self.geometry.of(el);
-                        let (x, v) = (mesh.gather::<NF>(el, e), mesh.gather::<NF>(el, ev));
-                        crate::kernel::element_viscous_power::<NF, _>(geo, &x, &v, mat)
-                    })
-                    .collect()
-            })
-        });
-        if let Some(el) = per.iter().position(|w| !w.is_finite()) {
-            return Err(self.non_finite(el));
-        }
-        Ok(per.iter().sum())
     }
 
     /// The pressure at every quadrature point, `out[el * nq + q]` (Pa): the law's
