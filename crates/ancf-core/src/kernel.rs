@@ -9,7 +9,8 @@
 //!
 //! ## Where the time goes (96-DOF brick, 4x4x4 points)
 //! Forces, per point: F 9 x 32 multiply-adds (vectorized over 8 points), the material law
-//! (scalar, ~100 flops for SVK), P g_a 9 x 32 multiply-adds (vectorized over a).
+//! (scalar, ~100 flops for SVK; the Newtonian fluid's vectorized over the points,
+//! `kernel/fluid.rs`), P g_a 9 x 32 multiply-adds (vectorized over a).
 //! Tangent: the planes `K_ik[a][b]` (i, k spatial) are accumulated for a block of b's at a time
 //! with the sum over the quadrature points innermost, in explicit SIMD per CPU (the `simd`
 //! submodule: AVX-512, AVX2 + FMA, a portable scalar body; picked at run time, same bits on
