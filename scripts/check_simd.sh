@@ -11,8 +11,8 @@
 #   packed ymm ones (>= 8 each: four columns of multiply-adds, unfused by design);
 #   ancf_core::supernodal::sub_dots's AVX-512 and AVX2 clones (the backward solve's dots, four
 #   partial sums per column: one ymm register) have packed ymm multiplies and no xmm ones.
-# And the fluid's batched stress (kernel/fluid.rs) in the force kernel: the AVX-512 clones of
-#   ancf_core::kernel::element_forces divide in zmm (one division per point: vdivpd, no vdivsd).
+# And the fluid's batched stress (kernel/fluid.rs) in the force kernel: at least 4 AVX-512
+#   instances of ancf_core::kernel::element_forces divide in zmm (one vdivpd per block of points).
 #
 #   bash scripts/check_simd.sh [BINARY]
 #
@@ -89,12 +89,18 @@ else
 fi
 
 # the fluid's batched stress: its one division per point is packed (zmm) in the AVX-512 force
-# kernels, not scalar (the kernels of the other laws do not divide)
+# kernels, one instance per element kind at least (4); the instances of other laws are not
+# told apart by name (a law that divides per point, e.g. through nalgebra's inverse, does so
+# in scalar there, which is not counted against this)
 objdump -d --no-show-raw-insn -C "$bin" | awk '
-/^[0-9a-f]+ <.*>:$/ { name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name); next }
-name ~ /^ancf_core::kernel::element_forces::element_forces_avx512/ && /vdivpd.*%zmm/ { z++ }
-name ~ /^ancf_core::kernel::element_forces::element_forces_avx512/ && /vdivsd/ { sd++ }
+function finish() { if (inf && z > 0) inst++; inf = 0; z = 0 }
+/^[0-9a-f]+ <.*>:$/ {
+    finish(); name = $0; sub(/^[0-9a-f]+ </, "", name); sub(/>:$/, "", name)
+    inf = (name ~ /^ancf_core::kernel::element_forces::element_forces_avx512/); next
+}
+inf && /vdivpd.*%zmm/ { z++ }
 END {
-    if (z < 1 || sd > 0) { printf "check_simd: FAIL element_forces AVX-512 (fluid stress): %d zmm divisions, %d scalar\n", z, sd; exit 1 }
-    printf "check_simd: ok   element_forces AVX-512 (fluid stress): %d zmm divisions\n", z
+    finish()
+    if (inst < 4) { printf "check_simd: FAIL element_forces AVX-512 (fluid stress): %d instances divide in zmm (want >= 4)\n", inst; exit 1 }
+    printf "check_simd: ok   element_forces AVX-512 (fluid stress): %d instances divide in zmm\n", inst
 }'

@@ -318,13 +318,6 @@ impl<'a> FlexibleSystem<'a> {
         r
     }
 
-    /// Whether the damping matrix enters the iteration matrix `M + c_C C + c_K K`: not when its
-    /// bound `c_C C <= c_C share M` ([`Model::damping_share`], at `F = I`) is below
-    /// [`DAMPING_SHARE_MIN`]. Water's viscosity on the 6^3 sloshing mesh at dt = 5e-3 gives
-    /// 4e-5: its damping matrix, as much assembly work as the tangent, changed nothing but the
-    /// time (Newton converges on the exact residual; a matrix off by a share s contracts the
-    /// corrections by about s more per iteration). The 20 Pa s core of the water-filled link,
-    /// or a damped solid, keep it.
     /// Whether the viscous part of the stiffness at fixed `F'` can be left out of the iteration
     /// matrix: its bound `c_K 3 |L| share M` ([`Model::max_rate`], [`Model::damping_share`])
     /// below [`DAMPING_SHARE_MIN`]. The tangent is then the one at rest, which for the fluid is
@@ -343,6 +336,13 @@ impl<'a> FlexibleSystem<'a> {
         Ok(c.c_k * 3.0 * self.model.max_rate(e, ev)? * share <= DAMPING_SHARE_MIN)
     }
 
+    /// Whether the damping matrix enters the iteration matrix `M + c_C C + c_K K`: not when its
+    /// bound `c_C C <= c_C share M` ([`Model::damping_share`], at `F = I`) is below
+    /// [`DAMPING_SHARE_MIN`]. Water's viscosity on the 6^3 sloshing mesh at dt = 5e-3 gives
+    /// 4e-5: its damping matrix, as much assembly work as the tangent, changed nothing but the
+    /// time (Newton converges on the exact residual; a matrix off by a share s contracts the
+    /// corrections by about s more per iteration). The 20 Pa s core of the water-filled link,
+    /// or a damped solid, keep it.
     fn damping_matters(&self, c: IterationCoefficients) -> bool {
         self.damping_share
             .is_none_or(|share| c.c_c * share > DAMPING_SHARE_MIN)

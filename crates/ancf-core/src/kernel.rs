@@ -46,7 +46,8 @@
 //! tet) the time of the structured kernel on the same element.
 //!
 //! The fluid's mixed (element pressure) volumetric form has its own kernels in
-//! [`crate::kernel_mixed`]; they reuse `general_tangent_body` with per-point coefficients.
+//! [`crate::kernel_mixed`]; they reuse `general_tangent_body` with per-point coefficients, and
+//! at rest (`F' = 0`) the structured `tangent_body` with per-point terms.
 //!
 //! The kernels are generic over the material type: the model calls them with the concrete law
 //! (SVK, Neo-Hookean) so the stress evaluation is inlined into the vectorized function, and with

@@ -299,8 +299,9 @@ fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
 }
 
 /// `Model::max_rate` is `|L|_F` for a uniform velocity gradient `v = L X` at the reference
-/// state (F = I, F' = L) on every element kind, 0 for a rate-independent law, and infinite on
-/// an inverted state.
+/// state (F = I, F' = L) and `v = L A X` at the homogeneous state `x = A X` (F = A, J = 1.43,
+/// F' = L A: `F' F^-1 = L`, so a rate without the inverse, or without the division by J, fails)
+/// on every element kind, 0 for a rate-independent law, and infinite on an inverted state.
 #[test]
 fn max_rate_is_the_velocity_gradient() {
     let l = Matrix3::new(0.3, -1.2, 0.5, 0.7, -0.4, 2.0, -0.9, 0.1, 0.6);
@@ -325,6 +326,25 @@ fn max_rate_is_the_velocity_gradient() {
         assert!(
             (got - l.norm()).abs() <= 1e-12 * l.norm(),
             "{kind:?}: {got} vs {}",
+            l.norm()
+        );
+        // x = A X: every nodal triplet mapped by A, the velocities by L A
+        let a: Matrix3<f64> = Matrix3::new(1.3, 0.2, -0.1, 0.1, 0.9, 0.3, -0.2, 0.1, 1.2);
+        let map = |m: Matrix3<f64>| -> Vec<f64> {
+            e0.chunks_exact(3)
+                .flat_map(|x| {
+                    (m * nalgebra::Vector3::new(x[0], x[1], x[2]))
+                        .iter()
+                        .copied()
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        assert!((a.determinant() - 1.0).abs() > 0.3);
+        let got = m.max_rate(&map(a), &map(l * a)).unwrap();
+        assert!(
+            (got - l.norm()).abs() <= 1e-12 * l.norm(),
+            "{kind:?} at F = A: {got} vs {}",
             l.norm()
         );
         let s = Model::new(mesh.clone(), solid.clone()).unwrap();

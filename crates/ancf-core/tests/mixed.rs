@@ -120,7 +120,9 @@ fn mixed_tangent_is_the_derivative_of_the_forces() {
                 err / kmax
             );
         }
-        // inviscid: the mixed tangent is symmetric (Cholesky applies)
+        // inviscid: the mixed tangent is symmetric (Cholesky applies; the structured kernel at
+        // rest assembles blocks a <= b and mirrors them, so what is checked is that the mirror
+        // is the derivative: the whole matrix against differences of the forces)
         let m = model(
             small_mesh(kind),
             Arc::new(mixed(0.0, 1.0e4, 0.0, PressureSpace::Linear)),
@@ -129,17 +131,8 @@ fn mixed_tangent_is_the_derivative_of_the_forces() {
         let e = random_state(m.mesh(), 0.05, 6);
         let kd = m.tangent_stiffness(&e).unwrap().to_dense();
         let kmax = kd.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-        let mut asym: f64 = 0.0;
-        for i in 0..kd.len() {
-            for j in 0..kd.len() {
-                asym = asym.max((kd[i][j] - kd[j][i]).abs());
-            }
-        }
-        assert!(
-            asym < 1e-12 * kmax,
-            "{kind:?}: asymmetry {:.2e}",
-            asym / kmax
-        );
+        let err = common::fd_error(&kd, &e, 1e-6, |x| m.internal_forces(x).unwrap());
+        assert!(err < 1e-7 * kmax, "{kind:?} inviscid: {:.2e}", err / kmax);
     }
 }
 

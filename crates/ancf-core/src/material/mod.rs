@@ -389,7 +389,10 @@ pub trait Material: AsMaterial + Send + Sync + std::fmt::Debug + 'static {
     /// A bound of the damping tangent at `F = I`, `|dP/dF_dot| <= eta` (Pa s, the operator norm
     /// on rates `F_dot`), from which the model bounds the damping matrix's share of the
     /// iteration matrix ([`crate::model::Model::damping_share`]); zero for a rate-independent
-    /// law, None when the law gives none (its damping matrix is then always assembled).
+    /// law, None when the law gives none (its damping matrix is then always assembled). A law
+    /// giving one also promises that its viscous stiffness `dP/dF` at fixed `F_dot` is at most
+    /// `3 eta |F_dot F^-1|` near `F = I` ([`crate::model::Model::max_rate`]: below the same limit
+    /// the run leaves that part out too).
     fn damping_modulus(&self) -> Option<f64> {
         (!self.is_rate_dependent()).then_some(0.0)
     }

@@ -423,10 +423,13 @@ impl Model {
     }
 
     /// The largest velocity gradient `|F' F^-1|_F` (1/s) of the rate-dependent parts
-    /// ([`Part::max_rate`]). The viscous part of the stiffness at fixed `F'` is bounded by about
-    /// `3 |L|` times the damping tangent (each of its three terms, from `J`, `L` and `F^-T`, is
-    /// the viscous stress `|tau| <= eta |L|` times `dF`), so with [`Model::damping_share`] it
-    /// bounds that part's share of the iteration matrix, `c_K K_v <= 3 |L| c_K share M`.
+    /// ([`Part::max_rate`]). The viscous part of the stiffness at fixed `F'` is bounded by
+    /// `3 |L|` times the damping tangent, with a margin: at `F = I` the fluid's (`P_v = J tau
+    /// F^-T`, terms from `J`, `L` and `F^-T`, each the viscous stress `|tau| <= eta |L|` times
+    /// `dF`) is at most `sqrt(1/3 + 4) eta |L| ~ 2.1 eta |L|` (the `J` and `F^-T` terms cancel on
+    /// the isotropic part of `dF`), a Kelvin-Voigt solid's `2 eta |L|` (`eta`:
+    /// [`Material::damping_modulus`]). So with [`Model::damping_share`] it bounds that part's
+    /// share of the iteration matrix, `c_K K_v <= 3 |L| c_K share M`.
     pub fn max_rate(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
         Ok(self
             .each(e, Some(ev), |p, e, v| p.max_rate(e, v.expect("given")))?

@@ -403,8 +403,8 @@ impl Part {
     }
 
     /// Whether the tangent without velocities (statics) is symmetric
-    /// ([`Material::symmetric_tangent_at_rest`]): a damped solid's is, a viscous fluid's is
-    /// treated as not.
+    /// ([`Material::symmetric_tangent_at_rest`]): a damped solid's is, and a viscous fluid's
+    /// (the pressure's alone at F' = 0).
     pub fn has_symmetric_tangent_at_rest(&self) -> bool {
         self.material.symmetric_tangent_at_rest()
     }
@@ -433,7 +433,8 @@ impl Part {
         } else {
             None
         };
-        // the mixed fluid's stiffness comes from its own (all blocks) kernel
+        // the mixed fluid's stiffness comes from its own kernels (all blocks; at rest the
+        // structured one, blocks a <= b)
         let mixed = if damping { None } else { self.mixed.as_ref() };
         // a law symmetric at rest (the Kelvin-Voigt solids) has its asymmetric term only in the
         // stiffness with velocities: without them, and in its damping matrix, the structured
