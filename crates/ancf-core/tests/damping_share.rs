@@ -161,6 +161,25 @@ fn thrown_block() -> (Arc<Mesh>, ancf_core::Reduction, Vec<f64>, Vec<f64>) {
     (mesh, red, e0, v0)
 }
 
+/// The values of the thrown block's iteration matrix for a fluid of viscosity `mu` (k = 1e5),
+/// at the block's state with its velocity times `scale`, for the coefficients `c`.
+fn block_iteration_matrix(mu: f64, scale: f64, c: IterationCoefficients) -> Vec<f64> {
+    let (mesh, red, e0, v0) = thrown_block();
+    let (q, v) = (red.project(&e0), red.project(&v0));
+    let m = Model::new(
+        mesh,
+        Arc::new(NewtonianFluid::new(1000.0, mu, 1e5, 0.0).unwrap()),
+    )
+    .unwrap();
+    let opts = DynamicOptions::default();
+    let mut sys = FlexibleSystem::new(&m, &red, &e0, &opts).unwrap();
+    let vs: Vec<f64> = v.iter().map(|x| x * scale).collect();
+    sys.iteration_matrix(&q, &vs, &[], 0.0, c)
+        .unwrap()
+        .values
+        .clone()
+}
+
 /// Water that gives no bound: its damping matrix is always assembled (the law forwarded whole).
 #[derive(Debug)]
 struct Unbounded(NewtonianFluid);
@@ -265,21 +284,8 @@ fn leaving_the_damping_matrix_out_changes_nothing_but_the_time() {
 /// `c_C C` (C assembled): the skip happens where the share is small and only there.
 #[test]
 fn the_iteration_matrix_holds_the_damping_only_above_the_limit() {
-    let (mesh, red, e0, v0) = thrown_block();
-    let (q, v) = (red.project(&e0), red.project(&v0));
-    let opts = DynamicOptions::default();
-    let matrix = |mu: f64, c_c: f64| -> Vec<f64> {
-        let m = Model::new(
-            mesh.clone(),
-            Arc::new(NewtonianFluid::new(1000.0, mu, 1e5, 0.0).unwrap()),
-        )
-        .unwrap();
-        let mut sys = FlexibleSystem::new(&m, &red, &e0, &opts).unwrap();
-        let c = IterationCoefficients { c_k: 1e-6, c_c };
-        sys.iteration_matrix(&q, &v, &[], 0.0, c)
-            .unwrap()
-            .values
-            .clone()
+    let matrix = |mu: f64, c_c: f64| {
+        block_iteration_matrix(mu, 1.0, IterationCoefficients { c_k: 1e-6, c_c })
     };
     let diff = common::max_diff;
     // water: c_C share = 1e-3 * share is below the limit for both c_C
@@ -368,9 +374,7 @@ fn max_rate_is_the_velocity_gradient() {
 /// (v x 1e4); the 20 Pa s fluid's depends on them at any rate.
 #[test]
 fn the_viscous_stiffness_is_left_out_only_below_the_limit() {
-    let (mesh, red, e0, v0) = thrown_block();
-    let (q, v) = (red.project(&e0), red.project(&v0));
-    let opts = DynamicOptions::default();
+    let (mesh, _, e0, v0) = thrown_block();
     let c = IterationCoefficients {
         c_k: 1e-6,
         c_c: 1e-3,
@@ -390,19 +394,7 @@ fn the_viscous_stiffness_is_left_out_only_below_the_limit() {
             && bound(1.0) < DAMPING_SHARE_MIN
             && bound(1e4) > DAMPING_SHARE_MIN
     );
-    let matrix = |mu: f64, scale: f64| -> Vec<f64> {
-        let m = Model::new(
-            mesh.clone(),
-            Arc::new(NewtonianFluid::new(1000.0, mu, 1e5, 0.0).unwrap()),
-        )
-        .unwrap();
-        let mut sys = FlexibleSystem::new(&m, &red, &e0, &opts).unwrap();
-        let vs: Vec<f64> = v.iter().map(|x| x * scale).collect();
-        sys.iteration_matrix(&q, &vs, &[], 0.0, c)
-            .unwrap()
-            .values
-            .clone()
-    };
+    let matrix = |mu: f64, scale: f64| block_iteration_matrix(mu, scale, c);
     let diff = common::max_diff;
     let water_rest = matrix(1e-3, 0.0);
     assert_eq!(

@@ -8,15 +8,24 @@ use crate::material::with_law as with_material;
 use rayon::prelude::*;
 
 impl Part {
+    /// Whether the material sees the rates (else the rate passes give 0), after checking the
+    /// state and velocity sizes and values.
+    fn rates_checked(&self, e: &[f64], ev: &[f64]) -> Result<bool> {
+        if !self.material.is_rate_dependent() {
+            return Ok(false);
+        }
+        self.mesh.check_state("e", e)?;
+        self.mesh.check_state("velocity", ev)?;
+        Ok(true)
+    }
+
     /// The largest `|F' F^-1|_F` (1/s) over the quadrature points at `(e, ev)`; 0 for a
     /// rate-independent material (its stress does not see the rates), infinite at an inverted
     /// or non-finite point. The maximum is exact, so it does not depend on the thread count.
     pub fn max_rate(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
-        if !self.material.is_rate_dependent() {
+        if !self.rates_checked(e, ev)? {
             return Ok(0.0);
         }
-        self.mesh.check_state("e", e)?;
-        self.mesh.check_state("velocity", ev)?;
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
         Ok(with_nf!(nf, NF => {
@@ -32,14 +41,12 @@ impl Part {
 
     /// Power of the viscous stresses `e'.(Q(e, e') - Q(e, 0))` (0 for rate-independent
     /// materials), summed at the quadrature points as `sum_q w_q (P(F, F') - P(F, 0)) : F'`
-    /// ([`crate::material::Material::dissipation_density`]; `Q_a = sum_q w_q P g_a`, `F' = sum_a e'_a g_a`): one
-    /// element pass, without assembling the two force vectors.
+    /// ([`crate::material::Material::dissipation_density`]; `Q_a = sum_q w_q P g_a`,
+    /// `F' = sum_a e'_a g_a`): one element pass, without assembling the two force vectors.
     pub fn viscous_power(&self, e: &[f64], ev: &[f64]) -> Result<f64> {
-        if !self.material.is_rate_dependent() {
+        if !self.rates_checked(e, ev)? {
             return Ok(0.0);
         }
-        self.mesh.check_state("e", e)?;
-        self.mesh.check_state("velocity", ev)?;
         let mesh = &self.mesh;
         let nf = mesh.element().n_funcs();
         let per: Vec<f64> = with_nf!(nf, NF => {
