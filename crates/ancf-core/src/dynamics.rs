@@ -19,6 +19,8 @@ use crate::reduce::Reduction;
 use crate::sparse::{CscMatrix, SparseLu, SymmetricProduct};
 
 mod reactions;
+#[cfg(test)]
+mod tests;
 pub(crate) use reactions::Reactions;
 
 pub use crate::integrator::{
@@ -187,7 +189,9 @@ pub struct FlexibleSystem<'a> {
     /// M_q in the tangent's pattern (the iteration matrix adds them value by value) and a copy
     /// without stored zeros for products.
     mq: CscMatrix,
-    mq_mul: SymmetricProduct,
+    /// Products with M_q (None: through the full mass, `B^T M B q''`, see
+    /// [`FlexibleSystem::reduce_with_inertia`]).
+    mq_mul: Option<SymmetricProduct>,
     rheonomic: bool,
     /// `M e_p''(t)` of the last `t` (its bits) a residual asked for: a step's Newton iterations
     /// share it (a moving container's full-mass product: 13 % of a 6^3 slosh before).
@@ -250,6 +254,12 @@ impl<'a> FlexibleSystem<'a> {
             .as_ref()
             .and_then(|k| leading_map(&model.pattern(), k));
         let symmetrize = o.symmetric_iteration_matrix && !model.has_symmetric_tangent();
+        let m_full = SymmetricProduct::new(mass.compact());
+        let mq_mul = SymmetricProduct::new(mq.compact());
+        // a reduction that mixes the components of a node (a slip wall's normal) loses the
+        // structure S (x) I_3 that M has: its product then reads every value of M_q (1.0e6 on
+        // the 6^3 tank, 2.4 times the values of S and B together)
+        let expanded = m_full.is_scalar_times_identity() && !mq_mul.is_scalar_times_identity();
         Ok(Self {
             model,
             red,
@@ -257,8 +267,8 @@ impl<'a> FlexibleSystem<'a> {
             loads: Loads::new(model, o)?,
             n_mesh: model.n_dofs(),
             appended_forces,
-            m_full: SymmetricProduct::new(mass.compact()),
-            mq_mul: SymmetricProduct::new(mq.compact()),
+            m_full,
+            mq_mul: (!expanded).then_some(mq_mul),
             mq,
             rheonomic: red.is_rheonomic(),
             prescribed_inertia: std::cell::RefCell::new(None),
@@ -308,10 +318,17 @@ impl<'a> FlexibleSystem<'a> {
         Ok(full)
     }
 
-    /// `B^T f + M_q q''`.
+    /// `B^T f + M_q q''`: with M_q's product, or as `B^T (f + M B q'')` when M has the
+    /// structure `S (x) I_3` and M_q does not (the products of S and B read fewer values than
+    /// M_q's; the same sum in another order, round-off apart).
     pub(crate) fn reduce_with_inertia(&self, f: &[f64], acc: &[f64]) -> Vec<f64> {
+        let Some(mq) = &self.mq_mul else {
+            let ma = self.m_full.mul(&self.red.b.mul_vec(acc));
+            let g: Vec<f64> = f.iter().zip(&ma).map(|(x, y)| x + y).collect();
+            return self.red.reduce_vector(&g);
+        };
         let mut r = self.red.reduce_vector(f);
-        let ma = self.mq_mul.mul(acc);
+        let ma = mq.mul(acc);
         for (x, y) in r.iter_mut().zip(ma) {
             *x += y;
         }

@@ -23,6 +23,38 @@ fn run(s: &Scene) -> (Vec<String>, common::Rows) {
     (cols, rows)
 }
 
+/// The cube as a Newtonian fluid (rho 1000 kg/m^3, k 1e6 Pa, `viscosity` Pa s and the material
+/// lines `extra`) in a tank with `walls` moved by `motion`, run to `t_end` at `dt` with a row
+/// every `every` steps.
+fn moving_tank(
+    viscosity: f64,
+    extra: &str,
+    (t_end, dt, every): (f64, f64, usize),
+    walls: &str,
+    motion: &str,
+) -> Scene {
+    scene(&format!(
+        r#"
+[material]
+model = "newtonian_fluid"
+density = 1000.0
+viscosity = {viscosity}
+bulk_modulus = 1.0e6
+{extra}
+
+[dynamics]
+t_end = {t_end}
+dt = {dt}
+output_every = {every}
+
+[container]
+size = [1.0, 1.0, 1.0]
+walls = {walls}
+motion = {motion}
+"#
+    ))
+}
+
 fn build_error(extra: &str) -> String {
     // a field's own rules are checked when the scene is read, the rest when it is built; a
     // fluid scene is a dynamic one (a static fluid problem is singular and refused)
@@ -91,24 +123,12 @@ fn hydrostatic_bottom_force_is_the_weight() {
 /// motion at each step) is O((omega dt)^2) ~ 1e-5 at dt = 2e-3.
 #[test]
 fn closed_tank_moved_harmonically_pushes_m_a() {
-    let s = scene(
-        r#"
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 0.01
-bulk_modulus = 1.0e6
-
-[dynamics]
-t_end = 2.1
-dt = 0.002
-output_every = 1
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom", "lid"]
-motion = { x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }
-"#,
+    let s = moving_tank(
+        0.01,
+        "",
+        (2.1, 0.002, 1),
+        r#"["x-", "x+", "y-", "y+", "bottom", "lid"]"#,
+        "{ x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }",
     );
     let (cols, rows) = run(&s);
     let (im, ip) = (col(&cols, "wall_x-_fx"), col(&cols, "wall_x+_fx"));
@@ -169,26 +189,13 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> [f64; 3] {
 #[test]
 fn wall_forces_are_second_order_in_time() {
     let run_at = |dt: f64| {
-        let s = scene(&format!(
-            r#"
-[material]
-model = "newtonian_fluid"
-density = 1000.0
-viscosity = 10.0
-bulk_modulus = 1.0e6
-bulk_viscosity = 2.0e3
-
-[dynamics]
-t_end = 0.3
-dt = {dt}
-output_every = 1
-
-[container]
-size = [1.0, 1.0, 1.0]
-walls = ["x-", "x+", "y-", "y+", "bottom", "lid"]
-motion = {{ x = {{ polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] }} }}
-"#
-        ));
+        let s = moving_tank(
+            10.0,
+            "bulk_viscosity = 2.0e3",
+            (0.3, dt, 1),
+            r#"["x-", "x+", "y-", "y+", "bottom", "lid"]"#,
+            "{ x = { polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] } }",
+        );
         let (cols, rows) = run(&s);
         let (im, ip) = (col(&cols, "wall_x-_fx"), col(&cols, "wall_x+_fx"));
         // the force at t = 0.1, 0.2, 0.3 (rows at multiples of dt)
@@ -234,4 +241,38 @@ motion = {{ x = {{ polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] }} }}
 fn sci(v: &[f64]) -> String {
     let items: Vec<String> = v.iter().map(|x| format!("{x:.2e}")).collect();
     format!("[{}]", items.join(", "))
+}
+
+/// The walls' forces need `M e''` only at a row (solved there from the state the last step
+/// recorded), their work every step: a run writing every third step writes, at those steps,
+/// the rows of the run writing every step, bit for bit (forces, work, energies).
+#[test]
+fn wall_rows_do_not_depend_on_output_every() {
+    let rows_every = |every: usize| {
+        let s = moving_tank(
+            0.01,
+            "",
+            (0.06, 0.005, every),
+            r#"["x-", "x+", "y-", "y+", "bottom"]"#,
+            "{ x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }",
+        );
+        run(&s)
+    };
+    let (cols, all) = rows_every(1);
+    let (cols3, third) = rows_every(3);
+    assert_eq!(cols, cols3);
+    assert_eq!(third.len(), 5, "rows at steps 0, 3, 6, 9, 12");
+    let fx = col(&cols, "wall_x+_fx");
+    for (k, (t, v)) in third.iter().enumerate() {
+        let (t1, v1) = &all[3 * k];
+        assert_eq!(t.to_bits(), t1.to_bits(), "row {k}");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(v), bits(v1), "row {k} at t = {t}: {v:?} vs {v1:?}");
+        // a moving wall pushes: the force is not a trivial zero after the start
+        assert!(
+            k == 0 || v[fx].abs() > 1.0,
+            "x+ wall force {} at t = {t}",
+            v[fx]
+        );
+    }
 }

@@ -58,6 +58,10 @@ impl<'a> Reactions<'a> {
             mq,
         })
     }
+    /// Whether `M e''` comes from the reduced equations of motion ([`Reactions::inertia`]).
+    pub(crate) fn has_equations(&self) -> bool {
+        self.mq.is_some()
+    }
     /// The mesh's mass matrix (for `M e'` and a difference of it).
     pub(crate) fn mass(&self) -> &SymmetricProduct {
         &self.mass

@@ -118,6 +118,7 @@ type Invariants = (f64, Matrix3<f64>, Matrix3<f64>, f64, f64);
 
 impl Material for MooneyRivlin {
     registered_law!(MooneyRivlin);
+    #[inline]
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let Some((j, _, _, i1, i2)) = Self::invariants(f) else {
             return f64::INFINITY;

@@ -15,6 +15,7 @@ kelvin_voigt_solid!(
 impl Material for NeoHookean {
     registered_law!(NeoHookean);
     kelvin_voigt_methods!();
+    #[inline]
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let j = f.determinant();
         if j <= 0.0 {

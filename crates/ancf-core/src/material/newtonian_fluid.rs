@@ -564,6 +564,7 @@ impl NewtonianFluid {
 
 impl Material for NewtonianFluid {
     registered_law!(NewtonianFluid);
+    #[inline]
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let j = f.determinant();
         if j <= 0.0 {

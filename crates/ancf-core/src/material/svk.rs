@@ -61,6 +61,7 @@ use crate::kinematics::green_lagrange as green;
 impl Material for SaintVenantKirchhoff {
     registered_law!(SaintVenantKirchhoff);
     kelvin_voigt_methods!();
+    #[inline]
     fn energy_density(&self, f: &Matrix3<f64>) -> f64 {
         let e = green(f);
         let tr = e.trace();

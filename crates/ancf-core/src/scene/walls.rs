@@ -49,7 +49,9 @@ pub struct WallForces<'a> {
     /// motion (None without walls).
     reactions: Option<Reactions<'a>>,
     /// `(t, M e')` at the last two recorded states (the newest last; the work integral's step
-    /// and, without the equations of motion, the difference), and `M e''`.
+    /// and, without the equations of motion, the difference), and `M e''` of the difference
+    /// (from the equations of motion it is solved for when a row asks, [`WallForces::evaluate`]:
+    /// a solve with `M_q` and two mass products that steps between rows do not need).
     previous: Vec<(f64, Vec<f64>)>,
     m_accel: Vec<f64>,
     /// `Q_int(e, e') - Q_ext` at the last recorded state.
@@ -131,8 +133,8 @@ impl<'a> WallForces<'a> {
         let mv = reactions.mass().mul(&ev[..n]);
         let h = self.previous.last().map_or(0.0, |(t0, _)| t - t0);
         self.q_net = reactions.net_forces(t, e, ev)?;
-        if let Some(m_accel) = reactions.inertia(t, &self.q_net)? {
-            self.m_accel = m_accel;
+        if reactions.has_equations() {
+            // M e'' from the equations of motion: at evaluate, for the rows only
         } else if let Some((t1, mv1)) = self.previous.last().filter(|_| h > 0.0) {
             let h1 = t - t1;
             match self.previous.first().filter(|(t2, _)| t1 - t2 > 0.0) {
@@ -213,8 +215,18 @@ impl<'a> WallForces<'a> {
             out.push(self.work_now);
             return Ok(());
         }
-        let r: Vec<f64> = self
-            .m_accel
+        let solved;
+        let m_accel = match &self.reactions {
+            Some(re) if re.has_equations() => {
+                let t = self.previous.last().map_or(0.0, |p| p.0);
+                solved = re
+                    .inertia(t, &self.q_net)?
+                    .expect("the equations of motion");
+                &solved
+            }
+            _ => &self.m_accel,
+        };
+        let r: Vec<f64> = m_accel
             .iter()
             .zip(&self.q_net)
             .map(|(a, q)| a + q)
