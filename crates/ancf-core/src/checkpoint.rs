@@ -164,7 +164,8 @@ pub struct SchemeState {
 pub struct WallState {
     /// `(t, M e')` at the last two recorded states.
     pub previous: Vec<(f64, Vec<f64>)>,
-    /// `M e''` at the last state.
+    /// `M e''` at the last state from the difference of the velocities (a run with bodies);
+    /// zeros where the reduced equations of motion give it (solved for each row from `q_net`).
     pub m_accel: Vec<f64>,
     /// `Q_int - Q_ext` at the last state.
     pub q_net: Vec<f64>,

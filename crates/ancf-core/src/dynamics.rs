@@ -257,8 +257,8 @@ impl<'a> FlexibleSystem<'a> {
         let m_full = SymmetricProduct::new(mass.compact());
         let mq_mul = SymmetricProduct::new(mq.compact());
         // a reduction that mixes the components of a node (a slip wall's normal) loses the
-        // structure S (x) I_3 that M has: its product then reads every value of M_q (1.0e6 on
-        // the 6^3 tank, 2.4 times the values of S and B together)
+        // structure S (x) I_3 that M has: its product then reads every value of M_q (245k on
+        // the 6^3 tank, against 104k of S and 3.4k of B)
         let expanded = m_full.is_scalar_times_identity() && !mq_mul.is_scalar_times_identity();
         Ok(Self {
             model,

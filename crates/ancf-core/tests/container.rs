@@ -245,34 +245,47 @@ fn sci(v: &[f64]) -> String {
 
 /// The walls' forces need `M e''` only at a row (solved there from the state the last step
 /// recorded), their work every step: a run writing every third step writes, at those steps,
-/// the rows of the run writing every step, bit for bit (forces, work, energies).
+/// the rows of the run writing every step, bit for bit (forces, work, energies). And the rows'
+/// forces hold the inertia: the closed tank moved by `x_c = t^3 / 3` pushes its x-walls with
+/// `-m a_c = -2000 t N` (the pressure of gravity cancels between them; up to the compression
+/// ripple and the coarse step).
 #[test]
 fn wall_rows_do_not_depend_on_output_every() {
     let rows_every = |every: usize| {
         let s = moving_tank(
             0.01,
             "",
-            (0.06, 0.005, every),
-            r#"["x-", "x+", "y-", "y+", "bottom"]"#,
-            "{ x = { harmonic = { amplitude = 0.3, omega = 3.0 } } }",
+            (0.12, 0.005, every),
+            r#"["x-", "x+", "y-", "y+", "bottom", "lid"]"#,
+            "{ x = { polynomial = [0.0, 0.0, 0.0, 0.3333333333333333] } }",
         );
         run(&s)
     };
     let (cols, all) = rows_every(1);
     let (cols3, third) = rows_every(3);
     assert_eq!(cols, cols3);
-    assert_eq!(third.len(), 5, "rows at steps 0, 3, 6, 9, 12");
-    let fx = col(&cols, "wall_x+_fx");
+    assert_eq!(third.len(), 9, "rows at steps 0, 3, ..., 24");
+    let (im, ip) = (col(&cols, "wall_x-_fx"), col(&cols, "wall_x+_fx"));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    // the slope of the x-walls' force over the rows from t = 0.03 (the ripple is +-18 % of
+    // a row; without M e'' the slope is half: the wall nodes' own inertia is missing)
+    let (mut ft, mut tt) = (0.0, 0.0);
     for (k, (t, v)) in third.iter().enumerate() {
         let (t1, v1) = &all[3 * k];
         assert_eq!(t.to_bits(), t1.to_bits(), "row {k}");
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(v), bits(v1), "row {k} at t = {t}: {v:?} vs {v1:?}");
-        // a moving wall pushes: the force is not a trivial zero after the start
-        assert!(
-            k == 0 || v[fx].abs() > 1.0,
-            "x+ wall force {} at t = {t}",
-            v[fx]
+        let f = v[im] + v[ip];
+        println!(
+            "t = {t:.3}: x-walls {f:.2} N, -m a_c = {:.2} N",
+            -2000.0 * t
         );
+        if *t >= 0.03 {
+            (ft, tt) = (ft + f * t, tt + t * t);
+        }
     }
+    let slope = ft / tt;
+    assert!(
+        (slope + 2000.0).abs() < 0.05 * 2000.0,
+        "the x-walls' force grows at {slope} N/s, -m a_c at -2000 N/s"
+    );
 }
