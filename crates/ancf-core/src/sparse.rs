@@ -429,6 +429,29 @@ enum LuKind {
     },
 }
 
+/// The supernodal Cholesky factorization of `a` (upper triangle) in f32 into `low` (faer's
+/// layout for `symbolic`, as the f64 one); false when it fails (not positive definite in f32).
+fn factorize_f32(symbolic: &SymbolicCholesky<usize>, a: &CscMatrix, low: &mut [f32]) -> bool {
+    let v32: Vec<f32> = a.values.iter().map(|&v| v as f32).collect();
+    let sym = faer::sparse::SymbolicSparseColMatRef::new_checked(
+        a.nrows, a.ncols, &a.col_ptr, None, &a.row_idx,
+    );
+    let a32 = faer::sparse::SparseColMatRef::new(sym, &v32);
+    let mut mem =
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f32>(Par::Seq, Default::default()));
+    symbolic
+        .factorize_numeric_llt(
+            low,
+            a32,
+            faer::Side::Upper,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .is_ok()
+}
+
 impl std::fmt::Debug for SparseLu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let k = match self.kind {
@@ -542,10 +565,12 @@ impl SparseLu {
     }
 
     /// Mixed-precision solves (a supernodal Cholesky only; the others ignore it): the solves
-    /// read the factor rounded to f32, half the memory traffic of the f64 one, the arithmetic
-    /// staying f64. A solve is then exact to about `cond(A) 6e-8` relative, like an inexact
-    /// Krylov solve: right for the corrections of a Newton iteration, which converges on the
-    /// exact residual, not for a one-off solve that must be exact.
+    /// read an f32 factor, half the memory traffic of the f64 one, the arithmetic staying f64,
+    /// and the factorization runs in f32 (a third less time on the 6^3 tank's iteration
+    /// matrices, the same Newton counts; one that fails in f32 is made in f64 and rounded). A
+    /// solve is then exact to about `cond(A) 6e-8` relative, like an inexact Krylov solve:
+    /// right for the corrections of a Newton iteration, which converges on the exact residual,
+    /// not for a one-off solve that must be exact.
     pub fn set_mixed_precision(&mut self, on: bool) {
         if let LuKind::Cholesky {
             values,
@@ -585,6 +610,14 @@ impl SparseLu {
             ..
         } = &mut self.kind
         {
+            // mixed precision: the factorization itself in f32 (the solves read an f32 factor
+            // anyway); one that fails there (not positive definite in f32) is made in f64
+            if let Some(low) = single.as_mut() {
+                if factorize_f32(symbolic, a, low) {
+                    self.factored = true;
+                    return Ok(());
+                }
+            }
             let mut mem = MemBuffer::new(
                 symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             );

@@ -139,3 +139,57 @@ fn dynamic_run_is_bitwise_thread_independent() {
         "the states differ between 1 and 2 threads"
     );
 }
+
+/// Mixed precision (the Newton iteration matrices'): the factorization runs in f32 and the
+/// solves read that factor, so a solve is exact only to about `cond(A) 6e-8`, and repeated
+/// solves on the exact residual (what Newton does) converge to the f64 solution. A matrix that
+/// is positive definite in f64 but singular in f32 (a 2 x 2 block `[[1, 1 - 1e-9], [1 - 1e-9,
+/// 1]]`, whose off-diagonal rounds to 1) is factorized in f64 instead, still by Cholesky.
+#[test]
+fn mixed_precision_factor_refines_to_the_exact_solution() {
+    let a = laplacian3(14);
+    let n = a.nrows;
+    let b: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+    let mut s = SparseLu::new_symmetric(&a).unwrap();
+    s.set_mixed_precision(true);
+    s.factorize(&a).unwrap();
+    assert!(s.is_cholesky() && s.split_tasks() > 0, "a split Cholesky");
+    let bn = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut x = b.clone();
+    s.solve_in_place(&mut x).unwrap();
+    let first = max_diff(&a.mul_vec(&x), &b) / bn;
+    // an f32 factor: not the f64 one's 1e-12, but near f32's precision
+    assert!(
+        first > 1e-12 && first < 1e-5,
+        "first solve's residual {first:e}"
+    );
+    let mut res = first;
+    for _ in 0..6 {
+        let mut d: Vec<f64> = b.iter().zip(a.mul_vec(&x)).map(|(p, q)| p - q).collect();
+        s.solve_in_place(&mut d).unwrap();
+        for (xi, di) in x.iter_mut().zip(&d) {
+            *xi += di;
+        }
+        res = max_diff(&a.mul_vec(&x), &b) / bn;
+    }
+    assert!(res < 1e-14, "refined residual {res:e} (first {first:e})");
+
+    let near = CscMatrix {
+        nrows: 2,
+        ncols: 2,
+        col_ptr: vec![0, 2, 4],
+        row_idx: vec![0, 1, 0, 1],
+        values: vec![1.0, 1.0 - 1e-9, 1.0 - 1e-9, 1.0],
+    };
+    let a2 = CscMatrix::block_diagonal(&[&a, &near]);
+    let mut s2 = SparseLu::new_symmetric(&a2).unwrap();
+    s2.set_mixed_precision(true);
+    s2.factorize(&a2).unwrap();
+    assert!(
+        s2.is_cholesky(),
+        "the f64 factorization after the f32 one failed"
+    );
+    let mut x2: Vec<f64> = (0..a2.nrows).map(|i| i as f64).collect();
+    s2.solve_in_place(&mut x2).unwrap();
+    assert!(x2.iter().all(|v| v.is_finite()));
+}
