@@ -276,14 +276,24 @@ impl CscMatrix {
 
     /// faer view.
     pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
-        let sym = SymbolicSparseColMatRef::new_checked(
+        self.as_faer_with(&self.values)
+    }
+
+    /// faer view of this pattern with other `values` (the f32 ones of a mixed-precision
+    /// factorization), one per stored entry.
+    fn as_faer_with<'a, T>(&'a self, values: &'a [T]) -> SparseColMatRef<'a, usize, T> {
+        SparseColMatRef::new(self.symbolic(), values)
+    }
+
+    /// faer view of the pattern alone.
+    fn symbolic(&self) -> SymbolicSparseColMatRef<'_, usize> {
+        SymbolicSparseColMatRef::new_checked(
             self.nrows,
             self.ncols,
             &self.col_ptr,
             None,
             &self.row_idx,
-        );
-        SparseColMatRef::new(sym, &self.values)
+        )
     }
 
     /// The submatrix of the rows and columns in `keep` (sorted), with a map from its values to
@@ -433,10 +443,7 @@ enum LuKind {
 /// layout for `symbolic`, as the f64 one); false when it fails (not positive definite in f32).
 fn factorize_f32(symbolic: &SymbolicCholesky<usize>, a: &CscMatrix, low: &mut [f32]) -> bool {
     let v32: Vec<f32> = a.values.iter().map(|&v| v as f32).collect();
-    let sym = faer::sparse::SymbolicSparseColMatRef::new_checked(
-        a.nrows, a.ncols, &a.col_ptr, None, &a.row_idx,
-    );
-    let a32 = faer::sparse::SparseColMatRef::new(sym, &v32);
+    let a32 = a.as_faer_with(&v32);
     let mut mem =
         MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f32>(Par::Seq, Default::default()));
     symbolic
@@ -474,14 +481,7 @@ impl SparseLu {
         let kind = if Self::is_dense(pattern) {
             LuKind::Dense { lu: None }
         } else {
-            let sym = SymbolicSparseColMatRef::new_checked(
-                n,
-                n,
-                &pattern.col_ptr,
-                None,
-                &pattern.row_idx,
-            );
-            let symbolic = factorize_symbolic_lu(sym, Default::default())
+            let symbolic = factorize_symbolic_lu(pattern.symbolic(), Default::default())
                 .map_err(|e| AncfError::Linear(format!("symbolic LU failed: {e:?}")))?;
             let solve_mem = std::cell::RefCell::new(MemBuffer::new(
                 symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -510,15 +510,8 @@ impl SparseLu {
         faer::set_global_parallelism(Par::Seq);
         {
             let n = pattern.nrows;
-            let sym = SymbolicSparseColMatRef::new_checked(
-                n,
-                n,
-                &pattern.col_ptr,
-                None,
-                &pattern.row_idx,
-            );
             let symbolic = factorize_symbolic_cholesky(
-                sym,
+                pattern.symbolic(),
                 faer::Side::Upper,
                 SymmetricOrdering::Amd,
                 // supernodal always: faer's flop-ratio heuristic picks the simplicial
